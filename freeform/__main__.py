@@ -1,0 +1,3 @@
+from freeform.cli import main
+
+raise SystemExit(main())
