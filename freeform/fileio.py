@@ -22,6 +22,7 @@ def atomic_open(path: str | os.PathLike) -> Iterator[BinaryIO]:
         raise FileNotFoundError(f"{target}: the folder {parent} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
     try:
+        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; outputs get the usual mode
         with os.fdopen(fd, "wb") as fh:
             yield fh
             fh.flush()
@@ -42,3 +43,9 @@ def atomic_write(path: str | os.PathLike, data: bytes | str | Callable[[BinaryIO
             fh.write(data.encode("utf-8"))
         else:
             fh.write(data)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

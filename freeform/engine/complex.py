@@ -19,7 +19,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 from .errors import ComplexError
-from .records import frozen
+from .records import cross2, frozen
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,8 +141,11 @@ def make_complex(
         n_vertices = int(f.max()) + 1 if len(f) else 0
     if len(f) and f.max() >= n_vertices:
         bad = int(np.argmax(f.max(axis=1) >= n_vertices))
-        _fail(source, f"face {bad} names vertex {int(f[bad].max())}, but there are only "
-              f"{n_vertices} vertices")
+        _fail(
+            source,
+            f"face {bad} names vertex {int(f[bad].max())}, but there are only "
+            f"{n_vertices} vertices",
+        )
     if verts is not None and not torus:
         f = _orient_by_coordinates(f, verts)
     topo = _derive_topology(f, n_vertices, torus, source)
@@ -166,8 +169,12 @@ def make_complex(
 
 
 def _check_faces(faces, source: str) -> np.ndarray:
-    if isinstance(faces, np.ndarray) and faces.dtype.kind in "iu" and faces.ndim == 2 \
-            and faces.shape[1] == 3:
+    if (
+        isinstance(faces, np.ndarray)
+        and faces.dtype.kind in "iu"
+        and faces.ndim == 2
+        and faces.shape[1] == 3
+    ):
         arr = faces  # fast path for generated complexes
     else:
         arr = _faces_from_lists(faces, source)
@@ -189,8 +196,9 @@ def _check_faces(faces, source: str) -> np.ndarray:
     if (counts > 1).any():
         tri = key[first[np.argmax(counts > 1)]]
         same = np.flatnonzero((key == tri).all(axis=1))
-        _fail(source, f"faces {int(same[0])} and {int(same[1])} are the same triangle "
-              f"{tri.tolist()}")
+        _fail(
+            source, f"faces {int(same[0])} and {int(same[1])} are the same triangle {tri.tolist()}"
+        )
     return f
 
 
@@ -227,7 +235,7 @@ def _check_vertices(vertices, source: str) -> np.ndarray:
 def _orient_by_coordinates(f: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Faces are stored counter-clockwise: flip a consistently clockwise complex as a whole."""
     p = v[f]
-    area2 = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    area2 = cross2(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     if area2.sum() < 0:
         return f[:, ::-1].copy()
     return f
@@ -249,8 +257,10 @@ def _derive_topology(f: np.ndarray, nv: int, torus: bool, source: str) -> Topolo
     ncomp, labels = connected_components(adj, directed=False)
     if ncomp > 1:
         other = int(np.argmax(labels != labels[0]))
-        _fail(source, f"the complex has {ncomp} components (vertex {other} is not connected "
-              "to vertex 0)")
+        _fail(
+            source,
+            f"the complex has {ncomp} components (vertex {other} is not connected to vertex 0)",
+        )
 
     order, ptr, is_bnd = _chain_corners(cv, cn, cp, nv, source)
     flower, flower_corner, fptr = _flowers(order, ptr, is_bnd, cn, cp)
@@ -274,14 +284,20 @@ def _derive_topology(f: np.ndarray, nv: int, torus: bool, source: str) -> Topolo
     else:
         if not cycles:
             kind = "a sphere" if euler == 2 else f"a closed surface (Euler characteristic {euler})"
-            hint = "; set \"torus\": true" if euler == 0 else ""
+            hint = '; set "torus": true' if euler == 0 else ""
             _fail(source, f"the complex has no boundary: it is {kind}, not a disk{hint}")
         if len(cycles) > 1:
-            _fail(source, f"the complex has {len(cycles) - 1} hole(s): {len(cycles)} boundary "
-                  f"cycles (vertex {int(cycles[1][0])} lies on the second)")
+            _fail(
+                source,
+                f"the complex has {len(cycles) - 1} hole(s): {len(cycles)} boundary "
+                f"cycles (vertex {int(cycles[1][0])} lies on the second)",
+            )
         if euler != 1:
-            _fail(source, f"not a disk: Euler characteristic V - E + F = {euler}, expected 1 "
-                  "(the surface has handles)")
+            _fail(
+                source,
+                f"not a disk: Euler characteristic V - E + F = {euler}, expected 1 "
+                "(the surface has handles)",
+            )
 
     lo, hi = np.minimum(cv, cn), np.maximum(cv, cn)
     ekey = np.unique(lo * nv + hi)
@@ -310,15 +326,21 @@ def _check_edges(cv, cn, nv, source):
     if (counts > 2).any():
         k = int(np.argmax(counts[inv] > 2))
         faces = (np.flatnonzero(inv == inv[k]) // 3).tolist()
-        _fail(source, f"edge ({und[k, 0]}, {und[k, 1]}) is in {len(faces)} faces {faces}; "
-              "an edge may be in at most two")
+        _fail(
+            source,
+            f"edge ({und[k, 0]}, {und[k, 1]}) is in {len(faces)} faces {faces}; "
+            "an edge may be in at most two",
+        )
     dkey = cv * nv + cn
     _, dinv, dcounts = np.unique(dkey, return_inverse=True, return_counts=True)
     if (dcounts > 1).any():
         k = int(np.argmax(dcounts[dinv] > 1))
         faces = (np.flatnonzero(dinv == dinv[k]) // 3).tolist()
-        _fail(source, f"faces {faces[0]} and {faces[1]} are oriented inconsistently: both run "
-              f"along edge ({cv[k]} -> {cn[k]}) in the same direction")
+        _fail(
+            source,
+            f"faces {faces[0]} and {faces[1]} are oriented inconsistently: both run "
+            f"along edge ({cv[k]} -> {cn[k]}) in the same direction",
+        )
 
 
 def _chain_corners(cv, cn, cp, nv, source):
@@ -342,8 +364,11 @@ def _chain_corners(cv, cn, cp, nv, source):
     starts_per_v = np.bincount(cv[~has_pred], minlength=nv)
     if (starts_per_v > 1).any():
         v = int(np.argmax(starts_per_v > 1))
-        _fail(source, f"vertex {v} is not manifold: its faces form {starts_per_v[v]} separate "
-              "fans (its link is not a single path or cycle)")
+        _fail(
+            source,
+            f"vertex {v} is not manifold: its faces form {starts_per_v[v]} separate "
+            "fans (its link is not a single path or cycle)",
+        )
     is_bnd = starts_per_v == 1
     # start corner: the one without a predecessor, else the lowest-numbered corner at v
     start = np.full(nv, nc, np.int64)

@@ -11,6 +11,7 @@ from scipy.spatial import Delaunay
 
 from .complex import Complex, make_complex
 from .errors import ParameterError
+from .records import cross2
 from .sampling import blue_noise_points, uniform_points
 
 SAMPLERS = {"blue": blue_noise_points, "uniform": uniform_points}
@@ -37,7 +38,7 @@ def _drop_flat(faces: np.ndarray, p: np.ndarray) -> np.ndarray:
     faces = np.asarray(faces, np.int64)
     for _ in range(len(faces)):
         q = p[faces]
-        area2 = np.abs(np.cross(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]))
+        area2 = np.abs(cross2(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]))
         scale = (np.linalg.norm(q[:, 1] - q[:, 0], axis=1) + 1e-300) ** 2
         flat = area2 < 1e-12 * scale
         if not flat.any():

@@ -24,7 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
 from scipy.sparse.linalg import lsqr, splu
 
@@ -168,8 +168,9 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
     if err < ANGLE_SUM_TOL:
         return np.exp(u), max_iter
     worst = int(free[np.argmax(np.abs(res))]) if np.isfinite(res).all() else -1
-    raise PackingError(f"Newton did not converge: worst angle-sum error {err:.3g} rad at "
-                       f"vertex {worst}")
+    raise PackingError(
+        f"Newton did not converge: worst angle-sum error {err:.3g} rad at vertex {worst}"
+    )
 
 
 _REFACTOR_RATIO = 0.05
@@ -213,7 +214,7 @@ def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: i
     inner = np.flatnonzero(topo.interior)
     k = topo.degree[inner].astype(float)
     delta = np.sin(np.pi / k)
-    for sweep in range(1, max_sweeps + 1):
+    for sweep in range(1, max_sweeps + 1):  # noqa: B007 (sweep is returned)
         a = angle_sums(r, faces, nv)[inner]
         err = np.abs(a - TWO_PI).max()
         if err < tol:
@@ -224,8 +225,10 @@ def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: i
         if not topo.boundary.any():
             r /= np.exp(np.log(r).mean())
     else:
-        raise PackingError(f"Collins-Stephenson did not converge in {max_sweeps} sweeps "
-                           f"(angle error {err:.3g} rad)")
+        raise PackingError(
+            f"Collins-Stephenson did not converge in {max_sweeps} sweeps "
+            f"(angle error {err:.3g} rad)"
+        )
     return r, sweep
 
 

@@ -15,3 +15,8 @@ def frozen(a, dtype=None) -> np.ndarray:
 def csr_rows(ptr: np.ndarray, values: np.ndarray) -> list[np.ndarray]:
     """Split a CSR value array into per-row views (for tests and small exports, not hot paths)."""
     return [values[ptr[i] : ptr[i + 1]] for i in range(len(ptr) - 1)]
+
+
+def cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """z-component of the cross product of (..., 2) vectors."""
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]

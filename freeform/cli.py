@@ -1,0 +1,190 @@
+"""The `freeform` command (DESIGN *Contracts*): render, export, view, quality, bench.
+
+Every error the program expects (bad complex, bad parameter, unreadable file, missing GL) is
+printed as one line naming what is wrong and where, with exit status 2; nothing is half-written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .engine.design import Design, build_design
+from .engine.designfile import params_from_dict
+from .engine.errors import FreeformError, ParameterError
+from .engine.params import Params
+from .sources import GENERATORS, Source, load, parse_grid
+
+
+def _design_options() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(add_help=False)
+    g = p.add_argument_group("design options")
+    g.add_argument(
+        "--complex",
+        default="delaunay",
+        metavar="NAME|FILE.json",
+        help=f"generator ({', '.join(GENERATORS)}) or a design/complex file",
+    )
+    g.add_argument("--points", type=int, default=None, help="number of random points (300)")
+    g.add_argument(
+        "--grid", type=str, default=None, metavar="WxH", help="lattice size in cells (12x12)"
+    )
+    g.add_argument("--seed", type=int, default=None, help="random seed (1)")
+    g.add_argument(
+        "--sampler",
+        choices=("blue", "uniform"),
+        default=None,
+        help="random point sampler (blue noise)",
+    )
+    g.add_argument(
+        "--diagonals",
+        choices=("alternate", "same"),
+        default=None,
+        help="square grid diagonals (alternate)",
+    )
+    g.add_argument("--tau", type=str, default=None, help="cyclic polygon scale τ (0.8)")
+    g.add_argument(
+        "--theta", type=float, default=None, metavar="DEG", help="contact angle θ in degrees (72)"
+    )
+    g.add_argument(
+        "--layers", type=int, default=None, help="boundary layers of circles to drop (2)"
+    )
+    g.add_argument(
+        "--solver", choices=("newton", "cs"), default=None, help="circle packing solver (newton)"
+    )
+    return p
+
+
+def source_from_args(a: argparse.Namespace) -> Source:
+    base = Source()
+    src = Source(
+        complex=a.complex,
+        points=a.points if a.points is not None else base.points,
+        seed=a.seed if a.seed is not None else base.seed,
+        sampler=a.sampler or base.sampler,
+        grid=parse_grid(a.grid) if a.grid else base.grid,
+        diagonals=a.diagonals or base.diagonals,
+    )
+    if not src.is_file:
+        used = GENERATORS.get(src.complex, (None, ()))[1]
+        for opt in ("points", "grid", "seed", "sampler", "diagonals"):
+            if getattr(a, opt) is not None and opt not in used and src.complex in GENERATORS:
+                print(
+                    f"freeform: note: --{opt} is not used by --complex {src.complex}",
+                    file=sys.stderr,
+                )
+    return src
+
+
+def params_from_args(a: argparse.Namespace, stored: dict) -> Params:
+    """File params first, then whatever the command line gives explicitly."""
+    p = params_from_dict(stored, Params())
+    changes = {}
+    if a.tau is not None:
+        try:
+            changes["tau"] = float(a.tau)
+        except ValueError:
+            raise ParameterError(f"--tau: expected a number (got {a.tau!r})") from None
+    if a.theta is not None:
+        changes["theta_deg"] = a.theta
+    if a.layers is not None:
+        changes["layers"] = a.layers
+    if a.solver is not None:
+        changes["solver"] = a.solver
+    return p.with_(**changes)
+
+
+def design_from_args(a: argparse.Namespace) -> Design:
+    cx, stored = load(source_from_args(a))
+    return build_design(cx, params_from_args(a, stored))
+
+
+def _summary(d: Design) -> str:
+    ros = d.rosettes()
+    orders = sorted({r["order"] for r in ros})
+    span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
+    return (
+        f"{len(ros)} rosettes (orders {span}), {len(d.segments)} segments, "
+        f"{d.geometry.broken_fillers} fillers used the fallback"
+    )
+
+
+# ----------------------------------------------------------------------------- commands
+
+
+def cmd_export(a: argparse.Namespace) -> int:
+    from .engine.designfile import dumps
+    from .fileio import atomic_write
+
+    out = Path(a.output)
+    if out.suffix.lower() != ".json":
+        raise ParameterError(f"-o {out}: the design file must end in .json")
+    d = design_from_args(a)
+    atomic_write(out, dumps(d))
+    print(f"wrote {out}: {_summary(d)}")
+    return 0
+
+
+def cmd_render(a: argparse.Namespace) -> int:
+    from .fileio import atomic_write
+    from .svg import lines_svg
+
+    out = Path(a.output)
+    ext = out.suffix.lower()
+    if ext not in (".svg", ".png"):
+        raise ParameterError(f"-o {out}: choose a .png or .svg file name")
+    d = design_from_args(a)
+    if ext == ".svg":
+        atomic_write(out, lines_svg(d))
+    else:
+        from .render.cli import render_png
+
+        render_png(d, out, a)
+    print(f"wrote {out}: {_summary(d)}")
+    return 0
+
+
+def cmd_bench(a: argparse.Namespace) -> int:
+    from .bench import run_bench
+
+    return run_bench(a)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    opts = _design_options()
+    p = argparse.ArgumentParser(
+        prog="freeform",
+        description="Freeform Islamic geometric patterns (Lin & Kaplan): render, export, view.",
+    )
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    r = sub.add_parser("render", parents=[opts], help="render a design to PNG or SVG")
+    r.add_argument("-o", "--output", required=True, metavar="FILE.png|FILE.svg")
+    r.add_argument("--size", default="1600x1600", metavar="WxH", help="PNG size in pixels")
+    r.set_defaults(func=cmd_render)
+
+    e = sub.add_parser("export", parents=[opts], help="write the design file (JSON)")
+    e.add_argument("-o", "--output", required=True, metavar="FILE.json")
+    e.set_defaults(func=cmd_export)
+
+    b = sub.add_parser("bench", help="run the benchmarks")
+    b.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    b.add_argument("--quick", action="store_true", help="smaller sizes (for smoke tests)")
+    b.set_defaults(func=cmd_bench)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    a = parser.parse_args(argv)
+    try:
+        return a.func(a)
+    except FreeformError as e:
+        print(f"freeform: error: {e}", file=sys.stderr)
+        return 2
+    except FileNotFoundError as e:
+        print(f"freeform: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130

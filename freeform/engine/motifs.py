@@ -1,0 +1,365 @@
+"""Motifs (paper §3, §4.4, DESIGN §5): wheel stars in cyclic polygons, PIC in the fillers.
+
+Combinatorics first, coordinates second. :func:`build_motifs` decides, once, which polygons are
+drawn, which segment joins which point, and collects every quantity that is linear in τ (edge
+midpoints, chords, edge vectors) as rows of one sparse matrix over the patch's vertex instances.
+:func:`evaluate` then computes every coordinate for a (τ, θ) in a few vectorised passes: the
+linear quantities in one matrix product (or one fused multiply-add for a global τ), then the
+star points (a line-circle intersection per star point), the filler apexes (a ray-ray
+intersection per filler corner) and the star crossings (a segment-segment intersection).
+
+Wheel star. For edge j of the n-gon P with midpoints m, the star point x_j is where the
+perpendicular bisector of the chord m_{j-1} m_{j+1} meets the circle of radius α · r_in about the
+circle centre, on m_j's side; segments x_j–m_{j-1} and x_j–m_{j+1}. r_in = τ r cos(π/n) (the
+paper's r cos(π/2k) is for the unscaled circle). α is exact, not the paper's Eqn 2: in a regular
+n-gon the line from m_{j+1} to x_j meets the edge at the contact angle θ iff
+
+    cos θ = α cos(θ - 2π/n),   i.e.   α = cos θ / cos(θ - 2π/n)
+
+(DESIGN §5; Eqn 2 gives 0.412 for n = 10, θ = 72°, where this gives 0.382 = PIC's second
+intersection). Stars whose line misses the circle fall back to the foot of the perpendicular.
+
+PIC fillers. Each filler edge has two rays from its midpoint, one leaning toward each end. Across
+an edge shared with a cyclic polygon they continue the two star lines that meet at that
+midpoint (so strands run straight through it); across any other edge they make angle θ with it.
+The apex of a corner is where the ray of the edge ending there meets the ray of the edge starting
+there. *Fallback*: if those rays do not meet ahead of both midpoints, or meet outside the filler,
+the apex is put at the centroid of the triangle (midpoint, corner, midpoint), which lies inside a
+convex corner; such fillers are counted (``broken_fillers``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.sparse import coo_matrix, csr_matrix
+
+from .patch import CYCLIC, Patch, evaluate_linear
+from .records import frozen
+
+
+@dataclass(frozen=True, eq=False)
+class Motifs:
+    """Combinatorial structure of the motifs; coordinates come from :func:`evaluate`.
+
+    Star edges (S): edges of every cyclic polygon whose star is drawn or feeds a drawn filler.
+    Filler edges (Q): edges of every drawn filler.
+    The evaluated point table is [star midpoints m (S) | star points x (S) | star crossings y (S)
+    | filler midpoints (Q) | filler apexes (Q)]; ``seg`` indexes it.
+
+    star_poly (S,)      polygon of each star edge;  s_prev, s_next (S,): neighbours in it
+    star_n (S,), star_r (S,), star_c (S,) complex, star_owner (S,): polygon size, circle
+                        radius, centre and the circle whose τ scales it
+    fill_poly (Q,)      polygon of each filler edge; f_next (Q,): next edge in the filler
+    fill_twin_star (Q,) star edge across, or -1 (then the rays use θ)
+    lin (L, N) sparse   rows: star m, star q (chord midpoint), star d (chord vector),
+                        filler m, filler t (edge vector), filler corner (end vertex)
+    seg (K, 2)          drawn segments as index pairs into the point table
+    drawn_polys (D,)    patch polygons whose motif is drawn
+    """
+
+    patch: Patch
+    star_poly: np.ndarray
+    s_prev: np.ndarray
+    s_next: np.ndarray
+    star_n: np.ndarray
+    star_r: np.ndarray
+    star_c: np.ndarray
+    star_owner: np.ndarray
+    star_edge: np.ndarray  # patch edge of each star edge
+    fill_poly: np.ndarray
+    f_next: np.ndarray
+    f_prev: np.ndarray
+    fill_edge: np.ndarray  # patch edge of each filler edge
+    fill_twin_star: np.ndarray
+    lin: csr_matrix
+    lin_inst: np.ndarray  # patch instances the linear rows use
+    seg: np.ndarray
+    drawn_polys: np.ndarray
+    drawn_star: np.ndarray  # (S,) bool: the star edge's segments are drawn
+    fill_ptr: np.ndarray  # CSR over drawn fillers into filler edges
+    kept: np.ndarray  # (V,) bool rosettes
+
+    @property
+    def n_star(self) -> int:
+        return len(self.star_poly)
+
+    @property
+    def n_fill(self) -> int:
+        return len(self.fill_poly)
+
+    # offsets of the blocks in the evaluated point table
+    @property
+    def off_x(self) -> int:
+        return self.n_star
+
+    @property
+    def off_y(self) -> int:
+        return 2 * self.n_star
+
+    @property
+    def off_fm(self) -> int:
+        return 3 * self.n_star
+
+    @property
+    def off_fp(self) -> int:
+        return 3 * self.n_star + self.n_fill
+
+
+@dataclass(frozen=True, eq=False)
+class MotifGeometry:
+    """Coordinates of the motifs for one (τ, θ).
+
+    points (T,) complex128  the point table (see :class:`Motifs`)
+    segments (K, 4) float64 drawn segments [x0, y0, x1, y1]
+    apex_ok (Q,) bool       filler corners whose rays met inside the filler
+    star_ok (S,) bool       star points found on the inner circle
+    """
+
+    points: np.ndarray
+    segments: np.ndarray
+    apex_ok: np.ndarray
+    star_ok: np.ndarray
+    broken_fillers: int
+    broken_stars: int
+
+
+def alpha(theta: float, n: np.ndarray) -> np.ndarray:
+    """Inner-circle ratio for the wheel star joining midpoints two apart (exact, DESIGN §5)."""
+    return np.cos(theta) / np.cos(theta - 2 * np.pi / np.asarray(n, np.float64))
+
+
+def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
+    """Decide what is drawn and index it: stars of kept circles, fillers touching them."""
+    kind = patch.kind
+    is_cyc = kind == CYCLIC
+    cyc_kept = is_cyc & (patch.vertex >= 0) & kept[np.maximum(patch.vertex, 0)]
+    tw = patch.twin
+    tw_poly = np.where(tw >= 0, patch.poly_of[np.maximum(tw, 0)], -1)
+    edge_touches_kept = (tw_poly >= 0) & cyc_kept[np.maximum(tw_poly, 0)]
+    fill_drawn = ~is_cyc & (
+        np.bincount(patch.poly_of, weights=edge_touches_kept, minlength=patch.n_polygons) > 0
+    )
+    # stars feeding drawn fillers' rays
+    fe_all = fill_drawn[patch.poly_of]
+    feed = np.zeros(patch.n_polygons, bool)
+    t = tw_poly[fe_all]
+    t = t[t >= 0]
+    feed[t[is_cyc[t]]] = True
+    star_polys = np.flatnonzero(cyc_kept | feed)
+    fill_polys = np.flatnonzero(fill_drawn)
+
+    sizes = patch.sizes
+    star_edge = _edges_of(patch, star_polys)
+    fill_edge = _edges_of(patch, fill_polys)
+    S, Q = len(star_edge), len(fill_edge)
+    star_index = np.full(len(patch.poly_of), -1, np.int64)
+    star_index[star_edge] = np.arange(S)
+    fill_index = np.full(len(patch.poly_of), -1, np.int64)
+    fill_index[fill_edge] = np.arange(Q)
+
+    s_next = star_index[patch.nxt[star_edge]]
+    s_prev = star_index[patch.prv[star_edge]]
+    f_next = fill_index[patch.nxt[fill_edge]]
+    f_prev = fill_index[patch.prv[fill_edge]]
+    sp = patch.poly_of[star_edge]
+    fp = patch.poly_of[fill_edge]
+    twin_e = tw[fill_edge]
+    fill_twin_star = np.where(twin_e >= 0, star_index[np.maximum(twin_e, 0)], -1)
+
+    lin, lin_inst = _linear_rows(patch, star_edge, fill_edge)
+
+    drawn_star = cyc_kept[sp]
+    se = np.flatnonzero(drawn_star)
+    x = S + se
+    star_seg = np.concatenate([np.stack([x, s_prev[se]], 1), np.stack([x, s_next[se]], 1)])
+    fm = 3 * S + np.arange(Q)
+    fpx = 3 * S + Q + np.arange(Q)
+    fill_seg = np.concatenate([np.stack([fm, fpx], 1), np.stack([fpx, 3 * S + f_next], 1)])
+    fsz = sizes[fill_polys]
+    return Motifs(
+        patch=patch,
+        star_poly=frozen(sp),
+        s_prev=frozen(s_prev),
+        s_next=frozen(s_next),
+        star_n=frozen(sizes[sp]),
+        star_r=frozen(patch.radius[sp]),
+        star_c=frozen(patch.centre[sp]),
+        star_owner=frozen(patch.vertex[sp]),
+        star_edge=frozen(star_edge),
+        fill_poly=frozen(fp),
+        f_next=frozen(f_next),
+        f_prev=frozen(f_prev),
+        fill_edge=frozen(fill_edge),
+        fill_twin_star=frozen(fill_twin_star),
+        lin=lin,
+        lin_inst=frozen(lin_inst),
+        seg=frozen(np.concatenate([star_seg, fill_seg]).astype(np.int64)),
+        drawn_polys=frozen(np.concatenate([star_polys[cyc_kept[star_polys]], fill_polys])),
+        drawn_star=frozen(drawn_star),
+        fill_ptr=frozen(np.concatenate([[0], np.cumsum(fsz)])),
+        kept=frozen(kept),
+    )
+
+
+def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
+    starts = patch.poly_ptr[polys]
+    n = patch.sizes[polys]
+    offs = np.repeat(np.cumsum(n) - n, n)
+    return np.arange(int(n.sum())) - offs + np.repeat(starts, n)
+
+
+def _linear_rows(patch: Patch, star_edge: np.ndarray, fill_edge: np.ndarray):
+    """Sparse rows over patch instances for every quantity linear in τ.
+
+    Star edge e (from a to b): m = (a+b)/2; q = (m_prev + m_next)/2; d = m_next - m_prev.
+    Filler edge e: m = (a+b)/2; t = b - a; corner = b.
+    """
+    nxt, prv = patch.nxt, patch.prv
+    rows, cols, vals = [], [], []
+
+    def add(row0, inst_list, weights):
+        n = len(inst_list[0])
+        for inst, w in zip(inst_list, weights, strict=True):
+            rows.append(row0 + np.arange(n))
+            cols.append(inst)
+            vals.append(np.full(n, w, np.float64))
+
+    S, Q = len(star_edge), len(fill_edge)
+    a, b = star_edge, nxt[star_edge]
+    pa, pb = prv[star_edge], star_edge  # previous edge: prv(a) → a
+    na, nb = nxt[star_edge], nxt[nxt[star_edge]]  # next edge: b → nxt(b)
+    add(0, [a, b], [0.5, 0.5])
+    add(S, [pa, pb, na, nb], [0.25, 0.25, 0.25, 0.25])
+    add(2 * S, [na, nb, pa, pb], [0.5, 0.5, -0.5, -0.5])
+    fa, fb = fill_edge, nxt[fill_edge]
+    add(3 * S, [fa, fb], [0.5, 0.5])
+    add(3 * S + Q, [fa, fb], [-1.0, 1.0])
+    add(3 * S + 2 * Q, [fb], [1.0])
+    r = np.concatenate(rows)
+    c = np.concatenate(cols)
+    v = np.concatenate(vals)
+    used, cinv = np.unique(c, return_inverse=True)
+    m = coo_matrix((v, (r, cinv)), shape=(3 * S + 3 * Q, len(used))).tocsr()
+    m.sum_duplicates()
+    return m, used
+
+
+# ----------------------------------------------------------------------------- evaluation
+
+
+@dataclass(frozen=True, eq=False)
+class LinearCache:
+    """For a global τ the linear quantities are A + τ B: precompute A and B once."""
+
+    a: np.ndarray
+    b: np.ndarray
+
+
+def linear_cache(mt: Motifs) -> LinearCache:
+    p = mt.patch
+    inst = mt.lin_inst
+    a = mt.lin @ p.anchor[inst]
+    b = mt.lin @ np.where(p.owner[inst] >= 0, p.spoke[inst], 0)
+    return LinearCache(a=frozen(a), b=frozen(b))
+
+
+def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarray:
+    if np.ndim(tau) == 0 and cache is not None:
+        return cache.a + tau * cache.b
+    p = mt.patch
+    inst = mt.lin_inst
+    return mt.lin @ evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return (np.conj(a) * b).imag
+
+
+def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) -> MotifGeometry:
+    """All motif coordinates for τ (scalar or per-circle (V,)) and θ (radians)."""
+    S, Q = mt.n_star, mt.n_fill
+    lv = linear_values(mt, tau, cache)
+    sm, sq, sd = lv[:S], lv[S : 2 * S], lv[2 * S : 3 * S]
+    fm, ft, fcorner = lv[3 * S : 3 * S + Q], lv[3 * S + Q : 3 * S + 2 * Q], lv[3 * S + 2 * Q :]
+
+    # wheel star points
+    tau_s = tau if np.ndim(tau) == 0 else np.asarray(tau)[mt.star_owner]
+    rho = alpha(theta, mt.star_n) * tau_s * mt.star_r * np.cos(np.pi / mt.star_n)
+    w = -1j * sd / np.abs(sd)  # outward normal of the chord (polygon counter-clockwise)
+    qc = sq - mt.star_c
+    b = (np.conj(qc) * w).real
+    disc = b * b - (qc.real**2 + qc.imag**2 - rho * rho)
+    star_ok = disc >= 0
+    x = sq + (-b + np.sqrt(np.maximum(disc, 0.0))) * w
+
+    # star crossings: x_e → m_next(e) against x_next(e) → m_e
+    xn = x[mt.s_next]
+    d1 = sm[mt.s_next] - x
+    d2 = sm - xn
+    y = x + (_cross(xn - x, d2) / _cross(d1, d2)) * d1
+
+    # filler rays
+    ts = mt.fill_twin_star
+    has = ts >= 0
+    u = ft / np.abs(ft)
+    rot = np.exp(1j * theta)
+    dplus = u * rot
+    dminus = -u * np.conj(rot)
+    tsh = ts[has]
+    # continue the star lines through the shared midpoint: the star's segment toward its edge's
+    # end pairs with our ray toward our edge's end (the edge runs the other way over there)
+    dplus[has] = sm[tsh] - x[mt.s_next[tsh]]
+    dminus[has] = sm[tsh] - x[mt.s_prev[tsh]]
+
+    # apex of the corner at the end of filler edge e
+    m2 = fm[mt.f_next]
+    d2 = dminus[mt.f_next]
+    den = _cross(dplus, d2)
+    rel = m2 - fm
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = _cross(rel, d2) / den
+        t = _cross(rel, dplus) / den
+    apex = fm + s * dplus
+    ok = np.isfinite(s) & (s > 0) & (t > 0)
+    ok &= _inside_fillers(mt, tau, apex)
+    fallback = (fm + m2 + fcorner) / 3.0
+    apex = np.where(ok, apex, fallback)
+
+    pts = np.concatenate([sm, x, y, fm, apex])
+    seg = pts[mt.seg]
+    segments = np.stack([seg[:, 0].real, seg[:, 0].imag, seg[:, 1].real, seg[:, 1].imag], 1)
+    broken_fill = np.zeros(len(mt.fill_ptr) - 1, bool)
+    if Q:
+        bad_poly = np.repeat(np.arange(len(mt.fill_ptr) - 1), np.diff(mt.fill_ptr))[~ok]
+        broken_fill[bad_poly] = True
+    drawn_bad_star = ~star_ok & mt.drawn_star
+    return MotifGeometry(
+        points=pts,
+        segments=segments,
+        apex_ok=ok,
+        star_ok=star_ok,
+        broken_fillers=int(broken_fill.sum()),
+        broken_stars=int(len(np.unique(mt.star_poly[drawn_bad_star]))),
+    )
+
+
+def _inside_fillers(mt: Motifs, tau, apex: np.ndarray) -> np.ndarray:
+    """Whether each apex lies inside its filler (crossing-number test against its edges)."""
+    p = mt.patch
+    fe = mt.fill_edge
+    verts = evaluate_linear(p.anchor[fe], p.spoke[fe], p.owner[fe], tau)
+    sizes = np.diff(mt.fill_ptr)
+    size = np.repeat(sizes, sizes)
+    start = np.repeat(mt.fill_ptr[:-1], sizes)
+    inside = np.zeros(len(apex), bool)
+    for j in range(int(sizes.max(initial=0))):
+        rows = slice(None) if (size > j).all() else np.flatnonzero(size > j)
+        st, sz = start[rows], size[rows]
+        ea, eb, q = verts[st + j], verts[st + (j + 1) % sz], apex[rows]
+        up = (ea.imag > q.imag) != (eb.imag > q.imag)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = ea.real + (q.imag - ea.imag) * (eb.real - ea.real) / (eb.imag - ea.imag)
+        inside[rows] ^= up & (q.real < xc)
+    return inside

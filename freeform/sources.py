@@ -1,0 +1,75 @@
+"""Where a complex comes from: a generator name with its options, or a file.
+
+This is the `--complex NAME|FILE.json` contract of the command line, shared by the viewer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .engine import generators
+from .engine.complex import Complex
+from .engine.designfile import read_file
+from .engine.errors import ParameterError
+
+#: generator name → (function, the options it uses)
+GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
+    "delaunay": (
+        lambda o: generators.delaunay(o.points, o.seed, o.sampler),
+        ("points", "seed", "sampler"),
+    ),
+    "hex": (lambda o: generators.hex_lattice(o.grid), ("grid",)),
+    "square": (lambda o: generators.square_lattice(o.grid, o.diagonals), ("grid", "diagonals")),
+}
+
+
+@dataclass(frozen=True)
+class Source:
+    """A complex source: a generator and its options, or a file path."""
+
+    complex: str = "delaunay"
+    points: int = 300
+    seed: int = 1
+    sampler: str = "blue"
+    grid: tuple[int, int] = (12, 12)
+    diagonals: str = "alternate"
+
+    @property
+    def is_file(self) -> bool:
+        return self.complex.lower().endswith(".json") or Path(self.complex).is_file()
+
+    def describe(self) -> str:
+        if self.is_file:
+            return self.complex
+        _, used = GENERATORS.get(self.complex, (None, ()))
+        opts = ", ".join(f"{k}={_show(getattr(self, k))}" for k in used)
+        return f"{self.complex}({opts})"
+
+
+def _show(v) -> str:
+    return f"{v[0]}x{v[1]}" if isinstance(v, tuple) else str(v)
+
+
+def load(src: Source) -> tuple[Complex, dict[str, Any]]:
+    """The complex of a source and the params stored with it (files only; else {})."""
+    if src.is_file:
+        return read_file(src.complex)
+    if src.complex not in GENERATORS:
+        names = ", ".join(sorted(GENERATORS))
+        raise ParameterError(
+            f"--complex: unknown generator {src.complex!r}; choose one of "
+            f"{names}, or give a .json file"
+        )
+    fn, _ = GENERATORS[src.complex]
+    return fn(src), {}
+
+
+def parse_grid(text: str) -> tuple[int, int]:
+    """'WxH' → (W, H)."""
+    try:
+        w, h = text.lower().split("x")
+        return int(w), int(h)
+    except ValueError:
+        raise ParameterError(f"--grid: expected WxH such as 12x8 (got {text!r})") from None

@@ -1,0 +1,133 @@
+"""Complex validation (one test per kind of bad complex) and derived topology."""
+
+import json
+
+import numpy as np
+import pytest
+
+from freeform.cli import main
+from freeform.engine.complex import make_complex
+from freeform.engine.errors import ComplexError
+from freeform.engine.generators import delaunay, hex_lattice
+from freeform.engine.records import cross2
+
+
+def torus_grid(w, h):
+    """Faces of a triangulated w×h torus (every vertex of degree 6)."""
+    vid = lambda i, j: (i % w) + w * (j % h)  # noqa: E731
+    faces = []
+    for j in range(h):
+        for i in range(w):
+            a, b, c, d = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
+            faces += [[a, b, d], [a, d, c]]
+    return faces
+
+
+def annulus(n=8):
+    """A ring of 2n triangles around a hole."""
+    faces = []
+    for i in range(n):
+        a, b = i, (i + 1) % n
+        c, d = n + i, n + (i + 1) % n
+        faces += [[a, b, d], [a, d, c]]
+    return faces
+
+
+BAD = {
+    "not a triangle": ([[0, 1, 2, 3]], None, "face 0 has 4 vertices"),
+    "non-integer index": ([[0, 1, "x"]], None, "not an integer"),
+    "negative index": ([[0, 1, -2]], None, "negative vertex index"),
+    "index out of range": ([[0, 1, 5]], [[0, 0], [1, 0], [0, 1]], "names vertex 5"),
+    "degenerate": ([[0, 1, 2], [0, 0, 2]], None, "face 1 [0, 0, 2] is degenerate"),
+    "repeated face": ([[0, 1, 2], [2, 1, 0]], None, "faces 0 and 1 are the same triangle"),
+    "edge in three faces": ([[0, 1, 2], [1, 0, 3], [0, 1, 4]], None, "edge (0, 1) is in 3 faces"),
+    "inconsistent orientation": ([[0, 1, 2], [0, 1, 3]], None, "oriented inconsistently"),
+    "unused vertex": ([[0, 1, 2]], [[0, 0], [1, 0], [0, 1], [5, 5]], "vertex 3 is in no face"),
+    "two components": ([[0, 1, 2], [3, 4, 5]], None, "2 components"),
+    "non-manifold vertex": ([[0, 1, 2], [0, 3, 4]], None, "vertex 0 is not manifold"),
+    "hole": (annulus(), None, "hole"),
+    "sphere": ([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]], None, "it is a sphere"),
+    "handle": (torus_grid(4, 4)[1:], None, "handles"),
+    "non-finite coordinate": (
+        [[0, 1, 2]],
+        [[0, 0], [1, np.nan], [0, 1]],
+        "vertex 1 has a non-finite",
+    ),
+    "no faces": ([], None, "no faces"),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(BAD))
+def test_bad_complex_is_rejected_with_its_message(kind):
+    faces, verts, message = BAD[kind]
+    with pytest.raises(ComplexError) as err:
+        make_complex(faces, verts, source="bad.json")
+    assert message in str(err.value) and str(err.value).startswith("bad.json: ")
+
+
+@pytest.mark.parametrize("kind", sorted(BAD))
+def test_bad_complex_file_gives_one_line_error_and_writes_nothing(kind, tmp_path, capsys):
+    faces, verts, message = BAD[kind]
+    src = tmp_path / "bad.json"
+    verts_json = None if verts is None else [[float(x) for x in v] for v in verts]
+    text = json.dumps({"complex": {"faces": faces, "vertices": verts_json}})
+    src.write_text(text.replace("NaN", "NaN"))
+    out = tmp_path / "out.json"
+    assert main(["export", "--complex", str(src), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(src) in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists() and list(tmp_path.iterdir()) == [src]
+
+
+def test_torus_flag_on_a_disk_is_rejected():
+    with pytest.raises(ComplexError, match="a torus has no boundary"):
+        make_complex([[0, 1, 2]], torus=True)
+
+
+def test_torus_grid_is_accepted_as_torus_and_rejected_as_disk():
+    cx = make_complex(torus_grid(4, 3), torus=True)
+    assert not cx.topology.boundary.any() and (cx.topology.degree == 6).all()
+    with pytest.raises(ComplexError, match="no boundary"):
+        make_complex(torus_grid(4, 3))
+
+
+def test_keep_mask_must_match_vertices():
+    with pytest.raises(ComplexError, match="keep mask"):
+        make_complex([[0, 1, 2]], keep=[True, False])
+
+
+def test_clockwise_complex_is_flipped_to_counter_clockwise():
+    cx = make_complex([[0, 2, 1]], [[0, 0], [1, 0], [0, 1]])
+    p = cx.vertices[cx.faces[0]]
+    assert cross2(p[1] - p[0], p[2] - p[0]) > 0
+
+
+@pytest.mark.parametrize("make", [lambda: delaunay(400, seed=3), lambda: hex_lattice((7, 5))])
+def test_flowers_are_counter_clockwise_and_complete(make):
+    cx = make()
+    t = cx.topology
+    deg_from_edges = np.bincount(t.edges.ravel(), minlength=t.n_vertices)
+    assert (t.degree == deg_from_edges).all()
+    for v in range(t.n_vertices):
+        nb = t.neighbours(v)
+        d = cx.vertices[nb] - cx.vertices[v]
+        turn = np.diff(np.unwrap(np.arctan2(d[:, 1], d[:, 0])))
+        assert (turn > 0).all(), v  # strictly counter-clockwise
+        if t.boundary[v]:
+            assert t.flower_corner[t.flower_ptr[v + 1] - 1] == -1
+        else:
+            # a full turn: the angle from the last neighbour back to the first closes the cycle
+            assert abs(turn.sum() + np.mod(-turn.sum(), 2 * np.pi) - 2 * np.pi) < 1e-9
+
+
+def test_boundary_cycle_and_depth():
+    cx = hex_lattice((6, 6))
+    t = cx.topology
+    cyc = t.boundary_cycle
+    assert set(cyc.tolist()) == set(np.flatnonzero(t.boundary).tolist())
+    e = {tuple(sorted(x)) for x in t.edges.tolist()}
+    assert all(tuple(sorted((cyc[i], cyc[(i + 1) % len(cyc)]))) in e for i in range(len(cyc)))
+    # depth: 0 on the boundary, and neighbours differ by at most one
+    assert (t.depth[t.boundary] == 0).all() and (t.depth[~t.boundary] > 0).all()
+    assert (np.abs(t.depth[t.edges[:, 0]] - t.depth[t.edges[:, 1]]) <= 1).all()

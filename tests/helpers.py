@@ -1,0 +1,45 @@
+"""Small complexes and geometric checks shared by the tests (not part of the package)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from freeform.engine.complex import make_complex
+
+
+def wheel(k: int):
+    """A centre vertex 0 with k neighbours on a ring: by symmetry the packing's ring circles are
+    equal, so the centre's cyclic polygon is exactly regular (a 2k-gon)."""
+    ang = 2 * np.pi * np.arange(k) / k
+    verts = np.concatenate([[[0.0, 0.0]], np.stack([np.cos(ang), np.sin(ang)], 1)])
+    faces = [[0, 1 + i, 1 + (i + 1) % k] for i in range(k)]
+    return make_complex(faces, verts)
+
+
+def seg_cross(a, b, c, d, eps=1e-12):
+    """Whether segments ab and cd (complex endpoints) cross properly (interiors meet)."""
+
+    def cr(p, q, r):
+        return ((q - p).conjugate() * (r - p)).imag
+
+    d1, d2 = cr(c, d, a), cr(c, d, b)
+    d3, d4 = cr(a, b, c), cr(a, b, d)
+    return (d1 * d2 < -eps) & (d3 * d4 < -eps)
+
+
+def point_in_polygon(p, poly):
+    """Crossing-number test; poly is an (n,) complex array, p complex."""
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        a, b = poly[i], poly[(i + 1) % n]
+        if (a.imag > p.imag) != (b.imag > p.imag):
+            x = a.real + (p.imag - a.imag) * (b.real - a.real) / (b.imag - a.imag)
+            if p.real < x:
+                inside = not inside
+    return inside
+
+
+def polygon_area(poly):
+    """Signed area of an (n,) complex polygon (positive counter-clockwise)."""
+    return 0.5 * float((poly.conjugate() * np.roll(poly, -1)).imag.sum())
