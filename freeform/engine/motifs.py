@@ -56,6 +56,7 @@ class Motifs:
     lin (L, N) sparse   rows: star m, star q (chord midpoint), star d (chord vector),
                         filler m, filler t (edge vector), filler corner (end vertex)
     seg (K, 2)          drawn segments as index pairs into the point table
+    seg_poly (K,)       the patch polygon each drawn segment lies in
     drawn_polys (D,)    patch polygons whose motif is drawn
     """
 
@@ -76,6 +77,7 @@ class Motifs:
     lin: csr_matrix
     lin_inst: np.ndarray  # patch instances the linear rows use
     seg: np.ndarray
+    seg_poly: np.ndarray  # (K,) patch polygon each drawn segment lies in
     drawn_polys: np.ndarray
     drawn_star: np.ndarray  # (S,) bool: the star edge's segments are drawn
     fill_ptr: np.ndarray  # CSR over drawn fillers into filler edges
@@ -196,6 +198,7 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
         lin=lin,
         lin_inst=frozen(lin_inst),
         seg=frozen(np.concatenate([star_seg, fill_seg]).astype(np.int64)),
+        seg_poly=frozen(np.concatenate([sp[se], sp[se], fp, fp]).astype(np.int64)),
         drawn_polys=frozen(np.concatenate([star_polys[cyc_kept[star_polys]], fill_polys])),
         drawn_star=frozen(drawn_star),
         fill_ptr=frozen(np.concatenate([[0], np.cumsum(fsz)])),

@@ -1,0 +1,146 @@
+"""Circle packing invariants: angle sums, tangency, no overlap, boundary radii, solvers agree."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.spatial import cKDTree
+
+from freeform.engine import packing as P
+from freeform.engine.errors import PackingError
+from freeform.engine.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.tolerances import ANGLE_SUM_TOL, SOLVER_AGREEMENT_TOL, TANGENCY_TOL
+
+
+def assert_valid_packing(cx, pk):
+    t = cx.topology
+    sums = P.angle_sums(pk.radii, t.faces, t.n_vertices)
+    assert np.abs(sums - 2 * np.pi)[t.interior].max() <= ANGLE_SUM_TOL
+    z = pk.z
+    assert P.tangency_errors(z, pk.radii, t.edges).max() <= TANGENCY_TOL
+    assert_no_overlap(z, pk.radii, t.edges)
+
+
+def assert_no_overlap(z, r, edges):
+    """Circles of non-adjacent vertices do not overlap (they may touch only if adjacent)."""
+    pts = np.stack([z.real, z.imag], 1)
+    tree = cKDTree(pts)
+    pairs = tree.query_pairs(2 * r.max(), output_type="ndarray")
+    adjacent = set(map(tuple, np.sort(edges, 1).tolist()))
+    keep = np.array([tuple(p) not in adjacent for p in np.sort(pairs, 1).tolist()], bool)
+    i, j = pairs[keep].T
+    gap = np.abs(z[i] - z[j]) - (r[i] + r[j])
+    assert (gap >= -TANGENCY_TOL * (r[i] + r[j])).all()
+
+
+@given(
+    n=st.integers(20, 400),
+    seed=st.integers(0, 10_000),
+    sampler=st.sampled_from(["blue", "uniform"]),
+)
+def test_delaunay_packings_are_valid(n, seed, sampler):
+    cx = delaunay(n, seed, sampler)
+    assert_valid_packing(cx, P.pack(cx))
+
+
+@pytest.mark.parametrize("cx", [hex_lattice((9, 7)), square_lattice((8, 8))], ids=["hex", "square"])
+def test_lattice_packings_are_valid(cx):
+    assert_valid_packing(cx, P.pack(cx))
+
+
+def test_hundred_thousand_circles():
+    cx = delaunay(100_000, seed=7)
+    pk = P.pack(cx)
+    assert pk.angle_error <= ANGLE_SUM_TOL
+    assert pk.tangency_error <= TANGENCY_TOL
+    # the recorded errors are the real ones
+    assert pk.tangency_error == P.tangency_errors(pk.z, pk.radii, cx.topology.edges).max()
+
+
+def test_boundary_radii_follow_the_paper_formula():
+    cx = delaunay(300, seed=2)
+    pk = P.pack(cx)
+    t = cx.topology
+    n = t.degree[t.boundary]
+    phi = np.pi / (2 * n - 2)
+    expected = (1 - np.sin(phi)) / np.sin(phi)
+    ears = n == 2  # the formula gives 0 there; the degree-3 radius is used instead
+    assert np.allclose(pk.radii[t.boundary][~ears], expected[~ears], rtol=0, atol=1e-15)
+    assert np.allclose(pk.radii[t.boundary][ears], np.sqrt(2) - 1)
+
+
+def test_boundary_radius_is_the_radius_surrounded_by_unit_circles():
+    # a circle of radius r surrounded by m unit circles: sin(π/m) = 1 / (1 + r)
+    for n in range(3, 12):
+        r = P.boundary_radius(np.array([n]))[0]
+        assert np.isclose(np.sin(np.pi / (2 * n - 2)), 1 / (1 + r))
+
+
+def test_newton_and_collins_stephenson_agree():
+    cx = delaunay(500, seed=4)
+    rn, _ = P.solve_radii(cx.topology, "newton")
+    rc, sweeps = P.solve_radii(cx.topology, "cs")
+    assert sweeps > 100  # it really is the slow linear method
+    assert np.abs(rc / rn - 1).max() <= SOLVER_AGREEMENT_TOL
+
+
+def test_jacobian_matches_finite_differences():
+    cx = delaunay(60, seed=5)
+    t = cx.topology
+    rng = np.random.default_rng(0)
+    r = np.exp(rng.normal(0, 0.3, t.n_vertices))
+    free = np.flatnonzero(t.interior)
+    slot = np.full(t.n_vertices, -1)
+    slot[free] = np.arange(len(free))
+    i, j, k = P._corners(t.faces)
+    jac = P._jacobian(r, i, j, k, slot, len(free)).toarray()
+    h = 1e-6
+    for c, v in enumerate(free[:10]):
+        up, dn = np.log(r), np.log(r)
+        up[v] += h
+        dn[v] -= h
+        fd = (
+            P.angle_sums(np.exp(up), t.faces, t.n_vertices)
+            - P.angle_sums(np.exp(dn), t.faces, t.n_vertices)
+        )[free] / (2 * h)
+        assert np.abs(fd - jac[:, c]).max() < 1e-7
+
+
+def test_jacobian_is_symmetric_negative_definite():
+    cx = delaunay(80, seed=6)
+    t = cx.topology
+    free = np.flatnonzero(t.interior)
+    slot = np.full(t.n_vertices, -1)
+    slot[free] = np.arange(len(free))
+    i, j, k = P._corners(t.faces)
+    jac = P._jacobian(np.ones(t.n_vertices), i, j, k, slot, len(free)).toarray()
+    assert np.abs(jac - jac.T).max() < 1e-14
+    assert np.linalg.eigvalsh(jac).max() < 0
+
+
+def test_refinement_repairs_a_perturbed_layout():
+    cx = delaunay(2000, seed=8)
+    pk = P.pack(cx)
+    rng = np.random.default_rng(1)
+    z = pk.z + 1e-6 * pk.radii.mean() * (
+        rng.normal(size=len(pk.z)) + 1j * rng.normal(size=len(pk.z))
+    )
+    before = P.tangency_errors(z, pk.radii, cx.topology.edges).max()
+    z2 = P.refine_layout(z, pk.radii, cx.topology.edges, pin=0)
+    after = P.tangency_errors(z2, pk.radii, cx.topology.edges).max()
+    assert before > 1e-7 and after < 1e-12
+
+
+def test_solvers_give_an_error_not_a_hang():
+    t = delaunay(300, seed=9).topology
+    r = np.ones(t.n_vertices)
+    r[t.boundary] = P.boundary_radius(t.degree[t.boundary])
+    with pytest.raises(PackingError, match="did not converge"):
+        P._newton(t, r.copy(), tol=1e-14, max_iter=1)
+    with pytest.raises(PackingError, match="did not converge in 5 sweeps"):
+        P._collins_stephenson(t, r.copy(), tol=1e-14, max_sweeps=5)
+
+
+def test_unknown_solver():
+    with pytest.raises(PackingError, match="unknown solver"):
+        P.solve_radii(delaunay(30).topology, "magic")
