@@ -4,9 +4,10 @@ Combinatorics first, coordinates second. :func:`build_motifs` decides, once, whi
 drawn, which segment joins which point, and collects every quantity that is linear in τ (edge
 midpoints, chords, edge vectors) as rows of one sparse matrix over the patch's vertex instances.
 :func:`evaluate` then computes every coordinate for a (τ, θ) in a few vectorised passes: the
-linear quantities in one matrix product (or one fused multiply-add for a global τ), then the
-star points (a line-circle intersection per star point), the filler apexes (a ray-ray
-intersection per filler corner) and the star crossings (a segment-segment intersection).
+linear quantities (one fused multiply-add for a global τ, a sparse product for per-circle τ),
+the star points (a line-circle intersection per star point), the star crossings and the filler
+apexes (a ray-ray intersection per filler corner). The passes run over chunks of whole polygons
+so that their temporaries stay in cache: at 10^4 rosettes that halves the time.
 
 Wheel star. For edge j of the n-gon P with midpoints m, the star point x_j is where the
 perpendicular bisector of the chord m_{j-1} m_{j+1} meets the circle of radius α · r_in about the
@@ -30,6 +31,7 @@ convex corner; such fillers are counted (``broken_fillers``).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,6 +84,12 @@ class Motifs:
     drawn_star: np.ndarray  # (S,) bool: the star edge's segments are drawn
     fill_ptr: np.ndarray  # CSR over drawn fillers into filler edges
     kept: np.ndarray  # (V,) bool rosettes
+    star_sizes: np.ndarray  # distinct polygon sizes among the stars
+    star_size_index: np.ndarray  # (S,) index into star_sizes
+    star_rcos: np.ndarray  # (S,) r cos(π/n): the inradius estimate at τ = 1
+    fill_local: np.ndarray  # (Q,) index of the drawn filler each filler edge belongs to
+    star_chunks: tuple  # StarChunk runs of whole star polygons
+    fill_chunks: tuple  # FillChunk runs of whole fillers
 
     @property
     def n_star(self) -> int:
@@ -114,17 +122,24 @@ class MotifGeometry:
     """Coordinates of the motifs for one (τ, θ).
 
     points (T,) complex128  the point table (see :class:`Motifs`)
-    segments (K, 4) float64 drawn segments [x0, y0, x1, y1]
+    seg_index (K, 2) int64  drawn segments as index pairs into ``points`` (fixed per structure:
+                            a renderer uploads it once and only ``points`` per frame)
     apex_ok (Q,) bool       filler corners whose rays met inside the filler
     star_ok (S,) bool       star points found on the inner circle
     """
 
     points: np.ndarray
-    segments: np.ndarray
+    seg_index: np.ndarray
     apex_ok: np.ndarray
     star_ok: np.ndarray
     broken_fillers: int
     broken_stars: int
+
+    @functools.cached_property
+    def segments(self) -> np.ndarray:
+        """(K, 4) float64 drawn segments [x0, y0, x1, y1] (computed on first use)."""
+        seg = self.points[self.seg_index]
+        return np.stack([seg[:, 0].real, seg[:, 0].imag, seg[:, 1].real, seg[:, 1].imag], 1)
 
 
 def alpha(theta: float, n: np.ndarray) -> np.ndarray:
@@ -180,6 +195,8 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
     fpx = 3 * S + Q + np.arange(Q)
     fill_seg = np.concatenate([np.stack([fm, fpx], 1), np.stack([fpx, 3 * S + f_next], 1)])
     fsz = sizes[fill_polys]
+    star_sizes, star_size_index = np.unique(sizes[sp], return_inverse=True)
+    fill_local = np.repeat(np.arange(len(fill_polys)), fsz)
     return Motifs(
         patch=patch,
         star_poly=frozen(sp),
@@ -203,7 +220,92 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
         drawn_star=frozen(drawn_star),
         fill_ptr=frozen(np.concatenate([[0], np.cumsum(fsz)])),
         kept=frozen(kept),
+        star_sizes=frozen(star_sizes),
+        star_size_index=frozen(star_size_index.reshape(-1)),
+        star_rcos=frozen(patch.radius[sp] * np.cos(np.pi / sizes[sp])),
+        fill_local=frozen(fill_local),
+        star_chunks=_star_chunks(sizes[star_polys], s_next),
+        fill_chunks=_fill_chunks(fsz, f_next, f_prev, fill_twin_star, s_next, s_prev),
     )
+
+
+#: Edges per evaluation chunk: small enough that a chunk's temporaries stay in L2 cache.
+CHUNK = 8192
+
+
+@dataclass(frozen=True, eq=False)
+class StarChunk:
+    """Star edges lo:hi (whole polygons); nxt: each edge's next edge, local to the chunk."""
+
+    lo: int
+    hi: int
+    nxt: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class FillChunk:
+    """Filler edges lo:hi (whole fillers), with local indices for the per-frame pass.
+
+    nxt, prv (n,): next / previous edge in the filler; theta (a,): edges whose rays use θ;
+    star (b,): edges across from a star, twin/twin_next/twin_prev (b,): that star edge and its
+    neighbours (global star-edge indices); kernel: rows of the other edges of each apex's filler.
+    """
+
+    lo: int
+    hi: int
+    nxt: np.ndarray
+    prv: np.ndarray
+    theta: np.ndarray
+    star: np.ndarray
+    twin: np.ndarray
+    twin_next: np.ndarray
+    twin_prev: np.ndarray
+    kernel: tuple
+
+
+def _runs(sizes: np.ndarray):
+    """Split consecutive polygons of the given sizes into runs of about CHUNK edges."""
+    ends = np.cumsum(sizes)
+    out, lo = [], 0
+    while lo < (ends[-1] if len(ends) else 0):
+        k = int(np.searchsorted(ends, lo + CHUNK, side="right"))
+        hi = int(ends[max(k - 1, 0)]) if k > 0 else int(ends[0])
+        hi = max(hi, int(ends[np.searchsorted(ends, lo, side="right")]))
+        out.append((lo, hi))
+        lo = hi
+    return out
+
+
+def _star_chunks(sizes, s_next) -> tuple:
+    return tuple(StarChunk(lo, hi, frozen(s_next[lo:hi] - lo)) for lo, hi in _runs(sizes))
+
+
+def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev) -> tuple:
+    chunks = []
+    for lo, hi in _runs(fsz):
+        nxt, prv = f_next[lo:hi] - lo, f_prev[lo:hi] - lo
+        tw = twin_star[lo:hi]
+        star = np.flatnonzero(tw >= 0)
+        size = np.repeat(fsz, fsz)[lo:hi]
+        rows, cur, own = [], nxt[nxt], np.arange(hi - lo)
+        for k in range(2, int(size.max())):  # the edges of each apex's filler but its own two
+            rows.append(frozen(np.where(k < size, cur, own)))
+            cur = nxt[cur]
+        chunks.append(
+            FillChunk(
+                lo,
+                hi,
+                frozen(nxt),
+                frozen(prv),
+                frozen(np.flatnonzero(tw < 0)),
+                frozen(star),
+                frozen(tw[star]),
+                frozen(s_next[tw[star]]),
+                frozen(s_prev[tw[star]]),
+                tuple(rows),
+            )
+        )
+    return tuple(chunks)
 
 
 def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
@@ -269,6 +371,7 @@ def linear_cache(mt: Motifs) -> LinearCache:
 
 
 def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarray:
+    """Every linear row for τ (scalar or per-circle): (3S + 3Q,) complex."""
     if np.ndim(tau) == 0 and cache is not None:
         return cache.a + tau * cache.b
     p = mt.patch
@@ -281,88 +384,103 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) -> MotifGeometry:
-    """All motif coordinates for τ (scalar or per-circle (V,)) and θ (radians)."""
+    """All motif coordinates for τ (scalar or per-circle (V,)) and θ (radians).
+
+    This is the per-frame path: a few dozen array operations per chunk of polygons.
+    """
     S, Q = mt.n_star, mt.n_fill
-    lv = linear_values(mt, tau, cache)
-    sm, sq, sd = lv[:S], lv[S : 2 * S], lv[2 * S : 3 * S]
-    fm, ft, fcorner = lv[3 * S : 3 * S + Q], lv[3 * S + Q : 3 * S + 2 * Q], lv[3 * S + 2 * Q :]
+    per_circle = np.ndim(tau) != 0
+    if per_circle or cache is None:
+        lv = linear_values(mt, tau, cache)
+        rows = lambda a, b: lv[a:b]  # noqa: E731
+    else:
+        rows = lambda a, b: cache.a[a:b] + tau * cache.b[a:b]  # noqa: E731
+    pts = np.empty(3 * S + 2 * Q, np.complex128)
+    star_ok = np.empty(S, bool)
+    apex_ok = np.empty(Q, bool)
+    ratio = alpha(theta, mt.star_sizes)[mt.star_size_index] * mt.star_rcos
+    if per_circle:
+        ratio = ratio * np.asarray(tau)[mt.star_owner]
+    else:
+        ratio = ratio * tau
+    for c in mt.star_chunks:
+        lo, hi = c.lo, c.hi
+        sm = rows(lo, hi)
+        x, y, star_ok[lo:hi] = _star(
+            c,
+            sm,
+            rows(S + lo, S + hi),
+            rows(2 * S + lo, 2 * S + hi),
+            mt.star_c[lo:hi],
+            ratio[lo:hi],
+        )
+        pts[lo:hi], pts[S + lo : S + hi], pts[2 * S + lo : 2 * S + hi] = sm, x, y
+    sm_all, x_all = pts[:S], pts[S : 2 * S]
+    rot = np.exp(1j * theta)
+    base = 3 * S
+    for c in mt.fill_chunks:
+        lo, hi = c.lo, c.hi
+        fm = rows(base + lo, base + hi)
+        ft = rows(base + Q + lo, base + Q + hi)
+        fb = rows(base + 2 * Q + lo, base + 2 * Q + hi)
+        apex, apex_ok[lo:hi] = _apex(c, fm, ft, fb, sm_all, x_all, rot)
+        pts[base + lo : base + hi], pts[base + Q + lo : base + Q + hi] = fm, apex
+    bad = ~apex_ok
+    return MotifGeometry(
+        points=pts,
+        seg_index=mt.seg,
+        apex_ok=apex_ok,
+        star_ok=star_ok,
+        broken_fillers=int(len(np.unique(mt.fill_local[bad]))) if bad.any() else 0,
+        broken_stars=int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
+    )
 
-    # wheel star points
-    tau_s = tau if np.ndim(tau) == 0 else np.asarray(tau)[mt.star_owner]
-    rho = alpha(theta, mt.star_n) * tau_s * mt.star_r * np.cos(np.pi / mt.star_n)
-    w = -1j * sd / np.abs(sd)  # outward normal of the chord (polygon counter-clockwise)
-    qc = sq - mt.star_c
+
+def _star(c: StarChunk, sm, sq, sd, centre, rho):
+    """Star points x (on the inner circle, over each midpoint) and star crossings y."""
+    w = sd * (-1j / np.abs(sd))  # outward normal of the chord (polygon counter-clockwise)
+    qc = sq - centre
     b = (np.conj(qc) * w).real
-    disc = b * b - (qc.real**2 + qc.imag**2 - rho * rho)
-    star_ok = disc >= 0
-    x = sq + (-b + np.sqrt(np.maximum(disc, 0.0))) * w
-
-    # star crossings: x_e → m_next(e) against x_next(e) → m_e
-    xn = x[mt.s_next]
-    d1 = sm[mt.s_next] - x
+    disc = b * b - (qc.real**2 + qc.imag**2) + rho * rho
+    ok = disc >= 0
+    x = sq + (np.sqrt(np.maximum(disc, 0.0)) - b) * w
+    # crossing of x_e → m_next(e) with x_next(e) → m_e
+    xn = x[c.nxt]
+    d1 = sm[c.nxt] - x
     d2 = sm - xn
     y = x + (_cross(xn - x, d2) / _cross(d1, d2)) * d1
+    return x, y, ok
 
-    # filler rays
-    ts = mt.fill_twin_star
-    has = ts >= 0
-    u = ft / np.abs(ft)
-    rot = np.exp(1j * theta)
-    dplus = u * rot
-    dminus = -u * np.conj(rot)
-    tsh = ts[has]
+
+def _apex(c: FillChunk, fm, ft, fb, sm, x, rot):
+    """Filler apexes: where the ray toward each corner from the edge ending there meets the ray
+    from the edge starting there; the fallback where they miss or leave the filler.
+
+    Ray directions need not be unit vectors: the intersection does not depend on their length.
+    """
+    dplus = np.empty_like(fm)
+    dminus = np.empty_like(fm)
+    t = ft[c.theta]
+    dplus[c.theta] = t * rot
+    dminus[c.theta] = t * -np.conj(rot)
     # continue the star lines through the shared midpoint: the star's segment toward its edge's
     # end pairs with our ray toward our edge's end (the edge runs the other way over there)
-    dplus[has] = sm[tsh] - x[mt.s_next[tsh]]
-    dminus[has] = sm[tsh] - x[mt.s_prev[tsh]]
-
-    # apex of the corner at the end of filler edge e
-    m2 = fm[mt.f_next]
-    d2 = dminus[mt.f_next]
+    m = sm[c.twin]
+    dplus[c.star] = m - x[c.twin_next]
+    dminus[c.star] = m - x[c.twin_prev]
+    m2, d2 = fm[c.nxt], dminus[c.nxt]
     den = _cross(dplus, d2)
     rel = m2 - fm
     with np.errstate(divide="ignore", invalid="ignore"):
         s = _cross(rel, d2) / den
-        t = _cross(rel, dplus) / den
+        u = _cross(rel, dplus) / den
     apex = fm + s * dplus
-    ok = np.isfinite(s) & (s > 0) & (t > 0)
-    ok &= _inside_fillers(mt, tau, apex)
-    fallback = (fm + m2 + fcorner) / 3.0
-    apex = np.where(ok, apex, fallback)
-
-    pts = np.concatenate([sm, x, y, fm, apex])
-    seg = pts[mt.seg]
-    segments = np.stack([seg[:, 0].real, seg[:, 0].imag, seg[:, 1].real, seg[:, 1].imag], 1)
-    broken_fill = np.zeros(len(mt.fill_ptr) - 1, bool)
-    if Q:
-        bad_poly = np.repeat(np.arange(len(mt.fill_ptr) - 1), np.diff(mt.fill_ptr))[~ok]
-        broken_fill[bad_poly] = True
-    drawn_bad_star = ~star_ok & mt.drawn_star
-    return MotifGeometry(
-        points=pts,
-        segments=segments,
-        apex_ok=ok,
-        star_ok=star_ok,
-        broken_fillers=int(broken_fill.sum()),
-        broken_stars=int(len(np.unique(mt.star_poly[drawn_bad_star]))),
-    )
-
-
-def _inside_fillers(mt: Motifs, tau, apex: np.ndarray) -> np.ndarray:
-    """Whether each apex lies inside its filler (crossing-number test against its edges)."""
-    p = mt.patch
-    fe = mt.fill_edge
-    verts = evaluate_linear(p.anchor[fe], p.spoke[fe], p.owner[fe], tau)
-    sizes = np.diff(mt.fill_ptr)
-    size = np.repeat(sizes, sizes)
-    start = np.repeat(mt.fill_ptr[:-1], sizes)
-    inside = np.zeros(len(apex), bool)
-    for j in range(int(sizes.max(initial=0))):
-        rows = slice(None) if (size > j).all() else np.flatnonzero(size > j)
-        st, sz = start[rows], size[rows]
-        ea, eb, q = verts[st + j], verts[st + (j + 1) % sz], apex[rows]
-        up = (ea.imag > q.imag) != (eb.imag > q.imag)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xc = ea.real + (q.imag - ea.imag) * (eb.real - ea.real) / (eb.imag - ea.imag)
-        inside[rows] ^= up & (q.real < xc)
-    return inside
+    ok = (s > 0) & (u > 0)  # false for nan (parallel rays) too
+    # Inside every other edge line of the filler: the apex is then in the kernel, inside the
+    # filler and visible from its whole boundary, so both segments to it stay inside. (For a
+    # non-convex filler this is stricter than containment: the safe side.) The apex lies ahead
+    # of both of its rays, so it is inside its own two edges already.
+    k_line = _cross(ft, fb[c.prv])  # edge j's line: cross(t_j, p) > k_j on the inner side
+    for j in c.kernel:
+        ok &= _cross(ft[j], apex) > k_line[j]
+    return np.where(ok, apex, (fm + m2 + fb) * (1.0 / 3.0)), ok
