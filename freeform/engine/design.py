@@ -20,6 +20,7 @@ from .packing import Packing, pack
 from .params import Params, validate
 from .patch import CYCLIC, KIND_NAMES, Patch, build_patch
 from .selection import select
+from .strands import REGION_NAMES, Strands, build_strands
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,6 +34,7 @@ class Structure:
     patch: Patch
     motifs: Motifs
     cache: LinearCache
+    strands: Strands
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,6 +86,44 @@ class Design:
     def broken_fillers(self) -> int:
         return self.geometry.broken_fillers
 
+    def strand_points(self) -> np.ndarray:
+        """(P,) complex vertices of all strands (CSR by ``structure.strands.ptr``)."""
+        return self.geometry.points[self.structure.strands.ids]
+
+    def strands(self) -> list[dict]:
+        st = self.structure.strands
+        z = self.strand_points()
+        xy = np.stack([z.real, z.imag], 1)
+        return [
+            {"points": xy[st.ptr[i] : st.ptr[i + 1]].tolist(), "closed": bool(st.closed[i])}
+            for i in range(st.n_strands)
+        ]
+
+    def crossings(self) -> list[dict]:
+        st = self.structure.strands
+        z = self.geometry.points[st.cross_id]
+        return [
+            {
+                "point": [float(p.real), float(p.imag)],
+                "over": [int(a), int(b)],
+                "under": [int(c), int(d)],
+            }
+            for p, (a, b), (c, d) in zip(z, st.over, st.under, strict=True)
+        ]
+
+    def faces(self) -> list[dict]:
+        st = self.structure.strands
+        z = self.geometry.points[st.face_ids]
+        xy = np.stack([z.real, z.imag], 1)
+        return [
+            {
+                "points": xy[st.face_ptr[i] : st.face_ptr[i + 1]].tolist(),
+                "kind": REGION_NAMES[st.face_kind[i]],
+                "parity": int(st.face_parity[i]),
+            }
+            for i in range(st.n_faces)
+        ]
+
     def bounds(self) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) of the drawn segments."""
         s = self.segments
@@ -102,6 +142,9 @@ def build_structure(
     kept = select(cx, layers, has_polygon)
     patch = build_patch(cx, pk, has_polygon)
     motifs = build_motifs(patch, kept)
+    cache = linear_cache(motifs)
+    # strands' combinatorics come from any valid geometry: use the default parameters
+    ref = evaluate_motifs(motifs, Params().tau, Params().theta, cache)
     return Structure(
         complex=cx,
         packing=pk,
@@ -109,7 +152,8 @@ def build_structure(
         kept=kept,
         patch=patch,
         motifs=motifs,
-        cache=linear_cache(motifs),
+        cache=cache,
+        strands=build_strands(motifs, ref.points),
     )
 
 

@@ -52,11 +52,16 @@ def design_to_dict(d: Design, extra: dict[str, Any] | None = None) -> dict[str, 
         "polygons": d.polygons(),
         "rosettes": d.rosettes(),
         "segments": np.asarray(d.segments, np.float64).tolist(),
+        "strands": d.strands(),
+        "crossings": d.crossings(),
         "stats": {
             "rosettes": int(s.kept.sum()),
             "segments": len(d.segments),
             "broken_fillers": d.geometry.broken_fillers,
             "broken_stars": d.geometry.broken_stars,
+            "strands": s.strands.n_strands,
+            "crossings": len(s.strands.cross_id),
+            "alternation_conflicts": s.strands.conflicts,
         },
     }
     if extra:

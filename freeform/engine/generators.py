@@ -25,9 +25,27 @@ def delaunay(points: int, seed: int = 1, sampler: str = "blue") -> Complex:
         raise ParameterError(f"unknown sampler {sampler!r}; choose from {sorted(SAMPLERS)}")
     rng = np.random.default_rng(seed)
     p = SAMPLERS[sampler](points, rng)
+    p = p[np.argsort(morton(p), kind="stable")]
     tri = Delaunay(p)
     faces = _drop_flat(tri.simplices, p)
+    faces = faces[np.argsort(morton(p[faces].mean(axis=1)), kind="stable")]
     return make_complex(faces, p, source=f"delaunay(points={points}, seed={seed})")
+
+
+def morton(p: np.ndarray, bits: int = 16) -> np.ndarray:
+    """Z-order key of points in the unit square, (n,) uint64.
+
+    Vertices and faces are numbered along this curve so that neighbours in the plane are
+    neighbours in memory: every later per-element pass (packing, patch, the per-frame motif
+    update) then reads its gathers from cache instead of from all over a large array.
+    """
+    q = np.clip((p * (1 << bits)).astype(np.uint64), 0, (1 << bits) - 1)
+    key = np.zeros(len(p), np.uint64)
+    for b in range(bits):
+        for axis in range(2):
+            bit = (q[:, axis] >> np.uint64(b)) & np.uint64(1)
+            key |= bit << np.uint64(2 * b + axis)
+    return key
 
 
 def _drop_flat(faces: np.ndarray, p: np.ndarray) -> np.ndarray:

@@ -24,9 +24,11 @@ PIC fillers. Each filler edge has two rays from its midpoint, one leaning toward
 an edge shared with a cyclic polygon they continue the two star lines that meet at that
 midpoint (so strands run straight through it); across any other edge they make angle θ with it.
 The apex of a corner is where the ray of the edge ending there meets the ray of the edge starting
-there. *Fallback*: if those rays do not meet ahead of both midpoints, or meet outside the filler,
-the apex is put at the centroid of the triangle (midpoint, corner, midpoint), which lies inside a
-convex corner; such fillers are counted (``broken_fillers``).
+there. *Fallback*: if those rays do not meet ahead of both midpoints, meet outside the filler's
+kernel, or would make the filler's motif cross itself (not star-shaped about the mean of its
+midpoints), the apex is put at the centroid of the triangle (midpoint, corner, midpoint), which
+lies inside a convex corner and inside its sector; such fillers are counted
+(``broken_fillers``), and their strands bend at those midpoints instead of running straight.
 """
 
 from __future__ import annotations
@@ -76,6 +78,7 @@ class Motifs:
     f_prev: np.ndarray
     fill_edge: np.ndarray  # patch edge of each filler edge
     fill_twin_star: np.ndarray
+    fill_twin_fill: np.ndarray  # (Q,) drawn filler edge across, or -1
     lin: csr_matrix
     lin_inst: np.ndarray  # patch instances the linear rows use
     seg: np.ndarray
@@ -184,6 +187,7 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
     fp = patch.poly_of[fill_edge]
     twin_e = tw[fill_edge]
     fill_twin_star = np.where(twin_e >= 0, star_index[np.maximum(twin_e, 0)], -1)
+    fill_twin_fill = np.where(twin_e >= 0, fill_index[np.maximum(twin_e, 0)], -1)
 
     lin, lin_inst = _linear_rows(patch, star_edge, fill_edge)
 
@@ -212,6 +216,7 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
         f_prev=frozen(f_prev),
         fill_edge=frozen(fill_edge),
         fill_twin_star=frozen(fill_twin_star),
+        fill_twin_fill=frozen(fill_twin_fill),
         lin=lin,
         lin_inst=frozen(lin_inst),
         seg=frozen(np.concatenate([star_seg, fill_seg]).astype(np.int64)),
@@ -261,6 +266,9 @@ class FillChunk:
     twin_next: np.ndarray
     twin_prev: np.ndarray
     kernel: tuple
+    starts: np.ndarray  # first edge of each filler in the chunk (local)
+    owner: np.ndarray  # (n,) filler of each edge (local)
+    inv_size: np.ndarray  # 1 / edges of each filler
 
 
 def _runs(sizes: np.ndarray):
@@ -291,18 +299,24 @@ def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev) -> tuple:
         for k in range(2, int(size.max())):  # the edges of each apex's filler but its own two
             rows.append(frozen(np.where(k < size, cur, own)))
             cur = nxt[cur]
+        ends = np.cumsum(fsz)
+        sizes = fsz[(ends > lo) & (ends <= hi)]
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
         chunks.append(
             FillChunk(
-                lo,
-                hi,
-                frozen(nxt),
-                frozen(prv),
-                frozen(np.flatnonzero(tw < 0)),
-                frozen(star),
-                frozen(tw[star]),
-                frozen(s_next[tw[star]]),
-                frozen(s_prev[tw[star]]),
-                tuple(rows),
+                lo=lo,
+                hi=hi,
+                nxt=frozen(nxt),
+                prv=frozen(prv),
+                theta=frozen(np.flatnonzero(tw < 0)),
+                star=frozen(star),
+                twin=frozen(tw[star]),
+                twin_next=frozen(s_next[tw[star]]),
+                twin_prev=frozen(s_prev[tw[star]]),
+                kernel=tuple(rows),
+                starts=frozen(starts),
+                owner=frozen(np.repeat(np.arange(len(sizes)), sizes)),
+                inv_size=frozen(1.0 / sizes),
             )
         )
     return tuple(chunks)
@@ -483,4 +497,14 @@ def _apex(c: FillChunk, fm, ft, fb, sm, x, rot):
     k_line = _cross(ft, fb[c.prv])  # edge j's line: cross(t_j, p) > k_j on the inner side
     for j in c.kernel:
         ok &= _cross(ft[j], apex) > k_line[j]
-    return np.where(ok, apex, (fm + m2 + fb) * (1.0 / 3.0)), ok
+    # No self-crossing: the motif m_0 p_0 m_1 p_1 ... must be star-shaped about the mean of its
+    # apexes, each apex inside the angular sector of its two midpoints. Then no two of the
+    # filler's segments can cross (irregular fillers and large θ otherwise let a ray pass its
+    # partner's neighbour first). The ear fallback lies in its sector, so replacing a corner
+    # keeps the others valid.
+    ear = (fm + m2 + fb) * (1.0 / 3.0)
+    apex = np.where(ok, apex, ear)
+    centre = (np.add.reduceat(apex, c.starts) * c.inv_size)[c.owner]
+    pa, pm, pn = apex - centre, fm - centre, m2 - centre
+    ok &= (_cross(pm, pa) > 0) & (_cross(pa, pn) > 0)
+    return np.where(ok, apex, ear), ok

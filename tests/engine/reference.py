@@ -9,8 +9,6 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from helpers import point_in_polygon
-
 
 def unit(z):
     return z / abs(z)
@@ -103,7 +101,7 @@ def pic(q, theta, tree, lines, scale):
                 dplus.append(d1), dminus.append(d2)
             else:
                 dplus.append(d2), dminus.append(d1)
-    out = []
+    raw, good = [], []
     for i in range(n):
         j = (i + 1) % n
         den = cross(dplus[i], dminus[j])
@@ -111,7 +109,18 @@ def pic(q, theta, tree, lines, scale):
         s = cross(rel, dminus[j]) / den if den != 0 else -1.0
         t = cross(rel, dplus[i]) / den if den != 0 else -1.0
         p = m[i] + s * dplus[i]
-        if not (s > 0 and t > 0 and point_in_polygon(p, q)):
+        # inside every edge line but its own two (the kernel)
+        others = [k for k in range(n) if k not in (i, j)]
+        inside = all(cross(q[(k + 1) % n] - q[k], p - q[k]) > 0 for k in others)
+        ok = s > 0 and t > 0 and inside
+        raw.append(p if ok else (m[i] + m[j] + q[j]) / 3)
+        good.append(ok)
+    c = sum(raw) / n  # star-shaped about the mean apex: each apex within its midpoints' sector
+    out = []
+    for i in range(n):
+        j = (i + 1) % n
+        p = raw[i]
+        if not (good[i] and cross(m[i] - c, p - c) > 0 and cross(p - c, m[j] - c) > 0):
             p = (m[i] + m[j] + q[j]) / 3
         out += [(m[i], p), (p, m[j])]
     return out

@@ -117,7 +117,8 @@ def test_rosette_order_is_twice_the_degree(design):
 
 
 def test_strands_run_straight_through_every_shared_edge_midpoint(design):
-    """At an edge midpoint the four segment ends pair up into two straight lines."""
+    """At an edge midpoint the four segment ends pair up into two straight lines (except
+    beside a filler corner that needed the fallback, which is counted)."""
     seg = design.segments
     a, b = seg[:, :2], seg[:, 2:]
     ends = np.concatenate([a, b])
@@ -126,8 +127,12 @@ def test_strands_run_straight_through_every_shared_edge_midpoint(design):
     _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
     mid_groups = np.flatnonzero(cnt == 4)  # where two polygons' motifs meet
     assert len(mid_groups) > 0
+    bent = bent_midpoint_keys(design, np.abs(ends).max())
+    assert len(bent) <= 4 * design.geometry.broken_fillers
     checked = 0
     for gid in mid_groups:
+        if tuple(key[np.flatnonzero(inv == gid)[0]]) in bent:
+            continue
         idx = np.flatnonzero(inv == gid)
         d = other[idx] - ends[idx]
         d = d[:, 0] + 1j * d[:, 1]
@@ -137,7 +142,17 @@ def test_strands_run_straight_through_every_shared_edge_midpoint(design):
             opp = np.abs(d + d[i]) < 1e-9
             assert opp.sum() == 1
         checked += 1
-    assert checked == len(mid_groups)
+    assert checked >= len(mid_groups) - len(bent)
+
+
+def bent_midpoint_keys(design, scale):
+    """Keys of the filler edge midpoints next to a fallback apex."""
+    mt, geo = design.structure.motifs, design.geometry
+    ok = geo.apex_ok
+    bent = ~(ok & ok[mt.f_prev])  # edge e's rays end at apexes e and prev(e)
+    z = geo.points[mt.off_fm + np.flatnonzero(bent)]
+    k = np.round(np.stack([z.real, z.imag], 1) / scale * 1e9).astype(np.int64)
+    return {tuple(r) for r in k}
 
 
 def test_no_motif_segment_leaves_its_polygon(design):
