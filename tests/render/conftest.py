@@ -1,0 +1,39 @@
+"""The one place the render tests get a GL context: ``freeform.render.context.headless_context``.
+
+Use the ``ctx`` fixture in every test that touches GL. It asserts ``ctx.error == 'GL_NO_ERROR'``
+before the test (nothing left over) and after it (the test caused no GL error).
+
+Without EGL / a usable OpenGL driver the GL tests are skipped with the reason, unless the
+environment variable ``FREEFORM_REQUIRE_GL=1`` is set (CI sets it): then they fail.
+"""
+
+from __future__ import annotations
+
+import os
+
+import moderngl
+import pytest
+
+from freeform.render.context import headless_context
+from freeform.render.errors import RenderError
+
+
+@pytest.fixture(scope="session")
+def gl_session() -> moderngl.Context:
+    """The process's headless context, or skip/fail as the module docstring says."""
+    try:
+        return headless_context()
+    except RenderError as exc:
+        if os.environ.get("FREEFORM_REQUIRE_GL") == "1":
+            pytest.fail(f"FREEFORM_REQUIRE_GL=1 but no OpenGL: {exc}", pytrace=False)
+        pytest.skip(f"no headless OpenGL (set FREEFORM_REQUIRE_GL=1 to fail instead): {exc}")
+
+
+@pytest.fixture
+def ctx(gl_session: moderngl.Context) -> moderngl.Context:
+    """The GL context, checked for errors before and after the test."""
+    before = gl_session.error
+    assert before == "GL_NO_ERROR", f"a GL error was pending before the test: {before}"
+    yield gl_session
+    after = gl_session.error
+    assert after == "GL_NO_ERROR", f"the test left a GL error: {after}"
