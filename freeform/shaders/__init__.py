@@ -1,0 +1,6 @@
+"""GLSL sources shipped with the package, loaded by ``freeform.render.shaders``.
+
+``*.vert`` / ``*.frag`` are stages; ``*.glsl`` are shared snippets, registered as moderngl
+includes under their stem (``view.glsl`` → ``#include "view"``). Every file opens with a header
+comment naming its inputs (with units) and outputs.
+"""
