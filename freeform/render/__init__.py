@@ -11,3 +11,36 @@ Layers of this package, from the bottom:
 
 Importing this package creates no GL context.
 """
+
+from freeform.render.api import line_geometry, render_lines
+from freeform.render.context import headless_context, window_context
+from freeform.render.errors import RenderError, ShaderError
+from freeform.render.offscreen import iter_bands, render, render_png
+from freeform.render.png import read_png, write_png
+from freeform.render.scene import Background, LineLayer, LineStyle, Scene
+from freeform.render.strokes import Polylines, polyline_strokes, segment_strokes
+from freeform.render.view import Tile, View, fit_view
+
+__all__ = [
+    "Background",
+    "LineLayer",
+    "LineStyle",
+    "Polylines",
+    "RenderError",
+    "Scene",
+    "ShaderError",
+    "Tile",
+    "View",
+    "fit_view",
+    "headless_context",
+    "iter_bands",
+    "line_geometry",
+    "polyline_strokes",
+    "read_png",
+    "render",
+    "render_lines",
+    "render_png",
+    "segment_strokes",
+    "window_context",
+    "write_png",
+]

@@ -1,0 +1,174 @@
+"""Off-screen rendering: tiles of a view into a multisampled framebuffer, read back as numpy.
+
+An image larger than the tile size is drawn tile by tile; every tile draws the *same* view
+(shaders see full-image pixel coordinates, see ``view.py``), so the stitched result equals the
+untiled render. Tiles are produced one band (a row of tiles) at a time; ``render_png`` streams
+bands to the PNG writer, so GPU memory holds one tile and CPU memory one band.
+
+Output arrays are ``(H, W, 4) uint8``, row 0 the top of the image, straight (not premultiplied)
+alpha. The same input always gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import os
+import weakref
+from collections.abc import Iterator
+
+import moderngl
+import numpy as np
+
+from freeform.fileio import atomic_open
+from freeform.render.context import headless_context
+from freeform.render.errors import RenderError
+from freeform.render.gpu import Renderer, Target
+from freeform.render.png import PngWriter
+from freeform.render.scene import Scene
+from freeform.render.view import Tile, View, fit_view
+
+#: Default tile edge (pixels): a 4096² tile with 4× MSAA holds about 0.5 GiB of GPU memory.
+DEFAULT_TILE = 4096
+
+_renderers: weakref.WeakKeyDictionary[moderngl.Context, Renderer] = weakref.WeakKeyDictionary()
+
+
+def renderer_for(ctx: moderngl.Context) -> Renderer:
+    """The cached ``Renderer`` of a context."""
+    if ctx not in _renderers:
+        _renderers[ctx] = Renderer(ctx)
+    return _renderers[ctx]
+
+
+def default_tile(ctx: moderngl.Context) -> int:
+    """``DEFAULT_TILE``, or less where the GPU's renderbuffer or viewport limits are smaller."""
+    info = ctx.info
+    return int(min(DEFAULT_TILE, info["GL_MAX_RENDERBUFFER_SIZE"], *info["GL_MAX_VIEWPORT_DIMS"]))
+
+
+def unpremultiply(rgba: np.ndarray) -> np.ndarray:
+    """Premultiplied ``(..., 4) uint8`` → straight alpha, in place when any alpha < 255."""
+    alpha = rgba[..., 3]
+    if alpha.min() == 255:
+        return rgba
+    a = alpha.astype(np.float32)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rgb = np.where(a[..., None] > 0, rgba[..., :3] * (255.0 / a[..., None]), 0.0)
+    rgba[..., :3] = np.clip(np.round(rgb), 0, 255).astype(np.uint8)
+    return rgba
+
+
+def resolve_view(scene: Scene, size: tuple[int, int], view: View | None, margin: float) -> View:
+    """``view`` if given (its size must equal ``size``), else the scene's bounds fitted."""
+    if view is None:
+        return fit_view(scene.world_bounds(), size, margin, scene.pad_px())
+    if view.size != tuple(size):
+        raise RenderError(f"view is {view.width}×{view.height} but size is {size}")
+    return view
+
+
+def iter_bands(
+    scene: Scene,
+    size: tuple[int, int],
+    *,
+    view: View | None = None,
+    margin: float = 0.05,
+    tile: int | None = None,
+    samples: int | None = None,
+    ctx: moderngl.Context | None = None,
+) -> Iterator[np.ndarray]:
+    """Render ``scene`` in horizontal bands, top to bottom: ``(h_i, W, 4) uint8`` each.
+
+    size : (W, H) pixels; view : the world→pixel map (default: fit the scene with ``margin``);
+    tile : tile edge in pixels (default ``default_tile``); samples : MSAA samples, 0 for none,
+    None for automatic: 4 when a layer has polygon edges to smooth (fills), else none (strokes
+    compute their own exact coverage, so MSAA would not change them).
+    """
+    ctx = ctx or headless_context()
+    width, height = (int(s) for s in size)
+    view = resolve_view(scene, (width, height), view, margin)
+    info = ctx.info
+    tile = min(
+        int(tile or default_tile(ctx)),
+        int(info["GL_MAX_RENDERBUFFER_SIZE"]),
+        *(int(v) for v in info["GL_MAX_VIEWPORT_DIMS"]),
+    )
+    if tile < 1:
+        raise RenderError(f"tile size must be positive, got {tile}")
+    renderer = renderer_for(ctx)
+    if samples is None:
+        samples = 4 if scene.needs_msaa() else 0
+    target = Target.offscreen(ctx, (min(tile, width), min(tile, height)), samples)
+    try:
+        with renderer.prepare(scene) as prepared:
+            tiles = view.tiles((target.size[0], target.size[1]))
+            for y0 in sorted({t.y0 for t in tiles}):
+                row = [t for t in tiles if t.y0 == y0]
+                band = np.empty((row[0].h, width, 4), dtype=np.uint8)
+                for t in row:
+                    renderer.draw(prepared, view, t, target)
+                    band[:, t.x0 : t.x0 + t.w] = target.read(t.w, t.h)
+                yield unpremultiply(band)
+    finally:
+        target.release()
+
+
+def render(
+    scene: Scene,
+    size: tuple[int, int],
+    *,
+    view: View | None = None,
+    margin: float = 0.05,
+    tile: int | None = None,
+    samples: int | None = None,
+    ctx: moderngl.Context | None = None,
+) -> np.ndarray:
+    """Render ``scene`` to an ``(H, W, 4) uint8`` array (row 0 = top, straight alpha)."""
+    width, height = (int(s) for s in size)
+    out = np.empty((height, width, 4), dtype=np.uint8)
+    y = 0
+    for band in iter_bands(
+        scene, (width, height), view=view, margin=margin, tile=tile, samples=samples, ctx=ctx
+    ):
+        out[y : y + len(band)] = band
+        y += len(band)
+    return out
+
+
+def render_png(
+    scene: Scene,
+    path: str | os.PathLike,
+    size: tuple[int, int],
+    *,
+    view: View | None = None,
+    margin: float = 0.05,
+    tile: int | None = None,
+    samples: int | None = None,
+    rgb: bool = False,
+    compress_level: int = 6,
+    ctx: moderngl.Context | None = None,
+) -> None:
+    """Render ``scene`` straight into a PNG file (streamed by bands, written atomically).
+
+    ``rgb=True`` drops the alpha channel (right for an opaque background).
+    """
+    width, height = (int(s) for s in size)
+    channels = 3 if rgb else 4
+    with atomic_open(path) as fh:
+        writer = PngWriter(fh, width, height, channels, compress_level)
+        for band in iter_bands(
+            scene, (width, height), view=view, margin=margin, tile=tile, samples=samples, ctx=ctx
+        ):
+            writer.write_rows(np.ascontiguousarray(band[..., :channels]))
+        writer.close()
+
+
+__all__ = [
+    "DEFAULT_TILE",
+    "Tile",
+    "default_tile",
+    "iter_bands",
+    "render",
+    "render_png",
+    "renderer_for",
+    "unpremultiply",
+]
