@@ -1,0 +1,92 @@
+"""Frame-rate measurement of the line renderer (used by ``freeform bench``; no assertions).
+
+Timings are honest: every frame ends with ``ctx.finish()`` (or a read-back), so queued GPU work
+is counted. The segments are synthetic, motif-like: short segments of similar length spread
+evenly over the frame.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import moderngl
+import numpy as np
+
+from freeform.render.context import headless_context
+from freeform.render.gpu import Target
+from freeform.render.offscreen import renderer_for
+from freeform.render.scene import Background, LineLayer, LineStyle, Scene
+from freeform.render.strokes import segment_strokes
+from freeform.render.view import View
+
+
+def synthetic_segments(n: int, size: tuple[int, int], seed: int = 0) -> np.ndarray:
+    """``(n, 4) float64`` segments in world units = pixels of a ``size`` frame centred at 0,
+    with lengths about the spacing of ``n`` evenly spread points (like a dense star pattern)."""
+    rng = np.random.default_rng(seed)
+    w, h = size
+    spacing = np.sqrt(w * h / max(n, 1))
+    mid = (rng.random((n, 2)) - 0.5) * (w, h)
+    ang = rng.random(n) * np.pi
+    half = 0.5 * spacing * (0.8 + 0.8 * rng.random(n))
+    d = np.stack([np.cos(ang), np.sin(ang)], axis=1) * half[:, None]
+    return np.concatenate([mid - d, mid + d], axis=1)
+
+
+def bench_lines(
+    counts: Sequence[int] = (20_000, 60_000),
+    size: tuple[int, int] = (1920, 1080),
+    frames: int = 30,
+    width_px: float = 2.0,
+    samples: int = 0,
+    seed: int = 0,
+    ctx: moderngl.Context | None = None,
+) -> list[dict]:
+    """Frames per second drawing ``n`` segments at ``size`` (each of ``counts``), off-screen.
+
+    Returns one dict per count: ``segments``, ``size`` [W, H], ``frames``, ``fps`` and
+    ``ms_per_frame`` (draw + finish), ``fps_readback`` (draw + MSAA resolve + read to numpy),
+    ``renderer`` (the GL renderer string). ``samples=0`` is what ``render`` uses for a
+    line-only scene (strokes compute their own coverage).
+    """
+    ctx = ctx or headless_context()
+    renderer = renderer_for(ctx)
+    target = Target.offscreen(ctx, size, samples)
+    view = View(size[0], size[1], 1.0, (0.0, 0.0))
+    results = []
+    try:
+        for n in counts:
+            seg = synthetic_segments(int(n), size, seed)
+            scene = Scene(
+                (LineLayer(segment_strokes(seg), LineStyle(width_px, "px")),), Background("#f4efe1")
+            )
+            with renderer.prepare(scene) as prepared:
+                renderer.draw(prepared, view, None, target)  # warm-up (shader JIT, uploads)
+                ctx.finish()
+                t0 = time.perf_counter()
+                for _ in range(frames):
+                    renderer.draw(prepared, view, None, target)
+                    ctx.finish()
+                draw_s = (time.perf_counter() - t0) / frames
+                read_frames = max(1, frames // 3)
+                t0 = time.perf_counter()
+                for _ in range(read_frames):
+                    renderer.draw(prepared, view, None, target)
+                    target.read()
+                read_s = (time.perf_counter() - t0) / read_frames
+            results.append(
+                {
+                    "segments": int(n),
+                    "size": [int(size[0]), int(size[1])],
+                    "frames": frames,
+                    "fps": 1.0 / draw_s,
+                    "ms_per_frame": 1e3 * draw_s,
+                    "fps_readback": 1.0 / read_s,
+                    "samples": target.samples,
+                    "renderer": str(ctx.info["GL_RENDERER"]),
+                }
+            )
+    finally:
+        target.release()
+    return results
