@@ -78,20 +78,27 @@ class PngWriter:
             raise ValueError("more rows than the PNG's height")
         if len(rows) == 0:
             return
+        # Filter in chunks of about 4 MiB so the heuristic's temporaries stay small.
+        step = max(1, (4 << 20) // max(1, self.width * self.channels))
+        for y in range(0, len(rows), step):
+            self._write_chunk(rows[y : y + step])
+
+    def _write_chunk(self, rows: np.ndarray) -> None:
         flat = rows.reshape(len(rows), -1)
         c = self.channels
         prev = np.concatenate([self._prev[None, :], flat[:-1]])
         sub = flat.copy()
         sub[:, c:] -= flat[:, :-c]  # uint8 arithmetic wraps mod 256, as PNG wants
         up = flat - prev
-        cands = np.stack([flat, sub, up])  # filter types 0, 1, 2
+        cands = (flat, sub, up)  # filter types 0, 1, 2
         # Heuristic: smallest sum of the filtered bytes taken as signed values.
-        cost = np.abs(cands.view(np.int8).astype(np.int32)).sum(axis=2)
+        cost = np.stack([np.abs(x.view(np.int8).astype(np.int16)).sum(axis=1) for x in cands])
         choice = np.argmin(cost, axis=0)
-        filtered = cands[choice, np.arange(len(flat))]
         out = np.empty((len(flat), flat.shape[1] + 1), dtype=np.uint8)
         out[:, 0] = choice
-        out[:, 1:] = filtered
+        for k, cand in enumerate(cands):
+            rows_k = choice == k
+            out[rows_k, 1:] = cand[rows_k]
         self._emit(self._z.compress(out.tobytes()))
         self._prev = flat[-1].copy()
         self.rows_written += len(rows)
