@@ -22,6 +22,9 @@
 //   v_clip_hw         flat vec2  [px]   BANDS: half-widths of the removed strips (<= 0: none)
 //   v_fill            flat float [palette index]  BANDS: fill colour index of the strand
 //   u_outline_px      uniform float  [px]  BANDS: outline width on each long side
+//   u_cut_inset_px    uniform float  [px]  BANDS: the strips cut from the band (not from its
+//                                    core) are narrower by this much; = the gap to paint the
+//                                    gap in the outline colour, 0 to show what lies beneath
 // Outputs:
 //   f_cov             out vec4  [coverage 0..1]  r: stroke (band) coverage; BANDS: g: core
 //                               coverage, b: fill index + 1 where covered (0 elsewhere)
@@ -47,6 +50,7 @@ flat in vec4 v_clip1;
 flat in vec2 v_clip_hw;
 flat in float v_fill;
 uniform float u_outline_px;
+uniform float u_cut_inset_px;
 #endif
 
 out vec4 f_cov;
@@ -94,9 +98,11 @@ void main() {
 #if BANDS
     float core_h = v_hw - u_outline_px;
     float sd_core = core_h > 0.0 ? stroke_sd(core_h, v_hw, t, s, len, ax, bx) : 1e30;
-    float cut = max(clip_sd(v_clip0, v_clip_hw.x, x), clip_sd(v_clip1, v_clip_hw.y, x));
-    sd = max(sd, cut);
-    sd_core = max(sd_core, cut);
+    float cut_core = max(clip_sd(v_clip0, v_clip_hw.x, x), clip_sd(v_clip1, v_clip_hw.y, x));
+    float cut_band = max(clip_sd(v_clip0, v_clip_hw.x - u_cut_inset_px, x),
+                         clip_sd(v_clip1, v_clip_hw.y - u_cut_inset_px, x));
+    sd = max(sd, cut_band);
+    sd_core = max(sd_core, cut_core);
     float cov = clamp(0.5 - sd, 0.0, 1.0) * v_alpha;
     float cov_core = clamp(0.5 - sd_core, 0.0, 1.0) * v_alpha;
     f_cov = vec4(cov, cov_core, cov > 0.0 ? v_fill + 1.0 : 0.0, 0.0);
