@@ -7,15 +7,26 @@ Layers of this package, from the bottom:
 - ``view``: world → pixel transforms and tiles; ``strokes``: segments/polylines → instances;
 - ``scene``: layers and styles as plain data; ``gpu``: ``Renderer`` and ``Target``;
 - ``offscreen``: tiled, streamed renders to numpy and PNG; ``png``: the PNG writer;
-- ``api``: ``render_lines`` and friends; ``bench``: frame-rate measurements.
+- ``interlace``: interlaced bands and filled faces; ``palettes``: the built-in colour schemes;
+- ``api``: ``render_lines``, ``design_scene``; ``bench``: frame-rate measurements.
 
 Importing this package creates no GL context.
 """
 
-from freeform.render.api import line_geometry, render_lines
+from freeform.render.api import design_scene, line_geometry, render_lines
 from freeform.render.context import headless_context, window_context
 from freeform.render.errors import RenderError, ShaderError
+from freeform.render.interlace import (
+    BandLayer,
+    BandStyle,
+    Crossings,
+    Faces,
+    FillLayer,
+    band_geometry,
+    triangulate_faces,
+)
 from freeform.render.offscreen import iter_bands, render, render_png
+from freeform.render.palettes import PALETTES, Palette, palette
 from freeform.render.png import read_png, write_png
 from freeform.render.scene import Background, LineLayer, LineStyle, Scene
 from freeform.render.strokes import Polylines, polyline_strokes, segment_strokes
@@ -23,24 +34,35 @@ from freeform.render.view import Tile, View, fit_view
 
 __all__ = [
     "Background",
-    "LineLayer",
-    "LineStyle",
-    "Polylines",
-    "RenderError",
-    "Scene",
-    "ShaderError",
-    "Tile",
-    "View",
+    "band_geometry",
+    "BandLayer",
+    "BandStyle",
+    "Crossings",
+    "design_scene",
+    "Faces",
+    "FillLayer",
     "fit_view",
     "headless_context",
     "iter_bands",
     "line_geometry",
+    "LineLayer",
+    "LineStyle",
+    "Palette",
+    "palette",
+    "PALETTES",
     "polyline_strokes",
+    "Polylines",
     "read_png",
     "render",
     "render_lines",
     "render_png",
+    "RenderError",
+    "Scene",
     "segment_strokes",
+    "ShaderError",
+    "Tile",
+    "triangulate_faces",
+    "View",
     "window_context",
     "write_png",
 ]
