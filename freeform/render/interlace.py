@@ -31,10 +31,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
-import mapbox_earcut
 import moderngl
 import numpy as np
 
+from freeform.render.errors import RenderError
 from freeform.render.gpu import Renderer, _Frame, set_uniform
 from freeform.render.palettes import Palette, palette
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
@@ -409,6 +409,10 @@ def triangulate_faces(faces: Faces) -> np.ndarray:
     >>> triangulate_faces(sq).shape
     (2, 3)
     """
+    try:
+        import mapbox_earcut  # imported here: only filled faces need it
+    except ImportError as exc:
+        raise RenderError("filling faces needs mapbox_earcut: pip install mapbox-earcut") from exc
     tris = []
     ptr, pts = faces.ptr, faces.points
     for g in range(faces.count):
