@@ -127,3 +127,23 @@ def test_png_opens_in_pillow(ctx, tmp_path) -> None:
     with image_mod.open(tmp_path / "p.png") as im:
         assert im.mode == "RGBA" and im.size == (31, 23)
         assert np.array_equal(np.asarray(im), render(scene, (31, 23), ctx=ctx))
+
+
+def test_window_target_path_matches_offscreen(ctx) -> None:
+    """The viewer's path: a Target wrapping an existing framebuffer, drawn with a View."""
+    from freeform.render.gpu import Target
+    from freeform.render.offscreen import renderer_for
+
+    scene = _scene()
+    fbo = ctx.simple_framebuffer((48, 36))
+    try:
+        target = Target.window(ctx, fbo)
+        renderer = renderer_for(ctx)
+        view = fit_view(scene.world_bounds(), (48, 36), 0.05, scene.pad_px())
+        with renderer.prepare(scene) as prepared:
+            renderer.draw(prepared, view, None, target)
+        drawn = target.read()
+        target.release()
+    finally:
+        fbo.release()
+    assert np.array_equal(drawn, render(scene, (48, 36), ctx=ctx))
