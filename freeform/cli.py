@@ -7,6 +7,7 @@ printed as one line naming what is wrong and where, with exit status 2; nothing 
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from pathlib import Path
 
@@ -126,21 +127,68 @@ def cmd_export(a: argparse.Namespace) -> int:
     return 0
 
 
+def _look_options(p: argparse.ArgumentParser) -> None:
+    from .draw import STYLES, Look
+
+    g = p.add_argument_group("appearance (widths in units of the median strand segment)")
+    g.add_argument("--style", choices=STYLES, default=None, help="drawing style (interlaced)")
+    g.add_argument(
+        "--palette", default=None, help="colour scheme (ivory-indigo); see --list-palettes"
+    )
+    g.add_argument("--background", default=None, metavar="#RRGGBB", help="background colour")
+    for name in ("line_width", "band_width", "outline", "gap", "margin"):
+        f = Look.__dataclass_fields__[name]
+        g.add_argument(
+            "--" + name.replace("_", "-"),
+            type=float,
+            default=None,
+            help=f"{f.metadata['help']} ({f.default})",
+        )
+    g.add_argument(
+        "--color-by",
+        choices=("kind", "parity"),
+        default=None,
+        help="colour faces by region kind or checkerboard parity (kind)",
+    )
+
+
+def look_from_args(a: argparse.Namespace):
+    from .draw import Look
+
+    given = {k: getattr(a, k) for k in Look.__dataclass_fields__ if getattr(a, k, None) is not None}
+    return Look(**given).validated()
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise ParameterError(
+            f"--size: expected WxH in pixels such as 1600x1200 (got {text!r})"
+        ) from None
+    if not (1 <= w <= 65536 and 1 <= h <= 65536):
+        raise ParameterError(f"--size: {w}x{h} is out of range (1 to 65536 pixels a side)")
+    return w, h
+
+
 def cmd_render(a: argparse.Namespace) -> int:
     from .fileio import atomic_write
-    from .svg import lines_svg
 
     out = Path(a.output)
     ext = out.suffix.lower()
     if ext not in (".svg", ".png"):
         raise ParameterError(f"-o {out}: choose a .png or .svg file name")
+    look = look_from_args(a)
+    size = parse_size(a.size)
     d = design_from_args(a)
     if ext == ".svg":
-        atomic_write(out, lines_svg(d))
-    else:
-        from .render.cli import render_png
+        from .svg import design_svg
 
-        render_png(d, out, a)
+        atomic_write(out, design_svg(d, look))
+    else:
+        from .draw import write_png
+
+        write_png(d, look, out, size)
     print(f"wrote {out}: {_summary(d)}")
     return 0
 
@@ -162,6 +210,7 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("render", parents=[opts], help="render a design to PNG or SVG")
     r.add_argument("-o", "--output", required=True, metavar="FILE.png|FILE.svg")
     r.add_argument("--size", default="1600x1600", metavar="WxH", help="PNG size in pixels")
+    _look_options(r)
     r.set_defaults(func=cmd_render)
 
     e = sub.add_parser("export", parents=[opts], help="write the design file (JSON)")
@@ -172,7 +221,13 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", metavar="FILE", help="also write the results as JSON")
     b.add_argument("--quick", action="store_true", help="smaller sizes (for smoke tests)")
     b.set_defaults(func=cmd_bench)
+    for module in COMMAND_MODULES:
+        importlib.import_module(module).add_command(sub, opts, _look_options)
     return p
+
+
+#: modules that add a subcommand: each has add_command(subparsers, design_options, look_options)
+COMMAND_MODULES: tuple[str, ...] = ()
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -58,3 +58,7 @@ def lines_svg(
     )
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
+
+
+def design_svg(design: Design, look) -> str:  # placeholder until the styled writer lands
+    return lines_svg(design)

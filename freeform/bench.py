@@ -1,0 +1,184 @@
+"""`freeform bench`: measured numbers, never assumed (DESIGN *Contracts*: the --json layout).
+
+Sections (each a function returning rows and a table):
+
+- pack: circle packing + layout time and worst angle-sum error for Delaunay complexes of 1k,
+  10k, 100k points with Newton, and Collins–Stephenson at 1k and 3k (the reference);
+- update: the per-frame τ/θ re-evaluation (median of ≥ 50 updates after a warm-up) for designs
+  of about 1,000 and 10,000 rosettes;
+- render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL).
+
+``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import sys
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from .engine.design import build_structure
+from .engine.generators import delaunay
+from .engine.motifs import evaluate as evaluate_motifs
+from .engine.packing import pack
+from .engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
+
+#: points of a blue-noise Delaunay complex giving about this many rosettes with layers = 2
+ROSETTE_POINTS = {1000: 1270, 10000: 10900, 300: 410, 100: 150}
+
+
+def _time(fn: Callable, repeat: int = 1) -> tuple[float, object]:
+    best, out = np.inf, None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def bench_pack(quick: bool = False) -> list[dict]:
+    rows = []
+    cases = [
+        (1000, "newton"),
+        (10_000, "newton"),
+        (100_000, "newton"),
+        (1000, "cs"),
+        (3000, "cs"),
+        (3000, "newton"),
+    ]
+    if quick:
+        cases = [(300, "newton"), (300, "cs")]
+    for n, solver in cases:
+        cx = delaunay(n, seed=1)
+        secs, pk = _time(lambda cx=cx, s=solver: pack(cx, s), repeat=1 if n > 3000 else 3)
+        rows.append(
+            {
+                "points": n,
+                "solver": solver,
+                "seconds": secs,
+                "angle_error": pk.angle_error,
+                "tangency_error": pk.tangency_error,
+                "iterations": pk.iterations,
+            }
+        )
+    return rows
+
+
+def bench_update(quick: bool = False, samples: int = 60) -> list[dict]:
+    rows = []
+    for target in (100, 300) if quick else (1000, 10_000):
+        s = build_structure(delaunay(ROSETTE_POINTS[target], seed=1))
+        mt, cache = s.motifs, s.cache
+        times = []
+        for i in range(samples + 10):  # the first 10 warm up caches and the allocator
+            tau = 0.8 + 0.08 * np.sin(i / 7)
+            theta = np.radians(72 + 6 * np.cos(i / 5))
+            t = time.perf_counter()
+            evaluate_motifs(mt, tau, theta, cache)
+            if i >= 10:
+                times.append(time.perf_counter() - t)
+        rows.append(
+            {
+                "rosettes": int(s.kept.sum()),
+                "segments": len(mt.seg),
+                "ms_median": float(np.median(times) * 1e3),
+                "ms_p99": float(np.percentile(times, 99) * 1e3),
+                "updates": len(times),
+            }
+        )
+    return rows
+
+
+def _render_rows(quick: bool) -> list[dict] | str:
+    try:
+        from .render.bench import bench_designs
+    except ImportError as e:  # pragma: no cover - the render package ships with us
+        return f"render benchmark unavailable: {e}"
+    try:
+        return bench_designs(quick=quick)
+    except Exception as e:  # noqa: BLE001 - a missing GL is reported, not fatal
+        return f"render benchmark skipped: {e}"
+
+
+def machine() -> dict:
+    import os
+
+    return {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "processor": platform.processor() or platform.machine(),
+        "cores": os.cpu_count(),
+        "numpy": np.__version__,
+    }
+
+
+def format_tables(res: dict) -> str:
+    lines = [
+        "circle packing (Delaunay, blue noise)",
+        f"  {'points':>8} {'solver':>7} {'seconds':>9} {'iters':>6} {'angle err':>10} "
+        f"{'tangency':>10}",
+    ]
+    for r in res["pack"]:
+        lines.append(
+            f"  {r['points']:>8} {r['solver']:>7} {r['seconds']:>9.3f} "
+            f"{r['iterations']:>6} {r['angle_error']:>10.1e} {r['tangency_error']:>10.1e}"
+        )
+    by = {(r["points"], r["solver"]): r["seconds"] for r in res["pack"]}
+    if (3000, "cs") in by and (3000, "newton") in by:
+        lines.append(
+            f"  Newton vs Collins–Stephenson at 3k: {by[3000, 'cs'] / by[3000, 'newton']:.0f}×"
+            " faster"
+        )
+    lines += [
+        "",
+        "τ/θ update (per frame)",
+        f"  {'rosettes':>8} {'segments':>9} {'median ms':>10} {'p99 ms':>8}",
+    ]
+    for r in res["update"]:
+        lines.append(
+            f"  {r['rosettes']:>8} {r['segments']:>9} {r['ms_median']:>10.2f} {r['ms_p99']:>8.2f}"
+        )
+    for key, title in (("render", "rendering"), ("viewer", "live viewer")):
+        rows = res.get(key)
+        if isinstance(rows, str):
+            lines += ["", f"{title}: {rows}"]
+        elif rows:
+            lines += ["", title]
+            cols = list(rows[0])
+            lines.append("  " + " ".join(f"{c:>12}" for c in cols))
+            for r in rows:
+                lines.append(
+                    "  "
+                    + " ".join(
+                        f"{v:>12.2f}" if isinstance(v, float) else f"{v!s:>12}" for v in r.values()
+                    )
+                )
+    return "\n".join(lines)
+
+
+def run_bench(args) -> int:
+    quick = getattr(args, "quick", False)
+    res: dict = {
+        "machine": machine(),
+        "tolerances": {"angle": ANGLE_SUM_TOL, "tangency": TANGENCY_TOL},
+    }
+    res["pack"] = bench_pack(quick)
+    res["update"] = bench_update(quick)
+    rr = _render_rows(quick)
+    res["render"] = rr if isinstance(rr, list) else []
+    if isinstance(rr, str):
+        res["render_note"] = rr
+    out = dict(res)
+    if isinstance(rr, str):
+        out["render"] = rr
+    print(format_tables(out))
+    if getattr(args, "json", None):
+        from .fileio import atomic_write
+
+        atomic_write(args.json, json.dumps(res, indent=1))
+        print(f"wrote {args.json}", file=sys.stderr)
+    return 0
