@@ -341,6 +341,20 @@ def refine_layout(z, r, edges, pin: int, steps: int = 4) -> np.ndarray:
     return z
 
 
+def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Rotate and translate the layout (never scale or reflect it) to best match the complex's
+    own drawing in least squares: a design then stands the way its complex was drawn.
+
+    In complex numbers the best rotation of centred points a onto centred points b is the
+    phase of Σ conj(a)·b (2D Kabsch).
+    """
+    a = z - z.mean()
+    b = target - target.mean()
+    s = np.sum(np.conj(a) * b)
+    rot = s / abs(s) if abs(s) > 0 else 1.0
+    return a * rot + target.mean()
+
+
 # ----------------------------------------------------------------------------- entry point
 
 
@@ -354,6 +368,8 @@ def pack(cx: Complex, solver: str = "newton") -> Packing:
     r, iters = solve_radii(topo, solver)
     err = angle_error(r, topo)
     z = layout(topo, r)
+    if cx.vertices is not None:
+        z = align_to(z, cx.vertices[:, 0] + 1j * cx.vertices[:, 1])
     terr = float(tangency_errors(z, r, topo.edges).max())
     if terr > TANGENCY_TOL:
         raise PackingError(f"layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")
