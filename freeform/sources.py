@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .engine import generators
+from .engine import generators, torus
 from .engine.complex import Complex
 from .engine.designfile import read_file
 from .engine.errors import ParameterError
@@ -22,6 +22,11 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     ),
     "hex": (lambda o: generators.hex_lattice(o.grid), ("grid",)),
     "square": (lambda o: generators.square_lattice(o.grid, o.diagonals), ("grid", "diagonals")),
+    "torus-hex": (lambda o: torus.torus_hex(o.grid), ("grid",)),
+    "torus-random": (
+        lambda o: torus.torus_random(o.points, o.seed, o.sampler),
+        ("points", "seed", "sampler"),
+    ),
 }
 
 

@@ -88,32 +88,142 @@ class Design:
 
     def strand_points(self) -> np.ndarray:
         """(P,) complex vertices of all strands (CSR by ``structure.strands.ptr``)."""
-        return self.geometry.points[self.structure.strands.ids]
+        st = self.structure.strands
+        return self.geometry.points[st.ids] + st.shift
 
-    def strands(self) -> list[dict]:
+    def strand_listing(self, midcuts: bool = False):
+        """Strands as the design file lists them: (pieces, where).
+
+        pieces: list of (points (m,) complex, closed). In the plane these are the strands.
+        On a torus each strand is cut where it passes into another period cell and every piece
+        is moved into the base cell, so that each piece's end is the start of the next piece
+        in a neighbouring copy (stamped periods meet seamlessly, nothing is listed twice).
+        where: (P, 2) int64 [piece, k] of every strand vertex (a vertex on a cut belongs to
+        the piece it starts).
+
+        ``midcuts`` (for drawing): cut in the middle of the segment that crosses into the next
+        cell instead, at a new vertex where the strand runs straight and nothing crosses, so
+        that the bands of the two pieces meet without a seam.
+        """
         st = self.structure.strands
         z = self.strand_points()
-        xy = np.stack([z.real, z.imag], 1)
-        return [
-            {"points": xy[st.ptr[i] : st.ptr[i + 1]].tolist(), "closed": bool(st.closed[i])}
-            for i in range(st.n_strands)
-        ]
+        ptr, closed = st.ptr, st.closed
+        lat = self.structure.packing.lattice
+        where = np.empty((len(z), 2), np.int64)
+        if lat is None:
+            where[:, 0] = np.repeat(np.arange(st.n_strands), np.diff(ptr))
+            where[:, 1] = np.arange(len(z)) - ptr[where[:, 0]]
+            return [(z[ptr[i] : ptr[i + 1]], bool(closed[i])) for i in range(st.n_strands)], where
+        from .torus import cells
+
+        w1, w2 = complex(*lat[0]), complex(*lat[1])
+        cell = cells(z, w1, w2)
+        pieces = []
+        for i in range(st.n_strands):
+            lo, hi = ptr[i], ptr[i + 1]
+            if closed[i]:
+                pieces.append((z[lo:hi], True))
+                where[lo:hi, 0], where[lo:hi, 1] = len(pieces) - 1, np.arange(hi - lo)
+                continue
+            zz, c = z[lo:hi], cell[lo:hi]
+            n = hi - lo
+            cut = np.flatnonzero((c[1:] != c[:-1]).any(axis=1)) + 1
+            starts = np.concatenate([[0], cut])
+            ends = np.concatenate([cut, [n - 1]])
+            first = len(pieces)
+            for a0, e0 in zip(starts, ends, strict=True):
+                if a0 == n - 1:
+                    break  # the strand's last vertex only closes the period
+                t = c[a0, 0] * w1 + c[a0, 1] * w2
+                if midcuts:
+                    body = zz[a0:e0]
+                    head = [(zz[a0 - 1] + zz[a0]) / 2] if a0 > 0 else []
+                    if a0 == 0:  # the period's start: continue from the end of the last piece
+                        head = [(zz[n - 2] + zz[n - 1]) / 2 - (zz[n - 1] - zz[0])]
+                    tail = [(zz[e0 - 1] + zz[e0]) / 2]
+                    pts = np.concatenate([head, body, tail]) - t
+                    where[lo + a0 : lo + e0, 1] = np.arange(e0 - a0) + 1
+                else:
+                    pts = zz[a0 : e0 + 1] - t
+                    where[lo + a0 : lo + e0, 1] = np.arange(e0 - a0)
+                pieces.append((pts, False))
+                where[lo + a0 : lo + e0, 0] = len(pieces) - 1
+            # the last vertex is the first one a period on: it belongs to the first piece
+            where[hi - 1] = (first, 1 if midcuts else 0)
+        return pieces, where
+
+    def strands(self) -> list[dict]:
+        pieces, _ = self.strand_listing()
+        return [{"points": np.stack([p.real, p.imag], 1).tolist(), "closed": c} for p, c in pieces]
 
     def crossings(self) -> list[dict]:
         st = self.structure.strands
-        z = self.geometry.points[st.cross_id]
+        pieces, where = self.strand_listing()
+        over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]
+        under = where[st.ptr[st.under[:, 0]] + st.under[:, 1]]
+        z = np.array([pieces[a][0][b] for a, b in over]) if len(over) else np.zeros(0, complex)
         return [
             {
                 "point": [float(p.real), float(p.imag)],
                 "over": [int(a), int(b)],
                 "under": [int(c), int(d)],
             }
-            for p, (a, b), (c, d) in zip(z, st.over, st.under, strict=True)
+            for p, (a, b), (c, d) in zip(z, over, under, strict=True)
         ]
+
+    @property
+    def periodic(self) -> bool:
+        return self.structure.packing.lattice is not None
+
+    def wallpaper(self, window) -> dict:
+        """Copies of one period covering ``window`` (xmin, ymin, xmax, ymax), as arrays for
+        drawing: strand_ptr, strand_z, closed, cross_z, over, under (strand indices of the
+        copies), face_ptr, face_z, face_kind, face_parity, segments, translations. On a torus
+        the strands are the cell pieces of :meth:`strand_listing` (cut mid-segment), so every
+        copy's geometry stays near its cell. In the plane it is the design itself."""
+        from .torus import stamp
+
+        st = self.structure.strands
+        pieces, where = self.strand_listing(midcuts=True)
+        sz = np.concatenate([p for p, _ in pieces]) if pieces else np.zeros(0, complex)
+        plen = np.array([len(p) for p, _ in pieces], np.int64)
+        pptr = np.concatenate([[0], np.cumsum(plen)])
+        pclosed = np.array([c for _, c in pieces], bool)
+        fz = self.geometry.points[st.face_ids] + st.face_shift
+        seg = self.segments
+        over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]
+        under = where[st.ptr[st.under[:, 0]] + st.under[:, 1]]
+        if not self.periodic:
+            t = np.zeros(1, np.complex128)
+        else:
+            t = stamp([sz, fz], self.structure.packing.lattice, window)
+        k, ns = len(t), len(pieces)
+        rep = lambda a: np.tile(a, k)  # noqa: E731
+        offs = np.repeat(np.arange(k), len(over)) * ns
+        over_k, under_k = np.tile(over, (k, 1)), np.tile(under, (k, 1))
+        over_k[:, 0] += offs
+        under_k[:, 0] += offs
+        cz = sz[pptr[over[:, 0]] + over[:, 1]]
+        a_, b_ = seg[:, 0] + 1j * seg[:, 1], seg[:, 2] + 1j * seg[:, 3]
+        ma, mb = (a_[None, :] + t[:, None]).ravel(), (b_[None, :] + t[:, None]).ravel()
+        return {
+            "strand_ptr": np.concatenate([[0], np.cumsum(rep(plen))]),
+            "strand_z": (sz[None, :] + t[:, None]).ravel(),
+            "closed": rep(pclosed),
+            "cross_z": (cz[None, :] + t[:, None]).ravel(),
+            "over": over_k,
+            "under": under_k,
+            "face_ptr": np.concatenate([[0], np.cumsum(rep(np.diff(st.face_ptr)))]),
+            "face_z": (fz[None, :] + t[:, None]).ravel(),
+            "face_kind": rep(st.face_kind),
+            "face_parity": rep(st.face_parity),
+            "segments": np.stack([ma.real, ma.imag, mb.real, mb.imag], 1),
+            "translations": t,
+        }
 
     def faces(self) -> list[dict]:
         st = self.structure.strands
-        z = self.geometry.points[st.face_ids]
+        z = self.geometry.points[st.face_ids] + st.face_shift
         xy = np.stack([z.real, z.imag], 1)
         return [
             {

@@ -45,18 +45,23 @@ class Strands:
     """Strand, crossing and face structure; coordinates are gathers from the point table.
 
     ptr (T+1,), ids (P,)       strand vertices (point-table ids), CSR by strand
-    closed (T,) bool           closed strands list each vertex once (no repeat of the first)
+    shift (P,) complex         vertex = point + shift (unwraps frames on a torus; 0 in the plane)
+    closed (T,) bool           closed strands list each vertex once (no repeat of the first);
+                               on a torus a strand that advances by a period is open, its last
+                               vertex its first translated by that period
     cross_id (C,)              point-table id of each crossing
     over, under (C, 2)         [strand, k]: k is the index of the crossing among the strand's
                                vertices
     conflicts                  crossings where alternation could not be satisfied (0 expected)
-    face_ptr (G+1,), face_ids  faces of the arrangement (counter-clockwise), point-table ids
+    face_ptr (G+1,), face_ids  faces of the arrangement (counter-clockwise), point-table ids,
+    face_shift                 and their shifts
     face_kind (G,)             STAR, PETAL or OTHER
     face_parity (G,)           0/1, adjacent faces differ
     """
 
     ptr: np.ndarray
     ids: np.ndarray
+    shift: np.ndarray
     closed: np.ndarray
     cross_id: np.ndarray
     over: np.ndarray
@@ -64,6 +69,7 @@ class Strands:
     conflicts: int
     face_ptr: np.ndarray
     face_ids: np.ndarray
+    face_shift: np.ndarray
     face_kind: np.ndarray
     face_parity: np.ndarray
 
@@ -83,6 +89,8 @@ class Strands:
 class _Segs:
     a: np.ndarray  # start point (canonical id)
     b: np.ndarray  # end point
+    off_a: np.ndarray  # (N,) complex: canonical point + off = the point in the segment's frame
+    off_b: np.ndarray
     link: np.ndarray  # (2N,) end joined to each end (end 2s is s's start, 2s+1 its end) or -1
     cross_pt: np.ndarray  # (C,) canonical point of each crossing
     cross_j: np.ndarray  # (C, 2, 2) the two junctions (pairs of ends) that cross there
@@ -106,9 +114,12 @@ def _segments(mt: Motifs) -> _Segs:
     base = 4 * nd
     fe = np.arange(Q)
     C1, C2 = base + fe, base + Q + fe
-    canon = _canonical_midpoints(mt)
+    canon, coff = _canonical_midpoints(mt)
     fill_a = np.concatenate([canon[fe], 3 * S + Q + fe])
     fill_b = np.concatenate([3 * S + Q + fe, canon[mt.f_next]])
+    zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
+    off_a = np.concatenate([zero_s, coff, zero_q])
+    off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
     a = np.concatenate([star_a, fill_a])
     b = np.concatenate([star_b, fill_b])
     link = np.full(2 * len(a), -1, np.int64)
@@ -160,21 +171,34 @@ def _segments(mt: Motifs) -> _Segs:
         ]
     ).reshape(-1, 2, 2)
     return _Segs(
-        a=a, b=b, link=link, cross_pt=cross_pt, cross_j=cross_j, left_star=2 * A1, left_petal=2 * B2
+        a=a,
+        b=b,
+        off_a=off_a,
+        off_b=off_b,
+        link=link,
+        cross_pt=cross_pt,
+        cross_j=cross_j,
+        left_star=2 * A1,
+        left_petal=2 * B2,
     )
 
 
-def _canonical_midpoints(mt: Motifs) -> np.ndarray:
-    """Point id of each filler edge's midpoint, shared with the drawn polygon across it."""
+def _canonical_midpoints(mt: Motifs):
+    """Point id of each filler edge's midpoint, shared with the drawn polygon across it, and
+    the offset carrying that point into the filler's own frame (nonzero only on a torus)."""
     S, Q = mt.n_star, mt.n_fill
     own = 3 * S + np.arange(Q)
     canon = own.copy()
+    off = np.zeros(Q, np.complex128)
+    shift = mt.patch.twin_shift[mt.fill_edge]  # twin's coordinates + shift = ours
     ts, tf = mt.fill_twin_star, mt.fill_twin_fill
     star = (ts >= 0) & mt.drawn_star[np.maximum(ts, 0)]
     canon[star] = ts[star]
-    fill = tf >= 0
-    canon[fill] = np.minimum(own[fill], 3 * S + tf[fill])
-    return canon
+    off[star] = shift[star]
+    other = (tf >= 0) & (3 * S + tf < own)
+    canon[other] = 3 * S + tf[other]
+    off[other] = shift[other]
+    return canon, off
 
 
 # ----------------------------------------------------------------------------- chains
@@ -225,22 +249,42 @@ def _chains(segs: _Segs):
     dirn = d % 2
     entry = np.where(dirn == 0, segs.a[seg], segs.b[seg])
     exit_ = np.where(dirn == 0, segs.b[seg], segs.a[seg])
-    # vertices: entry of the first segment, then every exit (closed: drop the repeat)
+    off_in = np.where(dirn == 0, segs.off_a[seg], segs.off_b[seg])
+    off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
     ptr_seg = np.concatenate([[0], np.cumsum(length)])
-    nverts = length + has_free
+    pos_in = np.arange(len(d)) - ptr_seg[strand]
+    first = ptr_seg[:-1]
+    # Unwrap across frames (a torus): a junction is one canonical point seen from two
+    # segments' frames; the next segment's frame moves by the difference of the offsets.
+    step = np.zeros(len(d), np.complex128)
+    step[1:] = off_out[:-1] - off_in[1:]
+    step[first] = 0
+    csum = np.cumsum(step)
+    frame = csum - csum[first][strand]
+    out_shift = off_out + frame
+    # a strand closed on the torus may still advance by a period vector in the plane
+    last = ptr_seg[1:] - 1
+    period = out_shift[last] - off_in[first]
+    advances = ~has_free & (np.abs(period) > 1e-9 * (1 + np.abs(out_shift).max(initial=0)))
+    open_ = has_free | advances
+    # vertices: the entry of the first segment (open), then every exit (closed: the last exit
+    # is the first vertex again and is not repeated)
+    nverts = length + open_
     ptr = np.concatenate([[0], np.cumsum(nverts)])
     ids = np.empty(ptr[-1], np.int64)
-    pos_in = np.arange(len(d)) - ptr_seg[strand]
-    ids[ptr[strand] + pos_in + 1 - (~has_free[strand])] = exit_
-    first = ptr_seg[:-1]
-    ids[ptr[:-1][has_free]] = entry[first[has_free]]
+    shift = np.empty(ptr[-1], np.complex128)
+    where = ptr[strand] + pos_in + open_[strand]
+    ids[where] = exit_
+    shift[where] = out_shift
+    ids[ptr[:-1][open_]] = entry[first[open_]]
+    shift[ptr[:-1][open_]] = off_in[first[open_]]
     seg_pos = np.empty(n, np.int64)
     seg_pos[seg] = pos_in
     seg_strand = np.empty(n, np.int64)
     seg_strand[seg] = strand
     seg_dir = np.empty(n, np.int64)
     seg_dir[seg] = dirn
-    return ptr, ids, ~has_free, seg_strand, seg_pos, seg_dir
+    return ptr, ids, shift, ~open_, seg_strand, seg_pos, seg_dir
 
 
 def _list_rank(succ: np.ndarray, heads: np.ndarray) -> np.ndarray:
@@ -337,18 +381,24 @@ def _two_colour(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def _faces(segs: _Segs, pts: np.ndarray):
-    """Trace the faces of the planar graph. Returns (ptr, ids, kind, parity) for the bounded
-    counter-clockwise faces."""
+    """Trace the faces of the planar graph. Returns (ptr, ids, shift, kind, parity) for the
+    bounded counter-clockwise faces."""
     n = len(segs.a)
     if not n:
         z = np.zeros(1, np.int64)
-        return z, np.zeros(0, np.int64), np.zeros(0, np.int8), np.zeros(0, np.int8)
+        e = np.zeros(0, np.int8)
+        return z, np.zeros(0, np.int64), np.zeros(0, np.complex128), e, e
     # half-edge h = 2s (a→b) or 2s+1 (b→a)
     org = np.empty(2 * n, np.int64)
     dst = np.empty(2 * n, np.int64)
+    o_off = np.empty(2 * n, np.complex128)
+    d_off = np.empty(2 * n, np.complex128)
     org[0::2], org[1::2] = segs.a, segs.b
     dst[0::2], dst[1::2] = segs.b, segs.a
-    ang = np.angle(pts[dst] - pts[org])
+    o_off[0::2], o_off[1::2] = segs.off_a, segs.off_b
+    d_off[0::2], d_off[1::2] = segs.off_b, segs.off_a
+    za, zb = pts[org] + o_off, pts[dst] + d_off  # both ends in the segment's own frame
+    ang = np.angle(zb - za)
     order = np.lexsort((ang, org))  # around each vertex, counter-clockwise
     pos = np.empty(2 * n, np.int64)
     pos[order] = np.arange(2 * n)
@@ -361,22 +411,32 @@ def _faces(segs: _Segs, pts: np.ndarray):
     nxt = cw_of[np.arange(2 * n) ^ 1]  # next(h) = first clockwise after twin(h), at dst(h)
     g = coo_matrix((np.ones(2 * n), (np.arange(2 * n), nxt)), shape=(2 * n, 2 * n))
     nf, face_of = connected_components(g, directed=True, connection="strong")
-    # signed area per face (shoelace over its half-edges) picks the bounded ones
-    za, zb = pts[org], pts[dst]
-    area = np.bincount(face_of, weights=(np.conj(za) * zb).imag, minlength=nf) / 2
-    size = np.bincount(face_of, minlength=nf)
-    bounded = area > 0
-    # order each face's half-edges by walking nxt from its lowest half-edge, vectorised
+    # order each face's half-edges: cut each cycle before its lowest half-edge and rank
     start = np.full(nf, 2 * n)
     np.minimum.at(start, face_of, np.arange(2 * n))
-    keep = np.flatnonzero(bounded)
+    is_start = np.zeros(2 * n, bool)
+    is_start[start] = True
+    succ = np.where(is_start[nxt], -1, nxt)
+    rank = _list_rank(succ, is_start)
+    order = np.lexsort((rank, face_of))
+    fo = face_of[order]
+    size = np.bincount(face_of, minlength=nf)
+    ptr_all = np.concatenate([[0], np.cumsum(size)])
+    # unwrap each face across frames (a torus): between consecutive half-edges the frame moves
+    # by the difference of their offsets at the shared vertex
+    step = np.zeros(2 * n, np.complex128)
+    step[1:] = d_off[order[:-1]] - o_off[order[1:]]
+    step[ptr_all[:-1]] = 0
+    csum = np.cumsum(step)
+    vshift = o_off[order] + csum - csum[ptr_all[:-1]][fo]
+    vz = pts[org[order]] + vshift
+    nxt_in_face = np.arange(2 * n) + 1
+    nxt_in_face[ptr_all[1:] - 1] = ptr_all[:-1]
+    area = np.bincount(fo, weights=(np.conj(vz) * vz[nxt_in_face]).imag, minlength=nf) / 2
+    keep = np.flatnonzero(area > 0)  # the outer face of each component runs clockwise
+    sel = np.isin(fo, keep)
+    fids, fshift = org[order][sel], vshift[sel]
     fptr = np.concatenate([[0], np.cumsum(size[keep])])
-    fids = np.empty(fptr[-1], np.int64)
-    cur = start[keep].copy()
-    for step in range(int(size[keep].max(initial=0))):
-        live = step < size[keep]
-        fids[fptr[:-1][live] + step] = org[cur[live]]
-        cur[live] = nxt[cur[live]]
     remap = np.full(nf, -1, np.int64)
     remap[keep] = np.arange(len(keep))
     kind = np.full(len(keep), OTHER, np.int8)
@@ -386,7 +446,7 @@ def _faces(segs: _Segs, pts: np.ndarray):
     # 2-colouring across edges: faces left of h and of twin(h) differ
     fa, fb = face_of[0::2], face_of[1::2]
     colour = _two_colour(nf, fa, fb)
-    return fptr, fids, kind, colour[keep].astype(np.int8)
+    return fptr, fids, fshift, kind, colour[keep].astype(np.int8)
 
 
 # ----------------------------------------------------------------------------- entry points
@@ -396,12 +456,13 @@ def build_strands(mt: Motifs, pts: np.ndarray) -> Strands:
     """Strands, crossings and faces for a motif structure; ``pts`` is one evaluated point
     table (any valid τ, θ) used only to order edges around vertices for the faces."""
     segs = _segments(mt)
-    ptr, ids, closed, seg_strand, seg_pos, seg_dir = _chains(segs)
+    ptr, ids, shift, closed, seg_strand, seg_pos, seg_dir = _chains(segs)
     over, under, conflicts = _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed)
-    fptr, fids, kind, parity = _faces(segs, pts)
+    fptr, fids, fshift, kind, parity = _faces(segs, pts)
     return Strands(
         ptr=frozen(ptr),
         ids=frozen(ids),
+        shift=frozen(shift),
         closed=frozen(closed),
         cross_id=frozen(segs.cross_pt),
         over=frozen(over),
@@ -409,6 +470,7 @@ def build_strands(mt: Motifs, pts: np.ndarray) -> Strands:
         conflicts=conflicts,
         face_ptr=frozen(fptr),
         face_ids=frozen(fids),
+        face_shift=frozen(fshift),
         face_kind=frozen(kind),
         face_parity=frozen(parity),
     )
