@@ -180,8 +180,8 @@ def test_fast_update_equals_full_rebuild(design):
         fast = evaluate(s, Params(tau=tau, theta_deg=th))
         full = build_design(cx, Params(tau=tau, theta_deg=th))
         assert fast.segments.shape == full.segments.shape
-        assert np.abs(fast.segments - full.segments).max() <= UPDATE_TOL * 10  # 1e-11 abs
-        assert np.abs(fast.geometry.points - full.geometry.points).max() <= UPDATE_TOL * 10
+        assert np.abs(fast.segments - full.segments).max() <= UPDATE_TOL
+        assert np.abs(fast.geometry.points - full.geometry.points).max() <= UPDATE_TOL
 
 
 @given(tau=st.floats(0.65, 0.95), theta=st.floats(55.0, 85.0))
