@@ -1,0 +1,230 @@
+"""Per-polygon τ (the paper's future work, §8): a scale for every cyclic polygon chosen to make
+the drawn fillers as regular as possible.
+
+Unknowns: τ_v for every circle v whose polygon touches a drawn filler (the *free* circles);
+every other circle keeps the start value. Each filler vertex is anchor + τ_owner · spoke, so a
+filler's shape depends only on the τ of the two or three circles around it. We minimise
+
+    F(τ) = (1/F) Σ_f S_f(τ)  +  λ (1/|E|) Σ_{uv ∈ E} (τ_u − τ_v)²,     lo ≤ τ_v ≤ hi,
+
+S_f the deviation of filler f from the regular polygon (Zabrodsky's measure, RMS-normalised,
+:mod:`freeform.engine.regularity`), E the edges of the complex between free circles. The
+smoothness term is what keeps neighbouring stars related: without it each polygon would grow or
+shrink independently to suit its own ring of fillers, and a small star next to a large one reads
+as noise. It is a mean over edges, like the first term is a mean over fillers, so λ does not
+depend on the design's size; λ = 0.5 (the default) keeps the RMS step across an edge near 0.03
+(measured: docs/quality.md). The bounds keep every star drawable and inside its circle.
+
+Gradient. dS_f/dz_j is closed-form (:func:`~freeform.engine.regularity.deviation_grad`), and
+dz_j/dτ_v = spoke_j for the vertices v owns, so ∂F/∂τ_v is one bincount over the filler vertices:
+the whole objective and its exact gradient cost a few dense passes, and L-BFGS-B converges in a
+few hundred of them (about a tenth of a second for 1,000 rosettes).
+
+Start: the global τ (0.8 by default). The smoothness term is 0 there, so the optimum's mean
+filler deviation is never above the start's; the returned field is additionally checked against
+the start on the design error (pentagons only) and falls back to the start if it did not improve
+(it can only fail to when gadget fillers other than pentagons pull the other way).
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize
+
+from .errors import ParameterError
+from .quality import Fillers, filler_deviation, fillers, mean_error
+from .records import frozen
+from .regularity import deviation_grad
+
+
+@dataclass(frozen=True)
+class AutoTau:
+    """Options of the per-polygon τ optimisation.
+
+    start   the global τ the optimisation starts from (and the value of circles not optimised)
+    lo, hi  bounds of every τ_v
+    smooth  λ, the weight of the mean squared τ step across complex edges
+    maxiter L-BFGS-B iterations
+    """
+
+    start: float = 0.8
+    lo: float = 0.6
+    hi: float = 0.95
+    smooth: float = 0.5
+    maxiter: int = 500
+
+    def validated(self) -> AutoTau:
+        if not (0.0 < self.lo <= self.start <= self.hi < 1.0):
+            raise ParameterError(
+                f"auto τ: need 0 < lo ≤ start ≤ hi < 1 (got lo={self.lo:g}, "
+                f"start={self.start:g}, hi={self.hi:g})"
+            )
+        if not (self.smooth >= 0 and np.isfinite(self.smooth)):
+            raise ParameterError(f"auto τ: smoothness must be ≥ 0 (got {self.smooth!r})")
+        return self
+
+
+@dataclass(frozen=True, eq=False)
+class TauField:
+    """A per-circle τ and how it was found.
+
+    tau : (V,) float64 read-only, one τ per circle (the start value where not optimised)
+    free : (k,) int64 the optimised circles
+    error_start, error : design error (mean pentagon deviation) at the start and at ``tau``
+    objective_start, objective : F at the start and at ``tau``
+    step_rms, step_max : RMS and largest |τ_u − τ_v| over complex edges between free circles
+    iterations, evaluations, seconds, converged, message : the optimiser's account
+    """
+
+    tau: np.ndarray
+    free: np.ndarray
+    options: AutoTau
+    error_start: float
+    error: float
+    objective_start: float
+    objective: float
+    step_rms: float
+    step_max: float
+    iterations: int
+    evaluations: int
+    seconds: float
+    converged: bool
+    message: str
+
+    @property
+    def reduction(self) -> float:
+        """Relative decrease of the design error from the start (0.25 = 25 % lower)."""
+        if not self.error_start > 0:
+            return 0.0
+        return 1.0 - self.error / self.error_start
+
+    def summary(self) -> dict:
+        """JSON-ready account (everything but the field itself)."""
+        return {
+            "start": self.options.start,
+            "bounds": [self.options.lo, self.options.hi],
+            "smooth": self.options.smooth,
+            "free_circles": int(len(self.free)),
+            "error_start": self.error_start,
+            "error": self.error,
+            "reduction": self.reduction,
+            "step_rms": self.step_rms,
+            "step_max": self.step_max,
+            "tau_min": float(self.tau[self.free].min()) if len(self.free) else self.options.start,
+            "tau_max": float(self.tau[self.free].max()) if len(self.free) else self.options.start,
+            "iterations": self.iterations,
+            "evaluations": self.evaluations,
+            "seconds": self.seconds,
+            "converged": self.converged,
+        }
+
+
+class _Objective:
+    """F(τ_free) and its gradient over a fixed set of fillers (see the module docstring)."""
+
+    def __init__(self, patch, fl: Fillers, edges: np.ndarray, n_circles: int, opts: AutoTau):
+        owners = np.concatenate([patch.owner[g.inst].ravel() for g in fl.groups] or [[]])
+        self.free = frozen(np.unique(owners[owners >= 0]).astype(np.int64))
+        local = np.full(n_circles, -1, np.int64)
+        local[self.free] = np.arange(len(self.free))
+        self.n_fill = max(fl.count, 1)
+        self.parts = []
+        for g in fl.groups:
+            own = patch.owner[g.inst]
+            has = own >= 0
+            self.parts.append(
+                (
+                    patch.anchor[g.inst],
+                    np.where(has, patch.spoke[g.inst], 0),
+                    np.where(has, local[np.maximum(own, 0)], 0),  # owner-less: spoke 0
+                )
+            )
+        e = edges[(local[edges[:, 0]] >= 0) & (local[edges[:, 1]] >= 0)]
+        self.eu, self.ev = local[e[:, 0]], local[e[:, 1]]
+        self.lam = opts.smooth / max(len(e), 1)
+        self.calls = 0
+
+    def __call__(self, x: np.ndarray) -> tuple[float, np.ndarray]:
+        self.calls += 1
+        f = 0.0
+        grad = np.zeros(len(x))
+        for anchor, spoke, loc in self.parts:
+            s, g = deviation_grad(anchor + x[loc] * spoke)
+            f += s.sum()
+            # ∂S/∂τ_v = Σ over v's vertices of Re(conj(g_j) · spoke_j)
+            grad += np.bincount(loc.ravel(), (np.conj(g) * spoke).real.ravel(), minlength=len(x))
+        f /= self.n_fill
+        grad /= self.n_fill
+        d = x[self.eu] - x[self.ev]
+        f += self.lam * float(d @ d)
+        gd = 2.0 * self.lam * d
+        grad += np.bincount(self.eu, gd, minlength=len(x)) - np.bincount(
+            self.ev, gd, minlength=len(x)
+        )
+        return f, grad
+
+
+def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
+    """Choose a τ per cyclic polygon minimising the drawn fillers' deviation from regularity.
+
+    structure : a :class:`~freeform.engine.design.Structure` (any patch: fillers are whatever
+    non-cyclic polygons are drawn, of any size; on a torus the edges are the torus complex's).
+    Returns a :class:`TauField`; ``field.tau`` (V,) goes to ``evaluate(structure, params,
+    tau_field=...)``, ``patch.points`` and ``motifs.evaluate`` as a per-circle τ.
+    """
+    opts = (options or AutoTau()).validated()
+    t0 = time.perf_counter()
+    patch = structure.patch
+    n_circles = structure.packing.radii.shape[0]
+    fl = fillers(structure)
+    obj = _Objective(patch, fl, structure.complex.topology.edges, n_circles, opts)
+    x0 = np.full(len(obj.free), opts.start)
+    tau_start = np.full(n_circles, opts.start)
+    error_start = mean_error(fl, filler_deviation(fl, patch.points(opts.start)))
+    f0 = obj(x0)[0]
+    if len(x0):
+        res = minimize(
+            obj,
+            x0,
+            jac=True,
+            method="L-BFGS-B",
+            bounds=[(opts.lo, opts.hi)] * len(x0),
+            options={"maxiter": opts.maxiter, "ftol": 1e-12, "gtol": 1e-10},
+        )
+        x, fx, nit, ok, msg = res.x, float(res.fun), int(res.nit), bool(res.success), res.message
+    else:
+        x, fx, nit, ok, msg = x0, f0, 0, True, "no drawn fillers"
+    tau = tau_start.copy()
+    tau[obj.free] = np.clip(x, opts.lo, opts.hi)
+    error = mean_error(fl, filler_deviation(fl, patch.points(tau)))
+    if not error <= error_start:  # never worse than the start on the design error
+        tau, x, fx, error = tau_start, x0, f0, error_start
+        msg = f"{msg}; kept the start (the design error did not improve)"
+    d = x[obj.eu] - x[obj.ev]
+    return TauField(
+        tau=frozen(tau),
+        free=obj.free,
+        options=opts,
+        error_start=float(error_start),
+        error=float(error),
+        objective_start=float(f0),
+        objective=float(fx),
+        step_rms=float(np.sqrt(np.mean(d * d))) if len(d) else 0.0,
+        step_max=float(np.abs(d).max()) if len(d) else 0.0,
+        iterations=nit,
+        evaluations=obj.calls,
+        seconds=time.perf_counter() - t0,
+        converged=ok,
+        message=str(msg),
+    )
+
+
+@functools.lru_cache(maxsize=4)
+def auto_tau(structure, options: AutoTau | None = None) -> TauField:
+    """:func:`optimise_tau`, cached per (structure, options): what ``design.evaluate`` uses, so
+    that re-evaluating a design (θ animation, a redraw) does not re-run the optimisation."""
+    return optimise_tau(structure, options)
