@@ -44,7 +44,9 @@ def _design_options() -> argparse.ArgumentParser:
         default=None,
         help="square grid diagonals (alternate)",
     )
-    g.add_argument("--tau", type=str, default=None, help="cyclic polygon scale τ (0.8)")
+    g.add_argument(
+        "--tau", type=str, default=None, help="cyclic polygon scale τ (0.8), or auto (per polygon)"
+    )
     g.add_argument(
         "--theta", type=float, default=None, metavar="DEG", help="contact angle θ in degrees (72)"
     )
@@ -82,11 +84,14 @@ def params_from_args(a: argparse.Namespace, stored: dict) -> Params:
     """File params first, then whatever the command line gives explicitly."""
     p = params_from_dict(stored, Params())
     changes = {}
-    if a.tau is not None:
+    if a.tau is not None and a.tau.strip().lower() == "auto":  # quality branch: per-polygon τ
+        changes["tau_auto"] = True
+    elif a.tau is not None:
         try:
             changes["tau"] = float(a.tau)
         except ValueError:
-            raise ParameterError(f"--tau: expected a number (got {a.tau!r})") from None
+            raise ParameterError(f"--tau: expected a number or auto (got {a.tau!r})") from None
+        changes["tau_auto"] = False
     if a.theta is not None:
         changes["theta_deg"] = a.theta
     if a.layers is not None:

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .autotau import AutoTau, TauField, auto_tau
 from .complex import Complex
 from .motifs import LinearCache, MotifGeometry, Motifs, build_motifs, linear_cache
 from .motifs import evaluate as evaluate_motifs
@@ -44,6 +45,17 @@ class Design:
     params: Params
     structure: Structure
     geometry: MotifGeometry
+    auto_tau: TauField | None = None  # the per-circle τ when params.tau_auto (quality branch)
+
+    @property
+    def tau(self):
+        """The τ the design was evaluated with: params.tau, or the per-circle (V,) field."""
+        return self.params.tau if self.auto_tau is None else self.auto_tau.tau
+
+    @property
+    def tau_field(self) -> np.ndarray | None:
+        """(V,) float64 per-circle τ, or None for one global τ."""
+        return None if self.auto_tau is None else self.auto_tau.tau
 
     @property
     def segments(self) -> np.ndarray:
@@ -69,7 +81,7 @@ class Design:
     def polygons(self) -> list[dict]:
         """The drawn polygons of the patch (counter-clockwise), evaluated at this τ."""
         p = self.structure.patch
-        pts = p.points(self.params.tau)
+        pts = p.points(self.tau)
         out = []
         for g in self.structure.motifs.drawn_polys:
             q = pts[p.poly_ptr[g] : p.poly_ptr[g + 1]]
@@ -157,10 +169,18 @@ def build_structure(
     )
 
 
-def evaluate(structure: Structure, params: Params) -> Design:
-    """Coordinates for (τ, θ): the per-frame path (no packing, no rebuild)."""
-    geo = evaluate_motifs(structure.motifs, params.tau, params.theta, structure.cache)
-    return Design(params=params, structure=structure, geometry=geo)
+def evaluate(structure: Structure, params: Params, tau_field: TauField | None = None) -> Design:
+    """Coordinates for (τ, θ): the per-frame path (no packing, no rebuild).
+
+    With ``params.tau_auto`` the per-circle τ is ``tau_field`` or, if none is given, the
+    optimised field for this structure starting from ``params.tau`` (computed once per
+    structure and start, then cached: θ animation does not re-optimise).
+    """
+    if tau_field is None and params.tau_auto:
+        tau_field = auto_tau(structure, AutoTau(start=params.tau))
+    tau = params.tau if tau_field is None else tau_field.tau
+    geo = evaluate_motifs(structure.motifs, tau, params.theta, structure.cache)
+    return Design(params=params, structure=structure, geometry=geo, auto_tau=tau_field)
 
 
 def build_design(cx: Complex, params: Params | None = None) -> Design:

@@ -35,12 +35,7 @@ def design_to_dict(d: Design, extra: dict[str, Any] | None = None) -> dict[str, 
     out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
-        "params": {
-            "tau": d.params.tau,
-            "theta_deg": d.params.theta_deg,
-            "layers": d.params.layers,
-            "solver": d.params.solver,
-        },
+        "params": _params_dict(d),
         "complex": complex_to_dict(cx),
         "packing": {
             "centers": _pairs(pk.centers),
@@ -64,8 +59,27 @@ def design_to_dict(d: Design, extra: dict[str, Any] | None = None) -> dict[str, 
             "alternation_conflicts": s.strands.conflicts,
         },
     }
+    if d.auto_tau is not None:  # quality branch: the per-circle τ and how it was found
+        out["tau_field"] = d.auto_tau.tau.tolist()
+        out["stats"]["auto_tau"] = d.auto_tau.summary()
     if extra:
         out.update(extra)
+    return out
+
+
+def _params_dict(d: Design) -> dict[str, Any]:
+    """params of the design file; a per-circle τ is written as tau "auto" with its start
+    (the values themselves are the top-level ``tau_field``, one per circle)."""
+    p = d.params
+    out: dict[str, Any] = {
+        "tau": p.tau,
+        "theta_deg": p.theta_deg,
+        "layers": p.layers,
+        "solver": p.solver,
+    }
+    if d.auto_tau is not None:
+        out["tau"] = "auto"
+        out["tau_start"] = d.auto_tau.options.start
     return out
 
 
@@ -127,7 +141,7 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
-    known = {"tau", "theta_deg", "layers", "solver"}
+    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver"}
     params = {k: v for k, v in params.items() if k in known}
     keep = c.get("keep", data.get("keep"))
     gadgets = _gadgets(c.get("gadgets"), source)
@@ -175,6 +189,14 @@ def _gadgets(g, source) -> Gadgets:
 def params_from_dict(d: dict[str, Any], base: Params | None = None) -> Params:
     base = base or Params()
     changes = {}
+    d = dict(d)
+    # tau "auto" (quality branch): per-polygon τ, starting from tau_start. The stored per-circle
+    # values are not read back: like the packing, the field is recomputed (deterministically)
+    # from the complex and the params.
+    start = d.pop("tau_start", None)
+    if d.get("tau") == "auto":
+        d["tau"] = start if start is not None else base.tau
+        d["tau_auto"] = True
     for k, v in d.items():
         if k == "layers" and isinstance(v, float) and math.isfinite(v) and v.is_integer():
             v = int(v)

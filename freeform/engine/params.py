@@ -28,6 +28,14 @@ class Params:
     tau: float = _param(
         0.8, "τ (scale)", "scale of each cyclic polygon inside its circle", 0.0, 1.0
     )
+    # quality branch: per-polygon τ (`--tau auto`, design file params.tau "auto"); τ above is
+    # then the optimisation's start (freeform.engine.autotau)
+    tau_auto: bool = _param(
+        False,
+        "auto τ",
+        "choose τ per cyclic polygon to make the fillers regular (starts from τ)",
+        choices=(False, True),
+    )
     theta_deg: float = _param(
         72.0,
         "θ (contact angle)",
@@ -56,7 +64,7 @@ def validate(p: Params) -> Params:
         flag = "--" + f.name.replace("_deg", "").replace("_", "-")
         if meta.get("choices"):
             if value not in meta["choices"]:
-                names = ", ".join(meta["choices"])
+                names = ", ".join(map(str, meta["choices"]))
                 raise ParameterError(f"{flag}: {value!r} is not one of {names}")
             continue
         number = isinstance(value, (int, float)) and not isinstance(value, bool)
