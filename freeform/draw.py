@@ -18,7 +18,7 @@ from .engine.errors import ParameterError
 from .engine.motifs import evaluate as evaluate_motifs
 from .engine.params import Params
 
-STYLES = ("lines", "filled", "interlaced")
+STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: quality branch
 
 
 def _opt(default, help, lo=None, hi=None, choices=None):
@@ -104,6 +104,13 @@ def scene_for(design: Design, look: Look):
     """The render scene of a design drawn with a look."""
     from .render.api import design_scene
     from .render.scene import Background, Scene
+
+    # --- quality branch: fillers coloured by their deviation from regularity (paper §8)
+    if look.style == "deviation":
+        from .quality.draw import deviation_scene
+
+        return deviation_scene(design, look)
+    # --- end quality branch
 
     strands, crossings, faces = engine_arrays(design)
     scale = ell(design)

@@ -61,4 +61,10 @@ def lines_svg(
 
 
 def design_svg(design: Design, look) -> str:  # placeholder until the styled writer lands
+    # --- quality branch: the deviation style has its own writer
+    if getattr(look, "style", None) == "deviation":
+        from .quality.draw import deviation_svg
+
+        return deviation_svg(design, look)
+    # --- end quality branch
     return lines_svg(design)
