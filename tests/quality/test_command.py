@@ -1,0 +1,55 @@
+"""`freeform quality`: the sweep table, JSON and plot, per-polygon τ, and its errors."""
+
+import json
+
+import numpy as np
+import pytest
+
+from freeform.cli import main
+from freeform.engine.design import build_structure
+from freeform.engine.generators import delaunay
+from freeform.engine.quality import sweep_tau
+
+
+def test_sweep_json_matches_the_engine_and_the_plot_is_written(tmp_path, capsys):
+    out, plot = tmp_path / "q.json", tmp_path / "q.png"
+    argv = ["quality", "--points", "160", "--seed", "4", "--tau-sweep", "0.7:0.9:0.05"]
+    assert main([*argv, "--json", str(out), "-o", str(plot)]) == 0
+    data = json.loads(out.read_text())
+    assert np.allclose(data["tau"], [0.7, 0.75, 0.8, 0.85, 0.9])
+    ref = sweep_tau(build_structure(delaunay(160, 4)), data["tau"], np.radians(72))
+    assert np.allclose(data["error"], ref.error, rtol=1e-12)
+    assert data["broken_fillers"] == ref.broken.tolist()
+    assert data["best"]["tau"] == pytest.approx(0.8)
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    text = capsys.readouterr().out
+    assert "best τ = 0.8000" in text and "← least" in text
+
+
+def test_auto_and_offset_are_reported(tmp_path, capsys):
+    out = tmp_path / "q.json"
+    argv = ["quality", "--points", "160", "--sampler", "uniform", "--tau", "auto"]
+    assert main([*argv, "--offset-sweep", "0.1:0.3:0.1", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    auto = data["auto"]
+    assert auto["error"] <= auto["error_start"] == pytest.approx(data["at_tau"]["error"])
+    assert auto["broken_fillers_start"] == data["at_tau"]["broken_fillers"]
+    assert len(data["offset"]["error"]) == 3
+    assert data["tau"] == [] and data["error"] == []  # no --tau-sweep
+    assert "per-polygon τ" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["--tau-sweep", "0.9:0.7:0.1"],
+        ["--tau-sweep", "0.5:1.5:0.1"],
+        ["--tau-sweep", "x"],
+        ["-o", "plot.png"],
+        ["--tau", "often"],
+    ],
+)
+def test_bad_options_are_one_line_errors(extra, capsys):
+    assert main(["quality", "--points", "60", *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("freeform: error:") and err.count("\n") == 1
