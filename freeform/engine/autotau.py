@@ -228,3 +228,50 @@ def auto_tau(structure, options: AutoTau | None = None) -> TauField:
     """:func:`optimise_tau`, cached per (structure, options): what ``design.evaluate`` uses, so
     that re-evaluating a design (θ animation, a redraw) does not re-run the optimisation."""
     return optimise_tau(structure, options)
+
+
+def relaxed_bound(structure, lo: float = 0.3, hi: float = 0.99) -> float:
+    """A lower bound on the design error any per-circle τ can reach (a diagnostic).
+
+    Relaxation: let every filler choose its own τ for each circle it touches, independently of
+    its neighbours (a pentagon: two scales). Any per-circle field is one such choice, so the
+    relaxed optimum (the mean pentagon deviation, each pentagon at its own best) is at most the
+    per-circle optimum. Each pentagon's problem has two unknowns; L-BFGS-B solves them all at
+    once (they are separable). Bounds default wider than :class:`AutoTau`'s, which loosens the
+    bound further.
+    """
+    patch = structure.patch
+    fl = fillers(structure)
+    total, count = 0.0, 0
+    for g in fl.groups:
+        rows = fl.pentagon[g.rows]
+        if not rows.any():
+            continue
+        inst = g.inst[rows]
+        own = patch.owner[inst]
+        m = len(inst)
+        # one unknown per (filler, circle) pair
+        key = np.where(own >= 0, np.arange(m)[:, None] * (own.max() + 2) + own, -1)
+        _, loc = np.unique(key, return_inverse=True)
+        loc = loc.reshape(own.shape)
+        nvar = int(loc.max()) + 1
+        anchor = patch.anchor[inst]
+        spoke = np.where(own >= 0, patch.spoke[inst], 0)
+
+        def fun(x, anchor=anchor, spoke=spoke, loc=loc, nvar=nvar, m=m):
+            s, gr = deviation_grad(anchor + x[loc] * spoke)
+            return s.sum() / m, np.bincount(
+                loc.ravel(), (np.conj(gr) * spoke).real.ravel(), minlength=nvar
+            ) / m
+
+        res = minimize(
+            fun,
+            np.full(nvar, 0.8),
+            jac=True,
+            method="L-BFGS-B",
+            bounds=[(lo, hi)] * nvar,
+            options={"maxiter": 5000, "ftol": 1e-15, "gtol": 1e-12},
+        )
+        total += float(res.fun) * m
+        count += m
+    return total / count if count else float("nan")

@@ -215,6 +215,31 @@ def sweep_tau(structure, taus, theta: float | None = None) -> Sweep:
     return Sweep(frozen(taus), frozen(err), frozen(allm), frozen(broken, np.int64))
 
 
+def least_error(fn, lo: float, hi: float, step: float = 0.01, tol: float = 1e-5):
+    """Minimise a 1-D error function: a grid of ``step`` over [lo, hi], then bounded Brent
+    (scipy) within one step of the best grid point. Returns (argmin, min). The grid guards
+    against the local minima a bare Brent search could settle in."""
+    from scipy.optimize import minimize_scalar
+
+    grid = tau_range(lo, hi, step)
+    errs = np.array([fn(float(t)) for t in grid])
+    k = int(np.nanargmin(errs))
+    a, b = max(lo, grid[k] - step), min(hi, grid[k] + step)
+    res = minimize_scalar(fn, bounds=(a, b), method="bounded", options={"xatol": tol})
+    if res.fun <= errs[k]:
+        return float(res.x), float(res.fun)
+    return float(grid[k]), float(errs[k])
+
+
+def best_tau(structure, lo: float = 0.5, hi: float = 0.99, normalisation: str = "rms"):
+    """The global τ of least design error, to about 1e-5: (τ, error)."""
+    fl = fillers(structure)
+    patch = structure.patch
+    return least_error(
+        lambda t: mean_error(fl, filler_deviation(fl, patch.points(t), normalisation)), lo, hi
+    )
+
+
 # ----------------------------------------------------------------------------- offsets
 
 
