@@ -64,6 +64,13 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         metavar="A:B:STEP",
         help="sweep a constant inward offset d / r_median (e.g. 0.05:0.45:0.01)",
     )
+    q.add_argument(
+        "--smooth",
+        type=float,
+        default=None,
+        metavar="λ",
+        help="with --tau auto: weight of the smoothness penalty on τ across edges (0.5)",
+    )
     q.add_argument("--json", metavar="FILE", help="write the numbers as JSON")
     q.add_argument("-o", "--output", metavar="PLOT.png", help="plot the sweep (needs matplotlib)")
     q.set_defaults(func=cmd_quality)
@@ -110,8 +117,15 @@ def cmd_quality(a: argparse.Namespace) -> int:
     out["at_tau"] = {"tau": params.tau, **rep.as_dict()}
 
     auto_error = None
+    if a.smooth is not None and not params.tau_auto:
+        raise ParameterError("--smooth weights the per-polygon τ: give --tau auto too")
     if params.tau_auto:
-        d = evaluate(structure, params)
+        from ..engine.autotau import AutoTau, optimise_tau
+
+        field = None
+        if a.smooth is not None:
+            field = optimise_tau(structure, AutoTau(start=params.tau, smooth=a.smooth))
+        d = evaluate(structure, params, tau_field=field)
         tf, rep2 = d.auto_tau, report(d)
         auto_error = rep2.error
         print(

@@ -198,3 +198,18 @@ def test_design_file_round_trip_of_auto_tau(uniform):
     # polygons in the file are evaluated with the field
     poly, dev = design_deviation(d)
     assert len(poly) == sum(q["kind"] != "cyclic" for q in data["polygons"])
+
+
+def test_pipeline_toggles_auto_tau_and_caches_the_field():
+    from freeform.engine.design import Pipeline
+
+    pl = Pipeline(delaunay(120, seed=13, sampler="uniform"))
+    assert pl.design.tau_field is None and pl.design.tau == 0.8
+    a = pl.set(tau_auto=True)
+    b = pl.set(theta_deg=65.0)  # θ moves: the same field, not a new optimisation
+    assert a.auto_tau is b.auto_tau and b.tau_field is not None
+    assert (
+        b.geometry.broken_fillers
+        == evaluate(pl._structure, Params(theta_deg=65.0), tau_field=a.auto_tau).broken_fillers
+    )
+    assert pl.set(tau_auto=False).tau_field is None

@@ -53,3 +53,14 @@ def test_bad_options_are_one_line_errors(extra, capsys):
     assert main(["quality", "--points", "60", *extra]) == 2
     err = capsys.readouterr().err
     assert err.startswith("freeform: error:") and err.count("\n") == 1
+
+
+def test_smoothness_weight_reaches_the_optimiser(tmp_path):
+    out = tmp_path / "q.json"
+    argv = ["quality", "--points", "160", "--sampler", "uniform", "--tau", "auto"]
+    assert main([*argv, "--smooth", "10", "--json", str(out)]) == 0
+    tight = json.loads(out.read_text())["auto"]
+    assert main([*argv, "--smooth", "0", "--json", str(out)]) == 0
+    loose = json.loads(out.read_text())["auto"]
+    assert tight["smooth"] == 10 and loose["smooth"] == 0
+    assert tight["step_rms"] < loose["step_rms"] and tight["error"] >= loose["error"]
