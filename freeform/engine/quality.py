@@ -196,15 +196,16 @@ def tau_range(a: float, b: float, step: float) -> np.ndarray:
     return a + step * np.arange(count)
 
 
-def sweep_tau(structure, taus, theta: float | None = None) -> Sweep:
+def sweep_tau(structure, taus, theta: float | None = None, normalisation: str = "rms") -> Sweep:
     """Error for each global τ in ``taus`` (T,). With ``theta`` (radians) the motifs are also
-    evaluated and the fallback counted per τ (slower: a motif pass per τ)."""
+    evaluated and the fallback counted per τ (slower: a motif pass per τ). ``normalisation``:
+    see :func:`~freeform.engine.regularity.deviation`."""
     taus = np.asarray(taus, np.float64)
     fl = fillers(structure)
     patch = structure.patch
     err, allm, broken = (np.empty(len(taus)) for _ in range(3))
     for i, t in enumerate(taus):
-        dev = filler_deviation(fl, patch.points(float(t)))
+        dev = filler_deviation(fl, patch.points(float(t)), normalisation)
         err[i] = mean_error(fl, dev)
         allm[i] = dev.mean() if len(dev) else np.nan
         if theta is None:
@@ -303,7 +304,7 @@ def offset_patch(patch: Patch) -> OffsetPatch:
     return OffsetPatch(frozen(base), frozen(direction))
 
 
-def sweep_offset(structure, distances) -> Sweep:
+def sweep_offset(structure, distances, normalisation: str = "rms") -> Sweep:
     """Error for each inward edge offset d in ``distances`` (T,) (world units; scale by the
     radii, e.g. the median kept radius, to compare designs). No motif pass: ``broken`` is -1."""
     d = np.asarray(distances, np.float64)
@@ -311,7 +312,7 @@ def sweep_offset(structure, distances) -> Sweep:
     op = offset_patch(structure.patch)
     err, allm = np.empty(len(d)), np.empty(len(d))
     for i, t in enumerate(d):
-        dev = filler_deviation(fl, op.points(float(t)))
+        dev = filler_deviation(fl, op.points(float(t)), normalisation)
         err[i] = mean_error(fl, dev)
         allm[i] = dev.mean() if len(dev) else np.nan
     return Sweep(frozen(d), frozen(err), frozen(allm), frozen(np.full(len(d), -1), np.int64))

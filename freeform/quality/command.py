@@ -71,6 +71,13 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         metavar="λ",
         help="with --tau auto: weight of the smoothness penalty on τ across edges (0.5)",
     )
+    q.add_argument(
+        "--normalisation",
+        choices=("rms", "max"),
+        default="rms",
+        help="size normalisation of the sweeps' measure: unit RMS radius (rms, default) or "
+        "Zabrodsky's farthest vertex at 1 (max); per-polygon τ always uses rms",
+    )
     q.add_argument("--json", metavar="FILE", help="write the numbers as JSON")
     q.add_argument("-o", "--output", metavar="PLOT.png", help="plot the sweep (needs matplotlib)")
     q.set_defaults(func=cmd_quality)
@@ -99,6 +106,12 @@ def cmd_quality(a: argparse.Namespace) -> int:
     fixed = evaluate(structure, params.with_(tau_auto=False))
     rep = report(fixed)
     out: dict = {"measure": MEASURE}
+    if a.normalisation == "max":
+        out["measure"] = {
+            **MEASURE,
+            "normalisation": "max",
+            "formula": MEASURE["formula"] + ", times mean|z - centroid|^2 / max|z - centroid|^2",
+        }
     print(
         f"design: {src.describe()}, {int(structure.kept.sum())} rosettes, "
         f"{rep.pentagons} drawn pentagons ({rep.fillers} fillers)"
@@ -145,7 +158,7 @@ def cmd_quality(a: argparse.Namespace) -> int:
 
     sw = None
     if taus is not None:
-        sw = sweep_tau(structure, taus, params.theta)
+        sw = sweep_tau(structure, taus, params.theta, a.normalisation)
         print("τ sweep (error: mean deviation of the drawn pentagons from the regular pentagon)")
         print(f"{'τ':>8} {'error':>10} {'fillers':>10} {'fallback':>9}")
         for i, (t, e, f, b) in enumerate(
@@ -165,7 +178,7 @@ def cmd_quality(a: argparse.Namespace) -> int:
     osw = None
     if offs is not None:
         r = median_kept_radius(structure)
-        osw = sweep_offset(structure, offs * r)
+        osw = sweep_offset(structure, offs * r, a.normalisation)
         print(f"offset sweep (every cyclic edge moved inward by d; median kept radius {r:.6g})")
         print(f"{'d/r':>8} {'error':>10} {'fillers':>10}")
         for i, (t, e, f) in enumerate(zip(offs, osw.error, osw.error_fillers, strict=True)):

@@ -64,3 +64,33 @@ def test_smoothness_weight_reaches_the_optimiser(tmp_path):
     loose = json.loads(out.read_text())["auto"]
     assert tight["smooth"] == 10 and loose["smooth"] == 0
     assert tight["step_rms"] < loose["step_rms"] and tight["error"] >= loose["error"]
+
+
+def test_max_normalisation_sweep(tmp_path):
+    from freeform.engine.regularity import deviation
+
+    out, design = tmp_path / "q.json", tmp_path / "d.json"
+    argv = ["--points", "120", "--seed", "6"]
+    assert (
+        main(
+            [
+                "quality",
+                *argv,
+                "--tau-sweep",
+                "0.75:0.75:0.1",
+                "--normalisation",
+                "max",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    assert main(["export", *argv, "--tau", "0.75", "-o", str(design)]) == 0
+    polys = [
+        p["points"] for p in json.loads(design.read_text())["polygons"] if p["kind"] == "pentagon"
+    ]
+    z = np.array([[complex(x, y) for x, y in p] for p in polys])
+    data = json.loads(out.read_text())
+    assert data["measure"]["normalisation"] == "max"
+    assert data["error"][0] == pytest.approx(float(deviation(z, "max").mean()), rel=1e-12)
