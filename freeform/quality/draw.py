@@ -14,6 +14,8 @@ gives the filled polygons of a design (engine arrays to the renderer's ``Faces``
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..engine.patch import CYCLIC
@@ -75,9 +77,34 @@ def deviation_faces(design, vmax: float = DEVIATION_MAX):
     return patch_faces(s.patch, s.motifs.drawn_polys, pts, poly, dev, vmax)
 
 
-def patch_layers(faces, colors, line_width: float, segments: np.ndarray | None = None):
+@functools.lru_cache(maxsize=8)
+def structure_triangles(structure) -> np.ndarray:
+    """(T, 3) int64 triangles of a structure's drawn polygons, computed once (earcut at the
+    default τ) and reused at every τ: the vertex order of each polygon does not change with τ,
+    and the polygons stay convex or nearly so (a fan from vertex o is valid for every star-
+    shaped filler), so the viewer need not re-triangulate per frame (≈ 0.1 s at 1,000
+    rosettes)."""
+    from ..engine.params import Params
+    from ..render.interlace import triangulate_faces
+
+    pts = structure.patch.points(Params().tau)
+    ptr, xy = polygon_arrays(structure.patch, structure.motifs.drawn_polys, pts)
+    from ..render.interlace import Faces
+
+    n = len(ptr) - 1
+    return triangulate_faces(Faces(ptr, xy, np.zeros(n, np.int64), np.zeros(n, np.int64)))
+
+
+def patch_layers(
+    faces,
+    colors,
+    line_width: float,
+    segments: np.ndarray | None = None,
+    triangles: np.ndarray | None = None,
+):
     """Render layers: filled polygons, their outlines (a third of ``line_width``, world units)
-    and optionally the motif ``segments`` (K, 4) on top."""
+    and optionally the motif ``segments`` (K, 4) on top. ``triangles`` (T, 3): a cached
+    triangulation of ``faces`` (default: triangulate now)."""
     from ..render.api import line_geometry
     from ..render.interlace import FillLayer, triangulate_faces
     from ..render.scene import LineLayer, LineStyle
@@ -85,7 +112,7 @@ def patch_layers(faces, colors, line_width: float, segments: np.ndarray | None =
 
     outline = Polylines(faces.ptr, faces.points, np.ones(faces.count, bool))
     layers = [
-        FillLayer(faces, triangulate_faces(faces), colors),
+        FillLayer(faces, triangulate_faces(faces) if triangles is None else triangles, colors),
         LineLayer(line_geometry(None, outline), LineStyle(line_width / 3, "world", EDGE)),
     ]
     if segments is not None:
@@ -98,7 +125,8 @@ def deviation_layers(design, look, vmax: float = DEVIATION_MAX) -> list:
     from ..draw import ell
 
     faces, colors = deviation_faces(design, vmax)
-    return patch_layers(faces, colors, look.line_width * ell(design), design.segments)
+    tris = structure_triangles(design.structure)
+    return patch_layers(faces, colors, look.line_width * ell(design), design.segments, tris)
 
 
 def deviation_scene(design, look, vmax: float = DEVIATION_MAX):

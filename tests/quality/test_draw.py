@@ -66,3 +66,13 @@ def test_svg_has_one_coloured_polygon_per_drawn_polygon(structure):
     fills = re.findall(r'<polygon points="[^"]+" fill="(#[0-9a-f]{6})"/>', svg)
     assert len(fills) == len(structure.motifs.drawn_polys)
     assert svg.count("<path ") == 1 and svg.rstrip().endswith("</svg>")
+
+
+def test_triangles_are_cached_per_structure_and_cover_every_polygon(structure):
+    from freeform.quality.draw import deviation_layers, structure_triangles
+
+    a = deviation_layers(evaluate(structure, Params(tau=0.7)), Look())[0]
+    b = deviation_layers(evaluate(structure, Params(tau=0.85)), Look())[0]
+    assert a.triangles is b.triangles is structure_triangles(structure)
+    sizes = np.diff(a.faces.ptr)
+    assert len(a.triangles) == int((sizes - 2).sum())
