@@ -42,6 +42,20 @@ def _modes(n: int) -> np.ndarray:
     return np.exp(-2j * np.pi * np.arange(n) / n)
 
 
+def _first_mode(z: np.ndarray) -> np.ndarray:
+    """Z_1 = Σ_j z_j ω^(−j) of each row of (m, n) z: (m,) complex128.
+
+    Written as n vector multiply-adds rather than ``z @ w``: a matrix-vector product goes
+    through BLAS, whose worker threads stall badly when other processes load the cores (measured
+    here: 40× slower per-polygon τ on a shared 2-core machine), and n is tiny anyway.
+    """
+    w = _modes(z.shape[-1])
+    out = z[..., 0] * w[0]
+    for j in range(1, z.shape[-1]):
+        out += z[..., j] * w[j]
+    return out
+
+
 def regular_fit(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Closest counter-clockwise regular n-gon to each polygon, c + a ω^j.
 
@@ -54,7 +68,7 @@ def regular_fit(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
     z = np.asarray(z, np.complex128)
     n = z.shape[-1]
-    return z.mean(axis=-1), (z @ _modes(n)) / n
+    return z.mean(axis=-1), _first_mode(z) / n
 
 
 def deviation(z: np.ndarray, normalisation: str = "rms") -> np.ndarray:
@@ -78,7 +92,7 @@ def deviation(z: np.ndarray, normalisation: str = "rms") -> np.ndarray:
     zc = z - z.mean(axis=1, keepdims=True)
     r2 = zc.real**2 + zc.imag**2
     energy = r2.sum(axis=1)
-    z1 = zc @ _modes(n)
+    z1 = _first_mode(zc)
     with np.errstate(divide="ignore", invalid="ignore"):
         s = 1.0 - (z1.real**2 + z1.imag**2) / (n * energy)
         # rounding can leave -1e-16 for an exactly regular polygon: the measure is ≥ 0
@@ -103,7 +117,7 @@ def deviation_grad(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     w = _modes(n)
     zc = z - z.mean(axis=1, keepdims=True)
     energy = (zc.real**2 + zc.imag**2).sum(axis=1)
-    z1 = zc @ w
+    z1 = _first_mode(zc)
     p = z1.real**2 + z1.imag**2
     s = 1.0 - p / (n * energy)
     g = (-2.0 / (n * energy**2))[:, None] * (
