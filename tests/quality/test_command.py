@@ -1,0 +1,96 @@
+"""`freeform quality`: the sweep table, JSON and plot, per-polygon τ, and its errors."""
+
+import json
+
+import numpy as np
+import pytest
+
+from freeform.cli import main
+from freeform.engine.design import build_structure
+from freeform.engine.generators import delaunay
+from freeform.engine.quality import sweep_tau
+
+
+def test_sweep_json_matches_the_engine_and_the_plot_is_written(tmp_path, capsys):
+    out, plot = tmp_path / "q.json", tmp_path / "q.png"
+    argv = ["quality", "--points", "160", "--seed", "4", "--tau-sweep", "0.7:0.9:0.05"]
+    assert main([*argv, "--json", str(out), "-o", str(plot)]) == 0
+    data = json.loads(out.read_text())
+    assert np.allclose(data["tau"], [0.7, 0.75, 0.8, 0.85, 0.9])
+    ref = sweep_tau(build_structure(delaunay(160, 4)), data["tau"], np.radians(72))
+    assert np.allclose(data["error"], ref.error, rtol=1e-12)
+    assert data["broken_fillers"] == ref.broken.tolist()
+    assert data["best"]["tau"] == pytest.approx(0.8)
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    text = capsys.readouterr().out
+    assert "best τ = 0.8000" in text and "← least" in text
+
+
+def test_auto_and_offset_are_reported(tmp_path, capsys):
+    out = tmp_path / "q.json"
+    argv = ["quality", "--points", "160", "--sampler", "uniform", "--tau", "auto"]
+    assert main([*argv, "--offset-sweep", "0.1:0.3:0.1", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    auto = data["auto"]
+    assert auto["error"] <= auto["error_start"] == pytest.approx(data["at_tau"]["error"])
+    assert auto["broken_fillers_start"] == data["at_tau"]["broken_fillers"]
+    assert len(data["offset"]["error"]) == 3
+    assert data["tau"] == [] and data["error"] == []  # no --tau-sweep
+    assert "per-polygon τ" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["--tau-sweep", "0.9:0.7:0.1"],
+        ["--tau-sweep", "0.5:1.5:0.1"],
+        ["--tau-sweep", "x"],
+        ["-o", "plot.png"],
+        ["--tau", "often"],
+    ],
+)
+def test_bad_options_are_one_line_errors(extra, capsys):
+    assert main(["quality", "--points", "60", *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("freeform: error:") and err.count("\n") == 1
+
+
+def test_smoothness_weight_reaches_the_optimiser(tmp_path):
+    out = tmp_path / "q.json"
+    argv = ["quality", "--points", "160", "--sampler", "uniform", "--tau", "auto"]
+    assert main([*argv, "--smooth", "10", "--json", str(out)]) == 0
+    tight = json.loads(out.read_text())["auto"]
+    assert main([*argv, "--smooth", "0", "--json", str(out)]) == 0
+    loose = json.loads(out.read_text())["auto"]
+    assert tight["smooth"] == 10 and loose["smooth"] == 0
+    assert tight["step_rms"] < loose["step_rms"] and tight["error"] >= loose["error"]
+
+
+def test_max_normalisation_sweep(tmp_path):
+    from freeform.engine.regularity import deviation
+
+    out, design = tmp_path / "q.json", tmp_path / "d.json"
+    argv = ["--points", "120", "--seed", "6"]
+    assert (
+        main(
+            [
+                "quality",
+                *argv,
+                "--tau-sweep",
+                "0.75:0.75:0.1",
+                "--normalisation",
+                "max",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    assert main(["export", *argv, "--tau", "0.75", "-o", str(design)]) == 0
+    polys = [
+        p["points"] for p in json.loads(design.read_text())["polygons"] if p["kind"] == "pentagon"
+    ]
+    z = np.array([[complex(x, y) for x, y in p] for p in polys])
+    data = json.loads(out.read_text())
+    assert data["measure"]["normalisation"] == "max"
+    assert data["error"][0] == pytest.approx(float(deviation(z, "max").mean()), rel=1e-12)
