@@ -112,7 +112,8 @@ def _summary(d: Design) -> str:
     span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
     return (
         f"{len(ros)} rosettes (orders {span}), {len(d.segments)} segments, "
-        f"{d.geometry.broken_fillers} fillers used the fallback"
+        f"{d.geometry.broken_fillers} filler{'' if d.geometry.broken_fillers == 1 else 's'} "
+        "used the fallback"
     )
 
 

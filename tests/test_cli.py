@@ -126,6 +126,7 @@ BAD_FILES = [
     ('{"params": {}}', "missing field 'complex'"),
     ('{"complex": {}}', "complex.faces is missing"),
     ('{"complex": {"faces": [[0,1,2]], "keep": "all"}}', "complex.keep must be a list"),
+    ('{"complex": {"faces": [[0,1,2]]}, "params": {"tua": 0.7}}', "params.tua is not a parameter"),
     ('{"complex": {"faces": [[0,1,2]], "gadgets": {"square": [[0, 1], 2]}}}', "complex.gadgets"),
 ]
 

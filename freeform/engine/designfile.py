@@ -142,7 +142,11 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
     known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver"}
-    params = {k: v for k, v in params.items() if k in known}
+    unknown = sorted(set(params) - known)
+    if unknown:
+        raise DesignFileError(
+            f"{source}: params.{unknown[0]} is not a parameter (known: {', '.join(sorted(known))})"
+        )
     keep = c.get("keep", data.get("keep"))
     gadgets = _gadgets(c.get("gadgets"), source)
     try:
