@@ -44,10 +44,17 @@ class Patch:
     poly_ptr  : (G+1,) int64      CSR offsets of polygon vertex instances
     kind      : (G,) int8         CYCLIC, PENTAGON or HEXAGON
     vertex    : (G,) int64        the circle of a cyclic polygon, else -1
-    face      : (G,) int64        the face of a filler, else -1
-    anchor    : (N,) complex128   vertex instance = anchor + τ[owner] · spoke
+    face      : (G,) int64        the face of a filler outside the gadgets, else -1
+    gadget    : (G,) int64        the gadget of a gadget filler (GadgetLayout numbering), else -1
+    anchor    : (N,) complex128   vertex instance = anchor + τ[owner] · spoke (+ extra terms)
     spoke     : (N,) complex128
     owner     : (N,) int64        circle whose τ scales the instance, -1 for none
+    extra_inst, extra_owner, extra_spoke : (X,)  further terms τ[extra_owner] · extra_spoke
+                                  added to instance extra_inst: a gadget's o is the mean of
+                                  arc points of 3 or 4 circles, so it has one term per circle
+                                  (its own owner is -1 and its spoke 0)
+    key       : (N,) int64        which point an instance is: instances with one key are one
+                                  point of the patch (in different frames on a torus)
     poly_of   : (N,) int64        polygon of each instance (and of the edge starting there)
     nxt, prv  : (N,) int64        next / previous instance (edge) in the same polygon
     twin      : (N,) int64        edge on the other side of each edge, -1 on the outline
@@ -60,9 +67,14 @@ class Patch:
     kind: np.ndarray
     vertex: np.ndarray
     face: np.ndarray
+    gadget: np.ndarray
     anchor: np.ndarray
     spoke: np.ndarray
     owner: np.ndarray
+    extra_inst: np.ndarray
+    extra_owner: np.ndarray
+    extra_spoke: np.ndarray
+    key: np.ndarray
     poly_of: np.ndarray
     nxt: np.ndarray
     prv: np.ndarray
@@ -82,7 +94,21 @@ class Patch:
 
     def points(self, tau) -> np.ndarray:
         """Vertex instances for a global τ (float) or per-circle τ ((V,) array). (N,) complex."""
-        return evaluate_linear(self.anchor, self.spoke, self.owner, tau)
+        z = evaluate_linear(self.anchor, self.spoke, self.owner, tau)
+        if len(self.extra_inst):
+            t = tau if np.ndim(tau) == 0 else np.asarray(tau, np.float64)[self.extra_owner]
+            np.add.at(z, self.extra_inst, t * self.extra_spoke)
+        return z
+
+    def tau_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every τ term of every instance, (inst, circle, spoke) each (M,): instance inst moves
+        by spoke per unit of τ[circle] (∂z/∂τ, the owner's terms and the extra ones)."""
+        has = np.flatnonzero(self.owner >= 0)
+        return (
+            np.concatenate([has, self.extra_inst]),
+            np.concatenate([self.owner[has], self.extra_owner]),
+            np.concatenate([self.spoke[has], self.extra_spoke]),
+        )
 
 
 def evaluate_linear(anchor, spoke, owner, tau) -> np.ndarray:
@@ -98,53 +124,77 @@ def _unit(z: np.ndarray) -> np.ndarray:
 
 
 def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None) -> Patch:
-    """Cyclic polygons for the circles in ``has_polygon`` (default: interior ones) and the three
-    pentagons of every face."""
+    """Cyclic polygons for the circles in ``has_polygon`` (default: interior ones), the three
+    pentagons of every face outside the gadgets, and each gadget's fillers (DESIGN §7).
+
+    Circles removed by a gadget never have a polygon. Instances are numbered: cyclic polygons
+    (in circle order), the pentagons of the faces outside gadgets (in corner order), then the
+    gadget fillers (squares, then bowties). Twins are found by matching point keys (see
+    :class:`Patch`), which makes the rules of the module docstring, and those of the gadgets,
+    one sort.
+    """
     topo = cx.topology
     faces = topo.faces
     nf, nv = len(faces), topo.n_vertices
     r = pk.radii
+    layout = cx.layout
+    removed = layout.removed if layout is not None else np.zeros(nv, bool)
+    face_gadget = layout.face_gadget if layout is not None else np.full(nf, -1, np.int64)
     if has_polygon is None:
         has_polygon = topo.interior.copy()
+    has_polygon = np.asarray(has_polygon, bool) & ~removed
     zl = pk.z[faces] + pk.face_shift  # (F,3) centres in each face's own frame
+    fs = pk.face_shift.ravel()
     k = np.arange(3 * nf)
     f, s = k // 3, k % 3
     cv = faces.ravel()
     z_v = zl.ravel()
-    z_next = zl[f, (s + 1) % 3]
-    z_prev = zl[f, (s + 2) % 3]
-    u_next = _unit(z_next - z_v)  # direction of v's tangency with its next neighbour in f
-    u_prev = _unit(z_prev - z_v)
+    u_next = _unit(zl[f, (s + 1) % 3] - z_v)  # direction of v's tangency with its next neighbour
+    u_prev = _unit(zl[f, (s + 2) % 3] - z_v)
     u_mid = _unit(u_next + u_prev)  # the face angle at v is < π: the bisector is the minor arc's
-    entry_of_corner = np.full(3 * nf, -1, np.int64)
-    fc = topo.flower_corner
-    entry_of_corner[fc[fc >= 0]] = np.flatnonzero(fc >= 0)
+    ang = np.angle(u_prev / u_next)  # the face angle at each corner, in (0, π)
+    arcs = _arcs(topo, removed, u_next, u_prev, u_mid, ang)
+    D = len(topo.flower)
+    n_arc = int(arcs.ptr[-1])
+    key_o = D + n_arc  # keys: T entries [0, D), arc points [D, D + n_arc), incentres, gadget o's
+    key_go = key_o + nf
 
-    # ---- cyclic polygons: T_0, M_0, T_1, M_1, ... around each circle with a polygon
+    # ---- cyclic polygons: around each circle, every kept tangency T followed by the points of
+    # the arc after it (one M, or the new points of an arc across removed circles)
     cyc_v = np.flatnonzero(has_polygon)
-    deg = topo.degree[cyc_v]
-    cyc_sizes = 2 * deg
-    cyc_ptr = np.concatenate([[0], np.cumsum(cyc_sizes)])
-    n_cyc_inst = int(cyc_ptr[-1])
-    owner_c = np.repeat(cyc_v, cyc_sizes)
-    entries = _ranges(topo.flower_ptr[cyc_v], deg)
-    corners = fc[entries]
-    dirs = np.empty(n_cyc_inst, np.complex128)
-    dirs[0::2] = u_next[corners]
-    dirs[1::2] = u_mid[corners]
+    entries = _ranges(topo.flower_ptr[cyc_v], topo.degree[cyc_v])
+    emit = np.where(arcs.kept[entries], 1 + arcs.count[entries], 0)
+    cyc_sizes = np.bincount(
+        np.repeat(np.arange(len(cyc_v)), topo.degree[cyc_v]), weights=emit, minlength=len(cyc_v)
+    ).astype(np.int64)
+    e_of = np.repeat(entries, emit)
+    j_of = np.arange(len(e_of)) - np.repeat(np.cumsum(emit) - emit, emit)
+    is_t = j_of == 0
+    arc_i = arcs.ptr[e_of] + np.maximum(j_of - 1, 0)
+    owner_c = topo.flower_owner[e_of]
+    dirs = arcs.tdir[e_of]
+    dirs[~is_t] = arcs.dir[arc_i[~is_t]]
+    key_c = np.where(is_t, e_of, D + arc_i)
     anchor_c = pk.z[owner_c]
     spoke_c = r[owner_c] * dirs
+    off_c = np.zeros(len(e_of), np.complex128)
 
-    # ---- pentagons: (f, s) for each face and slot, 5 instances each
-    ku, kv = k, 3 * f + (s + 1) % 3  # corners of u and v (pentagon of edge u→v in f)
+    # ---- pentagons of the faces outside gadgets: (f, s) for each face and slot, 5 instances
+    pk_sel = np.flatnonzero(face_gadget[f] < 0)  # corners whose face keeps its pentagons
+    ku = pk_sel
+    fk, sk = ku // 3, ku % 3
+    kv = 3 * fk + (sk + 1) % 3  # corners of u and v (pentagon of edge u→v in f)
     ra, rb, rc = r[faces[:, 0]], r[faces[:, 1]], r[faces[:, 2]]
     incentre = ((rb + rc) * zl[:, 0] + (ra + rc) * zl[:, 1] + (ra + rb) * zl[:, 2]) / (
         2 * (ra + rb + rc)
     )
-    pent_anchor = np.stack([incentre[f], z_v[ku], z_v[ku], z_v[kv], z_v[kv]], axis=1)
+    n_p = len(ku)
+    eu = arcs.entry_of_corner[ku]  # u's entry toward v: T[u,v], and M[u,f] after it
+    ev = arcs.entry_of_corner[kv]  # v's entry toward w: M[v,f] after it, T[v,u] next
+    pent_anchor = np.stack([incentre[fk], z_v[ku], z_v[ku], z_v[kv], z_v[kv]], axis=1)
     pent_spoke = np.stack(
         [
-            np.zeros(3 * nf, np.complex128),
+            np.zeros(n_p, np.complex128),
             r[cv[ku]] * u_mid[ku],
             r[cv[ku]] * u_next[ku],
             r[cv[kv]] * u_prev[kv],
@@ -152,105 +202,309 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
         ],
         axis=1,
     )
-    pent_owner = np.stack([np.full(3 * nf, -1, np.int64), cv[ku], cv[ku], cv[kv], cv[kv]], axis=1)
+    pent_owner = np.stack([np.full(n_p, -1, np.int64), cv[ku], cv[ku], cv[kv], cv[kv]], axis=1)
+    pent_key = np.stack(
+        [key_o + fk, D + arcs.ptr[eu], eu, arcs.next_entry[ev], D + arcs.ptr[ev]], axis=1
+    )
+    zero = np.zeros(n_p, np.complex128)
+    pent_off = np.stack([zero, fs[ku], fs[ku], fs[kv], fs[kv]], axis=1)
+
+    # ---- gadget fillers (in the plane: gadgets are refused on a torus)
+    gad = _gadget_fillers(cx, pk, arcs, key_go)
 
     n_cyc = len(cyc_v)
-    n_pent = 3 * nf
-    base_p = n_cyc_inst
-    pent_start = base_p + 5 * k  # instance index of vertex 0 of pentagon k
-
-    cyclic_of_vertex = np.full(nv, -1, np.int64)
-    cyclic_of_vertex[cyc_v] = np.arange(n_cyc)
-    cyc_start_of_v = np.full(nv, -1, np.int64)
-    cyc_start_of_v[cyc_v] = cyc_ptr[:-1]
-
-    n_inst = n_cyc_inst + 5 * n_pent
-    twin = np.full(n_inst, -1, np.int64)
-    shift = np.zeros(n_inst, np.complex128)
-    fs = pk.face_shift.ravel()
-
-    # cyclic edges ↔ pentagon edges 1 and 3
-    local = np.arange(n_cyc_inst) - np.repeat(cyc_ptr[:-1], cyc_sizes)
-    corner_i = corners[np.arange(n_cyc_inst) // 2]  # corner of entry i (T_i, M_i share it)
-    even = local % 2 == 0
-    ev = np.flatnonzero(even)
-    od = np.flatnonzero(~even)
-    # T_i → M_i  ↔  pentagon (corner_i) edge 1
-    twin[ev] = pent_start[corner_i[ev]] + 1
-    shift[ev] = -fs[corner_i[ev]]
-    # M_i → T_{i+1}  ↔  pentagon of (w → v) in the same face, edge 3; w is v's prev in the face
-    kw = 3 * (corner_i[od] // 3) + (corner_i[od] % 3 + 2) % 3
-    twin[od] = pent_start[kw] + 3
-    shift[od] = -fs[corner_i[od]]
-
-    # pentagon edges
-    p0 = pent_start
-    prev_slot = 3 * f + (s + 2) % 3
-    next_slot = 3 * f + (s + 1) % 3
-    twin[p0 + 0] = pent_start[prev_slot] + 4
-    twin[p0 + 4] = pent_start[next_slot] + 0
-    # edge 1 ↔ u's cyclic edge T → M of the entry of corner ku
-    eu = entry_of_corner[ku]
-    has_u = has_polygon[cv[ku]]
-    loc_u = eu - topo.flower_ptr[cv[ku]]
-    twin[p0[has_u] + 1] = cyc_start_of_v[cv[ku][has_u]] + 2 * loc_u[has_u]
-    shift[p0[has_u] + 1] = fs[ku[has_u]]
-    # edge 3 ↔ v's cyclic edge M → T of the entry of corner kv
-    evv = entry_of_corner[kv]
-    has_v = has_polygon[cv[kv]]
-    loc_v = evv - topo.flower_ptr[cv[kv]]
-    twin[p0[has_v] + 3] = cyc_start_of_v[cv[kv][has_v]] + 2 * loc_v[has_v] + 1
-    shift[p0[has_v] + 3] = fs[kv[has_v]]
-    # edge 2 ↔ edge 2 of the pentagon across the edge (the face's corner at v whose next is u)
-    across = _corner_across(faces, nv)
-    g = across[k]
-    ok = g >= 0
-    twin[p0[ok] + 2] = pent_start[g[ok]] + 2
-    # u's position in frame f minus in frame g
-    ug = 3 * (g[ok] // 3) + (g[ok] % 3 + 1) % 3  # in g = (v, u, x) u is the next of v's corner
-    shift[p0[ok] + 2] = fs[ku[ok]] - fs[ug]
-
-    sizes = np.concatenate([cyc_sizes, np.full(n_pent, 5)])
+    sizes = np.concatenate([cyc_sizes, np.full(n_p, 5), gad.sizes]).astype(np.int64)
+    n_poly = len(sizes)
     poly_ptr = np.concatenate([[0], np.cumsum(sizes)])
-    poly_of = np.repeat(np.arange(n_cyc + n_pent), sizes)
+    poly_of = np.repeat(np.arange(n_poly), sizes)
+    n_inst = int(poly_ptr[-1])
     start = poly_ptr[poly_of]
     idx = np.arange(n_inst)
     nxt = np.where(idx + 1 == poly_ptr[poly_of + 1], start, idx + 1)
     prv = np.where(idx == start, poly_ptr[poly_of + 1] - 1, idx - 1)
+    key = np.concatenate([key_c, pent_key.ravel(), gad.key])
+    off = np.concatenate([off_c, pent_off.ravel(), np.zeros(len(gad.key), np.complex128)])
+    n_keys = key_go + gad.n_o
+    twin = _match_twins(key, nxt, n_keys)
+    has = twin >= 0
+    shift = np.zeros(n_inst, np.complex128)
+    shift[has] = off[has] - off[nxt[twin[has]]]  # twin's coordinates + shift = ours
 
-    kind = np.concatenate([np.full(n_cyc, CYCLIC, np.int8), np.full(n_pent, PENTAGON, np.int8)])
-    centre = np.concatenate([pk.z[cyc_v], np.full(n_pent, np.nan + 0j)])
-    radius = np.concatenate([r[cyc_v], np.full(n_pent, np.nan)])
+    n_gad = len(gad.sizes)
+    kind = np.concatenate(
+        [np.full(n_cyc, CYCLIC, np.int8), np.full(n_p, PENTAGON, np.int8), gad.kind]
+    )
+    extra_inst = gad.extra_inst + len(key_c) + 5 * n_p  # gadget fillers come last
     return Patch(
         poly_ptr=frozen(poly_ptr, np.int64),
         kind=frozen(kind),
-        vertex=frozen(np.concatenate([cyc_v, np.full(n_pent, -1)]), np.int64),
-        face=frozen(np.concatenate([np.full(n_cyc, -1), f]), np.int64),
-        anchor=frozen(np.concatenate([anchor_c, pent_anchor.ravel()])),
-        spoke=frozen(np.concatenate([spoke_c, pent_spoke.ravel()])),
-        owner=frozen(np.concatenate([owner_c, pent_owner.ravel()]), np.int64),
+        vertex=frozen(np.concatenate([cyc_v, np.full(n_p + n_gad, -1)]), np.int64),
+        face=frozen(np.concatenate([np.full(n_cyc, -1), fk, np.full(n_gad, -1)]), np.int64),
+        gadget=frozen(np.concatenate([np.full(n_cyc + n_p, -1), gad.gadget]), np.int64),
+        anchor=frozen(np.concatenate([anchor_c, pent_anchor.ravel(), gad.anchor])),
+        spoke=frozen(np.concatenate([spoke_c, pent_spoke.ravel(), gad.spoke])),
+        owner=frozen(np.concatenate([owner_c, pent_owner.ravel(), gad.owner]), np.int64),
+        extra_inst=frozen(extra_inst, np.int64),
+        extra_owner=frozen(gad.extra_owner, np.int64),
+        extra_spoke=frozen(gad.extra_spoke, np.complex128),
+        key=frozen(key, np.int64),
         poly_of=frozen(poly_of, np.int64),
         nxt=frozen(nxt, np.int64),
         prv=frozen(prv, np.int64),
         twin=frozen(twin),
         twin_shift=frozen(shift),
-        centre=frozen(centre),
-        radius=frozen(radius),
-        cyclic_of_vertex=frozen(cyclic_of_vertex),
+        centre=frozen(np.concatenate([pk.z[cyc_v], np.full(n_p + n_gad, np.nan + 0j)])),
+        radius=frozen(np.concatenate([r[cyc_v], np.full(n_p + n_gad, np.nan)])),
+        cyclic_of_vertex=frozen(_index_of(cyc_v, nv)),
     )
 
 
-def _corner_across(faces: np.ndarray, nv: int) -> np.ndarray:
-    """For corner k = (u in f, next v): the corner of v in the face across edge uv (whose next
-    is u), or -1 on the boundary. (3F,) int64."""
-    cv = faces.ravel()
-    cn = np.roll(faces, -1, axis=1).ravel()
-    key = cv * nv + cn
-    order = np.argsort(key)
-    want = cn * nv + cv
-    pos = np.minimum(np.searchsorted(key[order], want), len(key) - 1)
-    hit = key[order][pos] == want
-    return np.where(hit, order[pos], -1)
+def _index_of(cyc_v: np.ndarray, nv: int) -> np.ndarray:
+    out = np.full(nv, -1, np.int64)
+    out[cyc_v] = np.arange(len(cyc_v))
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class _Arcs:
+    """Per flower entry e (a circle v and its neighbour w = flower[e]; the face after w):
+
+    kept      : (D,) bool        w is not removed: v keeps its tangency T[v,w]
+    tdir      : (D,) complex     unit direction from v toward w (T[v,w] = c + τ r tdir)
+    count     : (D,) int64       points on the arc after a kept T up to the next kept T: 1 (the
+                                 arc midpoint M), or r for an arc across r removed circles
+                                 (split into r + 1 equal pieces); 0 where there is no arc
+    ptr       : (D+1,) int64     CSR of those points into ``dir``
+    dir       : (n,) complex     their unit directions from v, counter-clockwise along the arc
+    next_entry: (D,) int64       the next entry around v (cyclic at interior v), -1 at the end
+    entry_of_corner : (3F,) int64  the entry whose face follows it (w = the corner's next)
+    """
+
+    kept: np.ndarray
+    tdir: np.ndarray
+    count: np.ndarray
+    ptr: np.ndarray
+    dir: np.ndarray
+    next_entry: np.ndarray
+    entry_of_corner: np.ndarray
+
+
+def _arcs(topo, removed, u_next, u_prev, u_mid, ang) -> _Arcs:
+    """Where the polygon points of every circle lie, gadgets' removed circles accounted for.
+
+    A circle that loses its tangencies with a run of r consecutive removed neighbours builds
+    its arc between the two tangencies that remain: the arc spans the r + 1 face angles of the
+    run and is split into r + 1 equal pieces (DESIGN §7: r = 1 at a square gadget and at a
+    bowtie's c and e, so 2 pieces; r = 2 at a bowtie's d and f, so 3). The polygon then loses
+    r tangencies and r + 1 arc midpoints and gains r points: 2·deg - (R + ρ) vertices for R
+    removed neighbours in ρ runs.
+    """
+    fc = topo.flower_corner
+    D = len(fc)
+    ptr = topo.flower_ptr
+    owner = topo.flower_owner
+    e = np.arange(D)
+    nxt = e + 1
+    last = nxt == ptr[owner + 1]
+    nxt = np.where(last, np.where(topo.boundary[owner], -1, ptr[owner]), nxt)
+    entry_of_corner = np.full(len(u_next), -1, np.int64)
+    entry_of_corner[fc[fc >= 0]] = np.flatnonzero(fc >= 0)
+    has_c = fc >= 0
+    c0 = np.maximum(fc, 0)
+    prev_c = fc[np.maximum(e - 1, 0)]
+    tdir = np.where(has_c, u_next[c0], u_prev[np.maximum(prev_c, 0)])
+    kept = ~removed[topo.flower]
+    alive = ~removed[owner] & kept & has_c
+    run = np.zeros(D, np.int64)
+    span = np.where(has_c, ang[c0], 0.0)
+    cur = nxt.copy()
+    act = np.flatnonzero(alive & (cur >= 0))
+    act = act[removed[topo.flower[cur[act]]]]
+    while len(act):  # walk over the run of removed neighbours after each kept tangency
+        run[act] += 1
+        span[act] += ang[fc[cur[act]]]
+        cur[act] = nxt[cur[act]]
+        act = act[cur[act] >= 0]
+        act = act[removed[topo.flower[cur[act]]]]
+    count = np.where(alive, np.maximum(run, 1), 0)
+    aptr = np.concatenate([[0], np.cumsum(count)])
+    a_e = np.repeat(e, count)
+    a_j = np.arange(len(a_e)) - aptr[a_e]
+    a_run = run[a_e]
+    # plain arcs keep the exact bisector (so a patch without gadgets is unchanged); arcs across
+    # removed circles are divided by angle from the kept tangency before them
+    step = np.exp(1j * span[a_e] * (a_j + 1) / (a_run + 1))
+    d = np.where(a_run == 0, u_mid[c0[a_e]], u_next[c0[a_e]] * step)
+    return _Arcs(
+        kept=kept,
+        tdir=tdir,
+        count=count,
+        ptr=aptr,
+        dir=d,
+        next_entry=nxt,
+        entry_of_corner=entry_of_corner,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class _GadgetFillers:
+    sizes: np.ndarray
+    kind: np.ndarray
+    gadget: np.ndarray
+    key: np.ndarray
+    anchor: np.ndarray
+    spoke: np.ndarray
+    owner: np.ndarray
+    extra_inst: np.ndarray  # local to the gadget fillers' instances
+    extra_owner: np.ndarray
+    extra_spoke: np.ndarray
+    n_o: int
+
+
+_T, _ARC, _O = 0, 1, 2
+
+
+def _gadget_fillers(cx: Complex, pk: Packing, arcs: _Arcs, key_go: int) -> _GadgetFillers:
+    """The fillers of the square and bowtie gadgets (DESIGN §7), as vertex specs.
+
+    Square at a, neighbours b, c, d, e counter-clockwise; i_X is X's arc point facing the
+    hole (the arc after T[X, next around a]); o = mean(i_b, i_c, i_d, i_e). For consecutive
+    (X, Y): pentagon o, i_X, T[X,Y], T[Y,X], i_Y.
+
+    Bowtie a, b, c, d, e, f: i on C's arc after T[c,d]; k on E's after T[e,f]; D's arc after
+    T[d,e] holds j' then j (j nearer C), F's after T[f,c] holds ℓ then ℓ' (ℓ nearer C).
+    o = mean(i, j, ℓ), o' = mean(j', k, ℓ'); pentagons o i T[c,d] T[d,c] j,
+    o ℓ T[f,c] T[c,f] i, o' j' T[d,e] T[e,d] k, o' k T[e,f] T[f,e] ℓ' and the barrel hexagon
+    o j j' o' ℓ' ℓ (all counter-clockwise).
+    """
+    topo = cx.topology
+    lay = cx.layout
+    S = 0 if lay is None else len(lay.square_ring)
+    B = 0 if lay is None else len(lay.bowtie_roles)
+    ent = topo.flower_entry
+    specs = []  # per filler: list of (kind, entry, j or o-index)
+    o_means = []  # per o: list of (entry, j) arc points it averages
+    if S:
+        ring = lay.square_ring
+        X, Y = ring, np.roll(ring, -1, 1)
+        e_xy = ent(X.ravel(), Y.ravel()).reshape(S, 4)
+        e_yx = ent(Y.ravel(), X.ravel()).reshape(S, 4)
+        e_yz = np.roll(e_xy, -1, 1)
+        o = np.arange(S)
+        for t in range(S):
+            o_means.append([(int(e_xy[t, q]), 0) for q in range(4)])
+            for q in range(4):
+                specs.append(
+                    (
+                        t,
+                        PENTAGON,
+                        [
+                            (_O, -1, int(o[t])),
+                            (_ARC, int(e_xy[t, q]), 0),
+                            (_T, int(e_xy[t, q]), 0),
+                            (_T, int(e_yx[t, q]), 0),
+                            (_ARC, int(e_yz[t, q]), 0),
+                        ],
+                    )
+                )
+    if B:
+        a, b, c, d, e, f = lay.bowtie_roles.T
+        E = {
+            name: ent(p, q)
+            for name, p, q in (
+                ("cd", c, d), ("dc", d, c), ("de", d, e), ("ed", e, d),
+                ("ef", e, f), ("fe", f, e), ("fc", f, c), ("cf", c, f),
+            )
+        }  # fmt: skip
+        for t in range(B):
+            g = S + t
+            o1, o2 = S + 2 * t, S + 2 * t + 1
+            i_ = (_ARC, int(E["cd"][t]), 0)
+            k_ = (_ARC, int(E["ef"][t]), 0)
+            jp, j_ = (_ARC, int(E["de"][t]), 0), (_ARC, int(E["de"][t]), 1)
+            l_, lp = (_ARC, int(E["fc"][t]), 0), (_ARC, int(E["fc"][t]), 1)
+            T = {n: (_T, int(E[n][t]), 0) for n in E}
+            O1, O2 = (_O, -1, o1), (_O, -1, o2)
+            o_means.append([i_[1:], j_[1:], l_[1:]])
+            o_means.append([jp[1:], k_[1:], lp[1:]])
+            specs += [
+                (g, PENTAGON, [O1, i_, T["cd"], T["dc"], j_]),
+                (g, PENTAGON, [O1, l_, T["fc"], T["cf"], i_]),
+                (g, PENTAGON, [O2, jp, T["de"], T["ed"], k_]),
+                (g, PENTAGON, [O2, k_, T["ef"], T["fe"], lp]),
+                (g, HEXAGON, [O1, j_, jp, O2, lp, l_]),
+            ]
+    n_o = S + 2 * B
+    D = len(topo.flower)
+    r, z = pk.radii, pk.z
+    own_e = topo.flower_owner
+
+    def point(e: int, j: int):
+        v = own_e[e]
+        return v, z[v], r[v] * arcs.dir[arcs.ptr[e] + j]
+
+    o_anchor = np.zeros(n_o, np.complex128)
+    o_terms = []
+    for q, means in enumerate(o_means):
+        pts = [point(e, j) for e, j in means]
+        o_anchor[q] = sum(p[1] for p in pts) / len(pts)
+        o_terms.append([(p[0], p[2] / len(pts)) for p in pts])
+    sizes, kind, gadget, key, anchor, spoke, owner = [], [], [], [], [], [], []
+    xi, xo, xs = [], [], []
+    for g, kd, verts in specs:
+        sizes.append(len(verts))
+        kind.append(kd)
+        gadget.append(g)
+        for sk, e, j in verts:
+            if sk == _O:
+                for v, w in o_terms[j]:
+                    xi.append(len(key))
+                    xo.append(v)
+                    xs.append(w)
+                key.append(key_go + j)
+                anchor.append(o_anchor[j])
+                spoke.append(0j)
+                owner.append(-1)
+            else:
+                v = own_e[e]
+                if sk == _T:
+                    key.append(e)
+                    dvec = arcs.tdir[e]
+                else:
+                    key.append(D + arcs.ptr[e] + j)
+                    dvec = arcs.dir[arcs.ptr[e] + j]
+                anchor.append(z[v])
+                spoke.append(r[v] * dvec)
+                owner.append(v)
+    i64 = lambda a: np.asarray(a, np.int64)  # noqa: E731
+    c128 = lambda a: np.asarray(a, np.complex128)  # noqa: E731
+    return _GadgetFillers(
+        sizes=i64(sizes),
+        kind=np.asarray(kind, np.int8),
+        gadget=i64(gadget),
+        key=i64(key),
+        anchor=c128(anchor),
+        spoke=c128(spoke),
+        owner=i64(owner),
+        extra_inst=i64(xi),
+        extra_owner=i64(xo),
+        extra_spoke=c128(xs),
+        n_o=n_o,
+    )
+
+
+def _match_twins(key: np.ndarray, nxt: np.ndarray, n_keys: int) -> np.ndarray:
+    """Edge i runs from point key[i] to key[nxt[i]]; its twin is the edge running back."""
+    a, b = key, key[nxt]
+    code = a * n_keys + b
+    order = np.argsort(code, kind="stable")
+    sc = code[order]
+    if len(sc) > 1 and (sc[1:] == sc[:-1]).any():
+        i = order[1:][sc[1:] == sc[:-1]][0]
+        raise AssertionError(f"patch: edge {i} ({a[i]} -> {b[i]}) is in two polygons")
+    want = b * n_keys + a
+    pos = np.minimum(np.searchsorted(sc, want), len(sc) - 1)
+    return np.where(sc[pos] == want, order[pos], -1)
 
 
 def _ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
