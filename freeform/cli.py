@@ -15,7 +15,7 @@ from .engine.design import Design, build_design
 from .engine.designfile import params_from_dict
 from .engine.errors import FreeformError, ParameterError
 from .engine.params import Params
-from .sources import GENERATORS, Source, load, parse_grid
+from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
 
 def _design_options() -> argparse.ArgumentParser:
@@ -44,6 +44,14 @@ def _design_options() -> argparse.ArgumentParser:
         default=None,
         help="square grid diagonals (alternate)",
     )
+    # -- gadgets (grid-gadgets, bowtie-star)
+    g.add_argument(
+        "--gadget-probs",
+        default=None,
+        metavar="D,S,B",
+        help="grid-gadgets: chances of a diagonal, a square and a bowtie per cell (0.4,0.3,0.3)",
+    )
+    # -- end gadgets
     g.add_argument("--tau", type=str, default=None, help="cyclic polygon scale τ (0.8)")
     g.add_argument(
         "--theta", type=float, default=None, metavar="DEG", help="contact angle θ in degrees (72)"
@@ -66,13 +74,15 @@ def source_from_args(a: argparse.Namespace) -> Source:
         sampler=a.sampler or base.sampler,
         grid=parse_grid(a.grid) if a.grid else base.grid,
         diagonals=a.diagonals or base.diagonals,
+        gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
     )
     if not src.is_file:
         used = GENERATORS.get(src.complex, (None, ()))[1]
-        for opt in ("points", "grid", "seed", "sampler", "diagonals"):
+        for opt in ("points", "grid", "seed", "sampler", "diagonals", "gadget_probs"):
             if getattr(a, opt) is not None and opt not in used and src.complex in GENERATORS:
                 print(
-                    f"freeform: note: --{opt} is not used by --complex {src.complex}",
+                    f"freeform: note: --{opt.replace('_', '-')} is not used by "
+                    f"--complex {src.complex}",
                     file=sys.stderr,
                 )
     return src

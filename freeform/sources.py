@@ -22,6 +22,10 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     ),
     "hex": (lambda o: generators.hex_lattice(o.grid), ("grid",)),
     "square": (lambda o: generators.square_lattice(o.grid, o.diagonals), ("grid", "diagonals")),
+    "grid-gadgets": (
+        lambda o: generators.grid_gadgets(o.grid, o.seed, o.gadget_probs),
+        ("grid", "seed", "gadget_probs"),
+    ),
     "torus-hex": (lambda o: torus.torus_hex(o.grid), ("grid",)),
     "torus-random": (
         lambda o: torus.torus_random(o.points, o.seed, o.sampler),
@@ -40,6 +44,7 @@ class Source:
     sampler: str = "blue"
     grid: tuple[int, int] = (12, 12)
     diagonals: str = "alternate"
+    gadget_probs: tuple[float, float, float] = generators.GADGET_PROBS
 
     @property
     def is_file(self) -> bool:
@@ -54,6 +59,8 @@ class Source:
 
 
 def _show(v) -> str:
+    if isinstance(v, tuple) and len(v) == 3:
+        return ",".join(f"{x:g}" for x in v)
     return f"{v[0]}x{v[1]}" if isinstance(v, tuple) else str(v)
 
 
@@ -78,3 +85,17 @@ def parse_grid(text: str) -> tuple[int, int]:
         return int(w), int(h)
     except ValueError:
         raise ParameterError(f"--grid: expected WxH such as 12x8 (got {text!r})") from None
+
+
+def parse_probs(text: str) -> tuple[float, float, float]:
+    """'DIAG,SQUARE,BOWTIE' → three chances (checked by the generator)."""
+    try:
+        p = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        p = ()
+    if len(p) != 3:
+        raise ParameterError(
+            f"--gadget-probs: expected three numbers DIAG,SQUARE,BOWTIE such as 0.4,0.3,0.3 "
+            f"(got {text!r})"
+        )
+    return p

@@ -1,4 +1,5 @@
-"""Generated complexes (DESIGN §1): Delaunay of random points, triangular and square lattices.
+"""Generated complexes (DESIGN §1, §7): Delaunay of random points, triangular and square lattices,
+the gadget grid and the odd-order centrepiece.
 
 Every generator returns a validated :class:`~freeform.engine.complex.Complex`. Lattice sizes are
 given in cells: ``grid=(W, H)`` is W columns by H rows of cells, (W+1)·(H+1) vertices.
@@ -9,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import Delaunay
 
-from .complex import Complex, make_complex
+from .complex import Complex, Gadgets, make_complex
 from .errors import ParameterError
-from .records import cross2
+from .records import cross2, frozen
 from .sampling import blue_noise_points, uniform_points
 
 SAMPLERS = {"blue": blue_noise_points, "uniform": uniform_points}
@@ -119,3 +120,75 @@ def square_lattice(grid: tuple[int, int] = (12, 12), diagonals: str = "alternate
     f1 = np.where(flip[:, None], np.stack([a, b, c], 1), np.stack([a, b, d], 1))
     f2 = np.where(flip[:, None], np.stack([b, d, c], 1), np.stack([a, d, c], 1))
     return make_complex(np.concatenate([f1, f2]), xy, source=f"square(grid={w}x{h})")
+
+
+#: default chances of a diagonal, a square gadget and a bowtie gadget in each grid cell
+GADGET_PROBS = (0.4, 0.3, 0.3)
+
+
+def grid_gadgets(
+    grid: tuple[int, int] = (10, 10), seed: int = 1, probs: tuple[float, ...] = GADGET_PROBS
+) -> Complex:
+    """The gadget grid (paper §5, its last figure): W×H square cells, each split at random by a
+    diagonal, a square gadget or a bowtie gadget, with chances ``probs`` (normalised).
+
+    A diagonal cell is two triangles (either diagonal, evenly). A square-gadget cell gets a
+    centre vertex joined to its four corners (4 triangles; the centre is the gadget). A bowtie
+    cell gets two vertices a, b on one diagonal c–e (either, evenly), at a third and two thirds
+    of it, each joined to the two other corners d, f (6 triangles acd, adb, bde, bef, abf, afc;
+    the edge ab is the gadget). Every corner of the grid then has a rosette of order
+    8 + 2·(diagonals through it) + (bowties whose d or f it is), odd where that count is odd.
+    """
+    w, h = _check_grid(grid)
+    p = np.asarray(probs, np.float64).reshape(-1)
+    if p.shape != (3,) or not np.isfinite(p).all() or (p < 0).any() or p.sum() <= 0:
+        raise ParameterError(
+            "--gadget-probs: expected three non-negative chances DIAG,SQUARE,BOWTIE "
+            f"with a positive sum (got {','.join(f'{x:g}' for x in p)})"
+        )
+    p = p / p.sum()
+    rng = np.random.default_rng(seed)
+    kind = rng.choice(3, size=(h, w), p=p)  # 0 diagonal, 1 square, 2 bowtie
+    flip = rng.random((h, w)) < 0.5  # which diagonal (diagonal cells and bowties)
+    nx = w + 1
+    xy = [np.stack(np.meshgrid(np.arange(w + 1.0), np.arange(h + 1.0)), -1).reshape(-1, 2)]
+    n = (w + 1) * (h + 1)
+    faces, squares, bowties = [], [], []
+    for j in range(h):
+        for i in range(w):
+            # corners counter-clockwise from the lower left: p0 (i, j), p1, p2, p3
+            q = [j * nx + i, j * nx + i + 1, (j + 1) * nx + i + 1, (j + 1) * nx + i]
+            if flip[j, i]:
+                q = q[1:] + q[:1]  # rotate, so the chosen diagonal is q0–q2
+            k = kind[j, i]
+            if k == 0:
+                faces += [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]
+            elif k == 1:
+                a = n
+                n += 1
+                xy.append(np.array([[i + 0.5, j + 0.5]]))
+                faces += [[a, q[t], q[(t + 1) % 4]] for t in range(4)]
+                squares.append(a)
+            else:
+                c, d, e, f = q  # the bowtie lies along the diagonal c–e
+                a, b = n, n + 1
+                n += 2
+                pc, pe = xy[0][c], xy[0][e]
+                xy.append(np.stack([pc + (pe - pc) / 3, pc + 2 * (pe - pc) / 3]))
+                faces += [[a, c, d], [a, d, b], [b, d, e], [b, e, f], [a, b, f], [a, f, c]]
+                bowties.append([a, b])
+    pts = np.concatenate(xy)
+    faces = np.asarray(faces, np.int64)
+    # number vertices and faces along the Z curve (see morton), and the gadgets with them
+    unit = (pts - pts.min(0)) / max(w, h)
+    order = np.argsort(morton(unit), kind="stable")
+    new = np.empty(len(order), np.int64)
+    new[order] = np.arange(len(order))
+    faces = new[faces]
+    faces = faces[np.argsort(morton(unit[order][faces].mean(axis=1)), kind="stable")]
+    gad = Gadgets(
+        square=frozen(new[np.asarray(squares, np.int64)], np.int64),
+        bowtie=frozen(new[np.asarray(bowties, np.int64).reshape(-1, 2)], np.int64),
+    )
+    src = f"grid-gadgets(grid={w}x{h}, seed={seed}, probs={','.join(f'{x:g}' for x in p)})"
+    return make_complex(faces, pts[order], gadgets=gad, source=src)
