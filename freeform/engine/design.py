@@ -14,11 +14,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .complex import Complex
-from .motifs import LinearCache, MotifGeometry, Motifs, build_motifs, linear_cache
+from .motifs import LinearCache, MotifGeometry, Motifs, build_motifs, linear_cache, x_overlap
 from .motifs import evaluate as evaluate_motifs
 from .packing import Packing, pack
 from .params import Params, validate
-from .patch import CYCLIC, KIND_NAMES, Patch, build_patch
+from .patch import CYCLIC, HEXAGON, KIND_NAMES, Patch, build_patch
+from .records import frozen
 from .selection import select
 from .strands import REGION_NAMES, Strands, build_strands
 
@@ -35,6 +36,9 @@ class Structure:
     motifs: Motifs
     cache: LinearCache
     strands: Strands
+    tau: float = 0.8  # the reference (τ, θ) the X/PIC choices and strands were made at
+    theta: float = np.radians(72.0)
+    x_mask: np.ndarray | None = None  # (H,) bool: the patch's hexagons that draw the X
 
 
 @dataclass(frozen=True, eq=False)
@@ -244,17 +248,37 @@ class Design:
 
 
 def build_structure(
-    cx: Complex, layers: int = 2, solver: str = "newton", packing: Packing | None = None
+    cx: Complex,
+    layers: int = 2,
+    solver: str = "newton",
+    packing: Packing | None = None,
+    tau: float | None = None,
+    theta: float | None = None,
 ) -> Structure:
-    """Pack (unless a packing is given), select, and build the patch and motif structure."""
+    """Pack (unless a packing is given), select, and build the patch and motif structure.
+
+    ``tau`` and ``theta`` (radians; default Params()) are the structure's reference: they
+    choose, for each bowtie barrel, the perfect X or PIC (the X exactly where PIC would
+    overlap itself there, DESIGN §7), and they give the geometry the strands' combinatorics
+    are read from. Both stay fixed while :func:`evaluate` moves τ and θ.
+    """
     pk = packing if packing is not None else pack(cx, solver)
     has_polygon = cx.topology.interior.copy()
+    if cx.layout is not None:
+        has_polygon &= ~cx.layout.removed  # a gadget's removed circles have no polygon
     kept = select(cx, layers, has_polygon)
     patch = build_patch(cx, pk, has_polygon)
-    motifs = build_motifs(patch, kept)
+    return _structure(cx, pk, layers, kept, patch, tau, theta)
+
+
+def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
+    tau = Params().tau if tau is None else float(tau)
+    theta = Params().theta if theta is None else float(theta)
+    x_mask = barrel_x_mask(patch, tau, theta)
+    motifs = build_motifs(patch, kept, x_mask)
     cache = linear_cache(motifs)
-    # strands' combinatorics come from any valid geometry: use the default parameters
-    ref = evaluate_motifs(motifs, Params().tau, Params().theta, cache)
+    # strands' combinatorics come from any valid geometry: the reference parameters'
+    ref = evaluate_motifs(motifs, tau, theta, cache)
     return Structure(
         complex=cx,
         packing=pk,
@@ -264,7 +288,28 @@ def build_structure(
         motifs=motifs,
         cache=cache,
         strands=build_strands(motifs, ref.points),
+        tau=tau,
+        theta=theta,
+        x_mask=frozen(x_mask),
     )
+
+
+def barrel_x_mask(patch: Patch, tau, theta: float) -> np.ndarray:
+    """(H,) bool over the patch's hexagons: where PIC would overlap itself at (τ, θ)."""
+    hexes = np.flatnonzero(patch.kind == HEXAGON)
+    if not len(hexes):
+        return np.zeros(0, bool)
+    q = patch.points(tau)[patch.poly_ptr[hexes][:, None] + np.arange(6)]
+    return x_overlap(q, theta)
+
+
+def restructure(structure: Structure, tau: float, theta: float) -> Structure:
+    """The structure with its X/PIC choices remade for (τ, θ); the same structure when nothing
+    changes. Reuses the packing, selection and patch."""
+    s = structure
+    if s.x_mask is None or np.array_equal(barrel_x_mask(s.patch, tau, theta), s.x_mask):
+        return s
+    return _structure(s.complex, s.packing, s.layers, s.kept, s.patch, tau, theta)
 
 
 def evaluate(structure: Structure, params: Params) -> Design:
@@ -276,14 +321,17 @@ def evaluate(structure: Structure, params: Params) -> Design:
 def build_design(cx: Complex, params: Params | None = None) -> Design:
     """The whole pipeline from a complex."""
     params = validate(params or Params())
-    return evaluate(build_structure(cx, params.layers, params.solver), params)
+    s = build_structure(cx, params.layers, params.solver, tau=params.tau, theta=params.theta)
+    return evaluate(s, params)
 
 
 class Pipeline:
     """The one place that mutates: holds the current complex, stage results and parameters.
 
     ``set(**changes)`` re-runs only the stages a change touches: a new solver re-packs; new
-    layers rebuild the selection and structure; τ and θ only re-evaluate coordinates.
+    layers rebuild the selection and structure; τ and θ only re-evaluate coordinates, except
+    that when a bowtie barrel now needs the perfect X instead of PIC (or back) the motif and
+    strand structure is rebuilt from the cached patch (DESIGN §7; :func:`restructure`).
     """
 
     def __init__(self, cx: Complex, params: Params | None = None):
@@ -296,11 +344,14 @@ class Pipeline:
     def _rebuild(self) -> Design:
         if self._packing is None:
             self._packing = pack(self.complex, self.params.solver)
+        p = self.params
         if self._structure is None:
             self._structure = build_structure(
-                self.complex, self.params.layers, packing=self._packing
+                self.complex, p.layers, packing=self._packing, tau=p.tau, theta=p.theta
             )
-        return evaluate(self._structure, self.params)
+        else:  # a bowtie barrel may now need the X instead of PIC, or back (DESIGN §7)
+            self._structure = restructure(self._structure, p.tau, p.theta)
+        return evaluate(self._structure, p)
 
     def set(self, **changes) -> Design:
         new = self.params.with_(**changes)

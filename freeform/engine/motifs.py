@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse import coo_matrix, csr_matrix
 
-from .patch import CYCLIC, Patch, evaluate_linear
+from .patch import CYCLIC, HEXAGON, Patch, evaluate_linear
 from .records import frozen
 
 
@@ -59,9 +59,12 @@ class Motifs:
     fill_twin_star (Q,) star edge across, or -1 (then the rays use θ)
     lin (L, N) sparse   rows: star m, star q (chord midpoint), star d (chord vector),
                         filler m, filler t (edge vector), filler corner (end vertex)
+    lin_extra (L, V)    the same rows' share of the patch's extra τ terms (gadget o points),
+                        complex, applied to the per-circle τ; None without gadgets
     seg (K, 2)          drawn segments as index pairs into the point table
     seg_poly (K,)       the patch polygon each drawn segment lies in
     drawn_polys (D,)    patch polygons whose motif is drawn
+    x                   the drawn bowtie hexagons and their perfect X's (:class:`XCross`)
     """
 
     patch: Patch
@@ -81,6 +84,7 @@ class Motifs:
     fill_twin_fill: np.ndarray  # (Q,) drawn filler edge across, or -1
     lin: csr_matrix
     lin_inst: np.ndarray  # patch instances the linear rows use
+    lin_extra: csr_matrix | None  # (L, V) complex: the rows' extra τ terms, or None
     seg: np.ndarray
     seg_poly: np.ndarray  # (K,) patch polygon each drawn segment lies in
     drawn_polys: np.ndarray
@@ -93,6 +97,7 @@ class Motifs:
     fill_local: np.ndarray  # (Q,) index of the drawn filler each filler edge belongs to
     star_chunks: tuple  # StarChunk runs of whole star polygons
     fill_chunks: tuple  # FillChunk runs of whole fillers
+    x: XCross  # the bowtie barrels (drawn hexagons) and which of them draw the perfect X
 
     @property
     def n_star(self) -> int:
@@ -129,6 +134,10 @@ class MotifGeometry:
                             a renderer uploads it once and only ``points`` per frame)
     apex_ok (Q,) bool       filler corners whose rays met inside the filler
     star_ok (S,) bool       star points found on the inner circle
+    x_mismatch              bowtie barrels whose X-or-PIC choice (made when the structure was
+                            built, fixed while τ and θ move, so the strands keep their
+                            combinatorics) is not the one these τ, θ would make; a rebuild
+                            at these parameters (Pipeline.set does it) brings it to 0
     """
 
     points: np.ndarray
@@ -137,6 +146,7 @@ class MotifGeometry:
     star_ok: np.ndarray
     broken_fillers: int
     broken_stars: int
+    x_mismatch: int = 0  # barrels where (τ, θ) call for the other of X and PIC (rebuild to get it)
 
     @functools.cached_property
     def segments(self) -> np.ndarray:
@@ -150,8 +160,12 @@ def alpha(theta: float, n: np.ndarray) -> np.ndarray:
     return np.cos(theta) / np.cos(theta - 2 * np.pi / np.asarray(n, np.float64))
 
 
-def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
-    """Decide what is drawn and index it: stars of kept circles, fillers touching them."""
+def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = None) -> Motifs:
+    """Decide what is drawn and index it: stars of kept circles, fillers touching them.
+
+    ``x_mask`` (H,) bool, over the patch's hexagons in polygon order: the bowtie barrels whose
+    motif is the perfect X (see :func:`x_overlap`; default none).
+    """
     kind = patch.kind
     is_cyc = kind == CYCLIC
     cyc_kept = is_cyc & (patch.vertex >= 0) & kept[np.maximum(patch.vertex, 0)]
@@ -189,7 +203,7 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
     fill_twin_star = np.where(twin_e >= 0, star_index[np.maximum(twin_e, 0)], -1)
     fill_twin_fill = np.where(twin_e >= 0, fill_index[np.maximum(twin_e, 0)], -1)
 
-    lin, lin_inst = _linear_rows(patch, star_edge, fill_edge)
+    lin, lin_inst, lin_extra = _linear_rows(patch, star_edge, fill_edge)
 
     drawn_star = cyc_kept[sp]
     se = np.flatnonzero(drawn_star)
@@ -201,6 +215,7 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
     fsz = sizes[fill_polys]
     star_sizes, star_size_index = np.unique(sizes[sp], return_inverse=True)
     fill_local = np.repeat(np.arange(len(fill_polys)), fsz)
+    xc = _x_cross(patch, fill_index, fill_twin_fill, x_mask)
     return Motifs(
         patch=patch,
         star_poly=frozen(sp),
@@ -219,6 +234,7 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
         fill_twin_fill=frozen(fill_twin_fill),
         lin=lin,
         lin_inst=frozen(lin_inst),
+        lin_extra=lin_extra,
         seg=frozen(np.concatenate([star_seg, fill_seg]).astype(np.int64)),
         seg_poly=frozen(np.concatenate([sp[se], sp[se], fp, fp]).astype(np.int64)),
         drawn_polys=frozen(np.concatenate([star_polys[cyc_kept[star_polys]], fill_polys])),
@@ -230,7 +246,8 @@ def build_motifs(patch: Patch, kept: np.ndarray) -> Motifs:
         star_rcos=frozen(patch.radius[sp] * np.cos(np.pi / sizes[sp])),
         fill_local=frozen(fill_local),
         star_chunks=_star_chunks(sizes[star_polys], s_next),
-        fill_chunks=_fill_chunks(fsz, f_next, f_prev, fill_twin_star, s_next, s_prev),
+        fill_chunks=_fill_chunks(fsz, f_next, f_prev, fill_twin_star, s_next, s_prev, xc),
+        x=xc,
     )
 
 
@@ -269,6 +286,16 @@ class FillChunk:
     starts: np.ndarray  # first edge of each filler in the chunk (local)
     owner: np.ndarray  # (n,) filler of each edge (local)
     inv_size: np.ndarray  # 1 / edges of each filler
+    xr_plus: np.ndarray  # (r,) local edges whose toward-end ray follows an X line
+    xr_plus_h: np.ndarray  # (r,) the X (index into XCross.h) and
+    xr_plus_away: np.ndarray  # (r,) bool: the ray runs away from the crossing (the pentagon)
+    xr_minus: np.ndarray  # the same for toward-start rays
+    xr_minus_h: np.ndarray
+    xr_minus_away: np.ndarray
+    xa: np.ndarray  # local edges whose apex is an X's crossing, and
+    xa_h: np.ndarray  # which X
+    xb_o: np.ndarray  # (b,) local edges 5 and 2 (apexes near o, o') of barrels drawn with PIC
+    xb_p: np.ndarray
 
 
 def _runs(sizes: np.ndarray):
@@ -288,8 +315,26 @@ def _star_chunks(sizes, s_next) -> tuple:
     return tuple(StarChunk(lo, hi, frozen(s_next[lo:hi] - lo)) for lo, hi in _runs(sizes))
 
 
-def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev) -> tuple:
+def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
     chunks = []
+    # X rays: the hexagon's rays toward o and o' point at the crossing; across those edges the
+    # pentagons' rays continue the X's lines away from it
+    # (mid and twin columns are edges 0, 3, 5, 2: toward o is the end of edge 5 and the start
+    # of edge 0, toward o' the end of edge 2 and the start of edge 3. A line straight through
+    # a midpoint that leans toward the edge's end on one side leans toward the other end on
+    # the other side, which is the end of the twin edge: plus rays continue as plus rays)
+    plus_e = np.concatenate([xc.mid[:, 2], xc.mid[:, 3], xc.twin[:, 2], xc.twin[:, 3]])
+    minus_e = np.concatenate([xc.mid[:, 0], xc.mid[:, 1], xc.twin[:, 0], xc.twin[:, 1]])
+    hh = np.arange(len(xc.h))
+    plus_h, minus_h = np.tile(hh, 4), np.tile(hh, 4)
+    away = np.repeat([False, False, True, True], len(hh))
+    keep_p, keep_m = plus_e >= 0, minus_e >= 0
+    plus_e, plus_h, plus_away = plus_e[keep_p], plus_h[keep_p], away[keep_p]
+    minus_e, minus_h, minus_away = minus_e[keep_m], minus_h[keep_m], away[keep_m]
+    xa_e = np.concatenate([xc.mid[:, 2], xc.mid[:, 3]])  # apexes at o (edge 5), o' (edge 2)
+    xa_h = np.tile(hh, 2)
+    pic = xc.all_edges[~xc.all_x]
+    pic_o, pic_p = pic[:, 5], pic[:, 2]  # a barrel's edges lie in one chunk (whole fillers)
     for lo, hi in _runs(fsz):
         nxt, prv = f_next[lo:hi] - lo, f_prev[lo:hi] - lo
         tw = twin_star[lo:hi]
@@ -317,9 +362,144 @@ def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev) -> tuple:
                 starts=frozen(starts),
                 owner=frozen(np.repeat(np.arange(len(sizes)), sizes)),
                 inv_size=frozen(1.0 / sizes),
+                **_x_local(lo, hi, plus_e, plus_h, plus_away, minus_e, minus_h, minus_away),
+                xa=frozen(xa_e[(xa_e >= lo) & (xa_e < hi)] - lo),
+                xa_h=frozen(xa_h[(xa_e >= lo) & (xa_e < hi)]),
+                xb_o=frozen(pic_o[(pic_o >= lo) & (pic_o < hi)] - lo),
+                xb_p=frozen(pic_p[(pic_o >= lo) & (pic_o < hi)] - lo),
             )
         )
     return tuple(chunks)
+
+
+def _x_local(lo, hi, plus_e, plus_h, plus_away, minus_e, minus_h, minus_away) -> dict:
+    a = (plus_e >= lo) & (plus_e < hi)
+    b = (minus_e >= lo) & (minus_e < hi)
+    return dict(
+        xr_plus=frozen(plus_e[a] - lo),
+        xr_plus_h=frozen(plus_h[a]),
+        xr_plus_away=frozen(plus_away[a]),
+        xr_minus=frozen(minus_e[b] - lo),
+        xr_minus_h=frozen(minus_h[b]),
+        xr_minus_away=frozen(minus_away[b]),
+    )
+
+
+# ----------------------------------------------------------------------------- the perfect X
+
+
+@dataclass(frozen=True, eq=False)
+class XCross:
+    """The bowtie barrels among the drawn fillers, and the perfect X of the thin ones.
+
+    A barrel is o, j, j', o', ℓ', ℓ (patch order, DESIGN §7); its edges 0..5 are o→j, j→j'
+    (on D), j'→o', o'→ℓ', ℓ'→ℓ (on F), ℓ→o. PIC puts an apex near o (where the rays of edges 5
+    and 0 toward o meet) and one near o' (edges 2, 3). When the barrel is thin those two V's
+    run past each other and the motif overlaps itself in the middle (paper §5, the inset).
+    The fix draws the perfect X instead: straight lines m0–m3 and m5–m2 through the crossing
+    c = m0m3 ∩ m5m2, the two V's' segments now ending at c (the segment list is the same,
+    with both apexes moved onto c; the strands cross there instead of turning). The rays of
+    edges 0, 5, 2, 3 toward o and o' then leave at new contact angles, and the pentagon across
+    each of those edges continues the X line through the shared midpoint (its ray there runs
+    away from c, leaning toward the other end of the edge).
+
+    all_poly (A,)   patch polygon of every drawn barrel; all_edges (A, 6) its filler edges
+    all_x (A,) bool whether it draws the X (the mask the structure was built with)
+    h (H,)          indices into all_* of the barrels that draw the X
+    mid (H, 4)      filler edges 0, 3, 5, 2 of each: c = line(m_0, m_3) ∩ line(m_5, m_2)
+    twin (H, 4)     the drawn pentagon edges across edges 0, 3, 5, 2 (-1 if not drawn)
+    """
+
+    all_poly: np.ndarray
+    all_edges: np.ndarray
+    all_x: np.ndarray
+    h: np.ndarray
+    mid: np.ndarray
+    twin: np.ndarray
+
+
+def _x_cross(patch: Patch, fill_index, fill_twin_fill, x_mask) -> XCross:
+    hexes = np.flatnonzero(patch.kind == HEXAGON)
+    mask = np.zeros(len(hexes), bool) if x_mask is None else np.asarray(x_mask, bool)
+    if mask.shape != hexes.shape:
+        raise ValueError(f"x_mask has shape {mask.shape}, the patch has {len(hexes)} hexagons")
+    edges = fill_index[patch.poly_ptr[hexes][:, None] + np.arange(6)]
+    drawn = (edges >= 0).all(axis=1)
+    all_edges = edges[drawn]
+    all_x = mask[drawn]
+    h = np.flatnonzero(all_x)
+    mid = all_edges[h][:, [0, 3, 5, 2]]
+    twin = fill_twin_fill[mid] if len(mid) else np.zeros((0, 4), np.int64)
+    return XCross(
+        all_poly=frozen(hexes[drawn], np.int64),
+        all_edges=frozen(all_edges.reshape(-1, 6), np.int64),
+        all_x=frozen(all_x),
+        h=frozen(h, np.int64),
+        mid=frozen(mid.reshape(-1, 4), np.int64),
+        twin=frozen(twin.reshape(-1, 4), np.int64),
+    )
+
+
+def x_overlap(q: np.ndarray, theta: float) -> np.ndarray:
+    """Whether PIC would make each barrel's motif overlap itself: (H,) bool.
+
+    q : (H, 6) complex, the barrels' vertices o, j, j', o', ℓ', ℓ (counter-clockwise).
+    PIC's apex near o is where the rays of edges 5 and 0 toward o meet (both at θ: those edges
+    border pentagons), the one near o' likewise from edges 2 and 3. The motif overlaps itself
+    when either ray pair fails to meet ahead of its midpoints or meets outside the barrel, or
+    when the V at o (m5 → apex → m0) and the V at o' (m2 → apex → m3) touch or cross. Exactly
+    when they meet at one point the V's are the perfect X (in a centrally symmetric barrel), so
+    the X takes over where PIC leaves off.
+    """
+    q = np.asarray(q, np.complex128).reshape(-1, 6)
+    m = (q + np.roll(q, -1, 1)) / 2
+    t = np.roll(q, -1, 1) - q
+    rot = np.exp(1j * theta)
+
+    def meet(i, j):  # apex at the corner between edge i and the next edge j
+        da, db = t[:, i] * rot, -t[:, j] * np.conj(rot)
+        rel = m[:, j] - m[:, i]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            den = _cross(da, db)
+            sa, sb = _cross(rel, db) / den, _cross(rel, da) / den
+        p = m[:, i] + sa * da
+        ok = (sa > 0) & (sb > 0)
+        for k in range(6):  # inside every edge line (the barrel is convex)
+            ok &= _cross(t[:, k], p - q[:, k]) > 0
+        return p, ok
+
+    po, ok_o = meet(5, 0)
+    pp, ok_p = meet(2, 3)
+    return ~(ok_o & ok_p) | _vs_meet(m[:, 5], po, m[:, 0], m[:, 2], pp, m[:, 3])
+
+
+def _vs_meet(a0, a1, a2, b0, b1, b2) -> np.ndarray:
+    """Whether the polylines a0 a1 a2 and b0 b1 b2 (two V's) touch or cross, elementwise."""
+    out = np.zeros(np.shape(a0), bool)
+    for p, q in ((a0, a1), (a1, a2)):
+        for r, t in ((b0, b1), (b1, b2)):
+            out |= _segments_meet(p, q, r, t)
+    return out
+
+
+def _segments_meet(a, b, c, d) -> np.ndarray:
+    """Closed segments ab and cd intersect (touching counts), elementwise."""
+    d1, d2 = _cross(d - c, a - c), _cross(d - c, b - c)
+    d3, d4 = _cross(b - a, c - a), _cross(b - a, d - a)
+    return (d1 * d2 <= 0) & (d3 * d4 <= 0)
+
+
+def x_crossings(mt: Motifs, mid_points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Crossing c of every X from its midpoints (H, 4) m0, m3, m5, m2, and whether c lies
+    strictly inside both segments m0m3 and m5m2 (the X is proper). ((H,) complex, (H,) bool)"""
+    m0, m3, m5, m2 = mid_points.T
+    d1, d2 = m3 - m0, m2 - m5
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = _cross(d1, d2)
+        s = _cross(m5 - m0, d2) / den
+        u = _cross(m5 - m0, d1) / den
+    c = m0 + s * d1
+    return c, (s > 0) & (s < 1) & (u > 0) & (u < 1)
 
 
 def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
@@ -362,7 +542,16 @@ def _linear_rows(patch: Patch, star_edge: np.ndarray, fill_edge: np.ndarray):
     used, cinv = np.unique(c, return_inverse=True)
     m = coo_matrix((v, (r, cinv)), shape=(3 * S + 3 * Q, len(used))).tocsr()
     m.sum_duplicates()
-    return m, used
+    # the patch's extra τ terms (a gadget's o is a mean over several circles): as a matrix
+    # from the per-circle τ straight to the rows
+    nv = len(patch.cyclic_of_vertex)
+    pos = np.searchsorted(used, patch.extra_inst)
+    hit = (pos < len(used)) & (used[np.minimum(pos, len(used) - 1)] == patch.extra_inst)
+    ext = coo_matrix(
+        (patch.extra_spoke[hit], (pos[hit], patch.extra_owner[hit])), shape=(len(used), nv)
+    ).tocsr()
+    extra = (m.astype(np.complex128) @ ext).tocsr() if ext.nnz else None
+    return m, used, extra
 
 
 # ----------------------------------------------------------------------------- evaluation
@@ -381,6 +570,8 @@ def linear_cache(mt: Motifs) -> LinearCache:
     inst = mt.lin_inst
     a = mt.lin @ p.anchor[inst]
     b = mt.lin @ np.where(p.owner[inst] >= 0, p.spoke[inst], 0)
+    if mt.lin_extra is not None:
+        b = b + mt.lin_extra @ np.ones(mt.lin_extra.shape[1])
     return LinearCache(a=frozen(a), b=frozen(b))
 
 
@@ -390,7 +581,11 @@ def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarr
         return cache.a + tau * cache.b
     p = mt.patch
     inst = mt.lin_inst
-    return mt.lin @ evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau)
+    out = mt.lin @ evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau)
+    if mt.lin_extra is not None:
+        t = np.full(mt.lin_extra.shape[1], float(tau)) if np.ndim(tau) == 0 else tau
+        out = out + mt.lin_extra @ np.asarray(t, np.float64)
+    return out
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -432,14 +627,25 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
     sm_all, x_all = pts[:S], pts[S : 2 * S]
     rot = np.exp(1j * theta)
     base = 3 * S
+    xc = mt.x
+    if per_circle or cache is None:
+        pick = lambda i: lv[i]  # noqa: E731
+    else:
+        pick = lambda i: cache.a[i] + tau * cache.b[i]  # noqa: E731
+    # the barrels' crossings first: a pentagon's ray may need an X from another chunk
+    cx_, x_ok = x_crossings(mt, pick(base + xc.mid)) if len(xc.h) else (None, None)
     for c in mt.fill_chunks:
         lo, hi = c.lo, c.hi
         fm = rows(base + lo, base + hi)
         ft = rows(base + Q + lo, base + Q + hi)
         fb = rows(base + 2 * Q + lo, base + 2 * Q + hi)
-        apex, apex_ok[lo:hi] = _apex(c, fm, ft, fb, sm_all, x_all, rot)
+        apex, apex_ok[lo:hi] = _apex(c, fm, ft, fb, sm_all, x_all, rot, cx_, x_ok)
         pts[base + lo : base + hi], pts[base + Q + lo : base + Q + hi] = fm, apex
     bad = ~apex_ok
+    mismatch = 0
+    if len(xc.all_poly):  # barrels whose X/PIC choice these parameters would make differently
+        corner = pick(base + 2 * Q + xc.all_edges)  # end vertex of each edge
+        mismatch = int((x_overlap(np.roll(corner, 1, axis=1), theta) != xc.all_x).sum())
     return MotifGeometry(
         points=pts,
         seg_index=mt.seg,
@@ -447,6 +653,7 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
         star_ok=star_ok,
         broken_fillers=int(len(np.unique(mt.fill_local[bad]))) if bad.any() else 0,
         broken_stars=int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
+        x_mismatch=mismatch,
     )
 
 
@@ -466,11 +673,14 @@ def _star(c: StarChunk, sm, sq, sd, centre, rho):
     return x, y, ok
 
 
-def _apex(c: FillChunk, fm, ft, fb, sm, x, rot):
+def _apex(c: FillChunk, fm, ft, fb, sm, x, rot, cx_=None, x_ok=None):
     """Filler apexes: where the ray toward each corner from the edge ending there meets the ray
     from the edge starting there; the fallback where they miss or leave the filler.
 
     Ray directions need not be unit vectors: the intersection does not depend on their length.
+    ``cx_`` (H,) are the crossings of the perfect X's (see :class:`XCross`): rays along an X
+    line point at (or, in a pentagon, away from) them, and a barrel's apexes at o and o' are
+    the crossing itself, valid where ``x_ok``.
     """
     dplus = np.empty_like(fm)
     dminus = np.empty_like(fm)
@@ -482,6 +692,12 @@ def _apex(c: FillChunk, fm, ft, fb, sm, x, rot):
     m = sm[c.twin]
     dplus[c.star] = m - x[c.twin_next]
     dminus[c.star] = m - x[c.twin_prev]
+    if len(c.xr_plus):
+        v = cx_[c.xr_plus_h] - fm[c.xr_plus]
+        dplus[c.xr_plus] = np.where(c.xr_plus_away, -v, v)
+    if len(c.xr_minus):
+        v = cx_[c.xr_minus_h] - fm[c.xr_minus]
+        dminus[c.xr_minus] = np.where(c.xr_minus_away, -v, v)
     m2, d2 = fm[c.nxt], dminus[c.nxt]
     den = _cross(dplus, d2)
     rel = m2 - fm
@@ -497,14 +713,34 @@ def _apex(c: FillChunk, fm, ft, fb, sm, x, rot):
     k_line = _cross(ft, fb[c.prv])  # edge j's line: cross(t_j, p) > k_j on the inner side
     for j in c.kernel:
         ok &= _cross(ft[j], apex) > k_line[j]
+    if len(c.xa):  # the X's crossing, exactly (both of the barrel's apexes share it)
+        apex[c.xa] = cx_[c.xa_h]
+        ok[c.xa] = True
     # No self-crossing: the motif m_0 p_0 m_1 p_1 ... must be star-shaped about the mean of its
     # apexes, each apex inside the angular sector of its two midpoints. Then no two of the
     # filler's segments can cross (irregular fillers and large θ otherwise let a ray pass its
     # partner's neighbour first). The ear fallback lies in its sector, so replacing a corner
     # keeps the others valid.
     ear = (fm + m2 + fb) * (1.0 / 3.0)
+    raw = apex
     apex = np.where(ok, apex, ear)
     centre = (np.add.reduceat(apex, c.starts) * c.inv_size)[c.owner]
     pa, pm, pn = apex - centre, fm - centre, m2 - centre
+    if len(c.xb_o):
+        # A barrel drawn with PIC: its apexes near o and o' approach the middle as it thins,
+        # where the sector rule would reject them before anything overlaps; they are judged
+        # instead by the rule that chooses the X (x_overlap): both must be sound and their V's
+        # apart
+        o_, p_ = c.xb_o, c.xb_p
+        sound = ok[o_] & ok[p_]
+        sound &= ~_vs_meet(fm[o_], raw[o_], m2[o_], fm[p_], raw[p_], m2[p_])
     ok &= (_cross(pm, pa) > 0) & (_cross(pa, pn) > 0)
-    return np.where(ok, apex, ear), ok
+    if len(c.xb_o):
+        ok[o_] = ok[p_] = sound
+    out = np.where(ok, apex, ear)
+    if len(c.xa):
+        # not judged by the sector rule: the crossing sits in the barrel's middle, often at the
+        # mean of its apexes; it is sound when it lies inside both of its lines' segments
+        out[c.xa] = cx_[c.xa_h]
+        ok[c.xa] = x_ok[c.xa_h]
+    return out, ok

@@ -6,7 +6,9 @@ one pointing the opposite way (the segment leaning toward its edge's end on one 
 the one leaning toward the other side's edge end, which is the same corner), so strands run
 straight through. Star segments are split where they cross inside the star (at y), which makes
 every crossing a vertex of both strands. The pairing is combinatorial: it never looks at
-coordinates.
+coordinates. In a bowtie barrel that draws the perfect X (motifs.XCross) the two apexes near
+o and o' are one point, the X's crossing: there the strands run straight through (m5 → c → m2,
+m0 → c → m3) and cross, instead of turning.
 
 Chains. A strand is a chain of *directed* segments; ``succ`` maps each directed segment to the one
 after it. Chains are ranked by pointer jumping (O(log L) vectorised passes, no recursion and no
@@ -115,8 +117,13 @@ def _segments(mt: Motifs) -> _Segs:
     fe = np.arange(Q)
     C1, C2 = base + fe, base + Q + fe
     canon, coff = _canonical_midpoints(mt)
-    fill_a = np.concatenate([canon[fe], 3 * S + Q + fe])
-    fill_b = np.concatenate([3 * S + Q + fe, canon[mt.f_next]])
+    # a bowtie barrel's perfect X: its apexes at o (edge 5) and o' (edge 2) are one point, the
+    # crossing; use o's point id for both
+    xo, xp = mt.x.mid[:, 2], mt.x.mid[:, 3]
+    apex_id = 3 * S + Q + fe
+    apex_id[xp] = 3 * S + Q + xo
+    fill_a = np.concatenate([canon[fe], apex_id])
+    fill_b = np.concatenate([apex_id, canon[mt.f_next]])
     zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
     off_a = np.concatenate([zero_s, coff, zero_q])
     off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
@@ -132,7 +139,12 @@ def _segments(mt: Motifs) -> _Segs:
     join(end(A1), start(A2))  # at y_e, along x_e → m_next
     nslot = slot[nxt]
     join(end(B1[nslot]), start(B2[nslot]))  # at y_e, along x_next → m_e
-    join(end(C1), start(C2))  # at the apex
+    turn = np.ones(Q, bool)
+    turn[xo] = turn[xp] = False
+    join(end(C1[turn]), start(C2[turn]))  # at the apex
+    # at an X the strands run straight through the crossing: m5 → c → m2 and m0 → c → m3
+    join(end(C1[xo]), end(C1[xp]))
+    join(start(C2[xo]), start(C2[xp]))
     # midpoints: toward-end pairs with toward-end, toward-start with toward-start
     f_plus, f_minus = start(C1), end(C2[mt.f_prev])
     ts = mt.fill_twin_star
@@ -147,7 +159,7 @@ def _segments(mt: Motifs) -> _Segs:
     join(f_plus[ff], f_plus[tf[ff]])
     join(f_minus[ff], f_minus[tf[ff]])
 
-    cross_pt = np.concatenate([y_id, canon[to_star], canon[ff]])
+    cross_pt = np.concatenate([y_id, canon[to_star], canon[ff], apex_id[xo]])
     cross_j = np.concatenate(
         [
             np.stack(
@@ -165,6 +177,13 @@ def _segments(mt: Motifs) -> _Segs:
                 [
                     np.stack([f_plus[ff], f_plus[tf[ff]]], 1),
                     np.stack([f_minus[ff], f_minus[tf[ff]]], 1),
+                ],
+                1,
+            ),
+            np.stack(
+                [
+                    np.stack([end(C1[xo]), end(C1[xp])], 1),
+                    np.stack([start(C2[xo]), start(C2[xp])], 1),
                 ],
                 1,
             ),
