@@ -51,6 +51,13 @@ def _design_options() -> argparse.ArgumentParser:
         metavar="D,S,B",
         help="grid-gadgets: chances of a diagonal, a square and a bowtie per cell (0.4,0.3,0.3)",
     )
+    g.add_argument(
+        "--bowties",
+        type=int,
+        default=None,
+        metavar="K",
+        help="bowtie-star: bowtie gadgets around the centre, whose rosette has order 3K (5)",
+    )
     # -- end gadgets
     g.add_argument("--tau", type=str, default=None, help="cyclic polygon scale τ (0.8)")
     g.add_argument(
@@ -75,10 +82,12 @@ def source_from_args(a: argparse.Namespace) -> Source:
         grid=parse_grid(a.grid) if a.grid else base.grid,
         diagonals=a.diagonals or base.diagonals,
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
+        bowties=a.bowties if a.bowties is not None else base.bowties,
     )
     if not src.is_file:
         used = GENERATORS.get(src.complex, (None, ()))[1]
-        for opt in ("points", "grid", "seed", "sampler", "diagonals", "gadget_probs"):
+        opts = ("points", "grid", "seed", "sampler", "diagonals", "gadget_probs", "bowties")
+        for opt in opts:
             if getattr(a, opt) is not None and opt not in used and src.complex in GENERATORS:
                 print(
                     f"freeform: note: --{opt.replace('_', '-')} is not used by "

@@ -26,6 +26,7 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
         lambda o: generators.grid_gadgets(o.grid, o.seed, o.gadget_probs),
         ("grid", "seed", "gadget_probs"),
     ),
+    "bowtie-star": (lambda o: generators.bowtie_star(o.bowties), ("bowties",)),
     "torus-hex": (lambda o: torus.torus_hex(o.grid), ("grid",)),
     "torus-random": (
         lambda o: torus.torus_random(o.points, o.seed, o.sampler),
@@ -45,6 +46,7 @@ class Source:
     grid: tuple[int, int] = (12, 12)
     diagonals: str = "alternate"
     gadget_probs: tuple[float, float, float] = generators.GADGET_PROBS
+    bowties: int = 5
 
     @property
     def is_file(self) -> bool:

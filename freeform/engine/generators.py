@@ -192,3 +192,119 @@ def grid_gadgets(
     )
     src = f"grid-gadgets(grid={w}x{h}, seed={seed}, probs={','.join(f'{x:g}' for x in p)})"
     return make_complex(faces, pts[order], gadgets=gad, source=src)
+
+
+def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
+    """An odd-order centrepiece (paper §5): ``bowties`` bowtie gadgets hung from one vertex.
+
+    The centre v (vertex 0) has a ring of neighbours. Each bowtie takes three consecutive ring
+    vertices c, a, b, and the ring vertex after b is its e (the next bowtie's c, or a plain
+    ring vertex when ``gaps`` puts some between bowties); outside the ring, f is joined to c,
+    a, b and e. So v is the d of every bowtie (and each f its f): a and b have degree 4, and v
+    has degree 3K + G for K bowties and G plain ring vertices. Each bowtie's arc at v is split
+    in three, so v's rosette has order 2(3K + G) - 3K = 3K + 2G: odd exactly when K is. K = 3
+    gives a 9-fold rosette, K = 5 a 15-fold one, K = 1 with 2 gaps a 7-fold one.
+
+    ``gaps``: plain ring vertices after each bowtie, an int or a sequence of K ints (K = 1
+    needs at least one, so that c and e differ). ``rings``: concentric rings of ordinary
+    vertices around the construction (zipped to it with triangles), so that the centre lies
+    deep inside the disk; the centre's depth is ``rings`` + 2.
+    """
+    k = int(bowties)
+    g = np.broadcast_to(np.asarray(gaps, np.int64), (k,)) if k > 0 else np.zeros(0, np.int64)
+    if k < 1 or (g < 0).any() or 3 * k + int(g.sum()) < 5 or int(rings) < 1:
+        raise ParameterError(
+            f"--bowties must be at least 1 (got {k}), with non-negative gaps and at least 5 "
+            f"ring vertices in all (3 per bowtie plus the gaps: a single bowtie needs 2 gaps), "
+            f"and rings at least 1 (got {rings})"
+        )
+    ring: list[int] = []  # ring vertex ids in counter-clockwise order, centre is 0
+    roles = []  # (a, b, ring index of c) per bowtie
+    nxt = 1
+    for i in range(k):
+        c, a, b = nxt, nxt + 1, nxt + 2
+        ring += [c, a, b]
+        roles.append((a, b, len(ring) - 3))
+        nxt += 3
+        ring += list(range(nxt, nxt + int(g[i])))
+        nxt += int(g[i])
+    n1 = len(ring)
+    ang = 2 * np.pi * np.arange(n1) / n1
+    xy = {0: 0j}
+    for t, v in enumerate(ring):
+        xy[v] = np.exp(1j * ang[t])
+    faces = [[0, ring[t], ring[(t + 1) % n1]] for t in range(n1)]
+    # the f's, and the boundary of the construction so far (counter-clockwise)
+    boundary = []
+    for i, (a, b, ic) in enumerate(roles):
+        c, e = ring[ic], ring[(ic + 3) % n1]
+        f = nxt
+        nxt += 1
+        u = np.exp(1j * (ang[ic + 1] + ang[ic + 2]) / 2)
+        # f beyond the chords c–a and b–e (else its triangles would fold over the fan)
+        reach = [_ray_hits_line(u, xy[p], xy[q]) for p, q in ((c, a), (b, e))]
+        xy[f] = max([1.7] + [1.3 * t for t in reach if t is not None]) * u
+        faces += [[a, f, c], [a, b, f], [b, e, f]]
+        boundary += [c, f]
+        boundary += ring[ic + 3 : ic + 3 + int(g[i])]
+    # outer rings grow by 6 vertices each, as the rings of a triangular lattice do, so their
+    # vertices have degree about 6; radii keep the edge length about constant
+    radius = max(abs(xy[v]) for v in boundary)
+    for _ in range(int(rings)):
+        n = len(boundary) + 6
+        step = 2 * np.pi * radius / len(boundary)
+        radius = max(radius + 0.7 * step, radius * n / len(boundary))
+        outer = list(range(nxt, nxt + n))
+        nxt += n
+        phase = np.pi / n
+        for t, v in enumerate(outer):
+            xy[v] = radius * np.exp(1j * (2 * np.pi * t / n + phase))
+        faces += _zip_rings(boundary, outer, xy)
+        boundary = outer
+    pts = np.array([[xy[v].real, xy[v].imag] for v in range(nxt)])
+    faces = np.asarray(faces, np.int64)
+    p = pts[faces]
+    flip = cross2(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]) < 0
+    faces[flip] = faces[flip][:, ::-1]
+    # listed as (b, a): then the centre is each bowtie's d (naming only; d and f are alike)
+    gad = Gadgets(bowtie=frozen(np.array([[b, a] for a, b, _ in roles], np.int64)))
+    gap_txt = ",".join(str(int(x)) for x in g)
+    src = f"bowtie-star(bowties={k}, gaps={gap_txt}, rings={rings})"
+    return make_complex(faces, pts, gadgets=gad, source=src)
+
+
+def _ray_hits_line(u: complex, p: complex, q: complex) -> float | None:
+    """Distance along the ray t·u (t > 0) from 0 to the line through p and q, if it hits."""
+    d = q - p
+    den = (np.conj(u) * d).imag
+    if abs(den) < 1e-15:
+        return None
+    t = (np.conj(p) * d).imag / den
+    return float(t) if t > 0 else None
+
+
+def _zip_rings(inner: list[int], outer: list[int], xy: dict) -> list[list[int]]:
+    """Triangulate the annulus between two closed rings, both angularly monotone about 0.
+
+    Walk both rings by angle, each step joining the current pair to whichever next vertex comes
+    first around the centre (the classic merge of two sorted cycles).
+    """
+    ai = np.angle([xy[v] for v in inner]) % (2 * np.pi)
+    ao = np.angle([xy[v] for v in outer]) % (2 * np.pi)
+    i0, j0 = int(np.argmin(ai)), int(np.argmin(ao))
+    ni, no = len(inner), len(outer)
+    # unwrap both rings' angles to increase from their first vertex
+    ui = np.unwrap(np.roll(ai, -i0))
+    uo = np.unwrap(np.roll(ao, -j0))
+    ui = np.append(ui, ui[0] + 2 * np.pi)
+    uo = np.append(uo, uo[0] + 2 * np.pi)
+    faces, i, j = [], 0, 0
+    while i < ni or j < no:
+        vi, vo = inner[(i0 + i) % ni], outer[(j0 + j) % no]
+        if j >= no or (i < ni and ui[i + 1] <= uo[j + 1]):
+            faces.append([vi, inner[(i0 + i + 1) % ni], vo])
+            i += 1
+        else:
+            faces.append([vi, outer[(j0 + j + 1) % no], vo])
+            j += 1
+    return faces
