@@ -58,7 +58,8 @@ class Motifs:
     fill_poly (Q,)      polygon of each filler edge; f_next (Q,): next edge in the filler
     fill_twin_star (Q,) star edge across, or -1 (then the rays use θ)
     lin (L, N) sparse   rows: star m, star q (chord midpoint), star d (chord vector),
-                        filler m, filler t (edge vector), filler corner (end vertex)
+                        filler m, filler t (edge vector), filler corner (end vertex), and
+                        the midpoints the perfect X's run through (XCross.rows)
     lin_extra (L, V)    the same rows' share of the patch's extra τ terms (gadget o points),
                         complex, applied to the per-circle τ; None without gadgets
     seg (K, 2)          drawn segments as index pairs into the point table
@@ -203,7 +204,9 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     fill_twin_star = np.where(twin_e >= 0, star_index[np.maximum(twin_e, 0)], -1)
     fill_twin_fill = np.where(twin_e >= 0, fill_index[np.maximum(twin_e, 0)], -1)
 
-    lin, lin_inst, lin_extra = _linear_rows(patch, star_edge, fill_edge)
+    x_poly, x_edges = _x_barrels(patch, fill_index, x_mask)
+    lin, lin_inst, lin_extra = _linear_rows(patch, star_edge, fill_edge, x_edges.reshape(-1))
+    x_rows = 3 * S + 3 * Q + np.arange(x_edges.size).reshape(-1, 4)
 
     drawn_star = cyc_kept[sp]
     se = np.flatnonzero(drawn_star)
@@ -215,7 +218,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     fsz = sizes[fill_polys]
     star_sizes, star_size_index = np.unique(sizes[sp], return_inverse=True)
     fill_local = np.repeat(np.arange(len(fill_polys)), fsz)
-    xc = _x_cross(patch, fill_index, fill_twin_fill, x_mask)
+    xc = _x_cross(patch, fill_index, x_poly, x_rows)
     return Motifs(
         patch=patch,
         star_poly=frozen(sp),
@@ -323,16 +326,17 @@ def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
     # of edge 0, toward o' the end of edge 2 and the start of edge 3. A line straight through
     # a midpoint that leans toward the edge's end on one side leans toward the other end on
     # the other side, which is the end of the twin edge: plus rays continue as plus rays)
-    plus_e = np.concatenate([xc.mid[:, 2], xc.mid[:, 3], xc.twin[:, 2], xc.twin[:, 3]])
-    minus_e = np.concatenate([xc.mid[:, 0], xc.mid[:, 1], xc.twin[:, 0], xc.twin[:, 1]])
-    hh = np.arange(len(xc.h))
+    plus_e = np.concatenate([xc.own[:, 2], xc.own[:, 3], xc.twin[:, 2], xc.twin[:, 3]])
+    minus_e = np.concatenate([xc.own[:, 0], xc.own[:, 1], xc.twin[:, 0], xc.twin[:, 1]])
+    hh = np.arange(len(xc.poly))
     plus_h, minus_h = np.tile(hh, 4), np.tile(hh, 4)
     away = np.repeat([False, False, True, True], len(hh))
     keep_p, keep_m = plus_e >= 0, minus_e >= 0
     plus_e, plus_h, plus_away = plus_e[keep_p], plus_h[keep_p], away[keep_p]
     minus_e, minus_h, minus_away = minus_e[keep_m], minus_h[keep_m], away[keep_m]
-    xa_e = np.concatenate([xc.mid[:, 2], xc.mid[:, 3]])  # apexes at o (edge 5), o' (edge 2)
+    xa_e = np.concatenate([xc.own[:, 2], xc.own[:, 3]])  # apexes at o (edge 5), o' (edge 2)
     xa_h = np.tile(hh, 2)
+    xa_h, xa_e = xa_h[xa_e >= 0], xa_e[xa_e >= 0]
     pic = xc.all_edges[~xc.all_x]
     pic_o, pic_p = pic[:, 5], pic[:, 2]  # a barrel's edges lie in one chunk (whole fillers)
     for lo, hi in _runs(fsz):
@@ -405,37 +409,50 @@ class XCross:
 
     all_poly (A,)   patch polygon of every drawn barrel; all_edges (A, 6) its filler edges
     all_x (A,) bool whether it draws the X (the mask the structure was built with)
-    h (H,)          indices into all_* of the barrels that draw the X
-    mid (H, 4)      filler edges 0, 3, 5, 2 of each: c = line(m_0, m_3) ∩ line(m_5, m_2)
+    poly (H,)       the barrels drawn with the X, or whose X lines a drawn pentagon continues
+                    (like a star feeding a filler, a barrel need not be drawn itself)
+    rows (H, 4)     the linear rows (see Motifs.lin) of the midpoints of its edges 0, 3, 5, 2:
+                    c = line(m_0, m_3) ∩ line(m_5, m_2)
+    own (H, 4)      its filler edges 0, 3, 5, 2 (-1 where the barrel is not drawn)
     twin (H, 4)     the drawn pentagon edges across edges 0, 3, 5, 2 (-1 if not drawn)
     """
 
     all_poly: np.ndarray
     all_edges: np.ndarray
     all_x: np.ndarray
-    h: np.ndarray
-    mid: np.ndarray
+    poly: np.ndarray
+    rows: np.ndarray
+    own: np.ndarray
     twin: np.ndarray
 
 
-def _x_cross(patch: Patch, fill_index, fill_twin_fill, x_mask) -> XCross:
+def _x_barrels(patch: Patch, fill_index, x_mask) -> tuple[np.ndarray, np.ndarray]:
+    """The X barrels that matter (see XCross.poly) and their patch edges 0, 3, 5, 2."""
     hexes = np.flatnonzero(patch.kind == HEXAGON)
     mask = np.zeros(len(hexes), bool) if x_mask is None else np.asarray(x_mask, bool)
     if mask.shape != hexes.shape:
         raise ValueError(f"x_mask has shape {mask.shape}, the patch has {len(hexes)} hexagons")
+    xe = patch.poly_ptr[hexes[mask]][:, None] + np.array([0, 3, 5, 2])
+    tw = patch.twin[xe]
+    near = (fill_index[xe] >= 0).any(axis=1) | (fill_index[np.maximum(tw, 0)] >= 0).any(axis=1)
+    return hexes[mask][near], xe[near].reshape(-1, 4)
+
+
+def _x_cross(patch: Patch, fill_index, x_poly, x_rows) -> XCross:
+    hexes = np.flatnonzero(patch.kind == HEXAGON)
     edges = fill_index[patch.poly_ptr[hexes][:, None] + np.arange(6)]
     drawn = (edges >= 0).all(axis=1)
-    all_edges = edges[drawn]
-    all_x = mask[drawn]
-    h = np.flatnonzero(all_x)
-    mid = all_edges[h][:, [0, 3, 5, 2]]
-    twin = fill_twin_fill[mid] if len(mid) else np.zeros((0, 4), np.int64)
+    is_x = np.isin(hexes, x_poly)
+    xe = patch.poly_ptr[x_poly][:, None] + np.array([0, 3, 5, 2])
+    own = fill_index[xe].reshape(-1, 4)
+    twin = np.where(patch.twin[xe] >= 0, fill_index[np.maximum(patch.twin[xe], 0)], -1)
     return XCross(
         all_poly=frozen(hexes[drawn], np.int64),
-        all_edges=frozen(all_edges.reshape(-1, 6), np.int64),
-        all_x=frozen(all_x),
-        h=frozen(h, np.int64),
-        mid=frozen(mid.reshape(-1, 4), np.int64),
+        all_edges=frozen(edges[drawn].reshape(-1, 6), np.int64),
+        all_x=frozen(is_x[drawn]),
+        poly=frozen(x_poly, np.int64),
+        rows=frozen(np.asarray(x_rows, np.int64).reshape(-1, 4)),
+        own=frozen(own, np.int64),
         twin=frozen(twin.reshape(-1, 4), np.int64),
     )
 
@@ -489,7 +506,7 @@ def _segments_meet(a, b, c, d) -> np.ndarray:
     return (d1 * d2 <= 0) & (d3 * d4 <= 0)
 
 
-def x_crossings(mt: Motifs, mid_points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def x_crossings(mid_points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Crossing c of every X from its midpoints (H, 4) m0, m3, m5, m2, and whether c lies
     strictly inside both segments m0m3 and m5m2 (the X is proper). ((H,) complex, (H,) bool)"""
     m0, m3, m5, m2 = mid_points.T
@@ -509,11 +526,12 @@ def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
     return np.arange(int(n.sum())) - offs + np.repeat(starts, n)
 
 
-def _linear_rows(patch: Patch, star_edge: np.ndarray, fill_edge: np.ndarray):
+def _linear_rows(patch: Patch, star_edge: np.ndarray, fill_edge: np.ndarray, x_edge=None):
     """Sparse rows over patch instances for every quantity linear in τ.
 
     Star edge e (from a to b): m = (a+b)/2; q = (m_prev + m_next)/2; d = m_next - m_prev.
-    Filler edge e: m = (a+b)/2; t = b - a; corner = b.
+    Filler edge e: m = (a+b)/2; t = b - a; corner = b. Then the midpoints of ``x_edge`` (patch
+    edges of the perfect X's, XCross.rows).
     """
     nxt, prv = patch.nxt, patch.prv
     rows, cols, vals = [], [], []
@@ -536,11 +554,13 @@ def _linear_rows(patch: Patch, star_edge: np.ndarray, fill_edge: np.ndarray):
     add(3 * S, [fa, fb], [0.5, 0.5])
     add(3 * S + Q, [fa, fb], [-1.0, 1.0])
     add(3 * S + 2 * Q, [fb], [1.0])
+    xe = np.zeros(0, np.int64) if x_edge is None else np.asarray(x_edge, np.int64)
+    add(3 * S + 3 * Q, [xe, nxt[xe]], [0.5, 0.5])
     r = np.concatenate(rows)
     c = np.concatenate(cols)
     v = np.concatenate(vals)
     used, cinv = np.unique(c, return_inverse=True)
-    m = coo_matrix((v, (r, cinv)), shape=(3 * S + 3 * Q, len(used))).tocsr()
+    m = coo_matrix((v, (r, cinv)), shape=(3 * S + 3 * Q + len(xe), len(used))).tocsr()
     m.sum_duplicates()
     # the patch's extra τ terms (a gadget's o is a mean over several circles): as a matrix
     # from the per-circle τ straight to the rows
@@ -633,7 +653,7 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
     else:
         pick = lambda i: cache.a[i] + tau * cache.b[i]  # noqa: E731
     # the barrels' crossings first: a pentagon's ray may need an X from another chunk
-    cx_, x_ok = x_crossings(mt, pick(base + xc.mid)) if len(xc.h) else (None, None)
+    cx_, x_ok = x_crossings(pick(xc.rows)) if len(xc.poly) else (None, None)
     for c in mt.fill_chunks:
         lo, hi = c.lo, c.hi
         fm = rows(base + lo, base + hi)

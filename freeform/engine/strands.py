@@ -119,7 +119,8 @@ def _segments(mt: Motifs) -> _Segs:
     canon, coff = _canonical_midpoints(mt)
     # a bowtie barrel's perfect X: its apexes at o (edge 5) and o' (edge 2) are one point, the
     # crossing; use o's point id for both
-    xo, xp = mt.x.mid[:, 2], mt.x.mid[:, 3]
+    drawn_x = mt.x.own[:, 0] >= 0
+    xo, xp = mt.x.own[drawn_x, 2], mt.x.own[drawn_x, 3]
     apex_id = 3 * S + Q + fe
     apex_id[xp] = 3 * S + Q + xo
     fill_a = np.concatenate([canon[fe], apex_id])
