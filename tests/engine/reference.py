@@ -1,7 +1,8 @@
 """An independent, loop-by-loop reconstruction of the drawn motifs, for checking the engine.
 
-It uses only the packing (centres, radii), the faces, the kept mask, τ and θ, and finds which
-polygons meet by matching edge midpoints geometrically: none of the engine's index arrays.
+It uses only the packing (centres, radii), the faces, the kept mask, τ and θ (and the gadget
+markings), and finds which polygons meet by matching edge midpoints geometrically: none of the
+engine's index arrays.
 """
 
 from __future__ import annotations
@@ -22,26 +23,42 @@ def alpha(theta, n):
     return np.cos(theta) / np.cos(theta - 2 * np.pi / n)
 
 
-def reference_segments(faces, z, r, interior, kept, tau, theta):
-    """(K, 4) array of drawn segments."""
+def reference_segments(faces, z, r, interior, kept, tau, theta, gadgets=None):
+    """(K, 4) array of drawn segments.
+
+    ``gadgets`` (squares, bowties): centre vertices and [a, b] edges (DESIGN §7). Their roles,
+    polygons, fillers and perfect X's are rebuilt here from the packing's geometry alone.
+    """
     faces = np.asarray(faces)
     nbrs = {v: set() for v in range(len(z))}
     for a, b, c in faces:
         for u, v in ((a, b), (b, c), (c, a)):
             nbrs[u].add(v)
             nbrs[v].add(u)
+    squares, bowties = ([], []) if gadgets is None else gadgets
+    removed = set(int(a) for a in squares) | set(int(v) for e in bowties for v in e)
     stars = {}  # vertex -> (midpoints, star points)
     segs = []
     for v in np.flatnonzero(interior):
-        ang = sorted(np.angle(z[w] - z[v]) for w in nbrs[v])
-        k = len(ang)
+        if v in removed:
+            continue
+        around = sorted(nbrs[v], key=lambda w: np.angle(z[w] - z[v]))
+        keep = [w for w in around if w not in removed]
+        k = len(keep)
         verts = []
         for i in range(k):
-            a0, a1 = ang[i], ang[(i + 1) % k] + (2 * np.pi if i == k - 1 else 0)
-            verts += [
-                z[v] + tau * r[v] * np.exp(1j * a0),
-                z[v] + tau * r[v] * np.exp(1j * (a0 + a1) / 2),
-            ]
+            w0, w1 = keep[i], keep[(i + 1) % k]
+            a0 = np.angle(z[w0] - z[v])
+            a1 = np.angle(z[w1] - z[v])
+            if a1 <= a0:
+                a1 += 2 * np.pi
+            # removed neighbours between w0 and w1: the arc is split into that many + 1 pieces
+            i0 = around.index(w0)
+            gap = (around.index(w1) - i0) % len(around) - 1
+            verts.append(z[v] + tau * r[v] * np.exp(1j * a0))
+            parts = max(gap, 1) + 1  # the midpoint of a plain arc; r + 1 pieces across r
+            for j in range(1, parts):
+                verts.append(z[v] + tau * r[v] * np.exp(1j * (a0 + (a1 - a0) * j / parts)))
         n = len(verts)
         m = [(verts[j] + verts[(j + 1) % n]) / 2 for j in range(n)]
         rho = alpha(theta, n) * tau * r[v] * np.cos(np.pi / n)
@@ -67,7 +84,14 @@ def reference_segments(faces, z, r, interior, kept, tau, theta):
             lines.append((x[j - 1], x[(j + 1) % n]))
     tree = cKDTree(np.stack([np.real(mids), np.imag(mids)], 1)) if mids else None
     scale = float(np.median(r))
+    gad_faces, fillers = _gadget_fillers(z, r, nbrs, squares, bowties, tau)
+    xlines, barrels = _perfect_xs(fillers, theta, scale)
+    for q, touches, _ in fillers:
+        if any(kept[w] for w in touches):
+            segs += pic(q, theta, tree, lines, scale, xlines, barrels.get(id(q)))
     for a, b, c in faces:
+        if frozenset((int(a), int(b), int(c))) in gad_faces:
+            continue
         ra, rb, rc = r[a], r[b], r[c]
         o = ((rb + rc) * z[a] + (ra + rc) * z[b] + (ra + rb) * z[c]) / (2 * (ra + rb + rc))
         for u, v, w in ((a, b, c), (b, c, a), (c, a, b)):
@@ -81,7 +105,9 @@ def reference_segments(faces, z, r, interior, kept, tau, theta):
     return np.array([[p.real, p.imag, q.real, q.imag] for p, q in segs])
 
 
-def pic(q, theta, tree, lines, scale):
+def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
+    """PIC segments of polygon q. ``xlines``: {midpoint key: crossing c} of the perfect X's;
+    ``barrel``: None, "x" or "pic" for a bowtie barrel (o, j, j', o', ℓ', ℓ)."""
     n = len(q)
     m = [(q[i] + q[(i + 1) % n]) / 2 for i in range(n)]
     dplus, dminus = [], []
@@ -101,7 +127,14 @@ def pic(q, theta, tree, lines, scale):
                 dplus.append(d1), dminus.append(d2)
             else:
                 dplus.append(d2), dminus.append(d1)
-    raw, good = [], []
+        c = (xlines or {}).get(_key(m[i], scale))
+        if c is not None:  # one ray runs along the X line through this midpoint, into q
+            d = c - m[i] if cross(e, c - m[i]) > 0 else m[i] - c
+            if (d.conjugate() * e).real > 0:
+                dplus[i] = d
+            else:
+                dminus[i] = d
+    raw, good, first = [], [], []
     for i in range(n):
         j = (i + 1) % n
         den = cross(dplus[i], dminus[j])
@@ -109,21 +142,143 @@ def pic(q, theta, tree, lines, scale):
         s = cross(rel, dminus[j]) / den if den != 0 else -1.0
         t = cross(rel, dplus[i]) / den if den != 0 else -1.0
         p = m[i] + s * dplus[i]
+        first.append(p)
         # inside every edge line but its own two (the kernel)
         others = [k for k in range(n) if k not in (i, j)]
         inside = all(cross(q[(k + 1) % n] - q[k], p - q[k]) > 0 for k in others)
         ok = s > 0 and t > 0 and inside
         raw.append(p if ok else (m[i] + m[j] + q[j]) / 3)
         good.append(ok)
+    special = {}  # barrel corners o (apex 5) and o' (apex 2): judged by their own rule
+    if barrel == "x":
+        c = _x_point(m)
+        raw[5] = raw[2] = c
+        special = {5: True, 2: True}
+    elif barrel == "pic":
+        sound = good[5] and good[2] and not v_meet(m[5], first[5], m[0], m[2], first[2], m[3])
+        special = {5: sound, 2: sound}
     c = sum(raw) / n  # star-shaped about the mean apex: each apex within its midpoints' sector
     out = []
     for i in range(n):
         j = (i + 1) % n
         p = raw[i]
-        if not (good[i] and cross(m[i] - c, p - c) > 0 and cross(p - c, m[j] - c) > 0):
+        if i in special:
+            ok = special[i]
+        else:
+            ok = good[i] and cross(m[i] - c, p - c) > 0 and cross(p - c, m[j] - c) > 0
+        if not ok and not (barrel == "x" and i in special):
             p = (m[i] + m[j] + q[j]) / 3
         out += [(m[i], p), (p, m[j])]
     return out
+
+
+def _key(p, scale):
+    return (round(p.real / scale * 1e7), round(p.imag / scale * 1e7))
+
+
+def _x_point(m):
+    """Crossing of the lines m0–m3 and m5–m2 of a barrel's midpoints."""
+    d1, d2 = m[3] - m[0], m[2] - m[5]
+    s = cross(m[5] - m[0], d2) / cross(d1, d2)
+    return m[0] + s * d1
+
+
+def v_meet(a0, a1, a2, b0, b1, b2):
+    """Whether polylines a0 a1 a2 and b0 b1 b2 touch or cross."""
+
+    def meet(p, q, r, t):
+        d1, d2 = cross(t - r, p - r), cross(t - r, q - r)
+        d3, d4 = cross(q - p, r - p), cross(q - p, t - p)
+        return d1 * d2 <= 0 and d3 * d4 <= 0
+
+    return any(meet(p, q, r, t) for p, q in ((a0, a1), (a1, a2)) for r, t in ((b0, b1), (b1, b2)))
+
+
+def pic_overlaps(q, theta):
+    """Whether plain PIC (θ rays on the edges around o and o') overlaps itself in barrel q."""
+    n = len(q)
+    m = [(q[i] + q[(i + 1) % n]) / 2 for i in range(n)]
+
+    def apex(i):
+        j = (i + 1) % n
+        da = unit(q[j] - q[i]) * np.exp(1j * theta)
+        db = -unit(q[(j + 1) % n] - q[j]) * np.exp(-1j * theta)
+        den = cross(da, db)
+        rel = m[j] - m[i]
+        s, t = cross(rel, db) / den, cross(rel, da) / den
+        p = m[i] + s * da
+        inside = all(cross(q[(k + 1) % n] - q[k], p - q[k]) > 0 for k in range(n))
+        return p, s > 0 and t > 0 and inside
+
+    (po, ok_o), (pp, ok_p) = apex(5), apex(2)
+    return not (ok_o and ok_p) or v_meet(m[5], po, m[0], m[2], pp, m[3])
+
+
+def _perfect_xs(fillers, theta, scale):
+    """The X lines of the barrels PIC would overlap in: ({midpoint key: c}, {id(q): mode})."""
+    xl, mode = {}, {}
+    for q, _, barrel in fillers:
+        if not barrel:
+            continue
+        if pic_overlaps(q, theta):
+            m = [(q[i] + q[(i + 1) % 6]) / 2 for i in range(6)]
+            c = _x_point(m)
+            for i in (0, 2, 3, 5):
+                xl[_key(m[i], scale)] = c
+            mode[id(q)] = "x"
+        else:
+            mode[id(q)] = "pic"
+    return xl, mode
+
+
+def _gadget_fillers(z, r, nbrs, squares, bowties, tau):
+    """The gadgets' faces and fillers [(polygon, circles it touches, is a barrel)].
+
+    Roles come from the centres' positions: a square's ring sorted by angle about its centre;
+    a bowtie's d is the common neighbour with (a, d, b) counter-clockwise.
+    """
+
+    def tp(v, w):  # v's polygon vertex at its tangency with w
+        return z[v] + tau * r[v] * unit(z[w] - z[v])
+
+    def arc(v, w0, w1, j, parts):  # point j of `parts` pieces of v's arc from w0 ccw to w1
+        a0, a1 = np.angle(z[w0] - z[v]), np.angle(z[w1] - z[v])
+        if a1 <= a0:
+            a1 += 2 * np.pi
+        return z[v] + tau * r[v] * np.exp(1j * (a0 + (a1 - a0) * j / parts))
+
+    faces, fillers = set(), []
+    for a in squares:
+        ring = sorted(nbrs[a], key=lambda w: np.angle(z[w] - z[a]))
+        for t in range(4):
+            faces.add(frozenset((int(a), int(ring[t]), int(ring[(t + 1) % 4]))))
+        ii = [arc(x, ring[(t + 1) % 4], ring[(t - 1) % 4], 1, 2) for t, x in enumerate(ring)]
+        o = sum(ii) / 4
+        for t in range(4):
+            x, y = ring[t], ring[(t + 1) % 4]
+            q = np.array([o, ii[t], tp(x, y), tp(y, x), ii[(t + 1) % 4]])
+            fillers.append((q, (x, y), False))
+    for a, b in bowties:
+        d, f = sorted(nbrs[a] & nbrs[b])
+        if cross(z[d] - z[a], z[b] - z[a]) < 0:  # want (a, d, b) counter-clockwise
+            d, f = f, d
+        (c,) = nbrs[a] - {b, d, f}
+        (e,) = nbrs[b] - {a, d, f}
+        for tri in ((a, c, d), (a, d, b), (b, d, e), (b, e, f), (a, b, f), (a, f, c)):
+            faces.add(frozenset(int(v) for v in tri))
+        i_ = arc(c, d, f, 1, 2)
+        k_ = arc(e, f, d, 1, 2)
+        jp, j_ = arc(d, e, c, 1, 3), arc(d, e, c, 2, 3)
+        l_, lp = arc(f, c, e, 1, 3), arc(f, c, e, 2, 3)
+        o, o2 = (i_ + j_ + l_) / 3, (jp + k_ + lp) / 3
+        fillers += [
+            (np.array([o, i_, tp(c, d), tp(d, c), j_]), (c, d), False),
+            (np.array([o, l_, tp(f, c), tp(c, f), i_]), (f, c), False),
+            (np.array([o2, jp, tp(d, e), tp(e, d), k_]), (d, e), False),
+            (np.array([o2, k_, tp(e, f), tp(f, e), lp]), (e, f), False),
+            (np.array([o, j_, jp, o2, lp, l_]), (d, f), True),
+        ]
+    return faces, fillers
 
 
 def match_segments(a: np.ndarray, b: np.ndarray) -> float:
