@@ -307,7 +307,12 @@ def restructure(structure: Structure, tau: float, theta: float) -> Structure:
     """The structure with its X/PIC choices remade for (τ, θ); the same structure when nothing
     changes. Reuses the packing, selection and patch."""
     s = structure
-    if s.x_mask is None or np.array_equal(barrel_x_mask(s.patch, tau, theta), s.x_mask):
+    if s.x_mask is None or not len(s.x_mask):
+        return s
+    new = barrel_x_mask(s.patch, tau, theta)
+    hexes = np.flatnonzero(s.patch.kind == HEXAGON)
+    near = np.searchsorted(hexes, s.motifs.x.near_poly)  # only the barrels that are drawn
+    if np.array_equal(new[near], s.x_mask[near]):
         return s
     return _structure(s.complex, s.packing, s.layers, s.kept, s.patch, tau, theta)
 

@@ -161,15 +161,28 @@ def _gadgets(g, source) -> Gadgets:
         return Gadgets()
     if not isinstance(g, dict):
         raise DesignFileError(f"{source}: complex.gadgets must be an object")
+    sq_in, bt_in = g.get("square", []), g.get("bowtie", [])
     try:
-        sq = np.asarray(g.get("square", []), np.int64).reshape(-1)
-        bt = np.asarray(g.get("bowtie", []), np.int64).reshape(-1, 2)
+        sq = np.asarray(sq_in, np.float64).reshape(-1)
+        bt = np.asarray(bt_in, np.float64)
+        if not (
+            isinstance(sq_in, list)
+            and isinstance(bt_in, list)
+            and all(not isinstance(x, list) for x in sq_in)
+            and all(isinstance(e, list) and len(e) == 2 for e in bt_in)
+        ):
+            raise ValueError
     except (TypeError, ValueError):
         raise DesignFileError(
             f"{source}: complex.gadgets: square must be a list of vertices, "
             "bowtie a list of [a, b] edges"
         ) from None
-    return Gadgets(square=frozen(sq), bowtie=frozen(bt))
+    bad = [x for x in np.concatenate([sq, bt.ravel()]) if not float(x).is_integer()]
+    if bad:
+        raise DesignFileError(f"{source}: complex.gadgets names {bad[0]!r}, not a vertex index")
+    return Gadgets(
+        square=frozen(sq.astype(np.int64)), bowtie=frozen(bt.reshape(-1, 2).astype(np.int64))
+    )
 
 
 def params_from_dict(d: dict[str, Any], base: Params | None = None) -> Params:

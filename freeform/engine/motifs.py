@@ -204,9 +204,13 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     fill_twin_star = np.where(twin_e >= 0, star_index[np.maximum(twin_e, 0)], -1)
     fill_twin_fill = np.where(twin_e >= 0, fill_index[np.maximum(twin_e, 0)], -1)
 
-    x_poly, x_edges = _x_barrels(patch, fill_index, x_mask)
-    lin, lin_inst, lin_extra = _linear_rows(patch, star_edge, fill_edge, x_edges.reshape(-1))
+    near, near_x, x_poly, x_edges = _x_barrels(patch, fill_index, x_mask)
+    near_inst = patch.poly_ptr[near][:, None] + np.arange(6)
+    lin, lin_inst, lin_extra = _linear_rows(
+        patch, star_edge, fill_edge, x_edges.reshape(-1), near_inst.reshape(-1)
+    )
     x_rows = 3 * S + 3 * Q + np.arange(x_edges.size).reshape(-1, 4)
+    near_rows = 3 * S + 3 * Q + x_edges.size + np.arange(near_inst.size).reshape(-1, 6)
 
     drawn_star = cyc_kept[sp]
     se = np.flatnonzero(drawn_star)
@@ -218,7 +222,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     fsz = sizes[fill_polys]
     star_sizes, star_size_index = np.unique(sizes[sp], return_inverse=True)
     fill_local = np.repeat(np.arange(len(fill_polys)), fsz)
-    xc = _x_cross(patch, fill_index, x_poly, x_rows)
+    xc = _x_cross(patch, fill_index, near, near_x, near_rows, x_poly, x_rows)
     return Motifs(
         patch=patch,
         star_poly=frozen(sp),
@@ -337,7 +341,7 @@ def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
     xa_e = np.concatenate([xc.own[:, 2], xc.own[:, 3]])  # apexes at o (edge 5), o' (edge 2)
     xa_h = np.tile(hh, 2)
     xa_h, xa_e = xa_h[xa_e >= 0], xa_e[xa_e >= 0]
-    pic = xc.all_edges[~xc.all_x]
+    pic = xc.drawn_edges[~xc.drawn_x]
     pic_o, pic_p = pic[:, 5], pic[:, 2]  # a barrel's edges lie in one chunk (whole fillers)
     for lo, hi in _runs(fsz):
         nxt, prv = f_next[lo:hi] - lo, f_prev[lo:hi] - lo
@@ -407,49 +411,59 @@ class XCross:
     each of those edges continues the X line through the shared midpoint (its ray there runs
     away from c, leaning toward the other end of the edge).
 
-    all_poly (A,)   patch polygon of every drawn barrel; all_edges (A, 6) its filler edges
-    all_x (A,) bool whether it draws the X (the mask the structure was built with)
-    poly (H,)       the barrels drawn with the X, or whose X lines a drawn pentagon continues
-                    (like a star feeding a filler, a barrel need not be drawn itself)
+    drawn_poly (A,) the drawn barrels; drawn_edges (A, 6) their filler edges; drawn_x (A,)
+                    whether each draws the X (the choice the structure was built with)
+    near_poly (R,)  the barrels that matter: drawn, or bordering a drawn pentagon (whose rays
+                    follow the barrel's X lines where it has them, as fillers follow stars);
+                    near_rows (R, 6) the linear rows of their vertices, near_x (R,) their X
+    poly (H,)       the barrels among those that have the X
     rows (H, 4)     the linear rows (see Motifs.lin) of the midpoints of its edges 0, 3, 5, 2:
                     c = line(m_0, m_3) ∩ line(m_5, m_2)
     own (H, 4)      its filler edges 0, 3, 5, 2 (-1 where the barrel is not drawn)
     twin (H, 4)     the drawn pentagon edges across edges 0, 3, 5, 2 (-1 if not drawn)
     """
 
-    all_poly: np.ndarray
-    all_edges: np.ndarray
-    all_x: np.ndarray
+    drawn_poly: np.ndarray
+    drawn_edges: np.ndarray
+    drawn_x: np.ndarray
+    near_poly: np.ndarray
+    near_rows: np.ndarray
+    near_x: np.ndarray
     poly: np.ndarray
     rows: np.ndarray
     own: np.ndarray
     twin: np.ndarray
 
 
-def _x_barrels(patch: Patch, fill_index, x_mask) -> tuple[np.ndarray, np.ndarray]:
-    """The X barrels that matter (see XCross.poly) and their patch edges 0, 3, 5, 2."""
+def _x_barrels(patch: Patch, fill_index, x_mask):
+    """The barrels that matter (XCross.near_poly), their X choices, and the X ones' patch
+    edges 0, 3, 5, 2."""
     hexes = np.flatnonzero(patch.kind == HEXAGON)
     mask = np.zeros(len(hexes), bool) if x_mask is None else np.asarray(x_mask, bool)
     if mask.shape != hexes.shape:
         raise ValueError(f"x_mask has shape {mask.shape}, the patch has {len(hexes)} hexagons")
-    xe = patch.poly_ptr[hexes[mask]][:, None] + np.array([0, 3, 5, 2])
-    tw = patch.twin[xe]
-    near = (fill_index[xe] >= 0).any(axis=1) | (fill_index[np.maximum(tw, 0)] >= 0).any(axis=1)
-    return hexes[mask][near], xe[near].reshape(-1, 4)
+    e = patch.poly_ptr[hexes][:, None] + np.arange(6)
+    tw = patch.twin[e]
+    across = (tw >= 0) & (fill_index[np.maximum(tw, 0)] >= 0)
+    near = (fill_index[e] >= 0).any(axis=1) | across.any(axis=1)
+    x_poly = hexes[near & mask]
+    return hexes[near], mask[near], x_poly, patch.poly_ptr[x_poly][:, None] + np.array([0, 3, 5, 2])
 
 
-def _x_cross(patch: Patch, fill_index, x_poly, x_rows) -> XCross:
+def _x_cross(patch: Patch, fill_index, near, near_x, near_rows, x_poly, x_rows) -> XCross:
     hexes = np.flatnonzero(patch.kind == HEXAGON)
     edges = fill_index[patch.poly_ptr[hexes][:, None] + np.arange(6)]
     drawn = (edges >= 0).all(axis=1)
-    is_x = np.isin(hexes, x_poly)
     xe = patch.poly_ptr[x_poly][:, None] + np.array([0, 3, 5, 2])
     own = fill_index[xe].reshape(-1, 4)
     twin = np.where(patch.twin[xe] >= 0, fill_index[np.maximum(patch.twin[xe], 0)], -1)
     return XCross(
-        all_poly=frozen(hexes[drawn], np.int64),
-        all_edges=frozen(edges[drawn].reshape(-1, 6), np.int64),
-        all_x=frozen(is_x[drawn]),
+        drawn_poly=frozen(hexes[drawn], np.int64),
+        drawn_edges=frozen(edges[drawn].reshape(-1, 6), np.int64),
+        drawn_x=frozen(np.isin(hexes[drawn], x_poly)),
+        near_poly=frozen(near, np.int64),
+        near_rows=frozen(np.asarray(near_rows, np.int64).reshape(-1, 6)),
+        near_x=frozen(near_x, bool),
         poly=frozen(x_poly, np.int64),
         rows=frozen(np.asarray(x_rows, np.int64).reshape(-1, 4)),
         own=frozen(own, np.int64),
@@ -526,12 +540,12 @@ def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
     return np.arange(int(n.sum())) - offs + np.repeat(starts, n)
 
 
-def _linear_rows(patch: Patch, star_edge: np.ndarray, fill_edge: np.ndarray, x_edge=None):
+def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None):
     """Sparse rows over patch instances for every quantity linear in τ.
 
     Star edge e (from a to b): m = (a+b)/2; q = (m_prev + m_next)/2; d = m_next - m_prev.
     Filler edge e: m = (a+b)/2; t = b - a; corner = b. Then the midpoints of ``x_edge`` (patch
-    edges of the perfect X's, XCross.rows).
+    edges of the perfect X's, XCross.rows) and the instances ``x_vertex`` (XCross.near_rows).
     """
     nxt, prv = patch.nxt, patch.prv
     rows, cols, vals = [], [], []
@@ -556,11 +570,14 @@ def _linear_rows(patch: Patch, star_edge: np.ndarray, fill_edge: np.ndarray, x_e
     add(3 * S + 2 * Q, [fb], [1.0])
     xe = np.zeros(0, np.int64) if x_edge is None else np.asarray(x_edge, np.int64)
     add(3 * S + 3 * Q, [xe, nxt[xe]], [0.5, 0.5])
+    xv = np.zeros(0, np.int64) if x_vertex is None else np.asarray(x_vertex, np.int64)
+    add(3 * S + 3 * Q + len(xe), [xv], [1.0])
     r = np.concatenate(rows)
     c = np.concatenate(cols)
     v = np.concatenate(vals)
     used, cinv = np.unique(c, return_inverse=True)
-    m = coo_matrix((v, (r, cinv)), shape=(3 * S + 3 * Q + len(xe), len(used))).tocsr()
+    shape = (3 * S + 3 * Q + len(xe) + len(xv), len(used))
+    m = coo_matrix((v, (r, cinv)), shape=shape).tocsr()
     m.sum_duplicates()
     # the patch's extra τ terms (a gadget's o is a mean over several circles): as a matrix
     # from the per-circle τ straight to the rows
@@ -663,9 +680,8 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
         pts[base + lo : base + hi], pts[base + Q + lo : base + Q + hi] = fm, apex
     bad = ~apex_ok
     mismatch = 0
-    if len(xc.all_poly):  # barrels whose X/PIC choice these parameters would make differently
-        corner = pick(base + 2 * Q + xc.all_edges)  # end vertex of each edge
-        mismatch = int((x_overlap(np.roll(corner, 1, axis=1), theta) != xc.all_x).sum())
+    if len(xc.near_poly):  # barrels whose X/PIC choice these parameters would make differently
+        mismatch = int((x_overlap(pick(xc.near_rows), theta) != xc.near_x).sum())
     return MotifGeometry(
         points=pts,
         seg_index=mt.seg,
