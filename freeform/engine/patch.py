@@ -1,4 +1,4 @@
-"""The patch (paper §4.3, DESIGN §4): cyclic polygons and filler pentagons, linear in τ.
+"""The patch (paper §4.3, §5; DESIGN §4, §7): cyclic polygons and fillers, linear in τ.
 
 For an interior circle v (centre c, radius r, degree k) the 2k-gon has the tangency points
 T[v,w] with its neighbours and the midpoints M of the arcs between consecutive tangencies,
@@ -21,6 +21,17 @@ is o, M[u,f], T[u,v], T[v,u], M[v,f]:
                               the side passes through the tangency point of u and v
     edge 3  T[v,u] → M[v,f]   twin: v's cyclic polygon, edge M[v,f] → T[v,u]
     edge 4  M[v,f] → o        twin: edge 0 of the pentagon of (v, w) in f
+
+Gadgets (paper §5, DESIGN §7) act after packing: their circles are removed, and a neighbour
+builds its polygon from the tangencies it keeps, the arc across a run of r removed neighbours
+split into r + 1 equal pieces. The faces of a gadget lose their pentagons; the hole gets the
+gadget's fillers (four pentagons around a square's o; four pentagons and the barrel hexagon
+of a bowtie). An o there is the mean of three or four arc points of different circles, so it
+does not fit one owner: its τ-dependence is kept as *extra terms* τ[circle] · spoke (one per
+arc point, see :meth:`Patch.tau_terms`), and for one global τ everything is still A + τ·B.
+The twin rules above, and the gadgets' own, come out of one sort: every instance carries the
+key of the point it is (a tangency T by its flower entry, an arc point, an incentre, a gadget
+o), and an edge's twin is the edge running between the same two keys the other way.
 """
 
 from __future__ import annotations
@@ -365,7 +376,7 @@ _T, _ARC, _O = 0, 1, 2
 
 
 def _gadget_fillers(cx: Complex, pk: Packing, arcs: _Arcs, key_go: int) -> _GadgetFillers:
-    """The fillers of the square and bowtie gadgets (DESIGN §7), as vertex specs.
+    """The fillers of the square and bowtie gadgets (DESIGN §7), from vertex specs.
 
     Square at a, neighbours b, c, d, e counter-clockwise; i_X is X's arc point facing the
     hole (the arc after T[X, next around a]); o = mean(i_b, i_c, i_d, i_e). For consecutive
@@ -376,119 +387,110 @@ def _gadget_fillers(cx: Complex, pk: Packing, arcs: _Arcs, key_go: int) -> _Gadg
     o = mean(i, j, ℓ), o' = mean(j', k, ℓ'); pentagons o i T[c,d] T[d,c] j,
     o ℓ T[f,c] T[c,f] i, o' j' T[d,e] T[e,d] k, o' k T[e,f] T[f,e] ℓ' and the barrel hexagon
     o j j' o' ℓ' ℓ (all counter-clockwise).
+
+    A spec is (kind, entry, j): a tangency T of flower entry ``entry``, point j of the arc after
+    it, or (j) a gadget's o. Squares are o's 0..S-1, bowties' o and o' are S + 2t and S + 2t + 1.
     """
     topo = cx.topology
     lay = cx.layout
     S = 0 if lay is None else len(lay.square_ring)
     B = 0 if lay is None else len(lay.bowtie_roles)
     ent = topo.flower_entry
-    specs = []  # per filler: list of (kind, entry, j or o-index)
-    o_means = []  # per o: list of (entry, j) arc points it averages
+    kinds, entries, js, sizes, gadget, poly_kind = [], [], [], [], [], []
+    o_arc = []  # per block of o's: (m,) arrays of the (entry, j) arc points each o averages
     if S:
         ring = lay.square_ring
         X, Y = ring, np.roll(ring, -1, 1)
         e_xy = ent(X.ravel(), Y.ravel()).reshape(S, 4)
         e_yx = ent(Y.ravel(), X.ravel()).reshape(S, 4)
         e_yz = np.roll(e_xy, -1, 1)
-        o = np.arange(S)
-        for t in range(S):
-            o_means.append([(int(e_xy[t, q]), 0) for q in range(4)])
-            for q in range(4):
-                specs.append(
-                    (
-                        t,
-                        PENTAGON,
-                        [
-                            (_O, -1, int(o[t])),
-                            (_ARC, int(e_xy[t, q]), 0),
-                            (_T, int(e_xy[t, q]), 0),
-                            (_T, int(e_yx[t, q]), 0),
-                            (_ARC, int(e_yz[t, q]), 0),
-                        ],
-                    )
-                )
+        o = np.repeat(np.arange(S)[:, None], 4, 1)
+        z0 = np.zeros((S, 4), np.int64)
+        kinds.append(np.broadcast_to([_O, _ARC, _T, _T, _ARC], (S, 4, 5)).reshape(-1))
+        entries.append(np.stack([z0 - 1, e_xy, e_xy, e_yx, e_yz], 2).reshape(-1))
+        js.append(np.stack([o, z0, z0, z0, z0], 2).reshape(-1))
+        sizes.append(np.full(4 * S, 5))
+        gadget.append(np.repeat(np.arange(S), 4))
+        poly_kind.append(np.full(4 * S, PENTAGON))
+        o_arc.append((e_xy, np.zeros_like(e_xy)))
     if B:
         a, b, c, d, e, f = lay.bowtie_roles.T
-        E = {
-            name: ent(p, q)
-            for name, p, q in (
-                ("cd", c, d), ("dc", d, c), ("de", d, e), ("ed", e, d),
-                ("ef", e, f), ("fe", f, e), ("fc", f, c), ("cf", c, f),
-            )
-        }  # fmt: skip
-        for t in range(B):
-            g = S + t
-            o1, o2 = S + 2 * t, S + 2 * t + 1
-            i_ = (_ARC, int(E["cd"][t]), 0)
-            k_ = (_ARC, int(E["ef"][t]), 0)
-            jp, j_ = (_ARC, int(E["de"][t]), 0), (_ARC, int(E["de"][t]), 1)
-            l_, lp = (_ARC, int(E["fc"][t]), 0), (_ARC, int(E["fc"][t]), 1)
-            T = {n: (_T, int(E[n][t]), 0) for n in E}
-            O1, O2 = (_O, -1, o1), (_O, -1, o2)
-            o_means.append([i_[1:], j_[1:], l_[1:]])
-            o_means.append([jp[1:], k_[1:], lp[1:]])
-            specs += [
-                (g, PENTAGON, [O1, i_, T["cd"], T["dc"], j_]),
-                (g, PENTAGON, [O1, l_, T["fc"], T["cf"], i_]),
-                (g, PENTAGON, [O2, jp, T["de"], T["ed"], k_]),
-                (g, PENTAGON, [O2, k_, T["ef"], T["fe"], lp]),
-                (g, HEXAGON, [O1, j_, jp, O2, lp, l_]),
-            ]
+        cd, dc, de, ed = ent(c, d), ent(d, c), ent(d, e), ent(e, d)
+        ef, fe, fc, cf = ent(e, f), ent(f, e), ent(f, c), ent(c, f)
+        o1, o2 = S + 2 * np.arange(B), S + 2 * np.arange(B) + 1
+        # (kind, entry, j) of o, i, j, j', k, ℓ, ℓ', o' and the tangencies
+        O1, O2 = (_O, -1, o1), (_O, -1, o2)
+        i_, k_ = (_ARC, cd, 0), (_ARC, ef, 0)
+        jp, j_ = (_ARC, de, 0), (_ARC, de, 1)
+        l_, lp = (_ARC, fc, 0), (_ARC, fc, 1)
+        tangency = dict(cd=cd, dc=dc, de=de, ed=ed, ef=ef, fe=fe, fc=fc, cf=cf)
+        T = {n: (_T, v, 0) for n, v in tangency.items()}
+        polys = [
+            (PENTAGON, [O1, i_, T["cd"], T["dc"], j_]),
+            (PENTAGON, [O1, l_, T["fc"], T["cf"], i_]),
+            (PENTAGON, [O2, jp, T["de"], T["ed"], k_]),
+            (PENTAGON, [O2, k_, T["ef"], T["fe"], lp]),
+            (HEXAGON, [O1, j_, jp, O2, lp, l_]),
+        ]
+        verts = [v for _, vs in polys for v in vs]  # 26 specs per bowtie
+        col = lambda t: np.stack([np.broadcast_to(v[t], (B,)) for v in verts], 1)  # noqa: E731
+        kinds.append(col(0).reshape(-1))
+        entries.append(col(1).reshape(-1))
+        js.append(col(2).reshape(-1))
+        sizes.append(np.tile([len(vs) for _, vs in polys], B))
+        gadget.append(np.repeat(S + np.arange(B), len(polys)))
+        poly_kind.append(np.tile([k for k, _ in polys], B))
+        # o's (o1, o2 interleaved, as numbered): o = mean(i, j, ℓ), o' = mean(j', k, ℓ')
+        ent3 = np.stack([np.stack([cd, de, fc], 1), np.stack([de, ef, fc], 1)], 1)
+        j3 = np.broadcast_to(np.array([[0, 1, 0], [0, 0, 1]]), (B, 2, 3))
+        o_arc.append((ent3.reshape(2 * B, 3), j3.reshape(2 * B, 3)))
     n_o = S + 2 * B
+    if not n_o:
+        z = np.zeros(0, np.int64)
+        zc = np.zeros(0, np.complex128)
+        return _GadgetFillers(z, np.zeros(0, np.int8), z, z, zc, zc, z, z, z, zc, 0)
+    kind = np.concatenate(kinds)
+    e_ = np.concatenate(entries)
+    j_all = np.concatenate(js)
     D = len(topo.flower)
     r, z = pk.radii, pk.z
     own_e = topo.flower_owner
-
-    def point(e: int, j: int):
-        v = own_e[e]
-        return v, z[v], r[v] * arcs.dir[arcs.ptr[e] + j]
-
-    o_anchor = np.zeros(n_o, np.complex128)
-    o_terms = []
-    for q, means in enumerate(o_means):
-        pts = [point(e, j) for e, j in means]
-        o_anchor[q] = sum(p[1] for p in pts) / len(pts)
-        o_terms.append([(p[0], p[2] / len(pts)) for p in pts])
-    sizes, kind, gadget, key, anchor, spoke, owner = [], [], [], [], [], [], []
-    xi, xo, xs = [], [], []
-    for g, kd, verts in specs:
-        sizes.append(len(verts))
-        kind.append(kd)
-        gadget.append(g)
-        for sk, e, j in verts:
-            if sk == _O:
-                for v, w in o_terms[j]:
-                    xi.append(len(key))
-                    xo.append(v)
-                    xs.append(w)
-                key.append(key_go + j)
-                anchor.append(o_anchor[j])
-                spoke.append(0j)
-                owner.append(-1)
-            else:
-                v = own_e[e]
-                if sk == _T:
-                    key.append(e)
-                    dvec = arcs.tdir[e]
-                else:
-                    key.append(D + arcs.ptr[e] + j)
-                    dvec = arcs.dir[arcs.ptr[e] + j]
-                anchor.append(z[v])
-                spoke.append(r[v] * dvec)
-                owner.append(v)
-    i64 = lambda a: np.asarray(a, np.int64)  # noqa: E731
-    c128 = lambda a: np.asarray(a, np.complex128)  # noqa: E731
+    is_o = kind == _O
+    e0 = np.maximum(e_, 0)
+    v = np.where(is_o, -1, own_e[e0])
+    arc_at = arcs.ptr[e0] + np.where(is_o, 0, j_all)
+    dirs = np.where(kind == _T, arcs.tdir[e0], arcs.dir[np.minimum(arc_at, len(arcs.dir) - 1)])
+    key = np.where(kind == _T, e_, D + arc_at)
+    key = np.where(is_o, key_go + j_all, key)
+    # the o's, numbered as o_arc lists them: each is the mean of m arc points (m = 4 for a
+    # square, 3 for a bowtie), so its anchor is the mean of their centres and it has one τ term
+    # per arc point, spoke / m
+    o_anchor = np.concatenate([z[own_e[oe]].mean(axis=1) for oe, _ in o_arc])
+    o_m = np.concatenate([np.full(len(oe), oe.shape[1]) for oe, _ in o_arc])
+    o_ptr = np.concatenate([[0], np.cumsum(o_m)])
+    t_own = np.concatenate([own_e[oe].ravel() for oe, _ in o_arc])
+    t_spoke = np.concatenate(
+        [(r[own_e[oe]] * arcs.dir[arcs.ptr[oe] + oj] / oe.shape[1]).ravel() for oe, oj in o_arc]
+    )
+    oi = np.flatnonzero(is_o)  # instances that are o's, and which o each is
+    which = j_all[oi]
+    anchor = np.where(is_o, 0j, z[np.maximum(v, 0)])
+    anchor[oi] = o_anchor[which]
+    spoke = np.where(is_o, 0j, r[np.maximum(v, 0)] * dirs)
+    count = o_m[which]
+    xi = np.repeat(oi, count)
+    t_idx = _ranges(o_ptr[which], count)
     return _GadgetFillers(
-        sizes=i64(sizes),
-        kind=np.asarray(kind, np.int8),
-        gadget=i64(gadget),
-        key=i64(key),
-        anchor=c128(anchor),
-        spoke=c128(spoke),
-        owner=i64(owner),
-        extra_inst=i64(xi),
-        extra_owner=i64(xo),
-        extra_spoke=c128(xs),
+        sizes=np.concatenate(sizes).astype(np.int64),
+        kind=np.concatenate(poly_kind).astype(np.int8),
+        gadget=np.concatenate(gadget).astype(np.int64),
+        key=key.astype(np.int64),
+        anchor=anchor,
+        spoke=spoke,
+        owner=v.astype(np.int64),
+        extra_inst=xi.astype(np.int64),
+        extra_owner=t_own[t_idx].astype(np.int64),
+        extra_spoke=t_spoke[t_idx],
         n_o=n_o,
     )
 
