@@ -227,7 +227,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: modules that add a subcommand: each has add_command(subparsers, design_options, look_options)
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("freeform.viewer.cli",)
 
 
 def main(argv: list[str] | None = None) -> int:

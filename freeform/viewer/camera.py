@@ -1,0 +1,80 @@
+"""Pan and zoom: the viewer's world → pixel map as a small value with pure update rules.
+
+A :class:`Camera` is either *fitted* (it follows the design's bounds and the window size; the
+state after start-up, a new design, or the fit key) or *free* (the user panned or zoomed; it
+keeps its scale and centre through resizes). The fitted scale is computed once per design at
+the parameters it was built with, not per frame, so the picture does not breathe while τ and θ
+are animated.
+
+Pixel positions are framebuffer pixels, u right and v down from the top-left corner (the
+*array pixels* of ``freeform.render.view``); on a HiDPI screen the caller multiplies cursor
+positions by the framebuffer scale first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from freeform.render.view import View, fit_view
+
+#: limits on zooming, relative to the fitted scale
+MIN_ZOOM, MAX_ZOOM = 0.05, 400.0
+
+
+@dataclass(frozen=True)
+class Camera:
+    """``scale`` pixels per world unit and the world ``center`` of the window; ``fitted`` as
+    described in the module docstring; ``fit_scale`` the scale that fits the design."""
+
+    scale: float = 1.0
+    center: tuple[float, float] = (0.0, 0.0)
+    fitted: bool = True
+    fit_scale: float = 1.0
+
+    def view(self, size: tuple[int, int]) -> View:
+        """The render view for a framebuffer of ``size = (W, H)`` pixels."""
+        return View(max(int(size[0]), 1), max(int(size[1]), 1), self.scale, self.center)
+
+
+def fit(
+    bounds: tuple[float, float, float, float],
+    size: tuple[int, int],
+    margin: float,
+    left_px: float = 0.0,
+) -> Camera:
+    """The fitted camera: the map the headless renderer uses for these bounds and margin,
+    fitted into the part of the window right of ``left_px`` pixels (a panel's width).
+
+    >>> c = fit((0.0, 0.0, 1.0, 1.0), (300, 100), 0.0, left_px=200.0)
+    >>> c.scale, c.center
+    (100.0, (-0.5, 0.5))
+    """
+    w, h = max(int(size[0]), 1), max(int(size[1]), 1)
+    left = min(max(float(left_px), 0.0), 0.8 * w)
+    v = fit_view(bounds, (max(int(round(w - left)), 1), h), margin)
+    cx, cy = v.center
+    return Camera(v.scale, (cx - 0.5 * left / v.scale, cy), True, v.scale)
+
+
+def zoom_about(cam: Camera, size: tuple[int, int], pixel: tuple[float, float], factor: float):
+    """Zoom by ``factor`` keeping the world point under ``pixel`` where it is.
+
+    >>> c = zoom_about(Camera(10.0, (0.0, 0.0)), (100, 100), (100.0, 50.0), 2.0)
+    >>> c.scale, c.center
+    (20.0, (2.5, 0.0))
+    """
+    lo, hi = MIN_ZOOM * cam.fit_scale, MAX_ZOOM * cam.fit_scale
+    new = min(max(cam.scale * factor, lo), hi)
+    v = cam.view(size)
+    ((px, py),) = v.pixel_to_world([pixel]).tolist()
+    k = cam.scale / new
+    cx, cy = cam.center
+    center = (px - (px - cx) * k, py - (py - cy) * k)
+    return replace(cam, scale=new, center=center, fitted=False)
+
+
+def pan(cam: Camera, delta_px: tuple[float, float]) -> Camera:
+    """Move the picture by ``delta_px`` (array pixels: +u right, +v down) with the cursor."""
+    dx, dy = delta_px
+    cx, cy = cam.center
+    return replace(cam, center=(cx - dx / cam.scale, cy + dy / cam.scale), fitted=False)

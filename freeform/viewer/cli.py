@@ -1,0 +1,174 @@
+"""``freeform view``: the live viewer and the exhibition mode on the command line.
+
+    freeform view [design options] [appearance options] [--animate] [--fullscreen]
+                  [--exhibition [--interval S] [--playlist FOLDER | --seeds A:B]]
+                  [--frames N] [--screenshot FILE]
+
+``--frames N`` renders N frames showing the design (after it is built) and exits; with
+``--screenshot FILE`` the last frame's window contents are written to FILE (also on a normal
+quit). ``--dt S`` makes the animation clock advance S seconds per frame instead of real time, so
+a scripted run is the same on every machine. Exit status: 0, or 2 with a one-line message for a
+bad option, a design that cannot be built, or no display.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import logging.handlers
+import sys
+from dataclasses import replace
+
+from freeform.engine.errors import ParameterError
+
+
+def _range(text: str, flag: str) -> tuple[float, float]:
+    try:
+        a, b = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise ParameterError(f"{flag}: expected A:B such as 0.7:0.9 (got {text!r})") from None
+    return a, b
+
+
+def add_command(subparsers, design_options: argparse.ArgumentParser, look_options) -> None:
+    """Add the ``view`` subcommand (called by ``freeform.cli`` through ``COMMAND_MODULES``)."""
+    v = subparsers.add_parser(
+        "view",
+        parents=[design_options],
+        help="the live viewer (window, panel, animation, exhibition mode)",
+        description="Show a design in a window with a control panel; animate τ and θ; run a "
+        "full-screen exhibition. Press F1 in the window for the keys.",
+    )
+    look_options(v)
+    w = v.add_argument_group("window")
+    w.add_argument("--size", default="1280x720", metavar="WxH", help="window size (1280x720)")
+    w.add_argument("--fullscreen", action="store_true", help="start full screen")
+    w.add_argument("--monitor", type=int, default=0, help="monitor for full screen (0: primary)")
+    w.add_argument("--no-vsync", action="store_true", help="do not wait for the display")
+    w.add_argument("--no-ui", action="store_true", help="start with the panel hidden (H shows it)")
+    a = v.add_argument_group("animation (ranges in the parameters' units, θ in degrees)")
+    a.add_argument("--animate", action="store_true", help="animate τ and θ from the start")
+    a.add_argument("--tau-range", metavar="A:B", help="τ sweep (0.7:0.9)")
+    a.add_argument("--theta-range", metavar="A:B", help="θ sweep in degrees (62:80)")
+    a.add_argument("--tau-period", type=float, metavar="S", help="seconds per τ sweep (17)")
+    a.add_argument("--theta-period", type=float, metavar="S", help="seconds per θ sweep (23)")
+    a.add_argument("--waveform", choices=("sine", "smooth"), help="shape of both sweeps (sine)")
+    a.add_argument("--still", choices=("tau", "theta"), help="keep this one still")
+    e = v.add_argument_group("exhibition")
+    e.add_argument(
+        "--exhibition", action="store_true", help="full screen, no panel or cursor, a playlist"
+    )
+    e.add_argument("--interval", type=float, default=60.0, metavar="S", help="seconds a design")
+    e.add_argument("--fade", type=float, default=None, metavar="S", help="cross-fade (2 s)")
+    e.add_argument("--playlist", metavar="FOLDER", help="show the .json design files of FOLDER")
+    e.add_argument(
+        "--seeds",
+        metavar="A:B|A:|LIST",
+        help="generated designs (the design options' generator) with these seeds "
+        "(default: from --seed on, forever)",
+    )
+    e.add_argument("--windowed", action="store_true", help="exhibition in a window (testing)")
+    e.add_argument("--log", metavar="FILE", help="also log to FILE (rotated at 1 MiB)")
+    s = v.add_argument_group("scripted runs")
+    s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
+    s.add_argument("--screenshot", metavar="FILE.png", help="write the last frame to FILE")
+    s.add_argument("--dt", type=float, metavar="S", help="clock step per frame (default: real)")
+    s.add_argument("--memory-log", type=float, default=600.0, metavar="S", help=argparse.SUPPRESS)
+    v.set_defaults(func=cmd_view)
+
+
+def _setup_logging(path: str | None) -> None:
+    log = logging.getLogger("freeform.viewer")
+    log.setLevel(logging.INFO)
+    if not any(getattr(h, "_freeform", False) for h in log.handlers):
+        h = logging.StreamHandler(sys.stderr)
+        h.setFormatter(logging.Formatter("freeform: %(message)s"))
+        h._freeform = True  # type: ignore[attr-defined]
+        log.addHandler(h)
+    if path:
+        fh = logging.handlers.RotatingFileHandler(path, maxBytes=2**20, backupCount=3)
+        fh.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+        log.addHandler(fh)
+    log.propagate = False
+
+
+def animation_from_args(a: argparse.Namespace, exhibition: bool):
+    """The animation: defaults (slower in an exhibition), then the flags given."""
+    from freeform.viewer.animation import EXHIBITION_ANIMATION, Animation
+
+    anim = EXHIBITION_ANIMATION if exhibition else Animation()
+    for name, flag in (("tau", "tau"), ("theta_deg", "theta")):
+        m = getattr(anim, name)
+        rng = getattr(a, f"{flag}_range")
+        if rng is not None:
+            lo, hi = _range(rng, f"--{flag}-range")
+            m = replace(m, lo=lo, hi=hi)
+        period = getattr(a, f"{flag}_period")
+        if period is not None:
+            m = replace(m, period_s=period)
+        if a.waveform:
+            m = replace(m, waveform=a.waveform)
+        if a.still == flag:
+            m = replace(m, enabled=False)
+        anim = replace(anim, **{name: m})
+    return anim.validated()
+
+
+def cmd_view(a: argparse.Namespace) -> int:
+    from freeform.cli import look_from_args, params_from_args, parse_size, source_from_args
+    from freeform.sources import load
+
+    _setup_logging(a.log)
+    size = parse_size(a.size)
+    if a.frames is not None and a.frames < 1:
+        raise ParameterError(f"--frames must be at least 1 (got {a.frames})")
+    if a.dt is not None and not (0.0 <= a.dt <= 60.0):
+        raise ParameterError(f"--dt must be between 0 and 60 seconds (got {a.dt:g})")
+    if a.interval <= 0:
+        raise ParameterError(f"--interval must be positive (got {a.interval:g})")
+    if (a.playlist or a.seeds) and not a.exhibition:
+        raise ParameterError("--playlist and --seeds need --exhibition")
+    if a.playlist and a.seeds:
+        raise ParameterError("give --playlist or --seeds, not both")
+    look = look_from_args(a)
+    source = source_from_args(a)
+    anim = animation_from_args(a, a.exhibition)
+
+    from freeform.viewer.app import App, Options
+    from freeform.viewer.builder import BuildRequest
+    from freeform.viewer.state import AppState
+
+    state = AppState(source=source, look=look, animation=anim, animate=a.animate)
+    state.show_ui = not (a.no_ui or a.exhibition)
+    state.fullscreen = a.fullscreen or (a.exhibition and not a.windowed)
+    opt = Options(
+        size=size,
+        monitor=a.monitor,
+        vsync=not a.no_vsync,
+        frames=a.frames,
+        screenshot=a.screenshot,
+        dt=a.dt,
+        memory_log_s=a.memory_log,
+    )
+    initial = None
+    if a.exhibition:
+        from freeform.viewer import playlist
+        from freeform.viewer.exhibition import Exhibition
+
+        if a.playlist:
+            items = playlist.from_folder(a.playlist, source)
+        else:
+            seeds = playlist.parse_seeds(a.seeds) if a.seeds else None
+            if source.is_file:
+                raise ParameterError("--exhibition with a file: use --playlist FOLDER")
+            items = playlist.from_seeds(source, seeds)
+        fade = a.fade if a.fade is not None else min(2.0, a.interval / 3)
+        state.params = params_from_args(a, {})
+        state.animate = True
+        opt.exhibition = Exhibition(items, a.interval, max(fade, 0.0))
+        opt.title = "freeform exhibition"
+    else:
+        cx, stored = load(source)  # quick; a bad file or option fails here, before a window
+        state.params = params_from_args(a, stored)
+        initial = BuildRequest(source, state.params, complex=cx)
+    return App(state, opt, initial).run()

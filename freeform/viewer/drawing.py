@@ -1,0 +1,102 @@
+"""The viewer's GPU side: the per-frame drawing of a design, and the textures it is drawn into.
+
+**Drawing.** The viewer needs three calls per design: ``update(design)`` after τ/θ moved (new
+coordinates, same structure), ``draw(view, target)``, ``release()``. :class:`SceneDrawing` does
+that with the renderer's general path (``scene_for`` + ``Renderer.prepare`` on every update),
+which re-derives everything from the design each time. ``freeform.draw.LiveDrawing`` (same
+constructor and methods, uploading only the coordinates that change) replaces it through the one
+name :data:`DRAWING`.
+
+**Pattern textures.** The pattern is drawn into an off-screen RGBA8 texture of the window's
+framebuffer size, not into the window itself, and shown by the UI pass as the background under
+every panel. So a frame where nothing moved costs one textured quad (the UI stays responsive with
+a very large design on a software renderer), the last good picture survives a failed draw, and a
+cross-fade is two textured quads with different alpha.
+"""
+
+from __future__ import annotations
+
+import moderngl
+
+from freeform.draw import Look, scene_for
+from freeform.engine.design import Design, Structure
+from freeform.render.gpu import Target
+from freeform.render.offscreen import renderer_for
+from freeform.render.view import View
+
+
+class SceneDrawing:
+    """One design drawn with one look on one context (the general, slower path)."""
+
+    def __init__(self, ctx: moderngl.Context, structure: Structure, look: Look) -> None:
+        self.ctx = ctx
+        self.structure = structure
+        self.look = look
+        self.renderer = renderer_for(ctx)
+        self._prepared = None
+
+    def update(self, design: Design) -> None:
+        """Upload the coordinates of ``design`` (a design of this drawing's structure)."""
+        if design.structure is not self.structure:
+            raise ValueError("SceneDrawing.update: the design has another structure")
+        prepared = self.renderer.prepare(scene_for(design, self.look))
+        old, self._prepared = self._prepared, prepared
+        if old is not None:
+            old.release()
+
+    def draw(self, view: View, target: Target) -> None:
+        """Draw the last uploaded design (background included) into ``target``."""
+        if self._prepared is None:
+            raise RuntimeError("SceneDrawing.draw before update")
+        self.renderer.draw(self._prepared, view, None, target)
+
+    def release(self) -> None:
+        """Free the GPU buffers (safe to call twice)."""
+        if self._prepared is not None:
+            self._prepared.release()
+            self._prepared = None
+
+
+#: the drawing class the viewer uses (switch to ``freeform.draw.LiveDrawing`` when it lands)
+DRAWING = SceneDrawing
+
+
+def forget_structure_caches() -> None:
+    """Drop module-level caches keyed by structures that are no longer shown.
+
+    ``freeform.draw`` memoises ℓ (the median segment length) per structure in an
+    ``lru_cache(maxsize=8)``, which keeps the last eight structures alive; an exhibition that
+    shows thousands of designs must not hold the previous eight in memory.
+    """
+    from freeform import draw
+
+    cached = getattr(draw, "_ell", None)
+    if cached is not None and hasattr(cached, "cache_clear"):
+        cached.cache_clear()
+
+
+class PatternTexture:
+    """An RGBA8 texture of a framebuffer size, wrapped as a render ``Target``."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int]) -> None:
+        self.ctx = ctx
+        self.size = (max(int(size[0]), 1), max(int(size[1]), 1))
+        self.texture = ctx.texture(self.size, 4, dtype="f1")
+        self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.texture.repeat_x = self.texture.repeat_y = False
+        fbo = ctx.framebuffer(color_attachments=[self.texture])
+        self.target = Target(ctx, fbo, owned=(fbo,))
+        self.valid = False  # holds a finished picture
+
+    @property
+    def glo(self) -> int:
+        """The GL texture name (what the UI's image call takes)."""
+        return int(self.texture.glo)
+
+    def clear(self, rgba: tuple[float, float, float, float]) -> None:
+        self.target.fbo.clear(*rgba)
+
+    def release(self) -> None:
+        self.target.release()
+        self.texture.release()
+        self.valid = False

@@ -1,0 +1,375 @@
+"""The control panel, the help overlay and the progress indicator (imgui; immediate mode).
+
+Every function here takes the :class:`~freeform.viewer.state.AppState` and nothing else that
+lives: it reads and edits the state's fields and queues :class:`Action` s for the application.
+Sliders and menus for parameters are generated from the field metadata of the frozen records
+(``Params``, ``Look``, ``Motion``: label, help, lo, hi, unit, choices), so a parameter added to
+one of those records appears in the panel without touching this file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import fields, replace
+
+from imgui_bundle import imgui
+
+from freeform.engine.params import Params
+from freeform.render.palettes import PALETTES
+from freeform.render.scene import rgba
+from freeform.sources import GENERATORS
+from freeform.viewer.animation import Motion
+from freeform.viewer.keys import MOUSE_HELP, SHORTCUTS
+from freeform.viewer.state import AppState
+
+PANEL_WIDTH = 340.0
+#: parameters whose change needs a rebuild (everything else in Params is per frame)
+REBUILD_PARAMS = ("layers", "solver")
+#: where the generator options' widgets stop (they are not in metadata: Source is plain data)
+POINTS_RANGE = (20, 20000)
+GRID_RANGE = (2, 200)
+#: ranges of Look fields shown on a log scale (they span three decades)
+_LOG_FIELDS = {"line_width", "band_width"}
+_ERROR = (1.0, 0.45, 0.4, 1.0)
+
+
+def _label(f) -> str:
+    return f.metadata.get("label") or f.name.replace("_", " ")
+
+
+def _help(f) -> None:
+    text = f.metadata.get("help")
+    if text:
+        imgui.set_item_tooltip(text)
+
+
+def _fmt(value_kind: str, unit: str) -> str:
+    unit = unit.replace("%", "%%")
+    return ("%d" if value_kind == "int" else "%.3f") + unit
+
+
+def edit_record(record, names=None, *, skip=(), rects=None, key=""):
+    """Widgets for the fields of a frozen dataclass ``record``, from its field metadata.
+
+    Floats and ints with ``lo``/``hi`` get sliders (an open range stays strictly inside),
+    fields with ``choices`` a menu, bools a checkbox; other fields are left to the caller.
+    Returns ``(new record, changed names, committed names)``: *changed* while a slider moves,
+    *committed* when an edit is finished (slider released, menu picked), for changes that are
+    costly to apply.
+    """
+    changed, committed = [], []
+    values = {}
+    for f in fields(record):
+        if (names is not None and f.name not in names) or f.name in skip:
+            continue
+        m, v = f.metadata, getattr(record, f.name)
+        label = f"{_label(f)}##{key}{f.name}"
+        new, edited, done = v, False, False
+        if m.get("choices"):
+            choices = list(m["choices"])
+            i = choices.index(v) if v in choices else 0
+            edited, i = imgui.combo(label, i, choices)
+            new, done = choices[i], edited
+        elif isinstance(v, bool):
+            edited, new = imgui.checkbox(label, v)
+            done = edited
+        elif isinstance(v, int) and m.get("lo") is not None:
+            lo, hi = int(m["lo"]), int(m["hi"])
+            edited, new = imgui.slider_int(label, v, lo, hi, _fmt("int", m.get("unit", "")))
+            done = imgui.is_item_deactivated_after_edit()
+        elif isinstance(v, float) and m.get("lo") is not None:
+            lo, hi = float(m["lo"]), float(m["hi"])
+            if m.get("open_range", False):
+                eps = 1e-3 * (hi - lo)
+                lo, hi = lo + eps, hi - eps
+            flags = imgui.SliderFlags_.logarithmic if f.name in _LOG_FIELDS else 0
+            edited, new = imgui.slider_float(
+                label, v, lo, hi, _fmt("float", m.get("unit", "")), flags
+            )
+            new = min(max(float(new), lo), hi)
+            done = imgui.is_item_deactivated_after_edit()
+        else:
+            continue
+        _help(f)
+        if rects is not None:
+            a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+            rects[key + f.name] = (a.x, a.y, b.x, b.y)
+        if edited and new != v:
+            values[f.name] = new
+            changed.append(f.name)
+        if done:
+            committed.append(f.name)
+    return (replace(record, **values) if values else record), changed, committed
+
+
+# ----------------------------------------------------------------------------- sections
+
+
+def source_section(state: AppState) -> None:
+    """Generator and its options, or a file; new seed; load."""
+    src = state.source
+    names = [*GENERATORS, "file"]
+    current = "file" if src.is_file else src.complex
+    i = names.index(current) if current in names else 0
+    edited, i = imgui.combo("complex##src", i, names)
+    if edited and names[i] != current:
+        if names[i] == "file":
+            state.load_path = state.load_path or ""
+        else:
+            state.source = replace(src, complex=names[i])
+            state.ask("rebuild")
+    src = state.source
+    if not src.is_file and src.complex in GENERATORS:
+        used = GENERATORS[src.complex][1]
+        commit = False
+        if "points" in used:
+            _, n = imgui.slider_int(
+                "points##src", src.points, *POINTS_RANGE, "%d", imgui.SliderFlags_.logarithmic
+            )
+            imgui.set_item_tooltip("number of random points (about 0.8 rosette each)")
+            src = replace(src, points=int(n))
+            commit |= imgui.is_item_deactivated_after_edit()
+        if "grid" in used:
+            _, g = imgui.input_int2("grid W×H##src", list(src.grid))
+            g = (min(max(g[0], GRID_RANGE[0]), GRID_RANGE[1]), min(max(g[1], 2), GRID_RANGE[1]))
+            src = replace(src, grid=g)
+            commit |= imgui.is_item_deactivated_after_edit()
+        if "seed" in used:
+            _, s = imgui.input_int("seed##src", src.seed)
+            src = replace(src, seed=int(s))
+            commit |= imgui.is_item_deactivated_after_edit()
+            imgui.same_line()
+            if imgui.small_button("new##seed"):
+                state.ask("new_seed")
+            imgui.set_item_tooltip("a random seed (R)")
+        for opt, choices in (
+            ("sampler", ("blue", "uniform")),
+            ("diagonals", ("alternate", "same")),
+        ):
+            if opt in used:
+                cur = getattr(src, opt)
+                k = choices.index(cur) if cur in choices else 0
+                edited, k = imgui.combo(f"{opt}##src", k, list(choices))
+                if edited:
+                    src = replace(src, **{opt: choices[k]})
+                    commit = True
+        state.source = src
+        if commit:
+            state.ask("rebuild")
+    _, state.load_path = imgui.input_text("file##src", state.load_path)
+    imgui.set_item_tooltip("a design file (freeform export) or a complex file; or drop one here")
+    imgui.same_line()
+    if imgui.small_button("load##src") and state.load_path:
+        state.ask("load", state.load_path)
+    if src.is_file:
+        imgui.text_disabled(src.complex)
+
+
+def params_section(state: AppState, animated: tuple[str, ...]) -> None:
+    """τ, θ (live), layers and solver (rebuild), from ``Params`` metadata."""
+    shown = state.live if animated else state.params
+    rec = replace(state.params, **{n: getattr(shown, n) for n in animated})
+    new, changed, committed = edit_record(rec, rects=state.widget_rects, key="p.")
+    moving = [n for n in changed if n in animated]
+    if moving:  # grabbing an animated slider stops that motion and keeps the value
+        anim = state.animation
+        for n in moving:
+            anim = replace(anim, **{n: replace(getattr(anim, n), enabled=False)})
+        state.animation = anim
+    state.params = replace(
+        state.params, **{f.name: getattr(new, f.name) for f in fields(Params) if f.name in changed}
+    )
+    if any(n in REBUILD_PARAMS for n in committed):
+        state.ask("rebuild")
+
+
+def look_section(state: AppState) -> None:
+    """Style, widths, gap, palette, background, from ``Look`` metadata."""
+    look, _, _ = edit_record(state.look, skip=("palette", "background"), key="l.")
+    names = sorted(PALETTES)
+    i = names.index(look.palette) if look.palette in names else 0
+    edited, i = imgui.combo("palette##look", i, names)
+    if edited:
+        look = replace(look, palette=names[i], background=None)
+    custom = look.background is not None
+    edited, custom = imgui.checkbox("own background##look", custom)
+    if edited:
+        look = replace(look, background=PALETTES[look.palette].background if custom else None)
+    if look.background is not None:
+        r, g, b, _ = rgba(look.background)
+        edited, col = imgui.color_edit3("background##look", [r, g, b])
+        if edited:
+            look = replace(look, background="#" + "".join(f"{round(c * 255):02x}" for c in col))
+    if look != state.look:
+        state.look = look
+
+
+def animation_section(state: AppState) -> None:
+    """On/off, pause, and each motion's range, period and waveform (``Motion`` metadata)."""
+    _, state.animate = imgui.checkbox("animate (A)", state.animate)
+    imgui.same_line()
+    _, state.paused = imgui.checkbox("paused (Space)", state.paused)
+    pf = {f.name: f for f in fields(Params)}
+    anim = state.animation
+    for name in ("tau", "theta_deg"):
+        m: Motion = getattr(anim, name)
+        f = pf[name]
+        imgui.separator_text(_label(f))
+        m, _, _ = edit_record(m, ("enabled", "period_s", "waveform"), key=f"a.{name}.")
+        lo, hi = float(f.metadata["lo"]), float(f.metadata["hi"])
+        eps = 1e-3 * (hi - lo)
+        _, a, b = imgui.drag_float_range2(
+            f"range##a.{name}",
+            m.lo,
+            m.hi,
+            (hi - lo) / 500.0,
+            lo + eps,
+            hi - eps,
+            _fmt("float", f.metadata["unit"]),
+        )
+        m = replace(m, lo=min(max(a, lo + eps), hi - eps), hi=min(max(b, lo + eps), hi - eps))
+        anim = replace(anim, **{name: m})
+    state.animation = anim
+
+
+def output_section(state: AppState) -> None:
+    """Save PNG at any size, SVG, design file; screenshot."""
+    _, state.out_path = imgui.input_text("name##out", state.out_path)
+    imgui.set_item_tooltip("file name without extension (a folder may be given)")
+    _, wh = imgui.input_int2("PNG W×H##out", list(state.png_size))
+    state.png_size = (min(max(wh[0], 1), 65536), min(max(wh[1], 1), 65536))
+    stem = state.out_path or "freeform"
+    if imgui.button("save PNG##out"):
+        state.ask("save_png", (stem + ".png", state.png_size))
+    imgui.same_line()
+    if imgui.button("save SVG##out"):
+        state.ask("save_svg", stem + ".svg")
+    imgui.same_line()
+    if imgui.button("save design##out"):
+        state.ask("save_design", stem + ".json")
+    if imgui.button("screenshot (S)##out"):
+        state.ask("screenshot", None)
+    imgui.same_line()
+    if imgui.button("fit (0)##out"):
+        state.ask("fit")
+    imgui.same_line()
+    if imgui.button("help (F1)##out"):
+        state.show_help = not state.show_help
+
+
+def stats_section(state: AppState) -> None:
+    st = state.stats
+    imgui.text(
+        f"frame {st.median_ms('frame'):.1f} ms  ({st.fps():.1f} fps)   "
+        f"update {st.median_ms('update'):.1f} ms   draw {st.median_ms('draw'):.1f} ms"
+    )
+    imgui.text(f"{state.rosettes} rosettes, {state.broken} fillers used the fallback")
+    if state.design_label:
+        imgui.text_disabled(state.design_label)
+
+
+def control_panel(state: AppState, animated: tuple[str, ...]) -> None:
+    """The whole panel, docked at the left edge."""
+    vp = imgui.get_main_viewport()
+    imgui.set_next_window_pos(vp.work_pos, imgui.Cond_.always)
+    imgui.set_next_window_size((PANEL_WIDTH, vp.work_size.y), imgui.Cond_.always)
+    imgui.set_next_window_bg_alpha(0.85)
+    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
+    imgui.begin("freeform", None, flags)
+    imgui.push_item_width(-120.0)
+    try:
+        if state.exhibition:
+            if imgui.collapsing_header("exhibition", imgui.TreeNodeFlags_.default_open):
+                for line in state.playlist_lines:
+                    imgui.text(line)
+                if imgui.button("next design (N)"):
+                    state.ask("next_seed")
+        elif imgui.collapsing_header("design", imgui.TreeNodeFlags_.default_open):
+            source_section(state)
+        if imgui.collapsing_header("parameters", imgui.TreeNodeFlags_.default_open):
+            params_section(state, animated)
+        if imgui.collapsing_header("appearance", imgui.TreeNodeFlags_.default_open):
+            look_section(state)
+        if imgui.collapsing_header("animation", imgui.TreeNodeFlags_.default_open):
+            animation_section(state)
+        if imgui.collapsing_header("output", imgui.TreeNodeFlags_.default_open):
+            output_section(state)
+        imgui.separator()
+        stats_section(state)
+        if state.message:
+            if state.message_error:
+                imgui.push_style_color(imgui.Col_.text, _ERROR)
+            imgui.text_wrapped(state.message)
+            if state.message_error:
+                imgui.pop_style_color()
+    finally:
+        imgui.pop_item_width()
+        imgui.end()
+
+
+def progress_overlay(state: AppState) -> None:
+    """While a design is built: what is happening and for how long (the old design stays)."""
+    if not state.build_running:
+        return
+    vp = imgui.get_main_viewport()
+    x = vp.work_pos.x + (PANEL_WIDTH if state.show_ui else 0.0) + 12.0
+    imgui.set_next_window_pos((x, vp.work_pos.y + 12.0), imgui.Cond_.always)
+    imgui.set_next_window_bg_alpha(0.8)
+    flags = (
+        imgui.WindowFlags_.no_decoration
+        | imgui.WindowFlags_.always_auto_resize
+        | imgui.WindowFlags_.no_inputs
+        | imgui.WindowFlags_.no_focus_on_appearing
+        | imgui.WindowFlags_.no_nav
+    )
+    imgui.begin("##progress", None, flags)
+    dots = "." * (1 + int(state.build_elapsed * 3) % 3)
+    imgui.text(f"building {state.build_label}")
+    frac = state.build_fraction + 0.45 * (1.0 - math.exp(-state.build_elapsed))  # never stalls
+    imgui.progress_bar(min(frac, 0.99), (260.0, 0.0), f"{state.build_stage}{dots}")
+    imgui.text_disabled(f"{state.build_elapsed:.1f} s")
+    imgui.end()
+
+
+def help_overlay(state: AppState) -> None:
+    """The keyboard and mouse reference (F1 or ? toggles it)."""
+    if not state.show_help:
+        return
+    vp = imgui.get_main_viewport()
+    centre = (vp.work_pos.x + vp.work_size.x / 2, vp.work_pos.y + vp.work_size.y / 2)
+    imgui.set_next_window_pos(centre, imgui.Cond_.always, (0.5, 0.5))
+    imgui.set_next_window_bg_alpha(0.92)
+    flags = imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_collapse
+    _, still = imgui.begin("keys and mouse", True, flags)
+    if imgui.begin_table("##keys", 2):
+        for sc in SHORTCUTS:
+            if not sc.label:
+                continue
+            imgui.table_next_row()
+            imgui.table_next_column()
+            imgui.text(sc.label)
+            imgui.table_next_column()
+            imgui.text(sc.does)
+        for what, does in MOUSE_HELP:
+            imgui.table_next_row()
+            imgui.table_next_column()
+            imgui.text(what)
+            imgui.table_next_column()
+            imgui.text(does)
+        imgui.end_table()
+    imgui.end()
+    if still is False:
+        state.show_help = False
+
+
+__all__ = [
+    "animation_section",
+    "control_panel",
+    "edit_record",
+    "help_overlay",
+    "look_section",
+    "output_section",
+    "params_section",
+    "progress_overlay",
+    "source_section",
+]

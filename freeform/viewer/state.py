@@ -1,0 +1,114 @@
+"""The viewer's one explicit application state object.
+
+Everything the control panel edits or shows lives in :class:`AppState`; panel functions take
+the state and change its fields, and ask for work (save a file, rebuild, quit) by appending an
+:class:`Action` to ``state.actions``, which the application runs after the UI pass. GL objects,
+the window and the worker thread are *not* in the state (they belong to the application), so the
+state can be made and checked in a test without a display.
+"""
+
+from __future__ import annotations
+
+import collections
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from freeform.draw import Look
+from freeform.engine.params import Params
+from freeform.sources import Source
+from freeform.viewer.animation import Animation
+from freeform.viewer.camera import Camera
+
+
+@dataclass(frozen=True)
+class Action:
+    """A request from the UI or the keyboard: ``name`` and its argument."""
+
+    name: str
+    arg: object = None
+
+
+#: the actions the application understands (see ``App.run_action``)
+ACTIONS = (
+    "rebuild",  # build state.source with state.params (a new complex, layers or solver)
+    "load",  # arg: path of a design/complex file
+    "new_seed",  # a random seed for the generator
+    "next_seed",  # seed + 1 (or the next exhibition design)
+    "save_png",  # arg: (path, (W, H))
+    "save_svg",  # arg: path
+    "save_design",  # arg: path
+    "screenshot",  # arg: path or None (a time-stamped name)
+    "fit",
+    "fullscreen",
+    "quit",
+)
+
+
+@dataclass
+class FrameStats:
+    """Rolling frame timings (seconds) for the panel and the benchmark."""
+
+    frame: collections.deque = field(default_factory=lambda: collections.deque(maxlen=240))
+    update: collections.deque = field(default_factory=lambda: collections.deque(maxlen=240))
+    draw: collections.deque = field(default_factory=lambda: collections.deque(maxlen=240))
+    frames: int = 0
+
+    def median_ms(self, which: str) -> float:
+        q = getattr(self, which)
+        return float(np.median(q) * 1e3) if q else 0.0
+
+    def fps(self) -> float:
+        m = self.median_ms("frame")
+        return 1e3 / m if m > 0 else 0.0
+
+
+@dataclass
+class AppState:
+    """What the viewer shows and how; see the module docstring."""
+
+    source: Source = field(default_factory=Source)
+    params: Params = field(default_factory=Params)  # the chosen values (τ/θ when not moving)
+    look: Look = field(default_factory=Look)
+    animation: Animation = field(default_factory=Animation)
+    animate: bool = False
+    paused: bool = False
+    clock_s: float = 0.0  # animation clock: advances while animating and not paused
+    live: Params = field(default_factory=Params)  # the parameters on screen this frame
+    camera: Camera = field(default_factory=Camera)
+
+    show_ui: bool = True
+    show_help: bool = False
+    fullscreen: bool = False
+    exhibition: bool = False
+
+    # output fields of the panel
+    png_size: tuple[int, int] = (3200, 3200)
+    out_path: str = "freeform"  # file name stem for saves
+    load_path: str = ""
+
+    # status shown in the panel
+    message: str = ""
+    message_error: bool = False
+    rosettes: int = 0
+    broken: int = 0
+    design_label: str = ""
+    stats: FrameStats = field(default_factory=FrameStats)
+
+    build_running: bool = False  # the builder's progress, copied here once a frame
+    build_stage: str = ""
+    build_fraction: float = 0.0
+    build_elapsed: float = 0.0
+    build_label: str = ""
+    playlist_lines: tuple[str, ...] = ()  # exhibition status for the panel
+
+    actions: list[Action] = field(default_factory=list)
+    widget_rects: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
+
+    def ask(self, name: str, arg: object = None) -> None:
+        """Queue an action for the application."""
+        self.actions.append(Action(name, arg))
+
+    def say(self, text: str, error: bool = False) -> None:
+        """Show a one-line status message."""
+        self.message, self.message_error = text, error
