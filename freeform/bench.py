@@ -172,6 +172,9 @@ def run_bench(args) -> int:
     res["render"] = rr if isinstance(rr, list) else []
     if isinstance(rr, str):
         res["render_note"] = rr
+    from .viewer.bench import bench_viewer
+
+    res["viewer"] = bench_viewer(quick)
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr

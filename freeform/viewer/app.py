@@ -87,6 +87,7 @@ class Options:
     memory_log_s: float = 600.0  # log the memory in use this often (seconds of real time)
     start_timeout_s: float = 600.0  # scripted runs: give up if no design is shown by then
     rng_seed: int | None = None  # for the "new random seed" key (None: from the OS)
+    finish_draw: bool = False  # wait for the GPU after drawing (honest draw times: bench)
 
 
 @dataclass
@@ -94,6 +95,9 @@ class Hooks:
     """Calls around every frame, for tests and tools (input injection, fault injection)."""
 
     before_frame: Callable[[App], None] | None = None
+    #: between the backends' new frame and imgui's: where injected input events must go (the
+    #: glfw backend queues the real cursor position in its new frame; later events win)
+    inject_input: Callable[[App], None] | None = None
     after_frame: Callable[[App], None] | None = None
 
 
@@ -173,6 +177,7 @@ class App:
         self._windowed_rect: tuple[int, int, int, int] | None = None
         self._glfw_errors = 0
         self._fit_ui = state.show_ui
+        self.last_timing: tuple[float | None, float | None, float] = (None, None, 0.0)
 
     # ----------------------------------------------------------------------------- life
 
@@ -295,13 +300,11 @@ class App:
                     obj.release()
                 except Exception as e:  # noqa: BLE001 - a broken context may refuse
                     log.debug("release failed: %s", e)
-        self.drawing, self._drawing_look, self._drawn_params, self._drawn_key = (
-            None,
-            None,
-            None,
-            None,
-        )
+        self._forget_drawing()
         self.textures, self.fading = [], False
+
+    def _forget_drawing(self) -> None:
+        self.drawing, self._drawing_look, self._drawn_params, self._drawn_key = (None,) * 4
 
     def exit_gl(self) -> None:
         """The exit hook: release every GL object, stop imgui's backends."""
@@ -368,12 +371,7 @@ class App:
         st.source = r.request.source
         if self.drawing is not None:
             self.drawing.release()
-        self.drawing, self._drawing_look, self._drawn_params, self._drawn_key = (
-            None,
-            None,
-            None,
-            None,
-        )
+        self._forget_drawing()
         self.structure, self.design = r.structure, r.design
         forget_structure_caches()
         self.fit_bounds = r.design.bounds()
@@ -507,6 +505,8 @@ class App:
         # draw lists (no GL), so a GL failure below never leaves imgui mid-frame.
         imgui.backends.opengl3_new_frame()
         imgui.backends.glfw_new_frame()
+        if self.hooks.inject_input is not None:
+            self.hooks.inject_input(self)
         imgui.new_frame()
         capture = None
         try:
@@ -526,7 +526,6 @@ class App:
         elif self.opt.screenshot and last and self.structure is not None:
             capture = self.opt.screenshot
 
-        t1 = time.perf_counter()
         update_s, draw_s = self.update_pattern(fb)
 
         # present
@@ -540,6 +539,7 @@ class App:
             self.write_screenshot(capture, fb)
         glfw.swap_buffers(self.window)
         t2 = time.perf_counter()
+        self.last_timing = (update_s, draw_s, t2 - t0)
 
         if self.structure is not None and self.textures and self.textures[0].valid:
             self.frames_shown += 1
@@ -550,7 +550,6 @@ class App:
             st.stats.update.append(update_s)
         if draw_s is not None:
             st.stats.draw.append(draw_s)
-        del t1
         self.run_actions()
         if self.hooks.after_frame is not None:
             self.hooks.after_frame(self)
@@ -634,6 +633,8 @@ class App:
         if key != self._drawn_key or not cur.valid:
             t = time.perf_counter()
             self.drawing.draw(st.camera.view(fb), cur.target)
+            if self.opt.finish_draw:
+                self.ctx.finish()
             cur.valid = True
             self._drawn_key = key
             draw_s = time.perf_counter() - t

@@ -1,0 +1,97 @@
+"""The ``viewer`` section of ``freeform bench``: frame times of the live viewer, measured.
+
+The viewer runs for real (window, panel, animation of τ and θ) on a Delaunay design of about
+1,000 rosettes (1,270 blue-noise points, seed 1) in a 1280×720 window, with vsync off and the
+clock stepping 1/60 s per frame. Three numbers per frame, median and 99th percentile:
+
+- ``update+upload``: new coordinates for (τ, θ) (``engine.design.evaluate``) and the drawing's
+  ``update`` (what it sends to the GPU): the part with the 16.7 ms (60 fps) target;
+- ``pattern draw``: drawing the design into the pattern texture, waited for (``ctx.finish``);
+- ``full frame``: everything from polling events to the buffer swap (the UI included).
+
+Without a display (``DISPLAY`` unset, or glfw cannot open a window) the section is a one-line
+note instead of rows; it never fails the benchmark.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+
+import numpy as np
+
+#: the design measured: points of a blue-noise Delaunay complex → about 1,000 rosettes
+POINTS = {False: 1270, True: 150}
+
+
+def _stats(name: str, values: list[float], rosettes: int, size, drawing: str) -> dict:
+    ms = np.asarray(values, dtype=np.float64) * 1e3
+    return {
+        "part": name,
+        "rosettes": rosettes,
+        "size": f"{size[0]}x{size[1]}",
+        "frames": int(len(ms)),
+        "ms_median": float(np.median(ms)) if len(ms) else float("nan"),
+        "ms_p99": float(np.percentile(ms, 99)) if len(ms) else float("nan"),
+        "drawing": drawing,
+    }
+
+
+def bench_viewer(
+    quick: bool = False, frames: int | None = None, size: tuple[int, int] = (1280, 720)
+) -> list[dict] | str:
+    """Rows (update+upload, pattern draw, full frame) or a note saying why there are none."""
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        return "no display (DISPLAY is not set): run `xvfb-run -a freeform bench` to measure it"
+    from freeform.engine.generators import delaunay
+    from freeform.render.errors import RenderError
+    from freeform.sources import Source
+    from freeform.viewer.app import App, Hooks, Options
+    from freeform.viewer.builder import BuildRequest
+    from freeform.viewer.drawing import DRAWING
+    from freeform.viewer.state import AppState
+
+    n_points = POINTS[bool(quick)]
+    frames = frames or (8 if quick else 40)
+    warmup = 3
+    source = Source(complex="delaunay", points=n_points, seed=1)
+    state = AppState(source=source, animate=True)
+    opt = Options(size=size, vsync=False, frames=frames + warmup, dt=1 / 60, finish_draw=True)
+    times: dict[str, list[float]] = {"update": [], "draw": [], "frame": []}
+    seen = {"n": 0}
+
+    def after(app: App) -> None:
+        if app.frames_shown == 0:
+            return
+        seen["n"] += 1
+        if seen["n"] <= warmup:
+            return
+        upd, drw, frm = app.last_timing
+        if upd is not None:
+            times["update"].append(upd)
+        if drw is not None:
+            times["draw"].append(drw)
+        times["frame"].append(frm)
+
+    viewer_log = logging.getLogger("freeform.viewer")
+    level = viewer_log.level
+    viewer_log.setLevel(logging.WARNING)
+    try:
+        cx = delaunay(n_points, seed=1)
+        app = App(
+            state, opt, BuildRequest(source, state.params, complex=cx), Hooks(after_frame=after)
+        )
+        status = app.run()
+    except RenderError as e:
+        return f"no display or no OpenGL window ({e})"
+    finally:
+        viewer_log.setLevel(level)
+    if status != 0 or not times["frame"]:
+        return f"the viewer did not run (exit status {status})"
+    ros = state.rosettes
+    name = DRAWING.__name__
+    return [
+        _stats("update+upload", times["update"], ros, size, name),
+        _stats("pattern draw", times["draw"], ros, size, name),
+        _stats("full frame", times["frame"], ros, size, name),
+    ]
