@@ -11,12 +11,20 @@ clock stepping 1/60 s per frame. Three numbers per frame, median and 99th percen
 
 Without a display (``DISPLAY`` unset, or glfw cannot open a window) the section is a one-line
 note instead of rows; it never fails the benchmark.
+
+The measurement runs in a child process (``python -m freeform.viewer.bench``): the benchmark's
+other sections make a headless EGL context current on the main thread, and a glfw window's GLX
+context cannot then be made current in the same process (X error BadAccess, fatal), besides
+which a fresh process measures the viewer as a user starts it.
 """
 
 from __future__ import annotations
 
+import json
 import logging
 import os
+import subprocess
+import sys
 
 import numpy as np
 
@@ -37,12 +45,27 @@ def _stats(name: str, values: list[float], rosettes: int, size, drawing: str) ->
     }
 
 
-def bench_viewer(
-    quick: bool = False, frames: int | None = None, size: tuple[int, int] = (1280, 720)
-) -> list[dict] | str:
+def bench_viewer(quick: bool = False, timeout_s: float = 900.0) -> list[dict] | str:
     """Rows (update+upload, pattern draw, full frame) or a note saying why there are none."""
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         return "no display (DISPLAY is not set): run `xvfb-run -a freeform bench` to measure it"
+    cmd = [sys.executable, "-m", "freeform.viewer.bench"] + (["--quick"] if quick else [])
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return f"the viewer benchmark took more than {timeout_s:g} s; stopped"
+    try:
+        out = json.loads(p.stdout.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        tail = (p.stderr.strip().splitlines() or ["no output"])[-1]
+        return f"the viewer benchmark failed (exit status {p.returncode}): {tail}"
+    return out
+
+
+def measure(
+    quick: bool = False, frames: int | None = None, size: tuple[int, int] = (1280, 720)
+) -> list[dict] | str:
+    """The measurement itself, in this process (see the module docstring)."""
     from freeform.engine.generators import delaunay
     from freeform.render.errors import RenderError
     from freeform.sources import Source
@@ -95,3 +118,7 @@ def bench_viewer(
         _stats("pattern draw", times["draw"], ros, size, name),
         _stats("full frame", times["frame"], ros, size, name),
     ]
+
+
+if __name__ == "__main__":
+    print(json.dumps(measure(quick="--quick" in sys.argv[1:])))
