@@ -53,7 +53,12 @@ from freeform.viewer import camera as cam
 from freeform.viewer import panel
 from freeform.viewer.animation import sample
 from freeform.viewer.builder import Builder, BuildRequest, BuildResult
-from freeform.viewer.drawing import DRAWING, PatternTexture, forget_structure_caches
+from freeform.viewer.drawing import (
+    DRAWING,
+    PatternTexture,
+    forget_structure_caches,
+    samples_for,
+)
 from freeform.viewer.exhibition import Exhibition
 from freeform.viewer.keys import SHORTCUTS, TAU_STEP, THETA_STEP_DEG
 from freeform.viewer.playlist import Item
@@ -88,6 +93,7 @@ class Options:
     start_timeout_s: float = 600.0  # scripted runs: give up if no design is shown by then
     rng_seed: int | None = None  # for the "new random seed" key (None: from the OS)
     finish_draw: bool = False  # wait for the GPU after drawing (honest draw times: bench)
+    samples: int | None = None  # MSAA of the pattern (None: as the headless renderer does)
 
 
 @dataclass
@@ -177,6 +183,7 @@ class App:
         self._windowed_rect: tuple[int, int, int, int] | None = None
         self._glfw_errors = 0
         self._fit_ui = state.show_ui
+        self._samples = -1
         self.last_timing: tuple[float | None, float | None, float] = (None, None, 0.0)
 
     # ----------------------------------------------------------------------------- life
@@ -574,12 +581,18 @@ class App:
         return premultiplied(color)
 
     def ensure_textures(self, fb: tuple[int, int]) -> None:
-        """Two pattern textures of the framebuffer's size (made again after a resize)."""
-        if self.textures and self.textures[0].size == fb:
+        """Two pattern textures of the framebuffer's size and the look's multisampling (made
+        again after a resize or a change of style)."""
+        samples = samples_for(self.state.look, self.opt.samples)
+        if self.textures and self.textures[0].size == fb and self._samples == samples:
             return
         for t in self.textures:
             t.release()
-        self.textures = [PatternTexture(self.ctx, fb), PatternTexture(self.ctx, fb)]
+        self._samples = samples
+        self.textures = [
+            PatternTexture(self.ctx, fb, samples),
+            PatternTexture(self.ctx, fb, samples),
+        ]
         self.fading = False
         self._drawn_key = None
         if self.state.camera.fitted:
@@ -633,6 +646,7 @@ class App:
         if key != self._drawn_key or not cur.valid:
             t = time.perf_counter()
             self.drawing.draw(st.camera.view(fb), cur.target)
+            cur.resolve()
             if self.opt.finish_draw:
                 self.ctx.finish()
             cur.valid = True

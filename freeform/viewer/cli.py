@@ -46,6 +46,12 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
     w.add_argument("--monitor", type=int, default=0, help="monitor for full screen (0: primary)")
     w.add_argument("--no-vsync", action="store_true", help="do not wait for the display")
     w.add_argument("--no-ui", action="store_true", help="start with the panel hidden (H shows it)")
+    w.add_argument(
+        "--samples",
+        type=int,
+        default=None,
+        help="multisampling of the picture (default: 4 for filled faces, as `render`; 0: off)",
+    )
     a = v.add_argument_group("animation (ranges in the parameters' units, θ in degrees)")
     a.add_argument("--animate", action="store_true", help="animate τ and θ from the start")
     a.add_argument("--tau-range", metavar="A:B", help="τ sweep (0.7:0.9)")
@@ -115,6 +121,11 @@ def animation_from_args(a: argparse.Namespace, exhibition: bool):
 
 
 def cmd_view(a: argparse.Namespace) -> int:
+    return app_from_args(a).run()
+
+
+def app_from_args(a: argparse.Namespace):
+    """The viewer application the parsed ``view`` options describe (not yet running)."""
     from freeform.cli import look_from_args, params_from_args, parse_size, source_from_args
     from freeform.sources import load
 
@@ -149,6 +160,7 @@ def cmd_view(a: argparse.Namespace) -> int:
         screenshot=a.screenshot,
         dt=a.dt,
         memory_log_s=a.memory_log,
+        samples=a.samples,
     )
     initial = None
     if a.exhibition:
@@ -171,4 +183,4 @@ def cmd_view(a: argparse.Namespace) -> int:
         cx, stored = load(source)  # quick; a bad file or option fails here, before a window
         state.params = params_from_args(a, stored)
         initial = BuildRequest(source, state.params, complex=cx)
-    return App(state, opt, initial).run()
+    return App(state, opt, initial)

@@ -75,17 +75,35 @@ def forget_structure_caches() -> None:
         cached.cache_clear()
 
 
-class PatternTexture:
-    """An RGBA8 texture of a framebuffer size, wrapped as a render ``Target``."""
+def samples_for(look: Look, requested: int | None = None) -> int:
+    """MSAA samples for the pattern: ``requested``, or what the headless renderer uses for this
+    look (4 where faces are filled: only multisampling smooths their edges; none for lines,
+    whose strokes compute exact coverage), so the window shows the same picture."""
+    if requested is not None:
+        return max(int(requested), 0)
+    return 4 if look.style in ("filled", "interlaced") else 0
 
-    def __init__(self, ctx: moderngl.Context, size: tuple[int, int]) -> None:
+
+class PatternTexture:
+    """An RGBA8 texture of a framebuffer size, wrapped as a render ``Target``; with ``samples``
+    the drawing goes to a multisampled buffer first and :meth:`resolve` copies it over."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 0) -> None:
         self.ctx = ctx
         self.size = (max(int(size[0]), 1), max(int(size[1]), 1))
         self.texture = ctx.texture(self.size, 4, dtype="f1")
         self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.texture.repeat_x = self.texture.repeat_y = False
-        fbo = ctx.framebuffer(color_attachments=[self.texture])
-        self.target = Target(ctx, fbo, owned=(fbo,))
+        self.fbo = ctx.framebuffer(color_attachments=[self.texture])
+        samples = min(int(samples), int(ctx.info["GL_MAX_SAMPLES"]))
+        self.samples = samples if samples >= 2 else 0
+        if self.samples:
+            rb = ctx.renderbuffer(self.size, 4, samples=self.samples, dtype="f1")
+            ms = ctx.framebuffer(color_attachments=[rb])
+            self.target = Target(ctx, ms, self.fbo, owned=(ms, rb, self.fbo))
+        else:
+            self.target = Target(ctx, self.fbo, owned=(self.fbo,))
+        self.target.samples = self.samples
         self.valid = False  # holds a finished picture
 
     @property
@@ -93,8 +111,10 @@ class PatternTexture:
         """The GL texture name (what the UI's image call takes)."""
         return int(self.texture.glo)
 
-    def clear(self, rgba: tuple[float, float, float, float]) -> None:
-        self.target.fbo.clear(*rgba)
+    def resolve(self) -> None:
+        """After drawing: make the texture hold the picture (an MSAA resolve, or nothing)."""
+        if self.samples:
+            self.ctx.copy_framebuffer(self.fbo, self.target.fbo)
 
     def release(self) -> None:
         self.target.release()

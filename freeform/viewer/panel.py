@@ -53,7 +53,9 @@ def edit_record(record, names=None, *, skip=(), rects=None, key=""):
 
     Floats and ints with ``lo``/``hi`` get sliders (an open range stays strictly inside),
     fields with ``choices`` a menu, bools a checkbox; other fields are left to the caller.
-    Returns ``(new record, changed names, committed names)``: *changed* while a slider moves,
+    With ``rects``, each widget's frame rectangle (x0, y0, x1, y1) in screen points is stored
+    under ``key + name`` (tests drive the panel with it). Returns ``(new record, changed names,
+    committed names)``: *changed* while a slider moves,
     *committed* when an edit is finished (slider released, menu picked), for changes that are
     costly to apply.
     """
@@ -91,9 +93,9 @@ def edit_record(record, names=None, *, skip=(), rects=None, key=""):
         else:
             continue
         _help(f)
-        if rects is not None:
+        if rects is not None:  # the widget's frame (its label, right of it, excluded)
             a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-            rects[key + f.name] = (a.x, a.y, b.x, b.y)
+            rects[key + f.name] = (a.x, a.y, min(a.x + imgui.calc_item_width(), b.x), b.y)
         if edited and new != v:
             values[f.name] = new
             changed.append(f.name)

@@ -1,0 +1,197 @@
+"""Scripted input for the viewer tests: ``python drive.py SCENARIO OUT.json [view options]``.
+
+Runs the viewer in this (child) process with hooks that inject imgui input events (mouse,
+wheel, keys: what the glfw backend would queue for real ones) or faults, at given frames of the
+design's appearance, and writes what happened to OUT.json. Frame numbers count frames that show
+a design (``App.frames_shown``).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+from imgui_bundle import imgui  # noqa: E402
+
+import glfw  # noqa: E402  # isort: skip
+
+from freeform.cli import build_parser  # noqa: E402
+from freeform.viewer.app import App, Hooks  # noqa: E402
+from freeform.viewer.cli import app_from_args  # noqa: E402
+
+
+class Script:
+    """Steps keyed by frame: ``inject`` steps run where input goes, ``before`` ones earlier."""
+
+    def __init__(self) -> None:
+        self.inject: dict[int, list] = {}
+        self.before: dict[int, list] = {}
+        self.mouse: tuple[float, float] | None = None
+
+    def move(self, frame: int, where) -> None:
+        """From ``frame`` on, the mouse is at ``where(app)`` (re-sent every frame: the glfw
+        backend queues the real pointer's position in each of its new frames)."""
+
+        def set_pos(app):
+            self.mouse = where(app)
+
+        set_pos.moves = True
+        self.at(frame, set_pos)
+
+    def at(self, frame: int, fn, where: str = "inject") -> None:
+        getattr(self, where).setdefault(frame, []).append(fn)
+
+    def hooks(self) -> Hooks:
+        def run(table, mouse=False):
+            def hook(app: App) -> None:
+                # every event of a frame is taken in that frame, as the script sends them
+                imgui.get_io().config_input_trickle_event_queue = False
+                steps = table.pop(app.frames_shown, [])
+                for fn in steps:
+                    if getattr(fn, "moves", False):
+                        fn(app)
+                if mouse and self.mouse is not None:
+                    # the real pointer goes there too, so that the backend's own position
+                    # event (queued every frame) agrees with ours
+                    glfw.set_cursor_pos(app.window, *self.mouse)
+                    imgui.get_io().add_mouse_pos_event(*self.mouse)
+                for fn in steps:
+                    if not getattr(fn, "moves", False):
+                        fn(app)
+
+            return hook
+
+        return Hooks(before_frame=run(self.before), inject_input=run(self.inject, True))
+
+
+def ui(script: Script, out: dict) -> None:
+    """Drag the τ slider, press keys, zoom and pan on the background."""
+
+    def before_shot(app):
+        out["tau0"] = app.state.params.tau
+        out["theta0"] = app.state.params.theta_deg
+        out["rects"] = sorted(app.state.widget_rects)
+        app.pending_shot = "before.png"
+
+    def slider_point(app, frac):
+        x0, y0, x1, y1 = app.state.widget_rects["p.tau"]
+        return (x0 + frac * (x1 - x0), 0.5 * (y0 + y1))
+
+    io = imgui.get_io
+
+    script.at(2, before_shot, "before")
+    script.move(3, lambda app: slider_point(app, 0.90))
+    script.at(4, lambda app: io().add_mouse_button_event(0, True))
+    script.move(5, lambda app: slider_point(app, 0.95))
+    script.at(6, lambda app: io().add_mouse_button_event(0, False))
+
+    def after_slider(app):
+        out["tau1"] = app.state.params.tau
+        app.pending_shot = "after.png"
+
+    script.at(8, after_slider, "before")
+    # keys: Right (θ + 0.5°), Space (pause)
+    for k, key in ((10, imgui.Key.right_arrow), (12, imgui.Key.space)):
+        script.at(k, lambda app, key=key: io().add_key_event(key, True))
+        script.at(k + 1, lambda app, key=key: io().add_key_event(key, False))
+
+    def keys_done(app):
+        out["theta1"] = app.state.params.theta_deg
+        out["paused"] = app.state.paused
+        out["scale0"] = app.state.camera.scale
+        out["fitted0"] = app.state.camera.fitted
+
+    script.at(17, keys_done, "before")
+    # wheel and drag over the picture, right of the panel
+    script.move(18, lambda app: (500.0, 200.0))
+    script.at(19, lambda app: io().add_mouse_wheel_event(0.0, 2.0))
+
+    def zoomed(app):
+        out["scale1"] = app.state.camera.scale
+        out["fitted1"] = app.state.camera.fitted
+        out["center1"] = list(app.state.camera.center)
+
+    script.at(21, zoomed, "before")
+    script.at(22, lambda app: io().add_mouse_button_event(0, True))
+    script.move(23, lambda app: (540.0, 230.0))
+    script.move(24, lambda app: (560.0, 250.0))
+    script.at(25, lambda app: io().add_mouse_button_event(0, False))
+
+    def panned(app):
+        out["center2"] = list(app.state.camera.center)
+
+    script.at(27, panned, "before")
+    # F1 shows the help, H hides the panel
+    script.at(28, lambda app: io().add_key_event(imgui.Key.f1, True))
+    script.at(29, lambda app: io().add_key_event(imgui.Key.f1, False))
+    script.at(30, lambda app: out.__setitem__("help", app.state.show_help), "before")
+    script.at(31, lambda app: io().add_key_event(imgui.Key.h, True))
+    script.at(32, lambda app: io().add_key_event(imgui.Key.h, False))
+    script.at(34, lambda app: out.__setitem__("show_ui", app.state.show_ui), "before")
+
+
+def fault(script: Script, out: dict) -> None:
+    """A draw that raises, a GL error, then three failing frames in a row (window recreated)."""
+    import moderngl
+
+    def raise_once(app):
+        drawing = app.drawing
+        original = drawing.draw
+
+        def broken(*a, **k):
+            drawing.draw = original
+            raise moderngl.Error("injected draw failure")
+
+        drawing.draw = broken
+        app._drawn_key = None  # force a redraw this frame
+
+    def gl_error(app):
+        app.ctx.screen.read(components=4)  # GL_INVALID_OPERATION on the default framebuffer
+
+    def three_failures(app):
+        original = App.update_pattern
+        left = {"n": 3}
+
+        def failing(self, fb):
+            if left["n"] > 0:
+                left["n"] -= 1
+                raise moderngl.Error("injected context loss")
+            return original(self, fb)
+
+        App.update_pattern = failing
+
+    script.at(3, raise_once, "before")
+    script.at(6, gl_error, "before")
+    script.at(9, three_failures, "before")
+
+
+SCENARIOS = {"ui": ui, "fault": fault}
+
+
+def main(argv: list[str]) -> int:
+    scenario, out_path, *view_args = argv
+    a = build_parser().parse_args(["view", *view_args])
+    app = app_from_args(a)
+    script = Script()
+    record: dict = {}
+    SCENARIOS[scenario](script, record)
+    app.hooks = script.hooks()
+
+    status = app.run()
+    record.update(
+        status=status,
+        frames_shown=app.frames_shown,
+        errors_total=app.errors_total,
+        recoveries=app.recoveries,
+        shots=app.shots_written,
+        tau_final=app.state.params.tau,
+    )
+    Path(out_path).write_text(json.dumps(record))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
