@@ -182,6 +182,7 @@ class App:
         self._was_animating = state.animate
         self._windowed_rect: tuple[int, int, int, int] | None = None
         self._glfw_errors = 0
+        self._glfw_last = ""
         self._fit_ui = state.show_ui
         self._samples = -1
         self.last_timing: tuple[float | None, float | None, float] = (None, None, 0.0)
@@ -206,7 +207,8 @@ class App:
                     break
                 self._check_start_timeout()
         finally:
-            self.log_memory("exit")
+            if self.frames_total:
+                self.log_memory("exit")
             self.exit_gl()
             self.close_window()
             self.builder.close()
@@ -221,9 +223,12 @@ class App:
             self.exit_code, self.quit = 2, True
 
     def _glfw_error(self, code: int, text: bytes | str) -> None:
+        msg = text.decode(errors="replace") if isinstance(text, bytes) else text
+        self._glfw_last = msg.strip()
+        if self.window is None:
+            return  # before a window exists the error is part of open_window's message
         self._glfw_errors += 1
         if self._glfw_errors <= 20 or self._glfw_errors % 1000 == 0:
-            msg = text.decode(errors="replace") if isinstance(text, bytes) else text
             log.warning("glfw error %#x: %s", code, msg)
 
     def open_window(self) -> None:
@@ -231,8 +236,8 @@ class App:
         glfw.set_error_callback(self._glfw_error)
         if not glfw.init():
             raise RenderError(
-                "cannot open a window: glfw could not start (no display? DISPLAY="
-                f"{os.environ.get('DISPLAY', 'unset')}); on a machine without a screen run "
+                f"cannot open a window: {self._glfw_last or 'glfw could not start'} (DISPLAY="
+                f"{os.environ.get('DISPLAY') or 'unset'}); on a machine without a screen run "
                 "under xvfb-run -a -s '-screen 0 1280x720x24'"
             )
         glfw.default_window_hints()
@@ -251,8 +256,9 @@ class App:
         window = glfw.create_window(w, h, self.opt.title, monitor, None)
         if not window:
             raise RenderError(
-                "cannot open a window with an OpenGL 3.3 core context (see the glfw error "
-                "above); on a machine without a screen run under xvfb-run"
+                "cannot open a window with an OpenGL 3.3 core context "
+                f"({self._glfw_last or 'glfw gave no reason'}); on a machine without a screen "
+                "run under xvfb-run"
             )
         self.window = window
         glfw.make_context_current(window)
@@ -493,8 +499,8 @@ class App:
         if self._was_animating and not animating:
             st.params = st.live  # stopping the motion keeps what is on screen
         self._was_animating = animating
-        if animating and not st.paused:
-            st.clock_s += dt
+        if animating and not st.paused and self.structure is not None:
+            st.clock_s += dt  # from the first design on: the same frames on every machine
 
         self.take_results()
         if self.exhibition is not None:

@@ -63,13 +63,18 @@ def folder_files(folder: Path) -> list[Path]:
 def from_folder(folder: str | Path, base: Source) -> Iterator[Item]:
     """Every ``*.json`` of ``folder`` in name order, then again, forever.
 
-    A cycle that finds no file yields nothing more (the caller reports an empty playlist).
+    The folder is checked at once (not a folder, or no design file: ``ParameterError``). A later
+    cycle that finds no file ends the playlist (the caller reports it).
     """
     folder = Path(folder)
     if not folder.is_dir():
         raise ParameterError(f"--playlist: {folder} is not a folder")
     if not folder_files(folder):
         raise ParameterError(f"--playlist: {folder} holds no .json design files")
+    return _cycle_folder(folder, base)
+
+
+def _cycle_folder(folder: Path, base: Source) -> Iterator[Item]:
     position = itertools.count()
     while True:
         files = folder_files(folder) if folder.is_dir() else []

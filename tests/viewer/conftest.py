@@ -12,27 +12,14 @@ Without Xvfb the window tests are skipped with the reason, unless ``FREEFORM_REQ
 from __future__ import annotations
 
 import os
-import re
 import select
 import shutil
 import subprocess
 import sys
-from dataclasses import dataclass
-from pathlib import Path
 
-import numpy as np
+import moderngl
 import pytest
-
-REPO = Path(__file__).resolve().parents[2]
-DRIVE = Path(__file__).with_name("drive.py")
-#: a small, quick design for window tests (about 40 rosettes, builds in a few ms)
-SMALL = ["--complex", "delaunay", "--points", "90", "--seed", "3"]
-
-
-def _unavailable(reason: str):
-    if os.environ.get("FREEFORM_REQUIRE_GL") == "1":
-        pytest.fail(f"FREEFORM_REQUIRE_GL=1 but {reason}", pytrace=False)
-    pytest.skip(f"{reason} (set FREEFORM_REQUIRE_GL=1 to fail instead)")
+from viewer_support import Run, drive_scenario, run_child, unavailable
 
 
 @pytest.fixture(scope="session")
@@ -40,7 +27,7 @@ def display() -> str:
     """``DISPLAY`` of a private Xvfb (1280×720×24), stopped at the end of the session."""
     xvfb = shutil.which("Xvfb")
     if xvfb is None:
-        _unavailable("Xvfb is not installed (apt-get install xvfb xauth)")
+        unavailable("Xvfb is not installed (apt-get install xvfb xauth)")
     r, w = os.pipe()
     proc = subprocess.Popen(
         [xvfb, "-displayfd", str(w), "-screen", "0", "1280x720x24", "-nolisten", "tcp"],
@@ -64,7 +51,7 @@ def display() -> str:
     if not number.strip():
         proc.kill()
         proc.wait()
-        _unavailable("Xvfb did not start")
+        unavailable("Xvfb did not start")
     yield f":{number.decode().strip()}"
     proc.terminate()
     try:
@@ -74,49 +61,13 @@ def display() -> str:
         proc.wait()
 
 
-@dataclass
-class Run:
-    returncode: int
-    stdout: str
-    stderr: str
-
-    def lines(self, pattern: str) -> list[str]:
-        return [ln for ln in self.stderr.splitlines() if re.search(pattern, ln)]
-
-    def peak_mb(self) -> float:
-        m = re.findall(r"memory \(exit\).*peak ([\d.]+) MiB", self.stderr)
-        assert m, f"no exit memory line in:\n{self.stderr[-2000:]}"
-        return float(m[-1])
-
-    def rss_mb(self) -> list[float]:
-        return [float(v) for v in re.findall(r"rss ([\d.]+) MiB", self.stderr)]
-
-
-def _env(display: str) -> dict:
-    env = dict(os.environ, DISPLAY=display)
-    env.pop("WAYLAND_DISPLAY", None)
-    env["PYTHONPATH"] = os.pathsep.join(
-        p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p
-    )
-    return env
-
-
-def _run(cmd: list[str], display: str, cwd: Path, timeout: float) -> Run:
-    p = subprocess.run(
-        cmd, env=_env(display), cwd=cwd, capture_output=True, text=True, timeout=timeout
-    )
-    if "cannot open a window" in p.stderr:
-        _unavailable(f"the viewer could not open a window: {p.stderr.strip()[-300:]}")
-    return Run(p.returncode, p.stdout, p.stderr)
-
-
 @pytest.fixture
 def view(display, tmp_path):
     """``view(*args)``: run ``freeform view ARGS`` on the test display, in ``tmp_path``."""
 
     def run(*args: str, timeout: float = 120.0) -> Run:
         cmd = [sys.executable, "-m", "freeform", "view", "--no-vsync", *args]
-        return _run(cmd, display, tmp_path, timeout)
+        return run_child(cmd, display, tmp_path, timeout)
 
     return run
 
@@ -127,18 +78,21 @@ def drive(display, tmp_path):
     the run and the scenario's JSON record."""
 
     def run(scenario: str, *args: str, timeout: float = 120.0):
-        import json
-
-        out = tmp_path / f"{scenario}.json"
-        cmd = [sys.executable, str(DRIVE), scenario, str(out), *args]
-        r = _run(cmd, display, tmp_path, timeout)
-        assert r.returncode == 0, f"drive {scenario} failed ({r.returncode}):\n{r.stderr[-3000:]}"
-        return r, json.loads(out.read_text())
+        return drive_scenario(display, tmp_path, scenario, *args, timeout=timeout)
 
     return run
 
 
-def read(path: Path) -> np.ndarray:
-    from freeform.render.png import read_png
+@pytest.fixture
+def ctx() -> moderngl.Context:
+    """The headless EGL context (for reference images), checked for GL errors around the test."""
+    from freeform.render.context import headless_context
+    from freeform.render.errors import RenderError
 
-    return read_png(path)
+    try:
+        c = headless_context()
+    except RenderError as exc:
+        unavailable(f"no headless OpenGL: {exc}")
+    assert c.error == "GL_NO_ERROR"
+    yield c
+    assert c.error == "GL_NO_ERROR"

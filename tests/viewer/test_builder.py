@@ -1,0 +1,121 @@
+"""Designs are built on the worker thread; requests are latest-wins; failures become messages."""
+
+from __future__ import annotations
+
+import threading
+
+import pytest
+
+from freeform.engine.params import Params
+from freeform.sources import Source
+from freeform.viewer import builder as builder_mod
+from freeform.viewer.builder import Builder, BuildRequest
+
+SMALL = Source(complex="delaunay", points=80, seed=2)
+
+
+@pytest.fixture
+def gated(monkeypatch):
+    """Packing waits for ``gate`` (so a test can look at a build in progress); it records the
+    thread it ran on and how often it ran."""
+    gate, calls = threading.Event(), []
+    real = builder_mod.pack
+
+    def pack(cx, solver):
+        calls.append(threading.current_thread().name)
+        assert gate.wait(10), "the test never opened the gate"
+        return real(cx, solver)
+
+    monkeypatch.setattr(builder_mod, "pack", pack)
+    b = Builder()
+    yield b, gate, calls
+    gate.set()
+    b.close()
+
+
+def test_builds_run_on_the_worker_and_report_progress(gated):
+    b, gate, calls = gated
+    n = b.request(BuildRequest(SMALL, Params()))
+    assert b.busy and b.poll() == []  # the request returned while the build waits
+    for _ in range(200):
+        if b.progress.stage:
+            break
+        threading.Event().wait(0.01)
+    assert b.progress.running and b.progress.stage == "packing circles"
+    assert b.progress.label == SMALL.describe() and 0.0 < b.progress.fraction < 1.0
+    gate.set()
+    assert b.wait(30)
+    (r,) = b.poll()
+    assert r.ok and r.number == n and r.structure.kept.sum() > 10
+    assert r.design.structure is r.structure
+    assert calls == ["freeform-builder"] and threading.current_thread().name != calls[0]
+    assert not b.progress.running
+
+
+def test_latest_request_wins(gated):
+    b, gate, calls = gated
+    first = b.request(BuildRequest(SMALL, Params()))
+    for _ in range(500):  # until the worker holds the first request
+        if calls:
+            break
+        threading.Event().wait(0.01)
+    b.request(BuildRequest(Source(complex="delaunay", points=81, seed=2), Params()))
+    last = b.request(BuildRequest(Source(complex="delaunay", points=82, seed=2), Params()))
+    gate.set()
+    assert b.wait(30)
+    got = b.poll()
+    assert [r.number for r in got] == [first, last]
+    assert got[1].request.source.points == 82
+
+
+def test_layers_change_reuses_the_packing(gated):
+    b, gate, calls = gated
+    gate.set()
+    b.request(BuildRequest(SMALL, Params(layers=2)))
+    assert b.wait(30)
+    b.request(BuildRequest(SMALL, Params(layers=3)))
+    assert b.wait(30)
+    r2, r3 = b.poll()
+    assert r2.ok and r3.ok and r3.structure.kept.sum() < r2.structure.kept.sum()
+    assert r3.structure.packing is r2.structure.packing
+    assert len(calls) == 1
+
+
+def test_failures_are_results_with_a_message_and_the_worker_goes_on(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{ not json")
+    b = Builder()
+    try:
+        b.request(BuildRequest(Source(complex="nosuch"), Params()))
+        assert b.wait(30)
+        b.request(BuildRequest(Source(complex=str(bad)), Params()))
+        assert b.wait(30)
+        b.request(BuildRequest(SMALL, Params(layers=50)))
+        assert b.wait(30)
+        b.request(BuildRequest(SMALL, Params()))
+        assert b.wait(30)
+        results = b.poll()
+    finally:
+        b.close()
+    assert [r.ok for r in results] == [False, False, False, True]
+    assert "unknown generator 'nosuch'" in results[0].error
+    assert "bad.json" in results[1].error
+    assert "no rosette" in results[2].error or "layers" in results[2].error
+    assert all("\n" not in r.error for r in results[:3])
+
+
+def test_file_params_come_from_the_file(tmp_path):
+    from freeform.engine.design import build_design
+    from freeform.engine.designfile import dumps
+    from freeform.engine.generators import delaunay
+
+    path = tmp_path / "d.json"
+    path.write_text(dumps(build_design(delaunay(80, seed=2), Params(tau=0.71, theta_deg=63.0))))
+    b = Builder()
+    try:
+        b.request(BuildRequest(Source(complex=str(path)), Params(), file_params=True))
+        assert b.wait(30)
+        (r,) = b.poll()
+    finally:
+        b.close()
+    assert r.ok and (r.params.tau, r.params.theta_deg) == (0.71, 63.0)

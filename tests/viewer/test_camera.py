@@ -1,0 +1,56 @@
+"""Pan and zoom keep the picture under the cursor; the fitted camera is the headless renderer's."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from freeform.render.view import fit_view
+from freeform.viewer.camera import MAX_ZOOM, Camera, fit, pan, zoom_about
+
+SIZE = (640, 400)
+pixels = st.tuples(st.floats(0, SIZE[0]), st.floats(0, SIZE[1]))
+
+
+@given(pixel=pixels, factor=st.floats(0.2, 5.0))
+def test_zoom_keeps_the_world_point_under_the_cursor(pixel, factor):
+    c = Camera(30.0, (1.5, -2.0), True, 30.0)
+    before = c.view(SIZE).pixel_to_world([pixel])[0]
+    z = zoom_about(c, SIZE, pixel, factor)
+    after = z.view(SIZE).pixel_to_world([pixel])[0]
+    np.testing.assert_allclose(after, before, atol=1e-9)
+    assert z.scale == pytest.approx(30.0 * factor) and not z.fitted
+
+
+@given(pixel=pixels, delta=st.tuples(st.floats(-300, 300), st.floats(-300, 300)))
+def test_pan_moves_the_picture_with_the_cursor(pixel, delta):
+    c = Camera(12.0, (0.0, 3.0), True, 12.0)
+    world = c.view(SIZE).pixel_to_world([pixel])[0]
+    p = pan(c, delta)
+    moved = (pixel[0] + delta[0], pixel[1] + delta[1])
+    np.testing.assert_allclose(p.view(SIZE).pixel_to_world([moved])[0], world, atol=1e-9)
+    assert not p.fitted
+
+
+def test_zoom_is_clamped_relative_to_the_fitted_scale():
+    c = Camera(10.0, (0.0, 0.0), True, 10.0)
+    for _ in range(200):
+        c = zoom_about(c, SIZE, (10.0, 10.0), 2.0)
+    assert c.scale == pytest.approx(10.0 * MAX_ZOOM)
+
+
+def test_fit_without_a_panel_is_the_headless_renderers_view():
+    bounds, margin = (-3.0, -1.0, 5.0, 2.5), 0.04
+    c = fit(bounds, SIZE, margin)
+    v = fit_view(bounds, SIZE, margin)
+    assert (c.scale, c.center, c.fitted) == (v.scale, v.center, True)
+
+
+def test_fit_beside_a_panel_centres_the_design_in_the_free_part():
+    bounds = (0.0, 0.0, 2.0, 2.0)
+    c = fit(bounds, SIZE, 0.0, left_px=240.0)
+    u = c.view(SIZE).world_to_pixel([[1.0, 1.0]])[0]
+    assert u[0] == pytest.approx(240.0 + (SIZE[0] - 240.0) / 2)
+    assert c.scale == pytest.approx(min(SIZE[0] - 240.0, SIZE[1]) / 2.0)

@@ -1,0 +1,59 @@
+"""The exhibition mode in a window: it cycles designs, skips broken files, and its memory stays
+flat (peak memory of a short and a long run, as ``/usr/bin/time`` would measure it)."""
+
+from __future__ import annotations
+
+import json
+
+from freeform.engine.complex import make_complex
+from freeform.engine.design import build_design
+from freeform.engine.designfile import complex_to_dict, dumps
+from freeform.engine.generators import delaunay
+
+EXHIBIT = ["--exhibition", "--windowed", "--size", "320x240", "--dt", "0.1", "--interval", "0.5"]
+DESIGN = ["--complex", "delaunay", "--points", "70"]
+
+
+def test_exhibition_cycles_designs_with_a_fade(view, tmp_path):
+    r = view(*DESIGN, *EXHIBIT, "--fade", "0.3", "--frames", "30", "--screenshot", "x.png")
+    assert r.returncode == 0, r.stderr
+    shown = r.lines(r"exhibition: showing #\d+ delaunay")
+    assert len(shown) >= 3, r.stderr
+    seeds = [int(s.split("seed=")[1].split(",")[0]) for s in shown]
+    assert seeds[:3] == [1, 2, 3]
+    assert (tmp_path / "x.png").is_file()
+
+
+def test_exhibition_memory_stays_flat(view):
+    args = [*DESIGN, *EXHIBIT, "--interval", "0.3", "--memory-log", "0.5"]
+    short = view(*args, "--frames", "40")
+    long = view(*args, "--frames", "400", timeout=240)
+    assert short.returncode == 0 and long.returncode == 0, long.stderr
+    n_short = len(short.lines("exhibition: showing"))
+    n_long = len(long.lines("exhibition: showing"))
+    assert n_long >= 5 * n_short >= 30, (n_short, n_long)
+    assert long.peak_mb() <= 1.05 * short.peak_mb(), (short.peak_mb(), long.peak_mb())
+    rss = long.rss_mb()
+    assert len(rss) >= 4 and rss[-1] <= 1.05 * rss[1], rss
+
+
+def test_a_broken_design_file_in_the_playlist_is_skipped(view, tmp_path):
+    folder = tmp_path / "playlist"
+    folder.mkdir()
+    (folder / "1-good.json").write_text(dumps(build_design(delaunay(70, seed=4))))
+    (folder / "2-not-json.json").write_text("{ this is not json")
+    bad = {"complex": {"faces": [[0, 1, 2, 3]], "vertices": [[0, 0], [1, 0], [1, 1], [0, 1]]}}
+    (folder / "3-bad-complex.json").write_text(json.dumps(bad))
+    (folder / "4-good.json").write_text(json.dumps({"complex": complex_to_dict(_small())}))
+    r = view(*EXHIBIT, "--playlist", str(folder), "--frames", "40")
+    assert r.returncode == 0, r.stderr
+    assert len(r.lines(r"skipped .*2-not-json\.json")) >= 2  # once a cycle, with the reason
+    assert len(r.lines(r"skipped .*3-bad-complex\.json: .*")) >= 2
+    shown = r.lines("exhibition: showing")
+    assert sum("1-good" in s for s in shown) >= 2 and sum("4-good" in s for s in shown) >= 2
+    assert not any("not-json" in s or "bad-complex" in s for s in shown)
+
+
+def _small():
+    cx = delaunay(70, seed=9)
+    return make_complex(cx.faces, cx.vertices)

@@ -1,0 +1,46 @@
+"""Driving the panel and the keyboard with injected input events (``drive.py``)."""
+
+from __future__ import annotations
+
+from dataclasses import fields
+
+import numpy as np
+import pytest
+from viewer_support import SMALL, drive_scenario, read
+
+from freeform.engine.params import Params
+from freeform.viewer.keys import THETA_STEP_DEG
+
+ARGS = [*SMALL, "--size", "640x400", "--frames", "36", "--no-vsync", "--dt", "0.05"]
+
+
+@pytest.fixture(scope="module")
+def ui(display, tmp_path_factory):
+    """One scripted session (see ``drive.ui``) for all the tests of this module."""
+    folder = tmp_path_factory.mktemp("ui")
+    _, rec = drive_scenario(display, folder, "ui", *ARGS)
+    return folder, rec
+
+
+def test_dragging_the_tau_slider_changes_tau_and_the_picture(ui):
+    folder, rec = ui
+    assert rec["status"] == 0 and rec["frames_shown"] == 36
+    # the slider was generated from the Params metadata, like every other parameter
+    assert {f"p.{f.name}" for f in fields(Params)} <= set(rec["rects"])
+    assert rec["tau0"] == 0.8 and rec["tau1"] > 0.9
+    before, after = (read(folder / n).astype(int) for n in ("before.png", "after.png"))
+    picture = np.s_[:, 360:]  # right of the panel
+    moved = (np.abs(before[picture] - after[picture]).max(axis=2) > 16).mean()
+    assert moved > 0.02, f"τ changed but only {moved:.2%} of the picture did"
+
+
+def test_keys_and_mouse(ui):
+    _, rec = ui
+    assert rec["theta1"] - rec["theta0"] == THETA_STEP_DEG  # Right arrow
+    assert rec["paused"] is True  # Space
+    assert rec["help"] is True  # F1
+    assert rec["show_ui"] is False  # H
+    # the wheel zoomed about the cursor, the drag panned
+    assert rec["fitted0"] and not rec["fitted1"]
+    assert rec["scale1"] > rec["scale0"] * 1.2
+    assert rec["center2"] != rec["center1"]

@@ -1,0 +1,100 @@
+"""``freeform view`` in a window (Xvfb): it shows the pattern, the screenshot is the headless
+renderer's picture, animation moves it, and the same seed and clock give the same frame."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from viewer_support import REPO, SMALL, read
+
+from freeform.draw import Look, render_image
+from freeform.engine.design import build_design
+from freeform.engine.generators import delaunay
+from freeform.engine.params import Params
+from freeform.render.palettes import PALETTES
+from freeform.render.scene import to_uint8
+
+SIZE = ["--size", "320x240", "--no-ui"]
+
+
+def test_window_shows_the_pattern_and_matches_the_headless_renderer(view, tmp_path, ctx):
+    r = view(*SMALL, *SIZE, "--frames", "2", "--screenshot", "shot.png", "--tau", "0.75")
+    assert r.returncode == 0, r.stderr
+    shot = read(tmp_path / "shot.png")
+    assert shot.shape == (240, 320, 3)
+    bg = to_uint8(PALETTES["ivory-indigo"].background)[:3]
+    assert (shot[0, 0] == bg).all() and (shot[-1, -1] == bg).all()
+    assert (np.abs(shot.astype(int) - bg).max(axis=2) > 40).mean() > 0.1  # a pattern is there
+    design = build_design(delaunay(90, seed=3), Params(tau=0.75))
+    ref = render_image(design, Look(), (320, 240), ctx=ctx)[..., :3]
+    diff = np.abs(shot.astype(int) - ref.astype(int)).max(axis=2)
+    assert np.percentile(diff, 99.5) <= 4 and diff.mean() < 0.5, (diff.mean(), diff.max())
+
+
+def test_animation_moves_the_pattern_and_is_reproducible(view, tmp_path):
+    common = [*SMALL, *SIZE, "--animate", "--dt", "0.4", "--tau-period", "5"]
+    for name, n in (("a", "2"), ("b", "6"), ("c", "6")):
+        r = view(*common, "--frames", n, "--screenshot", f"{name}.png")
+        assert r.returncode == 0, r.stderr
+    a, b, c = (read(tmp_path / f"{x}.png").astype(int) for x in "abc")
+    changed = (np.abs(a - b).max(axis=2) > 16).mean()
+    assert changed > 0.02, f"only {changed:.3%} of the pixels moved"
+    assert (b == c).all()  # same seed, same clock: the same frame
+
+
+def test_static_frames_are_identical(view, tmp_path):
+    for name, n in (("a", "1"), ("b", "4")):
+        assert view(*SMALL, *SIZE, "--frames", n, "--screenshot", f"{name}.png").returncode == 0
+    assert (read(tmp_path / "a.png") == read(tmp_path / "b.png")).all()
+
+
+def test_the_panel_is_drawn_over_the_pattern(view, tmp_path):
+    r = view(*SMALL, "--size", "640x400", "--frames", "2", "--screenshot", "ui.png")
+    assert r.returncode == 0, r.stderr
+    with_ui = read(tmp_path / "ui.png").astype(int)
+    bg = to_uint8(PALETTES["ivory-indigo"].background)[:3]
+    left, right = with_ui[:, :300], with_ui[:, 360:]
+    assert (np.abs(left - bg).max(axis=2) > 40).mean() > 0.9  # the dark panel
+    assert (np.abs(right - bg).max(axis=2) > 40).mean() > 0.05  # the pattern beside it
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--frames", "0"], "--frames must be at least 1"),
+        (["--tau-range", "0.5:1.5", "--animate"], "--tau-range must lie strictly between"),
+        (["--complex", "nosuch"], "unknown generator 'nosuch'"),
+        (["--seeds", "1:3"], "--playlist and --seeds need --exhibition"),
+        (["--exhibition", "--playlist", "/nonexistent"], "is not a folder"),
+    ],
+)
+def test_bad_options_exit_2_with_one_line(args, message, tmp_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "freeform", "view", *args],
+        cwd=tmp_path,
+        env=dict(os.environ, PYTHONPATH=str(REPO), DISPLAY=""),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert p.returncode == 2 and message in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+
+
+def test_no_display_is_an_error_naming_xvfb(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    p = subprocess.run(
+        [sys.executable, "-m", "freeform", "view", *SMALL, "--frames", "1"],
+        cwd=tmp_path,
+        env=dict(env, PYTHONPATH=str(REPO)),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert p.returncode == 2
+    assert "cannot open a window" in p.stderr and "xvfb-run" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1, p.stderr
