@@ -33,7 +33,7 @@ import math
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from datetime import datetime
 from pathlib import Path
 
@@ -44,6 +44,7 @@ import glfw  # isort: skip
 
 from freeform.engine.design import Design, Structure, evaluate
 from freeform.engine.errors import FreeformError
+from freeform.engine.params import Params
 from freeform.render.context import window_context
 from freeform.render.errors import RenderError
 from freeform.render.palettes import PALETTES
@@ -94,6 +95,7 @@ class Options:
     rng_seed: int | None = None  # for the "new random seed" key (None: from the OS)
     finish_draw: bool = False  # wait for the GPU after drawing (honest draw times: bench)
     samples: int | None = None  # MSAA of the pattern (None: as the headless renderer does)
+    max_fps: float = 60.0  # cap where vsync does not hold the loop back (not in scripted runs)
 
 
 @dataclass
@@ -183,7 +185,7 @@ class App:
         self._windowed_rect: tuple[int, int, int, int] | None = None
         self._glfw_errors = 0
         self._glfw_last = ""
-        self._fit_ui = state.show_ui
+        self._fit_ui = (state.show_ui, state.look.margin)
         self._samples = -1
         self.last_timing: tuple[float | None, float | None, float] = (None, None, 0.0)
 
@@ -407,7 +409,7 @@ class App:
         if self.state.show_ui and self.imgui_ctx is not None:
             left = panel.PANEL_WIDTH * imgui.get_io().display_framebuffer_scale.x
         self.state.camera = cam.fit(self.fit_bounds, fb, min(self.state.look.margin, 0.49), left)
-        self._fit_ui = self.state.show_ui
+        self._fit_ui = (self.state.show_ui, self.state.look.margin)
 
     def schedule(self) -> None:
         """The exhibition's turn: request the next design, put a built one on the wall."""
@@ -506,8 +508,8 @@ class App:
         if self.exhibition is not None:
             self.schedule()
         self.ensure_textures(fb)
-        if st.camera.fitted and st.show_ui != self._fit_ui:
-            self.fit_camera()  # the panel came or went: fit the space it leaves
+        if st.camera.fitted and (st.show_ui, st.look.margin) != self._fit_ui:
+            self.fit_camera()  # the panel came or went, or the margin changed: fit again
         if self.hooks.before_frame is not None:
             self.hooks.before_frame(self)
         p = self.builder.progress
@@ -568,6 +570,11 @@ class App:
             self.hooks.after_frame(self)
         if time.perf_counter() - self._last_mem_log >= self.opt.memory_log_s:
             self.log_memory("running")
+        if self.opt.frames is None and self.opt.max_fps > 0:
+            # without vsync (a virtual display, --no-vsync) the loop would spin a core
+            rest = 1.0 / self.opt.max_fps - (time.perf_counter() - t0)
+            if rest > 0:
+                time.sleep(rest)
 
     def log_memory(self, when: str) -> None:
         self._last_mem_log = time.perf_counter()
@@ -751,10 +758,6 @@ class App:
 
     def nudge(self, name: str, delta: float) -> None:
         """Move τ or θ by ``delta``; a moving one has its whole sweep shifted instead."""
-        from dataclasses import fields
-
-        from freeform.engine.params import Params
-
         st = self.state
         meta = {f.name: f.metadata for f in fields(Params)}[name]
         lo, hi = float(meta["lo"]), float(meta["hi"])

@@ -137,9 +137,12 @@ def source_section(state: AppState) -> None:
             src = replace(src, grid=g)
             commit |= imgui.is_item_deactivated_after_edit()
         if "seed" in used:
-            _, s = imgui.input_int("seed##src", src.seed)
+            edited, s = imgui.input_int("seed##src", src.seed)
             src = replace(src, seed=int(s))
-            commit |= imgui.is_item_deactivated_after_edit()
+            # typing commits when the field is left; its − / + buttons commit at once
+            commit |= imgui.is_item_deactivated_after_edit() or (
+                edited and not imgui.is_item_active()
+            )
             imgui.same_line()
             if imgui.small_button("new##seed"):
                 state.ask("new_seed")

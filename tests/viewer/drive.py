@@ -131,6 +131,16 @@ def ui(script: Script, out: dict) -> None:
     script.at(31, lambda app: io().add_key_event(imgui.Key.h, True))
     script.at(32, lambda app: io().add_key_event(imgui.Key.h, False))
     script.at(34, lambda app: out.__setitem__("show_ui", app.state.show_ui), "before")
+    # N: the next seed, built in the background while frames go on
+    script.at(35, lambda app: out.__setitem__("label0", app.state.design_label), "before")
+    script.at(35, lambda app: io().add_key_event(imgui.Key.n, True))
+    script.at(36, lambda app: io().add_key_event(imgui.Key.n, False))
+
+    def rebuilt(app):
+        out["seed2"] = app.state.source.seed
+        out["label2"] = app.state.design_label
+
+    script.at(46, rebuilt, "before")
 
 
 def fault(script: Script, out: dict) -> None:

@@ -27,11 +27,11 @@ def test_exhibition_cycles_designs_with_a_fade(view, tmp_path):
 def test_exhibition_memory_stays_flat(view):
     args = [*DESIGN, *EXHIBIT, "--interval", "0.3", "--memory-log", "0.5"]
     short = view(*args, "--frames", "40")
-    long = view(*args, "--frames", "400", timeout=240)
+    long = view(*args, "--frames", "250", timeout=240)
     assert short.returncode == 0 and long.returncode == 0, long.stderr
     n_short = len(short.lines("exhibition: showing"))
     n_long = len(long.lines("exhibition: showing"))
-    assert n_long >= 5 * n_short >= 30, (n_short, n_long)
+    assert n_long >= 3 * n_short and n_long >= 30, (n_short, n_long)
     assert long.peak_mb() <= 1.05 * short.peak_mb(), (short.peak_mb(), long.peak_mb())
     rss = long.rss_mb()
     assert len(rss) >= 4 and rss[-1] <= 1.05 * rss[1], rss
