@@ -290,8 +290,9 @@ class App:
             io.config_error_recovery = True
             io.config_error_recovery_enable_assert = False
             imgui.style_colors_dark()
-            scale = max(glfw.get_window_content_scale(self.window))
-            if scale > 1.01:
+            scale = self.ui_scale()
+            self.state.ui_scale = scale
+            if abs(scale - 1.0) > 0.01:
                 imgui.get_style().scale_all_sizes(scale)
                 imgui.get_style().font_scale_dpi = scale
             font = _ui_font()
@@ -306,6 +307,18 @@ class App:
             *glfw.get_framebuffer_size(self.window),
             self.ctx.info["GL_RENDERER"],
         )
+
+    def ui_scale(self) -> float:
+        """How much larger the UI is drawn than at 96 dpi, in imgui's units (points).
+
+        The monitor's content scale, less what the framebuffer scale already does: on macOS a
+        2× screen has window points of 2 pixels (the UI needs no scaling in points); on X11 and
+        Windows window units are pixels, so the UI itself must be twice as large.
+        """
+        content = max(glfw.get_window_content_scale(self.window))
+        win_w = max(glfw.get_window_size(self.window)[0], 1)
+        fb_scale = glfw.get_framebuffer_size(self.window)[0] / win_w
+        return min(max(content / max(fb_scale, 1e-3), 0.5), 4.0)
 
     def release_gl_resources(self) -> None:
         """Release the design's drawing and the pattern textures (they are made again)."""
@@ -407,7 +420,8 @@ class App:
         fb = glfw.get_framebuffer_size(self.window)
         left = 0.0
         if self.state.show_ui and self.imgui_ctx is not None:
-            left = panel.PANEL_WIDTH * imgui.get_io().display_framebuffer_scale.x
+            fb_scale = imgui.get_io().display_framebuffer_scale.x
+            left = panel.PANEL_WIDTH * self.state.ui_scale * fb_scale
         self.state.camera = cam.fit(self.fit_bounds, fb, min(self.state.look.margin, 0.49), left)
         self._fit_ui = (self.state.show_ui, self.state.look.margin)
 

@@ -32,7 +32,7 @@ import numpy as np
 POINTS = {False: 1270, True: 150}
 
 
-def _stats(name: str, values: list[float], rosettes: int, size, drawing: str) -> dict:
+def _stats(name: str, values: list[float], rosettes: int, size, drawing: str, samples: int) -> dict:
     ms = np.asarray(values, dtype=np.float64) * 1e3
     return {
         "part": name,
@@ -42,6 +42,7 @@ def _stats(name: str, values: list[float], rosettes: int, size, drawing: str) ->
         "ms_median": float(np.median(ms)) if len(ms) else float("nan"),
         "ms_p99": float(np.percentile(ms, 99)) if len(ms) else float("nan"),
         "drawing": drawing,
+        "msaa": samples,
     }
 
 
@@ -63,7 +64,10 @@ def bench_viewer(quick: bool = False, timeout_s: float = 900.0) -> list[dict] | 
 
 
 def measure(
-    quick: bool = False, frames: int | None = None, size: tuple[int, int] = (1280, 720)
+    quick: bool = False,
+    frames: int | None = None,
+    size: tuple[int, int] = (1280, 720),
+    samples: int | None = None,
 ) -> list[dict] | str:
     """The measurement itself, in this process (see the module docstring)."""
     from freeform.engine.generators import delaunay
@@ -79,7 +83,14 @@ def measure(
     warmup = 3
     source = Source(complex="delaunay", points=n_points, seed=1)
     state = AppState(source=source, animate=True)
-    opt = Options(size=size, vsync=False, frames=frames + warmup, dt=1 / 60, finish_draw=True)
+    opt = Options(
+        size=size,
+        vsync=False,
+        frames=frames + warmup,
+        dt=1 / 60,
+        finish_draw=True,
+        samples=samples,
+    )
     times: dict[str, list[float]] = {"update": [], "draw": [], "frame": []}
     seen = {"n": 0}
 
@@ -111,12 +122,11 @@ def measure(
         viewer_log.setLevel(level)
     if status != 0 or not times["frame"]:
         return f"the viewer did not run (exit status {status})"
-    ros = state.rosettes
-    name = DRAWING.__name__
+    ros, name, msaa = state.rosettes, DRAWING.__name__, app._samples
     return [
-        _stats("update+upload", times["update"], ros, size, name),
-        _stats("pattern draw", times["draw"], ros, size, name),
-        _stats("full frame", times["frame"], ros, size, name),
+        _stats("update+upload", times["update"], ros, size, name, msaa),
+        _stats("pattern draw", times["draw"], ros, size, name, msaa),
+        _stats("full frame", times["frame"], ros, size, name, msaa),
     ]
 
 

@@ -277,11 +277,11 @@ def control_panel(state: AppState, animated: tuple[str, ...]) -> None:
     """The whole panel, docked at the left edge."""
     vp = imgui.get_main_viewport()
     imgui.set_next_window_pos(vp.work_pos, imgui.Cond_.always)
-    imgui.set_next_window_size((PANEL_WIDTH, vp.work_size.y), imgui.Cond_.always)
+    imgui.set_next_window_size((PANEL_WIDTH * state.ui_scale, vp.work_size.y), imgui.Cond_.always)
     imgui.set_next_window_bg_alpha(0.85)
     flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
     imgui.begin("freeform", None, flags)
-    imgui.push_item_width(-120.0)
+    imgui.push_item_width(-120.0 * state.ui_scale)
     try:
         if state.exhibition:
             if imgui.collapsing_header("exhibition", imgui.TreeNodeFlags_.default_open):
@@ -317,7 +317,7 @@ def progress_overlay(state: AppState) -> None:
     if not state.build_running:
         return
     vp = imgui.get_main_viewport()
-    x = vp.work_pos.x + (PANEL_WIDTH if state.show_ui else 0.0) + 12.0
+    x = vp.work_pos.x + (PANEL_WIDTH * state.ui_scale if state.show_ui else 0.0) + 12.0
     imgui.set_next_window_pos((x, vp.work_pos.y + 12.0), imgui.Cond_.always)
     imgui.set_next_window_bg_alpha(0.8)
     flags = (

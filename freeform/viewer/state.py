@@ -81,6 +81,7 @@ class AppState:
     show_help: bool = False
     fullscreen: bool = False
     exhibition: bool = False
+    ui_scale: float = 1.0  # HiDPI: the panel's size factor in imgui points (see App.ui_scale)
 
     # output fields of the panel
     png_size: tuple[int, int] = (3200, 3200)
