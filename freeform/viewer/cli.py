@@ -52,7 +52,10 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         default=None,
         help="multisampling of the picture (default: 4 for filled faces, as `render`; 0: off)",
     )
-    a = v.add_argument_group("animation (ranges in the parameters' units, θ in degrees)")
+    a = v.add_argument_group(
+        "animation (θ in degrees; an exhibition moves slower: τ 0.74:0.86 in 97 s, "
+        "θ 64:78 in 131 s)"
+    )
     a.add_argument("--animate", action="store_true", help="animate τ and θ from the start")
     a.add_argument("--tau-range", metavar="A:B", help="τ sweep (0.7:0.9)")
     a.add_argument("--theta-range", metavar="A:B", help="θ sweep in degrees (62:80)")
@@ -64,8 +67,16 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
     e.add_argument(
         "--exhibition", action="store_true", help="full screen, no panel or cursor, a playlist"
     )
-    e.add_argument("--interval", type=float, default=60.0, metavar="S", help="seconds a design")
-    e.add_argument("--fade", type=float, default=None, metavar="S", help="cross-fade (2 s)")
+    e.add_argument(
+        "--interval",
+        type=float,
+        default=60.0,
+        metavar="S",
+        help="seconds each design is shown (60)",
+    )
+    e.add_argument(
+        "--fade", type=float, default=None, metavar="S", help="cross-fade (2 s, at most interval/3)"
+    )
     e.add_argument("--playlist", metavar="FOLDER", help="show the .json design files of FOLDER")
     e.add_argument(
         "--seeds",

@@ -141,6 +141,31 @@ def ui(script: Script, out: dict) -> None:
         out["label2"] = app.state.design_label
 
     script.at(46, rebuilt, "before")
+    # resize the window; F goes full screen and back
+    script.at(47, lambda app: glfw.set_window_size(app.window, 480, 320), "before")
+
+    def resized(app):
+        out["fb_resized"] = list(glfw.get_framebuffer_size(app.window))
+        out["texture_resized"] = list(app.textures[0].size)
+        out["fitted_resized"] = app.state.camera.fitted
+        app.pending_shot = "resized.png"
+
+    script.at(52, resized, "before")
+    script.at(53, lambda app: io().add_key_event(imgui.Key.f, True))
+    script.at(54, lambda app: io().add_key_event(imgui.Key.f, False))
+
+    def full(app):
+        out["fb_full"] = list(glfw.get_framebuffer_size(app.window))
+        out["fullscreen"] = app.state.fullscreen
+
+    script.at(58, full, "before")
+    script.at(59, lambda app: io().add_key_event(imgui.Key.f, True))
+    script.at(60, lambda app: io().add_key_event(imgui.Key.f, False))
+    script.at(
+        64,
+        lambda app: out.__setitem__("fb_back", list(glfw.get_framebuffer_size(app.window))),
+        "before",
+    )
 
 
 def fault(script: Script, out: dict) -> None:

@@ -11,7 +11,7 @@ from viewer_support import SMALL, drive_scenario, read
 from freeform.engine.params import Params
 from freeform.viewer.keys import THETA_STEP_DEG
 
-ARGS = [*SMALL, "--size", "640x400", "--frames", "48", "--no-vsync", "--dt", "0.05"]
+ARGS = [*SMALL, "--size", "640x400", "--frames", "66", "--no-vsync", "--dt", "0.05"]
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +24,7 @@ def ui(display, tmp_path_factory):
 
 def test_dragging_the_tau_slider_changes_tau_and_the_picture(ui):
     folder, rec = ui
-    assert rec["status"] == 0 and rec["frames_shown"] == 48
+    assert rec["status"] == 0 and rec["frames_shown"] == 66
     # the slider was generated from the Params metadata, like every other parameter
     assert {f"p.{f.name}" for f in fields(Params)} <= set(rec["rects"])
     assert rec["tau0"] == 0.8 and rec["tau1"] > 0.9
@@ -50,3 +50,12 @@ def test_next_design_key_builds_the_next_seed(ui):
     _, rec = ui
     assert "seed=3" in rec["label0"]
     assert rec["seed2"] == 4 and "seed=4" in rec["label2"]
+
+
+def test_the_window_resizes_and_goes_full_screen(ui):
+    folder, rec = ui
+    assert rec["fb_resized"] == [480, 320] and rec["texture_resized"] == [480, 320]
+    assert read(folder / "resized.png").shape == (320, 480, 3)
+    assert rec["fullscreen"] is True
+    assert rec["fb_full"] == [1280, 720]  # the whole (virtual) monitor
+    assert rec["fb_back"] == [480, 320]
