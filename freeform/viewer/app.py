@@ -170,6 +170,7 @@ class App:
         self.latest = 0  # number of the newest interactive build request
         self.frames_shown = 0
         self.frames_total = 0
+        self.designs_shown = 0
         self.errors_in_row = 0
         self.errors_total = 0
         self.recoveries = 0
@@ -301,6 +302,7 @@ class App:
         address = ctypes.cast(self.window, ctypes.c_void_p).value
         imgui.backends.glfw_init_for_opengl(address, True)
         imgui.backends.opengl3_init("#version 330 core")
+        self.ensure_textures(tuple(glfw.get_framebuffer_size(self.window)))
         log.info(
             "window %dx%d, framebuffer %dx%d, %s",
             *glfw.get_window_size(self.window),
@@ -391,6 +393,7 @@ class App:
         """Show a built design: new structure, new drawing; the camera refits if it was fitted
         or the complex changed."""
         st = self.state
+        self.designs_shown += 1
         new_complex = r.request.source != st.source or self.structure is None
         if r.request.file_params:
             st.params = r.params
@@ -592,7 +595,7 @@ class App:
 
     def log_memory(self, when: str) -> None:
         self._last_mem_log = time.perf_counter()
-        shown = self.exhibition.shown if self.exhibition else 0
+        shown = self.designs_shown
         log.info(
             "memory (%s): %d frames, %d designs shown, rss %.1f MiB, peak %.1f MiB",
             when,
@@ -768,7 +771,10 @@ class App:
         elif op == "help":
             st.show_help = not st.show_help
         elif op == "quit":
-            st.ask("quit")
+            if st.show_help:
+                st.show_help = False  # Esc closes the help first
+            else:
+                st.ask("quit")
 
     def nudge(self, name: str, delta: float) -> None:
         """Move τ or θ by ``delta``; a moving one has its whole sweep shifted instead."""

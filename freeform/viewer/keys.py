@@ -41,7 +41,7 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut(("equal", "keypad_add"), "+ / -", "zoom in / out about the centre", "zoom+", True),
     Shortcut(("minus", "keypad_subtract"), "", "", "zoom-", True),
     Shortcut(("f1", "slash"), "F1, ?", "this help", "help"),
-    Shortcut(("escape", "q"), "Esc, Q", "quit", "quit"),
+    Shortcut(("escape", "q"), "Esc, Q", "close this help; quit", "quit"),
 )
 
 #: mouse gestures, for the help overlay
