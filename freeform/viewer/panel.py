@@ -104,6 +104,12 @@ def edit_record(record, names=None, *, skip=(), rects=None, key=""):
     return (replace(record, **values) if values else record), changed, committed
 
 
+def _record(state: AppState, key: str) -> None:
+    """Remember the last widget's rectangle (screen points) under ``key``."""
+    a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    state.widget_rects[key] = (a.x, a.y, b.x, b.y)
+
+
 # ----------------------------------------------------------------------------- sections
 
 
@@ -190,14 +196,18 @@ def params_section(state: AppState, animated: tuple[str, ...]) -> None:
 
 def look_section(state: AppState) -> None:
     """Style, widths, gap, palette, background, from ``Look`` metadata."""
-    look, _, _ = edit_record(state.look, skip=("palette", "background"), key="l.")
+    look, _, _ = edit_record(
+        state.look, skip=("palette", "background"), rects=state.widget_rects, key="l."
+    )
     names = sorted(PALETTES)
     i = names.index(look.palette) if look.palette in names else 0
     edited, i = imgui.combo("palette##look", i, names)
+    _record(state, "l.palette")
     if edited:
         look = replace(look, palette=names[i], background=None)
     custom = look.background is not None
     edited, custom = imgui.checkbox("own background##look", custom)
+    _record(state, "l.background")
     if edited:
         look = replace(look, background=PALETTES[look.palette].background if custom else None)
     if look.background is not None:
@@ -220,7 +230,9 @@ def animation_section(state: AppState) -> None:
         m: Motion = getattr(anim, name)
         f = pf[name]
         imgui.separator_text(_label(f))
-        m, _, _ = edit_record(m, ("enabled", "period_s", "waveform"), key=f"a.{name}.")
+        m, _, _ = edit_record(
+            m, ("enabled", "period_s", "waveform"), rects=state.widget_rects, key=f"a.{name}."
+        )
         lo, hi = float(f.metadata["lo"]), float(f.metadata["hi"])
         eps = 1e-3 * (hi - lo)
         _, a, b = imgui.drag_float_range2(
@@ -232,6 +244,7 @@ def animation_section(state: AppState) -> None:
             hi - eps,
             _fmt("float", f.metadata["unit"]),
         )
+        _record(state, f"a.{name}.range")
         m = replace(m, lo=min(max(a, lo + eps), hi - eps), hi=min(max(b, lo + eps), hi - eps))
         anim = replace(anim, **{name: m})
     state.animation = anim

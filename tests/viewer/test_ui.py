@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 from viewer_support import SMALL, drive_scenario, read
 
+from freeform.draw import Look
 from freeform.engine.params import Params
+from freeform.viewer.animation import Motion
 from freeform.viewer.keys import THETA_STEP_DEG
 
 ARGS = [*SMALL, "--size", "640x400", "--frames", "66", "--no-vsync", "--dt", "0.05"]
@@ -59,3 +61,13 @@ def test_the_window_resizes_and_goes_full_screen(ui):
     assert rec["fullscreen"] is True
     assert rec["fb_full"] == [1280, 720]  # the whole (virtual) monitor
     assert rec["fb_back"] == [480, 320]
+
+
+def test_every_parameter_of_the_records_has_a_widget(ui):
+    _, rec = ui
+    rects = set(rec["rects"])
+    assert {f"p.{f.name}" for f in fields(Params)} <= rects
+    assert {f"l.{f.name}" for f in fields(Look)} <= rects
+    for name in ("tau", "theta_deg"):
+        motion = {f"a.{name}.{f.name}" for f in fields(Motion) if f.name not in ("lo", "hi")}
+        assert motion | {f"a.{name}.range"} <= rects
