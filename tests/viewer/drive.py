@@ -167,6 +167,23 @@ def ui(script: Script, out: dict) -> None:
         "before",
     )
 
+    # the output buttons' actions, then loading the saved design file
+    def save(app):
+        out["saved_tau"] = app.design.params.tau
+        app.state.ask("save_png", ("big.png", (900, 700)))
+        app.state.ask("save_svg", "d.svg")
+        app.state.ask("save_design", "d.json")
+
+    script.at(40, save, "before")
+    script.at(65, lambda app: app.state.ask("load", "d.json"), "before")
+
+    def loaded(app):
+        out["loaded_label"] = app.state.design_label
+        out["loaded_tau"] = app.state.params.tau
+        out["message"] = app.state.message
+
+    script.at(72, loaded, "before")
+
 
 def fault(script: Script, out: dict) -> None:
     """A draw that raises, a GL error, then three failing frames in a row (window recreated)."""

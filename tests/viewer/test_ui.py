@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from dataclasses import fields
 
 import numpy as np
@@ -13,7 +14,7 @@ from freeform.engine.params import Params
 from freeform.viewer.animation import Motion
 from freeform.viewer.keys import THETA_STEP_DEG
 
-ARGS = [*SMALL, "--size", "640x400", "--frames", "66", "--no-vsync", "--dt", "0.05"]
+ARGS = [*SMALL, "--size", "640x400", "--frames", "74", "--no-vsync", "--dt", "0.05"]
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +27,7 @@ def ui(display, tmp_path_factory):
 
 def test_dragging_the_tau_slider_changes_tau_and_the_picture(ui):
     folder, rec = ui
-    assert rec["status"] == 0 and rec["frames_shown"] == 66
+    assert rec["status"] == 0 and rec["frames_shown"] == 74
     # the slider was generated from the Params metadata, like every other parameter
     assert {f"p.{f.name}" for f in fields(Params)} <= set(rec["rects"])
     assert rec["tau0"] == 0.8 and rec["tau1"] > 0.9
@@ -71,3 +72,15 @@ def test_every_parameter_of_the_records_has_a_widget(ui):
     for name in ("tau", "theta_deg"):
         motion = {f"a.{name}.{f.name}" for f in fields(Motion) if f.name not in ("lo", "hi")}
         assert motion | {f"a.{name}.range"} <= rects
+
+
+def test_save_png_svg_and_design_and_load_it_back(ui):
+    folder, rec = ui
+    img = read(folder / "big.png")
+    assert img.shape[:2] == (700, 900)  # any size, not the window's
+    assert (folder / "d.svg").read_text().startswith("<?xml")
+    saved = json.loads((folder / "d.json").read_text())
+    assert saved["format"] == "freeform-design"
+    assert saved["params"]["tau"] == pytest.approx(rec["saved_tau"])
+    assert rec["loaded_label"].endswith("d.json"), rec["message"]
+    assert rec["loaded_tau"] == pytest.approx(rec["saved_tau"])  # the file's parameters
