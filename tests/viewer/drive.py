@@ -31,6 +31,19 @@ class Script:
         self.before: dict[int, list] = {}
         self.mouse: tuple[float, float] | None = None
 
+    def when(self, frame: int, cond, fn, limit: int = 400) -> None:
+        """At ``frame``, or at the first later frame where ``cond(app)`` holds (a background
+        build has landed, say), run ``fn`` before the frame; after ``limit`` frames, run it
+        anyway (the record then shows what did not happen)."""
+
+        def step(app, left=limit):
+            if cond(app) or left <= 0:
+                fn(app)
+            else:
+                self.at(app.frames_shown + 1, lambda a: step(a, left - 1), "before")
+
+        self.at(frame, step, "before")
+
     def move(self, frame: int, where) -> None:
         """From ``frame`` on, the mouse is at ``where(app)`` (re-sent every frame: the glfw
         backend queues the real pointer's position in each of its new frames)."""
@@ -140,7 +153,7 @@ def ui(script: Script, out: dict) -> None:
         out["seed2"] = app.state.source.seed
         out["label2"] = app.state.design_label
 
-    script.at(46, rebuilt, "before")
+    script.when(46, lambda app: "seed=4" in app.state.design_label, rebuilt)
     # resize the window; F goes full screen and back
     script.at(47, lambda app: glfw.set_window_size(app.window, 480, 320), "before")
 
@@ -181,8 +194,9 @@ def ui(script: Script, out: dict) -> None:
         out["loaded_label"] = app.state.design_label
         out["loaded_tau"] = app.state.params.tau
         out["message"] = app.state.message
+        app.state.ask("quit")  # the script is done
 
-    script.at(72, loaded, "before")
+    script.when(72, lambda app: app.state.design_label.endswith("d.json"), loaded)
 
 
 def fault(script: Script, out: dict) -> None:
