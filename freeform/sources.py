@@ -50,6 +50,9 @@ class Source:
 
     @property
     def is_file(self) -> bool:
+        """A generator name always means the generator, even if a file of that name exists."""
+        if self.complex in GENERATORS:
+            return False
         return self.complex.lower().endswith(".json") or Path(self.complex).is_file()
 
     def describe(self) -> str:

@@ -174,3 +174,9 @@ def test_bench_quick_json(tmp_path, capsys):
     assert all(r["angle_error"] <= 1e-10 for r in d["pack"])
     assert all(r["ms_median"] > 0 for r in d["update"])
     assert "circle packing" in capsys.readouterr().out
+
+
+def test_a_generator_name_is_not_read_as_a_file(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "hex").write_text("not a complex")
+    assert run("export", "--complex", "hex", "--grid", "5x5", "-o", "d.json") == 0
