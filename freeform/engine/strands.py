@@ -253,7 +253,9 @@ def _chains(segs: _Segs):
     # cut closed strands just before their head, in both orientations (the other orientation
     # is discarded below, but pointer jumping needs chains, not cycles)
     cl = head_end[~has_free]
-    succ[np.isin(succ, np.concatenate([cl, cl + 1]))] = -1
+    cut = np.zeros(2 * n + 1, bool)  # index -1 (no successor) lands on the spare last slot
+    cut[cl], cut[cl + 1] = True, True
+    succ[cut[succ]] = -1
     # keep only the orientation reached from the heads
     on = np.zeros(2 * n, bool)
     on[head_end] = True
@@ -419,7 +421,9 @@ def _faces(segs: _Segs, pts: np.ndarray):
     d_off[0::2], d_off[1::2] = segs.off_b, segs.off_a
     za, zb = pts[org] + o_off, pts[dst] + d_off  # both ends in the segment's own frame
     ang = np.angle(zb - za)
-    order = np.lexsort((ang, org))  # around each vertex, counter-clockwise
+    # around each vertex, counter-clockwise: one float key (vertex + angle as a fraction of a
+    # turn) sorts twice as fast as a lexsort; 10^7 vertices still leave 1e-8 of a turn
+    order = np.argsort(org + (ang + np.pi) * (0.999 / (2 * np.pi)))
     pos = np.empty(2 * n, np.int64)
     pos[order] = np.arange(2 * n)
     first_of = np.searchsorted(org[order], org[order], side="left")
@@ -454,7 +458,7 @@ def _faces(segs: _Segs, pts: np.ndarray):
     nxt_in_face[ptr_all[1:] - 1] = ptr_all[:-1]
     area = np.bincount(fo, weights=(np.conj(vz) * vz[nxt_in_face]).imag, minlength=nf) / 2
     keep = np.flatnonzero(area > 0)  # the outer face of each component runs clockwise
-    sel = np.isin(fo, keep)
+    sel = (area > 0)[fo]
     fids, fshift = org[order][sel], vshift[sel]
     fptr = np.concatenate([[0], np.cumsum(size[keep])])
     remap = np.full(nf, -1, np.int64)
