@@ -25,7 +25,7 @@
 #define CAP_BUTT 0
 #define CAP_ROUND 1
 #define CAP_SQUARE 2
-#define AA_PAD 1.0
+#define AA_PAD 0.501
 #define MITRE_EPS 0.01
 
 uniform int u_cap;

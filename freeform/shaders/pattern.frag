@@ -1,0 +1,106 @@
+#version 330 core
+// pattern.frag: coverage and colour of one strand run, drawn straight onto the target with
+// premultiplied "over" blending (ONE, ONE_MINUS_SRC_ALPHA). Coverage is the box filter of the
+// shape for edges straight at pixel scale: clamp(0.5 − signed distance, 0, 1), distances in px.
+//
+// The run's shape is the strip |offset| <= hw along a → b, closed at each end by
+//   a cap      the open end of a strand: butt (bands; lines: u_cap butt, round or square);
+//   a mitre    the strip runs on to the joint's mitre line;
+//   round      a half disc about the joint.
+// and, at a joint, cut exactly on the mitre line: this run keeps the side before the line
+// (dot(x − J, n) < 0 at its end, >= 0 at its start), the neighbour the rest. Nothing of one
+// strand is drawn twice, so a strand composites once even where it is translucent; different
+// strands do overlap where they cross (lines) and are composited one after the other.
+//
+// BANDS 0 (lines): colour = u_color · coverage.
+// BANDS 1 (bands): the band of half-width hw carries an outline of width u_outline_px inside
+//   both long sides; its *core* is the band less the outline on the long sides only (so open ends
+//   and cuts show no outline). colour = fill · core + u_outline_color · (band − core).
+//   A cut removes, from core and band, everything within u_cut_px (= hw + gap) of the over
+//   strand's centre line through the crossing (a straight run meets it once, so the line needs
+//   no ends): the cut ends of the under band are parallel to the over band's edges, the gap
+//   measured perpendicular to them. The band (not
+//   the core) is cut at u_cut_band_px instead: = u_cut_px to show what lies beneath in the
+//   gap, or a little less than hw (inside the over band's outline, which hides the step) to
+//   paint the gap in the outline colour whichever band is drawn first.
+//
+// Everything is evaluated without branches (a software renderer runs both sides of a branch),
+// from four interpolated distances and two flat lines: the distance across the run is
+// s = |offset|, or, beyond a round end, the distance to that end; a cap adds the half-plane
+// beyond the end; a cut is a max() with the strip about its line. Widths thinner than a pixel
+// are drawn a pixel wide and proportionally fainter.
+//
+// Inputs:
+//   v_lin              noperspective vec4  [px]  along, across, cut distances (pattern.vert)
+//   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b (pattern.vert)
+//   v_ends             flat int   [bits]  caps, round ends, fill index (pattern.vert)
+//   v_len              flat float [px]   run length
+//   u_half_width_px    uniform float  [px]  half-width
+//   u_color            uniform vec4   [premultiplied rgba 0..1]  BANDS 0: line colour
+//   u_outline_px       uniform float  [px]  BANDS: outline width on each long side
+//   u_cut_px           uniform float  [px]  BANDS: half-width of a cut (hw + gap)
+//   u_cut_band_px      uniform float  [px]  BANDS: half-width of a cut of the band (see above)
+//   u_fills            uniform vec4[MAX_FILLS]  [premultiplied rgba 0..1]  BANDS: fill colours
+//   u_fill_count       uniform int    [count]  BANDS: valid entries of u_fills
+//   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
+// Outputs:
+//   f_color            out vec4       [premultiplied rgba 0..1]
+#ifndef BANDS
+#define BANDS 0
+#endif
+#ifndef MAX_FILLS
+#define MAX_FILLS 64
+#endif
+#define FRAGMENT 1
+#include "view"
+
+noperspective in vec4 v_lin;
+flat in vec3 v_p0;
+flat in vec3 v_p1;
+flat in int v_ends;
+flat in float v_len;
+#if BANDS
+uniform float u_outline_px;
+uniform float u_cut_px;
+uniform float u_cut_band_px;
+uniform vec4 u_fills[MAX_FILLS];
+uniform int u_fill_count;
+uniform vec4 u_outline_color;
+#else
+uniform vec4 u_color;
+#endif
+uniform float u_half_width_px;
+
+out vec4 f_color;
+
+void main() {
+    vec3 X = vec3(frag_px(), 1.0);
+    // the exact split of a joint along its mitre line (round joints too)
+    if (dot(v_p0, X) < 0.0 || dot(v_p1, X) >= 0.0) discard;
+    float t = v_lin.x;
+    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
+    float hw = u_half_width_px * scale;
+    // beyond a round end: the distance to that end
+    float r0 = (v_ends & 4) != 0 ? -t : 0.0;
+    float r1 = (v_ends & 8) != 0 ? t - v_len : 0.0;
+    float s = length(vec2(max(max(r0, r1), 0.0), v_lin.y));
+    // beyond a butt or square cap: outside
+    float ext = (v_ends & 16) != 0 ? hw : 0.0;
+    float cap = max((v_ends & 1) != 0 ? -t - ext : -1e9, (v_ends & 2) != 0 ? t - v_len - ext : -1e9);
+    float sd = max(s - hw, cap);
+#if BANDS
+    float o = u_outline_px * scale;
+    // the core: the band less the outline on the long sides (cut square where the band is)
+    float sd_core = max(s - (hw - o), cap);
+    float dcut = min(abs(v_lin.z), abs(v_lin.w));
+    sd = max(sd, u_cut_band_px * scale - dcut);
+    sd_core = max(sd_core, u_cut_px * scale - dcut);
+    float cov = clamp(0.5 - sd, 0.0, 1.0);
+    float cov_core = min(clamp(0.5 - sd_core, 0.0, 1.0), cov);
+    vec4 fill = u_fills[clamp(v_ends >> 5, 0, u_fill_count - 1)];
+    f_color = (fill * cov_core + u_outline_color * (cov - cov_core)) / scale;
+#else
+    f_color = u_color * (clamp(0.5 - sd, 0.0, 1.0) / scale);
+#endif
+    if (f_color.a <= 0.0) discard;
+}

@@ -1,0 +1,159 @@
+#version 330 core
+// pattern.vert: one quad per straight run of a strand (instanced, 4 vertices as a triangle strip),
+// for the pattern layer's lines (#define BANDS 0) and interlaced bands (#define BANDS 1).
+//
+// A run is a maximal straight stretch of a strand a → b. Its joints are computed here from the
+// run ends and the far ends of the neighbouring runs (prev → a, b → next), the same numbers the
+// neighbour uses, so both runs at a joint get the same mitre normal n = unit(d_in + d_out) and
+// the same mitre/round decision; pattern.frag splits the joint exactly along the mitre line
+// (one run keeps dot(x − J, n) < 0, the other >= 0), so the two halves neither overlap nor
+// leave a crack and the layer can be drawn straight onto the target.
+// A joint is mitred while (SVG's rule) 1 / cos(φ/2) <= u_miter_limit and the mitre tip reaches
+// at most half-way along both runs (hw · tan(φ/2) <= min(len_in, len_out) / 2), else round;
+// φ is the turning angle. CPU code that draws the same pattern as vectors (bandgeom.py) uses
+// the same rule.
+//
+// Inputs:
+//   gl_VertexID        builtin int  [index]  quad corner 0..3
+//   a_ab               in vec4   [world − anchor]  run start a (xy) and end b (zw)
+//   a_nbr              in vec4   [world − anchor]  prev (xy): start of the previous run; next
+//                                (zw): end of the next run (ignored at open ends)
+//   a_flags            in int    [bits]  1: a is an open end; 2: b is an open end;
+//                                4 << k: cut k is present (BANDS); fill index << 8 (BANDS)
+//   a_clip0, a_clip1   in vec4   [world − anchor]  BANDS: cut k, two points of the over strand's
+//                                run through a crossing where this run is under: o0 (xy), o1 (zw)
+//   u_half_width_px    uniform float  [px]   half the line / band width
+//   u_miter_limit      uniform float  [ratio]  mitre length / half-width allowed (>= 1)
+//   u_px_per_world, u_px_offset, u_tile_origin, u_tile_size: see view.glsl
+// Lines are vec3s ℓ with ℓ.xy a unit normal, so that with X = (pixel, 1) dot(ℓ, X) is a signed
+// distance in pixels.
+// Outputs:
+//   gl_Position        builtin vec4   [clip]
+//   v_lin              noperspective vec4  [px]  linear functions of the pixel, exact when
+//                                interpolated over the quad: x along the run from a, y the signed
+//                                offset across it, z, w the signed distances to the over strand's
+//                                centre lines of cuts 0 and 1 (BANDS; else, and when unused, 1e6)
+//   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b as above (the run keeps
+//                                dot(v_p0, X) >= 0 and dot(v_p1, X) < 0); at a cap, lines that
+//                                every pixel passes
+//   v_ends             flat int   [bits]  1 / 2: a / b is a butt or square cap; 4 / 8: a / b is
+//                                round (a round joint or cap); 16: caps are square;
+//                                fill index << 5 (BANDS)
+//   v_len              flat float [px]   run length
+#ifndef BANDS
+#define BANDS 0
+#endif
+#define CLIPS 2
+#include "view"
+#include "stroke"
+
+in vec4 a_ab;
+in vec4 a_nbr;
+in int a_flags;
+#if BANDS
+in vec4 a_clip0;
+in vec4 a_clip1;
+#endif
+
+uniform float u_half_width_px;
+uniform float u_miter_limit;
+
+noperspective out vec4 v_lin;
+flat out vec3 v_p0;
+flat out vec3 v_p1;
+flat out int v_ends;
+flat out float v_len;
+
+// Unit vector of v (and its length); (1, 0) for a zero vector.
+vec2 unit(vec2 v, out float len) {
+    len = length(v);
+    return len > 1e-6 ? v / len : vec2(1.0, 0.0);
+}
+
+// The joint between incoming direction u (run length lu) and outgoing v (length lv): its
+// forward normal and whether it is mitred. Called with the same arguments by both runs.
+int joint(vec2 u, vec2 v, float lu, float lv, float hw, out vec2 n) {
+    vec2 s = u + v;
+    float sl = length(s);
+    n = sl > 1e-6 ? s / sl : vec2(-u.y, u.x);  // a full reversal: any normal, drawn round
+    float c = clamp(dot(u, v), -1.0, 1.0);
+    bool ratio_ok = (1.0 + c) * u_miter_limit * u_miter_limit >= 2.0;
+    float tan_half = sqrt(max(1.0 - c, 0.0) / max(1.0 + c, 1e-12));
+    bool reach_ok = hw * tan_half <= 0.5 * min(lu, lv);
+    return (sl > 1e-6 && ratio_ok && reach_ok) ? END_MITRE : END_ROUND;
+}
+
+#if BANDS
+// The centre line through o0 (xy) and o1 (zw) of a cut, in pixels; far away when unused.
+vec3 cut_line(vec4 o, bool on) {
+    vec2 p = world_to_px(o.xy);
+    float l;
+    vec2 u = unit(world_to_px(o.zw) - p, l);
+    vec2 nrm = vec2(-u.y, u.x);
+    return on ? vec3(nrm, -dot(nrm, p)) : vec3(0.0, 0.0, 1e6);
+}
+#endif
+
+// How far the quad must reach past an end, along the run, in pixels (r = half-width + pad).
+float end_reach(int mode, vec2 n, vec2 d, float r) {
+    if (mode != END_MITRE) {
+        return r;
+    }
+    float c = max(abs(dot(n, d)), 1e-3);  // cos(φ/2)
+    return r * sqrt(max(1.0 - c * c, 0.0)) / c + AA_PAD;
+}
+
+void main() {
+    vec2 a = world_to_px(a_ab.xy);
+    vec2 b = world_to_px(a_ab.zw);
+    float len;
+    vec2 d = unit(b - a, len);
+    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
+    float hw = u_half_width_px * scale;
+
+    vec2 n0 = d;
+    vec2 n1 = d;
+    int m0 = END_CAP;
+    int m1 = END_CAP;
+    if ((a_flags & 1) == 0) {
+        float lin;
+        vec2 din = unit(a - world_to_px(a_nbr.xy), lin);
+        m0 = joint(din, d, lin, len, hw, n0);
+    }
+    if ((a_flags & 2) == 0) {
+        float lout;
+        vec2 dout = unit(world_to_px(a_nbr.zw) - b, lout);
+        m1 = joint(d, dout, len, lout, hw, n1);
+    }
+
+    float r = hw + AA_PAD;
+    vec2 side = vec2(-d.y, d.x);
+    float along = gl_VertexID >= 2 ? len + end_reach(m1, n1, d, r) : -end_reach(m0, n0, d, r);
+    float across = (gl_VertexID & 1) == 1 ? r : -r;
+    gl_Position = px_to_clip(a + d * along + side * across);
+
+    // the linear functions the fragment shader needs, at this corner (exact when interpolated)
+    vec2 x = a + d * along + side * across;
+    vec2 xa = x - a;
+#if BANDS
+    vec3 c0 = cut_line(a_clip0, (a_flags & 4) != 0);
+    vec3 c1 = cut_line(a_clip1, (a_flags & 8) != 0);
+    v_lin = vec4(dot(xa, d), dot(xa, side), dot(c0.xy, x) + c0.z, dot(c1.xy, x) + c1.z);
+#else
+    v_lin = vec4(dot(xa, d), dot(xa, side), 1e6, 1e6);
+#endif
+    v_len = len;
+    v_p0 = m0 == END_CAP ? vec3(0.0, 0.0, 1.0) : vec3(n0, -dot(n0, a));
+    v_p1 = m1 == END_CAP ? vec3(0.0, 0.0, -1.0) : vec3(n1, -dot(n1, b));
+    bool round_cap = u_cap == CAP_ROUND;
+    int ends = 0;
+    if (m0 == END_CAP && !round_cap) ends |= 1;
+    if (m1 == END_CAP && !round_cap) ends |= 2;
+    if (m0 == END_ROUND || (m0 == END_CAP && round_cap)) ends |= 4;
+    if (m1 == END_ROUND || (m1 == END_CAP && round_cap)) ends |= 8;
+    if (u_cap == CAP_SQUARE) ends |= 16;
+#if BANDS
+    ends |= (a_flags >> 8) << 5;
+#endif
+    v_ends = ends;
+}
