@@ -38,6 +38,12 @@ class Look:
     gap: float = _opt(0.032, "gap around an over band at a crossing, in ℓ", 0.0, 0.5)
     margin: float = _opt(0.04, "margin around the design, fraction of its size", 0.0, 1.0)
     color_by: str = _opt("kind", "colour faces by kind or by parity", choices=("kind", "parity"))
+    gap_fill: str = _opt(
+        "outline",
+        "what shows in the gap: the outline colour or what lies beneath",
+        choices=("outline", "under"),
+    )
+    fill_faces: bool = _opt(True, "fill the faces (filled and interlaced styles)")
 
     def validated(self) -> Look:
         from .render.palettes import PALETTES
@@ -100,48 +106,122 @@ def engine_arrays(design: Design):
     return strands, crossings, faces
 
 
+def straight_vertices(structure: Structure) -> np.ndarray:
+    """(P,) bool: the strand vertices that strands pass straight through.
+
+    Point-table blocks (``engine.motifs.Motifs``): star midpoints ``[0, S)``, star points
+    ``[S, 2S)``, star crossings ``[2S, 3S)``, filler midpoints ``[3S, 3S+Q)``, filler apexes
+    ``[3S+Q, 3S+2Q)``. Strands turn at star points and apexes and run straight through midpoints
+    and star crossings (except where the filler fallback moved an apex; the renderer checks for
+    that in frames that report it).
+    """
+    mt = structure.motifs
+    S, Q = mt.n_star, mt.n_fill
+    ids = structure.strands.ids
+    return (ids < S) | ((ids >= 2 * S) & (ids < 3 * S + Q))
+
+
+@functools.lru_cache(maxsize=8)
+def strand_topology(structure: Structure):
+    """The structure's strands as the renderer's ``StrandNet`` and their straight ``Runs``
+    (built once per structure; ``forget_structures`` empties the cache)."""
+    from .render.runs import StrandNet, build_runs
+
+    st = structure.strands
+    net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, straight_vertices(structure))
+    return net, build_runs(net)
+
+
+def forget_structures() -> None:
+    """Drop every per-structure cache of this module (ℓ and strand topologies)."""
+    _ell.cache_clear()
+    strand_topology.cache_clear()
+
+
+def _palette_and_background(look: Look):
+    from .render.palettes import palette
+    from .render.scene import rgba
+
+    pal = palette(look.palette)
+    return pal, rgba(look.background if look.background is not None else pal.background)
+
+
+def face_colors(structure: Structure, look: Look) -> np.ndarray:
+    """(G, 4) straight-alpha colour of every face for a look; faces that would be painted in
+    the background colour get alpha 0 (they are not drawn, in PNG or SVG)."""
+    from .render.scene import rgba
+
+    pal, bg = _palette_and_background(look)
+    st = structure.strands
+    if look.color_by == "parity":
+        table, key = pal.parity, np.asarray(st.face_parity, dtype=np.int64) % 2
+    else:
+        table, key = pal.kind, np.clip(np.asarray(st.face_kind, dtype=np.int64), 0, 2)
+    lut = np.array([rgba(c) for c in table])
+    lut[np.all(np.abs(lut - np.array(bg)) < 1e-9, axis=1)] = 0.0
+    return lut[key]
+
+
+def stroke_style(design: Design, look: Look):
+    """The ``StrokeStyle`` of a look for a design (widths in world units, from ℓ)."""
+    from .render.pattern import StrokeStyle
+
+    pal, _ = _palette_and_background(look)
+    scale = ell(design)
+    if look.style == "interlaced":
+        w = look.band_width * scale
+        return StrokeStyle(
+            kind="bands",
+            half_width=w,
+            outline=min(look.outline * scale, w),
+            gap=look.gap * scale,
+            gap_fill=look.gap_fill,
+            fills=pal.band_fills[:1],
+            outline_color=pal.band_outline,
+        )
+    return StrokeStyle(kind="lines", half_width=0.5 * look.line_width * scale, color=pal.line)
+
+
+def pattern_for(design: Design, look: Look):
+    """The design as one ``PatternLayer`` (faces, then lines or bands)."""
+    from .render.pattern import FaceFill, PatternLayer
+
+    s = design.structure
+    net, runs = strand_topology(s)
+    faces = None
+    if look.style in ("filled", "interlaced") and look.fill_faces:
+        st = s.strands
+        faces = FaceFill(st.face_ptr, st.face_ids, face_colors(s, look))
+    layer = PatternLayer(net, runs, design.geometry.points, stroke_style(design, look), faces)
+    if design.geometry.broken_fillers:
+        from .render.runs import split_bent
+
+        layer = PatternLayer(
+            net, split_bent(net, runs, design.geometry.points), layer.points, layer.stroke, faces
+        )
+    return layer
+
+
 def scene_for(design: Design, look: Look):
-    """The render scene of a design drawn with a look."""
-    from .render.api import design_scene
+    """The render scene of a design drawn with a look (one pattern layer over the background)."""
     from .render.scene import Background, Scene
 
-    strands, crossings, faces = engine_arrays(design)
-    scale = ell(design)
-    scene = design_scene(
-        look.style,
-        strands=strands,
-        crossings=crossings,
-        faces=faces if look.style != "lines" else None,
-        palette=look.palette,
-        band_half_width=look.band_width * scale,
-        band_gap=look.gap * scale,
-        band_outline=look.outline * scale,
-        color_faces_by=look.color_by,
-        bounds=design.bounds(),
-    )
-    scene = _world_lines(scene, look.line_width * scale)
-    if look.background is not None:
-        scene = Scene(scene.layers, Background(look.background), scene.bounds)
-    return scene
+    look = look.validated()
+    pal, _ = _palette_and_background(look)
+    layer = pattern_for(design, look)
+    bg = Background(look.background if look.background is not None else pal.background)
+    return Scene((layer,), bg, bounds=_grown(design.bounds(), layer.stroke.half_width))
 
 
-def _world_lines(scene, width: float):
-    """Give line layers a width in world units (design_scene uses pixels)."""
-    from dataclasses import replace
-
-    from .render.scene import LineLayer, Scene
-
-    layers = tuple(
-        replace(layer, style=replace(layer.style, width=width, units="world"))
-        if isinstance(layer, LineLayer)
-        else layer
-        for layer in scene.layers
-    )
-    return Scene(layers, scene.background, scene.bounds)
+def _grown(b, d: float) -> tuple[float, float, float, float]:
+    return (b[0] - d, b[1] - d, b[2] + d, b[3] + d)
 
 
 def render_image(design: Design, look: Look, size: tuple[int, int], **kw) -> np.ndarray:
-    """The design as an (H, W, 4) uint8 image (headless, through EGL)."""
+    """The design as an (H, W, 4) uint8 image, row 0 at the top (headless, through EGL).
+
+    Keyword arguments go to ``freeform.render.offscreen.render`` (``tile``, ``ctx``, ``view``).
+    """
     from .render.offscreen import render
 
     return render(scene_for(design, look), size, margin=look.margin, **kw)
@@ -152,3 +232,78 @@ def write_png(design: Design, look: Look, path, size: tuple[int, int], **kw) -> 
     from .render.offscreen import render_png
 
     render_png(scene_for(design, look), path, size, margin=look.margin, **kw)
+
+
+class LiveDrawing:
+    """The per-frame path for the viewer: one structure drawn with one look on one context.
+
+    Everything that depends only on the structure and the look (runs of the strands with their
+    joints and cuts, face triangulation and colours, shaders) is uploaded once, at the first
+    ``update``; every later ``update(design)`` uploads only the coordinates the runs and faces
+    gather from the design's point table (float32, ~40 bytes per run). ``draw`` draws the
+    background and the pattern into a ``freeform.render.gpu.Target`` (``Target.window(ctx)``
+    for the window, ``Target.offscreen`` or any wrapped framebuffer otherwise).
+
+    >>> # drawing = LiveDrawing(ctx, structure, Look(style="interlaced"))
+    >>> # drawing.update(evaluate(structure, params)); drawing.draw(view, target)
+    """
+
+    def __init__(self, ctx, structure: Structure, look: Look) -> None:
+        from .render.offscreen import renderer_for
+
+        self.ctx = ctx
+        self.structure = structure
+        self.look = look.validated()
+        self.renderer = renderer_for(ctx)
+        self._prepared = None
+        self.design: Design | None = None
+
+    def update(self, design: Design) -> None:
+        """Upload the coordinates of ``design`` (a design of this drawing's structure)."""
+        if design.structure is not self.structure:
+            raise ValueError("LiveDrawing.update: the design has another structure")
+        if self._prepared is None:
+            self._prepared = self.renderer.prepare(scene_for(design, self.look))
+        else:
+            check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
+            self._prepared.layers[0].set_points(design.geometry.points, check=check)
+        self.design = design
+
+    def set_look(self, look: Look) -> None:
+        """Draw with another look from the next ``draw`` on (re-uploads the static buffers)."""
+        self.look = look.validated()
+        if self._prepared is not None:
+            self._prepared.release()
+            self._prepared = None
+            if self.design is not None:
+                self.update(self.design)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """World rectangle (xmin, ymin, xmax, ymax) of the last design, bands included."""
+        if self.design is None:
+            raise RuntimeError("LiveDrawing.bounds before update")
+        return _grown(self.design.bounds(), stroke_style(self.design, self.look).half_width)
+
+    def view(self, size: tuple[int, int]):
+        """The view fitting ``bounds()`` into a ``size = (W, H)`` image with the look's margin."""
+        from .render.view import fit_view
+
+        return fit_view(self.bounds(), size, self.look.margin)
+
+    def draw(self, view, target, tile=None) -> None:
+        """Draw the last uploaded design (background included) into ``target``."""
+        if self._prepared is None:
+            raise RuntimeError("LiveDrawing.draw before update")
+        self.renderer.draw(self._prepared, view, tile, target)
+
+    def release(self) -> None:
+        """Free the GPU buffers (safe to call twice)."""
+        if self._prepared is not None:
+            self._prepared.release()
+            self._prepared = None
+
+    def __enter__(self) -> LiveDrawing:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
