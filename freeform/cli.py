@@ -184,7 +184,7 @@ def cmd_render(a: argparse.Namespace) -> int:
     if ext == ".svg":
         from .svg import design_svg
 
-        atomic_write(out, design_svg(d, look))
+        atomic_write(out, design_svg(d, look, size))
     else:
         from .draw import write_png
 

@@ -1,6 +1,23 @@
-"""SVG output: the viewBox fits the design (plus a margin), strokes are in the same user units.
+"""SVG output: the same drawing as the PNG, as vectors in world units.
 
-SVG's y axis points down; world y points up, so y is negated on output.
+The viewBox fits the design (its bounds grown by the band half-width) with the look's margin,
+framed as ``fit_view`` frames the PNG: a margin m of the image's smaller side is a pad of
+``m · L / (1 − 2m)`` world units around a design whose larger side is L. SVG's y axis points
+down and world y up, so every y is negated. Widths are world units, the numbers the PNG uses.
+
+What is drawn, in order (the PNG's order):
+
+- the background, one rectangle;
+- faces (filled and interlaced styles): one ``<path>`` per colour, a sub-path per face; faces
+  in the background colour are left out, as in the PNG;
+- lines: one ``<path>`` per strand through its run ends (a plotter draws each strand in one
+  stroke), mitred joints (``stroke-miterlimit`` as in the PNG), round caps;
+- interlaced bands, as real geometry (``freeform.render.vector``): every strand split at the
+  crossings where it is under, each piece's band body a filled polygon whose ends lie on the
+  lines at ``w + gap`` from the over band's centre line, and the outlines on the long sides as
+  filled paths between the offsets ``w − o`` and ``w`` (gap showing what lies beneath); or, when
+  the gap takes the outline colour, the body in the outline colour cut at ``w − o/2`` (hidden
+  under the over band's outline) with the core on top cut at ``w + gap``.
 """
 
 from __future__ import annotations
@@ -11,16 +28,25 @@ from .engine.design import Design
 
 
 def view_box(bounds, margin: float) -> tuple[float, float, float, float]:
-    """(x, y, w, h) in SVG units for world bounds (xmin, ymin, xmax, ymax) and a margin
-    given as a fraction of the larger side."""
+    """(x, y, w, h) in SVG units for world bounds (xmin, ymin, xmax, ymax) and a margin given as
+    a fraction of the smaller image side (as ``freeform.render.view.fit_view`` uses it)."""
     x0, y0, x1, y1 = bounds
-    pad = margin * max(x1 - x0, y1 - y0, 1e-12)
+    m = min(max(margin, 0.0), 0.49)
+    pad = m * max(x1 - x0, y1 - y0, 1e-12) / (1.0 - 2.0 * m)
     return (x0 - pad, -y1 - pad, (x1 - x0) + 2 * pad, (y1 - y0) + 2 * pad)
 
 
 def _fmt(scale: float):
-    digits = max(0, int(np.ceil(-np.log10(scale * 1e-5))))
-    return lambda v: f"{v:.{digits}f}".rstrip("0").rstrip(".") if digits else f"{v:.0f}"
+    """A number formatter with about 1e-6 of ``scale`` resolution (deterministic text)."""
+    digits = max(0, int(np.ceil(-np.log10(max(scale, 1e-300) * 1e-6))))
+
+    def f(v: float) -> str:
+        text = f"{v:.{digits}f}"
+        if "." in text:
+            text = text.rstrip("0").rstrip(".")
+        return "0" if text in ("-0", "") else text
+
+    return f
 
 
 def stroke_width(design: Design, fraction: float = 0.03) -> float:
@@ -28,6 +54,36 @@ def stroke_width(design: Design, fraction: float = 0.03) -> float:
     s = design.structure
     r = s.packing.radii[s.kept]
     return float(fraction * np.median(r)) if len(r) else 1.0
+
+
+def _hex(rgba) -> str:
+    r, g, b, a = (int(round(255 * float(v))) for v in rgba)
+    return f"#{r:02x}{g:02x}{b:02x}" + (f"{a:02x}" if a < 255 else "")
+
+
+def _paint(color) -> str:
+    from .render.scene import rgba
+
+    return _hex(rgba(color))
+
+
+def _path_text(ops: list, f) -> str:
+    """SVG path data for ops (see ``freeform.render.vector``), y negated."""
+    out = []
+    for op in ops:
+        kind = op[0]
+        if kind == "Z":
+            out.append("Z")
+            continue
+        p = op[-1]
+        xy = f"{f(p.real)} {f(-p.imag)}"
+        if kind == "A":
+            # world counter-clockwise is clockwise once y is flipped: SVG sweep-flag = 1 − sweep
+            r = f(op[1])
+            out.append(f"A{r} {r} 0 0 {1 - op[2]} {xy}")
+        else:
+            out.append(f"{kind}{xy}")
+    return "".join(out)
 
 
 def lines_svg(
@@ -38,7 +94,7 @@ def lines_svg(
     background: str | None = "#f7f1e3",
     margin: float = 0.03,
 ) -> str:
-    """The line drawing as SVG text: one path of segments (or polylines, when given)."""
+    """The raw motif segments as SVG text: one path of segments (a quick look, no style)."""
     bx, by, bw, bh = view_box(design.bounds(), margin)
     w = width if width is not None else stroke_width(design)
     f = _fmt(max(bw, bh))
@@ -60,5 +116,129 @@ def lines_svg(
     return "\n".join(parts) + "\n"
 
 
-def design_svg(design: Design, look) -> str:  # placeholder until the styled writer lands
-    return lines_svg(design)
+def design_svg(design: Design, look, size: tuple[int, int] | None = None) -> str:
+    """The design drawn with ``look`` as SVG text (the PNG's drawing, as vectors).
+
+    size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
+    that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
+    """
+    from .draw import _palette_and_background, pattern_for
+
+    look = look.validated()
+    pal, bg = _palette_and_background(look)
+    layer = pattern_for(design, look)
+    st = layer.stroke
+    x0, y0, x1, y1 = design.bounds()
+    g = st.half_width
+    bx, by, bw, bh = view_box((x0 - g, y0 - g, x1 + g, y1 + g), look.margin)
+    f = _fmt(max(bw, bh))
+    head = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
+    if size is not None:
+        k = min(size[0] / bw, size[1] / bh)
+        head += f' width="{f(bw * k)}" height="{f(bh * k)}"'
+    parts = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        head + ">",
+        f"<title>freeform rosettes: {look.style}, palette {look.palette}</title>",
+        f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{_hex(bg)}"/>',
+    ]
+    z = layer.points
+    if layer.faces is not None:
+        parts += _faces_svg(layer.faces, z, f)
+    if st.kind == "lines":
+        parts += _lines_svg(layer, f)
+    else:
+        parts += _bands_svg(layer, f)
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+def _faces_svg(faces, z, f) -> list[str]:
+    vis = faces.visible()
+    if not vis.count:
+        return []
+    cols = [_hex(c) for c in vis.colors]
+    by_color: dict[str, list[str]] = {}
+    for g in range(vis.count):
+        q = z[vis.ids[vis.ptr[g] : vis.ptr[g + 1]]]
+        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + "Z"
+        by_color.setdefault(cols[g], []).append(d)
+    return (
+        ['<g id="faces" stroke="none">']
+        + [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(by_color.items())]
+        + ["</g>"]
+    )
+
+
+def _lines_svg(layer, f) -> list[str]:
+    st, runs, z = layer.stroke, layer.runs, layer.points
+    width = f(2 * st.half_width)
+    parts = [
+        f'<g id="strands" fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
+        f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
+        f'stroke-linecap="{st.cap}">'
+    ]
+    starts = np.flatnonzero(np.r_[True, runs.strand[1:] != runs.strand[:-1]]) if runs.count else []
+    ends = np.r_[starts[1:], runs.count] if runs.count else []
+    for s0, s1 in zip(starts, ends, strict=True):
+        closed = bool(layer.net.closed[runs.strand[s0]])
+        ids = list(runs.a[s0:s1]) + ([] if closed else [runs.b[s1 - 1]])
+        q = z[np.asarray(ids)]
+        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + ("Z" if closed else "")
+        parts.append(f'<path d="{d}"/>')
+    parts.append("</g>")
+    return parts
+
+
+def _bands_svg(layer, f) -> list[str]:
+    from .render.vector import region_path, strand_pieces
+
+    st = layer.stroke
+    w, o, h = st.half_width, st.outline, st.half_width + st.gap
+    pieces = strand_pieces(layer.net, layer.runs, layer.points, w, st.miter_limit)
+    fill = _paint(st.fills[0])
+    outline = _paint(st.outline_color)
+    body, core, strips = [], [], []
+    for pc in pieces:
+        if st.gap_fill == "outline" and o > 0:
+            body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut)), f))
+            core.append(_path_text(_ccw(region_path(pc, -(w - o), w - o, h)), f))
+        else:
+            core.append(_path_text(_ccw(region_path(pc, -(w - 0.5 * o), w - 0.5 * o, h)), f))
+            if o > 0:
+                strips.append(_path_text(_ccw(region_path(pc, w - o, w, h)), f))
+                strips.append(_path_text(_ccw(region_path(pc, -w, -(w - o), h)), f))
+    parts = ['<g id="bands" stroke="none">']
+    if body:
+        parts.append(f'<path fill="{outline}" d="{"".join(body)}"/>')
+    parts.append(f'<path fill="{fill}" d="{"".join(core)}"/>')
+    if strips:
+        parts.append(f'<path fill="{outline}" d="{"".join(strips)}"/>')
+    parts.append("</g>")
+    return parts
+
+
+def _ccw(ops: list) -> list:
+    """The path with its first sub-path counter-clockwise (world), so that overlapping pieces of
+    one colour unite under the nonzero rule (a ring's hole keeps the opposite orientation)."""
+    sub, cur = [], []
+    for op in ops:
+        cur.append(op)
+        if op[0] == "Z":
+            sub.append(cur)
+            cur = []
+    if cur:
+        sub.append(cur)
+    if not sub:
+        return ops
+    pts = [op[-1] for op in sub[0] if op[0] != "Z"]
+    area = sum((pts[i - 1].conjugate() * pts[i]).imag for i in range(len(pts)))
+    if area >= 0:
+        return ops
+    from .render.vector import _reverse
+
+    out = []
+    for s in sub:
+        body = [op for op in s if op[0] != "Z"]
+        out += [("M", body[-1][-1]), *_reverse(body), ("Z",)]
+    return out
