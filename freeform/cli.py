@@ -150,6 +150,21 @@ def _look_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="colour faces by region kind or checkerboard parity (kind)",
     )
+    g.add_argument(
+        "--gap-fill",
+        choices=("outline", "under"),
+        default=None,
+        help="what shows in the gap at a crossing: the outline colour, or what lies beneath "
+        "(outline)",
+    )
+    g.add_argument(
+        "--no-fill",
+        dest="fill_faces",
+        action="store_const",
+        const=False,
+        default=None,
+        help="do not fill the faces (filled and interlaced styles)",
+    )
 
 
 def look_from_args(a: argparse.Namespace):
@@ -171,9 +186,26 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def list_palettes() -> str:
+    """The built-in palettes, one per line: name, then its background and main colours."""
+    from .render.palettes import PALETTES
+
+    width = max(len(n) for n in PALETTES)
+    return "\n".join(
+        f"{name:<{width}}  background {p.background}  faces {' '.join(p.kind)}  "
+        f"bands {p.band_fills[0]}/{p.band_outline}  lines {p.line}"
+        for name, p in sorted(PALETTES.items())
+    )
+
+
 def cmd_render(a: argparse.Namespace) -> int:
     from .fileio import atomic_write
 
+    if a.list_palettes:
+        print(list_palettes())
+        return 0
+    if a.output is None:
+        raise ParameterError("render: give -o FILE.png or -o FILE.svg (or --list-palettes)")
     out = Path(a.output)
     ext = out.suffix.lower()
     if ext not in (".svg", ".png"):
@@ -208,8 +240,17 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     r = sub.add_parser("render", parents=[opts], help="render a design to PNG or SVG")
-    r.add_argument("-o", "--output", required=True, metavar="FILE.png|FILE.svg")
-    r.add_argument("--size", default="1600x1600", metavar="WxH", help="PNG size in pixels")
+    r.add_argument("-o", "--output", default=None, metavar="FILE.png|FILE.svg")
+    r.add_argument(
+        "--size",
+        default="1600x1600",
+        metavar="WxH",
+        help="PNG size in pixels (up to 65536 a side, tiled beyond the GPU's limit); an SVG "
+        "gets the same width and height",
+    )
+    r.add_argument(
+        "--list-palettes", action="store_true", help="print the built-in palettes and exit"
+    )
     _look_options(r)
     r.set_defaults(func=cmd_render)
 

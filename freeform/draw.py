@@ -27,16 +27,24 @@ def _opt(default, help, lo=None, hi=None, choices=None):
 
 @dataclass(frozen=True)
 class Look:
-    """How a design is drawn. Widths are fractions of the median strand segment length ℓ."""
+    """How a design is drawn. Widths are fractions of the median strand segment length ℓ.
+
+    The defaults were chosen by eye at the command line's default size (300 points, 1600 px,
+    about 9 px per ℓ) and hold at any scale: bands a fifth of ℓ each side of the centre line
+    (the classic w = 0.03 for a tile edge of 1 is about 0.12 ℓ, which reads as a hairline at
+    these densities), outline and gap a quarter of that, lines an eighth of ℓ.
+    """
 
     style: str = _opt("interlaced", "drawing style", choices=STYLES)
     palette: str = _opt("ivory-indigo", "colour scheme")
     background: str | None = _opt(None, "background colour (#rrggbb; default: the palette's)")
-    line_width: float = _opt(0.06, "line width (lines, filled), in ℓ", 0.001, 1.0)
-    band_width: float = _opt(0.12, "band half-width (interlaced), in ℓ", 0.001, 1.0)
-    outline: float = _opt(0.024, "band outline width, in ℓ", 0.0, 0.5)
-    gap: float = _opt(0.032, "gap around an over band at a crossing, in ℓ", 0.0, 0.5)
-    margin: float = _opt(0.04, "margin around the design, fraction of its size", 0.0, 1.0)
+    line_width: float = _opt(0.12, "line width (lines, filled), in ℓ", 0.001, 1.0)
+    band_width: float = _opt(0.2, "band half-width (interlaced), in ℓ", 0.001, 1.0)
+    outline: float = _opt(0.05, "band outline width, in ℓ", 0.0, 0.5)
+    gap: float = _opt(0.05, "gap around an over band at a crossing, in ℓ", 0.0, 0.5)
+    margin: float = _opt(
+        0.04, "margin on every side, fraction of the image's smaller side", 0.0, 0.45
+    )
     color_by: str = _opt("kind", "colour faces by kind or by parity", choices=("kind", "parity"))
     gap_fill: str = _opt(
         "outline",
@@ -57,6 +65,11 @@ class Look:
                 raise ParameterError(
                     f"{flag} must be between {m['lo']:g} and {m['hi']:g} (got {v:g})"
                 )
+        if self.outline > self.band_width:
+            raise ParameterError(
+                f"--outline ({self.outline:g}) must not exceed --band-width "
+                f"({self.band_width:g}): the outline lies inside the band"
+            )
         if self.palette not in PALETTES:
             raise ParameterError(
                 f"--palette: no palette {self.palette!r}; choose one of "
@@ -210,7 +223,19 @@ def scene_for(design: Design, look: Look):
     pal, _ = _palette_and_background(look)
     layer = pattern_for(design, look)
     bg = Background(look.background if look.background is not None else pal.background)
-    return Scene((layer,), bg, bounds=_grown(design.bounds(), layer.stroke.half_width))
+    bounds = _grown(design.bounds(), layer.stroke.half_width)
+    return Scene((layer,), bg, bounds=bounds, anchor_point=anchor_point(design.structure))
+
+
+def anchor_point(structure: Structure) -> tuple[float, float]:
+    """A world point fixed per structure (the mean centre of its rosettes) that GPU coordinates
+    are taken relative to: every frame of a structure packs the same float32 numbers that a
+    fresh render of that frame packs."""
+    c = structure.packing.centers[structure.kept]
+    if not len(c):
+        c = structure.packing.centers
+    m = c.mean(axis=0) if len(c) else np.zeros(2)
+    return (float(m[0]), float(m[1]))
 
 
 def _grown(b, d: float) -> tuple[float, float, float, float]:

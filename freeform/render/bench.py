@@ -90,3 +90,84 @@ def bench_lines(
     finally:
         target.release()
     return results
+
+
+def bench_designs(
+    quick: bool = False,
+    size: tuple[int, int] | None = None,
+    frames: int | None = None,
+    styles: Sequence[str] = ("lines", "filled", "interlaced"),
+    ctx: moderngl.Context | None = None,
+) -> list[dict]:
+    """Frames per second of ``freeform.draw.LiveDrawing`` on Delaunay designs of about 300 and
+    1,000 rosettes (``quick``: about 100, on a 320×180 frame), every style, two modes:
+
+    - ``draw``: the frame's drawing only (the coordinates already on the GPU);
+    - ``update+upload+draw``: a new (τ, θ) every frame: the engine's per-frame evaluation,
+      the upload of the coordinates that changed, and the drawing.
+
+    Each frame ends with ``ctx.finish()``. Rows: ``rosettes``, ``size`` [W, H], ``style``,
+    ``mode``, ``fps`` (1 / median frame time), ``ms_median``, ``ms_p90``, ``frames``,
+    ``segments`` (strand edges), ``instances`` (straight runs drawn), ``triangles`` (faces),
+    ``renderer``.
+    """
+    from freeform.bench import ROSETTE_POINTS
+    from freeform.draw import LiveDrawing, Look
+    from freeform.engine.design import build_structure, evaluate
+    from freeform.engine.generators import delaunay
+    from freeform.engine.params import Params
+
+    ctx = ctx or headless_context()
+    size = size or ((320, 180) if quick else (1920, 1080))
+    frames = frames or (3 if quick else 30)
+    target = Target.offscreen(ctx, size, 0)
+    rows = []
+    try:
+        for want in (100,) if quick else (300, 1000):
+            s = build_structure(delaunay(ROSETTE_POINTS[want], seed=1))
+            st = s.strands
+            segments = int(len(st.ids) - len(st.closed) + st.closed.sum())
+            params = [
+                Params(tau=0.8 + 0.04 * np.sin(i / 7), theta_deg=72 + 3 * np.cos(i / 5))
+                for i in range(frames + 1)
+            ]
+            first = evaluate(s, Params())
+            for style in styles:
+                live = LiveDrawing(ctx, s, Look(style=style))
+                try:
+                    live.update(first)
+                    view = live.view(size)
+                    layer = live._prepared.layers[0]
+                    live.draw(view, target)  # warm-up: shader JIT, first uploads
+                    ctx.finish()
+                    for mode in ("draw", "update+upload+draw"):
+                        times = []
+                        for i in range(frames):
+                            t0 = time.perf_counter()
+                            if mode != "draw":
+                                live.update(evaluate(s, params[i + 1]))
+                            live.draw(view, target)
+                            ctx.finish()
+                            times.append(time.perf_counter() - t0)
+                        med = float(np.median(times))
+                        rows.append(
+                            {
+                                "rosettes": int(s.kept.sum()),
+                                "size": [int(size[0]), int(size[1])],
+                                "style": style,
+                                "mode": mode,
+                                "fps": 1.0 / med,
+                                "ms_median": 1e3 * med,
+                                "ms_p90": 1e3 * float(np.percentile(times, 90)),
+                                "frames": frames,
+                                "segments": segments,
+                                "instances": int(layer.count) if layer.stroke else 0,
+                                "triangles": int(len(layer.triangles.tri)) if layer.faces else 0,
+                                "renderer": str(ctx.info["GL_RENDERER"]),
+                            }
+                        )
+                finally:
+                    live.release()
+    finally:
+        target.release()
+    return rows

@@ -129,12 +129,14 @@ class LineLayer:
 class Scene:
     """Layers over a background; ``bounds`` (xmin, ymin, xmax, ymax) is what views fit.
 
-    With ``bounds=None`` the union of the layers' bounds is used.
+    With ``bounds=None`` the union of the layers' bounds is used; ``anchor_point`` see
+    ``anchor``.
     """
 
     layers: tuple = ()
     background: Background = field(default_factory=Background)
     bounds: tuple[float, float, float, float] | None = None
+    anchor_point: tuple[float, float] | None = None
 
     def world_bounds(self) -> tuple[float, float, float, float]:
         """The rectangle to fit: ``bounds``, or the union of the layers' bounds."""
@@ -160,6 +162,10 @@ class Scene:
         return max((layer.pad_px() for layer in self.layers), default=0.0)
 
     def anchor(self) -> tuple[float, float]:
-        """World point subtracted from every vertex before float32 packing (the bounds' centre)."""
+        """World point subtracted from every vertex before float32 packing: ``anchor_point``
+        if given (a fixed point keeps per-frame uploads of a changing design bit-identical to
+        fresh renders), else the bounds' centre."""
+        if self.anchor_point is not None:
+            return (float(self.anchor_point[0]), float(self.anchor_point[1]))
         x0, y0, x1, y1 = self.world_bounds()
         return (0.5 * (x0 + x1), 0.5 * (y0 + y1))
