@@ -45,6 +45,8 @@ from freeform.render.scene import CAPS, Color, premultiplied, rgba
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64
+#: bands with a half-width below this many pixels are drawn as lines in their mean colour
+LOD_BAND_PX = 0.75
 
 
 @dataclass(frozen=True)
@@ -329,6 +331,7 @@ class _PreparedPattern:
         self.stroke = layer.stroke
         self.run_vao = self.run_buf = self.flag_buf = None
         self.fill_vao = self.fill_pos = None
+        self._thin_vao = self._thin_vao_for = None
         self.runs = layer.runs
         self._bent_key = b""  # the bent vertices (beyond the layer's runs) of the runs in use
         self._bent_runs: dict[bytes, Runs] = {}
@@ -437,7 +440,11 @@ class _PreparedPattern:
             self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(self.triangles.tri))
         if self.stroke is None or not self.count:
             return
-        st, prog, scale = self.stroke, self.prog, frame.view.scale
+        st, scale = self.stroke, frame.view.scale
+        if st.kind == "bands" and st.half_width * scale < LOD_BAND_PX and len(st.fills) == 1:
+            self._draw_thin_bands(renderer, frame)
+            return
+        prog = self.prog
         renderer.set_view_uniforms(prog, frame)
         set_uniform(prog, "u_half_width_px", st.half_width * scale)
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
@@ -456,6 +463,36 @@ class _PreparedPattern:
             set_uniform(prog, "u_cap", CAPS[st.cap])
             set_uniform(prog, "u_color", premultiplied(st.color))
         self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+
+    def _draw_thin_bands(self, renderer: Renderer, frame: _Frame) -> None:
+        """Bands thinner than ``2 · LOD_BAND_PX`` pixels: their outline, cuts and gaps are
+        below a pixel, so they are drawn as lines (butt ends) in the band's mean colour (fill
+        and outline mixed by area), which costs less than half as much per pixel."""
+        if self._thin_vao is None or self._thin_vao_for is not self.run_vao:
+            if self._thin_vao is not None:
+                self._objs.remove(self._thin_vao)
+                self._thin_vao.release()
+            self.thin_prog = renderer.program("pattern.vert", "pattern.frag", {"BANDS": 0})
+            pad = f"{16 * CLIP_SLOTS}x"
+            self._thin_vao = self._own(
+                self.ctx.vertex_array(
+                    self.thin_prog,
+                    [
+                        (self.run_buf, f"4f 4f {pad}/i", "a_ab", "a_nbr"),
+                        (self.flag_buf, "1i/i", "a_flags"),
+                    ],
+                )
+            )
+            self._thin_vao_for = self.run_vao
+        st, prog, scale = self.stroke, self.thin_prog, frame.view.scale
+        k = min(st.outline / st.half_width, 1.0)
+        fill, line = np.array(premultiplied(st.fills[0])), np.array(premultiplied(st.outline_color))
+        renderer.set_view_uniforms(prog, frame)
+        set_uniform(prog, "u_half_width_px", st.half_width * scale)
+        set_uniform(prog, "u_miter_limit", float(st.miter_limit))
+        set_uniform(prog, "u_cap", CAPS["butt"])
+        set_uniform(prog, "u_color", tuple(float(v) for v in (1 - k) * fill + k * line))
+        self._thin_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
 
     def release(self) -> None:
         for obj in reversed(self._objs):

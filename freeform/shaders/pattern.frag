@@ -25,13 +25,16 @@
 //   paint the gap in the outline colour whichever band is drawn first.
 //
 // Everything is evaluated without branches (a software renderer runs both sides of a branch),
-// from four interpolated distances and two flat lines: the distance across the run is
+// as distances of the exact pixel centre to flat lines (interpolated values would be cheaper,
+// but a software rasteriser's interpolation over a long quad is a pixel off in places, and
+// differs between tiles): the distance across the run is
 // s = |offset|, or, beyond a round end, the distance to that end; a cap adds the half-plane
 // beyond the end; a cut is a max() with the strip about its line. Widths thinner than a pixel
 // are drawn a pixel wide and proportionally fainter.
 //
 // Inputs:
-//   v_lin              noperspective vec4  [px]  along, across, cut distances (pattern.vert)
+//   v_t, v_s           flat vec3  [px]   the run's lines along and across (pattern.vert)
+//   v_c0, v_c1         flat vec3  [px]   the cuts' over centre lines (pattern.vert)
 //   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b (pattern.vert)
 //   v_ends             flat int   [bits]  caps, round ends, fill index (pattern.vert)
 //   v_len              flat float [px]   run length
@@ -54,7 +57,10 @@
 #define FRAGMENT 1
 #include "view"
 
-noperspective in vec4 v_lin;
+flat in vec3 v_t;
+flat in vec3 v_s;
+flat in vec3 v_c0;
+flat in vec3 v_c1;
 flat in vec3 v_p0;
 flat in vec3 v_p1;
 flat in int v_ends;
@@ -77,13 +83,13 @@ void main() {
     vec3 X = vec3(frag_px(), 1.0);
     // the exact split of a joint along its mitre line (round joints too)
     if (dot(v_p0, X) < 0.0 || dot(v_p1, X) >= 0.0) discard;
-    float t = v_lin.x;
+    float t = dot(v_t, X);
     float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
     float hw = u_half_width_px * scale;
     // beyond a round end: the distance to that end
     float r0 = (v_ends & 4) != 0 ? -t : 0.0;
     float r1 = (v_ends & 8) != 0 ? t - v_len : 0.0;
-    float s = length(vec2(max(max(r0, r1), 0.0), v_lin.y));
+    float s = length(vec2(max(max(r0, r1), 0.0), dot(v_s, X)));
     // beyond a butt or square cap: outside
     float ext = (v_ends & 16) != 0 ? hw : 0.0;
     float cap = max((v_ends & 1) != 0 ? -t - ext : -1e9, (v_ends & 2) != 0 ? t - v_len - ext : -1e9);
@@ -92,7 +98,7 @@ void main() {
     float o = u_outline_px * scale;
     // the core: the band less the outline on the long sides (cut square where the band is)
     float sd_core = max(s - (hw - o), cap);
-    float dcut = min(abs(v_lin.z), abs(v_lin.w));
+    float dcut = min(abs(dot(v_c0, X)), abs(dot(v_c1, X)));
     sd = max(sd, u_cut_band_px * scale - dcut);
     sd_core = max(sd_core, u_cut_px * scale - dcut);
     float cov = clamp(0.5 - sd, 0.0, 1.0);

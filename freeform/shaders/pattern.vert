@@ -29,10 +29,10 @@
 // distance in pixels.
 // Outputs:
 //   gl_Position        builtin vec4   [clip]
-//   v_lin              noperspective vec4  [px]  linear functions of the pixel, exact when
-//                                interpolated over the quad: x along the run from a, y the signed
-//                                offset across it, z, w the signed distances to the over strand's
-//                                centre lines of cuts 0 and 1 (BANDS; else, and when unused, 1e6)
+//   v_t, v_s           flat vec3  [px]   the run's lines: dot(v_t, X) is the position along the
+//                                run from a, dot(v_s, X) the signed offset across it
+//   v_c0, v_c1         flat vec3  [px]   BANDS: the over strand's centre lines of the cuts
+//                                (else, and when unused, a line a million pixels away)
 //   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b as above (the run keeps
 //                                dot(v_p0, X) >= 0 and dot(v_p1, X) < 0); at a cap, lines that
 //                                every pixel passes
@@ -58,7 +58,10 @@ in vec4 a_clip1;
 uniform float u_half_width_px;
 uniform float u_miter_limit;
 
-noperspective out vec4 v_lin;
+flat out vec3 v_t;
+flat out vec3 v_s;
+flat out vec3 v_c0;
+flat out vec3 v_c1;
 flat out vec3 v_p0;
 flat out vec3 v_p1;
 flat out int v_ends;
@@ -94,13 +97,15 @@ vec3 cut_line(vec4 o, bool on) {
 }
 #endif
 
-// How far the quad must reach past an end, along the run, in pixels (r = half-width + pad).
-float end_reach(int mode, vec2 n, vec2 d, float r) {
+// How far along the run (px, from the end, outward) the quad's corner on side sigma (±1) must
+// reach at an end of the given mode: at a mitre, to the joint line moved one pixel outward (the
+// quad is a trapezoid and wastes no fragments beyond the joint; the fragment shader makes the
+// exact split); at a cap or round end, r plus a square cap's extension.
+float reach(int mode, vec2 n, vec2 d, vec2 side, float sigma, float r, float ext, float dir) {
     if (mode != END_MITRE) {
-        return r;
+        return r + ext;
     }
-    float c = max(abs(dot(n, d)), 1e-3);  // cos(φ/2)
-    return r * sqrt(max(1.0 - c * c, 0.0)) / c + AA_PAD;
+    return (1.0 + dir * sigma * r * dot(side, n)) / max(dot(d, n), 1e-3);
 }
 
 void main() {
@@ -128,19 +133,30 @@ void main() {
 
     float r = hw + AA_PAD;
     vec2 side = vec2(-d.y, d.x);
-    float along = gl_VertexID >= 2 ? len + end_reach(m1, n1, d, r) : -end_reach(m0, n0, d, r);
-    float across = (gl_VertexID & 1) == 1 ? r : -r;
-    gl_Position = px_to_clip(a + d * along + side * across);
+    float sigma = (gl_VertexID & 1) == 1 ? 1.0 : -1.0;
+    float ext = u_cap == CAP_SQUARE ? hw : 0.0;
+    // start: dot(t d + σ r side, n0) = −1  →  t = −(1 + σ r side·n0) / d·n0;
+    // end:   dot(t d + σ r side, n1) = +1  →  t = (1 − σ r side·n1) / d·n1 beyond b
+    vec2 s0 = vec2(reach(m0, n0, d, side, -1.0, r, ext, 1.0), reach(m0, n0, d, side, 1.0, r, ext, 1.0));
+    vec2 s1 = vec2(reach(m1, n1, d, side, -1.0, r, ext, -1.0), reach(m1, n1, d, side, 1.0, r, ext, -1.0));
+    // a run shorter than its joints are deep folds the trapezoid: use the bounding rectangle
+    if (min(len + s1.x + s0.x, len + s1.y + s0.y) < 0.0) {
+        s0 = vec2(max(s0.x, s0.y));
+        s1 = vec2(max(s1.x, s1.y));
+    }
+    float along = gl_VertexID >= 2 ? len + (sigma > 0.0 ? s1.y : s1.x)
+                                   : -(sigma > 0.0 ? s0.y : s0.x);
+    gl_Position = px_to_clip(a + d * along + side * (sigma * r));
 
-    // the linear functions the fragment shader needs, at this corner (exact when interpolated)
-    vec2 x = a + d * along + side * across;
-    vec2 xa = x - a;
+    // the lines the fragment shader measures the pixel against
+    v_t = vec3(d, -dot(d, a));
+    v_s = vec3(side, -dot(side, a));
 #if BANDS
-    vec3 c0 = cut_line(a_clip0, (a_flags & 4) != 0);
-    vec3 c1 = cut_line(a_clip1, (a_flags & 8) != 0);
-    v_lin = vec4(dot(xa, d), dot(xa, side), dot(c0.xy, x) + c0.z, dot(c1.xy, x) + c1.z);
+    v_c0 = cut_line(a_clip0, (a_flags & 4) != 0);
+    v_c1 = cut_line(a_clip1, (a_flags & 8) != 0);
 #else
-    v_lin = vec4(dot(xa, d), dot(xa, side), 1e6, 1e6);
+    v_c0 = vec3(0.0, 0.0, 1e6);
+    v_c1 = vec3(0.0, 0.0, 1e6);
 #endif
     v_len = len;
     v_p0 = m0 == END_CAP ? vec3(0.0, 0.0, 1.0) : vec3(n0, -dot(n0, a));

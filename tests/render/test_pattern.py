@@ -272,20 +272,30 @@ def test_png_and_svg_agree(ctx, free, style, extra) -> None:
     matches the PNG except along anti-aliased edges."""
     look = Look(style=style, **extra)
     size = (180, 180)
-    view = fit_view(scene_for(free, look).world_bounds(), size, look.margin)
+    fit = fit_view(scene_for(free, look).world_bounds(), size, look.margin)
+    view = View(*size, 2.5 * fit.scale, fit.center)  # bands 2 px wide each side of the centre
     png = render_image(free, look, size, view=view, ctx=ctx)[..., :3].astype(float)
     ras = rasterise(design_svg(free, look), view, ss=3)
     rows = np.flatnonzero(ras.sum(axis=(1, 2)) > 0)  # inside the SVG's (tighter) viewBox
     png, ras = png[rows[1] : rows[-1]], ras[rows[1] : rows[-1]]
     diff = np.abs(png - ras).max(axis=-1)
     assert diff.mean() < 6 and (diff > 60).mean() < 0.02, (diff.mean(), (diff > 60).mean())
-    # and so does the ink of each colour
+    # and so does the ink of each colour over the background (anti-aliased pixels count by
+    # their coverage)
     pal = palette(look.palette)
+    bg = to_uint8(pal.background)[:3].astype(float)
     for col in (pal.line, pal.kind[0], pal.band_outline):
-        ref = to_uint8(col)[:3]
-        a = (np.abs(png - ref).max(-1) < 30).mean()
-        b = (np.abs(ras - ref).max(-1) < 30).mean()
-        assert abs(a - b) <= 0.1 * max(a, b) + 0.002, (col, a, b)
+        a, b = _ink(png, bg, to_uint8(col)[:3]), _ink(ras, bg, to_uint8(col)[:3])
+        assert abs(a - b) <= 0.05 * max(a, b) + 0.002, (col, a, b)
+
+
+def _ink(img: np.ndarray, bg: np.ndarray, col: np.ndarray) -> float:
+    """Mean coverage of colour ``col`` over ``bg``: pixels on the segment bg–col in RGB (within 20
+    levels) count by where they lie on it."""
+    v = col.astype(float) - bg
+    alpha = np.clip(((img - bg) @ v) / (v @ v), 0.0, 1.0)
+    off = np.linalg.norm(img - bg - alpha[..., None] * v, axis=-1)
+    return float(np.where(off < 20, alpha, 0.0).mean())
 
 
 @pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
@@ -400,3 +410,23 @@ def test_golden_images(ctx, single, style, tmp_path) -> None:
         pytest.fail(
             f"{style}: {frac:.2%} of pixels differ (max {diff.max()}); got | want | diff: {out}"
         )
+
+
+def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
+    """Bands thinner than a pixel and a half are drawn as lines in their mean colour: the image
+    keeps the exact drawing's mean colour and ink."""
+    import freeform.render.pattern as pattern
+
+    look = Look(style="interlaced", fill_faces=False)
+    size = (120, 120)
+    assert (
+        stroke_style(free, look).half_width
+        * fit_view(scene_for(free, look).world_bounds(), size, look.margin).scale
+        < pattern.LOD_BAND_PX
+    )
+    thin = render_image(free, look, size, ctx=ctx).astype(float)
+    monkeypatch.setattr(pattern, "LOD_BAND_PX", 0.0)
+    exact = render_image(free, look, size, ctx=ctx).astype(float)
+    assert np.abs(thin.mean(axis=(0, 1)) - exact.mean(axis=(0, 1))).max() < 1.5
+    ink = lambda im: (np.abs(im - im[0, 0]).max(-1) > 8).mean()  # noqa: E731
+    assert abs(ink(thin) - ink(exact)) < 0.1 * ink(exact)
