@@ -205,14 +205,8 @@ def pattern_for(design: Design, look: Look):
     if look.style in ("filled", "interlaced") and look.fill_faces:
         st = s.strands
         faces = FaceFill(st.face_ptr, st.face_ids, face_colors(s, look))
-    layer = PatternLayer(net, runs, design.geometry.points, stroke_style(design, look), faces)
-    if design.geometry.broken_fillers:
-        from .render.runs import split_bent
-
-        layer = PatternLayer(
-            net, split_bent(net, runs, design.geometry.points), layer.points, layer.stroke, faces
-        )
-    return layer
+    # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
+    return PatternLayer(net, runs, design.geometry.points, stroke_style(design, look), faces)
 
 
 def scene_for(design: Design, look: Look):
@@ -289,7 +283,7 @@ class LiveDrawing:
             raise ValueError("LiveDrawing.update: the design has another structure")
         if self._prepared is None:
             self._prepared = self.renderer.prepare(scene_for(design, self.look))
-        else:
+        else:  # strands bend only where the engine used a fallback (checked while they do)
             check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
             self._prepared.layers[0].set_points(design.geometry.points, check=check)
         self.design = design

@@ -171,7 +171,10 @@ def _faces_svg(faces, z, f) -> list[str]:
 
 
 def _lines_svg(layer, f) -> list[str]:
-    st, runs, z = layer.stroke, layer.runs, layer.points
+    from .render.runs import split_bent
+
+    st, z = layer.stroke, layer.points
+    runs = split_bent(layer.net, layer.runs, z)  # where the fallback bent strands
     width = f(2 * st.half_width)
     parts = [
         f'<g id="strands" fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
@@ -191,11 +194,13 @@ def _lines_svg(layer, f) -> list[str]:
 
 
 def _bands_svg(layer, f) -> list[str]:
+    from .render.runs import split_bent
     from .render.vector import region_path, strand_pieces
 
     st = layer.stroke
     w, o, h = st.half_width, st.outline, st.half_width + st.gap
-    pieces = strand_pieces(layer.net, layer.runs, layer.points, w, st.miter_limit)
+    runs = split_bent(layer.net, layer.runs, layer.points)  # where the fallback bent strands
+    pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit)
     fill = _paint(st.fills[0])
     outline = _paint(st.outline_color)
     body, core, strips = [], [], []

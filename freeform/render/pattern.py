@@ -39,7 +39,6 @@ from freeform.render.runs import (
     StrandNet,
     bent_vertices,
     build_runs,
-    split_bent,
 )
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
 
@@ -197,10 +196,10 @@ def pattern_layer(
     strand_fill: np.ndarray | None = None,
     runs: Runs | None = None,
 ) -> PatternLayer:
-    """A ``PatternLayer``, building the runs if not given (and splitting any that bend)."""
+    """A ``PatternLayer``, building the runs if not given (the GPU layer splits runs where the
+    points bend them; ``vector.strand_pieces`` callers use ``runs.split_bent``)."""
     points = np.asarray(points, dtype=np.complex128).reshape(-1)
     runs = runs if runs is not None else build_runs(net)
-    runs = split_bent(net, runs, points)
     return PatternLayer(net, runs, points, stroke, faces, strand_fill)
 
 
@@ -209,12 +208,6 @@ def _xy(z: np.ndarray) -> np.ndarray:
 
 
 # ------------------------------------------------------------------------ triangulation ---
-
-
-def _signed_area2(z: np.ndarray, tri: np.ndarray) -> np.ndarray:
-    """Twice the signed area of triangles ``tri (n, 3)`` over complex points ``z``."""
-    a, b, c = z[tri[:, 0]], z[tri[:, 1]], z[tri[:, 2]]
-    return ((b - a).conjugate() * (c - a)).imag
 
 
 class FaceTriangles:
@@ -239,21 +232,28 @@ class FaceTriangles:
         self.update(z)
 
     def folded(self, z: np.ndarray) -> np.ndarray:
-        """Faces with a triangle of negative area for face-vertex positions ``z (F,) complex``."""
-        a2 = _signed_area2(z, self.tri)
-        scale = np.abs(z[self.tri[:, 1]] - z[self.tri[:, 0]]) + np.abs(
-            z[self.tri[:, 2]] - z[self.tri[:, 0]]
-        )
-        bad = a2 < -1e-9 * scale * scale
+        """Faces with a triangle of negative area for face-vertex positions ``z (F,) complex``
+        (complex64 is enough: the tolerance follows the precision)."""
+        t = self.tri
+        e1 = z[t[:, 1]] - z[t[:, 0]]
+        e2 = z[t[:, 2]] - z[t[:, 0]]
+        a2 = (e1.conjugate() * e2).imag
+        eps = 1e-5 if z.dtype == np.complex64 else 1e-9
+        bad = a2 < -eps * ((e1 * e1.conjugate()).real + (e2 * e2.conjugate()).real)
         out = np.zeros(len(self.ptr) - 1, dtype=bool)
         out[self.face_of_tri[bad]] = True
         return out
 
-    def update(self, z: np.ndarray) -> bool:
-        """Re-triangulate the faces that folded for positions ``z``; whether any changed."""
+    def update(self, z: np.ndarray, exact=None) -> bool:
+        """Re-triangulate the faces that folded for positions ``z``; whether any changed.
+
+        exact : optional callable giving the float64 positions (``z`` itself by default), used
+        only when something must be re-triangulated.
+        """
         bad = self.folded(z) & ~self.stuck
         if not bad.any():
             return False
+        z = exact() if exact is not None else z
         rows = np.isin(self.face_of_tri, np.flatnonzero(bad))
         self.tri[rows] = self.fan[rows]  # the fan first: right for every convex face
         still = self.folded(z) & bad
@@ -320,6 +320,111 @@ def run_flags(runs: Runs, strand_fill: np.ndarray | None, nfill: int) -> np.ndar
     return flags
 
 
+def split_rows(
+    net: StrandNet, runs: Runs, gather: np.ndarray, flags: np.ndarray, bent: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The instance tables (``run_gather``, ``run_flags``) of ``runs`` with the strands split at
+    the strand vertices ``bent`` (inside runs): what ``build_runs`` would give with those
+    vertices as run ends, made locally in a few array passes (a frame's fallback set changes
+    often; rebuilding every run is ten times slower)."""
+    bent = np.asarray(bent, dtype=np.int64)
+    if not len(bent):
+        return gather, flags
+    r = runs.interior_run[np.searchsorted(runs.interior, bent)]
+    first = net.ptr[runs.strand[r]]
+    n = np.diff(net.ptr)[runs.strand[r]]
+    pos = (bent - runs.v0[r]) % n  # edges from the run's start
+    order = np.lexsort((pos, r))
+    r, pos, first, n = r[order], pos[order], first[order], n[order]
+    aff, start = np.unique(r, return_index=True)
+    count = np.diff(np.r_[start, len(r)])  # bends per affected run
+    # piece boundaries per affected run: 0, the bends, nseg
+    npiece = count + 1
+    piece_run = np.repeat(aff, npiece)
+    j = np.arange(len(piece_run)) - np.repeat(np.cumsum(npiece) - npiece, npiece)
+    bpos = np.zeros(len(piece_run) + len(aff), dtype=np.int64)  # boundaries, run by run
+    bstart = np.cumsum(npiece + 1) - (npiece + 1)
+    bpos[bstart + npiece] = runs.nseg[aff]
+    inner = np.repeat(bstart, count) + 1 + (np.arange(len(r)) - np.repeat(start, count))
+    bpos[inner] = pos
+    b0 = bpos[np.repeat(bstart, npiece) + j]
+    b1 = bpos[np.repeat(bstart, npiece) + j + 1]
+    s_first = net.ptr[runs.strand[piece_run]]
+    s_n = np.diff(net.ptr)[runs.strand[piece_run]]
+    vid = lambda p: net.ids[s_first + (runs.v0[piece_run] - s_first + p) % s_n]  # noqa: E731
+    a, b = vid(b0), vid(b1)
+    rows = gather[piece_run].copy()
+    fl = flags[piece_run].copy()
+    rows[:, 0], rows[:, 1] = a, b
+    is_first, is_last = j == 0, j == np.repeat(npiece, npiece) - 1
+    rows[~is_first, 2] = np.roll(a, 1)[~is_first]  # the previous piece's start
+    rows[~is_last, 3] = np.roll(b, -1)[~is_last]  # the next piece's end
+    fl[~is_first] &= ~1
+    fl[~is_last] &= ~2
+    # the cut goes with the piece(s) holding its crossing
+    for k in range(CLIP_SLOTS):
+        cp = runs.clip_pos[piece_run, k]
+        keep = (cp >= 0) & (cp >= b0) & (cp <= b1)
+        fl[~keep] &= ~(4 << k)
+        rows[~keep, 4 + 2 * k : 6 + 2 * k] = a[~keep, None]
+    # the new table: every run's pieces in its place, in order along the strand (the order a
+    # rebuild gives, so that instances overlap and blend in the same order)
+    counts = np.ones(runs.count, dtype=np.int64)
+    counts[aff] = npiece
+    new_first = np.cumsum(counts) - counts
+    keep = np.ones(runs.count, dtype=bool)
+    keep[aff] = False
+    out = np.empty((int(counts.sum()), gather.shape[1]), dtype=gather.dtype)
+    out_fl = np.empty(len(out), dtype=flags.dtype)
+    out[new_first[keep]] = gather[keep]
+    out_fl[new_first[keep]] = flags[keep]
+    at = new_first[piece_run] + j
+    out[at] = rows
+    out_fl[at] = fl
+    # neighbours across the split runs' ends see the new first / last pieces
+    pr, nr = runs.prev_run[aff], runs.next_run[aff]
+    last_of = new_first + counts - 1
+    out[last_of[pr[pr >= 0]], 3] = rows[is_first][pr >= 0, 1]
+    out[new_first[nr[nr >= 0]], 2] = rows[is_last][nr >= 0, 0]
+    # cuts whose over strand was split: the line of the piece through the crossing, or, where
+    # the over strand bends at the crossing itself, the chord of the vertices either side
+    if gather.shape[1] < 4 + 2 * CLIP_SLOTS:  # lines: no cuts
+        return np.ascontiguousarray(out), np.ascontiguousarray(out_fl)
+    cross = np.repeat(runs.clip_cross, counts, axis=0)
+    is_aff = np.zeros(runs.count, dtype=bool)
+    is_aff[aff] = True
+    run_of = np.full(len(net.ids), -1, dtype=np.int64)  # the run an inner vertex lies in
+    run_of[runs.interior] = runs.interior_run
+    for k in range(CLIP_SLOTS):
+        rows_k = np.flatnonzero((cross[:, k] >= 0) & ((out_fl & (4 << k)) != 0))
+        c = cross[rows_k, k]
+        so, ko = net.over[c, 0], net.over[c, 1]
+        ro = run_of[net.ptr[so] + ko]
+        hit = (ro >= 0) & is_aff[np.maximum(ro, 0)]
+        if not hit.any():
+            continue
+        rows_k, so, ko, ro = rows_k[hit], so[hit], ko[hit], ro[hit]
+        no = np.diff(net.ptr)[so]
+        p_over = (net.ptr[so] + ko - runs.v0[ro]) % no
+        # the bends of the over run, as (run, position) pairs sorted like ``r, pos``
+        lo = np.searchsorted(r, ro, side="left")
+        hi = np.searchsorted(r, ro, side="right")
+        for t in range(len(rows_k)):
+            bends = pos[lo[t] : hi[t]]
+            s0, kk = net.ptr[so[t]], ko[t]
+            if np.any(bends == p_over[t]):
+                i0, i1 = s0 + (kk - 1) % no[t], s0 + (kk + 1) % no[t]
+            else:
+                e = np.r_[0, bends, runs.nseg[ro[t]]]
+                m = np.searchsorted(e, p_over[t]) - 1
+                base = runs.v0[ro[t]] - s0
+                i0 = s0 + (base + e[m]) % no[t]
+                i1 = s0 + (base + e[m + 1]) % no[t]
+            out[rows_k[t], 4 + 2 * k] = net.ids[i0]
+            out[rows_k[t], 5 + 2 * k] = net.ids[i1]
+    return np.ascontiguousarray(out), np.ascontiguousarray(out_fl)
+
+
 class _PreparedPattern:
     """A ``PatternLayer`` on the GPU; ``set_points`` uploads another frame's coordinates."""
 
@@ -334,8 +439,7 @@ class _PreparedPattern:
         self._thin_vao = self._thin_vao_for = None
         self.runs = layer.runs
         self._bent_key = b""  # the bent vertices (beyond the layer's runs) of the runs in use
-        self._bent_runs: dict[bytes, Runs] = {}
-        self._tables: dict[int, tuple] = {}  # id(runs) -> (runs, gather, flags)
+        self._bent_tables: dict[bytes, tuple] = {}  # bent vertices -> (gather, flags)
         if self.stroke is not None:
             bands = self.stroke.kind == "bands"
             self.prog = renderer.program("pattern.vert", "pattern.frag", {"BANDS": int(bands)})
@@ -363,34 +467,35 @@ class _PreparedPattern:
                     index_element_size=4,
                 )
             )
-        self.set_points(layer.points, check=False)
+        self.set_points(layer.points, check=True)
 
     def _own(self, obj):
         self._objs.append(obj)
         return obj
 
     def _make_runs(self, runs: Runs) -> None:
-        """Use ``runs``: their gather table and flags (cached per runs object), and buffers
-        large enough (kept when they are)."""
-        self.runs = runs
+        """Draw the layer's ``runs`` (their gather table and flags), as at the start."""
         bands = self.stroke.kind == "bands"
-        cached = self._tables.get(id(runs))
-        if cached is None or cached[0] is not runs:
-            gather = run_gather(runs, bands)
-            nfill = len(self.stroke.fills)
-            flags = run_flags(runs, self.layer.strand_fill if bands else None, nfill)
-            cached = (runs, gather, flags)
-            self._tables[id(runs)] = cached
-        _, self.gather, flags = cached
-        self.count = runs.count
-        need = max(8 * self.gather.size, 8)
+        gather = run_gather(runs, bands)
+        flags = run_flags(runs, self.layer.strand_fill if bands else None, len(self.stroke.fills))
+        self._base = (gather, flags)
+        self._use_tables(gather, flags)
+
+    def _use_tables(self, gather: np.ndarray, flags: np.ndarray) -> None:
+        """Draw these instance tables from now on (buffers kept while large enough)."""
+        self.gather = gather
+        self.count = len(gather)
+        need = max(8 * gather.size, 8)
         if self.run_buf is None or self.run_buf.size < need:
             for obj in (self.run_vao, self.run_buf, self.flag_buf):
                 if obj is not None:
                     self._objs.remove(obj)
                     obj.release()
+            # room for a few split runs, so that fallbacks coming and going do not reallocate
+            need = int(need * 1.02) + 8 * gather.shape[1] * 64
             self.run_buf = self._own(self.ctx.buffer(reserve=need))
-            self.flag_buf = self._own(self.ctx.buffer(reserve=max(4 * len(flags), 4)))
+            self.flag_buf = self._own(self.ctx.buffer(reserve=need // (2 * gather.shape[1])))
+            bands = self.stroke.kind == "bands"
             fmt, attrs = (_BAND_DYN, _BAND_ATTRS) if bands else (_LINE_DYN, _LINE_ATTRS)
             self.run_vao = self._own(
                 self.ctx.vertex_array(
@@ -409,29 +514,26 @@ class _PreparedPattern:
         points = np.asarray(points, dtype=np.complex128)
         rel = (points - self.anchor).astype(np.complex64)
         if self.stroke is not None:
-            if check:  # bends where the layer's runs go straight: other runs (cached per set)
+            if check or self._bent_key:  # bends where the runs go straight: split (on change)
                 base = self.layer.runs
                 bent = np.flatnonzero(bent_vertices(base, self.layer.net.ids, points))
                 key = bent.tobytes()
                 if key != self._bent_key:
-                    runs = self._bent_runs.get(key)
-                    if runs is None:
-                        extra = base.boundary.copy()
-                        extra[bent] = True
-                        runs = build_runs(self.layer.net, extra) if len(bent) else base
-                        if len(self._bent_runs) >= 8:
-                            old = self._bent_runs.pop(next(iter(self._bent_runs)))
-                            self._tables.pop(id(old), None)
-                        self._bent_runs[key] = runs
+                    tables = self._bent_tables.get(key)
+                    if tables is None:
+                        tables = split_rows(self.layer.net, base, *self._base, bent)
+                        if len(self._bent_tables) >= 8:
+                            self._bent_tables.pop(next(iter(self._bent_tables)))
+                        self._bent_tables[key] = tables
                     self._bent_key = key
-                    self._make_runs(runs)
+                    self._use_tables(*tables)
             if self.count:
                 self.run_buf.write(np.take(rel, self.gather).tobytes())
         if self.faces is not None:
-            z = points[self.faces.ids]
-            if self.triangles.update(z):
+            zf = rel[self.faces.ids]
+            if self.triangles.update(zf, lambda: points[self.faces.ids]):
                 self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
-            self.fill_pos.write(rel[self.faces.ids].tobytes())
+            self.fill_pos.write(zf.tobytes())
 
     def draw(self, renderer: Renderer, frame: _Frame) -> None:
         renderer.begin_composite(frame)

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 #: cuts a run instance can carry (pattern.vert's CLIP_SLOTS)
-CLIP_SLOTS = 2
+CLIP_SLOTS = 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,6 +49,9 @@ class Runs:
     nseg : (R,) int64 — strand edges in the run (the run covers vertices v0 … v0 + nseg,
            wrapping around a closed strand)
     clips : (R, CLIP_SLOTS, 2) int64 — over-run point pairs of the cuts (−1: empty slot)
+    clip_pos : (R, CLIP_SLOTS) int64 — where each cut's crossing lies, in strand edges from v0
+    clip_cross : (R, CLIP_SLOTS) int64 — the crossing (row of ``net.over`` / ``net.under``)
+    prev_run, next_run : (R,) int64 — the neighbouring runs along the strand (−1: none)
     boundary : (P,) bool — strand vertices that end runs
     interior : (I,) int64 — the other strand vertices (passed straight through) …
     interior_run : (I,) int64 — … and the run each lies in
@@ -63,6 +66,10 @@ class Runs:
     v0: np.ndarray
     nseg: np.ndarray
     clips: np.ndarray
+    clip_pos: np.ndarray
+    clip_cross: np.ndarray
+    prev_run: np.ndarray
+    next_run: np.ndarray
     boundary: np.ndarray
     interior: np.ndarray
     interior_run: np.ndarray
@@ -129,8 +136,9 @@ def build_runs(net: StrandNet, extra_boundary: np.ndarray | None = None) -> Runs
     """Merge collinear strand edges into runs and give each run its cuts.
 
     extra_boundary : optional (P,) bool — vertices to end runs at even if marked straight (bent
-    vertices, see ``split_bent``; and every crossing vertex where a run would otherwise get more
-    own cuts than it has slots).
+    vertices, see ``split_bent``). A run that would carry more cuts than ``CLIP_SLOTS`` is split
+    at a vertex between its cuts (a straight joint, drawn exactly like no joint); along a strand
+    under- and over-crossings alternate, so there is always one.
 
     >>> net = StrandNet([0, 4], [0, 1, 2, 3], [False], np.zeros((0, 2)), np.zeros((0, 2)),
     ...                 [False, True, False, False])
@@ -138,6 +146,20 @@ def build_runs(net: StrandNet, extra_boundary: np.ndarray | None = None) -> Runs
     >>> r.a.tolist(), r.b.tolist(), r.prev.tolist(), r.next.tolist()
     ([0, 2], [2, 3], [-1, 0], [3, -1])
     """
+    extra = None if extra_boundary is None else np.asarray(extra_boundary, dtype=bool)
+    while True:
+        runs, split = _build_once(net, extra)
+        if not len(split):
+            return runs
+        extra = runs.boundary.copy()
+        if extra[split].all():  # nowhere left to split (cuts on consecutive vertices)
+            return runs
+        extra[split] = True
+
+
+def _build_once(net: StrandNet, extra_boundary: np.ndarray | None):
+    """Runs for the given extra run ends, and the vertices to split at for cuts that found no
+    slot."""
     strand_of, k, n = _vertex_tables(net)
     closed_v = net.closed[strand_of]
     boundary = ~net.straight.copy()
@@ -197,9 +219,11 @@ def build_runs(net: StrandNet, extra_boundary: np.ndarray | None = None) -> Runs
     ends_run = np.full(len(net.ids), -1, dtype=np.int64)  # the run a boundary vertex ends
     ends_run[v1] = idx
 
-    clips, dropped = _assign_clips(net, boundary, inside, ends_run, a, b, v0, nseg, k, n, R)
+    clips, clip_pos, clip_cross, dropped, split = _assign_clips(
+        net, boundary, inside, ends_run, a, b, v0, nseg, k, n, R
+    )
     interior = np.flatnonzero(~boundary)
-    return Runs(
+    runs = Runs(
         a=a,
         b=b,
         prev=prev,
@@ -208,11 +232,16 @@ def build_runs(net: StrandNet, extra_boundary: np.ndarray | None = None) -> Runs
         v0=v0,
         nseg=nseg,
         clips=clips,
+        clip_pos=clip_pos,
+        clip_cross=clip_cross,
+        prev_run=prev_run,
+        next_run=next_run,
         boundary=boundary,
         interior=interior,
         interior_run=inside[interior],
         dropped_clips=dropped,
     )
+    return runs, split
 
 
 def _last_index(flags: np.ndarray) -> np.ndarray:
@@ -222,11 +251,15 @@ def _last_index(flags: np.ndarray) -> np.ndarray:
 
 
 def _assign_clips(net, boundary, inside, ends_run, a, b, v0, nseg, k, n, R):
-    """(R, CLIP_SLOTS, 2) cut rectangles per run, and how many found no slot."""
+    """(R, CLIP_SLOTS, 2) cut lines per run, how many found no slot, and the strand vertices
+    half-way between a run's last cut that fits and the next (where to split it)."""
     clips = np.full((R, CLIP_SLOTS, 2), -1, dtype=np.int64)
+    clip_pos = np.full((R, CLIP_SLOTS), -1, dtype=np.int64)
+    clip_cross = np.full((R, CLIP_SLOTS), -1, dtype=np.int64)
     C = len(net.under)
+    none = np.zeros(0, dtype=np.int64)
     if C == 0 or R == 0:
-        return clips, 0
+        return clips, clip_pos, clip_cross, 0, none
     go = net.ptr[net.over[:, 0]] + net.over[:, 1]
     gu = net.ptr[net.under[:, 0]] + net.under[:, 1]
     # the over strand's straight stretch through the crossing: its run; at a run end (a bent
@@ -254,21 +287,23 @@ def _assign_clips(net, boundary, inside, ends_run, a, b, v0, nseg, k, n, R):
     run_c, pri, key, cc = (np.concatenate(x) for x in (run_c, pri, key, cc))
     # each cut once per run, in order along it
     order = np.lexsort((key, pri, run_c))
-    run_c, cc = run_c[order], cc[order]
+    run_c, cc, key = run_c[order], cc[order], key[order]
     pair = np.stack([o0[cc], o1[cc]], axis=1)
-    dup = np.zeros(len(cc), dtype=bool)
-    if len(cc) > 1:  # the same rectangle given to a run twice (own and neighbour)
-        keyrow = run_c * (int(cc.max()) + 1) + cc
-        _, first_seen = np.unique(keyrow, return_index=True)
-        dup[:] = True
-        dup[first_seen] = False
-    run_c, pair = run_c[~dup], pair[~dup]
     start = np.r_[True, run_c[1:] != run_c[:-1]] if len(run_c) else np.zeros(0, bool)
     group_start = np.maximum.accumulate(np.where(start, np.arange(len(run_c)), 0))
     slot = np.arange(len(run_c)) - group_start
     fits = slot < CLIP_SLOTS
     clips[run_c[fits], slot[fits]] = pair[fits]
-    return clips, int((~fits).sum())
+    clip_pos[run_c[fits], slot[fits]] = key[fits]
+    clip_cross[run_c[fits], slot[fits]] = cc[fits]
+    # the first cut that does not fit: split half-way between it and the one before
+    over = np.flatnonzero(slot == CLIP_SLOTS)
+    mid = (key[over - 1] + key[over]) // 2
+    ok = mid > key[over - 1]
+    r = run_c[over[ok]]
+    s = net.ptr[np.searchsorted(net.ptr, v0[r], side="right") - 1]  # the strand's first vertex
+    split = s + (k[v0[r]] + mid[ok]) % n[v0[r]]
+    return clips, clip_pos, clip_cross, int((~fits).sum()), split
 
 
 def bent_vertices(runs: Runs, ids: np.ndarray, points: np.ndarray, rel_tol: float = 1e-7):

@@ -34,7 +34,7 @@
 //
 // Inputs:
 //   v_t, v_s           flat vec3  [px]   the run's lines along and across (pattern.vert)
-//   v_c0, v_c1         flat vec3  [px]   the cuts' over centre lines (pattern.vert)
+//   v_c0               flat vec3  [px]   the cut's over centre line (pattern.vert)
 //   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b (pattern.vert)
 //   v_ends             flat int   [bits]  caps, round ends, fill index (pattern.vert)
 //   v_len              flat float [px]   run length
@@ -60,7 +60,6 @@
 flat in vec3 v_t;
 flat in vec3 v_s;
 flat in vec3 v_c0;
-flat in vec3 v_c1;
 flat in vec3 v_p0;
 flat in vec3 v_p1;
 flat in int v_ends;
@@ -98,7 +97,7 @@ void main() {
     float o = u_outline_px * scale;
     // the core: the band less the outline on the long sides (cut square where the band is)
     float sd_core = max(s - (hw - o), cap);
-    float dcut = min(abs(dot(v_c0, X)), abs(dot(v_c1, X)));
+    float dcut = abs(dot(v_c0, X));
     sd = max(sd, u_cut_band_px * scale - dcut);
     sd_core = max(sd_core, u_cut_px * scale - dcut);
     float cov = clamp(0.5 - sd, 0.0, 1.0);

@@ -19,9 +19,10 @@
 //   a_nbr              in vec4   [world − anchor]  prev (xy): start of the previous run; next
 //                                (zw): end of the next run (ignored at open ends)
 //   a_flags            in int    [bits]  1: a is an open end; 2: b is an open end;
-//                                4 << k: cut k is present (BANDS); fill index << 8 (BANDS)
-//   a_clip0, a_clip1   in vec4   [world − anchor]  BANDS: cut k, two points of the over strand's
-//                                run through a crossing where this run is under: o0 (xy), o1 (zw)
+//                                4: the cut is present (BANDS); fill index << 8 (BANDS)
+//   a_clip0            in vec4   [world − anchor]  BANDS: the cut (one per run: runs.CLIP_SLOTS),
+//                                two points o0 (xy), o1 (zw) of the over strand's run through a
+//                                crossing where this run is under
 //   u_half_width_px    uniform float  [px]   half the line / band width
 //   u_miter_limit      uniform float  [ratio]  mitre length / half-width allowed (>= 1)
 //   u_px_per_world, u_px_offset, u_tile_origin, u_tile_size: see view.glsl
@@ -31,7 +32,7 @@
 //   gl_Position        builtin vec4   [clip]
 //   v_t, v_s           flat vec3  [px]   the run's lines: dot(v_t, X) is the position along the
 //                                run from a, dot(v_s, X) the signed offset across it
-//   v_c0, v_c1         flat vec3  [px]   BANDS: the over strand's centre lines of the cuts
+//   v_c0               flat vec3  [px]   BANDS: the over strand's centre line at the cut
 //                                (else, and when unused, a line a million pixels away)
 //   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b as above (the run keeps
 //                                dot(v_p0, X) >= 0 and dot(v_p1, X) < 0); at a cap, lines that
@@ -43,7 +44,6 @@
 #ifndef BANDS
 #define BANDS 0
 #endif
-#define CLIPS 2
 #include "view"
 #include "stroke"
 
@@ -52,7 +52,6 @@ in vec4 a_nbr;
 in int a_flags;
 #if BANDS
 in vec4 a_clip0;
-in vec4 a_clip1;
 #endif
 
 uniform float u_half_width_px;
@@ -61,7 +60,6 @@ uniform float u_miter_limit;
 flat out vec3 v_t;
 flat out vec3 v_s;
 flat out vec3 v_c0;
-flat out vec3 v_c1;
 flat out vec3 v_p0;
 flat out vec3 v_p1;
 flat out int v_ends;
@@ -153,10 +151,8 @@ void main() {
     v_s = vec3(side, -dot(side, a));
 #if BANDS
     v_c0 = cut_line(a_clip0, (a_flags & 4) != 0);
-    v_c1 = cut_line(a_clip1, (a_flags & 8) != 0);
 #else
     v_c0 = vec3(0.0, 0.0, 1e6);
-    v_c1 = vec3(0.0, 0.0, 1e6);
 #endif
     v_len = len;
     v_p0 = m0 == END_CAP ? vec3(0.0, 0.0, 1.0) : vec3(n0, -dot(n0, a));

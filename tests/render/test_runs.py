@@ -119,3 +119,43 @@ def test_closed_strand_wraps() -> None:
     runs = build_runs(net)
     assert runs.count == 4 and runs.nseg.tolist() == [2, 2, 2, 2]
     assert runs.prev[0] == runs.a[3] and runs.next[3] == runs.b[0]
+
+
+def test_a_run_under_two_strands_is_split_between_them() -> None:
+    """A straight strand under, over, under three others: one straight run, but two cuts; it is
+    split at the vertex between them (the over-crossing), one cut each."""
+    # strand 0: x axis, vertices at x = 0..4 (crossings at 1, 2, 3); strands 1..3 vertical
+    ids = [0, 1, 2, 3, 4, 5, 1, 6, 7, 2, 8, 9, 3, 10]
+    ptr = [0, 5, 8, 11, 14]
+    straight = [0, 1, 1, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0]
+    over = [[1, 1], [0, 2], [3, 1]]
+    under = [[0, 1], [2, 1], [0, 3]]
+    net = StrandNet(ptr, ids, [False] * 4, over, under, straight)
+    runs = build_runs(net)
+    mine = np.flatnonzero(runs.strand == 0)
+    assert len(mine) == 2 and runs.dropped_clips == 0
+    assert runs.b[mine[0]] == 2 and (runs.clips[mine, 0, 0] >= 0).all()
+    assert int((runs.clips[:, :, 0] >= 0).sum()) == 3
+
+
+def test_local_split_equals_a_rebuild() -> None:
+    """The GPU path splits runs at bent vertices locally (pattern.split_rows); the instances are
+    those of runs rebuilt with the bent vertices as run ends."""
+    from freeform.render.pattern import run_flags, run_gather, split_rows
+
+    s = build_structure(delaunay(150, seed=4))
+    net, base = strand_topology(s)
+    d = evaluate(s, Params(tau=0.7, theta_deg=80.0))
+    bent = bent_vertices(base, net.ids, d.geometry.points)
+    assert d.geometry.broken_fillers and bent.sum() >= 10
+    fill = np.arange(net.count)
+    g, f = split_rows(
+        net, base, run_gather(base, True), run_flags(base, fill, 7), np.flatnonzero(bent)
+    )
+    rebuilt = build_runs(net, base.boundary | bent)
+    g2, f2 = run_gather(rebuilt, True), run_flags(rebuilt, fill, 7)
+
+    def rows(g, f):
+        return sorted(map(tuple, np.c_[g, f].tolist()))
+
+    assert rows(g, f) == rows(g2, f2)
