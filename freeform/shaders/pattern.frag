@@ -36,23 +36,19 @@
 //   v_t, v_s           flat vec3  [px]   the run's lines along and across (pattern.vert)
 //   v_c0               flat vec3  [px]   the cut's over centre line (pattern.vert)
 //   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b (pattern.vert)
-//   v_ends             flat int   [bits]  caps, round ends, fill index (pattern.vert)
+//   v_ends             flat int   [bits]  caps and round ends (pattern.vert)
+//   v_fill             flat vec4  [premultiplied rgba 0..1]  BANDS: the strand's fill colour
 //   v_len              flat float [px]   run length
 //   u_half_width_px    uniform float  [px]  half-width
 //   u_color            uniform vec4   [premultiplied rgba 0..1]  BANDS 0: line colour
 //   u_outline_px       uniform float  [px]  BANDS: outline width on each long side
 //   u_cut_px           uniform float  [px]  BANDS: half-width of a cut (hw + gap)
 //   u_cut_band_px      uniform float  [px]  BANDS: half-width of a cut of the band (see above)
-//   u_fills            uniform vec4[MAX_FILLS]  [premultiplied rgba 0..1]  BANDS: fill colours
-//   u_fill_count       uniform int    [count]  BANDS: valid entries of u_fills
 //   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
 // Outputs:
 //   f_color            out vec4       [premultiplied rgba 0..1]
 #ifndef BANDS
 #define BANDS 0
-#endif
-#ifndef MAX_FILLS
-#define MAX_FILLS 64
 #endif
 #define FRAGMENT 1
 #include "view"
@@ -65,11 +61,10 @@ flat in vec3 v_p1;
 flat in int v_ends;
 flat in float v_len;
 #if BANDS
+flat in vec4 v_fill;
 uniform float u_outline_px;
 uniform float u_cut_px;
 uniform float u_cut_band_px;
-uniform vec4 u_fills[MAX_FILLS];
-uniform int u_fill_count;
 uniform vec4 u_outline_color;
 #else
 uniform vec4 u_color;
@@ -102,8 +97,7 @@ void main() {
     sd_core = max(sd_core, u_cut_px * scale - dcut);
     float cov = clamp(0.5 - sd, 0.0, 1.0);
     float cov_core = min(clamp(0.5 - sd_core, 0.0, 1.0), cov);
-    vec4 fill = u_fills[clamp(v_ends >> 5, 0, u_fill_count - 1)];
-    f_color = (fill * cov_core + u_outline_color * (cov - cov_core)) / scale;
+    f_color = (v_fill * cov_core + u_outline_color * (cov - cov_core)) / scale;
 #else
     f_color = u_color * (clamp(0.5 - sd, 0.0, 1.0) / scale);
 #endif

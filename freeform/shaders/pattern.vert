@@ -24,6 +24,8 @@
 //                                two points o0 (xy), o1 (zw) of the over strand's run through a
 //                                crossing where this run is under
 //   u_half_width_px    uniform float  [px]   half the line / band width
+//   u_fills            uniform vec4[MAX_FILLS]  [premultiplied rgba 0..1]  BANDS: fill colours
+//   u_fill_count       uniform int    [count]  BANDS: valid entries of u_fills
 //   u_miter_limit      uniform float  [ratio]  mitre length / half-width allowed (>= 1)
 //   u_px_per_world, u_px_offset, u_tile_origin, u_tile_size: see view.glsl
 // Lines are vec3s ℓ with ℓ.xy a unit normal, so that with X = (pixel, 1) dot(ℓ, X) is a signed
@@ -38,9 +40,9 @@
 //                                dot(v_p0, X) >= 0 and dot(v_p1, X) < 0); at a cap, lines that
 //                                every pixel passes
 //   v_ends             flat int   [bits]  1 / 2: a / b is a butt or square cap; 4 / 8: a / b is
-//                                round (a round joint or cap); 16: caps are square;
-//                                fill index << 5 (BANDS)
+//                                round (a round joint or cap); 16: caps are square
 //   v_len              flat float [px]   run length
+//   v_fill             flat vec4  [premultiplied rgba 0..1]  BANDS: the strand's fill colour
 #ifndef BANDS
 #define BANDS 0
 #endif
@@ -56,10 +58,20 @@ in vec4 a_clip0;
 
 uniform float u_half_width_px;
 uniform float u_miter_limit;
+#if BANDS
+#ifndef MAX_FILLS
+#define MAX_FILLS 64
+#endif
+uniform vec4 u_fills[MAX_FILLS];
+uniform int u_fill_count;
+#endif
 
 flat out vec3 v_t;
 flat out vec3 v_s;
 flat out vec3 v_c0;
+#if BANDS
+flat out vec4 v_fill;
+#endif
 flat out vec3 v_p0;
 flat out vec3 v_p1;
 flat out int v_ends;
@@ -164,8 +176,8 @@ void main() {
     if (m0 == END_ROUND || (m0 == END_CAP && round_cap)) ends |= 4;
     if (m1 == END_ROUND || (m1 == END_CAP && round_cap)) ends |= 8;
     if (u_cap == CAP_SQUARE) ends |= 16;
-#if BANDS
-    ends |= (a_flags >> 8) << 5;
-#endif
     v_ends = ends;
+#if BANDS
+    v_fill = u_fills[clamp(a_flags >> 8, 0, u_fill_count - 1)];
+#endif
 }
