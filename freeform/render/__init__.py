@@ -7,7 +7,12 @@ Layers of this package, from the bottom:
 - ``view``: world → pixel transforms and tiles; ``strokes``: segments/polylines → instances;
 - ``scene``: layers and styles as plain data; ``gpu``: ``Renderer`` and ``Target``;
 - ``offscreen``: tiled, streamed renders to numpy and PNG; ``png``: the PNG writer;
-- ``interlace``: interlaced bands and filled faces; ``palettes``: the built-in colour schemes;
+- ``runs``: straight runs of strands (merged once per structure, joints and cuts as point ids);
+- ``pattern``: the pattern layer the designs are drawn with (``freeform.draw``): faces, lines or
+  interlaced bands from one point table per frame, straight onto the target;
+- ``vector``: the same shapes as vector geometry, for SVG;
+- ``interlace``: interlaced bands and filled faces from explicit geometry (``design_scene``);
+  ``palettes``: the built-in colour schemes;
 - ``api``: ``render_lines``, ``design_scene``; ``bench``: frame-rate measurements.
 
 Importing this package creates no GL context.
@@ -27,7 +32,9 @@ from freeform.render.interlace import (
 )
 from freeform.render.offscreen import iter_bands, render, render_png
 from freeform.render.palettes import PALETTES, Palette, palette
+from freeform.render.pattern import FaceFill, PatternLayer, StrokeStyle, pattern_layer
 from freeform.render.png import read_png, write_png
+from freeform.render.runs import Runs, StrandNet, build_runs
 from freeform.render.scene import Background, LineLayer, LineStyle, Scene
 from freeform.render.strokes import Polylines, polyline_strokes, segment_strokes
 from freeform.render.view import Tile, View, fit_view
@@ -38,7 +45,9 @@ __all__ = [
     "BandLayer",
     "BandStyle",
     "Crossings",
+    "build_runs",
     "design_scene",
+    "FaceFill",
     "Faces",
     "FillLayer",
     "fit_view",
@@ -50,6 +59,8 @@ __all__ = [
     "Palette",
     "palette",
     "PALETTES",
+    "pattern_layer",
+    "PatternLayer",
     "polyline_strokes",
     "Polylines",
     "read_png",
@@ -57,9 +68,12 @@ __all__ = [
     "render_lines",
     "render_png",
     "RenderError",
+    "Runs",
     "Scene",
     "segment_strokes",
     "ShaderError",
+    "StrandNet",
+    "StrokeStyle",
     "Tile",
     "triangulate_faces",
     "View",
