@@ -28,6 +28,8 @@ from freeform.render.view import Tile, View, fit_view
 
 #: Default tile edge (pixels): a 4096² tile with 4× MSAA holds about 0.5 GiB of GPU memory.
 DEFAULT_TILE = 4096
+#: Most bytes of one band of tiles held on the CPU (rows are fewer for very wide images).
+BAND_BYTES = 256 * 2**20
 
 _renderers: weakref.WeakKeyDictionary[moderngl.Context, Renderer] = weakref.WeakKeyDictionary()
 
@@ -97,7 +99,9 @@ def iter_bands(
     renderer = renderer_for(ctx)
     if samples is None:
         samples = 4 if scene.needs_msaa() else 0
-    target = Target.offscreen(ctx, (min(tile, width), min(tile, height)), samples)
+    # a band (a row of tiles) is held in memory whole: keep it under BAND_BYTES
+    rows = max(64, min(tile, BAND_BYTES // (4 * width)))
+    target = Target.offscreen(ctx, (min(tile, width), min(rows, height)), samples)
     try:
         with renderer.prepare(scene) as prepared:
             tiles = view.tiles((target.size[0], target.size[1]))
