@@ -100,7 +100,7 @@ def iter_bands(
     if samples is None:
         samples = 4 if scene.needs_msaa() else 0
     # a band (a row of tiles) is held in memory whole: keep it under BAND_BYTES
-    rows = max(64, min(tile, BAND_BYTES // (4 * width)))
+    rows = min(tile, max(64, BAND_BYTES // (4 * width)))
     target = Target.offscreen(ctx, (min(tile, width), min(rows, height)), samples)
     try:
         with renderer.prepare(scene) as prepared:
