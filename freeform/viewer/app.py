@@ -42,6 +42,7 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 
 import glfw  # isort: skip
 
+from freeform.draw import drawing_bounds
 from freeform.engine.design import Design, Structure, evaluate
 from freeform.engine.errors import FreeformError
 from freeform.engine.params import Params
@@ -405,7 +406,7 @@ class App:
         self._forget_drawing()
         self.structure, self.design = r.structure, r.design
         forget_structure_caches()
-        self.fit_bounds = r.design.bounds()
+        self.fit_bounds = drawing_bounds(r.design, st.look)
         if new_complex or st.camera.fitted:
             self.fit_camera()
         st.rosettes = int(r.structure.kept.sum())

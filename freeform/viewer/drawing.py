@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import moderngl
 
-from freeform.draw import Look, scene_for
+from freeform.draw import LiveDrawing, Look, forget_structures, scene_for
 from freeform.engine.design import Design, Structure
 from freeform.render.gpu import Target
 from freeform.render.offscreen import renderer_for
@@ -57,8 +57,8 @@ class SceneDrawing:
             self._prepared = None
 
 
-#: the drawing class the viewer uses (switch to ``freeform.draw.LiveDrawing`` when it lands)
-DRAWING = SceneDrawing
+#: the drawing class the viewer uses: the per-frame path that uploads only coordinates
+DRAWING = LiveDrawing
 
 
 def forget_structure_caches() -> None:
@@ -68,11 +68,7 @@ def forget_structure_caches() -> None:
     ``lru_cache(maxsize=8)``, which keeps the last eight structures alive; an exhibition that
     shows thousands of designs must not hold the previous eight in memory.
     """
-    from freeform import draw
-
-    cached = getattr(draw, "_ell", None)
-    if cached is not None and hasattr(cached, "cache_clear"):
-        cached.cache_clear()
+    forget_structures()
 
 
 def samples_for(look: Look, requested: int | None = None) -> int:
@@ -81,7 +77,9 @@ def samples_for(look: Look, requested: int | None = None) -> int:
     whose strokes compute exact coverage), so the window shows the same picture."""
     if requested is not None:
         return max(int(requested), 0)
-    return 4 if look.style in ("filled", "interlaced") else 0
+    # the pattern layer computes exact coverage for strands and covers face edges with them;
+    # only the deviation style's plain fills need multisampling (as offscreen.render decides)
+    return 4 if look.style == "deviation" else 0
 
 
 class PatternTexture:
