@@ -190,6 +190,28 @@ def _look_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="do not fill the faces (filled and interlaced styles)",
     )
+    g.add_argument(
+        "--periods",
+        type=_periods,
+        default=None,
+        metavar="WxH",
+        help="periodic designs: how many periods of the wallpaper to show (2x2)",
+    )
+    g.add_argument(
+        "--tile",
+        action="store_const",
+        const=True,
+        default=None,
+        help="periodic designs: exactly one period, a tile that repeats without seams",
+    )
+
+
+def _periods(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WxH such as 3x2 (got {text!r})") from None
+    return w, h
 
 
 def look_from_args(a: argparse.Namespace):
@@ -238,6 +260,10 @@ def cmd_render(a: argparse.Namespace) -> int:
     look = look_from_args(a)
     size = parse_size(a.size)
     d = design_from_args(a)
+    if look.tile and not d.periodic:
+        raise ParameterError(
+            "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"
+        )
     if ext == ".svg":
         from .svg import design_svg
 

@@ -52,6 +52,8 @@ class Look:
         choices=("outline", "under"),
     )
     fill_faces: bool = _opt(True, "fill the faces (filled and interlaced styles)")
+    periods: tuple[int, int] = _opt((2, 2), "periods shown of a periodic design, WxH")
+    tile: bool = _opt(False, "a periodic design: exactly one period, a seamless tile")
 
     def validated(self) -> Look:
         from .render.palettes import PALETTES
@@ -65,6 +67,9 @@ class Look:
                 raise ParameterError(
                     f"{flag} must be between {m['lo']:g} and {m['hi']:g} (got {v:g})"
                 )
+        w, h = self.periods
+        if not (isinstance(w, int) and isinstance(h, int) and 1 <= w <= 64 and 1 <= h <= 64):
+            raise ParameterError(f"--periods must be WxH with 1 to 64 each (got {w}x{h})")
         if self.outline > self.band_width:
             raise ParameterError(
                 f"--outline ({self.outline:g}) must not exceed --band-width "
@@ -149,6 +154,8 @@ def forget_structures() -> None:
     """Drop every per-structure cache of this module (ℓ and strand topologies)."""
     _ell.cache_clear()
     strand_topology.cache_clear()
+    wallpaper_for.cache_clear()
+    wallpaper_topology.cache_clear()
 
 
 def _palette_and_background(look: Look):
@@ -195,22 +202,71 @@ def stroke_style(design: Design, look: Look):
     return StrokeStyle(kind="lines", half_width=0.5 * look.line_width * scale, color=pal.line)
 
 
-def pattern_for(design: Design, look: Look):
-    """The design as one ``PatternLayer`` (faces, then lines or bands)."""
+def design_window(design: Design, look: Look) -> tuple[float, float, float, float]:
+    """What an image of the design shows: the drawing's bounds in the plane; for a periodic
+    design, ``look.periods`` periods (one with ``look.tile``) of the endless wallpaper."""
+    if not design.periodic:
+        return drawing_bounds(design, look)
+    from .engine.torus import period_window
+
+    return period_window(design.structure.packing.lattice, (1, 1) if look.tile else look.periods)
+
+
+def image_margin(design: Design, look: Look) -> float:
+    """A wallpaper is cropped to its window; a finite design keeps the look's margin."""
+    return 0.0 if design.periodic else look.margin
+
+
+@functools.lru_cache(maxsize=8)
+def wallpaper_for(structure: Structure, window: tuple):
+    """The stamped periods of a periodic structure covering ``window`` (cached)."""
+    from .engine.wallpaper import build_wallpaper
+
+    ref = evaluate_motifs(structure.motifs, structure.tau, structure.theta, structure.cache)
+    return build_wallpaper(structure, window, ref.points)
+
+
+@functools.lru_cache(maxsize=8)
+def wallpaper_topology(structure: Structure, window: tuple):
+    """``StrandNet`` and ``Runs`` of a wallpaper (over its virtual point table)."""
+    from .render.runs import StrandNet, build_runs
+
+    wp = wallpaper_for(structure, window)
+    net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
+    return wp, net, build_runs(net)
+
+
+def pattern_for(design: Design, look: Look, window: tuple | None = None):
+    """The design as one ``PatternLayer`` (faces, then lines or bands).
+
+    A periodic design is drawn as the wallpaper covering ``window`` (default
+    :func:`design_window`): its layer gathers from the wallpaper's virtual point table.
+    """
     from .render.pattern import FaceFill, PatternLayer
 
     s = design.structure
+    want_faces = look.style in ("filled", "interlaced") and look.fill_faces
+    if design.periodic:
+        window = tuple(window or design_window(design, look))
+        wp, net, runs = wallpaper_topology(s, window)
+        points = wp.points(design.geometry.points)
+        faces = None
+        if want_faces:
+            colors = np.tile(face_colors(s, look), (len(wp.translations), 1))
+            faces = FaceFill(wp.face_ptr, wp.face_vid, colors)
+        return PatternLayer(net, runs, points, stroke_style(design, look), faces)
     net, runs = strand_topology(s)
     faces = None
-    if look.style in ("filled", "interlaced") and look.fill_faces:
+    if want_faces:
         st = s.strands
         faces = FaceFill(st.face_ptr, st.face_ids, face_colors(s, look))
     # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
     return PatternLayer(net, runs, design.geometry.points, stroke_style(design, look), faces)
 
 
-def scene_for(design: Design, look: Look):
-    """The render scene of a design drawn with a look (one pattern layer over the background)."""
+def scene_for(design: Design, look: Look, window: tuple | None = None):
+    """The render scene of a design drawn with a look (one pattern layer over the background);
+    ``window``: the part of a periodic design's wallpaper to draw (default design_window)."""
     from .render.scene import Background, Scene
 
     # --- quality branch: fillers coloured by their deviation from regularity (paper §8)
@@ -221,9 +277,11 @@ def scene_for(design: Design, look: Look):
     # --- end quality branch
     look = look.validated()
     pal, _ = _palette_and_background(look)
-    layer = pattern_for(design, look)
+    if design.periodic:
+        window = tuple(window or design_window(design, look))
+    layer = pattern_for(design, look, window)
     bg = Background(look.background if look.background is not None else pal.background)
-    bounds = _grown(design.bounds(), layer.stroke.half_width)
+    bounds = window if design.periodic else design_window(design, look)
     return Scene((layer,), bg, bounds=bounds, anchor_point=anchor_point(design.structure))
 
 
@@ -245,6 +303,8 @@ def _grown(b, d: float) -> tuple[float, float, float, float]:
 def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, float]:
     """World rectangle of the drawing: the design's bounds grown by the line or band width
     (what a render fits into its image; the viewer fits the same)."""
+    if design.periodic:
+        return design_window(design, look)
     if look.style == "deviation":
         return design.bounds()
     return _grown(design.bounds(), stroke_style(design, look).half_width)
@@ -257,14 +317,14 @@ def render_image(design: Design, look: Look, size: tuple[int, int], **kw) -> np.
     """
     from .render.offscreen import render
 
-    return render(scene_for(design, look), size, margin=look.margin, **kw)
+    return render(scene_for(design, look), size, margin=image_margin(design, look), **kw)
 
 
 def write_png(design: Design, look: Look, path, size: tuple[int, int], **kw) -> None:
     """Render to a PNG file, tiled beyond the GPU's limits and written atomically."""
     from .render.offscreen import render_png
 
-    render_png(scene_for(design, look), path, size, margin=look.margin, **kw)
+    render_png(scene_for(design, look), path, size, margin=image_margin(design, look), **kw)
 
 
 class LiveDrawing:
@@ -290,6 +350,7 @@ class LiveDrawing:
         self.renderer = renderer_for(ctx)
         self._prepared = None
         self.design: Design | None = None
+        self.window: tuple | None = None  # the wallpaper drawn, for a periodic design
 
     def update(self, design: Design) -> None:
         """Upload the coordinates of ``design`` (a design of this drawing's structure)."""
@@ -299,13 +360,32 @@ class LiveDrawing:
         if layer is not None and hasattr(layer, "set_points"):
             # strands bend only where the engine used a fallback (checked while they do)
             check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
-            layer.set_points(design.geometry.points, check=check)
+            pts = design.geometry.points
+            if design.periodic:
+                pts = wallpaper_for(self.structure, self._window(design)).points(pts)
+            layer.set_points(pts, check=check)
         else:  # the first frame, or a look without a pattern layer (deviation): prepare anew
             old = self._prepared
-            self._prepared = self.renderer.prepare(scene_for(design, self.look))
+            window = self._window(design) if design.periodic else None
+            self._prepared = self.renderer.prepare(scene_for(design, self.look, window))
             if old is not None:
                 old.release()
         self.design = design
+
+    def _window(self, design: Design) -> tuple:
+        if self.window is None:
+            self.window = tuple(design_window(design, self.look))
+        return self.window
+
+    def set_window(self, window: tuple) -> None:
+        """Draw another part of a periodic design's wallpaper (re-uploads the static buffers;
+        the viewer calls it when a pan or zoom leaves the stamped periods)."""
+        self.window = tuple(float(v) for v in window)
+        if self._prepared is not None:
+            self._prepared.release()
+            self._prepared = None
+            if self.design is not None:
+                self.update(self.design)
 
     def set_look(self, look: Look) -> None:
         """Draw with another look from the next ``draw`` on (re-uploads the static buffers)."""

@@ -128,17 +128,20 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None) -> str
 
         return deviation_svg(design, look)
     # --- end quality branch
-    from .draw import _palette_and_background, pattern_for
+    from .draw import _palette_and_background, design_window, image_margin, pattern_for
 
     look = look.validated()
     pal, bg = _palette_and_background(look)
     layer = pattern_for(design, look)
     st = layer.stroke
-    x0, y0, x1, y1 = design.bounds()
-    g = st.half_width
-    bx, by, bw, bh = view_box((x0 - g, y0 - g, x1 + g, y1 + g), look.margin)
+    # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
+    # which the root svg's viewport crops
+    bx, by, bw, bh = view_box(design_window(design, look), image_margin(design, look))
     f = _fmt(max(bw, bh))
     head = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
+    if design.periodic:
+        lat = design.structure.packing.lattice
+        head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
     if size is not None:
         k = min(size[0] / bw, size[1] / bh)
         head += f' width="{f(bw * k)}" height="{f(bh * k)}"'

@@ -180,3 +180,28 @@ def test_a_generator_name_is_not_read_as_a_file(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "hex").write_text("not a complex")
     assert run("export", "--complex", "hex", "--grid", "5x5", "-o", "d.json") == 0
+
+
+def test_periodic_render_and_tile_options(tmp_path, capsys):
+    out = tmp_path / "t.svg"
+    assert (
+        run(
+            "render",
+            "--complex",
+            "torus-hex",
+            "--grid",
+            "6x4",
+            "--tile",
+            "--style",
+            "lines",
+            "-o",
+            out,
+        )
+        == 0
+    )
+    assert "data-lattice" in out.read_text()
+    bad = tmp_path / "p.svg"
+    assert run("render", "--complex", "hex", "--tile", "-o", bad) == 2
+    assert "--tile needs a periodic design" in capsys.readouterr().err and not bad.exists()
+    assert run("render", "--complex", "torus-hex", "--periods", "0x2", "-o", bad) == 2
+    assert "--periods must be WxH" in capsys.readouterr().err and not bad.exists()

@@ -191,52 +191,6 @@ class Design:
     def periodic(self) -> bool:
         return self.structure.packing.lattice is not None
 
-    def wallpaper(self, window) -> dict:
-        """Copies of one period covering ``window`` (xmin, ymin, xmax, ymax), as arrays for
-        drawing: strand_ptr, strand_z, closed, cross_z, over, under (strand indices of the
-        copies), face_ptr, face_z, face_kind, face_parity, segments, translations. On a torus
-        the strands are the cell pieces of :meth:`strand_listing` (cut mid-segment), so every
-        copy's geometry stays near its cell. In the plane it is the design itself."""
-        from .torus import stamp
-
-        st = self.structure.strands
-        pieces, where = self.strand_listing(midcuts=True)
-        sz = np.concatenate([p for p, _ in pieces]) if pieces else np.zeros(0, complex)
-        plen = np.array([len(p) for p, _ in pieces], np.int64)
-        pptr = np.concatenate([[0], np.cumsum(plen)])
-        pclosed = np.array([c for _, c in pieces], bool)
-        fz = self.geometry.points[st.face_ids] + st.face_shift
-        seg = self.segments
-        over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]
-        under = where[st.ptr[st.under[:, 0]] + st.under[:, 1]]
-        if not self.periodic:
-            t = np.zeros(1, np.complex128)
-        else:
-            t = stamp([sz, fz], self.structure.packing.lattice, window)
-        k, ns = len(t), len(pieces)
-        rep = lambda a: np.tile(a, k)  # noqa: E731
-        offs = np.repeat(np.arange(k), len(over)) * ns
-        over_k, under_k = np.tile(over, (k, 1)), np.tile(under, (k, 1))
-        over_k[:, 0] += offs
-        under_k[:, 0] += offs
-        cz = sz[pptr[over[:, 0]] + over[:, 1]]
-        a_, b_ = seg[:, 0] + 1j * seg[:, 1], seg[:, 2] + 1j * seg[:, 3]
-        ma, mb = (a_[None, :] + t[:, None]).ravel(), (b_[None, :] + t[:, None]).ravel()
-        return {
-            "strand_ptr": np.concatenate([[0], np.cumsum(rep(plen))]),
-            "strand_z": (sz[None, :] + t[:, None]).ravel(),
-            "closed": rep(pclosed),
-            "cross_z": (cz[None, :] + t[:, None]).ravel(),
-            "over": over_k,
-            "under": under_k,
-            "face_ptr": np.concatenate([[0], np.cumsum(rep(np.diff(st.face_ptr)))]),
-            "face_z": (fz[None, :] + t[:, None]).ravel(),
-            "face_kind": rep(st.face_kind),
-            "face_parity": rep(st.face_parity),
-            "segments": np.stack([ma.real, ma.imag, mb.real, mb.imag], 1),
-            "translations": t,
-        }
-
     def faces(self) -> list[dict]:
         st = self.structure.strands
         z = self.geometry.points[st.face_ids] + st.face_shift

@@ -298,11 +298,3 @@ def period_window(lattice: np.ndarray, periods: tuple[int, int]) -> tuple[float,
     width = periods[0] * abs(w1)
     height = periods[1] * abs((np.conj(w1) * w2).imag) / abs(w1)
     return (0.0, 0.0, float(width), float(height))
-
-
-def stamp(z_parts: list[np.ndarray], lattice: np.ndarray, window) -> np.ndarray:
-    """Translations (K,) complex of one period's geometry (the points in ``z_parts``) that
-    meet ``window``: the copies to draw to cover it."""
-    allz = np.concatenate([np.ravel(p) for p in z_parts if np.size(p)])
-    cell = (allz.real.min(), allz.imag.min(), allz.real.max(), allz.imag.max())
-    return translations(lattice, window, cell)

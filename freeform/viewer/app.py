@@ -676,6 +676,8 @@ class App:
         cur = self.textures[0]
         if key != self._drawn_key or not cur.valid:
             t = time.perf_counter()
+            if self.design is not None and self.design.periodic:
+                self._cover(st.camera.view(fb))
             self.drawing.draw(st.camera.view(fb), cur.target)
             cur.resolve()
             if self.opt.finish_draw:
@@ -684,6 +686,19 @@ class App:
             self._drawn_key = key
             draw_s = time.perf_counter() - t
         return update_s, draw_s
+
+    def _cover(self, view) -> None:
+        """A periodic design is endless: when a pan or zoom shows more than the stamped periods,
+        stamp the visible rectangle again, grown by half its size so that small moves are free."""
+        w, h = view.width, view.height
+        corners = view.pixel_to_world(np.array([[0.0, 0.0], [w, h], [0.0, h], [w, 0.0]]))
+        x0, y0 = corners.min(axis=0)
+        x1, y1 = corners.max(axis=0)
+        win = self.drawing.window
+        if win is not None and win[0] <= x0 and win[1] <= y0 and x1 <= win[2] and y1 <= win[3]:
+            return
+        pad = 0.5 * max(x1 - x0, y1 - y0)
+        self.drawing.set_window((x0 - pad, y0 - pad, x1 + pad, y1 + pad))
 
     def read_window(self, fb: tuple[int, int]) -> np.ndarray:
         """The window's back buffer as ``(H, W, 4) uint8``, row 0 the top (what is shown)."""

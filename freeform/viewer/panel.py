@@ -75,6 +75,11 @@ def edit_record(record, names=None, *, skip=(), rects=None, key=""):
             i = choices.index(v) if v in choices else 0
             edited, i = imgui.combo(label, i, [str(c) for c in choices])
             new, done = choices[i], edited
+        elif isinstance(v, tuple) and len(v) == 2 and all(isinstance(x, int) for x in v):
+            # a pair such as periods (WxH); widgets generated here need a range: 1 to 16
+            edited, pair = imgui.slider_int2(label, list(v), 1, 16)
+            new = (int(pair[0]), int(pair[1]))
+            done = imgui.is_item_deactivated_after_edit()
         elif isinstance(v, int) and m.get("lo") is not None:
             lo, hi = int(m["lo"]), int(m["hi"])
             edited, new = imgui.slider_int(label, v, lo, hi, _fmt("int", m.get("unit", "")))

@@ -234,7 +234,33 @@ def fault(script: Script, out: dict) -> None:
     script.at(9, three_failures, "before")
 
 
-SCENARIOS = {"ui": ui, "fault": fault}
+def pan(script: Script, out: dict) -> None:
+    """Jump the camera many periods away on a periodic design and zoom out: the wallpaper
+    must follow (the drawing stamps the periods the view reaches)."""
+    from dataclasses import replace
+
+    def far(app):
+        out["window0"] = list(app.drawing.window)
+        cam = app.state.camera
+        w = app.structure.packing.lattice
+        dx, dy = 7.3 * w[0] + 5.1 * w[1]
+        app.state.camera = replace(
+            cam,
+            center=(cam.center[0] + dx, cam.center[1] + dy),
+            scale=cam.scale * 0.6,
+            fitted=False,
+        )
+
+    def shot(app):
+        out["window1"] = list(app.drawing.window)
+        out["center1"] = list(app.state.camera.center)
+        app.pending_shot = "far.png"
+
+    script.at(3, far, "before")
+    script.at(6, shot, "before")
+
+
+SCENARIOS = {"ui": ui, "fault": fault, "pan": pan}
 
 
 def main(argv: list[str]) -> int:

@@ -98,3 +98,30 @@ def test_no_display_is_an_error_naming_xvfb(tmp_path):
     assert p.returncode == 2
     assert "cannot open a window" in p.stderr and "xvfb-run" in p.stderr
     assert len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+def test_a_periodic_design_pans_forever(drive, tmp_path):
+    """Far from the first periods, zoomed out, the window is still covered by the wallpaper."""
+    r, rec = drive(
+        "pan",
+        "--complex",
+        "torus-hex",
+        "--grid",
+        "6x6",
+        "--size",
+        "320x240",
+        "--no-ui",
+        "--frames",
+        "10",
+        "--dt",
+        "0.05",
+    )
+    assert r.returncode == 0, r.stderr
+    w0, w1, (cx, cy) = rec["window0"], rec["window1"], rec["center1"]
+    assert not (w0[0] <= cx <= w0[2] and w0[1] <= cy <= w0[3])  # far beyond the first periods
+    assert w1[0] < cx < w1[2] and w1[1] < cy < w1[3]  # the stamped periods moved with the view
+    shot = read(tmp_path / "far.png")
+    bg = to_uint8(PALETTES["ivory-indigo"].background)[:3]
+    is_bg = np.all(np.abs(shot.astype(int) - bg) <= 2, axis=2)
+    blocks = is_bg[: 240 // 16 * 16, : 320 // 16 * 16].reshape(15, 16, 20, 16).mean(axis=(1, 3))
+    assert blocks.max() < 0.9
