@@ -43,7 +43,7 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 import glfw  # isort: skip
 
 from freeform.draw import drawing_bounds
-from freeform.engine.design import Design, Structure, evaluate
+from freeform.engine.design import Design, Structure, evaluate, restructure
 from freeform.engine.errors import FreeformError
 from freeform.engine.params import Params
 from freeform.render.context import window_context
@@ -669,6 +669,13 @@ class App:
         if live != self._drawn_params:
             t = time.perf_counter()
             self.design = evaluate(self.structure, live)
+            if self.design.geometry.x_mismatch:
+                # a bowtie barrel now wants the perfect X instead of PIC (or back): remake the
+                # motif structure from the cached patch (DESIGN §7) and draw it afresh
+                self.structure = restructure(self.structure, live.tau, live.theta)
+                self.design = evaluate(self.structure, live)
+                self.drawing.release()
+                self.drawing = DRAWING(self.ctx, self.structure, st.look)
             self.drawing.update(self.design)
             self._drawn_params, self._drawn_key = live, None
             update_s = time.perf_counter() - t
