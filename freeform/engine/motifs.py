@@ -293,6 +293,7 @@ class FillChunk:
     starts: np.ndarray  # first edge of each filler in the chunk (local)
     owner: np.ndarray  # (n,) filler of each edge (local)
     inv_size: np.ndarray  # 1 / edges of each filler
+    uniform: int  # the fillers' common size (all pentagons, say), or 0 for a mix
     xr_plus: np.ndarray  # (r,) local edges whose toward-end ray follows an X line
     xr_plus_h: np.ndarray  # (r,) the X (index into XCross.h) and
     xr_plus_away: np.ndarray  # (r,) bool: the ray runs away from the crossing (the pentagon)
@@ -370,6 +371,7 @@ def _fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
                 starts=frozen(starts),
                 owner=frozen(np.repeat(np.arange(len(sizes)), sizes)),
                 inv_size=frozen(1.0 / sizes),
+                uniform=int(sizes[0]) if len(sizes) and (sizes == sizes[0]).all() else 0,
                 **_x_local(lo, hi, plus_e, plus_h, plus_away, minus_e, minus_h, minus_away),
                 xa=frozen(xa_e[(xa_e >= lo) & (xa_e < hi)] - lo),
                 xa_h=frozen(xa_h[(xa_e >= lo) & (xa_e < hi)]),
@@ -675,8 +677,8 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
         lo, hi = c.lo, c.hi
         fm = rows(base + lo, base + hi)
         ft = rows(base + Q + lo, base + Q + hi)
-        fb = rows(base + 2 * Q + lo, base + 2 * Q + hi)
-        apex, apex_ok[lo:hi] = _apex(c, fm, ft, fb, sm_all, x_all, rot, cx_, x_ok)
+        corner = functools.partial(rows, base + 2 * Q + lo, base + 2 * Q + hi)
+        apex, apex_ok[lo:hi] = _apex(c, fm, ft, corner, sm_all, x_all, rot, cx_, x_ok)
         pts[base + lo : base + hi], pts[base + Q + lo : base + Q + hi] = fm, apex
     bad = ~apex_ok
     mismatch = 0
@@ -691,6 +693,24 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
         broken_stars=int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
         x_mismatch=mismatch,
     )
+
+
+def _per_filler_any(c: FillChunk, flags: np.ndarray) -> np.ndarray:
+    """(fillers,) any of each filler's edge flags (a reshape when the sizes agree)."""
+    if c.uniform:
+        return flags.reshape(-1, c.uniform).any(axis=1)
+    return np.add.reduceat(flags.astype(np.int8), c.starts) > 0
+
+
+def _per_filler_mean(c: FillChunk, z: np.ndarray) -> np.ndarray:
+    """(edges,) the mean over each edge's filler, repeated per edge."""
+    if c.uniform:
+        return np.repeat(z.reshape(-1, c.uniform).mean(axis=1), c.uniform)
+    return (np.add.reduceat(z, c.starts) * c.inv_size)[c.owner]
+
+
+def _per_edge(c: FillChunk, per_filler: np.ndarray) -> np.ndarray:
+    return np.repeat(per_filler, c.uniform) if c.uniform else per_filler[c.owner]
 
 
 def _star(c: StarChunk, sm, sq, sd, centre, rho):
@@ -709,11 +729,13 @@ def _star(c: StarChunk, sm, sq, sd, centre, rho):
     return x, y, ok
 
 
-def _apex(c: FillChunk, fm, ft, fb, sm, x, rot, cx_=None, x_ok=None):
+def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
     """Filler apexes: where the ray toward each corner from the edge ending there meets the ray
     from the edge starting there; the fallback where they miss or leave the filler.
 
     Ray directions need not be unit vectors: the intersection does not depend on their length.
+    ``corner()`` gives the edges' end vertices; it is called only where a fallback or the
+    kernel test needs them (most frames need neither).
     ``cx_`` (H,) are the crossings of the perfect X's (see :class:`XCross`): rays along an X
     line point at (or, in a pentagon, away from) them, and a barrel's apexes at o and o' are
     the crossing itself, valid where ``x_ok``.
@@ -742,13 +764,21 @@ def _apex(c: FillChunk, fm, ft, fb, sm, x, rot, cx_=None, x_ok=None):
         u = _cross(rel, dplus) / den
     apex = fm + s * dplus
     ok = (s > 0) & (u > 0)  # false for nan (parallel rays) too
-    # Inside every other edge line of the filler: the apex is then in the kernel, inside the
-    # filler and visible from its whole boundary, so both segments to it stay inside. (For a
-    # non-convex filler this is stricter than containment: the safe side.) The apex lies ahead
-    # of both of its rays, so it is inside its own two edges already.
-    k_line = _cross(ft, fb[c.prv])  # edge j's line: cross(t_j, p) > k_j on the inner side
-    for j in c.kernel:
-        ok &= _cross(ft[j], apex) > k_line[j]
+    # Containment. Ahead of both rays, the apex is inside the lines of its own two edges. In a
+    # convex filler that is enough once the apex is also in the sector of its two midpoints
+    # seen from a point inside (the star-shaped test below, with its centre checked to be
+    # inside the midpoints' polygon): within that sector the boundary is those two edges. A
+    # non-convex filler (rare; tested every frame) is held to every other edge line as well:
+    # inside them all the apex is in the kernel, visible from the whole boundary.
+    turn = _cross(ft, ft[c.nxt])
+    concave = _per_filler_any(c, turn <= 0)
+    if concave.any():
+        rows = np.flatnonzero(concave[c.owner])
+        fb = corner()
+        k_line = _cross(ft, fb[c.prv])  # edge j's line: cross(t_j, p) > k_j on the inner side
+        for j in c.kernel:
+            jr = j[rows]
+            ok[rows] &= _cross(ft[jr], apex[rows]) > k_line[jr]
     if len(c.xa):  # the X's crossing, exactly (both of the barrel's apexes share it)
         apex[c.xa] = cx_[c.xa_h]
         ok[c.xa] = True
@@ -757,10 +787,11 @@ def _apex(c: FillChunk, fm, ft, fb, sm, x, rot, cx_=None, x_ok=None):
     # filler's segments can cross (irregular fillers and large θ otherwise let a ray pass its
     # partner's neighbour first). The ear fallback lies in its sector, so replacing a corner
     # keeps the others valid.
-    ear = (fm + m2 + fb) * (1.0 / 3.0)
-    raw = apex
-    apex = np.where(ok, apex, ear)
-    centre = (np.add.reduceat(apex, c.starts) * c.inv_size)[c.owner]
+    raw, ear = apex, None
+    if not ok.all():
+        ear = (fm + m2 + corner()) * (1.0 / 3.0)
+        apex = np.where(ok, apex, ear)
+    centre = _per_filler_mean(c, apex)
     pa, pm, pn = apex - centre, fm - centre, m2 - centre
     if len(c.xb_o):
         # A barrel drawn with PIC: its apexes near o and o' approach the middle as it thins,
@@ -770,10 +801,16 @@ def _apex(c: FillChunk, fm, ft, fb, sm, x, rot, cx_=None, x_ok=None):
         o_, p_ = c.xb_o, c.xb_p
         sound = ok[o_] & ok[p_]
         sound &= ~_vs_meet(fm[o_], raw[o_], m2[o_], fm[p_], raw[p_], m2[p_])
-    ok &= (_cross(pm, pa) > 0) & (_cross(pa, pn) > 0)
+    outside = _per_filler_any(c, _cross(pm, pn) <= 0)  # the centre is outside the midpoints
+    ok &= (_cross(pm, pa) > 0) & (_cross(pa, pn) > 0) & ~_per_edge(c, outside)
     if len(c.xb_o):
         ok[o_] = ok[p_] = sound
-    out = np.where(ok, apex, ear)
+    if ok.all():
+        out = apex
+    else:
+        if ear is None:
+            ear = (fm + m2 + corner()) * (1.0 / 3.0)
+        out = np.where(ok, apex, ear)
     if len(c.xa):
         # not judged by the sector rule: the crossing sits in the barrel's middle, often at the
         # mean of its apexes; it is sound when it lies inside both of its lines' segments

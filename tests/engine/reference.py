@@ -135,6 +135,9 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
             else:
                 dminus[i] = d
     raw, good, first = [], [], []
+    convex = all(
+        cross(q[(i + 1) % n] - q[i], q[(i + 2) % n] - q[(i + 1) % n]) > 0 for i in range(n)
+    )
     for i in range(n):
         j = (i + 1) % n
         den = cross(dplus[i], dminus[j])
@@ -143,9 +146,12 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
         t = cross(rel, dplus[i]) / den if den != 0 else -1.0
         p = m[i] + s * dplus[i]
         first.append(p)
-        # inside every edge line but its own two (the kernel)
-        others = [k for k in range(n) if k not in (i, j)]
-        inside = all(cross(q[(k + 1) % n] - q[k], p - q[k]) > 0 for k in others)
+        # a convex filler needs nothing more here (the sector test below confines the apex);
+        # a non-convex one holds it inside every edge line but its own two (the kernel)
+        inside = True
+        if not convex:
+            others = [k for k in range(n) if k not in (i, j)]
+            inside = all(cross(q[(k + 1) % n] - q[k], p - q[k]) > 0 for k in others)
         ok = s > 0 and t > 0 and inside
         raw.append(p if ok else (m[i] + m[j] + q[j]) / 3)
         good.append(ok)
@@ -158,6 +164,8 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
         sound = good[5] and good[2] and not v_meet(m[5], first[5], m[0], m[2], first[2], m[3])
         special = {5: sound, 2: sound}
     c = sum(raw) / n  # star-shaped about the mean apex: each apex within its midpoints' sector
+    # ... which must lie inside the polygon of the midpoints
+    centre_in = all(cross(m[i] - c, m[(i + 1) % n] - c) > 0 for i in range(n))
     out = []
     for i in range(n):
         j = (i + 1) % n
@@ -166,6 +174,7 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
             ok = special[i]
         else:
             ok = good[i] and cross(m[i] - c, p - c) > 0 and cross(p - c, m[j] - c) > 0
+            ok = ok and centre_in
         if not ok and not (barrel == "x" and i in special):
             p = (m[i] + m[j] + q[j]) / 3
         out += [(m[i], p), (p, m[j])]
