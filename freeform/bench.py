@@ -27,8 +27,9 @@ from .engine.motifs import evaluate as evaluate_motifs
 from .engine.packing import pack
 from .engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 
-#: points of a blue-noise Delaunay complex giving about this many rosettes with layers = 2
-ROSETTE_POINTS = {1000: 1270, 10000: 10900, 300: 410, 100: 150}
+#: points of a blue-noise Delaunay complex (seed 1) giving about this many rosettes, layers 2
+#: (1300 → 1001, 10900 → 10005, 480 → 301, 210 → 98)
+ROSETTE_POINTS = {1000: 1300, 10000: 10900, 300: 480, 100: 210}
 
 
 def _time(fn: Callable, repeat: int = 1) -> tuple[float, object]:

@@ -29,7 +29,7 @@ import sys
 import numpy as np
 
 #: the design measured: points of a blue-noise Delaunay complex → about 1,000 rosettes
-POINTS = {False: 1270, True: 150}
+POINTS = {False: 1300, True: 210}
 
 
 def _stats(name: str, values: list[float], rosettes: int, size, drawing: str, samples: int) -> dict:
