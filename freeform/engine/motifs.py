@@ -638,12 +638,18 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
     """
     S, Q = mt.n_star, mt.n_fill
     per_circle = np.ndim(tau) != 0
+    pts = np.empty(3 * S + 2 * Q, np.complex128)
     if per_circle or cache is None:
         lv = linear_values(mt, tau, cache)
         rows = lambda a, b: lv[a:b]  # noqa: E731
+        rows_into = lambda a, b, out: np.copyto(out, lv[a:b])  # noqa: E731
     else:
         rows = lambda a, b: cache.a[a:b] + tau * cache.b[a:b]  # noqa: E731
-    pts = np.empty(3 * S + 2 * Q, np.complex128)
+
+        def rows_into(a, b, out):  # straight into the point table: no temporary, no copy
+            np.multiply(cache.b[a:b], tau, out=out)
+            out += cache.a[a:b]
+
     star_ok = np.empty(S, bool)
     apex_ok = np.empty(Q, bool)
     ratio = alpha(theta, mt.star_sizes)[mt.star_size_index] * mt.star_rcos
@@ -653,7 +659,8 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
         ratio = ratio * tau
     for c in mt.star_chunks:
         lo, hi = c.lo, c.hi
-        sm = rows(lo, hi)
+        sm = pts[lo:hi]
+        rows_into(lo, hi, sm)
         x, y, star_ok[lo:hi] = _star(
             c,
             sm,
@@ -662,7 +669,7 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
             mt.star_c[lo:hi],
             ratio[lo:hi],
         )
-        pts[lo:hi], pts[S + lo : S + hi], pts[2 * S + lo : 2 * S + hi] = sm, x, y
+        pts[S + lo : S + hi], pts[2 * S + lo : 2 * S + hi] = x, y
     sm_all, x_all = pts[:S], pts[S : 2 * S]
     rot = np.exp(1j * theta)
     base = 3 * S
@@ -675,11 +682,12 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
     cx_, x_ok = x_crossings(pick(xc.rows)) if len(xc.poly) else (None, None)
     for c in mt.fill_chunks:
         lo, hi = c.lo, c.hi
-        fm = rows(base + lo, base + hi)
+        fm = pts[base + lo : base + hi]
+        rows_into(base + lo, base + hi, fm)
         ft = rows(base + Q + lo, base + Q + hi)
         corner = functools.partial(rows, base + 2 * Q + lo, base + 2 * Q + hi)
         apex, apex_ok[lo:hi] = _apex(c, fm, ft, corner, sm_all, x_all, rot, cx_, x_ok)
-        pts[base + lo : base + hi], pts[base + Q + lo : base + Q + hi] = fm, apex
+        pts[base + Q + lo : base + Q + hi] = apex
     bad = ~apex_ok
     mismatch = 0
     if len(xc.near_poly):  # barrels whose X/PIC choice these parameters would make differently
