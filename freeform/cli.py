@@ -11,6 +11,8 @@ import importlib
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from .engine.design import Design, build_design
 from .engine.designfile import params_from_dict
 from .engine.errors import FreeformError, ParameterError
@@ -221,6 +223,26 @@ def look_from_args(a: argparse.Namespace):
     return Look(**given).validated()
 
 
+def _window(text: str | None, design):
+    """--window X0,Y0,X1,Y1 (world units) for a periodic design, else None."""
+    if text is None:
+        return None
+    if not design.periodic:
+        raise ParameterError(
+            "--window needs a periodic design (a torus complex); a finite "
+            "design is always drawn whole"
+        )
+    try:
+        x0, y0, x1, y1 = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ParameterError(
+            f"--window: expected X0,Y0,X1,Y1 in world units (got {text!r})"
+        ) from None
+    if not (x1 > x0 and y1 > y0) or not all(map(np.isfinite, (x0, y0, x1, y1))):
+        raise ParameterError(f"--window: {text} is not a rectangle (need X1 > X0, Y1 > Y0)")
+    return (x0, y0, x1, y1)
+
+
 def parse_size(text: str) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
@@ -264,14 +286,15 @@ def cmd_render(a: argparse.Namespace) -> int:
         raise ParameterError(
             "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"
         )
+    window = _window(a.window, d)
     if ext == ".svg":
         from .svg import design_svg
 
-        atomic_write(out, design_svg(d, look, size))
+        atomic_write(out, design_svg(d, look, size, window=window))
     else:
         from .draw import write_png
 
-        write_png(d, look, out, size)
+        write_png(d, look, out, size, window=window)
     print(f"wrote {out}: {_summary(d)}")
     return 0
 
@@ -298,6 +321,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="WxH",
         help="PNG size in pixels (up to 65536 a side, tiled beyond the GPU's limit); an SVG "
         "gets the same width and height",
+    )
+    r.add_argument(
+        "--window",
+        default=None,
+        metavar="X0,Y0,X1,Y1",
+        help="periodic designs: the part of the wallpaper to draw, in world units (the design "
+        "file's coordinates)",
     )
     r.add_argument(
         "--list-palettes", action="store_true", help="print the built-in palettes and exit"

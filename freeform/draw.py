@@ -310,21 +310,27 @@ def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, flo
     return _grown(design.bounds(), stroke_style(design, look).half_width)
 
 
-def render_image(design: Design, look: Look, size: tuple[int, int], **kw) -> np.ndarray:
+def render_image(
+    design: Design, look: Look, size: tuple[int, int], window=None, **kw
+) -> np.ndarray:
     """The design as an (H, W, 4) uint8 image, row 0 at the top (headless, through EGL).
 
-    Keyword arguments go to ``freeform.render.offscreen.render`` (``tile``, ``ctx``, ``view``).
+    window : (xmin, ymin, xmax, ymax) of a periodic design's wallpaper to show (default
+    ``look.periods`` periods). Keyword arguments go to ``freeform.render.offscreen.render``
+    (``tile``, ``ctx``, ``view``).
     """
     from .render.offscreen import render
 
-    return render(scene_for(design, look), size, margin=image_margin(design, look), **kw)
+    scene = scene_for(design, look, window)
+    return render(scene, size, margin=image_margin(design, look), **kw)
 
 
-def write_png(design: Design, look: Look, path, size: tuple[int, int], **kw) -> None:
+def write_png(design: Design, look: Look, path, size: tuple[int, int], window=None, **kw) -> None:
     """Render to a PNG file, tiled beyond the GPU's limits and written atomically."""
     from .render.offscreen import render_png
 
-    render_png(scene_for(design, look), path, size, margin=image_margin(design, look), **kw)
+    scene = scene_for(design, look, window)
+    render_png(scene, path, size, margin=image_margin(design, look), **kw)
 
 
 class LiveDrawing:

@@ -116,7 +116,7 @@ def lines_svg(
     return "\n".join(parts) + "\n"
 
 
-def design_svg(design: Design, look, size: tuple[int, int] | None = None) -> str:
+def design_svg(design: Design, look, size: tuple[int, int] | None = None, window=None) -> str:
     """The design drawn with ``look`` as SVG text (the PNG's drawing, as vectors).
 
     size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
@@ -132,11 +132,13 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None) -> str
 
     look = look.validated()
     pal, bg = _palette_and_background(look)
-    layer = pattern_for(design, look)
+    if window is None or not design.periodic:
+        window = design_window(design, look)
+    layer = pattern_for(design, look, tuple(window) if design.periodic else None)
     st = layer.stroke
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
-    bx, by, bw, bh = view_box(design_window(design, look), image_margin(design, look))
+    bx, by, bw, bh = view_box(window, image_margin(design, look))
     f = _fmt(max(bw, bh))
     head = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
     if design.periodic:

@@ -205,3 +205,32 @@ def test_periodic_render_and_tile_options(tmp_path, capsys):
     assert "--tile needs a periodic design" in capsys.readouterr().err and not bad.exists()
     assert run("render", "--complex", "torus-hex", "--periods", "0x2", "-o", bad) == 2
     assert "--periods must be WxH" in capsys.readouterr().err and not bad.exists()
+
+
+def test_any_window_of_a_wallpaper(tmp_path, capsys):
+    out = tmp_path / "w.svg"
+    assert (
+        run(
+            "render",
+            "--complex",
+            "torus-random",
+            "--points",
+            "40",
+            "--style",
+            "lines",
+            "--window",
+            "100,-40,160,0",
+            "-o",
+            out,
+        )
+        == 0
+    )
+    assert 'viewBox="100 0 60 40"' in out.read_text()  # y is flipped in SVG
+    for args, msg in (
+        (["--complex", "hex"], "--window needs a periodic design"),
+        (["--complex", "torus-hex"], "is not a rectangle"),
+    ):
+        bad = tmp_path / "x.svg"
+        w = "0,0,1,1" if args[1] == "hex" else "3,3,1,1"
+        assert run("render", *args, "--window", w, "-o", bad) == 2
+        assert msg in capsys.readouterr().err and not bad.exists()
