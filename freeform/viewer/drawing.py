@@ -1,10 +1,8 @@
 """The viewer's GPU side: the per-frame drawing of a design, and the textures it is drawn into.
 
 **Drawing.** The viewer needs three calls per design: ``update(design)`` after τ/θ moved (new
-coordinates, same structure), ``draw(view, target)``, ``release()``. :class:`SceneDrawing` does
-that with the renderer's general path (``scene_for`` + ``Renderer.prepare`` on every update),
-which re-derives everything from the design each time. ``freeform.draw.LiveDrawing`` (same
-constructor and methods, uploading only the coordinates that change) replaces it through the one
+coordinates, same structure), ``draw(view, target)``, ``release()``:
+``freeform.draw.LiveDrawing`` (uploading only the coordinates that change), through the one
 name :data:`DRAWING`.
 
 **Pattern textures.** The pattern is drawn into an off-screen RGBA8 texture of the window's
@@ -18,44 +16,8 @@ from __future__ import annotations
 
 import moderngl
 
-from freeform.draw import LiveDrawing, Look, forget_structures, scene_for
-from freeform.engine.design import Design, Structure
+from freeform.draw import LiveDrawing, Look, forget_structures
 from freeform.render.gpu import Target
-from freeform.render.offscreen import renderer_for
-from freeform.render.view import View
-
-
-class SceneDrawing:
-    """One design drawn with one look on one context (the general, slower path)."""
-
-    def __init__(self, ctx: moderngl.Context, structure: Structure, look: Look) -> None:
-        self.ctx = ctx
-        self.structure = structure
-        self.look = look
-        self.renderer = renderer_for(ctx)
-        self._prepared = None
-
-    def update(self, design: Design) -> None:
-        """Upload the coordinates of ``design`` (a design of this drawing's structure)."""
-        if design.structure is not self.structure:
-            raise ValueError("SceneDrawing.update: the design has another structure")
-        prepared = self.renderer.prepare(scene_for(design, self.look))
-        old, self._prepared = self._prepared, prepared
-        if old is not None:
-            old.release()
-
-    def draw(self, view: View, target: Target) -> None:
-        """Draw the last uploaded design (background included) into ``target``."""
-        if self._prepared is None:
-            raise RuntimeError("SceneDrawing.draw before update")
-        self.renderer.draw(self._prepared, view, None, target)
-
-    def release(self) -> None:
-        """Free the GPU buffers (safe to call twice)."""
-        if self._prepared is not None:
-            self._prepared.release()
-            self._prepared = None
-
 
 #: the drawing class the viewer uses: the per-frame path that uploads only coordinates
 DRAWING = LiveDrawing
