@@ -107,46 +107,15 @@ def ell(design: Design) -> float:
     return _ell(design.structure)
 
 
-def engine_arrays(design: Design):
-    """The design's strands, crossings and faces as the renderer's records."""
-    from .render.interlace import Crossings, Faces
-    from .render.strokes import Polylines
-
-    st = design.structure.strands
-    pts = design.geometry.points
-
-    def xy(z):
-        return np.stack([z.real, z.imag], 1)
-
-    strands = Polylines(st.ptr, xy(pts[st.ids]), st.closed)
-    crossings = Crossings(xy(pts[st.cross_id]), st.over, st.under)
-    faces = Faces(st.face_ptr, xy(pts[st.face_ids]), st.face_kind, st.face_parity)
-    return strands, crossings, faces
-
-
-def straight_vertices(structure: Structure) -> np.ndarray:
-    """(P,) bool: the strand vertices that strands pass straight through.
-
-    Point-table blocks (``engine.motifs.Motifs``): star midpoints ``[0, S)``, star points
-    ``[S, 2S)``, star crossings ``[2S, 3S)``, filler midpoints ``[3S, 3S+Q)``, filler apexes
-    ``[3S+Q, 3S+2Q)``. Strands turn at star points and apexes and run straight through midpoints
-    and star crossings (except where the filler fallback moved an apex; the renderer checks for
-    that in frames that report it).
-    """
-    mt = structure.motifs
-    S, Q = mt.n_star, mt.n_fill
-    ids = structure.strands.ids
-    return (ids < S) | ((ids >= 2 * S) & (ids < 3 * S + Q))
-
-
 @functools.lru_cache(maxsize=8)
 def strand_topology(structure: Structure):
     """The structure's strands as the renderer's ``StrandNet`` and their straight ``Runs``
     (built once per structure; ``forget_structures`` empties the cache)."""
+    from .engine.wallpaper import strand_straight
     from .render.runs import StrandNet, build_runs
 
     st = structure.strands
-    net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, straight_vertices(structure))
+    net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, strand_straight(structure))
     return net, build_runs(net)
 
 

@@ -49,13 +49,6 @@ def _fmt(scale: float):
     return f
 
 
-def stroke_width(design: Design, fraction: float = 0.03) -> float:
-    """A line width that reads well at any zoom: a fraction of the median rosette radius."""
-    s = design.structure
-    r = s.packing.radii[s.kept]
-    return float(fraction * np.median(r)) if len(r) else 1.0
-
-
 def _hex(rgba) -> str:
     r, g, b, a = (int(round(255 * float(v))) for v in rgba)
     return f"#{r:02x}{g:02x}{b:02x}" + (f"{a:02x}" if a < 255 else "")
@@ -84,36 +77,6 @@ def _path_text(ops: list, f) -> str:
         else:
             out.append(f"{kind}{xy}")
     return "".join(out)
-
-
-def lines_svg(
-    design: Design,
-    *,
-    width: float | None = None,
-    color: str = "#1b1b3a",
-    background: str | None = "#f7f1e3",
-    margin: float = 0.03,
-) -> str:
-    """The raw motif segments as SVG text: one path of segments (a quick look, no style)."""
-    bx, by, bw, bh = view_box(design.bounds(), margin)
-    w = width if width is not None else stroke_width(design)
-    f = _fmt(max(bw, bh))
-    seg = design.segments
-    d = " ".join(f"M{f(a)} {f(-b)}L{f(c)} {f(-e)}" for a, b, c, e in seg)
-    parts = [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}">',
-    ]
-    if background:
-        parts.append(
-            f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{background}"/>'
-        )
-    parts.append(
-        f'<path d="{d}" fill="none" stroke="{color}" stroke-width="{f(w)}" '
-        'stroke-linecap="round" stroke-linejoin="round"/>'
-    )
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
 
 
 def design_svg(design: Design, look, size: tuple[int, int] | None = None, window=None) -> str:

@@ -55,8 +55,14 @@ class Wallpaper:
 
 
 def strand_straight(structure) -> np.ndarray:
-    """(P,) bool: strand vertices the strands pass straight through (midpoints and star
-    crossings; they turn at star points and filler apexes)."""
+    """(P,) bool: strand vertices the strands pass straight through.
+
+    Point-table blocks (``motifs.Motifs``): star midpoints ``[0, S)``, star points ``[S, 2S)``,
+    star crossings ``[2S, 3S)``, filler midpoints ``[3S, 3S+Q)``, filler apexes ``[3S+Q, ...)``.
+    Strands turn at star points and apexes and run straight through midpoints and star
+    crossings (except where the filler fallback moved an apex; the renderer checks for that in
+    frames that report it).
+    """
     mt = structure.motifs
     S, Q = mt.n_star, mt.n_fill
     ids = structure.strands.ids
