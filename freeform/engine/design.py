@@ -9,7 +9,7 @@ results and re-runs only what a changed parameter touches.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from .motifs import evaluate as evaluate_motifs
 from .packing import Packing, pack
 from .params import Params, validate
 from .patch import CYCLIC, HEXAGON, KIND_NAMES, Patch, build_patch
-from .records import frozen
+from .records import Derived, frozen
 from .selection import select
 from .strands import REGION_NAMES, Strands, build_strands
 
@@ -40,6 +40,8 @@ class Structure:
     tau: float = 0.8  # the reference (τ, θ) the X/PIC choices and strands were made at
     theta: float = np.radians(72.0)
     x_mask: np.ndarray | None = None  # (H,) bool: the patch's hexagons that draw the X
+    # values computed from this structure on first use (ℓ, runs, fillers, auto τ, ...)
+    derived: Derived = field(default_factory=Derived, repr=False, compare=False)
 
 
 @dataclass(frozen=True, eq=False)
