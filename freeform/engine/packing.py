@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
-from scipy.sparse.linalg import lsqr, splu
 
+from . import spd
 from .complex import Complex, Topology
 from .errors import PackingError
 from .records import frozen
@@ -108,8 +108,17 @@ def angle_error(r: np.ndarray, topo: Topology) -> float:
 # ----------------------------------------------------------------------------- solvers
 
 
-def solve_radii(topo: Topology, solver: str = "newton", tol: float = ANGLE_SUM_TOL * 1e-4):
-    """Radii with interior angle sums of 2π. Returns (r, iterations)."""
+def solve_radii(
+    topo: Topology,
+    solver: str = "newton",
+    tol: float = ANGLE_SUM_TOL * 1e-4,
+    linear: str = "auto",
+):
+    """Radii with interior angle sums of 2π. Returns (r, iterations).
+
+    ``linear`` picks Newton's linear solver (:mod:`.spd`): "direct" (sparse LU), "amg"
+    (multigrid-preconditioned CG) or "auto" (by size).
+    """
     if solver not in SOLVERS:
         raise PackingError(f"unknown solver {solver!r}; choose from {', '.join(SOLVERS)}")
     r = np.ones(topo.n_vertices)
@@ -117,17 +126,23 @@ def solve_radii(topo: Topology, solver: str = "newton", tol: float = ANGLE_SUM_T
     if not topo.interior.any():
         return r, 0
     if solver == "newton":
-        return _newton(topo, r, tol)
+        return _newton(topo, r, tol, linear=linear)
     return _collins_stephenson(topo, r, tol)
 
 
-def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
-    """Newton on u = log r with a reused factorisation (chord steps) and backtracking.
+def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60, linear: str = "auto"):
+    """Newton on u = log r with backtracking; the linear solves by :mod:`.spd`.
 
-    The sparse LU of the Jacobian is the expensive part (about a second at 10^5 circles); a
-    solve with it costs a few ms. The factorisation is kept while each step still contracts the
-    residual by at least ``_REFACTOR_RATIO``; typically two factorisations then carry Newton
-    from the initial radii to rounding level.
+    Direct (small complexes): the sparse LU of the Jacobian is the expensive part, a solve with
+    it is cheap, so the factorisation is kept while each step still contracts the residual by
+    at least ``_REFACTOR_RATIO`` (chord steps); typically two factorisations carry Newton from
+    the initial radii to rounding level.
+
+    AMG (large complexes): every step uses the current Jacobian (assembled into a fixed CSR
+    pattern, cheap) and solves it inexactly by preconditioned CG: relative accuracy
+    ``_forcing(err)``, loose while far from the solution, tight near it (inexact Newton, Dembo,
+    Eisenstat & Steihaug 1982), so convergence stays quadratic without paying for accuracy
+    that the next step discards.
     """
     faces, nv = topo.faces, topo.n_vertices
     inner = np.flatnonzero(topo.interior)
@@ -138,6 +153,8 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
     slot[free] = np.arange(len(free))
     i, j, k = _corners(faces)
     u = np.log(r)
+    method = spd.pick(linear, len(free))
+    jac = _JacobianPattern(i, j, k, slot, len(free))
 
     def residual(u):
         s = angle_sums(np.exp(u), faces, nv)
@@ -145,24 +162,26 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
 
     res = residual(u)
     err = np.abs(res).max()
-    lu, fresh = None, False
+    lin, fresh = None, False
     for it in range(1, max_iter + 1):
         if err < tol:
             return np.exp(u), it - 1
-        if lu is None:
-            jac = _jacobian(np.exp(u), i, j, k, slot, len(free))
-            lu = splu(jac, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        a = None
+        if lin is None or method == "amg":
+            a = jac.negative(np.exp(u))  # -J: symmetric positive definite
+        if lin is None:
+            lin = spd.solver(a, method)
             fresh = True
         du = np.zeros(nv)
-        du[free] = lu.solve(-res)
+        du[free] = lin.solve(a, res, rtol=_forcing(err, tol))
         trial, terr, tres = _backtrack(u, du, err, tol, residual)
         if trial is None:
             if fresh:
                 break  # a fresh Jacobian cannot reduce the residual: give up
-            lu = None  # the stale factorisation misled us: refactor and retry
+            lin = None  # the stale factorisation (or preconditioner) misled us: start afresh
             continue
-        if terr > _REFACTOR_RATIO * err:
-            lu = None
+        if method == "direct" and terr > _REFACTOR_RATIO * err:
+            lin = None
         fresh = False
         u, res, err = trial, tres, terr
     if err < ANGLE_SUM_TOL:
@@ -174,6 +193,12 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
 
 
 _REFACTOR_RATIO = 0.05
+
+
+def _forcing(err: float, tol: float) -> float:
+    """Relative accuracy of an inexact Newton step: a tenth of the error the exact step would
+    leave (quadratic convergence: about err², never below the stopping tolerance)."""
+    return float(np.clip(0.1 * max(err * err, tol) / err, 1e-13, 0.1))
 
 
 def _backtrack(u, du, err, tol, residual):
@@ -189,18 +214,37 @@ def _backtrack(u, du, err, tol, residual):
     return None, err, None
 
 
-def _jacobian(r, i, j, k, slot, n):
-    """∂(angle sums)/∂(log r) restricted to the free vertices, as a sparse (n, n) matrix."""
+def _jacobian_weights(r, i, j, k):
     ri, rj, rk = r[i], r[j], r[k]
     h = np.sqrt(ri * rj * rk / (ri + rj + rk))
     wij = h / (ri + rj)
     wik = h / (ri + rk)
+    return np.concatenate([wij, wik, -(wij + wik)])
+
+
+def _jacobian(r, i, j, k, slot, n):
+    """∂(angle sums)/∂(log r) restricted to the free vertices, as a sparse (n, n) matrix."""
     rows = np.concatenate([i, i, i])
     cols = np.concatenate([j, k, i])
-    vals = np.concatenate([wij, wik, -(wij + wik)])
+    vals = _jacobian_weights(r, i, j, k)
     si, sj = slot[rows], slot[cols]
     keep = (si >= 0) & (sj >= 0)
     return coo_matrix((vals[keep], (si[keep], sj[keep])), shape=(n, n)).tocsc()
+
+
+class _JacobianPattern:
+    """The Jacobian's sparsity, computed once per solve; ``negative(r)`` assembles -J."""
+
+    def __init__(self, i, j, k, slot, n):
+        self._ijk = (i, j, k)
+        rows = np.concatenate([i, i, i])
+        cols = np.concatenate([j, k, i])
+        si, sj = slot[rows], slot[cols]
+        self._keep = np.flatnonzero((si >= 0) & (sj >= 0))
+        self._pattern = spd.Pattern(si[self._keep], sj[self._keep], n)
+
+    def negative(self, r):
+        return self._pattern.matrix(-_jacobian_weights(r, *self._ijk)[self._keep])
 
 
 def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: int = 200_000):
@@ -235,19 +279,19 @@ def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: i
 # ----------------------------------------------------------------------------- layout
 
 
-def layout(topo: Topology, r: np.ndarray, refine: bool = True) -> np.ndarray:
+def layout(topo: Topology, r: np.ndarray, refine: bool = True, linear: str = "auto") -> np.ndarray:
     """Centres (V,) complex128 for tangent circles of radii r (planar complexes)."""
     root = int(np.argmax(topo.depth))
-    z, _, tree = _walk(topo, r, root)
+    z, base, _ = _walk(topo, r, root)
     if refine and topo.edges.size:
         err = tangency_errors(z, r, topo.edges).max()
         if err > REFINE_ABOVE:
-            z = refine_layout(z, r, topo.edges, pin=root)
+            z = settle_layout(topo, r, z, base, pin=root, linear=linear)
     return z
 
 
-#: The walk's error is rounding-level on most complexes; refine only above this.
-REFINE_ABOVE = 0.2 * TANGENCY_TOL
+#: The walk's error is rounding-level on small complexes; it is settled only above this.
+REFINE_ABOVE = 1e-3 * TANGENCY_TOL
 
 
 def flower_directions(topo: Topology, r: np.ndarray) -> np.ndarray:
@@ -303,7 +347,8 @@ def _walk(topo: Topology, r: np.ndarray, root: int):
         p, w = parents[sl], children[sl]
         d = base[p] + off[e_pw[sl]]
         z[w] = z[p] + (r[p] + r[w]) * np.exp(1j * d)
-        base[w] = d + np.pi - off[e_wp[sl]]
+        # wrapped: unwrapped directions grow by ~π a level and lose low bits
+        base[w] = np.remainder(d + np.pi - off[e_wp[sl]], TWO_PI)
     return z, base, (parents, children)
 
 
@@ -314,31 +359,57 @@ def tangency_errors(z: np.ndarray, r: np.ndarray, edges: np.ndarray) -> np.ndarr
     return np.abs(np.abs(z[i] - z[j]) - s) / s
 
 
-def refine_layout(z, r, edges, pin: int, steps: int = 4) -> np.ndarray:
-    """Gauss–Newton on the relative tangency residuals, solved by LSQR.
+def edge_vectors(topo: Topology, r: np.ndarray, base: np.ndarray, off: np.ndarray) -> np.ndarray:
+    """The vector from each vertex to each flower neighbour, (D,) complex128, as seen from the
+    vertex's own frame: length r_v + r_w, direction base(v) + offset."""
+    owner = topo.flower_owner
+    return (r[owner] + r[topo.flower]) * np.exp(1j * (base[owner] + off))
 
-    The walk's error grows with distance from its start (1e-8 at 10^5 circles); a couple of
-    steps bring it to rounding level. Rigid motions are the null space; LSQR's minimum-norm
-    step leaves them alone, and the pinned vertex fixes the translation exactly.
+
+def settle_layout(topo, r, z, base, pin: int, linear: str = "auto", rtol: float = 1e-4):
+    """Centres that fit every edge vector of the walk's frames in least squares.
+
+    Why the walk alone is not enough at 10⁶ circles: each vertex's frame is exact along its
+    tree path, but the angle sums are 2π only to rounding (~10⁻¹⁵ each), and a non-tree edge
+    closes a loop whose holonomy is the sum of the defects it encloses, turned about their
+    centres: an error that grows like the number of enclosed vertices times the lever arm,
+    about n·10⁻¹⁵ (1e-10 at 10⁵, 1e-9 at 10⁶), concentrated on the seams where two branches
+    of the tree meet. The *directions* of the edges, though, are right to rounding everywhere
+    (they are local). So: keep every directed edge's vector t_vw from v's frame, and solve
+
+        min_z  Σ_(v→w)  |z_w - z_v - t_vw|² / (r_v + r_w)²
+
+    (relative residuals; each undirected edge counted from both ends, which averages the two
+    frames). Its normal equations are a weighted graph Laplacian (SPD once ``pin`` is fixed),
+    solved for the correction to the walk by :mod:`.spd`; the misfit that remains is local
+    rounding, not an accumulated rotation. No Gauss–Newton on the lengths (and no global
+    least-squares on a 2V-column rigidity matrix) is needed.
     """
-    i, j = edges[:, 0], edges[:, 1]
-    s = r[i] + r[j]
-    ne, nv = len(edges), len(z)
-    for _ in range(steps):
-        d = z[i] - z[j]
-        dist = np.abs(d)
-        res = (dist - s) / s
-        if np.abs(res).max() < 1e-15:
-            break
-        u = d / dist / s[:, None].ravel()
-        rows = np.repeat(np.arange(ne), 4)
-        cols = np.stack([2 * i, 2 * i + 1, 2 * j, 2 * j + 1], axis=1).ravel()
-        vals = np.stack([u.real, u.imag, -u.real, -u.imag], axis=1).ravel()
-        jac = coo_matrix((vals, (rows, cols)), shape=(ne, 2 * nv)).tocsr()
-        step = lsqr(jac, -res, atol=1e-16, btol=1e-16, iter_lim=200)[0]
-        z = z + step[0::2] + 1j * step[1::2]
-        z = z - z[pin]
-    return z
+    off = flower_directions(topo, r)
+    t = edge_vectors(topo, r, base, off)
+    v, w = topo.flower_owner, topo.flower
+    wt = 1.0 / (r[v] + r[w]) ** 2
+    resid = wt * (t - (z[w] - z[v]))
+    nv = topo.n_vertices
+    rhs = np.bincount(w, resid.real, nv) - np.bincount(v, resid.real, nv)
+    rhs = rhs + 1j * (np.bincount(w, resid.imag, nv) - np.bincount(v, resid.imag, nv))
+    keep = np.ones(nv, bool)
+    keep[pin] = False
+    idx = np.full(nv, -1, np.int64)
+    idx[keep] = np.arange(nv - 1)
+    # L = Σ wt (e_w - e_v)(e_w - e_v)ᵀ restricted to the unpinned vertices
+    rows = np.concatenate([v, w, v, w])
+    cols = np.concatenate([v, w, w, v])
+    vals = np.concatenate([wt, wt, -wt, -wt])
+    ri, ci = idx[rows], idx[cols]
+    ok = (ri >= 0) & (ci >= 0)
+    a = spd.Pattern(ri[ok], ci[ok], nv - 1).matrix(vals[ok])
+    lin = spd.solver(a, linear)
+    b = rhs[keep]
+    dz = np.zeros(nv, np.complex128)
+    if np.abs(b).max() > 0:
+        dz[keep] = lin.solve(a, b.real, rtol=rtol) + 1j * lin.solve(a, b.imag, rtol=rtol)
+    return z + dz
 
 
 def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:

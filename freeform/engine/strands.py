@@ -11,8 +11,9 @@ o and o' are one point, the X's crossing: there the strands run straight through
 m0 → c → m3) and cross, instead of turning.
 
 Chains. A strand is a chain of *directed* segments; ``succ`` maps each directed segment to the one
-after it. Chains are ranked by pointer jumping (O(log L) vectorised passes, no recursion and no
-Python loop over segments); closed strands are first cut at their lowest-numbered segment.
+after it. Chains are ranked by a compiled linear walk from their heads (:mod:`.walks`; pointer
+jumping took log2(L) passes of random gathers); closed strands are first cut at their
+lowest-numbered segment.
 
 Interlacing. Walking along a strand, crossings alternate over and under, and each crossing has
 one strand over. Both are constraints "these two passes differ" on a graph whose nodes are the
@@ -33,8 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components, dijkstra
+from scipy.sparse.csgraph import connected_components
 
+from . import walks
 from .motifs import Motifs
 from .records import frozen
 
@@ -259,21 +261,21 @@ def _chains(segs: _Segs):
     # keep only the orientation reached from the heads
     on = np.zeros(2 * n, bool)
     on[head_end] = True
-    rank = _list_rank(succ, on)
-    keep = rank >= 0
-    d = np.flatnonzero(keep)
-    strand = label[d // 2]
-    order = np.lexsort((rank[d], strand))
-    d = d[order]
-    strand = strand[order]
-    length = np.bincount(strand, minlength=n_str)
+    rank = walks.chain_rank(succ, np.flatnonzero(on))
+    # directed segments in strand order, then rank order: placed by counting, no sort
+    d_on = np.flatnonzero(rank >= 0)
+    s_on = label[d_on // 2]
+    length = np.bincount(s_on, minlength=n_str)
+    ptr_seg = np.concatenate([[0], np.cumsum(length)])
+    d = np.empty(len(d_on), np.int64)
+    d[ptr_seg[s_on] + rank[d_on]] = d_on
+    strand = np.repeat(np.arange(n_str), length)
     seg = d // 2
     dirn = d % 2
     entry = np.where(dirn == 0, segs.a[seg], segs.b[seg])
     exit_ = np.where(dirn == 0, segs.b[seg], segs.a[seg])
     off_in = np.where(dirn == 0, segs.off_a[seg], segs.off_b[seg])
     off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
-    ptr_seg = np.concatenate([[0], np.cumsum(length)])
     pos_in = np.arange(len(d)) - ptr_seg[strand]
     first = ptr_seg[:-1]
     # Unwrap across frames (a torus): a junction is one canonical point seen from two
@@ -309,30 +311,6 @@ def _chains(segs: _Segs):
     return ptr, ids, shift, ~open_, seg_strand, seg_pos, seg_dir
 
 
-def _list_rank(succ: np.ndarray, heads: np.ndarray) -> np.ndarray:
-    """Rank (distance from the head) of every element on a chain that starts at a head, else -1.
-
-    Wyllie's pointer jumping: each round doubles how far every element sees ahead, so a chain
-    of length L takes log2(L) rounds. ``succ`` must be a union of chains (no cycles).
-    """
-    n = len(succ)
-    dist = (succ >= 0).astype(np.int64)  # distance to the chain's tail
-    far = np.where(succ >= 0, succ, np.arange(n))  # farthest element known, finally the tail
-    jump = succ.copy()
-    act = np.flatnonzero(jump >= 0)
-    while len(act):
-        j = jump[act]
-        dist[act] += dist[j]
-        far[act] = far[j]
-        jump[act] = jump[j]
-        act = act[jump[act] >= 0]
-    head_idx = np.flatnonzero(heads)
-    total = np.full(n, -1, np.int64)
-    total[far[head_idx]] = dist[head_idx]  # chains are identified by their tails
-    length = total[far]
-    return np.where(length >= 0, length - dist, -1)
-
-
 # ----------------------------------------------------------------------------- interlacing
 
 
@@ -360,17 +338,13 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     order = np.lexsort((passes_k, passes_strand))
     ps = passes_strand[order]
     same = ps[1:] == ps[:-1]
-    u = list(order[:-1][same])
-    v = list(order[1:][same])
     # closed strands: last pass ↔ first pass
     starts = np.flatnonzero(np.concatenate([[True], ps[1:] != ps[:-1]]))
     ends = np.concatenate([starts[1:], [len(ps)]]) - 1
     wrap = closed[ps[starts]] & (ends > starts)
-    u += list(order[ends[wrap]])
-    v += list(order[starts[wrap]])
-    u += list(np.arange(0, npass, 2))
-    v += list(np.arange(1, npass, 2))
-    u, v = np.asarray(u, np.int64), np.asarray(v, np.int64)
+    u = np.concatenate([order[:-1][same], order[ends[wrap]], np.arange(0, npass, 2)])
+    v = np.concatenate([order[1:][same], order[starts[wrap]], np.arange(1, npass, 2)])
+    u, v = u.astype(np.int64), v.astype(np.int64)
     colour = _two_colour(npass, u, v)
     conflicts = int((colour[u] == colour[v]).sum())
     over_first = colour[0::2] == 0
@@ -382,21 +356,11 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
 
 def _two_colour(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """0/1 per node with u-v edges joining different colours where possible (BFS depth parity
-    from one root per component)."""
-    g = coo_matrix((np.ones(len(u)), (u, v)), shape=(n + 1, n + 1)).tocsr()
-    ncomp, lab = connected_components(g[:n, :n], directed=False)
-    roots = np.full(ncomp, n)
-    np.minimum.at(roots, lab, np.arange(n))
-    # a virtual node joined to each component's root: depth parity is a 2-colouring
+    from the lowest node of each component)."""
     g = coo_matrix(
-        (
-            np.ones(len(u) + ncomp),
-            (np.concatenate([u, np.full(ncomp, n)]), np.concatenate([v, roots])),
-        ),
-        shape=(n + 1, n + 1),
+        (np.ones(2 * len(u)), (np.concatenate([u, v]), np.concatenate([v, u]))), shape=(n, n)
     ).tocsr()
-    depth = dijkstra(g, directed=False, indices=n, unweighted=True)[:n]
-    return (depth.astype(np.int64) + 1) % 2
+    return walks.bfs_parity(g.indptr.astype(np.int64), g.indices.astype(np.int64))
 
 
 # ----------------------------------------------------------------------------- faces
@@ -433,19 +397,15 @@ def _faces(segs: _Segs, pts: np.ndarray):
     cw_of = np.empty(2 * n, np.int64)
     cw_of[order] = prev_in_ring
     nxt = cw_of[np.arange(2 * n) ^ 1]  # next(h) = first clockwise after twin(h), at dst(h)
-    g = coo_matrix((np.ones(2 * n), (np.arange(2 * n), nxt)), shape=(2 * n, 2 * n))
-    nf, face_of = connected_components(g, directed=True, connection="strong")
-    # order each face's half-edges: cut each cycle before its lowest half-edge and rank
-    start = np.full(nf, 2 * n)
-    np.minimum.at(start, face_of, np.arange(2 * n))
-    is_start = np.zeros(2 * n, bool)
-    is_start[start] = True
-    succ = np.where(is_start[nxt], -1, nxt)
-    rank = _list_rank(succ, is_start)
-    order = np.lexsort((rank, face_of))
-    fo = face_of[order]
+    # faces are the cycles of the permutation nxt, numbered by and ranked from their lowest
+    # half-edge; each face's half-edges are then placed in order by counting
+    face_of, rank = walks.cycles(nxt)
+    nf = int(face_of.max()) + 1
     size = np.bincount(face_of, minlength=nf)
     ptr_all = np.concatenate([[0], np.cumsum(size)])
+    order = np.empty(2 * n, np.int64)
+    order[ptr_all[face_of] + rank] = np.arange(2 * n)
+    fo = np.repeat(np.arange(nf), size)
     # unwrap each face across frames (a torus): between consecutive half-edges the frame moves
     # by the difference of their offsets at the shared vertex
     step = np.zeros(2 * n, np.complex128)

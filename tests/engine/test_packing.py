@@ -118,17 +118,60 @@ def test_jacobian_is_symmetric_negative_definite():
     assert np.linalg.eigvalsh(jac).max() < 0
 
 
-def test_refinement_repairs_a_perturbed_layout():
+@pytest.mark.parametrize("linear", ["direct", "amg"])
+def test_settling_repairs_a_perturbed_layout(linear):
+    # the walk's frames (base directions) are kept, its positions are spoiled by noise far
+    # above the tolerance: settling must bring back tangency from the edge vectors alone
     cx = delaunay(2000, seed=8)
-    pk = P.pack(cx)
+    t = cx.topology
+    r, _ = P.solve_radii(t)
+    root = int(np.argmax(t.depth))
+    z, base, _ = P._walk(t, r, root)
     rng = np.random.default_rng(1)
-    z = pk.z + 1e-6 * pk.radii.mean() * (
-        rng.normal(size=len(pk.z)) + 1j * rng.normal(size=len(pk.z))
-    )
-    before = P.tangency_errors(z, pk.radii, cx.topology.edges).max()
-    z2 = P.refine_layout(z, pk.radii, cx.topology.edges, pin=0)
-    after = P.tangency_errors(z2, pk.radii, cx.topology.edges).max()
-    assert before > 1e-7 and after < 1e-12
+    noisy = z + 1e-6 * r.mean() * (rng.normal(size=len(z)) + 1j * rng.normal(size=len(z)))
+    noisy[root] = z[root]
+    before = P.tangency_errors(noisy, r, t.edges).max()
+    settled = P.settle_layout(t, r, noisy, base, pin=root, linear=linear, rtol=1e-12)
+    after = P.tangency_errors(settled, r, t.edges).max()
+    assert before > 1e-7 and after < 1e-3 * TANGENCY_TOL
+    assert np.abs(settled - z).max() < TANGENCY_TOL * r.min()  # the walk, less its seams
+
+
+def test_multigrid_newton_equals_the_direct_one():
+    t = delaunay(3000, seed=3).topology
+    rd, _ = P.solve_radii(t, linear="direct")
+    ra, _ = P.solve_radii(t, linear="amg")
+    assert P.angle_error(ra, t) <= ANGLE_SUM_TOL
+    assert np.abs(ra / rd - 1).max() <= 1e-12
+
+
+def test_multigrid_newton_on_a_torus():
+    from freeform.engine.torus import torus_random
+
+    t = torus_random(400, seed=2).topology
+    rd, _ = P.solve_radii(t, linear="direct")
+    ra, _ = P.solve_radii(t, linear="amg")
+    assert np.abs(ra / ra[0] - rd / rd[0]).max() <= 1e-12
+
+
+def test_forcing_is_loose_far_away_and_tight_near_the_solution():
+    tol = 1e-14
+    assert P._forcing(1.0, tol) == 0.1
+    assert P._forcing(1e-3, tol) == pytest.approx(1e-4)
+    near = P._forcing(1e-12, tol)
+    assert near * 1e-12 < tol  # the step it asks for lands below the stopping tolerance
+
+
+def test_jacobian_pattern_assembles_the_jacobian():
+    t = delaunay(200, seed=5).topology
+    rng = np.random.default_rng(3)
+    r = np.exp(rng.normal(0, 0.3, t.n_vertices))
+    free = np.flatnonzero(t.interior)
+    slot = np.full(t.n_vertices, -1)
+    slot[free] = np.arange(len(free))
+    i, j, k = P._corners(t.faces)
+    a = P._JacobianPattern(i, j, k, slot, len(free)).negative(r).toarray()
+    assert np.abs(a + P._jacobian(r, i, j, k, slot, len(free)).toarray()).max() < 1e-15
 
 
 def test_solvers_give_an_error_not_a_hang():
