@@ -149,12 +149,10 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60, linea
     torus = not topo.boundary.any()
     # On a torus the radii are fixed only up to scale: pin u of one vertex (rows sum to zero).
     free = inner[1:] if torus else inner
-    slot = np.full(nv, -1, np.int64)
-    slot[free] = np.arange(len(free))
-    i, j, k = _corners(faces)
     u = np.log(r)
     method = spd.pick(linear, len(free))
-    jac = _JacobianPattern(i, j, k, slot, len(free))
+    fixed = np.ones(nv, bool)
+    fixed[free] = False
 
     def residual(u):
         s = angle_sums(np.exp(u), faces, nv)
@@ -168,12 +166,14 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60, linea
             return np.exp(u), it - 1
         a = None
         if lin is None or method == "amg":
-            a = jac.negative(np.exp(u))  # -J: symmetric positive definite
+            a = negative_jacobian(topo, np.exp(u), fixed)  # SPD
         if lin is None:
             lin = spd.solver(a, method)
             fresh = True
-        du = np.zeros(nv)
-        du[free] = lin.solve(a, res, rtol=_forcing(err, tol))
+        rhs = np.zeros(nv)
+        rhs[free] = res
+        du = lin.solve(a, rhs, rtol=_forcing(err, tol))
+        du[fixed] = 0.0
         trial, terr, tres = _backtrack(u, du, err, tol, residual)
         if trial is None:
             if fresh:
@@ -214,37 +214,41 @@ def _backtrack(u, du, err, tol, residual):
     return None, err, None
 
 
-def _jacobian_weights(r, i, j, k):
+def _jacobian(r, i, j, k, slot, n):
+    """∂(angle sums)/∂(log r) restricted to the free vertices, as a sparse (n, n) matrix, from
+    per-corner triplets (the plain formulation, kept to check :func:`negative_jacobian`)."""
     ri, rj, rk = r[i], r[j], r[k]
     h = np.sqrt(ri * rj * rk / (ri + rj + rk))
     wij = h / (ri + rj)
     wik = h / (ri + rk)
-    return np.concatenate([wij, wik, -(wij + wik)])
-
-
-def _jacobian(r, i, j, k, slot, n):
-    """∂(angle sums)/∂(log r) restricted to the free vertices, as a sparse (n, n) matrix."""
     rows = np.concatenate([i, i, i])
     cols = np.concatenate([j, k, i])
-    vals = _jacobian_weights(r, i, j, k)
+    vals = np.concatenate([wij, wik, -(wij + wik)])
     si, sj = slot[rows], slot[cols]
     keep = (si >= 0) & (sj >= 0)
     return coo_matrix((vals[keep], (si[keep], sj[keep])), shape=(n, n)).tocsc()
 
 
-class _JacobianPattern:
-    """The Jacobian's sparsity, computed once per solve; ``negative(r)`` assembles -J."""
+def negative_jacobian(topo: Topology, r: np.ndarray, fixed: np.ndarray):
+    """-∂(angle sums)/∂(log r) as a (V, V) SPD matrix, identity on the ``fixed`` vertices.
 
-    def __init__(self, i, j, k, slot, n):
-        self._ijk = (i, j, k)
-        rows = np.concatenate([i, i, i])
-        cols = np.concatenate([j, k, i])
-        si, sj = slot[rows], slot[cols]
-        self._keep = np.flatnonzero((si >= 0) & (sj >= 0))
-        self._pattern = spd.Pattern(si[self._keep], sj[self._keep], n)
-
-    def negative(self, r):
-        return self._pattern.matrix(-_jacobian_weights(r, *self._ijk)[self._keep])
+    Assembled along the flowers: the weight between v and its m-th neighbour w is
+    h/(rv + rw) from the face after w (where w is the corner's next vertex) plus the same from
+    the face before w (where w is the corner's prev vertex), the corners ``flower_corner[m]``
+    and ``flower_corner[m-1]`` (none before the first neighbour of a boundary vertex).
+    """
+    i, j, k = _corners(topo.faces)
+    ri, rj, rk = r[i], r[j], r[k]
+    h = np.sqrt(ri * rj * rk / (ri + rj + rk))
+    w_next, w_prev = h / (ri + rj), h / (ri + rk)
+    fc = topo.flower_corner
+    ptr = topo.flower_ptr
+    before = np.arange(len(fc)) - 1
+    before[ptr[:-1]] = ptr[1:] - 1  # cyclically: a boundary vertex's last slot holds -1
+    c1, c0 = fc, fc[before]
+    w = np.where(c1 >= 0, w_next[np.maximum(c1, 0)], 0.0)
+    w = w + np.where(c0 >= 0, w_prev[np.maximum(c0, 0)], 0.0)
+    return spd.laplacian(ptr, topo.flower, w, fixed)
 
 
 def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: int = 200_000):
@@ -393,22 +397,16 @@ def settle_layout(topo, r, z, base, pin: int, linear: str = "auto", rtol: float 
     nv = topo.n_vertices
     rhs = np.bincount(w, resid.real, nv) - np.bincount(v, resid.real, nv)
     rhs = rhs + 1j * (np.bincount(w, resid.imag, nv) - np.bincount(v, resid.imag, nv))
-    keep = np.ones(nv, bool)
-    keep[pin] = False
-    idx = np.full(nv, -1, np.int64)
-    idx[keep] = np.arange(nv - 1)
-    # L = Σ wt (e_w - e_v)(e_w - e_v)ᵀ restricted to the unpinned vertices
-    rows = np.concatenate([v, w, v, w])
-    cols = np.concatenate([v, w, w, v])
-    vals = np.concatenate([wt, wt, -wt, -wt])
-    ri, ci = idx[rows], idx[cols]
-    ok = (ri >= 0) & (ci >= 0)
-    a = spd.Pattern(ri[ok], ci[ok], nv - 1).matrix(vals[ok])
-    lin = spd.solver(a, linear)
-    b = rhs[keep]
+    # L = Σ wt (e_w - e_v)(e_w - e_v)ᵀ over directed entries: each edge twice, weight 2·wt
+    fixed = np.zeros(nv, bool)
+    fixed[pin] = True
+    rhs[pin] = 0.0
     dz = np.zeros(nv, np.complex128)
-    if np.abs(b).max() > 0:
-        dz[keep] = lin.solve(a, b.real, rtol=rtol) + 1j * lin.solve(a, b.imag, rtol=rtol)
+    if np.abs(rhs).max() > 0:
+        a = spd.laplacian(topo.flower_ptr, w, 2.0 * wt, fixed)
+        lin = spd.solver(a, linear)
+        dz = lin.solve(a, rhs.real, rtol=rtol) + 1j * lin.solve(a, rhs.imag, rtol=rtol)
+        dz[pin] = 0.0
     return z + dz
 
 

@@ -29,24 +29,31 @@ DIRECT_UP_TO = 30_000
 METHODS = ("auto", "direct", "amg")
 
 
-class Pattern:
-    """The CSR structure of a matrix assembled from the same (row, col) triplets many times.
-
-    ``matrix(values)`` sums duplicate entries with one bincount instead of a COO→CSR
-    conversion (a sort) per assembly.
+def laplacian(ptr: np.ndarray, cols: np.ndarray, weights: np.ndarray, fixed: np.ndarray):
+    """The weighted graph Laplacian diag(Σ w) - W of a graph given as CSR adjacency (row v's
+    neighbours ``cols[ptr[v]:ptr[v+1]]``, each edge stored in both rows with the same weight),
+    with the rows and columns of the ``fixed`` vertices (a (V,) bool mask) replaced by the
+    identity: the SPD matrix of a Dirichlet problem on the other vertices, whose diagonal still
+    counts the weights toward fixed neighbours. Built straight from the adjacency (no sort of
+    triplets); returned canonical (sorted, no explicit zeros).
     """
-
-    def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int):
-        key = np.asarray(rows, np.int64) * n + np.asarray(cols, np.int64)
-        uniq, self.slot = np.unique(key, return_inverse=True)
-        self.n = n
-        self.indices = (uniq % n).astype(np.int32 if n < 2**31 else np.int64)
-        self.indptr = np.searchsorted(uniq // n, np.arange(n + 1)).astype(self.indices.dtype)
-        self.nnz = len(uniq)
-
-    def matrix(self, values: np.ndarray) -> csr_matrix:
-        data = np.bincount(self.slot, weights=values, minlength=self.nnz)
-        return csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+    n = len(ptr) - 1
+    row = np.repeat(np.arange(n), np.diff(ptr))
+    diag = np.bincount(row, weights=weights, minlength=n)
+    diag[fixed] = 1.0
+    off = np.where(fixed[row] | fixed[cols], 0.0, -weights)
+    new_ptr = ptr + np.arange(n + 1)
+    at_diag = new_ptr[1:] - 1  # each row: its neighbours, then its diagonal
+    rest = np.ones(len(cols) + n, bool)
+    rest[at_diag] = False
+    idx = np.empty(len(cols) + n, np.int64)
+    data = np.empty(len(cols) + n)
+    idx[rest], idx[at_diag] = cols, np.arange(n)
+    data[rest], data[at_diag] = off, diag
+    m = csr_matrix((data, idx, new_ptr), shape=(n, n))
+    m.eliminate_zeros()
+    m.sum_duplicates()  # sorts each row's columns (and sums multi-edges of tiny tori)
+    return m
 
 
 def pick(method: str, n: int) -> str:

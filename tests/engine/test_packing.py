@@ -9,6 +9,7 @@ from scipy.spatial import cKDTree
 from freeform.engine import packing as P
 from freeform.engine.errors import PackingError
 from freeform.engine.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.torus import torus_random
 from freeform.engine.tolerances import ANGLE_SUM_TOL, SOLVER_AGREEMENT_TOL, TANGENCY_TOL
 
 
@@ -146,8 +147,6 @@ def test_multigrid_newton_equals_the_direct_one():
 
 
 def test_multigrid_newton_on_a_torus():
-    from freeform.engine.torus import torus_random
-
     t = torus_random(400, seed=2).topology
     rd, _ = P.solve_radii(t, linear="direct")
     ra, _ = P.solve_radii(t, linear="amg")
@@ -162,16 +161,25 @@ def test_forcing_is_loose_far_away_and_tight_near_the_solution():
     assert near * 1e-12 < tol  # the step it asks for lands below the stopping tolerance
 
 
-def test_jacobian_pattern_assembles_the_jacobian():
-    t = delaunay(200, seed=5).topology
+@pytest.mark.parametrize(
+    "cx", [delaunay(200, seed=5), torus_random(150, seed=1)], ids=["disk", "torus"]
+)
+def test_flower_assembly_is_minus_the_jacobian(cx):
+    t = cx.topology
     rng = np.random.default_rng(3)
     r = np.exp(rng.normal(0, 0.3, t.n_vertices))
     free = np.flatnonzero(t.interior)
     slot = np.full(t.n_vertices, -1)
     slot[free] = np.arange(len(free))
+    fixed = np.ones(t.n_vertices, bool)
+    fixed[free] = False
     i, j, k = P._corners(t.faces)
-    a = P._JacobianPattern(i, j, k, slot, len(free)).negative(r).toarray()
-    assert np.abs(a + P._jacobian(r, i, j, k, slot, len(free)).toarray()).max() < 1e-15
+    a = P.negative_jacobian(t, r, fixed).toarray()
+    jac = P._jacobian(r, i, j, k, slot, len(free)).toarray()
+    assert np.abs(a[np.ix_(free, free)] + jac).max() < 1e-15
+    rest = np.flatnonzero(fixed)
+    assert np.array_equal(a[np.ix_(rest, rest)], np.eye(len(rest)))
+    assert not a[np.ix_(rest, free)].any() and not a[np.ix_(free, rest)].any()
 
 
 def test_solvers_give_an_error_not_a_hang():
