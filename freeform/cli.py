@@ -142,14 +142,15 @@ def _summary(d: Design) -> str:
 
 
 def cmd_export(a: argparse.Namespace) -> int:
-    from .engine.designfile import dumps
+    from .engine.designfile import encode
     from .fileio import atomic_write
 
     out = Path(a.output)
-    if out.suffix.lower() != ".json":
-        raise ParameterError(f"-o {out}: the design file must end in .json")
+    gz = out.name.lower().endswith(".json.gz")
+    if out.suffix.lower() != ".json" and not gz:
+        raise ParameterError(f"-o {out}: the design file must end in .json or .json.gz")
     d = design_from_args(a)
-    atomic_write(out, dumps(d))
+    atomic_write(out, encode(d, gz=gz))
     print(f"wrote {out}: {_summary(d)}")
     return 0
 

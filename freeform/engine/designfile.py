@@ -24,31 +24,66 @@ FORMAT = "freeform-design"
 VERSION = 1
 
 
+#: Coordinates are written rounded to this fraction of the design's size: the float64 layout
+#: is only good to about TANGENCY_TOL (1e-9) relative anyway, and fewer digits are a smaller,
+#: faster file. Decimal places, not binary steps, so that each number prints short.
+ROUND_REL = 1e-9
+
+
 def _pairs(a: np.ndarray) -> list:
     return np.asarray(a, np.float64).reshape(-1, 2).tolist()
 
 
-def design_to_dict(d: Design, extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The design file as a JSON-ready dict."""
+def coordinate_digits(d: Design) -> int:
+    """Decimal places that keep every coordinate within ROUND_REL of the design's size (the
+    larger side of the circles' bounding box): the smallest k with 10^-k <= ROUND_REL·size."""
+    pk = d.structure.packing
+    c, r = pk.centers, pk.radii
+    size = 1.0
+    if len(c):
+        lo, hi = (c - r[:, None]).min(0), (c + r[:, None]).max(0)
+        size = max(float((hi - lo).max()), 1e-300)
+    return max(0, math.ceil(-math.log10(ROUND_REL * size) - 1e-12))
+
+
+def design_to_dict(
+    d: Design, extra: dict[str, Any] | None = None, *, digits: int | None = None
+) -> dict[str, Any]:
+    """The design file as a dict.
+
+    ``digits=None``: JSON-ready lists at full precision (for tests and small uses). With
+    ``digits`` (see :func:`coordinate_digits`): coordinates rounded to that many decimals and
+    kept as numpy arrays, for :func:`encode` (orjson writes arrays without Python lists).
+    """
+    arrays = digits is not None
     s = d.structure
     cx, pk = s.complex, s.packing
+
+    def xy(a, n=2):
+        a = np.asarray(a, np.float64).reshape(-1, n)
+        return np.round(a, digits) if arrays else a.tolist()
+
+    def num(a):
+        a = np.asarray(a, np.float64)
+        return np.round(a, digits) if arrays else a.tolist()
+
     out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
         "params": _params_dict(d),
-        "complex": complex_to_dict(cx),
+        "complex": complex_to_dict(cx, arrays=arrays),
         "packing": {
-            "centers": _pairs(pk.centers),
-            "radii": pk.radii.tolist(),
-            "lattice": None if pk.lattice is None else _pairs(pk.lattice),
+            "centers": xy(pk.centers),
+            "radii": num(pk.radii),
+            "lattice": None if pk.lattice is None else xy(pk.lattice),
             "angle_error": pk.angle_error,
             "tangency_error": pk.tangency_error,
         },
-        "polygons": d.polygons(),
-        "rosettes": d.rosettes(),
-        "segments": np.asarray(d.segments, np.float64).tolist(),
-        "strands": d.strands(),
-        "crossings": d.crossings(),
+        "polygons": _polygons(d, xy),
+        "rosettes": _rosettes(d, digits),
+        "segments": xy(d.segments, 4),
+        "strands": None,
+        "crossings": None,
         "stats": {
             "rosettes": int(s.kept.sum()),
             "segments": len(d.segments),
@@ -59,12 +94,69 @@ def design_to_dict(d: Design, extra: dict[str, Any] | None = None) -> dict[str, 
             "alternation_conflicts": s.strands.conflicts,
         },
     }
+    out["strands"], out["crossings"] = _strands_and_crossings(d, xy, digits)
     if d.auto_tau is not None:  # quality branch: the per-circle τ and how it was found
         out["tau_field"] = d.auto_tau.tau.tolist()
         out["stats"]["auto_tau"] = d.auto_tau.summary()
     if extra:
         out.update(extra)
     return out
+
+
+def _polygons(d: Design, xy) -> list[dict]:
+    """As Design.polygons(), the points through ``xy`` (lists or rounded arrays)."""
+    from .patch import CYCLIC, KIND_NAMES
+
+    p = d.structure.patch
+    pts = p.points(d.tau)
+    g = np.asarray(d.structure.motifs.drawn_polys, np.int64)
+    kinds, verts = p.kind[g], p.vertex[g]
+    lo, hi = p.poly_ptr[g], p.poly_ptr[g + 1]
+    allxy = xy(np.stack([pts.real, pts.imag], 1))
+    return [
+        {
+            "kind": KIND_NAMES[k],
+            "vertex": int(v) if k == CYCLIC else None,
+            "points": allxy[a:b],
+        }
+        for k, v, a, b in zip(kinds.tolist(), verts.tolist(), lo.tolist(), hi.tolist(), strict=True)
+    ]
+
+
+def _rosettes(d: Design, digits: int | None) -> list[dict]:
+    s = d.structure
+    verts = np.flatnonzero(s.kept)
+    order = s.patch.sizes[s.patch.cyclic_of_vertex[verts]]
+    c = s.packing.centers[verts]
+    if digits is not None:
+        c = np.round(c, digits)
+    return [
+        {"vertex": v, "order": n, "center": xy}
+        for v, n, xy in zip(verts.tolist(), order.tolist(), c.tolist(), strict=True)
+    ]
+
+
+def _strands_and_crossings(d: Design, xy, digits: int | None):
+    """As Design.strands() and Design.crossings(), from one strand listing, vectorised."""
+    st = d.structure.strands
+    pieces, where = d.strand_listing()
+    strands = [
+        {"points": xy(np.stack([p.real, p.imag], 1)), "closed": bool(c)} for p, c in pieces
+    ]
+    if not len(st.over):
+        return strands, []
+    over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]
+    under = where[st.ptr[st.under[:, 0]] + st.under[:, 1]]
+    starts = np.cumsum([0] + [len(p) for p, _ in pieces])
+    flat = np.concatenate([p for p, _ in pieces])
+    z = flat[starts[over[:, 0]] + over[:, 1]]
+    pt = np.stack([z.real, z.imag], 1)
+    if digits is not None:
+        pt = np.round(pt, digits)
+    return strands, [
+        {"point": p, "over": o, "under": u}
+        for p, o, u in zip(pt.tolist(), over.tolist(), under.tolist(), strict=True)
+    ]
 
 
 def _params_dict(d: Design) -> dict[str, Any]:
@@ -83,19 +175,83 @@ def _params_dict(d: Design) -> dict[str, Any]:
     return out
 
 
-def complex_to_dict(cx: Complex) -> dict[str, Any]:
+def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
+    """The complex as the design file stores it. Its own drawing (``vertices``) is input, not
+    layout: it is written at full precision. ``arrays``: numpy arrays instead of lists."""
+    conv = (lambda a: a) if arrays else (lambda a: a.tolist())  # noqa: E731
+    v = None if cx.vertices is None else np.asarray(cx.vertices, np.float64).reshape(-1, 2)
     return {
-        "vertices": None if cx.vertices is None else _pairs(cx.vertices),
+        "vertices": None if v is None else conv(v),
         "n_vertices": cx.n_vertices,
-        "faces": cx.faces.tolist(),
+        "faces": conv(np.asarray(cx.faces, np.int64)),
         "torus": cx.torus,
-        "gadgets": {"square": cx.gadgets.square.tolist(), "bowtie": cx.gadgets.bowtie.tolist()},
-        "keep": None if cx.keep is None else cx.keep.astype(bool).tolist(),
+        "gadgets": {
+            "square": conv(np.asarray(cx.gadgets.square, np.int64)),
+            "bowtie": conv(np.asarray(cx.gadgets.bowtie, np.int64).reshape(-1, 2)),
+        },
+        "keep": None if cx.keep is None else conv(np.asarray(cx.keep, bool)),
     }
 
 
+def encode(d: Design, extra: dict[str, Any] | None = None, gz: bool = False) -> bytes:
+    """The design file's bytes: compact JSON (orjson, coordinates rounded by
+    :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast)."""
+    import orjson
+
+    data = design_to_dict(d, extra, digits=coordinate_digits(d))
+    _check_finite(data)
+    raw = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)
+    if gz:
+        import gzip
+
+        return gzip.compress(raw, compresslevel=1, mtime=0)
+    return raw
+
+
+def _check_finite(data: dict) -> None:
+    """orjson writes NaN as null; a design file never holds either (json.dumps refused NaN)."""
+    for key in ("segments",):
+        a = data[key]
+        if isinstance(a, np.ndarray) and a.size and not np.isfinite(a).all():
+            row = int(np.argmax(~np.isfinite(a).all(axis=1)))
+            raise ValueError(f"design file: {key}[{row}] is not finite")
+    c = data["packing"]["centers"]
+    if isinstance(c, np.ndarray) and c.size and not np.isfinite(c).all():
+        raise ValueError("design file: packing.centers holds a non-finite value")
+
+
 def dumps(d: Design, extra: dict[str, Any] | None = None) -> str:
-    return json.dumps(design_to_dict(d, extra), separators=(",", ":"), allow_nan=False)
+    """The design file as text (see :func:`encode`)."""
+    return encode(d, extra).decode("utf-8")
+
+
+def loads(raw: bytes, source: str) -> Any:
+    """Parse design-file bytes (gzip-compressed or not, recognised by their magic number)."""
+    import orjson
+
+    if raw[:2] == b"\x1f\x8b":
+        import gzip
+        import zlib
+
+        try:
+            raw = gzip.decompress(raw)
+        except (OSError, EOFError, zlib.error) as e:
+            raise DesignFileError(f"{source}: not a readable gzip file: {e}") from None
+    try:
+        return orjson.loads(raw)
+    except orjson.JSONDecodeError:
+        pass
+    # the error path only: the standard parser's message names line and column
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise DesignFileError(f"{source}: cannot read: {e}") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise DesignFileError(
+            f"{source}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"
+        ) from None
 
 
 # ----------------------------------------------------------------------------- reading
@@ -109,17 +265,12 @@ def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        raw = p.read_bytes()
     except FileNotFoundError:
         raise DesignFileError(f"{p}: no such file") from None
-    except (OSError, UnicodeDecodeError) as e:
+    except OSError as e:
         raise DesignFileError(f"{p}: cannot read: {e}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise DesignFileError(
-            f"{p}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"
-        ) from None
+    data = loads(raw, str(p))
     return parse(data, str(p))
 
 
