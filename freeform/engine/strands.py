@@ -10,14 +10,15 @@ coordinates. In a bowtie barrel that draws the perfect X (motifs.XCross) the two
 o and o' are one point, the X's crossing: there the strands run straight through (m5 → c → m2,
 m0 → c → m3) and cross, instead of turning.
 
-Chains. A strand is a chain of *directed* segments; ``succ`` maps each directed segment to the one
-after it. Chains are ranked by a compiled linear walk from their heads (:mod:`.walks`; pointer
-jumping took log2(L) passes of random gathers); closed strands are first cut at their
-lowest-numbered segment.
+Chains. A strand is a chain of *directed* segments: from each directed segment the link of its
+exit end leads to the next. Strands are the components of that linking and are walked from
+their heads (an open strand from its lowest free end, a closed one from its lowest-numbered
+segment, stopping before it comes round) in one compiled linear pass (:mod:`.walks`; vectorised
+pointer jumping took log2(L) passes of random gathers and a sort).
 
 Interlacing. Walking along a strand, crossings alternate over and under, and each crossing has
 one strand over. Both are constraints "these two passes differ" on a graph whose nodes are the
-passes (two per crossing): 2-colour it breadth-first (scipy), one component at a time. It is
+passes (two per crossing): 2-colour it breadth-first (compiled), one component at a time. It is
 bipartite for these drawings (every vertex of the arrangement has even degree); any conflict is
 counted, not hidden.
 
@@ -33,8 +34,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from . import walks
 from .motifs import Motifs
@@ -233,9 +232,7 @@ def _chains(segs: _Segs):
     n = len(segs.a)
     link = segs.link
     # strands are the components of the graph segment - segment through linked ends
-    lk = np.flatnonzero(link >= 0)
-    g = coo_matrix((np.ones(len(lk)), (lk // 2, link[lk] // 2)), shape=(n, n))
-    n_str, label = connected_components(g, directed=False)
+    n_str, label = walks.link_components(link)
     free = link < 0
     has_free = np.bincount(label[np.flatnonzero(free) // 2], minlength=n_str) > 0
     # head: the lowest free end of an open strand, the start end of the lowest segment of a
@@ -246,29 +243,11 @@ def _chains(segs: _Segs):
     lowest = np.full(n_str, np.iinfo(np.int64).max)
     np.minimum.at(lowest, label, np.arange(n))
     head_end = np.where(has_free, head_end, 2 * lowest)
-    # directed segment d = 2s + dir (dir 0: entered at its start end). From d we leave through
-    # end 2s + (1 - dir) and enter the next segment at link of that end.
-    d_all = np.arange(2 * n)
-    exit_end = 2 * (d_all // 2) + (1 - d_all % 2)
-    nxt_end = link[exit_end]
-    succ = np.where(nxt_end >= 0, nxt_end, -1)  # entering end e ↔ directed 2(e//2) + e%2
-    # cut closed strands just before their head, in both orientations (the other orientation
-    # is discarded below, but pointer jumping needs chains, not cycles)
-    cl = head_end[~has_free]
-    cut = np.zeros(2 * n + 1, bool)  # index -1 (no successor) lands on the spare last slot
-    cut[cl], cut[cl + 1] = True, True
-    succ[cut[succ]] = -1
-    # keep only the orientation reached from the heads
-    on = np.zeros(2 * n, bool)
-    on[head_end] = True
-    rank = walks.chain_rank(succ, np.flatnonzero(on))
-    # directed segments in strand order, then rank order: placed by counting, no sort
-    d_on = np.flatnonzero(rank >= 0)
-    s_on = label[d_on // 2]
-    length = np.bincount(s_on, minlength=n_str)
+    # directed segment d = 2s + dir (dir 0: entered at its start end); walked from the heads,
+    # strand after strand (a closed strand stops before re-entering its head segment)
+    d = walks.walk_strands(link, head_end)
+    length = np.bincount(label[d // 2], minlength=n_str)
     ptr_seg = np.concatenate([[0], np.cumsum(length)])
-    d = np.empty(len(d_on), np.int64)
-    d[ptr_seg[s_on] + rank[d_on]] = d_on
     strand = np.repeat(np.arange(n_str), length)
     seg = d // 2
     dirn = d % 2
@@ -278,19 +257,23 @@ def _chains(segs: _Segs):
     off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
     pos_in = np.arange(len(d)) - ptr_seg[strand]
     first = ptr_seg[:-1]
-    # Unwrap across frames (a torus): a junction is one canonical point seen from two
-    # segments' frames; the next segment's frame moves by the difference of the offsets.
-    step = np.zeros(len(d), np.complex128)
-    step[1:] = off_out[:-1] - off_in[1:]
-    step[first] = 0
-    csum = np.cumsum(step)
-    frame = csum - csum[first][strand]
-    out_shift = off_out + frame
-    # a strand closed on the torus may still advance by a period vector in the plane
-    last = ptr_seg[1:] - 1
-    period = out_shift[last] - off_in[first]
-    advances = ~has_free & (np.abs(period) > 1e-9 * (1 + np.abs(out_shift).max(initial=0)))
-    open_ = has_free | advances
+    if segs.off_a.any() or segs.off_b.any():
+        # Unwrap across frames (a torus): a junction is one canonical point seen from two
+        # segments' frames; the next segment's frame moves by the difference of the offsets.
+        step = np.zeros(len(d), np.complex128)
+        step[1:] = off_out[:-1] - off_in[1:]
+        step[first] = 0
+        csum = np.cumsum(step)
+        frame = csum - csum[first][strand]
+        out_shift = off_out + frame
+        # a strand closed on the torus may still advance by a period vector in the plane
+        last = ptr_seg[1:] - 1
+        period = out_shift[last] - off_in[first]
+        advances = ~has_free & (np.abs(period) > 1e-9 * (1 + np.abs(out_shift).max(initial=0)))
+        open_ = has_free | advances
+    else:  # in the plane every frame is the same: no shifts
+        out_shift = np.zeros(len(d), np.complex128)
+        open_ = has_free
     # vertices: the entry of the first segment (open), then every exit (closed: the last exit
     # is the first vertex again and is not repeated)
     nverts = length + open_
@@ -357,10 +340,7 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
 def _two_colour(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """0/1 per node with u-v edges joining different colours where possible (BFS depth parity
     from the lowest node of each component)."""
-    g = coo_matrix(
-        (np.ones(2 * len(u)), (np.concatenate([u, v]), np.concatenate([v, u]))), shape=(n, n)
-    ).tocsr()
-    return walks.bfs_parity(g.indptr.astype(np.int64), g.indices.astype(np.int64))
+    return walks.edge_parity(n, np.asarray(u, np.int64), np.asarray(v, np.int64))
 
 
 # ----------------------------------------------------------------------------- faces
@@ -385,38 +365,11 @@ def _faces(segs: _Segs, pts: np.ndarray):
     d_off[0::2], d_off[1::2] = segs.off_b, segs.off_a
     za, zb = pts[org] + o_off, pts[dst] + d_off  # both ends in the segment's own frame
     ang = np.angle(zb - za)
-    # around each vertex, counter-clockwise: one float key (vertex + angle as a fraction of a
-    # turn) sorts twice as fast as a lexsort; 10^7 vertices still leave 1e-8 of a turn
-    order = np.argsort(org + (ang + np.pi) * (0.999 / (2 * np.pi)))
-    pos = np.empty(2 * n, np.int64)
-    pos[order] = np.arange(2 * n)
-    first_of = np.searchsorted(org[order], org[order], side="left")
-    count = np.bincount(org, minlength=int(org.max()) + 1)[org[order]]
-    # clockwise neighbour of a half-edge around its origin: the previous one in ccw order
-    prev_in_ring = order[first_of + (np.arange(2 * n) - first_of - 1) % count]
-    cw_of = np.empty(2 * n, np.int64)
-    cw_of[order] = prev_in_ring
-    nxt = cw_of[np.arange(2 * n) ^ 1]  # next(h) = first clockwise after twin(h), at dst(h)
-    # faces are the cycles of the permutation nxt, numbered by and ranked from their lowest
-    # half-edge; each face's half-edges are then placed in order by counting
-    face_of, rank = walks.cycles(nxt)
-    nf = int(face_of.max()) + 1
-    size = np.bincount(face_of, minlength=nf)
-    ptr_all = np.concatenate([[0], np.cumsum(size)])
-    order = np.empty(2 * n, np.int64)
-    order[ptr_all[face_of] + rank] = np.arange(2 * n)
+    # faces: cycles of "first half-edge clockwise after the twin", traced in one compiled pass
+    order, ptr_all, face_of, vshift, area = walks.trace_faces(org, ang, o_off, d_off, pts)
+    nf = len(area)
+    size = np.diff(ptr_all)
     fo = np.repeat(np.arange(nf), size)
-    # unwrap each face across frames (a torus): between consecutive half-edges the frame moves
-    # by the difference of their offsets at the shared vertex
-    step = np.zeros(2 * n, np.complex128)
-    step[1:] = d_off[order[:-1]] - o_off[order[1:]]
-    step[ptr_all[:-1]] = 0
-    csum = np.cumsum(step)
-    vshift = o_off[order] + csum - csum[ptr_all[:-1]][fo]
-    vz = pts[org[order]] + vshift
-    nxt_in_face = np.arange(2 * n) + 1
-    nxt_in_face[ptr_all[1:] - 1] = ptr_all[:-1]
-    area = np.bincount(fo, weights=(np.conj(vz) * vz[nxt_in_face]).imag, minlength=nf) / 2
     keep = np.flatnonzero(area > 0)  # the outer face of each component runs clockwise
     sel = (area > 0)[fo]
     fids, fshift = org[order][sel], vshift[sel]

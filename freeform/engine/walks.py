@@ -3,10 +3,11 @@ of :mod:`.strands` in O(n) sequential passes.
 
 Why compiled: a strand or a face is a linked list (``succ[i]`` is the element after i). Ranking
 linked lists with vectorised numpy means pointer jumping (Wyllie), log2(L) passes of random
-gathers over the whole array: at 10⁵ rosettes, 20 passes over 10⁷ entries. Following the links
-one element at a time is O(n) with no sort, but only fast compiled. Each kernel here states the
-result it must reproduce (the numpy formulation it replaced lives on in the tests as the
-reference), so the numbering of strands, faces and colours is unchanged.
+gathers over the whole array, then sorts by (list, rank): at 10⁵ rosettes, 20 passes and
+several sorts over 10⁷ entries. Following the links one element at a time is O(n) with no
+sort, but only fast compiled. Each kernel states the numbering it must reproduce (the numpy
+formulation it replaced lives on in tests/engine/strands_reference.py), so strands, faces and
+colours come out in the same order as before.
 
 ``cache=True``: the machine code is written next to this file (or numba's user cache) on first
 use, so only the first run on a machine pays the compile (a few seconds), not every command.
@@ -16,47 +17,6 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-
-
-@njit(cache=True)
-def chain_rank(succ: np.ndarray, heads: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
-    """Rank (distance from its head) of every element on a chain starting at one of ``heads``,
-    -1 elsewhere. ``succ[i]`` is the element after i or -1; chains must be disjoint and acyclic
-    (a cycle reached from a head would not end: the walk stops after n steps)."""
-    n = len(succ)
-    rank = np.full(n, -1, np.int64)
-    for h in heads:
-        x, r = h, 0
-        while x >= 0 and r < n:
-            rank[x] = r
-            r += 1
-            x = succ[x]
-    return rank
-
-
-@njit(cache=True)
-def cycles(nxt: np.ndarray):  # pragma: no cover - compiled
-    """Cycle decomposition of a permutation: (label, rank) per element.
-
-    Cycles are numbered in order of their lowest element (the order in which scanning
-    0..n-1 meets them, as scipy's strongly connected components numbers them on a
-    permutation), and ranked from that lowest element along ``nxt``.
-    """
-    n = len(nxt)
-    label = np.full(n, -1, np.int64)
-    rank = np.zeros(n, np.int64)
-    c = 0
-    for s in range(n):
-        if label[s] >= 0:
-            continue
-        x, r = s, 0
-        while label[x] < 0:
-            label[x] = c
-            rank[x] = r
-            r += 1
-            x = nxt[x]
-        c += 1
-    return label, rank
 
 
 @njit(cache=True)
@@ -83,3 +43,143 @@ def bfs_parity(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:  # pragma
                     queue[tail] = y
                     tail += 1
     return depth % 2
+
+
+@njit(cache=True)
+def link_components(link: np.ndarray):  # pragma: no cover - compiled
+    """Components of segments joined end to end: segment s has ends 2s and 2s+1, and
+    ``link[e]`` is the end joined to e (or -1). Returns (count, label) with components
+    numbered in order of their lowest segment (as scipy's connected_components numbers them)."""
+    n = len(link) // 2
+    label = np.full(n, -1, np.int64)
+    c = 0
+    for s in range(n):
+        if label[s] >= 0:
+            continue
+        label[s] = c
+        for side in range(2):  # walk out through each end of s until the chain ends or closes
+            e = link[2 * s + side]
+            while e >= 0 and label[e // 2] < 0:
+                label[e // 2] = c
+                e = link[e ^ 1]
+        c += 1
+    return c, label
+
+
+@njit(cache=True)
+def walk_strands(link: np.ndarray, head_end: np.ndarray) -> np.ndarray:  # pragma: no cover
+    """The directed segments of every strand in order, strand after strand.
+
+    A directed segment d = 2s + dir is segment s entered through its end d (dir 0: its start);
+    it is left through end d ^ 1 and continues into the segment entered at ``link[d ^ 1]``.
+    Strand t starts at ``head_end[t]`` and stops at a free end, or (closed) before it would
+    re-enter its head segment.
+    """
+    n = len(link) // 2
+    out = np.empty(n, np.int64)
+    k = 0
+    for t in range(len(head_end)):
+        h = head_end[t]
+        d = h
+        while True:
+            out[k] = d
+            k += 1
+            d = link[d ^ 1]
+            if d < 0 or d // 2 == h // 2 or k >= n:
+                break
+    return out[:k]
+
+
+@njit(cache=True)
+def trace_faces(org, ang, o_off, d_off, pts):  # pragma: no cover - compiled
+    """Faces of a planar graph of half-edges (h and h ^ 1 are twins).
+
+    Around each vertex the out-going half-edges are sorted counter-clockwise by ``ang``
+    (counting sort by vertex, then insertion sort: vertices have a handful of edges); the face
+    left of h continues with the first half-edge clockwise after twin(h) at h's end. Faces are
+    the cycles of that successor, numbered in order of their lowest half-edge and listed from
+    it. While walking, each vertex is unwrapped across frames (a torus: the frame moves by the
+    difference of the two half-edges' offsets at their shared vertex) and the face's signed
+    area is summed (shoelace).
+
+    Returns (order, fptr, face_of, vshift, area): the half-edges face by face, CSR offsets,
+    the face of each half-edge, each listed vertex's shift, each face's area.
+    """
+    m = len(org)
+    nv = 0
+    for h in range(m):
+        nv = max(nv, org[h] + 1)
+    start = np.zeros(nv + 1, np.int64)
+    for h in range(m):
+        start[org[h] + 1] += 1
+    for v in range(nv):
+        start[v + 1] += start[v]
+    fill = start[:-1].copy()
+    ring = np.empty(m, np.int64)
+    for h in range(m):
+        ring[fill[org[h]]] = h
+        fill[org[h]] += 1
+    cw = np.empty(m, np.int64)
+    for v in range(nv):
+        a, b = start[v], start[v + 1]
+        for p in range(a + 1, b):  # insertion sort by angle
+            x = ring[p]
+            q = p - 1
+            while q >= a and ang[ring[q]] > ang[x]:
+                ring[q + 1] = ring[q]
+                q -= 1
+            ring[q + 1] = x
+        for p in range(a, b):  # clockwise neighbour: the previous one counter-clockwise
+            cw[ring[p]] = ring[p - 1] if p > a else ring[b - 1]
+    face_of = np.full(m, -1, np.int64)
+    order = np.empty(m, np.int64)
+    vshift = np.empty(m, np.complex128)
+    fptr = np.zeros(m + 1, np.int64)
+    area = np.zeros(m, np.float64)
+    k, f = 0, 0
+    for s in range(m):
+        if face_of[s] >= 0:
+            continue
+        x = s
+        frame = 0.0 + 0.0j
+        first_z = pts[org[s]] + o_off[s]
+        prev_z = first_z
+        acc = 0.0
+        while True:
+            face_of[x] = f
+            order[k] = x
+            vshift[k] = o_off[x] + frame
+            k += 1
+            y = cw[x ^ 1]
+            if face_of[y] >= 0:
+                break
+            frame += d_off[x] - o_off[y]
+            z = pts[org[y]] + o_off[y] + frame
+            acc += prev_z.real * z.imag - prev_z.imag * z.real
+            prev_z = z
+            x = y
+        acc += prev_z.real * first_z.imag - prev_z.imag * first_z.real
+        area[f] = acc / 2
+        f += 1
+        fptr[f] = k
+    return order, fptr[: f + 1], face_of, vshift, area[:f]
+
+
+@njit(cache=True)
+def edge_parity(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:  # pragma: no cover
+    """:func:`bfs_parity` of the undirected graph on n nodes with edges u[i]–v[i], its
+    adjacency built by counting sort (no scipy matrix)."""
+    ptr = np.zeros(n + 1, np.int64)
+    for i in range(len(u)):
+        ptr[u[i] + 1] += 1
+        ptr[v[i] + 1] += 1
+    for x in range(n):
+        ptr[x + 1] += ptr[x]
+    fill = ptr[:-1].copy()
+    adj = np.empty(2 * len(u), np.int64)
+    for i in range(len(u)):
+        adj[fill[u[i]]] = v[i]
+        fill[u[i]] += 1
+        adj[fill[v[i]]] = u[i]
+        fill[v[i]] += 1
+    return bfs_parity(ptr, adj)

@@ -1,7 +1,8 @@
 """The shipped strand builder (compiled linear walks) equals the reference one (pointer jumping,
 tests/engine/strands_reference.py) field by field, on designs of every generator: the same
 strands in the same order, the same crossings with the same over/under, the same faces with the
-same kinds and colours. Equal arrays imply equal sets; the order being equal too keeps every
+same kinds and colours (shifts, sums of period vectors, to rounding). Equal arrays imply
+equal sets; the order being equal too keeps every
 index that the design file and the renderers hand out unchanged."""
 
 import numpy as np
@@ -13,6 +14,7 @@ from freeform.engine import torus as T
 from freeform.engine.design import build_structure
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.strands import build_strands
+from freeform.engine.tolerances import GEOM_TOL
 
 DESIGNS = {
     "delaunay-blue": lambda: G.delaunay(700, seed=3),
@@ -40,6 +42,14 @@ def test_fast_strands_equal_the_reference(name, layers):
     want = reference_build_strands(s.motifs, ref_pts)
     got = build_strands(s.motifs, ref_pts)
     assert got.n_strands > 0 and got.n_faces > 0
+    scale = float(np.abs(ref_pts).max())
     for f in FIELDS:
         a, b = np.asarray(getattr(got, f)), np.asarray(getattr(want, f))
-        assert a.shape == b.shape and np.array_equal(a, b), f
+        assert a.shape == b.shape, f
+        if f.endswith("shift"):
+            # sums of period vectors: the reference summed them over the whole array, the
+            # walk face by face, so they agree to rounding (and are exactly 0 in the plane)
+            assert np.abs(a - b).max(initial=0) <= GEOM_TOL * scale, f
+            assert (a == 0).all() == (b == 0).all(), f
+        else:
+            assert np.array_equal(a, b), f
