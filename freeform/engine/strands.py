@@ -253,11 +253,12 @@ def _chains(segs: _Segs):
     dirn = d % 2
     entry = np.where(dirn == 0, segs.a[seg], segs.b[seg])
     exit_ = np.where(dirn == 0, segs.b[seg], segs.a[seg])
-    off_in = np.where(dirn == 0, segs.off_a[seg], segs.off_b[seg])
-    off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
     pos_in = np.arange(len(d)) - ptr_seg[strand]
     first = ptr_seg[:-1]
-    if segs.off_a.any() or segs.off_b.any():
+    framed = segs.off_a.any() or segs.off_b.any()  # a torus; in the plane all offsets are 0
+    if framed:
+        off_in = np.where(dirn == 0, segs.off_a[seg], segs.off_b[seg])
+        off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
         # Unwrap across frames (a torus): a junction is one canonical point seen from two
         # segments' frames; the next segment's frame moves by the difference of the offsets.
         step = np.zeros(len(d), np.complex128)
@@ -272,7 +273,7 @@ def _chains(segs: _Segs):
         advances = ~has_free & (np.abs(period) > 1e-9 * (1 + np.abs(out_shift).max(initial=0)))
         open_ = has_free | advances
     else:  # in the plane every frame is the same: no shifts
-        out_shift = np.zeros(len(d), np.complex128)
+        off_in = out_shift = np.zeros(len(d), np.complex128)
         open_ = has_free
     # vertices: the entry of the first segment (open), then every exit (closed: the last exit
     # is the first vertex again and is not repeated)
@@ -356,15 +357,16 @@ def _faces(segs: _Segs, pts: np.ndarray):
         return z, np.zeros(0, np.int64), np.zeros(0, np.complex128), e, e
     # half-edge h = 2s (a→b) or 2s+1 (b→a)
     org = np.empty(2 * n, np.int64)
-    dst = np.empty(2 * n, np.int64)
-    o_off = np.empty(2 * n, np.complex128)
-    d_off = np.empty(2 * n, np.complex128)
     org[0::2], org[1::2] = segs.a, segs.b
-    dst[0::2], dst[1::2] = segs.b, segs.a
-    o_off[0::2], o_off[1::2] = segs.off_a, segs.off_b
-    d_off[0::2], d_off[1::2] = segs.off_b, segs.off_a
-    za, zb = pts[org] + o_off, pts[dst] + d_off  # both ends in the segment's own frame
-    ang = np.angle(zb - za)
+    dst = org.reshape(-1, 2)[:, ::-1].ravel()
+    if segs.off_a.any() or segs.off_b.any():  # a torus: each segment in its own frame
+        o_off = np.empty(2 * n, np.complex128)
+        o_off[0::2], o_off[1::2] = segs.off_a, segs.off_b
+        d_off = o_off.reshape(-1, 2)[:, ::-1].ravel()
+        ang = np.angle(pts[dst] + d_off - (pts[org] + o_off))
+    else:  # the plane: no frames (the walk skips them)
+        o_off = d_off = np.zeros(0, np.complex128)
+        ang = np.angle(pts[dst] - pts[org])
     # faces: cycles of "first half-edge clockwise after the twin", traced in one compiled pass
     order, ptr_all, face_of, vshift, area = walks.trace_faces(org, ang, o_off, d_off, pts)
     nf = len(area)

@@ -103,9 +103,11 @@ def trace_faces(org, ang, o_off, d_off, pts):  # pragma: no cover - compiled
     area is summed (shoelace).
 
     Returns (order, fptr, face_of, vshift, area): the half-edges face by face, CSR offsets,
-    the face of each half-edge, each listed vertex's shift, each face's area.
+    the face of each half-edge, each listed vertex's shift, each face's area. Empty offset
+    arrays mean the plane (every shift 0).
     """
     m = len(org)
+    framed = len(o_off) > 0
     nv = 0
     for h in range(m):
         nv = max(nv, org[h] + 1)
@@ -142,19 +144,22 @@ def trace_faces(org, ang, o_off, d_off, pts):  # pragma: no cover - compiled
             continue
         x = s
         frame = 0.0 + 0.0j
-        first_z = pts[org[s]] + o_off[s]
+        first_z = pts[org[s]] + (o_off[s] if framed else 0.0)
         prev_z = first_z
         acc = 0.0
         while True:
             face_of[x] = f
             order[k] = x
-            vshift[k] = o_off[x] + frame
+            vshift[k] = (o_off[x] + frame) if framed else 0.0
             k += 1
             y = cw[x ^ 1]
             if face_of[y] >= 0:
                 break
-            frame += d_off[x] - o_off[y]
-            z = pts[org[y]] + o_off[y] + frame
+            if framed:
+                frame += d_off[x] - o_off[y]
+                z = pts[org[y]] + o_off[y] + frame
+            else:
+                z = pts[org[y]]
             acc += prev_z.real * z.imag - prev_z.imag * z.real
             prev_z = z
             x = y
