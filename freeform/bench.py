@@ -6,7 +6,10 @@ Sections (each a function returning rows and a table):
   10k, 100k points with Newton, and Collins–Stephenson at 1k and 3k (the reference);
 - update: the per-frame τ/θ re-evaluation (median of ≥ 50 updates after a warm-up) for designs
   of about 1,000 and 10,000 rosettes;
-- render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL).
+- render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
+- large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
+  300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
+  ``designfile`` size and write/read times at 20k points.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -176,10 +179,17 @@ def run_bench(args) -> int:
     from .viewer.bench import bench_viewer
 
     res["viewer"] = bench_viewer(quick)
+    from .bench_scale import bench_scale, format_scale
+
+    big = bench_scale(quick)
+    # large packings join the pack rows (errors only in the table: rows keep their keys)
+    res["pack"] += [r for r in big["pack"] if "error" not in r]
+    res["structure"] = big["structure"]
+    res["designfile"] = big["designfile"]
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
-    print(format_tables(out))
+    print(format_tables(out) + "\n" + "\n".join(format_scale({**out, "pack": big["pack"]})))
     if getattr(args, "json", None):
         from .fileio import atomic_write
 

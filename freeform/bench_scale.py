@@ -1,0 +1,210 @@
+"""`freeform bench` rows for large inputs (issue 15): packing at 300k and 1M circles, the
+structure (patch, motifs, strands, crossings, faces) at 10k and 100k rosettes, and the design
+file's size and write/read times at 20k points.
+
+Every case runs in a fresh subprocess (``python -m freeform.bench_scale CASE SIZE``) that builds
+its input, times only the stage, and reports its own peak resident memory
+(``resource.getrusage(RUSAGE_SELF).ru_maxrss``: the whole process, input included, so the
+figure is an upper bound on what the stage needs). A fresh process per case keeps one case's
+heap from inflating the next one's peak. Times are wall-clock (``perf_counter``) with the CPU
+time beside them: on a shared machine the CPU time shows what the wall time would be on an idle
+one.
+
+``--quick`` runs each case at a small size so that the bench's smoke test stays fast; its
+numbers are not the targets'.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+#: full-size cases, and the sizes --quick uses instead
+PACK_POINTS = (300_000, 1_000_000)
+PACK_POINTS_QUICK = (3_000,)
+STRUCTURE_ROSETTES = (10_000, 100_000)
+STRUCTURE_ROSETTES_QUICK = (300,)
+DESIGNFILE_POINTS = (20_000,)
+DESIGNFILE_POINTS_QUICK = (300,)
+
+#: blue-noise Delaunay points (seed 1) giving about this many rosettes at 2 layers
+STRUCTURE_POINTS = {300: 480, 10_000: 10_900, 100_000: 108_000}
+
+
+def _peak_mb() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
+
+
+class _Clock:
+    def __enter__(self):
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+        return self
+
+    def __exit__(self, *exc):
+        self.wall = time.perf_counter() - self.wall
+        self.cpu = time.process_time() - self.cpu
+
+
+# ----------------------------------------------------------------------------- cases (child side)
+
+
+def case_pack(points: int) -> dict:
+    from .engine.generators import delaunay
+    from .engine.packing import pack
+
+    with _Clock() as build:
+        cx = delaunay(points, seed=1)
+    with _Clock() as c:
+        pk = pack(cx)
+    return {
+        "points": points,
+        "solver": pk.solver,
+        "seconds": c.wall,
+        "cpu_seconds": c.cpu,
+        "complex_seconds": build.wall,
+        "angle_error": pk.angle_error,
+        "tangency_error": pk.tangency_error,
+        "iterations": pk.iterations,
+        "peak_mb": _peak_mb(),
+    }
+
+
+def case_structure(rosettes: int) -> dict:
+    from .engine.design import build_structure
+    from .engine.generators import delaunay
+    from .engine.packing import pack
+
+    cx = delaunay(STRUCTURE_POINTS[rosettes], seed=1)
+    pk = pack(cx)
+    with _Clock() as c:
+        s = build_structure(cx, packing=pk)
+    return {
+        "rosettes": int(s.kept.sum()),
+        "seconds": c.wall,
+        "cpu_seconds": c.cpu,
+        "segments": int(len(s.motifs.seg)) if hasattr(s.motifs, "seg") else None,
+        "strands": s.strands.n_strands,
+        "faces": s.strands.n_faces,
+        "peak_mb": _peak_mb(),
+    }
+
+
+def case_designfile(points: int) -> dict:
+    from .engine.design import build_design
+    from .engine.designfile import encode, read_file
+    from .engine.generators import delaunay
+    from .fileio import atomic_write
+
+    d = build_design(delaunay(points, seed=1))
+    out = {"points": points}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, gz in (("design.json", False), ("design.json.gz", True)):
+            path = Path(tmp) / name
+            with _Clock() as w:
+                atomic_write(path, encode(d, gz=gz))
+            with _Clock() as r:
+                read_file(path)
+            key = "" if not gz else "gz_"
+            out[f"{key}mb"] = path.stat().st_size / 1e6
+            out[f"{key}write_s"] = w.wall
+            out[f"{key}read_s"] = r.wall
+    out["peak_mb"] = _peak_mb()
+    return out
+
+
+CASES = {"pack": case_pack, "structure": case_structure, "designfile": case_designfile}
+
+
+# ----------------------------------------------------------------------------- parent side
+
+
+def run_case(case: str, size: int, timeout: float = 1800) -> dict:
+    """Run one case in a subprocess; its result row, or {"error": ...} naming what failed."""
+    env = dict(os.environ)
+    root = str(Path(__file__).resolve().parent.parent)
+    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    cmd = [sys.executable, "-m", "freeform.bench_scale", case, str(size)]
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"case": case, "size": size, "error": f"timed out after {timeout:.0f} s"}
+    lines = [ln for ln in p.stdout.splitlines() if ln.startswith("{")]
+    if p.returncode != 0 or not lines:
+        tail = (p.stderr.strip().splitlines() or ["no output"])[-1]
+        return {"case": case, "size": size, "error": f"exit {p.returncode}: {tail}"}
+    return json.loads(lines[-1])
+
+
+def bench_scale(quick: bool = False) -> dict:
+    """{"pack": [...], "structure": [...], "designfile": [...]} rows for the large cases."""
+    return {
+        "pack": [run_case("pack", n) for n in (PACK_POINTS_QUICK if quick else PACK_POINTS)],
+        "structure": [
+            run_case("structure", n)
+            for n in (STRUCTURE_ROSETTES_QUICK if quick else STRUCTURE_ROSETTES)
+        ],
+        "designfile": [
+            run_case("designfile", n)
+            for n in (DESIGNFILE_POINTS_QUICK if quick else DESIGNFILE_POINTS)
+        ],
+    }
+
+
+def format_scale(res: dict) -> list[str]:
+    """Table lines for the large-case rows (rows with an error print it)."""
+    lines = ["", "large packings (subprocess each; peak = whole process)"]
+    lines.append(
+        f"  {'points':>9} {'seconds':>8} {'cpu s':>7} {'peak MB':>8} {'angle err':>10} "
+        f"{'tangency':>9}"
+    )
+    for r in res.get("pack", []):
+        if "error" in r:
+            lines.append(f"  {r['size']:>9} {r['error']}")
+            continue
+        if "peak_mb" not in r:
+            continue  # the small rows have their own table
+        lines.append(
+            f"  {r['points']:>9} {r['seconds']:>8.2f} {r['cpu_seconds']:>7.2f} "
+            f"{r['peak_mb']:>8.0f} {r['angle_error']:>10.1e} {r['tangency_error']:>9.1e}"
+        )
+    lines += ["", "structure (patch, motifs, strands, crossings, faces)"]
+    lines.append(f"  {'rosettes':>9} {'seconds':>8} {'cpu s':>7} {'peak MB':>8}")
+    for r in res.get("structure", []):
+        if "error" in r:
+            lines.append(f"  {r['size']:>9} {r['error']}")
+            continue
+        lines.append(
+            f"  {r['rosettes']:>9} {r['seconds']:>8.2f} {r['cpu_seconds']:>7.2f} "
+            f"{r['peak_mb']:>8.0f}"
+        )
+    lines += ["", "design file (JSON / .json.gz)"]
+    lines.append(
+        f"  {'points':>9} {'MB':>7} {'write s':>8} {'read s':>7} {'gz MB':>7} "
+        f"{'write s':>8} {'read s':>7}"
+    )
+    for r in res.get("designfile", []):
+        if "error" in r:
+            lines.append(f"  {r['size']:>9} {r['error']}")
+            continue
+        lines.append(
+            f"  {r['points']:>9} {r['mb']:>7.1f} {r['write_s']:>8.2f} {r['read_s']:>7.2f} "
+            f"{r['gz_mb']:>7.1f} {r['gz_write_s']:>8.2f} {r['gz_read_s']:>7.2f}"
+        )
+    return lines
+
+
+def main(argv: list[str]) -> int:
+    case, size = argv[0], int(argv[1])
+    print(json.dumps(CASES[case](size)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))

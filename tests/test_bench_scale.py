@@ -1,0 +1,40 @@
+"""The large-input benchmark rows (freeform/bench_scale.py): the keys the --json contract names,
+numbers that are measured (positive, errors within the tolerances), a failing case reported as a
+row, not a traceback. No timing assertions."""
+
+from freeform import bench_scale as B
+from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
+
+
+def test_pack_row_in_a_subprocess():
+    r = B.run_case("pack", 2000)
+    assert r["points"] == 2000 and r["solver"] == "newton"
+    assert r["seconds"] > 0 and r["peak_mb"] > 10
+    assert r["angle_error"] <= ANGLE_SUM_TOL and r["tangency_error"] <= TANGENCY_TOL
+
+
+def test_structure_row():
+    r = B.case_structure(300)
+    assert set(r) >= {"rosettes", "seconds", "peak_mb"}
+    assert 250 <= r["rosettes"] <= 350 and r["seconds"] > 0 and r["faces"] > r["rosettes"]
+
+
+def test_designfile_row():
+    r = B.case_designfile(300)
+    assert set(r) >= {"points", "mb", "write_s", "read_s"}
+    assert r["points"] == 300 and 0 < r["gz_mb"] < r["mb"] and r["write_s"] > 0
+
+
+def test_a_failing_case_is_a_row_with_the_reason():
+    r = B.run_case("pack", 2)  # fewer than 4 points: the generator refuses
+    assert r["case"] == "pack" and "points must be at least 4" in r["error"]
+
+
+def test_tables_print_every_section():
+    rows = {
+        "pack": [{"size": 5, "error": "boom"}],
+        "structure": [{"size": 5, "error": "boom"}],
+        "designfile": [{"size": 5, "error": "boom"}],
+    }
+    text = "\n".join(B.format_scale(rows))
+    assert text.count("boom") == 3
