@@ -319,7 +319,14 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     passes_k = k.reshape(-1)
     npass = 2 * nc
     # constraints: the two passes of a crossing differ; consecutive passes along a strand differ
-    order = np.lexsort((passes_k, passes_strand))
+    # sorted by (strand, k) = by the pass's index among all strand vertices: placed, not sorted
+    # (a vertex passed twice, which these drawings never do, falls back to the sort)
+    key = ptr[passes_strand] + passes_k
+    slot = np.full(int(ptr[-1]), -1, np.int64)
+    slot[key] = np.arange(npass)
+    order = slot[slot >= 0]
+    if len(order) != npass:
+        order = np.lexsort((passes_k, passes_strand))
     ps = passes_strand[order]
     same = ps[1:] == ps[:-1]
     # closed strands: last pass ↔ first pass
@@ -355,27 +362,11 @@ def _faces(segs: _Segs, pts: np.ndarray):
         z = np.zeros(1, np.int64)
         e = np.zeros(0, np.int8)
         return z, np.zeros(0, np.int64), np.zeros(0, np.complex128), e, e
-    # half-edge h = 2s (a→b) or 2s+1 (b→a)
-    org = np.empty(2 * n, np.int64)
-    org[0::2], org[1::2] = segs.a, segs.b
-    dst = org.reshape(-1, 2)[:, ::-1].ravel()
-    if segs.off_a.any() or segs.off_b.any():  # a torus: each segment in its own frame
-        o_off = np.empty(2 * n, np.complex128)
-        o_off[0::2], o_off[1::2] = segs.off_a, segs.off_b
-        d_off = o_off.reshape(-1, 2)[:, ::-1].ravel()
-        ang = np.angle(pts[dst] + d_off - (pts[org] + o_off))
-    else:  # the plane: no frames (the walk skips them)
-        o_off = d_off = np.zeros(0, np.complex128)
-        ang = np.angle(pts[dst] - pts[org])
-    # faces: cycles of "first half-edge clockwise after the twin", traced in one compiled pass
-    order, ptr_all, face_of, vshift, area = walks.trace_faces(org, ang, o_off, d_off, pts)
-    nf = len(area)
-    size = np.diff(ptr_all)
-    fo = np.repeat(np.arange(nf), size)
-    keep = np.flatnonzero(area > 0)  # the outer face of each component runs clockwise
-    sel = (area > 0)[fo]
-    fids, fshift = org[order][sel], vshift[sel]
-    fptr = np.concatenate([[0], np.cumsum(size[keep])])
+    # half-edge h = 2s (a→b) or 2s+1 (b→a); faces traced in one compiled pass
+    framed = bool(segs.off_a.any() or segs.off_b.any())  # a torus: segments in their own frames
+    face_of, nf, fptr, fids, fshift, keep = walks.trace_faces(
+        segs.a, segs.b, segs.off_a, segs.off_b, np.asarray(pts, np.complex128), framed
+    )
     remap = np.full(nf, -1, np.int64)
     remap[keep] = np.arange(len(keep))
     kind = np.full(len(keep), OTHER, np.int8)

@@ -91,83 +91,108 @@ def walk_strands(link: np.ndarray, head_end: np.ndarray) -> np.ndarray:  # pragm
 
 
 @njit(cache=True)
-def trace_faces(org, ang, o_off, d_off, pts):  # pragma: no cover - compiled
-    """Faces of a planar graph of half-edges (h and h ^ 1 are twins).
+def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
+    """Faces of the planar graph of segments a[s]→b[s] (half-edge 2s runs a→b, 2s+1 back).
 
-    Around each vertex the out-going half-edges are sorted counter-clockwise by ``ang``
-    (counting sort by vertex, then insertion sort: vertices have a handful of edges); the face
-    left of h continues with the first half-edge clockwise after twin(h) at h's end. Faces are
-    the cycles of that successor, numbered in order of their lowest half-edge and listed from
-    it. While walking, each vertex is unwrapped across frames (a torus: the frame moves by the
-    difference of the two half-edges' offsets at their shared vertex) and the face's signed
-    area is summed (shoelace).
+    Around each vertex the out-going half-edges are sorted counter-clockwise by angle (counting
+    sort by vertex, then insertion sort: vertices have a handful of edges); the face left of h
+    continues with the first half-edge clockwise after twin(h) at h's end. Faces are the cycles
+    of that successor, numbered in order of their lowest half-edge and listed from it. While
+    walking, each vertex is unwrapped across frames (``framed``, a torus: segment s sees its
+    ends at pts + off_a[s], pts + off_b[s], and the frame moves by the difference of two
+    half-edges' offsets at their shared vertex) and the face's signed area is summed
+    (shoelace); faces of area <= 0 (the outer face of each component) are dropped.
 
-    Returns (order, fptr, face_of, vshift, area): the half-edges face by face, CSR offsets,
-    the face of each half-edge, each listed vertex's shift, each face's area. Empty offset
-    arrays mean the plane (every shift 0).
+    Returns (face_of, nf, keep_ptr, ids, shift, kept): the face of each half-edge, the number
+    of faces, then for the kept faces only: CSR offsets, vertex ids, their shifts, and the
+    index of each kept face among all faces.
     """
-    m = len(org)
-    framed = len(o_off) > 0
+    n = len(a)
+    m = 2 * n
     nv = 0
-    for h in range(m):
-        nv = max(nv, org[h] + 1)
+    for s in range(n):
+        nv = max(nv, a[s] + 1, b[s] + 1)
     start = np.zeros(nv + 1, np.int64)
-    for h in range(m):
-        start[org[h] + 1] += 1
+    for s in range(n):
+        start[a[s] + 1] += 1
+        start[b[s] + 1] += 1
     for v in range(nv):
         start[v + 1] += start[v]
     fill = start[:-1].copy()
     ring = np.empty(m, np.int64)
+    ang = np.empty(m, np.float64)
     for h in range(m):
-        ring[fill[org[h]]] = h
-        fill[org[h]] += 1
+        s = h >> 1
+        if h & 1:
+            o, d = b[s], a[s]
+        else:
+            o, d = a[s], b[s]
+        dz = pts[d] - pts[o]
+        if framed:
+            dz += (off_a[s] - off_b[s]) if h & 1 else (off_b[s] - off_a[s])
+        ang[h] = np.arctan2(dz.imag, dz.real)
+        ring[fill[o]] = h
+        fill[o] += 1
     cw = np.empty(m, np.int64)
     for v in range(nv):
-        a, b = start[v], start[v + 1]
-        for p in range(a + 1, b):  # insertion sort by angle
+        lo, hi = start[v], start[v + 1]
+        for p in range(lo + 1, hi):  # insertion sort by angle
             x = ring[p]
             q = p - 1
-            while q >= a and ang[ring[q]] > ang[x]:
+            while q >= lo and ang[ring[q]] > ang[x]:
                 ring[q + 1] = ring[q]
                 q -= 1
             ring[q + 1] = x
-        for p in range(a, b):  # clockwise neighbour: the previous one counter-clockwise
-            cw[ring[p]] = ring[p - 1] if p > a else ring[b - 1]
+        for p in range(lo, hi):  # clockwise neighbour: the previous one counter-clockwise
+            cw[ring[p]] = ring[p - 1] if p > lo else ring[hi - 1]
     face_of = np.full(m, -1, np.int64)
-    order = np.empty(m, np.int64)
-    vshift = np.empty(m, np.complex128)
-    fptr = np.zeros(m + 1, np.int64)
-    area = np.zeros(m, np.float64)
-    k, f = 0, 0
-    for s in range(m):
-        if face_of[s] >= 0:
+    ids = np.empty(m, np.int64)
+    shift = np.zeros(m, np.complex128)
+    keep_ptr = np.zeros(m + 1, np.int64)
+    kept = np.empty(m, np.int64)
+    k, f, g = 0, 0, 0  # entries written, faces seen, faces kept
+    for s0 in range(m):
+        if face_of[s0] >= 0:
             continue
-        x = s
+        x = s0
         frame = 0.0 + 0.0j
-        first_z = pts[org[s]] + (o_off[s] if framed else 0.0)
-        prev_z = first_z
+        k0 = k
+        first_z = 0.0 + 0.0j
+        prev_z = 0.0 + 0.0j
         acc = 0.0
         while True:
             face_of[x] = f
-            order[k] = x
-            vshift[k] = (o_off[x] + frame) if framed else 0.0
+            sx = x >> 1
+            org = b[sx] if x & 1 else a[sx]
+            z = pts[org]
+            if framed:
+                o_off = off_b[sx] if x & 1 else off_a[sx]
+                shift[k] = o_off + frame
+                z = z + o_off + frame
+            ids[k] = org
+            if k == k0:
+                first_z = z
+            else:
+                acc += prev_z.real * z.imag - prev_z.imag * z.real
+            prev_z = z
             k += 1
             y = cw[x ^ 1]
             if face_of[y] >= 0:
                 break
             if framed:
-                frame += d_off[x] - o_off[y]
-                z = pts[org[y]] + o_off[y] + frame
-            else:
-                z = pts[org[y]]
-            acc += prev_z.real * z.imag - prev_z.imag * z.real
-            prev_z = z
+                d_off = off_a[sx] if x & 1 else off_b[sx]
+                sy = y >> 1
+                frame += d_off - (off_b[sy] if y & 1 else off_a[sy])
             x = y
         acc += prev_z.real * first_z.imag - prev_z.imag * first_z.real
-        area[f] = acc / 2
+        if acc > 0:  # counter-clockwise: a bounded face
+            kept[g] = f
+            g += 1
+            keep_ptr[g] = k
+        else:
+            k = k0  # drop what was written for it
         f += 1
-        fptr[f] = k
-    return order, fptr[: f + 1], face_of, vshift, area[:f]
+    return face_of, f, keep_ptr[: g + 1], ids[:k], shift[:k], kept[:g]
 
 
 @njit(cache=True)
