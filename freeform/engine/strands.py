@@ -37,7 +37,6 @@ import numpy as np
 
 from . import walks
 from .motifs import Motifs
-from .records import frozen
 
 STAR, PETAL, OTHER = 0, 1, 2
 REGION_NAMES = ("star", "petal", "other")
@@ -229,34 +228,21 @@ def _chains(segs: _Segs):
     """Order the segments into strands. Returns (ptr, ids, closed, seg_strand, seg_pos,
     seg_dir) where seg_pos is each segment's index in its strand and seg_dir 0 if it is
     traversed a→b."""
-    n = len(segs.a)
     link = segs.link
     # strands are the components of the graph segment - segment through linked ends
     n_str, label = walks.link_components(link)
-    free = link < 0
-    has_free = np.bincount(label[np.flatnonzero(free) // 2], minlength=n_str) > 0
     # head: the lowest free end of an open strand, the start end of the lowest segment of a
     # closed one; the strand is walked entering its head segment through that end
-    head_end = np.full(n_str, np.iinfo(np.int64).max)
-    fe = np.flatnonzero(free)
-    np.minimum.at(head_end, label[fe // 2], fe)
-    lowest = np.full(n_str, np.iinfo(np.int64).max)
-    np.minimum.at(lowest, label, np.arange(n))
-    head_end = np.where(has_free, head_end, 2 * lowest)
+    has_free, head_end = walks.strand_heads(link, label, n_str)
     # directed segment d = 2s + dir (dir 0: entered at its start end); walked from the heads,
     # strand after strand (a closed strand stops before re-entering its head segment)
-    d = walks.walk_strands(link, head_end)
-    length = np.bincount(label[d // 2], minlength=n_str)
+    d, length = walks.walk_strands(link, head_end)
     ptr_seg = np.concatenate([[0], np.cumsum(length)])
-    strand = np.repeat(np.arange(n_str), length)
-    seg = d // 2
-    dirn = d % 2
-    entry = np.where(dirn == 0, segs.a[seg], segs.b[seg])
-    exit_ = np.where(dirn == 0, segs.b[seg], segs.a[seg])
-    pos_in = np.arange(len(d)) - ptr_seg[strand]
     first = ptr_seg[:-1]
     framed = segs.off_a.any() or segs.off_b.any()  # a torus; in the plane all offsets are 0
     if framed:
+        strand = np.repeat(np.arange(n_str), length)
+        seg, dirn = d // 2, d % 2
         off_in = np.where(dirn == 0, segs.off_a[seg], segs.off_b[seg])
         off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
         # Unwrap across frames (a torus): a junction is one canonical point seen from two
@@ -272,26 +258,18 @@ def _chains(segs: _Segs):
         period = out_shift[last] - off_in[first]
         advances = ~has_free & (np.abs(period) > 1e-9 * (1 + np.abs(out_shift).max(initial=0)))
         open_ = has_free | advances
-    else:  # in the plane every frame is the same: no shifts
-        off_in = out_shift = np.zeros(len(d), np.complex128)
+    else:
         open_ = has_free
     # vertices: the entry of the first segment (open), then every exit (closed: the last exit
     # is the first vertex again and is not repeated)
     nverts = length + open_
     ptr = np.concatenate([[0], np.cumsum(nverts)])
-    ids = np.empty(ptr[-1], np.int64)
-    shift = np.empty(ptr[-1], np.complex128)
-    where = ptr[strand] + pos_in + open_[strand]
-    ids[where] = exit_
-    shift[where] = out_shift
-    ids[ptr[:-1][open_]] = entry[first[open_]]
-    shift[ptr[:-1][open_]] = off_in[first[open_]]
-    seg_pos = np.empty(n, np.int64)
-    seg_pos[seg] = pos_in
-    seg_strand = np.empty(n, np.int64)
-    seg_strand[seg] = strand
-    seg_dir = np.empty(n, np.int64)
-    seg_dir[seg] = dirn
+    ids, seg_strand, seg_pos, seg_dir = walks.strand_tables(segs.a, segs.b, d, ptr_seg, ptr, open_)
+    shift = np.zeros(ptr[-1], np.complex128)  # in the plane every frame is the same
+    if framed:
+        pos_in = np.arange(len(d)) - ptr_seg[strand]
+        shift[ptr[strand] + pos_in + open_[strand]] = out_shift
+        shift[ptr[:-1][open_]] = off_in[first[open_]]
     return ptr, ids, shift, ~open_, seg_strand, seg_pos, seg_dir
 
 
@@ -390,17 +368,26 @@ def build_strands(mt: Motifs, pts: np.ndarray) -> Strands:
     over, under, conflicts = _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed)
     fptr, fids, fshift, kind, parity = _faces(segs, pts)
     return Strands(
-        ptr=frozen(ptr),
-        ids=frozen(ids),
-        shift=frozen(shift),
-        closed=frozen(closed),
-        cross_id=frozen(segs.cross_pt),
-        over=frozen(over),
-        under=frozen(under),
+        ptr=_sealed(ptr),
+        ids=_sealed(ids),
+        shift=_sealed(shift),
+        closed=_sealed(closed),
+        cross_id=_sealed(segs.cross_pt),
+        over=_sealed(over),
+        under=_sealed(under),
         conflicts=conflicts,
-        face_ptr=frozen(fptr),
-        face_ids=frozen(fids),
-        face_shift=frozen(fshift),
-        face_kind=frozen(kind),
-        face_parity=frozen(parity),
+        face_ptr=_sealed(fptr),
+        face_ids=_sealed(fids),
+        face_shift=_sealed(fshift),
+        face_kind=_sealed(kind),
+        face_parity=_sealed(parity),
     )
+
+
+def _sealed(a) -> np.ndarray:
+    """A read-only view of an array this module just made and hands to the record alone (the
+    record's arrays must not be writable; a copy, as ``frozen`` makes, would cost a pass over
+    10⁷ entries for nothing)."""
+    out = np.ascontiguousarray(a)
+    out.flags.writeable = False
+    return out

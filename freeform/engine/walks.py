@@ -67,8 +67,28 @@ def link_components(link: np.ndarray):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def walk_strands(link: np.ndarray, head_end: np.ndarray) -> np.ndarray:  # pragma: no cover
-    """The directed segments of every strand in order, strand after strand.
+def strand_heads(link: np.ndarray, label: np.ndarray, n_str: int):  # pragma: no cover
+    """(has_free, head_end) per strand: whether it has a free end (is open), and the end it is
+    walked from: its lowest free end if open, else the start end of its lowest segment."""
+    big = np.iinfo(np.int64).max
+    has_free = np.zeros(n_str, np.bool_)
+    free_end = np.full(n_str, big, np.int64)
+    lowest = np.full(n_str, big, np.int64)
+    for e in range(len(link)):
+        t = label[e // 2]
+        if link[e] < 0:
+            has_free[t] = True
+            free_end[t] = min(free_end[t], e)
+        if e % 2 == 0:
+            lowest[t] = min(lowest[t], e // 2)
+    head = np.where(has_free, free_end, 2 * lowest)
+    return has_free, head
+
+
+@njit(cache=True)
+def walk_strands(link: np.ndarray, head_end: np.ndarray):  # pragma: no cover - compiled
+    """The directed segments of every strand in order, strand after strand, and each strand's
+    length.
 
     A directed segment d = 2s + dir is segment s entered through its end d (dir 0: its start);
     it is left through end d ^ 1 and continues into the segment entered at ``link[d ^ 1]``.
@@ -77,17 +97,44 @@ def walk_strands(link: np.ndarray, head_end: np.ndarray) -> np.ndarray:  # pragm
     """
     n = len(link) // 2
     out = np.empty(n, np.int64)
+    length = np.zeros(len(head_end), np.int64)
     k = 0
     for t in range(len(head_end)):
         h = head_end[t]
         d = h
+        k0 = k
         while True:
             out[k] = d
             k += 1
             d = link[d ^ 1]
             if d < 0 or d // 2 == h // 2 or k >= n:
                 break
-    return out[:k]
+        length[t] = k - k0
+    return out[:k], length
+
+
+@njit(cache=True)
+def strand_tables(a, b, d, ptr_seg, ptr, open_):  # pragma: no cover - compiled
+    """Strand vertices and each segment's place: (ids, seg_strand, seg_pos, seg_dir).
+
+    Strand t lists the entry of its first segment if it is open, then the exit of every
+    segment (a closed strand's last exit is its first vertex and is not repeated); ``ptr`` is
+    the vertex CSR, ``ptr_seg`` the directed segments' (``d``, in strand order)."""
+    n = len(a)
+    ids = np.empty(ptr[-1], np.int64)
+    seg_strand = np.empty(n, np.int64)
+    seg_pos = np.empty(n, np.int64)
+    seg_dir = np.empty(n, np.int64)
+    for t in range(len(ptr_seg) - 1):
+        o = 1 if open_[t] else 0
+        for i in range(ptr_seg[t], ptr_seg[t + 1]):
+            s, dirn = d[i] >> 1, d[i] & 1
+            pos = i - ptr_seg[t]
+            if pos == 0 and o:
+                ids[ptr[t]] = a[s] if dirn == 0 else b[s]
+            ids[ptr[t] + pos + o] = b[s] if dirn == 0 else a[s]
+            seg_strand[s], seg_pos[s], seg_dir[s] = t, pos, dirn
+    return ids, seg_strand, seg_pos, seg_dir
 
 
 @njit(cache=True)
