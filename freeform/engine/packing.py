@@ -28,6 +28,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
 from . import spd
+from .progress import report
 from .complex import Complex, Topology
 from .errors import PackingError
 from .records import frozen
@@ -162,6 +163,7 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60, linea
     err = np.abs(res).max()
     lin, fresh = None, False
     for it in range(1, max_iter + 1):
+        report("radii", it - 1, None, "Newton steps")
         if err < tol:
             return np.exp(u), it - 1
         a = None
@@ -286,11 +288,14 @@ def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: i
 def layout(topo: Topology, r: np.ndarray, refine: bool = True, linear: str = "auto") -> np.ndarray:
     """Centres (V,) complex128 for tangent circles of radii r (planar complexes)."""
     root = int(np.argmax(topo.depth))
+    report("layout", 0, 2, "passes")
     z, base, _ = _walk(topo, r, root)
+    report("layout", 1, 2, "passes")
     if refine and topo.edges.size:
         err = tangency_errors(z, r, topo.edges).max()
         if err > REFINE_ABOVE:
             z = settle_layout(topo, r, z, base, pin=root, linear=linear)
+    report("layout", 2, 2, "passes")
     return z
 
 

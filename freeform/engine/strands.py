@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import walks
+from .progress import report
 from .motifs import Motifs
 
 STAR, PETAL, OTHER = 0, 1, 2
@@ -363,10 +364,14 @@ def _faces(segs: _Segs, pts: np.ndarray):
 def build_strands(mt: Motifs, pts: np.ndarray) -> Strands:
     """Strands, crossings and faces for a motif structure; ``pts`` is one evaluated point
     table (any valid τ, θ) used only to order edges around vertices for the faces."""
+    report("strands", 0, 3, "passes")
     segs = _segments(mt)
     ptr, ids, shift, closed, seg_strand, seg_pos, seg_dir = _chains(segs)
+    report("strands", 1, 3, "passes")
     over, under, conflicts = _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed)
+    report("strands", 2, 3, "passes")
     fptr, fids, fshift, kind, parity = _faces(segs, pts)
+    report("strands", 3, 3, "passes")
     return Strands(
         ptr=_sealed(ptr),
         ids=_sealed(ids),

@@ -1,0 +1,84 @@
+"""Progress on stderr for the engine's long stages (:mod:`freeform.engine.progress`).
+
+One line per stage, rewritten in place: ``radii: 3 Newton steps, 0.4/s`` or
+``strands: 2/3 passes, 1.1/s, ETA 1 s``. A stage is shown only once it has run for
+``min_seconds`` (about a second), so quick commands print nothing. Off when stderr is not a
+terminal unless forced on (``--progress``), and off with ``--quiet``.
+
+The CLI wraps a command in ``with listening(Printer.for_flags(quiet, progress)): ...``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from typing import TextIO
+
+
+class Printer:
+    """A listener for :func:`freeform.engine.progress.listening` that writes to ``stream``."""
+
+    def __init__(
+        self,
+        stream: TextIO | None = None,
+        enabled: bool | None = None,
+        min_seconds: float = 1.0,
+        clock: Callable[[], float] = time.monotonic,
+    ):
+        self.stream = stream if stream is not None else sys.stderr
+        if enabled is None:
+            enabled = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.enabled = enabled
+        self.min_seconds = min_seconds
+        self.clock = clock
+        self._stage: str | None = None
+        self._start = 0.0
+        self._shown = False
+
+    @classmethod
+    def for_flags(cls, quiet: bool = False, progress: bool = False) -> Printer | None:
+        """The printer the command-line flags ask for: None with --quiet, forced on with
+        --progress, else on when stderr is a terminal."""
+        if quiet:
+            return None
+        p = cls(enabled=True if progress else None)
+        return p if p.enabled else None
+
+    def __call__(self, stage: str, done: int, total: int | None, unit: str) -> None:
+        if not self.enabled:
+            return
+        now = self.clock()
+        if stage != self._stage:
+            self._end_line()
+            self._stage, self._start, self._shown = stage, now, False
+        elapsed = now - self._start
+        if elapsed < self.min_seconds:
+            return
+        self.stream.write("\r" + format_line(stage, done, total, unit, elapsed) + "\x1b[K")
+        self.stream.flush()
+        self._shown = True
+
+    def close(self) -> None:
+        """End the last line (call when the work is done)."""
+        self._end_line()
+        self._stage = None
+
+    def _end_line(self) -> None:
+        if self._shown:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._shown = False
+
+
+def format_line(stage: str, done: int, total: int | None, unit: str, elapsed: float) -> str:
+    """``stage: done/total unit, rate/s, ETA s`` (no total: no ETA; nothing done: no rate)."""
+    count = f"{done}/{total}" if total is not None else f"{done}"
+    text = f"{stage}: {count}{' ' + unit if unit else ''}"
+    if done > 0 and elapsed > 0:
+        rate = done / elapsed
+        text += f", {rate:.3g}/s"
+        if total is not None and total > done:
+            text += f", ETA {(total - done) / rate:.0f} s"
+    text += f" ({elapsed:.0f} s)"
+    return text

@@ -1,0 +1,41 @@
+"""Progress reports: the engine's stages reach a listener; outside a listening block (or in
+another thread) they go nowhere."""
+
+import threading
+
+from freeform.engine import progress as EP
+from freeform.engine.design import build_structure
+from freeform.engine.generators import delaunay
+
+
+def test_stages_reach_the_listener_in_order():
+    got = []
+    with EP.listening(lambda *a: got.append(a)):
+        build_structure(delaunay(200, seed=1))
+    stages = [g[0] for g in got]
+    assert stages.index("radii") < stages.index("layout") < stages.index("strands")
+    strands = [g for g in got if g[0] == "strands"]
+    assert [g[1] for g in strands] == [0, 1, 2, 3] and all(g[2] == 3 for g in strands)
+    assert [g[1] for g in got if g[0] == "radii"] == sorted(g[1] for g in got if g[0] == "radii")
+
+
+def test_reports_outside_a_listening_block_go_nowhere():
+    got = []
+    with EP.listening(lambda *a: got.append(a)):
+        pass
+    EP.report("radii", 1)
+    assert got == []
+
+
+def test_listening_is_per_thread():
+    got = []
+
+    def work():
+        EP.report("strands", 1, 3)  # another thread: not the main thread's listener
+
+    with EP.listening(lambda *a: got.append(a)):
+        t = threading.Thread(target=work)
+        t.start()
+        t.join()
+        EP.report("layout", 1, 2)
+    assert got == [("layout", 1, 2, "")]

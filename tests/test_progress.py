@@ -1,0 +1,40 @@
+"""The stderr progress printer: stage, count, rate and ETA, only for stages slower than about
+a second, off when stderr is not a terminal unless forced."""
+
+import io
+
+from freeform.progress import Printer, format_line
+
+
+class Clock:
+    def __init__(self):
+        self.t = 0.0
+
+    def __call__(self):
+        return self.t
+
+
+def test_printer_shows_only_stages_slower_than_a_second():
+    out, clock = io.StringIO(), Clock()
+    p = Printer(out, enabled=True, clock=clock)
+    p("layout", 0, 2, "passes")
+    clock.t = 0.5
+    p("layout", 2, 2, "passes")  # done within a second: nothing
+    p("strands", 0, 3, "passes")
+    clock.t = 2.5
+    p("strands", 1, 3, "passes")  # 2 s in: shown, with rate and ETA
+    p.close()
+    text = out.getvalue()
+    assert "layout" not in text
+    assert "strands: 1/3 passes, 0.5/s, ETA 4 s (2 s)" in text and text.endswith("\n")
+
+
+def test_printer_is_off_when_stderr_is_not_a_terminal_unless_forced():
+    assert Printer(io.StringIO()).enabled is False  # StringIO is not a tty
+    assert Printer(io.StringIO(), enabled=True).enabled is True
+    assert Printer.for_flags(quiet=True, progress=True) is None
+
+
+def test_format_line_without_total_has_no_eta():
+    assert format_line("radii", 3, None, "Newton steps", 6.0) == "radii: 3 Newton steps, 0.5/s (6 s)"
+    assert format_line("radii", 0, None, "", 2.0) == "radii: 0 (2 s)"
