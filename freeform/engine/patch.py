@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import walks
 from .complex import Complex
 from .packing import Packing
 from .records import frozen
@@ -247,27 +248,35 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     )
     extra_inst = gad.extra_inst + len(key_c) + 5 * n_p  # gadget fillers come last
     return Patch(
-        poly_ptr=frozen(poly_ptr, np.int64),
-        kind=frozen(kind),
-        vertex=frozen(np.concatenate([cyc_v, np.full(n_p + n_gad, -1)]), np.int64),
-        face=frozen(np.concatenate([np.full(n_cyc, -1), fk, np.full(n_gad, -1)]), np.int64),
-        gadget=frozen(np.concatenate([np.full(n_cyc + n_p, -1), gad.gadget]), np.int64),
-        anchor=frozen(np.concatenate([anchor_c, pent_anchor.ravel(), gad.anchor])),
-        spoke=frozen(np.concatenate([spoke_c, pent_spoke.ravel(), gad.spoke])),
-        owner=frozen(np.concatenate([owner_c, pent_owner.ravel(), gad.owner]), np.int64),
-        extra_inst=frozen(extra_inst, np.int64),
+        poly_ptr=_seal(poly_ptr, np.int64),
+        kind=_seal(kind),
+        vertex=_seal(np.concatenate([cyc_v, np.full(n_p + n_gad, -1)]), np.int64),
+        face=_seal(np.concatenate([np.full(n_cyc, -1), fk, np.full(n_gad, -1)]), np.int64),
+        gadget=_seal(np.concatenate([np.full(n_cyc + n_p, -1), gad.gadget]), np.int64),
+        anchor=_seal(np.concatenate([anchor_c, pent_anchor.ravel(), gad.anchor])),
+        spoke=_seal(np.concatenate([spoke_c, pent_spoke.ravel(), gad.spoke])),
+        owner=_seal(np.concatenate([owner_c, pent_owner.ravel(), gad.owner]), np.int64),
+        extra_inst=_seal(extra_inst, np.int64),
         extra_owner=frozen(gad.extra_owner, np.int64),
         extra_spoke=frozen(gad.extra_spoke, np.complex128),
-        key=frozen(key, np.int64),
-        poly_of=frozen(poly_of, np.int64),
-        nxt=frozen(nxt, np.int64),
-        prv=frozen(prv, np.int64),
-        twin=frozen(twin),
-        twin_shift=frozen(shift),
-        centre=frozen(np.concatenate([pk.z[cyc_v], np.full(n_p + n_gad, np.nan + 0j)])),
-        radius=frozen(np.concatenate([r[cyc_v], np.full(n_p + n_gad, np.nan)])),
-        cyclic_of_vertex=frozen(_index_of(cyc_v, nv)),
+        key=_seal(key, np.int64),
+        poly_of=_seal(poly_of, np.int64),
+        nxt=_seal(nxt, np.int64),
+        prv=_seal(prv, np.int64),
+        twin=_seal(twin),
+        twin_shift=_seal(shift),
+        centre=_seal(np.concatenate([pk.z[cyc_v], np.full(n_p + n_gad, np.nan + 0j)])),
+        radius=_seal(np.concatenate([r[cyc_v], np.full(n_p + n_gad, np.nan)])),
+        cyclic_of_vertex=_seal(_index_of(cyc_v, nv)),
     )
+
+
+def _seal(a, dtype=None) -> np.ndarray:
+    """Read-only, C-contiguous, of ``dtype``: for arrays made here and held by the record alone
+    (``frozen`` would copy them once more; at 10⁵ rosettes that is 20 passes over 10⁷ items)."""
+    out = np.ascontiguousarray(a, dtype=dtype)
+    out.flags.writeable = False
+    return out
 
 
 def _index_of(cyc_v: np.ndarray, nv: int) -> np.ndarray:
@@ -497,16 +506,12 @@ def _gadget_fillers(cx: Complex, pk: Packing, arcs: _Arcs, key_go: int) -> _Gadg
 
 def _match_twins(key: np.ndarray, nxt: np.ndarray, n_keys: int) -> np.ndarray:
     """Edge i runs from point key[i] to key[nxt[i]]; its twin is the edge running back."""
-    a, b = key, key[nxt]
-    code = a * n_keys + b
-    order = np.argsort(code, kind="stable")
-    sc = code[order]
-    if len(sc) > 1 and (sc[1:] == sc[:-1]).any():
-        i = order[1:][sc[1:] == sc[:-1]][0]
-        raise AssertionError(f"patch: edge {i} ({a[i]} -> {b[i]}) is in two polygons")
-    want = b * n_keys + a
-    pos = np.minimum(np.searchsorted(sc, want), len(sc) - 1)
-    return np.where(sc[pos] == want, order[pos], -1)
+    a = np.asarray(key, np.int64)
+    b = a[nxt]
+    twin, dup = walks.match_twins(a, b, int(n_keys))
+    if dup >= 0:
+        raise AssertionError(f"patch: edge {dup} ({a[dup]} -> {b[dup]}) is in two polygons")
+    return twin
 
 
 def _ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:

@@ -260,3 +260,35 @@ def edge_parity(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:  # pragma: 
         adj[fill[v[i]]] = u[i]
         fill[v[i]] += 1
     return bfs_parity(ptr, adj)
+
+
+@njit(cache=True)
+def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover - compiled
+    """For directed edges a[i]→b[i] between point keys in [0, n_keys), the edge running back
+    b→a of each (or -1), by bucketing the edges by their start key (counting sort; a point
+    starts a handful of edges). Returns (twin, dup): dup is an edge that repeats an earlier
+    one's a→b (-1 if none), the caller's error."""
+    m = len(a)
+    ptr = np.zeros(n_keys + 1, np.int64)
+    for i in range(m):
+        ptr[a[i] + 1] += 1
+    for k in range(n_keys):
+        ptr[k + 1] += ptr[k]
+    fill = ptr[:-1].copy()
+    bucket = np.empty(m, np.int64)
+    for i in range(m):  # in index order: each bucket lists its edges ascending
+        bucket[fill[a[i]]] = i
+        fill[a[i]] += 1
+    twin = np.full(m, -1, np.int64)
+    dup = -1
+    for i in range(m):
+        for p in range(ptr[a[i]], ptr[a[i] + 1]):
+            j = bucket[p]
+            if j < i and b[j] == b[i] and dup < 0:
+                dup = i
+        for p in range(ptr[b[i]], ptr[b[i] + 1]):
+            j = bucket[p]
+            if b[j] == a[i]:
+                twin[i] = j
+                break
+    return twin, dup

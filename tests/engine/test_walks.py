@@ -1,0 +1,60 @@
+"""The compiled walks equal the numpy/scipy formulations they replaced, on random inputs."""
+
+import numpy as np
+import pytest
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from freeform.engine import walks
+
+
+def random_links(n, rng):
+    """Ends 0..2n-1 of n segments, joined in random pairs, some left free."""
+    ends = rng.permutation(2 * n)
+    k = (2 * n * 3 // 4) // 2 * 2
+    link = np.full(2 * n, -1, np.int64)
+    a, b = ends[:k:2], ends[1:k:2]
+    link[a], link[b] = b, a
+    return link
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_link_components_number_like_scipy(seed):
+    rng = np.random.default_rng(seed)
+    n = 500
+    link = random_links(n, rng)
+    lk = np.flatnonzero(link >= 0)
+    g = coo_matrix((np.ones(len(lk)), (lk // 2, link[lk] // 2)), shape=(n, n))
+    want_n, want = connected_components(g, directed=False)
+    got_n, got = walks.link_components(link)
+    assert got_n == want_n and np.array_equal(got, want)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_edge_parity_is_bfs_depth_parity_from_each_components_lowest_node(seed):
+    rng = np.random.default_rng(seed)
+    n = 300
+    u, v = rng.integers(0, n, 280), rng.integers(0, n, 280)
+    got = walks.edge_parity(n, u, v)
+    g = coo_matrix((np.ones(len(u)), (u, v)), shape=(n, n)).tocsr()
+    _, lab = connected_components(g, directed=False)
+    for c in np.unique(lab):
+        nodes = np.flatnonzero(lab == c)
+        d = dijkstra(g, directed=False, indices=nodes.min(), unweighted=True)[nodes]
+        assert np.array_equal(got[nodes], d.astype(np.int64) % 2)
+
+
+def test_match_twins_finds_the_reverse_edge_or_none():
+    rng = np.random.default_rng(4)
+    pairs = rng.permutation(np.array([(i, j) for i in range(30) for j in range(30) if i != j]))
+    a, b = pairs[:500, 0], pairs[:500, 1]
+    twin, dup = walks.match_twins(a, b, 30)
+    assert dup == -1
+    index = {(x, y): i for i, (x, y) in enumerate(zip(a.tolist(), b.tolist(), strict=True))}
+    want = [index.get((y, x), -1) for x, y in zip(a.tolist(), b.tolist(), strict=True)]
+    assert twin.tolist() == want
+
+
+def test_match_twins_reports_a_repeated_edge():
+    twin, dup = walks.match_twins(np.array([0, 1, 0]), np.array([1, 0, 1]), 2)
+    assert dup == 2
