@@ -306,17 +306,8 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     order = slot[slot >= 0]
     if len(order) != npass:
         order = np.lexsort((passes_k, passes_strand))
-    ps = passes_strand[order]
-    same = ps[1:] == ps[:-1]
-    # closed strands: last pass ↔ first pass
-    starts = np.flatnonzero(np.concatenate([[True], ps[1:] != ps[:-1]]))
-    ends = np.concatenate([starts[1:], [len(ps)]]) - 1
-    wrap = closed[ps[starts]] & (ends > starts)
-    u = np.concatenate([order[:-1][same], order[ends[wrap]], np.arange(0, npass, 2)])
-    v = np.concatenate([order[1:][same], order[starts[wrap]], np.arange(1, npass, 2)])
-    u, v = u.astype(np.int64), v.astype(np.int64)
-    colour = _two_colour(npass, u, v)
-    conflicts = int((colour[u] == colour[v]).sum())
+    colour, conflicts = walks.alternate(order, passes_strand, closed)
+    conflicts = int(conflicts)
     over_first = colour[0::2] == 0
     pk = np.stack([passes_strand, passes_k], 1).reshape(nc, 2, 2)
     over = np.where(over_first[:, None], pk[:, 0], pk[:, 1])

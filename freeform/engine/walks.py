@@ -292,3 +292,63 @@ def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover 
                 twin[i] = j
                 break
     return twin, dup
+
+
+@njit(cache=True)
+def alternate(order: np.ndarray, strand: np.ndarray, closed: np.ndarray):  # pragma: no cover
+    """Over/under colours of the passes: (colour, conflicts).
+
+    Passes 2c and 2c+1 are crossing c's two; ``order`` lists all passes strand by strand in
+    order along each strand (``strand[p]`` is pass p's strand). Constraints "differ": the two
+    passes of a crossing, consecutive passes along a strand, and on a closed strand with more
+    than one pass its last and first. Colour = breadth-first depth parity from the lowest pass
+    of each component of that graph (walked without building it); conflicts = constraints that
+    the colouring breaks (the wrap of a two-pass closed strand counts separately from its one
+    consecutive pair, as an edge list would).
+    """
+    m = len(order)
+    nxt = np.full(m, -1, np.int64)
+    prv = np.full(m, -1, np.int64)
+    i = 0
+    while i < m:
+        j = i
+        while j + 1 < m and strand[order[j + 1]] == strand[order[i]]:
+            j += 1
+        for q in range(i, j):
+            nxt[order[q]] = order[q + 1]
+            prv[order[q + 1]] = order[q]
+        if closed[strand[order[i]]] and j > i:
+            nxt[order[j]] = order[i]
+            prv[order[i]] = order[j]
+        i = j + 1
+    depth = np.full(m, -1, np.int64)
+    queue = np.empty(m, np.int64)
+    for s in range(m):
+        if depth[s] >= 0:
+            continue
+        depth[s] = 0
+        queue[0] = s
+        head, tail = 0, 1
+        while head < tail:
+            x = queue[head]
+            head += 1
+            for y in (x ^ 1, nxt[x], prv[x]):
+                if y >= 0 and depth[y] < 0:
+                    depth[y] = depth[x] + 1
+                    queue[tail] = y
+                    tail += 1
+    colour = depth % 2
+    conflicts = 0
+    for c in range(m // 2):
+        conflicts += colour[2 * c] == colour[2 * c + 1]
+    i = 0
+    while i < m:
+        j = i
+        while j + 1 < m and strand[order[j + 1]] == strand[order[i]]:
+            j += 1
+        for q in range(i, j):
+            conflicts += colour[order[q]] == colour[order[q + 1]]
+        if closed[strand[order[i]]] and j > i:
+            conflicts += colour[order[j]] == colour[order[i]]
+        i = j + 1
+    return colour, conflicts
