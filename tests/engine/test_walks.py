@@ -58,3 +58,25 @@ def test_match_twins_finds_the_reverse_edge_or_none():
 def test_match_twins_reports_a_repeated_edge():
     twin, dup = walks.match_twins(np.array([0, 1, 0]), np.array([1, 0, 1]), 2)
     assert dup == 2
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_alternate_equals_the_edge_list_colouring(seed):
+    # random passes on random strands (not a drawing: conflicts happen), against the edge
+    # list and breadth-first colouring that strands.py used before
+    rng = np.random.default_rng(seed)
+    n_str, npass = 12, 80
+    strand = rng.integers(0, n_str, npass)
+    closed = rng.random(n_str) < 0.5
+    order = np.lexsort((rng.permutation(npass), strand))
+    ps = strand[order]
+    same = ps[1:] == ps[:-1]
+    starts = np.flatnonzero(np.concatenate([[True], ps[1:] != ps[:-1]]))
+    ends = np.concatenate([starts[1:], [len(ps)]]) - 1
+    wrap = closed[ps[starts]] & (ends > starts)
+    u = np.concatenate([order[:-1][same], order[ends[wrap]], np.arange(0, npass, 2)])
+    v = np.concatenate([order[1:][same], order[starts[wrap]], np.arange(1, npass, 2)])
+    want = walks.edge_parity(npass, u, v)
+    colour, conflicts = walks.alternate(order, strand, closed)
+    assert np.array_equal(colour, want)
+    assert conflicts == int((want[u] == want[v]).sum())
