@@ -13,10 +13,15 @@ the paper's formula. In u = log r the Jacobian of the angle sums is a weighted g
 (Colin de Verdière: the angle sums are the gradient of a strictly convex functional), so Newton
 with backtracking converges in a handful of steps. Collins–Stephenson is the reference solver.
 
-Layout. Faces are placed breadth-first over the dual graph from a face at the most interior
-vertex, one BFS level at a time (vectorised), each new centre from the two already placed by the
-law of cosines. A few Gauss–Newton steps on the tangency residuals (LSQR) then remove the error
-that the walk accumulates far from the start.
+Newton's linear solves (:mod:`.spd`): sparse LU up to some 10⁴ unknowns; above that conjugate
+gradients preconditioned by smoothed-aggregation multigrid, inexact (Eisenstat–Walker forcing),
+because LU's fill-in on a planar graph made each factorisation cost 18 s at 3·10⁵ circles.
+
+Layout. Circles are placed breadth-first from the most interior vertex, one BFS level at a time
+(vectorised), each new centre from its parent along the direction that the angle sums give.
+Where the walk's seams exceed a thousandth of the tangency tolerance (beyond ~10⁴ circles) the
+centres are settled: a least-squares fit of every edge vector of the walk's frames, one weighted
+Laplacian solve (:func:`settle_layout`), instead of Gauss–Newton with LSQR on the lengths.
 """
 
 from __future__ import annotations
