@@ -14,7 +14,7 @@ the paper's formula. In u = log r the Jacobian of the angle sums is a weighted g
 with backtracking converges in a handful of steps. Collins–Stephenson is the reference solver.
 
 Newton's linear solves (:mod:`.spd`): sparse LU up to some 10⁴ unknowns; above that conjugate
-gradients preconditioned by smoothed-aggregation multigrid, inexact (Eisenstat–Walker forcing),
+gradients preconditioned by smoothed-aggregation multigrid, solved inexactly (inexact Newton),
 because LU's fill-in on a planar graph made each factorisation cost 18 s at 3·10⁵ circles.
 
 Layout. Circles are placed breadth-first from the most interior vertex, one BFS level at a time
