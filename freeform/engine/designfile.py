@@ -225,6 +225,30 @@ def dumps(d: Design, extra: dict[str, Any] | None = None) -> str:
     return encode(d, extra).decode("utf-8")
 
 
+def _leading_fields(raw: bytes) -> dict | None:
+    """A design file as :func:`encode` writes it, parsed only up to the fields a reader uses.
+
+    Reading needs format, version, params and complex, which :func:`encode` writes first; the
+    rest (packing, polygons, segments, strands, ...: 95 % of the bytes at 20k points) is
+    derived and recomputed, and materialising it as Python lists costs seconds. So: cut before
+    ``,"packing":`` and parse the head alone. Anything unexpected (another writer's key order,
+    a string that happens to hold the marker, a file that does not end with its closing brace,
+    i.e. a truncated one) returns None and the caller parses the whole file.
+    """
+    import orjson
+
+    if not raw.startswith(b'{"format":"freeform-design"') or not raw.rstrip().endswith(b"}"):
+        return None
+    cut = raw.find(b',"packing":')
+    if cut < 0:
+        return None
+    try:
+        data = orjson.loads(raw[:cut] + b"}")
+    except orjson.JSONDecodeError:
+        return None
+    return data if isinstance(data, dict) and isinstance(data.get("complex"), dict) else None
+
+
 def loads(raw: bytes, source: str) -> Any:
     """Parse design-file bytes (gzip-compressed or not, recognised by their magic number)."""
     import orjson
@@ -237,6 +261,9 @@ def loads(raw: bytes, source: str) -> Any:
             raw = gzip.decompress(raw)
         except (OSError, EOFError, zlib.error) as e:
             raise DesignFileError(f"{source}: not a readable gzip file: {e}") from None
+    lead = _leading_fields(raw)
+    if lead is not None:
+        return lead
     try:
         return orjson.loads(raw)
     except orjson.JSONDecodeError:

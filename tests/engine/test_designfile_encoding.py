@@ -115,3 +115,20 @@ def test_export_writes_and_reads_gzip_transparently(tmp_path):
     assert main(["export", "--complex", str(a), "-o", str(b)]) == 0
     assert main(["export", "--complex", str(b), "-o", str(c)]) == 0
     assert gzip.decompress(a.read_bytes()) == b.read_bytes() == gzip.decompress(c.read_bytes())
+
+
+def test_reading_parses_only_the_leading_fields_but_refuses_a_truncated_file(design, tmp_path):
+    raw = DF.encode(design)
+    lead = DF._leading_fields(raw)
+    full = json.loads(raw)
+    assert lead == {k: full[k] for k in ("format", "version", "params", "complex")}
+    p = tmp_path / "cut.json"
+    p.write_bytes(raw[: len(raw) - 10])  # the head is intact, the file is not
+    with pytest.raises(DesignFileError, match="not valid JSON"):
+        DF.read_file(p)
+    # another writer's key order still reads (the whole file is parsed)
+    other = {"complex": full["complex"], "params": full["params"], "segments": full["segments"]}
+    q = tmp_path / "other.json"
+    q.write_text(json.dumps(other))
+    cx, params = DF.read_file(q)
+    assert np.array_equal(cx.faces, design.structure.complex.faces) and params == full["params"]
