@@ -152,11 +152,35 @@ def _strands_and_crossings(d: Design, xy, digits: int | None):
     z = flat[starts[over[:, 0]] + over[:, 1]]
     pt = np.stack([z.real, z.imag], 1)
     if digits is not None:
-        pt = np.round(pt, digits)
+        return strands, _crossings_fragment(np.round(pt, digits), over, under)
     return strands, [
         {"point": p, "over": o, "under": u}
         for p, o, u in zip(pt.tolist(), over.tolist(), under.tolist(), strict=True)
     ]
+
+
+def _crossings_fragment(pt: np.ndarray, over: np.ndarray, under: np.ndarray):
+    """The crossings list, ``[{"point":[x,y],"over":[a,b],"under":[c,d]},...]``, as ready JSON
+    (an orjson Fragment): a million small dicts cost seconds to build and encode, so each
+    column is encoded once by orjson, split into rows (rows of numbers hold no brackets), and
+    the rows are interleaved with the fixed text by list slicing."""
+    import orjson
+
+    def rows(a):
+        text = orjson.dumps(np.ascontiguousarray(a), option=orjson.OPT_SERIALIZE_NUMPY)
+        return text[2:-2].split(b"],[")
+
+    c = len(pt)
+    parts: list = [b""] * (7 * c)
+    parts[0::7] = [b'{"point":['] * c
+    parts[1::7] = rows(pt)
+    parts[2::7] = [b'],"over":['] * c
+    parts[3::7] = rows(np.asarray(over, np.int64))
+    parts[4::7] = [b'],"under":['] * c
+    parts[5::7] = rows(np.asarray(under, np.int64))
+    parts[6::7] = [b"]},"] * c
+    parts[-1] = b"]}"
+    return orjson.Fragment(b"[" + b"".join(parts) + b"]")
 
 
 def _params_dict(d: Design) -> dict[str, Any]:
