@@ -94,9 +94,10 @@ def test_dumps_is_the_text_of_encode(design):
     [
         (b"{not json", "not valid JSON (line 1"),
         (b"\x1f\x8b\x08\x00garbage", "not a readable gzip file"),
-        (gzip.compress(b"[1, 2"), "not valid JSON"),
+        (gzip.compress(b"[1, 2", mtime=0), "not valid JSON"),
         (b"\xff\xfe{}", "cannot read"),
     ],
+    ids=["not-json", "bad-gzip", "gzip-not-json", "not-utf8"],
 )
 def test_bad_files_give_one_line(tmp_path, raw, msg):
     p = tmp_path / "bad.json"

@@ -69,7 +69,8 @@ def independent_error(data: dict) -> float:
 def test_error_matches_an_independent_computation_on_the_design_file(uniform, auto):
     d = evaluate(uniform, Params(tau=0.75, tau_auto=auto))
     data = json.loads(dumps(d))
-    assert report(d).error == pytest.approx(independent_error(data), rel=1e-9)
+    # the file's coordinates are rounded to ROUND_REL (1e-9) of the design's size
+    assert report(d).error == pytest.approx(independent_error(data), rel=1e-6)
     assert data["stats"]["broken_fillers"] == report(d).broken_fillers
 
 

@@ -93,4 +93,6 @@ def test_max_normalisation_sweep(tmp_path):
     z = np.array([[complex(x, y) for x, y in p] for p in polys])
     data = json.loads(out.read_text())
     assert data["measure"]["normalisation"] == "max"
-    assert data["error"][0] == pytest.approx(float(deviation(z, "max").mean()), rel=1e-12)
+    # the design file rounds coordinates to ROUND_REL (1e-9) of the design's size; the
+    # deviation, a ratio of squared distances on unit-sized polygons, moves by about that much
+    assert data["error"][0] == pytest.approx(float(deviation(z, "max").mean()), rel=1e-6)
