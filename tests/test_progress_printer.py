@@ -36,5 +36,6 @@ def test_printer_is_off_when_stderr_is_not_a_terminal_unless_forced():
 
 
 def test_format_line_without_total_has_no_eta():
-    assert format_line("radii", 3, None, "Newton steps", 6.0) == "radii: 3 Newton steps, 0.5/s (6 s)"
+    line = format_line("radii", 3, None, "Newton steps", 6.0)
+    assert line == "radii: 3 Newton steps, 0.5/s (6 s)"
     assert format_line("radii", 0, None, "", 2.0) == "radii: 0 (2 s)"

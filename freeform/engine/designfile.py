@@ -140,9 +140,7 @@ def _strands_and_crossings(d: Design, xy, digits: int | None):
     """As Design.strands() and Design.crossings(), from one strand listing, vectorised."""
     st = d.structure.strands
     pieces, where = d.strand_listing()
-    strands = [
-        {"points": xy(np.stack([p.real, p.imag], 1)), "closed": bool(c)} for p, c in pieces
-    ]
+    strands = [{"points": xy(np.stack([p.real, p.imag], 1)), "closed": bool(c)} for p, c in pieces]
     if not len(st.over):
         return strands, []
     over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]

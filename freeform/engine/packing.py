@@ -33,9 +33,9 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
 from . import spd
-from .progress import report
 from .complex import Complex, Topology
 from .errors import PackingError
+from .progress import report
 from .records import frozen
 from .tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 

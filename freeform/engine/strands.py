@@ -36,8 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import walks
-from .progress import report
 from .motifs import Motifs
+from .progress import report
 
 STAR, PETAL, OTHER = 0, 1, 2
 REGION_NAMES = ("star", "petal", "other")

@@ -2,8 +2,8 @@
 rounding, gzip read back transparently, errors still one line."""
 
 import gzip
-import re
 import json
+import re
 
 import numpy as np
 import pytest

@@ -9,8 +9,8 @@ from scipy.spatial import cKDTree
 from freeform.engine import packing as P
 from freeform.engine.errors import PackingError
 from freeform.engine.generators import delaunay, hex_lattice, square_lattice
-from freeform.engine.torus import torus_random
 from freeform.engine.tolerances import ANGLE_SUM_TOL, SOLVER_AGREEMENT_TOL, TANGENCY_TOL
+from freeform.engine.torus import torus_random
 
 
 def assert_valid_packing(cx, pk):
