@@ -310,8 +310,10 @@ def _derive_topology(f: np.ndarray, nv: int, torus: bool, source: str) -> Topolo
 
     # Directed edges with no reverse are boundary edges; each boundary vertex has one out-edge.
     key = cv * nv + cn
+    srt = np.sort(key)  # directed edges are unique (_check_edges): a sorted search is isin
     rev = cn * nv + cv
-    on_bnd = ~np.isin(rev, key)
+    pos = np.minimum(np.searchsorted(srt, rev), len(srt) - 1)
+    on_bnd = srt[pos] != rev
     nxt = np.full(nv, -1, np.int64)
     nxt[cv[on_bnd]] = cn[on_bnd]
     cycles = _boundary_cycles(nxt)
@@ -341,8 +343,10 @@ def _derive_topology(f: np.ndarray, nv: int, torus: bool, source: str) -> Topolo
                 "(the surface has handles)",
             )
 
-    lo, hi = np.minimum(cv, cn), np.maximum(cv, cn)
-    ekey = np.unique(lo * nv + hi)
+    # each undirected edge once: as its directed edge i < j, or as the one boundary direction
+    once = (cv < cn) | on_bnd
+    lo, hi = np.minimum(cv, cn)[once], np.maximum(cv, cn)[once]
+    ekey = np.sort(lo * nv + hi)
     edges = np.stack([ekey // nv, ekey % nv], axis=1)
     bnd_cycle = np.asarray(cycles[0] if cycles else [], np.int64)
     depth = _depth(edges, is_bnd, nv)
