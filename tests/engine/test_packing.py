@@ -49,13 +49,18 @@ def test_lattice_packings_are_valid(cx):
     assert_valid_packing(cx, P.pack(cx))
 
 
-def test_hundred_thousand_circles():
-    cx = delaunay(100_000, seed=7)
+def test_two_hundred_thousand_circles():
+    # past spd.DIRECT_UP_TO: multigrid Newton, and a walk whose seams need settling
+    cx = delaunay(200_000, seed=7)
+    t = cx.topology
     pk = P.pack(cx)
     assert pk.angle_error <= ANGLE_SUM_TOL
     assert pk.tangency_error <= TANGENCY_TOL
     # the recorded errors are the real ones
-    assert pk.tangency_error == P.tangency_errors(pk.z, pk.radii, cx.topology.edges).max()
+    assert pk.tangency_error == P.tangency_errors(pk.z, pk.radii, t.edges).max()
+    assert_valid_packing(cx, pk)
+    walk, _, _ = P._walk(t, pk.radii, int(np.argmax(t.depth)))
+    assert P.tangency_errors(walk, pk.radii, t.edges).max() > P.REFINE_ABOVE  # it did settle
 
 
 def test_boundary_radii_follow_the_paper_formula():
