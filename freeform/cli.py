@@ -349,7 +349,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: modules that add a subcommand: each has add_command(subparsers, design_options, look_options)
-COMMAND_MODULES: tuple[str, ...] = ("freeform.viewer.cli", "freeform.quality.command")
+COMMAND_MODULES: tuple[str, ...] = (
+    "freeform.viewer.cli",
+    "freeform.quality.command",
+    "freeform.video",
+)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,495 @@
+"""``freeform video``: the τ/θ animation of the viewer rendered headlessly as a seamless loop.
+
+    freeform video -o loop.mp4|loop.gif|loop.webp [--seconds S] [--fps F] [--size WxH]
+                   [design options] [appearance options] [animation options]
+
+**The loop.** The viewer's animation (``freeform.viewer.animation``) moves τ and θ with two
+independent periods (17 s and 23 s by default), so it repeats only after their least common
+multiple. A loop of S seconds instead gives each motion a whole number of sweeps in S
+(:func:`loop_animation`: the nearest whole number to S / period, at least one), so the
+parameters are a periodic function of time with period S. Frame i of N = round(S·F) is drawn
+at t = i·S/N; the frame after the last (t = S) is frame 0 again, so a player that repeats the
+file shows no seam.
+
+**The frames.** One structure, one ``LiveDrawing`` on the process's headless EGL context, one
+off-screen target: each frame re-evaluates the motif coordinates (``engine.design.evaluate``)
+and uploads only them (the live per-frame path of the viewer), draws, and reads the pixels
+back. The view is fixed for the whole loop: it fits the union of every frame's bounds (a
+periodic design: its window of the wallpaper), so nothing jumps. Where a bowtie barrel's
+X-or-PIC choice flips during the loop, the structure is remade from its patch
+(``engine.design.restructure``) and drawn afresh, as the viewer does.
+
+**Encoders.** MP4: H.264 (yuv420p) through the ffmpeg binary that the ``imageio-ffmpeg`` wheel
+ships (even width and height). GIF and WebP: Pillow (GIF frame durations are whole
+centiseconds, so a GIF at 30 fps plays at 1/0.03 = 33.3 fps; GIF also holds every frame in
+memory while it is written, so keep GIFs small). A missing encoder is reported in one line
+before anything is rendered. Output is written to a temporary file beside the target and
+renamed over it when complete.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from freeform.engine.errors import FreeformError, ParameterError
+from freeform.viewer.animation import Animation, Motion, sample
+
+FORMATS = (".mp4", ".gif", ".webp")
+#: shortest sweep (the viewer's lower bound for a period, ``Animation.validated``)
+MIN_PERIOD_S = 0.5
+#: most pixels a side of a video frame (one off-screen target; also capped by the GPU)
+MAX_SIDE = 8192
+
+
+class EncoderError(FreeformError):
+    """The encoder for the chosen file type is not installed or not usable."""
+
+
+# ----------------------------------------------------------------------------- the loop
+
+
+def whole_sweeps(period_s: float, seconds: float) -> int:
+    """Sweeps of a motion in a loop of ``seconds``: the nearest whole number to
+    ``seconds / period_s``, at least one and at most one per ``MIN_PERIOD_S``.
+
+    >>> whole_sweeps(17.0, 10.0), whole_sweeps(23.0, 60.0), whole_sweeps(0.5, 1.75)
+    (1, 3, 3)
+    """
+    return max(1, min(round(seconds / period_s), math.floor(seconds / MIN_PERIOD_S)))
+
+
+def loop_animation(anim: Animation, seconds: float, sweeps: dict | None = None) -> Animation:
+    """``anim`` with each motion's period made S / n, n whole (``sweeps[name]``, default
+    :func:`whole_sweeps`), so that the animation's values repeat every ``seconds``."""
+    if not (seconds >= MIN_PERIOD_S and math.isfinite(seconds)):
+        raise ParameterError(f"--seconds must be at least {MIN_PERIOD_S:g} (got {seconds:g})")
+    sweeps = sweeps or {}
+    changes = {}
+    for name, flag in (("tau", "tau"), ("theta_deg", "theta")):
+        m: Motion = getattr(anim, name)
+        n = sweeps.get(name)
+        n = whole_sweeps(m.period_s, seconds) if n is None else int(n)
+        if n < 1:
+            raise ParameterError(f"--{flag}-sweeps must be at least 1 (got {n})")
+        if seconds / n < MIN_PERIOD_S:
+            raise ParameterError(
+                f"--{flag}-sweeps {n} in {seconds:g} s is faster than one sweep per "
+                f"{MIN_PERIOD_S:g} s"
+            )
+        changes[name] = replace(m, period_s=seconds / n)
+    return replace(anim, **changes)
+
+
+def frame_count(seconds: float, fps: float) -> int:
+    """Frames of a loop: round(S·F), which must be at least 2."""
+    if not (fps > 0 and math.isfinite(fps)):
+        raise ParameterError(f"--fps must be a positive number (got {fps:g})")
+    n = round(seconds * fps)
+    if n < 2:
+        raise ParameterError(
+            f"--seconds {seconds:g} at --fps {fps:g} gives {n} frame(s); a loop needs 2 or more"
+        )
+    return n
+
+
+def frame_times(seconds: float, n: int) -> np.ndarray:
+    """(n,) float64 clock times of the frames, i·S/n: the frame after the last is t = S."""
+    return seconds * np.arange(n, dtype=np.float64) / n
+
+
+# ----------------------------------------------------------------------------- the frames
+
+
+def _drawing_api():
+    """The renderer names this module uses (one place to change when they move)."""
+    from freeform.draw import LiveDrawing, drawing_bounds, image_margin
+
+    return LiveDrawing, drawing_bounds, image_margin
+
+
+@dataclass
+class Frames:
+    """Renders frames of one design's animation at a fixed view, through the live path.
+
+    design : the design (its structure and base parameters); anim : a looping animation;
+    seed : the seed that gives the animation's phases (the design source's, as in the viewer);
+    seconds : the loop's length. ``frame(t)`` returns (H, W, 3) uint8, row 0 the top.
+    """
+
+    design: object
+    look: object
+    anim: Animation
+    seed: int
+    seconds: float
+    size: tuple[int, int]
+    ctx: object = None
+
+    def __post_init__(self) -> None:
+        from freeform.render.context import headless_context
+        from freeform.render.gpu import Target
+
+        LiveDrawing, _, _ = _drawing_api()
+        self.ctx = self.ctx or headless_context()
+        limit = min(
+            MAX_SIDE,
+            int(self.ctx.info["GL_MAX_RENDERBUFFER_SIZE"]),
+            *(int(v) for v in self.ctx.info["GL_MAX_VIEWPORT_DIMS"]),
+        )
+        if max(self.size) > limit:
+            raise ParameterError(
+                f"--size {self.size[0]}x{self.size[1]}: a video frame is at most {limit} "
+                "pixels a side here"
+            )
+        self.look = self.look.validated()
+        self.structure = self.design.structure
+        self.base = self.design.params
+        self.drawing = LiveDrawing(self.ctx, self.structure, self.look)
+        # filled faces are smoothed by multisampling, strokes compute their own coverage
+        # (the choice freeform.render.offscreen makes for a still)
+        samples = 4 if self.look.style == "deviation" else 0
+        self.target = Target.offscreen(self.ctx, self.size, samples)
+        self._view = None
+        self.restructures = 0
+
+    def params_at(self, t: float):
+        """The parameters at loop time ``t`` (the viewer's ``sample``)."""
+        return sample(self.anim, self.seed, t, self.base)
+
+    def design_at(self, t: float):
+        """The design at loop time ``t``; remakes the structure where an X/PIC choice flips."""
+        from freeform.engine.design import evaluate, restructure
+
+        p = self.params_at(t)
+        d = evaluate(self.structure, p)
+        if d.geometry.x_mismatch:
+            new = restructure(self.structure, p.tau, p.theta)
+            if new is not self.structure:
+                self.structure = new
+                self.restructures += 1
+                self.drawing.release()
+                LiveDrawing, _, _ = _drawing_api()
+                self.drawing = LiveDrawing(self.ctx, new, self.look)
+            d = evaluate(self.structure, p)
+        return d
+
+    def view_for(self, times: np.ndarray):
+        """The one view of the whole loop: the union of the frames' bounds, fitted."""
+        from freeform.render.view import fit_view
+
+        _, drawing_bounds, image_margin = _drawing_api()
+        box = np.array([np.inf, np.inf, -np.inf, -np.inf])
+        d = self.design
+        for t in times:
+            d = self.design_at(float(t))
+            b = drawing_bounds(d, self.look)
+            box = np.concatenate([np.minimum(box[:2], b[:2]), np.maximum(box[2:], b[2:])])
+            if d.periodic:  # a wallpaper's window does not move with τ and θ
+                break
+        return fit_view(tuple(float(v) for v in box), self.size, image_margin(d, self.look))
+
+    def fix_view(self, times: np.ndarray) -> None:
+        self._view = self.view_for(times)
+
+    def frame(self, t: float) -> np.ndarray:
+        """(H, W, 3) uint8 picture at loop time ``t`` (row 0 the top)."""
+        from freeform.render.offscreen import unpremultiply
+
+        if self._view is None:
+            self.fix_view(np.array([t]))
+        self.drawing.update(self.design_at(t))
+        self.drawing.draw(self._view, self.target)
+        rgba = unpremultiply(self.target.read(*self.size))
+        return np.ascontiguousarray(rgba[..., :3])
+
+    def release(self) -> None:
+        self.drawing.release()
+        self.target.release()
+
+    def __enter__(self) -> Frames:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+
+# ----------------------------------------------------------------------------- encoders
+
+
+def _pil(fmt: str):
+    try:
+        from PIL import Image, features
+    except ImportError:
+        raise EncoderError(
+            f"{fmt} needs the Pillow package: pip install pillow "
+            "(or pip install 'freeform-rosettes[video]')"
+        ) from None
+    if fmt == "WebP" and not features.check("webp"):
+        raise EncoderError("WebP: this Pillow was built without WebP support (libwebp)")
+    return Image
+
+
+def _ffmpeg_exe() -> str:
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise EncoderError(
+            "MP4 needs the imageio-ffmpeg package (it ships an ffmpeg binary): "
+            "pip install imageio-ffmpeg (or pip install 'freeform-rosettes[video]')"
+        ) from None
+    try:
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except RuntimeError as e:
+        raise EncoderError(f"MP4: imageio-ffmpeg found no ffmpeg binary ({e})") from None
+
+
+def check_encoder(path: Path, size: tuple[int, int]) -> str:
+    """The file type of ``path`` ('.mp4', '.gif', '.webp') once its encoder is known to work;
+    one-line errors for an unknown type, a missing encoder, or odd MP4 sizes."""
+    ext = path.suffix.lower()
+    if ext not in FORMATS:
+        raise ParameterError(f"-o {path}: choose a .mp4, .gif or .webp file name")
+    if ext == ".mp4":
+        _ffmpeg_exe()
+        if size[0] % 2 or size[1] % 2:
+            raise ParameterError(
+                f"--size {size[0]}x{size[1]}: MP4 (H.264, yuv420p) needs an even width and height"
+            )
+    else:
+        _pil("GIF" if ext == ".gif" else "WebP")
+    return ext
+
+
+@contextlib.contextmanager
+def _temp_beside(path: Path) -> Iterator[Path]:
+    """A temporary file name beside ``path`` (same suffix) renamed over it on success."""
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise FileNotFoundError(f"{path}: the folder {parent} does not exist")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=parent)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def _write_mp4(tmp: Path, frames: Iterator[np.ndarray], size, fps: float, crf: int) -> None:
+    import imageio_ffmpeg
+
+    w = imageio_ffmpeg.write_frames(
+        str(tmp),
+        size,
+        fps=fps,
+        codec="libx264",
+        pix_fmt_in="rgb24",
+        pix_fmt_out="yuv420p",
+        macro_block_size=2,  # never rescale: the size was checked to be even
+        output_params=["-crf", str(crf), "-movflags", "+faststart", "-f", "mp4"],
+        ffmpeg_log_level="error",
+    )
+    w.send(None)  # start ffmpeg
+    try:
+        for f in frames:
+            w.send(f)
+    finally:
+        w.close()
+
+
+def _write_pil(tmp: Path, frames: Iterator[np.ndarray], fps: float, ext: str) -> None:
+    Image = _pil("GIF" if ext == ".gif" else "WebP")
+    it = iter(frames)
+    if ext == ".gif":
+        # one palette for the whole loop, from the first frame (a pattern has few colours; a
+        # palette per frame would flicker), no dithering (it would shimmer frame to frame)
+        first = Image.fromarray(next(it)).quantize(256, dither=Image.Dither.NONE)
+        rest = (Image.fromarray(f).quantize(palette=first, dither=Image.Dither.NONE) for f in it)
+        duration = max(2, round(100.0 / fps)) * 10  # GIF counts centiseconds
+        first.save(
+            tmp,
+            format="GIF",
+            save_all=True,
+            append_images=rest,
+            duration=duration,
+            loop=0,
+            optimize=False,
+            disposal=1,
+        )
+    else:
+        first = Image.fromarray(next(it))
+        rest = (Image.fromarray(f) for f in it)
+        first.save(
+            tmp,
+            format="WEBP",
+            save_all=True,
+            append_images=rest,
+            duration=round(1000.0 / fps),
+            loop=0,
+            lossless=True,  # line art: exact and small; lossy WebP blurs the outlines
+            quality=50,  # for lossless: effort (speed against size)
+            method=1,
+        )
+
+
+class Progress:
+    """A progress bar on stderr, drawn only when stderr is a terminal."""
+
+    def __init__(self, total: int, label: str, stream=None, enabled: bool | None = None):
+        self.total, self.label = total, label
+        self.stream = stream or sys.stderr
+        isatty = getattr(self.stream, "isatty", lambda: False)
+        self.enabled = isatty() if enabled is None else enabled
+        self.t0 = time.perf_counter()
+        self.done = 0
+
+    def step(self) -> None:
+        self.done += 1
+        if not self.enabled:
+            return
+        el = time.perf_counter() - self.t0
+        rate = self.done / el if el > 0 else 0.0
+        eta = (self.total - self.done) / rate if rate > 0 else 0.0
+        k = round(30 * self.done / self.total)
+        self.stream.write(
+            f"\r{self.label} [{'#' * k}{'.' * (30 - k)}] {self.done}/{self.total} "
+            f"{rate:5.1f} fps, {eta:4.0f} s left "
+        )
+        if self.done == self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def write_video(
+    path,
+    design,
+    look,
+    anim: Animation,
+    seed: int,
+    seconds: float,
+    fps: float,
+    size: tuple[int, int],
+    *,
+    crf: int = 20,
+    progress: bool | None = None,
+    on_frame: Callable[[int, np.ndarray], None] | None = None,
+) -> dict:
+    """Render the loop to ``path`` (.mp4, .gif or .webp), atomically. ``anim`` is made to
+    loop in ``seconds`` by :func:`loop_animation` first. Returns counts and timings: frames,
+    restructures, render_s (evaluate + upload + draw + read back), encode_s, total_s."""
+    path = Path(path)
+    ext = check_encoder(path, size)
+    n = frame_count(seconds, fps)
+    anim = loop_animation(anim.validated(), seconds)
+    times = frame_times(seconds, n)
+    t_start = time.perf_counter()
+    stats = {"frames": n, "render_s": 0.0}
+    bar = Progress(n, f"{path.name}", enabled=progress)
+    with Frames(design, look, anim, seed, seconds, size) as fr:
+        fr.fix_view(times)
+
+        def frames() -> Iterator[np.ndarray]:
+            for i, t in enumerate(times):
+                t0 = time.perf_counter()
+                img = fr.frame(float(t))
+                stats["render_s"] += time.perf_counter() - t0
+                if on_frame is not None:
+                    on_frame(i, img)
+                bar.step()
+                yield img
+
+        with _temp_beside(path) as tmp:
+            if ext == ".mp4":
+                _write_mp4(tmp, frames(), size, fps, crf)
+            else:
+                _write_pil(tmp, frames(), fps, ext)
+        stats["restructures"] = fr.restructures
+    stats["total_s"] = time.perf_counter() - t_start
+    stats["encode_s"] = stats["total_s"] - stats["render_s"]
+    return stats
+
+
+# ----------------------------------------------------------------------------- command line
+
+
+def add_command(subparsers, design_options, look_options) -> None:
+    """Add the ``video`` subcommand (called by ``freeform.cli`` through ``COMMAND_MODULES``)."""
+    v = subparsers.add_parser(
+        "video",
+        parents=[design_options],
+        help="render the τ/θ animation as a seamless loop (MP4, GIF, WebP)",
+        description="Render the viewer's τ/θ animation headlessly (EGL) as a loop of S seconds "
+        "whose frame after the last is its first. MP4 needs imageio-ffmpeg, GIF and WebP need "
+        "Pillow.",
+    )
+    v.add_argument("-o", "--output", required=True, metavar="FILE.mp4|FILE.gif|FILE.webp")
+    v.add_argument("--seconds", type=float, default=10.0, metavar="S", help="loop length (10)")
+    v.add_argument("--fps", type=float, default=30.0, metavar="F", help="frames per second (30)")
+    v.add_argument("--size", default="1280x720", metavar="WxH", help="frame size (1280x720)")
+    v.add_argument(
+        "--crf", type=int, default=20, metavar="Q", help="MP4 quality, 0 (lossless) to 51 (20)"
+    )
+    look_options(v)
+    a = v.add_argument_group(
+        "animation (as the viewer's, θ in degrees; each sweep's period is made a whole "
+        "fraction of the loop)"
+    )
+    a.add_argument("--tau-range", metavar="A:B", help="τ sweep (0.7:0.9)")
+    a.add_argument("--theta-range", metavar="A:B", help="θ sweep in degrees (62:80)")
+    a.add_argument(
+        "--tau-sweeps",
+        type=int,
+        metavar="N",
+        help="τ sweeps out and back per loop (default: nearest to S/17 s, at least 1)",
+    )
+    a.add_argument(
+        "--theta-sweeps",
+        type=int,
+        metavar="N",
+        help="θ sweeps per loop (default: nearest to S/23 s, at least 1)",
+    )
+    a.add_argument("--waveform", choices=("sine", "smooth"), help="shape of both sweeps (sine)")
+    a.add_argument("--still", choices=("tau", "theta"), help="keep this one still")
+    v.set_defaults(func=cmd_video)
+
+
+def cmd_video(a) -> int:
+    from freeform.cli import _summary, design_from_args, look_from_args, parse_size
+    from freeform.viewer.cli import animation_from_args
+
+    out = Path(a.output)
+    size = parse_size(a.size)
+    check_encoder(out, size)  # before the design is built: a missing encoder fails at once
+    if not (0 <= a.crf <= 51):
+        raise ParameterError(f"--crf must be between 0 and 51 (got {a.crf})")
+    look = look_from_args(a)
+    a.tau_period = a.theta_period = None  # the loop sets the periods
+    anim = animation_from_args(a, exhibition=False)
+    sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
+    anim = loop_animation(anim, a.seconds, sweeps)
+    d = design_from_args(a)
+    from freeform.sources import Source
+
+    seed = a.seed if a.seed is not None else Source().seed  # the viewer's phases for the seed
+    stats = write_video(
+        out, d, look, anim, seed, a.seconds, a.fps, size, crf=a.crf, progress=None
+    )
+    print(
+        f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
+        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {_summary(d)}"
+    )
+    return 0

@@ -1,0 +1,235 @@
+"""`freeform video`: seamless loops of the τ/θ animation (MP4, GIF, WebP), headless through EGL.
+
+Invariants, not goldens: the parameters and the picture at t = S are those at t = 0; the file
+holds S·F frames; the step from its last frame back to its first is no bigger than a step
+between neighbours (and much smaller than half a loop's change, the control); a missing encoder
+is one line and no file.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from freeform.cli import main
+from freeform.engine.design import build_design
+from freeform.engine.generators import delaunay
+from freeform.engine.errors import ParameterError
+from freeform.render.context import headless_context
+from freeform.render.errors import RenderError
+from freeform.viewer.animation import Animation, Motion, sample
+from freeform import video
+
+SMALL = ["--points", "80", "--seed", "3"]
+
+
+@pytest.fixture(scope="module")
+def gl():
+    try:
+        ctx = headless_context()
+    except RenderError as exc:
+        if os.environ.get("FREEFORM_REQUIRE_GL") == "1":
+            pytest.fail(f"FREEFORM_REQUIRE_GL=1 but no OpenGL: {exc}", pytrace=False)
+        pytest.skip(f"no headless OpenGL: {exc}")
+    assert ctx.error == "GL_NO_ERROR"
+    yield ctx
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.fixture(scope="module")
+def design():
+    return build_design(delaunay(80, seed=3))
+
+
+def _look():
+    from freeform.draw import Look
+
+    return Look(style="interlaced")
+
+
+# ----------------------------------------------------------------------------- the loop
+
+
+@given(
+    seconds=st.floats(1.0, 300.0),
+    t=st.floats(0.0, 300.0),
+    seed=st.integers(0, 2**31),
+    tau_period=st.floats(0.5, 600.0),
+    waveform=st.sampled_from(["sine", "smooth"]),
+)
+def test_the_looped_animation_has_period_S(seconds, t, seed, tau_period, waveform):
+    from freeform.engine.params import Params
+
+    anim = Animation(tau=Motion(period_s=tau_period, waveform=waveform))
+    looped = video.loop_animation(anim, seconds)
+    for m in (looped.tau, looped.theta_deg):
+        n = seconds / m.period_s
+        assert abs(n - round(n)) < 1e-9 and round(n) >= 1
+    a = sample(looped, seed, t, Params())
+    b = sample(looped, seed, t + seconds, Params())
+    assert abs(a.tau - b.tau) < 1e-9 and abs(a.theta_deg - b.theta_deg) < 1e-7
+
+
+def test_the_loop_keeps_the_sweeps_nearest_the_viewers_periods():
+    looped = video.loop_animation(Animation(), 60.0)  # viewer: 17 s and 23 s
+    assert round(60.0 / looped.tau.period_s) == 4 and round(60.0 / looped.theta_deg.period_s) == 3
+    forced = video.loop_animation(Animation(), 10.0, {"tau": 3})
+    assert forced.tau.period_s == pytest.approx(10.0 / 3)
+    with pytest.raises(ParameterError, match="--tau-sweeps"):
+        video.loop_animation(Animation(), 1.0, {"tau": 3})
+
+
+def test_frame_times_are_S_F_frames_and_the_next_one_is_S():
+    n = video.frame_count(2.5, 12)
+    t = video.frame_times(2.5, n)
+    assert n == 30 and len(t) == 30 and t[0] == 0.0
+    assert t[-1] + (t[1] - t[0]) == pytest.approx(2.5)
+    with pytest.raises(ParameterError, match="a loop needs 2"):
+        video.frame_count(0.05, 10)
+
+
+# ----------------------------------------------------------------------------- frames
+
+
+def _frames(design, ctx, seconds=2.0, size=(160, 120)):
+    anim = video.loop_animation(Animation(), seconds)
+    return video.Frames(design, _look(), anim, 3, seconds, size, ctx=ctx)
+
+
+def test_the_frame_after_the_last_is_the_first(gl, design):
+    s = 2.0
+    with _frames(design, gl, s) as fr:
+        fr.fix_view(video.frame_times(s, 20))
+        p0, pS = fr.params_at(0.0), fr.params_at(s)
+        assert abs(p0.tau - pS.tau) < 1e-12 and abs(p0.theta - pS.theta) < 1e-12
+        first, again = fr.frame(0.0), fr.frame(s)
+        half = fr.frame(s / 2)
+    diff = np.abs(first.astype(int) - again.astype(int))
+    assert diff.max() <= 1  # at most a rounding step in the last bit of a coordinate
+    # control: the harness sees motion (half a loop away the picture has changed)
+    assert np.abs(first.astype(int) - half.astype(int)).mean() > 1.0
+
+
+def _decode_gif_or_webp(path):
+    from PIL import Image, ImageSequence
+
+    with Image.open(path) as im:
+        return [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(im)]
+
+
+def _decode_mp4(path):
+    import imageio_ffmpeg
+
+    gen = imageio_ffmpeg.read_frames(str(path))
+    meta = next(gen)
+    w, h = meta["size"]
+    return [np.frombuffer(f, np.uint8).reshape(h, w, 3) for f in gen]
+
+
+def _err(a, b) -> float:
+    """Mean absolute difference of 4×4 block means (H.264's yuv420p keeps colour at half
+    resolution and blurs thin lines: compare what the codec keeps)."""
+    h, w = a.shape[0] // 4 * 4, a.shape[1] // 4 * 4
+
+    def blocks(x):
+        return x[:h, :w].astype(np.float64).reshape(h // 4, 4, w // 4, 4, 3).mean(axis=(1, 3))
+
+    return float(np.abs(blocks(a) - blocks(b)).mean())
+
+
+@pytest.mark.parametrize("ext", [".gif", ".webp", ".mp4"])
+def test_a_short_loop_has_S_F_frames_and_wraps(gl, design, tmp_path, ext):
+    s, fps, size = 1.5, 8, (192, 128)
+    out = tmp_path / f"loop{ext}"
+    anim = Animation(tau=Motion(lo=0.72, hi=0.88))
+    stats = video.write_video(out, design, _look(), anim, 3, s, fps, size, crf=12)
+    assert stats["frames"] == 12
+    frames = _decode_mp4(out) if ext == ".mp4" else _decode_gif_or_webp(out)
+    assert len(frames) == 12 and frames[0].shape == (128, 192, 3)
+    assert not [p for p in tmp_path.iterdir() if p.name != out.name]  # no temp file left
+    with video.Frames(design, _look(), video.loop_animation(anim, s), 3, s, size, ctx=gl) as fr:
+        fr.fix_view(video.frame_times(s, 12))
+        after_last, next_one = fr.frame(s), fr.frame(s + s / 12)
+        last = fr.frame(s * 11 / 12)
+    # the file's first frame is the frame after its last (up to the encoder's error), and the
+    # file's last frame is the one before it: the step one frame further is a larger change
+    e_first, e_next = _err(frames[0], after_last), _err(frames[0], next_one)
+    print(ext, e_first, e_next, _err(frames[-1], last), _err(frames[-1], after_last))
+    assert e_first < 0.5 * e_next, (e_first, e_next)
+    assert _err(frames[-1], last) < 0.5 * _err(frames[-1], after_last)
+
+
+def test_the_command_writes_a_loop(gl, tmp_path, capsys):
+    out = tmp_path / "loop.gif"
+    args = ["video", "-o", str(out), "--seconds", "1", "--fps", "6", "--size", "64x48", *SMALL]
+    assert main(args) == 0
+    assert "6 frames, 1 s at 6 fps, 64x48" in capsys.readouterr().out
+    assert len(_decode_gif_or_webp(out)) == 6
+
+
+# ----------------------------------------------------------------------------- errors
+
+
+@pytest.mark.parametrize(
+    "ext, module, name",
+    [(".mp4", "imageio_ffmpeg", "imageio-ffmpeg"), (".gif", "PIL", "Pillow"),
+     (".webp", "PIL", "Pillow")],
+)
+def test_a_missing_encoder_is_one_line_and_no_file(tmp_path, capsys, monkeypatch, ext, module,
+                                                  name):
+    monkeypatch.setitem(sys.modules, module, None)  # import raises ImportError
+    out = tmp_path / f"x{ext}"
+    assert main(["video", "-o", str(out), "--size", "64x64"] + SMALL) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and name in err and err.startswith("freeform: error:")
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["-o", "x.avi"], "choose a .mp4, .gif or .webp"),
+        (["-o", "x.mp4", "--size", "65x64"], "even width and height"),
+        (["-o", "x.gif", "--fps", "0"], "--fps must be a positive"),
+        (["-o", "x.gif", "--seconds", "-1"], "--seconds must be at least 0.5"),
+        (["-o", "x.gif", "--theta-range", "50:99"], "--theta-range must lie"),
+        (["-o", "x.gif", "--tau-sweeps", "0"], "--tau-sweeps must be at least 1"),
+    ],
+)
+def test_bad_options_are_one_line_and_no_file(tmp_path, capsys, monkeypatch, args, message):
+    monkeypatch.chdir(tmp_path)
+    size = [] if "--size" in args else ["--size", "64x64"]
+    assert main(["video", *args, *size, *SMALL]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_failed_render_leaves_no_file(gl, design, tmp_path):
+    out = tmp_path / "loop.gif"
+
+    def boom(i, img):
+        if i == 3:
+            raise RuntimeError("stop")
+
+    with pytest.raises(RuntimeError):
+        video.write_video(out, design, _look(), Animation(), 3, 1.0, 8, (64, 48), on_frame=boom)
+    assert not list(tmp_path.iterdir())
+
+
+def test_the_progress_bar_is_drawn_only_on_a_terminal():
+    quiet = io.StringIO()
+    video.Progress(3, "x", stream=quiet).step()
+    assert quiet.getvalue() == ""  # a StringIO is not a terminal
+    loud = io.StringIO()
+    bar = video.Progress(2, "x", stream=loud, enabled=True)
+    bar.step()
+    bar.step()
+    assert loud.getvalue().count("\r") == 2 and "2/2" in loud.getvalue()
+    assert loud.getvalue().endswith("\n")
