@@ -19,12 +19,12 @@ periodic design: its window of the wallpaper), so nothing jumps. Where a bowtie 
 X-or-PIC choice flips during the loop, the structure is remade from its patch
 (``engine.design.restructure``) and drawn afresh, as the viewer does.
 
-**Encoders.** MP4: H.264 (yuv420p) through the ffmpeg binary that the ``imageio-ffmpeg`` wheel
-ships (even width and height). GIF and WebP: Pillow (GIF frame durations are whole
-centiseconds, so a GIF at 30 fps plays at 1/0.03 = 33.3 fps; GIF also holds every frame in
-memory while it is written, so keep GIFs small). A missing encoder is reported in one line
-before anything is rendered. Output is written to a temporary file beside the target and
-renamed over it when complete.
+**Encoders.** MP4: H.264 (yuv420p, x264's veryfast preset, ``--crf``) through the ffmpeg
+binary that the ``imageio-ffmpeg`` wheel ships (even width and height). GIF and WebP
+(lossless): Pillow (GIF frame durations are whole centiseconds, so a GIF at 30 fps plays at
+1/0.03 = 33.3 fps; GIF also holds every frame in memory while it is written, so keep GIFs
+small). A missing encoder is reported in one line before anything is rendered. Output is
+written to a temporary file beside the target and renamed over it when complete.
 """
 
 from __future__ import annotations
@@ -202,14 +202,23 @@ class Frames:
 
     def frame(self, t: float) -> np.ndarray:
         """(H, W, 3) uint8 picture at loop time ``t`` (row 0 the top)."""
-        from freeform.render.offscreen import unpremultiply
-
         if self._view is None:
             self.fix_view(np.array([t]))
         self.drawing.update(self.design_at(t))
         self.drawing.draw(self._view, self.target)
-        rgba = unpremultiply(self.target.read(*self.size))
-        return np.ascontiguousarray(rgba[..., :3])
+        return self._read_rgb()
+
+    def _read_rgb(self) -> np.ndarray:
+        # RGB straight from GL (a third less to read and no alpha to drop): the colours are
+        # premultiplied, i.e. composited over black, which is what a video without alpha
+        # shows of a translucent background; an opaque one (every palette's) is exact
+        tg, (w, h) = self.target, self.size
+        src = tg.fbo
+        if tg.resolve is not None:
+            self.ctx.copy_framebuffer(tg.resolve, tg.fbo)
+            src = tg.resolve
+        data = src.read(viewport=(0, 0, w, h), components=3, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
 
     def release(self) -> None:
         self.drawing.release()
@@ -300,7 +309,12 @@ def _write_mp4(tmp: Path, frames: Iterator[np.ndarray], size, fps: float, crf: i
         pix_fmt_in="rgb24",
         pix_fmt_out="yuv420p",
         macro_block_size=2,  # never rescale: the size was checked to be even
-        output_params=["-crf", str(crf), "-movflags", "+faststart", "-f", "mp4"],
+        # veryfast: about 3x the frames per second of x264's default (medium) on line art
+        # at 1080p, files no larger (measured); the encoder shares the cores with llvmpipe
+        output_params=[
+            *("-crf", str(crf), "-preset", "veryfast"),
+            *("-movflags", "+faststart", "-f", "mp4"),
+        ],
         ffmpeg_log_level="error",
     )
     w.send(None)  # start ffmpeg

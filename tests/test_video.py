@@ -233,3 +233,12 @@ def test_the_progress_bar_is_drawn_only_on_a_terminal():
     bar.step()
     assert loud.getvalue().count("\r") == 2 and "2/2" in loud.getvalue()
     assert loud.getvalue().endswith("\n")
+
+
+def test_the_bench_row_reports_what_it_rendered(gl):
+    from freeform.bench_video import bench_video
+
+    row = bench_video(quick=True)
+    assert row["frames"] == 10 and row["size"] == "320x180" and row["bytes"] > 0
+    assert 250 <= row["rosettes"] <= 350  # the bench's "300 rosettes" design
+    assert row["render_s"] > 0 and row["seconds"] >= row["render_s"]
