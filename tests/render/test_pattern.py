@@ -283,7 +283,10 @@ def test_png_and_svg_agree(ctx, free, style, extra) -> None:
     # and so does the ink of each colour over the background (anti-aliased pixels count by
     # their coverage)
     pal = palette(look.palette)
-    bg = to_uint8(pal.background)[:3].astype(float)
+    # over what the colours are drawn on: bands (and their outlines) lie on the band fill, which
+    # differs from the background since the palettes' contrast checks (test_palettes.py)
+    ground = pal.band_fills[0] if style == "interlaced" else pal.background
+    bg = to_uint8(ground)[:3].astype(float)
     for col in (pal.line, pal.kind[0], pal.band_outline):
         a, b = _ink(png, bg, to_uint8(col)[:3]), _ink(ras, bg, to_uint8(col)[:3])
         assert abs(a - b) <= 0.05 * max(a, b) + 0.002, (col, a, b)
@@ -429,4 +432,6 @@ def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
     exact = render_image(free, look, size, ctx=ctx).astype(float)
     assert np.abs(thin.mean(axis=(0, 1)) - exact.mean(axis=(0, 1))).max() < 1.5
     ink = lambda im: (np.abs(im - im[0, 0]).max(-1) > 8).mean()  # noqa: E731
-    assert abs(ink(thin) - ink(exact)) < 0.1 * ink(exact)
+    # (0.15: the band fill now differs from the ground, as the palettes' contrast checks ask,
+    # so the exact bands' anti-aliased edges add a little ink that a mean-colour line has not)
+    assert abs(ink(thin) - ink(exact)) < 0.15 * ink(exact)
