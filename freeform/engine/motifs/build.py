@@ -1,0 +1,170 @@
+"""Building the motif structure: which polygons are drawn, the segments, the linear rows.
+
+Done once per structure (a new complex, packing, selection or X-or-PIC choice); the per-frame
+path is :mod:`.evaluate`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse import coo_matrix
+
+from ..patch import CYCLIC, Patch
+from ..records import frozen
+from .chunks import fill_chunks, star_chunks
+from .tables import Motifs
+from .xcross import build_xcross, x_barrels
+
+
+def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = None) -> Motifs:
+    """Decide what is drawn and index it: stars of kept circles, fillers touching them.
+
+    ``x_mask`` (H,) bool, over the patch's hexagons in polygon order: the bowtie barrels whose
+    motif is the perfect X (see :func:`x_overlap`; default none).
+    """
+    kind = patch.kind
+    is_cyc = kind == CYCLIC
+    cyc_kept = is_cyc & (patch.vertex >= 0) & kept[np.maximum(patch.vertex, 0)]
+    tw = patch.twin
+    tw_poly = np.where(tw >= 0, patch.poly_of[np.maximum(tw, 0)], -1)
+    edge_touches_kept = (tw_poly >= 0) & cyc_kept[np.maximum(tw_poly, 0)]
+    fill_drawn = ~is_cyc & (
+        np.bincount(patch.poly_of, weights=edge_touches_kept, minlength=patch.n_polygons) > 0
+    )
+    # stars feeding drawn fillers' rays
+    fe_all = fill_drawn[patch.poly_of]
+    feed = np.zeros(patch.n_polygons, bool)
+    t = tw_poly[fe_all]
+    t = t[t >= 0]
+    feed[t[is_cyc[t]]] = True
+    star_polys = np.flatnonzero(cyc_kept | feed)
+    fill_polys = np.flatnonzero(fill_drawn)
+
+    sizes = patch.sizes
+    star_edge = _edges_of(patch, star_polys)
+    fill_edge = _edges_of(patch, fill_polys)
+    S, Q = len(star_edge), len(fill_edge)
+    star_index = np.full(len(patch.poly_of), -1, np.int64)
+    star_index[star_edge] = np.arange(S)
+    fill_index = np.full(len(patch.poly_of), -1, np.int64)
+    fill_index[fill_edge] = np.arange(Q)
+
+    s_next = star_index[patch.nxt[star_edge]]
+    s_prev = star_index[patch.prv[star_edge]]
+    f_next = fill_index[patch.nxt[fill_edge]]
+    f_prev = fill_index[patch.prv[fill_edge]]
+    sp = patch.poly_of[star_edge]
+    fp = patch.poly_of[fill_edge]
+    twin_e = tw[fill_edge]
+    fill_twin_star = np.where(twin_e >= 0, star_index[np.maximum(twin_e, 0)], -1)
+    fill_twin_fill = np.where(twin_e >= 0, fill_index[np.maximum(twin_e, 0)], -1)
+
+    near, near_x, x_poly, x_edges = x_barrels(patch, fill_index, x_mask)
+    near_inst = patch.poly_ptr[near][:, None] + np.arange(6)
+    lin, lin_inst, lin_extra = _linear_rows(
+        patch, star_edge, fill_edge, x_edges.reshape(-1), near_inst.reshape(-1)
+    )
+    x_rows = 3 * S + 3 * Q + np.arange(x_edges.size).reshape(-1, 4)
+    near_rows = 3 * S + 3 * Q + x_edges.size + np.arange(near_inst.size).reshape(-1, 6)
+
+    drawn_star = cyc_kept[sp]
+    se = np.flatnonzero(drawn_star)
+    x = S + se
+    star_seg = np.concatenate([np.stack([x, s_prev[se]], 1), np.stack([x, s_next[se]], 1)])
+    fm = 3 * S + np.arange(Q)
+    fpx = 3 * S + Q + np.arange(Q)
+    fill_seg = np.concatenate([np.stack([fm, fpx], 1), np.stack([fpx, 3 * S + f_next], 1)])
+    fsz = sizes[fill_polys]
+    star_sizes, star_size_index = np.unique(sizes[sp], return_inverse=True)
+    fill_local = np.repeat(np.arange(len(fill_polys)), fsz)
+    xc = build_xcross(patch, fill_index, near, near_x, near_rows, x_poly, x_rows)
+    return Motifs(
+        patch=patch,
+        star_poly=frozen(sp),
+        s_prev=frozen(s_prev),
+        s_next=frozen(s_next),
+        star_n=frozen(sizes[sp]),
+        star_r=frozen(patch.radius[sp]),
+        star_c=frozen(patch.centre[sp]),
+        star_owner=frozen(patch.vertex[sp]),
+        star_edge=frozen(star_edge),
+        fill_poly=frozen(fp),
+        f_next=frozen(f_next),
+        f_prev=frozen(f_prev),
+        fill_edge=frozen(fill_edge),
+        fill_twin_star=frozen(fill_twin_star),
+        fill_twin_fill=frozen(fill_twin_fill),
+        lin=lin,
+        lin_inst=frozen(lin_inst),
+        lin_extra=lin_extra,
+        seg=frozen(np.concatenate([star_seg, fill_seg]).astype(np.int64)),
+        seg_poly=frozen(np.concatenate([sp[se], sp[se], fp, fp]).astype(np.int64)),
+        drawn_polys=frozen(np.concatenate([star_polys[cyc_kept[star_polys]], fill_polys])),
+        drawn_star=frozen(drawn_star),
+        fill_ptr=frozen(np.concatenate([[0], np.cumsum(fsz)])),
+        kept=frozen(kept),
+        star_sizes=frozen(star_sizes),
+        star_size_index=frozen(star_size_index.reshape(-1)),
+        star_rcos=frozen(patch.radius[sp] * np.cos(np.pi / sizes[sp])),
+        fill_local=frozen(fill_local),
+        star_chunks=star_chunks(sizes[star_polys], s_next),
+        fill_chunks=fill_chunks(fsz, f_next, f_prev, fill_twin_star, s_next, s_prev, xc),
+        x=xc,
+    )
+
+def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
+    starts = patch.poly_ptr[polys]
+    n = patch.sizes[polys]
+    offs = np.repeat(np.cumsum(n) - n, n)
+    return np.arange(int(n.sum())) - offs + np.repeat(starts, n)
+
+
+def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None):
+    """Sparse rows over patch instances for every quantity linear in τ.
+
+    Star edge e (from a to b): m = (a+b)/2; q = (m_prev + m_next)/2; d = m_next - m_prev.
+    Filler edge e: m = (a+b)/2; t = b - a; corner = b. Then the midpoints of ``x_edge`` (patch
+    edges of the perfect X's, XCross.rows) and the instances ``x_vertex`` (XCross.near_rows).
+    """
+    nxt, prv = patch.nxt, patch.prv
+    rows, cols, vals = [], [], []
+
+    def add(row0, inst_list, weights):
+        n = len(inst_list[0])
+        for inst, w in zip(inst_list, weights, strict=True):
+            rows.append(row0 + np.arange(n))
+            cols.append(inst)
+            vals.append(np.full(n, w, np.float64))
+
+    S, Q = len(star_edge), len(fill_edge)
+    a, b = star_edge, nxt[star_edge]
+    pa, pb = prv[star_edge], star_edge  # previous edge: prv(a) → a
+    na, nb = nxt[star_edge], nxt[nxt[star_edge]]  # next edge: b → nxt(b)
+    add(0, [a, b], [0.5, 0.5])
+    add(S, [pa, pb, na, nb], [0.25, 0.25, 0.25, 0.25])
+    add(2 * S, [na, nb, pa, pb], [0.5, 0.5, -0.5, -0.5])
+    fa, fb = fill_edge, nxt[fill_edge]
+    add(3 * S, [fa, fb], [0.5, 0.5])
+    add(3 * S + Q, [fa, fb], [-1.0, 1.0])
+    add(3 * S + 2 * Q, [fb], [1.0])
+    xe = np.zeros(0, np.int64) if x_edge is None else np.asarray(x_edge, np.int64)
+    add(3 * S + 3 * Q, [xe, nxt[xe]], [0.5, 0.5])
+    xv = np.zeros(0, np.int64) if x_vertex is None else np.asarray(x_vertex, np.int64)
+    add(3 * S + 3 * Q + len(xe), [xv], [1.0])
+    r = np.concatenate(rows)
+    c = np.concatenate(cols)
+    v = np.concatenate(vals)
+    used, cinv = np.unique(c, return_inverse=True)
+    shape = (3 * S + 3 * Q + len(xe) + len(xv), len(used))
+    m = coo_matrix((v, (r, cinv)), shape=shape).tocsr()
+    m.sum_duplicates()
+    # the patch's extra τ terms (a gadget's o is a mean over several circles): as a matrix
+    # from the per-circle τ straight to the rows
+    nv = len(patch.cyclic_of_vertex)
+    pos = np.searchsorted(used, patch.extra_inst)
+    hit = (pos < len(used)) & (used[np.minimum(pos, len(used) - 1)] == patch.extra_inst)
+    ext = coo_matrix(
+        (patch.extra_spoke[hit], (pos[hit], patch.extra_owner[hit])), shape=(len(used), nv)
+    ).tocsr()
+    extra = (m.astype(np.complex128) @ ext).tocsr() if ext.nnz else None
+    return m, used, extra
