@@ -166,6 +166,14 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
     c = sum(raw) / n  # star-shaped about the mean apex: each apex within its midpoints' sector
     # ... which must lie inside the polygon of the midpoints
     centre_in = all(cross(m[i] - c, m[(i + 1) % n] - c) > 0 for i in range(n))
+    sector = [
+        centre_in and cross(m[i] - c, raw[i] - c) > 0 and cross(raw[i] - c, m[(i + 1) % n] - c) > 0
+        for i in range(n)
+    ]
+    met = [good[i] or (barrel == "x" and i in special) for i in range(n)]
+    # the sector rule is sufficient, not necessary: where it rejects a corner whose rays met,
+    # the filler is judged exactly (every apex inside, no two segments crossing)
+    exact = any(met[i] and not sector[i] for i in range(n)) and _motif_sound(q, m, raw, met)
     out = []
     for i in range(n):
         j = (i + 1) % n
@@ -173,12 +181,39 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
         if i in special:
             ok = special[i]
         else:
-            ok = good[i] and cross(m[i] - c, p - c) > 0 and cross(p - c, m[j] - c) > 0
-            ok = ok and centre_in
+            ok = good[i] and (sector[i] or exact)
         if not ok and not (barrel == "x" and i in special):
             p = (m[i] + m[j] + q[j]) / 3
         out += [(m[i], p), (p, m[j])]
     return out
+
+
+def _motif_sound(q, m, apex, met, eps=1e-9):
+    """Whether a filler's motif (segments m_i–apex_i and apex_i–m_(i+1)) has every apex whose
+    rays ``met`` strictly inside the filler's edge lines and no two segments that share no end
+    crossing or touching (within ``eps`` of the filler's size)."""
+    n = len(q)
+    for i in range(n):
+        if met[i] and not all(
+            cross(q[(k + 1) % n] - q[k], apex[i] - q[k]) > 0
+            for k in range(n)
+            if k not in (i, (i + 1) % n)
+        ):
+            return False
+    segs = [(m[i], apex[i], ("m", i), ("p", i)) for i in range(n)]
+    segs += [(m[(i + 1) % n], apex[i], ("m", (i + 1) % n), ("p", i)) for i in range(n)]
+    size4 = (sum(abs(q[(i + 1) % n] - q[i]) for i in range(n)) / n) ** 4 * eps
+    for x in range(len(segs)):
+        for y in range(x + 1, len(segs)):
+            a0, a1, *ea = segs[x]
+            b0, b1, *eb = segs[y]
+            if set(ea) & set(eb):
+                continue  # neighbours in the motif: they share a midpoint or an apex
+            d1 = cross(a1 - a0, b0 - a0) * cross(a1 - a0, b1 - a0)
+            d2 = cross(b1 - b0, a0 - b0) * cross(b1 - b0, a1 - b0)
+            if d1 <= size4 and d2 <= size4:
+                return False
+    return True
 
 
 def _key(p, scale):

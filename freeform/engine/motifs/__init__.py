@@ -25,10 +25,12 @@ an edge shared with a cyclic polygon they continue the two star lines that meet 
 midpoint (so strands run straight through it); across any other edge they make angle θ with it.
 The apex of a corner is where the ray of the edge ending there meets the ray of the edge starting
 there. *Fallback*: if those rays do not meet ahead of both midpoints, meet outside the filler's
-kernel, or would make the filler's motif cross itself (not star-shaped about the mean of its
-midpoints), the apex is put at the centroid of the triangle (midpoint, corner, midpoint), which
-lies inside a convex corner and inside its sector; such fillers are counted
-(``broken_fillers``), and their strands bend at those midpoints instead of running straight.
+kernel, or would make the filler's motif cross itself, the apex is put at the centroid of the
+triangle (midpoint, corner, midpoint), which lies inside a convex corner and inside its sector;
+such fillers are counted (``broken_fillers``), and their strands bend at those midpoints instead
+of running straight. Self-crossing is judged first by a cheap sufficient rule (the motif
+star-shaped about the mean of its apexes) and, for the few fillers that rule rejects, exactly
+(every apex inside the filler, no two segments crossing), which keeps most of them straight.
 
 Layout of the package (each module imports only the ones above it):
 

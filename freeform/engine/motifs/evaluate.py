@@ -3,7 +3,10 @@
 Linear quantities first (one fused multiply-add for a global τ, a sparse product for per-circle
 τ), then the star points and crossings per chunk of star polygons, then the barrels' X
 crossings, then the filler apexes per chunk of fillers, with their fallbacks (see the package
-docstring for the geometry).
+docstring for the geometry). A filler whose motif the sector rule rejects is judged exactly
+(:func:`_rescue`) before its apexes fall back: on the command line's default design that takes
+the fallbacks from 1 to 0 at the defaults, 42 to 2 at θ = 80°, 380 to 95 at θ = 85° and 504 to
+17 at τ = 0.6.
 """
 
 from __future__ import annotations
@@ -174,6 +177,7 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
     line point at (or, in a pentagon, away from) them, and a barrel's apexes at o and o' are
     the crossing itself, valid where ``x_ok``.
     """
+    corner = functools.cache(corner)  # the end vertices, computed at most once per chunk
     dplus = np.empty_like(fm)
     dminus = np.empty_like(fm)
     t = ft[c.theta]
@@ -236,7 +240,15 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
         sound = ok[o_] & ok[p_]
         sound &= ~vs_meet(fm[o_], raw[o_], m2[o_], fm[p_], raw[p_], m2[p_])
     outside = _per_filler_any(c, cross(pm, pn) <= 0)  # the centre is outside the midpoints
+    met = ok.copy()
     ok &= (cross(pm, pa) > 0) & (cross(pa, pn) > 0) & ~_per_edge(c, outside)
+    if not ok.all() and (met & ~ok).any():
+        # the sector rule is sufficient, not necessary: most fillers it rejects (irregular
+        # ones, large θ, small τ) have a motif that stays inside and never crosses itself.
+        # Judge those exactly before falling back, so that their strands stay straight
+        if ear is None:
+            ear = (fm + m2 + corner()) * (1.0 / 3.0)
+        ok = _rescue(c, met, ok, np.where(met, raw, ear), fm, m2, ft, corner)
     if len(c.xb_o):
         ok[o_] = ok[p_] = sound
     if ok.all():
@@ -251,3 +263,69 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
         out[c.xa] = cx_[c.xa_h]
         ok[c.xa] = x_ok[c.xa_h]
     return out, ok
+
+#: relative tolerance of the exact crossing test: segments closer to touching than this (as a
+#: fraction of the filler's squared size, in both cross products) count as crossing
+CROSS_EPS = 1e-9
+
+
+@functools.cache
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs of an n-gon motif's 2n segments that share no end: segment k runs from midpoint k
+    to apex k, segment n + k from midpoint k + 1 to apex k."""
+    a, b = np.triu_indices(2 * n, 1)
+    share = np.zeros((2 * n, 2 * n), bool)
+    k = np.arange(n)
+    share[k, n + k] = share[n + k, k] = True  # apex k
+    share[k, n + (k - 1) % n] = share[n + (k - 1) % n, k] = True  # midpoint k
+    keep = ~share[a, b]
+    return frozen(a[keep]), frozen(b[keep])
+
+
+def _rescue(c: FillChunk, met, ok, cand, fm, m2, ft, corner) -> np.ndarray:
+    """``ok`` with the corners of every filler that the sector rule rejected, but whose motif
+    (apexes ``cand``: where the rays ``met``, else the ear) lies inside the filler and has no
+    two segments crossing, accepted where their rays met.
+
+    Exact and vectorised per filler size; it runs only on the few fillers the sector rule
+    rejects, so the common frame pays nothing for it.
+    """
+    owner = c.owner
+    bad_f = np.unique(owner[met & ~ok])
+    if not len(bad_f):
+        return ok
+    starts = np.concatenate([c.starts, [len(owner)]])
+    sizes = starts[1:] - starts[:-1]
+    # inside: every apex within the lines of its filler's other edges (its own two hold ahead
+    # of both rays); edge j's line: cross(t_j, p) > cross(t_j, start_j) on the inner side
+    nb = sizes[bad_f]
+    first = np.repeat(np.cumsum(nb) - nb, nb)
+    ed = np.repeat(starts[bad_f], nb) + np.arange(int(nb.sum())) - first  # their edges
+    fb = corner()
+    inside = np.ones(len(ed), bool)
+    for j in c.kernel:
+        je = j[ed]
+        inside &= cross(ft[je], cand[ed]) > cross(ft[je], fb[c.prv[je]])
+    inside_f = np.ones(len(sizes), bool)
+    np.logical_and.at(inside_f, owner[ed], inside | ~met[ed])
+    out = ok.copy()
+    for n in np.unique(sizes[bad_f]):
+        fs = bad_f[sizes[bad_f] == n]
+        fs = fs[inside_f[fs]]
+        if not len(fs):
+            continue
+        e = starts[fs][:, None] + np.arange(n)  # (F, n) edges, in order round each filler
+        p0 = np.concatenate([fm[e], m2[e]], axis=1)  # (F, 2n) segment starts: midpoints
+        p1 = np.concatenate([cand[e], cand[e]], axis=1)  # and ends: apexes
+        a, b = _pairs(int(n))
+        u0, u1, v0, v1 = p0[:, a], p1[:, a], p0[:, b], p1[:, b]
+        du, dv = u1 - u0, v1 - v0
+        d1 = cross(du, v0 - u0) * cross(du, v1 - u0)
+        d2 = cross(dv, u0 - v0) * cross(dv, u1 - v0)
+        scale = (np.abs(ft[e]).mean(axis=1) ** 4)[:, None] * CROSS_EPS
+        crossing = ((d1 <= scale) & (d2 <= scale)).any(axis=1)
+        good = fs[~crossing]
+        if len(good):
+            ge = (starts[good][:, None] + np.arange(n)).ravel()
+            out[ge] = met[ge]
+    return out
