@@ -16,6 +16,7 @@ import numpy as np
 from .engine.design import Design, build_design
 from .engine.designfile import params_from_dict
 from .engine.errors import FreeformError, ParameterError
+from .engine.fallbacks import warn_fallbacks
 from .engine.params import Params
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
@@ -151,6 +152,7 @@ def cmd_export(a: argparse.Namespace) -> int:
     d = design_from_args(a)
     atomic_write(out, dumps(d))
     print(f"wrote {out}: {_summary(d)}")
+    warn_fallbacks(d)
     return 0
 
 
@@ -296,6 +298,7 @@ def cmd_render(a: argparse.Namespace) -> int:
 
         write_png(d, look, out, size, window=window)
     print(f"wrote {out}: {_summary(d)}")
+    warn_fallbacks(d)
     return 0
 
 

@@ -483,6 +483,7 @@ def add_command(subparsers, design_options, look_options) -> None:
 
 def cmd_video(a) -> int:
     from freeform.cli import _summary, design_from_args, look_from_args, parse_size
+    from freeform.engine.fallbacks import warn_fallbacks
     from freeform.viewer.cli import animation_from_args
 
     out = Path(a.output)
@@ -506,4 +507,5 @@ def cmd_video(a) -> int:
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
         f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {_summary(d)}"
     )
+    warn_fallbacks(d)  # at the design's own parameters (the loop sweeps around them)
     return 0

@@ -127,3 +127,49 @@ def test_rescued_motifs_stay_inside_their_fillers_and_never_cross(structure, kw,
             assert not seg_cross(p0[i], p1[i], poly, np.roll(poly, -1), 1e-12 * scale**2).any()
             # no two segments of the motif cross (those sharing an end only touch there)
             assert not seg_cross(p0[i], p1[i], p0[k], p1[k], 1e-12 * scale**2).any()
+
+
+# ----------------------------------------------------------------------------- the warning
+
+
+def test_no_warning_without_fallbacks(structure):
+    from freeform.engine.fallbacks import fallback_warning
+
+    assert fallback_warning(_design(structure, {})) is None
+
+
+@pytest.mark.parametrize("kw", CASES[1:], ids=NAME)
+def test_the_warning_names_the_count_and_parameters_that_avoid_them(structure, kw):
+    from freeform.engine.fallbacks import avoiding_params, fallback_warning
+
+    d = _design(structure, kw)
+    n = d.geometry.broken_fillers
+    line = fallback_warning(d)
+    assert line is not None and "\n" not in line
+    assert line.startswith(f"{n} filler")
+    fix, left = avoiding_params(d)
+    # what it advises holds, measured independently of the advice
+    assert evaluate(structure, fix).geometry.broken_fillers == left == 0
+    assert "leave" in line and "none" in line
+
+
+def test_the_warning_advises_a_nearby_grid_point_when_the_defaults_fall_back_too():
+    from freeform.engine.fallbacks import avoiding_params
+
+    s = build_structure(delaunay(500, seed=11, sampler="uniform"))
+    d = evaluate(s, Params())
+    assert d.geometry.broken_fillers > 0  # control: a design whose defaults fall back
+    fix, left = avoiding_params(d)
+    assert (fix.tau, fix.theta_deg) != (Params().tau, Params().theta_deg)
+    assert evaluate(s, fix).geometry.broken_fillers == left < d.geometry.broken_fillers
+
+
+def test_the_command_line_prints_one_warning_line(tmp_path, capsys):
+    from freeform.cli import main
+
+    out = tmp_path / "d.json"
+    assert main(["export", "--theta", "80", "-o", str(out)]) == 0 and out.exists()
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith("freeform: warning: ")
+    assert main(["export", "-o", str(out)]) == 0
+    assert capsys.readouterr().err == ""
