@@ -110,7 +110,7 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
     ``barrel``: None, "x" or "pic" for a bowtie barrel (o, j, j', o', ℓ', ℓ)."""
     n = len(q)
     m = [(q[i] + q[(i + 1) % n]) / 2 for i in range(n)]
-    dplus, dminus = [], []
+    dplus, dminus, star, xray = [], [], [], False
     for i in range(n):
         e = q[(i + 1) % n] - q[i]
         hit = None
@@ -118,6 +118,7 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
             d, k = tree.query([m[i].real, m[i].imag])
             if d < 1e-9 * scale:
                 hit = lines[k]
+        star.append(hit is not None)
         if hit is None:
             dplus.append(unit(e) * np.exp(1j * theta))
             dminus.append(-unit(e) * np.exp(-1j * theta))
@@ -129,12 +130,13 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
                 dplus.append(d2), dminus.append(d1)
         c = (xlines or {}).get(_key(m[i], scale))
         if c is not None:  # one ray runs along the X line through this midpoint, into q
+            xray = True
             d = c - m[i] if cross(e, c - m[i]) > 0 else m[i] - c
             if (d.conjugate() * e).real > 0:
                 dplus[i] = d
             else:
                 dminus[i] = d
-    raw, good, first = [], [], []
+    raw, good, first, ss, ts = [], [], [], [], []
     convex = all(
         cross(q[(i + 1) % n] - q[i], q[(i + 2) % n] - q[(i + 1) % n]) > 0 for i in range(n)
     )
@@ -146,6 +148,7 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
         t = cross(rel, dplus[i]) / den if den != 0 else -1.0
         p = m[i] + s * dplus[i]
         first.append(p)
+        ss.append(s), ts.append(t)
         # a convex filler needs nothing more here (the sector test below confines the apex);
         # a non-convex one holds it inside every edge line but its own two (the kernel)
         inside = True
@@ -184,8 +187,37 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
             ok = good[i] and (sector[i] or exact)
         if not ok and not (barrel == "x" and i in special):
             p = (m[i] + m[j] + q[j]) / 3
-        out += [(m[i], p), (p, m[j])]
-    return out
+        out.append((p, ok))
+    apexes = [p for p, _ in out]
+    if barrel is None and not xray and not all(ok for _, ok in out):
+        apexes = _along(q, m, apexes, [ok for _, ok in out], dplus, dminus, ss, ts, star)
+    return [seg for i in range(n) for seg in ((m[i], apexes[i]), (apexes[i], m[(i + 1) % n]))]
+
+
+def _along(q, m, apex, ok, dplus, dminus, s, t, star):
+    """Fallen-back apexes moved onto one of their rays (the foot of the ear point, no farther
+    than where the rays met): the ray continuing a star line first, then the other, each
+    kept only if the whole motif stays sound."""
+    n = len(q)
+
+    def foot(origin, d, p, limit):
+        f = ((d.conjugate() * (p - origin)).real) / abs(d) ** 2
+        return min(f, limit) if limit > 0 else f
+
+    trials = ([], [])
+    for i in range(n):
+        j = (i + 1) % n
+        fa = foot(m[i], dplus[i], apex[i], s[i])
+        fb = foot(m[j], dminus[j], apex[i], t[i])
+        a = (m[i] + fa * dplus[i], fa > 0)
+        b = (m[j] + fb * dminus[j], fb > 0)
+        first, second = (a, b) if star[i] or not star[j] else (b, a)
+        for k, (p, valid) in enumerate((first, second)):
+            trials[k].append(p if (not ok[i] and valid) else apex[i])
+    for trial in trials:
+        if _motif_sound(q, m, trial, [True] * n):
+            return trial
+    return apex
 
 
 def _motif_sound(q, m, apex, met, eps=1e-9):
@@ -197,7 +229,6 @@ def _motif_sound(q, m, apex, met, eps=1e-9):
         if met[i] and not all(
             cross(q[(k + 1) % n] - q[k], apex[i] - q[k]) > 0
             for k in range(n)
-            if k not in (i, (i + 1) % n)
         ):
             return False
     segs = [(m[i], apex[i], ("m", i), ("p", i)) for i in range(n)]

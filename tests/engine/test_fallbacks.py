@@ -129,6 +129,45 @@ def test_rescued_motifs_stay_inside_their_fillers_and_never_cross(structure, kw,
             assert not seg_cross(p0[i], p1[i], p0[k], p1[k], 1e-12 * scale**2).any()
 
 
+def _bends(design) -> int:
+    """Strand vertices that should run straight (midpoints, star crossings) but bend."""
+    s = design.structure
+    st = s.strands
+    z = design.geometry.points[st.ids] + st.shift
+    idx = np.arange(len(z))
+    start = np.repeat(st.ptr[:-1], np.diff(st.ptr))
+    end = np.repeat(st.ptr[1:], np.diff(st.ptr))
+    k = np.flatnonzero(strand_straight(s) & (idx - 1 >= start) & (idx + 1 < end))
+    a, b = z[k - 1] - z[k], z[k + 1] - z[k]
+    sin = (np.conj(a) * b).imag / (np.abs(a) * np.abs(b))
+    return int((~((np.abs(sin) < 1e-9) & ((np.conj(a) * b).real < 0))).sum())
+
+
+@pytest.mark.parametrize("kw", CASES[1:], ids=NAME)
+def test_what_still_falls_back_keeps_one_strand_straight_where_it_can(structure, kw, monkeypatch):
+    d = _design(structure, kw)
+    with monkeypatch.context() as mp:
+        mp.setattr(EVAL, "_along", lambda c, ok, out, *a: out)  # centroid apexes only
+        ears = _design(structure, kw)
+    assert d.geometry.broken_fillers == ears.geometry.broken_fillers
+    bad = int((~d.geometry.apex_ok).sum())
+    assert _bends(ears) >= bad  # control: a centroid apex bends both of its strands
+    assert _bends(d) < _bends(ears)
+    # and the moved apexes' motifs stay inside their fillers without crossing
+    mt, patch = d.structure.motifs, d.structure.patch
+    pts = patch.points(d.params.tau)
+    seg = d.segments
+    p0, p1 = seg[:, 0] + 1j * seg[:, 1], seg[:, 2] + 1j * seg[:, 3]
+    scale = float(np.median(d.structure.packing.radii))
+    for g in np.unique(mt.fill_poly[~d.geometry.apex_ok]):
+        poly = pts[patch.poly_ptr[g] : patch.poly_ptr[g + 1]]
+        k = np.flatnonzero(mt.seg_poly == g)
+        for i in k:
+            assert point_in_polygon((p0[i] + p1[i]) / 2, poly)
+            assert not seg_cross(p0[i], p1[i], poly, np.roll(poly, -1), 1e-12 * scale**2).any()
+            assert not seg_cross(p0[i], p1[i], p0[k], p1[k], 1e-12 * scale**2).any()
+
+
 # ----------------------------------------------------------------------------- the warning
 
 

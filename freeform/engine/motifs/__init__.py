@@ -31,6 +31,8 @@ such fillers are counted (``broken_fillers``), and their strands bend at those m
 of running straight. Self-crossing is judged first by a cheap sufficient rule (the motif
 star-shaped about the mean of its apexes) and, for the few fillers that rule rejects, exactly
 (every apex inside the filler, no two segments crossing), which keeps most of them straight.
+Where a fallback remains, its apex is then moved, if the motif stays sound, onto one of its two
+rays (the star's continued line first), so that one of its two strands runs straight.
 
 Layout of the package (each module imports only the ones above it):
 

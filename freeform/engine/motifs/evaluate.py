@@ -6,7 +6,8 @@ crossings, then the filler apexes per chunk of fillers, with their fallbacks (se
 docstring for the geometry). A filler whose motif the sector rule rejects is judged exactly
 (:func:`_rescue`) before its apexes fall back: on the command line's default design that takes
 the fallbacks from 1 to 0 at the defaults, 42 to 2 at θ = 80°, 380 to 95 at θ = 85° and 504 to
-17 at τ = 0.6.
+17 at τ = 0.6. A corner that still falls back has its apex moved onto one of its rays where it
+can (:func:`_along`), which halves the strand bends that remain (367 to 184 at θ = 85°).
 """
 
 from __future__ import annotations
@@ -257,6 +258,9 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
         if ear is None:
             ear = (fm + m2 + corner()) * (1.0 / 3.0)
         out = np.where(ok, apex, ear)
+        # what still falls back: move the apex along one of its two rays instead (the star's
+        # continued line first), so that one of the two strands stays straight
+        out = _along(c, ok, out, fm, m2, dplus, d2, s, u, ft, corner)
     if len(c.xa):
         # not judged by the sector rule: the crossing sits in the barrel's middle, often at the
         # mean of its apexes; it is sound when it lies inside both of its lines' segments
@@ -282,50 +286,97 @@ def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
     return frozen(a[keep]), frozen(b[keep])
 
 
+def _sound(c: FillChunk, fs, n: int, cand, need, fm, m2, ft, fb) -> np.ndarray:
+    """(F,) whether each filler ``fs`` (all of ``n`` edges) has a sound motif with apexes
+    ``cand``: every apex where ``need`` strictly inside every edge line of its filler, and no
+    two of its 2n segments that share no end crossing or touching (within ``CROSS_EPS``)."""
+    e = c.starts[fs][:, None] + np.arange(n)  # (F, n) edges, in order round each filler
+    t = ft[e]
+    k = cross(t, fb[c.prv[e]])  # edge j's line: cross(t_j, p) > k_j on the inner side
+    p = cand[e]
+    ins = cross(t[:, None, :], p[:, :, None]) > k[:, None, :]  # (F, corner, edge)
+    inside = (ins.all(axis=2) | ~need[e]).all(axis=1)
+    p0 = np.concatenate([fm[e], m2[e]], axis=1)  # (F, 2n) segment starts: midpoints
+    p1 = np.concatenate([p, p], axis=1)  # and ends: apexes
+    a, b = _pairs(n)
+    u0, u1, v0, v1 = p0[:, a], p1[:, a], p0[:, b], p1[:, b]
+    du, dv = u1 - u0, v1 - v0
+    d1 = cross(du, v0 - u0) * cross(du, v1 - u0)
+    d2 = cross(dv, u0 - v0) * cross(dv, u1 - v0)
+    scale = (np.abs(t).mean(axis=1) ** 4)[:, None] * CROSS_EPS
+    crossing = ((d1 <= scale) & (d2 <= scale)).any(axis=1)
+    return inside & ~crossing
+
+
+def _edges_of(c: FillChunk, fs) -> np.ndarray:
+    """The edges of fillers ``fs`` (chunk-local), filler by filler."""
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))[fs]
+    first = np.repeat(np.cumsum(sizes) - sizes, sizes)
+    return np.repeat(c.starts[fs], sizes) + np.arange(int(sizes.sum())) - first
+
+
 def _rescue(c: FillChunk, met, ok, cand, fm, m2, ft, corner) -> np.ndarray:
     """``ok`` with the corners of every filler that the sector rule rejected, but whose motif
-    (apexes ``cand``: where the rays ``met``, else the ear) lies inside the filler and has no
-    two segments crossing, accepted where their rays met.
+    (apexes ``cand``: where the rays ``met``, else the ear) is sound (:func:`_sound`),
+    accepted where their rays met.
 
     Exact and vectorised per filler size; it runs only on the few fillers the sector rule
     rejects, so the common frame pays nothing for it.
     """
-    owner = c.owner
-    bad_f = np.unique(owner[met & ~ok])
+    bad_f = np.unique(c.owner[met & ~ok])
     if not len(bad_f):
         return ok
-    starts = np.concatenate([c.starts, [len(owner)]])
-    sizes = starts[1:] - starts[:-1]
-    # inside: every apex within the lines of its filler's other edges (its own two hold ahead
-    # of both rays); edge j's line: cross(t_j, p) > cross(t_j, start_j) on the inner side
-    nb = sizes[bad_f]
-    first = np.repeat(np.cumsum(nb) - nb, nb)
-    ed = np.repeat(starts[bad_f], nb) + np.arange(int(nb.sum())) - first  # their edges
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))
     fb = corner()
-    inside = np.ones(len(ed), bool)
-    for j in c.kernel:
-        je = j[ed]
-        inside &= cross(ft[je], cand[ed]) > cross(ft[je], fb[c.prv[je]])
-    inside_f = np.ones(len(sizes), bool)
-    np.logical_and.at(inside_f, owner[ed], inside | ~met[ed])
     out = ok.copy()
     for n in np.unique(sizes[bad_f]):
         fs = bad_f[sizes[bad_f] == n]
-        fs = fs[inside_f[fs]]
-        if not len(fs):
-            continue
-        e = starts[fs][:, None] + np.arange(n)  # (F, n) edges, in order round each filler
-        p0 = np.concatenate([fm[e], m2[e]], axis=1)  # (F, 2n) segment starts: midpoints
-        p1 = np.concatenate([cand[e], cand[e]], axis=1)  # and ends: apexes
-        a, b = _pairs(int(n))
-        u0, u1, v0, v1 = p0[:, a], p1[:, a], p0[:, b], p1[:, b]
-        du, dv = u1 - u0, v1 - v0
-        d1 = cross(du, v0 - u0) * cross(du, v1 - u0)
-        d2 = cross(dv, u0 - v0) * cross(dv, u1 - v0)
-        scale = (np.abs(ft[e]).mean(axis=1) ** 4)[:, None] * CROSS_EPS
-        crossing = ((d1 <= scale) & (d2 <= scale)).any(axis=1)
-        good = fs[~crossing]
+        good = fs[_sound(c, fs, int(n), cand, met, fm, m2, ft, fb)]
         if len(good):
-            ge = (starts[good][:, None] + np.arange(n)).ravel()
+            ge = _edges_of(c, good)
             out[ge] = met[ge]
     return out
+
+
+def _along(c: FillChunk, ok, out, fm, m2, dplus, dminus, s, u, ft, corner) -> np.ndarray:
+    """Apexes ``out`` with each filler's fallen-back corners moved, where its motif stays
+    sound, onto one of their two rays: the foot of the ear point on the ray, no farther than
+    where the rays met. The ray that continues a star's line is tried first (the rosette's
+    lines then run straight on), the other if that fails; a filler keeps its ears where
+    neither does. Fillers beside a bowtie barrel keep their own rules.
+    """
+    fail = ~ok
+    for x in (c.xa, c.xb_o, c.xb_p, c.xr_plus, c.xr_minus):
+        if len(x):
+            fail[_edges_of(c, np.unique(c.owner[x]))] = False
+    if not fail.any():
+        return out
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sa = (np.conj(dplus) * (out - fm)).real / (dplus.real**2 + dplus.imag**2)
+        sb = (np.conj(dminus) * (out - m2)).real / (dminus.real**2 + dminus.imag**2)
+    sa = np.where(s > 0, np.minimum(sa, s), sa)
+    sb = np.where(u > 0, np.minimum(sb, u), sb)
+    on_a, on_b = fm + sa * dplus, m2 + sb * dminus
+    star = np.zeros(len(fm), bool)
+    star[c.star] = True
+    pref_a = star | ~star[c.nxt]
+    firsts = (np.where(pref_a, on_a, on_b), np.where(pref_a, sa > 0, sb > 0))
+    seconds = (np.where(pref_a, on_b, on_a), np.where(pref_a, sb > 0, sa > 0))
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))
+    left = np.unique(c.owner[fail])
+    fb = corner()
+    res = out.copy()
+    everywhere = np.ones(len(fm), bool)
+    for pts, valid in (firsts, seconds):
+        trial = np.where(fail & valid, pts, out)
+        done = np.zeros(len(left), bool)
+        for n in np.unique(sizes[left]):
+            pick = sizes[left] == n
+            done[pick] = _sound(c, left[pick], int(n), trial, everywhere, fm, m2, ft, fb)
+        if done.any():
+            ge = _edges_of(c, left[done])
+            res[ge] = trial[ge]
+        left = left[~done]
+        if not len(left):
+            break
+    return res
