@@ -204,7 +204,8 @@ class Frames:
         """(H, W, 3) uint8 picture at loop time ``t`` (row 0 the top)."""
         if self._view is None:
             self.fix_view(np.array([t]))
-        self.drawing.update(self.design_at(t))
+        d = self.design_at(t)  # first: it may remake the structure and the drawing
+        self.drawing.update(d)
         self.drawing.draw(self._view, self.target)
         return self._read_rgb()
 

@@ -116,6 +116,26 @@ def test_the_frame_after_the_last_is_the_first(gl, design):
     assert np.abs(first.astype(int) - half.astype(int)).mean() > 1.0
 
 
+def test_a_loop_that_flips_bowtie_barrels_wraps_too(gl):
+    # θ sweeping 62°–80° makes the bowtie-star's barrels switch between the perfect X and PIC
+    # (the structure is remade, as in the viewer); the loop still closes on its first frame
+    from freeform.sources import Source, load
+
+    cx, _ = load(Source(complex="bowtie-star"))
+    d = build_design(cx)
+    s = 4.0
+    anim = video.loop_animation(Animation(theta_deg=Motion(lo=62.0, hi=80.0, period_s=s)), s)
+    with video.Frames(d, _look(), anim, 1, s, (120, 120), ctx=gl) as fr:
+        times = video.frame_times(s, 16)
+        fr.fix_view(times)
+        first = fr.frame(0.0)
+        for t in times[1:]:
+            fr.frame(float(t))
+        again = fr.frame(s)
+        assert fr.restructures > 0  # control: the barrels did flip
+    assert np.abs(first.astype(int) - again.astype(int)).max() <= 1
+
+
 def _decode_gif_or_webp(path):
     from PIL import Image, ImageSequence
 
