@@ -290,12 +290,27 @@ def _gadget_fillers(z, r, nbrs, squares, bowties, tau):
     return faces, fillers
 
 
+#: Largest distance (packing units) between an engine segment and its reference counterpart.
+MATCH_TOL = 1e-10
+
+
 def match_segments(a: np.ndarray, b: np.ndarray) -> float:
-    """Largest distance from a segment of a to the nearest segment of b (endpoint order free);
-    inf if the counts differ."""
+    """Largest distance between matched segments of a and b (endpoint order free), or inf if
+    they do not match one to one: the counts differ, or two segments of one set have the same
+    nearest segment in the other (then some segment of the other is matched by none).
+
+    Both directions are measured, so a segment of b that a misses counts as much as a segment
+    of a that b misses.
+    """
     if len(a) != len(b):
         return np.inf
+    if not len(a):
+        return 0.0
     canon = lambda s: np.concatenate([s, s[:, [2, 3, 0, 1]]])  # noqa: E731
-    tree = cKDTree(canon(b))
-    d, _ = tree.query(a)
-    return float(d.max()) if len(d) else 0.0
+    worst = 0.0
+    for p, q in ((a, b), (b, a)):
+        d, k = cKDTree(canon(q)).query(p)
+        if len(np.unique(k % len(q))) != len(p):  # not one to one
+            return np.inf
+        worst = max(worst, float(d.max()))
+    return worst

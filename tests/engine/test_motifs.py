@@ -1,5 +1,5 @@
 """Motif invariants: exact wheel stars, contact angles, straight strands, containment, orders,
-and the fast (τ, θ) update against a rebuild and an independent reference."""
+and the fast (τ, θ) update against an independent reference."""
 
 import numpy as np
 import pytest
@@ -9,12 +9,13 @@ from hypothesis import strategies as st
 from freeform.engine.design import build_design, build_structure, evaluate
 from freeform.engine.generators import delaunay, hex_lattice, square_lattice
 from freeform.engine.motifs import alpha
+from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
 from freeform.engine.patch import CYCLIC
 from freeform.engine.tolerances import GEOM_TOL, UPDATE_TOL
 
 from helpers import point_in_polygon, seg_cross, wheel
-from reference import match_segments, reference_segments
+from reference import MATCH_TOL, match_segments, reference_segments
 
 
 def star_of(design, v):
@@ -142,7 +143,9 @@ def test_strands_run_straight_through_every_shared_edge_midpoint(design):
             opp = np.abs(d + d[i]) < 1e-9
             assert opp.sum() == 1
         checked += 1
-    assert checked >= len(mid_groups) - len(bent)
+    assert checked > 0
+    if design.geometry.broken_fillers == 0:  # nothing bent: every meeting point was checked
+        assert checked == len(mid_groups)
 
 
 def bent_midpoint_keys(design, scale):
@@ -173,15 +176,21 @@ def test_no_motif_segment_leaves_its_polygon(design):
             assert not seg_cross(p0[i], p1[i], edges_a, edges_b, eps=1e-12 * scale**2).any()
 
 
-def test_fast_update_equals_full_rebuild(design):
-    cx = design.structure.complex
-    s = build_structure(cx)
+def test_fast_update_matches_an_independent_evaluation(design):
+    """The structure is built once at the default (τ, θ); evaluating it at other parameters
+    (the per-frame path) gives the segments the loop-by-loop reference computes from the
+    packing alone, and the same point table as the per-circle path given the same τ."""
+    s = design.structure
+    pk = s.packing
     for tau, th in [(0.7, 65.0), (0.85, 77.0), (0.8, 72.0)]:
         fast = evaluate(s, Params(tau=tau, theta_deg=th))
-        full = build_design(cx, Params(tau=tau, theta_deg=th))
-        assert fast.segments.shape == full.segments.shape
-        assert np.abs(fast.segments - full.segments).max() <= UPDATE_TOL
-        assert np.abs(fast.geometry.points - full.geometry.points).max() <= UPDATE_TOL
+        ref = reference_segments(
+            s.complex.faces, pk.z, pk.radii, s.complex.topology.interior, s.kept, tau,
+            np.radians(th),
+        )
+        assert match_segments(fast.segments, ref) < MATCH_TOL
+        per_circle = evaluate_motifs(s.motifs, np.full(len(pk.radii), tau), np.radians(th))
+        assert np.abs(fast.geometry.points - per_circle.points).max() <= UPDATE_TOL
 
 
 @given(tau=st.floats(0.65, 0.95), theta=st.floats(55.0, 85.0))
@@ -192,7 +201,7 @@ def test_vectorised_motifs_match_the_reference(tau, theta):
     ref = reference_segments(
         s.complex.faces, pk.z, pk.radii, s.complex.topology.interior, s.kept, tau, np.radians(theta)
     )
-    assert match_segments(des.segments, ref) < 1e-10
+    assert match_segments(des.segments, ref) < MATCH_TOL
 
 
 _CACHE = {}
@@ -206,10 +215,8 @@ def _ref_structure():
 
 def test_per_circle_tau_equal_everywhere_is_the_global_tau():
     s = build_structure(delaunay(200, seed=3))
-    from freeform.engine.motifs import evaluate as ev
-
-    g1 = ev(s.motifs, 0.8, np.radians(72), s.cache)
-    g2 = ev(s.motifs, np.full(s.complex.n_vertices, 0.8), np.radians(72))
+    g1 = evaluate_motifs(s.motifs, 0.8, np.radians(72), s.cache)
+    g2 = evaluate_motifs(s.motifs, np.full(s.complex.n_vertices, 0.8), np.radians(72))
     assert np.abs(g1.points - g2.points).max() < 1e-12
 
 
@@ -231,3 +238,16 @@ def test_cyclic_polygons_are_drawn_only_for_kept_circles(design):
     patch = design.structure.patch
     drawn_cyc = mt.drawn_polys[patch.kind[mt.drawn_polys] == CYCLIC]
     assert set(patch.vertex[drawn_cyc].tolist()) == set(np.flatnonzero(design.kept).tolist())
+
+
+def test_the_reference_matcher_needs_a_one_to_one_match():
+    """The harness itself: endpoint order is free, but a segment drawn twice in place of
+    another one, or one moved, does not match."""
+    s = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], [2.0, 2.0, 3.0, 3.0]])
+    assert match_segments(s, s[::-1, [2, 3, 0, 1]]) == 0.0
+    assert match_segments(s, s[[0, 0, 2]]) == np.inf  # the second segment is missed
+    assert match_segments(s[[0, 0, 2]], s) == np.inf
+    moved = s.copy()
+    moved[2, 0] += 1e-6
+    assert 0.5e-6 < match_segments(s, moved) < MATCH_TOL + 2e-6
+    assert match_segments(s, s[:2]) == np.inf

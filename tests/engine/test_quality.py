@@ -11,7 +11,7 @@ from freeform.engine.design import build_structure, evaluate
 from freeform.engine.designfile import dumps, params_from_dict, parse
 from freeform.engine.generators import delaunay, hex_lattice
 from freeform.engine.params import Params
-from freeform.engine.patch import CYCLIC
+from freeform.engine.patch import CYCLIC, PENTAGON
 from freeform.engine.quality import (
     FillerGroup,
     Fillers,
@@ -195,9 +195,21 @@ def test_design_file_round_trip_of_auto_tau(uniform):
     _, params = parse(data, "test")
     p = params_from_dict(params)
     assert p.tau_auto and p.tau == 0.8
-    # polygons in the file are evaluated with the field
+    # polygons in the file are evaluated with the field, not with the start τ
+    patch = uniform.patch
+    drawn = uniform.motifs.drawn_polys
+    field, flat = patch.points(d.tau_field), patch.points(0.8)
+    moved = 0.0
+    for g, q in zip(drawn, data["polygons"], strict=True):
+        z = np.asarray(q["points"]) @ [1, 1j]
+        assert np.abs(z - field[patch.poly_ptr[g] : patch.poly_ptr[g + 1]]).max() < 1e-12
+        moved = max(moved, np.abs(z - flat[patch.poly_ptr[g] : patch.poly_ptr[g + 1]]).max())
+    assert moved > 1e-3
+    # and the deviations the viewer colours by are those of the file's polygons
     poly, dev = design_deviation(d)
     assert len(poly) == sum(q["kind"] != "cyclic" for q in data["polygons"])
+    pentagon = patch.kind[poly] == PENTAGON
+    assert float(dev[pentagon].mean()) == pytest.approx(independent_error(data), rel=1e-9)
 
 
 def test_pipeline_toggles_auto_tau_and_caches_the_field():
