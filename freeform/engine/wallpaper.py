@@ -140,6 +140,8 @@ def build_wallpaper(structure, window, ref_pts: np.ndarray) -> Wallpaper:
     """
     st = structure.strands
     lat = structure.packing.lattice
+    if lat is None:
+        raise ValueError("build_wallpaper: the design is planar (its packing has no lattice)")
     a1, b1, off1, pptr, pclosed, straight1, where = _pieces(structure, ref_pts)
     fz = ref_pts[st.face_ids] + st.face_shift
     pz = 0.5 * (ref_pts[a1] + ref_pts[b1]) + off1

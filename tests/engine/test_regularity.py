@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from freeform.engine.regularity import deviation, deviation_csr, deviation_grad, regular_fit
@@ -62,8 +62,7 @@ def as_z(pts):
 @given(polygons, finite, finite, st.floats(1e-2, 1e2), st.floats(0, 2 * math.pi))
 def test_invariant_under_similarity(pts, x, y, s, phi):
     z = as_z(pts)
-    if np.sum(np.abs(z - z.mean()) ** 2) < 1e-6:
-        return  # no shape to speak of
+    assume(np.sum(np.abs(z - z.mean()) ** 2) >= 1e-6)  # a shape to speak of
     moved = complex(x, y) + s * np.exp(1j * phi) * z
     assert abs(deviation(moved) - deviation(z)) < 1e-9
     assert abs(deviation(np.roll(z, 2)) - deviation(z)) < 1e-9
@@ -72,8 +71,7 @@ def test_invariant_under_similarity(pts, x, y, s, phi):
 @given(polygons)
 def test_closed_form_is_the_least_squares_regular_fit(pts):
     z = as_z(pts)
-    if np.sum(np.abs(z - z.mean()) ** 2) < 1e-6:
-        return
+    assume(np.sum(np.abs(z - z.mean()) ** 2) >= 1e-6)
     assert abs(deviation(z) - brute_force(z)) < 1e-9
     assert 0.0 <= deviation(z) <= 1.0
 

@@ -77,5 +77,5 @@ def test_a_planar_design_is_not_stamped():
 
     d = build_design(hex_lattice((6, 6)))
     assert not d.periodic
-    with pytest.raises(TypeError):  # no lattice to stamp with
+    with pytest.raises(ValueError, match="planar .* no lattice"):  # nothing to stamp with
         wallpaper_for(d.structure, (0.0, 0.0, 1.0, 1.0))
