@@ -197,7 +197,8 @@ def _gadgets(g, source) -> Gadgets:
         ) from None
     bad = [x for x in np.concatenate([sq, bt.ravel()]) if not float(x).is_integer()]
     if bad:
-        raise DesignFileError(f"{source}: complex.gadgets names {bad[0]!r}, not a vertex index")
+        name = f"{float(bad[0]):g}"
+        raise DesignFileError(f"{source}: complex.gadgets names {name}, not a vertex index")
     return Gadgets(
         square=frozen(sq.astype(np.int64)), bowtie=frozen(bt.reshape(-1, 2).astype(np.int64))
     )

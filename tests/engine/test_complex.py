@@ -71,7 +71,7 @@ def test_bad_complex_file_gives_one_line_error_and_writes_nothing(kind, tmp_path
     src = tmp_path / "bad.json"
     verts_json = None if verts is None else [[float(x) for x in v] for v in verts]
     text = json.dumps({"complex": {"faces": faces, "vertices": verts_json}})
-    src.write_text(text.replace("NaN", "NaN"))
+    src.write_text(text)  # json writes the NaN of the non-finite case as NaN
     out = tmp_path / "out.json"
     assert main(["export", "--complex", str(src), "-o", str(out)]) == 2
     err = capsys.readouterr().err
@@ -109,16 +109,23 @@ def test_flowers_are_counter_clockwise_and_complete(make):
     t = cx.topology
     deg_from_edges = np.bincount(t.edges.ravel(), minlength=t.n_vertices)
     assert (t.degree == deg_from_edges).all()
+    # every face as its three counter-clockwise rotations (v, a, b)
+    faces = {tuple(int(x) for x in np.roll(f, -i)) for f in cx.faces for i in range(3)}
+    faces_at = np.bincount(cx.faces.ravel(), minlength=t.n_vertices)
     for v in range(t.n_vertices):
         nb = t.neighbours(v)
         d = cx.vertices[nb] - cx.vertices[v]
         turn = np.diff(np.unwrap(np.arctan2(d[:, 1], d[:, 0])))
         assert (turn > 0).all(), v  # strictly counter-clockwise
+        # complete: consecutive neighbours span a face of v, around the whole flower when v
+        # is interior (the last neighbour back to the first), and these are all of v's faces
+        pairs = list(zip(nb[:-1], nb[1:], strict=True))
         if t.boundary[v]:
             assert t.flower_corner[t.flower_ptr[v + 1] - 1] == -1
         else:
-            # a full turn: the angle from the last neighbour back to the first closes the cycle
-            assert abs(turn.sum() + np.mod(-turn.sum(), 2 * np.pi) - 2 * np.pi) < 1e-9
+            pairs.append((nb[-1], nb[0]))
+        assert all((v, int(a), int(b)) in faces for a, b in pairs), v
+        assert len(pairs) == faces_at[v]
 
 
 def test_boundary_cycle_and_depth():

@@ -14,9 +14,15 @@ from freeform.cli import main
 from freeform.engine.complex import Gadgets, make_complex
 from freeform.engine.design import Pipeline, build_design, build_structure, evaluate
 from freeform.engine.designfile import design_to_dict, parse
-from freeform.engine.errors import ComplexError, ParameterError
+from freeform.engine.errors import ComplexError, DesignFileError, ParameterError
 from freeform.engine.generators import bowtie_star, grid_gadgets, hex_lattice
-from freeform.engine.motifs import build_motifs, linear_cache, linear_values, x_overlap
+from freeform.engine.motifs import (
+    build_motifs,
+    linear_cache,
+    linear_values,
+    x_crossings,
+    x_overlap,
+)
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
 from freeform.engine.patch import CYCLIC, HEXAGON, PENTAGON
@@ -106,7 +112,8 @@ def test_gadgets_on_a_torus_are_refused():
 def test_gadget_markings_in_a_complex_file(tmp_path, capsys):
     cx = grid("bowties")
     data = {"complex": {"faces": cx.faces.tolist(), "gadgets": {"bowtie": [[1.5, 2]]}}}
-    with pytest.raises(Exception, match="not a vertex index"):
+    message = r"^g\.json: complex\.gadgets names 1\.5, not a vertex index$"
+    with pytest.raises(DesignFileError, match=message):
         parse(data, "g.json")
     src = tmp_path / "g.json"
     a, b = cx.gadgets.bowtie[0].tolist()
@@ -253,6 +260,10 @@ def test_a_cyclic_polygon_keeps_its_remaining_tangencies_and_splits_the_arcs():
         # between two kept tangencies the arc is cut into equal pieces
         ang = np.diff(np.unwrap(np.angle(np.append(dirs, dirs[0]))))
         assert (ang > 0).all()
+        at = np.sort(np.abs(u[:, None] - dirs[None, :]).argmin(axis=1))  # the tangencies
+        for i, j in zip(at, np.append(at[1:], at[0] + len(q)), strict=True):
+            pieces = ang[np.arange(i, j) % len(q)]
+            assert np.ptp(pieces) < 1e-12, (v, pieces)
 
 
 # ----------------------------------------------------------------------------- motifs
@@ -388,9 +399,9 @@ def test_the_perfect_x_is_where_pic_leaves_off():
     da, db = t[5] * np.exp(1j * th), -t[0] * np.exp(-1j * th)
     po = m[5] + ((m[0] - m[5]).conjugate() * db).imag / (da.conjugate() * db).imag * da
     assert abs(po) < 1e-9  # the V at o reaches the middle, where the one at o' does
-    # the X's crossing: the lines m0–m3 and m5–m2 also pass through the middle
-    assert abs((m[3] - m[0]).conjugate() * (0 - m[0])).imag < 1e-12
-    assert abs(((m[2] - m[5]).conjugate() * (0 - m[5])).imag) < 1e-12
+    # the X's crossing, as the engine computes it, is that point
+    c, proper = x_crossings(m[[0, 3, 5, 2]][None])
+    assert proper[0] and abs(c[0] - po) < 1e-9
 
 
 def test_the_x_removes_the_overlap_in_a_design():

@@ -151,6 +151,12 @@ def test_lattice_basis_reduces_a_redundant_generating_set():
     vs = np.array([2 * w1 + w2, w1 + w2, 5 * w1 - 2 * w2, -w2, 3 * w1, 0j])
     b = lattice_basis(vs, 1e-9)
     assert len(b) == 2
-    # same lattice: each basis vector is an integer combination of the other and vice versa
+    # same lattice: each basis vector is an integer combination of w1, w2 (so b spans a
+    # sublattice), and the cells have the same area (so the sublattice is the whole lattice)
     det = lambda a, c: (np.conj(a) * c).imag  # noqa: E731
+    for v in b:
+        coef = np.array([det(v, w2), det(w1, v)]) / det(w1, w2)
+        assert np.abs(coef - np.round(coef)).max() < 1e-9, coef
     assert abs(abs(det(*b)) - abs(det(w1, w2))) < 1e-9
+    # and Gauss-reduced, as the docstring promises
+    assert abs(b[0]) <= abs(b[1]) + 1e-12 and abs((b[1] / b[0]).real) <= 0.5 + 1e-12
