@@ -8,7 +8,7 @@ import pytest
 from freeform.cli import main
 from freeform.engine.design import build_structure
 from freeform.engine.generators import delaunay
-from freeform.engine.quality import sweep_tau
+from freeform.engine.quality import sweep_offset, sweep_tau
 
 
 def test_sweep_json_matches_the_engine_and_the_plot_is_written(tmp_path, capsys):
@@ -21,6 +21,7 @@ def test_sweep_json_matches_the_engine_and_the_plot_is_written(tmp_path, capsys)
     assert np.allclose(data["error"], ref.error, rtol=1e-12)
     assert data["broken_fillers"] == ref.broken.tolist()
     assert data["best"]["tau"] == pytest.approx(0.8)
+    assert data["best"]["tau"] == data["tau"][int(np.argmin(data["error"]))]
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     text = capsys.readouterr().out
     assert "best τ = 0.8000" in text and "← least" in text
@@ -28,31 +29,39 @@ def test_sweep_json_matches_the_engine_and_the_plot_is_written(tmp_path, capsys)
 
 def test_auto_and_offset_are_reported(tmp_path, capsys):
     out = tmp_path / "q.json"
-    argv = ["quality", "--points", "160", "--sampler", "uniform", "--tau", "auto"]
+    argv = ["quality", "--points", "160", "--seed", "3", "--sampler", "uniform", "--tau", "auto"]
     assert main([*argv, "--offset-sweep", "0.1:0.3:0.1", "--json", str(out)]) == 0
     data = json.loads(out.read_text())
     auto = data["auto"]
     assert auto["error"] <= auto["error_start"] == pytest.approx(data["at_tau"]["error"])
     assert auto["broken_fillers_start"] == data["at_tau"]["broken_fillers"]
-    assert len(data["offset"]["error"]) == 3
+    off = data["offset"]
+    assert np.allclose(off["d_over_r"], [0.1, 0.2, 0.3])
+    s = build_structure(delaunay(160, 3, "uniform"))
+    r = float(np.median(s.packing.radii[s.kept]))
+    assert off["r_median"] == pytest.approx(r, rel=1e-12)
+    ref = sweep_offset(s, r * np.array([0.1, 0.2, 0.3]))
+    assert np.allclose(off["error"], ref.error, rtol=1e-12)
+    assert off["best"]["error"] == pytest.approx(min(off["error"]), rel=1e-12)
     assert data["tau"] == [] and data["error"] == []  # no --tau-sweep
     assert "per-polygon τ" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(
-    "extra",
+    "extra,names",
     [
-        ["--tau-sweep", "0.9:0.7:0.1"],
-        ["--tau-sweep", "0.5:1.5:0.1"],
-        ["--tau-sweep", "x"],
-        ["-o", "plot.png"],
-        ["--tau", "often"],
+        (["--tau-sweep", "0.9:0.7:0.1"], "--tau-sweep: need A ≤ B"),
+        (["--tau-sweep", "0.5:1.5:0.1"], "--tau-sweep: values must lie in"),
+        (["--tau-sweep", "x"], "--tau-sweep: expected A:B:STEP"),
+        (["-o", "plot.png"], "give --tau-sweep"),
+        (["--tau", "often"], "--tau: expected a number or auto (got 'often')"),
     ],
 )
-def test_bad_options_are_one_line_errors(extra, capsys):
+def test_bad_options_are_one_line_errors(extra, names, capsys):
     assert main(["quality", "--points", "60", *extra]) == 2
     err = capsys.readouterr().err
     assert err.startswith("freeform: error:") and err.count("\n") == 1
+    assert names in err and "Traceback" not in err
 
 
 def test_smoothness_weight_reaches_the_optimiser(tmp_path):
