@@ -32,6 +32,7 @@ from .complex import Complex, Topology
 from .errors import PackingError
 from .records import frozen
 from .tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
+from .torus import lattice_basis, lattice_coords
 
 SOLVERS = ("newton", "cs")
 TWO_PI = 2.0 * np.pi
@@ -359,11 +360,9 @@ def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:
 
 
 def pack(cx: Complex, solver: str = "newton") -> Packing:
-    """Solve radii and lay out the circles of a complex (planar; tori in :mod:`.torus`)."""
+    """Solve radii and lay out the circles of a complex (planar, or a torus: pack_torus)."""
     topo = cx.topology
     if cx.torus:
-        from .torus import pack_torus
-
         return pack_torus(cx, solver)
     r, iters = solve_radii(topo, solver)
     err = angle_error(r, topo)
@@ -383,3 +382,75 @@ def pack(cx: Complex, solver: str = "newton") -> Packing:
         solver=solver,
         iterations=iters,
     )
+
+
+# ----------------------------------------------------------------------------- tori
+# (the layout is described in .torus, which holds the generators and the lattice arithmetic)
+
+
+def pack_torus(cx: Complex, solver: str = "newton") -> Packing:
+    """Radii, layout on the universal cover, lattice and per-face frames of a torus complex."""
+    topo = cx.topology
+    r, iters = solve_radii(topo, solver)
+    r = r / np.exp(np.log(r).mean())
+    err = angle_error(r, topo)
+    z, base, _ = _walk(topo, r, 0)
+    faces = topo.faces
+    # place each face from its first corner; the others land on translates of their vertices
+    off = flower_directions(topo, r)
+    a = faces[:, 0]
+    corner_pos = np.empty(faces.shape, np.complex128)
+    corner_pos[:, 0] = z[a]
+    for s in (1, 2):
+        e = topo.flower_entry(a, faces[:, s])
+        corner_pos[:, s] = z[a] + (r[a] + r[faces[:, s]]) * np.exp(1j * (base[a] + off[e]))
+    raw = corner_pos - z[faces]
+    scale = float(np.median(r))
+    basis = lattice_basis(raw.ravel(), tol=1e-6 * scale)
+    if len(basis) != 2:
+        raise PackingError(f"the torus layout gave a lattice of rank {len(basis)}, not 2")
+    w1, w2 = basis
+    coef = lattice_coords(raw, w1, w2)
+    n = np.round(coef)
+    if np.abs(coef - n).max() > 1e-6:
+        raise PackingError(
+            "face translations are not lattice vectors "
+            f"(off by {np.abs(coef - n).max():.2g} periods)"
+        )
+    # turn the picture so the first period vector points along +x, and put every
+    # representative centre in the fundamental parallelogram [0,1)·w1 + [0,1)·w2
+    rot = np.conj(w1) / abs(w1)
+    w1, w2, z = w1 * rot, w2 * rot, (z - z[0]) * rot
+    if (np.conj(w1) * w2).imag < 0:
+        w2 = -w2
+        n[..., 1] = -n[..., 1]
+    cz = lattice_coords(z, w1, w2)
+    home = np.floor(cz + 1e-9)
+    z = z - home[..., 0] * w1 - home[..., 1] * w2
+    n = n + home[faces]
+    n = n - n[:, :1]  # each face's frame is its first corner's home
+    shift = n[..., 0] * w1 + n[..., 1] * w2
+    terr = _torus_tangency(z, r, faces, shift)
+    if terr > TANGENCY_TOL:
+        raise PackingError(f"torus layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")
+    return Packing(
+        radii=frozen(r),
+        centers=frozen(np.stack([z.real, z.imag], 1)),
+        lattice=frozen(np.array([[w1.real, w1.imag], [w2.real, w2.imag]])),
+        face_shift=frozen(shift),
+        angle_error=err,
+        tangency_error=terr,
+        solver=solver,
+        iterations=iters,
+    )
+
+
+def _torus_tangency(z, r, faces, shift) -> float:
+    pos = z[faces] + shift
+    worst = 0.0
+    for s in range(3):
+        t = (s + 1) % 3
+        i, j = faces[:, s], faces[:, t]
+        d = np.abs(pos[:, s] - pos[:, t])
+        worst = max(worst, float((np.abs(d - (r[i] + r[j])) / (r[i] + r[j])).max()))
+    return worst

@@ -4,8 +4,9 @@ A triangulation of the torus has a circle packing in a flat torus: every vertex 
 the angle sums of 2π fix the radii up to scale (normalised here to a geometric mean of 1), and
 the layout on the universal cover repeats under two translations, the *lattice*.
 
-Layout. The planar walk (packing._walk) assigns each vertex one position and one base direction
-along a breadth-first vertex tree; directions are sums of face angles and are consistent all
+Layout (``packing.pack_torus``; this module has the generators and the lattice arithmetic). The
+planar walk (packing._walk) assigns each vertex one position and one base direction along a
+breadth-first vertex tree; directions are sums of face angles and are consistent all
 over the torus (a flat torus has translation holonomy only). Each face is then placed in its own
 frame from its first corner, and its other corners land on translates of their vertices'
 positions: those translations are lattice vectors. The lattice basis is reduced from all of
@@ -23,9 +24,6 @@ from scipy.spatial import Delaunay
 
 from .complex import Complex, make_complex
 from .errors import PackingError, ParameterError
-from .packing import Packing, _walk, angle_error, flower_directions, solve_radii
-from .records import frozen
-from .tolerances import TANGENCY_TOL
 
 # ----------------------------------------------------------------------------- generators
 
@@ -113,67 +111,10 @@ def _periodic_blue(n: int, rng: np.random.Generator) -> np.ndarray:
     return pts
 
 
-# ----------------------------------------------------------------------------- packing
+# ----------------------------------------------------------------------------- lattices
 
 
-def pack_torus(cx: Complex, solver: str = "newton") -> Packing:
-    """Radii, layout on the universal cover, lattice and per-face frames of a torus complex."""
-    topo = cx.topology
-    r, iters = solve_radii(topo, solver)
-    r = r / np.exp(np.log(r).mean())
-    err = angle_error(r, topo)
-    z, base, _ = _walk(topo, r, 0)
-    faces = topo.faces
-    # place each face from its first corner; the others land on translates of their vertices
-    off = flower_directions(topo, r)
-    a = faces[:, 0]
-    corner_pos = np.empty(faces.shape, np.complex128)
-    corner_pos[:, 0] = z[a]
-    for s in (1, 2):
-        e = topo.flower_entry(a, faces[:, s])
-        corner_pos[:, s] = z[a] + (r[a] + r[faces[:, s]]) * np.exp(1j * (base[a] + off[e]))
-    raw = corner_pos - z[faces]
-    scale = float(np.median(r))
-    basis = lattice_basis(raw.ravel(), tol=1e-6 * scale)
-    if len(basis) != 2:
-        raise PackingError(f"the torus layout gave a lattice of rank {len(basis)}, not 2")
-    w1, w2 = basis
-    coef = _coords(raw, w1, w2)
-    n = np.round(coef)
-    if np.abs(coef - n).max() > 1e-6:
-        raise PackingError(
-            "face translations are not lattice vectors "
-            f"(off by {np.abs(coef - n).max():.2g} periods)"
-        )
-    # turn the picture so the first period vector points along +x, and put every
-    # representative centre in the fundamental parallelogram [0,1)·w1 + [0,1)·w2
-    rot = np.conj(w1) / abs(w1)
-    w1, w2, z = w1 * rot, w2 * rot, (z - z[0]) * rot
-    if (np.conj(w1) * w2).imag < 0:
-        w2 = -w2
-        n[..., 1] = -n[..., 1]
-    cz = _coords(z, w1, w2)
-    home = np.floor(cz + 1e-9)
-    z = z - home[..., 0] * w1 - home[..., 1] * w2
-    n = n + home[faces]
-    n = n - n[:, :1]  # each face's frame is its first corner's home
-    shift = n[..., 0] * w1 + n[..., 1] * w2
-    terr = _torus_tangency(z, r, faces, shift)
-    if terr > TANGENCY_TOL:
-        raise PackingError(f"torus layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")
-    return Packing(
-        radii=frozen(r),
-        centers=frozen(np.stack([z.real, z.imag], 1)),
-        lattice=frozen(np.array([[w1.real, w1.imag], [w2.real, w2.imag]])),
-        face_shift=frozen(shift),
-        angle_error=err,
-        tangency_error=terr,
-        solver=solver,
-        iterations=iters,
-    )
-
-
-def _coords(v: np.ndarray, w1: complex, w2: complex) -> np.ndarray:
+def lattice_coords(v: np.ndarray, w1: complex, w2: complex) -> np.ndarray:
     """Coordinates (..., 2) of complex vectors in the basis (w1, w2)."""
     det = (np.conj(w1) * w2).imag
     x = (np.conj(v) * w2).imag / det
@@ -183,18 +124,7 @@ def _coords(v: np.ndarray, w1: complex, w2: complex) -> np.ndarray:
 
 def cells(z: np.ndarray, w1: complex, w2: complex) -> np.ndarray:
     """Integer period cell (..., 2) of each point: floor of its lattice coordinates."""
-    return np.floor(_coords(z, w1, w2) + 1e-9).astype(np.int64)
-
-
-def _torus_tangency(z, r, faces, shift) -> float:
-    pos = z[faces] + shift
-    worst = 0.0
-    for s in range(3):
-        t = (s + 1) % 3
-        i, j = faces[:, s], faces[:, t]
-        d = np.abs(pos[:, s] - pos[:, t])
-        worst = max(worst, float((np.abs(d - (r[i] + r[j])) / (r[i] + r[j])).max()))
-    return worst
+    return np.floor(lattice_coords(z, w1, w2) + 1e-9).astype(np.int64)
 
 
 def lattice_basis(vectors: np.ndarray, tol: float) -> list[complex]:
@@ -237,7 +167,7 @@ def _add(basis: list[complex], x: complex, tol: float) -> list[complex]:
             k = np.round((q / p).real)
             vs = [p, q - k * p, w]
             continue
-        cx, cy = _coords(np.array(w), p, q)
+        cx, cy = lattice_coords(np.array(w), p, q)
         vs = [p, q, w - np.round(cx) * p - np.round(cy) * q]
     raise PackingError("lattice reduction did not converge")
 
@@ -280,7 +210,7 @@ def translations(
         ]
     )
     rel = (corners[:, None] - cell_c[None, :]).ravel()
-    c = _coords(rel, w1, w2)
+    c = lattice_coords(rel, w1, w2)
     lo, hi = np.floor(c.min(0)) - 1, np.ceil(c.max(0)) + 1
     i, j = np.mgrid[int(lo[0]) : int(hi[0]) + 1, int(lo[1]) : int(hi[1]) + 1]
     t = (i * w1 + j * w2).ravel()
