@@ -1,0 +1,173 @@
+"""The package's shape: no import circles, an engine that knows nothing about drawing, small
+modules.
+
+The import graph comes from grimp (the library under import-linter), which reads every import
+statement in the source, imports inside functions included; imports under
+``if TYPE_CHECKING:`` are left out (they never run). Each failure lists every offender with the
+lines that make it, so one run shows all that is left to fix.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import grimp
+import pytest
+
+import freeform
+
+PACKAGE = Path(freeform.__file__).parent
+#: The most lines a module may have (issue 10: "no module over ~500 lines").
+MAX_LINES = 500
+#: Modules allowed to be longer, each with its reason. Keep it empty.
+LONG_MODULES: dict[str, str] = {}
+#: What the engine may import besides itself and the standard library (DESIGN: numpy + scipy).
+ENGINE_MAY_IMPORT = {"numpy", "scipy"}
+
+
+@pytest.fixture(scope="module")
+def graph() -> grimp.ImportGraph:
+    return grimp.build_graph(
+        "freeform", include_external_packages=True, exclude_type_checking_imports=True,
+        cache_dir=None,
+    )  # fmt: skip
+
+
+def ours(graph: grimp.ImportGraph) -> list[str]:
+    return sorted(m for m in graph.modules if m == "freeform" or m.startswith("freeform."))
+
+
+def circles(graph: grimp.ImportGraph) -> list[list[str]]:
+    """The strongly connected components of freeform's import graph with more than one module
+    (or a module importing itself), each sorted (Tarjan's algorithm, iterative)."""
+    nodes = ours(graph)
+    inside = set(nodes)
+    succ = {m: sorted(n for n in graph.find_modules_directly_imported_by(m) if n in inside)
+            for m in nodes}  # fmt: skip
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out = []
+    for root in nodes:
+        if root in index:
+            continue
+        work = [(root, 0)]
+        while work:
+            v, i = work.pop()
+            if i == 0:
+                index[v] = low[v] = len(index)
+                stack.append(v)
+                on_stack.add(v)
+            if i < len(succ[v]):
+                work.append((v, i + 1))
+                w = succ[v][i]
+                if w not in index:
+                    work.append((w, 0))
+                elif w in on_stack:
+                    low[v] = min(low[v], index[w])
+                continue
+            if low[v] == index[v]:
+                comp = []
+                while True:
+                    w = stack.pop()
+                    on_stack.discard(w)
+                    comp.append(w)
+                    if w == v:
+                        break
+                if len(comp) > 1 or v in succ[v]:
+                    out.append(sorted(comp))
+            if work:  # back in the caller: pass the low link up
+                u = work[-1][0]
+                low[u] = min(low[u], low[v])
+    return sorted(out)
+
+
+def shortest_cycles(graph: grimp.ImportGraph, comp: list[str]) -> list[list[str]]:
+    """One shortest cycle through each module of a circle, without repeats."""
+    found = {}
+    members = set(comp)
+    for m in comp:
+        best = None
+        for n in graph.find_modules_directly_imported_by(m):
+            if n not in members:
+                continue
+            chain = [m] if n == m else graph.find_shortest_chain(importer=n, imported=m)
+            if chain is not None and (best is None or len(chain) < len(best) - 1):
+                best = [m, *chain] if n != m else [m, m]
+        if best:
+            ring = best[:-1]
+            k = ring.index(min(ring))  # the same cycle found from another module
+            ring = ring[k:] + ring[:k]
+            found[tuple(ring)] = [*ring, ring[0]]
+    return sorted(found.values(), key=lambda c: (len(c), c))
+
+
+def import_line(graph: grimp.ImportGraph, importer: str, imported: str) -> str:
+    """'freeform/draw.py:115' for the first line where ``importer`` imports ``imported``."""
+    details = graph.get_import_details(importer=importer, imported=imported)
+    path = importer.replace(".", "/")
+    if (PACKAGE.parent / path).is_dir():
+        path += "/__init__"
+    line = min((d["line_number"] for d in details), default=0)
+    return f"{path}.py:{line}"
+
+
+def describe_cycle(graph: grimp.ImportGraph, cycle: list[str]) -> str:
+    """One line per import of the cycle, each with the line that makes it."""
+    steps = [f"{a} -> {b}  ({import_line(graph, a, b)})" for a, b in zip(cycle, cycle[1:])]
+    return "\n".join("      " + s for s in steps)
+
+
+def test_no_import_circles(graph):
+    """No module imports, directly or through others, a module that imports it back."""
+    report = []
+    for comp in circles(graph):
+        report.append(f"circle of {len(comp)} modules: {', '.join(comp)}")
+        for cycle in shortest_cycles(graph, comp):
+            report.append("    cycle:\n" + describe_cycle(graph, cycle))
+    assert not report, "import circles in freeform:\n" + "\n".join(report)
+
+
+def test_the_circle_finder_finds_a_circle():
+    """The harness itself, on a made-up graph: a ↔ b and c → c are circles, d → a is not."""
+    g = grimp.ImportGraph()
+    for m in ("freeform.a", "freeform.b", "freeform.c", "freeform.d"):
+        g.add_module(m)
+    for a, b in (("freeform.a", "freeform.b"), ("freeform.b", "freeform.a"),
+                 ("freeform.c", "freeform.c"), ("freeform.d", "freeform.a")):  # fmt: skip
+        g.add_import(importer=a, imported=b)
+    assert circles(g) == [["freeform.a", "freeform.b"], ["freeform.c"]]
+    assert shortest_cycles(g, ["freeform.a", "freeform.b"]) == [
+        ["freeform.a", "freeform.b", "freeform.a"]
+    ]
+
+
+def test_the_engine_imports_only_itself_numpy_scipy_and_the_standard_library(graph):
+    """freeform.engine never reaches render, viewer, GL or imgui (STYLE: the geometry core
+    knows nothing about drawing)."""
+    bad = []
+    for m in ours(graph):
+        if not (m == "freeform.engine" or m.startswith("freeform.engine.")):
+            continue
+        for n in sorted(graph.find_modules_directly_imported_by(m)):
+            top = n.split(".")[0]
+            if n.startswith("freeform.engine.") or n == "freeform.engine":
+                continue
+            if top in ENGINE_MAY_IMPORT or (top in sys.stdlib_module_names and top != "freeform"):
+                continue
+            bad.append(f"{m} imports {n} ({import_line(graph, m, n)})")
+    assert not bad, "the engine imports outside numpy, scipy and the standard library:\n" + (
+        "\n".join(bad)
+    )
+
+
+def test_no_module_is_longer_than_the_limit():
+    long = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        name = path.relative_to(PACKAGE.parent).as_posix()
+        n = len(path.read_text(encoding="utf-8").splitlines())
+        if n > MAX_LINES and name not in LONG_MODULES:
+            long.append(f"{name}: {n} lines")
+    assert not long, f"modules over {MAX_LINES} lines:\n" + "\n".join(long)
