@@ -31,3 +31,56 @@ def test_readme_picture_exists():
     text = (ROOT / "README.md").read_text()
     pics = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     assert pics and all((ROOT / p).is_file() for p in pics)
+
+
+def markdown_links(path: Path) -> list[str]:
+    """Targets of the relative links and pictures in a markdown file (no URLs, no anchors)."""
+    text = path.read_text()
+    targets = re.findall(r"\]\(([^)\s]+)\)", text)
+    return [t.split("#")[0] for t in targets if not re.match(r"[a-z]+:", t) and t.split("#")[0]]
+
+
+def test_the_docs_link_only_to_files_in_the_repository():
+    """A user has the repository alone: README and docs/ never send them outside it (the design
+    notes the project was built from are not shipped), and every link resolves."""
+    pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    for page in pages:
+        assert "../shared" not in page.read_text(), page.name
+        for target in markdown_links(page):
+            resolved = (page.parent / target).resolve()
+            assert resolved.is_relative_to(ROOT), (page.name, target)
+            assert resolved.exists(), (page.name, target)
+    assert "docs/formats.md" in (ROOT / "README.md").read_text()
+
+
+def keys_in_backticks(text: str) -> set[str]:
+    """Every `name`, and each part of every `a.b.name`, written in backticks."""
+    out = set()
+    for word in re.findall(r"`([A-Za-z_][A-Za-z0-9_.]*)`", text):
+        out |= {word, *word.split(".")}
+    return out
+
+
+def test_the_formats_page_documents_every_key_the_design_file_has():
+    """Every key export writes (top level, params, complex, packing, polygons, rosettes,
+    strands, crossings, stats; an auto-τ design's too) and every key the reader accepts is
+    named in docs/formats.md: a new key cannot go undocumented."""
+    import json
+
+    from freeform.engine.design import build_structure, evaluate
+    from freeform.engine.designfile import dumps
+    from freeform.engine.generators import grid_gadgets
+    from freeform.engine.params import Params
+
+    s = build_structure(grid_gadgets((5, 4), seed=1))
+    documented = keys_in_backticks((ROOT / "docs" / "formats.md").read_text())
+    keys = set()
+    for auto in (False, True):
+        data = json.loads(dumps(evaluate(s, Params(tau_auto=auto))))
+        keys |= set(data) | set(data["params"]) | set(data["complex"]) | set(data["packing"])
+        keys |= set(data["complex"]["gadgets"]) | set(data["stats"])
+        for name in ("polygons", "rosettes", "strands", "crossings"):
+            keys |= set(data[name][0])
+    keys |= {"keep", "n_vertices", "torus", "tau_start"}  # read, written only sometimes
+    missing = sorted(keys - documented)
+    assert not missing, f"docs/formats.md does not name: {', '.join(missing)}"
