@@ -29,7 +29,7 @@ from freeform.engine.patch import CYCLIC, HEXAGON, PENTAGON
 from freeform.engine.tolerances import UPDATE_TOL
 
 from helpers import polygon_area, seg_cross, wheel
-from reference import match_segments, pic_overlaps, reference_segments
+from reference import MATCH_TOL, match_segments, pic_overlaps, reference_segments
 
 # small grids the tests build once (the machine is shared: keep them few and small)
 GRIDS = {
@@ -297,25 +297,34 @@ def test_gadget_motifs_match_the_reference(name, tau, theta):
         np.radians(theta),
         (g.square.tolist(), g.bowtie.tolist()),
     )
-    assert match_segments(d.segments, ref) < 1e-10
+    assert match_segments(d.segments, ref) < MATCH_TOL
 
 
 def test_fast_update_equals_rebuild_on_gadget_designs():
+    """The fast update keeps the structure's X/PIC choices and says when they are stale; the
+    pipeline remakes them. Both are checked against the independent reference, which makes
+    the choices afresh for every (τ, θ)."""
     cx = grid("mixed")
     s = build_structure(cx)
+    pk, g = s.packing, cx.gadgets
     for tau, theta in [(0.8, 72.0), (0.79, 71.0), (0.7, 65.0), (0.9, 72.0)]:
         p = Params(tau=tau, theta_deg=theta)
         fast, full = evaluate(s, p), build_design(cx, p)
+        ref = reference_segments(
+            cx.faces, pk.z, pk.radii, cx.topology.interior, s.kept, tau, np.radians(theta),
+            (g.square.tolist(), g.bowtie.tolist()),
+        )  # fmt: skip
         near = np.searchsorted(np.flatnonzero(s.patch.kind == HEXAGON), s.motifs.x.near_poly)
         same_choice = fast.geometry.x_mismatch == 0
         assert same_choice == np.array_equal(full.structure.x_mask[near], s.x_mask[near])
-        if same_choice:  # the structure's X/PIC choices are the rebuild's: identical designs
+        if same_choice:  # the structure's X/PIC choices are the ones τ, θ call for
+            assert match_segments(fast.segments, ref) < MATCH_TOL
             assert np.abs(fast.geometry.points - full.geometry.points).max() <= UPDATE_TOL * 10
-        # the pipeline remakes the choices when τ, θ call for it, then agrees with a rebuild
+        # the pipeline remakes the choices when τ, θ call for it
         pipe = Pipeline(cx)
         got = pipe.set(tau=tau, theta_deg=theta)
         assert got.geometry.x_mismatch == 0
-        assert np.abs(got.geometry.points - full.geometry.points).max() <= UPDATE_TOL * 10
+        assert match_segments(got.segments, ref) < MATCH_TOL
         assert got.structure.packing is pipe.design.structure.packing
 
 
