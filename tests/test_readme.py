@@ -84,3 +84,13 @@ def test_the_formats_page_documents_every_key_the_design_file_has():
     keys |= {"keep", "n_vertices", "torus", "tau_start"}  # read, written only sometimes
     missing = sorted(keys - documented)
     assert not missing, f"docs/formats.md does not name: {', '.join(missing)}"
+
+
+def test_the_suite_runs_the_doctests():
+    """`pytest` collects the package's docstring examples too; the package comes first, so an
+    installed copy is never imported beside the source tree's."""
+    import tomllib
+
+    opts = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]
+    assert "--doctest-modules" in opts["addopts"].split()
+    assert opts["testpaths"][0] == "freeform" and "tests" in opts["testpaths"]
