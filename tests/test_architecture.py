@@ -116,7 +116,8 @@ def import_line(graph: grimp.ImportGraph, importer: str, imported: str) -> str:
 
 def describe_cycle(graph: grimp.ImportGraph, cycle: list[str]) -> str:
     """One line per import of the cycle, each with the line that makes it."""
-    steps = [f"{a} -> {b}  ({import_line(graph, a, b)})" for a, b in zip(cycle, cycle[1:])]
+    pairs = zip(cycle[:-1], cycle[1:], strict=True)
+    steps = [f"{a} -> {b}  ({import_line(graph, a, b)})" for a, b in pairs]
     return "\n".join("      " + s for s in steps)
 
 

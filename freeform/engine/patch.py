@@ -40,8 +40,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .complex import Complex
 from .arcs import Arcs, circle_arcs
+from .complex import Complex
 from .packing import Packing
 from .records import frozen
 

@@ -185,7 +185,12 @@ def test_fast_update_matches_an_independent_evaluation(design):
     for tau, th in [(0.7, 65.0), (0.85, 77.0), (0.8, 72.0)]:
         fast = evaluate(s, Params(tau=tau, theta_deg=th))
         ref = reference_segments(
-            s.complex.faces, pk.z, pk.radii, s.complex.topology.interior, s.kept, tau,
+            s.complex.faces,
+            pk.z,
+            pk.radii,
+            s.complex.topology.interior,
+            s.kept,
+            tau,
             np.radians(th),
         )
         assert match_segments(fast.segments, ref) < MATCH_TOL

@@ -112,6 +112,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
         x=xc,
     )
 
+
 def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
     starts = patch.poly_ptr[polys]
     n = patch.sizes[polys]

@@ -12,7 +12,6 @@ import numpy as np
 
 from ..records import frozen
 
-
 #: Edges per evaluation chunk: small enough that a chunk's temporaries stay in L2 cache.
 CHUNK = 8192
 
@@ -148,4 +147,3 @@ def _x_local(lo, hi, plus_e, plus_h, plus_away, minus_e, minus_h, minus_away) ->
         xr_minus_h=frozen(minus_h[b]),
         xr_minus_away=frozen(minus_away[b]),
     )
-
