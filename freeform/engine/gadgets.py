@@ -93,7 +93,8 @@ def gadget_input(gadgets, source: str) -> Gadgets:
     for arr, what in ((sq_a, "square"), (bt_a.ravel(), "bowtie")):
         bad = ~np.isfinite(arr) | (arr != np.round(arr))
         if bad.any():
-            _fail(source, f"gadgets: {what} names {arr[bad][0]!r}, which is not a vertex index")
+            name = f"{float(arr[bad][0]):g}"  # 1.5, nan: as written, not np.float64(1.5)
+            _fail(source, f"gadgets: {what} names {name}, which is not a vertex index")
     return Gadgets(square=frozen(sq_a, np.int64), bowtie=frozen(bt_a, np.int64))
 
 

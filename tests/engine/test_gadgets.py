@@ -101,6 +101,17 @@ def test_bad_bowtie_markings_name_the_gadget_and_vertex():
         remark(cx, square=[a], bowtie=[[a, b]])
 
 
+def test_a_gadget_index_that_is_not_an_integer_is_named_as_written():
+    w = wheel(4)
+    for g, message in (
+        ({"square": [1.5]}, "gadgets: square names 1.5, which is not a vertex index"),
+        ({"bowtie": [[0, np.nan]]}, "gadgets: bowtie names nan, which is not a vertex index"),
+    ):
+        with pytest.raises(ComplexError) as err:
+            make_complex(w.faces, w.vertices, gadgets=g, source="marked.json")
+        assert str(err.value) == f"marked.json: {message}"
+
+
 def test_gadgets_on_a_torus_are_refused():
     from freeform.engine.torus import torus_hex
 
