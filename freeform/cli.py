@@ -155,7 +155,7 @@ def cmd_export(a: argparse.Namespace) -> int:
 
 
 def _look_options(p: argparse.ArgumentParser) -> None:
-    from .draw import STYLES, Look
+    from .look import STYLES, Look
 
     g = p.add_argument_group("appearance (widths in units of the median strand segment)")
     g.add_argument("--style", choices=STYLES, default=None, help="drawing style (interlaced)")
@@ -217,7 +217,7 @@ def _periods(text: str) -> tuple[int, int]:
 
 
 def look_from_args(a: argparse.Namespace):
-    from .draw import Look
+    from .look import Look
 
     given = {k: getattr(a, k) for k in Look.__dataclass_fields__ if getattr(a, k, None) is not None}
     return Look(**given).validated()
@@ -288,11 +288,11 @@ def cmd_render(a: argparse.Namespace) -> int:
         )
     window = _window(a.window, d)
     if ext == ".svg":
-        from .svg import design_svg
+        from .export.svg import design_svg
 
         atomic_write(out, design_svg(d, look, size, window=window))
     else:
-        from .draw import write_png
+        from .export.png import write_png
 
         write_png(d, look, out, size, window=window)
     print(f"wrote {out}: {_summary(d)}")

@@ -113,7 +113,8 @@ def one(points: int, sampler: str, seed: int) -> dict:
 def images(out: Path, size: int = 640) -> list[str]:
     """The paper's figure: one blue-noise patch coloured by deviation at τ = 0.7, 0.8, 0.9,
     with per-polygon τ, and with the best constant offset (fillers only: no motifs there)."""
-    from ..draw import Look, write_png
+    from ..export.png import write_png
+    from ..look import Look
     from ..engine.design import build_structure, evaluate
     from ..engine.generators import delaunay
     from ..engine.params import Params
@@ -127,7 +128,7 @@ def images(out: Path, size: int = 640) -> list[str]:
     )
     from ..render.offscreen import render_png
     from ..render.scene import Background, Scene
-    from .draw import patch_faces, patch_layers
+    from ..render.deviation import patch_faces, patch_layers
 
     s = build_structure(delaunay(400, 107, "uniform"))
     look = Look(style="deviation", line_width=0.05)
@@ -150,7 +151,7 @@ def images(out: Path, size: int = 640) -> list[str]:
         s.patch, s.motifs.drawn_polys, pts, fl.poly, filler_deviation(fl, pts), 0.04
     )
     d08 = evaluate(s, Params())
-    from ..draw import ell
+    from ..render.compose import ell
 
     layers = patch_layers(faces, colors, look.line_width * ell(d08))
     name = "deviation-offset.png"

@@ -18,7 +18,7 @@ Layers of this package, from the bottom:
 Importing this package creates no GL context.
 """
 
-from freeform.render.api import design_scene, line_geometry, render_lines
+from freeform.render.api import line_geometry, render_lines
 from freeform.render.context import headless_context, window_context
 from freeform.render.errors import RenderError, ShaderError
 from freeform.render.interlace import (
@@ -32,7 +32,8 @@ from freeform.render.interlace import (
 )
 from freeform.render.offscreen import iter_bands, render, render_png
 from freeform.render.palettes import PALETTES, Palette, palette
-from freeform.render.pattern import FaceFill, PatternLayer, StrokeStyle, pattern_layer
+from freeform.render.faces import FaceFill
+from freeform.render.pattern import PatternLayer, StrokeStyle, pattern_layer
 from freeform.render.png import read_png, write_png
 from freeform.render.runs import Runs, StrandNet, build_runs
 from freeform.render.scene import Background, LineLayer, LineStyle, Scene
@@ -46,7 +47,6 @@ __all__ = [
     "BandStyle",
     "Crossings",
     "build_runs",
-    "design_scene",
     "FaceFill",
     "Faces",
     "FillLayer",

@@ -92,15 +92,22 @@ def bench_lines(
     return results
 
 
+#: Delaunay point counts giving about 100 (quick), 300 and 1,000 rosettes (as in
+#: ``freeform.bench.ROSETTE_POINTS``, which is not imported: bench imports this module)
+DESIGN_POINTS = {"quick": (210,), "full": (480, 1300)}
+
+
 def bench_designs(
     quick: bool = False,
     size: tuple[int, int] | None = None,
     frames: int | None = None,
     styles: Sequence[str] = ("lines", "filled", "interlaced"),
     ctx: moderngl.Context | None = None,
+    points: Sequence[int] | None = None,
 ) -> list[dict]:
-    """Frames per second of ``freeform.draw.LiveDrawing`` on Delaunay designs of about 300 and
-    1,000 rosettes (``quick``: about 100, on a 320×180 frame), every style, two modes:
+    """Frames per second of ``freeform.render.live.LiveDrawing`` on Delaunay designs of
+    ``points`` points (default :data:`DESIGN_POINTS`: about 300 and 1,000 rosettes; ``quick``:
+    about 100, on a 320×180 frame), every style, two modes:
 
     - ``draw``: the frame's drawing only (the coordinates already on the GPU);
     - ``update+upload+draw``: a new (τ, θ) every frame: the engine's per-frame evaluation,
@@ -111,11 +118,11 @@ def bench_designs(
     ``segments`` (strand edges), ``instances`` (straight runs drawn), ``triangles`` (faces),
     ``renderer``.
     """
-    from freeform.bench import ROSETTE_POINTS
-    from freeform.draw import LiveDrawing, Look
     from freeform.engine.design import build_structure, evaluate
     from freeform.engine.generators import delaunay
     from freeform.engine.params import Params
+    from freeform.look import Look
+    from freeform.render.live import LiveDrawing
 
     ctx = ctx or headless_context()
     size = size or ((320, 180) if quick else (1920, 1080))
@@ -123,8 +130,8 @@ def bench_designs(
     target = Target.offscreen(ctx, size, 0)
     rows = []
     try:
-        for want in (100,) if quick else (300, 1000):
-            s = build_structure(delaunay(ROSETTE_POINTS[want], seed=1))
+        for n in points or DESIGN_POINTS["quick" if quick else "full"]:
+            s = build_structure(delaunay(n, seed=1))
             st = s.strands
             segments = int(len(st.ids) - len(st.closed) + st.closed.sum())
             params = [
@@ -137,7 +144,7 @@ def bench_designs(
                 try:
                     live.update(first)
                     view = live.view(size)
-                    layer = live._prepared.layers[0]
+                    layer = live.prepared.layers[0]
                     live.draw(view, target)  # warm-up: shader JIT, first uploads
                     ctx.finish()
                     for mode in ("draw", "update+upload+draw"):

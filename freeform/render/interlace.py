@@ -21,8 +21,11 @@ The strip is applied to the under strand's segments near the crossing (those tha
 segment end.
 
 **Faces.** Each face is triangulated once with mapbox_earcut (a fan where earcut fails, e.g. a
-self-touching polygon), and coloured from a palette by parity or by kind; multisampling smooths
-the edges.
+self-touching polygon), and coloured from a palette by parity or by kind
+(``palettes.face_colors``); multisampling smooths the edges.
+
+These layers are plain data: ``render.layers.as_pattern`` turns them into pattern layers, which
+the one GPU path draws (``gpu.Renderer``).
 """
 
 from __future__ import annotations
@@ -31,17 +34,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
-import moderngl
 import numpy as np
 
 from freeform.render.errors import RenderError
-from freeform.render.gpu import Renderer, _Frame, set_uniform
-from freeform.render.palettes import Palette, palette
-from freeform.render.scene import CAPS, Color, premultiplied, rgba
+from freeform.render.palettes import Palette, face_colors, palette
+from freeform.render.pattern import MAX_FILLS
+from freeform.render.scene import Color, rgba
 from freeform.render.strokes import Polylines, StrokeGeometry, polyline_strokes
-
-#: fills a band layer can hold (composite.frag's MAX_FILLS)
-MAX_FILLS = 64
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,14 +120,13 @@ class BandStyle:
 
     half_width : band half-width w (world units); gap : cut-back beyond the over band's edge
     (world units, perpendicular to it); outline : outline width on each long side, inside the
-    band, in ``outline_units`` ('world' or 'px'); fills : strand fill colours, cycled by strand
+    band (world units); fills : strand fill colours, cycled by strand
     index (or chosen by ``band_geometry(fill_index=...)``); outline_color; miter_limit.
     """
 
     half_width: float = 0.03
     gap: float = 0.008
     outline: float = 0.006
-    outline_units: Literal["world", "px"] = "world"
     fills: tuple[Color, ...] = ("#f7f1e1",)
     outline_color: Color = "#1b2450"
     miter_limit: float = 4.0
@@ -316,86 +314,6 @@ class BandLayer:
         return 0.0
 
 
-_BAND_FORMAT = "2f 2f 2f 2f 2f 4f 4f 2f 1f/i"
-_BAND_ATTRS = (
-    "a_p0",
-    "a_p1",
-    "a_n0",
-    "a_n1",
-    "a_join",
-    "a_clip0",
-    "a_clip1",
-    "a_clip_hw",
-    "a_fill",
-)
-
-
-def pack_bands(geometry: BandGeometry, anchor: tuple[float, float]) -> np.ndarray:
-    """Band instances as ``(n, 21) float32`` (stroke.vert's BANDS attributes, anchor-relative)."""
-    a = np.asarray(anchor, dtype=np.float64)
-    g = geometry.strokes
-    clip = geometry.clip.copy()
-    clip[:, :, :2] -= a
-    cols = [
-        g.p0 - a,
-        g.p1 - a,
-        g.n0,
-        g.n1,
-        g.join,
-        clip[:, 0],
-        clip[:, 1],
-        geometry.clip_hw,
-        geometry.fill[:, None].astype(np.float64),
-    ]
-    return np.ascontiguousarray(np.concatenate(cols, axis=1), dtype=np.float32)
-
-
-class _PreparedBands:
-    def __init__(self, renderer: Renderer, layer: BandLayer, anchor: tuple[float, float]):
-        self.layer = layer
-        self.count = layer.geometry.count
-        self.prog = renderer.program("stroke.vert", "stroke.frag", {"BANDS": 1})
-        self.comp = renderer.program(
-            "fullscreen.vert", "composite.frag", {"BANDS": 1, "MAX_FILLS": MAX_FILLS}
-        )
-        self.buffer = self.vao = None
-        if self.count:
-            self.buffer = renderer.ctx.buffer(pack_bands(layer.geometry, anchor).tobytes())
-            self.vao = renderer.ctx.vertex_array(
-                self.prog, [(self.buffer, _BAND_FORMAT, *_BAND_ATTRS)]
-            )
-        fills = np.zeros((MAX_FILLS, 4), dtype=np.float32)
-        fills[: len(layer.style.fills)] = [premultiplied(c) for c in layer.style.fills]
-        self.fills = fills.tobytes()
-
-    def draw(self, renderer: Renderer, frame: _Frame) -> None:
-        if not self.count:
-            return
-        style = self.layer.style
-        scale = frame.view.scale
-        outline_px = style.outline * scale if style.outline_units == "world" else style.outline
-        renderer.set_view_uniforms(self.prog, frame)
-        set_uniform(self.prog, "u_half_width_px", style.half_width * scale)
-        set_uniform(self.prog, "u_half_width_world", style.half_width)
-        set_uniform(self.prog, "u_cap", CAPS["butt"])
-        set_uniform(self.prog, "u_outline_px", outline_px)
-        inset = style.gap * scale if style.gap_fill == "outline" else 0.0
-        set_uniform(self.prog, "u_cut_inset_px", inset)
-        renderer.begin_coverage(frame, 4)
-        self.vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
-        renderer.begin_composite(frame)
-        set_uniform(self.comp, "u_outline", premultiplied(style.outline_color))
-        if "u_fills" in self.comp:
-            self.comp["u_fills"].write(self.fills)
-        set_uniform(self.comp, "u_fill_count", len(style.fills))
-        renderer.composite(self.comp, frame)
-
-    def release(self) -> None:
-        for obj in (self.vao, self.buffer):
-            if obj is not None:
-                obj.release()
-
-
 # --------------------------------------------------------------------------------- faces ---
 
 
@@ -430,21 +348,6 @@ def triangulate_faces(faces: Faces) -> np.ndarray:
     return np.concatenate(tris) if tris else np.zeros((0, 3), dtype=np.int64)
 
 
-def face_colors(
-    faces: Faces, pal: Palette | str, by: Literal["parity", "kind"] = "parity"
-) -> np.ndarray:
-    """``(G, 4) float64`` straight-alpha colour of each face from a palette."""
-    pal = palette(pal) if isinstance(pal, str) else pal
-    if by == "parity":
-        table, key = pal.parity, faces.parity % 2
-    elif by == "kind":
-        table, key = pal.kind, np.clip(faces.kind, 0, 2)
-    else:
-        raise ValueError(f"colour faces by 'parity' or 'kind', not {by!r}")
-    lut = np.array([rgba(c) for c in table])
-    return lut[key]
-
-
 @dataclass(frozen=True, eq=False)
 class FillLayer:
     """Filled faces: ``faces``, their ``triangles`` ((T, 3) from ``triangulate_faces``) and one
@@ -463,7 +366,8 @@ class FillLayer:
         by: Literal["parity", "kind"] = "parity",
     ) -> FillLayer:
         """Triangulate and colour ``faces`` by parity or kind."""
-        return cls(faces, triangulate_faces(faces), face_colors(faces, pal, by))
+        colors = face_colors(pal, faces.kind, faces.parity, by)
+        return cls(faces, triangulate_faces(faces), colors)
 
     def bounds(self) -> tuple[float, float, float, float] | None:
         """World bounds of the faces (None when empty)."""
@@ -475,41 +379,3 @@ class FillLayer:
     def pad_px(self) -> float:
         """No pixel padding."""
         return 0.0
-
-
-class _PreparedFills:
-    def __init__(self, renderer: Renderer, layer: FillLayer, anchor: tuple[float, float]):
-        self.count = int(len(layer.triangles))
-        self.prog = renderer.program("fill.vert", "fill.frag")
-        self.vbo = self.ibo = self.vao = None
-        if self.count:
-            faces = layer.faces
-            face_of_point = np.repeat(np.arange(faces.count), np.diff(faces.ptr))
-            col = np.asarray(layer.colors, dtype=np.float64)[face_of_point]
-            col = np.concatenate([col[:, :3] * col[:, 3:], col[:, 3:]], axis=1)
-            data = np.concatenate([faces.points - np.asarray(anchor), col], axis=1)
-            ctx = renderer.ctx
-            self.vbo = ctx.buffer(np.ascontiguousarray(data, dtype=np.float32).tobytes())
-            self.ibo = ctx.buffer(np.ascontiguousarray(layer.triangles, dtype=np.uint32).tobytes())
-            self.vao = ctx.vertex_array(
-                self.prog,
-                [(self.vbo, "2f 4f", "a_pos", "a_color")],
-                index_buffer=self.ibo,
-                index_element_size=4,
-            )
-
-    def draw(self, renderer: Renderer, frame: _Frame) -> None:
-        if not self.count:
-            return
-        renderer.begin_composite(frame)
-        renderer.set_view_uniforms(self.prog, frame)
-        self.vao.render(moderngl.TRIANGLES, vertices=3 * self.count)
-
-    def release(self) -> None:
-        for obj in (self.vao, self.ibo, self.vbo):
-            if obj is not None:
-                obj.release()
-
-
-Renderer.layer_types[BandLayer] = _PreparedBands
-Renderer.layer_types[FillLayer] = _PreparedFills

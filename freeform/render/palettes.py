@@ -111,3 +111,30 @@ def palette(name: str = DEFAULT_PALETTE) -> Palette:
         return PALETTES[name]
     except KeyError:
         raise KeyError(f"no palette {name!r}; have {sorted(PALETTES)}") from None
+
+
+def face_colors(pal: Palette | str, kind, parity, by: str = "kind", background=None):
+    """``(G, 4) float64`` straight-alpha colour of each face, by ``'kind'`` (star, petal,
+    other: ``kind`` (G,) 0/1/2) or by ``'parity'`` (``parity`` (G,) 0/1). With a
+    ``background`` colour, faces that would be painted in it get alpha 0 (they are not drawn,
+    in PNG or SVG). The one colouring of faces, for designs and explicit ``Faces`` alike.
+
+    >>> face_colors("ivory-indigo", [0, 2], [1, 0], "parity", "#f2ead6")[:, 3].tolist()
+    [1.0, 0.0]
+    """
+    import numpy as np
+
+    from freeform.render.scene import rgba
+
+    pal = palette(pal) if isinstance(pal, str) else pal
+    if by == "parity":
+        table, key = pal.parity, np.asarray(parity, dtype=np.int64) % 2
+    elif by == "kind":
+        table, key = pal.kind, np.clip(np.asarray(kind, dtype=np.int64), 0, 2)
+    else:
+        raise ValueError(f"colour faces by 'parity' or 'kind', not {by!r}")
+    lut = np.array([rgba(c) for c in table])
+    if background is not None:
+        bg = np.array(rgba(background))
+        lut[np.all(np.abs(lut - bg) < 1e-9, axis=1)] = 0.0
+    return lut[key]

@@ -16,31 +16,25 @@ than the drawing itself on a software renderer):
 2. strokes: one instance per run (``pattern.vert`` / ``pattern.frag``), lines or interlaced
    bands. A joint is split exactly between its two runs, so nothing is drawn twice.
 
-Triangulations. Faces keep their vertices while τ and θ move, but a triangulation made for one
-shape may fold over for another (a concave face whose reflex corner moves). ``FaceTriangles``
-keeps a fixed number of triangles per face (m − 2), checks their orientation each frame in one
-vectorised pass and re-triangulates only the faces that folded (a fan from the first vertex when
-that works, else mapbox_earcut).
+Faces and their triangulation: ``faces.py``; the runs' instance tables: ``instances.py``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import moderngl
 import numpy as np
 
-from freeform.render.errors import RenderError
-from freeform.render.gpu import Renderer, _Frame, set_uniform
-from freeform.render.runs import (
-    CLIP_SLOTS,
-    Runs,
-    StrandNet,
-    bent_vertices,
-    build_runs,
-)
+from freeform.render.faces import FaceFill, FaceTriangles
+from freeform.render.target import Frame, set_uniform
+from freeform.render.instances import run_flags, run_gather, split_rows
+from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
+
+if TYPE_CHECKING:
+    from freeform.render.gpu import Renderer
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64
@@ -64,6 +58,8 @@ class StrokeStyle:
     fills : band fill colours, chosen per strand by the layer's ``strand_fill`` (cycled)
     outline_color : band outline colour
     miter_limit : SVG's limit on mitre length / half-width; sharper joints are round
+    units : 'world' (every length above in world units) or 'px' (lines only: ``half_width`` in
+            pixels, the same at every zoom)
     """
 
     kind: Literal["lines", "bands"] = "lines"
@@ -76,8 +72,11 @@ class StrokeStyle:
     fills: tuple[Color, ...] = ("#f7f1e1",)
     outline_color: Color = "#1b2450"
     miter_limit: float = 4.0
+    units: Literal["world", "px"] = "world"
 
     def __post_init__(self) -> None:
+        if self.units not in ("world", "px") or (self.units == "px" and self.kind != "lines"):
+            raise ValueError(f"units must be 'world' (or 'px' for lines), not {self.units!r}")
         if self.kind not in ("lines", "bands"):
             raise ValueError(f"stroke kind must be 'lines' or 'bands', not {self.kind!r}")
         if not (np.isfinite(self.half_width) and self.half_width > 0):
@@ -95,6 +94,16 @@ class StrokeStyle:
         for c in (self.color, self.outline_color, *self.fills):
             rgba(c)
 
+    def half_width_px(self, px_per_world: float) -> float:
+        """The half-width in pixels under a view's scale."""
+        return self.half_width if self.units == "px" else self.half_width * px_per_world
+
+    @property
+    def translucent(self) -> bool:
+        """Lines in a colour with alpha < 1: united before they are coloured (crossings of
+        different strands would otherwise blend twice)."""
+        return self.kind == "lines" and rgba(self.color)[3] < 1.0
+
     @property
     def band_cut(self) -> float:
         """Half-width of the strip cut from the *band* (not its core) at an under-crossing."""
@@ -103,46 +112,6 @@ class StrokeStyle:
             return w + self.gap
         # inside the over band's outline: hidden whichever band is drawn first
         return w - 0.5 * self.outline if self.outline > 0 else w
-
-
-@dataclass(frozen=True, eq=False)
-class FaceFill:
-    """Faces over the point table and their colours.
-
-    ptr : (G+1,) int64 — face g is ``ids[ptr[g]:ptr[g+1]]``, counter-clockwise
-    ids : (F,) int64 — point-table ids of the face vertices
-    colors : (G, 4) float64 — straight-alpha colour of each face (alpha 0: not drawn)
-    """
-
-    ptr: np.ndarray
-    ids: np.ndarray
-    colors: np.ndarray
-
-    def __post_init__(self) -> None:
-        ptr = np.asarray(self.ptr, dtype=np.int64)
-        ids = np.asarray(self.ids, dtype=np.int64)
-        col = np.asarray(self.colors, dtype=np.float64).reshape(-1, 4)
-        if ptr[0] != 0 or ptr[-1] != len(ids) or np.any(np.diff(ptr) < 0):
-            raise ValueError("faces: ptr must be non-decreasing from 0 to len(ids)")
-        if len(col) != len(ptr) - 1:
-            raise ValueError("faces: one colour per face")
-        for name, v in (("ptr", ptr), ("ids", ids), ("colors", col)):
-            object.__setattr__(self, name, v)
-
-    @property
-    def count(self) -> int:
-        """Number of faces G."""
-        return int(len(self.ptr) - 1)
-
-    def visible(self) -> FaceFill:
-        """Only the faces with a colour (alpha > 0) and at least three vertices."""
-        keep = (self.colors[:, 3] > 0) & (np.diff(self.ptr) >= 3)
-        if keep.all():
-            return self
-        sizes = np.diff(self.ptr)[keep]
-        ptr = np.concatenate([[0], np.cumsum(sizes)])
-        pick = np.repeat(keep, np.diff(self.ptr))
-        return FaceFill(ptr, self.ids[pick], self.colors[keep])
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,7 +140,8 @@ class PatternLayer:
         if not len(ids):
             return None
         z = self.points[ids]
-        grow = self.stroke.half_width if self.stroke is not None else 0.0
+        st = self.stroke
+        grow = st.half_width if st is not None and st.units == "world" else 0.0
         return (
             float(z.real.min() - grow),
             float(z.imag.min() - grow),
@@ -180,12 +150,20 @@ class PatternLayer:
         )
 
     def pad_px(self) -> float:
-        """No pixel padding: widths are world units."""
-        return 0.0
+        """Pixels to keep free around the bounds: a half-width given in pixels."""
+        st = self.stroke
+        return st.half_width if st is not None and st.units == "px" else 0.0
 
     def with_points(self, points: np.ndarray) -> PatternLayer:
         """The same layer for another frame's point table."""
         return replace(self, points=np.asarray(points, dtype=np.complex128))
+
+    def with_frame(self, points: np.ndarray, colors: np.ndarray | None = None) -> PatternLayer:
+        """The same layer for another frame's point table and (if given) face colours."""
+        faces = self.faces
+        if colors is not None and faces is not None:
+            faces = FaceFill(faces.ptr, faces.ids, colors)
+        return replace(self, points=np.asarray(points, dtype=np.complex128), faces=faces)
 
 
 def pattern_layer(
@@ -203,87 +181,6 @@ def pattern_layer(
     return PatternLayer(net, runs, points, stroke, faces, strand_fill)
 
 
-def _xy(z: np.ndarray) -> np.ndarray:
-    return np.stack([z.real, z.imag], axis=-1)
-
-
-# ------------------------------------------------------------------------ triangulation ---
-
-
-class FaceTriangles:
-    """A triangulation of every face with a fixed slot of m − 2 triangles per face.
-
-    ptr : (G+1,) face CSR over face vertices 0 … F−1 (indices are face-vertex indices, not
-    point ids). ``tri`` is ``(sum(m−2), 3) int64``; a face that earcut cannot fill completely
-    (a self-touching polygon) pads its slot with degenerate triangles.
-    """
-
-    def __init__(self, ptr: np.ndarray, z: np.ndarray) -> None:
-        self.ptr = np.asarray(ptr, dtype=np.int64)
-        m = np.diff(self.ptr)
-        self.slot = np.concatenate([[0], np.cumsum(np.maximum(m - 2, 0))])
-        self.face_of_tri = np.repeat(np.arange(len(m)), np.maximum(m - 2, 0))
-        # the fan from each face's first vertex, in every slot
-        j = np.arange(int(self.slot[-1])) - self.slot[self.face_of_tri]
-        first = self.ptr[self.face_of_tri]
-        self.fan = np.stack([first, first + j + 1, first + j + 2], axis=1)
-        self.tri = self.fan.copy()
-        self.stuck = np.zeros(len(m), dtype=bool)  # faces no triangulation fills cleanly
-        self.update(z)
-
-    def folded(self, z: np.ndarray) -> np.ndarray:
-        """Faces with a triangle of negative area for face-vertex positions ``z (F,) complex``
-        (complex64 is enough: the tolerance follows the precision)."""
-        t = self.tri
-        e1 = z[t[:, 1]] - z[t[:, 0]]
-        e2 = z[t[:, 2]] - z[t[:, 0]]
-        a2 = (e1.conjugate() * e2).imag
-        eps = 1e-5 if z.dtype == np.complex64 else 1e-9
-        bad = a2 < -eps * ((e1 * e1.conjugate()).real + (e2 * e2.conjugate()).real)
-        out = np.zeros(len(self.ptr) - 1, dtype=bool)
-        out[self.face_of_tri[bad]] = True
-        return out
-
-    def update(self, z: np.ndarray, exact=None) -> bool:
-        """Re-triangulate the faces that folded for positions ``z``; whether any changed.
-
-        exact : optional callable giving the float64 positions (``z`` itself by default), used
-        only when something must be re-triangulated.
-        """
-        bad = self.folded(z) & ~self.stuck
-        if not bad.any():
-            return False
-        z = exact() if exact is not None else z
-        rows = np.isin(self.face_of_tri, np.flatnonzero(bad))
-        self.tri[rows] = self.fan[rows]  # the fan first: right for every convex face
-        still = self.folded(z) & bad
-        for g in np.flatnonzero(still):
-            self.tri[self.slot[g] : self.slot[g + 1]] = self._earcut(g, z)
-        self.stuck = self.folded(z)  # self-intersecting faces: retried when they come good
-        return True
-
-    def _earcut(self, g: int, z: np.ndarray) -> np.ndarray:
-        try:
-            import mapbox_earcut  # imported here: only filled faces need it
-        except ImportError as exc:
-            raise RenderError(
-                "filling faces needs mapbox_earcut: pip install mapbox-earcut"
-            ) from exc
-        a, b = int(self.ptr[g]), int(self.ptr[g + 1])
-        m = b - a
-        xy = _xy(z[a:b])
-        idx = mapbox_earcut.triangulate_float64(xy, np.array([m], dtype=np.uint32))
-        idx = np.asarray(idx, dtype=np.int64).reshape(-1, 3)[: m - 2] + a
-        if len(idx) < m - 2:
-            pad = np.full((m - 2 - len(idx), 3), a, dtype=np.int64)
-            idx = np.concatenate([idx, pad])
-        return idx
-
-    def release_stuck(self) -> None:
-        """Forget which faces could not be filled cleanly (call when the shape changed a lot)."""
-        self.stuck[:] = False
-
-
 # --------------------------------------------------------------------------------- GPU ---
 
 _BAND_DYN = "4f 4f " + " ".join(["4f"] * CLIP_SLOTS) + "/i"
@@ -292,141 +189,9 @@ _LINE_DYN = "4f 4f/i"
 _LINE_ATTRS = ("a_ab", "a_nbr")
 
 
-def run_gather(runs: Runs, bands: bool) -> np.ndarray:
-    """``(R, 4 + 2·CLIP_SLOTS)`` (bands) or ``(R, 4)`` point ids whose coordinates each run
-    instance needs: a, b, prev, next, then the cut pairs (unused ones repeat a)."""
-    a = runs.a
-    cols = [
-        a,
-        runs.b,
-        np.where(runs.prev >= 0, runs.prev, a),
-        np.where(runs.next >= 0, runs.next, a),
-    ]
-    if bands:
-        for k in range(CLIP_SLOTS):
-            on = runs.clips[:, k, 0] >= 0
-            cols += [np.where(on, runs.clips[:, k, 0], a), np.where(on, runs.clips[:, k, 1], a)]
-    return np.ascontiguousarray(np.stack(cols, axis=1), dtype=np.int64)
-
-
-def run_flags(runs: Runs, strand_fill: np.ndarray | None, nfill: int) -> np.ndarray:
-    """``(R,) int32`` pattern.vert flags: open ends, cuts present, fill index << 8."""
-    flags = (runs.prev < 0).astype(np.int32) | ((runs.next < 0).astype(np.int32) << 1)
-    for k in range(CLIP_SLOTS):
-        flags |= (runs.clips[:, k, 0] >= 0).astype(np.int32) << (2 + k)
-    if strand_fill is not None:
-        fill = np.asarray(strand_fill, dtype=np.int64)[runs.strand] % nfill
-        flags |= (fill.astype(np.int32)) << 8
-    return flags
-
-
-def split_rows(
-    net: StrandNet, runs: Runs, gather: np.ndarray, flags: np.ndarray, bent: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """The instance tables (``run_gather``, ``run_flags``) of ``runs`` with the strands split at
-    the strand vertices ``bent`` (inside runs): what ``build_runs`` would give with those
-    vertices as run ends, made locally in a few array passes (a frame's fallback set changes
-    often; rebuilding every run is ten times slower)."""
-    bent = np.asarray(bent, dtype=np.int64)
-    if not len(bent):
-        return gather, flags
-    r = runs.interior_run[np.searchsorted(runs.interior, bent)]
-    first = net.ptr[runs.strand[r]]
-    n = np.diff(net.ptr)[runs.strand[r]]
-    pos = (bent - runs.v0[r]) % n  # edges from the run's start
-    order = np.lexsort((pos, r))
-    r, pos, first, n = r[order], pos[order], first[order], n[order]
-    aff, start = np.unique(r, return_index=True)
-    count = np.diff(np.r_[start, len(r)])  # bends per affected run
-    # piece boundaries per affected run: 0, the bends, nseg
-    npiece = count + 1
-    piece_run = np.repeat(aff, npiece)
-    j = np.arange(len(piece_run)) - np.repeat(np.cumsum(npiece) - npiece, npiece)
-    bpos = np.zeros(len(piece_run) + len(aff), dtype=np.int64)  # boundaries, run by run
-    bstart = np.cumsum(npiece + 1) - (npiece + 1)
-    bpos[bstart + npiece] = runs.nseg[aff]
-    inner = np.repeat(bstart, count) + 1 + (np.arange(len(r)) - np.repeat(start, count))
-    bpos[inner] = pos
-    b0 = bpos[np.repeat(bstart, npiece) + j]
-    b1 = bpos[np.repeat(bstart, npiece) + j + 1]
-    s_first = net.ptr[runs.strand[piece_run]]
-    s_n = np.diff(net.ptr)[runs.strand[piece_run]]
-    vid = lambda p: net.ids[s_first + (runs.v0[piece_run] - s_first + p) % s_n]  # noqa: E731
-    a, b = vid(b0), vid(b1)
-    rows = gather[piece_run].copy()
-    fl = flags[piece_run].copy()
-    rows[:, 0], rows[:, 1] = a, b
-    is_first, is_last = j == 0, j == np.repeat(npiece, npiece) - 1
-    rows[~is_first, 2] = np.roll(a, 1)[~is_first]  # the previous piece's start
-    rows[~is_last, 3] = np.roll(b, -1)[~is_last]  # the next piece's end
-    fl[~is_first] &= ~1
-    fl[~is_last] &= ~2
-    # the cut goes with the piece(s) holding its crossing
-    for k in range(CLIP_SLOTS):
-        cp = runs.clip_pos[piece_run, k]
-        keep = (cp >= 0) & (cp >= b0) & (cp <= b1)
-        fl[~keep] &= ~(4 << k)
-        rows[~keep, 4 + 2 * k : 6 + 2 * k] = a[~keep, None]
-    # the new table: every run's pieces in its place, in order along the strand (the order a
-    # rebuild gives, so that instances overlap and blend in the same order)
-    counts = np.ones(runs.count, dtype=np.int64)
-    counts[aff] = npiece
-    new_first = np.cumsum(counts) - counts
-    keep = np.ones(runs.count, dtype=bool)
-    keep[aff] = False
-    out = np.empty((int(counts.sum()), gather.shape[1]), dtype=gather.dtype)
-    out_fl = np.empty(len(out), dtype=flags.dtype)
-    out[new_first[keep]] = gather[keep]
-    out_fl[new_first[keep]] = flags[keep]
-    at = new_first[piece_run] + j
-    out[at] = rows
-    out_fl[at] = fl
-    # neighbours across the split runs' ends see the new first / last pieces
-    pr, nr = runs.prev_run[aff], runs.next_run[aff]
-    last_of = new_first + counts - 1
-    out[last_of[pr[pr >= 0]], 3] = rows[is_first][pr >= 0, 1]
-    out[new_first[nr[nr >= 0]], 2] = rows[is_last][nr >= 0, 0]
-    # cuts whose over strand was split: the line of the piece through the crossing, or, where
-    # the over strand bends at the crossing itself, the chord of the vertices either side
-    if gather.shape[1] < 4 + 2 * CLIP_SLOTS:  # lines: no cuts
-        return np.ascontiguousarray(out), np.ascontiguousarray(out_fl)
-    cross = np.repeat(runs.clip_cross, counts, axis=0)
-    is_aff = np.zeros(runs.count, dtype=bool)
-    is_aff[aff] = True
-    run_of = np.full(len(net.ids), -1, dtype=np.int64)  # the run an inner vertex lies in
-    run_of[runs.interior] = runs.interior_run
-    for k in range(CLIP_SLOTS):
-        rows_k = np.flatnonzero((cross[:, k] >= 0) & ((out_fl & (4 << k)) != 0))
-        c = cross[rows_k, k]
-        so, ko = net.over[c, 0], net.over[c, 1]
-        ro = run_of[net.ptr[so] + ko]
-        hit = (ro >= 0) & is_aff[np.maximum(ro, 0)]
-        if not hit.any():
-            continue
-        rows_k, so, ko, ro = rows_k[hit], so[hit], ko[hit], ro[hit]
-        no = np.diff(net.ptr)[so]
-        p_over = (net.ptr[so] + ko - runs.v0[ro]) % no
-        # the bends of the over run, as (run, position) pairs sorted like ``r, pos``
-        lo = np.searchsorted(r, ro, side="left")
-        hi = np.searchsorted(r, ro, side="right")
-        for t in range(len(rows_k)):
-            bends = pos[lo[t] : hi[t]]
-            s0, kk = net.ptr[so[t]], ko[t]
-            if np.any(bends == p_over[t]):
-                i0, i1 = s0 + (kk - 1) % no[t], s0 + (kk + 1) % no[t]
-            else:
-                e = np.r_[0, bends, runs.nseg[ro[t]]]
-                m = np.searchsorted(e, p_over[t]) - 1
-                base = runs.v0[ro[t]] - s0
-                i0 = s0 + (base + e[m]) % no[t]
-                i1 = s0 + (base + e[m + 1]) % no[t]
-            out[rows_k[t], 4 + 2 * k] = net.ids[i0]
-            out[rows_k[t], 5 + 2 * k] = net.ids[i1]
-    return np.ascontiguousarray(out), np.ascontiguousarray(out_fl)
-
-
 class _PreparedPattern:
-    """A ``PatternLayer`` on the GPU; ``set_points`` uploads another frame's coordinates."""
+    """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
+    coordinates (and face colours), nothing else."""
 
     def __init__(self, renderer: Renderer, layer: PatternLayer, anchor: tuple[float, float]):
         self.ctx = renderer.ctx
@@ -442,16 +207,19 @@ class _PreparedPattern:
         self._bent_tables: dict[bytes, tuple] = {}  # bent vertices -> (gather, flags)
         if self.stroke is not None:
             bands = self.stroke.kind == "bands"
-            self.prog = renderer.program("pattern.vert", "pattern.frag", {"BANDS": int(bands)})
+            self.union = self.stroke.translucent
+            variant = {"BANDS": int(bands), "COVERAGE": int(self.union)}
+            self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
+            if self.union:
+                self.comp = renderer.program("fullscreen.vert", "composite.frag", {})
             self._make_runs(self.runs)
         faces = layer.faces.visible() if layer.faces is not None else None
         self.faces = faces if faces is not None and faces.count else None
+        self._face_keep = layer.faces.visible_mask() if layer.faces is not None else None
         if self.faces is not None:
-            self.fill_prog = renderer.program("fill.vert", "fill.frag")
-            face_of_vertex = np.repeat(np.arange(self.faces.count), np.diff(self.faces.ptr))
-            col = self.faces.colors[face_of_vertex]
-            col = np.concatenate([col[:, :3] * col[:, 3:], col[:, 3:]], axis=1)
-            self.fill_col = self._own(self.ctx.buffer(col.astype(np.float32).tobytes()))
+            self.fill_prog = renderer.program("fill.vert", "fill.frag", {})
+            self._face_of_vertex = np.repeat(np.arange(self.faces.count), np.diff(self.faces.ptr))
+            self.fill_col = self._own(self.ctx.buffer(self._vertex_colors(self.faces.colors)))
             z = layer.points[self.faces.ids]
             self.triangles = FaceTriangles(self.faces.ptr, z)
             self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(z), 8)))
@@ -505,6 +273,25 @@ class _PreparedPattern:
         if len(flags):
             self.flag_buf.write(flags.tobytes())
 
+    def _vertex_colors(self, colors: np.ndarray) -> bytes:
+        col = np.asarray(colors, dtype=np.float64)[self._face_of_vertex]
+        col = np.concatenate([col[:, :3] * col[:, 3:], col[:, 3:]], axis=1)
+        return col.astype(np.float32).tobytes()
+
+    def set_frame(self, points: np.ndarray, colors=None, check: bool = True) -> bool:
+        """Upload another frame: coordinates (``set_points``) and, if given, new face colours
+        ``(G, 4)`` (one per face of the layer). False, with nothing uploaded, when the new
+        colours hide or show other faces than the prepared ones (prepare the layer anew)."""
+        if colors is not None and self._face_keep is not None:
+            colors = np.asarray(colors, dtype=np.float64).reshape(-1, 4)
+            keep = (colors[:, 3] > 0) & (np.diff(self.layer.faces.ptr) >= 3)
+            if not np.array_equal(keep, self._face_keep):
+                return False
+            if self.faces is not None:
+                self.fill_col.write(self._vertex_colors(colors[keep]))
+        self.set_points(points, check)
+        return True
+
     def set_points(self, points: np.ndarray, check: bool = True) -> None:
         """Upload the coordinates of another frame (``points (T,) complex128``).
 
@@ -535,7 +322,7 @@ class _PreparedPattern:
                 self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
             self.fill_pos.write(zf.tobytes())
 
-    def draw(self, renderer: Renderer, frame: _Frame) -> None:
+    def draw(self, renderer: Renderer, frame: Frame) -> None:
         renderer.begin_composite(frame)
         if self.faces is not None:
             renderer.set_view_uniforms(self.fill_prog, frame)
@@ -548,7 +335,7 @@ class _PreparedPattern:
             return
         prog = self.prog
         renderer.set_view_uniforms(prog, frame)
-        set_uniform(prog, "u_half_width_px", st.half_width * scale)
+        set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
         if st.kind == "bands":
             set_uniform(prog, "u_cap", CAPS["butt"])
@@ -564,9 +351,17 @@ class _PreparedPattern:
         else:
             set_uniform(prog, "u_cap", CAPS[st.cap])
             set_uniform(prog, "u_color", premultiplied(st.color))
+        if not self.union:
+            self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+            return
+        # a translucent colour: unite the strokes in the coverage buffer, colour them once
+        renderer.begin_coverage(frame, 1)
         self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+        renderer.begin_composite(frame)
+        set_uniform(self.comp, "u_color", premultiplied(st.color))
+        renderer.composite(self.comp, frame)
 
-    def _draw_thin_bands(self, renderer: Renderer, frame: _Frame) -> None:
+    def _draw_thin_bands(self, renderer: Renderer, frame: Frame) -> None:
         """Bands thinner than ``2 · LOD_BAND_PX`` pixels: their outline, cuts and gaps are
         below a pixel, so they are drawn as lines (butt ends) in the band's mean colour (fill
         and outline mixed by area), which costs less than half as much per pixel."""
@@ -574,7 +369,9 @@ class _PreparedPattern:
             if self._thin_vao is not None:
                 self._objs.remove(self._thin_vao)
                 self._thin_vao.release()
-            self.thin_prog = renderer.program("pattern.vert", "pattern.frag", {"BANDS": 0})
+            self.thin_prog = renderer.program(
+                "pattern.vert", "pattern.frag", {"BANDS": 0, "COVERAGE": 0}
+            )
             pad = f"{16 * CLIP_SLOTS}x"
             self._thin_vao = self._own(
                 self.ctx.vertex_array(
@@ -602,4 +399,4 @@ class _PreparedPattern:
         self._objs = []
 
 
-Renderer.layer_types[PatternLayer] = _PreparedPattern
+

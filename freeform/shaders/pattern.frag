@@ -12,7 +12,9 @@
 // strand is drawn twice, so a strand composites once even where it is translucent; different
 // strands do overlap where they cross (lines) and are composited one after the other.
 //
-// BANDS 0 (lines): colour = u_color · coverage.
+// BANDS 0 (lines): colour = u_color · coverage; with COVERAGE 1 the coverage itself, into the
+//   layer's coverage buffer under MAX blending (a translucent layer: composite.frag colours the
+//   union once, so that crossing strands do not blend twice).
 // BANDS 1 (bands): the band of half-width hw carries an outline of width u_outline_px inside
 //   both long sides; its *core* is the band less the outline on the long sides only (so open ends
 //   and cuts show no outline). colour = fill · core + u_outline_color · (band − core).
@@ -46,9 +48,12 @@
 //   u_cut_band_px      uniform float  [px]  BANDS: half-width of a cut of the band (see above)
 //   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
 // Outputs:
-//   f_color            out vec4       [premultiplied rgba 0..1]
+//   f_color            out vec4       [premultiplied rgba 0..1]  (COVERAGE: [coverage 0..1])
 #ifndef BANDS
 #define BANDS 0
+#endif
+#ifndef COVERAGE
+#define COVERAGE 0
 #endif
 #define FRAGMENT 1
 #include "view"
@@ -98,6 +103,8 @@ void main() {
     float cov = clamp(0.5 - sd, 0.0, 1.0);
     float cov_core = min(clamp(0.5 - sd_core, 0.0, 1.0), cov);
     f_color = (v_fill * cov_core + u_outline_color * (cov - cov_core)) / scale;
+#elif COVERAGE
+    f_color = vec4(clamp(0.5 - sd, 0.0, 1.0) / scale);
 #else
     f_color = u_color * (clamp(0.5 - sd, 0.0, 1.0) / scale);
 #endif

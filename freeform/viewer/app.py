@@ -42,7 +42,7 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 
 import glfw  # isort: skip
 
-from freeform.draw import drawing_bounds
+from freeform.render.compose import drawing_bounds
 from freeform.engine.design import Design, Structure, evaluate, restructure
 from freeform.engine.errors import FreeformError
 from freeform.engine.params import Params
@@ -887,7 +887,7 @@ class App:
         elif name == "save_png":
             path, size = arg  # type: ignore[misc]
             self._need_design()
-            from freeform.draw import write_png
+            from freeform.export.png import write_png
 
             t = time.perf_counter()
             write_png(self.design, st.look, path, size, ctx=self.ctx)
@@ -896,7 +896,7 @@ class App:
         elif name == "save_svg":
             self._need_design()
             from freeform.fileio import atomic_write
-            from freeform.svg import design_svg
+            from freeform.export.svg import design_svg
 
             atomic_write(str(arg), design_svg(self.design, st.look))
             st.say(f"wrote {arg}")

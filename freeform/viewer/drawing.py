@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import moderngl
 
-from freeform.draw import LiveDrawing, Look, forget_structures
+from freeform.look import Look
+from freeform.render.live import LiveDrawing, forget_structures
 from freeform.render.gpu import Target
 
 #: the drawing class the viewer uses: the per-frame path that uploads only coordinates

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from freeform.draw import Look
+from freeform.look import Look
 from freeform.engine.params import Params
 from freeform.sources import Source
 from freeform.viewer.animation import Animation

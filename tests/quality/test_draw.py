@@ -1,26 +1,28 @@
-"""The deviation style without GL: colours, faces, SVG (the pixels: tests/render)."""
+"""The deviation style without GL: colours, faces, its composition, SVG (the pixels:
+tests/render)."""
 
 import re
 
 import numpy as np
 import pytest
 
-from freeform.draw import Look, scene_for
 from freeform.engine.design import build_structure, evaluate
 from freeform.engine.generators import delaunay
 from freeform.engine.params import Params
 from freeform.engine.patch import CYCLIC
 from freeform.engine.quality import design_deviation
-from freeform.quality.draw import (
+from freeform.export.svg import design_svg
+from freeform.look import Look
+from freeform.render.compose import Composition, scene_for
+from freeform.render.deviation import (
     DEVIATION_MAX,
+    EDGE,
+    LINE,
     NEUTRAL,
     RAMP,
     deviation_colors,
     deviation_faces,
-    deviation_svg,
 )
-from freeform.render.interlace import FillLayer
-from freeform.render.scene import LineLayer
 
 
 @pytest.fixture(scope="module")
@@ -55,24 +57,37 @@ def test_faces_are_the_drawn_polygons_coloured_by_deviation(structure, auto):
 
 
 def test_scene_for_dispatches_the_style(structure):
-    scene = scene_for(evaluate(structure, Params()), Look(style="deviation"))
-    kinds = [type(layer) for layer in scene.layers]
-    assert kinds == [FillLayer, LineLayer, LineLayer]
+    """The style's scene: the drawn polygons as faces with their outlines, then the strands as
+    lines on top, in the style's colours."""
+    d = evaluate(structure, Params(tau=0.72))
+    polygons, lines = scene_for(d, Look(style="deviation")).layers
+    faces, colors = deviation_faces(d)
+    assert polygons.faces.count == faces.count == len(structure.motifs.drawn_polys)
+    assert np.allclose(polygons.faces.colors, colors)
+    z = polygons.points[polygons.faces.ids]
+    assert np.allclose(np.c_[z.real, z.imag], faces.points, atol=1e-12)
+    assert polygons.stroke.color == EDGE and polygons.net.closed.all()
+    assert lines.faces is None and lines.stroke.color == LINE
+    assert lines.net.count == structure.strands.closed.size
 
 
 def test_svg_has_one_coloured_polygon_per_drawn_polygon(structure):
     d = evaluate(structure, Params(tau=0.7))
-    svg = deviation_svg(d, Look(style="deviation"))
+    svg = design_svg(d, Look(style="deviation"))
     fills = re.findall(r'<polygon points="[^"]+" fill="(#[0-9a-f]{6})"/>', svg)
     assert len(fills) == len(structure.motifs.drawn_polys)
     assert svg.count("<path ") == 1 and svg.rstrip().endswith("</svg>")
 
 
-def test_triangles_are_cached_per_structure_and_cover_every_polygon(structure):
-    from freeform.quality.draw import deviation_layers, structure_triangles
-
-    a = deviation_layers(evaluate(structure, Params(tau=0.7)), Look())[0]
-    b = deviation_layers(evaluate(structure, Params(tau=0.85)), Look())[0]
-    assert a.triangles is b.triangles is structure_triangles(structure)
-    sizes = np.diff(a.faces.ptr)
-    assert len(a.triangles) == int((sizes - 2).sum())
+def test_static_layers_are_made_once_per_structure(structure):
+    """Two τ of one structure share the index data (on ``structure.derived``); only the
+    coordinates and colours differ."""
+    a = Composition(structure, Look(style="deviation"))
+    b = Composition(structure, Look(style="deviation"))
+    assert a.layers[0].net is b.layers[0].net and a.layers[0].runs is b.layers[0].runs
+    fa = a.frame(evaluate(structure, Params(tau=0.7)))
+    fb = a.frame(evaluate(structure, Params(tau=0.85)))
+    assert len(fa[0].points) == len(fb[0].points) and not np.allclose(fa[0].points, fb[0].points)
+    assert not np.allclose(fa[0].colors, fb[0].colors)
+    sizes = np.diff(a.layers[0].faces.ptr)
+    assert (sizes >= 3).all() and len(a.layers[0].faces.ids) == int(sizes.sum())

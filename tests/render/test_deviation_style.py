@@ -2,18 +2,19 @@
 
 import numpy as np
 
-from freeform.draw import Look
 from freeform.engine.design import build_structure, evaluate
 from freeform.engine.generators import hex_lattice
 from freeform.engine.params import Params
-from freeform.quality.draw import deviation_faces, deviation_scene
+from freeform.look import Look
 from freeform.render import View, render
+from freeform.render.compose import scene_for
+from freeform.render.deviation import deviation_faces
 
 
 def test_filler_pixels_have_their_deviation_colour(ctx):
     d = evaluate(build_structure(hex_lattice((5, 5))), Params(tau=0.7))
     faces, colors = deviation_faces(d)
-    scene = deviation_scene(d, Look(style="deviation", line_width=0.01))
+    scene = scene_for(d, Look(style="deviation", line_width=0.01))
     x0, y0, x1, y1 = d.bounds()
     size = 400
     scale = 0.9 * size / max(x1 - x0, y1 - y0)

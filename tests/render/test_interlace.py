@@ -218,18 +218,31 @@ def test_palettes_are_valid() -> None:
 
 
 @pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
-def test_design_scene_styles(ctx, style: str) -> None:
-    from freeform.render import design_scene
+def test_composed_styles_paint_star_faces_by_kind(ctx, style: str) -> None:
+    """The one design → scene path (``render.compose``): the background at the image corner,
+    and inside a star face (kind 0) the palette's star colour, unless lines only."""
+    from freeform.engine.design import build_structure, evaluate
+    from freeform.engine.errors import ParameterError
+    from freeform.engine.generators import hex_lattice
+    from freeform.engine.params import Params
+    from freeform.look import Look
+    from freeform.render.compose import scene_for
+    from freeform.render.view import fit_view
 
-    strands, crossings, faces = square_weave()
-    scene = design_scene(
-        style, strands=strands, crossings=crossings, faces=faces, palette="terracotta-turquoise"
-    )
-    img = render(scene, (64, 64), ctx=ctx)
+    d = evaluate(build_structure(hex_lattice((4, 4))), Params())
+    look = Look(style=style, palette="terracotta-turquoise")
+    scene = scene_for(d, look)
+    view = fit_view(scene.world_bounds(), (96, 96), look.margin)
+    img = render(scene, (96, 96), view=view, ctx=ctx)
     pal = palette("terracotta-turquoise")
     assert np.array_equal(img[0, 0], to_uint8(pal.background))
-    centre = img[32, 32]  # the central octagon: a star face (kind 0) unless lines only
+    st = d.structure.strands
+    stars = np.flatnonzero(np.asarray(st.face_kind) == 0)
+    sizes = np.diff(st.face_ptr)[stars]
+    g = stars[np.argmax(sizes)]  # the largest star: its centroid lies well inside it
+    z = d.geometry.points[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]].mean()
+    u, v = np.floor(view.world_to_pixel(np.array([[z.real, z.imag]]))[0]).astype(int)
     expected = pal.background if style == "lines" else pal.kind[0]
-    assert np.array_equal(centre, to_uint8(expected))
-    with pytest.raises(ValueError):
-        design_scene("filled", strands=strands)
+    assert np.array_equal(img[v, u], to_uint8(expected))
+    with pytest.raises(ParameterError):
+        scene_for(d, Look(style="nope"))

@@ -15,18 +15,21 @@ import pytest
 from render_imagecheck import flat_core, pixel_centres
 from svg_raster import rasterise
 
-from freeform.draw import LiveDrawing, Look, render_image, scene_for, stroke_style, write_png
 from freeform.engine.design import build_structure, evaluate
 from freeform.engine.generators import delaunay, square_lattice
 from freeform.engine.params import Params
+from freeform.export.png import render_image, write_png
+from freeform.export.svg import design_svg
+from freeform.look import Look
 from freeform.render import Background, Scene, View, read_png, render
 from freeform.render.gpu import Target
+from freeform.render.compose import scene_for, stroke_style
+from freeform.render.live import LiveDrawing
 from freeform.render.palettes import PALETTES, palette
 from freeform.render.pattern import StrokeStyle, pattern_layer
 from freeform.render.runs import StrandNet
 from freeform.render.scene import to_uint8
 from freeform.render.view import fit_view
-from freeform.svg import design_svg
 
 BG, FILL, OUTLINE = "#ffffff", "#e0c890", "#202040"
 GOLDENS = Path(__file__).parent / "goldens"

@@ -3,12 +3,14 @@
 import numpy as np
 import pytest
 
-from freeform.draw import Look, design_window, render_image, wallpaper_for
 from freeform.engine.design import build_design
 from freeform.engine.torus import torus_hex, torus_random
+from freeform.export.png import render_image
+from freeform.export.svg import design_svg
+from freeform.look import Look
+from freeform.render.compose import design_window, wallpaper_for
 from freeform.render.palettes import PALETTES
 from freeform.render.scene import to_uint8
-from freeform.svg import design_svg
 
 
 def crossings_of_line(z, ptr, closed, axis, value):

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from freeform.render.errors import ShaderError
+from freeform.render.errors import RenderError, ShaderError
+from freeform.render.gpu import PROGRAMS
 from freeform.render.shaders import SNIPPET_SUFFIX, STAGE_SUFFIXES, ShaderLibrary, library
 
 SHADER_DIR = Path(__file__).resolve().parents[2] / "freeform" / "shaders"
@@ -74,11 +75,11 @@ def test_header_names_every_input_and_output_with_units(name: str) -> None:
 
 
 def test_defines_go_after_version_with_line_directive() -> None:
-    src = library().assemble("stroke.frag", {"BANDS": True, "MAX_FILLS": 8})
+    src = library().assemble("pattern.frag", {"BANDS": True, "MAX_FILLS": 8})
     lines = src.split("\n")
     assert lines[:4] == ["#version 330 core", "#define BANDS 1", "#define MAX_FILLS 8", "#line 2 0"]
     with pytest.raises(ShaderError):
-        library().assemble("stroke.frag", {"not valid": 1})
+        library().assemble("pattern.frag", {"not valid": 1})
 
 
 def _write(tmp: Path, files: dict[str, str]) -> ShaderLibrary:
@@ -135,11 +136,30 @@ def test_unknown_include_and_missing_file(tmp_path) -> None:
         lib.source("missing.frag")
 
 
-def test_every_package_program_builds_and_is_cached(ctx) -> None:
+@pytest.mark.parametrize("vert, frag, defines", PROGRAMS)
+def test_every_package_program_builds_and_is_cached(ctx, vert, frag, defines) -> None:
+    """Each program the renderer can ask for (the main pattern strokes in every variant, the
+    fills, the composite and the background) compiles and links without a GL error."""
     lib = library()
-    combos = [("fullscreen.vert", "background.frag", {"GRADIENT": g}) for g in (0, 1)]
-    combos += [("stroke.vert", "stroke.frag", {"BANDS": b}) for b in (0, 1)]
-    combos += [("fullscreen.vert", "composite.frag", {"BANDS": b}) for b in (0, 1)]
-    for vert, frag, defines in combos:
-        prog = lib.program(ctx, vert, frag, defines)
-        assert lib.program(ctx, vert, frag, defines) is prog
+    assert ctx.error == "GL_NO_ERROR"
+    prog = lib.program(ctx, vert, frag, defines)
+    assert ctx.error == "GL_NO_ERROR"
+    assert lib.program(ctx, vert, frag, defines) is prog
+    assert len(list(prog)) > 0  # something is declared and used (not optimised to nothing)
+
+
+def test_every_shader_file_is_in_a_program() -> None:
+    """No stage file ships unused, and none the renderer uses is left out of PROGRAMS."""
+    used = {name for vert, frag, _ in PROGRAMS for name in (vert, frag)}
+    stages = {n for n in library().names if n.endswith(STAGE_SUFFIXES)}
+    assert used == stages, (stages - used, used - stages)
+    assert {d.get("BANDS") for v, f, d in PROGRAMS if f == "pattern.frag"} == {0, 1}
+
+
+def test_renderer_builds_only_listed_programs(ctx) -> None:
+    from freeform.render.offscreen import renderer_for
+
+    renderer = renderer_for(ctx)
+    with pytest.raises(RenderError, match="not in PROGRAMS"):
+        renderer.program("pattern.vert", "pattern.frag", {"BANDS": 1, "COVERAGE": 1})
+    assert renderer.program(*PROGRAMS[1]) is library().program(ctx, *PROGRAMS[1])

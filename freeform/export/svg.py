@@ -1,5 +1,8 @@
 """SVG output: the same drawing as the PNG, as vectors in world units.
 
+It writes the layers of the same composition (``freeform.render.compose``) that the PNG and the
+viewer draw, in the same order.
+
 The viewBox fits the design (its bounds grown by the band half-width) with the look's margin,
 framed as ``fit_view`` frames the PNG: a margin m of the image's smaller side is a pad of
 ``m · L / (1 − 2m)`` world units around a design whose larger side is L. SVG's y axis points
@@ -12,19 +15,31 @@ What is drawn, in order (the PNG's order):
   in the background colour are left out, as in the PNG;
 - lines: one ``<path>`` per strand through its run ends (a plotter draws each strand in one
   stroke), mitred joints (``stroke-miterlimit`` as in the PNG), round caps;
-- interlaced bands, as real geometry (``freeform.render.vector``): every strand split at the
+- interlaced bands, as real geometry (``freeform.export.vector``): every strand split at the
   crossings where it is under, each piece's band body a filled polygon whose ends lie on the
   lines at ``w + gap`` from the over band's centre line, and the outlines on the long sides as
   filled paths between the offsets ``w − o`` and ``w`` (gap showing what lies beneath); or, when
   the gap takes the outline colour, the body in the outline colour cut at ``w − o/2`` (hidden
-  under the over band's outline) with the core on top cut at ``w + gap``.
+  under the over band's outline) with the core on top cut at ``w + gap``;
+- the ``deviation`` style: one ``<polygon>`` per drawn patch polygon in its colour, outlined,
+  and the motif lines as one ``<path>`` on top.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .engine.design import Design
+from freeform.engine.design import Design
+from freeform.render.compose import (
+    background_color,
+    composition_for,
+    design_window,
+    drawing_bounds,
+    image_margin,
+)
+from freeform.export.vector import _reverse, region_path, strand_pieces
+from freeform.render.runs import split_bent
+from freeform.render.scene import rgba
 
 
 def view_box(bounds, margin: float) -> tuple[float, float, float, float]:
@@ -55,13 +70,11 @@ def _hex(rgba) -> str:
 
 
 def _paint(color) -> str:
-    from .render.scene import rgba
-
     return _hex(rgba(color))
 
 
 def _path_text(ops: list, f) -> str:
-    """SVG path data for ops (see ``freeform.render.vector``), y negated."""
+    """SVG path data for ops (see ``freeform.export.vector``), y negated."""
     out = []
     for op in ops:
         kind = op[0]
@@ -85,26 +98,20 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
     size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
     that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
     """
-    # --- quality branch: the deviation style has its own writer
-    if getattr(look, "style", None) == "deviation":
-        from .quality.draw import deviation_svg
-
-        return deviation_svg(design, look)
-    # --- end quality branch
-    from .draw import _palette_and_background, design_window, image_margin, pattern_for
-
     look = look.validated()
-    pal, bg = _palette_and_background(look)
-    if window is None or not design.periodic:
+    bg = rgba(background_color(look))
+    periodic = design.periodic and look.style != "deviation"
+    if not periodic:
+        window = drawing_bounds(design, look)
+    elif window is None:
         window = design_window(design, look)
-    layer = pattern_for(design, look, tuple(window) if design.periodic else None)
-    st = layer.stroke
+    layers = composition_for(design, look, tuple(window) if periodic else None).scene(design).layers
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
     bx, by, bw, bh = view_box(window, image_margin(design, look))
     f = _fmt(max(bw, bh))
     head = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
-    if design.periodic:
+    if periodic:
         lat = design.structure.packing.lattice
         head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
     if size is not None:
@@ -116,13 +123,16 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
         f"<title>freeform rosettes: {look.style}, palette {look.palette}</title>",
         f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{_hex(bg)}"/>',
     ]
-    z = layer.points
-    if layer.faces is not None:
-        parts += _faces_svg(layer.faces, z, f)
-    if st.kind == "lines":
-        parts += _lines_svg(layer, f)
+    if look.style == "deviation":
+        parts += _deviation_svg(layers, f)
     else:
-        parts += _bands_svg(layer, f)
+        (layer,) = layers
+        if layer.faces is not None:
+            parts += _faces_svg(layer.faces, layer.points, f)
+        if layer.stroke.kind == "lines":
+            parts += _lines_svg(layer, f)
+        else:
+            parts += _bands_svg(layer, f)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
@@ -144,32 +154,37 @@ def _faces_svg(faces, z, f) -> list[str]:
     )
 
 
-def _lines_svg(layer, f) -> list[str]:
-    from .render.runs import split_bent
-
-    st, z = layer.stroke, layer.points
+def _strand_paths(layer, f) -> list[str]:
+    """Path data of every strand of a stroked layer through its run ends, one per strand."""
+    z = layer.points
     runs = split_bent(layer.net, layer.runs, z)  # where the fallback bent strands
+    if not runs.count:
+        return []
+    starts = np.flatnonzero(np.r_[True, runs.strand[1:] != runs.strand[:-1]])
+    ends = np.r_[starts[1:], runs.count]
+    out = []
+    for s0, s1 in zip(starts, ends, strict=True):
+        closed = bool(layer.net.closed[runs.strand[s0]])
+        ids = list(runs.a[s0:s1]) + ([] if closed else [runs.b[s1 - 1]])
+        q = z[np.asarray(ids)]
+        out.append("M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + ("Z" if closed else ""))
+    return out
+
+
+def _lines_svg(layer, f) -> list[str]:
+    st = layer.stroke
     width = f(2 * st.half_width)
     parts = [
         f'<g id="strands" fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
         f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
         f'stroke-linecap="{st.cap}">'
     ]
-    starts = np.flatnonzero(np.r_[True, runs.strand[1:] != runs.strand[:-1]]) if runs.count else []
-    ends = np.r_[starts[1:], runs.count] if runs.count else []
-    for s0, s1 in zip(starts, ends, strict=True):
-        closed = bool(layer.net.closed[runs.strand[s0]])
-        ids = list(runs.a[s0:s1]) + ([] if closed else [runs.b[s1 - 1]])
-        q = z[np.asarray(ids)]
-        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + ("Z" if closed else "")
-        parts.append(f'<path d="{d}"/>')
+    parts += [f'<path d="{d}"/>' for d in _strand_paths(layer, f)]
     parts.append("</g>")
     return parts
 
 
 def _bands_svg(layer, f) -> list[str]:
-    from .render.runs import split_bent
-    from .render.vector import region_path, strand_pieces
 
     st = layer.stroke
     w, o, h = st.half_width, st.outline, st.half_width + st.gap
@@ -214,10 +229,30 @@ def _ccw(ops: list) -> list:
     area = sum((pts[i - 1].conjugate() * pts[i]).imag for i in range(len(pts)))
     if area >= 0:
         return ops
-    from .render.vector import _reverse
-
     out = []
     for s in sub:
         body = [op for op in s if op[0] != "Z"]
         out += [("M", body[-1][-1]), *_reverse(body), ("Z",)]
     return out
+
+
+def _deviation_svg(layers, f) -> list[str]:
+    """The deviation style's layers: polygons (filled, outlined) and the motif lines."""
+    polygons, lines = layers
+    faces, z, st = polygons.faces, polygons.points, polygons.stroke
+    parts = [
+        f'<g stroke="{_paint(st.color)}" stroke-width="{f(2 * st.half_width)}" '
+        'stroke-linejoin="round">'
+    ]
+    for g in range(faces.count):
+        q = z[faces.ids[faces.ptr[g] : faces.ptr[g + 1]]]
+        pts = " ".join(f"{f(p.real)},{f(-p.imag)}" for p in q)
+        parts.append(f'<polygon points="{pts}" fill="{_hex(faces.colors[g])}"/>')
+    parts.append("</g>")
+    d = "".join(_strand_paths(lines, f))
+    st = lines.stroke
+    parts.append(
+        f'<path d="{d}" fill="none" stroke="{_paint(st.color)}" '
+        f'stroke-width="{f(2 * st.half_width)}" stroke-linecap="round" stroke-linejoin="round"/>'
+    )
+    return parts

@@ -1,0 +1,339 @@
+"""Scene composition: a design + a :class:`~freeform.look.Look` → the layers that draw it.
+
+This is the one place where engine records meet their appearance; PNG (``export.png``), SVG
+(``export.svg``), the viewer (``render.live.LiveDrawing``) and the tests all draw what
+:class:`Composition` returns.
+
+A composition splits a drawing in two:
+
+- the **static** part, fixed per structure, look and window: the strands as a ``StrandNet``
+  with their straight ``Runs``, the faces as point ids with their colours, the stroke style
+  (widths from ℓ). It is built once; what only depends on the structure is cached on
+  ``structure.derived``;
+- the **frame**: per layer, the point table its ids index (and, for the ``deviation`` style,
+  the faces' colours), taken from a design by :meth:`Composition.frame`. A new τ or θ changes
+  only this, in every style, so the live path uploads coordinates and nothing else.
+
+Sizes of lines and bands are fractions of the design's typical strand segment length ℓ (its
+median), so that a pattern looks the same at any scale, in a PNG of any size and in its SVG.
+ℓ comes from the structure at the default parameters, so it does not jitter while τ and θ
+are animated.
+
+Styles: ``lines`` (strands), ``filled`` (faces under the strands), ``interlaced`` (faces under
+interlaced bands), ``deviation`` (``render.deviation``: the patch's polygons coloured by the
+fillers' deviation from regularity, their outlines, the motif lines on top).
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+
+from freeform.engine.design import Design, Structure
+from freeform.engine.motifs import evaluate as evaluate_motifs
+from freeform.engine.params import Params
+from freeform.look import Look
+from freeform.render.palettes import face_colors, palette
+from freeform.render.pattern import FaceFill, PatternLayer, StrokeStyle
+from freeform.render.runs import StrandNet, build_runs
+from freeform.render.scene import Background, Scene, rgba
+
+#: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
+WALLPAPER_WINDOWS = 4
+
+
+# ------------------------------------------------------------- per-structure values ---
+
+
+def structure_ell(structure: Structure) -> float:
+    """Median strand segment length of a structure at the default τ and θ (world units)."""
+
+    def make() -> float:
+        geo = evaluate_motifs(structure.motifs, Params().tau, Params().theta, structure.cache)
+        st = structure.strands
+        d = np.abs(np.diff(geo.points[st.ids]))
+        inner = np.ones(len(d), bool)
+        inner[st.ptr[1:-1] - 1] = False  # steps between strands are not segments
+        d = d[inner & (d > 0)]
+        return float(np.median(d)) if len(d) else 1.0
+
+    return structure.derived.get(("compose", "ell"), make)
+
+
+def ell(design: Design) -> float:
+    """Median strand segment length of the design at the default τ and θ (world units)."""
+    return structure_ell(design.structure)
+
+
+def strand_topology(structure: Structure) -> tuple[StrandNet, object]:
+    """The structure's strands as a ``StrandNet`` and their straight ``Runs`` (built once per
+    structure, kept on ``structure.derived``)."""
+
+    def make():
+        from freeform.engine.wallpaper import strand_straight
+
+        st = structure.strands
+        net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, strand_straight(structure))
+        return net, build_runs(net)
+
+    return structure.derived.get(("compose", "strand_topology"), make)
+
+
+class _Windows:
+    """The last few wallpapers of one structure, by window (bounded: oldest out first)."""
+
+    def __init__(self) -> None:
+        self.entries: OrderedDict = OrderedDict()
+
+    def get(self, window: tuple, make):
+        if window in self.entries:
+            self.entries.move_to_end(window)
+            return self.entries[window]
+        value = make()
+        self.entries[window] = value
+        while len(self.entries) > WALLPAPER_WINDOWS:
+            self.entries.popitem(last=False)
+        return value
+
+
+def wallpaper_topology(structure: Structure, window: tuple):
+    """A periodic structure's stamped periods covering ``window``: ``(Wallpaper, StrandNet,
+    Runs)`` over the wallpaper's virtual point table (the last few windows are kept on
+    ``structure.derived``)."""
+    window = tuple(float(v) for v in window)
+
+    def make():
+        from freeform.engine.wallpaper import build_wallpaper
+
+        ref = evaluate_motifs(structure.motifs, structure.tau, structure.theta, structure.cache)
+        wp = build_wallpaper(structure, window, ref.points)
+        net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
+        return wp, net, build_runs(net)
+
+    cache = structure.derived.get(("compose", "wallpapers"), _Windows)
+    return cache.get(window, make)
+
+
+def wallpaper_for(structure: Structure, window: tuple):
+    """The stamped periods of a periodic structure covering ``window`` (cached)."""
+    return wallpaper_topology(structure, window)[0]
+
+
+def anchor_point(structure: Structure) -> tuple[float, float]:
+    """A world point fixed per structure (the mean centre of its rosettes) that GPU coordinates
+    are taken relative to: every frame of a structure packs the same float32 numbers that a
+    fresh render of that frame packs."""
+    c = structure.packing.centers[structure.kept]
+    if not len(c):
+        c = structure.packing.centers
+    m = c.mean(axis=0) if len(c) else np.zeros(2)
+    return (float(m[0]), float(m[1]))
+
+
+# --------------------------------------------------------------------- appearance ---
+
+
+def background_color(look: Look):
+    """The look's background colour: its own, or its palette's (the ``deviation`` style:
+    white unless given)."""
+    if look.background is not None:
+        return look.background
+    return "#ffffff" if look.style == "deviation" else palette(look.palette).background
+
+
+def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
+    """(G, 4) straight-alpha colour of every face of a structure for a look (alpha 0: in the
+    background colour, not drawn)."""
+    st = structure.strands
+    return face_colors(
+        look.palette, st.face_kind, st.face_parity, look.color_by, background_color(look)
+    )
+
+
+def stroke_style(design: Design, look: Look) -> StrokeStyle:
+    """The ``StrokeStyle`` of a look for a design (widths in world units, from ℓ)."""
+    pal = palette(look.palette)
+    scale = ell(design)
+    if look.style == "interlaced":
+        w = look.band_width * scale
+        return StrokeStyle(
+            kind="bands",
+            half_width=w,
+            outline=min(look.outline * scale, w),
+            gap=look.gap * scale,
+            gap_fill=look.gap_fill,
+            fills=pal.band_fills[:1],
+            outline_color=pal.band_outline,
+        )
+    return StrokeStyle(kind="lines", half_width=0.5 * look.line_width * scale, color=pal.line)
+
+
+def _grown(b, d: float) -> tuple[float, float, float, float]:
+    return (b[0] - d, b[1] - d, b[2] + d, b[3] + d)
+
+
+def design_window(design: Design, look: Look) -> tuple[float, float, float, float]:
+    """What an image of the design shows: the drawing's bounds in the plane; for a periodic
+    design, ``look.periods`` periods (one with ``look.tile``) of the endless wallpaper."""
+    if not design.periodic:
+        return drawing_bounds(design, look)
+    from freeform.engine.torus import period_window
+
+    return period_window(design.structure.packing.lattice, (1, 1) if look.tile else look.periods)
+
+
+def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, float]:
+    """World rectangle of the drawing: the design's bounds grown by the line or band width
+    (what a render fits into its image; the viewer fits the same)."""
+    if design.periodic and look.style != "deviation":
+        return design_window(design, look)
+    if look.style == "deviation":
+        return design.bounds()
+    return _grown(design.bounds(), stroke_style(design, look).half_width)
+
+
+def image_margin(design: Design, look: Look) -> float:
+    """A wallpaper is cropped to its window; a finite design keeps the look's margin."""
+    return 0.0 if design.periodic and look.style != "deviation" else look.margin
+
+
+# -------------------------------------------------------------------- composition ---
+
+
+@dataclass(frozen=True, eq=False)
+class LayerFrame:
+    """What one frame gives one layer: ``points (T,) complex128``, the point table its ids
+    index; ``colors (G, 4)`` new face colours (None: unchanged); ``check``: look for strands
+    bent where they should run straight (the engine reported fallbacks)."""
+
+    points: np.ndarray
+    colors: np.ndarray | None = None
+    check: bool = True
+
+
+class Composition:
+    """The static layers of one structure drawn with one look (and, for a periodic design, one
+    window of its wallpaper), and how a design of that structure supplies each frame.
+
+    >>> # comp = Composition(structure, Look(style="filled"))
+    >>> # scene = comp.scene(design)            # a render Scene (PNG, tests)
+    >>> # frames = comp.frame(other_design)     # what the live path uploads
+    """
+
+    def __init__(self, structure: Structure, look: Look, window: tuple | None = None) -> None:
+        self.structure = structure
+        self.look = look = look.validated()
+        self.window = None
+        if look.style == "deviation":
+            from freeform.render.deviation import deviation_layers
+
+            self.layers, self._frame = deviation_layers(structure, look)
+            return
+        want_faces = look.style in ("filled", "interlaced") and look.fill_faces
+        self._stroke_for = lambda design: stroke_style(design, look)
+        if _periodic(structure):
+            if window is None:
+                raise ValueError("a periodic design's composition needs a window")
+            self.window = tuple(float(v) for v in window)
+            wp, net, runs = wallpaper_topology(structure, self.window)
+            faces = None
+            if want_faces:
+                colors = np.tile(design_face_colors(structure, look), (len(wp.translations), 1))
+                faces = FaceFill(wp.face_ptr, wp.face_vid, colors)
+            self._gather = wp.points
+        else:
+            net, runs = strand_topology(structure)
+            faces = None
+            if want_faces:
+                st = structure.strands
+                faces = FaceFill(st.face_ptr, st.face_ids, design_face_colors(structure, look))
+            self._gather = None
+        # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
+        self._template = (net, runs, faces)
+        self.layers = None  # made with the first design (the stroke widths need ℓ)
+        self._frame = self._strand_frame
+
+    def _strand_frame(self, design: Design) -> list[LayerFrame]:
+        pts = design.geometry.points
+        if self._gather is not None:
+            pts = self._gather(pts)
+        check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
+        return [LayerFrame(pts, None, check)]
+
+    def frame(self, design: Design) -> list[LayerFrame]:
+        """Per layer, what ``design`` (of this composition's structure) gives it."""
+        if design.structure is not self.structure:
+            raise ValueError("Composition.frame: the design has another structure")
+        return self._frame(design)
+
+    def pattern_layers(self, design: Design) -> tuple[PatternLayer, ...]:
+        """The layers with ``design``'s coordinates (and colours)."""
+        if self.layers is None:
+            net, runs, faces = self._template
+            pts = np.zeros(0, np.complex128)
+            self.layers = (PatternLayer(net, runs, pts, self._stroke_for(design), faces),)
+        return tuple(
+            layer.with_frame(f.points, f.colors)
+            for layer, f in zip(self.layers, self.frame(design), strict=True)
+        )
+
+    def scene(self, design: Design) -> Scene:
+        """The render scene of ``design``: the layers over the look's background, fitted to
+        :func:`design_window` (the window of a wallpaper)."""
+        bounds = self.window if self.window is not None else drawing_bounds(design, self.look)
+        return Scene(
+            self.pattern_layers(design),
+            Background(background_color(self.look)),
+            bounds=bounds,
+            anchor_point=anchor_point(self.structure),
+        )
+
+
+def _periodic(structure: Structure) -> bool:
+    return getattr(structure.packing, "lattice", None) is not None
+
+
+def composition_for(design: Design, look: Look, window: tuple | None = None) -> Composition:
+    """The composition drawing ``design`` with ``look``; ``window``: the part of a periodic
+    design's wallpaper (default :func:`design_window`)."""
+    look = look.validated()
+    if design.periodic and look.style != "deviation":
+        window = tuple(window or design_window(design, look))
+    else:
+        window = None
+    return Composition(design.structure, look, window)
+
+
+def scene_for(design: Design, look: Look, window: tuple | None = None) -> Scene:
+    """The render scene of a design drawn with a look; ``window``: the part of a periodic
+    design's wallpaper to draw (default design_window)."""
+    return composition_for(design, look, window).scene(design)
+
+
+def pattern_for(design: Design, look: Look, window: tuple | None = None) -> PatternLayer:
+    """The first (for strand styles, the only) layer of the design's scene."""
+    return scene_for(design, look, window).layers[0]
+
+
+__all__ = [
+    "Composition",
+    "LayerFrame",
+    "anchor_point",
+    "background_color",
+    "composition_for",
+    "design_face_colors",
+    "design_window",
+    "drawing_bounds",
+    "ell",
+    "image_margin",
+    "pattern_for",
+    "rgba",
+    "scene_for",
+    "strand_topology",
+    "stroke_style",
+    "structure_ell",
+    "wallpaper_for",
+    "wallpaper_topology",
+]

@@ -1,0 +1,139 @@
+"""Faces over a point table: their colours (``FaceFill``) and a triangulation that follows
+the points from frame to frame (``FaceTriangles``). Pure numpy (mapbox_earcut where a fan fails).
+
+Triangulations. Faces keep their vertices while τ and θ move, but a triangulation made for one
+shape may fold over for another (a concave face whose reflex corner moves). ``FaceTriangles``
+keeps a fixed number of triangles per face (m − 2), checks their orientation each frame in one
+vectorised pass and re-triangulates only the faces that folded (a fan from the first vertex when
+that works, else mapbox_earcut).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from freeform.render.errors import RenderError
+
+
+@dataclass(frozen=True, eq=False)
+class FaceFill:
+    """Faces over the point table and their colours.
+
+    ptr : (G+1,) int64 — face g is ``ids[ptr[g]:ptr[g+1]]``, counter-clockwise
+    ids : (F,) int64 — point-table ids of the face vertices
+    colors : (G, 4) float64 — straight-alpha colour of each face (alpha 0: not drawn)
+    """
+
+    ptr: np.ndarray
+    ids: np.ndarray
+    colors: np.ndarray
+
+    def __post_init__(self) -> None:
+        ptr = np.asarray(self.ptr, dtype=np.int64)
+        ids = np.asarray(self.ids, dtype=np.int64)
+        col = np.asarray(self.colors, dtype=np.float64).reshape(-1, 4)
+        if ptr[0] != 0 or ptr[-1] != len(ids) or np.any(np.diff(ptr) < 0):
+            raise ValueError("faces: ptr must be non-decreasing from 0 to len(ids)")
+        if len(col) != len(ptr) - 1:
+            raise ValueError("faces: one colour per face")
+        for name, v in (("ptr", ptr), ("ids", ids), ("colors", col)):
+            object.__setattr__(self, name, v)
+
+    @property
+    def count(self) -> int:
+        """Number of faces G."""
+        return int(len(self.ptr) - 1)
+
+    def visible_mask(self) -> np.ndarray:
+        """(G,) bool: the faces with a colour (alpha > 0) and at least three vertices."""
+        return (self.colors[:, 3] > 0) & (np.diff(self.ptr) >= 3)
+
+    def visible(self) -> FaceFill:
+        """Only the faces with a colour (alpha > 0) and at least three vertices."""
+        keep = self.visible_mask()
+        if keep.all():
+            return self
+        sizes = np.diff(self.ptr)[keep]
+        ptr = np.concatenate([[0], np.cumsum(sizes)])
+        pick = np.repeat(keep, np.diff(self.ptr))
+        return FaceFill(ptr, self.ids[pick], self.colors[keep])
+
+
+def _xy(z: np.ndarray) -> np.ndarray:
+    return np.stack([z.real, z.imag], axis=-1)
+
+
+class FaceTriangles:
+    """A triangulation of every face with a fixed slot of m − 2 triangles per face.
+
+    ptr : (G+1,) face CSR over face vertices 0 … F−1 (indices are face-vertex indices, not
+    point ids). ``tri`` is ``(sum(m−2), 3) int64``; a face that earcut cannot fill completely
+    (a self-touching polygon) pads its slot with degenerate triangles.
+    """
+
+    def __init__(self, ptr: np.ndarray, z: np.ndarray) -> None:
+        self.ptr = np.asarray(ptr, dtype=np.int64)
+        m = np.diff(self.ptr)
+        self.slot = np.concatenate([[0], np.cumsum(np.maximum(m - 2, 0))])
+        self.face_of_tri = np.repeat(np.arange(len(m)), np.maximum(m - 2, 0))
+        # the fan from each face's first vertex, in every slot
+        j = np.arange(int(self.slot[-1])) - self.slot[self.face_of_tri]
+        first = self.ptr[self.face_of_tri]
+        self.fan = np.stack([first, first + j + 1, first + j + 2], axis=1)
+        self.tri = self.fan.copy()
+        self.stuck = np.zeros(len(m), dtype=bool)  # faces no triangulation fills cleanly
+        self.update(z)
+
+    def folded(self, z: np.ndarray) -> np.ndarray:
+        """Faces with a triangle of negative area for face-vertex positions ``z (F,) complex``
+        (complex64 is enough: the tolerance follows the precision)."""
+        t = self.tri
+        e1 = z[t[:, 1]] - z[t[:, 0]]
+        e2 = z[t[:, 2]] - z[t[:, 0]]
+        a2 = (e1.conjugate() * e2).imag
+        eps = 1e-5 if z.dtype == np.complex64 else 1e-9
+        bad = a2 < -eps * ((e1 * e1.conjugate()).real + (e2 * e2.conjugate()).real)
+        out = np.zeros(len(self.ptr) - 1, dtype=bool)
+        out[self.face_of_tri[bad]] = True
+        return out
+
+    def update(self, z: np.ndarray, exact=None) -> bool:
+        """Re-triangulate the faces that folded for positions ``z``; whether any changed.
+
+        exact : optional callable giving the float64 positions (``z`` itself by default), used
+        only when something must be re-triangulated.
+        """
+        bad = self.folded(z) & ~self.stuck
+        if not bad.any():
+            return False
+        z = exact() if exact is not None else z
+        rows = np.isin(self.face_of_tri, np.flatnonzero(bad))
+        self.tri[rows] = self.fan[rows]  # the fan first: right for every convex face
+        still = self.folded(z) & bad
+        for g in np.flatnonzero(still):
+            self.tri[self.slot[g] : self.slot[g + 1]] = self._earcut(g, z)
+        self.stuck = self.folded(z)  # self-intersecting faces: retried when they come good
+        return True
+
+    def _earcut(self, g: int, z: np.ndarray) -> np.ndarray:
+        try:
+            import mapbox_earcut  # imported here: only filled faces need it
+        except ImportError as exc:
+            raise RenderError(
+                "filling faces needs mapbox_earcut: pip install mapbox-earcut"
+            ) from exc
+        a, b = int(self.ptr[g]), int(self.ptr[g + 1])
+        m = b - a
+        xy = _xy(z[a:b])
+        idx = mapbox_earcut.triangulate_float64(xy, np.array([m], dtype=np.uint32))
+        idx = np.asarray(idx, dtype=np.int64).reshape(-1, 3)[: m - 2] + a
+        if len(idx) < m - 2:
+            pad = np.full((m - 2 - len(idx), 3), a, dtype=np.int64)
+            idx = np.concatenate([idx, pad])
+        return idx
+
+    def release_stuck(self) -> None:
+        """Forget which faces could not be filled cleanly (call when the shape changed a lot)."""
+        self.stuck[:] = False

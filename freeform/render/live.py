@@ -1,0 +1,125 @@
+"""The per-frame path: one structure drawn with one look on one GL context (the viewer's).
+
+``LiveDrawing`` prepares the scene of its ``render.compose.Composition`` once, at the first
+``update``; every later ``update(design)`` hands each prepared layer the frame the composition
+takes from the design (its point table, and for the ``deviation`` style the fillers' colours)
+and uploads those numbers only (float32, ~40 bytes per run), in every style. ``draw`` draws the
+background and the layers into a ``freeform.render.gpu.Target`` (``Target.window(ctx)`` for the
+window, ``Target.offscreen`` or any wrapped framebuffer otherwise).
+"""
+
+from __future__ import annotations
+
+from freeform.engine.design import Design, Structure
+from freeform.look import Look
+from freeform.render.compose import Composition, design_window, drawing_bounds
+from freeform.render.offscreen import renderer_for
+
+
+class LiveDrawing:
+    """The design of one structure, drawn frame after frame with one look.
+
+    >>> # drawing = LiveDrawing(ctx, structure, Look(style="interlaced"))
+    >>> # drawing.update(evaluate(structure, params)); drawing.draw(view, target)
+    """
+
+    def __init__(self, ctx, structure: Structure, look: Look) -> None:
+        self.ctx = ctx
+        self.structure = structure
+        self.look = look.validated()
+        self.renderer = renderer_for(ctx)
+        self._prepared = None
+        self._composition: Composition | None = None
+        self.design: Design | None = None
+        self.window: tuple | None = None  # the wallpaper drawn, for a periodic design
+
+    @property
+    def prepared(self):
+        """The ``PreparedScene`` on the GPU (None before the first ``update``)."""
+        return self._prepared
+
+    def update(self, design: Design) -> None:
+        """Upload the coordinates of ``design`` (a design of this drawing's structure)."""
+        if design.structure is not self.structure:
+            raise ValueError("LiveDrawing.update: the design has another structure")
+        if self._prepared is not None:
+            frames = self._composition.frame(design)
+            if all(
+                layer.set_frame(f.points, f.colors, f.check)
+                for layer, f in zip(self._prepared.layers, frames, strict=True)
+            ):
+                self.design = design
+                return
+        self._prepare(design)  # the first frame, or faces shown or hidden by new colours
+        self.design = design
+
+    def _prepare(self, design: Design) -> None:
+        window = None
+        if design.periodic and self.look.style != "deviation":
+            if self.window is None:
+                self.window = tuple(design_window(design, self.look))
+            window = self.window
+        if self._composition is None or self._composition.window != window:
+            self._composition = Composition(self.structure, self.look, window)
+        old = self._prepared
+        self._prepared = self.renderer.prepare(self._composition.scene(design))
+        if old is not None:
+            old.release()
+
+    def _restart(self) -> None:
+        if self._prepared is not None:
+            self._prepared.release()
+            self._prepared = None
+            self._composition = None
+            if self.design is not None:
+                self.update(self.design)
+
+    def set_window(self, window: tuple) -> None:
+        """Draw another part of a periodic design's wallpaper (re-uploads the static buffers;
+        the viewer calls it when a pan or zoom leaves the stamped periods)."""
+        self.window = tuple(float(v) for v in window)
+        self._restart()
+
+    def set_look(self, look: Look) -> None:
+        """Draw with another look from the next ``draw`` on (re-uploads the static buffers)."""
+        self.look = look.validated()
+        self._composition = None
+        self._restart()
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """World rectangle (xmin, ymin, xmax, ymax) of the last design, bands included."""
+        if self.design is None:
+            raise RuntimeError("LiveDrawing.bounds before update")
+        return drawing_bounds(self.design, self.look)
+
+    def view(self, size: tuple[int, int]):
+        """The view fitting ``bounds()`` into a ``size = (W, H)`` image with the look's margin."""
+        from freeform.render.view import fit_view
+
+        return fit_view(self.bounds(), size, self.look.margin)
+
+    def draw(self, view, target, tile=None) -> None:
+        """Draw the last uploaded design (background included) into ``target``."""
+        if self._prepared is None:
+            raise RuntimeError("LiveDrawing.draw before update")
+        self.renderer.draw(self._prepared, view, tile, target)
+
+    def release(self) -> None:
+        """Free the GPU buffers (safe to call twice)."""
+        if self._prepared is not None:
+            self._prepared.release()
+            self._prepared = None
+
+    def __enter__(self) -> LiveDrawing:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+
+def forget_structures() -> None:
+    """Nothing to forget any more: per-structure values live on ``structure.derived`` and go
+    with their structure. Kept for the viewer's call during the transition (issue 10)."""
+
+
+__all__ = ["LiveDrawing", "forget_structures"]
