@@ -196,7 +196,7 @@ def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, flo
 
 def image_margin(design: Design, look: Look) -> float:
     """A wallpaper is cropped to its window; a finite design keeps the look's margin."""
-    return 0.0 if design.periodic and look.style != "deviation" else look.margin
+    return 0.0 if design.periodic else look.margin
 
 
 # -------------------------------------------------------------------- composition ---

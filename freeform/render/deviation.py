@@ -11,7 +11,9 @@ As a composition (``render.compose``) the style is two pattern layers:
 
 1. the drawn patch polygons as faces over the patch's vertex instances (``patch.points(τ)``),
    stroked along their outlines (closed strands over the same ids, a third of the line width);
-2. the structure's strands over the motif point table, as lines.
+2. the drawn motif segments (``motifs.seg``, point-id pairs) over the motif point table, as
+   lines with round caps. Not the strands: a periodic design's strands are loops on the torus,
+   whose plane coordinates jump from one period to the next.
 
 Everything combinatorial (polygon vertex ids, the outline runs) is fixed per structure; a frame
 gives the two point tables and the fillers' colours, so animating τ uploads coordinates and
@@ -114,7 +116,8 @@ def patch_layers(faces, colors, line_width: float, segments: np.ndarray | None =
 
 
 def _static(structure):
-    """The style's per-structure index data: polygon CSR, outline net and runs."""
+    """The style's per-structure index data: polygon CSR, outline net and runs, the motif
+    segments as two-point strands and their runs."""
     from freeform.render.runs import StrandNet, build_runs
 
     def make():
@@ -122,8 +125,13 @@ def _static(structure):
         ptr, ids = polygon_ids(structure.patch, drawn)
         n = len(ptr) - 1
         none = np.zeros((0, 2), np.int64)
-        net = StrandNet(ptr, ids, np.ones(n, bool), none, none, np.zeros(len(ids), bool))
-        return ptr, ids, net, build_runs(net)
+        outline = StrandNet(ptr, ids, np.ones(n, bool), none, none, np.zeros(len(ids), bool))
+        seg = np.asarray(structure.motifs.seg, np.int64).reshape(-1)
+        k = len(seg) // 2
+        segs = StrandNet(
+            np.arange(0, 2 * k + 1, 2), seg, np.zeros(k, bool), none, none, np.zeros(2 * k, bool)
+        )
+        return ptr, ids, outline, build_runs(outline), segs, build_runs(segs)
 
     return structure.derived.get(("deviation", "static"), make)
 
@@ -131,10 +139,10 @@ def _static(structure):
 def deviation_layers(structure, look, vmax: float = DEVIATION_MAX):
     """The style's static pattern layers for a structure and its frame function
     (``design -> [LayerFrame, LayerFrame]``), for ``render.compose.Composition``."""
-    from freeform.render.compose import LayerFrame, strand_topology, structure_ell
+    from freeform.render.compose import LayerFrame, structure_ell
     from freeform.render.pattern import FaceFill, PatternLayer, StrokeStyle
 
-    ptr, ids, outline_net, outline_runs = _static(structure)
+    ptr, ids, outline_net, outline_runs, seg_net, seg_runs = _static(structure)
     drawn = structure.motifs.drawn_polys
     width = look.line_width * structure_ell(structure)
     neutral = np.tile(np.array(NEUTRAL), (len(drawn), 1))
@@ -143,18 +151,18 @@ def deviation_layers(structure, look, vmax: float = DEVIATION_MAX):
         outline_net,
         outline_runs,
         empty,
-        StrokeStyle(kind="lines", half_width=width / 6, color=EDGE),
+        StrokeStyle(kind="lines", half_width=width / 6, color=EDGE, unite=True),
         FaceFill(ptr, ids, neutral),
     )
-    net, runs = strand_topology(structure)
-    lines = PatternLayer(net, runs, empty, StrokeStyle(kind="lines", half_width=width / 2, color=LINE))
+    lines = PatternLayer(
+        seg_net, seg_runs, empty, StrokeStyle("lines", width / 2, LINE, unite=True)
+    )
 
     def frame(design):
         poly, dev = design_deviation(design)
         colors = polygon_colors(structure.patch, drawn, poly, dev, vmax)
         pts = structure.patch.points(design_tau(design))
-        check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
-        return [LayerFrame(pts, colors, False), LayerFrame(design.geometry.points, None, check)]
+        return [LayerFrame(pts, colors, False), LayerFrame(design.geometry.points, None, False)]
 
     return (polygons, lines), frame
 

@@ -78,6 +78,7 @@ def line_pattern(layer: LineLayer) -> PatternLayer:
         cap=st.cap,
         miter_limit=st.miter_limit,
         units=st.units,
+        unite=True,  # a line layer is united (LineLayer's contract): lone segments overlap
     )
     return PatternLayer(net, build_runs(net), z, stroke)
 

@@ -60,6 +60,10 @@ class StrokeStyle:
     miter_limit : SVG's limit on mitre length / half-width; sharper joints are round
     units : 'world' (every length above in world units) or 'px' (lines only: ``half_width`` in
             pixels, the same at every zoom)
+    unite : lines only: unite the layer's strokes before colouring them (a coverage pass), as
+            for a translucent colour; for strands that overlap one another (lone segments,
+            outlines of neighbouring polygons), whose edges would otherwise darken where they
+            pile up. Strands of a design meet only at crossings and need not.
     """
 
     kind: Literal["lines", "bands"] = "lines"
@@ -73,6 +77,7 @@ class StrokeStyle:
     outline_color: Color = "#1b2450"
     miter_limit: float = 4.0
     units: Literal["world", "px"] = "world"
+    unite: bool = False
 
     def __post_init__(self) -> None:
         if self.units not in ("world", "px") or (self.units == "px" and self.kind != "lines"):
@@ -99,10 +104,10 @@ class StrokeStyle:
         return self.half_width if self.units == "px" else self.half_width * px_per_world
 
     @property
-    def translucent(self) -> bool:
-        """Lines in a colour with alpha < 1: united before they are coloured (crossings of
-        different strands would otherwise blend twice)."""
-        return self.kind == "lines" and rgba(self.color)[3] < 1.0
+    def united(self) -> bool:
+        """Whether the strokes are united before they are coloured: lines with ``unite`` or in a
+        colour with alpha < 1 (crossings of different strands would otherwise blend twice)."""
+        return self.kind == "lines" and (self.unite or rgba(self.color)[3] < 1.0)
 
     @property
     def band_cut(self) -> float:
@@ -207,7 +212,7 @@ class _PreparedPattern:
         self._bent_tables: dict[bytes, tuple] = {}  # bent vertices -> (gather, flags)
         if self.stroke is not None:
             bands = self.stroke.kind == "bands"
-            self.union = self.stroke.translucent
+            self.union = self.stroke.united
             variant = {"BANDS": int(bands), "COVERAGE": int(self.union)}
             self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
             if self.union:

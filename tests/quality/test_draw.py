@@ -68,7 +68,9 @@ def test_scene_for_dispatches_the_style(structure):
     assert np.allclose(np.c_[z.real, z.imag], faces.points, atol=1e-12)
     assert polygons.stroke.color == EDGE and polygons.net.closed.all()
     assert lines.faces is None and lines.stroke.color == LINE
-    assert lines.net.count == structure.strands.closed.size
+    assert lines.net.count == len(d.segments) and not lines.net.closed.any()
+    a, b = lines.points[lines.net.ids[0::2]], lines.points[lines.net.ids[1::2]]
+    assert np.allclose(np.c_[a.real, a.imag, b.real, b.imag], d.segments)
 
 
 def test_svg_has_one_coloured_polygon_per_drawn_polygon(structure):
