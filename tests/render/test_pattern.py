@@ -360,6 +360,42 @@ def test_live_drawing_follows_the_design(ctx, free) -> None:
         LiveDrawing(ctx, s, look).update(evaluate(build_structure(delaunay(60, seed=2)), Params()))
 
 
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
+def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> None:
+    """Every style, ``deviation`` included: after the first frame, ``update`` prepares nothing
+    (the prepared scene and its buffers stay the same objects; ``Renderer.prepare`` is not
+    called again) and the picture equals a fresh render of the new design."""
+    s = free.structure
+    other = evaluate(s, Params(tau=0.72, theta_deg=66.0))
+    look = Look(style=style)
+    size = (96, 80)
+    view = fit_view(scene_for(other, look).world_bounds(), size, look.margin)
+    target = Target.offscreen(ctx, size, 0)
+    try:
+        with LiveDrawing(ctx, s, look) as live:
+            live.update(free)
+            prepared = live.prepared
+            buffers = [(layer.run_buf, layer.fill_pos) for layer in prepared.layers]
+            live.draw(view, target)
+            before = target.read()
+
+            def no_prepare(scene):
+                raise AssertionError("update prepared the scene anew")
+
+            monkeypatch.setattr(live.renderer, "prepare", no_prepare)
+            live.update(other)
+            live.draw(view, target)
+            got = target.read()
+            assert live.prepared is prepared
+            assert [(layer.run_buf, layer.fill_pos) for layer in prepared.layers] == buffers
+    finally:
+        target.release()
+    monkeypatch.undo()
+    want = render_image(other, look, size, view=view, ctx=ctx)
+    assert np.array_equal(got, want)
+    assert not np.array_equal(before, want)  # the frame did change
+
+
 def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
     """Frames where the filler fallback bends strands at midpoints: the live path splits the
     runs there and draws what a fresh render draws."""
