@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from freeform.engine.patch import CYCLIC
-from freeform.engine.quality import design_deviation, design_tau
+from freeform.engine.quality import design_deviation, design_tau, filler_deviation, fillers
 
 #: deviation drawn fully red (Zabrodsky's measure, RMS-normalised; DESIGN §8)
 DEVIATION_MAX = 0.04
@@ -159,9 +159,9 @@ def deviation_layers(structure, look, vmax: float = DEVIATION_MAX):
     )
 
     def frame(design):
-        poly, dev = design_deviation(design)
-        colors = polygon_colors(structure.patch, drawn, poly, dev, vmax)
         pts = structure.patch.points(design_tau(design))
+        fl = fillers(structure)  # what design_deviation does, with the points computed once
+        colors = polygon_colors(structure.patch, drawn, fl.poly, filler_deviation(fl, pts), vmax)
         return [LayerFrame(pts, colors, False), LayerFrame(design.geometry.points, None, False)]
 
     return (polygons, lines), frame

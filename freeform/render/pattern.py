@@ -279,9 +279,11 @@ class _PreparedPattern:
             self.flag_buf.write(flags.tobytes())
 
     def _vertex_colors(self, colors: np.ndarray) -> bytes:
-        col = np.asarray(colors, dtype=np.float64)[self._face_of_vertex]
-        col = np.concatenate([col[:, :3] * col[:, 3:], col[:, 3:]], axis=1)
-        return col.astype(np.float32).tobytes()
+        """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
+        row per face, then gathered)."""
+        col = np.asarray(colors, dtype=np.float32).reshape(-1, 4).copy()
+        col[:, :3] *= col[:, 3:]
+        return np.take(col, self._face_of_vertex, axis=0).tobytes()
 
     def set_frame(self, points: np.ndarray, colors=None, check: bool = True) -> bool:
         """Upload another frame: coordinates (``set_points``) and, if given, new face colours
