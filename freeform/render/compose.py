@@ -229,7 +229,9 @@ class Composition:
         if look.style == "deviation":
             from freeform.render.deviation import deviation_layers
 
-            self.layers, self._frame = deviation_layers(structure, look)
+            width = look.line_width * structure_ell(structure)
+            self.layers, frame = deviation_layers(structure, width)
+            self._frame = lambda design: [LayerFrame(*f) for f in frame(design)]
             return
         want_faces = look.style in ("filled", "interlaced") and look.fill_faces
         self._stroke_for = lambda design: stroke_style(design, look)

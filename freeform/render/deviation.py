@@ -136,15 +136,15 @@ def _static(structure):
     return structure.derived.get(("deviation", "static"), make)
 
 
-def deviation_layers(structure, look, vmax: float = DEVIATION_MAX):
-    """The style's static pattern layers for a structure and its frame function
-    (``design -> [LayerFrame, LayerFrame]``), for ``render.compose.Composition``."""
-    from freeform.render.compose import LayerFrame, structure_ell
-    from freeform.render.pattern import FaceFill, PatternLayer, StrokeStyle
+def deviation_layers(structure, width: float, vmax: float = DEVIATION_MAX):
+    """The style's static pattern layers for a structure (motif lines ``width`` wide, world
+    units) and its frame function ``design -> [(points, colors, check)] * 2``, for
+    ``render.compose.Composition``."""
+    from freeform.render.faces import FaceFill
+    from freeform.render.pattern import PatternLayer, StrokeStyle
 
     ptr, ids, outline_net, outline_runs, seg_net, seg_runs = _static(structure)
     drawn = structure.motifs.drawn_polys
-    width = look.line_width * structure_ell(structure)
     neutral = np.tile(np.array(NEUTRAL), (len(drawn), 1))
     empty = np.zeros(0, np.complex128)
     polygons = PatternLayer(
@@ -162,7 +162,7 @@ def deviation_layers(structure, look, vmax: float = DEVIATION_MAX):
         pts = structure.patch.points(design_tau(design))
         fl = fillers(structure)  # what design_deviation does, with the points computed once
         colors = polygon_colors(structure.patch, drawn, fl.poly, filler_deviation(fl, pts), vmax)
-        return [LayerFrame(pts, colors, False), LayerFrame(design.geometry.points, None, False)]
+        return [(pts, colors, False), (design.geometry.points, None, False)]
 
     return (polygons, lines), frame
 

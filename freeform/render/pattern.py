@@ -22,7 +22,7 @@ Faces and their triangulation: ``faces.py``; the runs' instance tables: ``instan
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Literal
+from typing import Literal
 
 import moderngl
 import numpy as np
@@ -32,9 +32,6 @@ from freeform.render.target import Frame, set_uniform
 from freeform.render.instances import run_flags, run_gather, split_rows
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
-
-if TYPE_CHECKING:
-    from freeform.render.gpu import Renderer
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64
@@ -198,7 +195,7 @@ class _PreparedPattern:
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
 
-    def __init__(self, renderer: Renderer, layer: PatternLayer, anchor: tuple[float, float]):
+    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float]):
         self.ctx = renderer.ctx
         self.layer = layer
         self.anchor = complex(anchor[0], anchor[1])
@@ -329,7 +326,7 @@ class _PreparedPattern:
                 self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
             self.fill_pos.write(zf.tobytes())
 
-    def draw(self, renderer: Renderer, frame: Frame) -> None:
+    def draw(self, renderer, frame: Frame) -> None:
         renderer.begin_composite(frame)
         if self.faces is not None:
             renderer.set_view_uniforms(self.fill_prog, frame)
@@ -368,7 +365,7 @@ class _PreparedPattern:
         set_uniform(self.comp, "u_color", premultiplied(st.color))
         renderer.composite(self.comp, frame)
 
-    def _draw_thin_bands(self, renderer: Renderer, frame: Frame) -> None:
+    def _draw_thin_bands(self, renderer, frame: Frame) -> None:
         """Bands thinner than ``2 · LOD_BAND_PX`` pixels: their outline, cuts and gaps are
         below a pixel, so they are drawn as lines (butt ends) in the band's mean colour (fill
         and outline mixed by area), which costs less than half as much per pixel."""
