@@ -1,19 +1,23 @@
 """GPU rendering of freeform designs with moderngl (headless through EGL, or in the viewer).
 
-Layers of this package, from the bottom:
+Follow a design from the top (θ from the command line to the fragment shader):
 
-- ``context``: the one place GL contexts are created (``headless_context``, ``window_context``);
-- ``shaders``: the cached loader of ``freeform/shaders`` (includes, ``#define`` variants);
-- ``view``: world → pixel transforms and tiles; ``strokes``: segments/polylines → instances;
-- ``scene``: layers and styles as plain data; ``gpu``: ``Renderer`` and ``Target``;
-- ``offscreen``: tiled, streamed renders to numpy and PNG; ``png``: the PNG writer;
-- ``runs``: straight runs of strands (merged once per structure, joints and cuts as point ids);
-- ``pattern``: the pattern layer the designs are drawn with (``freeform.draw``): faces, lines or
-  interlaced bands from one point table per frame, straight onto the target;
-- ``vector``: the same shapes as vector geometry, for SVG;
-- ``interlace``: interlaced bands and filled faces from explicit geometry (``design_scene``);
-  ``palettes``: the built-in colour schemes;
-- ``api``: ``render_lines``, ``design_scene``; ``bench``: frame-rate measurements.
+- ``compose``: design + ``freeform.look.Look`` → a ``Scene`` of ``PatternLayer``s (strands as
+  ``runs``, faces as point ids, the stroke style with widths from ℓ); ``deviation``: that style's
+  layers. The static part is built once per structure, a frame supplies only point tables;
+- ``live``: ``LiveDrawing``, the per-frame path (the viewer): prepare once, upload coordinates;
+- ``gpu``: ``Renderer`` (prepare a scene, draw a tile of a view into a ``target.Target``) and
+  ``PROGRAMS``, every shader program it builds; ``pattern``: a pattern layer on the GPU
+  (``pattern.vert`` / ``pattern.frag``: a quad per straight run; ``fill.vert`` / ``fill.frag``);
+  ``faces``: face colours and their per-frame triangulation; ``instances``: the runs' instance
+  tables; ``runs``: straight runs of strands, their joints and cuts;
+- ``offscreen``: tiled, streamed renders to numpy and PNG (``freeform.export.png`` for designs);
+  ``png``: the PNG writer; ``view``: world → pixel transforms and tiles;
+- explicit geometry (notebooks, figures, tests): ``scene`` (``LineLayer``, ``Scene``),
+  ``interlace`` (``BandLayer``, ``FillLayer``), ``strokes``, ``api`` (``render_lines``);
+  ``layers.as_pattern`` turns them into pattern layers, so they share the one GPU path;
+- ``context``: the one place GL contexts are created; ``shaders``: the cached shader loader;
+  ``palettes``: colour schemes and ``face_colors``; ``bench``: frame-rate measurements.
 
 Importing this package creates no GL context.
 """
