@@ -351,7 +351,12 @@ def triangulate_faces(faces: Faces) -> np.ndarray:
 @dataclass(frozen=True, eq=False)
 class FillLayer:
     """Filled faces: ``faces``, their ``triangles`` ((T, 3) from ``triangulate_faces``) and one
-    straight-alpha colour per face ``colors (G, 4)``."""
+    straight-alpha colour per face ``colors (G, 4)``.
+
+    The GPU draws it as a pattern layer of faces (``render.layers.fill_pattern``), which
+    triangulates by its own rule (``faces.FaceTriangles``: a fan, earcut where the fan folds);
+    ``triangles`` is for callers that want the earcut triangles themselves (areas, exports).
+    Both cover each face exactly, so the pixels agree."""
 
     faces: Faces
     triangles: np.ndarray

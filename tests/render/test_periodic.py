@@ -81,3 +81,20 @@ def test_a_planar_design_is_not_stamped():
     assert not d.periodic
     with pytest.raises(TypeError):  # no lattice to stamp with
         wallpaper_for(d.structure, (0.0, 0.0, 1.0, 1.0))
+
+
+def test_wallpapers_are_kept_per_structure_for_the_last_few_windows():
+    """The wallpaper of a window is built once and kept on its structure (``derived``), for
+    at most ``WALLPAPER_WINDOWS`` windows: panning through many windows holds no more."""
+    from freeform.render.compose import WALLPAPER_WINDOWS
+
+    d = build_design(torus_hex((4, 4)))
+    x0, y0, x1, y1 = design_window(d, Look())
+    first = (x0, y0, x1, y1)
+    assert wallpaper_for(d.structure, first) is wallpaper_for(d.structure, first)
+    windows = [(x0 + k, y0, x1 + k, y1) for k in range(1, WALLPAPER_WINDOWS + 2)]
+    built = [wallpaper_for(d.structure, w) for w in windows]
+    kept = d.structure.derived.get(("compose", "wallpapers"), dict).entries
+    assert list(kept) == [tuple(map(float, w)) for w in windows[-WALLPAPER_WINDOWS:]]
+    assert wallpaper_for(d.structure, windows[-1]) is built[-1]
+    assert wallpaper_for(d.structure, first) is not wallpaper_for(d.structure, windows[0])
