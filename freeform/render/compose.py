@@ -38,7 +38,7 @@ from freeform.look import Look
 from freeform.render.palettes import face_colors, palette
 from freeform.render.pattern import FaceFill, PatternLayer, StrokeStyle
 from freeform.render.runs import StrandNet, build_runs
-from freeform.render.scene import Background, Scene, rgba
+from freeform.render.scene import Background, Scene
 
 #: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
 WALLPAPER_WINDOWS = 4
@@ -314,11 +314,6 @@ def scene_for(design: Design, look: Look, window: tuple | None = None) -> Scene:
     return composition_for(design, look, window).scene(design)
 
 
-def pattern_for(design: Design, look: Look, window: tuple | None = None) -> PatternLayer:
-    """The first (for strand styles, the only) layer of the design's scene."""
-    return scene_for(design, look, window).layers[0]
-
-
 __all__ = [
     "Composition",
     "LayerFrame",
@@ -330,8 +325,6 @@ __all__ = [
     "drawing_bounds",
     "ell",
     "image_margin",
-    "pattern_for",
-    "rgba",
     "scene_for",
     "strand_topology",
     "stroke_style",
