@@ -1,6 +1,7 @@
-"""Stroke geometry on the CPU: segments and polylines → per-segment instances for stroke.vert.
+"""Stroke geometry on the CPU: segments and polylines → per-segment instances, the geometry of
+explicit line and band layers (``render.layers`` turns them into pattern-layer strands).
 
-Pure numpy, float64 (packed to float32 only by ``gpu.py``). Every instance is one segment
+Pure numpy, float64. Every instance is one segment
 ``p0 → p1`` with, at each end, a *join code* and a *mitre normal*:
 
 - ``join < 0``: an open end (finished with the style's cap);

@@ -1,4 +1,4 @@
-"""A small SVG rasteriser for the tests: the subset ``freeform.svg`` writes, in numpy.
+"""A small SVG rasteriser for the tests: the subset ``freeform.export.svg`` writes, in numpy.
 
 Supports ``<rect>``, ``<path>`` (M, L, A, Z; filled with the nonzero rule, or stroked when
 ``fill="none"``), ``<g>`` attribute inheritance and ``#rrggbb`` colours. Coverage is estimated
