@@ -3,7 +3,7 @@
 Everything combinatorial is fixed per structure and uploaded once: the straight runs of the
 strands (``runs.py``) with their joints and cuts as point ids, and the faces with their
 triangulation and colours. A frame supplies only the point table (``(T,) complex128``, the
-engine's ``geometry.points``); ``_PreparedPattern.set_points`` gathers the coordinates each run
+engine's ``geometry.points``); ``_PreparedPattern.set_frame`` gathers the coordinates each run
 and each face vertex needs (float32, relative to the scene's anchor) and uploads them, nothing
 else.
 
@@ -14,7 +14,13 @@ than the drawing itself on a software renderer):
    strands, so the strokes drawn next cover them and no multisampling is needed. Faces whose
    colour is fully transparent (a palette class equal to the background) are not drawn at all.
 2. strokes: one instance per run (``pattern.vert`` / ``pattern.frag``), lines or interlaced
-   bands. A joint is split exactly between its two runs, so nothing is drawn twice.
+   bands. A joint is split exactly between its two runs, so nothing is drawn twice. Lines whose
+   strands overlap one another or whose colour is translucent (``StrokeStyle.united``) are
+   drawn into the coverage buffer first (``COVERAGE 1``, MAX blending) and coloured onto the
+   target once (``composite.frag``): a second pass, only where it is needed.
+
+A frame of the ``deviation`` style also brings new face colours (``set_frame``): one float32
+buffer write, like the coordinates.
 
 Faces and their triangulation: ``faces.py``; the runs' instance tables: ``instances.py``.
 """
