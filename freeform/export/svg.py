@@ -30,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from freeform.engine.design import Design
+from freeform.export.vector import _reverse, region_path, strand_pieces
 from freeform.render.compose import (
     background_color,
     composition_for,
@@ -37,7 +38,6 @@ from freeform.render.compose import (
     drawing_bounds,
     image_margin,
 )
-from freeform.export.vector import _reverse, region_path, strand_pieces
 from freeform.render.runs import split_bent
 from freeform.render.scene import rgba
 

@@ -113,8 +113,6 @@ def one(points: int, sampler: str, seed: int) -> dict:
 def images(out: Path, size: int = 640) -> list[str]:
     """The paper's figure: one blue-noise patch coloured by deviation at τ = 0.7, 0.8, 0.9,
     with per-polygon τ, and with the best constant offset (fillers only: no motifs there)."""
-    from ..export.png import write_png
-    from ..look import Look
     from ..engine.design import build_structure, evaluate
     from ..engine.generators import delaunay
     from ..engine.params import Params
@@ -126,9 +124,11 @@ def images(out: Path, size: int = 640) -> list[str]:
         median_kept_radius,
         offset_patch,
     )
+    from ..export.png import write_png
+    from ..look import Look
+    from ..render.deviation import patch_faces, patch_layers
     from ..render.offscreen import render_png
     from ..render.scene import Background, Scene
-    from ..render.deviation import patch_faces, patch_layers
 
     s = build_structure(delaunay(400, 107, "uniform"))
     look = Look(style="deviation", line_width=0.05)

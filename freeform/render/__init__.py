@@ -25,6 +25,7 @@ Importing this package creates no GL context.
 from freeform.render.api import line_geometry, render_lines
 from freeform.render.context import headless_context, window_context
 from freeform.render.errors import RenderError, ShaderError
+from freeform.render.faces import FaceFill
 from freeform.render.interlace import (
     BandLayer,
     BandStyle,
@@ -36,7 +37,6 @@ from freeform.render.interlace import (
 )
 from freeform.render.offscreen import iter_bands, render, render_png
 from freeform.render.palettes import PALETTES, Palette, palette
-from freeform.render.faces import FaceFill
 from freeform.render.pattern import PatternLayer, StrokeStyle, pattern_layer
 from freeform.render.png import read_png, write_png
 from freeform.render.runs import Runs, StrandNet, build_runs

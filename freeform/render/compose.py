@@ -35,8 +35,9 @@ from freeform.engine.design import Design, Structure
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
 from freeform.look import Look
+from freeform.render.faces import FaceFill
 from freeform.render.palettes import face_colors, palette
-from freeform.render.pattern import FaceFill, PatternLayer, StrokeStyle
+from freeform.render.pattern import PatternLayer, StrokeStyle
 from freeform.render.runs import StrandNet, build_runs
 from freeform.render.scene import Background, Scene
 

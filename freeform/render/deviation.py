@@ -100,8 +100,8 @@ def patch_layers(faces, colors, line_width: float, segments: np.ndarray | None =
     """Explicit-geometry layers of the same drawing (a figure of a bare patch, without a
     structure): filled ``faces``, their outlines (a third of ``line_width``, world units) and
     optionally the motif ``segments`` (K, 4) on top."""
-    from freeform.render.interlace import FillLayer, triangulate_faces
     from freeform.render.api import line_geometry
+    from freeform.render.interlace import FillLayer, triangulate_faces
     from freeform.render.scene import LineLayer, LineStyle
     from freeform.render.strokes import Polylines
 

@@ -34,10 +34,10 @@ import moderngl
 import numpy as np
 
 from freeform.render.faces import FaceFill, FaceTriangles
-from freeform.render.target import Frame, set_uniform
 from freeform.render.instances import run_flags, run_gather, split_rows
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
+from freeform.render.target import Frame, set_uniform
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64

@@ -42,10 +42,10 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 
 import glfw  # isort: skip
 
-from freeform.render.compose import drawing_bounds
 from freeform.engine.design import Design, Structure, evaluate, restructure
 from freeform.engine.errors import FreeformError
 from freeform.engine.params import Params
+from freeform.render.compose import drawing_bounds
 from freeform.render.context import window_context
 from freeform.render.errors import RenderError
 from freeform.render.palettes import PALETTES

@@ -17,8 +17,8 @@ from __future__ import annotations
 import moderngl
 
 from freeform.look import Look
-from freeform.render.live import LiveDrawing, forget_structures
 from freeform.render.gpu import Target
+from freeform.render.live import LiveDrawing, forget_structures
 
 #: the drawing class the viewer uses: the per-frame path that uploads only coordinates
 DRAWING = LiveDrawing

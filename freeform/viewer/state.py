@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from freeform.look import Look
 from freeform.engine.params import Params
+from freeform.look import Look
 from freeform.sources import Source
 from freeform.viewer.animation import Animation
 from freeform.viewer.camera import Camera

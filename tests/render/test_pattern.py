@@ -22,8 +22,8 @@ from freeform.export.png import render_image, write_png
 from freeform.export.svg import design_svg
 from freeform.look import Look
 from freeform.render import Background, Scene, View, read_png, render
-from freeform.render.gpu import Target
 from freeform.render.compose import scene_for, stroke_style
+from freeform.render.gpu import Target
 from freeform.render.live import LiveDrawing
 from freeform.render.palettes import PALETTES, palette
 from freeform.render.pattern import StrokeStyle, pattern_layer

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from viewer_support import SMALL, drive_scenario, read
 
-from freeform.look import Look
 from freeform.engine.params import Params
+from freeform.look import Look
 from freeform.viewer.animation import Motion
 from freeform.viewer.keys import THETA_STEP_DEG
 

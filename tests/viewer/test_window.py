@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 from viewer_support import REPO, SMALL, read
 
-from freeform.export.png import render_image
-from freeform.look import Look
 from freeform.engine.design import build_design
 from freeform.engine.generators import delaunay
 from freeform.engine.params import Params
+from freeform.export.png import render_image
+from freeform.look import Look
 from freeform.render.palettes import PALETTES
 from freeform.render.scene import to_uint8
 
