@@ -423,7 +423,7 @@ def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
 # ------------------------------------------------------------------------------ goldens ---
 
 
-@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_golden_images(ctx, single, style, tmp_path) -> None:
     """Small reference renders, compared with a tolerance on the one renderer they were made
     with (Mesa llvmpipe); FREEFORM_REGEN_GOLDENS=1 rewrites them. A diff image is written on
