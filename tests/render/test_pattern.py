@@ -301,7 +301,7 @@ def _ink(img: np.ndarray, bg: np.ndarray, col: np.ndarray) -> float:
     return float(np.where(off < 20, alpha, 0.0).mean())
 
 
-@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_identical_input_gives_identical_output(ctx, free, style, tmp_path) -> None:
     look = Look(style=style)
     a = render_image(free, look, (90, 70), ctx=ctx)
@@ -314,7 +314,7 @@ def test_identical_input_gives_identical_output(ctx, free, style, tmp_path) -> N
     assert design_svg(free, look) == design_svg(free, look)
 
 
-@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_tiles_leave_no_seam(ctx, free, style) -> None:
     """Tiles draw the same full-image pixel coordinates. Interpolation is set up per tile, so a
     value may round the other way (one level, in a few pixels), and a pixel centre exactly on a
