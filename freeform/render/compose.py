@@ -309,6 +309,22 @@ def composition_for(design: Design, look: Look, window: tuple | None = None) -> 
     return Composition(design.structure, look, window)
 
 
+def warm(structure: Structure, look: Look) -> Composition:
+    """Compute, off the render thread (the viewer's builder), everything a first frame of
+    ``structure`` drawn with ``look`` needs on the CPU: ℓ, the strand runs, a wallpaper's
+    default window, the deviation style's index data. They stay on ``structure.derived``, so
+    ``LiveDrawing``'s first ``update`` only uploads."""
+    look = look.validated()
+    window = None
+    if _periodic(structure) and look.style != "deviation":
+        from freeform.engine.torus import period_window
+
+        periods = (1, 1) if look.tile else look.periods
+        window = tuple(period_window(structure.packing.lattice, periods))
+    structure_ell(structure)
+    return Composition(structure, look, window)
+
+
 def scene_for(design: Design, look: Look, window: tuple | None = None) -> Scene:
     """The render scene of a design drawn with a look; ``window``: the part of a periodic
     design's wallpaper to draw (default design_window)."""
@@ -330,6 +346,7 @@ __all__ = [
     "strand_topology",
     "stroke_style",
     "structure_ell",
+    "warm",
     "wallpaper_for",
     "wallpaper_topology",
 ]

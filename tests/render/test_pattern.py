@@ -396,6 +396,29 @@ def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> 
     assert not np.array_equal(before, want)  # the frame did change
 
 
+@pytest.mark.parametrize("style", ["interlaced", "deviation"])
+def test_warm_leaves_the_first_frame_nothing_to_compute(style) -> None:
+    """``compose.warm`` (for the viewer's builder thread) computes the per-structure data; a
+    composition made afterwards reuses it rather than computing it again."""
+    from freeform.render.compose import Composition, warm
+
+    s = build_structure(delaunay(60, seed=4))
+    look = Look(style=style)
+    assert len(s.derived) == 0
+    warm(s, look)
+    kept = dict(s.derived._values)
+    if style == "deviation":
+        runs = kept[("deviation", "static")][3]  # the polygon outlines' runs
+    else:
+        runs = kept[("compose", "strand_topology")][1]
+    assert ("compose", "ell") in kept
+    comp = Composition(s, look)
+    layers = comp.pattern_layers(evaluate(s, Params()))
+    assert s.derived._values.keys() == kept.keys()  # nothing new was computed
+    assert all(v is kept[k] for k, v in s.derived._values.items())
+    assert layers[0].runs is runs
+
+
 def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
     """Frames where the filler fallback bends strands at midpoints: the live path splits the
     runs there and draws what a fresh render draws."""
