@@ -403,8 +403,9 @@ def test_warm_leaves_the_first_frame_nothing_to_compute(style) -> None:
     from freeform.render.compose import Composition, warm
 
     s = build_structure(delaunay(60, seed=4))
+    d = evaluate(s, Params())  # first: the engine may keep values of its own on the structure
     look = Look(style=style)
-    assert len(s.derived) == 0
+    assert not any(k[0] in ("compose", "deviation") for k in s.derived._values)
     warm(s, look)
     kept = dict(s.derived._values)
     if style == "deviation":
@@ -413,7 +414,7 @@ def test_warm_leaves_the_first_frame_nothing_to_compute(style) -> None:
         runs = kept[("compose", "strand_topology")][1]
     assert ("compose", "ell") in kept
     comp = Composition(s, look)
-    layers = comp.pattern_layers(evaluate(s, Params()))
+    layers = comp.pattern_layers(d)
     assert s.derived._values.keys() == kept.keys()  # nothing new was computed
     assert all(v is kept[k] for k, v in s.derived._values.items())
     assert layers[0].runs is runs
