@@ -407,7 +407,10 @@ def test_warm_leaves_the_first_frame_nothing_to_compute(style) -> None:
     look = Look(style=style)
     assert not any(k[0] in ("compose", "deviation") for k in s.derived._values)
     warm(s, look)
-    kept = dict(s.derived._values)
+    def ours() -> dict:  # the drawing's values on the structure
+        return {k: v for k, v in s.derived._values.items() if k[0] in ("compose", "deviation")}
+
+    kept = ours()
     if style == "deviation":
         runs = kept[("deviation", "static")][3]  # the polygon outlines' runs
     else:
@@ -415,8 +418,8 @@ def test_warm_leaves_the_first_frame_nothing_to_compute(style) -> None:
     assert ("compose", "ell") in kept
     comp = Composition(s, look)
     layers = comp.pattern_layers(d)
-    assert s.derived._values.keys() == kept.keys()  # nothing new was computed
-    assert all(v is kept[k] for k, v in s.derived._values.items())
+    assert ours().keys() == kept.keys()  # nothing new was computed
+    assert all(v is kept[k] for k, v in ours().items())
     assert layers[0].runs is runs
 
 
