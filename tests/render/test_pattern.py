@@ -22,7 +22,7 @@ from freeform.export.png import render_image, write_png
 from freeform.export.svg import design_svg
 from freeform.look import Look
 from freeform.render import Background, Scene, View, read_png, render
-from freeform.render.compose import scene_for, stroke_style
+from freeform.render.compose import scene_for, stroke_style, warm
 from freeform.render.gpu import Target
 from freeform.render.live import LiveDrawing
 from freeform.render.palettes import PALETTES, palette
@@ -397,30 +397,26 @@ def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> 
 
 
 @pytest.mark.parametrize("style", ["interlaced", "deviation"])
-def test_warm_leaves_the_first_frame_nothing_to_compute(style) -> None:
+def test_warm_leaves_the_first_frame_nothing_to_compute(style, monkeypatch) -> None:
     """``compose.warm`` (for the viewer's builder thread) computes the per-structure data; a
-    composition made afterwards reuses it rather than computing it again."""
-    from freeform.render.compose import Composition, warm
+    composition made afterwards, and its first frame, build no runs and measure no ℓ."""
+    import freeform.render.compose as compose
+    import freeform.render.runs as runs_module
 
     s = build_structure(delaunay(60, seed=4))
-    d = evaluate(s, Params())  # first: the engine may keep values of its own on the structure
+    d = evaluate(s, Params())
     look = Look(style=style)
-    assert not any(k[0] in ("compose", "deviation") for k in s.derived._values)
     warm(s, look)
-    def ours() -> dict:  # the drawing's values on the structure
-        return {k: v for k, v in s.derived._values.items() if k[0] in ("compose", "deviation")}
 
-    kept = ours()
-    if style == "deviation":
-        runs = kept[("deviation", "static")][3]  # the polygon outlines' runs
-    else:
-        runs = kept[("compose", "strand_topology")][1]
-    assert ("compose", "ell") in kept
-    comp = Composition(s, look)
-    layers = comp.pattern_layers(d)
-    assert ours().keys() == kept.keys()  # nothing new was computed
-    assert all(v is kept[k] for k, v in ours().items())
-    assert layers[0].runs is runs
+    def refuse(*args, **kw):
+        raise AssertionError("computed again after warm")
+
+    monkeypatch.setattr(compose, "build_runs", refuse)
+    monkeypatch.setattr(runs_module, "build_runs", refuse)
+    monkeypatch.setattr(compose, "evaluate_motifs", refuse)
+    layers = compose.Composition(s, look).pattern_layers(d)
+    assert layers[0].runs.count > 0
+    assert compose.structure_ell(s) == s.derived.get(("compose", "ell"), refuse)
 
 
 def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
