@@ -155,8 +155,12 @@ def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
 
 def stroke_style(design: Design, look: Look) -> StrokeStyle:
     """The ``StrokeStyle`` of a look for a design (widths in world units, from ℓ)."""
+    return look_stroke(look, ell(design))
+
+
+def look_stroke(look: Look, scale: float) -> StrokeStyle:
+    """The ``StrokeStyle`` of a look for a design whose ℓ is ``scale`` (world units)."""
     pal = palette(look.palette)
-    scale = ell(design)
     if look.style == "interlaced":
         w = look.band_width * scale
         return StrokeStyle(
@@ -235,7 +239,7 @@ class Composition:
             self._frame = lambda design: [LayerFrame(*f) for f in frame(design)]
             return
         want_faces = look.style in ("filled", "interlaced") and look.fill_faces
-        self._stroke_for = lambda design: stroke_style(design, look)
+        stroke = look_stroke(look, structure_ell(structure))
         if _periodic(structure):
             if window is None:
                 raise ValueError("a periodic design's composition needs a window")
@@ -254,8 +258,8 @@ class Composition:
                 faces = FaceFill(st.face_ptr, st.face_ids, design_face_colors(structure, look))
             self._gather = None
         # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
-        self._template = (net, runs, faces)
-        self.layers = None  # made with the first design (the stroke widths need ℓ)
+        empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
+        self.layers = (PatternLayer(net, runs, empty, stroke, faces),)
         self._frame = self._strand_frame
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
@@ -273,10 +277,6 @@ class Composition:
 
     def pattern_layers(self, design: Design) -> tuple[PatternLayer, ...]:
         """The layers with ``design``'s coordinates (and colours)."""
-        if self.layers is None:
-            net, runs, faces = self._template
-            pts = np.zeros(0, np.complex128)
-            self.layers = (PatternLayer(net, runs, pts, self._stroke_for(design), faces),)
         return tuple(
             layer.with_frame(f.points, f.colors)
             for layer, f in zip(self.layers, self.frame(design), strict=True)
@@ -342,6 +342,7 @@ __all__ = [
     "drawing_bounds",
     "ell",
     "image_margin",
+    "look_stroke",
     "scene_for",
     "strand_topology",
     "stroke_style",
