@@ -10,7 +10,7 @@
 // leave a crack and the layer can be drawn straight onto the target.
 // A joint is mitred while (SVG's rule) 1 / cos(φ/2) <= u_miter_limit and the mitre tip reaches
 // at most half-way along both runs (hw · tan(φ/2) <= min(len_in, len_out) / 2), else round;
-// φ is the turning angle. CPU code that draws the same pattern as vectors (bandgeom.py) uses
+// φ is the turning angle. CPU code that draws the same pattern as vectors (export/vector.py) uses
 // the same rule.
 //
 // Inputs:
