@@ -15,18 +15,21 @@ import pytest
 from render_imagecheck import flat_core, pixel_centres
 from svg_raster import rasterise
 
-from freeform.draw import LiveDrawing, Look, render_image, scene_for, stroke_style, write_png
 from freeform.engine.design import build_structure, evaluate
 from freeform.engine.generators import delaunay, square_lattice
 from freeform.engine.params import Params
+from freeform.export.png import render_image, write_png
+from freeform.export.svg import design_svg
+from freeform.look import Look
 from freeform.render import Background, Scene, View, read_png, render
+from freeform.render.compose import scene_for, stroke_style, warm
 from freeform.render.gpu import Target
+from freeform.render.live import LiveDrawing
 from freeform.render.palettes import PALETTES, palette
 from freeform.render.pattern import StrokeStyle, pattern_layer
 from freeform.render.runs import StrandNet
 from freeform.render.scene import to_uint8
 from freeform.render.view import fit_view
-from freeform.svg import design_svg
 
 BG, FILL, OUTLINE = "#ffffff", "#e0c890", "#202040"
 GOLDENS = Path(__file__).parent / "goldens"
@@ -298,7 +301,7 @@ def _ink(img: np.ndarray, bg: np.ndarray, col: np.ndarray) -> float:
     return float(np.where(off < 20, alpha, 0.0).mean())
 
 
-@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_identical_input_gives_identical_output(ctx, free, style, tmp_path) -> None:
     look = Look(style=style)
     a = render_image(free, look, (90, 70), ctx=ctx)
@@ -311,7 +314,7 @@ def test_identical_input_gives_identical_output(ctx, free, style, tmp_path) -> N
     assert design_svg(free, look) == design_svg(free, look)
 
 
-@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_tiles_leave_no_seam(ctx, free, style) -> None:
     """Tiles draw the same full-image pixel coordinates. Interpolation is set up per tile, so a
     value may round the other way (one level, in a few pixels), and a pixel centre exactly on a
@@ -357,6 +360,65 @@ def test_live_drawing_follows_the_design(ctx, free) -> None:
         LiveDrawing(ctx, s, look).update(evaluate(build_structure(delaunay(60, seed=2)), Params()))
 
 
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
+def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> None:
+    """Every style, ``deviation`` included: after the first frame, ``update`` prepares nothing
+    (the prepared scene and its buffers stay the same objects; ``Renderer.prepare`` is not
+    called again) and the picture equals a fresh render of the new design."""
+    s = free.structure
+    other = evaluate(s, Params(tau=0.72, theta_deg=66.0))
+    look = Look(style=style)
+    size = (96, 80)
+    view = fit_view(scene_for(other, look).world_bounds(), size, look.margin)
+    target = Target.offscreen(ctx, size, 0)
+    try:
+        with LiveDrawing(ctx, s, look) as live:
+            live.update(free)
+            prepared = live.prepared
+            buffers = [(layer.run_buf, layer.fill_pos) for layer in prepared.layers]
+            live.draw(view, target)
+            before = target.read()
+
+            def no_prepare(scene):
+                raise AssertionError("update prepared the scene anew")
+
+            monkeypatch.setattr(live.renderer, "prepare", no_prepare)
+            live.update(other)
+            live.draw(view, target)
+            got = target.read()
+            assert live.prepared is prepared
+            assert [(layer.run_buf, layer.fill_pos) for layer in prepared.layers] == buffers
+    finally:
+        target.release()
+    monkeypatch.undo()
+    want = render_image(other, look, size, view=view, ctx=ctx)
+    assert np.array_equal(got, want)
+    assert not np.array_equal(before, want)  # the frame did change
+
+
+@pytest.mark.parametrize("style", ["interlaced", "deviation"])
+def test_warm_leaves_the_first_frame_nothing_to_compute(style, monkeypatch) -> None:
+    """``compose.warm`` (for the viewer's builder thread) computes the per-structure data; a
+    composition made afterwards, and its first frame, build no runs and measure no ℓ."""
+    import freeform.render.compose as compose
+    import freeform.render.runs as runs_module
+
+    s = build_structure(delaunay(60, seed=4))
+    d = evaluate(s, Params())
+    look = Look(style=style)
+    warm(s, look)
+
+    def refuse(*args, **kw):
+        raise AssertionError("computed again after warm")
+
+    monkeypatch.setattr(compose, "build_runs", refuse)
+    monkeypatch.setattr(runs_module, "build_runs", refuse)
+    monkeypatch.setattr(compose, "evaluate_motifs", refuse)
+    layers = compose.Composition(s, look).pattern_layers(d)
+    assert layers[0].runs.count > 0
+    assert compose.structure_ell(s) == s.derived.get(("compose", "ell"), refuse)
+
+
 def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
     """Frames where the filler fallback bends strands at midpoints: the live path splits the
     runs there and draws what a fresh render draws."""
@@ -384,7 +446,7 @@ def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
 # ------------------------------------------------------------------------------ goldens ---
 
 
-@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_golden_images(ctx, single, style, tmp_path) -> None:
     """Small reference renders, compared with a tolerance on the one renderer they were made
     with (Mesa llvmpipe); FREEFORM_REGEN_GOLDENS=1 rewrites them. A diff image is written on
