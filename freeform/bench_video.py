@@ -17,7 +17,7 @@ def bench_video(quick: bool = False) -> dict:
     """One row: ``{"what", "rosettes", "frames", "size", "seconds", "fps", "render_s",
     "encode_s", "bytes"}`` (``quick``: 1 s at 320×180, for smoke tests)."""
     from freeform.bench import ROSETTE_POINTS
-    from freeform.draw import Look
+    from freeform.look import Look
     from freeform.engine.design import build_design
     from freeform.engine.generators import delaunay
     from freeform.viewer.animation import Animation

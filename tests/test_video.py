@@ -48,7 +48,7 @@ def design():
 
 
 def _look():
-    from freeform.draw import Look
+    from freeform.look import Look
 
     return Look(style="interlaced")
 

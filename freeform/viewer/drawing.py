@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import moderngl
 
-from freeform.draw import LiveDrawing, Look, forget_structures
+from freeform.look import Look
 from freeform.render.gpu import Target
+from freeform.render.live import LiveDrawing, forget_structures
 
 #: the drawing class the viewer uses: the per-frame path that uploads only coordinates
 DRAWING = LiveDrawing

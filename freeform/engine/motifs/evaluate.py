@@ -268,6 +268,7 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
         ok[c.xa] = x_ok[c.xa_h]
     return out, ok
 
+
 #: relative tolerance of the exact crossing test: segments closer to touching than this (as a
 #: fraction of the filler's squared size, in both cross products) count as crossing
 CROSS_EPS = 1e-9
