@@ -17,14 +17,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from freeform import video
 from freeform.cli import main
 from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay
 from freeform.engine.errors import ParameterError
+from freeform.engine.generators import delaunay
 from freeform.render.context import headless_context
 from freeform.render.errors import RenderError
 from freeform.viewer.animation import Animation, Motion, sample
-from freeform import video
 
 SMALL = ["--points", "80", "--seed", "3"]
 

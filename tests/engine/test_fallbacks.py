@@ -13,13 +13,13 @@ import sys
 import numpy as np
 import pytest
 
+import freeform.engine.motifs  # noqa: F401  (the evaluation module, by its full name below)
 from freeform.engine.design import build_structure, evaluate, restructure
 from freeform.engine.generators import delaunay
 from freeform.engine.params import Params
 from freeform.engine.wallpaper import strand_straight
-from helpers import point_in_polygon, seg_cross
 
-import freeform.engine.motifs  # noqa: F401  (the evaluation module, by its full name below)
+from helpers import point_in_polygon, seg_cross
 
 EVAL = sys.modules["freeform.engine.motifs.evaluate"]
 
