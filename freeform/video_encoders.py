@@ -108,12 +108,24 @@ def _write_mp4(tmp: Path, frames: Iterator[np.ndarray], size, fps: float, crf: i
         ],
         ffmpeg_log_level="error",
     )
-    w.send(None)  # start ffmpeg
+    try:
+        w.send(None)  # start ffmpeg
+    except (OSError, RuntimeError) as e:
+        raise EncoderError(f"MP4: ffmpeg did not start ({_first_line(e)})") from None
     try:
         for f in frames:
-            w.send(f)
+            try:
+                w.send(f)
+            except (OSError, RuntimeError) as e:  # ffmpeg died: disk full, killed, ...
+                raise EncoderError(f"MP4: ffmpeg stopped ({_first_line(e)})") from None
     finally:
-        w.close()
+        with contextlib.suppress(OSError, RuntimeError):
+            w.close()
+
+
+def _first_line(e: BaseException) -> str:
+    text = str(e).strip()
+    return text.splitlines()[0] if text else type(e).__name__
 
 
 def _write_pil(tmp: Path, frames: Iterator[np.ndarray], fps: float, ext: str) -> None:
@@ -155,8 +167,13 @@ def _write_pil(tmp: Path, frames: Iterator[np.ndarray], fps: float, ext: str) ->
 
 
 def write_frames(ext: str, tmp: Path, frames: Iterator[np.ndarray], size, fps, crf: int) -> None:
-    """Encode ``frames`` into ``tmp`` as ``ext`` ('.mp4', '.gif' or '.webp')."""
+    """Encode ``frames`` into ``tmp`` as ``ext`` ('.mp4', '.gif' or '.webp'); a failing
+    encoder (a full disk, a dead ffmpeg) is an ``EncoderError`` of one line."""
     if ext == ".mp4":
         _write_mp4(tmp, frames, size, fps, crf)
-    else:
+        return
+    try:
         _write_pil(tmp, frames, fps, ext)
+    except OSError as e:
+        what = ext[1:].upper()
+        raise EncoderError(f"{what}: Pillow could not write ({_first_line(e)})") from None

@@ -211,6 +211,23 @@ def test_a_missing_encoder_is_one_line_and_no_file(tmp_path, capsys, monkeypatch
     assert not list(tmp_path.iterdir())
 
 
+def test_an_encoder_that_dies_is_one_line_and_no_file(gl, tmp_path, capsys, monkeypatch):
+    import imageio_ffmpeg
+
+    def dying(*args, **kw):  # ffmpeg's pipe breaks at the third frame (a full disk, a kill)
+        yield
+        for _ in range(2):
+            yield
+        raise BrokenPipeError("[Errno 32] Broken pipe\nffmpeg said more")
+
+    monkeypatch.setattr(imageio_ffmpeg, "write_frames", dying)
+    out = tmp_path / "x.mp4"
+    assert main(["video", "-o", str(out), "--size", "64x64", "--seconds", "1", *SMALL]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "ffmpeg stopped" in err and "Broken pipe" in err
+    assert not list(tmp_path.iterdir())
+
+
 @pytest.mark.parametrize(
     "args, message",
     [
