@@ -148,9 +148,11 @@ class Frames:
         self.structure = self.design.structure
         self.base = self.design.params
         self.drawing = LiveDrawing(self.ctx, self.structure, self.look)
-        # filled faces are smoothed by multisampling, strokes compute their own coverage
-        # (the choice freeform.render.offscreen makes for a still)
-        samples = 4 if self.look.style == "deviation" else 0
+        # multisampling where the scene needs it, as a still decides (render.offscreen), so
+        # that a frame is the picture `render` draws
+        from freeform.render.compose import scene_for
+
+        samples = 4 if scene_for(self.design, self.look).needs_msaa() else 0
         self.target = Target.offscreen(self.ctx, self.size, samples)
         self._view = None
         self.restructures = 0

@@ -136,6 +136,25 @@ def test_a_loop_that_flips_bowtie_barrels_wraps_too(gl):
     assert np.abs(first.astype(int) - again.astype(int)).max() <= 1
 
 
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
+def test_a_frame_is_the_still_that_render_draws(gl, design, style):
+    from freeform.engine.design import evaluate
+    from freeform.export.png import render_image
+    from freeform.look import Look
+
+    look = Look(style=style)
+    s = 2.0
+    anim = video.loop_animation(Animation(), s)
+    with video.Frames(design, look, anim, 3, s, (96, 80), ctx=gl) as fr:
+        fr.fix_view(video.frame_times(s, 8))
+        t = 0.75
+        img = fr.frame(t)
+        at_t = evaluate(fr.structure, fr.params_at(t))
+        still = render_image(at_t, look, (96, 80), view=fr._view, ctx=gl)[..., :3]
+    diff = np.abs(img.astype(int) - still.astype(int))
+    assert diff.max() <= 2, (style, diff.max())
+
+
 def _decode_gif_or_webp(path):
     from PIL import Image, ImageSequence
 
