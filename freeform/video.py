@@ -362,6 +362,10 @@ def cmd_video(a) -> int:
     sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
     anim = loop_animation(anim, a.seconds, sweeps)
     d = design_from_args(a)
+    if d.params.tau_auto and anim.tau.enabled:  # one optimised τ field; a moving start would
+        anim = replace(anim, tau=replace(anim.tau, enabled=False))  # re-optimise every frame
+        print("freeform: note: --tau auto keeps the optimised per-circle τ; only θ moves",
+              file=sys.stderr)  # fmt: skip
     from freeform.sources import Source
 
     seed = a.seed if a.seed is not None else Source().seed  # the viewer's phases for the seed
