@@ -13,9 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .engine.design import Design, build_design
+from .engine.design import Design
 from .engine.designfile import params_from_dict
 from .engine.errors import FreeformError, ParameterError
+from .engine.model import design_for
 from .engine.params import Params
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
@@ -124,7 +125,7 @@ def params_from_args(a: argparse.Namespace, stored: dict) -> Params:
 
 def design_from_args(a: argparse.Namespace) -> Design:
     cx, stored = load(source_from_args(a))
-    return build_design(cx, params_from_args(a, stored))
+    return design_for(cx, params_from_args(a, stored))
 
 
 def _summary(d: Design) -> str:

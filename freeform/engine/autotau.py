@@ -28,7 +28,9 @@ the start on the design error (pentagons only) and falls back to the start if it
 
 from __future__ import annotations
 
-import functools
+import collections
+import dataclasses
+import threading
 import time
 from dataclasses import dataclass
 
@@ -223,11 +225,70 @@ def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
     )
 
 
-@functools.lru_cache(maxsize=4)
+#: optimised fields kept per structure (the newest starts): τ animated with auto τ on asks for a
+#: new start several times a second, so the store is bounded, not one entry per start ever seen
+FIELDS_KEPT = 4
+_fields_lock = threading.Lock()
+
+
 def auto_tau(structure, options: AutoTau | None = None) -> TauField:
-    """:func:`optimise_tau`, cached per (structure, options): what ``design.evaluate`` uses, so
-    that re-evaluating a design (θ animation, a redraw) does not re-run the optimisation."""
-    return optimise_tau(structure, options)
+    """:func:`optimise_tau`, kept per (structure, options) in ``structure.derived`` (the
+    :data:`FIELDS_KEPT` newest): re-evaluating a design (θ animation, a redraw) does not
+    re-run the optimisation, and nothing outlives the structure."""
+    opts = options or AutoTau()
+    store = structure.derived.get(("autotau", "fields"), collections.OrderedDict)
+    with _fields_lock:
+        if opts in store:
+            store.move_to_end(opts)
+            return store[opts]
+    field = optimise_tau(structure, opts)  # outside the lock: it takes a while
+    with _fields_lock:
+        store[opts] = field
+        while len(store) > FIELDS_KEPT:
+            store.popitem(last=False)
+    return field
+
+
+def cached_field(structure, options: AutoTau) -> TauField | None:
+    """The field :func:`auto_tau` would return if it is already computed, else None (never
+    optimises: the viewer's frame path asks this)."""
+    store = structure.derived.get(("autotau", "fields"), collections.OrderedDict)
+    with _fields_lock:
+        return store.get(options)
+
+
+def shifted(tau_field: TauField, start: float) -> TauField:
+    """A field optimised from one start, moved to another: every τ_v shifted by the change of
+    start and clipped to the bounds (circles not optimised get the new start exactly).
+
+    What the viewer draws while τ animates with auto τ on, until the optimisation for the new
+    start (run in the background) comes back. Only ``tau`` and ``options.start`` change; the
+    optimiser's account (errors, iterations) is the original's, and ``message`` says so.
+    This is an approximation, not an optimum: the optimum does not move rigidly with the start
+    (the bounds and the smoothness term see to that), but for small moves it is close and it
+    moves continuously, so the picture does not jump.
+
+    >>> f = TauField(np.array([0.7, 0.8]), np.array([0]), AutoTau(start=0.8), 0, 0, 0, 0, 0, 0,
+    ...              0, 0, 0.0, True, "")
+    >>> g = shifted(f, 0.9)
+    >>> np.round(g.tau, 9).tolist(), g.options.start
+    ([0.8, 0.9], 0.9)
+    >>> np.round(shifted(f, 0.94).tau, 9).tolist()  # circle 1 is not free: it gets the start
+    [0.84, 0.94]
+    >>> np.round(shifted(f, 0.6).tau, 9).tolist()  # clipped at lo = 0.6
+    [0.6, 0.6]
+    """
+    o = tau_field.options
+    if start == o.start:
+        return tau_field
+    tau = np.clip(tau_field.tau + (start - o.start), o.lo, o.hi)
+    tau[np.setdiff1d(np.arange(len(tau)), tau_field.free)] = start
+    return dataclasses.replace(
+        tau_field,
+        tau=frozen(tau),
+        options=dataclasses.replace(o, start=start),
+        message=f"shifted from start {o.start:g} (not optimised for this start)",
+    )
 
 
 def relaxed_bound(structure, lo: float = 0.3, hi: float = 0.99) -> float:

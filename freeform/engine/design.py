@@ -3,8 +3,8 @@
 Stages are pure functions between frozen records. What does not depend on τ and θ is collected
 in a :class:`Structure` (built once per complex and selection); :func:`evaluate` turns a
 structure and parameters into a :class:`Design` in a few vectorised passes, which is what the
-viewer calls every frame. :class:`Pipeline` is the one object that holds state: it caches stage
-results and re-runs only what a changed parameter touches.
+viewer calls every frame. The one object that holds state (it keeps stage results and re-runs
+only what a changed parameter touches) is :class:`freeform.engine.model.Model`.
 """
 
 from __future__ import annotations
@@ -37,7 +37,8 @@ class Structure:
     motifs: Motifs
     cache: LinearCache
     strands: Strands
-    tau: float = 0.8  # the reference (τ, θ) the X/PIC choices and strands were made at
+    # the reference (τ, θ) the X/PIC choices and strands were made at (τ: a float, or (V,))
+    tau: float | np.ndarray = 0.8
     theta: float = np.radians(72.0)
     x_mask: np.ndarray | None = None  # (H,) bool: the patch's hexagons that draw the X
     # values computed from this structure on first use (ℓ, runs, fillers, auto τ, ...)
@@ -240,7 +241,8 @@ def build_structure(
 
 
 def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
-    tau = Params().tau if tau is None else float(tau)
+    # τ is one number, or the per-circle field auto τ draws with (restructure under auto τ)
+    tau = Params().tau if tau is None else float(tau) if np.ndim(tau) == 0 else frozen(tau)
     theta = Params().theta if theta is None else float(theta)
     x_mask = barrel_x_mask(patch, tau, theta)
     motifs = build_motifs(patch, kept, x_mask)
@@ -271,9 +273,9 @@ def barrel_x_mask(patch: Patch, tau, theta: float) -> np.ndarray:
     return x_overlap(q, theta)
 
 
-def restructure(structure: Structure, tau: float, theta: float) -> Structure:
-    """The structure with its X/PIC choices remade for (τ, θ); the same structure when nothing
-    changes. Reuses the packing, selection and patch."""
+def restructure(structure: Structure, tau, theta: float) -> Structure:
+    """The structure with its X/PIC choices remade for (τ, θ) (τ a float or the (V,) per-circle
+    field); the same structure when nothing changes. Reuses the packing, selection and patch."""
     s = structure
     if s.x_mask is None or not len(s.x_mask):
         return s
@@ -285,14 +287,21 @@ def restructure(structure: Structure, tau: float, theta: float) -> Structure:
     return _structure(s.complex, s.packing, s.layers, s.kept, s.patch, tau, theta)
 
 
-def evaluate(structure: Structure, params: Params, tau_field: TauField | None = None) -> Design:
+def evaluate(
+    structure: Structure,
+    params: Params,
+    tau_field: TauField | None = None,
+    optimise: bool = True,
+) -> Design:
     """Coordinates for (τ, θ): the per-frame path (no packing, no rebuild).
 
-    With ``params.tau_auto`` the per-circle τ is ``tau_field`` or, if none is given, the
-    optimised field for this structure starting from ``params.tau`` (computed once per
-    structure and start, then cached: θ animation does not re-optimise).
+    With ``params.tau_auto`` the per-circle τ is ``tau_field`` or, if none is given and
+    ``optimise``, the optimised field for this structure starting from ``params.tau`` (computed
+    once per structure and start, then kept in ``structure.derived``: θ animation does not
+    re-optimise). With ``optimise=False`` and no field, one τ (the start) is used: the frame
+    path of :class:`~freeform.engine.model.Model` never runs the optimiser.
     """
-    if tau_field is None and params.tau_auto:
+    if tau_field is None and params.tau_auto and optimise:
         tau_field = auto_tau(structure, AutoTau(start=params.tau))
     tau = params.tau if tau_field is None else tau_field.tau
     geo = evaluate_motifs(structure.motifs, tau, params.theta, structure.cache)
@@ -304,48 +313,3 @@ def build_design(cx: Complex, params: Params | None = None) -> Design:
     params = validate(params or Params())
     s = build_structure(cx, params.layers, params.solver, tau=params.tau, theta=params.theta)
     return evaluate(s, params)
-
-
-class Pipeline:
-    """The one place that mutates: holds the current complex, stage results and parameters.
-
-    ``set(**changes)`` re-runs only the stages a change touches: a new solver re-packs; new
-    layers rebuild the selection and structure; τ and θ only re-evaluate coordinates, except
-    that when a bowtie barrel now needs the perfect X instead of PIC (or back) the motif and
-    strand structure is rebuilt from the cached patch (DESIGN §7; :func:`restructure`).
-    """
-
-    def __init__(self, cx: Complex, params: Params | None = None):
-        self.complex = cx
-        self.params = validate(params or Params())
-        self._packing: Packing | None = None
-        self._structure: Structure | None = None
-        self.design = self._rebuild()
-
-    def _rebuild(self) -> Design:
-        if self._packing is None:
-            self._packing = pack(self.complex, self.params.solver)
-        p = self.params
-        if self._structure is None:
-            self._structure = build_structure(
-                self.complex, p.layers, packing=self._packing, tau=p.tau, theta=p.theta
-            )
-        else:  # a bowtie barrel may now need the X instead of PIC, or back (DESIGN §7)
-            self._structure = restructure(self._structure, p.tau, p.theta)
-        return evaluate(self._structure, p)
-
-    def set(self, **changes) -> Design:
-        new = self.params.with_(**changes)
-        if new.solver != self.params.solver:
-            self._packing = self._structure = None
-        elif new.layers != self.params.layers:
-            self._structure = None
-        self.params = new
-        self.design = self._rebuild()
-        return self.design
-
-    def set_complex(self, cx: Complex) -> Design:
-        self.complex = cx
-        self._packing = self._structure = None
-        self.design = self._rebuild()
-        return self.design

@@ -16,7 +16,6 @@ anchor + τ[owner] · spoke, so a whole sweep over τ costs one patch evaluation
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,10 +59,12 @@ class Fillers:
         return len(self.poly)
 
 
-@functools.lru_cache(maxsize=16)
 def fillers(structure) -> Fillers:
-    """The drawn fillers of a :class:`~freeform.engine.design.Structure` (cached per structure)."""
-    return fillers_of(structure.patch, structure.motifs.drawn_polys)
+    """The drawn fillers of a :class:`~freeform.engine.design.Structure` (computed once per
+    structure and kept in ``structure.derived``)."""
+    return structure.derived.get(
+        ("quality", "fillers"), lambda: fillers_of(structure.patch, structure.motifs.drawn_polys)
+    )
 
 
 def fillers_of(patch: Patch, drawn_polys: np.ndarray) -> Fillers:
@@ -261,7 +262,6 @@ class OffsetPatch:
         return self.base + d * self.direction
 
 
-@functools.lru_cache(maxsize=8)
 def offset_patch(patch: Patch) -> OffsetPatch:
     """The paper's alternative to τ (§8): every edge of every cyclic polygon moved inward by the
     same distance d (a parallel offset of the polygon), fillers following their corners.

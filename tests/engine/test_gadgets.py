@@ -12,7 +12,8 @@ from test_strands import check_faces, check_strands
 
 from freeform.cli import main
 from freeform.engine.complex import Gadgets, make_complex
-from freeform.engine.design import Pipeline, build_design, build_structure, evaluate
+from freeform.engine.design import build_design, build_structure, evaluate
+from freeform.engine.model import Model as Pipeline
 from freeform.engine.designfile import design_to_dict, parse
 from freeform.engine.errors import ComplexError, ParameterError
 from freeform.engine.generators import bowtie_star, grid_gadgets, hex_lattice

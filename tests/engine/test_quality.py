@@ -201,7 +201,7 @@ def test_design_file_round_trip_of_auto_tau(uniform):
 
 
 def test_pipeline_toggles_auto_tau_and_caches_the_field():
-    from freeform.engine.design import Pipeline
+    from freeform.engine.model import Model as Pipeline
 
     pl = Pipeline(delaunay(120, seed=13, sampler="uniform"))
     assert pl.design.tau_field is None and pl.design.tau == 0.8
@@ -210,6 +210,6 @@ def test_pipeline_toggles_auto_tau_and_caches_the_field():
     assert a.auto_tau is b.auto_tau and b.tau_field is not None
     assert (
         b.geometry.broken_fillers
-        == evaluate(pl._structure, Params(theta_deg=65.0), tau_field=a.auto_tau).broken_fillers
+        == evaluate(pl.structure, Params(theta_deg=65.0), tau_field=a.auto_tau).broken_fillers
     )
     assert pl.set(tau_auto=False).tau_field is None

@@ -1,0 +1,206 @@
+"""The model: the one stateful object that the viewer, the command line and the exhibition drive.
+
+A :class:`Model` owns a complex and everything built from it: the packing, the structure (the
+selection, patch, motifs and strands at a reference (τ, θ)), the parameters, the last auto-τ
+field and the current :class:`~freeform.engine.design.Design`. Every stage is a pure function
+between frozen records (``pack`` → ``build_structure`` → ``restructure`` → ``auto_tau`` →
+``evaluate``); the model only decides which of them a change touches:
+
+=================  ==========================================================  ============
+change             what runs again                                             where
+=================  ==========================================================  ============
+complex            everything                                                  background
+solver             pack, build_structure, (auto τ), evaluate                   background
+layers             build_structure, (auto τ), evaluate                         background
+τ, θ               evaluate                                                    frame
+  … X/PIC flip     restructure (a bowtie barrel wants the other of X and PIC)  background
+  … auto τ start   auto_tau for the new start                                  background
+=================  ==========================================================  ============
+
+Two ways to drive it:
+
+- **synchronously** (the command line, tests, saving a file): :meth:`Model.set` and
+  :meth:`Model.settle` run whatever is needed and return the finished design;
+- **per frame** (the viewer): :meth:`Model.live` only evaluates coordinates, with the structure
+  and auto-τ field it has, and never runs anything expensive. What the new parameters call for
+  beyond that is described by :meth:`Model.wanted` (a :class:`Refresh`: pure, runs on any
+  thread); the viewer hands it to its builder thread and gives the outcome back with
+  :meth:`Model.adopt`, while the old structure stays on screen. While τ animates with auto τ,
+  frames draw the last optimised field *shifted* by the change of start
+  (:func:`~freeform.engine.autotau.shifted`) until the field for a newer start comes back.
+  A new complex, solver or layers is a new model (:meth:`Model.rebuilt`, which shares the
+  packing or structure it can), built on the builder thread.
+
+Per-structure values (fillers, auto-τ fields, ℓ, runs) live in ``structure.derived``, never in
+module-level caches, so they go when the structure goes.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass
+
+from .autotau import AutoTau, TauField, auto_tau, cached_field, shifted
+from .complex import Complex
+from .design import Design, Structure, build_structure, evaluate, restructure
+from .packing import Packing, pack
+from .params import Params, validate
+
+#: the parameters the frame path follows; the others need a new structure (:meth:`Model.rebuilt`)
+LIVE_FIELDS = ("tau", "theta_deg", "tau_auto")
+
+
+@dataclass(frozen=True, eq=False)
+class Refresh:
+    """Background work the live parameters call for: remake the X/PIC choices and/or optimise
+    τ for a new start. Pure (it only reads ``structure``), so it runs on the builder thread."""
+
+    structure: Structure  # the model's structure when the work was asked for
+    params: Params
+    restructure: bool  # a bowtie barrel wants the other of X and PIC
+    optimise: bool  # auto τ has no field for this start yet
+    tau: object = None  # what restructure is given: params.tau, or the live per-circle field
+
+    def run(self) -> Refreshed:
+        s = self.structure
+        if self.restructure:
+            tau = self.params.tau if self.tau is None else self.tau
+            s = restructure(s, tau, self.params.theta)
+        field = auto_tau(s, AutoTau(start=self.params.tau)) if self.params.tau_auto else None
+        return Refreshed(self, s, field)
+
+
+@dataclass(frozen=True, eq=False)
+class Refreshed:
+    """The outcome of a :class:`Refresh`, for :meth:`Model.adopt`."""
+
+    job: Refresh
+    structure: Structure
+    tau_field: TauField | None
+
+
+class Model:
+    """See the module docstring. Not thread-safe: one thread calls its methods (the viewer's
+    render thread, or the command line); other threads only run :class:`Refresh` jobs and
+    :meth:`rebuilt`, which does not change the model it is called on."""
+
+    def __init__(
+        self,
+        cx: Complex,
+        params: Params | None = None,
+        packing: Packing | None = None,
+        settle: bool = True,
+    ) -> None:
+        self.complex = cx
+        self.params = validate(params or Params())
+        self.packing: Packing | None = packing
+        self.structure: Structure | None = None
+        self.design: Design | None = None
+        self._field: TauField | None = None  # the last optimised field (any start)
+        self._wanted: Refresh | None = None
+        self._tried: tuple | None = None  # the last (structure, τ, θ) a restructure was asked for
+        if settle:
+            self.settle()
+
+    # -- synchronous ------------------------------------------------------------------------
+
+    def settle(self) -> Design:
+        """Run every stage the parameters need, here and now; returns the finished design."""
+        p = self.params
+        if self.packing is None:
+            self.packing = pack(self.complex, p.solver)
+        if self.structure is None:
+            self.structure = build_structure(
+                self.complex, p.layers, packing=self.packing, tau=p.tau, theta=p.theta
+            )
+        self.live(p)
+        for _ in range(2):  # a restructure, then (auto τ) the field for the new structure
+            job = self._wanted
+            if job is None:
+                break
+            self.adopt(job.run())
+        return self.design
+
+    def set(self, **changes) -> Design:
+        """Change parameters and bring everything up to date (re-runs only what they touch)."""
+        self._apply(self.params.with_(**changes))
+        return self.settle()
+
+    def set_complex(self, cx: Complex) -> Design:
+        """Another complex: everything is built again."""
+        self.complex = cx
+        self.packing = self.structure = self._field = None
+        return self.settle()
+
+    def rebuilt(self, params: Params) -> Model:
+        """A new, settled model of this complex at ``params``, sharing this one's packing (same
+        solver) and structure (same layers too); this model is not changed (the builder thread
+        calls it while the render thread draws this one)."""
+        m = copy.copy(self)
+        m._apply(validate(params))
+        m.settle()
+        return m
+
+    def _apply(self, new: Params) -> None:
+        old = self.params
+        if new.solver != old.solver:
+            self.packing = self.structure = self._field = None
+        elif new.layers != old.layers:
+            self.structure = self._field = None
+        self.params = new
+        self._wanted = self._tried = None
+
+    # -- per frame --------------------------------------------------------------------------
+
+    def live(self, params: Params) -> Design:
+        """The design at ``params``' τ, θ and auto τ, with the structure and field at hand:
+        coordinates only, never a restructure or an optimisation (see :meth:`wanted`). Layers
+        and solver are not followed here (they need :meth:`rebuilt`)."""
+        s = self.structure
+        if s is None:
+            raise RuntimeError("Model.live before the model was settled")
+        keep = {f: getattr(self.params, f) for f in ("layers", "solver")}
+        p = self.params = dataclasses.replace(params, **keep)
+        field = None
+        optimise = False
+        if p.tau_auto:
+            opts = AutoTau(start=p.tau)
+            field = cached_field(s, opts)
+            if field is not None:
+                self._field = field
+            else:
+                optimise = True
+                if self._field is not None:  # the last optimum, moved to the new start
+                    field = shifted(self._field, p.tau)
+        self.design = evaluate(s, p, tau_field=field, optimise=False)
+        x = bool(self.design.geometry.x_mismatch)
+        tried = (s, p.tau, p.theta, p.tau_auto)
+        if x and tried == self._tried:
+            x = False  # asked for these parameters already: the choice did not change
+        if x:
+            self._tried = tried
+        tau = None if field is None else field.tau
+        self._wanted = Refresh(s, p, x, optimise, tau) if (x or optimise) else None
+        return self.design
+
+    def wanted(self) -> Refresh | None:
+        """The background work the last :meth:`live` parameters call for, or None."""
+        return self._wanted
+
+    def adopt(self, done: Refreshed) -> bool:
+        """Take a finished :class:`Refresh`: its structure (if the X/PIC choices changed) and
+        its field, then evaluate the current parameters again. A result computed from a
+        structure this model no longer has is dropped (returns False)."""
+        if done.job.structure is not self.structure:
+            return False
+        self.structure = done.structure
+        if done.tau_field is not None:
+            self._field = done.tau_field
+        self.live(self.params)
+        return True
+
+
+def design_for(cx: Complex, params: Params | None = None) -> Design:
+    """The finished design of a complex at ``params`` (what the command line draws and saves)."""
+    return Model(cx, params).design
