@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from .autotau import AutoTau, TauField, auto_tau, cached_field, shifted
@@ -105,12 +106,18 @@ class Model:
 
     # -- synchronous ------------------------------------------------------------------------
 
-    def settle(self) -> Design:
-        """Run every stage the parameters need, here and now; returns the finished design."""
+    def settle(self, on_stage: Callable[[str], None] | None = None) -> Design:
+        """Run every stage the parameters need, here and now; returns the finished design.
+        ``on_stage("pack")`` and ``on_stage("structure")`` are called before those stages
+        run (the builder's progress indicator)."""
         p = self.params
         if self.packing is None:
+            if on_stage is not None:
+                on_stage("pack")
             self.packing = pack(self.complex, p.solver)
         if self.structure is None:
+            if on_stage is not None:
+                on_stage("structure")
             self.structure = build_structure(
                 self.complex, p.layers, packing=self.packing, tau=p.tau, theta=p.theta
             )

@@ -43,7 +43,8 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 import glfw  # isort: skip
 
 from freeform.draw import drawing_bounds
-from freeform.engine.design import Design, Structure, evaluate, restructure
+from freeform.engine.design import Design, Structure
+from freeform.engine.model import Model
 from freeform.engine.errors import FreeformError
 from freeform.engine.params import Params
 from freeform.render.context import window_context
@@ -54,7 +55,7 @@ from freeform.sources import GENERATORS, Source
 from freeform.viewer import camera as cam
 from freeform.viewer import panel
 from freeform.viewer.animation import sample
-from freeform.viewer.builder import Builder, BuildRequest, BuildResult
+from freeform.viewer.builder import Builder, BuildRequest, BuildResult, RefreshResult
 from freeform.viewer.drawing import (
     DRAWING,
     PatternTexture,
@@ -160,8 +161,8 @@ class App:
         self.textures: list[PatternTexture] = []  # [current, previous]
         self.fading = False
 
-        self.structure: Structure | None = None
-        self.design: Design | None = None  # what is on screen (at state.live)
+        self.model: Model | None = None  # the design on screen and all it is built from
+        self._sent = None  # the last background work handed to the builder
         self.drawing = None
         self._drawing_look = None
         self._drawn_params = None
@@ -374,8 +375,20 @@ class App:
         """Build in the background; the current design stays on screen meanwhile."""
         self.latest = self.builder.request(req)
 
+    @property
+    def structure(self) -> Structure | None:
+        return None if self.model is None else self.model.structure
+
+    @property
+    def design(self) -> Design | None:
+        """What is on screen (at ``state.live``)."""
+        return None if self.model is None else self.model.design
+
     def take_results(self) -> None:
         for r in self.builder.poll():
+            if isinstance(r, RefreshResult):
+                self.take_refresh(r)
+                continue
             if self.exhibition is not None and isinstance(r.request.tag, Item):
                 self.exhibition.on_result(r, self.state.clock_s)
                 continue
@@ -389,6 +402,24 @@ class App:
                 continue
             self.install(r)
             self.state.say(f"built {r.request.source.describe()} in {r.seconds:.2f} s")
+
+    def take_refresh(self, r: RefreshResult) -> None:
+        """Background work for the model on screen is done: the model takes it (or drops it,
+        if it was for a structure no longer shown) and the next frame draws the result."""
+        if not r.ok:
+            log.warning("%s", r.error)
+            self.state.say(r.error or "background update failed", error=True)
+            return
+        if self.model is not None and self.model.adopt(r.done):
+            self._drawn_params = None  # evaluate and upload again (a new structure, or field)
+
+    def ask_background_work(self) -> None:
+        """Hand what the model's frame path could not do (an X/PIC flip, auto τ for a new
+        start) to the builder; the old structure and field keep drawing meanwhile."""
+        job = self.model.wanted()
+        if job is not None and job is not self._sent:
+            self.builder.refresh(job)
+        self._sent = job
 
     def install(self, r: BuildResult, fade: bool = False) -> None:
         """Show a built design: new structure, new drawing; the camera refits if it was fitted
@@ -404,7 +435,7 @@ class App:
         if self.drawing is not None:
             self.drawing.release()
         self._forget_drawing()
-        self.structure, self.design = r.structure, r.design
+        self.model, self._sent = r.model, None
         forget_structure_caches()
         self.fit_bounds = drawing_bounds(r.design, st.look)
         if new_complex or st.camera.fitted:
@@ -658,7 +689,10 @@ class App:
         if self.structure is None:
             return None, None
         st = self.state
-        if self.drawing is None or self._drawing_look != st.look:
+        stale = self.drawing is not None and self.drawing.structure is not self.structure
+        if self.drawing is None or self._drawing_look != st.look or stale:
+            # a new look, or a new structure (a bowtie barrel's X/PIC flip, built in the
+            # background and adopted by the model): the drawing's static buffers are remade
             if self.drawing is not None:
                 self.drawing.release()
                 self.drawing = None
@@ -668,15 +702,10 @@ class App:
         live = st.live
         if live != self._drawn_params:
             t = time.perf_counter()
-            self.design = evaluate(self.structure, live)
-            if self.design.geometry.x_mismatch:
-                # a bowtie barrel now wants the perfect X instead of PIC (or back): remake the
-                # motif structure from the cached patch (DESIGN §7) and draw it afresh
-                self.structure = restructure(self.structure, live.tau, live.theta)
-                self.design = evaluate(self.structure, live)
-                self.drawing.release()
-                self.drawing = DRAWING(self.ctx, self.structure, st.look)
-            self.drawing.update(self.design)
+            # coordinates only: whatever more these parameters call for goes to the builder
+            design = self.model.live(live)
+            self.ask_background_work()
+            self.drawing.update(design)
             self._drawn_params, self._drawn_key = live, None
             update_s = time.perf_counter() - t
         key = (st.camera, fb)
@@ -886,26 +915,26 @@ class App:
             self.request(BuildRequest(st.source, st.params))
         elif name == "save_png":
             path, size = arg  # type: ignore[misc]
-            self._need_design()
+            design = self._settled_design()
             from freeform.draw import write_png
 
             t = time.perf_counter()
-            write_png(self.design, st.look, path, size, ctx=self.ctx)
+            write_png(design, st.look, path, size, ctx=self.ctx)
             self.ctx.screen.use()
             st.say(f"wrote {path} ({size[0]}×{size[1]}, {time.perf_counter() - t:.1f} s)")
         elif name == "save_svg":
-            self._need_design()
+            design = self._settled_design()
             from freeform.fileio import atomic_write
             from freeform.svg import design_svg
 
-            atomic_write(str(arg), design_svg(self.design, st.look))
+            atomic_write(str(arg), design_svg(design, st.look))
             st.say(f"wrote {arg}")
         elif name == "save_design":
-            self._need_design()
+            design = self._settled_design()
             from freeform.engine.designfile import dumps
             from freeform.fileio import atomic_write
 
-            atomic_write(str(arg), dumps(self.design))
+            atomic_write(str(arg), dumps(design))
             st.say(f"wrote {arg}")
         elif name == "screenshot":
             stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
@@ -919,6 +948,12 @@ class App:
         else:
             raise ValueError(f"unknown action {name!r}")
 
-    def _need_design(self) -> None:
-        if self.design is None:
+    def _settled_design(self) -> Design:
+        """The design on screen with its background work done (a file gets the optimised
+        auto-τ field and the right X/PIC choices, not what a frame drew meanwhile)."""
+        if self.model is None:
             raise FreeformError("no design yet")
+        if self.model.wanted() is not None:
+            self.model.settle()  # a save may wait; a frame never does
+            self._drawn_params = None
+        return self.model.design

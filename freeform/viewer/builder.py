@@ -1,19 +1,23 @@
-"""Building designs off the render thread.
+"""The builder thread: everything expensive about a design, off the render thread.
 
-A change of complex (generator, size, seed, file) or of ``layers``/``solver`` needs the whole
-pipeline: load or generate the complex, pack its circles, build the patch, motif and strand
-structure. That takes from milliseconds to many seconds, so it runs on one worker thread while
-the render thread keeps drawing the old design and shows :attr:`Builder.progress`.
+Two kinds of work, each *latest wins* (a request made while another of its kind waits
+replaces it: a slider dragged through ten sizes builds the last one, not ten):
 
-Requests are *latest wins*: a request made while another waits replaces it (a slider dragged
-through ten sizes builds the last one, not ten). The job already running finishes, and its
-result is still handed back (it is tagged with its request's number, so the caller can tell a
-superseded result from the one it wants). The packing of the most recent complex is kept, so a
-change of ``layers`` alone does not re-pack; nothing else is cached, so memory stays flat over
-any number of builds.
+- **builds** (:meth:`Builder.request`): a change of complex (generator, size, seed, file) or of
+  ``layers``/``solver`` needs a new :class:`~freeform.engine.model.Model`: load or generate
+  the complex, pack its circles, build the patch, motif and strand structure (and, with auto
+  τ, optimise τ). That takes from milliseconds to many seconds; the render thread keeps drawing
+  the old design meanwhile and shows :attr:`Builder.progress`. The job already running
+  finishes, and its result is still handed back (tagged with its request's number, so the
+  caller can tell a superseded result from the one it wants). The model of the most recent
+  complex is kept, so a change of ``layers`` alone does not re-pack (``Model.rebuilt``);
+  nothing else is kept, so memory stays flat over any number of builds.
+- **refreshes** (:meth:`Builder.refresh`): the background work a model's frame path asks for
+  (``Model.wanted``: a bowtie barrel's X/PIC flip, auto τ for a new start). They are short
+  and run before a waiting build; the caller gives each result back to its model
+  (``Model.adopt``), which drops it if the model moved on meanwhile.
 
-Every failure becomes a :class:`BuildResult` with ``error`` set to a one-line message; the
-worker never dies.
+Every failure becomes a result with ``error`` set to a one-line message; the worker never dies.
 """
 
 from __future__ import annotations
@@ -26,10 +30,10 @@ import traceback
 from dataclasses import dataclass, field
 
 from freeform.engine.complex import Complex
-from freeform.engine.design import Design, Structure, build_structure, evaluate
+from freeform.engine.design import Design, Structure
 from freeform.engine.designfile import params_from_dict
 from freeform.engine.errors import FreeformError
-from freeform.engine.packing import Packing, pack
+from freeform.engine.model import Model, Refresh, Refreshed
 from freeform.engine.params import Params
 from freeform.sources import Source, load
 
@@ -62,6 +66,22 @@ class BuildResult:
     design: Design | None = None
     error: str | None = None
     seconds: float = 0.0
+    model: Model | None = None  # the settled model of the design (what the viewer drives)
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None
+
+
+@dataclass(frozen=True, eq=False)
+class RefreshResult:
+    """A finished :class:`~freeform.engine.model.Refresh`: ``done`` (for ``Model.adopt``) or
+    ``error``."""
+
+    job: Refresh
+    done: Refreshed | None = None
+    error: str | None = None
+    seconds: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -83,11 +103,12 @@ class Progress:
         return time.perf_counter() - self.started
 
 
-def _packing_key(req: BuildRequest, cx: Complex, params: Params) -> tuple:
-    """When two requests share a packing: the same complex object, generator options, or file
-    (path, size and modification time, so an edited file is packed again)."""
+def _complex_key(req: BuildRequest, cx: Complex) -> tuple:
+    """When two requests are of the same complex (so one model serves both): the same complex
+    object, generator options, or file (path, size and modification time, so an edited file is
+    packed again)."""
     if req.complex is not None:
-        return ("object", id(cx), params.solver)
+        return ("object", id(cx))
     if req.source.is_file:
         st = os.stat(req.source.complex)
         return (
@@ -95,9 +116,8 @@ def _packing_key(req: BuildRequest, cx: Complex, params: Params) -> tuple:
             os.path.abspath(req.source.complex),
             st.st_size,
             st.st_mtime_ns,
-            params.solver,
         )
-    return ("generator", req.source, params.solver)
+    return ("generator", req.source)
 
 
 class Builder:
@@ -106,11 +126,12 @@ class Builder:
     def __init__(self) -> None:
         self._cv = threading.Condition()
         self._pending: tuple[int, BuildRequest] | None = None
-        self._done: list[BuildResult] = []
+        self._pending_refresh: Refresh | None = None
+        self._refreshing = False
+        self._done: list[BuildResult | RefreshResult] = []
         self._number = 0
         self._closed = False
-        self._packing_key: tuple | None = None
-        self._packing: tuple[Complex, Packing] | None = None
+        self._last: tuple[tuple, Model] | None = None  # the latest complex's model, by key
         self.progress = Progress()
         self._thread = threading.Thread(target=self._run, name="freeform-builder", daemon=True)
         self._thread.start()
@@ -125,23 +146,37 @@ class Builder:
             self._cv.notify()
             return self._number
 
-    def poll(self) -> list[BuildResult]:
+    def refresh(self, job: Refresh) -> None:
+        """Queue a model's background work (replacing a refresh still waiting)."""
+        with self._cv:
+            self._pending_refresh = job
+            self._cv.notify()
+
+    def poll(self) -> list[BuildResult | RefreshResult]:
         """The results finished since the last call (never blocks)."""
         with self._cv:
             done, self._done = self._done, []
             return done
 
+    def _working(self) -> bool:
+        return (
+            self.progress.running
+            or self._refreshing
+            or self._pending is not None
+            or self._pending_refresh is not None
+        )
+
     @property
     def busy(self) -> bool:
         """Whether a job is running or waiting."""
         with self._cv:
-            return self.progress.running or self._pending is not None
+            return self._working()
 
     def wait(self, timeout: float | None = None) -> bool:
         """Block until idle (tests and scripted start-up); False on timeout."""
         end = None if timeout is None else time.perf_counter() + timeout
         with self._cv:
-            while self.progress.running or self._pending is not None:
+            while self._working():
                 left = None if end is None else end - time.perf_counter()
                 if left is not None and left <= 0:
                     return False
@@ -152,7 +187,7 @@ class Builder:
         """Stop the worker (a running job finishes in the background; the thread is a daemon)."""
         with self._cv:
             self._closed = True
-            self._pending = None
+            self._pending = self._pending_refresh = None
             self._cv.notify_all()
         self._thread.join(timeout=0.5)
 
@@ -162,14 +197,32 @@ class Builder:
         name, frac = STAGES[i]
         self.progress.stage, self.progress.fraction = name, frac
 
+    def _model_stage(self, name: str) -> None:
+        self._stage({"pack": 1, "structure": 2}[name])
+
     def _run(self) -> None:
         while True:
             with self._cv:
-                while self._pending is None and not self._closed:
+                while self._pending is None and self._pending_refresh is None:
+                    if self._closed:
+                        return
                     self._cv.wait()
                 if self._closed:
                     return
-                number, req = self._pending  # type: ignore[misc]
+                job = self._pending_refresh
+                if job is not None:  # short, and about what is on screen: first
+                    self._pending_refresh, self._refreshing = None, True
+            if job is not None:
+                result = self._refresh(job)
+                with self._cv:
+                    self._done.append(result)
+                    self._refreshing = False
+                    self._cv.notify_all()
+                continue
+            with self._cv:
+                if self._pending is None:
+                    continue
+                number, req = self._pending
                 self._pending = None
                 self.progress = Progress(True, "", 0.0, time.perf_counter(), req.source.describe())
             result = self._build(number, req)
@@ -189,16 +242,17 @@ class Builder:
                 if req.file_params and stored:
                     params = params_from_dict(stored, params)
             self._stage(1)
-            key = _packing_key(req, cx, params)
-            if self._packing is not None and self._packing_key == key:
-                cx, pk = self._packing
+            key = _complex_key(req, cx)
+            last = self._last
+            if last is not None and last[0] == key and (req.complex is None or last[1].complex is cx):
+                model = last[1].rebuilt(params)  # the packing (or more) is reused
             else:
-                self._packing = None  # drop the old one before packing the new complex
-                pk = pack(cx, params.solver)
-                self._packing_key, self._packing = key, (cx, pk)
+                self._last = None  # drop the old model before packing the new complex
+                model = Model(cx, params, settle=False)
+                model.settle(on_stage=self._model_stage)
             self._stage(2)
-            structure = build_structure(cx, params.layers, params.solver, packing=pk)
-            design = evaluate(structure, params)
+            self._last = (key, model)
+            structure, design = model.structure, model.design
             if not structure.kept.any():
                 raise FreeformError(
                     f"{req.source.describe()}: no rosette is left with layers = {params.layers}"
@@ -211,4 +265,16 @@ class Builder:
             log.error("build of %s failed:\n%s", req.source.describe(), traceback.format_exc())
             msg = f"{req.source.describe()}: internal error {type(e).__name__}: {e}"
             return BuildResult(number, req, params, error=msg, seconds=time.perf_counter() - t0)
-        return BuildResult(number, req, params, structure, design, None, time.perf_counter() - t0)
+        seconds = time.perf_counter() - t0
+        return BuildResult(number, req, params, structure, design, None, seconds, model)
+
+    def _refresh(self, job: Refresh) -> RefreshResult:
+        t0 = time.perf_counter()
+        try:
+            done = job.run()
+        except Exception as e:  # noqa: BLE001 - the old design stays; the message says why
+            log.error("background update failed:\n%s", traceback.format_exc())
+            msg = f"background update failed: {type(e).__name__}: {e}"
+            return RefreshResult(job, error=msg, seconds=time.perf_counter() - t0)
+        return RefreshResult(job, done, seconds=time.perf_counter() - t0)
+

@@ -6,9 +6,9 @@ import threading
 
 import pytest
 
+from freeform.engine import model as model_mod
 from freeform.engine.params import Params
 from freeform.sources import Source
-from freeform.viewer import builder as builder_mod
 from freeform.viewer.builder import Builder, BuildRequest
 
 SMALL = Source(complex="delaunay", points=80, seed=2)
@@ -19,14 +19,14 @@ def gated(monkeypatch):
     """Packing waits for ``gate`` (so a test can look at a build in progress); it records the
     thread it ran on and how often it ran."""
     gate, calls = threading.Event(), []
-    real = builder_mod.pack
+    real = model_mod.pack
 
     def pack(cx, solver):
         calls.append(threading.current_thread().name)
         assert gate.wait(10), "the test never opened the gate"
         return real(cx, solver)
 
-    monkeypatch.setattr(builder_mod, "pack", pack)
+    monkeypatch.setattr(model_mod, "pack", pack)
     b = Builder()
     yield b, gate, calls
     gate.set()
@@ -119,3 +119,40 @@ def test_file_params_come_from_the_file(tmp_path):
     finally:
         b.close()
     assert r.ok and (r.params.tau, r.params.theta_deg) == (0.71, 63.0)
+
+
+def test_a_model_refresh_runs_on_the_worker_and_is_adopted(monkeypatch):
+    """The X/PIC flip a frame detects is rebuilt on the worker; the model keeps its old
+    structure until the result is given back, then agrees with a fresh build."""
+    import numpy as np
+
+    from freeform.engine.design import build_design
+    from freeform.engine.tolerances import UPDATE_TOL
+
+    threads = []
+    real = model_mod.restructure
+
+    def restructure(*a, **k):
+        threads.append(threading.current_thread().name)
+        return real(*a, **k)
+
+    monkeypatch.setattr(model_mod, "restructure", restructure)
+    bowties = Source(complex="grid-gadgets", grid=(7, 6), seed=5, gadget_probs=(0, 0, 1))
+    b = Builder()
+    try:
+        b.request(BuildRequest(bowties, Params()))
+        assert b.wait(60)
+        (r,) = b.poll()
+        m, old = r.model, r.structure
+        p = Params(tau=0.7, theta_deg=65.0)
+        assert m.live(p).geometry.x_mismatch > 0 and threads == []
+        b.refresh(m.wanted())
+        assert b.wait(60)
+        (done,) = b.poll()
+    finally:
+        b.close()
+    assert done.ok and threads == ["freeform-builder"] and m.structure is old
+    assert m.adopt(done.done) and m.structure is not old
+    fresh = build_design(m.complex, p)
+    assert m.design.geometry.x_mismatch == 0
+    assert np.abs(m.design.geometry.points - fresh.geometry.points).max() <= UPDATE_TOL * 10
