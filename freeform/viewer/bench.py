@@ -122,7 +122,7 @@ def measure(
         viewer_log.setLevel(level)
     if status != 0 or not times["frame"]:
         return f"the viewer did not run (exit status {status})"
-    ros, name, msaa = state.rosettes, DRAWING.__name__, app._samples
+    ros, name, msaa = state.rosettes, DRAWING.__name__, app.picture.samples
     return [
         _stats("update+upload", times["update"], ros, size, name, msaa),
         _stats("pattern draw", times["draw"], ros, size, name, msaa),

@@ -244,7 +244,8 @@ class Builder:
             self._stage(1)
             key = _complex_key(req, cx)
             last = self._last
-            if last is not None and last[0] == key and (req.complex is None or last[1].complex is cx):
+            same = last is not None and last[0] == key
+            if same and (req.complex is None or last[1].complex is cx):
                 model = last[1].rebuilt(params)  # the packing (or more) is reused
             else:
                 self._last = None  # drop the old model before packing the new complex

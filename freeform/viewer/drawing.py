@@ -1,5 +1,10 @@
 """The viewer's GPU side: the per-frame drawing of a design, and the textures it is drawn into.
 
+**Picture.** :class:`Picture` joins them: it keeps the drawing of the model's structure with the
+state's look, brings it up to date with the live parameters (``Model.live``: coordinates only,
+then ``drawing.update``), draws it into the current texture when the camera or size changed,
+and shows the textures as the background of the UI pass (cross-faded in an exhibition).
+
 **Drawing.** The viewer needs three calls per design: ``update(design)`` after τ/θ moved (new
 coordinates, same structure), ``draw(view, target)``, ``release()``:
 ``freeform.draw.LiveDrawing`` (uploading only the coordinates that change), through the one
@@ -14,7 +19,12 @@ cross-fade is two textured quads with different alpha.
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
+
 import moderngl
+import numpy as np
+from imgui_bundle import imgui
 
 from freeform.draw import LiveDrawing, Look, forget_structures
 from freeform.render.gpu import Target
@@ -80,3 +90,139 @@ class PatternTexture:
         self.target.release()
         self.texture.release()
         self.valid = False
+
+
+class Picture:
+    """The pattern on screen: its drawing and two textures ([current, previous]); see the
+    module docstring. Every GL object here is made on the window's context and released by
+    :meth:`release` (recovery makes them again)."""
+
+    def __init__(self) -> None:
+        self.textures: list[PatternTexture] = []
+        self.fading = False
+        self.samples = -1
+        self.drawing = None
+        self._forget()
+
+    def _forget(self) -> None:
+        self.drawing = None
+        self.structure = None  # what the drawing draws
+        self.look = None
+        self.params = None  # the live parameters last uploaded
+        self.key = None  # (camera, size) of the picture in the current texture
+
+    def release(self, log=None) -> None:
+        """Release the drawing and the textures (a broken context may refuse: logged)."""
+        for obj in (self.drawing, *self.textures):
+            if obj is not None:
+                try:
+                    obj.release()
+                except Exception as e:  # noqa: BLE001
+                    if log is not None:
+                        log.debug("release failed: %s", e)
+        self._forget()
+        self.textures, self.fading = [], False
+
+    def drop_drawing(self) -> None:
+        """A new design: its drawing is made at the next :meth:`update`."""
+        if self.drawing is not None:
+            self.drawing.release()
+        self._forget()
+
+    def ensure_textures(self, ctx, fb: tuple[int, int], samples: int) -> bool:
+        """Two textures of the framebuffer's size and ``samples``; True if they were remade."""
+        if self.textures and self.textures[0].size == fb and self.samples == samples:
+            return False
+        for t in self.textures:
+            t.release()
+        self.samples = samples
+        self.textures = [PatternTexture(ctx, fb, samples), PatternTexture(ctx, fb, samples)]
+        self.fading = False
+        self.key = None
+        return True
+
+    def fade_in(self) -> None:
+        """The current picture becomes the one faded out under the next design's."""
+        if len(self.textures) == 2 and self.textures[0].valid:
+            self.textures.reverse()
+            self.fading = True
+        else:
+            self.fading = False
+
+    def show(self, alpha: float = 1.0) -> None:
+        """Add the textures to imgui's background draw list: the current picture, faded in
+        (``alpha`` < 1) over the previous one."""
+        if not self.textures:
+            return
+        io = imgui.get_io()
+        dl = imgui.get_background_draw_list()
+        size = (io.display_size.x, io.display_size.y)
+        cur, old = self.textures
+        if self.fading and alpha < 1.0 and old.valid:
+            dl.add_image(imgui.ImTextureRef(old.glo), (0, 0), size, (0, 1), (1, 0))
+            a = max(0, min(255, round(alpha * 255)))
+            white = imgui.IM_COL32(255, 255, 255, a)
+            dl.add_image(imgui.ImTextureRef(cur.glo), (0, 0), size, (0, 1), (1, 0), white)
+        else:
+            self.fading = False
+            dl.add_image(imgui.ImTextureRef(cur.glo), (0, 0), size, (0, 1), (1, 0))
+
+    def update(
+        self,
+        ctx,
+        model,
+        look: Look,
+        live,
+        camera,
+        fb: tuple[int, int],
+        finish: bool = False,
+        after_live: Callable[[], None] | None = None,
+    ) -> tuple[float | None, float | None]:
+        """Bring the current texture up to date; returns (update s, draw s) where work was
+        done. ``after_live()`` runs after the model's frame path (to pass on background work)."""
+        if self.drawing is None or self.look != look or self.structure is not model.structure:
+            # a new look, or a new structure (a bowtie barrel's X/PIC flip, built in the
+            # background and adopted by the model): the drawing's static buffers are remade
+            if self.drawing is not None:
+                self.drawing.release()
+                self.drawing = None
+            self.drawing = DRAWING(ctx, model.structure, look)
+            self.structure, self.look, self.params, self.key = model.structure, look, None, None
+        update_s = draw_s = None
+        if live != self.params:
+            t = time.perf_counter()
+            # coordinates only: whatever more these parameters call for goes to the builder
+            design = model.live(live)
+            if after_live is not None:
+                after_live()
+            self.drawing.update(design)
+            self.params, self.key = live, None
+            update_s = time.perf_counter() - t
+        key = (camera, fb)
+        cur = self.textures[0]
+        if key != self.key or not cur.valid:
+            t = time.perf_counter()
+            view = camera.view(fb)
+            if model.design is not None and model.design.periodic:
+                self._cover(view)
+            self.drawing.draw(view, cur.target)
+            cur.resolve()
+            if finish:
+                ctx.finish()
+            cur.valid = True
+            self.key = key
+            draw_s = time.perf_counter() - t
+        return update_s, draw_s
+
+    def _cover(self, view) -> None:
+        """A periodic design is endless: when a pan or zoom shows more than the stamped periods,
+        stamp the visible rectangle again, grown by half its size so that small moves are free."""
+        w, h = view.width, view.height
+        corners = view.pixel_to_world(np.array([[0.0, 0.0], [w, h], [0.0, h], [w, 0.0]]))
+        x0, y0 = corners.min(axis=0)
+        x1, y1 = corners.max(axis=0)
+        win = self.drawing.window
+        if win is not None and win[0] <= x0 and win[1] <= y0 and x1 <= win[2] and y1 <= win[3]:
+            return
+        pad = 0.5 * max(x1 - x0, y1 - y0)
+        self.drawing.set_window((x0 - pad, y0 - pad, x1 + pad, y1 + pad))

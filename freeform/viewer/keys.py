@@ -1,7 +1,7 @@
 """Keyboard shortcuts as data: the help overlay lists this table and the viewer dispatches on it.
 
 Each :class:`Shortcut` names the imgui keys that trigger it, the text of the help overlay, and the
-operation (``op``) the application performs (see ``App.key_op``). Shortcuts are ignored while a
+operation (``op``) the application performs (``input.KEY_OPS``). Shortcuts are ignored while a
 text field or slider of the panel has the keyboard.
 """
 

@@ -29,7 +29,7 @@ class Action:
     arg: object = None
 
 
-#: the actions the application understands (see ``App.run_action``)
+#: the actions the application understands (``actions.HANDLERS``)
 ACTIONS = (
     "rebuild",  # build state.source with state.params (a new complex, layers or solver)
     "load",  # arg: path of a design/complex file

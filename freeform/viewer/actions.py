@@ -1,0 +1,148 @@
+"""Actions: what the panel and the keyboard ask the application to do after the UI pass.
+
+The panel appends an ``Action(name, arg)`` to ``state.actions`` (``state.ACTIONS`` lists the
+names); :func:`run_actions` runs them after the frame, through :data:`HANDLERS`, one function
+per action. Builds go to the builder thread (the design on screen stays meanwhile); saves write
+files atomically and wait for the model's background work (a file gets the optimised field and
+the right X/PIC choices). A failing action is one line in the panel and the log, never a crash.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import replace
+from datetime import datetime
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from freeform.engine.design import Design
+from freeform.engine.errors import FreeformError
+from freeform.sources import GENERATORS, Source
+from freeform.viewer.builder import BuildRequest
+
+if TYPE_CHECKING:
+    from freeform.viewer.app import App
+
+log = logging.getLogger("freeform.viewer")
+
+
+def run_actions(app: App) -> None:
+    """Run (and empty) the queue of actions the UI asked for."""
+    st = app.state
+    actions, st.actions = st.actions, []
+    for a in actions:
+        try:
+            run_action(app, a.name, a.arg)
+        except (FreeformError, OSError, ValueError) as e:
+            log.warning("%s failed: %s", a.name, e)
+            st.say(f"{a.name}: {e}", error=True)
+
+
+def run_action(app: App, name: str, arg: object = None) -> None:
+    handler = HANDLERS.get(name)
+    if handler is None:
+        raise ValueError(f"unknown action {name!r}")
+    handler(app, arg)
+
+
+def settled_design(app: App) -> Design:
+    """The design on screen with its background work done (what a saved file holds)."""
+    if app.model is None:
+        raise FreeformError("no design yet")
+    if app.model.wanted() is not None:
+        app.model.settle()  # a save may wait; a frame never does
+        app.redraw()
+    return app.model.design
+
+
+def _rebuild(app: App, arg: object) -> None:
+    st = app.state
+    if app.exhibition is not None:
+        st.say("in an exhibition, layers and solver apply from the next design")
+        return
+    app.request(BuildRequest(st.source, st.params))
+
+
+def _load(app: App, arg: object) -> None:
+    st = app.state
+    if app.exhibition is not None:
+        st.say("an exhibition shows its playlist; load files in the viewer", error=True)
+        return
+    path = str(arg)
+    if not Path(path).is_file():
+        raise FileNotFoundError(f"{path}: no such file")
+    st.load_path = path
+    app.request(BuildRequest(Source(complex=path), st.params, file_params=True))
+
+
+def _seed(step: bool) -> Callable[[App, object], None]:
+    def seed(app: App, arg: object) -> None:
+        st = app.state
+        if app.exhibition is not None:
+            app.exhibition.skip()
+            return
+        src = st.source
+        if src.is_file or "seed" not in GENERATORS.get(src.complex, (None, ()))[1]:
+            st.say(f"{src.describe()} has no seed", error=True)
+            return
+        new = src.seed + 1 if step else int(app.rng.integers(1, 2**31 - 1))
+        st.source = replace(src, seed=new)
+        app.request(BuildRequest(st.source, st.params))
+
+    return seed
+
+
+def _save_png(app: App, arg: object) -> None:
+    path, size = arg  # type: ignore[misc]
+    design = settled_design(app)
+    from freeform.draw import write_png
+
+    t = time.perf_counter()
+    write_png(design, app.state.look, path, size, ctx=app.ctx)
+    app.ctx.screen.use()
+    app.state.say(f"wrote {path} ({size[0]}×{size[1]}, {time.perf_counter() - t:.1f} s)")
+
+
+def _save_svg(app: App, arg: object) -> None:
+    design = settled_design(app)
+    from freeform.fileio import atomic_write
+    from freeform.svg import design_svg
+
+    atomic_write(str(arg), design_svg(design, app.state.look))
+    app.state.say(f"wrote {arg}")
+
+
+def _save_design(app: App, arg: object) -> None:
+    design = settled_design(app)
+    from freeform.engine.designfile import dumps
+    from freeform.fileio import atomic_write
+
+    atomic_write(str(arg), dumps(design))
+    app.state.say(f"wrote {arg}")
+
+
+def _screenshot(app: App, arg: object) -> None:
+    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+    app.pending_shot = str(arg) if arg else f"freeform-screenshot-{stamp}.png"
+
+
+def _quit(app: App, arg: object) -> None:
+    app.quit = True
+
+
+#: action name (``state.ACTIONS``) → what it does
+HANDLERS: dict[str, Callable[[App, object], None]] = {
+    "rebuild": _rebuild,
+    "load": _load,
+    "new_seed": _seed(step=False),
+    "next_seed": _seed(step=True),
+    "save_png": _save_png,
+    "save_svg": _save_svg,
+    "save_design": _save_design,
+    "screenshot": _screenshot,
+    "fit": lambda app, arg: app.fit_camera(),
+    "fullscreen": lambda app, arg: app.toggle_fullscreen(),
+    "quit": _quit,
+}
