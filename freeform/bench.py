@@ -6,7 +6,9 @@ Sections (each a function returning rows and a table):
   10k, 100k points with Newton, and Collins–Stephenson at 1k and 3k (the reference);
 - update: the per-frame τ/θ re-evaluation (median of ≥ 50 updates after a warm-up) for designs
   of about 1,000 and 10,000 rosettes;
-- render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL).
+- render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
+- live: the viewer's per-frame update+upload for every style, auto τ and a gadget design at
+  about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``).
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -158,6 +160,12 @@ def format_tables(res: dict) -> str:
                         f"{v:>12.2f}" if isinstance(v, float) else f"{v!s:>12}" for v in r.values()
                     )
                 )
+    if "live" in res:
+        from .bench_live import format_live
+
+        note = res.get("live_note")
+        live = format_live(res["live"], res.get("live_stall"))
+        lines += ["", f"live: {note}"] if note else ["", *live]
     return "\n".join(lines)
 
 
@@ -176,6 +184,11 @@ def run_bench(args) -> int:
     from .viewer.bench import bench_viewer
 
     res["viewer"] = bench_viewer(quick)
+    from .bench_live import live_section
+
+    res["live"], res["live_stall"], note = live_section(quick)
+    if note:
+        res["live_note"] = note
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr

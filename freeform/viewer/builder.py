@@ -14,8 +14,9 @@ replaces it: a slider dragged through ten sizes builds the last one, not ten):
   nothing else is kept, so memory stays flat over any number of builds.
 - **refreshes** (:meth:`Builder.refresh`): the background work a model's frame path asks for
   (``Model.wanted``: a bowtie barrel's X/PIC flip, auto τ for a new start). They are short
-  and run before a waiting build; the caller gives each result back to its model
-  (``Model.adopt``), which drops it if the model moved on meanwhile.
+  and run before a waiting build, except that auto-τ re-optimisations start at most every
+  :data:`REFRESH_GAP_S` (τ animated with auto τ asks every frame); the caller gives each
+  result back to its model (``Model.adopt``), which drops it if the model moved on meanwhile.
 
 Every failure becomes a result with ``error`` set to a one-line message; the worker never dies.
 """
@@ -39,6 +40,8 @@ from freeform.sources import Source, load
 
 log = logging.getLogger("freeform.viewer")
 
+#: the least time between the starts of two auto-τ re-optimisations (seconds)
+REFRESH_GAP_S = 0.2
 #: (stage name, fraction of the work done when the stage starts)
 STAGES = (("reading the complex", 0.0), ("packing circles", 0.1), ("building motifs", 0.55))
 
@@ -132,6 +135,8 @@ class Builder:
         self._number = 0
         self._closed = False
         self._last: tuple[tuple, Model] | None = None  # the latest complex's model, by key
+        self._refresh_at = 0.0  # when the next auto-τ re-optimisation may start
+        self.refresh_gap_s = REFRESH_GAP_S
         self.progress = Progress()
         self._thread = threading.Thread(target=self._run, name="freeform-builder", daemon=True)
         self._thread.start()
@@ -200,31 +205,46 @@ class Builder:
     def _model_stage(self, name: str) -> None:
         self._stage({"pack": 1, "structure": 2}[name])
 
+    def _next(self) -> tuple[str, object] | None:
+        """Under the lock: wait for the next job, ("refresh", job) or ("build", (n, req));
+        None once closed. A refresh that only re-optimises auto τ waits until
+        :attr:`refresh_gap_s` after the last one started (τ animated with auto τ asks every
+        frame: the optimiser then runs a few times a second, not back to back beside the
+        frames); a build waiting meanwhile goes first."""
+        while not self._closed:
+            job, wait = self._pending_refresh, None
+            if job is not None:
+                wait = 0.0 if job.restructure else self._refresh_at - time.perf_counter()
+                if wait <= 0:
+                    self._pending_refresh, self._refreshing = None, True
+                    if not job.restructure:
+                        self._refresh_at = time.perf_counter() + self.refresh_gap_s
+                    return "refresh", job
+            if self._pending is not None:
+                pending, self._pending = self._pending, None
+                return "build", pending
+            self._cv.wait(wait)
+        return None
+
     def _run(self) -> None:
         while True:
             with self._cv:
-                while self._pending is None and self._pending_refresh is None:
-                    if self._closed:
-                        return
-                    self._cv.wait()
-                if self._closed:
+                got = self._next()
+                if got is None:
                     return
-                job = self._pending_refresh
-                if job is not None:  # short, and about what is on screen: first
-                    self._pending_refresh, self._refreshing = None, True
-            if job is not None:
-                result = self._refresh(job)
+                kind, what = got
+                if kind == "build":
+                    number, req = what  # type: ignore[misc]
+                    self.progress = Progress(
+                        True, "", 0.0, time.perf_counter(), req.source.describe()
+                    )
+            if kind == "refresh":
+                result = self._refresh(what)  # type: ignore[arg-type]
                 with self._cv:
                     self._done.append(result)
                     self._refreshing = False
                     self._cv.notify_all()
                 continue
-            with self._cv:
-                if self._pending is None:
-                    continue
-                number, req = self._pending
-                self._pending = None
-                self.progress = Progress(True, "", 0.0, time.perf_counter(), req.source.describe())
             result = self._build(number, req)
             with self._cv:
                 self._done.append(result)

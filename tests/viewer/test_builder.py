@@ -156,3 +156,41 @@ def test_a_model_refresh_runs_on_the_worker_and_is_adopted(monkeypatch):
     fresh = build_design(m.complex, p)
     assert m.design.geometry.x_mismatch == 0
     assert np.abs(m.design.geometry.points - fresh.geometry.points).max() <= UPDATE_TOL * 10
+
+
+def test_auto_tau_reoptimisations_are_spaced_and_the_last_one_runs(monkeypatch):
+    """τ animated with auto τ asks every frame; the worker starts a re-optimisation at most
+    every ``refresh_gap_s``, and the newest request is the one that runs."""
+    import time
+
+    from freeform.engine.generators import delaunay
+    from freeform.engine.model import Model
+
+    starts = []
+    real = model_mod.auto_tau
+
+    def auto_tau(structure, opts):
+        starts.append((time.perf_counter(), opts.start))
+        return real(structure, opts)
+
+    monkeypatch.setattr(model_mod, "auto_tau", auto_tau)
+    m = Model(delaunay(80, seed=2), Params(tau_auto=True))
+    starts.clear()  # the model's own first optimisation (start 0.8)
+    b = Builder()
+    b.refresh_gap_s = 0.3
+    try:
+        for t in (0.81, 0.82, 0.83):
+            m.live(Params(tau=t, tau_auto=True))
+            b.refresh(m.wanted())
+            for _ in range(1000):  # until the worker has started the first
+                if starts:
+                    break
+                time.sleep(0.01)
+        assert b.wait(30)
+        done = b.poll()
+    finally:
+        b.close()
+    assert [s for _, s in starts] == [0.81, 0.83]  # 0.82 was replaced while 0.81's gap ran
+    assert starts[1][0] - starts[0][0] >= 0.3 - 1e-3
+    assert all(r.ok for r in done) and m.adopt(done[-1].done)
+    assert m.design.auto_tau.options.start == 0.83 and m.wanted() is None

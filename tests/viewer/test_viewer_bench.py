@@ -27,3 +27,21 @@ def test_with_a_display_it_measures_the_live_viewer(monkeypatch, display):
     assert frame >= update and frame >= draw
     table = format_tables({"pack": [], "update": [], "viewer": rows})
     assert "live viewer" in table and "update+upload" in table
+
+
+def test_live_rows_cover_every_style_auto_tau_and_gadgets():
+    from freeform.bench_live import CASES, auto_tau_stall, bench_live, format_live
+
+    rows = bench_live(quick=True, frames=3)
+    assert [(r["style"], r["tau_auto"], r["gadgets"]) for r in rows] == list(CASES)
+    assert {"lines", "filled", "interlaced", "deviation"} <= {r["style"] for r in rows}
+    for r in rows:
+        assert set(r) >= {"style", "tau_auto", "gadgets", "rosettes", "ms_median"}
+        assert r["rosettes"] > 50 and r["frames"] == 3
+        assert 0 < r["ms_median"] <= r["ms_max"] and math.isfinite(r["ms_max"])
+    stall = auto_tau_stall(quick=True, seconds=0.5)
+    assert stall["frames"] == 30 and stall["tau_auto"]
+    assert 0 < stall["ms_median"] <= stall["ms_max"]
+    assert stall["fields_adopted"] >= 1  # the background optimisation came back and was used
+    table = "\n".join(format_live(rows, stall))
+    assert "deviation" in table and "longest frame" in table and "slowest row" in table
