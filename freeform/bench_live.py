@@ -10,8 +10,9 @@ viewer's drawing class). This section times exactly that, on a headless context,
   re-optimisation is background work and is not in the frame;
 - a gadget design (interlaced; a 34×34 grid with squares and bowties, about 960 rosettes),
   where τ/θ moving across a bowtie barrel's X/PIC threshold makes the model ask for a new
-  structure: that background work runs between frames, untimed, and the frame after it pays
-  what the viewer's would (a new drawing for the new structure).
+  structure: that background work runs between frames, untimed, as often as the viewer's
+  builder would start it at 60 frames a second (every ``REFRESH_GAP_S``), and the frame after
+  it pays what the viewer's would (a new drawing for the new structure: ``ms_max``).
 
 Each frame ends with ``ctx.finish()`` so the upload is really done. τ and θ move as the render
 benchmark's do (τ = 0.8 ± 0.04, θ = 72° ± 3°). Rows: ``style``, ``tau_auto``, ``gadgets``,
@@ -89,7 +90,10 @@ def bench_live(quick: bool = False, frames: int | None = None, ctx=None) -> list
     from freeform.render.context import headless_context
 
     ctx = ctx or headless_context()
+    from freeform.viewer.builder import REFRESH_GAP_S
+
     frames = frames or (4 if quick else 40)
+    gap = max(round(REFRESH_GAP_S * 60), 1)  # frames between two refreshes at 60 Hz
     rows = []
     models: dict[tuple[bool, bool], Model] = {}
     for style, tau_auto, gadgets in CASES:
@@ -100,14 +104,15 @@ def bench_live(quick: bool = False, frames: int | None = None, ctx=None) -> list
         live = _Live(ctx, model, Look(style=style))
         try:
             live.frame(_params(0, tau_auto))  # warm-up: shader JIT, first uploads
-            times = []
+            times, last = [], -gap
             for i in range(1, frames + 1):
                 t0 = time.perf_counter()
                 live.frame(_params(i, tau_auto))
                 times.append(time.perf_counter() - t0)
                 job = model.wanted()
-                if job is not None and job.restructure:  # the builder's part: not timed
-                    model.adopt(job.run())
+                if job is not None and job.restructure and i - last >= gap:
+                    model.adopt(job.run())  # the builder's part: not timed
+                    last = i
         finally:
             live.release()
         ms = np.asarray(times) * 1e3

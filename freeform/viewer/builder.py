@@ -14,9 +14,9 @@ replaces it: a slider dragged through ten sizes builds the last one, not ten):
   nothing else is kept, so memory stays flat over any number of builds.
 - **refreshes** (:meth:`Builder.refresh`): the background work a model's frame path asks for
   (``Model.wanted``: a bowtie barrel's X/PIC flip, auto τ for a new start). They are short
-  and run before a waiting build, except that auto-τ re-optimisations start at most every
-  :data:`REFRESH_GAP_S` (τ animated with auto τ asks every frame); the caller gives each
-  result back to its model (``Model.adopt``), which drops it if the model moved on meanwhile.
+  and run before a waiting build, but start at most every :data:`REFRESH_GAP_S` (τ or θ
+  animated ask every frame); the caller gives each result back to its model
+  (``Model.adopt``), which drops it if the model moved on meanwhile.
 
 Every failure becomes a result with ``error`` set to a one-line message; the worker never dies.
 """
@@ -40,7 +40,7 @@ from freeform.sources import Source, load
 
 log = logging.getLogger("freeform.viewer")
 
-#: the least time between the starts of two auto-τ re-optimisations (seconds)
+#: the least time between the starts of two refreshes (seconds)
 REFRESH_GAP_S = 0.2
 #: (stage name, fraction of the work done when the stage starts)
 STAGES = (("reading the complex", 0.0), ("packing circles", 0.1), ("building motifs", 0.55))
@@ -207,18 +207,18 @@ class Builder:
 
     def _next(self) -> tuple[str, object] | None:
         """Under the lock: wait for the next job, ("refresh", job) or ("build", (n, req));
-        None once closed. A refresh that only re-optimises auto τ waits until
-        :attr:`refresh_gap_s` after the last one started (τ animated with auto τ asks every
-        frame: the optimiser then runs a few times a second, not back to back beside the
-        frames); a build waiting meanwhile goes first."""
+        None once closed. A refresh starts at least :attr:`refresh_gap_s` after the last one
+        started: τ or θ animated ask every frame (auto τ for the new start, a bowtie barrel's
+        X/PIC flip), and the work then runs a few times a second instead of back to back beside
+        the frames (each flip also makes the render thread draw a new structure). A build
+        waiting meanwhile goes first."""
         while not self._closed:
             job, wait = self._pending_refresh, None
             if job is not None:
-                wait = 0.0 if job.restructure else self._refresh_at - time.perf_counter()
+                wait = self._refresh_at - time.perf_counter()
                 if wait <= 0:
                     self._pending_refresh, self._refreshing = None, True
-                    if not job.restructure:
-                        self._refresh_at = time.perf_counter() + self.refresh_gap_s
+                    self._refresh_at = time.perf_counter() + self.refresh_gap_s
                     return "refresh", job
             if self._pending is not None:
                 pending, self._pending = self._pending, None
