@@ -5,6 +5,7 @@ names); :func:`run_actions` runs them after the frame, through :data:`HANDLERS`,
 per action. Builds go to the builder thread (the design on screen stays meanwhile); saves write
 files atomically and wait for the model's background work (a file gets the optimised field and
 the right X/PIC choices). A failing action is one line in the panel and the log, never a crash.
+Every function takes the application (``app.App``; not imported here: app → actions only).
 """
 
 from __future__ import annotations
@@ -12,23 +13,20 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable
+from typing import Any
 from dataclasses import replace
 from datetime import datetime
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from freeform.engine.design import Design
 from freeform.engine.errors import FreeformError
 from freeform.sources import GENERATORS, Source
 from freeform.viewer.builder import BuildRequest
 
-if TYPE_CHECKING:
-    from freeform.viewer.app import App
-
 log = logging.getLogger("freeform.viewer")
 
 
-def run_actions(app: App) -> None:
+def run_actions(app) -> None:
     """Run (and empty) the queue of actions the UI asked for."""
     st = app.state
     actions, st.actions = st.actions, []
@@ -40,14 +38,14 @@ def run_actions(app: App) -> None:
             st.say(f"{a.name}: {e}", error=True)
 
 
-def run_action(app: App, name: str, arg: object = None) -> None:
+def run_action(app, name: str, arg: object = None) -> None:
     handler = HANDLERS.get(name)
     if handler is None:
         raise ValueError(f"unknown action {name!r}")
     handler(app, arg)
 
 
-def settled_design(app: App) -> Design:
+def settled_design(app) -> Design:
     """The design on screen with its background work done (what a saved file holds)."""
     if app.model is None:
         raise FreeformError("no design yet")
@@ -57,7 +55,7 @@ def settled_design(app: App) -> Design:
     return app.model.design
 
 
-def _rebuild(app: App, arg: object) -> None:
+def _rebuild(app, arg: object) -> None:
     st = app.state
     if app.exhibition is not None:
         st.say("in an exhibition, layers and solver apply from the next design")
@@ -65,7 +63,7 @@ def _rebuild(app: App, arg: object) -> None:
     app.request(BuildRequest(st.source, st.params))
 
 
-def _load(app: App, arg: object) -> None:
+def _load(app, arg: object) -> None:
     st = app.state
     if app.exhibition is not None:
         st.say("an exhibition shows its playlist; load files in the viewer", error=True)
@@ -77,8 +75,8 @@ def _load(app: App, arg: object) -> None:
     app.request(BuildRequest(Source(complex=path), st.params, file_params=True))
 
 
-def _seed(step: bool) -> Callable[[App, object], None]:
-    def seed(app: App, arg: object) -> None:
+def _seed(step: bool) -> Callable[[Any, object], None]:
+    def seed(app, arg: object) -> None:
         st = app.state
         if app.exhibition is not None:
             app.exhibition.skip()
@@ -94,7 +92,7 @@ def _seed(step: bool) -> Callable[[App, object], None]:
     return seed
 
 
-def _save_png(app: App, arg: object) -> None:
+def _save_png(app, arg: object) -> None:
     path, size = arg  # type: ignore[misc]
     design = settled_design(app)
     from freeform.draw import write_png
@@ -105,7 +103,7 @@ def _save_png(app: App, arg: object) -> None:
     app.state.say(f"wrote {path} ({size[0]}×{size[1]}, {time.perf_counter() - t:.1f} s)")
 
 
-def _save_svg(app: App, arg: object) -> None:
+def _save_svg(app, arg: object) -> None:
     design = settled_design(app)
     from freeform.fileio import atomic_write
     from freeform.svg import design_svg
@@ -114,7 +112,7 @@ def _save_svg(app: App, arg: object) -> None:
     app.state.say(f"wrote {arg}")
 
 
-def _save_design(app: App, arg: object) -> None:
+def _save_design(app, arg: object) -> None:
     design = settled_design(app)
     from freeform.engine.designfile import dumps
     from freeform.fileio import atomic_write
@@ -123,17 +121,17 @@ def _save_design(app: App, arg: object) -> None:
     app.state.say(f"wrote {arg}")
 
 
-def _screenshot(app: App, arg: object) -> None:
+def _screenshot(app, arg: object) -> None:
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     app.pending_shot = str(arg) if arg else f"freeform-screenshot-{stamp}.png"
 
 
-def _quit(app: App, arg: object) -> None:
+def _quit(app, arg: object) -> None:
     app.quit = True
 
 
 #: action name (``state.ACTIONS``) → what it does
-HANDLERS: dict[str, Callable[[App, object], None]] = {
+HANDLERS: dict[str, Callable[[Any, object], None]] = {
     "rebuild": _rebuild,
     "load": _load,
     "new_seed": _seed(step=False),

@@ -4,14 +4,16 @@ The shortcuts are data twice over: ``keys.SHORTCUTS`` says which keys trigger wh
 (and is what the help overlay lists), and :data:`KEY_OPS` here says what each operation does,
 one small function per operation. Nothing here runs expensive work: an operation changes the
 state or asks for an action (``state.ask``), which the application runs after the UI pass.
+Every function takes the application (``app.App``; not imported here, so that the viewer's
+modules import in one direction: app → input).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 from dataclasses import fields, replace
-from typing import TYPE_CHECKING
 
 from imgui_bundle import imgui
 
@@ -19,15 +21,12 @@ from freeform.engine.params import Params
 from freeform.viewer import camera as cam
 from freeform.viewer.keys import SHORTCUTS, TAU_STEP, THETA_STEP_DEG
 
-if TYPE_CHECKING:
-    from freeform.viewer.app import App
-
 #: zoom per wheel notch, and per +/- key
 WHEEL_ZOOM = 1.15
 KEY_ZOOM = 1.25
 
 
-def handle_input(app: App, fb: tuple[int, int]) -> None:
+def handle_input(app, fb: tuple[int, int]) -> None:
     """Mouse (pan, zoom, fit) on the background, and the keyboard shortcuts."""
     io = imgui.get_io()
     st = app.state
@@ -54,12 +53,12 @@ def handle_input(app: App, fb: tuple[int, int]) -> None:
             key_op(app, sc.op, io.key_shift)
 
 
-def key_op(app: App, op: str, shift: bool = False) -> None:
+def key_op(app, op: str, shift: bool = False) -> None:
     """Perform a keyboard shortcut's operation (see ``keys.SHORTCUTS``)."""
     KEY_OPS[op](app, shift)
 
 
-def nudge(app: App, name: str, delta: float) -> None:
+def nudge(app, name: str, delta: float) -> None:
     """Move τ or θ by ``delta``; a moving one has its whole sweep shifted instead."""
     st = app.state
     meta = {f.name: f.metadata for f in fields(Params)}[name]
@@ -74,41 +73,41 @@ def nudge(app: App, name: str, delta: float) -> None:
         st.params = st.params.with_(**{name: v})
 
 
-def _nudger(name: str, step: float) -> Callable[[App, bool], None]:
+def _nudger(name: str, step: float) -> Callable[[Any, bool], None]:
     return lambda app, shift: nudge(app, name, step * (10.0 if shift else 1.0))
 
 
-def _asker(action: str) -> Callable[[App, bool], None]:
+def _asker(action: str) -> Callable[[Any, bool], None]:
     return lambda app, shift: app.state.ask(action)
 
 
-def _pause(app: App, shift: bool) -> None:
+def _pause(app, shift: bool) -> None:
     app.state.paused = not app.state.paused
 
 
-def _toggle_ui(app: App, shift: bool) -> None:
+def _toggle_ui(app, shift: bool) -> None:
     app.state.show_ui = not app.state.show_ui
     app.apply_cursor()
 
 
-def _animate(app: App, shift: bool) -> None:
+def _animate(app, shift: bool) -> None:
     if not app.state.exhibition:  # an exhibition always moves
         app.state.animate = not app.state.animate
 
 
-def _zoomer(factor: float) -> Callable[[App, bool], None]:
-    def zoom(app: App, shift: bool) -> None:
+def _zoomer(factor: float) -> Callable[[Any, bool], None]:
+    def zoom(app, shift: bool) -> None:
         fb = app.win.framebuffer_size()
         app.state.camera = cam.zoom_about(app.state.camera, fb, (fb[0] / 2, fb[1] / 2), factor)
 
     return zoom
 
 
-def _help(app: App, shift: bool) -> None:
+def _help(app, shift: bool) -> None:
     app.state.show_help = not app.state.show_help
 
 
-def _quit(app: App, shift: bool) -> None:
+def _quit(app, shift: bool) -> None:
     if app.state.show_help:
         app.state.show_help = False  # Esc closes the help first
     else:
@@ -116,7 +115,7 @@ def _quit(app: App, shift: bool) -> None:
 
 
 #: operation (``Shortcut.op``) → what it does, given the application and whether Shift is down
-KEY_OPS: dict[str, Callable[[App, bool], None]] = {
+KEY_OPS: dict[str, Callable[[Any, bool], None]] = {
     "pause": _pause,
     "fullscreen": _asker("fullscreen"),
     "ui": _toggle_ui,

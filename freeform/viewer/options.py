@@ -5,13 +5,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from freeform.render.errors import RenderError
 from freeform.viewer.exhibition import Exhibition
-
-if TYPE_CHECKING:
-    from freeform.viewer.app import App
 
 
 class FrameError(RenderError):
@@ -41,10 +37,11 @@ class Options:
 
 @dataclass
 class Hooks:
-    """Calls around every frame, for tests and tools (input injection, fault injection)."""
+    """Calls around every frame, for tests and tools (input injection, fault injection); each
+    is called with the application (``app.App``)."""
 
-    before_frame: Callable[[App], None] | None = None
+    before_frame: Callable[..., None] | None = None
     #: between the backends' new frame and imgui's: where injected input events must go (the
     #: glfw backend queues the real cursor position in its new frame; later events win)
-    inject_input: Callable[[App], None] | None = None
-    after_frame: Callable[[App], None] | None = None
+    inject_input: Callable[..., None] | None = None
+    after_frame: Callable[..., None] | None = None
