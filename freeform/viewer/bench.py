@@ -4,7 +4,7 @@ The viewer runs for real (window, panel, animation of τ and θ) on a Delaunay d
 1,000 rosettes (1,270 blue-noise points, seed 1) in a 1280×720 window, with vsync off and the
 clock stepping 1/60 s per frame. Three numbers per frame, median and 99th percentile:
 
-- ``update+upload``: new coordinates for (τ, θ) (``engine.design.evaluate``) and the drawing's
+- ``update+upload``: new coordinates for (τ, θ) (``Model.live``) and the drawing's
   ``update`` (what it sends to the GPU): the part with the 16.7 ms (60 fps) target;
 - ``pattern draw``: drawing the design into the pattern texture, waited for (``ctx.finish``);
 - ``full frame``: everything from polling events to the buffer swap (the UI included).
