@@ -13,10 +13,10 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable
-from typing import Any
 from dataclasses import replace
 from datetime import datetime
 from pathlib import Path
+from typing import Any
 
 from freeform.engine.design import Design
 from freeform.engine.errors import FreeformError

@@ -298,4 +298,3 @@ class Builder:
             msg = f"background update failed: {type(e).__name__}: {e}"
             return RefreshResult(job, error=msg, seconds=time.perf_counter() - t0)
         return RefreshResult(job, done, seconds=time.perf_counter() - t0)
-

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import Any
 from dataclasses import fields, replace
+from typing import Any
 
 from imgui_bundle import imgui
 

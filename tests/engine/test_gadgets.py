@@ -13,10 +13,10 @@ from test_strands import check_faces, check_strands
 from freeform.cli import main
 from freeform.engine.complex import Gadgets, make_complex
 from freeform.engine.design import build_design, build_structure, evaluate
-from freeform.engine.model import Model as Pipeline
 from freeform.engine.designfile import design_to_dict, parse
 from freeform.engine.errors import ComplexError, ParameterError
 from freeform.engine.generators import bowtie_star, grid_gadgets, hex_lattice
+from freeform.engine.model import Model as Pipeline
 from freeform.engine.motifs import build_motifs, linear_cache, linear_values, x_overlap
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
