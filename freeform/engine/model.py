@@ -100,7 +100,7 @@ class Model:
         self.design: Design | None = None
         self._field: TauField | None = None  # the last optimised field (any start)
         self._wanted: Refresh | None = None
-        self._tried: tuple | None = None  # the last (structure, τ, θ) a restructure was asked for
+        self._tried: tuple | None = None  # the last parameters a restructure was asked for
         if settle:
             self.settle()
 
@@ -182,9 +182,11 @@ class Model:
                     field = shifted(self._field, p.tau)
         self.design = evaluate(s, p, tau_field=field, optimise=False)
         x = bool(self.design.geometry.x_mismatch)
-        tried = (s, p.tau, p.theta, p.tau_auto)
+        # one restructure per parameters: with auto τ the new structure's own field may call
+        # for the old choice again, and asking again would flip back and forth for ever
+        tried = (p.tau, p.theta, p.tau_auto)
         if x and tried == self._tried:
-            x = False  # asked for these parameters already: the choice did not change
+            x = False
         if x:
             self._tried = tried
         tau = None if field is None else field.tau

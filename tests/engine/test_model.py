@@ -155,3 +155,19 @@ def test_auto_tau_keeps_a_few_fields_per_structure(calls):
     kept = autotau.cached_field(s, last)
     assert kept is not None and kept is autotau.auto_tau(s, last)
     assert calls["optimise"] == len(starts)
+
+
+def test_a_restructure_is_asked_for_once_per_parameters(calls):
+    m = Model(barrels())
+    p = m.params.with_(tau=0.7, theta_deg=65.0)
+    m.live(p)
+    job = m.wanted()
+    assert job.restructure
+    # the flip did not happen (say the builder's answer was the same structure): the same
+    # parameters do not ask again, new ones do
+    m.adopt(model_mod.Refreshed(job, m.structure, None))
+    assert m.design.geometry.x_mismatch > 0 and m.wanted() is None
+    m.live(p)
+    assert m.wanted() is None
+    m.live(p.with_(theta_deg=65.1))
+    assert m.wanted() is not None and m.wanted().restructure
