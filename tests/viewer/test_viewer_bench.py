@@ -45,3 +45,8 @@ def test_live_rows_cover_every_style_auto_tau_and_gadgets():
     assert stall["fields_adopted"] >= 1  # the background optimisation came back and was used
     table = "\n".join(format_live(rows, stall))
     assert "deviation" in table and "longest frame" in table and "slowest row" in table
+    # freeform bench prints the section after the others
+    full = format_tables({"pack": [], "update": [], "live": rows, "live_stall": stall})
+    assert table in full
+    note = format_tables({"pack": [], "update": [], "live": [], "live_note": "no GL"})
+    assert "live: no GL" in note
