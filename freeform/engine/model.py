@@ -100,7 +100,7 @@ class Model:
         self.design: Design | None = None
         self._field: TauField | None = None  # the last optimised field (any start)
         self._wanted: Refresh | None = None
-        self._tried: tuple | None = None  # the last parameters a restructure was asked for
+        self._restructured_at: tuple | None = None  # the parameters of the last restructure
         if settle:
             self.settle()
 
@@ -156,7 +156,7 @@ class Model:
         elif new.layers != old.layers:
             self.structure = self._field = None
         self.params = new
-        self._wanted = self._tried = None
+        self._wanted = self._restructured_at = None
 
     # -- per frame --------------------------------------------------------------------------
 
@@ -181,14 +181,9 @@ class Model:
                 if self._field is not None:  # the last optimum, moved to the new start
                     field = shifted(self._field, p.tau)
         self.design = evaluate(s, p, tau_field=field, optimise=False)
-        x = bool(self.design.geometry.x_mismatch)
         # one restructure per parameters: with auto τ the new structure's own field may call
         # for the old choice again, and asking again would flip back and forth for ever
-        tried = (p.tau, p.theta, p.tau_auto)
-        if x and tried == self._tried:
-            x = False
-        if x:
-            self._tried = tried
+        x = bool(self.design.geometry.x_mismatch) and _key(p) != self._restructured_at
         tau = None if field is None else field.tau
         self._wanted = Refresh(s, p, x, optimise, tau) if (x or optimise) else None
         return self.design
@@ -204,10 +199,16 @@ class Model:
         if done.job.structure is not self.structure:
             return False
         self.structure = done.structure
+        if done.job.restructure:
+            self._restructured_at = _key(done.job.params)
         if done.tau_field is not None:
             self._field = done.tau_field
         self.live(self.params)
         return True
+
+
+def _key(p: Params) -> tuple:
+    return (p.tau, p.theta_deg, p.tau_auto)
 
 
 def design_for(cx: Complex, params: Params | None = None) -> Design:

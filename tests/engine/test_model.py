@@ -171,3 +171,13 @@ def test_a_restructure_is_asked_for_once_per_parameters(calls):
     assert m.wanted() is None
     m.live(p.with_(theta_deg=65.1))
     assert m.wanted() is not None and m.wanted().restructure
+
+
+def test_a_restructure_asked_for_is_not_lost_before_it_is_done():
+    m = Model(barrels())
+    p = m.params.with_(tau=0.7, theta_deg=65.0)
+    m.live(p)
+    m.live(p)  # the same parameters again (a save settles, a redraw) before the work ran
+    job = m.wanted()
+    assert job is not None and job.restructure
+    assert m.settle().geometry.x_mismatch == 0
