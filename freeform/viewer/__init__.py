@@ -1,11 +1,20 @@
 """The live viewer (``freeform view``): a glfw window, moderngl drawing, an imgui panel.
 
 Modules, from the bottom: ``animation`` (τ/θ motion, pure), ``camera`` (pan/zoom, pure),
-``playlist`` and ``exhibition`` (what an exhibition shows and when, pure), ``builder`` (designs
-built on a worker thread), ``state`` (the one application state object), ``keys`` (the shortcut
-table), ``drawing`` (the per-frame GPU drawing and pattern textures), ``panel`` (imgui panels
-generated from parameter metadata), ``app`` (window, frame loop, recovery), ``cli`` (the
+``playlist`` and ``exhibition`` (what an exhibition shows and when, pure), ``builder`` (the
+worker thread: new designs as ``engine.model.Model`` s, and the models' background work),
+``state`` (the one application state object), ``keys`` (the shortcut table), ``drawing`` (the
+per-frame GPU drawing, the pattern textures, the ``Picture`` joining them), ``panel`` (imgui
+panels generated from parameter metadata), ``window`` (glfw, the GL context, imgui's backends,
+recovery from failed frames), ``input`` (mouse and keys, through the ``KEY_OPS`` table),
+``actions`` (what the panel asks for, through the ``HANDLERS`` table), ``options`` (how the
+window runs, frame hooks), ``app`` (the frame loop and the design on screen), ``cli`` (the
 ``view`` subcommand), ``bench`` (the ``viewer`` section of ``freeform bench``).
+
+A value of θ moves like this: the panel (or the arrow keys, ``input``) sets ``state.params``;
+``app.App.frame`` samples the animation into ``state.live``; ``drawing.Picture.update`` asks
+the model for the design at it (``Model.live`` → ``engine.design.evaluate`` → the motif
+evaluation) and uploads the new coordinates (``drawing.update``) for the shaders.
 
 Importing this package opens no window and creates no GL context.
 """
