@@ -266,12 +266,12 @@ class Builder:
             last = self._last
             same = last is not None and last[0] == key
             if same and (req.complex is None or last[1].complex is cx):
+                self._stage(2)
                 model = last[1].rebuilt(params)  # the packing (or more) is reused
             else:
                 self._last = None  # drop the old model before packing the new complex
                 model = Model(cx, params, settle=False)
                 model.settle(on_stage=self._model_stage)
-            self._stage(2)
             self._last = (key, model)
             structure, design = model.structure, model.design
             if not structure.kept.any():
