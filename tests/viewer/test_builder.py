@@ -37,8 +37,8 @@ def test_builds_run_on_the_worker_and_report_progress(gated):
     b, gate, calls = gated
     n = b.request(BuildRequest(SMALL, Params()))
     assert b.busy and b.poll() == []  # the request returned while the build waits
-    for _ in range(200):
-        if b.progress.stage:
+    for _ in range(1000):  # until the worker waits in the packing (the gate holds it there)
+        if calls:
             break
         threading.Event().wait(0.01)
     assert b.progress.running and b.progress.stage == "packing circles"
