@@ -24,7 +24,9 @@ miniature, with a real builder thread: every frame takes finished background wor
 waits for the next 1/60 s tick, so the optimiser runs beside the frames as it does in the
 viewer (sharing the interpreter's lock with them). τ sweeps 0.72 … 0.88 over the run; the row
 gives the longest frame (``ms_max``: the stall), the median, and how many optimised fields
-came back and were swapped in.
+came back and were swapped in; then the same frames once more with nothing handed to the
+builder (``ms_max_without_background``): what the machine itself adds (on a shared machine,
+most of it).
 """
 
 from __future__ import annotations
@@ -131,15 +133,36 @@ def bench_live(quick: bool = False, frames: int | None = None, ctx=None) -> list
 
 
 def auto_tau_stall(quick: bool = False, seconds: float | None = None, ctx=None) -> dict:
-    """The longest frame while τ animates with auto τ, background optimiser running (see the
-    module docstring)."""
-    from freeform.draw import Look
+    """The longest frame while τ animates with auto τ, background optimiser running, and the
+    same run with no background work (the machine's own jitter, for comparison); see the
+    module docstring."""
     from freeform.render.context import headless_context
-    from freeform.viewer.builder import Builder, RefreshResult
 
     ctx = ctx or headless_context()
     seconds = seconds or (0.5 if quick else 3.0)
     n = max(int(seconds * 60), 2)
+    with_bg, adopted, rosettes = _animate_auto_tau(ctx, quick, n, background=True)
+    without, _, _ = _animate_auto_tau(ctx, quick, n, background=False)
+    return {
+        "style": "interlaced",
+        "tau_auto": True,
+        "rosettes": rosettes,
+        "frames": len(with_bg),
+        "ms_median": float(np.median(with_bg)),
+        "ms_max": float(with_bg.max()),
+        "fields_adopted": adopted,
+        "ms_median_without_background": float(np.median(without)),
+        "ms_max_without_background": float(without.max()),
+    }
+
+
+def _animate_auto_tau(ctx, quick: bool, n: int, background: bool):
+    """n frames at 60 Hz with τ sweeping 0.72 … 0.88 under auto τ; returns (frame ms (n,),
+    fields adopted, rosettes). Without ``background`` no work is handed on (frames draw the
+    shifted first field throughout)."""
+    from freeform.draw import Look
+    from freeform.viewer.builder import Builder, RefreshResult
+
     model = Model(_complex(quick, False), Params(tau=0.72, tau_auto=True))
     live = _Live(ctx, model, Look(style="interlaced"))
     builder = Builder()
@@ -153,7 +176,7 @@ def auto_tau_stall(quick: bool = False, seconds: float | None = None, ctx=None) 
                     adopted += 1
             live.frame(Params(tau=0.72 + 0.16 * i / (n - 1), tau_auto=True))
             job = model.wanted()
-            if job is not None and job is not sent:
+            if background and job is not None and job is not sent:
                 builder.refresh(job)
             sent = job
             times.append(time.perf_counter() - t0)
@@ -163,16 +186,7 @@ def auto_tau_stall(quick: bool = False, seconds: float | None = None, ctx=None) 
     finally:
         builder.close()
         live.release()
-    ms = np.asarray(times) * 1e3
-    return {
-        "style": "interlaced",
-        "tau_auto": True,
-        "rosettes": int(model.structure.kept.sum()),
-        "frames": len(ms),
-        "ms_median": float(np.median(ms)),
-        "ms_max": float(ms.max()),
-        "fields_adopted": adopted,
-    }
+    return np.asarray(times) * 1e3, adopted, int(model.structure.kept.sum())
 
 
 def live_section(quick: bool = False) -> tuple[list[dict], dict | None, str | None]:
@@ -210,6 +224,8 @@ def format_live(rows: list[dict], stall: dict | None) -> list[str]:
         lines.append(
             f"  τ animated with auto τ, {stall['rosettes']} rosettes, {stall['frames']} frames "
             f"at 60 Hz: longest frame {stall['ms_max']:.1f} ms (median {stall['ms_median']:.2f}), "
-            f"{stall['fields_adopted']} optimised fields swapped in"
+            f"{stall['fields_adopted']} optimised fields swapped in; with no background work "
+            f"{stall['ms_max_without_background']:.1f} ms "
+            f"(median {stall['ms_median_without_background']:.2f})"
         )
     return lines

@@ -43,6 +43,7 @@ def test_live_rows_cover_every_style_auto_tau_and_gadgets():
     assert stall["frames"] == 30 and stall["tau_auto"]
     assert 0 < stall["ms_median"] <= stall["ms_max"]
     assert stall["fields_adopted"] >= 1  # the background optimisation came back and was used
+    assert 0 < stall["ms_median_without_background"] <= stall["ms_max_without_background"]
     table = "\n".join(format_live(rows, stall))
     assert "deviation" in table and "longest frame" in table and "slowest row" in table
     # freeform bench prints the section after the others
