@@ -22,11 +22,11 @@ benchmark's do (τ = 0.8 ± 0.04, θ = 72° ± 3°). Rows: ``style``, ``tau_auto
 miniature, with a real builder thread: every frame takes finished background work
 (``Model.adopt``), evaluates and uploads, hands the model's wanted work to the builder, and then
 waits for the next 1/60 s tick, so the optimiser runs beside the frames as it does in the
-viewer (sharing the interpreter's lock with them). τ sweeps 0.72 … 0.88 over the run; the row
-gives the longest frame (``ms_max``: the stall), the median, and how many optimised fields
-came back and were swapped in; then the same frames once more with nothing handed to the
-builder (``ms_max_without_background``): what the machine itself adds (on a shared machine,
-most of it).
+viewer (in the builder's worker process, ``viewer/solver.py``, started before the run).
+τ sweeps 0.72 … 0.88 over the run; the row gives the longest frame (``ms_max``: the stall),
+the median, and how many optimised fields came back and were swapped in; then the same frames
+once more with nothing handed to the builder (``ms_max_without_background``): what the
+machine itself adds (on a shared machine, most of it).
 """
 
 from __future__ import annotations
@@ -166,13 +166,15 @@ def _animate_auto_tau(ctx, quick: bool, n: int, background: bool):
     model = Model(_complex(quick, False), Params(tau=0.72, tau_auto=True))
     live = _Live(ctx, model, Look(style="interlaced"))
     builder = Builder()
+    if background:
+        builder.start_solver(wait=True)  # the worker process starts once per viewer: untimed
     times, adopted, sent = [], 0, None
     try:
         start = time.perf_counter()
         for i in range(n):
             t0 = time.perf_counter()
             for r in builder.poll():
-                if isinstance(r, RefreshResult) and r.ok and model.adopt(r.done):
+                if isinstance(r, RefreshResult) and r.ok and model.adopt(r.done, False):
                     adopted += 1
             live.frame(Params(tau=0.72 + 0.16 * i / (n - 1), tau_auto=True))
             job = model.wanted()

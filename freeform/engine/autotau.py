@@ -32,6 +32,7 @@ import collections
 import dataclasses
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -170,13 +171,33 @@ class _Objective:
         return f, grad
 
 
-def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
+def lbfgsb(objective: _Objective, x0: np.ndarray, opts: AutoTau) -> tuple:
+    """L-BFGS-B on ``objective`` from ``x0`` within the bounds: (x, F(x), iterations,
+    converged, message, objective calls). Everything in and out pickles, so a caller may run
+    it in another process (``optimise_tau``'s ``minimise``)."""
+    res = minimize(
+        objective,
+        x0,
+        jac=True,
+        method="L-BFGS-B",
+        bounds=[(opts.lo, opts.hi)] * len(x0),
+        options={"maxiter": opts.maxiter, "ftol": 1e-12, "gtol": 1e-10},
+    )
+    return res.x, float(res.fun), int(res.nit), bool(res.success), str(res.message), objective.calls
+
+
+def optimise_tau(
+    structure, options: AutoTau | None = None, minimise: Callable | None = None
+) -> TauField:
     """Choose a τ per cyclic polygon minimising the drawn fillers' deviation from regularity.
 
     structure : a :class:`~freeform.engine.design.Structure` (any patch: fillers are whatever
     non-cyclic polygons are drawn, of any size; on a torus the edges are the torus complex's).
     Returns a :class:`TauField`; ``field.tau`` (V,) goes to ``evaluate(structure, params,
     tau_field=...)``, ``patch.points`` and ``motifs.evaluate`` as a per-circle τ.
+    ``minimise`` replaces :func:`lbfgsb` (same arguments and result): the viewer's builder
+    runs it in a worker process, where the optimiser's Python loop does not hold this
+    process's interpreter lock while frames are drawn.
     """
     opts = (options or AutoTau()).validated()
     t0 = time.perf_counter()
@@ -188,16 +209,9 @@ def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
     tau_start = np.full(n_circles, opts.start)
     error_start = mean_error(fl, filler_deviation(fl, patch.points(opts.start)))
     f0 = obj(x0)[0]
+    calls = obj.calls
     if len(x0):
-        res = minimize(
-            obj,
-            x0,
-            jac=True,
-            method="L-BFGS-B",
-            bounds=[(opts.lo, opts.hi)] * len(x0),
-            options={"maxiter": opts.maxiter, "ftol": 1e-12, "gtol": 1e-10},
-        )
-        x, fx, nit, ok, msg = res.x, float(res.fun), int(res.nit), bool(res.success), res.message
+        x, fx, nit, ok, msg, calls = (minimise or lbfgsb)(obj, x0, opts)
     else:
         x, fx, nit, ok, msg = x0, f0, 0, True, "no drawn fillers"
     tau = tau_start.copy()
@@ -218,7 +232,7 @@ def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
         step_rms=float(np.sqrt(np.mean(d * d))) if len(d) else 0.0,
         step_max=float(np.abs(d).max()) if len(d) else 0.0,
         iterations=nit,
-        evaluations=obj.calls,
+        evaluations=int(calls),
         seconds=time.perf_counter() - t0,
         converged=ok,
         message=str(msg),
@@ -231,17 +245,20 @@ FIELDS_KEPT = 4
 _fields_lock = threading.Lock()
 
 
-def auto_tau(structure, options: AutoTau | None = None) -> TauField:
+def auto_tau(
+    structure, options: AutoTau | None = None, minimise: Callable | None = None
+) -> TauField:
     """:func:`optimise_tau`, kept per (structure, options) in ``structure.derived`` (the
     :data:`FIELDS_KEPT` newest): re-evaluating a design (θ animation, a redraw) does not
-    re-run the optimisation, and nothing outlives the structure."""
+    re-run the optimisation, and nothing outlives the structure. ``minimise``: see
+    :func:`optimise_tau` (it does not change the result, so it is not part of the key)."""
     opts = options or AutoTau()
     store = structure.derived.get(("autotau", "fields"), collections.OrderedDict)
     with _fields_lock:
         if opts in store:
             store.move_to_end(opts)
             return store[opts]
-    field = optimise_tau(structure, opts)  # outside the lock: it takes a while
+    field = optimise_tau(structure, opts, minimise)  # outside the lock: it takes a while
     with _fields_lock:
         store[opts] = field
         while len(store) > FIELDS_KEPT:

@@ -63,12 +63,15 @@ class Refresh:
     optimise: bool  # auto τ has no field for this start yet
     tau: object = None  # what restructure is given: params.tau, or the live per-circle field
 
-    def run(self) -> Refreshed:
+    def run(self, minimise: Callable | None = None) -> Refreshed:
+        """Do the work (``minimise``: how auto τ's L-BFGS-B runs, see ``optimise_tau``)."""
         s = self.structure
         if self.restructure:
             tau = self.params.tau if self.tau is None else self.tau
             s = restructure(s, tau, self.params.theta)
-        field = auto_tau(s, AutoTau(start=self.params.tau)) if self.params.tau_auto else None
+        field = None
+        if self.params.tau_auto:
+            field = auto_tau(s, AutoTau(start=self.params.tau), minimise)
         return Refreshed(self, s, field)
 
 
@@ -192,10 +195,12 @@ class Model:
         """The background work the last :meth:`live` parameters call for, or None."""
         return self._wanted
 
-    def adopt(self, done: Refreshed) -> bool:
+    def adopt(self, done: Refreshed, evaluate: bool = True) -> bool:
         """Take a finished :class:`Refresh`: its structure (if the X/PIC choices changed) and
-        its field, then evaluate the current parameters again. A result computed from a
-        structure this model no longer has is dropped (returns False)."""
+        its field, then evaluate the current parameters again (the viewer passes
+        ``evaluate=False``: its frame calls :meth:`live` next anyway, and ``design`` is the
+        old one until then). A result computed from a structure this model no longer has is
+        dropped (returns False)."""
         if done.job.structure is not self.structure:
             return False
         self.structure = done.structure
@@ -203,7 +208,8 @@ class Model:
             self._restructured_at = _key(done.job.params)
         if done.tau_field is not None:
             self._field = done.tau_field
-        self.live(self.params)
+        if evaluate:
+            self.live(self.params)
         return True
 
 

@@ -247,8 +247,8 @@ class App:
             log.warning("%s", r.error)
             self.state.say(r.error or "background update failed", error=True)
             return
-        if self.model is not None and self.model.adopt(r.done):
-            self.redraw()  # evaluate and upload again (a new structure, or field)
+        if self.model is not None and self.model.adopt(r.done, evaluate=False):
+            self.redraw()  # this frame evaluates and uploads again (a new structure, or field)
 
     def ask_background_work(self) -> None:
         """Hand what the model's frame path could not do (an X/PIC flip, auto τ for a new
@@ -271,6 +271,8 @@ class App:
         st.source = r.request.source
         self.picture.drop_drawing()
         self.model, self._sent = r.model, None
+        if r.params.tau_auto:
+            self.builder.start_solver()  # so that the first re-optimisation does not wait
         forget_structure_caches()
         self.fit_bounds = drawing_bounds(r.design, st.look)
         if new_complex or st.camera.fitted:

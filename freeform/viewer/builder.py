@@ -15,8 +15,10 @@ replaces it: a slider dragged through ten sizes builds the last one, not ten):
 - **refreshes** (:meth:`Builder.refresh`): the background work a model's frame path asks for
   (``Model.wanted``: a bowtie barrel's X/PIC flip, auto τ for a new start). They are short
   and run before a waiting build, but start at most every :data:`REFRESH_GAP_S` (τ or θ
-  animated ask every frame); the caller gives each result back to its model
-  (``Model.adopt``), which drops it if the model moved on meanwhile.
+  animated ask every frame); auto τ's optimiser itself runs in a worker process
+  (``solver.py``: off this interpreter's lock, so frames keep their pace). The caller gives
+  each result back to its model (``Model.adopt``), which drops it if the model moved on
+  meanwhile.
 
 Every failure becomes a result with ``error`` set to a one-line message; the worker never dies.
 """
@@ -37,6 +39,7 @@ from freeform.engine.errors import FreeformError
 from freeform.engine.model import Model, Refresh, Refreshed
 from freeform.engine.params import Params
 from freeform.sources import Source, load
+from freeform.viewer.solver import ProcessSolver
 
 log = logging.getLogger("freeform.viewer")
 
@@ -136,6 +139,7 @@ class Builder:
         self._closed = False
         self._last: tuple[tuple, Model] | None = None  # the latest complex's model, by key
         self._refresh_at = 0.0  # when the next auto-τ re-optimisation may start
+        self._solver = ProcessSolver()
         self.refresh_gap_s = REFRESH_GAP_S
         self.progress = Progress()
         self._thread = threading.Thread(target=self._run, name="freeform-builder", daemon=True)
@@ -150,6 +154,12 @@ class Builder:
             self._pending = (self._number, req)
             self._cv.notify()
             return self._number
+
+    def start_solver(self, wait: bool = False) -> bool:
+        """Start auto τ's worker process now (``solver.ProcessSolver``), so that the first
+        re-optimisation does not wait for it; with ``wait``, until it is up. False if it
+        cannot start (auto τ then optimises on this thread)."""
+        return self._solver.wait_ready() if wait else self._solver.start()
 
     def refresh(self, job: Refresh) -> None:
         """Queue a model's background work (replacing a refresh still waiting)."""
@@ -195,6 +205,7 @@ class Builder:
             self._pending = self._pending_refresh = None
             self._cv.notify_all()
         self._thread.join(timeout=0.5)
+        self._solver.close()
 
     # -- worker thread ---------------------------------------------------------------------
 
@@ -292,7 +303,7 @@ class Builder:
     def _refresh(self, job: Refresh) -> RefreshResult:
         t0 = time.perf_counter()
         try:
-            done = job.run()
+            done = job.run(self._solver)
         except Exception as e:  # noqa: BLE001 - the old design stays; the message says why
             log.error("background update failed:\n%s", traceback.format_exc())
             msg = f"background update failed: {type(e).__name__}: {e}"

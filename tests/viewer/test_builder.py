@@ -169,9 +169,9 @@ def test_auto_tau_reoptimisations_are_spaced_and_the_last_one_runs(monkeypatch):
     starts = []
     real = model_mod.auto_tau
 
-    def auto_tau(structure, opts):
+    def auto_tau(structure, opts, *how):
         starts.append((time.perf_counter(), opts.start))
-        return real(structure, opts)
+        return real(structure, opts, *how)
 
     monkeypatch.setattr(model_mod, "auto_tau", auto_tau)
     m = Model(delaunay(80, seed=2), Params(tau_auto=True))
@@ -194,3 +194,38 @@ def test_auto_tau_reoptimisations_are_spaced_and_the_last_one_runs(monkeypatch):
     assert starts[1][0] - starts[0][0] >= 0.3 - 1e-3
     assert all(r.ok for r in done) and m.adopt(done[-1].done)
     assert m.design.auto_tau.options.start == 0.83 and m.wanted() is None
+
+
+@pytest.mark.parametrize("worker", [True, False])
+def test_auto_tau_in_the_worker_process_or_without_it_gives_the_in_process_field(
+    monkeypatch, worker
+):
+    """The builder optimises in a worker process (off this interpreter's lock); if that
+    cannot start, in its own thread: the field is the same bit for bit either way."""
+    import numpy as np
+
+    from freeform.engine.generators import delaunay
+    from freeform.engine.model import Model
+    from freeform.viewer import solver as solver_mod
+
+    if not worker:
+
+        def no_processes(*a, **k):
+            raise OSError("no processes here")
+
+        monkeypatch.setattr(solver_mod.subprocess, "Popen", no_processes)
+    cx = delaunay(120, seed=13, sampler="uniform")
+    m = Model(cx)
+    m.live(Params(tau=0.75, tau_auto=True))
+    b = Builder()
+    try:
+        b.refresh(m.wanted())
+        assert b.wait(60)
+        (r,) = b.poll()
+        used_worker = b._solver._ready
+    finally:
+        b.close()
+    assert r.ok and used_worker == worker
+    fresh = Model(cx, Params(tau=0.75, tau_auto=True)).design.auto_tau
+    assert np.array_equal(r.done.tau_field.tau, fresh.tau)
+    assert r.done.tau_field.evaluations == fresh.evaluations
