@@ -68,7 +68,9 @@ class ProcessSolver:
             return False
         if self._proc is not None:
             return True
-        env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+        # the worker imports freeform from wherever this process did ("" is the cwd)
+        path = os.pathsep.join(p or os.getcwd() for p in sys.path)
+        env = dict(os.environ, PYTHONPATH=path)
         try:
             self._proc = subprocess.Popen(
                 [sys.executable, "-c", WORKER],
