@@ -13,10 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .engine.design import Design, build_design
+from .engine.design import Design
 from .engine.designfile import params_from_dict
 from .engine.errors import FreeformError, ParameterError
 from .engine.fallbacks import warn_fallbacks
+from .engine.model import design_for
 from .engine.params import Params
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
@@ -125,7 +126,7 @@ def params_from_args(a: argparse.Namespace, stored: dict) -> Params:
 
 def design_from_args(a: argparse.Namespace) -> Design:
     cx, stored = load(source_from_args(a))
-    return build_design(cx, params_from_args(a, stored))
+    return design_for(cx, params_from_args(a, stored))
 
 
 def _summary(d: Design) -> str:

@@ -28,8 +28,11 @@ the start on the design error (pentagons only) and falls back to the start if it
 
 from __future__ import annotations
 
-import functools
+import collections
+import dataclasses
+import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -168,13 +171,33 @@ class _Objective:
         return f, grad
 
 
-def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
+def lbfgsb(objective: _Objective, x0: np.ndarray, opts: AutoTau) -> tuple:
+    """L-BFGS-B on ``objective`` from ``x0`` within the bounds: (x, F(x), iterations,
+    converged, message, objective calls). Everything in and out pickles, so a caller may run
+    it in another process (``optimise_tau``'s ``minimise``)."""
+    res = minimize(
+        objective,
+        x0,
+        jac=True,
+        method="L-BFGS-B",
+        bounds=[(opts.lo, opts.hi)] * len(x0),
+        options={"maxiter": opts.maxiter, "ftol": 1e-12, "gtol": 1e-10},
+    )
+    return res.x, float(res.fun), int(res.nit), bool(res.success), str(res.message), objective.calls
+
+
+def optimise_tau(
+    structure, options: AutoTau | None = None, minimise: Callable | None = None
+) -> TauField:
     """Choose a τ per cyclic polygon minimising the drawn fillers' deviation from regularity.
 
     structure : a :class:`~freeform.engine.design.Structure` (any patch: fillers are whatever
     non-cyclic polygons are drawn, of any size; on a torus the edges are the torus complex's).
     Returns a :class:`TauField`; ``field.tau`` (V,) goes to ``evaluate(structure, params,
     tau_field=...)``, ``patch.points`` and ``motifs.evaluate`` as a per-circle τ.
+    ``minimise`` replaces :func:`lbfgsb` (same arguments and result): the viewer's builder
+    runs it in a worker process, where the optimiser's Python loop does not hold this
+    process's interpreter lock while frames are drawn.
     """
     opts = (options or AutoTau()).validated()
     t0 = time.perf_counter()
@@ -186,16 +209,9 @@ def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
     tau_start = np.full(n_circles, opts.start)
     error_start = mean_error(fl, filler_deviation(fl, patch.points(opts.start)))
     f0 = obj(x0)[0]
+    calls = obj.calls
     if len(x0):
-        res = minimize(
-            obj,
-            x0,
-            jac=True,
-            method="L-BFGS-B",
-            bounds=[(opts.lo, opts.hi)] * len(x0),
-            options={"maxiter": opts.maxiter, "ftol": 1e-12, "gtol": 1e-10},
-        )
-        x, fx, nit, ok, msg = res.x, float(res.fun), int(res.nit), bool(res.success), res.message
+        x, fx, nit, ok, msg, calls = (minimise or lbfgsb)(obj, x0, opts)
     else:
         x, fx, nit, ok, msg = x0, f0, 0, True, "no drawn fillers"
     tau = tau_start.copy()
@@ -216,18 +232,80 @@ def optimise_tau(structure, options: AutoTau | None = None) -> TauField:
         step_rms=float(np.sqrt(np.mean(d * d))) if len(d) else 0.0,
         step_max=float(np.abs(d).max()) if len(d) else 0.0,
         iterations=nit,
-        evaluations=obj.calls,
+        evaluations=int(calls),
         seconds=time.perf_counter() - t0,
         converged=ok,
         message=str(msg),
     )
 
 
-@functools.lru_cache(maxsize=4)
-def auto_tau(structure, options: AutoTau | None = None) -> TauField:
-    """:func:`optimise_tau`, cached per (structure, options): what ``design.evaluate`` uses, so
-    that re-evaluating a design (θ animation, a redraw) does not re-run the optimisation."""
-    return optimise_tau(structure, options)
+#: optimised fields kept per structure (the newest starts): τ animated with auto τ on asks for a
+#: new start several times a second, so the store is bounded, not one entry per start ever seen
+FIELDS_KEPT = 4
+_fields_lock = threading.Lock()
+
+
+def auto_tau(
+    structure, options: AutoTau | None = None, minimise: Callable | None = None
+) -> TauField:
+    """:func:`optimise_tau`, kept per (structure, options) in ``structure.derived`` (the
+    :data:`FIELDS_KEPT` newest): re-evaluating a design (θ animation, a redraw) does not
+    re-run the optimisation, and nothing outlives the structure. ``minimise``: see
+    :func:`optimise_tau` (it does not change the result, so it is not part of the key)."""
+    opts = options or AutoTau()
+    store = structure.derived.get(("autotau", "fields"), collections.OrderedDict)
+    with _fields_lock:
+        if opts in store:
+            store.move_to_end(opts)
+            return store[opts]
+    field = optimise_tau(structure, opts, minimise)  # outside the lock: it takes a while
+    with _fields_lock:
+        store[opts] = field
+        while len(store) > FIELDS_KEPT:
+            store.popitem(last=False)
+    return field
+
+
+def cached_field(structure, options: AutoTau) -> TauField | None:
+    """The field :func:`auto_tau` would return if it is already computed, else None (never
+    optimises: the viewer's frame path asks this)."""
+    store = structure.derived.get(("autotau", "fields"), collections.OrderedDict)
+    with _fields_lock:
+        return store.get(options)
+
+
+def shifted(tau_field: TauField, start: float) -> TauField:
+    """A field optimised from one start, moved to another: every τ_v shifted by the change of
+    start and clipped to the bounds (circles not optimised get the new start exactly).
+
+    What the viewer draws while τ animates with auto τ on, until the optimisation for the new
+    start (run in the background) comes back. Only ``tau`` and ``options.start`` change; the
+    optimiser's account (errors, iterations) is the original's, and ``message`` says so.
+    This is an approximation, not an optimum: the optimum does not move rigidly with the start
+    (the bounds and the smoothness term see to that), but for small moves it is close and it
+    moves continuously, so the picture does not jump.
+
+    >>> f = TauField(np.array([0.7, 0.8]), np.array([0]), AutoTau(start=0.8), 0, 0, 0, 0, 0, 0,
+    ...              0, 0, 0.0, True, "")
+    >>> g = shifted(f, 0.9)
+    >>> np.round(g.tau, 9).tolist(), g.options.start
+    ([0.8, 0.9], 0.9)
+    >>> np.round(shifted(f, 0.94).tau, 9).tolist()  # circle 1 is not free: it gets the start
+    [0.84, 0.94]
+    >>> np.round(shifted(f, 0.6).tau, 9).tolist()  # clipped at lo = 0.6
+    [0.6, 0.6]
+    """
+    o = tau_field.options
+    if start == o.start:
+        return tau_field
+    tau = np.clip(tau_field.tau + (start - o.start), o.lo, o.hi)
+    tau[np.setdiff1d(np.arange(len(tau)), tau_field.free)] = start
+    return dataclasses.replace(
+        tau_field,
+        tau=frozen(tau),
+        options=dataclasses.replace(o, start=start),
+        message=f"shifted from start {o.start:g} (not optimised for this start)",
+    )
 
 
 def relaxed_bound(structure, lo: float = 0.3, hi: float = 0.99) -> float:

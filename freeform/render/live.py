@@ -117,9 +117,4 @@ class LiveDrawing:
         self.release()
 
 
-def forget_structures() -> None:
-    """Nothing to forget any more: per-structure values live on ``structure.derived`` and go
-    with their structure. Kept for the viewer's call during the transition (issue 10)."""
-
-
-__all__ = ["LiveDrawing", "forget_structures"]
+__all__ = ["LiveDrawing"]
