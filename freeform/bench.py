@@ -7,6 +7,8 @@ Sections (each a function returning rows and a table):
 - update: the per-frame τ/θ re-evaluation (median of ≥ 50 updates after a warm-up) for designs
   of about 1,000 and 10,000 rosettes;
 - render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
+- live: the viewer's per-frame update+upload for every style, auto τ and a gadget design at
+  about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``);
 - large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
   ``designfile`` size and write/read times at 20k points.
@@ -161,6 +163,12 @@ def format_tables(res: dict) -> str:
                         f"{v:>12.2f}" if isinstance(v, float) else f"{v!s:>12}" for v in r.values()
                     )
                 )
+    if "live" in res:
+        from .bench_live import format_live
+
+        note = res.get("live_note")
+        live = format_live(res["live"], res.get("live_stall"))
+        lines += ["", f"live: {note}"] if note else ["", *live]
     return "\n".join(lines)
 
 
@@ -179,6 +187,11 @@ def run_bench(args) -> int:
     from .viewer.bench import bench_viewer
 
     res["viewer"] = bench_viewer(quick)
+    from .bench_live import live_section
+
+    res["live"], res["live_stall"], note = live_section(quick)
+    if note:
+        res["live_note"] = note
     from .bench_scale import bench_scale, format_scale
 
     big = bench_scale(quick)

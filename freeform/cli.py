@@ -13,9 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .engine.design import Design, build_design
+from .engine.design import Design
 from .engine.designfile import params_from_dict
 from .engine.errors import FreeformError, ParameterError
+from .engine.fallbacks import warn_fallbacks
+from .engine.model import design_for
 from .engine.params import Params
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
@@ -124,7 +126,7 @@ def params_from_args(a: argparse.Namespace, stored: dict) -> Params:
 
 def design_from_args(a: argparse.Namespace) -> Design:
     cx, stored = load(source_from_args(a))
-    return build_design(cx, params_from_args(a, stored))
+    return design_for(cx, params_from_args(a, stored))
 
 
 def _summary(d: Design) -> str:
@@ -152,11 +154,12 @@ def cmd_export(a: argparse.Namespace) -> int:
     d = design_from_args(a)
     atomic_write(out, encode(d, gz=gz))
     print(f"wrote {out}: {_summary(d)}")
+    warn_fallbacks(d)
     return 0
 
 
 def _look_options(p: argparse.ArgumentParser) -> None:
-    from .draw import STYLES, Look
+    from .look import STYLES, Look
 
     g = p.add_argument_group("appearance (widths in units of the median strand segment)")
     g.add_argument("--style", choices=STYLES, default=None, help="drawing style (interlaced)")
@@ -218,7 +221,7 @@ def _periods(text: str) -> tuple[int, int]:
 
 
 def look_from_args(a: argparse.Namespace):
-    from .draw import Look
+    from .look import Look
 
     given = {k: getattr(a, k) for k in Look.__dataclass_fields__ if getattr(a, k, None) is not None}
     return Look(**given).validated()
@@ -289,14 +292,15 @@ def cmd_render(a: argparse.Namespace) -> int:
         )
     window = _window(a.window, d)
     if ext == ".svg":
-        from .svg import design_svg
+        from .export.svg import design_svg
 
         atomic_write(out, design_svg(d, look, size, window=window))
     else:
-        from .draw import write_png
+        from .export.png import write_png
 
         write_png(d, look, out, size, window=window)
     print(f"wrote {out}: {_summary(d)}")
+    warn_fallbacks(d)
     return 0
 
 
@@ -350,7 +354,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: modules that add a subcommand: each has add_command(subparsers, design_options, look_options)
-COMMAND_MODULES: tuple[str, ...] = ("freeform.viewer.cli", "freeform.quality.command")
+COMMAND_MODULES: tuple[str, ...] = (
+    "freeform.viewer.cli",
+    "freeform.quality.command",
+    "freeform.video",
+)
 
 
 def main(argv: list[str] | None = None) -> int:

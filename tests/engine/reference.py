@@ -110,7 +110,7 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
     ``barrel``: None, "x" or "pic" for a bowtie barrel (o, j, j', o', ℓ', ℓ)."""
     n = len(q)
     m = [(q[i] + q[(i + 1) % n]) / 2 for i in range(n)]
-    dplus, dminus = [], []
+    dplus, dminus, star, xray = [], [], [], False
     for i in range(n):
         e = q[(i + 1) % n] - q[i]
         hit = None
@@ -118,6 +118,7 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
             d, k = tree.query([m[i].real, m[i].imag])
             if d < 1e-9 * scale:
                 hit = lines[k]
+        star.append(hit is not None)
         if hit is None:
             dplus.append(unit(e) * np.exp(1j * theta))
             dminus.append(-unit(e) * np.exp(-1j * theta))
@@ -129,12 +130,13 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
                 dplus.append(d2), dminus.append(d1)
         c = (xlines or {}).get(_key(m[i], scale))
         if c is not None:  # one ray runs along the X line through this midpoint, into q
+            xray = True
             d = c - m[i] if cross(e, c - m[i]) > 0 else m[i] - c
             if (d.conjugate() * e).real > 0:
                 dplus[i] = d
             else:
                 dminus[i] = d
-    raw, good, first = [], [], []
+    raw, good, first, ss, ts = [], [], [], [], []
     convex = all(
         cross(q[(i + 1) % n] - q[i], q[(i + 2) % n] - q[(i + 1) % n]) > 0 for i in range(n)
     )
@@ -146,6 +148,7 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
         t = cross(rel, dplus[i]) / den if den != 0 else -1.0
         p = m[i] + s * dplus[i]
         first.append(p)
+        ss.append(s), ts.append(t)
         # a convex filler needs nothing more here (the sector test below confines the apex);
         # a non-convex one holds it inside every edge line but its own two (the kernel)
         inside = True
@@ -166,6 +169,14 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
     c = sum(raw) / n  # star-shaped about the mean apex: each apex within its midpoints' sector
     # ... which must lie inside the polygon of the midpoints
     centre_in = all(cross(m[i] - c, m[(i + 1) % n] - c) > 0 for i in range(n))
+    sector = [
+        centre_in and cross(m[i] - c, raw[i] - c) > 0 and cross(raw[i] - c, m[(i + 1) % n] - c) > 0
+        for i in range(n)
+    ]
+    met = [good[i] or (barrel == "x" and i in special) for i in range(n)]
+    # the sector rule is sufficient, not necessary: where it rejects a corner whose rays met,
+    # the filler is judged exactly (every apex inside, no two segments crossing)
+    exact = any(met[i] and not sector[i] for i in range(n)) and _motif_sound(q, m, raw, met)
     out = []
     for i in range(n):
         j = (i + 1) % n
@@ -173,12 +184,67 @@ def pic(q, theta, tree, lines, scale, xlines=None, barrel=None):
         if i in special:
             ok = special[i]
         else:
-            ok = good[i] and cross(m[i] - c, p - c) > 0 and cross(p - c, m[j] - c) > 0
-            ok = ok and centre_in
+            ok = good[i] and (sector[i] or exact)
         if not ok and not (barrel == "x" and i in special):
             p = (m[i] + m[j] + q[j]) / 3
-        out += [(m[i], p), (p, m[j])]
-    return out
+        out.append((p, ok))
+    apexes = [p for p, _ in out]
+    if barrel is None and not xray and not all(ok for _, ok in out):
+        apexes = _along(q, m, apexes, [ok for _, ok in out], dplus, dminus, ss, ts, star)
+    return [seg for i in range(n) for seg in ((m[i], apexes[i]), (apexes[i], m[(i + 1) % n]))]
+
+
+def _along(q, m, apex, ok, dplus, dminus, s, t, star):
+    """Fallen-back apexes moved onto one of their rays (the foot of the ear point, no farther
+    than where the rays met): the ray continuing a star line first, then the other, each
+    kept only if the whole motif stays sound."""
+    n = len(q)
+
+    def foot(origin, d, p, limit):
+        f = ((d.conjugate() * (p - origin)).real) / abs(d) ** 2
+        return min(f, limit) if limit > 0 else f
+
+    trials = ([], [])
+    for i in range(n):
+        j = (i + 1) % n
+        fa = foot(m[i], dplus[i], apex[i], s[i])
+        fb = foot(m[j], dminus[j], apex[i], t[i])
+        a = (m[i] + fa * dplus[i], fa > 0)
+        b = (m[j] + fb * dminus[j], fb > 0)
+        first, second = (a, b) if star[i] or not star[j] else (b, a)
+        for k, (p, valid) in enumerate((first, second)):
+            trials[k].append(p if (not ok[i] and valid) else apex[i])
+    for trial in trials:
+        if _motif_sound(q, m, trial, [True] * n):
+            return trial
+    return apex
+
+
+def _motif_sound(q, m, apex, met, eps=1e-9):
+    """Whether a filler's motif (segments m_i–apex_i and apex_i–m_(i+1)) has every apex whose
+    rays ``met`` strictly inside the filler's edge lines and no two segments that share no end
+    crossing or touching (within ``eps`` of the filler's size)."""
+    n = len(q)
+    for i in range(n):
+        if met[i] and not all(
+            cross(q[(k + 1) % n] - q[k], apex[i] - q[k]) > 0
+            for k in range(n)
+        ):
+            return False
+    segs = [(m[i], apex[i], ("m", i), ("p", i)) for i in range(n)]
+    segs += [(m[(i + 1) % n], apex[i], ("m", (i + 1) % n), ("p", i)) for i in range(n)]
+    size4 = (sum(abs(q[(i + 1) % n] - q[i]) for i in range(n)) / n) ** 4 * eps
+    for x in range(len(segs)):
+        for y in range(x + 1, len(segs)):
+            a0, a1, *ea = segs[x]
+            b0, b1, *eb = segs[y]
+            if set(ea) & set(eb):
+                continue  # neighbours in the motif: they share a midpoint or an apex
+            d1 = cross(a1 - a0, b0 - a0) * cross(a1 - a0, b1 - a0)
+            d2 = cross(b1 - b0, a0 - b0) * cross(b1 - b0, a1 - b0)
+            if d1 <= size4 and d2 <= size4:
+                return False
+    return True
 
 
 def _key(p, scale):
@@ -290,12 +356,27 @@ def _gadget_fillers(z, r, nbrs, squares, bowties, tau):
     return faces, fillers
 
 
+#: Largest distance (packing units) between an engine segment and its reference counterpart.
+MATCH_TOL = 1e-10
+
+
 def match_segments(a: np.ndarray, b: np.ndarray) -> float:
-    """Largest distance from a segment of a to the nearest segment of b (endpoint order free);
-    inf if the counts differ."""
+    """Largest distance between matched segments of a and b (endpoint order free), or inf if
+    they do not match one to one: the counts differ, or two segments of one set have the same
+    nearest segment in the other (then some segment of the other is matched by none).
+
+    Both directions are measured, so a segment of b that a misses counts as much as a segment
+    of a that b misses.
+    """
     if len(a) != len(b):
         return np.inf
+    if not len(a):
+        return 0.0
     canon = lambda s: np.concatenate([s, s[:, [2, 3, 0, 1]]])  # noqa: E731
-    tree = cKDTree(canon(b))
-    d, _ = tree.query(a)
-    return float(d.max()) if len(d) else 0.0
+    worst = 0.0
+    for p, q in ((a, b), (b, a)):
+        d, k = cKDTree(canon(q)).query(p)
+        if len(np.unique(k % len(q))) != len(p):  # not one to one
+            return np.inf
+        worst = max(worst, float(d.max()))
+    return worst

@@ -12,18 +12,25 @@ from test_strands import check_faces, check_strands
 
 from freeform.cli import main
 from freeform.engine.complex import Gadgets, make_complex
-from freeform.engine.design import Pipeline, build_design, build_structure, evaluate
+from freeform.engine.design import build_design, build_structure, evaluate
 from freeform.engine.designfile import design_to_dict, parse
-from freeform.engine.errors import ComplexError, ParameterError
+from freeform.engine.errors import ComplexError, DesignFileError, ParameterError
 from freeform.engine.generators import bowtie_star, grid_gadgets, hex_lattice
-from freeform.engine.motifs import build_motifs, linear_cache, linear_values, x_overlap
+from freeform.engine.motifs import (
+    build_motifs,
+    linear_cache,
+    linear_values,
+    x_crossings,
+    x_overlap,
+)
+from freeform.engine.model import Model
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
 from freeform.engine.patch import CYCLIC, HEXAGON, PENTAGON
 from freeform.engine.tolerances import UPDATE_TOL
 
 from helpers import polygon_area, seg_cross, wheel
-from reference import match_segments, pic_overlaps, reference_segments
+from reference import MATCH_TOL, match_segments, pic_overlaps, reference_segments
 
 # small grids the tests build once (the machine is shared: keep them few and small)
 GRIDS = {
@@ -95,6 +102,17 @@ def test_bad_bowtie_markings_name_the_gadget_and_vertex():
         remark(cx, square=[a], bowtie=[[a, b]])
 
 
+def test_a_gadget_index_that_is_not_an_integer_is_named_as_written():
+    w = wheel(4)
+    for g, message in (
+        ({"square": [1.5]}, "gadgets: square names 1.5, which is not a vertex index"),
+        ({"bowtie": [[0, np.nan]]}, "gadgets: bowtie names nan, which is not a vertex index"),
+    ):
+        with pytest.raises(ComplexError) as err:
+            make_complex(w.faces, w.vertices, gadgets=g, source="marked.json")
+        assert str(err.value) == f"marked.json: {message}"
+
+
 def test_gadgets_on_a_torus_are_refused():
     from freeform.engine.torus import torus_hex
 
@@ -106,7 +124,8 @@ def test_gadgets_on_a_torus_are_refused():
 def test_gadget_markings_in_a_complex_file(tmp_path, capsys):
     cx = grid("bowties")
     data = {"complex": {"faces": cx.faces.tolist(), "gadgets": {"bowtie": [[1.5, 2]]}}}
-    with pytest.raises(Exception, match="not a vertex index"):
+    message = r"^g\.json: complex\.gadgets names 1\.5, not a vertex index$"
+    with pytest.raises(DesignFileError, match=message):
         parse(data, "g.json")
     src = tmp_path / "g.json"
     a, b = cx.gadgets.bowtie[0].tolist()
@@ -253,6 +272,10 @@ def test_a_cyclic_polygon_keeps_its_remaining_tangencies_and_splits_the_arcs():
         # between two kept tangencies the arc is cut into equal pieces
         ang = np.diff(np.unwrap(np.angle(np.append(dirs, dirs[0]))))
         assert (ang > 0).all()
+        at = np.sort(np.abs(u[:, None] - dirs[None, :]).argmin(axis=1))  # the tangencies
+        for i, j in zip(at, np.append(at[1:], at[0] + len(q)), strict=True):
+            pieces = ang[np.arange(i, j) % len(q)]
+            assert np.ptp(pieces) < 1e-12, (v, pieces)
 
 
 # ----------------------------------------------------------------------------- motifs
@@ -286,25 +309,34 @@ def test_gadget_motifs_match_the_reference(name, tau, theta):
         np.radians(theta),
         (g.square.tolist(), g.bowtie.tolist()),
     )
-    assert match_segments(d.segments, ref) < 1e-10
+    assert match_segments(d.segments, ref) < MATCH_TOL
 
 
 def test_fast_update_equals_rebuild_on_gadget_designs():
+    """The fast update keeps the structure's X/PIC choices and says when they are stale; the
+    pipeline remakes them. Both are checked against the independent reference, which makes
+    the choices afresh for every (τ, θ)."""
     cx = grid("mixed")
     s = build_structure(cx)
+    pk, g = s.packing, cx.gadgets
     for tau, theta in [(0.8, 72.0), (0.79, 71.0), (0.7, 65.0), (0.9, 72.0)]:
         p = Params(tau=tau, theta_deg=theta)
         fast, full = evaluate(s, p), build_design(cx, p)
+        ref = reference_segments(
+            cx.faces, pk.z, pk.radii, cx.topology.interior, s.kept, tau, np.radians(theta),
+            (g.square.tolist(), g.bowtie.tolist()),
+        )  # fmt: skip
         near = np.searchsorted(np.flatnonzero(s.patch.kind == HEXAGON), s.motifs.x.near_poly)
         same_choice = fast.geometry.x_mismatch == 0
         assert same_choice == np.array_equal(full.structure.x_mask[near], s.x_mask[near])
-        if same_choice:  # the structure's X/PIC choices are the rebuild's: identical designs
+        if same_choice:  # the structure's X/PIC choices are the ones τ, θ call for
+            assert match_segments(fast.segments, ref) < MATCH_TOL
             assert np.abs(fast.geometry.points - full.geometry.points).max() <= UPDATE_TOL * 10
-        # the pipeline remakes the choices when τ, θ call for it, then agrees with a rebuild
-        pipe = Pipeline(cx)
+        # the pipeline remakes the choices when τ, θ call for it
+        pipe = Model(cx)
         got = pipe.set(tau=tau, theta_deg=theta)
         assert got.geometry.x_mismatch == 0
-        assert np.abs(got.geometry.points - full.geometry.points).max() <= UPDATE_TOL * 10
+        assert match_segments(got.segments, ref) < MATCH_TOL
         assert got.structure.packing is pipe.design.structure.packing
 
 
@@ -388,9 +420,9 @@ def test_the_perfect_x_is_where_pic_leaves_off():
     da, db = t[5] * np.exp(1j * th), -t[0] * np.exp(-1j * th)
     po = m[5] + ((m[0] - m[5]).conjugate() * db).imag / (da.conjugate() * db).imag * da
     assert abs(po) < 1e-9  # the V at o reaches the middle, where the one at o' does
-    # the X's crossing: the lines m0–m3 and m5–m2 also pass through the middle
-    assert abs((m[3] - m[0]).conjugate() * (0 - m[0])).imag < 1e-12
-    assert abs(((m[2] - m[5]).conjugate() * (0 - m[5])).imag) < 1e-12
+    # the X's crossing, as the engine computes it, is that point
+    c, proper = x_crossings(m[[0, 3, 5, 2]][None])
+    assert proper[0] and abs(c[0] - po) < 1e-9
 
 
 def test_the_x_removes_the_overlap_in_a_design():

@@ -6,9 +6,9 @@ import threading
 
 import pytest
 
+from freeform.engine import model as model_mod
 from freeform.engine.params import Params
 from freeform.sources import Source
-from freeform.viewer import builder as builder_mod
 from freeform.viewer.builder import Builder, BuildRequest
 
 SMALL = Source(complex="delaunay", points=80, seed=2)
@@ -19,14 +19,14 @@ def gated(monkeypatch):
     """Packing waits for ``gate`` (so a test can look at a build in progress); it records the
     thread it ran on and how often it ran."""
     gate, calls = threading.Event(), []
-    real = builder_mod.pack
+    real = model_mod.pack
 
     def pack(cx, solver):
         calls.append(threading.current_thread().name)
         assert gate.wait(10), "the test never opened the gate"
         return real(cx, solver)
 
-    monkeypatch.setattr(builder_mod, "pack", pack)
+    monkeypatch.setattr(model_mod, "pack", pack)
     b = Builder()
     yield b, gate, calls
     gate.set()
@@ -37,8 +37,8 @@ def test_builds_run_on_the_worker_and_report_progress(gated):
     b, gate, calls = gated
     n = b.request(BuildRequest(SMALL, Params()))
     assert b.busy and b.poll() == []  # the request returned while the build waits
-    for _ in range(200):
-        if b.progress.stage:
+    for _ in range(1000):  # until the worker waits in the packing (the gate holds it there)
+        if calls:
             break
         threading.Event().wait(0.01)
     assert b.progress.running and b.progress.stage == "packing circles"
@@ -119,3 +119,113 @@ def test_file_params_come_from_the_file(tmp_path):
     finally:
         b.close()
     assert r.ok and (r.params.tau, r.params.theta_deg) == (0.71, 63.0)
+
+
+def test_a_model_refresh_runs_on_the_worker_and_is_adopted(monkeypatch):
+    """The X/PIC flip a frame detects is rebuilt on the worker; the model keeps its old
+    structure until the result is given back, then agrees with a fresh build."""
+    import numpy as np
+
+    from freeform.engine.design import build_design
+    from freeform.engine.tolerances import UPDATE_TOL
+
+    threads = []
+    real = model_mod.restructure
+
+    def restructure(*a, **k):
+        threads.append(threading.current_thread().name)
+        return real(*a, **k)
+
+    monkeypatch.setattr(model_mod, "restructure", restructure)
+    bowties = Source(complex="grid-gadgets", grid=(7, 6), seed=5, gadget_probs=(0, 0, 1))
+    b = Builder()
+    try:
+        b.request(BuildRequest(bowties, Params()))
+        assert b.wait(60)
+        (r,) = b.poll()
+        m, old = r.model, r.structure
+        p = Params(tau=0.7, theta_deg=65.0)
+        assert m.live(p).geometry.x_mismatch > 0 and threads == []
+        b.refresh(m.wanted())
+        assert b.wait(60)
+        (done,) = b.poll()
+    finally:
+        b.close()
+    assert done.ok and threads == ["freeform-builder"] and m.structure is old
+    assert m.adopt(done.done) and m.structure is not old
+    fresh = build_design(m.complex, p)
+    assert m.design.geometry.x_mismatch == 0
+    assert np.abs(m.design.geometry.points - fresh.geometry.points).max() <= UPDATE_TOL * 10
+
+
+def test_auto_tau_reoptimisations_are_spaced_and_the_last_one_runs(monkeypatch):
+    """τ animated with auto τ asks every frame; the worker starts a re-optimisation at most
+    every ``refresh_gap_s``, and the newest request is the one that runs."""
+    import time
+
+    from freeform.engine.generators import delaunay
+    from freeform.engine.model import Model
+
+    starts = []
+    real = model_mod.auto_tau
+
+    def auto_tau(structure, opts, *how):
+        starts.append((time.perf_counter(), opts.start))
+        return real(structure, opts, *how)
+
+    monkeypatch.setattr(model_mod, "auto_tau", auto_tau)
+    m = Model(delaunay(80, seed=2), Params(tau_auto=True))
+    starts.clear()  # the model's own first optimisation (start 0.8)
+    b = Builder()
+    b.refresh_gap_s = 0.3
+    try:
+        for t in (0.81, 0.82, 0.83):
+            m.live(Params(tau=t, tau_auto=True))
+            b.refresh(m.wanted())
+            for _ in range(1000):  # until the worker has started the first
+                if starts:
+                    break
+                time.sleep(0.01)
+        assert b.wait(30)
+        done = b.poll()
+    finally:
+        b.close()
+    assert [s for _, s in starts] == [0.81, 0.83]  # 0.82 was replaced while 0.81's gap ran
+    assert starts[1][0] - starts[0][0] >= 0.3 - 1e-3
+    assert all(r.ok for r in done) and m.adopt(done[-1].done)
+    assert m.design.auto_tau.options.start == 0.83 and m.wanted() is None
+
+
+@pytest.mark.parametrize("worker", [True, False])
+def test_auto_tau_in_the_worker_process_or_without_it_gives_the_in_process_field(
+    monkeypatch, worker
+):
+    """The builder optimises in a worker process (off this interpreter's lock); if that
+    cannot start, in its own thread: the field is the same bit for bit either way."""
+    import numpy as np
+
+    from freeform.engine.generators import delaunay
+    from freeform.engine.model import Model
+    from freeform.viewer import solver as solver_mod
+
+    if not worker:
+
+        def no_processes(*a, **k):
+            raise OSError("no processes here")
+
+        monkeypatch.setattr(solver_mod.subprocess, "Popen", no_processes)
+    cx = delaunay(120, seed=13, sampler="uniform")
+    m = Model(cx)
+    m.live(Params(tau=0.75, tau_auto=True))
+    b = Builder()
+    try:
+        b.refresh(m.wanted())
+        assert b.wait(60)
+        (r,) = b.poll()
+        used_worker = b._solver._ready
+    finally:
+        b.close()
+    assert r.ok and used_worker == worker
+    fresh = Model(cx, Params(tau=0.75, tau_auto=True)).design.auto_tau
+    assert np.array_equal(r.done.tau_field.tau, fresh.tau)
+    assert r.done.tau_field.evaluations == fresh.evaluations
