@@ -22,8 +22,10 @@ PACKAGE = Path(freeform.__file__).parent
 MAX_LINES = 500
 #: Modules allowed to be longer, each with its reason. Keep it empty.
 LONG_MODULES: dict[str, str] = {}
-#: What the engine may import besides itself and the standard library (DESIGN: numpy + scipy).
-ENGINE_MAY_IMPORT = {"numpy", "scipy"}
+#: What the engine may import besides itself and the standard library (DESIGN: numpy + scipy;
+#: issue 15 added pyamg for multigrid solves of large packings, numba for the linear-time
+#: strand and face walks, orjson for the design file's encoding).
+ENGINE_MAY_IMPORT = {"numpy", "scipy", "pyamg", "numba", "orjson"}
 
 
 @pytest.fixture(scope="module")

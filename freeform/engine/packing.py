@@ -21,7 +21,7 @@ Layout. Circles are placed breadth-first from the most interior vertex, one BFS 
 (vectorised), each new centre from its parent along the direction that the angle sums give.
 Where the walk's seams exceed a thousandth of the tangency tolerance (beyond ~10⁴ circles) the
 centres are settled: a least-squares fit of every edge vector of the walk's frames, one weighted
-Laplacian solve (:func:`settle_layout`), instead of Gauss–Newton with LSQR on the lengths.
+Laplacian solve (:mod:`.settle`), instead of Gauss–Newton with LSQR on the lengths.
 """
 
 from __future__ import annotations
@@ -37,6 +37,7 @@ from .complex import Complex, Topology
 from .errors import PackingError
 from .progress import report
 from .records import frozen
+from .settle import settle_layout
 from .tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 from .torus import lattice_basis, lattice_coords
 
@@ -222,21 +223,6 @@ def _backtrack(u, du, err, tol, residual):
     return None, err, None
 
 
-def _jacobian(r, i, j, k, slot, n):
-    """∂(angle sums)/∂(log r) restricted to the free vertices, as a sparse (n, n) matrix, from
-    per-corner triplets (the plain formulation, kept to check :func:`negative_jacobian`)."""
-    ri, rj, rk = r[i], r[j], r[k]
-    h = np.sqrt(ri * rj * rk / (ri + rj + rk))
-    wij = h / (ri + rj)
-    wik = h / (ri + rk)
-    rows = np.concatenate([i, i, i])
-    cols = np.concatenate([j, k, i])
-    vals = np.concatenate([wij, wik, -(wij + wik)])
-    si, sj = slot[rows], slot[cols]
-    keep = (si >= 0) & (sj >= 0)
-    return coo_matrix((vals[keep], (si[keep], sj[keep])), shape=(n, n)).tocsc()
-
-
 def negative_jacobian(topo: Topology, r: np.ndarray, fixed: np.ndarray):
     """-∂(angle sums)/∂(log r) as a (V, V) SPD matrix, identity on the ``fixed`` vertices.
 
@@ -300,7 +286,8 @@ def layout(topo: Topology, r: np.ndarray, refine: bool = True, linear: str = "au
     if refine and topo.edges.size:
         err = tangency_errors(z, r, topo.edges).max()
         if err > REFINE_ABOVE:
-            z = settle_layout(topo, r, z, base, pin=root, linear=linear)
+            off = flower_directions(topo, r)
+            z = settle_layout(topo, r, z, base, off, pin=root, linear=linear)
     report("layout", 2, 2, "passes")
     return z
 
@@ -372,53 +359,6 @@ def tangency_errors(z: np.ndarray, r: np.ndarray, edges: np.ndarray) -> np.ndarr
     i, j = edges[:, 0], edges[:, 1]
     s = r[i] + r[j]
     return np.abs(np.abs(z[i] - z[j]) - s) / s
-
-
-def edge_vectors(topo: Topology, r: np.ndarray, base: np.ndarray, off: np.ndarray) -> np.ndarray:
-    """The vector from each vertex to each flower neighbour, (D,) complex128, as seen from the
-    vertex's own frame: length r_v + r_w, direction base(v) + offset."""
-    owner = topo.flower_owner
-    return (r[owner] + r[topo.flower]) * np.exp(1j * (base[owner] + off))
-
-
-def settle_layout(topo, r, z, base, pin: int, linear: str = "auto", rtol: float = 1e-4):
-    """Centres that fit every edge vector of the walk's frames in least squares.
-
-    Why the walk alone is not enough at 10⁶ circles: each vertex's frame is exact along its
-    tree path, but the angle sums are 2π only to rounding (~10⁻¹⁵ each), and a non-tree edge
-    closes a loop whose holonomy is the sum of the defects it encloses, turned about their
-    centres: an error that grows like the number of enclosed vertices times the lever arm,
-    about n·10⁻¹⁵ (1e-10 at 10⁵, 1e-9 at 10⁶), concentrated on the seams where two branches
-    of the tree meet. The *directions* of the edges, though, are right to rounding everywhere
-    (they are local). So: keep every directed edge's vector t_vw from v's frame, and solve
-
-        min_z  Σ_(v→w)  |z_w - z_v - t_vw|² / (r_v + r_w)²
-
-    (relative residuals; each undirected edge counted from both ends, which averages the two
-    frames). Its normal equations are a weighted graph Laplacian (SPD once ``pin`` is fixed),
-    solved for the correction to the walk by :mod:`.spd`; the misfit that remains is local
-    rounding, not an accumulated rotation. No Gauss–Newton on the lengths (and no global
-    least-squares on a 2V-column rigidity matrix) is needed.
-    """
-    off = flower_directions(topo, r)
-    t = edge_vectors(topo, r, base, off)
-    v, w = topo.flower_owner, topo.flower
-    wt = 1.0 / (r[v] + r[w]) ** 2
-    resid = wt * (t - (z[w] - z[v]))
-    nv = topo.n_vertices
-    rhs = np.bincount(w, resid.real, nv) - np.bincount(v, resid.real, nv)
-    rhs = rhs + 1j * (np.bincount(w, resid.imag, nv) - np.bincount(v, resid.imag, nv))
-    # L = Σ wt (e_w - e_v)(e_w - e_v)ᵀ over directed entries: each edge twice, weight 2·wt
-    fixed = np.zeros(nv, bool)
-    fixed[pin] = True
-    rhs[pin] = 0.0
-    dz = np.zeros(nv, np.complex128)
-    if np.abs(rhs).max() > 0:
-        a = spd.laplacian(topo.flower_ptr, w, 2.0 * wt, fixed)
-        lin = spd.solver(a, linear)
-        dz = lin.solve(a, rhs.real, rtol=rtol) + 1j * lin.solve(a, rhs.imag, rtol=rtol)
-        dz[pin] = 0.0
-    return z + dz
 
 
 def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:

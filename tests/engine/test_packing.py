@@ -4,13 +4,30 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from scipy.sparse import coo_matrix
 from scipy.spatial import cKDTree
 
 from freeform.engine import packing as P
 from freeform.engine.errors import PackingError
 from freeform.engine.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.settle import settle_layout
 from freeform.engine.tolerances import ANGLE_SUM_TOL, SOLVER_AGREEMENT_TOL, TANGENCY_TOL
 from freeform.engine.torus import torus_random
+
+
+def _jacobian(r, i, j, k, slot, n):
+    """∂(angle sums)/∂(log r) restricted to the free vertices, a sparse (n, n) matrix from
+    per-corner triplets: the plain formulation, to check P.negative_jacobian against."""
+    ri, rj, rk = r[i], r[j], r[k]
+    h = np.sqrt(ri * rj * rk / (ri + rj + rk))
+    wij = h / (ri + rj)
+    wik = h / (ri + rk)
+    rows = np.concatenate([i, i, i])
+    cols = np.concatenate([j, k, i])
+    vals = np.concatenate([wij, wik, -(wij + wik)])
+    si, sj = slot[rows], slot[cols]
+    keep = (si >= 0) & (sj >= 0)
+    return coo_matrix((vals[keep], (si[keep], sj[keep])), shape=(n, n)).tocsc()
 
 
 def assert_valid_packing(cx, pk):
@@ -99,7 +116,7 @@ def test_jacobian_matches_finite_differences():
     slot = np.full(t.n_vertices, -1)
     slot[free] = np.arange(len(free))
     i, j, k = P._corners(t.faces)
-    jac = P._jacobian(r, i, j, k, slot, len(free)).toarray()
+    jac = _jacobian(r, i, j, k, slot, len(free)).toarray()
     h = 1e-6
     for c, v in enumerate(free[:10]):
         up, dn = np.log(r), np.log(r)
@@ -119,7 +136,7 @@ def test_jacobian_is_symmetric_negative_definite():
     slot = np.full(t.n_vertices, -1)
     slot[free] = np.arange(len(free))
     i, j, k = P._corners(t.faces)
-    jac = P._jacobian(np.ones(t.n_vertices), i, j, k, slot, len(free)).toarray()
+    jac = _jacobian(np.ones(t.n_vertices), i, j, k, slot, len(free)).toarray()
     assert np.abs(jac - jac.T).max() < 1e-14
     assert np.linalg.eigvalsh(jac).max() < 0
 
@@ -137,7 +154,9 @@ def test_settling_repairs_a_perturbed_layout(linear):
     noisy = z + 1e-6 * r.mean() * (rng.normal(size=len(z)) + 1j * rng.normal(size=len(z)))
     noisy[root] = z[root]
     before = P.tangency_errors(noisy, r, t.edges).max()
-    settled = P.settle_layout(t, r, noisy, base, pin=root, linear=linear, rtol=1e-12)
+    settled = settle_layout(
+        t, r, noisy, base, P.flower_directions(t, r), pin=root, linear=linear, rtol=1e-12
+    )
     after = P.tangency_errors(settled, r, t.edges).max()
     assert before > 1e-7 and after < 1e-3 * TANGENCY_TOL
     assert np.abs(settled - z).max() < TANGENCY_TOL * r.min()  # the walk, less its seams
@@ -180,7 +199,7 @@ def test_flower_assembly_is_minus_the_jacobian(cx):
     fixed[free] = False
     i, j, k = P._corners(t.faces)
     a = P.negative_jacobian(t, r, fixed).toarray()
-    jac = P._jacobian(r, i, j, k, slot, len(free)).toarray()
+    jac = _jacobian(r, i, j, k, slot, len(free)).toarray()
     assert np.abs(a[np.ix_(free, free)] + jac).max() < 1e-15
     rest = np.flatnonzero(fixed)
     assert np.array_equal(a[np.ix_(rest, rest)], np.eye(len(rest)))
