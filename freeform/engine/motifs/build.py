@@ -155,7 +155,12 @@ def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None)
     r = np.concatenate(rows)
     c = np.concatenate(cols)
     v = np.concatenate(vals)
-    used, cinv = np.unique(c, return_inverse=True)
+    # the instances used, ascending, and each column's rank among them (np.unique's result,
+    # by marking instead of sorting 20 entries per star edge)
+    mark = np.zeros(len(nxt), bool)
+    mark[c] = True
+    used = np.flatnonzero(mark)
+    cinv = (np.cumsum(mark) - 1)[c]
     shape = (3 * S + 3 * Q + len(xe) + len(xv), len(used))
     m = coo_matrix((v, (r, cinv)), shape=shape).tocsr()
     m.sum_duplicates()
