@@ -75,7 +75,11 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     fpx = 3 * S + Q + np.arange(Q)
     fill_seg = np.concatenate([np.stack([fm, fpx], 1), np.stack([fpx, 3 * S + f_next], 1)])
     fsz = sizes[fill_polys]
-    star_sizes, star_size_index = np.unique(sizes[sp], return_inverse=True)
+    # np.unique(sizes[sp], return_inverse=True) for small sizes, by counting instead of sorting
+    ssp = np.asarray(sizes[sp], np.int64)
+    seen = np.bincount(ssp) > 0 if len(ssp) else np.zeros(0, bool)
+    star_sizes = np.flatnonzero(seen).astype(ssp.dtype)
+    star_size_index = (np.cumsum(seen) - 1)[ssp]
     fill_local = np.repeat(np.arange(len(fill_polys)), fsz)
     xc = build_xcross(patch, fill_index, near, near_x, near_rows, x_poly, x_rows)
     return Motifs(
