@@ -318,7 +318,8 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
 def _two_colour(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """0/1 per node with u-v edges joining different colours where possible (BFS depth parity
     from the lowest node of each component)."""
-    return walks.edge_parity(n, np.asarray(u, np.int64), np.asarray(v, np.int64))
+    u, v = (np.ascontiguousarray(x, np.int64) for x in (u, v))
+    return walks.edge_parity(n, u, v)
 
 
 # ----------------------------------------------------------------------------- faces

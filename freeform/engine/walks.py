@@ -9,8 +9,10 @@ sort, but only fast compiled. Each kernel states the numbering it must reproduce
 formulation it replaced lives on in tests/engine/strands_reference.py), so strands, faces and
 colours come out in the same order as before.
 
-``cache=True``: the machine code is written next to this file (or numba's user cache) on first
-use, so only the first run on a machine pays the compile (a few seconds), not every command.
+``cache=True``: the machine code is written next to this file (or numba's user cache), so only
+the first run on a machine pays the compile (about 6 s of CPU), not every command. Importing
+this module loads every kernel for the argument types the engine passes (:func:`_warm_up`,
+some 0.3 s): nothing compiles later in the middle of a run.
 """
 
 from __future__ import annotations
@@ -352,3 +354,34 @@ def alternate(order: np.ndarray, strand: np.ndarray, closed: np.ndarray):  # pra
             conflicts += colour[order[j]] == colour[order[i]]
         i = j + 1
     return colour, conflicts
+
+
+def _warm_up() -> None:
+    """Load (or, the first time on a machine, compile) every kernel for the argument types the
+    engine passes, at import: a process then never compiles in the middle of its work, where
+    the pause (seconds) and the compiler's memory would land on whatever is being measured."""
+    i = np.zeros(2, np.int64)
+    link = np.array([-1, -1], np.int64)
+    c = np.zeros(1, np.complex128)
+    n, label = link_components(link)
+    has_free, head = strand_heads(link, label, n)
+    d, length = walk_strands(link, head)
+    ptr = np.array([0, 2], np.int64)
+    strand_tables(i[:1], i[1:], d, np.array([0, 1], np.int64), ptr, has_free)
+    a, b = np.array([0], np.int64), np.array([1], np.int64)
+    pts = np.zeros(2, np.complex128)
+    for p in (pts, _readonly(pts)):
+        trace_faces(a, b, c, c, p, True)
+        trace_faces(a, b, c[:0], c[:0], p, False)
+    edge_parity(2, a, b)
+    alternate(np.array([0, 1], np.int64), np.zeros(2, np.int64), np.array([False]))
+    match_twins(np.array([0, 1], np.int64), np.array([1, 0], np.int64), 2)
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    out = a.copy()
+    out.flags.writeable = False
+    return out
+
+
+_warm_up()
