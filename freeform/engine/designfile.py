@@ -191,6 +191,8 @@ def _params_dict(d: Design) -> dict[str, Any]:
         "layers": p.layers,
         "solver": p.solver,
     }
+    if p.geometry != "plane":  # issue 14: written only off the plane (older files stay the same)
+        out["geometry"] = p.geometry
     if d.auto_tau is not None:
         out["tau"] = "auto"
         out["tau_start"] = d.auto_tau.options.start

@@ -10,7 +10,7 @@ between frozen records (``pack`` → ``build_structure`` → ``restructure`` →
 change             what runs again                                             where
 =================  ==========================================================  ============
 complex            everything                                                  background
-solver             pack, build_structure, (auto τ), evaluate                   background
+solver, geometry   pack, build_structure, (auto τ), evaluate                   background
 layers             build_structure, (auto τ), evaluate                         background
 τ, θ               evaluate                                                    frame
   … X/PIC flip     restructure (a bowtie barrel wants the other of X and PIC)  background
@@ -117,7 +117,7 @@ class Model:
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
-            self.packing = pack(self.complex, p.solver)
+            self.packing = pack(self.complex, p.solver, p.geometry)
         if self.structure is None:
             if on_stage is not None:
                 on_stage("structure")
@@ -154,7 +154,7 @@ class Model:
 
     def _apply(self, new: Params) -> None:
         old = self.params
-        if new.solver != old.solver:
+        if new.solver != old.solver or new.geometry != old.geometry:
             self.packing = self.structure = self._field = None
         elif new.layers != old.layers:
             self.structure = self._field = None
@@ -170,7 +170,7 @@ class Model:
         s = self.structure
         if s is None:
             raise RuntimeError("Model.live before the model was settled")
-        keep = {f: getattr(self.params, f) for f in ("layers", "solver")}
+        keep = {f: getattr(self.params, f) for f in ("layers", "solver", "geometry")}
         p = self.params = dataclasses.replace(params, **keep)
         field = None
         optimise = False

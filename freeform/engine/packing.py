@@ -64,6 +64,8 @@ class Packing:
     tangency_error: float
     solver: str
     iterations: int
+    #: "plane" (and tori), or "disk": the Euclidean circles of the Poincaré disk (.hyperbolic)
+    geometry: str = "plane"
 
     @property
     def z(self) -> np.ndarray:
@@ -378,8 +380,13 @@ def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------- entry point
 
 
-def pack(cx: Complex, solver: str = "newton") -> Packing:
-    """Solve radii and lay out the circles of a complex (planar, or a torus: pack_torus)."""
+def pack(cx: Complex, solver: str = "newton", geometry: str = "plane") -> Packing:
+    """Solve radii and lay out the circles of a complex (planar, or a torus: pack_torus; the
+    maximal packing in the unit disk with ``geometry="disk"``: .hyperbolic)."""
+    if geometry == "disk":
+        from .hyperbolic import pack_disk  # it builds on this module
+
+        return pack_disk(cx, solver)
     topo = cx.topology
     if cx.torus:
         return pack_torus(cx, solver)

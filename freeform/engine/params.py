@@ -48,6 +48,13 @@ class Params:
         2, "layers", "drop circles closer than this to the boundary", 1, 50, open_range=False
     )
     solver: str = _param("newton", "solver", "circle packing solver", choices=("newton", "cs"))
+    geometry: str = _param(
+        "plane",
+        "geometry",
+        "where the circles are packed: the plane, or the Poincaré disk (the maximal packing: "
+        "boundary circles touch the unit circle and rosettes shrink toward the rim)",
+        choices=("plane", "disk"),
+    )
 
     @property
     def theta(self) -> float:

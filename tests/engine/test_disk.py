@@ -1,0 +1,178 @@
+"""The maximal packing in the unit disk (issue 14 item 1): invariants checked from the Euclidean
+circles of the Poincaré disk, with formulas of their own (hyperbolic radii from the Euclidean
+circles, angles by the hyperbolic law of cosines), not the solver's."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from freeform.engine import generators
+from freeform.engine.complex import make_complex
+from freeform.engine.errors import PackingError
+from freeform.engine.hyperbolic import mobius_circle
+from freeform.engine.model import Model, design_for
+from freeform.engine.packing import pack
+from freeform.engine.params import Params
+from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
+from freeform.engine.torus import torus_hex
+
+from helpers import point_in_polygon, seg_cross
+
+TWO_PI = 2 * np.pi
+
+
+def _ear_complex():
+    """A hexagonal wheel with an extra triangle on one rim edge: vertex 7 is an ear (a boundary
+    vertex with no interior neighbour)."""
+    ang = 2 * np.pi * np.arange(6) / 6
+    v = [[0.0, 0.0]] + [[np.cos(a), np.sin(a)] for a in ang] + [[1.2, 0.7]]
+    faces = [[0, 1 + i, 1 + (i + 1) % 6] for i in range(6)] + [[1, 7, 2]]
+    return make_complex(faces, v)
+
+
+COMPLEXES = {
+    "delaunay-150": lambda: generators.delaunay(150, seed=3),
+    "delaunay-700": lambda: generators.delaunay(700, seed=5, sampler="uniform"),
+    "hex-7x5": lambda: generators.hex_lattice((7, 5)),
+    "square-6x6": lambda: generators.square_lattice((6, 6)),
+    "ear": _ear_complex,
+}
+
+
+@pytest.fixture(scope="module", params=sorted(COMPLEXES))
+def packed(request):
+    cx = COMPLEXES[request.param]()
+    return cx, pack(cx, geometry="disk")
+
+
+def _hyperbolic_radius(c: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """h of Euclidean circles of the disk: along the ray through the centre the circle spans
+    p = |c| − r … q = |c| + r, and h = atanh(q) − atanh(p), i.e. tanh h = 2r / (1 − |c|² + r²).
+    Infinite (a horocycle) where that is 1."""
+    t = 2 * r / (1 - np.abs(c) ** 2 + r * r)
+    return np.where(t >= 1 - 1e-12, np.inf, np.arctanh(np.minimum(t, 1 - 1e-12)))
+
+
+def _corner_angle(hi, hj, hk):
+    """Hyperbolic angle at i of the triangle with sides hi+hj, hi+hk, hj+hk (law of cosines),
+    with its limits when j and/or k is a horocycle (h = ∞)."""
+    ij, ik = np.isinf(hj), np.isinf(hk)
+    if ij and ik:
+        return np.arccos(1 - 2 * np.exp(-2 * hi))
+    if ij or ik:
+        h = hk if ij else hj  # the finite neighbour
+        return np.arccos((np.cosh(hi + h) - np.exp(h - hi)) / np.sinh(hi + h))
+    b, c, a = hi + hj, hi + hk, hj + hk
+    return np.arccos((np.cosh(b) * np.cosh(c) - np.cosh(a)) / (np.sinh(b) * np.sinh(c)))
+
+
+def test_mobius_circle_maps_every_point_of_a_circle_onto_the_image():
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        a = 0.9 * rng.random() * np.exp(2j * np.pi * rng.random())
+        c = 0.5 * rng.random() * np.exp(2j * np.pi * rng.random())
+        r = 0.4 * rng.random()
+        z = c + r * np.exp(1j * np.linspace(0, TWO_PI, 9))
+        w = (z + a) / (1 + np.conj(a) * z)
+        cc, rr = mobius_circle(a, c, r)
+        assert np.abs(np.abs(w - cc) - rr).max() < 1e-14
+
+
+def test_boundary_circles_are_horocycles(packed):
+    cx, pk = packed
+    b = cx.topology.boundary
+    assert np.abs(np.abs(pk.z[b]) + pk.radii[b] - 1).max() < TANGENCY_TOL
+
+
+def test_all_circles_lie_inside_the_unit_disk(packed):
+    cx, pk = packed
+    assert (np.abs(pk.z) + pk.radii).max() <= 1 + 1e-12
+    assert (pk.radii > 0).all()
+
+
+def test_adjacent_disk_model_circles_are_tangent(packed):
+    cx, pk = packed
+    i, j = cx.topology.edges.T
+    s = pk.radii[i] + pk.radii[j]
+    assert (np.abs(np.abs(pk.z[i] - pk.z[j]) - s) / s).max() < TANGENCY_TOL
+
+
+def test_no_two_circles_overlap(packed):
+    cx, pk = packed
+    z, r = pk.z, pk.radii
+    gap = np.abs(z[:, None] - z[None, :]) - (r[:, None] + r[None, :])
+    np.fill_diagonal(gap, np.inf)
+    scale = np.minimum(r[:, None], r[None, :])
+    assert (gap / scale).min() > -TANGENCY_TOL
+
+
+def test_hyperbolic_angle_sums_are_two_pi(packed):
+    cx, pk = packed
+    topo = cx.topology
+    h = _hyperbolic_radius(pk.z, pk.radii)
+    assert np.isinf(h[topo.boundary]).all() and np.isfinite(h[topo.interior]).all()
+    sums = np.zeros(topo.n_vertices)
+    for f in topo.faces:
+        for s in range(3):
+            i, j, k = f[s], f[(s + 1) % 3], f[(s + 2) % 3]
+            if np.isfinite(h[i]):
+                sums[i] += _corner_angle(h[i], h[j], h[k])
+    worst = np.abs(sums - TWO_PI)[topo.interior].max()
+    assert worst < ANGLE_SUM_TOL
+    assert pk.angle_error < ANGLE_SUM_TOL
+
+
+def test_the_most_interior_circle_is_centred(packed):
+    cx, pk = packed
+    root = int(np.argmax(cx.topology.depth))
+    assert abs(pk.z[root]) < 1e-12
+
+
+def test_circles_shrink_toward_the_rim():
+    cx = generators.delaunay(400, seed=2)
+    pk = pack(cx, geometry="disk")
+    d = cx.topology.depth
+    # (a Delaunay complex is nearly Euclidean inside, so the effect is strongest at the rim)
+    deep, rim = pk.radii[d >= d.max() - 1].mean(), pk.radii[d == 0].mean()
+    assert rim < 0.8 * deep
+
+
+def test_a_disk_design_builds_and_its_segments_stay_inside_their_polygons():
+    cx = generators.delaunay(250, seed=7)
+    design = design_for(cx, Params(geometry="disk", layers=1))
+    assert design.structure.packing.geometry == "disk"
+    mt, patch = design.structure.motifs, design.structure.patch
+    pts = patch.points(design.params.tau)
+    seg = design.segments
+    assert len(seg)
+    p0, p1 = seg[:, 0] + 1j * seg[:, 1], seg[:, 2] + 1j * seg[:, 3]
+    for g in np.unique(mt.seg_poly):
+        poly = pts[patch.poly_ptr[g] : patch.poly_ptr[g + 1]]
+        size = np.abs(poly - poly.mean()).max()
+        for i in np.flatnonzero(mt.seg_poly == g):
+            assert point_in_polygon((p0[i] + p1[i]) / 2, poly)
+            assert not seg_cross(p0[i], p1[i], poly, np.roll(poly, -1), eps=1e-12 * size**2).any()
+
+
+def test_changing_the_geometry_repacks():
+    m = Model(generators.delaunay(120, seed=1))
+    assert m.packing.geometry == "plane"
+    m.set(geometry="disk")
+    assert m.packing.geometry == "disk"
+    b = m.complex.topology.boundary
+    assert np.abs(np.abs(m.packing.z[b]) + m.packing.radii[b] - 1).max() < TANGENCY_TOL
+
+
+@pytest.mark.parametrize(
+    "cx, solver, words",
+    [
+        (lambda: torus_hex((6, 6)), "newton", "torus"),
+        (lambda: generators.delaunay(60), "cs", "newton only"),
+        (lambda: make_complex([[0, 1, 2]], [[0, 0], [1, 0], [0, 1]]), "newton", "interior"),
+    ],
+)
+def test_what_the_disk_cannot_pack_is_refused_in_one_line(cx, solver, words):
+    with pytest.raises(PackingError, match=words) as e:
+        pack(cx(), solver, geometry="disk")
+    assert "\n" not in str(e.value)
