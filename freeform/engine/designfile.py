@@ -343,7 +343,7 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
-    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver"}
+    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver", "geometry"}
     unknown = sorted(set(params) - known)
     if unknown:
         raise DesignFileError(
