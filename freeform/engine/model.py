@@ -45,6 +45,7 @@ from dataclasses import dataclass
 from .autotau import AutoTau, TauField, auto_tau, cached_field, shifted
 from .complex import Complex
 from .design import Design, Structure, build_structure, evaluate, restructure
+from .hyperbolic import pack_disk
 from .packing import Packing, pack
 from .params import Params, validate
 
@@ -117,7 +118,8 @@ class Model:
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
-            self.packing = pack(self.complex, p.solver, p.geometry)
+            disk = p.geometry == "disk"  # the maximal packing in the Poincaré disk (issue 14)
+            self.packing = (pack_disk if disk else pack)(self.complex, p.solver)
         if self.structure is None:
             if on_stage is not None:
                 on_stage("structure")

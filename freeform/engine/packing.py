@@ -380,13 +380,9 @@ def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------- entry point
 
 
-def pack(cx: Complex, solver: str = "newton", geometry: str = "plane") -> Packing:
+def pack(cx: Complex, solver: str = "newton") -> Packing:
     """Solve radii and lay out the circles of a complex (planar, or a torus: pack_torus; the
-    maximal packing in the unit disk with ``geometry="disk"``: .hyperbolic)."""
-    if geometry == "disk":
-        from .hyperbolic import pack_disk  # it builds on this module
-
-        return pack_disk(cx, solver)
+    maximal packing in the unit disk is .hyperbolic.pack_disk)."""
     topo = cx.topology
     if cx.torus:
         return pack_torus(cx, solver)

@@ -10,9 +10,8 @@ import pytest
 from freeform.engine import generators
 from freeform.engine.complex import make_complex
 from freeform.engine.errors import PackingError
-from freeform.engine.hyperbolic import mobius_circle
+from freeform.engine.hyperbolic import mobius_circle, pack_disk
 from freeform.engine.model import Model, design_for
-from freeform.engine.packing import pack
 from freeform.engine.params import Params
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 from freeform.engine.torus import torus_hex
@@ -43,7 +42,7 @@ COMPLEXES = {
 @pytest.fixture(scope="module", params=sorted(COMPLEXES))
 def packed(request):
     cx = COMPLEXES[request.param]()
-    return cx, pack(cx, geometry="disk")
+    return cx, pack_disk(cx)
 
 
 def _hyperbolic_radius(c: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -131,7 +130,7 @@ def test_the_most_interior_circle_is_centred(packed):
 
 def test_circles_shrink_toward_the_rim():
     cx = generators.delaunay(400, seed=2)
-    pk = pack(cx, geometry="disk")
+    pk = pack_disk(cx)
     d = cx.topology.depth
     # (a Delaunay complex is nearly Euclidean inside, so the effect is strongest at the rim)
     deep, rim = pk.radii[d >= d.max() - 1].mean(), pk.radii[d == 0].mean()
@@ -174,5 +173,5 @@ def test_changing_the_geometry_repacks():
 )
 def test_what_the_disk_cannot_pack_is_refused_in_one_line(cx, solver, words):
     with pytest.raises(PackingError, match=words) as e:
-        pack(cx(), solver, geometry="disk")
+        pack_disk(cx(), solver)
     assert "\n" not in str(e.value)
