@@ -1,16 +1,50 @@
 """Atomic file output: write to a temporary file beside the target, then rename over it.
 
-A failed or interrupted write never leaves a half-written file at the target path.
+A failed or interrupted write never leaves a half-written file at the target path, and never
+leaves the temporary ``.part`` file behind (SIGTERM and SIGINT included: :func:`cleanup_on_signals`).
+Every operating-system error becomes one :class:`~freeform.engine.errors.OutputError` naming
+the target (never the temporary file) and the reason.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import tempfile
+import threading
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
+
+from .engine.errors import OutputError
+
+
+def _reason(e: OSError) -> str:
+    return e.strerror or type(e).__name__
+
+
+def check_output(path: str | os.PathLike, flag: str = "-o") -> Path:
+    """Refuse an output path before any work: a directory, a missing folder, a folder where no
+    file can be created (read-only, immutable, /sys, /proc). Returns the path.
+
+    Creating (and removing) the temporary file is the only test that cannot be fooled by
+    permissions, read-only mounts or special file systems.
+    """
+    target = Path(path)
+    if target.is_dir():
+        raise OutputError(f"{flag} {target}: is a directory; give a file name")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise OutputError(f"{flag} {target}: the folder {parent} does not exist")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
+    except OSError as e:
+        raise OutputError(f"{flag} {target}: cannot write there: {_reason(e)}") from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(tmp)
+    return target
 
 
 @contextlib.contextmanager
@@ -19,19 +53,28 @@ def atomic_open(path: str | os.PathLike) -> Iterator[BinaryIO]:
     target = Path(path)
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
-        raise FileNotFoundError(f"{target}: the folder {parent} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
+        raise OutputError(f"{target}: the folder {parent} does not exist")
+    if target.is_dir():
+        raise OutputError(f"{target}: is a directory; give a file name")
     try:
-        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; outputs get the usual mode
-        with os.fdopen(fd, "wb") as fh:
-            yield fh
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
+    except OSError as e:
+        raise OutputError(f"{target}: cannot write: {_reason(e)}") from None
+    _PARTS.add(tmp)
+    try:
+        try:
+            os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; outputs get the usual mode
+            with os.fdopen(fd, "wb") as fh:
+                yield fh
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, target)
+        except OSError as e:  # a full disk, `ulimit -f`, a target that became a directory
+            raise OutputError(f"{target}: cannot write: {_reason(e)}") from None
+    finally:
+        _PARTS.discard(tmp)
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
-        raise
 
 
 def atomic_write(path: str | os.PathLike, data: bytes | str | Callable[[BinaryIO], None]) -> None:
@@ -43,6 +86,32 @@ def atomic_write(path: str | os.PathLike, data: bytes | str | Callable[[BinaryIO
             fh.write(data.encode("utf-8"))
         else:
             fh.write(data)
+
+
+#: temporary files being written now (removed by the signal handler if the process is killed)
+_PARTS: set[str] = set()
+
+
+@contextlib.contextmanager
+def cleanup_on_signals() -> Iterator[None]:
+    """While the block runs, SIGTERM (and SIGINT) remove the ``.part`` files being written and
+    end the process with the usual status (128 + signal). Outside the main thread, a no-op."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        for tmp in list(_PARTS):
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        raise SystemExit(128 + signum)
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
 
 
 def _umask() -> int:

@@ -18,8 +18,9 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from .errors import ComplexError
-from .records import cross2, frozen
+from .errors import ComplexError, show
+from .limits import check
+from .records import frozen
 
 
 @dataclass(frozen=True, eq=False)
@@ -145,6 +146,10 @@ class Complex:
     topology: Topology
     source: str = ""
     layout: GadgetLayout | None = None  # the validated gadgets (set by make_complex)
+    #: (V,) complex128 or None: ``vertices`` centred and scaled to unit RMS radius. The drawing
+    #: only orients a layout, so this is what the engine uses: a complex drawn at an offset of
+    #: 1e9 or a scale of 1e150 then packs exactly as the same complex drawn near 0.
+    drawing: np.ndarray | None = None
 
 
 def _fail(source: str, msg: str):
@@ -161,6 +166,7 @@ def make_complex(
     keep=None,
     gadgets: Gadgets | None = None,
     source: str = "",
+    field: str = "",
 ) -> Complex:
     """Validate a triangulation and derive its topology.
 
@@ -169,16 +175,31 @@ def make_complex(
     two faces, inconsistent orientation, a vertex in no face, several components, a non-manifold
     vertex, holes, a surface that is neither a disk nor (with ``torus``) a torus, and non-finite
     coordinates; and gadgets that are misplaced or overlap (:func:`gadget_layout`).
+
+    Sizes are checked before anything is allocated for them: at most the ``faces`` limit of
+    :mod:`.limits`, and at most 3 vertices per face (each vertex must be in a face), so a
+    vertex index of 10^12 is refused instead of sizing arrays by it. ``field`` prefixes the
+    names of input fields in messages (``complex.`` for a file: ``complex.faces[12][2]``).
     """
-    f = _check_faces(faces, source)
+    f = _check_faces(faces, source, field)
     verts = None
     if vertices is not None:
-        verts = _check_vertices(vertices, source)
+        verts = _check_vertices(vertices, source, field)
         if n_vertices is not None and n_vertices != len(verts):
             _fail(source, f"{len(verts)} vertex coordinates given for {n_vertices} vertices")
         n_vertices = len(verts)
     if n_vertices is None:
         n_vertices = int(f.max()) + 1 if len(f) else 0
+    if verts is None and n_vertices > 3 * len(f):  # (coordinates, if given, are a count)
+        bad = int(np.argmax(f.max(axis=1) >= 3 * len(f))) if f.max() >= 3 * len(f) else None
+        what = f"face {bad} names vertex {int(f[bad].max())}" if bad is not None else (
+            f"{n_vertices} vertices are given"
+        )
+        _fail(
+            source,
+            f"{what}, but {len(f)} faces have at most {3 * len(f)} vertices (every vertex "
+            "must be in a face)",
+        )
     if len(f) and f.max() >= n_vertices:
         bad = int(np.argmax(f.max(axis=1) >= n_vertices))
         _fail(
@@ -186,8 +207,9 @@ def make_complex(
             f"face {bad} names vertex {int(f[bad].max())}, but there are only "
             f"{n_vertices} vertices",
         )
-    if verts is not None and not torus:
-        f = _orient_by_coordinates(f, verts)
+    drawing = None if verts is None else normalised(verts)
+    if drawing is not None and not torus:
+        f = _orient_by_coordinates(f, drawing)
     topo = _derive_topology(f, n_vertices, torus, source)
     keep_arr = None
     if keep is not None:
@@ -207,10 +229,11 @@ def make_complex(
         topology=topo,
         source=source,
         layout=layout,
+        drawing=None if drawing is None else frozen(drawing, np.complex128),
     )
 
 
-def _check_faces(faces, source: str) -> np.ndarray:
+def _check_faces(faces, source: str, field: str = "") -> np.ndarray:
     if (
         isinstance(faces, np.ndarray)
         and faces.dtype.kind in "iu"
@@ -218,8 +241,9 @@ def _check_faces(faces, source: str) -> np.ndarray:
         and faces.shape[1] == 3
     ):
         arr = faces  # fast path for generated complexes
+        check("faces", len(arr), f"{source}: {field}faces" if source else "faces")
     else:
-        arr = _faces_from_lists(faces, source)
+        arr = _faces_from_lists(faces, source, field)
     if not len(arr):
         _fail(source, "the complex has no faces")
     f = np.asarray(arr, dtype=np.int64).reshape(-1, 3)
@@ -231,9 +255,11 @@ def _check_faces(faces, source: str) -> np.ndarray:
     if degenerate.any():
         bad = int(np.argmax(degenerate))
         _fail(source, f"face {bad} {f[bad].tolist()} is degenerate: it repeats a vertex")
+    if f.max() >= 3 * len(f):
+        return f  # make_complex names the face; the key below would overflow
     key = np.sort(f, axis=1)
     n = int(f.max()) + 1
-    flat = (key[:, 0] * n + key[:, 1]) * n + key[:, 2]
+    flat = (key[:, 0] * n + key[:, 1]) * n + key[:, 2]  # n ≤ 3·faces: no overflow in int64
     _, first, counts = np.unique(flat, return_index=True, return_counts=True)
     if (counts > 1).any():
         tri = key[first[np.argmax(counts > 1)]]
@@ -244,29 +270,44 @@ def _check_faces(faces, source: str) -> np.ndarray:
     return f
 
 
-def _faces_from_lists(faces, source: str) -> np.ndarray:
+def _faces_from_lists(faces, source: str, field: str = "") -> np.ndarray:
+    if isinstance(faces, (str, bytes, dict)) or not hasattr(faces, "__len__"):
+        _fail(source, f"{field}faces must be a list of [i, j, k] triples")
+    check("faces", len(faces), f"{source}: {field}faces" if source else f"{field}faces")
+    most = 3 * len(faces)
     try:
         rows = [list(r) for r in faces]
     except TypeError:
-        _fail(source, "faces must be a list of [i, j, k] triples")
+        _fail(source, f"{field}faces must be a list of [i, j, k] triples")
     for i, r in enumerate(rows):
         if len(r) != 3:
             _fail(source, f"face {i} has {len(r)} vertices; every face must be a triangle")
-        for x in r:
+        for j, x in enumerate(r):
             if isinstance(x, bool) or not (
                 isinstance(x, (int, np.integer)) or (isinstance(x, float) and x.is_integer())
             ):
-                _fail(source, f"face {i} has a vertex index {x!r} that is not an integer")
+                _fail(source, f"face {i} has a vertex index {show(x)} that is not an integer")
+            if x < 0:
+                _fail(source, f"{field}faces[{i}][{j}]: face {i} has a negative vertex index")
+            if x >= most:  # also keeps 2^63 and 1e30 out of int64
+                _fail(
+                    source,
+                    f"{field}faces[{i}][{j}]: face {i} names vertex {show(x)}, out of range: "
+                    f"{len(faces)} faces have at most {most} vertices, numbered from 0",
+                )
     return np.asarray(rows, dtype=np.int64).reshape(-1, 3)
 
 
-def _check_vertices(vertices, source: str) -> np.ndarray:
+def _check_vertices(vertices, source: str, field: str = "") -> np.ndarray:
     try:
         v = np.asarray(vertices, dtype=np.float64)
+    except OverflowError:
+        i, j = _first_huge(vertices)
+        _fail(source, f"{field}vertices[{i}][{j}]: the coordinate is too large for a float")
     except (TypeError, ValueError):
-        _fail(source, "vertices must be a list of [x, y] pairs of numbers")
+        _fail(source, f"{field}vertices must be a list of [x, y] pairs of numbers")
     if v.ndim != 2 or v.shape[1] != 2:
-        _fail(source, f"vertices must be [x, y] pairs, got an array of shape {v.shape}")
+        _fail(source, f"{field}vertices must be [x, y] pairs, got an array of shape {v.shape}")
     bad = ~np.isfinite(v).all(axis=1)
     if bad.any():
         i = int(np.argmax(bad))
@@ -274,10 +315,41 @@ def _check_vertices(vertices, source: str) -> np.ndarray:
     return v
 
 
-def _orient_by_coordinates(f: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Faces are stored counter-clockwise: flip a consistently clockwise complex as a whole."""
-    p = v[f]
-    area2 = cross2(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+def _first_huge(vertices) -> tuple[int, int]:
+    for i, row in enumerate(vertices):
+        for j, x in enumerate(row if isinstance(row, (list, tuple)) else [row]):
+            try:
+                float(x)
+            except OverflowError:
+                return i, j
+            except (TypeError, ValueError):
+                pass
+    return 0, 0
+
+
+def normalised(v: np.ndarray) -> np.ndarray:
+    """(V, 2) finite coordinates → (V,) complex128 centred at 0 with unit RMS radius.
+
+    Scaled by the largest magnitude first, so that 1e308 neither overflows the centring nor
+    the RMS; a drawing whose points all coincide comes back as zeros.
+
+    >>> normalised(np.array([[1e9, 0.0], [1e9 + 2, 0.0]])).tolist()
+    [(-1+0j), (1+0j)]
+    """
+    big = float(np.abs(v).max(initial=0.0))
+    if big == 0.0:
+        return np.zeros(len(v), np.complex128)
+    z = (v[:, 0] / big) + 1j * (v[:, 1] / big)
+    z = z - z.mean()
+    rms = float(np.sqrt(np.mean(np.abs(z) ** 2)))
+    return z / rms if rms > 0 else np.zeros(len(v), np.complex128)
+
+
+def _orient_by_coordinates(f: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Faces are stored counter-clockwise: flip a consistently clockwise complex as a whole
+    (``z``: the normalised drawing, (V,) complex)."""
+    p = z[f]
+    area2 = ((p[:, 1] - p[:, 0]).conjugate() * (p[:, 2] - p[:, 0])).imag
     if area2.sum() < 0:
         return f[:, ::-1].copy()
     return f

@@ -368,8 +368,8 @@ def pack(cx: Complex, solver: str = "newton") -> Packing:
     r, iters = solve_radii(topo, solver)
     err = angle_error(r, topo)
     z = layout(topo, r)
-    if cx.vertices is not None:
-        z = align_to(z, cx.vertices[:, 0] + 1j * cx.vertices[:, 1])
+    if cx.drawing is not None:  # normalised: only the drawing's orientation matters
+        z = align_to(z, cx.drawing)
     terr = float(tangency_errors(z, r, topo.edges).max())
     if terr > TANGENCY_TOL:
         raise PackingError(f"layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")

@@ -2,21 +2,35 @@
 and the viewer's panel (label, range, unit and help live in the field metadata).
 
 Angles are radians inside the engine and degrees at the edges; fields carry a unit suffix.
+
+Metadata keys: ``label`` (panel), ``help`` (panel tooltip and ``--help``), ``lo``/``hi`` and
+``open_range`` (the valid range), ``least`` (a smallest value inside an open range, below which
+float64 geometry degenerates), ``unit``, ``choices``; for the command line, ``flag`` (its name
+when not ``--`` + the field name without ``_deg``; None: no flag of its own) and ``word`` (a
+word the flag also takes, naming the bool field it sets, as ``--tau auto``).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, fields, replace
 
-from .errors import ParameterError
+from .errors import ParameterError, show
 
 
-def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, choices=None):
+def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, choices=None, **cli):
     return field(
         default=default,
         metadata=dict(
-            label=label, help=help, lo=lo, hi=hi, unit=unit, open_range=open_range, choices=choices
+            label=label,
+            help=help,
+            lo=lo,
+            hi=hi,
+            unit=unit,
+            open_range=open_range,
+            choices=choices,
+            **cli,
         ),
     )
 
@@ -25,8 +39,15 @@ def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, cho
 class Params:
     """What shapes a design once the complex is fixed."""
 
+    # below τ = 1e-6 the cyclic polygons shrink to points and the strands' faces degenerate
     tau: float = _param(
-        0.8, "τ (scale)", "scale of each cyclic polygon inside its circle", 0.0, 1.0
+        0.8,
+        "τ (scale)",
+        "scale of each cyclic polygon inside its circle",
+        0.0,
+        1.0,
+        least=1e-6,
+        word=("auto", "tau_auto", "choose τ per polygon"),
     )
     # quality branch: per-polygon τ (`--tau auto`, design file params.tau "auto"); τ above is
     # then the optimisation's start (freeform.engine.autotau)
@@ -35,6 +56,7 @@ class Params:
         "auto τ",
         "choose τ per cyclic polygon to make the fillers regular (starts from τ)",
         choices=(False, True),
+        flag=None,
     )
     theta_deg: float = _param(
         72.0,
@@ -43,6 +65,7 @@ class Params:
         0.0,
         90.0,
         "°",
+        least=1e-6,
     )
     layers: int = _param(
         2, "layers", "drop circles closer than this to the boundary", 1, 50, open_range=False
@@ -57,19 +80,35 @@ class Params:
         return validate(replace(self, **changes))
 
 
-def validate(p: Params) -> Params:
-    """Check every field against its metadata; raise ParameterError naming the parameter."""
+def flag_name(name: str, metadata) -> str | None:
+    """The command-line flag of a field: ``--tau``, ``--theta`` (units dropped), or None."""
+    if "flag" in metadata:
+        return metadata["flag"]
+    return "--" + name.removesuffix("_deg").replace("_", "-")
+
+
+def _default_name(name: str) -> str:
+    f = {f.name: f for f in fields(Params)}.get(name)
+    return (flag_name(name, f.metadata) if f else None) or name
+
+
+def validate(p: Params, name: Callable[[str], str] = _default_name) -> Params:
+    """Check every field against its metadata; raise ParameterError naming the parameter as
+    ``name(field)`` says (a flag by default; ``design.json: params.tau`` for a file)."""
     for f in fields(p):
         meta, value = f.metadata, getattr(p, f.name)
-        flag = "--" + f.name.replace("_deg", "").replace("_", "-")
+        where = name(f.name)
         if meta.get("choices"):
-            if value not in meta["choices"]:
+            if not any(value is c or (type(value) is type(c) and value == c) for c in meta["choices"]):
                 names = ", ".join(map(str, meta["choices"]))
-                raise ParameterError(f"{flag}: {value!r} is not one of {names}")
+                raise ParameterError(f"{where}: {show(value)} is not one of {names}")
             continue
-        number = isinstance(value, (int, float)) and not isinstance(value, bool)
-        if not number or not math.isfinite(value):
-            raise ParameterError(f"{flag}: {value!r} is not a finite number")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"{where}: {show(value)} is not a number")
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ParameterError(f"{where}: {show(value)} is not a finite number")
+        if f.type in (int, "int") and not isinstance(value, int):
+            raise ParameterError(f"{where} must be an integer (got {show(value)})")
         lo, hi = meta["lo"], meta["hi"]
         if meta["open_range"]:
             ok = lo < value < hi
@@ -78,7 +117,17 @@ def validate(p: Params) -> Params:
             ok = lo <= value <= hi
             rng = f"between {lo:g} and {hi:g}"
         if not ok:
-            raise ParameterError(f"{flag} must be {rng}{meta['unit']} (got {value:g})")
-    if not isinstance(p.layers, int):
-        raise ParameterError(f"--layers must be an integer (got {p.layers!r})")
+            raise ParameterError(f"{where} must be {rng}{meta['unit']} (got {_num(value)})")
+        least = meta.get("least")
+        if least is not None and not (least <= value <= hi - least):
+            raise ParameterError(
+                f"{where} must be between {least:g} and {hi - least:g}{meta['unit']} "
+                f"(got {_num(value)}): closer to {lo:g} or {hi:g} the geometry degenerates"
+            )
     return p
+
+
+def _num(v) -> str:
+    if isinstance(v, int) and abs(v) > 10**15:
+        return show(v, 40)
+    return f"{v:g}"

@@ -1,0 +1,75 @@
+"""The one table of size limits (README, *Limits*), checked before anything is allocated.
+
+Every input that sets a size (points, lattice cells, faces, periods, window, sweep steps, image
+pixels, file size and nesting) is compared with its row here first, so that a typo such as
+``--points 1000000000`` fails in a millisecond with a line naming the limit instead of asking
+for 931 GiB. The values are generous: each is about ten times what the benchmarks run
+(`freeform bench`: 100k circles pack in about 3 s), and the engine was tried at each.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .errors import LimitError
+
+
+@dataclass(frozen=True)
+class Limit:
+    value: float
+    what: str  # what is counted, for the message and the README table
+    where: str  # the options or file fields it applies to
+
+
+#: name → limit. The README's *Limits* table is this table (a test keeps them equal).
+LIMITS: dict[str, Limit] = {
+    "points": Limit(100_000, "random points", "`--points`"),
+    "grid_cells": Limit(50_000, "lattice cells W×H", "`--grid`"),
+    "bowties": Limit(1_000, "bowtie gadgets around the centre", "`--bowties`"),
+    "faces": Limit(400_000, "faces of a complex", "`complex.faces` of a file"),
+    "periodic_circles": Limit(
+        1_000_000, "circles drawn of a periodic design (periods × circles per period)",
+        "`--periods`, `--window`",
+    ),
+    "window_periods": Limit(4_096, "periods a window covers (its area / the period's)",
+                            "`--window`"),
+    "sweep_steps": Limit(100_000, "values in a sweep", "`--tau-sweep`, `--offset-sweep`"),
+    "image_side": Limit(65_536, "pixels a side of an image", "`--size`"),
+    "image_pixels": Limit(2**32, "pixels of an image (W×H)", "`--size`"),
+    "file_bytes": Limit(256 * 2**20, "bytes of a design or complex file", "`--complex FILE`"),
+    "json_depth": Limit(32, "levels of nested brackets in a file", "`--complex FILE`"),
+    "number_chars": Limit(40, "characters of one number in a file", "`--complex FILE`"),
+    "seed": Limit(2**63 - 1, "the random seed (at least 0)", "`--seed`"),
+}
+
+
+def limit(name: str) -> float:
+    return LIMITS[name].value
+
+
+def check(name: str, value: float, where: str) -> None:
+    """Raise :class:`LimitError` if ``value`` is over the limit ``name``; ``where`` names the
+    option or field (``--points``, ``design.json: complex.faces``).
+
+    >>> check("points", 10, "--points")
+    >>> check("points", 10**9, "--points")
+    Traceback (most recent call last):
+    ...
+    freeform.engine.errors.LimitError: --points: 1,000,000,000 is over the limit of 100,000 random points
+    """
+    lim = LIMITS[name]
+    if value > lim.value:
+        raise LimitError(f"{where}: {_num(value)} is over the limit of {_num(lim.value)} {lim.what}")
+
+
+def _num(v: float) -> str:
+    if isinstance(v, int) or float(v).is_integer() and abs(v) < 1e18:
+        return f"{int(v):,}"
+    return f"{v:.3g}"
+
+
+def table_markdown() -> str:
+    """The README's *Limits* table (tests compare the two)."""
+    rows = ["| limit | value | applies to |", "| --- | --- | --- |"]
+    rows += [f"| {lim.what} | {_num(lim.value)} | {lim.where} |" for lim in LIMITS.values()]
+    return "\n".join(rows)
