@@ -13,66 +13,95 @@ from pathlib import Path
 
 import numpy as np
 
+import os
+import warnings
+
 from .engine.design import Design, build_design
 from .engine.designfile import params_from_dict
-from .engine.errors import FreeformError, ParameterError
+from .engine.errors import FreeformError, ParameterError, show
+from .engine.limits import check, limit
 from .engine.params import Params
+from .fileio import check_output, cleanup_on_signals
+from .options import add_flags, values
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
 
+class UsageError(FreeformError):
+    """A command line argparse cannot read (printed as one line, exit status 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but an error is one line (raised, so that ``main`` prints it) instead of a
+    usage block and ``SystemExit``."""
+
+    def error(self, message: str):
+        raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+#: Look fields whose flags kept their names from before the flags were generated
+LOOK_FLAGS = {"fill_faces": "--no-fill"}
+
+
+def _look_class():
+    try:  # the drawing's look moves to freeform/look.py; either place works
+        from .look import STYLES, Look  # type: ignore[import-not-found]
+    except ImportError:
+        from .draw import STYLES, Look
+    return Look, STYLES
+
+
 def _design_options() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(add_help=False)
+    base = Source()
+    p = _Parser(add_help=False)
     g = p.add_argument_group("design options")
     g.add_argument(
         "--complex",
         default="delaunay",
         metavar="NAME|FILE.json",
-        help=f"generator ({', '.join(GENERATORS)}) or a design/complex file",
+        help=f"generator ({', '.join(GENERATORS)}) or a design/complex file (default: delaunay)",
     )
-    g.add_argument("--points", type=int, default=None, help="number of random points (300)")
     g.add_argument(
-        "--grid", type=str, default=None, metavar="WxH", help="lattice size in cells (12x12)"
+        "--points", type=int, default=None, help=f"number of random points ({base.points})"
     )
-    g.add_argument("--seed", type=int, default=None, help="random seed (1)")
+    g.add_argument(
+        "--grid",
+        type=str,
+        default=None,
+        metavar="WxH",
+        help=f"lattice size in cells ({base.grid[0]}x{base.grid[1]})",
+    )
+    g.add_argument("--seed", type=int, default=None, help=f"random seed ({base.seed})")
     g.add_argument(
         "--sampler",
         choices=("blue", "uniform"),
         default=None,
-        help="random point sampler (blue noise)",
+        help=f"random point sampler ({base.sampler}: blue noise)",
     )
     g.add_argument(
         "--diagonals",
         choices=("alternate", "same"),
         default=None,
-        help="square grid diagonals (alternate)",
+        help=f"square grid diagonals ({base.diagonals})",
     )
     # -- gadgets (grid-gadgets, bowtie-star)
+    probs = ",".join(f"{x:g}" for x in base.gadget_probs)
     g.add_argument(
         "--gadget-probs",
         default=None,
         metavar="D,S,B",
-        help="grid-gadgets: chances of a diagonal, a square and a bowtie per cell (0.4,0.3,0.3)",
+        help=f"grid-gadgets: chances of a diagonal, a square and a bowtie per cell ({probs})",
     )
     g.add_argument(
         "--bowties",
         type=int,
         default=None,
         metavar="K",
-        help="bowtie-star: bowtie gadgets around the centre, whose rosette has order 3K (5)",
+        help="bowtie-star: bowtie gadgets around the centre, whose rosette has order 3K "
+        f"({base.bowties})",
     )
     # -- end gadgets
-    g.add_argument(
-        "--tau", type=str, default=None, help="cyclic polygon scale τ (0.8), or auto (per polygon)"
-    )
-    g.add_argument(
-        "--theta", type=float, default=None, metavar="DEG", help="contact angle θ in degrees (72)"
-    )
-    g.add_argument(
-        "--layers", type=int, default=None, help="boundary layers of circles to drop (2)"
-    )
-    g.add_argument(
-        "--solver", choices=("newton", "cs"), default=None, help="circle packing solver (newton)"
-    )
+    # τ, θ, layers, solver: generated from the Params metadata (the panel's sliders too)
+    add_flags(g, Params)
     return p
 
 
@@ -88,43 +117,65 @@ def source_from_args(a: argparse.Namespace) -> Source:
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
     )
+    check_source(src)
     if not src.is_file:
         used = GENERATORS.get(src.complex, (None, ()))[1]
         opts = ("points", "grid", "seed", "sampler", "diagonals", "gadget_probs", "bowties")
         for opt in opts:
             if getattr(a, opt) is not None and opt not in used and src.complex in GENERATORS:
-                print(
+                # printed once the command has succeeded (an error stays one line)
+                notes = a.__dict__.setdefault("notes", [])
+                notes.append(
                     f"freeform: note: --{opt.replace('_', '-')} is not used by "
-                    f"--complex {src.complex}",
-                    file=sys.stderr,
+                    f"--complex {src.complex}"
                 )
     return src
 
 
-def params_from_args(a: argparse.Namespace, stored: dict) -> Params:
-    """File params first, then whatever the command line gives explicitly."""
-    p = params_from_dict(stored, Params())
-    changes = {}
-    if a.tau is not None and a.tau.strip().lower() == "auto":  # quality branch: per-polygon τ
-        changes["tau_auto"] = True
-    elif a.tau is not None:
-        try:
-            changes["tau"] = float(a.tau)
-        except ValueError:
-            raise ParameterError(f"--tau: expected a number or auto (got {a.tau!r})") from None
-        changes["tau_auto"] = False
-    if a.theta is not None:
-        changes["theta_deg"] = a.theta
-    if a.layers is not None:
-        changes["layers"] = a.layers
-    if a.solver is not None:
-        changes["solver"] = a.solver
-    return p.with_(**changes)
+def check_source(src: Source) -> None:
+    """The generator options against the limits, before anything is generated."""
+    if src.is_file:
+        return
+    if not 0 <= src.seed <= limit("seed"):
+        raise ParameterError(f"--seed must be between 0 and {int(limit('seed'))} (got {_num(src.seed)})")
+    uses = GENERATORS.get(src.complex, (None, ()))[1]
+    if "points" in uses:
+        check("points", src.points, "--points")
+    if "grid" in uses:
+        w, h = src.grid
+        if w >= 1 and h >= 1:
+            check("grid_cells", w * h, f"--grid {w}x{h}")
+    if "bowties" in uses:
+        check("bowties", src.bowties, "--bowties")
+
+
+def _num(v: int) -> str:
+    return show(v, 40)
+
+
+def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = None) -> Params:
+    """File params first (errors name the file and the field), then whatever the command line
+    gives explicitly (errors name the flag)."""
+    if source is None and getattr(a, "complex", None) and Source(complex=a.complex).is_file:
+        source = a.complex
+    p = params_from_dict(stored, Params(), source=source)
+    return p.with_(**values(Params, a))
 
 
 def design_from_args(a: argparse.Namespace) -> Design:
     cx, stored = load(source_from_args(a))
-    return build_design(cx, params_from_args(a, stored))
+    params = params_from_args(a, stored)
+    try:
+        return build_design(cx, params)
+    except ParameterError as e:
+        if "no circle is kept" in str(e) and cx.keep is not None:
+            deep = cx.topology.depth >= params.layers
+            if deep.any() and not (deep & cx.keep).any():
+                raise ParameterError(
+                    f"{a.complex}: no circle is kept: complex.keep keeps none of the "
+                    f"{int(deep.sum())} circles {params.layers} or more layers from the boundary"
+                ) from None
+        raise
 
 
 def _summary(d: Design) -> str:
@@ -147,7 +198,8 @@ def cmd_export(a: argparse.Namespace) -> int:
 
     out = Path(a.output)
     if out.suffix.lower() != ".json":
-        raise ParameterError(f"-o {out}: the design file must end in .json")
+        raise ParameterError(f"-o {show(str(out))[1:-1]}: the design file must end in .json")
+    check_output(out)
     d = design_from_args(a)
     atomic_write(out, dumps(d))
     print(f"wrote {out}: {_summary(d)}")
@@ -155,72 +207,15 @@ def cmd_export(a: argparse.Namespace) -> int:
 
 
 def _look_options(p: argparse.ArgumentParser) -> None:
-    from .draw import STYLES, Look
-
+    """The appearance flags, one per ``Look`` field, generated from its metadata."""
+    Look, _ = _look_class()
     g = p.add_argument_group("appearance (widths in units of the median strand segment)")
-    g.add_argument("--style", choices=STYLES, default=None, help="drawing style (interlaced)")
-    g.add_argument(
-        "--palette", default=None, help="colour scheme (ivory-indigo); see --list-palettes"
-    )
-    g.add_argument("--background", default=None, metavar="#RRGGBB", help="background colour")
-    for name in ("line_width", "band_width", "outline", "gap", "margin"):
-        f = Look.__dataclass_fields__[name]
-        g.add_argument(
-            "--" + name.replace("_", "-"),
-            type=float,
-            default=None,
-            help=f"{f.metadata['help']} ({f.default})",
-        )
-    g.add_argument(
-        "--color-by",
-        choices=("kind", "parity"),
-        default=None,
-        help="colour faces by region kind or checkerboard parity (kind)",
-    )
-    g.add_argument(
-        "--gap-fill",
-        choices=("outline", "under"),
-        default=None,
-        help="what shows in the gap at a crossing: the outline colour, or what lies beneath "
-        "(outline)",
-    )
-    g.add_argument(
-        "--no-fill",
-        dest="fill_faces",
-        action="store_const",
-        const=False,
-        default=None,
-        help="do not fill the faces (filled and interlaced styles)",
-    )
-    g.add_argument(
-        "--periods",
-        type=_periods,
-        default=None,
-        metavar="WxH",
-        help="periodic designs: how many periods of the wallpaper to show (2x2)",
-    )
-    g.add_argument(
-        "--tile",
-        action="store_const",
-        const=True,
-        default=None,
-        help="periodic designs: exactly one period, a tile that repeats without seams",
-    )
-
-
-def _periods(text: str) -> tuple[int, int]:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WxH such as 3x2 (got {text!r})") from None
-    return w, h
+    add_flags(g, Look, LOOK_FLAGS)
 
 
 def look_from_args(a: argparse.Namespace):
-    from .draw import Look
-
-    given = {k: getattr(a, k) for k in Look.__dataclass_fields__ if getattr(a, k, None) is not None}
-    return Look(**given).validated()
+    Look, _ = _look_class()
+    return Look(**values(Look, a, LOOK_FLAGS)).validated()
 
 
 def _window(text: str | None, design):
@@ -236,10 +231,21 @@ def _window(text: str | None, design):
         x0, y0, x1, y1 = (float(v) for v in text.split(","))
     except ValueError:
         raise ParameterError(
-            f"--window: expected X0,Y0,X1,Y1 in world units (got {text!r})"
+            f"--window: expected X0,Y0,X1,Y1 in world units (got {show(text)})"
         ) from None
-    if not (x1 > x0 and y1 > y0) or not all(map(np.isfinite, (x0, y0, x1, y1))):
-        raise ParameterError(f"--window: {text} is not a rectangle (need X1 > X0, Y1 > Y0)")
+    if not all(map(np.isfinite, (x0, y0, x1, y1))) or not (x1 > x0 and y1 > y0):
+        raise ParameterError(
+            f"--window: {show(text)} is not a rectangle (need finite X1 > X0, Y1 > Y0)"
+        )
+    lat = np.asarray(design.structure.packing.lattice).reshape(-1)
+    if lat.dtype.kind != "c":
+        lat = lat.reshape(-1, 2) @ np.array([1, 1j])
+    cell = abs((np.conj(lat[0]) * lat[1]).imag)
+    with np.errstate(all="ignore"):
+        periods = (x1 - x0) / cell * (y1 - y0) if cell > 0 else np.inf
+    check("window_periods", float(periods), "--window: its area in periods")
+    n = design.structure.complex.n_vertices
+    check("periodic_circles", float(periods) * n, "--window: circles in it")
     return (x0, y0, x1, y1)
 
 
@@ -248,10 +254,14 @@ def parse_size(text: str) -> tuple[int, int]:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
         raise ParameterError(
-            f"--size: expected WxH in pixels such as 1600x1200 (got {text!r})"
+            f"--size: expected WxH in pixels such as 1600x1200 (got {show(text)})"
         ) from None
-    if not (1 <= w <= 65536 and 1 <= h <= 65536):
-        raise ParameterError(f"--size: {w}x{h} is out of range (1 to 65536 pixels a side)")
+    side = int(limit("image_side"))
+    if not (1 <= w <= side and 1 <= h <= side):
+        raise ParameterError(
+            f"--size: {_num(w)}x{_num(h)} is out of range (1 to {side} pixels a side)"
+        )
+    check("image_pixels", w * h, f"--size {w}x{h}")
     return w, h
 
 
@@ -278,14 +288,18 @@ def cmd_render(a: argparse.Namespace) -> int:
     out = Path(a.output)
     ext = out.suffix.lower()
     if ext not in (".svg", ".png"):
-        raise ParameterError(f"-o {out}: choose a .png or .svg file name")
+        raise ParameterError(f"-o {show(str(out))[1:-1]}: choose a .png or .svg file name")
     look = look_from_args(a)
     size = parse_size(a.size)
+    check_output(out)
     d = design_from_args(a)
     if look.tile and not d.periodic:
         raise ParameterError(
             "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"
         )
+    if d.periodic and a.window is None and not look.tile:
+        w, h = look.periods
+        check("periodic_circles", w * h * d.structure.complex.n_vertices, f"--periods {w}x{h}")
     window = _window(a.window, d)
     if ext == ".svg":
         from .svg import design_svg
@@ -302,12 +316,14 @@ def cmd_render(a: argparse.Namespace) -> int:
 def cmd_bench(a: argparse.Namespace) -> int:
     from .bench import run_bench
 
+    if a.json:
+        check_output(a.json, "--json")
     return run_bench(a)
 
 
 def build_parser() -> argparse.ArgumentParser:
     opts = _design_options()
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="freeform",
         description="Freeform Islamic geometric patterns (Lin & Kaplan): render, export, view.",
     )
@@ -353,15 +369,79 @@ COMMAND_MODULES: tuple[str, ...] = ("freeform.viewer.cli", "freeform.quality.com
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    a = parser.parse_args(argv)
-    try:
-        return a.func(a)
-    except FreeformError as e:
-        print(f"freeform: error: {e}", file=sys.stderr)
-        return 2
-    except FileNotFoundError as e:
-        print(f"freeform: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        return 130
+    """Run the command; every error is one line on stderr: status 2 for bad input (the line
+    names what and where), 1 for an internal error (a bug: the line says so; set
+    FREEFORM_DEBUG=1 for the traceback). No numpy warning is printed."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    with cleanup_on_signals(), warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        try:
+            parser = build_parser()
+            a = parser.parse_args(_values_joined(args, parser))
+            rc = a.func(a)
+            for note in getattr(a, "notes", ()):
+                print(note, file=sys.stderr)
+            return rc
+        except (FreeformError, FileNotFoundError) as e:
+            _error(str(e))
+            return 2
+        except RecursionError:
+            _error("the input is nested too deeply")
+            return 2
+        except MemoryError:
+            _error("out of memory (see the README's Limits for sizes that fit)")
+            return 2
+        except KeyboardInterrupt:
+            return 130
+        except SystemExit as e:  # --help, --version, or SIGTERM (fileio.cleanup_on_signals)
+            return e.code if isinstance(e.code, int) else 0
+        except Exception as e:
+            if os.environ.get("FREEFORM_DEBUG"):
+                raise
+            _error(f"internal error (a bug; FREEFORM_DEBUG=1 shows where): {type(e).__name__}: {e}")
+            return 1
+
+
+def _error(message: str) -> None:
+    """One line, whatever the message holds: newlines escaped, very long words cut."""
+    words = []
+    for w in message.replace("\r", "\\r").replace("\n", "\\n").split(" "):
+        words.append(w if len(w) <= 100 else f"{w[:60]}…({len(w)} chars)")
+    line = " ".join(words)
+    if line.startswith("freeform"):
+        line = line.split(": ", 1)[-1] if line.startswith("freeform: ") else line
+    print(f"freeform: error: {line}", file=sys.stderr)
+
+
+def _values_joined(args: list[str], parser: argparse.ArgumentParser) -> list[str]:
+    """``--tau -1`` → ``--tau=-1``: a value that starts with '-' (a negative number, ``-1x5``)
+    is taken as the option's value, to be range-checked, instead of an unknown option."""
+    takes, known = set(), set()
+    stack = [parser]
+    while stack:
+        p = stack.pop()
+        for act in p._actions:
+            known.update(act.option_strings)
+            if act.option_strings and act.nargs is None:
+                takes.update(act.option_strings)
+            if isinstance(act, argparse._SubParsersAction):
+                stack.extend(act.choices.values())
+    out, i = [], 0
+    while i < len(args):
+        tok = args[i]
+        if tok == "--":
+            out += args[i:]
+            break
+        if (
+            tok in takes
+            and i + 1 < len(args)
+            and args[i + 1].startswith("-")
+            and args[i + 1] not in known
+            and args[i + 1].split("=", 1)[0] not in known
+        ):
+            out.append(f"{tok}={args[i + 1]}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
