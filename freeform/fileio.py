@@ -34,6 +34,8 @@ def check_output(path: str | os.PathLike, flag: str = "-o") -> Path:
     target = Path(path)
     if target.is_dir():
         raise OutputError(f"{flag} {target}: is a directory; give a file name")
+    if target.exists() and not target.is_file():  # a device, a FIFO: no atomic rename there
+        raise OutputError(f"{flag} {target}: is not a regular file")
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
         raise OutputError(f"{flag} {target}: the folder {parent} does not exist")
@@ -56,6 +58,8 @@ def atomic_open(path: str | os.PathLike) -> Iterator[BinaryIO]:
         raise OutputError(f"{target}: the folder {parent} does not exist")
     if target.is_dir():
         raise OutputError(f"{target}: is a directory; give a file name")
+    if target.exists() and not target.is_file():
+        raise OutputError(f"{target}: is not a regular file")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
     except OSError as e:

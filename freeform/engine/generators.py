@@ -12,6 +12,7 @@ from scipy.spatial import Delaunay
 
 from .complex import Complex, Gadgets, make_complex
 from .errors import ParameterError
+from .limits import check
 from .records import cross2, frozen
 from .sampling import blue_noise_points, uniform_points
 
@@ -22,6 +23,7 @@ def delaunay(points: int, seed: int = 1, sampler: str = "blue") -> Complex:
     """Delaunay triangulation of exactly ``points`` random points in the unit square."""
     if points < 4:
         raise ParameterError(f"--points must be at least 4 (got {points})")
+    check("points", points, "--points")
     if sampler not in SAMPLERS:
         raise ParameterError(f"unknown sampler {sampler!r}; choose from {sorted(SAMPLERS)}")
     rng = np.random.default_rng(seed)
@@ -76,6 +78,7 @@ def _check_grid(grid: tuple[int, int], minimum: int = 1) -> tuple[int, int]:
     w, h = grid
     if w < minimum or h < minimum:
         raise ParameterError(f"--grid must be at least {minimum}x{minimum} cells (got {w}x{h})")
+    check("grid_cells", int(w) * int(h), f"--grid {w}x{h}")
     return int(w), int(h)
 
 
@@ -211,6 +214,7 @@ def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
     deep inside the disk; the centre's depth is ``rings`` + 2.
     """
     k = int(bowties)
+    check("bowties", k, "--bowties")
     g = np.broadcast_to(np.asarray(gaps, np.int64), (k,)) if k > 0 else np.zeros(0, np.int64)
     if k < 1 or (g < 0).any() or 3 * k + int(g.sum()) < 5 or int(rings) < 1:
         raise ParameterError(

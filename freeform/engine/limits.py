@@ -39,6 +39,7 @@ LIMITS: dict[str, Limit] = {
     "file_bytes": Limit(256 * 2**20, "bytes of a design or complex file", "`--complex FILE`"),
     "json_depth": Limit(32, "levels of nested brackets in a file", "`--complex FILE`"),
     "number_chars": Limit(40, "characters of one number in a file", "`--complex FILE`"),
+    "playlist": Limit(1_000_000, "designs of an exhibition playlist", "`--seeds A:B`"),
     "seed": Limit(2**63 - 1, "the random seed (at least 0)", "`--seed`"),
 }
 

@@ -15,11 +15,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
 import numpy as np
 
-from ..engine.errors import ParameterError
+from ..engine.errors import ParameterError, show
+from ..engine.limits import check
+from ..fileio import check_output
 
 MEASURE = {
     "name": "Zabrodsky continuous symmetry measure against the regular n-gon",
@@ -37,15 +38,16 @@ def parse_range(text: str, flag: str, lo: float, hi: float) -> np.ndarray:
         a, b, step = (float(v) for v in text.split(":"))
     except ValueError:
         raise ParameterError(
-            f"{flag}: expected A:B:STEP such as 0.6:0.95:0.01 (got {text!r})"
+            f"{flag}: expected A:B:STEP such as 0.6:0.95:0.01 (got {show(text)})"
         ) from None
     if not (step > 0 and a <= b and np.isfinite([a, b, step]).all()):
-        raise ParameterError(f"{flag}: need A ≤ B and STEP > 0 (got {text!r})")
+        raise ParameterError(f"{flag}: need A ≤ B and STEP > 0 (got {show(text)})")
+    with np.errstate(all="ignore"):
+        count = np.floor((b - a) / step + 1e-2) + 1  # before anything is allocated
+    check("sweep_steps", float(count), flag)
     values = tau_range(a, b, step)
-    if len(values) > 100_000:
-        raise ParameterError(f"{flag}: {len(values)} values is too many (at most 100000)")
     if values[0] < lo or values[-1] > hi:
-        raise ParameterError(f"{flag}: values must lie in [{lo:g}, {hi:g}] (got {text!r})")
+        raise ParameterError(f"{flag}: values must lie in [{lo:g}, {hi:g}] (got {show(text)})")
     return values
 
 
@@ -94,10 +96,9 @@ def cmd_quality(a: argparse.Namespace) -> int:
         raise ParameterError("-o PLOT.png plots a sweep: give --tau-sweep A:B:STEP")
     taus = parse_range(a.tau_sweep, "--tau-sweep", 1e-6, 1 - 1e-6) if a.tau_sweep else None
     offs = parse_range(a.offset_sweep, "--offset-sweep", 0.0, 10.0) if a.offset_sweep else None
-    for name in ("json", "output"):
-        path = getattr(a, name)
-        if path and not Path(path).resolve().parent.is_dir():
-            raise ParameterError(f"{path}: the folder does not exist")
+    for name, flag in (("json", "--json"), ("output", "-o")):
+        if getattr(a, name):
+            check_output(getattr(a, name), flag)
 
     src = cli.source_from_args(a)
     cx, stored = load(src)

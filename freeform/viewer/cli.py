@@ -19,15 +19,29 @@ import logging.handlers
 import sys
 from dataclasses import replace
 
-from freeform.engine.errors import ParameterError
+from freeform.engine.errors import ParameterError, show
+from freeform.engine.limits import check, limit
 
 
 def _range(text: str, flag: str) -> tuple[float, float]:
     try:
         a, b = (float(v) for v in text.split(":"))
     except ValueError:
-        raise ParameterError(f"{flag}: expected A:B such as 0.7:0.9 (got {text!r})") from None
+        raise ParameterError(f"{flag}: expected A:B such as 0.7:0.9 (got {show(text)})") from None
     return a, b
+
+
+def _check_seeds(text: str) -> None:
+    """--seeds A:B against the seed range and the playlist limit, before the list is made."""
+    parts = text.split(":", 1) if ":" in text else text.split(",")
+    try:
+        nums = [int(p) for p in parts if p.strip() and len(p.strip()) <= 20]
+    except ValueError:
+        return  # playlist.parse_seeds names the problem
+    if any(not 0 <= n <= limit("seed") for n in nums):
+        raise ParameterError(f"--seeds: seeds are between 0 and {int(limit('seed'))}")
+    if ":" in text and len(nums) == 2:
+        check("playlist", nums[1] - nums[0] + 1, f"--seeds {text}")
 
 
 def add_command(subparsers, design_options: argparse.ArgumentParser, look_options) -> None:
@@ -52,16 +66,34 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         default=None,
         help="multisampling of the picture (default: 4 for filled faces, as `render`; 0: off)",
     )
+    from freeform.viewer.animation import EXHIBITION_ANIMATION, WAVEFORMS, Animation
+
+    # defaults shown from the records themselves (viewer/animation.py), not repeated here
+    live, gallery = Animation(), EXHIBITION_ANIMATION
+
+    def rng(m) -> str:
+        return f"{m.lo:g}:{m.hi:g}"
+
     a = v.add_argument_group(
-        "animation (θ in degrees; an exhibition moves slower: τ 0.74:0.86 in 97 s, "
-        "θ 64:78 in 131 s)"
+        f"animation (θ in degrees; an exhibition moves slower: τ {rng(gallery.tau)} in "
+        f"{gallery.tau.period_s:g} s, θ {rng(gallery.theta_deg)} in {gallery.theta_deg.period_s:g} s)"
     )
     a.add_argument("--animate", action="store_true", help="animate τ and θ from the start")
-    a.add_argument("--tau-range", metavar="A:B", help="τ sweep (0.7:0.9)")
-    a.add_argument("--theta-range", metavar="A:B", help="θ sweep in degrees (62:80)")
-    a.add_argument("--tau-period", type=float, metavar="S", help="seconds per τ sweep (17)")
-    a.add_argument("--theta-period", type=float, metavar="S", help="seconds per θ sweep (23)")
-    a.add_argument("--waveform", choices=("sine", "smooth"), help="shape of both sweeps (sine)")
+    a.add_argument("--tau-range", metavar="A:B", help=f"τ sweep ({rng(live.tau)})")
+    a.add_argument(
+        "--theta-range", metavar="A:B", help=f"θ sweep in degrees ({rng(live.theta_deg)})"
+    )
+    a.add_argument(
+        "--tau-period", type=float, metavar="S",
+        help=f"seconds per τ sweep ({live.tau.period_s:g})",
+    )
+    a.add_argument(
+        "--theta-period", type=float, metavar="S",
+        help=f"seconds per θ sweep ({live.theta_deg.period_s:g})",
+    )
+    a.add_argument(
+        "--waveform", choices=WAVEFORMS, help=f"shape of both sweeps ({live.tau.waveform})"
+    )
     a.add_argument("--still", choices=("tau", "theta"), help="keep this one still")
     e = v.add_argument_group("exhibition")
     e.add_argument(
@@ -142,12 +174,20 @@ def app_from_args(a: argparse.Namespace):
 
     _setup_logging(a.log)
     size = parse_size(a.size)
-    if a.frames is not None and a.frames < 1:
-        raise ParameterError(f"--frames must be at least 1 (got {a.frames})")
+    if a.frames is not None and not 1 <= a.frames <= 10**9:
+        raise ParameterError(f"--frames must be between 1 and 10^9 (got {show(a.frames, 40)})")
     if a.dt is not None and not (0.0 <= a.dt <= 60.0):
         raise ParameterError(f"--dt must be between 0 and 60 seconds (got {a.dt:g})")
-    if a.interval <= 0:
-        raise ParameterError(f"--interval must be positive (got {a.interval:g})")
+    if not 0 < a.interval <= 1e7:
+        raise ParameterError(f"--interval must be positive, at most 1e7 s (got {a.interval:g})")
+    if a.fade is not None and not 0 <= a.fade <= a.interval:
+        raise ParameterError(f"--fade must be between 0 and the interval (got {a.fade:g})")
+    if not 0 <= a.monitor <= 64:
+        raise ParameterError(f"--monitor must be between 0 and 64 (got {show(a.monitor, 40)})")
+    if a.samples is not None and not 0 <= a.samples <= 16:
+        raise ParameterError(f"--samples must be between 0 and 16 (got {show(a.samples, 40)})")
+    if a.seeds:
+        _check_seeds(a.seeds)
     if (a.playlist or a.seeds) and not a.exhibition:
         raise ParameterError("--playlist and --seeds need --exhibition")
     if a.playlist and a.seeds:
