@@ -234,3 +234,222 @@ def test_any_window_of_a_wallpaper(tmp_path, capsys):
         w = "0,0,1,1" if args[1] == "hex" else "3,3,1,1"
         assert run("render", *args, "--window", w, "-o", bad) == 2
         assert msg in capsys.readouterr().err and not bad.exists()
+
+
+# ----------------------------------------------------------------------------- issue 13
+
+
+def _one_error_line(capsys) -> str:
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith("freeform: error: "), err
+    return err[0]
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--tau", "-1"], "--tau must be strictly between 0 and 1 (got -1)"),
+        (["--complex", "hex", "--grid", "-1x5"], "--grid must be at least 1x1"),
+        (["--seed", "-1"], "--seed must be between 0 and"),
+        (["--tau", "1e-15"], "--tau must be between 1e-06"),
+        (["--theta", "-5"], "--theta must be strictly between 0 and 90"),
+        (["--bogus", "1"], "unrecognized arguments: --bogus"),
+        (["--tau"], "argument --tau: expected one argument"),
+        (["--points", "1000000000"], "over the limit of 100,000 random points"),
+        (["--tau", "x" * 10_000], "…(10002 chars)"),
+    ],
+)
+def test_command_line_errors_are_one_line(tmp_path, capsys, args, message):
+    assert run("export", *args, "-o", tmp_path / "x.json") == 2
+    line = _one_error_line(capsys)
+    assert message in line and len(line) < 200
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "params, message",
+    [
+        ({"tau_auto": "yes"}, "params.tau_auto: 'yes' is not one of False, True"),
+        ({"tau": 1.5}, "params.tau must be strictly between 0 and 1 (got 1.5)"),
+        ({"layers": 2.5}, "params.layers must be an integer"),
+        ({"tau": "x" * 10**6}, "params.tau: 'xxxx"),
+    ],
+)
+def test_file_parameters_name_the_file_and_the_field(tmp_path, capsys, params, message):
+    src = tmp_path / "design.json"
+    src.write_text(json.dumps({"complex": {"faces": _wheel_ring_faces()}, "params": params}))
+    assert run("export", "--complex", src, "-o", tmp_path / "x.json") == 2
+    line = _one_error_line(capsys)
+    assert f"{src}: {message}" in line and len(line) < 300
+    if "xxxx" in message:
+        assert line.endswith("…(1000002 chars) is not a number")
+
+
+@pytest.mark.parametrize(
+    "faces_text, message",
+    [
+        ("[[0, 1, 9223372036854775808]]", "complex.faces[0][2]: face 0 names vertex"),
+        ("[[0, 1, 1e30]]", "complex.faces[0][2]: face 0 names vertex 1e+30"),
+        ("[[0, 1, 1000000000000]]", "complex.faces[0][2]"),
+        ("[[0, 1, 1.5]]", "face 0 has a vertex index 1.5 that is not an integer"),
+        ("[[0, 1, " + "9" * 5000 + "]]", "a number of 5000 characters"),
+        ("[" * 100_000 + "]" * 100_000, "brackets nested 1000"),
+    ],
+)
+def test_numbers_json_allows_but_the_engine_cannot_take(tmp_path, capsys, faces_text, message):
+    src = tmp_path / "c.json"
+    src.write_text('{"complex": {"faces": ' + faces_text + ', "vertices": null}}')
+    assert run("export", "--complex", src, "-o", tmp_path / "x.json") == 2
+    assert message in _one_error_line(capsys)
+
+
+def test_a_huge_coordinate_is_named(tmp_path, capsys):
+    src = tmp_path / "c.json"
+    verts = '[[0, 0], [1, 0], [0, ' + "1" * 400 + "]]"
+    src.write_text('{"complex": {"faces": [[0, 1, 2]], "vertices": ' + verts + "}}")
+    assert run("export", "--complex", src, "-o", tmp_path / "x.json") == 2
+    assert "a number of 400 characters" in _one_error_line(capsys)
+
+
+def test_vertex_count_is_checked_against_the_faces_before_allocating(tmp_path, capsys):
+    src = tmp_path / "c.json"
+    src.write_text(json.dumps({"complex": {"faces": _wheel_ring_faces(), "n_vertices": 10**12}}))
+    assert run("export", "--complex", src, "-o", tmp_path / "x.json") == 2
+    assert "faces have at most 54 vertices" in _one_error_line(capsys)
+
+
+def test_no_circle_kept_names_the_keep_mask(tmp_path, capsys):
+    src = tmp_path / "mask.json"
+    faces = _wheel_ring_faces()
+    src.write_text(json.dumps({"complex": {"faces": faces, "keep": [False] * 13}}))
+    assert run("export", "--complex", src, "--layers", 1, "-o", tmp_path / "x.json") == 2
+    line = _one_error_line(capsys)
+    assert f"{src}: no circle is kept: complex.keep keeps none of the" in line
+
+
+def test_output_to_a_directory_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    import freeform.cli as cli
+
+    built = []
+    monkeypatch.setattr(cli, "design_from_args", lambda a: built.append(a))
+    (tmp_path / "d.json").mkdir()
+    assert run("export", "-o", tmp_path / "d.json") == 2
+    assert "is a directory" in _one_error_line(capsys) and built == []
+    (tmp_path / "p.svg").mkdir()
+    assert run("render", "-o", tmp_path / "p.svg") == 2
+    assert "is a directory" in _one_error_line(capsys) and built == []
+
+
+@pytest.mark.parametrize("target", ["/proc/x.json", "/sys/x.json"])
+def test_unwritable_places_name_the_target_not_the_part_file(capsys, target):
+    assert run("export", "--points", 40, "-o", target) == 2
+    line = _one_error_line(capsys)
+    assert target in line and ".part" not in line
+
+
+def test_a_full_disk_is_one_line_and_leaves_nothing(tmp_path):
+    """`ulimit -f` (a file-size limit: writes fail with EFBIG) in a real process."""
+    out = tmp_path / "d.json"
+    cmd = f"ulimit -f 8; exec {sys.executable} -m freeform export --points 80 -o {out}"
+    r = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
+    assert f"{out}: cannot write: File too large" in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_sigterm_removes_the_part_file(tmp_path):
+    """A slow export is terminated while its .part file exists; the file goes with it."""
+    import signal
+    import time
+
+    out = tmp_path / "big.json"
+    code = (
+        "import time, freeform.fileio as f, freeform.cli as c\n"
+        "real = f.atomic_write\n"
+        "def slow(path, data):\n"
+        "    with f.atomic_open(path) as fh:\n"
+        "        fh.write(b'{'); fh.flush(); time.sleep(60)\n"
+        "c_export = c.cmd_export\n"
+        "import freeform.fileio\n"
+        "freeform.fileio.atomic_write = slow\n"
+        f"raise SystemExit(c.main(['export', '--points', '40', '-o', {str(out)!r}]))\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True)
+    try:
+        for _ in range(600):
+            if list(tmp_path.glob("*.part")):
+                break
+            time.sleep(0.05)
+        assert list(tmp_path.glob("*.part")), "no .part file appeared"
+        p.send_signal(signal.SIGTERM)
+        p.wait(timeout=30)
+    finally:
+        p.kill()
+    assert p.returncode == 128 + signal.SIGTERM
+    assert list(tmp_path.iterdir()) == []
+
+
+# ----------------------------------------------------------------------------- issue 10 item 4
+
+
+def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):
+    """A field added to Params or Look is a flag with its range and default in --help, parsed
+    and range-checked, with no other change."""
+    import dataclasses
+
+    import freeform.cli as cli
+    from freeform.engine.params import Params, _param
+
+    @dataclasses.dataclass(frozen=True)
+    class MoreParams(Params):
+        wobble: float = _param(0.25, "wobble", "how much the strands wobble", 0.0, 2.0)
+
+    Look, _ = cli._look_class()
+
+    @dataclasses.dataclass(frozen=True)
+    class MoreLook(Look):
+        glow: float = dataclasses.field(
+            default=3.0, metadata=dict(help="glow radius", lo=1.0, hi=9.0, choices=None)
+        )
+
+    monkeypatch.setattr(cli, "Params", MoreParams)
+    monkeypatch.setattr(cli, "_look_class", lambda: (MoreLook, ()))
+    assert main(["render", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--wobble X how much the strands wobble, strictly between 0 and 2 (default: 0.25)" in text
+    assert "--glow X glow radius, between 1 and 9 (default: 3)" in text
+    a = cli.build_parser().parse_args(["render", "--wobble", "1.5", "--glow", "4"])
+    p = cli.params_from_args(a, {})
+    assert isinstance(p, MoreParams) and p.wobble == 1.5 and p.tau == Params().tau
+    assert cli.look_from_args(a).glow == 4.0
+    a = cli.build_parser().parse_args(["render", "--wobble", "-3"])
+    with pytest.raises(cli.ParameterError, match=r"--wobble must be strictly between 0 and 2"):
+        cli.params_from_args(a, {})
+
+
+def test_help_shows_each_default_from_the_records(capsys):
+    from freeform.cli import _look_class
+    from freeform.engine.params import Params
+
+    assert main(["render", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    Look, _ = _look_class()
+    for flag, value in (
+        ("--tau", Params().tau),
+        ("--theta", Params().theta_deg),
+        ("--layers", Params().layers),
+        ("--line-width", Look().line_width),
+        ("--band-width", Look().band_width),
+        ("--margin", Look().margin),
+    ):
+        after = text.split(f" {flag} ", 1)[1]
+        assert f"(default: {value:g})" in after.split(" --", 1)[0], flag
+
+
+def test_the_readme_limits_table_is_the_limits_module():
+    from pathlib import Path
+
+    from freeform.engine.limits import table_markdown
+
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    assert table_markdown() in readme

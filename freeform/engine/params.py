@@ -87,17 +87,12 @@ def flag_name(name: str, metadata) -> str | None:
     return "--" + name.removesuffix("_deg").replace("_", "-")
 
 
-def _default_name(name: str) -> str:
-    f = {f.name: f for f in fields(Params)}.get(name)
-    return (flag_name(name, f.metadata) if f else None) or name
-
-
-def validate(p: Params, name: Callable[[str], str] = _default_name) -> Params:
+def validate(p: Params, name: Callable[[str], str] | None = None) -> Params:
     """Check every field against its metadata; raise ParameterError naming the parameter as
     ``name(field)`` says (a flag by default; ``design.json: params.tau`` for a file)."""
     for f in fields(p):
         meta, value = f.metadata, getattr(p, f.name)
-        where = name(f.name)
+        where = name(f.name) if name else (flag_name(f.name, meta) or f.name)
         if meta.get("choices"):
             if not any(value is c or (type(value) is type(c) and value == c) for c in meta["choices"]):
                 names = ", ".join(map(str, meta["choices"]))
