@@ -265,9 +265,12 @@ def _gadgets(g, source) -> Gadgets:
             f"{source}: complex.gadgets: square must be a list of vertices, "
             "bowtie a list of [a, b] edges"
         ) from None
-    bad = [x for x in np.concatenate([sq, bt.ravel()]) if not float(x).is_integer()]
+    every = np.concatenate([sq, bt.ravel()])
+    bad = [x for x in every if not (float(x).is_integer() and 0 <= x < 2**53)]
     if bad:
-        raise DesignFileError(f"{source}: complex.gadgets names {bad[0]!r}, not a vertex index")
+        raise DesignFileError(
+            f"{source}: complex.gadgets names {show(float(bad[0]))}, not a vertex index"
+        )
     return Gadgets(
         square=frozen(sq.astype(np.int64)), bowtie=frozen(bt.reshape(-1, 2).astype(np.int64))
     )

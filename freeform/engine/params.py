@@ -116,7 +116,7 @@ def validate(p: Params, name: Callable[[str], str] | None = None) -> Params:
         least = meta.get("least")
         if least is not None and not (least <= value <= hi - least):
             raise ParameterError(
-                f"{where} must be between {least:g} and {hi - least:g}{meta['unit']} "
+                f"{where} must be between {least:g} and {hi - least:.10g}{meta['unit']} "
                 f"(got {_num(value)}): closer to {lo:g} or {hi:g} the geometry degenerates"
             )
     return p
@@ -125,4 +125,4 @@ def validate(p: Params, name: Callable[[str], str] | None = None) -> Params:
 def _num(v) -> str:
     if isinstance(v, int) and abs(v) > 10**15:
         return show(v, 40)
-    return f"{v:g}"
+    return f"{v:.12g}"
