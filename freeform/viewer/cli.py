@@ -174,8 +174,8 @@ def app_from_args(a: argparse.Namespace):
 
     _setup_logging(a.log)
     size = parse_size(a.size)
-    if a.frames is not None and not 1 <= a.frames <= 10**9:
-        raise ParameterError(f"--frames must be between 1 and 10^9 (got {show(a.frames, 40)})")
+    if a.frames is not None and a.frames < 1:
+        raise ParameterError(f"--frames must be at least 1 (got {show(a.frames, 40)})")
     if a.dt is not None and not (0.0 <= a.dt <= 60.0):
         raise ParameterError(f"--dt must be between 0 and 60 seconds (got {a.dt:g})")
     if not 0 < a.interval <= 1e7:
