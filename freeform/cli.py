@@ -137,7 +137,9 @@ def check_source(src: Source) -> None:
     if src.is_file:
         return
     if not 0 <= src.seed <= limit("seed"):
-        raise ParameterError(f"--seed must be between 0 and {int(limit('seed'))} (got {_num(src.seed)})")
+        raise ParameterError(
+            f"--seed must be between 0 and {int(limit('seed'))} (got {_num(src.seed)})"
+        )
     uses = GENERATORS.get(src.complex, (None, ()))[1]
     if "points" in uses:
         check("points", src.points, "--points")

@@ -1,7 +1,8 @@
 """Atomic file output: write to a temporary file beside the target, then rename over it.
 
 A failed or interrupted write never leaves a half-written file at the target path, and never
-leaves the temporary ``.part`` file behind (SIGTERM and SIGINT included: :func:`cleanup_on_signals`).
+leaves the temporary ``.part`` file behind (SIGTERM and SIGINT included:
+:func:`cleanup_on_signals`).
 Every operating-system error becomes one :class:`~freeform.engine.errors.OutputError` naming
 the target (never the temporary file) and the reason.
 """

@@ -416,7 +416,8 @@ def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):
     monkeypatch.setattr(cli, "_look_class", lambda: (MoreLook, ()))
     assert main(["render", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
-    assert "--wobble X how much the strands wobble, strictly between 0 and 2 (default: 0.25)" in text
+    wobble = "--wobble X how much the strands wobble, strictly between 0 and 2 (default: 0.25)"
+    assert wobble in text
     assert "--glow X glow radius, between 1 and 9 (default: 3)" in text
     a = cli.build_parser().parse_args(["render", "--wobble", "1.5", "--glow", "4"])
     p = cli.params_from_args(a, {})

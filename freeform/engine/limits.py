@@ -36,7 +36,7 @@ LIMITS: dict[str, Limit] = {
     "sweep_steps": Limit(100_000, "values in a sweep", "`--tau-sweep`, `--offset-sweep`"),
     "image_side": Limit(65_536, "pixels a side of an image", "`--size`"),
     "image_pixels": Limit(2**32, "pixels of an image (W×H)", "`--size`"),
-    "file_bytes": Limit(256 * 2**20, "bytes of a design or complex file", "`--complex FILE`"),
+    "file_bytes": Limit(512 * 2**20, "bytes of a design or complex file", "`--complex FILE`"),
     "json_depth": Limit(32, "levels of nested brackets in a file", "`--complex FILE`"),
     "number_chars": Limit(40, "characters of one number in a file", "`--complex FILE`"),
     "playlist": Limit(1_000_000, "designs of an exhibition playlist", "`--seeds A:B`"),
@@ -53,14 +53,16 @@ def check(name: str, value: float, where: str) -> None:
     option or field (``--points``, ``design.json: complex.faces``).
 
     >>> check("points", 10, "--points")
-    >>> check("points", 10**9, "--points")
+    >>> check("points", 10**9, "--points")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    freeform.engine.errors.LimitError: --points: 1,000,000,000 is over the limit of 100,000 random points
+    freeform.engine.errors.LimitError: --points: 1,000,000,000 is over the limit of 100,000 ...
     """
     lim = LIMITS[name]
     if value > lim.value:
-        raise LimitError(f"{where}: {_num(value)} is over the limit of {_num(lim.value)} {lim.what}")
+        raise LimitError(
+            f"{where}: {_num(value)} is over the limit of {_num(lim.value)} {lim.what}"
+        )
 
 
 def _num(v: float) -> str:

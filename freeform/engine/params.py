@@ -94,7 +94,9 @@ def validate(p: Params, name: Callable[[str], str] | None = None) -> Params:
         meta, value = f.metadata, getattr(p, f.name)
         where = name(f.name) if name else (flag_name(f.name, meta) or f.name)
         if meta.get("choices"):
-            if not any(value is c or (type(value) is type(c) and value == c) for c in meta["choices"]):
+            # of the same type: 0 is not False, 1.0 is not a solver
+            same = (type(value) is type(c) and value == c for c in meta["choices"])
+            if not any(same):
                 names = ", ".join(map(str, meta["choices"]))
                 raise ParameterError(f"{where}: {show(value)} is not one of {names}")
             continue

@@ -76,7 +76,8 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
 
     a = v.add_argument_group(
         f"animation (θ in degrees; an exhibition moves slower: τ {rng(gallery.tau)} in "
-        f"{gallery.tau.period_s:g} s, θ {rng(gallery.theta_deg)} in {gallery.theta_deg.period_s:g} s)"
+        f"{gallery.tau.period_s:g} s, θ {rng(gallery.theta_deg)} in "
+        f"{gallery.theta_deg.period_s:g} s)"
     )
     a.add_argument("--animate", action="store_true", help="animate τ and θ from the start")
     a.add_argument("--tau-range", metavar="A:B", help=f"τ sweep ({rng(live.tau)})")
