@@ -28,7 +28,7 @@ import tracemalloc
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from freeform.cli import main
@@ -47,6 +47,9 @@ FUZZ = settings(
     derandomize=not LONG,
     database=None,
     suppress_health_check=list(HealthCheck),
+    # the long run reports its failures as found (shrinking a failing design file can take
+    # longer than the run)
+    phases=[Phase.explicit, Phase.generate] if LONG else list(Phase),
 )
 
 #: one small design of every generator (the file families are mutations of these)
@@ -78,6 +81,8 @@ def run_case(argv: list[str], folder: Path, output: Path | None) -> tuple[int, s
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
     text = err.getvalue()
+    if rc == 130:  # Ctrl-C reached main: stop the run, it is not a case
+        raise KeyboardInterrupt
     case = f"freeform {' '.join(_short(a) for a in argv)}"
     assert "Traceback" not in text, f"{case}: a traceback\n{text}"
     assert rc in (0, 2), f"{case}: exit status {rc}: {text}"
@@ -103,16 +108,19 @@ def _short(a: str) -> str:
     return a if len(a) <= 60 else f"{a[:40]}…({len(a)} chars)"
 
 
+#: name → the exported design file (dict) of every generator (filled by the fixture; a
+#: module-level table so that hypothesis never prints it)
+DESIGNS: dict[str, dict] = {}
+
+
 @pytest.fixture(scope="module")
 def designs(tmp_path_factory) -> dict[str, dict]:
-    """name → the exported design file (dict) of every generator."""
     folder = tmp_path_factory.mktemp("designs")
-    out = {}
     for name, args in GENERATED.items():
         path = folder / f"{name}.json"
         assert main(["export", *args, "-o", str(path)]) == 0
-        out[name] = json.loads(path.read_text())
-    return out
+        DESIGNS[name] = json.loads(path.read_text())
+    return DESIGNS
 
 
 # ----------------------------------------------------------------------------- file mutations
@@ -168,9 +176,9 @@ def _delete(data, path):
 
 
 @st.composite
-def mutated_file(draw, designs):
-    name = draw(st.sampled_from(sorted(designs)))
-    d = json.loads(json.dumps(designs[name]))
+def mutated_file(draw):
+    name = draw(st.sampled_from(sorted(GENERATED)))
+    d = json.loads(json.dumps(DESIGNS[name]))
     if draw(st.booleans()):  # a complex file: just the complex and params
         d = {"complex": d["complex"], "params": d["params"]}
     paths = [p for p in _paths(d) if p]
@@ -187,6 +195,8 @@ def mutated_file(draw, designs):
                 d = _delete(d, path)
             elif op == "faces":  # duplicate, flip or drop a face
                 faces = d["complex"]["faces"]
+                if not (isinstance(faces, list) and faces and isinstance(faces[0], list)):
+                    continue
                 i = draw(st.integers(0, len(faces) - 1))
                 how = draw(st.sampled_from(["dup", "flip", "drop", "vertices-null"]))
                 if how == "dup":
@@ -199,7 +209,7 @@ def mutated_file(draw, designs):
                     d["complex"]["vertices"] = None
             else:
                 d["complex"]["n_vertices"] = draw(st.sampled_from([0, -1, 10**12, 2**63, 1.5]))
-        except (KeyError, IndexError, TypeError):
+        except (KeyError, IndexError, TypeError, AttributeError):
             pass  # the path went away with an earlier mutation
         paths = [p for p in _paths(d) if p] or [("complex",)]
     text = json.dumps(d)
@@ -213,7 +223,7 @@ def mutated_file(draw, designs):
 @FUZZ
 @given(data=st.data())
 def test_mutated_files_give_one_line_or_a_design(designs, data):
-    name, text = data.draw(mutated_file(designs))
+    name, text = data.draw(mutated_file())
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         src = folder / "in.json"
