@@ -18,7 +18,7 @@ import warnings
 
 from .engine.design import Design, build_design
 from .engine.designfile import params_from_dict
-from .engine.errors import FreeformError, ParameterError, show
+from .engine.errors import FreeformError, ParameterError, cut, show
 from .engine.limits import check, limit
 from .engine.params import Params
 from .fileio import check_output, cleanup_on_signals
@@ -386,6 +386,10 @@ def main(argv: list[str] | None = None) -> int:
             return rc
         except (FreeformError, FileNotFoundError) as e:
             _error(str(e))
+            return 2
+        except OSError as e:  # a file named on the command line: too long a name, unreadable
+            where = cut(e.filename) if e.filename else "input"
+            _error(f"{where}: {e.strerror or type(e).__name__}")
             return 2
         except RecursionError:
             _error("the input is nested too deeply")

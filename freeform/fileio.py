@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
 
-from .engine.errors import OutputError
+from .engine.errors import OutputError, cut
 
 
 def _reason(e: OSError) -> str:
@@ -33,12 +33,17 @@ def check_output(path: str | os.PathLike, flag: str = "-o") -> Path:
     permissions, read-only mounts or special file systems.
     """
     target = Path(path)
-    if target.is_dir():
+    try:
+        is_dir, exists, is_file = target.is_dir(), target.exists(), target.is_file()
+        parent = target.parent if str(target.parent) else Path(".")
+        parent_ok = parent.is_dir()
+    except OSError as e:  # a name too long, a loop of links
+        raise OutputError(f"{flag} {cut(str(target))}: {_reason(e)}") from None
+    if is_dir:
         raise OutputError(f"{flag} {target}: is a directory; give a file name")
-    if target.exists() and not target.is_file():  # a device, a FIFO: no atomic rename there
+    if exists and not is_file:  # a device, a FIFO: no atomic rename there
         raise OutputError(f"{flag} {target}: is not a regular file")
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
+    if not parent_ok:
         raise OutputError(f"{flag} {target}: the folder {parent} does not exist")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)

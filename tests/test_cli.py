@@ -454,3 +454,12 @@ def test_the_readme_limits_table_is_the_limits_module():
 
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
     assert table_markdown() in readme
+
+
+@pytest.mark.parametrize("where", ["--complex", "-o"])
+def test_a_file_name_too_long_is_one_line(tmp_path, capsys, where):
+    name = str(tmp_path / ("x" * 5000 + ".json"))
+    args = ["--complex", name, "-o", tmp_path / "a.json"] if where == "--complex" else ["-o", name]
+    assert run("export", *args) == 2
+    line = _one_error_line(capsys)
+    assert "File name too long" in line and len(line) < 200

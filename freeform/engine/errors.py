@@ -53,3 +53,13 @@ def show(value: object, limit: int = SHOW_CHARS) -> str:
     if len(text) <= limit:
         return text
     return f"{text[: limit - 20]}…({len(text)} chars)"
+
+
+def cut(text: str, limit: int = SHOW_CHARS) -> str:
+    """Plain text (a path, a name) cut to about ``limit`` characters for a message.
+
+    >>> cut("a" * 200)[-12:]
+    'a…(200 chars)'
+    """
+    text = str(text).replace("\n", "\\n")
+    return text if len(text) <= limit else f"{text[: limit - 20]}…({len(text)} chars)"

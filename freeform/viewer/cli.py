@@ -18,6 +18,7 @@ import logging
 import logging.handlers
 import sys
 from dataclasses import replace
+from pathlib import Path
 
 from freeform.engine.errors import ParameterError, show
 from freeform.engine.limits import check, limit
@@ -136,7 +137,10 @@ def _setup_logging(path: str | None) -> None:
         h._freeform = True  # type: ignore[attr-defined]
         log.addHandler(h)
     if path:
-        fh = logging.handlers.RotatingFileHandler(path, maxBytes=2**20, backupCount=3)
+        try:
+            fh = logging.handlers.RotatingFileHandler(path, maxBytes=2**20, backupCount=3)
+        except OSError as e:
+            raise ParameterError(f"--log {path}: cannot write: {e.strerror}") from None
         fh.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
         log.addHandler(fh)
     log.propagate = False
@@ -173,6 +177,12 @@ def app_from_args(a: argparse.Namespace):
     from freeform.cli import look_from_args, params_from_args, parse_size, source_from_args
     from freeform.sources import load
 
+    from freeform.fileio import check_output
+
+    if a.screenshot:
+        check_output(a.screenshot, "--screenshot")
+    if a.log and Path(a.log).is_dir():
+        raise ParameterError(f"--log {a.log}: is a directory; give a file name")
     _setup_logging(a.log)
     size = parse_size(a.size)
     if a.frames is not None and a.frames < 1:
