@@ -58,7 +58,7 @@ def show(value: object, limit: int = SHOW_CHARS) -> str:
 def cut(text: str, limit: int = SHOW_CHARS) -> str:
     """Plain text (a path, a name) cut to about ``limit`` characters for a message.
 
-    >>> cut("a" * 200)[-12:]
+    >>> cut("a" * 200)[-13:]
     'a…(200 chars)'
     """
     text = str(text).replace("\n", "\\n")
