@@ -321,7 +321,7 @@ FLAGS["render"] = FLAGS["export"] + [
 ]
 FLAGS["quality"] = FLAGS["export"] + ["--tau-sweep", "--smooth", "--normalisation"]
 SWITCHES = {"render": ["--no-fill", "--tile"], "export": [], "quality": []}
-COMPLEX = [*GENERATED, "spiral", "torus-hex", "torus-hex"]
+COMPLEX = [*GENERATED, "spiral", "torus-hex", "/tmp", "/dev/null", "x" * 5000, "no.json", ""]
 
 
 @st.composite
