@@ -22,9 +22,9 @@ import io
 import json
 import math
 import os
+import resource
 import tempfile
 import time
-import tracemalloc
 from pathlib import Path
 
 import pytest
@@ -38,8 +38,9 @@ LONG = os.environ.get("FREEFORM_FUZZ") == "long"
 EXAMPLES = int(os.environ.get("FREEFORM_FUZZ_EXAMPLES", 3000 if LONG else 25))
 #: bounds per case: the slowest valid case of the fast profile takes about 3 s alone
 SECONDS = 60.0 if LONG else 30.0
-#: traced Python and numpy allocations (tracemalloc); the designs here are small
-PEAK_BYTES = 1.5 * 2**30
+#: peak resident memory of the whole test process (the designs here are small; a size the
+#: limits should have refused asks for tens of GiB)
+PEAK_BYTES = 3 * 2**30
 
 FUZZ = settings(
     max_examples=EXAMPLES,
@@ -71,15 +72,11 @@ def run_case(argv: list[str], folder: Path, output: Path | None) -> tuple[int, s
     """Run one command in-process and check the contract; returns (status, stderr)."""
     before = _listing(folder)
     out, err = io.StringIO(), io.StringIO()
-    tracemalloc.start()
     t0 = time.perf_counter()
-    try:
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            rc = main(argv)
-    finally:
-        seconds = time.perf_counter() - t0
-        _, peak = tracemalloc.get_traced_memory()
-        tracemalloc.stop()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main(argv)
+    seconds = time.perf_counter() - t0
+    peak = _peak_rss()
     text = err.getvalue()
     if rc == 130:  # Ctrl-C reached main: stop the run, it is not a case
         raise KeyboardInterrupt
@@ -87,7 +84,7 @@ def run_case(argv: list[str], folder: Path, output: Path | None) -> tuple[int, s
     assert "Traceback" not in text, f"{case}: a traceback\n{text}"
     assert rc in (0, 2), f"{case}: exit status {rc}: {text}"
     assert seconds < SECONDS, f"{case}: {seconds:.1f} s"
-    assert peak < PEAK_BYTES, f"{case}: {peak / 2**20:.0f} MiB traced"
+    assert peak < PEAK_BYTES, f"{case}: the process reached {peak / 2**20:.0f} MiB"
     if rc == 2:
         lines = text.splitlines()
         assert len(lines) == 1 and lines[0].startswith("freeform: error: "), f"{case}: {text!r}"
@@ -98,6 +95,12 @@ def run_case(argv: list[str], folder: Path, output: Path | None) -> tuple[int, s
         left = [p for p in _listing(folder) - before if p.endswith(".part")]
         assert not left, f"{case}: left {left}"
     return rc, text
+
+
+def _peak_rss() -> int:
+    """The process's peak resident memory so far, bytes (Linux reports KiB): a case that
+    allocates past the bound raises it past the bound, whatever ran before."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
 def _listing(folder: Path) -> set[str]:
@@ -327,7 +330,8 @@ COMPLEX = [*GENERATED, "spiral", "torus-hex", "/tmp", "/dev/null", "x" * 5000, "
 @st.composite
 def command_line(draw):
     cmd = draw(st.sampled_from(["export", "export", "render", "quality"]))
-    argv = [cmd, "--complex", draw(st.sampled_from(COMPLEX))]
+    # small sizes first: a random flag given later overrides them (argparse: the last wins)
+    argv = [cmd, "--complex", draw(st.sampled_from(COMPLEX)), "--points", "40", "--grid", "4x4"]
     for flag in draw(st.lists(st.sampled_from(FLAGS[cmd]), max_size=5, unique=True)):
         choice = draw(st.integers(0, 3))
         if choice == 0:
@@ -339,8 +343,6 @@ def command_line(draw):
         argv += [flag, value]
     if SWITCHES[cmd]:
         argv += draw(st.lists(st.sampled_from(SWITCHES[cmd]), max_size=2, unique=True))
-    if cmd != "quality" and "--points" not in argv and "--grid" not in argv:
-        argv += ["--points", "40", "--grid", "4x4"]  # keep unspecified sizes small
     return argv
 
 
