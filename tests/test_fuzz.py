@@ -35,7 +35,7 @@ from freeform.cli import main
 from freeform.engine.limits import limit
 
 LONG = os.environ.get("FREEFORM_FUZZ") == "long"
-EXAMPLES = int(os.environ.get("FREEFORM_FUZZ_EXAMPLES", 3000 if LONG else 25))
+EXAMPLES = int(os.environ.get("FREEFORM_FUZZ_EXAMPLES", 3000 if LONG else 40))
 #: bounds per case: the slowest valid case of the fast profile takes about 3 s alone
 SECONDS = 60.0 if LONG else 30.0
 #: peak resident memory of the whole test process (the designs here are small; a size the

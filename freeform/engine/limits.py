@@ -3,8 +3,9 @@
 Every input that sets a size (points, lattice cells, faces, periods, window, sweep steps, image
 pixels, file size and nesting) is compared with its row here first, so that a typo such as
 ``--points 1000000000`` fails in a millisecond with a line naming the limit instead of asking
-for 931 GiB. The values are generous: each is about ten times what the benchmarks run
-(`freeform bench`: 100k circles pack in about 3 s), and the engine was tried at each.
+for 931 GiB. The values are generous: each is above what the benchmarks run (`freeform bench`:
+100k circles pack in about 3 s), and a size at its limit is accepted but may take minutes (an
+SVG draws about 70 circles a second on the development machine, measured under load).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ LIMITS: dict[str, Limit] = {
     "bowties": Limit(1_000, "bowtie gadgets around the centre", "`--bowties`"),
     "faces": Limit(400_000, "faces of a complex", "`complex.faces` of a file"),
     "periodic_circles": Limit(
-        1_000_000, "circles drawn of a periodic design (periods × circles per period)",
+        200_000, "circles drawn of a periodic design (periods × circles per period)",
         "`--periods`, `--window`",
     ),
     "window_periods": Limit(4_096, "periods a window covers (its area / the period's)",
