@@ -2,8 +2,9 @@
 
 Every input that sets a size (points, lattice cells, faces, periods, window, sweep steps, image
 pixels, file size and nesting) is compared with its row here first, so that a typo such as
-``--points 1000000000`` fails in a millisecond with a line naming the limit instead of asking
-for 931 GiB. The values are generous: each is above what the benchmarks run (`freeform bench`:
+``--points 1000000000`` fails in a millisecond with a line naming the limit instead of running
+for minutes and then failing (a vertex index of 10^12, which once asked for 931 GiB, is checked
+against the faces: engine/complex_input.py). The values are generous: each is above what the benchmarks run (`freeform bench`:
 100k circles pack in about 3 s), and a size at its limit is accepted but may take minutes (an
 SVG draws about 70 circles a second on the development machine, measured under load).
 """
