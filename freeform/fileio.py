@@ -114,6 +114,8 @@ def cleanup_on_signals() -> Iterator[None]:
         for tmp in list(_PARTS):
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt  # as Python's own handler (main: status 130)
         raise SystemExit(128 + signum)
 
     old = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}

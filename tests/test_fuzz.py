@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, event, given, settings
 from hypothesis import strategies as st
 
 from freeform.cli import main
@@ -232,7 +232,8 @@ def test_mutated_files_give_one_line_or_a_design(designs, data):
         src = folder / "in.json"
         src.write_text(text)
         out = folder / "out.json"
-        run_case(["export", "--complex", str(src), "-o", str(out)], folder, out)
+        rc, _ = run_case(["export", "--complex", str(src), "-o", str(out)], folder, out)
+        event(f"status {rc}")
 
 
 @FUZZ
@@ -324,16 +325,17 @@ FLAGS["render"] = FLAGS["export"] + [
 ]
 FLAGS["quality"] = FLAGS["export"] + ["--tau-sweep", "--smooth", "--normalisation"]
 SWITCHES = {"render": ["--no-fill", "--tile"], "export": [], "quality": []}
-COMPLEX = [*GENERATED, "spiral", "torus-hex", "/tmp", "/dev/null", "x" * 5000, "no.json", ""]
+BAD_COMPLEX = ["spiral", "/tmp", "/dev/null", "x" * 5000, "no.json", ""]
 
 
 @st.composite
 def command_line(draw):
     cmd = draw(st.sampled_from(["export", "export", "render", "quality"]))
     # small sizes first: a random flag given later overrides them (argparse: the last wins)
-    argv = [cmd, "--complex", draw(st.sampled_from(COMPLEX)), "--points", "40", "--grid", "4x4"]
+    source = draw(st.sampled_from(sorted(GENERATED)) | st.sampled_from(BAD_COMPLEX))
+    argv = [cmd, "--complex", source, "--points", "40", "--grid", "4x4"]
     for flag in draw(st.lists(st.sampled_from(FLAGS[cmd]), max_size=5, unique=True)):
-        choice = draw(st.integers(0, 3))
+        choice = draw(st.integers(0, 7))  # mostly valid values, so that cases get far
         if choice == 0:
             value = draw(st.sampled_from(ODD_TEXT))
         elif choice == 1:
@@ -367,13 +369,14 @@ def _output(cmd: str, draw_kind: str, folder: Path) -> tuple[list[str], Path | N
 @FUZZ
 @given(
     argv=command_line(),
-    where=st.sampled_from(["good", "good", "good", "dir", "missing", "sys", "proc", "png"]),
+    where=st.sampled_from(["good"] * 5 + ["dir", "missing", "sys", "proc", "png"]),
 )
 def test_random_command_lines_give_one_line_or_a_file(argv, where):
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         extra, target = _output(argv[0], where, folder)
         rc, err = run_case([*argv, *extra], folder, target)
+        event(f"{argv[0]}: status {rc}")
         if where in ("dir", "missing", "sys", "proc"):
             assert rc == 2, f"wrote to a {where} output: {err}"
 
