@@ -357,21 +357,19 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_sigterm_removes_the_part_file(tmp_path):
-    """A slow export is terminated while its .part file exists; the file goes with it."""
+@pytest.mark.parametrize("signame, status", [("SIGTERM", 143), ("SIGINT", 130)])
+def test_a_signal_removes_the_part_file(tmp_path, signame, status):
+    """A slow export is stopped while its .part file exists; the file goes with it."""
     import signal
     import time
 
     out = tmp_path / "big.json"
     code = (
         "import time, freeform.fileio as f, freeform.cli as c\n"
-        "real = f.atomic_write\n"
         "def slow(path, data):\n"
         "    with f.atomic_open(path) as fh:\n"
         "        fh.write(b'{'); fh.flush(); time.sleep(60)\n"
-        "c_export = c.cmd_export\n"
-        "import freeform.fileio\n"
-        "freeform.fileio.atomic_write = slow\n"
+        "f.atomic_write = slow\n"
         f"raise SystemExit(c.main(['export', '--points', '40', '-o', {str(out)!r}]))\n"
     )
     p = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True)
@@ -381,11 +379,11 @@ def test_sigterm_removes_the_part_file(tmp_path):
                 break
             time.sleep(0.05)
         assert list(tmp_path.glob("*.part")), "no .part file appeared"
-        p.send_signal(signal.SIGTERM)
+        p.send_signal(getattr(signal, signame))
         p.wait(timeout=30)
     finally:
         p.kill()
-    assert p.returncode == 128 + signal.SIGTERM
+    assert p.returncode == status, p.stderr.read()
     assert list(tmp_path.iterdir()) == []
 
 
