@@ -313,6 +313,44 @@ def _small_valid(flag: str):
     }.get(flag, st.sampled_from(["blue", "uniform", "same", "lines", "filled", "newton", "cs"]))
 
 
+def _fl(lo, hi):
+    return st.floats(lo, hi).map(lambda x: f"{x:.4g}")
+
+
+def _pair(lo, hi):
+    return st.tuples(st.integers(lo, hi), st.integers(lo, hi)).map(lambda t: f"{t[0]}x{t[1]}")
+
+
+#: values that are valid for every generator (a case then runs to its output)
+VALID = {
+    "--points": st.integers(20, 120).map(str),
+    "--grid": _pair(2, 6),
+    "--seed": st.integers(0, 10**6).map(str),
+    "--sampler": st.sampled_from(["blue", "uniform"]),
+    "--diagonals": st.sampled_from(["alternate", "same"]),
+    "--gadget-probs": st.sampled_from(["0.4,0.3,0.3", "1,0,0", "0,1,1"]),
+    "--bowties": st.integers(2, 6).map(str),
+    "--tau": _fl(0.3, 0.95) | st.just("auto"),
+    "--theta": _fl(30, 85),
+    "--layers": st.sampled_from(["1", "2"]),
+    "--solver": st.sampled_from(["newton", "cs"]),
+    "--style": st.sampled_from(["lines", "filled", "interlaced", "deviation"]),
+    "--palette": st.sampled_from(["ivory-indigo", "lapis-gold", "terracotta-turquoise"]),
+    "--background": st.sampled_from(["#102030", "#ffffff"]),
+    "--line-width": _fl(0.05, 0.3),
+    "--band-width": _fl(0.2, 0.3),
+    "--outline": _fl(0.0, 0.1),
+    "--gap": _fl(0.0, 0.2),
+    "--margin": _fl(0.0, 0.3),
+    "--color-by": st.sampled_from(["kind", "parity"]),
+    "--gap-fill": st.sampled_from(["outline", "under"]),
+    "--periods": _pair(1, 2),
+    "--size": _pair(16, 64),
+    "--tau-sweep": st.sampled_from(["0.7:0.9:0.1", "0.5:0.8:0.15"]),
+    "--smooth": _fl(0.1, 2),
+    "--normalisation": st.sampled_from(["rms", "max"]),
+}
+
 FLAGS = {
     "export": [
         "--points", "--grid", "--seed", "--sampler", "--diagonals", "--gadget-probs", "--bowties",
@@ -326,6 +364,21 @@ FLAGS["render"] = FLAGS["export"] + [
 FLAGS["quality"] = FLAGS["export"] + ["--tau-sweep", "--smooth", "--normalisation"]
 SWITCHES = {"render": ["--no-fill", "--tile"], "export": [], "quality": []}
 BAD_COMPLEX = ["spiral", "/tmp", "/dev/null", "x" * 5000, "no.json", ""]
+
+
+@st.composite
+def valid_command_line(draw):
+    """A command line whose every value is valid (it may still fail as a whole: --tile on a
+    disk, --window without a torus, --smooth without --tau auto)."""
+    cmd = draw(st.sampled_from(["export", "render", "quality"]))
+    argv = [cmd, "--complex", draw(st.sampled_from(sorted(GENERATED)))]
+    argv += ["--points", "40", "--grid", "4x4", "--bowties", "3"]
+    flags = [f for f in FLAGS[cmd] if f in VALID and f not in ("--window",)]
+    for flag in draw(st.lists(st.sampled_from(flags), max_size=4, unique=True)):
+        argv += [flag, draw(VALID[flag])]
+    if cmd == "render" and "--band-width" in argv and "--outline" not in argv:
+        argv += ["--outline", "0.05"]
+    return argv
 
 
 @st.composite
@@ -368,7 +421,7 @@ def _output(cmd: str, draw_kind: str, folder: Path) -> tuple[list[str], Path | N
 
 @FUZZ
 @given(
-    argv=command_line(),
+    argv=command_line() | valid_command_line(),
     where=st.sampled_from(["good"] * 5 + ["dir", "missing", "sys", "proc", "png"]),
 )
 def test_random_command_lines_give_one_line_or_a_file(argv, where):
