@@ -43,11 +43,12 @@ LOOK_FLAGS = {"fill_faces": "--no-fill"}
 
 
 def _look_class():
-    try:  # the drawing's look moves to freeform/look.py; either place works
-        from .look import STYLES, Look  # type: ignore[import-not-found]
+    """(Look, its styles): the drawing's look moves to freeform/look.py; either place works."""
+    try:
+        from . import look as module  # type: ignore[attr-defined]
     except ImportError:
-        from .draw import STYLES, Look
-    return Look, STYLES
+        from . import draw as module
+    return module.Look, getattr(module, "STYLES", ())
 
 
 def _design_options() -> argparse.ArgumentParser:
@@ -413,9 +414,7 @@ def _error(message: str) -> None:
     words = []
     for w in message.replace("\r", "\\r").replace("\n", "\\n").split(" "):
         words.append(w if len(w) <= 100 else f"{w[:60]}…({len(w)} chars)")
-    line = " ".join(words)
-    if line.startswith("freeform"):
-        line = line.split(": ", 1)[-1] if line.startswith("freeform: ") else line
+    line = " ".join(words).removeprefix("freeform: ")
     print(f"freeform: error: {line}", file=sys.stderr)
 
 
