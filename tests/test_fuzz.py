@@ -347,6 +347,7 @@ VALID = {
     "--periods": _pair(1, 2),
     "--size": _pair(16, 64),
     "--tau-sweep": st.sampled_from(["0.7:0.9:0.1", "0.5:0.8:0.15"]),
+    "--offset-sweep": st.sampled_from(["0.1:0.3:0.1", "0:0.45:0.15"]),
     "--smooth": _fl(0.1, 2),
     "--normalisation": st.sampled_from(["rms", "max"]),
 }
@@ -361,7 +362,9 @@ FLAGS["render"] = FLAGS["export"] + [
     "--style", "--palette", "--background", "--line-width", "--band-width", "--outline",
     "--gap", "--margin", "--color-by", "--gap-fill", "--periods", "--window", "--size",
 ]
-FLAGS["quality"] = FLAGS["export"] + ["--tau-sweep", "--smooth", "--normalisation"]
+FLAGS["quality"] = FLAGS["export"] + [
+    "--tau-sweep", "--offset-sweep", "--smooth", "--normalisation",
+]
 SWITCHES = {"render": ["--no-fill", "--tile"], "export": [], "quality": []}
 BAD_COMPLEX = ["spiral", "/tmp", "/dev/null", "x" * 5000, "no.json", ""]
 
