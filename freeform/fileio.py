@@ -66,11 +66,16 @@ def atomic_open(path: str | os.PathLike) -> Iterator[BinaryIO]:
         raise OutputError(f"{target}: is a directory; give a file name")
     if target.exists() and not target.is_file():
         raise OutputError(f"{target}: is not a regular file")
+    # SIGTERM and SIGINT wait while the file is made and registered: a signal in between
+    # would otherwise leave a .part file that no handler knows of
+    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=parent)
+        _PARTS.add(tmp)
     except OSError as e:
         raise OutputError(f"{target}: cannot write: {_reason(e)}") from None
-    _PARTS.add(tmp)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
     try:
         try:
             os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; outputs get the usual mode
@@ -100,6 +105,7 @@ def atomic_write(path: str | os.PathLike, data: bytes | str | Callable[[BinaryIO
 
 #: temporary files being written now (removed by the signal handler if the process is killed)
 _PARTS: set[str] = set()
+_SIGNALS = {signal.SIGTERM, signal.SIGINT}
 
 
 @contextlib.contextmanager
@@ -118,7 +124,7 @@ def cleanup_on_signals() -> Iterator[None]:
             raise KeyboardInterrupt  # as Python's own handler (main: status 130)
         raise SystemExit(128 + signum)
 
-    old = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
+    old = {s: signal.signal(s, handler) for s in _SIGNALS}
     try:
         yield
     finally:
