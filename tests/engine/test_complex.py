@@ -131,3 +131,30 @@ def test_boundary_cycle_and_depth():
     # depth: 0 on the boundary, and neighbours differ by at most one
     assert (t.depth[t.boundary] == 0).all() and (t.depth[~t.boundary] > 0).all()
     assert (np.abs(t.depth[t.edges[:, 0]] - t.depth[t.edges[:, 1]]) <= 1).all()
+
+
+@pytest.mark.parametrize("offset, scale", [(1e9, 1.0), (-1e12, 1.0), (0.0, 1e150), (0.0, 1e-150)])
+def test_a_drawing_at_any_offset_or_scale_packs_the_same(offset, scale):
+    """Coordinates only orient the layout (they are normalised first): the packing of a
+    complex drawn far away or huge is the packing of the same complex drawn near 0."""
+    from freeform.engine.packing import TANGENCY_TOL, pack
+
+    cx = hex_lattice((5, 4))
+    moved = make_complex(cx.faces, cx.vertices * scale + offset)
+    a, b = pack(cx), pack(moved)
+    assert np.array_equal(moved.faces, cx.faces)
+    assert np.allclose(a.radii, b.radii, rtol=1e-12)
+    assert b.tangency_error <= TANGENCY_TOL
+    # the same layout, up to the rotation the drawing gives (at an offset of 1e12 the drawing
+    # itself only holds 1e-4 of its shape, so its orientation may differ by that much)
+    za, zb = a.centers @ [1, 1j], b.centers @ [1, 1j]
+    assert np.allclose(np.abs(za - za.mean()), np.abs(zb - zb.mean()), atol=1e-9)
+    turn = np.angle(np.sum(np.conj(za - za.mean()) * (zb - zb.mean())))
+    assert abs(turn) < (1e-3 if abs(offset) > 1e10 else 1e-9)
+
+
+def test_a_vertex_count_beyond_the_faces_is_refused_before_allocating():
+    with pytest.raises(ComplexError, match="1 faces have at most 3 vertices"):
+        make_complex([[0, 1, 2]], n_vertices=10**12)
+    with pytest.raises(ComplexError, match=r"faces\[0\]\[2\]: face 0 names vertex 1e\+30"):
+        make_complex([[0, 1, 1e30]])
