@@ -13,6 +13,7 @@ from .engine import generators, torus
 from .engine.complex import Complex
 from .engine.designfile import read_file
 from .engine.errors import ParameterError
+from .engine.limits import check
 
 #: generator name → (function, the options it uses)
 GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
@@ -79,8 +80,21 @@ def load(src: Source) -> tuple[Complex, dict[str, Any]]:
             f"--complex: unknown generator {src.complex!r}; choose one of "
             f"{names}, or give a .json file"
         )
-    fn, _ = GENERATORS[src.complex]
+    fn, used = GENERATORS[src.complex]
+    check_sizes(src, used)
     return fn(src), {}
+
+
+def check_sizes(src: Source, used: tuple[str, ...]) -> None:
+    """The user-facing size limits (engine/limits.py), checked before a generator allocates.
+    The generators themselves take any size (the benchmarks pack a million circles)."""
+    if "points" in used:
+        check("points", src.points, "--points")
+    if "grid" in used:
+        w, h = src.grid
+        check("grid_cells", int(w) * int(h), f"--grid {w}x{h}")
+    if "bowties" in used:
+        check("bowties", src.bowties, "--bowties")
 
 
 def parse_grid(text: str) -> tuple[int, int]:

@@ -7,8 +7,8 @@ a keep mask, and reports problems naming the file and the field.
 
 from __future__ import annotations
 
-import json
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -16,8 +16,10 @@ import numpy as np
 
 from .complex import Complex, Gadgets, make_complex
 from .design import Design
-from .errors import ComplexError, DesignFileError
-from .params import Params
+from .errors import ComplexError, DesignFileError, ParameterError, show
+from .jsonin import gunzip, loads_text
+from .limits import check, limit
+from .params import Params, validate
 from .records import frozen
 
 FORMAT = "freeform-design"
@@ -272,35 +274,23 @@ def _leading_fields(raw: bytes) -> dict | None:
 
 
 def loads(raw: bytes, source: str) -> Any:
-    """Parse design-file bytes (gzip-compressed or not, recognised by their magic number)."""
-    import orjson
+    """Design-file bytes → data (gzip-compressed or not, recognised by their magic number).
 
+    A file as :func:`encode` writes it is read by its leading fields alone (fast, orjson);
+    anything else goes through the careful parser, which refuses what the engine cannot take:
+    nesting deeper than the limit, a number longer than the limit (a 400-digit coordinate, a
+    5,000-digit index). NaN and Infinity pass, to be refused by name where they stand.
+    """
     if raw[:2] == b"\x1f\x8b":
-        import gzip
-        import zlib
-
-        try:
-            raw = gzip.decompress(raw)
-        except (OSError, EOFError, zlib.error) as e:
-            raise DesignFileError(f"{source}: not a readable gzip file: {e}") from None
+        raw = gunzip(raw, source)
     lead = _leading_fields(raw)
     if lead is not None:
         return lead
     try:
-        return orjson.loads(raw)
-    except orjson.JSONDecodeError:
-        pass
-    # the error path only: the standard parser's message names line and column
-    try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise DesignFileError(f"{source}: cannot read: {e}") from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as e:
-        raise DesignFileError(
-            f"{source}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"
-        ) from None
+        raise DesignFileError(f"{source}: cannot read: not UTF-8 text (byte {e.start})") from None
+    return loads_text(text, source)
 
 
 # ----------------------------------------------------------------------------- reading
@@ -309,28 +299,33 @@ def loads(raw: bytes, source: str) -> Any:
 def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     """Read a complex (and the params stored with it) from a design or complex file.
 
-    Returns (complex, params dict possibly empty). Raises DesignFileError naming the file and
-    the field, or ComplexError naming the file and the face/vertex.
+    Returns (complex, params dict possibly empty, already checked). Raises DesignFileError
+    naming the file and the field, or ComplexError naming the file and the face/vertex. The
+    file's size, its nesting and the length of each number are checked against
+    :mod:`.limits` before they are parsed.
     """
     p = Path(path)
     try:
-        raw = p.read_bytes()
+        if p.is_dir():
+            raise DesignFileError(f"{p}: is a directory, not a design or complex file")
+        with p.open("rb") as fh:
+            raw = fh.read(int(limit("file_bytes")) + 1)
     except FileNotFoundError:
         raise DesignFileError(f"{p}: no such file") from None
     except OSError as e:
-        raise DesignFileError(f"{p}: cannot read: {e}") from None
-    data = loads(raw, str(p))
-    return parse(data, str(p))
+        raise DesignFileError(f"{p}: cannot read: {e.strerror or type(e).__name__}") from None
+    check("file_bytes", len(raw), f"{p}: size")
+    return parse(loads(raw, str(p)), str(p))
 
 
 def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     if not isinstance(data, dict):
         raise DesignFileError(f"{source}: expected a JSON object at the top level")
     if "format" in data and data["format"] != FORMAT:
-        raise DesignFileError(f"{source}: format is {data['format']!r}, expected {FORMAT!r}")
+        raise DesignFileError(f"{source}: format is {show(data['format'])}, expected {FORMAT!r}")
     if "version" in data and data["version"] != VERSION:
         raise DesignFileError(
-            f"{source}: version {data['version']!r} is not supported "
+            f"{source}: version {show(data['version'])} is not supported "
             f"(this program reads version {VERSION})"
         )
     c = data.get("complex")
@@ -342,27 +337,38 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
     known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver"}
-    unknown = sorted(set(params) - known)
+    unknown = sorted(set(params) - known, key=str)
     if unknown:
         raise DesignFileError(
-            f"{source}: params.{unknown[0]} is not a parameter (known: {', '.join(sorted(known))})"
+            f"{source}: params.{show(unknown[0])[1:-1]} is not a parameter "
+            f"(known: {', '.join(sorted(known))})"
         )
+    params_from_dict(params, source=source)  # checked here, so errors name the file
+    torus = c.get("torus", False)
+    if not isinstance(torus, bool):
+        raise DesignFileError(f"{source}: complex.torus must be true or false (got {show(torus)})")
     keep = c.get("keep", data.get("keep"))
     gadgets = _gadgets(c.get("gadgets"), source)
+    n_vertices = c.get("n_vertices")
+    if n_vertices is not None and (isinstance(n_vertices, bool) or not isinstance(n_vertices, int)):
+        raise DesignFileError(
+            f"{source}: complex.n_vertices must be an integer (got {show(n_vertices)})"
+        )
     try:
         cx = make_complex(
             c["faces"],
             c.get("vertices"),
-            n_vertices=c.get("n_vertices"),
-            torus=bool(c.get("torus", False)),
+            n_vertices=n_vertices,
+            torus=torus,
             keep=_keep(keep, source),
             gadgets=gadgets,
             source=source,
+            field="complex.",
         )
     except ComplexError:
         raise
-    except (TypeError, ValueError) as e:
-        raise DesignFileError(f"{source}: complex is malformed: {e}") from None
+    except (TypeError, ValueError, OverflowError) as e:
+        raise DesignFileError(f"{source}: complex is malformed: {show(str(e))[1:-1]}") from None
     return cx, params
 
 
@@ -395,16 +401,22 @@ def _gadgets(g, source) -> Gadgets:
             f"{source}: complex.gadgets: square must be a list of vertices, "
             "bowtie a list of [a, b] edges"
         ) from None
-    bad = [x for x in np.concatenate([sq, bt.ravel()]) if not float(x).is_integer()]
+    every = np.concatenate([sq, bt.ravel()])
+    bad = [x for x in every if not (float(x).is_integer() and 0 <= x < 2**53)]
     if bad:
-        name = f"{float(bad[0]):g}"
-        raise DesignFileError(f"{source}: complex.gadgets names {name}, not a vertex index")
+        raise DesignFileError(
+            f"{source}: complex.gadgets names {show(float(bad[0]))}, not a vertex index"
+        )
     return Gadgets(
         square=frozen(sq.astype(np.int64)), bowtie=frozen(bt.reshape(-1, 2).astype(np.int64))
     )
 
 
-def params_from_dict(d: dict[str, Any], base: Params | None = None) -> Params:
+def params_from_dict(
+    d: dict[str, Any], base: Params | None = None, source: str | None = None
+) -> Params:
+    """The params of a design file over ``base``. With ``source`` (the file), errors name
+    the file and the field: ``design.json: params.tau must be ...``."""
     base = base or Params()
     changes = {}
     d = dict(d)
@@ -412,11 +424,22 @@ def params_from_dict(d: dict[str, Any], base: Params | None = None) -> Params:
     # values are not read back: like the packing, the field is recomputed (deterministically)
     # from the complex and the params.
     start = d.pop("tau_start", None)
+    where = "tau_start" if start is not None else "tau"
     if d.get("tau") == "auto":
         d["tau"] = start if start is not None else base.tau
         d["tau_auto"] = True
+    elif start is not None:
+        where = "tau"
     for k, v in d.items():
         if k == "layers" and isinstance(v, float) and math.isfinite(v) and v.is_integer():
             v = int(v)
         changes[k] = v
-    return base.with_(**changes)
+
+    def name(field: str) -> str:
+        f = where if field == "tau" else field
+        return f"{source}: params.{f}" if source else f"params.{f}"
+
+    try:
+        return validate(replace(base, **changes), name)
+    except TypeError as e:  # an unknown field (callers outside parse)
+        raise ParameterError(f"{name('')[:-1]}: {e}") from None
