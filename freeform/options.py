@@ -66,8 +66,9 @@ def help_text(f) -> str:
         word, _, what = m["word"]
         text += f"; or {word}: {what}"
     if kind_of(f) == "bool":  # the flag switches from the default
-        return (f"{text}: this flag turns it {'off' if d else 'on'} (default: "
-                f"{'on' if d else 'off'})").replace("%", "%%")
+        return (
+            f"{text}: this flag turns it {'off' if d else 'on'} (default: {'on' if d else 'off'})"
+        ).replace("%", "%%")
     return f"{text} (default: {_fmt(d)})".replace("%", "%%")
 
 
@@ -84,8 +85,11 @@ def add_flags(group, cls, names: dict[str, str] | None = None) -> None:
             )
         elif kind == "choice":
             group.add_argument(
-                flag, dest=fname, choices=[str(c) for c in f.metadata["choices"]],
-                default=None, help=h,
+                flag,
+                dest=fname,
+                choices=[str(c) for c in f.metadata["choices"]],
+                default=None,
+                help=h,
             )
         else:
             metavar = {"int": "N", "float": "X", "pair": "WxH"}.get(kind, "TEXT")

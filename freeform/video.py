@@ -369,9 +369,7 @@ def cmd_video(a) -> int:
     from freeform.sources import Source
 
     seed = a.seed if a.seed is not None else Source().seed  # the viewer's phases for the seed
-    stats = write_video(
-        out, d, look, anim, seed, a.seconds, a.fps, size, crf=a.crf, progress=None
-    )
+    stats = write_video(out, d, look, anim, seed, a.seconds, a.fps, size, crf=a.crf, progress=None)
     print(
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
         f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {_summary(d)}"

@@ -305,7 +305,7 @@ def test_numbers_json_allows_but_the_engine_cannot_take(tmp_path, capsys, faces_
 
 def test_a_huge_coordinate_is_named(tmp_path, capsys):
     src = tmp_path / "c.json"
-    verts = '[[0, 0], [1, 0], [0, ' + "1" * 400 + "]]"
+    verts = "[[0, 0], [1, 0], [0, " + "1" * 400 + "]]"
     src.write_text('{"complex": {"faces": [[0, 1, 2]], "vertices": ' + verts + "}}")
     assert run("export", "--complex", src, "-o", tmp_path / "x.json") == 2
     assert "a number of 400 characters" in _one_error_line(capsys)

@@ -130,9 +130,33 @@ def designs(tmp_path_factory) -> dict[str, dict]:
 
 #: JSON allows these; the engine must refuse them by name (or accept them)
 ODD_VALUES = [
-    2**63, 2**64, -(2**63) - 1, 10**30, 1e30, 1.5, -1, 0, None, "x", "", [], {}, [[]], True,
-    False, 1e300, -1e308, 10**400, float("nan"), float("inf"), "auto", [0, 1], [1e308, 1e308],
-    [[0, 1, 10**12]], [[0, 1, 2**40]], "x" * 100_000,
+    2**63,
+    2**64,
+    -(2**63) - 1,
+    10**30,
+    1e30,
+    1.5,
+    -1,
+    0,
+    None,
+    "x",
+    "",
+    [],
+    {},
+    [[]],
+    True,
+    False,
+    1e300,
+    -1e308,
+    10**400,
+    float("nan"),
+    float("inf"),
+    "auto",
+    [0, 1],
+    [1e308, 1e308],
+    [[0, 1, 10**12]],
+    [[0, 1, 2**40]],
+    "x" * 100_000,
 ]
 #: raw text that json.dumps cannot write: spliced in place of a marker string
 RAW = {
@@ -276,9 +300,35 @@ def test_a_drawing_anywhere_packs_the_same(designs, data, how):
 # ----------------------------------------------------------------------------- command lines
 
 ODD_TEXT = [
-    "-1", "-1x5", "0", "1e-15", "1e-300", "1e308", "-1e308", "nan", "inf", "-inf", "1e400",
-    "9" * 5000, "x" * 10_000_000, "", " ", "0x0", "1x1000000", "1000000000x1000000000",
-    "1e4", "0.5", "abc", "auto", "yes", "1,2", "1,2,3", "0,0,1e4,1e4", "0:1:1e-12", "\n", "é",
+    "-1",
+    "-1x5",
+    "0",
+    "1e-15",
+    "1e-300",
+    "1e308",
+    "-1e308",
+    "nan",
+    "inf",
+    "-inf",
+    "1e400",
+    "9" * 5000,
+    "x" * 10_000_000,
+    "",
+    " ",
+    "0x0",
+    "1x1000000",
+    "1000000000x1000000000",
+    "1e4",
+    "0.5",
+    "abc",
+    "auto",
+    "yes",
+    "1,2",
+    "1,2,3",
+    "0,0,1e4,1e4",
+    "0:1:1e-12",
+    "\n",
+    "é",
 ]
 
 
@@ -354,16 +404,39 @@ VALID = {
 
 FLAGS = {
     "export": [
-        "--points", "--grid", "--seed", "--sampler", "--diagonals", "--gadget-probs", "--bowties",
-        "--tau", "--theta", "--layers", "--solver",
+        "--points",
+        "--grid",
+        "--seed",
+        "--sampler",
+        "--diagonals",
+        "--gadget-probs",
+        "--bowties",
+        "--tau",
+        "--theta",
+        "--layers",
+        "--solver",
     ],
 }
 FLAGS["render"] = FLAGS["export"] + [
-    "--style", "--palette", "--background", "--line-width", "--band-width", "--outline",
-    "--gap", "--margin", "--color-by", "--gap-fill", "--periods", "--window", "--size",
+    "--style",
+    "--palette",
+    "--background",
+    "--line-width",
+    "--band-width",
+    "--outline",
+    "--gap",
+    "--margin",
+    "--color-by",
+    "--gap-fill",
+    "--periods",
+    "--window",
+    "--size",
 ]
 FLAGS["quality"] = FLAGS["export"] + [
-    "--tau-sweep", "--offset-sweep", "--smooth", "--normalisation",
+    "--tau-sweep",
+    "--offset-sweep",
+    "--smooth",
+    "--normalisation",
 ]
 SWITCHES = {"render": ["--no-fill", "--tile"], "export": [], "quality": []}
 BAD_COMPLEX = ["spiral", "/tmp", "/dev/null", "x" * 5000, "no.json", ""]

@@ -217,11 +217,15 @@ def test_the_command_writes_a_loop(gl, tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "ext, module, name",
-    [(".mp4", "imageio_ffmpeg", "imageio-ffmpeg"), (".gif", "PIL", "Pillow"),
-     (".webp", "PIL", "Pillow")],
+    [
+        (".mp4", "imageio_ffmpeg", "imageio-ffmpeg"),
+        (".gif", "PIL", "Pillow"),
+        (".webp", "PIL", "Pillow"),
+    ],
 )
-def test_a_missing_encoder_is_one_line_and_no_file(tmp_path, capsys, monkeypatch, ext, module,
-                                                  name):
+def test_a_missing_encoder_is_one_line_and_no_file(
+    tmp_path, capsys, monkeypatch, ext, module, name
+):
     monkeypatch.setitem(sys.modules, module, None)  # import raises ImportError
     out = tmp_path / f"x{ext}"
     assert main(["video", "-o", str(out), "--size", "64x64"] + SMALL) == 2

@@ -142,8 +142,10 @@ def make_complex(
         n_vertices = int(f.max()) + 1 if len(f) else 0
     if verts is None and n_vertices > 3 * len(f):  # (coordinates, if given, are a count)
         bad = int(np.argmax(f.max(axis=1) >= 3 * len(f))) if f.max() >= 3 * len(f) else None
-        what = f"face {bad} names vertex {int(f[bad].max())}" if bad is not None else (
-            f"{n_vertices} vertices are given"
+        what = (
+            f"face {bad} names vertex {int(f[bad].max())}"
+            if bad is not None
+            else (f"{n_vertices} vertices are given")
         )
         _fail(
             source,

@@ -43,9 +43,7 @@ def loads_text(text: str, source: str) -> Any:
             f"{int(limit('json_depth'))}"
         )
     try:
-        return json.loads(
-            text, parse_int=_number(int, source), parse_float=_number(float, source)
-        )
+        return json.loads(text, parse_int=_number(int, source), parse_float=_number(float, source))
     except json.JSONDecodeError as e:
         raise DesignFileError(
             f"{source}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"

@@ -4,9 +4,10 @@ Every input that sets a size (points, lattice cells, faces, periods, window, swe
 pixels, file size and nesting) is compared with its row here first, so that a typo such as
 ``--points 1000000000`` fails in a millisecond with a line naming the limit instead of running
 for minutes and then failing (a vertex index of 10^12, which once asked for 931 GiB, is checked
-against the faces: engine/complex_input.py). The values are generous: each is above what the benchmarks run (`freeform bench`:
-100k circles pack in about 3 s), and a size at its limit is accepted but may take minutes (an
-SVG draws about 70 circles a second on the development machine, measured under load).
+against the faces: engine/complex_input.py). They bound what a command or a file may ask
+for; the engine's functions themselves take any size (the benchmarks pack a million circles).
+A size at its limit is accepted but may take minutes (an SVG draws about 70 circles a second
+on the development machine, measured under load).
 """
 
 from __future__ import annotations
@@ -30,11 +31,13 @@ LIMITS: dict[str, Limit] = {
     "bowties": Limit(1_000, "bowtie gadgets around the centre", "`--bowties`"),
     "faces": Limit(400_000, "faces of a complex", "`complex.faces` of a file"),
     "periodic_circles": Limit(
-        200_000, "circles drawn of a periodic design (periods × circles per period)",
+        200_000,
+        "circles drawn of a periodic design (periods × circles per period)",
         "`--periods`, `--window`",
     ),
-    "window_periods": Limit(4_096, "periods a window covers (its area / the period's)",
-                            "`--window`"),
+    "window_periods": Limit(
+        4_096, "periods a window covers (its area / the period's)", "`--window`"
+    ),
     "sweep_steps": Limit(100_000, "values in a sweep", "`--tau-sweep`, `--offset-sweep`"),
     "image_side": Limit(65_536, "pixels a side of an image", "`--size`"),
     "image_pixels": Limit(2**32, "pixels of an image (W×H)", "`--size`"),

@@ -407,6 +407,3 @@ class _PreparedPattern:
         for obj in reversed(self._objs):
             obj.release()
         self._objs = []
-
-
-

@@ -105,8 +105,8 @@ def _save_png(app, arg: object) -> None:
 
 def _save_svg(app, arg: object) -> None:
     design = settled_design(app)
-    from freeform.fileio import atomic_write
     from freeform.export.svg import design_svg
+    from freeform.fileio import atomic_write
 
     atomic_write(str(arg), design_svg(design, app.state.look))
     app.state.say(f"wrote {arg}")

@@ -39,9 +39,9 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 
 import glfw  # isort: skip
 
-from freeform.render.compose import drawing_bounds
 from freeform.engine.design import Design, Structure
 from freeform.engine.model import Model
+from freeform.render.compose import drawing_bounds
 from freeform.render.palettes import PALETTES
 from freeform.render.scene import premultiplied
 from freeform.viewer import actions, input, panel
@@ -304,6 +304,10 @@ class App:
             self.builder.request(
                 BuildRequest(item.source, st.params, file_params=item.file_params, tag=item)
             )
+        if self.opt.dt is not None and ex.overdue(now):  # a scripted clock waits for the build:
+            # then a run's designs depend on its frames alone, not on how busy the machine is
+            self.builder.wait(timeout=60.0)
+            self.take_results()
         due = ex.due(now)
         if due is not None:
             self.install(due, fade=True)

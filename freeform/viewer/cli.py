@@ -86,11 +86,15 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         "--theta-range", metavar="A:B", help=f"θ sweep in degrees ({rng(live.theta_deg)})"
     )
     a.add_argument(
-        "--tau-period", type=float, metavar="S",
+        "--tau-period",
+        type=float,
+        metavar="S",
         help=f"seconds per τ sweep ({live.tau.period_s:g})",
     )
     a.add_argument(
-        "--theta-period", type=float, metavar="S",
+        "--theta-period",
+        type=float,
+        metavar="S",
         help=f"seconds per θ sweep ({live.theta_deg.period_s:g})",
     )
     a.add_argument(
@@ -175,9 +179,8 @@ def cmd_view(a: argparse.Namespace) -> int:
 def app_from_args(a: argparse.Namespace):
     """The viewer application the parsed ``view`` options describe (not yet running)."""
     from freeform.cli import look_from_args, params_from_args, parse_size, source_from_args
-    from freeform.sources import load
-
     from freeform.fileio import check_output
+    from freeform.sources import load
 
     if a.screenshot:
         check_output(a.screenshot, "--screenshot")

@@ -92,6 +92,10 @@ class Exhibition:
         log.info("exhibition: showing #%d %s", self.shown, self.current.describe())
         return result
 
+    def overdue(self, now: float) -> bool:
+        """Whether the current design's time is up while the next one is still building."""
+        return bool(self.waiting and self.current and now >= self.shown_at + self.interval_s)
+
     def skip(self) -> None:
         """Switch to the next design as soon as it is built."""
         self._skip = True

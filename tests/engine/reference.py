@@ -226,10 +226,7 @@ def _motif_sound(q, m, apex, met, eps=1e-9):
     crossing or touching (within ``eps`` of the filler's size)."""
     n = len(q)
     for i in range(n):
-        if met[i] and not all(
-            cross(q[(k + 1) % n] - q[k], apex[i] - q[k]) > 0
-            for k in range(n)
-        ):
+        if met[i] and not all(cross(q[(k + 1) % n] - q[k], apex[i] - q[k]) > 0 for k in range(n)):
             return False
     segs = [(m[i], apex[i], ("m", i), ("p", i)) for i in range(n)]
     segs += [(m[(i + 1) % n], apex[i], ("m", (i + 1) % n), ("p", i)) for i in range(n)]

@@ -16,6 +16,7 @@ from freeform.engine.design import build_design, build_structure, evaluate
 from freeform.engine.designfile import design_to_dict, parse
 from freeform.engine.errors import ComplexError, DesignFileError, ParameterError
 from freeform.engine.generators import bowtie_star, grid_gadgets, hex_lattice
+from freeform.engine.model import Model
 from freeform.engine.motifs import (
     build_motifs,
     linear_cache,
@@ -23,7 +24,6 @@ from freeform.engine.motifs import (
     x_crossings,
     x_overlap,
 )
-from freeform.engine.model import Model
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
 from freeform.engine.patch import CYCLIC, HEXAGON, PENTAGON

@@ -9,14 +9,14 @@ import collections
 import numpy as np
 import pytest
 
-from freeform.export.png import render_image
-from freeform.look import Look
 from freeform.engine import autotau
 from freeform.engine import model as model_mod
 from freeform.engine.design import build_design
 from freeform.engine.generators import grid_gadgets
 from freeform.engine.model import Model
 from freeform.engine.params import Params
+from freeform.export.png import render_image
+from freeform.look import Look
 from freeform.render.view import fit_view
 from freeform.viewer.camera import Camera
 from freeform.viewer.drawing import Picture
