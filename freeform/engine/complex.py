@@ -21,9 +21,12 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from .errors import ComplexError
+from .complex_input import check_faces as _check_faces
+from .complex_input import check_vertices as _check_vertices
+from .complex_input import fail as _fail
+from .complex_input import normalised
 from .gadgets import GadgetLayout, Gadgets, gadget_input, gadget_layout
-from .records import cross2, frozen
+from .records import frozen
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,11 +101,10 @@ class Complex:
     topology: Topology
     source: str = ""
     layout: GadgetLayout | None = None  # the validated gadgets (set by make_complex)
-
-
-def _fail(source: str, msg: str):
-    where = f"{source}: " if source else ""
-    raise ComplexError(f"{where}{msg}")
+    #: (V,) complex128 or None: ``vertices`` centred and scaled to unit RMS radius. The drawing
+    #: only orients a layout, so this is what the engine uses: a complex drawn at an offset of
+    #: 1e9 or a scale of 1e150 then packs exactly as the same complex drawn near 0.
+    drawing: np.ndarray | None = None
 
 
 def make_complex(
@@ -114,6 +116,7 @@ def make_complex(
     keep=None,
     gadgets: Gadgets | None = None,
     source: str = "",
+    field: str = "",
 ) -> Complex:
     """Validate a triangulation and derive its topology.
 
@@ -122,16 +125,33 @@ def make_complex(
     two faces, inconsistent orientation, a vertex in no face, several components, a non-manifold
     vertex, holes, a surface that is neither a disk nor (with ``torus``) a torus, and non-finite
     coordinates; and gadgets that are misplaced or overlap (:func:`gadget_layout`).
+
+    Sizes are checked before anything is allocated for them: at most the ``faces`` limit of
+    :mod:`.limits`, and at most 3 vertices per face (each vertex must be in a face), so a
+    vertex index of 10^12 is refused instead of sizing arrays by it. ``field`` prefixes the
+    names of input fields in messages (``complex.`` for a file: ``complex.faces[12][2]``).
     """
-    f = _check_faces(faces, source)
+    f = _check_faces(faces, source, field)
     verts = None
     if vertices is not None:
-        verts = _check_vertices(vertices, source)
+        verts = _check_vertices(vertices, source, field)
         if n_vertices is not None and n_vertices != len(verts):
             _fail(source, f"{len(verts)} vertex coordinates given for {n_vertices} vertices")
         n_vertices = len(verts)
     if n_vertices is None:
         n_vertices = int(f.max()) + 1 if len(f) else 0
+    if verts is None and n_vertices > 3 * len(f):  # (coordinates, if given, are a count)
+        bad = int(np.argmax(f.max(axis=1) >= 3 * len(f))) if f.max() >= 3 * len(f) else None
+        what = (
+            f"face {bad} names vertex {int(f[bad].max())}"
+            if bad is not None
+            else (f"{n_vertices} vertices are given")
+        )
+        _fail(
+            source,
+            f"{what}, but {len(f)} faces have at most {3 * len(f)} vertices (every vertex "
+            "must be in a face)",
+        )
     if len(f) and f.max() >= n_vertices:
         bad = int(np.argmax(f.max(axis=1) >= n_vertices))
         _fail(
@@ -139,8 +159,9 @@ def make_complex(
             f"face {bad} names vertex {int(f[bad].max())}, but there are only "
             f"{n_vertices} vertices",
         )
-    if verts is not None and not torus:
-        f = _orient_by_coordinates(f, verts)
+    drawing = None if verts is None else normalised(verts)
+    if drawing is not None and not torus:
+        f = _orient_by_coordinates(f, drawing)
     topo = _derive_topology(f, n_vertices, torus, source)
     keep_arr = None
     if keep is not None:
@@ -160,77 +181,15 @@ def make_complex(
         topology=topo,
         source=source,
         layout=layout,
+        drawing=None if drawing is None else frozen(drawing, np.complex128),
     )
 
 
-def _check_faces(faces, source: str) -> np.ndarray:
-    if (
-        isinstance(faces, np.ndarray)
-        and faces.dtype.kind in "iu"
-        and faces.ndim == 2
-        and faces.shape[1] == 3
-    ):
-        arr = faces  # fast path for generated complexes
-    else:
-        arr = _faces_from_lists(faces, source)
-    if not len(arr):
-        _fail(source, "the complex has no faces")
-    f = np.asarray(arr, dtype=np.int64).reshape(-1, 3)
-    if (f < 0).any():
-        bad = int(np.argmax((f < 0).any(axis=1)))
-        _fail(source, f"face {bad} has a negative vertex index")
-    a, b, c = f.T
-    degenerate = (a == b) | (b == c) | (a == c)
-    if degenerate.any():
-        bad = int(np.argmax(degenerate))
-        _fail(source, f"face {bad} {f[bad].tolist()} is degenerate: it repeats a vertex")
-    key = np.sort(f, axis=1)
-    n = int(f.max()) + 1
-    flat = (key[:, 0] * n + key[:, 1]) * n + key[:, 2]
-    _, first, counts = np.unique(flat, return_index=True, return_counts=True)
-    if (counts > 1).any():
-        tri = key[first[np.argmax(counts > 1)]]
-        same = np.flatnonzero((key == tri).all(axis=1))
-        _fail(
-            source, f"faces {int(same[0])} and {int(same[1])} are the same triangle {tri.tolist()}"
-        )
-    return f
-
-
-def _faces_from_lists(faces, source: str) -> np.ndarray:
-    try:
-        rows = [list(r) for r in faces]
-    except TypeError:
-        _fail(source, "faces must be a list of [i, j, k] triples")
-    for i, r in enumerate(rows):
-        if len(r) != 3:
-            _fail(source, f"face {i} has {len(r)} vertices; every face must be a triangle")
-        for x in r:
-            if isinstance(x, bool) or not (
-                isinstance(x, (int, np.integer)) or (isinstance(x, float) and x.is_integer())
-            ):
-                _fail(source, f"face {i} has a vertex index {x!r} that is not an integer")
-    return np.asarray(rows, dtype=np.int64).reshape(-1, 3)
-
-
-def _check_vertices(vertices, source: str) -> np.ndarray:
-    try:
-        v = np.asarray(vertices, dtype=np.float64)
-    except (TypeError, ValueError):
-        _fail(source, "vertices must be a list of [x, y] pairs of numbers")
-    if v.ndim != 2 or v.shape[1] != 2:
-        _fail(source, f"vertices must be [x, y] pairs, got an array of shape {v.shape}")
-    bad = ~np.isfinite(v).all(axis=1)
-    if bad.any():
-        i = int(np.argmax(bad))
-        _fail(source, f"vertex {i} has a non-finite coordinate {v[i].tolist()}")
-    return v
-
-
-def _orient_by_coordinates(f: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Faces are stored counter-clockwise: flip a consistently clockwise complex as a whole."""
-    p = v[f]
-    area2 = cross2(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+def _orient_by_coordinates(f: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Faces are stored counter-clockwise: flip a consistently clockwise complex as a whole
+    (``z``: the normalised drawing, (V,) complex)."""
+    p = z[f]
+    area2 = ((p[:, 1] - p[:, 0]).conjugate() * (p[:, 2] - p[:, 0])).imag
     if area2.sum() < 0:
         return f[:, ::-1].copy()
     return f
