@@ -69,14 +69,20 @@ def design_to_dict(
         a = np.asarray(a, np.float64)
         return np.round(a, digits) if arrays else a.tolist()
 
+    def full(a, shape):
+        # the disk's rim circles are ~1e-4 of the design's size: rounded to ROUND_REL of the
+        # size they would lose their tangency (issue 14), so the packing keeps every digit
+        a = np.asarray(a, np.float64).reshape(shape)
+        return a if arrays else a.tolist()
+
     out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
         "params": _params_dict(d),
         "complex": complex_to_dict(cx, arrays=arrays),
         "packing": {
-            "centers": xy(pk.centers),
-            "radii": num(pk.radii),
+            "centers": xy(pk.centers) if pk.geometry == "plane" else full(pk.centers, (-1, 2)),
+            "radii": num(pk.radii) if pk.geometry == "plane" else full(pk.radii, (-1,)),
             "lattice": None if pk.lattice is None else xy(pk.lattice),
             "angle_error": pk.angle_error,
             "tangency_error": pk.tangency_error,

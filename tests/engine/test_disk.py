@@ -175,3 +175,23 @@ def test_what_the_disk_cannot_pack_is_refused_in_one_line(cx, solver, words):
     with pytest.raises(PackingError, match=words) as e:
         pack_disk(cx(), solver)
     assert "\n" not in str(e.value)
+
+
+def test_the_design_file_keeps_the_disk_packings_invariants_and_its_geometry(tmp_path):
+    import json
+
+    from freeform.engine.designfile import encode, params_from_dict, read_file
+
+    cx = generators.delaunay(500, seed=11)
+    path = tmp_path / "disk.json"
+    path.write_bytes(encode(design_for(cx, Params(geometry="disk"))))
+    data = json.loads(path.read_text())
+    back, params = read_file(str(path))
+    assert params_from_dict(params).geometry == "disk"
+    c = np.array(data["packing"]["centers"])
+    z, r = c[:, 0] + 1j * c[:, 1], np.array(data["packing"]["radii"])
+    b = back.topology.boundary
+    assert np.abs(np.abs(z[b]) + r[b] - 1).max() < TANGENCY_TOL
+    i, j = back.topology.edges.T
+    s = r[i] + r[j]
+    assert (np.abs(np.abs(z[i] - z[j]) - s) / s).max() < TANGENCY_TOL
