@@ -11,7 +11,8 @@ Sections (each a function returning rows and a table):
   about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``);
 - large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
-  ``designfile`` size and write/read times at 20k points.
+  ``designfile`` size and write/read times at 20k points;
+- sphere (:mod:`.bench_sphere`): packing 10k circles in the unit disk and on the sphere.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -199,10 +200,14 @@ def run_bench(args) -> int:
     res["pack"] += [r for r in big["pack"] if "error" not in r]
     res["structure"] = big["structure"]
     res["designfile"] = big["designfile"]
+    from .bench_sphere import bench_sphere, format_sphere  # issue 14: disk and sphere packings
+
+    res["sphere"] = bench_sphere(quick)
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
-    print(format_tables(out) + "\n" + "\n".join(format_scale({**out, "pack": big["pack"]})))
+    scale = "\n".join(format_scale({**out, "pack": big["pack"]}))
+    print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]))
     if getattr(args, "json", None):
         from .fileio import atomic_write
 

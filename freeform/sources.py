@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .engine import generators, torus
+from .engine import generators, sphere_complex, torus
 from .engine.complex import Complex
 from .engine.designfile import read_file
 from .engine.errors import ParameterError
@@ -35,6 +35,13 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     ),
 }
 
+#: generators of triangulated spheres (issue 14): packed by engine.spherical, not yet drawn, so
+#: kept apart from GENERATORS (which the viewer's panel and the drawing commands offer)
+SPHERE_GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
+    "sphere": (lambda o: sphere_complex.sphere(o.points, o.seed), ("points", "seed")),
+    "icosphere": (lambda o: sphere_complex.icosphere(o.subdivisions), ("subdivisions",)),
+}
+
 
 @dataclass(frozen=True)
 class Source:
@@ -48,6 +55,7 @@ class Source:
     diagonals: str = "alternate"
     gadget_probs: tuple[float, float, float] = generators.GADGET_PROBS
     bowties: int = 5
+    subdivisions: int = 2  # icosphere
 
     @property
     def is_file(self) -> bool:
@@ -74,6 +82,11 @@ def load(src: Source) -> tuple[Complex, dict[str, Any]]:
     """The complex of a source and the params stored with it (files only; else {})."""
     if src.is_file:
         return read_file(src.complex)
+    if src.complex in SPHERE_GENERATORS:
+        raise ParameterError(
+            f"--complex {src.complex}: sphere complexes are packed (freeform bench) but not "
+            "drawn yet (motifs and the 3D view on the sphere come later)"
+        )
     if src.complex not in GENERATORS:
         names = ", ".join(sorted(GENERATORS))
         raise ParameterError(
@@ -83,6 +96,16 @@ def load(src: Source) -> tuple[Complex, dict[str, Any]]:
     fn, used = GENERATORS[src.complex]
     check_sizes(src, used)
     return fn(src), {}
+
+
+def load_sphere(src: Source) -> sphere_complex.SphereComplex:
+    """The triangulated sphere of a sphere generator (``sphere``, ``icosphere``)."""
+    if src.complex not in SPHERE_GENERATORS:
+        names = ", ".join(sorted(SPHERE_GENERATORS))
+        raise ParameterError(f"--complex: {src.complex!r} is not a sphere generator ({names})")
+    fn, used = SPHERE_GENERATORS[src.complex]
+    check_sizes(src, used)
+    return fn(src)
 
 
 def check_sizes(src: Source, used: tuple[str, ...]) -> None:

@@ -167,3 +167,23 @@ def test_a_file_that_is_not_a_sphere_is_refused_naming_what_is_wrong(faces, word
 def test_a_file_without_sphere_true_is_not_read_as_a_sphere():
     with pytest.raises(ComplexError, match="sphere is not true"):
         sphere_from_dict({"faces": icosphere(0).faces.tolist()}, source="x.json")
+
+
+def test_sphere_generators_load_by_name_and_the_drawing_commands_refuse_them_in_one_line():
+    from freeform.engine.errors import ParameterError
+    from freeform.sources import Source, load, load_sphere
+
+    assert load_sphere(Source(complex="icosphere", subdivisions=1)).n_vertices == 42
+    assert load_sphere(Source(complex="sphere", points=64, seed=2)).n_vertices == 64
+    with pytest.raises(ParameterError, match="not drawn yet") as e:
+        load(Source(complex="sphere"))
+    assert "\n" not in str(e.value)
+
+
+def test_the_bench_rows_report_packings_within_the_tolerances():
+    from freeform.bench_sphere import bench_sphere
+
+    rows = bench_sphere(quick=True)
+    assert {r["geometry"] for r in rows} == {"disk", "sphere"}
+    assert all(r["angle_error"] <= ANGLE_SUM_TOL for r in rows)
+    assert all(r["tangency_error"] <= TANGENCY_TOL for r in rows)
