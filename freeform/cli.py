@@ -94,6 +94,14 @@ def _design_options() -> argparse.ArgumentParser:
         f"({base.bowties})",
     )
     # -- end gadgets
+    g.add_argument(
+        "--rings",
+        type=int,
+        default=None,
+        metavar="R",
+        help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk "
+        f"({base.rings})",
+    )
     # τ, θ, layers, solver: generated from the Params metadata (the panel's sliders too)
     add_flags(g, Params)
     return p
@@ -110,11 +118,13 @@ def source_from_args(a: argparse.Namespace) -> Source:
         diagonals=a.diagonals or base.diagonals,
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
+        rings=a.rings if a.rings is not None else base.rings,
     )
     check_source(src)
     if not src.is_file:
         used = GENERATORS.get(src.complex, (None, ()))[1]
         opts = ("points", "grid", "seed", "sampler", "diagonals", "gadget_probs", "bowties")
+        opts += ("rings",)
         for opt in opts:
             if getattr(a, opt) is not None and opt not in used and src.complex in GENERATORS:
                 # printed once the command has succeeded (an error stays one line)

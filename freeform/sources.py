@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .engine import generators, sphere_complex, torus
+from .engine import generators, hyperbolic_lattice, sphere_complex, torus
 from .engine.complex import Complex
 from .engine.designfile import read_file
 from .engine.errors import ParameterError
@@ -28,6 +28,7 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
         ("grid", "seed", "gadget_probs"),
     ),
     "bowtie-star": (lambda o: generators.bowtie_star(o.bowties), ("bowties",)),
+    "heptagonal": (lambda o: hyperbolic_lattice.hyperbolic_triangulation(o.rings), ("rings",)),
     "torus-hex": (lambda o: torus.torus_hex(o.grid), ("grid",)),
     "torus-random": (
         lambda o: torus.torus_random(o.points, o.seed, o.sampler),
@@ -56,6 +57,7 @@ class Source:
     gadget_probs: tuple[float, float, float] = generators.GADGET_PROBS
     bowties: int = 5
     subdivisions: int = 2  # icosphere
+    rings: int = 5  # heptagonal
 
     @property
     def is_file(self) -> bool:

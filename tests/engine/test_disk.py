@@ -9,7 +9,7 @@ import pytest
 
 from freeform.engine import generators
 from freeform.engine.complex import make_complex
-from freeform.engine.errors import PackingError
+from freeform.engine.errors import PackingError, ParameterError
 from freeform.engine.hyperbolic import mobius_circle, pack_disk
 from freeform.engine.model import Model, design_for
 from freeform.engine.params import Params
@@ -195,3 +195,30 @@ def test_the_design_file_keeps_the_disk_packings_invariants_and_its_geometry(tmp
     i, j = back.topology.edges.T
     s = r[i] + r[j]
     assert (np.abs(np.abs(z[i] - z[j]) - s) / s).max() < TANGENCY_TOL
+
+
+@pytest.mark.parametrize("rings", [1, 2, 4])
+def test_the_heptagonal_complex_has_degree_seven_everywhere_inside(rings):
+    from freeform.engine.hyperbolic_lattice import hyperbolic_triangulation
+
+    topo = hyperbolic_triangulation(rings).topology
+    assert (topo.degree[topo.interior] == 7).all()
+    # the centre is the one vertex at depth `rings`; each ring is one step further out
+    assert topo.depth.max() == rings and (topo.depth == rings).sum() == 1
+
+
+def test_heptagonal_rosettes_shrink_ring_by_ring_toward_the_rim():
+    from freeform.engine.hyperbolic_lattice import hyperbolic_triangulation
+    from freeform.sources import Source, load
+
+    cx, _ = load(Source(complex="heptagonal", rings=5))
+    pk = pack_disk(cx)
+    d = cx.topology.depth
+    means = [pk.radii[d == k].mean() for k in range(d.max(), -1, -1)]  # centre outward
+    assert all(b < 0.6 * a for a, b in zip(means[1:], means[2:], strict=False))
+    design = design_for(cx, Params(geometry="disk", layers=1))
+    orders = {r["order"] for r in design.rosettes()}
+    assert orders == {14}
+    with pytest.raises(ParameterError, match="--rings must be between 1 and") as e:
+        hyperbolic_triangulation(0)
+    assert "\n" not in str(e.value)
