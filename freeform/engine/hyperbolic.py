@@ -16,8 +16,9 @@ In v = log x the derivatives are short: with P = xi xj xk and t = tan²(αi/2),
     ∂log t/∂vi = 1/(1 − xi) + P/(1 − P),   ∂log t/∂vj = −xj/(1 − xj) + P/(1 − P).
 
 The Jacobian is not symmetric in v (it is in Chow–Luo's log tanh(h/2)), so Newton solves it by
-sparse LU; the angle sums are monotone in each radius and Newton with backtracking on the worst
-residual converges in a few steps from the equal-flower guess.
+sparse LU, kept for chord steps while they contract well; the angle sums are monotone in each
+radius, and Newton with backtracking on the worst residual converges in a few steps from the
+equal-flower guess.
 
 Layout. A breadth-first walk over the interior vertices, as in the plane (:mod:`.packing`), but
 each step in the frame of its parent: the Möbius map z ↦ (z − a)/(1 − āz) moves the parent's
@@ -124,25 +125,37 @@ def solve_x(topo: Topology, tol: float = ANGLE_SUM_TOL * 1e-4, max_iter: int = 8
     v = np.log(x[inner])
     res, _ = residual(v)
     err = np.abs(res).max()
+    lu, fresh = None, False
     for it in range(1, max_iter + 1):
         report("radii", it - 1, None, "Newton steps")
         if err < tol:
             return x, it - 1
-        try:
-            dv = splu(_jacobian(x, faces, inner, nv)).solve(-res)
-        except RuntimeError as e:  # singular factor: cannot happen for a valid complex
-            raise PackingError(f"disk packing: Newton's Jacobian is singular ({e})") from None
-        step = 1.0
+        if lu is None:
+            try:
+                lu, fresh = splu(_jacobian(x, faces, inner, nv)), True
+            except RuntimeError as e:  # singular factor: cannot happen for a valid complex
+                raise PackingError(f"disk packing: Newton's Jacobian is singular ({e})") from None
+        dv = lu.solve(-res)
+        step, ok = 1.0, False
         for _ in range(50):
             trial = v + step * dv
             if (trial < 0).all():  # x < 1: every circle keeps a positive radius
                 tres, y = residual(trial)
                 terr = np.abs(tres).max() if np.isfinite(tres).all() else np.inf
                 if terr < err:
+                    ok = True
                     break
             step *= 0.5
-        else:
-            break
+        if not ok:
+            if fresh:
+                break  # a fresh Jacobian cannot reduce the residual
+            lu = None  # the kept factorisation misled: factor again
+            continue
+        # chord steps (as .packing's Newton): the factorisation is kept while a step still
+        # contracts the residual twentyfold, so most steps cost one solve, not one LU
+        if terr > 0.05 * err:
+            lu = None
+        fresh = False
         stalled = err < ANGLE_SUM_TOL and terr > 0.5 * err  # rounding level: stop
         v, res, err, x = trial, tres, terr, y
         if stalled:
@@ -209,9 +222,8 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
         (np.ones(int(out.sum())), (owner[out], topo.flower[out])), shape=(nv, nv)
     ).tocsr()
     order, pred = breadth_first_order(adj, root, directed=True, return_predecessors=True)
-    # Extended precision (80-bit on x86, else float64): the walk composes one Möbius map per
-    # level, and near the rim a circle's radius is ~1e-4 of its distance from the origin, so
-    # float64 rounding alone leaves relative tangency errors of ~1e-9 at 10⁴ circles.
+    # Extended precision (80-bit on x86, else float64) for the walk's Möbius compositions: it
+    # halves the walk's error; the rest comes from the float64 angles and is polished away.
     xl = x.astype(np.longdouble)
     e = np.sqrt(xl)  # e^(−h)
     off = _flower_directions(topo, x).astype(np.longdouble)
@@ -256,10 +268,17 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
     z, rad = z.astype(np.complex128), rad.astype(np.float64)
     if not placed.all():
         _place_rest(topo, x, z, rad, placed)
+    worst = _worst(topo, z, rad)
     for _ in range(3):
-        if _worst(topo, z, rad) < POLISH_BELOW:
+        if worst < POLISH_BELOW:
             break
-        z, rad = _polish(topo, z, rad, root)
+        pz, prad = _polish(topo, z, rad, root)
+        now = _worst(topo, pz, prad)
+        if now >= worst:
+            break  # rounding level (a rim circle's |c| + r − 1 is ~1e-16 / r)
+        z, rad, improved, worst = pz, prad, now < 0.1 * worst, now
+        if not improved:
+            break
     return z, rad
 
 
