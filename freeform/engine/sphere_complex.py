@@ -68,9 +68,15 @@ def make_sphere_complex(faces, vertices=None, *, pole: int | None = None, source
     one of highest degree, so the disk is as round as it can be).
     """
     try:
-        f = np.asarray(faces, dtype=np.int64)
-    except (TypeError, ValueError):
-        _fail(source, "faces must be a list of [i, j, k] vertex triples")
+        raw = np.asarray(faces)
+        if raw.dtype.kind == "b" or raw.dtype.kind not in "iuf" and raw.size:
+            raise TypeError
+        f = raw.astype(np.int64)
+    except (TypeError, ValueError, OverflowError):
+        _fail(source, "faces must be a list of [i, j, k] vertex triples (integers)")
+    if raw.dtype.kind == "f" and not (np.isfinite(raw).all() and (raw == f).all()):
+        bad = int(np.argmax(~(np.isfinite(raw) & (raw == f)).reshape(len(raw), -1).all(axis=1)))
+        _fail(source, f"face {bad} names a vertex that is not an integer")
     if f.ndim != 2 or f.shape[1] != 3 or not len(f):
         _fail(source, f"faces must be an (F, 3) list of triangles (got shape {f.shape})")
     if (f < 0).any():

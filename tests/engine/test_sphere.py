@@ -155,6 +155,8 @@ def _open_faces():
         (lambda: torus_hex((5, 6)).faces.tolist(), "Euler characteristic"),
         (lambda: icosphere(0).faces.tolist() + [icosphere(0).faces[3].tolist()], "face 20"),
         (lambda: [[0, 1, 1], [0, 1, 2]], "degenerate"),
+        (lambda: [[0, 1, 2], [0, 2.5, 1]], "face 1 names a vertex that is not an integer"),
+        (lambda: [[0, 1, 2], [0, "a", 1]], "integers"),
     ],
 )
 def test_a_file_that_is_not_a_sphere_is_refused_naming_what_is_wrong(faces, words):
