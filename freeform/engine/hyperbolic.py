@@ -212,7 +212,7 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
     nv = topo.n_vertices
     inner = topo.interior
     if not inner.any():
-        raise PackingError("disk packing needs at least one interior vertex")
+        return _all_horocycles(topo, x)
     if root is None:
         root = int(np.argmax(topo.depth))
     owner = topo.flower_owner
@@ -352,6 +352,23 @@ def _polish(topo: Topology, z, r, root: int):
     except RuntimeError as e:
         raise PackingError(f"disk packing: the tangency system is singular ({e})") from None
     return z + step[:, 0] + 1j * step[:, 1], r + step[:, 2]
+
+
+def _all_horocycles(topo: Topology, x: np.ndarray):
+    """A complex with no interior vertex (a triangulated polygon): all horocycles. The first
+    face's three are placed symmetrically (centres (1 − r)·e^(2πik/3), adjacent ones tangent:
+    2(1 − r) sin(π/3) = 2r), the rest face by face; the origin is their triangle's centre."""
+    nv = topo.n_vertices
+    z = np.zeros(nv, np.complex128)
+    rad = np.zeros(nv)
+    placed = np.zeros(nv, bool)
+    s = np.sin(np.pi / 3)
+    r = s / (1 + s)
+    for k, v in enumerate(topo.faces[0]):
+        z[v], rad[v] = (1 - r) * np.exp(2j * np.pi * k / 3), r
+    placed[topo.faces[0]] = True
+    _place_rest(topo, x, z, rad, placed)
+    return z, rad
 
 
 def _place_rest(topo: Topology, x, z, rad, placed) -> None:

@@ -63,7 +63,7 @@ def _fail(source: str, msg: str):
 def make_sphere_complex(faces, vertices=None, *, pole: int | None = None, source: str = ""):
     """Validate a triangulated sphere; raise :class:`ComplexError` naming the face or vertex.
 
-    ``vertices`` (V,3), if given, orient the faces (outward normals) and are kept as the
+    ``vertices`` (V,3), if given, orient each face (outward) and are kept as the
     complex's drawing, scaled onto the unit sphere. ``pole``: the vertex to puncture (default:
     one of highest degree, so the disk is as round as it can be).
     """
@@ -98,9 +98,7 @@ def make_sphere_complex(faces, vertices=None, *, pole: int | None = None, source
             bad = int(np.argmax(~np.isfinite(norm) | (norm == 0)))
             _fail(source, f"vertex {bad} is not a nonzero finite point")
         v = v / norm[:, None]
-        a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
-        if np.einsum("ij,ij->i", np.cross(b - a, c - a), a + b + c).sum() < 0:
-            f = f[:, ::-1].copy()  # inward on the whole: turn every face
+        f = _outward(f, v)  # as in the plane: faces drawn clockwise are turned
     a, b, c = f.T
     if ((a == b) | (b == c) | (a == c)).any():
         bad = int(np.argmax((a == b) | (b == c) | (a == c)))
@@ -175,8 +173,9 @@ def icosahedron() -> tuple[np.ndarray, np.ndarray]:
 
 
 def _outward(faces: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Each face turned to run counter-clockwise seen from outside (det(a, b, c) > 0)."""
     a, b, c = v[faces[:, 0]], v[faces[:, 1]], v[faces[:, 2]]
-    inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), a) < 0
+    inward = np.einsum("ij,ij->i", np.cross(a, b), c) < 0
     faces = faces.copy()
     faces[inward] = faces[inward][:, ::-1]
     return faces.astype(np.int64)

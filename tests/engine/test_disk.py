@@ -16,7 +16,7 @@ from freeform.engine.params import Params
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 from freeform.engine.torus import torus_hex
 
-from helpers import point_in_polygon, seg_cross
+from helpers import point_in_polygon, seg_cross, wheel
 
 TWO_PI = 2 * np.pi
 
@@ -30,7 +30,16 @@ def _ear_complex():
     return make_complex(faces, v)
 
 
+def _polygon(n: int):
+    """A convex n-gon triangulated as a fan from vertex 0: every vertex on the boundary."""
+    ang = 2 * np.pi * np.arange(n) / n
+    return make_complex(
+        [[0, i, i + 1] for i in range(1, n - 1)], np.stack([np.cos(ang), np.sin(ang)], 1)
+    )
+
+
 COMPLEXES = {
+    "fan-7": lambda: _polygon(7),
     "delaunay-150": lambda: generators.delaunay(150, seed=3),
     "delaunay-700": lambda: generators.delaunay(700, seed=5, sampler="uniform"),
     "hex-7x5": lambda: generators.hex_lattice((7, 5)),
@@ -117,15 +126,19 @@ def test_hyperbolic_angle_sums_are_two_pi(packed):
             i, j, k = f[s], f[(s + 1) % 3], f[(s + 2) % 3]
             if np.isfinite(h[i]):
                 sums[i] += _corner_angle(h[i], h[j], h[k])
-    worst = np.abs(sums - TWO_PI)[topo.interior].max()
+    worst = np.abs(sums - TWO_PI)[topo.interior].max(initial=0)
     assert worst < ANGLE_SUM_TOL
     assert pk.angle_error < ANGLE_SUM_TOL
 
 
 def test_the_most_interior_circle_is_centred(packed):
     cx, pk = packed
-    root = int(np.argmax(cx.topology.depth))
-    assert abs(pk.z[root]) < 1e-12
+    topo = cx.topology
+    if topo.interior.any():
+        assert abs(pk.z[int(np.argmax(topo.depth))]) < 1e-12
+    else:  # all horocycles: the first face's three sit symmetrically about the origin
+        f = topo.faces[0]
+        assert abs(pk.z[f].sum()) < 1e-12 and np.ptp(pk.radii[f]) < 1e-12
 
 
 def test_circles_shrink_toward_the_rim():
@@ -168,7 +181,6 @@ def test_changing_the_geometry_repacks():
     [
         (lambda: torus_hex((6, 6)), "newton", "torus"),
         (lambda: generators.delaunay(60), "cs", "newton only"),
-        (lambda: make_complex([[0, 1, 2]], [[0, 0], [1, 0], [0, 1]]), "newton", "interior"),
     ],
 )
 def test_what_the_disk_cannot_pack_is_refused_in_one_line(cx, solver, words):
@@ -222,3 +234,32 @@ def test_heptagonal_rosettes_shrink_ring_by_ring_toward_the_rim():
     with pytest.raises(ParameterError, match="--rings must be between 1 and") as e:
         hyperbolic_triangulation(0)
     assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("k", [3, 4, 5, 6, 8, 11])
+def test_a_wheel_packs_into_its_exact_symmetric_maximal_packing(k):
+    """k horocycles around a centred circle: adjacent horocycles of radius r centred at
+    (1 − r)·e^(iφ) touch when 2(1 − r) sin(π/k) = 2r, so r = sin(π/k) / (1 + sin(π/k)), and
+    the centre circle touching them all has radius 1 − 2r."""
+    pk = pack_disk(wheel(k))
+    s = np.sin(np.pi / k)
+    r = s / (1 + s)
+    assert abs(pk.radii[0] - (1 - 2 * r)) < 1e-12 and abs(pk.z[0]) < 1e-12
+    assert np.abs(pk.radii[1:] - r).max() < 1e-12
+
+
+def test_the_hyperbolic_radii_do_not_depend_on_which_circle_is_centred():
+    """The maximal packing is unique up to the disk's Möbius maps, which keep hyperbolic radii:
+    laid out from another root, every circle has the same hyperbolic radius."""
+    from freeform.engine.hyperbolic import layout_disk, solve_x
+
+    cx = generators.delaunay(200, seed=8)
+    topo = cx.topology
+    x, _ = solve_x(topo)
+    inner = np.flatnonzero(topo.interior)
+    hs = []
+    for root in (int(np.argmax(topo.depth)), int(inner[0]), int(inner[-1])):
+        z, r = layout_disk(topo, x, root=root)
+        assert abs(z[root]) < 1e-12
+        hs.append(_hyperbolic_radius(z, r)[inner])
+    assert np.abs(hs[1] - hs[0]).max() < 1e-9 and np.abs(hs[2] - hs[0]).max() < 1e-9

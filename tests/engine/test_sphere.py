@@ -189,3 +189,22 @@ def test_the_bench_rows_report_packings_within_the_tolerances():
     assert {r["geometry"] for r in rows} == {"disk", "sphere"}
     assert all(r["angle_error"] <= ANGLE_SUM_TOL for r in rows)
     assert all(r["tangency_error"] <= TANGENCY_TOL for r in rows)
+
+
+@pytest.mark.parametrize(
+    "points, edge_angle",
+    [
+        # tetrahedron: vertices at cos = −1/3 from each other; octahedron: at right angles
+        (np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / np.sqrt(3), None),
+        (np.concatenate([np.eye(3), -np.eye(3)]), np.pi / 2),
+    ],
+    ids=["tetrahedron", "octahedron"],
+)
+def test_platonic_solids_pack_into_equal_circles_at_their_vertices(points, edge_angle):
+    from scipy.spatial import ConvexHull
+
+    edge_angle = np.arccos(-1 / 3) if edge_angle is None else edge_angle
+    f = ConvexHull(points).simplices
+    sp = pack_sphere(make_sphere_complex(f, points))
+    assert np.abs(sp.radii - edge_angle / 2).max() < TANGENCY_TOL
+    assert np.abs(sp.centers - points).max() < 1e-9
