@@ -248,6 +248,35 @@ def sphere_from_dict(c: dict[str, Any], source: str = "") -> SphereComplex:
     return make_sphere_complex(c["faces"], c.get("vertices"), source=source)
 
 
+def read_sphere(path) -> SphereComplex:
+    """A sphere from a design or complex file (its ``complex`` object, or the top level, with
+    ``"sphere": true``). The file's size, nesting and numbers are bounded as for every design
+    file (:func:`.designfile.loads`); errors name the file."""
+    from pathlib import Path
+
+    from .designfile import loads
+    from .errors import DesignFileError
+    from .limits import check, limit
+
+    p = Path(path)
+    try:
+        with p.open("rb") as fh:
+            raw = fh.read(int(limit("file_bytes")) + 1)
+    except FileNotFoundError:
+        raise DesignFileError(f"{p}: no such file") from None
+    except OSError as e:
+        raise DesignFileError(f"{p}: cannot read: {e.strerror or type(e).__name__}") from None
+    check("file_bytes", len(raw), f"{p}: size")
+    data = loads(raw, str(p))
+    c = data.get("complex", data) if isinstance(data, dict) else None
+    if not isinstance(c, dict):
+        raise DesignFileError(f"{p}: expected a JSON object with a 'complex' object")
+    faces = c.get("faces")
+    if isinstance(faces, list):
+        check("faces", len(faces), f"{p}: complex.faces")
+    return sphere_from_dict(c, source=str(p))
+
+
 def sphere_to_dict(sc: SphereComplex) -> dict[str, Any]:
     """The ``complex`` object of a sphere's file (read back by :func:`sphere_from_dict`)."""
     return {

@@ -137,10 +137,17 @@ def test_the_balanced_packing_does_not_depend_on_the_punctured_vertex():
     assert np.abs(a.radii - b.radii).max() < 1e-8
 
 
-def test_a_sphere_file_round_trips():
+def test_a_sphere_file_round_trips(tmp_path):
+    import json
+
+    from freeform.engine.sphere_complex import read_sphere
+
     sc = icosphere(1)
-    back = sphere_from_dict(sphere_to_dict(sc), source="ico.json")
+    path = tmp_path / "ico.json"
+    path.write_text(json.dumps({"complex": sphere_to_dict(sc)}))
+    back = read_sphere(path)
     assert (back.faces == sc.faces).all() and np.allclose(back.vertices, sc.vertices)
+    assert np.abs(pack_sphere(back).radii - pack_sphere(sc).radii).max() < 1e-12
 
 
 def _open_faces():
