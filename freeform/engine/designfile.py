@@ -103,6 +103,14 @@ def design_to_dict(
         },
     }
     out["strands"], out["crossings"] = _strands_and_crossings(d, xy, digits)
+    if d.params.geometry != "plane":  # issue 14 (DESIGN: a top-level key, only off the plane)
+        # before "packing": the reader's fast path parses only the fields ahead of it
+        head = ("format", "version", "params", "complex")
+        out = {
+            **{k: out[k] for k in head},
+            "geometry": d.params.geometry,
+            **{k: v for k, v in out.items() if k not in head},
+        }
     if d.auto_tau is not None:  # quality branch: the per-circle τ and how it was found
         out["tau_field"] = d.auto_tau.tau.tolist()
         out["stats"]["auto_tau"] = d.auto_tau.summary()
@@ -199,8 +207,6 @@ def _params_dict(d: Design) -> dict[str, Any]:
         "layers": p.layers,
         "solver": p.solver,
     }
-    if p.geometry != "plane":  # issue 14: written only off the plane (older files stay the same)
-        out["geometry"] = p.geometry
     if d.auto_tau is not None:
         out["tau"] = "auto"
         out["tau_start"] = d.auto_tau.options.start
@@ -351,6 +357,14 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
             f"{source}: params.{show(unknown[0])[1:-1]} is not a parameter "
             f"(known: {', '.join(sorted(known))})"
         )
+    geometry = data.get("geometry")
+    if geometry is not None:  # top level (DESIGN); params.geometry is accepted too
+        choices = Params.__dataclass_fields__["geometry"].metadata["choices"]
+        if geometry not in choices:
+            raise DesignFileError(
+                f"{source}: geometry must be one of {', '.join(choices)} (got {show(geometry)})"
+            )
+        params = {**params, "geometry": geometry}
     params_from_dict(params, source=source)  # checked here, so errors name the file
     torus = c.get("torus", False)
     if not isinstance(torus, bool):

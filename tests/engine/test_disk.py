@@ -198,6 +198,7 @@ def test_the_design_file_keeps_the_disk_packings_invariants_and_its_geometry(tmp
     path = tmp_path / "disk.json"
     path.write_bytes(encode(design_for(cx, Params(geometry="disk"))))
     data = json.loads(path.read_text())
+    assert data["geometry"] == "disk"
     back, params = read_file(str(path))
     assert params_from_dict(params).geometry == "disk"
     c = np.array(data["packing"]["centers"])
@@ -263,3 +264,16 @@ def test_the_hyperbolic_radii_do_not_depend_on_which_circle_is_centred():
         assert abs(z[root]) < 1e-12
         hs.append(_hyperbolic_radius(z, r)[inner])
     assert np.abs(hs[1] - hs[0]).max() < 1e-9 and np.abs(hs[2] - hs[0]).max() < 1e-9
+
+
+def test_a_file_with_an_unknown_geometry_is_refused_naming_the_key(tmp_path):
+    import json
+
+    from freeform.engine.designfile import read_file
+    from freeform.engine.errors import DesignFileError
+
+    path = tmp_path / "g.json"
+    faces = generators.delaunay(30).faces.tolist()
+    path.write_text(json.dumps({"geometry": "saddle", "complex": {"faces": faces}}))
+    with pytest.raises(DesignFileError, match="g.json: geometry must be one of plane, disk"):
+        read_file(str(path))
