@@ -98,6 +98,7 @@ class Complex:
     topology: Topology
     source: str = ""
     layout: GadgetLayout | None = None  # the validated gadgets (set by make_complex)
+    tuning: object = None  # engine.tuning.Tuning | None: per-rosette τ, α, colour (issue 11)
 
 
 def _fail(source: str, msg: str):

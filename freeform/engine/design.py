@@ -23,6 +23,7 @@ from .patch import CYCLIC, HEXAGON, KIND_NAMES, Patch, build_patch
 from .records import Derived, frozen
 from .selection import select
 from .strands import REGION_NAMES, Strands, build_strands
+from .tuning import alpha_per_circle, tuned_tau
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,10 +54,14 @@ class Design:
     structure: Structure
     geometry: MotifGeometry
     auto_tau: TauField | None = None  # the per-circle τ when params.tau_auto (quality branch)
+    tuned_tau: np.ndarray | None = None  # (V,) the τ drawn when rosettes are tuned (tuning.py)
 
     @property
     def tau(self):
-        """The τ the design was evaluated with: params.tau, or the per-circle (V,) field."""
+        """The τ the design was evaluated with: params.tau, or the per-circle (V,) field (with
+        the complex's per-rosette overrides)."""
+        if self.tuned_tau is not None:
+            return self.tuned_tau
         return self.params.tau if self.auto_tau is None else self.auto_tau.tau
 
     @property
@@ -244,11 +249,14 @@ def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
     # τ is one number, or the per-circle field auto τ draws with (restructure under auto τ)
     tau = Params().tau if tau is None else float(tau) if np.ndim(tau) == 0 else frozen(tau)
     theta = Params().theta if theta is None else float(theta)
-    x_mask = barrel_x_mask(patch, tau, theta)
+    drawn_tau = tuned_tau(cx.tuning, tau, cx.n_vertices)  # tuned rosettes keep their own τ
+    x_mask = barrel_x_mask(patch, drawn_tau, theta)
     motifs = build_motifs(patch, kept, x_mask)
     cache = linear_cache(motifs)
     # strands' combinatorics come from any valid geometry: the reference parameters'
-    ref = evaluate_motifs(motifs, tau, theta, cache)
+    ref = evaluate_motifs(
+        motifs, drawn_tau, theta, cache, alpha_per_circle(cx.tuning, cx.n_vertices)
+    )
     return Structure(
         complex=cx,
         packing=pk,
@@ -279,7 +287,7 @@ def restructure(structure: Structure, tau, theta: float) -> Structure:
     s = structure
     if s.x_mask is None or not len(s.x_mask):
         return s
-    new = barrel_x_mask(s.patch, tau, theta)
+    new = barrel_x_mask(s.patch, tuned_tau(s.complex.tuning, tau, s.complex.n_vertices), theta)
     hexes = np.flatnonzero(s.patch.kind == HEXAGON)
     near = np.searchsorted(hexes, s.motifs.x.near_poly)  # only the barrels that are drawn
     if np.array_equal(new[near], s.x_mask[near]):
@@ -304,8 +312,17 @@ def evaluate(
     if tau_field is None and params.tau_auto and optimise:
         tau_field = auto_tau(structure, AutoTau(start=params.tau))
     tau = params.tau if tau_field is None else tau_field.tau
-    geo = evaluate_motifs(structure.motifs, tau, params.theta, structure.cache)
-    return Design(params=params, structure=structure, geometry=geo, auto_tau=tau_field)
+    cx = structure.complex
+    tuned = None
+    if cx.tuning is not None:  # per-rosette overrides (engine.tuning)
+        tau = tuned = tuned_tau(cx.tuning, tau, cx.n_vertices)
+        if np.ndim(tuned) == 0:
+            tuned = None
+    alphas = alpha_per_circle(cx.tuning, cx.n_vertices)
+    geo = evaluate_motifs(structure.motifs, tau, params.theta, structure.cache, alphas)
+    return Design(
+        params=params, structure=structure, geometry=geo, auto_tau=tau_field, tuned_tau=tuned
+    )
 
 
 def build_design(cx: Complex, params: Params | None = None) -> Design:

@@ -19,6 +19,7 @@ from .design import Design
 from .errors import ComplexError, DesignFileError
 from .params import Params
 from .records import frozen
+from .tuning import parse_rosettes, tuning_to_dict
 
 FORMAT = "freeform-design"
 VERSION = 1
@@ -91,6 +92,7 @@ def complex_to_dict(cx: Complex) -> dict[str, Any]:
         "torus": cx.torus,
         "gadgets": {"square": cx.gadgets.square.tolist(), "bowtie": cx.gadgets.bowtie.tolist()},
         "keep": None if cx.keep is None else cx.keep.astype(bool).tolist(),
+        "rosettes": tuning_to_dict(cx.tuning),
     }
 
 
@@ -163,7 +165,21 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
         raise
     except (TypeError, ValueError) as e:
         raise DesignFileError(f"{source}: complex is malformed: {e}") from None
-    return cx, params
+    return _with_rosettes(cx, data, source), params
+
+
+def _with_rosettes(cx: Complex, data: dict, source: str) -> Complex:
+    """The complex with its per-rosette tuning (engine.tuning): ``complex.rosettes``, or a
+    top-level ``rosettes`` object (a design file's top-level ``rosettes`` is the list of drawn
+    rosettes it reports, not tuning: that list is ignored here)."""
+    import dataclasses
+
+    c = data["complex"]
+    key, obj = "complex.rosettes", c.get("rosettes")
+    if obj is None and isinstance(data.get("rosettes"), dict):
+        key, obj = "rosettes", data["rosettes"]
+    t = parse_rosettes(obj, cx.n_vertices, cx.topology.boundary, source, key)
+    return cx if t is None else dataclasses.replace(cx, tuning=t)
 
 
 def _keep(keep, source):

@@ -36,7 +36,7 @@ from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
 from freeform.look import Look
 from freeform.render.faces import FaceFill
-from freeform.render.palettes import face_colors, palette
+from freeform.render.palettes import face_colors, palette, with_face_overrides
 from freeform.render.pattern import PatternLayer, StrokeStyle
 from freeform.render.runs import StrandNet, build_runs
 from freeform.render.scene import Background, Scene
@@ -147,10 +147,13 @@ def background_color(look: Look):
 def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
     """(G, 4) straight-alpha colour of every face of a structure for a look (alpha 0: in the
     background colour, not drawn)."""
+    from freeform.engine.tuning import face_color_overrides
+
     st = structure.strands
-    return face_colors(
+    base = face_colors(
         look.palette, st.face_kind, st.face_parity, look.color_by, background_color(look)
     )
+    return with_face_overrides(base, face_color_overrides(structure))  # per-rosette colours
 
 
 def stroke_style(design: Design, look: Look) -> StrokeStyle:

@@ -142,6 +142,27 @@ def face_colors(pal: Palette | str, kind, parity, by: str = "kind", background=N
     return lut[key]
 
 
+def with_face_overrides(colors, overrides):
+    """``colors (G, 4)`` with some faces repainted: ``overrides`` is (faces (k,), "#rrggbb"
+    each) or None (per-rosette colours from the complex's tuning, ``engine.tuning``). The one
+    hook by which a design's own colours enter the look's face colours.
+
+    >>> import numpy as np
+    >>> with_face_overrides(np.zeros((2, 4)), (np.array([1]), ["#ff0000"]))[:, 0].tolist()
+    [0.0, 1.0]
+    """
+    import numpy as np
+
+    from freeform.render.scene import rgba
+
+    if overrides is None or not len(overrides[0]):
+        return colors
+    out = np.array(colors, dtype=np.float64, copy=True)
+    faces, hexes = overrides
+    out[np.asarray(faces, np.int64)] = [rgba(c) for c in hexes]
+    return out
+
+
 # ----------------------------------------------------------------------------- contrast
 #
 # Two measures, for two jobs (tests/render/test_palettes.py applies both to every palette):

@@ -61,10 +61,14 @@ def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarr
     return out
 
 
-def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) -> MotifGeometry:
+def evaluate(
+    mt: Motifs, tau, theta: float, cache: LinearCache | None = None, alpha_circle=None
+) -> MotifGeometry:
     """All motif coordinates for τ (scalar or per-circle (V,)) and θ (radians).
 
-    This is the per-frame path: a few dozen array operations per chunk of polygons.
+    ``alpha_circle`` (V,) float64 or None: a tuned star's own α (nan: the θ rule), see
+    :mod:`freeform.engine.tuning`. This is the per-frame path: a few dozen array operations
+    per chunk of polygons.
     """
     S, Q = mt.n_star, mt.n_fill
     per_circle = np.ndim(tau) != 0
@@ -82,7 +86,11 @@ def evaluate(mt: Motifs, tau, theta: float, cache: LinearCache | None = None) ->
 
     star_ok = np.empty(S, bool)
     apex_ok = np.empty(Q, bool)
-    ratio = alpha(theta, mt.star_sizes)[mt.star_size_index] * mt.star_rcos
+    ratio = alpha(theta, mt.star_sizes)[mt.star_size_index]
+    if alpha_circle is not None:  # tuned stars: their own inner circle, whatever θ is
+        own = np.asarray(alpha_circle)[mt.star_owner]
+        ratio = np.where(np.isnan(own), ratio, own)
+    ratio = ratio * mt.star_rcos
     if per_circle:
         ratio = ratio * np.asarray(tau)[mt.star_owner]
     else:
