@@ -8,7 +8,8 @@ Sections (each a function returning rows and a table):
   of about 1,000 and 10,000 rosettes;
 - render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
 - live: the viewer's per-frame update+upload for every style, auto τ and a gadget design at
-  about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``).
+  about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``);
+- edit: the viewer editor's rebuild per edit at 1,000 points (``bench_edit``).
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -166,6 +167,10 @@ def format_tables(res: dict) -> str:
         note = res.get("live_note")
         live = format_live(res["live"], res.get("live_stall"))
         lines += ["", f"live: {note}"] if note else ["", *live]
+    if "edit" in res:
+        from .bench_edit import format_edit
+
+        lines += ["", *format_edit(res["edit"])]
     return "\n".join(lines)
 
 
@@ -187,6 +192,9 @@ def run_bench(args) -> int:
     from .bench_live import live_section
 
     res["live"], res["live_stall"], note = live_section(quick)
+    from .bench_edit import bench_edit
+
+    res["edit"] = bench_edit(quick)
     if note:
         res["live_note"] = note
     out = dict(res)
