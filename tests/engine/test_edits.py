@@ -136,7 +136,7 @@ def test_undo_and_redo_walk_the_records_for_a_hundred_steps(base):
     for k in range(100):
         h = h.undo()
         assert h.current is states[-2 - k]
-    for k in range(100):
+    for _ in range(100):
         h = h.redo()
     assert h.current is states[-1]
     with pytest.raises(EditError, match="nothing to redo"):
