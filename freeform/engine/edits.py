@@ -8,11 +8,18 @@ the keep mask, the square and bowtie gadget marks and the per-rosette tuning
 (``make_complex``: orientation, gadget placement, ...) and is what a refused edit fails in.
 :class:`History` is a stack of records: undo and redo move along it.
 
-Faces. Moving a point keeps the complex's faces while every face stays counter-clockwise (a
-hand-made complex keeps its combinatorics under small moves); a move that folds a face, and
-every added or deleted point, falls back to the Delaunay triangulation of the points. Deleting
-a point renumbers the vertices after it; marks and tuning follow their vertices (a mark on the
-deleted point goes with it).
+Faces. A hand-made complex keeps its combinatorics wherever an edit does not reach:
+
+- moving a point keeps the faces while every face stays counter-clockwise (a move that folds
+  one falls back to the Delaunay triangulation of the points);
+- a point added inside the complex is inserted locally (Bowyer–Watson: the faces around it
+  whose circumcircles contain it are replaced by a fan to the new point, so a Delaunay
+  complex stays Delaunay); a point outside it triangulates everything afresh (Delaunay);
+- deleting an interior point re-triangulates the polygon of its neighbours (ear clipping,
+  fattest ear first); deleting a boundary point drops its faces.
+
+Deleting a point renumbers the vertices after it; marks and tuning follow their vertices (a
+mark on the deleted point goes with it).
 """
 
 from __future__ import annotations
@@ -147,14 +154,14 @@ def spacing(e: Edited) -> float:
     return float(np.median(d)) if d.size else 1.0
 
 
-def _check_gap(e: Edited, xy, skip: int = -1) -> None:
+def _check_gap(e: Edited, xy, skip: int = -1, gap: float | None = None) -> None:
     if e.n == 0:
         return
     d = np.linalg.norm(e.points - np.asarray(xy, np.float64), axis=1)
     if skip >= 0:
         d[skip] = np.inf
     v = int(np.argmin(d))
-    if d[v] < MIN_GAP * spacing(e):
+    if d[v] < MIN_GAP * (spacing(e) if gap is None else gap):
         raise EditError(f"({xy[0]:.4g}, {xy[1]:.4g}) is on top of point {v}")
 
 
@@ -165,23 +172,27 @@ def _check_vertex(e: Edited, v: int) -> int:
     return v
 
 
-def add_point(e: Edited, xy) -> Edited:
-    """A new point at ``xy`` (the last vertex); the faces become Delaunay."""
+def add_point(e: Edited, xy, gap: float | None = None) -> Edited:
+    """A new point at ``xy`` (the last vertex); the faces become Delaunay. ``gap``: the
+    spacing the "on top of another point" check uses (default :func:`spacing`)."""
     xy = np.asarray(xy, np.float64).reshape(2)
     if not np.isfinite(xy).all():
         raise EditError("a point needs finite coordinates")
-    _check_gap(e, xy)
+    _check_gap(e, xy, gap=gap)
     keep = None if e.keep is None else frozen(np.append(e.keep, True))
-    return replace(e, points=frozen(np.vstack([e.points, xy])), faces=None, keep=keep)
+    pts = np.vstack([e.points, xy])
+    faces = None if e.faces is None else _insert(pts, e.faces, e.n)
+    return replace(e, points=frozen(pts), faces=faces, keep=keep)
 
 
-def move_point(e: Edited, v: int, xy) -> Edited:
-    """Point ``v`` moved to ``xy``; the faces stay while none folds over."""
+def move_point(e: Edited, v: int, xy, gap: float | None = None) -> Edited:
+    """Point ``v`` moved to ``xy``; the faces stay while none folds over (``gap``: as for
+    :func:`add_point`; a drag passes the spacing at its start)."""
     v = _check_vertex(e, v)
     xy = np.asarray(xy, np.float64).reshape(2)
     if not np.isfinite(xy).all():
         raise EditError("a point needs finite coordinates")
-    _check_gap(e, xy, skip=v)
+    _check_gap(e, xy, skip=v, gap=gap)
     pts = np.array(e.points)
     pts[v] = xy
     faces = e.faces
@@ -205,6 +216,15 @@ def delete_point(e: Edited, v: int) -> Edited:
     bt = new[e.bowtie] if len(e.bowtie) else e.bowtie
     if len(bt):
         bt = bt[(bt >= 0).all(axis=1)]
+    faces = None
+    if e.faces is not None:
+        local = _remove(e.points, e.faces, v)
+        if local is not None:
+            faces = frozen(new[local], np.int64)
+            try:  # a boundary point's faces dropped may pinch the disk: then Delaunay
+                make_complex(faces, np.delete(e.points, v, axis=0))
+            except FreeformError:
+                faces = None
     tuning = None
     if e.tuning is not None:
         tuning = make_tuning(
@@ -213,12 +233,125 @@ def delete_point(e: Edited, v: int) -> Edited:
     return replace(
         e,
         points=frozen(np.delete(e.points, v, axis=0)),
-        faces=None,
+        faces=faces,
         keep=None if e.keep is None else frozen(np.delete(e.keep, v)),
         square=frozen(sq[sq >= 0], np.int64),
         bowtie=frozen(np.asarray(bt, np.int64).reshape(-1, 2)),
         tuning=tuning,
     )
+
+
+def _ccw(pts: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Faces turned counter-clockwise, and their signed doubled areas."""
+    z = pts[faces]
+    a, b = z[:, 1] - z[:, 0], z[:, 2] - z[:, 0]
+    area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    f = np.where((area < 0)[:, None], faces[:, [0, 2, 1]], faces)
+    return f
+
+
+def _area2(pts, f) -> np.ndarray:
+    z = pts[f]
+    a, b = z[..., 1, :] - z[..., 0, :], z[..., 2, :] - z[..., 0, :]
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _insert(pts: np.ndarray, faces: np.ndarray, p: int) -> np.ndarray | None:
+    """Faces with point ``p`` (the last of ``pts``) inserted by Bowyer–Watson, or None where
+    it lies outside every face (the caller triangulates afresh)."""
+    f = _ccw(pts, np.asarray(faces, np.int64))
+    q = pts[p]
+    z = pts[f]
+    # inside (or on) a face: all three edge cross products non-negative
+    e0, e1 = z, np.roll(z, -1, axis=1)
+    side = (e1[..., 0] - e0[..., 0]) * (q[1] - e0[..., 1]) - (e1[..., 1] - e0[..., 1]) * (
+        q[0] - e0[..., 0]
+    )
+    inside = np.flatnonzero((side >= 0).all(axis=1))
+    if not len(inside):
+        return None
+    # the incircle determinant (positive: q inside the circumcircle of a ccw face)
+    d = z - q
+    m = np.concatenate([d, (d**2).sum(axis=2, keepdims=True)], axis=2)
+    incircle = np.linalg.det(m) > 0
+    # the cavity: faces reached from the containing one through shared edges, q in their
+    # circumcircles
+    half = {}
+    for i, (a, b, c) in enumerate(f.tolist()):
+        half[(a, b)] = half[(b, c)] = half[(c, a)] = i
+    cavity, todo = {int(inside[0])}, [int(inside[0])]
+    while todo:
+        i = todo.pop()
+        a, b, c = f[i].tolist()
+        for x, y in ((a, b), (b, c), (c, a)):
+            j = half.get((y, x))
+            if j is not None and j not in cavity and incircle[j]:
+                cavity.add(j)
+                todo.append(j)
+    rim = []
+    for i in cavity:
+        a, b, c = f[i].tolist()
+        for x, y in ((a, b), (b, c), (c, a)):
+            if half.get((y, x)) not in cavity:
+                rim.append((x, y, p))
+    new = np.array(rim, np.int64)
+    if (_area2(pts, new) <= 0).any():
+        return None  # the cavity is not star-shaped from q (a non-Delaunay complex)
+    keep = np.ones(len(f), bool)
+    keep[list(cavity)] = False
+    return frozen(np.vstack([f[keep], new]))
+
+
+def _remove(pts: np.ndarray, faces: np.ndarray, v: int) -> np.ndarray | None:
+    """Faces without vertex ``v`` (old numbering): an interior vertex's hole ear-clipped, a
+    boundary vertex's faces dropped; None where that fails (the caller triangulates afresh)."""
+    f = _ccw(pts, np.asarray(faces, np.int64))
+    at = (f == v).any(axis=1)
+    rest = f[~at]
+    nxt = {}
+    for a, b, c in f[at].tolist():
+        # rotate to (v, x, y): the link edge x → y runs counter-clockwise round v
+        x, y = (b, c) if a == v else (c, a) if b == v else (a, b)
+        nxt[x] = y
+    if set(nxt) != set(nxt.values()):
+        return frozen(rest) if len(rest) else None  # boundary: the hole opens to the outside
+    ring, x = [], next(iter(nxt))
+    for _ in range(len(nxt)):
+        ring.append(x)
+        x = nxt[x]
+    if x != ring[0] or len(ring) != len(nxt):
+        return None
+    tris = []
+    while len(ring) > 3:
+        best, score = -1, -np.inf
+        k = len(ring)
+        for i in range(k):
+            a, b, c = ring[i - 1], ring[i], ring[(i + 1) % k]
+            tri = np.array([a, b, c])
+            if _area2(pts, tri) <= 0:
+                continue
+            others = [w for w in ring if w not in (a, b, c)]
+            if others:
+                tq = pts[tri]
+                o = pts[others]
+                s = [
+                    (tq[(j + 1) % 3, 0] - tq[j, 0]) * (o[:, 1] - tq[j, 1])
+                    - (tq[(j + 1) % 3, 1] - tq[j, 1]) * (o[:, 0] - tq[j, 0])
+                    for j in range(3)
+                ]
+                if ((s[0] >= 0) & (s[1] >= 0) & (s[2] >= 0)).any():
+                    continue  # another ring point inside: not an ear
+            sides = np.linalg.norm(pts[tri] - pts[np.roll(tri, 1)], axis=1)
+            fat = _area2(pts, tri) / max(float((sides**2).sum()), 1e-300)
+            if fat > score:
+                best, score = i, fat
+        if best < 0:
+            return None
+        k = len(ring)
+        tris.append((ring[best - 1], ring[best], ring[(best + 1) % k]))
+        ring.pop(best)
+    tris.append(tuple(ring))
+    return frozen(np.vstack([rest, np.array(tris, np.int64)]))
 
 
 def set_kept(e: Edited, v: int, kept: bool) -> Edited:

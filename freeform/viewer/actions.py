@@ -105,8 +105,8 @@ def _save_png(app, arg: object) -> None:
 
 def _save_svg(app, arg: object) -> None:
     design = settled_design(app)
-    from freeform.fileio import atomic_write
     from freeform.export.svg import design_svg
+    from freeform.fileio import atomic_write
 
     atomic_write(str(arg), design_svg(design, app.state.look))
     app.state.say(f"wrote {arg}")
@@ -130,6 +130,26 @@ def _quit(app, arg: object) -> None:
     app.quit = True
 
 
+def _edit_delete(app, arg: object) -> None:
+    import imgui_bundle.imgui as imgui
+
+    io = imgui.get_io()
+    sx, sy = io.display_framebuffer_scale.x, io.display_framebuffer_scale.y
+    px = (io.mouse_pos.x * sx, io.mouse_pos.y * sy)
+    fb = app.win.framebuffer_size()
+    ok = px[0] == px[0] and abs(px[0]) < 1e30  # no mouse: the selected point
+    app.editor.delete_selected(app, px if ok else None, fb)
+
+
+def _edit_save(app, arg: object) -> None:
+    app.editor.save(app, str(arg or app.state.edit_path))
+
+
+def _edit_tune(app, arg: object) -> None:
+    v, entry = arg  # type: ignore[misc]
+    app.editor.tune(app, int(v), dict(entry))
+
+
 #: action name (``state.ACTIONS``) → what it does
 HANDLERS: dict[str, Callable[[Any, object], None]] = {
     "rebuild": _rebuild,
@@ -143,4 +163,10 @@ HANDLERS: dict[str, Callable[[Any, object], None]] = {
     "fit": lambda app, arg: app.fit_camera(),
     "fullscreen": lambda app, arg: app.toggle_fullscreen(),
     "quit": _quit,
+    "edit": lambda app, arg: app.editor.toggle(app),
+    "edit_undo": lambda app, arg: app.editor.undo(app),
+    "edit_redo": lambda app, arg: app.editor.redo(app),
+    "edit_save": _edit_save,
+    "edit_tune": _edit_tune,
+    "edit_delete": _edit_delete,
 }

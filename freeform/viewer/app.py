@@ -49,6 +49,7 @@ from freeform.viewer import camera as cam
 from freeform.viewer.animation import sample
 from freeform.viewer.builder import Builder, BuildRequest, BuildResult, RefreshResult
 from freeform.viewer.drawing import PatternTexture, Picture, samples_for
+from freeform.viewer.editor import Editor
 from freeform.viewer.options import FrameError, Hooks, Options
 from freeform.viewer.playlist import Item
 from freeform.viewer.state import AppState
@@ -79,6 +80,7 @@ class App:
         self.win = Window(self.opt, on_drop=lambda path: state.ask("load", path))
         self.picture = Picture()  # the drawing of the design and the textures it goes into
 
+        self.editor = Editor()  # edit mode (E): input → edits → builds (viewer/editor.py)
         self.model: Model | None = None  # the design on screen and all it is built from
         self._sent = None  # the last background work handed to the builder
         self.fit_bounds: tuple[float, float, float, float] | None = None
@@ -229,8 +231,8 @@ class App:
             if self.exhibition is not None and isinstance(r.request.tag, Item):
                 self.exhibition.on_result(r, self.state.clock_s)
                 continue
-            if r.number != self.latest:
-                continue  # superseded by a newer request
+            if r.number != self.latest and not self.editor.shows(r):
+                continue  # superseded (an edit's build shows while newer edits wait: a drag)
             if not r.ok:
                 log.warning("build failed: %s", r.error)
                 self.state.say(r.error or "build failed", error=True)
@@ -238,7 +240,8 @@ class App:
                     self.exit_code, self.quit = 2, True  # a scripted run with nothing to show
                 continue
             self.install(r)
-            self.state.say(f"built {r.request.source.describe()} in {r.seconds:.2f} s")
+            if not self.editor.installed(self, r):
+                self.state.say(f"built {r.request.source.describe()} in {r.seconds:.2f} s")
 
     def take_refresh(self, r: RefreshResult) -> None:
         """Background work for the model on screen is done: the model takes it (or drops it,
@@ -393,6 +396,7 @@ class App:
             input.handle_input(self, fb)
             st.live = self.live_params()
             self.background_images()
+            self.editor.overlay(self, fb)  # edit mode: the points over the picture
             if st.show_ui:
                 panel.control_panel(st, self.animated())
             if st.show_ui or self.exhibition is None:

@@ -59,6 +59,7 @@ class BuildRequest:
     complex: Complex | None = None
     file_params: bool = False
     tag: object = None  # the caller's label (e.g. a playlist position), returned unchanged
+    make: object = None  # () -> Complex, run on the builder thread (the editor's drags)
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,7 +114,7 @@ def _complex_key(req: BuildRequest, cx: Complex) -> tuple:
     """When two requests are of the same complex (so one model serves both): the same complex
     object, generator options, or file (path, size and modification time, so an edited file is
     packed again)."""
-    if req.complex is not None:
+    if req.complex is not None or req.make is not None:
         return ("object", id(cx))
     if req.source.is_file:
         st = os.stat(req.source.complex)
@@ -268,6 +269,8 @@ class Builder:
         try:
             self._stage(0)
             cx = req.complex
+            if cx is None and req.make is not None:
+                cx = req.make()
             if cx is None:
                 cx, stored = load(req.source)
                 if req.file_params and stored:
@@ -276,7 +279,7 @@ class Builder:
             key = _complex_key(req, cx)
             last = self._last
             same = last is not None and last[0] == key
-            if same and (req.complex is None or last[1].complex is cx):
+            if same and (req.complex is None and req.make is None or last[1].complex is cx):
                 self._stage(2)
                 model = last[1].rebuilt(params)  # the packing (or more) is reused
             else:

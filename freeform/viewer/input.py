@@ -32,7 +32,13 @@ def handle_input(app, fb: tuple[int, int]) -> None:
     st = app.state
     sx, sy = io.display_framebuffer_scale.x, io.display_framebuffer_scale.y
     mouse = (io.mouse_pos.x * sx, io.mouse_pos.y * sy)
-    if not io.want_capture_mouse and app.structure is not None:
+    if st.editing:  # edit mode: the editor has the buttons (viewer/editor.py)
+        over = not io.want_capture_mouse and app.structure is not None
+        if over and io.mouse_wheel and math.isfinite(mouse[0]):
+            st.camera = cam.zoom_about(st.camera, fb, mouse, WHEEL_ZOOM**io.mouse_wheel)
+        if math.isfinite(mouse[0]):
+            app.editor.mouse(app, fb, mouse, over)
+    elif not io.want_capture_mouse and app.structure is not None:
         if io.mouse_wheel and math.isfinite(mouse[0]):
             st.camera = cam.zoom_about(st.camera, fb, mouse, WHEEL_ZOOM**io.mouse_wheel)
         if imgui.is_mouse_double_clicked(imgui.MouseButton_.left):
@@ -48,7 +54,10 @@ def handle_input(app, fb: tuple[int, int]) -> None:
             app.dragging = False
     if io.want_capture_keyboard:
         return
+    ctrl = io.key_ctrl or io.key_super
     for sc in SHORTCUTS:
+        if sc.ctrl != ctrl or (sc.shift is not None and sc.shift != io.key_shift):
+            continue
         if any(imgui.is_key_pressed(getattr(imgui.Key, k), sc.repeat) for k in sc.keys):
             key_op(app, sc.op, io.key_shift)
 
@@ -107,6 +116,16 @@ def _help(app, shift: bool) -> None:
     app.state.show_help = not app.state.show_help
 
 
+def _edit_only(action: str) -> Callable[[Any, bool], None]:
+    """An edit-mode key: asks for ``action`` while editing, does nothing otherwise."""
+
+    def op(app, shift: bool) -> None:
+        if app.state.editing:
+            app.state.ask(action, app.state.edit_path if action == "edit_save" else None)
+
+    return op
+
+
 def _quit(app, shift: bool) -> None:
     if app.state.show_help:
         app.state.show_help = False  # Esc closes the help first
@@ -132,4 +151,10 @@ KEY_OPS: dict[str, Callable[[Any, bool], None]] = {
     "zoom-": _zoomer(1.0 / KEY_ZOOM),
     "help": _help,
     "quit": _quit,
+    "edit": _asker("edit"),
+    "edit_delete": _edit_only("edit_delete"),
+    "edit_undo": _edit_only("edit_undo"),
+    "edit_redo": _edit_only("edit_redo"),
+    "edit_redo_z": _edit_only("edit_redo"),  # Ctrl+Shift+Z
+    "edit_save": _edit_only("edit_save"),
 }

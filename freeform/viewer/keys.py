@@ -21,6 +21,8 @@ class Shortcut:
     does: str
     op: str
     repeat: bool = False  # whether holding the key repeats it
+    ctrl: bool = False  # only with Ctrl (Cmd) held; the others only without it
+    shift: bool | None = None  # True / False: only with / without Shift; None: either
 
 
 SHORTCUTS: tuple[Shortcut, ...] = (
@@ -40,6 +42,17 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut(("_0", "home"), "0, Home", "fit the design to the window", "fit"),
     Shortcut(("equal", "keypad_add"), "+ / -", "zoom in / out about the centre", "zoom+", True),
     Shortcut(("minus", "keypad_subtract"), "", "", "zoom-", True),
+    Shortcut(("e",), "E", "edit mode on / off (points, keep, gadgets, tuning)", "edit"),
+    Shortcut(
+        ("delete", "backspace"),
+        "Delete",
+        "edit mode: remove the point under the cursor",
+        "edit_delete",
+    ),
+    Shortcut(("z",), "Ctrl+Z", "edit mode: undo", "edit_undo", True, ctrl=True, shift=False),
+    Shortcut(("y",), "Ctrl+Y, Ctrl+Shift+Z", "edit mode: redo", "edit_redo", True, ctrl=True),
+    Shortcut(("z",), "", "", "edit_redo_z", True, ctrl=True, shift=True),
+    Shortcut(("s",), "Ctrl+S", "edit mode: save the complex file", "edit_save", ctrl=True),
     Shortcut(("f1", "slash"), "F1, ?", "this help", "help"),
     Shortcut(("escape", "q"), "Esc, Q", "close this help; quit", "quit"),
 )
@@ -50,4 +63,7 @@ MOUSE_HELP = (
     ("wheel", "zoom about the cursor"),
     ("double-click", "fit to the window"),
     ("drop a file", "load a design or complex file"),
+    ("edit: click / drag / right-click", "add / move / remove a point (tool: points)"),
+    ("edit: click a rosette", "keep or drop it, mark a gadget, or pick it to tune"),
+    ("edit: middle drag", "pan"),
 )

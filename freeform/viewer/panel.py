@@ -280,6 +280,74 @@ def output_section(state: AppState) -> None:
         state.show_help = not state.show_help
 
 
+def editor_section(state: AppState) -> None:
+    """Edit mode (viewer/editor.py): tool, undo / redo, save, and the picked rosette's tuning."""
+    on = imgui.checkbox("edit mode (E)##ed", state.editing)[0]
+    _record(state, "ed.mode")
+    if on:
+        state.ask("edit")
+    if not state.editing:
+        imgui.text_disabled("E: edit points, keep, gadgets, tuning")
+        return
+    from freeform.viewer.editor import TOOLS
+
+    for i, tool in enumerate(TOOLS):
+        if i:
+            imgui.same_line()
+        if imgui.radio_button(f"{tool}##ed", state.edit_tool == tool):
+            state.edit_tool = tool
+        _record(state, f"ed.tool.{tool}")
+    n, back, fwd = state.edit_counts
+    imgui.text(f"{n} points; {back} undo, {fwd} redo steps")
+    if imgui.button("undo (Ctrl+Z)##ed"):
+        state.ask("edit_undo")
+    imgui.same_line()
+    if imgui.button("redo (Ctrl+Y)##ed"):
+        state.ask("edit_redo")
+    _, state.edit_path = imgui.input_text("file##ed", state.edit_path)
+    if imgui.button("save complex (Ctrl+S)##ed"):
+        state.ask("edit_save", state.edit_path)
+    v = state.edit_selected
+    if state.edit_tool != "tune":
+        return
+    if v < 0:
+        imgui.text_disabled("click a rosette to tune it")
+        return
+    imgui.text(f"rosette {v}")
+    entry = dict(state.edit_tuning)
+    done = False
+    for key, label, default in (("tau", "τ", 0.8), ("alpha", "α", 0.5)):
+        own, has = imgui.checkbox(f"own {label}##ed{key}", key in entry)
+        if own:
+            done = True
+            if has:
+                entry[key] = default
+            else:
+                entry.pop(key, None)
+        if key in entry:
+            imgui.same_line()
+            _, x = imgui.slider_float(f"##ed{key}v", float(entry[key]), 0.05, 0.99, "%.3f")
+            _record(state, f"ed.{key}")
+            entry[key] = float(x)
+            done |= imgui.is_item_deactivated_after_edit()
+    own, has = imgui.checkbox("own colour##edc", "color" in entry)
+    if own:
+        done = True
+        if has:
+            entry["color"] = "#b03030"
+        else:
+            entry.pop("color", None)
+    if "color" in entry:
+        imgui.same_line()
+        r, g, b, _ = rgba(entry["color"])
+        _, c = imgui.color_edit3("##edcv", [r, g, b])
+        entry["color"] = "#{:02x}{:02x}{:02x}".format(*(round(255 * x) for x in c[:3]))
+        done |= imgui.is_item_deactivated_after_edit()
+    state.edit_tuning = entry
+    if done:
+        state.ask("edit_tune", (v, entry))
+
+
 def stats_section(state: AppState) -> None:
     st = state.stats
     imgui.text(
@@ -315,6 +383,10 @@ def control_panel(state: AppState, animated: tuple[str, ...]) -> None:
             look_section(state)
         if imgui.collapsing_header("animation", imgui.TreeNodeFlags_.default_open):
             animation_section(state)
+        if not state.exhibition and imgui.collapsing_header(
+            "edit", imgui.TreeNodeFlags_.default_open
+        ):
+            editor_section(state)
         if imgui.collapsing_header("output", imgui.TreeNodeFlags_.default_open):
             output_section(state)
         imgui.separator()
@@ -389,6 +461,7 @@ __all__ = [
     "animation_section",
     "control_panel",
     "edit_record",
+    "editor_section",
     "help_overlay",
     "look_section",
     "output_section",

@@ -42,6 +42,12 @@ ACTIONS = (
     "fit",
     "fullscreen",
     "quit",
+    "edit",  # edit mode on / off (viewer/editor.py)
+    "edit_undo",
+    "edit_redo",
+    "edit_save",  # arg: path of the complex file
+    "edit_tune",  # arg: (vertex, {"tau": .., "alpha": .., "color": ..})
+    "edit_delete",  # the point under the cursor, else the selected one
 )
 
 
@@ -102,6 +108,14 @@ class AppState:
     build_elapsed: float = 0.0
     build_label: str = ""
     playlist_lines: tuple[str, ...] = ()  # exhibition status for the panel
+
+    # edit mode (viewer/editor.py; the records themselves live in app.editor)
+    editing: bool = False
+    edit_tool: str = "points"
+    edit_selected: int = -1  # the picked point or rosette, or -1
+    edit_tuning: dict = field(default_factory=dict)  # the picked rosette's tuning
+    edit_path: str = "edited.json"
+    edit_counts: tuple[int, int, int] = (0, 0, 0)  # points, undo steps, redo steps
 
     actions: list[Action] = field(default_factory=list)
     widget_rects: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)

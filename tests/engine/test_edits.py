@@ -166,3 +166,45 @@ def test_saved_file_loads_to_the_same_record_and_design(tmp_path, base):
     d2 = build_design(edits.to_complex(back))
     assert np.array_equal(d1.kept, d2.kept)
     assert np.allclose(d1.segments, d2.segments, atol=GEOM_TOL)
+
+
+def _face_set(f):
+    return {tuple(sorted(t)) for t in np.asarray(f).tolist()}
+
+
+def test_a_point_added_to_a_delaunay_complex_keeps_it_delaunay():
+    """Base and step: Bowyer–Watson insertion gives the Delaunay triangulation of the points."""
+    from scipy.spatial import Delaunay
+
+    e = edits.from_complex(delaunay(150, seed=5))
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        e = edits.add_point(e, rng.uniform(0.3, 0.7, 2))
+        assert e.faces is not None  # inserted locally
+        assert _face_set(e.faces) == _face_set(Delaunay(e.points).simplices)
+
+
+def test_a_point_added_to_a_hand_made_complex_changes_only_faces_near_it():
+    e = edits.from_complex(hex_lattice((8, 8)))
+    cx = edits.to_complex(e)
+    v = int(np.argmax(cx.topology.depth))
+    w = int(cx.topology.neighbours(v)[0])
+    xy = (2 * e.points[v] + e.points[w]) / 3
+    a = edits.add_point(e, xy)
+    gone = _face_set(e.faces) - _face_set(a.faces)
+    assert 1 <= len(gone) <= 4
+    assert all(v in t or w in t for t in gone)
+    assert edits.to_complex(a).topology.degree[-1] >= 3
+
+
+def test_deleting_an_interior_point_fills_its_hole_only():
+    e = edits.from_complex(hex_lattice((8, 8)))
+    cx = edits.to_complex(e)
+    v = int(np.argmax(cx.topology.depth))
+    d = edits.delete_point(e, v)
+    assert d.faces is not None
+    new = np.arange(e.n) - (np.arange(e.n) > v)
+    untouched = {tuple(sorted(new[t])) for t in e.faces.tolist() if v not in t}
+    assert untouched <= _face_set(d.faces)
+    assert len(d.faces) == len(e.faces) - 2  # Euler: one vertex fewer, two faces fewer
+    edits.to_complex(d)

@@ -260,7 +260,168 @@ def pan(script: Script, out: dict) -> None:
     script.at(6, shot, "before")
 
 
-SCENARIOS = {"ui": ui, "fault": fault, "pan": pan}
+def edit(script: Script, out: dict) -> None:
+    """Edit mode (E) on a square lattice: add, move and delete points, drop a rosette, mark a
+    square gadget (and one where none fits), undo, save (Ctrl+S); every step waits for the
+    edit's build to be on screen."""
+    import numpy as np
+
+    from freeform.engine import edits
+
+    io = imgui.get_io
+    ed = lambda app: app.editor  # noqa: E731
+    shown = lambda app: ed(app).shown is ed(app).record and not app.builder.busy  # noqa: E731
+
+    def px(app, xy):
+        ((u, v),) = app.state.camera.view(app.win.framebuffer_size()).world_to_pixel([xy]).tolist()
+        return (float(u), float(v))
+
+    def free(app, xy):  # right of the panel, inside the window
+        u, v = px(app, xy)
+        w, h = app.win.framebuffer_size()
+        return 380 < u < w - 20 and 20 < v < h - 20
+
+    def key(frame, k, ctrl=False):
+        if ctrl:
+            script.at(frame, lambda app: io().add_key_event(imgui.Key.mod_ctrl, True))
+        script.at(frame, lambda app: io().add_key_event(k, True))
+        script.at(frame + 1, lambda app: io().add_key_event(k, False))
+        if ctrl:
+            script.at(frame + 1, lambda app: io().add_key_event(imgui.Key.mod_ctrl, False))
+
+    def click(frame, where, button=0):
+        script.move(frame, where)
+        script.at(frame + 1, lambda app: io().add_mouse_button_event(button, True))
+        script.at(frame + 2, lambda app: io().add_mouse_button_event(button, False))
+
+    key(2, imgui.Key.e)
+    plan = {}
+
+    def start(app):
+        rec = ed(app).record
+        out["editing"] = app.state.editing
+        out["n0"] = rec.n
+        cx = app.model.complex
+        depth = cx.topology.depth
+        pts = rec.points
+        # an empty spot: the centroid of a face in the picture; a deep point to move, another
+        # to delete, a kept rosette, a vertex that takes a square gadget, one that does not
+        cents = pts[rec.faces].mean(axis=1)
+        plan["add"] = next(c for c in cents if free(app, c)).tolist()
+        deep = [int(v) for v in np.argsort(-depth, kind="stable") if free(app, pts[v])]
+        plan["move"], plan["delete"] = deep[0], deep[1]  # two interior points
+        out["scale"] = app.state.camera.scale
+        out["plan"] = dict(plan)
+
+    script.at(5, start, "before")
+    click(6, lambda app: px(app, plan["add"]))
+
+    def added(app):
+        rec = ed(app).record
+        out["n1"] = rec.n
+        out["added_xy"] = rec.points[-1].tolist()
+        out["add_target"] = plan["add"]
+
+    script.when(12, shown, added)
+    # drag point plan["move"] by (+24, +12) pixels over three frames
+    start_px = {}
+
+    def grab(app):
+        start_px["p"] = px(app, ed(app).record.points[plan["move"]])
+        out["move_from"] = ed(app).record.points[plan["move"]].tolist()
+
+    script.at(14, grab, "before")
+    script.move(15, lambda app: start_px["p"])
+    script.at(16, lambda app: io().add_mouse_button_event(0, True))
+    script.move(17, lambda app: (start_px["p"][0] + 8, start_px["p"][1] + 4))
+    script.move(18, lambda app: (start_px["p"][0] + 16, start_px["p"][1] + 8))
+    script.move(19, lambda app: (start_px["p"][0] + 24, start_px["p"][1] + 12))
+    script.at(20, lambda app: io().add_mouse_button_event(0, False))
+
+    def moved(app):
+        rec = ed(app).record
+        out["move_to"] = rec.points[plan["move"]].tolist()
+        out["move_px"] = [
+            a - b for a, b in zip(px(app, rec.points[plan["move"]]), start_px["p"], strict=True)
+        ]
+        out["undo_after_move"] = len(ed(app).history.done) - 1
+
+    script.when(23, shown, moved)
+    click(25, lambda app: px(app, ed(app).record.points[plan["delete"]]), button=1)
+
+    def deleted(app):
+        out["n2"] = ed(app).record.n
+        app.state.edit_tool = "keep"
+        cx = app.model.complex
+        kept = np.flatnonzero(app.model.structure.kept)
+        pk = app.model.packing
+        k = next(int(v) for v in kept if free(app, pk.centers[v]))
+        plan["keep"] = k
+        plan["keep_px"] = px(app, pk.centers[k])
+        out["kept_before"] = bool(app.model.structure.kept[k])
+        out["n_vertices_shown"] = cx.n_vertices
+
+    script.when(30, shown, deleted)
+    click(32, lambda app: plan["keep_px"])
+
+    def dropped(app):
+        out["kept_after"] = bool(app.model.structure.kept[plan["keep"]])
+        out["keep_mask"] = bool(ed(app).record.keep[plan["keep"]])
+        app.state.edit_tool = "square"
+        rec = ed(app).record
+        cx = edits.to_complex(rec)
+        ok_sq = []
+        for v in np.argsort(-cx.topology.depth, kind="stable"):
+            try:
+                edits.to_complex(edits.toggle_square(rec, int(v)))
+                ok_sq.append(int(v))
+            except Exception:  # noqa: BLE001 - looking for a vertex that takes a gadget
+                pass
+        plan["square"] = next(v for v in ok_sq if free(app, rec.points[v]))
+        b = cx.topology.boundary_cycle
+        plan["bad_square"] = next(int(v) for v in b if free(app, rec.points[v]))
+
+    script.when(37, shown, dropped)
+    click(39, lambda app: px(app, ed(app).record.points[plan["bad_square"]]))
+
+    def refused(app):
+        out["refused_message"] = app.state.message
+        out["refused_error"] = app.state.message_error
+        out["squares_after_refusal"] = ed(app).record.square.tolist()
+
+    script.at(43, refused, "before")
+    click(44, lambda app: px(app, ed(app).record.points[plan["square"]]))
+
+    def marked(app):
+        out["squares"] = ed(app).record.square.tolist()
+        out["square_target"] = plan["square"]
+        out["gadgets_shown"] = app.model.complex.gadgets.square.tolist()
+
+    script.when(48, shown, marked)
+    key(50, imgui.Key.z, ctrl=True)
+
+    def undone(app):
+        out["squares_undone"] = ed(app).record.square.tolist()
+        out["gadgets_undone"] = app.model.complex.gadgets.square.tolist()
+        out["redo_steps"] = len(ed(app).history.undone)
+        app.state.edit_path = "edited.json"
+
+    script.when(54, shown, undone)
+    key(56, imgui.Key.s, ctrl=True)
+
+    def saved(app):
+        out["save_message"] = app.state.message
+        d = app.model.design
+        out["shown_kept"] = np.flatnonzero(d.kept).tolist()
+        out["shown_segments"] = np.asarray(d.segments).tolist()
+        out["shown_params"] = {"tau": d.params.tau, "theta_deg": d.params.theta_deg}
+        out["frame_errors"] = app.errors_total
+        app.state.ask("quit")
+
+    script.when(60, lambda app: "wrote" in app.state.message, saved)
+
+
+SCENARIOS = {"ui": ui, "fault": fault, "pan": pan, "edit": edit}
 
 
 def main(argv: list[str]) -> int:

@@ -1,0 +1,76 @@
+"""The editor under Xvfb (issue 11 item 7): a scripted session (``drive.edit``) adds, moves and
+deletes points, drops a rosette, marks a square gadget (and is refused one where none fits),
+undoes and saves; the saved file loads to the design that was on screen."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from viewer_support import drive_scenario
+
+from freeform.engine import edits
+from freeform.engine.design import build_design
+from freeform.engine.designfile import params_from_dict
+from freeform.engine.tolerances import GEOM_TOL
+
+ARGS = ["--complex", "square", "--grid", "8x8", "--size", "900x600", "--frames", "400"]
+ARGS += ["--no-vsync", "--dt", "0.05"]
+#: how far (pixels) an injected click may land from where it was aimed (pixel centres)
+CLICK_PX = 2.0
+
+
+@pytest.fixture(scope="module")
+def session(display, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("edit")
+    _, rec = drive_scenario(display, folder, "edit", *ARGS)
+    return folder, rec
+
+
+def test_the_session_ran_without_a_frame_error(session):
+    _, rec = session
+    assert rec["status"] == 0 and rec["frame_errors"] == 0 and rec["editing"] is True
+
+
+def test_a_click_adds_a_point_where_it_was_clicked(session):
+    _, rec = session
+    assert rec["n1"] == rec["n0"] + 1
+    off = np.hypot(*np.subtract(rec["added_xy"], rec["add_target"])) * rec["scale"]
+    assert off <= CLICK_PX
+
+
+def test_a_drag_moves_the_point_with_the_cursor_in_one_undo_step(session):
+    _, rec = session
+    assert np.allclose(rec["move_px"], [24, 12], atol=CLICK_PX)
+    assert rec["undo_after_move"] == 2  # the add, then the whole drag
+
+
+def test_right_click_deletes_and_a_click_drops_a_rosette(session):
+    _, rec = session
+    assert rec["n2"] == rec["n1"] - 1 == rec["n_vertices_shown"]
+    assert rec["kept_before"] is True and rec["kept_after"] is False
+    assert rec["keep_mask"] is False
+
+
+def test_a_gadget_where_none_fits_is_refused_with_a_message(session):
+    _, rec = session
+    assert rec["refused_error"] is True
+    assert "refused" in rec["refused_message"] and "boundary" in rec["refused_message"]
+    assert "\n" not in rec["refused_message"]
+    assert rec["squares_after_refusal"] == []
+
+
+def test_a_square_gadget_is_marked_and_undone(session):
+    _, rec = session
+    assert rec["squares"] == [rec["square_target"]] == rec["gadgets_shown"]
+    assert rec["squares_undone"] == [] == rec["gadgets_undone"]
+    assert rec["redo_steps"] == 1
+
+
+def test_the_saved_file_loads_to_the_design_on_screen(session):
+    folder, rec = session
+    assert rec["save_message"] == "wrote edited.json"
+    back, params = edits.read_edited(folder / "edited.json")
+    assert back.n == rec["n2"]
+    d = build_design(edits.to_complex(back), params_from_dict(params))
+    assert np.flatnonzero(d.kept).tolist() == rec["shown_kept"]
+    assert np.allclose(d.segments, rec["shown_segments"], atol=GEOM_TOL)
