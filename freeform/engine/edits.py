@@ -8,7 +8,10 @@ the keep mask, the square and bowtie gadget marks and the per-rosette tuning
 (``make_complex``: orientation, gadget placement, ...) and is what a refused edit fails in.
 :class:`History` is a stack of records: undo and redo move along it.
 
-Faces. A hand-made complex keeps its combinatorics wherever an edit does not reach:
+Faces. A complex whose faces are the Delaunay triangulation of its points (the generators',
+``--complex points``) is edited in *Delaunay mode* (``faces`` None): every edit triangulates the
+points afresh, so a dragged point flips edges as it goes. A hand-made complex keeps its
+combinatorics wherever an edit does not reach:
 
 - moving a point keeps the faces while every face stays counter-clockwise (a move that folds
   one falls back to the Delaunay triangulation of the points);
@@ -103,14 +106,31 @@ def from_complex(cx: Complex, coords: np.ndarray | None = None) -> Edited:
     pts = cx.vertices if cx.vertices is not None else coords
     if pts is None:
         raise EditError("this complex has no coordinates to edit")
+    pts = frozen(pts, np.float64)
+    faces = None if is_delaunay(pts, cx.faces) else frozen(cx.faces, np.int64)
     return Edited(
-        points=frozen(pts, np.float64),
-        faces=frozen(cx.faces, np.int64),
+        points=pts,
+        faces=faces,
         keep=None if cx.keep is None else frozen(cx.keep, bool),
         square=frozen(cx.gadgets.square, np.int64),
         bowtie=frozen(cx.gadgets.bowtie, np.int64),
         tuning=cx.tuning,
     )
+
+
+def is_delaunay(points: np.ndarray, faces: np.ndarray) -> bool:
+    """Whether ``faces`` are the Delaunay triangulation of ``points`` (as sets of triangles;
+    co-circular points may be split either way, and then count as not Delaunay)."""
+    try:
+        d = Delaunay(points).simplices
+    except (QhullError, ValueError):
+        return False
+    if len(d) != len(faces):
+        return False
+    a = np.sort(np.asarray(faces, np.int64), axis=1)
+    b = np.sort(d.astype(np.int64), axis=1)
+    a, b = a[np.lexsort(a.T[::-1])], b[np.lexsort(b.T[::-1])]
+    return bool(np.array_equal(a, b))
 
 
 def triangulate(e: Edited) -> np.ndarray:
@@ -125,7 +145,7 @@ def triangulate(e: Edited) -> np.ndarray:
         raise EditError("the points cannot be triangulated (all on one line?)") from None
 
 
-def to_complex(e: Edited, source: str = "edited") -> Complex:
+def to_complex(e: Edited, source: str = "") -> Complex:
     """The validated complex of a record (raises :class:`ComplexError` or :class:`EditError`
     naming what is wrong)."""
     gad = Gadgets(square=frozen(e.square, np.int64), bowtie=frozen(e.bowtie, np.int64))

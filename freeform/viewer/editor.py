@@ -44,6 +44,7 @@ _POINT = (20, 20, 20, 230)
 _EDGE = (40, 40, 40, 110)
 _PICKED = (220, 40, 30, 255)
 _MARK = (30, 110, 220, 255)
+_RING = (255, 255, 255, 220)  # kept circles' centres (the rosette tools): light on dark stars
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,6 +74,7 @@ class Editor:
         self.drag: _Drag | None = None
         self.panning = False
         self.number = 0  # the builder's number of the build on screen
+        self.fit = (1.0 + 0j, 0j)  # (a, b): the drawing's point p is at a·p + b in the picture
 
     # -- life -------------------------------------------------------------------------------
 
@@ -96,7 +98,7 @@ class Editor:
             st.say(str(e), error=True)
             return False
         self.history, self.preview, self.drag = History((first,)), None, None
-        self.shown = first
+        self._shown(first, app.model)
         st.editing = True
         st.camera = cam.Camera(st.camera.scale, st.camera.center, False, st.camera.fit_scale)
         self._sync(st)
@@ -125,7 +127,7 @@ class Editor:
         self.number = result.number
         tag = result.request.tag
         if isinstance(tag, EditTag):
-            self.shown = tag.record
+            self._shown(tag.record, app.model)
             return True
         if app.state.editing:
             self.start(app)
@@ -224,15 +226,42 @@ class Editor:
 
     # -- input ------------------------------------------------------------------------------
 
+    def _shown(self, rec: Edited, model) -> None:
+        """``rec`` is on screen: fit its points to the circles' centres. The packing is laid
+        out in its own units (``packing.align_to`` rotates and moves it onto the drawing but
+        never scales it), so the editor maps the drawing into the picture by the least-squares
+        similarity a·p + b (complex numbers) from the points to their circles' centres."""
+        self.shown = rec
+        c = model.packing.centers if model is not None else None
+        if c is None or len(c) != rec.n or rec.n < 2:
+            return
+        p = rec.points @ [1, 1j]
+        z = c @ [1, 1j]
+        pc, zc = p - p.mean(), z - z.mean()
+        den = float(np.sum(np.abs(pc) ** 2))
+        if den > 0:
+            a = complex(np.sum(np.conj(pc) * zc) / den)
+            self.fit = (a, complex(z.mean() - a * p.mean()))
+
+    def to_picture(self, points) -> np.ndarray:
+        """(n, 2) the drawing's points in the picture's (world) coordinates."""
+        a, b = self.fit
+        z = a * (np.asarray(points, np.float64).reshape(-1, 2) @ [1, 1j]) + b
+        return np.stack([z.real, z.imag], 1)
+
     def world(self, app, fb, px) -> np.ndarray:
-        return app.state.camera.view(fb).pixel_to_world([px])[0]
+        """The drawing's coordinates under the pixel ``px``."""
+        ((x, y),) = app.state.camera.view(fb).pixel_to_world([px])
+        a, b = self.fit
+        z = (complex(x, y) - b) / a
+        return np.array([z.real, z.imag])
 
     def _pick(self, app, fb, px) -> int:
         """The point within :data:`PICK_PX` of the cursor, or -1."""
         rec = self.record
         if rec is None or rec.n == 0:
             return -1
-        pix = app.state.camera.view(fb).world_to_pixel(rec.points)
+        pix = app.state.camera.view(fb).world_to_pixel(self.to_picture(rec.points))
         d = np.hypot(pix[:, 0] - px[0], pix[:, 1] - px[1])
         v = int(np.argmin(d))
         return v if d[v] <= PICK_PX else -1
@@ -243,7 +272,7 @@ class Editor:
         if app.model is None or self.shown is not self.record:
             return self._pick(app, fb, px)
         pk = app.model.packing
-        w = self.world(app, fb, px)
+        (w,) = app.state.camera.view(fb).pixel_to_world([px])
         d = np.hypot(pk.centers[:, 0] - w[0], pk.centers[:, 1] - w[1])
         v = int(np.argmin(d))
         return v if d[v] <= pk.radii[v] else -1
@@ -363,14 +392,16 @@ class Editor:
 
     def overlay(self, app, fb) -> None:
         """The record's points and edges over the picture (imgui's background draw list,
-        under the panel)."""
+        under the panel); with the rosette tools, rings at the kept circles' centres too.
+        The complex's drawing is not the packing: circles sit near their points, not on them
+        (the packing is only fitted to the drawing by a similarity)."""
         rec = self.record
         if rec is None or not app.state.editing:
             return
         io = imgui.get_io()
         sx, sy = io.display_framebuffer_scale.x, io.display_framebuffer_scale.y
         view = app.state.camera.view(fb)
-        pix = view.world_to_pixel(rec.points) / [sx, sy]
+        pix = view.world_to_pixel(self.to_picture(rec.points)) / [sx, sy]
         dl = imgui.get_background_draw_list()
         col = imgui.IM_COL32
         try:
@@ -393,5 +424,17 @@ class Editor:
         for a, b in rec.bowtie.tolist():
             dl.add_line(tuple(pix[a]), tuple(pix[b]), m, 3.0)
         v = app.state.edit_selected
-        if 0 <= v < rec.n:
+        rosettes = app.state.edit_tool in ("keep", "tune")
+        if rosettes and app.model is not None and self.shown is rec:
+            # rosette tools pick circles of the packing, which sit near (not on) the points
+            pk = app.model.packing
+            cp = view.world_to_pixel(pk.centers) / [sx, sy]
+            kept = app.model.structure.kept
+            ring = col(*_RING)
+            for i, (x, y) in enumerate(cp.tolist()):
+                if kept[i]:
+                    dl.add_circle((x, y), 5.0, ring, 0, 1.5)
+            if 0 <= v < len(cp):
+                dl.add_circle(tuple(cp[v]), 9.0, col(*_PICKED), 0, 2.5)
+        elif 0 <= v < rec.n:
             dl.add_circle(tuple(pix[v]), 8.0, col(*_PICKED), 0, 2.0)

@@ -12,6 +12,17 @@ from freeform.engine.generators import delaunay, hex_lattice
 from freeform.engine.tolerances import GEOM_TOL
 
 
+def hand_made():
+    """A complex that is not the Delaunay triangulation of its points: a triangular lattice
+    stretched three times along x (its triangles turn obtuse, Delaunay would flip them)."""
+    from freeform.engine.complex import make_complex
+
+    hx = hex_lattice((8, 8))
+    cx = make_complex(hx.faces, hx.vertices * [3.0, 1.0])
+    assert not edits.is_delaunay(cx.vertices, cx.faces)
+    return cx
+
+
 @pytest.fixture(scope="module")
 def base():
     return edits.from_complex(delaunay(120, seed=3))
@@ -19,9 +30,14 @@ def base():
 
 def test_a_record_of_a_complex_gives_that_complex_back(base):
     cx = delaunay(120, seed=3)
+    assert base.faces is None  # a Delaunay complex is edited in Delaunay mode
     back = edits.to_complex(base)
-    assert np.array_equal(back.faces, cx.faces)
+    assert _face_set(back.faces) == _face_set(cx.faces)
     assert np.array_equal(back.vertices, cx.vertices)
+    h = hand_made()
+    e = edits.from_complex(h)
+    assert np.array_equal(e.faces, h.faces)  # a hand-made one keeps its own faces
+    assert np.array_equal(edits.to_complex(e).faces, h.faces)
 
 
 def test_adding_a_point_adds_a_vertex_of_the_delaunay_complex(base):
@@ -53,7 +69,7 @@ def test_a_point_on_top_of_another_is_refused(base):
 
 
 def test_a_small_move_keeps_the_faces_and_a_fold_triangulates_again():
-    e = edits.from_complex(hex_lattice((6, 6)))
+    e = edits.from_complex(hand_made())
     v = int(np.argmax(edits.to_complex(e).topology.depth))
     s = edits.spacing(e)
     small = edits.move_point(e, v, e.points[v] + [0.05 * s, 0])
@@ -65,7 +81,7 @@ def test_a_small_move_keeps_the_faces_and_a_fold_triangulates_again():
 
 
 def test_deleting_a_point_renumbers_and_marks_follow():
-    e = edits.from_complex(hex_lattice((8, 8)))
+    e = edits.from_complex(hand_made())
     cx = edits.to_complex(e)
     deep = np.flatnonzero(cx.topology.depth >= 2)
     v, w = int(deep[0]), int(deep[-1])
@@ -176,7 +192,8 @@ def test_a_point_added_to_a_delaunay_complex_keeps_it_delaunay():
     """Base and step: Bowyer–Watson insertion gives the Delaunay triangulation of the points."""
     from scipy.spatial import Delaunay
 
-    e = edits.from_complex(delaunay(150, seed=5))
+    d = edits.from_complex(delaunay(150, seed=5))
+    e = edits.Edited(points=d.points, faces=edits.triangulate(d))  # explicit faces
     rng = np.random.default_rng(2)
     for _ in range(5):
         e = edits.add_point(e, rng.uniform(0.3, 0.7, 2))
@@ -185,7 +202,7 @@ def test_a_point_added_to_a_delaunay_complex_keeps_it_delaunay():
 
 
 def test_a_point_added_to_a_hand_made_complex_changes_only_faces_near_it():
-    e = edits.from_complex(hex_lattice((8, 8)))
+    e = edits.from_complex(hand_made())
     cx = edits.to_complex(e)
     v = int(np.argmax(cx.topology.depth))
     w = int(cx.topology.neighbours(v)[0])
@@ -198,7 +215,7 @@ def test_a_point_added_to_a_hand_made_complex_changes_only_faces_near_it():
 
 
 def test_deleting_an_interior_point_fills_its_hole_only():
-    e = edits.from_complex(hex_lattice((8, 8)))
+    e = edits.from_complex(hand_made())
     cx = edits.to_complex(e)
     v = int(np.argmax(cx.topology.depth))
     d = edits.delete_point(e, v)
@@ -208,3 +225,13 @@ def test_deleting_an_interior_point_fills_its_hole_only():
     assert untouched <= _face_set(d.faces)
     assert len(d.faces) == len(e.faces) - 2  # Euler: one vertex fewer, two faces fewer
     edits.to_complex(d)
+
+
+def test_in_delaunay_mode_a_drag_flips_edges():
+    e = edits.from_complex(delaunay(150, seed=5))
+    cx = edits.to_complex(e)
+    v = int(np.argmax(cx.topology.depth))
+    w = int(cx.topology.neighbours(v)[0])
+    far = edits.move_point(e, v, e.points[w] + 0.6 * (e.points[v] - e.points[w]) + [0, 0.04])
+    assert far.faces is None
+    assert _face_set(edits.triangulate(far)) != _face_set(cx.faces)

@@ -272,9 +272,15 @@ def edit(script: Script, out: dict) -> None:
     ed = lambda app: app.editor  # noqa: E731
     shown = lambda app: ed(app).shown is ed(app).record and not app.builder.busy  # noqa: E731
 
-    def px(app, xy):
-        ((u, v),) = app.state.camera.view(app.win.framebuffer_size()).world_to_pixel([xy]).tolist()
+    def px(app, xy, drawing=True):  # a point of the drawing (else of the picture) → pixel
+        w = ed(app).to_picture([xy])[0] if drawing else xy
+        ((u, v),) = app.state.camera.view(app.win.framebuffer_size()).world_to_pixel([w]).tolist()
         return (float(u), float(v))
+
+    def free_c(app, xy):  # a circle centre (picture coordinates)
+        u, v = px(app, xy, drawing=False)
+        w, h = app.win.framebuffer_size()
+        return 380 < u < w - 20 and 20 < v < h - 20
 
     def free(app, xy):  # right of the panel, inside the window
         u, v = px(app, xy)
@@ -306,11 +312,11 @@ def edit(script: Script, out: dict) -> None:
         pts = rec.points
         # an empty spot: the centroid of a face in the picture; a deep point to move, another
         # to delete, a kept rosette, a vertex that takes a square gadget, one that does not
-        cents = pts[rec.faces].mean(axis=1)
+        cents = pts[edits.triangulate(rec)].mean(axis=1)
         plan["add"] = next(c for c in cents if free(app, c)).tolist()
         deep = [int(v) for v in np.argsort(-depth, kind="stable") if free(app, pts[v])]
         plan["move"], plan["delete"] = deep[0], deep[1]  # two interior points
-        out["scale"] = app.state.camera.scale
+        out["scale"] = app.state.camera.scale * abs(ed(app).fit[0])  # pixels per drawing unit
         out["plan"] = dict(plan)
 
     script.at(5, start, "before")
@@ -355,9 +361,9 @@ def edit(script: Script, out: dict) -> None:
         cx = app.model.complex
         kept = np.flatnonzero(app.model.structure.kept)
         pk = app.model.packing
-        k = next(int(v) for v in kept if free(app, pk.centers[v]))
+        k = next(int(v) for v in kept if free_c(app, pk.centers[v]))
         plan["keep"] = k
-        plan["keep_px"] = px(app, pk.centers[k])
+        plan["keep_px"] = px(app, pk.centers[k], False)
         out["kept_before"] = bool(app.model.structure.kept[k])
         out["n_vertices_shown"] = cx.n_vertices
 
@@ -378,8 +384,10 @@ def edit(script: Script, out: dict) -> None:
             except Exception:  # noqa: BLE001 - looking for a vertex that takes a gadget
                 pass
         plan["square"] = next(v for v in ok_sq if free(app, rec.points[v]))
-        b = cx.topology.boundary_cycle
-        plan["bad_square"] = next(int(v) for v in b if free(app, rec.points[v]))
+        plan["bad_square"] = next(
+            int(v) for v in range(rec.n) if v not in ok_sq and free(app, rec.points[v])
+        )
+        out["bad_square"] = plan["bad_square"]
 
     script.when(37, shown, dropped)
     click(39, lambda app: px(app, ed(app).record.points[plan["bad_square"]]))
@@ -405,9 +413,30 @@ def edit(script: Script, out: dict) -> None:
         out["gadgets_undone"] = app.model.complex.gadgets.square.tolist()
         out["redo_steps"] = len(ed(app).history.undone)
         app.state.edit_path = "edited.json"
+        app.state.edit_tool = "tune"
+        kept = np.flatnonzero(app.model.structure.kept)
+        pk = app.model.packing
+        plan["tune"] = next(int(v) for v in kept[::-1] if free_c(app, pk.centers[v]))
+        plan["tune_px"] = px(app, pk.centers[plan["tune"]], False)
 
     script.when(54, shown, undone)
-    key(56, imgui.Key.s, ctrl=True)
+    click(56, lambda app: plan["tune_px"])
+    entry = {"tau": 0.95, "alpha": 0.6, "color": "#aa3322"}
+
+    def picked(app):
+        out["tune_selected"] = app.state.edit_selected
+        out["tune_target"] = plan["tune"]
+        app.state.ask("edit_tune", (app.state.edit_selected, entry))  # the panel's commit
+
+    script.at(60, picked, "before")
+
+    def tuned(app):
+        out["tuned_entry"] = ed(app).record.tuning.entry(plan["tune"])
+        out["shown_tuning"] = app.model.complex.tuning.entry(plan["tune"])
+        app.pending_shot = "editing.png"  # the overlay over the tuned design (for a look)
+
+    script.when(62, shown, tuned)
+    key(64, imgui.Key.s, ctrl=True)
 
     def saved(app):
         out["save_message"] = app.state.message
@@ -418,7 +447,7 @@ def edit(script: Script, out: dict) -> None:
         out["frame_errors"] = app.errors_total
         app.state.ask("quit")
 
-    script.when(60, lambda app: "wrote" in app.state.message, saved)
+    script.when(67, lambda app: "wrote" in app.state.message, saved)
 
 
 SCENARIOS = {"ui": ui, "fault": fault, "pan": pan, "edit": edit}

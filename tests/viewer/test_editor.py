@@ -1,6 +1,6 @@
 """The editor under Xvfb (issue 11 item 7): a scripted session (``drive.edit``) adds, moves and
 deletes points, drops a rosette, marks a square gadget (and is refused one where none fits),
-undoes and saves; the saved file loads to the design that was on screen."""
+undoes, tunes a rosette and saves; the saved file loads to the design that was on screen."""
 
 from __future__ import annotations
 
@@ -54,7 +54,8 @@ def test_right_click_deletes_and_a_click_drops_a_rosette(session):
 def test_a_gadget_where_none_fits_is_refused_with_a_message(session):
     _, rec = session
     assert rec["refused_error"] is True
-    assert "refused" in rec["refused_message"] and "boundary" in rec["refused_message"]
+    msg = rec["refused_message"]
+    assert msg.startswith(f"square gadget at vertex {rec['bad_square']} refused: ")
     assert "\n" not in rec["refused_message"]
     assert rec["squares_after_refusal"] == []
 
@@ -66,11 +67,19 @@ def test_a_square_gadget_is_marked_and_undone(session):
     assert rec["redo_steps"] == 1
 
 
+def test_a_picked_rosette_is_tuned(session):
+    _, rec = session
+    assert rec["tune_selected"] == rec["tune_target"]
+    want = {"tau": 0.95, "alpha": 0.6, "color": "#aa3322"}
+    assert rec["tuned_entry"] == want == rec["shown_tuning"]
+
+
 def test_the_saved_file_loads_to_the_design_on_screen(session):
     folder, rec = session
     assert rec["save_message"] == "wrote edited.json"
     back, params = edits.read_edited(folder / "edited.json")
     assert back.n == rec["n2"]
+    assert back.tuning.entry(rec["tune_target"]) == rec["tuned_entry"]
     d = build_design(edits.to_complex(back), params_from_dict(params))
     assert np.flatnonzero(d.kept).tolist() == rec["shown_kept"]
     assert np.allclose(d.segments, rec["shown_segments"], atol=GEOM_TOL)
