@@ -167,3 +167,26 @@ def test_a_tuned_colour_paints_that_rosettes_faces_only(tuned):
     assert np.array_equal(red, inside)
     holds_centre = [point_in_polygon(c, np.array(f["points"]) @ [1, 1j]) for f in faces]
     assert red[int(np.flatnonzero(holds_centre)[0])]
+
+
+def test_tuning_beside_gadgets_keeps_strands_straight():
+    """Gadget fillers take τ from several circles (the patch's extra τ terms): a tuned circle
+    next to them moves them consistently."""
+    from freeform.engine.generators import grid_gadgets
+
+    cx = grid_gadgets((8, 8), seed=2)
+    plain = build_design(cx)
+    s = plain.structure
+    near = set(np.flatnonzero(s.kept).tolist())
+    if cx.layout is not None:
+        ring = set(
+            cx.topology.flower[np.isin(cx.topology.flower_owner, cx.gadgets.square)].tolist()
+        )
+        near &= ring or near
+    v = sorted(near)[0]
+    t = make_tuning({v: {"tau": 0.9, "alpha": 0.55}})
+    d = build_design(dataclasses.replace(cx, tuning=t))
+    tau, alpha, _ = measured(d, v)
+    assert np.allclose(tau, 0.9, atol=GEOM_TOL) and np.allclose(alpha, 0.55, atol=GEOM_TOL)
+    assert d.geometry.broken_fillers <= plain.geometry.broken_fillers
+    straight_through_midpoints(d)
