@@ -177,13 +177,11 @@ def test_tuning_beside_gadgets_keeps_strands_straight():
     cx = grid_gadgets((8, 8), seed=2)
     plain = build_design(cx)
     s = plain.structure
-    near = set(np.flatnonzero(s.kept).tolist())
-    if cx.layout is not None:
-        ring = set(
-            cx.topology.flower[np.isin(cx.topology.flower_owner, cx.gadgets.square)].tolist()
-        )
-        near &= ring or near
-    v = sorted(near)[0]
+    topo = cx.topology
+    ring = topo.flower[np.isin(topo.flower_owner, cx.gadgets.square)]  # a square's neighbours
+    near = sorted(set(ring.tolist()) & set(np.flatnonzero(s.kept).tolist()))
+    assert near
+    v = near[0]
     t = make_tuning({v: {"tau": 0.9, "alpha": 0.55}})
     d = build_design(dataclasses.replace(cx, tuning=t))
     tau, alpha, _ = measured(d, v)
