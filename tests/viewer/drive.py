@@ -436,7 +436,43 @@ def edit(script: Script, out: dict) -> None:
         app.pending_shot = "editing.png"  # the overlay over the tuned design (for a look)
 
     script.when(62, shown, tuned)
-    key(64, imgui.Key.s, ctrl=True)
+
+    def bowtie_tool(app):  # no edge of this lattice takes a bowtie (its ends have degree 8)
+        app.state.edit_tool = "bowtie"
+        rec = ed(app).record
+        cx = edits.to_complex(rec)
+        e = cx.topology.edges
+        mid = rec.points[e].mean(axis=1)
+        i = next(i for i in range(len(e)) if free(app, mid[i]) and cx.topology.depth[e[i]].min())
+        plan["bowtie_px"] = px(app, mid[i])
+        out["bowtie_edge"] = sorted(int(v) for v in e[i])
+        out["undo_before_bowtie"] = len(ed(app).history.done)
+
+    script.at(64, bowtie_tool, "before")
+    click(65, lambda app: plan["bowtie_px"])
+
+    def bowtie_refused(app):
+        out["bowtie_message"] = app.state.message
+        out["undo_after_bowtie"] = len(ed(app).history.done)
+        app.state.edit_tool = "points"
+        plan["del_key"] = ed(app).record.n - 1  # the point under the cursor goes with Delete
+        out["n_before_delete_key"] = ed(app).record.n
+
+    script.at(69, bowtie_refused, "before")
+    script.move(70, lambda app: px(app, ed(app).record.points[plan["del_key"]]))
+    key(71, imgui.Key.delete)
+
+    def delete_key(app):
+        out["n_after_delete_key"] = ed(app).record.n
+
+    script.when(74, shown, delete_key)
+    key(76, imgui.Key.z, ctrl=True)  # undo the Delete: the tuned design is saved
+
+    def undone_delete(app):
+        out["n_after_undo"] = ed(app).record.n
+
+    script.when(79, shown, undone_delete)
+    key(81, imgui.Key.s, ctrl=True)
 
     def saved(app):
         out["save_message"] = app.state.message
@@ -447,7 +483,7 @@ def edit(script: Script, out: dict) -> None:
         out["frame_errors"] = app.errors_total
         app.state.ask("quit")
 
-    script.when(67, lambda app: "wrote" in app.state.message, saved)
+    script.when(84, lambda app: "wrote" in app.state.message, saved)
 
 
 SCENARIOS = {"ui": ui, "fault": fault, "pan": pan, "edit": edit}

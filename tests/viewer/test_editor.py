@@ -60,6 +60,19 @@ def test_a_gadget_where_none_fits_is_refused_with_a_message(session):
     assert rec["squares_after_refusal"] == []
 
 
+def test_a_bowtie_where_none_fits_is_refused_and_delete_removes_the_hovered_point(session):
+    _, rec = session
+    a, b = rec["bowtie_edge"]
+    msg = rec["bowtie_message"]
+    assert msg.startswith("bowtie gadget at edge (") and "refused" in msg, msg
+    assert {str(a), str(b)} <= set(
+        msg.replace("(", " ").replace(")", " ").replace(",", " ").split()
+    )
+    assert rec["undo_after_bowtie"] == rec["undo_before_bowtie"]  # nothing pushed
+    assert rec["n_after_delete_key"] == rec["n_before_delete_key"] - 1
+    assert rec["n_after_undo"] == rec["n_before_delete_key"]
+
+
 def test_a_square_gadget_is_marked_and_undone(session):
     _, rec = session
     assert rec["squares"] == [rec["square_target"]] == rec["gadgets_shown"]
