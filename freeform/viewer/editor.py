@@ -140,8 +140,11 @@ class Editor:
         everything as it was and says why."""
         try:
             cx = edits.to_complex(new)
-        except FreeformError as e:
+        except EditError as e:
             app.state.say(f"{what} refused: {e}", error=True)
+            return False
+        except FreeformError as e:  # the complex's own message names the gadget or face
+            app.state.say(f"refused: {e}", error=True)
             return False
         self.history = self.history.push(new)
         self.preview = None

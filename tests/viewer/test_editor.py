@@ -55,7 +55,7 @@ def test_a_gadget_where_none_fits_is_refused_with_a_message(session):
     _, rec = session
     assert rec["refused_error"] is True
     msg = rec["refused_message"]
-    assert msg.startswith(f"square gadget at vertex {rec['bad_square']} refused: ")
+    assert msg.startswith(f"refused: square gadget at vertex {rec['bad_square']}: "), msg
     assert "\n" not in rec["refused_message"]
     assert rec["squares_after_refusal"] == []
 
@@ -64,7 +64,7 @@ def test_a_bowtie_where_none_fits_is_refused_and_delete_removes_the_hovered_poin
     _, rec = session
     a, b = rec["bowtie_edge"]
     msg = rec["bowtie_message"]
-    assert msg.startswith("bowtie gadget at edge (") and "refused" in msg, msg
+    assert msg.startswith("refused: bowtie gadget ("), msg
     assert {str(a), str(b)} <= set(
         msg.replace("(", " ").replace(")", " ").replace(",", " ").split()
     )
