@@ -61,6 +61,7 @@ class _Drag:
     vertex: int
     start: Edited  # the record when the drag began
     gap: float  # its spacing (the gap check of every move uses it)
+    interior: bool = False  # the point is an interior vertex of the start's complex
     moved: bool = False
 
 
@@ -311,7 +312,8 @@ class Editor:
                 self.apply(app, edits.delete_point, v, what=f"removed point {v}")
             elif left and v >= 0:
                 rec = self.history.current
-                self.drag = _Drag(v, rec, edits.spacing(rec))
+                inner = rec.faces is not None and not edits.to_complex(rec).topology.boundary[v]
+                self.drag = _Drag(v, rec, edits.spacing(rec), inner)
                 st.edit_selected = v
             elif left:
                 w = self.world(app, fb, px)
@@ -383,7 +385,13 @@ class Editor:
                 return
             g.moved = True
             self.preview = rec
-            self._build(app, rec, preview=True)
+            # An interior point of a hand-made complex, moved without folding a face, changes
+            # nothing the packing depends on (radii come from the combinatorics and, on the
+            # boundary, from the boundary's drawing): the design on screen stays right, up to
+            # the similarity that aligns it, and the release builds it. Else: a preview build.
+            same = g.interior and rec.faces is g.start.faces and self.shown is g.start
+            if not same:
+                self._build(app, rec, preview=True)
             return
         self.drag = None
         if g.moved and self.preview is not None:
