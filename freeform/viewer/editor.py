@@ -33,6 +33,8 @@ from freeform.engine import edits
 from freeform.engine.edits import Edited, EditError, History
 from freeform.engine.errors import FreeformError
 from freeform.viewer import camera as cam
+from freeform.viewer.carrier import forward as carrier_forward
+from freeform.viewer.carrier import make_carrier, to_drawing
 
 log = logging.getLogger("freeform.viewer")
 
@@ -75,7 +77,8 @@ class Editor:
         self.drag: _Drag | None = None
         self.panning = False
         self.number = 0  # the builder's number of the build on screen
-        self.fit = (1.0 + 0j, 0j)  # (a, b): the drawing's point p is at a·p + b in the picture
+        self.carrier = None  # drawing ↔ picture (viewer/carrier.py), from the design on screen
+        self._mapped = None  # (points, carrier, their picture positions): the last overlay's
 
     # -- life -------------------------------------------------------------------------------
 
@@ -231,34 +234,29 @@ class Editor:
     # -- input ------------------------------------------------------------------------------
 
     def _shown(self, rec: Edited, model) -> None:
-        """``rec`` is on screen: fit its points to the circles' centres. The packing is laid
-        out in its own units (``packing.align_to`` rotates and moves it onto the drawing but
-        never scales it), so the editor maps the drawing into the picture by the least-squares
-        similarity a·p + b (complex numbers) from the points to their circles' centres."""
+        """``rec`` is on screen: map its drawing onto the circles' centres (the packing is
+        not the drawing: see ``viewer/carrier.py``)."""
         self.shown = rec
         c = model.packing.centers if model is not None else None
-        if c is None or len(c) != rec.n or rec.n < 2:
+        if c is None or len(c) != rec.n or rec.n < 3:
             return
-        p = rec.points @ [1, 1j]
-        z = c @ [1, 1j]
-        pc, zc = p - p.mean(), z - z.mean()
-        den = float(np.sum(np.abs(pc) ** 2))
-        if den > 0:
-            a = complex(np.sum(np.conj(pc) * zc) / den)
-            self.fit = (a, complex(z.mean() - a * p.mean()))
+        self.carrier = make_carrier(model.complex.faces, rec.points, c)
 
     def to_picture(self, points) -> np.ndarray:
         """(n, 2) the drawing's points in the picture's (world) coordinates."""
-        a, b = self.fit
-        z = a * (np.asarray(points, np.float64).reshape(-1, 2) @ [1, 1j]) + b
-        return np.stack([z.real, z.imag], 1)
+        if self.carrier is None:
+            return np.asarray(points, np.float64).reshape(-1, 2)
+        m = self._mapped
+        if m is not None and m[0] is points and m[1] is self.carrier:
+            return m[2]
+        out = carrier_forward(self.carrier, points)
+        self._mapped = (points, self.carrier, out)
+        return out
 
     def world(self, app, fb, px) -> np.ndarray:
         """The drawing's coordinates under the pixel ``px``."""
-        ((x, y),) = app.state.camera.view(fb).pixel_to_world([px])
-        a, b = self.fit
-        z = (complex(x, y) - b) / a
-        return np.array([z.real, z.imag])
+        (w,) = app.state.camera.view(fb).pixel_to_world([px])
+        return w if self.carrier is None else to_drawing(self.carrier, w)
 
     def _pick(self, app, fb, px) -> int:
         """The point within :data:`PICK_PX` of the cursor, or -1."""
@@ -404,8 +402,8 @@ class Editor:
     def overlay(self, app, fb) -> None:
         """The record's points and edges over the picture (imgui's background draw list,
         under the panel); with the rosette tools, rings at the kept circles' centres too.
-        The complex's drawing is not the packing: circles sit near their points, not on them
-        (the packing is only fitted to the drawing by a similarity)."""
+        The drawing is mapped onto the packing's carrier, so every point sits on its circle's
+        centre (viewer/carrier.py)."""
         rec = self.record
         if rec is None or not app.state.editing:
             return

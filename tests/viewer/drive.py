@@ -316,17 +316,25 @@ def edit(script: Script, out: dict) -> None:
         plan["add"] = next(c for c in cents if free(app, c)).tolist()
         deep = [int(v) for v in np.argsort(-depth, kind="stable") if free(app, pts[v])]
         plan["move"], plan["delete"] = deep[0], deep[1]  # two interior points
-        out["scale"] = app.state.camera.scale * abs(ed(app).fit[0])  # pixels per drawing unit
         out["plan"] = dict(plan)
 
     script.at(5, start, "before")
-    click(6, lambda app: px(app, plan["add"]))
+
+    def add_at(app):
+        plan["add_px"] = px(app, plan["add"])
+        return plan["add_px"]
+
+    click(6, add_at)
 
     def added(app):
         rec = ed(app).record
         out["n1"] = rec.n
-        out["added_xy"] = rec.points[-1].tolist()
-        out["add_target"] = plan["add"]
+        # the new circle, where the click was (the picture is the packing's: the new point sits
+        # on its circle's centre once built)
+        pk = app.model.packing
+        c = px(app, pk.centers[-1], drawing=False)
+        out["add_px_off"] = float(np.hypot(*np.subtract(c, plan["add_px"])))
+        out["spacing_px"] = float(2 * np.median(pk.radii) * app.state.camera.scale)
 
     script.when(12, shown, added)
     # drag point plan["move"] by (+24, +12) pixels over three frames
@@ -342,6 +350,12 @@ def edit(script: Script, out: dict) -> None:
     script.move(17, lambda app: (start_px["p"][0] + 8, start_px["p"][1] + 4))
     script.move(18, lambda app: (start_px["p"][0] + 16, start_px["p"][1] + 8))
     script.move(19, lambda app: (start_px["p"][0] + 24, start_px["p"][1] + 12))
+
+    def dragging(app):  # before the release: the point is under the cursor
+        p = ed(app).record.points[plan["move"]]
+        out["drag_px"] = [a - b for a, b in zip(px(app, p), start_px["p"], strict=True)]
+
+    script.at(20, dragging, "before")
     script.at(20, lambda app: io().add_mouse_button_event(0, False))
 
     def moved(app):

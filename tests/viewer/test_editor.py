@@ -31,16 +31,16 @@ def test_the_session_ran_without_a_frame_error(session):
     assert rec["status"] == 0 and rec["frame_errors"] == 0 and rec["editing"] is True
 
 
-def test_a_click_adds_a_point_where_it_was_clicked(session):
+def test_a_click_adds_a_circle_where_it_was_clicked(session):
     _, rec = session
     assert rec["n1"] == rec["n0"] + 1
-    off = np.hypot(*np.subtract(rec["added_xy"], rec["add_target"])) * rec["scale"]
-    assert off <= CLICK_PX
+    assert rec["add_px_off"] <= rec["spacing_px"]  # within one spacing of the click
 
 
 def test_a_drag_moves_the_point_with_the_cursor_in_one_undo_step(session):
     _, rec = session
-    assert np.allclose(rec["move_px"], [24, 12], atol=CLICK_PX)
+    assert np.allclose(rec["drag_px"], [24, 12], atol=CLICK_PX)  # under the cursor
+    assert np.hypot(*np.subtract(rec["move_to"], rec["move_from"])) > 0  # the drawing moved
     assert rec["undo_after_move"] == 2  # the add, then the whole drag
 
 
