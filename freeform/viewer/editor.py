@@ -79,6 +79,7 @@ class Editor:
         self.number = 0  # the builder's number of the build on screen
         self.carrier = None  # drawing ↔ picture (viewer/carrier.py), from the design on screen
         self._mapped = None  # (points, carrier, their picture positions): the last overlay's
+        self._edges = None  # (record, its edges) for the overlay
 
     # -- life -------------------------------------------------------------------------------
 
@@ -399,6 +400,20 @@ class Editor:
 
     # -- overlay ----------------------------------------------------------------------------
 
+    def _edges_of(self, rec: Edited) -> np.ndarray:
+        """(E, 2) the record's edges, kept for the record (a Delaunay triangulation per frame
+        would cost milliseconds at 1,000 points)."""
+        if self._edges is not None and self._edges[0] is rec:
+            return self._edges[1]
+        try:
+            f = edits.triangulate(rec)
+            e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+            e = np.unique(np.sort(e, axis=1), axis=0)
+        except EditError:
+            e = np.zeros((0, 2), np.int64)
+        self._edges = (rec, e)
+        return e
+
     def overlay(self, app, fb) -> None:
         """The record's points and edges over the picture (imgui's background draw list,
         under the panel); with the rosette tools, rings at the kept circles' centres too.
@@ -413,13 +428,8 @@ class Editor:
         pix = view.world_to_pixel(self.to_picture(rec.points)) / [sx, sy]
         dl = imgui.get_background_draw_list()
         col = imgui.IM_COL32
-        try:
-            faces = edits.triangulate(rec)
-        except EditError:
-            faces = np.zeros((0, 3), np.int64)
-        if len(faces) and len(faces) < 20000:
-            e = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
-            e = np.unique(np.sort(e, axis=1), axis=0)
+        e = self._edges_of(rec)
+        if len(e) < 60000:
             c = col(*_EDGE)
             for a, b in pix[e].tolist():
                 dl.add_line(tuple(a), tuple(b), c, 1.0)
