@@ -47,6 +47,9 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
     w.add_argument("--no-vsync", action="store_true", help="do not wait for the display")
     w.add_argument("--no-ui", action="store_true", help="start with the panel hidden (H shows it)")
     w.add_argument(
+        "--edit", action="store_true", help="start in edit mode (E: points, gadgets, tuning)"
+    )
+    w.add_argument(
         "--samples",
         type=int,
         default=None,
@@ -162,6 +165,10 @@ def app_from_args(a: argparse.Namespace):
 
     state = AppState(source=source, look=look, animation=anim, animate=a.animate)
     state.show_ui = not (a.no_ui or a.exhibition)
+    if getattr(a, "edit", False):
+        if a.exhibition:
+            raise ParameterError("--edit and --exhibition do not go together")
+        state.editing = True  # the editor starts on the first design (viewer/editor.py)
     state.fullscreen = a.fullscreen or (a.exhibition and not a.windowed)
     opt = Options(
         size=size,

@@ -95,12 +95,14 @@ class Editor:
         st = app.state
         if app.model is None:
             st.say("nothing to edit yet", error=True)
+            st.editing = False
             return False
         cx = app.model.complex
         try:
             first = edits.from_complex(cx, coords=app.model.packing.centers)
         except EditError as e:
             st.say(str(e), error=True)
+            st.editing = False
             return False
         self.history, self.preview, self.drag = History((first,)), None, None
         self._shown(first, app.model)
@@ -127,8 +129,9 @@ class Editor:
         return isinstance(result.request.tag, EditTag) and result.number > self.number
 
     def installed(self, app, result) -> bool:
-        """A build was put on screen: an edit's (its record is shown; returns True) or
-        another design's (editing follows the new complex)."""
+        """A build was put on screen: an edit's (its record is shown) or another design's
+        (editing follows the new complex). True when the editor has said what happened (the
+        application's "built ..." line would hide it)."""
         self.number = result.number
         tag = result.request.tag
         if isinstance(tag, EditTag):
@@ -136,6 +139,7 @@ class Editor:
             return True
         if app.state.editing:
             self.start(app)
+            return True
         return False
 
     # -- edits ------------------------------------------------------------------------------

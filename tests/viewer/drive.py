@@ -262,128 +262,140 @@ def pan(script: Script, out: dict) -> None:
 
 def edit(script: Script, out: dict) -> None:
     """Edit mode (E) on a square lattice: add, move and delete points, drop a rosette, mark a
-    square gadget (and one where none fits), undo, save (Ctrl+S); every step waits for the
-    edit's build to be on screen."""
+    square gadget (and one where none fits), undo, tune a rosette, be refused a bowtie, delete
+    with the Delete key and undo it, save (Ctrl+S). The session is a chain of phases: each
+    starts once the last one's edit is built and on screen (builds take their time on a busy
+    machine), then injects its input at frames counted from there."""
     import numpy as np
 
     from freeform.engine import edits
 
     io = imgui.get_io
     ed = lambda app: app.editor  # noqa: E731
-    shown = lambda app: ed(app).shown is ed(app).record and not app.builder.busy  # noqa: E731
+    plan: dict = {}
+
+    def shown(app):
+        e = ed(app)
+        return e.history is not None and e.shown is e.record and not app.builder.busy
 
     def px(app, xy, drawing=True):  # a point of the drawing (else of the picture) → pixel
         w = ed(app).to_picture([xy])[0] if drawing else xy
         ((u, v),) = app.state.camera.view(app.win.framebuffer_size()).world_to_pixel([w]).tolist()
         return (float(u), float(v))
 
+    def inside(app, u, v):  # right of the panel, inside the window
+        w, h = app.win.framebuffer_size()
+        return 380 < u < w - 20 and 20 < v < h - 20
+
+    def free(app, xy):
+        return inside(app, *px(app, xy))
+
     def free_c(app, xy):  # a circle centre (picture coordinates)
-        u, v = px(app, xy, drawing=False)
-        w, h = app.win.framebuffer_size()
-        return 380 < u < w - 20 and 20 < v < h - 20
+        return inside(app, *px(app, xy, drawing=False))
 
-    def free(app, xy):  # right of the panel, inside the window
-        u, v = px(app, xy)
-        w, h = app.win.framebuffer_size()
-        return 380 < u < w - 20 and 20 < v < h - 20
+    def down(button=0):
+        return ("at", lambda app: io().add_mouse_button_event(button, True))
 
-    def key(frame, k, ctrl=False):
+    def up(button=0):
+        return ("at", lambda app: io().add_mouse_button_event(button, False))
+
+    def click(where, button=0, at=1):
+        return [(at, ("move", where)), (at + 1, down(button)), (at + 2, up(button))]
+
+    def key(k, ctrl=False, at=1):
+        steps = []
         if ctrl:
-            script.at(frame, lambda app: io().add_key_event(imgui.Key.mod_ctrl, True))
-        script.at(frame, lambda app: io().add_key_event(k, True))
-        script.at(frame + 1, lambda app: io().add_key_event(k, False))
+            steps.append((at, ("at", lambda app: io().add_key_event(imgui.Key.mod_ctrl, True))))
+        steps.append((at, ("at", lambda app: io().add_key_event(k, True))))
+        steps.append((at + 1, ("at", lambda app: io().add_key_event(k, False))))
         if ctrl:
-            script.at(frame + 1, lambda app: io().add_key_event(imgui.Key.mod_ctrl, False))
+            off = ("at", lambda app: io().add_key_event(imgui.Key.mod_ctrl, False))
+            steps.append((at + 1, off))
+        return steps
 
-    def click(frame, where, button=0):
-        script.move(frame, where)
-        script.at(frame + 1, lambda app: io().add_mouse_button_event(button, True))
-        script.at(frame + 2, lambda app: io().add_mouse_button_event(button, False))
+    phases: list = []
 
-    key(2, imgui.Key.e)
-    plan = {}
+    def phase(cond, fn=None, steps=()):
+        phases.append((cond, fn, list(steps)))
+
+    def run(i):
+        def go(app):
+            _, fn, steps = phases[i]
+            if fn is not None:
+                fn(app)
+            f = app.frames_shown
+            for off, (kind, act) in steps:
+                if kind == "move":
+                    script.move(f + off, act)
+                else:
+                    script.at(f + off, act, "before" if kind == "before" else "inject")
+            if i + 1 < len(phases):
+                last = max((off for off, _ in steps), default=0)
+                script.when(f + last + 2, phases[i + 1][0], run(i + 1))
+
+        return go
+
+    # 1. E, then an empty spot of the picture: a click adds a point
+    phase(lambda app: app.model is not None, steps=key(imgui.Key.e))
 
     def start(app):
         rec = ed(app).record
         out["editing"] = app.state.editing
         out["n0"] = rec.n
-        cx = app.model.complex
-        depth = cx.topology.depth
+        depth = app.model.complex.topology.depth
         pts = rec.points
-        # an empty spot: the centroid of a face in the picture; a deep point to move, another
-        # to delete, a kept rosette, a vertex that takes a square gadget, one that does not
         cents = pts[edits.triangulate(rec)].mean(axis=1)
-        plan["add"] = next(c for c in cents if free(app, c)).tolist()
+        plan["add_px"] = px(app, next(c for c in cents if free(app, c)))
         deep = [int(v) for v in np.argsort(-depth, kind="stable") if free(app, pts[v])]
         plan["move"], plan["delete"] = deep[0], deep[1]  # two interior points
         out["plan"] = dict(plan)
 
-    script.at(5, start, "before")
+    phase(shown, start, click(lambda app: plan["add_px"]))
 
-    def add_at(app):
-        plan["add_px"] = px(app, plan["add"])
-        return plan["add_px"]
-
-    click(6, add_at)
-
+    # 2. the new circle is where the click was; drag another point by (+24, +12) pixels
     def added(app):
-        rec = ed(app).record
-        out["n1"] = rec.n
-        # the new circle, where the click was (the picture is the packing's: the new point sits
-        # on its circle's centre once built)
         pk = app.model.packing
         c = px(app, pk.centers[-1], drawing=False)
+        out["n1"] = ed(app).record.n
         out["add_px_off"] = float(np.hypot(*np.subtract(c, plan["add_px"])))
         out["spacing_px"] = float(2 * np.median(pk.radii) * app.state.camera.scale)
-
-    script.when(12, shown, added)
-    # drag point plan["move"] by (+24, +12) pixels over three frames
-    start_px = {}
-
-    def grab(app):
-        start_px["p"] = px(app, ed(app).record.points[plan["move"]])
+        plan["p"] = px(app, ed(app).record.points[plan["move"]])
         out["move_from"] = ed(app).record.points[plan["move"]].tolist()
-
-    script.at(14, grab, "before")
-    script.move(15, lambda app: start_px["p"])
-    script.at(16, lambda app: io().add_mouse_button_event(0, True))
-    script.move(17, lambda app: (start_px["p"][0] + 8, start_px["p"][1] + 4))
-    script.move(18, lambda app: (start_px["p"][0] + 16, start_px["p"][1] + 8))
-    script.move(19, lambda app: (start_px["p"][0] + 24, start_px["p"][1] + 12))
 
     def dragging(app):  # before the release: the point is under the cursor
         p = ed(app).record.points[plan["move"]]
-        out["drag_px"] = [a - b for a, b in zip(px(app, p), start_px["p"], strict=True)]
+        out["drag_px"] = [a - b for a, b in zip(px(app, p), plan["p"], strict=True)]
 
-    script.at(20, dragging, "before")
-    script.at(20, lambda app: io().add_mouse_button_event(0, False))
+    def to(dx, dy):
+        return ("move", lambda app: (plan["p"][0] + dx, plan["p"][1] + dy))
 
+    drag = [(1, to(0, 0)), (2, down()), (3, to(8, 4)), (4, to(16, 8)), (5, to(24, 12))]
+    drag += [(6, ("before", dragging)), (6, up())]
+    phase(lambda app: shown(app) and ed(app).record.n == out["n0"] + 1, added, drag)
+
+    # 3. right-click deletes a point
     def moved(app):
-        rec = ed(app).record
-        out["move_to"] = rec.points[plan["move"]].tolist()
-        out["move_px"] = [
-            a - b for a, b in zip(px(app, rec.points[plan["move"]]), start_px["p"], strict=True)
-        ]
+        out["move_to"] = ed(app).record.points[plan["move"]].tolist()
         out["undo_after_move"] = len(ed(app).history.done) - 1
 
-    script.when(23, shown, moved)
-    click(25, lambda app: px(app, ed(app).record.points[plan["delete"]]), button=1)
+    right = click(lambda app: px(app, ed(app).record.points[plan["delete"]]), button=1)
+    phase(lambda app: shown(app) and ed(app).drag is None, moved, right)
 
+    # 4. the keep tool drops a rosette
     def deleted(app):
         out["n2"] = ed(app).record.n
+        out["n_vertices_shown"] = app.model.complex.n_vertices
         app.state.edit_tool = "keep"
-        cx = app.model.complex
         kept = np.flatnonzero(app.model.structure.kept)
         pk = app.model.packing
-        k = next(int(v) for v in kept if free_c(app, pk.centers[v]))
-        plan["keep"] = k
-        plan["keep_px"] = px(app, pk.centers[k], False)
-        out["kept_before"] = bool(app.model.structure.kept[k])
-        out["n_vertices_shown"] = cx.n_vertices
+        plan["keep"] = next(int(v) for v in kept if free_c(app, pk.centers[v]))
+        plan["keep_px"] = px(app, pk.centers[plan["keep"]], False)
+        out["kept_before"] = bool(app.model.structure.kept[plan["keep"]])
 
-    script.when(30, shown, deleted)
-    click(32, lambda app: plan["keep_px"])
+    phase(lambda app: shown(app) and ed(app).record.n == out["n1"] - 1, deleted)
+    phases[-1][2].extend(click(lambda app: plan["keep_px"]))
 
+    # 5. the square tool: refused where none fits, marked where one does
     def dropped(app):
         out["kept_after"] = bool(app.model.structure.kept[plan["keep"]])
         out["keep_mask"] = bool(ed(app).record.keep[plan["keep"]])
@@ -403,25 +415,26 @@ def edit(script: Script, out: dict) -> None:
         )
         out["bad_square"] = plan["bad_square"]
 
-    script.when(37, shown, dropped)
-    click(39, lambda app: px(app, ed(app).record.points[plan["bad_square"]]))
-
     def refused(app):
         out["refused_message"] = app.state.message
         out["refused_error"] = app.state.message_error
         out["squares_after_refusal"] = ed(app).record.square.tolist()
 
-    script.at(43, refused, "before")
-    click(44, lambda app: px(app, ed(app).record.points[plan["square"]]))
+    squares = click(lambda app: px(app, ed(app).record.points[plan["bad_square"]]))
+    squares += [(5, ("before", refused))]
+    squares += click(lambda app: px(app, ed(app).record.points[plan["square"]]), at=6)
+    keep_done = lambda app: shown(app) and ed(app).record.keep is not None  # noqa: E731
+    phase(keep_done, dropped, squares)
 
+    # 6. Ctrl+Z takes the square back
     def marked(app):
         out["squares"] = ed(app).record.square.tolist()
         out["square_target"] = plan["square"]
         out["gadgets_shown"] = app.model.complex.gadgets.square.tolist()
 
-    script.when(48, shown, marked)
-    key(50, imgui.Key.z, ctrl=True)
+    phase(lambda app: shown(app) and len(ed(app).record.square), marked, key(imgui.Key.z, True))
 
+    # 7. the tune tool picks a rosette; the panel's commit tunes it
     def undone(app):
         out["squares_undone"] = ed(app).record.square.tolist()
         out["gadgets_undone"] = app.model.complex.gadgets.square.tolist()
@@ -433,8 +446,8 @@ def edit(script: Script, out: dict) -> None:
         plan["tune"] = next(int(v) for v in kept[::-1] if free_c(app, pk.centers[v]))
         plan["tune_px"] = px(app, pk.centers[plan["tune"]], False)
 
-    script.when(54, shown, undone)
-    click(56, lambda app: plan["tune_px"])
+    undo_done = lambda app: shown(app) and not len(ed(app).record.square)  # noqa: E731
+    phase(undo_done, undone, click(lambda app: plan["tune_px"]))
     entry = {"tau": 0.95, "alpha": 0.6, "color": "#aa3322"}
 
     def picked(app):
@@ -442,17 +455,14 @@ def edit(script: Script, out: dict) -> None:
         out["tune_target"] = plan["tune"]
         app.state.ask("edit_tune", (app.state.edit_selected, entry))  # the panel's commit
 
-    script.at(60, picked, "before")
+    phase(lambda app: app.state.edit_selected == plan["tune"], picked)
 
+    # 8. a bowtie where none fits is refused; Delete removes the point under the cursor
     def tuned(app):
         out["tuned_entry"] = ed(app).record.tuning.entry(plan["tune"])
         out["shown_tuning"] = app.model.complex.tuning.entry(plan["tune"])
         app.pending_shot = "editing.png"  # the overlay over the tuned design (for a look)
-
-    script.when(62, shown, tuned)
-
-    def bowtie_tool(app):  # no edge of this lattice takes a bowtie (its ends have degree 8)
-        app.state.edit_tool = "bowtie"
+        app.state.edit_tool = "bowtie"  # no edge of this lattice takes one (degree-8 ends)
         rec = ed(app).record
         cx = edits.to_complex(rec)
         e = cx.topology.edges
@@ -462,45 +472,63 @@ def edit(script: Script, out: dict) -> None:
         out["bowtie_edge"] = sorted(int(v) for v in e[i])
         out["undo_before_bowtie"] = len(ed(app).history.done)
 
-    script.at(64, bowtie_tool, "before")
-    click(65, lambda app: plan["bowtie_px"])
-
     def bowtie_refused(app):
         out["bowtie_message"] = app.state.message
         out["undo_after_bowtie"] = len(ed(app).history.done)
         app.state.edit_tool = "points"
-        plan["del_key"] = ed(app).record.n - 1  # the point under the cursor goes with Delete
+        plan["del_key"] = ed(app).record.n - 1
         out["n_before_delete_key"] = ed(app).record.n
 
-    script.at(69, bowtie_refused, "before")
-    script.move(70, lambda app: px(app, ed(app).record.points[plan["del_key"]]))
-    key(71, imgui.Key.delete)
+    steps = click(lambda app: plan["bowtie_px"]) + [(5, ("before", bowtie_refused))]
+    steps += [(6, ("move", lambda app: px(app, ed(app).record.points[plan["del_key"]])))]
+    steps += key(imgui.Key.delete, at=7)
+    phase(lambda app: shown(app) and ed(app).record.tuning is not None, tuned, steps)
 
+    # 9. Ctrl+Z brings the point back; Ctrl+S saves
     def delete_key(app):
         out["n_after_delete_key"] = ed(app).record.n
 
-    script.when(74, shown, delete_key)
-    key(76, imgui.Key.z, ctrl=True)  # undo the Delete: the tuned design is saved
+    n_was = lambda app: out["n_before_delete_key"]  # noqa: E731
+    phase(
+        lambda app: shown(app) and ed(app).record.n == n_was(app) - 1,
+        delete_key,
+        key(imgui.Key.z, True),
+    )
 
     def undone_delete(app):
         out["n_after_undo"] = ed(app).record.n
 
-    script.when(79, shown, undone_delete)
-    key(81, imgui.Key.s, ctrl=True)
+    phase(
+        lambda app: shown(app) and ed(app).record.n == n_was(app),
+        undone_delete,
+        key(imgui.Key.s, True),
+    )
 
     def saved(app):
         out["save_message"] = app.state.message
         d = app.model.design
         out["shown_kept"] = np.flatnonzero(d.kept).tolist()
         out["shown_segments"] = np.asarray(d.segments).tolist()
-        out["shown_params"] = {"tau": d.params.tau, "theta_deg": d.params.theta_deg}
         out["frame_errors"] = app.errors_total
         app.state.ask("quit")
 
-    script.when(84, lambda app: "wrote" in app.state.message, saved)
+    phase(lambda app: "wrote" in app.state.message, saved)
+    script.when(2, phases[0][0], run(0))
 
 
-SCENARIOS = {"ui": ui, "fault": fault, "pan": pan, "edit": edit}
+def edit_flag(script: Script, out: dict) -> None:
+    """``view --edit``: editing from the first design on; a torus is refused."""
+
+    def look(app):
+        out["editing"] = app.state.editing
+        out["history"] = None if app.editor.history is None else len(app.editor.history.done)
+        out["message"] = app.state.message
+        app.state.ask("quit")
+
+    script.at(3, look, "before")
+
+
+SCENARIOS = {"ui": ui, "fault": fault, "pan": pan, "edit": edit, "edit_flag": edit_flag}
 
 
 def main(argv: list[str]) -> int:

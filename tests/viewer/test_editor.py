@@ -13,7 +13,7 @@ from freeform.engine.design import build_design
 from freeform.engine.designfile import params_from_dict
 from freeform.engine.tolerances import GEOM_TOL
 
-ARGS = ["--complex", "square", "--grid", "8x8", "--size", "900x600", "--frames", "400"]
+ARGS = ["--complex", "square", "--grid", "8x8", "--size", "900x600", "--frames", "2000"]
 ARGS += ["--no-vsync", "--dt", "0.05"]
 #: how far (pixels) an injected click may land from where it was aimed (pixel centres)
 CLICK_PX = 2.0
@@ -24,6 +24,16 @@ def session(display, tmp_path_factory):
     folder = tmp_path_factory.mktemp("edit")
     _, rec = drive_scenario(display, folder, "edit", *ARGS)
     return folder, rec
+
+
+def test_view_edit_starts_in_edit_mode_and_a_torus_is_refused(display, tmp_path):
+    _, rec = drive_scenario(display, tmp_path, "edit_flag", *ARGS, "--edit")
+    assert rec["editing"] is True and rec["history"] == 1
+    _, rec = drive_scenario(
+        display, tmp_path, "edit_flag", "--complex", "torus-hex", "--grid", "6x6", "--edit"
+    )
+    assert rec["editing"] is False and rec["history"] is None
+    assert "torus cannot be edited" in rec["message"]
 
 
 def test_the_session_ran_without_a_frame_error(session):
