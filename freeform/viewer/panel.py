@@ -292,7 +292,7 @@ def editor_section(state: AppState) -> None:
     from freeform.viewer.editor import TOOLS
 
     for i, tool in enumerate(TOOLS):
-        if i:
+        if i % 3:  # three to a line: the panel is narrow
             imgui.same_line()
         if imgui.radio_button(f"{tool}##ed", state.edit_tool == tool):
             state.edit_tool = tool
@@ -377,16 +377,16 @@ def control_panel(state: AppState, animated: tuple[str, ...]) -> None:
                     state.ask("next_seed")
         elif imgui.collapsing_header("design", imgui.TreeNodeFlags_.default_open):
             source_section(state)
+        if not state.exhibition and imgui.collapsing_header(
+            "edit", imgui.TreeNodeFlags_.default_open
+        ):
+            editor_section(state)
         if imgui.collapsing_header("parameters", imgui.TreeNodeFlags_.default_open):
             params_section(state, animated)
         if imgui.collapsing_header("appearance", imgui.TreeNodeFlags_.default_open):
             look_section(state)
         if imgui.collapsing_header("animation", imgui.TreeNodeFlags_.default_open):
             animation_section(state)
-        if not state.exhibition and imgui.collapsing_header(
-            "edit", imgui.TreeNodeFlags_.default_open
-        ):
-            editor_section(state)
         if imgui.collapsing_header("output", imgui.TreeNodeFlags_.default_open):
             output_section(state)
         imgui.separator()
