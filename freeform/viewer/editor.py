@@ -11,8 +11,15 @@ into builds:
   thread as a build of that complex; an invalid one is refused with a one-line message in the
   window and changes nothing;
 - while a point is dragged, each move makes a *preview* record (not in the history) whose
-  complex is made, packed and built on the builder thread (latest wins): the old design stays
-  on screen until a newer one is ready, so the drag itself stays smooth.
+  complex is made, packed and built on the builder thread (latest wins; an edit's build that
+  is newer than the one on screen is shown even when a newer one waits): the old design stays
+  on screen until a newer one is ready, so the drag itself stays smooth. An interior point of a
+  hand-made complex moved without folding a face needs no preview (the packing depends only on
+  the combinatorics there); the release builds it.
+
+The points are shown on their circles: the drawing is mapped piecewise linearly onto the
+triangulation of the circles' centres of the design on screen (``viewer/carrier.py``), and
+the cursor is mapped back through it, so a click lands in the face under it.
 
 Tools (``state.edit_tool``): ``points`` (click: add; drag a point: move; right-click or Delete:
 remove), ``keep`` (click a rosette: drop it, or keep it again), ``square`` (click a vertex: mark
