@@ -32,8 +32,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components, dijkstra
+from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse.csgraph import connected_components, depth_first_order, dijkstra
 
 from .motifs import Motifs
 from .records import frozen
@@ -312,25 +312,29 @@ def _chains(segs: _Segs):
 def _list_rank(succ: np.ndarray, heads: np.ndarray) -> np.ndarray:
     """Rank (distance from the head) of every element on a chain that starts at a head, else -1.
 
-    Wyllie's pointer jumping: each round doubles how far every element sees ahead, so a chain
-    of length L takes log2(L) rounds. ``succ`` must be a union of chains (no cycles).
+    One depth-first walk (scipy's, in C) over the chains, strung together by one extra node per
+    head (node i leads to head i, then to node i + 1: no node has many neighbours, which the
+    walk would rescan): its preorder lists every chain from its head to its tail, chain after
+    chain, so an element's rank is its position less its head's. ``succ`` must be a union of
+    chains (no cycles). (It replaces Wyllie's pointer jumping, whose log2(L) rounds took 20 ms
+instead of 5 on the long strands of a 1,000-point design: the editor rebuilds per edit.)
     """
     n = len(succ)
-    dist = (succ >= 0).astype(np.int64)  # distance to the chain's tail
-    far = np.where(succ >= 0, succ, np.arange(n))  # farthest element known, finally the tail
-    jump = succ.copy()
-    act = np.flatnonzero(jump >= 0)
-    while len(act):
-        j = jump[act]
-        dist[act] += dist[j]
-        far[act] = far[j]
-        jump[act] = jump[j]
-        act = act[jump[act] >= 0]
-    head_idx = np.flatnonzero(heads)
-    total = np.full(n, -1, np.int64)
-    total[far[head_idx]] = dist[head_idx]  # chains are identified by their tails
-    length = total[far]
-    return np.where(length >= 0, length - dist, -1)
+    out = np.full(n, -1, np.int64)
+    h = np.flatnonzero(heads)
+    if not len(h):
+        return out
+    src = np.flatnonzero(succ >= 0)
+    extra = n + np.arange(len(h))
+    rows = np.concatenate([extra, extra[:-1], src])
+    cols = np.concatenate([h, extra[1:], succ[src]])
+    m = n + len(h)
+    g = csr_matrix((np.ones(len(rows), np.int8), (rows, cols)), shape=(m, m))
+    order = depth_first_order(g, n, directed=True, return_predecessors=False)
+    order = order[order < n]
+    pos = np.arange(len(order))
+    out[order] = pos - np.maximum.accumulate(np.where(heads[order], pos, 0))
+    return out
 
 
 # ----------------------------------------------------------------------------- interlacing
@@ -360,17 +364,16 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     order = np.lexsort((passes_k, passes_strand))
     ps = passes_strand[order]
     same = ps[1:] == ps[:-1]
-    u = list(order[:-1][same])
-    v = list(order[1:][same])
     # closed strands: last pass ↔ first pass
     starts = np.flatnonzero(np.concatenate([[True], ps[1:] != ps[:-1]]))
     ends = np.concatenate([starts[1:], [len(ps)]]) - 1
     wrap = closed[ps[starts]] & (ends > starts)
-    u += list(order[ends[wrap]])
-    v += list(order[starts[wrap]])
-    u += list(np.arange(0, npass, 2))
-    v += list(np.arange(1, npass, 2))
-    u, v = np.asarray(u, np.int64), np.asarray(v, np.int64)
+    u = np.concatenate([order[:-1][same], order[ends[wrap]], np.arange(0, npass, 2)]).astype(
+        np.int64
+    )
+    v = np.concatenate([order[1:][same], order[starts[wrap]], np.arange(1, npass, 2)]).astype(
+        np.int64
+    )
     colour = _two_colour(npass, u, v)
     conflicts = int((colour[u] == colour[v]).sum())
     over_first = colour[0::2] == 0
