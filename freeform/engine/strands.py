@@ -312,12 +312,10 @@ def _chains(segs: _Segs):
 def _list_rank(succ: np.ndarray, heads: np.ndarray) -> np.ndarray:
     """Rank (distance from the head) of every element on a chain that starts at a head, else -1.
 
-    One depth-first walk (scipy's, in C) over the chains, strung together by one extra node per
-    head (node i leads to head i, then to node i + 1: no node has many neighbours, which the
-    walk would rescan): its preorder lists every chain from its head to its tail, chain after
-    chain, so an element's rank is its position less its head's. ``succ`` must be a union of
-    chains (no cycles). (It replaces Wyllie's pointer jumping, whose log2(L) rounds took 20 ms
-instead of 5 on the long strands of a 1,000-point design: the editor rebuilds per edit.)
+    One depth-first walk (scipy's, in C; 4× faster than pointer jumping on long strands) over
+    the chains strung together by one extra node per head (node i → head i, node i + 1): its
+    preorder lists each chain head to tail, so a rank is a position less its head's. ``succ``
+    must be a union of chains (no cycles).
     """
     n = len(succ)
     out = np.full(n, -1, np.int64)
@@ -368,12 +366,8 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     starts = np.flatnonzero(np.concatenate([[True], ps[1:] != ps[:-1]]))
     ends = np.concatenate([starts[1:], [len(ps)]]) - 1
     wrap = closed[ps[starts]] & (ends > starts)
-    u = np.concatenate([order[:-1][same], order[ends[wrap]], np.arange(0, npass, 2)]).astype(
-        np.int64
-    )
-    v = np.concatenate([order[1:][same], order[starts[wrap]], np.arange(1, npass, 2)]).astype(
-        np.int64
-    )
+    u = np.concatenate([order[:-1][same], order[ends[wrap]], np.arange(0, npass, 2)])
+    v = np.concatenate([order[1:][same], order[starts[wrap]], np.arange(1, npass, 2)])
     colour = _two_colour(npass, u, v)
     conflicts = int((colour[u] == colour[v]).sum())
     over_first = colour[0::2] == 0
