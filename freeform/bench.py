@@ -12,6 +12,7 @@ Sections (each a function returning rows and a table):
 - large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
   ``designfile`` size and write/read times at 20k points.
+- edit: the viewer editor's rebuild per edit at 1,000 points (``bench_edit``).
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -169,6 +170,10 @@ def format_tables(res: dict) -> str:
         note = res.get("live_note")
         live = format_live(res["live"], res.get("live_stall"))
         lines += ["", f"live: {note}"] if note else ["", *live]
+    if "edit" in res:
+        from .bench_edit import format_edit
+
+        lines += ["", *format_edit(res["edit"])]
     return "\n".join(lines)
 
 
@@ -190,6 +195,9 @@ def run_bench(args) -> int:
     from .bench_live import live_section
 
     res["live"], res["live_stall"], note = live_section(quick)
+    from .bench_edit import bench_edit
+
+    res["edit"] = bench_edit(quick)
     if note:
         res["live_note"] = note
     from .bench_scale import bench_scale, format_scale
