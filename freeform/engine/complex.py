@@ -105,6 +105,8 @@ class Complex:
     #: only orients a layout, so this is what the engine uses: a complex drawn at an offset of
     #: 1e9 or a scale of 1e150 then packs exactly as the same complex drawn near 0.
     drawing: np.ndarray | None = None
+    tuning: object = None  # engine.tuning.Tuning | None: per-rosette τ, α, colour (issue 11)
+
 
 
 def make_complex(

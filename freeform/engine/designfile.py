@@ -21,6 +21,7 @@ from .jsonin import gunzip, loads_text
 from .limits import check, limit
 from .params import Params, validate
 from .records import frozen
+from .tuning import parse_rosettes, tuning_to_dict
 
 FORMAT = "freeform-design"
 VERSION = 1
@@ -228,6 +229,7 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
             "bowtie": conv(np.asarray(cx.gadgets.bowtie, np.int64).reshape(-1, 2)),
         },
         "keep": None if cx.keep is None else conv(np.asarray(cx.keep, bool)),
+        "rosettes": tuning_to_dict(cx.tuning),
     }
 
 
@@ -391,7 +393,21 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
         raise
     except (TypeError, ValueError, OverflowError) as e:
         raise DesignFileError(f"{source}: complex is malformed: {show(str(e))[1:-1]}") from None
-    return cx, params
+    return _with_rosettes(cx, data, source), params
+
+
+def _with_rosettes(cx: Complex, data: dict, source: str) -> Complex:
+    """The complex with its per-rosette tuning (engine.tuning): ``complex.rosettes``, or a
+    top-level ``rosettes`` object (a design file's top-level ``rosettes`` is the list of drawn
+    rosettes it reports, not tuning: that list is ignored here)."""
+    import dataclasses
+
+    c = data["complex"]
+    key, obj = "complex.rosettes", c.get("rosettes")
+    if obj is None and isinstance(data.get("rosettes"), dict):
+        key, obj = "rosettes", data["rosettes"]
+    t = parse_rosettes(obj, cx.n_vertices, cx.topology.boundary, source, key)
+    return cx if t is None else dataclasses.replace(cx, tuning=t)
 
 
 def _keep(keep, source):

@@ -260,7 +260,275 @@ def pan(script: Script, out: dict) -> None:
     script.at(6, shot, "before")
 
 
-SCENARIOS = {"ui": ui, "fault": fault, "pan": pan}
+def edit(script: Script, out: dict) -> None:
+    """Edit mode (E) on a square lattice: add, move and delete points, drop a rosette, mark a
+    square gadget (and one where none fits), undo, tune a rosette, be refused a bowtie, delete
+    with the Delete key and undo it, save (Ctrl+S). The session is a chain of phases: each
+    starts once the last one's edit is built and on screen (builds take their time on a busy
+    machine), then injects its input at frames counted from there."""
+    import numpy as np
+
+    from freeform.engine import edits
+
+    io = imgui.get_io
+    ed = lambda app: app.editor  # noqa: E731
+    plan: dict = {}
+
+    def shown(app):
+        e = ed(app)
+        return e.history is not None and e.shown is e.record and not app.builder.busy
+
+    def px(app, xy, drawing=True):  # a point of the drawing (else of the picture) → pixel
+        w = ed(app).to_picture([xy])[0] if drawing else xy
+        ((u, v),) = app.state.camera.view(app.win.framebuffer_size()).world_to_pixel([w]).tolist()
+        return (float(u), float(v))
+
+    def inside(app, u, v):  # right of the panel, inside the window
+        w, h = app.win.framebuffer_size()
+        return 380 < u < w - 20 and 20 < v < h - 20
+
+    def free(app, xy):
+        return inside(app, *px(app, xy))
+
+    def free_c(app, xy):  # a circle centre (picture coordinates)
+        return inside(app, *px(app, xy, drawing=False))
+
+    def down(button=0):
+        return ("at", lambda app: io().add_mouse_button_event(button, True))
+
+    def up(button=0):
+        return ("at", lambda app: io().add_mouse_button_event(button, False))
+
+    def click(where, button=0, at=1):
+        return [(at, ("move", where)), (at + 1, down(button)), (at + 2, up(button))]
+
+    def key(k, ctrl=False, at=1):
+        steps = []
+        if ctrl:
+            steps.append((at, ("at", lambda app: io().add_key_event(imgui.Key.mod_ctrl, True))))
+        steps.append((at, ("at", lambda app: io().add_key_event(k, True))))
+        steps.append((at + 1, ("at", lambda app: io().add_key_event(k, False))))
+        if ctrl:
+            off = ("at", lambda app: io().add_key_event(imgui.Key.mod_ctrl, False))
+            steps.append((at + 1, off))
+        return steps
+
+    phases: list = []
+
+    def phase(cond, fn=None, steps=()):
+        phases.append((cond, fn, list(steps)))
+
+    def run(i):
+        def go(app):
+            _, fn, steps = phases[i]
+            if fn is not None:
+                fn(app)
+            f = app.frames_shown
+            for off, (kind, act) in steps:
+                if kind == "move":
+                    script.move(f + off, act)
+                else:
+                    script.at(f + off, act, "before" if kind == "before" else "inject")
+            if i + 1 < len(phases):
+                last = max((off for off, _ in steps), default=0)
+                script.when(f + last + 2, phases[i + 1][0], run(i + 1))
+
+        return go
+
+    # 1. E, then an empty spot of the picture: a click adds a point
+    phase(lambda app: app.model is not None, steps=key(imgui.Key.e))
+
+    def start(app):
+        rec = ed(app).record
+        out["editing"] = app.state.editing
+        out["n0"] = rec.n
+        depth = app.model.complex.topology.depth
+        pts = rec.points
+        cents = pts[edits.triangulate(rec)].mean(axis=1)
+        plan["add_px"] = px(app, next(c for c in cents if free(app, c)))
+        deep = [int(v) for v in np.argsort(-depth, kind="stable") if free(app, pts[v])]
+        plan["move"], plan["delete"] = deep[0], deep[1]  # two interior points
+        out["plan"] = dict(plan)
+
+    phase(shown, start, click(lambda app: plan["add_px"]))
+
+    # 2. the new circle is where the click was; drag another point by (+24, +12) pixels
+    def added(app):
+        pk = app.model.packing
+        c = px(app, pk.centers[-1], drawing=False)
+        out["n1"] = ed(app).record.n
+        out["add_px_off"] = float(np.hypot(*np.subtract(c, plan["add_px"])))
+        out["spacing_px"] = float(2 * np.median(pk.radii) * app.state.camera.scale)
+        plan["p"] = px(app, ed(app).record.points[plan["move"]])
+        out["move_from"] = ed(app).record.points[plan["move"]].tolist()
+
+    def dragging(app):  # before the release: the point is under the cursor
+        p = ed(app).record.points[plan["move"]]
+        out["drag_px"] = [a - b for a, b in zip(px(app, p), plan["p"], strict=True)]
+
+    def to(dx, dy):
+        return ("move", lambda app: (plan["p"][0] + dx, plan["p"][1] + dy))
+
+    drag = [(1, to(0, 0)), (2, down()), (3, to(8, 4)), (4, to(16, 8)), (5, to(24, 12))]
+    drag += [(6, ("before", dragging)), (6, up())]
+    phase(lambda app: shown(app) and ed(app).record.n == out["n0"] + 1, added, drag)
+
+    # 3. right-click deletes a point
+    def moved(app):
+        out["move_to"] = ed(app).record.points[plan["move"]].tolist()
+        out["undo_after_move"] = len(ed(app).history.done) - 1
+
+    right = click(lambda app: px(app, ed(app).record.points[plan["delete"]]), button=1)
+    phase(lambda app: shown(app) and ed(app).drag is None, moved, right)
+
+    # 4. the keep tool drops a rosette
+    def deleted(app):
+        out["n2"] = ed(app).record.n
+        out["n_vertices_shown"] = app.model.complex.n_vertices
+        app.state.edit_tool = "keep"
+        kept = np.flatnonzero(app.model.structure.kept)
+        pk = app.model.packing
+        plan["keep"] = next(int(v) for v in kept if free_c(app, pk.centers[v]))
+        plan["keep_px"] = px(app, pk.centers[plan["keep"]], False)
+        out["kept_before"] = bool(app.model.structure.kept[plan["keep"]])
+
+    phase(lambda app: shown(app) and ed(app).record.n == out["n1"] - 1, deleted)
+    phases[-1][2].extend(click(lambda app: plan["keep_px"]))
+
+    # 5. the square tool: refused where none fits, marked where one does
+    def dropped(app):
+        out["kept_after"] = bool(app.model.structure.kept[plan["keep"]])
+        out["keep_mask"] = bool(ed(app).record.keep[plan["keep"]])
+        app.state.edit_tool = "square"
+        rec = ed(app).record
+        cx = edits.to_complex(rec)
+        ok_sq = []
+        for v in np.argsort(-cx.topology.depth, kind="stable"):
+            try:
+                edits.to_complex(edits.toggle_square(rec, int(v)))
+                ok_sq.append(int(v))
+            except Exception:  # noqa: BLE001 - looking for a vertex that takes a gadget
+                pass
+        plan["square"] = next(v for v in ok_sq if free(app, rec.points[v]))
+        plan["bad_square"] = next(
+            int(v) for v in range(rec.n) if v not in ok_sq and free(app, rec.points[v])
+        )
+        out["bad_square"] = plan["bad_square"]
+
+    def refused(app):
+        out["refused_message"] = app.state.message
+        out["refused_error"] = app.state.message_error
+        out["squares_after_refusal"] = ed(app).record.square.tolist()
+
+    squares = click(lambda app: px(app, ed(app).record.points[plan["bad_square"]]))
+    squares += [(5, ("before", refused))]
+    squares += click(lambda app: px(app, ed(app).record.points[plan["square"]]), at=6)
+    keep_done = lambda app: shown(app) and ed(app).record.keep is not None  # noqa: E731
+    phase(keep_done, dropped, squares)
+
+    # 6. Ctrl+Z takes the square back
+    def marked(app):
+        out["squares"] = ed(app).record.square.tolist()
+        out["square_target"] = plan["square"]
+        out["gadgets_shown"] = app.model.complex.gadgets.square.tolist()
+
+    phase(lambda app: shown(app) and len(ed(app).record.square), marked, key(imgui.Key.z, True))
+
+    # 7. the tune tool picks a rosette; the panel's commit tunes it
+    def undone(app):
+        out["squares_undone"] = ed(app).record.square.tolist()
+        out["gadgets_undone"] = app.model.complex.gadgets.square.tolist()
+        out["redo_steps"] = len(ed(app).history.undone)
+        app.state.edit_path = "edited.json"
+        app.state.edit_tool = "tune"
+        kept = np.flatnonzero(app.model.structure.kept)
+        pk = app.model.packing
+        plan["tune"] = next(int(v) for v in kept[::-1] if free_c(app, pk.centers[v]))
+        plan["tune_px"] = px(app, pk.centers[plan["tune"]], False)
+
+    undo_done = lambda app: shown(app) and not len(ed(app).record.square)  # noqa: E731
+    phase(undo_done, undone, click(lambda app: plan["tune_px"]))
+    entry = {"tau": 0.95, "alpha": 0.6, "color": "#aa3322"}
+
+    def picked(app):
+        out["tune_selected"] = app.state.edit_selected
+        out["tune_target"] = plan["tune"]
+        app.state.ask("edit_tune", (app.state.edit_selected, entry))  # the panel's commit
+
+    phase(lambda app: app.state.edit_selected == plan["tune"], picked)
+
+    # 8. a bowtie where none fits is refused; Delete removes the point under the cursor
+    def tuned(app):
+        out["tuned_entry"] = ed(app).record.tuning.entry(plan["tune"])
+        out["shown_tuning"] = app.model.complex.tuning.entry(plan["tune"])
+        app.pending_shot = "editing.png"  # the overlay over the tuned design (for a look)
+        app.state.edit_tool = "bowtie"  # no edge of this lattice takes one (degree-8 ends)
+        rec = ed(app).record
+        cx = edits.to_complex(rec)
+        e = cx.topology.edges
+        mid = rec.points[e].mean(axis=1)
+        i = next(i for i in range(len(e)) if free(app, mid[i]) and cx.topology.depth[e[i]].min())
+        plan["bowtie_px"] = px(app, mid[i])
+        out["bowtie_edge"] = sorted(int(v) for v in e[i])
+        out["undo_before_bowtie"] = len(ed(app).history.done)
+
+    def bowtie_refused(app):
+        out["bowtie_message"] = app.state.message
+        out["undo_after_bowtie"] = len(ed(app).history.done)
+        app.state.edit_tool = "points"
+        plan["del_key"] = ed(app).record.n - 1
+        out["n_before_delete_key"] = ed(app).record.n
+
+    steps = click(lambda app: plan["bowtie_px"]) + [(5, ("before", bowtie_refused))]
+    steps += [(6, ("move", lambda app: px(app, ed(app).record.points[plan["del_key"]])))]
+    steps += key(imgui.Key.delete, at=7)
+    phase(lambda app: shown(app) and ed(app).record.tuning is not None, tuned, steps)
+
+    # 9. Ctrl+Z brings the point back; Ctrl+S saves
+    def delete_key(app):
+        out["n_after_delete_key"] = ed(app).record.n
+
+    n_was = lambda app: out["n_before_delete_key"]  # noqa: E731
+    phase(
+        lambda app: shown(app) and ed(app).record.n == n_was(app) - 1,
+        delete_key,
+        key(imgui.Key.z, True),
+    )
+
+    def undone_delete(app):
+        out["n_after_undo"] = ed(app).record.n
+
+    phase(
+        lambda app: shown(app) and ed(app).record.n == n_was(app),
+        undone_delete,
+        key(imgui.Key.s, True),
+    )
+
+    def saved(app):
+        out["save_message"] = app.state.message
+        d = app.model.design
+        out["shown_kept"] = np.flatnonzero(d.kept).tolist()
+        out["shown_segments"] = np.asarray(d.segments).tolist()
+        out["frame_errors"] = app.errors_total
+        app.state.ask("quit")
+
+    phase(lambda app: "wrote" in app.state.message, saved)
+    script.when(2, phases[0][0], run(0))
+
+
+def edit_flag(script: Script, out: dict) -> None:
+    """``view --edit``: editing from the first design on; a torus is refused."""
+
+    def look(app):
+        out["editing"] = app.state.editing
+        out["history"] = None if app.editor.history is None else len(app.editor.history.done)
+        out["message"] = app.state.message
+        app.state.ask("quit")
+
+    script.at(3, look, "before")
+
+
+SCENARIOS = {"ui": ui, "fault": fault, "pan": pan, "edit": edit, "edit_flag": edit_flag}
 
 
 def main(argv: list[str]) -> int:
