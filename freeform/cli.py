@@ -203,6 +203,13 @@ def _look_options(p: argparse.ArgumentParser) -> None:
         help="periodic designs: how many periods of the wallpaper to show (2x2)",
     )
     g.add_argument(
+        "--finish",
+        choices=("rosettes", "none"),
+        default=None,
+        help="edge of a freeform design: pared to whole rosettes, or all the patch draws "
+        "(rosettes)",
+    )
+    g.add_argument(
         "--tile",
         action="store_const",
         const=True,

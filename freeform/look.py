@@ -13,6 +13,8 @@ from dataclasses import dataclass, field, fields
 from .engine.errors import ParameterError
 
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
+#: edge finishes of a freeform design (engine.finish); periodic designs have no edge
+FINISHES = ("rosettes", "none")
 
 
 def _opt(default, help, lo=None, hi=None, choices=None):
@@ -48,6 +50,14 @@ class Look:
     fill_faces: bool = _opt(True, "fill the faces (filled and interlaced styles)")
     periods: tuple[int, int] = _opt((2, 2), "periods shown of a periodic design, WxH")
     tile: bool = _opt(False, "a periodic design: exactly one period, a seamless tile")
+    finish: str = _opt(
+        "rosettes",
+        "edge of a freeform design: pared to whole rosettes, or everything the patch draws",
+        choices=FINISHES,
+    )
+    min_outline_px: float = _opt(
+        1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
+    )
 
     def validated(self) -> Look:
         from .render.palettes import PALETTES

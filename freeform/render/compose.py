@@ -82,6 +82,35 @@ def strand_topology(structure: Structure) -> tuple[StrandNet, object]:
     return structure.derived.get(("compose", "strand_topology"), make)
 
 
+def pared(structure: Structure, look: Look):
+    """The ``engine.finish.Pared`` drawing of a freeform structure under ``look.finish``
+    (None: everything is drawn — finish ``none``, a periodic design, or no whole rosette)."""
+    if look.finish != "rosettes" or _periodic(structure) or look.style == "deviation":
+        return None
+    from freeform.engine.finish import pare_to_rosettes
+
+    p = pare_to_rosettes(structure)
+    return None if p.empty else p
+
+
+def finished_topology(structure: Structure, look: Look) -> tuple[StrandNet, object]:
+    """The strands a look draws, as a ``StrandNet`` and its ``Runs``: the structure's own
+    (:func:`strand_topology`) or, with the *rosettes* finish, the pieces pared to whole
+    rosettes (built once per structure, kept on ``structure.derived``)."""
+    p = pared(structure, look)
+    if p is None:
+        return strand_topology(structure)
+
+    def make():
+        from freeform.engine.wallpaper import strand_straight
+
+        straight = strand_straight(structure)[p.source] & ~p.joined
+        net = StrandNet(p.ptr, p.ids, p.closed, p.over, p.under, straight)
+        return net, build_runs(net)
+
+    return structure.derived.get(("compose", "finished_topology", look.finish), make)
+
+
 class _Windows:
     """The last few wallpapers of one structure, by window (bounded: oldest out first)."""
 
@@ -196,7 +225,12 @@ def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, flo
         return design_window(design, look)
     if look.style == "deviation":
         return design.bounds()
-    return _grown(design.bounds(), stroke_style(design, look).half_width)
+    b = design.bounds()
+    p = pared(design.structure, look)
+    if p is not None:
+        z = design.geometry.points[p.ids]
+        b = (z.real.min(), z.imag.min(), z.real.max(), z.imag.max())
+    return _grown(tuple(float(v) for v in b), stroke_style(design, look).half_width)
 
 
 def image_margin(design: Design, look: Look) -> float:
@@ -251,11 +285,16 @@ class Composition:
                 faces = FaceFill(wp.face_ptr, wp.face_vid, colors)
             self._gather = wp.points
         else:
-            net, runs = strand_topology(structure)
+            net, runs = finished_topology(structure, look)
             faces = None
             if want_faces:
                 st = structure.strands
-                faces = FaceFill(st.face_ptr, st.face_ids, design_face_colors(structure, look))
+                colors = design_face_colors(structure, look)
+                p = pared(structure, look)
+                if p is not None:  # faces outside the whole rosettes are not drawn
+                    colors = colors.copy()
+                    colors[~p.face_keep, 3] = 0.0
+                faces = FaceFill(st.face_ptr, st.face_ids, colors)
             self._gather = None
         # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
         empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
@@ -341,6 +380,7 @@ __all__ = [
     "design_window",
     "drawing_bounds",
     "ell",
+    "finished_topology",
     "image_margin",
     "look_stroke",
     "scene_for",

@@ -175,7 +175,7 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
     background (gap 'under', no fills) or the outline colour (gap 'outline'); the over band's
     fill at the crossing; the under band's fill beyond the gap."""
     look = Look(style="interlaced", band_width=0.2, outline=0.05, gap=0.1, gap_fill=gap_fill,
-                fill_faces=False)  # fmt: skip
+                fill_faces=False, finish="none")  # fmt: skip  (every crossing of the structure)
     st = stroke_style(free, look)
     pal = palette(look.palette)
     w, h = st.half_width, st.half_width + st.gap

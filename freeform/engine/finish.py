@@ -1,0 +1,298 @@
+"""The finish of a freeform design's edge (issue 12 item 1): pare the drawing to whole rosettes.
+
+Lin & Kaplan show a freeform design as "a core of whole rosettes" (§4.4, Fig. 6c). The patch
+around the outermost rosettes still holds fillers, and their motifs (half 5-point stars, stubs)
+make a ragged fringe. This module decides, from the combinatorics alone (strands and faces of
+``engine.strands``, the star tables of ``engine.motifs``), which faces and strand segments a
+*rosettes* finish keeps. It is pure index arithmetic, done once per structure.
+
+The rule (our reading of "whole rosette"; the paper gives no algorithm):
+
+1. A face belongs to a rosette when it is its STAR face or one of its PETAL faces. Both hold
+   star crossings y of that rosette only (point ids in ``[2S, 3S)`` of the motif point table),
+   which is how a face is assigned to its polygon (``Motifs.star_poly``).
+2. A rosette is *whole* when it is drawn (``structure.kept``), its star face exists and it has
+   one petal face per polygon vertex (``patch.sizes``): its full ring of petals is closed by
+   strands. A rosette at the boundary whose petal is open (no filler closes it) is not whole.
+3. The kept region is the union of the whole rosettes' star and petal faces, with the holes it
+   encloses: every other face is kept unless it connects, through faces that are not rosette
+   faces, to the outside (a strand segment with a face on one side only). So the small stars
+   between three rosettes stay, the notches between two petals of one outer rosette, which open
+   onto the fringe, go: nothing outside the outermost petals.
+4. A strand segment is kept when a kept face lies on either side of it. The kept segments of a
+   strand form pieces; a crossing survives when both strands keep that vertex. A piece that
+   ends at a crossing (it ran on into the fringe) is made the *under* strand there, so that it
+   ends tucked under the strand that runs on along the edge instead of as a stub over it.
+   (This breaks over/under alternation only at those last crossings, which is the point.)
+
+Doubt: for designs whose outer ring of rosettes has open petals everywhere (a tiny complex), the
+rule keeps only the inner rosettes; with no whole rosette at all it keeps nothing, and the
+caller falls back to the unpared drawing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from .strands import PETAL, STAR
+
+
+@dataclass(frozen=True, eq=False)
+class Pared:
+    """The strands and faces a *rosettes* finish keeps.
+
+    face_keep (G,) bool          faces kept
+    seg_keep (P,) bool           strand segment from vertex i to the next one kept (the last
+                                 vertex of an open strand: False)
+    ptr (S'+1,), ids (P',)       the kept pieces as strands (CSR), point-table ids
+    closed (S',) bool            pieces that are whole closed strands
+    source (P',) int64           the strand vertex (index into ``strands.ids``) of each
+    joined (P',) bool            vertices where two pieces were joined at a tip (they turn)
+    over, under (C', 2) int64    crossings kept, ``[piece, k]``
+    rosettes (R,) int64          the whole rosettes' circles (vertices of the complex)
+    """
+
+    face_keep: np.ndarray
+    seg_keep: np.ndarray
+    ptr: np.ndarray
+    ids: np.ndarray
+    closed: np.ndarray
+    source: np.ndarray
+    joined: np.ndarray
+    over: np.ndarray
+    under: np.ndarray
+    rosettes: np.ndarray
+
+    @property
+    def empty(self) -> bool:
+        return not len(self.ids)
+
+
+def _segments(st) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For every strand vertex i: the id of the next vertex along its strand (-1 at the end of
+    an open strand), and the strand of each vertex."""
+    n = np.diff(st.ptr)
+    strand = np.repeat(np.arange(len(n)), n)
+    nxt = np.arange(len(st.ids)) + 1
+    last = st.ptr[1:] - 1
+    has = n > 0
+    nxt[last[has]] = np.where(st.closed[has], st.ptr[:-1][has], -1)
+    nxt_id = np.where(nxt >= 0, st.ids[np.maximum(nxt, 0)], -1)
+    return nxt, nxt_id, strand
+
+
+def _face_of_half_edges(st, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The face to the left of each half-edge u → v (point ids), -1 where there is none."""
+    fp, fid = st.face_ptr, st.face_ids
+    m = np.diff(fp)
+    face = np.repeat(np.arange(len(m)), m)
+    nxt = np.arange(len(fid)) + 1
+    nxt[fp[1:][m > 0] - 1] = fp[:-1][m > 0]
+    big = int(max(fid.max(initial=0), st.ids.max(initial=0))) + 1
+    keys = fid * big + fid[nxt]
+    order = np.argsort(keys, kind="stable")
+    sk = keys[order]
+    q = u * big + v
+    pos = np.minimum(np.searchsorted(sk, q), max(len(sk) - 1, 0))
+    hit = (len(sk) > 0) & (u >= 0) & (v >= 0)
+    hit = hit & (sk[pos] == q) if len(sk) else np.zeros(len(q), bool)
+    return np.where(hit, face[order[pos]] if len(sk) else -1, -1)
+
+
+def whole_rosette_faces(structure) -> tuple[np.ndarray, np.ndarray]:
+    """(G,) bool: star and petal faces of whole rosettes (rules 1–2); (R,) their circles."""
+    st, mo, patch = structure.strands, structure.motifs, structure.patch
+    S = len(mo.star_poly)
+    fp, fid = st.face_ptr, st.face_ids
+    G = st.n_faces
+    m = np.diff(fp)
+    face = np.repeat(np.arange(G), m)
+    is_y = (fid >= 2 * S) & (fid < 3 * S)
+    poly = np.full(G, -1, np.int64)
+    poly[face[is_y]] = mo.star_poly[fid[is_y] - 2 * S]
+    rosette_face = ((st.face_kind == STAR) | (st.face_kind == PETAL)) & (poly >= 0)
+    npoly = patch.n_polygons
+    stars = np.bincount(poly[rosette_face & (st.face_kind == STAR)], minlength=npoly)
+    petals = np.bincount(poly[rosette_face & (st.face_kind == PETAL)], minlength=npoly)
+    cyc = patch.cyclic_of_vertex
+    verts = np.flatnonzero(structure.kept & (cyc >= 0))
+    pv = cyc[verts]
+    whole = (stars[pv] == 1) & (petals[pv] == patch.sizes[pv])
+    whole_poly = np.zeros(npoly, bool)
+    whole_poly[pv[whole]] = True
+    return rosette_face & whole_poly[np.maximum(poly, 0)], verts[whole]
+
+
+def pare_to_rosettes(structure) -> Pared:
+    """The faces and strand pieces of ``structure`` that a *rosettes* finish keeps (see the
+    module docstring); computed once per structure (cached on ``structure.derived``)."""
+    return structure.derived.get(("finish", "rosettes"), lambda: _pare(structure))
+
+
+def _pare(structure) -> Pared:
+    st = structure.strands
+    G = st.n_faces
+    anchor, rosettes = whole_rosette_faces(structure)
+    nxt, nxt_id, strand = _segments(st)
+    has_seg = nxt >= 0
+    left = _face_of_half_edges(st, np.where(has_seg, st.ids, -1), nxt_id)
+    right = _face_of_half_edges(st, nxt_id, np.where(has_seg, st.ids, -1))
+    # rule 3: faces joined across segments (neither side a rosette face), and to the outside
+    # (node G) across segments with a face on one side only
+    out = G
+    lf, rf = np.where(left >= 0, left, out), np.where(right >= 0, right, out)
+    free = has_seg & ~np.r_[anchor, False][lf] & ~np.r_[anchor, False][rf]
+    graph = coo_matrix((np.ones(int(free.sum())), (lf[free], rf[free])), shape=(G + 1, G + 1))
+    _, label = connected_components(graph, directed=False)
+    face_keep = anchor | (label[:G] != label[out])
+    if not anchor.any():
+        face_keep[:] = False
+    keep_ext = np.r_[face_keep, False]
+    seg_keep = has_seg & (keep_ext[lf] | keep_ext[rf])
+    return _pieces(st, seg_keep, nxt, strand, face_keep, rosettes)
+
+
+def _pieces(st, seg_keep, nxt, strand, face_keep, rosettes) -> Pared:
+    """Split every strand into its maximal stretches of kept segments, join pieces that both
+    end at one crossing (a petal's tip, rule 4) and remap the crossings."""
+    ptr, closed = st.ptr, st.closed
+    P = len(st.ids)
+    prev_keep = np.zeros(P, bool)
+    prev_keep[nxt[seg_keep]] = True
+    kept_vertex = seg_keep | prev_keep
+    pieces: list[np.ndarray] = []
+    rings: list[bool] = []
+    for s in range(len(closed)):
+        lo, hi = int(ptr[s]), int(ptr[s + 1])
+        if hi == lo or not kept_vertex[lo:hi].any():
+            continue
+        k = seg_keep[lo:hi]
+        n = hi - lo
+        if closed[s] and k.all():
+            pieces.append(np.arange(lo, hi))
+            rings.append(True)
+            continue
+        # start after a dropped segment (closed) or at the strand's start (open)
+        start = int(np.flatnonzero(~k)[0]) + 1 if closed[s] else 0
+        order = (np.arange(n) + start) % n if closed[s] else np.arange(n)
+        i = 0
+        while i < n:
+            if not k[order[i]]:
+                i += 1
+                continue
+            j = i
+            while j < n and k[order[j]]:
+                j += 1
+            # segments order[i..j-1] are kept: vertices order[i..j] (j wraps for closed)
+            idx = order[np.arange(i, j + 1) % n] if closed[s] else order[i : j + 1]
+            pieces.append(lo + idx)
+            rings.append(False)
+            i = j
+    pieces, rings, joined = _join_at_tips(st, pieces, rings)
+    source = np.concatenate(pieces) if pieces else np.zeros(0, np.int64)
+    lens = np.array([len(q) for q in pieces], np.int64)
+    new_ptr = np.concatenate([[0], np.cumsum(lens)]).astype(np.int64)
+    piece = np.repeat(np.arange(len(lens)), lens)
+    where = np.full((P, 2), -1, np.int64)  # old vertex -> [piece, k]
+    where[source, 0] = piece
+    where[source, 1] = np.arange(len(source)) - new_ptr[piece]
+    over_v = ptr[st.over[:, 0]] + st.over[:, 1]
+    under_v = ptr[st.under[:, 0]] + st.under[:, 1]
+    ok = (where[over_v, 0] >= 0) & (where[under_v, 0] >= 0)
+    over, under = where[over_v[ok]], where[under_v[ok]]
+    new_closed = np.asarray(rings, bool)
+
+    def at_end(w):
+        n = lens[w[:, 0]]
+        return ~new_closed[w[:, 0]] & ((w[:, 1] == 0) | (w[:, 1] == n - 1))
+
+    swap = at_end(over) & ~at_end(under)
+    over2 = np.where(swap[:, None], under, over)
+    under2 = np.where(swap[:, None], over, under)
+    return Pared(
+        face_keep=face_keep,
+        seg_keep=seg_keep,
+        ptr=new_ptr,
+        ids=st.ids[source],
+        closed=new_closed,
+        source=source,
+        joined=np.isin(source, joined),
+        over=over2,
+        under=under2,
+        rosettes=rosettes,
+    )
+
+
+def _join_at_tips(st, pieces, rings):
+    """Pieces of two strands that both end at one crossing (a petal's tip: the strands crossed
+    there and ran on into the fringe) become one piece that turns at that vertex, so the tip
+    is mitred like a star point instead of two butt ends laid over each other. Returns the
+    pieces, their ring flags and the strand vertices (kept ones) where pieces were joined."""
+    ptr = st.ptr
+    end_of: dict[int, tuple[int, int]] = {}  # strand vertex at a piece end -> (piece, 0 | 1)
+    for i, q in enumerate(pieces):
+        if not rings[i]:
+            end_of[int(q[0])] = (i, 0)
+            end_of[int(q[-1])] = (i, 1)
+    link: dict[tuple[int, int], tuple[int, int]] = {}
+    joined = []
+    for c in range(len(st.over)):
+        vo = int(ptr[st.over[c, 0]] + st.over[c, 1])
+        vu = int(ptr[st.under[c, 0]] + st.under[c, 1])
+        eo, eu = end_of.get(vo), end_of.get(vu)
+        if eo is None or eu is None or eo[0] == eu[0] or eo in link or eu in link:
+            continue
+        link[eo], link[eu] = eu, eo
+        joined.append(vo)
+    if not link:
+        return pieces, rings, np.zeros(0, np.int64)
+    done = np.zeros(len(pieces), bool)
+    out, out_rings = [], []
+
+    def walk(i, enter_end):  # traverse from piece i entered at enter_end, chain onward
+        chain, ring = [], False
+        while True:
+            done[i] = True
+            q = pieces[i] if enter_end == 0 else pieces[i][::-1]
+            chain.append(q if not chain else q[1:])  # the joint vertex is listed once
+            nxt = link.get((i, 1 - enter_end))
+            if nxt is None:
+                break
+            if done[nxt[0]]:
+                ring = nxt[0] == chain_start
+                break
+            i, enter_end = nxt
+        return np.concatenate(chain), ring
+
+    for i in range(len(pieces)):  # chains from a free end first, then the loops
+        if done[i] or rings[i]:
+            continue
+        for e in (0, 1):
+            if (i, e) not in link:
+                chain_start = i
+                q, ring = walk(i, e)
+                out.append(q)
+                out_rings.append(False)
+                break
+    for i in range(len(pieces)):
+        if done[i]:
+            continue
+        if rings[i]:
+            done[i] = True
+            out.append(pieces[i])
+            out_rings.append(True)
+            continue
+        chain_start = i
+        q, ring = walk(i, 0)
+        if ring:  # the loop closes at the start: drop the repeated first vertex
+            q = q[:-1]
+        out.append(q)
+        out_rings.append(ring)
+    return out, out_rings, np.asarray(joined, np.int64)
+
+
+__all__ = ["Pared", "pare_to_rosettes", "whole_rosette_faces"]
