@@ -41,6 +41,15 @@ from freeform.render.compose import (
 from freeform.render.runs import split_bent
 from freeform.render.scene import rgba
 
+INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
+#: face classes by palette role (``engine.strands``: STAR, PETAL, OTHER), the SVG group names
+FACE_CLASSES = ("star", "petal", "other")
+
+
+def _layer(name: str, extra: str = "") -> str:
+    """The opening tag of a group that Inkscape shows as a layer named ``name``."""
+    return f'<g id="{name}" inkscape:groupmode="layer" inkscape:label="{name}"{extra}>'
+
 
 def view_box(bounds, margin: float) -> tuple[float, float, float, float]:
     """(x, y, w, h) in SVG units for world bounds (xmin, ymin, xmax, ymax) and a margin given as
@@ -110,7 +119,10 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
     # which the root svg's viewport crops
     bx, by, bw, bh = view_box(window, image_margin(design, look))
     f = _fmt(max(bw, bh))
-    head = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
+    head = (
+        f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
+        f'viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
+    )
     if periodic:
         lat = design.structure.packing.lattice
         head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
@@ -121,14 +133,16 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
         '<?xml version="1.0" encoding="UTF-8"?>',
         head + ">",
         f"<title>freeform rosettes: {look.style}, palette {look.palette}</title>",
+        _layer("background"),
         f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{_hex(bg)}"/>',
+        "</g>",
     ]
     if look.style == "deviation":
         parts += _deviation_svg(layers, f)
     else:
         (layer,) = layers
         if layer.faces is not None:
-            parts += _faces_svg(layer.faces, layer.points, f)
+            parts += _faces_svg(layer.faces, layer.points, f, _face_classes(design, layer.faces))
         if layer.stroke.kind == "lines":
             parts += _lines_svg(layer, f)
         else:
@@ -137,25 +151,41 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
     return "\n".join(parts) + "\n"
 
 
-def _faces_svg(faces, z, f) -> list[str]:
-    vis = faces.visible()
-    if not vis.count:
+def _face_classes(design: Design, faces) -> list[str] | None:
+    """The class name (star, petal, other) of each face of the layer: the structure's faces,
+    repeated once per stamped period of a wallpaper."""
+    kind = design.structure.strands.face_kind
+    n = faces.count
+    if not len(kind) or n % len(kind):
+        return None
+    return [FACE_CLASSES[k] for k in np.tile(kind, n // len(kind))]
+
+
+def _faces_svg(faces, z, f, classes=None) -> list[str]:
+    """The faces, one group per face class (``classes (G,)`` names, or by colour when None),
+    one ``<path>`` per colour in it, a sub-path per face."""
+    keep = faces.visible_mask()
+    if not keep.any():
         return []
-    cols = [_hex(c) for c in vis.colors]
-    by_color: dict[str, list[str]] = {}
-    for g in range(vis.count):
-        q = z[vis.ids[vis.ptr[g] : vis.ptr[g + 1]]]
+    groups: dict[str, dict[str, list[str]]] = {}
+    for g in np.flatnonzero(keep):
+        q = z[faces.ids[faces.ptr[g] : faces.ptr[g + 1]]]
         d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + "Z"
-        by_color.setdefault(cols[g], []).append(d)
-    return (
-        ['<g id="faces" stroke="none">']
-        + [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(by_color.items())]
-        + ["</g>"]
-    )
+        col = _hex(faces.colors[g])
+        name = classes[g] if classes is not None else "faces"
+        groups.setdefault(name, {}).setdefault(col, []).append(d)
+    parts = [_layer("faces", ' stroke="none"')]
+    for name in sorted(groups, key=lambda n: (n not in FACE_CLASSES, FACE_CLASSES.index(n)
+                                              if n in FACE_CLASSES else 0, n)):
+        parts.append(f'<g id="faces-{name}" class="{name}">')
+        parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups[name].items())]
+        parts.append("</g>")
+    return parts + ["</g>"]
 
 
-def _strand_paths(layer, f) -> list[str]:
-    """Path data of every strand of a stroked layer through its run ends, one per strand."""
+def _strand_paths(layer, f, with_strand: bool = False) -> list:
+    """Path data of every strand of a stroked layer through its run ends, one per strand
+    (``with_strand``: ``(strand, data)`` pairs)."""
     z = layer.points
     runs = split_bent(layer.net, layer.runs, z)  # where the fallback bent strands
     if not runs.count:
@@ -167,7 +197,8 @@ def _strand_paths(layer, f) -> list[str]:
         closed = bool(layer.net.closed[runs.strand[s0]])
         ids = list(runs.a[s0:s1]) + ([] if closed else [runs.b[s1 - 1]])
         q = z[np.asarray(ids)]
-        out.append("M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + ("Z" if closed else ""))
+        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + ("Z" if closed else "")
+        out.append((int(runs.strand[s0]), d) if with_strand else d)
     return out
 
 
@@ -175,39 +206,49 @@ def _lines_svg(layer, f) -> list[str]:
     st = layer.stroke
     width = f(2 * st.half_width)
     parts = [
-        f'<g id="strands" fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
-        f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
-        f'stroke-linecap="{st.cap}">'
+        _layer(
+            "strands",
+            f' fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
+            f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
+            f'stroke-linecap="{st.cap}"',
+        )
     ]
-    parts += [f'<path d="{d}"/>' for d in _strand_paths(layer, f)]
+    parts += [
+        f'<path id="strand-{s}" d="{d}"/>' for s, d in _strand_paths(layer, f, with_strand=True)
+    ]
     parts.append("</g>")
     return parts
 
 
 def _bands_svg(layer, f) -> list[str]:
-
+    """Interlaced bands: one group per strand (``id="strand-S"``), holding its band body in the
+    outline colour and its core in the fill colour on top; the core is ``o`` inside the body
+    on the long sides and across open ends, and stops ``gap`` beyond the over band at a cut
+    (the body there: inside the over band's outline, or at the gap with ``gap_fill under``).
+    No strand's body reaches another strand's core, so the groups may be drawn in any order
+    and each can be selected and recoloured on its own."""
     st = layer.stroke
     w, o, h = st.half_width, st.outline, st.half_width + st.gap
     runs = split_bent(layer.net, layer.runs, layer.points)  # where the fallback bent strands
     pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit)
     fill = _paint(st.fills[0])
     outline = _paint(st.outline_color)
-    body, core, strips = [], [], []
+    by_strand: dict[int, tuple[list, list]] = {}
     for pc in pieces:
-        if st.gap_fill == "outline" and o > 0:
+        body, core = by_strand.setdefault(pc.strand, ([], []))
+        if o > 0:
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut)), f))
-            core.append(_path_text(_ccw(region_path(pc, -(w - o), w - o, h)), f))
+            core.append(_path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o)), f))
         else:
-            core.append(_path_text(_ccw(region_path(pc, -(w - 0.5 * o), w - 0.5 * o, h)), f))
-            if o > 0:
-                strips.append(_path_text(_ccw(region_path(pc, w - o, w, h)), f))
-                strips.append(_path_text(_ccw(region_path(pc, -w, -(w - o), h)), f))
-    parts = ['<g id="bands" stroke="none">']
-    if body:
-        parts.append(f'<path fill="{outline}" d="{"".join(body)}"/>')
-    parts.append(f'<path fill="{fill}" d="{"".join(core)}"/>')
-    if strips:
-        parts.append(f'<path fill="{outline}" d="{"".join(strips)}"/>')
+            core.append(_path_text(_ccw(region_path(pc, -w, w, h)), f))
+    parts = [_layer("bands", ' stroke="none"')]
+    for s in sorted(by_strand):
+        body, core = by_strand[s]
+        parts.append(f'<g id="strand-{s}" class="strand">')
+        if body:
+            parts.append(f'<path class="outline" fill="{outline}" d="{"".join(body)}"/>')
+        parts.append(f'<path class="band" fill="{fill}" d="{"".join(core)}"/>')
+        parts.append("</g>")
     parts.append("</g>")
     return parts
 

@@ -7,7 +7,7 @@ Everything follows ``pattern.vert`` / ``pattern.frag`` (see those headers):
 - a band of half-width w is cut back at every crossing where it is under, along the lines at
   distance ``w + gap`` from the over strand's centre line, and only on the run through the
   crossing;
-- its outline (width o) lies inside both long sides; open ends and cuts carry none.
+- its outline (width o) lies inside both long sides and across open ends; cuts carry none.
 
 A strand is split at its cuts into *pieces*. Each piece is described by its side polylines at a
 signed offset δ from the centre line (left positive), trimmed where they meet the cut lines; a
@@ -84,6 +84,7 @@ class Piece:
     start: Cut | None
     end: Cut | None
     ring: bool = False
+    strand: int = -1  # the strand (of the layer's net) the piece belongs to
 
 
 def strand_pieces(net: StrandNet, runs: Runs, z: np.ndarray, half_width: float, miter_limit: float):
@@ -110,7 +111,9 @@ def strand_pieces(net: StrandNet, runs: Runs, z: np.ndarray, half_width: float, 
         closed = bool(net.closed[runs.strand[s0]])
         rr = list(range(s0, s1))
         events = [(i, t, cut) for i, r in enumerate(rr) for t, cut in sorted(cuts[r], key=_first)]
-        pieces += _pieces_of_strand(rr, events, closed, a, b, d, modes)
+        for pc in _pieces_of_strand(rr, events, closed, a, b, d, modes):
+            pc.strand = int(runs.strand[s0])
+            pieces.append(pc)
     return pieces
 
 
@@ -169,23 +172,25 @@ def _left(u: complex) -> complex:
     return 1j * u
 
 
-def side_path(piece: Piece, delta: float, trim: float) -> list:
+def side_path(piece: Piece, delta: float, trim: float, inset: float = 0.0) -> list:
     """The piece's side at signed offset ``delta`` (left positive) as path ops without the
     initial move: a list of ``("L", p)`` / ``("A", r, sweep, p)``, starting at the first point.
 
     trim : at a cut, the side starts and ends on the line at this distance from the over
     strand's centre line (on the piece's side).
+    inset : at an open end, the side stops this far short of the end (a band's core, which
+    leaves the outline across the end).
     """
     pts = piece.points
     dirs = [_unit_c(pts[i + 1] - pts[i]) for i in range(len(pts) - 1)]
     ops: list = []
-    first = pts[0] + delta * _left(dirs[0])
+    first = pts[0] + delta * _left(dirs[0]) + inset * dirs[0]
     if piece.start is not None:
         first = _trim_point(pts[0], dirs[0], delta, piece.start, trim, forward=True)
     ops.append(("L", first))
     for (mode, u, v), j in zip(piece.joints, pts[1:-1], strict=True):
         ops += _joint_ops(j, u, v, delta, mode)
-    last = pts[-1] + delta * _left(dirs[-1])
+    last = pts[-1] + delta * _left(dirs[-1]) - inset * dirs[-1]
     if piece.end is not None:
         last = _trim_point(pts[-1], dirs[-1], delta, piece.end, trim, forward=False)
     ops.append(("L", last))
@@ -237,13 +242,16 @@ def _joint_ops(j: complex, u: complex, v: complex, delta: float, mode: int) -> l
     return [("L", j + delta * nu_), ("A", abs(delta), sweep, j + delta * nv)]
 
 
-def region_path(piece: Piece, inner: float, outer: float, trim: float) -> list:
+def region_path(
+    piece: Piece, inner: float, outer: float, trim: float, inset: float = 0.0
+) -> list:
     """The band region of a piece between offsets ``inner`` < ``outer`` (e.g. −w … w), its ends
-    on the cut lines at ``trim`` (cuts) or square (open ends): a closed path of ops."""
+    on the cut lines at ``trim`` (cuts) or square (open ends, ``inset`` short of them): a closed
+    path of ops."""
     if piece.ring:
         return _ring_region(piece, inner, outer)
-    left = side_path(piece, outer, trim)
-    right = side_path(piece, inner, trim)
+    left = side_path(piece, outer, trim, inset)
+    right = side_path(piece, inner, trim, inset)
     ops = [("M", left[0][1]), *left[1:]]
     ops.append(("L", right[-1][1]))
     ops += _reverse(right)

@@ -16,8 +16,8 @@
 //   layer's coverage buffer under MAX blending (a translucent layer: composite.frag colours the
 //   union once, so that crossing strands do not blend twice).
 // BANDS 1 (bands): the band of half-width hw carries an outline of width u_outline_px inside
-//   both long sides; its *core* is the band less the outline on the long sides only (so open ends
-//   and cuts show no outline). colour = fill · core + u_outline_color · (band − core).
+//   both long sides and across open ends; its *core* is the band less that outline (cuts show
+//   none: the gap there is the over band's business). colour = fill · core + u_outline_color · (band − core).
 //   A cut removes, from core and band, everything within u_cut_px (= hw + gap) of the over
 //   strand's centre line through the crossing (a straight run meets it once, so the line needs
 //   no ends): the cut ends of the under band are parallel to the over band's edges, the gap
@@ -95,8 +95,9 @@ void main() {
     float sd = max(s - hw, cap);
 #if BANDS
     float o = u_outline_px * scale;
-    // the core: the band less the outline on the long sides (cut square where the band is)
-    float sd_core = max(s - (hw - o), cap);
+    // the core: the band less the outline on the long sides and across an open end (a strand
+    // that ends is closed by its outline); at a cut the core is cut square where the band is
+    float sd_core = max(s - (hw - o), cap + o);
     float dcut = abs(dot(v_c0, X));
     sd = max(sd, u_cut_band_px * scale - dcut);
     sd_core = max(sd_core, u_cut_px * scale - dcut);

@@ -66,7 +66,9 @@ def test_gap_is_cut_perpendicular_to_the_over_band(ctx, angle: float, gap_fill: 
 
 def test_over_band_is_whole_through_the_crossing(ctx) -> None:
     img, view, st = _bands_image(ctx, 60.0)
-    xs = np.linspace(-4.9, 4.9, 60)  # the strands end (butt) at ±5
+    # the strands end (butt, the outline across the end) at ±5
+    lim = 5 - st.outline - 1.5 / view.scale
+    xs = np.linspace(-lim, lim, 60)
     row = _colour_at(img, view, np.c_[xs, np.zeros_like(xs)])
     assert np.all(row == to_uint8(FILL))
 

@@ -99,9 +99,12 @@ def test_gap_is_cut_perpendicular_to_the_over_band(ctx, angle, gap_fill) -> None
         gap_colour = to_uint8(BG if gap_fill == "under" else OUTLINE)
         assert np.all(_at(img, view, on_under(in_gap)) == gap_colour)
         assert np.all(_at(img, view, on_under(beyond)) == to_uint8(FILL))
-    # the over band is whole through the crossing, and the under band keeps its outlines
-    xs = np.linspace(-4.9, 4.9, 50)
+    # the over band is whole through the crossing (its ends, at ±5, carry the outline across),
+    # and the under band keeps its outlines
+    xs = np.linspace(-(5 - o - 1.5 * px), 5 - o - 1.5 * px, 50)
     assert np.all(_at(img, view, np.c_[xs, 0 * xs]) == to_uint8(FILL))
+    for end in (-(5 - o / 2), 5 - o / 2):
+        assert np.abs(_at(img, view, [end, 0.0]).astype(int) - to_uint8(OUTLINE)).max() <= 2
     side = np.array([-along[1], along[0]])
     far = 3.0 * along + (w - o / 2) * side
     assert np.abs(_at(img, view, far).astype(int) - to_uint8(OUTLINE)).max() <= 2
