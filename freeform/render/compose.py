@@ -200,8 +200,14 @@ def look_stroke(look: Look, scale: float) -> StrokeStyle:
             gap_fill=look.gap_fill,
             fills=pal.band_fills[:1],
             outline_color=pal.band_outline,
+            min_px=look.min_outline_px,
         )
-    return StrokeStyle(kind="lines", half_width=0.5 * look.line_width * scale, color=pal.line)
+    return StrokeStyle(
+        kind="lines",
+        half_width=0.5 * look.line_width * scale,
+        color=pal.line,
+        min_px=look.min_outline_px,
+    )
 
 
 def _grown(b, d: float) -> tuple[float, float, float, float]:

@@ -67,6 +67,9 @@ class StrokeStyle:
             for a translucent colour; for strands that overlap one another (lone segments,
             outlines of neighbouring polygons), whose edges would otherwise darken where they
             pile up. Strands of a design meet only at crossings and need not.
+    min_px : the thinnest a band's outline or a line is drawn, in device pixels, at any zoom
+             (a look's ``min_outline_px``): an outline of 0.05 ℓ is under a pixel at the
+             default size and would fade to a grey; it keeps its width in world units above.
     """
 
     kind: Literal["lines", "bands"] = "lines"
@@ -81,6 +84,7 @@ class StrokeStyle:
     miter_limit: float = 4.0
     units: Literal["world", "px"] = "world"
     unite: bool = False
+    min_px: float = 0.0
 
     def __post_init__(self) -> None:
         if self.units not in ("world", "px") or (self.units == "px" and self.kind != "lines"):
@@ -97,14 +101,33 @@ class StrokeStyle:
             raise ValueError(f"cap must be one of {list(CAPS)}, got {self.cap!r}")
         if self.miter_limit < 1:
             raise ValueError(f"miter_limit must be >= 1, got {self.miter_limit}")
+        if not (np.isfinite(self.min_px) and self.min_px >= 0):
+            raise ValueError(f"min_px must be >= 0, got {self.min_px}")
         if not 1 <= len(self.fills) <= MAX_FILLS:
             raise ValueError(f"bands take 1 to {MAX_FILLS} fill colours, got {len(self.fills)}")
         for c in (self.color, self.outline_color, *self.fills):
             rgba(c)
 
     def half_width_px(self, px_per_world: float) -> float:
-        """The half-width in pixels under a view's scale."""
-        return self.half_width if self.units == "px" else self.half_width * px_per_world
+        """The half-width in pixels under a view's scale (a line: at least ``min_px / 2``)."""
+        hw = self.half_width if self.units == "px" else self.half_width * px_per_world
+        return max(hw, 0.5 * self.min_px) if self.kind == "lines" else hw
+
+    def outline_px(self, px_per_world: float) -> float:
+        """A band's outline width in pixels under a view's scale: at least ``min_px`` (none
+        stays none), at most the half-width."""
+        if self.outline <= 0:
+            return 0.0
+        o = max(self.outline * px_per_world, self.min_px)
+        return min(o, self.half_width * px_per_world)
+
+    def band_cut_px(self, px_per_world: float) -> float:
+        """``band_cut`` in pixels, with the outline at its drawn width (``outline_px``)."""
+        w = self.half_width * px_per_world
+        if self.gap_fill == "under":
+            return w + self.gap * px_per_world
+        o = self.outline_px(px_per_world)
+        return w - 0.5 * o if o > 0 else w
 
     @property
     def united(self) -> bool:
@@ -349,9 +372,9 @@ class _PreparedPattern:
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
         if st.kind == "bands":
             set_uniform(prog, "u_cap", CAPS["butt"])
-            set_uniform(prog, "u_outline_px", st.outline * scale)
+            set_uniform(prog, "u_outline_px", st.outline_px(scale))
             set_uniform(prog, "u_cut_px", (st.half_width + st.gap) * scale)
-            set_uniform(prog, "u_cut_band_px", st.band_cut * scale)
+            set_uniform(prog, "u_cut_band_px", st.band_cut_px(scale))
             set_uniform(prog, "u_outline_color", premultiplied(st.outline_color))
             if "u_fills" in prog:
                 fills = np.zeros((MAX_FILLS, 4), dtype=np.float32)
@@ -394,7 +417,9 @@ class _PreparedPattern:
             )
             self._thin_vao_for = self.run_vao
         st, prog, scale = self.stroke, self.thin_prog, frame.view.scale
-        k = min(st.outline / st.half_width, 1.0)
+        # the outline's share at its drawn width (at least ``min_px``): thin bands read as lines
+        # of the outline colour rather than pale ones that vanish on a pale ground
+        k = min(st.outline_px(scale) / max(st.half_width * scale, 1e-9), 1.0)
         fill, line = np.array(premultiplied(st.fills[0])), np.array(premultiplied(st.outline_color))
         renderer.set_view_uniforms(prog, frame)
         set_uniform(prog, "u_half_width_px", st.half_width * scale)

@@ -97,12 +97,16 @@ void main() {
     float o = u_outline_px * scale;
     // the core: the band less the outline on the long sides and across an open end (a strand
     // that ends is closed by its outline); at a cut the core is cut square where the band is
-    float sd_core = max(s - (hw - o), cap + o);
+    // across the band the core's coverage is the pixel's overlap with the strip |offset| < c
+    // (exact for the box filter, also when c is under a pixel: an outline as wide as the
+    // half-band leaves no core at all, where clamp(0.5 − (s − c)) would leave half)
+    float c = max(hw - o, 0.0);
+    float across = clamp(min(c, s + 0.5) - max(-c, s - 0.5), 0.0, 1.0);
     float dcut = abs(dot(v_c0, X));
     sd = max(sd, u_cut_band_px * scale - dcut);
-    sd_core = max(sd_core, u_cut_px * scale - dcut);
+    float sd_ends = max(cap + o, u_cut_px * scale - dcut);
     float cov = clamp(0.5 - sd, 0.0, 1.0);
-    float cov_core = min(clamp(0.5 - sd_core, 0.0, 1.0), cov);
+    float cov_core = min(min(across, clamp(0.5 - sd_ends, 0.0, 1.0)), cov);
     f_color = (v_fill * cov_core + u_outline_color * (cov - cov_core)) / scale;
 #elif COVERAGE
     f_color = vec4(clamp(0.5 - sd, 0.0, 1.0) / scale);

@@ -276,7 +276,7 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
 def test_png_and_svg_agree(ctx, free, style, extra) -> None:
     """The SVG, rasterised independently (tests/render/svg_raster.py) onto the PNG's pixel grid,
     matches the PNG except along anti-aliased edges."""
-    look = Look(style=style, **extra)
+    look = Look(style=style, min_outline_px=0.0, **extra)  # world widths, as the SVG's
     size = (180, 180)
     fit = fit_view(scene_for(free, look).world_bounds(), size, look.margin)
     view = View(*size, 2.5 * fit.scale, fit.center)  # bands 2 px wide each side of the centre
@@ -485,7 +485,9 @@ def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
     keeps the exact drawing's mean colour and ink."""
     import freeform.render.pattern as pattern
 
-    look = Look(style="interlaced", fill_faces=False)
+    # world widths (the pixel minimum of the outline changes the exact drawing's mean colour;
+    # the thin path then draws the outline's share at that width: test_legible.py)
+    look = Look(style="interlaced", fill_faces=False, min_outline_px=0.0)
     size = (120, 120)
     assert (
         stroke_style(free, look).half_width
