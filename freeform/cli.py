@@ -304,7 +304,9 @@ def cmd_render(a: argparse.Namespace) -> int:
     else:
         from .export.png import write_png
 
-        write_png(d, look, out, size, window=window)
+        written = write_png(d, look, out, size, window=window)
+        for extra in written[1:]:
+            print(f"wrote {extra}: the tile's rectangular repeat")
     print(f"wrote {out}: {_summary(d)}")
     warn_fallbacks(d)
     return 0

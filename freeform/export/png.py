@@ -1,14 +1,32 @@
 """A design as pixels: the composition (``render.compose``) rendered off-screen, as a numpy
 image or straight into a PNG file (tiled beyond the GPU's limits, streamed, written
-atomically)."""
+atomically). A periodic design's ``tile`` is one period cell of its lattice
+(``export.tile``): exactly its aspect, its row offset in a text chunk, and beside it a
+rectangular repeat where a sheared lattice has one."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
 from freeform.engine.design import Design
 from freeform.look import Look
 from freeform.render.compose import image_margin, scene_for
+
+
+def tile_view(design: Design, look: Look, size: tuple[int, int], rows: int = 1):
+    """(TileLayout, window, View) of a periodic design's tile about ``size[0]`` pixels wide
+    (``rows`` periods high: a rectangular repeat)."""
+    from freeform.export.tile import tile_layout
+    from freeform.render.view import View
+
+    layout = tile_layout(design.structure.packing.lattice, int(size[0]))
+    W, H = layout.size
+    s = layout.scale
+    window = (0.0, 0.0, W / s, rows * H / s)
+    view = View(W, rows * H, s, (0.5 * W / s, 0.5 * rows * H / s))
+    return layout, window, view
 
 
 def render_image(
@@ -18,20 +36,44 @@ def render_image(
 
     window : (xmin, ymin, xmax, ymax) of a periodic design's wallpaper to show (default
     ``look.periods`` periods). Keyword arguments go to ``freeform.render.offscreen.render``
-    (``tile``, ``ctx``, ``view``).
+    (``tile``, ``ctx``, ``view``). With ``look.tile`` (a periodic design, no window or view
+    given) the image is one period cell: its size follows the lattice (``tile_view``), not
+    ``size``'s height.
     """
     from freeform.render.offscreen import render
 
+    if look.tile and design.periodic and window is None and "view" not in kw:
+        _, window, view = tile_view(design, look, size)
+        return render(scene_for(design, look, window), view.size, view=view, **kw)
     scene = scene_for(design, look, window)
     return render(scene, size, margin=image_margin(design, look), **kw)
 
 
-def write_png(design: Design, look: Look, path, size: tuple[int, int], window=None, **kw) -> None:
-    """Render to a PNG file, tiled beyond the GPU's limits and written atomically."""
+def write_png(
+    design: Design, look: Look, path, size: tuple[int, int], window=None, **kw
+) -> list[Path]:
+    """Render to a PNG file, tiled beyond the GPU's limits and written atomically; the files
+    written. A periodic design's tile (``look.tile``, no window) is one period cell with its
+    row offset in a ``freeform:tile`` text chunk and, for a sheared lattice that realigns
+    within ``export.tile.MAX_ROWS`` rows, its rectangular repeat beside it (``NAME-repeat.png``)."""
     from freeform.render.offscreen import render_png
 
-    scene = scene_for(design, look, window)
-    render_png(scene, path, size, margin=image_margin(design, look), **kw)
+    if not (look.tile and design.periodic and window is None):
+        scene = scene_for(design, look, window)
+        render_png(scene, path, size, margin=image_margin(design, look), **kw)
+        return [Path(path)]
+    layout, window, view = tile_view(design, look, size)
+    render_png(scene_for(design, look, window), path, view.size, view=view, text=layout.text(),
+               **kw)  # fmt: skip
+    out = [Path(path)]
+    if layout.offset and layout.rect_rows:
+        p = Path(path)
+        rect = p.with_name(p.stem + "-repeat" + p.suffix)
+        _, window, view = tile_view(design, look, size, layout.rect_rows)
+        render_png(scene_for(design, look, window), rect, view.size, view=view,
+                   text=layout.text(), **kw)  # fmt: skip
+        out.append(rect)
+    return out
 
 
-__all__ = ["render_image", "write_png"]
+__all__ = ["render_image", "tile_view", "write_png"]

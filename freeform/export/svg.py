@@ -137,18 +137,69 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
         f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{_hex(bg)}"/>',
         "</g>",
     ]
-    if look.style == "deviation":
-        parts += _deviation_svg(layers, f)
+    if periodic and look.tile and window == tuple(design_window(design, look)):
+        parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh))
     else:
-        (layer,) = layers
-        if layer.faces is not None:
-            parts += _faces_svg(layer.faces, layer.points, f, _face_classes(design, layer.faces))
-        if layer.stroke.kind == "lines":
-            parts += _lines_svg(layer, f)
-        else:
-            parts += _bands_svg(layer, f)
+        parts += _drawing_svg(design, look, layers, f)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
+
+
+def _drawing_svg(design: Design, look, layers, f) -> list[str]:
+    """The layers' faces and strokes (or the deviation style's polygons and lines)."""
+    if look.style == "deviation":
+        return _deviation_svg(layers, f)
+    (layer,) = layers
+    parts = []
+    if layer.faces is not None:
+        parts += _faces_svg(layer.faces, layer.points, f, _face_classes(design, layer.faces))
+    if layer.stroke.kind == "lines":
+        parts += _lines_svg(layer, f)
+    else:
+        parts += _bands_svg(layer, f)
+    return parts
+
+
+def _tile_pattern_svg(design: Design, look, f, box) -> list[str]:
+    """A periodic design's tile as a ``<pattern>`` (``export.tile``): pattern space is lattice
+    coordinates, its tile the unit square, ``patternTransform`` the lattice (y flipped); the
+    content is the wallpaper around the cell drawn through the inverse map, clipped by the
+    pattern to one cell. A rectangle the size of the viewBox is filled with it; filling any
+    other rectangle with ``url(#tile)`` repeats the design without seams."""
+    from freeform.export.tile import inverse_matrix, pattern_matrix
+
+    lat = design.structure.packing.lattice
+    w1, w2 = complex(*lat[0]), complex(*lat[1])
+    corners = np.array([0, w1, w2, w1 + w2])
+    grow = 2.0 * drawing_pad(design, look)
+    window = (corners.real.min() - grow, corners.imag.min() - grow,
+              corners.real.max() + grow, corners.imag.max() + grow)  # fmt: skip
+    layers = composition_for(design, look, window).scene(design).layers
+    m = pattern_matrix(lat)
+    inv = inverse_matrix(m)
+    mat = lambda v: " ".join(f"{x:.12g}" for v_ in [v] for x in v_)  # noqa: E731
+    x, y, w, h = box
+    return [
+        "<defs>",
+        f'<pattern id="tile" patternUnits="userSpaceOnUse" x="0" y="0" width="1" height="1" '
+        f'patternTransform="matrix({mat(m)})">',
+        f'<rect x="0" y="0" width="1" height="1" fill="{_hex(rgba(background_color(look)))}"/>',
+        f'<g transform="matrix({mat(inv)})">',
+        *_drawing_svg(design, look, layers, f),
+        "</g>",
+        "</pattern>",
+        "</defs>",
+        _layer("tile"),
+        f'<rect x="{f(x)}" y="{f(y)}" width="{f(w)}" height="{f(h)}" fill="url(#tile)"/>',
+        "</g>",
+    ]
+
+
+def drawing_pad(design: Design, look) -> float:
+    """How far (world) the drawing reaches beyond its strands: the band or line half-width."""
+    from freeform.render.compose import stroke_style
+
+    return stroke_style(design, look).half_width
 
 
 def _face_classes(design: Design, faces) -> list[str] | None:
@@ -175,8 +226,10 @@ def _faces_svg(faces, z, f, classes=None) -> list[str]:
         name = classes[g] if classes is not None else "faces"
         groups.setdefault(name, {}).setdefault(col, []).append(d)
     parts = [_layer("faces", ' stroke="none"')]
-    for name in sorted(groups, key=lambda n: (n not in FACE_CLASSES, FACE_CLASSES.index(n)
-                                              if n in FACE_CLASSES else 0, n)):
+    for name in sorted(
+        groups,
+        key=lambda n: (n not in FACE_CLASSES, FACE_CLASSES.index(n) if n in FACE_CLASSES else 0, n),
+    ):
         parts.append(f'<g id="faces-{name}" class="{name}">')
         parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups[name].items())]
         parts.append("</g>")

@@ -42,7 +42,13 @@ class PngWriter:
     """
 
     def __init__(
-        self, fh: BinaryIO, width: int, height: int, channels: int = 4, compress_level: int = 6
+        self,
+        fh: BinaryIO,
+        width: int,
+        height: int,
+        channels: int = 4,
+        compress_level: int = 6,
+        text: dict[str, str] | None = None,
     ) -> None:
         if channels not in (3, 4):
             raise ValueError(f"channels must be 3 (RGB) or 4 (RGBA), got {channels}")
@@ -57,6 +63,8 @@ class PngWriter:
         fh.write(PNG_SIGNATURE)
         color_type = 6 if channels == 4 else 2
         _chunk(fh, b"IHDR", struct.pack(">IIBBBBB", width, height, 8, color_type, 0, 0, 0))
+        for key, value in (text or {}).items():  # tEXt: Latin-1 keyword, NUL, Latin-1 text
+            _chunk(fh, b"tEXt", key.encode("latin-1") + b"\0" + value.encode("latin-1"))
 
     def _emit(self, data: bytes, final: bool = False) -> None:
         if data:
