@@ -11,8 +11,11 @@ Drawing, first to last, straight onto the target (no intermediate buffers, which
 than the drawing itself on a software renderer):
 
 1. faces: triangles in their colours (``fill.vert`` / ``fill.frag``). Their edges lie on the
-   strands, so the strokes drawn next cover them and no multisampling is needed. Faces whose
-   colour is fully transparent (a palette class equal to the background) are not drawn at all.
+   strands, which cover them where the strokes are wide, but not where a line is a pixel and
+   a face is the line's colour (a star in the outline colour): a layer with faces asks for
+   multisampling (``needs_msaa``), which smooths their edges; faces sharing an edge split its
+   samples exactly, so nothing shows between them. Faces whose colour is fully transparent (a
+   palette class equal to the background) are not drawn at all.
 2. strokes: one instance per run (``pattern.vert`` / ``pattern.frag``), lines or interlaced
    bands. A joint is split exactly between its two runs, so nothing is drawn twice. Lines whose
    strands overlap one another or whose colour is translucent (``StrokeStyle.united``) are
@@ -161,7 +164,12 @@ class PatternLayer:
     stroke: StrokeStyle | None = None
     faces: FaceFill | None = None
     strand_fill: np.ndarray | None = None
-    needs_msaa = False
+
+    @property
+    def needs_msaa(self) -> bool:
+        """Faces are triangles whose edges only multisampling smooths: a layer with visible
+        faces asks for it (strokes compute their own exact coverage either way)."""
+        return self.faces is not None and bool(self.faces.visible_mask().any())
 
     def bounds(self) -> tuple[float, float, float, float] | None:
         """World bounds of the strands grown by the stroke's half-width (None when empty)."""

@@ -40,9 +40,10 @@ def samples_for(look: Look, requested: int | None = None) -> int:
     whose strokes compute exact coverage), so the window shows the same picture."""
     if requested is not None:
         return max(int(requested), 0)
-    # the pattern layer computes exact coverage for strands and covers face edges with them,
-    # in every style (deviation included), so the window draws what offscreen.render draws
-    return 0
+    # strands compute exact coverage; filled faces are smoothed by multisampling, as in
+    # offscreen.render (PatternLayer.needs_msaa), so the window draws what a PNG shows
+    faces = look.style == "deviation" or (look.fill_faces and look.style != "lines")
+    return 4 if faces else 0
 
 
 class PatternTexture:

@@ -263,7 +263,9 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
     symmetric: a mirror swaps over and under)."""
     x0, y0, x1, y1 = square.bounds()
     view = View(120, 120, 110 / (x1 - x0), (0.5 * (x0 + x1), 0.5 * (y0 + y1)))
-    img = render_image(square, Look(style=style), (120, 120), view=view, ctx=ctx).astype(int)
+    # single-sampled: the geometry is symmetric, a 4× MSAA sample pattern is not
+    img = render_image(square, Look(style=style), (120, 120), view=view, samples=0,
+                       ctx=ctx).astype(int)  # fmt: skip
     for mirrored in (img[:, ::-1], img[::-1]):
         diff = np.abs(img - mirrored)
         assert diff.max() <= 3 and (diff > 1).mean() < 0.01, (diff.max(), (diff > 1).mean())
@@ -330,11 +332,12 @@ def test_tiles_leave_no_seam(ctx, free, style) -> None:
     for tile in (16, 45):
         tiled = render_image(free, look, (130, 97), tile=tile, ctx=ctx)
         diff = np.abs(whole - tiled).max(axis=-1)
-        assert (diff > 0).mean() < 2e-3 and (diff > 1).mean() < 3e-4, (diff.max(), tile)
+        # (faces are multisampled: a sample exactly on a face edge may fall either way too)
+        assert (diff > 0).mean() < 2e-3 and (diff > 1).mean() < 6e-4, (diff.max(), tile)
         border = np.zeros_like(diff, bool)
         border[tile - 1 :: tile] = border[tile::tile] = True
         border[:, tile - 1 :: tile] = border[:, tile::tile] = True
-        assert (diff[border] > 1).sum() <= 1
+        assert (diff[border] > 1).sum() <= 4  # a few edge samples, no seam line (~3000 px)
 
 
 def test_live_drawing_follows_the_design(ctx, free) -> None:
@@ -360,7 +363,7 @@ def test_live_drawing_follows_the_design(ctx, free) -> None:
             target.release()
             fbo.release()
         assert live.bounds() == scene_for(other, look).world_bounds()
-    want = render_image(other, look, size, view=view, ctx=ctx)
+    want = render_image(other, look, size, view=view, samples=0, ctx=ctx)  # the targets': none
     assert np.array_equal(got, want) and np.array_equal(got_window, want)
     with pytest.raises(ValueError):
         LiveDrawing(ctx, s, look).update(evaluate(build_structure(delaunay(60, seed=2)), Params()))
@@ -397,7 +400,7 @@ def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> 
     finally:
         target.release()
     monkeypatch.undo()
-    want = render_image(other, look, size, view=view, ctx=ctx)
+    want = render_image(other, look, size, view=view, samples=0, ctx=ctx)  # the targets': none
     assert np.array_equal(got, want)
     assert not np.array_equal(before, want)  # the frame did change
 
@@ -446,7 +449,7 @@ def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
             got = target.read()
     finally:
         target.release()
-    assert np.array_equal(got, render_image(bent, look, size, view=view, ctx=ctx))
+    assert np.array_equal(got, render_image(bent, look, size, view=view, samples=0, ctx=ctx))
 
 
 # ------------------------------------------------------------------------------ goldens ---

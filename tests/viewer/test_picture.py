@@ -78,7 +78,7 @@ def test_a_flip_is_handed_on_and_the_old_structure_stays_drawn_until_it_is_back(
         picture.release()
     # the picture is a fresh build's at these parameters (drawn the headless way)
     fresh = build_design(cx, p.with_(theta_deg=65.2))
-    want = render_image(fresh, Look(), SIZE, view=camera.view(SIZE), ctx=ctx)
+    want = render_image(fresh, Look(), SIZE, view=camera.view(SIZE), samples=0, ctx=ctx)
     assert np.abs(got[..., :3].astype(int) - want[..., :3].astype(int)).max() <= 2
 
 
