@@ -300,7 +300,7 @@ def cmd_render(a: argparse.Namespace) -> int:
     if ext == ".svg":
         from .export.svg import design_svg
 
-        atomic_write(out, design_svg(d, look, size, window=window))
+        atomic_write(out, design_svg(d, look, size, window=window, mode=a.svg_mode))
     else:
         from .export.png import write_png
 
@@ -334,6 +334,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="WxH",
         help="PNG size in pixels (up to 65536 a side, tiled beyond the GPU's limit); an SVG "
         "gets the same width and height",
+    )
+    r.add_argument(
+        "--svg-mode",
+        choices=("paint", "cut"),
+        default="paint",
+        help="SVG output: the drawing as painted, or closed outlines (each edge once) for laser "
+        "cutters and plotters (paint)",
     )
     r.add_argument(
         "--window",

@@ -101,12 +101,25 @@ def _path_text(ops: list, f) -> str:
     return "".join(out)
 
 
-def design_svg(design: Design, look, size: tuple[int, int] | None = None, window=None) -> str:
+#: what an SVG holds: the drawing as painted (the PNG's), or outlines to cut or plot
+SVG_MODES = ("paint", "cut")
+
+
+def design_svg(
+    design: Design,
+    look,
+    size: tuple[int, int] | None = None,
+    window=None,
+    mode: str = "paint",
+) -> str:
     """The design drawn with ``look`` as SVG text (the PNG's drawing, as vectors).
 
     size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
     that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
+    mode : 'paint' (the drawing) or 'cut' (closed outlines, each edge once: ``export.cut``).
     """
+    if mode not in SVG_MODES:
+        raise ValueError(f"svg mode must be one of {', '.join(SVG_MODES)}, not {mode!r}")
     look = look.validated()
     bg = rgba(background_color(look))
     periodic = design.periodic and look.style != "deviation"
@@ -137,12 +150,34 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
         f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{_hex(bg)}"/>',
         "</g>",
     ]
-    if periodic and look.tile and window == tuple(design_window(design, look)):
+    if mode == "cut":
+        del parts[-3:]  # no background: only what is cut
+        parts += _cut_svg(layers, f)
+    elif periodic and look.tile and window == tuple(design_window(design, look)):
         parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh))
     else:
         parts += _drawing_svg(design, look, layers, f)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
+
+
+def _cut_svg(layers, f) -> list[str]:
+    """``mode='cut'``: hairline outlines, each edge once (``export.cut``)."""
+    layer = layers[-1]  # the deviation style: its motif lines
+    head = _layer(
+        "cut",
+        ' fill="none" stroke="#000000" stroke-width="0.25" vector-effect="non-scaling-stroke" '
+        'stroke-linejoin="round"',
+    )
+    if layer.stroke is None or layer.stroke.kind == "lines":
+        return [head, *(f'<path d="{d}"/>' for d in _strand_paths(layer, f)), "</g>"]
+    from freeform.export.cut import band_outlines
+
+    rings = band_outlines(layer)
+    paths = [
+        "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in r) + "Z" for r in rings
+    ]
+    return [head, *(f'<path d="{d}"/>' for d in paths), "</g>"]
 
 
 def _drawing_svg(design: Design, look, layers, f) -> list[str]:
