@@ -64,7 +64,9 @@ def test_layers_and_one_group_per_strand(design) -> None:
         dist, _ = cKDTree(np.c_[dense.real, dense.imag]).query(np.c_[z.real, z.imag])
         assert dist.max() < 4.5 * w, (s, dist.max() / w)
     # faces by class
-    classes = {g.get("class") for g in root.iter(f"{SVG_NS}g") if g.get("id", "").startswith("faces-")}
+    classes = {
+        g.get("class") for g in root.iter(f"{SVG_NS}g") if g.get("id", "").startswith("faces-")
+    }
     assert classes <= {"star", "petal", "other"} and "star" in classes
 
 
