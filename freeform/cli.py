@@ -170,9 +170,10 @@ def _look_options(p: argparse.ArgumentParser) -> None:
         f = Look.__dataclass_fields__[name]
         g.add_argument(
             "--" + name.replace("_", "-"),
-            type=float,
+            type=_band_width if name == "band_width" else float,
             default=None,
-            help=f"{f.metadata['help']} ({f.default})",
+            help=f"{f.metadata['help']} ({f.default})"
+            + ("; or 'local' (scaled by each rosette's size)" if name == "band_width" else ""),
         )
     g.add_argument(
         "--color-by",
@@ -218,6 +219,18 @@ def _look_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _band_width(text: str):
+    """--band-width W (in ℓ) or 'local' (Look.band_scale)."""
+    if text.strip().lower() == "local":
+        return "local"
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a width in ℓ such as 0.2, or 'local' (got {text!r})"
+        ) from None
+
+
 def _periods(text: str) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
@@ -230,6 +243,9 @@ def look_from_args(a: argparse.Namespace):
     from .look import Look
 
     given = {k: getattr(a, k) for k in Look.__dataclass_fields__ if getattr(a, k, None) is not None}
+    if given.get("band_width") == "local":  # --band-width local: the look's default width, local
+        del given["band_width"]
+        given["band_scale"] = "local"
     return Look(**given).validated()
 
 

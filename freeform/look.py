@@ -36,6 +36,12 @@ class Look:
     background: str | None = _opt(None, "background colour (#rrggbb; default: the palette's)")
     line_width: float = _opt(0.12, "line width (lines, filled), in ℓ", 0.001, 1.0)
     band_width: float = _opt(0.2, "band half-width (interlaced), in ℓ", 0.001, 1.0)
+    band_scale: str = _opt(
+        "global",
+        "band width: one for the whole design, or local (scaled by each rosette's size, "
+        "smooth across fillers, so small rosettes stay open; freeform designs)",
+        choices=("global", "local"),
+    )
     outline: float = _opt(0.05, "band outline width, in ℓ", 0.0, 0.5)
     gap: float = _opt(0.05, "gap around an over band at a crossing, in ℓ", 0.0, 0.5)
     margin: float = _opt(

@@ -81,7 +81,7 @@ def band_outlines(layer) -> list[np.ndarray]:
     w, h = st.half_width, st.half_width + st.gap
     runs = split_bent(layer.net, layer.runs, layer.points)
     polys = []
-    for pc in strand_pieces(layer.net, runs, layer.points, w, st.miter_limit):
+    for pc in strand_pieces(layer.net, runs, layer.points, w, st.miter_limit, layer.width_scale):
         rings = _flatten(region_path(pc, -w, w, h))
         if not rings:
             continue

@@ -318,7 +318,7 @@ def _bands_svg(layer, f) -> list[str]:
     st = layer.stroke
     w, o, h = st.half_width, st.outline, st.half_width + st.gap
     runs = split_bent(layer.net, layer.runs, layer.points)  # where the fallback bent strands
-    pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit)
+    pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit, layer.width_scale)
     fill = _paint(st.fills[0])
     outline = _paint(st.outline_color)
     by_strand: dict[int, tuple[list, list]] = {}

@@ -29,10 +29,11 @@ CAP, ROUND, MITRE = 0, 1, 2
 
 
 def joint_modes(
-    runs: Runs, z: np.ndarray, half_width: float, miter_limit: float
+    runs: Runs, z: np.ndarray, half_width: float, miter_limit: float, k: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """(R, 2) mode (CAP, ROUND, MITRE) at each run's start and end, and (R, 2) complex forward
-    joint normals ``unit(d_in + d_out)``; the rule of ``pattern.vert``."""
+    joint normals ``unit(d_in + d_out)``; the rule of ``pattern.vert`` (``k (T,)``: the local
+    width factor per point, the half-width at a joint is ``half_width · k[joint]``)."""
     a, b = z[runs.a], z[runs.b]
     d, length = _unit(b - a)
     modes = np.full((runs.count, 2), CAP, dtype=np.int64)
@@ -49,7 +50,8 @@ def joint_modes(
         c = np.clip((u.conjugate() * v).real, -1.0, 1.0)
         ratio_ok = (1.0 + c) * miter_limit**2 >= 2.0
         tan_half = np.sqrt(np.maximum(1.0 - c, 0.0) / np.maximum(1.0 + c, 1e-12))
-        reach_ok = half_width * tan_half <= 0.5 * np.minimum(lu, lv)
+        hw = half_width if k is None else half_width * k[runs.a if end == 0 else runs.b]
+        reach_ok = hw * tan_half <= 0.5 * np.minimum(lu, lv)
         mitre = (sl > 1e-12) & ratio_ok & reach_ok
         modes[has, end] = np.where(mitre[has], MITRE, ROUND)
         normals[has, end] = np.where(sl[has] > 1e-12, s[has], 1j * u[has])
@@ -85,13 +87,26 @@ class Piece:
     end: Cut | None
     ring: bool = False
     strand: int = -1  # the strand (of the layer's net) the piece belongs to
+    k: list | None = None  # local width factor at each point (None: 1)
 
 
-def strand_pieces(net: StrandNet, runs: Runs, z: np.ndarray, half_width: float, miter_limit: float):
-    """Every strand split at the crossings where it is under: a list of ``Piece``."""
-    modes, _ = joint_modes(runs, z, half_width, miter_limit)
+def strand_pieces(
+    net: StrandNet,
+    runs: Runs,
+    z: np.ndarray,
+    half_width: float,
+    miter_limit: float,
+    k: np.ndarray | None = None,
+):
+    """Every strand split at the crossings where it is under: a list of ``Piece``. ``k (T,)``:
+    the local width factor per point (``--band-width local``), interpolated along each run as
+    ``pattern.frag`` does and kept per piece point (``Piece.k``)."""
+    modes, _ = joint_modes(runs, z, half_width, miter_limit, k)
     a, b = z[runs.a], z[runs.b]
-    d, _ = _unit(b - a)
+    d, run_len = _unit(b - a)
+    ka = kb = None
+    if k is not None:
+        ka, kb = np.asarray(k)[runs.a], np.asarray(k)[runs.b]
     # the crossing position along each cut run, and the over line's normal
     cuts: list[list[tuple[float, Cut]]] = [[] for _ in range(runs.count)]
     for k in range(CLIP_SLOTS):
@@ -113,8 +128,22 @@ def strand_pieces(net: StrandNet, runs: Runs, z: np.ndarray, half_width: float, 
         events = [(i, t, cut) for i, r in enumerate(rr) for t, cut in sorted(cuts[r], key=_first)]
         for pc in _pieces_of_strand(rr, events, closed, a, b, d, modes):
             pc.strand = int(runs.strand[s0])
+            if ka is not None:
+                pc.k = [_k_at(p, rr, a, d, run_len, ka, kb) for p in pc.points]
             pieces.append(pc)
     return pieces
+
+
+def _k_at(p: complex, rr, a, d, run_len, ka, kb) -> float:
+    """The local width factor at a piece point p: interpolated along the run of the strand
+    (runs ``rr``) it lies on (the nearest run's centre line)."""
+    r = np.asarray(rr)
+    t = ((p - a[r]) * d[r].conjugate()).real
+    off = np.abs(((p - a[r]) * d[r].conjugate()).imag)
+    tt = np.clip(t, 0.0, run_len[r])
+    i = int(np.argmin(off + np.abs(t - tt)))
+    f = tt[i] / run_len[r[i]] if run_len[r[i]] > 0 else 0.0
+    return float(ka[r[i]] + (kb[r[i]] - ka[r[i]]) * f)
 
 
 def _first(item):
@@ -182,17 +211,19 @@ def side_path(piece: Piece, delta: float, trim: float, inset: float = 0.0) -> li
     leaves the outline across the end).
     """
     pts = piece.points
+    k = piece.k or [1.0] * len(pts)  # every width scales by the local factor at its point
     dirs = [_unit_c(pts[i + 1] - pts[i]) for i in range(len(pts) - 1)]
     ops: list = []
-    first = pts[0] + delta * _left(dirs[0]) + inset * dirs[0]
+    d0, d1 = delta * k[0], delta * k[-1]
+    first = pts[0] + d0 * _left(dirs[0]) + inset * k[0] * dirs[0]
     if piece.start is not None:
-        first = _trim_point(pts[0], dirs[0], delta, piece.start, trim, forward=True)
+        first = _trim_point(pts[0], dirs[0], d0, piece.start, trim * k[0], forward=True)
     ops.append(("L", first))
-    for (mode, u, v), j in zip(piece.joints, pts[1:-1], strict=True):
-        ops += _joint_ops(j, u, v, delta, mode)
-    last = pts[-1] + delta * _left(dirs[-1]) - inset * dirs[-1]
+    for (mode, u, v), j, kj in zip(piece.joints, pts[1:-1], k[1:-1], strict=True):
+        ops += _joint_ops(j, u, v, delta * kj, mode)
+    last = pts[-1] + d1 * _left(dirs[-1]) - inset * k[-1] * dirs[-1]
     if piece.end is not None:
-        last = _trim_point(pts[-1], dirs[-1], delta, piece.end, trim, forward=False)
+        last = _trim_point(pts[-1], dirs[-1], d1, piece.end, trim * k[-1], forward=False)
     ops.append(("L", last))
     return ops
 
@@ -200,11 +231,12 @@ def side_path(piece: Piece, delta: float, trim: float, inset: float = 0.0) -> li
 def ring_path(piece: Piece, delta: float) -> list:
     """A closed strand without cuts: its side at offset ``delta`` as one closed loop of ops."""
     pts = piece.points
+    ks = piece.k or [1.0] * len(pts)
     ops: list = []
     n = len(pts)
     for k in range(n):
         mode, u, v = piece.joints[k]
-        ops += _joint_ops(pts[k], u, v, delta, mode)
+        ops += _joint_ops(pts[k], u, v, delta * ks[k], mode)
     return ops
 
 

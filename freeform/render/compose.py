@@ -63,6 +63,68 @@ def structure_ell(structure: Structure) -> float:
     return structure.derived.get(("compose", "ell"), make)
 
 
+#: the local band width's range, as a multiple of the global one
+LOCAL_WIDTH_RANGE = (0.3, 1.0)
+#: the local factor is 1 at this percentile of the strand vertices' blended ℓ (and capped there)
+LOCAL_WIDTH_PERCENTILE = 75
+
+
+def local_width_scale(structure: Structure) -> np.ndarray:
+    """(T,) float64: the ``--band-width local`` factor of every point of the motif point table.
+
+    Each drawn rosette i has its own segment length ℓ_i, the median length of the strand
+    segments between its own star points (ids of the star blocks whose star edge lies in its
+    polygon). A point's factor is a smooth blend of the ℓ_i of the nearest rosettes, weighted
+    by exp(−(d / r_i)⁴) with d its distance to centre i and r_i the radius:
+    about flat inside a rosette (so its star and petals keep one width) and falling off quickly
+    beyond, so a filler between a small and a large rosette takes a width between theirs.
+    The factor is 1 at the :data:`LOCAL_WIDTH_PERCENTILE` of the strand vertices and clipped to
+    :data:`LOCAL_WIDTH_RANGE`: the larger rosettes keep the look's width, smaller ones narrow
+    in proportion (doubt: the fourth power, the percentile and the clip are chosen by eye on
+    uniform-sampled designs, where order-8 rosettes sit beside order-16 ones).
+    """
+
+    def make() -> np.ndarray:
+        from scipy.spatial import cKDTree
+
+        mo = structure.motifs
+        geo = evaluate_motifs(mo, Params().tau, Params().theta, structure.cache)
+        z = geo.points
+        S = len(mo.star_poly)
+        st = structure.strands
+        a, b = st.ids[:-1], st.ids[1:]
+        inner = np.ones(len(a), bool)
+        inner[st.ptr[1:-1] - 1] = False
+        star = inner & (a < 3 * S) & (b < 3 * S)
+        pa, pb = mo.star_poly[a[star] % S], mo.star_poly[b[star] % S]
+        same = pa == pb
+        length = np.abs(z[b[star]] - z[a[star]])[same]
+        poly = pa[same]
+        patch = structure.patch
+        verts = np.flatnonzero(structure.kept & (patch.cyclic_of_vertex >= 0))
+        if not len(verts):
+            return np.ones(len(z))
+        pv = patch.cyclic_of_vertex[verts]
+        ell_i = np.array([np.median(length[poly == g]) if np.any(poly == g) else np.nan
+                          for g in pv])  # fmt: skip
+        ok = np.isfinite(ell_i) & (ell_i > 0)
+        if not ok.any():
+            return np.ones(len(z))
+        verts, ell_i = verts[ok], ell_i[ok]
+        c = structure.packing.centers[verts]
+        r = structure.packing.radii[verts]
+        k = min(6, len(verts))
+        d, j = cKDTree(c).query(np.c_[z.real, z.imag], k=k)
+        d, j = d.reshape(len(z), k), j.reshape(len(z), k)
+        g = np.exp(-((d / r[j]) ** 4)) + 1e-12
+        blend = (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
+        # 1 at the larger rosettes (the look's band width is theirs): only smaller ones narrow
+        ref = np.percentile(blend[st.ids], LOCAL_WIDTH_PERCENTILE)
+        return np.clip(blend / ref, *LOCAL_WIDTH_RANGE)
+
+    return structure.derived.get(("compose", "local_width_scale"), make)
+
+
 def ell(design: Design) -> float:
     """Median strand segment length of the design at the default τ and θ (world units)."""
     return structure_ell(design.structure)
@@ -304,7 +366,10 @@ class Composition:
             self._gather = None
         # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
         empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
-        self.layers = (PatternLayer(net, runs, empty, stroke, faces),)
+        scale = None
+        if look.band_scale == "local" and look.style == "interlaced" and self.window is None:
+            scale = local_width_scale(structure)
+        self.layers = (PatternLayer(net, runs, empty, stroke, faces, width_scale=scale),)
         self._frame = self._strand_frame
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
@@ -388,6 +453,7 @@ __all__ = [
     "ell",
     "finished_topology",
     "image_margin",
+    "local_width_scale",
     "look_stroke",
     "scene_for",
     "strand_topology",

@@ -156,6 +156,9 @@ class PatternLayer:
     stroke : how strands are drawn (None: faces only)
     faces : filled faces under the strokes (None: none)
     strand_fill : (S,) int64 band fill index per strand (None: 0 for all)
+    width_scale : (T,) float64 bands: a factor on the half-width, outline and gap at every
+                  point of the table, interpolated along each run (``--band-width local``;
+                  None: 1 everywhere). Fixed per structure, like the ids.
     """
 
     net: StrandNet
@@ -164,6 +167,7 @@ class PatternLayer:
     stroke: StrokeStyle | None = None
     faces: FaceFill | None = None
     strand_fill: np.ndarray | None = None
+    width_scale: np.ndarray | None = None
 
     @property
     def needs_msaa(self) -> bool:
@@ -238,7 +242,7 @@ class _PreparedPattern:
         self.anchor = complex(anchor[0], anchor[1])
         self._objs: list = []
         self.stroke = layer.stroke
-        self.run_vao = self.run_buf = self.flag_buf = None
+        self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
         self.fill_vao = self.fill_pos = None
         self._thin_vao = self._thin_vao_for = None
         self.runs = layer.runs
@@ -294,7 +298,7 @@ class _PreparedPattern:
         self.count = len(gather)
         need = max(8 * gather.size, 8)
         if self.run_buf is None or self.run_buf.size < need:
-            for obj in (self.run_vao, self.run_buf, self.flag_buf):
+            for obj in (self.run_vao, self.run_buf, self.flag_buf, self.k_buf):
                 if obj is not None:
                     self._objs.remove(obj)
                     obj.release()
@@ -304,13 +308,17 @@ class _PreparedPattern:
             self.flag_buf = self._own(self.ctx.buffer(reserve=need // (2 * gather.shape[1])))
             bands = self.stroke.kind == "bands"
             fmt, attrs = (_BAND_DYN, _BAND_ATTRS) if bands else (_LINE_DYN, _LINE_ATTRS)
-            self.run_vao = self._own(
-                self.ctx.vertex_array(
-                    self.prog, [(self.run_buf, fmt, *attrs), (self.flag_buf, "1i/i", "a_flags")]
-                )
-            )
+            buffers = [(self.run_buf, fmt, *attrs), (self.flag_buf, "1i/i", "a_flags")]
+            if bands:  # the local width factor at each run's ends
+                self.k_buf = self._own(self.ctx.buffer(reserve=need // gather.shape[1]))
+                buffers.append((self.k_buf, "2f/i", "a_k"))
+            self.run_vao = self._own(self.ctx.vertex_array(self.prog, buffers))
         if len(flags):
             self.flag_buf.write(flags.tobytes())
+        if self.stroke.kind == "bands" and len(gather):
+            ws = self.layer.width_scale
+            k = np.ones((len(gather), 2)) if ws is None else np.asarray(ws)[gather[:, :2]]
+            self.k_buf.write(k.astype(np.float32).tobytes())
 
     def _vertex_colors(self, colors: np.ndarray) -> bytes:
         """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
@@ -380,9 +388,10 @@ class _PreparedPattern:
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
         if st.kind == "bands":
             set_uniform(prog, "u_cap", CAPS["butt"])
-            set_uniform(prog, "u_outline_px", st.outline_px(scale))
-            set_uniform(prog, "u_cut_px", (st.half_width + st.gap) * scale)
-            set_uniform(prog, "u_cut_band_px", st.band_cut_px(scale))
+            set_uniform(prog, "u_outline_px", st.outline * scale)
+            set_uniform(prog, "u_min_px", float(st.min_px))
+            set_uniform(prog, "u_gap_px", st.gap * scale)
+            set_uniform(prog, "u_gap_under", int(st.gap_fill == "under"))
             set_uniform(prog, "u_outline_color", premultiplied(st.outline_color))
             if "u_fills" in prog:
                 fills = np.zeros((MAX_FILLS, 4), dtype=np.float32)

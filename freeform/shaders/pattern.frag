@@ -18,13 +18,15 @@
 // BANDS 1 (bands): the band of half-width hw carries an outline of width u_outline_px inside
 //   both long sides and across open ends; its *core* is the band less that outline (cuts show
 //   none: the gap there is the over band's business). colour = fill · core + u_outline_color · (band − core).
-//   A cut removes, from core and band, everything within u_cut_px (= hw + gap) of the over
+//   A cut removes, from core and band, everything within hw + gap of the over
 //   strand's centre line through the crossing (a straight run meets it once, so the line needs
 //   no ends): the cut ends of the under band are parallel to the over band's edges, the gap
-//   measured perpendicular to them. The band (not
-//   the core) is cut at u_cut_band_px instead: = u_cut_px to show what lies beneath in the
-//   gap, or a little less than hw (inside the over band's outline, which hides the step) to
-//   paint the gap in the outline colour whichever band is drawn first.
+//   measured perpendicular to them. The band (not the core) is cut at hw + gap too to show
+//   what lies beneath in the gap (u_gap_under), else at hw − o/2 (inside the over band's
+//   outline, which hides the step), painting the gap in the outline colour whichever band is
+//   drawn first. With local widths (v_k) every width is taken at the pixel's place along the
+//   run; the over and under bands meet at a crossing, one point of the field, so their widths
+//   there agree to the field's variation over a band width.
 //
 // Everything is evaluated without branches (a software renderer runs both sides of a branch),
 // as distances of the exact pixel centre to flat lines (interpolated values would be cheaper,
@@ -43,9 +45,12 @@
 //   v_len              flat float [px]   run length
 //   u_half_width_px    uniform float  [px]  half-width
 //   u_color            uniform vec4   [premultiplied rgba 0..1]  BANDS 0: line colour
-//   u_outline_px       uniform float  [px]  BANDS: outline width on each long side
-//   u_cut_px           uniform float  [px]  BANDS: half-width of a cut (hw + gap)
-//   u_cut_band_px      uniform float  [px]  BANDS: half-width of a cut of the band (see above)
+//   u_outline_px       uniform float  [px]  BANDS: outline width on each long side (times v_k)
+//   u_min_px           uniform float  [px]  BANDS: the thinnest an outline is drawn
+//   u_gap_px           uniform float  [px]  BANDS: the gap (times v_k); a cut is hw + gap
+//   u_gap_under        uniform int    [bool]  BANDS: the band is cut at the gap (show what lies
+//                                beneath) rather than inside the over band's outline
+//   v_k                flat vec2  [ratio]  BANDS: local width factor at the run's ends
 //   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
 // Outputs:
 //   f_color            out vec4       [premultiplied rgba 0..1]  (COVERAGE: [coverage 0..1])
@@ -67,9 +72,11 @@ flat in int v_ends;
 flat in float v_len;
 #if BANDS
 flat in vec4 v_fill;
+flat in vec2 v_k;
 uniform float u_outline_px;
-uniform float u_cut_px;
-uniform float u_cut_band_px;
+uniform float u_min_px;
+uniform float u_gap_px;
+uniform int u_gap_under;
 uniform vec4 u_outline_color;
 #else
 uniform vec4 u_color;
@@ -84,7 +91,12 @@ void main() {
     if (dot(v_p0, X) < 0.0 || dot(v_p1, X) >= 0.0) discard;
     float t = dot(v_t, X);
     float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
-    float hw = u_half_width_px * scale;
+#if BANDS
+    float kt = mix(v_k.x, v_k.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));
+#else
+    float kt = 1.0;
+#endif
+    float hw = u_half_width_px * scale * kt;
     // beyond a round end: the distance to that end
     float r0 = (v_ends & 4) != 0 ? -t : 0.0;
     float r1 = (v_ends & 8) != 0 ? t - v_len : 0.0;
@@ -94,7 +106,11 @@ void main() {
     float cap = max((v_ends & 1) != 0 ? -t - ext : -1e9, (v_ends & 2) != 0 ? t - v_len - ext : -1e9);
     float sd = max(s - hw, cap);
 #if BANDS
-    float o = u_outline_px * scale;
+    // the outline: its width here, at least u_min_px, at most the half-band
+    float o = min(max(u_outline_px * kt, u_min_px) * scale, hw);
+    o = u_outline_px > 0.0 ? o : 0.0;
+    float cut = hw + u_gap_px * kt * scale;  // the core's cut: the gap beyond the over band
+    float cut_band = u_gap_under != 0 ? cut : (o > 0.0 ? hw - 0.5 * o : hw);
     // the core: the band less the outline on the long sides and across an open end (a strand
     // that ends is closed by its outline); at a cut the core is cut square where the band is
     // across the band the core's coverage is the pixel's overlap with the strip |offset| < c
@@ -103,8 +119,8 @@ void main() {
     float c = max(hw - o, 0.0);
     float across = clamp(min(c, s + 0.5) - max(-c, s - 0.5), 0.0, 1.0);
     float dcut = abs(dot(v_c0, X));
-    sd = max(sd, u_cut_band_px * scale - dcut);
-    float sd_ends = max(cap + o, u_cut_px * scale - dcut);
+    sd = max(sd, cut_band - dcut);
+    float sd_ends = max(cap + o, cut - dcut);
     float cov = clamp(0.5 - sd, 0.0, 1.0);
     float cov_core = min(min(across, clamp(0.5 - sd_ends, 0.0, 1.0)), cov);
     f_color = (v_fill * cov_core + u_outline_color * (cov - cov_core)) / scale;

@@ -20,6 +20,9 @@
 //                                (zw): end of the next run (ignored at open ends)
 //   a_flags            in int    [bits]  1: a is an open end; 2: b is an open end;
 //                                4: the cut is present (BANDS); fill index << 8 (BANDS)
+//   a_k                in vec2   [ratio]  BANDS: the local width factor at a (x) and b (y): the
+//                                band's half-width, outline and gap are u_* · k, k varying
+//                                linearly along the run (--band-width local; else 1)
 //   a_clip0            in vec4   [world − anchor]  BANDS: the cut (one per run: runs.CLIP_SLOTS),
 //                                two points o0 (xy), o1 (zw) of the over strand's run through a
 //                                crossing where this run is under
@@ -43,6 +46,7 @@
 //                                round (a round joint or cap); 16: caps are square
 //   v_len              flat float [px]   run length
 //   v_fill             flat vec4  [premultiplied rgba 0..1]  BANDS: the strand's fill colour
+//   v_k                flat vec2  [ratio]  BANDS: a_k
 #ifndef BANDS
 #define BANDS 0
 #endif
@@ -54,6 +58,7 @@ in vec4 a_nbr;
 in int a_flags;
 #if BANDS
 in vec4 a_clip0;
+in vec2 a_k;
 #endif
 
 uniform float u_half_width_px;
@@ -71,6 +76,7 @@ flat out vec3 v_s;
 flat out vec3 v_c0;
 #if BANDS
 flat out vec4 v_fill;
+flat out vec2 v_k;
 #endif
 flat out vec3 v_p0;
 flat out vec3 v_p1;
@@ -124,7 +130,15 @@ void main() {
     float len;
     vec2 d = unit(b - a, len);
     float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
-    float hw = u_half_width_px * scale;
+#if BANDS
+    vec2 kk = a_k;  // the local width factor at a and at b (1 for one global width)
+    v_k = a_k;
+#else
+    vec2 kk = vec2(1.0);
+#endif
+    float hw0 = u_half_width_px * scale * kk.x;
+    float hw1 = u_half_width_px * scale * kk.y;
+    float hw = max(hw0, hw1);
 
     vec2 n0 = d;
     vec2 n1 = d;
@@ -133,12 +147,12 @@ void main() {
     if ((a_flags & 1) == 0) {
         float lin;
         vec2 din = unit(a - world_to_px(a_nbr.xy), lin);
-        m0 = joint(din, d, lin, len, hw, n0);
+        m0 = joint(din, d, lin, len, hw0, n0);  // the neighbour has the same width at a
     }
     if ((a_flags & 2) == 0) {
         float lout;
         vec2 dout = unit(world_to_px(a_nbr.zw) - b, lout);
-        m1 = joint(d, dout, len, lout, hw, n1);
+        m1 = joint(d, dout, len, lout, hw1, n1);
     }
 
     float r = hw + AA_PAD;

@@ -273,7 +273,13 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
 
 @pytest.mark.parametrize(
     "style, extra",
-    [("lines", {}), ("filled", {}), ("interlaced", {}), ("interlaced", {"gap_fill": "under"})],
+    [
+        ("lines", {}),
+        ("filled", {}),
+        ("interlaced", {}),
+        ("interlaced", {"gap_fill": "under"}),
+        ("interlaced", {"band_scale": "local"}),
+    ],
 )
 def test_png_and_svg_agree(ctx, free, style, extra) -> None:
     """The SVG, rasterised independently (tests/render/svg_raster.py) onto the PNG's pixel grid,
