@@ -82,7 +82,7 @@ def band_outlines(layer) -> list[np.ndarray]:
     runs = split_bent(layer.net, layer.runs, layer.points)
     polys = []
     for pc in strand_pieces(layer.net, runs, layer.points, w, st.miter_limit, layer.width_scale):
-        rings = _flatten(region_path(pc, -w, w, h))
+        rings = _flatten(region_path(pc, -w, w, h, half_width=w))
         if not rings:
             continue
         ring = [np.array(r) for r in rings]

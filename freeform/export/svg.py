@@ -325,10 +325,10 @@ def _bands_svg(layer, f) -> list[str]:
     for pc in pieces:
         body, core = by_strand.setdefault(pc.strand, ([], []))
         if o > 0:
-            body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut)), f))
-            core.append(_path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o)), f))
+            body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
+            core.append(_path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f))
         else:
-            core.append(_path_text(_ccw(region_path(pc, -w, w, h)), f))
+            core.append(_path_text(_ccw(region_path(pc, -w, w, h, half_width=w)), f))
     parts = [_layer("bands", ' stroke="none"')]
     for s in sorted(by_strand):
         body, core = by_strand[s]

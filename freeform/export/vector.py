@@ -5,8 +5,8 @@ Everything follows ``pattern.vert`` / ``pattern.frag`` (see those headers):
 - joints: mitred while ``1 / cos(φ/2) <= miter_limit`` and ``w · tan(φ/2) <= min(len_in, len_out)
   / 2``, round otherwise (``joint_modes``);
 - a band of half-width w is cut back at every crossing where it is under, along the lines at
-  distance ``w + gap`` from the over strand's centre line, and only on the run through the
-  crossing;
+  distance ``w + gap · sin β`` from the over strand's centre line (β the crossing angle), and
+  only on the run through the crossing;
 - its outline (width o) lies inside both long sides and across open ends; cuts carry none.
 
 A strand is split at its cuts into *pieces*. Each piece is described by its side polylines at a
@@ -201,7 +201,9 @@ def _left(u: complex) -> complex:
     return 1j * u
 
 
-def side_path(piece: Piece, delta: float, trim: float, inset: float = 0.0) -> list:
+def side_path(
+    piece: Piece, delta: float, trim: float, inset: float = 0.0, half_width: float | None = None
+) -> list:
     """The piece's side at signed offset ``delta`` (left positive) as path ops without the
     initial move: a list of ``("L", p)`` / ``("A", r, sweep, p)``, starting at the first point.
 
@@ -217,15 +219,25 @@ def side_path(piece: Piece, delta: float, trim: float, inset: float = 0.0) -> li
     d0, d1 = delta * k[0], delta * k[-1]
     first = pts[0] + d0 * _left(dirs[0]) + inset * k[0] * dirs[0]
     if piece.start is not None:
-        first = _trim_point(pts[0], dirs[0], d0, piece.start, trim * k[0], forward=True)
+        t0 = _shallow(trim, half_width, dirs[0], piece.start) * k[0]
+        first = _trim_point(pts[0], dirs[0], d0, piece.start, t0, forward=True)
     ops.append(("L", first))
     for (mode, u, v), j, kj in zip(piece.joints, pts[1:-1], k[1:-1], strict=True):
         ops += _joint_ops(j, u, v, delta * kj, mode)
     last = pts[-1] + d1 * _left(dirs[-1]) - inset * k[-1] * dirs[-1]
     if piece.end is not None:
-        last = _trim_point(pts[-1], dirs[-1], d1, piece.end, trim * k[-1], forward=False)
+        t1 = _shallow(trim, half_width, dirs[-1], piece.end) * k[-1]
+        last = _trim_point(pts[-1], dirs[-1], d1, piece.end, t1, forward=False)
     ops.append(("L", last))
     return ops
+
+
+def _shallow(trim: float, half_width: float | None, u: complex, cut: Cut) -> float:
+    """A trim w + gap with the gap narrowed by sin β (u: the piece's direction at the cut)."""
+    if half_width is None or trim <= half_width:
+        return trim
+    sin_b = abs((u * cut.nu.conjugate()).real)
+    return half_width + (trim - half_width) * sin_b
 
 
 def ring_path(piece: Piece, delta: float) -> list:
@@ -275,15 +287,21 @@ def _joint_ops(j: complex, u: complex, v: complex, delta: float, mode: int) -> l
 
 
 def region_path(
-    piece: Piece, inner: float, outer: float, trim: float, inset: float = 0.0
+    piece: Piece,
+    inner: float,
+    outer: float,
+    trim: float,
+    inset: float = 0.0,
+    half_width: float | None = None,
 ) -> list:
     """The band region of a piece between offsets ``inner`` < ``outer`` (e.g. −w … w), its ends
     on the cut lines at ``trim`` (cuts) or square (open ends, ``inset`` short of them): a closed
-    path of ops."""
+    path of ops. With ``half_width`` w, a trim beyond w (w + gap) keeps ``gap · sin β`` at a
+    crossing at angle β, as ``pattern.frag`` does (a shallow crossing's gap stays thin)."""
     if piece.ring:
         return _ring_region(piece, inner, outer)
-    left = side_path(piece, outer, trim, inset)
-    right = side_path(piece, inner, trim, inset)
+    left = side_path(piece, outer, trim, inset, half_width)
+    right = side_path(piece, inner, trim, inset, half_width)
     ops = [("M", left[0][1]), *left[1:]]
     ops.append(("L", right[-1][1]))
     ops += _reverse(right)

@@ -109,7 +109,12 @@ void main() {
     // the outline: its width here, at least u_min_px, at most the half-band
     float o = min(max(u_outline_px * kt, u_min_px) * scale, hw);
     o = u_outline_px > 0.0 ? o : 0.0;
-    float cut = hw + u_gap_px * kt * scale;  // the core's cut: the gap beyond the over band
+    // the core's cut: the gap beyond the over band, narrowed by sin β at a crossing at angle β
+    // (|dot| of the run's direction and the over line's normal), so that at a shallow crossing,
+    // where the gap runs along the over band for 2w / sin β, it stays a thin line: its area is
+    // that of a right-angled crossing's gap
+    float sin_b = abs(dot(v_t.xy, v_c0.xy));
+    float cut = hw + u_gap_px * kt * scale * sin_b;
     float cut_band = u_gap_under != 0 ? cut : (o > 0.0 ? hw - 0.5 * o : hw);
     // the core: the band less the outline on the long sides and across an open end (a strand
     // that ends is closed by its outline); at a cut the core is cut square where the band is

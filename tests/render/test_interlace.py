@@ -40,7 +40,8 @@ def _colour_at(img: np.ndarray, view: View, pts: np.ndarray) -> np.ndarray:
 def test_gap_is_cut_perpendicular_to_the_over_band(ctx, angle: float, gap_fill: str) -> None:
     """Along the under strand, by perpendicular distance d from the over strand's centre line:
     the over band's fill for |d| < w − outline, the gap (background, or outline colour) for
-    w < |d| < w + gap, the under band's fill beyond — the same at every crossing angle."""
+    w < |d| < w + gap·sin β, the under band's fill beyond: a shallow crossing's gap is
+    narrowed by sin β (pattern.frag), so that it stays a thin line along the over band."""
     img, view, st = _bands_image(ctx, angle, gap_fill)
     w, gap, o = st.half_width, st.gap, st.outline
     px = 1.0 / view.scale
@@ -52,8 +53,9 @@ def test_gap_is_cut_perpendicular_to_the_over_band(ctx, angle: float, gap_fill: 
 
     for sign in (+1, -1):
         core = sign * np.linspace(0, w - o - 1.5 * px, 6)
-        in_gap = sign * np.linspace(w + 1.0 * px, w + gap - 1.0 * px, 4)
-        beyond = sign * np.linspace(w + gap + 1.5 * px, 4.5 * np.sin(a), 6)  # strands end at 5
+        g = gap * abs(np.sin(a))  # the gap at this angle
+        in_gap = sign * np.linspace(w + 1.0 * px, w + g - 1.0 * px, 4)
+        beyond = sign * np.linspace(w + g + 1.5 * px, 4.5 * np.sin(a), 6)  # strands end at 5
         assert np.all(_colour_at(img, view, on_under(core)) == to_uint8(FILL))
         gap_colour = to_uint8(BG if gap_fill == "under" else OUTLINE)
         assert np.all(_colour_at(img, view, on_under(in_gap)) == gap_colour)

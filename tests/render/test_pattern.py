@@ -85,15 +85,17 @@ def _at(img, view, pts) -> np.ndarray:
 def test_gap_is_cut_perpendicular_to_the_over_band(ctx, angle, gap_fill) -> None:
     """Along the under strand, by perpendicular distance d from the over strand's centre line:
     the over band's fill for |d| < w − outline, the gap (background or outline colour) for
-    w < |d| < w + gap, the under band's fill beyond: the same at every crossing angle."""
+    w < |d| < w + gap·sin β, the under band's fill beyond: a shallow crossing's gap is
+    narrowed by sin β (pattern.frag), so that it stays a thin line along the over band."""
     img, view, st = _bands(ctx, angle, gap_fill)
     w, gap, o, px = st.half_width, st.gap, st.outline, 1.0 / view.scale
     a = np.radians(angle)
     along = np.array([np.cos(a), np.sin(a)])
     for sign in (+1, -1):
         core = sign * np.linspace(0, w - o - 1.5 * px, 6)
-        in_gap = sign * np.linspace(w + 1.0 * px, w + gap - 1.0 * px, 4)
-        beyond = sign * np.linspace(w + gap + 1.5 * px, 4.5 * np.sin(a), 6)
+        g = gap * abs(np.sin(a))  # the gap at this angle
+        in_gap = sign * np.linspace(w + 1.0 * px, w + g - 1.0 * px, 4)
+        beyond = sign * np.linspace(w + g + 1.5 * px, 4.5 * np.sin(a), 6)
         on_under = lambda d: (d / np.sin(a))[:, None] * along  # noqa: E731
         assert np.all(_at(img, view, on_under(core)) == to_uint8(FILL))
         gap_colour = to_uint8(BG if gap_fill == "under" else OUTLINE)
@@ -193,8 +195,10 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
         for c, u, o, reach in probes:
             sin_b = abs((u.conjugate() * o).imag)
             far = (h + 0.3 * st.gap) / sin_b
-            if far + w / sin_b > reach or far * scale > 0.45 * n:
-                continue  # the under strand turns before the probes, or they leave the view
+            if far + w / sin_b > reach or far * scale > 0.45 * n or sin_b < 0.5:
+                # the under strand turns before the probes, they leave the view, or the gap
+                # (narrowed by sin β) is under 4 px
+                continue
             view = View(n, n, scale, (c.real, c.imag))
             live.draw(view, target)
             img = target.read()
@@ -202,9 +206,10 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
             def colour(p, img=img, view=view):
                 return _at(img, view, [[p.real, p.imag]])[0].astype(int)
 
+            hb = w + st.gap * sin_b  # the gap narrowed by sin β
             for sign in (1, -1):
-                mid_gap = c + sign * u * (0.5 * (w + h)) / sin_b
-                past_gap = c + sign * u * (h + 0.3 * st.gap) / sin_b
+                mid_gap = c + sign * u * (0.5 * (w + hb)) / sin_b
+                past_gap = c + sign * u * (hb + 0.3 * st.gap) / sin_b
                 want = to_uint8(pal.background if gap_fill == "under" else pal.band_outline)
                 assert np.abs(colour(mid_gap) - want).max() <= 2, (c, colour(mid_gap))
                 assert np.abs(colour(past_gap) - to_uint8(pal.band_fills[0])).max() <= 2
@@ -511,3 +516,22 @@ def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
     # (0.15: the band fill now differs from the ground, as the palettes' contrast checks ask,
     # so the exact bands' anti-aliased edges add a little ink that a mean-colour line has not)
     assert abs(ink(thin) - ink(exact)) < 0.15 * ink(exact)
+
+
+def test_a_shallow_crossing_keeps_a_thin_gap(ctx) -> None:
+    """The gap's area (outline-coloured pixels it adds, gap 'outline') at a 20° crossing is
+    about that of a right-angled one: it is narrowed by sin β, not a long dark wedge."""
+
+    def gap_area(angle, gap):
+        net, pts = _two_strands(angle)
+        st = StrokeStyle("bands", 0.6, outline=0.15, gap=gap, gap_fill="outline", fills=(FILL,),
+                         outline_color=OUTLINE)  # fmt: skip
+        view = View(200, 200, 10.0, (0.0, 0.0))
+        img = render(Scene((pattern_layer(net, pts, st),), Background(BG)), (200, 200),
+                     view=view, ctx=ctx)[..., :3].astype(int)  # fmt: skip
+        return np.abs(img - to_uint8(OUTLINE)[:3]).max(axis=-1).__le__(40).sum()
+
+    right = gap_area(90.0, 0.4) - gap_area(90.0, 0.0)
+    shallow = gap_area(20.0, 0.4) - gap_area(20.0, 0.0)
+    assert right > 20  # the control: the gap shows
+    assert shallow < 1.3 * right, (shallow, right)
