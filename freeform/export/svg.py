@@ -174,9 +174,7 @@ def _cut_svg(layers, f) -> list[str]:
     from freeform.export.cut import band_outlines
 
     rings = band_outlines(layer)
-    paths = [
-        "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in r) + "Z" for r in rings
-    ]
+    paths = ["M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in r) + "Z" for r in rings]
     return [head, *(f'<path d="{d}"/>' for d in paths), "</g>"]
 
 
@@ -326,7 +324,9 @@ def _bands_svg(layer, f) -> list[str]:
         body, core = by_strand.setdefault(pc.strand, ([], []))
         if o > 0:
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
-            core.append(_path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f))
+            core.append(
+                _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f)
+            )
         else:
             core.append(_path_text(_ccw(region_path(pc, -w, w, h, half_width=w)), f))
     parts = [_layer("bands", ' stroke="none"')]
