@@ -205,10 +205,16 @@ def _look_options(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument(
         "--finish",
-        choices=("rosettes", "none"),
+        choices=("rosettes", "frame", "none"),
         default=None,
-        help="edge of a freeform design: pared to whole rosettes, or all the patch draws "
-        "(rosettes)",
+        help="edge of a freeform design: pared to whole rosettes, clipped to a frame with a "
+        "border band, or all the patch draws (rosettes)",
+    )
+    g.add_argument(
+        "--frame",
+        choices=("rect", "circle"),
+        default=None,
+        help="--finish frame: the frame's shape (rect)",
     )
     g.add_argument(
         "--tile",

@@ -14,7 +14,8 @@ from .engine.errors import ParameterError
 
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
 #: edge finishes of a freeform design (engine.finish); periodic designs have no edge
-FINISHES = ("rosettes", "none")
+FINISHES = ("rosettes", "frame", "none")
+FRAMES = ("rect", "circle")
 
 
 def _opt(default, help, lo=None, hi=None, choices=None):
@@ -58,8 +59,13 @@ class Look:
     tile: bool = _opt(False, "a periodic design: exactly one period, a seamless tile")
     finish: str = _opt(
         "rosettes",
-        "edge of a freeform design: pared to whole rosettes, or everything the patch draws",
+        "edge of a freeform design: pared to whole rosettes, clipped to a frame, or everything "
+        "the patch draws",
         choices=FINISHES,
+    )
+    frame: str = _opt(
+        "rect", "shape of the frame of --finish frame (a border band the strands run into)",
+        choices=FRAMES,
     )
     min_outline_px: float = _opt(
         1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0

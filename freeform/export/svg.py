@@ -182,7 +182,7 @@ def _drawing_svg(design: Design, look, layers, f) -> list[str]:
     """The layers' faces and strokes (or the deviation style's polygons and lines)."""
     if look.style == "deviation":
         return _deviation_svg(layers, f)
-    (layer,) = layers
+    layer, *frame = layers
     parts = []
     if layer.faces is not None:
         parts += _faces_svg(layer.faces, layer.points, f, _face_classes(design, layer.faces))
@@ -190,6 +190,13 @@ def _drawing_svg(design: Design, look, layers, f) -> list[str]:
         parts += _lines_svg(layer, f)
     else:
         parts += _bands_svg(layer, f)
+    if frame:  # --finish frame: the mask outside the frame, then its border band
+        mask, border = frame
+        parts += _faces_svg(mask.faces, mask.points, f, None, name="frame-mask")
+        if border.stroke.kind == "lines":
+            parts += _lines_svg(border, f, name="frame", prefix="frame")
+        else:
+            parts += _bands_svg(border, f, name="frame", prefix="frame")
     return parts
 
 
@@ -245,7 +252,7 @@ def _face_classes(design: Design, faces) -> list[str] | None:
     return [FACE_CLASSES[k] for k in np.tile(kind, n // len(kind))]
 
 
-def _faces_svg(faces, z, f, classes=None) -> list[str]:
+def _faces_svg(faces, z, f, classes=None, name: str = "faces") -> list[str]:
     """The faces, one group per face class (``classes (G,)`` names, or by colour when None),
     one ``<path>`` per colour in it, a sub-path per face."""
     keep = faces.visible_mask()
@@ -256,17 +263,18 @@ def _faces_svg(faces, z, f, classes=None) -> list[str]:
         q = z[faces.ids[faces.ptr[g] : faces.ptr[g + 1]]]
         d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + "Z"
         col = _hex(faces.colors[g])
-        name = classes[g] if classes is not None else "faces"
-        groups.setdefault(name, {}).setdefault(col, []).append(d)
-    parts = [_layer("faces", ' stroke="none"')]
-    for name in sorted(
-        groups,
-        key=lambda n: (n not in FACE_CLASSES, FACE_CLASSES.index(n) if n in FACE_CLASSES else 0, n),
-    ):
-        parts.append(f'<g id="faces-{name}" class="{name}">')
-        parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups[name].items())]
+        cls = classes[g] if classes is not None else "all"
+        groups.setdefault(cls, {}).setdefault(col, []).append(d)
+    parts = [_layer(name, ' stroke="none"')]
+    for cls in sorted(groups, key=_class_order):
+        parts.append(f'<g id="{name}-{cls}" class="{cls}">')
+        parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups[cls].items())]
         parts.append("</g>")
     return parts + ["</g>"]
+
+
+def _class_order(name: str) -> tuple:
+    return (FACE_CLASSES.index(name), "") if name in FACE_CLASSES else (len(FACE_CLASSES), name)
 
 
 def _strand_paths(layer, f, with_strand: bool = False) -> list:
@@ -288,25 +296,25 @@ def _strand_paths(layer, f, with_strand: bool = False) -> list:
     return out
 
 
-def _lines_svg(layer, f) -> list[str]:
+def _lines_svg(layer, f, name: str = "strands", prefix: str = "strand") -> list[str]:
     st = layer.stroke
     width = f(2 * st.half_width)
     parts = [
         _layer(
-            "strands",
+            name,
             f' fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
             f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
             f'stroke-linecap="{st.cap}"',
         )
     ]
     parts += [
-        f'<path id="strand-{s}" d="{d}"/>' for s, d in _strand_paths(layer, f, with_strand=True)
+        f'<path id="{prefix}-{s}" d="{d}"/>' for s, d in _strand_paths(layer, f, with_strand=True)
     ]
     parts.append("</g>")
     return parts
 
 
-def _bands_svg(layer, f) -> list[str]:
+def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[str]:
     """Interlaced bands: one group per strand (``id="strand-S"``), holding its band body in the
     outline colour and its core in the fill colour on top; the core is ``o`` inside the body
     on the long sides and across open ends, and stops ``gap`` beyond the over band at a cut
@@ -329,10 +337,10 @@ def _bands_svg(layer, f) -> list[str]:
             )
         else:
             core.append(_path_text(_ccw(region_path(pc, -w, w, h, half_width=w)), f))
-    parts = [_layer("bands", ' stroke="none"')]
+    parts = [_layer(name, ' stroke="none"')]
     for s in sorted(by_strand):
         body, core = by_strand[s]
-        parts.append(f'<g id="strand-{s}" class="strand">')
+        parts.append(f'<g id="{prefix}-{s}" class="{prefix}">')
         if body:
             parts.append(f'<path class="outline" fill="{outline}" d="{"".join(body)}"/>')
         parts.append(f'<path class="band" fill="{fill}" d="{"".join(core)}"/>')

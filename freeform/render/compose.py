@@ -155,6 +155,19 @@ def pared(structure: Structure, look: Look):
     return None if p.empty else p
 
 
+def frame_parts(structure: Structure, look: Look):
+    """``(mask, border, outline)`` of ``look.finish == 'frame'`` (``render.frame``), or None
+    (another finish, a periodic design, the deviation style)."""
+    if look.finish != "frame" or _periodic(structure) or look.style == "deviation":
+        return None
+    from freeform.render.frame import frame_layers
+
+    return frame_layers(
+        structure, look, look_stroke(look, structure_ell(structure)),
+        structure_ell(structure), background_color(look),
+    )  # fmt: skip
+
+
 def finished_topology(structure: Structure, look: Look) -> tuple[StrandNet, object]:
     """The strands a look draws, as a ``StrandNet`` and its ``Runs``: the structure's own
     (:func:`strand_topology`) or, with the *rosettes* finish, the pieces pared to whole
@@ -293,6 +306,12 @@ def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, flo
         return design_window(design, look)
     if look.style == "deviation":
         return design.bounds()
+    fr = frame_parts(design.structure, look)
+    if fr is not None:  # the frame's outline and its border
+        z = fr[2]
+        grow = fr[1].stroke.half_width
+        return (float(z.real.min() - grow), float(z.imag.min() - grow),
+                float(z.real.max() + grow), float(z.imag.max() + grow))  # fmt: skip
     b = design.bounds()
     p = pared(design.structure, look)
     if p is not None:
@@ -370,6 +389,9 @@ class Composition:
         if look.band_scale == "local" and look.style == "interlaced" and self.window is None:
             scale = local_width_scale(structure)
         self.layers = (PatternLayer(net, runs, empty, stroke, faces, width_scale=scale),)
+        fr = frame_parts(structure, look)
+        self._still = () if fr is None else fr[:2]  # layers no frame changes (the frame)
+        self.layers += self._still
         self._frame = self._strand_frame
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
@@ -377,7 +399,9 @@ class Composition:
         if self._gather is not None:
             pts = self._gather(pts)
         check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
-        return [LayerFrame(pts, None, check)]
+        return [LayerFrame(pts, None, check)] + [
+            LayerFrame(layer.points, None, False) for layer in self._still
+        ]
 
     def frame(self, design: Design) -> list[LayerFrame]:
         """Per layer, what ``design`` (of this composition's structure) gives it."""
@@ -452,6 +476,7 @@ __all__ = [
     "drawing_bounds",
     "ell",
     "finished_topology",
+    "frame_parts",
     "image_margin",
     "local_width_scale",
     "look_stroke",
