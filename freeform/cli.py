@@ -177,9 +177,10 @@ def _look_options(p: argparse.ArgumentParser) -> None:
         )
     g.add_argument(
         "--color-by",
-        choices=("kind", "parity"),
+        choices=("kind", "parity", "order", "size"),
         default=None,
-        help="colour faces by region kind or checkerboard parity (kind)",
+        help="colour faces by region kind, checkerboard parity, or per rosette by its order or "
+        "size (kind)",
     )
     g.add_argument(
         "--gap-fill",

@@ -48,7 +48,11 @@ class Look:
     margin: float = _opt(
         0.04, "margin on every side, fraction of the image's smaller side", 0.0, 0.45
     )
-    color_by: str = _opt("kind", "colour faces by kind or by parity", choices=("kind", "parity"))
+    color_by: str = _opt(
+        "kind",
+        "colour faces by kind, by parity, or each rosette's star and petals by its order or size",
+        choices=("kind", "parity", "order", "size"),
+    )
     gap_fill: str = _opt(
         "outline",
         "what shows in the gap: the outline colour or what lies beneath",
@@ -64,7 +68,8 @@ class Look:
         choices=FINISHES,
     )
     frame: str = _opt(
-        "rect", "shape of the frame of --finish frame (a border band the strands run into)",
+        "rect",
+        "shape of the frame of --finish frame (a border band the strands run into)",
         choices=FRAMES,
     )
     min_outline_px: float = _opt(

@@ -103,17 +103,33 @@ def _face_of_half_edges(st, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return np.where(hit, face[order[pos]] if len(sk) else -1, -1)
 
 
-def whole_rosette_faces(structure) -> tuple[np.ndarray, np.ndarray]:
-    """(G,) bool: star and petal faces of whole rosettes (rules 1–2); (R,) their circles."""
-    st, mo, patch = structure.strands, structure.motifs, structure.patch
+def face_polygon(structure) -> np.ndarray:
+    """(G,) int64: the cyclic polygon whose star crossings y a face holds (rule 1), or -1 (a
+    face of the fillers only). For STAR and PETAL faces this is their rosette."""
+    st, mo = structure.strands, structure.motifs
     S = len(mo.star_poly)
     fp, fid = st.face_ptr, st.face_ids
     G = st.n_faces
-    m = np.diff(fp)
-    face = np.repeat(np.arange(G), m)
+    face = np.repeat(np.arange(G), np.diff(fp))
     is_y = (fid >= 2 * S) & (fid < 3 * S)
     poly = np.full(G, -1, np.int64)
     poly[face[is_y]] = mo.star_poly[fid[is_y] - 2 * S]
+    return poly
+
+
+def face_rosette(structure) -> np.ndarray:
+    """(G,) int64: the circle (vertex of the complex) of the rosette a STAR or PETAL face
+    belongs to, -1 for other faces."""
+    st = structure.strands
+    poly = face_polygon(structure)
+    rosette = ((st.face_kind == STAR) | (st.face_kind == PETAL)) & (poly >= 0)
+    return np.where(rosette, structure.patch.vertex[np.maximum(poly, 0)], -1)
+
+
+def whole_rosette_faces(structure) -> tuple[np.ndarray, np.ndarray]:
+    """(G,) bool: star and petal faces of whole rosettes (rules 1–2); (R,) their circles."""
+    st, patch = structure.strands, structure.patch
+    poly = face_polygon(structure)
     rosette_face = ((st.face_kind == STAR) | (st.face_kind == PETAL)) & (poly >= 0)
     npoly = patch.n_polygons
     stars = np.bincount(poly[rosette_face & (st.face_kind == STAR)], minlength=npoly)
@@ -295,4 +311,4 @@ def _join_at_tips(st, pieces, rings):
     return out, out_rings, np.asarray(joined, np.int64)
 
 
-__all__ = ["Pared", "pare_to_rosettes", "whole_rosette_faces"]
+__all__ = ["Pared", "face_polygon", "face_rosette", "pare_to_rosettes", "whole_rosette_faces"]

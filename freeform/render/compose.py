@@ -39,7 +39,7 @@ from freeform.render.faces import FaceFill
 from freeform.render.palettes import face_colors, palette
 from freeform.render.pattern import PatternLayer, StrokeStyle
 from freeform.render.runs import StrandNet, build_runs
-from freeform.render.scene import Background, Scene
+from freeform.render.scene import Background, Scene, rgba
 
 #: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
 WALLPAPER_WINDOWS = 4
@@ -252,9 +252,47 @@ def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
     """(G, 4) straight-alpha colour of every face of a structure for a look (alpha 0: in the
     background colour, not drawn)."""
     st = structure.strands
-    return face_colors(
-        look.palette, st.face_kind, st.face_parity, look.color_by, background_color(look)
-    )
+    by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+    colors = face_colors(look.palette, st.face_kind, st.face_parity, by, background_color(look))
+    if look.color_by in ("order", "size"):
+        colors = _rosette_colors(structure, look, colors)
+    return colors
+
+
+def _rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.ndarray:
+    """Star and petal faces recoloured per rosette (``--color-by order|size``): the palette's
+    star and petal colours turned round the hue circle by up to ``ROSETTE_HUE_SPAN`` turns,
+    in proportion to the rosette's rank by order (number of star points) or by circle radius;
+    other faces keep their kind colour."""
+    import colorsys
+
+    from freeform.engine.finish import face_rosette
+    from freeform.engine.strands import STAR
+
+    rose = face_rosette(structure)
+    has = rose >= 0
+    if not has.any():
+        return colors
+    if look.color_by == "order":
+        key = structure.patch.sizes[structure.patch.cyclic_of_vertex[rose[has]]] // 2
+    else:
+        key = structure.packing.radii[rose[has]]
+    levels = np.unique(key)
+    t = np.searchsorted(levels, key) / max(len(levels) - 1, 1)
+    out = colors.copy()
+    pal = palette(look.palette)
+    kinds = structure.strands.face_kind[has]
+    rows = np.flatnonzero(has)
+    for i, (g, tt, kind) in enumerate(zip(rows, t, kinds, strict=True)):
+        base = rgba(pal.kind[0] if kind == STAR else pal.kind[1])
+        h, lum, sat = colorsys.rgb_to_hls(*base[:3])
+        r, gg, b = colorsys.hls_to_rgb((h + ROSETTE_HUE_SPAN * tt) % 1.0, lum, max(sat, 0.35))
+        out[g] = (r, gg, b, 1.0)
+    return out
+
+
+#: how far round the hue circle the largest order / size turns a rosette's colours
+ROSETTE_HUE_SPAN = 0.75
 
 
 def stroke_style(design: Design, look: Look) -> StrokeStyle:
