@@ -283,7 +283,7 @@ def _rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.
     pal = palette(look.palette)
     kinds = structure.strands.face_kind[has]
     rows = np.flatnonzero(has)
-    for i, (g, tt, kind) in enumerate(zip(rows, t, kinds, strict=True)):
+    for g, tt, kind in zip(rows, t, kinds, strict=True):
         base = rgba(pal.kind[0] if kind == STAR else pal.kind[1])
         h, lum, sat = colorsys.rgb_to_hls(*base[:3])
         r, gg, b = colorsys.hls_to_rgb((h + ROSETTE_HUE_SPAN * tt) % 1.0, lum, max(sat, 0.35))
