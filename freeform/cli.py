@@ -212,6 +212,12 @@ def _look_options(p: argparse.ArgumentParser) -> None:
         "border band, or all the patch draws (rosettes)",
     )
     g.add_argument(
+        "--show",
+        default=None,
+        metavar="STAGES",
+        help="draw intermediate stages over the motifs: any of complex,packing,patch",
+    )
+    g.add_argument(
         "--frame",
         choices=("rect", "circle"),
         default=None,

@@ -72,6 +72,9 @@ class Look:
         "shape of the frame of --finish frame (a border band the strands run into)",
         choices=FRAMES,
     )
+    show: str = _opt(
+        "", "intermediate stages drawn over the motifs: complex, packing, patch (comma list)"
+    )
     min_outline_px: float = _opt(
         1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
     )
@@ -96,6 +99,13 @@ class Look:
                 f"--outline ({self.outline:g}) must not exceed --band-width "
                 f"({self.band_width:g}): the outline lies inside the band"
             )
+        if self.show:
+            from .render.overlays import parse_show
+
+            try:
+                parse_show(self.show)
+            except ValueError as e:
+                raise ParameterError(f"--show: {e}") from None
         if self.palette not in PALETTES:
             raise ParameterError(
                 f"--palette: no palette {self.palette!r}; choose one of "

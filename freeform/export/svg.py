@@ -127,7 +127,9 @@ def design_svg(
         window = drawing_bounds(design, look)
     elif window is None:
         window = design_window(design, look)
-    layers = composition_for(design, look, tuple(window) if periodic else None).scene(design).layers
+    comp = composition_for(design, look, tuple(window) if periodic else None)
+    layers = comp.scene(design).layers
+    names = comp.names
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
     bx, by, bw, bh = view_box(window, image_margin(design, look))
@@ -156,7 +158,7 @@ def design_svg(
     elif periodic and look.tile and window == tuple(design_window(design, look)):
         parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh))
     else:
-        parts += _drawing_svg(design, look, layers, f)
+        parts += _drawing_svg(design, look, layers, f, names)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
@@ -178,11 +180,14 @@ def _cut_svg(layers, f) -> list[str]:
     return [head, *(f'<path d="{d}"/>' for d in paths), "</g>"]
 
 
-def _drawing_svg(design: Design, look, layers, f) -> list[str]:
-    """The layers' faces and strokes (or the deviation style's polygons and lines)."""
+def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
+    """The layers' faces and strokes (or the deviation style's polygons and lines); after the
+    pattern, by name: ``show-STAGE`` overlays (``render.overlays``), the frame's mask and
+    border (``render.frame``)."""
     if look.style == "deviation":
         return _deviation_svg(layers, f)
-    layer, *frame = layers
+    layer, *rest = layers
+    names = names or ("pattern",)
     parts = []
     if layer.faces is not None:
         parts += _faces_svg(layer.faces, layer.points, f, _face_classes(design, layer.faces))
@@ -190,13 +195,13 @@ def _drawing_svg(design: Design, look, layers, f) -> list[str]:
         parts += _lines_svg(layer, f)
     else:
         parts += _bands_svg(layer, f)
-    if frame:  # --finish frame: the mask outside the frame, then its border band
-        mask, border = frame
-        parts += _faces_svg(mask.faces, mask.points, f, None, name="frame-mask")
-        if border.stroke.kind == "lines":
-            parts += _lines_svg(border, f, name="frame", prefix="frame")
+    for name, extra in zip(names[1:], rest, strict=True):
+        if name == "frame-mask":
+            parts += _faces_svg(extra.faces, extra.points, f, None, name="frame-mask")
+        elif extra.stroke.kind == "lines":
+            parts += _lines_svg(extra, f, name=name, prefix=name)
         else:
-            parts += _bands_svg(border, f, name="frame", prefix="frame")
+            parts += _bands_svg(extra, f, name=name, prefix=name)
     return parts
 
 
@@ -299,12 +304,14 @@ def _strand_paths(layer, f, with_strand: bool = False) -> list:
 def _lines_svg(layer, f, name: str = "strands", prefix: str = "strand") -> list[str]:
     st = layer.stroke
     width = f(2 * st.half_width)
+    # a width in pixels (overlays) stays that wide at any zoom
+    px = ' vector-effect="non-scaling-stroke"' if st.units == "px" else ""
     parts = [
         _layer(
             name,
             f' fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
             f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
-            f'stroke-linecap="{st.cap}"',
+            f'stroke-linecap="{st.cap}"{px}',
         )
     ]
     parts += [

@@ -39,7 +39,7 @@ from freeform.render.faces import FaceFill
 from freeform.render.palettes import face_colors, palette
 from freeform.render.pattern import PatternLayer, StrokeStyle
 from freeform.render.runs import StrandNet, build_runs
-from freeform.render.scene import Background, Scene, rgba
+from freeform.render.scene import Background, Scene
 
 #: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
 WALLPAPER_WINDOWS = 4
@@ -61,68 +61,6 @@ def structure_ell(structure: Structure) -> float:
         return float(np.median(d)) if len(d) else 1.0
 
     return structure.derived.get(("compose", "ell"), make)
-
-
-#: the local band width's range, as a multiple of the global one
-LOCAL_WIDTH_RANGE = (0.3, 1.0)
-#: the local factor is 1 at this percentile of the strand vertices' blended ℓ (and capped there)
-LOCAL_WIDTH_PERCENTILE = 75
-
-
-def local_width_scale(structure: Structure) -> np.ndarray:
-    """(T,) float64: the ``--band-width local`` factor of every point of the motif point table.
-
-    Each drawn rosette i has its own segment length ℓ_i, the median length of the strand
-    segments between its own star points (ids of the star blocks whose star edge lies in its
-    polygon). A point's factor is a smooth blend of the ℓ_i of the nearest rosettes, weighted
-    by exp(−(d / r_i)⁴) with d its distance to centre i and r_i the radius:
-    about flat inside a rosette (so its star and petals keep one width) and falling off quickly
-    beyond, so a filler between a small and a large rosette takes a width between theirs.
-    The factor is 1 at the :data:`LOCAL_WIDTH_PERCENTILE` of the strand vertices and clipped to
-    :data:`LOCAL_WIDTH_RANGE`: the larger rosettes keep the look's width, smaller ones narrow
-    in proportion (doubt: the fourth power, the percentile and the clip are chosen by eye on
-    uniform-sampled designs, where order-8 rosettes sit beside order-16 ones).
-    """
-
-    def make() -> np.ndarray:
-        from scipy.spatial import cKDTree
-
-        mo = structure.motifs
-        geo = evaluate_motifs(mo, Params().tau, Params().theta, structure.cache)
-        z = geo.points
-        S = len(mo.star_poly)
-        st = structure.strands
-        a, b = st.ids[:-1], st.ids[1:]
-        inner = np.ones(len(a), bool)
-        inner[st.ptr[1:-1] - 1] = False
-        star = inner & (a < 3 * S) & (b < 3 * S)
-        pa, pb = mo.star_poly[a[star] % S], mo.star_poly[b[star] % S]
-        same = pa == pb
-        length = np.abs(z[b[star]] - z[a[star]])[same]
-        poly = pa[same]
-        patch = structure.patch
-        verts = np.flatnonzero(structure.kept & (patch.cyclic_of_vertex >= 0))
-        if not len(verts):
-            return np.ones(len(z))
-        pv = patch.cyclic_of_vertex[verts]
-        ell_i = np.array([np.median(length[poly == g]) if np.any(poly == g) else np.nan
-                          for g in pv])  # fmt: skip
-        ok = np.isfinite(ell_i) & (ell_i > 0)
-        if not ok.any():
-            return np.ones(len(z))
-        verts, ell_i = verts[ok], ell_i[ok]
-        c = structure.packing.centers[verts]
-        r = structure.packing.radii[verts]
-        k = min(6, len(verts))
-        d, j = cKDTree(c).query(np.c_[z.real, z.imag], k=k)
-        d, j = d.reshape(len(z), k), j.reshape(len(z), k)
-        g = np.exp(-((d / r[j]) ** 4)) + 1e-12
-        blend = (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
-        # 1 at the larger rosettes (the look's band width is theirs): only smaller ones narrow
-        ref = np.percentile(blend[st.ids], LOCAL_WIDTH_PERCENTILE)
-        return np.clip(blend / ref, *LOCAL_WIDTH_RANGE)
-
-    return structure.derived.get(("compose", "local_width_scale"), make)
 
 
 def ell(design: Design) -> float:
@@ -255,44 +193,10 @@ def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
     by = look.color_by if look.color_by in ("kind", "parity") else "kind"
     colors = face_colors(look.palette, st.face_kind, st.face_parity, by, background_color(look))
     if look.color_by in ("order", "size"):
-        colors = _rosette_colors(structure, look, colors)
+        from freeform.render.per_rosette import rosette_colors
+
+        colors = rosette_colors(structure, look, colors)
     return colors
-
-
-def _rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.ndarray:
-    """Star and petal faces recoloured per rosette (``--color-by order|size``): the palette's
-    star and petal colours turned round the hue circle by up to ``ROSETTE_HUE_SPAN`` turns,
-    in proportion to the rosette's rank by order (number of star points) or by circle radius;
-    other faces keep their kind colour."""
-    import colorsys
-
-    from freeform.engine.finish import face_rosette
-    from freeform.engine.strands import STAR
-
-    rose = face_rosette(structure)
-    has = rose >= 0
-    if not has.any():
-        return colors
-    if look.color_by == "order":
-        key = structure.patch.sizes[structure.patch.cyclic_of_vertex[rose[has]]] // 2
-    else:
-        key = structure.packing.radii[rose[has]]
-    levels = np.unique(key)
-    t = np.searchsorted(levels, key) / max(len(levels) - 1, 1)
-    out = colors.copy()
-    pal = palette(look.palette)
-    kinds = structure.strands.face_kind[has]
-    rows = np.flatnonzero(has)
-    for g, tt, kind in zip(rows, t, kinds, strict=True):
-        base = rgba(pal.kind[0] if kind == STAR else pal.kind[1])
-        h, lum, sat = colorsys.rgb_to_hls(*base[:3])
-        r, gg, b = colorsys.hls_to_rgb((h + ROSETTE_HUE_SPAN * tt) % 1.0, lum, max(sat, 0.35))
-        out[g] = (r, gg, b, 1.0)
-    return out
-
-
-#: how far round the hue circle the largest order / size turns a rosette's colours
-ROSETTE_HUE_SPAN = 0.75
 
 
 def stroke_style(design: Design, look: Look) -> StrokeStyle:
@@ -395,6 +299,7 @@ class Composition:
 
             width = look.line_width * structure_ell(structure)
             self.layers, frame = deviation_layers(structure, width)
+            self.names = tuple(f"deviation-{i}" for i in range(len(self.layers)))
             self._frame = lambda design: [LayerFrame(*f) for f in frame(design)]
             return
         want_faces = look.style in ("filled", "interlaced") and look.fill_faces
@@ -425,11 +330,25 @@ class Composition:
         empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
         scale = None
         if look.band_scale == "local" and look.style == "interlaced" and self.window is None:
+            from freeform.render.per_rosette import local_width_scale
+
             scale = local_width_scale(structure)
         self.layers = (PatternLayer(net, runs, empty, stroke, faces, width_scale=scale),)
+        self.names = ("pattern",)
+        self._stages: tuple = ()
+        if look.show and self.window is None:  # --show: the stages over the motifs
+            from freeform.render.overlays import parse_show, stage_layer
+
+            self._stages = parse_show(look.show)
+            self.layers += tuple(
+                structure.derived.get(("overlays", st), lambda st=st: stage_layer(structure, st))
+                for st in self._stages
+            )
+            self.names += tuple(f"show-{st}" for st in self._stages)
         fr = frame_parts(structure, look)
         self._still = () if fr is None else fr[:2]  # layers no frame changes (the frame)
         self.layers += self._still
+        self.names += () if fr is None else ("frame-mask", "frame")
         self._frame = self._strand_frame
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
@@ -437,7 +356,13 @@ class Composition:
         if self._gather is not None:
             pts = self._gather(pts)
         check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
-        return [LayerFrame(pts, None, check)] + [
+        from freeform.render.overlays import points_of
+
+        stages = [
+            LayerFrame(points_of(st, design, layer), None, False)
+            for st, layer in zip(self._stages, self.layers[1:], strict=False)
+        ]
+        return [LayerFrame(pts, None, check), *stages] + [
             LayerFrame(layer.points, None, False) for layer in self._still
         ]
 
@@ -516,7 +441,6 @@ __all__ = [
     "finished_topology",
     "frame_parts",
     "image_margin",
-    "local_width_scale",
     "look_stroke",
     "scene_for",
     "strand_topology",

@@ -10,13 +10,9 @@ from freeform.engine.design import build_design
 from freeform.engine.generators import delaunay
 from freeform.export.png import render_image
 from freeform.look import Look
-from freeform.render.compose import (
-    LOCAL_WIDTH_RANGE,
-    drawing_bounds,
-    image_margin,
-    local_width_scale,
-)
+from freeform.render.compose import drawing_bounds, image_margin
 from freeform.render.palettes import palette
+from freeform.render.per_rosette import LOCAL_WIDTH_RANGE, local_width_scale
 from freeform.render.scene import to_uint8
 from freeform.render.view import fit_view
 
