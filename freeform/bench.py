@@ -8,7 +8,10 @@ Sections (each a function returning rows and a table):
   of about 1,000 and 10,000 rosettes;
 - render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
 - live: the viewer's per-frame update+upload for every style, auto τ and a gadget design at
-  about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``).
+  about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``);
+- large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
+  300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
+  ``designfile`` size and write/read times at 20k points.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -189,10 +192,17 @@ def run_bench(args) -> int:
     res["live"], res["live_stall"], note = live_section(quick)
     if note:
         res["live_note"] = note
+    from .bench_scale import bench_scale, format_scale
+
+    big = bench_scale(quick)
+    # large packings join the pack rows (errors only in the table: rows keep their keys)
+    res["pack"] += [r for r in big["pack"] if "error" not in r]
+    res["structure"] = big["structure"]
+    res["designfile"] = big["designfile"]
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
-    print(format_tables(out))
+    print(format_tables(out) + "\n" + "\n".join(format_scale({**out, "pack": big["pack"]})))
     if getattr(args, "json", None):
         from .fileio import atomic_write
 

@@ -18,8 +18,12 @@ FINISHES = ("rosettes", "frame", "none")
 FRAMES = ("rect", "circle")
 
 
-def _opt(default, help, lo=None, hi=None, choices=None):
-    return field(default=default, metadata=dict(help=help, lo=lo, hi=hi, choices=choices))
+def _opt(default, help, lo=None, hi=None, choices=None, **extra):
+    """A field with its metadata; ``extra``: ``flag`` (None: no flag of its own), ``word`` (a
+    word the flag also takes, naming the bool field it sets, as ``--band-width local``)."""
+    return field(
+        default=default, metadata=dict(help=help, lo=lo, hi=hi, choices=choices, **extra)
+    )
 
 
 @dataclass(frozen=True)
@@ -36,12 +40,19 @@ class Look:
     palette: str = _opt("ivory-indigo", "colour scheme")
     background: str | None = _opt(None, "background colour (#rrggbb; default: the palette's)")
     line_width: float = _opt(0.12, "line width (lines, filled), in ℓ", 0.001, 1.0)
-    band_width: float = _opt(0.2, "band half-width (interlaced), in ℓ", 0.001, 1.0)
-    band_scale: str = _opt(
-        "global",
-        "band width: one for the whole design, or local (scaled by each rosette's size, "
-        "smooth across fillers, so small rosettes stay open; freeform designs)",
-        choices=("global", "local"),
+    band_width: float = _opt(
+        0.2,
+        "band half-width (interlaced), in ℓ",
+        0.001,
+        1.0,
+        word=("local", "band_local", "scaled by each rosette's size"),
+    )
+    band_local: bool = _opt(
+        False,
+        "band width local: scaled by each rosette's size, smooth across fillers, so small "
+        "rosettes stay open (freeform designs; --band-width local)",
+        choices=(False, True),
+        flag=None,
     )
     outline: float = _opt(0.05, "band outline width, in ℓ", 0.0, 0.5)
     gap: float = _opt(0.05, "gap around an over band at a crossing, in ℓ", 0.0, 0.5)

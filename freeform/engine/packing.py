@@ -13,10 +13,15 @@ the paper's formula. In u = log r the Jacobian of the angle sums is a weighted g
 (Colin de Verdière: the angle sums are the gradient of a strictly convex functional), so Newton
 with backtracking converges in a handful of steps. Collins–Stephenson is the reference solver.
 
-Layout. Faces are placed breadth-first over the dual graph from a face at the most interior
-vertex, one BFS level at a time (vectorised), each new centre from the two already placed by the
-law of cosines. A few Gauss–Newton steps on the tangency residuals (LSQR) then remove the error
-that the walk accumulates far from the start.
+Newton's linear solves (:mod:`.spd`): sparse LU up to some 10⁴ unknowns; above that conjugate
+gradients preconditioned by smoothed-aggregation multigrid, solved inexactly (inexact Newton),
+because LU's fill-in on a planar graph made each factorisation cost 18 s at 3·10⁵ circles.
+
+Layout. Circles are placed breadth-first from the most interior vertex, one BFS level at a time
+(vectorised), each new centre from its parent along the direction that the angle sums give.
+Where the walk's seams exceed a thousandth of the tangency tolerance (beyond ~10⁴ circles) the
+centres are settled: a least-squares fit of every edge vector of the walk's frames, one weighted
+Laplacian solve (:mod:`.settle`), instead of Gauss–Newton with LSQR on the lengths.
 """
 
 from __future__ import annotations
@@ -26,11 +31,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
-from scipy.sparse.linalg import lsqr, splu
 
+from . import spd
 from .complex import Complex, Topology
 from .errors import PackingError
+from .progress import report
 from .records import frozen
+from .settle import settle_layout
 from .tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 from .torus import lattice_basis, lattice_coords
 
@@ -109,8 +116,17 @@ def angle_error(r: np.ndarray, topo: Topology) -> float:
 # ----------------------------------------------------------------------------- solvers
 
 
-def solve_radii(topo: Topology, solver: str = "newton", tol: float = ANGLE_SUM_TOL * 1e-4):
-    """Radii with interior angle sums of 2π. Returns (r, iterations)."""
+def solve_radii(
+    topo: Topology,
+    solver: str = "newton",
+    tol: float = ANGLE_SUM_TOL * 1e-4,
+    linear: str = "auto",
+):
+    """Radii with interior angle sums of 2π. Returns (r, iterations).
+
+    ``linear`` picks Newton's linear solver (:mod:`.spd`): "direct" (sparse LU), "amg"
+    (multigrid-preconditioned CG) or "auto" (by size).
+    """
     if solver not in SOLVERS:
         raise PackingError(f"unknown solver {solver!r}; choose from {', '.join(SOLVERS)}")
     r = np.ones(topo.n_vertices)
@@ -118,27 +134,33 @@ def solve_radii(topo: Topology, solver: str = "newton", tol: float = ANGLE_SUM_T
     if not topo.interior.any():
         return r, 0
     if solver == "newton":
-        return _newton(topo, r, tol)
+        return _newton(topo, r, tol, linear=linear)
     return _collins_stephenson(topo, r, tol)
 
 
-def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
-    """Newton on u = log r with a reused factorisation (chord steps) and backtracking.
+def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60, linear: str = "auto"):
+    """Newton on u = log r with backtracking; the linear solves by :mod:`.spd`.
 
-    The sparse LU of the Jacobian is the expensive part (about a second at 10^5 circles); a
-    solve with it costs a few ms. The factorisation is kept while each step still contracts the
-    residual by at least ``_REFACTOR_RATIO``; typically two factorisations then carry Newton
-    from the initial radii to rounding level.
+    Direct (small complexes): the sparse LU of the Jacobian is the expensive part, a solve with
+    it is cheap, so the factorisation is kept while each step still contracts the residual by
+    at least ``_REFACTOR_RATIO`` (chord steps); typically two factorisations carry Newton from
+    the initial radii to rounding level.
+
+    AMG (large complexes): every step uses the current Jacobian (assembled into a fixed CSR
+    pattern, cheap) and solves it inexactly by preconditioned CG: relative accuracy
+    ``_forcing(err)``, loose while far from the solution, tight near it (inexact Newton, Dembo,
+    Eisenstat & Steihaug 1982), so convergence stays quadratic without paying for accuracy
+    that the next step discards.
     """
     faces, nv = topo.faces, topo.n_vertices
     inner = np.flatnonzero(topo.interior)
     torus = not topo.boundary.any()
     # On a torus the radii are fixed only up to scale: pin u of one vertex (rows sum to zero).
     free = inner[1:] if torus else inner
-    slot = np.full(nv, -1, np.int64)
-    slot[free] = np.arange(len(free))
-    i, j, k = _corners(faces)
     u = np.log(r)
+    method = spd.pick(linear, len(free))
+    fixed = np.ones(nv, bool)
+    fixed[free] = False
 
     def residual(u):
         s = angle_sums(np.exp(u), faces, nv)
@@ -146,24 +168,29 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
 
     res = residual(u)
     err = np.abs(res).max()
-    lu, fresh = None, False
+    lin, fresh = None, False
     for it in range(1, max_iter + 1):
+        report("radii", it - 1, None, "Newton steps")
         if err < tol:
             return np.exp(u), it - 1
-        if lu is None:
-            jac = _jacobian(np.exp(u), i, j, k, slot, len(free))
-            lu = splu(jac, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        a = None
+        if lin is None or method == "amg":
+            a = negative_jacobian(topo, np.exp(u), fixed)  # SPD
+        if lin is None:
+            lin = spd.solver(a, method)
             fresh = True
-        du = np.zeros(nv)
-        du[free] = lu.solve(-res)
+        rhs = np.zeros(nv)
+        rhs[free] = res
+        du = lin.solve(a, rhs, rtol=_forcing(err, tol))
+        du[fixed] = 0.0
         trial, terr, tres = _backtrack(u, du, err, tol, residual)
         if trial is None:
             if fresh:
                 break  # a fresh Jacobian cannot reduce the residual: give up
-            lu = None  # the stale factorisation misled us: refactor and retry
+            lin = None  # the stale factorisation (or preconditioner) misled us: start afresh
             continue
-        if terr > _REFACTOR_RATIO * err:
-            lu = None
+        if method == "direct" and terr > _REFACTOR_RATIO * err:
+            lin = None
         fresh = False
         u, res, err = trial, tres, terr
     if err < ANGLE_SUM_TOL:
@@ -175,6 +202,12 @@ def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60):
 
 
 _REFACTOR_RATIO = 0.05
+
+
+def _forcing(err: float, tol: float) -> float:
+    """Relative accuracy of an inexact Newton step: a tenth of the error the exact step would
+    leave (quadratic convergence: about err², never below the stopping tolerance)."""
+    return float(np.clip(0.1 * max(err * err, tol) / err, 1e-13, 0.1))
 
 
 def _backtrack(u, du, err, tol, residual):
@@ -190,18 +223,26 @@ def _backtrack(u, du, err, tol, residual):
     return None, err, None
 
 
-def _jacobian(r, i, j, k, slot, n):
-    """∂(angle sums)/∂(log r) restricted to the free vertices, as a sparse (n, n) matrix."""
+def negative_jacobian(topo: Topology, r: np.ndarray, fixed: np.ndarray):
+    """-∂(angle sums)/∂(log r) as a (V, V) SPD matrix, identity on the ``fixed`` vertices.
+
+    Assembled along the flowers: the weight between v and its m-th neighbour w is
+    h/(rv + rw) from the face after w (where w is the corner's next vertex) plus the same from
+    the face before w (where w is the corner's prev vertex), the corners ``flower_corner[m]``
+    and ``flower_corner[m-1]`` (none before the first neighbour of a boundary vertex).
+    """
+    i, j, k = _corners(topo.faces)
     ri, rj, rk = r[i], r[j], r[k]
     h = np.sqrt(ri * rj * rk / (ri + rj + rk))
-    wij = h / (ri + rj)
-    wik = h / (ri + rk)
-    rows = np.concatenate([i, i, i])
-    cols = np.concatenate([j, k, i])
-    vals = np.concatenate([wij, wik, -(wij + wik)])
-    si, sj = slot[rows], slot[cols]
-    keep = (si >= 0) & (sj >= 0)
-    return coo_matrix((vals[keep], (si[keep], sj[keep])), shape=(n, n)).tocsc()
+    w_next, w_prev = h / (ri + rj), h / (ri + rk)
+    fc = topo.flower_corner
+    ptr = topo.flower_ptr
+    before = np.arange(len(fc)) - 1
+    before[ptr[:-1]] = ptr[1:] - 1  # cyclically: a boundary vertex's last slot holds -1
+    c1, c0 = fc, fc[before]
+    w = np.where(c1 >= 0, w_next[np.maximum(c1, 0)], 0.0)
+    w = w + np.where(c0 >= 0, w_prev[np.maximum(c0, 0)], 0.0)
+    return spd.laplacian(ptr, topo.flower, w, fixed)
 
 
 def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: int = 200_000):
@@ -236,19 +277,23 @@ def _collins_stephenson(topo: Topology, r: np.ndarray, tol: float, max_sweeps: i
 # ----------------------------------------------------------------------------- layout
 
 
-def layout(topo: Topology, r: np.ndarray, refine: bool = True) -> np.ndarray:
+def layout(topo: Topology, r: np.ndarray, refine: bool = True, linear: str = "auto") -> np.ndarray:
     """Centres (V,) complex128 for tangent circles of radii r (planar complexes)."""
     root = int(np.argmax(topo.depth))
-    z, _, tree = _walk(topo, r, root)
+    report("layout", 0, 2, "passes")
+    z, base, _ = _walk(topo, r, root)
+    report("layout", 1, 2, "passes")
     if refine and topo.edges.size:
         err = tangency_errors(z, r, topo.edges).max()
         if err > REFINE_ABOVE:
-            z = refine_layout(z, r, topo.edges, pin=root)
+            off = flower_directions(topo, r)
+            z = settle_layout(topo, r, z, base, off, pin=root, linear=linear)
+    report("layout", 2, 2, "passes")
     return z
 
 
-#: The walk's error is rounding-level on most complexes; refine only above this.
-REFINE_ABOVE = 0.2 * TANGENCY_TOL
+#: The walk's error is rounding-level on small complexes; it is settled only above this.
+REFINE_ABOVE = 1e-3 * TANGENCY_TOL
 
 
 def flower_directions(topo: Topology, r: np.ndarray) -> np.ndarray:
@@ -304,7 +349,8 @@ def _walk(topo: Topology, r: np.ndarray, root: int):
         p, w = parents[sl], children[sl]
         d = base[p] + off[e_pw[sl]]
         z[w] = z[p] + (r[p] + r[w]) * np.exp(1j * d)
-        base[w] = d + np.pi - off[e_wp[sl]]
+        # wrapped: unwrapped directions grow by ~π a level and lose low bits
+        base[w] = np.remainder(d + np.pi - off[e_wp[sl]], TWO_PI)
     return z, base, (parents, children)
 
 
@@ -313,33 +359,6 @@ def tangency_errors(z: np.ndarray, r: np.ndarray, edges: np.ndarray) -> np.ndarr
     i, j = edges[:, 0], edges[:, 1]
     s = r[i] + r[j]
     return np.abs(np.abs(z[i] - z[j]) - s) / s
-
-
-def refine_layout(z, r, edges, pin: int, steps: int = 4) -> np.ndarray:
-    """Gauss–Newton on the relative tangency residuals, solved by LSQR.
-
-    The walk's error grows with distance from its start (1e-8 at 10^5 circles); a couple of
-    steps bring it to rounding level. Rigid motions are the null space; LSQR's minimum-norm
-    step leaves them alone, and the pinned vertex fixes the translation exactly.
-    """
-    i, j = edges[:, 0], edges[:, 1]
-    s = r[i] + r[j]
-    ne, nv = len(edges), len(z)
-    for _ in range(steps):
-        d = z[i] - z[j]
-        dist = np.abs(d)
-        res = (dist - s) / s
-        if np.abs(res).max() < 1e-15:
-            break
-        u = d / dist / s[:, None].ravel()
-        rows = np.repeat(np.arange(ne), 4)
-        cols = np.stack([2 * i, 2 * i + 1, 2 * j, 2 * j + 1], axis=1).ravel()
-        vals = np.stack([u.real, u.imag, -u.real, -u.imag], axis=1).ravel()
-        jac = coo_matrix((vals, (rows, cols)), shape=(ne, 2 * nv)).tocsr()
-        step = lsqr(jac, -res, atol=1e-16, btol=1e-16, iter_lim=200)[0]
-        z = z + step[0::2] + 1j * step[1::2]
-        z = z - z[pin]
-    return z
 
 
 def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -367,8 +386,8 @@ def pack(cx: Complex, solver: str = "newton") -> Packing:
     r, iters = solve_radii(topo, solver)
     err = angle_error(r, topo)
     z = layout(topo, r)
-    if cx.vertices is not None:
-        z = align_to(z, cx.vertices[:, 0] + 1j * cx.vertices[:, 1])
+    if cx.drawing is not None:  # normalised: only the drawing's orientation matters
+        z = align_to(z, cx.drawing)
     terr = float(tangency_errors(z, r, topo.edges).max())
     if terr > TANGENCY_TOL:
         raise PackingError(f"layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")

@@ -10,13 +10,15 @@ coordinates. In a bowtie barrel that draws the perfect X (motifs.XCross) the two
 o and o' are one point, the X's crossing: there the strands run straight through (m5 → c → m2,
 m0 → c → m3) and cross, instead of turning.
 
-Chains. A strand is a chain of *directed* segments; ``succ`` maps each directed segment to the one
-after it. Chains are ranked by pointer jumping (O(log L) vectorised passes, no recursion and no
-Python loop over segments); closed strands are first cut at their lowest-numbered segment.
+Chains. A strand is a chain of *directed* segments: from each directed segment the link of its
+exit end leads to the next. Strands are the components of that linking and are walked from
+their heads (an open strand from its lowest free end, a closed one from its lowest-numbered
+segment, stopping before it comes round) in one compiled linear pass (:mod:`.walks`; vectorised
+pointer jumping took log2(L) passes of random gathers and a sort).
 
 Interlacing. Walking along a strand, crossings alternate over and under, and each crossing has
 one strand over. Both are constraints "these two passes differ" on a graph whose nodes are the
-passes (two per crossing): 2-colour it breadth-first (scipy), one component at a time. It is
+passes (two per crossing): 2-colour it breadth-first (compiled), one component at a time. It is
 bipartite for these drawings (every vertex of the arrangement has even degree); any conflict is
 counted, not hidden.
 
@@ -32,11 +34,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components, dijkstra
 
+from . import walks
 from .motifs import Motifs
-from .records import frozen
+from .progress import report
 
 STAR, PETAL, OTHER = 0, 1, 2
 REGION_NAMES = ("star", "petal", "other")
@@ -228,109 +229,49 @@ def _chains(segs: _Segs):
     """Order the segments into strands. Returns (ptr, ids, closed, seg_strand, seg_pos,
     seg_dir) where seg_pos is each segment's index in its strand and seg_dir 0 if it is
     traversed a→b."""
-    n = len(segs.a)
     link = segs.link
     # strands are the components of the graph segment - segment through linked ends
-    lk = np.flatnonzero(link >= 0)
-    g = coo_matrix((np.ones(len(lk)), (lk // 2, link[lk] // 2)), shape=(n, n))
-    n_str, label = connected_components(g, directed=False)
-    free = link < 0
-    has_free = np.bincount(label[np.flatnonzero(free) // 2], minlength=n_str) > 0
+    n_str, label = walks.link_components(link)
     # head: the lowest free end of an open strand, the start end of the lowest segment of a
     # closed one; the strand is walked entering its head segment through that end
-    head_end = np.full(n_str, np.iinfo(np.int64).max)
-    fe = np.flatnonzero(free)
-    np.minimum.at(head_end, label[fe // 2], fe)
-    lowest = np.full(n_str, np.iinfo(np.int64).max)
-    np.minimum.at(lowest, label, np.arange(n))
-    head_end = np.where(has_free, head_end, 2 * lowest)
-    # directed segment d = 2s + dir (dir 0: entered at its start end). From d we leave through
-    # end 2s + (1 - dir) and enter the next segment at link of that end.
-    d_all = np.arange(2 * n)
-    exit_end = 2 * (d_all // 2) + (1 - d_all % 2)
-    nxt_end = link[exit_end]
-    succ = np.where(nxt_end >= 0, nxt_end, -1)  # entering end e ↔ directed 2(e//2) + e%2
-    # cut closed strands just before their head, in both orientations (the other orientation
-    # is discarded below, but pointer jumping needs chains, not cycles)
-    cl = head_end[~has_free]
-    cut = np.zeros(2 * n + 1, bool)  # index -1 (no successor) lands on the spare last slot
-    cut[cl], cut[cl + 1] = True, True
-    succ[cut[succ]] = -1
-    # keep only the orientation reached from the heads
-    on = np.zeros(2 * n, bool)
-    on[head_end] = True
-    rank = _list_rank(succ, on)
-    keep = rank >= 0
-    d = np.flatnonzero(keep)
-    strand = label[d // 2]
-    order = np.lexsort((rank[d], strand))
-    d = d[order]
-    strand = strand[order]
-    length = np.bincount(strand, minlength=n_str)
-    seg = d // 2
-    dirn = d % 2
-    entry = np.where(dirn == 0, segs.a[seg], segs.b[seg])
-    exit_ = np.where(dirn == 0, segs.b[seg], segs.a[seg])
-    off_in = np.where(dirn == 0, segs.off_a[seg], segs.off_b[seg])
-    off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
+    has_free, head_end = walks.strand_heads(link, label, n_str)
+    # directed segment d = 2s + dir (dir 0: entered at its start end); walked from the heads,
+    # strand after strand (a closed strand stops before re-entering its head segment)
+    d, length = walks.walk_strands(link, head_end)
     ptr_seg = np.concatenate([[0], np.cumsum(length)])
-    pos_in = np.arange(len(d)) - ptr_seg[strand]
     first = ptr_seg[:-1]
-    # Unwrap across frames (a torus): a junction is one canonical point seen from two
-    # segments' frames; the next segment's frame moves by the difference of the offsets.
-    step = np.zeros(len(d), np.complex128)
-    step[1:] = off_out[:-1] - off_in[1:]
-    step[first] = 0
-    csum = np.cumsum(step)
-    frame = csum - csum[first][strand]
-    out_shift = off_out + frame
-    # a strand closed on the torus may still advance by a period vector in the plane
-    last = ptr_seg[1:] - 1
-    period = out_shift[last] - off_in[first]
-    advances = ~has_free & (np.abs(period) > 1e-9 * (1 + np.abs(out_shift).max(initial=0)))
-    open_ = has_free | advances
+    framed = segs.off_a.any() or segs.off_b.any()  # a torus; in the plane all offsets are 0
+    if framed:
+        strand = np.repeat(np.arange(n_str), length)
+        seg, dirn = d // 2, d % 2
+        off_in = np.where(dirn == 0, segs.off_a[seg], segs.off_b[seg])
+        off_out = np.where(dirn == 0, segs.off_b[seg], segs.off_a[seg])
+        # Unwrap across frames (a torus): a junction is one canonical point seen from two
+        # segments' frames; the next segment's frame moves by the difference of the offsets.
+        step = np.zeros(len(d), np.complex128)
+        step[1:] = off_out[:-1] - off_in[1:]
+        step[first] = 0
+        csum = np.cumsum(step)
+        frame = csum - csum[first][strand]
+        out_shift = off_out + frame
+        # a strand closed on the torus may still advance by a period vector in the plane
+        last = ptr_seg[1:] - 1
+        period = out_shift[last] - off_in[first]
+        advances = ~has_free & (np.abs(period) > 1e-9 * (1 + np.abs(out_shift).max(initial=0)))
+        open_ = has_free | advances
+    else:
+        open_ = has_free
     # vertices: the entry of the first segment (open), then every exit (closed: the last exit
     # is the first vertex again and is not repeated)
     nverts = length + open_
     ptr = np.concatenate([[0], np.cumsum(nverts)])
-    ids = np.empty(ptr[-1], np.int64)
-    shift = np.empty(ptr[-1], np.complex128)
-    where = ptr[strand] + pos_in + open_[strand]
-    ids[where] = exit_
-    shift[where] = out_shift
-    ids[ptr[:-1][open_]] = entry[first[open_]]
-    shift[ptr[:-1][open_]] = off_in[first[open_]]
-    seg_pos = np.empty(n, np.int64)
-    seg_pos[seg] = pos_in
-    seg_strand = np.empty(n, np.int64)
-    seg_strand[seg] = strand
-    seg_dir = np.empty(n, np.int64)
-    seg_dir[seg] = dirn
+    ids, seg_strand, seg_pos, seg_dir = walks.strand_tables(segs.a, segs.b, d, ptr_seg, ptr, open_)
+    shift = np.zeros(ptr[-1], np.complex128)  # in the plane every frame is the same
+    if framed:
+        pos_in = np.arange(len(d)) - ptr_seg[strand]
+        shift[ptr[strand] + pos_in + open_[strand]] = out_shift
+        shift[ptr[:-1][open_]] = off_in[first[open_]]
     return ptr, ids, shift, ~open_, seg_strand, seg_pos, seg_dir
-
-
-def _list_rank(succ: np.ndarray, heads: np.ndarray) -> np.ndarray:
-    """Rank (distance from the head) of every element on a chain that starts at a head, else -1.
-
-    Wyllie's pointer jumping: each round doubles how far every element sees ahead, so a chain
-    of length L takes log2(L) rounds. ``succ`` must be a union of chains (no cycles).
-    """
-    n = len(succ)
-    dist = (succ >= 0).astype(np.int64)  # distance to the chain's tail
-    far = np.where(succ >= 0, succ, np.arange(n))  # farthest element known, finally the tail
-    jump = succ.copy()
-    act = np.flatnonzero(jump >= 0)
-    while len(act):
-        j = jump[act]
-        dist[act] += dist[j]
-        far[act] = far[j]
-        jump[act] = jump[j]
-        act = act[jump[act] >= 0]
-    head_idx = np.flatnonzero(heads)
-    total = np.full(n, -1, np.int64)
-    total[far[head_idx]] = dist[head_idx]  # chains are identified by their tails
-    length = total[far]
-    return np.where(length >= 0, length - dist, -1)
 
 
 # ----------------------------------------------------------------------------- interlacing
@@ -357,22 +298,16 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     passes_k = k.reshape(-1)
     npass = 2 * nc
     # constraints: the two passes of a crossing differ; consecutive passes along a strand differ
-    order = np.lexsort((passes_k, passes_strand))
-    ps = passes_strand[order]
-    same = ps[1:] == ps[:-1]
-    u = list(order[:-1][same])
-    v = list(order[1:][same])
-    # closed strands: last pass ↔ first pass
-    starts = np.flatnonzero(np.concatenate([[True], ps[1:] != ps[:-1]]))
-    ends = np.concatenate([starts[1:], [len(ps)]]) - 1
-    wrap = closed[ps[starts]] & (ends > starts)
-    u += list(order[ends[wrap]])
-    v += list(order[starts[wrap]])
-    u += list(np.arange(0, npass, 2))
-    v += list(np.arange(1, npass, 2))
-    u, v = np.asarray(u, np.int64), np.asarray(v, np.int64)
-    colour = _two_colour(npass, u, v)
-    conflicts = int((colour[u] == colour[v]).sum())
+    # sorted by (strand, k) = by the pass's index among all strand vertices: placed, not sorted
+    # (a vertex passed twice, which these drawings never do, falls back to the sort)
+    key = ptr[passes_strand] + passes_k
+    slot = np.full(int(ptr[-1]), -1, np.int64)
+    slot[key] = np.arange(npass)
+    order = slot[slot >= 0]
+    if len(order) != npass:
+        order = np.lexsort((passes_k, passes_strand))
+    colour, conflicts = walks.alternate(order, passes_strand, closed)
+    conflicts = int(conflicts)
     over_first = colour[0::2] == 0
     pk = np.stack([passes_strand, passes_k], 1).reshape(nc, 2, 2)
     over = np.where(over_first[:, None], pk[:, 0], pk[:, 1])
@@ -382,21 +317,9 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
 
 def _two_colour(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """0/1 per node with u-v edges joining different colours where possible (BFS depth parity
-    from one root per component)."""
-    g = coo_matrix((np.ones(len(u)), (u, v)), shape=(n + 1, n + 1)).tocsr()
-    ncomp, lab = connected_components(g[:n, :n], directed=False)
-    roots = np.full(ncomp, n)
-    np.minimum.at(roots, lab, np.arange(n))
-    # a virtual node joined to each component's root: depth parity is a 2-colouring
-    g = coo_matrix(
-        (
-            np.ones(len(u) + ncomp),
-            (np.concatenate([u, np.full(ncomp, n)]), np.concatenate([v, roots])),
-        ),
-        shape=(n + 1, n + 1),
-    ).tocsr()
-    depth = dijkstra(g, directed=False, indices=n, unweighted=True)[:n]
-    return (depth.astype(np.int64) + 1) % 2
+    from the lowest node of each component)."""
+    u, v = (np.ascontiguousarray(x, np.int64) for x in (u, v))
+    return walks.edge_parity(n, u, v)
 
 
 # ----------------------------------------------------------------------------- faces
@@ -410,57 +333,11 @@ def _faces(segs: _Segs, pts: np.ndarray):
         z = np.zeros(1, np.int64)
         e = np.zeros(0, np.int8)
         return z, np.zeros(0, np.int64), np.zeros(0, np.complex128), e, e
-    # half-edge h = 2s (a→b) or 2s+1 (b→a)
-    org = np.empty(2 * n, np.int64)
-    dst = np.empty(2 * n, np.int64)
-    o_off = np.empty(2 * n, np.complex128)
-    d_off = np.empty(2 * n, np.complex128)
-    org[0::2], org[1::2] = segs.a, segs.b
-    dst[0::2], dst[1::2] = segs.b, segs.a
-    o_off[0::2], o_off[1::2] = segs.off_a, segs.off_b
-    d_off[0::2], d_off[1::2] = segs.off_b, segs.off_a
-    za, zb = pts[org] + o_off, pts[dst] + d_off  # both ends in the segment's own frame
-    ang = np.angle(zb - za)
-    # around each vertex, counter-clockwise: one float key (vertex + angle as a fraction of a
-    # turn) sorts twice as fast as a lexsort; 10^7 vertices still leave 1e-8 of a turn
-    order = np.argsort(org + (ang + np.pi) * (0.999 / (2 * np.pi)))
-    pos = np.empty(2 * n, np.int64)
-    pos[order] = np.arange(2 * n)
-    first_of = np.searchsorted(org[order], org[order], side="left")
-    count = np.bincount(org, minlength=int(org.max()) + 1)[org[order]]
-    # clockwise neighbour of a half-edge around its origin: the previous one in ccw order
-    prev_in_ring = order[first_of + (np.arange(2 * n) - first_of - 1) % count]
-    cw_of = np.empty(2 * n, np.int64)
-    cw_of[order] = prev_in_ring
-    nxt = cw_of[np.arange(2 * n) ^ 1]  # next(h) = first clockwise after twin(h), at dst(h)
-    g = coo_matrix((np.ones(2 * n), (np.arange(2 * n), nxt)), shape=(2 * n, 2 * n))
-    nf, face_of = connected_components(g, directed=True, connection="strong")
-    # order each face's half-edges: cut each cycle before its lowest half-edge and rank
-    start = np.full(nf, 2 * n)
-    np.minimum.at(start, face_of, np.arange(2 * n))
-    is_start = np.zeros(2 * n, bool)
-    is_start[start] = True
-    succ = np.where(is_start[nxt], -1, nxt)
-    rank = _list_rank(succ, is_start)
-    order = np.lexsort((rank, face_of))
-    fo = face_of[order]
-    size = np.bincount(face_of, minlength=nf)
-    ptr_all = np.concatenate([[0], np.cumsum(size)])
-    # unwrap each face across frames (a torus): between consecutive half-edges the frame moves
-    # by the difference of their offsets at the shared vertex
-    step = np.zeros(2 * n, np.complex128)
-    step[1:] = d_off[order[:-1]] - o_off[order[1:]]
-    step[ptr_all[:-1]] = 0
-    csum = np.cumsum(step)
-    vshift = o_off[order] + csum - csum[ptr_all[:-1]][fo]
-    vz = pts[org[order]] + vshift
-    nxt_in_face = np.arange(2 * n) + 1
-    nxt_in_face[ptr_all[1:] - 1] = ptr_all[:-1]
-    area = np.bincount(fo, weights=(np.conj(vz) * vz[nxt_in_face]).imag, minlength=nf) / 2
-    keep = np.flatnonzero(area > 0)  # the outer face of each component runs clockwise
-    sel = (area > 0)[fo]
-    fids, fshift = org[order][sel], vshift[sel]
-    fptr = np.concatenate([[0], np.cumsum(size[keep])])
+    # half-edge h = 2s (a→b) or 2s+1 (b→a); faces traced in one compiled pass
+    framed = bool(segs.off_a.any() or segs.off_b.any())  # a torus: segments in their own frames
+    face_of, nf, fptr, fids, fshift, keep = walks.trace_faces(
+        segs.a, segs.b, segs.off_a, segs.off_b, np.asarray(pts, np.complex128), framed
+    )
     remap = np.full(nf, -1, np.int64)
     remap[keep] = np.arange(len(keep))
     kind = np.full(len(keep), OTHER, np.int8)
@@ -479,22 +356,35 @@ def _faces(segs: _Segs, pts: np.ndarray):
 def build_strands(mt: Motifs, pts: np.ndarray) -> Strands:
     """Strands, crossings and faces for a motif structure; ``pts`` is one evaluated point
     table (any valid τ, θ) used only to order edges around vertices for the faces."""
+    report("strands", 0, 3, "passes")
     segs = _segments(mt)
     ptr, ids, shift, closed, seg_strand, seg_pos, seg_dir = _chains(segs)
+    report("strands", 1, 3, "passes")
     over, under, conflicts = _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed)
+    report("strands", 2, 3, "passes")
     fptr, fids, fshift, kind, parity = _faces(segs, pts)
+    report("strands", 3, 3, "passes")
     return Strands(
-        ptr=frozen(ptr),
-        ids=frozen(ids),
-        shift=frozen(shift),
-        closed=frozen(closed),
-        cross_id=frozen(segs.cross_pt),
-        over=frozen(over),
-        under=frozen(under),
+        ptr=_sealed(ptr),
+        ids=_sealed(ids),
+        shift=_sealed(shift),
+        closed=_sealed(closed),
+        cross_id=_sealed(segs.cross_pt),
+        over=_sealed(over),
+        under=_sealed(under),
         conflicts=conflicts,
-        face_ptr=frozen(fptr),
-        face_ids=frozen(fids),
-        face_shift=frozen(fshift),
-        face_kind=frozen(kind),
-        face_parity=frozen(parity),
+        face_ptr=_sealed(fptr),
+        face_ids=_sealed(fids),
+        face_shift=_sealed(fshift),
+        face_kind=_sealed(kind),
+        face_parity=_sealed(parity),
     )
+
+
+def _sealed(a) -> np.ndarray:
+    """A read-only view of an array this module just made and hands to the record alone (the
+    record's arrays must not be writable; a copy, as ``frozen`` makes, would cost a pass over
+    10⁷ entries for nothing)."""
+    out = np.ascontiguousarray(a)
+    out.flags.writeable = False
+    return out

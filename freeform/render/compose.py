@@ -329,7 +329,7 @@ class Composition:
         # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
         empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
         scale = None
-        if look.band_scale == "local" and look.style == "interlaced" and self.window is None:
+        if look.band_local and look.style == "interlaced" and self.window is None:
             from freeform.render.per_rosette import local_width_scale
 
             scale = local_width_scale(structure)

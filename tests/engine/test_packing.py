@@ -4,12 +4,30 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from scipy.sparse import coo_matrix
 from scipy.spatial import cKDTree
 
 from freeform.engine import packing as P
 from freeform.engine.errors import PackingError
 from freeform.engine.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.settle import settle_layout
 from freeform.engine.tolerances import ANGLE_SUM_TOL, SOLVER_AGREEMENT_TOL, TANGENCY_TOL
+from freeform.engine.torus import torus_random
+
+
+def _jacobian(r, i, j, k, slot, n):
+    """∂(angle sums)/∂(log r) restricted to the free vertices, a sparse (n, n) matrix from
+    per-corner triplets: the plain formulation, to check P.negative_jacobian against."""
+    ri, rj, rk = r[i], r[j], r[k]
+    h = np.sqrt(ri * rj * rk / (ri + rj + rk))
+    wij = h / (ri + rj)
+    wik = h / (ri + rk)
+    rows = np.concatenate([i, i, i])
+    cols = np.concatenate([j, k, i])
+    vals = np.concatenate([wij, wik, -(wij + wik)])
+    si, sj = slot[rows], slot[cols]
+    keep = (si >= 0) & (sj >= 0)
+    return coo_matrix((vals[keep], (si[keep], sj[keep])), shape=(n, n)).tocsc()
 
 
 def assert_valid_packing(cx, pk):
@@ -48,13 +66,18 @@ def test_lattice_packings_are_valid(cx):
     assert_valid_packing(cx, P.pack(cx))
 
 
-def test_hundred_thousand_circles():
-    cx = delaunay(100_000, seed=7)
+def test_two_hundred_thousand_circles():
+    # past spd.DIRECT_UP_TO: multigrid Newton, and a walk whose seams need settling
+    cx = delaunay(200_000, seed=7)
+    t = cx.topology
     pk = P.pack(cx)
     assert pk.angle_error <= ANGLE_SUM_TOL
     assert pk.tangency_error <= TANGENCY_TOL
     # the recorded errors are the real ones
-    assert pk.tangency_error == P.tangency_errors(pk.z, pk.radii, cx.topology.edges).max()
+    assert pk.tangency_error == P.tangency_errors(pk.z, pk.radii, t.edges).max()
+    assert_valid_packing(cx, pk)
+    walk, _, _ = P._walk(t, pk.radii, int(np.argmax(t.depth)))
+    assert P.tangency_errors(walk, pk.radii, t.edges).max() > P.REFINE_ABOVE  # it did settle
 
 
 def test_boundary_radii_follow_the_paper_formula():
@@ -93,7 +116,7 @@ def test_jacobian_matches_finite_differences():
     slot = np.full(t.n_vertices, -1)
     slot[free] = np.arange(len(free))
     i, j, k = P._corners(t.faces)
-    jac = P._jacobian(r, i, j, k, slot, len(free)).toarray()
+    jac = _jacobian(r, i, j, k, slot, len(free)).toarray()
     h = 1e-6
     for c, v in enumerate(free[:10]):
         up, dn = np.log(r), np.log(r)
@@ -113,22 +136,74 @@ def test_jacobian_is_symmetric_negative_definite():
     slot = np.full(t.n_vertices, -1)
     slot[free] = np.arange(len(free))
     i, j, k = P._corners(t.faces)
-    jac = P._jacobian(np.ones(t.n_vertices), i, j, k, slot, len(free)).toarray()
+    jac = _jacobian(np.ones(t.n_vertices), i, j, k, slot, len(free)).toarray()
     assert np.abs(jac - jac.T).max() < 1e-14
     assert np.linalg.eigvalsh(jac).max() < 0
 
 
-def test_refinement_repairs_a_perturbed_layout():
+@pytest.mark.parametrize("linear", ["direct", "amg"])
+def test_settling_repairs_a_perturbed_layout(linear):
+    # the walk's frames (base directions) are kept, its positions are spoiled by noise far
+    # above the tolerance: settling must bring back tangency from the edge vectors alone
     cx = delaunay(2000, seed=8)
-    pk = P.pack(cx)
+    t = cx.topology
+    r, _ = P.solve_radii(t)
+    root = int(np.argmax(t.depth))
+    z, base, _ = P._walk(t, r, root)
     rng = np.random.default_rng(1)
-    z = pk.z + 1e-6 * pk.radii.mean() * (
-        rng.normal(size=len(pk.z)) + 1j * rng.normal(size=len(pk.z))
+    noisy = z + 1e-6 * r.mean() * (rng.normal(size=len(z)) + 1j * rng.normal(size=len(z)))
+    noisy[root] = z[root]
+    before = P.tangency_errors(noisy, r, t.edges).max()
+    settled = settle_layout(
+        t, r, noisy, base, P.flower_directions(t, r), pin=root, linear=linear, rtol=1e-12
     )
-    before = P.tangency_errors(z, pk.radii, cx.topology.edges).max()
-    z2 = P.refine_layout(z, pk.radii, cx.topology.edges, pin=0)
-    after = P.tangency_errors(z2, pk.radii, cx.topology.edges).max()
-    assert before > 1e-7 and after < 1e-12
+    after = P.tangency_errors(settled, r, t.edges).max()
+    assert before > 1e-7 and after < 1e-3 * TANGENCY_TOL
+    assert np.abs(settled - z).max() < TANGENCY_TOL * r.min()  # the walk, less its seams
+
+
+def test_multigrid_newton_equals_the_direct_one():
+    t = delaunay(3000, seed=3).topology
+    rd, _ = P.solve_radii(t, linear="direct")
+    ra, _ = P.solve_radii(t, linear="amg")
+    assert P.angle_error(ra, t) <= ANGLE_SUM_TOL
+    assert np.abs(ra / rd - 1).max() <= 1e-12
+
+
+def test_multigrid_newton_on_a_torus():
+    t = torus_random(400, seed=2).topology
+    rd, _ = P.solve_radii(t, linear="direct")
+    ra, _ = P.solve_radii(t, linear="amg")
+    assert np.abs(ra / ra[0] - rd / rd[0]).max() <= 1e-12
+
+
+def test_forcing_is_loose_far_away_and_tight_near_the_solution():
+    tol = 1e-14
+    assert P._forcing(1.0, tol) == 0.1
+    assert P._forcing(1e-3, tol) == pytest.approx(1e-4)
+    near = P._forcing(1e-12, tol)
+    assert near * 1e-12 < tol  # the step it asks for lands below the stopping tolerance
+
+
+@pytest.mark.parametrize(
+    "cx", [delaunay(200, seed=5), torus_random(150, seed=1)], ids=["disk", "torus"]
+)
+def test_flower_assembly_is_minus_the_jacobian(cx):
+    t = cx.topology
+    rng = np.random.default_rng(3)
+    r = np.exp(rng.normal(0, 0.3, t.n_vertices))
+    free = np.flatnonzero(t.interior)
+    slot = np.full(t.n_vertices, -1)
+    slot[free] = np.arange(len(free))
+    fixed = np.ones(t.n_vertices, bool)
+    fixed[free] = False
+    i, j, k = P._corners(t.faces)
+    a = P.negative_jacobian(t, r, fixed).toarray()
+    jac = _jacobian(r, i, j, k, slot, len(free)).toarray()
+    assert np.abs(a[np.ix_(free, free)] + jac).max() < 1e-15
+    rest = np.flatnonzero(fixed)
+    assert np.array_equal(a[np.ix_(rest, rest)], np.eye(len(rest)))
+    assert not a[np.ix_(rest, free)].any() and not a[np.ix_(free, rest)].any()
 
 
 def test_solvers_give_an_error_not_a_hang():

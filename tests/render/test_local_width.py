@@ -46,7 +46,7 @@ def test_small_rosettes_stay_open(ctx, crowded) -> None:
     s = crowded.structure
     out = {}
     for scale in ("global", "local"):
-        look = Look(style="interlaced", band_scale=scale, fill_faces=False)
+        look = Look(style="interlaced", band_local=scale == "local", fill_faces=False)
         view = fit_view(drawing_bounds(crowded, look), size, image_margin(crowded, look))
         img = render_image(crowded, look, size, ctx=ctx)[..., :3].astype(int)
         bg = to_uint8(pal.background)[:3]

@@ -283,7 +283,7 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
         ("filled", {}),
         ("interlaced", {}),
         ("interlaced", {"gap_fill": "under"}),
-        ("interlaced", {"band_scale": "local"}),
+        ("interlaced", {"band_local": True}),
     ],
 )
 def test_png_and_svg_agree(ctx, free, style, extra) -> None:
