@@ -78,6 +78,7 @@ def design_to_dict(
             "centers": xy(pk.centers),
             "radii": num(pk.radii),
             "lattice": None if pk.lattice is None else xy(pk.lattice),
+            "tile": None if pk.lattice is None else _tile(pk.lattice),
             "angle_error": pk.angle_error,
             "tangency_error": pk.tangency_error,
         },
@@ -181,6 +182,21 @@ def _crossings_fragment(pt: np.ndarray, over: np.ndarray, under: np.ndarray):
     parts[6::7] = [b"]},"] * c
     parts[-1] = b"]}"
     return orjson.Fragment(b"[" + b"".join(parts) + b"]")
+
+
+def _tile(lattice) -> dict[str, Any]:
+    """How one period cell tiles (the renderer's ``export.tile``): the rectangle
+    ``width × height`` repeats in rows shifted by ``row_offset`` (w2's x modulo w1, world
+    units); after ``rect_rows`` rows (0: none within 16) the rows realign."""
+    w1, w2 = complex(*lattice[0]), complex(*lattice[1])
+    a = abs(w1)
+    along = (np.conj(w1) * w2) / a
+    h = abs(along.imag)
+    offset = float((along.real * np.sign(along.imag)) % a)
+    offset = 0.0 if min(offset, a - offset) <= 1e-9 * a else offset
+    rows = next((n for n in range(1, 17) if min((n * offset) % a, a - (n * offset) % a)
+                 <= 1e-6 * a), 0)  # fmt: skip
+    return {"width": a, "height": h, "row_offset": offset, "rect_rows": rows}
 
 
 def _params_dict(d: Design) -> dict[str, Any]:

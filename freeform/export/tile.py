@@ -82,7 +82,7 @@ def tile_layout(lattice: np.ndarray, width_px: int) -> TileLayout:
     h = abs((np.conj(w1) * w2).imag) / a
     bx = float((np.conj(w1) * w2).real / a) * np.sign((np.conj(w1) * w2).imag)
     offset = float(bx % a)
-    if a - offset < 1e-9 * a:
+    if min(offset, a - offset) <= 1e-9 * a:
         offset = 0.0
     lo = max(1, int(width_px * (1 - WIDTH_SLACK)))
     hi = max(lo, int(width_px * (1 + WIDTH_SLACK)))

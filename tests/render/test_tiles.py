@@ -112,3 +112,15 @@ def test_svg_pattern_content_covers_its_cell(periodic) -> None:
     assert u.min() < 0 < 1 < u.max() and v.min() < 0 < 1 < v.max()
     # and most of it lies near the cell (the window is the cell's bounding box, grown a little)
     assert np.mean((u > -1) & (u < 2) & (v > -1) & (v < 2)) > 0.95
+
+
+def test_the_design_file_records_the_tile(periodic) -> None:
+    import json
+
+    from freeform.engine.designfile import encode
+
+    tile = json.loads(encode(periodic))["packing"]["tile"]
+    lay = tile_layout(periodic.structure.packing.lattice, 400)
+    assert tile["width"] == pytest.approx(lay.a) and tile["height"] == pytest.approx(lay.h)
+    assert tile["row_offset"] == pytest.approx(lay.offset, abs=1e-9 * lay.a)
+    assert (tile["rect_rows"] == 1) == (lay.offset == 0)
