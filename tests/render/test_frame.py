@@ -80,3 +80,28 @@ def test_the_svg_has_the_frame_layers(design) -> None:
     svg = design_svg(design, Look(finish="frame", frame="circle"))
     assert 'inkscape:label="frame-mask"' in svg and 'inkscape:label="frame"' in svg
     assert svg.index('inkscape:label="bands"') < svg.index('inkscape:label="frame"')
+
+
+def test_the_live_path_draws_the_frame(ctx, design) -> None:
+    """LiveDrawing (the viewer's path) draws what a fresh render draws, frame layers included,
+    after a new τ (the pattern moves, the frame does not)."""
+    from freeform.engine.design import evaluate
+    from freeform.engine.params import Params
+    from freeform.render.live import LiveDrawing
+    from freeform.render.target import Target
+
+    look = Look(style="interlaced", finish="frame", frame="circle", show="patch")
+    other = evaluate(design.structure, Params(tau=0.74))
+    size = (120, 120)
+    view = fit_view(drawing_bounds(other, look), size, image_margin(other, look))
+    target = Target.offscreen(ctx, size, 0)
+    try:
+        with LiveDrawing(ctx, design.structure, look) as live:
+            live.update(design)
+            live.update(other)
+            live.draw(view, target)
+            got = target.read()
+    finally:
+        target.release()
+    want = render_image(other, look, size, view=view, samples=0, ctx=ctx)
+    assert np.array_equal(got, want)
