@@ -16,6 +16,9 @@ STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by
 #: edge finishes of a freeform design (engine.finish); periodic designs have no edge
 FINISHES = ("rosettes", "frame", "none")
 FRAMES = ("rect", "circle")
+#: what --show draws over the motifs: none, or stages of the pipeline (render.overlays)
+SHOWS = ("none", "complex", "packing", "patch", "complex,packing", "complex,patch",
+         "packing,patch", "complex,packing,patch")  # fmt: skip
 
 
 def _opt(default, help, lo=None, hi=None, choices=None, **extra):
@@ -84,7 +87,9 @@ class Look:
         choices=FRAMES,
     )
     show: str = _opt(
-        "", "intermediate stages drawn over the motifs: complex, packing, patch (comma list)"
+        "none",
+        "intermediate stages drawn over the motifs (the paper's panels)",
+        choices=SHOWS,
     )
     min_outline_px: float = _opt(
         1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
@@ -110,13 +115,6 @@ class Look:
                 f"--outline ({self.outline:g}) must not exceed --band-width "
                 f"({self.band_width:g}): the outline lies inside the band"
             )
-        if self.show:
-            from .render.overlays import parse_show
-
-            try:
-                parse_show(self.show)
-            except ValueError as e:
-                raise ParameterError(f"--show: {e}") from None
         if self.palette not in PALETTES:
             raise ParameterError(
                 f"--palette: no palette {self.palette!r}; choose one of "

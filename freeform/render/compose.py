@@ -336,7 +336,7 @@ class Composition:
         self.layers = (PatternLayer(net, runs, empty, stroke, faces, width_scale=scale),)
         self.names = ("pattern",)
         self._stages: tuple = ()
-        if look.show and self.window is None:  # --show: the stages over the motifs
+        if look.show != "none" and self.window is None:  # --show: the stages over the motifs
             from freeform.render.overlays import parse_show, stage_layer
 
             self._stages = parse_show(look.show)

@@ -29,7 +29,7 @@ CIRCLE_SIDES = 48
 def parse_show(text: str) -> tuple[str, ...]:
     """The stages named in ``--show`` (comma separated, any order), in drawing order; a
     ValueError names an unknown one."""
-    names = [t.strip() for t in text.split(",") if t.strip()]
+    names = [t.strip() for t in text.split(",") if t.strip() and t.strip() != "none"]
     bad = [n for n in names if n not in STAGES]
     if bad:
         raise ValueError(f"no stage {bad[0]!r}; choose from {', '.join(STAGES)}")

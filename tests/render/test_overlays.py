@@ -24,7 +24,7 @@ def design():
 
 
 def test_the_stages_are_layers_in_order(design) -> None:
-    comp = composition_for(design, Look(show="patch,complex"))
+    comp = composition_for(design, Look(show="complex,patch"))
     assert comp.names == ("pattern", "show-complex", "show-patch")
     cx = design.structure.complex
     edges = {frozenset(e) for f in cx.faces for e in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))}
