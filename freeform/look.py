@@ -24,9 +24,7 @@ SHOWS = ("none", "complex", "packing", "patch", "complex,packing", "complex,patc
 def _opt(default, help, lo=None, hi=None, choices=None, **extra):
     """A field with its metadata; ``extra``: ``flag`` (None: no flag of its own), ``word`` (a
     word the flag also takes, naming the bool field it sets, as ``--band-width local``)."""
-    return field(
-        default=default, metadata=dict(help=help, lo=lo, hi=hi, choices=choices, **extra)
-    )
+    return field(default=default, metadata=dict(help=help, lo=lo, hi=hi, choices=choices, **extra))
 
 
 @dataclass(frozen=True)
