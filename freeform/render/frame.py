@@ -47,8 +47,13 @@ def frame_outline(structure, kind: str, ell: float, pad: float) -> np.ndarray:
         if len(q) >= 3:
             polys.append(Polygon(np.c_[q.real, q.imag]).buffer(0))
     union = shapely.unary_union(polys).buffer(1e-9 * ell).buffer(-(INSET * ell + pad))
-    if union.is_empty:
-        raise ValueError("the design is too small for a frame")
+    if union.is_empty or union.area <= 0:
+        from freeform.engine.errors import ParameterError
+
+        raise ParameterError(
+            "--finish frame: the design is too small for a frame inside its faces (use "
+            "--finish rosettes or a larger complex)"
+        )
     if kind == "circle":
         line = shapely.maximum_inscribed_circle(union, tolerance=0.01 * ell)
         (cx, cy), (px, py) = np.asarray(line.coords)

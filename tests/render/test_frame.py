@@ -105,3 +105,14 @@ def test_the_live_path_draws_the_frame(ctx, design) -> None:
         target.release()
     want = render_image(other, look, size, view=view, samples=0, ctx=ctx)
     assert np.array_equal(got, want)
+
+
+def test_a_design_too_small_for_its_frame_is_one_clear_error(design, monkeypatch) -> None:
+    import freeform.render.frame as frame
+    from freeform.engine.errors import ParameterError
+    from freeform.engine.params import Params
+
+    monkeypatch.setattr(frame, "INSET", 1e4)  # no room left inside the faces
+    s = build_design(delaunay(40, 2, "blue"), Params()).structure
+    with pytest.raises(ParameterError, match="--finish frame: the design is too small"):
+        frame_parts(s, Look(finish="frame"))
