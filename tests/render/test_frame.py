@@ -110,9 +110,8 @@ def test_the_live_path_draws_the_frame(ctx, design) -> None:
 def test_a_design_too_small_for_its_frame_is_one_clear_error(design, monkeypatch) -> None:
     import freeform.render.frame as frame
     from freeform.engine.errors import ParameterError
-    from freeform.engine.params import Params
 
     monkeypatch.setattr(frame, "INSET", 1e4)  # no room left inside the faces
-    s = build_design(delaunay(40, 2, "blue"), Params()).structure
+    s = build_design(delaunay(120, 17, "blue")).structure  # a fresh structure: no cached frame
     with pytest.raises(ParameterError, match="--finish frame: the design is too small"):
         frame_parts(s, Look(finish="frame"))
