@@ -449,6 +449,3 @@ class _PreparedPattern:
         for obj in reversed(self._objs):
             obj.release()
         self._objs = []
-
-
-

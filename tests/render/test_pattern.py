@@ -179,8 +179,9 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
     """At crossings of a real design, along the under strand, just beyond the over band: the
     background (gap 'under', no fills) or the outline colour (gap 'outline'); the over band's
     fill at the crossing; the under band's fill beyond the gap."""
+    # finish none: every crossing of the structure
     look = Look(style="interlaced", band_width=0.2, outline=0.05, gap=0.1, gap_fill=gap_fill,
-                fill_faces=False, finish="none")  # fmt: skip  (every crossing of the structure)
+                fill_faces=False, finish="none")  # fmt: skip
     st = stroke_style(free, look)
     pal = palette(look.palette)
     w, h = st.half_width, st.half_width + st.gap
