@@ -285,6 +285,7 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
         ("interlaced", {}),
         ("interlaced", {"gap_fill": "under"}),
         ("interlaced", {"band_local": True}),
+        ("interlaced", {"finish": "frame", "frame": "circle"}),
     ],
 )
 def test_png_and_svg_agree(ctx, free, style, extra) -> None:
