@@ -62,6 +62,9 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
     w.add_argument("--no-vsync", action="store_true", help="do not wait for the display")
     w.add_argument("--no-ui", action="store_true", help="start with the panel hidden (H shows it)")
     w.add_argument(
+        "--edit", action="store_true", help="start in edit mode (E: points, gadgets, tuning)"
+    )
+    w.add_argument(
         "--samples",
         type=int,
         default=None,
@@ -86,11 +89,15 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         "--theta-range", metavar="A:B", help=f"θ sweep in degrees ({rng(live.theta_deg)})"
     )
     a.add_argument(
-        "--tau-period", type=float, metavar="S",
+        "--tau-period",
+        type=float,
+        metavar="S",
         help=f"seconds per τ sweep ({live.tau.period_s:g})",
     )
     a.add_argument(
-        "--theta-period", type=float, metavar="S",
+        "--theta-period",
+        type=float,
+        metavar="S",
         help=f"seconds per θ sweep ({live.theta_deg.period_s:g})",
     )
     a.add_argument(
@@ -175,9 +182,8 @@ def cmd_view(a: argparse.Namespace) -> int:
 def app_from_args(a: argparse.Namespace):
     """The viewer application the parsed ``view`` options describe (not yet running)."""
     from freeform.cli import look_from_args, params_from_args, parse_size, source_from_args
-    from freeform.sources import load
-
     from freeform.fileio import check_output
+    from freeform.sources import load
 
     if a.screenshot:
         check_output(a.screenshot, "--screenshot")
@@ -213,6 +219,10 @@ def app_from_args(a: argparse.Namespace):
 
     state = AppState(source=source, look=look, animation=anim, animate=a.animate)
     state.show_ui = not (a.no_ui or a.exhibition)
+    if getattr(a, "edit", False):
+        if a.exhibition:
+            raise ParameterError("--edit and --exhibition do not go together")
+        state.editing = True  # the editor starts on the first design (viewer/editor.py)
     state.fullscreen = a.fullscreen or (a.exhibition and not a.windowed)
     opt = Options(
         size=size,
