@@ -312,11 +312,13 @@ def cmd_render(a: argparse.Namespace) -> int:
     if ext == ".svg":
         from .export.svg import design_svg
 
-        atomic_write(out, design_svg(d, look, size, window=window))
+        atomic_write(out, design_svg(d, look, size, window=window, mode=a.svg_mode))
     else:
         from .export.png import write_png
 
-        write_png(d, look, out, size, window=window)
+        written = write_png(d, look, out, size, window=window)
+        for extra in written[1:]:
+            print(f"wrote {extra}: the tile's rectangular repeat")
     print(f"wrote {out}: {_summary(d)}")
     warn_fallbacks(d)
     return 0
@@ -346,6 +348,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="WxH",
         help="PNG size in pixels (up to 65536 a side, tiled beyond the GPU's limit); an SVG "
         "gets the same width and height",
+    )
+    r.add_argument(
+        "--svg-mode",
+        choices=("paint", "cut"),
+        default="paint",
+        help="SVG output: the drawing as painted, or closed outlines (each edge once) for laser "
+        "cutters and plotters (paint)",
     )
     r.add_argument(
         "--window",

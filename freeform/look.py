@@ -13,10 +13,18 @@ from dataclasses import dataclass, field, fields
 from .engine.errors import ParameterError
 
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
+#: edge finishes of a freeform design (engine.finish); periodic designs have no edge
+FINISHES = ("rosettes", "frame", "none")
+FRAMES = ("rect", "circle")
+#: what --show draws over the motifs: none, or stages of the pipeline (render.overlays)
+SHOWS = ("none", "complex", "packing", "patch", "complex,packing", "complex,patch",
+         "packing,patch", "complex,packing,patch")  # fmt: skip
 
 
-def _opt(default, help, lo=None, hi=None, choices=None):
-    return field(default=default, metadata=dict(help=help, lo=lo, hi=hi, choices=choices))
+def _opt(default, help, lo=None, hi=None, choices=None, **extra):
+    """A field with its metadata; ``extra``: ``flag`` (None: no flag of its own), ``word`` (a
+    word the flag also takes, naming the bool field it sets, as ``--band-width local``)."""
+    return field(default=default, metadata=dict(help=help, lo=lo, hi=hi, choices=choices, **extra))
 
 
 @dataclass(frozen=True)
@@ -33,13 +41,30 @@ class Look:
     palette: str = _opt("ivory-indigo", "colour scheme")
     background: str | None = _opt(None, "background colour (#rrggbb; default: the palette's)")
     line_width: float = _opt(0.12, "line width (lines, filled), in ℓ", 0.001, 1.0)
-    band_width: float = _opt(0.2, "band half-width (interlaced), in ℓ", 0.001, 1.0)
+    band_width: float = _opt(
+        0.2,
+        "band half-width (interlaced), in ℓ",
+        0.001,
+        1.0,
+        word=("local", "band_local", "scaled by each rosette's size"),
+    )
+    band_local: bool = _opt(
+        False,
+        "band width local: scaled by each rosette's size, smooth across fillers, so small "
+        "rosettes stay open (freeform designs; --band-width local)",
+        choices=(False, True),
+        flag=None,
+    )
     outline: float = _opt(0.05, "band outline width, in ℓ", 0.0, 0.5)
     gap: float = _opt(0.05, "gap around an over band at a crossing, in ℓ", 0.0, 0.5)
     margin: float = _opt(
         0.04, "margin on every side, fraction of the image's smaller side", 0.0, 0.45
     )
-    color_by: str = _opt("kind", "colour faces by kind or by parity", choices=("kind", "parity"))
+    color_by: str = _opt(
+        "kind",
+        "colour faces by kind, by parity, or each rosette's star and petals by its order or size",
+        choices=("kind", "parity", "order", "size"),
+    )
     gap_fill: str = _opt(
         "outline",
         "what shows in the gap: the outline colour or what lies beneath",
@@ -48,6 +73,25 @@ class Look:
     fill_faces: bool = _opt(True, "fill the faces (filled and interlaced styles)")
     periods: tuple[int, int] = _opt((2, 2), "periods shown of a periodic design, WxH")
     tile: bool = _opt(False, "a periodic design: exactly one period, a seamless tile")
+    finish: str = _opt(
+        "rosettes",
+        "edge of a freeform design: pared to whole rosettes, clipped to a frame, or everything "
+        "the patch draws",
+        choices=FINISHES,
+    )
+    frame: str = _opt(
+        "rect",
+        "shape of the frame of --finish frame (a border band the strands run into)",
+        choices=FRAMES,
+    )
+    show: str = _opt(
+        "none",
+        "intermediate stages drawn over the motifs (the paper's panels)",
+        choices=SHOWS,
+    )
+    min_outline_px: float = _opt(
+        1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
+    )
 
     def validated(self) -> Look:
         from .render.palettes import PALETTES

@@ -41,6 +41,15 @@ from freeform.render.compose import (
 from freeform.render.runs import split_bent
 from freeform.render.scene import rgba
 
+INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
+#: face classes by palette role (``engine.strands``: STAR, PETAL, OTHER), the SVG group names
+FACE_CLASSES = ("star", "petal", "other")
+
+
+def _layer(name: str, extra: str = "") -> str:
+    """The opening tag of a group that Inkscape shows as a layer named ``name``."""
+    return f'<g id="{name}" inkscape:groupmode="layer" inkscape:label="{name}"{extra}>'
+
 
 def view_box(bounds, margin: float) -> tuple[float, float, float, float]:
     """(x, y, w, h) in SVG units for world bounds (xmin, ymin, xmax, ymax) and a margin given as
@@ -92,12 +101,25 @@ def _path_text(ops: list, f) -> str:
     return "".join(out)
 
 
-def design_svg(design: Design, look, size: tuple[int, int] | None = None, window=None) -> str:
+#: what an SVG holds: the drawing as painted (the PNG's), or outlines to cut or plot
+SVG_MODES = ("paint", "cut")
+
+
+def design_svg(
+    design: Design,
+    look,
+    size: tuple[int, int] | None = None,
+    window=None,
+    mode: str = "paint",
+) -> str:
     """The design drawn with ``look`` as SVG text (the PNG's drawing, as vectors).
 
     size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
     that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
+    mode : 'paint' (the drawing) or 'cut' (closed outlines, each edge once: ``export.cut``).
     """
+    if mode not in SVG_MODES:
+        raise ValueError(f"svg mode must be one of {', '.join(SVG_MODES)}, not {mode!r}")
     look = look.validated()
     bg = rgba(background_color(look))
     periodic = design.periodic and look.style != "deviation"
@@ -105,12 +127,17 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
         window = drawing_bounds(design, look)
     elif window is None:
         window = design_window(design, look)
-    layers = composition_for(design, look, tuple(window) if periodic else None).scene(design).layers
+    comp = composition_for(design, look, tuple(window) if periodic else None)
+    layers = comp.scene(design).layers
+    names = comp.names
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
     bx, by, bw, bh = view_box(window, image_margin(design, look))
     f = _fmt(max(bw, bh))
-    head = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
+    head = (
+        f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
+        f'viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
+    )
     if periodic:
         lat = design.structure.packing.lattice
         head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
@@ -121,41 +148,143 @@ def design_svg(design: Design, look, size: tuple[int, int] | None = None, window
         '<?xml version="1.0" encoding="UTF-8"?>',
         head + ">",
         f"<title>freeform rosettes: {look.style}, palette {look.palette}</title>",
+        _layer("background"),
         f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{_hex(bg)}"/>',
+        "</g>",
     ]
-    if look.style == "deviation":
-        parts += _deviation_svg(layers, f)
+    if mode == "cut":
+        del parts[-3:]  # no background: only what is cut
+        parts += _cut_svg(layers, f)
+    elif periodic and look.tile and window == tuple(design_window(design, look)):
+        parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh))
     else:
-        (layer,) = layers
-        if layer.faces is not None:
-            parts += _faces_svg(layer.faces, layer.points, f)
-        if layer.stroke.kind == "lines":
-            parts += _lines_svg(layer, f)
-        else:
-            parts += _bands_svg(layer, f)
+        parts += _drawing_svg(design, look, layers, f, names)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
 
-def _faces_svg(faces, z, f) -> list[str]:
-    vis = faces.visible()
-    if not vis.count:
-        return []
-    cols = [_hex(c) for c in vis.colors]
-    by_color: dict[str, list[str]] = {}
-    for g in range(vis.count):
-        q = z[vis.ids[vis.ptr[g] : vis.ptr[g + 1]]]
-        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + "Z"
-        by_color.setdefault(cols[g], []).append(d)
-    return (
-        ['<g id="faces" stroke="none">']
-        + [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(by_color.items())]
-        + ["</g>"]
+def _cut_svg(layers, f) -> list[str]:
+    """``mode='cut'``: hairline outlines, each edge once (``export.cut``)."""
+    layer = layers[-1]  # the deviation style: its motif lines
+    head = _layer(
+        "cut",
+        ' fill="none" stroke="#000000" stroke-width="0.25" vector-effect="non-scaling-stroke" '
+        'stroke-linejoin="round"',
     )
+    if layer.stroke is None or layer.stroke.kind == "lines":
+        return [head, *(f'<path d="{d}"/>' for d in _strand_paths(layer, f)), "</g>"]
+    from freeform.export.cut import band_outlines
+
+    rings = band_outlines(layer)
+    paths = ["M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in r) + "Z" for r in rings]
+    return [head, *(f'<path d="{d}"/>' for d in paths), "</g>"]
 
 
-def _strand_paths(layer, f) -> list[str]:
-    """Path data of every strand of a stroked layer through its run ends, one per strand."""
+def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
+    """The layers' faces and strokes (or the deviation style's polygons and lines); after the
+    pattern, by name: ``show-STAGE`` overlays (``render.overlays``), the frame's mask and
+    border (``render.frame``)."""
+    if look.style == "deviation":
+        return _deviation_svg(layers, f)
+    layer, *rest = layers
+    names = names or ("pattern",)
+    parts = []
+    if layer.faces is not None:
+        parts += _faces_svg(layer.faces, layer.points, f, _face_classes(design, layer.faces))
+    if layer.stroke.kind == "lines":
+        parts += _lines_svg(layer, f)
+    else:
+        parts += _bands_svg(layer, f)
+    for name, extra in zip(names[1:], rest, strict=True):
+        if name == "frame-mask":
+            parts += _faces_svg(extra.faces, extra.points, f, None, name="frame-mask")
+        elif extra.stroke.kind == "lines":
+            parts += _lines_svg(extra, f, name=name, prefix=name)
+        else:
+            parts += _bands_svg(extra, f, name=name, prefix=name)
+    return parts
+
+
+def _tile_pattern_svg(design: Design, look, f, box) -> list[str]:
+    """A periodic design's tile as a ``<pattern>`` (``export.tile``): pattern space is lattice
+    coordinates, its tile the unit square, ``patternTransform`` the lattice (y flipped); the
+    content is the wallpaper around the cell drawn through the inverse map, clipped by the
+    pattern to one cell. A rectangle the size of the viewBox is filled with it; filling any
+    other rectangle with ``url(#tile)`` repeats the design without seams."""
+    from freeform.export.tile import inverse_matrix, pattern_matrix
+
+    lat = design.structure.packing.lattice
+    w1, w2 = complex(*lat[0]), complex(*lat[1])
+    corners = np.array([0, w1, w2, w1 + w2])
+    grow = 2.0 * drawing_pad(design, look)
+    window = (corners.real.min() - grow, corners.imag.min() - grow,
+              corners.real.max() + grow, corners.imag.max() + grow)  # fmt: skip
+    layers = composition_for(design, look, window).scene(design).layers
+    m = pattern_matrix(lat)
+    inv = inverse_matrix(m)
+    mat = lambda v: " ".join(f"{x:.12g}" for v_ in [v] for x in v_)  # noqa: E731
+    x, y, w, h = box
+    return [
+        "<defs>",
+        f'<pattern id="tile" patternUnits="userSpaceOnUse" x="0" y="0" width="1" height="1" '
+        f'patternTransform="matrix({mat(m)})">',
+        f'<rect x="0" y="0" width="1" height="1" fill="{_hex(rgba(background_color(look)))}"/>',
+        f'<g transform="matrix({mat(inv)})">',
+        *_drawing_svg(design, look, layers, f),
+        "</g>",
+        "</pattern>",
+        "</defs>",
+        _layer("tile"),
+        f'<rect x="{f(x)}" y="{f(y)}" width="{f(w)}" height="{f(h)}" fill="url(#tile)"/>',
+        "</g>",
+    ]
+
+
+def drawing_pad(design: Design, look) -> float:
+    """How far (world) the drawing reaches beyond its strands: the band or line half-width."""
+    from freeform.render.compose import stroke_style
+
+    return stroke_style(design, look).half_width
+
+
+def _face_classes(design: Design, faces) -> list[str] | None:
+    """The class name (star, petal, other) of each face of the layer: the structure's faces,
+    repeated once per stamped period of a wallpaper."""
+    kind = design.structure.strands.face_kind
+    n = faces.count
+    if not len(kind) or n % len(kind):
+        return None
+    return [FACE_CLASSES[k] for k in np.tile(kind, n // len(kind))]
+
+
+def _faces_svg(faces, z, f, classes=None, name: str = "faces") -> list[str]:
+    """The faces, one group per face class (``classes (G,)`` names, or by colour when None),
+    one ``<path>`` per colour in it, a sub-path per face."""
+    keep = faces.visible_mask()
+    if not keep.any():
+        return []
+    groups: dict[str, dict[str, list[str]]] = {}
+    for g in np.flatnonzero(keep):
+        q = z[faces.ids[faces.ptr[g] : faces.ptr[g + 1]]]
+        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + "Z"
+        col = _hex(faces.colors[g])
+        cls = classes[g] if classes is not None else "all"
+        groups.setdefault(cls, {}).setdefault(col, []).append(d)
+    parts = [_layer(name, ' stroke="none"')]
+    for cls in sorted(groups, key=_class_order):
+        parts.append(f'<g id="{name}-{cls}" class="{cls}">')
+        parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups[cls].items())]
+        parts.append("</g>")
+    return parts + ["</g>"]
+
+
+def _class_order(name: str) -> tuple:
+    return (FACE_CLASSES.index(name), "") if name in FACE_CLASSES else (len(FACE_CLASSES), name)
+
+
+def _strand_paths(layer, f, with_strand: bool = False) -> list:
+    """Path data of every strand of a stroked layer through its run ends, one per strand
+    (``with_strand``: ``(strand, data)`` pairs)."""
     z = layer.points
     runs = split_bent(layer.net, layer.runs, z)  # where the fallback bent strands
     if not runs.count:
@@ -167,47 +296,62 @@ def _strand_paths(layer, f) -> list[str]:
         closed = bool(layer.net.closed[runs.strand[s0]])
         ids = list(runs.a[s0:s1]) + ([] if closed else [runs.b[s1 - 1]])
         q = z[np.asarray(ids)]
-        out.append("M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + ("Z" if closed else ""))
+        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + ("Z" if closed else "")
+        out.append((int(runs.strand[s0]), d) if with_strand else d)
     return out
 
 
-def _lines_svg(layer, f) -> list[str]:
+def _lines_svg(layer, f, name: str = "strands", prefix: str = "strand") -> list[str]:
     st = layer.stroke
     width = f(2 * st.half_width)
+    # a width in pixels (overlays) stays that wide at any zoom
+    px = ' vector-effect="non-scaling-stroke"' if st.units == "px" else ""
     parts = [
-        f'<g id="strands" fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
-        f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
-        f'stroke-linecap="{st.cap}">'
+        _layer(
+            name,
+            f' fill="none" stroke="{_paint(st.color)}" stroke-width="{width}" '
+            f'stroke-linejoin="miter" stroke-miterlimit="{st.miter_limit:g}" '
+            f'stroke-linecap="{st.cap}"{px}',
+        )
     ]
-    parts += [f'<path d="{d}"/>' for d in _strand_paths(layer, f)]
+    parts += [
+        f'<path id="{prefix}-{s}" d="{d}"/>' for s, d in _strand_paths(layer, f, with_strand=True)
+    ]
     parts.append("</g>")
     return parts
 
 
-def _bands_svg(layer, f) -> list[str]:
-
+def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[str]:
+    """Interlaced bands: one group per strand (``id="strand-S"``), holding its band body in the
+    outline colour and its core in the fill colour on top; the core is ``o`` inside the body
+    on the long sides and across open ends, and stops ``gap`` beyond the over band at a cut
+    (the body there: inside the over band's outline, or at the gap with ``gap_fill under``).
+    No strand's body reaches another strand's core, so the groups may be drawn in any order
+    and each can be selected and recoloured on its own."""
     st = layer.stroke
     w, o, h = st.half_width, st.outline, st.half_width + st.gap
     runs = split_bent(layer.net, layer.runs, layer.points)  # where the fallback bent strands
-    pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit)
+    pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit, layer.width_scale)
     fill = _paint(st.fills[0])
     outline = _paint(st.outline_color)
-    body, core, strips = [], [], []
+    by_strand: dict[int, tuple[list, list]] = {}
     for pc in pieces:
-        if st.gap_fill == "outline" and o > 0:
-            body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut)), f))
-            core.append(_path_text(_ccw(region_path(pc, -(w - o), w - o, h)), f))
+        body, core = by_strand.setdefault(pc.strand, ([], []))
+        if o > 0:
+            body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
+            core.append(
+                _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f)
+            )
         else:
-            core.append(_path_text(_ccw(region_path(pc, -(w - 0.5 * o), w - 0.5 * o, h)), f))
-            if o > 0:
-                strips.append(_path_text(_ccw(region_path(pc, w - o, w, h)), f))
-                strips.append(_path_text(_ccw(region_path(pc, -w, -(w - o), h)), f))
-    parts = ['<g id="bands" stroke="none">']
-    if body:
-        parts.append(f'<path fill="{outline}" d="{"".join(body)}"/>')
-    parts.append(f'<path fill="{fill}" d="{"".join(core)}"/>')
-    if strips:
-        parts.append(f'<path fill="{outline}" d="{"".join(strips)}"/>')
+            core.append(_path_text(_ccw(region_path(pc, -w, w, h, half_width=w)), f))
+    parts = [_layer(name, ' stroke="none"')]
+    for s in sorted(by_strand):
+        body, core = by_strand[s]
+        parts.append(f'<g id="{prefix}-{s}" class="{prefix}">')
+        if body:
+            parts.append(f'<path class="outline" fill="{outline}" d="{"".join(body)}"/>')
+        parts.append(f'<path class="band" fill="{fill}" d="{"".join(core)}"/>')
+        parts.append("</g>")
     parts.append("</g>")
     return parts
 

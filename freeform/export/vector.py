@@ -5,9 +5,9 @@ Everything follows ``pattern.vert`` / ``pattern.frag`` (see those headers):
 - joints: mitred while ``1 / cos(φ/2) <= miter_limit`` and ``w · tan(φ/2) <= min(len_in, len_out)
   / 2``, round otherwise (``joint_modes``);
 - a band of half-width w is cut back at every crossing where it is under, along the lines at
-  distance ``w + gap`` from the over strand's centre line, and only on the run through the
-  crossing;
-- its outline (width o) lies inside both long sides; open ends and cuts carry none.
+  distance ``w + gap · sin β`` from the over strand's centre line (β the crossing angle), and
+  only on the run through the crossing;
+- its outline (width o) lies inside both long sides and across open ends; cuts carry none.
 
 A strand is split at its cuts into *pieces*. Each piece is described by its side polylines at a
 signed offset δ from the centre line (left positive), trimmed where they meet the cut lines; a
@@ -29,10 +29,11 @@ CAP, ROUND, MITRE = 0, 1, 2
 
 
 def joint_modes(
-    runs: Runs, z: np.ndarray, half_width: float, miter_limit: float
+    runs: Runs, z: np.ndarray, half_width: float, miter_limit: float, k: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """(R, 2) mode (CAP, ROUND, MITRE) at each run's start and end, and (R, 2) complex forward
-    joint normals ``unit(d_in + d_out)``; the rule of ``pattern.vert``."""
+    joint normals ``unit(d_in + d_out)``; the rule of ``pattern.vert`` (``k (T,)``: the local
+    width factor per point, the half-width at a joint is ``half_width · k[joint]``)."""
     a, b = z[runs.a], z[runs.b]
     d, length = _unit(b - a)
     modes = np.full((runs.count, 2), CAP, dtype=np.int64)
@@ -49,7 +50,8 @@ def joint_modes(
         c = np.clip((u.conjugate() * v).real, -1.0, 1.0)
         ratio_ok = (1.0 + c) * miter_limit**2 >= 2.0
         tan_half = np.sqrt(np.maximum(1.0 - c, 0.0) / np.maximum(1.0 + c, 1e-12))
-        reach_ok = half_width * tan_half <= 0.5 * np.minimum(lu, lv)
+        hw = half_width if k is None else half_width * k[runs.a if end == 0 else runs.b]
+        reach_ok = hw * tan_half <= 0.5 * np.minimum(lu, lv)
         mitre = (sl > 1e-12) & ratio_ok & reach_ok
         modes[has, end] = np.where(mitre[has], MITRE, ROUND)
         normals[has, end] = np.where(sl[has] > 1e-12, s[has], 1j * u[has])
@@ -84,13 +86,27 @@ class Piece:
     start: Cut | None
     end: Cut | None
     ring: bool = False
+    strand: int = -1  # the strand (of the layer's net) the piece belongs to
+    k: list | None = None  # local width factor at each point (None: 1)
 
 
-def strand_pieces(net: StrandNet, runs: Runs, z: np.ndarray, half_width: float, miter_limit: float):
-    """Every strand split at the crossings where it is under: a list of ``Piece``."""
-    modes, _ = joint_modes(runs, z, half_width, miter_limit)
+def strand_pieces(
+    net: StrandNet,
+    runs: Runs,
+    z: np.ndarray,
+    half_width: float,
+    miter_limit: float,
+    k: np.ndarray | None = None,
+):
+    """Every strand split at the crossings where it is under: a list of ``Piece``. ``k (T,)``:
+    the local width factor per point (``--band-width local``), interpolated along each run as
+    ``pattern.frag`` does and kept per piece point (``Piece.k``)."""
+    modes, _ = joint_modes(runs, z, half_width, miter_limit, k)
     a, b = z[runs.a], z[runs.b]
-    d, _ = _unit(b - a)
+    d, run_len = _unit(b - a)
+    ka = kb = None
+    if k is not None:
+        ka, kb = np.asarray(k)[runs.a], np.asarray(k)[runs.b]
     # the crossing position along each cut run, and the over line's normal
     cuts: list[list[tuple[float, Cut]]] = [[] for _ in range(runs.count)]
     for k in range(CLIP_SLOTS):
@@ -110,8 +126,24 @@ def strand_pieces(net: StrandNet, runs: Runs, z: np.ndarray, half_width: float, 
         closed = bool(net.closed[runs.strand[s0]])
         rr = list(range(s0, s1))
         events = [(i, t, cut) for i, r in enumerate(rr) for t, cut in sorted(cuts[r], key=_first)]
-        pieces += _pieces_of_strand(rr, events, closed, a, b, d, modes)
+        for pc in _pieces_of_strand(rr, events, closed, a, b, d, modes):
+            pc.strand = int(runs.strand[s0])
+            if ka is not None:
+                pc.k = [_k_at(p, rr, a, d, run_len, ka, kb) for p in pc.points]
+            pieces.append(pc)
     return pieces
+
+
+def _k_at(p: complex, rr, a, d, run_len, ka, kb) -> float:
+    """The local width factor at a piece point p: interpolated along the run of the strand
+    (runs ``rr``) it lies on (the nearest run's centre line)."""
+    r = np.asarray(rr)
+    t = ((p - a[r]) * d[r].conjugate()).real
+    off = np.abs(((p - a[r]) * d[r].conjugate()).imag)
+    tt = np.clip(t, 0.0, run_len[r])
+    i = int(np.argmin(off + np.abs(t - tt)))
+    f = tt[i] / run_len[r[i]] if run_len[r[i]] > 0 else 0.0
+    return float(ka[r[i]] + (kb[r[i]] - ka[r[i]]) * f)
 
 
 def _first(item):
@@ -169,37 +201,54 @@ def _left(u: complex) -> complex:
     return 1j * u
 
 
-def side_path(piece: Piece, delta: float, trim: float) -> list:
+def side_path(
+    piece: Piece, delta: float, trim: float, inset: float = 0.0, half_width: float | None = None
+) -> list:
     """The piece's side at signed offset ``delta`` (left positive) as path ops without the
     initial move: a list of ``("L", p)`` / ``("A", r, sweep, p)``, starting at the first point.
 
     trim : at a cut, the side starts and ends on the line at this distance from the over
     strand's centre line (on the piece's side).
+    inset : at an open end, the side stops this far short of the end (a band's core, which
+    leaves the outline across the end).
     """
     pts = piece.points
+    k = piece.k or [1.0] * len(pts)  # every width scales by the local factor at its point
     dirs = [_unit_c(pts[i + 1] - pts[i]) for i in range(len(pts) - 1)]
     ops: list = []
-    first = pts[0] + delta * _left(dirs[0])
+    d0, d1 = delta * k[0], delta * k[-1]
+    first = pts[0] + d0 * _left(dirs[0]) + inset * k[0] * dirs[0]
     if piece.start is not None:
-        first = _trim_point(pts[0], dirs[0], delta, piece.start, trim, forward=True)
+        t0 = _shallow(trim, half_width, dirs[0], piece.start) * k[0]
+        first = _trim_point(pts[0], dirs[0], d0, piece.start, t0, forward=True)
     ops.append(("L", first))
-    for (mode, u, v), j in zip(piece.joints, pts[1:-1], strict=True):
-        ops += _joint_ops(j, u, v, delta, mode)
-    last = pts[-1] + delta * _left(dirs[-1])
+    for (mode, u, v), j, kj in zip(piece.joints, pts[1:-1], k[1:-1], strict=True):
+        ops += _joint_ops(j, u, v, delta * kj, mode)
+    last = pts[-1] + d1 * _left(dirs[-1]) - inset * k[-1] * dirs[-1]
     if piece.end is not None:
-        last = _trim_point(pts[-1], dirs[-1], delta, piece.end, trim, forward=False)
+        t1 = _shallow(trim, half_width, dirs[-1], piece.end) * k[-1]
+        last = _trim_point(pts[-1], dirs[-1], d1, piece.end, t1, forward=False)
     ops.append(("L", last))
     return ops
+
+
+def _shallow(trim: float, half_width: float | None, u: complex, cut: Cut) -> float:
+    """A trim w + gap with the gap narrowed by sin β (u: the piece's direction at the cut)."""
+    if half_width is None or trim <= half_width:
+        return trim
+    sin_b = abs((u * cut.nu.conjugate()).real)
+    return half_width + (trim - half_width) * sin_b
 
 
 def ring_path(piece: Piece, delta: float) -> list:
     """A closed strand without cuts: its side at offset ``delta`` as one closed loop of ops."""
     pts = piece.points
+    ks = piece.k or [1.0] * len(pts)
     ops: list = []
     n = len(pts)
     for k in range(n):
         mode, u, v = piece.joints[k]
-        ops += _joint_ops(pts[k], u, v, delta, mode)
+        ops += _joint_ops(pts[k], u, v, delta * ks[k], mode)
     return ops
 
 
@@ -237,13 +286,22 @@ def _joint_ops(j: complex, u: complex, v: complex, delta: float, mode: int) -> l
     return [("L", j + delta * nu_), ("A", abs(delta), sweep, j + delta * nv)]
 
 
-def region_path(piece: Piece, inner: float, outer: float, trim: float) -> list:
+def region_path(
+    piece: Piece,
+    inner: float,
+    outer: float,
+    trim: float,
+    inset: float = 0.0,
+    half_width: float | None = None,
+) -> list:
     """The band region of a piece between offsets ``inner`` < ``outer`` (e.g. −w … w), its ends
-    on the cut lines at ``trim`` (cuts) or square (open ends): a closed path of ops."""
+    on the cut lines at ``trim`` (cuts) or square (open ends, ``inset`` short of them): a closed
+    path of ops. With ``half_width`` w, a trim beyond w (w + gap) keeps ``gap · sin β`` at a
+    crossing at angle β, as ``pattern.frag`` does (a shallow crossing's gap stays thin)."""
     if piece.ring:
         return _ring_region(piece, inner, outer)
-    left = side_path(piece, outer, trim)
-    right = side_path(piece, inner, trim)
+    left = side_path(piece, outer, trim, inset, half_width)
+    right = side_path(piece, inner, trim, inset, half_width)
     ops = [("M", left[0][1]), *left[1:]]
     ops.append(("L", right[-1][1]))
     ops += _reverse(right)

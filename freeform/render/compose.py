@@ -82,6 +82,48 @@ def strand_topology(structure: Structure) -> tuple[StrandNet, object]:
     return structure.derived.get(("compose", "strand_topology"), make)
 
 
+def pared(structure: Structure, look: Look):
+    """The ``engine.finish.Pared`` drawing of a freeform structure under ``look.finish``
+    (None: everything is drawn — finish ``none``, a periodic design, or no whole rosette)."""
+    if look.finish != "rosettes" or _periodic(structure) or look.style == "deviation":
+        return None
+    from freeform.engine.finish import pare_to_rosettes
+
+    p = pare_to_rosettes(structure)
+    return None if p.empty else p
+
+
+def frame_parts(structure: Structure, look: Look):
+    """``(mask, border, outline)`` of ``look.finish == 'frame'`` (``render.frame``), or None
+    (another finish, a periodic design, the deviation style)."""
+    if look.finish != "frame" or _periodic(structure) or look.style == "deviation":
+        return None
+    from freeform.render.frame import frame_layers
+
+    return frame_layers(
+        structure, look, look_stroke(look, structure_ell(structure)),
+        structure_ell(structure), background_color(look),
+    )  # fmt: skip
+
+
+def finished_topology(structure: Structure, look: Look) -> tuple[StrandNet, object]:
+    """The strands a look draws, as a ``StrandNet`` and its ``Runs``: the structure's own
+    (:func:`strand_topology`) or, with the *rosettes* finish, the pieces pared to whole
+    rosettes (built once per structure, kept on ``structure.derived``)."""
+    p = pared(structure, look)
+    if p is None:
+        return strand_topology(structure)
+
+    def make():
+        from freeform.engine.wallpaper import strand_straight
+
+        straight = strand_straight(structure)[p.source] & ~p.joined
+        net = StrandNet(p.ptr, p.ids, p.closed, p.over, p.under, straight)
+        return net, build_runs(net)
+
+    return structure.derived.get(("compose", "finished_topology", look.finish), make)
+
+
 class _Windows:
     """The last few wallpapers of one structure, by window (bounded: oldest out first)."""
 
@@ -150,10 +192,14 @@ def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
     from freeform.engine.tuning import face_color_overrides
 
     st = structure.strands
-    base = face_colors(
-        look.palette, st.face_kind, st.face_parity, look.color_by, background_color(look)
-    )
-    return with_face_overrides(base, face_color_overrides(structure))  # per-rosette colours
+    by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+    colors = face_colors(look.palette, st.face_kind, st.face_parity, by, background_color(look))
+    if look.color_by in ("order", "size"):
+        from freeform.render.per_rosette import rosette_colors
+
+        colors = rosette_colors(structure, look, colors)
+    # an artist's colours for single rosettes (the editor's tuning) over either
+    return with_face_overrides(colors, face_color_overrides(structure))
 
 
 def stroke_style(design: Design, look: Look) -> StrokeStyle:
@@ -174,8 +220,14 @@ def look_stroke(look: Look, scale: float) -> StrokeStyle:
             gap_fill=look.gap_fill,
             fills=pal.band_fills[:1],
             outline_color=pal.band_outline,
+            min_px=look.min_outline_px,
         )
-    return StrokeStyle(kind="lines", half_width=0.5 * look.line_width * scale, color=pal.line)
+    return StrokeStyle(
+        kind="lines",
+        half_width=0.5 * look.line_width * scale,
+        color=pal.line,
+        min_px=look.min_outline_px,
+    )
 
 
 def _grown(b, d: float) -> tuple[float, float, float, float]:
@@ -199,7 +251,18 @@ def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, flo
         return design_window(design, look)
     if look.style == "deviation":
         return design.bounds()
-    return _grown(design.bounds(), stroke_style(design, look).half_width)
+    fr = frame_parts(design.structure, look)
+    if fr is not None:  # the frame's outline and its border
+        z = fr[2]
+        grow = fr[1].stroke.half_width
+        return (float(z.real.min() - grow), float(z.imag.min() - grow),
+                float(z.real.max() + grow), float(z.imag.max() + grow))  # fmt: skip
+    b = design.bounds()
+    p = pared(design.structure, look)
+    if p is not None:
+        z = design.geometry.points[p.ids]
+        b = (z.real.min(), z.imag.min(), z.real.max(), z.imag.max())
+    return _grown(tuple(float(v) for v in b), stroke_style(design, look).half_width)
 
 
 def image_margin(design: Design, look: Look) -> float:
@@ -239,6 +302,7 @@ class Composition:
 
             width = look.line_width * structure_ell(structure)
             self.layers, frame = deviation_layers(structure, width)
+            self.names = tuple(f"deviation-{i}" for i in range(len(self.layers)))
             self._frame = lambda design: [LayerFrame(*f) for f in frame(design)]
             return
         want_faces = look.style in ("filled", "interlaced") and look.fill_faces
@@ -254,15 +318,40 @@ class Composition:
                 faces = FaceFill(wp.face_ptr, wp.face_vid, colors)
             self._gather = wp.points
         else:
-            net, runs = strand_topology(structure)
+            net, runs = finished_topology(structure, look)
             faces = None
             if want_faces:
                 st = structure.strands
-                faces = FaceFill(st.face_ptr, st.face_ids, design_face_colors(structure, look))
+                colors = design_face_colors(structure, look)
+                p = pared(structure, look)
+                if p is not None:  # faces outside the whole rosettes are not drawn
+                    colors = colors.copy()
+                    colors[~p.face_keep, 3] = 0.0
+                faces = FaceFill(st.face_ptr, st.face_ids, colors)
             self._gather = None
         # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
         empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
-        self.layers = (PatternLayer(net, runs, empty, stroke, faces),)
+        scale = None
+        if look.band_local and look.style == "interlaced" and self.window is None:
+            from freeform.render.per_rosette import local_width_scale
+
+            scale = local_width_scale(structure)
+        self.layers = (PatternLayer(net, runs, empty, stroke, faces, width_scale=scale),)
+        self.names = ("pattern",)
+        self._stages: tuple = ()
+        if look.show != "none" and self.window is None:  # --show: the stages over the motifs
+            from freeform.render.overlays import parse_show, stage_layer
+
+            self._stages = parse_show(look.show)
+            self.layers += tuple(
+                structure.derived.get(("overlays", st), lambda st=st: stage_layer(structure, st))
+                for st in self._stages
+            )
+            self.names += tuple(f"show-{st}" for st in self._stages)
+        fr = frame_parts(structure, look)
+        self._still = () if fr is None else fr[:2]  # layers no frame changes (the frame)
+        self.layers += self._still
+        self.names += () if fr is None else ("frame-mask", "frame")
         self._frame = self._strand_frame
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
@@ -270,7 +359,15 @@ class Composition:
         if self._gather is not None:
             pts = self._gather(pts)
         check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
-        return [LayerFrame(pts, None, check)]
+        from freeform.render.overlays import points_of
+
+        stages = [
+            LayerFrame(points_of(st, design, layer), None, False)
+            for st, layer in zip(self._stages, self.layers[1:], strict=False)
+        ]
+        return [LayerFrame(pts, None, check), *stages] + [
+            LayerFrame(layer.points, None, False) for layer in self._still
+        ]
 
     def frame(self, design: Design) -> list[LayerFrame]:
         """Per layer, what ``design`` (of this composition's structure) gives it."""
@@ -344,6 +441,8 @@ __all__ = [
     "design_window",
     "drawing_bounds",
     "ell",
+    "finished_topology",
+    "frame_parts",
     "image_margin",
     "look_stroke",
     "scene_for",

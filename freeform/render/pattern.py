@@ -11,8 +11,11 @@ Drawing, first to last, straight onto the target (no intermediate buffers, which
 than the drawing itself on a software renderer):
 
 1. faces: triangles in their colours (``fill.vert`` / ``fill.frag``). Their edges lie on the
-   strands, so the strokes drawn next cover them and no multisampling is needed. Faces whose
-   colour is fully transparent (a palette class equal to the background) are not drawn at all.
+   strands, which cover them where the strokes are wide, but not where a line is a pixel and
+   a face is the line's colour (a star in the outline colour): a layer with faces asks for
+   multisampling (``needs_msaa``), which smooths their edges; faces sharing an edge split its
+   samples exactly, so nothing shows between them. Faces whose colour is fully transparent (a
+   palette class equal to the background) are not drawn at all.
 2. strokes: one instance per run (``pattern.vert`` / ``pattern.frag``), lines or interlaced
    bands. A joint is split exactly between its two runs, so nothing is drawn twice. Lines whose
    strands overlap one another or whose colour is translucent (``StrokeStyle.united``) are
@@ -67,6 +70,9 @@ class StrokeStyle:
             for a translucent colour; for strands that overlap one another (lone segments,
             outlines of neighbouring polygons), whose edges would otherwise darken where they
             pile up. Strands of a design meet only at crossings and need not.
+    min_px : the thinnest a band's outline or a line is drawn, in device pixels, at any zoom
+             (a look's ``min_outline_px``): an outline of 0.05 ℓ is under a pixel at the
+             default size and would fade to a grey; it keeps its width in world units above.
     """
 
     kind: Literal["lines", "bands"] = "lines"
@@ -81,6 +87,7 @@ class StrokeStyle:
     miter_limit: float = 4.0
     units: Literal["world", "px"] = "world"
     unite: bool = False
+    min_px: float = 0.0
 
     def __post_init__(self) -> None:
         if self.units not in ("world", "px") or (self.units == "px" and self.kind != "lines"):
@@ -97,14 +104,33 @@ class StrokeStyle:
             raise ValueError(f"cap must be one of {list(CAPS)}, got {self.cap!r}")
         if self.miter_limit < 1:
             raise ValueError(f"miter_limit must be >= 1, got {self.miter_limit}")
+        if not (np.isfinite(self.min_px) and self.min_px >= 0):
+            raise ValueError(f"min_px must be >= 0, got {self.min_px}")
         if not 1 <= len(self.fills) <= MAX_FILLS:
             raise ValueError(f"bands take 1 to {MAX_FILLS} fill colours, got {len(self.fills)}")
         for c in (self.color, self.outline_color, *self.fills):
             rgba(c)
 
     def half_width_px(self, px_per_world: float) -> float:
-        """The half-width in pixels under a view's scale."""
-        return self.half_width if self.units == "px" else self.half_width * px_per_world
+        """The half-width in pixels under a view's scale (a line: at least ``min_px / 2``)."""
+        hw = self.half_width if self.units == "px" else self.half_width * px_per_world
+        return max(hw, 0.5 * self.min_px) if self.kind == "lines" else hw
+
+    def outline_px(self, px_per_world: float) -> float:
+        """A band's outline width in pixels under a view's scale: at least ``min_px`` (none
+        stays none), at most the half-width."""
+        if self.outline <= 0:
+            return 0.0
+        o = max(self.outline * px_per_world, self.min_px)
+        return min(o, self.half_width * px_per_world)
+
+    def band_cut_px(self, px_per_world: float) -> float:
+        """``band_cut`` in pixels, with the outline at its drawn width (``outline_px``)."""
+        w = self.half_width * px_per_world
+        if self.gap_fill == "under":
+            return w + self.gap * px_per_world
+        o = self.outline_px(px_per_world)
+        return w - 0.5 * o if o > 0 else w
 
     @property
     def united(self) -> bool:
@@ -130,6 +156,9 @@ class PatternLayer:
     stroke : how strands are drawn (None: faces only)
     faces : filled faces under the strokes (None: none)
     strand_fill : (S,) int64 band fill index per strand (None: 0 for all)
+    width_scale : (T,) float64 bands: a factor on the half-width, outline and gap at every
+                  point of the table, interpolated along each run (``--band-width local``;
+                  None: 1 everywhere). Fixed per structure, like the ids.
     """
 
     net: StrandNet
@@ -138,7 +167,13 @@ class PatternLayer:
     stroke: StrokeStyle | None = None
     faces: FaceFill | None = None
     strand_fill: np.ndarray | None = None
-    needs_msaa = False
+    width_scale: np.ndarray | None = None
+
+    @property
+    def needs_msaa(self) -> bool:
+        """Faces are triangles whose edges only multisampling smooths: a layer with visible
+        faces asks for it (strokes compute their own exact coverage either way)."""
+        return self.faces is not None and bool(self.faces.visible_mask().any())
 
     def bounds(self) -> tuple[float, float, float, float] | None:
         """World bounds of the strands grown by the stroke's half-width (None when empty)."""
@@ -207,7 +242,7 @@ class _PreparedPattern:
         self.anchor = complex(anchor[0], anchor[1])
         self._objs: list = []
         self.stroke = layer.stroke
-        self.run_vao = self.run_buf = self.flag_buf = None
+        self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
         self.fill_vao = self.fill_pos = None
         self._thin_vao = self._thin_vao_for = None
         self.runs = layer.runs
@@ -263,7 +298,7 @@ class _PreparedPattern:
         self.count = len(gather)
         need = max(8 * gather.size, 8)
         if self.run_buf is None or self.run_buf.size < need:
-            for obj in (self.run_vao, self.run_buf, self.flag_buf):
+            for obj in (self.run_vao, self.run_buf, self.flag_buf, self.k_buf):
                 if obj is not None:
                     self._objs.remove(obj)
                     obj.release()
@@ -273,13 +308,17 @@ class _PreparedPattern:
             self.flag_buf = self._own(self.ctx.buffer(reserve=need // (2 * gather.shape[1])))
             bands = self.stroke.kind == "bands"
             fmt, attrs = (_BAND_DYN, _BAND_ATTRS) if bands else (_LINE_DYN, _LINE_ATTRS)
-            self.run_vao = self._own(
-                self.ctx.vertex_array(
-                    self.prog, [(self.run_buf, fmt, *attrs), (self.flag_buf, "1i/i", "a_flags")]
-                )
-            )
+            buffers = [(self.run_buf, fmt, *attrs), (self.flag_buf, "1i/i", "a_flags")]
+            if bands:  # the local width factor at each run's ends
+                self.k_buf = self._own(self.ctx.buffer(reserve=need // gather.shape[1]))
+                buffers.append((self.k_buf, "2f/i", "a_k"))
+            self.run_vao = self._own(self.ctx.vertex_array(self.prog, buffers))
         if len(flags):
             self.flag_buf.write(flags.tobytes())
+        if self.stroke.kind == "bands" and len(gather):
+            ws = self.layer.width_scale
+            k = np.ones((len(gather), 2)) if ws is None else np.asarray(ws)[gather[:, :2]]
+            self.k_buf.write(k.astype(np.float32).tobytes())
 
     def _vertex_colors(self, colors: np.ndarray) -> bytes:
         """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
@@ -350,8 +389,9 @@ class _PreparedPattern:
         if st.kind == "bands":
             set_uniform(prog, "u_cap", CAPS["butt"])
             set_uniform(prog, "u_outline_px", st.outline * scale)
-            set_uniform(prog, "u_cut_px", (st.half_width + st.gap) * scale)
-            set_uniform(prog, "u_cut_band_px", st.band_cut * scale)
+            set_uniform(prog, "u_min_px", float(st.min_px))
+            set_uniform(prog, "u_gap_px", st.gap * scale)
+            set_uniform(prog, "u_gap_under", int(st.gap_fill == "under"))
             set_uniform(prog, "u_outline_color", premultiplied(st.outline_color))
             if "u_fills" in prog:
                 fills = np.zeros((MAX_FILLS, 4), dtype=np.float32)
@@ -394,7 +434,9 @@ class _PreparedPattern:
             )
             self._thin_vao_for = self.run_vao
         st, prog, scale = self.stroke, self.thin_prog, frame.view.scale
-        k = min(st.outline / st.half_width, 1.0)
+        # the outline's share at its drawn width (at least ``min_px``): thin bands read as lines
+        # of the outline colour rather than pale ones that vanish on a pale ground
+        k = min(st.outline_px(scale) / max(st.half_width * scale, 1e-9), 1.0)
         fill, line = np.array(premultiplied(st.fills[0])), np.array(premultiplied(st.outline_color))
         renderer.set_view_uniforms(prog, frame)
         set_uniform(prog, "u_half_width_px", st.half_width * scale)

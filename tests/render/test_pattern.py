@@ -85,23 +85,28 @@ def _at(img, view, pts) -> np.ndarray:
 def test_gap_is_cut_perpendicular_to_the_over_band(ctx, angle, gap_fill) -> None:
     """Along the under strand, by perpendicular distance d from the over strand's centre line:
     the over band's fill for |d| < w − outline, the gap (background or outline colour) for
-    w < |d| < w + gap, the under band's fill beyond: the same at every crossing angle."""
+    w < |d| < w + gap·sin β, the under band's fill beyond: a shallow crossing's gap is
+    narrowed by sin β (pattern.frag), so that it stays a thin line along the over band."""
     img, view, st = _bands(ctx, angle, gap_fill)
     w, gap, o, px = st.half_width, st.gap, st.outline, 1.0 / view.scale
     a = np.radians(angle)
     along = np.array([np.cos(a), np.sin(a)])
     for sign in (+1, -1):
         core = sign * np.linspace(0, w - o - 1.5 * px, 6)
-        in_gap = sign * np.linspace(w + 1.0 * px, w + gap - 1.0 * px, 4)
-        beyond = sign * np.linspace(w + gap + 1.5 * px, 4.5 * np.sin(a), 6)
+        g = gap * abs(np.sin(a))  # the gap at this angle
+        in_gap = sign * np.linspace(w + 1.0 * px, w + g - 1.0 * px, 4)
+        beyond = sign * np.linspace(w + g + 1.5 * px, 4.5 * np.sin(a), 6)
         on_under = lambda d: (d / np.sin(a))[:, None] * along  # noqa: E731
         assert np.all(_at(img, view, on_under(core)) == to_uint8(FILL))
         gap_colour = to_uint8(BG if gap_fill == "under" else OUTLINE)
         assert np.all(_at(img, view, on_under(in_gap)) == gap_colour)
         assert np.all(_at(img, view, on_under(beyond)) == to_uint8(FILL))
-    # the over band is whole through the crossing, and the under band keeps its outlines
-    xs = np.linspace(-4.9, 4.9, 50)
+    # the over band is whole through the crossing (its ends, at ±5, carry the outline across),
+    # and the under band keeps its outlines
+    xs = np.linspace(-(5 - o - 1.5 * px), 5 - o - 1.5 * px, 50)
     assert np.all(_at(img, view, np.c_[xs, 0 * xs]) == to_uint8(FILL))
+    for end in (-(5 - o / 2), 5 - o / 2):
+        assert np.abs(_at(img, view, [end, 0.0]).astype(int) - to_uint8(OUTLINE)).max() <= 2
     side = np.array([-along[1], along[0]])
     far = 3.0 * along + (w - o / 2) * side
     assert np.abs(_at(img, view, far).astype(int) - to_uint8(OUTLINE)).max() <= 2
@@ -174,8 +179,9 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
     """At crossings of a real design, along the under strand, just beyond the over band: the
     background (gap 'under', no fills) or the outline colour (gap 'outline'); the over band's
     fill at the crossing; the under band's fill beyond the gap."""
+    # finish none: every crossing of the structure
     look = Look(style="interlaced", band_width=0.2, outline=0.05, gap=0.1, gap_fill=gap_fill,
-                fill_faces=False)  # fmt: skip
+                fill_faces=False, finish="none")  # fmt: skip
     st = stroke_style(free, look)
     pal = palette(look.palette)
     w, h = st.half_width, st.half_width + st.gap
@@ -190,8 +196,10 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
         for c, u, o, reach in probes:
             sin_b = abs((u.conjugate() * o).imag)
             far = (h + 0.3 * st.gap) / sin_b
-            if far + w / sin_b > reach or far * scale > 0.45 * n:
-                continue  # the under strand turns before the probes, or they leave the view
+            if far + w / sin_b > reach or far * scale > 0.45 * n or sin_b < 0.5:
+                # the under strand turns before the probes, they leave the view, or the gap
+                # (narrowed by sin β) is under 4 px
+                continue
             view = View(n, n, scale, (c.real, c.imag))
             live.draw(view, target)
             img = target.read()
@@ -199,9 +207,10 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
             def colour(p, img=img, view=view):
                 return _at(img, view, [[p.real, p.imag]])[0].astype(int)
 
+            hb = w + st.gap * sin_b  # the gap narrowed by sin β
             for sign in (1, -1):
-                mid_gap = c + sign * u * (0.5 * (w + h)) / sin_b
-                past_gap = c + sign * u * (h + 0.3 * st.gap) / sin_b
+                mid_gap = c + sign * u * (0.5 * (w + hb)) / sin_b
+                past_gap = c + sign * u * (hb + 0.3 * st.gap) / sin_b
                 want = to_uint8(pal.background if gap_fill == "under" else pal.band_outline)
                 assert np.abs(colour(mid_gap) - want).max() <= 2, (c, colour(mid_gap))
                 assert np.abs(colour(past_gap) - to_uint8(pal.band_fills[0])).max() <= 2
@@ -260,7 +269,9 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
     symmetric: a mirror swaps over and under)."""
     x0, y0, x1, y1 = square.bounds()
     view = View(120, 120, 110 / (x1 - x0), (0.5 * (x0 + x1), 0.5 * (y0 + y1)))
-    img = render_image(square, Look(style=style), (120, 120), view=view, ctx=ctx).astype(int)
+    # single-sampled: the geometry is symmetric, a 4× MSAA sample pattern is not
+    img = render_image(square, Look(style=style), (120, 120), view=view, samples=0,
+                       ctx=ctx).astype(int)  # fmt: skip
     for mirrored in (img[:, ::-1], img[::-1]):
         diff = np.abs(img - mirrored)
         assert diff.max() <= 3 and (diff > 1).mean() < 0.01, (diff.max(), (diff > 1).mean())
@@ -268,12 +279,19 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
 
 @pytest.mark.parametrize(
     "style, extra",
-    [("lines", {}), ("filled", {}), ("interlaced", {}), ("interlaced", {"gap_fill": "under"})],
+    [
+        ("lines", {}),
+        ("filled", {}),
+        ("interlaced", {}),
+        ("interlaced", {"gap_fill": "under"}),
+        ("interlaced", {"band_local": True}),
+        ("interlaced", {"finish": "frame", "frame": "circle"}),
+    ],
 )
 def test_png_and_svg_agree(ctx, free, style, extra) -> None:
     """The SVG, rasterised independently (tests/render/svg_raster.py) onto the PNG's pixel grid,
     matches the PNG except along anti-aliased edges."""
-    look = Look(style=style, **extra)
+    look = Look(style=style, min_outline_px=0.0, **extra)  # world widths, as the SVG's
     size = (180, 180)
     fit = fit_view(scene_for(free, look).world_bounds(), size, look.margin)
     view = View(*size, 2.5 * fit.scale, fit.center)  # bands 2 px wide each side of the centre
@@ -327,11 +345,12 @@ def test_tiles_leave_no_seam(ctx, free, style) -> None:
     for tile in (16, 45):
         tiled = render_image(free, look, (130, 97), tile=tile, ctx=ctx)
         diff = np.abs(whole - tiled).max(axis=-1)
-        assert (diff > 0).mean() < 2e-3 and (diff > 1).mean() < 3e-4, (diff.max(), tile)
+        # (faces are multisampled: a sample exactly on a face edge may fall either way too)
+        assert (diff > 0).mean() < 2e-3 and (diff > 1).mean() < 6e-4, (diff.max(), tile)
         border = np.zeros_like(diff, bool)
         border[tile - 1 :: tile] = border[tile::tile] = True
         border[:, tile - 1 :: tile] = border[:, tile::tile] = True
-        assert (diff[border] > 1).sum() <= 1
+        assert (diff[border] > 1).sum() <= 4  # a few edge samples, no seam line (~3000 px)
 
 
 def test_live_drawing_follows_the_design(ctx, free) -> None:
@@ -357,7 +376,7 @@ def test_live_drawing_follows_the_design(ctx, free) -> None:
             target.release()
             fbo.release()
         assert live.bounds() == scene_for(other, look).world_bounds()
-    want = render_image(other, look, size, view=view, ctx=ctx)
+    want = render_image(other, look, size, view=view, samples=0, ctx=ctx)  # the targets': none
     assert np.array_equal(got, want) and np.array_equal(got_window, want)
     with pytest.raises(ValueError):
         LiveDrawing(ctx, s, look).update(evaluate(build_structure(delaunay(60, seed=2)), Params()))
@@ -394,7 +413,7 @@ def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> 
     finally:
         target.release()
     monkeypatch.undo()
-    want = render_image(other, look, size, view=view, ctx=ctx)
+    want = render_image(other, look, size, view=view, samples=0, ctx=ctx)  # the targets': none
     assert np.array_equal(got, want)
     assert not np.array_equal(before, want)  # the frame did change
 
@@ -443,7 +462,7 @@ def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
             got = target.read()
     finally:
         target.release()
-    assert np.array_equal(got, render_image(bent, look, size, view=view, ctx=ctx))
+    assert np.array_equal(got, render_image(bent, look, size, view=view, samples=0, ctx=ctx))
 
 
 # ------------------------------------------------------------------------------ goldens ---
@@ -482,7 +501,9 @@ def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
     keeps the exact drawing's mean colour and ink."""
     import freeform.render.pattern as pattern
 
-    look = Look(style="interlaced", fill_faces=False)
+    # world widths (the pixel minimum of the outline changes the exact drawing's mean colour;
+    # the thin path then draws the outline's share at that width: test_legible.py)
+    look = Look(style="interlaced", fill_faces=False, min_outline_px=0.0)
     size = (120, 120)
     assert (
         stroke_style(free, look).half_width
@@ -497,3 +518,22 @@ def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
     # (0.15: the band fill now differs from the ground, as the palettes' contrast checks ask,
     # so the exact bands' anti-aliased edges add a little ink that a mean-colour line has not)
     assert abs(ink(thin) - ink(exact)) < 0.15 * ink(exact)
+
+
+def test_a_shallow_crossing_keeps_a_thin_gap(ctx) -> None:
+    """The gap's area (outline-coloured pixels it adds, gap 'outline') at a 20° crossing is
+    about that of a right-angled one: it is narrowed by sin β, not a long dark wedge."""
+
+    def gap_area(angle, gap):
+        net, pts = _two_strands(angle)
+        st = StrokeStyle("bands", 0.6, outline=0.15, gap=gap, gap_fill="outline", fills=(FILL,),
+                         outline_color=OUTLINE)  # fmt: skip
+        view = View(200, 200, 10.0, (0.0, 0.0))
+        img = render(Scene((pattern_layer(net, pts, st),), Background(BG)), (200, 200),
+                     view=view, ctx=ctx)[..., :3].astype(int)  # fmt: skip
+        return np.abs(img - to_uint8(OUTLINE)[:3]).max(axis=-1).__le__(40).sum()
+
+    right = gap_area(90.0, 0.4) - gap_area(90.0, 0.0)
+    shallow = gap_area(20.0, 0.4) - gap_area(20.0, 0.0)
+    assert right > 20  # the control: the gap shows
+    assert shallow < 1.3 * right, (shallow, right)
