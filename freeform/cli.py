@@ -386,7 +386,7 @@ def build_parser() -> argparse.ArgumentParser:
 COMMAND_MODULES: tuple[str, ...] = (
     "freeform.viewer.cli",
     "freeform.quality.command",
-    "freeform.video",
+    "freeform.export.video_command",
 )
 
 

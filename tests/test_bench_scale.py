@@ -2,7 +2,7 @@
 numbers that are measured (positive, errors within the tolerances), a failing case reported as a
 row, not a traceback. No timing assertions."""
 
-from freeform import bench_scale as B
+from freeform.bench import scale as B
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 
 

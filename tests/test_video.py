@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform import video
+from freeform.export import video
 from freeform.cli import main
 from freeform.engine.design import build_design
 from freeform.engine.errors import ParameterError
@@ -296,7 +296,7 @@ def test_the_progress_bar_is_drawn_only_on_a_terminal():
 
 
 def test_the_bench_row_reports_what_it_rendered(gl):
-    from freeform.bench_video import bench_video
+    from freeform.bench.video import bench_video
 
     row = bench_video(quick=True)
     assert row["frames"] == 10 and row["size"] == "320x180" and row["bytes"] > 0

@@ -108,7 +108,6 @@ class Complex:
     tuning: object = None  # engine.tuning.Tuning | None: per-rosette τ, α, colour (issue 11)
 
 
-
 def make_complex(
     faces,
     vertices=None,

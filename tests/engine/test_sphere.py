@@ -190,7 +190,7 @@ def test_sphere_generators_load_by_name_and_the_drawing_commands_refuse_them_in_
 
 
 def test_the_bench_rows_report_packings_within_the_tolerances():
-    from freeform.bench_sphere import bench_sphere
+    from freeform.bench.sphere import bench_sphere
 
     rows = bench_sphere(quick=True)
     assert {r["geometry"] for r in rows} == {"disk", "sphere"}

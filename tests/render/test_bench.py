@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from freeform.render.bench import bench_lines, synthetic_segments
+from freeform.bench.render import bench_lines, synthetic_segments
 
 
 def test_bench_reports_fps(ctx) -> None:
@@ -18,7 +18,7 @@ def test_synthetic_segments_fill_the_frame() -> None:
 
 
 def test_bench_designs_reports_every_style_and_mode(ctx) -> None:
-    from freeform.render.bench import bench_designs
+    from freeform.bench.render import bench_designs
 
     rows = bench_designs(quick=True, size=(64, 36), frames=2, ctx=ctx)
     assert {(r["style"], r["mode"]) for r in rows} == {

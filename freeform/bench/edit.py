@@ -13,10 +13,10 @@ import time
 
 import numpy as np
 
-from .engine import edits
-from .engine.design import build_structure
-from .engine.generators import delaunay
-from .engine.packing import pack
+from freeform.engine import edits
+from freeform.engine.design import build_structure
+from freeform.engine.generators import delaunay
+from freeform.engine.packing import pack
 
 TARGET_MS = 150.0
 

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 import moderngl
 import numpy as np
 
+from freeform.bench.sizes import ROSETTE_POINTS
 from freeform.render.context import headless_context
 from freeform.render.gpu import Target
 from freeform.render.offscreen import renderer_for
@@ -92,9 +93,11 @@ def bench_lines(
     return results
 
 
-#: Delaunay point counts giving about 100 (quick), 300 and 1,000 rosettes (as in
-#: ``freeform.bench.ROSETTE_POINTS``, which is not imported: bench imports this module)
-DESIGN_POINTS = {"quick": (210,), "full": (480, 1300)}
+#: Delaunay point counts giving about 100 (quick), 300 and 1,000 rosettes
+DESIGN_POINTS = {
+    "quick": (ROSETTE_POINTS[100],),
+    "full": (ROSETTE_POINTS[300], ROSETTE_POINTS[1000]),
+}
 
 
 def bench_designs(

@@ -16,11 +16,11 @@ from pathlib import Path
 def bench_video(quick: bool = False) -> dict:
     """One row: ``{"what", "rosettes", "frames", "size", "seconds", "fps", "render_s",
     "encode_s", "bytes"}`` (``quick``: 1 s at 320×180, for smoke tests)."""
-    from freeform.bench import ROSETTE_POINTS
+    from freeform.bench.sizes import ROSETTE_POINTS
     from freeform.engine.design import build_design
     from freeform.engine.generators import delaunay
+    from freeform.export.video import write_video
     from freeform.look import Look
-    from freeform.video import write_video
     from freeform.viewer.animation import Animation
 
     seconds, fps, size = (1.0, 10, (320, 180)) if quick else (10.0, 30, (1920, 1080))
@@ -42,3 +42,14 @@ def bench_video(quick: bool = False) -> dict:
         "encode_s": stats["encode_s"],
         "bytes": nbytes,
     }
+
+
+def format_video(row: dict) -> str:
+    """The video row as one table line."""
+    if "error" in row:
+        return f"\nvideo: not measured ({row['error']})"
+    return (
+        f"\n{row['what']}, {row['rosettes']} rosettes: {row['seconds']:.1f} s "
+        f"({row['fps']:.1f} frames/s; render {row['render_s']:.1f} s, encode "
+        f"{row['encode_s']:.1f} s), {row['bytes'] / 1e6:.1f} MB"
+    )

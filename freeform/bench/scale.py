@@ -2,7 +2,7 @@
 structure (patch, motifs, strands, crossings, faces) at 10k and 100k rosettes, and the design
 file's size and write/read times at 20k points.
 
-Every case runs in a fresh subprocess (``python -m freeform.bench_scale CASE SIZE``) that builds
+Every case runs in a fresh subprocess (``python -m freeform.bench.scale CASE SIZE``) that builds
 its input, times only the stage, and reports its own peak resident memory
 (``resource.getrusage(RUSAGE_SELF).ru_maxrss``: the whole process, input included, so the
 figure is an upper bound on what the stage needs). A fresh process per case keeps one case's
@@ -56,8 +56,8 @@ class _Clock:
 
 
 def case_pack(points: int) -> dict:
-    from .engine.generators import delaunay
-    from .engine.packing import pack
+    from freeform.engine.generators import delaunay
+    from freeform.engine.packing import pack
 
     with _Clock() as build:
         cx = delaunay(points, seed=1)
@@ -77,9 +77,9 @@ def case_pack(points: int) -> dict:
 
 
 def case_structure(rosettes: int) -> dict:
-    from .engine.design import build_structure
-    from .engine.generators import delaunay
-    from .engine.packing import pack
+    from freeform.engine.design import build_structure
+    from freeform.engine.generators import delaunay
+    from freeform.engine.packing import pack
 
     cx = delaunay(STRUCTURE_POINTS[rosettes], seed=1)
     pk = pack(cx)
@@ -97,10 +97,10 @@ def case_structure(rosettes: int) -> dict:
 
 
 def case_designfile(points: int) -> dict:
-    from .engine.design import build_design
-    from .engine.designfile import encode, read_file
-    from .engine.generators import delaunay
-    from .fileio import atomic_write
+    from freeform.engine.design import build_design
+    from freeform.engine.designfile import encode, read_file
+    from freeform.engine.generators import delaunay
+    from freeform.fileio import atomic_write
 
     d = build_design(delaunay(points, seed=1))
     out = {"points": points}
@@ -130,7 +130,7 @@ def run_case(case: str, size: int, timeout: float = 1800) -> dict:
     env = dict(os.environ)
     root = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
-    cmd = [sys.executable, "-m", "freeform.bench_scale", case, str(size)]
+    cmd = [sys.executable, "-m", "freeform.bench.scale", case, str(size)]
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout)
     except subprocess.TimeoutExpired:

@@ -28,15 +28,12 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .engine.design import build_structure
-from .engine.generators import delaunay
-from .engine.motifs import evaluate as evaluate_motifs
-from .engine.packing import pack
-from .engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
-
-#: points of a blue-noise Delaunay complex (seed 1) giving about this many rosettes, layers 2
-#: (1300 → 1001, 10900 → 10005, 480 → 301, 210 → 98)
-ROSETTE_POINTS = {1000: 1300, 10000: 10900, 300: 480, 100: 210}
+from freeform.bench.sizes import ROSETTE_POINTS
+from freeform.engine.design import build_structure
+from freeform.engine.generators import delaunay
+from freeform.engine.motifs import evaluate as evaluate_motifs
+from freeform.engine.packing import pack
+from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 
 
 def _time(fn: Callable, repeat: int = 1) -> tuple[float, object]:
@@ -103,13 +100,21 @@ def bench_update(quick: bool = False, samples: int = 60) -> list[dict]:
 
 def _render_rows(quick: bool) -> list[dict] | str:
     try:
-        from .render.bench import bench_designs
+        from freeform.bench.render import bench_designs
     except ImportError as e:  # pragma: no cover - the render package ships with us
         return f"render benchmark unavailable: {e}"
     try:
         return bench_designs(quick=quick)
     except Exception as e:  # noqa: BLE001 - a missing GL is reported, not fatal
         return f"render benchmark skipped: {e}"
+
+
+def _or_note(fn, quick: bool):
+    """A section's rows, or its one-line reason where it cannot run here (no GL, no encoder)."""
+    try:
+        return fn(quick)
+    except Exception as e:  # a missing GL context or encoder is reported, not fatal
+        return {"error": f"{type(e).__name__}: {e}"}
 
 
 def machine() -> dict:
@@ -166,13 +171,13 @@ def format_tables(res: dict) -> str:
                     )
                 )
     if "live" in res:
-        from .bench_live import format_live
+        from freeform.bench.live import format_live
 
         note = res.get("live_note")
         live = format_live(res["live"], res.get("live_stall"))
         lines += ["", f"live: {note}"] if note else ["", *live]
     if "edit" in res:
-        from .bench_edit import format_edit
+        from freeform.bench.edit import format_edit
 
         lines += ["", *format_edit(res["edit"])]
     return "\n".join(lines)
@@ -190,34 +195,41 @@ def run_bench(args) -> int:
     res["render"] = rr if isinstance(rr, list) else []
     if isinstance(rr, str):
         res["render_note"] = rr
-    from .viewer.bench import bench_viewer
+    from freeform.bench.viewer import bench_viewer
 
     res["viewer"] = bench_viewer(quick)
-    from .bench_live import live_section
+    from freeform.bench.live import live_section
 
     res["live"], res["live_stall"], note = live_section(quick)
-    from .bench_edit import bench_edit
+    from freeform.bench.edit import bench_edit
 
     res["edit"] = bench_edit(quick)
     if note:
         res["live_note"] = note
-    from .bench_scale import bench_scale, format_scale
+    from freeform.bench.scale import bench_scale, format_scale
 
     big = bench_scale(quick)
     # large packings join the pack rows (errors only in the table: rows keep their keys)
     res["pack"] += [r for r in big["pack"] if "error" not in r]
     res["structure"] = big["structure"]
     res["designfile"] = big["designfile"]
-    from .bench_sphere import bench_sphere, format_sphere  # issue 14: disk and sphere packings
+    from freeform.bench.sphere import (  # issue 14: disk and sphere packings
+        bench_sphere,
+        format_sphere,
+    )
 
     res["sphere"] = bench_sphere(quick)
+    from freeform.bench.video import bench_video, format_video
+
+    res["video"] = _or_note(bench_video, quick)
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
     scale = "\n".join(format_scale({**out, "pack": big["pack"]}))
     print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]))
+    print(format_video(res["video"]))
     if getattr(args, "json", None):
-        from .fileio import atomic_write
+        from freeform.fileio import atomic_write
 
         atomic_write(args.json, json.dumps(res, indent=1))
         print(f"wrote {args.json}", file=sys.stderr)

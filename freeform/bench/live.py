@@ -35,9 +35,9 @@ import time
 
 import numpy as np
 
-from .engine.generators import delaunay, grid_gadgets
-from .engine.model import Model
-from .engine.params import Params
+from freeform.engine.generators import delaunay, grid_gadgets
+from freeform.engine.model import Model
+from freeform.engine.params import Params
 
 #: (style, tau_auto, gadgets) of the rows, in order
 CASES = (

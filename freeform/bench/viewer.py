@@ -12,7 +12,7 @@ clock stepping 1/60 s per frame. Three numbers per frame, median and 99th percen
 Without a display (``DISPLAY`` unset, or glfw cannot open a window) the section is a one-line
 note instead of rows; it never fails the benchmark.
 
-The measurement runs in a child process (``python -m freeform.viewer.bench``): the benchmark's
+The measurement runs in a child process (``python -m freeform.bench.viewer``): the benchmark's
 other sections make a headless EGL context current on the main thread, and a glfw window's GLX
 context cannot then be made current in the same process (X error BadAccess, fatal), besides
 which a fresh process measures the viewer as a user starts it.
@@ -50,7 +50,7 @@ def bench_viewer(quick: bool = False, timeout_s: float = 900.0) -> list[dict] | 
     """Rows (update+upload, pattern draw, full frame) or a note saying why there are none."""
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         return "no display (DISPLAY is not set): run `xvfb-run -a freeform bench` to measure it"
-    cmd = [sys.executable, "-m", "freeform.viewer.bench"] + (["--quick"] if quick else [])
+    cmd = [sys.executable, "-m", "freeform.bench.viewer"] + (["--quick"] if quick else [])
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
     except subprocess.TimeoutExpired:
