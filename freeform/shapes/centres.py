@@ -1,0 +1,139 @@
+"""Centrepieces: a rosette of exactly ORDER points near a requested point (issue 11, item 4).
+
+A vertex of degree n that keeps all its neighbours' circles has a rosette of order 2n, so an
+even ORDER is a centre joined to a ring of ORDER/2 vertices (the ring's sides one local spacing
+long). Odd orders need bowtie gadgets, as in ``engine.generators.bowtie_star``: K bowties and G
+plain ring vertices around the centre give a ring of 3K + G vertices and a rosette of order
+3K + 2G, odd exactly when K is. Each bowtie takes three consecutive ring vertices c, a, b (the
+next ring vertex is its e) and one vertex f outside the ring joined to c, a, b, e; a and b are
+the gadget's removed circles.
+
+The construction is made here, with its own faces; the surrounding triangulation only meets it
+along its *outline* (the ring for even orders; c, f, the gaps, ... for odd ones), which is a
+polygon star-shaped about the centre (its vertices' angles increase around it), so the
+constrained triangulation can treat the inside as a hole and leave it to these faces.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from .region import RegionError
+
+EVEN_ORDERS = range(8, 49, 2)
+ODD_ORDERS = range(5, 46, 2)
+
+
+@dataclass(frozen=True)
+class Centre:
+    """A requested centrepiece: (x, y) and the rosette's order."""
+
+    x: float
+    y: float
+    order: int
+
+    def __str__(self) -> str:
+        return f"{self.x:g},{self.y:g}:{self.order}"
+
+
+@dataclass(frozen=True, eq=False)
+class Construction:
+    """The local complex of one centrepiece.
+
+    points  : (k, 2) float64   vertex 0 is the centre
+    faces   : (F, 3) int64     local indices
+    outline : (m,) int64       local indices of the outline, counter-clockwise
+    bowties : (K, 2) int64     local (b, a) edges (so that the centre is each bowtie's d)
+    reach   : float            distance from the centre to the farthest outline vertex
+    """
+
+    centre: Centre
+    points: np.ndarray
+    faces: np.ndarray
+    outline: np.ndarray
+    bowties: np.ndarray
+    reach: float
+
+
+def parse_centre(text: str) -> Centre:
+    """'X,Y:ORDER' → Centre, with the order checked.
+
+    >>> parse_centre("0.5,-1:16")
+    Centre(x=0.5, y=-1.0, order=16)
+    """
+    m = re.fullmatch(r"\s*([^,:]+),([^,:]+):\s*(\d+)\s*", text)
+    try:
+        x, y, order = float(m.group(1)), float(m.group(2)), int(m.group(3))
+    except (AttributeError, ValueError):
+        raise RegionError(
+            f"--centre: expected X,Y:ORDER such as 0.5,0.5:16 (got {text!r})"
+        ) from None
+    if not (np.isfinite(x) and np.isfinite(y)):
+        raise RegionError(f"--centre {text}: the point must be finite")
+    if order not in EVEN_ORDERS and order not in ODD_ORDERS:
+        raise RegionError(
+            f"--centre {text}: order {order} is not available; even orders 8-48 and odd "
+            "orders 5-45 are"
+        )
+    return Centre(x, y, order)
+
+
+def odd_plan(order: int) -> tuple[int, np.ndarray]:
+    """(K bowties, gaps (K,) after each) for an odd order: 3K + 2·sum(gaps) = order.
+
+    The most bowties (at most 5) whose gaps can be equal, else one bowtie.
+
+    >>> [(k, g.tolist()) for k, g in map(odd_plan, (5, 9, 11, 15, 21))]
+    [(1, [1]), (3, [0, 0, 0]), (1, [4]), (5, [0, 0, 0, 0, 0]), (3, [2, 2, 2])]
+    """
+    for k in (5, 3, 1):
+        g = (order - 3 * k) // 2
+        if 3 * k <= order and g % k == 0 and 3 * k + g >= 4 and (k > 1 or g >= 1):
+            return k, np.full(k, g // k, np.int64)
+    raise RegionError(f"no bowtie plan for order {order}")  # unreachable for odd orders >= 5
+
+
+def construct(c: Centre, spacing: float) -> Construction:
+    """The centrepiece's vertices and faces, its ring sides about ``spacing`` long."""
+    p0 = complex(c.x, c.y)
+    if c.order % 2 == 0:
+        n = c.order // 2
+        rho = spacing / (2 * np.sin(np.pi / n))
+        ring = p0 + rho * np.exp(2j * np.pi * np.arange(n) / n)
+        pts = np.concatenate([[p0], ring])
+        faces = [[0, 1 + t, 1 + (t + 1) % n] for t in range(n)]
+        outline = np.arange(1, n + 1)
+        return _record(c, pts, faces, outline, np.zeros((0, 2), np.int64))
+    k, gaps = odd_plan(c.order)
+    m = 3 * k + int(gaps.sum())
+    rho = max(spacing / (2 * np.sin(np.pi / m)), 0.75 * spacing)
+    ang = 2 * np.pi * np.arange(m) / m
+    if m == 4:  # c, a, b, e: keep c and e apart from a, b so f can see all four
+        ang = np.radians([0.0, 70.0, 130.0, 200.0])
+    pts = [p0] + list(p0 + rho * np.exp(1j * ang))
+    ring = list(range(1, m + 1))
+    faces = [[0, ring[t], ring[(t + 1) % m]] for t in range(m)]
+    outline, bowties, pos = [], [], 0
+    for i in range(k):
+        ic = pos
+        vc, va, vb = ring[ic], ring[ic + 1], ring[ic + 2]
+        ve = ring[(ic + 3) % m]
+        u = np.exp(1j * (ang[ic + 1] + ang[ic + 2]) / 2)
+        pts.append(p0 + (rho + 0.8 * spacing) * u)
+        vf = len(pts) - 1
+        faces += [[va, vc, vf], [vb, va, vf], [ve, vb, vf]]  # each edge once each way
+        bowties.append([vb, va])
+        outline += [vc, vf] + ring[ic + 3 : ic + 3 + int(gaps[i])]
+        pos = ic + 3 + int(gaps[i])
+    return _record(c, np.asarray(pts), faces, np.asarray(outline), np.asarray(bowties))
+
+
+def _record(c, pts, faces, outline, bowties) -> Construction:
+    xy = np.stack([np.real(pts), np.imag(pts)], 1).astype(np.float64)
+    f = np.asarray(faces, np.int64)  # counter-clockwise: the ring runs counter-clockwise
+    reach = float(np.abs(pts[outline] - pts[0]).max())
+    return Construction(c, xy, f, np.asarray(outline, np.int64),
+                        np.asarray(bowties, np.int64).reshape(-1, 2), reach)  # fmt: skip

@@ -1,0 +1,61 @@
+"""A region's complex, its packing and its keep mask, ready for the pipeline (issue 11).
+
+The packing is made here (``shape``: boundary angle sums from the drawing, engine.shape_packing;
+``formula``: the paper's boundary radii) and fitted to the region by a similarity, so the design
+lives in the region's coordinates. Then the keep mask leaves out every circle that is not
+wholly inside the region: outside the outer ring or reaching into a hole (holes are filled in
+the complex, see :mod:`.triangulate`). The pipeline takes both:
+``build_structure(cx, packing=pk)``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import shapely
+
+from ..engine.complex import Complex
+from ..engine.packing import Packing, pack
+from ..engine.records import frozen
+from ..engine.shape_packing import BOUNDARY_MODES, fit_similarity, pack_shape
+from ..engine.tolerances import GEOM_TOL
+from .region import Region, RegionError
+
+
+def pack_boundary(cx: Complex, boundary: str = "shape") -> Packing:
+    """Pack by the boundary rule; ``formula`` packings of complexes with coordinates are also
+    fitted to the drawing by a similarity (scale included)."""
+    if boundary not in BOUNDARY_MODES:
+        raise RegionError(
+            f"--boundary: unknown rule {boundary!r}; choose from {', '.join(BOUNDARY_MODES)}"
+        )
+    if boundary == "shape":
+        return pack_shape(cx)
+    pk = pack(cx)
+    if cx.vertices is None:
+        return pk
+    z = pk.centers[:, 0] + 1j * pk.centers[:, 1]
+    s, t = fit_similarity(z, cx.vertices[:, 0] + 1j * cx.vertices[:, 1])
+    z = s * z + t
+    return dataclasses.replace(
+        pk,
+        radii=frozen(pk.radii * abs(s)),
+        centers=frozen(np.stack([z.real, z.imag], 1)),
+    )
+
+
+def circles_inside(region: Region, centers: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """(V,) bool: the disk lies inside the region and outside its holes (within GEOM_TOL·r)."""
+    poly = region.polygon
+    inside = shapely.contains_xy(poly, centers[:, 0], centers[:, 1])
+    room = shapely.distance(shapely.points(centers), poly.boundary)
+    return inside & (room >= radii * (1 - GEOM_TOL))
+
+
+def region_keep(cx: Complex, pk: Packing, region: Region) -> Complex:
+    """The complex with its keep mask: circles wholly inside the region (and any earlier mask)."""
+    keep = circles_inside(region, pk.centers, pk.radii)
+    if cx.keep is not None:
+        keep &= cx.keep
+    return dataclasses.replace(cx, keep=frozen(keep))

@@ -1,0 +1,183 @@
+"""Points that fill a region at a (possibly varying) spacing (issue 11, item 1).
+
+The spacing field s(x, y) is constant (``spacing``) or read from a density image: the image is
+stretched over the region's bounding box, grey level g in [0, 1] (0 black), and
+s = s_min · grade^g, so black gets the smallest circles and white ones ``grade`` times larger.
+
+Outline points come first: every ring (outer and holes) is cut at its corners (turning more
+than ``CORNER_DEG``) and each piece between corners is divided evenly at the local spacing, so
+that corners are vertices and the packing's boundary can follow the outline. Inside points are
+blue noise (random sequential adsorption, as in engine/sampling.py, with a variable radius): a
+candidate is accepted when it is at least the mean of the two local spacings from every accepted
+point and at least ``EDGE_CLEARANCE`` of its spacing from every outline. Randomness only through
+the Generator passed in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import shapely
+from scipy.spatial import cKDTree
+
+from .region import Region, RegionError
+
+#: A ring vertex turning by more than this is a corner and is kept as a vertex.
+CORNER_DEG = 25.0
+#: Inside points keep at least this fraction of their spacing from every outline.
+EDGE_CLEARANCE = 0.75
+#: Points per unit area per 1/s² that random sequential adsorption reaches with these rules
+#: (measured: about 0.68 for a constant spacing); used to turn --points N into a spacing.
+RSA_DENSITY = 0.68
+
+
+@dataclass(frozen=True)
+class SpacingField:
+    """s(x, y) = base · grade^g(x, y); g from a grey image over ``box`` (or 0 everywhere)."""
+
+    base: float
+    grade: float = 1.0
+    grey: np.ndarray | None = None  # (h, w) float64 in [0, 1], row 0 at the top
+    box: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)  # xmin, ymin, xmax, ymax
+
+    def __call__(self, p: np.ndarray) -> np.ndarray:
+        p = np.atleast_2d(p)
+        if self.grey is None or self.grade == 1.0:
+            return np.full(len(p), self.base)
+        h, w = self.grey.shape
+        x0, y0, x1, y1 = self.box
+        u = np.clip((p[:, 0] - x0) / max(x1 - x0, 1e-300), 0, 1) * (w - 1)
+        v = np.clip((y1 - p[:, 1]) / max(y1 - y0, 1e-300), 0, 1) * (h - 1)
+        g = self.grey[np.rint(v).astype(np.int64), np.rint(u).astype(np.int64)]
+        return self.base * self.grade**g
+
+    def scaled(self, f: float) -> SpacingField:
+        return SpacingField(self.base * f, self.grade, self.grey, self.box)
+
+
+def read_density(path, name: str = "--density") -> np.ndarray:
+    """A grey image (h, w) in [0, 1] from a PNG (or any format Pillow reads)."""
+    from PIL import Image, UnidentifiedImageError
+
+    p = Path(path)
+    if not p.is_file():
+        raise RegionError(f"{name} {path}: no such image file")
+    try:
+        with Image.open(p) as im:
+            grey = np.asarray(im.convert("L"), np.float64) / 255.0
+    except (OSError, UnidentifiedImageError) as e:
+        raise RegionError(f"{name} {path}: not a readable image ({e})") from None
+    if grey.size == 0:
+        raise RegionError(f"{name} {path}: the image is empty")
+    return grey
+
+
+def spacing_field(
+    region: Region,
+    spacing: float | None = None,
+    points: int | None = None,
+    grey: np.ndarray | None = None,
+    grade: float = 1.0,
+) -> SpacingField:
+    """The spacing field from ``spacing`` (the smallest spacing) or about ``points`` points."""
+    if not np.isfinite(grade) or grade < 1:
+        raise RegionError(f"--grade must be at least 1 (largest / smallest spacing), got {grade:g}")
+    x0, y0, x1, y1 = region.polygon.bounds
+    field = SpacingField(1.0, float(grade), grey, (x0, y0, x1, y1))
+    if spacing is not None:
+        if not np.isfinite(spacing) or spacing <= 0:
+            raise RegionError(f"--spacing must be a positive number, got {spacing:g}")
+        return field.scaled(float(spacing))
+    if points is None or points < 4:
+        raise RegionError(f"--points must be at least 4 (got {points})")
+    # N ≈ RSA_DENSITY · ∫ 1/s² dA over the filled outer ring: estimate the integral on a grid
+    filled = region.filled
+    gx, gy = np.meshgrid(np.linspace(x0, x1, 96), np.linspace(y0, y1, 96))
+    q = np.stack([gx.ravel(), gy.ravel()], 1)
+    inside = shapely.contains_xy(filled, q[:, 0], q[:, 1])
+    mean_inv = float(np.mean(1.0 / field(q[inside]) ** 2)) if inside.any() else 1.0
+    base = np.sqrt(RSA_DENSITY * filled.area * mean_inv / points)
+    return field.scaled(base)
+
+
+def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
+    """Points along a closed ring (n, 2): its corners, and even steps of the local spacing."""
+    z = ring[:, 0] + 1j * ring[:, 1]
+    turn = np.degrees(np.abs(np.angle((np.roll(z, -1) - z) / (z - np.roll(z, 1)))))
+    corners = np.flatnonzero(turn > CORNER_DEG)
+    if not len(corners):
+        corners = np.array([0])
+    out = []
+    for a, b in zip(corners, np.roll(corners, -1), strict=True):
+        idx = np.arange(a, b + (len(z) if b <= a else 0) + 1) % len(z)
+        piece = z[idx]
+        seg = np.abs(np.diff(piece))
+        mids = (piece[1:] + piece[:-1]) / 2
+        s = field(np.stack([mids.real, mids.imag], 1))
+        units = np.concatenate([[0.0], np.cumsum(seg / s)])  # arc length in local spacings
+        k = max(1, int(np.rint(units[-1])))
+        t = np.linspace(0.0, units[-1], k + 1)[:-1]
+        arc = np.concatenate([[0.0], np.cumsum(seg)])
+        at = np.interp(t, units, arc)
+        pos = np.interp(at, arc, piece.real) + 1j * np.interp(at, arc, piece.imag)
+        out.append(pos)
+    p = np.concatenate(out)
+    return np.stack([p.real, p.imag], 1)
+
+
+def inside_points(
+    region: Region,
+    field: SpacingField,
+    fixed: np.ndarray,
+    rng: np.random.Generator,
+    lines=None,
+    exclude=None,
+) -> np.ndarray:
+    """Blue-noise points (k, 2) inside the filled outer ring, clear of ``fixed`` points and of
+    ``lines`` (the outline as a shapely geometry), and outside ``exclude`` (a shapely geometry
+    or None)."""
+    filled = region.filled
+    lines = region.polygon.boundary if lines is None else lines
+    x0, y0, x1, y1 = filled.bounds
+    pts = np.asarray(fixed, float).reshape(-1, 2)
+    s_min = field.base
+    batch = int(np.clip(4 * filled.area / s_min**2, 256, 20000))
+    stale = 0
+    accepted = np.zeros((0, 2))
+    for _ in range(400):
+        cand = rng.random((batch, 2)) * [x1 - x0, y1 - y0] + [x0, y0]
+        sc = field(cand)
+        thin = rng.random(len(cand)) < (s_min / sc) ** 2  # density ∝ 1/s²
+        cand, sc = cand[thin], sc[thin]
+        ok = shapely.contains_xy(filled, cand[:, 0], cand[:, 1])
+        ok &= shapely.distance(shapely.points(cand), lines) >= EDGE_CLEARANCE * sc
+        if exclude is not None:
+            ok &= ~shapely.contains_xy(exclude, cand[:, 0], cand[:, 1])
+        cand, sc = cand[ok], sc[ok]
+        allp = np.concatenate([pts, accepted])
+        if len(allp) and len(cand):
+            s_all = field(allp)
+            k = min(16, len(allp))
+            d, nb = cKDTree(allp).query(cand, k=k, distance_upper_bound=sc.max() * field.grade)
+            d, nb = d.reshape(len(cand), k), nb.reshape(len(cand), k)
+            hit = nb < len(allp)
+            s_nb = np.where(hit, s_all[np.minimum(nb, len(allp) - 1)], 0.0)
+            bad = (hit & (d < 0.5 * (sc[:, None] + s_nb))).any(axis=1)
+            cand, sc = cand[~bad], sc[~bad]
+        if len(cand) > 1:
+            pairs = cKDTree(cand).query_pairs(sc.max(), output_type="ndarray")
+            if len(pairs):
+                d = np.linalg.norm(cand[pairs[:, 0]] - cand[pairs[:, 1]], axis=1)
+                clash = pairs[d < 0.5 * (sc[pairs[:, 0]] + sc[pairs[:, 1]])]
+                drop = np.zeros(len(cand), bool)
+                for a, b in clash:  # keep the first of each clashing pair
+                    if not drop[a]:
+                        drop[b] = True
+                cand = cand[~drop]
+        accepted = np.concatenate([accepted, cand])
+        stale = stale + 1 if len(cand) < 4 else 0
+        if stale >= 4:
+            break
+    return accepted

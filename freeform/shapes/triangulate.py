@@ -1,0 +1,210 @@
+"""Complexes from regions and from points (issue 11, items 1, 3 and 4).
+
+The triangulation is Shewchuk's Triangle (the ``triangle`` package): a constrained Delaunay
+triangulation of the outline points, the centrepieces' outlines and the inside points, with
+every ring's edges as segments. Triangle removes the triangles outside the outer ring itself
+(it eats inward from the convex hull up to the segments), and the inside of each centrepiece's
+outline (a hole marker at its centre), which the centrepiece's own faces then fill. With ``p``
+and no quality flag Triangle adds a point only where two segments cross; that is refused here
+as an error (outlines too close together).
+
+Holes. A triangulation with holes is not a disk, and a Euclidean packing of an annulus only
+closes up if its holonomy around the hole is the identity. Instead, as the issue allows, holes
+are *filled*: their outline points are segments (so their edges follow the hole), points are
+sampled inside them too, and the circles that reach into a hole are left out of the keep mask
+(:mod:`.design`). So the complex is always a disk.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+import triangle
+from shapely.geometry import Point, Polygon
+
+from ..engine.complex import Complex, Gadgets, make_complex
+from ..engine.errors import ComplexError
+from ..engine.records import frozen
+from .centres import Centre, Construction, construct
+from .fill import SpacingField, inside_points, outline_points
+from .region import Region, RegionError
+
+
+def _ring_segments(start: int, n: int) -> np.ndarray:
+    i = np.arange(n)
+    return np.stack([start + i, start + (i + 1) % n], 1)
+
+
+def place_centres(
+    region: Region | None, centres, field: SpacingField, source: str
+) -> list[Construction]:
+    """The constructions of the requested centres, checked to lie well inside and apart."""
+    out: list[Construction] = []
+    poly = None if region is None else region.polygon
+    for c in centres:
+        s = float(field(np.array([[c.x, c.y]]))[0])
+        k = construct(c, s)
+        where = f"{source}: --centre {c}" if source else f"--centre {c}"
+        if poly is not None:
+            if not poly.contains(Point(c.x, c.y)):
+                inside_hole = region.filled.contains(Point(c.x, c.y))
+                raise RegionError(
+                    f"{where}: the point lies {'in a hole of' if inside_hole else 'outside'} "
+                    "the region"
+                )
+            clear = k.reach + 2.0 * s  # the ring, one more ring and the boundary ring
+            room = poly.boundary.distance(Point(c.x, c.y))
+            if room < clear:
+                raise RegionError(
+                    f"{where}: too close to the region's edge: a {c.order}-fold rosette needs "
+                    f"{clear:.3g} of room around its centre at this spacing, there is {room:.3g}"
+                )
+        for o in out:
+            d = np.hypot(o.centre.x - c.x, o.centre.y - c.y)
+            if d < o.reach + k.reach + 1.5 * s:
+                raise RegionError(f"{where}: overlaps --centre {o.centre} (centres {d:.3g} apart)")
+        out.append(k)
+    return out
+
+
+def constrained_complex(
+    fixed_rings: list[np.ndarray],
+    loose: np.ndarray,
+    constructions: list[Construction],
+    source: str,
+    hull: bool = False,
+) -> Complex:
+    """Triangulate: ``fixed_rings`` (closed point rings whose edges are segments; the first is
+    the outer boundary unless ``hull``), ``loose`` points, and the centrepieces.
+
+    ``hull``: the outer boundary is the convex hull of all points (Triangle's ``c``).
+    """
+    verts, segs = [], []
+    n = 0
+    for ring in fixed_rings:
+        verts.append(ring)
+        segs.append(_ring_segments(n, len(ring)))
+        n += len(ring)
+    outline_ids = []
+    for k in constructions:
+        verts.append(k.points[k.outline])
+        segs.append(_ring_segments(n, len(k.outline)))
+        outline_ids.append(n + np.arange(len(k.outline)))
+        n += len(k.outline)
+    verts.append(np.asarray(loose, float).reshape(-1, 2))
+    v = np.concatenate(verts)
+    data = {"vertices": v}
+    if segs:
+        data["segments"] = np.concatenate(segs).astype(np.int32)
+    if constructions:
+        data["holes"] = np.array([k.points[0] for k in constructions])
+    flags = "pQ" + ("c" if hull else "")
+    if not segs:
+        flags = "Q"
+    try:
+        tri = triangle.triangulate(data, flags)
+    except Exception as e:  # Triangle reports a crash in its input as a generic error
+        raise RegionError(f"{source}: the triangulation failed ({e})") from None
+    tv = np.asarray(tri.get("vertices", np.zeros((0, 2))))
+    if len(tv) != len(v):
+        extra = tv[len(v)] if len(tv) > len(v) else v[0]
+        raise RegionError(
+            f"{source}: outlines cross or touch near ({extra[0]:.6g}, {extra[1]:.6g}); "
+            "use a smaller spacing or move the centrepiece"
+        )
+    faces = [np.asarray(tri.get("triangles", np.zeros((0, 3))), np.int64)]
+    squares, bowties = [], []
+    total = len(v)
+    for k, ids in zip(constructions, outline_ids, strict=True):
+        local = np.full(len(k.points), -1, np.int64)
+        local[k.outline] = ids
+        inner = np.flatnonzero(local < 0)
+        local[inner] = total + np.arange(len(inner))
+        total += len(inner)
+        v = np.concatenate([v, k.points[inner]])
+        faces.append(local[k.faces])
+        bowties += local[k.bowties].tolist()
+    f = np.concatenate(faces)
+    used = np.zeros(len(v), bool)
+    used[f.ravel()] = True
+    if not used.all():
+        p = v[np.argmin(used)]
+        raise RegionError(f"{source}: point ({p[0]:.6g}, {p[1]:.6g}) lies in no triangle")
+    gad = Gadgets(
+        square=frozen(np.asarray(squares, np.int64)),
+        bowtie=frozen(np.asarray(bowties, np.int64).reshape(-1, 2)),
+    )
+    try:
+        return make_complex(f, v, gadgets=gad, source=source)
+    except ComplexError as e:
+        raise RegionError(str(e)) from None
+
+
+def region_complex(
+    region: Region,
+    field: SpacingField,
+    centres: list[Centre] = (),
+    seed: int = 1,
+    source: str = "",
+) -> Complex:
+    """A disk complex that fills the region (holes filled in, see the module docstring)."""
+    source = source or region.source or "region"
+    cons = place_centres(region, centres, field, source)
+    rings = [outline_points(r, field) for r in region.rings]
+    excl = _exclusion(cons, field)
+    for r in rings:
+        if excl is not None and shapely.contains_xy(excl, r[:, 0], r[:, 1]).any():
+            raise RegionError(f"{source}: a centrepiece reaches the region's outline")
+    rng = np.random.default_rng(seed)
+    fixed = np.concatenate(rings + [k.points[k.outline] for k in cons])
+    loose = inside_points(region, field, fixed, rng, exclude=excl)
+    return constrained_complex(rings, loose, cons, source)
+
+
+def _exclusion(cons: list[Construction], field: SpacingField):
+    """Where no sample point may go: each centrepiece's outline, grown by half a spacing."""
+    if not cons:
+        return None
+    polys = []
+    for k in cons:
+        s = float(field(k.points[:1])[0])
+        polys.append(Polygon(k.points[k.outline]).buffer(0.6 * s))
+    return shapely.union_all(polys)
+
+
+def points_complex(points, centres: list[Centre] = (), source: str = "points") -> Complex:
+    """Delaunay triangulation of the user's points (n, 2); centrepieces replace the points
+    around them. Duplicate points and points all on one line are refused."""
+    p = np.asarray(points, np.float64)
+    _check_points(p, source)
+    if not centres:
+        return constrained_complex([], p, [], source, hull=True)
+    # spacing: the median nearest-neighbour distance of the user's points
+    from scipy.spatial import cKDTree
+
+    d, _ = cKDTree(p).query(p, k=2)
+    field = SpacingField(float(np.median(d[:, 1])))
+    hull = shapely.convex_hull(shapely.multipoints(p))
+    region = Region(np.asarray(hull.exterior.coords)[:-1], (), source)
+    cons = place_centres(region, centres, field, source)
+    excl = _exclusion(cons, field)
+    keep = ~shapely.contains_xy(excl, p[:, 0], p[:, 1])
+    return constrained_complex([], p[keep], cons, source, hull=True)
+
+
+def _check_points(p: np.ndarray, source: str) -> None:
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise RegionError(f"{source}: points must be x, y pairs (got shape {p.shape})")
+    if len(p) < 3:
+        raise RegionError(f"{source}: {len(p)} points; a triangulation needs at least 3")
+    bad = ~np.isfinite(p).all(axis=1)
+    if bad.any():
+        raise RegionError(f"{source}: point {int(np.argmax(bad))} is not finite")
+    _, first, inv = np.unique(p, axis=0, return_index=True, return_inverse=True)
+    if len(first) < len(p):
+        dup = int(np.flatnonzero(first[inv.ravel()] != np.arange(len(p)))[0])
+        orig = int(first[inv.ravel()[dup]])
+        raise RegionError(f"{source}: point {dup} is on top of point {orig} {p[dup].tolist()}")
+    c = p - p.mean(axis=0)
+    if np.linalg.svd(c, compute_uv=False)[-1] <= 1e-12 * np.abs(c).max():
+        raise RegionError(f"{source}: all points lie on one line")
