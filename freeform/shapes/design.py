@@ -54,8 +54,12 @@ def circles_inside(region: Region, centers: np.ndarray, radii: np.ndarray) -> np
 
 
 def region_keep(cx: Complex, pk: Packing, region: Region) -> Complex:
-    """The complex with its keep mask: circles wholly inside the region (and any earlier mask)."""
+    """The complex with its keep mask: circles wholly inside the region whose vertices were
+    also drawn inside it (not the points that fill a hole), and any earlier mask."""
     keep = circles_inside(region, pk.centers, pk.radii)
+    if cx.vertices is not None:
+        v = cx.vertices
+        keep &= shapely.contains_xy(region.polygon, v[:, 0], v[:, 1])
     if cx.keep is not None:
         keep &= cx.keep
     return dataclasses.replace(cx, keep=frozen(keep))

@@ -26,6 +26,11 @@ from .region import Region, RegionError
 
 #: A ring vertex turning by more than this is a corner and is kept as a vertex.
 CORNER_DEG = 25.0
+#: Outline points are this many local spacings apart: blue noise with minimum distance s has
+#: Delaunay edges of median length about 1.3 s, and an outline much finer than the inside makes
+#: the packing shrink along the boundary and distorts the shape (measured on a star, an L and
+#: an annulus: 1.15 gave the smallest Hausdorff error of 1.0, 1.15, 1.2, 1.3).
+OUTLINE_STEP = 1.15
 #: Inside points keep at least this fraction of their spacing from every outline.
 EDGE_CLEARANCE = 0.75
 #: Points per unit area per 1/s² that random sequential adsorption reaches with these rules
@@ -103,7 +108,8 @@ def spacing_field(
 
 
 def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
-    """Points along a closed ring (n, 2): its corners, and even steps of the local spacing."""
+    """Points along a closed ring (n, 2): its corners, and even steps of OUTLINE_STEP local
+    spacings between them."""
     z = ring[:, 0] + 1j * ring[:, 1]
     turn = np.degrees(np.abs(np.angle((np.roll(z, -1) - z) / (z - np.roll(z, 1)))))
     corners = np.flatnonzero(turn > CORNER_DEG)
@@ -115,7 +121,7 @@ def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
         piece = z[idx]
         seg = np.abs(np.diff(piece))
         mids = (piece[1:] + piece[:-1]) / 2
-        s = field(np.stack([mids.real, mids.imag], 1))
+        s = OUTLINE_STEP * field(np.stack([mids.real, mids.imag], 1))
         units = np.concatenate([[0.0], np.cumsum(seg / s)])  # arc length in local spacings
         k = max(1, int(np.rint(units[-1])))
         t = np.linspace(0.0, units[-1], k + 1)[:-1]
