@@ -27,7 +27,7 @@ from ..engine.errors import ComplexError
 from ..engine.records import frozen
 from .centres import Centre, Construction, construct
 from .fill import SpacingField, inside_points, outline_points
-from .region import Region, RegionError
+from .region import Region, RegionError, inradius
 
 
 def _ring_segments(start: int, n: int) -> np.ndarray:
@@ -149,6 +149,7 @@ def region_complex(
 ) -> Complex:
     """A disk complex that fills the region (holes filled in, see the module docstring)."""
     source = source or region.source or "region"
+    _check_room(region, field, source)
     cons = place_centres(region, centres, field, source)
     rings = [outline_points(r, field) for r in region.rings]
     excl = _exclusion(cons, field)
@@ -159,6 +160,22 @@ def region_complex(
     fixed = np.concatenate(rings + [k.points[k.outline] for k in cons])
     loose = inside_points(region, field, fixed, rng, exclude=excl)
     return constrained_complex(rings, loose, cons, source)
+
+
+#: A rosette needs a vertex two rings from the boundary whose circle stays inside: the widest
+#: place inside the region must be at least this many spacings from the outline.
+MIN_ROOM = 2.0
+
+
+def _check_room(region: Region, field: SpacingField, source: str) -> None:
+    r = inradius(region)
+    s = float(field(np.array(region.polygon.representative_point().coords))[0])
+    if r < MIN_ROOM * s:
+        raise RegionError(
+            f"{source}: the region is too small for one rosette at spacing {s:.3g}: its widest "
+            f"place is {2 * r:.3g} across, it needs about {2 * MIN_ROOM * s:.3g}; use a smaller "
+            "--spacing or more --points"
+        )
 
 
 def _exclusion(cons: list[Construction], field: SpacingField):
