@@ -21,12 +21,10 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.validation import explain_validity
 
-from ..engine.errors import FreeformError
 from ..engine.records import frozen
+from .errors import RegionError
 
-
-class RegionError(FreeformError):
-    """A region (or the points, or a centrepiece request) cannot be used; names file and place."""
+__all__ = ["Region", "RegionError", "inradius", "make_region", "read_region"]
 
 
 @dataclass(frozen=True, eq=False)

@@ -21,7 +21,7 @@ import svgelements as se
 from shapely.geometry import LineString, MultiPolygon, Polygon
 from shapely.ops import polygonize, unary_union
 
-from .region import RegionError
+from .errors import RegionError
 
 #: A curve is flattened into pieces no longer than this fraction of the drawing's size.
 FLATTEN = 1.0 / 400
