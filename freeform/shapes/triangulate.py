@@ -24,6 +24,7 @@ from shapely.geometry import Point, Polygon
 
 from ..engine.complex import Complex, Gadgets, make_complex
 from ..engine.errors import ComplexError
+from ..engine.points import check_points, delaunay_complex
 from ..engine.records import frozen
 from .centres import Centre, Construction, construct
 from .fill import SpacingField, inside_points, outline_points
@@ -192,10 +193,9 @@ def _exclusion(cons: list[Construction], field: SpacingField):
 def points_complex(points, centres: list[Centre] = (), source: str = "points") -> Complex:
     """Delaunay triangulation of the user's points (n, 2); centrepieces replace the points
     around them. Duplicate points and points all on one line are refused."""
-    p = np.asarray(points, np.float64)
-    _check_points(p, source)
+    p = check_points(points, source)
     if not centres:
-        return constrained_complex([], p, [], source, hull=True)
+        return delaunay_complex(p, source)
     # spacing: the median nearest-neighbour distance of the user's points
     from scipy.spatial import cKDTree
 
@@ -207,21 +207,3 @@ def points_complex(points, centres: list[Centre] = (), source: str = "points") -
     excl = _exclusion(cons, field)
     keep = ~shapely.contains_xy(excl, p[:, 0], p[:, 1])
     return constrained_complex([], p[keep], cons, source, hull=True)
-
-
-def _check_points(p: np.ndarray, source: str) -> None:
-    if p.ndim != 2 or p.shape[1] != 2:
-        raise RegionError(f"{source}: points must be x, y pairs (got shape {p.shape})")
-    if len(p) < 3:
-        raise RegionError(f"{source}: {len(p)} points; a triangulation needs at least 3")
-    bad = ~np.isfinite(p).all(axis=1)
-    if bad.any():
-        raise RegionError(f"{source}: point {int(np.argmax(bad))} is not finite")
-    _, first, inv = np.unique(p, axis=0, return_index=True, return_inverse=True)
-    if len(first) < len(p):
-        dup = int(np.flatnonzero(first[inv.ravel()] != np.arange(len(p)))[0])
-        orig = int(first[inv.ravel()[dup]])
-        raise RegionError(f"{source}: point {dup} is on top of point {orig} {p[dup].tolist()}")
-    c = p - p.mean(axis=0)
-    if np.linalg.svd(c, compute_uv=False)[-1] <= 1e-12 * np.abs(c).max():
-        raise RegionError(f"{source}: all points lie on one line")

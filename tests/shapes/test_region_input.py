@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from shapes_helpers import circle
 
+from freeform.engine.errors import FreeformError
 from freeform.shapes.centres import Centre, odd_plan, parse_centre
 from freeform.shapes.fill import spacing_field
 from freeform.shapes.region import RegionError, inradius, make_region, read_region
@@ -205,5 +206,5 @@ def test_points_are_triangulated_by_delaunay():
     ],
 )
 def test_bad_points_are_named(pts, words):
-    with pytest.raises(RegionError, match=words):
+    with pytest.raises(FreeformError, match=words):
         points_complex(np.array(pts, float), source="pts.csv")
