@@ -121,12 +121,16 @@ def solve_shape_radii(topo: Topology, beta: np.ndarray, tol: float = ANGLE_SUM_T
     u = np.zeros(nv)
     res = residual(u)
     err = float(np.abs(res).max())
+    lu, fresh = None, False
     for it in range(1, 80):
         if err < tol:
             return np.exp(u), it - 1
-        jac = _jacobian(np.exp(u), i, j, k, slot, len(free))
+        if lu is None:  # refactor only when a step with the old factorisation stalls
+            jac = _jacobian(np.exp(u), i, j, k, slot, len(free))
+            lu = splu(jac, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+            fresh = True
         du = np.zeros(nv)
-        du[free] = splu(jac, permc_spec="MMD_AT_PLUS_A").solve(-res)
+        du[free] = lu.solve(-res)
         step, ok = 1.0, False
         for _ in range(40):
             trial = u + step * du
@@ -137,7 +141,13 @@ def solve_shape_radii(topo: Topology, beta: np.ndarray, tol: float = ANGLE_SUM_T
                 break
             step *= 0.5
         if not ok:
-            break
+            if fresh:
+                break
+            lu = None
+            continue
+        if terr > 0.05 * err:
+            lu = None
+        fresh = False
         u, res, err = trial, tres, terr
     if err < ANGLE_SUM_TOL:
         return np.exp(u), it

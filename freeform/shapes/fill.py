@@ -146,6 +146,9 @@ def inside_points(
     or None)."""
     filled = region.filled
     lines = region.polygon.boundary if lines is None else lines
+    for g in (filled, lines, exclude):
+        if g is not None:
+            shapely.prepare(g)
     x0, y0, x1, y1 = filled.bounds
     pts = np.asarray(fixed, float).reshape(-1, 2)
     s_min = field.base
@@ -158,7 +161,6 @@ def inside_points(
         thin = rng.random(len(cand)) < (s_min / sc) ** 2  # density ∝ 1/s²
         cand, sc = cand[thin], sc[thin]
         ok = shapely.contains_xy(filled, cand[:, 0], cand[:, 1])
-        ok &= shapely.distance(shapely.points(cand), lines) >= EDGE_CLEARANCE * sc
         if exclude is not None:
             ok &= ~shapely.contains_xy(exclude, cand[:, 0], cand[:, 1])
         cand, sc = cand[ok], sc[ok]
@@ -172,18 +174,19 @@ def inside_points(
             s_nb = np.where(hit, s_all[np.minimum(nb, len(allp) - 1)], 0.0)
             bad = (hit & (d < 0.5 * (sc[:, None] + s_nb))).any(axis=1)
             cand, sc = cand[~bad], sc[~bad]
+        # the outline test is the dearest: only for the candidates that are left
+        far = ~shapely.dwithin(lines, shapely.points(cand), EDGE_CLEARANCE * sc)
+        cand, sc = cand[far], sc[far]
         if len(cand) > 1:
             pairs = cKDTree(cand).query_pairs(sc.max(), output_type="ndarray")
             if len(pairs):
                 d = np.linalg.norm(cand[pairs[:, 0]] - cand[pairs[:, 1]], axis=1)
                 clash = pairs[d < 0.5 * (sc[pairs[:, 0]] + sc[pairs[:, 1]])]
                 drop = np.zeros(len(cand), bool)
-                for a, b in clash:  # keep the first of each clashing pair
-                    if not drop[a]:
-                        drop[b] = True
+                drop[clash.max(axis=1)] = True  # of each clashing pair keep the first
                 cand = cand[~drop]
         accepted = np.concatenate([accepted, cand])
-        stale = stale + 1 if len(cand) < 4 else 0
+        stale = stale + 1 if len(cand) < max(4, batch // 1000) else 0
         if stale >= 4:
             break
     return accepted

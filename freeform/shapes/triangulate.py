@@ -131,9 +131,13 @@ def constrained_complex(
     if not used.all():
         p = v[np.argmin(used)]
         raise RegionError(f"{source}: point ({p[0]:.6g}, {p[1]:.6g}) lies in no triangle")
+    new = _z_order(v)
+    f = new[f]
+    f = f[np.argsort(_z_key(v[np.argsort(new)][f].mean(axis=1), v), kind="stable")]
+    v = v[np.argsort(new)]
     gad = Gadgets(
-        square=frozen(np.asarray(squares, np.int64)),
-        bowtie=frozen(np.asarray(bowties, np.int64).reshape(-1, 2)),
+        square=frozen(new[np.asarray(squares, np.int64)]),
+        bowtie=frozen(new[np.asarray(bowties, np.int64).reshape(-1, 2)]),
     )
     try:
         return make_complex(f, v, gadgets=gad, source=source)
@@ -161,6 +165,26 @@ def region_complex(
     fixed = np.concatenate(rings + [k.points[k.outline] for k in cons])
     loose = inside_points(region, field, fixed, rng, exclude=excl)
     return constrained_complex(rings, loose, cons, source)
+
+
+def _z_key(p: np.ndarray, frame: np.ndarray, bits: int = 16) -> np.ndarray:
+    """Z-order (Morton) key of points p in the bounding box of ``frame``, (n,) uint64."""
+    lo, size = frame.min(axis=0), max(np.ptp(frame, axis=0).max(), 1e-300)
+    q = np.clip(((p - lo) / size * (1 << bits)).astype(np.uint64), 0, (1 << bits) - 1)
+    key = np.zeros(len(p), np.uint64)
+    for b in range(bits):
+        for axis in range(2):
+            key |= ((q[:, axis] >> np.uint64(b)) & np.uint64(1)) << np.uint64(2 * b + axis)
+    return key
+
+
+def _z_order(v: np.ndarray) -> np.ndarray:
+    """new[old]: vertex numbers along the Z curve, so that neighbours in the plane are
+    neighbours in memory (as the generators number theirs; every later pass gathers faster)."""
+    order = np.argsort(_z_key(v, v), kind="stable")
+    new = np.empty(len(v), np.int64)
+    new[order] = np.arange(len(v))
+    return new
 
 
 #: A rosette needs a vertex two rings from the boundary whose circle stays inside: the widest
