@@ -136,8 +136,11 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     c = data.get("complex")
     if not isinstance(c, dict):
         raise DesignFileError(f"{source}: missing field 'complex' (an object with 'faces')")
-    if "faces" not in c:
-        raise DesignFileError(f"{source}: complex.faces is missing")
+    if "faces" not in c and c.get("vertices") is None:
+        raise DesignFileError(
+            f"{source}: complex.faces is missing (give faces, or vertices alone to have them "
+            "triangulated by Delaunay)"
+        )
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
@@ -151,7 +154,7 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     gadgets = _gadgets(c.get("gadgets"), source)
     try:
         cx = make_complex(
-            c["faces"],
+            c["faces"] if "faces" in c else _delaunay(c["vertices"], source),
             c.get("vertices"),
             n_vertices=c.get("n_vertices"),
             torus=bool(c.get("torus", False)),
@@ -164,6 +167,13 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     except (TypeError, ValueError) as e:
         raise DesignFileError(f"{source}: complex is malformed: {e}") from None
     return cx, params
+
+
+def _delaunay(vertices, source):
+    """Faces for a complex file that gives vertices without faces (issue 11, item 3)."""
+    from .points import check_points, delaunay_faces
+
+    return delaunay_faces(check_points(vertices, f"{source}: complex.vertices"))
 
 
 def _keep(keep, source):
