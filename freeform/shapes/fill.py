@@ -4,6 +4,15 @@ The spacing field s(x, y) is constant (``spacing``) or read from a density image
 stretched over the region's bounding box, grey level g in [0, 1] (0 black), and
 s = s_min · grade^g, so black gets the smallest circles and white ones ``grade`` times larger.
 
+Why the boundary layer matters. With ``--boundary shape`` the packing is a discrete conformal
+map of the complex onto a polygon with the outline's angles; it reproduces the outline only if
+the complex is, conformally, the region. A long arm or a deep bay amplifies any bias in how
+"thick" the boundary strip of the triangulation is (its modulus error times the arm's aspect
+ratio): with blue noise right up to the outline an E-shaped region packed 6 % off its outline.
+So the outline gets a second, hexagon-like row of points at the apexes of equilateral
+triangles on its edges, and the blue noise starts beyond it: 2-3 % on the same E (measured on
+an E, a 12-pointed star, an L and a 5-pointed star, two seeds each; constants below).
+
 Outline points come first: every ring (outer and holes) is cut at its corners (turning more
 than ``CORNER_DEG``) and each piece between corners is divided evenly at the local spacing, so
 that corners are vertices and the packing's boundary can follow the outline. Inside points are
@@ -27,12 +36,13 @@ from .region import Region, RegionError
 #: A ring vertex turning by more than this is a corner and is kept as a vertex.
 CORNER_DEG = 25.0
 #: Outline points are this many local spacings apart: blue noise with minimum distance s has
-#: Delaunay edges of median length about 1.3 s, and an outline much finer than the inside makes
-#: the packing shrink along the boundary and distorts the shape (measured on a star, an L and
-#: an annulus: 1.15 gave the smallest Hausdorff error of 1.0, 1.15, 1.2, 1.3).
-OUTLINE_STEP = 1.15
+#: Delaunay edges of median length about 1.3 s, the same as here.
+OUTLINE_STEP = 1.3
 #: Inside points keep at least this fraction of their spacing from every outline.
-EDGE_CLEARANCE = 0.75
+EDGE_CLEARANCE = 1.2
+#: The row of points just inside the outer outline: one per outline edge, at the apex of the
+#: equilateral triangle on it, kept only if this many spacings from the others in the row.
+ROW_SEPARATION = 0.9
 #: Points per unit area per 1/s² that random sequential adsorption reaches with these rules
 #: (measured: about 0.68 for a constant spacing); used to turn --points N into a spacing.
 RSA_DENSITY = 0.68
@@ -131,6 +141,28 @@ def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
         out.append(pos)
     p = np.concatenate(out)
     return np.stack([p.real, p.imag], 1)
+
+
+def inner_row(outline: np.ndarray, region: Region, field: SpacingField, exclude=None):
+    """Points (k, 2) one row inside the outer ring's outline points (counter-clockwise): the
+    apex of the equilateral triangle on each outline edge, dropped where they crowd (at convex
+    corners) or fall outside, near another outline or in ``exclude``."""
+    z = outline[:, 0] + 1j * outline[:, 1]
+    d = np.roll(z, -1) - z
+    q = z + d / 2 + 1j * d * (np.sqrt(3) / 2)  # the interior lies to the left of the ring
+    q = np.stack([q.real, q.imag], 1)
+    s = field(q)
+    ok = shapely.contains_xy(region.filled, q[:, 0], q[:, 1])
+    ok &= ~shapely.dwithin(region.polygon.boundary, shapely.points(q), 0.75 * ROW_SEPARATION * s)
+    if exclude is not None:
+        ok &= ~shapely.contains_xy(exclude, q[:, 0], q[:, 1])
+    q, s = q[ok], s[ok]
+    keep: list[int] = []
+    for i in range(len(q)):  # walk along the row; near points are the last and first kept
+        near = keep[-8:] + keep[:8]
+        if not near or (np.linalg.norm(q[near] - q[i], axis=1) >= ROW_SEPARATION * s[i]).all():
+            keep.append(i)
+    return q[keep]
 
 
 def inside_points(

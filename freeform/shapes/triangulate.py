@@ -27,7 +27,7 @@ from ..engine.errors import ComplexError
 from ..engine.points import check_points, delaunay_complex
 from ..engine.records import frozen
 from .centres import Centre, Construction, construct
-from .fill import SpacingField, inside_points, outline_points
+from .fill import SpacingField, inner_row, inside_points, outline_points
 from .region import Region, RegionError, inradius
 
 
@@ -162,9 +162,10 @@ def region_complex(
         if excl is not None and shapely.contains_xy(excl, r[:, 0], r[:, 1]).any():
             raise RegionError(f"{source}: a centrepiece reaches the region's outline")
     rng = np.random.default_rng(seed)
-    fixed = np.concatenate(rings + [k.points[k.outline] for k in cons])
+    row = inner_row(rings[0], region, field, excl)
+    fixed = np.concatenate(rings + [row] + [k.points[k.outline] for k in cons])
     loose = inside_points(region, field, fixed, rng, exclude=excl)
-    return constrained_complex(rings, loose, cons, source)
+    return constrained_complex(rings, np.concatenate([row, loose]), cons, source)
 
 
 def _z_key(p: np.ndarray, frame: np.ndarray, bits: int = 16) -> np.ndarray:

@@ -66,9 +66,9 @@ def test_the_packed_boundary_follows_the_outline(shaped):
     assert h <= HAUSDORFF_FRACTION * diam, f"{name}: Hausdorff {h / diam:.3%} of the diameter"
 
 
-def test_the_formula_boundary_does_not_keep_the_star():
+def test_the_formula_boundary_does_not_keep_the_l():
     """Control: the paper's boundary rule packs a blob, so the test above can fail."""
-    reg, _, d = _design(SHAPES["star"], points=500, boundary="formula")
+    reg, _, d = _design(SHAPES["L"], points=500, boundary="formula")
     cx, pk = d.structure.complex, d.structure.packing
     b = cx.topology.boundary_cycle
     moved = _fit(pk.centers[b], cx.vertices[b])
