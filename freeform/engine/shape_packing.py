@@ -211,3 +211,15 @@ def pack_shape(cx: Complex) -> Packing:
         solver="newton",
         iterations=iters,
     )
+
+
+def pack_by_boundary(cx: Complex, boundary: str = "formula", solver: str = "newton") -> Packing:
+    """The packing by a boundary rule: ``formula`` (the paper's radii, :func:`.packing.pack`
+    with ``solver``) or ``shape`` (boundary angle sums from the drawing, Newton)."""
+    from .packing import pack
+
+    if boundary not in BOUNDARY_MODES:
+        raise PackingError(
+            f"--boundary: unknown rule {boundary!r}; choose from {', '.join(BOUNDARY_MODES)}"
+        )
+    return pack_shape(cx) if boundary == "shape" else pack(cx, solver)

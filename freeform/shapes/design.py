@@ -16,24 +16,18 @@ import numpy as np
 import shapely
 
 from ..engine.complex import Complex
-from ..engine.packing import Packing, pack
+from ..engine.packing import Packing
 from ..engine.records import frozen
-from ..engine.shape_packing import BOUNDARY_MODES, fit_similarity, pack_shape
+from ..engine.shape_packing import fit_similarity, pack_by_boundary
 from ..engine.tolerances import GEOM_TOL
-from .region import Region, RegionError
+from .region import Region
 
 
 def pack_boundary(cx: Complex, boundary: str = "shape") -> Packing:
     """Pack by the boundary rule; ``formula`` packings of complexes with coordinates are also
     fitted to the drawing by a similarity (scale included)."""
-    if boundary not in BOUNDARY_MODES:
-        raise RegionError(
-            f"--boundary: unknown rule {boundary!r}; choose from {', '.join(BOUNDARY_MODES)}"
-        )
-    if boundary == "shape":
-        return pack_shape(cx)
-    pk = pack(cx)
-    if cx.vertices is None:
+    pk = pack_by_boundary(cx, boundary)
+    if boundary == "shape" or cx.vertices is None:
         return pk
     z = pk.centers[:, 0] + 1j * pk.centers[:, 1]
     s, t = fit_similarity(z, cx.vertices[:, 0] + 1j * cx.vertices[:, 1])

@@ -96,3 +96,14 @@ def test_a_complex_without_a_drawing_is_refused():
     cx = make_complex([[0, 1, 2], [0, 2, 3]])
     with pytest.raises(PackingError, match="needs the complex's own drawing"):
         pack_shape(cx)
+
+
+def test_the_boundary_rule_is_chosen_by_name():
+    from freeform.engine.packing import pack
+    from freeform.engine.shape_packing import pack_by_boundary
+
+    cx = delaunay(100, seed=1)
+    assert np.array_equal(pack_by_boundary(cx, "formula").radii, pack(cx).radii)
+    assert np.array_equal(pack_by_boundary(cx, "shape").radii, pack_shape(cx).radii)
+    with pytest.raises(PackingError, match="--boundary: unknown rule 'round'"):
+        pack_by_boundary(cx, "round")
