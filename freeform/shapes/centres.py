@@ -17,7 +17,7 @@ constrained triangulation can treat the inside as a hole and leave it to these f
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -34,9 +34,14 @@ class Centre:
     x: float
     y: float
     order: int
+    text: str = field(default="", compare=False, repr=False)  # as the user wrote it
 
     def __str__(self) -> str:
-        return f"{self.x:g},{self.y:g}:{self.order}"
+        return self.text or f"{self.x:g},{self.y:g}:{self.order}"
+
+    def flipped(self) -> Centre:
+        """The same request in a frame with y negated (an SVG region's, see svgread)."""
+        return Centre(self.x, -self.y, self.order, str(self))
 
 
 @dataclass(frozen=True, eq=False)

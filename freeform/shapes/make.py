@@ -76,6 +76,8 @@ def make_region(
     field = spacing_field(reg, spacing=spacing, points=None if spacing else points,
                           grey=grey, grade=grade)  # fmt: skip
     cs = centres_of(centres)
+    if reg.y_down:  # --centre X,Y as the SVG editor shows them
+        cs = [c.flipped() for c in cs]
     cx = region_complex(reg, field, cs, seed=seed, source=str(region))
     cx = _with_gadgets(cx, gadgets, seed, cs)
     pk = pack_boundary(cx, boundary)

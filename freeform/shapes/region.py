@@ -11,6 +11,7 @@ Every problem is a :class:`RegionError` whose message names the file and what is
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 from dataclasses import dataclass
@@ -34,11 +35,14 @@ class Region:
     outer : (n, 2) float64  counter-clockwise, not repeating its first point
     holes : tuple of (m, 2) float64, each clockwise
     source: str             where it came from (the file name), for messages
+    y_down: bool            True for an SVG: the file's y axis points down, and the region
+                            is that drawing with y negated (so designs stand upright)
     """
 
     outer: np.ndarray
     holes: tuple[np.ndarray, ...]
     source: str = ""
+    y_down: bool = False  # read from an SVG: y here is minus the file's y (svgread)
 
     @property
     def polygon(self) -> Polygon:
@@ -154,7 +158,7 @@ def read_region(path) -> Region:
     if suffix == ".svg":
         from .svgread import svg_rings
 
-        return make_region(svg_rings(p), name)
+        return dataclasses.replace(make_region(svg_rings(p), name), y_down=True)
     if suffix != ".json":
         _fail(name, "a region file must be .svg or .json")
     try:

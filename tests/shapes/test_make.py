@@ -79,3 +79,16 @@ def test_grade_without_density_is_refused(tmp_path):
     p.write_text(json.dumps({"region": [L_SHAPE.tolist()]}))
     with pytest.raises(RegionError, match="--grade needs --density"):
         make_region(str(p), grade=3.0)
+
+
+def test_svg_centres_are_given_in_the_files_own_coordinates(tmp_path):
+    """SVG's y axis points down; the region is flipped upright, the --centre point with it."""
+    p = tmp_path / "box.svg"
+    p.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" width="100" height="100">'
+        '<rect x="0" y="0" width="100" height="60"/></svg>'
+    )
+    made = make_region(str(p), points=600, centres=["30,20:16"])
+    assert _order_at(_rosettes(made), made, 30, -20) == 16
+    with pytest.raises(RegionError, match=r"--centre 30,80:16: the point lies outside"):
+        make_region(str(p), points=600, centres=["30,80:16"])
