@@ -119,12 +119,27 @@ def spacing_field(
 
 def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
     """Points along a closed ring (n, 2): its corners, and even steps of OUTLINE_STEP local
-    spacings between them."""
+    spacings between them.
+
+    Corners closer than 3/4 of a step (along the ring) to a sharper corner are not kept (a
+    hand-drawn outline has many small jags); a ring shorter than three steps gets three points.
+    """
     z = ring[:, 0] + 1j * ring[:, 1]
     turn = np.degrees(np.abs(np.angle((np.roll(z, -1) - z) / (z - np.roll(z, 1)))))
-    corners = np.flatnonzero(turn > CORNER_DEG)
-    if not len(corners):
-        corners = np.array([0])
+    arc_at = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(np.append(z, z[0]))))])
+    total = arc_at[-1]
+    step = OUTLINE_STEP * field(ring)
+    corners: list[int] = []
+    for i in sorted(np.flatnonzero(turn > CORNER_DEG), key=lambda i: -turn[i]):
+        gap = np.abs(arc_at[corners] - arc_at[i]) if corners else np.array([np.inf])
+        if (np.minimum(gap, total - gap) >= 0.75 * step[i]).all():
+            corners.append(int(i))
+    corners = np.sort(np.asarray(corners or [0], np.int64))
+    if total < 3 * step.min():  # too short to follow: three points evenly round it
+        at = np.arange(3) * total / 3
+        pos = np.interp(at, arc_at, np.append(z, z[0]).real)
+        pos = pos + 1j * np.interp(at, arc_at, np.append(z, z[0]).imag)
+        return np.stack([pos.real, pos.imag], 1)
     out = []
     for a, b in zip(corners, np.roll(corners, -1), strict=True):
         idx = np.arange(a, b + (len(z) if b <= a else 0) + 1) % len(z)

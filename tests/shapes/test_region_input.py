@@ -208,3 +208,27 @@ def test_points_are_triangulated_by_delaunay():
 def test_bad_points_are_named(pts, words):
     with pytest.raises(FreeformError, match=words):
         points_complex(np.array(pts, float), source="pts.csv")
+
+
+def test_a_jagged_outline_keeps_only_corners_a_step_apart():
+    from freeform.shapes.fill import OUTLINE_STEP, outline_points
+
+    t = np.linspace(0, 2 * np.pi, 2000, endpoint=False)
+    r = 1 + 0.002 * (np.arange(2000) % 2)  # a jag at every point, far finer than the spacing
+    ring = np.stack([r * np.cos(t), r * np.sin(t)], 1)
+    reg = make_region([ring])
+    field = spacing_field(reg, spacing=0.1)
+    p = outline_points(reg.outer, field)
+    gaps = np.linalg.norm(np.diff(np.vstack([p, p[:1]]), axis=0), axis=1)
+    assert gaps.min() >= 0.5 * OUTLINE_STEP * 0.1
+    want = 2 * np.pi / (OUTLINE_STEP * 0.1)
+    assert 0.8 * want <= len(p) <= 1.25 * want
+
+
+def test_a_tiny_hole_gets_three_outline_points():
+    from freeform.shapes.fill import outline_points
+
+    reg = make_region([circle(1.0), circle(0.01)[::-1]])
+    assert len(outline_points(reg.holes[0], spacing_field(reg, spacing=0.1))) == 3
+    cx = region_complex(reg, spacing_field(reg, spacing=0.1))
+    assert cx.n_vertices > 100
