@@ -7,7 +7,8 @@ cut the plane into faces (shapely's polygonize), a face is filled when the windi
 point inside it is nonzero (or odd), and all elements' filled faces are united. One connected
 piece with holes must remain.
 
-SVG's y axis points down; the region is flipped (y → −y) so that a design stands the way the
+Coordinates are the file's user units (its viewBox, as an editor shows them), whatever its
+width and height in mm or px. SVG's y axis points down; the region is flipped (y → −y) so that a design stands the way the
 drawing does. Text is not outlined here: it must be converted to paths first.
 """
 
@@ -69,10 +70,23 @@ def svg_rings(path: Path) -> list[np.ndarray]:
         )
     if not isinstance(filled, Polygon):
         raise RegionError(f"{name}: the paths do not enclose a region")
+    # back from svgelements' pixels to the file's user units (its viewBox), then y up
+    to_user = _user_units(svg)
     flip = np.array([1.0, -1.0])
-    rings = [np.asarray(filled.exterior.coords)[:-1] * flip]
-    rings += [np.asarray(h.coords)[:-1] * flip for h in filled.interiors]
+    rings = [to_user(np.asarray(filled.exterior.coords)[:-1]) * flip]
+    rings += [to_user(np.asarray(h.coords)[:-1]) * flip for h in filled.interiors]
     return rings
+
+
+def _user_units(svg):
+    """points (n, 2) in svgelements' output (pixels) → the root viewBox's user units, which
+    are what an SVG editor shows (and what --centre is given in)."""
+    vt = getattr(svg, "viewbox_transform", None)
+    if not vt:
+        return lambda p: p
+    m = ~se.Matrix(vt)
+    a, b, c, d, e, f = m.a, m.b, m.c, m.d, m.e, m.f
+    return lambda p: np.stack([a * p[:, 0] + c * p[:, 1] + e, b * p[:, 0] + d * p[:, 1] + f], 1)
 
 
 def _size(shapes) -> float:

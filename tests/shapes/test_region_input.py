@@ -232,3 +232,16 @@ def test_a_tiny_hole_gets_three_outline_points():
     assert len(outline_points(reg.holes[0], spacing_field(reg, spacing=0.1))) == 3
     cx = region_complex(reg, spacing_field(reg, spacing=0.1))
     assert cx.n_vertices > 100
+
+
+def test_svg_coordinates_are_the_files_user_units(tmp_path):
+    """An editor's file in mm with a viewBox: the region is in viewBox units, not pixels."""
+    p = tmp_path / "mm.svg"
+    p.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" width="210mm" height="297mm" '
+        'viewBox="0 0 210 297"><g transform="translate(10,5)">'
+        '<rect x="20" y="30" width="100" height="50" style="fill:none;stroke:#000"/>'
+        "</g></svg>"
+    )
+    r = read_region(p)
+    assert r.polygon.bounds == pytest.approx((30, -85, 130, -35))
