@@ -8,8 +8,9 @@ point inside it is nonzero (or odd), and all elements' filled faces are united. 
 piece with holes must remain.
 
 Coordinates are the file's user units (its viewBox, as an editor shows them), whatever its
-width and height in mm or px. SVG's y axis points down; the region is flipped (y → −y) so that a design stands the way the
-drawing does. Text is not outlined here: it must be converted to paths first.
+width and height in mm or px. SVG's y axis points down; the region is flipped (y → −y) so
+that a design stands the way the drawing does. Text is not outlined here: it must be
+converted to paths first.
 """
 
 from __future__ import annotations
