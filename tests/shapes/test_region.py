@@ -106,7 +106,7 @@ def test_the_hole_is_filled_in_the_complex_and_left_out_of_the_design():
 
 
 def test_a_convex_region_is_mostly_covered():
-    reg, _, d = _design([circle(1.0)], points=1500)
+    reg, _, d = _design([circle(1.0)], points=600)
     cover = shapely.union_all([Polygon(p["points"]) for p in d.polygons()])
     frac = cover.intersection(reg.polygon).area / reg.area
     assert frac >= MIN_COVER, f"covered {frac:.1%}"
@@ -116,7 +116,7 @@ def test_a_convex_region_is_mostly_covered():
 def test_a_centrepiece_has_its_order_near_its_point(order):
     rings = [circle(1.0)]
     c = Centre(0.1, -0.05, order)
-    reg, field, d = _design(rings, points=900, centres=[c])
+    reg, field, d = _design(rings, points=600, centres=[c])
     _check_centres(d, [c], field.base)
 
 
