@@ -177,8 +177,8 @@ def fit_similarity(a: np.ndarray, b: np.ndarray) -> tuple[complex, complex]:
     a, b : (n,) complex128. A similarity never reflects: s is a single complex number.
 
     >>> s, t = fit_similarity(np.array([0, 1, 1j]), np.array([1, 1 + 2j, -1]))
-    >>> complex(round(s.real, 12), round(s.imag, 12)), complex(round(t.real, 12), round(t.imag, 12))
-    ((2j), (1+0j))
+    >>> bool(abs(s - 2j) < 1e-12 and abs(t - 1) < 1e-12)
+    True
     """
     ca, cb = a - a.mean(), b - b.mean()
     s = np.sum(np.conj(ca) * cb) / max(np.sum(np.abs(ca) ** 2), 1e-300)

@@ -86,7 +86,7 @@ def make_region(rings, source: str = "") -> Region:
     >>> make_region([[[0, 0], [1, 0], [2, 0]]], "flat.json")
     Traceback (most recent call last):
     ...
-    freeform.shapes.region.RegionError: flat.json: ring 0 (the outer ring) has zero area
+    freeform.shapes.errors.RegionError: flat.json: ring 0 (the outer ring) has zero area
     """
     if not isinstance(rings, (list, tuple)) or not rings:
         _fail(source, "region must be a list of rings: the outer ring, then any holes")
