@@ -9,8 +9,9 @@ a random greedy matching of triangles across interior edges, each matched quad b
 gadget with chance S, a bowtie with chance B, or staying two triangles. Gadgets never share a
 face (engine/gadgets.gadget_layout's rule), because matched quads are disjoint.
 
-Only strictly convex quads are used, so the new vertices lie inside them and the drawing stays
-a valid triangulation. Faces already in a gadget, and faces at the ``avoid`` vertices
+Only convex quads with no corner sharper than MIN_CORNER_DEG or blunter than its supplement are
+used, so the new vertices lie inside them, the drawing stays a valid triangulation, and the
+gadgets' fillers rarely fall back to bent strands. Faces already in a gadget, and faces at the ``avoid`` vertices
 (centrepieces, whose degree must not change), are left alone.
 """
 
@@ -77,7 +78,7 @@ def place_gadgets(cx: Complex, square: float, bowtie: float, seed: int = 1, avoi
     k = np.flatnonzero((twin >= 0) & (v0 < v1))
     p, q, r, s = v0[k], v1[k], opp[k], opp[twin[k]]
     xy = cx.vertices
-    convex = _strictly_convex(xy[p], xy[s], xy[q], xy[r])
+    convex = _good_quads(xy[p], xy[s], xy[q], xy[r])
     k, p, q, r, s = (a[convex] for a in (k, p, q, r, s))
     rng = np.random.default_rng(seed)
     perm = rng.permutation(len(k))
@@ -125,10 +126,20 @@ def place_gadgets(cx: Complex, square: float, bowtie: float, seed: int = 1, avoi
     return make_complex(f_all, v_all, keep=keep, gadgets=gad, source=src)
 
 
-def _strictly_convex(a, b, c, d) -> np.ndarray:
-    """(n,) bool: the quads a, b, c, d (counter-clockwise) turn left at every corner."""
+#: Quads used for gadgets have every corner angle within [this, 180° − this]. Squat quads give
+#: gadgets whose fillers fall back to bent strands (``broken_fillers``); measured on three
+#: 1,000-point Delaunay complexes: 25 such fillers for 1,478 gadgets with any convex quad,
+#: 10 for 1,138 at 45°, 2 for 842 at 60°.
+MIN_CORNER_DEG = 60.0
+
+
+def _good_quads(a, b, c, d) -> np.ndarray:
+    """(n,) bool: the quads a, b, c, d (counter-clockwise) are convex with every corner angle
+    in [MIN_CORNER_DEG, 180° − MIN_CORNER_DEG]."""
     quad = np.stack([a, b, c, d], axis=1)
-    e = np.roll(quad, -1, axis=1) - quad
-    turn = cross2(e, np.roll(e, -1, axis=1))
-    scale = (np.linalg.norm(e, axis=2) ** 2).max(axis=1)
-    return (turn > 1e-9 * scale[:, None]).all(axis=1)
+    e = np.roll(quad, -1, axis=1) - quad  # edge leaving each corner
+    back = -np.roll(e, 1, axis=1)  # edge arriving, reversed
+    turn = cross2(back, e)  # > 0 where the quad turns left (convex corner)
+    ang = np.degrees(np.arctan2(-turn, (e * back).sum(axis=2)) % (2 * np.pi))
+    lo, hi = MIN_CORNER_DEG, 180.0 - MIN_CORNER_DEG
+    return ((ang >= lo) & (ang <= hi)).all(axis=1)

@@ -19,9 +19,9 @@ def base():
 def test_placed_gadgets_are_valid_and_about_as_many_as_asked(base):
     g = place_gadgets(base, 0.3, 0.2, seed=1)
     n_s, n_b = len(g.gadgets.square), len(g.gadgets.bowtie)
-    quads = len(base.faces) / 2  # at most this many disjoint quads
-    assert 0.15 * quads < n_s < 0.3 * quads and 0.1 * quads < n_b < 0.2 * quads
-    assert n_s > 1.2 * n_b
+    assert 1.1 < n_s / n_b < 2.2  # the chances' ratio is 1.5
+    more = place_gadgets(base, 0.6, 0.4, seed=1)  # twice the chances, same quads drawn
+    assert 1.6 < more.gadgets.count / g.gadgets.count < 2.4
     # make_complex checked every gadget (degree 4, two common neighbours, no shared face);
     # the new vertices are exactly the gadgets' own
     new = np.arange(base.n_vertices, g.n_vertices)
