@@ -11,8 +11,8 @@ face (engine/gadgets.gadget_layout's rule), because matched quads are disjoint.
 
 Only convex quads with no corner sharper than MIN_CORNER_DEG or blunter than its supplement are
 used, so the new vertices lie inside them, the drawing stays a valid triangulation, and the
-gadgets' fillers rarely fall back to bent strands. Faces already in a gadget, and faces at the ``avoid`` vertices
-(centrepieces, whose degree must not change), are left alone.
+gadgets' fillers rarely fall back to bent strands. Faces already in a gadget, and faces at the
+``avoid`` vertices (centrepieces, whose degree must not change), are left alone.
 """
 
 from __future__ import annotations
