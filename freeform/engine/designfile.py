@@ -7,8 +7,8 @@ a keep mask, and reports problems naming the file and the field.
 
 from __future__ import annotations
 
-import json
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -16,39 +16,76 @@ import numpy as np
 
 from .complex import Complex, Gadgets, make_complex
 from .design import Design
-from .errors import ComplexError, DesignFileError
-from .params import Params
+from .errors import ComplexError, DesignFileError, ParameterError, show
+from .jsonin import gunzip, loads_text
+from .limits import check, limit
+from .params import Params, validate
 from .records import frozen
 
 FORMAT = "freeform-design"
 VERSION = 1
 
 
+#: Coordinates are written rounded to this fraction of the design's size: the float64 layout
+#: is only good to about TANGENCY_TOL (1e-9) relative anyway, and fewer digits are a smaller,
+#: faster file. Decimal places, not binary steps, so that each number prints short.
+ROUND_REL = 1e-9
+
+
 def _pairs(a: np.ndarray) -> list:
     return np.asarray(a, np.float64).reshape(-1, 2).tolist()
 
 
-def design_to_dict(d: Design, extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The design file as a JSON-ready dict."""
+def coordinate_digits(d: Design) -> int:
+    """Decimal places that keep every coordinate within ROUND_REL of the design's size (the
+    larger side of the circles' bounding box): the smallest k with 10^-k <= ROUND_REL·size."""
+    pk = d.structure.packing
+    c, r = pk.centers, pk.radii
+    size = 1.0
+    if len(c):
+        lo, hi = (c - r[:, None]).min(0), (c + r[:, None]).max(0)
+        size = max(float((hi - lo).max()), 1e-300)
+    return max(0, math.ceil(-math.log10(ROUND_REL * size) - 1e-12))
+
+
+def design_to_dict(
+    d: Design, extra: dict[str, Any] | None = None, *, digits: int | None = None
+) -> dict[str, Any]:
+    """The design file as a dict.
+
+    ``digits=None``: JSON-ready lists at full precision (for tests and small uses). With
+    ``digits`` (see :func:`coordinate_digits`): coordinates rounded to that many decimals and
+    kept as numpy arrays, for :func:`encode` (orjson writes arrays without Python lists).
+    """
+    arrays = digits is not None
     s = d.structure
     cx, pk = s.complex, s.packing
+
+    def xy(a, n=2):
+        a = np.asarray(a, np.float64).reshape(-1, n)
+        return np.round(a, digits) if arrays else a.tolist()
+
+    def num(a):
+        a = np.asarray(a, np.float64)
+        return np.round(a, digits) if arrays else a.tolist()
+
     out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
         "params": _params_dict(d),
-        "complex": complex_to_dict(cx),
+        "complex": complex_to_dict(cx, arrays=arrays),
         "packing": {
-            "centers": _pairs(pk.centers),
-            "radii": pk.radii.tolist(),
-            "lattice": None if pk.lattice is None else _pairs(pk.lattice),
+            "centers": xy(pk.centers),
+            "radii": num(pk.radii),
+            "lattice": None if pk.lattice is None else xy(pk.lattice),
             "angle_error": pk.angle_error,
             "tangency_error": pk.tangency_error,
         },
-        "polygons": d.polygons(),
-        "rosettes": d.rosettes(),
-        "segments": np.asarray(d.segments, np.float64).tolist(),
-        "strands": d.strands(),
-        "crossings": d.crossings(),
+        "polygons": _polygons(d, xy),
+        "rosettes": _rosettes(d, digits),
+        "segments": xy(d.segments, 4),
+        "strands": None,
+        "crossings": None,
         "stats": {
             "rosettes": int(s.kept.sum()),
             "segments": len(d.segments),
@@ -59,12 +96,91 @@ def design_to_dict(d: Design, extra: dict[str, Any] | None = None) -> dict[str, 
             "alternation_conflicts": s.strands.conflicts,
         },
     }
+    out["strands"], out["crossings"] = _strands_and_crossings(d, xy, digits)
     if d.auto_tau is not None:  # quality branch: the per-circle τ and how it was found
         out["tau_field"] = d.auto_tau.tau.tolist()
         out["stats"]["auto_tau"] = d.auto_tau.summary()
     if extra:
         out.update(extra)
     return out
+
+
+def _polygons(d: Design, xy) -> list[dict]:
+    """As Design.polygons(), the points through ``xy`` (lists or rounded arrays)."""
+    from .patch import CYCLIC, KIND_NAMES
+
+    p = d.structure.patch
+    pts = p.points(d.tau)
+    g = np.asarray(d.structure.motifs.drawn_polys, np.int64)
+    kinds, verts = p.kind[g], p.vertex[g]
+    lo, hi = p.poly_ptr[g], p.poly_ptr[g + 1]
+    allxy = xy(np.stack([pts.real, pts.imag], 1))
+    return [
+        {
+            "kind": KIND_NAMES[k],
+            "vertex": int(v) if k == CYCLIC else None,
+            "points": allxy[a:b],
+        }
+        for k, v, a, b in zip(kinds.tolist(), verts.tolist(), lo.tolist(), hi.tolist(), strict=True)
+    ]
+
+
+def _rosettes(d: Design, digits: int | None) -> list[dict]:
+    s = d.structure
+    verts = np.flatnonzero(s.kept)
+    order = s.patch.sizes[s.patch.cyclic_of_vertex[verts]]
+    c = s.packing.centers[verts]
+    if digits is not None:
+        c = np.round(c, digits)
+    return [
+        {"vertex": v, "order": n, "center": xy}
+        for v, n, xy in zip(verts.tolist(), order.tolist(), c.tolist(), strict=True)
+    ]
+
+
+def _strands_and_crossings(d: Design, xy, digits: int | None):
+    """As Design.strands() and Design.crossings(), from one strand listing, vectorised."""
+    st = d.structure.strands
+    pieces, where = d.strand_listing()
+    strands = [{"points": xy(np.stack([p.real, p.imag], 1)), "closed": bool(c)} for p, c in pieces]
+    if not len(st.over):
+        return strands, []
+    over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]
+    under = where[st.ptr[st.under[:, 0]] + st.under[:, 1]]
+    starts = np.cumsum([0] + [len(p) for p, _ in pieces])
+    flat = np.concatenate([p for p, _ in pieces])
+    z = flat[starts[over[:, 0]] + over[:, 1]]
+    pt = np.stack([z.real, z.imag], 1)
+    if digits is not None:
+        return strands, _crossings_fragment(np.round(pt, digits), over, under)
+    return strands, [
+        {"point": p, "over": o, "under": u}
+        for p, o, u in zip(pt.tolist(), over.tolist(), under.tolist(), strict=True)
+    ]
+
+
+def _crossings_fragment(pt: np.ndarray, over: np.ndarray, under: np.ndarray):
+    """The crossings list, ``[{"point":[x,y],"over":[a,b],"under":[c,d]},...]``, as ready JSON
+    (an orjson Fragment): a million small dicts cost seconds to build and encode, so each
+    column is encoded once by orjson, split into rows (rows of numbers hold no brackets), and
+    the rows are interleaved with the fixed text by list slicing."""
+    import orjson
+
+    def rows(a):
+        text = orjson.dumps(np.ascontiguousarray(a), option=orjson.OPT_SERIALIZE_NUMPY)
+        return text[2:-2].split(b"],[")
+
+    c = len(pt)
+    parts: list = [b""] * (7 * c)
+    parts[0::7] = [b'{"point":['] * c
+    parts[1::7] = rows(pt)
+    parts[2::7] = [b'],"over":['] * c
+    parts[3::7] = rows(np.asarray(over, np.int64))
+    parts[4::7] = [b'],"under":['] * c
+    parts[5::7] = rows(np.asarray(under, np.int64))
+    parts[6::7] = [b"]},"] * c
+    parts[-1] = b"]}"
+    return orjson.Fragment(b"[" + b"".join(parts) + b"]")
 
 
 def _params_dict(d: Design) -> dict[str, Any]:
@@ -83,19 +199,98 @@ def _params_dict(d: Design) -> dict[str, Any]:
     return out
 
 
-def complex_to_dict(cx: Complex) -> dict[str, Any]:
+def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
+    """The complex as the design file stores it. Its own drawing (``vertices``) is input, not
+    layout: it is written at full precision. ``arrays``: numpy arrays instead of lists."""
+    conv = (lambda a: a) if arrays else (lambda a: a.tolist())  # noqa: E731
+    v = None if cx.vertices is None else np.asarray(cx.vertices, np.float64).reshape(-1, 2)
     return {
-        "vertices": None if cx.vertices is None else _pairs(cx.vertices),
+        "vertices": None if v is None else conv(v),
         "n_vertices": cx.n_vertices,
-        "faces": cx.faces.tolist(),
+        "faces": conv(np.asarray(cx.faces, np.int64)),
         "torus": cx.torus,
-        "gadgets": {"square": cx.gadgets.square.tolist(), "bowtie": cx.gadgets.bowtie.tolist()},
-        "keep": None if cx.keep is None else cx.keep.astype(bool).tolist(),
+        "gadgets": {
+            "square": conv(np.asarray(cx.gadgets.square, np.int64)),
+            "bowtie": conv(np.asarray(cx.gadgets.bowtie, np.int64).reshape(-1, 2)),
+        },
+        "keep": None if cx.keep is None else conv(np.asarray(cx.keep, bool)),
     }
 
 
+def encode(d: Design, extra: dict[str, Any] | None = None, gz: bool = False) -> bytes:
+    """The design file's bytes: compact JSON (orjson, coordinates rounded by
+    :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast)."""
+    import orjson
+
+    data = design_to_dict(d, extra, digits=coordinate_digits(d))
+    _check_finite(data)
+    raw = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)
+    if gz:
+        import gzip
+
+        return gzip.compress(raw, compresslevel=1, mtime=0)
+    return raw
+
+
+def _check_finite(data: dict) -> None:
+    """orjson writes NaN as null; a design file never holds either (json.dumps refused NaN)."""
+    for key in ("segments",):
+        a = data[key]
+        if isinstance(a, np.ndarray) and a.size and not np.isfinite(a).all():
+            row = int(np.argmax(~np.isfinite(a).all(axis=1)))
+            raise ValueError(f"design file: {key}[{row}] is not finite")
+    c = data["packing"]["centers"]
+    if isinstance(c, np.ndarray) and c.size and not np.isfinite(c).all():
+        raise ValueError("design file: packing.centers holds a non-finite value")
+
+
 def dumps(d: Design, extra: dict[str, Any] | None = None) -> str:
-    return json.dumps(design_to_dict(d, extra), separators=(",", ":"), allow_nan=False)
+    """The design file as text (see :func:`encode`)."""
+    return encode(d, extra).decode("utf-8")
+
+
+def _leading_fields(raw: bytes) -> dict | None:
+    """A design file as :func:`encode` writes it, parsed only up to the fields a reader uses.
+
+    Reading needs format, version, params and complex, which :func:`encode` writes first; the
+    rest (packing, polygons, segments, strands, ...: 95 % of the bytes at 20k points) is
+    derived and recomputed, and materialising it as Python lists costs seconds. So: cut before
+    ``,"packing":`` and parse the head alone. Anything unexpected (another writer's key order,
+    a string that happens to hold the marker, a file that does not end with its closing brace,
+    i.e. a truncated one) returns None and the caller parses the whole file.
+    """
+    import orjson
+
+    if not raw.startswith(b'{"format":"freeform-design"') or not raw.rstrip().endswith(b"}"):
+        return None
+    cut = raw.find(b',"packing":')
+    if cut < 0:
+        return None
+    try:
+        data = orjson.loads(raw[:cut] + b"}")
+    except orjson.JSONDecodeError:
+        return None
+    return data if isinstance(data, dict) and isinstance(data.get("complex"), dict) else None
+
+
+def loads(raw: bytes, source: str) -> Any:
+    """Design-file bytes → data (gzip-compressed or not, recognised by their magic number).
+
+    A file as :func:`encode` writes it is read by its leading fields alone (fast, orjson);
+    anything else goes through the careful parser, which refuses what the engine cannot take:
+    nesting deeper than the limit, a number longer than the limit (a 400-digit coordinate, a
+    5,000-digit index). NaN and Infinity pass, to be refused by name where they stand.
+    """
+    if raw[:2] == b"\x1f\x8b":
+        raw = gunzip(raw, source)
+    lead = _leading_fields(raw)
+    if lead is not None:
+        return lead
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise DesignFileError(f"{source}: cannot read: not UTF-8 text (byte {e.start})") from None
+    return loads_text(text, source)
 
 
 # ----------------------------------------------------------------------------- reading
@@ -104,33 +299,33 @@ def dumps(d: Design, extra: dict[str, Any] | None = None) -> str:
 def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     """Read a complex (and the params stored with it) from a design or complex file.
 
-    Returns (complex, params dict possibly empty). Raises DesignFileError naming the file and
-    the field, or ComplexError naming the file and the face/vertex.
+    Returns (complex, params dict possibly empty, already checked). Raises DesignFileError
+    naming the file and the field, or ComplexError naming the file and the face/vertex. The
+    file's size, its nesting and the length of each number are checked against
+    :mod:`.limits` before they are parsed.
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        if p.is_dir():
+            raise DesignFileError(f"{p}: is a directory, not a design or complex file")
+        with p.open("rb") as fh:
+            raw = fh.read(int(limit("file_bytes")) + 1)
     except FileNotFoundError:
         raise DesignFileError(f"{p}: no such file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise DesignFileError(f"{p}: cannot read: {e}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise DesignFileError(
-            f"{p}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"
-        ) from None
-    return parse(data, str(p))
+    except OSError as e:
+        raise DesignFileError(f"{p}: cannot read: {e.strerror or type(e).__name__}") from None
+    check("file_bytes", len(raw), f"{p}: size")
+    return parse(loads(raw, str(p)), str(p))
 
 
 def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     if not isinstance(data, dict):
         raise DesignFileError(f"{source}: expected a JSON object at the top level")
     if "format" in data and data["format"] != FORMAT:
-        raise DesignFileError(f"{source}: format is {data['format']!r}, expected {FORMAT!r}")
+        raise DesignFileError(f"{source}: format is {show(data['format'])}, expected {FORMAT!r}")
     if "version" in data and data["version"] != VERSION:
         raise DesignFileError(
-            f"{source}: version {data['version']!r} is not supported "
+            f"{source}: version {show(data['version'])} is not supported "
             f"(this program reads version {VERSION})"
         )
     c = data.get("complex")
@@ -145,27 +340,38 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
     known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver"}
-    unknown = sorted(set(params) - known)
+    unknown = sorted(set(params) - known, key=str)
     if unknown:
         raise DesignFileError(
-            f"{source}: params.{unknown[0]} is not a parameter (known: {', '.join(sorted(known))})"
+            f"{source}: params.{show(unknown[0])[1:-1]} is not a parameter "
+            f"(known: {', '.join(sorted(known))})"
         )
+    params_from_dict(params, source=source)  # checked here, so errors name the file
+    torus = c.get("torus", False)
+    if not isinstance(torus, bool):
+        raise DesignFileError(f"{source}: complex.torus must be true or false (got {show(torus)})")
     keep = c.get("keep", data.get("keep"))
     gadgets = _gadgets(c.get("gadgets"), source)
+    n_vertices = c.get("n_vertices")
+    if n_vertices is not None and (isinstance(n_vertices, bool) or not isinstance(n_vertices, int)):
+        raise DesignFileError(
+            f"{source}: complex.n_vertices must be an integer (got {show(n_vertices)})"
+        )
     try:
         cx = make_complex(
             c["faces"] if "faces" in c else _delaunay(c["vertices"], source),
             c.get("vertices"),
-            n_vertices=c.get("n_vertices"),
-            torus=bool(c.get("torus", False)),
+            n_vertices=n_vertices,
+            torus=torus,
             keep=_keep(keep, source),
             gadgets=gadgets,
             source=source,
+            field="complex.",
         )
     except ComplexError:
         raise
-    except (TypeError, ValueError) as e:
-        raise DesignFileError(f"{source}: complex is malformed: {e}") from None
+    except (TypeError, ValueError, OverflowError) as e:
+        raise DesignFileError(f"{source}: complex is malformed: {show(str(e))[1:-1]}") from None
     return cx, params
 
 
@@ -205,16 +411,22 @@ def _gadgets(g, source) -> Gadgets:
             f"{source}: complex.gadgets: square must be a list of vertices, "
             "bowtie a list of [a, b] edges"
         ) from None
-    bad = [x for x in np.concatenate([sq, bt.ravel()]) if not float(x).is_integer()]
+    every = np.concatenate([sq, bt.ravel()])
+    bad = [x for x in every if not (float(x).is_integer() and 0 <= x < 2**53)]
     if bad:
-        name = f"{float(bad[0]):g}"
-        raise DesignFileError(f"{source}: complex.gadgets names {name}, not a vertex index")
+        raise DesignFileError(
+            f"{source}: complex.gadgets names {show(float(bad[0]))}, not a vertex index"
+        )
     return Gadgets(
         square=frozen(sq.astype(np.int64)), bowtie=frozen(bt.reshape(-1, 2).astype(np.int64))
     )
 
 
-def params_from_dict(d: dict[str, Any], base: Params | None = None) -> Params:
+def params_from_dict(
+    d: dict[str, Any], base: Params | None = None, source: str | None = None
+) -> Params:
+    """The params of a design file over ``base``. With ``source`` (the file), errors name
+    the file and the field: ``design.json: params.tau must be ...``."""
     base = base or Params()
     changes = {}
     d = dict(d)
@@ -222,11 +434,22 @@ def params_from_dict(d: dict[str, Any], base: Params | None = None) -> Params:
     # values are not read back: like the packing, the field is recomputed (deterministically)
     # from the complex and the params.
     start = d.pop("tau_start", None)
+    where = "tau_start" if start is not None else "tau"
     if d.get("tau") == "auto":
         d["tau"] = start if start is not None else base.tau
         d["tau_auto"] = True
+    elif start is not None:
+        where = "tau"
     for k, v in d.items():
         if k == "layers" and isinstance(v, float) and math.isfinite(v) and v.is_integer():
             v = int(v)
         changes[k] = v
-    return base.with_(**changes)
+
+    def name(field: str) -> str:
+        f = where if field == "tau" else field
+        return f"{source}: params.{f}" if source else f"params.{f}"
+
+    try:
+        return validate(replace(base, **changes), name)
+    except TypeError as e:  # an unknown field (callers outside parse)
+        raise ParameterError(f"{name('')[:-1]}: {e}") from None

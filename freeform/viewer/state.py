@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from freeform.draw import Look
 from freeform.engine.params import Params
+from freeform.look import Look
 from freeform.sources import Source
 from freeform.viewer.animation import Animation
 from freeform.viewer.camera import Camera
@@ -29,7 +29,7 @@ class Action:
     arg: object = None
 
 
-#: the actions the application understands (see ``App.run_action``)
+#: the actions the application understands (``actions.HANDLERS``)
 ACTIONS = (
     "rebuild",  # build state.source with state.params (a new complex, layers or solver)
     "load",  # arg: path of a design/complex file

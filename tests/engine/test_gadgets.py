@@ -12,7 +12,7 @@ from test_strands import check_faces, check_strands
 
 from freeform.cli import main
 from freeform.engine.complex import Gadgets, make_complex
-from freeform.engine.design import Pipeline, build_design, build_structure, evaluate
+from freeform.engine.design import build_design, build_structure, evaluate
 from freeform.engine.designfile import design_to_dict, parse
 from freeform.engine.errors import ComplexError, DesignFileError, ParameterError
 from freeform.engine.generators import bowtie_star, grid_gadgets, hex_lattice
@@ -23,6 +23,7 @@ from freeform.engine.motifs import (
     x_crossings,
     x_overlap,
 )
+from freeform.engine.model import Model
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
 from freeform.engine.patch import CYCLIC, HEXAGON, PENTAGON
@@ -332,7 +333,7 @@ def test_fast_update_equals_rebuild_on_gadget_designs():
             assert match_segments(fast.segments, ref) < MATCH_TOL
             assert np.abs(fast.geometry.points - full.geometry.points).max() <= UPDATE_TOL * 10
         # the pipeline remakes the choices when τ, θ call for it
-        pipe = Pipeline(cx)
+        pipe = Model(cx)
         got = pipe.set(tau=tau, theta_deg=theta)
         assert got.geometry.x_mismatch == 0
         assert match_segments(got.segments, ref) < MATCH_TOL

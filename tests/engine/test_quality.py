@@ -8,7 +8,7 @@ import pytest
 
 from freeform.engine.autotau import AutoTau, _Objective, optimise_tau
 from freeform.engine.design import build_structure, evaluate
-from freeform.engine.designfile import dumps, params_from_dict, parse
+from freeform.engine.designfile import coordinate_digits, dumps, params_from_dict, parse
 from freeform.engine.generators import delaunay, hex_lattice
 from freeform.engine.params import Params
 from freeform.engine.patch import CYCLIC, PENTAGON
@@ -69,7 +69,8 @@ def independent_error(data: dict) -> float:
 def test_error_matches_an_independent_computation_on_the_design_file(uniform, auto):
     d = evaluate(uniform, Params(tau=0.75, tau_auto=auto))
     data = json.loads(dumps(d))
-    assert report(d).error == pytest.approx(independent_error(data), rel=1e-9)
+    # the file's coordinates are rounded to ROUND_REL (1e-9) of the design's size
+    assert report(d).error == pytest.approx(independent_error(data), rel=1e-6)
     assert data["stats"]["broken_fillers"] == report(d).broken_fillers
 
 
@@ -200,28 +201,29 @@ def test_design_file_round_trip_of_auto_tau(uniform):
     drawn = uniform.motifs.drawn_polys
     field, flat = patch.points(d.tau_field), patch.points(0.8)
     moved = 0.0
+    rounding = 0.5 * 10.0 ** -coordinate_digits(d)  # the file's coordinates are rounded
     for g, q in zip(drawn, data["polygons"], strict=True):
         z = np.asarray(q["points"]) @ [1, 1j]
-        assert np.abs(z - field[patch.poly_ptr[g] : patch.poly_ptr[g + 1]]).max() < 1e-12
+        assert np.abs(z - field[patch.poly_ptr[g] : patch.poly_ptr[g + 1]]).max() <= 2 * rounding
         moved = max(moved, np.abs(z - flat[patch.poly_ptr[g] : patch.poly_ptr[g + 1]]).max())
     assert moved > 1e-3
     # and the deviations the viewer colours by are those of the file's polygons
     poly, dev = design_deviation(d)
     assert len(poly) == sum(q["kind"] != "cyclic" for q in data["polygons"])
     pentagon = patch.kind[poly] == PENTAGON
-    assert float(dev[pentagon].mean()) == pytest.approx(independent_error(data), rel=1e-9)
+    assert float(dev[pentagon].mean()) == pytest.approx(independent_error(data), rel=1e-6)
 
 
 def test_pipeline_toggles_auto_tau_and_caches_the_field():
-    from freeform.engine.design import Pipeline
+    from freeform.engine.model import Model
 
-    pl = Pipeline(delaunay(120, seed=13, sampler="uniform"))
+    pl = Model(delaunay(120, seed=13, sampler="uniform"))
     assert pl.design.tau_field is None and pl.design.tau == 0.8
     a = pl.set(tau_auto=True)
     b = pl.set(theta_deg=65.0)  # θ moves: the same field, not a new optimisation
     assert a.auto_tau is b.auto_tau and b.tau_field is not None
     assert (
         b.geometry.broken_fillers
-        == evaluate(pl._structure, Params(theta_deg=65.0), tau_field=a.auto_tau).broken_fillers
+        == evaluate(pl.structure, Params(theta_deg=65.0), tau_field=a.auto_tau).broken_fillers
     )
     assert pl.set(tau_auto=False).tau_field is None

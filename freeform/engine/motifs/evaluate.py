@@ -3,7 +3,11 @@
 Linear quantities first (one fused multiply-add for a global τ, a sparse product for per-circle
 τ), then the star points and crossings per chunk of star polygons, then the barrels' X
 crossings, then the filler apexes per chunk of fillers, with their fallbacks (see the package
-docstring for the geometry).
+docstring for the geometry). A filler whose motif the sector rule rejects is judged exactly
+(:func:`_rescue`) before its apexes fall back: on the command line's default design that takes
+the fallbacks from 1 to 0 at the defaults, 42 to 2 at θ = 80°, 380 to 95 at θ = 85° and 504 to
+17 at τ = 0.6. A corner that still falls back has its apex moved onto one of its rays where it
+can (:func:`_along`), which halves the strand bends that remain (367 to 184 at θ = 85°).
 """
 
 from __future__ import annotations
@@ -174,6 +178,7 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
     line point at (or, in a pentagon, away from) them, and a barrel's apexes at o and o' are
     the crossing itself, valid where ``x_ok``.
     """
+    corner = functools.cache(corner)  # the end vertices, computed at most once per chunk
     dplus = np.empty_like(fm)
     dminus = np.empty_like(fm)
     t = ft[c.theta]
@@ -236,7 +241,15 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
         sound = ok[o_] & ok[p_]
         sound &= ~vs_meet(fm[o_], raw[o_], m2[o_], fm[p_], raw[p_], m2[p_])
     outside = _per_filler_any(c, cross(pm, pn) <= 0)  # the centre is outside the midpoints
+    met = ok.copy()
     ok &= (cross(pm, pa) > 0) & (cross(pa, pn) > 0) & ~_per_edge(c, outside)
+    if not ok.all() and (met & ~ok).any():
+        # the sector rule is sufficient, not necessary: most fillers it rejects (irregular
+        # ones, large θ, small τ) have a motif that stays inside and never crosses itself.
+        # Judge those exactly before falling back, so that their strands stay straight
+        if ear is None:
+            ear = (fm + m2 + corner()) * (1.0 / 3.0)
+        ok = _rescue(c, met, ok, np.where(met, raw, ear), fm, m2, ft, corner)
     if len(c.xb_o):
         ok[o_] = ok[p_] = sound
     if ok.all():
@@ -245,9 +258,126 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
         if ear is None:
             ear = (fm + m2 + corner()) * (1.0 / 3.0)
         out = np.where(ok, apex, ear)
+        # what still falls back: move the apex along one of its two rays instead (the star's
+        # continued line first), so that one of the two strands stays straight
+        out = _along(c, ok, out, fm, m2, dplus, d2, s, u, ft, corner)
     if len(c.xa):
         # not judged by the sector rule: the crossing sits in the barrel's middle, often at the
         # mean of its apexes; it is sound when it lies inside both of its lines' segments
         out[c.xa] = cx_[c.xa_h]
         ok[c.xa] = x_ok[c.xa_h]
     return out, ok
+
+
+#: relative tolerance of the exact crossing test: segments closer to touching than this (as a
+#: fraction of the filler's squared size, in both cross products) count as crossing
+CROSS_EPS = 1e-9
+
+
+@functools.cache
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs of an n-gon motif's 2n segments that share no end: segment k runs from midpoint k
+    to apex k, segment n + k from midpoint k + 1 to apex k."""
+    a, b = np.triu_indices(2 * n, 1)
+    share = np.zeros((2 * n, 2 * n), bool)
+    k = np.arange(n)
+    share[k, n + k] = share[n + k, k] = True  # apex k
+    share[k, n + (k - 1) % n] = share[n + (k - 1) % n, k] = True  # midpoint k
+    keep = ~share[a, b]
+    return frozen(a[keep]), frozen(b[keep])
+
+
+def _sound(c: FillChunk, fs, n: int, cand, need, fm, m2, ft, fb) -> np.ndarray:
+    """(F,) whether each filler ``fs`` (all of ``n`` edges) has a sound motif with apexes
+    ``cand``: every apex where ``need`` strictly inside every edge line of its filler, and no
+    two of its 2n segments that share no end crossing or touching (within ``CROSS_EPS``)."""
+    e = c.starts[fs][:, None] + np.arange(n)  # (F, n) edges, in order round each filler
+    t = ft[e]
+    k = cross(t, fb[c.prv[e]])  # edge j's line: cross(t_j, p) > k_j on the inner side
+    p = cand[e]
+    ins = cross(t[:, None, :], p[:, :, None]) > k[:, None, :]  # (F, corner, edge)
+    inside = (ins.all(axis=2) | ~need[e]).all(axis=1)
+    p0 = np.concatenate([fm[e], m2[e]], axis=1)  # (F, 2n) segment starts: midpoints
+    p1 = np.concatenate([p, p], axis=1)  # and ends: apexes
+    a, b = _pairs(n)
+    u0, u1, v0, v1 = p0[:, a], p1[:, a], p0[:, b], p1[:, b]
+    du, dv = u1 - u0, v1 - v0
+    d1 = cross(du, v0 - u0) * cross(du, v1 - u0)
+    d2 = cross(dv, u0 - v0) * cross(dv, u1 - v0)
+    scale = (np.abs(t).mean(axis=1) ** 4)[:, None] * CROSS_EPS
+    crossing = ((d1 <= scale) & (d2 <= scale)).any(axis=1)
+    return inside & ~crossing
+
+
+def _edges_of(c: FillChunk, fs) -> np.ndarray:
+    """The edges of fillers ``fs`` (chunk-local), filler by filler."""
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))[fs]
+    first = np.repeat(np.cumsum(sizes) - sizes, sizes)
+    return np.repeat(c.starts[fs], sizes) + np.arange(int(sizes.sum())) - first
+
+
+def _rescue(c: FillChunk, met, ok, cand, fm, m2, ft, corner) -> np.ndarray:
+    """``ok`` with the corners of every filler that the sector rule rejected, but whose motif
+    (apexes ``cand``: where the rays ``met``, else the ear) is sound (:func:`_sound`),
+    accepted where their rays met.
+
+    Exact and vectorised per filler size; it runs only on the few fillers the sector rule
+    rejects, so the common frame pays nothing for it.
+    """
+    bad_f = np.unique(c.owner[met & ~ok])
+    if not len(bad_f):
+        return ok
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))
+    fb = corner()
+    out = ok.copy()
+    for n in np.unique(sizes[bad_f]):
+        fs = bad_f[sizes[bad_f] == n]
+        good = fs[_sound(c, fs, int(n), cand, met, fm, m2, ft, fb)]
+        if len(good):
+            ge = _edges_of(c, good)
+            out[ge] = met[ge]
+    return out
+
+
+def _along(c: FillChunk, ok, out, fm, m2, dplus, dminus, s, u, ft, corner) -> np.ndarray:
+    """Apexes ``out`` with each filler's fallen-back corners moved, where its motif stays
+    sound, onto one of their two rays: the foot of the ear point on the ray, no farther than
+    where the rays met. The ray that continues a star's line is tried first (the rosette's
+    lines then run straight on), the other if that fails; a filler keeps its ears where
+    neither does. Fillers beside a bowtie barrel keep their own rules.
+    """
+    fail = ~ok
+    for x in (c.xa, c.xb_o, c.xb_p, c.xr_plus, c.xr_minus):
+        if len(x):
+            fail[_edges_of(c, np.unique(c.owner[x]))] = False
+    if not fail.any():
+        return out
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sa = (np.conj(dplus) * (out - fm)).real / (dplus.real**2 + dplus.imag**2)
+        sb = (np.conj(dminus) * (out - m2)).real / (dminus.real**2 + dminus.imag**2)
+    sa = np.where(s > 0, np.minimum(sa, s), sa)
+    sb = np.where(u > 0, np.minimum(sb, u), sb)
+    on_a, on_b = fm + sa * dplus, m2 + sb * dminus
+    star = np.zeros(len(fm), bool)
+    star[c.star] = True
+    pref_a = star | ~star[c.nxt]
+    firsts = (np.where(pref_a, on_a, on_b), np.where(pref_a, sa > 0, sb > 0))
+    seconds = (np.where(pref_a, on_b, on_a), np.where(pref_a, sb > 0, sa > 0))
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))
+    left = np.unique(c.owner[fail])
+    fb = corner()
+    res = out.copy()
+    everywhere = np.ones(len(fm), bool)
+    for pts, valid in (firsts, seconds):
+        trial = np.where(fail & valid, pts, out)
+        done = np.zeros(len(left), bool)
+        for n in np.unique(sizes[left]):
+            pick = sizes[left] == n
+            done[pick] = _sound(c, left[pick], int(n), trial, everywhere, fm, m2, ft, fb)
+        if done.any():
+            ge = _edges_of(c, left[done])
+            res[ge] = trial[ge]
+        left = left[~done]
+        if not len(left):
+            break
+    return res

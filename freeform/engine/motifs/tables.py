@@ -110,7 +110,7 @@ class MotifGeometry:
     x_mismatch              bowtie barrels whose X-or-PIC choice (made when the structure was
                             built, fixed while τ and θ move, so the strands keep their
                             combinatorics) is not the one these τ, θ would make; a rebuild
-                            at these parameters (Pipeline.set does it) brings it to 0
+                            at these parameters (Model.set does it) brings it to 0
     """
 
     points: np.ndarray

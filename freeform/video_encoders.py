@@ -1,0 +1,179 @@
+"""Encoders of ``freeform video``: MP4 through imageio-ffmpeg's ffmpeg, GIF and WebP through
+Pillow, each behind a check that names a missing one in one line, and a temporary file beside
+the target that is renamed over it only when complete (atomic output).
+
+Frames are (H, W, 3) uint8 arrays, row 0 the top, given as an iterator: MP4 and WebP encode them
+as they come; a GIF is held whole (Pillow's writer compares every frame with the last).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from freeform.engine.errors import FreeformError, ParameterError
+
+FORMATS = (".mp4", ".gif", ".webp")
+
+
+class EncoderError(FreeformError):
+    """The encoder for the chosen file type is not installed or not usable."""
+
+
+def _pil(fmt: str):
+    try:
+        from PIL import Image, features
+    except ImportError:
+        raise EncoderError(
+            f"{fmt} needs the Pillow package: pip install pillow "
+            "(or pip install 'freeform-rosettes[video]')"
+        ) from None
+    if fmt == "WebP" and not features.check("webp"):
+        raise EncoderError("WebP: this Pillow was built without WebP support (libwebp)")
+    return Image
+
+
+def _ffmpeg_exe() -> str:
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise EncoderError(
+            "MP4 needs the imageio-ffmpeg package (it ships an ffmpeg binary): "
+            "pip install imageio-ffmpeg (or pip install 'freeform-rosettes[video]')"
+        ) from None
+    try:
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except RuntimeError as e:
+        raise EncoderError(f"MP4: imageio-ffmpeg found no ffmpeg binary ({e})") from None
+
+
+def check_encoder(path: Path, size: tuple[int, int]) -> str:
+    """The file type of ``path`` ('.mp4', '.gif', '.webp') once its encoder is known to work;
+    one-line errors for an unknown type, a missing encoder, or odd MP4 sizes."""
+    ext = path.suffix.lower()
+    if ext not in FORMATS:
+        raise ParameterError(f"-o {path}: choose a .mp4, .gif or .webp file name")
+    if ext == ".mp4":
+        _ffmpeg_exe()
+        if size[0] % 2 or size[1] % 2:
+            raise ParameterError(
+                f"--size {size[0]}x{size[1]}: MP4 (H.264, yuv420p) needs an even width and height"
+            )
+    else:
+        _pil("GIF" if ext == ".gif" else "WebP")
+    return ext
+
+
+@contextlib.contextmanager
+def temp_beside(path: Path) -> Iterator[Path]:
+    """A temporary file name beside ``path`` (same suffix) renamed over it on success."""
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise FileNotFoundError(f"{path}: the folder {parent} does not exist")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=parent)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def _write_mp4(tmp: Path, frames: Iterator[np.ndarray], size, fps: float, crf: int) -> None:
+    import imageio_ffmpeg
+
+    w = imageio_ffmpeg.write_frames(
+        str(tmp),
+        size,
+        fps=fps,
+        codec="libx264",
+        pix_fmt_in="rgb24",
+        pix_fmt_out="yuv420p",
+        macro_block_size=2,  # never rescale: the size was checked to be even
+        # veryfast: about 3x the frames per second of x264's default (medium) on line art
+        # at 1080p, files no larger (measured); the encoder shares the cores with llvmpipe
+        output_params=[
+            *("-crf", str(crf), "-preset", "veryfast"),
+            *("-movflags", "+faststart", "-f", "mp4"),
+        ],
+        ffmpeg_log_level="error",
+    )
+    try:
+        w.send(None)  # start ffmpeg
+    except (OSError, RuntimeError) as e:
+        raise EncoderError(f"MP4: ffmpeg did not start ({_first_line(e)})") from None
+    try:
+        for f in frames:
+            try:
+                w.send(f)
+            except (OSError, RuntimeError) as e:  # ffmpeg died: disk full, killed, ...
+                raise EncoderError(f"MP4: ffmpeg stopped ({_first_line(e)})") from None
+    finally:
+        with contextlib.suppress(OSError, RuntimeError):
+            w.close()
+
+
+def _first_line(e: BaseException) -> str:
+    text = str(e).strip()
+    return text.splitlines()[0] if text else type(e).__name__
+
+
+def _write_pil(tmp: Path, frames: Iterator[np.ndarray], fps: float, ext: str) -> None:
+    Image = _pil("GIF" if ext == ".gif" else "WebP")
+    it = iter(frames)
+    if ext == ".gif":
+        # one palette for the whole loop, from the first frame (a pattern has few colours; a
+        # palette per frame would flicker), no dithering (it would shimmer frame to frame)
+        first = Image.fromarray(next(it)).quantize(256, dither=Image.Dither.NONE)
+        rest = (Image.fromarray(f).quantize(palette=first, dither=Image.Dither.NONE) for f in it)
+        duration = max(2, round(100.0 / fps)) * 10  # GIF counts centiseconds
+        first.save(
+            tmp,
+            format="GIF",
+            save_all=True,
+            append_images=rest,
+            duration=duration,
+            loop=0,
+            optimize=False,
+            disposal=1,
+        )
+    else:
+        first = Image.fromarray(next(it))
+        rest = (Image.fromarray(f) for f in it)
+        first.save(
+            tmp,
+            format="WEBP",
+            save_all=True,
+            append_images=rest,
+            duration=round(1000.0 / fps),
+            loop=0,
+            # lossy: every frame of the loop changes almost everywhere, and lossless WebP
+            # then costs ~0.4 s and ~300 KB a frame at 640x640 (measured), this ~0.14 s and
+            # ~220 KB; quality 85 keeps the outlines sharp at ordinary sizes
+            lossless=False,
+            quality=85,
+            method=2,
+        )
+
+
+def write_frames(ext: str, tmp: Path, frames: Iterator[np.ndarray], size, fps, crf: int) -> None:
+    """Encode ``frames`` into ``tmp`` as ``ext`` ('.mp4', '.gif' or '.webp'); a failing
+    encoder (a full disk, a dead ffmpeg) is an ``EncoderError`` of one line."""
+    if ext == ".mp4":
+        _write_mp4(tmp, frames, size, fps, crf)
+        return
+    try:
+        _write_pil(tmp, frames, fps, ext)
+    except OSError as e:
+        what = ext[1:].upper()
+        raise EncoderError(f"{what}: Pillow could not write ({_first_line(e)})") from None
