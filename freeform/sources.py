@@ -17,17 +17,23 @@ from .engine.limits import check
 
 #: generator name → (function, the options it uses)
 GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
-    "delaunay": (
-        lambda o: generators.delaunay(o.points, o.seed, o.sampler),
-        ("points", "seed", "sampler"),
+    "delaunay": (lambda o: _delaunay(o), ("points", "seed", "sampler", "centres", "gadgets")),
+    # issue 11: a region filled with a design, and the user's own points (freeform/shapes)
+    "region": (
+        lambda o: _region(o),
+        ("region", "spacing", "points", "density", "grade", "centres", "gadgets", "seed"),
     ),
+    "points": (lambda o: _points(o), ("points_file", "centres", "gadgets", "seed")),
     "hex": (lambda o: generators.hex_lattice(o.grid), ("grid",)),
     "square": (lambda o: generators.square_lattice(o.grid, o.diagonals), ("grid", "diagonals")),
     "grid-gadgets": (
         lambda o: generators.grid_gadgets(o.grid, o.seed, o.gadget_probs),
         ("grid", "seed", "gadget_probs"),
     ),
-    "bowtie-star": (lambda o: generators.bowtie_star(o.bowties), ("bowties",)),
+    "bowtie-star": (
+        lambda o: generators.bowtie_star(o.bowties, _gaps(o), o.rings),
+        ("bowties", "gaps", "rings"),
+    ),
     "torus-hex": (lambda o: torus.torus_hex(o.grid), ("grid",)),
     "torus-random": (
         lambda o: torus.torus_random(o.points, o.seed, o.sampler),
@@ -48,6 +54,17 @@ class Source:
     diagonals: str = "alternate"
     gadget_probs: tuple[float, float, float] = generators.GADGET_PROBS
     bowties: int = 5
+    gaps: tuple[int, ...] = (0,)  # bowtie-star: plain ring vertices after each bowtie
+    rings: int = 5  # bowtie-star: rings of ordinary vertices around the construction
+    # issue 11 (freeform/shapes): regions, points files, centrepieces, gadgets anywhere
+    region: str = ""  # --region FILE.svg|FILE.json
+    points_file: str = ""  # --points-file FILE.csv|FILE.json
+    spacing: float | None = None  # --spacing S (else about --points points)
+    density: str = ""  # --density FILE.png
+    grade: float = 1.0  # --grade R
+    centres: tuple[str, ...] = ()  # --centre X,Y:ORDER, as written
+    gadgets: tuple[float, float] | None = None  # --gadgets S,B
+    boundary: str = "shape"  # the packing a region's keep mask is computed for
 
     @property
     def is_file(self) -> bool:
@@ -60,20 +77,29 @@ class Source:
         if self.is_file:
             return self.complex
         _, used = GENERATORS.get(self.complex, (None, ()))
-        opts = ", ".join(f"{k}={_show(getattr(self, k))}" for k in used)
+        given = [k for k in used if getattr(self, k) not in (None, "", ())]
+        opts = ", ".join(f"{k}={_show(getattr(self, k))}" for k in given)
         return f"{self.complex}({opts})"
 
 
 def _show(v) -> str:
-    if isinstance(v, tuple) and len(v) == 3:
-        return ",".join(f"{x:g}" for x in v)
-    return f"{v[0]}x{v[1]}" if isinstance(v, tuple) else str(v)
+    if isinstance(v, tuple) and len(v) == 2 and all(isinstance(x, int) for x in v):
+        return f"{v[0]}x{v[1]}"  # a grid
+    if isinstance(v, tuple):
+        return ",".join(f"{x:g}" if isinstance(x, float) else str(x) for x in v) or "none"
+    return str(v)
 
 
 def load(src: Source) -> tuple[Complex, dict[str, Any]]:
     """The complex of a source and the params stored with it (files only; else {})."""
     if src.is_file:
-        return read_file(src.complex)
+        if src.centres:
+            raise ParameterError(
+                f"--centre: not available for a complex file ({src.complex}); use delaunay, "
+                "region or points"
+            )
+        cx, stored = read_file(src.complex)
+        return _placed(cx, src), stored
     if src.complex not in GENERATORS:
         names = ", ".join(sorted(GENERATORS))
         raise ParameterError(
@@ -82,7 +108,66 @@ def load(src: Source) -> tuple[Complex, dict[str, Any]]:
         )
     fn, used = GENERATORS[src.complex]
     check_sizes(src, used)
-    return fn(src), {}
+    if src.centres and "centres" not in used:
+        raise ParameterError(
+            f"--centre: not available for --complex {src.complex}; use delaunay, region or points"
+        )
+    cx = fn(src)
+    return (cx if "gadgets" in used else _placed(cx, src)), {}
+
+
+def _placed(cx: Complex, src: Source) -> Complex:
+    """--gadgets S,B on any other complex (a file, a lattice): placed after it is made."""
+    if not src.gadgets:
+        return cx
+    from .engine.gadget_placing import place_gadgets
+
+    return place_gadgets(cx, *src.gadgets, seed=src.seed)
+
+
+def _delaunay(o: Source) -> Complex:
+    if not o.centres and not o.gadgets:
+        return generators.delaunay(o.points, o.seed, o.sampler)
+    from .shapes.make import make_delaunay
+
+    return make_delaunay(o.points, o.seed, o.sampler, o.centres, o.gadgets).complex
+
+
+def _region(o: Source) -> Complex:
+    from .shapes.make import make_region
+
+    if not o.region:
+        raise ParameterError("--complex region needs --region FILE.svg|FILE.json")
+    made = make_region(
+        o.region, spacing=o.spacing, points=o.points, density=o.density or None,
+        grade=o.grade, centres=o.centres, gadgets=o.gadgets, boundary=o.boundary, seed=o.seed,
+    )  # fmt: skip
+    return made.complex
+
+
+def _points(o: Source) -> Complex:
+    from .shapes.make import make_points
+
+    if not o.points_file:
+        raise ParameterError("--complex points needs --points-file FILE.csv|FILE.json")
+    made = make_points(o.points_file, centres=o.centres, gadgets=o.gadgets, boundary=o.boundary,
+                       seed=o.seed)  # fmt: skip
+    return made.complex
+
+
+def _gaps(o: Source):
+    return o.gaps[0] if len(o.gaps) == 1 else list(o.gaps)
+
+
+def parse_gaps(text: str) -> tuple[int, ...]:
+    """'G' or 'G1,G2,...' → plain ring vertices after each bowtie (bowtie-star)."""
+    try:
+        g = tuple(int(x) for x in text.split(","))
+    except ValueError:
+        g = ()
+    if not g:
+        raise ParameterError(f"--gaps: expected G or G1,G2,... such as 1 or 0,2,0 (got {text!r})")
+    return g
 
 
 def check_sizes(src: Source, used: tuple[str, ...]) -> None:
@@ -95,6 +180,8 @@ def check_sizes(src: Source, used: tuple[str, ...]) -> None:
         check("grid_cells", int(w) * int(h), f"--grid {w}x{h}")
     if "bowties" in used:
         check("bowties", src.bowties, "--bowties")
+    if "rings" in used:  # rings grow by 6 vertices each: about R·(3R + 4K) vertices in all
+        check("points", src.rings * (3 * src.rings + 4 * src.bowties), f"--rings {src.rings}")
 
 
 def parse_grid(text: str) -> tuple[int, int]:

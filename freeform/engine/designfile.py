@@ -193,6 +193,8 @@ def _params_dict(d: Design) -> dict[str, Any]:
         "layers": p.layers,
         "solver": p.solver,
     }
+    if p.boundary != "formula":  # issue 11; files without the key pack by the formula
+        out["boundary"] = p.boundary
     if d.auto_tau is not None:
         out["tau"] = "auto"
         out["tau_start"] = d.auto_tau.options.start
@@ -339,7 +341,7 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
-    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver"}
+    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver", "boundary"}
     unknown = sorted(set(params) - known, key=str)
     if unknown:
         raise DesignFileError(

@@ -46,6 +46,7 @@ from .autotau import AutoTau, TauField, auto_tau, cached_field, shifted
 from .complex import Complex
 from .design import Design, Structure, build_structure, evaluate, restructure
 from .packing import Packing, pack
+from .shape_packing import pack_shape
 from .params import Params, validate
 
 #: the parameters the frame path follows; the others need a new structure (:meth:`Model.rebuilt`)
@@ -117,7 +118,10 @@ class Model:
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
-            self.packing = pack(self.complex, p.solver)
+            if p.boundary == "shape":  # boundary angle sums from the drawing (issue 11)
+                self.packing = pack_shape(self.complex)
+            else:
+                self.packing = pack(self.complex, p.solver)
         if self.structure is None:
             if on_stage is not None:
                 on_stage("structure")
@@ -154,7 +158,7 @@ class Model:
 
     def _apply(self, new: Params) -> None:
         old = self.params
-        if new.solver != old.solver:
+        if new.solver != old.solver or new.boundary != old.boundary:
             self.packing = self.structure = self._field = None
         elif new.layers != old.layers:
             self.structure = self._field = None
@@ -170,7 +174,7 @@ class Model:
         s = self.structure
         if s is None:
             raise RuntimeError("Model.live before the model was settled")
-        keep = {f: getattr(self.params, f) for f in ("layers", "solver")}
+        keep = {f: getattr(self.params, f) for f in ("layers", "solver", "boundary")}
         p = self.params = dataclasses.replace(params, **keep)
         field = None
         optimise = False

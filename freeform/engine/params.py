@@ -71,6 +71,15 @@ class Params:
         2, "layers", "drop circles closer than this to the boundary", 1, 50, open_range=False
     )
     solver: str = _param("newton", "solver", "circle packing solver", choices=("newton", "cs"))
+    # issue 11: boundary radii by the paper's formula, or boundary angle sums from the drawing
+    # (engine/shape_packing.py); region and points designs default to shape (cli.py)
+    boundary: str = _param(
+        "formula",
+        "boundary",
+        "packing boundary: the paper's radii (formula), or angle sums from the complex's own "
+        "drawing so the packing keeps its shape (shape; the default for regions and points)",
+        choices=("formula", "shape"),
+    )
 
     @property
     def theta(self) -> float:

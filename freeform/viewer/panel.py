@@ -24,7 +24,7 @@ from freeform.viewer.state import AppState
 
 PANEL_WIDTH = 340.0
 #: parameters whose change needs a rebuild (everything else in Params is per frame)
-REBUILD_PARAMS = ("layers", "solver")
+REBUILD_PARAMS = ("layers", "solver", "boundary")
 #: where the generator options' widgets stop (they are not in metadata: Source is plain data)
 POINTS_RANGE = (20, 20000)
 GRID_RANGE = (2, 200)
