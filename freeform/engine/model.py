@@ -46,8 +46,8 @@ from .autotau import AutoTau, TauField, auto_tau, cached_field, shifted
 from .complex import Complex
 from .design import Design, Structure, build_structure, evaluate, restructure
 from .packing import Packing, pack
-from .shape_packing import pack_shape
 from .params import Params, validate
+from .shape_packing import pack_shape
 
 #: the parameters the frame path follows; the others need a new structure (:meth:`Model.rebuilt`)
 LIVE_FIELDS = ("tau", "theta_deg", "tau_auto")
