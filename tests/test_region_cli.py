@@ -139,3 +139,12 @@ def test_bad_options_are_one_line(tmp_path, capsys, args, message):
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err
     assert not out.exists()
+
+
+def test_a_spacing_that_would_make_too_many_points_is_refused_at_once(tmp_path, capsys):
+    reg = tmp_path / "sq.json"
+    reg.write_text(json.dumps({"region": [[[0, 0], [1000, 0], [1000, 1000], [0, 1000]]]}))
+    assert run("render", "--complex", "region", "--region", reg, "--spacing", 0.01,
+               "-o", tmp_path / "x.png") == 2  # fmt: skip
+    err = capsys.readouterr().err
+    assert "--spacing 0.01" in err and "over the limit" in err

@@ -79,8 +79,11 @@ def read_density(path, name: str = "--density") -> np.ndarray:
     p = Path(path)
     if not p.is_file():
         raise RegionError(f"{name} {path}: no such image file")
+    from ..engine.limits import check
+
     try:
         with Image.open(p) as im:
+            check("image_pixels", im.width * im.height, f"{name} {path}")
             grey = np.asarray(im.convert("L"), np.float64) / 255.0
     except (OSError, UnidentifiedImageError) as e:
         raise RegionError(f"{name} {path}: not a readable image ({e})") from None
@@ -115,6 +118,18 @@ def spacing_field(
     mean_inv = float(np.mean(1.0 / field(q[inside]) ** 2)) if inside.any() else 1.0
     base = np.sqrt(RSA_DENSITY * filled.area * mean_inv / points)
     return field.scaled(base)
+
+
+def estimated_points(region: Region, field: SpacingField) -> int:
+    """About how many points the field puts in the region (checked against the limits before
+    any is placed): RSA_DENSITY · ∫ 1/s² dA, on a 96 × 96 grid."""
+    x0, y0, x1, y1 = region.polygon.bounds
+    gx, gy = np.meshgrid(np.linspace(x0, x1, 96), np.linspace(y0, y1, 96))
+    q = np.stack([gx.ravel(), gy.ravel()], 1)
+    inside = shapely.contains_xy(region.filled, q[:, 0], q[:, 1])
+    if not inside.any():
+        return 0
+    return int(RSA_DENSITY * region.filled.area * np.mean(1.0 / field(q[inside]) ** 2))
 
 
 def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:

@@ -16,12 +16,13 @@ import numpy as np
 from ..engine.complex import Complex
 from ..engine.errors import ComplexError, FreeformError
 from ..engine.gadget_placing import place_gadgets
+from ..engine.limits import check
 from ..engine.packing import Packing
 from ..engine.sampling import blue_noise_points, uniform_points
 from .centres import Centre, parse_centre
 from .design import pack_boundary, region_keep
 from .errors import RegionError
-from .fill import read_density, spacing_field
+from .fill import estimated_points, read_density, spacing_field
 from .region import read_region
 from .triangulate import points_complex, region_complex
 
@@ -75,6 +76,7 @@ def make_region(
         raise RegionError("--grade needs --density FILE.png (the grey levels it grades)")
     field = spacing_field(reg, spacing=spacing, points=None if spacing else points,
                           grey=grey, grade=grade)  # fmt: skip
+    check("points", estimated_points(reg, field), f"{region}: --spacing {field.base:g}")
     cs = centres_of(centres)
     if reg.y_down:  # --centre X,Y as the SVG editor shows them
         cs = [c.flipped() for c in cs]
@@ -107,6 +109,7 @@ def read_points(path) -> np.ndarray:
             arr = None
         if arr is None or arr.ndim != 2 or arr.shape[1] != 2:
             raise RegionError(f'{name}: expected [[x, y], ...] or {{"points": [[x, y], ...]}}')
+        check("points", len(arr), name)
         return arr
     out = []
     for i, row in enumerate(csv.reader(text.splitlines()), start=1):
@@ -121,6 +124,7 @@ def read_points(path) -> np.ndarray:
             if not out and i == 1:
                 continue  # a header row
             raise RegionError(f"{name}: row {i} is not x,y: {','.join(cells)!r}") from None
+        check("points", len(out), name)
     return np.asarray(out, np.float64).reshape(-1, 2)
 
 
