@@ -25,7 +25,8 @@ from .engine.params import Params
 from .fileio import check_output, cleanup_on_signals
 from .look import Look
 from .options import add_flags, values
-from .sources import GENERATORS, Source, load, parse_gaps, parse_grid, parse_probs
+from .shape_options import SHAPED_SOURCES, add_shape_flags, shape_options
+from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
 
 class UsageError(FreeformError):
@@ -93,70 +94,8 @@ def _design_options() -> argparse.ArgumentParser:
         help="bowtie-star: bowtie gadgets around the centre, whose rosette has order 3K "
         f"({base.bowties})",
     )
-    g.add_argument(
-        "--gaps",
-        default=None,
-        metavar="G[,G...]",
-        help="bowtie-star: plain ring vertices after each bowtie, one number or one per bowtie "
-        "(0); the rosette has order 3K + 2·(sum of gaps)",
-    )
-    g.add_argument(
-        "--rings",
-        type=int,
-        default=None,
-        metavar="N",
-        help=f"bowtie-star: rings of ordinary vertices around the construction ({base.rings})",
-    )
-    g.add_argument(
-        "--gadgets",
-        default=None,
-        metavar="S,B",
-        help="chances that each suitable quad of two triangles becomes a square / bowtie "
-        "gadget, in any complex with coordinates (e.g. 0.1,0.1)",
-    )
     # -- end gadgets
-    # -- shaped regions, points files, centrepieces (issue 11; freeform/shapes)
-    g.add_argument(
-        "--region",
-        default=None,
-        metavar="FILE.svg|FILE.json",
-        help='--complex region: every closed path of an SVG, or {"region": [outer, hole...]}',
-    )
-    g.add_argument(
-        "--points-file",
-        default=None,
-        metavar="FILE.csv|FILE.json",
-        help="--complex points: x,y per row (or [[x, y], ...]), triangulated by Delaunay",
-    )
-    g.add_argument(
-        "--spacing",
-        type=float,
-        default=None,
-        metavar="S",
-        help="region: smallest distance between points, in the region's units "
-        "(default: about --points points)",
-    )
-    g.add_argument(
-        "--density",
-        default=None,
-        metavar="FILE.png",
-        help="region: grey image over the region's bounding box, dark = small rosettes",
-    )
-    g.add_argument(
-        "--grade",
-        type=float,
-        default=None,
-        metavar="R",
-        help="region with --density: largest / smallest spacing (1)",
-    )
-    g.add_argument(
-        "--centre",
-        action="append",
-        default=None,
-        metavar="X,Y:ORDER",
-        help="a rosette of exactly ORDER points near (X, Y): even 8-48, odd 5-45 "
-        "(delaunay, region, points; repeatable)",
-    )
+    add_shape_flags(g, base)  # bowtie-star's gaps and rings, --gadgets, regions, points, centres
     # τ, θ, layers, solver, boundary: generated from the Params metadata (the panel too)
     add_flags(g, Params)
     return p
@@ -173,7 +112,7 @@ def source_from_args(a: argparse.Namespace) -> Source:
         diagonals=a.diagonals or base.diagonals,
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
-        **_shape_options(a, base),
+        **shape_options(a, base),
     )
     check_source(src)
     if not src.is_file:
@@ -189,32 +128,6 @@ def source_from_args(a: argparse.Namespace) -> Source:
                     f"--complex {src.complex}"
                 )
     return src
-
-
-def _shape_options(a: argparse.Namespace, base: Source) -> dict:
-    """The issue-11 source options (absent on namespaces made by older callers)."""
-    get = lambda name: getattr(a, name, None)  # noqa: E731
-    gadgets = get("gadgets")
-    if gadgets:
-        from .engine.gadget_placing import parse_gadget_probs
-
-        gadgets = parse_gadget_probs(gadgets)
-    return dict(
-        gaps=parse_gaps(get("gaps")) if get("gaps") else base.gaps,
-        rings=get("rings") if get("rings") is not None else base.rings,
-        region=get("region") or "",
-        points_file=get("points_file") or "",
-        spacing=get("spacing"),
-        density=get("density") or "",
-        grade=get("grade") if get("grade") is not None else base.grade,
-        centres=tuple(get("centre") or ()),
-        gadgets=gadgets or None,
-        boundary=get("boundary") or base.boundary,
-    )
-
-
-#: sources whose packing keeps the shape of their drawing unless --boundary says otherwise
-SHAPED_SOURCES = ("region", "points")
 
 
 def check_source(src: Source) -> None:
