@@ -11,7 +11,8 @@ Sections (each a function returning rows and a table):
   about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``);
 - large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
-  ``designfile`` size and write/read times at 20k points.
+  ``designfile`` size and write/read times at 20k points;
+- region (:mod:`.bench_region`): a star region's complex and its shape and formula packings.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -199,10 +200,14 @@ def run_bench(args) -> int:
     res["pack"] += [r for r in big["pack"] if "error" not in r]
     res["structure"] = big["structure"]
     res["designfile"] = big["designfile"]
+    from .bench_region import bench_region, format_region
+
+    res["region"] = bench_region(quick)
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
-    print(format_tables(out) + "\n" + "\n".join(format_scale({**out, "pack": big["pack"]})))
+    scale = format_scale({**out, "pack": big["pack"]})
+    print(format_tables(out) + "\n" + "\n".join(scale + format_region(res["region"])))
     if getattr(args, "json", None):
         from .fileio import atomic_write
 

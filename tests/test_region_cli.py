@@ -148,3 +148,11 @@ def test_a_spacing_that_would_make_too_many_points_is_refused_at_once(tmp_path, 
                "-o", tmp_path / "x.png") == 2  # fmt: skip
     err = capsys.readouterr().err
     assert "--spacing 0.01" in err and "over the limit" in err
+
+
+def test_bench_has_a_region_section():
+    from freeform.bench_region import bench_region
+
+    (row,) = bench_region(quick=True)
+    assert row["vertices"] > 250 and row["complex_s"] > 0 and row["shape_s"] > 0
+    assert row["hausdorff"] < 0.03  # the star's outline is kept (the region tests' bound)
