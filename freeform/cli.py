@@ -25,7 +25,7 @@ from .engine.params import Params
 from .fileio import check_output, cleanup_on_signals
 from .look import Look
 from .options import add_flags, values
-from .shape_options import SHAPED_SOURCES, add_shape_flags, shape_options
+from .shape_options import add_shape_flags, keeps_shape, shape_options
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
 
@@ -159,8 +159,8 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     if source is None and getattr(a, "complex", None) and Source(complex=a.complex).is_file:
         source = a.complex
     p = params_from_dict(stored, Params(), source=source)
-    if getattr(a, "complex", None) in SHAPED_SOURCES and "boundary" not in stored:
-        p = p.with_(boundary="shape")  # issue 11: regions and points keep their shape
+    if keeps_shape(a) and "boundary" not in stored:
+        p = p.with_(boundary="shape")  # issue 11: regions, points and centrepieces
     return p.with_(**values(Params, a))
 
 

@@ -15,6 +15,13 @@ from .sources import Source, parse_gaps
 SHAPED_SOURCES = ("region", "points")
 
 
+def keeps_shape(a: argparse.Namespace) -> bool:
+    """Whether the design packs with ``--boundary shape`` by default: regions and points, and
+    designs with a centrepiece (whose X, Y are the drawing's coordinates, so the design must
+    stay in them)."""
+    return getattr(a, "complex", None) in SHAPED_SOURCES or bool(getattr(a, "centre", None))
+
+
 def add_shape_flags(g, base: Source) -> None:
     """The flags, in the "design options" group ``g``."""
     g.add_argument(

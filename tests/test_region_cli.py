@@ -77,7 +77,12 @@ def test_delaunay_with_a_centrepiece_and_gadgets(tmp_path):
                "-o", out) == 0  # fmt: skip
     d = json.loads(out.read_text())
     assert _order_at(d, 0.5, 0.5) == 13
-    assert d["params"].get("boundary", "formula") == "formula"
+    # a centrepiece keeps the design in the drawing's coordinates: its rosette is within one
+    # spacing of the point asked for (blue noise at 600 points: spacing about sqrt(0.5/600))
+    (r,) = [r for r in d["rosettes"] if r["order"] == 13 and np.hypot(*(np.asarray(
+        d["complex"]["vertices"][r["vertex"]]) - 0.5)) < 1e-9]  # fmt: skip
+    assert np.hypot(r["center"][0] - 0.5, r["center"][1] - 0.5) < np.sqrt(0.5 / 600)
+    assert d["params"]["boundary"] == "shape"
     assert len(d["complex"]["gadgets"]["square"]) > 0 and len(d["complex"]["gadgets"]["bowtie"]) > 0
 
 
