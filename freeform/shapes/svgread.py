@@ -29,6 +29,9 @@ from .errors import RegionError
 FLATTEN = 1.0 / 400
 #: Points closer than this fraction of the drawing's size count as the same point.
 SNAP = 1e-9
+#: A subpath without Z whose end is this close to its start (a fraction of the drawing's size)
+#: is closed: a hand-drawn outline rarely meets its start exactly.
+CLOSE_GAP = 0.01
 
 
 def svg_rings(path: Path) -> list[np.ndarray]:
@@ -108,7 +111,7 @@ def _element_rings(e, label: str, name: str, size: float) -> list[np.ndarray]:
         pts, closed = _flatten(sub, size)
         if len(pts) < 2:
             continue
-        if not closed and np.abs(pts[0] - pts[-1]).max() > SNAP * size:
+        if not closed and np.abs(pts[0] - pts[-1]).max() > CLOSE_GAP * size:
             x, y = pts[-1]
             raise RegionError(
                 f"{name}: {label}, subpath {j}, is open (it ends at ({x:.6g}, {-y:.6g}), not "

@@ -92,6 +92,11 @@ def test_svg_nonzero_fills_a_same_direction_inner_path(tmp_path):
     assert read_region(_svg(tmp_path, f'<path d="{rev}"/>', "b.svg")).area == pytest.approx(1200)
 
 
+def test_a_hand_drawn_outline_that_nearly_meets_its_start_is_closed(tmp_path):
+    r = read_region(_svg(tmp_path, '<path d="M 10 10 L 90 10 L 90 90 L 10 90 L 10.5 10.6"/>'))
+    assert r.area == pytest.approx(80 * 80, rel=0.01)
+
+
 def test_svg_curves_are_flattened_closely(tmp_path):
     r = read_region(_svg(tmp_path, '<circle cx="50" cy="50" r="40"/>'))
     assert r.area == pytest.approx(np.pi * 40**2, rel=1e-3)
