@@ -146,7 +146,7 @@ def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
     step = OUTLINE_STEP * field(ring)
     corners: list[int] = []
     for i in sorted(np.flatnonzero(turn > CORNER_DEG), key=lambda i: -turn[i]):
-        gap = np.abs(arc_at[corners] - arc_at[i]) if corners else np.array([np.inf])
+        gap = np.abs(arc_at[corners] - arc_at[i])  # along the ring, either way round
         if (np.minimum(gap, total - gap) >= 0.75 * step[i]).all():
             corners.append(int(i))
     corners = np.sort(np.asarray(corners or [0], np.int64))

@@ -250,3 +250,12 @@ def test_svg_coordinates_are_the_files_user_units(tmp_path):
     )
     r = read_region(p)
     assert r.polygon.bounds == pytest.approx((30, -85, 130, -35))
+
+
+def test_every_corner_of_a_polygon_is_an_outline_point():
+    from freeform.shapes.fill import outline_points
+
+    reg = make_region([[[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]])
+    p = outline_points(reg.outer, spacing_field(reg, spacing=0.05))
+    for corner in reg.outer:
+        assert np.linalg.norm(p - corner, axis=1).min() < 1e-12
