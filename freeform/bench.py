@@ -12,6 +12,8 @@ Sections (each a function returning rows and a table):
 - large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
   ``designfile`` size and write/read times at 20k points;
+- edit: the viewer editor's rebuild per edit at 1,000 points (``bench_edit``);
+- sphere (:mod:`.bench_sphere`): packing 10k circles in the unit disk and on the sphere;
 - region (:mod:`.bench_region`): a star region's complex and its shape and formula packings.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
@@ -170,6 +172,10 @@ def format_tables(res: dict) -> str:
         note = res.get("live_note")
         live = format_live(res["live"], res.get("live_stall"))
         lines += ["", f"live: {note}"] if note else ["", *live]
+    if "edit" in res:
+        from .bench_edit import format_edit
+
+        lines += ["", *format_edit(res["edit"])]
     return "\n".join(lines)
 
 
@@ -191,6 +197,9 @@ def run_bench(args) -> int:
     from .bench_live import live_section
 
     res["live"], res["live_stall"], note = live_section(quick)
+    from .bench_edit import bench_edit
+
+    res["edit"] = bench_edit(quick)
     if note:
         res["live_note"] = note
     from .bench_scale import bench_scale, format_scale
@@ -200,14 +209,17 @@ def run_bench(args) -> int:
     res["pack"] += [r for r in big["pack"] if "error" not in r]
     res["structure"] = big["structure"]
     res["designfile"] = big["designfile"]
-    from .bench_region import bench_region, format_region
+    from .bench_region import bench_region, format_region  # issue 11: shaped regions
+    from .bench_sphere import bench_sphere, format_sphere  # issue 14: disk and sphere packings
 
+    res["sphere"] = bench_sphere(quick)
     res["region"] = bench_region(quick)
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
-    scale = format_scale({**out, "pack": big["pack"]})
-    print(format_tables(out) + "\n" + "\n".join(scale + format_region(res["region"])))
+    scale = "\n".join(format_scale({**out, "pack": big["pack"]}))
+    region = "\n".join(format_region(res["region"]))
+    print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]) + "\n" + region)
     if getattr(args, "json", None):
         from .fileio import atomic_write
 

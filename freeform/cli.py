@@ -95,8 +95,16 @@ def _design_options() -> argparse.ArgumentParser:
         f"({base.bowties})",
     )
     # -- end gadgets
-    add_shape_flags(g, base)  # bowtie-star's gaps and rings, --gadgets, regions, points, centres
-    # τ, θ, layers, solver, boundary: generated from the Params metadata (the panel too)
+    g.add_argument(
+        "--rings",
+        type=int,
+        default=None,
+        metavar="R",
+        help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk; "
+        f"bowtie-star: rings of ordinary vertices around the construction ({base.rings})",
+    )
+    add_shape_flags(g, base)  # bowtie-star's gaps, --gadgets, regions, points, centres
+    # τ, θ, layers, solver, geometry, boundary: generated from the Params metadata (and panel)
     add_flags(g, Params)
     return p
 
@@ -112,6 +120,7 @@ def source_from_args(a: argparse.Namespace) -> Source:
         diagonals=a.diagonals or base.diagonals,
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
+        rings=a.rings if a.rings is not None else base.rings,
         **shape_options(a, base),
     )
     check_source(src)

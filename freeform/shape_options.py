@@ -1,5 +1,6 @@
-"""The command-line options of issue 11 (designs of any shape): bowtie-star's ``--gaps`` and
-``--rings``, ``--gadgets`` for any complex, ``--region``, ``--points-file``, ``--spacing``,
+"""The command-line options of issue 11 (designs of any shape): bowtie-star's ``--gaps`` (its
+``--rings`` is the heptagonal generator's flag, in cli.py), ``--gadgets`` for any complex,
+``--region``, ``--points-file``, ``--spacing``,
 ``--density``, ``--grade`` and ``--centre``. They are source options (they shape the complex),
 so, like ``--grid`` or ``--bowties``, they are written here by hand; ``--boundary`` is a
 design parameter and comes from the Params metadata with the others (cli.py).
@@ -30,13 +31,6 @@ def add_shape_flags(g, base: Source) -> None:
         metavar="G[,G...]",
         help="bowtie-star: plain ring vertices after each bowtie, one number or one per bowtie "
         "(0); the rosette has order 3K + 2·(sum of gaps)",
-    )
-    g.add_argument(
-        "--rings",
-        type=int,
-        default=None,
-        metavar="N",
-        help=f"bowtie-star: rings of ordinary vertices around the construction ({base.rings})",
     )
     g.add_argument(
         "--gadgets",
@@ -98,7 +92,6 @@ def shape_options(a: argparse.Namespace, base: Source) -> dict:
         gadgets = parse_gadget_probs(gadgets)
     return dict(
         gaps=parse_gaps(get("gaps")) if get("gaps") else base.gaps,
-        rings=get("rings") if get("rings") is not None else base.rings,
         region=get("region") or "",
         points_file=get("points_file") or "",
         spacing=get("spacing"),

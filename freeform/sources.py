@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .engine import generators, torus
+from .engine import generators, hyperbolic_lattice, sphere_complex, torus
 from .engine.complex import Complex
 from .engine.designfile import read_file
 from .engine.errors import ParameterError
@@ -34,11 +34,19 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
         lambda o: generators.bowtie_star(o.bowties, _gaps(o), o.rings),
         ("bowties", "gaps", "rings"),
     ),
+    "heptagonal": (lambda o: hyperbolic_lattice.hyperbolic_triangulation(o.rings), ("rings",)),
     "torus-hex": (lambda o: torus.torus_hex(o.grid), ("grid",)),
     "torus-random": (
         lambda o: torus.torus_random(o.points, o.seed, o.sampler),
         ("points", "seed", "sampler"),
     ),
+}
+
+#: generators of triangulated spheres (issue 14): packed by engine.spherical, not yet drawn, so
+#: kept apart from GENERATORS (which the viewer's panel and the drawing commands offer)
+SPHERE_GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
+    "sphere": (lambda o: sphere_complex.sphere(o.points, o.seed), ("points", "seed")),
+    "icosphere": (lambda o: sphere_complex.icosphere(o.subdivisions), ("subdivisions",)),
 }
 
 
@@ -54,8 +62,9 @@ class Source:
     diagonals: str = "alternate"
     gadget_probs: tuple[float, float, float] = generators.GADGET_PROBS
     bowties: int = 5
+    subdivisions: int = 2  # icosphere
+    rings: int = 5  # heptagonal; bowtie-star: rings of ordinary vertices around it
     gaps: tuple[int, ...] = (0,)  # bowtie-star: plain ring vertices after each bowtie
-    rings: int = 5  # bowtie-star: rings of ordinary vertices around the construction
     # issue 11 (freeform/shapes): regions, points files, centrepieces, gadgets anywhere
     region: str = ""  # --region FILE.svg|FILE.json
     points_file: str = ""  # --points-file FILE.csv|FILE.json
@@ -100,6 +109,11 @@ def load(src: Source) -> tuple[Complex, dict[str, Any]]:
             )
         cx, stored = read_file(src.complex)
         return _placed(cx, src), stored
+    if src.complex in SPHERE_GENERATORS:
+        raise ParameterError(
+            f"--complex {src.complex}: sphere complexes are packed (freeform bench) but not "
+            "drawn yet (motifs and the 3D view on the sphere come later)"
+        )
     if src.complex not in GENERATORS:
         names = ", ".join(sorted(GENERATORS))
         raise ParameterError(
@@ -170,6 +184,16 @@ def parse_gaps(text: str) -> tuple[int, ...]:
     return g
 
 
+def load_sphere(src: Source) -> sphere_complex.SphereComplex:
+    """The triangulated sphere of a sphere generator (``sphere``, ``icosphere``)."""
+    if src.complex not in SPHERE_GENERATORS:
+        names = ", ".join(sorted(SPHERE_GENERATORS))
+        raise ParameterError(f"--complex: {src.complex!r} is not a sphere generator ({names})")
+    fn, used = SPHERE_GENERATORS[src.complex]
+    check_sizes(src, used)
+    return fn(src)
+
+
 def check_sizes(src: Source, used: tuple[str, ...]) -> None:
     """The user-facing size limits (engine/limits.py), checked before a generator allocates.
     The generators themselves take any size (the benchmarks pack a million circles)."""
@@ -180,7 +204,7 @@ def check_sizes(src: Source, used: tuple[str, ...]) -> None:
         check("grid_cells", int(w) * int(h), f"--grid {w}x{h}")
     if "bowties" in used:
         check("bowties", src.bowties, "--bowties")
-    if "rings" in used:  # rings grow by 6 vertices each: about R·(3R + 4K) vertices in all
+    if "rings" in used and "bowties" in used:  # bowtie-star: about R·(3R + 4K) vertices
         check("points", src.rings * (3 * src.rings + 4 * src.bowties), f"--rings {src.rings}")
 
 

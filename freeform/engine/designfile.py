@@ -21,6 +21,7 @@ from .jsonin import gunzip, loads_text
 from .limits import check, limit
 from .params import Params, validate
 from .records import frozen
+from .tuning import parse_rosettes, tuning_to_dict
 
 FORMAT = "freeform-design"
 VERSION = 1
@@ -69,14 +70,20 @@ def design_to_dict(
         a = np.asarray(a, np.float64)
         return np.round(a, digits) if arrays else a.tolist()
 
+    def full(a, shape):
+        # the disk's rim circles are ~1e-4 of the design's size: rounded to ROUND_REL of the
+        # size they would lose their tangency (issue 14), so the packing keeps every digit
+        a = np.asarray(a, np.float64).reshape(shape)
+        return a if arrays else a.tolist()
+
     out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
         "params": _params_dict(d),
         "complex": complex_to_dict(cx, arrays=arrays),
         "packing": {
-            "centers": xy(pk.centers),
-            "radii": num(pk.radii),
+            "centers": xy(pk.centers) if pk.geometry == "plane" else full(pk.centers, (-1, 2)),
+            "radii": num(pk.radii) if pk.geometry == "plane" else full(pk.radii, (-1,)),
             "lattice": None if pk.lattice is None else xy(pk.lattice),
             "angle_error": pk.angle_error,
             "tangency_error": pk.tangency_error,
@@ -97,6 +104,14 @@ def design_to_dict(
         },
     }
     out["strands"], out["crossings"] = _strands_and_crossings(d, xy, digits)
+    if d.params.geometry != "plane":  # issue 14 (DESIGN: a top-level key, only off the plane)
+        # before "packing": the reader's fast path parses only the fields ahead of it
+        head = ("format", "version", "params", "complex")
+        out = {
+            **{k: out[k] for k in head},
+            "geometry": d.params.geometry,
+            **{k: v for k, v in out.items() if k not in head},
+        }
     if d.auto_tau is not None:  # quality branch: the per-circle τ and how it was found
         out["tau_field"] = d.auto_tau.tau.tolist()
         out["stats"]["auto_tau"] = d.auto_tau.summary()
@@ -216,6 +231,7 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
             "bowtie": conv(np.asarray(cx.gadgets.bowtie, np.int64).reshape(-1, 2)),
         },
         "keep": None if cx.keep is None else conv(np.asarray(cx.keep, bool)),
+        "rosettes": tuning_to_dict(cx.tuning),
     }
 
 
@@ -341,13 +357,22 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
-    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver", "boundary"}
+    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver", "geometry",
+             "boundary"}  # fmt: skip
     unknown = sorted(set(params) - known, key=str)
     if unknown:
         raise DesignFileError(
             f"{source}: params.{show(unknown[0])[1:-1]} is not a parameter "
             f"(known: {', '.join(sorted(known))})"
         )
+    geometry = data.get("geometry")
+    if geometry is not None:  # top level (DESIGN); params.geometry is accepted too
+        choices = Params.__dataclass_fields__["geometry"].metadata["choices"]
+        if geometry not in choices:
+            raise DesignFileError(
+                f"{source}: geometry must be one of {', '.join(choices)} (got {show(geometry)})"
+            )
+        params = {**params, "geometry": geometry}
     params_from_dict(params, source=source)  # checked here, so errors name the file
     torus = c.get("torus", False)
     if not isinstance(torus, bool):
@@ -374,7 +399,21 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
         raise
     except (TypeError, ValueError, OverflowError) as e:
         raise DesignFileError(f"{source}: complex is malformed: {show(str(e))[1:-1]}") from None
-    return cx, params
+    return _with_rosettes(cx, data, source), params
+
+
+def _with_rosettes(cx: Complex, data: dict, source: str) -> Complex:
+    """The complex with its per-rosette tuning (engine.tuning): ``complex.rosettes``, or a
+    top-level ``rosettes`` object (a design file's top-level ``rosettes`` is the list of drawn
+    rosettes it reports, not tuning: that list is ignored here)."""
+    import dataclasses
+
+    c = data["complex"]
+    key, obj = "complex.rosettes", c.get("rosettes")
+    if obj is None and isinstance(data.get("rosettes"), dict):
+        key, obj = "rosettes", data["rosettes"]
+    t = parse_rosettes(obj, cx.n_vertices, cx.topology.boundary, source, key)
+    return cx if t is None else dataclasses.replace(cx, tuning=t)
 
 
 def _delaunay(vertices, source):

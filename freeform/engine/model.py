@@ -10,7 +10,7 @@ between frozen records (``pack`` → ``build_structure`` → ``restructure`` →
 change             what runs again                                             where
 =================  ==========================================================  ============
 complex            everything                                                  background
-solver             pack, build_structure, (auto τ), evaluate                   background
+solver, geometry   pack, build_structure, (auto τ), evaluate                   background
 layers             build_structure, (auto τ), evaluate                         background
 τ, θ               evaluate                                                    frame
   … X/PIC flip     restructure (a bowtie barrel wants the other of X and PIC)  background
@@ -45,6 +45,7 @@ from dataclasses import dataclass
 from .autotau import AutoTau, TauField, auto_tau, cached_field, shifted
 from .complex import Complex
 from .design import Design, Structure, build_structure, evaluate, restructure
+from .hyperbolic import pack_disk
 from .packing import Packing, pack
 from .params import Params, validate
 from .shape_packing import pack_shape
@@ -118,7 +119,9 @@ class Model:
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
-            if p.boundary == "shape":  # boundary angle sums from the drawing (issue 11)
+            if p.geometry == "disk":  # the maximal packing in the Poincaré disk (issue 14)
+                self.packing = pack_disk(self.complex, p.solver)
+            elif p.boundary == "shape":  # boundary angle sums from the drawing (issue 11)
                 self.packing = pack_shape(self.complex)
             else:
                 self.packing = pack(self.complex, p.solver)
@@ -158,7 +161,9 @@ class Model:
 
     def _apply(self, new: Params) -> None:
         old = self.params
-        if new.solver != old.solver or new.boundary != old.boundary:
+        changed = (new.solver, new.geometry, new.boundary) != (old.solver, old.geometry,
+                                                                old.boundary)  # fmt: skip
+        if changed:
             self.packing = self.structure = self._field = None
         elif new.layers != old.layers:
             self.structure = self._field = None
@@ -174,7 +179,7 @@ class Model:
         s = self.structure
         if s is None:
             raise RuntimeError("Model.live before the model was settled")
-        keep = {f: getattr(self.params, f) for f in ("layers", "solver", "boundary")}
+        keep = {f: getattr(self.params, f) for f in ("layers", "solver", "geometry", "boundary")}
         p = self.params = dataclasses.replace(params, **keep)
         field = None
         optimise = False

@@ -64,6 +64,8 @@ class Packing:
     tangency_error: float
     solver: str
     iterations: int
+    #: "plane" (and tori), or "disk": the Euclidean circles of the Poincaré disk (.hyperbolic)
+    geometry: str = "plane"
 
     @property
     def z(self) -> np.ndarray:
@@ -379,7 +381,8 @@ def align_to(z: np.ndarray, target: np.ndarray) -> np.ndarray:
 
 
 def pack(cx: Complex, solver: str = "newton") -> Packing:
-    """Solve radii and lay out the circles of a complex (planar, or a torus: pack_torus)."""
+    """Solve radii and lay out the circles of a complex (planar, or a torus: pack_torus; the
+    maximal packing in the unit disk is .hyperbolic.pack_disk)."""
     topo = cx.topology
     if cx.torus:
         return pack_torus(cx, solver)

@@ -80,6 +80,13 @@ class Params:
         "drawing so the packing keeps its shape (shape; the default for regions and points)",
         choices=("formula", "shape"),
     )
+    geometry: str = _param(
+        "plane",
+        "geometry",
+        "where the circles are packed: the plane, or the Poincaré disk (the maximal packing: "
+        "boundary circles touch the unit circle and rosettes shrink toward the rim)",
+        choices=("plane", "disk"),
+    )
 
     @property
     def theta(self) -> float:
