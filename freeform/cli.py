@@ -25,6 +25,7 @@ from .engine.params import Params
 from .fileio import check_output, cleanup_on_signals
 from .look import Look
 from .options import add_flags, values
+from .shape_options import add_shape_flags, keeps_shape, shape_options
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
 
@@ -99,10 +100,11 @@ def _design_options() -> argparse.ArgumentParser:
         type=int,
         default=None,
         metavar="R",
-        help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk "
-        f"({base.rings})",
+        help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk; "
+        f"bowtie-star: rings of ordinary vertices around the construction ({base.rings})",
     )
-    # τ, θ, layers, solver: generated from the Params metadata (the panel's sliders too)
+    add_shape_flags(g, base)  # bowtie-star's gaps, --gadgets, regions, points, centres
+    # τ, θ, layers, solver, geometry, boundary: generated from the Params metadata (and panel)
     add_flags(g, Params)
     return p
 
@@ -119,12 +121,13 @@ def source_from_args(a: argparse.Namespace) -> Source:
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
         rings=a.rings if a.rings is not None else base.rings,
+        **shape_options(a, base),
     )
     check_source(src)
     if not src.is_file:
         used = GENERATORS.get(src.complex, (None, ()))[1]
         opts = ("points", "grid", "seed", "sampler", "diagonals", "gadget_probs", "bowties")
-        opts += ("rings",)
+        opts += ("gaps", "rings", "region", "points_file", "spacing", "density", "grade")
         for opt in opts:
             if getattr(a, opt) is not None and opt not in used and src.complex in GENERATORS:
                 # printed once the command has succeeded (an error stays one line)
@@ -165,6 +168,8 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     if source is None and getattr(a, "complex", None) and Source(complex=a.complex).is_file:
         source = a.complex
     p = params_from_dict(stored, Params(), source=source)
+    if keeps_shape(a) and "boundary" not in stored:
+        p = p.with_(boundary="shape")  # issue 11: regions, points and centrepieces
     return p.with_(**values(Params, a))
 
 

@@ -17,11 +17,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform.export import video
 from freeform.cli import main
 from freeform.engine.design import build_design
 from freeform.engine.errors import ParameterError
 from freeform.engine.generators import delaunay
+from freeform.export import video
 from freeform.render.context import headless_context
 from freeform.render.errors import RenderError
 from freeform.viewer.animation import Animation, Motion, sample

@@ -8,12 +8,14 @@ Sections (each a function returning rows and a table):
   of about 1,000 and 10,000 rosettes;
 - render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
 - live: the viewer's per-frame update+upload for every style, auto τ and a gadget design at
-  about 1,000 rosettes, and the longest frame while τ animates with auto τ (``bench_live``);
-- large inputs (:mod:`.bench_scale`, a subprocess per case with its peak memory): packing at
+  about 1,000 rosettes, and the longest frame while τ animates with auto τ (:mod:`.live`);
+- large inputs (:mod:`.scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
   ``designfile`` size and write/read times at 20k points;
-- edit: the viewer editor's rebuild per edit at 1,000 points (``bench_edit``);
-- sphere (:mod:`.bench_sphere`): packing 10k circles in the unit disk and on the sphere.
+- edit: the viewer editor's rebuild per edit at 1,000 points (:mod:`.edit`);
+- sphere (:mod:`.sphere`): packing 10k circles in the unit disk and on the sphere;
+- region (:mod:`.region`): a star region's complex and its shape and formula packings;
+- video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -222,11 +224,15 @@ def run_bench(args) -> int:
     from freeform.bench.video import bench_video, format_video
 
     res["video"] = _or_note(bench_video, quick)
+    from freeform.bench.region import bench_region, format_region  # issue 11: shaped regions
+
+    res["region"] = bench_region(quick)
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
     scale = "\n".join(format_scale({**out, "pack": big["pack"]}))
-    print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]))
+    region = "\n".join(format_region(res["region"]))
+    print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]) + "\n" + region)
     print(format_video(res["video"]))
     if getattr(args, "json", None):
         from freeform.fileio import atomic_write

@@ -48,6 +48,7 @@ from .design import Design, Structure, build_structure, evaluate, restructure
 from .hyperbolic import pack_disk
 from .packing import Packing, pack
 from .params import Params, validate
+from .shape_packing import pack_shape
 
 #: the parameters the frame path follows; the others need a new structure (:meth:`Model.rebuilt`)
 LIVE_FIELDS = ("tau", "theta_deg", "tau_auto")
@@ -118,8 +119,12 @@ class Model:
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
-            disk = p.geometry == "disk"  # the maximal packing in the Poincaré disk (issue 14)
-            self.packing = (pack_disk if disk else pack)(self.complex, p.solver)
+            if p.geometry == "disk":  # the maximal packing in the Poincaré disk (issue 14)
+                self.packing = pack_disk(self.complex, p.solver)
+            elif p.boundary == "shape":  # boundary angle sums from the drawing (issue 11)
+                self.packing = pack_shape(self.complex)
+            else:
+                self.packing = pack(self.complex, p.solver)
         if self.structure is None:
             if on_stage is not None:
                 on_stage("structure")
@@ -156,7 +161,9 @@ class Model:
 
     def _apply(self, new: Params) -> None:
         old = self.params
-        if new.solver != old.solver or new.geometry != old.geometry:
+        changed = (new.solver, new.geometry, new.boundary) != (old.solver, old.geometry,
+                                                                old.boundary)  # fmt: skip
+        if changed:
             self.packing = self.structure = self._field = None
         elif new.layers != old.layers:
             self.structure = self._field = None
@@ -172,7 +179,7 @@ class Model:
         s = self.structure
         if s is None:
             raise RuntimeError("Model.live before the model was settled")
-        keep = {f: getattr(self.params, f) for f in ("layers", "solver", "geometry")}
+        keep = {f: getattr(self.params, f) for f in ("layers", "solver", "geometry", "boundary")}
         p = self.params = dataclasses.replace(params, **keep)
         field = None
         optimise = False

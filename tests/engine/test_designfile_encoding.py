@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from freeform.engine import designfile as DF
+from freeform.engine import designread
 from freeform.engine.design import build_design
 from freeform.engine.errors import DesignFileError
 from freeform.engine.generators import delaunay, grid_gadgets
@@ -120,7 +121,7 @@ def test_export_writes_and_reads_gzip_transparently(tmp_path):
 
 def test_reading_parses_only_the_leading_fields_but_refuses_a_truncated_file(design, tmp_path):
     raw = DF.encode(design)
-    lead = DF._leading_fields(raw)
+    lead = designread._leading_fields(raw)
     full = json.loads(raw)
     assert lead == {k: full[k] for k in ("format", "version", "params", "complex")}
     p = tmp_path / "cut.json"

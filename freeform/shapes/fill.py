@@ -1,0 +1,254 @@
+"""Points that fill a region at a (possibly varying) spacing (issue 11, item 1).
+
+The spacing field s(x, y) is constant (``spacing``) or read from a density image: the image is
+stretched over the region's bounding box, grey level g in [0, 1] (0 black), and
+s = s_min · grade^g, so black gets the smallest circles and white ones ``grade`` times larger.
+
+Why the boundary layer matters. With ``--boundary shape`` the packing is a discrete conformal
+map of the complex onto a polygon with the outline's angles; it reproduces the outline only if
+the complex is, conformally, the region. A long arm or a deep bay amplifies any bias in how
+"thick" the boundary strip of the triangulation is (its modulus error times the arm's aspect
+ratio): with blue noise right up to the outline an E-shaped region packed 6 % off its outline.
+So the outline gets a second, hexagon-like row of points at the apexes of equilateral
+triangles on its edges, and the blue noise starts beyond it: 2-3 % on the same E (measured on
+an E, a 12-pointed star, an L and a 5-pointed star, two seeds each; constants below).
+
+Outline points come first: every ring (outer and holes) is cut at its corners (turning more
+than ``CORNER_DEG``) and each piece between corners is divided evenly at the local spacing, so
+that corners are vertices and the packing's boundary can follow the outline. Inside points are
+blue noise (random sequential adsorption, as in engine/sampling.py, with a variable radius): a
+candidate is accepted when it is at least the mean of the two local spacings from every accepted
+point and at least ``EDGE_CLEARANCE`` of its spacing from every outline. Randomness only through
+the Generator passed in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import shapely
+from scipy.spatial import cKDTree
+
+from .region import Region, RegionError
+
+#: A ring vertex turning by more than this is a corner and is kept as a vertex.
+CORNER_DEG = 25.0
+#: Outline points are this many local spacings apart: blue noise with minimum distance s has
+#: Delaunay edges of median length about 1.3 s, the same as here.
+OUTLINE_STEP = 1.3
+#: Inside points keep at least this fraction of their spacing from every outline.
+EDGE_CLEARANCE = 1.2
+#: The row of points just inside the outer outline: one per outline edge, at the apex of the
+#: equilateral triangle on it, kept only if this many spacings from the others in the row.
+ROW_SEPARATION = 0.9
+#: Points per unit area per 1/s² that random sequential adsorption reaches with these rules
+#: (measured: about 0.68 for a constant spacing); used to turn --points N into a spacing.
+RSA_DENSITY = 0.68
+
+
+@dataclass(frozen=True)
+class SpacingField:
+    """s(x, y) = base · grade^g(x, y); g from a grey image over ``box`` (or 0 everywhere)."""
+
+    base: float
+    grade: float = 1.0
+    grey: np.ndarray | None = None  # (h, w) float64 in [0, 1], row 0 at the top
+    box: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)  # xmin, ymin, xmax, ymax
+
+    def __call__(self, p: np.ndarray) -> np.ndarray:
+        p = np.atleast_2d(p)
+        if self.grey is None or self.grade == 1.0:
+            return np.full(len(p), self.base)
+        h, w = self.grey.shape
+        x0, y0, x1, y1 = self.box
+        u = np.clip((p[:, 0] - x0) / max(x1 - x0, 1e-300), 0, 1) * (w - 1)
+        v = np.clip((y1 - p[:, 1]) / max(y1 - y0, 1e-300), 0, 1) * (h - 1)
+        g = self.grey[np.rint(v).astype(np.int64), np.rint(u).astype(np.int64)]
+        return self.base * self.grade**g
+
+    def scaled(self, f: float) -> SpacingField:
+        return SpacingField(self.base * f, self.grade, self.grey, self.box)
+
+
+def read_density(path, name: str = "--density") -> np.ndarray:
+    """A grey image (h, w) in [0, 1] from a PNG (or any format Pillow reads)."""
+    from PIL import Image, UnidentifiedImageError
+
+    p = Path(path)
+    if not p.is_file():
+        raise RegionError(f"{name} {path}: no such image file")
+    from ..engine.limits import check
+
+    try:
+        with Image.open(p) as im:
+            check("image_pixels", im.width * im.height, f"{name} {path}")
+            grey = np.asarray(im.convert("L"), np.float64) / 255.0
+    except (OSError, UnidentifiedImageError) as e:
+        raise RegionError(f"{name} {path}: not a readable image ({e})") from None
+    if grey.size == 0:
+        raise RegionError(f"{name} {path}: the image is empty")
+    return grey
+
+
+def spacing_field(
+    region: Region,
+    spacing: float | None = None,
+    points: int | None = None,
+    grey: np.ndarray | None = None,
+    grade: float = 1.0,
+) -> SpacingField:
+    """The spacing field from ``spacing`` (the smallest spacing) or about ``points`` points."""
+    if not np.isfinite(grade) or grade < 1:
+        raise RegionError(f"--grade must be at least 1 (largest / smallest spacing), got {grade:g}")
+    x0, y0, x1, y1 = region.polygon.bounds
+    field = SpacingField(1.0, float(grade), grey, (x0, y0, x1, y1))
+    if spacing is not None:
+        if not np.isfinite(spacing) or spacing <= 0:
+            raise RegionError(f"--spacing must be a positive number, got {spacing:g}")
+        return field.scaled(float(spacing))
+    if points is None or points < 4:
+        raise RegionError(f"--points must be at least 4 (got {points})")
+    # N ≈ RSA_DENSITY · ∫ 1/s² dA over the filled outer ring: estimate the integral on a grid
+    filled = region.filled
+    gx, gy = np.meshgrid(np.linspace(x0, x1, 96), np.linspace(y0, y1, 96))
+    q = np.stack([gx.ravel(), gy.ravel()], 1)
+    inside = shapely.contains_xy(filled, q[:, 0], q[:, 1])
+    mean_inv = float(np.mean(1.0 / field(q[inside]) ** 2)) if inside.any() else 1.0
+    base = np.sqrt(RSA_DENSITY * filled.area * mean_inv / points)
+    return field.scaled(base)
+
+
+def estimated_points(region: Region, field: SpacingField) -> int:
+    """About how many points the field puts in the region (checked against the limits before
+    any is placed): RSA_DENSITY · ∫ 1/s² dA, on a 96 × 96 grid."""
+    x0, y0, x1, y1 = region.polygon.bounds
+    gx, gy = np.meshgrid(np.linspace(x0, x1, 96), np.linspace(y0, y1, 96))
+    q = np.stack([gx.ravel(), gy.ravel()], 1)
+    inside = shapely.contains_xy(region.filled, q[:, 0], q[:, 1])
+    if not inside.any():
+        return 0
+    return int(RSA_DENSITY * region.filled.area * np.mean(1.0 / field(q[inside]) ** 2))
+
+
+def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
+    """Points along a closed ring (n, 2): its corners, and even steps of OUTLINE_STEP local
+    spacings between them.
+
+    Corners closer than 3/4 of a step (along the ring) to a sharper corner are not kept (a
+    hand-drawn outline has many small jags); a ring shorter than three steps gets three points.
+    """
+    z = ring[:, 0] + 1j * ring[:, 1]
+    turn = np.degrees(np.abs(np.angle((np.roll(z, -1) - z) / (z - np.roll(z, 1)))))
+    arc_at = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(np.append(z, z[0]))))])
+    total = arc_at[-1]
+    step = OUTLINE_STEP * field(ring)
+    corners: list[int] = []
+    for i in sorted(np.flatnonzero(turn > CORNER_DEG), key=lambda i: -turn[i]):
+        gap = np.abs(arc_at[corners] - arc_at[i])  # along the ring, either way round
+        if (np.minimum(gap, total - gap) >= 0.75 * step[i]).all():
+            corners.append(int(i))
+    corners = np.sort(np.asarray(corners or [0], np.int64))
+    if total < 3 * step.min():  # too short to follow: three points evenly round it
+        at = np.arange(3) * total / 3
+        pos = np.interp(at, arc_at, np.append(z, z[0]).real)
+        pos = pos + 1j * np.interp(at, arc_at, np.append(z, z[0]).imag)
+        return np.stack([pos.real, pos.imag], 1)
+    out = []
+    for a, b in zip(corners, np.roll(corners, -1), strict=True):
+        idx = np.arange(a, b + (len(z) if b <= a else 0) + 1) % len(z)
+        piece = z[idx]
+        seg = np.abs(np.diff(piece))
+        mids = (piece[1:] + piece[:-1]) / 2
+        s = OUTLINE_STEP * field(np.stack([mids.real, mids.imag], 1))
+        units = np.concatenate([[0.0], np.cumsum(seg / s)])  # arc length in local spacings
+        k = max(1, int(np.rint(units[-1])))
+        t = np.linspace(0.0, units[-1], k + 1)[:-1]
+        arc = np.concatenate([[0.0], np.cumsum(seg)])
+        at = np.interp(t, units, arc)
+        pos = np.interp(at, arc, piece.real) + 1j * np.interp(at, arc, piece.imag)
+        out.append(pos)
+    p = np.concatenate(out)
+    return np.stack([p.real, p.imag], 1)
+
+
+def inner_row(outline: np.ndarray, region: Region, field: SpacingField, exclude=None):
+    """Points (k, 2) one row inside the outer ring's outline points (counter-clockwise): the
+    apex of the equilateral triangle on each outline edge, dropped where they crowd (at convex
+    corners) or fall outside, near another outline or in ``exclude``."""
+    z = outline[:, 0] + 1j * outline[:, 1]
+    d = np.roll(z, -1) - z
+    q = z + d / 2 + 1j * d * (np.sqrt(3) / 2)  # the interior lies to the left of the ring
+    q = np.stack([q.real, q.imag], 1)
+    s = field(q)
+    ok = shapely.contains_xy(region.filled, q[:, 0], q[:, 1])
+    ok &= ~shapely.dwithin(region.polygon.boundary, shapely.points(q), 0.75 * ROW_SEPARATION * s)
+    if exclude is not None:
+        ok &= ~shapely.contains_xy(exclude, q[:, 0], q[:, 1])
+    q, s = q[ok], s[ok]
+    keep: list[int] = []
+    for i in range(len(q)):  # walk along the row; near points are the last and first kept
+        near = keep[-8:] + keep[:8]
+        if not near or (np.linalg.norm(q[near] - q[i], axis=1) >= ROW_SEPARATION * s[i]).all():
+            keep.append(i)
+    return q[keep]
+
+
+def inside_points(
+    region: Region,
+    field: SpacingField,
+    fixed: np.ndarray,
+    rng: np.random.Generator,
+    lines=None,
+    exclude=None,
+) -> np.ndarray:
+    """Blue-noise points (k, 2) inside the filled outer ring, clear of ``fixed`` points and of
+    ``lines`` (the outline as a shapely geometry), and outside ``exclude`` (a shapely geometry
+    or None)."""
+    filled = region.filled
+    lines = region.polygon.boundary if lines is None else lines
+    for g in (filled, lines, exclude):
+        if g is not None:
+            shapely.prepare(g)
+    x0, y0, x1, y1 = filled.bounds
+    pts = np.asarray(fixed, float).reshape(-1, 2)
+    s_min = field.base
+    batch = int(np.clip(4 * filled.area / s_min**2, 256, 20000))
+    stale = 0
+    accepted = np.zeros((0, 2))
+    for _ in range(400):
+        cand = rng.random((batch, 2)) * [x1 - x0, y1 - y0] + [x0, y0]
+        sc = field(cand)
+        thin = rng.random(len(cand)) < (s_min / sc) ** 2  # density ∝ 1/s²
+        cand, sc = cand[thin], sc[thin]
+        ok = shapely.contains_xy(filled, cand[:, 0], cand[:, 1])
+        if exclude is not None:
+            ok &= ~shapely.contains_xy(exclude, cand[:, 0], cand[:, 1])
+        cand, sc = cand[ok], sc[ok]
+        allp = np.concatenate([pts, accepted])
+        if len(allp) and len(cand):
+            s_all = field(allp)
+            k = min(16, len(allp))
+            d, nb = cKDTree(allp).query(cand, k=k, distance_upper_bound=sc.max() * field.grade)
+            d, nb = d.reshape(len(cand), k), nb.reshape(len(cand), k)
+            hit = nb < len(allp)
+            s_nb = np.where(hit, s_all[np.minimum(nb, len(allp) - 1)], 0.0)
+            bad = (hit & (d < 0.5 * (sc[:, None] + s_nb))).any(axis=1)
+            cand, sc = cand[~bad], sc[~bad]
+        # the outline test is the dearest: only for the candidates that are left
+        far = ~shapely.dwithin(lines, shapely.points(cand), EDGE_CLEARANCE * sc)
+        cand, sc = cand[far], sc[far]
+        if len(cand) > 1:
+            pairs = cKDTree(cand).query_pairs(sc.max(), output_type="ndarray")
+            if len(pairs):
+                d = np.linalg.norm(cand[pairs[:, 0]] - cand[pairs[:, 1]], axis=1)
+                clash = pairs[d < 0.5 * (sc[pairs[:, 0]] + sc[pairs[:, 1]])]
+                drop = np.zeros(len(cand), bool)
+                drop[clash.max(axis=1)] = True  # of each clashing pair keep the first
+                cand = cand[~drop]
+        accepted = np.concatenate([accepted, cand])
+        stale = stale + 1 if len(cand) < max(4, batch // 1000) else 0
+        if stale >= 4:
+            break
+    return accepted
