@@ -27,8 +27,9 @@ def check_faces(faces, source: str, field: str = "") -> np.ndarray:
         and faces.ndim == 2
         and faces.shape[1] == 3
     ):
-        arr = faces  # fast path for generated complexes
-        check("faces", len(arr), f"{source}: {field}faces" if source else "faces")
+        # generated complexes: their sizes were checked where the user asked for them
+        # (sources.check_sizes), and the engine itself takes any size (a million circles)
+        arr = faces
     else:
         arr = _faces_from_lists(faces, source, field)
     if not len(arr):

@@ -165,3 +165,27 @@ def test_a_vertex_count_beyond_the_faces_is_refused_before_allocating():
         make_complex([[0, 1, 2]], n_vertices=10**12)
     with pytest.raises(ComplexError, match=r"faces\[0\]\[2\]: face 0 names vertex 1e\+30"):
         make_complex([[0, 1, 1e30]])
+
+
+def test_size_limits_bound_what_users_ask_for_not_the_engine(monkeypatch, tmp_path, capsys):
+    """The limits table guards the command line and files; the engine's generators and
+    make_complex take any size (the benchmarks pack a million circles): with the limits shrunk
+    far below a small design, the engine still builds it while the same request through the
+    command line, or the same faces from a file, are refused in one line."""
+    from freeform.engine import limits
+    from freeform.engine.designfile import complex_to_dict
+
+    small = dict(limits.LIMITS)
+    small["faces"] = limits.Limit(10, "faces of a complex", "`complex.faces` of a file")
+    small["points"] = limits.Limit(10, "random points", "`--points`")
+    monkeypatch.setattr(limits, "LIMITS", small)
+    cx = delaunay(60, seed=2)  # the engine: no limit
+    assert len(make_complex(cx.faces, cx.vertices).faces) > 10
+    assert main(["export", "--points", "60", "-o", str(tmp_path / "a.json")]) == 2
+    assert "--points" in capsys.readouterr().err
+    f = tmp_path / "c.json"
+    f.write_text(json.dumps({"complex": complex_to_dict(cx)}))
+    assert main(["export", "--complex", str(f), "-o", str(tmp_path / "b.json")]) == 2
+    err = capsys.readouterr().err
+    assert "faces" in err and "limit" in err and err.count("\n") == 1
+    assert not (tmp_path / "a.json").exists() and not (tmp_path / "b.json").exists()
