@@ -92,7 +92,7 @@ def bench_live(quick: bool = False, frames: int | None = None, ctx=None) -> list
     from freeform.render.context import headless_context
 
     ctx = ctx or headless_context()
-    from freeform.viewer.builder import REFRESH_GAP_S
+    from freeform.viewer.builder import REFRESH_GAP_S, run_refresh
 
     frames = frames or (4 if quick else 40)
     gap = max(round(REFRESH_GAP_S * 60), 1)  # frames between two refreshes at 60 Hz
@@ -113,7 +113,7 @@ def bench_live(quick: bool = False, frames: int | None = None, ctx=None) -> list
                 times.append(time.perf_counter() - t0)
                 job = model.wanted()
                 if job is not None and job.restructure and i - last >= gap:
-                    model.adopt(job.run())  # the builder's part: not timed
+                    model.adopt(run_refresh(job, live.look))  # the builder's part: untimed
                     last = i
         finally:
             live.release()
@@ -179,7 +179,7 @@ def _animate_auto_tau(ctx, quick: bool, n: int, background: bool):
             live.frame(Params(tau=0.72 + 0.16 * i / (n - 1), tau_auto=True))
             job = model.wanted()
             if background and job is not None and job is not sent:
-                builder.refresh(job)
+                builder.refresh(job, live.look)
             sent = job
             times.append(time.perf_counter() - t0)
             rest = start + (i + 1) / 60 - time.perf_counter()

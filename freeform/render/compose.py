@@ -124,8 +124,9 @@ def finished_topology(structure: Structure, look: Look) -> tuple[StrandNet, obje
     return structure.derived.get(("compose", "finished_topology", look.finish), make)
 
 
-class _Windows:
-    """The last few wallpapers of one structure, by window (bounded: oldest out first)."""
+class RecentWindows:
+    """The last few values of one structure by window (wallpapers, compositions, tables: a
+    pan of a periodic design asks for new ones; bounded, oldest out first)."""
 
     def __init__(self) -> None:
         self.entries: OrderedDict = OrderedDict()
@@ -155,7 +156,7 @@ def wallpaper_topology(structure: Structure, window: tuple):
         net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
         return wp, net, build_runs(net)
 
-    cache = structure.derived.get(("compose", "wallpapers"), _Windows)
+    cache = structure.derived.get(("compose", "wallpapers"), RecentWindows)
     return cache.get(window, make)
 
 
@@ -421,8 +422,16 @@ def warm(structure: Structure, look: Look) -> Composition:
 
         periods = (1, 1) if look.tile else look.periods
         window = tuple(period_window(structure.packing.lattice, periods))
-    structure_ell(structure)
-    return Composition(structure, look, window)
+    return composition_of(structure, look, window)
+
+
+def composition_of(structure: Structure, look: Look, window: tuple | None = None) -> Composition:
+    """The :class:`Composition` of a structure, look and window, kept on ``structure.derived``
+    (the live drawing's: :func:`warm` makes it on the builder thread)."""
+    look = look.validated()
+    window = None if window is None else tuple(float(v) for v in window)
+    kept = structure.derived.get(("compose", "compositions"), RecentWindows)
+    return kept.get((look, window), lambda: Composition(structure, look, window))
 
 
 def scene_for(design: Design, look: Look, window: tuple | None = None) -> Scene:
@@ -437,6 +446,7 @@ __all__ = [
     "anchor_point",
     "background_color",
     "composition_for",
+    "composition_of",
     "design_face_colors",
     "design_window",
     "drawing_bounds",

@@ -89,13 +89,15 @@ class Renderer:
             self._fullscreen[key] = self.ctx.vertex_array(prog, [])
         return self._fullscreen[key]
 
-    def prepare(self, scene: Scene) -> PreparedScene:
-        """Upload every layer of ``scene``."""
+    def prepare(self, scene: Scene, tables=None) -> PreparedScene:
+        """Upload every layer of ``scene`` (``tables``: each layer's ``render.tables.
+        LayerTables``, computed beforehand; None: computed here)."""
         anchor = scene.anchor()
         layers = []
+        tables = tables or [None] * len(scene.layers)
         try:
-            for layer in scene.layers:
-                layers.append(_PreparedPattern(self, as_pattern(layer), anchor))
+            for layer, t in zip(scene.layers, tables, strict=True):
+                layers.append(_PreparedPattern(self, as_pattern(layer), anchor, t))
         except BaseException:
             for prepared in layers:
                 prepared.release()

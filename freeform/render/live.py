@@ -12,8 +12,9 @@ from __future__ import annotations
 
 from freeform.engine.design import Design, Structure
 from freeform.look import Look
-from freeform.render.compose import Composition, design_window, drawing_bounds
+from freeform.render.compose import Composition, composition_of, design_window, drawing_bounds
 from freeform.render.offscreen import renderer_for
+from freeform.render.tables import scene_tables
 
 
 class LiveDrawing:
@@ -60,9 +61,13 @@ class LiveDrawing:
                 self.window = tuple(design_window(design, self.look))
             window = self.window
         if self._composition is None or self._composition.window != window:
-            self._composition = Composition(self.structure, self.look, window)
+            self._composition = composition_of(self.structure, self.look, window)
+        scene = self._composition.scene(design)
+        # the CPU half (runs, faces, triangles): on structure.derived, made by the builder
+        # thread after a rebuild (``tables.warm_drawing``); only the upload is done here
+        tables = scene_tables(self._composition, scene.layers)
         old = self._prepared
-        self._prepared = self.renderer.prepare(self._composition.scene(design))
+        self._prepared = self.renderer.prepare(scene, tables)
         if old is not None:
             old.release()
 

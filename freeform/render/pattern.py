@@ -36,10 +36,11 @@ from typing import Literal
 import moderngl
 import numpy as np
 
-from freeform.render.faces import FaceFill, FaceTriangles
-from freeform.render.instances import run_flags, run_gather, split_rows
+from freeform.render.faces import FaceFill
+from freeform.render.instances import split_rows
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
+from freeform.render.tables import layer_tables, width_factors
 from freeform.render.target import Frame, set_uniform
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
@@ -236,7 +237,10 @@ class _PreparedPattern:
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
 
-    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float]):
+    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None):
+        # tables: the layer's ``render.tables.LayerTables``, computed beforehand (off the
+        # render thread); None computes them here
+        tables = tables if tables is not None else layer_tables(layer)
         self.ctx = renderer.ctx
         self.layer = layer
         self.anchor = complex(anchor[0], anchor[1])
@@ -255,16 +259,16 @@ class _PreparedPattern:
             self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
             if self.union:
                 self.comp = renderer.program("fullscreen.vert", "composite.frag", {})
-            self._make_runs(self.runs)
-        faces = layer.faces.visible() if layer.faces is not None else None
-        self.faces = faces if faces is not None and faces.count else None
-        self._face_keep = layer.faces.visible_mask() if layer.faces is not None else None
+            self._base = (tables.gather, tables.flags)
+            self._use_tables(tables.gather, tables.flags, tables.k)
+        self.faces = tables.faces
+        self._face_keep = tables.keep
         if self.faces is not None:
             self.fill_prog = renderer.program("fill.vert", "fill.frag", {})
-            self._face_of_vertex = np.repeat(np.arange(self.faces.count), np.diff(self.faces.ptr))
+            self._face_of_vertex = tables.face_of_vertex
             self.fill_col = self._own(self.ctx.buffer(self._vertex_colors(self.faces.colors)))
             z = layer.points[self.faces.ids]
-            self.triangles = FaceTriangles(self.faces.ptr, z)
+            self.triangles = tables.triangles
             self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(z), 8)))
             self.fill_ibo = self._own(
                 self.ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12))
@@ -284,15 +288,7 @@ class _PreparedPattern:
         self._objs.append(obj)
         return obj
 
-    def _make_runs(self, runs: Runs) -> None:
-        """Draw the layer's ``runs`` (their gather table and flags), as at the start."""
-        bands = self.stroke.kind == "bands"
-        gather = run_gather(runs, bands)
-        flags = run_flags(runs, self.layer.strand_fill if bands else None, len(self.stroke.fills))
-        self._base = (gather, flags)
-        self._use_tables(gather, flags)
-
-    def _use_tables(self, gather: np.ndarray, flags: np.ndarray) -> None:
+    def _use_tables(self, gather: np.ndarray, flags: np.ndarray, k=None) -> None:
         """Draw these instance tables from now on (buffers kept while large enough)."""
         self.gather = gather
         self.count = len(gather)
@@ -316,9 +312,8 @@ class _PreparedPattern:
         if len(flags):
             self.flag_buf.write(flags.tobytes())
         if self.stroke.kind == "bands" and len(gather):
-            ws = self.layer.width_scale
-            k = np.ones((len(gather), 2)) if ws is None else np.asarray(ws)[gather[:, :2]]
-            self.k_buf.write(k.astype(np.float32).tobytes())
+            k = width_factors(self.layer, gather) if k is None else k
+            self.k_buf.write(k.tobytes())
 
     def _vertex_colors(self, colors: np.ndarray) -> bytes:
         """Premultiplied float32 colour of every face vertex (faces premultiplied first: one

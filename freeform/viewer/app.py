@@ -254,7 +254,7 @@ class App:
         start) to the builder; the old structure and field keep drawing meanwhile."""
         job = self.model.wanted()
         if job is not None and job is not self._sent:
-            self.builder.refresh(job)
+            self.builder.refresh(job, self.state.look)  # the look: to warm the new drawing
         self._sent = job
 
     def install(self, r: BuildResult, fade: bool = False) -> None:

@@ -38,6 +38,7 @@ from freeform.engine.designfile import params_from_dict
 from freeform.engine.errors import FreeformError
 from freeform.engine.model import Model, Refresh, Refreshed
 from freeform.engine.params import Params
+from freeform.look import Look
 from freeform.sources import Source, load
 from freeform.viewer.solver import ProcessSolver
 
@@ -45,6 +46,23 @@ log = logging.getLogger("freeform.viewer")
 
 #: the least time between the starts of two refreshes (seconds)
 REFRESH_GAP_S = 0.2
+
+
+def run_refresh(job: Refresh, look: Look | None = None, minimise=None) -> Refreshed:
+    """Run a model's background work (``Refresh.run``) and, when it made a new structure (an
+    X/PIC flip) and ``look`` is given, warm that structure's drawing with ``look``
+    (``render.tables.warm_drawing``: composition, runs, faces, triangles, for the design at the
+    job's parameters), so that the render thread adopting it only uploads buffers."""
+    done = job.run(minimise)
+    if look is not None and done.structure is not job.structure:
+        from freeform.engine.design import evaluate
+        from freeform.render.tables import warm_drawing
+
+        design = evaluate(done.structure, job.params, tau_field=done.tau_field, optimise=False)
+        warm_drawing(done.structure, look, design)
+    return done
+
+
 #: (stage name, fraction of the work done when the stage starts)
 STAGES = (("reading the complex", 0.0), ("packing circles", 0.1), ("building motifs", 0.55))
 
@@ -134,6 +152,7 @@ class Builder:
         self._cv = threading.Condition()
         self._pending: tuple[int, BuildRequest] | None = None
         self._pending_refresh: Refresh | None = None
+        self._refresh_look: Look | None = None  # the look of the latest refresh asked for
         self._refreshing = False
         self._done: list[BuildResult | RefreshResult] = []
         self._number = 0
@@ -162,10 +181,11 @@ class Builder:
         cannot start (auto τ then optimises on this thread)."""
         return self._solver.wait_ready() if wait else self._solver.start()
 
-    def refresh(self, job: Refresh) -> None:
-        """Queue a model's background work (replacing a refresh still waiting)."""
+    def refresh(self, job: Refresh, look: Look | None = None) -> None:
+        """Queue a model's background work (replacing a refresh still waiting); ``look``: the
+        look the new structure of an X/PIC flip will be drawn with (see :func:`run_refresh`)."""
         with self._cv:
-            self._pending_refresh = job
+            self._pending_refresh, self._refresh_look = job, look
             self._cv.notify()
 
     def poll(self) -> list[BuildResult | RefreshResult]:
@@ -306,7 +326,7 @@ class Builder:
     def _refresh(self, job: Refresh) -> RefreshResult:
         t0 = time.perf_counter()
         try:
-            done = job.run(self._solver)
+            done = run_refresh(job, self._refresh_look, self._solver)
         except Exception as e:  # noqa: BLE001 - the old design stays; the message says why
             log.error("background update failed:\n%s", traceback.format_exc())
             msg = f"background update failed: {type(e).__name__}: {e}"
