@@ -6,15 +6,31 @@ takes from the design (its point table, and for the ``deviation`` style the fill
 and uploads those numbers only (float32, ~40 bytes per run), in every style. ``draw`` draws the
 background and the layers into a ``freeform.render.gpu.Target`` (``Target.window(ctx)`` for the
 window, ``Target.offscreen`` or any wrapped framebuffer otherwise).
+
+The first ``update`` has two halves: the CPU one (the composition and each layer's
+``render.tables.LayerTables``: run tables, visible faces, triangles), kept on
+``structure.derived`` by :func:`scene_tables`, and the upload. :func:`warm_drawing` does the
+first half ahead, off the render thread (the viewer's builder after an X/PIC flip), so that a
+drawing of the new structure only creates and fills buffers.
 """
 
 from __future__ import annotations
 
+import numpy as np
+
 from freeform.engine.design import Design, Structure
 from freeform.look import Look
-from freeform.render.compose import Composition, composition_of, design_window, drawing_bounds
+from freeform.render.compose import (
+    Composition,
+    RecentWindows,
+    composition_of,
+    design_window,
+    drawing_bounds,
+    warm,
+)
+from freeform.render.layers import as_pattern
 from freeform.render.offscreen import renderer_for
-from freeform.render.tables import scene_tables
+from freeform.render.tables import LayerTables, layer_tables
 
 
 class LiveDrawing:
@@ -122,4 +138,36 @@ class LiveDrawing:
         self.release()
 
 
-__all__ = ["LiveDrawing"]
+def scene_tables(composition, layers) -> tuple[LayerTables, ...]:
+    """The tables of a composition's scene layers (``layers``: ``scene(design).layers``), kept
+    on the structure's ``derived`` per look and window: made once, by whoever asks first (the
+    builder thread through :func:`warm_drawing`, else the render thread). Tables whose faces are
+    not the ones these layers show (the ``deviation`` style's colours can hide faces) are made
+    anew and not kept."""
+    layers = [as_pattern(layer) for layer in layers]
+    recent = composition.structure.derived.get(("tables", "scene"), RecentWindows)
+    kept = recent.get(
+        (composition.look, composition.window), lambda: tuple(map(layer_tables, layers))
+    )
+    return tuple(
+        t if _same_faces(t, layer) else layer_tables(layer)
+        for t, layer in zip(kept, layers, strict=True)
+    )
+
+
+def _same_faces(t: LayerTables, layer) -> bool:
+    if layer.faces is None:
+        return t.keep is None
+    return t.keep is not None and np.array_equal(t.keep, layer.faces.visible_mask())
+
+
+def warm_drawing(structure, look, design) -> None:
+    """Off the render thread (the viewer's builder, after a rebuild): everything the first
+    ``LiveDrawing.update`` of ``structure`` drawn with ``look`` computes on the CPU — the
+    composition (``compose.warm``) and its layers' tables, made for ``design``'s points (a
+    design of ``structure``: the one the model will adopt). That update then only uploads."""
+    comp = warm(structure, look)
+    scene_tables(comp, comp.scene(design).layers)
+
+
+__all__ = ["LiveDrawing", "scene_tables", "warm_drawing"]

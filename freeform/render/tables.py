@@ -1,7 +1,8 @@
 """The CPU half of putting a ``PatternLayer`` on the GPU: everything its first upload needs
 that is computed rather than copied (pure numpy, no GL), so that it can run off the render
 thread — the viewer's builder prepares the tables of a structure it has just rebuilt (a bowtie
-barrel's X/PIC flip) and the render thread, adopting it, only creates and fills buffers.
+barrel's X/PIC flip) and the render thread, adopting it, only creates and fills buffers
+(``render.live.scene_tables`` keeps them on ``structure.derived``; ``live.warm_drawing``).
 
 ``layer_tables(layer)`` gives, per layer: the runs' instance tables (gather rows, flags, the
 local width factor at each run's ends), the visible faces, the face of every face vertex and a
@@ -71,41 +72,4 @@ def layer_tables(layer) -> LayerTables:
     return LayerTables(gather, flags, k, faces, keep, fov, tri)
 
 
-def scene_tables(composition, layers) -> tuple[LayerTables, ...]:
-    """The tables of a composition's scene layers (``layers``: ``scene(design).layers``), kept
-    on the structure's ``derived`` per look and window: made once, by whoever asks first (the
-    builder thread through :func:`warm_drawing`, else the render thread). Tables whose faces are
-    not the ones these layers show (the ``deviation`` style's colours can hide faces) are made
-    anew and not kept."""
-    from freeform.render.compose import RecentWindows
-    from freeform.render.layers import as_pattern
-
-    layers = [as_pattern(layer) for layer in layers]
-    recent = composition.structure.derived.get(("tables", "scene"), RecentWindows)
-    kept = recent.get(
-        (composition.look, composition.window), lambda: tuple(map(layer_tables, layers))
-    )
-    return tuple(
-        t if _same_faces(t, layer) else layer_tables(layer)
-        for t, layer in zip(kept, layers, strict=True)
-    )
-
-
-def _same_faces(t: LayerTables, layer) -> bool:
-    if layer.faces is None:
-        return t.keep is None
-    return t.keep is not None and np.array_equal(t.keep, layer.faces.visible_mask())
-
-
-def warm_drawing(structure, look, design) -> None:
-    """Off the render thread (the viewer's builder, after a rebuild): everything the first
-    ``LiveDrawing.update`` of ``structure`` drawn with ``look`` computes on the CPU — the
-    composition (``compose.warm``) and its layers' tables, made for ``design``'s points (a
-    design of ``structure``: the one the model will adopt). That update then only uploads."""
-    from freeform.render.compose import warm
-
-    comp = warm(structure, look)
-    scene_tables(comp, comp.scene(design).layers)
-
-
-__all__ = ["LayerTables", "layer_tables", "scene_tables", "warm_drawing", "width_factors"]
+__all__ = ["LayerTables", "layer_tables", "width_factors"]

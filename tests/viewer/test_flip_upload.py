@@ -17,7 +17,7 @@ from freeform.engine.model import Model
 from freeform.engine.params import Params
 from freeform.export.png import render_image
 from freeform.look import Look
-from freeform.render import compose, pattern, tables
+from freeform.render import compose, live, pattern, tables
 from freeform.render.view import fit_view
 from freeform.viewer.builder import run_refresh
 from freeform.viewer.camera import Camera
@@ -48,6 +48,7 @@ def preparation(monkeypatch):
 
     monkeypatch.setattr(tables, "layer_tables", counted_tables)
     monkeypatch.setattr(pattern, "layer_tables", counted_tables)
+    monkeypatch.setattr(live, "layer_tables", counted_tables)
     monkeypatch.setattr(compose, "Composition", Counted)
     return n
 
@@ -82,9 +83,7 @@ def _flip(ctx, look: Look, warm: bool, preparation):
         got = picture.textures[0].target.read()
     finally:
         picture.release()
-    on_render = {
-        k[0]: v - before.get(k, 0) for k, v in preparation.items() if k[1] == main
-    }
+    on_render = {k[0]: v - before.get(k, 0) for k, v in preparation.items() if k[1] == main}
     return got, camera, on_render, cx
 
 
