@@ -1,7 +1,7 @@
 """Adopting a bowtie barrel's X/PIC flip costs the render thread an upload only: the builder
-thread (``builder.run_refresh``, given the look) prepares the new structure's drawing on the
-CPU (composition, runs, faces, triangles), and the picture drawn after adoption is a fresh
-build's."""
+thread (``Builder.refresh`` given the look, ``builder.run_refresh``) prepares the new
+structure's drawing on the CPU (composition, runs, faces, triangles), and the picture drawn
+after adoption is a fresh build's."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ from freeform.export.png import render_image
 from freeform.look import Look
 from freeform.render import compose, live, pattern, tables
 from freeform.render.view import fit_view
-from freeform.viewer.builder import run_refresh
+from freeform.viewer.builder import Builder
 from freeform.viewer.camera import Camera
 from freeform.viewer.drawing import Picture
 
@@ -54,8 +54,8 @@ def preparation(monkeypatch):
 
 
 def _flip(ctx, look: Look, warm: bool, preparation):
-    """Draw the grid, animate past the threshold, run the flip (on a thread, as the builder
-    does), adopt it and draw again; (picture, camera, preparation on the render thread)."""
+    """Draw the grid, animate past the threshold, run the flip on the builder thread, adopt
+    it and draw again; (picture, camera, preparation on the render thread)."""
     cx = grid_gadgets((7, 6), seed=5, probs=(0, 0, 1))
     m = Model(cx)
     picture = Picture()
@@ -68,14 +68,16 @@ def _flip(ctx, look: Look, warm: bool, preparation):
         picture.update(ctx, m, look, FLIPPED, camera, SIZE)
         job = m.wanted()
         assert job is not None and job.restructure
-        out = []
-        worker = threading.Thread(
-            target=lambda: out.append(run_refresh(job, look if warm else None)), name="builder"
-        )
-        worker.start()
-        worker.join()
+        b = Builder()  # the viewer's builder thread runs the flip (and, given the look, warms)
+        try:
+            b.refresh(job, look if warm else None)
+            assert b.wait(60)
+            (result,) = b.poll()
+        finally:
+            b.close()
+        assert result.ok
         before = {k: v for k, v in preparation.items() if k[1] == main}
-        assert m.adopt(out[0], evaluate=False)
+        assert m.adopt(result.done, evaluate=False)
         first = picture.drawing
         picture.update(ctx, m, look, FLIPPED.with_(theta_deg=65.21), camera, SIZE)
         picture.update(ctx, m, look, FLIPPED, camera, SIZE)
@@ -92,7 +94,7 @@ def test_adopting_a_warmed_flip_prepares_nothing_on_the_render_thread(ctx, prepa
     look = Look(style=style)
     got, camera, on_render, cx = _flip(ctx, look, True, preparation)
     assert on_render.get("tables", 0) == 0 and on_render.get("composition", 0) == 0
-    assert preparation[("tables", "builder")] >= 1  # the builder did it instead
+    assert preparation[("tables", "freeform-builder")] >= 1  # the builder did it instead
     fresh = build_design(cx, FLIPPED)
     want = render_image(fresh, look, SIZE, view=camera.view(SIZE), samples=0, ctx=ctx)
     diff = np.abs(got[..., :3].astype(int) - want[..., :3].astype(int)).max()
