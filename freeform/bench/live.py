@@ -11,8 +11,10 @@ viewer's drawing class). This section times exactly that, on a headless context,
 - a gadget design (interlaced; a 34×34 grid with squares and bowties, about 960 rosettes),
   where τ/θ moving across a bowtie barrel's X/PIC threshold makes the model ask for a new
   structure: that background work runs between frames, untimed, as often as the viewer's
-  builder would start it at 60 frames a second (every ``REFRESH_GAP_S``), and the frame after
-  it pays what the viewer's would (a new drawing for the new structure: ``ms_max``).
+  builder would start it at 60 frames a second (every ``REFRESH_GAP_S``), warming the new
+  structure's drawing as the builder does (``builder.run_refresh``: composition, run tables,
+  faces, triangles), and the frame after it pays what the viewer's would (a new drawing for
+  the new structure, which then only uploads: ``ms_max``).
 
 Each frame ends with ``ctx.finish()`` so the upload is really done. τ and θ move as the render
 benchmark's do (τ = 0.8 ± 0.04, θ = 72° ± 3°). Rows: ``style``, ``tau_auto``, ``gadgets``,
