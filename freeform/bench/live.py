@@ -11,8 +11,10 @@ viewer's drawing class). This section times exactly that, on a headless context,
 - a gadget design (interlaced; a 34×34 grid with squares and bowties, about 960 rosettes),
   where τ/θ moving across a bowtie barrel's X/PIC threshold makes the model ask for a new
   structure: that background work runs between frames, untimed, as often as the viewer's
-  builder would start it at 60 frames a second (every ``REFRESH_GAP_S``), and the frame after
-  it pays what the viewer's would (a new drawing for the new structure: ``ms_max``).
+  builder would start it at 60 frames a second (every ``REFRESH_GAP_S``), warming the new
+  structure's drawing as the builder does (``builder.run_refresh``: composition, run tables,
+  faces, triangles), and the frame after it pays what the viewer's would (a new drawing for
+  the new structure, which then only uploads: ``ms_max``).
 
 Each frame ends with ``ctx.finish()`` so the upload is really done. τ and θ move as the render
 benchmark's do (τ = 0.8 ± 0.04, θ = 72° ± 3°). Rows: ``style``, ``tau_auto``, ``gadgets``,
@@ -92,7 +94,7 @@ def bench_live(quick: bool = False, frames: int | None = None, ctx=None) -> list
     from freeform.render.context import headless_context
 
     ctx = ctx or headless_context()
-    from freeform.viewer.builder import REFRESH_GAP_S
+    from freeform.viewer.builder import REFRESH_GAP_S, run_refresh
 
     frames = frames or (4 if quick else 40)
     gap = max(round(REFRESH_GAP_S * 60), 1)  # frames between two refreshes at 60 Hz
@@ -113,7 +115,7 @@ def bench_live(quick: bool = False, frames: int | None = None, ctx=None) -> list
                 times.append(time.perf_counter() - t0)
                 job = model.wanted()
                 if job is not None and job.restructure and i - last >= gap:
-                    model.adopt(job.run())  # the builder's part: not timed
+                    model.adopt(run_refresh(job, live.look))  # the builder's part: untimed
                     last = i
         finally:
             live.release()
@@ -179,7 +181,7 @@ def _animate_auto_tau(ctx, quick: bool, n: int, background: bool):
             live.frame(Params(tau=0.72 + 0.16 * i / (n - 1), tau_auto=True))
             job = model.wanted()
             if background and job is not None and job is not sent:
-                builder.refresh(job)
+                builder.refresh(job, live.look)
             sent = job
             times.append(time.perf_counter() - t0)
             rest = start + (i + 1) / 60 - time.perf_counter()
