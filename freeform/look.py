@@ -16,9 +16,24 @@ STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by
 #: edge finishes of a freeform design (engine.finish); periodic designs have no edge
 FINISHES = ("rosettes", "frame", "none")
 FRAMES = ("rect", "circle")
-#: what --show draws over the motifs: none, or stages of the pipeline (render.overlays)
+#: the pipeline's stages that --show draws (render.overlays), in drawing order
+STAGES = ("complex", "packing", "patch")
+#: what --show draws: none, or stages of the pipeline, canonically in STAGES order (the flag
+#: takes any order or subset: ``canonical_show``)
 SHOWS = ("none", "complex", "packing", "patch", "complex,packing", "complex,patch",
          "packing,patch", "complex,packing,patch")  # fmt: skip
+#: where --show's stages go: over the motifs, under the bands (over the faces), or alone
+SHOW_MODES = ("over", "under", "instead")
+
+
+def canonical_show(text: str) -> str:
+    """``--show``'s value in its canonical form (the stages in ``STAGES`` order, comma
+    separated, or 'none'); a ValueError names an unknown stage."""
+    names = [t.strip() for t in str(text).split(",") if t.strip() and t.strip() != "none"]
+    bad = [n for n in names if n not in STAGES]
+    if bad:
+        raise ValueError(f"no stage {bad[0]!r}; choose any of {', '.join(STAGES)} or none")
+    return ",".join(s for s in STAGES if s in names) or "none"
 
 
 def _opt(default, help, lo=None, hi=None, choices=None, **extra):
@@ -86,16 +101,31 @@ class Look:
     )
     show: str = _opt(
         "none",
-        "intermediate stages drawn over the motifs (the paper's panels)",
+        "intermediate stages drawn with the motifs (the paper's panels): any of complex, "
+        "packing, patch, comma separated, or none",
         choices=SHOWS,
+        parse=canonical_show,
+    )
+    show_mode: str = _opt(
+        "over",
+        "where --show's stages go: over the motifs, under the bands, or instead of the motifs",
+        choices=SHOW_MODES,
     )
     min_outline_px: float = _opt(
         1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
     )
 
     def validated(self) -> Look:
+        from dataclasses import replace
+
         from .render.palettes import PALETTES
 
+        try:
+            canon = canonical_show(self.show)
+        except ValueError as e:
+            raise ParameterError(f"--show: {e}") from None
+        if canon != self.show:
+            return replace(self, show=canon).validated()
         for f in fields(self):
             v, m = getattr(self, f.name), f.metadata
             flag = "--" + f.name.replace("_", "-")

@@ -83,7 +83,7 @@ def add_flags(group, cls, names: dict[str, str] | None = None) -> None:
             group.add_argument(
                 flag, dest=fname, action="store_const", const=const, default=None, help=h
             )
-        elif kind == "choice":
+        elif kind == "choice" and f.metadata.get("parse") is None:
             group.add_argument(
                 flag,
                 dest=fname,
@@ -147,6 +147,11 @@ def parse_value(kind: str, raw: Any, flag: str, f=None) -> Any:
         if f is not None and f.metadata.get("word"):
             also = f" or {f.metadata['word'][0]}"
         raise ParameterError(f"{flag}: expected {what}{also} (got {show(raw)})") from None
+    if kind == "choice" and f is not None and f.metadata.get("parse") is not None:
+        try:  # a choice with its own reading (--show: any order or subset of the stages)
+            return f.metadata["parse"](text)
+        except ValueError as e:
+            raise ParameterError(f"{flag}: {e}") from None
     if kind == "choice" and f is not None:
         for c in f.metadata["choices"]:
             if str(c) == text:

@@ -181,27 +181,28 @@ def _cut_svg(layers, f) -> list[str]:
 
 
 def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
-    """The layers' faces and strokes (or the deviation style's polygons and lines); after the
-    pattern, by name: ``show-STAGE`` overlays (``render.overlays``), the frame's mask and
-    border (``render.frame``)."""
+    """The layers' faces and strokes (or the deviation style's polygons and lines), in the
+    composition's order, by name: ``pattern`` (faces and strands), ``faces`` (``--show-mode
+    under``: the faces apart, beneath the stages), ``show-STAGE`` overlays (``render.overlays``),
+    the frame's mask and border (``render.frame``)."""
     if look.style == "deviation":
         return _deviation_svg(layers, f)
-    layer, *rest = layers
     names = names or ("pattern",)
     parts = []
-    if layer.faces is not None:
-        parts += _faces_svg(layer.faces, layer.points, f, _face_classes(design, layer.faces))
-    if layer.stroke.kind == "lines":
-        parts += _lines_svg(layer, f)
-    else:
-        parts += _bands_svg(layer, f)
-    for name, extra in zip(names[1:], rest, strict=True):
-        if name == "frame-mask":
-            parts += _faces_svg(extra.faces, extra.points, f, None, name="frame-mask")
-        elif extra.stroke.kind == "lines":
-            parts += _lines_svg(extra, f, name=name, prefix=name)
+    for name, layer in zip(names, layers, strict=True):
+        if name in ("pattern", "faces"):  # the motifs (under --show-mode under: faces apart)
+            if layer.faces is not None:
+                classes = _face_classes(design, layer.faces)
+                parts += _faces_svg(layer.faces, layer.points, f, classes)
+            if layer.stroke is None:
+                continue
+            parts += (_lines_svg if layer.stroke.kind == "lines" else _bands_svg)(layer, f)
+        elif name == "frame-mask":
+            parts += _faces_svg(layer.faces, layer.points, f, None, name="frame-mask")
+        elif layer.stroke.kind == "lines":
+            parts += _lines_svg(layer, f, name=name, prefix=name)
         else:
-            parts += _bands_svg(extra, f, name=name, prefix=name)
+            parts += _bands_svg(layer, f, name=name, prefix=name)
     return parts
 
 

@@ -336,22 +336,39 @@ class Composition:
             from freeform.render.per_rosette import local_width_scale
 
             scale = local_width_scale(structure)
-        self.layers = (PatternLayer(net, runs, empty, stroke, faces, width_scale=scale),)
-        self.names = ("pattern",)
+        pattern = PatternLayer(net, runs, empty, stroke, faces, width_scale=scale)
         self._stages: tuple = ()
-        if look.show != "none" and self.window is None:  # --show: the stages over the motifs
+        stages: tuple = ()
+        if look.show != "none" and self.window is None:  # --show: the pipeline's stages
             from freeform.render.overlays import parse_show, stage_layer
 
             self._stages = parse_show(look.show)
-            self.layers += tuple(
-                structure.derived.get(("overlays", st), lambda st=st: stage_layer(structure, st))
+            stages = tuple(
+                (f"show-{st}", structure.derived.get(("overlays", st),
+                                                     lambda st=st: stage_layer(structure, st)))
                 for st in self._stages
+            )  # fmt: skip
+        mode = look.show_mode if stages else "over"
+        if mode == "over":  # the stages over the motifs
+            named = (("pattern", pattern), *stages)
+        elif mode == "instead":  # the stages alone (the paper's panels a-c)
+            named = stages
+        elif faces is None:  # under, nothing filled: the stages beneath the strands
+            named = (*stages, ("pattern", pattern))
+        else:  # under: faces, then the stages, then the bands over them
+            from dataclasses import replace as _replace
+
+            none = StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), [])
+            named = (
+                ("faces", PatternLayer(none, build_runs(none), empty, None, faces)),
+                *stages,
+                ("pattern", _replace(pattern, faces=None)),
             )
-            self.names += tuple(f"show-{st}" for st in self._stages)
         fr = frame_parts(structure, look)
         self._still = () if fr is None else fr[:2]  # layers no frame changes (the frame)
-        self.layers += self._still
-        self.names += () if fr is None else ("frame-mask", "frame")
+        named += () if fr is None else (("frame-mask", fr[0]), ("frame", fr[1]))
+        self.names = tuple(n for n, _ in named)
+        self.layers = tuple(layer for _, layer in named)
         self._frame = self._strand_frame
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
@@ -361,13 +378,17 @@ class Composition:
         check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
         from freeform.render.overlays import points_of
 
-        stages = [
-            LayerFrame(points_of(st, design, layer), None, False)
-            for st, layer in zip(self._stages, self.layers[1:], strict=False)
-        ]
-        return [LayerFrame(pts, None, check), *stages] + [
-            LayerFrame(layer.points, None, False) for layer in self._still
-        ]
+        out = []
+        for name, layer in zip(self.names, self.layers, strict=True):
+            if name == "pattern":
+                out.append(LayerFrame(pts, None, check))
+            elif name == "faces":
+                out.append(LayerFrame(pts, None, False))
+            elif name.startswith("show-"):
+                out.append(LayerFrame(points_of(name[5:], design, layer), None, False))
+            else:  # the frame's layers: their own fixed points
+                out.append(LayerFrame(layer.points, None, False))
+        return out
 
     def frame(self, design: Design) -> list[LayerFrame]:
         """Per layer, what ``design`` (of this composition's structure) gives it."""
