@@ -15,7 +15,18 @@ from .engine.errors import ParameterError
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
 #: edge finishes of a freeform design (engine.finish); periodic designs have no edge
 FINISHES = ("rosettes", "frame", "none")
-FRAMES = ("rect", "circle")
+#: frames of --finish frame: auto is the design's own region where it has one, else rect; the
+#: flag also takes a region file (FILE.svg or FILE.json, as --region reads it: render.frame)
+FRAMES = ("auto", "rect", "circle")
+FRAME_FILES = (".svg", ".json")
+
+
+def frame_value(text: str) -> str:
+    """``--frame``'s value: one of ``FRAMES`` or a region file's name; a ValueError else."""
+    t = str(text).strip()
+    if t in FRAMES or t.lower().endswith(FRAME_FILES):
+        return t
+    raise ValueError(f"{t!r} is neither one of {', '.join(FRAMES)} nor a .svg or .json file")
 #: the pipeline's stages that --show draws (render.overlays), in drawing order
 STAGES = ("complex", "packing", "patch")
 #: what --show draws: none, or stages of the pipeline, canonically in STAGES order (the flag
@@ -95,9 +106,12 @@ class Look:
         choices=FINISHES,
     )
     frame: str = _opt(
-        "rect",
-        "shape of the frame of --finish frame (a border band the strands run into)",
+        "auto",
+        "shape of the frame of --finish frame (a border band the strands run into): rect, "
+        "circle, a region file FILE.svg|FILE.json, or auto: the region of a --complex region "
+        "design (holes included), else rect",
         choices=FRAMES,
+        parse=frame_value,
     )
     show: str = _opt(
         "none",
@@ -126,9 +140,15 @@ class Look:
             raise ParameterError(f"--show: {e}") from None
         if canon != self.show:
             return replace(self, show=canon).validated()
+        try:
+            frame_value(self.frame)
+        except ValueError as e:
+            raise ParameterError(f"--frame: {e}") from None
         for f in fields(self):
             v, m = getattr(self, f.name), f.metadata
             flag = "--" + f.name.replace("_", "-")
+            if f.name == "frame":
+                continue  # checked above: a region file's name is a frame too
             if m.get("choices") and v not in m["choices"]:
                 raise ParameterError(f"{flag}: {v!r} is not one of {', '.join(m['choices'])}")
             if m.get("lo") is not None and not (m["lo"] <= v <= m["hi"]):

@@ -106,6 +106,10 @@ class Complex:
     #: 1e9 or a scale of 1e150 then packs exactly as the same complex drawn near 0.
     drawing: np.ndarray | None = None
     tuning: object = None  # engine.tuning.Tuning | None: per-rosette τ, α, colour (issue 11)
+    #: the region a ``--complex region`` design was made for, in the design's own coordinates
+    #: (the packing is fitted to it): a tuple of (n, 2) float64 rings, the outer ring first,
+    #: then the holes; None for other complexes. ``--finish frame`` clips to it by default.
+    region: tuple | None = None
 
 
 def make_complex(

@@ -229,7 +229,7 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
     layout: it is written at full precision. ``arrays``: numpy arrays instead of lists."""
     conv = (lambda a: a) if arrays else (lambda a: a.tolist())  # noqa: E731
     v = None if cx.vertices is None else np.asarray(cx.vertices, np.float64).reshape(-1, 2)
-    return {
+    out = {
         "vertices": None if v is None else conv(v),
         "n_vertices": cx.n_vertices,
         "faces": conv(np.asarray(cx.faces, np.int64)),
@@ -241,6 +241,9 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
         "keep": None if cx.keep is None else conv(np.asarray(cx.keep, bool)),
         "rosettes": tuning_to_dict(cx.tuning),
     }
+    if cx.region is not None:  # written only for region designs (full precision: input)
+        out["region"] = [conv(np.asarray(r, np.float64)) for r in cx.region]
+    return out
 
 
 def encode(d: Design, extra: dict[str, Any] | None = None, gz: bool = False) -> bytes:

@@ -152,7 +152,32 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
         raise
     except (TypeError, ValueError, OverflowError) as e:
         raise DesignFileError(f"{source}: complex is malformed: {show(str(e))[1:-1]}") from None
-    return _with_rosettes(cx, data, source), params
+    cx = _with_rosettes(cx, data, source)
+    region = _region(c.get("region"), source)
+    return (cx if region is None else replace(cx, region=region)), params
+
+
+def _region(rings, source):
+    """``complex.region``: the outer ring, then the holes, each a list of at least three
+    finite [x, y] (checked for shape only here: the region was valid when it was made)."""
+    if rings is None:
+        return None
+    bad = (
+        f"{source}: complex.region must be a list of rings (outer first, then holes), each "
+        "a list of at least 3 [x, y] points"
+    )
+    if not isinstance(rings, list) or not rings:
+        raise DesignFileError(bad)
+    out = []
+    for k, ring in enumerate(rings):
+        try:
+            a = np.asarray(ring, np.float64)
+        except (TypeError, ValueError):
+            raise DesignFileError(f"{bad} (ring {k} is not)") from None
+        if a.ndim != 2 or a.shape[1] != 2 or len(a) < 3 or not np.isfinite(a).all():
+            raise DesignFileError(f"{bad} (ring {k} is not)")
+        out.append(frozen(a))
+    return tuple(out)
 
 
 def _with_rosettes(cx: Complex, data: dict, source: str) -> Complex:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import json
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,6 +19,7 @@ from ..engine.errors import ComplexError, FreeformError
 from ..engine.gadget_placing import place_gadgets
 from ..engine.limits import check
 from ..engine.packing import Packing
+from ..engine.records import frozen
 from ..engine.sampling import blue_noise_points, uniform_points
 from .centres import Centre, parse_centre
 from .design import pack_boundary, region_keep
@@ -83,6 +85,7 @@ def make_region(
     cx = region_complex(reg, field, cs, seed=seed, source=str(region))
     cx = _with_gadgets(cx, gadgets, seed, cs)
     pk = pack_boundary(cx, boundary)
+    cx = dataclasses.replace(cx, region=tuple(frozen(np.asarray(r, np.float64)) for r in reg.rings))
     return Made(region_keep(cx, pk, reg), pk)
 
 
