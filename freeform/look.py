@@ -27,6 +27,8 @@ def frame_value(text: str) -> str:
     if t in FRAMES or t.lower().endswith(FRAME_FILES):
         return t
     raise ValueError(f"{t!r} is neither one of {', '.join(FRAMES)} nor a .svg or .json file")
+
+
 #: the pipeline's stages that --show draws (render.overlays), in drawing order
 STAGES = ("complex", "packing", "patch")
 #: what --show draws: none, or stages of the pipeline, canonically in STAGES order (the flag

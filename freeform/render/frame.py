@@ -191,9 +191,7 @@ def frame_layers(structure, look, stroke, ell: float, background) -> tuple:
         pad = BORDER * stroke.half_width
         return frame_polygon(structure, look.frame, ell, pad)
 
-    poly = structure.derived.get(
-        ("frame", "polygon", look.frame, float(stroke.half_width)), make
-    )
+    poly = structure.derived.get(("frame", "polygon", look.frame, float(stroke.half_width)), make)
     rings = frame_rings(poly)
     outline = np.concatenate(rings)
     x = np.abs(outline - outline.mean()).max()

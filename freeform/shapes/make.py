@@ -7,8 +7,8 @@ mask) and, when the source chose it, the packing the pipeline must use
 from __future__ import annotations
 
 import csv
-import json
 import dataclasses
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
