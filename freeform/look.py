@@ -15,10 +15,38 @@ from .engine.errors import ParameterError
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
 #: edge finishes of a freeform design (engine.finish); periodic designs have no edge
 FINISHES = ("rosettes", "frame", "none")
-FRAMES = ("rect", "circle")
-#: what --show draws over the motifs: none, or stages of the pipeline (render.overlays)
+#: frames of --finish frame: auto is the design's own region where it has one, else rect; the
+#: flag also takes a region file (FILE.svg or FILE.json, as --region reads it: render.frame)
+FRAMES = ("auto", "rect", "circle")
+FRAME_FILES = (".svg", ".json")
+
+
+def frame_value(text: str) -> str:
+    """``--frame``'s value: one of ``FRAMES`` or a region file's name; a ValueError else."""
+    t = str(text).strip()
+    if t in FRAMES or t.lower().endswith(FRAME_FILES):
+        return t
+    raise ValueError(f"{t!r} is neither one of {', '.join(FRAMES)} nor a .svg or .json file")
+
+
+#: the pipeline's stages that --show draws (render.overlays), in drawing order
+STAGES = ("complex", "packing", "patch")
+#: what --show draws: none, or stages of the pipeline, canonically in STAGES order (the flag
+#: takes any order or subset: ``canonical_show``)
 SHOWS = ("none", "complex", "packing", "patch", "complex,packing", "complex,patch",
          "packing,patch", "complex,packing,patch")  # fmt: skip
+#: where --show's stages go: over the motifs, under the bands (over the faces), or alone
+SHOW_MODES = ("over", "under", "instead")
+
+
+def canonical_show(text: str) -> str:
+    """``--show``'s value in its canonical form (the stages in ``STAGES`` order, comma
+    separated, or 'none'); a ValueError names an unknown stage."""
+    names = [t.strip() for t in str(text).split(",") if t.strip() and t.strip() != "none"]
+    bad = [n for n in names if n not in STAGES]
+    if bad:
+        raise ValueError(f"no stage {bad[0]!r}; choose any of {', '.join(STAGES)} or none")
+    return ",".join(s for s in STAGES if s in names) or "none"
 
 
 def _opt(default, help, lo=None, hi=None, choices=None, **extra):
@@ -80,25 +108,49 @@ class Look:
         choices=FINISHES,
     )
     frame: str = _opt(
-        "rect",
-        "shape of the frame of --finish frame (a border band the strands run into)",
+        "auto",
+        "shape of the frame of --finish frame (a border band the strands run into): rect, "
+        "circle, a region file FILE.svg|FILE.json, or auto: the region of a --complex region "
+        "design (holes included), else rect",
         choices=FRAMES,
+        parse=frame_value,
     )
     show: str = _opt(
         "none",
-        "intermediate stages drawn over the motifs (the paper's panels)",
+        "intermediate stages drawn with the motifs (the paper's panels): any of complex, "
+        "packing, patch, comma separated, or none",
         choices=SHOWS,
+        parse=canonical_show,
+    )
+    show_mode: str = _opt(
+        "over",
+        "where --show's stages go: over the motifs, under the bands, or instead of the motifs",
+        choices=SHOW_MODES,
     )
     min_outline_px: float = _opt(
         1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
     )
 
     def validated(self) -> Look:
+        from dataclasses import replace
+
         from .render.palettes import PALETTES
 
+        try:
+            canon = canonical_show(self.show)
+        except ValueError as e:
+            raise ParameterError(f"--show: {e}") from None
+        if canon != self.show:
+            return replace(self, show=canon).validated()
+        try:
+            frame_value(self.frame)
+        except ValueError as e:
+            raise ParameterError(f"--frame: {e}") from None
         for f in fields(self):
             v, m = getattr(self, f.name), f.metadata
             flag = "--" + f.name.replace("_", "-")
+            if f.name == "frame":
+                continue  # checked above: a region file's name is a frame too
             if m.get("choices") and v not in m["choices"]:
                 raise ParameterError(f"{flag}: {v!r} is not one of {', '.join(m['choices'])}")
             if m.get("lo") is not None and not (m["lo"] <= v <= m["hi"]):
