@@ -59,7 +59,10 @@ def write_png(
     from freeform.render.offscreen import render_png
 
     if not (look.tile and design.periodic and window is None):
-        scene = scene_for(design, look, window)
+        from freeform.render.stamped import stamped_scene_for
+
+        # a wallpaper is built tile by tile (memory bounded by a tile's periods)
+        scene = stamped_scene_for(design, look, window)
         render_png(scene, path, size, margin=image_margin(design, look), **kw)
         return [Path(path)]
     layout, window, view = tile_view(design, look, size)

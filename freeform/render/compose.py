@@ -141,10 +141,11 @@ class _Windows:
         return value
 
 
-def wallpaper_topology(structure: Structure, window: tuple):
+def wallpaper_topology(structure: Structure, window: tuple, keep: bool = True):
     """A periodic structure's stamped periods covering ``window``: ``(Wallpaper, StrandNet,
     Runs)`` over the wallpaper's virtual point table (the last few windows are kept on
-    ``structure.derived``)."""
+    ``structure.derived``; ``keep=False``: built and not kept, for the tiles of
+    ``render.stamped`` that are drawn once)."""
     window = tuple(float(v) for v in window)
 
     def make():
@@ -155,6 +156,8 @@ def wallpaper_topology(structure: Structure, window: tuple):
         net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
         return wp, net, build_runs(net)
 
+    if not keep:
+        return make()
     cache = structure.derived.get(("compose", "wallpapers"), _Windows)
     return cache.get(window, make)
 
@@ -293,7 +296,9 @@ class Composition:
     >>> # frames = comp.frame(other_design)     # what the live path uploads
     """
 
-    def __init__(self, structure: Structure, look: Look, window: tuple | None = None) -> None:
+    def __init__(
+        self, structure: Structure, look: Look, window: tuple | None = None, keep: bool = True
+    ) -> None:
         self.structure = structure
         self.look = look = look.validated()
         self.window = None
@@ -311,7 +316,7 @@ class Composition:
             if window is None:
                 raise ValueError("a periodic design's composition needs a window")
             self.window = tuple(float(v) for v in window)
-            wp, net, runs = wallpaper_topology(structure, self.window)
+            wp, net, runs = wallpaper_topology(structure, self.window, keep)
             faces = None
             if want_faces:
                 colors = np.tile(design_face_colors(structure, look), (len(wp.translations), 1))
@@ -352,7 +357,8 @@ class Composition:
         self._still = () if fr is None else fr[:2]  # layers no frame changes (the frame)
         self.layers += self._still
         self.names += () if fr is None else ("frame-mask", "frame")
-        self._frame = self._strand_frame
+        self._frame = None  # _strand_frame (a bound method here would be a reference cycle:
+        # its arrays would wait for the garbage collector, which a tiled render outruns)
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
         pts = design.geometry.points
@@ -373,7 +379,7 @@ class Composition:
         """Per layer, what ``design`` (of this composition's structure) gives it."""
         if design.structure is not self.structure:
             raise ValueError("Composition.frame: the design has another structure")
-        return self._frame(design)
+        return self._strand_frame(design) if self._frame is None else self._frame(design)
 
     def pattern_layers(self, design: Design) -> tuple[PatternLayer, ...]:
         """The layers with ``design``'s coordinates (and colours)."""

@@ -96,24 +96,48 @@ def iter_bands(
     )
     if tile < 1:
         raise RenderError(f"tile size must be positive, got {tile}")
+    stamped = hasattr(scene, "for_tile")  # render.stamped: a scene built per tile
+    if stamped:
+        tile = min(tile, scene.tile_edge(view))
     renderer = renderer_for(ctx)
     if samples is None:
         samples = 4 if scene.needs_msaa() else 0
     # a band (a row of tiles) is held in memory whole: keep it under BAND_BYTES
     rows = min(tile, max(64, BAND_BYTES // (4 * width)))
     target = Target.offscreen(ctx, (min(tile, width), min(rows, height)), samples)
+    tiles = view.tiles((target.size[0], target.size[1]))
     try:
+        if stamped:
+            for band in _bands(tiles, width):
+                for t, out in band:
+                    with renderer.prepare(scene.for_tile(view, t)) as prepared:
+                        renderer.draw(prepared, view, t, target)
+                    out[:] = target.read(t.w, t.h)
+                yield unpremultiply(band.pixels)
+            return
         with renderer.prepare(scene) as prepared:
-            tiles = view.tiles((target.size[0], target.size[1]))
-            for y0 in sorted({t.y0 for t in tiles}):
-                row = [t for t in tiles if t.y0 == y0]
-                band = np.empty((row[0].h, width, 4), dtype=np.uint8)
-                for t in row:
+            for band in _bands(tiles, width):
+                for t, out in band:
                     renderer.draw(prepared, view, t, target)
-                    band[:, t.x0 : t.x0 + t.w] = target.read(t.w, t.h)
-                yield unpremultiply(band)
+                    out[:] = target.read(t.w, t.h)
+                yield unpremultiply(band.pixels)
     finally:
         target.release()
+
+
+class _Band(list):
+    """One row of tiles: ``(tile, its slice of pixels)`` pairs over ``pixels``."""
+
+    pixels: np.ndarray
+
+
+def _bands(tiles: list[Tile], width: int) -> Iterator[_Band]:
+    for y0 in sorted({t.y0 for t in tiles}):
+        row = [t for t in tiles if t.y0 == y0]
+        band = _Band()
+        band.pixels = np.empty((row[0].h, width, 4), dtype=np.uint8)
+        band += [(t, band.pixels[:, t.x0 : t.x0 + t.w]) for t in row]
+        yield band
 
 
 def render(

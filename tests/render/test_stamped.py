@@ -1,0 +1,59 @@
+"""A wallpaper drawn tile by tile (render.stamped) equals the one-window render, and a tile
+builds only the periods that reach it, however many periods the whole window has."""
+
+import numpy as np
+import pytest
+
+from freeform.engine.design import build_design
+from freeform.engine.torus import period_window, torus_hex
+from freeform.look import Look
+from freeform.render.compose import scene_for, wallpaper_topology
+from freeform.render.offscreen import render, resolve_view
+from freeform.render.stamped import (
+    PERIODS_PER_TILE,
+    STAMP_FRACTION,
+    STAMP_TOLERANCE,
+    StampedScene,
+    cell_area,
+)
+from freeform.render.view import Tile
+
+
+@pytest.fixture(scope="module")
+def design():
+    return build_design(torus_hex((3, 4)))
+
+
+@pytest.mark.parametrize("style", ["interlaced", "filled", "lines"])
+def test_stamped_pixels_equal_the_one_window_render(ctx, design, style):
+    look = Look(style=style, periods=(3, 2))
+    plain = render(scene_for(design, look), (240, 180), margin=0.0, ctx=ctx)
+    # tiles of 64 pixels: a dozen tiles, each with its own composition
+    stamped = render(StampedScene(design, look, scene_for(design, look).bounds), (240, 180),
+                     margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+    diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
+    assert plain.std() > 10  # the image is not blank
+    assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
+
+
+def test_a_tile_builds_only_the_periods_that_reach_it(design):
+    """64×64 periods: the whole window would hold thousands of copies; one tile of the image
+    holds those of at most ``PERIODS_PER_TILE`` cells and the margin around them."""
+    look = Look(periods=(64, 64))
+    lat = design.structure.packing.lattice
+    window = period_window(lat, (64, 64))
+    scene = StampedScene(design, look, window)
+    view = resolve_view(scene, (1600, 1600), None, 0.0)
+    edge = scene.tile_edge(view)
+    # the tile edge covers about PERIODS_PER_TILE cells (at least MIN_TILE pixels)
+    assert (edge / view.scale) ** 2 / cell_area(lat) <= 1.01 * max(
+        PERIODS_PER_TILE, (256 / view.scale) ** 2 / cell_area(lat)
+    )
+    t = Tile(800, 800, edge, edge)
+    wp = wallpaper_topology(design.structure, scene.tile_window(view, t), keep=False)[0]
+    whole = 64 * 64
+    cells_in_tile = (edge / view.scale) ** 2 / cell_area(lat)
+    # the copies of the cells in the tile and a ring of a period or two around it
+    side = np.sqrt(cells_in_tile) + 4
+    assert len(wp.translations) <= side**2
+    assert len(wp.translations) < whole / 10
