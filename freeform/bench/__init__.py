@@ -15,7 +15,8 @@ Sections (each a function returning rows and a table):
 - edit: the viewer editor's rebuild per edit at 1,000 points (:mod:`.edit`);
 - sphere (:mod:`.sphere`): packing 10k circles in the unit disk and on the sphere;
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
-- video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded.
+- video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
+- wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods at 1600², time and peak memory.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -227,6 +228,9 @@ def run_bench(args) -> int:
     from freeform.bench.region import bench_region, format_region  # issue 11: shaped regions
 
     res["region"] = bench_region(quick)
+    from freeform.bench.wallpaper import bench_wallpaper, format_wallpaper  # issue 15 item 4
+
+    res["wallpaper"] = bench_wallpaper(quick)
     out = dict(res)
     if isinstance(rr, str):
         out["render"] = rr
@@ -234,6 +238,7 @@ def run_bench(args) -> int:
     region = "\n".join(format_region(res["region"]))
     print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]) + "\n" + region)
     print(format_video(res["video"]))
+    print("\n".join(format_wallpaper(res["wallpaper"])))
     if getattr(args, "json", None):
         from freeform.fileio import atomic_write
 

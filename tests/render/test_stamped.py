@@ -57,3 +57,10 @@ def test_a_tile_builds_only_the_periods_that_reach_it(design):
     side = np.sqrt(cells_in_tile) + 4
     assert len(wp.translations) <= side**2
     assert len(wp.translations) < whole / 10
+
+
+def test_the_wallpaper_bench_row_names_a_failed_render():
+    from freeform.bench.wallpaper import _run
+
+    row = _run((0, 0), __import__("pathlib").Path("/nonexistent-dir/x.png"))
+    assert row["periods"] == 0 and "--periods" in row["error"]
