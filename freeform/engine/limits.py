@@ -32,8 +32,15 @@ LIMITS: dict[str, Limit] = {
     "faces": Limit(400_000, "faces of a complex", "`complex.faces` of a file"),
     "periodic_circles": Limit(
         200_000,
-        "circles drawn of a periodic design (periods × circles per period)",
-        "`--periods`, `--window`",
+        "circles drawn of a periodic design in an SVG (periods × circles per period)",
+        "`--periods`, `--window` with `-o FILE.svg`",
+    ),
+    # a PNG wallpaper is drawn tile by tile (render/stamped.py): its memory no longer grows
+    # with the periods, only its time (about 45 s for 150k circles, under load)
+    "tiled_circles": Limit(
+        1_000_000,
+        "circles drawn of a periodic design in a PNG (periods × circles per period)",
+        "`--periods`, `--window` with `-o FILE.png`",
     ),
     "window_periods": Limit(
         4_096, "periods a window covers (its area / the period's)", "`--window`"

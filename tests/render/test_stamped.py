@@ -64,3 +64,21 @@ def test_the_wallpaper_bench_row_names_a_failed_render():
 
     row = _run((0, 0), __import__("pathlib").Path("/nonexistent-dir/x.png"))
     assert row["periods"] == 0 and "--periods" in row["error"]
+
+
+def test_png_wallpapers_have_the_larger_circle_limit(tmp_path, capsys):
+    """An SVG holds every circle at once (200,000); a PNG is drawn tile by tile (1,000,000):
+    each refusal names its format's limit, before anything is drawn."""
+    from freeform.cli import main
+    from freeform.engine.limits import limit
+
+    assert limit("tiled_circles") > limit("periodic_circles")
+    svg, png = tmp_path / "w.svg", tmp_path / "w.png"
+    # 12x12 = 144 circles a period, 40x40 periods: 230,400 circles (over the SVG's limit only)
+    assert main(["render", "--complex", "torus-hex", "--grid", "12x12", "--periods", "40x40",
+                 "-o", str(svg)]) == 2  # fmt: skip
+    assert "in an SVG" in capsys.readouterr().err and not svg.exists()
+    # 20x20 = 400 circles a period, 64x64 periods: 1,638,400 circles (over the PNG's too)
+    assert main(["render", "--complex", "torus-hex", "--grid", "20x20", "--periods", "64x64",
+                 "-o", str(png)]) == 2  # fmt: skip
+    assert "in a PNG" in capsys.readouterr().err and not png.exists()
