@@ -25,6 +25,7 @@ from .engine.params import Params
 from .fileio import check_output, cleanup_on_signals
 from .look import Look
 from .options import add_flags, values
+from .progress import add_progress_flags, run_reporting
 from .shape_options import add_shape_flags, keeps_shape, shape_options
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
@@ -106,6 +107,7 @@ def _design_options() -> argparse.ArgumentParser:
     add_shape_flags(g, base)  # bowtie-star's gaps, --gadgets, regions, points, centres
     # τ, θ, layers, solver, geometry, boundary: generated from the Params metadata (and panel)
     add_flags(g, Params)
+    add_progress_flags(p)  # --quiet, --progress
     return p
 
 
@@ -412,7 +414,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             parser = build_parser()
             a = parser.parse_args(_values_joined(args, parser))
-            rc = a.func(a)
+            rc = run_reporting(a)  # progress on stderr as the flags ask
             for note in getattr(a, "notes", ()):
                 print(note, file=sys.stderr)
             return rc

@@ -82,3 +82,25 @@ def format_line(stage: str, done: int, total: int | None, unit: str, elapsed: fl
             text += f", ETA {(total - done) / rate:.0f} s"
     text += f" ({elapsed:.0f} s)"
     return text
+
+
+def add_progress_flags(parser) -> None:
+    """``--quiet`` and ``--progress`` on a command's (argparse) parser."""
+    g = parser.add_argument_group("progress (on stderr, for stages of about a second or more)")
+    g.add_argument("--quiet", action="store_true", help="no progress lines")
+    g.add_argument(
+        "--progress", action="store_true", help="progress lines even when stderr is no terminal"
+    )
+
+
+def run_reporting(a) -> int:
+    """Run the parsed command ``a.func(a)`` with the printer its flags ask for."""
+    from freeform.engine.progress import listening
+
+    printer = Printer.for_flags(getattr(a, "quiet", False), getattr(a, "progress", False))
+    try:
+        with listening(printer):
+            return a.func(a)
+    finally:
+        if printer is not None:
+            printer.close()

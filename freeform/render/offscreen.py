@@ -108,12 +108,18 @@ def iter_bands(
     tiles = view.tiles((target.size[0], target.size[1]))
     try:
         if stamped:
+            from freeform.engine.progress import report
+
+            done = 0
             for band in _bands(tiles, width):
                 for t, out in band:
+                    report("wallpaper", done, len(tiles), "tiles")
+                    done += 1
                     with renderer.prepare(scene.for_tile(view, t)) as prepared:
                         renderer.draw(prepared, view, t, target)
                     out[:] = target.read(t.w, t.h)
                 yield unpremultiply(band.pixels)
+            report("wallpaper", done, len(tiles), "tiles")
             return
         with renderer.prepare(scene) as prepared:
             for band in _bands(tiles, width):

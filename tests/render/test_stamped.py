@@ -82,3 +82,42 @@ def test_png_wallpapers_have_the_larger_circle_limit(tmp_path, capsys):
     assert main(["render", "--complex", "torus-hex", "--grid", "20x20", "--periods", "64x64",
                  "-o", str(png)]) == 2  # fmt: skip
     assert "in a PNG" in capsys.readouterr().err and not png.exists()
+
+
+def test_a_stamped_render_reports_its_tiles(ctx, design):
+    """The tile loop reports ``wallpaper: k/N tiles`` to the listener: N once per tile drawn
+    and a last report at N/N (what ``--progress`` prints)."""
+    from freeform.engine.progress import listening
+
+    look = Look(style="lines", periods=(3, 2))
+    seen = []
+    with listening(lambda stage, done, total, unit: seen.append((stage, done, total, unit))):
+        render(StampedScene(design, look, scene_for(design, look).bounds), (240, 180),
+               margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+    n = 4 * 3  # 240×180 in tiles of 64: 4 columns, 3 rows
+    assert [s[1] for s in seen] == list(range(n + 1))
+    assert {(s[0], s[2], s[3]) for s in seen} == {("wallpaper", n, "tiles")}
+
+
+def test_the_progress_flags_reach_the_printer(tmp_path, capsys, monkeypatch):
+    """``--progress`` prints progress lines on a stderr that is no terminal; ``--quiet`` none.
+    (The printer's one-second delay is set to zero here, so a quick render shows its lines.)"""
+    from freeform.cli import main
+    from freeform.progress import Printer
+
+    made = Printer.for_flags.__func__
+
+    def for_flags(cls, quiet=False, progress=False):
+        p = made(cls, quiet, progress)
+        if p is not None:
+            p.min_seconds = 0.0
+        return p
+
+    monkeypatch.setattr(Printer, "for_flags", classmethod(for_flags))
+    base = ["render", "--complex", "torus-hex", "--grid", "6x6", "--periods", "4x4", "--style",
+            "lines", "--size", "300x300", "-o", str(tmp_path / "w.png")]  # fmt: skip
+    assert main(base + ["--progress"]) == 0
+    err = capsys.readouterr().err
+    assert "wallpaper: " in err and " tiles" in err
+    assert main(base + ["--quiet"]) == 0
+    assert "wallpaper" not in capsys.readouterr().err
