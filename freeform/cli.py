@@ -25,6 +25,7 @@ from .engine.params import Params
 from .fileio import check_output, cleanup_on_signals
 from .look import Look
 from .options import add_flags, values
+from .progress import add_progress_flags, run_reporting
 from .shape_options import add_shape_flags, keeps_shape, shape_options
 from .sources import GENERATORS, Source, load, parse_grid, parse_probs
 
@@ -106,6 +107,7 @@ def _design_options() -> argparse.ArgumentParser:
     add_shape_flags(g, base)  # bowtie-star's gaps, --gadgets, regions, points, centres
     # τ, θ, layers, solver, geometry, boundary: generated from the Params metadata (and panel)
     add_flags(g, Params)
+    add_progress_flags(p)  # --quiet, --progress
     return p
 
 
@@ -231,7 +233,13 @@ def look_from_args(a: argparse.Namespace):
     return Look(**values(Look, a, LOOK_FLAGS)).validated()
 
 
-def _window(text: str | None, design):
+def _circles_limit(svg: bool) -> str:
+    """The limit on a wallpaper's circles: an SVG holds them all at once, a PNG is drawn tile
+    by tile (render.stamped: memory bounded by one tile's periods, time by their number)."""
+    return "periodic_circles" if svg else "tiled_circles"
+
+
+def _window(text: str | None, design, svg: bool = True):
     """--window X0,Y0,X1,Y1 (world units) for a periodic design, else None."""
     if text is None:
         return None
@@ -258,7 +266,7 @@ def _window(text: str | None, design):
         periods = (x1 - x0) / cell * (y1 - y0) if cell > 0 else np.inf
     check("window_periods", float(periods), "--window: its area in periods")
     n = design.structure.complex.n_vertices
-    check("periodic_circles", float(periods) * n, "--window: circles in it")
+    check(_circles_limit(svg), float(periods) * n, "--window: circles in it")
     return (x0, y0, x1, y1)
 
 
@@ -312,8 +320,9 @@ def cmd_render(a: argparse.Namespace) -> int:
         )
     if d.periodic and a.window is None and not look.tile:
         w, h = look.periods
-        check("periodic_circles", w * h * d.structure.complex.n_vertices, f"--periods {w}x{h}")
-    window = _window(a.window, d)
+        n = d.structure.complex.n_vertices
+        check(_circles_limit(ext == ".svg"), w * h * n, f"--periods {w}x{h}")
+    window = _window(a.window, d, ext == ".svg")
     if ext == ".svg":
         from .export.svg import design_svg
 
@@ -405,7 +414,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             parser = build_parser()
             a = parser.parse_args(_values_joined(args, parser))
-            rc = a.func(a)
+            rc = run_reporting(a)  # progress on stderr as the flags ask
             for note in getattr(a, "notes", ()):
                 print(note, file=sys.stderr)
             return rc

@@ -1,0 +1,123 @@
+"""A wallpaper drawn tile by tile (render.stamped) equals the one-window render, and a tile
+builds only the periods that reach it, however many periods the whole window has."""
+
+import numpy as np
+import pytest
+
+from freeform.engine.design import build_design
+from freeform.engine.torus import period_window, torus_hex
+from freeform.look import Look
+from freeform.render.compose import scene_for, wallpaper_topology
+from freeform.render.offscreen import render, resolve_view
+from freeform.render.stamped import (
+    PERIODS_PER_TILE,
+    STAMP_FRACTION,
+    STAMP_TOLERANCE,
+    StampedScene,
+    cell_area,
+)
+from freeform.render.view import Tile
+
+
+@pytest.fixture(scope="module")
+def design():
+    return build_design(torus_hex((3, 4)))
+
+
+@pytest.mark.parametrize("style", ["interlaced", "filled", "lines"])
+def test_stamped_pixels_equal_the_one_window_render(ctx, design, style):
+    look = Look(style=style, periods=(3, 2))
+    plain = render(scene_for(design, look), (240, 180), margin=0.0, ctx=ctx)
+    # tiles of 64 pixels: a dozen tiles, each with its own composition
+    stamped = render(StampedScene(design, look, scene_for(design, look).bounds), (240, 180),
+                     margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+    diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
+    assert plain.std() > 10  # the image is not blank
+    assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
+
+
+def test_a_tile_builds_only_the_periods_that_reach_it(design):
+    """64×64 periods: the whole window would hold thousands of copies; one tile of the image
+    holds those of at most ``PERIODS_PER_TILE`` cells and the margin around them."""
+    look = Look(periods=(64, 64))
+    lat = design.structure.packing.lattice
+    window = period_window(lat, (64, 64))
+    scene = StampedScene(design, look, window)
+    view = resolve_view(scene, (1600, 1600), None, 0.0)
+    edge = scene.tile_edge(view)
+    # the tile edge covers about PERIODS_PER_TILE cells (at least MIN_TILE pixels)
+    assert (edge / view.scale) ** 2 / cell_area(lat) <= 1.01 * max(
+        PERIODS_PER_TILE, (256 / view.scale) ** 2 / cell_area(lat)
+    )
+    t = Tile(800, 800, edge, edge)
+    wp = wallpaper_topology(design.structure, scene.tile_window(view, t), keep=False)[0]
+    whole = 64 * 64
+    cells_in_tile = (edge / view.scale) ** 2 / cell_area(lat)
+    # the copies of the cells in the tile and a ring of a period or two around it
+    side = np.sqrt(cells_in_tile) + 4
+    assert len(wp.translations) <= side**2
+    assert len(wp.translations) < whole / 10
+
+
+def test_the_wallpaper_bench_row_names_a_failed_render():
+    from freeform.bench.wallpaper import _run
+
+    row = _run((0, 0), __import__("pathlib").Path("/nonexistent-dir/x.png"))
+    assert row["periods"] == 0 and "--periods" in row["error"]
+
+
+def test_png_wallpapers_have_the_larger_circle_limit(tmp_path, capsys):
+    """An SVG holds every circle at once (200,000); a PNG is drawn tile by tile (1,000,000):
+    each refusal names its format's limit, before anything is drawn."""
+    from freeform.cli import main
+    from freeform.engine.limits import limit
+
+    assert limit("tiled_circles") > limit("periodic_circles")
+    svg, png = tmp_path / "w.svg", tmp_path / "w.png"
+    # 12x12 = 144 circles a period, 40x40 periods: 230,400 circles (over the SVG's limit only)
+    assert main(["render", "--complex", "torus-hex", "--grid", "12x12", "--periods", "40x40",
+                 "-o", str(svg)]) == 2  # fmt: skip
+    assert "in an SVG" in capsys.readouterr().err and not svg.exists()
+    # 20x20 = 400 circles a period, 64x64 periods: 1,638,400 circles (over the PNG's too)
+    assert main(["render", "--complex", "torus-hex", "--grid", "20x20", "--periods", "64x64",
+                 "-o", str(png)]) == 2  # fmt: skip
+    assert "in a PNG" in capsys.readouterr().err and not png.exists()
+
+
+def test_a_stamped_render_reports_its_tiles(ctx, design):
+    """The tile loop reports ``wallpaper: k/N tiles`` to the listener: N once per tile drawn
+    and a last report at N/N (what ``--progress`` prints)."""
+    from freeform.engine.progress import listening
+
+    look = Look(style="lines", periods=(3, 2))
+    seen = []
+    with listening(lambda stage, done, total, unit: seen.append((stage, done, total, unit))):
+        render(StampedScene(design, look, scene_for(design, look).bounds), (240, 180),
+               margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+    n = 4 * 3  # 240×180 in tiles of 64: 4 columns, 3 rows
+    assert [s[1] for s in seen] == list(range(n + 1))
+    assert {(s[0], s[2], s[3]) for s in seen} == {("wallpaper", n, "tiles")}
+
+
+def test_the_progress_flags_reach_the_printer(tmp_path, capsys, monkeypatch):
+    """``--progress`` prints progress lines on a stderr that is no terminal; ``--quiet`` none.
+    (The printer's one-second delay is set to zero here, so a quick render shows its lines.)"""
+    from freeform.cli import main
+    from freeform.progress import Printer
+
+    made = Printer.for_flags.__func__
+
+    def for_flags(cls, quiet=False, progress=False):
+        p = made(cls, quiet, progress)
+        if p is not None:
+            p.min_seconds = 0.0
+        return p
+
+    monkeypatch.setattr(Printer, "for_flags", classmethod(for_flags))
+    base = ["render", "--complex", "torus-hex", "--grid", "6x6", "--periods", "4x4", "--style",
+            "lines", "--size", "300x300", "-o", str(tmp_path / "w.png")]  # fmt: skip
+    assert main(base + ["--progress"]) == 0
+    err = capsys.readouterr().err
+    assert "wallpaper: " in err and " tiles" in err
+    assert main(base + ["--quiet"]) == 0
+    assert "wallpaper" not in capsys.readouterr().err
