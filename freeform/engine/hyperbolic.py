@@ -44,10 +44,9 @@ from scipy.sparse.linalg import splu
 from .complex import Complex, Topology
 from .disk_polish import polish
 from .errors import PackingError
-from .packing import Packing, _corners, tangency_errors
+from .packing import Packing, _corners, finite_packing
 from .progress import report
-from .records import frozen
-from .tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
+from .tolerances import ANGLE_SUM_TOL
 
 TWO_PI = 2.0 * np.pi
 
@@ -412,17 +411,4 @@ def pack_disk(cx: Complex, solver: str = "newton") -> Packing:
         s = np.sum(np.conj(z - z.mean()) * (t - t.mean()))
         if abs(s) > 0:
             z = z * (s / abs(s))
-    terr = float(tangency_errors(z, r, topo.edges).max()) if len(topo.edges) else 0.0
-    if terr > TANGENCY_TOL:
-        raise PackingError(f"disk layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")
-    return Packing(
-        radii=frozen(r),
-        centers=frozen(np.stack([z.real, z.imag], axis=1)),
-        lattice=None,
-        face_shift=frozen(np.zeros(topo.faces.shape, np.complex128)),
-        angle_error=err,
-        tangency_error=terr,
-        solver="newton",
-        iterations=iters,
-        geometry="disk",
-    )
+    return finite_packing(topo, r, z, err, "newton", iters, geometry="disk", what="disk layout")

@@ -391,18 +391,27 @@ def pack(cx: Complex, solver: str = "newton") -> Packing:
     z = layout(topo, r)
     if cx.drawing is not None:  # normalised: only the drawing's orientation matters
         z = align_to(z, cx.drawing)
-    terr = float(tangency_errors(z, r, topo.edges).max())
+    return finite_packing(topo, r, z, err, solver, iters)
+
+
+def finite_packing(
+    topo, r, z, angle_err: float, solver: str, iters: int, geometry="plane", what="layout"
+) -> Packing:
+    """The record of a laid-out packing of a disk (no lattice), once its layout is checked:
+    every edge's circles tangent to TANGENCY_TOL, else a PackingError naming ``what``."""
+    terr = float(tangency_errors(z, r, topo.edges).max()) if len(topo.edges) else 0.0
     if terr > TANGENCY_TOL:
-        raise PackingError(f"layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")
+        raise PackingError(f"{what} tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")
     return Packing(
         radii=frozen(r),
         centers=frozen(np.stack([z.real, z.imag], axis=1)),
         lattice=None,
         face_shift=frozen(np.zeros(topo.faces.shape, np.complex128)),
-        angle_error=err,
+        angle_error=angle_err,
         tangency_error=terr,
         solver=solver,
         iterations=iters,
+        geometry=geometry,
     )
 
 

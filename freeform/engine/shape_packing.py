@@ -34,9 +34,8 @@ from scipy.sparse.linalg import splu
 
 from .complex import Complex, Topology
 from .errors import PackingError
-from .packing import Packing, angle_sums, layout, tangency_errors
-from .records import frozen
-from .tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
+from .packing import Packing, angle_sums, finite_packing, layout
+from .tolerances import ANGLE_SUM_TOL
 
 BOUNDARY_MODES = ("formula", "shape")
 TWO_PI = 2.0 * np.pi
@@ -198,19 +197,7 @@ def pack_shape(cx: Complex) -> Packing:
     sums = angle_sums(r, topo.faces, topo.n_vertices)
     target = np.full(topo.n_vertices, TWO_PI)
     target[topo.boundary_cycle] = beta
-    terr = float(tangency_errors(z, r, topo.edges).max())
-    if terr > TANGENCY_TOL:
-        raise PackingError(f"layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")
-    return Packing(
-        radii=frozen(r),
-        centers=frozen(np.stack([z.real, z.imag], axis=1)),
-        lattice=None,
-        face_shift=frozen(np.zeros(topo.faces.shape, np.complex128)),
-        angle_error=float(np.abs(sums - target).max()),
-        tangency_error=terr,
-        solver="newton",
-        iterations=iters,
-    )
+    return finite_packing(topo, r, z, float(np.abs(sums - target).max()), "newton", iters)
 
 
 def pack_by_boundary(cx: Complex, boundary: str = "formula", solver: str = "newton") -> Packing:
