@@ -76,6 +76,13 @@ def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     :mod:`.limits` before they are parsed.
     """
     p = Path(path)
+    return parse(loads(read_bytes(p), str(p)), str(p))
+
+
+def read_bytes(path: str | Path) -> bytes:
+    """A file's bytes, refusing a folder, a missing or unreadable file, or one over the file
+    size limit (read one byte past the limit, never the whole of a huge file)."""
+    p = Path(path)
     try:
         if p.is_dir():
             raise DesignFileError(f"{p}: is a directory, not a design or complex file")
@@ -86,7 +93,7 @@ def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     except OSError as e:
         raise DesignFileError(f"{p}: cannot read: {e.strerror or type(e).__name__}") from None
     check("file_bytes", len(raw), f"{p}: size")
-    return parse(loads(raw, str(p)), str(p))
+    return raw
 
 
 def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:

@@ -2,26 +2,18 @@
 edge, checked against a complex's topology and with every role named.
 
 :func:`gadget_layout` is called by ``complex.make_complex``; it needs only the topology's
-arrays, so this module imports nothing of ``complex``.
+arrays (:mod:`.topology`), so this module imports nothing of ``complex``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import ComplexError
+from .complex_input import fail as _fail
 from .records import frozen
-
-if TYPE_CHECKING:
-    from .complex import Topology
-
-
-def _fail(source: str, msg: str):
-    where = f"{source}: " if source else ""
-    raise ComplexError(f"{where}{msg}")
+from .topology import Topology
 
 
 @dataclass(frozen=True, eq=False)

@@ -254,20 +254,12 @@ def read_sphere(path) -> SphereComplex:
     file (:func:`.designfile.loads`); errors name the file."""
     from pathlib import Path
 
-    from .designfile import loads
+    from .designread import loads, read_bytes
     from .errors import DesignFileError
-    from .limits import check, limit
+    from .limits import check
 
     p = Path(path)
-    try:
-        with p.open("rb") as fh:
-            raw = fh.read(int(limit("file_bytes")) + 1)
-    except FileNotFoundError:
-        raise DesignFileError(f"{p}: no such file") from None
-    except OSError as e:
-        raise DesignFileError(f"{p}: cannot read: {e.strerror or type(e).__name__}") from None
-    check("file_bytes", len(raw), f"{p}: size")
-    data = loads(raw, str(p))
+    data = loads(read_bytes(p), str(p))
     c = data.get("complex", data) if isinstance(data, dict) else None
     if not isinstance(c, dict):
         raise DesignFileError(f"{p}: expected a JSON object with a 'complex' object")
