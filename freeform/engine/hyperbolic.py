@@ -44,7 +44,7 @@ from scipy.sparse.linalg import splu
 from .complex import Complex, Topology
 from .disk_polish import polish
 from .errors import PackingError
-from .packing import Packing, _corners, finite_packing
+from .packing import Packing, _corners, finite_packing, flower_offsets
 from .progress import report
 from .tolerances import ANGLE_SUM_TOL
 
@@ -193,15 +193,7 @@ def _tanh_half(e):
 
 def _flower_directions(topo: Topology, x: np.ndarray) -> np.ndarray:
     """As :func:`.packing.flower_directions`, with the hyperbolic angles."""
-    ang = corner_angles(x, topo.faces)
-    fc = topo.flower_corner
-    a = np.where(fc >= 0, ang[np.maximum(fc, 0)], 0.0)
-    off = np.zeros(len(a))
-    start, deg = topo.flower_ptr[:-1], topo.degree
-    for m in range(1, int(deg.max(initial=0))):
-        rows = start[deg > m]
-        off[rows + m] = off[rows + m - 1] + a[rows + m - 1]
-    return off
+    return flower_offsets(topo, corner_angles(x, topo.faces))
 
 
 # ----------------------------------------------------------------------------- layout

@@ -305,6 +305,12 @@ def flower_directions(topo: Topology, r: np.ndarray) -> np.ndarray:
     of v's face angles before it (counter-clockwise).
     """
     ang, _ = corner_angles(r, topo.faces)
+    return flower_offsets(topo, ang)
+
+
+def flower_offsets(topo: Topology, ang: np.ndarray) -> np.ndarray:
+    """(D,) the sum of each vertex's face angles before each flower slot, from the angles
+    (3F,) of the face corners (in any geometry: Euclidean here, hyperbolic in .hyperbolic)."""
     fc = topo.flower_corner
     a = np.where(fc >= 0, ang[np.maximum(fc, 0)], 0.0)
     # Per-row running sums, one column at a time: a global cumsum would reach 2π·V and lose
