@@ -173,8 +173,11 @@ def icosahedron() -> tuple[np.ndarray, np.ndarray]:
 
 
 def _outward(faces: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Each face turned to run counter-clockwise seen from outside (det(a, b, c) > 0)."""
-    a, b, c = v[faces[:, 0]], v[faces[:, 1]], v[faces[:, 2]]
+    """Each face turned to run counter-clockwise seen from outside the hull. Outside is judged
+    from the points' centroid, which lies inside their convex hull; the origin need not (four
+    points bunched on one side of the sphere, for one)."""
+    g = v.mean(axis=0)
+    a, b, c = v[faces[:, 0]] - g, v[faces[:, 1]] - g, v[faces[:, 2]] - g
     inward = np.einsum("ij,ij->i", np.cross(a, b), c) < 0
     faces = faces.copy()
     faces[inward] = faces[inward][:, ::-1]

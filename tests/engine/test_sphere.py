@@ -69,6 +69,16 @@ def test_faces_run_counter_clockwise_seen_from_outside():
         assert (np.einsum("ij,ij->i", np.cross(b - a, c - a), a + b + c) > 0).all()
 
 
+def test_a_few_points_on_one_side_of_the_sphere_still_make_a_sphere():
+    # four points whose hull does not contain the origin: faces judged from the origin would
+    # turn one face the wrong way and the complex would refuse its own output
+    for seed in (219, 1, 2, 3, 4, 5):
+        sc = sphere(4, seed=seed)
+        assert _euler(sc.faces) == 2
+        a, b, c = (sc.vertices[sc.faces[:, s]] - sc.vertices.mean(0) for s in range(3))
+        assert (np.einsum("ij,ij->i", np.cross(a, b), c) > 0).all()
+
+
 def test_centres_and_tangency_points_lie_on_the_unit_sphere(packed):
     sc, sp = packed
     c, rho = sp.centers, sp.radii
