@@ -49,6 +49,9 @@ from .hyperbolic import pack_disk
 from .packing import Packing, pack
 from .params import Params, validate
 from .shape_packing import pack_shape
+from .sphere_complex import SphereComplex
+from .sphere_design import SphereDesign, SphereStructure, sphere_evaluate, sphere_structure
+from .spherical import SpherePacking, pack_sphere
 
 #: the parameters the frame path follows; the others need a new structure (:meth:`Model.rebuilt`)
 LIVE_FIELDS = ("tau", "theta_deg", "tau_auto")
@@ -93,16 +96,16 @@ class Model:
 
     def __init__(
         self,
-        cx: Complex,
+        cx: Complex | SphereComplex,
         params: Params | None = None,
         packing: Packing | None = None,
         settle: bool = True,
     ) -> None:
         self.complex = cx
         self.params = validate(params or Params())
-        self.packing: Packing | None = packing
-        self.structure: Structure | None = None
-        self.design: Design | None = None
+        self.packing: Packing | SpherePacking | None = packing
+        self.structure: Structure | SphereStructure | None = None
+        self.design: Design | SphereDesign | None = None
         self._field: TauField | None = None  # the last optimised field (any start)
         self._wanted: Refresh | None = None
         self._restructured_at: tuple | None = None  # the parameters of the last restructure
@@ -116,6 +119,8 @@ class Model:
         ``on_stage("pack")`` and ``on_stage("structure")`` are called before those stages
         run (the builder's progress indicator)."""
         p = self.params
+        if isinstance(self.complex, SphereComplex):  # issue 14: the sphere's own pipeline
+            return self._settle_sphere(on_stage)
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
@@ -138,6 +143,21 @@ class Model:
                 break
             self.adopt(job.run())
         return self.design
+
+    def _settle_sphere(self, on_stage) -> SphereDesign:
+        """A sphere complex: its balanced packing and :class:`SphereStructure` (the layers,
+        solver and geometry parameters do not apply: every circle is a rosette); τ and θ are
+        followed by :meth:`live` as in the plane."""
+        p = self.params
+        if self.packing is None:
+            if on_stage is not None:
+                on_stage("pack")
+            self.packing = pack_sphere(self.complex)
+        if self.structure is None:
+            if on_stage is not None:
+                on_stage("structure")
+            self.structure = sphere_structure(self.complex, self.packing, p.tau, p.theta)
+        return self.live(p)
 
     def set(self, **changes) -> Design:
         """Change parameters and bring everything up to date (re-runs only what they touch)."""
@@ -181,6 +201,10 @@ class Model:
             raise RuntimeError("Model.live before the model was settled")
         keep = {f: getattr(self.params, f) for f in ("layers", "solver", "geometry", "boundary")}
         p = self.params = dataclasses.replace(params, **keep)
+        if isinstance(s, SphereStructure):  # the sphere: points3 only (no auto τ, no X/PIC)
+            self.design = sphere_evaluate(s, p)
+            self._wanted = None
+            return self.design
         field = None
         optimise = False
         if p.tau_auto:

@@ -1,0 +1,216 @@
+"""Motif coordinates on the sphere for one (τ, θ) (issue 14 item 3): the per-frame path.
+
+The point table is the planar one (:class:`~.motifs.Motifs`): [star midpoints m (S) | star
+points x (S) | star crossings y (S) | filler midpoints (Q) | filler apexes (Q)], here as unit
+vectors (T, 3). Everything is geodesic: a great circle is its unit normal, the geodesic
+midpoint of a and b is normalize(a + b), two great circles meet at ±normalize(n1 × n2) (the
+one near the polygon is taken), and a tangent direction t at m turned by θ counter-clockwise
+(seen from outside) is cos θ t + sin θ (m × t).
+
+Wheel star. For star edge j of the polygon of circle (c, ρ) scaled to circumradius τρ, the star
+point x_j lies on the perpendicular bisector of the geodesic chord m_{j-1} m_{j+1} (the great
+circle with normal m_{j+1} − m_{j−1}) at angular distance d from c, on m_j's side; the foot of
+the perpendicular from c where that great circle misses the circle of radius d. d is exact for
+the regular spherical n-gon, as α is in the plane: its inradius b has tan b = tan(τρ) cos(π/n)
+(the right triangle centre, edge midpoint, vertex), and in the triangle c, m_{j+1}, x_j the
+angle at c is C = 2π/n and the angle at m_{j+1} is π/2 − θ (the segment meets the edge at θ),
+so the four-part formula gives
+
+    tan d = sin b / (cos b cos C + sin C tan θ),
+
+which tends to the plane's d = b cos θ / cos(θ − 2π/n) as ρ → 0.
+
+PIC fillers. Each filler is solved in its own gnomonic chart: the central projection onto the
+tangent plane at the normalised mean of its corners, p ↦ (p·e1, p·e2)/(p·n). It maps great
+circles to straight lines and keeps which side of a line a point is on, so where two rays meet,
+whether a point is inside the filler, and whether two segments cross are all the same in the
+chart as on the sphere: the planar apex pass (:func:`~.motifs.evaluate._apex`, with its
+fallbacks, exact rescue and moves along a ray) runs there unchanged, and its apexes are
+projected back. Only angles are not kept, so the rays are made on the sphere (θ at the edge's
+geodesic midpoint, or the star's great circle continued through a shared midpoint) and handed
+to the pass as lines (a point behind the midpoint), never as a rotation in the chart.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from .motifs import Motifs
+from .motifs.chunks import FillChunk
+from .motifs.evaluate import _apex
+from .records import frozen
+from .sphere_patch import SpherePatch, dot, unit
+
+#: every point of a design on the sphere is a unit vector to this (|‖p‖ − 1|)
+UNIT_TOL = 1e-12
+#: a strand through a shared edge midpoint m stays on one great circle: |det[p_prev, m, p_next]|
+#: divided by |p_prev − m| |p_next − m| (the sine of the turn there) is below this
+GEODESIC_TOL = 1e-9
+#: a motif point may lie this far (sine of the angle, seen from the centre) outside the great
+#: circle of a side of its polygon (the midpoints lie on the sides)
+INSIDE_TOL = 1e-12
+
+
+@dataclass(frozen=True, eq=False)
+class SphereGeometry:
+    """Motif coordinates on the sphere for one (τ, θ).
+
+    points3 (T, 3) float64  the point table (unit vectors), indexed by ``seg_index`` and by the
+                            strands' and faces' ids
+    seg_index (K, 2)        drawn segments (fixed per structure)
+    apex_ok (Q,), star_ok (S,), broken_fillers, broken_stars: as in the plane
+    """
+
+    points3: np.ndarray
+    seg_index: np.ndarray
+    apex_ok: np.ndarray
+    star_ok: np.ndarray
+    broken_fillers: int
+    broken_stars: int
+
+    @property
+    def segments3(self) -> np.ndarray:
+        """(K, 2, 3) the drawn geodesic segments' ends."""
+        return self.points3[self.seg_index]
+
+
+def line_chunks(mt: Motifs) -> tuple[FillChunk, ...]:
+    """The filler chunks with every edge's two rays given as lines: edge k of a chunk's n edges
+    has its toward-end ray through point k and its toward-start ray through point n + k of the
+    array the pass is handed as star points (see :func:`evaluate_sphere_motifs`)."""
+    out = []
+    for c in mt.fill_chunks:
+        n = c.hi - c.lo
+        k = frozen(np.arange(n))
+        if len(c.xr_plus) or len(c.xr_minus) or len(c.xa) or len(c.xb_o):
+            raise ValueError("a bowtie barrel on the sphere: gadgets are not supported there")
+        out.append(
+            dataclasses.replace(
+                c,
+                theta=frozen(np.zeros(0, np.int64)),
+                star=k,
+                twin=k,
+                twin_next=k,
+                twin_prev=frozen(n + np.arange(n)),
+            )
+        )
+    return tuple(out)
+
+
+def star_radius(tau_rho: np.ndarray, n: np.ndarray, theta: float) -> np.ndarray:
+    """Angular radius d of the circle the star points lie on (module docstring)."""
+    b = np.arctan(np.tan(tau_rho) * np.cos(np.pi / n))
+    big_c = 2 * np.pi / n
+    return np.arctan2(np.sin(b), np.cos(b) * np.cos(big_c) + np.sin(big_c) * np.tan(theta))
+
+
+def _stars(mt: Motifs, centre: np.ndarray, rho_tau: np.ndarray, sm: np.ndarray, theta: float):
+    """Star points x, crossings y and whether x was found on its circle, for all star edges."""
+    mp, mn = sm[mt.s_prev], sm[mt.s_next]
+    q = unit(mp + mn)
+    w = unit(np.cross(mn - mp, q))  # outward: the chord direction turned clockwise at q
+    d = star_radius(rho_tau, mt.star_n, theta)
+    qc, wc = dot(q, centre), dot(w, centre)
+    big_r = np.hypot(qc, wc)
+    phi0 = np.arctan2(wc, qc)  # the bisector's point nearest the centre
+    ratio = np.cos(d) / big_r
+    ok = ratio <= 1
+    phi = phi0 + np.arccos(np.minimum(ratio, 1.0))  # on m_j's side (outward)
+    x = np.cos(phi)[:, None] * q + np.sin(phi)[:, None] * w
+    # crossing of x_e → m_next(e) with x_next(e) → m_e
+    xn = x[mt.s_next]
+    n1 = np.cross(x, mn)
+    n2 = np.cross(xn, sm)
+    y = unit(np.cross(n1, n2))
+    y *= np.sign(dot(y, x + xn))[:, None]
+    return x, y, ok
+
+
+def _chart(n: np.ndarray):
+    """An orthonormal tangent basis (e1, e2) at each unit n, e2 = n × e1 (counter-clockwise
+    seen from outside is counter-clockwise in the chart)."""
+    axis = np.eye(3)[np.argmin(np.abs(n), axis=1)]
+    e1 = unit(np.cross(n, axis))
+    return e1, np.cross(n, e1)
+
+
+def _to_chart(p, n, e1, e2) -> np.ndarray:
+    """Gnomonic chart coordinates (complex) of unit points p in the charts (n, e1, e2)."""
+    return (dot(p, e1) + 1j * dot(p, e2)) / dot(p, n)
+
+
+def _direction_in_chart(m, d, n, e1, e2) -> np.ndarray:
+    """The chart direction of the great circle leaving m (unit) along tangent d: the
+    derivative of the chart at m along d, up to a positive factor (m·n > 0)."""
+    dn, mn = dot(d, n), dot(m, n)
+    return (dot(d, e1) * mn - dot(m, e1) * dn) + 1j * (dot(d, e2) * mn - dot(m, e2) * dn)
+
+
+def evaluate_sphere_motifs(
+    sp: SpherePatch, chunks: tuple[FillChunk, ...], circle_centre: np.ndarray, tau, theta: float
+) -> SphereGeometry:
+    """Every motif coordinate on the sphere for τ (scalar or per-circle (V,)) and θ (radians).
+    ``chunks``: :func:`line_chunks` of ``sp.motifs``; ``circle_centre`` (V, 3) the packing's
+    centres. Vectorised over all polygons (a loop over chunks of whole fillers only)."""
+    mt = sp.motifs
+    p = sp.patch
+    S, Q = mt.n_star, mt.n_fill
+    inst = sp.points(tau)
+    pts = np.empty((3 * S + 2 * Q, 3))
+    # stars
+    a, b = mt.star_edge, p.nxt[mt.star_edge]
+    sm = unit(inst[a] + inst[b])
+    owner = np.asarray(mt.star_owner)
+    tr = (tau if np.ndim(tau) == 0 else np.asarray(tau)[owner]) * sp.rho[a]
+    x, y, star_ok = _stars(mt, circle_centre[owner], tr, sm, theta)
+    pts[:S], pts[S : 2 * S], pts[2 * S : 3 * S] = sm, x, y
+    # fillers: rays on the sphere, apexes in each filler's gnomonic chart
+    fa, fb = mt.fill_edge, p.nxt[mt.fill_edge]
+    pa, pb = inst[fa], inst[fb]
+    fm = unit(pa + pb)
+    t = unit(pb - pa)  # tangent at fm: (b − a)·(a + b) = 0
+    turn = np.cross(fm, t)
+    ct, st = np.cos(theta), np.sin(theta)
+    dplus = ct * t + st * turn
+    dminus = -ct * t + st * turn
+    ts = np.asarray(mt.fill_twin_star)
+    star = ts >= 0
+    if star.any():  # continue the star's great circles through the shared midpoint
+        tw = ts[star]
+        m_s = sm[tw]
+        dplus[star] = np.cross(np.cross(x[mt.s_next[tw]], m_s), m_s)
+        dminus[star] = np.cross(np.cross(x[mt.s_prev[tw]], m_s), m_s)
+    fl = np.asarray(mt.fill_local)
+    n_fill = len(mt.fill_ptr) - 1
+    centre = unit(np.add.reduceat(pb, mt.fill_ptr[:-1], axis=0)) if n_fill else pb[:0]
+    e1, e2 = _chart(centre)
+    cn, c1, c2 = centre[fl], e1[fl], e2[fl]
+    z_m = _to_chart(fm, cn, c1, c2)
+    z_b = _to_chart(pb, cn, c1, c2)
+    z_a = _to_chart(pa, cn, c1, c2)
+    d_plus = _direction_in_chart(fm, dplus, cn, c1, c2)
+    d_minus = _direction_in_chart(fm, dminus, cn, c1, c2)
+    apex_z = np.empty(Q, np.complex128)
+    apex_ok = np.empty(Q, bool)
+    for c in chunks:
+        lo, hi = c.lo, c.hi
+        zm = z_m[lo:hi]
+        lines = np.concatenate([zm - d_plus[lo:hi], zm - d_minus[lo:hi]])
+        corner = lambda lo=lo, hi=hi: z_b[lo:hi]  # noqa: E731
+        ft = z_b[lo:hi] - z_a[lo:hi]
+        apex_z[lo:hi], apex_ok[lo:hi] = _apex(c, zm, ft, corner, zm, lines, 1.0)
+    apex = unit(cn + apex_z.real[:, None] * c1 + apex_z.imag[:, None] * c2)
+    pts[3 * S : 3 * S + Q] = fm
+    pts[3 * S + Q :] = apex
+    bad = ~apex_ok
+    return SphereGeometry(
+        points3=pts,
+        seg_index=mt.seg,
+        apex_ok=apex_ok,
+        star_ok=star_ok,
+        broken_fillers=int(len(np.unique(fl[bad]))) if bad.any() else 0,
+        broken_stars=int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
+    )

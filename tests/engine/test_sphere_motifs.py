@@ -1,0 +1,213 @@
+"""Motifs on the sphere (issue 14 item 3). The invariants are checked with vector geometry of
+their own (determinants of unit vectors, great-circle sides), never with the code's charts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from freeform.engine.design import build_design
+from freeform.engine.model import Model
+from freeform.engine.params import Params
+from freeform.engine.sphere_complex import icosphere, sphere
+from freeform.engine.sphere_design import evaluate_sphere, sphere_design, sphere_structure
+from freeform.engine.sphere_motifs import GEODESIC_TOL, INSIDE_TOL, UNIT_TOL
+from freeform.engine.tolerances import UPDATE_TOL
+
+SPHERES = {
+    "icosphere-1": lambda: icosphere(1),
+    "sphere-150": lambda: sphere(150, seed=5),
+}
+# parameters where no filler falls back on these spheres (asserted below), then one where many do
+PARAMS = [Params(), Params(tau=0.7, theta_deg=60.0), Params(tau=0.9, theta_deg=75.0)]
+FALLBACK = Params(tau=0.6, theta_deg=85.0)
+
+
+@pytest.fixture(scope="module", params=sorted(SPHERES))
+def complex_(request):
+    return SPHERES[request.param]()
+
+
+@pytest.fixture(scope="module")
+def designs(complex_):
+    s = sphere_structure(complex_)
+    return complex_, s, [evaluate_sphere(s, p.tau, p.theta) for p in PARAMS + [FALLBACK]]
+
+
+def _det(a, b, c):
+    return np.einsum("...i,...i", np.cross(a, b), c)
+
+
+def test_every_point_is_a_unit_vector(designs):
+    _, _, geos = designs
+    for g in geos:
+        assert np.abs(np.linalg.norm(g.points3, axis=1) - 1).max() < UNIT_TOL
+
+
+def _midpoint_ids(s):
+    mt = s.motifs
+    S, Q = mt.n_star, mt.n_fill
+    return lambda v: (v < S) | ((v >= 3 * S) & (v < 3 * S + Q))
+
+
+def test_strands_run_along_one_great_circle_through_every_shared_midpoint(designs):
+    _, s, geos = designs
+    st = s.strands
+    is_mid = _midpoint_ids(s)
+    prev_i, mid_i, next_i = [], [], []
+    for i in range(st.n_strands):
+        ids = st.ids[st.ptr[i] : st.ptr[i + 1]]
+        k = np.arange(len(ids))
+        if not st.closed[i]:
+            k = k[1:-1]
+        mid = is_mid(ids[k])
+        k = k[mid]
+        prev_i.append(ids[(k - 1) % len(ids)])
+        mid_i.append(ids[k])
+        next_i.append(ids[(k + 1) % len(ids)])
+    a, m, b = (np.concatenate(x) for x in (prev_i, mid_i, next_i))
+    assert len(m) > 100
+    for g in geos[:-1]:
+        p = g.points3
+        u, v = p[a] - p[m], p[b] - p[m]
+        # the normalised det: the sine of the angle between (p_prev, m) and (m, p_next) planes
+        det = _det(p[a], p[m], p[b]) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
+        assert np.abs(det).max() < GEODESIC_TOL
+        # and the strand goes on through m, not back: p_prev and p_next on either side
+        assert (np.einsum("ij,ij->i", u, v) < 0).all()
+
+
+def test_motif_segments_lie_inside_their_spherical_polygons(designs):
+    _, s, geos = designs
+    p = s.patch
+    seg_poly = s.motifs.seg_poly
+    for prm, g in zip(PARAMS + [FALLBACK], geos, strict=True):
+        inst = s.sphere_patch.points(prm.tau)
+        ends = g.segments3
+        mid = ends.sum(axis=1)
+        mid /= np.linalg.norm(mid, axis=1)[:, None]
+        worst = np.inf
+        for n in np.unique(p.sizes[seg_poly]):
+            pick = p.sizes[seg_poly] == n
+            verts = inst[p.poly_ptr[seg_poly[pick]][:, None] + np.arange(n)]  # (K, n, 3)
+            nxt = np.roll(verts, -1, axis=1)
+            for q in (ends[pick, 0], ends[pick, 1], mid[pick]):
+                # left of every edge's great circle, seen from outside (polygons are ccw)
+                side = _det(verts, nxt, q[:, None, :]) / np.linalg.norm(nxt - verts, axis=2)
+                worst = min(worst, side.min())
+        assert worst > -INSIDE_TOL
+
+
+def test_crossings_alternate_along_every_strand(designs):
+    _, s, _ = designs
+    st = s.strands
+    assert st.conflicts == 0
+    assert len(st.over) > 0
+    # a crossing is one point of two strands, one over and one under
+    ov = st.ids[st.ptr[st.over[:, 0]] + st.over[:, 1]]
+    un = st.ids[st.ptr[st.under[:, 0]] + st.under[:, 1]]
+    assert (ov == st.cross_id).all() and (un == st.cross_id).all()
+    over = {(int(a), int(b)) for a, b in st.over}
+    passes = sorted(over | {(int(a), int(b)) for a, b in st.under})
+    for i in range(st.n_strands):
+        mine = [k for t, k in passes if t == i]
+        flags = [(i, k) in over for k in mine]
+        if st.closed[i] and len(flags) % 2 == 0:
+            flags.append(flags[0])
+        assert all(x != y for x, y in zip(flags, flags[1:], strict=False))
+
+
+def test_faces_tile_the_sphere(designs):
+    _, s, geos = designs
+    st = s.strands
+    from freeform.engine.strands import _segments
+
+    segs = _segments(s.motifs)
+    used = np.unique(np.concatenate([segs.a, segs.b]))
+    assert len(used) - len(segs.a) + st.n_faces == 2  # Euler: the arrangement is a sphere
+    # every face is counter-clockwise seen from outside: its solid angle is positive and all of
+    # them together cover the sphere once
+    p = geos[0].points3
+    total = 0.0
+    for i in range(st.n_faces):
+        q = p[st.face_ids[st.face_ptr[i] : st.face_ptr[i + 1]]]
+        c = q.mean(axis=0)
+        c /= np.linalg.norm(c)
+        a, b = q, np.roll(q, -1, axis=0)
+        # solid angle of the fan of triangles (c, a, b) (Van Oosterom and Strackee)
+        num = _det(np.broadcast_to(c, a.shape), a, b)
+        den = 1 + a @ c + b @ c + np.einsum("ij,ij->i", a, b)
+        omega = 2 * np.arctan2(num, den).sum()
+        assert omega > 0
+        total += omega
+    assert abs(total - 4 * np.pi) < 1e-9
+
+
+@pytest.mark.parametrize("prm", PARAMS[1:])
+def test_a_tau_theta_change_equals_a_fresh_build(complex_, prm):
+    s = sphere_structure(complex_)  # reference (τ, θ) = Params()
+    fresh = sphere_design(complex_, prm)
+    moved = evaluate_sphere(s, prm.tau, prm.theta)
+    assert np.abs(moved.points3 - fresh.points3).max() < UPDATE_TOL
+    assert (moved.seg_index == fresh.geometry.seg_index).all()
+    # and through the model's frame path
+    m = Model(complex_)
+    live = m.live(m.params.with_(tau=prm.tau, theta_deg=prm.theta_deg))
+    assert np.abs(live.points3 - fresh.points3).max() < UPDATE_TOL
+
+
+def _kabsch_residual(a, b):
+    """Smallest RMS |R a - b| over rotations R (det +1)."""
+    u, _, vt = np.linalg.svd(b.T @ a)
+    d = np.sign(np.linalg.det(u @ vt))
+    r = u @ np.diag([1, 1, d]) @ vt
+    return float(np.sqrt(((a @ r.T - b) ** 2).sum(axis=1).mean()))
+
+
+def test_an_icosphere_design_has_icosahedral_symmetry():
+    d = sphere_design(icosphere(1), Params(tau=0.7, theta_deg=65.0))
+    s = d.structure
+    mt = s.motifs
+    S = mt.n_star
+    deg = np.diff(s.sphere_patch.stand_in.topology.flower_ptr)
+    five = np.flatnonzero(deg == 5)
+    assert len(five) == 12
+    rosettes = []
+    for v in five:
+        e = np.flatnonzero(mt.star_owner == v)  # in polygon order
+        assert len(e) == 10
+        rosettes.append(np.concatenate([d.points3[e], d.points3[S + e], d.points3[2 * S + e]]))
+    ref = rosettes[0]
+    for r in rosettes[1:]:
+        # some rotation takes rosette 0 onto this one, star edge j to star edge j + shift
+        best = min(
+            _kabsch_residual(ref, np.concatenate([np.roll(q, -k, 0) for q in np.split(r, 3)]))
+            for k in range(10)
+        )
+        assert best < 1e-9
+
+
+def test_segment_counts_equal_the_planar_construction():
+    sc = icosphere(2)
+    d = sphere_design(sc)
+    f = np.asarray(sc.faces)
+    n_edges = 3 * len(f) // 2
+    # a rosette of degree k: a 2k-gon, two segments per star edge; three pentagons per face,
+    # two segments per filler edge
+    assert len(d.geometry.seg_index) == 2 * (2 * 2 * n_edges) + 3 * len(f) * 10
+    # the punctured disk drawn in the plane: its rosettes have the sphere's segment counts
+    plane = build_design(sc.disk, Params(layers=1))
+    ps, ss = plane.structure, d.structure
+    for v in np.flatnonzero(ps.kept):
+        g_plane = ps.patch.cyclic_of_vertex[v]
+        g_sphere = ss.patch.cyclic_of_vertex[sc.keep[v]]
+        assert (ps.motifs.seg_poly == g_plane).sum() == (ss.motifs.seg_poly == g_sphere).sum()
+
+
+def test_fallbacks_are_counted_where_the_rays_miss(designs):
+    _, s, geos = designs
+    for g in geos[:-1]:
+        assert g.broken_fillers == 0 and g.broken_stars == 0 and g.apex_ok.all()
+    g = geos[-1]  # θ = 85°, τ = 0.6: many rays miss (as in the plane); the motif stays inside
+    bad = np.unique(s.motifs.fill_local[~g.apex_ok])
+    assert g.broken_fillers == len(bad) > 0
