@@ -27,7 +27,7 @@ from .look import Look
 from .options import add_flags, values
 from .progress import add_progress_flags, run_reporting
 from .shape_options import add_shape_flags, keeps_shape, shape_options
-from .sources import GENERATORS, Source, load, parse_grid, parse_probs
+from .sources import GENERATORS, Source, export_sphere, load, parse_grid, parse_probs
 
 
 class UsageError(FreeformError):
@@ -97,6 +97,13 @@ def _design_options() -> argparse.ArgumentParser:
     )
     # -- end gadgets
     g.add_argument(
+        "--subdivisions",
+        type=int,
+        default=None,
+        metavar="K",
+        help=f"icosphere: times each icosahedron face is cut into four ({base.subdivisions})",
+    )
+    g.add_argument(
         "--rings",
         type=int,
         default=None,
@@ -123,6 +130,7 @@ def source_from_args(a: argparse.Namespace) -> Source:
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
         rings=a.rings if a.rings is not None else base.rings,
+        subdivisions=a.subdivisions if a.subdivisions is not None else base.subdivisions,
         **shape_options(a, base),
     )
     check_source(src)
@@ -175,8 +183,8 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     return p.with_(**values(Params, a))
 
 
-def design_from_args(a: argparse.Namespace) -> Design:
-    cx, stored = load(source_from_args(a))
+def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design:
+    cx, stored = load(src or source_from_args(a))
     params = params_from_args(a, stored)
     try:
         return design_for(cx, params)
@@ -191,12 +199,30 @@ def design_from_args(a: argparse.Namespace) -> Design:
         raise
 
 
+def sphere_design_from_args(a: argparse.Namespace, sc, stored: dict):
+    """The design on the sphere of ``export`` (issue 14): the file's params, then the flags."""
+    params = params_from_args(a, stored)
+    if params.geometry != "plane":
+        raise ParameterError(
+            f"--geometry {params.geometry}: {a.complex} is a sphere complex, packed on the sphere"
+        )
+    return design_for(sc, params)
+
+
+def warn_sphere_fallbacks(d) -> None:
+    from .engine.sphere_design import sphere_fallback_warning
+
+    line = sphere_fallback_warning(d)
+    if line is not None:
+        print(f"freeform: warning: {line}", file=sys.stderr)
+
+
 def _summary(d: Design) -> str:
     ros = d.rosettes()
     orders = sorted({r["order"] for r in ros})
     span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
     return (
-        f"{len(ros)} rosettes (orders {span}), {len(d.segments)} segments, "
+        f"{len(ros)} rosettes (orders {span}), {len(d.geometry.seg_index)} segments, "
         f"{d.geometry.broken_fillers} filler{'' if d.geometry.broken_fillers == 1 else 's'} "
         "used the fallback"
     )
@@ -216,10 +242,12 @@ def cmd_export(a: argparse.Namespace) -> int:
             f"-o {show(str(out))[1:-1]}: the design file must end in .json or .json.gz"
         )
     check_output(out)
-    d = design_from_args(a)
+    src = source_from_args(a)
+    sphere = export_sphere(src)  # issue 14: a design on the sphere, with 3D coordinates
+    d = design_from_args(a, src) if sphere is None else sphere_design_from_args(a, *sphere)
     atomic_write(out, encode(d, gz=gz))
     print(f"wrote {out}: {_summary(d)}")
-    warn_fallbacks(d)
+    (warn_fallbacks if sphere is None else warn_sphere_fallbacks)(d)
     return 0
 
 

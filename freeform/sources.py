@@ -199,6 +199,9 @@ def check_sizes(src: Source, used: tuple[str, ...]) -> None:
     The generators themselves take any size (the benchmarks pack a million circles)."""
     if "points" in used:
         check("points", src.points, "--points")
+    k = src.subdivisions
+    if "subdivisions" in used and isinstance(k, int) and 0 <= k <= 8:  # 10·4^K + 2 vertices
+        check("points", 10 * 4**k + 2, f"--subdivisions {k}")
     if "grid" in used:
         w, h = src.grid
         check("grid_cells", int(w) * int(h), f"--grid {w}x{h}")
@@ -229,3 +232,19 @@ def parse_probs(text: str) -> tuple[float, float, float]:
             f"(got {text!r})"
         )
     return p
+
+
+def export_sphere(src: Source):
+    """``freeform export`` of a sphere (issue 14): (SphereComplex, the params stored with it)
+    for a sphere generator or a file on the sphere (``"geometry": "sphere"`` or a complex with
+    ``"sphere": true``), else None (a plane or disk complex, read by :func:`load`). Only
+    ``export`` takes spheres here; the drawing commands have their own gate."""
+    if src.complex in SPHERE_GENERATORS:
+        return load_sphere(src), {}
+    if not src.is_file:
+        return None
+    from .engine.designread import loads, read_bytes
+    from .engine.sphere_designfile import is_sphere_data, parse_sphere
+
+    data = loads(read_bytes(Path(src.complex)), src.complex)
+    return parse_sphere(data, src.complex) if is_sphere_data(data) else None

@@ -17,6 +17,8 @@ from .design import Design
 
 # reading is designread's (re-exported: callers read and write through this module)
 from .designread import FORMAT, VERSION, loads, params_from_dict, parse, read_file  # noqa: F401
+from .sphere_design import SphereDesign
+from .sphere_designfile import encode_sphere
 from .tuning import tuning_to_dict
 
 #: Coordinates are written rounded to this fraction of the design's size: the float64 layout
@@ -246,11 +248,15 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
     return out
 
 
-def encode(d: Design, extra: dict[str, Any] | None = None, gz: bool = False) -> bytes:
+def encode(
+    d: Design | SphereDesign, extra: dict[str, Any] | None = None, gz: bool = False
+) -> bytes:
     """The design file's bytes: compact JSON (orjson, coordinates rounded by
     :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast)."""
     import orjson
 
+    if isinstance(d, SphereDesign):  # issue 14: 3D points, "geometry": "sphere"
+        return encode_sphere(d, extra, gz)
     data = design_to_dict(d, extra, digits=coordinate_digits(d))
     _check_finite(data)
     raw = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)

@@ -96,7 +96,8 @@ def read_bytes(path: str | Path) -> bytes:
     return raw
 
 
-def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
+def check_head(data: Any, source: str) -> None:
+    """The top level of any design file: an object, of this format and version."""
     if not isinstance(data, dict):
         raise DesignFileError(f"{source}: expected a JSON object at the top level")
     if "format" in data and data["format"] != FORMAT:
@@ -105,6 +106,23 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
         raise DesignFileError(
             f"{source}: version {show(data['version'])} is not supported "
             f"(this program reads version {VERSION})"
+        )
+
+
+#: the top-level ``geometry`` key: where the design lies (absent: the plane, as in files
+#: written before issue 14). "sphere" files have 3D points and are read by
+#: ``sphere_designfile.parse_sphere`` (their complex is a triangulated sphere)
+GEOMETRIES = ("plane", "disk", "sphere")
+
+
+def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
+    check_head(data, source)
+    if data.get("geometry") == "sphere" or (
+        isinstance(data.get("complex"), dict) and data["complex"].get("sphere") is True
+    ):
+        raise DesignFileError(
+            f"{source}: a design on the sphere (geometry sphere, 3D points), not a plane or "
+            "disk complex"
         )
     c = data.get("complex")
     if not isinstance(c, dict):
@@ -130,7 +148,7 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
         choices = Params.__dataclass_fields__["geometry"].metadata["choices"]
         if geometry not in choices:
             raise DesignFileError(
-                f"{source}: geometry must be one of {', '.join(choices)} (got {show(geometry)})"
+                f"{source}: geometry must be one of {', '.join(GEOMETRIES)} (got {show(geometry)})"
             )
         params = {**params, "geometry": geometry}
     params_from_dict(params, source=source)  # checked here, so errors name the file

@@ -208,3 +208,37 @@ def sphere_design(sc: SphereComplex, params: Params | None = None) -> SphereDesi
     params = validate(params or Params())
     s = sphere_structure(sc, tau=params.tau, theta=params.theta)
     return sphere_evaluate(s, params)
+
+
+def sphere_fallback_warning(d: SphereDesign) -> str | None:
+    """One line naming how many fillers fall back, where (longitude and latitude of their
+    centres, degrees) and which (τ, θ) nearby leaves none or fewest (the plane's grid,
+    :mod:`.fallbacks`); None when none does."""
+    from .fallbacks import MAX_TRIES, TAU_GRID, THETA_GRID_DEG
+
+    n = d.geometry.broken_fillers
+    if n == 0:
+        return None
+    s, p = d.structure, d.params
+    bad = np.unique(s.motifs.fill_local[~d.geometry.apex_ok])
+    ends = d.geometry.points3[s.motifs.fill_ptr[bad] + 3 * s.motifs.n_star]
+    lon = np.degrees(np.arctan2(ends[:, 1], ends[:, 0]))
+    lat = np.degrees(np.arcsin(np.clip(ends[:, 2], -1, 1)))
+    cand = sorted(
+        ((float(t), float(th)) for t in TAU_GRID for th in THETA_GRID_DEG),
+        key=lambda c: ((c[0] - p.tau) / 0.02) ** 2 + ((c[1] - p.theta_deg) / 2.0) ** 2,
+    )
+    best = (n, p.tau, p.theta_deg)
+    for t, th in [(Params().tau, Params().theta_deg)] + cand[:MAX_TRIES]:
+        k = evaluate_sphere(s, t, np.radians(th)).broken_fillers
+        if k < best[0]:
+            best = (k, t, th)
+        if k == 0:
+            break
+    left, t, th = best
+    advice = f"τ {t:g}, θ {th:g}° leave " + ("none" if left == 0 else f"{left}, the fewest")
+    return (
+        f"{n} filler{'s' if n != 1 else ''} fall back at τ {p.tau:g}, θ {p.theta_deg:g}° "
+        f"(their strands bend) at longitudes {lon.min():.0f}° to {lon.max():.0f}°, latitudes "
+        f"{lat.min():.0f}° to {lat.max():.0f}°; {advice}"
+    )
