@@ -97,13 +97,6 @@ def _design_options() -> argparse.ArgumentParser:
     )
     # -- end gadgets
     g.add_argument(
-        "--subdivisions",
-        type=int,
-        default=None,
-        metavar="K",
-        help=f"icosphere: times each icosahedron face is cut into four ({base.subdivisions})",
-    )
-    g.add_argument(
         "--rings",
         type=int,
         default=None,
@@ -130,7 +123,6 @@ def source_from_args(a: argparse.Namespace) -> Source:
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
         rings=a.rings if a.rings is not None else base.rings,
-        subdivisions=a.subdivisions if a.subdivisions is not None else base.subdivisions,
         **shape_options(a, base),
     )
     check_source(src)
@@ -199,24 +191,6 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
         raise
 
 
-def sphere_design_from_args(a: argparse.Namespace, sc, stored: dict):
-    """The design on the sphere of ``export`` (issue 14): the file's params, then the flags."""
-    params = params_from_args(a, stored)
-    if params.geometry != "plane":
-        raise ParameterError(
-            f"--geometry {params.geometry}: {a.complex} is a sphere complex, packed on the sphere"
-        )
-    return design_for(sc, params)
-
-
-def warn_sphere_fallbacks(d) -> None:
-    from .engine.sphere_design import sphere_fallback_warning
-
-    line = sphere_fallback_warning(d)
-    if line is not None:
-        print(f"freeform: warning: {line}", file=sys.stderr)
-
-
 def _summary(d: Design) -> str:
     ros = d.rosettes()
     orders = sorted({r["order"] for r in ros})
@@ -242,12 +216,11 @@ def cmd_export(a: argparse.Namespace) -> int:
             f"-o {show(str(out))[1:-1]}: the design file must end in .json or .json.gz"
         )
     check_output(out)
-    src = source_from_args(a)
-    sphere = export_sphere(src)  # issue 14: a design on the sphere, with 3D coordinates
-    d = design_from_args(a, src) if sphere is None else sphere_design_from_args(a, *sphere)
+    # issue 14: a sphere's design (3D points), else the plane's or the disk's
+    d = export_sphere(a, src := source_from_args(a), params_from_args) or design_from_args(a, src)
     atomic_write(out, encode(d, gz=gz))
     print(f"wrote {out}: {_summary(d)}")
-    (warn_fallbacks if sphere is None else warn_sphere_fallbacks)(d)
+    warn_fallbacks(d)
     return 0
 
 

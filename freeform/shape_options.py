@@ -24,7 +24,14 @@ def keeps_shape(a: argparse.Namespace) -> bool:
 
 
 def add_shape_flags(g, base: Source) -> None:
-    """The flags, in the "design options" group ``g``."""
+    """The flags, in the "design options" group ``g`` (and issue 14's ``--subdivisions``)."""
+    g.add_argument(
+        "--subdivisions",
+        type=int,
+        default=None,
+        metavar="K",
+        help=f"icosphere: times each icosahedron face is cut into four ({base.subdivisions})",
+    )
     g.add_argument(
         "--gaps",
         default=None,
@@ -100,4 +107,5 @@ def shape_options(a: argparse.Namespace, base: Source) -> dict:
         centres=tuple(get("centre") or ()),
         gadgets=gadgets or None,
         boundary=get("boundary") or base.boundary,
+        subdivisions=get("subdivisions") if get("subdivisions") is not None else base.subdivisions,
     )

@@ -234,17 +234,29 @@ def parse_probs(text: str) -> tuple[float, float, float]:
     return p
 
 
-def export_sphere(src: Source):
-    """``freeform export`` of a sphere (issue 14): (SphereComplex, the params stored with it)
-    for a sphere generator or a file on the sphere (``"geometry": "sphere"`` or a complex with
-    ``"sphere": true``), else None (a plane or disk complex, read by :func:`load`). Only
-    ``export`` takes spheres here; the drawing commands have their own gate."""
-    if src.complex in SPHERE_GENERATORS:
-        return load_sphere(src), {}
-    if not src.is_file:
-        return None
-    from .engine.designread import loads, read_bytes
-    from .engine.sphere_designfile import is_sphere_data, parse_sphere
+def export_sphere(a, src: Source, params_from_args):
+    """``freeform export`` of a sphere (issue 14): the :class:`SphereDesign` of a sphere
+    generator or of a file on the sphere (``"geometry": "sphere"``, or a complex with
+    ``"sphere": true``) at the file's params and then the flags (``params_from_args(a,
+    stored)``), else None (a plane or disk complex, for :func:`load`). Only ``export`` takes
+    spheres here; the drawing commands have their own gate."""
+    from .engine.model import design_for
 
-    data = loads(read_bytes(Path(src.complex)), src.complex)
-    return parse_sphere(data, src.complex) if is_sphere_data(data) else None
+    if src.complex in SPHERE_GENERATORS:
+        sc, stored = load_sphere(src), {}
+    elif not src.is_file:
+        return None
+    else:
+        from .engine.designread import loads, read_bytes
+        from .engine.sphere_designfile import is_sphere_data, parse_sphere
+
+        data = loads(read_bytes(Path(src.complex)), src.complex)
+        if not is_sphere_data(data):
+            return None
+        sc, stored = parse_sphere(data, src.complex)
+    params = params_from_args(a, stored)
+    if params.geometry != "plane":
+        raise ParameterError(
+            f"--geometry {params.geometry}: {src.complex} is a sphere complex, packed on the sphere"
+        )
+    return design_for(sc, params)

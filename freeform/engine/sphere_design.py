@@ -136,6 +136,11 @@ class SphereDesign:
     def periodic(self) -> bool:
         return False
 
+    def fallback_warning(self) -> str | None:
+        """The one warning line for the fillers that fall back (:func:`sphere_fallback_warning`,
+        what ``fallbacks.fallback_warning`` gives for a design on the sphere)."""
+        return sphere_fallback_warning(self)
+
     def strand_points(self) -> np.ndarray:
         """(P, 3) vertices of all strands (CSR by ``structure.strands.ptr``)."""
         return self.geometry.points3[self.structure.strands.ids]

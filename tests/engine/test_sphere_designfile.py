@@ -200,3 +200,14 @@ def test_the_formats_page_documents_every_key_of_a_sphere_file(exported):
         keys |= set(d[name][0])
     assert not sorted(keys - documented)
     assert '"geometry": "sphere"' in page.read_text()
+
+
+def test_fallbacks_on_the_sphere_are_warned_in_one_line(tmp_path, capsys):
+    out = tmp_path / "f.json"
+    args = ("--complex", "icosphere", "--subdivisions", 1, "--tau", 0.6, "--theta", 85)
+    assert run("export", *args, "-o", out) == 0
+    err = capsys.readouterr().err
+    n = json.loads(out.read_text())["stats"]["broken_fillers"]
+    assert n > 0 and err.count("\n") == 1
+    assert f"freeform: warning: {n} fillers fall back at τ 0.6, θ 85°" in err
+    assert "τ 0.8, θ 72° leave none" in err  # the defaults leave none (asserted in the motifs)
