@@ -13,7 +13,8 @@ Sections (each a function returning rows and a table):
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
   ``designfile`` size and write/read times at 20k points;
 - edit: the viewer editor's rebuild per edit at 1,000 points (:mod:`.edit`);
-- sphere (:mod:`.sphere`): packing 10k circles in the unit disk and on the sphere;
+- sphere (:mod:`.sphere`): packing 10k circles in the unit disk and on the sphere; motifs on
+  the sphere (:mod:`.sphere_motifs`): structure and τ/θ update at 1,000 rosettes;
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
 - video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
 - wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods at 1600², time and peak memory.
@@ -222,6 +223,9 @@ def run_bench(args) -> int:
     )
 
     res["sphere"] = bench_sphere(quick)
+    from freeform.bench.sphere_motifs import bench_sphere_motifs, format_sphere_motifs
+
+    res["sphere_motifs"] = bench_sphere_motifs(quick)  # issue 14 item 3: τ/θ on the sphere
     from freeform.bench.video import bench_video, format_video
 
     res["video"] = _or_note(bench_video, quick)
@@ -238,6 +242,7 @@ def run_bench(args) -> int:
     region = "\n".join(format_region(res["region"]))
     print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]) + "\n" + region)
     print(format_video(res["video"]))
+    print(format_sphere_motifs(res["sphere_motifs"]))
     print("\n".join(format_wallpaper(res["wallpaper"])))
     if getattr(args, "json", None):
         from freeform.fileio import atomic_write

@@ -211,3 +211,26 @@ def test_fallbacks_are_counted_where_the_rays_miss(designs):
     g = geos[-1]  # θ = 85°, τ = 0.6: many rays miss (as in the plane); the motif stays inside
     bad = np.unique(s.motifs.fill_local[~g.apex_ok])
     assert g.broken_fillers == len(bad) > 0
+
+
+def test_the_bench_row_reports_a_sound_update():
+    from freeform.bench.sphere_motifs import bench_sphere_motifs, format_sphere_motifs
+
+    r = bench_sphere_motifs(quick=True)
+    assert r["rosettes"] == 150 and r["update_ms"] > 0 and r["structure_s"] > 0
+    assert r["broken_fillers"] == 0 and r["conflicts"] == 0
+    assert "150 rosettes" in format_sphere_motifs(r)
+
+
+def test_a_per_circle_tau_equal_everywhere_is_the_global_tau(designs):
+    complex_, s, geos = designs
+    field = np.full(complex_.n_vertices, PARAMS[1].tau)
+    g = evaluate_sphere(s, field, PARAMS[1].theta)
+    assert np.abs(g.points3 - geos[1].points3).max() < UPDATE_TOL
+    # and one circle's τ moves only the motif points of that circle's star and its fillers
+    field[0] = PARAMS[1].tau + 0.05
+    moved = np.abs(evaluate_sphere(s, field, PARAMS[1].theta).points3 - geos[1].points3) > 1e-12
+    mt = s.motifs
+    star = np.flatnonzero(mt.star_owner == 0)
+    assert moved[star].any(axis=1).all()  # its star midpoints moved
+    assert moved.any(axis=1).sum() < 0.2 * len(moved)
