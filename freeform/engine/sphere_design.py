@@ -24,7 +24,7 @@ from .params import Params, validate
 from .patch import CYCLIC, KIND_NAMES, Patch
 from .records import Derived
 from .sphere_complex import SphereComplex
-from .sphere_motifs import SphereGeometry, evaluate_sphere_motifs, line_chunks
+from .sphere_motifs import SphereGeometry, SphereTables, evaluate_sphere_motifs, sphere_tables
 from .sphere_patch import SpherePatch, build_sphere_patch
 from .sphere_strands import build_sphere_strands
 from .spherical import SpherePacking, pack_sphere
@@ -51,7 +51,7 @@ class SphereStructure:
     sphere_patch: SpherePatch
     strands: Strands
     kept: np.ndarray
-    chunks: tuple  # the motifs' filler chunks with their rays as lines (sphere_motifs)
+    tables: SphereTables  # the per-frame pass's own tables: filler charts, chunks (sphere_motifs)
     tau: float = 0.8
     theta: float = THETA
     derived: Derived = field(default_factory=Derived, repr=False, compare=False)
@@ -76,15 +76,15 @@ def sphere_structure(
     packing is given). ``tau``, ``theta``: the reference geometry the faces are ordered at."""
     sp = pack_sphere(sc) if sp is None else sp
     sphp = build_sphere_patch(sc, sp)
-    chunks = line_chunks(sphp.motifs)
-    ref = evaluate_sphere_motifs(sphp, chunks, np.asarray(sp.centers), float(tau), float(theta))
+    tables = sphere_tables(sphp, np.asarray(sp.centers), float(tau))
+    ref = evaluate_sphere_motifs(sphp, tables, float(tau), float(theta))
     return SphereStructure(
         complex=sc,
         packing=sp,
         sphere_patch=sphp,
         strands=build_sphere_strands(sphp.motifs, ref.points3),
         kept=sphp.motifs.kept,
-        chunks=chunks,
+        tables=tables,
         tau=float(tau),
         theta=float(theta),
     )
@@ -93,10 +93,7 @@ def sphere_structure(
 def evaluate_sphere(structure: SphereStructure, tau, theta: float) -> SphereGeometry:
     """Coordinates on the sphere for τ (a float, or (V,) per circle) and θ (radians): the
     per-frame path (no packing, no rebuild)."""
-    s = structure
-    return evaluate_sphere_motifs(
-        s.sphere_patch, s.chunks, np.asarray(s.packing.centers), tau, float(theta)
-    )
+    return evaluate_sphere_motifs(structure.sphere_patch, structure.tables, tau, float(theta))
 
 
 @dataclass(frozen=True, eq=False)

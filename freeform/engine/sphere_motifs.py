@@ -39,7 +39,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .motifs import Motifs
-from .motifs.chunks import FillChunk
 from .motifs.evaluate import _apex
 from .records import frozen
 from .sphere_patch import SpherePatch, dot, unit
@@ -77,10 +76,26 @@ class SphereGeometry:
         return self.points3[self.seg_index]
 
 
-def line_chunks(mt: Motifs) -> tuple[FillChunk, ...]:
-    """The filler chunks with every edge's two rays given as lines: edge k of a chunk's n edges
-    has its toward-end ray through point k and its toward-start ray through point n + k of the
-    array the pass is handed as star points (see :func:`evaluate_sphere_motifs`)."""
+@dataclass(frozen=True, eq=False)
+class SphereTables:
+    """What the per-frame pass needs beyond the motif tables, fixed per structure.
+
+    chunks      the filler chunks with every edge's two rays given as lines: edge k of a
+                chunk's n edges has its toward-end ray through point k and its toward-start ray
+                through point n + k of the array the pass is handed as star points
+    chart (Q, 3, 3)  each filler edge's gnomonic chart, rows e1, e2, n (n: the normalised mean
+                of its filler's corners at the reference τ; e2 = n × e1)
+    star_centre (S, 3)  the centre of the circle of each star edge
+    """
+
+    chunks: tuple
+    chart: np.ndarray
+    star_centre: np.ndarray
+
+
+def sphere_tables(sp: SpherePatch, circle_centre: np.ndarray, tau: float) -> SphereTables:
+    """The per-structure tables of :func:`evaluate_sphere_motifs` (charts at ``tau``)."""
+    mt = sp.motifs
     out = []
     for c in mt.fill_chunks:
         n = c.hi - c.lo
@@ -97,7 +112,17 @@ def line_chunks(mt: Motifs) -> tuple[FillChunk, ...]:
                 twin_prev=frozen(n + np.arange(n)),
             )
         )
-    return tuple(out)
+    corner = sp.points(tau)[sp.patch.nxt[mt.fill_edge]]
+    if len(corner):
+        n_ = unit(np.add.reduceat(corner, mt.fill_ptr[:-1], axis=0))[mt.fill_local]
+    else:
+        n_ = np.zeros((0, 3))
+    e1, e2 = _basis(n_)
+    return SphereTables(
+        chunks=tuple(out),
+        chart=frozen(np.stack([e1, e2, n_], axis=1)),
+        star_centre=frozen(np.asarray(circle_centre)[mt.star_owner]),
+    )
 
 
 def star_radius(tau_rho: np.ndarray, n: np.ndarray, theta: float) -> np.ndarray:
@@ -129,7 +154,7 @@ def _stars(mt: Motifs, centre: np.ndarray, rho_tau: np.ndarray, sm: np.ndarray, 
     return x, y, ok
 
 
-def _chart(n: np.ndarray):
+def _basis(n: np.ndarray):
     """An orthonormal tangent basis (e1, e2) at each unit n, e2 = n × e1 (counter-clockwise
     seen from outside is counter-clockwise in the chart)."""
     axis = np.eye(3)[np.argmin(np.abs(n), axis=1)]
@@ -137,24 +162,15 @@ def _chart(n: np.ndarray):
     return e1, np.cross(n, e1)
 
 
-def _to_chart(p, n, e1, e2) -> np.ndarray:
-    """Gnomonic chart coordinates (complex) of unit points p in the charts (n, e1, e2)."""
-    return (dot(p, e1) + 1j * dot(p, e2)) / dot(p, n)
+def _in_chart(chart: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """(p·e1, p·e2, p·n) of each row of p in its chart."""
+    return np.einsum("qij,qj->qi", chart, p)
 
 
-def _direction_in_chart(m, d, n, e1, e2) -> np.ndarray:
-    """The chart direction of the great circle leaving m (unit) along tangent d: the
-    derivative of the chart at m along d, up to a positive factor (m·n > 0)."""
-    dn, mn = dot(d, n), dot(m, n)
-    return (dot(d, e1) * mn - dot(m, e1) * dn) + 1j * (dot(d, e2) * mn - dot(m, e2) * dn)
-
-
-def evaluate_sphere_motifs(
-    sp: SpherePatch, chunks: tuple[FillChunk, ...], circle_centre: np.ndarray, tau, theta: float
-) -> SphereGeometry:
-    """Every motif coordinate on the sphere for τ (scalar or per-circle (V,)) and θ (radians).
-    ``chunks``: :func:`line_chunks` of ``sp.motifs``; ``circle_centre`` (V, 3) the packing's
-    centres. Vectorised over all polygons (a loop over chunks of whole fillers only)."""
+def evaluate_sphere_motifs(sp: SpherePatch, tables: SphereTables, tau, theta: float):
+    """Every motif coordinate on the sphere for τ (scalar or per-circle (V,)) and θ (radians),
+    a :class:`SphereGeometry`. Vectorised over all polygons (a loop over chunks of whole
+    fillers only)."""
     mt = sp.motifs
     p = sp.patch
     S, Q = mt.n_star, mt.n_fill
@@ -165,7 +181,7 @@ def evaluate_sphere_motifs(
     sm = unit(inst[a] + inst[b])
     owner = np.asarray(mt.star_owner)
     tr = (tau if np.ndim(tau) == 0 else np.asarray(tau)[owner]) * sp.rho[a]
-    x, y, star_ok = _stars(mt, circle_centre[owner], tr, sm, theta)
+    x, y, star_ok = _stars(mt, tables.star_centre, tr, sm, theta)
     pts[:S], pts[S : 2 * S], pts[2 * S : 3 * S] = sm, x, y
     # fillers: rays on the sphere, apexes in each filler's gnomonic chart
     fa, fb = mt.fill_edge, p.nxt[mt.fill_edge]
@@ -183,26 +199,30 @@ def evaluate_sphere_motifs(
         m_s = sm[tw]
         dplus[star] = np.cross(np.cross(x[mt.s_next[tw]], m_s), m_s)
         dminus[star] = np.cross(np.cross(x[mt.s_prev[tw]], m_s), m_s)
-    fl = np.asarray(mt.fill_local)
-    n_fill = len(mt.fill_ptr) - 1
-    centre = unit(np.add.reduceat(pb, mt.fill_ptr[:-1], axis=0)) if n_fill else pb[:0]
-    e1, e2 = _chart(centre)
-    cn, c1, c2 = centre[fl], e1[fl], e2[fl]
-    z_m = _to_chart(fm, cn, c1, c2)
-    z_b = _to_chart(pb, cn, c1, c2)
-    z_a = _to_chart(pa, cn, c1, c2)
-    d_plus = _direction_in_chart(fm, dplus, cn, c1, c2)
-    d_minus = _direction_in_chart(fm, dminus, cn, c1, c2)
+    chart = tables.chart
+    m3, b3 = _in_chart(chart, fm), _in_chart(chart, pb)
+    z_m = (m3[:, 0] + 1j * m3[:, 1]) / m3[:, 2]
+    z_b = (b3[:, 0] + 1j * b3[:, 1]) / b3[:, 2]
+    z_a = z_b[mt.f_prev]  # the corner before: the same filler, the same chart
+    # a great circle leaving m along d: the chart's derivative there, up to a positive factor
+    # (m·n > 0): (d_xy (m·n) − m_xy (d·n))
+    mz = m3[:, 0] + 1j * m3[:, 1]
+    d3 = _in_chart(chart, dplus)
+    d_plus = (d3[:, 0] + 1j * d3[:, 1]) * m3[:, 2] - mz * d3[:, 2]
+    d3 = _in_chart(chart, dminus)
+    d_minus = (d3[:, 0] + 1j * d3[:, 1]) * m3[:, 2] - mz * d3[:, 2]
     apex_z = np.empty(Q, np.complex128)
     apex_ok = np.empty(Q, bool)
-    for c in chunks:
+    for c in tables.chunks:
         lo, hi = c.lo, c.hi
         zm = z_m[lo:hi]
         lines = np.concatenate([zm - d_plus[lo:hi], zm - d_minus[lo:hi]])
         corner = lambda lo=lo, hi=hi: z_b[lo:hi]  # noqa: E731
         ft = z_b[lo:hi] - z_a[lo:hi]
         apex_z[lo:hi], apex_ok[lo:hi] = _apex(c, zm, ft, corner, zm, lines, 1.0)
-    apex = unit(cn + apex_z.real[:, None] * c1 + apex_z.imag[:, None] * c2)
+    apex = unit(
+        chart[:, 2] + apex_z.real[:, None] * chart[:, 0] + apex_z.imag[:, None] * chart[:, 1]
+    )
     pts[3 * S : 3 * S + Q] = fm
     pts[3 * S + Q :] = apex
     bad = ~apex_ok
@@ -211,6 +231,6 @@ def evaluate_sphere_motifs(
         seg_index=mt.seg,
         apex_ok=apex_ok,
         star_ok=star_ok,
-        broken_fillers=int(len(np.unique(fl[bad]))) if bad.any() else 0,
+        broken_fillers=int(len(np.unique(mt.fill_local[bad]))) if bad.any() else 0,
         broken_stars=int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
     )
