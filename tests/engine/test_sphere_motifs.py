@@ -234,3 +234,54 @@ def test_a_per_circle_tau_equal_everywhere_is_the_global_tau(designs):
     star = np.flatnonzero(mt.star_owner == 0)
     assert moved[star].any(axis=1).all()  # its star midpoints moved
     assert moved.any(axis=1).sum() < 0.2 * len(moved)
+
+
+def _tangent(m, p):
+    """Unit tangent at m of the geodesic toward p (numpy only)."""
+    t = p - np.einsum("ij,ij->i", p, m)[:, None] * m
+    return t / np.linalg.norm(t, axis=1)[:, None]
+
+
+def _angle_between(u, v):
+    return np.arccos(np.clip(np.einsum("ij,ij->i", u, v), -1, 1))
+
+
+@pytest.mark.parametrize("theta_deg", [60.0, 72.0, 80.0])
+def test_stars_of_regular_polygons_meet_their_edges_at_theta_on_the_sphere(theta_deg):
+    # the icosahedron's 12 equal circles: every cyclic polygon is a regular spherical decagon,
+    # where the star's inner circle is exact: each star segment leaves its edge midpoint at θ
+    prm = Params(tau=0.8, theta_deg=theta_deg)
+    d = sphere_design(icosphere(0), prm)
+    s = d.structure
+    mt = s.motifs
+    inst = s.sphere_patch.points(prm.tau)
+    S = mt.n_star
+    e = np.arange(S)
+    nxt = mt.s_next
+    m_next = d.points3[nxt]  # the segment x_e → m_next(e) leaves m_next toward edge e
+    x = d.points3[S + e]
+    start = inst[mt.star_edge[nxt]]  # the start of edge next(e): the corner shared with e
+    ang = _angle_between(_tangent(m_next, x), _tangent(m_next, start))
+    assert np.abs(ang - prm.theta).max() < 1e-9
+
+
+def test_filler_rays_leave_their_edges_at_theta_on_the_sphere(designs):
+    _, s, geos = designs
+    mt, p = s.motifs, s.patch
+    S, Q = mt.n_star, mt.n_fill
+    for prm, g in zip(PARAMS, geos, strict=False):
+        inst = s.sphere_patch.points(prm.tau)
+        own = (mt.fill_twin_star < 0) & g.apex_ok  # rays at θ (no star across), not fallen back
+        e = np.flatnonzero(own)
+        m = g.points3[3 * S + e]
+        apex = g.points3[3 * S + Q + e]  # m_e → apex_e leans toward the end of edge e
+        end = inst[p.nxt[mt.fill_edge[e]]]
+        ang = _angle_between(_tangent(m, apex), _tangent(m, end))
+        assert len(e) > 100 and np.abs(ang - prm.theta).max() < 1e-9
+        # and m_e → apex of the edge before leans toward the start of edge e at θ
+        e = np.flatnonzero((mt.fill_twin_star < 0) & g.apex_ok[mt.f_prev])
+        m = g.points3[3 * S + e]
+        apex = g.points3[3 * S + Q + mt.f_prev[e]]
+        start = inst[mt.fill_edge[e]]
+        ang = _angle_between(_tangent(m, apex), _tangent(m, start))
+        assert np.abs(ang - prm.theta).max() < 1e-9
