@@ -26,10 +26,16 @@ def run(*args):
     return main([str(a) for a in args])
 
 
-@pytest.fixture(scope="module")
-def exported(tmp_path_factory):
+SOURCES = {
+    "sphere-120": ("--complex", "sphere", "--points", 120, "--seed", 3),
+    "icosphere-2": ("--complex", "icosphere", "--subdivisions", 2, "--tau", 0.75),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(SOURCES))
+def exported(request, tmp_path_factory):
     out = tmp_path_factory.mktemp("globe") / "globe.json"
-    assert run("export", "--complex", "sphere", "--points", 120, "--seed", 3, "-o", out) == 0
+    assert run("export", *SOURCES[request.param], "-o", out) == 0
     return out, json.loads(out.read_text())
 
 
@@ -118,7 +124,8 @@ def test_segments_in_the_file_lie_inside_their_polygons(exported):
 def test_reading_the_file_back_rebuilds_the_same_design(exported, tmp_path):
     path, d = exported
     sc, params = read_sphere_design(path)
-    assert sc.n_vertices == 120 and params == {"tau": 0.8, "theta_deg": 72.0}
+    assert sc.n_vertices == len(d["packing"]["radii"]) == d["stats"]["rosettes"]
+    assert params == d["params"] and set(params) == {"tau", "theta_deg"}
     again = sphere_design(sc, Params(**params))
     seg = np.asarray(d["segments"]).reshape(-1, 2, 3)
     assert np.abs(again.segments3 - seg).max() <= ROUNDING * 1.01

@@ -285,3 +285,21 @@ def test_filler_rays_leave_their_edges_at_theta_on_the_sphere(designs):
         start = inst[mt.fill_edge[e]]
         ang = _angle_between(_tangent(m, apex), _tangent(m, start))
         assert np.abs(ang - prm.theta).max() < 1e-9
+
+
+@pytest.mark.parametrize("n, seed", [(4, 1), (6, 2), (9, 3), (23, 4), (61, 5)])
+def test_small_and_odd_spheres_keep_the_invariants(n, seed):
+    d = sphere_design(sphere(n, seed=seed), Params(tau=0.75, theta_deg=66.0))
+    s, g = d.structure, d.geometry
+    assert np.abs(np.linalg.norm(g.points3, axis=1) - 1).max() < UNIT_TOL
+    assert s.strands.conflicts == 0 and g.broken_stars == 0 and g.broken_fillers == 0
+    st = s.strands
+    is_mid = _midpoint_ids(s)
+    for i in range(st.n_strands):
+        ids = st.ids[st.ptr[i] : st.ptr[i + 1]]
+        k = np.flatnonzero(is_mid(ids))
+        k = k if st.closed[i] else k[(k > 0) & (k < len(ids) - 1)]
+        a, m, b = (g.points3[ids[(k + o) % len(ids)]] for o in (-1, 0, 1))
+        if len(k):  # with no fallback every strand is straight at every midpoint
+            den = np.linalg.norm(a - m, axis=1) * np.linalg.norm(b - m, axis=1)
+            assert np.abs(_det(a, m, b) / den).max() < GEODESIC_TOL
