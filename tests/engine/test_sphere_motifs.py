@@ -303,3 +303,18 @@ def test_small_and_odd_spheres_keep_the_invariants(n, seed):
         if len(k):  # with no fallback every strand is straight at every midpoint
             den = np.linalg.norm(a - m, axis=1) * np.linalg.norm(b - m, axis=1)
             assert np.abs(_det(a, m, b) / den).max() < GEODESIC_TOL
+
+
+def test_the_model_builds_and_moves_a_design_on_the_sphere():
+    sc = icosphere(1)
+    m = Model(sc)
+    structure = m.structure
+    d = m.set(tau=0.7, theta_deg=60.0)
+    assert m.structure is structure  # τ and θ never rebuild the structure
+    fresh = sphere_design(sc, Params(tau=0.7, theta_deg=60.0))
+    assert np.abs(d.points3 - fresh.points3).max() < UPDATE_TOL
+    assert m.wanted() is None  # nothing in the background on a sphere (no X/PIC, no auto τ)
+    other = m.rebuilt(m.params.with_(theta_deg=65.0))
+    assert other is not m and other.packing is m.packing
+    assert np.abs(other.design.points3 - m.design.points3).max() > 1e-3
+    assert m.params.theta_deg == 60.0  # rebuilt leaves the model it was called on alone
