@@ -41,7 +41,7 @@ import numpy as np
 from .motifs import Motifs
 from .motifs.evaluate import _apex
 from .records import frozen
-from .sphere_patch import SpherePatch, dot, unit
+from .sphere_patch import SpherePatch, cross, dot, unit
 
 #: every point of a design on the sphere is a unit vector to this (|‖p‖ − 1|)
 UNIT_TOL = 1e-12
@@ -136,7 +136,7 @@ def _stars(mt: Motifs, centre: np.ndarray, rho_tau: np.ndarray, sm: np.ndarray, 
     """Star points x, crossings y and whether x was found on its circle, for all star edges."""
     mp, mn = sm[mt.s_prev], sm[mt.s_next]
     q = unit(mp + mn)
-    w = unit(np.cross(mn - mp, q))  # outward: the chord direction turned clockwise at q
+    w = unit(cross(mn - mp, q))  # outward: the chord direction turned clockwise at q
     d = star_radius(rho_tau, mt.star_n, theta)
     qc, wc = dot(q, centre), dot(w, centre)
     big_r = np.hypot(qc, wc)
@@ -147,9 +147,9 @@ def _stars(mt: Motifs, centre: np.ndarray, rho_tau: np.ndarray, sm: np.ndarray, 
     x = np.cos(phi)[:, None] * q + np.sin(phi)[:, None] * w
     # crossing of x_e → m_next(e) with x_next(e) → m_e
     xn = x[mt.s_next]
-    n1 = np.cross(x, mn)
-    n2 = np.cross(xn, sm)
-    y = unit(np.cross(n1, n2))
+    n1 = cross(x, mn)
+    n2 = cross(xn, sm)
+    y = unit(cross(n1, n2))
     y *= np.sign(dot(y, x + xn))[:, None]
     return x, y, ok
 
@@ -158,8 +158,8 @@ def _basis(n: np.ndarray):
     """An orthonormal tangent basis (e1, e2) at each unit n, e2 = n × e1 (counter-clockwise
     seen from outside is counter-clockwise in the chart)."""
     axis = np.eye(3)[np.argmin(np.abs(n), axis=1)]
-    e1 = unit(np.cross(n, axis))
-    return e1, np.cross(n, e1)
+    e1 = unit(cross(n, axis))
+    return e1, cross(n, e1)
 
 
 def _in_chart(chart: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -188,7 +188,7 @@ def evaluate_sphere_motifs(sp: SpherePatch, tables: SphereTables, tau, theta: fl
     pa, pb = inst[fa], inst[fb]
     fm = unit(pa + pb)
     t = unit(pb - pa)  # tangent at fm: (b − a)·(a + b) = 0
-    turn = np.cross(fm, t)
+    turn = cross(fm, t)
     ct, st = np.cos(theta), np.sin(theta)
     dplus = ct * t + st * turn
     dminus = -ct * t + st * turn
@@ -197,8 +197,8 @@ def evaluate_sphere_motifs(sp: SpherePatch, tables: SphereTables, tau, theta: fl
     if star.any():  # continue the star's great circles through the shared midpoint
         tw = ts[star]
         m_s = sm[tw]
-        dplus[star] = np.cross(np.cross(x[mt.s_next[tw]], m_s), m_s)
-        dminus[star] = np.cross(np.cross(x[mt.s_prev[tw]], m_s), m_s)
+        dplus[star] = cross(cross(x[mt.s_next[tw]], m_s), m_s)
+        dminus[star] = cross(cross(x[mt.s_prev[tw]], m_s), m_s)
     chart = tables.chart
     m3, b3 = _in_chart(chart, fm), _in_chart(chart, pb)
     z_m = (m3[:, 0] + 1j * m3[:, 1]) / m3[:, 2]

@@ -42,13 +42,26 @@ from .spherical import SpherePacking
 from .topology import Topology
 
 
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot products of (..., 3) arrays (einsum: no (N, 3) temporary)."""
+    return np.einsum("...i,...i->...", a, b)
+
+
 def unit(v: np.ndarray) -> np.ndarray:
     """Rows of ``v`` (..., 3) scaled to length 1."""
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.sqrt(dot(v, v))[..., None]
 
 
-def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", a, b)
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (N, 3) arrays, column by column (np.cross moves axes and
+    broadcasts: twice the time on the per-frame path)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    np.subtract(a1 * b2, a2 * b1, out=out[..., 0])
+    np.subtract(a2 * b0, a0 * b2, out=out[..., 1])
+    np.subtract(a0 * b1, a1 * b0, out=out[..., 2])
+    return out
 
 
 def tangent_toward(c: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -172,7 +185,7 @@ def build_sphere_patch(sc: SphereComplex, sp: SpherePacking) -> SpherePatch:
     tab = np.cos(ra) * a + np.sin(ra) * tangent_toward(a, b)
     tbc = np.cos(rb) * b + np.sin(rb) * tangent_toward(b, cc)
     tca = np.cos(rc) * cc + np.sin(rc) * tangent_toward(cc, a)
-    inc = unit(np.cross(tbc - tab, tca - tab))
+    inc = unit(cross(tbc - tab, tca - tab))
     inc *= np.sign(dot(inc, a + b + cc))[:, None]
     key = np.asarray(patch.key)
     if key.max(initial=0) >= 2 * D + nf:

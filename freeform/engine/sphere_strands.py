@@ -18,18 +18,19 @@ import numpy as np
 
 from . import walks
 from .motifs import Motifs
-from .sphere_patch import dot, unit
+from .sphere_patch import cross, dot, unit
 from .strands import OTHER, PETAL, STAR, Strands, _chains, _interlace, _segments, _two_colour
 
 
 def _tangent_angles(origin: np.ndarray, dest: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Angle of each half-edge origin → dest at its origin, counter-clockwise from outside."""
-    p, q = pts[origin], pts[dest]
-    axis = np.eye(3)[np.argmin(np.abs(pts), axis=1)][origin]
-    e1 = unit(np.cross(p, axis))  # the same basis for every half-edge leaving one point
-    e2 = np.cross(p, e1)
-    t = q - dot(q, p)[:, None] * p
-    return np.arctan2(dot(t, e2), dot(t, e1))
+    """Angle of each half-edge origin → dest at its origin, counter-clockwise from outside: in
+    a tangent basis (e1, e2 = p × e1) at each point p, the angle of q's tangent part, which has
+    the same e1, e2 components as q itself (both are orthogonal to p)."""
+    axis = np.eye(3)[np.argmin(np.abs(pts), axis=1)]
+    e1 = unit(cross(pts, axis))
+    e2 = cross(pts, e1)
+    q = pts[dest]
+    return np.arctan2(dot(q, e2[origin]), dot(q, e1[origin]))
 
 
 def sphere_faces(a: np.ndarray, b: np.ndarray, pts: np.ndarray):
