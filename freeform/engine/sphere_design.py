@@ -44,6 +44,10 @@ class SphereStructure:
     strands            the planar record; ``ids`` index the point table, shifts zero
     kept (V,) bool     circles drawn as rosettes (every circle: a sphere has no boundary)
     tau, theta         the reference parameters the strands' faces were ordered at
+
+    ``patch`` and ``motifs`` are the planar tables (which instance is which point, which point
+    joins which); their planar coordinates belong to the stand-in and mean nothing: the points
+    on the sphere are ``sphere_patch.points(τ)`` (patch instances) and the geometry's points3.
     """
 
     complex: SphereComplex
