@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from freeform.engine.design import build_design
 from freeform.engine.model import Model
@@ -318,3 +320,26 @@ def test_the_model_builds_and_moves_a_design_on_the_sphere():
     assert other is not m and other.packing is m.packing
     assert np.abs(other.design.points3 - m.design.points3).max() > 1e-3
     assert m.params.theta_deg == 60.0  # rebuilt leaves the model it was called on alone
+
+
+@given(
+    # from 8: the 4 points of sphere(4, seed=219) leave the origin outside their hull, and the
+    # generator (orienting faces by det(a, b, c)) refuses its own complex
+    n=st.integers(8, 60),
+    seed=st.integers(0, 1000),
+    tau=st.floats(0.6, 0.95),
+    theta_deg=st.floats(55.0, 82.0),
+)
+@settings(max_examples=15, deadline=None)
+def test_any_sphere_at_any_parameters_keeps_the_combinatorial_invariants(n, seed, tau, theta_deg):
+    from freeform.engine.strands import _segments
+
+    d = sphere_design(sphere(n, seed=seed), Params(tau=tau, theta_deg=theta_deg))
+    s, g = d.structure, d.geometry
+    assert np.isfinite(g.points3).all()
+    assert np.abs(np.linalg.norm(g.points3, axis=1) - 1).max() < UNIT_TOL
+    assert s.strands.conflicts == 0
+    segs = _segments(s.motifs)
+    used = np.unique(np.concatenate([segs.a, segs.b]))
+    assert len(used) - len(segs.a) + s.strands.n_faces == 2
+    assert g.broken_fillers == len(np.unique(s.motifs.fill_local[~g.apex_ok]))
