@@ -8,15 +8,13 @@ counter-clockwise seen from outside, by the angle of each edge's tangent at the 
 tangent basis (e1, e2 = p × e1) there, and the face left of u→v continues with the first
 half-edge clockwise after v→u, as in the plane. A sphere has no outer face: every face is kept
 (each is counter-clockwise seen from outside). The faces are the cycles of that successor,
-numbered by their lowest half-edge and listed from it, walked with the strands' compiled walk
-(half-edge h is a chain link entered at end 2h and left at end 2h + 1).
+numbered by their lowest half-edge and listed from it (:func:`cycles`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from . import walks
 from .motifs import Motifs
 from .sphere_patch import cross, dot, unit
 from .strands import OTHER, PETAL, STAR, Strands, _chains, _interlace, _segments, _two_colour
@@ -54,14 +52,39 @@ def sphere_faces(a: np.ndarray, b: np.ndarray, pts: np.ndarray):
     cw = np.empty(2 * n, np.int64)
     cw[ring] = ring[prev]  # the clockwise neighbour: the previous one counter-clockwise
     succ = cw[h ^ 1]
-    link = np.empty(4 * n, np.int64)
-    link[2 * h + 1] = 2 * succ
-    link[2 * succ] = 2 * h + 1
-    nf, label = walks.link_components(link)
-    has_free, head = walks.strand_heads(link, label, nf)
-    d, length = walks.walk_strands(link, head)
-    ptr = np.concatenate([[0], np.cumsum(length)])
-    return label, ptr, origin[d >> 1]
+    order, label, ptr = cycles(succ)
+    return label, ptr, origin[order]
+
+
+def cycles(succ: np.ndarray):
+    """The cycles of the permutation ``succ``, numbered by their lowest element and each listed
+    from it: (order, label, ptr) with ``order[ptr[f]:ptr[f+1]]`` the elements of cycle f in
+    succession and ``label`` the cycle of each element. Pointer jumping (faces are short: a
+    few rounds), so no compiled walk is needed.
+    """
+    m = len(succ)
+    if not m:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(1, np.int64)
+    low = np.arange(m)
+    jump = np.asarray(succ, np.int64)
+    while True:  # low[i]: the least element within 2^k steps of i; constant on a cycle at the end
+        low = np.minimum(low, low[jump])
+        if np.array_equal(low[succ], low):
+            break
+        jump = jump[jump]
+    pred = np.empty(m, np.int64)
+    pred[succ] = np.arange(m)
+    is_head = low == np.arange(m)
+    dist = np.where(is_head, 0, 1)  # steps back to the cycle's head, by jumping over predecessors
+    back = np.where(is_head, np.arange(m), pred)
+    while not is_head[back].all():
+        dist = dist + np.where(is_head[back], 0, dist[back])
+        back = np.where(is_head[back], back, back[back])
+    order = np.lexsort((dist, low))
+    heads = np.flatnonzero(is_head)
+    label = np.searchsorted(heads, low)
+    ptr = np.concatenate([[0], np.cumsum(np.bincount(label, minlength=len(heads)))])
+    return order, label, ptr
 
 
 def build_sphere_strands(mt: Motifs, pts3: np.ndarray) -> Strands:
