@@ -167,6 +167,43 @@ def _in_chart(chart: np.ndarray, p: np.ndarray) -> np.ndarray:
     return np.einsum("qij,qj->qi", chart, p)
 
 
+def _fillers(c, mt: Motifs, chart: np.ndarray, inst, sm, x, theta: float):
+    """Midpoints, apexes and apex_ok of the filler edges of chunk ``c`` (module docstring)."""
+    lo, hi = c.lo, c.hi
+    pb = inst[mt.patch.nxt[mt.fill_edge[lo:hi]]]
+    pa = pb[c.prv]  # the corner before: the same filler
+    fm = unit(pa + pb)
+    t = unit(pb - pa)  # tangent at fm: (b − a)·(a + b) = 0
+    turn = cross(fm, t)
+    ct, st = np.cos(theta), np.sin(theta)
+    dplus = ct * t + st * turn
+    dminus = -ct * t + st * turn
+    ts = mt.fill_twin_star[lo:hi]
+    star = ts >= 0
+    if star.any():  # continue the star's great circles through the shared midpoint
+        tw = ts[star]
+        m_s = sm[tw]
+        dplus[star] = cross(cross(x[mt.s_next[tw]], m_s), m_s)
+        dminus[star] = cross(cross(x[mt.s_prev[tw]], m_s), m_s)
+    m3, b3 = _in_chart(chart, fm), _in_chart(chart, pb)
+    mz = m3[:, 0] + 1j * m3[:, 1]
+    z_m = mz / m3[:, 2]
+    z_b = (b3[:, 0] + 1j * b3[:, 1]) / b3[:, 2]
+    # a great circle leaving m along d: the chart's derivative there, up to a positive factor
+    # (m·n > 0): d_xy (m·n) − m_xy (d·n); handed to the pass as the line through m and m − that
+    lines = np.empty(2 * (hi - lo), np.complex128)
+    for k, d in enumerate((dplus, dminus)):
+        d3 = _in_chart(chart, d)
+        lines[k * (hi - lo) : (k + 1) * (hi - lo)] = z_m - (
+            (d3[:, 0] + 1j * d3[:, 1]) * m3[:, 2] - mz * d3[:, 2]
+        )
+    apex_z, ok = _apex(c, z_m, z_b - z_b[c.prv], lambda: z_b, z_m, lines, 1.0)
+    apex = unit(
+        chart[:, 2] + apex_z.real[:, None] * chart[:, 0] + apex_z.imag[:, None] * chart[:, 1]
+    )
+    return fm, apex, ok
+
+
 def evaluate_sphere_motifs(sp: SpherePatch, tables: SphereTables, tau, theta: float):
     """Every motif coordinate on the sphere for τ (scalar or per-circle (V,)) and θ (radians),
     a :class:`SphereGeometry`. Vectorised over all polygons (a loop over chunks of whole
@@ -183,48 +220,14 @@ def evaluate_sphere_motifs(sp: SpherePatch, tables: SphereTables, tau, theta: fl
     tr = (tau if np.ndim(tau) == 0 else np.asarray(tau)[owner]) * sp.rho[a]
     x, y, star_ok = _stars(mt, tables.star_centre, tr, sm, theta)
     pts[:S], pts[S : 2 * S], pts[2 * S : 3 * S] = sm, x, y
-    # fillers: rays on the sphere, apexes in each filler's gnomonic chart
-    fa, fb = mt.fill_edge, p.nxt[mt.fill_edge]
-    pa, pb = inst[fa], inst[fb]
-    fm = unit(pa + pb)
-    t = unit(pb - pa)  # tangent at fm: (b − a)·(a + b) = 0
-    turn = cross(fm, t)
-    ct, st = np.cos(theta), np.sin(theta)
-    dplus = ct * t + st * turn
-    dminus = -ct * t + st * turn
-    ts = np.asarray(mt.fill_twin_star)
-    star = ts >= 0
-    if star.any():  # continue the star's great circles through the shared midpoint
-        tw = ts[star]
-        m_s = sm[tw]
-        dplus[star] = cross(cross(x[mt.s_next[tw]], m_s), m_s)
-        dminus[star] = cross(cross(x[mt.s_prev[tw]], m_s), m_s)
-    chart = tables.chart
-    m3, b3 = _in_chart(chart, fm), _in_chart(chart, pb)
-    z_m = (m3[:, 0] + 1j * m3[:, 1]) / m3[:, 2]
-    z_b = (b3[:, 0] + 1j * b3[:, 1]) / b3[:, 2]
-    z_a = z_b[mt.f_prev]  # the corner before: the same filler, the same chart
-    # a great circle leaving m along d: the chart's derivative there, up to a positive factor
-    # (m·n > 0): (d_xy (m·n) − m_xy (d·n))
-    mz = m3[:, 0] + 1j * m3[:, 1]
-    d3 = _in_chart(chart, dplus)
-    d_plus = (d3[:, 0] + 1j * d3[:, 1]) * m3[:, 2] - mz * d3[:, 2]
-    d3 = _in_chart(chart, dminus)
-    d_minus = (d3[:, 0] + 1j * d3[:, 1]) * m3[:, 2] - mz * d3[:, 2]
-    apex_z = np.empty(Q, np.complex128)
+    # fillers: rays on the sphere, apexes in each filler's gnomonic chart, chunk by chunk of
+    # whole fillers (their temporaries stay in cache)
     apex_ok = np.empty(Q, bool)
     for c in tables.chunks:
-        lo, hi = c.lo, c.hi
-        zm = z_m[lo:hi]
-        lines = np.concatenate([zm - d_plus[lo:hi], zm - d_minus[lo:hi]])
-        corner = lambda lo=lo, hi=hi: z_b[lo:hi]  # noqa: E731
-        ft = z_b[lo:hi] - z_a[lo:hi]
-        apex_z[lo:hi], apex_ok[lo:hi] = _apex(c, zm, ft, corner, zm, lines, 1.0)
-    apex = unit(
-        chart[:, 2] + apex_z.real[:, None] * chart[:, 0] + apex_z.imag[:, None] * chart[:, 1]
-    )
-    pts[3 * S : 3 * S + Q] = fm
-    pts[3 * S + Q :] = apex
+        lo, hi = 3 * S + c.lo, 3 * S + c.hi
+        pts[lo:hi], pts[Q + lo : Q + hi], apex_ok[c.lo : c.hi] = _fillers(
+            c, mt, tables.chart[c.lo : c.hi], inst, sm, x, theta
+        )
     bad = ~apex_ok
     return SphereGeometry(
         points3=pts,
