@@ -29,6 +29,15 @@ fallbacks, exact rescue and moves along a ray) runs there unchanged, and its ape
 projected back. Only angles are not kept, so the rays are made on the sphere (θ at the edge's
 geodesic midpoint, or the star's great circle continued through a shared midpoint) and handed
 to the pass as lines (a point behind the midpoint), never as a rotation in the chart.
+
+Doubts. The chart is fixed per structure (centred at the filler's corners' mean at the
+reference τ) and is faithful on the open hemisphere around its centre: a filler lies between its
+circles' centres and the face's incentre for every τ in (0, 1], well inside it (the largest
+circles, the tetrahedron's, have ρ ≈ 55°), and an apex beyond it could not be inside the filler,
+so nothing is lost there: where two rays meet only beyond the hemisphere, their lines meet in
+the chart at the image of the antipode, behind the midpoints, and the pass finds no apex ahead
+and falls back, as it should. The star's inner circle is exact for regular polygons only, as α
+is in the plane.
 """
 
 from __future__ import annotations
@@ -100,8 +109,8 @@ def sphere_tables(sp: SpherePatch, circle_centre: np.ndarray, tau: float) -> Sph
     for c in mt.fill_chunks:
         n = c.hi - c.lo
         k = frozen(np.arange(n))
-        if len(c.xr_plus) or len(c.xr_minus) or len(c.xa) or len(c.xb_o):
-            raise ValueError("a bowtie barrel on the sphere: gadgets are not supported there")
+        if len(c.xr_plus) or len(c.xr_minus) or len(c.xa) or len(c.xb_o):  # (sphere complexes
+            raise AssertionError("a bowtie barrel on the sphere")  # have no gadgets)
         out.append(
             dataclasses.replace(
                 c,
