@@ -254,6 +254,9 @@ def export_sphere(a, src: Source, params_from_args):
         if not is_sphere_data(data):
             return None
         sc, stored = parse_sphere(data, src.complex)
+    if src.centres or src.gadgets:
+        flag = "--centre" if src.centres else "--gadgets"
+        raise ParameterError(f"{flag}: not available for a sphere complex ({src.complex})")
     params = params_from_args(a, stored)
     if params.geometry != "plane":
         raise ParameterError(

@@ -218,3 +218,11 @@ def test_fallbacks_on_the_sphere_are_warned_in_one_line(tmp_path, capsys):
     assert n > 0 and err.count("\n") == 1
     assert f"freeform: warning: {n} fillers fall back at τ 0.6, θ 85°" in err
     assert "τ 0.8, θ 72° leave none" in err  # the defaults leave none (asserted in the motifs)
+
+
+@pytest.mark.parametrize("flag", [("--gadgets", "0.1,0.1"), ("--centre", "0,0:12")])
+def test_plane_only_flags_are_refused_for_a_sphere(tmp_path, capsys, flag):
+    out = tmp_path / "x.json"
+    assert run("export", "--complex", "icosphere", *flag, "-o", out) == 2
+    err = capsys.readouterr().err
+    assert f"{flag[0]}: not available for a sphere complex" in err and err.count("\n") == 1
