@@ -78,6 +78,7 @@ class SphereGeometry:
     star_ok: np.ndarray
     broken_fillers: int
     broken_stars: int
+    x_mismatch: int = 0  # as MotifGeometry's: no bowtie barrels on a sphere
 
     @property
     def segments3(self) -> np.ndarray:
