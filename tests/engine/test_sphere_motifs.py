@@ -152,6 +152,10 @@ def test_a_tau_theta_change_equals_a_fresh_build(complex_, prm):
     moved = evaluate_sphere(s, prm.tau, prm.theta)
     assert np.abs(moved.points3 - fresh.points3).max() < UPDATE_TOL
     assert (moved.seg_index == fresh.geometry.seg_index).all()
+    # the strands and faces do not depend on the reference (τ, θ) they were traced at
+    a, b = s.strands, fresh.structure.strands
+    for f in ("ids", "ptr", "over", "under", "face_ptr", "face_ids", "face_kind", "face_parity"):
+        assert np.array_equal(getattr(a, f), getattr(b, f)), f
     # and through the model's frame path
     m = Model(complex_)
     live = m.live(m.params.with_(tau=prm.tau, theta_deg=prm.theta_deg))
