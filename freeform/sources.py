@@ -199,6 +199,9 @@ def check_sizes(src: Source, used: tuple[str, ...]) -> None:
     The generators themselves take any size (the benchmarks pack a million circles)."""
     if "points" in used:
         check("points", src.points, "--points")
+    k = src.subdivisions
+    if "subdivisions" in used and isinstance(k, int) and 0 <= k <= 8:  # 10·4^K + 2 vertices
+        check("points", 10 * 4**k + 2, f"--subdivisions {k}")
     if "grid" in used:
         w, h = src.grid
         check("grid_cells", int(w) * int(h), f"--grid {w}x{h}")
@@ -229,3 +232,34 @@ def parse_probs(text: str) -> tuple[float, float, float]:
             f"(got {text!r})"
         )
     return p
+
+
+def export_sphere(a, src: Source, params_from_args):
+    """``freeform export`` of a sphere (issue 14): the :class:`SphereDesign` of a sphere
+    generator or of a file on the sphere (``"geometry": "sphere"``, or a complex with
+    ``"sphere": true``) at the file's params and then the flags (``params_from_args(a,
+    stored)``), else None (a plane or disk complex, for :func:`load`). Only ``export`` takes
+    spheres here; the drawing commands have their own gate."""
+    from .engine.model import design_for
+
+    if src.complex in SPHERE_GENERATORS:
+        sc, stored = load_sphere(src), {}
+    elif not src.is_file:
+        return None
+    else:
+        from .engine.designread import loads, read_bytes
+        from .engine.sphere_designfile import is_sphere_data, parse_sphere
+
+        data = loads(read_bytes(Path(src.complex)), src.complex)
+        if not is_sphere_data(data):
+            return None
+        sc, stored = parse_sphere(data, src.complex)
+    if src.centres or src.gadgets:
+        flag = "--centre" if src.centres else "--gadgets"
+        raise ParameterError(f"{flag}: not available for a sphere complex ({src.complex})")
+    params = params_from_args(a, stored)
+    if params.geometry != "plane":
+        raise ParameterError(
+            f"--geometry {params.geometry}: {src.complex} is a sphere complex, packed on the sphere"
+        )
+    return design_for(sc, params)
