@@ -131,25 +131,44 @@ def _pieces(structure, ref_pts: np.ndarray):
     )
 
 
-def build_wallpaper(structure, window, ref_pts: np.ndarray) -> Wallpaper:
+def period_box(structure, ref_pts: np.ndarray, pieces=None) -> tuple[float, ...]:
+    """Bounds (xmin, ymin, xmax, ymax) of one period's strand pieces and faces, moved into the
+    base cell (``pieces``: ``_pieces``' result, computed here if not given)."""
+    st = structure.strands
+    a1, b1, off1 = (pieces or _pieces(structure, ref_pts))[:3]
+    fz = ref_pts[st.face_ids] + st.face_shift
+    pz = 0.5 * (ref_pts[a1] + ref_pts[b1]) + off1
+    allz = np.concatenate([pz, fz])
+    return (allz.real.min(), allz.imag.min(), allz.real.max(), allz.imag.max())
+
+
+def window_translations(lattice, window, cell) -> np.ndarray:
+    """(K,) complex lattice translations of the copies of a period with bounds ``cell`` that
+    reach ``window``, with a margin of a quarter period (τ and θ move things a little)."""
+    pad = 0.25 * max(np.hypot(*lattice[0]), np.hypot(*lattice[1]))
+    grown = (window[0] - pad, window[1] - pad, window[2] + pad, window[3] + pad)
+    return translations(lattice, grown, cell)
+
+
+def build_wallpaper(structure, window, ref_pts: np.ndarray, copies=None) -> Wallpaper:
     """Stamped copies of a periodic structure reaching ``window`` (xmin, ymin, xmax, ymax).
 
     ``ref_pts`` is one evaluated point table (the structure's reference parameters): it decides
     which period cell each strand vertex is in, once; the copies are chosen with a margin of a
-    period, so the motion of τ and θ never uncovers the window's edge.
+    period, so the motion of τ and θ never uncovers the window's edge. ``copies``: the lattice
+    translations to stamp instead ((K,) complex; ``[0]`` gives one period, which
+    ``render.stamped`` draws as GL instances).
     """
     st = structure.strands
     lat = structure.packing.lattice
     if lat is None:
         raise ValueError("build_wallpaper: the design is planar (its packing has no lattice)")
-    a1, b1, off1, pptr, pclosed, straight1, where = _pieces(structure, ref_pts)
-    fz = ref_pts[st.face_ids] + st.face_shift
-    pz = 0.5 * (ref_pts[a1] + ref_pts[b1]) + off1
-    allz = np.concatenate([pz, fz])
-    cell = (allz.real.min(), allz.imag.min(), allz.real.max(), allz.imag.max())
-    pad = 0.25 * max(np.hypot(*lat[0]), np.hypot(*lat[1]))  # τ and θ move things a little
-    grown = (window[0] - pad, window[1] - pad, window[2] + pad, window[3] + pad)
-    t = translations(lat, grown, cell)
+    pieces = _pieces(structure, ref_pts)
+    a1, b1, off1, pptr, pclosed, straight1, where = pieces
+    if copies is None:
+        t = window_translations(lat, window, period_box(structure, ref_pts, pieces))
+    else:
+        t = np.asarray(copies, dtype=np.complex128).reshape(-1)
     k = len(t)
     npv, nfv = len(a1), len(st.face_ids)
     # virtual points: strand vertices of every copy, then face vertices of every copy

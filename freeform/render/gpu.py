@@ -41,6 +41,11 @@ PROGRAMS: tuple[tuple[str, str, dict], ...] = (
     ("pattern.vert", "pattern.frag", {"BANDS": 1, "COVERAGE": 0}),  # interlaced bands
     ("fullscreen.vert", "composite.frag", {}),  # a translucent line layer's union
     ("fill.vert", "fill.frag", {}),  # faces
+    # a wallpaper's period drawn once per copy (GL instances, render.stamped)
+    ("pattern.vert", "pattern.frag", {"BANDS": 0, "COPIES": 1, "COVERAGE": 0}),
+    ("pattern.vert", "pattern.frag", {"BANDS": 0, "COPIES": 1, "COVERAGE": 1}),
+    ("pattern.vert", "pattern.frag", {"BANDS": 1, "COPIES": 1, "COVERAGE": 0}),
+    ("fill.vert", "fill.frag", {"COPIES": 1}),
 )
 _KNOWN = {(v, f, tuple(sorted(d.items()))) for v, f, d in PROGRAMS}
 

@@ -1,6 +1,9 @@
 """Instance tables of the pattern layer's strokes: per straight run, the point ids whose
-coordinates ``pattern.vert`` needs (``run_gather``) and its flags (``run_flags``); and the same
-tables with strands split where a frame bends them (``split_rows``). Pure numpy.
+coordinates ``pattern.vert`` needs (``run_gather``) and its flags (``run_flags``); the same
+tables with strands split where a frame bends them (``split_rows``); and the tables of a
+wallpaper's period drawn once per copy (``render.stamped``: the copy is the GL instance, so a
+run's rows become 4 vertex rows, ``per_vertex``, drawn as two indexed triangles,
+``quad_indices``, each copy shifted by its offset in pixels, ``copy_offsets_px``). Pure numpy.
 """
 
 from __future__ import annotations
@@ -8,6 +11,26 @@ from __future__ import annotations
 import numpy as np
 
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet
+
+
+def per_vertex(rows: np.ndarray) -> np.ndarray:
+    """A run's instance row repeated for the 4 corners of its quad (``pattern.vert`` takes the
+    corner from ``gl_VertexID & 3``)."""
+    return np.repeat(rows, 4, axis=0)
+
+
+def quad_indices(runs: int) -> np.ndarray:
+    """``(6·runs,) uint32``: run r's quad (vertices 4r … 4r+3, a triangle strip's order) as
+    the two triangles (0, 1, 2), (2, 1, 3)."""
+    quad = np.array([0, 1, 2, 2, 1, 3], dtype=np.uint32)
+    return (4 * np.arange(runs, dtype=np.uint32)[:, None] + quad).reshape(-1)
+
+
+def copy_offsets_px(copies: np.ndarray, scale: float) -> np.ndarray:
+    """``(K, 2) float32`` the copies' lattice translations ``(K,) complex`` in pixels at
+    ``scale``, rounded once from float64 (``a_copy_px`` in ``view.glsl``)."""
+    t = np.asarray(copies, dtype=np.complex128).reshape(-1) * scale
+    return np.stack([t.real, t.imag], axis=1).astype(np.float32)
 
 
 def run_gather(runs: Runs, bands: bool) -> np.ndarray:

@@ -96,7 +96,7 @@ def iter_bands(
     )
     if tile < 1:
         raise RenderError(f"tile size must be positive, got {tile}")
-    stamped = hasattr(scene, "for_tile")  # render.stamped: a scene built per tile
+    stamped = hasattr(scene, "period_scene")  # render.stamped: one period, copies per tile
     if stamped:
         tile = min(tile, scene.tile_edge(view))
     renderer = renderer_for(ctx)
@@ -111,14 +111,15 @@ def iter_bands(
             from freeform.engine.progress import report
 
             done = 0
-            for band in _bands(tiles, width):
-                for t, out in band:
-                    report("wallpaper", done, len(tiles), "tiles")
-                    done += 1
-                    with renderer.prepare(scene.for_tile(view, t)) as prepared:
+            with renderer.prepare(scene.period_scene()) as prepared:
+                for band in _bands(tiles, width):
+                    for t, out in band:
+                        report("wallpaper", done, len(tiles), "tiles")
+                        done += 1
+                        scene.use_tile(prepared, view, t)
                         renderer.draw(prepared, view, t, target)
-                    out[:] = target.read(t.w, t.h)
-                yield unpremultiply(band.pixels)
+                        out[:] = target.read(t.w, t.h)
+                    yield unpremultiply(band.pixels)
             report("wallpaper", done, len(tiles), "tiles")
             return
         with renderer.prepare(scene) as prepared:

@@ -36,8 +36,9 @@ from typing import Literal
 import moderngl
 import numpy as np
 
+from freeform.render.copies import Copies
 from freeform.render.faces import FaceFill
-from freeform.render.instances import split_rows
+from freeform.render.instances import quad_indices, split_rows
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
 from freeform.render.tables import layer_tables, width_factors
@@ -160,6 +161,9 @@ class PatternLayer:
     width_scale : (T,) float64 bands: a factor on the half-width, outline and gap at every
                   point of the table, interpolated along each run (``--band-width local``;
                   None: 1 everywhere). Fixed per structure, like the ids.
+    copies : (K,) complex128 a wallpaper's period drawn once per lattice translation, as GL
+             instances (``render.stamped``; the prepared layer's ``set_copies`` changes them
+             per tile); None: drawn once, as it is
     """
 
     net: StrandNet
@@ -169,6 +173,7 @@ class PatternLayer:
     faces: FaceFill | None = None
     strand_fill: np.ndarray | None = None
     width_scale: np.ndarray | None = None
+    copies: np.ndarray | None = None
 
     @property
     def needs_msaa(self) -> bool:
@@ -233,7 +238,7 @@ _LINE_DYN = "4f 4f/i"
 _LINE_ATTRS = ("a_ab", "a_nbr")
 
 
-class _PreparedPattern:
+class _PreparedPattern(Copies):
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
 
@@ -249,13 +254,21 @@ class _PreparedPattern:
         self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
         self.fill_vao = self.fill_pos = None
         self._thin_vao = self._thin_vao_for = None
+        # instancing hooks (render.stamped): the copies' translations, drawn as GL instances
+        self.copies = self.copy_buf = self.run_ibo = None
+        self._copies_px = None  # the view scale the copy buffer was written for
+        copies = {}
+        if layer.copies is not None:
+            copies = {"COPIES": 1}
+            self.copy_buf = self._own(self.ctx.buffer(reserve=8))
+            self.set_copies(layer.copies)
         self.runs = layer.runs
         self._bent_key = b""  # the bent vertices (beyond the layer's runs) of the runs in use
         self._bent_tables: dict[bytes, tuple] = {}  # bent vertices -> (gather, flags)
         if self.stroke is not None:
             bands = self.stroke.kind == "bands"
             self.union = self.stroke.united
-            variant = {"BANDS": int(bands), "COVERAGE": int(self.union)}
+            variant = {"BANDS": int(bands), "COVERAGE": int(self.union), **copies}
             self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
             if self.union:
                 self.comp = renderer.program("fullscreen.vert", "composite.frag", {})
@@ -264,7 +277,7 @@ class _PreparedPattern:
         self.faces = tables.faces
         self._face_keep = tables.keep
         if self.faces is not None:
-            self.fill_prog = renderer.program("fill.vert", "fill.frag", {})
+            self.fill_prog = renderer.program("fill.vert", "fill.frag", copies)
             self._face_of_vertex = tables.face_of_vertex
             self.fill_col = self._own(self.ctx.buffer(self._vertex_colors(self.faces.colors)))
             z = layer.points[self.faces.ids]
@@ -277,7 +290,11 @@ class _PreparedPattern:
             self.fill_vao = self._own(
                 self.ctx.vertex_array(
                     self.fill_prog,
-                    [(self.fill_pos, "2f", "a_pos"), (self.fill_col, "4f", "a_color")],
+                    [
+                        (self.fill_pos, "2f", "a_pos"),
+                        (self.fill_col, "4f", "a_color"),
+                        *self._copy_attr(),
+                    ],  # fmt: skip
                     index_buffer=self.fill_ibo,
                     index_element_size=4,
                 )
@@ -300,20 +317,31 @@ class _PreparedPattern:
                     obj.release()
             # room for a few split runs, so that fallbacks coming and going do not reallocate
             need = int(need * 1.02) + 8 * gather.shape[1] * 64
-            self.run_buf = self._own(self.ctx.buffer(reserve=need))
-            self.flag_buf = self._own(self.ctx.buffer(reserve=need // (2 * gather.shape[1])))
+            per = 1 if self.copy_buf is None else 4  # vertex rows a run (instanced: 4)
+            self.run_buf = self._own(self.ctx.buffer(reserve=per * need))
+            self.flag_buf = self._own(self.ctx.buffer(reserve=per * need // (2 * gather.shape[1])))
             bands = self.stroke.kind == "bands"
             fmt, attrs = (_BAND_DYN, _BAND_ATTRS) if bands else (_LINE_DYN, _LINE_ATTRS)
-            buffers = [(self.run_buf, fmt, *attrs), (self.flag_buf, "1i/i", "a_flags")]
+            d = "/i" if per == 1 else "/v"
+            buffers = [(self.run_buf, fmt.replace("/i", d), *attrs),
+                       (self.flag_buf, "1i" + d, "a_flags")]  # fmt: skip
             if bands:  # the local width factor at each run's ends
-                self.k_buf = self._own(self.ctx.buffer(reserve=need // gather.shape[1]))
-                buffers.append((self.k_buf, "2f/i", "a_k"))
-            self.run_vao = self._own(self.ctx.vertex_array(self.prog, buffers))
+                self.k_buf = self._own(self.ctx.buffer(reserve=per * need // gather.shape[1]))
+                buffers.append((self.k_buf, "2f" + d, "a_k"))
+            ibo = {}
+            if per == 4:  # two triangles a run over its 4 vertex rows
+                self.run_ibo = self._own(self.ctx.buffer(reserve=6 * need // gather.shape[1]))
+                ibo = {"index_buffer": self.run_ibo, "index_element_size": 4}
+            self.run_vao = self._own(
+                self.ctx.vertex_array(self.prog, buffers + self._copy_attr(), **ibo)
+            )
         if len(flags):
-            self.flag_buf.write(flags.tobytes())
+            self.flag_buf.write(self._per_vertex(flags).tobytes())
+        if self.run_ibo is not None and len(flags):
+            self.run_ibo.write(quad_indices(len(flags)).tobytes())
         if self.stroke.kind == "bands" and len(gather):
             k = width_factors(self.layer, gather) if k is None else k
-            self.k_buf.write(k.tobytes())
+            self.k_buf.write(self._per_vertex(k).tobytes())
 
     def _vertex_colors(self, colors: np.ndarray) -> bytes:
         """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
@@ -359,7 +387,7 @@ class _PreparedPattern:
                     self._bent_key = key
                     self._use_tables(*tables)
             if self.count:
-                self.run_buf.write(np.take(rel, self.gather).tobytes())
+                self.run_buf.write(self._per_vertex(np.take(rel, self.gather)).tobytes())
         if self.faces is not None:
             zf = rel[self.faces.ids]
             if self.triangles.update(zf, lambda: points[self.faces.ids]):
@@ -370,7 +398,11 @@ class _PreparedPattern:
         renderer.begin_composite(frame)
         if self.faces is not None:
             renderer.set_view_uniforms(self.fill_prog, frame)
-            self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(self.triangles.tri))
+            n = 3 * len(self.triangles.tri)
+            if self.copy_buf is None:
+                self.fill_vao.render(moderngl.TRIANGLES, vertices=n)
+            elif self._write_copies(frame.view.scale):
+                self.fill_vao.render(moderngl.TRIANGLES, vertices=n, instances=len(self.copies))
         if self.stroke is None or not self.count:
             return
         st, scale = self.stroke, frame.view.scale
@@ -397,11 +429,11 @@ class _PreparedPattern:
             set_uniform(prog, "u_cap", CAPS[st.cap])
             set_uniform(prog, "u_color", premultiplied(st.color))
         if not self.union:
-            self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+            self._render_runs(self.run_vao, frame)
             return
         # a translucent colour: unite the strokes in the coverage buffer, colour them once
         renderer.begin_coverage(frame, 1)
-        self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+        self._render_runs(self.run_vao, frame)
         renderer.begin_composite(frame)
         set_uniform(self.comp, "u_color", premultiplied(st.color))
         renderer.composite(self.comp, frame)
@@ -414,17 +446,21 @@ class _PreparedPattern:
             if self._thin_vao is not None:
                 self._objs.remove(self._thin_vao)
                 self._thin_vao.release()
+            copies = {} if self.copy_buf is None else {"COPIES": 1}
             self.thin_prog = renderer.program(
-                "pattern.vert", "pattern.frag", {"BANDS": 0, "COVERAGE": 0}
+                "pattern.vert", "pattern.frag", {"BANDS": 0, "COVERAGE": 0, **copies}
             )
-            pad = f"{16 * CLIP_SLOTS}x"
+            pad, d = f"{16 * CLIP_SLOTS}x", "/i" if self.copy_buf is None else "/v"
+            ibo = {"index_buffer": self.run_ibo, "index_element_size": 4} if copies else {}
             self._thin_vao = self._own(
                 self.ctx.vertex_array(
                     self.thin_prog,
                     [
-                        (self.run_buf, f"4f 4f {pad}/i", "a_ab", "a_nbr"),
-                        (self.flag_buf, "1i/i", "a_flags"),
+                        (self.run_buf, f"4f 4f {pad}{d}", "a_ab", "a_nbr"),
+                        (self.flag_buf, "1i" + d, "a_flags"),
+                        *self._copy_attr(),
                     ],
+                    **ibo,
                 )
             )
             self._thin_vao_for = self.run_vao
@@ -438,7 +474,7 @@ class _PreparedPattern:
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
         set_uniform(prog, "u_cap", CAPS["butt"])
         set_uniform(prog, "u_color", tuple(float(v) for v in (1 - k) * fill + k * line))
-        self._thin_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+        self._render_runs(self._thin_vao, frame)
 
     def release(self) -> None:
         for obj in reversed(self._objs):

@@ -1,18 +1,25 @@
-"""A wallpaper drawn tile by tile, each tile stamping only the periods that reach it.
+"""A wallpaper drawn as GL instances of one period, tile by tile.
 
-The plain path (``compose.Composition`` over one window) builds the virtual point table, the
-strand net and the runs of *every* period in the window at once, so memory grows with the
-number of periods (4.5 GB for 64×64 periods of ``torus-hex --grid 6x6``). Here the image is cut
-into tiles that each cover at most ``PERIODS_PER_TILE`` period cells; every tile gets its own
-composition over the tile's world rectangle (``build_wallpaper`` adds its margin of a quarter
-period, so bands and caps that reach into the tile from a copy outside it are drawn), is
-drawn with the *same* full-image view and released before the next. Memory is bounded by one
-band of pixels and the index data of ``PERIODS_PER_TILE`` periods, whatever the window.
+One period's strand pieces, band runs and face triangles (``engine.wallpaper.build_wallpaper``
+with the single translation 0) are uploaded once; every image tile then draws the periods
+that reach it as instances of that one period, each with its lattice translation
+(``pattern._PreparedPattern.set_copies``: a ``(K, 2)`` float32 buffer of offsets in pixels,
+``a_copy_px`` in ``view.glsl``). Memory is bounded by the pixels of a band of tiles, one
+period's buffers and eight bytes a copy, whatever the window; the time grows with the copies
+drawn (their vertices), no longer with any CPU work per copy.
 
-Pixels: every tile draws the copies around it with the full image's view and the structure's
-fixed anchor (the float32 packing of a copy does not depend on which tile draws it), so the
-image equals the one-window render except where the two paths blend the same anti-aliased
-edge of two overlapping copies in another order (tests compare with ``STAMP_TOLERANCE``).
+Seams. The pieces of a period are cut mid-segment where a strand leaves the period cell (it
+runs straight there and nothing crosses), every crossing lies inside one piece of one copy, and
+the two halves of a cut segment are the same straight line in both copies, so copies drawn
+independently meet without a seam: this is the wallpaper of ``render.compose`` (which builds
+every copy's index data at once), drawn from one copy.
+
+Pixels. The copies of a tile are the ones ``build_wallpaper`` would stamp for the tile's
+rectangle (``engine.wallpaper.window_translations``), in the same order, drawn faces first,
+then strands, like the one-window render; a copy's points reach the GPU as float32 offsets
+from the structure's anchor plus the copy's offset in pixels (computed in float64), where the
+one-window render rounds the translated points themselves: the two agree to float32 rounding,
+so only anti-aliased edges of overlapping copies may differ (``STAMP_TOLERANCE``).
 """
 
 from __future__ import annotations
@@ -21,12 +28,11 @@ import math
 
 import numpy as np
 
-from freeform.render.scene import Scene
+from freeform.render.scene import Background, Scene
 from freeform.render.view import Tile, View
 
-#: most period cells one tile's composition covers (bounds the index data held at once)
-PERIODS_PER_TILE = 64
-#: smallest tile edge (pixels): below this, the per-tile overhead outweighs the memory saved
+#: smallest tile edge (pixels) when a caller asks for tiles; below this the per-tile overhead
+#: outweighs what culling copies per tile saves
 MIN_TILE = 256
 #: per channel, the most a stamped pixel may differ from the one-window render (anti-aliased
 #: edges of overlapping copies blended in another order), and the fraction of pixels that may
@@ -40,48 +46,78 @@ def cell_area(lattice) -> float:
     return abs(ax * by - ay * bx)
 
 
-class StampedScene:
-    """The scene of a periodic design's window, handed to the renderer one tile at a time.
+def period_wallpaper(structure):
+    """``(Wallpaper, StrandNet, Runs, cell)`` of one period (translation 0) and the bounds of
+    its pieces and faces (kept on ``structure.derived``)."""
 
-    ``offscreen.iter_bands`` recognises it by ``for_tile``: it fits the view to ``bounds``
-    like a plain scene, cuts the image into tiles of at most ``tile_edge(view)`` pixels, and
-    draws ``for_tile(view, tile)`` into each.
+    def make():
+        from freeform.engine.motifs import evaluate as evaluate_motifs
+        from freeform.engine.wallpaper import build_wallpaper, period_box
+        from freeform.render.runs import StrandNet, build_runs
+
+        ref = evaluate_motifs(structure.motifs, structure.tau, structure.theta, structure.cache)
+        wp = build_wallpaper(structure, (0.0, 0.0, 0.0, 0.0), ref.points, copies=[0j])
+        net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
+        return wp, net, build_runs(net), period_box(structure, ref.points)
+
+    return structure.derived.get(("stamped", "period"), make)
+
+
+class StampedScene:
+    """The scene of a periodic design's window, drawn as instances of one period.
+
+    ``offscreen.iter_bands`` recognises it by ``period_scene``: it prepares that scene once
+    (one layer holding one period) and, before drawing each tile, hands the tile's copies to
+    the prepared layer (``use_tile``).
     """
 
     def __init__(self, design, look, window) -> None:
-        from freeform.render.compose import Composition, anchor_point
+        from freeform.render.compose import (
+            anchor_point,
+            background_color,
+            design_face_colors,
+            look_stroke,
+            structure_ell,
+        )
+        from freeform.render.faces import FaceFill
+        from freeform.render.pattern import PatternLayer
 
+        structure = design.structure
         self.design = design
         self.look = look
         self.window = tuple(float(v) for v in window)
         self.bounds = self.window
-        self.anchor_point = anchor_point(design.structure)
-        self._lattice = design.structure.packing.lattice
-        self._Composition = Composition
-        # one small composition tells the renderer about the layers (MSAA, pixel pads)
-        x0, y0 = self.window[:2]
-        a = math.sqrt(cell_area(self._lattice))
-        self._probe = self._scene((x0, y0, x0 + a, y0 + a))
-
-    def _scene(self, window) -> Scene:
-        comp = self._Composition(self.design.structure, self.look, window, keep=False)
-        s = comp.scene(self.design)
-        return Scene(s.layers, s.background, bounds=self.window, anchor_point=self.anchor_point)
+        self.anchor_point = anchor_point(structure)
+        self._lattice = structure.packing.lattice
+        wp, net, runs, self._cell = period_wallpaper(structure)
+        faces = None
+        if look.style in ("filled", "interlaced") and look.fill_faces:
+            faces = FaceFill(wp.face_ptr, wp.face_vid, design_face_colors(structure, look))
+        stroke = look_stroke(look, structure_ell(structure))
+        points = wp.points(design.geometry.points)
+        empty = np.zeros(0, np.complex128)  # copies come per tile
+        self._layer = PatternLayer(net, runs, points, stroke, faces, copies=empty)
+        self._background = Background(background_color(look))
 
     # --------------------------------------------------- what the renderer asks of a scene
     def world_bounds(self) -> tuple[float, float, float, float]:
         return self.window
 
     def needs_msaa(self) -> bool:
-        return self._probe.needs_msaa()
+        return self._layer.needs_msaa
 
     def pad_px(self) -> float:
-        return self._probe.pad_px()
+        return self._layer.pad_px()
 
     def tile_edge(self, view: View) -> int:
-        """Pixels a side of a tile covering about ``PERIODS_PER_TILE`` period cells."""
-        side = math.sqrt(PERIODS_PER_TILE * cell_area(self._lattice)) * view.scale
-        return max(MIN_TILE, int(side))
+        """The largest tile worth drawing: culling copies per tile saves little once a tile
+        spans ten periods, so any tile of at least ``MIN_TILE`` pixels will do."""
+        return max(MIN_TILE, int(10 * math.sqrt(cell_area(self._lattice)) * view.scale))
+
+    def period_scene(self) -> Scene:
+        """The one period as a scene (its layer draws no copy until ``use_tile``)."""
+        return Scene((self._layer,), self._background, bounds=self.window,
+                     anchor_point=self.anchor_point)  # fmt: skip
 
     def tile_window(self, view: View, tile: Tile) -> tuple[float, float, float, float]:
         """The world rectangle a tile of ``view`` shows (one pixel more on every side)."""
@@ -91,9 +127,18 @@ class StampedScene:
         (x0, y0), (x1, y1) = corners
         return (float(x0), float(y0), float(x1), float(y1))
 
-    def for_tile(self, view: View, tile: Tile) -> Scene:
-        """The scene of the copies that reach ``tile`` (only they are built)."""
-        return self._scene(self.tile_window(view, tile))
+    def tile_copies(self, view: View, tile: Tile) -> np.ndarray:
+        """(K,) complex translations of the copies that reach ``tile`` (with the quarter-period
+        margin of ``build_wallpaper``, so bands and caps reaching in from outside are drawn)."""
+        from freeform.engine.wallpaper import window_translations
+
+        return window_translations(self._lattice, self.tile_window(view, tile), self._cell)
+
+    def use_tile(self, prepared, view: View, tile: Tile) -> int:
+        """Point the prepared period scene at the copies reaching ``tile``; how many."""
+        copies = self.tile_copies(view, tile)
+        prepared.layers[0].set_copies(copies)
+        return len(copies)
 
 
 def stamped_scene_for(design, look, window=None):
@@ -107,4 +152,4 @@ def stamped_scene_for(design, look, window=None):
     return StampedScene(design, look, window or design_window(design, look))
 
 
-__all__ = ["PERIODS_PER_TILE", "STAMP_TOLERANCE", "StampedScene", "stamped_scene_for"]
+__all__ = ["STAMP_TOLERANCE", "StampedScene", "period_wallpaper", "stamped_scene_for"]

@@ -5,6 +5,8 @@
 // Inputs:
 //   a_pos            in vec2   [world, minus anchor]  triangle vertex
 //   a_color          in vec4   [premultiplied rgba 0..1]  colour of the vertex's face
+//   a_copy_px        in vec2   [px]  #define COPIES 1: per instance, a period copy's offset
+//                    (view.glsl); one period's triangles are drawn once per copy
 // Outputs:
 //   gl_Position      builtin vec4  [clip]
 //   v_color          flat vec4 [premultiplied rgba 0..1]  face colour

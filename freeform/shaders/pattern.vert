@@ -14,7 +14,9 @@
 // the same rule.
 //
 // Inputs:
-//   gl_VertexID        builtin int  [index]  quad corner 0..3
+//   gl_VertexID        builtin int  [index]  quad corner 0..3 (& 3: with #define COPIES 1 the run
+//                                attributes are per vertex, 4 a run, drawn as indexed
+//                                triangles, and the instance is a period copy: view.glsl)
 //   a_ab               in vec4   [world − anchor]  run start a (xy) and end b (zw)
 //   a_nbr              in vec4   [world − anchor]  prev (xy): start of the previous run; next
 //                                (zw): end of the next run (ignored at open ends)
@@ -157,7 +159,8 @@ void main() {
 
     float r = hw + AA_PAD;
     vec2 side = vec2(-d.y, d.x);
-    float sigma = (gl_VertexID & 1) == 1 ? 1.0 : -1.0;
+    int corner = gl_VertexID & 3;
+    float sigma = (corner & 1) == 1 ? 1.0 : -1.0;
     float ext = u_cap == CAP_SQUARE ? hw : 0.0;
     // start: dot(t d + σ r side, n0) = −1  →  t = −(1 + σ r side·n0) / d·n0;
     // end:   dot(t d + σ r side, n1) = +1  →  t = (1 − σ r side·n1) / d·n1 beyond b
@@ -168,7 +171,7 @@ void main() {
         s0 = vec2(max(s0.x, s0.y));
         s1 = vec2(max(s1.x, s1.y));
     }
-    float along = gl_VertexID >= 2 ? len + (sigma > 0.0 ? s1.y : s1.x)
+    float along = corner >= 2 ? len + (sigma > 0.0 ? s1.y : s1.x)
                                    : -(sigma > 0.0 ? s0.y : s0.x);
     gl_Position = px_to_clip(a + d * along + side * (sigma * r));
 

@@ -11,6 +11,11 @@
 //   u_px_offset      uniform vec2   [px]    GL-pixel position of the anchor (world point 0 in buffers)
 //   u_tile_origin    uniform vec2   [px]    bottom-left corner of the tile being drawn, integers
 //   u_tile_size      uniform vec2   [px]    width and height of the tile (= the viewport)
+//   a_copy_px        in vec2   [px]  (vertex stages, #define COPIES 1) per instance: the lattice
+//                    translation of the period copy being drawn, times u_px_per_world (computed
+//                    in float64 on the CPU, so a far copy loses no precision); world_to_px adds
+//                    it, so one period's buffers draw every copy of a wallpaper
+//                    (render/stamped.py). Without COPIES it is absent and 0.
 // Outputs (functions):
 //   world_to_px(p)   vec2  [px]     anchor-relative world point → full-image GL pixel
 //   px_to_clip(q)    vec4  [clip]   full-image GL pixel → clip coordinates of the tile
@@ -21,9 +26,19 @@ uniform vec2 u_px_offset;
 uniform vec2 u_tile_origin;
 uniform vec2 u_tile_size;
 
+#ifndef COPIES
+#define COPIES 0
+#endif
+#if COPIES && !defined(FRAGMENT)
+in vec2 a_copy_px;
+vec2 world_to_px(vec2 p) {
+    return p * u_px_per_world + (u_px_offset + a_copy_px);
+}
+#else
 vec2 world_to_px(vec2 p) {
     return p * u_px_per_world + u_px_offset;
 }
+#endif
 
 vec4 px_to_clip(vec2 q) {
     return vec4((q - u_tile_origin) * (2.0 / u_tile_size) - 1.0, 0.0, 1.0);

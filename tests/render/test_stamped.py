@@ -1,5 +1,5 @@
-"""A wallpaper drawn tile by tile (render.stamped) equals the one-window render, and a tile
-builds only the periods that reach it, however many periods the whole window has."""
+"""A wallpaper drawn as GL instances of one period (render.stamped) equals the one-window
+render, and holds one period's buffers however many periods the window has."""
 
 import numpy as np
 import pytest
@@ -8,13 +8,12 @@ from freeform.engine.design import build_design
 from freeform.engine.torus import period_window, torus_hex
 from freeform.look import Look
 from freeform.render.compose import scene_for, wallpaper_topology
-from freeform.render.offscreen import render, resolve_view
+from freeform.render.offscreen import render, renderer_for, resolve_view
 from freeform.render.stamped import (
-    PERIODS_PER_TILE,
     STAMP_FRACTION,
     STAMP_TOLERANCE,
     StampedScene,
-    cell_area,
+    period_wallpaper,
 )
 from freeform.render.view import Tile
 
@@ -36,27 +35,25 @@ def test_stamped_pixels_equal_the_one_window_render(ctx, design, style):
     assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
 
 
-def test_a_tile_builds_only_the_periods_that_reach_it(design):
-    """64×64 periods: the whole window would hold thousands of copies; one tile of the image
-    holds those of at most ``PERIODS_PER_TILE`` cells and the margin around them."""
-    look = Look(periods=(64, 64))
-    lat = design.structure.packing.lattice
-    window = period_window(lat, (64, 64))
-    scene = StampedScene(design, look, window)
-    view = resolve_view(scene, (1600, 1600), None, 0.0)
-    edge = scene.tile_edge(view)
-    # the tile edge covers about PERIODS_PER_TILE cells (at least MIN_TILE pixels)
-    assert (edge / view.scale) ** 2 / cell_area(lat) <= 1.01 * max(
-        PERIODS_PER_TILE, (256 / view.scale) ** 2 / cell_area(lat)
-    )
-    t = Tile(800, 800, edge, edge)
-    wp = wallpaper_topology(design.structure, scene.tile_window(view, t), keep=False)[0]
-    whole = 64 * 64
-    cells_in_tile = (edge / view.scale) ** 2 / cell_area(lat)
-    # the copies of the cells in the tile and a ring of a period or two around it
-    side = np.sqrt(cells_in_tile) + 4
-    assert len(wp.translations) <= side**2
-    assert len(wp.translations) < whole / 10
+def test_the_gpu_holds_one_period_whatever_the_window(ctx, design):
+    """4×4 and 64×64 periods upload the same buffers (one period's runs and triangles); a
+    tile's copies are those ``build_wallpaper`` stamps for the tile's rectangle."""
+    sizes = []
+    for periods in ((4, 4), (64, 64)):
+        look = Look(style="interlaced", periods=periods)
+        window = period_window(design.structure.packing.lattice, periods)
+        scene = StampedScene(design, look, window)
+        with renderer_for(ctx).prepare(scene.period_scene()) as prepared:
+            layer = prepared.layers[0]
+            sizes.append((layer.run_buf.size, layer.fill_pos.size, layer.count))
+            view = resolve_view(scene, (1600, 1600), None, 0.0)
+            t = Tile(800, 800, 200, 200)
+            assert scene.use_tile(prepared, view, t) == len(layer.copies)
+        wp = wallpaper_topology(design.structure, scene.tile_window(view, t), keep=False)[0]
+        np.testing.assert_array_equal(scene.tile_copies(view, t), wp.translations)
+    assert sizes[0] == sizes[1]
+    one = period_wallpaper(design.structure)[0]
+    assert len(one.translations) == 1 and one.translations[0] == 0
 
 
 def test_the_wallpaper_bench_row_names_a_failed_render():
