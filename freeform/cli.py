@@ -233,10 +233,10 @@ def look_from_args(a: argparse.Namespace):
     return Look(**values(Look, a, LOOK_FLAGS)).validated()
 
 
-def _circles_limit(svg: bool) -> str:
-    """The limit on a wallpaper's circles: an SVG holds them all at once, a PNG is drawn tile
-    by tile (render.stamped: memory bounded by one tile's periods, time by their number)."""
-    return "periodic_circles" if svg else "tiled_circles"
+def _circles_limit(svg: bool) -> str | None:
+    """The limit on a wallpaper's circles: an SVG holds them all at once; a PNG is drawn as
+    instances of one period (render.stamped checks the primitives it would draw)."""
+    return "periodic_circles" if svg else None
 
 
 def _window(text: str | None, design, svg: bool = True):
@@ -266,7 +266,8 @@ def _window(text: str | None, design, svg: bool = True):
         periods = (x1 - x0) / cell * (y1 - y0) if cell > 0 else np.inf
     check("window_periods", float(periods), "--window: its area in periods")
     n = design.structure.complex.n_vertices
-    check(_circles_limit(svg), float(periods) * n, "--window: circles in it")
+    if _circles_limit(svg):
+        check(_circles_limit(svg), float(periods) * n, "--window: circles in it")
     return (x0, y0, x1, y1)
 
 
@@ -321,7 +322,8 @@ def cmd_render(a: argparse.Namespace) -> int:
     if d.periodic and a.window is None and not look.tile:
         w, h = look.periods
         n = d.structure.complex.n_vertices
-        check(_circles_limit(ext == ".svg"), w * h * n, f"--periods {w}x{h}")
+        if _circles_limit(ext == ".svg"):
+            check(_circles_limit(ext == ".svg"), w * h * n, f"--periods {w}x{h}")
     window = _window(a.window, d, ext == ".svg")
     if ext == ".svg":
         from .export.svg import design_svg

@@ -16,7 +16,8 @@ Sections (each a function returning rows and a table):
 - sphere (:mod:`.sphere`): packing 10k circles in the unit disk and on the sphere;
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
 - video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
-- wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods at 1600², time and peak memory.
+- wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods and ``--window 0,0,2000,2000`` at
+  1600², time and peak memory.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """

@@ -35,15 +35,18 @@ LIMITS: dict[str, Limit] = {
         "circles drawn of a periodic design in an SVG (periods × circles per period)",
         "`--periods`, `--window` with `-o FILE.svg`",
     ),
-    # a PNG wallpaper is drawn tile by tile (render/stamped.py): its memory no longer grows
-    # with the periods, only its time (about 45 s for 150k circles, under load)
-    "tiled_circles": Limit(
-        1_000_000,
-        "circles drawn of a periodic design in a PNG (periods × circles per period)",
-        "`--periods`, `--window` with `-o FILE.png`",
+    # a PNG wallpaper is drawn as GL instances of one period (render/stamped.py), or, where
+    # its periods are a few pixels across, from one period's image: its memory does not grow
+    # with the periods; its time grows with the primitives drawn as instances (about 1.5
+    # million a second under load, so 300 million take minutes)
+    "wallpaper_primitives": Limit(
+        300_000_000,
+        "primitives a PNG wallpaper draws (periods in the image × its runs × 2 and face "
+        "triangles; none where periods are drawn from one period's image)",
+        "`--periods`, `--window`, `--size` with `-o FILE.png`",
     ),
     "window_periods": Limit(
-        4_096, "periods a window covers (its area / the period's)", "`--window`"
+        1_000_000, "periods a window covers (its area / the period's)", "`--window`"
     ),
     "sweep_steps": Limit(100_000, "values in a sweep", "`--tau-sweep`, `--offset-sweep`"),
     "image_side": Limit(65_536, "pixels a side of an image", "`--size`"),

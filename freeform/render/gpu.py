@@ -46,6 +46,7 @@ PROGRAMS: tuple[tuple[str, str, dict], ...] = (
     ("pattern.vert", "pattern.frag", {"BANDS": 0, "COPIES": 1, "COVERAGE": 1}),
     ("pattern.vert", "pattern.frag", {"BANDS": 1, "COPIES": 1, "COVERAGE": 0}),
     ("fill.vert", "fill.frag", {"COPIES": 1}),
+    ("fullscreen.vert", "wrap.frag", {}),  # a wallpaper of tiny periods from one's image
 )
 _KNOWN = {(v, f, tuple(sorted(d.items()))) for v, f, d in PROGRAMS}
 

@@ -97,8 +97,9 @@ def iter_bands(
     if tile < 1:
         raise RenderError(f"tile size must be positive, got {tile}")
     stamped = hasattr(scene, "period_scene")  # render.stamped: one period, copies per tile
-    if stamped:
+    if stamped:  # instanced or from one period's image; refused here past the limits
         tile = min(tile, scene.tile_edge(view))
+        scene.plan(view, int(info["GL_MAX_RENDERBUFFER_SIZE"]))
     renderer = renderer_for(ctx)
     if samples is None:
         samples = 4 if scene.needs_msaa() else 0
@@ -111,13 +112,15 @@ def iter_bands(
             from freeform.engine.progress import report
 
             done = 0
-            with renderer.prepare(scene.period_scene()) as prepared:
+            with (
+                renderer.prepare(scene.period_scene()) as prepared,
+                scene.drawer(renderer, prepared, view) as draw,
+            ):
                 for band in _bands(tiles, width):
                     for t, out in band:
                         report("wallpaper", done, len(tiles), "tiles")
                         done += 1
-                        scene.use_tile(prepared, view, t)
-                        renderer.draw(prepared, view, t, target)
+                        draw(t, target)
                         out[:] = target.read(t.w, t.h)
                     yield unpremultiply(band.pixels)
             report("wallpaper", done, len(tiles), "tiles")

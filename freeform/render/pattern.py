@@ -239,6 +239,9 @@ _LINE_ATTRS = ("a_ab", "a_nbr")
 
 
 class _PreparedPattern(Copies):
+    #: bands thinner than this are drawn as lines (``LOD_BAND_PX``; a period texture drawn k
+    #: times finer than its image asks for k times as many, render.period_texture)
+    thin_px = LOD_BAND_PX
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
 
@@ -406,7 +409,7 @@ class _PreparedPattern(Copies):
         if self.stroke is None or not self.count:
             return
         st, scale = self.stroke, frame.view.scale
-        if st.kind == "bands" and st.half_width * scale < LOD_BAND_PX and len(st.fills) == 1:
+        if st.kind == "bands" and st.half_width * scale < self.thin_px and len(st.fills) == 1:
             self._draw_thin_bands(renderer, frame)
             return
         prog = self.prog

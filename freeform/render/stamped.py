@@ -38,6 +38,8 @@ MIN_TILE = 256
 #: edges of overlapping copies blended in another order), and the fraction of pixels that may
 STAMP_TOLERANCE = 2
 STAMP_FRACTION = 0.01
+#: the largest texture side assumed when no context was asked (``plan``)
+LOD_SIDE = 2048
 
 
 def cell_area(lattice) -> float:
@@ -67,11 +69,13 @@ class StampedScene:
     """The scene of a periodic design's window, drawn as instances of one period.
 
     ``offscreen.iter_bands`` recognises it by ``period_scene``: it prepares that scene once
-    (one layer holding one period) and, before drawing each tile, hands the tile's copies to
-    the prepared layer (``use_tile``).
+    (one layer holding one period) and draws every tile with ``drawer``: instanced, the tile's
+    copies handed to the prepared layer (``use_tile``), or, where the periods are a few pixels
+    across, from one period's image (``render.period_texture``). ``lod``: True / False forces
+    the period texture on / off (None: chosen by the primitives the image would draw).
     """
 
-    def __init__(self, design, look, window) -> None:
+    def __init__(self, design, look, window, lod: bool | None = None) -> None:
         from freeform.render.compose import (
             anchor_point,
             background_color,
@@ -88,7 +92,8 @@ class StampedScene:
         self.window = tuple(float(v) for v in window)
         self.bounds = self.window
         self.anchor_point = anchor_point(structure)
-        self._lattice = structure.packing.lattice
+        self.lattice = self._lattice = structure.packing.lattice
+        self.lod = lod
         wp, net, runs, self._cell = period_wallpaper(structure)
         faces = None
         if look.style in ("filled", "interlaced") and look.fill_faces:
@@ -96,7 +101,7 @@ class StampedScene:
         stroke = look_stroke(look, structure_ell(structure))
         points = wp.points(design.geometry.points)
         empty = np.zeros(0, np.complex128)  # copies come per tile
-        self._layer = PatternLayer(net, runs, points, stroke, faces, copies=empty)
+        self.period_layer = PatternLayer(net, runs, points, stroke, faces, copies=empty)
         self._background = Background(background_color(look))
 
     # --------------------------------------------------- what the renderer asks of a scene
@@ -104,10 +109,10 @@ class StampedScene:
         return self.window
 
     def needs_msaa(self) -> bool:
-        return self._layer.needs_msaa
+        return self.period_layer.needs_msaa
 
     def pad_px(self) -> float:
-        return self._layer.pad_px()
+        return self.period_layer.pad_px()
 
     def tile_edge(self, view: View) -> int:
         """The largest tile worth drawing: culling copies per tile saves little once a tile
@@ -116,7 +121,7 @@ class StampedScene:
 
     def period_scene(self) -> Scene:
         """The one period as a scene (its layer draws no copy until ``use_tile``)."""
-        return Scene((self._layer,), self._background, bounds=self.window,
+        return Scene((self.period_layer,), self._background, bounds=self.window,
                      anchor_point=self.anchor_point)  # fmt: skip
 
     def tile_window(self, view: View, tile: Tile) -> tuple[float, float, float, float]:
@@ -127,18 +132,64 @@ class StampedScene:
         (x0, y0), (x1, y1) = corners
         return (float(x0), float(y0), float(x1), float(y1))
 
-    def tile_copies(self, view: View, tile: Tile) -> np.ndarray:
-        """(K,) complex translations of the copies that reach ``tile`` (with the quarter-period
-        margin of ``build_wallpaper``, so bands and caps reaching in from outside are drawn)."""
+    def window_copies(self, window) -> np.ndarray:
+        """(K,) complex translations of the copies that reach ``window`` (with the quarter-
+        period margin of ``build_wallpaper``, so bands and caps reaching in are drawn)."""
         from freeform.engine.wallpaper import window_translations
 
-        return window_translations(self._lattice, self.tile_window(view, tile), self._cell)
+        return window_translations(self._lattice, window, self._cell)
+
+    def tile_copies(self, view: View, tile: Tile) -> np.ndarray:
+        """The copies that reach ``tile`` of ``view``."""
+        return self.window_copies(self.tile_window(view, tile))
 
     def use_tile(self, prepared, view: View, tile: Tile) -> int:
         """Point the prepared period scene at the copies reaching ``tile``; how many."""
         copies = self.tile_copies(view, tile)
         prepared.layers[0].set_copies(copies)
         return len(copies)
+
+    def plan(self, view: View, max_side: int) -> bool:
+        """Decide how ``view`` is drawn (before anything is allocated): True from the period
+        texture (``lod``, or chosen by the primitives the image would draw), else instanced,
+        refused with a ``LimitError`` past ``wallpaper_primitives``."""
+        from freeform.engine.limits import check
+        from freeform.render.period_texture import instanced_primitives, lod_wanted
+
+        lod = self.lod if self.lod is not None else lod_wanted(self, view, max_side)
+        if not lod:
+            check("wallpaper_primitives", instanced_primitives(self, view),
+                  "--periods / --window at this --size: primitives drawn")  # fmt: skip
+        self._planned = (view, lod)
+        return lod
+
+    def drawer(self, renderer, prepared, view: View):
+        """A context manager drawing the tiles of ``view``, called ``drawer(tile, target)``:
+        instanced or from the period texture (as ``plan`` decided)."""
+        from freeform.render.period_texture import PeriodTexture
+
+        planned = getattr(self, "_planned", None)
+        lod = planned[1] if planned and planned[0] == view else self.plan(view, LOD_SIDE)
+        if lod:
+            return PeriodTexture(renderer, prepared, self, view)
+        return _Instanced(self, renderer, prepared, view)
+
+
+class _Instanced:
+    """Draws each tile as instances of the period, the copies that reach it."""
+
+    def __init__(self, scene, renderer, prepared, view) -> None:
+        self.scene, self.renderer, self.prepared, self.view = scene, renderer, prepared, view
+
+    def __call__(self, tile: Tile, target) -> None:
+        self.scene.use_tile(self.prepared, self.view, tile)
+        self.renderer.draw(self.prepared, self.view, tile, target)
+
+    def __enter__(self) -> _Instanced:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        pass
 
 
 def stamped_scene_for(design, look, window=None):

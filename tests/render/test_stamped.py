@@ -9,6 +9,7 @@ from freeform.engine.torus import period_window, torus_hex
 from freeform.look import Look
 from freeform.render.compose import scene_for, wallpaper_topology
 from freeform.render.offscreen import render, renderer_for, resolve_view
+from freeform.render.period_texture import LOD_BLOCK, LOD_CORRELATION, LOD_MEAN
 from freeform.render.stamped import (
     STAMP_FRACTION,
     STAMP_TOLERANCE,
@@ -28,8 +29,8 @@ def test_stamped_pixels_equal_the_one_window_render(ctx, design, style):
     look = Look(style=style, periods=(3, 2))
     plain = render(scene_for(design, look), (240, 180), margin=0.0, ctx=ctx)
     # tiles of 64 pixels: a dozen tiles, each with its own composition
-    stamped = render(StampedScene(design, look, scene_for(design, look).bounds), (240, 180),
-                     margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+    stamped = render(StampedScene(design, look, scene_for(design, look).bounds, lod=False),
+                     (240, 180), margin=0.0, tile=64, ctx=ctx)  # fmt: skip
     diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
     assert plain.std() > 10  # the image is not blank
     assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
@@ -63,22 +64,48 @@ def test_the_wallpaper_bench_row_names_a_failed_render():
     assert row["periods"] == 0 and "--periods" in row["error"]
 
 
-def test_png_wallpapers_have_the_larger_circle_limit(tmp_path, capsys):
-    """An SVG holds every circle at once (200,000); a PNG is drawn tile by tile (1,000,000):
-    each refusal names its format's limit, before anything is drawn."""
-    from freeform.cli import main
-    from freeform.engine.limits import limit
+@pytest.mark.parametrize("style", ["interlaced", "filled", "lines"])
+def test_the_period_texture_matches_the_instanced_render(ctx, design, style):
+    """Periods drawn from one period's image (render.period_texture) have the colours of the
+    instanced render: every block of ``LOD_BLOCK`` pixels has the same mean colour within
+    ``LOD_MEAN``, and the pixels correlate (most are edges at this size, anti-aliased by a box
+    filter instead of analytic coverage; a pattern off by a pixel would not correlate). The
+    texture wraps by the lattice, so a seam would show as a stripe of blocks."""
+    look = Look(style=style, periods=(6, 5))
+    window = period_window(design.structure.packing.lattice, (6, 5))
+    imgs = [render(StampedScene(design, look, window, lod=lod), (300, 240), margin=0.0,
+                   ctx=ctx)[..., :3].astype(float) for lod in (False, True)]  # fmt: skip
+    inst, lod = imgs
+    assert inst.std() > 10
+    B = LOD_BLOCK
+    blocks = [im.reshape(240 // B, B, 300 // B, B, 3).mean(axis=(1, 3)) for im in imgs]
+    assert np.abs(blocks[0] - blocks[1]).max() <= LOD_MEAN
+    r = np.corrcoef(inst.mean(axis=-1).ravel(), lod.mean(axis=-1).ravel())[0, 1]
+    assert r >= LOD_CORRELATION
 
-    assert limit("tiled_circles") > limit("periodic_circles")
-    svg, png = tmp_path / "w.svg", tmp_path / "w.png"
-    # 12x12 = 144 circles a period, 40x40 periods: 230,400 circles (over the SVG's limit only)
-    assert main(["render", "--complex", "torus-hex", "--grid", "12x12", "--periods", "40x40",
-                 "-o", str(svg)]) == 2  # fmt: skip
-    assert "in an SVG" in capsys.readouterr().err and not svg.exists()
-    # 20x20 = 400 circles a period, 64x64 periods: 1,638,400 circles (over the PNG's too)
-    assert main(["render", "--complex", "torus-hex", "--grid", "20x20", "--periods", "64x64",
-                 "-o", str(png)]) == 2  # fmt: skip
-    assert "in a PNG" in capsys.readouterr().err and not png.exists()
+
+def test_wallpaper_limits_refuse_before_drawing(design, tmp_path, capsys):
+    """An instanced wallpaper past ``wallpaper_primitives`` is refused by ``plan``, before any
+    GL object exists; a window past ``window_periods`` by the command line, in one line."""
+    from freeform.cli import main
+    from freeform.engine.errors import LimitError
+    from freeform.engine.limits import limit
+    from freeform.render.view import View
+
+    lat = design.structure.packing.lattice
+    window = period_window(lat, (500, 500))  # 250,000 periods of about 1,900 primitives
+    scene = StampedScene(design, Look(), window, lod=False)
+    view = View(60000, 60000, 60000 / (window[2] - window[0]), (0.0, 0.0))
+    with pytest.raises(LimitError, match="primitives"):
+        scene.plan(view, 2048)
+    assert StampedScene(design, Look(), window, lod=True).plan(view, 2048) is True
+    side = np.sqrt(limit("window_periods") * 2 * 124.8)  # torus-hex 6x6: a cell of 124.8
+    png = tmp_path / "w.png"
+    assert main(["render", "--complex", "torus-hex", "--grid", "6x6", "--window",
+                 f"0,0,{side:.0f},{side:.0f}", "-o", str(png)]) == 2  # fmt: skip
+    err = capsys.readouterr().err.strip()
+    assert "window" in err and "periods" in err and len(err.splitlines()) == 1
+    assert not png.exists()
 
 
 def test_a_stamped_render_reports_its_tiles(ctx, design):
