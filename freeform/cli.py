@@ -234,8 +234,9 @@ def look_from_args(a: argparse.Namespace):
 
 
 def _circles_limit(svg: bool) -> str | None:
-    """The limit on a wallpaper's circles: an SVG holds them all at once; a PNG is drawn as
-    instances of one period (render.stamped checks the primitives it would draw)."""
+    """The limit on a wallpaper's circles: a cut SVG (``svg``) holds them all at once; a
+    painted SVG holds one period and a ``<use>`` per period, a PNG draws instances of one
+    period (render.stamped checks the primitives it would draw)."""
     return "periodic_circles" if svg else None
 
 
@@ -319,12 +320,13 @@ def cmd_render(a: argparse.Namespace) -> int:
         raise ParameterError(
             "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"
         )
+    cut = ext == ".svg" and a.svg_mode == "cut"  # every period's outlines written out
     if d.periodic and a.window is None and not look.tile:
         w, h = look.periods
         n = d.structure.complex.n_vertices
-        if _circles_limit(ext == ".svg"):
-            check(_circles_limit(ext == ".svg"), w * h * n, f"--periods {w}x{h}")
-    window = _window(a.window, d, ext == ".svg")
+        if _circles_limit(cut):
+            check(_circles_limit(cut), w * h * n, f"--periods {w}x{h}")
+    window = _window(a.window, d, cut)
     if ext == ".svg":
         from .export.svg import design_svg
 

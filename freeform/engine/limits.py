@@ -30,10 +30,12 @@ LIMITS: dict[str, Limit] = {
     "grid_cells": Limit(50_000, "lattice cells W×H", "`--grid`"),
     "bowties": Limit(1_000, "bowtie gadgets around the centre", "`--bowties`"),
     "faces": Limit(400_000, "faces of a complex", "`complex.faces` of a file"),
+    # a painted SVG wallpaper holds one period and a <use> per period (export/svg.py); a cut
+    # SVG writes every period's outlines
     "periodic_circles": Limit(
         200_000,
-        "circles drawn of a periodic design in an SVG (periods × circles per period)",
-        "`--periods`, `--window` with `-o FILE.svg`",
+        "circles drawn of a periodic design in a cut SVG (periods × circles per period)",
+        "`--periods`, `--window` with `-o FILE.svg --svg-mode cut`",
     ),
     # a PNG wallpaper is drawn as GL instances of one period (render/stamped.py), or, where
     # its periods are a few pixels across, from one period's image: its memory does not grow

@@ -23,6 +23,13 @@ What is drawn, in order (the PNG's order):
   under the over band's outline) with the core on top cut at ``w + gap``;
 - the ``deviation`` style: one ``<polygon>`` per drawn patch polygon in its colour, outlined,
   and the motif lines as one ``<path>`` on top.
+
+A periodic design's window (``--periods``, ``--window``; not ``--tile``, not ``cut``) holds one
+period in ``<defs>``: its faces (``period-faces``) and its strands (``period-strands``), each as
+above, and then one ``<use>`` of each per period, at the period's lattice translation (the
+copies ``render.stamped`` draws), all faces' uses before all strands' (as in the PNG: a face of
+one period must not cover a band of its neighbour). The file grows by about a hundred bytes a
+period.
 """
 
 from __future__ import annotations
@@ -42,6 +49,7 @@ from freeform.render.runs import split_bent
 from freeform.render.scene import rgba
 
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
+XLINK_NS = "http://www.w3.org/1999/xlink"
 #: face classes by palette role (``engine.strands``: STAR, PETAL, OTHER), the SVG group names
 FACE_CLASSES = ("star", "petal", "other")
 
@@ -127,15 +135,20 @@ def design_svg(
         window = drawing_bounds(design, look)
     elif window is None:
         window = design_window(design, look)
-    comp = composition_for(design, look, tuple(window) if periodic else None)
-    layers = comp.scene(design).layers
-    names = comp.names
+    # a wallpaper in paint mode draws one period and its uses (no composition of every copy)
+    uses = (
+        periodic and mode == "paint" and not (look.tile and window == design_window(design, look))
+    )
+    if not uses:
+        comp = composition_for(design, look, tuple(window) if periodic else None)
+        layers, names = comp.scene(design).layers, comp.names
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
     bx, by, bw, bh = view_box(window, image_margin(design, look))
     f = _fmt(max(bw, bh))
     head = (
         f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
+        f'xmlns:xlink="{XLINK_NS}" '
         f'viewBox="{f(bx)} {f(by)} {f(bw)} {f(bh)}"'
     )
     if periodic:
@@ -155,6 +168,8 @@ def design_svg(
     if mode == "cut":
         del parts[-3:]  # no background: only what is cut
         parts += _cut_svg(layers, f)
+    elif uses:
+        parts += wallpaper_svg(design, look, tuple(window), f)
     elif periodic and look.tile and window == tuple(design_window(design, look)):
         parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh))
     else:
@@ -204,6 +219,47 @@ def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
         else:
             parts += _bands_svg(layer, f, name=name, prefix=name)
     return parts
+
+
+def wallpaper_svg(design: Design, look, window, f) -> list[str]:
+    """A periodic design's window as one period in ``<defs>`` (faces, strands) and a
+    ``<use>`` of each per period that reaches the window (``render.stamped``'s copies)."""
+    from dataclasses import replace
+
+    from freeform.render.stamped import StampedScene
+
+    scene = StampedScene(design, look, window)
+    layer = scene.period_layer
+    copies = svg_copies(scene, window)
+    parts = ["<defs>"]
+    groups = []
+    for name, part in (
+        ("faces", replace(layer, stroke=None)),
+        ("strands", replace(layer, faces=None)),
+    ):
+        drawn = _drawing_svg(design, look, [part], f)
+        if drawn:
+            parts += [f'<g id="period-{name}">', *drawn, "</g>"]
+            groups.append(name)
+    parts.append("</defs>")
+    for name in groups:
+        parts.append(_layer(f"wallpaper-{name}"))
+        parts += [f'<use xlink:href="#period-{name}" x="{f(t.real)}" y="{f(-t.imag)}"/>'
+                  for t in copies]  # fmt: skip
+        parts.append("</g>")
+    return parts
+
+
+def svg_copies(scene, window) -> np.ndarray:
+    """(K,) complex the translations of the periods an SVG of ``window`` draws: those whose
+    pieces and faces, grown by the stroke's half-width, reach the window (a still drawing
+    needs no margin for τ and θ to move in)."""
+    from freeform.engine.torus import translations
+
+    st = scene.period_layer.stroke
+    d = st.half_width if st is not None and st.units == "world" else 0.0
+    x0, y0, x1, y1 = scene.cell
+    return translations(scene.lattice, window, (x0 - d, y0 - d, x1 + d, y1 + d))
 
 
 def _tile_pattern_svg(design: Design, look, f, box) -> list[str]:

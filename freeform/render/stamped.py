@@ -94,7 +94,7 @@ class StampedScene:
         self.anchor_point = anchor_point(structure)
         self.lattice = self._lattice = structure.packing.lattice
         self.lod = lod
-        wp, net, runs, self._cell = period_wallpaper(structure)
+        wp, net, runs, self.cell = period_wallpaper(structure)
         faces = None
         if look.style in ("filled", "interlaced") and look.fill_faces:
             faces = FaceFill(wp.face_ptr, wp.face_vid, design_face_colors(structure, look))
@@ -137,7 +137,7 @@ class StampedScene:
         period margin of ``build_wallpaper``, so bands and caps reaching in are drawn)."""
         from freeform.engine.wallpaper import window_translations
 
-        return window_translations(self._lattice, window, self._cell)
+        return window_translations(self._lattice, window, self.cell)
 
     def tile_copies(self, view: View, tile: Tile) -> np.ndarray:
         """The copies that reach ``tile`` of ``view``."""
