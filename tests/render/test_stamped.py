@@ -64,13 +64,28 @@ def test_the_wallpaper_bench_row_names_a_failed_render():
     assert row["periods"] == 0 and "--periods" in row["error"]
 
 
-@pytest.mark.parametrize("style", ["interlaced", "filled", "lines"])
-def test_the_period_texture_matches_the_instanced_render(ctx, design, style):
+@pytest.fixture(scope="module")
+def sheared():
+    """A random torus: its lattice is sheared (w2 not perpendicular to w1)."""
+    from freeform.engine.torus import torus_random
+
+    d = build_design(torus_random(60, 2))
+    lat = d.structure.packing.lattice
+    assert abs(lat[1][0]) > 1e-3 * abs(lat[1][1])
+    return d
+
+
+@pytest.mark.parametrize(
+    "style,which",
+    [("interlaced", "hex"), ("filled", "hex"), ("lines", "hex"), ("interlaced", "sheared")],
+)
+def test_the_period_texture_matches_the_instanced_render(ctx, design, sheared, style, which):
     """Periods drawn from one period's image (render.period_texture) have the colours of the
     instanced render: every block of ``LOD_BLOCK`` pixels has the same mean colour within
     ``LOD_MEAN``, and the pixels correlate (most are edges at this size, anti-aliased by a box
     filter instead of analytic coverage; a pattern off by a pixel would not correlate). The
     texture wraps by the lattice, so a seam would show as a stripe of blocks."""
+    design = design if which == "hex" else sheared
     look = Look(style=style, periods=(6, 5))
     window = period_window(design.structure.packing.lattice, (6, 5))
     imgs = [render(StampedScene(design, look, window, lod=lod), (300, 240), margin=0.0,
@@ -145,3 +160,24 @@ def test_the_progress_flags_reach_the_printer(tmp_path, capsys, monkeypatch):
     assert "wallpaper: " in err and " tiles" in err
     assert main(base + ["--quiet"]) == 0
     assert "wallpaper" not in capsys.readouterr().err
+
+
+def test_strands_bent_by_the_fallback_are_split_in_every_copy(ctx):
+    """τ = 0.6 on a random torus: fillers fall back and bend runs that should go straight;
+    the period's tables are split once (``instances.split_rows``) and every instance draws the
+    split runs, as the one-window render does."""
+    from freeform.engine.params import Params
+    from freeform.engine.torus import torus_random
+    from freeform.render.runs import bent_vertices
+
+    d = build_design(torus_random(120, 1), Params(tau=0.6))
+    assert d.geometry.broken_fillers > 0
+    look = Look(style="interlaced", periods=(2, 2))
+    scene = StampedScene(d, look, scene_for(d, look).bounds, lod=False)
+    layer = scene.period_layer
+    assert bent_vertices(layer.runs, layer.net.ids, layer.points).any()
+    plain = render(scene_for(d, look), (300, 300), margin=0.0, ctx=ctx)
+    stamped = render(scene, (300, 300), margin=0.0, tile=128, ctx=ctx)
+    diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
+    assert plain.std() > 10
+    assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
