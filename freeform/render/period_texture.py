@@ -14,8 +14,9 @@ side) besides the image.
 What changes: a sample is taken within half a texel (1 / (2k) pixel) of its place, and the
 k × k box filter replaces the strokes' analytic coverage, so edges are anti-aliased a little
 differently; widths that ``min_px`` holds at a device pixel are held at k texels, the same
-pixel. Block means and the pixels' correlation are what agree (``LOD_MEAN``,
-``LOD_CORRELATION``: tests).
+pixel. The result is the instanced render at k times the scale averaged over k × k pixels
+(``LOD_REF_MEAN``, ``LOD_CORRELATION``: tests), which differs from the instanced render at the
+image's own scale only by the anti-aliasing filter.
 """
 
 from __future__ import annotations
@@ -39,16 +40,17 @@ LOD_PRIMITIVES = 10_000_000
 LOD_SAMPLES = 4
 #: the largest side of a period texture (texels); a bigger period is drawn instanced
 LOD_TEXTURE = 2048
-#: the period-texture render and the instanced render agree in the mean colour of every block
-#: of ``LOD_BLOCK``² pixels within ``LOD_MEAN`` per channel, and their pixels' brightness
-#: correlates at least ``LOD_CORRELATION`` (at periods of 50 pixels, where nearly every pixel
-#: is an edge, box-filtered here and analytic there: blocks within 2–5 on torus-hex, 8.9 on a
-#: random torus whose bands are 2 pixels wide, interlaced bands coming out about 2 % darker
-#: here; correlation 0.93–0.98 on torus-hex, 0.86 on the random torus (0.95 at periods of 150
-#: pixels), 0.2 for the pattern shifted by a pixel)
+#: the period-texture render is the instanced render at k times the scale averaged over k × k
+#: pixels, within ``LOD_REF_MEAN`` per channel on average, correlating ``LOD_CORRELATION``
+#: (measured at periods of 50 to 150 pixels: a correlation of 0.988 at worst, 0.998 on a
+#: random torus at 150 pixels, with a mean difference of 1.7); against the instanced
+#: render at the image's scale, whose analytic anti-aliasing of 2-pixel bands comes out about
+#: 2 % lighter, every block of ``LOD_BLOCK``² pixels keeps its mean within ``LOD_MEAN``
+#: (2–5 on torus-hex, 8.9 on the random torus)
+LOD_REF_MEAN = 3.0
+LOD_CORRELATION = 0.98
 LOD_BLOCK = 10
 LOD_MEAN = 10.0
-LOD_CORRELATION = 0.8
 
 
 def period_primitives(layer) -> int:

@@ -9,7 +9,13 @@ from freeform.engine.torus import period_window, torus_hex
 from freeform.look import Look
 from freeform.render.compose import scene_for, wallpaper_topology
 from freeform.render.offscreen import render, renderer_for, resolve_view
-from freeform.render.period_texture import LOD_BLOCK, LOD_CORRELATION, LOD_MEAN
+from freeform.render.period_texture import (
+    LOD_BLOCK,
+    LOD_CORRELATION,
+    LOD_MEAN,
+    LOD_REF_MEAN,
+    LOD_SAMPLES,
+)
 from freeform.render.stamped import (
     STAMP_FRACTION,
     STAMP_TOLERANCE,
@@ -79,24 +85,35 @@ def sheared():
     "style,which",
     [("interlaced", "hex"), ("filled", "hex"), ("lines", "hex"), ("interlaced", "sheared")],
 )
-def test_the_period_texture_matches_the_instanced_render(ctx, design, sheared, style, which):
-    """Periods drawn from one period's image (render.period_texture) have the colours of the
-    instanced render: every block of ``LOD_BLOCK`` pixels has the same mean colour within
-    ``LOD_MEAN``, and the pixels correlate (most are edges at this size, anti-aliased by a box
-    filter instead of analytic coverage; a pattern off by a pixel would not correlate). The
-    texture wraps by the lattice, so a seam would show as a stripe of blocks."""
+def test_the_period_texture_is_the_supersampled_render(ctx, design, sheared, style, which):
+    """Periods drawn from one period's image (render.period_texture) are the instanced render
+    at ``LOD_SAMPLES`` times the scale (widths held at a pixel held at k pixels) averaged over
+    k × k pixels: within ``LOD_REF_MEAN`` on average, correlating ``LOD_CORRELATION``. The
+    texture wraps by the lattice (sheared too), so a seam or an offset would not correlate.
+    Against the instanced render at the image's scale, whose analytic anti-aliasing differs,
+    every block of ``LOD_BLOCK`` pixels keeps its mean colour within ``LOD_MEAN``."""
+    from freeform.render.view import View
+
     design = design if which == "hex" else sheared
     look = Look(style=style, periods=(6, 5))
     window = period_window(design.structure.packing.lattice, (6, 5))
-    imgs = [render(StampedScene(design, look, window, lod=lod), (300, 240), margin=0.0,
-                   ctx=ctx)[..., :3].astype(float) for lod in (False, True)]  # fmt: skip
-    inst, lod = imgs
-    assert inst.std() > 10
-    B = LOD_BLOCK
-    blocks = [im.reshape(240 // B, B, 300 // B, B, 3).mean(axis=(1, 3)) for im in imgs]
-    assert np.abs(blocks[0] - blocks[1]).max() <= LOD_MEAN
-    r = np.corrcoef(inst.mean(axis=-1).ravel(), lod.mean(axis=-1).ravel())[0, 1]
+    scene = StampedScene(design, look, window, lod=True)
+    view = resolve_view(scene, (300, 240), None, 0.0)
+    lod = render(scene, (300, 240), view=view, ctx=ctx)[..., :3].astype(float)
+    inst = render(StampedScene(design, look, window, lod=False), (300, 240), view=view,
+                  ctx=ctx)[..., :3].astype(float)  # fmt: skip
+    k = LOD_SAMPLES
+    fine = Look(style=style, periods=(6, 5), min_outline_px=k * look.min_outline_px)
+    big = View(300 * k, 240 * k, k * view.scale, view.center)
+    ref = render(StampedScene(design, fine, window, lod=False), big.size, view=big, ctx=ctx)
+    ref = ref[..., :3].astype(float).reshape(240, k, 300, k, 3).mean(axis=(1, 3))
+    assert ref.std() > 10
+    assert np.abs(ref - lod).mean() <= LOD_REF_MEAN
+    r = np.corrcoef(ref.mean(axis=-1).ravel(), lod.mean(axis=-1).ravel())[0, 1]
     assert r >= LOD_CORRELATION
+    B = LOD_BLOCK
+    blocks = [im.reshape(240 // B, B, 300 // B, B, 3).mean(axis=(1, 3)) for im in (inst, lod)]
+    assert np.abs(blocks[0] - blocks[1]).max() <= LOD_MEAN
 
 
 def test_wallpaper_limits_refuse_before_drawing(design, tmp_path, capsys):
