@@ -115,8 +115,9 @@ class StampedScene:
         return self.period_layer.pad_px()
 
     def tile_edge(self, view: View) -> int:
-        """The largest tile worth drawing: culling copies per tile saves little once a tile
-        spans ten periods, so any tile of at least ``MIN_TILE`` pixels will do."""
+        """The tile edge: about ten periods. Culling copies per tile saves little beyond, and
+        llvmpipe bins a whole tile's instanced primitives before it rasterises them (one tile
+        of 1600² pixels for 64×64 periods held 1.4 GB; tiles of ten periods, 0.5 GB)."""
         return max(MIN_TILE, int(10 * math.sqrt(cell_area(self._lattice)) * view.scale))
 
     def period_scene(self) -> Scene:
