@@ -6,7 +6,11 @@ that reach it as instances of that one period, each with its lattice translation
 (``pattern._PreparedPattern.set_copies``: a ``(K, 2)`` float32 buffer of offsets in pixels,
 ``a_copy_px`` in ``view.glsl``). Memory is bounded by the pixels of a band of tiles, one
 period's buffers and eight bytes a copy, whatever the window; the time grows with the copies
-drawn (their vertices), no longer with any CPU work per copy.
+drawn (their vertices), no longer with any CPU work per copy. Where that would be more than
+``period_texture.LOD_PRIMITIVES`` (periods a few pixels across), the tiles are drawn from one
+period's image instead (``render.period_texture``), at the cost of the pixels; ``plan`` decides,
+and refuses an instanced image past the ``wallpaper_primitives`` limit, before anything is
+allocated.
 
 Seams. The pieces of a period are cut mid-segment where a strand leaves the period cell (it
 runs straight there and nothing crosses), every crossing lies inside one piece of one copy, and
