@@ -239,11 +239,12 @@ _LINE_ATTRS = ("a_ab", "a_nbr")
 
 
 class _PreparedPattern(Copies):
+    """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
+    coordinates (and face colours), nothing else."""
+
     #: bands thinner than this are drawn as lines (``LOD_BAND_PX``; a period texture drawn k
     #: times finer than its image asks for k times as many, render.period_texture)
     thin_px = LOD_BAND_PX
-    """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
-    coordinates (and face colours), nothing else."""
 
     def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None):
         # tables: the layer's ``render.tables.LayerTables``, computed beforehand (off the
