@@ -234,10 +234,11 @@ def look_from_args(a: argparse.Namespace):
     return Look(**values(Look, a, LOOK_FLAGS)).validated()
 
 
-def _circles_limit(svg: bool) -> str:
-    """The limit on a wallpaper's circles: an SVG holds them all at once, a PNG is drawn tile
-    by tile (render.stamped: memory bounded by one tile's periods, time by their number)."""
-    return "periodic_circles" if svg else "tiled_circles"
+def _circles_limit(svg: bool) -> str | None:
+    """The limit on a wallpaper's circles: a cut SVG (``svg``) holds them all at once; a
+    painted SVG holds one period and a ``<use>`` per period, a PNG draws instances of one
+    period (render.stamped checks the primitives it would draw)."""
+    return "periodic_circles" if svg else None
 
 
 def _window(text: str | None, design, svg: bool = True):
@@ -267,7 +268,8 @@ def _window(text: str | None, design, svg: bool = True):
         periods = (x1 - x0) / cell * (y1 - y0) if cell > 0 else np.inf
     check("window_periods", float(periods), "--window: its area in periods")
     n = design.structure.complex.n_vertices
-    check(_circles_limit(svg), float(periods) * n, "--window: circles in it")
+    if _circles_limit(svg):
+        check(_circles_limit(svg), float(periods) * n, "--window: circles in it")
     return (x0, y0, x1, y1)
 
 
@@ -319,11 +321,13 @@ def cmd_render(a: argparse.Namespace) -> int:
         raise ParameterError(
             "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"
         )
+    cut = ext == ".svg" and a.svg_mode == "cut"  # every period's outlines written out
     if d.periodic and a.window is None and not look.tile:
         w, h = look.periods
         n = d.structure.complex.n_vertices
-        check(_circles_limit(ext == ".svg"), w * h * n, f"--periods {w}x{h}")
-    window = _window(a.window, d, ext == ".svg")
+        if _circles_limit(cut):
+            check(_circles_limit(cut), w * h * n, f"--periods {w}x{h}")
+    window = _window(a.window, d, cut)
     if ext == ".svg":
         from .export.svg import design_svg
 

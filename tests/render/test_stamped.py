@@ -1,5 +1,5 @@
-"""A wallpaper drawn tile by tile (render.stamped) equals the one-window render, and a tile
-builds only the periods that reach it, however many periods the whole window has."""
+"""A wallpaper drawn as GL instances of one period (render.stamped) equals the one-window
+render, and holds one period's buffers however many periods the window has."""
 
 import numpy as np
 import pytest
@@ -8,13 +8,19 @@ from freeform.engine.design import build_design
 from freeform.engine.torus import period_window, torus_hex
 from freeform.look import Look
 from freeform.render.compose import scene_for, wallpaper_topology
-from freeform.render.offscreen import render, resolve_view
+from freeform.render.offscreen import render, renderer_for, resolve_view
+from freeform.render.period_texture import (
+    LOD_BLOCK,
+    LOD_CORRELATION,
+    LOD_MEAN,
+    LOD_REF_MEAN,
+    LOD_SAMPLES,
+)
 from freeform.render.stamped import (
-    PERIODS_PER_TILE,
     STAMP_FRACTION,
     STAMP_TOLERANCE,
     StampedScene,
-    cell_area,
+    period_wallpaper,
 )
 from freeform.render.view import Tile
 
@@ -29,34 +35,32 @@ def test_stamped_pixels_equal_the_one_window_render(ctx, design, style):
     look = Look(style=style, periods=(3, 2))
     plain = render(scene_for(design, look), (240, 180), margin=0.0, ctx=ctx)
     # tiles of 64 pixels: a dozen tiles, each with its own composition
-    stamped = render(StampedScene(design, look, scene_for(design, look).bounds), (240, 180),
-                     margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+    stamped = render(StampedScene(design, look, scene_for(design, look).bounds, lod=False),
+                     (240, 180), margin=0.0, tile=64, ctx=ctx)  # fmt: skip
     diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
     assert plain.std() > 10  # the image is not blank
     assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
 
 
-def test_a_tile_builds_only_the_periods_that_reach_it(design):
-    """64×64 periods: the whole window would hold thousands of copies; one tile of the image
-    holds those of at most ``PERIODS_PER_TILE`` cells and the margin around them."""
-    look = Look(periods=(64, 64))
-    lat = design.structure.packing.lattice
-    window = period_window(lat, (64, 64))
-    scene = StampedScene(design, look, window)
-    view = resolve_view(scene, (1600, 1600), None, 0.0)
-    edge = scene.tile_edge(view)
-    # the tile edge covers about PERIODS_PER_TILE cells (at least MIN_TILE pixels)
-    assert (edge / view.scale) ** 2 / cell_area(lat) <= 1.01 * max(
-        PERIODS_PER_TILE, (256 / view.scale) ** 2 / cell_area(lat)
-    )
-    t = Tile(800, 800, edge, edge)
-    wp = wallpaper_topology(design.structure, scene.tile_window(view, t), keep=False)[0]
-    whole = 64 * 64
-    cells_in_tile = (edge / view.scale) ** 2 / cell_area(lat)
-    # the copies of the cells in the tile and a ring of a period or two around it
-    side = np.sqrt(cells_in_tile) + 4
-    assert len(wp.translations) <= side**2
-    assert len(wp.translations) < whole / 10
+def test_the_gpu_holds_one_period_whatever_the_window(ctx, design):
+    """4×4 and 64×64 periods upload the same buffers (one period's runs and triangles); a
+    tile's copies are those ``build_wallpaper`` stamps for the tile's rectangle."""
+    sizes = []
+    for periods in ((4, 4), (64, 64)):
+        look = Look(style="interlaced", periods=periods)
+        window = period_window(design.structure.packing.lattice, periods)
+        scene = StampedScene(design, look, window)
+        with renderer_for(ctx).prepare(scene.period_scene()) as prepared:
+            layer = prepared.layers[0]
+            sizes.append((layer.run_buf.size, layer.fill_pos.size, layer.count))
+            view = resolve_view(scene, (1600, 1600), None, 0.0)
+            t = Tile(800, 800, 200, 200)
+            assert scene.use_tile(prepared, view, t) == len(layer.copies)
+        wp = wallpaper_topology(design.structure, scene.tile_window(view, t), keep=False)[0]
+        np.testing.assert_array_equal(scene.tile_copies(view, t), wp.translations)
+    assert sizes[0] == sizes[1]
+    one = period_wallpaper(design.structure)[0]
+    assert len(one.translations) == 1 and one.translations[0] == 0
 
 
 def test_the_wallpaper_bench_row_names_a_failed_render():
@@ -66,22 +70,74 @@ def test_the_wallpaper_bench_row_names_a_failed_render():
     assert row["periods"] == 0 and "--periods" in row["error"]
 
 
-def test_png_wallpapers_have_the_larger_circle_limit(tmp_path, capsys):
-    """An SVG holds every circle at once (200,000); a PNG is drawn tile by tile (1,000,000):
-    each refusal names its format's limit, before anything is drawn."""
-    from freeform.cli import main
-    from freeform.engine.limits import limit
+@pytest.fixture(scope="module")
+def sheared():
+    """A random torus: its lattice is sheared (w2 not perpendicular to w1)."""
+    from freeform.engine.torus import torus_random
 
-    assert limit("tiled_circles") > limit("periodic_circles")
-    svg, png = tmp_path / "w.svg", tmp_path / "w.png"
-    # 12x12 = 144 circles a period, 40x40 periods: 230,400 circles (over the SVG's limit only)
-    assert main(["render", "--complex", "torus-hex", "--grid", "12x12", "--periods", "40x40",
-                 "-o", str(svg)]) == 2  # fmt: skip
-    assert "in an SVG" in capsys.readouterr().err and not svg.exists()
-    # 20x20 = 400 circles a period, 64x64 periods: 1,638,400 circles (over the PNG's too)
-    assert main(["render", "--complex", "torus-hex", "--grid", "20x20", "--periods", "64x64",
-                 "-o", str(png)]) == 2  # fmt: skip
-    assert "in a PNG" in capsys.readouterr().err and not png.exists()
+    d = build_design(torus_random(60, 2))
+    lat = d.structure.packing.lattice
+    assert abs(lat[1][0]) > 1e-3 * abs(lat[1][1])
+    return d
+
+
+@pytest.mark.parametrize(
+    "style,which",
+    [("interlaced", "hex"), ("filled", "hex"), ("lines", "hex"), ("interlaced", "sheared")],
+)
+def test_the_period_texture_is_the_supersampled_render(ctx, design, sheared, style, which):
+    """Periods drawn from one period's image (render.period_texture) are the instanced render
+    at ``LOD_SAMPLES`` times the scale (widths held at a pixel held at k pixels) averaged over
+    k × k pixels: within ``LOD_REF_MEAN`` on average, correlating ``LOD_CORRELATION``. The
+    texture wraps by the lattice (sheared too), so a seam or an offset would not correlate.
+    Against the instanced render at the image's scale, whose analytic anti-aliasing differs,
+    every block of ``LOD_BLOCK`` pixels keeps its mean colour within ``LOD_MEAN``."""
+    from freeform.render.view import View
+
+    design = design if which == "hex" else sheared
+    look = Look(style=style, periods=(6, 5))
+    window = period_window(design.structure.packing.lattice, (6, 5))
+    scene = StampedScene(design, look, window, lod=True)
+    view = resolve_view(scene, (300, 240), None, 0.0)
+    lod = render(scene, (300, 240), view=view, ctx=ctx)[..., :3].astype(float)
+    inst = render(StampedScene(design, look, window, lod=False), (300, 240), view=view,
+                  ctx=ctx)[..., :3].astype(float)  # fmt: skip
+    k = LOD_SAMPLES
+    fine = Look(style=style, periods=(6, 5), min_outline_px=k * look.min_outline_px)
+    big = View(300 * k, 240 * k, k * view.scale, view.center)
+    ref = render(StampedScene(design, fine, window, lod=False), big.size, view=big, ctx=ctx)
+    ref = ref[..., :3].astype(float).reshape(240, k, 300, k, 3).mean(axis=(1, 3))
+    assert ref.std() > 10
+    assert np.abs(ref - lod).mean() <= LOD_REF_MEAN
+    r = np.corrcoef(ref.mean(axis=-1).ravel(), lod.mean(axis=-1).ravel())[0, 1]
+    assert r >= LOD_CORRELATION
+    B = LOD_BLOCK
+    blocks = [im.reshape(240 // B, B, 300 // B, B, 3).mean(axis=(1, 3)) for im in (inst, lod)]
+    assert np.abs(blocks[0] - blocks[1]).max() <= LOD_MEAN
+
+
+def test_wallpaper_limits_refuse_before_drawing(design, tmp_path, capsys):
+    """An instanced wallpaper past ``wallpaper_primitives`` is refused by ``plan``, before any
+    GL object exists; a window past ``window_periods`` by the command line, in one line."""
+    from freeform.cli import main
+    from freeform.engine.errors import LimitError
+    from freeform.engine.limits import limit
+    from freeform.render.view import View
+
+    lat = design.structure.packing.lattice
+    window = period_window(lat, (500, 500))  # 250,000 periods of about 1,900 primitives
+    scene = StampedScene(design, Look(), window, lod=False)
+    view = View(60000, 60000, 60000 / (window[2] - window[0]), (0.0, 0.0))
+    with pytest.raises(LimitError, match="primitives"):
+        scene.plan(view, 2048)
+    assert StampedScene(design, Look(), window, lod=True).plan(view, 2048) is True
+    side = np.sqrt(limit("window_periods") * 2 * 124.8)  # torus-hex 6x6: a cell of 124.8
+    png = tmp_path / "w.png"
+    assert main(["render", "--complex", "torus-hex", "--grid", "6x6", "--window",
+                 f"0,0,{side:.0f},{side:.0f}", "-o", str(png)]) == 2  # fmt: skip
+    err = capsys.readouterr().err.strip()
+    assert "window" in err and "periods" in err and len(err.splitlines()) == 1
+    assert not png.exists()
 
 
 def test_a_stamped_render_reports_its_tiles(ctx, design):
@@ -121,3 +177,24 @@ def test_the_progress_flags_reach_the_printer(tmp_path, capsys, monkeypatch):
     assert "wallpaper: " in err and " tiles" in err
     assert main(base + ["--quiet"]) == 0
     assert "wallpaper" not in capsys.readouterr().err
+
+
+def test_strands_bent_by_the_fallback_are_split_in_every_copy(ctx):
+    """τ = 0.6 on a random torus: fillers fall back and bend runs that should go straight;
+    the period's tables are split once (``instances.split_rows``) and every instance draws the
+    split runs, as the one-window render does."""
+    from freeform.engine.params import Params
+    from freeform.engine.torus import torus_random
+    from freeform.render.runs import bent_vertices
+
+    d = build_design(torus_random(120, 1), Params(tau=0.6))
+    assert d.geometry.broken_fillers > 0
+    look = Look(style="interlaced", periods=(2, 2))
+    scene = StampedScene(d, look, scene_for(d, look).bounds, lod=False)
+    layer = scene.period_layer
+    assert bent_vertices(layer.runs, layer.net.ids, layer.points).any()
+    plain = render(scene_for(d, look), (300, 300), margin=0.0, ctx=ctx)
+    stamped = render(scene, (300, 300), margin=0.0, tile=128, ctx=ctx)
+    diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
+    assert plain.std() > 10
+    assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
