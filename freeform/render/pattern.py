@@ -46,7 +46,66 @@ from freeform.render.target import Frame, set_uniform
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64
 #: bands with a half-width below this many pixels are drawn as lines in their mean colour
+#: (with an outline minimum, below ``band_line_below_px`` too)
 LOD_BAND_PX = 0.75
+#: the least core of a ribbon, in pixels: two, so that at any sub-pixel position one pixel is
+#: the pure fill colour (a core of one pixel half-way between two is two grey half-tones)
+CORE_PX = 2.0
+#: how much wider than its world width a band may be drawn to stay a ribbon of
+#: ``2 min_px + CORE_PX`` pixels (stroke.glsl's RIBBON_GROWTH and CORE_PX: a test checks them)
+RIBBON_GROWTH = 2.0
+
+
+# Band widths on screen (issue 12: "bands under about 3 px become all outline"). What an
+# artist wants of a band is a ribbon: a dark edge, a light core, a dark edge. With an outline of
+# ``m = min_px`` device pixels (legible: it reaches the palette's colour) and a core of
+# ``C = CORE_PX`` that takes 2m + C pixels across. So, by the band's world width 2H in pixels:
+#   2H >= 2m + C        the world widths, the outline at least m (and at most H): a ribbon;
+#   2H·G >= 2m + C      too narrow, but close: the band is drawn 2m + C wide (outline m, core
+#                       C; the gap scaled with it), up to G = RIBBON_GROWTH times its world
+#                       width. A ribbon fatter than the design asks still reads as a band,
+#                       over and under included; two dark outlines touching do not;
+#   else                too dense for any ribbon (a star's segment is a few pixels long): the
+#                       band is drawn as a line of the outline colour, max(2H, m) wide, with the
+#                       crossings' gaps, so the piece reads as its star lines over the faces'
+#                       colours, as a small drawing of it would, rather than as a dark mass of
+#                       outlines touching, or as pale cores that vanish on the faces.
+# No outline (or m = 0) keeps the world widths. pattern.frag / pattern.vert evaluate the same
+# rule per pixel (local widths: H = u_half_width_px · k there); SVG applies it at its nominal
+# size (export/svg.py). The defaults (0.2 ℓ, outline 0.05 ℓ) are a ribbon at world widths from
+# 10 px per ℓ (the README's 1600 px), a widened one from 5, a line below.
+
+
+def band_widths_px(
+    hw: float, outline: float, gap: float, min_px: float
+) -> tuple[float, float, float]:
+    """``(half_width, outline, gap)`` of a band as drawn, in pixels, from its world widths in
+    pixels (``hw``, ``outline``, ``gap``) and the outline's minimum ``min_px`` (the rule
+    above; stroke.glsl's ``band_widths``).
+
+    >>> band_widths_px(5.0, 0.5, 0.5, 1.0)  # wide: the outline is a pixel
+    (5.0, 1.0, 0.5)
+    >>> band_widths_px(1.5, 0.375, 0.25, 1.0)  # a 3-px band drawn as a 4-px ribbon
+    (2.0, 1.0, 0.3333333333333333)
+    >>> band_widths_px(0.75, 0.1875, 0.125, 1.0)  # too dense: a line of the outline colour
+    (0.75, 0.75, 0.125)
+    """
+    if min_px <= 0 or outline <= 0:
+        return hw, min(outline, hw), gap
+    ribbon = 2.0 * min_px + CORE_PX
+    if 2.0 * hw >= ribbon:
+        return hw, min(max(outline, min_px), hw), gap
+    if 2.0 * hw * RIBBON_GROWTH >= ribbon:
+        w = 0.5 * ribbon
+        return w, (w if outline >= hw else min_px), gap * w / hw
+    w = max(hw, 0.5 * min_px)
+    return w, w, gap
+
+
+def band_line_below_px(min_px: float) -> float:
+    """The world half-width in pixels below which a band with an outline is drawn as a line
+    (``band_widths_px``'s third case; 0 without a minimum)."""
+    return (2.0 * min_px + CORE_PX) / (2.0 * RIBBON_GROWTH) if min_px > 0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -74,6 +133,8 @@ class StrokeStyle:
     min_px : the thinnest a band's outline or a line is drawn, in device pixels, at any zoom
              (a look's ``min_outline_px``): an outline of 0.05 ℓ is under a pixel at the
              default size and would fade to a grey; it keeps its width in world units above.
+             A band narrower than the ribbon this needs is widened or drawn as a line
+             (``band_widths_px``).
     """
 
     kind: Literal["lines", "bands"] = "lines"
@@ -117,21 +178,34 @@ class StrokeStyle:
         hw = self.half_width if self.units == "px" else self.half_width * px_per_world
         return max(hw, 0.5 * self.min_px) if self.kind == "lines" else hw
 
+    def band_px(self, px_per_world: float) -> tuple[float, float, float]:
+        """A band's ``(half_width, outline, gap)`` as drawn, in pixels, under a view's scale
+        (``band_widths_px``: a ribbon with an outline of at least ``min_px``, or a line)."""
+        s = px_per_world
+        return band_widths_px(self.half_width * s, self.outline * s, self.gap * s, self.min_px)
+
     def outline_px(self, px_per_world: float) -> float:
-        """A band's outline width in pixels under a view's scale: at least ``min_px`` (none
-        stays none), at most the half-width."""
-        if self.outline <= 0:
-            return 0.0
-        o = max(self.outline * px_per_world, self.min_px)
-        return min(o, self.half_width * px_per_world)
+        """A band's outline width in pixels under a view's scale (``band_px``): at least
+        ``min_px`` (none stays none), at most the drawn half-width."""
+        return self.band_px(px_per_world)[1]
 
     def band_cut_px(self, px_per_world: float) -> float:
-        """``band_cut`` in pixels, with the outline at its drawn width (``outline_px``)."""
-        w = self.half_width * px_per_world
+        """``band_cut`` in pixels, at the drawn widths (``band_px``)."""
+        w, o, gap = self.band_px(px_per_world)
         if self.gap_fill == "under":
-            return w + self.gap * px_per_world
-        o = self.outline_px(px_per_world)
+            return w + gap
         return w - 0.5 * o if o > 0 else w
+
+    def at_scale(self, px_per_world: float) -> StrokeStyle:
+        """The style with the widths drawn at this scale, in world units (an SVG at its nominal
+        size: the same widths as a PNG of that size); lines: at least ``min_px`` wide."""
+        s = px_per_world
+        if self.units == "px" or s <= 0 or not np.isfinite(s):
+            return self
+        if self.kind == "lines":
+            return replace(self, half_width=self.half_width_px(s) / s)
+        w, o, gap = self.band_px(s)
+        return replace(self, half_width=w / s, outline=min(o / s, w / s), gap=gap / s)
 
     @property
     def united(self) -> bool:
@@ -374,7 +448,8 @@ class _PreparedPattern:
         if self.stroke is None or not self.count:
             return
         st, scale = self.stroke, frame.view.scale
-        if st.kind == "bands" and st.half_width * scale < LOD_BAND_PX and len(st.fills) == 1:
+        lod = max(LOD_BAND_PX, band_line_below_px(st.min_px) if st.outline > 0 else 0.0)
+        if st.kind == "bands" and st.half_width * scale < lod and len(st.fills) == 1:
             self._draw_thin_bands(renderer, frame)
             return
         prog = self.prog
@@ -431,10 +506,11 @@ class _PreparedPattern:
         st, prog, scale = self.stroke, self.thin_prog, frame.view.scale
         # the outline's share at its drawn width (at least ``min_px``): thin bands read as lines
         # of the outline colour rather than pale ones that vanish on a pale ground
-        k = min(st.outline_px(scale) / max(st.half_width * scale, 1e-9), 1.0)
+        hw, o, _ = st.band_px(scale)
+        k = min(o / max(hw, 1e-9), 1.0)
         fill, line = np.array(premultiplied(st.fills[0])), np.array(premultiplied(st.outline_color))
         renderer.set_view_uniforms(prog, frame)
-        set_uniform(prog, "u_half_width_px", st.half_width * scale)
+        set_uniform(prog, "u_half_width_px", hw)
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
         set_uniform(prog, "u_cap", CAPS["butt"])
         set_uniform(prog, "u_color", tuple(float(v) for v in (1 - k) * fill + k * line))

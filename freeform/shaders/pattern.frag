@@ -34,7 +34,10 @@
 // differs between tiles): the distance across the run is
 // s = |offset|, or, beyond a round end, the distance to that end; a cap adds the half-plane
 // beyond the end; a cut is a max() with the strip about its line. Widths thinner than a pixel
-// are drawn a pixel wide and proportionally fainter.
+// are drawn a pixel wide and proportionally fainter. A band's widths are first set by
+// band_widths (stroke.glsl, render/pattern.py's band_widths_px): with an outline minimum, a
+// band under 2 u_min_px + CORE_PX px is widened to that ribbon (up to RIBBON_GROWTH times) or, too
+// dense for one, drawn all outline, a line with the crossings' gaps.
 //
 // Inputs:
 //   v_t, v_s           flat vec3  [px]   the run's lines along and across (pattern.vert)
@@ -46,7 +49,8 @@
 //   u_half_width_px    uniform float  [px]  half-width
 //   u_color            uniform vec4   [premultiplied rgba 0..1]  BANDS 0: line colour
 //   u_outline_px       uniform float  [px]  BANDS: outline width on each long side (times v_k)
-//   u_min_px           uniform float  [px]  BANDS: the thinnest an outline is drawn
+//   u_min_px           uniform float  [px]  BANDS: the thinnest an outline is drawn (and the
+//                                band's widths from it: stroke.glsl's band_widths)
 //   u_gap_px           uniform float  [px]  BANDS: the gap (times v_k); a cut is hw + gap
 //   u_gap_under        uniform int    [bool]  BANDS: the band is cut at the gap (show what lies
 //                                beneath) rather than inside the over band's outline
@@ -62,6 +66,7 @@
 #endif
 #define FRAGMENT 1
 #include "view"
+#include "stroke"
 
 flat in vec3 v_t;
 flat in vec3 v_s;
@@ -90,13 +95,17 @@ void main() {
     // the exact split of a joint along its mitre line (round joints too)
     if (dot(v_p0, X) < 0.0 || dot(v_p1, X) >= 0.0) discard;
     float t = dot(v_t, X);
-    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
 #if BANDS
     float kt = mix(v_k.x, v_k.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));
+    // the widths drawn here (stroke.glsl's band_widths: a ribbon of at least 2 u_min_px +
+    // CORE_PX px, widened up to RIBBON_GROWTH, else a line of the outline colour)
+    vec3 bw = band_widths(u_half_width_px * kt, u_outline_px * kt, u_gap_px * kt, u_min_px);
+    float scale = max(1.0, 0.5 / max(bw.x, 1e-6));
 #else
-    float kt = 1.0;
+    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
+    vec3 bw = vec3(u_half_width_px, 0.0, 0.0);
 #endif
-    float hw = u_half_width_px * scale * kt;
+    float hw = bw.x * scale;
     // beyond a round end: the distance to that end
     float r0 = (v_ends & 4) != 0 ? -t : 0.0;
     float r1 = (v_ends & 8) != 0 ? t - v_len : 0.0;
@@ -106,15 +115,14 @@ void main() {
     float cap = max((v_ends & 1) != 0 ? -t - ext : -1e9, (v_ends & 2) != 0 ? t - v_len - ext : -1e9);
     float sd = max(s - hw, cap);
 #if BANDS
-    // the outline: its width here, at least u_min_px, at most the half-band
-    float o = min(max(u_outline_px * kt, u_min_px) * scale, hw);
-    o = u_outline_px > 0.0 ? o : 0.0;
+    // the outline: its width here (band_widths: at least u_min_px, at most the half-band)
+    float o = bw.y * scale;
     // the core's cut: the gap beyond the over band, narrowed by sin β at a crossing at angle β
     // (|dot| of the run's direction and the over line's normal), so that at a shallow crossing,
     // where the gap runs along the over band for 2w / sin β, it stays a thin line: its area is
     // that of a right-angled crossing's gap
     float sin_b = abs(dot(v_t.xy, v_c0.xy));
-    float cut = hw + u_gap_px * kt * scale * sin_b;
+    float cut = hw + bw.z * scale * sin_b;
     float cut_band = u_gap_under != 0 ? cut : (o > 0.0 ? hw - 0.5 * o : hw);
     // the core: the band less the outline on the long sides and across an open end (a strand
     // that ends is closed by its outline); at a cut the core is cut square where the band is

@@ -26,7 +26,10 @@
 //   a_clip0            in vec4   [world − anchor]  BANDS: the cut (one per run: runs.CLIP_SLOTS),
 //                                two points o0 (xy), o1 (zw) of the over strand's run through a
 //                                crossing where this run is under
-//   u_half_width_px    uniform float  [px]   half the line / band width
+//   u_half_width_px    uniform float  [px]   half the line / band width (a band: its world
+//                                width, drawn as stroke.glsl's band_widths says)
+//   u_outline_px, u_gap_px, u_min_px  uniform float  [px]  BANDS: the outline, gap and outline
+//                                minimum (pattern.frag), for band_widths
 //   u_fills            uniform vec4[MAX_FILLS]  [premultiplied rgba 0..1]  BANDS: fill colours
 //   u_fill_count       uniform int    [count]  BANDS: valid entries of u_fills
 //   u_miter_limit      uniform float  [ratio]  mitre length / half-width allowed (>= 1)
@@ -64,6 +67,9 @@ in vec2 a_k;
 uniform float u_half_width_px;
 uniform float u_miter_limit;
 #if BANDS
+uniform float u_outline_px;
+uniform float u_gap_px;
+uniform float u_min_px;
 #ifndef MAX_FILLS
 #define MAX_FILLS 64
 #endif
@@ -129,15 +135,20 @@ void main() {
     vec2 b = world_to_px(a_ab.zw);
     float len;
     vec2 d = unit(b - a, len);
-    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
 #if BANDS
     vec2 kk = a_k;  // the local width factor at a and at b (1 for one global width)
     v_k = a_k;
+    // the half-widths drawn at a and b (band_widths, as pattern.frag)
+    float hw0 = band_widths(u_half_width_px * kk.x, u_outline_px * kk.x, 0.0, u_min_px).x;
+    float hw1 = band_widths(u_half_width_px * kk.y, u_outline_px * kk.y, 0.0, u_min_px).x;
+    float scale = max(1.0, 0.5 / max(min(hw0, hw1), 1e-6));
 #else
-    vec2 kk = vec2(1.0);
+    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
+    float hw0 = u_half_width_px;
+    float hw1 = u_half_width_px;
 #endif
-    float hw0 = u_half_width_px * scale * kk.x;
-    float hw1 = u_half_width_px * scale * kk.y;
+    hw0 *= scale;
+    hw1 *= scale;
     float hw = max(hw0, hw1);
 
     vec2 n0 = d;

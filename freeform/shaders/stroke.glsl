@@ -15,6 +15,14 @@
 //   END_CAP, END_ROUND, END_MITRE, CAP_BUTT, CAP_ROUND, CAP_SQUARE   [enum]  constants above
 //   AA_PAD           [px]   quad padding beyond the half-width: the coverage ramp reaches 0.5 px
 //                           past the edge, and strokes are drawn single-sampled (pixel centres)
+//   RIBBON_GROWTH    [ratio] how much wider than its world width a band may be drawn to stay a
+//                           ribbon (render/pattern.py's RIBBON_GROWTH, checked equal by a test)
+//   CORE_PX          [px]   the least core of a ribbon (render/pattern.py's CORE_PX)
+//   band_widths(H, O, G, m) -> vec3(hw, o, gap)  [px]  a band's widths as drawn from its world
+//                           half-width H, outline O and gap G in px and the outline minimum m:
+//                           render/pattern.py's band_widths_px, where the rule is explained
+//                           (a ribbon of 2m + CORE_PX px, widened up to RIBBON_GROWTH; else a
+//                           line)
 
 #define END_CAP 0
 #define END_ROUND 1
@@ -23,5 +31,19 @@
 #define CAP_ROUND 1
 #define CAP_SQUARE 2
 #define AA_PAD 0.501
+#define RIBBON_GROWTH 2.0
+#define CORE_PX 2.0
 
 uniform int u_cap;
+
+vec3 band_widths(float H, float O, float G, float m) {
+    float ribbon = 2.0 * m + CORE_PX;
+    float w2 = 0.5 * ribbon;
+    vec3 world = vec3(H, min(O, H), G);
+    vec3 wide = vec3(H, min(max(O, m), H), G);
+    vec3 grown = vec3(w2, O >= H ? w2 : m, G * w2 / max(H, 1e-6));
+    float wl = max(H, 0.5 * m);
+    vec3 line = vec3(wl, wl, G);
+    vec3 r = 2.0 * H >= ribbon ? wide : (2.0 * H * RIBBON_GROWTH >= ribbon ? grown : line);
+    return (m <= 0.0 || O <= 0.0) ? world : r;
+}

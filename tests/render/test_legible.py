@@ -55,8 +55,8 @@ def test_outline_width_in_pixels_holds_at_any_size(ctx, readme, size) -> None:
     look = Look(style="interlaced", fill_faces=False)
     st = stroke_style(readme, look)
     view = fit_view(drawing_bounds(readme, look), (size, size), image_margin(readme, look))
-    o, hw = st.outline_px(view.scale), st.half_width * view.scale
-    # at least a pixel, unless the whole half-band is thinner (then the band is all outline)
-    assert o == pytest.approx(min(max(st.outline * view.scale, look.min_outline_px), hw))
+    hw, o, _ = st.band_px(view.scale)
+    # a pixel on each side of a ribbon, or a line all outline at least a pixel wide
+    assert (o >= look.min_outline_px and hw >= o) or (o == hw and 2 * hw >= look.min_outline_px)
     img = render_image(readme, look, (size, size), ctx=ctx)
     assert _outline_fraction(img, look) > 0.002
