@@ -144,6 +144,7 @@ def design_svg(
     if size is not None:
         k = min(size[0] / bw, size[1] / bh)
         head += f' width="{f(bw * k)}" height="{f(bh * k)}"'
+        layers = at_nominal(layers, k)
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         head + ">",
@@ -156,7 +157,8 @@ def design_svg(
         del parts[-3:]  # no background: only what is cut
         parts += _cut_svg(layers, f)
     elif periodic and look.tile and window == tuple(design_window(design, look)):
-        parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh))
+        k = None if size is None else min(size[0] / bw, size[1] / bh)
+        parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh), k)
     else:
         parts += _drawing_svg(design, look, layers, f, names)
     parts.append("</svg>")
@@ -206,7 +208,26 @@ def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
     return parts
 
 
-def _tile_pattern_svg(design: Design, look, f, box) -> list[str]:
+def at_nominal(layers, px_per_world: float | None) -> tuple:
+    """The layers with their strokes at the widths a PNG of the SVG's nominal size draws
+    (``StrokeStyle.at_scale``: lines and outlines at least ``min_px`` of its pixels, a band
+    widened to a ribbon or drawn as a line, as ``render.pattern.band_widths_px`` says), so
+    that the SVG shown at its ``width``/``height`` looks as the PNG does. A band's local
+    widths (``--band-width local``) are taken at their factor 1: the pixel rule is applied
+    to the layer, not per point as the shader does (a doubt: small rosettes' local bands
+    may stay thinner than the PNG's there)."""
+    from dataclasses import replace
+
+    if px_per_world is None:
+        return tuple(layers)
+    out = []
+    for layer in layers:
+        st = getattr(layer, "stroke", None)
+        out.append(layer if st is None else replace(layer, stroke=st.at_scale(px_per_world)))
+    return tuple(out)
+
+
+def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[str]:
     """A periodic design's tile as a ``<pattern>`` (``export.tile``): pattern space is lattice
     coordinates, its tile the unit square, ``patternTransform`` the lattice (y flipped); the
     content is the wallpaper around the cell drawn through the inverse map, clipped by the
@@ -220,7 +241,7 @@ def _tile_pattern_svg(design: Design, look, f, box) -> list[str]:
     grow = 2.0 * drawing_pad(design, look)
     window = (corners.real.min() - grow, corners.imag.min() - grow,
               corners.real.max() + grow, corners.imag.max() + grow)  # fmt: skip
-    layers = composition_for(design, look, window).scene(design).layers
+    layers = at_nominal(composition_for(design, look, window).scene(design).layers, px_per_world)
     m = pattern_matrix(lat)
     inv = inverse_matrix(m)
     mat = lambda v: " ".join(f"{x:.12g}" for v_ in [v] for x in v_)  # noqa: E731
@@ -338,7 +359,9 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
     by_strand: dict[int, tuple[list, list]] = {}
     for pc in pieces:
         body, core = by_strand.setdefault(pc.strand, ([], []))
-        if o > 0:
+        if o >= w:  # all outline (a band too dense for a ribbon at the nominal size): a line
+            body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
+        elif o > 0:
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
             core.append(
                 _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f)
@@ -351,7 +374,8 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
         parts.append(f'<g id="{prefix}-{s}" class="{prefix}">')
         if body:
             parts.append(f'<path class="outline" fill="{outline}" d="{"".join(body)}"/>')
-        parts.append(f'<path class="band" fill="{fill}" d="{"".join(core)}"/>')
+        if core:
+            parts.append(f'<path class="band" fill="{fill}" d="{"".join(core)}"/>')
         parts.append("</g>")
     parts.append("</g>")
     return parts
