@@ -14,7 +14,11 @@ The rule (our reading of "whole rosette"; the paper gives no algorithm):
 2. A rosette is *whole* when it is drawn (``structure.kept``), its star face exists and it has
    one petal face per polygon vertex (``patch.sizes``): its full ring of petals is closed by
    strands. A rosette at the boundary whose petal is open (no filler closes it) is not whole.
-3. The kept region is the union of the whole rosettes' star and petal faces, with the holes it
+2b. Of the whole rosettes, those that hang on the rest by one neighbour, bridge two, or float
+   apart are dropped (``clean_silhouette``): each kept one touches (through filler faces or
+   strand edges) two kept ones that close a triangle or a quadrilateral of touching kept
+   rosettes with it, and the kept rosettes are one connected piece.
+3. The kept region is the union of the kept whole rosettes' star and petal faces, with the holes it
    encloses: every other face is kept unless it connects, through faces that are not rosette
    faces, to the outside (a strand segment with a face on one side only). So the small stars
    between three rosettes stay, the notches between two petals of one outer rosette, which open
@@ -149,27 +153,148 @@ def pare_to_rosettes(structure) -> Pared:
     return structure.derived.get(("finish", "rosettes"), lambda: _pare(structure))
 
 
+def rosette_contacts(structure, anchor: np.ndarray, left: np.ndarray, right: np.ndarray):
+    """(K, 3) int64 contacts between whole rosettes: rows ``(a, b, c)``, circles a < b and
+    the contact's id c, a contact being a filler face (no rosette's star or petal; c = its
+    face id) edge-adjacent to faces of both, or a strand segment with a face of each on its
+    sides (c = G + the segment's index).
+
+    anchor (G,) bool: the whole rosettes' faces; left, right (P,) int64: the faces on either
+    side of every strand segment (-1: none)."""
+    G = len(anchor)
+    ros = np.where(anchor, face_rosette(structure), -1)
+    filler = face_rosette(structure) < 0
+    seg = np.flatnonzero((left >= 0) & (right >= 0))
+    f, g = left[seg], right[seg]
+    rf, rg = ros[f], ros[g]
+    direct = (rf >= 0) & (rg >= 0) & (rf != rg)
+    rows = [np.stack([np.minimum(rf, rg), np.maximum(rf, rg), G + seg], 1)[direct]]
+    # (filler face, rosette) incidences, each once, then the rosette pairs of each filler
+    inc = np.concatenate([np.stack([g, rf], 1)[(rf >= 0) & filler[g]],
+                          np.stack([f, rg], 1)[(rg >= 0) & filler[f]]])  # fmt: skip
+    inc = np.unique(inc, axis=0) if len(inc) else np.zeros((0, 2), np.int64)
+    starts = np.flatnonzero(np.r_[True, inc[1:, 0] != inc[:-1, 0]]) if len(inc) else []
+    for lo, hi in zip(starts, [*starts[1:], len(inc)], strict=True):
+        rs = inc[lo:hi, 1]
+        if len(rs) > 1:
+            a, b = np.triu_indices(len(rs), 1)
+            face = np.full(len(a), inc[lo, 0])
+            rows.append(np.stack([np.minimum(rs[a], rs[b]), np.maximum(rs[a], rs[b]), face], 1))
+    return np.concatenate(rows).astype(np.int64)
+
+
+def rosette_graph(rosettes: np.ndarray, contacts: np.ndarray):
+    """(R, R) csr 0/1: the whole rosettes (in the order of ``rosettes``) that touch, from the
+    ``(a, b, ...)`` circle pairs of ``rosette_contacts``."""
+    R = len(rosettes)
+    pos = np.full(int(max(rosettes.max(initial=-1), contacts[:, :2].max(initial=-1))) + 2, -1)
+    pos[rosettes] = np.arange(R)
+    a, b = pos[contacts[:, 0]], pos[contacts[:, 1]]
+    ok = (a >= 0) & (b >= 0) & (a != b)
+    adj = coo_matrix((np.ones(int(ok.sum())), (a[ok], b[ok])), shape=(R, R)).tocsr()
+    return ((adj + adj.T) > 0).astype(np.int64).tocsr()
+
+
+def nestled(adj, keep: np.ndarray) -> np.ndarray:
+    """(R,) bool: kept rosettes lying on a triangle or a quadrilateral of kept rosettes that
+    touch in turn (two kept neighbours that touch each other, or a third kept rosette)."""
+    m = adj.multiply(keep[:, None]).multiply(keep[None, :]).tocsr()
+    two = (m @ m).tocsr()  # paths of length 2 (through any kept rosette)
+    out = np.zeros(len(keep), bool)
+    for i in np.flatnonzero(keep):
+        nb = m.indices[m.indptr[i] : m.indptr[i + 1]]
+        if len(nb) < 2:
+            continue
+        tri = m[nb][:, nb].nnz > 0
+        quad = (two[nb][:, nb] - np.eye(len(nb), dtype=np.int64)).max() > 1  # via one besides i
+        out[i] = tri or quad
+    return out
+
+
+def clean_silhouette(rosettes: np.ndarray, contacts: np.ndarray) -> np.ndarray:
+    """(R,) bool: which whole rosettes a clean edge keeps (rule 2b).
+
+    Paring to whole rosettes leaves, at the edge, rosettes that hang on the rest by one
+    neighbour (a tangency), bridge two by a bead each side, or float apart: from a distance
+    the silhouette is a blob with beads on it. Whole rosettes touch only where their circles
+    do (two contacts, the faces at the tangency, for every such pair: rosette_contacts), so
+    the rule is about the touching graph: a rosette is kept when it lies on a triangle or a
+    quadrilateral of kept rosettes (as filler polygons of the complex are): it nestles into
+    the edge between neighbours that touch each other. Others are peeled, round after round,
+    until every kept one does; of what remains the largest connected piece is kept (most
+    rosettes; a tie: the piece with the lowest circle). If peeling would leave nothing (a
+    chain, a handful of rosettes), the largest piece of all whole rosettes is kept.
+    Deterministic: each round peels every rosette that fails at once.
+    """
+    R = len(rosettes)
+    if R == 0:
+        return np.zeros(0, bool)
+    adj = rosette_graph(rosettes, contacts)
+    keep = np.ones(R, bool)
+    while True:
+        drop = keep & ~nestled(adj, keep)
+        if not drop.any():
+            break
+        keep &= ~drop
+    if not keep.any():
+        keep[:] = True
+    sub = np.flatnonzero(keep)
+    _, label = connected_components(adj[sub][:, sub], directed=False)
+    sizes = np.bincount(label)
+    best = max(range(len(sizes)), key=lambda c: (sizes[c], -int(rosettes[sub[label == c]].min())))
+    out = np.zeros(R, bool)
+    out[sub[label == best]] = True
+    return out
+
+
 def _pare(structure) -> Pared:
     st = structure.strands
     G = st.n_faces
-    anchor, rosettes = whole_rosette_faces(structure)
+    whole, rosettes = whole_rosette_faces(structure)
     nxt, nxt_id, strand = _segments(st)
     has_seg = nxt >= 0
     left = _face_of_half_edges(st, np.where(has_seg, st.ids, -1), nxt_id)
     right = _face_of_half_edges(st, nxt_id, np.where(has_seg, st.ids, -1))
-    # rule 3: faces joined across segments (neither side a rosette face), and to the outside
-    # (node G) across segments with a face on one side only
     out = G
     lf, rf = np.where(left >= 0, left, out), np.where(right >= 0, right, out)
+    # rule 2b: a clean silhouette. Rosettes touch through filler faces the region keeps
+    # (rule 3), which depends on the rosettes kept: peel and recompute until nothing changes
+    # (each round keeps a subset of the last, so this ends)
+    contacts = rosette_contacts(structure, whole, left, right)
+    of_face = face_rosette(structure)
+    keep_r = np.ones(len(rosettes), bool)
+    while True:
+        anchor = whole & np.isin(of_face, rosettes[keep_r])
+        face_keep = _region(anchor, has_seg, lf, rf, G)
+        live = (contacts[:, 2] >= G) | face_keep[np.minimum(contacts[:, 2], G - 1)]
+        new = keep_r & clean_silhouette(rosettes, contacts[live & _both(contacts, rosettes,
+                                                                         keep_r), :2])  # fmt: skip
+        if np.array_equal(new, keep_r) or not new.any():
+            break
+        keep_r = new
+    rosettes = rosettes[keep_r]
+    keep_ext = np.r_[face_keep, False]
+    seg_keep = has_seg & (keep_ext[lf] | keep_ext[rf])
+    return _pieces(st, seg_keep, nxt, strand, face_keep, rosettes)
+
+
+def _both(contacts: np.ndarray, rosettes: np.ndarray, keep_r: np.ndarray) -> np.ndarray:
+    """Contacts between two kept rosettes."""
+    k = rosettes[keep_r]
+    return np.isin(contacts[:, 0], k) & np.isin(contacts[:, 1], k)
+
+
+def _region(anchor, has_seg, lf, rf, G) -> np.ndarray:
+    """(G,) bool, rule 3: the anchor faces and every face not joined to the outside (node G)
+    through faces that are not anchors, across strand segments."""
+    out = G
     free = has_seg & ~np.r_[anchor, False][lf] & ~np.r_[anchor, False][rf]
     graph = coo_matrix((np.ones(int(free.sum())), (lf[free], rf[free])), shape=(G + 1, G + 1))
     _, label = connected_components(graph, directed=False)
     face_keep = anchor | (label[:G] != label[out])
     if not anchor.any():
         face_keep[:] = False
-    keep_ext = np.r_[face_keep, False]
-    seg_keep = has_seg & (keep_ext[lf] | keep_ext[rf])
-    return _pieces(st, seg_keep, nxt, strand, face_keep, rosettes)
+    return face_keep
 
 
 def _pieces(st, seg_keep, nxt, strand, face_keep, rosettes) -> Pared:
@@ -311,4 +436,12 @@ def _join_at_tips(st, pieces, rings):
     return out, out_rings, np.asarray(joined, np.int64)
 
 
-__all__ = ["Pared", "face_polygon", "face_rosette", "pare_to_rosettes", "whole_rosette_faces"]
+__all__ = [
+    "Pared",
+    "clean_silhouette",
+    "face_polygon",
+    "face_rosette",
+    "pare_to_rosettes",
+    "rosette_contacts",
+    "whole_rosette_faces",
+]

@@ -19,8 +19,8 @@ from freeform.engine.design import build_design
 from freeform.engine.generators import delaunay
 from freeform.export.svg import design_svg
 from freeform.look import Look
+from freeform.render.band_widths import CORE_PX
 from freeform.render.compose import drawing_bounds, image_margin, stroke_style
-from freeform.render.pattern import CORE_PX
 from freeform.render.view import fit_view
 
 #: nominal pixels of rounding allowed on a width (numbers are written to 1e-6 of the drawing)

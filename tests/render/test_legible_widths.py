@@ -21,8 +21,9 @@ import numpy as np
 import pytest
 
 from freeform.render import Background, Scene, View, render
-from freeform.render import pattern as pattern_mod
-from freeform.render.pattern import StrokeStyle, band_line_below_px, band_widths_px, pattern_layer
+from freeform.render import band_widths as widths_mod
+from freeform.render.band_widths import band_line_below_px, band_widths_px
+from freeform.render.pattern import StrokeStyle, pattern_layer
 from freeform.render.runs import StrandNet
 from freeform.render.scene import to_uint8
 
@@ -114,7 +115,7 @@ def test_the_rule_is_continuous_where_a_ribbon_widens_and_monotone() -> None:
     """At the first case's edge the widened ribbon is the same; the drawn width never
     shrinks as the world width grows (a zoom never thins a band)."""
     m = 1.0
-    edge = 0.5 * (2 * m + pattern_mod.CORE_PX)
+    edge = 0.5 * (2 * m + widths_mod.CORE_PX)
     lo, hi = band_widths_px(edge - 1e-9, edge / 4, 0.1, m), band_widths_px(edge, edge / 4, 0.1, m)
     assert np.allclose(lo[:2], hi[:2], atol=1e-6)
     hws = np.linspace(0.1, 20, 400)
@@ -122,7 +123,7 @@ def test_the_rule_is_continuous_where_a_ribbon_widens_and_monotone() -> None:
     assert np.all(np.diff(drawn) >= -1e-12)
     # widened by RIBBON_GROWTH at most
     assert max(d / h for d, h in zip(drawn, hws, strict=True) if d != max(h, m / 2)) <= (
-        pattern_mod.RIBBON_GROWTH + 1e-9
+        widths_mod.RIBBON_GROWTH + 1e-9
     )
 
 
@@ -131,7 +132,7 @@ def test_the_shaders_use_the_same_constants() -> None:
     src = files("freeform.shaders").joinpath("stroke.glsl").read_text()
     for name in ("RIBBON_GROWTH", "CORE_PX"):
         m = re.search(rf"#define {name} ([0-9.]+)", src)
-        assert m and float(m.group(1)) == getattr(pattern_mod, name), name
+        assert m and float(m.group(1)) == getattr(widths_mod, name), name
 
 
 @pytest.mark.parametrize("px_per_ell", [5.2, 7.7])

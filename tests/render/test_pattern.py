@@ -240,7 +240,7 @@ def _flat(img: np.ndarray, r: int = 2) -> np.ndarray:
 def test_filled_image_uses_only_palette_colours(ctx, free, name, style) -> None:
     img = render_image(free, Look(style=style, palette=name), (200, 200), ctx=ctx)
     flat = _flat(img)
-    assert flat.mean() > 0.4
+    assert flat.mean() > 0.35  # (the pared drawing fills less of the image than a square)
     allowed = {tuple(to_uint8(c)) for c in palette(name).all_colors()}
     seen = {tuple(c) for c in np.unique(img[flat], axis=0)}
     assert seen <= allowed, seen - allowed
@@ -504,7 +504,7 @@ def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
     # world widths (the pixel minimum of the outline changes the exact drawing's mean colour;
     # the thin path then draws the outline's share at that width: test_legible.py)
     look = Look(style="interlaced", fill_faces=False, min_outline_px=0.0)
-    size = (120, 120)
+    size = (100, 100)
     assert (
         stroke_style(free, look).half_width
         * fit_view(scene_for(free, look).world_bounds(), size, look.margin).scale
