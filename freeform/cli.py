@@ -233,6 +233,13 @@ def look_from_args(a: argparse.Namespace):
     return Look(**values(Look, a, LOOK_FLAGS)).validated()
 
 
+def look_for_design(look, a: argparse.Namespace, d: Design):
+    """The look with the design's geometry defaults for flags not given (look.py)."""
+    from .look import look_for_geometry
+
+    return look_for_geometry(look, d.structure.packing.geometry, values(Look, a, LOOK_FLAGS))
+
+
 def _circles_limit(svg: bool) -> str:
     """The limit on a wallpaper's circles: an SVG holds them all at once, a PNG is drawn tile
     by tile (render.stamped: memory bounded by one tile's periods, time by their number)."""
@@ -314,6 +321,7 @@ def cmd_render(a: argparse.Namespace) -> int:
     size = parse_size(a.size)
     check_output(out)
     d = design_from_args(a)
+    look = look_for_design(look, a, d)
     if look.tile and not d.periodic:
         raise ParameterError(
             "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"

@@ -8,7 +8,8 @@ definition. Widths are fractions of the design's median strand segment length �
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from collections.abc import Iterable
+from dataclasses import dataclass, field, fields, replace
 
 from .engine.errors import ParameterError
 
@@ -178,3 +179,21 @@ class Look:
             except ValueError as e:
                 raise ParameterError(f"--background: {e}") from None
         return self
+
+
+#: what a geometry draws by default, for fields the user did not give (a flag given always
+#: wins): the Poincaré disk's rosettes shrink a hundredfold toward the rim, so its ℓ (the
+#: median segment, the unit of every width) is the rim's and one global band width leaves
+#: hairlines at the centre; local widths give each rosette the look's width in its own scale
+GEOMETRY_LOOKS: dict[str, dict[str, object]] = {"disk": {"band_local": True}}
+
+
+def look_for_geometry(look: Look, geometry: str, given: Iterable[str]) -> Look:
+    """The look with ``geometry``'s defaults (``GEOMETRY_LOOKS``) for the fields not in
+    ``given`` (the fields the command line or a file set; ``band_width`` counts for
+    ``band_local``, its word)."""
+    given = set(given)
+    if "band_width" in given:
+        given.add("band_local")
+    extra = {k: v for k, v in GEOMETRY_LOOKS.get(geometry, {}).items() if k not in given}
+    return replace(look, **extra) if extra else look

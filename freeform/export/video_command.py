@@ -54,7 +54,7 @@ def add_command(subparsers, design_options, look_options) -> None:
 
 
 def cmd_video(a) -> int:
-    from freeform.cli import _summary, design_from_args, look_from_args, parse_size
+    from freeform.cli import _summary, design_from_args, look_for_design, look_from_args, parse_size
     from freeform.engine.fallbacks import warn_fallbacks
     from freeform.viewer.cli import animation_from_args
 
@@ -69,6 +69,7 @@ def cmd_video(a) -> int:
     sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
     anim = loop_animation(anim, a.seconds, sweeps)
     d = design_from_args(a)
+    look = look_for_design(look, a, d)
     if d.params.tau_auto and anim.tau.enabled:  # one optimised τ field; a moving start would
         anim = replace(anim, tau=replace(anim.tau, enabled=False))  # re-optimise every frame
         print("freeform: note: --tau auto keeps the optimised per-circle τ; only θ moves",

@@ -395,7 +395,9 @@ class _PreparedPattern:
             return
         st, scale = self.stroke, frame.view.scale
         lod = max(LOD_BAND_PX, band_line_below_px(st.min_px) if st.outline > 0 else 0.0)
-        if st.kind == "bands" and st.half_width * scale < lod and len(st.fills) == 1:
+        ws = self.layer.width_scale  # local widths: thin only if the widest band is
+        kmax = 1.0 if ws is None or not len(ws) else float(np.max(ws))
+        if st.kind == "bands" and st.half_width * scale * kmax < lod and len(st.fills) == 1:
             self._draw_thin_bands(renderer, frame)
             return
         prog = self.prog

@@ -15,6 +15,8 @@ from freeform.render.scene import rgba
 
 #: the local band width's range, as a multiple of the global one
 LOCAL_WIDTH_RANGE = (0.3, 1.0)
+#: the disk's local factor (each rosette's own ℓ over the design's) is capped at this
+DISK_LOCAL_MAX = 100.0
 #: the local factor is 1 at this percentile of the strand vertices' blended ℓ (and capped there)
 LOCAL_WIDTH_PERCENTILE = 75
 
@@ -31,7 +33,8 @@ def local_width_scale(structure: Structure) -> np.ndarray:
     The factor is 1 at the :data:`LOCAL_WIDTH_PERCENTILE` of the strand vertices and clipped to
     :data:`LOCAL_WIDTH_RANGE`: the larger rosettes keep the look's width, smaller ones narrow
     in proportion (doubt: the fourth power, the percentile and the clip are chosen by eye on
-    uniform-sampled designs, where order-8 rosettes sit beside order-16 ones).
+    uniform-sampled designs, where order-8 rosettes sit beside order-16 ones). In the
+    Poincaré disk the factor is ℓ_i over the design's ℓ instead (up to ``DISK_LOCAL_MAX``).
     """
 
     def make() -> np.ndarray:
@@ -68,6 +71,13 @@ def local_width_scale(structure: Structure) -> np.ndarray:
         d, j = d.reshape(len(z), k), j.reshape(len(z), k)
         g = np.exp(-((d / r[j]) ** 4)) + 1e-12
         blend = (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
+        if structure.packing.geometry == "disk":
+            # the Poincaré disk: rosettes shrink a hundredfold toward the rim, and ℓ (the
+            # median segment, the global width's unit) is the rim's; each rosette takes its
+            # own ℓ_i, the look's width in the model's local scale (wider at the centre)
+            d = np.abs(z[b[inner]] - z[a[inner]])
+            ell = float(np.median(d[d > 0])) if np.any(d > 0) else 1.0
+            return np.clip(blend / ell, LOCAL_WIDTH_RANGE[0], DISK_LOCAL_MAX)
         # 1 at the larger rosettes (the look's band width is theirs): only smaller ones narrow
         ref = np.percentile(blend[st.ids], LOCAL_WIDTH_PERCENTILE)
         return np.clip(blend / ref, *LOCAL_WIDTH_RANGE)
@@ -111,4 +121,10 @@ def rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.n
 ROSETTE_HUE_SPAN = 0.75
 
 
-__all__ = ["LOCAL_WIDTH_PERCENTILE", "LOCAL_WIDTH_RANGE", "local_width_scale", "rosette_colors"]
+__all__ = [
+    "DISK_LOCAL_MAX",
+    "LOCAL_WIDTH_PERCENTILE",
+    "LOCAL_WIDTH_RANGE",
+    "local_width_scale",
+    "rosette_colors",
+]
