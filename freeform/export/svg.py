@@ -144,7 +144,8 @@ def design_svg(
     if size is not None:
         k = min(size[0] / bw, size[1] / bh)
         head += f' width="{f(bw * k)}" height="{f(bh * k)}"'
-        layers = at_nominal(layers, k)
+        if mode == "paint":  # (cut: the design's own widths, whatever the size)
+            layers = at_nominal(layers, k)
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         head + ">",
