@@ -254,5 +254,16 @@ def app_from_args(a: argparse.Namespace):
     else:
         cx, stored = load(source)  # quick; a bad file or option fails here, before a window
         state.params = params_from_args(a, stored)
+        state.look = _look_for(state.look, a, state.params.geometry)
         initial = BuildRequest(source, state.params, complex=cx)
     return App(state, opt, initial)
+
+
+def _look_for(look, a: argparse.Namespace, geometry: str):
+    """The look with the geometry's defaults for flags not given (look.look_for_geometry:
+    the disk's local band widths)."""
+    from freeform.cli import LOOK_FLAGS
+    from freeform.look import Look, look_for_geometry
+    from freeform.options import values
+
+    return look_for_geometry(look, geometry, values(Look, a, LOOK_FLAGS))

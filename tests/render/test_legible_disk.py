@@ -88,3 +88,13 @@ def test_the_cli_draws_the_disk_with_local_widths_by_default(tmp_path) -> None:
         out[name] = read_png(path)
     assert np.array_equal(out["default"], out["local"])
     assert not np.array_equal(out["default"], out["global"])
+
+
+@pytest.mark.parametrize("extra, local", [([], True), (["--band-width", "0.2"], False)])
+def test_the_viewer_starts_the_disk_with_local_widths_unless_given(extra, local) -> None:
+    from freeform.cli import build_parser
+    from freeform.viewer.cli import app_from_args
+
+    args = ["view", "--complex", "heptagonal", "--rings", "3", "--geometry", "disk", "--layers",
+            "1", *extra]  # fmt: skip
+    assert app_from_args(build_parser().parse_args(args)).state.look.band_local is local
