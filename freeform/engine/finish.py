@@ -169,17 +169,21 @@ def rosette_contacts(structure, anchor: np.ndarray, left: np.ndarray, right: np.
     rf, rg = ros[f], ros[g]
     direct = (rf >= 0) & (rg >= 0) & (rf != rg)
     rows = [np.stack([np.minimum(rf, rg), np.maximum(rf, rg), G + seg], 1)[direct]]
-    # (filler face, rosette) incidences, each once, then the rosette pairs of each filler
-    inc = np.concatenate([np.stack([g, rf], 1)[(rf >= 0) & filler[g]],
-                          np.stack([f, rg], 1)[(rg >= 0) & filler[f]]])  # fmt: skip
-    inc = np.unique(inc, axis=0) if len(inc) else np.zeros((0, 2), np.int64)
-    starts = np.flatnonzero(np.r_[True, inc[1:, 0] != inc[:-1, 0]]) if len(inc) else []
-    for lo, hi in zip(starts, [*starts[1:], len(inc)], strict=True):
-        rs = inc[lo:hi, 1]
-        if len(rs) > 1:
-            a, b = np.triu_indices(len(rs), 1)
-            face = np.full(len(a), inc[lo, 0])
-            rows.append(np.stack([np.minimum(rs[a], rs[b]), np.maximum(rs[a], rs[b]), face], 1))
+    # (filler face, rosette) incidences, each once (sorted by face), then the rosette pairs of
+    # each filler: incidence i with i + off while both are of one face
+    inc_f = np.concatenate([g[(rf >= 0) & filler[g]], f[(rg >= 0) & filler[f]]])
+    inc_r = np.concatenate([rf[(rf >= 0) & filler[g]], rg[(rg >= 0) & filler[f]]])
+    big = int(max(ros.max(initial=0), 0)) + 1
+    key = np.unique(inc_f.astype(np.int64) * big + inc_r)
+    inc_f, inc_r = key // big, key % big
+    off = 1
+    while off < len(key):
+        same = inc_f[off:] == inc_f[:-off]
+        if not same.any():
+            break
+        a, b = inc_r[:-off][same], inc_r[off:][same]
+        rows.append(np.stack([np.minimum(a, b), np.maximum(a, b), inc_f[off:][same]], 1))
+        off += 1
     return np.concatenate(rows).astype(np.int64)
 
 
@@ -197,18 +201,19 @@ def rosette_graph(rosettes: np.ndarray, contacts: np.ndarray):
 
 def nestled(adj, keep: np.ndarray) -> np.ndarray:
     """(R,) bool: kept rosettes lying on a triangle or a quadrilateral of kept rosettes that
-    touch in turn (two kept neighbours that touch each other, or a third kept rosette)."""
-    m = adj.multiply(keep[:, None]).multiply(keep[None, :]).tocsr()
-    two = (m @ m).tocsr()  # paths of length 2 (through any kept rosette)
-    out = np.zeros(len(keep), bool)
-    for i in np.flatnonzero(keep):
-        nb = m.indices[m.indptr[i] : m.indptr[i + 1]]
-        if len(nb) < 2:
-            continue
-        tri = m[nb][:, nb].nnz > 0
-        quad = (two[nb][:, nb] - np.eye(len(nb), dtype=np.int64)).max() > 1  # via one besides i
-        out[i] = tri or quad
-    return out
+    touch in turn. With M the kept touching graph and T = M² (paths of length two): i is on a
+    triangle when a neighbour j also has a common neighbour with it (T ∘ M ≠ 0 in row i), on a
+    quadrilateral i-b-j-d when some j ≠ i is reached by two paths of length two (T[i, j] ≥ 2)."""
+    k = keep.astype(np.int64)
+    m = adj.multiply(k[:, None]).multiply(k[None, :]).tocsr()
+    t = (m @ m).tocsr()
+    t.setdiag(0)
+    t.eliminate_zeros()
+    tri = np.diff(t.multiply(m).tocsr().indptr) > 0
+    quad = np.zeros(len(keep), bool)
+    rows = np.repeat(np.arange(len(keep)), np.diff(t.indptr))
+    quad[rows[t.data >= 2]] = True
+    return keep & (tri | quad)
 
 
 def clean_silhouette(rosettes: np.ndarray, contacts: np.ndarray) -> np.ndarray:
