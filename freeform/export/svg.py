@@ -212,11 +212,14 @@ def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
 def at_nominal(layers, px_per_world: float | None) -> tuple:
     """The layers with their strokes at the widths a PNG of the SVG's nominal size draws
     (``StrokeStyle.at_scale``: lines and outlines at least ``min_px`` of its pixels, a band
-    widened to a ribbon or drawn as a line, as ``render.pattern.band_widths_px`` says), so
-    that the SVG shown at its ``width``/``height`` looks as the PNG does. A band's local
-    widths (``--band-width local``) are taken at their factor 1: the pixel rule is applied
-    to the layer, not per point as the shader does (a doubt: small rosettes' local bands
-    may stay thinner than the PNG's there)."""
+    widened to a ribbon or drawn as a line, as ``render.band_widths`` says), so that the SVG
+    shown at its ``width``/``height`` looks as the PNG does.
+
+    Not for bands with local widths (``--band-width local``): the PNG applies the rule per
+    pixel to the local width, but an SVG piece scales its width, outline and gap by one
+    factor per point, and the rule at the global width would turn wide local bands (the
+    disk's centre) into lines. Those keep their world widths (a doubt: their thinnest
+    outlines may then be under a nominal pixel)."""
     from dataclasses import replace
 
     if px_per_world is None:
@@ -224,7 +227,14 @@ def at_nominal(layers, px_per_world: float | None) -> tuple:
     out = []
     for layer in layers:
         st = getattr(layer, "stroke", None)
-        out.append(layer if st is None else replace(layer, stroke=st.at_scale(px_per_world)))
+        local = (
+            st is not None
+            and st.kind == "bands"
+            and getattr(layer, "width_scale", None) is not None
+        )
+        out.append(
+            layer if st is None or local else replace(layer, stroke=st.at_scale(px_per_world))
+        )
     return tuple(out)
 
 

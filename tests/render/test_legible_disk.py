@@ -98,3 +98,19 @@ def test_the_viewer_starts_the_disk_with_local_widths_unless_given(extra, local)
     args = ["view", "--complex", "heptagonal", "--rings", "3", "--geometry", "disk", "--layers",
             "1", *extra]  # fmt: skip
     assert app_from_args(build_parser().parse_args(args)).state.look.band_local is local
+
+
+def test_the_disk_svg_at_its_size_keeps_the_centre_ribbons(disk) -> None:
+    """A disk SVG with local widths and a nominal size: the wide central bands keep their
+    cores (the pixel rule at the global, rim-sized width would make every band a line)."""
+    from freeform.export.svg import design_svg
+
+    look = Look(band_local=True)
+    text = design_svg(disk, look, SIZE)
+    groups = text.count('class="strand"')
+    assert groups >= 1 and text.count('class="band"') == groups
+    # the control: at the SVG's nominal scale the global width is too thin for a ribbon
+    vb = [float(v) for v in text.split('viewBox="')[1].split('"')[0].split()]
+    k = float(text.split(' width="')[1].split('"')[0]) / vb[2]
+    st = stroke_style(disk, look).at_scale(k)
+    assert st.outline == st.half_width
