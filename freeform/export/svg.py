@@ -154,9 +154,12 @@ def design_svg(
     if periodic:
         lat = design.structure.packing.lattice
         head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
+    k = None  # pixels of the nominal size per world unit (paint mode: widths as the PNG's)
     if size is not None:
         k = min(size[0] / bw, size[1] / bh)
         head += f' width="{f(bw * k)}" height="{f(bh * k)}"'
+        if mode == "paint" and not uses:  # (cut: the design's own widths, whatever the size)
+            layers = at_nominal(layers, k)
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         head + ">",
@@ -169,9 +172,9 @@ def design_svg(
         del parts[-3:]  # no background: only what is cut
         parts += _cut_svg(layers, f)
     elif uses:
-        parts += wallpaper_svg(design, look, tuple(window), f)
+        parts += wallpaper_svg(design, look, tuple(window), f, k)
     elif periodic and look.tile and window == tuple(design_window(design, look)):
-        parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh))
+        parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh), k)
     else:
         parts += _drawing_svg(design, look, layers, f, names)
     parts.append("</svg>")
@@ -221,9 +224,10 @@ def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
     return parts
 
 
-def wallpaper_svg(design: Design, look, window, f) -> list[str]:
+def wallpaper_svg(design: Design, look, window, f, px_per_world=None) -> list[str]:
     """A periodic design's window as one period in ``<defs>`` (faces, strands) and a
-    ``<use>`` of each per period that reaches the window (``render.stamped``'s copies)."""
+    ``<use>`` of each per period that reaches the window (``render.stamped``'s copies); the
+    strokes at the widths of the nominal size's pixels when there is one (:func:`at_nominal`)."""
     from dataclasses import replace
 
     from freeform.render.stamped import StampedScene
@@ -237,7 +241,7 @@ def wallpaper_svg(design: Design, look, window, f) -> list[str]:
         ("faces", replace(layer, stroke=None)),
         ("strands", replace(layer, faces=None)),
     ):
-        drawn = _drawing_svg(design, look, [part], f)
+        drawn = _drawing_svg(design, look, list(at_nominal([part], px_per_world)), f)
         if drawn:
             parts += [f'<g id="period-{name}">', *drawn, "</g>"]
             groups.append(name)
@@ -262,7 +266,36 @@ def svg_copies(scene, window) -> np.ndarray:
     return translations(scene.lattice, window, (x0 - d, y0 - d, x1 + d, y1 + d))
 
 
-def _tile_pattern_svg(design: Design, look, f, box) -> list[str]:
+def at_nominal(layers, px_per_world: float | None) -> tuple:
+    """The layers with their strokes at the widths a PNG of the SVG's nominal size draws
+    (``StrokeStyle.at_scale``: lines and outlines at least ``min_px`` of its pixels, a band
+    widened to a ribbon or drawn as a line, as ``render.band_widths`` says), so that the SVG
+    shown at its ``width``/``height`` looks as the PNG does.
+
+    Not for bands with local widths (``--band-width local``): the PNG applies the rule per
+    pixel to the local width, but an SVG piece scales its width, outline and gap by one
+    factor per point, and the rule at the global width would turn wide local bands (the
+    disk's centre) into lines. Those keep their world widths (a doubt: their thinnest
+    outlines may then be under a nominal pixel)."""
+    from dataclasses import replace
+
+    if px_per_world is None:
+        return tuple(layers)
+    out = []
+    for layer in layers:
+        st = getattr(layer, "stroke", None)
+        local = (
+            st is not None
+            and st.kind == "bands"
+            and getattr(layer, "width_scale", None) is not None
+        )
+        out.append(
+            layer if st is None or local else replace(layer, stroke=st.at_scale(px_per_world))
+        )
+    return tuple(out)
+
+
+def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[str]:
     """A periodic design's tile as a ``<pattern>`` (``export.tile``): pattern space is lattice
     coordinates, its tile the unit square, ``patternTransform`` the lattice (y flipped); the
     content is the wallpaper around the cell drawn through the inverse map, clipped by the
@@ -276,7 +309,7 @@ def _tile_pattern_svg(design: Design, look, f, box) -> list[str]:
     grow = 2.0 * drawing_pad(design, look)
     window = (corners.real.min() - grow, corners.imag.min() - grow,
               corners.real.max() + grow, corners.imag.max() + grow)  # fmt: skip
-    layers = composition_for(design, look, window).scene(design).layers
+    layers = at_nominal(composition_for(design, look, window).scene(design).layers, px_per_world)
     m = pattern_matrix(lat)
     inv = inverse_matrix(m)
     mat = lambda v: " ".join(f"{x:.12g}" for v_ in [v] for x in v_)  # noqa: E731
@@ -394,7 +427,9 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
     by_strand: dict[int, tuple[list, list]] = {}
     for pc in pieces:
         body, core = by_strand.setdefault(pc.strand, ([], []))
-        if o > 0:
+        if o >= w:  # all outline (a band too dense for a ribbon at the nominal size): a line
+            body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
+        elif o > 0:
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
             core.append(
                 _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f)
@@ -407,7 +442,8 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
         parts.append(f'<g id="{prefix}-{s}" class="{prefix}">')
         if body:
             parts.append(f'<path class="outline" fill="{outline}" d="{"".join(body)}"/>')
-        parts.append(f'<path class="band" fill="{fill}" d="{"".join(core)}"/>')
+        if core:
+            parts.append(f'<path class="band" fill="{fill}" d="{"".join(core)}"/>')
         parts.append("</g>")
     parts.append("</g>")
     return parts

@@ -36,6 +36,7 @@ from typing import Literal
 import moderngl
 import numpy as np
 
+from freeform.render.band_widths import band_widths_px
 from freeform.render.copies import Copies
 from freeform.render.faces import FaceFill
 from freeform.render.instances import quad_indices, split_rows
@@ -43,11 +44,10 @@ from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, bui
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
 from freeform.render.tables import layer_tables, width_factors
 from freeform.render.target import Frame, set_uniform
+from freeform.render.thin_bands import ThinBands
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64
-#: bands with a half-width below this many pixels are drawn as lines in their mean colour
-LOD_BAND_PX = 0.75
 
 
 @dataclass(frozen=True)
@@ -75,6 +75,8 @@ class StrokeStyle:
     min_px : the thinnest a band's outline or a line is drawn, in device pixels, at any zoom
              (a look's ``min_outline_px``): an outline of 0.05 ℓ is under a pixel at the
              default size and would fade to a grey; it keeps its width in world units above.
+             A band narrower than the ribbon this needs is widened or drawn as a line
+             (``band_widths_px``).
     """
 
     kind: Literal["lines", "bands"] = "lines"
@@ -118,21 +120,34 @@ class StrokeStyle:
         hw = self.half_width if self.units == "px" else self.half_width * px_per_world
         return max(hw, 0.5 * self.min_px) if self.kind == "lines" else hw
 
+    def band_px(self, px_per_world: float) -> tuple[float, float, float]:
+        """A band's ``(half_width, outline, gap)`` as drawn, in pixels, under a view's scale
+        (``band_widths_px``: a ribbon with an outline of at least ``min_px``, or a line)."""
+        s = px_per_world
+        return band_widths_px(self.half_width * s, self.outline * s, self.gap * s, self.min_px)
+
     def outline_px(self, px_per_world: float) -> float:
-        """A band's outline width in pixels under a view's scale: at least ``min_px`` (none
-        stays none), at most the half-width."""
-        if self.outline <= 0:
-            return 0.0
-        o = max(self.outline * px_per_world, self.min_px)
-        return min(o, self.half_width * px_per_world)
+        """A band's outline width in pixels under a view's scale (``band_px``): at least
+        ``min_px`` (none stays none), at most the drawn half-width."""
+        return self.band_px(px_per_world)[1]
 
     def band_cut_px(self, px_per_world: float) -> float:
-        """``band_cut`` in pixels, with the outline at its drawn width (``outline_px``)."""
-        w = self.half_width * px_per_world
+        """``band_cut`` in pixels, at the drawn widths (``band_px``)."""
+        w, o, gap = self.band_px(px_per_world)
         if self.gap_fill == "under":
-            return w + self.gap * px_per_world
-        o = self.outline_px(px_per_world)
+            return w + gap
         return w - 0.5 * o if o > 0 else w
+
+    def at_scale(self, px_per_world: float) -> StrokeStyle:
+        """The style with the widths drawn at this scale, in world units (an SVG at its nominal
+        size: the same widths as a PNG of that size); lines: at least ``min_px`` wide."""
+        s = px_per_world
+        if self.units == "px" or s <= 0 or not np.isfinite(s):
+            return self
+        if self.kind == "lines":
+            return replace(self, half_width=self.half_width_px(s) / s)
+        w, o, gap = self.band_px(s)
+        return replace(self, half_width=w / s, outline=min(o / s, w / s), gap=gap / s)
 
     @property
     def united(self) -> bool:
@@ -238,13 +253,9 @@ _LINE_DYN = "4f 4f/i"
 _LINE_ATTRS = ("a_ab", "a_nbr")
 
 
-class _PreparedPattern(Copies):
+class _PreparedPattern(Copies, ThinBands):
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
-
-    #: bands thinner than this are drawn as lines (``LOD_BAND_PX``; a period texture drawn k
-    #: times finer than its image asks for k times as many, render.period_texture)
-    thin_px = LOD_BAND_PX
 
     def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None):
         # tables: the layer's ``render.tables.LayerTables``, computed beforehand (off the
@@ -257,7 +268,6 @@ class _PreparedPattern(Copies):
         self.stroke = layer.stroke
         self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
         self.fill_vao = self.fill_pos = None
-        self._thin_vao = self._thin_vao_for = None
         # instancing hooks (render.stamped): the copies' translations, drawn as GL instances
         self.copies = self.copy_buf = self.run_ibo = None
         self._copies_px = None  # the view scale the copy buffer was written for
@@ -410,7 +420,7 @@ class _PreparedPattern(Copies):
         if self.stroke is None or not self.count:
             return
         st, scale = self.stroke, frame.view.scale
-        if st.kind == "bands" and st.half_width * scale < self.thin_px and len(st.fills) == 1:
+        if self._thin(scale):
             self._draw_thin_bands(renderer, frame)
             return
         prog = self.prog
@@ -441,44 +451,6 @@ class _PreparedPattern(Copies):
         renderer.begin_composite(frame)
         set_uniform(self.comp, "u_color", premultiplied(st.color))
         renderer.composite(self.comp, frame)
-
-    def _draw_thin_bands(self, renderer, frame: Frame) -> None:
-        """Bands thinner than ``2 · LOD_BAND_PX`` pixels: their outline, cuts and gaps are
-        below a pixel, so they are drawn as lines (butt ends) in the band's mean colour (fill
-        and outline mixed by area), which costs less than half as much per pixel."""
-        if self._thin_vao is None or self._thin_vao_for is not self.run_vao:
-            if self._thin_vao is not None:
-                self._objs.remove(self._thin_vao)
-                self._thin_vao.release()
-            copies = {} if self.copy_buf is None else {"COPIES": 1}
-            self.thin_prog = renderer.program(
-                "pattern.vert", "pattern.frag", {"BANDS": 0, "COVERAGE": 0, **copies}
-            )
-            pad, d = f"{16 * CLIP_SLOTS}x", "/i" if self.copy_buf is None else "/v"
-            ibo = {"index_buffer": self.run_ibo, "index_element_size": 4} if copies else {}
-            self._thin_vao = self._own(
-                self.ctx.vertex_array(
-                    self.thin_prog,
-                    [
-                        (self.run_buf, f"4f 4f {pad}{d}", "a_ab", "a_nbr"),
-                        (self.flag_buf, "1i" + d, "a_flags"),
-                        *self._copy_attr(),
-                    ],
-                    **ibo,
-                )
-            )
-            self._thin_vao_for = self.run_vao
-        st, prog, scale = self.stroke, self.thin_prog, frame.view.scale
-        # the outline's share at its drawn width (at least ``min_px``): thin bands read as lines
-        # of the outline colour rather than pale ones that vanish on a pale ground
-        k = min(st.outline_px(scale) / max(st.half_width * scale, 1e-9), 1.0)
-        fill, line = np.array(premultiplied(st.fills[0])), np.array(premultiplied(st.outline_color))
-        renderer.set_view_uniforms(prog, frame)
-        set_uniform(prog, "u_half_width_px", st.half_width * scale)
-        set_uniform(prog, "u_miter_limit", float(st.miter_limit))
-        set_uniform(prog, "u_cap", CAPS["butt"])
-        set_uniform(prog, "u_color", tuple(float(v) for v in (1 - k) * fill + k * line))
-        self._render_runs(self._thin_vao, frame)
 
     def release(self) -> None:
         for obj in reversed(self._objs):

@@ -25,9 +25,10 @@ def _full_svg(design, look) -> str:
     """The SVG as it was before: every period's faces and strands written out."""
     saved = svgmod.wallpaper_svg
 
-    def every_period(design, look, window, f):
+    def every_period(design, look, window, f, px_per_world=None):
         comp = svgmod.composition_for(design, look, window)
-        return svgmod._drawing_svg(design, look, comp.scene(design).layers, f, comp.names)
+        layers = svgmod.at_nominal(comp.scene(design).layers, px_per_world)
+        return svgmod._drawing_svg(design, look, layers, f, comp.names)
 
     svgmod.wallpaper_svg = every_period
     try:
