@@ -25,16 +25,19 @@ def test_exhibition_cycles_designs_with_a_fade(view, tmp_path):
 
 
 def test_exhibition_memory_stays_flat(view):
+    """A run of hundreds of designs: after the first third (first uses of programs, glyphs,
+    compiled kernels and the allocator's pools: about 16 MiB over the first ~80 designs,
+    measured) the resident memory stays flat; a leak of one design's arrays per design shown
+    would add megabytes a hundred designs."""
     args = [*DESIGN, *EXHIBIT, "--interval", "0.3", "--memory-log", "0.5"]
-    short = view(*args, "--frames", "40")
-    long = view(*args, "--frames", "250", timeout=240)
-    assert short.returncode == 0 and long.returncode == 0, long.stderr
-    n_short = len(short.lines("exhibition: showing"))
-    n_long = len(long.lines("exhibition: showing"))
-    assert n_long >= 3 * n_short and n_long >= 30, (n_short, n_long)
-    assert long.peak_mb() <= 1.05 * short.peak_mb(), (short.peak_mb(), long.peak_mb())
-    rss = long.rss_mb()
-    assert len(rss) >= 4 and rss[-1] <= 1.05 * rss[1], rss
+    run = view(*args, "--frames", "1200", timeout=240)
+    assert run.returncode == 0, run.stderr
+    n = len(run.lines("exhibition: showing"))
+    assert n >= 200, n
+    rss = run.rss_mb()
+    assert len(rss) >= 12, rss
+    warm = rss[len(rss) // 3]
+    assert rss[-1] <= 1.03 * warm and run.peak_mb() <= 1.05 * warm, (warm, rss[-1], rss)
 
 
 def test_a_broken_design_file_in_the_playlist_is_skipped(view, tmp_path):
