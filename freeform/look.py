@@ -127,6 +127,12 @@ class Look:
         "where --show's stages go: over the motifs, under the bands, or instead of the motifs",
         choices=SHOW_MODES,
     )
+    globe_back: str = _opt(
+        "dim",
+        "a design on the sphere: its back hemisphere dimmed behind the globe's translucent "
+        "body, or hidden",
+        choices=("dim", "hide"),
+    )
     min_outline_px: float = _opt(
         1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
     )

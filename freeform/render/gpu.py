@@ -42,6 +42,13 @@ PROGRAMS: tuple[tuple[str, str, dict], ...] = (
     ("fullscreen.vert", "composite.frag", {}),  # a translucent line layer's union
     ("fill.vert", "fill.frag", {}),  # faces
 )
+#: the globe's programs (render/globe_draw.py: designs on the sphere, projected on the GPU)
+PROGRAMS += (
+    ("pattern.vert", "pattern.frag", {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1}),  # globe lines
+    ("pattern.vert", "pattern.frag", {"BANDS": 1, "COVERAGE": 0, "GLOBE": 1}),  # globe bands
+    ("globe_fill.vert", "globe_fill.frag", {}),  # globe faces
+    ("fullscreen.vert", "globe_body.frag", {}),  # the globe's body
+)
 _KNOWN = {(v, f, tuple(sorted(d.items()))) for v, f, d in PROGRAMS}
 
 

@@ -52,6 +52,8 @@
 //                                beneath) rather than inside the over band's outline
 //   v_k                flat vec2  [ratio]  BANDS: local width factor at the run's ends
 //   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
+//   v_facing           flat vec2  [ratio]  GLOBE: facing at the run's ends (globe_stroke.glsl);
+//                                the pass keeps its hemisphere (globe_side.glsl)
 // Outputs:
 //   f_color            out vec4       [premultiplied rgba 0..1]  (COVERAGE: [coverage 0..1])
 #ifndef BANDS
@@ -60,8 +62,15 @@
 #ifndef COVERAGE
 #define COVERAGE 0
 #endif
+#ifndef GLOBE
+#define GLOBE 0
+#endif
 #define FRAGMENT 1
 #include "view"
+#if GLOBE  // the globe: keep this pass's hemisphere (globe_side.glsl)
+#include "globe_side"
+flat in vec2 v_facing;
+#endif
 
 flat in vec3 v_t;
 flat in vec3 v_s;
@@ -90,6 +99,9 @@ void main() {
     // the exact split of a joint along its mitre line (round joints too)
     if (dot(v_p0, X) < 0.0 || dot(v_p1, X) >= 0.0) discard;
     float t = dot(v_t, X);
+#if GLOBE
+    if (globe_hidden(mix(v_facing.x, v_facing.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0)))) discard;
+#endif
     float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
 #if BANDS
     float kt = mix(v_k.x, v_k.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));

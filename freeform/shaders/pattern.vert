@@ -1,6 +1,7 @@
 #version 330 core
 // pattern.vert: one quad per straight run of a strand (instanced, 4 vertices as a triangle strip),
-// for the pattern layer's lines (#define BANDS 0) and interlaced bands (#define BANDS 1).
+// for the pattern layer's lines (#define BANDS 0) and interlaced bands (#define BANDS 1);
+// #define GLOBE 1: the same from unit vectors on the globe, projected (globe_stroke.glsl).
 //
 // A run is a maximal straight stretch of a strand a → b. Its joints are computed here from the
 // run ends and the far ends of the neighbouring runs (prev → a, b → next), the same numbers the
@@ -50,14 +51,24 @@
 #ifndef BANDS
 #define BANDS 0
 #endif
+#ifndef GLOBE
+#define GLOBE 0
+#endif
 #include "view"
 #include "stroke"
 
+#if GLOBE  // the globe: the same runs from unit vectors, projected (globe_stroke.glsl)
+#include "globe"
+#include "globe_stroke"
+#else
 in vec4 a_ab;
 in vec4 a_nbr;
+#endif
 in int a_flags;
 #if BANDS
+#if !GLOBE
 in vec4 a_clip0;
+#endif
 in vec2 a_k;
 #endif
 
@@ -193,5 +204,8 @@ void main() {
     v_ends = ends;
 #if BANDS
     v_fill = u_fills[clamp(a_flags >> 8, 0, u_fill_count - 1)];
+#endif
+#if GLOBE
+    globe_facing_out();
 #endif
 }

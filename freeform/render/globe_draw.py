@@ -1,0 +1,283 @@
+"""A design on the sphere drawn as a globe on the GPU: the pattern layer's runs and faces
+projected in the vertex shader (``pattern.vert`` with ``GLOBE 1``, ``globe_fill.vert``).
+
+What is fixed per structure is made and uploaded once, as in the plane (``render/pattern.py``):
+the strands' runs with their joints and cuts as point ids, the faces and their colours. A τ/θ
+frame uploads the gathered unit vectors (``update(points3)``: float32, 12 bytes a coordinate);
+a view (``render.globe.GlobeView``: rotation, eye distance, zoom) is a handful of uniforms, so
+turning the globe uploads nothing.
+
+Every strand vertex is a run end here (``straight`` all False): a run is one strand segment,
+drawn as the chord of its geodesic arc (globe_stroke.glsl gives the sag: under a pixel for 300
+rosettes at 720 px). Faces are triangulated in the tangent plane at their centroid (a chart
+that keeps their orientation seen from outside) and drawn as flat chords too.
+
+Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it);
+the translucent body disk, which dims what lies behind it; the front hemisphere. Each pass keeps
+the pixels of its own side per fragment (globe_side.glsl). Lines are drawn straight onto the
+target (a translucent line colour is not united first, as it is in the plane: crossings of a
+translucent globe darken; the palettes' colours are opaque). The ``deviation`` style is drawn
+as ``filled`` (its polygons are the plane's).
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from freeform.look import Look
+from freeform.render.compose import background_color, look_stroke
+from freeform.render.faces import FaceFill, FaceTriangles
+from freeform.render.globe import GlobeView
+from freeform.render.instances import run_flags, run_gather
+from freeform.render.palettes import face_colors
+from freeform.render.pattern import MAX_FILLS
+from freeform.render.runs import StrandNet, build_runs
+from freeform.render.scene import CAPS, premultiplied, rgba
+from freeform.render.target import Target, set_uniform
+
+#: alpha of the body disk over the back hemisphere (look ``globe_back`` 'dim'); 'hide': opaque
+BODY_ALPHA = 0.72
+
+_LINE_FMT, _LINE_ATTRS = "3f 3f 3f 3f/i", ("a_a3", "a_b3", "a_prev3", "a_next3")
+_BAND_FMT, _BAND_ATTRS = "3f 3f 3f 3f 3f 3f/i", (*_LINE_ATTRS, "a_o03", "a_o13")
+
+
+def globe_ell(strands, points3: np.ndarray) -> float:
+    """Median strand segment length (chord, in sphere radii) of a design on the sphere: the ℓ
+    that the look's widths are fractions of."""
+    p = np.asarray(points3)[strands.ids]
+    d = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    inner = np.ones(len(d), bool)
+    inner[np.asarray(strands.ptr)[1:-1] - 1] = False  # steps between strands
+    d = d[inner & (d > 0)]
+    return float(np.median(d)) if len(d) else 0.05
+
+
+def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
+    """``(F,) complex128``: each face's vertices in the tangent plane at its centroid, axes
+    (e1, e2) with e1 × e2 the outward normal, so a face counter-clockwise seen from outside stays
+    counter-clockwise (``faces.FaceTriangles`` triangulates and checks folds in these charts)."""
+    ptr = np.asarray(ptr, dtype=np.int64)
+    m = np.diff(ptr)
+    face = np.repeat(np.arange(len(m)), m)
+    c = np.add.reduceat(points3, ptr[:-1], axis=0) if len(points3) else np.zeros((0, 3))
+    c /= np.maximum(np.linalg.norm(c, axis=1, keepdims=True), 1e-300)
+    # e1: any unit tangent (the larger of two candidate cross products), e2 = c × e1
+    t = np.cross(c, np.array([0.0, 0.0, 1.0]))
+    alt = np.cross(c, np.array([1.0, 0.0, 0.0]))
+    small = np.linalg.norm(t, axis=1) < 0.5
+    t[small] = alt[small]
+    e1 = t / np.linalg.norm(t, axis=1, keepdims=True)
+    e2 = np.cross(c, e1)
+    p = points3
+    return np.einsum("ij,ij->i", p, e1[face]) + 1j * np.einsum("ij,ij->i", p, e2[face])
+
+
+class GlobeDrawing:
+    """One design on the sphere (its ``Strands`` and a ``(P, 3)`` point table per frame) drawn
+    with one look on one context.
+
+    >>> # drawing = GlobeDrawing(ctx, structure.strands, Look(style="interlaced"))
+    >>> # drawing.update(points3); drawing.draw(GlobeView.looking_at((1280, 720), 30, 20), target)
+    """
+
+    def __init__(self, ctx: moderngl.Context, strands, look: Look, ell: float | None = None):
+        self.ctx = ctx
+        self.strands = strands
+        self.look = look = look.validated()
+        self.ell = ell  # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
+        self._objs: list = []
+        self._ready = False
+        self.points3: np.ndarray | None = None
+        st = strands
+        self.net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under,
+                             np.zeros(len(st.ids), bool))  # fmt: skip
+        self.runs = build_runs(self.net)
+        self.want_faces = look.style in ("filled", "interlaced", "deviation") and look.fill_faces
+        self.bands = look.style == "interlaced"
+
+    # -- static tables --------------------------------------------------------------------------
+
+    def _prepare(self, points3: np.ndarray) -> None:
+        from freeform.render.offscreen import renderer_for
+
+        lib, ctx, look = renderer_for(self.ctx), self.ctx, self.look
+        if self.ell is None:
+            self.ell = globe_ell(self.strands, points3)
+        self.stroke = look_stroke(look, self.ell)
+        self.prog = lib.program("pattern.vert", "pattern.frag",
+                                {"BANDS": int(self.bands), "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
+        self.gather = run_gather(self.runs, self.bands)
+        if not self.bands:
+            self.gather = self.gather[:, :4]
+        fill = np.zeros(self.strands.n_strands, np.int64) if self.bands else None
+        flags = run_flags(self.runs, fill, len(self.stroke.fills))
+        self.count = len(self.gather)
+        fmt, attrs = (_BAND_FMT, _BAND_ATTRS) if self.bands else (_LINE_FMT, _LINE_ATTRS)
+        self.run_buf = self._own(ctx.buffer(reserve=max(12 * self.gather.size, 12)))
+        flag_buf = self._own(ctx.buffer(flags.astype(np.int32).tobytes() or b"\0" * 4))
+        buffers = [(self.run_buf, fmt, *attrs), (flag_buf, "1i/i", "a_flags")]
+        if self.bands:
+            k = np.ones((max(self.count, 1), 2), np.float32)
+            buffers.append((self._own(ctx.buffer(k.tobytes())), "2f/i", "a_k"))
+        self.run_vao = self._own(ctx.vertex_array(self.prog, buffers))
+        self.faces = None
+        if self.want_faces:
+            st = self.strands
+            by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+            colors = face_colors(look.palette, st.face_kind, st.face_parity, by,
+                                 background_color(look))  # fmt: skip
+            faces = FaceFill(st.face_ptr, st.face_ids, colors).visible()
+            if faces.count:
+                self.faces = faces
+        if self.faces is not None:
+            f = self.faces
+            col = np.asarray(f.colors, np.float32).copy()
+            col[:, :3] *= col[:, 3:]
+            col = np.repeat(col, np.diff(f.ptr), axis=0)
+            self.triangles = FaceTriangles(f.ptr, tangent_charts(points3[f.ids], f.ptr))
+            self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
+            self.fill_pos = self._own(ctx.buffer(reserve=12 * len(f.ids)))
+            self.fill_ibo = self._own(ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12)))
+            self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
+            self.fill_vao = self._own(ctx.vertex_array(
+                self.fill_prog,
+                [(self.fill_pos, "3f", "a_pos3"), (self._own(ctx.buffer(col.tobytes())), "4f",
+                                                    "a_color")],
+                index_buffer=self.fill_ibo, index_element_size=4,
+            ))  # fmt: skip
+        self.body_prog = lib.program("fullscreen.vert", "globe_body.frag", {})
+        self.body_vao = self._own(ctx.vertex_array(self.body_prog, []))
+        self._ready = True
+
+    def _own(self, obj):
+        self._objs.append(obj)
+        return obj
+
+    # -- frames ---------------------------------------------------------------------------------
+
+    def update(self, points3: np.ndarray) -> None:
+        """Upload another τ/θ frame: ``points3 (P, 3)`` unit vectors (the table the strands'
+        and faces' ids index)."""
+        points3 = np.asarray(points3, dtype=np.float64).reshape(-1, 3)
+        if not self._ready:
+            self._prepare(points3)
+        self.points3 = points3
+        p32 = points3.astype(np.float32)
+        if self.count:
+            self.run_buf.write(np.take(p32, self.gather, axis=0).tobytes())
+        if self.faces is not None:
+            ids = self.faces.ids
+            chart = tangent_charts(points3[ids], self.faces.ptr)
+            if self.triangles.update(chart):
+                self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
+            self.fill_pos.write(p32[ids].tobytes())
+
+    def _view_uniforms(self, prog, view: GlobeView) -> None:
+        set_uniform(prog, "u_rot", tuple(np.asarray(view.rotation, np.float64).T.reshape(-1)))
+        set_uniform(prog, "u_eye", view.eye)
+        set_uniform(prog, "u_focal_px", float(view.focal_px))
+        set_uniform(prog, "u_center_px", tuple(float(v) for v in view.center_px))
+        set_uniform(prog, "u_tile_origin", (0.0, 0.0))
+        set_uniform(prog, "u_tile_size", (float(view.size[0]), float(view.size[1])))
+
+    def _pass(self, view: GlobeView, side: int) -> None:
+        if self.faces is not None:
+            self._view_uniforms(self.fill_prog, view)
+            set_uniform(self.fill_prog, "u_side", side)
+            self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(self.triangles.tri))
+        if not self.count:
+            return
+        st, prog, scale = self.stroke, self.prog, float(view.radius_px)
+        self._view_uniforms(prog, view)
+        set_uniform(prog, "u_side", side)
+        set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
+        set_uniform(prog, "u_miter_limit", float(st.miter_limit))
+        if self.bands:
+            set_uniform(prog, "u_cap", CAPS["butt"])
+            set_uniform(prog, "u_outline_px", st.outline * scale)
+            set_uniform(prog, "u_min_px", float(st.min_px))
+            set_uniform(prog, "u_gap_px", st.gap * scale)
+            set_uniform(prog, "u_gap_under", int(st.gap_fill == "under"))
+            set_uniform(prog, "u_outline_color", premultiplied(st.outline_color))
+            if "u_fills" in prog:
+                fills = np.zeros((MAX_FILLS, 4), dtype=np.float32)
+                fills[: len(st.fills)] = [premultiplied(c) for c in st.fills]
+                prog["u_fills"].write(fills.tobytes())
+            set_uniform(prog, "u_fill_count", len(st.fills))
+        else:
+            set_uniform(prog, "u_cap", CAPS[st.cap])
+            set_uniform(prog, "u_color", premultiplied(st.color))
+        self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+
+    def body_colors(self) -> tuple[tuple, tuple]:
+        """Premultiplied body colours at the centre and at the rim: the background's colour,
+        a little deeper toward the rim; translucent unless the back hemisphere is hidden."""
+        r, g, b, _ = rgba(background_color(self.look))
+        alpha = 1.0 if self.look.globe_back == "hide" else BODY_ALPHA
+        rim = tuple(0.82 * v for v in (r, g, b))
+        return ((r * alpha, g * alpha, b * alpha, alpha),
+                tuple([v * min(1.0, alpha + 0.15) for v in rim] + [min(1.0, alpha + 0.15)]))  # fmt: skip
+
+    def draw(self, view: GlobeView, target: Target) -> None:
+        """Draw the last frame (background included) into ``target`` (its size: ``view.size``)."""
+        if not self._ready:
+            raise RuntimeError("GlobeDrawing.draw before update")
+        ctx = self.ctx
+        w, h = view.size
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        target.fbo.use()
+        ctx.viewport = (0, 0, w, h)
+        target.fbo.clear(*premultiplied(background_color(self.look)), viewport=(0, 0, w, h))
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
+        if self.look.globe_back != "hide":
+            self._pass(view, 0)
+        body, rim = self.body_colors()
+        prog = self.body_prog
+        set_uniform(prog, "u_tile_origin", (0.0, 0.0))
+        set_uniform(prog, "u_tile_size", (float(w), float(h)))
+        set_uniform(prog, "u_center_px", tuple(float(v) for v in view.center_px))
+        set_uniform(prog, "u_radius_px", float(view.radius_px))
+        set_uniform(prog, "u_body", body)
+        set_uniform(prog, "u_rim", rim)
+        self.body_vao.render(moderngl.TRIANGLES, vertices=3)
+        self._pass(view, 1)
+        ctx.disable(moderngl.BLEND)
+
+    def release(self) -> None:
+        """Free the GPU buffers (safe to call twice)."""
+        for obj in reversed(self._objs):
+            obj.release()
+        self._objs = []
+        self._ready = False
+
+    def __enter__(self) -> GlobeDrawing:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+
+def render_globe(
+    strands, points3: np.ndarray, look: Look, view: GlobeView, ctx=None, samples: int = 4
+) -> np.ndarray:
+    """The globe as an ``(H, W, 4) uint8`` image, row 0 the top, straight alpha (headless)."""
+    from freeform.render.context import headless_context
+    from freeform.render.offscreen import unpremultiply
+
+    ctx = ctx or headless_context()
+    w, h = view.size
+    target = Target.offscreen(ctx, (w, h), samples)
+    try:
+        with GlobeDrawing(ctx, strands, look) as drawing:
+            drawing.update(points3)
+            drawing.draw(view, target)
+            return unpremultiply(target.read(w, h))
+    finally:
+        target.release()
+
+
+__all__ = ["GlobeDrawing", "globe_ell", "render_globe", "tangent_charts"]

@@ -1,0 +1,21 @@
+#version 330 core
+// globe_fill.frag: writes the face colour on the hemisphere of this pass (fill.frag's globe
+// variant; edges smoothed by multisampling as in the plane).
+//
+// Inputs:
+//   v_color          flat vec4  [premultiplied rgba 0..1]  face colour
+//   v_facing         in float   [ratio]  interpolated facing (globe.glsl)
+//   u_side           uniform int  [enum]  1: the front hemisphere, 0: the back (globe_side.glsl)
+// Outputs:
+//   f_color          out vec4   [premultiplied rgba 0..1]  blended "over" (ONE, ONE_MINUS_SRC_ALPHA)
+#include "globe_side"
+
+flat in vec4 v_color;
+in float v_facing;
+
+out vec4 f_color;
+
+void main() {
+    if (globe_hidden(v_facing)) discard;
+    f_color = v_color;
+}

@@ -1,0 +1,39 @@
+// globe_stroke.glsl: pattern.vert's inputs on the globe (include "globe_stroke" after "globe",
+// in pattern.vert with #define GLOBE 1).
+//
+// pattern.vert expands each run in screen space from its four (bands: six) points in pixels,
+// which it gets as world_to_px(a_ab.xy) and so on. On the globe those points are unit vectors:
+// the macros below make a_ab, a_nbr and a_clip0 the *projected* points and world_to_px the
+// identity, so pattern.vert's whole screen-space expansion (mitres, caps, cuts) runs unchanged
+// on the projection. A run is drawn as the straight chord of its geodesic arc: every strand
+// vertex is a run end on the globe (render/globe_draw.py), so a chord spans one strand segment,
+// whose sag is 1 − cos(α/2) for an arc of α radians: 0.3 % of the radius for the 0.15 rad
+// segments of 300 rosettes, under a pixel at a 720-pixel globe.
+//
+// Inputs:
+//   a_a3, a_b3          in vec3   [unit vector]  run start and end
+//   a_prev3, a_next3    in vec3   [unit vector]  far ends of the neighbouring runs
+//   a_o03, a_o13        in vec3   [unit vector]  BANDS: the cut's two points on the over strand
+//   (and globe.glsl's uniforms)
+// Outputs:
+//   v_facing            flat vec2 [ratio]  globe_facing at a (x) and b (y): pattern.frag keeps the
+//                                pixels on the hemisphere it draws (globe_side.glsl)
+
+in vec3 a_a3;
+in vec3 a_b3;
+in vec3 a_prev3;
+in vec3 a_next3;
+#if BANDS
+in vec3 a_o03;
+in vec3 a_o13;
+#define a_clip0 vec4(globe_px(a_o03), globe_px(a_o13))
+#endif
+#define a_ab vec4(globe_px(a_a3), globe_px(a_b3))
+#define a_nbr vec4(globe_px(a_prev3), globe_px(a_next3))
+#define world_to_px(p) (p)
+
+flat out vec2 v_facing;
+
+void globe_facing_out() {
+    v_facing = vec2(globe_facing(a_a3), globe_facing(a_b3));
+}
