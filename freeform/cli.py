@@ -313,6 +313,10 @@ def cmd_render(a: argparse.Namespace) -> int:
     look = look_from_args(a)
     size = parse_size(a.size)
     check_output(out)
+    from .export.globe_command import render_globe_command, wants_globe
+
+    if wants_globe(a):  # a sphere complex, or --view: the design as a globe
+        return render_globe_command(a, look, size, out)
     d = design_from_args(a)
     if look.tile and not d.periodic:
         raise ParameterError(
@@ -376,6 +380,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="X0,Y0,X1,Y1",
         help="periodic designs: the part of the wallpaper to draw, in world units (the design "
         "file's coordinates)",
+    )
+    r.add_argument(
+        "--view",
+        default=None,
+        metavar="LON,LAT",
+        help="a globe (a sphere complex; any other design lifted onto the sphere): the point "
+        "facing the eye, in degrees (30,20)",
     )
     r.add_argument(
         "--list-palettes", action="store_true", help="print the built-in palettes and exit"

@@ -42,8 +42,8 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     ),
 }
 
-#: generators of triangulated spheres (issue 14): packed by engine.spherical, not yet drawn, so
-#: kept apart from GENERATORS (which the viewer's panel and the drawing commands offer)
+#: generators of triangulated spheres (issue 14): packed by engine.spherical and drawn as globes
+#: (render, view, video: ``is_sphere`` / ``load_globe``), kept apart from GENERATORS (the plane's)
 SPHERE_GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     "sphere": (lambda o: sphere_complex.sphere(o.points, o.seed), ("points", "seed")),
     "icosphere": (lambda o: sphere_complex.icosphere(o.subdivisions), ("subdivisions",)),
@@ -111,8 +111,8 @@ def load(src: Source) -> tuple[Complex, dict[str, Any]]:
         return _placed(cx, src), stored
     if src.complex in SPHERE_GENERATORS:
         raise ParameterError(
-            f"--complex {src.complex}: sphere complexes are packed (freeform bench) but not "
-            "drawn yet (motifs and the 3D view on the sphere come later)"
+            f"--complex {src.complex}: a sphere complex makes a globe (freeform render, view, "
+            "video); this takes plane and disk complexes"
         )
     if src.complex not in GENERATORS:
         names = ", ".join(sorted(GENERATORS))
@@ -192,6 +192,34 @@ def load_sphere(src: Source) -> sphere_complex.SphereComplex:
     fn, used = SPHERE_GENERATORS[src.complex]
     check_sizes(src, used)
     return fn(src)
+
+
+def is_sphere(src: Source) -> bool:
+    """Whether a source is a triangulated sphere (the drawing commands draw it as a globe): a
+    sphere generator, or a file whose ``complex`` (or top level) has ``"sphere": true`` or whose
+    design is on the sphere (``"geometry": "sphere"``). A file that cannot be read is left to
+    the reader that reports it."""
+    if src.complex in SPHERE_GENERATORS:
+        return True
+    if not src.is_file:
+        return False
+    from .engine.designread import loads, read_bytes
+
+    try:
+        data = loads(read_bytes(Path(src.complex)), src.complex)
+    except Exception:  # noqa: BLE001 - the ordinary reader names what is wrong
+        return False
+    if not isinstance(data, dict):
+        return False
+    c = data.get("complex", data)
+    return data.get("geometry") == "sphere" or (isinstance(c, dict) and c.get("sphere") is True)
+
+
+def load_globe(src: Source) -> sphere_complex.SphereComplex:
+    """The triangulated sphere of a sphere source (``is_sphere``): a generator or a file."""
+    if src.is_file:
+        return sphere_complex.read_sphere(src.complex)
+    return load_sphere(src)
 
 
 def check_sizes(src: Source, used: tuple[str, ...]) -> None:

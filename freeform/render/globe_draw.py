@@ -216,9 +216,9 @@ class GlobeDrawing:
         a little deeper toward the rim; translucent unless the back hemisphere is hidden."""
         r, g, b, _ = rgba(background_color(self.look))
         alpha = 1.0 if self.look.globe_back == "hide" else BODY_ALPHA
-        rim = tuple(0.82 * v for v in (r, g, b))
-        return ((r * alpha, g * alpha, b * alpha, alpha),
-                tuple([v * min(1.0, alpha + 0.15) for v in rim] + [min(1.0, alpha + 0.15)]))  # fmt: skip
+        a_rim = min(1.0, alpha + 0.15)
+        rim = tuple(0.82 * v * a_rim for v in (r, g, b)) + (a_rim,)
+        return (r * alpha, g * alpha, b * alpha, alpha), rim
 
     def draw(self, view: GlobeView, target: Target) -> None:
         """Draw the last frame (background included) into ``target`` (its size: ``view.size``)."""

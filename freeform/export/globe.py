@@ -1,0 +1,212 @@
+"""A design on the sphere as a picture: the PNG of a view (``--view LON,LAT``, perspective, the
+GPU's ``render.globe_draw``) and the SVG of the visible hemisphere (orthographic, CPU).
+
+Which designs: a design on the sphere (``engine.sphere_design``: its point table is
+``geometry.points3``, unit vectors), or a plane or disk design *lifted* onto the sphere by
+inverse stereographic projection (the unit disk onto a hemisphere; a plane design scaled so its
+rosettes' mean distance from their centroid is 1): a conformal picture of any design as a
+globe, which is also how the drawing is tested on designs whose geometry the tests know.
+
+The SVG is in pixels (viewBox 0 0 W H, y down) with the groups of ``export.svg``: background,
+the globe's body (a circle), faces (one path per colour, a sub-path per face, each clipped to
+the front hemisphere), strands (one path per visible stretch of a strand). A strand segment
+crossing the horizon is cut where its great-circle arc meets it, so nothing of the back
+hemisphere is written. Interlaced bands are written as faces and the strands' centre lines in
+the band outline colour (the plane's band geometry, ``export.vector``, is not made for the
+projection).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from freeform.look import Look
+from freeform.render.globe import GlobeView, stereographic_lift
+
+
+def globe_points(design) -> tuple[object, np.ndarray]:
+    """``(strands, points3 (P, 3))`` of a design drawn as a globe: a sphere design's own unit
+    vectors, or a plane or disk design lifted (see the module docstring)."""
+    geo = design.geometry
+    p3 = getattr(geo, "points3", None)
+    if p3 is not None:
+        return design.structure.strands, np.asarray(p3, dtype=np.float64)
+    return design.structure.strands, lifted(design)
+
+
+def lifted(design) -> np.ndarray:
+    """``(P, 3)``: a plane or disk design's point table on the sphere (inverse stereographic
+    projection of the complex conjugate, so that a design seen from outside is not mirrored)."""
+    z = np.asarray(design.geometry.points, dtype=np.complex128)
+    if getattr(design.params, "geometry", "plane") != "disk":
+        c = design.structure.packing.centers
+        if len(c):
+            w = c[:, 0] + 1j * c[:, 1]
+            m = w.mean()
+            z = (z - m) / max(float(np.abs(w - m).mean()), 1e-12)
+    return stereographic_lift(np.conj(z))
+
+
+def globe_image(design, look: Look, view: GlobeView, ctx=None) -> np.ndarray:
+    """The globe as ``(H, W, 4) uint8`` (row 0 the top, straight alpha), headless."""
+    from freeform.render.globe_draw import render_globe
+
+    strands, p3 = globe_points(design)
+    return render_globe(strands, p3, look, view, ctx=ctx)
+
+
+def write_globe_png(design, look: Look, path, view: GlobeView, ctx=None) -> None:
+    """The globe's PNG, written atomically (opaque: RGB)."""
+    from freeform.fileio import atomic_open
+    from freeform.render.png import PngWriter
+
+    img = globe_image(design, look, view, ctx)
+    w, h = view.size
+    with atomic_open(path) as fh:
+        writer = PngWriter(fh, w, h, 3)
+        writer.write_rows(np.ascontiguousarray(img[..., :3]))
+        writer.close()
+
+
+# ---------------------------------------------------------------------------------- SVG ---
+
+
+def front_pieces(points3: np.ndarray, ptr, ids, closed, rotation: np.ndarray) -> list[np.ndarray]:
+    """The visible stretches of every strand for an orthographic view: a list of ``(m, 3)``
+    view-coordinate polylines (z >= 0), a segment crossing the horizon cut where its
+    great-circle arc meets it (the normalised point of its chord at z = 0)."""
+    q = np.asarray(points3, dtype=np.float64) @ np.asarray(rotation).T
+    out: list[np.ndarray] = []
+    for s in range(len(ptr) - 1):
+        v = q[ids[ptr[s] : ptr[s + 1]]]
+        if len(v) < 2:
+            continue
+        if closed[s]:
+            v = np.vstack([v, v[:1]])
+        front = v[:, 2] >= 0
+        if front.all():
+            out.append(v)
+            continue
+        if closed[s] and front.any():  # start the walk at a hidden vertex: no piece is split
+            k = int(np.flatnonzero(~front[:-1])[0])
+            v = np.vstack([v[k:-1], v[: k + 1]])
+            front = v[:, 2] >= 0
+        piece: list[np.ndarray] = []
+        for i in range(len(v)):
+            if front[i]:
+                if not piece and i > 0:  # entering: the horizon point before
+                    piece.append(_horizon(v[i - 1], v[i]))
+                piece.append(v[i])
+            elif piece:  # leaving: the horizon point after, and the piece ends
+                piece.append(_horizon(v[i - 1], v[i]))
+                out.append(np.array(piece))
+                piece = []
+        if len(piece) >= 2:
+            out.append(np.array(piece))
+    return out
+
+
+def _horizon(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The point where the arc a → b (one in front, one behind) meets z = 0."""
+    t = a[2] / (a[2] - b[2])
+    p = a + t * (b - a)
+    p[2] = 0.0
+    return p / max(float(np.linalg.norm(p)), 1e-300)
+
+
+def clip_front(poly: np.ndarray) -> np.ndarray:
+    """A face ``(m, 3)`` (view coordinates) clipped to z >= 0 (Sutherland–Hodgman on its
+    chords, new vertices on the horizon); ``(0, 3)`` when nothing is in front."""
+    out = []
+    n = len(poly)
+    for i in range(n):
+        a, b = poly[i], poly[(i + 1) % n]
+        if a[2] >= 0:
+            out.append(a)
+        if (a[2] >= 0) != (b[2] >= 0):
+            out.append(_horizon(a, b) if a[2] >= 0 else _horizon(b, a))
+    return np.array(out).reshape(-1, 3)
+
+
+def globe_svg(design, look: Look, view: GlobeView) -> str:
+    """The visible hemisphere of ``view`` (made orthographic) as SVG text, in pixels."""
+    from freeform.export.svg import _fmt, _hex, _layer, _paint
+    from freeform.render.compose import background_color, look_stroke
+    from freeform.render.globe_draw import globe_ell
+    from freeform.render.palettes import face_colors
+    from freeform.render.scene import rgba
+
+    look = look.validated()
+    view = GlobeView(view.size, view.rotation, np.inf, view.radius_px, view.center_px)
+    strands, p3 = globe_points(design)
+    w, h = view.size
+    cx, cy = view.center_px[0], h - view.center_px[1]
+    R = view.radius_px
+    f = _fmt(max(w, h))
+
+    def xy(v: np.ndarray) -> str:
+        return "L".join(f"{f(cx + R * p[0])} {f(cy - R * p[1])}" for p in v)
+
+    bg = background_color(look)
+    parts = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/'
+        f'namespaces/inkscape" viewBox="0 0 {w} {h}" width="{w}" height="{h}">',
+        f"<title>freeform rosettes on the sphere: {look.style}, palette {look.palette}</title>",
+        _layer("background"),
+        f'<rect x="0" y="0" width="{w}" height="{h}" fill="{_paint(bg)}"/>',
+        "</g>",
+        _layer("globe"),
+        f'<circle cx="{f(cx)}" cy="{f(cy)}" r="{f(R)}" fill="{_paint(bg)}" '
+        f'stroke="{_hex(tuple(0.82 * c for c in rgba(bg)[:3]) + (1.0,))}" '
+        f'stroke-width="{f(0.004 * R)}"/>',
+        "</g>",
+    ]
+    q = p3 @ view.rotation.T
+    st = strands
+    if look.style in ("filled", "interlaced", "deviation") and look.fill_faces:
+        by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+        colors = face_colors(look.palette, st.face_kind, st.face_parity, by, bg)
+        groups: dict[str, list[str]] = {}
+        for g in np.flatnonzero(colors[:, 3] > 0):
+            poly = clip_front(q[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]])
+            if len(poly) >= 3:
+                groups.setdefault(_hex(colors[g]), []).append("M" + xy(poly) + "Z")
+        parts.append(_layer("faces", ' stroke="none"'))
+        parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups.items())]
+        parts.append("</g>")
+    stroke = look_stroke(look, globe_ell(st, p3))
+    pieces = ["<path d=\"M" + xy(v) + '"/>' for v in front_pieces(p3, st.ptr, st.ids, st.closed,
+                                                                   view.rotation)]  # fmt: skip
+    if stroke.kind == "bands":  # the band: its outline colour, the fill inside (no gaps)
+        hw = max(stroke.half_width * R, 0.5 * stroke.min_px)
+        core = max(hw - max(stroke.outline * R, stroke.min_px), 0.0)
+        layers = [
+            ("bands-outline", stroke.outline_color, 2 * hw),
+            ("bands", stroke.fills[0], 2 * core),
+        ]
+    else:
+        layers = [("strands", stroke.color, max(2 * stroke.half_width * R, stroke.min_px))]
+    for name, color, width in layers:
+        if width <= 0:
+            continue
+        parts.append(_layer(
+            name,
+            f' fill="none" stroke="{_paint(color)}" stroke-width="{f(width)}" '
+            f'stroke-linejoin="round" stroke-linecap="butt"',
+        ))  # fmt: skip
+        parts += pieces
+        parts.append("</g>")
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+__all__ = [
+    "clip_front",
+    "front_pieces",
+    "globe_image",
+    "globe_points",
+    "globe_svg",
+    "lifted",
+    "write_globe_png",
+]

@@ -1,0 +1,83 @@
+"""The drawing commands' globe path: ``freeform render`` of a sphere complex (or of any design
+with ``--view LON,LAT``: lifted onto the sphere, see ``export.globe``), PNG or SVG. Kept apart
+from ``cli.py``, which calls :func:`wants_globe` and :func:`render_globe_command`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from freeform.engine.errors import ParameterError
+from freeform.render.globe import GlobeView, parse_view
+from freeform.sources import is_sphere, load_globe
+
+#: the view of a globe when --view is not given: (longitude, latitude) in degrees
+DEFAULT_VIEW = (30.0, 20.0)
+#: the largest side of a globe image (drawn in one framebuffer, not in tiles)
+MAX_GLOBE_PX = 4096
+
+
+def wants_globe(a) -> bool:
+    """Whether the command line asks for a globe: a sphere complex, or ``--view`` given."""
+    if getattr(a, "view", None) is not None:
+        return True
+    from freeform.cli import source_from_args
+
+    return is_sphere(source_from_args(a))
+
+
+def view_from_args(a, size: tuple[int, int]) -> GlobeView:
+    """The ``--view LON,LAT`` (degrees) of the command line as a view of ``size``."""
+    lonlat = DEFAULT_VIEW
+    if getattr(a, "view", None) is not None:
+        try:
+            lonlat = parse_view(a.view)
+        except ValueError as e:
+            raise ParameterError(f"--view: {e}") from None
+    return GlobeView.looking_at(size, *lonlat)
+
+
+def globe_design_from_args(a):
+    """The design a globe draws: a sphere complex's design on the sphere, else the command
+    line's plane or disk design (lifted)."""
+    from freeform.cli import design_from_args, params_from_args, source_from_args
+
+    src = source_from_args(a)
+    if not is_sphere(src):
+        return design_from_args(a)
+    sc = load_globe(src)
+    try:
+        from freeform.engine.sphere_design import sphere_design
+    except ImportError:  # the engine's motifs on the sphere (issue 14 item 3) are not here yet
+        raise ParameterError(
+            f"--complex {src.complex}: motifs on the sphere are not available in this build"
+        ) from None
+    return sphere_design(sc, params_from_args(a, {}))
+
+
+def render_globe_command(a, look, size: tuple[int, int], out: Path) -> int:
+    """``freeform render`` of a globe: the PNG of the view, or the SVG of its visible side."""
+    from freeform.fileio import atomic_write
+
+    from .globe import globe_svg, write_globe_png
+
+    if look.tile:
+        raise ParameterError("--tile needs a periodic design, not a globe")
+    if getattr(a, "window", None) is not None:
+        raise ParameterError("--window is for periodic designs; a globe takes --view LON,LAT")
+    view = view_from_args(a, size)
+    if max(size) > MAX_GLOBE_PX:
+        raise ParameterError(
+            f"--size {size[0]}x{size[1]}: a globe is drawn in one piece, at most "
+            f"{MAX_GLOBE_PX} pixels a side"
+        )
+    d = globe_design_from_args(a)
+    if out.suffix.lower() == ".svg":
+        atomic_write(out, globe_svg(d, look, view))
+    else:
+        write_globe_png(d, look, out, view)
+    lon, lat = (float(v) for v in (a.view.split(",") if a.view else DEFAULT_VIEW))
+    print(f"wrote {out}: a globe seen from longitude {lon:g}°, latitude {lat:g}°")
+    return 0
+
+
+__all__ = ["globe_design_from_args", "render_globe_command", "view_from_args", "wants_globe"]
