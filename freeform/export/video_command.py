@@ -29,6 +29,13 @@ def add_command(subparsers, design_options, look_options) -> None:
     v.add_argument(
         "--crf", type=int, default=20, metavar="Q", help="MP4 quality, 0 (lossless) to 51 (20)"
     )
+    v.add_argument(
+        "--view",
+        default=None,
+        metavar="LON,LAT",
+        help="a globe (a sphere complex; any other design lifted onto the sphere): the point "
+        "facing the eye at the start, in degrees (30,20); it turns once per loop",
+    )
     look_options(v)
     a = v.add_argument_group(
         "animation (as the viewer's, θ in degrees; each sweep's period is made a whole "
@@ -68,6 +75,10 @@ def cmd_video(a) -> int:
     anim = animation_from_args(a, exhibition=False)
     sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
     anim = loop_animation(anim, a.seconds, sweeps)
+    from freeform.export.globe_command import wants_globe
+
+    if wants_globe(a):  # a sphere complex, or --view: a turning globe (export.globe_video)
+        return _globe_video(a, out, size, look, anim)
     d = design_from_args(a)
     if d.params.tau_auto and anim.tau.enabled:  # one optimised τ field; a moving start would
         anim = replace(anim, tau=replace(anim.tau, enabled=False))  # re-optimise every frame
@@ -82,4 +93,20 @@ def cmd_video(a) -> int:
         f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {_summary(d)}"
     )
     warn_fallbacks(d)  # at the design's own parameters (the loop sweeps around them)
+    return 0
+
+
+def _globe_video(a, out: Path, size, look, anim) -> int:
+    from freeform.export.globe_command import globe_design_from_args, view_from_args
+    from freeform.export.globe_video import write_globe_video
+    from freeform.sources import Source
+
+    d = globe_design_from_args(a)
+    seed = a.seed if a.seed is not None else Source().seed
+    view = view_from_args(a, size)
+    stats = write_globe_video(out, d, look, anim, seed, a.seconds, a.fps, view, crf=a.crf)
+    print(
+        f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
+        f"{size[0]}x{size[1]}, a globe turning once, in {stats['total_s']:.1f} s"
+    )
     return 0
