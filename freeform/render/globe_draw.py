@@ -37,7 +37,7 @@ from freeform.render.scene import CAPS, premultiplied, rgba
 from freeform.render.target import Target, set_uniform
 
 #: alpha of the body disk over the back hemisphere (look ``globe_back`` 'dim'); 'hide': opaque
-BODY_ALPHA = 0.72
+BODY_ALPHA = 0.8
 
 _LINE_FMT, _LINE_ATTRS = "3f 3f 3f 3f/i", ("a_a3", "a_b3", "a_prev3", "a_next3")
 _BAND_FMT, _BAND_ATTRS = "3f 3f 3f 3f 3f 3f/i", (*_LINE_ATTRS, "a_o03", "a_o13")
@@ -181,6 +181,7 @@ class GlobeDrawing:
         set_uniform(prog, "u_center_px", tuple(float(v) for v in view.center_px))
         set_uniform(prog, "u_tile_origin", (0.0, 0.0))
         set_uniform(prog, "u_tile_size", (float(view.size[0]), float(view.size[1])))
+        set_uniform(prog, "u_radius_px", float(view.radius_px))
 
     def _pass(self, view: GlobeView, side: int) -> None:
         if self.faces is not None:

@@ -5,9 +5,11 @@
 // Inputs:
 //   v_color          flat vec4  [premultiplied rgba 0..1]  face colour
 //   v_facing         in float   [ratio]  interpolated facing (globe.glsl)
-//   u_side           uniform int  [enum]  1: the front hemisphere, 0: the back (globe_side.glsl)
+//   u_side, u_center_px, u_radius_px  uniform  [enum, px]  see globe_side.glsl
 // Outputs:
 //   f_color          out vec4   [premultiplied rgba 0..1]  blended "over" (ONE, ONE_MINUS_SRC_ALPHA)
+#define FRAGMENT 1
+#include "view"
 #include "globe_side"
 
 flat in vec4 v_color;
@@ -17,5 +19,5 @@ out vec4 f_color;
 
 void main() {
     if (globe_hidden(v_facing)) discard;
-    f_color = v_color;
+    f_color = v_color * globe_rim();
 }

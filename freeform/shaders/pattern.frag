@@ -146,5 +146,8 @@ void main() {
 #else
     f_color = u_color * (clamp(0.5 - sd, 0.0, 1.0) / scale);
 #endif
+#if GLOBE
+    f_color *= globe_rim();
+#endif
     if (f_color.a <= 0.0) discard;
 }

@@ -1,0 +1,147 @@
+"""The globe (issue 14 item 4): a design on the sphere projected on the GPU.
+
+Invariants: a view at longitude L equals the design turned by −L seen at longitude 0; the back
+hemisphere is dimmed by the body (by its alpha) or hidden; nothing is drawn outside the
+projected disk; the SVG holds only the visible hemisphere; the video loop closes.
+Designs: a small sphere design (engine.sphere_design) and, where the test needs to know which
+hemisphere holds the pattern, a disk design lifted onto the southern hemisphere
+(export.globe.lifted).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from freeform.engine.model import design_for
+from freeform.engine.params import Params
+from freeform.export.globe import globe_points, globe_svg, lifted
+from freeform.look import Look
+from freeform.render.compose import background_color
+from freeform.render.globe import GlobeView, axis_rotation, view_rotation
+from freeform.render.globe_draw import BODY_ALPHA, render_globe
+from freeform.render.scene import rgba
+from freeform.sources import Source, load, load_globe
+
+SIZE = (240, 200)
+
+
+@pytest.fixture(scope="module")
+def disk_design():
+    cx, _ = load(Source(complex="heptagonal", rings=3))
+    return design_for(cx, Params().with_(geometry="disk"))
+
+
+@pytest.fixture(scope="module")
+def sphere():
+    from freeform.engine.sphere_design import sphere_design
+
+    return sphere_design(load_globe(Source(complex="sphere", points=60)), Params())
+
+
+def _differs(a: np.ndarray, b: np.ndarray, levels: int = 24) -> float:
+    """Share of pixels whose colours differ by more than ``levels`` in some channel."""
+    d = np.abs(a[..., :3].astype(int) - b[..., :3].astype(int)).max(axis=2)
+    return float((d > levels).mean())
+
+
+def test_a_view_at_longitude_l_equals_the_design_turned_by_minus_l(ctx, sphere) -> None:
+    strands, p3 = globe_points(sphere)
+    L = 47.0
+    look = Look(style="interlaced")
+    a = render_globe(strands, p3, look, GlobeView.looking_at(SIZE, L, 0.0), ctx=ctx)
+    turned = p3 @ axis_rotation(np.array([0.0, 0.0, 1.0]), math.radians(-L)).T
+    b = render_globe(strands, turned, look, GlobeView.looking_at(SIZE, 0.0, 0.0), ctx=ctx)
+    other = render_globe(strands, p3, look, GlobeView.looking_at(SIZE, 0.0, 0.0), ctx=ctx)
+    assert _differs(a, b) < 0.002  # float32 rounding moves an edge pixel here and there
+    assert _differs(a, other) > 0.05  # control: another view is another picture
+
+
+def test_view_rotation_puts_lon_lat_in_front_with_north_up() -> None:
+    lon, lat = math.radians(120.0), math.radians(-35.0)
+    p = np.array([math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat)])
+    R = view_rotation(lon, lat)
+    assert np.allclose(R @ R.T, np.eye(3), atol=1e-12) and np.isclose(np.linalg.det(R), 1.0)
+    assert np.allclose(R @ p, [0.0, 0.0, 1.0], atol=1e-12)
+    assert (R @ np.array([0.0, 0.0, 1.0]))[1] > 0  # the north pole is up
+
+
+def _inside(view: GlobeView, grow: float) -> np.ndarray:
+    w, h = view.size
+    y, x = np.mgrid[0:h, 0:w] + 0.5
+    cx, cy = view.center_px[0], h - view.center_px[1]
+    return np.hypot(x - cx, y - cy) <= view.radius_px + grow
+
+
+def _contrast(img: np.ndarray, view: GlobeView, ref: np.ndarray) -> float:
+    """Mean colour distance from ``ref`` of the pixels well inside the disk."""
+    inner = _inside(view, -0.1 * view.radius_px)
+    return float(np.abs(img[inner][:, :3].astype(float) - ref[inner][:, :3]).mean())
+
+
+def test_the_back_hemisphere_is_dimmer_than_the_front_and_can_be_hidden(ctx, disk_design):
+    # the lifted disk design covers the southern hemisphere: seen from the south pole it is in
+    # front, from the north pole it lies behind the body
+    strands, p3 = globe_points(disk_design)
+    south, north = GlobeView.looking_at(SIZE, 0, -90), GlobeView.looking_at(SIZE, 0, 90)
+    look = Look(style="lines")
+    pole = np.zeros_like(p3) + [0.0, 0.0, 1.0]  # every point at the north pole: a bare globe
+    bare = render_globe(strands, pole, look, south, ctx=ctx)
+    front = _contrast(render_globe(strands, p3, look, south, ctx=ctx), south, bare)
+    back = _contrast(render_globe(strands, p3, look, north, ctx=ctx), north, bare)
+    assert front > 5.0  # the pattern shows
+    assert 0.0 < back < 1.5 * (1.0 - BODY_ALPHA) * front  # seen through the body
+    hidden = render_globe(strands, p3, Look(style="lines", globe_back="hide"), north, ctx=ctx)
+    bare_hidden = render_globe(
+        strands, pole, Look(style="lines", globe_back="hide"), south, ctx=ctx
+    )
+    assert _contrast(hidden, north, bare_hidden) < 0.05 * front
+
+
+@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
+def test_nothing_is_drawn_outside_the_projected_disk(ctx, sphere, style) -> None:
+    strands, p3 = globe_points(sphere)
+    look = Look(style=style)
+    view = GlobeView.looking_at(SIZE, 10.0, 30.0, zoom=0.8)
+    img = render_globe(strands, p3, look, view, ctx=ctx)
+    bg = np.round(255 * np.array(rgba(background_color(look))[:3]))
+    outside = ~_inside(view, 1.0)
+    assert np.all(img[outside][:, :3] == bg)
+    assert np.abs(img[~outside][:, :3].astype(float) - bg).max() > 40  # the globe is drawn
+
+
+def test_the_svg_holds_only_the_visible_hemisphere(sphere) -> None:
+    import io
+
+    import svgelements
+
+    look = Look(style="lines")
+    view = GlobeView.looking_at(SIZE, 40.0, 10.0)
+    svg = svgelements.SVG.parse(io.StringIO(globe_svg(sphere, look, view)))
+    strands, p3 = globe_points(sphere)
+    q = p3 @ view.rotation.T
+    w, h = view.size
+    cx, cy, R = view.center_px[0], h - view.center_px[1], view.radius_px
+    front = np.stack([cx + R * q[:, 0], cy - R * q[:, 1]], axis=1)[q[:, 2] >= 0]
+    back = np.stack([cx + R * q[:, 0], cy - R * q[:, 1]], axis=1)[q[:, 2] < -0.05]
+    pts = []
+    for el in svg.elements():
+        if isinstance(el, svgelements.Path) and el.fill.value is None:  # strands, not faces
+            pts += [(seg.end.x, seg.end.y) for seg in el if seg.end is not None]
+    pts = np.array(pts)
+    assert len(pts) > 50
+    r = np.hypot(pts[:, 0] - cx, pts[:, 1] - cy)
+    assert np.all(r <= R * (1 + 1e-6))
+    d_front = np.min(np.hypot(*(pts[:, None, :] - front[None]).transpose(2, 0, 1)), axis=1)
+    on_horizon = np.abs(r - R) < 1e-3 * R
+    assert np.all((d_front < 1e-3) | on_horizon)  # design points in front, or horizon cuts
+    d_back = np.min(np.hypot(*(pts[:, None, :] - back[None]).transpose(2, 0, 1)), axis=1)
+    assert np.all(d_back[~on_horizon] > 1e-3) or len(back) == 0
+
+
+def test_lifting_keeps_the_disk_on_the_southern_hemisphere(disk_design) -> None:
+    p3 = lifted(disk_design)
+    assert np.allclose(np.linalg.norm(p3, axis=1), 1.0, atol=1e-12)
+    assert np.all(p3[:, 2] < 0)  # |z| < 1: the southern hemisphere

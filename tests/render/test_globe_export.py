@@ -1,0 +1,63 @@
+"""The globe's commands: ``freeform render`` of a sphere complex (PNG of a view, SVG of the
+visible hemisphere), bad ``--view`` input, and the turning globe's video loop."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+from freeform.cli import main
+from freeform.engine.params import Params
+from freeform.render.png import read_png
+
+SPHERE = ["--complex", "sphere", "--points", "40"]
+
+
+@pytest.mark.parametrize("ext", ["png", "svg"])
+def test_render_of_a_sphere_complex_writes_the_globe(ctx, tmp_path, ext, capsys) -> None:
+    a, b = tmp_path / f"a.{ext}", tmp_path / f"b.{ext}"
+    for out, view in ((a, "30,20"), (b, "100,-40")):
+        assert main(["render", *SPHERE, "--view", view, "--size", "400x300", "-o", str(out)]) == 0
+    assert "globe" in capsys.readouterr().out
+    if ext == "png":
+        img_a, img_b = read_png(a), read_png(b)
+        assert img_a.shape == (300, 400, 3)
+        assert np.abs(img_a.astype(int) - img_b.astype(int)).max() > 40  # the view moved it
+    else:
+        root = ET.fromstring(a.read_text())
+        ids = {g.get("id") for g in root.iter("{http://www.w3.org/2000/svg}g")}
+        assert {"background", "globe", "faces", "bands", "bands-outline"} <= ids
+        assert root.get("viewBox") == "0 0 400 300"
+
+
+@pytest.mark.parametrize(
+    "view, words",
+    [("30", "LON,LAT"), ("10,95", "latitude"), ("a,b", "LON,LAT")],
+)
+def test_a_bad_view_is_one_line_naming_the_flag(tmp_path, capsys, view, words) -> None:
+    code = main(["render", *SPHERE, "--view", view, "-o", str(tmp_path / "x.png")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "\n" not in err and "--view" in err and words in err
+
+
+def test_the_video_loop_closes_and_the_globe_turns(ctx) -> None:
+    from freeform.engine.sphere_design import sphere_design
+    from freeform.export.globe_video import GlobeFrames
+    from freeform.export.video import loop_animation
+    from freeform.look import Look
+    from freeform.render.globe import GlobeView
+    from freeform.sources import Source, load_globe
+    from freeform.viewer.animation import Animation
+
+    d = sphere_design(load_globe(Source(complex="sphere", points=40)), Params())
+    seconds = 4.0
+    anim = loop_animation(Animation().validated(), seconds)
+    view = GlobeView.looking_at((96, 80), 0.0, 20.0)
+    with GlobeFrames(d, Look(style="lines"), anim, 1, seconds, view, ctx=ctx) as fr:
+        first, after_last = fr.frame(0.0), fr.frame(seconds)
+        quarter = fr.frame(0.25 * seconds)
+    d = np.abs(first.astype(int) - after_last.astype(int)).max(axis=2)
+    assert (d > 24).mean() < 0.002
+    assert (np.abs(first.astype(int) - quarter.astype(int)).max(axis=2) > 24).mean() > 0.05
