@@ -313,10 +313,11 @@ def cmd_render(a: argparse.Namespace) -> int:
     look = look_from_args(a)
     size = parse_size(a.size)
     check_output(out)
-    from .export.globe_command import render_globe_command, wants_globe
+    from .export.globe_command import globe_design_from_args, render_globe_command, wants_globe
 
-    if wants_globe(a):  # a sphere complex, or --view: the design as a globe
-        return render_globe_command(a, look, size, out)
+    if wants_globe(a, src := source_from_args(a)):  # a sphere complex, or --view: a globe
+        build = lambda: globe_design_from_args(a, src, design_from_args, params_from_args)  # noqa: E731
+        return render_globe_command(a, look, size, out, build)
     d = design_from_args(a)
     if look.tile and not d.periodic:
         raise ParameterError(

@@ -16,13 +16,10 @@ DEFAULT_VIEW = (30.0, 20.0)
 MAX_GLOBE_PX = 4096
 
 
-def wants_globe(a) -> bool:
-    """Whether the command line asks for a globe: a sphere complex, or ``--view`` given."""
-    if getattr(a, "view", None) is not None:
-        return True
-    from freeform.cli import source_from_args
-
-    return is_sphere(source_from_args(a))
+def wants_globe(a, src) -> bool:
+    """Whether the command line asks for a globe: a sphere complex (``src``, the command line's
+    ``Source``), or ``--view`` given."""
+    return getattr(a, "view", None) is not None or is_sphere(src)
 
 
 def view_from_args(a, size: tuple[int, int]) -> GlobeView:
@@ -36,12 +33,10 @@ def view_from_args(a, size: tuple[int, int]) -> GlobeView:
     return GlobeView.looking_at(size, *lonlat)
 
 
-def globe_design_from_args(a):
+def globe_design_from_args(a, src, design_from_args, params_from_args):
     """The design a globe draws: a sphere complex's design on the sphere, else the command
-    line's plane or disk design (lifted)."""
-    from freeform.cli import design_from_args, params_from_args, source_from_args
-
-    src = source_from_args(a)
+    line's plane or disk design (lifted). The last two arguments are ``freeform.cli``'s builders
+    (passed in: the command line imports this module)."""
     if not is_sphere(src):
         return design_from_args(a)
     sc = load_globe(src)
@@ -54,8 +49,9 @@ def globe_design_from_args(a):
     return sphere_design(sc, params_from_args(a, {}))
 
 
-def render_globe_command(a, look, size: tuple[int, int], out: Path) -> int:
-    """``freeform render`` of a globe: the PNG of the view, or the SVG of its visible side."""
+def render_globe_command(a, look, size: tuple[int, int], out: Path, design) -> int:
+    """``freeform render`` of a globe: the PNG of the view, or the SVG of its visible side;
+    ``design()`` builds the design (:func:`globe_design_from_args`)."""
     from freeform.fileio import atomic_write
 
     from .globe import globe_svg, write_globe_png
@@ -70,7 +66,7 @@ def render_globe_command(a, look, size: tuple[int, int], out: Path) -> int:
             f"--size {size[0]}x{size[1]}: a globe is drawn in one piece, at most "
             f"{MAX_GLOBE_PX} pixels a side"
         )
-    d = globe_design_from_args(a)
+    d = design()
     if out.suffix.lower() == ".svg":
         atomic_write(out, globe_svg(d, look, view))
     else:

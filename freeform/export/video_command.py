@@ -75,9 +75,10 @@ def cmd_video(a) -> int:
     anim = animation_from_args(a, exhibition=False)
     sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
     anim = loop_animation(anim, a.seconds, sweeps)
+    from freeform.cli import source_from_args
     from freeform.export.globe_command import wants_globe
 
-    if wants_globe(a):  # a sphere complex, or --view: a turning globe (export.globe_video)
+    if wants_globe(a, source_from_args(a)):  # a sphere complex, or --view: a turning globe
         return _globe_video(a, out, size, look, anim)
     d = design_from_args(a)
     if d.params.tau_auto and anim.tau.enabled:  # one optimised τ field; a moving start would
@@ -97,11 +98,12 @@ def cmd_video(a) -> int:
 
 
 def _globe_video(a, out: Path, size, look, anim) -> int:
+    from freeform.cli import design_from_args, params_from_args, source_from_args
     from freeform.export.globe_command import globe_design_from_args, view_from_args
     from freeform.export.globe_video import write_globe_video
     from freeform.sources import Source
 
-    d = globe_design_from_args(a)
+    d = globe_design_from_args(a, source_from_args(a), design_from_args, params_from_args)
     seed = a.seed if a.seed is not None else Source().seed
     view = view_from_args(a, size)
     stats = write_globe_video(out, d, look, anim, seed, a.seconds, a.fps, view, crf=a.crf)
