@@ -49,10 +49,10 @@ def lifted(design) -> np.ndarray:
 
 def globe_image(design, look: Look, view: GlobeView, ctx=None) -> np.ndarray:
     """The globe as ``(H, W, 4) uint8`` (row 0 the top, straight alpha), headless."""
-    from freeform.render.globe_draw import render_globe
+    from freeform.render.globe_draw import globe_straight, render_globe
 
     strands, p3 = globe_points(design)
-    return render_globe(strands, p3, look, view, ctx=ctx)
+    return render_globe(strands, p3, look, view, ctx=ctx, straight=globe_straight(design.structure))
 
 
 def write_globe_png(design, look: Look, path, view: GlobeView, ctx=None) -> None:

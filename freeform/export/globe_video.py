@@ -46,14 +46,15 @@ class GlobeFrames:
     def __init__(self, design, look, anim: Animation, seed: int, seconds: float,
                  view: GlobeView, ctx=None) -> None:  # fmt: skip
         from freeform.render.context import headless_context
-        from freeform.render.globe_draw import GlobeDrawing
+        from freeform.render.globe_draw import GlobeDrawing, globe_straight
         from freeform.render.target import Target
 
         self.design, self.anim, self.seed, self.seconds = design, anim, seed, float(seconds)
         self.view = view
         self.ctx = ctx or headless_context()
         strands = design.structure.strands
-        self.drawing = GlobeDrawing(self.ctx, strands, look)
+        self.drawing = GlobeDrawing(self.ctx, strands, look,
+                                    straight=globe_straight(design.structure))  # fmt: skip
         self.target = Target.offscreen(self.ctx, view.size, 4)
 
     def view_at(self, t: float) -> GlobeView:

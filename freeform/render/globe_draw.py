@@ -7,13 +7,20 @@ frame uploads the gathered unit vectors (``update(points3)``: float32, 12 bytes 
 a view (``render.globe.GlobeView``: rotation, eye distance, zoom) is a handful of uniforms, so
 turning the globe uploads nothing.
 
-Every strand vertex is a run end here (``straight`` all False): a run is one strand segment,
-drawn as the chord of its geodesic arc (globe_stroke.glsl gives the sag: under a pixel for 300
-rosettes at 720 px). Faces are triangulated in the tangent plane at their centroid (a chart
-that keeps their orientation seen from outside) and drawn as flat chords too.
+Runs are the plane's: strands are geodesic through edge midpoints and star crossings, so a
+run (the stretch between two turns) is one great-circle arc, drawn as its chord. Its sag,
+1 − cos(α/2) for an arc of α radians, was measured on ``sphere --points 300``: at most 0.98 px
+(99 % under 0.59 px) on a globe of radius 331 px (1280×720); 0.30 px for 1,000 rosettes. A
+zoom multiplies it; the segments themselves sag 0.02 px. (Every vertex a run end would cost
+2.6 times as many instances, and the instances' triangles are what a software renderer pays
+for.) Faces are triangulated in the tangent plane at their centroid (a chart that keeps their
+orientation seen from outside) and drawn as flat chords too.
 
-Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it);
-the translucent body disk, which dims what lies behind it; the front hemisphere. Each pass keeps
+Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it)
+as lines only, in the line colour (bands: their outline colour), a faint hint of the far side
+that costs a third of drawing it whole (faces and bands twice are what a software renderer
+cannot afford at 30 fps); the translucent body disk, which dims what lies behind it; the front
+hemisphere in the look's style. Each pass keeps
 the pixels of its own side per fragment (globe_side.glsl). Lines are drawn straight onto the
 target (a translucent line colour is not united first, as it is in the plane: crossings of a
 translucent globe darken; the palettes' colours are opaque). The ``deviation`` style is drawn
@@ -21,6 +28,8 @@ as ``filled`` (its polygons are the plane's).
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import moderngl
 import numpy as np
@@ -54,6 +63,19 @@ def globe_ell(strands, points3: np.ndarray) -> float:
     return float(np.median(d)) if len(d) else 0.05
 
 
+def globe_straight(structure) -> np.ndarray | None:
+    """(P,) bool: the strand vertices a design's strands pass straight through (the plane's
+    ``wallpaper.strand_straight``, by the point table's blocks: sphere designs keep them), or
+    None for a structure without the motif tables."""
+    from freeform.engine.wallpaper import strand_straight
+
+    try:
+        s = np.asarray(strand_straight(structure), dtype=bool)
+    except AttributeError:
+        return None
+    return s if s.shape == (len(structure.strands.ids),) else None
+
+
 def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
     """``(F,) complex128``: each face's vertices in the tangent plane at its centroid, axes
     (e1, e2) with e1 × e2 the outward normal, so a face counter-clockwise seen from outside stays
@@ -76,13 +98,15 @@ def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
 
 class GlobeDrawing:
     """One design on the sphere (its ``Strands`` and a ``(P, 3)`` point table per frame) drawn
-    with one look on one context.
+    with one look on one context. ``straight (P,) bool``: the strand vertices passed straight
+    through (``globe_straight``; None: every vertex a run end).
 
     >>> # drawing = GlobeDrawing(ctx, structure.strands, Look(style="interlaced"))
     >>> # drawing.update(points3); drawing.draw(GlobeView.looking_at((1280, 720), 30, 20), target)
     """
 
-    def __init__(self, ctx: moderngl.Context, strands, look: Look, ell: float | None = None):
+    def __init__(self, ctx: moderngl.Context, strands, look: Look, ell: float | None = None,
+                 straight: np.ndarray | None = None):  # fmt: skip
         self.ctx = ctx
         self.strands = strands
         self.look = look = look.validated()
@@ -91,8 +115,9 @@ class GlobeDrawing:
         self._ready = False
         self.points3: np.ndarray | None = None
         st = strands
-        self.net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under,
-                             np.zeros(len(st.ids), bool))  # fmt: skip
+        if straight is None:
+            straight = np.zeros(len(st.ids), bool)
+        self.net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, straight)
         self.runs = build_runs(self.net)
         self.want_faces = look.style in ("filled", "interlaced", "deviation") and look.fill_faces
         self.bands = look.style == "interlaced"
@@ -122,6 +147,19 @@ class GlobeDrawing:
             k = np.ones((max(self.count, 1), 2), np.float32)
             buffers.append((self._own(ctx.buffer(k.tobytes())), "2f/i", "a_k"))
         self.run_vao = self._own(ctx.vertex_array(self.prog, buffers))
+        # the back hemisphere, seen through the body, as lines only (no faces, no bands): a
+        # faint hint of the far side at a third of the cost of drawing it all again
+        self.back_stroke = look_stroke(replace(look, style="lines"), self.ell)
+        if self.bands:
+            self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
+            self.back_prog = lib.program("pattern.vert", "pattern.frag",
+                                         {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
+            self.back_vao = self._own(ctx.vertex_array(self.back_prog, [
+                (self.run_buf, _LINE_FMT.replace("/i", " 24x/i"), *_LINE_ATTRS),
+                (flag_buf, "1i/i", "a_flags"),
+            ]))  # fmt: skip
+        else:
+            self.back_prog, self.back_vao = self.prog, self.run_vao
         self.faces = None
         if self.want_faces:
             st = self.strands
@@ -183,6 +221,18 @@ class GlobeDrawing:
         set_uniform(prog, "u_tile_size", (float(view.size[0]), float(view.size[1])))
         set_uniform(prog, "u_radius_px", float(view.radius_px))
 
+    def _back(self, view: GlobeView) -> None:
+        if not self.count:
+            return
+        st, prog, scale = self.back_stroke, self.back_prog, float(view.radius_px)
+        self._view_uniforms(prog, view)
+        set_uniform(prog, "u_side", 0)
+        set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
+        set_uniform(prog, "u_miter_limit", float(st.miter_limit))
+        set_uniform(prog, "u_cap", CAPS[st.cap])
+        set_uniform(prog, "u_color", premultiplied(st.color))
+        self.back_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+
     def _pass(self, view: GlobeView, side: int) -> None:
         if self.faces is not None:
             self._view_uniforms(self.fill_prog, view)
@@ -235,7 +285,7 @@ class GlobeDrawing:
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
         if self.look.globe_back != "hide":
-            self._pass(view, 0)
+            self._back(view)
         body, rim = self.body_colors()
         prog = self.body_prog
         set_uniform(prog, "u_tile_origin", (0.0, 0.0))
@@ -263,7 +313,13 @@ class GlobeDrawing:
 
 
 def render_globe(
-    strands, points3: np.ndarray, look: Look, view: GlobeView, ctx=None, samples: int = 4
+    strands,
+    points3: np.ndarray,
+    look: Look,
+    view: GlobeView,
+    ctx=None,
+    samples: int = 4,
+    straight: np.ndarray | None = None,
 ) -> np.ndarray:
     """The globe as an ``(H, W, 4) uint8`` image, row 0 the top, straight alpha (headless)."""
     from freeform.render.context import headless_context
@@ -273,7 +329,7 @@ def render_globe(
     w, h = view.size
     target = Target.offscreen(ctx, (w, h), samples)
     try:
-        with GlobeDrawing(ctx, strands, look) as drawing:
+        with GlobeDrawing(ctx, strands, look, straight=straight) as drawing:
             drawing.update(points3)
             drawing.draw(view, target)
             return unpremultiply(target.read(w, h))
@@ -281,4 +337,4 @@ def render_globe(
         target.release()
 
 
-__all__ = ["GlobeDrawing", "globe_ell", "render_globe", "tangent_charts"]
+__all__ = ["globe_straight", "GlobeDrawing", "globe_ell", "render_globe", "tangent_charts"]

@@ -5,15 +5,15 @@
 // which it gets as world_to_px(a_ab.xy) and so on. On the globe those points are unit vectors:
 // the macros below make a_ab, a_nbr and a_clip0 the *projected* points and world_to_px the
 // identity, so pattern.vert's whole screen-space expansion (mitres, caps, cuts) runs unchanged
-// on the projection. A run is drawn as the straight chord of its geodesic arc: every strand
-// vertex is a run end on the globe (render/globe_draw.py), so a chord spans one strand segment,
-// whose sag is 1 − cos(α/2) for an arc of α radians: 0.3 % of the radius for the 0.15 rad
-// segments of 300 rosettes, under a pixel at a 720-pixel globe.
+// on the projection. A run (one great-circle arc: strands are geodesic through midpoints and
+// crossings) is drawn as its chord, whose sag 1 − cos(α/2) for an arc of α radians stays under
+// a pixel for 300 rosettes on a 720-pixel globe (measured: render/globe_draw.py).
 //
 // Inputs:
 //   a_a3, a_b3          in vec3   [unit vector]  run start and end
 //   a_prev3, a_next3    in vec3   [unit vector]  far ends of the neighbouring runs
 //   a_o03, a_o13        in vec3   [unit vector]  BANDS: the cut's two points on the over strand
+//   u_side              uniform int [enum]  the pass: 1 front, 0 back (globe_side.glsl)
 //   (and globe.glsl's uniforms)
 // Outputs:
 //   v_facing            flat vec2 [ratio]  globe_facing at a (x) and b (y): pattern.frag keeps the
@@ -33,7 +33,16 @@ in vec3 a_o13;
 #define world_to_px(p) (p)
 
 flat out vec2 v_facing;
+uniform int u_side;
 
+// After pattern.vert has placed the corner: the facing at the run's ends for pattern.frag, and
+// a run wholly on the other pass's hemisphere (a margin of its own length: the quad's mitre
+// and cap reach stay off the horizon) collapsed to a point, so that it costs no fragments.
 void globe_facing_out() {
     v_facing = vec2(globe_facing(a_a3), globe_facing(a_b3));
+    float reach = distance(a_a3, a_b3);
+    float f = u_side == 1 ? max(v_facing.x, v_facing.y) : -min(v_facing.x, v_facing.y);
+    if (f < -reach) {
+        gl_Position = vec4(-2.0, -2.0, 0.0, 1.0);
+    }
 }

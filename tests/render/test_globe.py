@@ -21,7 +21,8 @@ from freeform.export.globe import globe_points, globe_svg, lifted
 from freeform.look import Look
 from freeform.render.compose import background_color
 from freeform.render.globe import GlobeView, axis_rotation, view_rotation
-from freeform.render.globe_draw import BODY_ALPHA, render_globe
+from freeform.render.globe_draw import BODY_ALPHA, globe_straight
+from freeform.render.globe_draw import render_globe as _render_globe
 from freeform.render.scene import rgba
 from freeform.sources import Source, load, load_globe
 
@@ -31,14 +32,29 @@ SIZE = (240, 200)
 @pytest.fixture(scope="module")
 def disk_design():
     cx, _ = load(Source(complex="heptagonal", rings=3))
-    return design_for(cx, Params().with_(geometry="disk"))
+    _DESIGNS.append(design_for(cx, Params().with_(geometry="disk")))
+    return _DESIGNS[-1]
 
 
 @pytest.fixture(scope="module")
 def sphere():
     from freeform.engine.sphere_design import sphere_design
 
-    return sphere_design(load_globe(Source(complex="sphere", points=60)), Params())
+    _DESIGNS.append(sphere_design(load_globe(Source(complex="sphere", points=60)), Params()))
+    return _DESIGNS[-1]
+
+
+def render_globe(strands, p3, look, view, ctx):
+    """The globe drawn as the commands draw it: runs straight through midpoints and crossings
+    (the strands' own, identified by the number of vertices)."""
+    straight = None
+    for d in _DESIGNS:
+        if len(d.structure.strands.ids) == len(strands.ids):
+            straight = globe_straight(d.structure)
+    return _render_globe(strands, p3, look, view, ctx=ctx, straight=straight)
+
+
+_DESIGNS: list = []
 
 
 def _differs(a: np.ndarray, b: np.ndarray, levels: int = 24) -> float:
