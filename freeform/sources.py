@@ -215,6 +215,12 @@ def is_sphere(src: Source) -> bool:
     return data.get("geometry") == "sphere" or (isinstance(c, dict) and c.get("sphere") is True)
 
 
+def load_any(src: Source) -> tuple[Complex | sphere_complex.SphereComplex, dict[str, Any]]:
+    """``load`` for the viewer, which draws spheres too: a sphere source's triangulated sphere
+    (with no stored params), else the plane or disk complex and its params."""
+    return (load_globe(src), {}) if is_sphere(src) else load(src)
+
+
 def load_globe(src: Source) -> sphere_complex.SphereComplex:
     """The triangulated sphere of a sphere source (``is_sphere``): a generator or a file."""
     if src.is_file:

@@ -164,8 +164,9 @@ class GlobeDrawing:
         if self.want_faces:
             st = self.strands
             by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-            colors = face_colors(look.palette, st.face_kind, st.face_parity, by,
-                                 background_color(look))  # fmt: skip
+            # faces in the background's colour are drawn too (the plane leaves them out): on
+            # a globe they hide the far side as the rest of the surface does
+            colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
             faces = FaceFill(st.face_ptr, st.face_ids, colors).visible()
             if faces.count:
                 self.faces = faces

@@ -41,10 +41,9 @@ import glfw  # isort: skip
 
 from freeform.engine.design import Design, Structure
 from freeform.engine.model import Model
-from freeform.render.compose import drawing_bounds
 from freeform.render.palettes import PALETTES
 from freeform.render.scene import premultiplied
-from freeform.viewer import actions, input, panel
+from freeform.viewer import actions, globe, input, panel
 from freeform.viewer import camera as cam
 from freeform.viewer.animation import sample
 from freeform.viewer.builder import Builder, BuildRequest, BuildResult, RefreshResult
@@ -272,7 +271,7 @@ class App:
         self.model, self._sent = r.model, None
         if r.params.tau_auto:
             self.builder.start_solver()  # so that the first re-optimisation does not wait
-        self.fit_bounds = drawing_bounds(r.design, st.look)
+        self.fit_bounds = globe.fit_bounds(r.design, st.look)  # a globe's, or the plane's
         if new_complex or st.camera.fitted:
             self.fit_camera()
         st.rosettes = int(r.structure.kept.sum())

@@ -39,7 +39,7 @@ from freeform.engine.errors import FreeformError
 from freeform.engine.model import Model, Refresh, Refreshed
 from freeform.engine.params import Params
 from freeform.look import Look
-from freeform.sources import Source, load
+from freeform.sources import Source, load_any
 from freeform.viewer.solver import ProcessSolver
 
 log = logging.getLogger("freeform.viewer")
@@ -292,7 +292,7 @@ class Builder:
             if cx is None and req.make is not None:
                 cx = req.make()
             if cx is None:
-                cx, stored = load(req.source)
+                cx, stored = load_any(req.source)  # a sphere too (a globe)
                 if req.file_params and stored:
                     params = params_from_dict(stored, params)
             self._stage(1)

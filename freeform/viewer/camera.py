@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from freeform.render.view import View, fit_view
+from freeform.viewer import globe
 
 #: limits on zooming, relative to the fitted scale
 MIN_ZOOM, MAX_ZOOM = 0.05, 400.0
@@ -48,7 +49,11 @@ def fit(
     >>> c = fit((0.0, 0.0, 1.0, 1.0), (300, 100), 0.0, left_px=200.0)
     >>> c.scale, c.center
     (100.0, (-0.5, 0.5))
+
+    A globe's bounds (``viewer.globe.GlobeBounds``) give its camera (``globe.fit``).
     """
+    if isinstance(bounds, globe.GlobeBounds):
+        return globe.fit(size, margin, left_px)
     w, h = max(int(size[0]), 1), max(int(size[1]), 1)
     left = min(max(float(left_px), 0.0), 0.8 * w)
     v = fit_view(bounds, (max(int(round(w - left)), 1), h), margin)
@@ -63,6 +68,8 @@ def zoom_about(cam: Camera, size: tuple[int, int], pixel: tuple[float, float], f
     >>> c.scale, c.center
     (20.0, (2.5, 0.0))
     """
+    if isinstance(cam, globe.GlobeCamera):
+        return cam.zoomed(factor)
     lo, hi = MIN_ZOOM * cam.fit_scale, MAX_ZOOM * cam.fit_scale
     new = min(max(cam.scale * factor, lo), hi)
     v = cam.view(size)
@@ -73,8 +80,11 @@ def zoom_about(cam: Camera, size: tuple[int, int], pixel: tuple[float, float], f
     return replace(cam, scale=new, center=center, fitted=False)
 
 
-def pan(cam: Camera, delta_px: tuple[float, float]) -> Camera:
-    """Move the picture by ``delta_px`` (array pixels: +u right, +v down) with the cursor."""
+def pan(cam: Camera, delta_px: tuple[float, float], size=(1, 1)) -> Camera:
+    """Move the picture by ``delta_px`` (array pixels: +u right, +v down) with the cursor (a
+    globe turns: ``globe.GlobeCamera.dragged`` in a window of ``size``)."""
+    if isinstance(cam, globe.GlobeCamera):
+        return cam.dragged(delta_px, size)
     dx, dy = delta_px
     cx, cy = cam.center
     return replace(cam, center=(cx - dx / cam.scale, cy + dy / cam.scale), fitted=False)

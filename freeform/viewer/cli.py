@@ -183,7 +183,7 @@ def app_from_args(a: argparse.Namespace):
     """The viewer application the parsed ``view`` options describe (not yet running)."""
     from freeform.cli import look_from_args, params_from_args, parse_size, source_from_args
     from freeform.fileio import check_output
-    from freeform.sources import load
+    from freeform.sources import load_any as load  # a sphere complex too: a globe
 
     if a.screenshot:
         check_output(a.screenshot, "--screenshot")

@@ -29,6 +29,7 @@ from imgui_bundle import imgui
 from freeform.look import Look
 from freeform.render.gpu import Target
 from freeform.render.live import LiveDrawing
+from freeform.viewer import globe
 
 #: the drawing class the viewer uses: the per-frame path that uploads only coordinates
 DRAWING = LiveDrawing
@@ -178,7 +179,7 @@ class Picture:
             if self.drawing is not None:
                 self.drawing.release()
                 self.drawing = None
-            self.drawing = DRAWING(ctx, model.structure, look)
+            self.drawing = globe.drawing_for(ctx, model.structure, look, DRAWING)
             self.structure, self.look, self.params, self.key = model.structure, look, None, None
         update_s = draw_s = None
         if live != self.params:
@@ -195,7 +196,7 @@ class Picture:
         if key != self.key or not cur.valid:
             t = time.perf_counter()
             view = camera.view(fb)
-            if model.design is not None and model.design.periodic:
+            if getattr(model.design, "periodic", False):  # (a globe is not)
                 self._cover(view)
             self.drawing.draw(view, cur.target)
             cur.resolve()

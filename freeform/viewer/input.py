@@ -19,6 +19,7 @@ from imgui_bundle import imgui
 
 from freeform.engine.params import Params
 from freeform.viewer import camera as cam
+from freeform.viewer import globe
 from freeform.viewer.keys import SHORTCUTS, TAU_STEP, THETA_STEP_DEG
 
 #: zoom per wheel notch, and per +/- key
@@ -49,9 +50,10 @@ def handle_input(app, fb: tuple[int, int]) -> None:
         if imgui.is_mouse_down(imgui.MouseButton_.left):
             d = io.mouse_delta
             if (d.x or d.y) and math.isfinite(d.x):
-                st.camera = cam.pan(st.camera, (d.x * sx, d.y * sy))
+                st.camera = cam.pan(st.camera, (d.x * sx, d.y * sy), fb)
         else:
             app.dragging = False
+    globe.spin(app)  # an exhibition's globe turns slowly
     if io.want_capture_keyboard:
         return
     ctrl = io.key_ctrl or io.key_super
