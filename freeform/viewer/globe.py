@@ -6,9 +6,9 @@ picture is redrawn when it changes): a base rotation (world → view), a zoom, a
 the exhibition's slow spin about the globe's axis (by the clock, so every machine shows the
 same frames). ``view(size)`` is the ``render.globe.GlobeView`` the drawing takes; nothing is
 uploaded when it changes (the view is uniforms). Dragging turns the globe as a trackball: a
-drag of d pixels turns it by d / R radians (R the silhouette's radius in pixels) about the
-axis in the screen plane perpendicular to the drag, so the point under the cursor follows it
-near the centre.
+drag of d pixels turns it by d / k radians about the axis in the screen plane perpendicular to
+the drag, k = f / (D − 1) the pixels per radian at the centre of the disk, so the point at the
+centre follows the cursor.
 
 :class:`GlobeLive` is the drawing the picture keeps for a sphere structure (the calls of
 ``render.live.LiveDrawing``: ``update(design)``, ``draw(view, target)``, ``release()``), and
@@ -90,9 +90,11 @@ class GlobeCamera:
         d = math.hypot(dx, dy)
         if d == 0 or not math.isfinite(d):
             return self
-        r = self.view(size).radius_px
+        v = self.view(size)
+        # px per radian at the centre of the disk: f / (D − 1) in perspective
+        k = v.focal_px / (v.distance - 1.0) if not v.orthographic else v.radius_px
         # right: about the view's +y (the front moves toward +x); down: about +x (toward −y)
-        turn = axis_rotation(np.array([dy, dx, 0.0]) / d, d / r)
+        turn = axis_rotation(np.array([dy, dx, 0.0]) / d, d / k)
         base = np.array(self.rotation).reshape(3, 3)
         return replace(self, rotation=tuple((turn @ base).ravel()), fitted=False)
 
