@@ -16,7 +16,8 @@ Sections (each a function returning rows and a table):
 - sphere (:mod:`.sphere`): packing 10k circles in the unit disk and on the sphere;
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
 - video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
-- wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods at 1600², time and peak memory.
+- wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods at 1600², time and peak memory;
+- globe (:mod:`.globe`): frame time of a turning 300- and 1,000-rosette globe at 1280×720.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -239,6 +240,7 @@ def run_bench(args) -> int:
     print(format_tables(out) + "\n" + scale + format_sphere(res["sphere"]) + "\n" + region)
     print(format_video(res["video"]))
     print("\n".join(format_wallpaper(res["wallpaper"])))
+    res["globe"] = __import__("freeform.bench.globe").bench.globe.globe_section(quick)
     if getattr(args, "json", None):
         from freeform.fileio import atomic_write
 

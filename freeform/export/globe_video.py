@@ -46,7 +46,7 @@ class GlobeFrames:
     def __init__(self, design, look, anim: Animation, seed: int, seconds: float,
                  view: GlobeView, ctx=None) -> None:  # fmt: skip
         from freeform.render.context import headless_context
-        from freeform.render.globe_draw import GlobeDrawing, globe_straight
+        from freeform.render.globe_draw import GlobeDrawing, globe_samples, globe_straight
         from freeform.render.target import Target
 
         self.design, self.anim, self.seed, self.seconds = design, anim, seed, float(seconds)
@@ -55,7 +55,7 @@ class GlobeFrames:
         strands = design.structure.strands
         self.drawing = GlobeDrawing(self.ctx, strands, look,
                                     straight=globe_straight(design.structure))  # fmt: skip
-        self.target = Target.offscreen(self.ctx, view.size, 4)
+        self.target = Target.offscreen(self.ctx, view.size, globe_samples(look))
 
     def view_at(self, t: float) -> GlobeView:
         """The view at loop time ``t``: the globe turned by 2π t / seconds, east to west."""

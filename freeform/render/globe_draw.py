@@ -52,6 +52,14 @@ _LINE_FMT, _LINE_ATTRS = "3f 3f 3f 3f/i", ("a_a3", "a_b3", "a_prev3", "a_next3")
 _BAND_FMT, _BAND_ATTRS = "3f 3f 3f 3f 3f 3f/i", (*_LINE_ATTRS, "a_o03", "a_o13")
 
 
+def globe_samples(look: Look) -> int:
+    """MSAA samples of a globe in ``look``: 4 for the filled style (faces whose edges only
+    multisampling smooths where a line is a pixel), none for lines and bands (interlaced bands,
+    two pixels and more across, cover every face edge: the strands are the faces' edges), which
+    on a software renderer more than halves the frame time."""
+    return 4 if look.style in ("filled", "deviation") and look.fill_faces else 0
+
+
 def globe_ell(strands, points3: np.ndarray) -> float:
     """Median strand segment length (chord, in sphere radii) of a design on the sphere: the ℓ
     that the look's widths are fractions of."""
@@ -186,7 +194,7 @@ class GlobeDrawing:
                                                     "a_color")],
                 index_buffer=self.fill_ibo, index_element_size=4,
             ))  # fmt: skip
-        self.body_prog = lib.program("fullscreen.vert", "globe_body.frag", {})
+        self.body_prog = lib.program("globe_body.vert", "globe_body.frag", {})
         self.body_vao = self._own(ctx.vertex_array(self.body_prog, []))
         self._ready = True
 
@@ -295,7 +303,7 @@ class GlobeDrawing:
         set_uniform(prog, "u_radius_px", float(view.radius_px))
         set_uniform(prog, "u_body", body)
         set_uniform(prog, "u_rim", rim)
-        self.body_vao.render(moderngl.TRIANGLES, vertices=3)
+        self.body_vao.render(moderngl.TRIANGLE_STRIP, vertices=4)
         self._pass(view, 1)
         ctx.disable(moderngl.BLEND)
 
@@ -319,16 +327,17 @@ def render_globe(
     look: Look,
     view: GlobeView,
     ctx=None,
-    samples: int = 4,
+    samples: int | None = None,
     straight: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The globe as an ``(H, W, 4) uint8`` image, row 0 the top, straight alpha (headless)."""
+    """The globe as an ``(H, W, 4) uint8`` image, row 0 the top, straight alpha (headless);
+    ``samples``: MSAA (None: ``globe_samples``, as the viewer)."""
     from freeform.render.context import headless_context
     from freeform.render.offscreen import unpremultiply
 
     ctx = ctx or headless_context()
     w, h = view.size
-    target = Target.offscreen(ctx, (w, h), samples)
+    target = Target.offscreen(ctx, (w, h), globe_samples(look) if samples is None else samples)
     try:
         with GlobeDrawing(ctx, strands, look, straight=straight) as drawing:
             drawing.update(points3)

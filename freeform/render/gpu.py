@@ -47,7 +47,7 @@ PROGRAMS += (
     ("pattern.vert", "pattern.frag", {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1}),  # globe lines
     ("pattern.vert", "pattern.frag", {"BANDS": 1, "COVERAGE": 0, "GLOBE": 1}),  # globe bands
     ("globe_fill.vert", "globe_fill.frag", {}),  # globe faces
-    ("fullscreen.vert", "globe_body.frag", {}),  # the globe's body
+    ("globe_body.vert", "globe_body.frag", {}),  # the globe's body
 )
 _KNOWN = {(v, f, tuple(sorted(d.items()))) for v, f, d in PROGRAMS}
 

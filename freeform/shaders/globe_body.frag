@@ -1,7 +1,7 @@
 #version 330 core
 // globe_body.frag: the globe's body, a disk over the back hemisphere and under the front one
-// (drawn with fullscreen.vert). Translucent, it dims the back hemisphere's pattern seen through
-// it; a slightly deeper tone toward the rim gives the disk a little roundness. Coverage of the
+// (drawn on globe_body.vert's square). Translucent, it dims the back hemisphere's pattern
+// seen through it; a slightly deeper tone toward the rim gives the disk a little roundness. Coverage of the
 // disk's edge is the box filter of its signed distance, as for strokes.
 //
 // Inputs:

@@ -145,6 +145,16 @@ def drawing_for(ctx, structure, look, plane):
     return plane(ctx, structure, look)
 
 
+def samples_for(look, requested, model, plane) -> int:
+    """The pattern textures' MSAA: a globe's (``render.globe_draw.globe_samples``) unless the
+    command line asked, else the plane's rule (``plane``: ``viewer.drawing.samples_for``)."""
+    if requested is None and model is not None and is_globe(model.design):
+        from freeform.render.globe_draw import globe_samples
+
+        return globe_samples(look)
+    return plane(look, requested)
+
+
 def spin(app) -> None:
     """The exhibition turns a globe slowly (not while it is dragged)."""
     st = app.state

@@ -1,0 +1,106 @@
+"""`freeform bench`, issue 14 item 5's drawing rows: a turning globe of 300 and of 1,000 rosettes
+(``sphere --points N``) at 1280×720 on the headless context (llvmpipe here).
+
+Per row: the frame time of a turn (the view's rotation changes, nothing is uploaded: the draw
+and ``finish``), median of ``FRAMES`` frames after a warm-up, with the viewer's multisampling
+for the style (``render.globe_draw.globe_samples``: 4 for filled faces, else none); and
+the τ/θ live update (``evaluate_sphere`` + the upload of the unit vectors), median of
+``UPDATES``. The target is ``TARGET_FPS`` for 300 rosettes.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+#: the frame rate the issue asks of a 300-rosette globe at 1280×720 on llvmpipe
+TARGET_FPS = 30.0
+FRAMES, UPDATES = 40, 20
+SIZE = (1280, 720)
+
+
+def bench_globe(quick: bool = False) -> list[dict]:
+    """Rows: rosettes, style, msaa, frame_s (median), fps, update_s (median), meets_target."""
+    from freeform.engine.params import Params
+    from freeform.engine.sphere_design import evaluate_sphere, sphere_design
+    from freeform.look import Look
+    from freeform.render.context import headless_context
+    from freeform.render.globe import GlobeView
+    from freeform.render.globe_draw import GlobeDrawing, globe_samples, globe_straight
+    from freeform.render.target import Target
+    from freeform.sources import Source, load_globe
+
+    ctx = headless_context()
+    sizes = (60,) if quick else (300, 1000)
+    frames, updates = (4, 3) if quick else (FRAMES, UPDATES)
+    rows = []
+    for n in sizes:
+        d = sphere_design(load_globe(Source(complex="sphere", points=n)), Params())
+        rosettes = int(np.asarray(d.structure.kept).sum())
+        for style in ("lines", "interlaced"):
+            look = Look(style=style)
+            samples = globe_samples(look)
+            target = Target.offscreen(ctx, SIZE, samples)
+            drawing = GlobeDrawing(ctx, d.structure.strands, look,
+                                   straight=globe_straight(d.structure))  # fmt: skip
+            try:
+                drawing.update(d.geometry.points3)
+                times = []
+                for i in range(frames + 2):  # two warm-up frames
+                    view = GlobeView.looking_at(SIZE, 3.0 * i, 20.0)
+                    t = time.perf_counter()
+                    drawing.draw(view, target)
+                    ctx.finish()
+                    times.append(time.perf_counter() - t)
+                up = []
+                for i in range(updates):
+                    tau, theta = 0.75 + 0.002 * i, math.radians(70.0 + 0.1 * i)
+                    t = time.perf_counter()
+                    drawing.update(evaluate_sphere(d.structure, tau, theta).points3)
+                    ctx.finish()
+                    up.append(time.perf_counter() - t)
+            finally:
+                drawing.release()
+                target.release()
+            frame_s = float(np.median(times[2:]))
+            rows.append({
+                "rosettes": rosettes, "points": n, "style": style, "msaa": samples,
+                "size": f"{SIZE[0]}x{SIZE[1]}", "frame_s": frame_s, "fps": 1.0 / frame_s,
+                "update_s": float(np.median(up)),
+                "meets_target": bool(n != 300 or 1.0 / frame_s >= TARGET_FPS),
+            })  # fmt: skip
+    return rows
+
+
+def format_globe(rows) -> str:
+    """The rows as a table (or the reason they were not measured)."""
+    if isinstance(rows, dict) and "error" in rows:
+        return f"\nglobe: not measured ({rows['error']})"
+    lines = [
+        "",
+        f"a turning globe at {SIZE[0]}x{SIZE[1]} (issue 14; target {TARGET_FPS:g} fps at 300 "
+        "rosettes)",
+        f"  {'rosettes':>8} {'style':>10} {'msaa':>4} {'frame ms':>9} {'fps':>6} "
+        f"{'τ/θ update ms':>14}",
+    ]
+    for r in rows:
+        lines.append(
+            f"  {r['rosettes']:>8} {r['style']:>10} {r['msaa']:>4} {1e3 * r['frame_s']:>9.1f} "
+            f"{r['fps']:>6.1f} {1e3 * r['update_s']:>14.1f}"
+        )
+    return "\n".join(lines)
+
+
+def globe_section(quick: bool = False):
+    """The section for ``run_bench``: its rows (or a one-line reason), printed as a table."""
+    try:
+        rows = bench_globe(quick)
+    except Exception as e:  # noqa: BLE001 - no GL here: reported, not fatal
+        rows = {"error": f"{type(e).__name__}: {e}"}
+    print(format_globe(rows))
+    return rows
+
+
+__all__ = ["TARGET_FPS", "bench_globe", "format_globe", "globe_section"]
