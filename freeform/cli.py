@@ -27,7 +27,7 @@ from .look import Look
 from .options import add_flags, values
 from .progress import add_progress_flags, run_reporting
 from .shape_options import add_shape_flags, keeps_shape, shape_options
-from .sources import GENERATORS, Source, load, parse_grid, parse_probs
+from .sources import GENERATORS, Source, export_sphere, load, parse_grid, parse_probs
 
 
 class UsageError(FreeformError):
@@ -175,8 +175,8 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     return p.with_(**values(Params, a))
 
 
-def design_from_args(a: argparse.Namespace) -> Design:
-    cx, stored = load(source_from_args(a))
+def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design:
+    cx, stored = load(src or source_from_args(a))
     params = params_from_args(a, stored)
     try:
         return design_for(cx, params)
@@ -196,7 +196,7 @@ def _summary(d: Design) -> str:
     orders = sorted({r["order"] for r in ros})
     span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
     return (
-        f"{len(ros)} rosettes (orders {span}), {len(d.segments)} segments, "
+        f"{len(ros)} rosettes (orders {span}), {len(d.geometry.seg_index)} segments, "
         f"{d.geometry.broken_fillers} filler{'' if d.geometry.broken_fillers == 1 else 's'} "
         "used the fallback"
     )
@@ -216,7 +216,8 @@ def cmd_export(a: argparse.Namespace) -> int:
             f"-o {show(str(out))[1:-1]}: the design file must end in .json or .json.gz"
         )
     check_output(out)
-    d = design_from_args(a)
+    # issue 14: a sphere's design (3D points), else the plane's or the disk's
+    d = export_sphere(a, src := source_from_args(a), params_from_args) or design_from_args(a, src)
     atomic_write(out, encode(d, gz=gz))
     print(f"wrote {out}: {_summary(d)}")
     warn_fallbacks(d)

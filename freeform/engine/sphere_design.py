@@ -24,7 +24,7 @@ from .params import Params, validate
 from .patch import CYCLIC, KIND_NAMES, Patch
 from .records import Derived
 from .sphere_complex import SphereComplex
-from .sphere_motifs import SphereGeometry, evaluate_sphere_motifs, line_chunks
+from .sphere_motifs import SphereGeometry, SphereTables, evaluate_sphere_motifs, sphere_tables
 from .sphere_patch import SpherePatch, build_sphere_patch
 from .sphere_strands import build_sphere_strands
 from .spherical import SpherePacking, pack_sphere
@@ -44,6 +44,10 @@ class SphereStructure:
     strands            the planar record; ``ids`` index the point table, shifts zero
     kept (V,) bool     circles drawn as rosettes (every circle: a sphere has no boundary)
     tau, theta         the reference parameters the strands' faces were ordered at
+
+    ``patch`` and ``motifs`` are the planar tables (which instance is which point, which point
+    joins which); their planar coordinates belong to the stand-in and mean nothing: the points
+    on the sphere are ``sphere_patch.points(τ)`` (patch instances) and the geometry's points3.
     """
 
     complex: SphereComplex
@@ -51,7 +55,7 @@ class SphereStructure:
     sphere_patch: SpherePatch
     strands: Strands
     kept: np.ndarray
-    chunks: tuple  # the motifs' filler chunks with their rays as lines (sphere_motifs)
+    tables: SphereTables  # the per-frame pass's own tables: filler charts, chunks (sphere_motifs)
     tau: float = 0.8
     theta: float = THETA
     derived: Derived = field(default_factory=Derived, repr=False, compare=False)
@@ -76,15 +80,15 @@ def sphere_structure(
     packing is given). ``tau``, ``theta``: the reference geometry the faces are ordered at."""
     sp = pack_sphere(sc) if sp is None else sp
     sphp = build_sphere_patch(sc, sp)
-    chunks = line_chunks(sphp.motifs)
-    ref = evaluate_sphere_motifs(sphp, chunks, np.asarray(sp.centers), float(tau), float(theta))
+    tables = sphere_tables(sphp, np.asarray(sp.centers), float(tau))
+    ref = evaluate_sphere_motifs(sphp, tables, float(tau), float(theta))
     return SphereStructure(
         complex=sc,
         packing=sp,
         sphere_patch=sphp,
         strands=build_sphere_strands(sphp.motifs, ref.points3),
         kept=sphp.motifs.kept,
-        chunks=chunks,
+        tables=tables,
         tau=float(tau),
         theta=float(theta),
     )
@@ -93,10 +97,7 @@ def sphere_structure(
 def evaluate_sphere(structure: SphereStructure, tau, theta: float) -> SphereGeometry:
     """Coordinates on the sphere for τ (a float, or (V,) per circle) and θ (radians): the
     per-frame path (no packing, no rebuild)."""
-    s = structure
-    return evaluate_sphere_motifs(
-        s.sphere_patch, s.chunks, np.asarray(s.packing.centers), tau, float(theta)
-    )
+    return evaluate_sphere_motifs(structure.sphere_patch, structure.tables, tau, float(theta))
 
 
 @dataclass(frozen=True, eq=False)
@@ -135,6 +136,11 @@ class SphereDesign:
     @property
     def periodic(self) -> bool:
         return False
+
+    def fallback_warning(self) -> str | None:
+        """The one warning line for the fillers that fall back (:func:`sphere_fallback_warning`,
+        what ``fallbacks.fallback_warning`` gives for a design on the sphere)."""
+        return sphere_fallback_warning(self)
 
     def strand_points(self) -> np.ndarray:
         """(P, 3) vertices of all strands (CSR by ``structure.strands.ptr``)."""
@@ -208,3 +214,37 @@ def sphere_design(sc: SphereComplex, params: Params | None = None) -> SphereDesi
     params = validate(params or Params())
     s = sphere_structure(sc, tau=params.tau, theta=params.theta)
     return sphere_evaluate(s, params)
+
+
+def sphere_fallback_warning(d: SphereDesign) -> str | None:
+    """One line naming how many fillers fall back, where (longitude and latitude of their
+    centres, degrees) and which (τ, θ) nearby leaves none or fewest (the plane's grid,
+    :mod:`.fallbacks`); None when none does."""
+    from .fallbacks import MAX_TRIES, TAU_GRID, THETA_GRID_DEG
+
+    n = d.geometry.broken_fillers
+    if n == 0:
+        return None
+    s, p = d.structure, d.params
+    bad = np.unique(s.motifs.fill_local[~d.geometry.apex_ok])
+    ends = d.geometry.points3[s.motifs.fill_ptr[bad] + 3 * s.motifs.n_star]
+    lon = np.degrees(np.arctan2(ends[:, 1], ends[:, 0]))
+    lat = np.degrees(np.arcsin(np.clip(ends[:, 2], -1, 1)))
+    cand = sorted(
+        ((float(t), float(th)) for t in TAU_GRID for th in THETA_GRID_DEG),
+        key=lambda c: ((c[0] - p.tau) / 0.02) ** 2 + ((c[1] - p.theta_deg) / 2.0) ** 2,
+    )
+    best = (n, p.tau, p.theta_deg)
+    for t, th in [(Params().tau, Params().theta_deg)] + cand[:MAX_TRIES]:
+        k = evaluate_sphere(s, t, np.radians(th)).broken_fillers
+        if k < best[0]:
+            best = (k, t, th)
+        if k == 0:
+            break
+    left, t, th = best
+    advice = f"τ {t:g}, θ {th:g}° leave " + ("none" if left == 0 else f"{left}, the fewest")
+    return (
+        f"{n} filler{'s' if n != 1 else ''} fall back at τ {p.tau:g}, θ {p.theta_deg:g}° "
+        f"(their strands bend) at longitudes {lon.min():.0f}° to {lon.max():.0f}°, latitudes "
+        f"{lat.min():.0f}° to {lat.max():.0f}°; {advice}"
+    )

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from freeform.engine.design import build_design
 from freeform.engine.model import Model
@@ -211,3 +213,133 @@ def test_fallbacks_are_counted_where_the_rays_miss(designs):
     g = geos[-1]  # θ = 85°, τ = 0.6: many rays miss (as in the plane); the motif stays inside
     bad = np.unique(s.motifs.fill_local[~g.apex_ok])
     assert g.broken_fillers == len(bad) > 0
+
+
+def test_the_bench_row_reports_a_sound_update():
+    from freeform.bench.sphere_motifs import bench_sphere_motifs, format_sphere_motifs
+
+    r = bench_sphere_motifs(quick=True)
+    assert r["rosettes"] == 150 and r["update_ms"] > 0 and r["structure_s"] > 0
+    assert r["broken_fillers"] == 0 and r["conflicts"] == 0
+    assert "150 rosettes" in format_sphere_motifs(r)
+
+
+def test_a_per_circle_tau_equal_everywhere_is_the_global_tau(designs):
+    complex_, s, geos = designs
+    field = np.full(complex_.n_vertices, PARAMS[1].tau)
+    g = evaluate_sphere(s, field, PARAMS[1].theta)
+    assert np.abs(g.points3 - geos[1].points3).max() < UPDATE_TOL
+    # and one circle's τ moves only the motif points of that circle's star and its fillers
+    field[0] = PARAMS[1].tau + 0.05
+    moved = np.abs(evaluate_sphere(s, field, PARAMS[1].theta).points3 - geos[1].points3) > 1e-12
+    mt = s.motifs
+    star = np.flatnonzero(mt.star_owner == 0)
+    assert moved[star].any(axis=1).all()  # its star midpoints moved
+    assert moved.any(axis=1).sum() < 0.2 * len(moved)
+
+
+def _tangent(m, p):
+    """Unit tangent at m of the geodesic toward p (numpy only)."""
+    t = p - np.einsum("ij,ij->i", p, m)[:, None] * m
+    return t / np.linalg.norm(t, axis=1)[:, None]
+
+
+def _angle_between(u, v):
+    return np.arccos(np.clip(np.einsum("ij,ij->i", u, v), -1, 1))
+
+
+@pytest.mark.parametrize("theta_deg", [60.0, 72.0, 80.0])
+def test_stars_of_regular_polygons_meet_their_edges_at_theta_on_the_sphere(theta_deg):
+    # the icosahedron's 12 equal circles: every cyclic polygon is a regular spherical decagon,
+    # where the star's inner circle is exact: each star segment leaves its edge midpoint at θ
+    prm = Params(tau=0.8, theta_deg=theta_deg)
+    d = sphere_design(icosphere(0), prm)
+    s = d.structure
+    mt = s.motifs
+    inst = s.sphere_patch.points(prm.tau)
+    S = mt.n_star
+    e = np.arange(S)
+    nxt = mt.s_next
+    m_next = d.points3[nxt]  # the segment x_e → m_next(e) leaves m_next toward edge e
+    x = d.points3[S + e]
+    start = inst[mt.star_edge[nxt]]  # the start of edge next(e): the corner shared with e
+    ang = _angle_between(_tangent(m_next, x), _tangent(m_next, start))
+    assert np.abs(ang - prm.theta).max() < 1e-9
+
+
+def test_filler_rays_leave_their_edges_at_theta_on_the_sphere(designs):
+    _, s, geos = designs
+    mt, p = s.motifs, s.patch
+    S, Q = mt.n_star, mt.n_fill
+    for prm, g in zip(PARAMS, geos, strict=False):
+        inst = s.sphere_patch.points(prm.tau)
+        own = (mt.fill_twin_star < 0) & g.apex_ok  # rays at θ (no star across), not fallen back
+        e = np.flatnonzero(own)
+        m = g.points3[3 * S + e]
+        apex = g.points3[3 * S + Q + e]  # m_e → apex_e leans toward the end of edge e
+        end = inst[p.nxt[mt.fill_edge[e]]]
+        ang = _angle_between(_tangent(m, apex), _tangent(m, end))
+        assert len(e) > 100 and np.abs(ang - prm.theta).max() < 1e-9
+        # and m_e → apex of the edge before leans toward the start of edge e at θ
+        e = np.flatnonzero((mt.fill_twin_star < 0) & g.apex_ok[mt.f_prev])
+        m = g.points3[3 * S + e]
+        apex = g.points3[3 * S + Q + mt.f_prev[e]]
+        start = inst[mt.fill_edge[e]]
+        ang = _angle_between(_tangent(m, apex), _tangent(m, start))
+        assert np.abs(ang - prm.theta).max() < 1e-9
+
+
+@pytest.mark.parametrize("n, seed", [(4, 1), (6, 2), (9, 3), (23, 4), (61, 5)])
+def test_small_and_odd_spheres_keep_the_invariants(n, seed):
+    d = sphere_design(sphere(n, seed=seed), Params(tau=0.75, theta_deg=66.0))
+    s, g = d.structure, d.geometry
+    assert np.abs(np.linalg.norm(g.points3, axis=1) - 1).max() < UNIT_TOL
+    assert s.strands.conflicts == 0 and g.broken_stars == 0 and g.broken_fillers == 0
+    st = s.strands
+    is_mid = _midpoint_ids(s)
+    for i in range(st.n_strands):
+        ids = st.ids[st.ptr[i] : st.ptr[i + 1]]
+        k = np.flatnonzero(is_mid(ids))
+        k = k if st.closed[i] else k[(k > 0) & (k < len(ids) - 1)]
+        a, m, b = (g.points3[ids[(k + o) % len(ids)]] for o in (-1, 0, 1))
+        if len(k):  # with no fallback every strand is straight at every midpoint
+            den = np.linalg.norm(a - m, axis=1) * np.linalg.norm(b - m, axis=1)
+            assert np.abs(_det(a, m, b) / den).max() < GEODESIC_TOL
+
+
+def test_the_model_builds_and_moves_a_design_on_the_sphere():
+    sc = icosphere(1)
+    m = Model(sc)
+    structure = m.structure
+    d = m.set(tau=0.7, theta_deg=60.0)
+    assert m.structure is structure  # τ and θ never rebuild the structure
+    fresh = sphere_design(sc, Params(tau=0.7, theta_deg=60.0))
+    assert np.abs(d.points3 - fresh.points3).max() < UPDATE_TOL
+    assert m.wanted() is None  # nothing in the background on a sphere (no X/PIC, no auto τ)
+    other = m.rebuilt(m.params.with_(theta_deg=65.0))
+    assert other is not m and other.packing is m.packing
+    assert np.abs(other.design.points3 - m.design.points3).max() > 1e-3
+    assert m.params.theta_deg == 60.0  # rebuilt leaves the model it was called on alone
+
+
+@given(
+    # from 8: the 4 points of sphere(4, seed=219) leave the origin outside their hull, and the
+    # generator (orienting faces by det(a, b, c)) refuses its own complex
+    n=st.integers(8, 60),
+    seed=st.integers(0, 1000),
+    tau=st.floats(0.6, 0.95),
+    theta_deg=st.floats(55.0, 82.0),
+)
+@settings(max_examples=15, deadline=None)
+def test_any_sphere_at_any_parameters_keeps_the_combinatorial_invariants(n, seed, tau, theta_deg):
+    from freeform.engine.strands import _segments
+
+    d = sphere_design(sphere(n, seed=seed), Params(tau=tau, theta_deg=theta_deg))
+    s, g = d.structure, d.geometry
+    assert np.isfinite(g.points3).all()
+    assert np.abs(np.linalg.norm(g.points3, axis=1) - 1).max() < UNIT_TOL
+    assert s.strands.conflicts == 0
+    segs = _segments(s.motifs)
+    used = np.unique(np.concatenate([segs.a, segs.b]))
+    assert len(used) - len(segs.a) + s.strands.n_faces == 2
+    assert g.broken_fillers == len(np.unique(s.motifs.fill_local[~g.apex_ok]))
