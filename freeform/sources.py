@@ -196,36 +196,38 @@ def load_sphere(src: Source) -> sphere_complex.SphereComplex:
 
 def is_sphere(src: Source) -> bool:
     """Whether a source is a triangulated sphere (the drawing commands draw it as a globe): a
-    sphere generator, or a file whose ``complex`` (or top level) has ``"sphere": true`` or whose
-    design is on the sphere (``"geometry": "sphere"``). A file that cannot be read is left to
-    the reader that reports it."""
+    sphere generator, or a file on the sphere (``engine.sphere_designfile.is_sphere_data``). A
+    file that cannot be read is left to the reader that reports it."""
     if src.complex in SPHERE_GENERATORS:
         return True
     if not src.is_file:
         return False
     from .engine.designread import loads, read_bytes
+    from .engine.sphere_designfile import is_sphere_data
 
     try:
         data = loads(read_bytes(Path(src.complex)), src.complex)
     except Exception:  # noqa: BLE001 - the ordinary reader names what is wrong
         return False
-    if not isinstance(data, dict):
-        return False
-    c = data.get("complex", data)
-    return data.get("geometry") == "sphere" or (isinstance(c, dict) and c.get("sphere") is True)
+    return is_sphere_data(data)
 
 
 def load_any(src: Source) -> tuple[Complex | sphere_complex.SphereComplex, dict[str, Any]]:
     """``load`` for the viewer, which draws spheres too: a sphere source's triangulated sphere
-    (with no stored params), else the plane or disk complex and its params."""
-    return (load_globe(src), {}) if is_sphere(src) else load(src)
+    and its file's params (a generator: none), else the plane or disk complex and its params."""
+    if not is_sphere(src):
+        return load(src)
+    if not src.is_file:
+        return load_sphere(src), {}
+    from .engine.designread import loads, read_bytes
+    from .engine.sphere_designfile import parse_sphere
+
+    return parse_sphere(loads(read_bytes(Path(src.complex)), src.complex), src.complex)
 
 
 def load_globe(src: Source) -> sphere_complex.SphereComplex:
     """The triangulated sphere of a sphere source (``is_sphere``): a generator or a file."""
-    if src.is_file:
-        return sphere_complex.read_sphere(src.complex)
-    return load_sphere(src)
+    return load_any(src)[0]
 
 
 def check_sizes(src: Source, used: tuple[str, ...]) -> None:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from freeform.engine.errors import ParameterError
 from freeform.render.globe import GlobeView, parse_view
-from freeform.sources import is_sphere, load_globe
+from freeform.sources import is_sphere
 
 #: the view of a globe when --view is not given: (longitude, latitude) in degrees
 DEFAULT_VIEW = (30.0, 20.0)
@@ -34,19 +34,13 @@ def view_from_args(a, size: tuple[int, int]) -> GlobeView:
 
 
 def globe_design_from_args(a, src, design_from_args, params_from_args):
-    """The design a globe draws: a sphere complex's design on the sphere, else the command
-    line's plane or disk design (lifted). The last two arguments are ``freeform.cli``'s builders
-    (passed in: the command line imports this module)."""
-    if not is_sphere(src):
-        return design_from_args(a)
-    sc = load_globe(src)
-    try:
-        from freeform.engine.sphere_design import sphere_design
-    except ImportError:  # the engine's motifs on the sphere (issue 14 item 3) are not here yet
-        raise ParameterError(
-            f"--complex {src.complex}: motifs on the sphere are not available in this build"
-        ) from None
-    return sphere_design(sc, params_from_args(a, {}))
+    """The design a globe draws: a sphere complex's design on the sphere (a file's params, then
+    the flags: ``sources.export_sphere``), else the command line's plane or disk design
+    (lifted). The last two arguments are ``freeform.cli``'s builders (passed in: the command
+    line imports this module)."""
+    from freeform.sources import export_sphere
+
+    return export_sphere(a, src, params_from_args) or design_from_args(a)
 
 
 def render_globe_command(a, look, size: tuple[int, int], out: Path, design) -> int:

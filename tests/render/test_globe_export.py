@@ -42,6 +42,20 @@ def test_a_bad_view_is_one_line_naming_the_flag(tmp_path, capsys, view, words) -
     assert code == 2 and "\n" not in err and "--view" in err and words in err
 
 
+def test_a_sphere_design_file_is_drawn_at_its_own_parameters(ctx, tmp_path) -> None:
+    """``export`` then ``render`` of the file: the globe of the file's τ, not the default's."""
+    ico = ["--complex", "icosphere", "--subdivisions", "1"]
+    size = ["--size", "200x200", "--view", "20,30", "--style", "lines"]
+    f = tmp_path / "ico.json"
+    assert main(["export", *ico, "--tau", "0.6", "-o", str(f)]) == 0
+    assert main(["render", "--complex", str(f), *size, "-o", str(tmp_path / "f.png")]) == 0
+    assert main(["render", *ico, "--tau", "0.6", *size, "-o", str(tmp_path / "a.png")]) == 0
+    assert main(["render", *ico, *size, "-o", str(tmp_path / "b.png")]) == 0
+    f_img, a_img, b_img = (read_png(tmp_path / n).astype(int) for n in ("f.png", "a.png", "b.png"))
+    assert np.abs(f_img - a_img).max() <= 2  # the file's τ (through its stored params)
+    assert np.abs(f_img - b_img).max() > 40  # control: the default τ draws another globe
+
+
 def test_the_video_loop_closes_and_the_globe_turns(ctx) -> None:
     from freeform.engine.sphere_design import sphere_design
     from freeform.export.globe_video import GlobeFrames
