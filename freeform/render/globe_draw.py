@@ -45,6 +45,8 @@ from freeform.render.runs import StrandNet, build_runs
 from freeform.render.scene import CAPS, premultiplied, rgba
 from freeform.render.target import Target, set_uniform
 
+#: how much darker the front hemisphere is at the horizon than at its centre (globe_side.glsl)
+SHADE = 0.22
 #: alpha of the body disk over the back hemisphere (look ``globe_back`` 'dim'); 'hide': opaque
 BODY_ALPHA = 0.8
 
@@ -229,6 +231,8 @@ class GlobeDrawing:
         set_uniform(prog, "u_tile_origin", (0.0, 0.0))
         set_uniform(prog, "u_tile_size", (float(view.size[0]), float(view.size[1])))
         set_uniform(prog, "u_radius_px", float(view.radius_px))
+        set_uniform(prog, "u_facing_max", 1.0 if view.orthographic else 1.0 - 1.0 / view.eye)
+        set_uniform(prog, "u_shade", 0.0)  # the front pass sets its own
 
     def _back(self, view: GlobeView) -> None:
         if not self.count:
@@ -246,12 +250,14 @@ class GlobeDrawing:
         if self.faces is not None:
             self._view_uniforms(self.fill_prog, view)
             set_uniform(self.fill_prog, "u_side", side)
+            set_uniform(self.fill_prog, "u_shade", SHADE if side == 1 else 0.0)
             self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(self.triangles.tri))
         if not self.count:
             return
         st, prog, scale = self.stroke, self.prog, float(view.radius_px)
         self._view_uniforms(prog, view)
         set_uniform(prog, "u_side", side)
+        set_uniform(prog, "u_shade", SHADE if side == 1 else 0.0)
         set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
         if self.bands:

@@ -5,7 +5,8 @@
 // Inputs:
 //   v_color          flat vec4  [premultiplied rgba 0..1]  face colour
 //   v_facing         in float   [ratio]  interpolated facing (globe.glsl)
-//   u_side, u_center_px, u_radius_px  uniform  [enum, px]  see globe_side.glsl
+//   u_side, u_center_px, u_radius_px, u_shade, u_facing_max  uniform  [enum, px, ratio]  see
+//                    globe_side.glsl
 // Outputs:
 //   f_color          out vec4   [premultiplied rgba 0..1]  blended "over" (ONE, ONE_MINUS_SRC_ALPHA)
 #define FRAGMENT 1
@@ -19,5 +20,5 @@ out vec4 f_color;
 
 void main() {
     if (globe_hidden(v_facing)) discard;
-    f_color = v_color * globe_rim();
+    f_color = globe_lit(v_color, v_facing) * globe_rim();
 }

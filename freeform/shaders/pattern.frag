@@ -100,7 +100,8 @@ void main() {
     if (dot(v_p0, X) < 0.0 || dot(v_p1, X) >= 0.0) discard;
     float t = dot(v_t, X);
 #if GLOBE
-    if (globe_hidden(mix(v_facing.x, v_facing.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0)))) discard;
+    float g_facing = mix(v_facing.x, v_facing.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));
+    if (globe_hidden(g_facing)) discard;
 #endif
     float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
 #if BANDS
@@ -147,7 +148,7 @@ void main() {
     f_color = u_color * (clamp(0.5 - sd, 0.0, 1.0) / scale);
 #endif
 #if GLOBE
-    f_color *= globe_rim();
+    f_color = globe_lit(f_color, g_facing) * globe_rim();
 #endif
     if (f_color.a <= 0.0) discard;
 }
