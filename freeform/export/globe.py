@@ -11,9 +11,11 @@ The SVG is in pixels (viewBox 0 0 W H, y down) with the groups of ``export.svg``
 the globe's body (a circle), faces (one path per colour, a sub-path per face, each clipped to
 the front hemisphere), strands (one path per visible stretch of a strand). A strand segment
 crossing the horizon is cut where its great-circle arc meets it, so nothing of the back
-hemisphere is written. Interlaced bands are written as faces and the strands' centre lines in
-the band outline colour (the plane's band geometry, ``export.vector``, is not made for the
-projection).
+hemisphere is written. Interlaced bands are two strokes of the strands' centre lines (the band
+in its outline colour, the core inside it in its fill), each strand cut short on either side of
+the crossings where it is under, by the band's half-width and the gap, measured along it on the
+sphere (butt ends, so the gap is square to the under band, not parallel to the over one as in
+the plane's band geometry, ``export.vector``).
 """
 
 from __future__ import annotations
@@ -71,23 +73,61 @@ def write_globe_png(design, look: Look, path, view: GlobeView, ctx=None) -> None
 # ---------------------------------------------------------------------------------- SVG ---
 
 
-def front_pieces(points3: np.ndarray, ptr, ids, closed, rotation: np.ndarray) -> list[np.ndarray]:
-    """The visible stretches of every strand for an orthographic view: a list of ``(m, 3)``
-    view-coordinate polylines (z >= 0), a segment crossing the horizon cut where its
-    great-circle arc meets it (the normalised point of its chord at z = 0)."""
-    q = np.asarray(points3, dtype=np.float64) @ np.asarray(rotation).T
-    out: list[np.ndarray] = []
+def strand_polylines(points3, ptr, ids, closed, cuts=(), delta: float = 0.0):
+    """Every strand as ``(V, 3)`` unit vectors and its closed flag, cut at the strand vertices
+    ``cuts`` (indices into ``ids``: the crossings where a strand is under) with a gap of
+    ``delta`` radians along the strand on either side: the pieces between cuts are open."""
+    p = np.asarray(points3, dtype=np.float64)
+    cut = {int(c) for c in cuts}
+    out: list[tuple[np.ndarray, bool]] = []
     for s in range(len(ptr) - 1):
-        v = q[ids[ptr[s] : ptr[s + 1]]]
-        if len(v) < 2:
+        lo, hi = int(ptr[s]), int(ptr[s + 1])
+        v = p[ids[lo:hi]]
+        ks = [k for k in range(hi - lo) if lo + k in cut]
+        if not ks or len(v) < 2:
+            out.append((v, bool(closed[s])))
             continue
-        if closed[s]:
+        if closed[s]:  # walk from the first cut round to it again
+            v = np.vstack([v[ks[0] :], v[: ks[0] + 1]])
+            ks = [k - ks[0] for k in ks] + [len(v) - 1]
+        else:
+            ks = [0, *ks] if ks[0] != 0 else ks
+            ks = ks + [len(v) - 1] if ks[-1] != len(v) - 1 else ks
+        for a, b in zip(ks[:-1], ks[1:], strict=True):
+            start = _along(v[a], v[a + 1], delta) if (a > 0 or closed[s]) else v[a]
+            end = _along(v[b], v[b - 1], delta) if (b < len(v) - 1 or closed[s]) else v[b]
+            if b - a == 1 and float(np.dot(v[a + 1] - v[a], end - start)) <= 0:
+                continue  # a segment shorter than its two gaps: nothing left of it
+            out.append((np.vstack([start, v[a + 1 : b], end]), False))
+    return out
+
+
+def _along(a: np.ndarray, b: np.ndarray, d: float) -> np.ndarray:
+    """The point ``d`` radians from a toward b on their arc (at most b)."""
+    ang = float(np.arccos(np.clip(np.dot(a, b), -1.0, 1.0)))
+    if ang <= 1e-15:
+        return a.copy()
+    t = min(d / ang, 1.0)
+    return (np.sin((1 - t) * ang) * a + np.sin(t * ang) * b) / np.sin(ang)
+
+
+def front_pieces(polylines, rotation: np.ndarray) -> list[np.ndarray]:
+    """The visible stretches of polylines ``[(V, 3) unit vectors, closed]`` for an orthographic
+    view: ``(m, 3)`` view-coordinate polylines (z >= 0), a segment crossing the horizon cut where
+    its great-circle arc meets it (the normalised point of its chord at z = 0)."""
+    rot = np.asarray(rotation)
+    out: list[np.ndarray] = []
+    for world, closed in polylines:
+        if len(world) < 2:
+            continue
+        v = world @ rot.T
+        if closed:
             v = np.vstack([v, v[:1]])
         front = v[:, 2] >= 0
         if front.all():
             out.append(v)
             continue
-        if closed[s] and front.any():  # start the walk at a hidden vertex: no piece is split
+        if closed and front.any():  # start the walk at a hidden vertex: no piece is split
             k = int(np.flatnonzero(~front[:-1])[0])
             v = np.vstack([v[k:-1], v[: k + 1]])
             front = v[:, 2] >= 0
@@ -176,9 +216,14 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
         parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups.items())]
         parts.append("</g>")
     stroke = look_stroke(look, globe_ell(st, p3))
-    pieces = ["<path d=\"M" + xy(v) + '"/>' for v in front_pieces(p3, st.ptr, st.ids, st.closed,
-                                                                   view.rotation)]  # fmt: skip
-    if stroke.kind == "bands":  # the band: its outline colour, the fill inside (no gaps)
+    cuts, delta = (), 0.0
+    if stroke.kind == "bands":  # each strand stops short of the over band at its unders
+        cuts = np.asarray(st.ptr)[np.asarray(st.under)[:, 0]] + np.asarray(st.under)[:, 1]
+        hw_px = max(stroke.half_width * R, 0.5 * stroke.min_px)
+        delta = (hw_px + stroke.gap * R) / R  # radians: the over band's half-width, the gap
+    polys = strand_polylines(p3, st.ptr, st.ids, st.closed, cuts, delta)
+    pieces = ['<path d="M' + xy(v) + '"/>' for v in front_pieces(polys, view.rotation)]
+    if stroke.kind == "bands":  # the band: its outline colour, the fill inside
         hw = max(stroke.half_width * R, 0.5 * stroke.min_px)
         core = max(hw - max(stroke.outline * R, stroke.min_px), 0.0)
         layers = [
@@ -204,6 +249,7 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
 __all__ = [
     "clip_front",
     "front_pieces",
+    "strand_polylines",
     "globe_image",
     "globe_points",
     "globe_svg",

@@ -161,3 +161,24 @@ def test_lifting_keeps_the_disk_on_the_southern_hemisphere(disk_design) -> None:
     p3 = lifted(disk_design)
     assert np.allclose(np.linalg.norm(p3, axis=1), 1.0, atol=1e-12)
     assert np.all(p3[:, 2] < 0)  # |z| < 1: the southern hemisphere
+
+
+def test_svg_bands_stop_short_of_the_over_band_at_every_under_crossing(sphere) -> None:
+    from freeform.export.globe import strand_polylines
+
+    st = sphere.structure.strands
+    p3 = sphere.geometry.points3
+    cuts = np.asarray(st.ptr)[st.under[:, 0]] + st.under[:, 1]
+    delta = 1e-4  # shorter than every segment
+    polys = strand_polylines(p3, st.ptr, st.ids, st.closed, cuts, delta)
+    pts = np.vstack([v for v, _ in polys])
+    owner = np.concatenate([np.full(len(v), i) for i, (v, _) in enumerate(polys)])
+    assert np.allclose(np.linalg.norm(pts, axis=1), 1.0, atol=1e-12)
+    assert len(polys) >= len(st.cross_id)  # every closed strand is cut at its unders
+    for c in range(len(st.cross_id)):
+        ang = np.arccos(np.clip(pts @ p3[st.cross_id[c]], -1.0, 1.0))
+        through = np.flatnonzero(ang < 1e-7)
+        assert len(set(owner[through])) == 1  # the over strand's piece only
+        ends = np.abs(ang - delta) < 1e-7
+        assert ends.sum() == 2  # the under strand's pieces end delta before and after it
+        assert not ((ang > 1e-7) & (ang < delta - 1e-7)).any()
