@@ -184,7 +184,7 @@ def test_sphere_generators_load_by_name_and_the_drawing_commands_refuse_them_in_
 
     assert load_sphere(Source(complex="icosphere", subdivisions=1)).n_vertices == 42
     assert load_sphere(Source(complex="sphere", points=64, seed=2)).n_vertices == 64
-    with pytest.raises(ParameterError, match="not drawn yet") as e:
+    with pytest.raises(ParameterError, match="makes a globe") as e:  # render, view, video
         load(Source(complex="sphere"))
     assert "\n" not in str(e.value)
 
