@@ -40,6 +40,7 @@ from freeform.engine import edits
 from freeform.engine.edits import Edited, EditError, History
 from freeform.engine.errors import FreeformError
 from freeform.viewer import camera as cam
+from freeform.viewer import globe
 from freeform.viewer.carrier import forward as carrier_forward
 from freeform.viewer.carrier import make_carrier, to_drawing
 
@@ -105,6 +106,10 @@ class Editor:
             st.editing = False
             return False
         cx = app.model.complex
+        if globe.is_globe(app.model.design):  # the editor works in the plane
+            st.say("a globe cannot be edited: edit a plane or disk design", error=True)
+            st.editing = False
+            return False
         try:
             first = edits.from_complex(cx, coords=app.model.packing.centers)
         except EditError as e:

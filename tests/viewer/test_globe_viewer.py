@@ -115,3 +115,16 @@ def test_a_playlist_folder_mixes_planes_disks_and_spheres(tmp_path) -> None:
     finally:
         b.close()
     assert kinds == ["plane", "disk", "sphere"]
+
+
+def test_the_editor_refuses_a_globe_in_one_message() -> None:
+    from types import SimpleNamespace
+
+    from freeform.viewer.editor import Editor
+    from freeform.viewer.state import AppState
+
+    d = _sphere_design(20)
+    st = AppState()
+    app = SimpleNamespace(state=st, model=SimpleNamespace(design=d, complex=None))
+    assert Editor().start(app) is False
+    assert not st.editing and st.message_error and "globe" in st.message and "\n" not in st.message
