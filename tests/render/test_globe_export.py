@@ -75,3 +75,14 @@ def test_the_video_loop_closes_and_the_globe_turns(ctx) -> None:
     d = np.abs(first.astype(int) - after_last.astype(int)).max(axis=2)
     assert (d > 24).mean() < 0.002
     assert (np.abs(first.astype(int) - quarter.astype(int)).max(axis=2) > 24).mean() > 0.05
+
+
+def test_the_video_command_writes_a_turning_globe(ctx, tmp_path, capsys) -> None:
+    from PIL import Image
+
+    out = tmp_path / "g.gif"
+    args = [*SPHERE, "--seconds", "1", "--fps", "4", "--size", "64x48", "-o", str(out)]
+    assert main(["video", *args]) == 0
+    assert "turning once" in capsys.readouterr().out
+    with Image.open(out) as im:
+        assert im.n_frames == 4 and im.size == (64, 48)
