@@ -318,7 +318,7 @@ def cmd_render(a: argparse.Namespace) -> int:
 
     if wants_globe(a, src := source_from_args(a)):  # a sphere complex, or --view: a globe
         build = lambda: globe_design_from_args(a, src, design_from_args, params_from_args)  # noqa: E731
-        return render_globe_command(a, look, size, out, build)
+        return render_globe_command(a, look, size, out, build, _summary)
     d = design_from_args(a)
     if look.tile and not d.periodic:
         raise ParameterError(

@@ -43,9 +43,10 @@ def globe_design_from_args(a, src, design_from_args, params_from_args):
     return export_sphere(a, src, params_from_args) or design_from_args(a)
 
 
-def render_globe_command(a, look, size: tuple[int, int], out: Path, design) -> int:
+def render_globe_command(a, look, size: tuple[int, int], out: Path, design, summary) -> int:
     """``freeform render`` of a globe: the PNG of the view, or the SVG of its visible side;
-    ``design()`` builds the design (:func:`globe_design_from_args`)."""
+    ``design()`` builds the design (:func:`globe_design_from_args`), ``summary(d)`` is the
+    command line's one-line account of it."""
     from freeform.fileio import atomic_write
 
     from .globe import globe_svg, write_globe_png
@@ -66,7 +67,10 @@ def render_globe_command(a, look, size: tuple[int, int], out: Path, design) -> i
     else:
         write_globe_png(d, look, out, view)
     lon, lat = (float(v) for v in (a.view.split(",") if a.view else DEFAULT_VIEW))
-    print(f"wrote {out}: a globe seen from longitude {lon:g}°, latitude {lat:g}°")
+    print(f"wrote {out}: a globe seen from longitude {lon:g}°, latitude {lat:g}°; {summary(d)}")
+    from freeform.engine.fallbacks import warn_fallbacks
+
+    warn_fallbacks(d)
     return 0
 
 
