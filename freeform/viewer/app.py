@@ -458,7 +458,7 @@ class App:
     def ensure_textures(self, fb: tuple[int, int]) -> None:
         """Two pattern textures of the framebuffer's size and the look's multisampling (made
         again after a resize or a change of style; a fitted camera fits the new size)."""
-        samples = globe.samples_for(self.state.look, self.opt.samples, self.model, samples_for)
+        samples = globe.samples_for(self.state.look, self.opt.samples, self, samples_for)
         if self.picture.ensure_textures(self.ctx, fb, samples) and self.state.camera.fitted:
             self.fit_camera()
 

@@ -145,10 +145,13 @@ def drawing_for(ctx, structure, look, plane):
     return plane(ctx, structure, look)
 
 
-def samples_for(look, requested, model, plane) -> int:
+def samples_for(look, requested, app, plane) -> int:
     """The pattern textures' MSAA: a globe's (``render.globe_draw.globe_samples``) unless the
-    command line asked, else the plane's rule (``plane``: ``viewer.drawing.samples_for``)."""
-    if requested is None and model is not None and is_globe(model.design):
+    command line asked, else the plane's rule (``plane``: ``viewer.drawing.samples_for``). An
+    exhibition keeps the plane's rule throughout: new samples remake the textures, which would
+    drop the picture a cross-fade between a plane and a globe fades out."""
+    design = None if app.model is None else app.model.design
+    if requested is None and app.exhibition is None and is_globe(design):
         from freeform.render.globe_draw import globe_samples
 
         return globe_samples(look)
