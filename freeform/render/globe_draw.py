@@ -20,11 +20,11 @@ Drawing order (``draw``): the background; the back hemisphere (skipped when the 
 as lines only, in the line colour (bands: their outline colour), a faint hint of the far side
 that costs a third of drawing it whole (faces and bands twice are what a software renderer
 cannot afford at 30 fps); the translucent body disk, which dims what lies behind it; the front
-hemisphere in the look's style. Each pass keeps
-the pixels of its own side per fragment (globe_side.glsl). Lines are drawn straight onto the
-target (a translucent line colour is not united first, as it is in the plane: crossings of a
-translucent globe darken; the palettes' colours are opaque). The ``deviation`` style is drawn
-as ``filled`` (its polygons are the plane's).
+hemisphere in the look's style, lit a little less toward the horizon (``SHADE``). Each pass
+keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
+Lines are drawn straight onto the target (a translucent line colour is not united first, as it
+is in the plane: crossings of a translucent globe darken; the palettes' colours are opaque).
+The ``deviation`` style is drawn as ``filled``: its colours measure the plane's fillers.
 """
 
 from __future__ import annotations
