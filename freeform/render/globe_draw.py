@@ -86,6 +86,20 @@ def globe_straight(structure) -> np.ndarray | None:
     return s if s.shape == (len(structure.strands.ids),) else None
 
 
+def face_vertex_table(p: np.ndarray, ptr: np.ndarray) -> np.ndarray:
+    """``(F, 7) float32`` per face vertex ``p (F, 3)``: the vertex, its face's centroid (unit)
+    and the face's reach, the largest chord from the centroid to a vertex: globe_fill.vert
+    drops a face whose centroid faces away by more than its reach (all of it is behind)."""
+    ptr = np.asarray(ptr, dtype=np.int64)
+    m = np.diff(ptr)
+    c = np.add.reduceat(p, ptr[:-1], axis=0)
+    c /= np.maximum(np.linalg.norm(c, axis=1, keepdims=True), 1e-300)
+    c = np.repeat(c, m, axis=0)
+    d = np.linalg.norm(p - c, axis=1)
+    reach = np.repeat(np.maximum.reduceat(d, ptr[:-1]), m)
+    return np.concatenate([p, c, reach[:, None]], axis=1).astype(np.float32)
+
+
 def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
     """``(F,) complex128``: each face's vertices in the tangent plane at its centroid, axes
     (e1, e2) with e1 × e2 the outward normal, so a face counter-clockwise seen from outside stays
@@ -187,13 +201,14 @@ class GlobeDrawing:
             col = np.repeat(col, np.diff(f.ptr), axis=0)
             self.triangles = FaceTriangles(f.ptr, tangent_charts(points3[f.ids], f.ptr))
             self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
-            self.fill_pos = self._own(ctx.buffer(reserve=12 * len(f.ids)))
+            # per face vertex: its unit vector, then its face's centroid and reach (16 bytes)
+            self.fill_pos = self._own(ctx.buffer(reserve=28 * len(f.ids)))
             self.fill_ibo = self._own(ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12)))
             self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
             self.fill_vao = self._own(ctx.vertex_array(
                 self.fill_prog,
-                [(self.fill_pos, "3f", "a_pos3"), (self._own(ctx.buffer(col.tobytes())), "4f",
-                                                    "a_color")],
+                [(self.fill_pos, "3f 3f 1f", "a_pos3", "a_center3", "a_reach"),
+                 (self._own(ctx.buffer(col.tobytes())), "4f", "a_color")],
                 index_buffer=self.fill_ibo, index_element_size=4,
             ))  # fmt: skip
         self.body_prog = lib.program("globe_body.vert", "globe_body.frag", {})
@@ -221,7 +236,7 @@ class GlobeDrawing:
             chart = tangent_charts(points3[ids], self.faces.ptr)
             if self.triangles.update(chart):
                 self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
-            self.fill_pos.write(p32[ids].tobytes())
+            self.fill_pos.write(face_vertex_table(points3[ids], self.faces.ptr).tobytes())
 
     def _view_uniforms(self, prog, view: GlobeView) -> None:
         set_uniform(prog, "u_rot", tuple(np.asarray(view.rotation, np.float64).T.reshape(-1)))
