@@ -211,6 +211,13 @@ class GlobeDrawing:
                  (self._own(ctx.buffer(col.tobytes())), "4f", "a_color")],
                 index_buffer=self.fill_ibo, index_element_size=4,
             ))  # fmt: skip
+        # opaque faces of the whole arrangement cover the front hemisphere, whose horizon is the
+        # silhouette: nothing of the back would show, so it is not drawn
+        self.covered = (
+            self.faces is not None
+            and len(self.faces.colors) == len(self.strands.face_kind)
+            and bool((self.faces.colors[:, 3] >= 1.0).all())
+        )
         self.body_prog = lib.program("globe_body.vert", "globe_body.frag", {})
         self.body_vao = self._own(ctx.vertex_array(self.body_prog, []))
         self._ready = True
@@ -314,7 +321,7 @@ class GlobeDrawing:
         ctx.enable(moderngl.BLEND)
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
-        if self.look.globe_back != "hide":
+        if self.look.globe_back != "hide" and not self.covered:
             self._back(view)
         body, rim = self.body_colors()
         prog = self.body_prog

@@ -182,3 +182,29 @@ def test_svg_bands_stop_short_of_the_over_band_at_every_under_crossing(sphere) -
         ends = np.abs(ang - delta) < 1e-7
         assert ends.sum() == 2  # the under strand's pieces end delta before and after it
         assert not ((ang > 1e-7) & (ang < delta - 1e-7)).any()
+
+
+@pytest.mark.parametrize("style", ["filled", "interlaced"])
+def test_skipping_the_back_behind_opaque_faces_changes_no_pixel(ctx, sphere, style) -> None:
+    from freeform.render.globe_draw import GlobeDrawing, globe_samples
+    from freeform.render.target import Target
+
+    view = GlobeView.looking_at(SIZE, 25.0, -10.0)
+    look = Look(style=style)
+    target = Target.offscreen(ctx, SIZE, globe_samples(look))
+    imgs = []
+    try:
+        for skip in (True, False):
+            st = sphere.structure
+            with GlobeDrawing(ctx, st.strands, look, straight=globe_straight(st)) as drawing:
+                drawing.update(sphere.geometry.points3)
+                assert drawing.covered
+                drawing.covered = skip  # False: the back drawn anyway, under the faces
+                drawing.draw(view, target)
+                imgs.append(target.read().astype(int))
+    finally:
+        target.release()
+    # but on the silhouette's anti-aliased edge, where the back showed through a partly covered
+    # pixel (and now the body does)
+    edge = _inside(view, 1.0) & ~_inside(view, -1.0)
+    assert np.abs(imgs[0] - imgs[1])[~edge].max() <= 1
