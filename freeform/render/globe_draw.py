@@ -16,10 +16,11 @@ zoom multiplies it; the segments themselves sag 0.02 px. (Every vertex a run end
 for.) Faces are triangulated in the tangent plane at their centroid (a chart that keeps their
 orientation seen from outside) and drawn as flat chords too.
 
-Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it)
-as lines only, in the line colour (bands: their outline colour), a faint hint of the far side
-that costs a third of drawing it whole (faces and bands twice are what a software renderer
-cannot afford at 30 fps); the translucent body disk, which dims what lies behind it; the front
+Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it,
+and behind opaque faces, which cover the front hemisphere whole: filled, interlaced) as lines
+only, in the line colour, a faint hint of the far side that costs a third of drawing it whole
+(faces and bands twice are what a software renderer cannot afford at 30 fps); the translucent
+body disk, which dims what lies behind it; the front
 hemisphere in the look's style, lit a little less toward the horizon (``SHADE``). Each pass
 keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
 Lines are drawn straight onto the target (a translucent line colour is not united first, as it
