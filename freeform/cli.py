@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .cli_values import parse_size, parse_window
 from .engine.design import Design
 from .engine.designfile import params_from_dict
 from .engine.errors import FreeformError, ParameterError, cut, show
@@ -241,61 +242,6 @@ def look_for_design(look, a: argparse.Namespace, d: Design):
     return look_for_geometry(look, d.structure.packing.geometry, values(Look, a, LOOK_FLAGS))
 
 
-def _circles_limit(svg: bool) -> str | None:
-    """The limit on a wallpaper's circles: a cut SVG (``svg``) holds them all at once; a
-    painted SVG holds one period and a ``<use>`` per period, a PNG draws instances of one
-    period (render.stamped checks the primitives it would draw)."""
-    return "periodic_circles" if svg else None
-
-
-def _window(text: str | None, design, svg: bool = True):
-    """--window X0,Y0,X1,Y1 (world units) for a periodic design, else None."""
-    if text is None:
-        return None
-    if not design.periodic:
-        raise ParameterError(
-            "--window needs a periodic design (a torus complex); a finite "
-            "design is always drawn whole"
-        )
-    try:
-        x0, y0, x1, y1 = (float(v) for v in text.split(","))
-    except ValueError:
-        raise ParameterError(
-            f"--window: expected X0,Y0,X1,Y1 in world units (got {show(text)})"
-        ) from None
-    if not all(map(np.isfinite, (x0, y0, x1, y1))) or not (x1 > x0 and y1 > y0):
-        raise ParameterError(
-            f"--window: {show(text)} is not a rectangle (need finite X1 > X0, Y1 > Y0)"
-        )
-    lat = np.asarray(design.structure.packing.lattice).reshape(-1)
-    if lat.dtype.kind != "c":
-        lat = lat.reshape(-1, 2) @ np.array([1, 1j])
-    cell = abs((np.conj(lat[0]) * lat[1]).imag)
-    with np.errstate(all="ignore"):
-        periods = (x1 - x0) / cell * (y1 - y0) if cell > 0 else np.inf
-    check("window_periods", float(periods), "--window: its area in periods")
-    n = design.structure.complex.n_vertices
-    if _circles_limit(svg):
-        check(_circles_limit(svg), float(periods) * n, "--window: circles in it")
-    return (x0, y0, x1, y1)
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise ParameterError(
-            f"--size: expected WxH in pixels such as 1600x1200 (got {show(text)})"
-        ) from None
-    side = int(limit("image_side"))
-    if not (1 <= w <= side and 1 <= h <= side):
-        raise ParameterError(
-            f"--size: {_num(w)}x{_num(h)} is out of range (1 to {side} pixels a side)"
-        )
-    check("image_pixels", w * h, f"--size {w}x{h}")
-    return w, h
-
-
 def list_palettes() -> str:
     """The built-in palettes, one per line: name, then its background and main colours."""
     from .render.palettes import PALETTES
@@ -323,6 +269,11 @@ def cmd_render(a: argparse.Namespace) -> int:
     look = look_from_args(a)
     size = parse_size(a.size)
     check_output(out)
+    from .export.globe_command import globe_design_from_args, render_globe_command, wants_globe
+
+    if wants_globe(a, src := source_from_args(a)):  # a sphere complex, or --view: a globe
+        build = lambda: globe_design_from_args(a, src, design_from_args, params_from_args)  # noqa: E731
+        return render_globe_command(a, look, size, out, build, _summary)
     d = design_from_args(a)
     look = look_for_design(look, a, d)
     if look.tile and not d.periodic:
@@ -330,12 +281,10 @@ def cmd_render(a: argparse.Namespace) -> int:
             "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"
         )
     cut = ext == ".svg" and a.svg_mode == "cut"  # every period's outlines written out
-    if d.periodic and a.window is None and not look.tile:
+    if cut and d.periodic and a.window is None and not look.tile:
         w, h = look.periods
-        n = d.structure.complex.n_vertices
-        if _circles_limit(cut):
-            check(_circles_limit(cut), w * h * n, f"--periods {w}x{h}")
-    window = _window(a.window, d, cut)
+        check("periodic_circles", w * h * d.structure.complex.n_vertices, f"--periods {w}x{h}")
+    window = parse_window(a.window, d, cut)
     if ext == ".svg":
         from .export.svg import design_svg
 
@@ -389,6 +338,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="X0,Y0,X1,Y1",
         help="periodic designs: the part of the wallpaper to draw, in world units (the design "
         "file's coordinates)",
+    )
+    r.add_argument(
+        "--view",
+        default=None,
+        metavar="LON,LAT",
+        help="a globe (a sphere complex; any other design lifted onto the sphere): the point "
+        "facing the eye, in degrees (30,20)",
     )
     r.add_argument(
         "--list-palettes", action="store_true", help="print the built-in palettes and exit"

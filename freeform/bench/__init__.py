@@ -18,7 +18,8 @@ Sections (each a function returning rows and a table):
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
 - video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
 - wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods and ``--window 0,0,2000,2000`` at
-  1600², time and peak memory.
+  1600², time and peak memory;
+- globe (:mod:`.globe`): frame time of a turning 300- and 1,000-rosette globe at 1280×720.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
 """
@@ -245,6 +246,7 @@ def run_bench(args) -> int:
     print(format_video(res["video"]))
     print(format_sphere_motifs(res["sphere_motifs"]))
     print("\n".join(format_wallpaper(res["wallpaper"])))
+    res["globe"] = __import__("freeform.bench.globe").bench.globe.globe_section(quick)
     if getattr(args, "json", None):
         from freeform.fileio import atomic_write
 

@@ -29,6 +29,13 @@ def add_command(subparsers, design_options, look_options) -> None:
     v.add_argument(
         "--crf", type=int, default=20, metavar="Q", help="MP4 quality, 0 (lossless) to 51 (20)"
     )
+    v.add_argument(
+        "--view",
+        default=None,
+        metavar="LON,LAT",
+        help="a globe (a sphere complex; any other design lifted onto the sphere): the point "
+        "facing the eye at the start, in degrees (30,20); it turns once per loop",
+    )
     look_options(v)
     a = v.add_argument_group(
         "animation (as the viewer's, θ in degrees; each sweep's period is made a whole "
@@ -54,7 +61,8 @@ def add_command(subparsers, design_options, look_options) -> None:
 
 
 def cmd_video(a) -> int:
-    from freeform.cli import _summary, design_from_args, look_for_design, look_from_args, parse_size
+    from freeform.cli import _summary, design_from_args, look_for_design, look_from_args
+    from freeform.cli_values import parse_size
     from freeform.engine.fallbacks import warn_fallbacks
     from freeform.viewer.cli import animation_from_args
 
@@ -68,6 +76,11 @@ def cmd_video(a) -> int:
     anim = animation_from_args(a, exhibition=False)
     sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
     anim = loop_animation(anim, a.seconds, sweeps)
+    from freeform.cli import source_from_args
+    from freeform.export.globe_command import wants_globe
+
+    if wants_globe(a, source_from_args(a)):  # a sphere complex, or --view: a turning globe
+        return _globe_video(a, out, size, look, anim)
     d = design_from_args(a)
     look = look_for_design(look, a, d)
     if d.params.tau_auto and anim.tau.enabled:  # one optimised τ field; a moving start would
@@ -83,4 +96,21 @@ def cmd_video(a) -> int:
         f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {_summary(d)}"
     )
     warn_fallbacks(d)  # at the design's own parameters (the loop sweeps around them)
+    return 0
+
+
+def _globe_video(a, out: Path, size, look, anim) -> int:
+    from freeform.cli import design_from_args, params_from_args, source_from_args
+    from freeform.export.globe_command import globe_design_from_args, view_from_args
+    from freeform.export.globe_video import write_globe_video
+    from freeform.sources import Source
+
+    d = globe_design_from_args(a, source_from_args(a), design_from_args, params_from_args)
+    seed = a.seed if a.seed is not None else Source().seed
+    view = view_from_args(a, size)
+    stats = write_globe_video(out, d, look, anim, seed, a.seconds, a.fps, view, crf=a.crf)
+    print(
+        f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
+        f"{size[0]}x{size[1]}, a globe turning once, in {stats['total_s']:.1f} s"
+    )
     return 0

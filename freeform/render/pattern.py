@@ -253,6 +253,28 @@ _LINE_DYN = "4f 4f/i"
 _LINE_ATTRS = ("a_ab", "a_nbr")
 
 
+def stroke_uniforms(prog, st: StrokeStyle, scale: float) -> None:
+    """The stroke programs' uniforms for ``st`` at ``scale`` pixels per world unit (the plane's
+    pattern layers and the globe's, ``render.globe_draw``)."""
+    set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
+    set_uniform(prog, "u_miter_limit", float(st.miter_limit))
+    if st.kind == "bands":
+        set_uniform(prog, "u_cap", CAPS["butt"])
+        set_uniform(prog, "u_outline_px", st.outline * scale)
+        set_uniform(prog, "u_min_px", float(st.min_px))
+        set_uniform(prog, "u_gap_px", st.gap * scale)
+        set_uniform(prog, "u_gap_under", int(st.gap_fill == "under"))
+        set_uniform(prog, "u_outline_color", premultiplied(st.outline_color))
+        if "u_fills" in prog:
+            fills = np.zeros((MAX_FILLS, 4), dtype=np.float32)
+            fills[: len(st.fills)] = [premultiplied(c) for c in st.fills]
+            prog["u_fills"].write(fills.tobytes())
+        set_uniform(prog, "u_fill_count", len(st.fills))
+    else:
+        set_uniform(prog, "u_cap", CAPS[st.cap])
+        set_uniform(prog, "u_color", premultiplied(st.color))
+
+
 class _PreparedPattern(Copies, ThinBands):
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
@@ -425,23 +447,7 @@ class _PreparedPattern(Copies, ThinBands):
             return
         prog = self.prog
         renderer.set_view_uniforms(prog, frame)
-        set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
-        set_uniform(prog, "u_miter_limit", float(st.miter_limit))
-        if st.kind == "bands":
-            set_uniform(prog, "u_cap", CAPS["butt"])
-            set_uniform(prog, "u_outline_px", st.outline * scale)
-            set_uniform(prog, "u_min_px", float(st.min_px))
-            set_uniform(prog, "u_gap_px", st.gap * scale)
-            set_uniform(prog, "u_gap_under", int(st.gap_fill == "under"))
-            set_uniform(prog, "u_outline_color", premultiplied(st.outline_color))
-            if "u_fills" in prog:
-                fills = np.zeros((MAX_FILLS, 4), dtype=np.float32)
-                fills[: len(st.fills)] = [premultiplied(c) for c in st.fills]
-                prog["u_fills"].write(fills.tobytes())
-            set_uniform(prog, "u_fill_count", len(st.fills))
-        else:
-            set_uniform(prog, "u_cap", CAPS[st.cap])
-            set_uniform(prog, "u_color", premultiplied(st.color))
+        stroke_uniforms(prog, st, scale)
         if not self.union:
             self._render_runs(self.run_vao, frame)
             return

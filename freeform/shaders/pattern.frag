@@ -56,6 +56,8 @@
 //                                beneath) rather than inside the over band's outline
 //   v_k                flat vec2  [ratio]  BANDS: local width factor at the run's ends
 //   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
+//   v_facing           flat vec2  [ratio]  GLOBE: facing at the run's ends (globe_stroke.glsl);
+//                                the pass keeps its hemisphere (globe_side.glsl)
 // Outputs:
 //   f_color            out vec4       [premultiplied rgba 0..1]  (COVERAGE: [coverage 0..1])
 #ifndef BANDS
@@ -64,9 +66,16 @@
 #ifndef COVERAGE
 #define COVERAGE 0
 #endif
+#ifndef GLOBE
+#define GLOBE 0
+#endif
 #define FRAGMENT 1
 #include "view"
 #include "stroke"
+#if GLOBE  // the globe: keep this pass's hemisphere (globe_side.glsl)
+#include "globe_side"
+flat in vec2 v_facing;
+#endif
 
 flat in vec3 v_t;
 flat in vec3 v_s;
@@ -95,6 +104,10 @@ void main() {
     // the exact split of a joint along its mitre line (round joints too)
     if (dot(v_p0, X) < 0.0 || dot(v_p1, X) >= 0.0) discard;
     float t = dot(v_t, X);
+#if GLOBE
+    float g_facing = mix(v_facing.x, v_facing.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));
+    if (globe_hidden(g_facing)) discard;
+#endif
 #if BANDS
     float kt = mix(v_k.x, v_k.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));
     // the widths drawn here (stroke.glsl's band_widths: a ribbon of at least 2 u_min_px +
@@ -141,6 +154,9 @@ void main() {
     f_color = vec4(clamp(0.5 - sd, 0.0, 1.0) / scale);
 #else
     f_color = u_color * (clamp(0.5 - sd, 0.0, 1.0) / scale);
+#endif
+#if GLOBE
+    f_color = globe_lit(f_color, g_facing) * globe_rim();
 #endif
     if (f_color.a <= 0.0) discard;
 }

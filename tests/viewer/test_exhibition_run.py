@@ -25,19 +25,24 @@ def test_exhibition_cycles_designs_with_a_fade(view, tmp_path):
 
 
 def test_exhibition_memory_stays_flat(view):
-    """A run of hundreds of designs: after the first third (first uses of programs, glyphs,
-    compiled kernels and the allocator's pools: about 16 MiB over the first ~80 designs,
-    measured) the resident memory stays flat; a leak of one design's arrays per design shown
-    would add megabytes a hundred designs."""
+    """A run of hundreds of designs: once the first 200 are shown (first uses of programs,
+    glyphs, compiled kernels and the allocator's pools: about 23 MiB over the first ~200
+    designs, then 0.5 MiB over the next 450, measured) the resident memory stays flat; a leak
+    of one design's arrays per design shown would add megabytes a hundred designs."""
+    import re
+
     args = [*DESIGN, *EXHIBIT, "--interval", "0.3", "--memory-log", "0.5"]
-    run = view(*args, "--frames", "1200", timeout=240)
+    run = view(*args, "--frames", "2000", timeout=300)
     assert run.returncode == 0, run.stderr
-    n = len(run.lines("exhibition: showing"))
-    assert n >= 200, n
-    rss = run.rss_mb()
-    assert len(rss) >= 12, rss
-    warm = rss[len(rss) // 3]
-    assert rss[-1] <= 1.03 * warm and run.peak_mb() <= 1.05 * warm, (warm, rss[-1], rss)
+    shown, samples = 0, []  # (designs shown so far, rss MiB), in the order they were logged
+    for line in run.stderr.splitlines():
+        if m := re.search(r"exhibition: showing #(\d+)", line):
+            shown = int(m.group(1))
+        elif m := re.search(r"rss ([\d.]+) MiB", line):
+            samples.append((shown, float(m.group(1))))
+    assert shown >= 350, shown
+    warm = next(rss for n, rss in samples if n >= 200)
+    assert samples[-1][1] <= 1.02 * warm and run.peak_mb() <= 1.03 * warm, (warm, samples)
 
 
 def test_a_broken_design_file_in_the_playlist_is_skipped(view, tmp_path):

@@ -1,0 +1,363 @@
+"""A design on the sphere drawn as a globe on the GPU: the pattern layer's runs and faces
+projected in the vertex shader (``pattern.vert`` with ``GLOBE 1``, ``globe_fill.vert``).
+
+What is fixed per structure is made and uploaded once, as in the plane (``render/pattern.py``):
+the strands' runs with their joints and cuts as point ids, the faces and their colours. A τ/θ
+frame uploads the gathered unit vectors (``update(points3)``: float32, 12 bytes a coordinate);
+a view (``render.globe.GlobeView``: rotation, eye distance, zoom) is a handful of uniforms, so
+turning the globe uploads nothing.
+
+Runs are the plane's: strands are geodesic through edge midpoints and star crossings, so a
+run (the stretch between two turns) is one great-circle arc, drawn as its chord. Its sag,
+1 − cos(α/2) for an arc of α radians, was measured on ``sphere --points 300``: at most 0.98 px
+(99 % under 0.59 px) on a globe of radius 331 px (1280×720); 0.30 px for 1,000 rosettes. A
+zoom multiplies it; the segments themselves sag 0.02 px. (Every vertex a run end would cost
+2.6 times as many instances, and the instances' triangles are what a software renderer pays
+for.) Faces are triangulated in the tangent plane at their centroid (a chart that keeps their
+orientation seen from outside) and drawn as flat chords too.
+
+Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it,
+and behind opaque faces, which cover the front hemisphere whole: filled, interlaced) as lines
+only, in the line colour, a faint hint of the far side that costs a third of drawing it whole
+(faces and bands twice are what a software renderer cannot afford at 30 fps); the translucent
+body disk, which dims what lies behind it; the front
+hemisphere in the look's style, lit a little less toward the horizon (``SHADE``). Each pass
+keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
+Lines are drawn straight onto the target (a translucent line colour is not united first, as it
+is in the plane: crossings of a translucent globe darken; the palettes' colours are opaque).
+The ``deviation`` style is drawn as ``filled``: its colours measure the plane's fillers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import moderngl
+import numpy as np
+
+from freeform.look import Look
+from freeform.render.compose import background_color, look_stroke
+from freeform.render.faces import FaceFill, FaceTriangles
+from freeform.render.globe import GlobeView
+from freeform.render.instances import run_flags, run_gather
+from freeform.render.palettes import face_colors
+from freeform.render.pattern import stroke_uniforms
+from freeform.render.runs import StrandNet, build_runs
+from freeform.render.scene import CAPS, premultiplied, rgba
+from freeform.render.target import Target, set_uniform
+
+#: how much darker the front hemisphere is at the horizon than at its centre (globe_side.glsl)
+SHADE = 0.22
+#: alpha of the body disk over the back hemisphere (look ``globe_back`` 'dim'); 'hide': opaque
+BODY_ALPHA = 0.8
+
+_LINE_FMT, _LINE_ATTRS = "3f 3f 3f 3f/i", ("a_a3", "a_b3", "a_prev3", "a_next3")
+_BAND_FMT, _BAND_ATTRS = "3f 3f 3f 3f 3f 3f/i", (*_LINE_ATTRS, "a_o03", "a_o13")
+
+
+def globe_samples(look: Look) -> int:
+    """MSAA samples of a globe in ``look``: 4 for the filled style (faces whose edges only
+    multisampling smooths where a line is a pixel), none for lines and bands (interlaced bands,
+    two pixels and more across, cover every face edge: the strands are the faces' edges), which
+    on a software renderer more than halves the frame time."""
+    return 4 if look.style in ("filled", "deviation") and look.fill_faces else 0
+
+
+def globe_ell(strands, points3: np.ndarray) -> float:
+    """Median strand segment length (chord, in sphere radii) of a design on the sphere: the ℓ
+    that the look's widths are fractions of."""
+    p = np.asarray(points3)[strands.ids]
+    d = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    inner = np.ones(len(d), bool)
+    inner[np.asarray(strands.ptr)[1:-1] - 1] = False  # steps between strands
+    d = d[inner & (d > 0)]
+    return float(np.median(d)) if len(d) else 0.05
+
+
+def globe_straight(structure) -> np.ndarray | None:
+    """(P,) bool: the strand vertices a design's strands pass straight through (the plane's
+    ``wallpaper.strand_straight``, by the point table's blocks: sphere designs keep them), or
+    None for a structure without the motif tables."""
+    from freeform.engine.wallpaper import strand_straight
+
+    try:
+        s = np.asarray(strand_straight(structure), dtype=bool)
+    except AttributeError:
+        return None
+    return s if s.shape == (len(structure.strands.ids),) else None
+
+
+def face_vertex_table(p: np.ndarray, ptr: np.ndarray) -> np.ndarray:
+    """``(F, 7) float32`` per face vertex ``p (F, 3)``: the vertex, its face's centroid (unit)
+    and the face's reach, the largest chord from the centroid to a vertex: globe_fill.vert
+    drops a face whose centroid faces away by more than its reach (all of it is behind)."""
+    ptr = np.asarray(ptr, dtype=np.int64)
+    m = np.diff(ptr)
+    c = np.add.reduceat(p, ptr[:-1], axis=0)
+    c /= np.maximum(np.linalg.norm(c, axis=1, keepdims=True), 1e-300)
+    c = np.repeat(c, m, axis=0)
+    d = np.linalg.norm(p - c, axis=1)
+    reach = np.repeat(np.maximum.reduceat(d, ptr[:-1]), m)
+    return np.concatenate([p, c, reach[:, None]], axis=1).astype(np.float32)
+
+
+def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
+    """``(F,) complex128``: each face's vertices in the tangent plane at its centroid, axes
+    (e1, e2) with e1 × e2 the outward normal, so a face counter-clockwise seen from outside stays
+    counter-clockwise (``faces.FaceTriangles`` triangulates and checks folds in these charts)."""
+    ptr = np.asarray(ptr, dtype=np.int64)
+    m = np.diff(ptr)
+    face = np.repeat(np.arange(len(m)), m)
+    c = np.add.reduceat(points3, ptr[:-1], axis=0) if len(points3) else np.zeros((0, 3))
+    c /= np.maximum(np.linalg.norm(c, axis=1, keepdims=True), 1e-300)
+    # e1: any unit tangent (the larger of two candidate cross products), e2 = c × e1
+    t = np.cross(c, np.array([0.0, 0.0, 1.0]))
+    alt = np.cross(c, np.array([1.0, 0.0, 0.0]))
+    small = np.linalg.norm(t, axis=1) < 0.5
+    t[small] = alt[small]
+    e1 = t / np.linalg.norm(t, axis=1, keepdims=True)
+    e2 = np.cross(c, e1)
+    p = points3
+    return np.einsum("ij,ij->i", p, e1[face]) + 1j * np.einsum("ij,ij->i", p, e2[face])
+
+
+class GlobeDrawing:
+    """One design on the sphere (its ``Strands`` and a ``(P, 3)`` point table per frame) drawn
+    with one look on one context. ``straight (P,) bool``: the strand vertices passed straight
+    through (``globe_straight``; None: every vertex a run end).
+
+    >>> # drawing = GlobeDrawing(ctx, structure.strands, Look(style="interlaced"))
+    >>> # drawing.update(points3); drawing.draw(GlobeView.looking_at((1280, 720), 30, 20), target)
+    """
+
+    def __init__(self, ctx: moderngl.Context, strands, look: Look, ell: float | None = None,
+                 straight: np.ndarray | None = None):  # fmt: skip
+        self.ctx = ctx
+        self.strands = strands
+        self.look = look = look.validated()
+        self.ell = ell  # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
+        self._objs: list = []
+        self._ready = False
+        self.points3: np.ndarray | None = None
+        st = strands
+        if straight is None:
+            straight = np.zeros(len(st.ids), bool)
+        self.net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, straight)
+        self.runs = build_runs(self.net)
+        self.want_faces = look.style in ("filled", "interlaced", "deviation") and look.fill_faces
+        self.bands = look.style == "interlaced"
+
+    # -- static tables --------------------------------------------------------------------------
+
+    def _prepare(self, points3: np.ndarray) -> None:
+        from freeform.render.offscreen import renderer_for
+
+        lib, ctx, look = renderer_for(self.ctx), self.ctx, self.look
+        if self.ell is None:
+            self.ell = globe_ell(self.strands, points3)
+        self.stroke = look_stroke(look, self.ell)
+        self.prog = lib.program("pattern.vert", "pattern.frag",
+                                {"BANDS": int(self.bands), "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
+        self.gather = run_gather(self.runs, self.bands)
+        if not self.bands:
+            self.gather = self.gather[:, :4]
+        fill = np.zeros(self.strands.n_strands, np.int64) if self.bands else None
+        flags = run_flags(self.runs, fill, len(self.stroke.fills))
+        self.count = len(self.gather)
+        fmt, attrs = (_BAND_FMT, _BAND_ATTRS) if self.bands else (_LINE_FMT, _LINE_ATTRS)
+        self.run_buf = self._own(ctx.buffer(reserve=max(12 * self.gather.size, 12)))
+        flag_buf = self._own(ctx.buffer(flags.astype(np.int32).tobytes() or b"\0" * 4))
+        buffers = [(self.run_buf, fmt, *attrs), (flag_buf, "1i/i", "a_flags")]
+        if self.bands:
+            k = np.ones((max(self.count, 1), 2), np.float32)
+            buffers.append((self._own(ctx.buffer(k.tobytes())), "2f/i", "a_k"))
+        self.run_vao = self._own(ctx.vertex_array(self.prog, buffers))
+        # the back hemisphere, seen through the body, as lines only (no faces, no bands): a
+        # faint hint of the far side at a third of the cost of drawing it all again
+        self.back_stroke = look_stroke(replace(look, style="lines"), self.ell)
+        if self.bands:
+            self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
+            self.back_prog = lib.program("pattern.vert", "pattern.frag",
+                                         {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
+            self.back_vao = self._own(ctx.vertex_array(self.back_prog, [
+                (self.run_buf, _LINE_FMT.replace("/i", " 24x/i"), *_LINE_ATTRS),
+                (flag_buf, "1i/i", "a_flags"),
+            ]))  # fmt: skip
+        else:
+            self.back_prog, self.back_vao = self.prog, self.run_vao
+        self.faces = None
+        if self.want_faces:
+            st = self.strands
+            by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+            # faces in the background's colour are drawn too (the plane leaves them out): on
+            # a globe they hide the far side as the rest of the surface does
+            colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
+            faces = FaceFill(st.face_ptr, st.face_ids, colors).visible()
+            if faces.count:
+                self.faces = faces
+        if self.faces is not None:
+            f = self.faces
+            col = np.asarray(f.colors, np.float32).copy()
+            col[:, :3] *= col[:, 3:]
+            col = np.repeat(col, np.diff(f.ptr), axis=0)
+            self.triangles = FaceTriangles(f.ptr, tangent_charts(points3[f.ids], f.ptr))
+            self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
+            # per face vertex: its unit vector, then its face's centroid and reach (16 bytes)
+            self.fill_pos = self._own(ctx.buffer(reserve=28 * len(f.ids)))
+            self.fill_ibo = self._own(ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12)))
+            self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
+            self.fill_vao = self._own(ctx.vertex_array(
+                self.fill_prog,
+                [(self.fill_pos, "3f 3f 1f", "a_pos3", "a_center3", "a_reach"),
+                 (self._own(ctx.buffer(col.tobytes())), "4f", "a_color")],
+                index_buffer=self.fill_ibo, index_element_size=4,
+            ))  # fmt: skip
+        # opaque faces of the whole arrangement cover the front hemisphere, whose horizon is the
+        # silhouette: nothing of the back would show, so it is not drawn
+        self.covered = (
+            self.faces is not None
+            and len(self.faces.colors) == len(self.strands.face_kind)
+            and bool((self.faces.colors[:, 3] >= 1.0).all())
+        )
+        self.body_prog = lib.program("globe_body.vert", "globe_body.frag", {})
+        self.body_vao = self._own(ctx.vertex_array(self.body_prog, []))
+        self._ready = True
+
+    def _own(self, obj):
+        self._objs.append(obj)
+        return obj
+
+    # -- frames ---------------------------------------------------------------------------------
+
+    def update(self, points3: np.ndarray) -> None:
+        """Upload another τ/θ frame: ``points3 (P, 3)`` unit vectors (the table the strands'
+        and faces' ids index)."""
+        points3 = np.asarray(points3, dtype=np.float64).reshape(-1, 3)
+        if not self._ready:
+            self._prepare(points3)
+        self.points3 = points3
+        p32 = points3.astype(np.float32)
+        if self.count:
+            self.run_buf.write(np.take(p32, self.gather, axis=0).tobytes())
+        if self.faces is not None:
+            ids = self.faces.ids
+            chart = tangent_charts(points3[ids], self.faces.ptr)
+            if self.triangles.update(chart):
+                self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
+            self.fill_pos.write(face_vertex_table(points3[ids], self.faces.ptr).tobytes())
+
+    def _view_uniforms(self, prog, view: GlobeView) -> None:
+        set_uniform(prog, "u_rot", tuple(np.asarray(view.rotation, np.float64).T.reshape(-1)))
+        set_uniform(prog, "u_eye", view.eye)
+        set_uniform(prog, "u_focal_px", float(view.focal_px))
+        set_uniform(prog, "u_center_px", tuple(float(v) for v in view.center_px))
+        set_uniform(prog, "u_tile_origin", (0.0, 0.0))
+        set_uniform(prog, "u_tile_size", (float(view.size[0]), float(view.size[1])))
+        set_uniform(prog, "u_radius_px", float(view.radius_px))
+        set_uniform(prog, "u_facing_max", 1.0 if view.orthographic else 1.0 - 1.0 / view.eye)
+        set_uniform(prog, "u_shade", 0.0)  # the front pass sets its own
+
+    def _back(self, view: GlobeView) -> None:
+        if not self.count:
+            return
+        st, prog, scale = self.back_stroke, self.back_prog, float(view.radius_px)
+        self._view_uniforms(prog, view)
+        set_uniform(prog, "u_side", 0)
+        set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
+        set_uniform(prog, "u_miter_limit", float(st.miter_limit))
+        set_uniform(prog, "u_cap", CAPS[st.cap])
+        set_uniform(prog, "u_color", premultiplied(st.color))
+        self.back_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+
+    def _pass(self, view: GlobeView, side: int) -> None:
+        if self.faces is not None:
+            self._view_uniforms(self.fill_prog, view)
+            set_uniform(self.fill_prog, "u_side", side)
+            set_uniform(self.fill_prog, "u_shade", SHADE if side == 1 else 0.0)
+            self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(self.triangles.tri))
+        if not self.count:
+            return
+        st, prog, scale = self.stroke, self.prog, float(view.radius_px)
+        self._view_uniforms(prog, view)
+        set_uniform(prog, "u_side", side)
+        set_uniform(prog, "u_shade", SHADE if side == 1 else 0.0)
+        stroke_uniforms(prog, st, scale)
+        self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+
+    def body_colors(self) -> tuple[tuple, tuple]:
+        """Premultiplied body colours at the centre and at the rim: the background's colour,
+        a little deeper toward the rim; translucent unless the back hemisphere is hidden."""
+        r, g, b, _ = rgba(background_color(self.look))
+        alpha = 1.0 if self.look.globe_back == "hide" else BODY_ALPHA
+        a_rim = min(1.0, alpha + 0.15)
+        rim = tuple(0.82 * v * a_rim for v in (r, g, b)) + (a_rim,)
+        return (r * alpha, g * alpha, b * alpha, alpha), rim
+
+    def draw(self, view: GlobeView, target: Target) -> None:
+        """Draw the last frame (background included) into ``target`` (its size: ``view.size``)."""
+        if not self._ready:
+            raise RuntimeError("GlobeDrawing.draw before update")
+        ctx = self.ctx
+        w, h = view.size
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        target.fbo.use()
+        ctx.viewport = (0, 0, w, h)
+        target.fbo.clear(*premultiplied(background_color(self.look)), viewport=(0, 0, w, h))
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
+        if self.look.globe_back != "hide" and not self.covered:
+            self._back(view)
+        body, rim = self.body_colors()
+        prog = self.body_prog
+        set_uniform(prog, "u_tile_origin", (0.0, 0.0))
+        set_uniform(prog, "u_tile_size", (float(w), float(h)))
+        set_uniform(prog, "u_center_px", tuple(float(v) for v in view.center_px))
+        set_uniform(prog, "u_radius_px", float(view.radius_px))
+        set_uniform(prog, "u_body", body)
+        set_uniform(prog, "u_rim", rim)
+        self.body_vao.render(moderngl.TRIANGLE_STRIP, vertices=4)
+        self._pass(view, 1)
+        ctx.disable(moderngl.BLEND)
+
+    def release(self) -> None:
+        """Free the GPU buffers (safe to call twice)."""
+        for obj in reversed(self._objs):
+            obj.release()
+        self._objs = []
+        self._ready = False
+
+    def __enter__(self) -> GlobeDrawing:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+
+def render_globe(
+    strands,
+    points3: np.ndarray,
+    look: Look,
+    view: GlobeView,
+    ctx=None,
+    samples: int | None = None,
+    straight: np.ndarray | None = None,
+) -> np.ndarray:
+    """The globe as an ``(H, W, 4) uint8`` image, row 0 the top, straight alpha (headless);
+    ``samples``: MSAA (None: ``globe_samples``, as the viewer)."""
+    from freeform.render.context import headless_context
+    from freeform.render.offscreen import unpremultiply
+
+    ctx = ctx or headless_context()
+    w, h = view.size
+    target = Target.offscreen(ctx, (w, h), globe_samples(look) if samples is None else samples)
+    try:
+        with GlobeDrawing(ctx, strands, look, straight=straight) as drawing:
+            drawing.update(points3)
+            drawing.draw(view, target)
+            return unpremultiply(target.read(w, h))
+    finally:
+        target.release()
+
+
+__all__ = ["globe_straight", "GlobeDrawing", "globe_ell", "render_globe", "tangent_charts"]
