@@ -7,7 +7,7 @@ path is :mod:`.evaluate`.
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import coo_matrix
+from scipy.sparse import coo_matrix, csr_matrix
 
 from ..patch import CYCLIC, Patch
 from ..records import frozen
@@ -130,44 +130,53 @@ def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None)
     Star edge e (from a to b): m = (a+b)/2; q = (m_prev + m_next)/2; d = m_next - m_prev.
     Filler edge e: m = (a+b)/2; t = b - a; corner = b. Then the midpoints of ``x_edge`` (patch
     edges of the perfect X's, XCross.rows) and the instances ``x_vertex`` (XCross.near_rows).
+
+    Built straight in CSR form: every block of rows has a fixed number of terms per row, so a
+    row's columns are a small (n, k) table sorted along its rows (CSR with sorted indices and
+    duplicates summed, what COO → CSR gave, without the COO triples; at 10⁵ rosettes that
+    was 3 × 28M entries and two passes of scipy's conversion).
     """
     nxt, prv = patch.nxt, patch.prv
-    rows, cols, vals = [], [], []
-
-    def add(row0, inst_list, weights):
-        n = len(inst_list[0])
-        for inst, w in zip(inst_list, weights, strict=True):
-            rows.append(row0 + np.arange(n))
-            cols.append(inst)
-            vals.append(np.full(n, w, np.float64))
-
     S, Q = len(star_edge), len(fill_edge)
     a, b = star_edge, nxt[star_edge]
     pa, pb = prv[star_edge], star_edge  # previous edge: prv(a) → a
     na, nb = nxt[star_edge], nxt[nxt[star_edge]]  # next edge: b → nxt(b)
-    add(0, [a, b], [0.5, 0.5])
-    add(S, [pa, pb, na, nb], [0.25, 0.25, 0.25, 0.25])
-    add(2 * S, [na, nb, pa, pb], [0.5, 0.5, -0.5, -0.5])
     fa, fb = fill_edge, nxt[fill_edge]
-    add(3 * S, [fa, fb], [0.5, 0.5])
-    add(3 * S + Q, [fa, fb], [-1.0, 1.0])
-    add(3 * S + 2 * Q, [fb], [1.0])
     xe = np.zeros(0, np.int64) if x_edge is None else np.asarray(x_edge, np.int64)
-    add(3 * S + 3 * Q, [xe, nxt[xe]], [0.5, 0.5])
     xv = np.zeros(0, np.int64) if x_vertex is None else np.asarray(x_vertex, np.int64)
-    add(3 * S + 3 * Q + len(xe), [xv], [1.0])
-    r = np.concatenate(rows)
-    c = np.concatenate(cols)
-    v = np.concatenate(vals)
+    blocks = [
+        ((a, b), (0.5, 0.5)),
+        ((pa, pb, na, nb), (0.25, 0.25, 0.25, 0.25)),
+        ((na, nb, pa, pb), (0.5, 0.5, -0.5, -0.5)),
+        ((fa, fb), (0.5, 0.5)),
+        ((fa, fb), (-1.0, 1.0)),
+        ((fb,), (1.0,)),
+        ((xe, nxt[xe]), (0.5, 0.5)),
+        ((xv,), (1.0,)),
+    ]
     # the instances used, ascending, and each column's rank among them (np.unique's result,
     # by marking instead of sorting 20 entries per star edge)
     mark = np.zeros(len(nxt), bool)
-    mark[c] = True
+    for inst, _ in blocks:
+        for c in inst:
+            mark[c] = True
     used = np.flatnonzero(mark)
-    cinv = (np.cumsum(mark) - 1)[c]
-    shape = (3 * S + 3 * Q + len(xe) + len(xv), len(used))
-    m = coo_matrix((v, (r, cinv)), shape=shape).tocsr()
-    m.sum_duplicates()
+    rank = np.cumsum(mark) - 1
+    counts, indices, data = [], [], []
+    for inst, w in blocks:
+        n, c, v = _sorted_rows(rank, inst, w)
+        counts.append(n)
+        indices.append(c)
+        data.append(v)
+    n_rows = 3 * S + 3 * Q + len(xe) + len(xv)
+    idx_t = np.int32 if max(n_rows, len(used), len(np.concatenate(indices))) < 2**31 else np.int64
+    indptr = np.zeros(n_rows + 1, idx_t)
+    indptr[1:] = np.cumsum(np.concatenate(counts))
+    m = csr_matrix(
+        (np.concatenate(data), np.concatenate(indices).astype(idx_t), indptr),
+        shape=(n_rows, len(used)),
+    )
+    m.has_sorted_indices = True
     # the patch's extra τ terms (a gadget's o is a mean over several circles): as a matrix
     # from the per-circle τ straight to the rows
     nv = len(patch.cyclic_of_vertex)
@@ -178,3 +187,24 @@ def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None)
     ).tocsr()
     extra = (m.astype(np.complex128) @ ext).tocsr() if ext.nnz else None
     return m, used, extra
+
+
+def _sorted_rows(rank: np.ndarray, inst: tuple, weights: tuple):
+    """One block of rows: row i is sum_j weights[j] · column rank[inst[j][i]]. Returns the
+    terms per row, the columns (ascending within each row, repeats merged) and the values."""
+    n, k = len(inst[0]), len(inst)
+    cols = np.empty((n, k), np.int64)
+    for j, c in enumerate(inst):
+        cols[:, j] = rank[c]
+    vals = np.broadcast_to(np.asarray(weights, np.float64), (n, k))
+    if k > 1:
+        order = np.argsort(cols, axis=1, kind="stable")
+        cols = np.take_along_axis(cols, order, 1)
+        vals = np.take_along_axis(vals, order, 1)
+        first = np.ones((n, k), bool)
+        first[:, 1:] = cols[:, 1:] != cols[:, :-1]
+        if not first.all():  # a column twice in a row (a tiny polygon): one term, summed
+            group = np.cumsum(first.ravel()) - 1
+            summed = np.bincount(group, weights=vals.ravel())
+            return first.sum(1), cols.ravel()[first.ravel()], summed
+    return np.full(n, k, np.int64), cols.ravel(), np.ascontiguousarray(vals).ravel()

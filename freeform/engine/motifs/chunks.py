@@ -98,18 +98,30 @@ def fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
     xa_h, xa_e = xa_h[xa_e >= 0], xa_e[xa_e >= 0]
     pic = xc.drawn_edges[~xc.drawn_x]
     pic_o, pic_p = pic[:, 5], pic[:, 2]  # a barrel's edges lie in one chunk (whole fillers)
-    for lo, hi in _runs(fsz):
+    runs = _runs(fsz)
+    los = np.array([lo for lo, _ in runs], np.int64)
+    # every per-chunk selection below is one bucketing of the whole array (stable: each
+    # chunk keeps the elements in their order), not a mask over it per chunk (quadratic)
+    plus = _buckets(plus_e, los, plus_e, plus_h, plus_away)
+    minus = _buckets(minus_e, los, minus_e, minus_h, minus_away)
+    xa = _buckets(xa_e, los, xa_e, xa_h)
+    xb = _buckets(pic_o, los, pic_o, pic_p)
+    size_all = np.repeat(fsz, fsz)
+    ends = np.cumsum(fsz)
+    for i, (lo, hi) in enumerate(runs):
         nxt, prv = f_next[lo:hi] - lo, f_prev[lo:hi] - lo
         tw = twin_star[lo:hi]
         star = np.flatnonzero(tw >= 0)
-        size = np.repeat(fsz, fsz)[lo:hi]
+        size = size_all[lo:hi]
         rows, cur, own = [], nxt[nxt], np.arange(hi - lo)
         for k in range(2, int(size.max())):  # the edges of each apex's filler but its own two
             rows.append(frozen(np.where(k < size, cur, own)))
             cur = nxt[cur]
-        ends = np.cumsum(fsz)
-        sizes = fsz[(ends > lo) & (ends <= hi)]
+        # the fillers ending in (lo, hi]: those of the chunk (a chunk holds whole fillers)
+        sizes = fsz[np.searchsorted(ends, lo, "right") : np.searchsorted(ends, hi, "right")]
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+        (pe, ph, pa), (me, mh, ma) = plus[i], minus[i]
+        (ae, ah), (bo, bp) = xa[i], xb[i]
         chunks.append(
             FillChunk(
                 lo=lo,
@@ -126,24 +138,26 @@ def fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
                 owner=frozen(np.repeat(np.arange(len(sizes)), sizes)),
                 inv_size=frozen(1.0 / sizes),
                 uniform=int(sizes[0]) if len(sizes) and (sizes == sizes[0]).all() else 0,
-                **_x_local(lo, hi, plus_e, plus_h, plus_away, minus_e, minus_h, minus_away),
-                xa=frozen(xa_e[(xa_e >= lo) & (xa_e < hi)] - lo),
-                xa_h=frozen(xa_h[(xa_e >= lo) & (xa_e < hi)]),
-                xb_o=frozen(pic_o[(pic_o >= lo) & (pic_o < hi)] - lo),
-                xb_p=frozen(pic_p[(pic_o >= lo) & (pic_o < hi)] - lo),
+                xr_plus=frozen(pe - lo),
+                xr_plus_h=frozen(ph),
+                xr_plus_away=frozen(pa),
+                xr_minus=frozen(me - lo),
+                xr_minus_h=frozen(mh),
+                xr_minus_away=frozen(ma),
+                xa=frozen(ae - lo),
+                xa_h=frozen(ah),
+                xb_o=frozen(bo - lo),
+                xb_p=frozen(bp - lo),
             )
         )
     return tuple(chunks)
 
 
-def _x_local(lo, hi, plus_e, plus_h, plus_away, minus_e, minus_h, minus_away) -> dict:
-    a = (plus_e >= lo) & (plus_e < hi)
-    b = (minus_e >= lo) & (minus_e < hi)
-    return dict(
-        xr_plus=frozen(plus_e[a] - lo),
-        xr_plus_h=frozen(plus_h[a]),
-        xr_plus_away=frozen(plus_away[a]),
-        xr_minus=frozen(minus_e[b] - lo),
-        xr_minus_h=frozen(minus_h[b]),
-        xr_minus_away=frozen(minus_away[b]),
-    )
+def _buckets(edge: np.ndarray, los: np.ndarray, *arrays) -> list[tuple]:
+    """Per chunk (first edges ``los``), the entries of ``arrays`` whose ``edge`` lies in it,
+    in their original order: one stable argsort by chunk instead of a mask per chunk."""
+    which = np.searchsorted(los, edge, "right") - 1
+    order = np.argsort(which, kind="stable")
+    cuts = np.searchsorted(which[order], np.arange(len(los) + 1))
+    sorted_ = [np.asarray(a)[order] for a in arrays]
+    return [tuple(a[cuts[i] : cuts[i + 1]] for a in sorted_) for i in range(len(los))]

@@ -41,11 +41,21 @@ class LinearCache:
 def linear_cache(mt: Motifs) -> LinearCache:
     p = mt.patch
     inst = mt.lin_inst
-    a = mt.lin @ p.anchor[inst]
-    b = mt.lin @ np.where(p.owner[inst] >= 0, p.spoke[inst], 0)
+    a = _apply(mt.lin, p.anchor[inst])
+    b = _apply(mt.lin, np.where(p.owner[inst] >= 0, p.spoke[inst], 0))
     if mt.lin_extra is not None:
         b = b + mt.lin_extra @ np.ones(mt.lin_extra.shape[1])
     return LinearCache(a=frozen(a), b=frozen(b))
+
+
+def _apply(m, z: np.ndarray) -> np.ndarray:
+    """m @ z for a real sparse m and complex z, as two real products: scipy would first copy
+    m's values into a complex array (at 10⁵ rosettes 28M entries, 450 MB, per product). The
+    same sums in the same order, so the same numbers."""
+    out = np.empty(m.shape[0], np.complex128)
+    out.real = m @ np.ascontiguousarray(z.real)
+    out.imag = m @ np.ascontiguousarray(z.imag)
+    return out
 
 
 def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarray:
@@ -54,7 +64,7 @@ def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarr
         return cache.a + tau * cache.b
     p = mt.patch
     inst = mt.lin_inst
-    out = mt.lin @ evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau)
+    out = _apply(mt.lin, evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau))
     if mt.lin_extra is not None:
         t = np.full(mt.lin_extra.shape[1], float(tau)) if np.ndim(tau) == 0 else tau
         out = out + mt.lin_extra @ np.asarray(t, np.float64)
