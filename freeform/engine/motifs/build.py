@@ -11,6 +11,7 @@ from scipy.sparse import coo_matrix, csr_matrix
 
 from ..patch import CYCLIC, Patch
 from ..records import frozen
+from . import kernels
 from .chunks import fill_chunks, star_chunks
 from .tables import Motifs
 from .xcross import build_xcross, x_barrels
@@ -131,10 +132,9 @@ def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None)
     Filler edge e: m = (a+b)/2; t = b - a; corner = b. Then the midpoints of ``x_edge`` (patch
     edges of the perfect X's, XCross.rows) and the instances ``x_vertex`` (XCross.near_rows).
 
-    Built straight in CSR form: every block of rows has a fixed number of terms per row, so a
-    row's columns are a small (n, k) table sorted along its rows (CSR with sorted indices and
-    duplicates summed, what COO → CSR gave, without the COO triples; at 10⁵ rosettes that
-    was 3 × 28M entries and two passes of scipy's conversion).
+    Built straight in CSR form (sorted indices, repeats summed: what COO → CSR gave, without
+    the COO triples and scipy's two conversion passes): every block of rows has a fixed
+    number of terms per row, written by one compiled pass (:func:`kernels.write_rows`).
     """
     nxt, prv = patch.nxt, patch.prv
     S, Q = len(star_edge), len(fill_edge)
@@ -162,20 +162,22 @@ def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None)
             mark[c] = True
     used = np.flatnonzero(mark)
     rank = np.cumsum(mark) - 1
-    counts, indices, data = [], [], []
-    for inst, w in blocks:
-        n, c, v = _sorted_rows(rank, inst, w)
-        counts.append(n)
-        indices.append(c)
-        data.append(v)
     n_rows = 3 * S + 3 * Q + len(xe) + len(xv)
-    idx_t = np.int32 if max(n_rows, len(used), len(np.concatenate(indices))) < 2**31 else np.int64
+    nnz = sum(len(inst) * len(inst[0]) for inst, _ in blocks)  # less where a row repeats one
+    idx_t = np.int32 if max(n_rows, len(used), nnz) < 2**31 else np.int64  # as scipy picks
     indptr = np.zeros(n_rows + 1, idx_t)
-    indptr[1:] = np.cumsum(np.concatenate(counts))
-    m = csr_matrix(
-        (np.concatenate(data), np.concatenate(indices).astype(idx_t), indptr),
-        shape=(n_rows, len(used)),
-    )
+    indices = np.empty(nnz, idx_t)
+    data = np.empty(nnz, np.float64)
+    row = pos = 0
+    for inst, w in blocks:
+        n = len(inst[0])
+        pos = kernels.write_rows(
+            rank, np.stack(inst), np.asarray(w), row, pos, indptr, indices, data
+        )
+        row += n
+    if pos < nnz:  # repeated columns were merged: keep the arrays exactly as long as needed
+        indices, data = indices[:pos].copy(), data[:pos].copy()
+    m = csr_matrix((data, indices, indptr), shape=(n_rows, len(used)))
     m.has_sorted_indices = True
     # the patch's extra τ terms (a gadget's o is a mean over several circles): as a matrix
     # from the per-circle τ straight to the rows
@@ -187,24 +189,3 @@ def _linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None)
     ).tocsr()
     extra = (m.astype(np.complex128) @ ext).tocsr() if ext.nnz else None
     return m, used, extra
-
-
-def _sorted_rows(rank: np.ndarray, inst: tuple, weights: tuple):
-    """One block of rows: row i is sum_j weights[j] · column rank[inst[j][i]]. Returns the
-    terms per row, the columns (ascending within each row, repeats merged) and the values."""
-    n, k = len(inst[0]), len(inst)
-    cols = np.empty((n, k), np.int64)
-    for j, c in enumerate(inst):
-        cols[:, j] = rank[c]
-    vals = np.broadcast_to(np.asarray(weights, np.float64), (n, k))
-    if k > 1:
-        order = np.argsort(cols, axis=1, kind="stable")
-        cols = np.take_along_axis(cols, order, 1)
-        vals = np.take_along_axis(vals, order, 1)
-        first = np.ones((n, k), bool)
-        first[:, 1:] = cols[:, 1:] != cols[:, :-1]
-        if not first.all():  # a column twice in a row (a tiny polygon): one term, summed
-            group = np.cumsum(first.ravel()) - 1
-            summed = np.bincount(group, weights=vals.ravel())
-            return first.sum(1), cols.ravel()[first.ravel()], summed
-    return np.full(n, k, np.int64), cols.ravel(), np.ascontiguousarray(vals).ravel()

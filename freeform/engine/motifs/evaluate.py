@@ -19,6 +19,7 @@ import numpy as np
 
 from ..patch import evaluate_linear
 from ..records import frozen
+from . import kernels
 from .chunks import FillChunk, StarChunk
 from .plane import cross
 from .tables import MotifGeometry, Motifs
@@ -45,17 +46,19 @@ def linear_cache(mt: Motifs) -> LinearCache:
     b = _apply(mt.lin, np.where(p.owner[inst] >= 0, p.spoke[inst], 0))
     if mt.lin_extra is not None:
         b = b + mt.lin_extra @ np.ones(mt.lin_extra.shape[1])
-    return LinearCache(a=frozen(a), b=frozen(b))
+    return LinearCache(a=_sealed(a), b=_sealed(b))
 
 
 def _apply(m, z: np.ndarray) -> np.ndarray:
-    """m @ z for a real sparse m and complex z, as two real products: scipy would first copy
-    m's values into a complex array (at 10⁵ rosettes 28M entries, 450 MB, per product). The
-    same sums in the same order, so the same numbers."""
-    out = np.empty(m.shape[0], np.complex128)
-    out.real = m @ np.ascontiguousarray(z.real)
-    out.imag = m @ np.ascontiguousarray(z.imag)
-    return out
+    """m @ z for a real CSR m and complex z (:func:`kernels.real_times_complex`: scipy would
+    first copy m's values into a complex array, 450 MB at 10⁵ rosettes, for every product)."""
+    return kernels.real_times_complex(m.indptr, m.indices, m.data, np.ascontiguousarray(z))
+
+
+def _sealed(a: np.ndarray) -> np.ndarray:
+    """Read-only without a copy: the array was made here for the record alone."""
+    a.flags.writeable = False
+    return a
 
 
 def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarray:
