@@ -93,7 +93,7 @@ class _Segs:
     a: np.ndarray  # start point (canonical id)
     b: np.ndarray  # end point
     off_a: np.ndarray  # (N,) complex: canonical point + off = the point in the segment's frame
-    off_b: np.ndarray
+    off_b: np.ndarray  # (both empty in the plane, where every offset is 0)
     link: np.ndarray  # (2N,) end joined to each end (end 2s is s's start, 2s+1 its end) or -1
     cross_pt: np.ndarray  # (C,) canonical point of each crossing
     cross_j: np.ndarray  # (C, 2, 2) the two junctions (pairs of ends) that cross there
@@ -126,9 +126,12 @@ def _segments(mt: Motifs) -> _Segs:
     apex_id[xp] = 3 * S + Q + xo
     fill_a = np.concatenate([canon[fe], apex_id])
     fill_b = np.concatenate([apex_id, canon[mt.f_next]])
-    zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
-    off_a = np.concatenate([zero_s, coff, zero_q])
-    off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
+    if coff.any():  # a torus: segments see the shared midpoints from their own frames
+        zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
+        off_a = np.concatenate([zero_s, coff, zero_q])
+        off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
+    else:  # the plane: every offset is 0, and none is stored
+        off_a = off_b = np.zeros(0, np.complex128)
     a = np.concatenate([star_a, fill_a])
     b = np.concatenate([star_b, fill_b])
     link = np.full(2 * len(a), -1, np.int64)
@@ -162,35 +165,19 @@ def _segments(mt: Motifs) -> _Segs:
     join(f_minus[ff], f_minus[tf[ff]])
 
     cross_pt = np.concatenate([y_id, canon[to_star], canon[ff], apex_id[xo]])
-    cross_j = np.concatenate(
-        [
-            np.stack(
-                [
-                    np.stack([end(A1), start(A2)], 1),
-                    np.stack([end(B1[nslot]), start(B2[nslot])], 1),
-                ],
-                1,
-            ),
-            np.stack(
-                [np.stack([f_plus[to_star], s_plus], 1), np.stack([f_minus[to_star], s_minus], 1)],
-                1,
-            ),
-            np.stack(
-                [
-                    np.stack([f_plus[ff], f_plus[tf[ff]]], 1),
-                    np.stack([f_minus[ff], f_minus[tf[ff]]], 1),
-                ],
-                1,
-            ),
-            np.stack(
-                [
-                    np.stack([end(C1[xo]), end(C1[xp])], 1),
-                    np.stack([start(C2[xo]), start(C2[xp])], 1),
-                ],
-                1,
-            ),
-        ]
-    ).reshape(-1, 2, 2)
+    # the two junctions (pairs of ends) crossing at each point, block by block as cross_pt
+    cross_j = np.empty((len(cross_pt), 2, 2), np.int64)
+    lo = 0
+    for (j0a, j0b), (j1a, j1b) in (
+        ((end(A1), start(A2)), (end(B1[nslot]), start(B2[nslot]))),
+        ((f_plus[to_star], s_plus), (f_minus[to_star], s_minus)),
+        ((f_plus[ff], f_plus[tf[ff]]), (f_minus[ff], f_minus[tf[ff]])),
+        ((end(C1[xo]), end(C1[xp])), (start(C2[xo]), start(C2[xp]))),
+    ):
+        hi = lo + len(j0a)
+        cross_j[lo:hi, 0, 0], cross_j[lo:hi, 0, 1] = j0a, j0b
+        cross_j[lo:hi, 1, 0], cross_j[lo:hi, 1, 1] = j1a, j1b
+        lo = hi
     return _Segs(
         a=a,
         b=b,
@@ -230,17 +217,15 @@ def _chains(segs: _Segs):
     seg_dir) where seg_pos is each segment's index in its strand and seg_dir 0 if it is
     traversed a→b."""
     link = segs.link
-    # strands are the components of the graph segment - segment through linked ends
-    n_str, label = walks.link_components(link)
-    # head: the lowest free end of an open strand, the start end of the lowest segment of a
-    # closed one; the strand is walked entering its head segment through that end
-    has_free, head_end = walks.strand_heads(link, label, n_str)
-    # directed segment d = 2s + dir (dir 0: entered at its start end); walked from the heads,
-    # strand after strand (a closed strand stops before re-entering its head segment)
-    d, length = walks.walk_strands(link, head_end)
+    # strands are the components of the graph segment - segment through linked ends, walked
+    # as directed segments d = 2s + dir (dir 0: entered at its start end) from their heads:
+    # the lowest free end of an open strand, the start end of the lowest segment of a closed
+    # one (which stops before re-entering its head segment); strand after strand
+    d, length, has_free = walks.walk_chains(link)
+    n_str = len(length)
     ptr_seg = np.concatenate([[0], np.cumsum(length)])
     first = ptr_seg[:-1]
-    framed = segs.off_a.any() or segs.off_b.any()  # a torus; in the plane all offsets are 0
+    framed = len(segs.off_a) > 0  # a torus; in the plane all offsets are 0 (and not stored)
     if framed:
         strand = np.repeat(np.arange(n_str), length)
         seg, dirn = d // 2, d % 2
@@ -334,7 +319,7 @@ def _faces(segs: _Segs, pts: np.ndarray):
         e = np.zeros(0, np.int8)
         return z, np.zeros(0, np.int64), np.zeros(0, np.complex128), e, e
     # half-edge h = 2s (a→b) or 2s+1 (b→a); faces traced in one compiled pass
-    framed = bool(segs.off_a.any() or segs.off_b.any())  # a torus: segments in their own frames
+    framed = len(segs.off_a) > 0  # a torus: segments in their own frames
     face_of, nf, fptr, fids, fshift, keep = walks.trace_faces(
         segs.a, segs.b, segs.off_a, segs.off_b, np.asarray(pts, np.complex128), framed
     )

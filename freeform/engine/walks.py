@@ -48,71 +48,63 @@ def bfs_parity(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:  # pragma
 
 
 @njit(cache=True)
-def link_components(link: np.ndarray):  # pragma: no cover - compiled
-    """Components of segments joined end to end: segment s has ends 2s and 2s+1, and
-    ``link[e]`` is the end joined to e (or -1). Returns (count, label) with components
-    numbered in order of their lowest segment (as scipy's connected_components numbers them)."""
-    n = len(link) // 2
-    label = np.full(n, -1, np.int64)
-    c = 0
-    for s in range(n):
-        if label[s] >= 0:
-            continue
-        label[s] = c
-        for side in range(2):  # walk out through each end of s until the chain ends or closes
-            e = link[2 * s + side]
-            while e >= 0 and label[e // 2] < 0:
-                label[e // 2] = c
-                e = link[e ^ 1]
-        c += 1
-    return c, label
+def walk_chains(link: np.ndarray):  # pragma: no cover - compiled
+    """Strands of segments joined end to end, walked: (d, length, has_free).
 
+    Segment s has ends 2s and 2s+1, and ``link[e]`` is the end joined to e (or -1). A strand
+    is a component of that joining, numbered by its lowest segment (as scipy's
+    connected_components numbers components). Its *directed* segments d = 2s + dir (segment s
+    entered through its end d; dir 0: its start) are listed strand after strand: an open
+    strand (``has_free``) from its lowest free end to its other one, a closed strand from the
+    start end of its lowest segment, stopping before it would re-enter that segment.
 
-@njit(cache=True)
-def strand_heads(link: np.ndarray, label: np.ndarray, n_str: int):  # pragma: no cover
-    """(has_free, head_end) per strand: whether it has a free end (is open), and the end it is
-    walked from: its lowest free end if open, else the start end of its lowest segment."""
-    big = np.iinfo(np.int64).max
-    has_free = np.zeros(n_str, np.bool_)
-    free_end = np.full(n_str, big, np.int64)
-    lowest = np.full(n_str, big, np.int64)
-    for e in range(len(link)):
-        t = label[e // 2]
-        if link[e] < 0:
-            has_free[t] = True
-            free_end[t] = min(free_end[t], e)
-        if e % 2 == 0:
-            lowest[t] = min(lowest[t], e // 2)
-    head = np.where(has_free, free_end, 2 * lowest)
-    return has_free, head
-
-
-@njit(cache=True)
-def walk_strands(link: np.ndarray, head_end: np.ndarray):  # pragma: no cover - compiled
-    """The directed segments of every strand in order, strand after strand, and each strand's
-    length.
-
-    A directed segment d = 2s + dir is segment s entered through its end d (dir 0: its start);
-    it is left through end d ^ 1 and continues into the segment entered at ``link[d ^ 1]``.
-    Strand t starts at ``head_end[t]`` and stops at a free end, or (closed) before it would
-    re-enter its head segment.
+    One walk per strand, plus, for an open strand, the way back from its lowest segment to
+    one of its free ends; walked from the other free end when that one is lower, it is
+    reversed in place.
     """
     n = len(link) // 2
+    seen = np.zeros(n, np.bool_)
     out = np.empty(n, np.int64)
-    length = np.zeros(len(head_end), np.int64)
-    k = 0
-    for t in range(len(head_end)):
-        h = head_end[t]
-        d = h
+    length = np.empty(n, np.int64)
+    has_free = np.empty(n, np.bool_)
+    k, t = 0, 0
+    for s in range(n):
+        if seen[s]:
+            continue
+        # back from s through its start end, to a free end or round to s again
+        e = 2 * s
+        closed = False
+        while True:
+            f = link[e]
+            if f < 0:
+                break
+            if f // 2 == s:
+                closed = True
+                break
+            e = f ^ 1
+        h = 2 * s if closed else e
         k0 = k
+        d = h
         while True:
             out[k] = d
+            seen[d // 2] = True
             k += 1
-            d = link[d ^ 1]
-            if d < 0 or d // 2 == h // 2 or k >= n:
+            x = link[d ^ 1]
+            if x < 0 or x // 2 == h // 2 or k >= n:
                 break
+            d = x
+        if not closed and (d ^ 1) < h:  # the other free end is the lower one: walk from it
+            i, j = k0, k - 1
+            while i < j:
+                out[i], out[j] = out[j] ^ 1, out[i] ^ 1
+                i += 1
+                j -= 1
+            if i == j:
+                out[i] ^= 1
         length[t] = k - k0
-    return out[:k], length
+        has_free[t] = not closed
+        t += 1
+    return out[:k], length[:t].copy(), has_free[:t].copy()
 
 
 @njit(cache=True)
@@ -363,9 +355,7 @@ def _warm_up() -> None:
     i = np.zeros(2, np.int64)
     link = np.array([-1, -1], np.int64)
     c = np.zeros(1, np.complex128)
-    n, label = link_components(link)
-    has_free, head = strand_heads(link, label, n)
-    d, length = walk_strands(link, head)
+    d, length, has_free = walk_chains(link)
     ptr = np.array([0, 2], np.int64)
     strand_tables(i[:1], i[1:], d, np.array([0, 1], np.int64), ptr, has_free)
     a, b = np.array([0], np.int64), np.array([1], np.int64)

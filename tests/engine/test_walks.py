@@ -18,16 +18,46 @@ def random_links(n, rng):
     return link
 
 
-@pytest.mark.parametrize("seed", range(5))
-def test_link_components_number_like_scipy(seed):
+def _chains_by_definition(link):
+    """walk_chains' result spelled out: components by scipy (numbered by lowest segment), each
+    walked from its lowest free end, or (closed) from its lowest segment's start end."""
+    n = len(link) // 2
+    lk = np.flatnonzero(link >= 0)
+    g = coo_matrix((np.ones(len(lk)), (lk // 2, link[lk] // 2)), shape=(n, n))
+    n_str, label = connected_components(g, directed=False)
+    out, length, has_free = [], [], []
+    for t in range(n_str):
+        segs = np.flatnonzero(label == t)
+        ends = np.concatenate([2 * segs, 2 * segs + 1])
+        free = ends[link[ends] < 0]
+        h = int(free.min()) if len(free) else 2 * int(segs.min())
+        d, k0 = h, len(out)
+        while True:
+            out.append(d)
+            x = int(link[d ^ 1])
+            if x < 0 or x // 2 == h // 2:
+                break
+            d = x
+        length.append(len(out) - k0)
+        has_free.append(len(free) > 0)
+    return out, length, has_free
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_walk_chains_lists_each_strand_from_its_head(seed):
     rng = np.random.default_rng(seed)
     n = 500
     link = random_links(n, rng)
-    lk = np.flatnonzero(link >= 0)
-    g = coo_matrix((np.ones(len(lk)), (lk // 2, link[lk] // 2)), shape=(n, n))
-    want_n, want = connected_components(g, directed=False)
-    got_n, got = walks.link_components(link)
-    assert got_n == want_n and np.array_equal(got, want)
+    if seed % 2:  # only closed strands: every end joined
+        link = random_links(n, rng)
+        free = np.flatnonzero(link < 0)
+        link[free[0::2]], link[free[1::2]] = free[1::2], free[0::2]
+    d, length, has_free = walks.walk_chains(link)
+    want_d, want_len, want_free = _chains_by_definition(link)
+    assert d.tolist() == want_d
+    assert length.tolist() == want_len
+    assert has_free.tolist() == want_free
+    assert sorted((d // 2).tolist()) == list(range(n))  # every segment once
 
 
 @pytest.mark.parametrize("seed", range(5))

@@ -85,37 +85,45 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     xc = build_xcross(patch, fill_index, near, near_x, near_rows, x_poly, x_rows)
     return Motifs(
         patch=patch,
-        star_poly=frozen(sp),
-        s_prev=frozen(s_prev),
-        s_next=frozen(s_next),
-        star_n=frozen(sizes[sp]),
-        star_r=frozen(patch.radius[sp]),
-        star_c=frozen(patch.centre[sp]),
-        star_owner=frozen(patch.vertex[sp]),
-        star_edge=frozen(star_edge),
-        fill_poly=frozen(fp),
-        f_next=frozen(f_next),
-        f_prev=frozen(f_prev),
-        fill_edge=frozen(fill_edge),
-        fill_twin_star=frozen(fill_twin_star),
-        fill_twin_fill=frozen(fill_twin_fill),
+        star_poly=_seal(sp),
+        s_prev=_seal(s_prev),
+        s_next=_seal(s_next),
+        star_n=_seal(sizes[sp]),
+        star_r=_seal(patch.radius[sp]),
+        star_c=_seal(patch.centre[sp]),
+        star_owner=_seal(patch.vertex[sp]),
+        star_edge=_seal(star_edge),
+        fill_poly=_seal(fp),
+        f_next=_seal(f_next),
+        f_prev=_seal(f_prev),
+        fill_edge=_seal(fill_edge),
+        fill_twin_star=_seal(fill_twin_star),
+        fill_twin_fill=_seal(fill_twin_fill),
         lin=lin,
-        lin_inst=frozen(lin_inst),
+        lin_inst=_seal(lin_inst),
         lin_extra=lin_extra,
-        seg=frozen(np.concatenate([star_seg, fill_seg]).astype(np.int64)),
-        seg_poly=frozen(np.concatenate([sp[se], sp[se], fp, fp]).astype(np.int64)),
-        drawn_polys=frozen(np.concatenate([star_polys[cyc_kept[star_polys]], fill_polys])),
-        drawn_star=frozen(drawn_star),
-        fill_ptr=frozen(np.concatenate([[0], np.cumsum(fsz)])),
+        seg=_seal(np.concatenate([star_seg, fill_seg]).astype(np.int64, copy=False)),
+        seg_poly=_seal(np.concatenate([sp[se], sp[se], fp, fp]).astype(np.int64, copy=False)),
+        drawn_polys=_seal(np.concatenate([star_polys[cyc_kept[star_polys]], fill_polys])),
+        drawn_star=_seal(drawn_star),
+        fill_ptr=_seal(np.concatenate([[0], np.cumsum(fsz)])),
         kept=frozen(kept),
-        star_sizes=frozen(star_sizes),
-        star_size_index=frozen(star_size_index.reshape(-1)),
-        star_rcos=frozen(patch.radius[sp] * np.cos(np.pi / sizes[sp])),
-        fill_local=frozen(fill_local),
+        star_sizes=_seal(star_sizes),
+        star_size_index=_seal(star_size_index.reshape(-1)),
+        star_rcos=_seal(patch.radius[sp] * np.cos(np.pi / sizes[sp])),
+        fill_local=_seal(fill_local),
         star_chunks=star_chunks(sizes[star_polys], s_next),
         fill_chunks=fill_chunks(fsz, f_next, f_prev, fill_twin_star, s_next, s_prev, xc),
         x=xc,
     )
+
+
+def _seal(a) -> np.ndarray:
+    """Read-only and C-contiguous without a copy where possible: for arrays made here for the
+    record alone (``frozen`` copies, some 20 copies of 10⁶–10⁷ entries at 10⁵ rosettes)."""
+    out = np.ascontiguousarray(a)
+    out.flags.writeable = False
+    return out
 
 
 def _edges_of(patch: Patch, polys: np.ndarray) -> np.ndarray:
