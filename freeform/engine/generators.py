@@ -12,6 +12,7 @@ from scipy.spatial import Delaunay
 
 from .complex import Complex, Gadgets, make_complex
 from .errors import ParameterError
+from .progress import report
 from .records import cross2, frozen
 from .sampling import blue_noise_points, uniform_points
 
@@ -24,13 +25,19 @@ def delaunay(points: int, seed: int = 1, sampler: str = "blue") -> Complex:
         raise ParameterError(f"--points must be at least 4 (got {points})")
     if sampler not in SAMPLERS:
         raise ParameterError(f"unknown sampler {sampler!r}; choose from {sorted(SAMPLERS)}")
+    # progress: points, triangulation, complex (about 0.6, 0.8 and 0.4 s at 10⁵ points)
+    report("complex", 0, 3, "passes")
     rng = np.random.default_rng(seed)
     p = SAMPLERS[sampler](points, rng)
     p = p[np.argsort(morton(p), kind="stable")]
+    report("complex", 1, 3, "passes")
     tri = Delaunay(p)
     faces = _drop_flat(tri.simplices, p)
     faces = faces[np.argsort(morton(p[faces].mean(axis=1)), kind="stable")]
-    return make_complex(faces, p, source=f"delaunay(points={points}, seed={seed})")
+    report("complex", 2, 3, "passes")
+    cx = make_complex(faces, p, source=f"delaunay(points={points}, seed={seed})")
+    report("complex", 3, 3, "passes")
+    return cx
 
 
 def morton(p: np.ndarray, bits: int = 16) -> np.ndarray:

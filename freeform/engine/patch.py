@@ -44,6 +44,7 @@ from . import walks
 from .arcs import Arcs, circle_arcs
 from .complex import Complex
 from .packing import Packing
+from .progress import report
 from .records import frozen
 
 CYCLIC, PENTAGON, HEXAGON = 0, 1, 2
@@ -146,6 +147,7 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     :class:`Patch`), which makes the rules of the module docstring, and those of the gadgets,
     one sort.
     """
+    report("patch", 0, 3, "passes")  # cyclic polygons, pentagons and fillers, twins
     topo = cx.topology
     faces = topo.faces
     nf, nv = len(faces), topo.n_vertices
@@ -192,6 +194,7 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     spoke_c = r[owner_c] * dirs
     off_c = np.zeros(len(e_of), np.complex128)
 
+    report("patch", 1, 3, "passes")
     # ---- pentagons of the faces outside gadgets: (f, s) for each face and slot, 5 instances
     pk_sel = np.flatnonzero(face_gadget[f] < 0)  # corners whose face keeps its pentagons
     ku = pk_sel
@@ -238,6 +241,7 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     key = np.concatenate([key_c, pent_key.ravel(), gad.key])
     off = np.concatenate([off_c, pent_off.ravel(), np.zeros(len(gad.key), np.complex128)])
     n_keys = key_go + gad.n_o
+    report("patch", 2, 3, "passes")
     twin = _match_twins(key, nxt, n_keys)
     has = twin >= 0
     shift = np.zeros(n_inst, np.complex128)
@@ -248,7 +252,7 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
         [np.full(n_cyc, CYCLIC, np.int8), np.full(n_p, PENTAGON, np.int8), gad.kind]
     )
     extra_inst = gad.extra_inst + len(key_c) + 5 * n_p  # gadget fillers come last
-    return Patch(
+    patch = Patch(
         poly_ptr=_seal(poly_ptr, np.int64),
         kind=_seal(kind),
         vertex=_seal(np.concatenate([cyc_v, np.full(n_p + n_gad, -1)]), np.int64),
@@ -270,6 +274,8 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
         radius=_seal(np.concatenate([r[cyc_v], np.full(n_p + n_gad, np.nan)])),
         cyclic_of_vertex=_seal(_index_of(cyc_v, nv)),
     )
+    report("patch", 3, 3, "passes")
+    return patch
 
 
 def _seal(a, dtype=None) -> np.ndarray:

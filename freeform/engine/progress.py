@@ -6,9 +6,12 @@ total, unit)`` receives every report made in that context (a :class:`contextvars
 per thread and per task, so a viewer's builder thread and the CLI each listen to their own
 work). With nobody listening a report costs one lookup.
 
-Stages that report so far: "radii" (Newton steps; no total: the count is not known ahead),
-"layout" (walk, settle) and "strands" (chains, crossings, faces). :mod:`freeform.progress`
-prints them on stderr.
+Stages that report, in the order a design is made: "complex" (points, triangulation,
+complex: :func:`freeform.engine.generators.delaunay`), "radii" (Newton steps; no total: the
+count is not known ahead), "layout" (walk, settle), "patch" (cyclic polygons, fillers, twins),
+"motifs" (what is drawn, linear rows, segments and chunks) and "strands" (chains,
+crossings, faces); "wallpaper" (tiles) when a periodic image is drawn.
+:mod:`freeform.progress` prints them on stderr, the viewer's panel shows them.
 """
 
 from __future__ import annotations

@@ -38,7 +38,9 @@ from freeform.engine.designfile import params_from_dict
 from freeform.engine.errors import FreeformError
 from freeform.engine.model import Model, Refresh, Refreshed
 from freeform.engine.params import Params
+from freeform.engine.progress import listening
 from freeform.look import Look
+from freeform.progress import format_line
 from freeform.sources import Source, load
 from freeform.viewer.solver import ProcessSolver
 
@@ -65,6 +67,16 @@ def run_refresh(job: Refresh, look: Look | None = None, minimise=None) -> Refres
 
 #: (stage name, fraction of the work done when the stage starts)
 STAGES = (("reading the complex", 0.0), ("packing circles", 0.1), ("building motifs", 0.55))
+
+#: where the engine's stages (:mod:`freeform.engine.progress`) run on the bar: (start, end)
+ENGINE_SPAN = {
+    "complex": (0.0, 0.1),
+    "radii": (0.1, 0.45),
+    "layout": (0.45, 0.55),
+    "patch": (0.55, 0.65),
+    "motifs": (0.65, 0.75),
+    "strands": (0.75, 0.95),
+}
 
 
 @dataclass(frozen=True)
@@ -115,17 +127,42 @@ class RefreshResult:
 
 @dataclass
 class Progress:
-    """The running job, for the progress indicator (read from the render thread)."""
+    """The running job, for the progress indicator (read from the render thread).
+
+    ``stage`` is what the indicator says: the builder's step (:data:`STAGES`) and, once the
+    engine reports within it, the engine's stage with its count, rate and ETA in the words
+    of the command line's progress line (``packing circles: radii: 3 Newton steps, 2.1/s
+    (1 s)``); ``fraction`` moves on with the engine's counts (:data:`ENGINE_SPAN`) and never
+    goes back. ``engine`` is the engine stage reporting now ("" before the step's first)."""
 
     running: bool = False
     stage: str = ""
     fraction: float = 0.0
     started: float = field(default_factory=time.perf_counter)
     label: str = ""
+    step: str = ""
+    engine: str = ""
+    engine_started: float = 0.0
 
     @property
     def elapsed(self) -> float:
         return time.perf_counter() - self.started
+
+    def begin_step(self, name: str, fraction: float) -> None:
+        self.step, self.engine = name, ""
+        self.stage, self.fraction = name, max(self.fraction, fraction)
+
+    def heard(self, stage: str, done: int, total: int | None, unit: str) -> None:
+        """An engine report (a :func:`freeform.engine.progress.listening` listener)."""
+        now = time.perf_counter()
+        if stage != self.engine:
+            self.engine, self.engine_started = stage, now
+        line = format_line(stage, done, total, unit, now - self.engine_started)
+        self.stage = f"{self.step}: {line}" if self.step else line
+        lo, hi = ENGINE_SPAN.get(stage, (self.fraction, self.fraction))
+        # no total (Newton steps): creep toward the end of the span, never reaching it
+        part = min(done / total, 1.0) if total else done / (done + 4.0)
+        self.fraction = max(self.fraction, lo + (hi - lo) * part)
 
 
 def _complex_key(req: BuildRequest, cx: Complex) -> tuple:
@@ -231,8 +268,11 @@ class Builder:
     # -- worker thread ---------------------------------------------------------------------
 
     def _stage(self, i: int) -> None:
-        name, frac = STAGES[i]
-        self.progress.stage, self.progress.fraction = name, frac
+        self.progress.begin_step(*STAGES[i])
+
+    def _heard(self, stage: str, done: int, total: int | None, unit: str) -> None:
+        """The engine's reports from this thread's build (they update the indicator)."""
+        self.progress.heard(stage, done, total, unit)
 
     def _model_stage(self, name: str) -> None:
         self._stage({"pack": 1, "structure": 2}[name])
@@ -277,7 +317,8 @@ class Builder:
                     self._refreshing = False
                     self._cv.notify_all()
                 continue
-            result = self._build(number, req)
+            with listening(self._heard):  # this thread's engine reports: the indicator
+                result = self._build(number, req)
             with self._cv:
                 self._done.append(result)
                 self.progress = Progress()

@@ -9,7 +9,6 @@ one of those records appears in the panel without touching this file.
 
 from __future__ import annotations
 
-import math
 from dataclasses import fields, replace
 
 from imgui_bundle import imgui
@@ -418,10 +417,11 @@ def progress_overlay(state: AppState) -> None:
         | imgui.WindowFlags_.no_nav
     )
     imgui.begin("##progress", None, flags)
-    dots = "." * (1 + int(state.build_elapsed * 3) % 3)
     imgui.text(f"building {state.build_label}")
-    frac = state.build_fraction + 0.45 * (1.0 - math.exp(-state.build_elapsed))  # never stalls
-    imgui.progress_bar(min(frac, 0.99), (260.0, 0.0), f"{state.build_stage}{dots}")
+    # the step and the engine's stage, count, rate and ETA (viewer/builder.py's Progress)
+    imgui.text(state.build_stage)
+    frac = min(state.build_fraction, 0.99)
+    imgui.progress_bar(frac, (260.0, 0.0), f"{100 * frac:.0f} %")
     imgui.text_disabled(f"{state.build_elapsed:.1f} s")
     imgui.end()
 

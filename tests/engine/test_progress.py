@@ -19,6 +19,21 @@ def test_stages_reach_the_listener_in_order():
     assert [g[1] for g in got if g[0] == "radii"] == sorted(g[1] for g in got if g[0] == "radii")
 
 
+def test_every_stage_of_a_design_reports_in_order_from_start_to_end():
+    got = []
+    with EP.listening(lambda *a: got.append(a)):
+        build_structure(delaunay(300, seed=2))
+    order = []
+    for g in got:
+        if not order or order[-1] != g[0]:
+            order.append(g[0])
+    # each stage once, in pipeline order, and no stage interleaved with another
+    assert order == ["complex", "radii", "layout", "patch", "motifs", "strands"]
+    for stage in ("complex", "patch", "motifs"):
+        done = [(g[1], g[2]) for g in got if g[0] == stage]
+        assert done == [(0, 3), (1, 3), (2, 3), (3, 3)], stage
+
+
 def test_reports_outside_a_listening_block_go_nowhere():
     got = []
     with EP.listening(lambda *a: got.append(a)):

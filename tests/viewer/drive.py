@@ -528,7 +528,48 @@ def edit_flag(script: Script, out: dict) -> None:
     script.at(3, look, "before")
 
 
-SCENARIOS = {"ui": ui, "fault": fault, "pan": pan, "edit": edit, "edit_flag": edit_flag}
+def progress(script: Script, out: dict) -> None:
+    """Press N (next seed: a new build) and record, every frame, the indicator's state as the
+    render thread copied it from the builder (``AppState.build_*``). The builder's listener
+    is slowed (each engine report held 0.12 s) so that every stage lasts several frames."""
+    import time
+
+    io = imgui.get_io
+    out["frames"] = []
+
+    def slow(app):
+        real = app.builder._heard
+
+        def held(*report):
+            real(*report)
+            time.sleep(0.12)
+
+        app.builder._heard = held
+
+    def record(app):
+        st = app.state
+        out["frames"].append([st.build_running, st.build_stage, st.build_fraction])
+        if len(out["frames"]) < 2000 and not (
+            len(out["frames"]) > 5 and not st.build_running and not app.builder.busy
+        ):
+            script.at(app.frames_shown + 1, record)
+        else:
+            app.quit = True
+
+    script.at(2, slow, "before")
+    script.at(3, lambda app: io().add_key_event(imgui.Key.n, True))
+    script.at(4, lambda app: io().add_key_event(imgui.Key.n, False))
+    script.at(4, record)
+
+
+SCENARIOS = {
+    "ui": ui,
+    "fault": fault,
+    "pan": pan,
+    "edit": edit,
+    "edit_flag": edit_flag,
+    "progress": progress,
+}
 
 
 def main(argv: list[str]) -> int:

@@ -229,3 +229,43 @@ def test_auto_tau_in_the_worker_process_or_without_it_gives_the_in_process_field
     fresh = Model(cx, Params(tau=0.75, tau_auto=True)).design.auto_tau
     assert np.array_equal(r.done.tau_field.tau, fresh.tau)
     assert r.done.tau_field.evaluations == fresh.evaluations
+
+
+def test_the_indicator_follows_the_engine_stages_of_a_build():
+    """The builder listens to the engine: its progress names each engine stage in order,
+    inside the builder's own steps, with the command line's count, and the bar moves on."""
+    b = Builder()
+    seen = []
+    real = b._heard
+
+    def spy(*report):
+        real(*report)
+        p = b.progress
+        seen.append((report, p.step, p.engine, p.stage, p.fraction))
+
+    b._heard = spy
+    try:
+        b.request(BuildRequest(Source(complex="delaunay", points=300, seed=2), Params()))
+        assert b.wait(60)
+        (r,) = b.poll()
+        assert r.ok
+    finally:
+        b.close()
+    order = []
+    for _, step, engine, _, _ in seen:
+        if not order or order[-1][1] != engine:
+            order.append((step, engine))
+    assert order == [
+        ("reading the complex", "complex"),
+        ("packing circles", "radii"),
+        ("packing circles", "layout"),
+        ("building motifs", "patch"),
+        ("building motifs", "motifs"),
+        ("building motifs", "strands"),
+    ]
+    fractions = [s[4] for s in seen]
+    assert fractions == sorted(fractions) and 0.9 <= fractions[-1] < 1.0
+    assert len(set(fractions)) > 6  # it moved with the counts, not only with the steps
+    (stage, done, total, unit), step, _, text, _ = seen[-1]
+    assert (stage, done, total, unit) == ("strands", 3, 3, "passes")
+    assert text.startswith("building motifs: strands: 3/3 passes")

@@ -10,6 +10,7 @@ import numpy as np
 from scipy.sparse import coo_matrix, csr_matrix
 
 from ..patch import CYCLIC, Patch
+from ..progress import report
 from ..records import frozen
 from . import kernels
 from .chunks import fill_chunks, star_chunks
@@ -23,6 +24,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     ``x_mask`` (H,) bool, over the patch's hexagons in polygon order: the bowtie barrels whose
     motif is the perfect X (see :func:`x_overlap`; default none).
     """
+    report("motifs", 0, 3, "passes")  # what is drawn, the linear rows, segments and chunks
     kind = patch.kind
     is_cyc = kind == CYCLIC
     cyc_kept = is_cyc & (patch.vertex >= 0) & kept[np.maximum(patch.vertex, 0)]
@@ -60,6 +62,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     fill_twin_star = np.where(twin_e >= 0, star_index[np.maximum(twin_e, 0)], -1)
     fill_twin_fill = np.where(twin_e >= 0, fill_index[np.maximum(twin_e, 0)], -1)
 
+    report("motifs", 1, 3, "passes")
     near, near_x, x_poly, x_edges = x_barrels(patch, fill_index, x_mask)
     near_inst = patch.poly_ptr[near][:, None] + np.arange(6)
     lin, lin_inst, lin_extra = _linear_rows(
@@ -68,6 +71,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     x_rows = 3 * S + 3 * Q + np.arange(x_edges.size).reshape(-1, 4)
     near_rows = 3 * S + 3 * Q + x_edges.size + np.arange(near_inst.size).reshape(-1, 6)
 
+    report("motifs", 2, 3, "passes")
     drawn_star = cyc_kept[sp]
     se = np.flatnonzero(drawn_star)
     x = S + se
@@ -83,7 +87,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     star_size_index = (np.cumsum(seen) - 1)[ssp]
     fill_local = np.repeat(np.arange(len(fill_polys)), fsz)
     xc = build_xcross(patch, fill_index, near, near_x, near_rows, x_poly, x_rows)
-    return Motifs(
+    mt = Motifs(
         patch=patch,
         star_poly=_seal(sp),
         s_prev=_seal(s_prev),
@@ -116,6 +120,8 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
         fill_chunks=fill_chunks(fsz, f_next, f_prev, fill_twin_star, s_next, s_prev, xc),
         x=xc,
     )
+    report("motifs", 3, 3, "passes")
+    return mt
 
 
 def _seal(a) -> np.ndarray:
