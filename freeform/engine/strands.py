@@ -268,35 +268,23 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     if not nc:
         z = np.zeros((0, 2), np.int64)
         return z, z, 0
-    j = segs.cross_j  # (C, 2 junctions, 2 ends)
-    # a pass: the junction's vertex index in its strand = position of the segment we leave
-    # from + 1; of the two ends, take the one whose segment precedes the other along the strand
-    e0, e1 = j[..., 0], j[..., 1]
-    s0, s1 = e0 // 2, e1 // 2
-    leaves0 = e0 == 2 * s0 + (1 - seg_dir[s0])  # the strand leaves s0 through e0
-    first = np.where(leaves0, s0, s1)
-    strand = seg_strand[first]
-    # the vertex after segment p is index p + 1 (open) or p (closed: the first vertex is the
-    # exit of the first segment)
-    k = seg_pos[first] + (~closed[strand])
-    passes_strand = strand.reshape(-1)
-    passes_k = k.reshape(-1)
+    # pass 2c + i: junction i of crossing c, at vertex k of its strand (compiled: one loop,
+    # which also places the passes in order along the strands)
+    passes_strand, passes_k, order = walks.crossing_passes(
+        segs.cross_j, seg_strand, seg_pos, seg_dir, closed, ptr
+    )
     npass = 2 * nc
-    # constraints: the two passes of a crossing differ; consecutive passes along a strand differ
-    # sorted by (strand, k) = by the pass's index among all strand vertices: placed, not sorted
-    # (a vertex passed twice, which these drawings never do, falls back to the sort)
-    key = ptr[passes_strand] + passes_k
-    slot = np.full(int(ptr[-1]), -1, np.int64)
-    slot[key] = np.arange(npass)
-    order = slot[slot >= 0]
-    if len(order) != npass:
+    if len(order) != npass:  # a vertex passed twice, which these drawings never do: sort
         order = np.lexsort((passes_k, passes_strand))
+    # constraints: the two passes of a crossing differ, consecutive passes along a strand too
     colour, conflicts = walks.alternate(order, passes_strand, closed)
     conflicts = int(conflicts)
     over_first = colour[0::2] == 0
-    pk = np.stack([passes_strand, passes_k], 1).reshape(nc, 2, 2)
-    over = np.where(over_first[:, None], pk[:, 0], pk[:, 1])
-    under = np.where(over_first[:, None], pk[:, 1], pk[:, 0])
+    over, under = np.empty((nc, 2), np.int64), np.empty((nc, 2), np.int64)
+    for col, val in ((0, passes_strand), (1, passes_k)):
+        a, b = val[0::2], val[1::2]
+        over[:, col] = np.where(over_first, a, b)
+        under[:, col] = np.where(over_first, b, a)
     return over, under, conflicts
 
 

@@ -289,6 +289,46 @@ def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover 
 
 
 @njit(cache=True)
+def crossing_passes(cross_j, seg_strand, seg_pos, seg_dir, closed, ptr):  # pragma: no cover
+    """The passes of the crossings, and the passes in order along the strands.
+
+    Crossing c's junction i (two segment ends that meet there, ``cross_j[c, i]``) is pass
+    p = 2c + i: its strand, and its vertex index k in that strand: the position of the
+    segment the strand leaves through the junction's end (of the two, the one whose segment
+    comes first along the strand) + 1 on an open strand, + 0 on a closed one (its first
+    vertex is the exit of its first segment). ``order`` lists the passes by (strand, k), by
+    placing each at its vertex's index among all strand vertices (``ptr``); two passes at one
+    vertex (never in these drawings) return ``order`` empty, and the caller sorts instead.
+    Returns (strand, k, order)."""
+    nc = cross_j.shape[0]
+    strand = np.empty(2 * nc, np.int64)
+    k = np.empty(2 * nc, np.int64)
+    slot = np.full(ptr[-1], -1, np.int64)
+    clash = False
+    for c in range(nc):
+        for i in range(2):
+            e0, e1 = cross_j[c, i, 0], cross_j[c, i, 1]
+            s0 = e0 // 2
+            first = s0 if e0 == 2 * s0 + (1 - seg_dir[s0]) else e1 // 2
+            t = seg_strand[first]
+            p = 2 * c + i
+            strand[p] = t
+            k[p] = seg_pos[first] + (0 if closed[t] else 1)
+            v = ptr[t] + k[p]
+            clash |= slot[v] >= 0
+            slot[v] = p
+    if clash:
+        return strand, k, np.empty(0, np.int64)
+    order = np.empty(2 * nc, np.int64)
+    n = 0
+    for v in range(len(slot)):
+        if slot[v] >= 0:
+            order[n] = slot[v]
+            n += 1
+    return strand, k, order
+
+
+@njit(cache=True)
 def alternate(order: np.ndarray, strand: np.ndarray, closed: np.ndarray):  # pragma: no cover
     """Over/under colours of the passes: (colour, conflicts).
 
@@ -365,6 +405,7 @@ def _warm_up() -> None:
         trace_faces(a, b, c[:0], c[:0], p, False)
     edge_parity(2, a, b)
     alternate(np.array([0, 1], np.int64), np.zeros(2, np.int64), np.array([False]))
+    crossing_passes(np.zeros((1, 2, 2), np.int64), i, i, i, np.array([False]), ptr)
     match_twins(np.array([0, 1], np.int64), np.array([1, 0], np.int64), 2)
 
 

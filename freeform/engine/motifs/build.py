@@ -74,11 +74,15 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
     report("motifs", 2, 3, "passes")
     drawn_star = cyc_kept[sp]
     se = np.flatnonzero(drawn_star)
-    x = S + se
-    star_seg = np.concatenate([np.stack([x, s_prev[se]], 1), np.stack([x, s_next[se]], 1)])
-    fm = 3 * S + np.arange(Q)
-    fpx = 3 * S + Q + np.arange(Q)
-    fill_seg = np.concatenate([np.stack([fm, fpx], 1), np.stack([fpx, 3 * S + f_next], 1)])
+    # drawn segments, written in place: star x→m_prev, x→m_next, then filler m→p, p→m_next
+    nd = len(se)
+    seg = np.empty((2 * nd + 2 * Q, 2), np.int64)
+    seg[: 2 * nd, 0] = S + np.tile(se, 2)
+    seg[:nd, 1], seg[nd : 2 * nd, 1] = s_prev[se], s_next[se]
+    fm = seg[2 * nd :]
+    fm[:Q, 0] = 3 * S + np.arange(Q)
+    fm[:Q, 1] = fm[Q:, 0] = 3 * S + Q + np.arange(Q)
+    fm[Q:, 1] = 3 * S + f_next
     fsz = sizes[fill_polys]
     # np.unique(sizes[sp], return_inverse=True) for small sizes, by counting instead of sorting
     ssp = np.asarray(sizes[sp], np.int64)
@@ -106,7 +110,7 @@ def build_motifs(patch: Patch, kept: np.ndarray, x_mask: np.ndarray | None = Non
         lin=lin,
         lin_inst=_seal(lin_inst),
         lin_extra=lin_extra,
-        seg=_seal(np.concatenate([star_seg, fill_seg]).astype(np.int64, copy=False)),
+        seg=_seal(seg),
         seg_poly=_seal(np.concatenate([sp[se], sp[se], fp, fp]).astype(np.int64, copy=False)),
         drawn_polys=_seal(np.concatenate([star_polys[cyc_kept[star_polys]], fill_polys])),
         drawn_star=_seal(drawn_star),
