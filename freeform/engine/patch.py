@@ -192,7 +192,6 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     key_c = np.where(is_t, e_of, D + arc_i)
     anchor_c = pk.z[owner_c]
     spoke_c = r[owner_c] * dirs
-    off_c = np.zeros(len(e_of), np.complex128)
 
     report("patch", 1, 3, "passes")
     # ---- pentagons of the faces outside gadgets: (f, s) for each face and slot, 5 instances
@@ -207,60 +206,62 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     n_p = len(ku)
     eu = arcs.entry_of_corner[ku]  # u's entry toward v: T[u,v], and M[u,f] after it
     ev = arcs.entry_of_corner[kv]  # v's entry toward w: M[v,f] after it, T[v,u] next
-    pent_anchor = np.stack([incentre[fk], z_v[ku], z_v[ku], z_v[kv], z_v[kv]], axis=1)
-    pent_spoke = np.stack(
-        [
-            np.zeros(n_p, np.complex128),
-            r[cv[ku]] * u_mid[ku],
-            r[cv[ku]] * u_next[ku],
-            r[cv[kv]] * u_prev[kv],
-            r[cv[kv]] * u_mid[kv],
-        ],
-        axis=1,
-    )
-    pent_owner = np.stack([np.full(n_p, -1, np.int64), cv[ku], cv[ku], cv[kv], cv[kv]], axis=1)
-    pent_key = np.stack(
-        [key_o + fk, D + arcs.ptr[eu], eu, arcs.next_entry[ev], D + arcs.ptr[ev]], axis=1
-    )
-    zero = np.zeros(n_p, np.complex128)
-    pent_off = np.stack([zero, fs[ku], fs[ku], fs[kv], fs[kv]], axis=1)
-
-    # ---- gadget fillers (in the plane: gadgets are refused on a torus)
-    gad = _gadget_fillers(cx, pk, arcs, key_go)
+    # every instance's (anchor, spoke, owner, key), written in place: cyclic polygons, then
+    # the pentagons (n_p rows of 5: o, M[u,f], T[u,v], T[v,u], M[v,f]), then gadget fillers
+    n_c = len(key_c)
+    gad = _gadget_fillers(cx, pk, arcs, key_go)  # (in the plane: refused on a torus)
+    n_inst = n_c + 5 * n_p + len(gad.key)
+    anchor = np.empty(n_inst, np.complex128)
+    spoke = np.empty(n_inst, np.complex128)
+    owner = np.empty(n_inst, np.int64)
+    key = np.empty(n_inst, np.int64)
+    pent = slice(n_c, n_c + 5 * n_p)
+    for out, cyc, gd in ((anchor, anchor_c, gad.anchor), (spoke, spoke_c, gad.spoke)):
+        out[:n_c], out[pent.stop :] = cyc, gd
+    owner[:n_c], owner[pent.stop :] = owner_c, gad.owner
+    key[:n_c], key[pent.stop :] = key_c, gad.key
+    pa, ps = anchor[pent].reshape(n_p, 5), spoke[pent].reshape(n_p, 5)
+    po, pkey = owner[pent].reshape(n_p, 5), key[pent].reshape(n_p, 5)
+    pa[:, 0], pa[:, 1], pa[:, 3] = incentre[fk], z_v[ku], z_v[kv]
+    pa[:, 2], pa[:, 4] = pa[:, 1], pa[:, 3]
+    ps[:, 0] = 0
+    ps[:, 1], ps[:, 2] = r[cv[ku]] * u_mid[ku], r[cv[ku]] * u_next[ku]
+    ps[:, 3], ps[:, 4] = r[cv[kv]] * u_prev[kv], r[cv[kv]] * u_mid[kv]
+    po[:, 0], po[:, 1], po[:, 3] = -1, cv[ku], cv[kv]
+    po[:, 2], po[:, 4] = po[:, 1], po[:, 3]
+    pkey[:, 0], pkey[:, 1], pkey[:, 2] = key_o + fk, D + arcs.ptr[eu], eu
+    pkey[:, 3], pkey[:, 4] = arcs.next_entry[ev], D + arcs.ptr[ev]
 
     n_cyc = len(cyc_v)
     sizes = np.concatenate([cyc_sizes, np.full(n_p, 5), gad.sizes]).astype(np.int64)
-    n_poly = len(sizes)
     poly_ptr = np.concatenate([[0], np.cumsum(sizes)])
-    poly_of = np.repeat(np.arange(n_poly), sizes)
-    n_inst = int(poly_ptr[-1])
-    start = poly_ptr[poly_of]
-    idx = np.arange(n_inst)
-    nxt = np.where(idx + 1 == poly_ptr[poly_of + 1], start, idx + 1)
-    prv = np.where(idx == start, poly_ptr[poly_of + 1] - 1, idx - 1)
-    key = np.concatenate([key_c, pent_key.ravel(), gad.key])
-    off = np.concatenate([off_c, pent_off.ravel(), np.zeros(len(gad.key), np.complex128)])
+    poly_of, nxt, prv = walks.polygon_links(poly_ptr)
     n_keys = key_go + gad.n_o
     report("patch", 2, 3, "passes")
     twin = _match_twins(key, nxt, n_keys)
-    has = twin >= 0
     shift = np.zeros(n_inst, np.complex128)
-    shift[has] = off[has] - off[nxt[twin[has]]]  # twin's coordinates + shift = ours
+    if fs.any():  # a torus: an instance's offset is its face's frame (0 in the plane)
+        off = np.zeros(n_inst, np.complex128)
+        po_ = off[pent].reshape(n_p, 5)
+        po_[:, 1], po_[:, 3] = fs[ku], fs[kv]
+        po_[:, 2], po_[:, 4] = po_[:, 1], po_[:, 3]
+        has = twin >= 0
+        shift[has] = off[has] - off[nxt[twin[has]]]  # twin's coordinates + shift = ours
 
     n_gad = len(gad.sizes)
     kind = np.concatenate(
         [np.full(n_cyc, CYCLIC, np.int8), np.full(n_p, PENTAGON, np.int8), gad.kind]
     )
-    extra_inst = gad.extra_inst + len(key_c) + 5 * n_p  # gadget fillers come last
+    extra_inst = gad.extra_inst + n_c + 5 * n_p  # gadget fillers come last
     patch = Patch(
         poly_ptr=_seal(poly_ptr, np.int64),
         kind=_seal(kind),
         vertex=_seal(np.concatenate([cyc_v, np.full(n_p + n_gad, -1)]), np.int64),
         face=_seal(np.concatenate([np.full(n_cyc, -1), fk, np.full(n_gad, -1)]), np.int64),
         gadget=_seal(np.concatenate([np.full(n_cyc + n_p, -1), gad.gadget]), np.int64),
-        anchor=_seal(np.concatenate([anchor_c, pent_anchor.ravel(), gad.anchor])),
-        spoke=_seal(np.concatenate([spoke_c, pent_spoke.ravel(), gad.spoke])),
-        owner=_seal(np.concatenate([owner_c, pent_owner.ravel(), gad.owner]), np.int64),
+        anchor=_seal(anchor),
+        spoke=_seal(spoke),
+        owner=_seal(owner),
         extra_inst=_seal(extra_inst, np.int64),
         extra_owner=frozen(gad.extra_owner, np.int64),
         extra_spoke=frozen(gad.extra_spoke, np.complex128),

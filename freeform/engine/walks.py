@@ -257,6 +257,23 @@ def edge_parity(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:  # pragma: 
 
 
 @njit(cache=True)
+def polygon_links(ptr: np.ndarray):  # pragma: no cover - compiled
+    """For polygons with CSR offsets ``ptr``: each instance's polygon, next and previous
+    instance around it (cyclically). Returns (poly_of, nxt, prv)."""
+    n = ptr[-1]
+    poly_of = np.empty(n, np.int64)
+    nxt = np.empty(n, np.int64)
+    prv = np.empty(n, np.int64)
+    for g in range(len(ptr) - 1):
+        lo, hi = ptr[g], ptr[g + 1]
+        for i in range(lo, hi):
+            poly_of[i] = g
+            nxt[i] = i + 1 if i + 1 < hi else lo
+            prv[i] = i - 1 if i > lo else hi - 1
+    return poly_of, nxt, prv
+
+
+@njit(cache=True)
 def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover - compiled
     """For directed edges a[i]→b[i] between point keys in [0, n_keys), the edge running back
     b→a of each (or -1), by bucketing the edges by their start key (counting sort; a point
@@ -407,6 +424,7 @@ def _warm_up() -> None:
     alternate(np.array([0, 1], np.int64), np.zeros(2, np.int64), np.array([False]))
     crossing_passes(np.zeros((1, 2, 2), np.int64), i, i, i, np.array([False]), ptr)
     match_twins(np.array([0, 1], np.int64), np.array([1, 0], np.int64), 2)
+    polygon_links(np.array([0, 2], np.int64))
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
