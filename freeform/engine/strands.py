@@ -111,8 +111,11 @@ def _segments(mt: Motifs) -> _Segs:
     # per drawn star edge e: A1 = x_e→y_e, A2 = y_e→m_next, B1 = x_e→y_prev, B2 = y_prev→m_prev
     A1, A2, B1, B2 = (np.arange(nd) + k * nd for k in range(4))
     nxt, prv = mt.s_next[de], mt.s_prev[de]
-    star_a = np.concatenate([x_id, y_id, x_id, 2 * S + prv])
-    star_b = np.concatenate([y_id, nxt, 2 * S + prv, prv])
+    # segment ends (point ids), written in place: the star blocks, then the fillers' two
+    n = 4 * nd + 2 * Q
+    a, b = np.empty(n, np.int64), np.empty(n, np.int64)
+    a[A1], a[A2], a[B1], a[B2] = x_id, y_id, x_id, 2 * S + prv
+    b[A1], b[A2], b[B1], b[B2] = y_id, nxt, 2 * S + prv, prv
     # per drawn filler edge e: C1 = m_e→p_e, C2 = p_e→m_next
     base = 4 * nd
     fe = np.arange(Q)
@@ -124,17 +127,15 @@ def _segments(mt: Motifs) -> _Segs:
     xo, xp = mt.x.own[drawn_x, 2], mt.x.own[drawn_x, 3]
     apex_id = 3 * S + Q + fe
     apex_id[xp] = 3 * S + Q + xo
-    fill_a = np.concatenate([canon[fe], apex_id])
-    fill_b = np.concatenate([apex_id, canon[mt.f_next]])
+    a[base : base + Q], a[base + Q :] = canon, apex_id
+    b[base : base + Q], b[base + Q :] = apex_id, canon[mt.f_next]
     if coff.any():  # a torus: segments see the shared midpoints from their own frames
         zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
         off_a = np.concatenate([zero_s, coff, zero_q])
         off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
     else:  # the plane: every offset is 0, and none is stored
         off_a = off_b = np.zeros(0, np.complex128)
-    a = np.concatenate([star_a, fill_a])
-    b = np.concatenate([star_b, fill_b])
-    link = np.full(2 * len(a), -1, np.int64)
+    link = np.full(2 * n, -1, np.int64)
 
     def join(e1, e2):
         link[e1], link[e2] = e2, e1
