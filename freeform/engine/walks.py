@@ -153,14 +153,15 @@ def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
     nv = 0
     for s in range(n):
         nv = max(nv, a[s] + 1, b[s] + 1)
-    start = np.zeros(nv + 1, np.int64)
+    # internal tables in int32 (half the memory traffic; the caller checks m < 2³¹)
+    start = np.zeros(nv + 1, np.int32)
     for s in range(n):
         start[a[s] + 1] += 1
         start[b[s] + 1] += 1
     for v in range(nv):
         start[v + 1] += start[v]
     fill = start[:-1].copy()
-    ring = np.empty(m, np.int64)
+    ring = np.empty(m, np.int32)
     ang = np.empty(m, np.float64)
     for h in range(m):
         s = h >> 1
@@ -174,7 +175,7 @@ def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
         ang[h] = np.arctan2(dz.imag, dz.real)
         ring[fill[o]] = h
         fill[o] += 1
-    cw = np.empty(m, np.int64)
+    cw = np.empty(m, np.int32)
     for v in range(nv):
         lo, hi = start[v], start[v + 1]
         for p in range(lo + 1, hi):  # insertion sort by angle
