@@ -129,7 +129,7 @@ def _segments(mt: Motifs) -> _Segs:
     apex_id[xp] = 3 * S + Q + xo
     a[base : base + Q], a[base + Q :] = canon, apex_id
     b[base : base + Q], b[base + Q :] = apex_id, canon[mt.f_next]
-    if coff.any():  # a torus: segments see the shared midpoints from their own frames
+    if coff is not None and coff.any():  # a torus: segments see shared midpoints from frames
         zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
         off_a = np.concatenate([zero_s, coff, zero_q])
         off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
@@ -194,18 +194,21 @@ def _segments(mt: Motifs) -> _Segs:
 
 def _canonical_midpoints(mt: Motifs):
     """Point id of each filler edge's midpoint, shared with the drawn polygon across it, and
-    the offset carrying that point into the filler's own frame (nonzero only on a torus)."""
+    the offset carrying that point into the filler's own frame (nonzero only on a torus; None
+    where the patch has no frames, the plane)."""
     S, Q = mt.n_star, mt.n_fill
     own = 3 * S + np.arange(Q)
     canon = own.copy()
-    off = np.zeros(Q, np.complex128)
-    shift = mt.patch.twin_shift[mt.fill_edge]  # twin's coordinates + shift = ours
     ts, tf = mt.fill_twin_star, mt.fill_twin_fill
     star = (ts >= 0) & mt.drawn_star[np.maximum(ts, 0)]
     canon[star] = ts[star]
-    off[star] = shift[star]
     other = (tf >= 0) & (3 * S + tf < own)
     canon[other] = 3 * S + tf[other]
+    if not mt.patch.twin_shift.any():
+        return canon, None
+    off = np.zeros(Q, np.complex128)
+    shift = mt.patch.twin_shift[mt.fill_edge]  # twin's coordinates + shift = ours
+    off[star] = shift[star]
     off[other] = shift[other]
     return canon, off
 
