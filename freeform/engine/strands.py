@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import walks
+from .errors import LimitError
 from .motifs import Motifs
 from .progress import report
 
@@ -312,8 +313,8 @@ def _faces(segs: _Segs, pts: np.ndarray):
         return z, np.zeros(0, np.int64), np.zeros(0, np.complex128), e, e
     # half-edge h = 2s (a→b) or 2s+1 (b→a); faces traced in one compiled pass
     framed = len(segs.off_a) > 0  # a torus: segments in their own frames
-    if 2 * n >= 2**31:  # the tracer's tables are int32
-        raise ValueError(f"strands: {n} segments are more than the face tracer takes")
+    if 2 * n >= 2**31:  # the tracer's tables are int32 (a design far past any memory here)
+        raise LimitError(f"strands: {n} segments, more than the face tracer takes (2³⁰)")
     face_of, nf, fptr, fids, fshift, keep = walks.trace_faces(
         segs.a, segs.b, segs.off_a, segs.off_b, np.asarray(pts, np.complex128), framed
     )
