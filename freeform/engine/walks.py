@@ -10,7 +10,8 @@ formulation it replaced lives on in tests/engine/strands_reference.py), so stran
 colours come out in the same order as before.
 
 ``cache=True``: the machine code is written next to this file (or numba's user cache), so only
-the first run on a machine pays the compile (about 6 s of CPU), not every command. Importing
+the first run on a machine pays the compile (about 6.5 s of CPU with
+:mod:`freeform.engine.motifs.kernels`), not every command. Importing
 this module loads every kernel for the argument types the engine passes (:func:`_warm_up`,
 some 0.3 s): nothing compiles later in the middle of a run.
 """
