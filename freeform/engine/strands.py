@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import walks
+from .errors import LimitError
 from .motifs import Motifs
 from .progress import report
 
@@ -93,7 +94,7 @@ class _Segs:
     a: np.ndarray  # start point (canonical id)
     b: np.ndarray  # end point
     off_a: np.ndarray  # (N,) complex: canonical point + off = the point in the segment's frame
-    off_b: np.ndarray
+    off_b: np.ndarray  # (both empty in the plane, where every offset is 0)
     link: np.ndarray  # (2N,) end joined to each end (end 2s is s's start, 2s+1 its end) or -1
     cross_pt: np.ndarray  # (C,) canonical point of each crossing
     cross_j: np.ndarray  # (C, 2, 2) the two junctions (pairs of ends) that cross there
@@ -111,8 +112,11 @@ def _segments(mt: Motifs) -> _Segs:
     # per drawn star edge e: A1 = x_e→y_e, A2 = y_e→m_next, B1 = x_e→y_prev, B2 = y_prev→m_prev
     A1, A2, B1, B2 = (np.arange(nd) + k * nd for k in range(4))
     nxt, prv = mt.s_next[de], mt.s_prev[de]
-    star_a = np.concatenate([x_id, y_id, x_id, 2 * S + prv])
-    star_b = np.concatenate([y_id, nxt, 2 * S + prv, prv])
+    # segment ends (point ids), written in place: the star blocks, then the fillers' two
+    n = 4 * nd + 2 * Q
+    a, b = np.empty(n, np.int64), np.empty(n, np.int64)
+    a[A1], a[A2], a[B1], a[B2] = x_id, y_id, x_id, 2 * S + prv
+    b[A1], b[A2], b[B1], b[B2] = y_id, nxt, 2 * S + prv, prv
     # per drawn filler edge e: C1 = m_e→p_e, C2 = p_e→m_next
     base = 4 * nd
     fe = np.arange(Q)
@@ -124,14 +128,15 @@ def _segments(mt: Motifs) -> _Segs:
     xo, xp = mt.x.own[drawn_x, 2], mt.x.own[drawn_x, 3]
     apex_id = 3 * S + Q + fe
     apex_id[xp] = 3 * S + Q + xo
-    fill_a = np.concatenate([canon[fe], apex_id])
-    fill_b = np.concatenate([apex_id, canon[mt.f_next]])
-    zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
-    off_a = np.concatenate([zero_s, coff, zero_q])
-    off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
-    a = np.concatenate([star_a, fill_a])
-    b = np.concatenate([star_b, fill_b])
-    link = np.full(2 * len(a), -1, np.int64)
+    a[base : base + Q], a[base + Q :] = canon, apex_id
+    b[base : base + Q], b[base + Q :] = apex_id, canon[mt.f_next]
+    if coff is not None and coff.any():  # a torus: segments see shared midpoints from frames
+        zero_s, zero_q = np.zeros(4 * nd, np.complex128), np.zeros(Q, np.complex128)
+        off_a = np.concatenate([zero_s, coff, zero_q])
+        off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
+    else:  # the plane: every offset is 0, and none is stored
+        off_a = off_b = np.zeros(0, np.complex128)
+    link = np.full(2 * n, -1, np.int64)
 
     def join(e1, e2):
         link[e1], link[e2] = e2, e1
@@ -162,35 +167,19 @@ def _segments(mt: Motifs) -> _Segs:
     join(f_minus[ff], f_minus[tf[ff]])
 
     cross_pt = np.concatenate([y_id, canon[to_star], canon[ff], apex_id[xo]])
-    cross_j = np.concatenate(
-        [
-            np.stack(
-                [
-                    np.stack([end(A1), start(A2)], 1),
-                    np.stack([end(B1[nslot]), start(B2[nslot])], 1),
-                ],
-                1,
-            ),
-            np.stack(
-                [np.stack([f_plus[to_star], s_plus], 1), np.stack([f_minus[to_star], s_minus], 1)],
-                1,
-            ),
-            np.stack(
-                [
-                    np.stack([f_plus[ff], f_plus[tf[ff]]], 1),
-                    np.stack([f_minus[ff], f_minus[tf[ff]]], 1),
-                ],
-                1,
-            ),
-            np.stack(
-                [
-                    np.stack([end(C1[xo]), end(C1[xp])], 1),
-                    np.stack([start(C2[xo]), start(C2[xp])], 1),
-                ],
-                1,
-            ),
-        ]
-    ).reshape(-1, 2, 2)
+    # the two junctions (pairs of ends) crossing at each point, block by block as cross_pt
+    cross_j = np.empty((len(cross_pt), 2, 2), np.int64)
+    lo = 0
+    for (j0a, j0b), (j1a, j1b) in (
+        ((end(A1), start(A2)), (end(B1[nslot]), start(B2[nslot]))),
+        ((f_plus[to_star], s_plus), (f_minus[to_star], s_minus)),
+        ((f_plus[ff], f_plus[tf[ff]]), (f_minus[ff], f_minus[tf[ff]])),
+        ((end(C1[xo]), end(C1[xp])), (start(C2[xo]), start(C2[xp]))),
+    ):
+        hi = lo + len(j0a)
+        cross_j[lo:hi, 0, 0], cross_j[lo:hi, 0, 1] = j0a, j0b
+        cross_j[lo:hi, 1, 0], cross_j[lo:hi, 1, 1] = j1a, j1b
+        lo = hi
     return _Segs(
         a=a,
         b=b,
@@ -206,18 +195,21 @@ def _segments(mt: Motifs) -> _Segs:
 
 def _canonical_midpoints(mt: Motifs):
     """Point id of each filler edge's midpoint, shared with the drawn polygon across it, and
-    the offset carrying that point into the filler's own frame (nonzero only on a torus)."""
+    the offset carrying that point into the filler's own frame (nonzero only on a torus; None
+    where the patch has no frames, the plane)."""
     S, Q = mt.n_star, mt.n_fill
     own = 3 * S + np.arange(Q)
     canon = own.copy()
-    off = np.zeros(Q, np.complex128)
-    shift = mt.patch.twin_shift[mt.fill_edge]  # twin's coordinates + shift = ours
     ts, tf = mt.fill_twin_star, mt.fill_twin_fill
     star = (ts >= 0) & mt.drawn_star[np.maximum(ts, 0)]
     canon[star] = ts[star]
-    off[star] = shift[star]
     other = (tf >= 0) & (3 * S + tf < own)
     canon[other] = 3 * S + tf[other]
+    if not mt.patch.twin_shift.any():
+        return canon, None
+    off = np.zeros(Q, np.complex128)
+    shift = mt.patch.twin_shift[mt.fill_edge]  # twin's coordinates + shift = ours
+    off[star] = shift[star]
     off[other] = shift[other]
     return canon, off
 
@@ -230,17 +222,15 @@ def _chains(segs: _Segs):
     seg_dir) where seg_pos is each segment's index in its strand and seg_dir 0 if it is
     traversed a→b."""
     link = segs.link
-    # strands are the components of the graph segment - segment through linked ends
-    n_str, label = walks.link_components(link)
-    # head: the lowest free end of an open strand, the start end of the lowest segment of a
-    # closed one; the strand is walked entering its head segment through that end
-    has_free, head_end = walks.strand_heads(link, label, n_str)
-    # directed segment d = 2s + dir (dir 0: entered at its start end); walked from the heads,
-    # strand after strand (a closed strand stops before re-entering its head segment)
-    d, length = walks.walk_strands(link, head_end)
+    # strands are the components of the graph segment - segment through linked ends, walked
+    # as directed segments d = 2s + dir (dir 0: entered at its start end) from their heads:
+    # the lowest free end of an open strand, the start end of the lowest segment of a closed
+    # one (which stops before re-entering its head segment); strand after strand
+    d, length, has_free = walks.walk_chains(link)
+    n_str = len(length)
     ptr_seg = np.concatenate([[0], np.cumsum(length)])
     first = ptr_seg[:-1]
-    framed = segs.off_a.any() or segs.off_b.any()  # a torus; in the plane all offsets are 0
+    framed = len(segs.off_a) > 0  # a torus; in the plane all offsets are 0 (and not stored)
     if framed:
         strand = np.repeat(np.arange(n_str), length)
         seg, dirn = d // 2, d % 2
@@ -283,35 +273,23 @@ def _interlace(segs, seg_strand, seg_pos, seg_dir, ptr, closed):
     if not nc:
         z = np.zeros((0, 2), np.int64)
         return z, z, 0
-    j = segs.cross_j  # (C, 2 junctions, 2 ends)
-    # a pass: the junction's vertex index in its strand = position of the segment we leave
-    # from + 1; of the two ends, take the one whose segment precedes the other along the strand
-    e0, e1 = j[..., 0], j[..., 1]
-    s0, s1 = e0 // 2, e1 // 2
-    leaves0 = e0 == 2 * s0 + (1 - seg_dir[s0])  # the strand leaves s0 through e0
-    first = np.where(leaves0, s0, s1)
-    strand = seg_strand[first]
-    # the vertex after segment p is index p + 1 (open) or p (closed: the first vertex is the
-    # exit of the first segment)
-    k = seg_pos[first] + (~closed[strand])
-    passes_strand = strand.reshape(-1)
-    passes_k = k.reshape(-1)
+    # pass 2c + i: junction i of crossing c, at vertex k of its strand (compiled: one loop,
+    # which also places the passes in order along the strands)
+    passes_strand, passes_k, order = walks.crossing_passes(
+        segs.cross_j, seg_strand, seg_pos, seg_dir, closed, ptr
+    )
     npass = 2 * nc
-    # constraints: the two passes of a crossing differ; consecutive passes along a strand differ
-    # sorted by (strand, k) = by the pass's index among all strand vertices: placed, not sorted
-    # (a vertex passed twice, which these drawings never do, falls back to the sort)
-    key = ptr[passes_strand] + passes_k
-    slot = np.full(int(ptr[-1]), -1, np.int64)
-    slot[key] = np.arange(npass)
-    order = slot[slot >= 0]
-    if len(order) != npass:
+    if len(order) != npass:  # a vertex passed twice, which these drawings never do: sort
         order = np.lexsort((passes_k, passes_strand))
+    # constraints: the two passes of a crossing differ, consecutive passes along a strand too
     colour, conflicts = walks.alternate(order, passes_strand, closed)
     conflicts = int(conflicts)
     over_first = colour[0::2] == 0
-    pk = np.stack([passes_strand, passes_k], 1).reshape(nc, 2, 2)
-    over = np.where(over_first[:, None], pk[:, 0], pk[:, 1])
-    under = np.where(over_first[:, None], pk[:, 1], pk[:, 0])
+    over, under = np.empty((nc, 2), np.int64), np.empty((nc, 2), np.int64)
+    for col, val in ((0, passes_strand), (1, passes_k)):
+        a, b = val[0::2], val[1::2]
+        over[:, col] = np.where(over_first, a, b)
+        under[:, col] = np.where(over_first, b, a)
     return over, under, conflicts
 
 
@@ -334,7 +312,9 @@ def _faces(segs: _Segs, pts: np.ndarray):
         e = np.zeros(0, np.int8)
         return z, np.zeros(0, np.int64), np.zeros(0, np.complex128), e, e
     # half-edge h = 2s (a→b) or 2s+1 (b→a); faces traced in one compiled pass
-    framed = bool(segs.off_a.any() or segs.off_b.any())  # a torus: segments in their own frames
+    framed = len(segs.off_a) > 0  # a torus: segments in their own frames
+    if 2 * n >= 2**31:  # the tracer's tables are int32 (a design far past any memory here)
+        raise LimitError(f"strands: {n} segments, more than the face tracer takes (2³⁰)")
     face_of, nf, fptr, fids, fshift, keep = walks.trace_faces(
         segs.a, segs.b, segs.off_a, segs.off_b, np.asarray(pts, np.complex128), framed
     )

@@ -10,7 +10,8 @@ formulation it replaced lives on in tests/engine/strands_reference.py), so stran
 colours come out in the same order as before.
 
 ``cache=True``: the machine code is written next to this file (or numba's user cache), so only
-the first run on a machine pays the compile (about 6 s of CPU), not every command. Importing
+the first run on a machine pays the compile (about 6.5 s of CPU with
+:mod:`freeform.engine.motifs.kernels`), not every command. Importing
 this module loads every kernel for the argument types the engine passes (:func:`_warm_up`,
 some 0.3 s): nothing compiles later in the middle of a run.
 """
@@ -48,71 +49,63 @@ def bfs_parity(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:  # pragma
 
 
 @njit(cache=True)
-def link_components(link: np.ndarray):  # pragma: no cover - compiled
-    """Components of segments joined end to end: segment s has ends 2s and 2s+1, and
-    ``link[e]`` is the end joined to e (or -1). Returns (count, label) with components
-    numbered in order of their lowest segment (as scipy's connected_components numbers them)."""
-    n = len(link) // 2
-    label = np.full(n, -1, np.int64)
-    c = 0
-    for s in range(n):
-        if label[s] >= 0:
-            continue
-        label[s] = c
-        for side in range(2):  # walk out through each end of s until the chain ends or closes
-            e = link[2 * s + side]
-            while e >= 0 and label[e // 2] < 0:
-                label[e // 2] = c
-                e = link[e ^ 1]
-        c += 1
-    return c, label
+def walk_chains(link: np.ndarray):  # pragma: no cover - compiled
+    """Strands of segments joined end to end, walked: (d, length, has_free).
 
+    Segment s has ends 2s and 2s+1, and ``link[e]`` is the end joined to e (or -1). A strand
+    is a component of that joining, numbered by its lowest segment (as scipy's
+    connected_components numbers components). Its *directed* segments d = 2s + dir (segment s
+    entered through its end d; dir 0: its start) are listed strand after strand: an open
+    strand (``has_free``) from its lowest free end to its other one, a closed strand from the
+    start end of its lowest segment, stopping before it would re-enter that segment.
 
-@njit(cache=True)
-def strand_heads(link: np.ndarray, label: np.ndarray, n_str: int):  # pragma: no cover
-    """(has_free, head_end) per strand: whether it has a free end (is open), and the end it is
-    walked from: its lowest free end if open, else the start end of its lowest segment."""
-    big = np.iinfo(np.int64).max
-    has_free = np.zeros(n_str, np.bool_)
-    free_end = np.full(n_str, big, np.int64)
-    lowest = np.full(n_str, big, np.int64)
-    for e in range(len(link)):
-        t = label[e // 2]
-        if link[e] < 0:
-            has_free[t] = True
-            free_end[t] = min(free_end[t], e)
-        if e % 2 == 0:
-            lowest[t] = min(lowest[t], e // 2)
-    head = np.where(has_free, free_end, 2 * lowest)
-    return has_free, head
-
-
-@njit(cache=True)
-def walk_strands(link: np.ndarray, head_end: np.ndarray):  # pragma: no cover - compiled
-    """The directed segments of every strand in order, strand after strand, and each strand's
-    length.
-
-    A directed segment d = 2s + dir is segment s entered through its end d (dir 0: its start);
-    it is left through end d ^ 1 and continues into the segment entered at ``link[d ^ 1]``.
-    Strand t starts at ``head_end[t]`` and stops at a free end, or (closed) before it would
-    re-enter its head segment.
+    One walk per strand, plus, for an open strand, the way back from its lowest segment to
+    one of its free ends; walked from the other free end when that one is lower, it is
+    reversed in place.
     """
     n = len(link) // 2
+    seen = np.zeros(n, np.bool_)
     out = np.empty(n, np.int64)
-    length = np.zeros(len(head_end), np.int64)
-    k = 0
-    for t in range(len(head_end)):
-        h = head_end[t]
-        d = h
+    length = np.empty(n, np.int64)
+    has_free = np.empty(n, np.bool_)
+    k, t = 0, 0
+    for s in range(n):
+        if seen[s]:
+            continue
+        # back from s through its start end, to a free end or round to s again
+        e = 2 * s
+        closed = False
+        while True:
+            f = link[e]
+            if f < 0:
+                break
+            if f // 2 == s:
+                closed = True
+                break
+            e = f ^ 1
+        h = 2 * s if closed else e
         k0 = k
+        d = h
         while True:
             out[k] = d
+            seen[d // 2] = True
             k += 1
-            d = link[d ^ 1]
-            if d < 0 or d // 2 == h // 2 or k >= n:
+            x = link[d ^ 1]
+            if x < 0 or x // 2 == h // 2 or k >= n:
                 break
+            d = x
+        if not closed and (d ^ 1) < h:  # the other free end is the lower one: walk from it
+            i, j = k0, k - 1
+            while i < j:
+                out[i], out[j] = out[j] ^ 1, out[i] ^ 1
+                i += 1
+                j -= 1
+            if i == j:
+                out[i] ^= 1
         length[t] = k - k0
-    return out[:k], length
+        has_free[t] = not closed
+        t += 1
+    return out[:k], length[:t].copy(), has_free[:t].copy()
 
 
 @njit(cache=True)
@@ -161,14 +154,15 @@ def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
     nv = 0
     for s in range(n):
         nv = max(nv, a[s] + 1, b[s] + 1)
-    start = np.zeros(nv + 1, np.int64)
+    # internal tables in int32 (half the memory traffic; the caller checks m < 2³¹)
+    start = np.zeros(nv + 1, np.int32)
     for s in range(n):
         start[a[s] + 1] += 1
         start[b[s] + 1] += 1
     for v in range(nv):
         start[v + 1] += start[v]
     fill = start[:-1].copy()
-    ring = np.empty(m, np.int64)
+    ring = np.empty(m, np.int32)
     ang = np.empty(m, np.float64)
     for h in range(m):
         s = h >> 1
@@ -182,7 +176,7 @@ def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
         ang[h] = np.arctan2(dz.imag, dz.real)
         ring[fill[o]] = h
         fill[o] += 1
-    cw = np.empty(m, np.int64)
+    cw = np.empty(m, np.int32)
     for v in range(nv):
         lo, hi = start[v], start[v + 1]
         for p in range(lo + 1, hi):  # insertion sort by angle
@@ -265,6 +259,23 @@ def edge_parity(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:  # pragma: 
 
 
 @njit(cache=True)
+def polygon_links(ptr: np.ndarray):  # pragma: no cover - compiled
+    """For polygons with CSR offsets ``ptr``: each instance's polygon, next and previous
+    instance around it (cyclically). Returns (poly_of, nxt, prv)."""
+    n = ptr[-1]
+    poly_of = np.empty(n, np.int64)
+    nxt = np.empty(n, np.int64)
+    prv = np.empty(n, np.int64)
+    for g in range(len(ptr) - 1):
+        lo, hi = ptr[g], ptr[g + 1]
+        for i in range(lo, hi):
+            poly_of[i] = g
+            nxt[i] = i + 1 if i + 1 < hi else lo
+            prv[i] = i - 1 if i > lo else hi - 1
+    return poly_of, nxt, prv
+
+
+@njit(cache=True)
 def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover - compiled
     """For directed edges a[i]→b[i] between point keys in [0, n_keys), the edge running back
     b→a of each (or -1), by bucketing the edges by their start key (counting sort; a point
@@ -294,6 +305,46 @@ def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover 
                 twin[i] = j
                 break
     return twin, dup
+
+
+@njit(cache=True)
+def crossing_passes(cross_j, seg_strand, seg_pos, seg_dir, closed, ptr):  # pragma: no cover
+    """The passes of the crossings, and the passes in order along the strands.
+
+    Crossing c's junction i (two segment ends that meet there, ``cross_j[c, i]``) is pass
+    p = 2c + i: its strand, and its vertex index k in that strand: the position of the
+    segment the strand leaves through the junction's end (of the two, the one whose segment
+    comes first along the strand) + 1 on an open strand, + 0 on a closed one (its first
+    vertex is the exit of its first segment). ``order`` lists the passes by (strand, k), by
+    placing each at its vertex's index among all strand vertices (``ptr``); two passes at one
+    vertex (never in these drawings) return ``order`` empty, and the caller sorts instead.
+    Returns (strand, k, order)."""
+    nc = cross_j.shape[0]
+    strand = np.empty(2 * nc, np.int64)
+    k = np.empty(2 * nc, np.int64)
+    slot = np.full(ptr[-1], -1, np.int64)
+    clash = False
+    for c in range(nc):
+        for i in range(2):
+            e0, e1 = cross_j[c, i, 0], cross_j[c, i, 1]
+            s0 = e0 // 2
+            first = s0 if e0 == 2 * s0 + (1 - seg_dir[s0]) else e1 // 2
+            t = seg_strand[first]
+            p = 2 * c + i
+            strand[p] = t
+            k[p] = seg_pos[first] + (0 if closed[t] else 1)
+            v = ptr[t] + k[p]
+            clash |= slot[v] >= 0
+            slot[v] = p
+    if clash:
+        return strand, k, np.empty(0, np.int64)
+    order = np.empty(2 * nc, np.int64)
+    n = 0
+    for v in range(len(slot)):
+        if slot[v] >= 0:
+            order[n] = slot[v]
+            n += 1
+    return strand, k, order
 
 
 @njit(cache=True)
@@ -363,9 +414,7 @@ def _warm_up() -> None:
     i = np.zeros(2, np.int64)
     link = np.array([-1, -1], np.int64)
     c = np.zeros(1, np.complex128)
-    n, label = link_components(link)
-    has_free, head = strand_heads(link, label, n)
-    d, length = walk_strands(link, head)
+    d, length, has_free = walk_chains(link)
     ptr = np.array([0, 2], np.int64)
     strand_tables(i[:1], i[1:], d, np.array([0, 1], np.int64), ptr, has_free)
     a, b = np.array([0], np.int64), np.array([1], np.int64)
@@ -375,7 +424,9 @@ def _warm_up() -> None:
         trace_faces(a, b, c[:0], c[:0], p, False)
     edge_parity(2, a, b)
     alternate(np.array([0, 1], np.int64), np.zeros(2, np.int64), np.array([False]))
+    crossing_passes(np.zeros((1, 2, 2), np.int64), i, i, i, np.array([False]), ptr)
     match_twins(np.array([0, 1], np.int64), np.array([1, 0], np.int64), 2)
+    polygon_links(np.array([0, 2], np.int64))
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..patch import evaluate_linear
 from ..records import frozen
+from . import kernels
 from .chunks import FillChunk, StarChunk
 from .plane import cross
 from .tables import MotifGeometry, Motifs
@@ -41,11 +42,23 @@ class LinearCache:
 def linear_cache(mt: Motifs) -> LinearCache:
     p = mt.patch
     inst = mt.lin_inst
-    a = mt.lin @ p.anchor[inst]
-    b = mt.lin @ np.where(p.owner[inst] >= 0, p.spoke[inst], 0)
+    a = _apply(mt.lin, p.anchor[inst])
+    b = _apply(mt.lin, np.where(p.owner[inst] >= 0, p.spoke[inst], 0))
     if mt.lin_extra is not None:
         b = b + mt.lin_extra @ np.ones(mt.lin_extra.shape[1])
-    return LinearCache(a=frozen(a), b=frozen(b))
+    return LinearCache(a=_sealed(a), b=_sealed(b))
+
+
+def _apply(m, z: np.ndarray) -> np.ndarray:
+    """m @ z for a real CSR m and complex z (:func:`kernels.real_times_complex`: scipy would
+    first copy m's values into a complex array, 450 MB at 10⁵ rosettes, for every product)."""
+    return kernels.real_times_complex(m.indptr, m.indices, m.data, np.ascontiguousarray(z))
+
+
+def _sealed(a: np.ndarray) -> np.ndarray:
+    """Read-only without a copy: the array was made here for the record alone."""
+    a.flags.writeable = False
+    return a
 
 
 def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarray:
@@ -54,7 +67,7 @@ def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarr
         return cache.a + tau * cache.b
     p = mt.patch
     inst = mt.lin_inst
-    out = mt.lin @ evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau)
+    out = _apply(mt.lin, evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau))
     if mt.lin_extra is not None:
         t = np.full(mt.lin_extra.shape[1], float(tau)) if np.ndim(tau) == 0 else tau
         out = out + mt.lin_extra @ np.asarray(t, np.float64)
