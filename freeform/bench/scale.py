@@ -4,8 +4,8 @@ file's size and write/read times at 20k points.
 
 Every case runs in a fresh subprocess (``python -m freeform.bench.scale CASE SIZE``) that builds
 its input, times only the stage, and reports its own peak resident memory
-(``resource.getrusage(RUSAGE_SELF).ru_maxrss``: the whole process, input included, so the
-figure is an upper bound on what the stage needs). A fresh process per case keeps one case's
+(``freeform.memory.peak_mb``: the whole process, input included, so the figure is an upper
+bound on what the stage needs). A fresh process per case keeps one case's
 heap from inflating the next one's peak. Times are wall-clock (``perf_counter``) with the CPU
 time beside them: on a shared machine the CPU time shows what the wall time would be on an idle
 one.
@@ -37,9 +37,9 @@ STRUCTURE_POINTS = {300: 480, 10_000: 10_900, 100_000: 108_000}
 
 
 def _peak_mb() -> float:
-    import resource
+    from freeform.memory import peak_mb
 
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
+    return peak_mb()
 
 
 class _Clock:

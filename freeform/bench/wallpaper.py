@@ -1,11 +1,12 @@
 """`freeform bench`, section ``wallpaper``: big wallpapers (issue 15 item 4).
 
 ``freeform render --complex torus-hex --grid 6x6 --periods WxH`` (or ``--window``) at
-1600×1600 pixels, each in a fresh subprocess whose wall time and peak resident memory
-(``os.wait4``'s rusage, the same figure as ``/usr/bin/time -v``'s "Maximum resident set size")
-are its row. ``render.stamped`` uploads one period and draws the others as GL instances (or,
-where periods are a few pixels across, from one period's image), so the peak does not grow with
-the periods; the time grows with the instanced primitives, at most ``LOD_PRIMITIVES``.
+1600×1600 pixels, each in a fresh subprocess whose wall time and peak resident memory (its own,
+printed by :mod:`freeform.bench.peak`: the figure of ``/usr/bin/time -v``'s "Maximum resident
+set size" run from a small shell) are its row. ``render.stamped`` uploads one period and draws
+the others as GL instances (or, where periods are a few pixels across, from one period's
+image), so the peak does not grow with the periods; the time grows with the instanced
+primitives, at most ``LOD_PRIMITIVES``.
 """
 
 from __future__ import annotations
@@ -25,8 +26,8 @@ CELL_AREA = 10.392304845413264 * 12.0
 
 def _run(periods: tuple[int, int], out: Path, window: tuple | None = None) -> dict:
     w, h = periods
-    cmd = [sys.executable, "-m", "freeform", "render", "--complex", "torus-hex", "--grid",
-           "6x6", "--size", "1600x1600", "-o", str(out)]  # fmt: skip
+    cmd = [sys.executable, "-m", "freeform.bench.peak", "render", "--complex", "torus-hex",
+           "--grid", "6x6", "--size", "1600x1600", "-o", str(out)]  # fmt: skip
     if window is None:
         cmd += ["--periods", f"{w}x{h}"]
     else:
@@ -35,12 +36,15 @@ def _run(periods: tuple[int, int], out: Path, window: tuple | None = None) -> di
         str(Path(__file__).resolve().parents[2]), os.environ.get("PYTHONPATH")])))  # fmt: skip
     t = time.perf_counter()
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
+    _, status, _ = os.wait4(proc.pid, 0)
     seconds = time.perf_counter() - t
     proc.returncode = os.waitstatus_to_exitcode(status)
     err = proc.stderr.read().decode(errors="replace").strip() if proc.stderr else ""
     proc.stderr and proc.stderr.close()
-    row = {"periods": w * h, "seconds": seconds, "peak_mb": usage.ru_maxrss / 1024.0}
+    lines = err.splitlines()
+    peak = float(lines.pop().split()[1]) if lines and lines[-1].startswith("peak_mb ") else None
+    err = "\n".join(lines)
+    row = {"periods": w * h, "seconds": seconds, "peak_mb": peak}
     if window is not None:
         row["window"] = ",".join(str(v) for v in window)
     if proc.returncode != 0:

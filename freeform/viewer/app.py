@@ -41,6 +41,7 @@ import glfw  # isort: skip
 
 from freeform.engine.design import Design, Structure
 from freeform.engine.model import Model
+from freeform.memory import peak_mb, rss_mb
 from freeform.render.palettes import PALETTES
 from freeform.render.scene import premultiplied
 from freeform.viewer import actions, globe, input, panel
@@ -52,7 +53,7 @@ from freeform.viewer.editor import Editor
 from freeform.viewer.options import FrameError, Hooks, Options
 from freeform.viewer.playlist import Item
 from freeform.viewer.state import AppState
-from freeform.viewer.window import Recovery, Window, peak_mb, rss_mb
+from freeform.viewer.window import Recovery, Window
 
 log = logging.getLogger("freeform.viewer")
 

@@ -42,24 +42,6 @@ REOPEN_AFTER = 3
 GIVE_UP_AFTER = 30
 
 
-def rss_mb() -> float:
-    """Resident memory of this process in MiB (Linux /proc; else the peak from getrusage)."""
-    try:
-        with open("/proc/self/statm") as fh:
-            return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
-    except (OSError, ValueError, IndexError):
-        import resource
-
-        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-
-
-def peak_mb() -> float:
-    """The peak resident memory of this process in MiB."""
-    import resource
-
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-
-
 def _ui_font() -> Path | None:
     """A TrueType font with Greek letters: Droid Sans, shipped with imgui-bundle."""
     import imgui_bundle
