@@ -16,7 +16,7 @@ from imgui_bundle import imgui
 from freeform.engine.params import Params
 from freeform.render.palettes import PALETTES
 from freeform.render.scene import rgba
-from freeform.sources import GENERATORS
+from freeform.sources import GENERATORS, SPHERE_GENERATORS
 from freeform.viewer.animation import Motion
 from freeform.viewer.keys import MOUSE_HELP, SHORTCUTS
 from freeform.viewer.state import AppState
@@ -27,6 +27,8 @@ REBUILD_PARAMS = ("layers", "solver", "boundary")
 #: where the generator options' widgets stop (they are not in metadata: Source is plain data)
 POINTS_RANGE = (20, 20000)
 GRID_RANGE = (2, 200)
+#: icosphere subdivisions offered (10·4^K + 2 vertices: 7 is the points limit's last)
+SUBDIVISIONS_RANGE = (0, 7)
 #: ranges of Look fields shown on a log scale (they span three decades)
 _LOG_FIELDS = {"line_width", "band_width"}
 _ERROR = (1.0, 0.45, 0.4, 1.0)
@@ -120,7 +122,8 @@ def _record(state: AppState, key: str) -> None:
 def source_section(state: AppState) -> None:
     """Generator and its options, or a file; new seed; load."""
     src = state.source
-    names = [*GENERATORS, "file"]
+    table = {**GENERATORS, **SPHERE_GENERATORS}  # the plane's and the sphere's generators
+    names = [*table, "file"]
     current = "file" if src.is_file else src.complex
     i = names.index(current) if current in names else 0
     edited, i = imgui.combo("complex##src", i, names)
@@ -131,9 +134,14 @@ def source_section(state: AppState) -> None:
             state.source = replace(src, complex=names[i])
             state.ask("rebuild")
     src = state.source
-    if not src.is_file and src.complex in GENERATORS:
-        used = GENERATORS[src.complex][1]
+    if not src.is_file and src.complex in table:
+        used = table[src.complex][1]
         commit = False
+        if "subdivisions" in used:
+            _, k = imgui.slider_int("subdivisions##src", src.subdivisions, *SUBDIVISIONS_RANGE)
+            imgui.set_item_tooltip("times each icosahedron face is cut into four")
+            src = replace(src, subdivisions=int(k))
+            commit |= imgui.is_item_deactivated_after_edit()
         if "points" in used:
             _, n = imgui.slider_int(
                 "points##src", src.points, *POINTS_RANGE, "%d", imgui.SliderFlags_.logarithmic
@@ -184,7 +192,12 @@ def params_section(state: AppState, animated: tuple[str, ...]) -> None:
     """τ, θ (live), layers and solver (rebuild), from ``Params`` metadata."""
     shown = state.live if animated else state.params
     rec = replace(state.params, **{n: getattr(shown, n) for n in animated})
-    new, changed, committed = edit_record(rec, rects=state.widget_rects, key="p.")
+    # a sphere complex is drawn on the sphere whatever the geometry parameter (plane or disk)
+    on_sphere = state.source.complex in SPHERE_GENERATORS
+    skip = ("geometry",) if on_sphere else ()
+    new, changed, committed = edit_record(rec, skip=skip, rects=state.widget_rects, key="p.")
+    if on_sphere:
+        imgui.text_disabled("geometry: the sphere")
     moving = [n for n in changed if n in animated]
     if moving:  # grabbing an animated slider stops that motion and keeps the value
         anim = state.animation

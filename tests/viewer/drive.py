@@ -562,7 +562,30 @@ def progress(script: Script, out: dict) -> None:
     script.at(4, record)
 
 
+def to_sphere(script: Script, out: dict) -> None:
+    """Choose the ``sphere`` generator in the running viewer (what the panel's complex menu
+    does) and record the design it lands, then take a screenshot of the globe."""
+    from dataclasses import replace
+
+    from freeform.viewer import globe
+
+    def choose(app):
+        out["before"] = globe.is_globe(app.design)
+        app.state.source = replace(app.state.source, complex="sphere", points=80)
+        app.state.ask("rebuild")
+
+    def landed(app):
+        out["after"] = globe.is_globe(app.design)
+        out["rosettes"] = int(app.design.kept.sum()) if app.design is not None else 0
+        app.state.ask("screenshot", "sphere.png")
+        script.at(app.frames_shown + 3, lambda a: setattr(a, "quit", True), "before")
+
+    script.when(3, lambda app: app.design is not None, choose)
+    script.when(6, lambda app: app.design is not None and globe.is_globe(app.design), landed)
+
+
 SCENARIOS = {
+    "to_sphere": to_sphere,
     "ui": ui,
     "fault": fault,
     "pan": pan,

@@ -128,3 +128,19 @@ def test_the_editor_refuses_a_globe_in_one_message() -> None:
     app = SimpleNamespace(state=st, model=SimpleNamespace(design=d, complex=None))
     assert Editor().start(app) is False
     assert not st.editing and st.message_error and "globe" in st.message and "\n" not in st.message
+
+
+def test_choosing_the_sphere_generator_in_a_running_viewer_shows_a_globe(drive, tmp_path):
+    r, rec = drive(
+        "to_sphere", "--complex", "delaunay", "--points", "60", "--size", "320x240", "--no-ui"
+    )
+    assert r.returncode == 0, r.stderr
+    assert rec["before"] is False and rec["after"] is True, rec
+    assert rec["rosettes"] == 80  # every circle of a sphere is a rosette
+    im = read(tmp_path / "sphere.png").astype(int)
+    h, w = im.shape[:2]
+    ground = im[2, w - 3]
+    # the globe: drawn ink around the middle of the picture, ground in its corners
+    mid = im[h // 2 - 10 : h // 2 + 10, w // 2 - 10 : w // 2 + 10]
+    assert (np.abs(mid - ground).max(-1) > 30).mean() > 0.3
+    assert np.abs(im[h - 3, w - 3] - ground).max() < 10
