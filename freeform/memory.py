@@ -37,4 +37,26 @@ def peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
 
 
-__all__ = ["peak_mb", "rss_mb"]
+
+
+def trim() -> None:
+    """Hand the C heap's free pages back to the kernel (glibc ``malloc_trim``; elsewhere
+    nothing). numpy arrays under glibc's dynamic mmap threshold (up to 32 MiB once a big one
+    has been freed) live on the heap, and what they leave when freed stays resident: a
+    100,000-point design held ~1 GiB so before its drawing was uploaded. Called between the
+    big stages of a render (cheap: milliseconds)."""
+    global _libc
+    if _libc is None:
+        try:
+            import ctypes
+
+            _libc = ctypes.CDLL("libc.so.6").malloc_trim
+        except (OSError, AttributeError):
+            _libc = False
+    if _libc:
+        _libc(0)
+
+
+_libc = None
+
+__all__ = ["peak_mb", "rss_mb", "trim"]

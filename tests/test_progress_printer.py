@@ -39,3 +39,33 @@ def test_format_line_without_total_has_no_eta():
     line = format_line("radii", 3, None, "Newton steps", 6.0)
     assert line == "radii: 3 Newton steps, 0.5/s (6 s)"
     assert format_line("radii", 0, None, "", 2.0) == "radii: 0 (2 s)"
+
+
+def test_the_ticker_rewrites_a_line_no_report_has_come_for():
+    import time
+
+    out, clock = io.StringIO(), Clock()
+    p = Printer(out, enabled=True, clock=clock, tick=0.02)
+    p("draw", 1, 4, "tiles")  # one GPU tile: seconds without a report
+    clock.t = 3.0
+    deadline = time.monotonic() + 5.0
+    while "(3 s)" not in out.getvalue() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    p.close()
+    assert "draw: 1/4 tiles, 0.333/s, ETA 9 s (3 s)" in out.getvalue()
+    text = out.getvalue()
+    clock.t = 10.0
+    time.sleep(0.1)  # closed: the ticker has stopped
+    assert out.getvalue() == text and text.endswith("\n")
+
+
+def test_without_a_ticker_a_quiet_stage_prints_nothing():
+    import time
+
+    out, clock = io.StringIO(), Clock()
+    p = Printer(out, enabled=True, clock=clock)
+    p("draw", 1, 4, "tiles")
+    clock.t = 3.0
+    time.sleep(0.1)
+    assert out.getvalue() == ""
+    p.close()

@@ -42,7 +42,11 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from .progress import report
 from .strands import PETAL, STAR
+
+#: the steps of ``_pare`` reported as the "finish" stage
+FINISH_STEPS = 5
 
 
 @dataclass(frozen=True, eq=False)
@@ -255,6 +259,7 @@ def clean_silhouette(rosettes: np.ndarray, contacts: np.ndarray) -> np.ndarray:
 def _pare(structure) -> Pared:
     st = structure.strands
     G = st.n_faces
+    report("finish", 0, FINISH_STEPS, "steps")
     whole, rosettes = whole_rosette_faces(structure)
     nxt, nxt_id, strand = _segments(st)
     has_seg = nxt >= 0
@@ -262,10 +267,12 @@ def _pare(structure) -> Pared:
     right = _face_of_half_edges(st, nxt_id, np.where(has_seg, st.ids, -1))
     out = G
     lf, rf = np.where(left >= 0, left, out), np.where(right >= 0, right, out)
+    report("finish", 1, FINISH_STEPS, "steps")
     # rule 2b: a clean silhouette. Rosettes touch through filler faces the region keeps
     # (rule 3), which depends on the rosettes kept: peel and recompute until nothing changes
     # (each round keeps a subset of the last, so this ends)
     contacts = rosette_contacts(structure, whole, left, right)
+    report("finish", 2, FINISH_STEPS, "steps")
     of_face = face_rosette(structure)
     keep_r = np.ones(len(rosettes), bool)
     while True:
@@ -278,9 +285,12 @@ def _pare(structure) -> Pared:
             break
         keep_r = new
     rosettes = rosettes[keep_r]
+    report("finish", 3, FINISH_STEPS, "steps")
     keep_ext = np.r_[face_keep, False]
     seg_keep = has_seg & (keep_ext[lf] | keep_ext[rf])
-    return _pieces(st, seg_keep, nxt, strand, face_keep, rosettes)
+    pared = _pieces(st, seg_keep, nxt, strand, face_keep, rosettes)
+    report("finish", FINISH_STEPS, FINISH_STEPS, "steps")
+    return pared
 
 
 def _both(contacts: np.ndarray, rosettes: np.ndarray, keep_r: np.ndarray) -> np.ndarray:
@@ -338,6 +348,7 @@ def _pieces(st, seg_keep, nxt, strand, face_keep, rosettes) -> Pared:
             pieces.append(lo + idx)
             rings.append(False)
             i = j
+    report("finish", 4, FINISH_STEPS, "steps")
     pieces, rings, joined = _join_at_tips(st, pieces, rings)
     source = np.concatenate(pieces) if pieces else np.zeros(0, np.int64)
     lens = np.array([len(q) for q in pieces], np.int64)

@@ -34,6 +34,7 @@ import numpy as np
 from freeform.engine.design import Design, Structure
 from freeform.engine.motifs import evaluate as evaluate_motifs
 from freeform.engine.params import Params
+from freeform.engine.progress import report
 from freeform.look import Look
 from freeform.render.faces import FaceFill
 from freeform.render.palettes import face_colors, palette, with_face_overrides
@@ -43,6 +44,7 @@ from freeform.render.scene import Background, Scene
 
 #: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
 WALLPAPER_WINDOWS = 4
+COMPOSE_STEPS = 3  # reported as the "compose" stage
 
 
 # ------------------------------------------------------------- per-structure values ---
@@ -303,6 +305,8 @@ class Composition:
         self.structure = structure
         self.look = look = look.validated()
         self.window = None
+        pared(structure, look)  # the finish first (its own "finish" stage), then "compose"
+        report("compose", 0, COMPOSE_STEPS, "steps")
         if look.style == "deviation":
             from freeform.render.deviation import deviation_layers
 
@@ -325,6 +329,7 @@ class Composition:
             self._gather = wp.points
         else:
             net, runs = finished_topology(structure, look)
+            report("compose", 1, COMPOSE_STEPS, "steps")
             faces = None
             if want_faces:
                 st = structure.strands
@@ -413,7 +418,9 @@ class Composition:
     def scene(self, design: Design) -> Scene:
         """The render scene of ``design``: the layers over the look's background, fitted to
         :func:`design_window` (the window of a wallpaper)."""
+        report("compose", 2, COMPOSE_STEPS, "steps")
         bounds = self.window if self.window is not None else drawing_bounds(design, self.look)
+        report("compose", COMPOSE_STEPS, COMPOSE_STEPS, "steps")
         return Scene(
             self.pattern_layers(design),
             Background(background_color(self.look)),

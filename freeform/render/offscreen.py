@@ -18,7 +18,9 @@ from collections.abc import Iterator
 import moderngl
 import numpy as np
 
+from freeform.engine.progress import report
 from freeform.fileio import atomic_open
+from freeform.memory import trim
 from freeform.render.context import headless_context
 from freeform.render.errors import RenderError
 from freeform.render.gpu import Renderer, Target
@@ -30,6 +32,8 @@ from freeform.render.view import Tile, View, fit_view
 DEFAULT_TILE = 4096
 #: Most bytes of one band of tiles held on the CPU (rows are fewer for very wide images).
 BAND_BYTES = 256 * 2**20
+#: bytes of (RGBA) pixels handed to the PNG encoder at once
+PNG_ROW_BYTES = 16 * 2**20
 
 _renderers: weakref.WeakKeyDictionary[moderngl.Context, Renderer] = weakref.WeakKeyDictionary()
 
@@ -109,8 +113,6 @@ def iter_bands(
     tiles = view.tiles((target.size[0], target.size[1]))
     try:
         if stamped:
-            from freeform.engine.progress import report
-
             done = 0
             with (
                 renderer.prepare(scene.period_scene()) as prepared,
@@ -125,11 +127,19 @@ def iter_bands(
                     yield unpremultiply(band.pixels)
             report("wallpaper", done, len(tiles), "tiles")
             return
+        trim()  # what building the structure and the scene freed, back to the kernel
+        report("draw", 0, len(tiles), "tiles")
         with renderer.prepare(scene) as prepared:
+            for layer in prepared.layers:  # drawn once: no other frame will be uploaded
+                layer.drop_frame_tables()
+            trim()  # the upload's temporaries and those tables
+            done = 0
             for band in _bands(tiles, width):
                 for t, out in band:
                     renderer.draw(prepared, view, t, target)
                     out[:] = target.read(t.w, t.h)
+                    done += 1
+                    report("draw", done, len(tiles), "tiles")
                 yield unpremultiply(band.pixels)
     finally:
         target.release()
@@ -193,12 +203,19 @@ def render_png(
     """
     width, height = (int(s) for s in size)
     channels = 3 if rgb else 4
+    done = 0
     with atomic_open(path) as fh:
         writer = PngWriter(fh, width, height, channels, compress_level, text)
         for band in iter_bands(
             scene, (width, height), view=view, margin=margin, tile=tile, samples=samples, ctx=ctx
         ):
-            writer.write_rows(np.ascontiguousarray(band[..., :channels]))
+            # encoded a few rows at a time: the "png" stage reports as it goes (a band of
+            # 8000-pixel rows takes seconds to compress), and no RGB copy of a whole band
+            step = max(1, PNG_ROW_BYTES // (4 * width))
+            for y in range(0, len(band), step):
+                writer.write_rows(np.ascontiguousarray(band[y : y + step, :, :channels]))
+                done += len(band[y : y + step])
+                report("png", done, height, "rows")
         writer.close()
 
 

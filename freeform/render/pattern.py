@@ -38,6 +38,7 @@ import numpy as np
 
 from freeform.render.band_widths import band_widths_px
 from freeform.render.copies import Copies
+from freeform.render.errors import RenderError
 from freeform.render.faces import FaceFill
 from freeform.render.instances import quad_indices, split_rows
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
@@ -282,11 +283,13 @@ class _PreparedPattern(Copies, ThinBands):
     def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None):
         # tables: the layer's ``render.tables.LayerTables``, computed beforehand (off the
         # render thread); None computes them here
-        tables = tables if tables is not None else layer_tables(layer)
+        own = tables is None  # tables made here: their triangulation is ours (no copy)
+        tables = layer_tables(layer) if own else tables
         self.ctx = renderer.ctx
         self.layer = layer
         self.anchor = complex(anchor[0], anchor[1])
         self._objs: list = []
+        self._dropped = False
         self.stroke = layer.stroke
         self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
         self.fill_vao = self.fill_pos = None
@@ -316,13 +319,13 @@ class _PreparedPattern(Copies, ThinBands):
             self.fill_prog = renderer.program("fill.vert", "fill.frag", copies)
             self._face_of_vertex = tables.face_of_vertex
             self.fill_col = self._own(self.ctx.buffer(self._vertex_colors(self.faces.colors)))
-            z = layer.points[self.faces.ids]
-            self.triangles = tables.triangles
-            self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(z), 8)))
+            self.triangles = tables._triangles if own else tables.triangles
+            self._tri_count = len(self.triangles.tri)  # fixed: m − 2 slots a face
+            self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(self.faces.ids), 8)))
             self.fill_ibo = self._own(
                 self.ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12))
             )
-            self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
+            self.fill_ibo.write(self.triangles.tri.astype(np.uint32))
             self.fill_vao = self._own(
                 self.ctx.vertex_array(
                     self.fill_prog,
@@ -335,7 +338,16 @@ class _PreparedPattern(Copies, ThinBands):
                     index_element_size=4,
                 )
             )
+        del tables  # the big tables now live on the GPU (and in self.gather / _base)
         self.set_points(layer.points, check=True)
+
+    def drop_frame_tables(self) -> None:
+        """Free the CPU tables that only another frame's upload needs (the runs' gather rows
+        and bent splits, the triangulation following the points): for a drawing of one frame
+        (``offscreen``: at 100,000 points they are ~0.9 GB); ``set_frame`` is refused after."""
+        self._dropped = True
+        self.gather = self._base = self.triangles = self._face_of_vertex = None
+        self._bent_tables = {}
 
     def _own(self, obj):
         self._objs.append(obj)
@@ -372,19 +384,19 @@ class _PreparedPattern(Copies, ThinBands):
                 self.ctx.vertex_array(self.prog, buffers + self._copy_attr(), **ibo)
             )
         if len(flags):
-            self.flag_buf.write(self._per_vertex(flags).tobytes())
+            self.flag_buf.write(self._per_vertex(flags))
         if self.run_ibo is not None and len(flags):
-            self.run_ibo.write(quad_indices(len(flags)).tobytes())
+            self.run_ibo.write(quad_indices(len(flags)))
         if self.stroke.kind == "bands" and len(gather):
             k = width_factors(self.layer, gather) if k is None else k
-            self.k_buf.write(self._per_vertex(k).tobytes())
+            self.k_buf.write(self._per_vertex(k))
 
-    def _vertex_colors(self, colors: np.ndarray) -> bytes:
+    def _vertex_colors(self, colors: np.ndarray) -> np.ndarray:
         """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
         row per face, then gathered)."""
         col = np.asarray(colors, dtype=np.float32).reshape(-1, 4).copy()
         col[:, :3] *= col[:, 3:]
-        return np.take(col, self._face_of_vertex, axis=0).tobytes()
+        return np.take(col, self._face_of_vertex, axis=0)
 
     def set_frame(self, points: np.ndarray, colors=None, check: bool = True) -> bool:
         """Upload another frame: coordinates (``set_points``) and, if given, new face colours
@@ -406,6 +418,8 @@ class _PreparedPattern(Copies, ThinBands):
         check : look for strands bent where they should run straight (call it when the engine
         reports filler fallbacks) and re-triangulate folded faces.
         """
+        if self._dropped:
+            raise RenderError("this layer was prepared for one frame (drop_frame_tables)")
         points = np.asarray(points, dtype=np.complex128)
         rel = (points - self.anchor).astype(np.complex64)
         if self.stroke is not None:
@@ -422,19 +436,19 @@ class _PreparedPattern(Copies, ThinBands):
                         self._bent_tables[key] = tables
                     self._bent_key = key
                     self._use_tables(*tables)
-            if self.count:
-                self.run_buf.write(self._per_vertex(np.take(rel, self.gather)).tobytes())
+            if self.count:  # numpy arrays go to GL as they are (no bytes copy)
+                self.run_buf.write(self._per_vertex(np.take(rel, self.gather)))
         if self.faces is not None:
             zf = rel[self.faces.ids]
             if self.triangles.update(zf, lambda: points[self.faces.ids]):
-                self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
-            self.fill_pos.write(zf.tobytes())
+                self.fill_ibo.write(self.triangles.tri.astype(np.uint32))
+            self.fill_pos.write(zf)
 
     def draw(self, renderer, frame: Frame) -> None:
         renderer.begin_composite(frame)
         if self.faces is not None:
             renderer.set_view_uniforms(self.fill_prog, frame)
-            n = 3 * len(self.triangles.tri)
+            n = 3 * self._tri_count
             if self.copy_buf is None:
                 self.fill_vao.render(moderngl.TRIANGLES, vertices=n)
             elif self._write_copies(frame.view.scale):

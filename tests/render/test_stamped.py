@@ -147,9 +147,9 @@ def test_a_stamped_render_reports_its_tiles(ctx, design):
 
     look = Look(style="lines", periods=(3, 2))
     seen = []
+    bounds = scene_for(design, look).bounds  # (the composition reports "compose")
     with listening(lambda stage, done, total, unit: seen.append((stage, done, total, unit))):
-        render(StampedScene(design, look, scene_for(design, look).bounds), (240, 180),
-               margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+        render(StampedScene(design, look, bounds), (240, 180), margin=0.0, tile=64, ctx=ctx)
     n = 4 * 3  # 240×180 in tiles of 64: 4 columns, 3 rows
     assert [s[1] for s in seen] == list(range(n + 1))
     assert {(s[0], s[2], s[3]) for s in seen} == {("wallpaper", n, "tiles")}
