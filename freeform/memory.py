@@ -37,8 +37,6 @@ def peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
 
 
-
-
 def trim() -> None:
     """Hand the C heap's free pages back to the kernel (glibc ``malloc_trim``; elsewhere
     nothing). numpy arrays under glibc's dynamic mmap threshold (up to 32 MiB once a big one

@@ -61,6 +61,10 @@ class FaceFill:
         return FaceFill(ptr, self.ids[pick], self.colors[keep])
 
 
+#: triangles tested for folds at once
+FOLD_CHUNK = 1 << 20
+
+
 def _xy(z: np.ndarray) -> np.ndarray:
     return np.stack([z.real, z.imag], axis=-1)
 
@@ -78,25 +82,31 @@ class FaceTriangles:
         m = np.diff(self.ptr)
         self.slot = np.concatenate([[0], np.cumsum(np.maximum(m - 2, 0))])
         self.face_of_tri = np.repeat(np.arange(len(m)), np.maximum(m - 2, 0))
-        # the fan from each face's first vertex, in every slot
-        j = np.arange(int(self.slot[-1])) - self.slot[self.face_of_tri]
-        first = self.ptr[self.face_of_tri]
-        self.fan = np.stack([first, first + j + 1, first + j + 2], axis=1)
-        self.tri = self.fan.copy()
+        self.tri = self._fan(np.arange(int(self.slot[-1])))
         self.stuck = np.zeros(len(m), dtype=bool)  # faces no triangulation fills cleanly
         self.update(z)
 
+    def _fan(self, rows: np.ndarray) -> np.ndarray:
+        """(len(rows), 3) the fan from each face's first vertex in the triangle slots ``rows``
+        (made when needed, not kept: 150 MB at 100,000 points)."""
+        face = self.face_of_tri[rows]
+        first = self.ptr[face]
+        j = rows - self.slot[face]
+        return np.stack([first, first + j + 1, first + j + 2], axis=1)
+
     def folded(self, z: np.ndarray) -> np.ndarray:
         """Faces with a triangle of negative area for face-vertex positions ``z (F,) complex``
-        (complex64 is enough: the tolerance follows the precision)."""
-        t = self.tri
-        e1 = z[t[:, 1]] - z[t[:, 0]]
-        e2 = z[t[:, 2]] - z[t[:, 0]]
-        a2 = (e1.conjugate() * e2).imag
+        (complex64 is enough: the tolerance follows the precision). In chunks of triangles,
+        so that the temporaries stay small."""
         eps = 1e-5 if z.dtype == np.complex64 else 1e-9
-        bad = a2 < -eps * ((e1 * e1.conjugate()).real + (e2 * e2.conjugate()).real)
         out = np.zeros(len(self.ptr) - 1, dtype=bool)
-        out[self.face_of_tri[bad]] = True
+        for lo in range(0, len(self.tri), FOLD_CHUNK):
+            t = self.tri[lo : lo + FOLD_CHUNK]
+            e1 = z[t[:, 1]] - z[t[:, 0]]
+            e2 = z[t[:, 2]] - z[t[:, 0]]
+            a2 = (e1.conjugate() * e2).imag
+            bad = a2 < -eps * ((e1 * e1.conjugate()).real + (e2 * e2.conjugate()).real)
+            out[self.face_of_tri[lo : lo + FOLD_CHUNK][bad]] = True
         return out
 
     def update(self, z: np.ndarray, exact=None) -> bool:
@@ -109,8 +119,8 @@ class FaceTriangles:
         if not bad.any():
             return False
         z = exact() if exact is not None else z
-        rows = np.isin(self.face_of_tri, np.flatnonzero(bad))
-        self.tri[rows] = self.fan[rows]  # the fan first: right for every convex face
+        rows = np.flatnonzero(np.isin(self.face_of_tri, np.flatnonzero(bad)))
+        self.tri[rows] = self._fan(rows)  # the fan first: right for every convex face
         still = self.folded(z) & bad
         for g in np.flatnonzero(still):
             self.tri[self.slot[g] : self.slot[g + 1]] = self._earcut(g, z)

@@ -24,7 +24,7 @@ from freeform.memory import trim
 from freeform.render.context import headless_context
 from freeform.render.errors import RenderError
 from freeform.render.gpu import Renderer, Target
-from freeform.render.png import PngWriter
+from freeform.render.png import PngWriter, filter_rows
 from freeform.render.scene import Scene
 from freeform.render.view import Tile, View, fit_view
 
@@ -211,7 +211,8 @@ def render_png(
         ):
             # encoded a few rows at a time: the "png" stage reports as it goes (a band of
             # 8000-pixel rows takes seconds to compress), and no RGB copy of a whole band
-            step = max(1, PNG_ROW_BYTES // (4 * width))
+            step = max(1, PNG_ROW_BYTES // (4 * width) // filter_rows(width, channels))
+            step *= filter_rows(width, channels)  # the writer's own grouping: the same bytes
             for y in range(0, len(band), step):
                 writer.write_rows(np.ascontiguousarray(band[y : y + step, :, :channels]))
                 done += len(band[y : y + step])

@@ -30,6 +30,17 @@ def _chunk(fh: BinaryIO, kind: bytes, data: bytes) -> None:
     fh.write(struct.pack(">I", zlib.crc32(data, zlib.crc32(kind)) & 0xFFFFFFFF))
 
 
+#: bytes of rows filtered and deflated at once
+FILTER_BYTES = 4 << 20
+
+
+def filter_rows(width: int, channels: int) -> int:
+    """Rows the writer filters and deflates at once. The deflated bytes depend on how the
+    rows are grouped into ``compress`` calls, so a caller that feeds the writer in pieces
+    feeds multiples of this to write the same file as one that feeds whole bands."""
+    return max(1, FILTER_BYTES // max(1, width * channels))
+
+
 class PngWriter:
     """Write a PNG to an open binary file band by band.
 
@@ -87,7 +98,7 @@ class PngWriter:
         if len(rows) == 0:
             return
         # Filter in chunks of about 4 MiB so the heuristic's temporaries stay small.
-        step = max(1, (4 << 20) // max(1, self.width * self.channels))
+        step = filter_rows(self.width, self.channels)
         for y in range(0, len(rows), step):
             self._write_chunk(rows[y : y + step])
 

@@ -315,14 +315,20 @@ def bent_vertices(runs: Runs, ids: np.ndarray, points: np.ndarray, rel_tol: floa
     out = np.zeros(len(ids), dtype=bool)
     if not len(runs.interior):
         return out
-    r = runs.interior_run
     z = np.asarray(points)
-    pa, pb, pv = z[runs.a[r]], z[runs.b[r]], z[ids[runs.interior]]
-    ab, av = pb - pa, pv - pa
-    w = av * ab.conjugate()  # real: along · |ab|, imag: −offset · |ab|
-    len2 = (ab * ab.conjugate()).real
-    out[runs.interior] = (np.abs(w.imag) > rel_tol * len2) | (w.real < 0) | (w.real > len2)
+    for lo in range(0, len(runs.interior), BENT_CHUNK):  # chunks: small temporaries
+        r = runs.interior_run[lo : lo + BENT_CHUNK]
+        v = runs.interior[lo : lo + BENT_CHUNK]
+        pa, pb, pv = z[runs.a[r]], z[runs.b[r]], z[ids[v]]
+        ab, av = pb - pa, pv - pa
+        w = av * ab.conjugate()  # real: along · |ab|, imag: −offset · |ab|
+        len2 = (ab * ab.conjugate()).real
+        out[v] = (np.abs(w.imag) > rel_tol * len2) | (w.real < 0) | (w.real > len2)
     return out
+
+
+#: interior vertices tested at once (``bent_vertices``)
+BENT_CHUNK = 1 << 20
 
 
 def split_bent(net: StrandNet, runs: Runs, points: np.ndarray) -> Runs:

@@ -14,6 +14,7 @@ from freeform.engine.finish import FINISH_STEPS
 from freeform.engine.generators import delaunay
 from freeform.export.png import render_image, write_png
 from freeform.look import Look
+from freeform.render import png
 from freeform.render.png import read_png
 from freeform.render.stamped import STAMP_FRACTION, STAMP_TOLERANCE
 
@@ -34,7 +35,8 @@ def _stages(got) -> list[str]:
 
 
 def test_a_render_reports_finish_compose_draw_png_in_order(design, ctx, tmp_path, monkeypatch):
-    monkeypatch.setattr(offscreen, "PNG_ROW_BYTES", 4 * SIZE[0] * 16)  # 16 rows at a time
+    monkeypatch.setattr(png, "FILTER_BYTES", 4 * SIZE[0] * 8)  # the writer: 8 rows at once
+    monkeypatch.setattr(offscreen, "PNG_ROW_BYTES", 4 * SIZE[0] * 16)  # fed 16 rows at a time
     got = []
     with EP.listening(lambda *a: got.append(a)):
         write_png(design, Look(finish="rosettes"), tmp_path / "a.png", SIZE, tile=64, ctx=ctx)
@@ -52,7 +54,8 @@ def test_a_render_reports_finish_compose_draw_png_in_order(design, ctx, tmp_path
 def test_a_tiled_png_written_by_rows_equals_the_untiled_image(design, ctx, tmp_path, monkeypatch):
     look = Look(finish="rosettes")
     whole = render_image(design, look, SIZE, ctx=ctx)  # one tile: the image is smaller
-    monkeypatch.setattr(offscreen, "PNG_ROW_BYTES", 4 * SIZE[0] * 7)
+    monkeypatch.setattr(png, "FILTER_BYTES", 4 * SIZE[0] * 3)
+    monkeypatch.setattr(offscreen, "PNG_ROW_BYTES", 4 * SIZE[0] * 7)  # two filter chunks
     write_png(design, look, tmp_path / "t.png", SIZE, tile=37, ctx=ctx)
     tiled = read_png(tmp_path / "t.png")
     # the encoder fed a few rows at a time writes the image it was given, exactly
@@ -62,6 +65,16 @@ def test_a_tiled_png_written_by_rows_equals_the_untiled_image(design, ctx, tmp_p
     diff = np.abs(tiled.astype(int) - whole).max(axis=-1)
     assert tiled.shape == whole.shape
     assert (diff > STAMP_TOLERANCE).mean() <= STAMP_FRACTION, diff.max()
+
+
+def test_feeding_the_encoder_by_rows_writes_the_same_bytes(design, ctx, tmp_path, monkeypatch):
+    look = Look(finish="rosettes")
+    monkeypatch.setattr(png, "FILTER_BYTES", 4 * SIZE[0] * 5)
+    monkeypatch.setattr(png, "_CHUNK_BYTES", 256)  # IDAT chunks cut where deflate gives out
+    write_png(design, look, tmp_path / "band.png", SIZE, tile=64, ctx=ctx)  # whole bands
+    monkeypatch.setattr(offscreen, "PNG_ROW_BYTES", 4 * SIZE[0] * 12)  # 10 rows at a time
+    write_png(design, look, tmp_path / "rows.png", SIZE, tile=64, ctx=ctx)
+    assert (tmp_path / "band.png").read_bytes() == (tmp_path / "rows.png").read_bytes()
 
 
 def test_a_layer_prepared_for_one_frame_refuses_another(design, ctx):
