@@ -42,6 +42,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from .finish_walks import join_at_tips, split_pieces
 from .progress import report
 from .strands import PETAL, STAR
 
@@ -314,54 +315,30 @@ def _region(anchor, has_seg, lf, rf, G) -> np.ndarray:
 
 def _pieces(st, seg_keep, nxt, strand, face_keep, rosettes) -> Pared:
     """Split every strand into its maximal stretches of kept segments, join pieces that both
-    end at one crossing (a petal's tip, rule 4) and remap the crossings."""
+    end at one crossing (a petal's tip, rule 4) and remap the crossings (the walks compiled:
+    :mod:`.finish_walks`)."""
     ptr, closed = st.ptr, st.closed
     P = len(st.ids)
     prev_keep = np.zeros(P, bool)
     prev_keep[nxt[seg_keep]] = True
     kept_vertex = seg_keep | prev_keep
-    pieces: list[np.ndarray] = []
-    rings: list[bool] = []
-    for s in range(len(closed)):
-        lo, hi = int(ptr[s]), int(ptr[s + 1])
-        if hi == lo or not kept_vertex[lo:hi].any():
-            continue
-        k = seg_keep[lo:hi]
-        n = hi - lo
-        if closed[s] and k.all():
-            pieces.append(np.arange(lo, hi))
-            rings.append(True)
-            continue
-        # start after a dropped segment (closed) or at the strand's start (open)
-        start = int(np.flatnonzero(~k)[0]) + 1 if closed[s] else 0
-        order = (np.arange(n) + start) % n if closed[s] else np.arange(n)
-        i = 0
-        while i < n:
-            if not k[order[i]]:
-                i += 1
-                continue
-            j = i
-            while j < n and k[order[j]]:
-                j += 1
-            # segments order[i..j-1] are kept: vertices order[i..j] (j wraps for closed)
-            idx = order[np.arange(i, j + 1) % n] if closed[s] else order[i : j + 1]
-            pieces.append(lo + idx)
-            rings.append(False)
-            i = j
+    src, starts, rings = split_pieces(
+        np.asarray(ptr, np.int64), np.asarray(closed, np.bool_), seg_keep, kept_vertex
+    )
     report("finish", 4, FINISH_STEPS, "steps")
-    pieces, rings, joined = _join_at_tips(st, pieces, rings)
-    source = np.concatenate(pieces) if pieces else np.zeros(0, np.int64)
-    lens = np.array([len(q) for q in pieces], np.int64)
-    new_ptr = np.concatenate([[0], np.cumsum(lens)]).astype(np.int64)
+    over_v = (ptr[st.over[:, 0]] + st.over[:, 1]).astype(np.int64)
+    under_v = (ptr[st.under[:, 0]] + st.under[:, 1]).astype(np.int64)
+    # pieces of two strands that both end at one crossing (a petal's tip: the strands crossed
+    # there and ran on into the fringe) become one piece that turns at that vertex, so the
+    # tip is mitred like a star point instead of two butt ends laid over each other
+    source, new_ptr, new_closed, joined = join_at_tips(src, starts, rings, over_v, under_v, P)
+    lens = np.diff(new_ptr)
     piece = np.repeat(np.arange(len(lens)), lens)
     where = np.full((P, 2), -1, np.int64)  # old vertex -> [piece, k]
     where[source, 0] = piece
     where[source, 1] = np.arange(len(source)) - new_ptr[piece]
-    over_v = ptr[st.over[:, 0]] + st.over[:, 1]
-    under_v = ptr[st.under[:, 0]] + st.under[:, 1]
     ok = (where[over_v, 0] >= 0) & (where[under_v, 0] >= 0)
     over, under = where[over_v[ok]], where[under_v[ok]]
-    new_closed = np.asarray(rings, bool)
 
     def at_end(w):
         n = lens[w[:, 0]]
@@ -382,74 +359,6 @@ def _pieces(st, seg_keep, nxt, strand, face_keep, rosettes) -> Pared:
         under=under2,
         rosettes=rosettes,
     )
-
-
-def _join_at_tips(st, pieces, rings):
-    """Pieces of two strands that both end at one crossing (a petal's tip: the strands crossed
-    there and ran on into the fringe) become one piece that turns at that vertex, so the tip
-    is mitred like a star point instead of two butt ends laid over each other. Returns the
-    pieces, their ring flags and the strand vertices (kept ones) where pieces were joined."""
-    ptr = st.ptr
-    end_of: dict[int, tuple[int, int]] = {}  # strand vertex at a piece end -> (piece, 0 | 1)
-    for i, q in enumerate(pieces):
-        if not rings[i]:
-            end_of[int(q[0])] = (i, 0)
-            end_of[int(q[-1])] = (i, 1)
-    link: dict[tuple[int, int], tuple[int, int]] = {}
-    joined = []
-    for c in range(len(st.over)):
-        vo = int(ptr[st.over[c, 0]] + st.over[c, 1])
-        vu = int(ptr[st.under[c, 0]] + st.under[c, 1])
-        eo, eu = end_of.get(vo), end_of.get(vu)
-        if eo is None or eu is None or eo[0] == eu[0] or eo in link or eu in link:
-            continue
-        link[eo], link[eu] = eu, eo
-        joined.append(vo)
-    if not link:
-        return pieces, rings, np.zeros(0, np.int64)
-    done = np.zeros(len(pieces), bool)
-    out, out_rings = [], []
-
-    def walk(i, enter_end):  # traverse from piece i entered at enter_end, chain onward
-        chain, ring = [], False
-        while True:
-            done[i] = True
-            q = pieces[i] if enter_end == 0 else pieces[i][::-1]
-            chain.append(q if not chain else q[1:])  # the joint vertex is listed once
-            nxt = link.get((i, 1 - enter_end))
-            if nxt is None:
-                break
-            if done[nxt[0]]:
-                ring = nxt[0] == chain_start
-                break
-            i, enter_end = nxt
-        return np.concatenate(chain), ring
-
-    for i in range(len(pieces)):  # chains from a free end first, then the loops
-        if done[i] or rings[i]:
-            continue
-        for e in (0, 1):
-            if (i, e) not in link:
-                chain_start = i
-                q, ring = walk(i, e)
-                out.append(q)
-                out_rings.append(False)
-                break
-    for i in range(len(pieces)):
-        if done[i]:
-            continue
-        if rings[i]:
-            done[i] = True
-            out.append(pieces[i])
-            out_rings.append(True)
-            continue
-        chain_start = i
-        q, ring = walk(i, 0)
-        if ring:  # the loop closes at the start: drop the repeated first vertex
-            q = q[:-1]
-        out.append(q)
-        out_rings.append(ring)
-    return out, out_rings, np.asarray(joined, np.int64)
 
 
 __all__ = [
