@@ -102,15 +102,16 @@ class Renderer:
             self._fullscreen[key] = self.ctx.vertex_array(prog, [])
         return self._fullscreen[key]
 
-    def prepare(self, scene: Scene, tables=None) -> PreparedScene:
+    def prepare(self, scene: Scene, tables=None, one_frame: bool = False) -> PreparedScene:
         """Upload every layer of ``scene`` (``tables``: each layer's ``render.tables.
-        LayerTables``, computed beforehand; None: computed here)."""
+        LayerTables``, computed beforehand; None: computed here). ``one_frame``: the scene's
+        own points only, never another frame (an off-screen image: less memory)."""
         anchor = scene.anchor()
         layers = []
         tables = tables or [None] * len(scene.layers)
         try:
             for layer, t in zip(scene.layers, tables, strict=True):
-                layers.append(_PreparedPattern(self, as_pattern(layer), anchor, t))
+                layers.append(_PreparedPattern(self, as_pattern(layer), anchor, t, one_frame))
         except BaseException:
             for prepared in layers:
                 prepared.release()

@@ -24,6 +24,7 @@ from freeform.memory import trim
 from freeform.render.context import headless_context
 from freeform.render.errors import RenderError
 from freeform.render.gpu import Renderer, Target
+from freeform.render.pattern import PatternLayer
 from freeform.render.png import PngWriter, filter_rows
 from freeform.render.scene import Scene
 from freeform.render.view import Tile, View, fit_view
@@ -32,6 +33,11 @@ from freeform.render.view import Tile, View, fit_view
 DEFAULT_TILE = 4096
 #: Most bytes of one band of tiles held on the CPU (rows are fewer for very wide images).
 BAND_BYTES = 256 * 2**20
+#: a scene of more primitives is drawn in tiles of at most BIG_TILE: llvmpipe bins every
+#: primitive a tile holds before it rasterises them, and with a 4× MSAA target of 4096² a
+#: 100,000-point design's tile held ~1 GB (2048²: a quarter, for ~10 % more time)
+BIG_PRIMITIVES = 5_000_000
+BIG_TILE = 2048
 #: bytes of (RGBA) pixels handed to the PNG encoder at once
 PNG_ROW_BYTES = 16 * 2**20
 
@@ -61,6 +67,15 @@ def unpremultiply(rgba: np.ndarray) -> np.ndarray:
         rgb = np.where(a[..., None] > 0, rgba[..., :3] * (255.0 / a[..., None]), 0.0)
     rgba[..., :3] = np.clip(np.round(rgb), 0, 255).astype(np.uint8)
     return rgba
+
+
+def scene_primitives(scene) -> int:
+    """Runs and face vertices of a scene's pattern layers (what a tile's draw bins)."""
+    n = 0
+    for layer in getattr(scene, "layers", ()):
+        if isinstance(layer, PatternLayer):  # (other layers: a few explicit lines or faces)
+            n += layer.runs.count + (len(layer.faces.ids) if layer.faces is not None else 0)
+    return n
 
 
 def resolve_view(scene: Scene, size: tuple[int, int], view: View | None, margin: float) -> View:
@@ -93,6 +108,8 @@ def iter_bands(
     width, height = (int(s) for s in size)
     view = resolve_view(scene, (width, height), view, margin)
     info = ctx.info
+    if tile is None and scene_primitives(scene) > BIG_PRIMITIVES:
+        tile = min(default_tile(ctx), BIG_TILE)
     tile = min(
         int(tile or default_tile(ctx)),
         int(info["GL_MAX_RENDERBUFFER_SIZE"]),
@@ -129,10 +146,8 @@ def iter_bands(
             return
         trim()  # what building the structure and the scene freed, back to the kernel
         report("draw", 0, len(tiles), "tiles")
-        with renderer.prepare(scene) as prepared:
-            for layer in prepared.layers:  # drawn once: no other frame will be uploaded
-                layer.drop_frame_tables()
-            trim()  # the upload's temporaries and those tables
+        with renderer.prepare(scene, one_frame=True) as prepared:  # drawn once: less kept
+            trim()  # the upload's temporaries
             done = 0
             for band in _bands(tiles, width):
                 for t, out in band:

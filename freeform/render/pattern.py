@@ -49,6 +49,7 @@ from freeform.render.thin_bands import ThinBands
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64
+UPLOAD_ROWS = 1 << 20  # run rows gathered and uploaded at once (drawn once: copies aside)
 
 
 @dataclass(frozen=True)
@@ -280,11 +281,16 @@ class _PreparedPattern(Copies, ThinBands):
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
 
-    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None):
-        # tables: the layer's ``render.tables.LayerTables``, computed beforehand (off the
-        # render thread); None computes them here
+    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None,
+                 one_frame: bool = False):  # fmt: skip
+        # tables: the ``render.tables.LayerTables``, computed beforehand (off the render thread)
+        # or None; one_frame: an image of the layer's own points only (see drop_frame_tables)
         own = tables is None  # tables made here: their triangulation is ours (no copy)
         tables = layer_tables(layer) if own else tables
+        gather, flags, k, faces = tables.gather, tables.flags, tables.k, tables.faces
+        keep, fov = tables.keep, tables.face_of_vertex
+        triangles = None if faces is None else tables._triangles if own else tables.triangles
+        del tables  # (one frame: the base rows go as soon as they are split, before any buffer)
         self.ctx = renderer.ctx
         self.layer = layer
         self.anchor = complex(anchor[0], anchor[1])
@@ -311,15 +317,20 @@ class _PreparedPattern(Copies, ThinBands):
             self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
             if self.union:
                 self.comp = renderer.program("fullscreen.vert", "composite.frag", {})
-            self._base = (tables.gather, tables.flags)
-            self._use_tables(tables.gather, tables.flags, tables.k)
-        self.faces = tables.faces
-        self._face_keep = tables.keep
+            self._base = (gather, flags)
+            if one_frame:
+                bent = np.flatnonzero(bent_vertices(layer.runs, layer.net.ids, layer.points))
+                if len(bent):  # (k: made for the split rows)
+                    gather, flags = split_rows(layer.net, layer.runs, gather, flags, bent)
+                    k = None
+                self._bent_key, self._base = bent.tobytes(), None
+            self._use_tables(gather, flags, k)
+        self.faces, self._face_keep = faces, keep
         if self.faces is not None:
             self.fill_prog = renderer.program("fill.vert", "fill.frag", copies)
-            self._face_of_vertex = tables.face_of_vertex
+            self._face_of_vertex = fov
             self.fill_col = self._own(self.ctx.buffer(self._vertex_colors(self.faces.colors)))
-            self.triangles = tables._triangles if own else tables.triangles
+            self.triangles = triangles
             self._tri_count = len(self.triangles.tri)  # fixed: m − 2 slots a face
             self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(self.faces.ids), 8)))
             self.fill_ibo = self._own(
@@ -338,13 +349,15 @@ class _PreparedPattern(Copies, ThinBands):
                     index_element_size=4,
                 )
             )
-        del tables  # the big tables now live on the GPU (and in self.gather / _base)
-        self.set_points(layer.points, check=True)
+        del gather, flags, k, faces, fov, triangles  # on the GPU now (and in self.gather ...)
+        if not one_frame:
+            return self.set_points(layer.points, check=True)
+        self._upload(np.asarray(layer.points, dtype=np.complex128))  # (split above)
+        self.drop_frame_tables()
 
     def drop_frame_tables(self) -> None:
-        """Free the CPU tables that only another frame's upload needs (the runs' gather rows
-        and bent splits, the triangulation following the points): for a drawing of one frame
-        (``offscreen``: at 100,000 points they are ~0.9 GB); ``set_frame`` is refused after."""
+        """Free the tables only another frame's upload needs (gather rows, bent splits, the
+        triangulation following the points; ~0.9 GB at 100,000 points): no set_frame after."""
         self._dropped = True
         self.gather = self._base = self.triangles = self._face_of_vertex = None
         self._bent_tables = {}
@@ -436,8 +449,17 @@ class _PreparedPattern(Copies, ThinBands):
                         self._bent_tables[key] = tables
                     self._bent_key = key
                     self._use_tables(*tables)
-            if self.count:  # numpy arrays go to GL as they are (no bytes copy)
-                self.run_buf.write(self._per_vertex(np.take(rel, self.gather)))
+        self._upload(points, rel)
+
+    def _upload(self, points: np.ndarray, rel: np.ndarray | None = None) -> None:
+        """The coordinates of the runs in use and of the faces, to their buffers."""
+        if rel is None:
+            rel = (points - self.anchor).astype(np.complex64)
+        if self.stroke is not None and self.count:  # numpy arrays go to GL as they are,
+            step = UPLOAD_ROWS if self.copy_buf is None else self.count  # by rows
+            for lo in range(0, self.count, step):
+                rows = self._per_vertex(np.take(rel, self.gather[lo : lo + step]))
+                self.run_buf.write(rows, offset=rows[0].nbytes * lo)
         if self.faces is not None:
             zf = rel[self.faces.ids]
             if self.triangles.update(zf, lambda: points[self.faces.ids]):
