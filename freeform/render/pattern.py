@@ -31,6 +31,7 @@ Faces and their triangulation: ``faces.py``; the runs' instance tables: ``instan
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Literal
 
 import moderngl
@@ -43,13 +44,12 @@ from freeform.render.faces import FaceFill
 from freeform.render.instances import quad_indices, split_rows
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
-from freeform.render.tables import layer_tables, width_factors
+from freeform.render.tables import layer_tables, width_factors, write_by_rows, write_triangles
 from freeform.render.target import Frame, set_uniform
 from freeform.render.thin_bands import ThinBands
 
 #: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
 MAX_FILLS = 64
-UPLOAD_ROWS = 1 << 20  # run rows gathered and uploaded at once (drawn once: copies aside)
 
 
 @dataclass(frozen=True)
@@ -329,14 +329,15 @@ class _PreparedPattern(Copies, ThinBands):
         if self.faces is not None:
             self.fill_prog = renderer.program("fill.vert", "fill.frag", copies)
             self._face_of_vertex = fov
-            self.fill_col = self._own(self.ctx.buffer(self._vertex_colors(self.faces.colors)))
+            self.fill_col = self._own(self.ctx.buffer(reserve=max(16 * len(fov), 16)))
+            write_by_rows(self.fill_col, partial(self._vertex_colors, faces.colors), len(fov))
             self.triangles = triangles
             self._tri_count = len(self.triangles.tri)  # fixed: m − 2 slots a face
             self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(self.faces.ids), 8)))
             self.fill_ibo = self._own(
                 self.ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12))
             )
-            self.fill_ibo.write(self.triangles.tri.astype(np.uint32))
+            write_triangles(self.fill_ibo, self.triangles.tri)
             self.fill_vao = self._own(
                 self.ctx.vertex_array(
                     self.fill_prog,
@@ -404,12 +405,12 @@ class _PreparedPattern(Copies, ThinBands):
             k = width_factors(self.layer, gather) if k is None else k
             self.k_buf.write(self._per_vertex(k))
 
-    def _vertex_colors(self, colors: np.ndarray) -> np.ndarray:
+    def _vertex_colors(self, colors: np.ndarray, lo: int = 0, hi: int | None = None):
         """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
-        row per face, then gathered)."""
+        row per face, then gathered), or of face vertices ``lo … hi − 1``."""
         col = np.asarray(colors, dtype=np.float32).reshape(-1, 4).copy()
         col[:, :3] *= col[:, 3:]
-        return np.take(col, self._face_of_vertex, axis=0)
+        return np.take(col, self._face_of_vertex[lo:hi], axis=0)
 
     def set_frame(self, points: np.ndarray, colors=None, check: bool = True) -> bool:
         """Upload another frame: coordinates (``set_points``) and, if given, new face colours
@@ -455,15 +456,14 @@ class _PreparedPattern(Copies, ThinBands):
         """The coordinates of the runs in use and of the faces, to their buffers."""
         if rel is None:
             rel = (points - self.anchor).astype(np.complex64)
-        if self.stroke is not None and self.count:  # numpy arrays go to GL as they are,
-            step = UPLOAD_ROWS if self.copy_buf is None else self.count  # by rows
-            for lo in range(0, self.count, step):
-                rows = self._per_vertex(np.take(rel, self.gather[lo : lo + step]))
-                self.run_buf.write(rows, offset=rows[0].nbytes * lo)
+        if self.stroke is not None and self.count:  # numpy arrays go to GL as they are
+            rows = lambda lo, hi: self._per_vertex(np.take(rel, self.gather[lo:hi]))  # noqa: E731
+            step = 1 << 20 if self.copy_buf is None else self.count  # (copies: per_vertex)
+            write_by_rows(self.run_buf, rows, self.count, step)
         if self.faces is not None:
             zf = rel[self.faces.ids]
             if self.triangles.update(zf, lambda: points[self.faces.ids]):
-                self.fill_ibo.write(self.triangles.tri.astype(np.uint32))
+                write_triangles(self.fill_ibo, self.triangles.tri)
             self.fill_pos.write(zf)
 
     def draw(self, renderer, frame: Frame) -> None:

@@ -72,4 +72,20 @@ def layer_tables(layer) -> LayerTables:
     return LayerTables(gather, flags, k, faces, keep, fov, tri)
 
 
-__all__ = ["LayerTables", "layer_tables", "width_factors"]
+def write_by_rows(buf, rows, n: int, step: int = 1 << 20) -> None:
+    """Write ``rows(lo, hi)`` (an array of rows lo … hi − 1 of a table of ``n``) into the GL
+    buffer ``buf`` one slice at a time, each after the last: the gathered temporaries stay a
+    slice, not a table (the run and face tables of 100,000 points are hundreds of MB)."""
+    offset = 0
+    for lo in range(0, n, step):
+        part = rows(lo, min(n, lo + step))
+        buf.write(part, offset=offset)
+        offset += part.nbytes
+
+
+def write_triangles(buf, tri: np.ndarray) -> None:
+    """A triangulation's ``(N, 3)`` vertex indices into an index buffer, as uint32."""
+    write_by_rows(buf, lambda lo, hi: tri[lo:hi].astype(np.uint32), len(tri))
+
+
+__all__ = ["LayerTables", "layer_tables", "width_factors", "write_by_rows", "write_triangles"]
