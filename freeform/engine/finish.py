@@ -96,6 +96,13 @@ def _segments(st) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _face_of_half_edges(st, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """The face to the left of each half-edge u → v (point ids), -1 where there is none."""
+    return _faces_of_half_edges(st, [(u, v)])[0]
+
+
+def _faces_of_half_edges(st, pairs) -> list[np.ndarray]:
+    """:func:`_face_of_half_edges` of every ``(u, v)`` in ``pairs``, the faces' edges sorted
+    once. The queries are sorted too: a search in sorted order walks the table once, where
+    queries in strand order jump about it (at 100,000 points, 5.6 s of the finish's 17)."""
     fp, fid = st.face_ptr, st.face_ids
     m = np.diff(fp)
     face = np.repeat(np.arange(len(m)), m)
@@ -105,11 +112,18 @@ def _face_of_half_edges(st, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     keys = fid * big + fid[nxt]
     order = np.argsort(keys, kind="stable")
     sk = keys[order]
-    q = u * big + v
-    pos = np.minimum(np.searchsorted(sk, q), max(len(sk) - 1, 0))
-    hit = (len(sk) > 0) & (u >= 0) & (v >= 0)
-    hit = hit & (sk[pos] == q) if len(sk) else np.zeros(len(q), bool)
-    return np.where(hit, face[order[pos]] if len(sk) else -1, -1)
+    out = []
+    for u, v in pairs:
+        q = u * big + v
+        if not len(sk):
+            out.append(np.full(len(q), -1, np.int64))
+            continue
+        qo = np.argsort(q)
+        pos = np.minimum(np.searchsorted(sk, q[qo]), len(sk) - 1)
+        found = np.empty(len(q), np.int64)
+        found[qo] = np.where(sk[pos] == q[qo], face[order[pos]], -1)
+        out.append(np.where((u >= 0) & (v >= 0), found, -1))
+    return out
 
 
 def face_polygon(structure) -> np.ndarray:
@@ -264,8 +278,8 @@ def _pare(structure) -> Pared:
     whole, rosettes = whole_rosette_faces(structure)
     nxt, nxt_id, strand = _segments(st)
     has_seg = nxt >= 0
-    left = _face_of_half_edges(st, np.where(has_seg, st.ids, -1), nxt_id)
-    right = _face_of_half_edges(st, nxt_id, np.where(has_seg, st.ids, -1))
+    here = np.where(has_seg, st.ids, -1)
+    left, right = _faces_of_half_edges(st, [(here, nxt_id), (nxt_id, here)])
     out = G
     lf, rf = np.where(left >= 0, left, out), np.where(right >= 0, right, out)
     report("finish", 1, FINISH_STEPS, "steps")

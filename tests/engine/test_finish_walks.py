@@ -179,3 +179,32 @@ def test_the_compiled_pieces_equal_the_loops(n, seed):
     for name, value in ref.items():
         got = getattr(new, name)
         assert got.shape == np.shape(value) and np.array_equal(got, value), name
+
+
+def _reference_face_of_half_edges(st, u, v):
+    """engine.finish._face_of_half_edges as it was (queries searched in their own order)."""
+    fp, fid = st.face_ptr, st.face_ids
+    m = np.diff(fp)
+    face = np.repeat(np.arange(len(m)), m)
+    nxt = np.arange(len(fid)) + 1
+    nxt[fp[1:][m > 0] - 1] = fp[:-1][m > 0]
+    big = int(max(fid.max(initial=0), st.ids.max(initial=0))) + 1
+    keys = fid * big + fid[nxt]
+    order = np.argsort(keys, kind="stable")
+    sk = keys[order]
+    q = u * big + v
+    pos = np.minimum(np.searchsorted(sk, q), max(len(sk) - 1, 0))
+    hit = (len(sk) > 0) & (u >= 0) & (v >= 0)
+    hit = hit & (sk[pos] == q) if len(sk) else np.zeros(len(q), bool)
+    return np.where(hit, face[order[pos]] if len(sk) else -1, -1)
+
+
+@pytest.mark.parametrize(("n", "seed"), SEEDS[:3], ids=[f"{n}-{s}" for n, s in SEEDS[:3]])
+def test_the_faces_beside_the_segments_are_as_before(n, seed):
+    st = build_design(delaunay(n, seed, "blue")).structure.strands
+    _, nxt_id, _ = finish._segments(st)
+    here = np.where(nxt_id >= 0, st.ids, -1)
+    left, right = finish._faces_of_half_edges(st, [(here, nxt_id), (nxt_id, here)])
+    assert (left >= 0).any() and (right >= 0).any() and (left < 0).any()
+    assert np.array_equal(left, _reference_face_of_half_edges(st, here, nxt_id))
+    assert np.array_equal(right, _reference_face_of_half_edges(st, nxt_id, here))
