@@ -89,3 +89,22 @@ def test_a_layer_prepared_for_one_frame_refuses_another(design, ctx):
         assert layer.gather is None and layer.triangles is None
         with pytest.raises(RenderError, match="one frame"):
             layer.set_points(scene.layers[0].points)
+
+
+@pytest.mark.parametrize("style", ["interlaced", "filled", "lines"])
+def test_a_layer_prepared_for_one_frame_draws_the_same_pixels(design, ctx, style):
+    from freeform.render.compose import scene_for
+    from freeform.render.gpu import Target
+    from freeform.render.view import fit_view
+
+    scene = scene_for(design, Look(style=style, finish="rosettes"))
+    view = fit_view(scene.world_bounds(), SIZE, 0.05, scene.pad_px())
+    renderer = offscreen.renderer_for(ctx)
+    images = []
+    for one_frame in (False, True):
+        target = Target.offscreen(ctx, SIZE, 4)
+        with renderer.prepare(scene, one_frame=one_frame) as prepared:
+            renderer.draw(prepared, view, None, target)
+            images.append(target.read(*SIZE))
+        target.release()
+    assert images[0].any() and np.array_equal(images[0], images[1])
