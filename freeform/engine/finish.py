@@ -42,7 +42,12 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from .finish_walks import join_at_tips, split_pieces
+from .progress import report
 from .strands import PETAL, STAR
+
+#: the steps of ``_pare`` reported as the "finish" stage
+FINISH_STEPS = 5
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,6 +96,13 @@ def _segments(st) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _face_of_half_edges(st, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """The face to the left of each half-edge u → v (point ids), -1 where there is none."""
+    return _faces_of_half_edges(st, [(u, v)])[0]
+
+
+def _faces_of_half_edges(st, pairs) -> list[np.ndarray]:
+    """:func:`_face_of_half_edges` of every ``(u, v)`` in ``pairs``, the faces' edges sorted
+    once. The queries are sorted too: a search in sorted order walks the table once, where
+    queries in strand order jump about it (at 100,000 points, 5.6 s of the finish's 17)."""
     fp, fid = st.face_ptr, st.face_ids
     m = np.diff(fp)
     face = np.repeat(np.arange(len(m)), m)
@@ -100,11 +112,18 @@ def _face_of_half_edges(st, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     keys = fid * big + fid[nxt]
     order = np.argsort(keys, kind="stable")
     sk = keys[order]
-    q = u * big + v
-    pos = np.minimum(np.searchsorted(sk, q), max(len(sk) - 1, 0))
-    hit = (len(sk) > 0) & (u >= 0) & (v >= 0)
-    hit = hit & (sk[pos] == q) if len(sk) else np.zeros(len(q), bool)
-    return np.where(hit, face[order[pos]] if len(sk) else -1, -1)
+    out = []
+    for u, v in pairs:
+        q = u * big + v
+        if not len(sk):
+            out.append(np.full(len(q), -1, np.int64))
+            continue
+        qo = np.argsort(q)
+        pos = np.minimum(np.searchsorted(sk, q[qo]), len(sk) - 1)
+        found = np.empty(len(q), np.int64)
+        found[qo] = np.where(sk[pos] == q[qo], face[order[pos]], -1)
+        out.append(np.where((u >= 0) & (v >= 0), found, -1))
+    return out
 
 
 def face_polygon(structure) -> np.ndarray:
@@ -255,17 +274,20 @@ def clean_silhouette(rosettes: np.ndarray, contacts: np.ndarray) -> np.ndarray:
 def _pare(structure) -> Pared:
     st = structure.strands
     G = st.n_faces
+    report("finish", 0, FINISH_STEPS, "steps")
     whole, rosettes = whole_rosette_faces(structure)
     nxt, nxt_id, strand = _segments(st)
     has_seg = nxt >= 0
-    left = _face_of_half_edges(st, np.where(has_seg, st.ids, -1), nxt_id)
-    right = _face_of_half_edges(st, nxt_id, np.where(has_seg, st.ids, -1))
+    here = np.where(has_seg, st.ids, -1)
+    left, right = _faces_of_half_edges(st, [(here, nxt_id), (nxt_id, here)])
     out = G
     lf, rf = np.where(left >= 0, left, out), np.where(right >= 0, right, out)
+    report("finish", 1, FINISH_STEPS, "steps")
     # rule 2b: a clean silhouette. Rosettes touch through filler faces the region keeps
     # (rule 3), which depends on the rosettes kept: peel and recompute until nothing changes
     # (each round keeps a subset of the last, so this ends)
     contacts = rosette_contacts(structure, whole, left, right)
+    report("finish", 2, FINISH_STEPS, "steps")
     of_face = face_rosette(structure)
     keep_r = np.ones(len(rosettes), bool)
     while True:
@@ -278,9 +300,12 @@ def _pare(structure) -> Pared:
             break
         keep_r = new
     rosettes = rosettes[keep_r]
+    report("finish", 3, FINISH_STEPS, "steps")
     keep_ext = np.r_[face_keep, False]
     seg_keep = has_seg & (keep_ext[lf] | keep_ext[rf])
-    return _pieces(st, seg_keep, nxt, strand, face_keep, rosettes)
+    pared = _pieces(st, seg_keep, nxt, strand, face_keep, rosettes)
+    report("finish", FINISH_STEPS, FINISH_STEPS, "steps")
+    return pared
 
 
 def _both(contacts: np.ndarray, rosettes: np.ndarray, keep_r: np.ndarray) -> np.ndarray:
@@ -304,53 +329,30 @@ def _region(anchor, has_seg, lf, rf, G) -> np.ndarray:
 
 def _pieces(st, seg_keep, nxt, strand, face_keep, rosettes) -> Pared:
     """Split every strand into its maximal stretches of kept segments, join pieces that both
-    end at one crossing (a petal's tip, rule 4) and remap the crossings."""
+    end at one crossing (a petal's tip, rule 4) and remap the crossings (the walks compiled:
+    :mod:`.finish_walks`)."""
     ptr, closed = st.ptr, st.closed
     P = len(st.ids)
     prev_keep = np.zeros(P, bool)
     prev_keep[nxt[seg_keep]] = True
     kept_vertex = seg_keep | prev_keep
-    pieces: list[np.ndarray] = []
-    rings: list[bool] = []
-    for s in range(len(closed)):
-        lo, hi = int(ptr[s]), int(ptr[s + 1])
-        if hi == lo or not kept_vertex[lo:hi].any():
-            continue
-        k = seg_keep[lo:hi]
-        n = hi - lo
-        if closed[s] and k.all():
-            pieces.append(np.arange(lo, hi))
-            rings.append(True)
-            continue
-        # start after a dropped segment (closed) or at the strand's start (open)
-        start = int(np.flatnonzero(~k)[0]) + 1 if closed[s] else 0
-        order = (np.arange(n) + start) % n if closed[s] else np.arange(n)
-        i = 0
-        while i < n:
-            if not k[order[i]]:
-                i += 1
-                continue
-            j = i
-            while j < n and k[order[j]]:
-                j += 1
-            # segments order[i..j-1] are kept: vertices order[i..j] (j wraps for closed)
-            idx = order[np.arange(i, j + 1) % n] if closed[s] else order[i : j + 1]
-            pieces.append(lo + idx)
-            rings.append(False)
-            i = j
-    pieces, rings, joined = _join_at_tips(st, pieces, rings)
-    source = np.concatenate(pieces) if pieces else np.zeros(0, np.int64)
-    lens = np.array([len(q) for q in pieces], np.int64)
-    new_ptr = np.concatenate([[0], np.cumsum(lens)]).astype(np.int64)
+    src, starts, rings = split_pieces(
+        np.asarray(ptr, np.int64), np.asarray(closed, np.bool_), seg_keep, kept_vertex
+    )
+    report("finish", 4, FINISH_STEPS, "steps")
+    over_v = (ptr[st.over[:, 0]] + st.over[:, 1]).astype(np.int64)
+    under_v = (ptr[st.under[:, 0]] + st.under[:, 1]).astype(np.int64)
+    # pieces of two strands that both end at one crossing (a petal's tip: the strands crossed
+    # there and ran on into the fringe) become one piece that turns at that vertex, so the
+    # tip is mitred like a star point instead of two butt ends laid over each other
+    source, new_ptr, new_closed, joined = join_at_tips(src, starts, rings, over_v, under_v, P)
+    lens = np.diff(new_ptr)
     piece = np.repeat(np.arange(len(lens)), lens)
     where = np.full((P, 2), -1, np.int64)  # old vertex -> [piece, k]
     where[source, 0] = piece
     where[source, 1] = np.arange(len(source)) - new_ptr[piece]
-    over_v = ptr[st.over[:, 0]] + st.over[:, 1]
-    under_v = ptr[st.under[:, 0]] + st.under[:, 1]
     ok = (where[over_v, 0] >= 0) & (where[under_v, 0] >= 0)
     over, under = where[over_v[ok]], where[under_v[ok]]
-    new_closed = np.asarray(rings, bool)
 
     def at_end(w):
         n = lens[w[:, 0]]
@@ -371,74 +373,6 @@ def _pieces(st, seg_keep, nxt, strand, face_keep, rosettes) -> Pared:
         under=under2,
         rosettes=rosettes,
     )
-
-
-def _join_at_tips(st, pieces, rings):
-    """Pieces of two strands that both end at one crossing (a petal's tip: the strands crossed
-    there and ran on into the fringe) become one piece that turns at that vertex, so the tip
-    is mitred like a star point instead of two butt ends laid over each other. Returns the
-    pieces, their ring flags and the strand vertices (kept ones) where pieces were joined."""
-    ptr = st.ptr
-    end_of: dict[int, tuple[int, int]] = {}  # strand vertex at a piece end -> (piece, 0 | 1)
-    for i, q in enumerate(pieces):
-        if not rings[i]:
-            end_of[int(q[0])] = (i, 0)
-            end_of[int(q[-1])] = (i, 1)
-    link: dict[tuple[int, int], tuple[int, int]] = {}
-    joined = []
-    for c in range(len(st.over)):
-        vo = int(ptr[st.over[c, 0]] + st.over[c, 1])
-        vu = int(ptr[st.under[c, 0]] + st.under[c, 1])
-        eo, eu = end_of.get(vo), end_of.get(vu)
-        if eo is None or eu is None or eo[0] == eu[0] or eo in link or eu in link:
-            continue
-        link[eo], link[eu] = eu, eo
-        joined.append(vo)
-    if not link:
-        return pieces, rings, np.zeros(0, np.int64)
-    done = np.zeros(len(pieces), bool)
-    out, out_rings = [], []
-
-    def walk(i, enter_end):  # traverse from piece i entered at enter_end, chain onward
-        chain, ring = [], False
-        while True:
-            done[i] = True
-            q = pieces[i] if enter_end == 0 else pieces[i][::-1]
-            chain.append(q if not chain else q[1:])  # the joint vertex is listed once
-            nxt = link.get((i, 1 - enter_end))
-            if nxt is None:
-                break
-            if done[nxt[0]]:
-                ring = nxt[0] == chain_start
-                break
-            i, enter_end = nxt
-        return np.concatenate(chain), ring
-
-    for i in range(len(pieces)):  # chains from a free end first, then the loops
-        if done[i] or rings[i]:
-            continue
-        for e in (0, 1):
-            if (i, e) not in link:
-                chain_start = i
-                q, ring = walk(i, e)
-                out.append(q)
-                out_rings.append(False)
-                break
-    for i in range(len(pieces)):
-        if done[i]:
-            continue
-        if rings[i]:
-            done[i] = True
-            out.append(pieces[i])
-            out_rings.append(True)
-            continue
-        chain_start = i
-        q, ring = walk(i, 0)
-        if ring:  # the loop closes at the start: drop the repeated first vertex
-            q = q[:-1]
-        out.append(q)
-        out_rings.append(ring)
-    return out, out_rings, np.asarray(joined, np.int64)
 
 
 __all__ = [

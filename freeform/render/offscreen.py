@@ -18,11 +18,14 @@ from collections.abc import Iterator
 import moderngl
 import numpy as np
 
+from freeform.engine.progress import report
 from freeform.fileio import atomic_open
+from freeform.memory import trim
 from freeform.render.context import headless_context
 from freeform.render.errors import RenderError
 from freeform.render.gpu import Renderer, Target
-from freeform.render.png import PngWriter
+from freeform.render.pattern import PatternLayer
+from freeform.render.png import PngWriter, filter_rows
 from freeform.render.scene import Scene
 from freeform.render.view import Tile, View, fit_view
 
@@ -30,6 +33,13 @@ from freeform.render.view import Tile, View, fit_view
 DEFAULT_TILE = 4096
 #: Most bytes of one band of tiles held on the CPU (rows are fewer for very wide images).
 BAND_BYTES = 256 * 2**20
+#: a scene of more primitives is drawn in tiles of at most BIG_TILE: llvmpipe bins every
+#: primitive a tile holds before it rasterises them, and with a 4× MSAA target of 4096² a
+#: 100,000-point design's tile held ~1 GB (2048²: a quarter, for ~10 % more time)
+BIG_PRIMITIVES = 5_000_000
+BIG_TILE = 2048
+#: bytes of (RGBA) pixels handed to the PNG encoder at once
+PNG_ROW_BYTES = 16 * 2**20
 
 _renderers: weakref.WeakKeyDictionary[moderngl.Context, Renderer] = weakref.WeakKeyDictionary()
 
@@ -57,6 +67,15 @@ def unpremultiply(rgba: np.ndarray) -> np.ndarray:
         rgb = np.where(a[..., None] > 0, rgba[..., :3] * (255.0 / a[..., None]), 0.0)
     rgba[..., :3] = np.clip(np.round(rgb), 0, 255).astype(np.uint8)
     return rgba
+
+
+def scene_primitives(scene) -> int:
+    """Runs and face vertices of a scene's pattern layers (what a tile's draw bins)."""
+    n = 0
+    for layer in getattr(scene, "layers", ()):
+        if isinstance(layer, PatternLayer):  # (other layers: a few explicit lines or faces)
+            n += layer.runs.count + (len(layer.faces.ids) if layer.faces is not None else 0)
+    return n
 
 
 def resolve_view(scene: Scene, size: tuple[int, int], view: View | None, margin: float) -> View:
@@ -89,6 +108,8 @@ def iter_bands(
     width, height = (int(s) for s in size)
     view = resolve_view(scene, (width, height), view, margin)
     info = ctx.info
+    if tile is None and scene_primitives(scene) > BIG_PRIMITIVES:
+        tile = min(default_tile(ctx), BIG_TILE)
     tile = min(
         int(tile or default_tile(ctx)),
         int(info["GL_MAX_RENDERBUFFER_SIZE"]),
@@ -109,8 +130,6 @@ def iter_bands(
     tiles = view.tiles((target.size[0], target.size[1]))
     try:
         if stamped:
-            from freeform.engine.progress import report
-
             done = 0
             with (
                 renderer.prepare(scene.period_scene()) as prepared,
@@ -125,11 +144,17 @@ def iter_bands(
                     yield unpremultiply(band.pixels)
             report("wallpaper", done, len(tiles), "tiles")
             return
-        with renderer.prepare(scene) as prepared:
+        trim()  # what building the structure and the scene freed, back to the kernel
+        report("draw", 0, len(tiles), "tiles")
+        with renderer.prepare(scene, one_frame=True) as prepared:  # drawn once: less kept
+            trim()  # the upload's temporaries
+            done = 0
             for band in _bands(tiles, width):
                 for t, out in band:
                     renderer.draw(prepared, view, t, target)
                     out[:] = target.read(t.w, t.h)
+                    done += 1
+                    report("draw", done, len(tiles), "tiles")
                 yield unpremultiply(band.pixels)
     finally:
         target.release()
@@ -193,12 +218,20 @@ def render_png(
     """
     width, height = (int(s) for s in size)
     channels = 3 if rgb else 4
+    done = 0
     with atomic_open(path) as fh:
         writer = PngWriter(fh, width, height, channels, compress_level, text)
         for band in iter_bands(
             scene, (width, height), view=view, margin=margin, tile=tile, samples=samples, ctx=ctx
         ):
-            writer.write_rows(np.ascontiguousarray(band[..., :channels]))
+            # encoded a few rows at a time: the "png" stage reports as it goes (a band of
+            # 8000-pixel rows takes seconds to compress), and no RGB copy of a whole band
+            step = max(1, PNG_ROW_BYTES // (4 * width) // filter_rows(width, channels))
+            step *= filter_rows(width, channels)  # the writer's own grouping: the same bytes
+            for y in range(0, len(band), step):
+                writer.write_rows(np.ascontiguousarray(band[y : y + step, :, :channels]))
+                done += len(band[y : y + step])
+                report("png", done, height, "rows")
         writer.close()
 
 

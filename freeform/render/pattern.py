@@ -31,6 +31,7 @@ Faces and their triangulation: ``faces.py``; the runs' instance tables: ``instan
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Literal
 
 import moderngl
@@ -38,11 +39,12 @@ import numpy as np
 
 from freeform.render.band_widths import band_widths_px
 from freeform.render.copies import Copies
+from freeform.render.errors import RenderError
 from freeform.render.faces import FaceFill
 from freeform.render.instances import quad_indices, split_rows
 from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
 from freeform.render.scene import CAPS, Color, premultiplied, rgba
-from freeform.render.tables import layer_tables, width_factors
+from freeform.render.tables import layer_tables, width_factors, write_by_rows, write_triangles
 from freeform.render.target import Frame, set_uniform
 from freeform.render.thin_bands import ThinBands
 
@@ -279,14 +281,21 @@ class _PreparedPattern(Copies, ThinBands):
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
 
-    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None):
-        # tables: the layer's ``render.tables.LayerTables``, computed beforehand (off the
-        # render thread); None computes them here
-        tables = tables if tables is not None else layer_tables(layer)
+    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None,
+                 one_frame: bool = False):  # fmt: skip
+        # tables: the ``render.tables.LayerTables``, computed beforehand (off the render thread)
+        # or None; one_frame: an image of the layer's own points only (see drop_frame_tables)
+        own = tables is None  # tables made here: their triangulation is ours (no copy)
+        tables = layer_tables(layer) if own else tables
+        gather, flags, k, faces = tables.gather, tables.flags, tables.k, tables.faces
+        keep, fov = tables.keep, tables.face_of_vertex
+        triangles = None if faces is None else tables._triangles if own else tables.triangles
+        del tables  # (one frame: the base rows go as soon as they are split, before any buffer)
         self.ctx = renderer.ctx
         self.layer = layer
         self.anchor = complex(anchor[0], anchor[1])
         self._objs: list = []
+        self._dropped = False
         self.stroke = layer.stroke
         self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
         self.fill_vao = self.fill_pos = None
@@ -308,21 +317,27 @@ class _PreparedPattern(Copies, ThinBands):
             self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
             if self.union:
                 self.comp = renderer.program("fullscreen.vert", "composite.frag", {})
-            self._base = (tables.gather, tables.flags)
-            self._use_tables(tables.gather, tables.flags, tables.k)
-        self.faces = tables.faces
-        self._face_keep = tables.keep
+            self._base = (gather, flags)
+            if one_frame:
+                bent = np.flatnonzero(bent_vertices(layer.runs, layer.net.ids, layer.points))
+                if len(bent):  # (k: made for the split rows)
+                    gather, flags = split_rows(layer.net, layer.runs, gather, flags, bent)
+                    k = None
+                self._bent_key, self._base = bent.tobytes(), None
+            self._use_tables(gather, flags, k)
+        self.faces, self._face_keep = faces, keep
         if self.faces is not None:
             self.fill_prog = renderer.program("fill.vert", "fill.frag", copies)
-            self._face_of_vertex = tables.face_of_vertex
-            self.fill_col = self._own(self.ctx.buffer(self._vertex_colors(self.faces.colors)))
-            z = layer.points[self.faces.ids]
-            self.triangles = tables.triangles
-            self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(z), 8)))
+            self._face_of_vertex = fov
+            self.fill_col = self._own(self.ctx.buffer(reserve=max(16 * len(fov), 16)))
+            write_by_rows(self.fill_col, partial(self._vertex_colors, faces.colors), len(fov))
+            self.triangles = triangles
+            self._tri_count = len(self.triangles.tri)  # fixed: m − 2 slots a face
+            self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(self.faces.ids), 8)))
             self.fill_ibo = self._own(
                 self.ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12))
             )
-            self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
+            write_triangles(self.fill_ibo, self.triangles.tri)
             self.fill_vao = self._own(
                 self.ctx.vertex_array(
                     self.fill_prog,
@@ -335,7 +350,18 @@ class _PreparedPattern(Copies, ThinBands):
                     index_element_size=4,
                 )
             )
-        self.set_points(layer.points, check=True)
+        del gather, flags, k, faces, fov, triangles  # on the GPU now (and in self.gather ...)
+        if not one_frame:
+            return self.set_points(layer.points, check=True)
+        self._upload(np.asarray(layer.points, dtype=np.complex128))  # (split above)
+        self.drop_frame_tables()
+
+    def drop_frame_tables(self) -> None:
+        """Free the tables only another frame's upload needs (gather rows, bent splits, the
+        triangulation following the points; ~0.9 GB at 100,000 points): no set_frame after."""
+        self._dropped = True
+        self.gather = self._base = self.triangles = self._face_of_vertex = None
+        self._bent_tables = {}
 
     def _own(self, obj):
         self._objs.append(obj)
@@ -372,19 +398,19 @@ class _PreparedPattern(Copies, ThinBands):
                 self.ctx.vertex_array(self.prog, buffers + self._copy_attr(), **ibo)
             )
         if len(flags):
-            self.flag_buf.write(self._per_vertex(flags).tobytes())
+            self.flag_buf.write(self._per_vertex(flags))
         if self.run_ibo is not None and len(flags):
-            self.run_ibo.write(quad_indices(len(flags)).tobytes())
+            self.run_ibo.write(quad_indices(len(flags)))
         if self.stroke.kind == "bands" and len(gather):
             k = width_factors(self.layer, gather) if k is None else k
-            self.k_buf.write(self._per_vertex(k).tobytes())
+            self.k_buf.write(self._per_vertex(k))
 
-    def _vertex_colors(self, colors: np.ndarray) -> bytes:
+    def _vertex_colors(self, colors: np.ndarray, lo: int = 0, hi: int | None = None):
         """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
-        row per face, then gathered)."""
+        row per face, then gathered), or of face vertices ``lo … hi − 1``."""
         col = np.asarray(colors, dtype=np.float32).reshape(-1, 4).copy()
         col[:, :3] *= col[:, 3:]
-        return np.take(col, self._face_of_vertex, axis=0).tobytes()
+        return np.take(col, self._face_of_vertex[lo:hi], axis=0)
 
     def set_frame(self, points: np.ndarray, colors=None, check: bool = True) -> bool:
         """Upload another frame: coordinates (``set_points``) and, if given, new face colours
@@ -406,6 +432,8 @@ class _PreparedPattern(Copies, ThinBands):
         check : look for strands bent where they should run straight (call it when the engine
         reports filler fallbacks) and re-triangulate folded faces.
         """
+        if self._dropped:
+            raise RenderError("this layer was prepared for one frame (drop_frame_tables)")
         points = np.asarray(points, dtype=np.complex128)
         rel = (points - self.anchor).astype(np.complex64)
         if self.stroke is not None:
@@ -422,19 +450,27 @@ class _PreparedPattern(Copies, ThinBands):
                         self._bent_tables[key] = tables
                     self._bent_key = key
                     self._use_tables(*tables)
-            if self.count:
-                self.run_buf.write(self._per_vertex(np.take(rel, self.gather)).tobytes())
+        self._upload(points, rel)
+
+    def _upload(self, points: np.ndarray, rel: np.ndarray | None = None) -> None:
+        """The coordinates of the runs in use and of the faces, to their buffers."""
+        if rel is None:
+            rel = (points - self.anchor).astype(np.complex64)
+        if self.stroke is not None and self.count:  # numpy arrays go to GL as they are
+            rows = lambda lo, hi: self._per_vertex(np.take(rel, self.gather[lo:hi]))  # noqa: E731
+            step = 1 << 20 if self.copy_buf is None else self.count  # (copies: per_vertex)
+            write_by_rows(self.run_buf, rows, self.count, step)
         if self.faces is not None:
             zf = rel[self.faces.ids]
             if self.triangles.update(zf, lambda: points[self.faces.ids]):
-                self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
-            self.fill_pos.write(zf.tobytes())
+                write_triangles(self.fill_ibo, self.triangles.tri)
+            self.fill_pos.write(zf)
 
     def draw(self, renderer, frame: Frame) -> None:
         renderer.begin_composite(frame)
         if self.faces is not None:
             renderer.set_view_uniforms(self.fill_prog, frame)
-            n = 3 * len(self.triangles.tri)
+            n = 3 * self._tri_count
             if self.copy_buf is None:
                 self.fill_vao.render(moderngl.TRIANGLES, vertices=n)
             elif self._write_copies(frame.view.scale):
