@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from freeform.export.encoders import check_encoder, temp_beside, write_frames
-from freeform.export.video import Progress, frame_count, frame_times, loop_animation
+from freeform.export.video import Progress, frame_count, frame_times, loop_animation, read_rgb
 from freeform.render.globe import GlobeView
 from freeform.viewer.animation import Animation, sample
 
@@ -69,14 +69,7 @@ class GlobeFrames:
         p = sample(self.anim, self.seed, t, self.design.params)
         self.drawing.update(points_at(self.design, p))
         self.drawing.draw(self.view_at(t), self.target)
-        w, h = self.view.size
-        tg = self.target
-        src = tg.fbo
-        if tg.resolve is not None:
-            self.ctx.copy_framebuffer(tg.resolve, tg.fbo)
-            src = tg.resolve
-        data = src.read(viewport=(0, 0, w, h), components=3, alignment=1)
-        return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
+        return read_rgb(self.ctx, self.target, self.view.size)
 
     def release(self) -> None:
         self.drawing.release()

@@ -203,19 +203,7 @@ class Frames:
         d = self.design_at(t)  # first: it may remake the structure and the drawing
         self.drawing.update(d)
         self.drawing.draw(self._view, self.target)
-        return self._read_rgb()
-
-    def _read_rgb(self) -> np.ndarray:
-        # RGB straight from GL (a third less to read and no alpha to drop): the colours are
-        # premultiplied, i.e. composited over black, which is what a video without alpha
-        # shows of a translucent background; an opaque one (every palette's) is exact
-        tg, (w, h) = self.target, self.size
-        src = tg.fbo
-        if tg.resolve is not None:
-            self.ctx.copy_framebuffer(tg.resolve, tg.fbo)
-            src = tg.resolve
-        data = src.read(viewport=(0, 0, w, h), components=3, alignment=1)
-        return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
+        return read_rgb(self.ctx, self.target, self.size)
 
     def release(self) -> None:
         self.drawing.release()
@@ -226,6 +214,21 @@ class Frames:
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def read_rgb(ctx, target, size: tuple[int, int]) -> np.ndarray:
+    """(H, W, 3) uint8 picture of a video's target (row 0 the top), resolved if multisampled.
+
+    RGB straight from GL (a third less to read and no alpha to drop): the colours are
+    premultiplied, i.e. composited over black, which is what a video without alpha shows of a
+    translucent background; an opaque one (every palette's) is exact."""
+    w, h = size
+    src = target.fbo
+    if target.resolve is not None:
+        ctx.copy_framebuffer(target.resolve, target.fbo)
+        src = target.resolve
+    data = src.read(viewport=(0, 0, w, h), components=3, alignment=1)
+    return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
 
 
 class Progress:
