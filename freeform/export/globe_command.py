@@ -66,7 +66,7 @@ def render_globe_command(a, look, size: tuple[int, int], out: Path, design, summ
         atomic_write(out, globe_svg(d, look, view))
     else:
         write_globe_png(d, look, out, view)
-    lon, lat = (float(v) for v in (a.view.split(",") if a.view else DEFAULT_VIEW))
+    lon, lat = parse_view(a.view) if a.view else DEFAULT_VIEW
     print(f"wrote {out}: a globe seen from longitude {lon:g}°, latitude {lat:g}°; {summary(d)}")
     from freeform.engine.fallbacks import warn_fallbacks
 

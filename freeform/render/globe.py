@@ -134,9 +134,11 @@ def parse_view(text: str) -> tuple[float, float]:
         lon, lat = (float(v) for v in text.split(","))
     except ValueError:
         raise ValueError(f"expected LON,LAT in degrees such as 30,20 (got {text!r})") from None
-    if not (math.isfinite(lon) and math.isfinite(lat) and -90.0 <= lat <= 90.0):
+    if not (math.isfinite(lon) and math.isfinite(lat)):
+        raise ValueError(f"LON and LAT must be finite numbers of degrees (got {text!r})")
+    if not -90.0 <= lat <= 90.0:
         raise ValueError(f"the latitude must be between -90 and 90 degrees (got {text!r})")
-    return lon, lat
+    return (lon + 180.0) % 360.0 - 180.0, lat  # the same meridian, in [-180, 180)
 
 
 def stereographic_lift(z: np.ndarray) -> np.ndarray:

@@ -208,3 +208,18 @@ def test_skipping_the_back_behind_opaque_faces_changes_no_pixel(ctx, sphere, sty
     # pixel (and now the body does)
     edge = _inside(view, 1.0) & ~_inside(view, -1.0)
     assert np.abs(imgs[0] - imgs[1])[~edge].max() <= 1
+
+
+def test_parse_view_names_what_is_wrong_and_wraps_the_longitude():
+    from freeform.render.globe import parse_view
+
+    assert parse_view("400,-20") == pytest.approx((40.0, -20.0))
+    assert parse_view("-190,0") == pytest.approx((170.0, 0.0))
+    for text, words in (
+        ("abc", "expected LON,LAT"),
+        ("nan,0", "finite"),
+        ("0,inf", "finite"),
+        ("0,100", "latitude"),
+    ):
+        with pytest.raises(ValueError, match=words):
+            parse_view(text)
