@@ -173,6 +173,16 @@ def test_bench_quick_json(tmp_path, capsys):
     assert {r["solver"] for r in d["pack"]} == {"newton", "cs"}
     assert all(r["angle_error"] <= 1e-10 for r in d["pack"])
     assert all(r["ms_median"] > 0 for r in d["update"])
+    # issue 15's keys, and the globe's frame rate (issue 14), with values that were measured
+    for key, fields in (
+        ("structure", ("rosettes", "seconds", "peak_mb")),
+        ("designfile", ("points", "mb", "write_s", "read_s")),
+        ("wallpaper", ("periods", "seconds", "peak_mb")),
+        ("globe", ("rosettes", "fps", "update_s")),
+    ):
+        assert d[key] and all(r[f] > 0 for r in d[key] for f in fields), (key, d[key])
+    # the wallpaper's peak is the render's own (freeform.memory), not the bench's
+    assert all(r["peak_mb"] < 2000 for r in d["wallpaper"])
     assert "circle packing" in capsys.readouterr().out
 
 
