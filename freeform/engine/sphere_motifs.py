@@ -48,7 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .motifs import Motifs
-from .motifs.evaluate import _apex
+from .motifs.evaluate import _apex, broken_counts
 from .records import frozen
 from .sphere_patch import SpherePatch, cross, dot, unit
 
@@ -238,12 +238,10 @@ def evaluate_sphere_motifs(sp: SpherePatch, tables: SphereTables, tau, theta: fl
         pts[lo:hi], pts[Q + lo : Q + hi], apex_ok[c.lo : c.hi] = _fillers(
             c, mt, tables.chart[c.lo : c.hi], inst, sm, x, theta
         )
-    bad = ~apex_ok
     return SphereGeometry(
         points3=pts,
         seg_index=mt.seg,
         apex_ok=apex_ok,
         star_ok=star_ok,
-        broken_fillers=int(len(np.unique(mt.fill_local[bad]))) if bad.any() else 0,
-        broken_stars=int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
+        **broken_counts(mt, apex_ok, star_ok),
     )

@@ -139,7 +139,6 @@ def evaluate(
         corner = functools.partial(rows, base + 2 * Q + lo, base + 2 * Q + hi)
         apex, apex_ok[lo:hi] = _apex(c, fm, ft, corner, sm_all, x_all, rot, cx_, x_ok)
         pts[base + Q + lo : base + Q + hi] = apex
-    bad = ~apex_ok
     mismatch = 0
     if len(xc.near_poly):  # barrels whose X/PIC choice these parameters would make differently
         mismatch = int((x_overlap(pick(xc.near_rows), theta) != xc.near_x).sum())
@@ -148,10 +147,19 @@ def evaluate(
         seg_index=mt.seg,
         apex_ok=apex_ok,
         star_ok=star_ok,
-        broken_fillers=int(len(np.unique(mt.fill_local[bad]))) if bad.any() else 0,
-        broken_stars=int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
+        **broken_counts(mt, apex_ok, star_ok),
         x_mismatch=mismatch,
     )
+
+
+def broken_counts(mt: Motifs, apex_ok: np.ndarray, star_ok: np.ndarray) -> dict[str, int]:
+    """How many fillers have an apex that fell back, and how many drawn stars are broken (the
+    plane's and the sphere's geometry records)."""
+    bad = ~apex_ok
+    return {
+        "broken_fillers": int(len(np.unique(mt.fill_local[bad]))) if bad.any() else 0,
+        "broken_stars": int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
+    }
 
 
 def _per_filler_any(c: FillChunk, flags: np.ndarray) -> np.ndarray:
