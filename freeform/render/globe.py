@@ -110,17 +110,22 @@ class GlobeView:
         return replace(self, size=(w, h), radius_px=self.radius_px * k,
                        center_px=(0.5 * w, 0.5 * h))  # fmt: skip
 
+    def facing(self, points3: np.ndarray) -> np.ndarray:
+        """``(N,)`` facing values of unit vectors ``(N, 3)``: > 0 on the visible hemisphere, 0
+        on the horizon (globe.glsl's ``globe_facing``). Affine in the point, so linear along a
+        chord and across a flat triangle."""
+        qz = np.asarray(points3, dtype=np.float64).reshape(-1, 3) @ self.rotation[2]
+        return qz if self.orthographic else qz - 1.0 / self.distance
+
     def project(self, points3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """GL pixels ``(N, 2)`` (y up) and facing values ``(N,)`` of unit vectors ``(N, 3)``
         (facing > 0: the visible hemisphere; globe.glsl computes the same)."""
         q = np.asarray(points3, dtype=np.float64).reshape(-1, 3) @ self.rotation.T
         if self.orthographic:
             s = np.full(len(q), self.focal_px)
-            facing = q[:, 2]
         else:
             s = self.focal_px / (self.distance - q[:, 2])
-            facing = q[:, 2] - 1.0 / self.distance
-        return np.asarray(self.center_px) + s[:, None] * q[:, :2], facing
+        return np.asarray(self.center_px) + s[:, None] * q[:, :2], self.facing(points3)
 
     def image_px(self, points3: np.ndarray) -> np.ndarray:
         """Image pixels ``(N, 2)`` (x right, y DOWN from the top edge: SVG and arrays)."""

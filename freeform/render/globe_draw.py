@@ -3,9 +3,9 @@ projected in the vertex shader (``pattern.vert`` with ``GLOBE 1``, ``globe_fill.
 
 What is fixed per structure is made and uploaded once, as in the plane (``render/pattern.py``):
 the strands' runs with their joints and cuts as point ids, the faces and their colours. A τ/θ
-frame uploads the gathered unit vectors (``update(points3)``: float32, 12 bytes a coordinate);
-a view (``render.globe.GlobeView``: rotation, eye distance, zoom) is a handful of uniforms, so
-turning the globe uploads nothing.
+frame takes the unit vectors (``update(points3)``: float32, 12 bytes a coordinate; the faces'
+are uploaded then); a view (``render.globe.GlobeView``: rotation, eye distance, zoom) is a
+handful of uniforms plus, per pass, the instances of the runs that show in it.
 
 Runs are the plane's: strands are geodesic through edge midpoints and star crossings, so a
 run (the stretch between two turns) is one great-circle arc, drawn as its chord. Its sag,
@@ -18,14 +18,23 @@ orientation seen from outside) and drawn as flat chords too.
 
 Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it,
 and behind opaque faces, which cover the front hemisphere whole: filled, interlaced) as lines
-only, in the line colour, a faint hint of the far side that costs a third of drawing it whole
-(faces and bands twice are what a software renderer cannot afford at 30 fps); the translucent
-body disk, which dims what lies behind it; the front
+only, in the line colour, a faint hint of the far side, drawn at half resolution into its own
+texture (a quarter of the fragments; the lines keep their full-resolution widths, so the same
+ink); the translucent body disk, which dims what lies behind it and brings the back texture
+in under it (globe_body.frag), or, behind opaque faces, only its ring at the rim; the front
 hemisphere in the look's style, lit a little less toward the horizon (``SHADE``). Each pass
-keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
-Lines are drawn straight onto the target (a translucent line colour is not united first, as it
-is in the plane: crossings of a translucent globe darken; the palettes' colours are opaque).
-The ``deviation`` style is drawn as ``filled``: its colours measure the plane's fillers.
+is sent only the runs and face triangles with pixels on its side (``globe_cull``: the CPU
+picks them per view, a few hundred kilobytes of instances a frame), keeps the pixels of its
+own side per fragment, and of the silhouette's disk (globe_side.glsl). No multisampling
+(``globe_samples``). Lines are drawn straight onto the target (a translucent line colour is not
+united first, as it is in the plane: crossings of a translucent globe darken; the palettes'
+colours are opaque). The ``deviation`` style is drawn as ``filled``: its colours measure the
+plane's fillers.
+
+Measured on llvmpipe (2 cores, ``sphere --points 300``, 1280×720, the same warm machine, median
+of 40 turning frames): lines with the back dimmed 37.7 → 24.6 ms, back hidden 17.6 → 12.6,
+interlaced 32.2 → 27.2 by the cull and the half-resolution back; filled 43.8 → 22 without
+multisampling (``freeform bench`` reports the current figures).
 """
 
 from __future__ import annotations
@@ -39,6 +48,7 @@ from freeform.look import Look
 from freeform.render.compose import background_color, look_stroke
 from freeform.render.faces import FaceFill, FaceTriangles
 from freeform.render.globe import GlobeView
+from freeform.render.globe_cull import front_triangles, run_sides
 from freeform.render.instances import run_flags, run_gather
 from freeform.render.palettes import face_colors
 from freeform.render.pattern import stroke_uniforms
@@ -50,17 +60,32 @@ from freeform.render.target import Target, set_uniform
 SHADE = 0.22
 #: alpha of the body disk over the back hemisphere (look ``globe_back`` 'dim'); 'hide': opaque
 BODY_ALPHA = 0.8
+#: the body's ring where opaque faces cover the front (globe_body.vert): its width inside the
+#: rim in px (the faces' chords fall short of the silhouette by their sag, under a pixel), and
+#: its vertices (the shader's RING)
+RING_PX, RING = 4.0, 256
 
 _LINE_FMT, _LINE_ATTRS = "3f 3f 3f 3f/i", ("a_a3", "a_b3", "a_prev3", "a_next3")
 _BAND_FMT, _BAND_ATTRS = "3f 3f 3f 3f 3f 3f/i", (*_LINE_ATTRS, "a_o03", "a_o13")
 
 
 def globe_samples(look: Look) -> int:
-    """MSAA samples of a globe in ``look``: 4 for the filled style (faces whose edges only
-    multisampling smooths where a line is a pixel), none for lines and bands (interlaced bands,
-    two pixels and more across, cover every face edge: the strands are the faces' edges), which
-    on a software renderer more than halves the frame time."""
-    return 4 if look.style in ("filled", "deviation") and look.fill_faces else 0
+    """MSAA samples of a globe in ``look``: none. Every face's edge is a strand, and the strands
+    are drawn over the faces at least a pixel wide (thinner ones a pixel wide and fainter), so
+    no face edge shows its staircase: a filled globe of 300 rosettes drawn with 4× MSAA and
+    without looked the same side by side at 4× zoom, also with lines of 0.02 ℓ, and
+    multisampling doubled its frame time on llvmpipe (44 ms against 22)."""
+    del look
+    return 0
+
+
+def half_view(view: GlobeView) -> GlobeView:
+    """``view`` in an image of half the size (rounded up), the globe at half scale: the back
+    hemisphere's texture (globe_body.frag samples it at full-image pixel × 0.5)."""
+    w, h = view.size
+    cx, cy = view.center_px
+    return replace(view, size=((w + 1) // 2, (h + 1) // 2), radius_px=0.5 * view.radius_px,
+                   center_px=(0.5 * cx, 0.5 * cy))  # fmt: skip
 
 
 def globe_ell(strands, points3: np.ndarray) -> float:
@@ -85,20 +110,6 @@ def globe_straight(structure) -> np.ndarray | None:
     except AttributeError:
         return None
     return s if s.shape == (len(structure.strands.ids),) else None
-
-
-def face_vertex_table(p: np.ndarray, ptr: np.ndarray) -> np.ndarray:
-    """``(F, 7) float32`` per face vertex ``p (F, 3)``: the vertex, its face's centroid (unit)
-    and the face's reach, the largest chord from the centroid to a vertex: globe_fill.vert
-    drops a face whose centroid faces away by more than its reach (all of it is behind)."""
-    ptr = np.asarray(ptr, dtype=np.int64)
-    m = np.diff(ptr)
-    c = np.add.reduceat(p, ptr[:-1], axis=0)
-    c /= np.maximum(np.linalg.norm(c, axis=1, keepdims=True), 1e-300)
-    c = np.repeat(c, m, axis=0)
-    d = np.linalg.norm(p - c, axis=1)
-    reach = np.repeat(np.maximum.reduceat(d, ptr[:-1]), m)
-    return np.concatenate([p, c, reach[:, None]], axis=1).astype(np.float32)
 
 
 def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
@@ -137,6 +148,7 @@ class GlobeDrawing:
         self.look = look = look.validated()
         self.ell = ell  # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
         self._objs: list = []
+        self._back_fbo = self._back_tex = None
         self._ready = False
         self.points3: np.ndarray | None = None
         st = strands
@@ -162,56 +174,34 @@ class GlobeDrawing:
         if not self.bands:
             self.gather = self.gather[:, :4]
         fill = np.zeros(self.strands.n_strands, np.int64) if self.bands else None
-        flags = run_flags(self.runs, fill, len(self.stroke.fills))
-        self.count = len(self.gather)
+        self.flags = run_flags(self.runs, fill, len(self.stroke.fills)).astype(np.int32)
+        self.count = n = len(self.gather)
         fmt, attrs = (_BAND_FMT, _BAND_ATTRS) if self.bands else (_LINE_FMT, _LINE_ATTRS)
-        self.run_buf = self._own(ctx.buffer(reserve=max(12 * self.gather.size, 12)))
-        flag_buf = self._own(ctx.buffer(flags.astype(np.int32).tobytes() or b"\0" * 4))
-        buffers = [(self.run_buf, fmt, *attrs), (flag_buf, "1i/i", "a_flags")]
+        # each pass has its own instance buffers, filled per view with the runs that show in
+        # it (globe_cull.py)
+        self.front_buf = self._own(ctx.buffer(reserve=max(12 * self.gather.size, 12)))
+        self.front_flags = self._own(ctx.buffer(reserve=max(4 * n, 4)))
+        buffers = [(self.front_buf, fmt, *attrs), (self.front_flags, "1i/i", "a_flags")]
         if self.bands:
-            k = np.ones((max(self.count, 1), 2), np.float32)
+            k = np.ones((max(n, 1), 2), np.float32)
             buffers.append((self._own(ctx.buffer(k.tobytes())), "2f/i", "a_k"))
         self.run_vao = self._own(ctx.vertex_array(self.prog, buffers))
         # the back hemisphere, seen through the body, as lines only (no faces, no bands): a
         # faint hint of the far side at a third of the cost of drawing it all again
         self.back_stroke = look_stroke(replace(look, style="lines"), self.ell)
+        self.back_prog = self.prog
         if self.bands:
             self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
             self.back_prog = lib.program("pattern.vert", "pattern.frag",
                                          {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
-            self.back_vao = self._own(ctx.vertex_array(self.back_prog, [
-                (self.run_buf, _LINE_FMT.replace("/i", " 24x/i"), *_LINE_ATTRS),
-                (flag_buf, "1i/i", "a_flags"),
-            ]))  # fmt: skip
-        else:
-            self.back_prog, self.back_vao = self.prog, self.run_vao
+        self.back_buf = self._own(ctx.buffer(reserve=max(48 * n, 12)))
+        self.back_flags = self._own(ctx.buffer(reserve=max(4 * n, 4)))
+        self.back_vao = self._own(ctx.vertex_array(self.back_prog, [
+            (self.back_buf, _LINE_FMT, *_LINE_ATTRS), (self.back_flags, "1i/i", "a_flags"),
+        ]))  # fmt: skip
         self.faces = None
         if self.want_faces:
-            st = self.strands
-            by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-            # faces in the background's colour are drawn too (the plane leaves them out): on
-            # a globe they hide the far side as the rest of the surface does
-            colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
-            faces = FaceFill(st.face_ptr, st.face_ids, colors).visible()
-            if faces.count:
-                self.faces = faces
-        if self.faces is not None:
-            f = self.faces
-            col = np.asarray(f.colors, np.float32).copy()
-            col[:, :3] *= col[:, 3:]
-            col = np.repeat(col, np.diff(f.ptr), axis=0)
-            self.triangles = FaceTriangles(f.ptr, tangent_charts(points3[f.ids], f.ptr))
-            self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
-            # per face vertex: its unit vector, then its face's centroid and reach (16 bytes)
-            self.fill_pos = self._own(ctx.buffer(reserve=28 * len(f.ids)))
-            self.fill_ibo = self._own(ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12)))
-            self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
-            self.fill_vao = self._own(ctx.vertex_array(
-                self.fill_prog,
-                [(self.fill_pos, "3f 3f 1f", "a_pos3", "a_center3", "a_reach"),
-                 (self._own(ctx.buffer(col.tobytes())), "4f", "a_color")],
-                index_buffer=self.fill_ibo, index_element_size=4,
-            ))  # fmt: skip
+            self._prepare_faces(lib, points3)
         # opaque faces of the whole arrangement cover the front hemisphere, whose horizon is the
         # silhouette: nothing of the back would show, so it is not drawn
         self.covered = (
@@ -223,6 +213,30 @@ class GlobeDrawing:
         self.body_vao = self._own(ctx.vertex_array(self.body_prog, []))
         self._ready = True
 
+    def _prepare_faces(self, lib, points3: np.ndarray) -> None:
+        look, st, ctx = self.look, self.strands, self.ctx
+        by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+        # faces in the background's colour are drawn too (the plane leaves them out): on a globe
+        # they hide the far side as the rest of the surface does
+        colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
+        f = FaceFill(st.face_ptr, st.face_ids, colors).visible()
+        if not f.count:
+            return
+        self.faces = f
+        col = np.asarray(f.colors, np.float32).copy()
+        col[:, :3] *= col[:, 3:]
+        col = np.repeat(col, np.diff(f.ptr), axis=0)
+        self.triangles = FaceTriangles(f.ptr, tangent_charts(points3[f.ids], f.ptr))
+        self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
+        self.fill_pos = self._own(ctx.buffer(reserve=12 * len(f.ids)))  # per face vertex
+        self.fill_ibo = self._own(ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12)))
+        self.fill_vao = self._own(ctx.vertex_array(
+            self.fill_prog,
+            [(self.fill_pos, "3f", "a_pos3"),
+             (self._own(ctx.buffer(col.tobytes())), "4f", "a_color")],
+            index_buffer=self.fill_ibo, index_element_size=4,
+        ))  # fmt: skip
+
     def _own(self, obj):
         self._objs.append(obj)
         return obj
@@ -230,21 +244,20 @@ class GlobeDrawing:
     # -- frames ---------------------------------------------------------------------------------
 
     def update(self, points3: np.ndarray) -> None:
-        """Upload another τ/θ frame: ``points3 (P, 3)`` unit vectors (the table the strands'
-        and faces' ids index)."""
+        """Take another τ/θ frame: ``points3 (P, 3)`` unit vectors (the table the strands' and
+        faces' ids index). The faces' vertices are uploaded here; the runs, with the view's
+        cull, by ``draw``."""
         points3 = np.asarray(points3, dtype=np.float64).reshape(-1, 3)
         if not self._ready:
             self._prepare(points3)
         self.points3 = points3
         p32 = points3.astype(np.float32)
-        if self.count:
-            self.run_buf.write(np.take(p32, self.gather, axis=0).tobytes())
+        self.rows = np.take(p32, self.gather, axis=0)  # (R, 4 or 6, 3): the runs' points
         if self.faces is not None:
             ids = self.faces.ids
-            chart = tangent_charts(points3[ids], self.faces.ptr)
-            if self.triangles.update(chart):
-                self.fill_ibo.write(self.triangles.tri.astype(np.uint32).tobytes())
-            self.fill_pos.write(face_vertex_table(points3[ids], self.faces.ptr).tobytes())
+            self.triangles.update(tangent_charts(points3[ids], self.faces.ptr))
+            self.face_points = p32[ids]
+            self.fill_pos.write(self.face_points.tobytes())
 
     def _view_uniforms(self, prog, view: GlobeView) -> None:
         set_uniform(prog, "u_rot", tuple(np.asarray(view.rotation, np.float64).T.reshape(-1)))
@@ -257,32 +270,50 @@ class GlobeDrawing:
         set_uniform(prog, "u_facing_max", 1.0 if view.orthographic else 1.0 - 1.0 / view.eye)
         set_uniform(prog, "u_shade", 0.0)  # the front pass sets its own
 
-    def _back(self, view: GlobeView) -> None:
+    def sides(self, view: GlobeView) -> tuple[np.ndarray, np.ndarray]:
+        """The runs (indices) with pixels in the front and in the back pass of ``view``."""
         if not self.count:
+            return np.zeros(0, np.int64), np.zeros(0, np.int64)
+        return run_sides(view.facing(self.rows[:, 0]), view.facing(self.rows[:, 1]))
+
+    def _back(self, view: GlobeView, runs: np.ndarray) -> None:
+        """The back hemisphere's ``runs`` into the half-resolution texture (``view``: the full
+        image's; the lines keep its widths, halved, so that thin ones drawn a pixel wide there
+        are fainter rather than twice as heavy: the same ink once sampled back up)."""
+        if not len(runs):
             return
-        st, prog, scale = self.back_stroke, self.back_prog, float(view.radius_px)
+        hw = 0.5 * self.back_stroke.half_width_px(float(view.radius_px))
+        view = half_view(view)
+        self.back_buf.write(np.ascontiguousarray(self.rows[runs, :4]).tobytes())
+        self.back_flags.write(self.flags[runs].tobytes())
+        st, prog = self.back_stroke, self.back_prog
         self._view_uniforms(prog, view)
         set_uniform(prog, "u_side", 0)
-        set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
+        set_uniform(prog, "u_half_width_px", hw)
         set_uniform(prog, "u_miter_limit", float(st.miter_limit))
         set_uniform(prog, "u_cap", CAPS[st.cap])
         set_uniform(prog, "u_color", premultiplied(st.color))
-        self.back_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+        self.back_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=len(runs))
 
-    def _pass(self, view: GlobeView, side: int) -> None:
+    def _front(self, view: GlobeView, runs: np.ndarray) -> None:
         if self.faces is not None:
-            self._view_uniforms(self.fill_prog, view)
-            set_uniform(self.fill_prog, "u_side", side)
-            set_uniform(self.fill_prog, "u_shade", SHADE if side == 1 else 0.0)
-            self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(self.triangles.tri))
-        if not self.count:
+            tri = front_triangles(self.triangles.tri, view.facing(self.face_points))
+            if len(tri):
+                self.fill_ibo.write(tri.astype(np.uint32).tobytes())
+                self._view_uniforms(self.fill_prog, view)
+                set_uniform(self.fill_prog, "u_side", 1)
+                set_uniform(self.fill_prog, "u_shade", SHADE)
+                self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(tri))
+        if not len(runs):
             return
+        self.front_buf.write(np.ascontiguousarray(self.rows[runs]).tobytes())
+        self.front_flags.write(self.flags[runs].tobytes())
         st, prog, scale = self.stroke, self.prog, float(view.radius_px)
         self._view_uniforms(prog, view)
-        set_uniform(prog, "u_side", side)
-        set_uniform(prog, "u_shade", SHADE if side == 1 else 0.0)
+        set_uniform(prog, "u_side", 1)
+        set_uniform(prog, "u_shade", SHADE)
         stroke_uniforms(prog, st, scale)
-        self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=self.count)
+        self.run_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=len(runs))
 
     def body_colors(self) -> tuple[tuple, tuple]:
         """Premultiplied body colours at the centre and at the rim: the background's colour,
@@ -293,6 +324,50 @@ class GlobeDrawing:
         rim = tuple(0.82 * v * a_rim for v in (r, g, b)) + (a_rim,)
         return (r * alpha, g * alpha, b * alpha, alpha), rim
 
+    def _back_buffer(self, size: tuple[int, int]) -> moderngl.Framebuffer:
+        """The half-resolution texture the back hemisphere is drawn into (made on first use
+        and when the image's size changes), cleared."""
+        half = ((size[0] + 1) // 2, (size[1] + 1) // 2)
+        if self._back_fbo is None or self._back_tex.size != half:
+            self._release_back()
+            self._back_tex = self.ctx.texture(half, 4, dtype="f1")
+            self._back_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self._back_tex.repeat_x = self._back_tex.repeat_y = False
+            self._back_fbo = self.ctx.framebuffer(color_attachments=[self._back_tex])
+        self._back_fbo.use()
+        self.ctx.viewport = (0, 0, *half)
+        self._back_fbo.clear(0.0, 0.0, 0.0, 0.0)
+        return self._back_fbo
+
+    def _release_back(self) -> None:
+        if self._back_fbo is not None:
+            self._back_fbo.release()
+            self._back_tex.release()
+        self._back_fbo = self._back_tex = None
+
+    def _body(self, view: GlobeView, back: bool) -> None:
+        """The body disk, with the back hemisphere's texture under it (``back``), or, where
+        opaque faces cover the front hemisphere (``covered``), only its ring at the rim."""
+        body, rim = self.body_colors()
+        prog = self.body_prog
+        w, h = view.size
+        set_uniform(prog, "u_tile_origin", (0.0, 0.0))
+        set_uniform(prog, "u_tile_size", (float(w), float(h)))
+        set_uniform(prog, "u_center_px", tuple(float(v) for v in view.center_px))
+        set_uniform(prog, "u_radius_px", float(view.radius_px))
+        set_uniform(prog, "u_body", body)
+        set_uniform(prog, "u_rim", rim)
+        set_uniform(prog, "u_back_on", int(back))
+        inner = max(float(view.radius_px) - RING_PX, 0.0) if self.covered else -1.0
+        set_uniform(prog, "u_inner_px", inner)
+        if back:
+            self._back_tex.use(0)
+            set_uniform(prog, "u_back", 0)
+            tw, th = self._back_tex.size
+            set_uniform(prog, "u_back_uv", (0.5 / tw, 0.5 / th))
+        vertices = 4 if inner < 0.0 else 2 * (RING + 1)
+        self.body_vao.render(moderngl.TRIANGLE_STRIP, vertices=vertices)
+
     def draw(self, view: GlobeView, target: Target) -> None:
         """Draw the last frame (background included) into ``target`` (its size: ``view.size``)."""
         if not self._ready:
@@ -300,28 +375,24 @@ class GlobeDrawing:
         ctx = self.ctx
         w, h = view.size
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        target.fbo.use()
-        ctx.viewport = (0, 0, w, h)
-        target.fbo.clear(*premultiplied(background_color(self.look)), viewport=(0, 0, w, h))
         ctx.enable(moderngl.BLEND)
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
-        if self.look.globe_back != "hide" and not self.covered:
-            self._back(view)
-        body, rim = self.body_colors()
-        prog = self.body_prog
-        set_uniform(prog, "u_tile_origin", (0.0, 0.0))
-        set_uniform(prog, "u_tile_size", (float(w), float(h)))
-        set_uniform(prog, "u_center_px", tuple(float(v) for v in view.center_px))
-        set_uniform(prog, "u_radius_px", float(view.radius_px))
-        set_uniform(prog, "u_body", body)
-        set_uniform(prog, "u_rim", rim)
-        self.body_vao.render(moderngl.TRIANGLE_STRIP, vertices=4)
-        self._pass(view, 1)
+        front, back_runs = self.sides(view)
+        back = self.look.globe_back != "hide" and not self.covered and len(back_runs) > 0
+        if back:
+            self._back_buffer((w, h))
+            self._back(view, back_runs)
+        target.fbo.use()
+        ctx.viewport = (0, 0, w, h)
+        target.fbo.clear(*premultiplied(background_color(self.look)), viewport=(0, 0, w, h))
+        self._body(view, back)
+        self._front(view, front)
         ctx.disable(moderngl.BLEND)
 
     def release(self) -> None:
         """Free the GPU buffers (safe to call twice)."""
+        self._release_back()
         for obj in reversed(self._objs):
             obj.release()
         self._objs = []

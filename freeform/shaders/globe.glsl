@@ -1,8 +1,8 @@
 // globe.glsl: the unit sphere → pixel projection of the globe programs (include "globe").
 //
-// The globe's point table reaches the GPU once per τ/θ as unit vectors (float32, world
-// coordinates on the unit sphere); turning, zooming or moving the eye changes only these
-// uniforms, so a turning globe uploads nothing. View coordinates q = u_rot · p have x right,
+// The globe's points reach the GPU as unit vectors (float32, world coordinates on the unit
+// sphere); turning, zooming or moving the eye changes these uniforms (and which runs each
+// hemisphere's pass is sent: render/globe_cull.py), not the coordinates. View coordinates q = u_rot · p have x right,
 // y up and z toward the eye, which sits at (0, 0, u_eye) (perspective) or at infinity
 // (u_eye = 0: orthographic, the SVG's projection). A point projects to
 //   px = u_center_px + u_focal_px · q.xy / (u_eye − q.z)    (perspective)

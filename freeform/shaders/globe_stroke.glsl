@@ -13,7 +13,6 @@
 //   a_a3, a_b3          in vec3   [unit vector]  run start and end
 //   a_prev3, a_next3    in vec3   [unit vector]  far ends of the neighbouring runs
 //   a_o03, a_o13        in vec3   [unit vector]  BANDS: the cut's two points on the over strand
-//   u_side              uniform int [enum]  the pass: 1 front, 0 back (globe_side.glsl)
 //   (and globe.glsl's uniforms)
 // Outputs:
 //   v_facing            flat vec2 [ratio]  globe_facing at a (x) and b (y): pattern.frag keeps the
@@ -33,16 +32,9 @@ in vec3 a_o13;
 #define world_to_px(p) (p)
 
 flat out vec2 v_facing;
-uniform int u_side;
 
-// After pattern.vert has placed the corner: the facing at the run's ends for pattern.frag, and
-// a run wholly on the other pass's hemisphere (a margin of its own length: the quad's mitre
-// and cap reach stay off the horizon) collapsed to a point, so that it costs no fragments.
+// After pattern.vert has placed the corner: the facing at the run's ends for pattern.frag. The
+// runs a pass is sent are only those with pixels on its hemisphere (render/globe_cull.py).
 void globe_facing_out() {
     v_facing = vec2(globe_facing(a_a3), globe_facing(a_b3));
-    float reach = distance(a_a3, a_b3);
-    float f = u_side == 1 ? max(v_facing.x, v_facing.y) : -min(v_facing.x, v_facing.y);
-    if (f < -reach) {
-        gl_Position = vec4(-2.0, -2.0, 0.0, 1.0);
-    }
 }
