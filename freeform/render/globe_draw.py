@@ -182,9 +182,6 @@ class GlobeDrawing:
         self.front_buf = self._own(ctx.buffer(reserve=max(12 * self.gather.size, 12)))
         self.front_flags = self._own(ctx.buffer(reserve=max(4 * n, 4)))
         buffers = [(self.front_buf, fmt, *attrs), (self.front_flags, "1i/i", "a_flags")]
-        if self.bands:
-            k = np.ones((max(n, 1), 2), np.float32)
-            buffers.append((self._own(ctx.buffer(k.tobytes())), "2f/i", "a_k"))
         self.run_vao = self._own(ctx.vertex_array(self.prog, buffers))
         # the back hemisphere, seen through the body, as lines only (no faces, no bands): a
         # faint hint of the far side at a third of the cost of drawing it all again

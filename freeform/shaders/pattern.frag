@@ -54,7 +54,8 @@
 //   u_gap_px           uniform float  [px]  BANDS: the gap (times v_k); a cut is hw + gap
 //   u_gap_under        uniform int    [bool]  BANDS: the band is cut at the gap (show what lies
 //                                beneath) rather than inside the over band's outline
-//   v_k                flat vec2  [ratio]  BANDS: local width factor at the run's ends
+//   v_k                flat vec2  [ratio]  BANDS: local width factor at the run's ends; GLOBE
+//                                (lines too): the foreshortening there (globe_stroke.glsl)
 //   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
 //   v_facing           flat vec2  [ratio]  GLOBE: facing at the run's ends (globe_stroke.glsl);
 //                                the pass keeps its hemisphere (globe_side.glsl)
@@ -84,9 +85,11 @@ flat in vec3 v_p0;
 flat in vec3 v_p1;
 flat in int v_ends;
 flat in float v_len;
+#if BANDS || GLOBE
+flat in vec2 v_k;
+#endif
 #if BANDS
 flat in vec4 v_fill;
-flat in vec2 v_k;
 uniform float u_outline_px;
 uniform float u_min_px;
 uniform float u_gap_px;
@@ -108,16 +111,26 @@ void main() {
     float g_facing = mix(v_facing.x, v_facing.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));
     if (globe_hidden(g_facing)) discard;
 #endif
-#if BANDS
+#if BANDS || GLOBE
     float kt = mix(v_k.x, v_k.y, clamp(t / max(v_len, 1e-6), 0.0, 1.0));
+#else
+    float kt = 1.0;
+#endif
+#if BANDS
     // the widths drawn here (stroke.glsl's band_widths: a ribbon of at least 2 u_min_px +
     // CORE_PX px, widened up to RIBBON_GROWTH, else a line of the outline colour)
-    vec3 bw = band_widths(u_half_width_px * kt, u_outline_px * kt, u_gap_px * kt, u_min_px);
-    float scale = max(1.0, 0.5 / max(bw.x, 1e-6));
+#if GLOBE
+    // the look's widths as seen head on, then foreshortened (globe_stroke.glsl): a band keeps
+    // its proportions toward the horizon and blends to its mean colour there, where the rule
+    // applied to the foreshortened widths would turn it into a dark line of the outline colour
+    vec3 bw = band_widths(u_half_width_px, u_outline_px, u_gap_px, u_min_px) * kt;
 #else
-    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
-    vec3 bw = vec3(u_half_width_px, 0.0, 0.0);
+    vec3 bw = band_widths(u_half_width_px * kt, u_outline_px * kt, u_gap_px * kt, u_min_px);
 #endif
+#else
+    vec3 bw = vec3(u_half_width_px * kt, 0.0, 0.0);
+#endif
+    float scale = max(1.0, 0.5 / max(bw.x, 1e-6));
     float hw = bw.x * scale;
     // beyond a round end: the distance to that end
     float r0 = (v_ends & 4) != 0 ? -t : 0.0;

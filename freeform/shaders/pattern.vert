@@ -52,7 +52,8 @@
 //                                round (a round joint or cap); 16: caps are square
 //   v_len              flat float [px]   run length
 //   v_fill             flat vec4  [premultiplied rgba 0..1]  BANDS: the strand's fill colour
-//   v_k                flat vec2  [ratio]  BANDS: a_k
+//   v_k                flat vec2  [ratio]  BANDS: a_k; GLOBE: the foreshortening at a and b
+//                                (globe_stroke.glsl's globe_width_k), lines and bands
 #ifndef BANDS
 #define BANDS 0
 #endif
@@ -70,10 +71,8 @@ in vec4 a_ab;
 in vec4 a_nbr;
 #endif
 in int a_flags;
-#if BANDS
-#if !GLOBE
+#if BANDS && !GLOBE
 in vec4 a_clip0;
-#endif
 in vec2 a_k;
 #endif
 
@@ -95,6 +94,8 @@ flat out vec3 v_s;
 flat out vec3 v_c0;
 #if BANDS
 flat out vec4 v_fill;
+#endif
+#if BANDS || GLOBE
 flat out vec2 v_k;
 #endif
 flat out vec3 v_p0;
@@ -148,18 +149,30 @@ void main() {
     vec2 b = world_to_px(a_ab.zw);
     float len;
     vec2 d = unit(b - a, len);
-#if BANDS
+#if GLOBE
+    vec2 kk = globe_width_k();  // the foreshortening at a and at b (globe_stroke.glsl)
+#elif BANDS
     vec2 kk = a_k;  // the local width factor at a and at b (1 for one global width)
-    v_k = a_k;
+#else
+    vec2 kk = vec2(1.0);
+#endif
+#if BANDS || GLOBE
+    v_k = kk;
+#endif
+#if BANDS
     // the half-widths drawn at a and b (band_widths, as pattern.frag)
+#if GLOBE  // the look's widths as seen head on, then foreshortened (globe_stroke.glsl)
+    float hw0 = band_widths(u_half_width_px, u_outline_px, 0.0, u_min_px).x * kk.x;
+    float hw1 = band_widths(u_half_width_px, u_outline_px, 0.0, u_min_px).x * kk.y;
+#else
     float hw0 = band_widths(u_half_width_px * kk.x, u_outline_px * kk.x, 0.0, u_min_px).x;
     float hw1 = band_widths(u_half_width_px * kk.y, u_outline_px * kk.y, 0.0, u_min_px).x;
-    float scale = max(1.0, 0.5 / max(min(hw0, hw1), 1e-6));
-#else
-    float scale = max(1.0, 0.5 / max(u_half_width_px, 1e-6));
-    float hw0 = u_half_width_px;
-    float hw1 = u_half_width_px;
 #endif
+#else
+    float hw0 = u_half_width_px * kk.x;
+    float hw1 = u_half_width_px * kk.y;
+#endif
+    float scale = max(1.0, 0.5 / max(min(hw0, hw1), 1e-6));
     hw0 *= scale;
     hw1 *= scale;
     float hw = max(hw0, hw1);
