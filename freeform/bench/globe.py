@@ -1,9 +1,9 @@
 """`freeform bench`, issue 14 item 5's drawing rows: a turning globe of 300 and of 1,000 rosettes
 (``sphere --points N``) at 1280×720 on the headless context (llvmpipe here).
 
-Per row: the frame time of a turn (the view's rotation changes, nothing is uploaded: the draw
+Per row: the frame time of a turn (the view's rotation changes: the per-view cull, the draw
 and ``finish``), median of ``FRAMES`` frames after a warm-up, with the viewer's multisampling
-for the style (``render.globe_draw.globe_samples``: 4 for filled faces, else none); and
+for the style (``render.globe_draw.globe_samples``: none); and
 the τ/θ live update (``evaluate_sphere`` + the upload of the unit vectors), median of
 ``UPDATES``. The target is ``TARGET_FPS`` for 300 rosettes.
 """
@@ -18,6 +18,9 @@ import numpy as np
 #: the frame rate the issue asks of a 300-rosette globe at 1280×720 on llvmpipe
 TARGET_FPS = 30.0
 FRAMES, UPDATES = 40, 20
+#: the looks measured: (style, globe_back); behind opaque faces (filled, interlaced) the back
+#: hemisphere is not drawn whichever the setting
+LOOKS = (("lines", "dim"), ("lines", "hide"), ("interlaced", "dim"), ("filled", "dim"))
 SIZE = (1280, 720)
 
 
@@ -39,8 +42,8 @@ def bench_globe(quick: bool = False) -> list[dict]:
     for n in sizes:
         d = sphere_design(load_globe(Source(complex="sphere", points=n)), Params())
         rosettes = int(np.asarray(d.structure.kept).sum())
-        for style in ("lines", "interlaced"):
-            look = Look(style=style)
+        for style, back in LOOKS:
+            look = Look(style=style, globe_back=back)
             samples = globe_samples(look)
             target = Target.offscreen(ctx, SIZE, samples)
             drawing = GlobeDrawing(ctx, d.structure.strands, look,
@@ -66,7 +69,7 @@ def bench_globe(quick: bool = False) -> list[dict]:
                 target.release()
             frame_s = float(np.median(times[2:]))
             rows.append({
-                "rosettes": rosettes, "points": n, "style": style, "msaa": samples,
+                "rosettes": rosettes, "points": n, "style": style, "back": back, "msaa": samples,
                 "size": f"{SIZE[0]}x{SIZE[1]}", "frame_s": frame_s, "fps": 1.0 / frame_s,
                 "update_s": float(np.median(up)),
                 "meets_target": bool(n != 300 or 1.0 / frame_s >= TARGET_FPS),
@@ -82,12 +85,13 @@ def format_globe(rows) -> str:
         "",
         f"a turning globe at {SIZE[0]}x{SIZE[1]} (issue 14; target {TARGET_FPS:g} fps at 300 "
         "rosettes)",
-        f"  {'rosettes':>8} {'style':>10} {'msaa':>4} {'frame ms':>9} {'fps':>6} "
+        f"  {'rosettes':>8} {'style':>10} {'back':>5} {'msaa':>4} {'frame ms':>9} {'fps':>6} "
         f"{'τ/θ update ms':>14}",
     ]
     for r in rows:
         lines.append(
-            f"  {r['rosettes']:>8} {r['style']:>10} {r['msaa']:>4} {1e3 * r['frame_s']:>9.1f} "
+            f"  {r['rosettes']:>8} {r['style']:>10} {r.get('back', ''):>5} {r['msaa']:>4} "
+            f"{1e3 * r['frame_s']:>9.1f} "
             f"{r['fps']:>6.1f} {1e3 * r['update_s']:>14.1f}"
         )
     return "\n".join(lines)

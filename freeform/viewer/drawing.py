@@ -58,6 +58,7 @@ class PatternTexture:
         self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.texture.repeat_x = self.texture.repeat_y = False
         self.fbo = ctx.framebuffer(color_attachments=[self.texture])
+        self.requested = int(samples)  # what Picture.ensure_textures was asked for
         samples = min(int(samples), int(ctx.info["GL_MAX_SAMPLES"]))
         self.samples = samples if samples >= 2 else 0
         if self.samples:
@@ -123,9 +124,17 @@ class Picture:
         self._forget()
 
     def ensure_textures(self, ctx, fb: tuple[int, int], samples: int) -> bool:
-        """Two textures of the framebuffer's size and ``samples``; True if they were remade."""
-        if self.textures and self.textures[0].size == fb and self.samples == samples:
-            return False
+        """Two textures of the framebuffer's size, the current one with ``samples``; True if
+        the current one was remade. A change of samples alone (an exhibition going from a plane
+        to a globe, whose MSAA differ) remakes only the current texture: the previous one holds
+        its resolved picture, which a cross-fade is still fading out."""
+        if self.textures and self.textures[0].size == fb:
+            if self.samples == samples:
+                return False
+            self.textures[0].release()
+            self.textures[0] = PatternTexture(ctx, fb, samples)
+            self.samples, self.key = samples, None
+            return True
         for t in self.textures:
             t.release()
         self.samples = samples
@@ -138,6 +147,7 @@ class Picture:
         """The current picture becomes the one faded out under the next design's."""
         if len(self.textures) == 2 and self.textures[0].valid:
             self.textures.reverse()
+            self.samples = self.textures[0].requested
             self.fading = True
         else:
             self.fading = False

@@ -146,12 +146,12 @@ def drawing_for(ctx, structure, look, plane):
 
 
 def samples_for(look, requested, app, plane) -> int:
-    """The pattern textures' MSAA: a globe's (``render.globe_draw.globe_samples``) unless the
-    command line asked, else the plane's rule (``plane``: ``viewer.drawing.samples_for``). An
-    exhibition keeps the plane's rule throughout: new samples remake the textures, which would
-    drop the picture a cross-fade between a plane and a globe fades out."""
+    """The pattern texture's MSAA: a globe's (``render.globe_draw.globe_samples``) unless the
+    command line asked, else the plane's rule (``plane``: ``viewer.drawing.samples_for``). In
+    an exhibition too: a change of samples remakes only the current texture, and the previous
+    one keeps the picture a cross-fade is fading out (``drawing.Picture.ensure_textures``)."""
     design = None if app.model is None else app.model.design
-    if requested is None and app.exhibition is None and is_globe(design):
+    if requested is None and is_globe(design):
         from freeform.render.globe_draw import globe_samples
 
         return globe_samples(look)

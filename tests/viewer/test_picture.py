@@ -101,3 +101,29 @@ def test_tau_animated_with_auto_tau_never_optimises_in_a_frame(ctx, calls):
     assert calls["optimise"] == 1
     assert all(job.optimise for job in asked[1:]) and asked[-1].params.tau == pytest.approx(0.84)
     assert m.design.auto_tau.options.start == pytest.approx(0.84)  # the shifted field
+
+
+def test_a_change_of_samples_keeps_the_picture_a_cross_fade_fades_out(ctx):
+    # an exhibition going from a plane (filled: 4× MSAA) to a globe (none)
+    picture = Picture()
+    try:
+        assert picture.ensure_textures(ctx, SIZE, 4)
+        cur = picture.textures[0]
+        cur.target.fbo.use()
+        cur.target.fbo.clear(0.2, 0.4, 0.6, 1.0)
+        cur.resolve()
+        cur.valid = True
+        before = cur.fbo.read(components=4)
+        picture.fade_in()
+        assert picture.fading and picture.textures[1] is cur
+        assert picture.ensure_textures(ctx, SIZE, 0)
+        assert picture.textures[1] is cur and cur.valid and picture.fading
+        assert cur.fbo.read(components=4) == before  # the faded-out picture is intact
+        assert picture.textures[0].samples == 0 and cur.samples == 4
+        assert not picture.ensure_textures(ctx, SIZE, 0)  # nothing more to remake
+        picture.textures[0].valid = True  # the globe was drawn
+        picture.fade_in()  # the next design: the old previous texture is drawn into
+        assert picture.samples == 4 and picture.ensure_textures(ctx, SIZE, 0)
+        assert picture.textures[1].samples == 0
+    finally:
+        picture.release()
