@@ -135,24 +135,31 @@ class _Objective:
         local = np.full(n_circles, -1, np.int64)
         local[self.free] = np.arange(len(self.free))
         self.n_fill = max(fl.count, 1)
-        self.parts = []
+        self.parts = self.make_parts(patch, fl, local)
+        e = edges[(local[edges[:, 0]] >= 0) & (local[edges[:, 1]] >= 0)]
+        self.eu, self.ev = local[e[:, 0]], local[e[:, 1]]
+        self.lam = opts.smooth / max(len(e), 1)
+        self.calls = 0
+
+    def make_parts(self, patch, fl: Fillers, local: np.ndarray) -> list:
+        """Per filler size: what :meth:`filler_sum` reads (``local`` (V,): a circle's index
+        among the free ones, or -1). The sphere's objective (:mod:`.sphere_quality`) replaces
+        this and :meth:`filler_sum`; the rest is shared."""
+        parts = []
         for g in fl.groups:
             own = patch.owner[g.inst]
             has = own >= 0
-            self.parts.append(
+            parts.append(
                 (
                     patch.anchor[g.inst],
                     np.where(has, patch.spoke[g.inst], 0),
                     np.where(has, local[np.maximum(own, 0)], 0),  # owner-less: spoke 0
                 )
             )
-        e = edges[(local[edges[:, 0]] >= 0) & (local[edges[:, 1]] >= 0)]
-        self.eu, self.ev = local[e[:, 0]], local[e[:, 1]]
-        self.lam = opts.smooth / max(len(e), 1)
-        self.calls = 0
+        return parts
 
-    def __call__(self, x: np.ndarray) -> tuple[float, np.ndarray]:
-        self.calls += 1
+    def filler_sum(self, x: np.ndarray) -> tuple[float, np.ndarray]:
+        """Σ_f S_f at the free circles' τ ``x`` and its gradient."""
         f = 0.0
         grad = np.zeros(len(x))
         for anchor, spoke, loc in self.parts:
@@ -160,6 +167,11 @@ class _Objective:
             f += s.sum()
             # ∂S/∂τ_v = Σ over v's vertices of Re(conj(g_j) · spoke_j)
             grad += np.bincount(loc.ravel(), (np.conj(g) * spoke).real.ravel(), minlength=len(x))
+        return f, grad
+
+    def __call__(self, x: np.ndarray) -> tuple[float, np.ndarray]:
+        self.calls += 1
+        f, grad = self.filler_sum(x)
         f /= self.n_fill
         grad /= self.n_fill
         d = x[self.eu] - x[self.ev]
@@ -205,9 +217,23 @@ def optimise_tau(
     n_circles = structure.packing.radii.shape[0]
     fl = fillers(structure)
     obj = _Objective(patch, fl, structure.complex.topology.edges, n_circles, opts)
+    return optimised(
+        obj, lambda tau: mean_error(fl, filler_deviation(fl, patch.points(tau))), n_circles,
+        opts, minimise, t0,
+    )  # fmt: skip
+
+
+def optimised(obj, error_of: Callable, n_circles: int, opts: AutoTau,
+              minimise: Callable | None = None, t0: float | None = None) -> TauField:  # fmt: skip
+    """The optimisation of :func:`optimise_tau` for any objective with ``_Objective``'s calls
+    (``free``, ``eu``, ``ev``, ``calls``; ``obj(x) -> (F, ∇F)``): L-BFGS-B from the start,
+    then the check against the start on the design error ``error_of(tau (V,) or float)``,
+    falling back to the start when it did not improve. The sphere's (:mod:`.sphere_quality`)
+    comes through here too."""
+    t0 = time.perf_counter() if t0 is None else t0
     x0 = np.full(len(obj.free), opts.start)
     tau_start = np.full(n_circles, opts.start)
-    error_start = mean_error(fl, filler_deviation(fl, patch.points(opts.start)))
+    error_start = error_of(opts.start)
     f0 = obj(x0)[0]
     calls = obj.calls
     if len(x0):
@@ -216,7 +242,7 @@ def optimise_tau(
         x, fx, nit, ok, msg = x0, f0, 0, True, "no drawn fillers"
     tau = tau_start.copy()
     tau[obj.free] = np.clip(x, opts.lo, opts.hi)
-    error = mean_error(fl, filler_deviation(fl, patch.points(tau)))
+    error = error_of(tau)
     if not error <= error_start:  # never worse than the start on the design error
         tau, x, fx, error = tau_start, x0, f0, error_start
         msg = f"{msg}; kept the start (the design error did not improve)"
@@ -246,19 +272,24 @@ _fields_lock = threading.Lock()
 
 
 def auto_tau(
-    structure, options: AutoTau | None = None, minimise: Callable | None = None
+    structure,
+    options: AutoTau | None = None,
+    minimise: Callable | None = None,
+    optimise: Callable | None = None,
 ) -> TauField:
     """:func:`optimise_tau`, kept per (structure, options) in ``structure.derived`` (the
     :data:`FIELDS_KEPT` newest): re-evaluating a design (θ animation, a redraw) does not
     re-run the optimisation, and nothing outlives the structure. ``minimise``: see
-    :func:`optimise_tau` (it does not change the result, so it is not part of the key)."""
+    :func:`optimise_tau` (it does not change the result, so it is not part of the key).
+    ``optimise`` replaces :func:`optimise_tau` (same arguments: the sphere's,
+    ``sphere_quality.sphere_optimise_tau``)."""
     opts = options or AutoTau()
     store = structure.derived.get(("autotau", "fields"), collections.OrderedDict)
     with _fields_lock:
         if opts in store:
             store.move_to_end(opts)
             return store[opts]
-    field = optimise_tau(structure, opts, minimise)  # outside the lock: it takes a while
+    field = (optimise or optimise_tau)(structure, opts, minimise)  # outside the lock: slow
     with _fields_lock:
         store[opts] = field
         while len(store) > FIELDS_KEPT:

@@ -51,6 +51,7 @@ from .params import Params, validate
 from .shape_packing import pack_shape
 from .sphere_complex import SphereComplex
 from .sphere_design import SphereDesign, SphereStructure, sphere_evaluate, sphere_structure
+from .sphere_quality import sphere_auto_tau
 from .spherical import SpherePacking, pack_sphere
 
 #: the parameters the frame path follows; the others need a new structure (:meth:`Model.rebuilt`)
@@ -76,7 +77,8 @@ class Refresh:
             s = restructure(s, tau, self.params.theta)
         field = None
         if self.params.tau_auto:
-            field = auto_tau(s, AutoTau(start=self.params.tau), minimise)
+            tune = sphere_auto_tau if isinstance(s, SphereStructure) else auto_tau
+            field = tune(s, AutoTau(start=self.params.tau), minimise)
         return Refreshed(self, s, field)
 
 
@@ -157,7 +159,10 @@ class Model:
             if on_stage is not None:
                 on_stage("structure")
             self.structure = sphere_structure(self.complex, self.packing, p.tau, p.theta)
-        return self.live(p)
+        self.live(p)
+        if self._wanted is not None:  # auto τ: the field for this start
+            self.adopt(self._wanted.run())
+        return self.design
 
     def set(self, **changes) -> Design:
         """Change parameters and bring everything up to date (re-runs only what they touch)."""
@@ -201,10 +206,6 @@ class Model:
             raise RuntimeError("Model.live before the model was settled")
         keep = {f: getattr(self.params, f) for f in ("layers", "solver", "geometry", "boundary")}
         p = self.params = dataclasses.replace(params, **keep)
-        if isinstance(s, SphereStructure):  # the sphere: points3 only (no auto τ, no X/PIC)
-            self.design = sphere_evaluate(s, p)
-            self._wanted = None
-            return self.design
         field = None
         optimise = False
         if p.tau_auto:
@@ -216,6 +217,10 @@ class Model:
                 optimise = True
                 if self._field is not None:  # the last optimum, moved to the new start
                     field = shifted(self._field, p.tau)
+        if isinstance(s, SphereStructure):  # the sphere: points3, auto τ, no X/PIC choices
+            self.design = sphere_evaluate(s, p, tau_field=field, optimise=False)
+            self._wanted = Refresh(s, p, False, True, None) if optimise else None
+            return self.design
         self.design = evaluate(s, p, tau_field=field, optimise=False)
         # one restructure per parameters: with auto τ the new structure's own field may call
         # for the old choice again, and asking again would flip back and forth for ever

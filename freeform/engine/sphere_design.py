@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .autotau import AutoTau, TauField
 from .motifs import Motifs
 from .params import Params, validate
 from .patch import CYCLIC, KIND_NAMES, Patch
@@ -107,14 +108,19 @@ class SphereDesign:
     params: Params
     structure: SphereStructure
     geometry: SphereGeometry
+    auto_tau: TauField | None = None  # the per-circle τ when params.tau_auto (sphere_quality)
 
-    tau_field = None  # no auto τ on the sphere (yet)
     tuned_tau = None
-    auto_tau = None
 
     @property
-    def tau(self) -> float:
-        return self.params.tau
+    def tau(self):
+        """The τ the design was evaluated with: params.tau, or the per-circle (V,) field."""
+        return self.params.tau if self.auto_tau is None else self.auto_tau.tau
+
+    @property
+    def tau_field(self) -> np.ndarray | None:
+        """(V,) float64 per-circle τ, or None for one global τ."""
+        return None if self.auto_tau is None else self.auto_tau.tau
 
     @property
     def kept(self) -> np.ndarray:
@@ -204,9 +210,23 @@ class SphereDesign:
         ]
 
 
-def sphere_evaluate(structure: SphereStructure, params: Params) -> SphereDesign:
-    """The design of a structure at ``params`` (τ, θ)."""
-    return SphereDesign(params, structure, evaluate_sphere(structure, params.tau, params.theta))
+def sphere_evaluate(
+    structure: SphereStructure,
+    params: Params,
+    tau_field: TauField | None = None,
+    optimise: bool = True,
+) -> SphereDesign:
+    """The design of a structure at ``params`` (τ, θ). With ``params.tau_auto`` the τ per
+    circle is ``tau_field`` or, if none is given and ``optimise``, the optimised field for this
+    structure and start (:func:`.sphere_quality.sphere_auto_tau`, kept per structure), as the
+    plane's ``design.evaluate``."""
+    if tau_field is None and params.tau_auto and optimise:
+        from .sphere_quality import sphere_auto_tau
+
+        tau_field = sphere_auto_tau(structure, AutoTau(start=params.tau))
+    tau = params.tau if tau_field is None else tau_field.tau
+    geo = evaluate_sphere(structure, tau, params.theta)
+    return SphereDesign(params, structure, geo, auto_tau=tau_field)
 
 
 def sphere_design(sc: SphereComplex, params: Params | None = None) -> SphereDesign:
@@ -230,21 +250,25 @@ def sphere_fallback_warning(d: SphereDesign) -> str | None:
     ends = d.geometry.points3[s.motifs.fill_ptr[bad] + 3 * s.motifs.n_star]
     lon = np.degrees(np.arctan2(ends[:, 1], ends[:, 0]))
     lat = np.degrees(np.arcsin(np.clip(ends[:, 2], -1, 1)))
+    auto = d.auto_tau is not None  # auto τ: the field stays, only θ is tried (as the plane)
     cand = sorted(
-        ((float(t), float(th)) for t in TAU_GRID for th in THETA_GRID_DEG),
+        ((float(t), float(th)) for t in ([p.tau] if auto else TAU_GRID) for th in THETA_GRID_DEG),
         key=lambda c: ((c[0] - p.tau) / 0.02) ** 2 + ((c[1] - p.theta_deg) / 2.0) ** 2,
     )
     best = (n, p.tau, p.theta_deg)
-    for t, th in [(Params().tau, Params().theta_deg)] + cand[:MAX_TRIES]:
-        k = evaluate_sphere(s, t, np.radians(th)).broken_fillers
+    first = [] if auto else [(Params().tau, Params().theta_deg)]
+    for t, th in first + cand[:MAX_TRIES]:
+        k = evaluate_sphere(s, d.tau if auto else t, np.radians(th)).broken_fillers
         if k < best[0]:
             best = (k, t, th)
         if k == 0:
             break
     left, t, th = best
-    advice = f"τ {t:g}, θ {th:g}° leave " + ("none" if left == 0 else f"{left}, the fewest")
+    tau = "auto" if auto else f"{p.tau:g}"
+    what = f"θ {th:g}° leaves " if auto else f"τ {t:g}, θ {th:g}° leave "
+    advice = what + ("none" if left == 0 else f"{left}, the fewest")
     return (
-        f"{n} filler{'s' if n != 1 else ''} fall back at τ {p.tau:g}, θ {p.theta_deg:g}° "
+        f"{n} filler{'s' if n != 1 else ''} fall back at τ {tau}, θ {p.theta_deg:g}° "
         f"(their strands bend) at longitudes {lon.min():.0f}° to {lon.max():.0f}°, latitudes "
         f"{lat.min():.0f}° to {lat.max():.0f}°; {advice}"
     )

@@ -83,10 +83,15 @@ def sphere_design_to_dict(d: SphereDesign, digits: int | None = None) -> dict[st
         for q, o, u in zip(cross.tolist(), st.over.tolist(), st.under.tolist(), strict=True)
     ]
     seg = d.segments3.reshape(-1, 6)
-    return {
+    params: dict[str, Any] = {"tau": d.params.tau, "theta_deg": d.params.theta_deg}
+    extra: dict[str, Any] = {}
+    if d.auto_tau is not None:  # as the plane's file: "auto", its start, the field and account
+        params.update(tau="auto", tau_start=d.auto_tau.options.start)
+        extra["tau_field"] = full(d.auto_tau.tau)
+    out = {
         "format": FORMAT,
         "version": VERSION,
-        "params": {"tau": d.params.tau, "theta_deg": d.params.theta_deg},
+        "params": params,
         "complex": _complex(s.complex, arrays),
         "geometry": "sphere",  # before "packing": the reader's fast path stops there
         "packing": {
@@ -110,7 +115,11 @@ def sphere_design_to_dict(d: SphereDesign, digits: int | None = None) -> dict[st
             "crossings": len(st.cross_id),
             "alternation_conflicts": st.conflicts,
         },
+        **extra,
     }
+    if d.auto_tau is not None:
+        out["stats"]["auto_tau"] = d.auto_tau.summary()
+    return out
 
 
 def _complex(sc, arrays: bool) -> dict[str, Any]:
@@ -175,7 +184,8 @@ def parse_sphere(data: Any, source: str):
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
-    allowed = {"tau", "theta_deg", "layers", "solver"}  # layers, solver: ignored on a sphere
+    # layers, solver: ignored on a sphere; tau "auto" with tau_start: auto τ, recomputed
+    allowed = {"tau", "tau_start", "theta_deg", "layers", "solver"}
     unknown = sorted(set(params) - allowed, key=str)
     if unknown:
         raise DesignFileError(

@@ -51,10 +51,12 @@ def lifted(design) -> np.ndarray:
 
 def globe_image(design, look: Look, view: GlobeView, ctx=None) -> np.ndarray:
     """The globe as ``(H, W, 4) uint8`` (row 0 the top, straight alpha), headless."""
+    from freeform.render.globe_deviation import globe_face_colors
     from freeform.render.globe_draw import globe_straight, render_globe
 
     strands, p3 = globe_points(design)
-    return render_globe(strands, p3, look, view, ctx=ctx, straight=globe_straight(design.structure))
+    return render_globe(strands, p3, look, view, ctx=ctx, straight=globe_straight(design.structure),
+                        colors=globe_face_colors(design, look))  # fmt: skip
 
 
 def write_globe_png(design, look: Look, path, view: GlobeView, ctx=None) -> None:
@@ -172,6 +174,7 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
     """The visible hemisphere of ``view`` (made orthographic) as SVG text, in pixels."""
     from freeform.export.svg import _fmt, _hex, _layer, _paint
     from freeform.render.compose import background_color, look_stroke
+    from freeform.render.globe_deviation import globe_face_colors
     from freeform.render.globe_draw import globe_ell
     from freeform.render.palettes import face_colors
     from freeform.render.scene import rgba
@@ -205,8 +208,10 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
     q = p3 @ view.rotation.T
     st = strands
     if look.style in ("filled", "interlaced", "deviation") and look.fill_faces:
-        by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-        colors = face_colors(look.palette, st.face_kind, st.face_parity, by, bg)
+        colors = globe_face_colors(design, look, bg)  # the deviation style's, or None
+        if colors is None:
+            by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+            colors = face_colors(look.palette, st.face_kind, st.face_parity, by, bg)
         groups: dict[str, list[str]] = {}
         for g in np.flatnonzero(colors[:, 3] > 0):
             poly = clip_front(q[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]])

@@ -25,7 +25,8 @@ hemisphere in the look's style, lit a little less toward the horizon (``SHADE``)
 keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
 Lines are drawn straight onto the target (a translucent line colour is not united first, as it
 is in the plane: crossings of a translucent globe darken; the palettes' colours are opaque).
-The ``deviation`` style is drawn as ``filled``: its colours measure the plane's fillers.
+The ``deviation`` style is drawn as ``filled`` with the face colours a frame hands
+``update`` (``render.globe_deviation.globe_face_colors``: the fillers' faces by deviation).
 """
 
 from __future__ import annotations
@@ -121,6 +122,14 @@ def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
     return np.einsum("ij,ij->i", p, e1[face]) + 1j * np.einsum("ij,ij->i", p, e2[face])
 
 
+def _vertex_colors(colors: np.ndarray, ptr: np.ndarray) -> np.ndarray:
+    """(F, 4) float32 premultiplied colour of every face vertex, from (G, 4) straight-alpha
+    face colours."""
+    col = np.asarray(colors, np.float32).copy()
+    col[:, :3] *= col[:, 3:]
+    return np.repeat(col, np.diff(ptr), axis=0)
+
+
 class GlobeDrawing:
     """One design on the sphere (its ``Strands`` and a ``(P, 3)`` point table per frame) drawn
     with one look on one context. ``straight (P,) bool``: the strand vertices passed straight
@@ -149,7 +158,7 @@ class GlobeDrawing:
 
     # -- static tables --------------------------------------------------------------------------
 
-    def _prepare(self, points3: np.ndarray) -> None:
+    def _prepare(self, points3: np.ndarray, colors: np.ndarray | None) -> None:
         from freeform.render.offscreen import renderer_for
 
         lib, ctx, look = renderer_for(self.ctx), self.ctx, self.look
@@ -191,15 +200,16 @@ class GlobeDrawing:
             by = look.color_by if look.color_by in ("kind", "parity") else "kind"
             # faces in the background's colour are drawn too (the plane leaves them out): on
             # a globe they hide the far side as the rest of the surface does
-            colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
-            faces = FaceFill(st.face_ptr, st.face_ids, colors).visible()
+            if colors is None:
+                colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
+            faces = FaceFill(st.face_ptr, st.face_ids, colors)
+            self.face_keep = faces.visible_mask()  # which faces a frame's colours go to
+            faces = faces.visible()
             if faces.count:
                 self.faces = faces
         if self.faces is not None:
             f = self.faces
-            col = np.asarray(f.colors, np.float32).copy()
-            col[:, :3] *= col[:, 3:]
-            col = np.repeat(col, np.diff(f.ptr), axis=0)
+            self.fill_col = self._own(ctx.buffer(_vertex_colors(f.colors, f.ptr).tobytes()))
             self.triangles = FaceTriangles(f.ptr, tangent_charts(points3[f.ids], f.ptr))
             self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
             # per face vertex: its unit vector, then its face's centroid and reach (16 bytes)
@@ -209,7 +219,7 @@ class GlobeDrawing:
             self.fill_vao = self._own(ctx.vertex_array(
                 self.fill_prog,
                 [(self.fill_pos, "3f 3f 1f", "a_pos3", "a_center3", "a_reach"),
-                 (self._own(ctx.buffer(col.tobytes())), "4f", "a_color")],
+                 (self.fill_col, "4f", "a_color")],
                 index_buffer=self.fill_ibo, index_element_size=4,
             ))  # fmt: skip
         # opaque faces of the whole arrangement cover the front hemisphere, whose horizon is the
@@ -229,12 +239,17 @@ class GlobeDrawing:
 
     # -- frames ---------------------------------------------------------------------------------
 
-    def update(self, points3: np.ndarray) -> None:
+    def update(self, points3: np.ndarray, colors: np.ndarray | None = None) -> None:
         """Upload another τ/θ frame: ``points3 (P, 3)`` unit vectors (the table the strands'
-        and faces' ids index)."""
+        and faces' ids index) and, optionally, ``colors (G, 4)`` straight-alpha for every face
+        of the strands in place of the look's (the ``deviation`` style's, which change with
+        τ; the faces drawn are those the first frame's colours showed)."""
         points3 = np.asarray(points3, dtype=np.float64).reshape(-1, 3)
         if not self._ready:
-            self._prepare(points3)
+            self._prepare(points3, colors)
+        elif colors is not None and self.faces is not None:
+            f = self.faces
+            self.fill_col.write(_vertex_colors(np.asarray(colors)[self.face_keep], f.ptr).tobytes())
         self.points3 = points3
         p32 = points3.astype(np.float32)
         if self.count:
@@ -342,9 +357,11 @@ def render_globe(
     ctx=None,
     samples: int | None = None,
     straight: np.ndarray | None = None,
+    colors: np.ndarray | None = None,
 ) -> np.ndarray:
     """The globe as an ``(H, W, 4) uint8`` image, row 0 the top, straight alpha (headless);
-    ``samples``: MSAA (None: ``globe_samples``, as the viewer)."""
+    ``samples``: MSAA (None: ``globe_samples``, as the viewer); ``colors``: the faces'
+    colours in place of the look's (``GlobeDrawing.update``)."""
     from freeform.render.context import headless_context
     from freeform.render.offscreen import unpremultiply
 
@@ -353,7 +370,7 @@ def render_globe(
     target = Target.offscreen(ctx, (w, h), globe_samples(look) if samples is None else samples)
     try:
         with GlobeDrawing(ctx, strands, look, straight=straight) as drawing:
-            drawing.update(points3)
+            drawing.update(points3, colors)
             drawing.draw(view, target)
             return unpremultiply(target.read(w, h))
     finally:

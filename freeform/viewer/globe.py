@@ -125,8 +125,9 @@ class GlobeLive:
 
     def update(self, design) -> None:
         from freeform.export.globe import globe_points
+        from freeform.render.globe_deviation import globe_face_colors
 
-        self.inner.update(globe_points(design)[1])
+        self.inner.update(globe_points(design)[1], globe_face_colors(design, self.inner.look))
         self.design = design
 
     def draw(self, view, target) -> None:
