@@ -139,6 +139,7 @@ class SphereObjective(_Objective):
         self.sp = structure.sphere_patch
         edges = np.asarray(structure.complex.edges, np.int64)
         super().__init__(self.sp.patch, fl, edges, len(structure.packing.radii), opts)
+        del self.sp  # arrays only from here: the viewer pickles the objective to its solver
 
     def make_parts(self, patch, fl: Fillers, local: np.ndarray) -> list:
         sp = self.sp

@@ -21,19 +21,25 @@ from freeform.render.globe import GlobeView
 from freeform.viewer.animation import Animation, sample
 
 
-def points_at(design, params) -> np.ndarray:
-    """``(P, 3)`` unit vectors of ``design``'s structure at ``params``' τ and θ."""
-    from freeform.export.globe import globe_points, lifted
-
-    if getattr(design.geometry, "points3", None) is not None:
-        from freeform.engine.sphere_design import evaluate_sphere
-
-        return np.asarray(evaluate_sphere(design.structure, params.tau, params.theta).points3)
+def design_at(design, params):
+    """``design``'s structure at ``params``' τ and θ (a design on the sphere keeps its auto-τ
+    field: the loop does not move τ then, ``export.video_command``)."""
     if params == design.params:
-        return globe_points(design)[1]
+        return design
+    if getattr(design.geometry, "points3", None) is not None:
+        from freeform.engine.sphere_design import sphere_evaluate
+
+        return sphere_evaluate(design.structure, params, tau_field=design.auto_tau)
     from freeform.engine.design import evaluate
 
-    return lifted(evaluate(design.structure, params))
+    return evaluate(design.structure, params)
+
+
+def points_at(design, params) -> np.ndarray:
+    """``(P, 3)`` unit vectors of ``design``'s structure at ``params``' τ and θ."""
+    from freeform.export.globe import globe_points
+
+    return globe_points(design_at(design, params))[1]
 
 
 class GlobeFrames:
@@ -66,8 +72,11 @@ class GlobeFrames:
                          self.view.radius_px, self.view.center_px)  # fmt: skip
 
     def frame(self, t: float) -> np.ndarray:
-        p = sample(self.anim, self.seed, t, self.design.params)
-        self.drawing.update(points_at(self.design, p))
+        from freeform.export.globe import globe_points
+        from freeform.render.globe_deviation import globe_face_colors
+
+        d = design_at(self.design, sample(self.anim, self.seed, t, self.design.params))
+        self.drawing.update(globe_points(d)[1], globe_face_colors(d, self.drawing.look))
         self.drawing.draw(self.view_at(t), self.target)
         return read_rgb(self.ctx, self.target, self.view.size)
 
@@ -112,4 +121,4 @@ def write_globe_video(path, design, look, anim: Animation, seed: int, seconds: f
     return stats
 
 
-__all__ = ["GlobeFrames", "points_at", "write_globe_video"]
+__all__ = ["GlobeFrames", "design_at", "points_at", "write_globe_video"]

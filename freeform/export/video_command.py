@@ -83,10 +83,7 @@ def cmd_video(a) -> int:
         return _globe_video(a, out, size, look, anim)
     d = design_from_args(a)
     look = look_for_design(look, a, d)
-    if d.params.tau_auto and anim.tau.enabled:  # one optimised τ field; a moving start would
-        anim = replace(anim, tau=replace(anim.tau, enabled=False))  # re-optimise every frame
-        print("freeform: note: --tau auto keeps the optimised per-circle τ; only θ moves",
-              file=sys.stderr)  # fmt: skip
+    anim = _auto_tau_still(d, anim)
     from freeform.sources import Source
 
     seed = a.seed if a.seed is not None else Source().seed  # the viewer's phases for the seed
@@ -99,6 +96,16 @@ def cmd_video(a) -> int:
     return 0
 
 
+def _auto_tau_still(d, anim):
+    """The loop's animation for design ``d``: with auto τ, τ does not move (one optimised τ
+    field; a moving start would re-optimise every frame), with a note saying so."""
+    if d.params.tau_auto and anim.tau.enabled:
+        anim = replace(anim, tau=replace(anim.tau, enabled=False))
+        print("freeform: note: --tau auto keeps the optimised per-circle τ; only θ moves",
+              file=sys.stderr)  # fmt: skip
+    return anim
+
+
 def _globe_video(a, out: Path, size, look, anim) -> int:
     from freeform.cli import design_from_args, params_from_args, source_from_args
     from freeform.export.globe_command import globe_design_from_args, view_from_args
@@ -106,6 +113,7 @@ def _globe_video(a, out: Path, size, look, anim) -> int:
     from freeform.sources import Source
 
     d = globe_design_from_args(a, source_from_args(a), design_from_args, params_from_args)
+    anim = _auto_tau_still(d, anim)
     seed = a.seed if a.seed is not None else Source().seed
     view = view_from_args(a, size)
     stats = write_globe_video(out, d, look, anim, seed, a.seconds, a.fps, view, crf=a.crf)

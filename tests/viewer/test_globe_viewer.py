@@ -144,3 +144,34 @@ def test_choosing_the_sphere_generator_in_a_running_viewer_shows_a_globe(drive, 
     mid = im[h // 2 - 10 : h // 2 + 10, w // 2 - 10 : w // 2 + 10]
     assert (np.abs(mid - ground).max(-1) > 30).mean() > 0.3
     assert np.abs(im[h - 3, w - 3] - ground).max() < 10
+
+
+def test_the_window_shows_auto_tau_and_the_deviation_colours_of_a_globe(view, tmp_path, ctx):
+    """The viewer's frame path on a globe (``engine.model`` with auto τ on the sphere, the
+    globe's face colours per frame) gives the headless render of the same design."""
+    from freeform.engine.model import Model
+    from freeform.render.globe_deviation import globe_face_colors
+    from freeform.render.globe_draw import globe_straight, render_globe
+    from freeform.sources import Source, load_globe
+
+    args = ("--style", "deviation", "--tau", "auto", "--size", "320x240", "--no-ui")
+    r = view(*SPHERE, *args, "--frames", "6", "--screenshot", "g.png")
+    assert r.returncode == 0, r.stderr
+    shot = read(tmp_path / "g.png")
+    d = Model(load_globe(Source(complex="sphere", points=60)), Params(tau_auto=True)).design
+    assert d.auto_tau is not None and d.auto_tau.error < d.auto_tau.error_start
+    look = Look(style="deviation")
+    gv = GlobeCamera(margin=look.margin).view((320, 240))
+    ref = render_globe(d.structure.strands, d.geometry.points3, look, gv, ctx=ctx,
+                       straight=globe_straight(d.structure),
+                       colors=globe_face_colors(d, look))[..., :3]  # fmt: skip
+    diff = np.abs(shot.astype(int) - ref.astype(int)).max(axis=2)
+    assert np.percentile(diff, 99.5) <= 4 and diff.mean() < 0.5, (diff.mean(), diff.max())
+    # controls: one τ (the start) in the same style, and auto τ drawn as filled, are others
+    plain = _sphere_design()
+    for design, colors in ((plain, globe_face_colors(plain, look)), (d, None)):
+        other = render_globe(design.structure.strands, design.geometry.points3, look, gv,
+                             ctx=ctx, straight=globe_straight(design.structure),
+                             colors=colors)[..., :3]  # fmt: skip
+        far = np.abs(shot.astype(int) - other.astype(int)).max(axis=2)
+        assert far.mean() > 4 * max(diff.mean(), 0.1)
