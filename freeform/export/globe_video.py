@@ -29,7 +29,8 @@ def design_at(design, params):
     if getattr(design.geometry, "points3", None) is not None:
         from freeform.engine.sphere_design import sphere_evaluate
 
-        return sphere_evaluate(design.structure, params, tau_field=design.auto_tau)
+        field = design.auto_tau if params.tau_auto else None
+        return sphere_evaluate(design.structure, params, tau_field=field)
     from freeform.engine.design import evaluate
 
     return evaluate(design.structure, params)

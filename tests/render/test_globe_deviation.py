@@ -158,3 +158,17 @@ def test_the_svg_fills_the_fillers_faces_with_the_scales_colours(design):
     found = {c for c in colors if f'fill="{c}"' in dev}
     assert len(found) > 0.3 * len(colors)  # the visible hemisphere's share of them
     assert not any(f'fill="{c}"' in filled for c in colors)
+
+
+def test_the_globe_videos_frames_keep_auto_tau_and_are_measured_at_their_own_tau():
+    from freeform.engine.model import Model
+    from freeform.export.globe_video import design_at
+
+    d = Model(sphere(60, 1), Params(tau_auto=True)).design
+    e = design_at(d, d.params.with_(theta_deg=70.0))
+    assert e.auto_tau is d.auto_tau and e.params.theta_deg == 70.0
+    assert np.array_equal(e.tau, d.tau)
+    f = design_at(d, Params(tau=0.7))  # auto τ off: one τ, and other colours
+    assert f.auto_tau is None
+    look = Look(style="deviation")
+    assert not np.allclose(globe_face_colors(f, look), globe_face_colors(d, look))
