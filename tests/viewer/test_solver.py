@@ -27,3 +27,21 @@ def test_a_worker_that_dies_is_replaced_by_the_calling_thread(caplog):
     assert np.array_equal(there.tau, here.tau) and there.evaluations == here.evaluations
     assert np.array_equal(after.tau, here.tau)
     assert "optimising in-thread" in caplog.text
+
+
+def test_the_spheres_objective_goes_to_the_worker_and_comes_back_the_same():
+    """The viewer's builder hands a sphere's auto τ (engine.sphere_quality) to the worker too:
+    its objective pickles (arrays only) and gives the in-process answer."""
+    from freeform.engine.sphere_complex import icosphere
+    from freeform.engine.sphere_quality import sphere_optimise_tau
+
+    s = Model(icosphere(2)).structure
+    here = sphere_optimise_tau(s)
+    solver = ProcessSolver()
+    try:
+        assert solver.wait_ready()
+        there = sphere_optimise_tau(s, minimise=solver)
+    finally:
+        solver.close()
+    assert np.array_equal(there.tau, here.tau) and there.evaluations == here.evaluations
+    assert there.error < there.error_start
