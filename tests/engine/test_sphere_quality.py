@@ -84,6 +84,15 @@ def test_a_distorted_polygon_measures_more_the_more_it_is_distorted() -> None:
     assert sphere_deviation(p[::-1][None])[0] > 0.99
 
 
+def test_a_polygon_reaching_its_charts_horizon_has_no_measure() -> None:
+    """A vertex 90° or more from the chart's centre has no place in the gnomonic chart: nan
+    (the colour scale draws it red), never a number from a folded picture."""
+    p = np.array([[[1.0, 0, 0], [0, 1.0, 0], [-1.0, 0, 0], [0, 0, 1.0]]])  # h = 0 at [1, 0, 0]
+    assert np.isnan(sphere_deviation(p)[0])
+    q = regular(4, 1.2)[None]  # a large square, still within its hemisphere: a number
+    assert sphere_deviation(q)[0] < EXACT
+
+
 def test_a_small_polygon_measures_what_the_plane_measures() -> None:
     """Laid on the sphere by the exponential map (distances along geodesics kept from its
     first vertex's foot), a planar polygon of size ε measures the plane's value to O(ε²)."""
@@ -121,7 +130,7 @@ def test_the_chart_distorts_measures_by_at_most_r_squared_of_themselves(designs)
                 isometric = deviation(z / np.abs(z) * r)
                 gap = np.abs(deviation(z) - isometric)
                 assert np.all(gap <= r.max(axis=1) ** 2 * isometric)
-                assert r.max() < 0.1  # the fillers are small: the bound is tight
+                assert r.max() < 0.1  # these designs' fillers are small (module docstring)
 
 
 def test_a_designs_deviations_do_not_change_when_the_sphere_is_turned(designs) -> None:
