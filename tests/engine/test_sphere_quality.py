@@ -254,3 +254,16 @@ def _params(stored: dict) -> dict:
 
     p = params_from_dict(stored)
     return {"tau": p.tau, "tau_auto": p.tau_auto, "theta_deg": p.theta_deg}
+
+
+def test_the_fallback_warning_of_an_auto_tau_globe_keeps_the_field_and_tries_theta() -> None:
+    from freeform.engine.sphere_design import evaluate_sphere
+
+    d = Model(sphere(300, 1), Params(tau_auto=True, theta_deg=30.0)).design
+    line = d.fallback_warning()
+    assert d.broken_fillers > 0 and line.startswith(
+        f"{d.broken_fillers} fillers fall back at τ auto"
+    )
+    theta = float(line.split("; θ ")[1].split("°")[0])
+    left = evaluate_sphere(d.structure, d.tau, np.radians(theta)).broken_fillers
+    assert ("leaves none" in line) == (left == 0) and left < d.broken_fillers
