@@ -19,18 +19,18 @@ orientation seen from outside) and drawn as flat chords too.
 Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it,
 and behind opaque faces, which cover the front hemisphere whole: filled, interlaced) as lines
 only, in the line colour, a faint hint of the far side, drawn at half resolution into its own
-texture (a quarter of the fragments; the lines keep their full-resolution widths, so the same
-ink); the translucent body disk, which dims what lies behind it and brings the back texture
-in under it (globe_body.frag), or, behind opaque faces, only its ring at the rim; the front
-hemisphere in the look's style, lit a little less toward the horizon (``SHADE``). Each pass
-is sent only the runs and face triangles with pixels on its side (``globe_cull``: the CPU
-picks them per view, a few hundred kilobytes of instances a frame), keeps the pixels of its
-own side per fragment, and of the silhouette's disk (globe_side.glsl). No multisampling
-(``globe_samples``). Lines are drawn straight onto the target (a translucent line colour is not
-united first, as it is in the plane: crossings of a translucent globe darken; the palettes'
-colours are opaque). The ``deviation`` style is drawn as ``filled`` with the face colours a
-frame hands ``update`` (``render.globe_deviation.globe_face_colors``: the fillers' faces by
-deviation).
+texture as GL lines of the strokes' ink (globe_line.vert: no joints or coverage to compute, two
+vertices a run, a quarter of the fragments); the translucent body disk, which dims what lies
+behind it and brings the back texture in under it (globe_body.frag), or, behind opaque faces,
+only its ring at the rim; the front hemisphere in the look's style, lit a little less toward the
+horizon (``SHADE``). Each pass is sent only the runs and face triangles with pixels on its side
+(``globe_cull``: the CPU picks them per view, a few hundred kilobytes of instances a frame),
+keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
+No multisampling (``globe_samples``). Lines are drawn straight onto the target (a translucent
+line colour is not united first, as it is in the plane: crossings of a translucent globe darken;
+the palettes' colours are opaque). The ``deviation`` style is drawn as ``filled`` with the face
+colours a frame hands ``update`` (``render.globe_deviation.globe_face_colors``: the fillers'
+faces by deviation).
 
 Measured on llvmpipe (2 cores, ``sphere --points 300``, 1280×720, the same warm machine, median
 of 40 turning frames): lines with the back dimmed 37.7 → 24.6 ms, back hidden 17.6 → 12.6,
@@ -54,7 +54,7 @@ from freeform.render.instances import run_flags, run_gather
 from freeform.render.palettes import face_colors
 from freeform.render.pattern import stroke_uniforms
 from freeform.render.runs import StrandNet, build_runs
-from freeform.render.scene import CAPS, premultiplied, rgba
+from freeform.render.scene import premultiplied, rgba
 from freeform.render.target import Target, set_uniform
 
 #: how much darker the front hemisphere is at the horizon than at its centre (globe_side.glsl)
@@ -65,6 +65,9 @@ BODY_ALPHA = 0.8
 #: rim in px (the faces' chords fall short of the silhouette by their sag, under a pixel), and
 #: its vertices (the shader's RING)
 RING_PX, RING = 4.0, 256
+#: pixels a one-pixel GL line lights per pixel of its length, on average over directions (one per
+#: step along its major axis: from 1 along an axis to 1/√2 on a diagonal)
+BACK_LINE_PX = 0.9
 
 _LINE_FMT, _LINE_ATTRS = "3f 3f 3f 3f/i", ("a_a3", "a_b3", "a_prev3", "a_next3")
 _BAND_FMT, _BAND_ATTRS = "3f 3f 3f 3f 3f 3f/i", (*_LINE_ATTRS, "a_o03", "a_o13")
@@ -195,16 +198,12 @@ class GlobeDrawing:
         # the back hemisphere, seen through the body, as lines only (no faces, no bands): a
         # faint hint of the far side at a third of the cost of drawing it all again
         self.back_stroke = look_stroke(replace(look, style="lines"), self.ell)
-        self.back_prog = self.prog
         if self.bands:
             self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
-            self.back_prog = lib.program("pattern.vert", "pattern.frag",
-                                         {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
-        self.back_buf = self._own(ctx.buffer(reserve=max(48 * n, 12)))
-        self.back_flags = self._own(ctx.buffer(reserve=max(4 * n, 4)))
+        self.back_prog = lib.program("globe_line.vert", "globe_line.frag", {})
+        self.back_buf = self._own(ctx.buffer(reserve=max(24 * n, 12)))
         self.back_vao = self._own(ctx.vertex_array(self.back_prog, [
-            (self.back_buf, _LINE_FMT, *_LINE_ATTRS), (self.back_flags, "1i/i", "a_flags"),
-        ]))  # fmt: skip
+            (self.back_buf, "3f", "a_pos3")]))  # fmt: skip
         self.faces = None
         if self.want_faces:
             self._prepare_faces(lib, points3, colors)
@@ -289,23 +288,21 @@ class GlobeDrawing:
         return run_sides(view.facing(self.rows[:, 0]), view.facing(self.rows[:, 1]))
 
     def _back(self, view: GlobeView, runs: np.ndarray) -> None:
-        """The back hemisphere's ``runs`` into the half-resolution texture (``view``: the full
-        image's; the lines keep its widths, halved, so that thin ones drawn a pixel wide there
-        are fainter rather than twice as heavy: the same ink once sampled back up)."""
+        """The back hemisphere's ``runs`` into the half-resolution texture as GL lines
+        (globe_line.vert; ``view``: the full image's). A one-pixel line there covers two pixels
+        of the image across, and lights about 0.9 pixels per pixel of its length (one per step
+        along its major axis: 1 to 1/√2), so its alpha is the full-resolution line's width in
+        pixels over 2 × 0.9: the same ink once sampled back up."""
         if not len(runs):
             return
-        hw = 0.5 * self.back_stroke.half_width_px(float(view.radius_px))
-        view = half_view(view)
-        self.back_buf.write(np.ascontiguousarray(self.rows[runs, :4]).tobytes())
-        self.back_flags.write(self.flags[runs].tobytes())
-        st, prog = self.back_stroke, self.back_prog
-        self._view_uniforms(prog, view)
-        set_uniform(prog, "u_side", 0)
-        set_uniform(prog, "u_half_width_px", hw)
-        set_uniform(prog, "u_miter_limit", float(st.miter_limit))
-        set_uniform(prog, "u_cap", CAPS[st.cap])
-        set_uniform(prog, "u_color", premultiplied(st.color))
-        self.back_vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=len(runs))
+        width = 2.0 * self.back_stroke.half_width_px(float(view.radius_px))
+        self.back_buf.write(np.ascontiguousarray(self.rows[runs, :2]).tobytes())
+        prog = self.back_prog
+        self._view_uniforms(prog, half_view(view))
+        r, g, b, a = premultiplied(self.back_stroke.color)
+        ink = min(1.0, width / (2.0 * BACK_LINE_PX))
+        set_uniform(prog, "u_color", (r * ink, g * ink, b * ink, a * ink))
+        self.back_vao.render(moderngl.LINES, vertices=2 * len(runs))
 
     def _front(self, view: GlobeView, runs: np.ndarray) -> None:
         if self.faces is not None:

@@ -54,6 +54,7 @@ PROGRAMS += (
     ("pattern.vert", "pattern.frag", {"BANDS": 1, "COVERAGE": 0, "GLOBE": 1}),  # globe bands
     ("globe_fill.vert", "globe_fill.frag", {}),  # globe faces
     ("globe_body.vert", "globe_body.frag", {}),  # the globe's body
+    ("globe_line.vert", "globe_line.frag", {}),  # the back hemisphere's lines
 )
 _KNOWN = {(v, f, tuple(sorted(d.items()))) for v, f, d in PROGRAMS}
 

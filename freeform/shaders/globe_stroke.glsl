@@ -13,11 +13,11 @@
 //   a_a3, a_b3          in vec3   [unit vector]  run start and end
 //   a_prev3, a_next3    in vec3   [unit vector]  far ends of the neighbouring runs
 //   a_o03, a_o13        in vec3   [unit vector]  BANDS: the cut's two points on the over strand
-//   u_radius_px         uniform float [px]  radius of the silhouette (globe_width_k)
 //   (and globe.glsl's uniforms)
 // Outputs:
-//   globe_width_k()     vec2 [ratio]  the foreshortening of widths at a (x) and b (y): pattern.vert
-//                                multiplies every width by it (the plane's local widths, v_k)
+//   globe_width_k()     vec2 [ratio]  the foreshortening of widths (globe.glsl's globe_k) at a (x)
+//                                and b (y): pattern.vert multiplies every width by it (the
+//                                plane's local widths, v_k)
 //   v_facing            flat vec2 [ratio]  globe_facing at a (x) and b (y): pattern.frag keeps the
 //                                pixels on the hemisphere it draws (globe_side.glsl)
 
@@ -35,29 +35,6 @@ in vec3 a_o13;
 #define world_to_px(p) (p)
 
 flat out vec2 v_facing;
-
-uniform float u_radius_px;
-
-// The foreshortening of a stroke's width at unit vector p: the square root of the projection's
-// area scale there, in units of u_radius_px (the px per sphere radius the look's widths are
-// given in). A surface element dA at distance Z = D − q.z along the axis, whose normal p makes
-// the angle α with the ray to the eye at distance r, covers f² cos α r / Z³ dA pixels, and
-// cos α = (D q.z − 1) / r, so the area scale is f² (D q.z − 1) / Z³ (orthographic: f² q.z).
-// It is 1 for a direction of the point alone, so that both runs at a joint, of different
-// directions, agree on the width there; the exact width across a stroke would depend on its
-// direction (between the radial and the tangential scale of the projection). It is
-// (D + 1) / (D − 1) to the ½, 1.29, at the centre of a view from 4 radii (the true scale of the
-// pattern there) and falls to 0 at the horizon, so the rim keeps the ink of the rest of the
-// globe instead of piling its strokes up into a dark ring. The back hemisphere, seen through
-// the body, is foreshortened alike (|cos α|).
-float globe_k(vec3 p) {
-    vec3 q = u_rot * p;
-    if (u_eye > 0.0) {
-        float z = u_eye - q.z;
-        return u_focal_px * sqrt(abs(u_eye * q.z - 1.0) / (z * z * z)) / u_radius_px;
-    }
-    return sqrt(abs(q.z));
-}
 
 vec2 globe_width_k() {
     return vec2(globe_k(a_a3), globe_k(a_b3));
