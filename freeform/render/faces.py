@@ -118,14 +118,21 @@ class FaceTriangles:
         bad = self.folded(z) & ~self.stuck
         if not bad.any():
             return False
-        z = exact() if exact is not None else z
+        self.retriangulate(bad, exact() if exact is not None else z)
+        return True
+
+    def retriangulate(self, bad: np.ndarray, z: np.ndarray, chart=None) -> None:
+        """Re-triangulate the faces ``bad`` (G,) bool at positions ``z`` (what ``folded``
+        takes); ``chart(faces)``: the positions earcut fills them in (``z`` by default), for
+        a caller whose ``z`` are not plane coordinates (render.globe_faces)."""
         rows = np.flatnonzero(np.isin(self.face_of_tri, np.flatnonzero(bad)))
         self.tri[rows] = self._fan(rows)  # the fan first: right for every convex face
-        still = self.folded(z) & bad
-        for g in np.flatnonzero(still):
-            self.tri[self.slot[g] : self.slot[g + 1]] = self._earcut(g, z)
+        still = np.flatnonzero(self.folded(z) & bad)
+        if len(still):
+            zc = z if chart is None else chart(still)
+            for g in still:
+                self.tri[self.slot[g] : self.slot[g + 1]] = self._earcut(g, zc)
         self.stuck = self.folded(z)  # self-intersecting faces: retried when they come good
-        return True
 
     def _earcut(self, g: int, z: np.ndarray) -> np.ndarray:
         try:

@@ -47,9 +47,10 @@ import numpy as np
 
 from freeform.look import Look
 from freeform.render.compose import background_color, look_stroke
-from freeform.render.faces import FaceFill, FaceTriangles
+from freeform.render.faces import FaceFill
 from freeform.render.globe import GlobeView
 from freeform.render.globe_cull import front_triangles, run_sides
+from freeform.render.globe_faces import SphereFaceTriangles, tangent_charts
 from freeform.render.instances import run_flags, run_gather
 from freeform.render.palettes import face_colors
 from freeform.render.pattern import stroke_uniforms
@@ -114,26 +115,6 @@ def globe_straight(structure) -> np.ndarray | None:
     except AttributeError:
         return None
     return s if s.shape == (len(structure.strands.ids),) else None
-
-
-def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
-    """``(F,) complex128``: each face's vertices in the tangent plane at its centroid, axes
-    (e1, e2) with e1 × e2 the outward normal, so a face counter-clockwise seen from outside stays
-    counter-clockwise (``faces.FaceTriangles`` triangulates and checks folds in these charts)."""
-    ptr = np.asarray(ptr, dtype=np.int64)
-    m = np.diff(ptr)
-    face = np.repeat(np.arange(len(m)), m)
-    c = np.add.reduceat(points3, ptr[:-1], axis=0) if len(points3) else np.zeros((0, 3))
-    c /= np.maximum(np.linalg.norm(c, axis=1, keepdims=True), 1e-300)
-    # e1: any unit tangent (the larger of two candidate cross products), e2 = c × e1
-    t = np.cross(c, np.array([0.0, 0.0, 1.0]))
-    alt = np.cross(c, np.array([1.0, 0.0, 0.0]))
-    small = np.linalg.norm(t, axis=1) < 0.5
-    t[small] = alt[small]
-    e1 = t / np.linalg.norm(t, axis=1, keepdims=True)
-    e2 = np.cross(c, e1)
-    p = points3
-    return np.einsum("ij,ij->i", p, e1[face]) + 1j * np.einsum("ij,ij->i", p, e2[face])
 
 
 def _vertex_colors(colors: np.ndarray, ptr: np.ndarray) -> np.ndarray:
@@ -232,7 +213,7 @@ class GlobeDrawing:
             return
         self.faces = f
         self.fill_col = self._own(ctx.buffer(_vertex_colors(f.colors, f.ptr).tobytes()))
-        self.triangles = FaceTriangles(f.ptr, tangent_charts(points3[f.ids], f.ptr))
+        self.triangles = SphereFaceTriangles(f.ptr, points3[f.ids])
         self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
         self.fill_pos = self._own(ctx.buffer(reserve=12 * len(f.ids)))  # per face vertex
         self.fill_ibo = self._own(ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12)))
@@ -266,7 +247,7 @@ class GlobeDrawing:
         self.rows = np.take(p32, self.gather, axis=0)  # (R, 4 or 6, 3): the runs' points
         if self.faces is not None:
             ids = self.faces.ids
-            self.triangles.update(tangent_charts(points3[ids], self.faces.ptr))
+            self.triangles.update(points3[ids])
             self.face_points = p32[ids]
             self.fill_pos.write(self.face_points.tobytes())
 
