@@ -203,3 +203,16 @@ def look_for_geometry(look: Look, geometry: str, given: Iterable[str]) -> Look:
         given.add("band_local")
     extra = {k: v for k, v in GEOMETRY_LOOKS.get(geometry, {}).items() if k not in given}
     return replace(look, **extra) if extra else look
+
+
+def look_after_geometry_change(look: Look, old: str, new: str) -> Look:
+    """The look once the geometry goes from ``old`` to ``new`` while it is drawn (the viewer's
+    panel): each field of either geometry's defaults (``GEOMETRY_LOOKS``) that still holds the
+    value ``old`` gives it follows the geometry, and one the user set otherwise stays."""
+    defaults = {f.name: f.default for f in fields(Look)}
+    was, will = GEOMETRY_LOOKS.get(old, {}), GEOMETRY_LOOKS.get(new, {})
+    extra = {}
+    for k in set(was) | set(will):
+        if getattr(look, k) == was.get(k, defaults[k]):
+            extra[k] = will.get(k, defaults[k])
+    return replace(look, **extra) if extra else look

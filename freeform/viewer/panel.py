@@ -14,6 +14,7 @@ from dataclasses import fields, replace
 from imgui_bundle import imgui
 
 from freeform.engine.params import Params
+from freeform.look import look_after_geometry_change
 from freeform.render.palettes import PALETTES
 from freeform.render.scene import rgba
 from freeform.sources import GENERATORS, SPHERE_GENERATORS
@@ -204,9 +205,12 @@ def params_section(state: AppState, animated: tuple[str, ...]) -> None:
         for n in moving:
             anim = replace(anim, **{n: replace(getattr(anim, n), enabled=False)})
         state.animation = anim
+    old_geometry = state.params.geometry
     state.params = replace(
         state.params, **{f.name: getattr(new, f.name) for f in fields(Params) if f.name in changed}
     )
+    if state.params.geometry != old_geometry:  # the disk's local widths follow the geometry
+        state.look = look_after_geometry_change(state.look, old_geometry, state.params.geometry)
     if any(n in REBUILD_PARAMS for n in committed):
         state.ask("rebuild")
 

@@ -8,6 +8,8 @@ rosette, as a plane design's.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -15,7 +17,7 @@ from freeform.cli import main
 from freeform.engine.model import design_for
 from freeform.engine.params import Params
 from freeform.export.png import render_image
-from freeform.look import Look, look_for_geometry
+from freeform.look import Look, look_after_geometry_change, look_for_geometry
 from freeform.render import read_png
 from freeform.render.compose import drawing_bounds, image_margin, stroke_style
 from freeform.render.palettes import palette
@@ -75,6 +77,22 @@ def test_the_disk_defaults_to_local_widths_unless_given() -> None:
     assert not look_for_geometry(Look(band_width=0.2), "disk", ("band_width",)).band_local
     # the flag's word counts as given too
     assert look_for_geometry(Look(band_local=True), "plane", ("band_local",)).band_local
+
+
+def test_a_live_change_of_geometry_brings_its_widths_unless_the_user_set_them() -> None:
+    # the viewer's panel: plane → disk → plane with the defaults, then with the user's choice
+    disk = look_after_geometry_change(Look(), "plane", "disk")
+    assert disk.band_local
+    assert not look_after_geometry_change(disk, "disk", "plane").band_local
+    mine = Look(band_local=True)  # local widths chosen on a plane stay on the disk
+    assert look_after_geometry_change(mine, "plane", "disk").band_local
+    chosen = look_after_geometry_change(Look(band_local=False), "disk", "disk")
+    assert not chosen.band_local  # no change of geometry, no change of look
+    # on the disk the user went back to one width: switching to the plane keeps it
+    assert not look_after_geometry_change(
+        replace(disk, band_local=False), "disk", "plane"
+    ).band_local
+    assert look_after_geometry_change(Look(), "plane", "plane") == Look()
 
 
 def test_the_cli_draws_the_disk_with_local_widths_by_default(tmp_path) -> None:
