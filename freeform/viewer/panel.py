@@ -217,8 +217,10 @@ def params_section(state: AppState, animated: tuple[str, ...]) -> None:
 
 def look_section(state: AppState) -> None:
     """Style, widths, gap, palette, background, from ``Look`` metadata."""
+    # a globe has no local band widths (its strokes are foreshortened instead) and no periods
+    globe = ("band_local", "periods", "tile") if state.source.complex in SPHERE_GENERATORS else ()
     look, _, _ = edit_record(
-        state.look, skip=("palette", "background"), rects=state.widget_rects, key="l."
+        state.look, skip=("palette", "background", *globe), rects=state.widget_rects, key="l."
     )
     names = sorted(PALETTES)
     i = names.index(look.palette) if look.palette in names else 0
