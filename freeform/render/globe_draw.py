@@ -49,6 +49,7 @@ from freeform.look import Look
 from freeform.render.compose import background_color, look_stroke
 from freeform.render.faces import FaceFill
 from freeform.render.globe import GlobeView
+from freeform.render.globe_back import GlobeBack
 from freeform.render.globe_cull import front_triangles, run_sides
 from freeform.render.globe_faces import SphereFaceTriangles, tangent_charts
 from freeform.render.instances import run_flags, run_gather
@@ -66,9 +67,6 @@ BODY_ALPHA = 0.8
 #: rim in px (the faces' chords fall short of the silhouette by their sag, under a pixel), and
 #: its vertices (the shader's RING)
 RING_PX, RING = 4.0, 256
-#: pixels a one-pixel GL line lights per pixel of its length, on average over directions (one per
-#: step along its major axis: from 1 along an axis to 1/√2 on a diagonal)
-BACK_LINE_PX = 0.9
 
 _LINE_FMT, _LINE_ATTRS = "3f 3f 3f 3f/i", ("a_a3", "a_b3", "a_prev3", "a_next3")
 _BAND_FMT, _BAND_ATTRS = "3f 3f 3f 3f 3f 3f/i", (*_LINE_ATTRS, "a_o03", "a_o13")
@@ -82,15 +80,6 @@ def globe_samples(look: Look) -> int:
     multisampling doubled its frame time on llvmpipe (44 ms against 22)."""
     del look
     return 0
-
-
-def half_view(view: GlobeView) -> GlobeView:
-    """``view`` in an image of half the size (rounded up), the globe at half scale: the back
-    hemisphere's texture (globe_body.frag samples it at full-image pixel × 0.5)."""
-    w, h = view.size
-    cx, cy = view.center_px
-    return replace(view, size=((w + 1) // 2, (h + 1) // 2), radius_px=0.5 * view.radius_px,
-                   center_px=(0.5 * cx, 0.5 * cy))  # fmt: skip
 
 
 def globe_ell(strands, points3: np.ndarray) -> float:
@@ -141,7 +130,6 @@ class GlobeDrawing:
         self.look = look = look.validated()
         self.ell = ell  # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
         self._objs: list = []
-        self._back_fbo = self._back_tex = None
         self._ready = False
         self.points3: np.ndarray | None = None
         st = strands
@@ -181,10 +169,7 @@ class GlobeDrawing:
         self.back_stroke = look_stroke(replace(look, style="lines"), self.ell)
         if self.bands:
             self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
-        self.back_prog = lib.program("globe_line.vert", "globe_line.frag", {})
-        self.back_buf = self._own(ctx.buffer(reserve=max(24 * n, 12)))
-        self.back_vao = self._own(ctx.vertex_array(self.back_prog, [
-            (self.back_buf, "3f", "a_pos3")]))  # fmt: skip
+        self.back = GlobeBack(ctx, lib, self.back_stroke, n, self._view_uniforms)
         self.faces = None
         if self.want_faces:
             self._prepare_faces(lib, points3, colors)
@@ -268,23 +253,6 @@ class GlobeDrawing:
             return np.zeros(0, np.int64), np.zeros(0, np.int64)
         return run_sides(view.facing(self.rows[:, 0]), view.facing(self.rows[:, 1]))
 
-    def _back(self, view: GlobeView, runs: np.ndarray) -> None:
-        """The back hemisphere's ``runs`` into the half-resolution texture as GL lines
-        (globe_line.vert; ``view``: the full image's). A one-pixel line there covers two pixels
-        of the image across, and lights about 0.9 pixels per pixel of its length (one per step
-        along its major axis: 1 to 1/√2), so its alpha is the full-resolution line's width in
-        pixels over 2 × 0.9: the same ink once sampled back up."""
-        if not len(runs):
-            return
-        width = 2.0 * self.back_stroke.half_width_px(float(view.radius_px))
-        self.back_buf.write(np.ascontiguousarray(self.rows[runs, :2]).tobytes())
-        prog = self.back_prog
-        self._view_uniforms(prog, half_view(view))
-        r, g, b, a = premultiplied(self.back_stroke.color)
-        ink = min(1.0, width / (2.0 * BACK_LINE_PX))
-        set_uniform(prog, "u_color", (r * ink, g * ink, b * ink, a * ink))
-        self.back_vao.render(moderngl.LINES, vertices=2 * len(runs))
-
     def _front(self, view: GlobeView, runs: np.ndarray) -> None:
         if self.faces is not None:
             tri = front_triangles(self.triangles.tri, view.facing(self.face_points))
@@ -314,27 +282,6 @@ class GlobeDrawing:
         rim = tuple(0.82 * v * a_rim for v in (r, g, b)) + (a_rim,)
         return (r * alpha, g * alpha, b * alpha, alpha), rim
 
-    def _back_buffer(self, size: tuple[int, int]) -> moderngl.Framebuffer:
-        """The half-resolution texture the back hemisphere is drawn into (made on first use
-        and when the image's size changes), cleared."""
-        half = ((size[0] + 1) // 2, (size[1] + 1) // 2)
-        if self._back_fbo is None or self._back_tex.size != half:
-            self._release_back()
-            self._back_tex = self.ctx.texture(half, 4, dtype="f1")
-            self._back_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            self._back_tex.repeat_x = self._back_tex.repeat_y = False
-            self._back_fbo = self.ctx.framebuffer(color_attachments=[self._back_tex])
-        self._back_fbo.use()
-        self.ctx.viewport = (0, 0, *half)
-        self._back_fbo.clear(0.0, 0.0, 0.0, 0.0)
-        return self._back_fbo
-
-    def _release_back(self) -> None:
-        if self._back_fbo is not None:
-            self._back_fbo.release()
-            self._back_tex.release()
-        self._back_fbo = self._back_tex = None
-
     def _body(self, view: GlobeView, back: bool) -> None:
         """The body disk, with the back hemisphere's texture under it (``back``), or, where
         opaque faces cover the front hemisphere (``covered``), only its ring at the rim."""
@@ -351,10 +298,7 @@ class GlobeDrawing:
         inner = max(float(view.radius_px) - RING_PX, 0.0) if self.covered else -1.0
         set_uniform(prog, "u_inner_px", inner)
         if back:
-            self._back_tex.use(0)
-            set_uniform(prog, "u_back", 0)
-            tw, th = self._back_tex.size
-            set_uniform(prog, "u_back_uv", (0.5 / tw, 0.5 / th))
+            self.back.bind(prog)
         vertices = 4 if inner < 0.0 else 2 * (RING + 1)
         self.body_vao.render(moderngl.TRIANGLE_STRIP, vertices=vertices)
 
@@ -371,8 +315,7 @@ class GlobeDrawing:
         front, back_runs = self.sides(view)
         back = self.look.globe_back != "hide" and not self.covered and len(back_runs) > 0
         if back:
-            self._back_buffer((w, h))
-            self._back(view, back_runs)
+            self.back.draw(view, self.rows, self.flags, back_runs)
         target.fbo.use()
         ctx.viewport = (0, 0, w, h)
         target.fbo.clear(*premultiplied(background_color(self.look)), viewport=(0, 0, w, h))
@@ -382,7 +325,8 @@ class GlobeDrawing:
 
     def release(self) -> None:
         """Free the GPU buffers (safe to call twice)."""
-        self._release_back()
+        if self._ready:
+            self.back.release()
         for obj in reversed(self._objs):
             obj.release()
         self._objs = []
