@@ -19,11 +19,11 @@ orientation seen from outside) and drawn as flat chords too.
 Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it,
 and behind opaque faces, which cover the front hemisphere whole: filled, interlaced) as lines
 only, in the line colour, a faint hint of the far side, drawn at half resolution into its own
-texture as GL lines of the strokes' ink (globe_line.vert: no joints or coverage to compute, two
-vertices a run, a quarter of the fragments); the translucent body disk, which dims what lies
-behind it and brings the back texture in under it (globe_body.frag), or, behind opaque faces,
-only its ring at the rim; the front hemisphere in the look's style, lit a little less toward the
-horizon (``SHADE``). Each pass is sent only the runs and face triangles with pixels on its side
+texture with the strokes' ink (``globe_back``: GL lines where they are thin, as in every live
+view, the strokes where they are wide); the translucent body disk, which dims what lies behind
+it and brings the back texture in under it (globe_body.frag), or, behind opaque faces, only its
+ring at the rim; the front hemisphere in the look's style, lit a little less toward the horizon
+(``SHADE``). Each pass is sent only the runs and face triangles with pixels on its side
 (``globe_cull``: the CPU picks them per view, a few hundred kilobytes of instances a frame),
 keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
 No multisampling (``globe_samples``). Lines are drawn straight onto the target (a translucent
