@@ -32,10 +32,11 @@ the palettes' colours are opaque). The ``deviation`` style is drawn as ``filled`
 colours a frame hands ``update`` (``render.globe_deviation.globe_face_colors``: the fillers'
 faces by deviation).
 
-Measured on llvmpipe (2 cores, ``sphere --points 300``, 1280×720, the same warm machine, median
-of 40 turning frames): lines with the back dimmed 37.7 → 24.6 ms, back hidden 17.6 → 12.6,
-interlaced 32.2 → 27.2 by the cull and the half-resolution back; filled 43.8 → 22 without
-multisampling (``freeform bench`` reports the current figures).
+Measured on llvmpipe (2 cores, ``sphere --points 300``, 1280×720, median of 40 turning frames,
+before → after on the same quiet machine): lines with the back dimmed 37.7 → 17–19 ms (the cull
+and the half-resolution back: 24.6; GL lines there: the rest), back hidden 17.6 → 12.5–13,
+interlaced 32.2 → 24.5–27 (the cull), filled with 4× MSAA 43.8 → 20.5–23 without it (``freeform
+bench``'s ``globe`` rows).
 """
 
 from __future__ import annotations
