@@ -25,6 +25,7 @@ import moderngl
 import numpy as np
 
 from freeform.render.globe import GlobeView
+from freeform.render.globe_fill import grown
 from freeform.render.scene import CAPS, premultiplied
 from freeform.render.target import set_uniform
 
@@ -75,15 +76,17 @@ class GlobeBack:
         width = 2.0 * self.stroke.half_width_px(float(view.radius_px))
         half = half_view(view)
         if width <= 2.0 * LINE_PX:
-            self.line_buf.write(np.ascontiguousarray(rows[runs, :2]).tobytes())
+            ends = np.ascontiguousarray(rows[runs, :2])
+            grown(self.line_buf, ends.nbytes).write(ends.tobytes())
             prog = self.line_prog
             self.view_uniforms(prog, half)
             ink = width / (2.0 * LINE_PX)
             set_uniform(prog, "u_color", tuple(ink * v for v in premultiplied(self.stroke.color)))
             self.line_vao.render(moderngl.LINES, vertices=2 * len(runs))
             return "lines"
-        self.stroke_buf.write(np.ascontiguousarray(rows[runs, :4]).tobytes())
-        self.flag_buf.write(np.ascontiguousarray(flags[runs]).tobytes())
+        quads = np.ascontiguousarray(rows[runs, :4])
+        grown(self.stroke_buf, quads.nbytes).write(quads.tobytes())
+        grown(self.flag_buf, 4 * len(runs)).write(np.ascontiguousarray(flags[runs]).tobytes())
         prog, st = self.stroke_prog, self.stroke
         self.view_uniforms(prog, half)
         set_uniform(prog, "u_side", 0)

@@ -8,7 +8,9 @@ are uploaded then); a view (``render.globe.GlobeView``: rotation, eye distance, 
 handful of uniforms plus, per pass, the instances of the runs that show in it.
 
 Runs are the plane's: strands are geodesic through edge midpoints and star crossings, so a
-run (the stretch between two turns) is one great-circle arc, drawn as its chord. Its sag,
+run (the stretch between two turns) is one great-circle arc, drawn as its chord (on a coarse
+globe, where chords would sag by more than a pixel or two at the view's scale, long runs and
+large faces are divided first: ``globe_dense``, ``globe_fill``). Its sag,
 1 − cos(α/2) for an arc of α radians, was measured on ``sphere --points 300``: at most 0.98 px
 (99 % under 0.59 px) on a globe of radius 331 px (1280×720); 0.30 px for 1,000 rosettes. A
 zoom multiplies it; the segments themselves sag 0.02 px. (Every vertex a run end would cost
@@ -51,8 +53,10 @@ from freeform.render.compose import background_color, look_stroke
 from freeform.render.faces import FaceFill
 from freeform.render.globe import GlobeView
 from freeform.render.globe_back import GlobeBack
-from freeform.render.globe_cull import front_triangles, run_sides
-from freeform.render.globe_faces import SphereFaceTriangles, tangent_charts
+from freeform.render.globe_cull import run_sides
+from freeform.render.globe_dense import arc, dense_strands, stroke_level
+from freeform.render.globe_faces import tangent_charts
+from freeform.render.globe_fill import GlobeFill, grown
 from freeform.render.instances import run_flags, run_gather
 from freeform.render.palettes import face_colors
 from freeform.render.pattern import stroke_uniforms
@@ -107,14 +111,6 @@ def globe_straight(structure) -> np.ndarray | None:
     return s if s.shape == (len(structure.strands.ids),) else None
 
 
-def _vertex_colors(colors: np.ndarray, ptr: np.ndarray) -> np.ndarray:
-    """(F, 4) float32 premultiplied colour of every face vertex, from (G, 4) straight-alpha
-    face colours."""
-    col = np.asarray(colors, np.float32).copy()
-    col[:, :3] *= col[:, 3:]
-    return np.repeat(col, np.diff(ptr), axis=0)
-
-
 class GlobeDrawing:
     """One design on the sphere (its ``Strands`` and a ``(P, 3)`` point table per frame) drawn
     with one look on one context. ``straight (P,) bool``: the strand vertices passed straight
@@ -132,6 +128,7 @@ class GlobeDrawing:
         self.ell = ell  # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
         self._objs: list = []
         self._ready = False
+        self._frame = 0
         self.points3: np.ndarray | None = None
         st = strands
         if straight is None:
@@ -152,12 +149,11 @@ class GlobeDrawing:
         self.stroke = look_stroke(look, self.ell)
         self.prog = lib.program("pattern.vert", "pattern.frag",
                                 {"BANDS": int(self.bands), "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
-        self.gather = run_gather(self.runs, self.bands)
-        if not self.bands:
-            self.gather = self.gather[:, :4]
-        fill = np.zeros(self.strands.n_strands, np.int64) if self.bands else None
-        self.flags = run_flags(self.runs, fill, len(self.stroke.fills)).astype(np.int32)
+        self.gather, self.flags = self._run_tables(self.runs)
         self.count = n = len(self.gather)
+        self._dense: dict = {None: (None, self.gather, self.flags)}  # level → (Virtual, tables)
+        self._rows_key = None
+        self.longest = float(arc(points3[self.runs.a], points3[self.runs.b]).max()) if n else 0.0
         fmt, attrs = (_BAND_FMT, _BAND_ATTRS) if self.bands else (_LINE_FMT, _LINE_ATTRS)
         # each pass has its own instance buffers, filled per view with the runs that show in
         # it (globe_cull.py)
@@ -171,7 +167,7 @@ class GlobeDrawing:
         if self.bands:
             self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
         self.back = GlobeBack(ctx, lib, self.back_stroke, n, self._view_uniforms)
-        self.faces = None
+        self.faces = self.fill = None
         if self.want_faces:
             self._prepare_faces(lib, points3, colors)
         # opaque faces of the whole arrangement cover the front hemisphere, whose horizon is the
@@ -186,29 +182,35 @@ class GlobeDrawing:
         self._ready = True
 
     def _prepare_faces(self, lib, points3: np.ndarray, colors: np.ndarray | None) -> None:
-        look, st, ctx = self.look, self.strands, self.ctx
+        look, st = self.look, self.strands
         by = look.color_by if look.color_by in ("kind", "parity") else "kind"
         # faces in the background's colour are drawn too (the plane leaves them out): on a globe
         # they hide the far side as the rest of the surface does
         if colors is None:
             colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
         f = FaceFill(st.face_ptr, st.face_ids, colors)
-        self.face_keep = f.visible_mask()  # which faces a frame's colours go to
+        keep = f.visible_mask()  # which faces a frame's colours go to
         f = f.visible()
-        if not f.count:
-            return
-        self.faces = f
-        self.fill_col = self._own(ctx.buffer(_vertex_colors(f.colors, f.ptr).tobytes()))
-        self.triangles = SphereFaceTriangles(f.ptr, points3[f.ids])
-        self.fill_prog = lib.program("globe_fill.vert", "globe_fill.frag", {})
-        self.fill_pos = self._own(ctx.buffer(reserve=12 * len(f.ids)))  # per face vertex
-        self.fill_ibo = self._own(ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12)))
-        self.fill_vao = self._own(ctx.vertex_array(
-            self.fill_prog,
-            [(self.fill_pos, "3f", "a_pos3"),
-             (self.fill_col, "4f", "a_color")],
-            index_buffer=self.fill_ibo, index_element_size=4,
-        ))  # fmt: skip
+        if f.count:
+            self.faces = f
+            self.fill = GlobeFill(self.ctx, lib, f, keep, points3)
+
+    def _run_tables(self, runs) -> tuple[np.ndarray, np.ndarray]:
+        """The instance tables (point ids, flags) of ``runs``."""
+        gather = run_gather(runs, self.bands)
+        if not self.bands:
+            gather = gather[:, :4]
+        fill = np.zeros(self.strands.n_strands, np.int64) if self.bands else None
+        return gather, run_flags(runs, fill, len(self.stroke.fills)).astype(np.int32)
+
+    def _tables(self, view: GlobeView):
+        """``(Virtual or None, gather, flags)`` of the runs as ``view``'s scale divides them
+        (``globe_dense.stroke_level``; made once per level)."""
+        lv = stroke_level(self.longest, float(view.radius_px))
+        if lv not in self._dense:
+            _, virtual, runs = dense_strands(self.net, self.runs, self.points3, lv)
+            self._dense[lv] = (virtual, *self._run_tables(runs))
+        return lv, self._dense[lv]
 
     def _own(self, obj):
         self._objs.append(obj)
@@ -225,17 +227,12 @@ class GlobeDrawing:
         points3 = np.asarray(points3, dtype=np.float64).reshape(-1, 3)
         if not self._ready:
             self._prepare(points3, colors)
-        elif colors is not None and self.faces is not None:
-            f = self.faces
-            self.fill_col.write(_vertex_colors(np.asarray(colors)[self.face_keep], f.ptr).tobytes())
+        elif colors is not None and self.fill is not None:
+            self.fill.set_colors(colors)
         self.points3 = points3
-        p32 = points3.astype(np.float32)
-        self.rows = np.take(p32, self.gather, axis=0)  # (R, 4 or 6, 3): the runs' points
-        if self.faces is not None:
-            ids = self.faces.ids
-            self.triangles.update(points3[ids])
-            self.face_points = p32[ids]
-            self.fill_pos.write(self.face_points.tobytes())
+        self._frame += 1
+        if self.fill is not None:
+            self.fill.update(points3)
 
     def _view_uniforms(self, prog, view: GlobeView) -> None:
         set_uniform(prog, "u_rot", tuple(np.asarray(view.rotation, np.float64).T.reshape(-1)))
@@ -248,25 +245,32 @@ class GlobeDrawing:
         set_uniform(prog, "u_facing_max", 1.0 if view.orthographic else 1.0 - 1.0 / view.eye)
         set_uniform(prog, "u_shade", 0.0)  # the front pass sets its own
 
+    def _rows(self, view: GlobeView) -> None:
+        """``self.rows (R, 4 or 6, 3)`` float32 and ``self.flags``: the runs' points of the
+        last frame as ``view`` divides them."""
+        lv, (virtual, gather, flags) = self._tables(view)
+        if self._rows_key != (lv, self._frame):
+            p = self.points3 if virtual is None else virtual.points(self.points3)
+            self.rows = np.take(p.astype(np.float32), gather, axis=0)
+            self.flags = flags
+            self._rows_key = (lv, self._frame)
+
     def sides(self, view: GlobeView) -> tuple[np.ndarray, np.ndarray]:
-        """The runs (indices) with pixels in the front and in the back pass of ``view``."""
+        """The runs (indices into ``rows``) with pixels in the front and in the back pass of
+        ``view``."""
         if not self.count:
             return np.zeros(0, np.int64), np.zeros(0, np.int64)
+        self._rows(view)
         return run_sides(view.facing(self.rows[:, 0]), view.facing(self.rows[:, 1]))
 
     def _front(self, view: GlobeView, runs: np.ndarray) -> None:
-        if self.faces is not None:
-            tri = front_triangles(self.triangles.tri, view.facing(self.face_points))
-            if len(tri):
-                self.fill_ibo.write(tri.astype(np.uint32).tobytes())
-                self._view_uniforms(self.fill_prog, view)
-                set_uniform(self.fill_prog, "u_side", 1)
-                set_uniform(self.fill_prog, "u_shade", SHADE)
-                self.fill_vao.render(moderngl.TRIANGLES, vertices=3 * len(tri))
+        if self.fill is not None:
+            self.fill.draw(view, self._view_uniforms, SHADE)
         if not len(runs):
             return
-        self.front_buf.write(np.ascontiguousarray(self.rows[runs]).tobytes())
-        self.front_flags.write(self.flags[runs].tobytes())
+        rows = np.ascontiguousarray(self.rows[runs])
+        grown(self.front_buf, rows.nbytes).write(rows.tobytes())
+        grown(self.front_flags, 4 * len(runs)).write(self.flags[runs].tobytes())
         st, prog, scale = self.stroke, self.prog, float(view.radius_px)
         self._view_uniforms(prog, view)
         set_uniform(prog, "u_side", 1)
@@ -328,6 +332,8 @@ class GlobeDrawing:
         """Free the GPU buffers (safe to call twice)."""
         if self._ready:
             self.back.release()
+            if self.fill is not None:
+                self.fill.release()
         for obj in reversed(self._objs):
             obj.release()
         self._objs = []

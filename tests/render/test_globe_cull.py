@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 
 from freeform.look import Look
-from freeform.render import globe_draw
+from freeform.render import globe_draw, globe_fill
 from freeform.render.globe import GlobeView
 from freeform.render.globe_cull import EPS, front_triangles, run_sides
 from freeform.render.globe_draw import GlobeDrawing, globe_straight
@@ -78,7 +78,7 @@ def test_culling_changes_no_pixel(ctx, sphere, style, monkeypatch) -> None:
     culled = _draw(ctx, sphere, look, view)
     n = len(sphere.structure.strands.ids)
     monkeypatch.setattr(globe_draw, "run_sides", lambda fa, fb: (np.arange(len(fa)),) * 2)
-    monkeypatch.setattr(globe_draw, "front_triangles", lambda tri, facing: tri)
+    monkeypatch.setattr(globe_fill, "front_triangles", lambda tri, facing: tri)
     everything = _draw(ctx, sphere, look, view)
     assert n > 0 and np.abs(culled - everything).max() == 0
     # a control: sending the front pass nothing does change the picture

@@ -1,0 +1,140 @@
+"""Coarse globes densified (render/globe_dense.py): the runs' chords and the face triangles keep
+within the sag bounds at the view's scale, the densified strands pass through the same points
+on the same great circles, and the split faces stay watertight and oriented."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from freeform.engine.params import Params
+from freeform.render.globe_dense import (
+    FACE_SAG_PX,
+    STROKE_SAG_PX,
+    arc,
+    dense_faces,
+    dense_strands,
+    face_level,
+    stroke_level,
+)
+from freeform.render.globe_draw import globe_straight
+from freeform.render.globe_faces import SphereFaceTriangles
+from freeform.render.runs import StrandNet, build_runs
+from freeform.sources import Source, load_globe
+
+
+@pytest.fixture(scope="module")
+def ico():
+    from freeform.engine.sphere_design import sphere_design
+
+    d = sphere_design(load_globe(Source(complex="icosphere", subdivisions=0)), Params())
+    st = d.structure.strands
+    net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, globe_straight(d.structure))
+    return d, net, build_runs(net)
+
+
+def _sag_px(radius: float, angle: np.ndarray) -> np.ndarray:
+    return radius * (1.0 - np.cos(0.5 * angle))
+
+
+@pytest.mark.parametrize("radius", [150.0, 368.0, 1500.0])
+def test_runs_keep_their_sag_within_the_bound(ico, radius) -> None:
+    d, net, runs = ico
+    p = d.geometry.points3
+    longest = float(arc(p[runs.a], p[runs.b]).max())
+    assert _sag_px(radius, longest) > STROKE_SAG_PX  # the coarse design needs dividing
+    lv = stroke_level(longest, radius)
+    dense, virtual, r2 = dense_strands(net, runs, p, lv)
+    q = virtual.points(p)
+    assert np.abs(np.linalg.norm(q, axis=1) - 1).max() < 1e-12
+    assert _sag_px(radius, arc(q[r2.a], q[r2.b])).max() <= STROKE_SAG_PX
+    assert r2.dropped_clips == 0 and r2.count > runs.count
+
+
+def test_densified_strands_follow_the_same_great_circles_through_the_same_points(ico) -> None:
+    d, net, runs = ico
+    p = d.geometry.points3
+    dense, virtual, _ = dense_strands(net, runs, p, math.radians(4.0))
+    q = virtual.points(p)
+    P = len(p)
+    for s in range(net.count):
+        old = net.ids[net.ptr[s] : net.ptr[s + 1]]
+        new = dense.ids[dense.ptr[s] : dense.ptr[s + 1]]
+        assert np.array_equal(new[new < P], old)  # the old vertices, in order
+        # each virtual vertex lies on the great circle of the old edge it divides, between
+        # its ends
+        ring = np.r_[new, new[:1]] if net.closed[s] else new
+        owner = None
+        for i, v in enumerate(ring):
+            if v < P:
+                owner = v
+                continue
+            nxt = next(u for u in ring[i:] if u < P)
+            a, b = q[owner], q[nxt]
+            assert abs(np.dot(np.cross(a, b), q[v])) < 1e-12
+            assert arc(a[None], q[v][None])[0] < arc(a[None], b[None])[0]
+    # the crossings name the same points
+    for c in ("over", "under"):
+        old, new = getattr(net, c), getattr(dense, c)
+        assert np.array_equal(net.ids[net.ptr[old[:, 0]] + old[:, 1]],
+                              dense.ids[dense.ptr[new[:, 0]] + new[:, 1]])  # fmt: skip
+
+
+def test_a_fine_design_is_not_divided_at_the_default_view() -> None:
+    from freeform.engine.sphere_design import sphere_design
+
+    d = sphere_design(load_globe(Source(complex="sphere", points=300)), Params())
+    st = d.structure.strands
+    net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, globe_straight(d.structure))
+    runs = build_runs(net)
+    p = d.geometry.points3
+    assert stroke_level(float(arc(p[runs.a], p[runs.b]).max()), 331.0) is None
+
+
+def test_split_faces_stay_watertight_oriented_and_within_their_sag(ico) -> None:
+    d, _, _ = ico
+    st = d.structure.strands
+    p = d.geometry.points3[np.asarray(st.face_ids)]
+    t = SphereFaceTriangles(np.asarray(st.face_ptr), p)
+    edge = max(float(arc(p[t.tri[:, i]], p[t.tri[:, (i + 1) % 3]]).max()) for i in range(3))
+    lv = face_level(edge, 368.0)
+    assert lv is not None
+    tri, virtual, vface = dense_faces(t.tri, t.face_of_tri, p, lv)
+    q = virtual.points(p)
+    a, b, c = q[tri[:, 0]], q[tri[:, 1]], q[tri[:, 2]]
+    # seen from outside, counter-clockwise, as the faces' own triangles
+    ok = np.einsum("ij,ij->i", np.cross(b - a, c - a), a + b + c) > 0
+    assert ok.mean() > 0.999
+    # the sag of each flat triangle (its circumradius' chord) within the faces' bound
+    longest = np.max([arc(q[tri[:, i]], q[tri[:, (i + 1) % 3]]) for i in range(3)], axis=0)
+    assert _sag_px(368.0, 2.0 * longest / math.sqrt(3.0)).max() <= FACE_SAG_PX
+    # watertight: an edge of the split that no other triangle shares (reversed) lies on the
+    # great circle of one of its face's boundary edges: nothing cracks inside a face
+    F = len(p)
+    orig = {
+        tuple(sorted(r)): f for r, f in zip(t.tri.tolist(), t.face_of_tri.tolist(), strict=True)
+    }
+    face = [int(vface[max(r) - F]) if max(r) >= F else orig[tuple(sorted(r))] for r in tri.tolist()]
+    key = np.round(q, 11)
+    seen = {}
+    for tr in tri:
+        for i in range(3):
+            u, v = tuple(key[tr[i]]), tuple(key[tr[(i + 1) % 3]])
+            seen[u, v] = seen.get((u, v), 0) + 1
+    ptr = t.ptr
+    unpaired = 0
+    for k, tr in enumerate(tri):
+        f = face[k]
+        corners = p[ptr[f] : ptr[f + 1]]
+        normals = np.cross(corners, np.roll(corners, -1, axis=0))
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        for i in range(3):
+            u, v = tr[i], tr[(i + 1) % 3]
+            if (tuple(key[v]), tuple(key[u])) in seen:
+                continue
+            unpaired += 1
+            on = (np.abs(normals @ q[u]) < 1e-9) & (np.abs(normals @ q[v]) < 1e-9)
+            assert on.any(), (k, i)
+    assert unpaired > 0  # the faces' boundaries (a control on the test itself)
