@@ -170,10 +170,15 @@ def clip_front(poly: np.ndarray) -> np.ndarray:
     return np.array(out).reshape(-1, 3)
 
 
+#: the largest sag (px) of an SVG polyline's edge below its great circle
+SVG_SAG_PX = 0.25
+
+
 def globe_svg(design, look: Look, view: GlobeView) -> str:
     """The visible hemisphere of ``view`` (made orthographic) as SVG text, in pixels."""
     from freeform.export.svg import _fmt, _hex, _layer, _paint
     from freeform.render.compose import background_color, look_stroke
+    from freeform.render.globe_dense import chord_arc, follow_arcs
     from freeform.render.globe_deviation import globe_face_colors
     from freeform.render.globe_draw import globe_ell
     from freeform.render.palettes import face_colors
@@ -207,6 +212,8 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
     ]
     q = p3 @ view.rotation.T
     st = strands
+    # a coarse globe's long edges follow their great circles: no chord sags a quarter pixel
+    arc_px = chord_arc(R, SVG_SAG_PX)
     if look.style in ("filled", "interlaced", "deviation") and look.fill_faces:
         colors = globe_face_colors(design, look, bg)  # the deviation style's, or None
         if colors is None:
@@ -214,7 +221,8 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
             colors = face_colors(look.palette, st.face_kind, st.face_parity, by, bg)
         groups: dict[str, list[str]] = {}
         for g in np.flatnonzero(colors[:, 3] > 0):
-            poly = clip_front(q[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]])
+            ring = follow_arcs(q[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]], True, arc_px)
+            poly = clip_front(ring)
             if len(poly) >= 3:
                 groups.setdefault(_hex(colors[g]), []).append("M" + xy(poly) + "Z")
         parts.append(_layer("faces", ' stroke="none"'))
@@ -227,6 +235,7 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
         hw_px = max(stroke.half_width * R, 0.5 * stroke.min_px)
         delta = (hw_px + stroke.gap * R) / R  # radians: the over band's half-width, the gap
     polys = strand_polylines(p3, st.ptr, st.ids, st.closed, cuts, delta)
+    polys = [(follow_arcs(v, c, arc_px), c) for v, c in polys]
     pieces = ['<path d="M' + xy(v) + '"/>' for v in front_pieces(polys, view.rotation)]
     if stroke.kind == "bands":  # the band: its outline colour, the fill inside
         hw = max(stroke.half_width * R, 0.5 * stroke.min_px)

@@ -104,6 +104,29 @@ def equal_angles(alpha: np.ndarray, n: np.ndarray) -> np.ndarray:
     return s1 / (s1 + s2)
 
 
+def follow_arcs(v: np.ndarray, closed: bool, max_arc: float) -> np.ndarray:
+    """The polyline of unit vectors ``v (V, 3)`` (``closed``: with its closing edge) with
+    points inserted on the great circles of its edges, at equal angles, so that no edge spans
+    more than ``max_arc`` (the SVG's strands and faces, drawn as polylines)."""
+    v = np.asarray(v, dtype=np.float64)
+    if len(v) < 2:
+        return v
+    b = np.roll(v, -1, axis=0) if closed else v[1:]
+    a = v if closed else v[:-1]
+    n = np.maximum(np.ceil(arc(a, b) / max_arc).astype(np.int64), 1)
+    if (n == 1).all():
+        return v
+    t = equal_angles(arc(a, b)[n > 1], n[n > 1])
+    rows = np.repeat(np.flatnonzero(n > 1), n[n > 1] - 1)
+    extra = (1.0 - t)[:, None] * a[rows] + t[:, None] * b[rows]
+    extra /= np.linalg.norm(extra, axis=1, keepdims=True)
+    # each edge's start, then its inserted points, then (open) the last vertex
+    order = np.concatenate([np.arange(len(a)), rows + 0.5])
+    allp = np.concatenate([a, extra])
+    out = allp[np.argsort(order, kind="stable")]
+    return out if closed else np.concatenate([out, v[-1:]])
+
+
 def dense_strands(
     net: StrandNet, runs: Runs, p3: np.ndarray, max_arc: float
 ) -> tuple[StrandNet, Virtual, Runs]:
@@ -214,6 +237,7 @@ __all__ = [
     "dense_faces",
     "dense_strands",
     "face_level",
+    "follow_arcs",
     "level",
     "stroke_level",
 ]

@@ -138,3 +138,47 @@ def test_split_faces_stay_watertight_oriented_and_within_their_sag(ico) -> None:
             on = (np.abs(normals @ q[u]) < 1e-9) & (np.abs(normals @ q[v]) < 1e-9)
             assert on.any(), (k, i)
     assert unpaired > 0  # the faces' boundaries (a control on the test itself)
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_follow_arcs_divides_long_edges_on_their_great_circles(closed) -> None:
+    from freeform.render.globe_dense import follow_arcs
+
+    rng = np.random.default_rng(3)
+    v = rng.normal(size=(6, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    out = follow_arcs(v, closed, math.radians(7.0))
+    nxt = np.roll(out, -1, axis=0) if closed else out[1:]
+    edges = arc(out if closed else out[:-1], nxt)
+    assert edges.max() <= math.radians(7.0) + 1e-12
+    assert np.abs(np.linalg.norm(out, axis=1) - 1).max() < 1e-12
+    # the old vertices stay, in order, and every new one lies on its old edge's great circle
+    keep = [int(np.flatnonzero(np.all(np.isclose(out, p, atol=1e-15), axis=1))[0]) for p in v]
+    assert keep == sorted(keep) and keep[0] == 0
+    ring = list(range(len(v))) + ([0] if closed else [])
+    for i, j in zip(ring[:-1], ring[1:], strict=True):
+        lo = keep[i]
+        hi = keep[j] if j > i else len(out)
+        n = np.cross(v[i], v[j])
+        assert np.abs(out[lo:hi] @ n).max() < 1e-12
+
+
+def test_the_svg_of_a_coarse_globe_follows_its_great_circles(ico) -> None:
+    import re
+
+    from freeform.export.globe import SVG_SAG_PX, globe_svg
+    from freeform.look import Look
+    from freeform.render.globe import GlobeView
+    from freeform.render.globe_dense import chord_arc
+
+    d, _, _ = ico
+    view = GlobeView.looking_at((600, 600), 30.0, 20.0)
+    svg = globe_svg(d, Look(style="lines"), view)
+    strands = svg[svg.index('id="strands"') :]
+    longest = 0.0
+    for path in re.findall(r'<path d="M([^"]+)"', strands):
+        xy = np.array([[float(c) for c in p.split()] for p in path.split("L")])
+        if len(xy) > 1:
+            longest = max(longest, float(np.linalg.norm(np.diff(xy, axis=0), axis=1).max()))
+    step = 2 * view.radius_px * math.sin(0.5 * chord_arc(view.radius_px, SVG_SAG_PX))
+    assert 0.5 * step < longest <= step + 1e-6  # divided, and no edge longer than that
