@@ -7,6 +7,12 @@ and uploads those numbers only (float32, ~40 bytes per run), in every style. ``d
 background and the layers into a ``freeform.render.gpu.Target`` (``Target.window(ctx)`` for the
 window, ``Target.offscreen`` or any wrapped framebuffer otherwise).
 
+A periodic design (but for the ``deviation`` style, drawn without a wallpaper) is drawn by
+``render.live_wallpaper.LiveWallpaper`` instead: one period uploaded, drawn as GL instances of
+the lattice translations reaching each view, so a frame uploads one period's coordinates and a
+pan or zoom only the copies' offsets (``stamped=False``: every copy of ``window`` composed, as
+before; the benchmark's and the tests' reference).
+
 The first ``update`` has two halves: the CPU one (the composition and each layer's
 ``render.tables.LayerTables``: run tables, visible faces, triangles), kept on
 ``structure.derived`` by :func:`scene_tables`, and the upload. :func:`warm_drawing` does the
@@ -40,8 +46,9 @@ class LiveDrawing:
     >>> # drawing.update(evaluate(structure, params)); drawing.draw(view, target)
     """
 
-    def __init__(self, ctx, structure: Structure, look: Look) -> None:
+    def __init__(self, ctx, structure: Structure, look: Look, stamped: bool = True) -> None:
         self.ctx = ctx
+        self.stamped = stamped
         self.structure = structure
         self.look = look.validated()
         self.renderer = renderer_for(ctx)
@@ -49,16 +56,27 @@ class LiveDrawing:
         self._composition: Composition | None = None
         self.design: Design | None = None
         self.window: tuple | None = None  # the wallpaper drawn, for a periodic design
+        self._wallpaper = None  # a periodic design's LiveWallpaper (instead of _prepared)
 
     @property
     def prepared(self):
-        """The ``PreparedScene`` on the GPU (None before the first ``update``)."""
-        return self._prepared
+        """The ``PreparedScene`` on the GPU (None before the first ``update``; a periodic
+        design's: one period)."""
+        return self._wallpaper.prepared if self._wallpaper is not None else self._prepared
+
+    @property
+    def wallpaper(self):
+        """A periodic design's ``live_wallpaper.LiveWallpaper`` (None: drawn composed)."""
+        return self._wallpaper
 
     def update(self, design: Design) -> None:
         """Upload the coordinates of ``design`` (a design of this drawing's structure)."""
         if design.structure is not self.structure:
             raise ValueError("LiveDrawing.update: the design has another structure")
+        if self._wallpaper is not None:
+            self._wallpaper.set_frame(design)
+            self.design = design
+            return
         if self._prepared is not None:
             frames = self._composition.frame(design)
             if all(
@@ -76,6 +94,11 @@ class LiveDrawing:
             if self.window is None:
                 self.window = tuple(design_window(design, self.look))
             window = self.window
+            if self.stamped:
+                from freeform.render.live_wallpaper import LiveWallpaper
+
+                self._wallpaper = LiveWallpaper(self.renderer, design, self.look, window)
+                return
         if self._composition is None or self._composition.window != window:
             self._composition = composition_of(self.structure, self.look, window)
         scene = self._composition.scene(design)
@@ -88,18 +111,19 @@ class LiveDrawing:
             old.release()
 
     def _restart(self) -> None:
-        if self._prepared is not None:
-            self._prepared.release()
-            self._prepared = None
+        if self._prepared is not None or self._wallpaper is not None:
+            self.release()
             self._composition = None
             if self.design is not None:
                 self.update(self.design)
 
     def set_window(self, window: tuple) -> None:
-        """Draw another part of a periodic design's wallpaper (re-uploads the static buffers;
-        the viewer calls it when a pan or zoom leaves the stamped periods)."""
+        """Draw another part of a periodic design's wallpaper (the viewer calls it when a pan
+        or zoom leaves the stamped periods). Instanced, every view draws the copies that reach
+        it and nothing is re-uploaded; composed (``stamped=False``), the static buffers are."""
         self.window = tuple(float(v) for v in window)
-        self._restart()
+        if self._wallpaper is None:
+            self._restart()
 
     def set_look(self, look: Look) -> None:
         """Draw with another look from the next ``draw`` on (re-uploads the static buffers)."""
@@ -121,12 +145,18 @@ class LiveDrawing:
 
     def draw(self, view, target, tile=None) -> None:
         """Draw the last uploaded design (background included) into ``target``."""
+        if self._wallpaper is not None:
+            self._wallpaper.draw(view, target, tile)
+            return
         if self._prepared is None:
             raise RuntimeError("LiveDrawing.draw before update")
         self.renderer.draw(self._prepared, view, tile, target)
 
     def release(self) -> None:
         """Free the GPU buffers (safe to call twice)."""
+        if self._wallpaper is not None:
+            self._wallpaper.release()
+            self._wallpaper = None
         if self._prepared is not None:
             self._prepared.release()
             self._prepared = None
@@ -165,7 +195,16 @@ def warm_drawing(structure, look, design) -> None:
     """Off the render thread (the viewer's builder, after a rebuild): everything the first
     ``LiveDrawing.update`` of ``structure`` drawn with ``look`` computes on the CPU — the
     composition (``compose.warm``) and its layers' tables, made for ``design``'s points (a
-    design of ``structure``: the one the model will adopt). That update then only uploads."""
+    design of ``structure``: the one the model will adopt). That update then only uploads.
+    A periodic structure's: its one period's wallpaper and tables (``live_wallpaper``)."""
+    look = look.validated()
+    if design.periodic and look.style != "deviation":
+        from freeform.render.live_wallpaper import period_tables
+        from freeform.render.stamped import StampedScene
+
+        scene = StampedScene(design, look, design_window(design, look))
+        period_tables(structure, look, scene.period_layer)
+        return
     comp = warm(structure, look)
     scene_tables(comp, comp.scene(design).layers)
 
