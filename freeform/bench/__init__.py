@@ -18,7 +18,8 @@ Sections (each a function returning rows and a table):
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
 - video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
 - wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods and ``--window 0,0,2000,2000`` at
-  1600², time and peak memory;
+  1600², time and peak memory; live wallpaper (:mod:`.live_wallpaper`): the viewer's drawing
+  of a torus at 1280×720 and four zooms, composed (every copy) and instanced (one period);
 - globe (:mod:`.globe`): frame time of a turning 300- and 1,000-rosette globe at 1280×720.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
@@ -246,6 +247,10 @@ def run_bench(args) -> int:
     print(format_video(res["video"]))
     print(format_sphere_motifs(res["sphere_motifs"]))
     print("\n".join(format_wallpaper(res["wallpaper"])))
+    from freeform.bench.live_wallpaper import bench_live_wallpaper, format_live_wallpaper
+
+    res["live_wallpaper"] = _or_note(bench_live_wallpaper, quick)
+    print("\n".join(format_live_wallpaper(res["live_wallpaper"])))
     res["globe"] = __import__("freeform.bench.globe").bench.globe.globe_section(quick)
     if getattr(args, "json", None):
         from freeform.fileio import atomic_write

@@ -197,3 +197,18 @@ def test_a_warmed_wallpaper_only_uploads(ctx, monkeypatch):
         live.update(d)
         assert live.wallpaper is not None
     assert made == []
+
+
+def test_the_live_wallpaper_bench_rows(ctx, design):
+    """The bench's rows (``bench.live_wallpaper``): the two drawings see the same periods;
+    the instanced one draws from the period texture only far out."""
+    from freeform.bench.live_wallpaper import _row, format_live_wallpaper
+
+    rows = [_row(ctx, design.structure, z, st, 1, "lines") for z, st in
+            ((1.0, False), (1.0, True), (0.05, True))]  # fmt: skip
+    assert rows[0]["periods"] == rows[1]["periods"] > 0
+    assert [r["lod"] for r in rows] == [False, False, True]
+    assert rows[2]["periods"] > 100 * rows[1]["periods"]
+    assert all(r["update_ms"] > 0 and r["draw_ms"] > 0 for r in rows)
+    lines = format_live_wallpaper([{"torus": "t", **r} for r in rows])
+    assert len(lines) == 3 + len(rows) + 1 and "texture" in lines[-2]
