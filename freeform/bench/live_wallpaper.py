@@ -88,7 +88,7 @@ def _row(ctx, structure, zoom: float, stamped: bool, frames: int, style: str) ->
             drw.append(t2 - t1)
             pan.append(t3 - t2)
         shown = SIZE[0] * SIZE[1] / view.scale**2 / cell_area(structure.packing.lattice)
-        lod = bool(stamped and drawing.wallpaper._texture is not None)
+        lod = bool(stamped and drawing.wallpaper.from_texture)
     finally:
         drawing.release()
         target.release()

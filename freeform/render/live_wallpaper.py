@@ -37,7 +37,7 @@ from __future__ import annotations
 import numpy as np
 
 from freeform.render.layers import as_pattern
-from freeform.render.period_texture import LOD_SAMPLES, LOD_TEXTURE
+from freeform.render.period_texture import PeriodTexture, instanced_primitives, lod_wanted
 from freeform.render.stamped import StampedScene, period_wallpaper
 from freeform.render.tables import LayerTables, layer_tables
 from freeform.render.view import Tile, View
@@ -48,9 +48,12 @@ LIVE_LOD_PRIMITIVES = 500_000
 
 def period_tables(structure, look, layer) -> tuple[LayerTables]:
     """The tables of a live wallpaper's period layer (run rows, faces, triangles), kept on
-    ``structure.derived`` per look: made once, by whoever asks first (the viewer's builder
-    through ``live.warm_drawing``, else the render thread)."""
-    return structure.derived.get(("tables", "stamped", look), lambda: (layer_tables(layer),))
+    ``structure.derived`` for the last few looks: made once, by whoever asks first (the
+    viewer's builder through ``live.warm_drawing``, else the render thread)."""
+    from freeform.render.compose import RecentWindows
+
+    recent = structure.derived.get(("tables", "stamped"), RecentWindows)
+    return recent.get(look, lambda: (layer_tables(layer),))
 
 
 class LiveWallpaper:
@@ -72,6 +75,11 @@ class LiveWallpaper:
         """The prepared period layer (``pattern._PreparedPattern``)."""
         return self.prepared.layers[0]
 
+    @property
+    def from_texture(self) -> bool:
+        """Whether the last draw since the last frame came from the period texture."""
+        return self._texture is not None
+
     def set_frame(self, design) -> None:
         """Upload one period's coordinates of ``design`` (a design of this structure)."""
         pts = self.wallpaper.points(design.geometry.points)
@@ -86,8 +94,6 @@ class LiveWallpaper:
     def draw(self, view: View, target, tile: Tile | None = None) -> int:
         """Draw ``tile`` of ``view`` (all of it when None) into ``target``; returns the copies
         drawn as instances (0: drawn from the period texture)."""
-        from freeform.render.period_texture import PeriodTexture
-
         tile = tile or Tile(0, 0, view.width, view.height)
         scene = self.scene
         if self._lod(view, tile):
@@ -97,6 +103,7 @@ class LiveWallpaper:
             self._texture.view = view  # (the texture depends on the scale, not the centre)
             self._texture(tile, target)
             return 0
+        self._drop_texture()  # (instanced: this scale's image is not needed)
         copies = scene.window_copies(scene.window)
         layer = self.layer
         if layer.copies is None or not np.array_equal(layer.copies, copies):
@@ -107,22 +114,15 @@ class LiveWallpaper:
     def primitives(self, view: View, tile: Tile | None = None) -> float:
         """About how many primitives ``tile`` of ``view`` draws as instances (the scene's
         window becomes what the tile shows)."""
-        from freeform.render.period_texture import instanced_primitives
-
         self.scene.window = self.view_window(view, tile or Tile(0, 0, view.width, view.height))
         return instanced_primitives(self.scene, view)
 
     def _lod(self, view: View, tile: Tile) -> bool:
         """Whether ``view`` is drawn from the period texture (``scene.lod`` forces it)."""
-        from freeform.render.period_texture import texture_view
-
-        primitives = self.primitives(view, tile)
+        self.primitives(view, tile)  # (the window lod_wanted counts periods in)
         if self.scene.lod is not None:
             return self.scene.lod
-        if primitives <= LIVE_LOD_PRIMITIVES:
-            return False
-        tv = texture_view(self.scene.lattice, self.scene.anchor_point, LOD_SAMPLES * view.scale)
-        return max(tv.size) <= min(LOD_TEXTURE, self._max_side)
+        return lod_wanted(self.scene, view, self._max_side, LIVE_LOD_PRIMITIVES)
 
     def _drop_texture(self) -> None:
         if self._texture is not None:

@@ -91,8 +91,8 @@ def test_tiny_periods_are_drawn_as_the_stamped_png_draws_them(ctx, design):
         view = View(320, 240, fit.scale / 12, fit.center)
         assert live.wallpaper.primitives(view) > LIVE_LOD_PRIMITIVES
         got = _draw(ctx, live, view, look)
+        assert live.wallpaper.from_texture
         texture = live.wallpaper._texture
-        assert texture is not None  # drawn from the period texture
         from freeform.render.offscreen import render
 
         scene = StampedScene(design, look, live.wallpaper.scene.window, lod=True)
@@ -101,6 +101,8 @@ def test_tiny_periods_are_drawn_as_the_stamped_png_draws_them(ctx, design):
         panned = View(320, 240, view.scale, (view.center[0] + 3.1, view.center[1]))
         _draw(ctx, live, panned, look)
         assert live.wallpaper._texture is texture
+        _draw(ctx, live, fit, look)  # fitted: instanced again
+        assert not live.wallpaper.from_texture
 
 
 class _Writes:
