@@ -241,6 +241,7 @@ def pan(script: Script, out: dict) -> None:
 
     def far(app):
         out["window0"] = list(app.drawing.window)
+        out["prepared0"] = id(app.drawing.prepared)
         cam = app.state.camera
         w = app.structure.packing.lattice
         dx, dy = 7.3 * w[0] + 5.1 * w[1]
@@ -253,6 +254,7 @@ def pan(script: Script, out: dict) -> None:
 
     def shot(app):
         out["window1"] = list(app.drawing.window)
+        out["prepared1"] = id(app.drawing.prepared)
         out["center1"] = list(app.state.camera.center)
         app.pending_shot = "far.png"
 

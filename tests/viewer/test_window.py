@@ -102,7 +102,8 @@ def test_no_display_is_an_error_naming_xvfb(tmp_path):
 
 
 def test_a_periodic_design_pans_forever(drive, tmp_path):
-    """Far from the first periods, zoomed out, the window is still covered by the wallpaper."""
+    """Far from the first periods, zoomed out, the window is still covered by the wallpaper,
+    drawn from the same prepared period (``render.live_wallpaper``: the copies follow)."""
     r, rec = drive(
         "pan",
         "--complex",
@@ -121,6 +122,7 @@ def test_a_periodic_design_pans_forever(drive, tmp_path):
     w0, w1, (cx, cy) = rec["window0"], rec["window1"], rec["center1"]
     assert not (w0[0] <= cx <= w0[2] and w0[1] <= cy <= w0[3])  # far beyond the first periods
     assert w1[0] < cx < w1[2] and w1[1] < cy < w1[3]  # the stamped periods moved with the view
+    assert rec["prepared0"] == rec["prepared1"]  # by instances of the one period: no rebuild
     shot = read(tmp_path / "far.png")
     bg = to_uint8(PALETTES["ivory-indigo"].background)[:3]
     is_bg = np.all(np.abs(shot.astype(int) - bg) <= 2, axis=2)
