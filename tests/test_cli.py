@@ -179,6 +179,7 @@ def test_bench_quick_json(tmp_path, capsys):
         ("designfile", ("points", "mb", "write_s", "read_s")),
         ("wallpaper", ("periods", "seconds", "peak_mb")),
         ("globe", ("rosettes", "fps", "update_s")),
+        ("live_wallpaper", ("periods", "update_ms", "draw_ms", "pan_ms")),
     ):
         assert d[key] and all(r[f] > 0 for r in d[key] for f in fields), (key, d[key])
     # the wallpaper's peak is the render's own (freeform.memory), not the bench's

@@ -99,14 +99,15 @@ def _row(ctx, structure, zoom: float, stamped: bool, frames: int, style: str) ->
 
 
 def bench_live_wallpaper(quick: bool = False, ctx=None, style: str = "interlaced") -> list[dict]:
-    """Rows of the section (see the module docstring); ``quick``: torus-hex only, 2 frames."""
+    """Rows of the section (see the module docstring); ``quick``: torus-hex at zoom 1 and
+    0.05 only, 2 frames."""
     from freeform.render.context import headless_context
 
     ctx = ctx or headless_context()
     rows = []
     for name, which in TORI[:1] if quick else TORI:
         structure = _structure(which)
-        for zoom in ZOOMS:
+        for zoom in (1.0, 0.05) if quick else ZOOMS:
             for stamped in (False, True):
                 if not stamped and zoom < COMPOSED_MIN_ZOOM:
                     continue
