@@ -56,12 +56,27 @@ def _same(a, b):
     return np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
 
 
-@pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
-def test_instanced_pixels_equal_the_composed_drawing(ctx, design, style):
+@pytest.fixture(scope="module")
+def sheared():
+    """A random torus, whose lattice is sheared (w2 not perpendicular to w1)."""
+    from freeform.engine.torus import torus_random
+
+    d = build_design(torus_random(60, 2))
+    lat = d.structure.packing.lattice
+    assert abs(lat[1][0]) > 1e-3 * abs(lat[1][1])
+    return d
+
+
+@pytest.mark.parametrize(
+    "style,which",
+    [("lines", "hex"), ("filled", "hex"), ("interlaced", "hex"), ("interlaced", "sheared")],
+)
+def test_instanced_pixels_equal_the_composed_drawing(ctx, design, sheared, style, which):
     """At three views (one across a period boundary) and two τ/θ frames, the instanced drawing
     equals the composed one within ``STAMP_TOLERANCE`` on all but ``STAMP_FRACTION`` of the
     pixels (anti-aliased edges of overlapping copies blended in another order)."""
     look = Look(style=style)
+    design = design if which == "hex" else sheared
     s = design.structure
     frames = [design, evaluate(s, Params(tau=0.7, theta_deg=64.0))]
     with LiveDrawing(ctx, s, look) as live, LiveDrawing(ctx, s, look, stamped=False) as comp:
