@@ -194,23 +194,28 @@ def _grid(n: int) -> tuple[np.ndarray, np.ndarray]:
     return w, np.array(tris, np.int64)
 
 
-def dense_faces(tri: np.ndarray, face_of_tri: np.ndarray, p: np.ndarray, max_arc: float):
-    """The face triangles ``tri (T, 3)`` (ids of the face vertices ``p (F, 3)``) with every
-    face whose longest triangle edge is over ``max_arc`` split n × n, n the same for all the
-    face's triangles: ``(tri (T', 3), Virtual over the F face vertices, face (V,) of each
-    virtual vertex)``. A shared edge of two triangles of one face is divided at the same
-    weights of the same two corners, so its new vertices coincide and nothing cracks."""
-    F = len(p)
-    none = (tri, Virtual(F, np.zeros((0, 3), np.int64), np.zeros((0, 3))), np.zeros(0, np.int64))
-    if not len(tri):
-        return none
-    e = np.max([arc(p[tri[:, i]], p[tri[:, (i + 1) % 3]]) for i in range(3)], axis=0)
-    faces = int(face_of_tri.max()) + 1
+def face_divisions(tri: np.ndarray, face_of_tri: np.ndarray, p: np.ndarray, max_arc: float):
+    """(G,) the n of each face's n × n split for ``max_arc``: its longest triangle edge over
+    the arc, rounded up (1: not split). Kept per level by the caller: a new triangulation of
+    a few faces (``faces.FaceTriangles.update``) changes their diagonals, not the need."""
+    faces = int(face_of_tri.max()) + 1 if len(face_of_tri) else 0
     worst = np.zeros(faces)
-    np.maximum.at(worst, face_of_tri, e)
-    n = np.maximum(np.ceil(worst / max_arc).astype(np.int64), 1)[face_of_tri]
+    if len(tri):
+        e = np.max([arc(p[tri[:, i]], p[tri[:, (i + 1) % 3]]) for i in range(3)], axis=0)
+        np.maximum.at(worst, face_of_tri, e)
+    return np.maximum(np.ceil(worst / max_arc).astype(np.int64), 1)
+
+
+def dense_faces(tri: np.ndarray, face_of_tri: np.ndarray, n_points: int, n_face: np.ndarray):
+    """The face triangles ``tri (T, 3)`` (ids of ``n_points`` face vertices) with each face
+    split ``n_face`` × ``n_face`` (``face_divisions``), the same n for all the face's
+    triangles: ``(tri (T', 3), Virtual over the face vertices, face (V,) of each virtual
+    vertex)``. A shared edge of two triangles of one face is divided at the same weights of the
+    same two corners, so its new vertices coincide and nothing cracks."""
+    F = n_points
+    n = n_face[face_of_tri] if len(tri) else np.zeros(0, np.int64)
     if (n == 1).all():
-        return none
+        return tri, Virtual(F, np.zeros((0, 3), np.int64), np.zeros((0, 3))), np.zeros(0, np.int64)
     out, src, w, vface = [tri[n == 1]], [], [], []
     base = F
     for m in np.unique(n[n > 1]):
@@ -236,6 +241,7 @@ __all__ = [
     "chord_arc",
     "dense_faces",
     "dense_strands",
+    "face_divisions",
     "face_level",
     "follow_arcs",
     "level",

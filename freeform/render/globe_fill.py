@@ -16,7 +16,7 @@ import numpy as np
 from freeform.render.faces import FaceFill
 from freeform.render.globe import GlobeView
 from freeform.render.globe_cull import front_triangles
-from freeform.render.globe_dense import arc, dense_faces, face_level
+from freeform.render.globe_dense import arc, dense_faces, face_divisions, face_level
 from freeform.render.globe_faces import SphereFaceTriangles
 from freeform.render.target import set_uniform
 
@@ -54,6 +54,7 @@ class GlobeFill:
             index_buffer=self.ibo, index_element_size=4,
         )  # fmt: skip
         self._splits: dict = {}  # level → (tri, Virtual, virtual vertices' faces)
+        self._divisions: dict = {}  # level → (G,) n of each face's split
         self._frame = self._colors = 0  # counts of frames and of colour changes
         self._pos_key = self._col_key = None  # (level, count) of what the buffers hold
         self.p32 = np.zeros((0, 3), np.float32)
@@ -84,9 +85,14 @@ class GlobeFill:
 
     def _split(self, lv):
         if lv not in self._splits:
-            self._splits[lv] = dense_faces(
-                self.triangles.tri, self.triangles.face_of_tri, self.p, lv
-            ) if lv is not None else (self.triangles.tri, None, np.zeros(0, np.int64))  # fmt: skip
+            t = self.triangles
+            if lv is None:
+                self._splits[lv] = (t.tri, None, np.zeros(0, np.int64))
+            else:
+                if lv not in self._divisions:
+                    self._divisions[lv] = face_divisions(t.tri, t.face_of_tri, self.p, lv)
+                n = self._divisions[lv]
+                self._splits[lv] = dense_faces(t.tri, t.face_of_tri, len(self.p), n)
         return self._splits[lv]
 
     def draw(self, view: GlobeView, view_uniforms, shade: float) -> None:

@@ -16,6 +16,7 @@ from freeform.render.globe_dense import (
     arc,
     dense_faces,
     dense_strands,
+    face_divisions,
     face_level,
     stroke_level,
 )
@@ -101,7 +102,8 @@ def test_split_faces_stay_watertight_oriented_and_within_their_sag(ico) -> None:
     edge = max(float(arc(p[t.tri[:, i]], p[t.tri[:, (i + 1) % 3]]).max()) for i in range(3))
     lv = face_level(edge, 368.0)
     assert lv is not None
-    tri, virtual, vface = dense_faces(t.tri, t.face_of_tri, p, lv)
+    n = face_divisions(t.tri, t.face_of_tri, p, lv)
+    tri, virtual, vface = dense_faces(t.tri, t.face_of_tri, len(p), n)
     q = virtual.points(p)
     a, b, c = q[tri[:, 0]], q[tri[:, 1]], q[tri[:, 2]]
     # seen from outside, counter-clockwise, as the faces' own triangles
