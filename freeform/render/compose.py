@@ -147,8 +147,9 @@ class RecentWindows:
 def wallpaper_topology(structure: Structure, window: tuple, keep: bool = True):
     """A periodic structure's stamped periods covering ``window``: ``(Wallpaper, StrandNet,
     Runs)`` over the wallpaper's virtual point table (the last few windows are kept on
-    ``structure.derived``; ``keep=False``: built and not kept, for the tiles of
-    ``render.stamped`` that are drawn once)."""
+    ``structure.derived``; ``keep=False``: built and not kept, for a composition drawn once;
+    the PNG's and the viewer's wallpapers draw one period as GL instances instead:
+    ``render.stamped``, ``render.live_wallpaper``)."""
     window = tuple(float(v) for v in window)
 
     def make():
