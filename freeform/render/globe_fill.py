@@ -78,9 +78,9 @@ class GlobeFill:
         self.p = np.asarray(points3, np.float64)[self.faces.ids]
         if self.triangles.update(self.p):
             # a face was triangulated anew: its split too (the longest edge, which picks the
-            # level, is kept from the first frame: the faces' corners stay the same)
+            # level, and each face's divisions are kept: the faces' corners stay the same, and
+            # so do the virtual vertices' faces, hence their colours)
             self._splits = {}
-            self._col_key = None
         self._frame += 1
 
     def _split(self, lv):
