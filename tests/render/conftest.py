@@ -37,3 +37,16 @@ def ctx(gl_session: moderngl.Context) -> moderngl.Context:
     yield gl_session
     after = gl_session.error
     assert after == "GL_NO_ERROR", f"the test left a GL error: {after}"
+
+
+@pytest.fixture(scope="module")
+def sheared():
+    """A random torus design whose lattice is sheared (w2 not perpendicular to w1): the
+    wallpaper tests' case where copies are not on a rectangular grid."""
+    from freeform.engine.design import build_design
+    from freeform.engine.torus import torus_random
+
+    d = build_design(torus_random(60, 2))
+    lat = d.structure.packing.lattice
+    assert abs(lat[1][0]) > 1e-3 * abs(lat[1][1])
+    return d

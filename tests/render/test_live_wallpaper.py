@@ -56,17 +56,6 @@ def _same(a, b):
     return np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
 
 
-@pytest.fixture(scope="module")
-def sheared():
-    """A random torus, whose lattice is sheared (w2 not perpendicular to w1)."""
-    from freeform.engine.torus import torus_random
-
-    d = build_design(torus_random(60, 2))
-    lat = d.structure.packing.lattice
-    assert abs(lat[1][0]) > 1e-3 * abs(lat[1][1])
-    return d
-
-
 @pytest.mark.parametrize(
     "style,which",
     [("lines", "hex"), ("filled", "hex"), ("interlaced", "hex"), ("interlaced", "sheared")],

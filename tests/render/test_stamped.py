@@ -70,17 +70,6 @@ def test_the_wallpaper_bench_row_names_a_failed_render():
     assert row["periods"] == 0 and "--periods" in row["error"]
 
 
-@pytest.fixture(scope="module")
-def sheared():
-    """A random torus: its lattice is sheared (w2 not perpendicular to w1)."""
-    from freeform.engine.torus import torus_random
-
-    d = build_design(torus_random(60, 2))
-    lat = d.structure.packing.lattice
-    assert abs(lat[1][0]) > 1e-3 * abs(lat[1][1])
-    return d
-
-
 @pytest.mark.parametrize(
     "style,which",
     [("interlaced", "hex"), ("filled", "hex"), ("lines", "hex"), ("interlaced", "sheared")],
