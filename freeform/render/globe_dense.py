@@ -194,6 +194,13 @@ def _grid(n: int) -> tuple[np.ndarray, np.ndarray]:
     return w, np.array(tris, np.int64)
 
 
+def longest_edges(tri: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """(T,) the longest edge (radians) of each triangle ``tri (T, 3)`` of unit vectors ``p``."""
+    if not len(tri):
+        return np.zeros(0)
+    return np.max([arc(p[tri[:, i]], p[tri[:, (i + 1) % 3]]) for i in range(3)], axis=0)
+
+
 def face_divisions(tri: np.ndarray, face_of_tri: np.ndarray, p: np.ndarray, max_arc: float):
     """(G,) the n of each face's n × n split for ``max_arc``: its longest triangle edge over
     the arc, rounded up (1: not split). Kept per level by the caller: a new triangulation of
@@ -201,8 +208,7 @@ def face_divisions(tri: np.ndarray, face_of_tri: np.ndarray, p: np.ndarray, max_
     faces = int(face_of_tri.max()) + 1 if len(face_of_tri) else 0
     worst = np.zeros(faces)
     if len(tri):
-        e = np.max([arc(p[tri[:, i]], p[tri[:, (i + 1) % 3]]) for i in range(3)], axis=0)
-        np.maximum.at(worst, face_of_tri, e)
+        np.maximum.at(worst, face_of_tri, longest_edges(tri, p))
     return np.maximum(np.ceil(worst / max_arc).astype(np.int64), 1)
 
 
@@ -245,5 +251,6 @@ __all__ = [
     "face_level",
     "follow_arcs",
     "level",
+    "longest_edges",
     "stroke_level",
 ]

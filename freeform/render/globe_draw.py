@@ -55,7 +55,6 @@ from freeform.render.globe import GlobeView
 from freeform.render.globe_back import GlobeBack
 from freeform.render.globe_cull import run_sides
 from freeform.render.globe_dense import arc, dense_strands, stroke_level
-from freeform.render.globe_faces import tangent_charts
 from freeform.render.globe_fill import GlobeFill, grown
 from freeform.render.instances import run_flags, run_gather
 from freeform.render.palettes import face_colors
@@ -374,4 +373,4 @@ def render_globe(
         target.release()
 
 
-__all__ = ["globe_straight", "GlobeDrawing", "globe_ell", "render_globe", "tangent_charts"]
+__all__ = ["globe_straight", "GlobeDrawing", "globe_ell", "render_globe"]

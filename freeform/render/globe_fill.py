@@ -16,7 +16,7 @@ import numpy as np
 from freeform.render.faces import FaceFill
 from freeform.render.globe import GlobeView
 from freeform.render.globe_cull import front_triangles
-from freeform.render.globe_dense import arc, dense_faces, face_divisions, face_level
+from freeform.render.globe_dense import dense_faces, face_divisions, face_level, longest_edges
 from freeform.render.globe_faces import SphereFaceTriangles
 from freeform.render.target import set_uniform
 
@@ -59,13 +59,7 @@ class GlobeFill:
         self._pos_key = self._col_key = None  # (level, count) of what the buffers hold
         self.p32 = np.zeros((0, 3), np.float32)
         self.p = p
-        self._longest = self._edge()
-
-    def _edge(self) -> float:
-        t, p = self.triangles.tri, self.p
-        if not len(t):
-            return 0.0
-        return float(max(arc(p[t[:, i]], p[t[:, (i + 1) % 3]]).max() for i in range(3)))
+        self._longest = float(longest_edges(self.triangles.tri, p).max(initial=0.0))
 
     def set_colors(self, colors: np.ndarray) -> None:
         """Colours ``(G_all, 4)`` straight alpha for every face of the strands (the deviation

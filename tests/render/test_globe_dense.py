@@ -18,6 +18,7 @@ from freeform.render.globe_dense import (
     dense_strands,
     face_divisions,
     face_level,
+    longest_edges,
     stroke_level,
 )
 from freeform.render.globe_draw import globe_straight
@@ -99,7 +100,7 @@ def test_split_faces_stay_watertight_oriented_and_within_their_sag(ico) -> None:
     st = d.structure.strands
     p = d.geometry.points3[np.asarray(st.face_ids)]
     t = SphereFaceTriangles(np.asarray(st.face_ptr), p)
-    edge = max(float(arc(p[t.tri[:, i]], p[t.tri[:, (i + 1) % 3]]).max()) for i in range(3))
+    edge = float(longest_edges(t.tri, p).max())
     lv = face_level(edge, 368.0)
     assert lv is not None
     n = face_divisions(t.tri, t.face_of_tri, p, lv)
@@ -110,7 +111,7 @@ def test_split_faces_stay_watertight_oriented_and_within_their_sag(ico) -> None:
     ok = np.einsum("ij,ij->i", np.cross(b - a, c - a), a + b + c) > 0
     assert ok.mean() > 0.999
     # the sag of each flat triangle (its circumradius' chord) within the faces' bound
-    longest = np.max([arc(q[tri[:, i]], q[tri[:, (i + 1) % 3]]) for i in range(3)], axis=0)
+    longest = longest_edges(tri, q)
     assert _sag_px(368.0, 2.0 * longest / math.sqrt(3.0)).max() <= FACE_SAG_PX
     # watertight: an edge of the split that no other triangle shares (reversed) lies on the
     # great circle of one of its face's boundary edges: nothing cracks inside a face
