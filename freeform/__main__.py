@@ -1,3 +1,3 @@
-from freeform.cli import main
+from freeform.cli.main import main
 
 raise SystemExit(main())

@@ -9,11 +9,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .engine import generators, hyperbolic_lattice, sphere_complex, torus
-from .engine.complex import Complex
-from .engine.designfile import read_file
-from .engine.errors import ParameterError
-from .engine.limits import check
+from freeform.engine.complex import generators, hyperbolic, sphere, torus
+from freeform.engine.complex.triangulation import Complex
+from freeform.engine.errors import ParameterError
+from freeform.engine.io.encode import read_file
+from freeform.engine.limits import check
 
 #: generator name → (function, the options it uses)
 GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
@@ -34,7 +34,7 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
         lambda o: generators.bowtie_star(o.bowties, _gaps(o), o.rings),
         ("bowties", "gaps", "rings"),
     ),
-    "heptagonal": (lambda o: hyperbolic_lattice.hyperbolic_triangulation(o.rings), ("rings",)),
+    "heptagonal": (lambda o: hyperbolic.hyperbolic_triangulation(o.rings), ("rings",)),
     "torus-hex": (lambda o: torus.torus_hex(o.grid), ("grid",)),
     "torus-random": (
         lambda o: torus.torus_random(o.points, o.seed, o.sampler),
@@ -45,8 +45,8 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
 #: generators of triangulated spheres (issue 14): packed by engine.spherical and drawn as globes
 #: (render, view, video: ``is_sphere`` / ``load_globe``), kept apart from GENERATORS (the plane's)
 SPHERE_GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
-    "sphere": (lambda o: sphere_complex.sphere(o.points, o.seed), ("points", "seed")),
-    "icosphere": (lambda o: sphere_complex.icosphere(o.subdivisions), ("subdivisions",)),
+    "sphere": (lambda o: sphere.sphere(o.points, o.seed), ("points", "seed")),
+    "icosphere": (lambda o: sphere.icosphere(o.subdivisions), ("subdivisions",)),
 }
 
 
@@ -134,7 +134,7 @@ def _placed(cx: Complex, src: Source) -> Complex:
     """--gadgets S,B on any other complex (a file, a lattice): placed after it is made."""
     if not src.gadgets:
         return cx
-    from .engine.gadget_placing import place_gadgets
+    from freeform.engine.complex.random_gadgets import place_gadgets
 
     return place_gadgets(cx, *src.gadgets, seed=src.seed)
 
@@ -142,13 +142,13 @@ def _placed(cx: Complex, src: Source) -> Complex:
 def _delaunay(o: Source) -> Complex:
     if not o.centres and not o.gadgets:
         return generators.delaunay(o.points, o.seed, o.sampler)
-    from .shapes.make import make_delaunay
+    from freeform.shapes.make import make_delaunay
 
     return make_delaunay(o.points, o.seed, o.sampler, o.centres, o.gadgets).complex
 
 
 def _region(o: Source) -> Complex:
-    from .shapes.make import make_region
+    from freeform.shapes.make import make_region
 
     if not o.region:
         raise ParameterError("--complex region needs --region FILE.svg|FILE.json")
@@ -160,7 +160,7 @@ def _region(o: Source) -> Complex:
 
 
 def _points(o: Source) -> Complex:
-    from .shapes.make import make_points
+    from freeform.shapes.make import make_points
 
     if not o.points_file:
         raise ParameterError("--complex points needs --points-file FILE.csv|FILE.json")
@@ -184,7 +184,7 @@ def parse_gaps(text: str) -> tuple[int, ...]:
     return g
 
 
-def load_sphere(src: Source) -> sphere_complex.SphereComplex:
+def load_sphere(src: Source) -> sphere.SphereComplex:
     """The triangulated sphere of a sphere generator (``sphere``, ``icosphere``)."""
     if src.complex not in SPHERE_GENERATORS:
         names = ", ".join(sorted(SPHERE_GENERATORS))
@@ -202,8 +202,8 @@ def is_sphere(src: Source) -> bool:
         return True
     if not src.is_file:
         return False
-    from .engine.designread import loads, read_bytes
-    from .engine.sphere_designfile import is_sphere_data
+    from freeform.engine.io.decode import loads, read_bytes
+    from freeform.engine.io.sphere import is_sphere_data
 
     try:
         data = loads(read_bytes(Path(src.complex)), src.complex)
@@ -212,20 +212,20 @@ def is_sphere(src: Source) -> bool:
     return is_sphere_data(data)
 
 
-def load_any(src: Source) -> tuple[Complex | sphere_complex.SphereComplex, dict[str, Any]]:
+def load_any(src: Source) -> tuple[Complex | sphere.SphereComplex, dict[str, Any]]:
     """``load`` for the viewer, which draws spheres too: a sphere source's triangulated sphere
     and its file's params (a generator: none), else the plane or disk complex and its params."""
     if not is_sphere(src):
         return load(src)
     if not src.is_file:
         return load_sphere(src), {}
-    from .engine.designread import loads, read_bytes
-    from .engine.sphere_designfile import parse_sphere
+    from freeform.engine.io.decode import loads, read_bytes
+    from freeform.engine.io.sphere import parse_sphere
 
     return parse_sphere(loads(read_bytes(Path(src.complex)), src.complex), src.complex)
 
 
-def load_globe(src: Source) -> sphere_complex.SphereComplex:
+def load_globe(src: Source) -> sphere.SphereComplex:
     """The triangulated sphere of a sphere source (``is_sphere``): a generator or a file."""
     return load_any(src)[0]
 
@@ -276,15 +276,15 @@ def export_sphere(a, src: Source, params_from_args):
     ``"sphere": true``) at the file's params and then the flags (``params_from_args(a,
     stored)``), else None (a plane or disk complex, for :func:`load`). Only ``export`` takes
     spheres here; the drawing commands have their own gate."""
-    from .engine.model import design_for
+    from freeform.engine.model import design_for
 
     if src.complex in SPHERE_GENERATORS:
         sc, stored = load_sphere(src), {}
     elif not src.is_file:
         return None
     else:
-        from .engine.designread import loads, read_bytes
-        from .engine.sphere_designfile import is_sphere_data, parse_sphere
+        from freeform.engine.io.decode import loads, read_bytes
+        from freeform.engine.io.sphere import is_sphere_data, parse_sphere
 
         data = loads(read_bytes(Path(src.complex)), src.complex)
         if not is_sphere_data(data):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.engine.complex import make_complex
+from freeform.engine.complex.triangulation import make_complex
 
 
 def wheel(k: int):

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from freeform.cli import main
+from freeform.cli.main import main
 
 
 def run(*args):
@@ -182,7 +182,7 @@ def test_bench_quick_json(tmp_path, capsys):
         ("live_wallpaper", ("periods", "update_ms", "draw_ms", "pan_ms")),
     ):
         assert d[key] and all(r[f] > 0 for r in d[key] for f in fields), (key, d[key])
-    # the wallpaper's peak is the render's own (freeform.memory), not the bench's
+    # the wallpaper's peak is the render's own (freeform.engine.memory), not the bench's
     assert all(r["peak_mb"] < 2000 for r in d["wallpaper"])
     assert "circle packing" in capsys.readouterr().out
 
@@ -339,7 +339,7 @@ def test_no_circle_kept_names_the_keep_mask(tmp_path, capsys):
 
 
 def test_output_to_a_directory_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
-    import freeform.cli as cli
+    import freeform.cli.main as cli
 
     built = []
     monkeypatch.setattr(cli, "design_from_args", lambda a: built.append(a))
@@ -376,7 +376,7 @@ def test_a_signal_removes_the_part_file(tmp_path, signame, status):
 
     out = tmp_path / "big.json"
     code = (
-        "import time, freeform.fileio as f, freeform.cli as c\n"
+        "import time, freeform.engine.io.atomic as f, freeform.cli.main as c\n"
         "def slow(path, data):\n"
         "    with f.atomic_open(path) as fh:\n"
         "        fh.write(b'{'); fh.flush(); time.sleep(60)\n"
@@ -406,7 +406,7 @@ def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):
     and range-checked, with no other change."""
     import dataclasses
 
-    import freeform.cli as cli
+    import freeform.cli.main as cli
     from freeform.engine.params import Params, _param
 
     @dataclasses.dataclass(frozen=True)
@@ -442,7 +442,7 @@ def test_help_shows_each_default_from_the_records(capsys):
 
     assert main(["render", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
-    from freeform.look import Look
+    from freeform.render.style.look import Look
 
     for flag, value in (
         ("--tau", Params().tau),

@@ -5,7 +5,7 @@ allocation the limits should have refused.
 Cases are mutated design and complex files of every generator (a value swapped for one that
 JSON allows but the engine cannot take, a key dropped, the text cut or nested, the drawing moved
 or scaled) and random command lines (random values for every flag, bad output paths). Each runs
-in-process through ``freeform.cli.main`` with stdout and stderr captured. A case fails on:
+in-process through ``freeform.cli.main.main`` with stdout and stderr captured. A case fails on:
 status 1 (an internal error: a bug) or any status but 0 and 2; a status-2 case whose stderr is
 not exactly one ``freeform: error:`` line, or that wrote any file; a status-0 case without its
 output; a case over the time or memory bound below.
@@ -31,7 +31,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, event, given, settings
 from hypothesis import strategies as st
 
-from freeform.cli import main
+from freeform.cli.main import main
 from freeform.engine.limits import limit
 
 LONG = os.environ.get("FREEFORM_FUZZ") == "long"
@@ -544,7 +544,7 @@ def test_sizes_over_the_limits_fail_at_once(argv):
 def test_the_fuzzer_catches_what_it_should(tmp_path, monkeypatch):
     """Control: the harness fails on a traceback-free internal error (status 1), on a second
     line and on a file left behind."""
-    import freeform.cli as cli
+    import freeform.cli.main as cli
 
     def boom(a):
         raise RuntimeError("boom")

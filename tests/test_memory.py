@@ -1,4 +1,4 @@
-"""freeform.memory: a process's own peak, not the one Linux carries across exec from a big
+"""freeform.engine.memory: a process's own peak, not the one Linux carries across exec from a big
 parent (the exhibition's memory test, the bench's subprocess rows)."""
 
 import os
@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from freeform.memory import peak_mb, rss_mb
+from freeform.engine.memory import peak_mb, rss_mb
 
 ROOT = Path(__file__).resolve().parents[1]
 CHILD = (
-    "import resource; from freeform.memory import peak_mb; "
+    "import resource; from freeform.engine.memory import peak_mb; "
     "print(peak_mb(), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)"
 )
 

@@ -3,7 +3,7 @@ a second, off when stderr is not a terminal unless forced."""
 
 import io
 
-from freeform.progress import Printer, format_line
+from freeform.cli.progress import Printer, format_line
 
 
 class Clock:

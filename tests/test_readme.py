@@ -67,9 +67,9 @@ def test_the_formats_page_documents_every_key_the_design_file_has():
     named in docs/formats.md: a new key cannot go undocumented."""
     import json
 
-    from freeform.engine.design import build_structure, evaluate
-    from freeform.engine.designfile import dumps
-    from freeform.engine.generators import grid_gadgets
+    from freeform.engine.complex.generators import grid_gadgets
+    from freeform.engine.design.planar import build_structure, evaluate
+    from freeform.engine.io.encode import dumps
     from freeform.engine.params import Params
 
     s = build_structure(grid_gadgets((5, 4), seed=1))

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from freeform.cli import main
+from freeform.cli.main import main
 
 
 def run(*args):

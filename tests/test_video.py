@@ -17,14 +17,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform.cli import main
-from freeform.engine.design import build_design
+from freeform.cli.main import main
+from freeform.engine.animation import Animation, Motion, sample
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
 from freeform.engine.errors import ParameterError
-from freeform.engine.generators import delaunay
-from freeform.export import video
-from freeform.render.context import headless_context
+from freeform.export.video import loop
 from freeform.render.errors import RenderError
-from freeform.viewer.animation import Animation, Motion, sample
+from freeform.render.gl.context import headless_context
 
 SMALL = ["--points", "80", "--seed", "3"]
 
@@ -48,7 +48,7 @@ def design():
 
 
 def _look():
-    from freeform.look import Look
+    from freeform.render.style.look import Look
 
     return Look(style="interlaced")
 
@@ -67,7 +67,7 @@ def test_the_looped_animation_has_period_S(seconds, t, seed, tau_period, wavefor
     from freeform.engine.params import Params
 
     anim = Animation(tau=Motion(period_s=tau_period, waveform=waveform))
-    looped = video.loop_animation(anim, seconds)
+    looped = loop.loop_animation(anim, seconds)
     for m in (looped.tau, looped.theta_deg):
         n = seconds / m.period_s
         assert abs(n - round(n)) < 1e-9 and round(n) >= 1
@@ -77,35 +77,35 @@ def test_the_looped_animation_has_period_S(seconds, t, seed, tau_period, wavefor
 
 
 def test_the_loop_keeps_the_sweeps_nearest_the_viewers_periods():
-    looped = video.loop_animation(Animation(), 60.0)  # viewer: 17 s and 23 s
+    looped = loop.loop_animation(Animation(), 60.0)  # viewer: 17 s and 23 s
     assert round(60.0 / looped.tau.period_s) == 4 and round(60.0 / looped.theta_deg.period_s) == 3
-    forced = video.loop_animation(Animation(), 10.0, {"tau": 3})
+    forced = loop.loop_animation(Animation(), 10.0, {"tau": 3})
     assert forced.tau.period_s == pytest.approx(10.0 / 3)
     with pytest.raises(ParameterError, match="--tau-sweeps"):
-        video.loop_animation(Animation(), 1.0, {"tau": 3})
+        loop.loop_animation(Animation(), 1.0, {"tau": 3})
 
 
 def test_frame_times_are_S_F_frames_and_the_next_one_is_S():
-    n = video.frame_count(2.5, 12)
-    t = video.frame_times(2.5, n)
+    n = loop.frame_count(2.5, 12)
+    t = loop.frame_times(2.5, n)
     assert n == 30 and len(t) == 30 and t[0] == 0.0
     assert t[-1] + (t[1] - t[0]) == pytest.approx(2.5)
     with pytest.raises(ParameterError, match="a loop needs 2"):
-        video.frame_count(0.05, 10)
+        loop.frame_count(0.05, 10)
 
 
 # ----------------------------------------------------------------------------- frames
 
 
 def _frames(design, ctx, seconds=2.0, size=(160, 120)):
-    anim = video.loop_animation(Animation(), seconds)
-    return video.Frames(design, _look(), anim, 3, seconds, size, ctx=ctx)
+    anim = loop.loop_animation(Animation(), seconds)
+    return loop.Frames(design, _look(), anim, 3, seconds, size, ctx=ctx)
 
 
 def test_the_frame_after_the_last_is_the_first(gl, design):
     s = 2.0
     with _frames(design, gl, s) as fr:
-        fr.fix_view(video.frame_times(s, 20))
+        fr.fix_view(loop.frame_times(s, 20))
         p0, pS = fr.params_at(0.0), fr.params_at(s)
         assert abs(p0.tau - pS.tau) < 1e-12 and abs(p0.theta - pS.theta) < 1e-12
         first, again = fr.frame(0.0), fr.frame(s)
@@ -124,9 +124,9 @@ def test_a_loop_that_flips_bowtie_barrels_wraps_too(gl):
     cx, _ = load(Source(complex="bowtie-star"))
     d = build_design(cx)
     s = 4.0
-    anim = video.loop_animation(Animation(theta_deg=Motion(lo=62.0, hi=80.0, period_s=s)), s)
-    with video.Frames(d, _look(), anim, 1, s, (120, 120), ctx=gl) as fr:
-        times = video.frame_times(s, 16)
+    anim = loop.loop_animation(Animation(theta_deg=Motion(lo=62.0, hi=80.0, period_s=s)), s)
+    with loop.Frames(d, _look(), anim, 1, s, (120, 120), ctx=gl) as fr:
+        times = loop.frame_times(s, 16)
         fr.fix_view(times)
         first = fr.frame(0.0)
         for t in times[1:]:
@@ -138,15 +138,15 @@ def test_a_loop_that_flips_bowtie_barrels_wraps_too(gl):
 
 @pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_a_frame_is_the_still_that_render_draws(gl, design, style):
-    from freeform.engine.design import evaluate
+    from freeform.engine.design.planar import evaluate
     from freeform.export.png import render_image
-    from freeform.look import Look
+    from freeform.render.style.look import Look
 
     look = Look(style=style)
     s = 2.0
-    anim = video.loop_animation(Animation(), s)
-    with video.Frames(design, look, anim, 3, s, (96, 80), ctx=gl) as fr:
-        fr.fix_view(video.frame_times(s, 8))
+    anim = loop.loop_animation(Animation(), s)
+    with loop.Frames(design, look, anim, 3, s, (96, 80), ctx=gl) as fr:
+        fr.fix_view(loop.frame_times(s, 8))
         t = 0.75
         img = fr.frame(t)
         at_t = evaluate(fr.structure, fr.params_at(t))
@@ -187,13 +187,13 @@ def test_a_short_loop_has_S_F_frames_and_wraps(gl, design, tmp_path, ext):
     s, fps, size = 1.5, 8, (192, 128)
     out = tmp_path / f"loop{ext}"
     anim = Animation(tau=Motion(lo=0.72, hi=0.88))
-    stats = video.write_video(out, design, _look(), anim, 3, s, fps, size, crf=12)
+    stats = loop.write_video(out, design, _look(), anim, 3, s, fps, size, crf=12)
     assert stats["frames"] == 12
     frames = _decode_mp4(out) if ext == ".mp4" else _decode_gif_or_webp(out)
     assert len(frames) == 12 and frames[0].shape == (128, 192, 3)
     assert not [p for p in tmp_path.iterdir() if p.name != out.name]  # no temp file left
-    with video.Frames(design, _look(), video.loop_animation(anim, s), 3, s, size, ctx=gl) as fr:
-        fr.fix_view(video.frame_times(s, 12))
+    with loop.Frames(design, _look(), loop.loop_animation(anim, s), 3, s, size, ctx=gl) as fr:
+        fr.fix_view(loop.frame_times(s, 12))
         after_last, next_one = fr.frame(s), fr.frame(s + s / 12)
         last = fr.frame(s * 11 / 12)
     # the file's first frame is the frame after its last (up to the encoder's error), and the
@@ -279,16 +279,16 @@ def test_a_failed_render_leaves_no_file(gl, design, tmp_path):
             raise RuntimeError("stop")
 
     with pytest.raises(RuntimeError):
-        video.write_video(out, design, _look(), Animation(), 3, 1.0, 8, (64, 48), on_frame=boom)
+        loop.write_video(out, design, _look(), Animation(), 3, 1.0, 8, (64, 48), on_frame=boom)
     assert not list(tmp_path.iterdir())
 
 
 def test_the_progress_bar_is_drawn_only_on_a_terminal():
     quiet = io.StringIO()
-    video.Progress(3, "x", stream=quiet).step()
+    loop.Progress(3, "x", stream=quiet).step()
     assert quiet.getvalue() == ""  # a StringIO is not a terminal
     loud = io.StringIO()
-    bar = video.Progress(2, "x", stream=loud, enabled=True)
+    bar = loop.Progress(2, "x", stream=loud, enabled=True)
     bar.step()
     bar.step()
     assert loud.getvalue().count("\r") == 2 and "2/2" in loud.getvalue()

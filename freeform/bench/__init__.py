@@ -8,7 +8,7 @@ Sections (each a function returning rows and a table):
   of about 1,000 and 10,000 rosettes;
 - render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
 - live: the viewer's per-frame update+upload for every style, auto τ and a gadget design at
-  about 1,000 rosettes, and the longest frame while τ animates with auto τ (:mod:`.live`);
+  about 1,000 rosettes, and the longest frame while τ animates with auto τ (:mod:`freeform.viewer.bench.live`);
 - large inputs (:mod:`.scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
   ``designfile`` size and write/read times at 20k points;
@@ -18,7 +18,7 @@ Sections (each a function returning rows and a table):
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
 - video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
 - wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods and ``--window 0,0,2000,2000`` at
-  1600², time and peak memory; live wallpaper (:mod:`.live_wallpaper`): the viewer's drawing
+  1600², time and peak memory; live wallpaper (:mod:`freeform.viewer.bench.wallpaper`): the viewer's drawing
   of a torus at 1280×720 and four zooms, composed (every copy) and instanced (one period);
 - globe (:mod:`.globe`): frame time of a turning 300- and 1,000-rosette globe at 1280×720.
 
@@ -36,10 +36,10 @@ from collections.abc import Callable
 import numpy as np
 
 from freeform.bench.sizes import ROSETTE_POINTS
-from freeform.engine.design import build_structure
-from freeform.engine.generators import delaunay
-from freeform.engine.motifs import evaluate as evaluate_motifs
-from freeform.engine.packing import pack
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_structure
+from freeform.engine.packing.plane import pack
+from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 
 
@@ -178,7 +178,7 @@ def format_tables(res: dict) -> str:
                     )
                 )
     if "live" in res:
-        from freeform.bench.live import format_live
+        from freeform.viewer.bench.live import format_live
 
         note = res.get("live_note")
         live = format_live(res["live"], res.get("live_stall"))
@@ -202,10 +202,10 @@ def run_bench(args) -> int:
     res["render"] = rr if isinstance(rr, list) else []
     if isinstance(rr, str):
         res["render_note"] = rr
-    from freeform.bench.viewer import bench_viewer
+    from freeform.viewer.bench.frames import bench_viewer
 
     res["viewer"] = bench_viewer(quick)
-    from freeform.bench.live import live_section
+    from freeform.viewer.bench.live import live_section
 
     res["live"], res["live_stall"], note = live_section(quick)
     from freeform.bench.edit import bench_edit
@@ -247,13 +247,13 @@ def run_bench(args) -> int:
     print(format_video(res["video"]))
     print(format_sphere_motifs(res["sphere_motifs"]))
     print("\n".join(format_wallpaper(res["wallpaper"])))
-    from freeform.bench.live_wallpaper import bench_live_wallpaper, format_live_wallpaper
+    from freeform.viewer.bench.wallpaper import bench_live_wallpaper, format_live_wallpaper
 
     res["live_wallpaper"] = _or_note(bench_live_wallpaper, quick)
     print("\n".join(format_live_wallpaper(res["live_wallpaper"])))
     res["globe"] = __import__("freeform.bench.globe").bench.globe.globe_section(quick)
     if getattr(args, "json", None):
-        from freeform.fileio import atomic_write
+        from freeform.engine.io.atomic import atomic_write
 
         atomic_write(args.json, json.dumps(res, indent=1))
         print(f"wrote {args.json}", file=sys.stderr)

@@ -1,7 +1,7 @@
 """`freeform bench` section ``edit``: what one edit in the viewer's editor costs to rebuild.
 
 An edit (here: one point moved by a tenth of the spacing, as a drag does, and one point added)
-makes a new :class:`~freeform.engine.edits.Edited` record; the builder thread then makes its
+makes a new :class:`~freeform.engine.complex.edits.Edited` record; the builder thread then makes its
 complex (Delaunay, validation), packs it and builds the structure (selection, patch, motifs,
 strands) before the new design replaces the old one on screen. The issue's target: complex +
 pack + structure ≤ 150 ms at 1,000 points. Medians of several edits after one warm-up.
@@ -13,10 +13,10 @@ import time
 
 import numpy as np
 
-from freeform.engine import edits
-from freeform.engine.design import build_structure
-from freeform.engine.generators import delaunay
-from freeform.engine.packing import pack
+from freeform.engine.complex import edits
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_structure
+from freeform.engine.packing.plane import pack
 
 TARGET_MS = 150.0
 

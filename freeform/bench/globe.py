@@ -26,13 +26,13 @@ SIZE = (1280, 720)
 
 def bench_globe(quick: bool = False) -> list[dict]:
     """Rows: rosettes, style, msaa, frame_s (median), fps, update_s (median), meets_target."""
+    from freeform.engine.design.sphere import evaluate_sphere, sphere_design
     from freeform.engine.params import Params
-    from freeform.engine.sphere_design import evaluate_sphere, sphere_design
-    from freeform.look import Look
-    from freeform.render.context import headless_context
-    from freeform.render.globe import GlobeView
-    from freeform.render.globe_draw import GlobeDrawing, globe_samples, globe_straight
-    from freeform.render.target import Target
+    from freeform.render.gl.context import headless_context
+    from freeform.render.gl.target import Target
+    from freeform.render.globe.draw import GlobeDrawing, globe_samples, globe_straight
+    from freeform.render.globe.view import GlobeView
+    from freeform.render.style.look import Look
     from freeform.sources import Source, load_globe
 
     ctx = headless_context()

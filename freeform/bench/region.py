@@ -24,8 +24,8 @@ def bench_region(quick: bool = False) -> list[dict]:
     import shapely
     from shapely.geometry import LineString
 
-    from freeform.engine.packing import pack
-    from freeform.engine.shape_packing import pack_shape
+    from freeform.engine.packing.plane import pack
+    from freeform.engine.packing.shape import pack_shape
     from freeform.shapes.fill import spacing_field
     from freeform.shapes.region import make_region
     from freeform.shapes.triangulate import region_complex

@@ -14,12 +14,12 @@ import moderngl
 import numpy as np
 
 from freeform.bench.sizes import ROSETTE_POINTS
-from freeform.render.context import headless_context
-from freeform.render.gpu import Target
-from freeform.render.offscreen import renderer_for
-from freeform.render.scene import Background, LineLayer, LineStyle, Scene
-from freeform.render.strokes import segment_strokes
-from freeform.render.view import View
+from freeform.render.gl.context import headless_context
+from freeform.render.gl.offscreen import renderer_for
+from freeform.render.gl.renderer import Target
+from freeform.render.plane.strokes import segment_strokes
+from freeform.render.scene.records import Background, LineLayer, LineStyle, Scene
+from freeform.render.scene.view import View
 
 
 def synthetic_segments(n: int, size: tuple[int, int], seed: int = 0) -> np.ndarray:
@@ -108,7 +108,7 @@ def bench_designs(
     ctx: moderngl.Context | None = None,
     points: Sequence[int] | None = None,
 ) -> list[dict]:
-    """Frames per second of ``freeform.render.live.LiveDrawing`` on Delaunay designs of
+    """Frames per second of ``freeform.render.plane.live.LiveDrawing`` on Delaunay designs of
     ``points`` points (default :data:`DESIGN_POINTS`: about 300 and 1,000 rosettes; ``quick``:
     about 100, on a 320×180 frame), every style, two modes:
 
@@ -121,11 +121,11 @@ def bench_designs(
     ``segments`` (strand edges), ``instances`` (straight runs drawn), ``triangles`` (faces),
     ``renderer``.
     """
-    from freeform.engine.design import build_structure, evaluate
-    from freeform.engine.generators import delaunay
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure, evaluate
     from freeform.engine.params import Params
-    from freeform.look import Look
-    from freeform.render.live import LiveDrawing
+    from freeform.render.plane.live import LiveDrawing
+    from freeform.render.style.look import Look
 
     ctx = ctx or headless_context()
     size = size or ((320, 180) if quick else (1920, 1080))

@@ -4,7 +4,7 @@ file's size and write/read times at 20k points.
 
 Every case runs in a fresh subprocess (``python -m freeform.bench.scale CASE SIZE``) that builds
 its input, times only the stage, and reports its own peak resident memory
-(``freeform.memory.peak_mb``: the whole process, input included, so the figure is an upper
+(``freeform.engine.memory.peak_mb``: the whole process, input included, so the figure is an upper
 bound on what the stage needs). A fresh process per case keeps one case's
 heap from inflating the next one's peak. Times are wall-clock (``perf_counter``) with the CPU
 time beside them: on a shared machine the CPU time shows what the wall time would be on an idle
@@ -37,7 +37,7 @@ STRUCTURE_POINTS = {300: 480, 10_000: 10_900, 100_000: 108_000}
 
 
 def _peak_mb() -> float:
-    from freeform.memory import peak_mb
+    from freeform.engine.memory import peak_mb
 
     return peak_mb()
 
@@ -56,8 +56,8 @@ class _Clock:
 
 
 def case_pack(points: int) -> dict:
-    from freeform.engine.generators import delaunay
-    from freeform.engine.packing import pack
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.packing.plane import pack
 
     with _Clock() as build:
         cx = delaunay(points, seed=1)
@@ -77,9 +77,9 @@ def case_pack(points: int) -> dict:
 
 
 def case_structure(rosettes: int) -> dict:
-    from freeform.engine.design import build_structure
-    from freeform.engine.generators import delaunay
-    from freeform.engine.packing import pack
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure
+    from freeform.engine.packing.plane import pack
 
     cx = delaunay(STRUCTURE_POINTS[rosettes], seed=1)
     pk = pack(cx)
@@ -97,10 +97,10 @@ def case_structure(rosettes: int) -> dict:
 
 
 def case_designfile(points: int) -> dict:
-    from freeform.engine.design import build_design
-    from freeform.engine.designfile import encode, read_file
-    from freeform.engine.generators import delaunay
-    from freeform.fileio import atomic_write
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_design
+    from freeform.engine.io.atomic import atomic_write
+    from freeform.engine.io.encode import encode, read_file
 
     d = build_design(delaunay(points, seed=1))
     out = {"points": points}

@@ -6,10 +6,10 @@ from __future__ import annotations
 
 import time
 
-from freeform.engine.generators import delaunay
-from freeform.engine.hyperbolic import pack_disk
-from freeform.engine.sphere_complex import sphere
-from freeform.engine.spherical import pack_sphere
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.complex.sphere import sphere
+from freeform.engine.packing.disk import pack_disk
+from freeform.engine.packing.sphere import pack_sphere
 
 
 def _timed(fn):

@@ -1,6 +1,6 @@
 """`freeform bench`, issue 14 item 3: motifs on the sphere at 1,000 rosettes (the hull of 1,000
 blue-noise points): the structure (patch, motifs, strands, faces: built once) and the τ/θ
-update (:func:`~freeform.engine.sphere_design.evaluate_sphere`, the per-frame path), median of
+update (:func:`~freeform.engine.design.sphere.evaluate_sphere`, the per-frame path), median of
 a sweep of τ and θ as the viewer animates them. ``quick``: 150 rosettes (smoke tests)."""
 
 from __future__ import annotations
@@ -9,9 +9,9 @@ import time
 
 import numpy as np
 
-from freeform.engine.sphere_complex import sphere
-from freeform.engine.sphere_design import evaluate_sphere, sphere_structure
-from freeform.engine.spherical import pack_sphere
+from freeform.engine.complex.sphere import sphere
+from freeform.engine.design.sphere import evaluate_sphere, sphere_structure
+from freeform.engine.packing.sphere import pack_sphere
 
 
 def bench_sphere_motifs(quick: bool = False) -> dict:

@@ -17,11 +17,11 @@ def bench_video(quick: bool = False) -> dict:
     """One row: ``{"what", "rosettes", "frames", "size", "seconds", "fps", "render_s",
     "encode_s", "bytes"}`` (``quick``: 1 s at 320×180, for smoke tests)."""
     from freeform.bench.sizes import ROSETTE_POINTS
-    from freeform.engine.design import build_design
-    from freeform.engine.generators import delaunay
-    from freeform.export.video import write_video
-    from freeform.look import Look
-    from freeform.viewer.animation import Animation
+    from freeform.engine.animation import Animation
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_design
+    from freeform.export.video.loop import write_video
+    from freeform.render.style.look import Look
 
     seconds, fps, size = (1.0, 10, (320, 180)) if quick else (10.0, 30, (1920, 1080))
     d = build_design(delaunay(ROSETTE_POINTS[300], seed=1))

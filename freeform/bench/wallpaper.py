@@ -2,7 +2,7 @@
 
 ``freeform render --complex torus-hex --grid 6x6 --periods WxH`` (or ``--window``) at
 1600×1600 pixels, each in a fresh subprocess whose wall time and peak resident memory (its own,
-printed by :mod:`freeform.bench.peak`: the figure of ``/usr/bin/time -v``'s "Maximum resident
+printed by :mod:`freeform.cli.peak`: the figure of ``/usr/bin/time -v``'s "Maximum resident
 set size" run from a small shell) are its row. ``render.stamped`` uploads one period and draws
 the others as GL instances (or, where periods are a few pixels across, from one period's
 image), so the peak does not grow with the periods; the time grows with the instanced
@@ -26,7 +26,7 @@ CELL_AREA = 10.392304845413264 * 12.0
 
 def _run(periods: tuple[int, int], out: Path, window: tuple | None = None) -> dict:
     w, h = periods
-    cmd = [sys.executable, "-m", "freeform.bench.peak", "render", "--complex", "torus-hex",
+    cmd = [sys.executable, "-m", "freeform.cli.peak", "render", "--complex", "torus-hex",
            "--grid", "6x6", "--size", "1600x1600", "-o", str(out)]  # fmt: skip
     if window is None:
         cmd += ["--periods", f"{w}x{h}"]

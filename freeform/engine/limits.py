@@ -4,7 +4,7 @@ Every input that sets a size (points, lattice cells, faces, periods, window, swe
 pixels, file size and nesting) is compared with its row here first, so that a typo such as
 ``--points 1000000000`` fails in a millisecond with a line naming the limit instead of running
 for minutes and then failing (a vertex index of 10^12, which once asked for 931 GiB, is checked
-against the faces: engine/complex_input.py). They bound what a command or a file may ask
+against the faces: engine/complex/validation.py). They bound what a command or a file may ask
 for; the engine's functions themselves take any size (the benchmarks pack a million circles).
 A size at its limit is accepted but may take minutes (an SVG draws about 70 circles a second
 on the development machine, measured under load).
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import LimitError
+from freeform.engine.errors import LimitError
 
 
 @dataclass(frozen=True)
@@ -37,7 +37,7 @@ LIMITS: dict[str, Limit] = {
         "circles drawn of a periodic design in a cut SVG (periods × circles per period)",
         "`--periods`, `--window` with `-o FILE.svg --svg-mode cut`",
     ),
-    # a PNG wallpaper is drawn as GL instances of one period (render/stamped.py), or, where
+    # a PNG wallpaper is drawn as GL instances of one period (render/wallpaper/stamped.py), or, where
     # its periods are a few pixels across, from one period's image: its memory does not grow
     # with the periods; its time grows with the primitives drawn as instances (about 1.5
     # million a second under load, so 300 million take minutes)

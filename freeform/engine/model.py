@@ -2,7 +2,7 @@
 
 A :class:`Model` owns a complex and everything built from it: the packing, the structure (the
 selection, patch, motifs and strands at a reference (τ, θ)), the parameters, the last auto-τ
-field and the current :class:`~freeform.engine.design.Design`. Every stage is a pure function
+field and the current :class:`~freeform.engine.design.planar.Design`. Every stage is a pure function
 between frozen records (``pack`` → ``build_structure`` → ``restructure`` → ``auto_tau`` →
 ``evaluate``); the model only decides which of them a change touches:
 
@@ -27,7 +27,7 @@ Two ways to drive it:
   thread); the viewer hands it to its builder thread and gives the outcome back with
   :meth:`Model.adopt`, while the old structure stays on screen. While τ animates with auto τ,
   frames draw the last optimised field *shifted* by the change of start
-  (:func:`~freeform.engine.autotau.shifted`) until the field for a newer start comes back.
+  (:func:`~freeform.engine.quality.autotau.shifted`) until the field for a newer start comes back.
   A new complex, solver or layers is a new model (:meth:`Model.rebuilt`, which shares the
   packing or structure it can), built on the builder thread.
 
@@ -42,17 +42,22 @@ import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from .autotau import AutoTau, TauField, auto_tau, cached_field, shifted
-from .complex import Complex
-from .design import Design, Structure, build_structure, evaluate, restructure
-from .hyperbolic import pack_disk
-from .packing import Packing, pack
-from .params import Params, validate
-from .shape_packing import pack_shape
-from .sphere_complex import SphereComplex
-from .sphere_design import SphereDesign, SphereStructure, sphere_evaluate, sphere_structure
-from .sphere_quality import sphere_auto_tau
-from .spherical import SpherePacking, pack_sphere
+from freeform.engine.complex.sphere import SphereComplex
+from freeform.engine.complex.triangulation import Complex
+from freeform.engine.design.planar import Design, Structure, build_structure, evaluate, restructure
+from freeform.engine.design.sphere import (
+    SphereDesign,
+    SphereStructure,
+    sphere_evaluate,
+    sphere_structure,
+)
+from freeform.engine.packing.disk import pack_disk
+from freeform.engine.packing.plane import Packing, pack
+from freeform.engine.packing.shape import pack_shape
+from freeform.engine.packing.sphere import SpherePacking, pack_sphere
+from freeform.engine.params import Params, validate
+from freeform.engine.quality.autotau import AutoTau, TauField, auto_tau, cached_field, shifted
+from freeform.engine.quality.sphere import sphere_auto_tau
 
 #: the parameters the frame path follows; the others need a new structure (:meth:`Model.rebuilt`)
 LIVE_FIELDS = ("tau", "theta_deg", "tau_auto")

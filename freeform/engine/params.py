@@ -16,7 +16,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, fields, replace
 
-from .errors import ParameterError, show
+from freeform.engine.errors import ParameterError, show
 
 
 def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, choices=None, **cli):
@@ -50,7 +50,7 @@ class Params:
         word=("auto", "tau_auto", "choose τ per polygon"),
     )
     # quality branch: per-polygon τ (`--tau auto`, design file params.tau "auto"); τ above is
-    # then the optimisation's start (freeform.engine.autotau)
+    # then the optimisation's start (freeform.engine.quality.autotau)
     tau_auto: bool = _param(
         False,
         "auto τ",
@@ -72,7 +72,7 @@ class Params:
     )
     solver: str = _param("newton", "solver", "circle packing solver", choices=("newton", "cs"))
     # issue 11: boundary radii by the paper's formula, or boundary angle sums from the drawing
-    # (engine/shape_packing.py); region and points designs default to shape (cli.py)
+    # (engine/packing/shape.py); region and points designs default to shape (cli/main.py)
     boundary: str = _param(
         "formula",
         "boundary",

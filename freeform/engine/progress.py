@@ -7,11 +7,11 @@ per thread and per task, so a viewer's builder thread and the CLI each listen to
 work). With nobody listening a report costs one lookup.
 
 Stages that report, in the order a design is made: "complex" (points, triangulation,
-complex: :func:`freeform.engine.generators.delaunay`), "radii" (Newton steps; no total: the
+complex: :func:`freeform.engine.complex.generators.delaunay`), "radii" (Newton steps; no total: the
 count is not known ahead), "layout" (walk, settle), "patch" (cyclic polygons, fillers, twins),
 "motifs" (what is drawn, linear rows, segments and chunks) and "strands" (chains,
 crossings, faces); "wallpaper" (tiles) when a periodic image is drawn.
-:mod:`freeform.progress` prints them on stderr, the viewer's panel shows them.
+:mod:`freeform.cli.progress` prints them on stderr, the viewer's panel shows them.
 """
 
 from __future__ import annotations

@@ -75,7 +75,7 @@ def band_outlines(layer) -> list[np.ndarray]:
     from shapely.geometry.polygon import orient
 
     from freeform.export.vector import region_path, strand_pieces
-    from freeform.render.runs import split_bent
+    from freeform.render.plane.runs import split_bent
 
     st = layer.stroke
     w, h = st.half_width, st.half_width + st.gap

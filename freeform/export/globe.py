@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.look import Look
-from freeform.render.globe import GlobeView, stereographic_lift
+from freeform.render.globe.view import GlobeView, stereographic_lift
+from freeform.render.style.look import Look
 
 
 def globe_points(design) -> tuple[object, np.ndarray]:
@@ -51,8 +51,8 @@ def lifted(design) -> np.ndarray:
 
 def globe_image(design, look: Look, view: GlobeView, ctx=None) -> np.ndarray:
     """The globe as ``(H, W, 4) uint8`` (row 0 the top, straight alpha), headless."""
-    from freeform.render.globe_deviation import globe_face_colors
-    from freeform.render.globe_draw import globe_straight, render_globe
+    from freeform.render.globe.deviation import globe_face_colors
+    from freeform.render.globe.draw import globe_straight, render_globe
 
     strands, p3 = globe_points(design)
     return render_globe(strands, p3, look, view, ctx=ctx, straight=globe_straight(design.structure),
@@ -61,7 +61,7 @@ def globe_image(design, look: Look, view: GlobeView, ctx=None) -> np.ndarray:
 
 def write_globe_png(design, look: Look, path, view: GlobeView, ctx=None) -> None:
     """The globe's PNG, written atomically (opaque: RGB)."""
-    from freeform.fileio import atomic_open
+    from freeform.engine.io.atomic import atomic_open
     from freeform.render.png import PngWriter
 
     img = globe_image(design, look, view, ctx)
@@ -177,12 +177,12 @@ SVG_SAG_PX = 0.25
 def globe_svg(design, look: Look, view: GlobeView) -> str:
     """The visible hemisphere of ``view`` (made orthographic) as SVG text, in pixels."""
     from freeform.export.svg import _fmt, _hex, _layer, _paint
-    from freeform.render.compose import background_color, look_stroke
-    from freeform.render.globe_dense import chord_arc, follow_arcs
-    from freeform.render.globe_deviation import globe_face_colors
-    from freeform.render.globe_draw import globe_ell
-    from freeform.render.palettes import face_colors
-    from freeform.render.scene import rgba
+    from freeform.render.globe.dense import chord_arc, follow_arcs
+    from freeform.render.globe.deviation import globe_face_colors
+    from freeform.render.globe.draw import globe_ell
+    from freeform.render.scene.compose import background_color, look_stroke
+    from freeform.render.scene.records import rgba
+    from freeform.render.style.palettes import face_colors
 
     look = look.validated()
     view = GlobeView(view.size, view.rotation, np.inf, view.radius_px, view.center_px)

@@ -10,16 +10,16 @@ from pathlib import Path
 
 import numpy as np
 
-from freeform.engine.design import Design
-from freeform.look import Look
-from freeform.render.compose import image_margin, scene_for
+from freeform.engine.design.planar import Design
+from freeform.render.scene.compose import image_margin, scene_for
+from freeform.render.style.look import Look
 
 
 def tile_view(design: Design, look: Look, size: tuple[int, int], rows: int = 1):
     """(TileLayout, window, View) of a periodic design's tile about ``size[0]`` pixels wide
     (``rows`` periods high: a rectangular repeat)."""
     from freeform.export.tile import tile_layout
-    from freeform.render.view import View
+    from freeform.render.scene.view import View
 
     layout = tile_layout(design.structure.packing.lattice, int(size[0]))
     W, H = layout.size
@@ -35,12 +35,12 @@ def render_image(
     """The design as an (H, W, 4) uint8 image, row 0 at the top (headless, through EGL).
 
     window : (xmin, ymin, xmax, ymax) of a periodic design's wallpaper to show (default
-    ``look.periods`` periods). Keyword arguments go to ``freeform.render.offscreen.render``
+    ``look.periods`` periods). Keyword arguments go to ``freeform.render.gl.offscreen.render``
     (``tile``, ``ctx``, ``view``). With ``look.tile`` (a periodic design, no window or view
     given) the image is one period cell: its size follows the lattice (``tile_view``), not
     ``size``'s height.
     """
-    from freeform.render.offscreen import render
+    from freeform.render.gl.offscreen import render
 
     if look.tile and design.periodic and window is None and "view" not in kw:
         _, window, view = tile_view(design, look, size)
@@ -56,10 +56,10 @@ def write_png(
     written. A periodic design's tile (``look.tile``, no window) is one period cell with its
     row offset in a ``freeform:tile`` text chunk and, for a sheared lattice that realigns
     within ``export.tile.MAX_ROWS`` rows, its rectangular repeat beside it (``NAME-repeat.png``)."""
-    from freeform.render.offscreen import render_png
+    from freeform.render.gl.offscreen import render_png
 
     if not (look.tile and design.periodic and window is None):
-        from freeform.render.stamped import stamped_scene_for
+        from freeform.render.wallpaper.stamped import stamped_scene_for
 
         # a wallpaper is built tile by tile (memory bounded by a tile's periods)
         scene = stamped_scene_for(design, look, window)

@@ -1,6 +1,6 @@
 """SVG output: the same drawing as the PNG, as vectors in world units.
 
-It writes the layers of the same composition (``freeform.render.compose``) that the PNG and the
+It writes the layers of the same composition (``freeform.render.scene.compose``) that the PNG and the
 viewer draw, in the same order.
 
 The viewBox fits the design (its bounds grown by the band half-width) with the look's margin,
@@ -36,17 +36,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.engine.design import Design
+from freeform.engine.design.planar import Design
 from freeform.export.vector import _reverse, region_path, strand_pieces
-from freeform.render.compose import (
+from freeform.render.plane.runs import split_bent
+from freeform.render.scene.compose import (
     background_color,
     composition_for,
     design_window,
     drawing_bounds,
     image_margin,
 )
-from freeform.render.runs import split_bent
-from freeform.render.scene import rgba
+from freeform.render.scene.records import rgba
 
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 XLINK_NS = "http://www.w3.org/1999/xlink"
@@ -61,7 +61,7 @@ def _layer(name: str, extra: str = "") -> str:
 
 def view_box(bounds, margin: float) -> tuple[float, float, float, float]:
     """(x, y, w, h) in SVG units for world bounds (xmin, ymin, xmax, ymax) and a margin given as
-    a fraction of the smaller image side (as ``freeform.render.view.fit_view`` uses it)."""
+    a fraction of the smaller image side (as ``freeform.render.scene.view.fit_view`` uses it)."""
     x0, y0, x1, y1 = bounds
     m = min(max(margin, 0.0), 0.49)
     pad = m * max(x1 - x0, y1 - y0, 1e-12) / (1.0 - 2.0 * m)
@@ -230,7 +230,7 @@ def wallpaper_svg(design: Design, look, window, f, px_per_world=None) -> list[st
     strokes at the widths of the nominal size's pixels when there is one (:func:`at_nominal`)."""
     from dataclasses import replace
 
-    from freeform.render.stamped import StampedScene
+    from freeform.render.wallpaper.stamped import StampedScene
 
     scene = StampedScene(design, look, window)
     layer = scene.period_layer
@@ -258,7 +258,7 @@ def svg_copies(scene, window) -> np.ndarray:
     """(K,) complex the translations of the periods an SVG of ``window`` draws: those whose
     pieces and faces, grown by the stroke's half-width, reach the window (a still drawing
     needs no margin for τ and θ to move in)."""
-    from freeform.engine.torus import translations
+    from freeform.engine.complex.torus import translations
 
     st = scene.period_layer.stroke
     d = st.half_width if st is not None and st.units == "world" else 0.0
@@ -332,7 +332,7 @@ def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[s
 
 def drawing_pad(design: Design, look) -> float:
     """How far (world) the drawing reaches beyond its strands: the band or line half-width."""
-    from freeform.render.compose import stroke_style
+    from freeform.render.scene.compose import stroke_style
 
     return stroke_style(design, look).half_width
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from freeform.render.runs import CLIP_SLOTS, Runs, StrandNet
+from freeform.render.plane.runs import CLIP_SLOTS, Runs, StrandNet
 
 CAP, ROUND, MITRE = 0, 1, 2
 

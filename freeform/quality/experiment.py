@@ -27,11 +27,11 @@ SWEEP = (0.6, 0.95, 0.005)
 
 
 def one(points: int, sampler: str, seed: int) -> dict:
-    from ..engine.autotau import AutoTau, optimise_tau, relaxed_bound
-    from ..engine.design import build_structure, evaluate
-    from ..engine.generators import delaunay
-    from ..engine.params import Params
-    from ..engine.quality import (
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure, evaluate
+    from freeform.engine.params import Params
+    from freeform.engine.quality.autotau import AutoTau, optimise_tau, relaxed_bound
+    from freeform.engine.quality.deviation import (
         best_tau,
         filler_deviation,
         fillers,
@@ -113,10 +113,10 @@ def one(points: int, sampler: str, seed: int) -> dict:
 def images(out: Path, size: int = 640) -> list[str]:
     """The paper's figure: one blue-noise patch coloured by deviation at τ = 0.7, 0.8, 0.9,
     with per-polygon τ, and with the best constant offset (fillers only: no motifs there)."""
-    from ..engine.design import build_structure, evaluate
-    from ..engine.generators import delaunay
-    from ..engine.params import Params
-    from ..engine.quality import (
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure, evaluate
+    from freeform.engine.params import Params
+    from freeform.engine.quality.deviation import (
         filler_deviation,
         fillers,
         least_error,
@@ -124,11 +124,11 @@ def images(out: Path, size: int = 640) -> list[str]:
         median_kept_radius,
         offset_patch,
     )
-    from ..export.png import write_png
-    from ..look import Look
-    from ..render.deviation import patch_faces, patch_layers
-    from ..render.offscreen import render_png
-    from ..render.scene import Background, Scene
+    from freeform.export.png import write_png
+    from freeform.render.gl.offscreen import render_png
+    from freeform.render.scene.deviation import patch_faces, patch_layers
+    from freeform.render.scene.records import Background, Scene
+    from freeform.render.style.look import Look
 
     s = build_structure(delaunay(400, 107, "uniform"))
     look = Look(style="deviation", line_width=0.05)
@@ -151,7 +151,7 @@ def images(out: Path, size: int = 640) -> list[str]:
         s.patch, s.motifs.drawn_polys, pts, fl.poly, filler_deviation(fl, pts), 0.04
     )
     d08 = evaluate(s, Params())
-    from ..render.compose import ell
+    from freeform.render.scene.compose import ell
 
     layers = patch_layers(faces, colors, look.line_width * ell(d08))
     name = "deviation-offset.png"
@@ -168,7 +168,7 @@ def images(out: Path, size: int = 640) -> list[str]:
 def plot(rows: list[dict], out: Path) -> None:
     """Error against τ over the packings (median and min–max band) for both samplers, with the
     constant offset drawn at the τ of a median-radius circle (τ = 1 − d / r_median)."""
-    from .plot import _pyplot
+    from freeform.quality.plot import _pyplot
 
     plt = _pyplot()
     taus = tau_values()
@@ -210,16 +210,16 @@ def plot(rows: list[dict], out: Path) -> None:
 
 
 def tau_values() -> np.ndarray:
-    from ..engine.quality import tau_range
+    from freeform.engine.quality.deviation import tau_range
 
     return tau_range(*SWEEP)
 
 
 def smooth_table(cases) -> list[dict]:
     """Per-polygon τ for several smoothness weights λ (and wider bounds at λ = 0)."""
-    from ..engine.autotau import AutoTau, optimise_tau
-    from ..engine.design import build_structure
-    from ..engine.generators import delaunay
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure
+    from freeform.engine.quality.autotau import AutoTau, optimise_tau
 
     rows = []
     structures = [(c, build_structure(delaunay(*c))) for c in cases]
@@ -260,11 +260,11 @@ def smooth_table(cases) -> list[dict]:
 def grid_check(points=250, seed=101, sampler="uniform", step=0.005) -> dict:
     """Check the relaxation bound is a global optimum per pentagon: a dense grid over each
     pentagon's two scales never goes below the L-BFGS-B relaxed value (beyond grid error)."""
-    from ..engine.autotau import relaxed_bound
-    from ..engine.design import build_structure
-    from ..engine.generators import delaunay
-    from ..engine.quality import fillers, tau_range
-    from ..engine.regularity import deviation
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure
+    from freeform.engine.quality.autotau import relaxed_bound
+    from freeform.engine.quality.deviation import fillers, tau_range
+    from freeform.engine.quality.regularity import deviation
 
     s = build_structure(delaunay(points, seed, sampler))
     fl = fillers(s)
@@ -357,9 +357,9 @@ def main(argv=None) -> int:
             flush=True,
         )
     # auto τ at 10k rosettes, once (timing only)
-    from ..engine.autotau import optimise_tau
-    from ..engine.design import build_structure
-    from ..engine.generators import delaunay
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure
+    from freeform.engine.quality.autotau import optimise_tau
 
     big = build_structure(delaunay(2000 if a.quick else 10_900, 109))
     tf = optimise_tau(big)

@@ -17,7 +17,7 @@ def _pyplot():
     try:
         import matplotlib
     except ImportError:
-        from ..engine.errors import ParameterError
+        from freeform.engine.errors import ParameterError
 
         raise ParameterError(
             "-o PLOT.png needs matplotlib: pip install 'freeform-rosettes[plot]'"
@@ -39,7 +39,7 @@ def sweep_plot(
 ) -> None:
     """Write the sweep plot to ``path`` (PNG, or any format matplotlib knows by suffix).
 
-    sweep : a :class:`~freeform.engine.quality.Sweep` over τ; offset : a Sweep over offset
+    sweep : a :class:`~freeform.engine.quality.deviation.Sweep` over τ; offset : a Sweep over offset
     distances with ``offset_tau`` (T,) the equivalent τ of each; auto_error : the per-polygon τ
     design's error.
     """
@@ -83,7 +83,7 @@ def sweep_plot(
     if title:
         ax.set_title(title, fontsize=9)
     fig.tight_layout()
-    from ..fileio import atomic_write
+    from freeform.engine.io.atomic import atomic_write
 
     fmt = Path(path).suffix.lstrip(".").lower() or "png"
     try:

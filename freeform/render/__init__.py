@@ -2,7 +2,7 @@
 
 Follow a design from the top (θ from the command line to the fragment shader):
 
-- ``compose``: design + ``freeform.look.Look`` → a ``Scene`` of ``PatternLayer``s (strands as
+- ``compose``: design + ``freeform.render.style.look.Look`` → a ``Scene`` of ``PatternLayer``s (strands as
   ``runs``, faces as point ids, the stroke style with widths from ℓ); ``deviation``: that style's
   layers. The static part is built once per structure, a frame supplies only point tables;
 - ``live``: ``LiveDrawing``, the per-frame path (the viewer): prepare once, upload coordinates;
@@ -22,11 +22,11 @@ Follow a design from the top (θ from the command line to the fragment shader):
 Importing this package creates no GL context.
 """
 
-from freeform.render.api import line_geometry, render_lines
-from freeform.render.context import headless_context, window_context
 from freeform.render.errors import RenderError, ShaderError
-from freeform.render.faces import FaceFill
-from freeform.render.interlace import (
+from freeform.render.gl.context import headless_context, window_context
+from freeform.render.gl.offscreen import iter_bands, render, render_png
+from freeform.render.plane.api import line_geometry, render_lines
+from freeform.render.plane.interlace import (
     BandLayer,
     BandStyle,
     Crossings,
@@ -35,14 +35,14 @@ from freeform.render.interlace import (
     band_geometry,
     triangulate_faces,
 )
-from freeform.render.offscreen import iter_bands, render, render_png
-from freeform.render.palettes import PALETTES, Palette, palette
-from freeform.render.pattern import PatternLayer, StrokeStyle, pattern_layer
+from freeform.render.plane.pattern import PatternLayer, StrokeStyle, pattern_layer
+from freeform.render.plane.runs import Runs, StrandNet, build_runs
+from freeform.render.plane.strokes import Polylines, polyline_strokes, segment_strokes
 from freeform.render.png import read_png, write_png
-from freeform.render.runs import Runs, StrandNet, build_runs
-from freeform.render.scene import Background, LineLayer, LineStyle, Scene
-from freeform.render.strokes import Polylines, polyline_strokes, segment_strokes
-from freeform.render.view import Tile, View, fit_view
+from freeform.render.scene.faces import FaceFill
+from freeform.render.scene.records import Background, LineLayer, LineStyle, Scene
+from freeform.render.scene.view import Tile, View, fit_view
+from freeform.render.style.palettes import PALETTES, Palette, palette
 
 __all__ = [
     "Background",

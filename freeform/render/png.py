@@ -3,7 +3,7 @@
 The writer takes the image in horizontal bands, filters each row (None, Sub or Up, chosen per
 row by the usual minimum-sum-of-absolute-values heuristic, vectorised over the band), deflates
 with zlib and emits IDAT chunks as compressed data accumulates, so a 16384 × 16384 image never
-has to exist in memory at once. Files are written atomically (``freeform.fileio.atomic_open``):
+has to exist in memory at once. Files are written atomically (``freeform.engine.io.atomic.atomic_open``):
 an interrupted render leaves no half-written PNG behind.
 """
 
@@ -17,7 +17,7 @@ from typing import BinaryIO
 
 import numpy as np
 
-from freeform.fileio import atomic_open
+from freeform.engine.io.atomic import atomic_open
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _CHUNK_BYTES = 1 << 20

@@ -1,4 +1,4 @@
-"""GLSL sources shipped with the package, loaded by ``freeform.render.shaders``.
+"""GLSL sources shipped with the package, loaded by ``freeform.render.gl.shaders``.
 
 ``*.vert`` / ``*.frag`` are stages; ``*.glsl`` are shared snippets, registered as moderngl
 includes under their stem (``view.glsl`` → ``#include "view"``). Every file opens with a header

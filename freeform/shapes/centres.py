@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .region import RegionError
+from freeform.shapes.region import RegionError
 
 EVEN_ORDERS = range(8, 49, 2)
 ODD_ORDERS = range(5, 46, 2)

@@ -15,12 +15,12 @@ import dataclasses
 import numpy as np
 import shapely
 
-from ..engine.complex import Complex
-from ..engine.packing import Packing
-from ..engine.records import frozen
-from ..engine.shape_packing import fit_similarity, pack_by_boundary
-from ..engine.tolerances import GEOM_TOL
-from .region import Region
+from freeform.engine.complex.triangulation import Complex
+from freeform.engine.packing.plane import Packing
+from freeform.engine.packing.shape import fit_similarity, pack_by_boundary
+from freeform.engine.records import frozen
+from freeform.engine.tolerances import GEOM_TOL
+from freeform.shapes.region import Region
 
 
 def pack_boundary(cx: Complex, boundary: str = "shape") -> Packing:

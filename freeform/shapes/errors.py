@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..engine.errors import FreeformError
+from freeform.engine.errors import FreeformError
 
 
 class RegionError(FreeformError):

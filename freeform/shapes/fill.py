@@ -16,7 +16,7 @@ an E, a 12-pointed star, an L and a 5-pointed star, two seeds each; constants be
 Outline points come first: every ring (outer and holes) is cut at its corners (turning more
 than ``CORNER_DEG``) and each piece between corners is divided evenly at the local spacing, so
 that corners are vertices and the packing's boundary can follow the outline. Inside points are
-blue noise (random sequential adsorption, as in engine/sampling.py, with a variable radius): a
+blue noise (random sequential adsorption, as in engine/complex/sampling.py, with a variable radius): a
 candidate is accepted when it is at least the mean of the two local spacings from every accepted
 point and at least ``EDGE_CLEARANCE`` of its spacing from every outline. Randomness only through
 the Generator passed in.
@@ -31,7 +31,7 @@ import numpy as np
 import shapely
 from scipy.spatial import cKDTree
 
-from .region import Region, RegionError
+from freeform.shapes.region import Region, RegionError
 
 #: A ring vertex turning by more than this is a corner and is kept as a vertex.
 CORNER_DEG = 25.0
@@ -79,7 +79,7 @@ def read_density(path, name: str = "--density") -> np.ndarray:
     p = Path(path)
     if not p.is_file():
         raise RegionError(f"{name} {path}: no such image file")
-    from ..engine.limits import check
+    from freeform.engine.limits import check
 
     try:
         with Image.open(p) as im:

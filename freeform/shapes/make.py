@@ -14,19 +14,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine.complex import Complex
-from ..engine.errors import ComplexError, FreeformError
-from ..engine.gadget_placing import place_gadgets
-from ..engine.limits import check
-from ..engine.packing import Packing
-from ..engine.records import frozen
-from ..engine.sampling import blue_noise_points, uniform_points
-from .centres import Centre, parse_centre
-from .design import pack_boundary, region_keep
-from .errors import RegionError
-from .fill import estimated_points, read_density, spacing_field
-from .region import read_region
-from .triangulate import points_complex, region_complex
+from freeform.engine.complex.random_gadgets import place_gadgets
+from freeform.engine.complex.sampling import blue_noise_points, uniform_points
+from freeform.engine.complex.triangulation import Complex
+from freeform.engine.errors import ComplexError, FreeformError
+from freeform.engine.limits import check
+from freeform.engine.packing.plane import Packing
+from freeform.engine.records import frozen
+from freeform.shapes.centres import Centre, parse_centre
+from freeform.shapes.design import pack_boundary, region_keep
+from freeform.shapes.errors import RegionError
+from freeform.shapes.fill import estimated_points, read_density, spacing_field
+from freeform.shapes.region import read_region
+from freeform.shapes.triangulate import points_complex, region_complex
 
 SAMPLERS = {"blue": blue_noise_points, "uniform": uniform_points}
 

@@ -22,8 +22,8 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.validation import explain_validity
 
-from ..engine.records import frozen
-from .errors import RegionError
+from freeform.engine.records import frozen
+from freeform.shapes.errors import RegionError
 
 __all__ = ["Region", "RegionError", "inradius", "make_region", "read_region"]
 
@@ -156,7 +156,7 @@ def read_region(path) -> Region:
         _fail(name, "no such region file")
     suffix = p.suffix.lower()
     if suffix == ".svg":
-        from .svgread import svg_rings
+        from freeform.shapes.svgread import svg_rings
 
         return dataclasses.replace(make_region(svg_rings(p), name), y_down=True)
     if suffix != ".json":

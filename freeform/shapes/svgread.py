@@ -23,7 +23,7 @@ import svgelements as se
 from shapely.geometry import LineString, MultiPolygon, Polygon
 from shapely.ops import polygonize, unary_union
 
-from .errors import RegionError
+from freeform.shapes.errors import RegionError
 
 #: A curve is flattened into pieces no longer than this fraction of the drawing's size.
 FLATTEN = 1.0 / 400

@@ -22,13 +22,13 @@ import shapely
 import triangle
 from shapely.geometry import Point, Polygon
 
-from ..engine.complex import Complex, Gadgets, make_complex
-from ..engine.errors import ComplexError
-from ..engine.points import check_points, delaunay_complex
-from ..engine.records import frozen
-from .centres import Centre, Construction, construct
-from .fill import SpacingField, inner_row, inside_points, outline_points
-from .region import Region, RegionError, inradius
+from freeform.engine.complex.points import check_points, delaunay_complex
+from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
+from freeform.engine.errors import ComplexError
+from freeform.engine.records import frozen
+from freeform.shapes.centres import Centre, Construction, construct
+from freeform.shapes.fill import SpacingField, inner_row, inside_points, outline_points
+from freeform.shapes.region import Region, RegionError, inradius
 
 
 def _ring_segments(start: int, n: int) -> np.ndarray:

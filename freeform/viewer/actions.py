@@ -18,7 +18,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from freeform.engine.design import Design
+from freeform.engine.design.planar import Design
 from freeform.engine.errors import FreeformError
 from freeform.sources import GENERATORS, Source
 from freeform.viewer.builder import BuildRequest
@@ -105,8 +105,8 @@ def _save_png(app, arg: object) -> None:
 
 def _save_svg(app, arg: object) -> None:
     design = settled_design(app)
+    from freeform.engine.io.atomic import atomic_write
     from freeform.export.svg import design_svg
-    from freeform.fileio import atomic_write
 
     atomic_write(str(arg), design_svg(design, app.state.look))
     app.state.say(f"wrote {arg}")
@@ -114,8 +114,8 @@ def _save_svg(app, arg: object) -> None:
 
 def _save_design(app, arg: object) -> None:
     design = settled_design(app)
-    from freeform.engine.designfile import dumps
-    from freeform.fileio import atomic_write
+    from freeform.engine.io.atomic import atomic_write
+    from freeform.engine.io.encode import dumps
 
     atomic_write(str(arg), dumps(design))
     app.state.say(f"wrote {arg}")

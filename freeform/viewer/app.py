@@ -39,19 +39,19 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 
 import glfw  # isort: skip
 
-from freeform.engine.design import Design, Structure
+from freeform.engine.animation import sample
+from freeform.engine.design.planar import Design, Structure
+from freeform.engine.memory import peak_mb, rss_mb
 from freeform.engine.model import Model
-from freeform.memory import peak_mb, rss_mb
-from freeform.render.palettes import PALETTES
-from freeform.render.scene import premultiplied
+from freeform.render.scene.records import premultiplied
+from freeform.render.style.palettes import PALETTES
 from freeform.viewer import actions, globe, input, panel
 from freeform.viewer import camera as cam
-from freeform.viewer.animation import sample
 from freeform.viewer.builder import Builder, BuildRequest, BuildResult, RefreshResult
 from freeform.viewer.drawing import PatternTexture, Picture, samples_for
-from freeform.viewer.editor import Editor
+from freeform.viewer.edit.editor import Editor
+from freeform.viewer.exhibition.playlist import Item
 from freeform.viewer.options import FrameError, Hooks, Options
-from freeform.viewer.playlist import Item
 from freeform.viewer.state import AppState
 from freeform.viewer.window import Recovery, Window
 
@@ -80,7 +80,7 @@ class App:
         self.win = Window(self.opt, on_drop=lambda path: state.ask("load", path))
         self.picture = Picture()  # the drawing of the design and the textures it goes into
 
-        self.editor = Editor()  # edit mode (E): input → edits → builds (viewer/editor.py)
+        self.editor = Editor()  # edit mode (E): input → edits → builds (viewer/edit/editor.py)
         self.model: Model | None = None  # the design on screen and all it is built from
         self._sent = None  # the last background work handed to the builder
         self.fit_bounds: tuple[float, float, float, float] | None = None

@@ -32,15 +32,15 @@ import time
 import traceback
 from dataclasses import dataclass, field
 
-from freeform.engine.complex import Complex
-from freeform.engine.design import Design, Structure
-from freeform.engine.designfile import params_from_dict
+from freeform.cli.progress import format_line
+from freeform.engine.complex.triangulation import Complex
+from freeform.engine.design.planar import Design, Structure
 from freeform.engine.errors import FreeformError
+from freeform.engine.io.encode import params_from_dict
 from freeform.engine.model import Model, Refresh, Refreshed
 from freeform.engine.params import Params
 from freeform.engine.progress import listening
-from freeform.look import Look
-from freeform.progress import format_line
+from freeform.render.style.look import Look
 from freeform.sources import Source, load_any
 from freeform.viewer.solver import ProcessSolver
 
@@ -57,8 +57,8 @@ def run_refresh(job: Refresh, look: Look | None = None, minimise=None) -> Refres
     job's parameters), so that the render thread adopting it only uploads buffers."""
     done = job.run(minimise)
     if look is not None and done.structure is not job.structure:
-        from freeform.engine.design import evaluate
-        from freeform.render.live import warm_drawing
+        from freeform.engine.design.planar import evaluate
+        from freeform.render.plane.live import warm_drawing
 
         design = evaluate(done.structure, job.params, tau_field=done.tau_field, optimise=False)
         warm_drawing(done.structure, look, design)

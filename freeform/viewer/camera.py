@@ -7,7 +7,7 @@ the parameters it was built with, not per frame, so the picture does not breathe
 are animated.
 
 Pixel positions are framebuffer pixels, u right and v down from the top-left corner (the
-*array pixels* of ``freeform.render.view``); on a HiDPI screen the caller multiplies cursor
+*array pixels* of ``freeform.render.scene.view``); on a HiDPI screen the caller multiplies cursor
 positions by the framebuffer scale first.
 """
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from freeform.render.view import View, fit_view
+from freeform.render.scene.view import View, fit_view
 from freeform.viewer import globe
 
 #: limits on zooming, relative to the fitted scale

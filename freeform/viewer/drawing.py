@@ -7,7 +7,7 @@ and shows the textures as the background of the UI pass (cross-faded in an exhib
 
 **Drawing.** The viewer needs three calls per design: ``update(design)`` after τ/θ moved (new
 coordinates, same structure), ``draw(view, target)``, ``release()``:
-``freeform.render.live.LiveDrawing`` (uploading only the coordinates that change), through the one
+``freeform.render.plane.live.LiveDrawing`` (uploading only the coordinates that change), through the one
 name :data:`DRAWING`.
 
 **Pattern textures.** The pattern is drawn into an off-screen RGBA8 texture of the window's
@@ -26,9 +26,9 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from freeform.look import Look
-from freeform.render.gpu import Target
-from freeform.render.live import LiveDrawing
+from freeform.render.gl.renderer import Target
+from freeform.render.plane.live import LiveDrawing
+from freeform.render.style.look import Look
 from freeform.viewer import globe
 
 #: the drawing class the viewer uses: the per-frame path that uploads only coordinates

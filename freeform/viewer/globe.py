@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from freeform.render.globe import DEFAULT_DISTANCE, GlobeView, axis_rotation, view_rotation
+from freeform.render.globe.view import DEFAULT_DISTANCE, GlobeView, axis_rotation, view_rotation
 
 #: the exhibition's spin: degrees per second about the globe's axis (a turn in two minutes)
 SPIN_DEG_PER_S = 3.0
@@ -47,7 +47,7 @@ def fit_bounds(design, look):
     """What the viewer fits: a globe's :class:`GlobeBounds`, or the plane drawing's bounds."""
     if is_globe(design):
         return GlobeBounds((-1.0, -1.0, 1.0, 1.0))
-    from freeform.render.compose import drawing_bounds
+    from freeform.render.scene.compose import drawing_bounds
 
     return drawing_bounds(design, look)
 
@@ -116,7 +116,7 @@ class GlobeLive:
     window = None  # a periodic design's stamped window (never, on a globe)
 
     def __init__(self, ctx, structure, look) -> None:
-        from freeform.render.globe_draw import GlobeDrawing, globe_straight
+        from freeform.render.globe.draw import GlobeDrawing, globe_straight
 
         self.structure = structure
         self.inner = GlobeDrawing(ctx, structure.strands, look,
@@ -125,7 +125,7 @@ class GlobeLive:
 
     def update(self, design) -> None:
         from freeform.export.globe import globe_points
-        from freeform.render.globe_deviation import globe_face_colors
+        from freeform.render.globe.deviation import globe_face_colors
 
         self.inner.update(globe_points(design)[1], globe_face_colors(design, self.inner.look))
         self.design = design
@@ -153,7 +153,7 @@ def samples_for(look, requested, app, plane) -> int:
     one keeps the picture a cross-fade is fading out (``drawing.Picture.ensure_textures``)."""
     design = None if app.model is None else app.model.design
     if requested is None and is_globe(design):
-        from freeform.render.globe_draw import globe_samples
+        from freeform.render.globe.draw import globe_samples
 
         return globe_samples(look)
     return plane(look, requested)

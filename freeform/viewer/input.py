@@ -33,7 +33,7 @@ def handle_input(app, fb: tuple[int, int]) -> None:
     st = app.state
     sx, sy = io.display_framebuffer_scale.x, io.display_framebuffer_scale.y
     mouse = (io.mouse_pos.x * sx, io.mouse_pos.y * sy)
-    if st.editing:  # edit mode: the editor has the buttons (viewer/editor.py)
+    if st.editing:  # edit mode: the editor has the buttons (viewer/edit/editor.py)
         over = not io.want_capture_mouse and app.structure is not None
         if over and io.mouse_wheel and math.isfinite(mouse[0]):
             st.camera = cam.zoom_about(st.camera, fb, mouse, WHEEL_ZOOM**io.mouse_wheel)

@@ -7,7 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from freeform.render.errors import RenderError
-from freeform.viewer.exhibition import Exhibition
+from freeform.viewer.exhibition.schedule import Exhibition
 
 
 class FrameError(RenderError):

@@ -13,12 +13,12 @@ from dataclasses import fields, replace
 
 from imgui_bundle import imgui
 
+from freeform.engine.animation import Motion
 from freeform.engine.params import Params
-from freeform.look import look_after_geometry_change
-from freeform.render.palettes import PALETTES
-from freeform.render.scene import rgba
+from freeform.render.scene.records import rgba
+from freeform.render.style.look import look_after_geometry_change
+from freeform.render.style.palettes import PALETTES
 from freeform.sources import GENERATORS, SPHERE_GENERATORS
-from freeform.viewer.animation import Motion
 from freeform.viewer.keys import MOUSE_HELP, SHORTCUTS
 from freeform.viewer.state import AppState
 
@@ -299,7 +299,7 @@ def output_section(state: AppState) -> None:
 
 
 def editor_section(state: AppState) -> None:
-    """Edit mode (viewer/editor.py): tool, undo / redo, save, and the picked rosette's tuning."""
+    """Edit mode (viewer/edit/editor.py): tool, undo / redo, save, and the picked rosette's tuning."""
     on = imgui.checkbox("edit mode (E)##ed", state.editing)[0]
     _record(state, "ed.mode")
     if on:
@@ -307,7 +307,7 @@ def editor_section(state: AppState) -> None:
     if not state.editing:
         imgui.text_disabled("E: edit points, keep, gadgets, tuning")
         return
-    from freeform.viewer.editor import TOOLS
+    from freeform.viewer.edit.editor import TOOLS
 
     for i, tool in enumerate(TOOLS):
         if i % 3:  # three to a line: the panel is narrow

@@ -33,7 +33,7 @@ READY = b"ready"
 def serve(stdin=None, stdout=None) -> None:
     """The worker's loop: answer every pickled ``(objective, x0, options)`` with ``lbfgsb``'s
     pickled result, until stdin closes."""
-    from freeform.engine.autotau import lbfgsb
+    from freeform.engine.quality.autotau import lbfgsb
 
     src = stdin or sys.stdin.buffer
     out = stdout or sys.stdout.buffer
@@ -101,7 +101,7 @@ class ProcessSolver:
         return True
 
     def __call__(self, objective, x0, opts):
-        from freeform.engine.autotau import lbfgsb
+        from freeform.engine.quality.autotau import lbfgsb
 
         with self._lock:
             if self._start() and self._await_ready():

@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from freeform.engine.animation import Animation
 from freeform.engine.params import Params
-from freeform.look import Look
+from freeform.render.style.look import Look
 from freeform.sources import Source
-from freeform.viewer.animation import Animation
 from freeform.viewer.camera import Camera
 
 
@@ -42,7 +42,7 @@ ACTIONS = (
     "fit",
     "fullscreen",
     "quit",
-    "edit",  # edit mode on / off (viewer/editor.py)
+    "edit",  # edit mode on / off (viewer/edit/editor.py)
     "edit_undo",
     "edit_redo",
     "edit_save",  # arg: path of the complex file
@@ -109,7 +109,7 @@ class AppState:
     build_label: str = ""
     playlist_lines: tuple[str, ...] = ()  # exhibition status for the panel
 
-    # edit mode (viewer/editor.py; the records themselves live in app.editor)
+    # edit mode (viewer/edit/editor.py; the records themselves live in app.editor)
     editing: bool = False
     edit_tool: str = "points"
     edit_selected: int = -1  # the picked point or rosette, or -1

@@ -31,8 +31,8 @@ from imgui_bundle import imgui  # before glfw: it points pyglfw at the bundled l
 
 import glfw  # isort: skip
 
-from freeform.render.context import window_context
 from freeform.render.errors import RenderError
+from freeform.render.gl.context import window_context
 
 log = logging.getLogger("freeform.viewer")
 

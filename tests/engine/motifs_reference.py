@@ -2,7 +2,7 @@
 linear rows, a mask over every array per chunk for the fillers' chunks), kept as the reference
 that tests/engine/test_strands_equal.py compares the shipped ones with.
 
-Copied from freeform/engine/motifs/build.py and chunks.py at commit d6e4676; only the imports
+Copied from freeform/engine/pattern/motifs/build.py and chunks.py at commit d6e4676; only the imports
 changed.
 """
 
@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse import coo_matrix
 
-from freeform.engine.motifs.chunks import FillChunk, _runs
-from freeform.engine.patch import Patch
+from freeform.engine.pattern.motifs.chunks import FillChunk, _runs
+from freeform.engine.pattern.patch import Patch
 from freeform.engine.records import frozen
 
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.engine.motifs import Motifs
-from freeform.engine.motifs.evaluate import _apex
-from freeform.engine.sphere_patch import cross, unit
+from freeform.engine.pattern.motifs import Motifs
+from freeform.engine.pattern.motifs.evaluate import _apex
+from freeform.engine.pattern.sphere.patch import cross, unit
 
 
 def _in_chart(chart: np.ndarray, p: np.ndarray) -> np.ndarray:

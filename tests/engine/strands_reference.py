@@ -1,7 +1,7 @@
 """The strand builder as it was before the compiled walks (pointer jumping, lexsorts), kept as
 the reference that tests/engine/test_strands_equal.py compares the shipped one with.
 
-Copied from freeform/engine/strands.py at commit 5405e28; only the imports changed.
+Copied from freeform/engine/pattern/strands.py at commit 5405e28; only the imports changed.
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from freeform.engine.motifs import Motifs
+from freeform.engine.pattern.motifs import Motifs
+from freeform.engine.pattern.strands import Strands
 from freeform.engine.records import frozen
-from freeform.engine.strands import Strands
 
 STAR, PETAL, OTHER = 0, 1, 2
 REGION_NAMES = ("star", "petal", "other")

@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from freeform.cli import main
-from freeform.engine.complex import make_complex
+from freeform.cli.main import main
+from freeform.engine.complex.generators import delaunay, hex_lattice
+from freeform.engine.complex.triangulation import make_complex
 from freeform.engine.errors import ComplexError
-from freeform.engine.generators import delaunay, hex_lattice
 from freeform.engine.records import cross2
 
 
@@ -144,7 +144,7 @@ def test_boundary_cycle_and_depth():
 def test_a_drawing_at_any_offset_or_scale_packs_the_same(offset, scale):
     """Coordinates only orient the layout (they are normalised first): the packing of a
     complex drawn far away or huge is the packing of the same complex drawn near 0."""
-    from freeform.engine.packing import TANGENCY_TOL, pack
+    from freeform.engine.packing.plane import TANGENCY_TOL, pack
 
     cx = hex_lattice((5, 4))
     moved = make_complex(cx.faces, cx.vertices * scale + offset)
@@ -173,7 +173,7 @@ def test_size_limits_bound_what_users_ask_for_not_the_engine(monkeypatch, tmp_pa
     far below a small design, the engine still builds it while the same request through the
     command line, or the same faces from a file, are refused in one line."""
     from freeform.engine import limits
-    from freeform.engine.designfile import complex_to_dict
+    from freeform.engine.io.encode import complex_to_dict
 
     small = dict(limits.LIMITS)
     small["faces"] = limits.Limit(10, "faces of a complex", "`complex.faces` of a file")

@@ -8,13 +8,13 @@ import re
 import numpy as np
 import pytest
 
-from freeform.engine import designfile as DF
-from freeform.engine import designread
-from freeform.engine.design import build_design
+from freeform.engine.complex.generators import delaunay, grid_gadgets
+from freeform.engine.complex.torus import torus_hex
+from freeform.engine.design.planar import build_design
 from freeform.engine.errors import DesignFileError
-from freeform.engine.generators import delaunay, grid_gadgets
+from freeform.engine.io import decode
+from freeform.engine.io import encode as DF
 from freeform.engine.params import Params
-from freeform.engine.torus import torus_hex
 
 
 @pytest.fixture(scope="module", params=["delaunay", "gadgets", "torus"])
@@ -109,7 +109,7 @@ def test_bad_files_give_one_line(tmp_path, raw, msg):
 
 
 def test_export_writes_and_reads_gzip_transparently(tmp_path):
-    from freeform.cli import main
+    from freeform.cli.main import main
 
     a, b, c = tmp_path / "a.json.gz", tmp_path / "b.json", tmp_path / "c.json.gz"
     assert main(["export", "--points", "120", "--seed", "3", "-o", str(a)]) == 0
@@ -121,7 +121,7 @@ def test_export_writes_and_reads_gzip_transparently(tmp_path):
 
 def test_reading_parses_only_the_leading_fields_but_refuses_a_truncated_file(design, tmp_path):
     raw = DF.encode(design)
-    lead = designread._leading_fields(raw)
+    lead = decode._leading_fields(raw)
     full = json.loads(raw)
     assert lead == {k: full[k] for k in ("format", "version", "params", "complex")}
     p = tmp_path / "cut.json"

@@ -7,14 +7,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine import generators
-from freeform.engine.complex import make_complex
+from freeform.engine.complex import generators
+from freeform.engine.complex.torus import torus_hex
+from freeform.engine.complex.triangulation import make_complex
 from freeform.engine.errors import PackingError, ParameterError
-from freeform.engine.hyperbolic import mobius_circle, pack_disk
 from freeform.engine.model import Model, design_for
+from freeform.engine.packing.disk import mobius_circle, pack_disk
 from freeform.engine.params import Params
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
-from freeform.engine.torus import torus_hex
 
 from helpers import point_in_polygon, seg_cross, wheel
 
@@ -192,7 +192,7 @@ def test_what_the_disk_cannot_pack_is_refused_in_one_line(cx, solver, words):
 def test_the_design_file_keeps_the_disk_packings_invariants_and_its_geometry(tmp_path):
     import json
 
-    from freeform.engine.designfile import encode, params_from_dict, read_file
+    from freeform.engine.io.encode import encode, params_from_dict, read_file
 
     cx = generators.delaunay(500, seed=11)
     path = tmp_path / "disk.json"
@@ -212,7 +212,7 @@ def test_the_design_file_keeps_the_disk_packings_invariants_and_its_geometry(tmp
 
 @pytest.mark.parametrize("rings", [1, 2, 4])
 def test_the_heptagonal_complex_has_degree_seven_everywhere_inside(rings):
-    from freeform.engine.hyperbolic_lattice import hyperbolic_triangulation
+    from freeform.engine.complex.hyperbolic import hyperbolic_triangulation
 
     topo = hyperbolic_triangulation(rings).topology
     assert (topo.degree[topo.interior] == 7).all()
@@ -221,7 +221,7 @@ def test_the_heptagonal_complex_has_degree_seven_everywhere_inside(rings):
 
 
 def test_heptagonal_rosettes_shrink_ring_by_ring_toward_the_rim():
-    from freeform.engine.hyperbolic_lattice import hyperbolic_triangulation
+    from freeform.engine.complex.hyperbolic import hyperbolic_triangulation
     from freeform.sources import Source, load
 
     cx, _ = load(Source(complex="heptagonal", rings=5))
@@ -252,7 +252,7 @@ def test_a_wheel_packs_into_its_exact_symmetric_maximal_packing(k):
 def test_the_hyperbolic_radii_do_not_depend_on_which_circle_is_centred():
     """The maximal packing is unique up to the disk's Möbius maps, which keep hyperbolic radii:
     laid out from another root, every circle has the same hyperbolic radius."""
-    from freeform.engine.hyperbolic import layout_disk, solve_x
+    from freeform.engine.packing.disk import layout_disk, solve_x
 
     cx = generators.delaunay(200, seed=8)
     topo = cx.topology
@@ -269,8 +269,8 @@ def test_the_hyperbolic_radii_do_not_depend_on_which_circle_is_centred():
 def test_a_file_with_an_unknown_geometry_is_refused_naming_the_key(tmp_path):
     import json
 
-    from freeform.engine.designfile import read_file
     from freeform.engine.errors import DesignFileError
+    from freeform.engine.io.encode import read_file
 
     path = tmp_path / "g.json"
     faces = generators.delaunay(30).faces.tolist()

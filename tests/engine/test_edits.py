@@ -4,18 +4,18 @@ a saved complex file that loads back to the same record and the same design."""
 import numpy as np
 import pytest
 
-from freeform.engine import edits
-from freeform.engine.design import build_design
-from freeform.engine.edits import EditError, History
+from freeform.engine.complex import edits
+from freeform.engine.complex.edits import EditError, History
+from freeform.engine.complex.generators import delaunay, hex_lattice
+from freeform.engine.design.planar import build_design
 from freeform.engine.errors import ComplexError
-from freeform.engine.generators import delaunay, hex_lattice
 from freeform.engine.tolerances import GEOM_TOL
 
 
 def hand_made():
     """A complex that is not the Delaunay triangulation of its points: a triangular lattice
     stretched three times along x (its triangles turn obtuse, Delaunay would flip them)."""
-    from freeform.engine.complex import make_complex
+    from freeform.engine.complex.triangulation import make_complex
 
     hx = hex_lattice((8, 8))
     cx = make_complex(hx.faces, hx.vertices * [3.0, 1.0])
@@ -122,7 +122,7 @@ def test_marks_toggle_and_a_gadget_where_none_fits_is_refused():
 
 
 def test_a_valid_square_gadget_changes_the_complex():
-    from freeform.engine.generators import grid_gadgets
+    from freeform.engine.complex.generators import grid_gadgets
 
     g = grid_gadgets((6, 6), seed=2, probs=(0.0, 1.0, 0.0))
     sq = g.gadgets.square

@@ -13,15 +13,15 @@ import sys
 import numpy as np
 import pytest
 
-import freeform.engine.motifs  # noqa: F401  (the evaluation module, by its full name below)
-from freeform.engine.design import build_structure, evaluate, restructure
-from freeform.engine.generators import delaunay
+import freeform.engine.pattern.motifs  # noqa: F401  (the evaluation module, by its full name below)
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_structure, evaluate, restructure
 from freeform.engine.params import Params
-from freeform.engine.wallpaper import strand_straight
+from freeform.engine.pattern.wallpaper import strand_straight
 
 from helpers import point_in_polygon, seg_cross
 
-EVAL = sys.modules["freeform.engine.motifs.evaluate"]
+EVAL = sys.modules["freeform.engine.pattern.motifs.evaluate"]
 
 #: the extremes issue 12 names, and the defaults
 CASES = [dict(), dict(theta_deg=80.0), dict(theta_deg=85.0), dict(tau=0.6)]
@@ -172,14 +172,14 @@ def test_what_still_falls_back_keeps_one_strand_straight_where_it_can(structure,
 
 
 def test_no_warning_without_fallbacks(structure):
-    from freeform.engine.fallbacks import fallback_warning
+    from freeform.engine.pattern.fallbacks import fallback_warning
 
     assert fallback_warning(_design(structure, {})) is None
 
 
 @pytest.mark.parametrize("kw", CASES[1:], ids=NAME)
 def test_the_warning_names_the_count_and_parameters_that_avoid_them(structure, kw):
-    from freeform.engine.fallbacks import avoiding_params, fallback_warning
+    from freeform.engine.pattern.fallbacks import avoiding_params, fallback_warning
 
     d = _design(structure, kw)
     n = d.geometry.broken_fillers
@@ -193,7 +193,7 @@ def test_the_warning_names_the_count_and_parameters_that_avoid_them(structure, k
 
 
 def test_the_warning_advises_a_nearby_grid_point_when_the_defaults_fall_back_too():
-    from freeform.engine.fallbacks import avoiding_params
+    from freeform.engine.pattern.fallbacks import avoiding_params
 
     s = build_structure(delaunay(500, seed=11, sampler="uniform"))
     d = evaluate(s, Params())
@@ -204,7 +204,7 @@ def test_the_warning_advises_a_nearby_grid_point_when_the_defaults_fall_back_too
 
 
 def test_the_command_line_prints_one_warning_line(tmp_path, capsys):
-    from freeform.cli import main
+    from freeform.cli.main import main
 
     out = tmp_path / "d.json"
     assert main(["export", "--theta", "80", "-o", str(out)]) == 0 and out.exists()

@@ -23,14 +23,14 @@ import pytest
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from freeform.engine.design import build_design
-from freeform.engine.finish import (
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
+from freeform.engine.pattern.finish.rosettes import (
     clean_silhouette,
     face_rosette,
     pare_to_rosettes,
     whole_rosette_faces,
 )
-from freeform.engine.generators import delaunay
 
 SEEDS = [(120, 2), (120, 3), (150, 7), (90, 11), (200, 13)]
 
@@ -107,7 +107,7 @@ def test_the_rule_only_removes(design) -> None:
 def test_the_control_whole_rosettes_alone_hang_on() -> None:
     """Without the rule (every whole rosette, its region by the same paring), some design
     here has a rosette that touches fewer than two others."""
-    from freeform.engine import finish
+    from freeform.engine.pattern.finish import rosettes as finish
 
     low = 0
     for n, seed in SEEDS[:3]:

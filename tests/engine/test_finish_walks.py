@@ -1,16 +1,16 @@
-"""The compiled walks of the rosettes finish (engine/finish_walks.py) give the pieces the
+"""The compiled walks of the rosettes finish (engine/pattern/finish/kernels.py) give the pieces the
 Python loops they replaced gave: the same pieces in the same order and orientation, the same
 joints, the same crossings, on designs of several seeds and sizes. The loops are kept here, as
-they were in engine/finish.py, as the reference."""
+they were in engine/pattern/finish/rosettes.py, as the reference."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from freeform.engine import finish
-from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
+from freeform.engine.pattern.finish import rosettes
 
 SEEDS = [(120, 2), (150, 7), (200, 13), (400, 5), (900, 21)]
 
@@ -157,17 +157,17 @@ def reference_join_at_tips(st, pieces, rings):
 def _reference(structure):
     """Today's rule up to the pieces (engine.finish._pare), then the reference loops."""
     calls = {}
-    real = finish._pieces
+    real = rosettes._pieces
 
     def capture(*args):
         calls["args"] = args
         return real(*args)
 
-    finish._pieces = capture
+    rosettes._pieces = capture
     try:
-        new = finish._pare(structure)
+        new = rosettes._pare(structure)
     finally:
-        finish._pieces = real
+        rosettes._pieces = real
     return new, reference_pieces(*calls["args"])
 
 
@@ -202,9 +202,9 @@ def _reference_face_of_half_edges(st, u, v):
 @pytest.mark.parametrize(("n", "seed"), SEEDS[:3], ids=[f"{n}-{s}" for n, s in SEEDS[:3]])
 def test_the_faces_beside_the_segments_are_as_before(n, seed):
     st = build_design(delaunay(n, seed, "blue")).structure.strands
-    _, nxt_id, _ = finish._segments(st)
+    _, nxt_id, _ = rosettes._segments(st)
     here = np.where(nxt_id >= 0, st.ids, -1)
-    left, right = finish._faces_of_half_edges(st, [(here, nxt_id), (nxt_id, here)])
+    left, right = rosettes._faces_of_half_edges(st, [(here, nxt_id), (nxt_id, here)])
     assert (left >= 0).any() and (right >= 0).any() and (left < 0).any()
     assert np.array_equal(left, _reference_face_of_half_edges(st, here, nxt_id))
     assert np.array_equal(right, _reference_face_of_half_edges(st, nxt_id, here))

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.complex.random_gadgets import parse_gadget_probs, place_gadgets
+from freeform.engine.design.planar import build_design
 from freeform.engine.errors import ParameterError
-from freeform.engine.gadget_placing import parse_gadget_probs, place_gadgets
-from freeform.engine.generators import delaunay
 
 
 @pytest.fixture(scope="module")

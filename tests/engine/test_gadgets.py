@@ -10,23 +10,23 @@ from test_motifs import test_no_motif_segment_leaves_its_polygon as check_inside
 from test_motifs import test_strands_run_straight_through_every_shared_edge_midpoint as check_mids
 from test_strands import check_faces, check_strands
 
-from freeform.cli import main
-from freeform.engine.complex import Gadgets, make_complex
-from freeform.engine.design import build_design, build_structure, evaluate
-from freeform.engine.designfile import design_to_dict, parse
+from freeform.cli.main import main
+from freeform.engine.complex.generators import bowtie_star, grid_gadgets, hex_lattice
+from freeform.engine.complex.triangulation import Gadgets, make_complex
+from freeform.engine.design.planar import build_design, build_structure, evaluate
 from freeform.engine.errors import ComplexError, DesignFileError, ParameterError
-from freeform.engine.generators import bowtie_star, grid_gadgets, hex_lattice
+from freeform.engine.io.encode import design_to_dict, parse
 from freeform.engine.model import Model
-from freeform.engine.motifs import (
+from freeform.engine.params import Params
+from freeform.engine.pattern.motifs import (
     build_motifs,
     linear_cache,
     linear_values,
     x_crossings,
     x_overlap,
 )
-from freeform.engine.motifs import evaluate as evaluate_motifs
-from freeform.engine.params import Params
-from freeform.engine.patch import CYCLIC, HEXAGON, PENTAGON
+from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
+from freeform.engine.pattern.patch import CYCLIC, HEXAGON, PENTAGON
 from freeform.engine.tolerances import UPDATE_TOL
 
 from helpers import polygon_area, seg_cross, wheel
@@ -114,7 +114,7 @@ def test_a_gadget_index_that_is_not_an_integer_is_named_as_written():
 
 
 def test_gadgets_on_a_torus_are_refused():
-    from freeform.engine.torus import torus_hex
+    from freeform.engine.complex.torus import torus_hex
 
     t = torus_hex((4, 4))
     with pytest.raises(ComplexError, match="torus"):
@@ -208,7 +208,7 @@ def test_bowties_hung_from_a_vertex_give_an_odd_order_centrepiece(k, gaps, order
 def test_the_example_file_has_a_nine_fold_centrepiece():
     from pathlib import Path
 
-    from freeform.engine.designfile import read_file
+    from freeform.engine.io.encode import read_file
 
     cx, params = read_file(Path(__file__).parents[2] / "examples" / "odd-centrepiece.json")
     d = build_design(cx, Params(layers=params["layers"]))

@@ -6,9 +6,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
+from freeform.engine.complex.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.complex.sampling import _FILL, blue_noise_points
 from freeform.engine.errors import ParameterError
-from freeform.engine.generators import delaunay, hex_lattice, square_lattice
-from freeform.engine.sampling import _FILL, blue_noise_points
 
 
 @given(

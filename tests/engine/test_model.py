@@ -9,12 +9,12 @@ import functools
 import numpy as np
 import pytest
 
-from freeform.engine import autotau
 from freeform.engine import model as model_mod
-from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay, grid_gadgets
+from freeform.engine.complex.generators import delaunay, grid_gadgets
+from freeform.engine.design.planar import build_design
 from freeform.engine.model import Model, design_for
 from freeform.engine.params import Params
+from freeform.engine.quality import autotau
 from freeform.engine.tolerances import UPDATE_TOL
 
 STAGES = ("pack", "build_structure", "restructure", "evaluate")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.sparse import coo_matrix, csr_matrix
 
-from freeform.engine.motifs import kernels
+from freeform.engine.pattern.motifs import kernels
 
 
 @pytest.mark.parametrize("seed", range(4))

@@ -6,12 +6,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform.engine.design import build_design, build_structure, evaluate
-from freeform.engine.generators import delaunay, hex_lattice, square_lattice
-from freeform.engine.motifs import alpha
-from freeform.engine.motifs import evaluate as evaluate_motifs
+from freeform.engine.complex.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.design.planar import build_design, build_structure, evaluate
 from freeform.engine.params import Params
-from freeform.engine.patch import CYCLIC
+from freeform.engine.pattern.motifs import alpha
+from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
+from freeform.engine.pattern.patch import CYCLIC
 from freeform.engine.tolerances import GEOM_TOL, UPDATE_TOL
 
 from helpers import point_in_polygon, seg_cross, wheel

@@ -7,12 +7,12 @@ from hypothesis import strategies as st
 from scipy.sparse import coo_matrix
 from scipy.spatial import cKDTree
 
-from freeform.engine import packing as P
+from freeform.engine.complex.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.complex.torus import torus_random
 from freeform.engine.errors import PackingError
-from freeform.engine.generators import delaunay, hex_lattice, square_lattice
-from freeform.engine.settle import settle_layout
+from freeform.engine.packing import plane as P
+from freeform.engine.packing.settle import settle_layout
 from freeform.engine.tolerances import ANGLE_SUM_TOL, SOLVER_AGREEMENT_TOL, TANGENCY_TOL
-from freeform.engine.torus import torus_random
 
 
 def _jacobian(r, i, j, k, slot, n):

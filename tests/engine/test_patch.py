@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from freeform.engine.generators import delaunay, hex_lattice
-from freeform.engine.packing import pack
-from freeform.engine.patch import CYCLIC, PENTAGON, build_patch
+from freeform.engine.complex.generators import delaunay, hex_lattice
+from freeform.engine.packing.plane import pack
+from freeform.engine.pattern.patch import CYCLIC, PENTAGON, build_patch
 from freeform.engine.tolerances import GEOM_TOL
 
 from helpers import polygon_area

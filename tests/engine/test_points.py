@@ -7,9 +7,9 @@ import json
 import numpy as np
 import pytest
 
-from freeform.engine.designfile import read_file
+from freeform.engine.complex.points import delaunay_complex
 from freeform.engine.errors import ComplexError
-from freeform.engine.points import delaunay_complex
+from freeform.engine.io.encode import read_file
 
 
 def test_a_grid_of_points_has_no_flat_hull_faces():

@@ -4,8 +4,8 @@ another thread) they go nowhere."""
 import threading
 
 from freeform.engine import progress as EP
-from freeform.engine.design import build_structure
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_structure
 
 
 def test_stages_reach_the_listener_in_order():

@@ -6,13 +6,13 @@ import json
 import numpy as np
 import pytest
 
-from freeform.engine.autotau import AutoTau, _Objective, optimise_tau
-from freeform.engine.design import build_structure, evaluate
-from freeform.engine.designfile import coordinate_digits, dumps, params_from_dict, parse
-from freeform.engine.generators import delaunay, hex_lattice
+from freeform.engine.complex.generators import delaunay, hex_lattice
+from freeform.engine.design.planar import build_structure, evaluate
+from freeform.engine.io.encode import coordinate_digits, dumps, params_from_dict, parse
 from freeform.engine.params import Params
-from freeform.engine.patch import CYCLIC, PENTAGON
-from freeform.engine.quality import (
+from freeform.engine.pattern.patch import CYCLIC, PENTAGON
+from freeform.engine.quality.autotau import AutoTau, _Objective, optimise_tau
+from freeform.engine.quality.deviation import (
     FillerGroup,
     Fillers,
     design_deviation,

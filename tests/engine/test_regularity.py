@@ -9,7 +9,7 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from freeform.engine.regularity import deviation, deviation_csr, deviation_grad, regular_fit
+from freeform.engine.quality.regularity import deviation, deviation_csr, deviation_grad, regular_fit
 
 finite = st.floats(-10, 10, allow_nan=False)
 sizes = st.integers(3, 14)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.complex import make_complex
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.complex.triangulation import make_complex
 from freeform.engine.errors import PackingError
-from freeform.engine.generators import delaunay
-from freeform.engine.packing import angle_sums, tangency_errors
-from freeform.engine.shape_packing import boundary_angles, pack_shape
+from freeform.engine.packing.plane import angle_sums, tangency_errors
+from freeform.engine.packing.shape import boundary_angles, pack_shape
 from freeform.engine.tolerances import ANGLE_SUM_TOL, GEOM_TOL, TANGENCY_TOL
 
 
@@ -67,7 +67,7 @@ def test_an_equilateral_drawing_packs_into_itself():
 
 def test_the_paper_formula_does_not_pack_it_into_itself():
     """Control for the test above: the formula's boundary radii differ from the interior's."""
-    from freeform.engine.packing import pack
+    from freeform.engine.packing.plane import pack
 
     pk = pack(_equilateral_triangle(9))
     assert np.ptp(pk.radii) > 0.1 * pk.radii.mean()
@@ -99,8 +99,8 @@ def test_a_complex_without_a_drawing_is_refused():
 
 
 def test_the_boundary_rule_is_chosen_by_name():
-    from freeform.engine.packing import pack
-    from freeform.engine.shape_packing import pack_by_boundary
+    from freeform.engine.packing.plane import pack
+    from freeform.engine.packing.shape import pack_by_boundary
 
     cx = delaunay(100, seed=1)
     assert np.array_equal(pack_by_boundary(cx, "formula").radii, pack(cx).radii)

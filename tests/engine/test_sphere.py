@@ -7,8 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.errors import ComplexError
-from freeform.engine.sphere_complex import (
+from freeform.engine.complex.sphere import (
     icosahedron,
     icosphere,
     make_sphere_complex,
@@ -16,9 +15,10 @@ from freeform.engine.sphere_complex import (
     sphere_from_dict,
     sphere_to_dict,
 )
-from freeform.engine.spherical import BALANCE_TOL, pack_sphere
+from freeform.engine.complex.torus import torus_hex
+from freeform.engine.errors import ComplexError
+from freeform.engine.packing.sphere import BALANCE_TOL, pack_sphere
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
-from freeform.engine.torus import torus_hex
 
 TWO_PI = 2 * np.pi
 
@@ -150,7 +150,7 @@ def test_the_balanced_packing_does_not_depend_on_the_punctured_vertex():
 def test_a_sphere_file_round_trips(tmp_path):
     import json
 
-    from freeform.engine.sphere_complex import read_sphere
+    from freeform.engine.complex.sphere import read_sphere
 
     sc = icosphere(1)
     path = tmp_path / "ico.json"

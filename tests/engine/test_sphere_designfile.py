@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from freeform.cli import main
+from freeform.cli.main import main
+from freeform.engine.complex.sphere import icosphere, sphere_to_dict
+from freeform.engine.design.sphere import sphere_design
 from freeform.engine.errors import DesignFileError
+from freeform.engine.io.sphere import SPHERE_DIGITS, read_sphere_design
 from freeform.engine.params import Params
-from freeform.engine.sphere_complex import icosphere, sphere_to_dict
-from freeform.engine.sphere_design import sphere_design
-from freeform.engine.sphere_designfile import SPHERE_DIGITS, read_sphere_design
-from freeform.engine.sphere_motifs import GEODESIC_TOL, INSIDE_TOL
+from freeform.engine.pattern.sphere.motifs import GEODESIC_TOL, INSIDE_TOL
 from freeform.engine.tolerances import TANGENCY_TOL
 
 #: what rounding to SPHERE_DIGITS decimals may move a coordinate (half a unit in the last place)
@@ -180,7 +180,7 @@ def test_a_bad_sphere_file_is_refused_in_one_line(exported, tmp_path, capsys, ed
 
 
 def test_a_plane_reader_refuses_a_sphere_file_in_one_line(exported):
-    from freeform.engine.designread import read_file
+    from freeform.engine.io.decode import read_file
 
     path, _ = exported
     with pytest.raises(DesignFileError, match="a design on the sphere") as e:

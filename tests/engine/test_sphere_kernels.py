@@ -1,4 +1,4 @@
-"""The sphere's compiled filler pass (engine/sphere_kernels.py) equals the numpy formulation it
+"""The sphere's compiled filler pass (engine/pattern/sphere/kernels.py) equals the numpy formulation it
 replaced (tests/engine/sphere_motifs_reference.py), chunk by chunk, at several τ and θ."""
 
 from __future__ import annotations
@@ -9,15 +9,15 @@ import numpy as np
 import pytest
 from sphere_motifs_reference import _fillers as reference_fillers
 
-from freeform.engine import sphere_motifs
 from freeform.engine.params import Params
-from freeform.engine.sphere_patch import unit
+from freeform.engine.pattern.sphere import motifs
+from freeform.engine.pattern.sphere.patch import unit
 from freeform.sources import Source, load_globe
 
 
 @pytest.fixture(scope="module", params=[("sphere", 80), ("icosphere", 1)])
 def structure(request):
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
 
     kind, size = request.param
     if kind == "sphere":
@@ -35,11 +35,11 @@ def test_the_compiled_fillers_equal_the_numpy_ones(structure, tau, theta_deg) ->
     a, b = mt.star_edge, sp.patch.nxt[mt.star_edge]
     sm = unit(inst[a] + inst[b])
     theta = math.radians(theta_deg)
-    x, _, _ = sphere_motifs._stars(mt, tables.star_centre, tau * sp.rho[a], sm, theta)
+    x, _, _ = motifs._stars(mt, tables.star_centre, tau * sp.rho[a], sm, theta)
     compared = 0
     for c in tables.chunks:
         chart = tables.chart[c.lo : c.hi]
-        got = sphere_motifs._fillers(c, mt, chart, inst, sm, x, theta)
+        got = motifs._fillers(c, mt, chart, inst, sm, x, theta)
         want = reference_fillers(c, mt, chart, inst, sm, x, theta)
         for g, w in zip(got, want, strict=True):
             assert g.shape == w.shape

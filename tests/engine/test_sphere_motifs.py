@@ -8,12 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from freeform.engine.design import build_design
+from freeform.engine.complex.sphere import icosphere, sphere
+from freeform.engine.design.planar import build_design
+from freeform.engine.design.sphere import evaluate_sphere, sphere_design, sphere_structure
 from freeform.engine.model import Model
 from freeform.engine.params import Params
-from freeform.engine.sphere_complex import icosphere, sphere
-from freeform.engine.sphere_design import evaluate_sphere, sphere_design, sphere_structure
-from freeform.engine.sphere_motifs import GEODESIC_TOL, INSIDE_TOL, UNIT_TOL
+from freeform.engine.pattern.sphere.motifs import GEODESIC_TOL, INSIDE_TOL, UNIT_TOL
 from freeform.engine.tolerances import UPDATE_TOL
 
 SPHERES = {
@@ -122,7 +122,7 @@ def test_crossings_alternate_along_every_strand(designs):
 def test_faces_tile_the_sphere(designs):
     _, s, geos = designs
     st = s.strands
-    from freeform.engine.strands import _segments
+    from freeform.engine.pattern.strands import _segments
 
     segs = _segments(s.motifs)
     used = np.unique(np.concatenate([segs.a, segs.b]))
@@ -336,7 +336,7 @@ def test_the_model_builds_and_moves_a_design_on_the_sphere():
 )
 @settings(max_examples=15, deadline=None)
 def test_any_sphere_at_any_parameters_keeps_the_combinatorial_invariants(n, seed, tau, theta_deg):
-    from freeform.engine.strands import _segments
+    from freeform.engine.pattern.strands import _segments
 
     d = sphere_design(sphere(n, seed=seed), Params(tau=tau, theta_deg=theta_deg))
     s, g = d.structure, d.geometry

@@ -12,15 +12,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.autotau import AutoTau, cached_field
+from freeform.engine.complex.sphere import icosphere, sphere
+from freeform.engine.design.sphere import sphere_design
 from freeform.engine.model import Model
 from freeform.engine.params import Params
-from freeform.engine.quality import fillers, mean_error
-from freeform.engine.regularity import deviation, deviation_grad
-from freeform.engine.sphere_complex import icosphere, sphere
-from freeform.engine.sphere_design import sphere_design
-from freeform.engine.sphere_patch import unit
-from freeform.engine.sphere_quality import (
+from freeform.engine.pattern.sphere.patch import unit
+from freeform.engine.quality.autotau import AutoTau, cached_field
+from freeform.engine.quality.deviation import fillers, mean_error
+from freeform.engine.quality.regularity import deviation, deviation_grad
+from freeform.engine.quality.sphere import (
     SphereObjective,
     chart,
     filler_vertices,
@@ -235,8 +235,8 @@ def test_the_model_draws_auto_tau_on_the_sphere_and_keeps_the_field(designs) -> 
 
 
 def test_the_sphere_design_file_writes_auto_tau_and_reads_it_back(designs) -> None:
+    from freeform.engine.io.sphere import parse_sphere, sphere_design_to_dict
     from freeform.engine.model import design_for
-    from freeform.engine.sphere_designfile import parse_sphere, sphere_design_to_dict
 
     d = design_for(icosphere(1), Params(tau_auto=True, tau=0.78))
     data = sphere_design_to_dict(d)
@@ -250,14 +250,14 @@ def test_the_sphere_design_file_writes_auto_tau_and_reads_it_back(designs) -> No
 
 
 def _params(stored: dict) -> dict:
-    from freeform.engine.designread import params_from_dict
+    from freeform.engine.io.decode import params_from_dict
 
     p = params_from_dict(stored)
     return {"tau": p.tau, "tau_auto": p.tau_auto, "theta_deg": p.theta_deg}
 
 
 def test_the_fallback_warning_of_an_auto_tau_globe_keeps_the_field_and_tries_theta() -> None:
-    from freeform.engine.sphere_design import evaluate_sphere
+    from freeform.engine.design.sphere import evaluate_sphere
 
     d = Model(sphere(300, 1), Params(tau_auto=True, theta_deg=30.0)).design
     line = d.fallback_warning()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.sphere_strands import cycles
+from freeform.engine.pattern.sphere.strands import cycles
 
 
 @pytest.mark.parametrize("m", [0, 1, 2, 7, 300, 5000])

@@ -7,10 +7,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
-from freeform.engine.design import build_structure, evaluate
-from freeform.engine.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.complex.generators import delaunay, hex_lattice, square_lattice
+from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
-from freeform.engine.strands import PETAL, STAR
+from freeform.engine.pattern.strands import PETAL, STAR
 
 from helpers import seg_cross
 
@@ -135,7 +135,7 @@ def test_the_combinatorics_hold_while_tau_and_theta_move(tau, theta):
 
 
 def test_design_file_lists_strands_and_crossings():
-    from freeform.engine.designfile import design_to_dict
+    from freeform.engine.io.encode import design_to_dict
 
     d = evaluate(build_structure(hex_lattice((6, 6))), Params())
     out = design_to_dict(d)

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from strands_reference import build_strands as reference_build_strands
 
-from freeform.engine import generators as G
-from freeform.engine import torus as T
-from freeform.engine.design import build_structure
-from freeform.engine.motifs import evaluate as evaluate_motifs
-from freeform.engine.strands import build_strands
+from freeform.engine.complex import generators as G
+from freeform.engine.complex import torus as T
+from freeform.engine.design.planar import build_structure
+from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
+from freeform.engine.pattern.strands import build_strands
 from freeform.engine.tolerances import GEOM_TOL
 
 DESIGNS = {
@@ -72,7 +72,7 @@ def test_linear_rows_and_chunks_equal_the_reference(name):
     from motifs_reference import fill_chunks as reference_fill_chunks
     from motifs_reference import linear_rows as reference_linear_rows
 
-    from freeform.engine.motifs.xcross import x_barrels
+    from freeform.engine.pattern.motifs.xcross import x_barrels
 
     s = build_structure(DESIGNS[name](), layers=2)
     mt, patch = s.motifs, s.patch

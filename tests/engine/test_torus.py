@@ -5,15 +5,15 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform.engine.complex import make_complex
-from freeform.engine.design import build_design
-from freeform.engine.designfile import design_to_dict
+from freeform.engine.complex.torus import lattice_basis, torus_hex, torus_random
+from freeform.engine.complex.triangulation import make_complex
+from freeform.engine.design.planar import build_design
 from freeform.engine.errors import ComplexError, ParameterError
-from freeform.engine.packing import angle_sums
+from freeform.engine.io.encode import design_to_dict
+from freeform.engine.packing.plane import angle_sums
 from freeform.engine.params import Params
-from freeform.engine.patch import CYCLIC
+from freeform.engine.pattern.patch import CYCLIC
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
-from freeform.engine.torus import lattice_basis, torus_hex, torus_random
 
 
 def test_torus_hex_gives_equal_radii_and_exactly_regular_twelve_gons():
@@ -123,7 +123,7 @@ def test_stamped_periods_meet_seamlessly_and_nothing_is_listed_twice(make):
 def test_a_torus_from_faces_alone_and_from_a_file(tmp_path):
     import json
 
-    from freeform.cli import main
+    from freeform.cli.main import main
 
     faces = torus_hex((4, 4)).faces.tolist()
     cx = make_complex(faces, torus=True)

@@ -10,14 +10,14 @@ import pytest
 import test_motifs
 from test_motifs import star_of
 
-from freeform.engine.design import build_design
-from freeform.engine.designfile import design_to_dict, parse
+from freeform.engine.complex.generators import hex_lattice
+from freeform.engine.design.planar import build_design
 from freeform.engine.errors import DesignFileError
-from freeform.engine.generators import hex_lattice
-from freeform.engine.motifs import alpha as alpha_rule
+from freeform.engine.io.encode import design_to_dict, parse
 from freeform.engine.params import Params
+from freeform.engine.pattern.motifs import alpha as alpha_rule
+from freeform.engine.pattern.tuning import make_tuning
 from freeform.engine.tolerances import GEOM_TOL
-from freeform.engine.tuning import make_tuning
 
 from helpers import point_in_polygon, seg_cross
 
@@ -149,9 +149,9 @@ def test_a_boundary_or_missing_vertex_is_refused():
 def test_a_tuned_colour_paints_that_rosettes_faces_only(tuned):
     """The painted faces are exactly those inside the rosette's cyclic polygon, the star face
     (which holds the centre) among them."""
-    from freeform.look import Look
-    from freeform.render.compose import design_face_colors
-    from freeform.render.scene import rgba
+    from freeform.render.scene.compose import design_face_colors
+    from freeform.render.scene.records import rgba
+    from freeform.render.style.look import Look
 
     v, d = tuned
     s = d.structure
@@ -172,7 +172,7 @@ def test_a_tuned_colour_paints_that_rosettes_faces_only(tuned):
 def test_tuning_beside_gadgets_keeps_strands_straight():
     """Gadget fillers take τ from several circles (the patch's extra τ terms): a tuned circle
     next to them moves them consistently."""
-    from freeform.engine.generators import grid_gadgets
+    from freeform.engine.complex.generators import grid_gadgets
 
     cx = grid_gadgets((8, 8), seed=2)
     plain = build_design(cx)

@@ -5,7 +5,7 @@ import pytest
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from freeform.engine import walks
+from freeform.engine.pattern import walks
 
 
 def random_links(n, rng):

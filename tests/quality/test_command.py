@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from freeform.cli import main
-from freeform.engine.design import build_structure
-from freeform.engine.generators import delaunay
-from freeform.engine.quality import sweep_offset, sweep_tau
+from freeform.cli.main import main
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_structure
+from freeform.engine.quality.deviation import sweep_offset, sweep_tau
 
 
 def test_sweep_json_matches_the_engine_and_the_plot_is_written(tmp_path, capsys):
@@ -76,7 +76,7 @@ def test_smoothness_weight_reaches_the_optimiser(tmp_path):
 
 
 def test_max_normalisation_sweep(tmp_path):
-    from freeform.engine.regularity import deviation
+    from freeform.engine.quality.regularity import deviation
 
     out, design = tmp_path / "q.json", tmp_path / "d.json"
     argv = ["--points", "120", "--seed", "6"]

@@ -6,15 +6,14 @@ import re
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_structure, evaluate
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
-from freeform.engine.patch import CYCLIC
-from freeform.engine.quality import design_deviation
+from freeform.engine.pattern.patch import CYCLIC
+from freeform.engine.quality.deviation import design_deviation
 from freeform.export.svg import design_svg
-from freeform.look import Look
-from freeform.render.compose import Composition, scene_for
-from freeform.render.deviation import (
+from freeform.render.scene.compose import Composition, scene_for
+from freeform.render.scene.deviation import (
     DEVIATION_MAX,
     EDGE,
     LINE,
@@ -23,6 +22,7 @@ from freeform.render.deviation import (
     deviation_colors,
     deviation_faces,
 )
+from freeform.render.style.look import Look
 
 
 @pytest.fixture(scope="module")

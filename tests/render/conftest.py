@@ -1,4 +1,4 @@
-"""The one place the render tests get a GL context: ``freeform.render.context.headless_context``.
+"""The one place the render tests get a GL context: ``freeform.render.gl.context.headless_context``.
 
 Use the ``ctx`` fixture in every test that touches GL. It asserts ``ctx.error == 'GL_NO_ERROR'``
 before the test (nothing left over) and after it (the test caused no GL error).
@@ -14,8 +14,8 @@ import os
 import moderngl
 import pytest
 
-from freeform.render.context import headless_context
 from freeform.render.errors import RenderError
+from freeform.render.gl.context import headless_context
 
 
 @pytest.fixture(scope="session")
@@ -43,8 +43,8 @@ def ctx(gl_session: moderngl.Context) -> moderngl.Context:
 def sheared():
     """A random torus design whose lattice is sheared (w2 not perpendicular to w1): the
     wallpaper tests' case where copies are not on a rectangular grid."""
-    from freeform.engine.design import build_design
-    from freeform.engine.torus import torus_random
+    from freeform.engine.complex.torus import torus_random
+    from freeform.engine.design.planar import build_design
 
     d = build_design(torus_random(60, 2))
     lat = d.structure.packing.lattice

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.render.interlace import Crossings, Faces
-from freeform.render.strokes import Polylines
+from freeform.render.plane.interlace import Crossings, Faces
+from freeform.render.plane.strokes import Polylines
 
 
 def two_strands(angle_deg: float = 90.0, over: int = 0) -> tuple[Polylines, Crossings]:

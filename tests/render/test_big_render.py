@@ -7,16 +7,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import freeform.render.offscreen as offscreen
+import freeform.render.gl.offscreen as offscreen
 from freeform.engine import progress as EP
-from freeform.engine.design import build_design
-from freeform.engine.finish import FINISH_STEPS
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
+from freeform.engine.pattern.finish.rosettes import FINISH_STEPS
 from freeform.export.png import render_image, write_png
-from freeform.look import Look
 from freeform.render import png
 from freeform.render.png import read_png
-from freeform.render.stamped import STAMP_FRACTION, STAMP_TOLERANCE
+from freeform.render.style.look import Look
+from freeform.render.wallpaper.stamped import STAMP_FRACTION, STAMP_TOLERANCE
 
 SIZE = (150, 110)
 
@@ -78,8 +78,8 @@ def test_feeding_the_encoder_by_rows_writes_the_same_bytes(design, ctx, tmp_path
 
 
 def test_a_layer_prepared_for_one_frame_refuses_another(design, ctx):
-    from freeform.render.compose import scene_for
     from freeform.render.errors import RenderError
+    from freeform.render.scene.compose import scene_for
 
     scene = scene_for(design, Look(finish="rosettes"))
     with offscreen.renderer_for(ctx).prepare(scene) as prepared:
@@ -93,9 +93,9 @@ def test_a_layer_prepared_for_one_frame_refuses_another(design, ctx):
 
 @pytest.mark.parametrize("style", ["interlaced", "filled", "lines"])
 def test_a_layer_prepared_for_one_frame_draws_the_same_pixels(design, ctx, style):
-    from freeform.render.compose import scene_for
-    from freeform.render.gpu import Target
-    from freeform.render.view import fit_view
+    from freeform.render.gl.renderer import Target
+    from freeform.render.scene.compose import scene_for
+    from freeform.render.scene.view import fit_view
 
     scene = scene_for(design, Look(style=style, finish="rosettes"))
     view = fit_view(scene.world_bounds(), SIZE, 0.05, scene.pad_px())

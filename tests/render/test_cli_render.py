@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from freeform.cli import main
-from freeform.render.palettes import PALETTES
+from freeform.cli.main import main
 from freeform.render.png import read_png
+from freeform.render.style.palettes import PALETTES
 
 DESIGN = ["--complex", "square", "--grid", "4x4"]
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
-from freeform.engine.finish import face_rosette
-from freeform.engine.generators import delaunay
-from freeform.engine.strands import OTHER, STAR
-from freeform.look import Look
-from freeform.render.compose import design_face_colors
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
+from freeform.engine.pattern.finish.rosettes import face_rosette
+from freeform.engine.pattern.strands import OTHER, STAR
+from freeform.render.scene.compose import design_face_colors
+from freeform.render.style.look import Look
 
 
 @pytest.fixture(scope="module")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from freeform.render import context
 from freeform.render.errors import RenderError
+from freeform.render.gl import context
 
 
 def test_missing_egl_raises_a_clear_error() -> None:
@@ -31,7 +31,7 @@ def test_importing_render_creates_no_context() -> None:
     import sys
 
     code = (
-        "import freeform.render, freeform.render.context as c; "
+        "import freeform.render, freeform.render.gl.context as c; "
         "assert c._cached is None; print('ok')"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)

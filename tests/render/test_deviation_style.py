@@ -2,13 +2,13 @@
 
 import numpy as np
 
-from freeform.engine.design import build_structure, evaluate
-from freeform.engine.generators import hex_lattice
+from freeform.engine.complex.generators import hex_lattice
+from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
-from freeform.look import Look
 from freeform.render import View, render
-from freeform.render.compose import scene_for
-from freeform.render.deviation import deviation_faces
+from freeform.render.scene.compose import scene_for
+from freeform.render.scene.deviation import deviation_faces
+from freeform.render.style.look import Look
 
 
 def test_filler_pixels_have_their_deviation_colour(ctx):

@@ -15,15 +15,15 @@ import pytest
 from PIL import Image, ImageDraw
 from scipy import ndimage
 
-from freeform.engine.design import build_design
-from freeform.engine.finish import pare_to_rosettes, whole_rosette_faces
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
+from freeform.engine.pattern.finish.rosettes import pare_to_rosettes, whole_rosette_faces
 from freeform.export.png import render_image
-from freeform.look import Look
-from freeform.render.compose import composition_for, drawing_bounds, image_margin
-from freeform.render.palettes import palette
-from freeform.render.scene import to_uint8
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import composition_for, drawing_bounds, image_margin
+from freeform.render.scene.records import to_uint8
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import palette
 
 SIZE = 700
 
@@ -84,7 +84,7 @@ def test_nothing_is_drawn_outside_the_whole_rosettes(ctx, unseen) -> None:
 
 
 def _ell(design):
-    from freeform.render.compose import ell
+    from freeform.render.scene.compose import ell
 
     return ell(design)
 

@@ -10,13 +10,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.look import Look
-from freeform.render.faces import FaceFill
-from freeform.render.offscreen import render
-from freeform.render.pattern import pattern_layer
-from freeform.render.runs import StrandNet
-from freeform.render.scene import Background, Scene
-from freeform.render.view import View
+from freeform.render.gl.offscreen import render
+from freeform.render.plane.pattern import pattern_layer
+from freeform.render.plane.runs import StrandNet
+from freeform.render.scene.faces import FaceFill
+from freeform.render.scene.records import Background, Scene
+from freeform.render.scene.view import View
+from freeform.render.style.look import Look
 from freeform.viewer.drawing import samples_for
 
 SIDE = 40.0  # pixels

@@ -6,15 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
 from freeform.export.png import render_image
 from freeform.export.svg import design_svg
-from freeform.look import Look
-from freeform.render.compose import drawing_bounds, frame_parts, image_margin
-from freeform.render.palettes import palette
-from freeform.render.scene import to_uint8
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import drawing_bounds, frame_parts, image_margin
+from freeform.render.scene.records import to_uint8
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import palette
 
 SIZE = (600, 600)
 
@@ -85,10 +85,10 @@ def test_the_svg_has_the_frame_layers(design) -> None:
 def test_the_live_path_draws_the_frame(ctx, design) -> None:
     """LiveDrawing (the viewer's path) draws what a fresh render draws, frame layers included,
     after a new τ (the pattern moves, the frame does not)."""
-    from freeform.engine.design import evaluate
+    from freeform.engine.design.planar import evaluate
     from freeform.engine.params import Params
-    from freeform.render.live import LiveDrawing
-    from freeform.render.target import Target
+    from freeform.render.gl.target import Target
+    from freeform.render.plane.live import LiveDrawing
 
     look = Look(style="interlaced", finish="frame", frame="circle", show="patch")
     other = evaluate(design.structure, Params(tau=0.74))
@@ -108,7 +108,7 @@ def test_the_live_path_draws_the_frame(ctx, design) -> None:
 
 
 def test_a_design_too_small_for_its_frame_is_one_clear_error(design, monkeypatch) -> None:
-    import freeform.render.frame as frame
+    import freeform.render.scene.frame as frame
     from freeform.engine.errors import ParameterError
 
     monkeypatch.setattr(frame, "INSET", 1e4)  # no room left inside the faces

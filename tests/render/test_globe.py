@@ -18,12 +18,12 @@ import pytest
 from freeform.engine.model import design_for
 from freeform.engine.params import Params
 from freeform.export.globe import globe_points, globe_svg, lifted
-from freeform.look import Look
-from freeform.render.compose import background_color
-from freeform.render.globe import GlobeView, axis_rotation, view_rotation
-from freeform.render.globe_draw import BODY_ALPHA, globe_straight
-from freeform.render.globe_draw import render_globe as _render_globe
-from freeform.render.scene import rgba
+from freeform.render.globe.draw import BODY_ALPHA, globe_straight
+from freeform.render.globe.draw import render_globe as _render_globe
+from freeform.render.globe.view import GlobeView, axis_rotation, view_rotation
+from freeform.render.scene.compose import background_color
+from freeform.render.scene.records import rgba
+from freeform.render.style.look import Look
 from freeform.sources import Source, load, load_globe
 
 SIZE = (240, 200)
@@ -38,7 +38,7 @@ def disk_design():
 
 @pytest.fixture(scope="module")
 def sphere():
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
 
     _DESIGNS.append(sphere_design(load_globe(Source(complex="sphere", points=60)), Params()))
     return _DESIGNS[-1]
@@ -186,8 +186,8 @@ def test_svg_bands_stop_short_of_the_over_band_at_every_under_crossing(sphere) -
 
 @pytest.mark.parametrize("style", ["filled", "interlaced"])
 def test_skipping_the_back_behind_opaque_faces_changes_no_pixel(ctx, sphere, style) -> None:
-    from freeform.render.globe_draw import GlobeDrawing, globe_samples
-    from freeform.render.target import Target
+    from freeform.render.gl.target import Target
+    from freeform.render.globe.draw import GlobeDrawing, globe_samples
 
     view = GlobeView.looking_at(SIZE, 25.0, -10.0)
     look = Look(style=style)
@@ -211,7 +211,7 @@ def test_skipping_the_back_behind_opaque_faces_changes_no_pixel(ctx, sphere, sty
 
 
 def test_parse_view_names_what_is_wrong_and_wraps_the_longitude():
-    from freeform.render.globe import parse_view
+    from freeform.render.globe.view import parse_view
 
     assert parse_view("400,-20") == pytest.approx((40.0, -20.0))
     assert parse_view("-190,0") == pytest.approx((170.0, 0.0))

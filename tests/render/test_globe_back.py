@@ -1,4 +1,4 @@
-"""The globe's back hemisphere (render/globe_back.py): thin lines go as GL lines, wide ones as
+"""The globe's back hemisphere (render/globe/back.py): thin lines go as GL lines, wide ones as
 the anti-aliased strokes, and both carry the ink of the line's width."""
 
 from __future__ import annotations
@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from freeform.engine.params import Params
-from freeform.look import Look
-from freeform.render import globe_back
-from freeform.render.globe import GlobeView
-from freeform.render.globe_back import LINE_PX
-from freeform.render.globe_draw import GlobeDrawing, globe_straight
-from freeform.render.target import Target
+from freeform.render.gl.target import Target
+from freeform.render.globe import back
+from freeform.render.globe.back import LINE_PX
+from freeform.render.globe.draw import GlobeDrawing, globe_straight
+from freeform.render.globe.view import GlobeView
+from freeform.render.style.look import Look
 from freeform.sources import Source, load_globe
 
 SIZE = (320, 320)
@@ -20,7 +20,7 @@ SIZE = (320, 320)
 
 @pytest.fixture(scope="module")
 def sphere():
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
 
     return sphere_design(load_globe(Source(complex="sphere", points=60)), Params())
 
@@ -31,13 +31,13 @@ def _back_ink(ctx, sphere, line_width: float, monkeypatch) -> tuple[float, float
     view = GlobeView.looking_at(SIZE, 10.0, 15.0)
     target = Target.offscreen(ctx, SIZE, 0)
     ways = []
-    real = globe_back.GlobeBack.draw
+    real = back.GlobeBack.draw
 
     def spy(self, *a):
         ways.append(real(self, *a))
         return ways[-1]
 
-    monkeypatch.setattr(globe_back.GlobeBack, "draw", spy)
+    monkeypatch.setattr(back.GlobeBack, "draw", spy)
     try:
         with GlobeDrawing(ctx, st.strands, Look(style="lines", line_width=line_width),
                           straight=globe_straight(st)) as d:  # fmt: skip
@@ -53,8 +53,8 @@ def _back_ink(ctx, sphere, line_width: float, monkeypatch) -> tuple[float, float
 def _line_width_for(sphere, px: float) -> float:
     """The look's line width (in ℓ) whose lines are ``px`` image pixels wide in the test view
     (above the lines' one-pixel floor, width is linear in it)."""
-    from freeform.render.compose import look_stroke
-    from freeform.render.globe_draw import globe_ell
+    from freeform.render.globe.draw import globe_ell
+    from freeform.render.scene.compose import look_stroke
 
     ell = globe_ell(sphere.structure.strands, sphere.geometry.points3)
     r = GlobeView.looking_at(SIZE, 10.0, 15.0).radius_px

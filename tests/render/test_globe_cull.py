@@ -1,4 +1,4 @@
-"""The globe's per-view cull (render/globe_cull.py): a pass is sent exactly the runs and face
+"""The globe's per-view cull (render/globe/cull.py): a pass is sent exactly the runs and face
 triangles with a pixel on its hemisphere, and culling changes no pixel of the picture."""
 
 from __future__ import annotations
@@ -8,12 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as hs
 
-from freeform.look import Look
-from freeform.render import globe_draw, globe_fill
-from freeform.render.globe import GlobeView
-from freeform.render.globe_cull import EPS, front_triangles, run_sides
-from freeform.render.globe_draw import GlobeDrawing, globe_straight
-from freeform.render.target import Target
+from freeform.render.gl.target import Target
+from freeform.render.globe import draw, fill
+from freeform.render.globe.cull import EPS, front_triangles, run_sides
+from freeform.render.globe.draw import GlobeDrawing, globe_straight
+from freeform.render.globe.view import GlobeView
+from freeform.render.style.look import Look
 from freeform.sources import Source, load_globe
 
 SIZE = (240, 200)
@@ -53,8 +53,8 @@ def test_front_triangles_keeps_the_triangles_with_a_vertex_facing_the_eye() -> N
 
 @pytest.fixture(scope="module")
 def sphere():
+    from freeform.engine.design.sphere import sphere_design
     from freeform.engine.params import Params
-    from freeform.engine.sphere_design import sphere_design
 
     return sphere_design(load_globe(Source(complex="sphere", points=60)), Params())
 
@@ -77,10 +77,10 @@ def test_culling_changes_no_pixel(ctx, sphere, style, monkeypatch) -> None:
     look = Look(style=style)
     culled = _draw(ctx, sphere, look, view)
     n = len(sphere.structure.strands.ids)
-    monkeypatch.setattr(globe_draw, "run_sides", lambda fa, fb: (np.arange(len(fa)),) * 2)
-    monkeypatch.setattr(globe_fill, "front_triangles", lambda tri, facing: tri)
+    monkeypatch.setattr(draw, "run_sides", lambda fa, fb: (np.arange(len(fa)),) * 2)
+    monkeypatch.setattr(fill, "front_triangles", lambda tri, facing: tri)
     everything = _draw(ctx, sphere, look, view)
     assert n > 0 and np.abs(culled - everything).max() == 0
     # a control: sending the front pass nothing does change the picture
-    monkeypatch.setattr(globe_draw, "run_sides", lambda fa, fb: (np.zeros(0, np.int64),) * 2)
+    monkeypatch.setattr(draw, "run_sides", lambda fa, fb: (np.zeros(0, np.int64),) * 2)
     assert np.abs(_draw(ctx, sphere, look, view) - everything).max() > 40

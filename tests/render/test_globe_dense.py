@@ -1,4 +1,4 @@
-"""Coarse globes densified (render/globe_dense.py): the runs' chords and the face triangles keep
+"""Coarse globes densified (render/globe/dense.py): the runs' chords and the face triangles keep
 within the sag bounds at the view's scale, the densified strands pass through the same points
 on the same great circles, and the split faces stay watertight and oriented."""
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from freeform.engine.params import Params
-from freeform.render.globe_dense import (
+from freeform.render.globe.dense import (
     FACE_SAG_PX,
     STROKE_SAG_PX,
     arc,
@@ -21,15 +21,15 @@ from freeform.render.globe_dense import (
     longest_edges,
     stroke_level,
 )
-from freeform.render.globe_draw import globe_straight
-from freeform.render.globe_faces import SphereFaceTriangles
-from freeform.render.runs import StrandNet, build_runs
+from freeform.render.globe.draw import globe_straight
+from freeform.render.globe.faces import SphereFaceTriangles
+from freeform.render.plane.runs import StrandNet, build_runs
 from freeform.sources import Source, load_globe
 
 
 @pytest.fixture(scope="module")
 def ico():
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
 
     d = sphere_design(load_globe(Source(complex="icosphere", subdivisions=0)), Params())
     st = d.structure.strands
@@ -85,7 +85,7 @@ def test_densified_strands_follow_the_same_great_circles_through_the_same_points
 
 
 def test_a_fine_design_is_not_divided_at_the_default_view() -> None:
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
 
     d = sphere_design(load_globe(Source(complex="sphere", points=300)), Params())
     st = d.structure.strands
@@ -145,7 +145,7 @@ def test_split_faces_stay_watertight_oriented_and_within_their_sag(ico) -> None:
 
 @pytest.mark.parametrize("closed", [False, True])
 def test_follow_arcs_divides_long_edges_on_their_great_circles(closed) -> None:
-    from freeform.render.globe_dense import follow_arcs
+    from freeform.render.globe.dense import follow_arcs
 
     rng = np.random.default_rng(3)
     v = rng.normal(size=(6, 3))
@@ -170,9 +170,9 @@ def test_the_svg_of_a_coarse_globe_follows_its_great_circles(ico) -> None:
     import re
 
     from freeform.export.globe import SVG_SAG_PX, globe_svg
-    from freeform.look import Look
-    from freeform.render.globe import GlobeView
-    from freeform.render.globe_dense import chord_arc
+    from freeform.render.globe.dense import chord_arc
+    from freeform.render.globe.view import GlobeView
+    from freeform.render.style.look import Look
 
     d, _, _ = ico
     view = GlobeView.looking_at((600, 600), 30.0, 20.0)

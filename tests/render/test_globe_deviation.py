@@ -14,18 +14,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from freeform.engine.complex.sphere import sphere
+from freeform.engine.design.sphere import sphere_design, sphere_evaluate
 from freeform.engine.params import Params
-from freeform.engine.quality import fillers
-from freeform.engine.sphere_complex import sphere
-from freeform.engine.sphere_design import sphere_design, sphere_evaluate
-from freeform.engine.sphere_quality import sphere_design_deviation
+from freeform.engine.quality.deviation import fillers
+from freeform.engine.quality.sphere import sphere_design_deviation
 from freeform.export.globe import globe_svg
-from freeform.look import Look
-from freeform.render.deviation import RAMP, deviation_colors
-from freeform.render.globe import GlobeView
-from freeform.render.globe_deviation import face_fillers, globe_face_colors
-from freeform.render.globe_draw import GlobeDrawing, globe_straight, render_globe
-from freeform.render.target import Target
+from freeform.render.gl.target import Target
+from freeform.render.globe.deviation import face_fillers, globe_face_colors
+from freeform.render.globe.draw import GlobeDrawing, globe_straight, render_globe
+from freeform.render.globe.view import GlobeView
+from freeform.render.scene.deviation import RAMP, deviation_colors
+from freeform.render.style.look import Look
 
 SIZE = (360, 300)
 VIEW = GlobeView.looking_at(SIZE, 30.0, 20.0)
@@ -93,7 +93,7 @@ def test_every_filler_has_faces_and_only_faces_free_of_star_points_are_recoloure
     # the rest keep the filled style's colours exactly; the fillers' faces follow the measure
     look = Look(style="deviation")
     dev_colors = globe_face_colors(design, look)
-    from freeform.render.palettes import face_colors
+    from freeform.render.style.palettes import face_colors
 
     filled = face_colors(look.palette, st.face_kind, st.face_parity, "kind")
     rest = np.setdiff1d(np.arange(st.n_faces), faces)
@@ -142,7 +142,7 @@ def test_recolouring_a_drawing_draws_what_a_fresh_drawing_does(design, ctx):
     finally:
         target.release()
     fresh = _render(far, look, ctx)
-    from freeform.render.offscreen import unpremultiply
+    from freeform.render.gl.offscreen import unpremultiply
 
     assert np.array_equal(unpremultiply(again), fresh)
     assert globe_face_colors(design, look).tolist() != globe_face_colors(far, look).tolist()
@@ -162,7 +162,7 @@ def test_the_svg_fills_the_fillers_faces_with_the_scales_colours(design):
 
 def test_the_globe_videos_frames_keep_auto_tau_and_are_measured_at_their_own_tau():
     from freeform.engine.model import Model
-    from freeform.export.globe_video import design_at
+    from freeform.export.video.globe import design_at
 
     d = Model(sphere(60, 1), Params(tau_auto=True)).design
     e = design_at(d, d.params.with_(theta_deg=70.0))

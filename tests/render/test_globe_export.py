@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from freeform.cli import main
+from freeform.cli.main import main
 from freeform.engine.params import Params
 from freeform.render.png import read_png
 
@@ -57,13 +57,13 @@ def test_a_sphere_design_file_is_drawn_at_its_own_parameters(ctx, tmp_path) -> N
 
 
 def test_the_video_loop_closes_and_the_globe_turns(ctx) -> None:
-    from freeform.engine.sphere_design import sphere_design
-    from freeform.export.globe_video import GlobeFrames
-    from freeform.export.video import loop_animation
-    from freeform.look import Look
-    from freeform.render.globe import GlobeView
+    from freeform.engine.animation import Animation
+    from freeform.engine.design.sphere import sphere_design
+    from freeform.export.video.globe import GlobeFrames
+    from freeform.export.video.loop import loop_animation
+    from freeform.render.globe.view import GlobeView
+    from freeform.render.style.look import Look
     from freeform.sources import Source, load_globe
-    from freeform.viewer.animation import Animation
 
     d = sphere_design(load_globe(Source(complex="sphere", points=40)), Params())
     seconds = 4.0

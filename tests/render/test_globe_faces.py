@@ -1,4 +1,4 @@
-"""The globe's face triangles (render/globe_faces.py): the fold check computed in 3D equals the
+"""The globe's face triangles (render/globe/faces.py): the fold check computed in 3D equals the
 plane's check in the tangent charts, and a folded face is re-triangulated."""
 
 from __future__ import annotations
@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 
 from freeform.engine.params import Params
-from freeform.render.faces import FaceTriangles
-from freeform.render.globe_faces import SphereFaceTriangles, folded3, tangent_charts
+from freeform.render.globe.faces import SphereFaceTriangles, folded3, tangent_charts
+from freeform.render.scene.faces import FaceTriangles
 from freeform.sources import Source, load_globe
 
 
 @pytest.fixture(scope="module")
 def faces():
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
 
     d = sphere_design(load_globe(Source(complex="sphere", points=80)), Params())
     st = d.structure.strands

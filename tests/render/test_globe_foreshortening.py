@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from freeform.engine.params import Params
-from freeform.look import Look
-from freeform.render.globe import GlobeView
-from freeform.render.globe_draw import globe_straight, render_globe
+from freeform.render.globe.draw import globe_straight, render_globe
+from freeform.render.globe.view import GlobeView
+from freeform.render.style.look import Look
 from freeform.sources import Source, load_globe
 
 SIZE = (480, 480)
@@ -22,7 +22,7 @@ SIZE = (480, 480)
 
 @pytest.fixture(scope="module")
 def sphere():
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
 
     return sphere_design(load_globe(Source(complex="sphere", points=300)), Params())
 

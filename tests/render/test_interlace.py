@@ -7,7 +7,7 @@ import pytest
 from render_synthetic import square_weave, two_strands
 
 from freeform.render import Background, Scene, View, render
-from freeform.render.interlace import (
+from freeform.render.plane.interlace import (
     BandLayer,
     BandStyle,
     Faces,
@@ -15,8 +15,8 @@ from freeform.render.interlace import (
     band_geometry,
     triangulate_faces,
 )
-from freeform.render.palettes import PALETTES, palette
-from freeform.render.scene import rgba, to_uint8
+from freeform.render.scene.records import rgba, to_uint8
+from freeform.render.style.palettes import PALETTES, palette
 
 BG, FILL, OUTLINE = "#ffffff", "#e0c890", "#202040"
 
@@ -225,13 +225,13 @@ def test_palettes_are_valid() -> None:
 def test_composed_styles_paint_star_faces_by_kind(ctx, style: str) -> None:
     """The one design → scene path (``render.compose``): the background at the image corner,
     and inside a star face (kind 0) the palette's star colour, unless lines only."""
-    from freeform.engine.design import build_structure, evaluate
+    from freeform.engine.complex.generators import hex_lattice
+    from freeform.engine.design.planar import build_structure, evaluate
     from freeform.engine.errors import ParameterError
-    from freeform.engine.generators import hex_lattice
     from freeform.engine.params import Params
-    from freeform.look import Look
-    from freeform.render.compose import scene_for
-    from freeform.render.view import fit_view
+    from freeform.render.scene.compose import scene_for
+    from freeform.render.scene.view import fit_view
+    from freeform.render.style.look import Look
 
     d = evaluate(build_structure(hex_lattice((4, 4))), Params())
     look = Look(style=style, palette="terracotta-turquoise")

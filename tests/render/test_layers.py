@@ -8,8 +8,8 @@ import pytest
 from render_synthetic import square_weave, two_strands
 
 from freeform.render import LineLayer, LineStyle, line_geometry
-from freeform.render.interlace import BandLayer, BandStyle, FillLayer, band_geometry
-from freeform.render.layers import as_pattern, strands_of
+from freeform.render.plane.interlace import BandLayer, BandStyle, FillLayer, band_geometry
+from freeform.render.scene.layers import as_pattern, strands_of
 
 
 def test_polylines_and_segments_become_strands_over_their_points() -> None:

@@ -13,17 +13,17 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from freeform.cli import main
+from freeform.cli.main import main
 from freeform.engine.model import design_for
 from freeform.engine.params import Params
 from freeform.export.png import render_image
-from freeform.look import Look, look_after_geometry_change, look_for_geometry
 from freeform.render import read_png
-from freeform.render.compose import drawing_bounds, image_margin, stroke_style
-from freeform.render.palettes import palette
-from freeform.render.per_rosette import local_width_scale
-from freeform.render.scene import to_uint8
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import drawing_bounds, image_margin, stroke_style
+from freeform.render.scene.records import to_uint8
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look, look_after_geometry_change, look_for_geometry
+from freeform.render.style.palettes import palette
+from freeform.render.style.per_rosette import local_width_scale
 from freeform.sources import Source, load
 
 SIZE = (500, 500)
@@ -110,8 +110,8 @@ def test_the_cli_draws_the_disk_with_local_widths_by_default(tmp_path) -> None:
 
 @pytest.mark.parametrize("extra, local", [([], True), (["--band-width", "0.2"], False)])
 def test_the_viewer_starts_the_disk_with_local_widths_unless_given(extra, local) -> None:
-    from freeform.cli import build_parser
-    from freeform.viewer.cli import app_from_args
+    from freeform.cli.main import build_parser
+    from freeform.cli.view import app_from_args
 
     args = ["view", "--complex", "heptagonal", "--rings", "3", "--geometry", "disk", "--layers",
             "1", *extra]  # fmt: skip

@@ -15,13 +15,13 @@ import numpy as np
 import pytest
 import svgelements as se
 
-from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
 from freeform.export.svg import design_svg
-from freeform.look import Look
-from freeform.render.band_widths import CORE_PX
-from freeform.render.compose import drawing_bounds, image_margin, stroke_style
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import drawing_bounds, image_margin, stroke_style
+from freeform.render.scene.view import fit_view
+from freeform.render.style.band_widths import CORE_PX
+from freeform.render.style.look import Look
 
 #: nominal pixels of rounding allowed on a width (numbers are written to 1e-6 of the drawing)
 TOL = 1e-3

@@ -21,11 +21,11 @@ import numpy as np
 import pytest
 
 from freeform.render import Background, Scene, View, render
-from freeform.render import band_widths as widths_mod
-from freeform.render.band_widths import band_line_below_px, band_widths_px
-from freeform.render.pattern import StrokeStyle, pattern_layer
-from freeform.render.runs import StrandNet
-from freeform.render.scene import to_uint8
+from freeform.render.plane.pattern import StrokeStyle, pattern_layer
+from freeform.render.plane.runs import StrandNet
+from freeform.render.scene.records import to_uint8
+from freeform.render.style import band_widths as widths_mod
+from freeform.render.style.band_widths import band_line_below_px, band_widths_px
 
 FILL, OUTLINE = "#e0c890", "#202040"
 #: the outline coverage below which a pixel counts as the pure fill colour (the core)
@@ -128,7 +128,7 @@ def test_the_rule_is_continuous_where_a_ribbon_widens_and_monotone() -> None:
 
 
 def test_the_shaders_use_the_same_constants() -> None:
-    """stroke.glsl's RIBBON_GROWTH and CORE_PX are render/pattern.py's."""
+    """stroke.glsl's RIBBON_GROWTH and CORE_PX are render/plane/pattern.py's."""
     src = files("freeform.shaders").joinpath("stroke.glsl").read_text()
     for name in ("RIBBON_GROWTH", "CORE_PX"):
         m = re.search(rf"#define {name} ([0-9.]+)", src)

@@ -16,7 +16,7 @@ from freeform.render import (
     render,
     render_lines,
 )
-from freeform.render.scene import to_uint8
+from freeform.render.scene.records import to_uint8
 
 WHITE = np.array([255, 255, 255, 255], dtype=np.uint8)
 

@@ -6,15 +6,15 @@ import moderngl
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design, evaluate
+from freeform.engine.complex.torus import torus_hex
+from freeform.engine.design.planar import build_design, evaluate
 from freeform.engine.params import Params
-from freeform.engine.torus import torus_hex
-from freeform.look import Look
-from freeform.render.gpu import Target
-from freeform.render.live import LiveDrawing, warm_drawing
-from freeform.render.live_wallpaper import LIVE_LOD_PRIMITIVES
-from freeform.render.stamped import STAMP_FRACTION, STAMP_TOLERANCE, StampedScene
-from freeform.render.view import View
+from freeform.render.gl.renderer import Target
+from freeform.render.plane.live import LiveDrawing, warm_drawing
+from freeform.render.scene.view import View
+from freeform.render.style.look import Look
+from freeform.render.wallpaper.live import LIVE_LOD_PRIMITIVES
+from freeform.render.wallpaper.stamped import STAMP_FRACTION, STAMP_TOLERANCE, StampedScene
 from freeform.viewer.drawing import samples_for
 
 SIZE = (240, 180)
@@ -97,7 +97,7 @@ def test_tiny_periods_are_drawn_as_the_stamped_png_draws_them(ctx, design):
         got = _draw(ctx, live, view, look)
         assert live.wallpaper.from_texture
         texture = live.wallpaper._texture
-        from freeform.render.offscreen import render
+        from freeform.render.gl.offscreen import render
 
         scene = StampedScene(design, look, live.wallpaper.scene.window, lod=True)
         want = render(scene, (320, 240), view=view, ctx=ctx).astype(int)
@@ -192,7 +192,7 @@ def test_deviation_keeps_its_drawing_without_a_wallpaper(ctx, design):
 
 def test_a_warmed_wallpaper_only_uploads(ctx, monkeypatch):
     """After ``warm_drawing`` (the builder thread) the first update makes no tables."""
-    import freeform.render.live_wallpaper as lw
+    import freeform.render.wallpaper.live as lw
 
     d = build_design(torus_hex((4, 4)))
     look = Look(style="interlaced")
@@ -208,7 +208,7 @@ def test_a_warmed_wallpaper_only_uploads(ctx, monkeypatch):
 def test_the_live_wallpaper_bench_rows(ctx, design):
     """The bench's rows (``bench.live_wallpaper``): the two drawings see the same periods;
     the instanced one draws from the period texture only far out."""
-    from freeform.bench.live_wallpaper import _row, format_live_wallpaper
+    from freeform.viewer.bench.wallpaper import _row, format_live_wallpaper
 
     rows = [_row(ctx, design.structure, z, st, 1, "lines") for z, st in
             ((1.0, False), (1.0, True), (0.05, True))]  # fmt: skip

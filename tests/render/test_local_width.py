@@ -6,15 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
 from freeform.export.png import render_image
-from freeform.look import Look
-from freeform.render.compose import drawing_bounds, image_margin
-from freeform.render.palettes import palette
-from freeform.render.per_rosette import LOCAL_WIDTH_RANGE, local_width_scale
-from freeform.render.scene import to_uint8
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import drawing_bounds, image_margin
+from freeform.render.scene.records import to_uint8
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import palette
+from freeform.render.style.per_rosette import LOCAL_WIDTH_RANGE, local_width_scale
 
 
 @pytest.fixture(scope="module")

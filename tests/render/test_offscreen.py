@@ -131,8 +131,8 @@ def test_png_opens_in_pillow(ctx, tmp_path) -> None:
 
 def test_window_target_path_matches_offscreen(ctx) -> None:
     """The viewer's path: a Target wrapping an existing framebuffer, drawn with a View."""
-    from freeform.render.gpu import Target
-    from freeform.render.offscreen import renderer_for
+    from freeform.render.gl.offscreen import renderer_for
+    from freeform.render.gl.renderer import Target
 
     scene = _scene()
     fbo = ctx.simple_framebuffer((48, 36))

@@ -6,16 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design, evaluate
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design, evaluate
 from freeform.engine.errors import ParameterError
-from freeform.engine.generators import delaunay
 from freeform.engine.params import Params
 from freeform.export.png import render_image
 from freeform.export.svg import design_svg
-from freeform.look import Look
-from freeform.render.compose import composition_for, drawing_bounds, image_margin
-from freeform.render.overlays import COLORS
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import composition_for, drawing_bounds, image_margin
+from freeform.render.scene.overlays import COLORS
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +68,7 @@ def test_the_svg_has_a_layer_per_stage(design) -> None:
 
 
 def _rgb(c) -> np.ndarray:
-    from freeform.render.scene import rgba
+    from freeform.render.scene.records import rgba
 
     return np.asarray(rgba(c)[:3], float) * 255
 
@@ -84,7 +84,7 @@ def _solid(img: np.ndarray, color: np.ndarray, tol: float = 6.0) -> np.ndarray:
 
 
 def test_show_takes_any_order_and_subset() -> None:
-    from freeform.cli import build_parser, look_from_args
+    from freeform.cli.main import build_parser, look_from_args
 
     assert Look(show="patch, complex").validated().show == "complex,patch"
     assert Look(show="none").validated().show == "none"

@@ -1,6 +1,6 @@
 """Every palette is legible: outlines stand out from band fills, bands from the faces they lie on.
 
-Two measures (``freeform.render.palettes`` says why): the WCAG 2 contrast ratio for thin lines
+Two measures (``freeform.render.style.palettes`` says why): the WCAG 2 contrast ratio for thin lines
 (seen by luminance) and CIE ΔE2000 for neighbouring regions (hue counts). The measures are first
 checked against published values, then every palette against the shared thresholds
 ``OUTLINE_MIN_CONTRAST`` and ``REGION_MIN_DELTA_E``.
@@ -12,7 +12,7 @@ import itertools
 
 import pytest
 
-from freeform.render.palettes import (
+from freeform.render.style.palettes import (
     OUTLINE_MIN_CONTRAST,
     PALETTES,
     REGION_MIN_DELTA_E,

@@ -15,21 +15,21 @@ import pytest
 from render_imagecheck import flat_core, pixel_centres
 from svg_raster import rasterise
 
-from freeform.engine.design import build_structure, evaluate
-from freeform.engine.generators import delaunay, square_lattice
+from freeform.engine.complex.generators import delaunay, square_lattice
+from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
 from freeform.export.png import render_image, write_png
 from freeform.export.svg import design_svg
-from freeform.look import Look
 from freeform.render import Background, Scene, View, read_png, render
-from freeform.render.compose import scene_for, stroke_style, warm
-from freeform.render.gpu import Target
-from freeform.render.live import LiveDrawing
-from freeform.render.palettes import PALETTES, palette
-from freeform.render.pattern import StrokeStyle, pattern_layer
-from freeform.render.runs import StrandNet
-from freeform.render.scene import to_uint8
-from freeform.render.view import fit_view
+from freeform.render.gl.renderer import Target
+from freeform.render.plane.live import LiveDrawing
+from freeform.render.plane.pattern import StrokeStyle, pattern_layer
+from freeform.render.plane.runs import StrandNet
+from freeform.render.scene.compose import scene_for, stroke_style, warm
+from freeform.render.scene.records import to_uint8
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import PALETTES, palette
 
 BG, FILL, OUTLINE = "#ffffff", "#e0c890", "#202040"
 GOLDENS = Path(__file__).parent / "goldens"
@@ -422,8 +422,8 @@ def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> 
 def test_warm_leaves_the_first_frame_nothing_to_compute(style, monkeypatch) -> None:
     """``compose.warm`` (for the viewer's builder thread) computes the per-structure data; a
     composition made afterwards, and its first frame, build no runs and measure no ℓ."""
-    import freeform.render.compose as compose
-    import freeform.render.runs as runs_module
+    import freeform.render.plane.runs as runs_module
+    import freeform.render.scene.compose as compose
 
     s = build_structure(delaunay(60, seed=4))
     d = evaluate(s, Params())
@@ -499,7 +499,7 @@ def test_golden_images(ctx, single, style, tmp_path) -> None:
 def test_thin_bands_keep_their_mean_colour(ctx, free, monkeypatch) -> None:
     """Bands thinner than a pixel and a half are drawn as lines in their mean colour: the image
     keeps the exact drawing's mean colour and ink."""
-    import freeform.render.thin_bands as thin_bands
+    import freeform.render.plane.thin_bands as thin_bands
 
     # world widths (the pixel minimum of the outline changes the exact drawing's mean colour;
     # the thin path then draws the outline's share at that width: test_legible.py)

@@ -3,14 +3,14 @@
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
-from freeform.engine.torus import torus_hex, torus_random
+from freeform.engine.complex.torus import torus_hex, torus_random
+from freeform.engine.design.planar import build_design
 from freeform.export.png import render_image
 from freeform.export.svg import design_svg
-from freeform.look import Look
-from freeform.render.compose import design_window, wallpaper_for
-from freeform.render.palettes import PALETTES
-from freeform.render.scene import to_uint8
+from freeform.render.scene.compose import design_window, wallpaper_for
+from freeform.render.scene.records import to_uint8
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import PALETTES
 
 
 def crossings_of_line(z, ptr, closed, axis, value):
@@ -75,7 +75,7 @@ def test_a_wallpaper_window_is_covered_everywhere(ctx, make):
 
 
 def test_a_planar_design_is_not_stamped():
-    from freeform.engine.generators import hex_lattice
+    from freeform.engine.complex.generators import hex_lattice
 
     d = build_design(hex_lattice((6, 6)))
     assert not d.periodic
@@ -86,7 +86,7 @@ def test_a_planar_design_is_not_stamped():
 def test_wallpapers_are_kept_per_structure_for_the_last_few_windows():
     """The wallpaper of a window is built once and kept on its structure (``derived``), for
     at most ``WALLPAPER_WINDOWS`` windows: panning through many windows holds no more."""
-    from freeform.render.compose import WALLPAPER_WINDOWS
+    from freeform.render.scene.compose import WALLPAPER_WINDOWS
 
     d = build_design(torus_hex((4, 4)))
     x0, y0, x1, y1 = design_window(d, Look())

@@ -11,16 +11,16 @@ import pytest
 import shapely
 from shapely.geometry import Polygon
 
-from freeform.engine.design import build_design, build_structure, evaluate
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design, build_structure, evaluate
 from freeform.engine.errors import ParameterError
-from freeform.engine.generators import delaunay
 from freeform.engine.params import Params
 from freeform.export.png import render_image
-from freeform.look import Look
-from freeform.render.compose import drawing_bounds, frame_parts, image_margin
-from freeform.render.palettes import palette
-from freeform.render.scene import to_uint8
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import drawing_bounds, frame_parts, image_margin
+from freeform.render.scene.records import to_uint8
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import palette
 
 SIZE = (800, 800)
 OUTER, HOLE, HOLE_AT = 10.0, 3.0, (1.0, 0.0)
@@ -94,8 +94,8 @@ def test_the_default_frame_of_a_region_design_is_its_outline_with_the_hole(ctx, 
 
 
 def test_the_region_round_trips_through_the_design_file(design, tmp_path) -> None:
-    from freeform.engine.designfile import complex_to_dict, encode
-    from freeform.engine.designread import parse
+    from freeform.engine.io.decode import parse
+    from freeform.engine.io.encode import complex_to_dict, encode
 
     data = json.loads(encode(design))
     assert len(data["complex"]["region"]) == 2

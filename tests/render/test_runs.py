@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_structure, evaluate
-from freeform.engine.generators import delaunay, square_lattice
+from freeform.engine.complex.generators import delaunay, square_lattice
+from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
-from freeform.render.compose import strand_topology
-from freeform.render.runs import CLIP_SLOTS, StrandNet, bent_vertices, build_runs, split_bent
+from freeform.render.plane.runs import CLIP_SLOTS, StrandNet, bent_vertices, build_runs, split_bent
+from freeform.render.scene.compose import strand_topology
 
 
 @pytest.fixture(scope="module", params=["delaunay", "square"])
@@ -141,7 +141,7 @@ def test_a_run_under_two_strands_is_split_between_them() -> None:
 def test_local_split_equals_a_rebuild() -> None:
     """The GPU path splits runs at bent vertices locally (pattern.split_rows); the instances are
     those of runs rebuilt with the bent vertices as run ends."""
-    from freeform.render.instances import run_flags, run_gather, split_rows
+    from freeform.render.plane.instances import run_flags, run_gather, split_rows
 
     s = build_structure(delaunay(150, seed=4))
     net, base = strand_topology(s)

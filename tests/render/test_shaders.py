@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from freeform.render.errors import RenderError, ShaderError
-from freeform.render.gpu import PROGRAMS
-from freeform.render.shaders import SNIPPET_SUFFIX, STAGE_SUFFIXES, ShaderLibrary, library
+from freeform.render.gl.renderer import PROGRAMS
+from freeform.render.gl.shaders import SNIPPET_SUFFIX, STAGE_SUFFIXES, ShaderLibrary, library
 
 SHADER_DIR = Path(__file__).resolve().parents[2] / "freeform" / "shaders"
 DECL = re.compile(
@@ -157,7 +157,7 @@ def test_every_shader_file_is_in_a_program() -> None:
 
 
 def test_renderer_builds_only_listed_programs(ctx) -> None:
-    from freeform.render.offscreen import renderer_for
+    from freeform.render.gl.offscreen import renderer_for
 
     renderer = renderer_for(ctx)
     with pytest.raises(RenderError, match="not in PROGRAMS"):

@@ -4,25 +4,25 @@ render, and holds one period's buffers however many periods the window has."""
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
-from freeform.engine.torus import period_window, torus_hex
-from freeform.look import Look
-from freeform.render.compose import scene_for, wallpaper_topology
-from freeform.render.offscreen import render, renderer_for, resolve_view
-from freeform.render.period_texture import (
+from freeform.engine.complex.torus import period_window, torus_hex
+from freeform.engine.design.planar import build_design
+from freeform.render.gl.offscreen import render, renderer_for, resolve_view
+from freeform.render.scene.compose import scene_for, wallpaper_topology
+from freeform.render.scene.view import Tile
+from freeform.render.style.look import Look
+from freeform.render.wallpaper.period_texture import (
     LOD_BLOCK,
     LOD_CORRELATION,
     LOD_MEAN,
     LOD_REF_MEAN,
     LOD_SAMPLES,
 )
-from freeform.render.stamped import (
+from freeform.render.wallpaper.stamped import (
     STAMP_FRACTION,
     STAMP_TOLERANCE,
     StampedScene,
     period_wallpaper,
 )
-from freeform.render.view import Tile
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +81,7 @@ def test_the_period_texture_is_the_supersampled_render(ctx, design, sheared, sty
     texture wraps by the lattice (sheared too), so a seam or an offset would not correlate.
     Against the instanced render at the image's scale, whose analytic anti-aliasing differs,
     every block of ``LOD_BLOCK`` pixels keeps its mean colour within ``LOD_MEAN``."""
-    from freeform.render.view import View
+    from freeform.render.scene.view import View
 
     design = design if which == "hex" else sheared
     look = Look(style=style, periods=(6, 5))
@@ -108,10 +108,10 @@ def test_the_period_texture_is_the_supersampled_render(ctx, design, sheared, sty
 def test_wallpaper_limits_refuse_before_drawing(design, tmp_path, capsys):
     """An instanced wallpaper past ``wallpaper_primitives`` is refused by ``plan``, before any
     GL object exists; a window past ``window_periods`` by the command line, in one line."""
-    from freeform.cli import main
+    from freeform.cli.main import main
     from freeform.engine.errors import LimitError
     from freeform.engine.limits import limit
-    from freeform.render.view import View
+    from freeform.render.scene.view import View
 
     lat = design.structure.packing.lattice
     window = period_window(lat, (500, 500))  # 250,000 periods of about 1,900 primitives
@@ -147,8 +147,8 @@ def test_a_stamped_render_reports_its_tiles(ctx, design):
 def test_the_progress_flags_reach_the_printer(tmp_path, capsys, monkeypatch):
     """``--progress`` prints progress lines on a stderr that is no terminal; ``--quiet`` none.
     (The printer's one-second delay is set to zero here, so a quick render shows its lines.)"""
-    from freeform.cli import main
-    from freeform.progress import Printer
+    from freeform.cli.main import main
+    from freeform.cli.progress import Printer
 
     made = Printer.for_flags.__func__
 
@@ -172,9 +172,9 @@ def test_strands_bent_by_the_fallback_are_split_in_every_copy(ctx):
     """τ = 0.6 on a random torus: fillers fall back and bend runs that should go straight;
     the period's tables are split once (``instances.split_rows``) and every instance draws the
     split runs, as the one-window render does."""
+    from freeform.engine.complex.torus import torus_random
     from freeform.engine.params import Params
-    from freeform.engine.torus import torus_random
-    from freeform.render.runs import bent_vertices
+    from freeform.render.plane.runs import bent_vertices
 
     d = build_design(torus_random(120, 1), Params(tau=0.6))
     assert d.geometry.broken_fillers > 0

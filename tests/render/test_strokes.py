@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform.render.strokes import ALWAYS_MITRE, Polylines, polyline_strokes, segment_strokes
+from freeform.render.plane.strokes import ALWAYS_MITRE, Polylines, polyline_strokes, segment_strokes
 
 
 def test_segments_have_open_ends() -> None:

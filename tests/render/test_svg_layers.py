@@ -15,15 +15,15 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
 from freeform.export.png import render_image
 from freeform.export.svg import INKSCAPE_NS, design_svg
-from freeform.look import Look
-from freeform.render.compose import drawing_bounds, image_margin, stroke_style
-from freeform.render.palettes import palette
-from freeform.render.scene import to_uint8
-from freeform.render.view import fit_view
+from freeform.render.scene.compose import drawing_bounds, image_margin, stroke_style
+from freeform.render.scene.records import to_uint8
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import palette
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 

@@ -10,10 +10,10 @@ import pytest
 import svgelements as se
 from scipy.spatial import cKDTree
 
-from freeform.engine.design import build_design
-from freeform.engine.torus import torus_hex
+from freeform.engine.complex.torus import torus_hex
+from freeform.engine.design.planar import build_design
 from freeform.export import svg as svgmod
-from freeform.look import Look
+from freeform.render.style.look import Look
 
 
 @pytest.fixture(scope="module")
@@ -96,8 +96,8 @@ def test_one_use_per_period_that_reaches_the_window(design):
     w1, w2 = complex(*lat[0]), complex(*lat[1])
     # brute force: the lattice translations whose period box, grown by the band half-width,
     # meets the window
-    from freeform.render.compose import design_window, stroke_style
-    from freeform.render.stamped import StampedScene
+    from freeform.render.scene.compose import design_window, stroke_style
+    from freeform.render.wallpaper.stamped import StampedScene
 
     window = design_window(design, look)
     x0, y0, x1, y1 = StampedScene(design, look, window).cell
@@ -120,7 +120,7 @@ def test_one_use_per_period_that_reaches_the_window(design):
 def test_the_strand_groups_are_in_the_period(design):
     """An editor sees one group per strand of the period (``strand-S``) in ``<defs>``; every
     period is a clone of the period's strands."""
-    from freeform.render.stamped import period_wallpaper
+    from freeform.render.wallpaper.stamped import period_wallpaper
 
     text = svgmod.design_svg(design, Look(style="interlaced", periods=(3, 2)))
     defs = text[text.index("<defs>") : text.index("</defs>")]
@@ -134,7 +134,7 @@ def test_a_painted_svg_wallpaper_is_not_held_to_the_circle_limit(tmp_path, capsy
     """12x12 = 144 circles a period, 40x40 periods: 230,400 circles, over ``periodic_circles``:
     a cut SVG (every period's outlines) is refused in one line before anything is drawn, a
     painted one (one period and its uses) is written."""
-    from freeform.cli import main
+    from freeform.cli.main import main
     from freeform.engine.limits import limit
 
     assert 144 * 40 * 40 > limit("periodic_circles")

@@ -9,14 +9,14 @@ import re
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
-from freeform.engine.torus import torus_hex, torus_random
+from freeform.engine.complex.torus import torus_hex, torus_random
+from freeform.engine.design.planar import build_design
 from freeform.export.png import render_image, tile_view, write_png
 from freeform.export.svg import design_svg
 from freeform.export.tile import inverse_matrix, pattern_matrix, repeat_image, tile_layout
-from freeform.look import Look
 from freeform.render.png import read_png
-from freeform.render.view import View
+from freeform.render.scene.view import View
+from freeform.render.style.look import Look
 
 
 @pytest.fixture(scope="module", params=["sheared", "hex"])
@@ -117,7 +117,7 @@ def test_svg_pattern_content_covers_its_cell(periodic) -> None:
 def test_the_design_file_records_the_tile(periodic) -> None:
     import json
 
-    from freeform.engine.designfile import encode
+    from freeform.engine.io.encode import encode
 
     tile = json.loads(encode(periodic))["packing"]["tile"]
     lay = tile_layout(periodic.structure.packing.lattice, 400)

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform.render.view import View, fit_view
+from freeform.render.scene.view import View, fit_view
 
 finite = st.floats(-1e3, 1e3, allow_nan=False)
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from shapes_helpers import L_SHAPE, star
 
-from freeform.engine.design import build_structure, evaluate
+from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
 from freeform.shapes.errors import RegionError
 from freeform.shapes.make import make_delaunay, make_points, make_region, read_points

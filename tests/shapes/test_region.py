@@ -15,7 +15,7 @@ import shapely
 from shapely.geometry import LineString, Point, Polygon
 from shapes_helpers import SHAPES, circle
 
-from freeform.engine.design import build_structure, evaluate
+from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
 from freeform.shapes.centres import Centre
 from freeform.shapes.design import pack_boundary, region_keep

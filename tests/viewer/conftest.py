@@ -86,8 +86,8 @@ def drive(display, tmp_path):
 @pytest.fixture
 def ctx() -> moderngl.Context:
     """The headless EGL context (for reference images), checked for GL errors around the test."""
-    from freeform.render.context import headless_context
     from freeform.render.errors import RenderError
+    from freeform.render.gl.context import headless_context
 
     try:
         c = headless_context()

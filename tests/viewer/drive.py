@@ -18,9 +18,9 @@ from imgui_bundle import imgui  # noqa: E402
 
 import glfw  # noqa: E402  # isort: skip
 
-from freeform.cli import build_parser  # noqa: E402
+from freeform.cli.main import build_parser  # noqa: E402
+from freeform.cli.view import app_from_args  # noqa: E402
 from freeform.viewer.app import App, Hooks  # noqa: E402
-from freeform.viewer.cli import app_from_args  # noqa: E402
 
 
 class Script:
@@ -270,7 +270,7 @@ def edit(script: Script, out: dict) -> None:
     machine), then injects its input at frames counted from there."""
     import numpy as np
 
-    from freeform.engine import edits
+    from freeform.engine.complex import edits
 
     io = imgui.get_io
     ed = lambda app: app.editor  # noqa: E731

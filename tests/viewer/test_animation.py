@@ -8,9 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from freeform.engine.errors import ParameterError
-from freeform.engine.params import Params
-from freeform.viewer.animation import (
+from freeform.engine.animation import (
     EXHIBITION_ANIMATION,
     WAVEFORMS,
     Animation,
@@ -20,6 +18,8 @@ from freeform.viewer.animation import (
     sample_motion,
     waveform,
 )
+from freeform.engine.errors import ParameterError
+from freeform.engine.params import Params
 
 
 @pytest.mark.parametrize("name", WAVEFORMS)

@@ -105,9 +105,9 @@ def test_failures_are_results_with_a_message_and_the_worker_goes_on(tmp_path):
 
 
 def test_file_params_come_from_the_file(tmp_path):
-    from freeform.engine.design import build_design
-    from freeform.engine.designfile import dumps
-    from freeform.engine.generators import delaunay
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_design
+    from freeform.engine.io.encode import dumps
 
     path = tmp_path / "d.json"
     path.write_text(dumps(build_design(delaunay(80, seed=2), Params(tau=0.71, theta_deg=63.0))))
@@ -126,7 +126,7 @@ def test_a_model_refresh_runs_on_the_worker_and_is_adopted(monkeypatch):
     structure until the result is given back, then agrees with a fresh build."""
     import numpy as np
 
-    from freeform.engine.design import build_design
+    from freeform.engine.design.planar import build_design
     from freeform.engine.tolerances import UPDATE_TOL
 
     threads = []
@@ -163,7 +163,7 @@ def test_auto_tau_reoptimisations_are_spaced_and_the_last_one_runs(monkeypatch):
     every ``refresh_gap_s``, and the newest request is the one that runs."""
     import time
 
-    from freeform.engine.generators import delaunay
+    from freeform.engine.complex.generators import delaunay
     from freeform.engine.model import Model
 
     starts = []
@@ -204,7 +204,7 @@ def test_auto_tau_in_the_worker_process_or_without_it_gives_the_in_process_field
     cannot start, in its own thread: the field is the same bit for bit either way."""
     import numpy as np
 
-    from freeform.engine.generators import delaunay
+    from freeform.engine.complex.generators import delaunay
     from freeform.engine.model import Model
     from freeform.viewer import solver as solver_mod
 

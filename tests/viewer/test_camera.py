@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from freeform.render.view import fit_view
+from freeform.render.scene.view import fit_view
 from freeform.viewer.camera import MAX_ZOOM, Camera, fit, pan, zoom_about
 
 SIZE = (640, 400)

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from viewer_support import drive_scenario
 
-from freeform.engine import edits
-from freeform.engine.design import build_design
-from freeform.engine.designfile import params_from_dict
+from freeform.engine.complex import edits
+from freeform.engine.design.planar import build_design
+from freeform.engine.io.encode import params_from_dict
 from freeform.engine.tolerances import GEOM_TOL
 
 ARGS = ["--complex", "square", "--grid", "8x8", "--size", "900x600", "--frames", "2000"]

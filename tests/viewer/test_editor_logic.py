@@ -7,10 +7,10 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from freeform.engine import edits
-from freeform.engine.generators import hex_lattice
+from freeform.engine.complex import edits
+from freeform.engine.complex.generators import hex_lattice
 from freeform.engine.model import Model
-from freeform.viewer.editor import Editor, EditTag
+from freeform.viewer.edit.editor import Editor, EditTag
 from freeform.viewer.state import AppState
 
 
@@ -74,7 +74,7 @@ def test_a_newer_edit_build_shows_while_the_latest_waits():
 def test_the_drawing_maps_onto_the_circles():
     """Every point is shown on its circle's centre, and a point inside a face maps into the
     triangle of its centres and back."""
-    from freeform.viewer.carrier import to_drawing, to_picture
+    from freeform.viewer.edit.carrier import to_drawing, to_picture
 
     app, ed = fake_app(), Editor()
     ed.start(app)

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import json
 
-from freeform.engine.complex import make_complex
-from freeform.engine.design import build_design
-from freeform.engine.designfile import complex_to_dict, dumps
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.complex.triangulation import make_complex
+from freeform.engine.design.planar import build_design
+from freeform.engine.io.encode import complex_to_dict, dumps
 
 EXHIBIT = ["--exhibition", "--windowed", "--size", "320x240", "--dt", "0.1", "--interval", "0.5"]
 DESIGN = ["--complex", "delaunay", "--points", "70"]

@@ -11,14 +11,15 @@ import threading
 import numpy as np
 import pytest
 
-from freeform.engine.design import build_design
-from freeform.engine.generators import grid_gadgets
+from freeform.engine.complex.generators import grid_gadgets
+from freeform.engine.design.planar import build_design
 from freeform.engine.model import Model
 from freeform.engine.params import Params
 from freeform.export.png import render_image
-from freeform.look import Look
-from freeform.render import compose, live, pattern, tables
-from freeform.render.view import fit_view
+from freeform.render.plane import live, pattern, tables
+from freeform.render.scene import compose
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
 from freeform.viewer.builder import Builder
 from freeform.viewer.camera import Camera
 from freeform.viewer.drawing import Picture

@@ -12,8 +12,8 @@ import pytest
 from viewer_support import read
 
 from freeform.engine.params import Params
-from freeform.look import Look
-from freeform.render.globe import GlobeView
+from freeform.render.globe.view import GlobeView
+from freeform.render.style.look import Look
 from freeform.viewer import camera as cam
 from freeform.viewer.globe import GlobeBounds, GlobeCamera, fit_bounds
 
@@ -21,14 +21,14 @@ SPHERE = ["--complex", "sphere", "--points", "60"]
 
 
 def _sphere_design(points: int = 60):
-    from freeform.engine.sphere_design import sphere_design
+    from freeform.engine.design.sphere import sphere_design
     from freeform.sources import Source, load_globe
 
     return sphere_design(load_globe(Source(complex="sphere", points=points)), Params())
 
 
 def test_the_window_shows_the_headless_render_of_the_same_view(view, tmp_path, ctx) -> None:
-    from freeform.render.globe_draw import globe_straight, render_globe
+    from freeform.render.globe.draw import globe_straight, render_globe
 
     r = view(*SPHERE, "--size", "320x240", "--no-ui", "--frames", "2", "--screenshot", "g.png")
     assert r.returncode == 0, r.stderr
@@ -78,7 +78,7 @@ def test_zoom_spin_and_fit() -> None:
 
 
 def test_fit_bounds_tell_a_globe_from_a_plane_design() -> None:
-    from freeform.engine.generators import hex_lattice
+    from freeform.engine.complex.generators import hex_lattice
     from freeform.engine.model import design_for
 
     assert isinstance(fit_bounds(_sphere_design(), Look()), GlobeBounds)
@@ -87,14 +87,14 @@ def test_fit_bounds_tell_a_globe_from_a_plane_design() -> None:
 
 
 def test_a_playlist_folder_mixes_planes_disks_and_spheres(tmp_path) -> None:
-    from freeform.engine.designfile import encode
-    from freeform.engine.generators import hex_lattice
-    from freeform.engine.hyperbolic_lattice import hyperbolic_triangulation
+    from freeform.engine.complex.generators import hex_lattice
+    from freeform.engine.complex.hyperbolic import hyperbolic_triangulation
+    from freeform.engine.complex.sphere import sphere, sphere_to_dict
+    from freeform.engine.io.encode import encode
     from freeform.engine.model import design_for
-    from freeform.engine.sphere_complex import sphere, sphere_to_dict
     from freeform.sources import Source
-    from freeform.viewer import playlist
     from freeform.viewer.builder import Builder, BuildRequest
+    from freeform.viewer.exhibition import playlist
 
     (tmp_path / "a-plane.json").write_bytes(encode(design_for(hex_lattice((6, 6)), Params())))
     disk = design_for(hyperbolic_triangulation(3), Params().with_(geometry="disk"))
@@ -120,7 +120,7 @@ def test_a_playlist_folder_mixes_planes_disks_and_spheres(tmp_path) -> None:
 def test_the_editor_refuses_a_globe_in_one_message() -> None:
     from types import SimpleNamespace
 
-    from freeform.viewer.editor import Editor
+    from freeform.viewer.edit.editor import Editor
     from freeform.viewer.state import AppState
 
     d = _sphere_design(20)
@@ -150,8 +150,8 @@ def test_the_window_shows_auto_tau_and_the_deviation_colours_of_a_globe(view, tm
     """The viewer's frame path on a globe (``engine.model`` with auto τ on the sphere, the
     globe's face colours per frame) gives the headless render of the same design."""
     from freeform.engine.model import Model
-    from freeform.render.globe_deviation import globe_face_colors
-    from freeform.render.globe_draw import globe_straight, render_globe
+    from freeform.render.globe.deviation import globe_face_colors
+    from freeform.render.globe.draw import globe_straight, render_globe
     from freeform.sources import Source, load_globe
 
     args = ("--style", "deviation", "--tau", "auto", "--size", "320x240", "--no-ui")

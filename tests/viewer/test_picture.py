@@ -9,15 +9,15 @@ import collections
 import numpy as np
 import pytest
 
-from freeform.engine import autotau
 from freeform.engine import model as model_mod
-from freeform.engine.design import build_design
-from freeform.engine.generators import grid_gadgets
+from freeform.engine.complex.generators import grid_gadgets
+from freeform.engine.design.planar import build_design
 from freeform.engine.model import Model
 from freeform.engine.params import Params
+from freeform.engine.quality import autotau
 from freeform.export.png import render_image
-from freeform.look import Look
-from freeform.render.view import fit_view
+from freeform.render.scene.view import fit_view
+from freeform.render.style.look import Look
 from freeform.viewer.camera import Camera
 from freeform.viewer.drawing import Picture
 
@@ -83,7 +83,7 @@ def test_a_flip_is_handed_on_and_the_old_structure_stays_drawn_until_it_is_back(
 
 
 def test_tau_animated_with_auto_tau_never_optimises_in_a_frame(ctx, calls):
-    from freeform.engine.generators import delaunay
+    from freeform.engine.complex.generators import delaunay
 
     m = Model(delaunay(100, seed=4), Params(tau_auto=True))
     assert calls["optimise"] == 1

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from viewer_support import SMALL, read
 
-from freeform.render.palettes import PALETTES
-from freeform.render.scene import to_uint8
+from freeform.render.scene.records import to_uint8
+from freeform.render.style.palettes import PALETTES
 
 
 def test_failed_frames_are_logged_and_recovered(drive, tmp_path):

@@ -11,8 +11,8 @@ from freeform.engine.errors import ParameterError
 from freeform.engine.params import Params
 from freeform.sources import Source
 from freeform.viewer.builder import BuildRequest, BuildResult
-from freeform.viewer.exhibition import Exhibition
-from freeform.viewer.playlist import from_folder, from_seeds, parse_seeds
+from freeform.viewer.exhibition.playlist import from_folder, from_seeds, parse_seeds
+from freeform.viewer.exhibition.schedule import Exhibition
 
 
 def result(item, ok=True):

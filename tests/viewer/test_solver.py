@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.engine.autotau import AutoTau, optimise_tau
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
 from freeform.engine.model import Model
+from freeform.engine.quality.autotau import AutoTau, optimise_tau
 from freeform.viewer.solver import ProcessSolver
 
 
@@ -32,8 +32,8 @@ def test_a_worker_that_dies_is_replaced_by_the_calling_thread(caplog):
 def test_the_spheres_objective_goes_to_the_worker_and_comes_back_the_same():
     """The viewer's builder hands a sphere's auto τ (engine.sphere_quality) to the worker too:
     its objective pickles (arrays only) and gives the in-process answer."""
-    from freeform.engine.sphere_complex import icosphere
-    from freeform.engine.sphere_quality import sphere_optimise_tau
+    from freeform.engine.complex.sphere import icosphere
+    from freeform.engine.quality.sphere import sphere_optimise_tau
 
     s = Model(icosphere(2)).structure
     here = sphere_optimise_tau(s)

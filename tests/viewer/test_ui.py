@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from viewer_support import SMALL, drive_scenario, read
 
+from freeform.engine.animation import Motion
 from freeform.engine.params import Params
-from freeform.look import Look
-from freeform.viewer.animation import Motion
+from freeform.render.style.look import Look
 from freeform.viewer.keys import THETA_STEP_DEG
 
 ARGS = [*SMALL, "--size", "640x400", "--frames", "400", "--no-vsync", "--dt", "0.05"]

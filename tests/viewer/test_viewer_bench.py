@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from freeform.bench import format_tables
-from freeform.bench.viewer import bench_viewer
+from freeform.viewer.bench.frames import bench_viewer
 
 
 def test_without_a_display_the_section_is_a_note(monkeypatch):
@@ -30,7 +30,7 @@ def test_with_a_display_it_measures_the_live_viewer(monkeypatch, display):
 
 
 def test_live_rows_cover_every_style_auto_tau_and_gadgets():
-    from freeform.bench.live import CASES, auto_tau_stall, bench_live, format_live
+    from freeform.viewer.bench.live import CASES, auto_tau_stall, bench_live, format_live
 
     rows = bench_live(quick=True, frames=3)
     assert [(r["style"], r["tau_auto"], r["gadgets"]) for r in rows] == list(CASES)

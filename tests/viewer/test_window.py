@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 from viewer_support import REPO, SMALL, read
 
-from freeform.engine.design import build_design
-from freeform.engine.generators import delaunay
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_design
 from freeform.engine.params import Params
 from freeform.export.png import render_image
-from freeform.look import Look
-from freeform.render.palettes import PALETTES
-from freeform.render.scene import to_uint8
+from freeform.render.scene.records import to_uint8
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import PALETTES
 
 SIZE = ["--size", "320x240", "--no-ui"]
 

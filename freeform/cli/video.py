@@ -1,0 +1,124 @@
+"""The ``freeform video`` command: its flags and what it runs (the rendering is
+:mod:`freeform.export.video.loop`). Kept apart so that the renderer never imports the command line."""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from freeform.engine.errors import ParameterError
+from freeform.export.video.encoders import check_encoder
+from freeform.export.video.loop import loop_animation, write_video
+
+
+def add_command(subparsers, design_options, look_options) -> None:
+    """Add the ``video`` subcommand (called by ``freeform.cli.main`` through ``COMMAND_MODULES``)."""
+    v = subparsers.add_parser(
+        "video",
+        parents=[design_options],
+        help="render the τ/θ animation as a seamless loop (MP4, GIF, WebP)",
+        description="Render the viewer's τ/θ animation headlessly (EGL) as a loop of S seconds "
+        "whose frame after the last is its first. MP4 needs imageio-ffmpeg, GIF and WebP need "
+        "Pillow.",
+    )
+    v.add_argument("-o", "--output", required=True, metavar="FILE.mp4|FILE.gif|FILE.webp")
+    v.add_argument("--seconds", type=float, default=10.0, metavar="S", help="loop length (10)")
+    v.add_argument("--fps", type=float, default=30.0, metavar="F", help="frames per second (30)")
+    v.add_argument("--size", default="1280x720", metavar="WxH", help="frame size (1280x720)")
+    v.add_argument(
+        "--crf", type=int, default=20, metavar="Q", help="MP4 quality, 0 (lossless) to 51 (20)"
+    )
+    v.add_argument(
+        "--view",
+        default=None,
+        metavar="LON,LAT",
+        help="a globe (a sphere complex; any other design lifted onto the sphere): the point "
+        "facing the eye at the start, in degrees (30,20); it turns once per loop",
+    )
+    look_options(v)
+    a = v.add_argument_group(
+        "animation (as the viewer's, θ in degrees; each sweep's period is made a whole "
+        "fraction of the loop)"
+    )
+    a.add_argument("--tau-range", metavar="A:B", help="τ sweep (0.7:0.9)")
+    a.add_argument("--theta-range", metavar="A:B", help="θ sweep in degrees (62:80)")
+    a.add_argument(
+        "--tau-sweeps",
+        type=int,
+        metavar="N",
+        help="τ sweeps out and back per loop (default: nearest to S/17 s, at least 1)",
+    )
+    a.add_argument(
+        "--theta-sweeps",
+        type=int,
+        metavar="N",
+        help="θ sweeps per loop (default: nearest to S/23 s, at least 1)",
+    )
+    a.add_argument("--waveform", choices=("sine", "smooth"), help="shape of both sweeps (sine)")
+    a.add_argument("--still", choices=("tau", "theta"), help="keep this one still")
+    v.set_defaults(func=cmd_video)
+
+
+def cmd_video(a) -> int:
+    from freeform.cli.main import _summary, design_from_args, look_for_design, look_from_args
+    from freeform.cli.values import parse_size
+    from freeform.cli.view import animation_from_args
+    from freeform.engine.pattern.fallbacks import warn_fallbacks
+
+    out = Path(a.output)
+    size = parse_size(a.size)
+    check_encoder(out, size)  # before the design is built: a missing encoder fails at once
+    if not (0 <= a.crf <= 51):
+        raise ParameterError(f"--crf must be between 0 and 51 (got {a.crf})")
+    look = look_from_args(a)
+    a.tau_period = a.theta_period = None  # the loop sets the periods
+    anim = animation_from_args(a, exhibition=False)
+    sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
+    anim = loop_animation(anim, a.seconds, sweeps)
+    from freeform.cli.main import source_from_args
+    from freeform.cli.render_globe import wants_globe
+
+    if wants_globe(a, source_from_args(a)):  # a sphere complex, or --view: a turning globe
+        return _globe_video(a, out, size, look, anim)
+    d = design_from_args(a)
+    look = look_for_design(look, a, d)
+    anim = _auto_tau_still(d, anim)
+    from freeform.sources import Source
+
+    seed = a.seed if a.seed is not None else Source().seed  # the viewer's phases for the seed
+    stats = write_video(out, d, look, anim, seed, a.seconds, a.fps, size, crf=a.crf, progress=None)
+    print(
+        f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
+        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {_summary(d)}"
+    )
+    warn_fallbacks(d)  # at the design's own parameters (the loop sweeps around them)
+    return 0
+
+
+def _auto_tau_still(d, anim):
+    """The loop's animation for design ``d``: with auto τ, τ does not move (one optimised τ
+    field; a moving start would re-optimise every frame), with a note saying so."""
+    if d.params.tau_auto and anim.tau.enabled:
+        anim = replace(anim, tau=replace(anim.tau, enabled=False))
+        print("freeform: note: --tau auto keeps the optimised per-circle τ; only θ moves",
+              file=sys.stderr)  # fmt: skip
+    return anim
+
+
+def _globe_video(a, out: Path, size, look, anim) -> int:
+    from freeform.cli.main import design_from_args, params_from_args, source_from_args
+    from freeform.cli.render_globe import globe_design_from_args, view_from_args
+    from freeform.export.video.globe import write_globe_video
+    from freeform.sources import Source
+
+    d = globe_design_from_args(a, source_from_args(a), design_from_args, params_from_args)
+    anim = _auto_tau_still(d, anim)
+    seed = a.seed if a.seed is not None else Source().seed
+    view = view_from_args(a, size)
+    stats = write_globe_video(out, d, look, anim, seed, a.seconds, a.fps, view, crf=a.crf)
+    print(
+        f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
+        f"{size[0]}x{size[1]}, a globe turning once, in {stats['total_s']:.1f} s"
+    )
+    return 0

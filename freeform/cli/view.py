@@ -1,0 +1,270 @@
+"""``freeform view``: the live viewer and the exhibition mode on the command line.
+
+    freeform view [design options] [appearance options] [--animate] [--fullscreen]
+                  [--exhibition [--interval S] [--playlist FOLDER | --seeds A:B]]
+                  [--frames N] [--screenshot FILE]
+
+``--frames N`` renders N frames showing the design (after it is built) and exits; with
+``--screenshot FILE`` the last frame's window contents are written to FILE (also on a normal
+quit). ``--dt S`` makes the animation clock advance S seconds per frame instead of real time, so
+a scripted run is the same on every machine. Exit status: 0, or 2 with a one-line message for a
+bad option, a design that cannot be built, or no display.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import logging.handlers
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from freeform.engine.errors import ParameterError, show
+from freeform.engine.limits import check, limit
+
+
+def _range(text: str, flag: str) -> tuple[float, float]:
+    try:
+        a, b = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise ParameterError(f"{flag}: expected A:B such as 0.7:0.9 (got {show(text)})") from None
+    return a, b
+
+
+def _check_seeds(text: str) -> None:
+    """--seeds A:B against the seed range and the playlist limit, before the list is made."""
+    parts = text.split(":", 1) if ":" in text else text.split(",")
+    try:
+        nums = [int(p) for p in parts if p.strip() and len(p.strip()) <= 20]
+    except ValueError:
+        return  # playlist.parse_seeds names the problem
+    if any(not 0 <= n <= limit("seed") for n in nums):
+        raise ParameterError(f"--seeds: seeds are between 0 and {int(limit('seed'))}")
+    if ":" in text and len(nums) == 2:
+        check("playlist", nums[1] - nums[0] + 1, f"--seeds {text}")
+
+
+def add_command(subparsers, design_options: argparse.ArgumentParser, look_options) -> None:
+    """Add the ``view`` subcommand (called by ``freeform.cli.main`` through ``COMMAND_MODULES``)."""
+    v = subparsers.add_parser(
+        "view",
+        parents=[design_options],
+        help="the live viewer (window, panel, animation, exhibition mode)",
+        description="Show a design in a window with a control panel; animate τ and θ; run a "
+        "full-screen exhibition. Press F1 in the window for the keys.",
+    )
+    look_options(v)
+    w = v.add_argument_group("window")
+    w.add_argument("--size", default="1280x720", metavar="WxH", help="window size (1280x720)")
+    w.add_argument("--fullscreen", action="store_true", help="start full screen")
+    w.add_argument("--monitor", type=int, default=0, help="monitor for full screen (0: primary)")
+    w.add_argument("--no-vsync", action="store_true", help="do not wait for the display")
+    w.add_argument("--no-ui", action="store_true", help="start with the panel hidden (H shows it)")
+    w.add_argument(
+        "--edit", action="store_true", help="start in edit mode (E: points, gadgets, tuning)"
+    )
+    w.add_argument(
+        "--samples",
+        type=int,
+        default=None,
+        help="multisampling of the picture (default: 4 for filled faces, as `render`; 0: off)",
+    )
+    from freeform.engine.animation import EXHIBITION_ANIMATION, WAVEFORMS, Animation
+
+    # defaults shown from the records themselves (engine/animation.py), not repeated here
+    live, gallery = Animation(), EXHIBITION_ANIMATION
+
+    def rng(m) -> str:
+        return f"{m.lo:g}:{m.hi:g}"
+
+    a = v.add_argument_group(
+        f"animation (θ in degrees; an exhibition moves slower: τ {rng(gallery.tau)} in "
+        f"{gallery.tau.period_s:g} s, θ {rng(gallery.theta_deg)} in "
+        f"{gallery.theta_deg.period_s:g} s)"
+    )
+    a.add_argument("--animate", action="store_true", help="animate τ and θ from the start")
+    a.add_argument("--tau-range", metavar="A:B", help=f"τ sweep ({rng(live.tau)})")
+    a.add_argument(
+        "--theta-range", metavar="A:B", help=f"θ sweep in degrees ({rng(live.theta_deg)})"
+    )
+    a.add_argument(
+        "--tau-period",
+        type=float,
+        metavar="S",
+        help=f"seconds per τ sweep ({live.tau.period_s:g})",
+    )
+    a.add_argument(
+        "--theta-period",
+        type=float,
+        metavar="S",
+        help=f"seconds per θ sweep ({live.theta_deg.period_s:g})",
+    )
+    a.add_argument(
+        "--waveform", choices=WAVEFORMS, help=f"shape of both sweeps ({live.tau.waveform})"
+    )
+    a.add_argument("--still", choices=("tau", "theta"), help="keep this one still")
+    e = v.add_argument_group("exhibition")
+    e.add_argument(
+        "--exhibition", action="store_true", help="full screen, no panel or cursor, a playlist"
+    )
+    e.add_argument(
+        "--interval",
+        type=float,
+        default=60.0,
+        metavar="S",
+        help="seconds each design is shown (60)",
+    )
+    e.add_argument(
+        "--fade", type=float, default=None, metavar="S", help="cross-fade (2 s, at most interval/3)"
+    )
+    e.add_argument("--playlist", metavar="FOLDER", help="show the .json design files of FOLDER")
+    e.add_argument(
+        "--seeds",
+        metavar="A:B|A:|LIST",
+        help="generated designs (the design options' generator) with these seeds "
+        "(default: from --seed on, forever)",
+    )
+    e.add_argument("--windowed", action="store_true", help="exhibition in a window (testing)")
+    e.add_argument("--log", metavar="FILE", help="also log to FILE (rotated at 1 MiB)")
+    s = v.add_argument_group("scripted runs")
+    s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
+    s.add_argument("--screenshot", metavar="FILE.png", help="write the last frame to FILE")
+    s.add_argument("--dt", type=float, metavar="S", help="clock step per frame (default: real)")
+    s.add_argument("--memory-log", type=float, default=600.0, metavar="S", help=argparse.SUPPRESS)
+    v.set_defaults(func=cmd_view)
+
+
+def _setup_logging(path: str | None) -> None:
+    log = logging.getLogger("freeform.viewer")
+    log.setLevel(logging.INFO)
+    if not any(getattr(h, "_freeform", False) for h in log.handlers):
+        h = logging.StreamHandler(sys.stderr)
+        h.setFormatter(logging.Formatter("freeform: %(message)s"))
+        h._freeform = True  # type: ignore[attr-defined]
+        log.addHandler(h)
+    if path:
+        try:
+            fh = logging.handlers.RotatingFileHandler(path, maxBytes=2**20, backupCount=3)
+        except OSError as e:
+            raise ParameterError(f"--log {path}: cannot write: {e.strerror}") from None
+        fh.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+        log.addHandler(fh)
+    log.propagate = False
+
+
+def animation_from_args(a: argparse.Namespace, exhibition: bool):
+    """The animation: defaults (slower in an exhibition), then the flags given."""
+    from freeform.engine.animation import EXHIBITION_ANIMATION, Animation
+
+    anim = EXHIBITION_ANIMATION if exhibition else Animation()
+    for name, flag in (("tau", "tau"), ("theta_deg", "theta")):
+        m = getattr(anim, name)
+        rng = getattr(a, f"{flag}_range")
+        if rng is not None:
+            lo, hi = _range(rng, f"--{flag}-range")
+            m = replace(m, lo=lo, hi=hi)
+        period = getattr(a, f"{flag}_period")
+        if period is not None:
+            m = replace(m, period_s=period)
+        if a.waveform:
+            m = replace(m, waveform=a.waveform)
+        if a.still == flag:
+            m = replace(m, enabled=False)
+        anim = replace(anim, **{name: m})
+    return anim.validated()
+
+
+def cmd_view(a: argparse.Namespace) -> int:
+    return app_from_args(a).run()
+
+
+def app_from_args(a: argparse.Namespace):
+    """The viewer application the parsed ``view`` options describe (not yet running)."""
+    from freeform.cli.main import look_from_args, params_from_args, source_from_args
+    from freeform.cli.values import parse_size
+    from freeform.engine.io.atomic import check_output
+    from freeform.sources import load_any as load  # a sphere complex too: a globe
+
+    if a.screenshot:
+        check_output(a.screenshot, "--screenshot")
+    if a.log and Path(a.log).is_dir():
+        raise ParameterError(f"--log {a.log}: is a directory; give a file name")
+    _setup_logging(a.log)
+    size = parse_size(a.size)
+    if a.frames is not None and a.frames < 1:
+        raise ParameterError(f"--frames must be at least 1 (got {show(a.frames, 40)})")
+    if a.dt is not None and not (0.0 <= a.dt <= 60.0):
+        raise ParameterError(f"--dt must be between 0 and 60 seconds (got {a.dt:g})")
+    if not 0 < a.interval <= 1e7:
+        raise ParameterError(f"--interval must be positive, at most 1e7 s (got {a.interval:g})")
+    if a.fade is not None and not 0 <= a.fade <= a.interval:
+        raise ParameterError(f"--fade must be between 0 and the interval (got {a.fade:g})")
+    if not 0 <= a.monitor <= 64:
+        raise ParameterError(f"--monitor must be between 0 and 64 (got {show(a.monitor, 40)})")
+    if a.samples is not None and not 0 <= a.samples <= 16:
+        raise ParameterError(f"--samples must be between 0 and 16 (got {show(a.samples, 40)})")
+    if a.seeds:
+        _check_seeds(a.seeds)
+    if (a.playlist or a.seeds) and not a.exhibition:
+        raise ParameterError("--playlist and --seeds need --exhibition")
+    if a.playlist and a.seeds:
+        raise ParameterError("give --playlist or --seeds, not both")
+    look = look_from_args(a)
+    source = source_from_args(a)
+    anim = animation_from_args(a, a.exhibition)
+
+    from freeform.viewer.app import App, Options
+    from freeform.viewer.builder import BuildRequest
+    from freeform.viewer.state import AppState
+
+    state = AppState(source=source, look=look, animation=anim, animate=a.animate)
+    state.show_ui = not (a.no_ui or a.exhibition)
+    if getattr(a, "edit", False):
+        if a.exhibition:
+            raise ParameterError("--edit and --exhibition do not go together")
+        state.editing = True  # the editor starts on the first design (viewer/edit/editor.py)
+    state.fullscreen = a.fullscreen or (a.exhibition and not a.windowed)
+    opt = Options(
+        size=size,
+        monitor=a.monitor,
+        vsync=not a.no_vsync,
+        frames=a.frames,
+        screenshot=a.screenshot,
+        dt=a.dt,
+        memory_log_s=a.memory_log,
+        samples=a.samples,
+    )
+    initial = None
+    if a.exhibition:
+        from freeform.viewer.exhibition import playlist
+        from freeform.viewer.exhibition.schedule import Exhibition
+
+        if a.playlist:
+            items = playlist.from_folder(a.playlist, source)
+        else:
+            seeds = playlist.parse_seeds(a.seeds) if a.seeds else None
+            if source.is_file:
+                raise ParameterError("--exhibition with a file: use --playlist FOLDER")
+            items = playlist.from_seeds(source, seeds)
+        fade = a.fade if a.fade is not None else min(2.0, a.interval / 3)
+        state.params = params_from_args(a, {})
+        state.animate = True
+        opt.exhibition = Exhibition(items, a.interval, max(fade, 0.0))
+        opt.title = "freeform exhibition"
+    else:
+        cx, stored = load(source)  # quick; a bad file or option fails here, before a window
+        state.params = params_from_args(a, stored)
+        state.look = _look_for(state.look, a, state.params.geometry)
+        initial = BuildRequest(source, state.params, complex=cx)
+    return App(state, opt, initial)
+
+
+def _look_for(look, a: argparse.Namespace, geometry: str):
+    """The look with the geometry's defaults for flags not given (look.look_for_geometry:
+    the disk's local band widths)."""
+    from freeform.cli.flags import values
+    from freeform.cli.main import LOOK_FLAGS
+    from freeform.render.style.look import Look, look_for_geometry
+
+    return look_for_geometry(look, geometry, values(Look, a, LOOK_FLAGS))

@@ -1,0 +1,481 @@
+"""Edits of a design by hand (issue 11 item 7): the edited state as a frozen record, and the
+pure operations on it that the viewer's editor (``viewer/edit/editor.py``) turns input into.
+
+An :class:`Edited` record holds what the artist controls: the points (the complex's own
+drawing), its faces (the edited complex's, or None: the Delaunay triangulation of the points),
+the keep mask, the square and bowtie gadget marks and the per-rosette tuning
+(:mod:`freeform.engine.pattern.tuning`). Every operation returns a new record; :func:`to_complex` validates it
+(``make_complex``: orientation, gadget placement, ...) and is what a refused edit fails in.
+:class:`History` is a stack of records: undo and redo move along it.
+
+Faces. A complex whose faces are the Delaunay triangulation of its points (the generators',
+``--complex points``) is edited in *Delaunay mode* (``faces`` None): every edit triangulates the
+points afresh, so a dragged point flips edges as it goes. A hand-made complex keeps its
+combinatorics wherever an edit does not reach:
+
+- moving a point keeps the faces while every face stays counter-clockwise (a move that folds
+  one falls back to the Delaunay triangulation of the points);
+- a point added inside the complex is inserted locally (Bowyer–Watson: the faces around it
+  whose circumcircles contain it are replaced by a fan to the new point, so a Delaunay
+  complex stays Delaunay); a point outside it triangulates everything afresh (Delaunay);
+- deleting an interior point re-triangulates the polygon of its neighbours (ear clipping,
+  fattest ear first); deleting a boundary point drops its faces.
+
+Deleting a point renumbers the vertices after it; marks and tuning follow their vertices (a
+mark on the deleted point goes with it).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from scipy.spatial import Delaunay, QhullError
+
+from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
+from freeform.engine.errors import FreeformError
+from freeform.engine.pattern.tuning import Tuning, check_entry, make_tuning, with_entry
+from freeform.engine.records import frozen
+
+#: a point closer than this fraction of the median edge length to another is "on top of it"
+MIN_GAP = 0.05
+#: undo steps kept (the issue asks for at least 100)
+HISTORY_LIMIT = 200
+
+
+class EditError(FreeformError):
+    """An edit that cannot be made (names the point, edge or vertex); the record is unchanged."""
+
+
+@dataclass(frozen=True, eq=False)
+class Edited:
+    """The hand-edited design.
+
+    points : (n, 2) float64         the complex's drawing (world units)
+    faces  : (F, 3) int64 or None   the edited complex's faces, or None: Delaunay of ``points``
+    keep   : (n,) bool or None      the artist's keep mask (None: every circle may be kept)
+    square : (s,) int64             vertices marked with a square gadget
+    bowtie : (b, 2) int64           edges marked with a bowtie gadget
+    tuning : Tuning or None         per-rosette τ, α, colour
+    """
+
+    points: np.ndarray
+    faces: np.ndarray | None = None
+    keep: np.ndarray | None = None
+    square: np.ndarray = field(default_factory=lambda: frozen(np.zeros(0, np.int64)))
+    bowtie: np.ndarray = field(default_factory=lambda: frozen(np.zeros((0, 2), np.int64)))
+    tuning: Tuning | None = None
+
+    @property
+    def n(self) -> int:
+        return len(self.points)
+
+    def __eq__(self, other) -> bool:
+        """Same points, faces (or both Delaunay), keep mask, marks and tuning."""
+        if not isinstance(other, Edited):
+            return NotImplemented
+
+        def same(a, b):
+            return (a is None and b is None) or (
+                a is not None and b is not None and np.array_equal(a, b)
+            )
+
+        return (
+            np.array_equal(self.points, other.points)
+            and same(self.faces, other.faces)
+            and same(self.keep, other.keep)
+            and np.array_equal(np.sort(self.square), np.sort(other.square))
+            and np.array_equal(_edge_set(self.bowtie), _edge_set(other.bowtie))
+            and (self.tuning or None) == (other.tuning or None)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+def _edge_set(e: np.ndarray) -> np.ndarray:
+    e = np.sort(np.asarray(e, np.int64).reshape(-1, 2), axis=1)
+    return e[np.lexsort((e[:, 1], e[:, 0]))]
+
+
+def from_complex(cx: Complex, coords: np.ndarray | None = None) -> Edited:
+    """The record of a complex (its drawing, or ``coords`` (V, 2) where it has none)."""
+    if cx.torus:
+        raise EditError("a torus cannot be edited by hand (its drawing is periodic)")
+    pts = cx.vertices if cx.vertices is not None else coords
+    if pts is None:
+        raise EditError("this complex has no coordinates to edit")
+    pts = frozen(pts, np.float64)
+    faces = None if is_delaunay(pts, cx.faces) else frozen(cx.faces, np.int64)
+    return Edited(
+        points=pts,
+        faces=faces,
+        keep=None if cx.keep is None else frozen(cx.keep, bool),
+        square=frozen(cx.gadgets.square, np.int64),
+        bowtie=frozen(cx.gadgets.bowtie, np.int64),
+        tuning=cx.tuning,
+    )
+
+
+def is_delaunay(points: np.ndarray, faces: np.ndarray) -> bool:
+    """Whether ``faces`` are the Delaunay triangulation of ``points`` (as sets of triangles;
+    co-circular points may be split either way, and then count as not Delaunay)."""
+    try:
+        d = Delaunay(points).simplices
+    except (QhullError, ValueError):
+        return False
+    if len(d) != len(faces):
+        return False
+    a = np.sort(np.asarray(faces, np.int64), axis=1)
+    b = np.sort(d.astype(np.int64), axis=1)
+    a, b = a[np.lexsort(a.T[::-1])], b[np.lexsort(b.T[::-1])]
+    return bool(np.array_equal(a, b))
+
+
+def triangulate(e: Edited) -> np.ndarray:
+    """(F, 3) the record's faces: its own, or the Delaunay triangulation of its points."""
+    if e.faces is not None:
+        return e.faces
+    if e.n < 3:
+        raise EditError(f"{e.n} points cannot be triangulated (3 at least)")
+    try:
+        return np.asarray(Delaunay(e.points).simplices, np.int64)
+    except (QhullError, ValueError):
+        raise EditError("the points cannot be triangulated (all on one line?)") from None
+
+
+def to_complex(e: Edited, source: str = "") -> Complex:
+    """The validated complex of a record (raises :class:`ComplexError` or :class:`EditError`
+    naming what is wrong)."""
+    gad = Gadgets(square=frozen(e.square, np.int64), bowtie=frozen(e.bowtie, np.int64))
+    cx = make_complex(triangulate(e), e.points, keep=e.keep, gadgets=gad, source=source)
+    if e.tuning is not None:
+        bad = [int(v) for v in e.tuning.vertex if cx.topology.boundary[v]]
+        if bad:
+            raise EditError(f"vertex {bad[0]} is on the boundary: it has no rosette to tune")
+        cx = replace(cx, tuning=e.tuning)
+    return cx
+
+
+# ----------------------------------------------------------------------------- operations
+
+
+def spacing(e: Edited) -> float:
+    """The median edge length of the record's triangulation (1 for fewer than 3 points)."""
+    if e.n < 3:
+        return 1.0
+    try:
+        f = triangulate(e)
+    except EditError:
+        return 1.0
+    z = e.points[f]
+    d = np.linalg.norm(z - np.roll(z, 1, axis=1), axis=2)
+    return float(np.median(d)) if d.size else 1.0
+
+
+def _check_gap(e: Edited, xy, skip: int = -1, gap: float | None = None) -> None:
+    if e.n == 0:
+        return
+    d = np.linalg.norm(e.points - np.asarray(xy, np.float64), axis=1)
+    if skip >= 0:
+        d[skip] = np.inf
+    v = int(np.argmin(d))
+    if d[v] < MIN_GAP * (spacing(e) if gap is None else gap):
+        raise EditError(f"({xy[0]:.4g}, {xy[1]:.4g}) is on top of point {v}")
+
+
+def _check_vertex(e: Edited, v: int) -> int:
+    v = int(v)
+    if not 0 <= v < e.n:
+        raise EditError(f"no point {v} (there are {e.n})")
+    return v
+
+
+def add_point(e: Edited, xy, gap: float | None = None) -> Edited:
+    """A new point at ``xy`` (the last vertex); the faces become Delaunay. ``gap``: the
+    spacing the "on top of another point" check uses (default :func:`spacing`)."""
+    xy = np.asarray(xy, np.float64).reshape(2)
+    if not np.isfinite(xy).all():
+        raise EditError("a point needs finite coordinates")
+    _check_gap(e, xy, gap=gap)
+    keep = None if e.keep is None else frozen(np.append(e.keep, True))
+    pts = np.vstack([e.points, xy])
+    faces = None if e.faces is None else _insert(pts, e.faces, e.n)
+    return replace(e, points=frozen(pts), faces=faces, keep=keep)
+
+
+def move_point(e: Edited, v: int, xy, gap: float | None = None) -> Edited:
+    """Point ``v`` moved to ``xy``; the faces stay while none folds over (``gap``: as for
+    :func:`add_point`; a drag passes the spacing at its start)."""
+    v = _check_vertex(e, v)
+    xy = np.asarray(xy, np.float64).reshape(2)
+    if not np.isfinite(xy).all():
+        raise EditError("a point needs finite coordinates")
+    _check_gap(e, xy, skip=v, gap=gap)
+    pts = np.array(e.points)
+    pts[v] = xy
+    faces = e.faces
+    if faces is not None:
+        z = pts[faces]
+        a, b = z[:, 1] - z[:, 0], z[:, 2] - z[:, 0]
+        area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+        if not ((area > 0).all() or (area < 0).all()):
+            faces = None  # a face folded over: triangulate afresh
+    return replace(e, points=frozen(pts), faces=faces)
+
+
+def delete_point(e: Edited, v: int) -> Edited:
+    """Point ``v`` removed; later vertices move down by one, marks and tuning follow."""
+    v = _check_vertex(e, v)
+    if e.n <= 3:
+        raise EditError("a design needs at least 3 points")
+    new = np.arange(e.n) - (np.arange(e.n) > v)
+    new[v] = -1
+    sq = new[e.square]
+    bt = new[e.bowtie] if len(e.bowtie) else e.bowtie
+    if len(bt):
+        bt = bt[(bt >= 0).all(axis=1)]
+    faces = None
+    if e.faces is not None:
+        local = _remove(e.points, e.faces, v)
+        if local is not None:
+            faces = frozen(new[local], np.int64)
+            try:  # a boundary point's faces dropped may pinch the disk: then Delaunay
+                make_complex(faces, np.delete(e.points, v, axis=0))
+            except FreeformError:
+                faces = None
+    tuning = None
+    if e.tuning is not None:
+        tuning = make_tuning(
+            {int(new[w]): ent for w, ent in e.tuning.entries().items() if new[w] >= 0}
+        )
+    return replace(
+        e,
+        points=frozen(np.delete(e.points, v, axis=0)),
+        faces=faces,
+        keep=None if e.keep is None else frozen(np.delete(e.keep, v)),
+        square=frozen(sq[sq >= 0], np.int64),
+        bowtie=frozen(np.asarray(bt, np.int64).reshape(-1, 2)),
+        tuning=tuning,
+    )
+
+
+def _ccw(pts: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Faces turned counter-clockwise, and their signed doubled areas."""
+    z = pts[faces]
+    a, b = z[:, 1] - z[:, 0], z[:, 2] - z[:, 0]
+    area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    f = np.where((area < 0)[:, None], faces[:, [0, 2, 1]], faces)
+    return f
+
+
+def _area2(pts, f) -> np.ndarray:
+    z = pts[f]
+    a, b = z[..., 1, :] - z[..., 0, :], z[..., 2, :] - z[..., 0, :]
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _insert(pts: np.ndarray, faces: np.ndarray, p: int) -> np.ndarray | None:
+    """Faces with point ``p`` (the last of ``pts``) inserted by Bowyer–Watson, or None where
+    it lies outside every face (the caller triangulates afresh)."""
+    f = _ccw(pts, np.asarray(faces, np.int64))
+    q = pts[p]
+    z = pts[f]
+    # inside (or on) a face: all three edge cross products non-negative
+    e0, e1 = z, np.roll(z, -1, axis=1)
+    side = (e1[..., 0] - e0[..., 0]) * (q[1] - e0[..., 1]) - (e1[..., 1] - e0[..., 1]) * (
+        q[0] - e0[..., 0]
+    )
+    inside = np.flatnonzero((side >= 0).all(axis=1))
+    if not len(inside):
+        return None
+    # the incircle determinant (positive: q inside the circumcircle of a ccw face)
+    d = z - q
+    m = np.concatenate([d, (d**2).sum(axis=2, keepdims=True)], axis=2)
+    incircle = np.linalg.det(m) > 0
+    # the cavity: faces reached from the containing one through shared edges, q in their
+    # circumcircles
+    half = {}
+    for i, (a, b, c) in enumerate(f.tolist()):
+        half[(a, b)] = half[(b, c)] = half[(c, a)] = i
+    cavity, todo = {int(inside[0])}, [int(inside[0])]
+    while todo:
+        i = todo.pop()
+        a, b, c = f[i].tolist()
+        for x, y in ((a, b), (b, c), (c, a)):
+            j = half.get((y, x))
+            if j is not None and j not in cavity and incircle[j]:
+                cavity.add(j)
+                todo.append(j)
+    rim = []
+    for i in cavity:
+        a, b, c = f[i].tolist()
+        for x, y in ((a, b), (b, c), (c, a)):
+            if half.get((y, x)) not in cavity:
+                rim.append((x, y, p))
+    new = np.array(rim, np.int64)
+    if (_area2(pts, new) <= 0).any():
+        return None  # the cavity is not star-shaped from q (a non-Delaunay complex)
+    keep = np.ones(len(f), bool)
+    keep[list(cavity)] = False
+    return frozen(np.vstack([f[keep], new]))
+
+
+def _remove(pts: np.ndarray, faces: np.ndarray, v: int) -> np.ndarray | None:
+    """Faces without vertex ``v`` (old numbering): an interior vertex's hole ear-clipped, a
+    boundary vertex's faces dropped; None where that fails (the caller triangulates afresh)."""
+    f = _ccw(pts, np.asarray(faces, np.int64))
+    at = (f == v).any(axis=1)
+    rest = f[~at]
+    nxt = {}
+    for a, b, c in f[at].tolist():
+        # rotate to (v, x, y): the link edge x → y runs counter-clockwise round v
+        x, y = (b, c) if a == v else (c, a) if b == v else (a, b)
+        nxt[x] = y
+    if set(nxt) != set(nxt.values()):
+        return frozen(rest) if len(rest) else None  # boundary: the hole opens to the outside
+    ring, x = [], next(iter(nxt))
+    for _ in range(len(nxt)):
+        ring.append(x)
+        x = nxt[x]
+    if x != ring[0] or len(ring) != len(nxt):
+        return None
+    tris = []
+    while len(ring) > 3:
+        best, score = -1, -np.inf
+        k = len(ring)
+        for i in range(k):
+            a, b, c = ring[i - 1], ring[i], ring[(i + 1) % k]
+            tri = np.array([a, b, c])
+            if _area2(pts, tri) <= 0:
+                continue
+            others = [w for w in ring if w not in (a, b, c)]
+            if others:
+                tq = pts[tri]
+                o = pts[others]
+                s = [
+                    (tq[(j + 1) % 3, 0] - tq[j, 0]) * (o[:, 1] - tq[j, 1])
+                    - (tq[(j + 1) % 3, 1] - tq[j, 1]) * (o[:, 0] - tq[j, 0])
+                    for j in range(3)
+                ]
+                if ((s[0] >= 0) & (s[1] >= 0) & (s[2] >= 0)).any():
+                    continue  # another ring point inside: not an ear
+            sides = np.linalg.norm(pts[tri] - pts[np.roll(tri, 1)], axis=1)
+            fat = _area2(pts, tri) / max(float((sides**2).sum()), 1e-300)
+            if fat > score:
+                best, score = i, fat
+        if best < 0:
+            return None
+        k = len(ring)
+        tris.append((ring[best - 1], ring[best], ring[(best + 1) % k]))
+        ring.pop(best)
+    tris.append(tuple(ring))
+    return frozen(np.vstack([rest, np.array(tris, np.int64)]))
+
+
+def set_kept(e: Edited, v: int, kept: bool) -> Edited:
+    """Keep (True) or drop (False) the rosette of circle ``v`` (the keep mask)."""
+    v = _check_vertex(e, v)
+    keep = np.ones(e.n, bool) if e.keep is None else np.array(e.keep)
+    keep[v] = bool(kept)
+    return replace(e, keep=frozen(keep))
+
+
+def toggle_square(e: Edited, v: int) -> Edited:
+    """Mark a square gadget at vertex ``v``, or remove its mark."""
+    v = _check_vertex(e, v)
+    sq = e.square
+    sq = sq[sq != v] if (sq == v).any() else np.append(sq, v)
+    return replace(e, square=frozen(sq, np.int64))
+
+
+def toggle_bowtie(e: Edited, a: int, b: int) -> Edited:
+    """Mark a bowtie gadget at edge (a, b), or remove its mark."""
+    a, b = _check_vertex(e, a), _check_vertex(e, b)
+    bt = np.asarray(e.bowtie, np.int64).reshape(-1, 2)
+    hit = ((bt[:, 0] == a) & (bt[:, 1] == b)) | ((bt[:, 0] == b) & (bt[:, 1] == a))
+    bt = bt[~hit] if hit.any() else np.vstack([bt, [a, b]])
+    return replace(e, bowtie=frozen(bt, np.int64))
+
+
+def tune(e: Edited, v: int, entry: dict[str, Any]) -> Edited:
+    """Circle ``v``'s τ, α and colour set to ``entry`` (checked like the file's; empty:
+    untuned)."""
+    v = _check_vertex(e, v)
+    try:
+        entry = check_entry(v, entry, f"rosette {v}")
+    except ValueError as err:
+        raise EditError(str(err)) from None
+    return replace(e, tuning=with_entry(e.tuning, v, entry))
+
+
+def nearest_vertex(e: Edited, xy) -> tuple[int, float]:
+    """(vertex, distance) of the point nearest ``xy`` (-1, inf without points)."""
+    if e.n == 0:
+        return -1, float("inf")
+    d = np.linalg.norm(e.points - np.asarray(xy, np.float64), axis=1)
+    v = int(np.argmin(d))
+    return v, float(d[v])
+
+
+def nearest_edge(cx: Complex, xy) -> tuple[int, int, float]:
+    """(a, b, distance) of the edge of ``cx`` whose midpoint is nearest ``xy``."""
+    ed = cx.topology.edges
+    mid = cx.vertices[ed].mean(axis=1)
+    d = np.linalg.norm(mid - np.asarray(xy, np.float64), axis=1)
+    i = int(np.argmin(d))
+    return int(ed[i, 0]), int(ed[i, 1]), float(d[i])
+
+
+# ----------------------------------------------------------------------------- history
+
+
+@dataclass(frozen=True, eq=False)
+class History:
+    """Records done (the last is the current one) and undone (the last is redone first)."""
+
+    done: tuple[Edited, ...]
+    undone: tuple[Edited, ...] = ()
+    limit: int = HISTORY_LIMIT
+
+    @property
+    def current(self) -> Edited:
+        return self.done[-1]
+
+    def push(self, e: Edited) -> History:
+        """A new current record; what was undone is forgotten."""
+        done = (self.done + (e,))[-(self.limit + 1) :]
+        return History(done, (), self.limit)
+
+    def undo(self) -> History:
+        if len(self.done) <= 1:
+            raise EditError("nothing to undo")
+        return History(self.done[:-1], self.undone + (self.done[-1],), self.limit)
+
+    def redo(self) -> History:
+        if not self.undone:
+            raise EditError("nothing to redo")
+        return History(self.done + (self.undone[-1],), self.undone[:-1], self.limit)
+
+
+# ----------------------------------------------------------------------------- files
+
+
+def complex_file_text(e: Edited, params: dict[str, Any] | None = None) -> str:
+    """The complex file of a record (``{"complex": ..., "params": ...}``), with explicit faces:
+    read back (:func:`read_edited`) it gives the same complex."""
+    from freeform.engine.io.encode import complex_to_dict
+
+    data: dict[str, Any] = {"complex": complex_to_dict(to_complex(e))}
+    if params:
+        data["params"] = params
+    return json.dumps(data, separators=(",", ":"), allow_nan=False) + "\n"
+
+
+def read_edited(path) -> tuple[Edited, dict[str, Any]]:
+    """A record (and the params stored with it) from a complex or design file."""
+    from freeform.engine.io.encode import read_file
+
+    cx, params = read_file(path)
+    return from_complex(cx), params

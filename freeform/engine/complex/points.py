@@ -1,0 +1,73 @@
+"""Complexes from bare points (issue 11, item 3): Delaunay of the user's points.
+
+Used for ``--complex points --points-file FILE`` and for complex files that give ``vertices``
+without ``faces``. qhull (scipy.spatial.Delaunay) triangulates the convex hull; faces of
+(numerically) zero area that it can leave along a straight stretch of hull are peeled off, hull
+face by hull face, so the result stays a disk.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import Delaunay
+
+from freeform.engine.complex.triangulation import Complex, make_complex
+from freeform.engine.errors import ComplexError
+from freeform.engine.records import cross2
+
+
+def check_points(points, source: str = "points") -> np.ndarray:
+    """(n, 2) float64 points, or a ComplexError naming the first problem.
+
+    >>> check_points([[0, 0], [1, 0], [0, 0]], "p.csv")
+    Traceback (most recent call last):
+    ...
+    freeform.engine.errors.ComplexError: p.csv: point 2 is on top of point 0 [0.0, 0.0]
+    """
+    where = f"{source}: " if source else ""
+    try:
+        p = np.asarray(points, np.float64)
+    except (TypeError, ValueError):
+        raise ComplexError(f"{where}points must be [x, y] pairs of numbers") from None
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ComplexError(f"{where}points must be x, y pairs (got an array of shape {p.shape})")
+    if len(p) < 3:
+        raise ComplexError(f"{where}{len(p)} points; a triangulation needs at least 3")
+    bad = ~np.isfinite(p).all(axis=1)
+    if bad.any():
+        raise ComplexError(f"{where}point {int(np.argmax(bad))} is not finite")
+    _, first, inv = np.unique(p, axis=0, return_index=True, return_inverse=True)
+    if len(first) < len(p):
+        dup = int(np.flatnonzero(first[inv.ravel()] != np.arange(len(p)))[0])
+        orig = int(first[inv.ravel()[dup]])
+        raise ComplexError(f"{where}point {dup} is on top of point {orig} {p[dup].tolist()}")
+    c = p - p.mean(axis=0)
+    if np.linalg.svd(c, compute_uv=False)[-1] <= 1e-12 * np.abs(c).max():
+        raise ComplexError(f"{where}all points lie on one line")
+    return p
+
+
+def delaunay_faces(p: np.ndarray) -> np.ndarray:
+    """Delaunay faces (F, 3) of checked points, flat hull faces peeled off."""
+    faces = np.asarray(Delaunay(p).simplices, np.int64)
+    for _ in range(len(faces)):
+        q = p[faces]
+        area2 = np.abs(cross2(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]))
+        longest = np.max(np.linalg.norm(q - np.roll(q, 1, axis=1), axis=2), axis=1)
+        flat = area2 < 1e-12 * longest**2
+        if not flat.any():
+            break
+        e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), 1)
+        _, inv, cnt = np.unique(e, axis=0, return_inverse=True, return_counts=True)
+        on_hull = (cnt[inv.ravel()] == 1).reshape(3, -1).any(axis=0)
+        peel = flat & on_hull
+        if not peel.any():
+            break
+        faces = faces[~peel]
+    return faces
+
+
+def delaunay_complex(points, source: str = "points", **kw) -> Complex:
+    """The Delaunay complex of the points (keyword arguments go to make_complex)."""
+    p = check_points(points, source)
+    return make_complex(delaunay_faces(p), p, source=source, **kw)

@@ -1,0 +1,284 @@
+"""The design file (DESIGN *Contracts*): JSON out, and complexes (with params) back in.
+
+Writing is a pure function to a dict (:func:`design_to_dict`); the CLI writes it atomically.
+Reading accepts a whole design file or just ``{"complex": {...}}`` with optional ``params`` and
+a keep mask, and reports problems naming the file and the field.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from freeform.engine.complex.triangulation import Complex
+from freeform.engine.design.planar import Design
+from freeform.engine.design.sphere import SphereDesign
+
+# reading is designread's (re-exported: callers read and write through this module)
+from freeform.engine.io.decode import FORMAT, VERSION, loads, params_from_dict, parse, read_file  # noqa: F401
+from freeform.engine.io.sphere import encode_sphere
+from freeform.engine.pattern.tuning import tuning_to_dict
+
+#: Coordinates are written rounded to this fraction of the design's size: the float64 layout
+#: is only good to about TANGENCY_TOL (1e-9) relative anyway, and fewer digits are a smaller,
+#: faster file. Decimal places, not binary steps, so that each number prints short.
+ROUND_REL = 1e-9
+
+
+def _pairs(a: np.ndarray) -> list:
+    return np.asarray(a, np.float64).reshape(-1, 2).tolist()
+
+
+def coordinate_digits(d: Design) -> int:
+    """Decimal places that keep every coordinate within ROUND_REL of the design's size (the
+    larger side of the circles' bounding box): the smallest k with 10^-k <= ROUND_REL·size."""
+    pk = d.structure.packing
+    c, r = pk.centers, pk.radii
+    size = 1.0
+    if len(c):
+        lo, hi = (c - r[:, None]).min(0), (c + r[:, None]).max(0)
+        size = max(float((hi - lo).max()), 1e-300)
+    return max(0, math.ceil(-math.log10(ROUND_REL * size) - 1e-12))
+
+
+def design_to_dict(
+    d: Design, extra: dict[str, Any] | None = None, *, digits: int | None = None
+) -> dict[str, Any]:
+    """The design file as a dict.
+
+    ``digits=None``: JSON-ready lists at full precision (for tests and small uses). With
+    ``digits`` (see :func:`coordinate_digits`): coordinates rounded to that many decimals and
+    kept as numpy arrays, for :func:`encode` (orjson writes arrays without Python lists).
+    """
+    arrays = digits is not None
+    s = d.structure
+    cx, pk = s.complex, s.packing
+
+    def xy(a, n=2):
+        a = np.asarray(a, np.float64).reshape(-1, n)
+        return np.round(a, digits) if arrays else a.tolist()
+
+    def num(a):
+        a = np.asarray(a, np.float64)
+        return np.round(a, digits) if arrays else a.tolist()
+
+    def full(a, shape):
+        # the disk's rim circles are ~1e-4 of the design's size: rounded to ROUND_REL of the
+        # size they would lose their tangency (issue 14), so the packing keeps every digit
+        a = np.asarray(a, np.float64).reshape(shape)
+        return a if arrays else a.tolist()
+
+    out: dict[str, Any] = {
+        "format": FORMAT,
+        "version": VERSION,
+        "params": _params_dict(d),
+        "complex": complex_to_dict(cx, arrays=arrays),
+        "packing": {
+            "centers": xy(pk.centers) if pk.geometry == "plane" else full(pk.centers, (-1, 2)),
+            "radii": num(pk.radii) if pk.geometry == "plane" else full(pk.radii, (-1,)),
+            "lattice": None if pk.lattice is None else xy(pk.lattice),
+            "tile": None if pk.lattice is None else _tile(pk.lattice),
+            "angle_error": pk.angle_error,
+            "tangency_error": pk.tangency_error,
+        },
+        "polygons": _polygons(d, xy),
+        "rosettes": _rosettes(d, digits),
+        "segments": xy(d.segments, 4),
+        "strands": None,
+        "crossings": None,
+        "stats": {
+            "rosettes": int(s.kept.sum()),
+            "segments": len(d.segments),
+            "broken_fillers": d.geometry.broken_fillers,
+            "broken_stars": d.geometry.broken_stars,
+            "strands": s.strands.n_strands,
+            "crossings": len(s.strands.cross_id),
+            "alternation_conflicts": s.strands.conflicts,
+        },
+    }
+    out["strands"], out["crossings"] = _strands_and_crossings(d, xy, digits)
+    if d.params.geometry != "plane":  # issue 14 (DESIGN: a top-level key, only off the plane)
+        # before "packing": the reader's fast path parses only the fields ahead of it
+        head = ("format", "version", "params", "complex")
+        out = {
+            **{k: out[k] for k in head},
+            "geometry": d.params.geometry,
+            **{k: v for k, v in out.items() if k not in head},
+        }
+    if d.auto_tau is not None:  # quality branch: the per-circle τ and how it was found
+        out["tau_field"] = d.auto_tau.tau.tolist()
+        out["stats"]["auto_tau"] = d.auto_tau.summary()
+    if extra:
+        out.update(extra)
+    return out
+
+
+def _polygons(d: Design, xy) -> list[dict]:
+    """As Design.polygons(), the points through ``xy`` (lists or rounded arrays)."""
+    from freeform.engine.pattern.patch import CYCLIC, KIND_NAMES
+
+    p = d.structure.patch
+    pts = p.points(d.tau)
+    g = np.asarray(d.structure.motifs.drawn_polys, np.int64)
+    kinds, verts = p.kind[g], p.vertex[g]
+    lo, hi = p.poly_ptr[g], p.poly_ptr[g + 1]
+    allxy = xy(np.stack([pts.real, pts.imag], 1))
+    return [
+        {
+            "kind": KIND_NAMES[k],
+            "vertex": int(v) if k == CYCLIC else None,
+            "points": allxy[a:b],
+        }
+        for k, v, a, b in zip(kinds.tolist(), verts.tolist(), lo.tolist(), hi.tolist(), strict=True)
+    ]
+
+
+def _rosettes(d: Design, digits: int | None) -> list[dict]:
+    s = d.structure
+    verts = np.flatnonzero(s.kept)
+    order = s.patch.sizes[s.patch.cyclic_of_vertex[verts]]
+    c = s.packing.centers[verts]
+    if digits is not None:
+        c = np.round(c, digits)
+    return [
+        {"vertex": v, "order": n, "center": xy}
+        for v, n, xy in zip(verts.tolist(), order.tolist(), c.tolist(), strict=True)
+    ]
+
+
+def _strands_and_crossings(d: Design, xy, digits: int | None):
+    """As Design.strands() and Design.crossings(), from one strand listing, vectorised."""
+    st = d.structure.strands
+    pieces, where = d.strand_listing()
+    strands = [{"points": xy(np.stack([p.real, p.imag], 1)), "closed": bool(c)} for p, c in pieces]
+    if not len(st.over):
+        return strands, []
+    over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]
+    under = where[st.ptr[st.under[:, 0]] + st.under[:, 1]]
+    starts = np.cumsum([0] + [len(p) for p, _ in pieces])
+    flat = np.concatenate([p for p, _ in pieces])
+    z = flat[starts[over[:, 0]] + over[:, 1]]
+    pt = np.stack([z.real, z.imag], 1)
+    if digits is not None:
+        return strands, _crossings_fragment(np.round(pt, digits), over, under)
+    return strands, [
+        {"point": p, "over": o, "under": u}
+        for p, o, u in zip(pt.tolist(), over.tolist(), under.tolist(), strict=True)
+    ]
+
+
+def _crossings_fragment(pt: np.ndarray, over: np.ndarray, under: np.ndarray):
+    """The crossings list, ``[{"point":[x,y],"over":[a,b],"under":[c,d]},...]``, as ready JSON
+    (an orjson Fragment): a million small dicts cost seconds to build and encode, so each
+    column is encoded once by orjson, split into rows (rows of numbers hold no brackets), and
+    the rows are interleaved with the fixed text by list slicing."""
+    import orjson
+
+    def rows(a):
+        text = orjson.dumps(np.ascontiguousarray(a), option=orjson.OPT_SERIALIZE_NUMPY)
+        return text[2:-2].split(b"],[")
+
+    c = len(pt)
+    parts: list = [b""] * (7 * c)
+    parts[0::7] = [b'{"point":['] * c
+    parts[1::7] = rows(pt)
+    parts[2::7] = [b'],"over":['] * c
+    parts[3::7] = rows(np.asarray(over, np.int64))
+    parts[4::7] = [b'],"under":['] * c
+    parts[5::7] = rows(np.asarray(under, np.int64))
+    parts[6::7] = [b"]},"] * c
+    parts[-1] = b"]}"
+    return orjson.Fragment(b"[" + b"".join(parts) + b"]")
+
+
+def _tile(lattice) -> dict[str, Any]:
+    """How one period cell tiles (the renderer's ``export.tile``): the rectangle
+    ``width × height`` repeats in rows shifted by ``row_offset`` (w2's x modulo w1, world
+    units); after ``rect_rows`` rows (0: none within 16) the rows realign."""
+    w1, w2 = complex(*lattice[0]), complex(*lattice[1])
+    a = abs(w1)
+    along = (np.conj(w1) * w2) / a
+    h = abs(along.imag)
+    offset = float((along.real * np.sign(along.imag)) % a)
+    offset = 0.0 if min(offset, a - offset) <= 1e-9 * a else offset
+    rows = next((n for n in range(1, 17) if min((n * offset) % a, a - (n * offset) % a)
+                 <= 1e-6 * a), 0)  # fmt: skip
+    return {"width": a, "height": h, "row_offset": offset, "rect_rows": rows}
+
+
+def _params_dict(d: Design) -> dict[str, Any]:
+    """params of the design file; a per-circle τ is written as tau "auto" with its start
+    (the values themselves are the top-level ``tau_field``, one per circle)."""
+    p = d.params
+    out: dict[str, Any] = {
+        "tau": p.tau,
+        "theta_deg": p.theta_deg,
+        "layers": p.layers,
+        "solver": p.solver,
+    }
+    if p.boundary != "formula":  # issue 11; files without the key pack by the formula
+        out["boundary"] = p.boundary
+    if d.auto_tau is not None:
+        out["tau"] = "auto"
+        out["tau_start"] = d.auto_tau.options.start
+    return out
+
+
+def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
+    """The complex as the design file stores it. Its own drawing (``vertices``) is input, not
+    layout: it is written at full precision. ``arrays``: numpy arrays instead of lists."""
+    conv = (lambda a: a) if arrays else (lambda a: a.tolist())  # noqa: E731
+    v = None if cx.vertices is None else np.asarray(cx.vertices, np.float64).reshape(-1, 2)
+    out = {
+        "vertices": None if v is None else conv(v),
+        "n_vertices": cx.n_vertices,
+        "faces": conv(np.asarray(cx.faces, np.int64)),
+        "torus": cx.torus,
+        "gadgets": {
+            "square": conv(np.asarray(cx.gadgets.square, np.int64)),
+            "bowtie": conv(np.asarray(cx.gadgets.bowtie, np.int64).reshape(-1, 2)),
+        },
+        "keep": None if cx.keep is None else conv(np.asarray(cx.keep, bool)),
+        "rosettes": tuning_to_dict(cx.tuning),
+    }
+    if cx.region is not None:  # written only for region designs (full precision: input)
+        out["region"] = [conv(np.asarray(r, np.float64)) for r in cx.region]
+    return out
+
+
+def encode(
+    d: Design | SphereDesign, extra: dict[str, Any] | None = None, gz: bool = False
+) -> bytes:
+    """The design file's bytes: compact JSON (orjson, coordinates rounded by
+    :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast)."""
+    import orjson
+
+    if isinstance(d, SphereDesign):  # issue 14: 3D points, "geometry": "sphere"
+        return encode_sphere(d, extra, gz)
+    data = design_to_dict(d, extra, digits=coordinate_digits(d))
+    _check_finite(data)
+    raw = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)
+    if gz:
+        import gzip
+
+        return gzip.compress(raw, compresslevel=1, mtime=0)
+    return raw
+
+
+def _check_finite(data: dict) -> None:
+    """orjson writes NaN as null; a design file never holds either (json.dumps refused NaN)."""
+    for key in ("segments",):
+        a = data[key]
+        if isinstance(a, np.ndarray) and a.size and not np.isfinite(a).all():
+            row = int(np.argmax(~np.isfinite(a).all(axis=1)))
+            raise ValueError(f"design file: {key}[{row}] is not finite")
+    c = data["packing"]["centers"]
+    if isinstance(c, np.ndarray) and c.size and not np.isfinite(c).all():
+        raise ValueError("design file: packing.centers holds a non-finite value")
+
+
+def dumps(d: Design, extra: dict[str, Any] | None = None) -> str:
+    """The design file as text (see :func:`encode`)."""
+    return encode(d, extra).decode("utf-8")

@@ -1,0 +1,207 @@
+"""The design file of a design on the sphere (issue 14 item 4): 3D coordinates, written.
+
+The file is the plane's (docs/formats.md) with a top-level ``"geometry": "sphere"`` and every
+point an [x, y, z] unit vector: ``complex`` is the sphere complex's own object (``"sphere":
+true``, faces, its drawing), ``packing`` the unit centres and angular radii (full precision, as
+the disk's: the tangencies are re-checked from the file), ``polygons``, ``rosettes``,
+``strands`` and ``crossings`` hold [x, y, z] points, ``segments`` rows [x0, y0, z0, x1, y1, z1]
+(the plane's [x0, y0, x1, y1] with z). Reading (:func:`.designread.parse_sphere`) takes the
+complex and params back; the rest is derived and, as in the plane, recomputed.
+
+Coordinates are rounded to :data:`SPHERE_DIGITS` decimals: 10⁻¹² on the unit sphere keeps the
+unit length to ~10⁻¹² and a strand's turn at a midpoint (a determinant over segment lengths of
+~10⁻²) to ~10⁻¹⁰, so the invariants can be checked from the file at the tolerances of
+:mod:`freeform.engine.pattern.sphere.motifs` (a plane file's ROUND_REL of 10⁻⁹ would not keep them).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from freeform.engine.complex.sphere import sphere_to_dict
+from freeform.engine.design.sphere import SphereDesign
+from freeform.engine.io.decode import FORMAT, VERSION
+from freeform.engine.pattern.patch import CYCLIC, KIND_NAMES
+
+#: decimals of every motif coordinate in a sphere's design file (module docstring)
+SPHERE_DIGITS = 12
+
+
+def sphere_design_to_dict(d: SphereDesign, digits: int | None = None) -> dict[str, Any]:
+    """The design file of a design on the sphere as a dict (lists at full precision when
+    ``digits`` is None, else numpy arrays rounded to ``digits`` decimals, for orjson)."""
+    s = d.structure
+    sp = s.packing
+    arrays = digits is not None
+
+    def pts(a, n=3):
+        a = np.asarray(a, np.float64).reshape(-1, n)
+        return np.round(a, digits) if arrays else a.tolist()
+
+    def full(a):
+        a = np.asarray(a, np.float64)
+        return a if arrays else a.tolist()
+
+    st = s.strands
+    p3 = d.points3
+    sp_pts = s.sphere_patch.points(d.tau)
+    p = s.patch
+    polygons = []
+    for g in s.motifs.drawn_polys.tolist():
+        k = int(p.kind[g])
+        polygons.append(
+            {
+                "kind": KIND_NAMES[k],
+                "vertex": int(p.vertex[g]) if k == CYCLIC else None,
+                "points": pts(sp_pts[p.poly_ptr[g] : p.poly_ptr[g + 1]]),
+            }
+        )
+    verts = np.flatnonzero(s.kept)
+    order = p.sizes[p.cyclic_of_vertex[verts]]
+    centres = np.asarray(sp.centers)[verts]
+    rosettes = [
+        {"vertex": v, "order": n, "center": c, "radius": r}
+        for v, n, c, r in zip(
+            verts.tolist(),
+            order.tolist(),
+            centres.tolist(),
+            np.asarray(sp.radii)[verts].tolist(),
+            strict=True,
+        )
+    ]
+    sv = p3[st.ids]
+    strands = [
+        {"points": pts(sv[st.ptr[i] : st.ptr[i + 1]]), "closed": bool(st.closed[i])}
+        for i in range(st.n_strands)
+    ]
+    cross = p3[st.cross_id]
+    cross = np.round(cross, digits) if arrays else cross
+    crossings = [
+        {"point": q, "over": o, "under": u}
+        for q, o, u in zip(cross.tolist(), st.over.tolist(), st.under.tolist(), strict=True)
+    ]
+    seg = d.segments3.reshape(-1, 6)
+    params: dict[str, Any] = {"tau": d.params.tau, "theta_deg": d.params.theta_deg}
+    extra: dict[str, Any] = {}
+    if d.auto_tau is not None:  # as the plane's file: "auto", its start, the field and account
+        params.update(tau="auto", tau_start=d.auto_tau.options.start)
+        extra["tau_field"] = full(d.auto_tau.tau)
+    out = {
+        "format": FORMAT,
+        "version": VERSION,
+        "params": params,
+        "complex": _complex(s.complex, arrays),
+        "geometry": "sphere",  # before "packing": the reader's fast path stops there
+        "packing": {
+            "centers": full(sp.centers),
+            "radii": full(sp.radii),
+            "pole": int(sp.pole),
+            "angle_error": sp.angle_error,
+            "tangency_error": sp.tangency_error,
+        },
+        "polygons": polygons,
+        "rosettes": rosettes,
+        "segments": pts(seg, 6),
+        "strands": strands,
+        "crossings": crossings,
+        "stats": {
+            "rosettes": int(s.kept.sum()),
+            "segments": len(seg),
+            "broken_fillers": d.geometry.broken_fillers,
+            "broken_stars": d.geometry.broken_stars,
+            "strands": st.n_strands,
+            "crossings": len(st.cross_id),
+            "alternation_conflicts": st.conflicts,
+        },
+        **extra,
+    }
+    if d.auto_tau is not None:
+        out["stats"]["auto_tau"] = d.auto_tau.summary()
+    return out
+
+
+def _complex(sc, arrays: bool) -> dict[str, Any]:
+    out = sphere_to_dict(sc)
+    if arrays:
+        out["faces"] = np.asarray(sc.faces, np.int64)
+        out["vertices"] = None if sc.vertices is None else np.asarray(sc.vertices, np.float64)
+    return out
+
+
+def encode_sphere(d: SphereDesign, extra: dict | None = None, gz: bool = False) -> bytes:
+    """The file's bytes: compact JSON (orjson), gzip-compressed if ``gz``."""
+    import orjson
+
+    data = sphere_design_to_dict(d, digits=SPHERE_DIGITS)
+    data.update(extra or {})
+    seg = data["segments"]
+    if seg.size and not np.isfinite(seg).all():
+        row = int(np.argmax(~np.isfinite(seg).all(axis=1)))
+        raise ValueError(f"design file: segments[{row}] is not finite")
+    raw = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)
+    if gz:
+        import gzip
+
+        return gzip.compress(raw, compresslevel=1, mtime=0)
+    return raw
+
+
+# ----------------------------------------------------------------------------- reading
+
+
+def is_sphere_data(data: Any) -> bool:
+    """Whether parsed file data is a design or complex on the sphere: a top-level
+    ``"geometry": "sphere"``, or a ``complex`` (or the top level) with ``"sphere": true``."""
+    if not isinstance(data, dict):
+        return False
+    c = data.get("complex", data)
+    return data.get("geometry") == "sphere" or (isinstance(c, dict) and c.get("sphere") is True)
+
+
+def parse_sphere(data: Any, source: str):
+    """(SphereComplex, params dict) of a sphere's design or complex file; errors name the file
+    and the field. The coordinates in the file are derived: they are recomputed from these."""
+    from freeform.engine.complex.sphere import sphere_from_dict
+    from freeform.engine.errors import DesignFileError
+    from freeform.engine.io.decode import check_head, params_from_dict
+    from freeform.engine.limits import check
+
+    check_head(data, source)
+    c = data.get("complex", data)
+    if not isinstance(c, dict):
+        raise DesignFileError(f"{source}: missing field 'complex' (an object with 'faces')")
+    if data.get("geometry", "sphere") != "sphere":
+        raise DesignFileError(
+            f"{source}: geometry is {data['geometry']!r} but complex.sphere is true"
+        )
+    if c.get("sphere") is not True:
+        raise DesignFileError(f"{source}: geometry is sphere but complex.sphere is not true")
+    faces = c.get("faces")
+    if isinstance(faces, list):
+        check("faces", len(faces), f"{source}: complex.faces")
+    params = data.get("params") or {}
+    if not isinstance(params, dict):
+        raise DesignFileError(f"{source}: params must be an object")
+    # layers, solver: ignored on a sphere; tau "auto" with tau_start: auto τ, recomputed
+    allowed = {"tau", "tau_start", "theta_deg", "layers", "solver"}
+    unknown = sorted(set(params) - allowed, key=str)
+    if unknown:
+        raise DesignFileError(
+            f"{source}: params.{unknown[0]} is not a parameter of a design on the sphere "
+            f"(known: {', '.join(sorted(allowed))})"
+        )
+    params_from_dict(params, source=source)  # checked here, so errors name the file
+    return sphere_from_dict(c, source=source), params
+
+
+def read_sphere_design(path):
+    """(SphereComplex, params dict) from a sphere's design or complex file (bounded reading,
+    as for every design file: :func:`.designread.read_bytes` and :func:`.designread.loads`)."""
+    from pathlib import Path
+
+    from freeform.engine.io.decode import loads, read_bytes
+
+    p = Path(path)
+    return parse_sphere(loads(read_bytes(p), str(p)), str(p))

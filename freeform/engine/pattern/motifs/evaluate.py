@@ -1,0 +1,412 @@
+"""The per-frame path: every motif coordinate for one (τ, θ).
+
+Linear quantities first (one fused multiply-add for a global τ, a sparse product for per-circle
+τ), then the star points and crossings per chunk of star polygons, then the barrels' X
+crossings, then the filler apexes per chunk of fillers, with their fallbacks (see the package
+docstring for the geometry). A filler whose motif the sector rule rejects is judged exactly
+(:func:`_rescue`) before its apexes fall back: on the command line's default design that takes
+the fallbacks from 1 to 0 at the defaults, 42 to 2 at θ = 80°, 380 to 95 at θ = 85° and 504 to
+17 at τ = 0.6. A corner that still falls back has its apex moved onto one of its rays where it
+can (:func:`_along`), which halves the strand bends that remain (367 to 184 at θ = 85°).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from freeform.engine.pattern.motifs import kernels
+from freeform.engine.pattern.motifs.chunks import FillChunk, StarChunk
+from freeform.engine.pattern.motifs.plane import cross
+from freeform.engine.pattern.motifs.tables import MotifGeometry, Motifs
+from freeform.engine.pattern.motifs.xcross import vs_meet, x_crossings, x_overlap
+from freeform.engine.pattern.patch import evaluate_linear
+from freeform.engine.records import frozen
+
+
+def alpha(theta: float, n: np.ndarray) -> np.ndarray:
+    """Inner-circle ratio for the wheel star joining midpoints two apart (exact, DESIGN §5)."""
+    return np.cos(theta) / np.cos(theta - 2 * np.pi / np.asarray(n, np.float64))
+
+
+@dataclass(frozen=True, eq=False)
+class LinearCache:
+    """For a global τ the linear quantities are A + τ B: precompute A and B once."""
+
+    a: np.ndarray
+    b: np.ndarray
+
+
+def linear_cache(mt: Motifs) -> LinearCache:
+    p = mt.patch
+    inst = mt.lin_inst
+    a = _apply(mt.lin, p.anchor[inst])
+    b = _apply(mt.lin, np.where(p.owner[inst] >= 0, p.spoke[inst], 0))
+    if mt.lin_extra is not None:
+        b = b + mt.lin_extra @ np.ones(mt.lin_extra.shape[1])
+    return LinearCache(a=_sealed(a), b=_sealed(b))
+
+
+def _apply(m, z: np.ndarray) -> np.ndarray:
+    """m @ z for a real CSR m and complex z (:func:`kernels.real_times_complex`: scipy would
+    first copy m's values into a complex array, 450 MB at 10⁵ rosettes, for every product)."""
+    return kernels.real_times_complex(m.indptr, m.indices, m.data, np.ascontiguousarray(z))
+
+
+def _sealed(a: np.ndarray) -> np.ndarray:
+    """Read-only without a copy: the array was made here for the record alone."""
+    a.flags.writeable = False
+    return a
+
+
+def linear_values(mt: Motifs, tau, cache: LinearCache | None = None) -> np.ndarray:
+    """Every linear row for τ (scalar or per-circle): (3S + 3Q,) complex."""
+    if np.ndim(tau) == 0 and cache is not None:
+        return cache.a + tau * cache.b
+    p = mt.patch
+    inst = mt.lin_inst
+    out = _apply(mt.lin, evaluate_linear(p.anchor[inst], p.spoke[inst], p.owner[inst], tau))
+    if mt.lin_extra is not None:
+        t = np.full(mt.lin_extra.shape[1], float(tau)) if np.ndim(tau) == 0 else tau
+        out = out + mt.lin_extra @ np.asarray(t, np.float64)
+    return out
+
+
+def evaluate(
+    mt: Motifs, tau, theta: float, cache: LinearCache | None = None, alpha_circle=None
+) -> MotifGeometry:
+    """All motif coordinates for τ (scalar or per-circle (V,)) and θ (radians).
+
+    ``alpha_circle`` (V,) float64 or None: a tuned star's own α (nan: the θ rule), see
+    :mod:`freeform.engine.pattern.tuning`. This is the per-frame path: a few dozen array operations
+    per chunk of polygons.
+    """
+    S, Q = mt.n_star, mt.n_fill
+    per_circle = np.ndim(tau) != 0
+    pts = np.empty(3 * S + 2 * Q, np.complex128)
+    if per_circle or cache is None:
+        lv = linear_values(mt, tau, cache)
+        rows = lambda a, b: lv[a:b]  # noqa: E731
+        rows_into = lambda a, b, out: np.copyto(out, lv[a:b])  # noqa: E731
+    else:
+        rows = lambda a, b: cache.a[a:b] + tau * cache.b[a:b]  # noqa: E731
+
+        def rows_into(a, b, out):  # straight into the point table: no temporary, no copy
+            np.multiply(cache.b[a:b], tau, out=out)
+            out += cache.a[a:b]
+
+    star_ok = np.empty(S, bool)
+    apex_ok = np.empty(Q, bool)
+    ratio = alpha(theta, mt.star_sizes)[mt.star_size_index]
+    if alpha_circle is not None:  # tuned stars: their own inner circle, whatever θ is
+        own = np.asarray(alpha_circle)[mt.star_owner]
+        ratio = np.where(np.isnan(own), ratio, own)
+    ratio = ratio * mt.star_rcos
+    if per_circle:
+        ratio = ratio * np.asarray(tau)[mt.star_owner]
+    else:
+        ratio = ratio * tau
+    for c in mt.star_chunks:
+        lo, hi = c.lo, c.hi
+        sm = pts[lo:hi]
+        rows_into(lo, hi, sm)
+        x, y, star_ok[lo:hi] = _star(
+            c,
+            sm,
+            rows(S + lo, S + hi),
+            rows(2 * S + lo, 2 * S + hi),
+            mt.star_c[lo:hi],
+            ratio[lo:hi],
+        )
+        pts[S + lo : S + hi], pts[2 * S + lo : 2 * S + hi] = x, y
+    sm_all, x_all = pts[:S], pts[S : 2 * S]
+    rot = np.exp(1j * theta)
+    base = 3 * S
+    xc = mt.x
+    if per_circle or cache is None:
+        pick = lambda i: lv[i]  # noqa: E731
+    else:
+        pick = lambda i: cache.a[i] + tau * cache.b[i]  # noqa: E731
+    # the barrels' crossings first: a pentagon's ray may need an X from another chunk
+    cx_, x_ok = x_crossings(pick(xc.rows)) if len(xc.poly) else (None, None)
+    for c in mt.fill_chunks:
+        lo, hi = c.lo, c.hi
+        fm = pts[base + lo : base + hi]
+        rows_into(base + lo, base + hi, fm)
+        ft = rows(base + Q + lo, base + Q + hi)
+        corner = functools.partial(rows, base + 2 * Q + lo, base + 2 * Q + hi)
+        apex, apex_ok[lo:hi] = _apex(c, fm, ft, corner, sm_all, x_all, rot, cx_, x_ok)
+        pts[base + Q + lo : base + Q + hi] = apex
+    mismatch = 0
+    if len(xc.near_poly):  # barrels whose X/PIC choice these parameters would make differently
+        mismatch = int((x_overlap(pick(xc.near_rows), theta) != xc.near_x).sum())
+    return MotifGeometry(
+        points=pts,
+        seg_index=mt.seg,
+        apex_ok=apex_ok,
+        star_ok=star_ok,
+        **broken_counts(mt, apex_ok, star_ok),
+        x_mismatch=mismatch,
+    )
+
+
+def broken_counts(mt: Motifs, apex_ok: np.ndarray, star_ok: np.ndarray) -> dict[str, int]:
+    """How many fillers have an apex that fell back, and how many drawn stars are broken (the
+    plane's and the sphere's geometry records)."""
+    bad = ~apex_ok
+    return {
+        "broken_fillers": int(len(np.unique(mt.fill_local[bad]))) if bad.any() else 0,
+        "broken_stars": int(len(np.unique(mt.star_poly[~star_ok & mt.drawn_star]))),
+    }
+
+
+def _per_filler_any(c: FillChunk, flags: np.ndarray) -> np.ndarray:
+    """(fillers,) any of each filler's edge flags (a reshape when the sizes agree)."""
+    if c.uniform:
+        return flags.reshape(-1, c.uniform).any(axis=1)
+    return np.add.reduceat(flags.astype(np.int8), c.starts) > 0
+
+
+def _per_filler_mean(c: FillChunk, z: np.ndarray) -> np.ndarray:
+    """(edges,) the mean over each edge's filler, repeated per edge."""
+    if c.uniform:
+        return np.repeat(z.reshape(-1, c.uniform).mean(axis=1), c.uniform)
+    return (np.add.reduceat(z, c.starts) * c.inv_size)[c.owner]
+
+
+def _per_edge(c: FillChunk, per_filler: np.ndarray) -> np.ndarray:
+    return np.repeat(per_filler, c.uniform) if c.uniform else per_filler[c.owner]
+
+
+def _star(c: StarChunk, sm, sq, sd, centre, rho):
+    """Star points x (on the inner circle, over each midpoint) and star crossings y."""
+    w = sd * (-1j / np.abs(sd))  # outward normal of the chord (polygon counter-clockwise)
+    qc = sq - centre
+    b = (np.conj(qc) * w).real
+    disc = b * b - (qc.real**2 + qc.imag**2) + rho * rho
+    ok = disc >= 0
+    x = sq + (np.sqrt(np.maximum(disc, 0.0)) - b) * w
+    # crossing of x_e → m_next(e) with x_next(e) → m_e
+    xn = x[c.nxt]
+    d1 = sm[c.nxt] - x
+    d2 = sm - xn
+    y = x + (cross(xn - x, d2) / cross(d1, d2)) * d1
+    return x, y, ok
+
+
+def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
+    """Filler apexes: where the ray toward each corner from the edge ending there meets the ray
+    from the edge starting there; the fallback where they miss or leave the filler.
+
+    Ray directions need not be unit vectors: the intersection does not depend on their length.
+    ``corner()`` gives the edges' end vertices; it is called only where a fallback or the
+    kernel test needs them (most frames need neither).
+    ``cx_`` (H,) are the crossings of the perfect X's (see :class:`XCross`): rays along an X
+    line point at (or, in a pentagon, away from) them, and a barrel's apexes at o and o' are
+    the crossing itself, valid where ``x_ok``.
+    """
+    corner = functools.cache(corner)  # the end vertices, computed at most once per chunk
+    dplus = np.empty_like(fm)
+    dminus = np.empty_like(fm)
+    t = ft[c.theta]
+    dplus[c.theta] = t * rot
+    dminus[c.theta] = t * -np.conj(rot)
+    # continue the star lines through the shared midpoint: the star's segment toward its edge's
+    # end pairs with our ray toward our edge's end (the edge runs the other way over there)
+    m = sm[c.twin]
+    dplus[c.star] = m - x[c.twin_next]
+    dminus[c.star] = m - x[c.twin_prev]
+    if len(c.xr_plus):
+        v = cx_[c.xr_plus_h] - fm[c.xr_plus]
+        dplus[c.xr_plus] = np.where(c.xr_plus_away, -v, v)
+    if len(c.xr_minus):
+        v = cx_[c.xr_minus_h] - fm[c.xr_minus]
+        dminus[c.xr_minus] = np.where(c.xr_minus_away, -v, v)
+    m2, d2 = fm[c.nxt], dminus[c.nxt]
+    den = cross(dplus, d2)
+    rel = m2 - fm
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = cross(rel, d2) / den
+        u = cross(rel, dplus) / den
+    apex = fm + s * dplus
+    ok = (s > 0) & (u > 0)  # false for nan (parallel rays) too
+    # Containment. Ahead of both rays, the apex is inside the lines of its own two edges. In a
+    # convex filler that is enough once the apex is also in the sector of its two midpoints
+    # seen from a point inside (the star-shaped test below, with its centre checked to be
+    # inside the midpoints' polygon): within that sector the boundary is those two edges. A
+    # non-convex filler (rare; tested every frame) is held to every other edge line as well:
+    # inside them all the apex is in the kernel, visible from the whole boundary.
+    turn = cross(ft, ft[c.nxt])
+    concave = _per_filler_any(c, turn <= 0)
+    if concave.any():
+        rows = np.flatnonzero(concave[c.owner])
+        fb = corner()
+        k_line = cross(ft, fb[c.prv])  # edge j's line: cross(t_j, p) > k_j on the inner side
+        for j in c.kernel:
+            jr = j[rows]
+            ok[rows] &= cross(ft[jr], apex[rows]) > k_line[jr]
+    if len(c.xa):  # the X's crossing, exactly (both of the barrel's apexes share it)
+        apex[c.xa] = cx_[c.xa_h]
+        ok[c.xa] = True
+    # No self-crossing: the motif m_0 p_0 m_1 p_1 ... must be star-shaped about the mean of its
+    # apexes, each apex inside the angular sector of its two midpoints. Then no two of the
+    # filler's segments can cross (irregular fillers and large θ otherwise let a ray pass its
+    # partner's neighbour first). The ear fallback lies in its sector, so replacing a corner
+    # keeps the others valid.
+    raw, ear = apex, None
+    if not ok.all():
+        ear = (fm + m2 + corner()) * (1.0 / 3.0)
+        apex = np.where(ok, apex, ear)
+    centre = _per_filler_mean(c, apex)
+    pa, pm, pn = apex - centre, fm - centre, m2 - centre
+    if len(c.xb_o):
+        # A barrel drawn with PIC: its apexes near o and o' approach the middle as it thins,
+        # where the sector rule would reject them before anything overlaps; they are judged
+        # instead by the rule that chooses the X (x_overlap): both must be sound and their V's
+        # apart
+        o_, p_ = c.xb_o, c.xb_p
+        sound = ok[o_] & ok[p_]
+        sound &= ~vs_meet(fm[o_], raw[o_], m2[o_], fm[p_], raw[p_], m2[p_])
+    outside = _per_filler_any(c, cross(pm, pn) <= 0)  # the centre is outside the midpoints
+    met = ok.copy()
+    ok &= (cross(pm, pa) > 0) & (cross(pa, pn) > 0) & ~_per_edge(c, outside)
+    if not ok.all() and (met & ~ok).any():
+        # the sector rule is sufficient, not necessary: most fillers it rejects (irregular
+        # ones, large θ, small τ) have a motif that stays inside and never crosses itself.
+        # Judge those exactly before falling back, so that their strands stay straight
+        if ear is None:
+            ear = (fm + m2 + corner()) * (1.0 / 3.0)
+        ok = _rescue(c, met, ok, np.where(met, raw, ear), fm, m2, ft, corner)
+    if len(c.xb_o):
+        ok[o_] = ok[p_] = sound
+    if ok.all():
+        out = apex
+    else:
+        if ear is None:
+            ear = (fm + m2 + corner()) * (1.0 / 3.0)
+        out = np.where(ok, apex, ear)
+        # what still falls back: move the apex along one of its two rays instead (the star's
+        # continued line first), so that one of the two strands stays straight
+        out = _along(c, ok, out, fm, m2, dplus, d2, s, u, ft, corner)
+    if len(c.xa):
+        # not judged by the sector rule: the crossing sits in the barrel's middle, often at the
+        # mean of its apexes; it is sound when it lies inside both of its lines' segments
+        out[c.xa] = cx_[c.xa_h]
+        ok[c.xa] = x_ok[c.xa_h]
+    return out, ok
+
+
+#: relative tolerance of the exact crossing test: segments closer to touching than this (as a
+#: fraction of the filler's squared size, in both cross products) count as crossing
+CROSS_EPS = 1e-9
+
+
+@functools.cache
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs of an n-gon motif's 2n segments that share no end: segment k runs from midpoint k
+    to apex k, segment n + k from midpoint k + 1 to apex k."""
+    a, b = np.triu_indices(2 * n, 1)
+    share = np.zeros((2 * n, 2 * n), bool)
+    k = np.arange(n)
+    share[k, n + k] = share[n + k, k] = True  # apex k
+    share[k, n + (k - 1) % n] = share[n + (k - 1) % n, k] = True  # midpoint k
+    keep = ~share[a, b]
+    return frozen(a[keep]), frozen(b[keep])
+
+
+def _sound(c: FillChunk, fs, n: int, cand, need, fm, m2, ft, fb) -> np.ndarray:
+    """(F,) whether each filler ``fs`` (all of ``n`` edges) has a sound motif with apexes
+    ``cand``: every apex where ``need`` strictly inside every edge line of its filler, and no
+    two of its 2n segments that share no end crossing or touching (within ``CROSS_EPS``)."""
+    e = c.starts[fs][:, None] + np.arange(n)  # (F, n) edges, in order round each filler
+    t = ft[e]
+    k = cross(t, fb[c.prv[e]])  # edge j's line: cross(t_j, p) > k_j on the inner side
+    p = cand[e]
+    ins = cross(t[:, None, :], p[:, :, None]) > k[:, None, :]  # (F, corner, edge)
+    inside = (ins.all(axis=2) | ~need[e]).all(axis=1)
+    p0 = np.concatenate([fm[e], m2[e]], axis=1)  # (F, 2n) segment starts: midpoints
+    p1 = np.concatenate([p, p], axis=1)  # and ends: apexes
+    a, b = _pairs(n)
+    u0, u1, v0, v1 = p0[:, a], p1[:, a], p0[:, b], p1[:, b]
+    du, dv = u1 - u0, v1 - v0
+    d1 = cross(du, v0 - u0) * cross(du, v1 - u0)
+    d2 = cross(dv, u0 - v0) * cross(dv, u1 - v0)
+    scale = (np.abs(t).mean(axis=1) ** 4)[:, None] * CROSS_EPS
+    crossing = ((d1 <= scale) & (d2 <= scale)).any(axis=1)
+    return inside & ~crossing
+
+
+def _edges_of(c: FillChunk, fs) -> np.ndarray:
+    """The edges of fillers ``fs`` (chunk-local), filler by filler."""
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))[fs]
+    first = np.repeat(np.cumsum(sizes) - sizes, sizes)
+    return np.repeat(c.starts[fs], sizes) + np.arange(int(sizes.sum())) - first
+
+
+def _rescue(c: FillChunk, met, ok, cand, fm, m2, ft, corner) -> np.ndarray:
+    """``ok`` with the corners of every filler that the sector rule rejected, but whose motif
+    (apexes ``cand``: where the rays ``met``, else the ear) is sound (:func:`_sound`),
+    accepted where their rays met.
+
+    Exact and vectorised per filler size; it runs only on the few fillers the sector rule
+    rejects, so the common frame pays nothing for it.
+    """
+    bad_f = np.unique(c.owner[met & ~ok])
+    if not len(bad_f):
+        return ok
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))
+    fb = corner()
+    out = ok.copy()
+    for n in np.unique(sizes[bad_f]):
+        fs = bad_f[sizes[bad_f] == n]
+        good = fs[_sound(c, fs, int(n), cand, met, fm, m2, ft, fb)]
+        if len(good):
+            ge = _edges_of(c, good)
+            out[ge] = met[ge]
+    return out
+
+
+def _along(c: FillChunk, ok, out, fm, m2, dplus, dminus, s, u, ft, corner) -> np.ndarray:
+    """Apexes ``out`` with each filler's fallen-back corners moved, where its motif stays
+    sound, onto one of their two rays: the foot of the ear point on the ray, no farther than
+    where the rays met. The ray that continues a star's line is tried first (the rosette's
+    lines then run straight on), the other if that fails; a filler keeps its ears where
+    neither does. Fillers beside a bowtie barrel keep their own rules.
+    """
+    fail = ~ok
+    for x in (c.xa, c.xb_o, c.xb_p, c.xr_plus, c.xr_minus):
+        if len(x):
+            fail[_edges_of(c, np.unique(c.owner[x]))] = False
+    if not fail.any():
+        return out
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sa = (np.conj(dplus) * (out - fm)).real / (dplus.real**2 + dplus.imag**2)
+        sb = (np.conj(dminus) * (out - m2)).real / (dminus.real**2 + dminus.imag**2)
+    sa = np.where(s > 0, np.minimum(sa, s), sa)
+    sb = np.where(u > 0, np.minimum(sb, u), sb)
+    on_a, on_b = fm + sa * dplus, m2 + sb * dminus
+    star = np.zeros(len(fm), bool)
+    star[c.star] = True
+    pref_a = star | ~star[c.nxt]
+    firsts = (np.where(pref_a, on_a, on_b), np.where(pref_a, sa > 0, sb > 0))
+    seconds = (np.where(pref_a, on_b, on_a), np.where(pref_a, sb > 0, sa > 0))
+    sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))
+    left = np.unique(c.owner[fail])
+    fb = corner()
+    res = out.copy()
+    everywhere = np.ones(len(fm), bool)
+    for pts, valid in (firsts, seconds):
+        trial = np.where(fail & valid, pts, out)
+        done = np.zeros(len(left), bool)
+        for n in np.unique(sizes[left]):
+            pick = sizes[left] == n
+            done[pick] = _sound(c, left[pick], int(n), trial, everywhere, fm, m2, ft, fb)
+        if done.any():
+            ge = _edges_of(c, left[done])
+            res[ge] = trial[ge]
+        left = left[~done]
+        if not len(left):
+            break
+    return res

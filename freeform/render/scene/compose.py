@@ -1,0 +1,500 @@
+"""Scene composition: a design + a :class:`~freeform.render.style.look.Look` → the layers that draw it.
+
+This is the one place where engine records meet their appearance; PNG (``export.png``), SVG
+(``export.svg``), the viewer (``render.live.LiveDrawing``) and the tests all draw what
+:class:`Composition` returns.
+
+A composition splits a drawing in two:
+
+- the **static** part, fixed per structure, look and window: the strands as a ``StrandNet``
+  with their straight ``Runs``, the faces as point ids with their colours, the stroke style
+  (widths from ℓ). It is built once; what only depends on the structure is cached on
+  ``structure.derived``;
+- the **frame**: per layer, the point table its ids index (and, for the ``deviation`` style,
+  the faces' colours), taken from a design by :meth:`Composition.frame`. A new τ or θ changes
+  only this, in every style, so the live path uploads coordinates and nothing else.
+
+Sizes of lines and bands are fractions of the design's typical strand segment length ℓ (its
+median), so that a pattern looks the same at any scale, in a PNG of any size and in its SVG.
+ℓ comes from the structure at the default parameters, so it does not jitter while τ and θ
+are animated.
+
+Styles: ``lines`` (strands), ``filled`` (faces under the strands), ``interlaced`` (faces under
+interlaced bands), ``deviation`` (``render.deviation``: the patch's polygons coloured by the
+fillers' deviation from regularity, their outlines, the motif lines on top).
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+
+from freeform.engine.design.planar import Design, Structure
+from freeform.engine.params import Params
+from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
+from freeform.engine.progress import report
+from freeform.render.plane.pattern import PatternLayer, StrokeStyle
+from freeform.render.plane.runs import StrandNet, build_runs
+from freeform.render.scene.faces import FaceFill
+from freeform.render.scene.records import Background, Scene
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import face_colors, palette, with_face_overrides
+
+#: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
+WALLPAPER_WINDOWS = 4
+COMPOSE_STEPS = 3  # reported as the "compose" stage
+
+
+# ------------------------------------------------------------- per-structure values ---
+
+
+def structure_ell(structure: Structure) -> float:
+    """Median strand segment length of a structure at the default τ and θ (world units)."""
+
+    def make() -> float:
+        geo = evaluate_motifs(structure.motifs, Params().tau, Params().theta, structure.cache)
+        st = structure.strands
+        d = np.abs(np.diff(geo.points[st.ids]))
+        inner = np.ones(len(d), bool)
+        inner[st.ptr[1:-1] - 1] = False  # steps between strands are not segments
+        d = d[inner & (d > 0)]
+        return float(np.median(d)) if len(d) else 1.0
+
+    return structure.derived.get(("compose", "ell"), make)
+
+
+def ell(design: Design) -> float:
+    """Median strand segment length of the design at the default τ and θ (world units)."""
+    return structure_ell(design.structure)
+
+
+def strand_topology(structure: Structure) -> tuple[StrandNet, object]:
+    """The structure's strands as a ``StrandNet`` and their straight ``Runs`` (built once per
+    structure, kept on ``structure.derived``)."""
+
+    def make():
+        from freeform.engine.pattern.wallpaper import strand_straight
+
+        st = structure.strands
+        net = StrandNet(st.ptr, st.ids, st.closed, st.over, st.under, strand_straight(structure))
+        return net, build_runs(net)
+
+    return structure.derived.get(("compose", "strand_topology"), make)
+
+
+def pared(structure: Structure, look: Look):
+    """The ``engine.finish.Pared`` drawing of a freeform structure under ``look.finish``
+    (None: everything is drawn — finish ``none``, a periodic design, or no whole rosette)."""
+    if look.finish != "rosettes" or _periodic(structure) or look.style == "deviation":
+        return None
+    from freeform.engine.pattern.finish.rosettes import pare_to_rosettes
+
+    p = pare_to_rosettes(structure)
+    return None if p.empty else p
+
+
+def frame_parts(structure: Structure, look: Look):
+    """``(mask, border, outline)`` of ``look.finish == 'frame'`` (``render.frame``), or None
+    (another finish, a periodic design, the deviation style)."""
+    if look.finish != "frame" or _periodic(structure) or look.style == "deviation":
+        return None
+    from freeform.render.scene.frame import frame_layers
+
+    return frame_layers(
+        structure, look, look_stroke(look, structure_ell(structure)),
+        structure_ell(structure), background_color(look),
+    )  # fmt: skip
+
+
+def finished_topology(structure: Structure, look: Look) -> tuple[StrandNet, object]:
+    """The strands a look draws, as a ``StrandNet`` and its ``Runs``: the structure's own
+    (:func:`strand_topology`) or, with the *rosettes* finish, the pieces pared to whole
+    rosettes (built once per structure, kept on ``structure.derived``)."""
+    p = pared(structure, look)
+    if p is None:
+        return strand_topology(structure)
+
+    def make():
+        from freeform.engine.pattern.wallpaper import strand_straight
+
+        straight = strand_straight(structure)[p.source] & ~p.joined
+        net = StrandNet(p.ptr, p.ids, p.closed, p.over, p.under, straight)
+        return net, build_runs(net)
+
+    return structure.derived.get(("compose", "finished_topology", look.finish), make)
+
+
+class RecentWindows:
+    """The last few values of one structure by window (wallpapers, compositions, tables: a
+    pan of a periodic design asks for new ones; bounded, oldest out first)."""
+
+    def __init__(self) -> None:
+        self.entries: OrderedDict = OrderedDict()
+
+    def get(self, window: tuple, make):
+        if window in self.entries:
+            self.entries.move_to_end(window)
+            return self.entries[window]
+        value = make()
+        self.entries[window] = value
+        while len(self.entries) > WALLPAPER_WINDOWS:
+            self.entries.popitem(last=False)
+        return value
+
+
+def wallpaper_topology(structure: Structure, window: tuple, keep: bool = True):
+    """A periodic structure's stamped periods covering ``window``: ``(Wallpaper, StrandNet,
+    Runs)`` over the wallpaper's virtual point table (the last few windows are kept on
+    ``structure.derived``; ``keep=False``: built and not kept, for a composition drawn once;
+    the PNG's and the viewer's wallpapers draw one period as GL instances instead:
+    ``render.stamped``, ``render.live_wallpaper``)."""
+    window = tuple(float(v) for v in window)
+
+    def make():
+        from freeform.engine.pattern.wallpaper import build_wallpaper
+
+        ref = evaluate_motifs(structure.motifs, structure.tau, structure.theta, structure.cache)
+        wp = build_wallpaper(structure, window, ref.points)
+        net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
+        return wp, net, build_runs(net)
+
+    if not keep:
+        return make()
+    cache = structure.derived.get(("compose", "wallpapers"), RecentWindows)
+    return cache.get(window, make)
+
+
+def wallpaper_for(structure: Structure, window: tuple):
+    """The stamped periods of a periodic structure covering ``window`` (cached)."""
+    return wallpaper_topology(structure, window)[0]
+
+
+def anchor_point(structure: Structure) -> tuple[float, float]:
+    """A world point fixed per structure (the mean centre of its rosettes) that GPU coordinates
+    are taken relative to: every frame of a structure packs the same float32 numbers that a
+    fresh render of that frame packs."""
+    c = structure.packing.centers[structure.kept]
+    if not len(c):
+        c = structure.packing.centers
+    m = c.mean(axis=0) if len(c) else np.zeros(2)
+    return (float(m[0]), float(m[1]))
+
+
+# --------------------------------------------------------------------- appearance ---
+
+
+def background_color(look: Look):
+    """The look's background colour: its own, or its palette's (the ``deviation`` style:
+    white unless given)."""
+    if look.background is not None:
+        return look.background
+    return "#ffffff" if look.style == "deviation" else palette(look.palette).background
+
+
+def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
+    """(G, 4) straight-alpha colour of every face of a structure for a look (alpha 0: in the
+    background colour, not drawn)."""
+    from freeform.engine.pattern.tuning import face_color_overrides
+
+    st = structure.strands
+    by = look.color_by if look.color_by in ("kind", "parity") else "kind"
+    colors = face_colors(look.palette, st.face_kind, st.face_parity, by, background_color(look))
+    if look.color_by in ("order", "size"):
+        from freeform.render.style.per_rosette import rosette_colors
+
+        colors = rosette_colors(structure, look, colors)
+    # an artist's colours for single rosettes (the editor's tuning) over either
+    return with_face_overrides(colors, face_color_overrides(structure))
+
+
+def stroke_style(design: Design, look: Look) -> StrokeStyle:
+    """The ``StrokeStyle`` of a look for a design (widths in world units, from ℓ)."""
+    return look_stroke(look, ell(design))
+
+
+def look_stroke(look: Look, scale: float) -> StrokeStyle:
+    """The ``StrokeStyle`` of a look for a design whose ℓ is ``scale`` (world units)."""
+    pal = palette(look.palette)
+    if look.style == "interlaced":
+        w = look.band_width * scale
+        return StrokeStyle(
+            kind="bands",
+            half_width=w,
+            outline=min(look.outline * scale, w),
+            gap=look.gap * scale,
+            gap_fill=look.gap_fill,
+            fills=pal.band_fills[:1],
+            outline_color=pal.band_outline,
+            min_px=look.min_outline_px,
+        )
+    return StrokeStyle(
+        kind="lines",
+        half_width=0.5 * look.line_width * scale,
+        color=pal.line,
+        min_px=look.min_outline_px,
+    )
+
+
+def _grown(b, d: float) -> tuple[float, float, float, float]:
+    return (b[0] - d, b[1] - d, b[2] + d, b[3] + d)
+
+
+def design_window(design: Design, look: Look) -> tuple[float, float, float, float]:
+    """What an image of the design shows: the drawing's bounds in the plane; for a periodic
+    design, ``look.periods`` periods (one with ``look.tile``) of the endless wallpaper."""
+    if not design.periodic:
+        return drawing_bounds(design, look)
+    from freeform.engine.complex.torus import period_window
+
+    return period_window(design.structure.packing.lattice, (1, 1) if look.tile else look.periods)
+
+
+def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, float]:
+    """World rectangle of the drawing: the design's bounds grown by the line or band width
+    (what a render fits into its image; the viewer fits the same)."""
+    if design.periodic and look.style != "deviation":
+        return design_window(design, look)
+    if look.style == "deviation":
+        return design.bounds()
+    fr = frame_parts(design.structure, look)
+    if fr is not None:  # the frame's outline and its border
+        z = fr[2]
+        grow = fr[1].stroke.half_width
+        return (float(z.real.min() - grow), float(z.imag.min() - grow),
+                float(z.real.max() + grow), float(z.imag.max() + grow))  # fmt: skip
+    b = design.bounds()
+    p = pared(design.structure, look)
+    if p is not None:
+        z = design.geometry.points[p.ids]
+        b = (z.real.min(), z.imag.min(), z.real.max(), z.imag.max())
+    return _grown(tuple(float(v) for v in b), stroke_style(design, look).half_width)
+
+
+def image_margin(design: Design, look: Look) -> float:
+    """A wallpaper is cropped to its window; a finite design keeps the look's margin."""
+    return 0.0 if design.periodic else look.margin
+
+
+# -------------------------------------------------------------------- composition ---
+
+
+@dataclass(frozen=True, eq=False)
+class LayerFrame:
+    """What one frame gives one layer: ``points (T,) complex128``, the point table its ids
+    index; ``colors (G, 4)`` new face colours (None: unchanged); ``check``: look for strands
+    bent where they should run straight (the engine reported fallbacks)."""
+
+    points: np.ndarray
+    colors: np.ndarray | None = None
+    check: bool = True
+
+
+class Composition:
+    """The static layers of one structure drawn with one look (and, for a periodic design, one
+    window of its wallpaper), and how a design of that structure supplies each frame.
+
+    >>> # comp = Composition(structure, Look(style="filled"))
+    >>> # scene = comp.scene(design)            # a render Scene (PNG, tests)
+    >>> # frames = comp.frame(other_design)     # what the live path uploads
+    """
+
+    def __init__(
+        self, structure: Structure, look: Look, window: tuple | None = None, keep: bool = True
+    ) -> None:
+        self.structure = structure
+        self.look = look = look.validated()
+        self.window = None
+        pared(structure, look)  # the finish first (its own "finish" stage), then "compose"
+        report("compose", 0, COMPOSE_STEPS, "steps")
+        if look.style == "deviation":
+            from freeform.render.scene.deviation import deviation_layers
+
+            width = look.line_width * structure_ell(structure)
+            self.layers, frame = deviation_layers(structure, width)
+            self.names = tuple(f"deviation-{i}" for i in range(len(self.layers)))
+            self._frame = lambda design: [LayerFrame(*f) for f in frame(design)]
+            return
+        want_faces = look.style in ("filled", "interlaced") and look.fill_faces
+        stroke = look_stroke(look, structure_ell(structure))
+        if _periodic(structure):
+            if window is None:
+                raise ValueError("a periodic design's composition needs a window")
+            self.window = tuple(float(v) for v in window)
+            wp, net, runs = wallpaper_topology(structure, self.window, keep)
+            faces = None
+            if want_faces:
+                colors = np.tile(design_face_colors(structure, look), (len(wp.translations), 1))
+                faces = FaceFill(wp.face_ptr, wp.face_vid, colors)
+            self._gather = wp.points
+        else:
+            net, runs = finished_topology(structure, look)
+            report("compose", 1, COMPOSE_STEPS, "steps")
+            faces = None
+            if want_faces:
+                st = structure.strands
+                colors = design_face_colors(structure, look)
+                p = pared(structure, look)
+                if p is not None:  # faces outside the whole rosettes are not drawn
+                    colors = colors.copy()
+                    colors[~p.face_keep, 3] = 0.0
+                faces = FaceFill(st.face_ptr, st.face_ids, colors)
+            self._gather = None
+        # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
+        empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
+        scale = None
+        if look.band_local and look.style == "interlaced" and self.window is None:
+            from freeform.render.style.per_rosette import local_width_scale
+
+            scale = local_width_scale(structure)
+        pattern = PatternLayer(net, runs, empty, stroke, faces, width_scale=scale)
+        self._stages: tuple = ()
+        stages: tuple = ()
+        if look.show != "none" and self.window is None:  # --show: the pipeline's stages
+            from freeform.render.scene.overlays import parse_show, stage_layer
+
+            self._stages = parse_show(look.show)
+            stages = tuple(
+                (f"show-{st}", structure.derived.get(("overlays", st),
+                                                     lambda st=st: stage_layer(structure, st)))
+                for st in self._stages
+            )  # fmt: skip
+        mode = look.show_mode if stages else "over"
+        if mode == "over":  # the stages over the motifs
+            named = (("pattern", pattern), *stages)
+        elif mode == "instead":  # the stages alone (the paper's panels a-c)
+            named = stages
+        elif faces is None:  # under, nothing filled: the stages beneath the strands
+            named = (*stages, ("pattern", pattern))
+        else:  # under: faces, then the stages, then the bands over them
+            from dataclasses import replace as _replace
+
+            none = StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), [])
+            named = (
+                ("faces", PatternLayer(none, build_runs(none), empty, None, faces)),
+                *stages,
+                ("pattern", _replace(pattern, faces=None)),
+            )
+        fr = frame_parts(structure, look)
+        self._still = () if fr is None else fr[:2]  # layers no frame changes (the frame)
+        named += () if fr is None else (("frame-mask", fr[0]), ("frame", fr[1]))
+        self.names = tuple(n for n, _ in named)
+        self.layers = tuple(layer for _, layer in named)
+        self._frame = None  # _strand_frame (a bound method here would be a reference cycle:
+        # its arrays would wait for the garbage collector, which a tiled render outruns)
+
+    def _strand_frame(self, design: Design) -> list[LayerFrame]:
+        pts = design.geometry.points
+        if self._gather is not None:
+            pts = self._gather(pts)
+        check = bool(design.geometry.broken_fillers or design.geometry.broken_stars)
+        from freeform.render.scene.overlays import points_of
+
+        out = []
+        for name, layer in zip(self.names, self.layers, strict=True):
+            if name == "pattern":
+                out.append(LayerFrame(pts, None, check))
+            elif name == "faces":
+                out.append(LayerFrame(pts, None, False))
+            elif name.startswith("show-"):
+                out.append(LayerFrame(points_of(name[5:], design, layer), None, False))
+            else:  # the frame's layers: their own fixed points
+                out.append(LayerFrame(layer.points, None, False))
+        return out
+
+    def frame(self, design: Design) -> list[LayerFrame]:
+        """Per layer, what ``design`` (of this composition's structure) gives it."""
+        if design.structure is not self.structure:
+            raise ValueError("Composition.frame: the design has another structure")
+        return self._strand_frame(design) if self._frame is None else self._frame(design)
+
+    def pattern_layers(self, design: Design) -> tuple[PatternLayer, ...]:
+        """The layers with ``design``'s coordinates (and colours)."""
+        return tuple(
+            layer.with_frame(f.points, f.colors)
+            for layer, f in zip(self.layers, self.frame(design), strict=True)
+        )
+
+    def scene(self, design: Design) -> Scene:
+        """The render scene of ``design``: the layers over the look's background, fitted to
+        :func:`design_window` (the window of a wallpaper)."""
+        report("compose", 2, COMPOSE_STEPS, "steps")
+        bounds = self.window if self.window is not None else drawing_bounds(design, self.look)
+        report("compose", COMPOSE_STEPS, COMPOSE_STEPS, "steps")
+        return Scene(
+            self.pattern_layers(design),
+            Background(background_color(self.look)),
+            bounds=bounds,
+            anchor_point=anchor_point(self.structure),
+        )
+
+
+def _periodic(structure: Structure) -> bool:
+    return getattr(structure.packing, "lattice", None) is not None
+
+
+def composition_for(design: Design, look: Look, window: tuple | None = None) -> Composition:
+    """The composition drawing ``design`` with ``look``; ``window``: the part of a periodic
+    design's wallpaper (default :func:`design_window`)."""
+    look = look.validated()
+    if design.periodic and look.style != "deviation":
+        window = tuple(window or design_window(design, look))
+    else:
+        window = None
+    return Composition(design.structure, look, window)
+
+
+def warm(structure: Structure, look: Look) -> Composition:
+    """Compute, off the render thread (the viewer's builder), everything a first frame of
+    ``structure`` drawn with ``look`` needs on the CPU: ℓ, the strand runs, a wallpaper's
+    default window, the deviation style's index data. They stay on ``structure.derived``, so
+    ``LiveDrawing``'s first ``update`` only uploads."""
+    look = look.validated()
+    window = None
+    if _periodic(structure) and look.style != "deviation":
+        from freeform.engine.complex.torus import period_window
+
+        periods = (1, 1) if look.tile else look.periods
+        window = tuple(period_window(structure.packing.lattice, periods))
+    return composition_of(structure, look, window)
+
+
+def composition_of(structure: Structure, look: Look, window: tuple | None = None) -> Composition:
+    """The :class:`Composition` of a structure, look and window, kept on ``structure.derived``
+    (the live drawing's: :func:`warm` makes it on the builder thread)."""
+    look = look.validated()
+    window = None if window is None else tuple(float(v) for v in window)
+    kept = structure.derived.get(("compose", "compositions"), RecentWindows)
+    return kept.get((look, window), lambda: Composition(structure, look, window))
+
+
+def scene_for(design: Design, look: Look, window: tuple | None = None) -> Scene:
+    """The render scene of a design drawn with a look; ``window``: the part of a periodic
+    design's wallpaper to draw (default design_window)."""
+    return composition_for(design, look, window).scene(design)
+
+
+__all__ = [
+    "Composition",
+    "LayerFrame",
+    "anchor_point",
+    "background_color",
+    "composition_for",
+    "composition_of",
+    "design_face_colors",
+    "design_window",
+    "drawing_bounds",
+    "ell",
+    "finished_topology",
+    "frame_parts",
+    "image_margin",
+    "look_stroke",
+    "scene_for",
+    "strand_topology",
+    "stroke_style",
+    "structure_ell",
+    "warm",
+    "wallpaper_for",
+    "wallpaper_topology",
+]

@@ -1,0 +1,221 @@
+"""``--finish frame``: the design clipped to a rectangle, a circle or a region, bordered by a band.
+
+The frame is fixed per structure (computed at the default τ and θ, like ℓ), so a live τ/θ
+animation moves the pattern under a still frame. Its outline is the largest rectangle (the
+design's bounding box shrunk about its centre) or circle (shapely's maximum inscribed circle)
+inside the union of the design's faces, pulled in by ``INSET`` ℓ so that a moving τ does not
+expose its edge.
+
+A region frame (``--frame FILE.svg|FILE.json``, read as ``--region`` reads it, or by default
+the region a ``--complex region`` design was made for: ``Complex.region``) may have holes, and
+every hole's outline is a ring of the border too, so no strand shows inside a hole. The
+design's own region is used where it lies (the design lives in its coordinates), shrunk by the
+border's half-width so the band stays inside it, and cut to the faces like the others. A
+region file is used where it lies too when the design was made from a region (draw the frame
+on the same canvas); for any other design it is scaled about its centroid, moved to the faces'
+centre, to the largest copy inside the faces (as the rectangle is).
+
+It is drawn as two layers over the pattern, so that the strands *run into* the border rather
+than stop at a cut (a cut would need new points every frame):
+
+1. a mask: the plane outside the frame's centre line, in the background colour (faces: four
+   rectangles around a rectangular frame, a ring of quads around a circle; for a region the
+   constrained triangulation of a large box less the frame, holes included);
+2. the border: one closed band along the outline, ``BORDER`` times the band half-width each
+   side (its fill and outline in the look's colours), which covers the strands' ends.
+
+Both layers carry their own point table, which no frame changes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: how far inside the faces' union the frame's outer edge stays (in ℓ)
+INSET = 1.0
+#: the border band's half-width, in units of the look's band (or line) half-width
+BORDER = 2.5
+#: vertices of a circular frame
+CIRCLE_SIDES = 192
+
+
+def frame_polygon(structure, kind: str, ell: float, pad: float):
+    """The region inside the frame's centre line (a shapely Polygon, or MultiPolygon where a
+    region frame splits), for ``kind`` 'auto', 'rect', 'circle' or a region file's name;
+    ``pad``: the border's half-width (world), kept inside the faces (and the region) too."""
+    import shapely
+    from shapely.geometry import Polygon, box
+
+    from freeform.engine.errors import ParameterError
+    from freeform.engine.params import Params
+    from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
+
+    geo = evaluate_motifs(structure.motifs, Params().tau, Params().theta, structure.cache)
+    st = structure.strands
+    z = geo.points
+    polys = []
+    for g in range(st.n_faces):
+        q = z[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]]
+        if len(q) >= 3:
+            polys.append(Polygon(np.c_[q.real, q.imag]).buffer(0))
+    union = shapely.unary_union(polys).buffer(1e-9 * ell).buffer(-(INSET * ell + pad))
+    too_small = ParameterError(
+        "--finish frame: the design is too small for a frame inside its faces (use "
+        "--finish rosettes or a larger complex)"
+    )
+    if union.is_empty or union.area <= 0:
+        raise too_small
+    own = getattr(structure.complex, "region", None)
+    if kind == "auto":
+        kind = "region" if own is not None else "rect"
+    if kind not in ("rect", "circle"):
+        if kind == "region":
+            shape = Polygon(own[0], list(own[1:]))
+        else:
+            shape = _region_file(kind).polygon
+            if own is None:  # fitted, as the rectangle is
+                shape = _fitted(shape, union)
+        shape = shape.buffer(-pad).intersection(union)
+        shape = shapely.unary_union([g for g in getattr(shape, "geoms", [shape])
+                                     if isinstance(g, Polygon) and g.area > 0])  # fmt: skip
+        if shape.is_empty or shape.area <= 0:
+            raise too_small
+        return shapely.simplify(shape, 1e-3 * ell)
+    if kind == "circle":
+        line = shapely.maximum_inscribed_circle(union, tolerance=0.01 * ell)
+        (cx, cy), (px, py) = np.asarray(line.coords)
+        r = float(np.hypot(px - cx, py - cy))
+        t = 2 * np.pi * np.arange(CIRCLE_SIDES) / CIRCLE_SIDES
+        c = complex(cx, cy) + r * np.exp(1j * t)
+        return Polygon(np.c_[c.real, c.imag])
+    x0, y0, x1, y1 = union.bounds
+    c = union.representative_point() if not union.contains(union.centroid) else union.centroid
+    cx, cy = c.x, c.y
+    lo, hi = 0.0, 1.0  # the box (x0..x1, y0..y1) shrunk about (cx, cy) by s: the largest inside
+    for _ in range(40):
+        s = 0.5 * (lo + hi)
+        b = box(cx + s * (x0 - cx), cy + s * (y0 - cy), cx + s * (x1 - cx), cy + s * (y1 - cy))
+        lo, hi = (s, hi) if union.contains(b) else (lo, s)
+    bx0, by0 = cx + lo * (x0 - cx), cy + lo * (y0 - cy)
+    bx1, by1 = cx + lo * (x1 - cx), cy + lo * (y1 - cy)
+    return Polygon([(bx0, by0), (bx1, by0), (bx1, by1), (bx0, by1)])
+
+
+def _region_file(path: str):
+    """``--frame FILE``: the region in it (``freeform.shapes.region``; its errors name the
+    file)."""
+    from freeform.shapes.region import read_region
+
+    return read_region(path)
+
+
+def _fitted(shape, inside):
+    """``shape`` moved to the centre of ``inside`` and scaled about there to the largest copy
+    that ``inside`` contains (bisection on the scale)."""
+    from shapely import affinity
+
+    c = inside.centroid if inside.contains(inside.centroid) else inside.representative_point()
+    s0 = shape.centroid
+    moved = affinity.translate(shape, c.x - s0.x, c.y - s0.y)
+    x0, y0, x1, y1 = shape.bounds
+    X0, Y0, X1, Y1 = inside.bounds
+    lo, hi = 0.0, 2.0 * max(X1 - X0, Y1 - Y0) / max(x1 - x0, y1 - y0)
+    for _ in range(40):
+        k = 0.5 * (lo + hi)
+        lo, hi = (k, hi) if inside.contains(affinity.scale(moved, k, k, origin=c)) else (lo, k)
+    return affinity.scale(moved, lo, lo, origin=c)
+
+
+def frame_rings(poly) -> list[np.ndarray]:
+    """The rings of the frame's centre line as (n,) complex arrays: each polygon's exterior
+    counter-clockwise, then its holes clockwise (world, y up)."""
+    from shapely.geometry.polygon import orient
+
+    out = []
+    for g in getattr(poly, "geoms", [poly]):
+        g = orient(g, 1.0)
+        for ring in (g.exterior, *g.interiors):
+            xy = np.asarray(ring.coords)[:-1]
+            out.append(xy[:, 0] + 1j * xy[:, 1])
+    return out
+
+
+def frame_outline(structure, kind: str, ell: float, pad: float) -> np.ndarray:
+    """(n,) complex: the frame's centre line, counter-clockwise (world), for ``kind`` 'rect' or
+    'circle' (one ring); ``pad``: the border's half-width (world), kept inside the faces too."""
+    return frame_rings(frame_polygon(structure, kind, ell, pad))[0]
+
+
+def region_mask_faces(poly, far: float):
+    """(points, ptr, ids): triangles covering a box ``far`` beyond ``poly``'s bounds, less
+    ``poly`` (its holes covered too): the constrained Delaunay triangulation of the difference."""
+    import shapely
+    from shapely.geometry import box
+
+    x0, y0, x1, y1 = poly.bounds
+    rest = box(x0 - far, y0 - far, x1 + far, y1 + far).difference(poly)
+    tris = shapely.get_parts(shapely.constrained_delaunay_triangles(rest))
+    xy = np.concatenate([np.asarray(t.exterior.coords)[:3] for t in tris])
+    pts = xy[:, 0] + 1j * xy[:, 1]
+    a, b, c = pts[0::3], pts[1::3], pts[2::3]
+    ccw = ((b - a) * np.conj(c - a)).imag < 0  # Im(conj(b-a)(c-a)) > 0: counter-clockwise
+    ids = np.arange(len(pts)).reshape(-1, 3)
+    ids[~ccw] = ids[~ccw][:, ::-1]
+    return pts, np.arange(0, len(pts) + 1, 3), ids.ravel().astype(np.int64)
+
+
+def mask_faces(outline: np.ndarray, far: float):
+    """(points, ptr, ids): convex quads covering the plane from the outline out to ``far``
+    beyond it (one quad per outline edge, between the edge and its copy pushed out)."""
+    n = len(outline)
+    c = outline.mean()
+    out = c + (outline - c) * (1.0 + far / np.abs(outline - c).min())
+    pts = np.concatenate([outline, out])
+    ids = []
+    for i in range(n):
+        j = (i + 1) % n
+        ids += [i, j, n + j, n + i]  # counter-clockwise: the outline runs ccw, out beyond it
+    return pts, np.arange(0, 4 * n + 1, 4), np.asarray(ids, np.int64)
+
+
+def frame_layers(structure, look, stroke, ell: float, background) -> tuple:
+    """The mask and border ``PatternLayer``s of a framed drawing (see the module docstring)."""
+    from dataclasses import replace
+
+    from freeform.render.plane.pattern import PatternLayer
+    from freeform.render.plane.runs import StrandNet, build_runs
+    from freeform.render.scene.faces import FaceFill
+    from freeform.render.scene.records import rgba
+
+    def make():
+        pad = BORDER * stroke.half_width
+        return frame_polygon(structure, look.frame, ell, pad)
+
+    poly = structure.derived.get(("frame", "polygon", look.frame, float(stroke.half_width)), make)
+    rings = frame_rings(poly)
+    outline = np.concatenate(rings)
+    x = np.abs(outline - outline.mean()).max()
+    if len(rings) == 1 and look.frame in ("rect", "circle"):
+        pts, ptr, ids = mask_faces(rings[0], 4.0 * x)
+    else:
+        pts, ptr, ids = region_mask_faces(poly, 4.0 * x)
+    bg = np.asarray(rgba(background), np.float64)
+    mask = PatternLayer(
+        StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), []),
+        build_runs(StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), [])),
+        pts,
+        None,
+        FaceFill(ptr, ids, np.tile(bg, (len(ptr) - 1, 1))),
+    )
+    n = len(outline)
+    ptr_b = np.concatenate([[0], np.cumsum([len(r) for r in rings])])
+    net = StrandNet(ptr_b, np.arange(n), [True] * len(rings), np.zeros((0, 2)), np.zeros((0, 2)),
+                    [False] * n)  # fmt: skip
+    border_stroke = replace(stroke, half_width=BORDER * stroke.half_width,
+                            outline=min(stroke.outline, BORDER * stroke.half_width))  # fmt: skip
+    border = PatternLayer(net, build_runs(net), outline.astype(np.complex128), border_stroke)
+    return mask, border, outline
+
+
+__all__ = ["BORDER", "INSET", "frame_layers", "frame_outline", "frame_polygon", "frame_rings",
+           "mask_faces", "region_mask_faces"]  # fmt: skip

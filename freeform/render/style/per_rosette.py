@@ -1,0 +1,130 @@
+"""Appearance per rosette: ``--band-width local`` (a width factor per point from each rosette's
+size) and ``--color-by order|size`` (a rosette's faces by its order or size). Both are computed
+once per structure (cached on ``structure.derived``) or per look, from the engine's records."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from freeform.engine.design.planar import Structure
+from freeform.engine.params import Params
+from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
+from freeform.render.scene.records import rgba
+from freeform.render.style.look import Look
+from freeform.render.style.palettes import palette
+
+#: the local band width's range, as a multiple of the global one
+LOCAL_WIDTH_RANGE = (0.3, 1.0)
+#: the disk's local factor (each rosette's own ℓ over the design's) is capped at this
+DISK_LOCAL_MAX = 100.0
+#: the local factor is 1 at this percentile of the strand vertices' blended ℓ (and capped there)
+LOCAL_WIDTH_PERCENTILE = 75
+
+
+def local_width_scale(structure: Structure) -> np.ndarray:
+    """(T,) float64: the ``--band-width local`` factor of every point of the motif point table.
+
+    Each drawn rosette i has its own segment length ℓ_i, the median length of the strand
+    segments between its own star points (ids of the star blocks whose star edge lies in its
+    polygon). A point's factor is a smooth blend of the ℓ_i of the nearest rosettes, weighted
+    by exp(−(d / r_i)⁴) with d its distance to centre i and r_i the radius:
+    about flat inside a rosette (so its star and petals keep one width) and falling off quickly
+    beyond, so a filler between a small and a large rosette takes a width between theirs.
+    The factor is 1 at the :data:`LOCAL_WIDTH_PERCENTILE` of the strand vertices and clipped to
+    :data:`LOCAL_WIDTH_RANGE`: the larger rosettes keep the look's width, smaller ones narrow
+    in proportion (doubt: the fourth power, the percentile and the clip are chosen by eye on
+    uniform-sampled designs, where order-8 rosettes sit beside order-16 ones). In the
+    Poincaré disk the factor is ℓ_i over the design's ℓ instead (up to ``DISK_LOCAL_MAX``).
+    """
+
+    def make() -> np.ndarray:
+        from scipy.spatial import cKDTree
+
+        mo = structure.motifs
+        geo = evaluate_motifs(mo, Params().tau, Params().theta, structure.cache)
+        z = geo.points
+        S = len(mo.star_poly)
+        st = structure.strands
+        a, b = st.ids[:-1], st.ids[1:]
+        inner = np.ones(len(a), bool)
+        inner[st.ptr[1:-1] - 1] = False
+        star = inner & (a < 3 * S) & (b < 3 * S)
+        pa, pb = mo.star_poly[a[star] % S], mo.star_poly[b[star] % S]
+        same = pa == pb
+        length = np.abs(z[b[star]] - z[a[star]])[same]
+        poly = pa[same]
+        patch = structure.patch
+        verts = np.flatnonzero(structure.kept & (patch.cyclic_of_vertex >= 0))
+        if not len(verts):
+            return np.ones(len(z))
+        pv = patch.cyclic_of_vertex[verts]
+        ell_i = np.array([np.median(length[poly == g]) if np.any(poly == g) else np.nan
+                          for g in pv])  # fmt: skip
+        ok = np.isfinite(ell_i) & (ell_i > 0)
+        if not ok.any():
+            return np.ones(len(z))
+        verts, ell_i = verts[ok], ell_i[ok]
+        c = structure.packing.centers[verts]
+        r = structure.packing.radii[verts]
+        k = min(6, len(verts))
+        d, j = cKDTree(c).query(np.c_[z.real, z.imag], k=k)
+        d, j = d.reshape(len(z), k), j.reshape(len(z), k)
+        g = np.exp(-((d / r[j]) ** 4)) + 1e-12
+        blend = (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
+        if structure.packing.geometry == "disk":
+            # the Poincaré disk: rosettes shrink a hundredfold toward the rim, and ℓ (the
+            # median segment, the global width's unit) is the rim's; each rosette takes its
+            # own ℓ_i, the look's width in the model's local scale (wider at the centre)
+            d = np.abs(z[b[inner]] - z[a[inner]])
+            ell = float(np.median(d[d > 0])) if np.any(d > 0) else 1.0
+            return np.clip(blend / ell, LOCAL_WIDTH_RANGE[0], DISK_LOCAL_MAX)
+        # 1 at the larger rosettes (the look's band width is theirs): only smaller ones narrow
+        ref = np.percentile(blend[st.ids], LOCAL_WIDTH_PERCENTILE)
+        return np.clip(blend / ref, *LOCAL_WIDTH_RANGE)
+
+    return structure.derived.get(("compose", "local_width_scale"), make)
+
+
+def rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.ndarray:
+    """Star and petal faces recoloured per rosette (``--color-by order|size``): the palette's
+    star and petal colours turned round the hue circle by up to ``ROSETTE_HUE_SPAN`` turns,
+    in proportion to the rosette's rank by order (number of star points) or by circle radius;
+    other faces keep their kind colour."""
+    import colorsys
+
+    from freeform.engine.pattern.finish.rosettes import face_rosette
+    from freeform.engine.pattern.strands import STAR
+
+    rose = face_rosette(structure)
+    has = rose >= 0
+    if not has.any():
+        return colors
+    if look.color_by == "order":
+        key = structure.patch.sizes[structure.patch.cyclic_of_vertex[rose[has]]] // 2
+    else:
+        key = structure.packing.radii[rose[has]]
+    levels = np.unique(key)
+    t = np.searchsorted(levels, key) / max(len(levels) - 1, 1)
+    out = colors.copy()
+    pal = palette(look.palette)
+    kinds = structure.strands.face_kind[has]
+    rows = np.flatnonzero(has)
+    for g, tt, kind in zip(rows, t, kinds, strict=True):
+        base = rgba(pal.kind[0] if kind == STAR else pal.kind[1])
+        h, lum, sat = colorsys.rgb_to_hls(*base[:3])
+        r, gg, b = colorsys.hls_to_rgb((h + ROSETTE_HUE_SPAN * tt) % 1.0, lum, max(sat, 0.35))
+        out[g] = (r, gg, b, 1.0)
+    return out
+
+
+#: how far round the hue circle the largest order / size turns a rosette's colours
+ROSETTE_HUE_SPAN = 0.75
+
+
+__all__ = [
+    "DISK_LOCAL_MAX",
+    "LOCAL_WIDTH_PERCENTILE",
+    "LOCAL_WIDTH_RANGE",
+    "local_width_scale",
+    "rosette_colors",
+]
