@@ -18,7 +18,7 @@ from freeform.engine.limits import check
 #: generator name → (function, the options it uses)
 GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     "delaunay": (lambda o: _delaunay(o), ("points", "seed", "sampler", "centres", "gadgets")),
-    # issue 11: a region filled with a design, and the user's own points (freeform/shapes)
+    # a region filled with a design, and the user's own points (freeform/shapes)
     "region": (
         lambda o: _region(o),
         ("region", "spacing", "points", "density", "grade", "centres", "gadgets", "seed"),
@@ -42,7 +42,7 @@ GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     ),
 }
 
-#: generators of triangulated spheres (issue 14): packed by engine.spherical and drawn as globes
+#: generators of triangulated spheres: packed by engine.packing.sphere and drawn as globes
 #: (render, view, video: ``is_sphere`` / ``load_globe``), kept apart from GENERATORS (the plane's)
 SPHERE_GENERATORS: dict[str, tuple[Any, tuple[str, ...]]] = {
     "sphere": (lambda o: sphere.sphere(o.points, o.seed), ("points", "seed")),
@@ -65,7 +65,7 @@ class Source:
     subdivisions: int = 2  # icosphere
     rings: int = 5  # heptagonal; bowtie-star: rings of ordinary vertices around it
     gaps: tuple[int, ...] = (0,)  # bowtie-star: plain ring vertices after each bowtie
-    # issue 11 (freeform/shapes): regions, points files, centrepieces, gadgets anywhere
+    # (freeform/shapes): regions, points files, centrepieces, gadgets anywhere
     region: str = ""  # --region FILE.svg|FILE.json
     points_file: str = ""  # --points-file FILE.csv|FILE.json
     spacing: float | None = None  # --spacing S (else about --points points)
@@ -196,7 +196,7 @@ def load_sphere(src: Source) -> sphere.SphereComplex:
 
 def is_sphere(src: Source) -> bool:
     """Whether a source is a triangulated sphere (the drawing commands draw it as a globe): a
-    sphere generator, or a file on the sphere (``engine.sphere_designfile.is_sphere_data``). A
+    sphere generator, or a file on the sphere (``engine.io.sphere.is_sphere_data``). A
     file that cannot be read is left to the reader that reports it."""
     if src.complex in SPHERE_GENERATORS:
         return True
@@ -271,7 +271,7 @@ def parse_probs(text: str) -> tuple[float, float, float]:
 
 
 def export_sphere(a, src: Source, params_from_args):
-    """``freeform export`` of a sphere (issue 14): the :class:`SphereDesign` of a sphere
+    """``freeform export`` of a sphere: the :class:`SphereDesign` of a sphere
     generator or of a file on the sphere (``"geometry": "sphere"``, or a complex with
     ``"sphere": true``) at the file's params and then the flags (``params_from_args(a,
     stored)``), else None (a plane or disk complex, for :func:`load`). Only ``export`` takes

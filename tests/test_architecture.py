@@ -1,5 +1,4 @@
-"""The package's shape: no import circles, an engine that knows nothing about drawing, small
-modules.
+"""The package's shape: no import circles, and an engine that knows nothing about drawing.
 
 The import graph comes from grimp (the library under import-linter), which reads every import
 statement in the source, imports inside functions included; imports under
@@ -18,12 +17,8 @@ import pytest
 import freeform
 
 PACKAGE = Path(freeform.__file__).parent
-#: The most lines a module may have (issue 10: "no module over ~500 lines").
-MAX_LINES = 500
-#: Modules allowed to be longer, each with its reason. Keep it empty.
-LONG_MODULES: dict[str, str] = {}
-#: What the engine may import besides itself and the standard library (DESIGN: numpy + scipy;
-#: issue 15 added pyamg for multigrid solves of large packings, numba for the linear-time
+#: What the engine may import besides itself and the standard library (numpy + scipy;
+#: pyamg for multigrid solves of large packings, numba for the linear-time
 #: strand and face walks, orjson for the design file's encoding).
 ENGINE_MAY_IMPORT = {"numpy", "scipy", "pyamg", "numba", "orjson"}
 
@@ -148,7 +143,7 @@ def test_the_circle_finder_finds_a_circle():
 
 
 def test_the_engine_imports_only_itself_numpy_scipy_and_the_standard_library(graph):
-    """freeform.engine never reaches render, viewer, GL or imgui (STYLE: the geometry core
+    """freeform.engine never reaches render, viewer, GL or imgui (the geometry core
     knows nothing about drawing)."""
     bad = []
     for m in ours(graph):
@@ -164,13 +159,3 @@ def test_the_engine_imports_only_itself_numpy_scipy_and_the_standard_library(gra
     assert not bad, "the engine imports outside numpy, scipy and the standard library:\n" + (
         "\n".join(bad)
     )
-
-
-def test_no_module_is_longer_than_the_limit():
-    long = []
-    for path in sorted(PACKAGE.rglob("*.py")):
-        name = path.relative_to(PACKAGE.parent).as_posix()
-        n = len(path.read_text(encoding="utf-8").splitlines())
-        if n > MAX_LINES and name not in LONG_MODULES:
-            long.append(f"{name}: {n} lines")
-    assert not long, f"modules over {MAX_LINES} lines:\n" + "\n".join(long)

@@ -173,7 +173,7 @@ def test_bench_quick_json(tmp_path, capsys):
     assert {r["solver"] for r in d["pack"]} == {"newton", "cs"}
     assert all(r["angle_error"] <= 1e-10 for r in d["pack"])
     assert all(r["ms_median"] > 0 for r in d["update"])
-    # issue 15's keys, and the globe's frame rate (issue 14), with values that were measured
+    # the large-input keys, and the globe's frame rate, with values that were measured
     for key, fields in (
         ("structure", ("rosettes", "seconds", "peak_mb")),
         ("designfile", ("points", "mb", "write_s", "read_s")),
@@ -247,7 +247,7 @@ def test_any_window_of_a_wallpaper(tmp_path, capsys):
         assert msg in capsys.readouterr().err and not bad.exists()
 
 
-# ----------------------------------------------------------------------------- issue 13
+# ----------------------------------------------------------------------------- bad input
 
 
 def _one_error_line(capsys) -> str:
@@ -398,7 +398,7 @@ def test_a_signal_removes_the_part_file(tmp_path, signame, status):
     assert list(tmp_path.iterdir()) == []
 
 
-# ----------------------------------------------------------------------------- issue 10 item 4
+# ----------------------------------------------------------------------------- progress
 
 
 def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):

@@ -1,4 +1,4 @@
-"""`freeform bench`: measured numbers, never assumed (DESIGN *Contracts*: the --json layout).
+"""`freeform bench`: measured numbers, never assumed (the --json layout in the README).
 
 Sections (each a function returning rows and a table):
 
@@ -8,7 +8,8 @@ Sections (each a function returning rows and a table):
   of about 1,000 and 10,000 rosettes;
 - render / viewer: frame rates, added by those packages (skipped, with the reason, when no GL);
 - live: the viewer's per-frame update+upload for every style, auto τ and a gadget design at
-  about 1,000 rosettes, and the longest frame while τ animates with auto τ (:mod:`freeform.viewer.bench.live`);
+  about 1,000 rosettes, and the longest frame while τ animates with auto τ
+  (:mod:`freeform.viewer.bench.live`);
 - large inputs (:mod:`.scale`, a subprocess per case with its peak memory): packing at
   300k and 1M circles (more ``pack`` rows), ``structure`` at 10k and 100k rosettes,
   ``designfile`` size and write/read times at 20k points;
@@ -18,8 +19,8 @@ Sections (each a function returning rows and a table):
 - region (:mod:`.region`): a star region's complex and its shape and formula packings;
 - video (:mod:`.video`): a 10 s loop at 1080p30 of 300 rosettes, rendered and encoded;
 - wallpaper (:mod:`.wallpaper`): 8×8 to 64×64 periods and ``--window 0,0,2000,2000`` at
-  1600², time and peak memory; live wallpaper (:mod:`freeform.viewer.bench.wallpaper`): the viewer's drawing
-  of a torus at 1280×720 and four zooms, composed (every copy) and instanced (one period);
+  1600², time and peak memory; live wallpaper (:mod:`freeform.viewer.bench.wallpaper`): the viewer's
+  drawing of a torus at 1280×720 and four zooms, composed (every copy) and instanced (one period);
 - globe (:mod:`.globe`): frame time of a turning 300- and 1,000-rosette globe at 1280×720.
 
 ``--quick`` shrinks every size (for smoke tests); the numbers are then not the targets'.
@@ -220,7 +221,7 @@ def run_bench(args) -> int:
     res["pack"] += [r for r in big["pack"] if "error" not in r]
     res["structure"] = big["structure"]
     res["designfile"] = big["designfile"]
-    from freeform.bench.sphere import (  # issue 14: disk and sphere packings
+    from freeform.bench.sphere import (  # disk and sphere packings
         bench_sphere,
         format_sphere,
     )
@@ -228,14 +229,14 @@ def run_bench(args) -> int:
     res["sphere"] = bench_sphere(quick)
     from freeform.bench.sphere_motifs import bench_sphere_motifs, format_sphere_motifs
 
-    res["sphere_motifs"] = bench_sphere_motifs(quick)  # issue 14 item 3: τ/θ on the sphere
+    res["sphere_motifs"] = bench_sphere_motifs(quick)  # τ/θ on the sphere
     from freeform.bench.video import bench_video, format_video
 
     res["video"] = _or_note(bench_video, quick)
-    from freeform.bench.region import bench_region, format_region  # issue 11: shaped regions
+    from freeform.bench.region import bench_region, format_region  # shaped regions
 
     res["region"] = bench_region(quick)
-    from freeform.bench.wallpaper import bench_wallpaper, format_wallpaper  # issue 15 item 4
+    from freeform.bench.wallpaper import bench_wallpaper, format_wallpaper
 
     res["wallpaper"] = bench_wallpaper(quick)
     out = dict(res)

@@ -1,9 +1,9 @@
-"""`freeform bench`, issue 14 item 5's drawing rows: a turning globe of 300 and of 1,000 rosettes
+"""`freeform bench`, the globe's drawing rows: a turning globe of 300 and of 1,000 rosettes
 (``sphere --points N``) at 1280×720 on the headless context (llvmpipe here).
 
 Per row: the frame time of a turn (the view's rotation changes: the per-view cull, the draw
 and ``finish``), median of ``FRAMES`` frames after a warm-up, with the viewer's multisampling
-for the style (``render.globe_draw.globe_samples``: none); and
+for the style (``render.globe.draw.globe_samples``: none); and
 the τ/θ live update (``evaluate_sphere`` + the upload of the unit vectors), median of
 ``UPDATES``. The target is ``TARGET_FPS`` for 300 rosettes.
 """
@@ -83,8 +83,7 @@ def format_globe(rows) -> str:
         return f"\nglobe: not measured ({rows['error']})"
     lines = [
         "",
-        f"a turning globe at {SIZE[0]}x{SIZE[1]} (issue 14; target {TARGET_FPS:g} fps at 300 "
-        "rosettes)",
+        f"a turning globe at {SIZE[0]}x{SIZE[1]} (target {TARGET_FPS:g} fps at 300 rosettes)",
         f"  {'rosettes':>8} {'style':>10} {'back':>5} {'msaa':>4} {'frame ms':>9} {'fps':>6} "
         f"{'τ/θ update ms':>14}",
     ]

@@ -1,4 +1,4 @@
-"""`freeform bench`, section ``region``: designs of any shape (issue 11).
+"""`freeform bench`, section ``region``: designs of any shape.
 
 For a five-pointed star region at about 1,000 and 10,000 points: the time to make the complex
 (outline, blue noise, constrained triangulation), the boundary-angle packing (``shape``) and the

@@ -1,4 +1,4 @@
-"""`freeform bench` rows for large inputs (issue 15): packing at 300k and 1M circles, the
+"""`freeform bench` rows for large inputs: packing at 300k and 1M circles, the
 structure (patch, motifs, strands, crossings, faces) at 10k and 100k rosettes, and the design
 file's size and write/read times at 20k points.
 

@@ -1,4 +1,4 @@
-"""`freeform bench`, issue 14's packing rows: the maximal packing of 10k circles in the unit disk
+"""`freeform bench`, packings beyond the plane: the maximal packing of 10k circles in the unit disk
 (a blue-noise Delaunay complex) and the balanced packing of 10k circles on the sphere (the hull
 of blue-noise points), with the accuracy each reached. ``quick``: 300 circles (smoke tests)."""
 
@@ -57,7 +57,7 @@ def bench_sphere(quick: bool = False) -> list[dict]:
 def format_sphere(rows: list[dict]) -> str:
     lines = [
         "",
-        "packing beyond the plane (issue 14)",
+        "packing beyond the plane",
         f"  {'geometry':>8} {'circles':>8} {'generate s':>10} {'pack s':>8} {'iters':>6} "
         f"{'balance':>7} {'angle err':>10} {'tangency':>10}",
     ]

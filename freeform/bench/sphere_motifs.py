@@ -1,4 +1,4 @@
-"""`freeform bench`, issue 14 item 3: motifs on the sphere at 1,000 rosettes (the hull of 1,000
+"""`freeform bench`: motifs on the sphere at 1,000 rosettes (the hull of 1,000
 blue-noise points): the structure (patch, motifs, strands, faces: built once) and the τ/θ
 update (:func:`~freeform.engine.design.sphere.evaluate_sphere`, the per-frame path), median of
 a sweep of τ and θ as the viewer animates them. ``quick``: 150 rosettes (smoke tests)."""
@@ -42,7 +42,7 @@ def bench_sphere_motifs(quick: bool = False) -> dict:
 
 def format_sphere_motifs(r: dict) -> str:
     return (
-        "\nmotifs on the sphere (issue 14 item 3)\n"
+        "\nmotifs on the sphere\n"
         f"  {r['rosettes']} rosettes, {r['segments']} segments: "
         f"structure {r['structure_s']:.3f} s, "
         f"τ/θ update {r['update_ms']:.1f} ms median ({r['update_max_ms']:.1f} ms slowest), "

@@ -1,12 +1,12 @@
-"""`freeform bench`, section ``wallpaper``: big wallpapers (issue 15 item 4).
+"""`freeform bench`, section ``wallpaper``: big wallpapers.
 
 ``freeform render --complex torus-hex --grid 6x6 --periods WxH`` (or ``--window``) at
 1600×1600 pixels, each in a fresh subprocess whose wall time and peak resident memory (its own,
-printed by :mod:`freeform.cli.peak`: the figure of ``/usr/bin/time -v``'s "Maximum resident
-set size" run from a small shell) are its row. ``render.stamped`` uploads one period and draws
-the others as GL instances (or, where periods are a few pixels across, from one period's
-image), so the peak does not grow with the periods; the time grows with the instanced
-primitives, at most ``LOD_PRIMITIVES``.
+printed by :mod:`freeform.cli.peak`: the figure of ``/usr/bin/time -v``'s "Maximum resident set
+size" run from a small shell) are its row. ``render.wallpaper.stamped`` uploads one period and draws
+the others as GL instances (or, where periods are a few pixels across, from one period's image), so
+the peak does not grow with the periods; the time grows with the instanced primitives, at most
+``LOD_PRIMITIVES``.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The `freeform` command (DESIGN *Contracts*): render, export, view, quality, bench.
+"""The `freeform` command (docs/formats.md, the README): render, export, view, quality, bench.
 
 Every error the program expects (bad complex, bad parameter, unreadable file, missing GL) is
 printed as one line naming what is wrong and where, with exit status 2; nothing is half-written.
@@ -172,7 +172,7 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
         source = a.complex
     p = params_from_dict(stored, Params(), source=source)
     if keeps_shape(a) and "boundary" not in stored:
-        p = p.with_(boundary="shape")  # issue 11: regions, points and centrepieces
+        p = p.with_(boundary="shape")  # regions, points and centrepieces
     return p.with_(**values(Params, a))
 
 
@@ -217,7 +217,7 @@ def cmd_export(a: argparse.Namespace) -> int:
             f"-o {show(str(out))[1:-1]}: the design file must end in .json or .json.gz"
         )
     check_output(out)
-    # issue 14: a sphere's design (3D points), else the plane's or the disk's
+    # a sphere's design (3D points), else the plane's or the disk's
     d = export_sphere(a, src := source_from_args(a), params_from_args) or design_from_args(a, src)
     atomic_write(out, encode(d, gz=gz))
     print(f"wrote {out}: {_summary(d)}")

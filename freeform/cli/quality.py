@@ -1,5 +1,5 @@
 """`freeform quality [design options] --tau-sweep A:B:STEP [--json FILE] [-o PLOT.png]`
-(DESIGN *Contracts*): the mean filler deviation from regularity per τ, and more.
+(docs/formats.md, the README): the mean filler deviation from regularity per τ, and more.
 
 - always: the design's error at its own τ and its motif fallback count;
 - ``--tau auto``: also the per-polygon τ optimisation against its start (error, fallback count

@@ -1,4 +1,4 @@
-"""The command-line options of issue 11 (designs of any shape): bowtie-star's ``--gaps`` (its
+"""The command-line options of designs of any shape: bowtie-star's ``--gaps`` (its
 ``--rings`` is the heptagonal generator's flag, in cli/main.py), ``--gadgets`` for any complex,
 ``--region``, ``--points-file``, ``--spacing``,
 ``--density``, ``--grade`` and ``--centre``. They are source options (they shape the complex),
@@ -24,7 +24,7 @@ def keeps_shape(a: argparse.Namespace) -> bool:
 
 
 def add_shape_flags(g, base: Source) -> None:
-    """The flags, in the "design options" group ``g`` (and issue 14's ``--subdivisions``)."""
+    """The flags, in the "design options" group ``g`` (and the icosphere's ``--subdivisions``)."""
     g.add_argument(
         "--subdivisions",
         type=int,

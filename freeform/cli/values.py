@@ -13,7 +13,7 @@ def parse_window(text: str | None, design, cut: bool = True):
     """--window X0,Y0,X1,Y1 (world units) for a periodic design, else None. Only a cut SVG
     (``cut``) holds every period's circles at once (limit ``periodic_circles``); a painted SVG
     holds one period and a ``<use>`` per period, a PNG draws instances of one period
-    (``render.stamped`` checks the primitives it would draw)."""
+    (``render.wallpaper.stamped`` checks the primitives it would draw)."""
     if text is None:
         return None
     if not design.periodic:

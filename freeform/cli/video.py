@@ -1,5 +1,6 @@
 """The ``freeform video`` command: its flags and what it runs (the rendering is
-:mod:`freeform.export.video.loop`). Kept apart so that the renderer never imports the command line."""
+:mod:`freeform.export.video.loop`). Kept apart so that the renderer never imports the command
+line."""
 
 from __future__ import annotations
 
@@ -13,7 +14,8 @@ from freeform.export.video.loop import loop_animation, write_video
 
 
 def add_command(subparsers, design_options, look_options) -> None:
-    """Add the ``video`` subcommand (called by ``freeform.cli.main`` through ``COMMAND_MODULES``)."""
+    """Add the ``video`` subcommand (called by ``freeform.cli.main`` through
+    ``COMMAND_MODULES``)."""
     v = subparsers.add_parser(
         "video",
         parents=[design_options],

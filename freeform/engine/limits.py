@@ -37,10 +37,10 @@ LIMITS: dict[str, Limit] = {
         "circles drawn of a periodic design in a cut SVG (periods × circles per period)",
         "`--periods`, `--window` with `-o FILE.svg --svg-mode cut`",
     ),
-    # a PNG wallpaper is drawn as GL instances of one period (render/wallpaper/stamped.py), or, where
-    # its periods are a few pixels across, from one period's image: its memory does not grow
-    # with the periods; its time grows with the primitives drawn as instances (about 1.5
-    # million a second under load, so 300 million take minutes)
+    # a PNG wallpaper is drawn as GL instances of one period (render/wallpaper/stamped.py), or,
+    # where its periods are a few pixels across, from one period's image: its memory does not grow
+    # with the periods; its time grows with the primitives drawn as instances (about 1.5 million a
+    # second under load, so 300 million take minutes)
     "wallpaper_primitives": Limit(
         300_000_000,
         "primitives a PNG wallpaper draws (periods in the image × its runs × 2 and face "

@@ -126,14 +126,14 @@ class Model:
         ``on_stage("pack")`` and ``on_stage("structure")`` are called before those stages
         run (the builder's progress indicator)."""
         p = self.params
-        if isinstance(self.complex, SphereComplex):  # issue 14: the sphere's own pipeline
+        if isinstance(self.complex, SphereComplex):  # the sphere's own pipeline
             return self._settle_sphere(on_stage)
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
-            if p.geometry == "disk":  # the maximal packing in the Poincaré disk (issue 14)
+            if p.geometry == "disk":  # the maximal packing in the Poincaré disk
                 self.packing = pack_disk(self.complex, p.solver)
-            elif p.boundary == "shape":  # boundary angle sums from the drawing (issue 11)
+            elif p.boundary == "shape":  # boundary angle sums from the drawing
                 self.packing = pack_shape(self.complex)
             else:
                 self.packing = pack(self.complex, p.solver)

@@ -71,7 +71,7 @@ class Params:
         2, "layers", "drop circles closer than this to the boundary", 1, 50, open_range=False
     )
     solver: str = _param("newton", "solver", "circle packing solver", choices=("newton", "cs"))
-    # issue 11: boundary radii by the paper's formula, or boundary angle sums from the drawing
+    # boundary radii by the paper's formula, or boundary angle sums from the drawing
     # (engine/packing/shape.py); region and points designs default to shape (cli/main.py)
     boundary: str = _param(
         "formula",

@@ -1,7 +1,7 @@
 """A design on the sphere as a picture: the PNG of a view (``--view LON,LAT``, perspective, the
-GPU's ``render.globe_draw``) and the SVG of the visible hemisphere (orthographic, CPU).
+GPU's ``render.globe.draw``) and the SVG of the visible hemisphere (orthographic, CPU).
 
-Which designs: a design on the sphere (``engine.sphere_design``: its point table is
+Which designs: a design on the sphere (``engine.design.sphere``: its point table is
 ``geometry.points3``, unit vectors), or a plane or disk design *lifted* onto the sphere by
 inverse stereographic projection (the unit disk onto a hemisphere; a plane design scaled so its
 rosettes' mean distance from their centroid is 1): a conformal picture of any design as a

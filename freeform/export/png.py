@@ -1,4 +1,4 @@
-"""A design as pixels: the composition (``render.compose``) rendered off-screen, as a numpy
+"""A design as pixels: the composition (``render.scene.compose``) rendered off-screen, as a numpy
 image or straight into a PNG file (tiled beyond the GPU's limits, streamed, written
 atomically). A periodic design's ``tile`` is one period cell of its lattice
 (``export.tile``): exactly its aspect, its row offset in a text chunk, and beside it a

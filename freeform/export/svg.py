@@ -1,7 +1,7 @@
 """SVG output: the same drawing as the PNG, as vectors in world units.
 
-It writes the layers of the same composition (``freeform.render.scene.compose``) that the PNG and the
-viewer draw, in the same order.
+It writes the layers of the same composition (``freeform.render.scene.compose``) that the PNG and
+the viewer draw, in the same order.
 
 The viewBox fits the design (its bounds grown by the band half-width) with the look's margin,
 framed as ``fit_view`` frames the PNG: a margin m of the image's smaller side is a pad of
@@ -26,8 +26,8 @@ What is drawn, in order (the PNG's order):
 
 A periodic design's window (``--periods``, ``--window``; not ``--tile``, not ``cut``) holds one
 period in ``<defs>``: its faces (``period-faces``) and its strands (``period-strands``), each as
-above, and then one ``<use>`` of each per period, at the period's lattice translation (the
-copies ``render.stamped`` draws), all faces' uses before all strands' (as in the PNG: a face of
+above, and then one ``<use>`` of each per period, at the period's lattice translation (the copies
+``render.wallpaper.stamped`` draws), all faces' uses before all strands' (as in the PNG: a face of
 one period must not cover a band of its neighbour). The file grows by about a hundred bytes a
 period.
 """
@@ -50,7 +50,8 @@ from freeform.render.scene.records import rgba
 
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 XLINK_NS = "http://www.w3.org/1999/xlink"
-#: face classes by palette role (``engine.strands``: STAR, PETAL, OTHER), the SVG group names
+#: face classes by palette role (``engine.pattern.strands``: STAR, PETAL, OTHER), the SVG group
+#: names
 FACE_CLASSES = ("star", "petal", "other")
 
 
@@ -200,9 +201,9 @@ def _cut_svg(layers, f) -> list[str]:
 
 def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
     """The layers' faces and strokes (or the deviation style's polygons and lines), in the
-    composition's order, by name: ``pattern`` (faces and strands), ``faces`` (``--show-mode
-    under``: the faces apart, beneath the stages), ``show-STAGE`` overlays (``render.overlays``),
-    the frame's mask and border (``render.frame``)."""
+    composition's order, by name: ``pattern`` (faces and strands), ``faces`` (``--show-mode under``:
+    the faces apart, beneath the stages), ``show-STAGE`` overlays (``render.scene.overlays``), the
+    frame's mask and border (``render.scene.frame``)."""
     if look.style == "deviation":
         return _deviation_svg(layers, f)
     names = names or ("pattern",)
@@ -226,8 +227,9 @@ def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
 
 def wallpaper_svg(design: Design, look, window, f, px_per_world=None) -> list[str]:
     """A periodic design's window as one period in ``<defs>`` (faces, strands) and a
-    ``<use>`` of each per period that reaches the window (``render.stamped``'s copies); the
-    strokes at the widths of the nominal size's pixels when there is one (:func:`at_nominal`)."""
+    ``<use>`` of each per period that reaches the window (``render.wallpaper.stamped``'s copies);
+    the strokes at the widths of the nominal size's pixels when there is one
+    (:func:`at_nominal`)."""
     from dataclasses import replace
 
     from freeform.render.wallpaper.stamped import StampedScene
@@ -269,7 +271,7 @@ def svg_copies(scene, window) -> np.ndarray:
 def at_nominal(layers, px_per_world: float | None) -> tuple:
     """The layers with their strokes at the widths a PNG of the SVG's nominal size draws
     (``StrokeStyle.at_scale``: lines and outlines at least ``min_px`` of its pixels, a band
-    widened to a ribbon or drawn as a line, as ``render.band_widths`` says), so that the SVG
+    widened to a ribbon or drawn as a line, as ``render.style.band_widths`` says), so that the SVG
     shown at its ``width``/``height`` looks as the PNG does.
 
     Not for bands with local widths (``--band-width local``): the PNG applies the rule per

@@ -1,4 +1,4 @@
-"""Seamless tiles of a periodic design, for any lattice (issue 12 item 3).
+"""Seamless tiles of a periodic design, for any lattice.
 
 The lattice of a torus design is ``w1 = (a, 0)`` (reduced so that it points along +x) and
 ``w2 = (bx, h)``. The rectangle ``[0, a) × [0, h)`` is a fundamental domain: it tiles the plane

@@ -2,7 +2,8 @@
 
 Follow a design from the top (θ from the command line to the fragment shader):
 
-- ``compose``: design + ``freeform.render.style.look.Look`` → a ``Scene`` of ``PatternLayer``s (strands as
+- ``compose``: design + ``freeform.render.style.look.Look`` → a ``Scene`` of ``PatternLayer``s
+(strands as
   ``runs``, faces as point ids, the stroke style with widths from ℓ); ``deviation``: that style's
   layers. The static part is built once per structure, a frame supplies only point tables;
 - ``live``: ``LiveDrawing``, the per-frame path (the viewer): prepare once, upload coordinates;

@@ -1,10 +1,10 @@
 """A small streaming PNG writer (8-bit RGBA or RGB) and a reader for tests.
 
-The writer takes the image in horizontal bands, filters each row (None, Sub or Up, chosen per
-row by the usual minimum-sum-of-absolute-values heuristic, vectorised over the band), deflates
-with zlib and emits IDAT chunks as compressed data accumulates, so a 16384 × 16384 image never
-has to exist in memory at once. Files are written atomically (``freeform.engine.io.atomic.atomic_open``):
-an interrupted render leaves no half-written PNG behind.
+The writer takes the image in horizontal bands, filters each row (None, Sub or Up, chosen per row by
+the usual minimum-sum-of-absolute-values heuristic, vectorised over the band), deflates with zlib
+and emits IDAT chunks as compressed data accumulates, so a 16384 × 16384 image never has to exist in
+memory at once. Files are written atomically (``freeform.engine.io.atomic.atomic_open``): an
+interrupted render leaves no half-written PNG behind.
 """
 
 from __future__ import annotations

@@ -2,12 +2,12 @@
 //
 // The globe's points reach the GPU as unit vectors (float32, world coordinates on the unit
 // sphere); turning, zooming or moving the eye changes these uniforms (and which runs each
-// hemisphere's pass is sent: render/globe_cull.py), not the coordinates. View coordinates q = u_rot · p have x right,
+// hemisphere's pass is sent: render/globe/cull.py), not the coordinates. View coordinates q = u_rot · p have x right,
 // y up and z toward the eye, which sits at (0, 0, u_eye) (perspective) or at infinity
 // (u_eye = 0: orthographic, the SVG's projection). A point projects to
 //   px = u_center_px + u_focal_px · q.xy / (u_eye − q.z)    (perspective)
 //   px = u_center_px + u_focal_px · q.xy                    (orthographic)
-// With u_focal_px = R · sqrt(D² − 1) (render/globe.py) the silhouette is a circle of radius
+// With u_focal_px = R · sqrt(D² − 1) (render/globe/view.py) the silhouette is a circle of radius
 // R pixels. A unit point faces the eye when n·v = p·(E − p) = D q.z − 1 > 0; the facing
 // value below is that divided by D (q.z − 1/D; orthographic: q.z), positive on the front
 // hemisphere, zero on the horizon.

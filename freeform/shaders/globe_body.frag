@@ -5,7 +5,7 @@
 // Coverage of the disk's edge is the box filter of its signed distance, as for strokes.
 //
 // The back hemisphere is drawn beforehand at half resolution into its own texture (premultiplied,
-// on transparent: render/globe_draw.py), a quarter of the fragments of drawing it in place; it is
+// on transparent: render/globe/draw.py), a quarter of the fragments of drawing it in place; it is
 // seen only through the body, so this pass puts it under the body itself, sampled bilinearly:
 // the upscale softens it a little, as a frosted body would. One "over" of body on back,
 //   out = body · cov + (1 − body.a · cov) · back · cov,

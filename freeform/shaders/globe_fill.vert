@@ -1,8 +1,8 @@
 #version 330 core
 // globe_fill.vert: the faces on the globe as plain triangles (fill.vert's globe variant): each
-// face triangulated once in its tangent plane on the CPU (render/globe_draw.py), its vertices
+// face triangulated once in its tangent plane on the CPU (render/globe/draw.py), its vertices
 // unit vectors projected here, so a turning globe uploads no coordinates (only the indices of
-// the triangles that face the eye: render/globe_cull.py). Triangles are flat chords of the
+// the triangles that face the eye: render/globe/cull.py). Triangles are flat chords of the
 // sphere; their edges are the strands' chords (globe_stroke.glsl), so faces and strokes meet.
 //
 // Inputs:

@@ -1,6 +1,6 @@
 #version 330 core
 // globe_line.vert: the back hemisphere's runs as GL lines (two vertices a run), drawn at half
-// resolution into the back texture (render/globe_draw.py). Seen only through the translucent
+// resolution into the back texture (render/globe/draw.py). Seen only through the translucent
 // body, a faint hint of the far side, it needs neither the strokes' mitred joints nor their
 // coverage: a one-pixel line there is two pixels once the texture is sampled back up, its ink
 // set by u_color's alpha (the line's width in those pixels) times the foreshortening there

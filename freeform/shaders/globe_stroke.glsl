@@ -7,7 +7,7 @@
 // identity, so pattern.vert's whole screen-space expansion (mitres, caps, cuts) runs unchanged
 // on the projection. A run (one great-circle arc: strands are geodesic through midpoints and
 // crossings) is drawn as its chord, whose sag 1 − cos(α/2) for an arc of α radians stays under
-// a pixel for 300 rosettes on a 720-pixel globe (measured: render/globe_draw.py).
+// a pixel for 300 rosettes on a 720-pixel globe (measured: render/globe/draw.py).
 //
 // Inputs:
 //   a_a3, a_b3          in vec3   [unit vector]  run start and end
@@ -41,7 +41,7 @@ vec2 globe_width_k() {
 }
 
 // After pattern.vert has placed the corner: the facing at the run's ends for pattern.frag. The
-// runs a pass is sent are only those with pixels on its hemisphere (render/globe_cull.py).
+// runs a pass is sent are only those with pixels on its hemisphere (render/globe/cull.py).
 void globe_facing_out() {
     v_facing = vec2(globe_facing(a_a3), globe_facing(a_b3));
 }

@@ -35,7 +35,7 @@
 // s = |offset|, or, beyond a round end, the distance to that end; a cap adds the half-plane
 // beyond the end; a cut is a max() with the strip about its line. Widths thinner than a pixel
 // are drawn a pixel wide and proportionally fainter. A band's widths are first set by
-// band_widths (stroke.glsl, render/band_widths.py's band_widths_px): with an outline minimum, a
+// band_widths (stroke.glsl, render/style/band_widths.py's band_widths_px): with an outline minimum, a
 // band under 2 u_min_px + CORE_PX px is widened to that ribbon (up to RIBBON_GROWTH times) or, too
 // dense for one, drawn all outline, a line with the crossings' gaps.
 //

@@ -16,11 +16,11 @@
 //   AA_PAD           [px]   quad padding beyond the half-width: the coverage ramp reaches 0.5 px
 //                           past the edge, and strokes are drawn single-sampled (pixel centres)
 //   RIBBON_GROWTH    [ratio] how much wider than its world width a band may be drawn to stay a
-//                           ribbon (render/band_widths.py, checked equal by a test)
-//   CORE_PX          [px]   the least core of a ribbon (render/band_widths.py)
+//                           ribbon (render/style/band_widths.py, checked equal by a test)
+//   CORE_PX          [px]   the least core of a ribbon (render/style/band_widths.py)
 //   band_widths(H, O, G, m) -> vec3(hw, o, gap)  [px]  a band's widths as drawn from its world
 //                           half-width H, outline O and gap G in px and the outline minimum m:
-//                           render/band_widths.py's band_widths_px, where the rule is explained
+//                           render/style/band_widths.py's band_widths_px, where the rule is explained
 //                           (a ribbon of 2m + CORE_PX px, widened up to RIBBON_GROWTH; else a
 //                           line)
 

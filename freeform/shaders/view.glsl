@@ -15,7 +15,7 @@
 //                    translation of the period copy being drawn, times u_px_per_world (computed
 //                    in float64 on the CPU, so a far copy loses no precision); world_to_px adds
 //                    it, so one period's buffers draw every copy of a wallpaper
-//                    (render/stamped.py). Without COPIES it is absent and 0.
+//                    (render/wallpaper/stamped.py). Without COPIES it is absent and 0.
 // Outputs (functions):
 //   world_to_px(p)   vec2  [px]     anchor-relative world point → full-image GL pixel
 //   px_to_clip(q)    vec4  [clip]   full-image GL pixel → clip coordinates of the tile

@@ -1,6 +1,6 @@
 #version 330 core
 // wrap.frag: a wallpaper whose periods are a few pixels across, drawn from one period's image
-// (render/period_texture.py) instead of its geometry: every pixel is the mean of k × k samples
+// (render/wallpaper/period_texture.py) instead of its geometry: every pixel is the mean of k × k samples
 // of the period texture, each sample's world point wrapped into the base period cell by the
 // lattice. Runs on a full-viewport triangle (fullscreen.vert), written without blending.
 //
@@ -9,7 +9,7 @@
 // than the image; a sample is read bilinearly at its exact place (nearest texels would shift
 // samples by up to half a texel, which beats against the lattice in visible stripes), and the
 // k × k box filter replaces the strokes' analytic coverage (differences stay on anti-aliased
-// edges: render/period_texture.py's tolerance).
+// edges: render/wallpaper/period_texture.py's tolerance).
 //
 // Inputs:
 //   u_period         uniform sampler2D  [premultiplied rgba 0..1]  the period texture

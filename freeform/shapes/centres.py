@@ -1,12 +1,12 @@
-"""Centrepieces: a rosette of exactly ORDER points near a requested point (issue 11, item 4).
+"""Centrepieces: a rosette of exactly ORDER points near a requested point.
 
-A vertex of degree n that keeps all its neighbours' circles has a rosette of order 2n, so an
-even ORDER is a centre joined to a ring of ORDER/2 vertices (the ring's sides one local spacing
-long). Odd orders need bowtie gadgets, as in ``engine.generators.bowtie_star``: K bowties and G
-plain ring vertices around the centre give a ring of 3K + G vertices and a rosette of order
-3K + 2G, odd exactly when K is. Each bowtie takes three consecutive ring vertices c, a, b (the
-next ring vertex is its e) and one vertex f outside the ring joined to c, a, b, e; a and b are
-the gadget's removed circles.
+A vertex of degree n that keeps all its neighbours' circles has a rosette of order 2n, so an even
+ORDER is a centre joined to a ring of ORDER/2 vertices (the ring's sides one local spacing long).
+Odd orders need bowtie gadgets, as in ``engine.complex.generators.bowtie_star``: K bowties and G
+plain ring vertices around the centre give a ring of 3K + G vertices and a rosette of order 3K + 2G,
+odd exactly when K is. Each bowtie takes three consecutive ring vertices c, a, b (the next ring
+vertex is its e) and one vertex f outside the ring joined to c, a, b, e; a and b are the gadget's
+removed circles.
 
 The construction is made here, with its own faces; the surrounding triangulation only meets it
 along its *outline* (the ring for even orders; c, f, the gaps, ... for odd ones), which is a

@@ -1,6 +1,6 @@
-"""A region's complex, its packing and its keep mask, ready for the pipeline (issue 11).
+"""A region's complex, its packing and its keep mask, ready for the pipeline.
 
-The packing is made here (``shape``: boundary angle sums from the drawing, engine.shape_packing;
+The packing is made here (``shape``: boundary angle sums from the drawing, engine.packing.shape;
 ``formula``: the paper's boundary radii) and fitted to the region by a similarity, so the design
 lives in the region's coordinates. Then the keep mask leaves out every circle that is not
 wholly inside the region: outside the outer ring or reaching into a hole (holes are filled in

@@ -1,4 +1,4 @@
-"""Points that fill a region at a (possibly varying) spacing (issue 11, item 1).
+"""Points that fill a region at a (possibly varying) spacing.
 
 The spacing field s(x, y) is constant (``spacing``) or read from a density image: the image is
 stretched over the region's bounding box, grey level g in [0, 1] (0 black), and
@@ -13,13 +13,13 @@ So the outline gets a second, hexagon-like row of points at the apexes of equila
 triangles on its edges, and the blue noise starts beyond it: 2-3 % on the same E (measured on
 an E, a 12-pointed star, an L and a 5-pointed star, two seeds each; constants below).
 
-Outline points come first: every ring (outer and holes) is cut at its corners (turning more
-than ``CORNER_DEG``) and each piece between corners is divided evenly at the local spacing, so
-that corners are vertices and the packing's boundary can follow the outline. Inside points are
-blue noise (random sequential adsorption, as in engine/complex/sampling.py, with a variable radius): a
+Outline points come first: every ring (outer and holes) is cut at its corners (turning more than
+``CORNER_DEG``) and each piece between corners is divided evenly at the local spacing, so that
+corners are vertices and the packing's boundary can follow the outline. Inside points are blue noise
+(random sequential adsorption, as in engine/complex/sampling.py, with a variable radius): a
 candidate is accepted when it is at least the mean of the two local spacings from every accepted
-point and at least ``EDGE_CLEARANCE`` of its spacing from every outline. Randomness only through
-the Generator passed in.
+point and at least ``EDGE_CLEARANCE`` of its spacing from every outline. Randomness only through the
+Generator passed in.
 """
 
 from __future__ import annotations

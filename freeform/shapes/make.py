@@ -1,4 +1,4 @@
-"""The complex sources of issue 11 in one place: ``region``, ``points``, and centrepieces and
+"""The shaped complex sources in one place: ``region``, ``points``, and centrepieces and
 gadgets added to generated complexes. Each returns a :class:`Made`: the complex (with its keep
 mask) and, when the source chose it, the packing the pipeline must use
 (``build_structure(cx, packing=made.packing)``).

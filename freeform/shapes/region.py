@@ -1,4 +1,4 @@
-"""A region to fill with a design: one outer ring and its holes (issue 11, item 1).
+"""A region to fill with a design: one outer ring and its holes.
 
 Read from JSON ``{"region": [[[x, y], ...], [[x, y], ...], ...]}`` (the outer ring, then the
 holes; rings are implicitly closed) or from an SVG (:mod:`.svgread`). Polygon geometry is

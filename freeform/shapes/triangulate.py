@@ -1,4 +1,4 @@
-"""Complexes from regions and from points (issue 11, items 1, 3 and 4).
+"""Complexes from regions and from points.
 
 The triangulation is Shewchuk's Triangle (the ``triangle`` package): a constrained Delaunay
 triangulation of the outline points, the centrepieces' outlines and the inside points, with

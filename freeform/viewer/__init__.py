@@ -13,7 +13,7 @@ window runs, frame hooks), ``app`` (the frame loop and the design on screen), ``
 
 A value of θ moves like this: the panel (or the arrow keys, ``input``) sets ``state.params``;
 ``app.App.frame`` samples the animation into ``state.live``; ``drawing.Picture.update`` asks
-the model for the design at it (``Model.live`` → ``engine.design.evaluate`` → the motif
+the model for the design at it (``Model.live`` → ``engine.design.planar.evaluate`` → the motif
 evaluation) and uploads the new coordinates (``drawing.update``) for the shaders.
 
 Importing this package opens no window and creates no GL context.

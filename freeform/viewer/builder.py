@@ -53,7 +53,7 @@ REFRESH_GAP_S = 0.2
 def run_refresh(job: Refresh, look: Look | None = None, minimise=None) -> Refreshed:
     """Run a model's background work (``Refresh.run``) and, when it made a new structure (an
     X/PIC flip) and ``look`` is given, warm that structure's drawing with ``look``
-    (``render.live.warm_drawing``: composition, runs, faces, triangles, for the design at the
+    (``render.plane.live.warm_drawing``: composition, runs, faces, triangles, for the design at the
     job's parameters), so that the render thread adopting it only uploads buffers."""
     done = job.run(minimise)
     if look is not None and done.structure is not job.structure:

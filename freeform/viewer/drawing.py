@@ -7,8 +7,8 @@ and shows the textures as the background of the UI pass (cross-faded in an exhib
 
 **Drawing.** The viewer needs three calls per design: ``update(design)`` after τ/θ moved (new
 coordinates, same structure), ``draw(view, target)``, ``release()``:
-``freeform.render.plane.live.LiveDrawing`` (uploading only the coordinates that change), through the one
-name :data:`DRAWING`.
+``freeform.render.plane.live.LiveDrawing`` (uploading only the coordinates that change), through the
+one name :data:`DRAWING`.
 
 **Pattern textures.** The pattern is drawn into an off-screen RGBA8 texture of the window's
 framebuffer size, not into the window itself, and shown by the UI pass as the background under

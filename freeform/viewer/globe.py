@@ -4,14 +4,14 @@ the wheel, turning slowly by itself in an exhibition.
 :class:`GlobeCamera` is the globe's camera, a small frozen value like ``camera.Camera`` (the
 picture is redrawn when it changes): a base rotation (world → view), a zoom, and the turn of
 the exhibition's slow spin about the globe's axis (by the clock, so every machine shows the
-same frames). ``view(size)`` is the ``render.globe.GlobeView`` the drawing takes; nothing is
+same frames). ``view(size)`` is the ``render.globe.view.GlobeView`` the drawing takes; nothing is
 uploaded when it changes (the view is uniforms). Dragging turns the globe as a trackball: a
 drag of d pixels turns it by d / k radians about the axis in the screen plane perpendicular to
 the drag, k = f / (D − 1) the pixels per radian at the centre of the disk, so the point at the
 centre follows the cursor.
 
 :class:`GlobeLive` is the drawing the picture keeps for a sphere structure (the calls of
-``render.live.LiveDrawing``: ``update(design)``, ``draw(view, target)``, ``release()``), and
+``render.plane.live.LiveDrawing``: ``update(design)``, ``draw(view, target)``, ``release()``), and
 :func:`drawing_for` chooses between the two. ``camera.fit`` and ``camera.zoom_about`` /
 ``camera.pan`` hand a globe's bounds (:class:`GlobeBounds`) and camera to the functions here.
 """
@@ -110,8 +110,8 @@ def fit(size: tuple[int, int], margin: float, left_px: float = 0.0) -> GlobeCame
 
 
 class GlobeLive:
-    """The viewer's drawing of a sphere structure (``render.globe_draw.GlobeDrawing``) with
-    the calls of ``render.live.LiveDrawing``."""
+    """The viewer's drawing of a sphere structure (``render.globe.draw.GlobeDrawing``) with
+    the calls of ``render.plane.live.LiveDrawing``."""
 
     window = None  # a periodic design's stamped window (never, on a globe)
 
@@ -147,7 +147,7 @@ def drawing_for(ctx, structure, look, plane):
 
 
 def samples_for(look, requested, app, plane) -> int:
-    """The pattern texture's MSAA: a globe's (``render.globe_draw.globe_samples``) unless the
+    """The pattern texture's MSAA: a globe's (``render.globe.draw.globe_samples``) unless the
     command line asked, else the plane's rule (``plane``: ``viewer.drawing.samples_for``). In
     an exhibition too: a change of samples remakes only the current texture, and the previous
     one keeps the picture a cross-fade is fading out (``drawing.Picture.ensure_textures``)."""

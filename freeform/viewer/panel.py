@@ -299,7 +299,8 @@ def output_section(state: AppState) -> None:
 
 
 def editor_section(state: AppState) -> None:
-    """Edit mode (viewer/edit/editor.py): tool, undo / redo, save, and the picked rosette's tuning."""
+    """Edit mode (viewer/edit/editor.py): tool, undo / redo, save, and the picked rosette's
+    tuning."""
     on = imgui.checkbox("edit mode (E)##ed", state.editing)[0]
     _record(state, "ed.mode")
     if on:

@@ -1,6 +1,6 @@
 """auto τ's optimiser in a worker process, so that it does not slow the viewer's frames down.
 
-The optimiser (``engine.autotau.lbfgsb``) is a Python loop over a numpy objective. On the
+The optimiser (``engine.quality.autotau.lbfgsb``) is a Python loop over a numpy objective. On the
 builder thread it holds the interpreter lock most of the time, and the render thread's frame
 (itself many short numpy calls, each a chance to lose the lock for a switch interval) takes
 many times as long while it runs (measured: 8 ms frames became 30–170 ms). In another process
@@ -49,7 +49,7 @@ def serve(stdin=None, stdout=None) -> None:
 
 
 class ProcessSolver:
-    """``minimise`` for ``engine.autotau.optimise_tau``: see the module docstring."""
+    """``minimise`` for ``engine.quality.autotau.optimise_tau``: see the module docstring."""
 
     def __init__(self) -> None:
         self._proc: subprocess.Popen | None = None

@@ -12,7 +12,7 @@ after :data:`REOPEN_AFTER` failures in a row, a new window and context; after
 second.
 
 Life: ``open`` (glfw, OpenGL 3.3 core, vsync, HiDPI-aware), then the **init hook** ``init_gl``:
-wrap the context (``render.context.window_context``, the one place contexts are made), start
+wrap the context (``render.gl.context.window_context``, the one place contexts are made), start
 imgui's glfw and OpenGL3 backends; at the end ``shutdown_gl`` stops the backends and ``close``
 destroys the window.
 """

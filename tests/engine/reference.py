@@ -26,7 +26,7 @@ def alpha(theta, n):
 def reference_segments(faces, z, r, interior, kept, tau, theta, gadgets=None):
     """(K, 4) array of drawn segments.
 
-    ``gadgets`` (squares, bowties): centre vertices and [a, b] edges (DESIGN §7). Their roles,
+    ``gadgets`` (squares, bowties): centre vertices and [a, b] edges (paper §5). Their roles,
     polygons, fillers and perfect X's are rebuilt here from the packing's geometry alone.
     """
     faces = np.asarray(faces)

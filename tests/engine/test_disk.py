@@ -1,4 +1,4 @@
-"""The maximal packing in the unit disk (issue 14 item 1): invariants checked from the Euclidean
+"""The maximal packing in the unit disk: invariants checked from the Euclidean
 circles of the Poincaré disk, with formulas of their own (hyperbolic radii from the Euclidean
 circles, angles by the hyperbolic law of cosines), not the solver's."""
 

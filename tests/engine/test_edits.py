@@ -1,4 +1,4 @@
-"""Pure edit operations (issue 11 item 7): add, move, delete, keep, mark, tune, undo/redo, and
+"""Pure edit operations: add, move, delete, keep, mark, tune, undo/redo, and
 a saved complex file that loads back to the same record and the same design."""
 
 import numpy as np

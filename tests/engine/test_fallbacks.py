@@ -23,7 +23,7 @@ from helpers import point_in_polygon, seg_cross
 
 EVAL = sys.modules["freeform.engine.pattern.motifs.evaluate"]
 
-#: the extremes issue 12 names, and the defaults
+#: the extremes of τ and θ, and the defaults
 CASES = [dict(), dict(theta_deg=80.0), dict(theta_deg=85.0), dict(tau=0.6)]
 NAME = lambda kw: ",".join(f"{k}={v}" for k, v in kw.items()) or "defaults"  # noqa: E731
 

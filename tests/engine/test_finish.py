@@ -1,4 +1,4 @@
-"""A clean silhouette for ``--finish rosettes`` (issue 12): no rosette hanging on by a corner,
+"""A clean silhouette for ``--finish rosettes``: no rosette hanging on by a corner,
 no island.
 
 The invariant, checked on the strand net's faces with an adjacency built here from the faces'

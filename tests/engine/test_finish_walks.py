@@ -155,7 +155,8 @@ def reference_join_at_tips(st, pieces, rings):
 
 
 def _reference(structure):
-    """Today's rule up to the pieces (engine.finish._pare), then the reference loops."""
+    """Today's rule up to the pieces (engine.pattern.finish.rosettes._pare), then the reference
+    loops."""
     calls = {}
     real = rosettes._pieces
 
@@ -182,7 +183,8 @@ def test_the_compiled_pieces_equal_the_loops(n, seed):
 
 
 def _reference_face_of_half_edges(st, u, v):
-    """engine.finish._face_of_half_edges as it was (queries searched in their own order)."""
+    """engine.pattern.finish.rosettes._face_of_half_edges as it was (queries searched in their own
+    order)."""
     fp, fid = st.face_ptr, st.face_ids
     m = np.diff(fp)
     face = np.repeat(np.arange(len(m)), m)

@@ -1,4 +1,4 @@
-"""--gadgets S,B: square and bowtie gadgets at valid places of any complex (issue 11, item 4)."""
+"""--gadgets S,B: square and bowtie gadgets at valid places of any complex."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Gadgets (paper §5, DESIGN §7): markings and their errors, rosette orders, the re-tiled holes,
+"""Gadgets (paper §5): markings and their errors, rosette orders, the re-tiled holes,
 the perfect X of thin bowtie barrels, and the usual invariants on gadget designs."""
 
 import functools
@@ -152,7 +152,7 @@ def test_gadgets_round_trip_through_the_design_file():
 
 
 def expected_order(cx, v):
-    """DESIGN §7, counted from the flower: a run of r removed neighbours takes r tangencies
+    """paper §5, counted from the flower: a run of r removed neighbours takes r tangencies
     and r + 1 arc midpoints and gives back r arc points, so n = 2·deg - Σ (r + 1)."""
     removed = cx.layout.removed
     nb = cx.topology.neighbours(v)
@@ -182,7 +182,7 @@ def test_rosette_orders_follow_the_removed_tangencies(name):
         v = r["vertex"]
         assert r["order"] == expected_order(cx, v) == role_order(cx, v), v
         # and on the grid: 8, plus 2 per diagonal through the corner, plus 1 per bowtie whose
-        # d or f it is (DESIGN §7 worked out for grid-gadgets)
+        # d or f it is (paper §5 worked out for grid-gadgets)
         nb = cx.topology.neighbours(v)
         diag = int((corner[nb] & (np.abs(np.abs(xy[nb] - xy[v]) - 1) < 1e-9).all(axis=1)).sum())
         df = int((lay.bowtie_roles[:, [3, 5]] == v).sum())

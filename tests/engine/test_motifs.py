@@ -83,7 +83,7 @@ def test_at_theta_two_pi_over_n_the_star_lines_are_straight():
 
 
 def test_exact_alpha_and_the_printed_equation_two_differ():
-    """DESIGN §5: for n = 10, θ = 72° the paper's Eqn 2 gives 0.412; the exact value is 0.382,
+    """paper §4.4: for n = 10, θ = 72° the paper's Eqn 2 gives 0.412; the exact value is 0.382,
     the second intersection of PIC (contact angle 72°, not the 70° Eqn 2 gives)."""
     n, th = 10, np.radians(72)
     eqn2 = 1 - (

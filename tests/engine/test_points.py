@@ -1,4 +1,4 @@
-"""Complexes from bare points (issue 11, item 3), and complex files with vertices, no faces."""
+"""Complexes from bare points, and complex files with vertices, no faces."""
 
 from __future__ import annotations
 

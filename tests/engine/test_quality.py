@@ -1,4 +1,4 @@
-"""Patch quality (DESIGN §8): the design error against an independent computation on the design
+"""Patch quality (paper §7): the design error against an independent computation on the design
 file, the τ sweep's minimum inside the range, the offset alternative, and per-polygon τ."""
 
 import json

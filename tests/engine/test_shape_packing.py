@@ -1,4 +1,4 @@
-"""Packings that keep their shape (issue 11, item 2): boundary angle sums from the drawing."""
+"""Packings that keep their shape: boundary angle sums from the drawing."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Triangulated spheres and their circle packings (issue 14 item 2). The invariants are checked
+"""Triangulated spheres and their circle packings. The invariants are checked
 with vector geometry of their own (angles between great circles from cross products), not with
 the packing's half-angle formulas."""
 

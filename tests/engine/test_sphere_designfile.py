@@ -1,4 +1,4 @@
-"""The design file of a design on the sphere (issue 14 item 4): written by ``freeform export``,
+"""The design file of a design on the sphere: written by ``freeform export``,
 read back, and the invariants re-checked from the file alone (its numbers, not the engine's)."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
-"""The sphere's compiled filler pass (engine/pattern/sphere/kernels.py) equals the numpy formulation it
-replaced (tests/engine/sphere_motifs_reference.py), chunk by chunk, at several τ and θ."""
+"""The sphere's compiled filler pass (engine/pattern/sphere/kernels.py) equals the numpy formulation
+it replaced (tests/engine/sphere_motifs_reference.py), chunk by chunk, at several τ and θ."""
 
 from __future__ import annotations
 

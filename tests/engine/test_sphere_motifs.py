@@ -1,4 +1,4 @@
-"""Motifs on the sphere (issue 14 item 3). The invariants are checked with vector geometry of
+"""Motifs on the sphere. The invariants are checked with vector geometry of
 their own (determinants of unit vectors, great-circle sides), never with the code's charts."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Fillers' regularity on the sphere (engine.sphere_quality) and auto τ for designs on the sphere.
+"""Fillers' regularity on the sphere (engine.quality.sphere) and auto τ for designs on the sphere.
 
 Invariants: a regular spherical polygon measures 0 wherever it is on the sphere and however it
 is turned, and a distorted one more, growing with the distortion; a small polygon measures what

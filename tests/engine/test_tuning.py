@@ -1,4 +1,4 @@
-"""Per-rosette tuning (issue 11 item 5): the tuned star has the requested τ and α, measured from
+"""Per-rosette tuning: the tuned star has the requested τ and α, measured from
 the drawn geometry; strands stay straight and segments inside; the file round-trips; bad
 tuning names the vertex and the field."""
 

@@ -1,4 +1,4 @@
-"""A design rendered to PNG the way a big one is (issue 15 items 4–5): in tiles, encoded a few
+"""A design rendered to PNG the way a big one is: in tiles, encoded a few
 rows at a time, reporting its stages in order: finish, compose, then draw and png by turns,
 once per band of tiles."""
 

@@ -1,4 +1,4 @@
-"""``--color-by order|size`` (issue 11 item 6): a rosette's star and petals take one colour per
+"""``--color-by order|size``: a rosette's star and petals take one colour per
 order (or size rank); other faces keep their kind colour."""
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
-"""The finish of a freeform design's edge (issue 12 item 1), checked on renders.
+"""The finish of a freeform design's edge, checked on renders.
 
 - ``rosettes``: no drawn pixel outside the whole-rosette region. The region is rasterised here
-  independently of ``engine.finish``: the star and petal faces of the whole rosettes filled as
-  polygons (PIL), the holes of their union filled by a flood from the image border;
+  independently of ``engine.pattern.finish.rosettes``: the star and petal faces of the whole
+  rosettes filled as polygons (PIL), the holes of their union filled by a flood from the image
+  border;
 - every band end is closed: no pixel of band fill touches the background without an outline
   (or other) pixel between, in either finish, while the unpared drawing does have open ends;
 - the pared strands are pieces of the structure's strands and keep straight where it does.

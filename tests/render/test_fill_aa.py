@@ -1,4 +1,4 @@
-"""Anti-aliased face fills (issue 12 item 6): a face's edge is smoothed, in PNG and viewer.
+"""Anti-aliased face fills: a face's edge is smoothed, in PNG and viewer.
 
 A lone face (no strands over its edges) of a tilted square: pixels along its edges take
 intermediate colours, and the image's ink equals the square's area to within a small fraction

@@ -1,4 +1,4 @@
-"""``--finish frame`` (issue 12 item 1): the design clipped to a rectangle or circle inside its
+"""``--finish frame``: the design clipped to a rectangle or circle inside its
 faces, with a border band the strands run into."""
 
 from __future__ import annotations

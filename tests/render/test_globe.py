@@ -1,9 +1,9 @@
-"""The globe (issue 14 item 4): a design on the sphere projected on the GPU.
+"""The globe: a design on the sphere projected on the GPU.
 
 Invariants: a view at longitude L equals the design turned by −L seen at longitude 0; the back
 hemisphere is dimmed by the body (by its alpha) or hidden; nothing is drawn outside the
 projected disk; the SVG holds only the visible hemisphere; the video loop closes.
-Designs: a small sphere design (engine.sphere_design) and, where the test needs to know which
+Designs: a small sphere design (engine.design.sphere) and, where the test needs to know which
 hemisphere holds the pattern, a disk design lifted onto the southern hemisphere
 (export.globe.lifted).
 """

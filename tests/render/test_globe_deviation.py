@@ -1,4 +1,4 @@
-"""The ``deviation`` style on a globe (render.globe_deviation): the fillers' faces coloured on the
+"""The ``deviation`` style on a globe (render.globe.deviation): the fillers' faces coloured on the
 plane's scale, the rest as in ``filled``.
 
 Invariants: every drawn filler has faces of its own and only faces free of star points are

@@ -223,7 +223,7 @@ def test_palettes_are_valid() -> None:
 
 @pytest.mark.parametrize("style", ["lines", "filled", "interlaced"])
 def test_composed_styles_paint_star_faces_by_kind(ctx, style: str) -> None:
-    """The one design → scene path (``render.compose``): the background at the image corner,
+    """The one design → scene path (``render.scene.compose``): the background at the image corner,
     and inside a star face (kind 0) the palette's star colour, unless lines only."""
     from freeform.engine.complex.generators import hex_lattice
     from freeform.engine.design.planar import build_structure, evaluate

@@ -1,5 +1,5 @@
-"""Explicit-geometry layers as pattern layers (``render.layers``): the strands, points and cuts
-the one GPU path draws them with (no GL here; the pixels: test_lines, test_interlace)."""
+"""Explicit-geometry layers as pattern layers (``render.scene.layers``): the strands, points and
+cuts the one GPU path draws them with (no GL here; the pixels: test_lines, test_interlace)."""
 
 from __future__ import annotations
 

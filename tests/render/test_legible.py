@@ -1,4 +1,4 @@
-"""Legible bands (issue 12 item 2): outlines never thinner than about a device pixel.
+"""Legible bands: outlines never thinner than about a device pixel.
 
 At the README's first command (300 points, 1600 px) the 0.05 ℓ outline is under half a pixel;
 drawn at its world width it fades to a grey that never reaches the palette's outline colour.

@@ -1,4 +1,4 @@
-"""Bands in the Poincaré disk (issue 12): ``--band-width local`` gives each rosette the look's
+"""Bands in the Poincaré disk: ``--band-width local`` gives each rosette the look's
 width in its own scale, and the disk draws that by default when ``--band-width`` is not given.
 
 With one global width (a multiple of ℓ, the median segment, which the many small rim rosettes

@@ -1,5 +1,5 @@
 """An SVG shown at its nominal size (its ``width``/``height``) keeps the PNG's pixel minimum
-(issue 12): lines and band outlines at least a pixel of that size, bands as the PNG draws them.
+: lines and band outlines at least a pixel of that size, bands as the PNG draws them.
 
 The SVG is parsed with svgelements, which maps the viewBox onto the nominal size, so lengths
 read from it are in nominal pixels: a line's stroke width directly; a band's half-width and

@@ -1,4 +1,4 @@
-"""Bands at any pixels per ℓ (issue 12): a ribbon with a core, or a line; never two outlines
+"""Bands at any pixels per ℓ: a ribbon with a core, or a line; never two outlines
 touching.
 
 A straight band at 3° to the pixel rows (so that its edges pass through every sub-pixel

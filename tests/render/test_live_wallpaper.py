@@ -1,4 +1,4 @@
-"""The viewer's live wallpaper of a torus (render.live_wallpaper): one period on the GPU drawn
+"""The viewer's live wallpaper of a torus (render.wallpaper.live): one period on the GPU drawn
 as GL instances draws what the composed drawing (every copy of the window) draws; a τ/θ frame
 uploads one period's coordinates whatever the copies on screen; a pan uploads only copies."""
 
@@ -206,7 +206,7 @@ def test_a_warmed_wallpaper_only_uploads(ctx, monkeypatch):
 
 
 def test_the_live_wallpaper_bench_rows(ctx, design):
-    """The bench's rows (``bench.live_wallpaper``): the two drawings see the same periods;
+    """The bench's rows (``viewer.bench.wallpaper``): the two drawings see the same periods;
     the instanced one draws from the period texture only far out."""
     from freeform.viewer.bench.wallpaper import _row, format_live_wallpaper
 

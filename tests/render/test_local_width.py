@@ -1,4 +1,4 @@
-"""``--band-width local`` (issue 12 item 2): bands scaled by each rosette's size, smooth across
+"""``--band-width local``: bands scaled by each rosette's size, smooth across
 fillers, so that small rosettes stay open."""
 
 from __future__ import annotations

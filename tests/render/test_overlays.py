@@ -1,4 +1,4 @@
-"""``--show complex,packing,patch`` (issue 11 item 6): the stages drawn over the motifs, in PNG,
+"""``--show complex,packing,patch``: the stages drawn over the motifs, in PNG,
 SVG and the live path (the patch follows τ)."""
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ def test_the_svg_has_a_layer_per_stage(design) -> None:
     assert 'vector-effect="non-scaling-stroke"' in svg
 
 
-# ---- --show-mode over|under|instead and --show in any order (issue 11 item 6) ----
+# ---- --show-mode over|under|instead and --show in any order ----
 
 
 def _rgb(c) -> np.ndarray:

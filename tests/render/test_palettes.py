@@ -102,7 +102,7 @@ def test_neighbouring_faces_differ(name):
 
 
 def test_the_issues_examples_are_caught_by_the_thresholds():
-    # control: the colours issue 12 found hard to read fail the same checks
+    # control: colours known to be hard to read fail the same checks
     assert color_difference("#f7f1e1", "#f2ead6") < REGION_MIN_DELTA_E  # old ivory-indigo
     assert color_difference("#d4a646", "#d4a646") < REGION_MIN_DELTA_E  # old lapis-gold stars
     assert contrast_ratio("#2a2a2a", "#7b3b2d") < OUTLINE_MIN_CONTRAST  # old alhambra fill

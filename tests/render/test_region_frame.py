@@ -1,4 +1,4 @@
-"""``--finish frame`` with a region (issue 12 item 1, issue 11 item 1): ``--frame FILE`` and, by
+"""``--finish frame`` with a region: ``--frame FILE`` and, by
 default for a ``--complex region`` design, the region's own outline with its holes; the region
 travels with the design in the design file (``complex.region``)."""
 

@@ -1,4 +1,4 @@
-"""A wallpaper drawn as GL instances of one period (render.stamped) equals the one-window
+"""A wallpaper drawn as GL instances of one period (render.wallpaper.stamped) equals the one-window
 render, and holds one period's buffers however many periods the window has."""
 
 import numpy as np
@@ -75,12 +75,12 @@ def test_the_wallpaper_bench_row_names_a_failed_render():
     [("interlaced", "hex"), ("filled", "hex"), ("lines", "hex"), ("interlaced", "sheared")],
 )
 def test_the_period_texture_is_the_supersampled_render(ctx, design, sheared, style, which):
-    """Periods drawn from one period's image (render.period_texture) are the instanced render
-    at ``LOD_SAMPLES`` times the scale (widths held at a pixel held at k pixels) averaged over
-    k × k pixels: within ``LOD_REF_MEAN`` on average, correlating ``LOD_CORRELATION``. The
-    texture wraps by the lattice (sheared too), so a seam or an offset would not correlate.
-    Against the instanced render at the image's scale, whose analytic anti-aliasing differs,
-    every block of ``LOD_BLOCK`` pixels keeps its mean colour within ``LOD_MEAN``."""
+    """Periods drawn from one period's image (render.wallpaper.period_texture) are the instanced
+    render at ``LOD_SAMPLES`` times the scale (widths held at a pixel held at k pixels) averaged
+    over k × k pixels: within ``LOD_REF_MEAN`` on average, correlating ``LOD_CORRELATION``. The
+    texture wraps by the lattice (sheared too), so a seam or an offset would not correlate. Against
+    the instanced render at the image's scale, whose analytic anti-aliasing differs, every block of
+    ``LOD_BLOCK`` pixels keeps its mean colour within ``LOD_MEAN``."""
     from freeform.render.scene.view import View
 
     design = design if which == "hex" else sheared

@@ -1,4 +1,4 @@
-"""SVG for editors and machines (issue 12 item 5).
+"""SVG for editors and machines.
 
 - paint mode: Inkscape layers; one group per strand, each the design file's strand (its band
   geometry lies along that strand's polyline and nowhere else); faces grouped by class;

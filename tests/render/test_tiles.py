@@ -1,4 +1,4 @@
-"""Seamless tiles for any lattice (issue 12 item 3): the tile repeated 3×3 by its own lattice
+"""Seamless tiles for any lattice: the tile repeated 3×3 by its own lattice
 equals a direct render of that window, to within anti-aliasing; its size is one period cell;
 the SVG's pattern tiles by the lattice."""
 

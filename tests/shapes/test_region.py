@@ -1,4 +1,4 @@
-"""Shaped regions (issue 11, items 1, 2, 4): the invariants on the whole pipeline.
+"""Shaped regions: the invariants on the whole pipeline.
 
 Every kept circle lies inside the region and outside its holes; with the ``shape`` boundary the
 packing's boundary follows the outline (Hausdorff distance after a similarity fit ≤ 3 % of the
@@ -23,9 +23,9 @@ from freeform.shapes.fill import spacing_field
 from freeform.shapes.region import make_region
 from freeform.shapes.triangulate import region_complex
 
-#: issue 11: the packed boundary stays within this fraction of the region's diameter
+#: the packed boundary stays within this fraction of the region's diameter
 HAUSDORFF_FRACTION = 0.03
-#: issue 11: a convex region is at least this much covered by the design
+#: a convex region is at least this much covered by the design
 MIN_COVER = 0.75
 
 

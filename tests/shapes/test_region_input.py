@@ -1,4 +1,4 @@
-"""Reading regions and points (issue 11, items 1 and 3): what is accepted, and one clear line
+"""Reading regions and points: what is accepted, and one clear line
 naming the problem for what is not."""
 
 from __future__ import annotations

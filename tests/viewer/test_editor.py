@@ -1,4 +1,4 @@
-"""The editor under Xvfb (issue 11 item 7): a scripted session (``drive.edit``) adds, moves and
+"""The editor under Xvfb: a scripted session (``drive.edit``) adds, moves and
 deletes points, drops a rosette, marks a square gadget (and is refused one where none fits),
 undoes, tunes a rosette and saves; the saved file loads to the design that was on screen."""
 

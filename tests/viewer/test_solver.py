@@ -30,7 +30,7 @@ def test_a_worker_that_dies_is_replaced_by_the_calling_thread(caplog):
 
 
 def test_the_spheres_objective_goes_to_the_worker_and_comes_back_the_same():
-    """The viewer's builder hands a sphere's auto τ (engine.sphere_quality) to the worker too:
+    """The viewer's builder hands a sphere's auto τ (engine.quality.sphere) to the worker too:
     its objective pickles (arrays only) and gives the in-process answer."""
     from freeform.engine.complex.sphere import icosphere
     from freeform.engine.quality.sphere import sphere_optimise_tau

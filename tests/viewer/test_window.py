@@ -103,7 +103,7 @@ def test_no_display_is_an_error_naming_xvfb(tmp_path):
 
 def test_a_periodic_design_pans_forever(drive, tmp_path):
     """Far from the first periods, zoomed out, the window is still covered by the wallpaper,
-    drawn from the same prepared period (``render.live_wallpaper``: the copies follow)."""
+    drawn from the same prepared period (``render.wallpaper.live``: the copies follow)."""
     r, rec = drive(
         "pan",
         "--complex",

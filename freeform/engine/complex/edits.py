@@ -1,12 +1,12 @@
-"""Edits of a design by hand (issue 11 item 7): the edited state as a frozen record, and the
+"""Edits of a design by hand: the edited state as a frozen record, and the
 pure operations on it that the viewer's editor (``viewer/edit/editor.py``) turns input into.
 
-An :class:`Edited` record holds what the artist controls: the points (the complex's own
-drawing), its faces (the edited complex's, or None: the Delaunay triangulation of the points),
-the keep mask, the square and bowtie gadget marks and the per-rosette tuning
-(:mod:`freeform.engine.pattern.tuning`). Every operation returns a new record; :func:`to_complex` validates it
-(``make_complex``: orientation, gadget placement, ...) and is what a refused edit fails in.
-:class:`History` is a stack of records: undo and redo move along it.
+An :class:`Edited` record holds what the artist controls: the points (the complex's own drawing),
+its faces (the edited complex's, or None: the Delaunay triangulation of the points), the keep mask,
+the square and bowtie gadget marks and the per-rosette tuning
+(:mod:`freeform.engine.pattern.tuning`). Every operation returns a new record; :func:`to_complex`
+validates it (``make_complex``: orientation, gadget placement, ...) and is what a refused edit fails
+in. :class:`History` is a stack of records: undo and redo move along it.
 
 Faces. A complex whose faces are the Delaunay triangulation of its points (the generators',
 ``--complex points``) is edited in *Delaunay mode* (``faces`` None): every edit triangulates the

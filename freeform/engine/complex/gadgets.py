@@ -1,8 +1,8 @@
-"""Gadget markings (paper §5, DESIGN §7): square gadgets by centre vertex, bowties by central
+"""Gadget markings (paper §5): square gadgets by centre vertex, bowties by central
 edge, checked against a complex's topology and with every role named.
 
 :func:`gadget_layout` is called by ``complex.make_complex``; it needs only the topology's
-arrays (:mod:`freeform.engine.complex.triangulation.topology`), so this module imports nothing of ``complex``.
+arrays (:mod:`freeform.engine.complex.topology`), so this module imports nothing of ``complex``.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ class Gadgets:
 
 @dataclass(frozen=True, eq=False)
 class GadgetLayout:
-    """The validated gadgets of a complex, with every role named (DESIGN §7).
+    """The validated gadgets of a complex, with every role named (paper §5).
 
     Gadgets are numbered squares first, then bowties: gadget g < S is ``square[g]``, gadget
     S + t is ``bowtie[t]``.

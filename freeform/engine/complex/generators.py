@@ -1,8 +1,8 @@
-"""Generated complexes (DESIGN §1, §7): Delaunay of random points, triangular and square lattices,
+"""Generated complexes (paper §4.1, §5): Delaunay of random points, triangular and square lattices,
 the gadget grid and the odd-order centrepiece.
 
-Every generator returns a validated :class:`~freeform.engine.complex.triangulation.Complex`. Lattice sizes are
-given in cells: ``grid=(W, H)`` is W columns by H rows of cells, (W+1)·(H+1) vertices.
+Every generator returns a validated :class:`~freeform.engine.complex.triangulation.Complex`. Lattice
+sizes are given in cells: ``grid=(W, H)`` is W columns by H rows of cells, (W+1)·(H+1) vertices.
 """
 
 from __future__ import annotations

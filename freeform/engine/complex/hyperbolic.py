@@ -1,4 +1,4 @@
-"""The {3,q} triangulation grown ring by ring (issue 14: the Escher-like disk).
+"""The {3,q} triangulation grown ring by ring (the Escher-like disk).
 
 Every interior vertex has degree q ≥ 7, so the complex is hyperbolic: its maximal packing in
 the unit disk (``--geometry disk``) has equal hyperbolic radii inside, which the Poincaré model

@@ -1,4 +1,4 @@
-"""Complexes from bare points (issue 11, item 3): Delaunay of the user's points.
+"""Complexes from bare points: Delaunay of the user's points.
 
 Used for ``--complex points --points-file FILE`` and for complex files that give ``vertices``
 without ``faces``. qhull (scipy.spatial.Delaunay) triangulates the convex hull; faces of

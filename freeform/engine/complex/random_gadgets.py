@@ -1,4 +1,4 @@
-"""Gadgets placed at random in any complex with a drawing (issue 11, item 4: ``--gadgets S,B``).
+"""Gadgets placed at random in any complex with a drawing (``--gadgets S,B``).
 
 Both gadgets of the paper (§5) live in a quadrilateral made of two triangles that share an edge,
 as in the gadget grid (engine/generators.grid_gadgets): a *square* gadget is a new vertex inside

@@ -1,9 +1,9 @@
-"""Triangulated spheres (issue 14 item 2): the record, its validation, generators and files.
+"""Triangulated spheres: the record, its validation, generators and files.
 
 A :class:`SphereComplex` is a closed oriented triangulation of genus 0: every edge in exactly two
 faces with opposite directions, one component, Euler characteristic V − E + F = 2, faces
-counter-clockwise seen from outside. It is packed (:mod:`freeform.engine.packing.plane.sphere`) through the disk complex
-left when one vertex, the *pole*, is punctured: its neighbours become the boundary.
+counter-clockwise seen from outside. It is packed (:mod:`freeform.engine.packing.sphere`) through
+the disk complex left when one vertex, the *pole*, is punctured: its neighbours become the boundary.
 
 Generators: ``icosphere`` (the icosahedron, each face cut into 4 K times and pushed onto the
 sphere; 10·4^K + 2 vertices) and ``sphere`` (the convex hull of blue-noise points on the sphere:

@@ -1,4 +1,4 @@
-"""Periodic patterns from toroidal complexes (paper §6, DESIGN §9).
+"""Periodic patterns from toroidal complexes (paper §6).
 
 A triangulation of the torus has a circle packing in a flat torus: every vertex is interior,
 the angle sums of 2π fix the radii up to scale (normalised here to a geometric mean of 1), and

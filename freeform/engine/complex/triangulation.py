@@ -1,4 +1,4 @@
-"""The complex: a triangulated disk (or torus) and its derived topology (paper §4.1, DESIGN §1).
+"""The complex: a triangulated disk (or torus) and its derived topology (paper §4.1).
 
 Faces are counter-clockwise triples of vertex indices. Everything the later stages need about the
 combinatorics (flowers, boundary, depth from the boundary) is derived once here, vectorised, and
@@ -9,8 +9,8 @@ A *corner* is a (face, slot) pair numbered ``3 * face + slot``; corner k sits at
 and then its *prev* vertex. Chaining corners whose prev equals the next corner's next gives each
 vertex's flower (its neighbours in counter-clockwise order).
 
-Gadget markings are checked against the topology in :mod:`freeform.engine.complex.triangulation.gadgets` (``Gadgets`` is importable
-from here too).
+Gadget markings are checked against the topology in :mod:`freeform.engine.complex.gadgets`
+(``Gadgets`` is importable from here too).
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ class Complex:
 
     faces    : (F,3) int64 counter-clockwise
     vertices : (V,2) float64 or None  the complex's own drawing (not the packing); optional
-    keep     : (V,) bool or None      an artist's keep mask for rosettes (DESIGN §3)
+    keep     : (V,) bool or None      an artist's keep mask for rosettes (paper §7)
     """
 
     faces: np.ndarray
@@ -52,7 +52,7 @@ class Complex:
     #: only orients a layout, so this is what the engine uses: a complex drawn at an offset of
     #: 1e9 or a scale of 1e150 then packs exactly as the same complex drawn near 0.
     drawing: np.ndarray | None = None
-    tuning: object = None  # engine.tuning.Tuning | None: per-rosette τ, α, colour (issue 11)
+    tuning: object = None  # engine.pattern.tuning.Tuning | None: per-rosette τ, α, colour
     #: the region a ``--complex region`` design was made for, in the design's own coordinates
     #: (the packing is fitted to it): a tuple of (n, 2) float64 rings, the outer ring first,
     #: then the holes; None for other complexes. ``--finish frame`` clips to it by default.
@@ -79,8 +79,8 @@ def make_complex(
     coordinates; and gadgets that are misplaced or overlap (:func:`gadget_layout`).
 
     Sizes are checked before anything is allocated for them: at most the ``faces`` limit of
-    :mod:`.limits`, and at most 3 vertices per face (each vertex must be in a face), so a
-    vertex index of 10^12 is refused instead of sizing arrays by it. ``field`` prefixes the
+    :mod:`freeform.engine.limits`, and at most 3 vertices per face (each vertex must be in a face),
+    so a vertex index of 10^12 is refused instead of sizing arrays by it. ``field`` prefixes the
     names of input fields in messages (``complex.`` for a file: ``complex.faces[12][2]``).
     """
     f = _check_faces(faces, source, field)

@@ -240,7 +240,7 @@ def build_structure(
 
     ``tau`` and ``theta`` (radians; default Params()) are the structure's reference: they
     choose, for each bowtie barrel, the perfect X or PIC (the X exactly where PIC would
-    overlap itself there, DESIGN §7), and they give the geometry the strands' combinatorics
+    overlap itself there, paper §5), and they give the geometry the strands' combinatorics
     are read from. Both stay fixed while :func:`evaluate` moves τ and θ.
     """
     pk = packing if packing is not None else pack(cx, solver)
@@ -321,7 +321,7 @@ def evaluate(
     tau = params.tau if tau_field is None else tau_field.tau
     cx = structure.complex
     tuned = None
-    if cx.tuning is not None:  # per-rosette overrides (engine.tuning)
+    if cx.tuning is not None:  # per-rosette overrides (engine.pattern.tuning)
         tau = tuned = tuned_tau(cx.tuning, tau, cx.n_vertices)
         if np.ndim(tuned) == 0:
             tuned = None

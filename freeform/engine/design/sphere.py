@@ -1,12 +1,12 @@
-"""Designs on the sphere (issue 14 item 3): the structure, the τ/θ fast path, the design.
+"""Designs on the sphere: the structure, the τ/θ fast path, the design.
 
-The pipeline mirrors the plane's (:mod:`freeform.engine.design.planar.planar`): a :class:`SphereStructure` holds what does
-not depend on τ and θ (the sphere complex and its packing, the planar patch and motif tables
-built from a topology-only stand-in, :mod:`freeform.engine.pattern.sphere.patch`, and the strands, :mod:`freeform.engine.pattern.sphere.strands`),
-built once by :func:`sphere_structure`; :func:`evaluate_sphere` turns it and (τ, θ) into a
-:class:`~.sphere_motifs.SphereGeometry` (unit vectors) in a few vectorised passes; a
-:class:`SphereDesign` is the three together. Every point is a unit vector; strands and faces
-index ``geometry.points3`` (their shifts are zero).
+The pipeline mirrors the plane's (:mod:`freeform.engine.design.planar`): a :class:`SphereStructure`
+holds what does not depend on τ and θ (the sphere complex and its packing, the planar patch and
+motif tables built from a topology-only stand-in, :mod:`freeform.engine.pattern.sphere.patch`, and
+the strands, :mod:`freeform.engine.pattern.sphere.strands`), built once by :func:`sphere_structure`;
+:func:`evaluate_sphere` turns it and (τ, θ) into a :class:`~.sphere_motifs.SphereGeometry` (unit
+vectors) in a few vectorised passes; a :class:`SphereDesign` is the three together. Every point is a
+unit vector; strands and faces index ``geometry.points3`` (their shifts are zero).
 
 What a drawing reads: ``structure.strands`` (the planar record: runs, crossings, faces),
 ``structure.patch`` / ``structure.motifs`` (the planar tables: polygons, segments' polygons),

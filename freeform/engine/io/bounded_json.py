@@ -2,7 +2,7 @@
 
 The standard decoder turns a 5,000-digit integer into a ``ValueError`` deep inside, recurses
 into 100,000 nested brackets, and a small .gz file may unpack to gigabytes. These readers
-refuse each of those first, with a line naming the file (issue 13).
+refuse each of those first, with a line naming the file.
 """
 
 from __future__ import annotations

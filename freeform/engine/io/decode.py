@@ -1,6 +1,7 @@
 """Reading design and complex files: the bytes (gzip, the fast leading-fields path, the bounded
-parser of :mod:`freeform.engine.io.bounded_json`), then every field checked and named (``design.json: complex.faces[3]``).
-:mod:`freeform.engine.io.encode` writes what this reads, and re-exports these functions."""
+parser of :mod:`freeform.engine.io.bounded_json`), then every field checked and named
+(``design.json: complex.faces[3]``). :mod:`freeform.engine.io.encode` writes what this reads, and
+re-exports these functions."""
 
 from __future__ import annotations
 
@@ -73,7 +74,7 @@ def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     Returns (complex, params dict possibly empty, already checked). Raises DesignFileError
     naming the file and the field, or ComplexError naming the file and the face/vertex. The
     file's size, its nesting and the length of each number are checked against
-    :mod:`.limits` before they are parsed.
+    :mod:`freeform.engine.limits` before they are parsed.
     """
     p = Path(path)
     return parse(loads(read_bytes(p), str(p)), str(p))
@@ -110,7 +111,7 @@ def check_head(data: Any, source: str) -> None:
 
 
 #: the top-level ``geometry`` key: where the design lies (absent: the plane, as in files
-#: written before issue 14). "sphere" files have 3D points and are read by
+#: written before the disk and the sphere). "sphere" files have 3D points and are read by
 #: ``sphere_designfile.parse_sphere`` (their complex is a triangulated sphere)
 GEOMETRIES = ("plane", "disk", "sphere")
 
@@ -144,7 +145,7 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
             f"(known: {', '.join(sorted(known))})"
         )
     geometry = data.get("geometry")
-    if geometry is not None:  # top level (DESIGN); params.geometry is accepted too
+    if geometry is not None:  # top level (docs/formats.md); params.geometry is accepted too
         choices = Params.__dataclass_fields__["geometry"].metadata["choices"]
         if geometry not in choices:
             raise DesignFileError(
@@ -206,7 +207,7 @@ def _region(rings, source):
 
 
 def _with_rosettes(cx: Complex, data: dict, source: str) -> Complex:
-    """The complex with its per-rosette tuning (engine.tuning): ``complex.rosettes``, or a
+    """The complex with its per-rosette tuning (engine.pattern.tuning): ``complex.rosettes``, or a
     top-level ``rosettes`` object (a design file's top-level ``rosettes`` is the list of drawn
     rosettes it reports, not tuning: that list is ignored here)."""
     import dataclasses
@@ -220,7 +221,7 @@ def _with_rosettes(cx: Complex, data: dict, source: str) -> Complex:
 
 
 def _delaunay(vertices, source):
-    """Faces for a complex file that gives vertices without faces (issue 11, item 3)."""
+    """Faces for a complex file that gives vertices without faces."""
     from freeform.engine.complex.points import check_points, delaunay_faces
 
     return delaunay_faces(check_points(vertices, f"{source}: complex.vertices"))

@@ -1,4 +1,4 @@
-"""The design file (DESIGN *Contracts*): JSON out, and complexes (with params) back in.
+"""The design file (docs/formats.md, the README): JSON out, and complexes (with params) back in.
 
 Writing is a pure function to a dict (:func:`design_to_dict`); the CLI writes it atomically.
 Reading accepts a whole design file or just ``{"complex": {...}}`` with optional ``params`` and
@@ -66,7 +66,7 @@ def design_to_dict(
 
     def full(a, shape):
         # the disk's rim circles are ~1e-4 of the design's size: rounded to ROUND_REL of the
-        # size they would lose their tangency (issue 14), so the packing keeps every digit
+        # size they would lose their tangency, so the packing keeps every digit
         a = np.asarray(a, np.float64).reshape(shape)
         return a if arrays else a.tolist()
 
@@ -99,7 +99,7 @@ def design_to_dict(
         },
     }
     out["strands"], out["crossings"] = _strands_and_crossings(d, xy, digits)
-    if d.params.geometry != "plane":  # issue 14 (DESIGN: a top-level key, only off the plane)
+    if d.params.geometry != "plane":  # a top-level key, written only off the plane
         # before "packing": the reader's fast path parses only the fields ahead of it
         head = ("format", "version", "params", "complex")
         out = {
@@ -218,7 +218,7 @@ def _params_dict(d: Design) -> dict[str, Any]:
         "layers": p.layers,
         "solver": p.solver,
     }
-    if p.boundary != "formula":  # issue 11; files without the key pack by the formula
+    if p.boundary != "formula":  # files without the key pack by the formula
         out["boundary"] = p.boundary
     if d.auto_tau is not None:
         out["tau"] = "auto"
@@ -255,7 +255,7 @@ def encode(
     :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast)."""
     import orjson
 
-    if isinstance(d, SphereDesign):  # issue 14: 3D points, "geometry": "sphere"
+    if isinstance(d, SphereDesign):  # 3D points, "geometry": "sphere"
         return encode_sphere(d, extra, gz)
     data = design_to_dict(d, extra, digits=coordinate_digits(d))
     _check_finite(data)

@@ -1,4 +1,4 @@
-"""The design file of a design on the sphere (issue 14 item 4): 3D coordinates, written.
+"""The design file of a design on the sphere: 3D coordinates, written.
 
 The file is the plane's (docs/formats.md) with a top-level ``"geometry": "sphere"`` and every
 point an [x, y, z] unit vector: ``complex`` is the sphere complex's own object (``"sphere":

@@ -1,4 +1,4 @@
-"""The maximal circle packing in the unit disk (issue 14 item 1; Stephenson, *Introduction to
+"""The maximal circle packing in the unit disk (Stephenson, *Introduction to
 Circle Packing*, ch. 6–8): boundary circles are horocycles, interior angle sums are 2π in
 hyperbolic geometry, and the result is drawn as the Euclidean circles of the Poincaré disk.
 
@@ -20,18 +20,19 @@ sparse LU, kept for chord steps while they contract well; the angle sums are mon
 radius, and Newton with backtracking on the worst residual converges in a few steps from the
 equal-flower guess.
 
-Layout. A breadth-first walk over the interior vertices, as in the plane (:mod:`freeform.engine.packing.plane.plane`), but
-each step in the frame of its parent: the Möbius map z ↦ (z − a)/(1 − āz) moves the parent's
-hyperbolic centre a to 0 and keeps directions at a (its derivative there is real), so a child in
-direction d is the Euclidean circle spanning radii tanh(hp/2) … tanh((hp + 2hw)/2) along the
-ray e^(id) (reaching 1 for a horocycle), mapped back by the inverse map. Horocycles are stored by
-their ideal point ζ and Euclidean radius r with centre (1 − r)ζ, so |c| + r = 1 holds to
-rounding. The root is the most interior vertex, at the origin: that is the Möbius normalisation.
+Layout. A breadth-first walk over the interior vertices, as in the plane
+(:mod:`freeform.engine.packing.plane`), but each step in the frame of its parent: the Möbius map z ↦
+(z − a)/(1 − āz) moves the parent's hyperbolic centre a to 0 and keeps directions at a (its
+derivative there is real), so a child in direction d is the Euclidean circle spanning radii
+tanh(hp/2) … tanh((hp + 2hw)/2) along the ray e^(id) (reaching 1 for a horocycle), mapped back by
+the inverse map. Horocycles are stored by their ideal point ζ and Euclidean radius r with centre (1
+− r)ζ, so |c| + r = 1 holds to rounding. The root is the most interior vertex, at the origin: that
+is the Möbius normalisation.
 
-What the walk cannot reach (an ear: a boundary vertex with no interior neighbour; interior
-vertices cut off from the root's by the boundary) is placed a face at a time (:func:`_third`).
-Then one Newton step on all centres and radii together (:mod:`freeform.engine.packing.plane.polish`) takes the walk's
-relative errors, which grow toward the rim where circles are small, to rounding level.
+What the walk cannot reach (an ear: a boundary vertex with no interior neighbour; interior vertices
+cut off from the root's by the boundary) is placed a face at a time (:func:`_third`). Then one
+Newton step on all centres and radii together (:mod:`freeform.engine.packing.polish`) takes the
+walk's relative errors, which grow toward the rim where circles are small, to rounding level.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Circle packing (paper §4.2, DESIGN §2): radii by Newton or Collins–Stephenson, then layout.
+"""Circle packing (paper §4.2): radii by Newton or Collins–Stephenson, then layout.
 
 Radii. For a corner at vertex i of face (i, j, k) with radii r, the triangle of centres has sides
 ri+rj, ri+rk, rj+rk, and its angle at i is
@@ -13,15 +13,16 @@ the paper's formula. In u = log r the Jacobian of the angle sums is a weighted g
 (Colin de Verdière: the angle sums are the gradient of a strictly convex functional), so Newton
 with backtracking converges in a handful of steps. Collins–Stephenson is the reference solver.
 
-Newton's linear solves (:mod:`freeform.engine.packing.plane.spd`): sparse LU up to some 10⁴ unknowns; above that conjugate
-gradients preconditioned by smoothed-aggregation multigrid, solved inexactly (inexact Newton),
-because LU's fill-in on a planar graph made each factorisation cost 18 s at 3·10⁵ circles.
+Newton's linear solves (:mod:`freeform.engine.packing.spd`): sparse LU up to some 10⁴ unknowns;
+above that conjugate gradients preconditioned by smoothed-aggregation multigrid, solved inexactly
+(inexact Newton), because LU's fill-in on a planar graph made each factorisation cost 18 s at 3·10⁵
+circles.
 
 Layout. Circles are placed breadth-first from the most interior vertex, one BFS level at a time
-(vectorised), each new centre from its parent along the direction that the angle sums give.
-Where the walk's seams exceed a thousandth of the tangency tolerance (beyond ~10⁴ circles) the
-centres are settled: a least-squares fit of every edge vector of the walk's frames, one weighted
-Laplacian solve (:mod:`freeform.engine.packing.plane.settle`), instead of Gauss–Newton with LSQR on the lengths.
+(vectorised), each new centre from its parent along the direction that the angle sums give. Where
+the walk's seams exceed a thousandth of the tangency tolerance (beyond ~10⁴ circles) the centres are
+settled: a least-squares fit of every edge vector of the walk's frames, one weighted Laplacian solve
+(:mod:`freeform.engine.packing.settle`), instead of Gauss–Newton with LSQR on the lengths.
 """
 
 from __future__ import annotations
@@ -126,8 +127,8 @@ def solve_radii(
 ):
     """Radii with interior angle sums of 2π. Returns (r, iterations).
 
-    ``linear`` picks Newton's linear solver (:mod:`freeform.engine.packing.plane.spd`): "direct" (sparse LU), "amg"
-    (multigrid-preconditioned CG) or "auto" (by size).
+    ``linear`` picks Newton's linear solver (:mod:`freeform.engine.packing.spd`): "direct" (sparse
+    LU), "amg" (multigrid-preconditioned CG) or "auto" (by size).
     """
     if solver not in SOLVERS:
         raise PackingError(f"unknown solver {solver!r}; choose from {', '.join(SOLVERS)}")
@@ -141,7 +142,8 @@ def solve_radii(
 
 
 def _newton(topo: Topology, r: np.ndarray, tol: float, max_iter: int = 60, linear: str = "auto"):
-    """Newton on u = log r with backtracking; the linear solves by :mod:`freeform.engine.packing.plane.spd`.
+    """Newton on u = log r with backtracking; the linear solves by
+    :mod:`freeform.engine.packing.spd`.
 
     Direct (small complexes): the sparse LU of the Jacobian is the expensive part, a solve with
     it is cheap, so the factorisation is kept while each step still contracts the residual by

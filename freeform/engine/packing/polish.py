@@ -1,4 +1,5 @@
-"""Polishing a disk-model layout (:mod:`freeform.engine.packing.plane.disk`): Newton on every tangency at once.
+"""Polishing a disk-model layout (:mod:`freeform.engine.packing.disk`): Newton on every tangency at
+once.
 
 The walk places each circle from its parent, so its relative errors grow toward the rim, where
 the circles are ~1e-4 of the origin's (≈1e-9 at 10⁴ circles, from the float64 angles it sums).

@@ -1,4 +1,4 @@
-"""Settling a circle layout (DESIGN §2): centres that fit every edge vector of the breadth-first
+"""Settling a circle layout (paper §4.2): centres that fit every edge vector of the breadth-first
 walk's frames in least squares (:func:`settle_layout`), for packings past some 10⁴ circles.
 
 ``off`` is :func:`.packing.flower_directions` (each flower entry's direction from its vertex's
@@ -34,9 +34,9 @@ def settle_layout(topo, r, z, base, off, pin: int, linear: str = "auto", rtol: f
         min_z  Σ_(v→w)  |z_w - z_v - t_vw|² / (r_v + r_w)²
 
     (relative residuals; each undirected edge counted from both ends, which averages the two
-    frames). Its normal equations are a weighted graph Laplacian (SPD once ``pin`` is fixed),
-    solved for the correction to the walk by :mod:`freeform.engine.packing.plane.spd`; the misfit that remains is local
-    rounding, not an accumulated rotation. No Gauss–Newton on the lengths (and no global
+    frames). Its normal equations are a weighted graph Laplacian (SPD once ``pin`` is fixed), solved
+    for the correction to the walk by :mod:`freeform.engine.packing.spd`; the misfit that remains is
+    local rounding, not an accumulated rotation. No Gauss–Newton on the lengths (and no global
     least-squares on a 2V-column rigidity matrix) is needed.
     """
     t = edge_vectors(topo, r, base, off)

@@ -1,4 +1,4 @@
-"""Packings that keep their shape (issue 11, item 2; DESIGN "Boundary angle sums").
+"""Packings that keep their shape (boundary angle sums: docs/architecture.md).
 
 The paper fixes boundary radii by a formula, which packs every complex into a roundish blob.
 Here each boundary vertex instead gets a prescribed *angle sum* β_v read off the complex's own
@@ -16,10 +16,10 @@ into (0, mπ) first. Under those conditions the solution is unique up to scale (
 Verdière: the angle sums are the gradient of a strictly convex functional of u = log r, and
 with *all* sums prescribed the functional is invariant under u → u + c).
 
-Newton. ∂(angle sum at i)/∂u_j is the same weighted Laplacian as in :mod:`freeform.engine.packing.plane.plane` (weights
-h / (ri + rj) per face), now with boundary rows too; its rows sum to zero (the scale), so one
-vertex's u is pinned and the remaining block is symmetric negative definite. Backtracking on
-the worst residual, as in :mod:`freeform.engine.packing.plane.plane`.
+Newton. ∂(angle sum at i)/∂u_j is the same weighted Laplacian as in
+:mod:`freeform.engine.packing.plane` (weights h / (ri + rj) per face), now with boundary rows too;
+its rows sum to zero (the scale), so one vertex's u is pinned and the remaining block is symmetric
+negative definite. Backtracking on the worst residual, as in :mod:`freeform.engine.packing.plane`.
 
 Placement. The packing's scale is free, so the layout is fitted to the drawing by a similarity
 (scale, rotation, translation; never a reflection) in least squares: a design made for a region
@@ -158,7 +158,8 @@ def solve_shape_radii(topo: Topology, beta: np.ndarray, tol: float = ANGLE_SUM_T
 
 
 def _jacobian(r, i, j, k, slot, n):
-    """∂(angle sums)/∂(log r) on the free vertices, (n, n) sparse (see :mod:`freeform.engine.packing.plane.plane`)."""
+    """∂(angle sums)/∂(log r) on the free vertices, (n, n) sparse (see
+    :mod:`freeform.engine.packing.plane`)."""
     ri, rj, rk = r[i], r[j], r[k]
     h = np.sqrt(ri * rj * rk / (ri + rj + rk))
     wij, wik = h / (ri + rj), h / (ri + rk)

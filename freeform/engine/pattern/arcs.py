@@ -1,6 +1,7 @@
-"""Where the polygon points of each circle lie on it (paper §5, DESIGN §7): per flower entry,
-the tangency it keeps and the points of the arc after it, with gadgets' removed circles
-accounted for. Used by :mod:`freeform.engine.pattern.patch` to build the cyclic polygons and the gadget fillers.
+"""Where the polygon points of each circle lie on it (paper §5): per flower entry,
+the tangency it keeps and the points of the arc after it, with gadgets' removed circles accounted
+for. Used by :mod:`freeform.engine.pattern.patch` to build the cyclic polygons and the gadget
+fillers.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def circle_arcs(topo, removed, u_next, u_prev, u_mid, ang) -> Arcs:
 
     A circle that loses its tangencies with a run of r consecutive removed neighbours builds
     its arc between the two tangencies that remain: the arc spans the r + 1 face angles of the
-    run and is split into r + 1 equal pieces (DESIGN §7: r = 1 at a square gadget and at a
+    run and is split into r + 1 equal pieces (paper §5: r = 1 at a square gadget and at a
     bowtie's c and e, so 2 pieces; r = 2 at a bowtie's d and f, so 3). The polygon then loses
     r tangencies and r + 1 arc midpoints and gains r points: 2·deg - (R + ρ) vertices for R
     removed neighbours in ρ runs.

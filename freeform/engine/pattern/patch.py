@@ -1,4 +1,4 @@
-"""The patch (paper §4.3, §5; DESIGN §4, §7): cyclic polygons and fillers, linear in τ.
+"""The patch (paper §4.3, §5): cyclic polygons and fillers, linear in τ.
 
 For an interior circle v (centre c, radius r, degree k) the 2k-gon has the tangency points
 T[v,w] with its neighbours and the midpoints M of the arcs between consecutive tangencies,
@@ -22,7 +22,7 @@ is o, M[u,f], T[u,v], T[v,u], M[v,f]:
     edge 3  T[v,u] → M[v,f]   twin: v's cyclic polygon, edge M[v,f] → T[v,u]
     edge 4  M[v,f] → o        twin: edge 0 of the pentagon of (v, w) in f
 
-Gadgets (paper §5, DESIGN §7) act after packing: their circles are removed, and a neighbour
+Gadgets (paper §5) act after packing: their circles are removed, and a neighbour
 builds its polygon from the tangencies it keeps, the arc across a run of r removed neighbours
 split into r + 1 equal pieces. The faces of a gadget lose their pentagons; the hole gets the
 gadget's fillers (four pentagons around a square's o; four pentagons and the barrel hexagon
@@ -139,7 +139,7 @@ def _unit(z: np.ndarray) -> np.ndarray:
 
 def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None) -> Patch:
     """Cyclic polygons for the circles in ``has_polygon`` (default: interior ones), the three
-    pentagons of every face outside the gadgets, and each gadget's fillers (DESIGN §7).
+    pentagons of every face outside the gadgets, and each gadget's fillers (paper §5).
 
     Circles removed by a gadget never have a polygon. Instances are numbered: cyclic polygons
     (in circle order), the pentagons of the faces outside gadgets (in corner order), then the
@@ -312,7 +312,7 @@ _T, _ARC, _O = 0, 1, 2
 
 
 def _gadget_fillers(cx: Complex, pk: Packing, arcs: Arcs, key_go: int) -> _GadgetFillers:
-    """The fillers of the square and bowtie gadgets (DESIGN §7), from vertex specs.
+    """The fillers of the square and bowtie gadgets (paper §5), from vertex specs.
 
     Square at a, neighbours b, c, d, e counter-clockwise; i_X is X's arc point facing the
     hole (the arc after T[X, next around a]); o = mean(i_b, i_c, i_d, i_e). For consecutive

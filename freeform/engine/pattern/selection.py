@@ -1,4 +1,4 @@
-"""Selection of the circles that become rosettes (paper §8 "Selecting interior circles", DESIGN §3).
+"""Selection of the circles that become rosettes (paper §8 "Selecting interior circles", paper §7).
 
 Circles on and near the boundary are distorted: keep those at combinatorial distance >= layers
 from the boundary, then (optionally) intersect with an artist's keep mask, then keep the largest

@@ -1,4 +1,5 @@
-"""Strands, crossings, interlacing and faces (DESIGN §6), built once, evaluated per frame.
+"""Strands, crossings, interlacing and faces (docs/architecture.md), built once, evaluated per
+frame.
 
 Strands. Motif segments join end to end: at a star point x and a filler apex p two segments
 meet and the strand turns; at an edge midpoint four segment ends meet, and each pairs with the
@@ -10,10 +11,10 @@ coordinates. In a bowtie barrel that draws the perfect X (motifs.XCross) the two
 o and o' are one point, the X's crossing: there the strands run straight through (m5 → c → m2,
 m0 → c → m3) and cross, instead of turning.
 
-Chains. A strand is a chain of *directed* segments: from each directed segment the link of its
-exit end leads to the next. Strands are the components of that linking and are walked from
-their heads (an open strand from its lowest free end, a closed one from its lowest-numbered
-segment, stopping before it comes round) in one compiled linear pass (:mod:`freeform.engine.pattern.walks`; vectorised
+Chains. A strand is a chain of *directed* segments: from each directed segment the link of its exit
+end leads to the next. Strands are the components of that linking and are walked from their heads
+(an open strand from its lowest free end, a closed one from its lowest-numbered segment, stopping
+before it comes round) in one compiled linear pass (:mod:`freeform.engine.pattern.walks`; vectorised
 pointer jumping took log2(L) passes of random gathers and a sort).
 
 Interlacing. Walking along a strand, crossings alternate over and under, and each crossing has

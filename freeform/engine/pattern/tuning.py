@@ -1,21 +1,22 @@
-"""Per-rosette tuning (issue 11 item 5; paper §7): τ, α and a colour for chosen rosettes.
+"""Per-rosette tuning (paper §7): τ, α and a colour for chosen rosettes.
 
 The paper's high-order centrepiece (its Fig. "high-order") sets τ = 0.96 and α = 0.75 by hand for
 one cyclic polygon. A :class:`Tuning` lists such overrides per circle (vertex of the complex):
 
 - ``tau`` scales that circle's cyclic polygon instead of the design's τ (or its auto-τ value).
-  Every patch vertex is ``anchor + τ_owner · spoke`` (:mod:`freeform.engine.pattern.patch`), so the fillers around the
-  polygon follow its new corners: the patch stays consistent by construction.
-- ``alpha`` replaces the wheel star's inner-circle ratio ``cos θ / cos(θ − 2π/n)`` (DESIGN §5)
+  Every patch vertex is ``anchor + τ_owner · spoke`` (:mod:`freeform.engine.pattern.patch`), so the
+  fillers around the polygon follow its new corners: the patch stays consistent by construction.
+- ``alpha`` replaces the wheel star's inner-circle ratio ``cos θ / cos(θ − 2π/n)`` (paper §4.4)
   for that star only: its star points lie on the circle of radius ``α · τ · r cos(π/n)`` about
   the circle's centre. The fillers around it continue the star's own lines through the shared
   midpoints (``motifs.evaluate._apex``), so strands stay straight whatever α is; their contact
   angle there is no longer θ, which is the point of tuning.
 - ``color`` paints the rosette's faces (its star and petals) in the drawing.
 
-The tuning rides on the :class:`~freeform.engine.complex.triangulation.Complex` (``complex.tuning``), like the
-keep mask and the gadgets, and is written to and read from ``complex.rosettes`` in complex and
-design files: ``{"VERTEX": {"tau": T, "alpha": A, "color": "#rrggbb"}}``.
+The tuning rides on the :class:`~freeform.engine.complex.triangulation.Complex`
+(``complex.tuning``), like the keep mask and the gadgets, and is written to and read from
+``complex.rosettes`` in complex and design files: ``{"VERTEX": {"tau": T, "alpha": A, "color":
+"#rrggbb"}}``.
 """
 
 from __future__ import annotations

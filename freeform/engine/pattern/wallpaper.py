@@ -157,7 +157,7 @@ def build_wallpaper(structure, window, ref_pts: np.ndarray, copies=None) -> Wall
     which period cell each strand vertex is in, once; the copies are chosen with a margin of a
     period, so the motion of τ and θ never uncovers the window's edge. ``copies``: the lattice
     translations to stamp instead ((K,) complex; ``[0]`` gives one period, which
-    ``render.stamped`` draws as GL instances).
+    ``render.wallpaper.stamped`` draws as GL instances).
     """
     st = structure.strands
     lat = structure.packing.lattice

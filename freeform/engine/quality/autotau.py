@@ -143,8 +143,8 @@ class _Objective:
 
     def make_parts(self, patch, fl: Fillers, local: np.ndarray) -> list:
         """Per filler size: what :meth:`filler_sum` reads (``local`` (V,): a circle's index
-        among the free ones, or -1). The sphere's objective (:mod:`freeform.engine.quality.deviation.sphere`) replaces
-        this and :meth:`filler_sum`; the rest is shared."""
+        among the free ones, or -1). The sphere's objective (:mod:`freeform.engine.quality.sphere`)
+        replaces this and :meth:`filler_sum`; the rest is shared."""
         parts = []
         for g in fl.groups:
             own = patch.owner[g.inst]
@@ -226,10 +226,10 @@ def optimise_tau(
 def optimised(obj, error_of: Callable, n_circles: int, opts: AutoTau,
               minimise: Callable | None = None, t0: float | None = None) -> TauField:  # fmt: skip
     """The optimisation of :func:`optimise_tau` for any objective with ``_Objective``'s calls
-    (``free``, ``eu``, ``ev``, ``calls``; ``obj(x) -> (F, ∇F)``): L-BFGS-B from the start,
-    then the check against the start on the design error ``error_of(tau (V,) or float)``,
-    falling back to the start when it did not improve. The sphere's (:mod:`freeform.engine.quality.deviation.sphere`)
-    comes through here too."""
+    (``free``, ``eu``, ``ev``, ``calls``; ``obj(x) -> (F, ∇F)``): L-BFGS-B from the start, then the
+    check against the start on the design error ``error_of(tau (V,) or float)``, falling back to the
+    start when it did not improve. The sphere's (:mod:`freeform.engine.quality.sphere`) comes
+    through here too."""
     t0 = time.perf_counter() if t0 is None else t0
     x0 = np.full(len(obj.free), opts.start)
     tau_start = np.full(n_circles, opts.start)

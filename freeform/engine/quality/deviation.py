@@ -1,4 +1,4 @@
-"""Quality of a patch (paper §8 "Choosing a scale factor", DESIGN §8): how far the drawn fillers
+"""Quality of a patch (paper §8 "Choosing a scale factor", paper §7): how far the drawn fillers
 are from regular polygons, as a function of τ, and the paper's alternative (a constant offset).
 
 The motif PIC draws in a filler is best when the filler is nearly regular, so the paper scores a
@@ -123,13 +123,13 @@ def design_tau(design):
 
 @dataclass(frozen=True)
 class QualityReport:
-    """Summary of a design's filler quality (DESIGN §8).
+    """Summary of a design's filler quality (paper §7).
 
     error          mean deviation of the drawn pentagons (the paper's patch error)
     error_fillers  mean deviation of every drawn filler
     worst          largest filler deviation
     pentagons, fillers  how many were measured
-    broken_fillers fillers whose motif used the PIC fallback (DESIGN §5)
+    broken_fillers fillers whose motif used the PIC fallback (paper §4.4)
     """
 
     error: float

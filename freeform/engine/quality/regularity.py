@@ -1,4 +1,4 @@
-"""Deviation of a polygon from regularity: Zabrodsky's continuous symmetry measure (DESIGN §8).
+"""Deviation of a polygon from regularity: Zabrodsky's continuous symmetry measure (paper §7).
 
 Zabrodsky, Peleg and Avnir ("Continuous symmetry measures", J. Am. Chem. Soc. 114, 1992) measure
 how far a shape is from a symmetric one as the mean squared distance its points must move to

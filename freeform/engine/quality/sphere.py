@@ -27,15 +27,15 @@ polygon the measure is the plane's.
 
 Auto τ. A filler vertex owned by circle v is p = cos(τ_v ρ_v) c + sin(τ_v ρ_v) u
 (:class:`~.sphere_patch.SpherePatch`), so dp/dτ_v = ρ_v (−sin(τ_v ρ_v) c + cos(τ_v ρ_v) u); the
-incentres do not move. The objective is the plane's (:mod:`freeform.engine.quality.deviation.autotau`: mean filler deviation plus
-λ times the mean squared τ step across complex edges) with the filler term measured here; its
-gradient is exact, chart included: with g_j = ∂S/∂z_j (:func:`~.regularity.deviation_grad`),
-moving p_j with the chart fixed gives (Re g_j e1 + Im g_j e2 − k_j n) / (p_j·n), k_j =
-Re(conj(g_j) z_j); moving the chart's centre by d = α e1 + β e2 (the basis carried along
-without turning; S does not see a turn of it) moves every z_j by −d − z_j Re(conj(z_j) d), the
-translation costs nothing (Σ g_j = 0), so S changes by Re(conj(G) d), G = −Σ_j k_j z_j, and n
-follows each p_j through (I − n nᵀ) / |Σ p|. The optimiser, bounds, start and the fallback to
-the start when the design error did not improve are the plane's (:func:`.autotau.optimised`).
+incentres do not move. The objective is the plane's (:mod:`freeform.engine.quality.autotau`: mean
+filler deviation plus λ times the mean squared τ step across complex edges) with the filler term
+measured here; its gradient is exact, chart included: with g_j = ∂S/∂z_j
+(:func:`~.regularity.deviation_grad`), moving p_j with the chart fixed gives (Re g_j e1 + Im g_j e2
+− k_j n) / (p_j·n), k_j = Re(conj(g_j) z_j); moving the chart's centre by d = α e1 + β e2 (the basis
+carried along without turning; S does not see a turn of it) moves every z_j by −d − z_j Re(conj(z_j)
+d), the translation costs nothing (Σ g_j = 0), so S changes by Re(conj(G) d), G = −Σ_j k_j z_j, and
+n follows each p_j through (I − n nᵀ) / |Σ p|. The optimiser, bounds, start and the fallback to the
+start when the design error did not improve are the plane's (:func:`.autotau.optimised`).
 """
 
 from __future__ import annotations
@@ -109,7 +109,7 @@ def filler_vertices(structure, fl: Fillers, tau) -> list[np.ndarray]:
 
 def sphere_filler_deviation(fl: Fillers, points3: np.ndarray, normalisation: str = "rms"):
     """(F,) deviation of every filler of ``fl`` given the patch's instances on the sphere
-    (``sphere_patch.points(τ)``, (N, 3)); the sphere's :func:`.quality.filler_deviation`."""
+    (``sphere_patch.points(τ)``, (N, 3)); the sphere's :func:`.deviation.filler_deviation`."""
     out = np.empty(fl.count, np.float64)
     for g in fl.groups:
         out[g.rows] = sphere_deviation(points3[g.inst], normalisation)
@@ -118,7 +118,7 @@ def sphere_filler_deviation(fl: Fillers, points3: np.ndarray, normalisation: str
 
 def sphere_design_deviation(design, normalisation: str = "rms"):
     """(poly (F,) patch polygons, deviation (F,)) of the drawn fillers of a design on the
-    sphere at its own τ (global or per circle): the sphere's :func:`.quality.design_deviation`,
+    sphere at its own τ (global or per circle): the sphere's :func:`.deviation.design_deviation`,
     what the globe's ``deviation`` style colours by."""
     s = design.structure
     fl = fillers(s)
@@ -127,13 +127,14 @@ def sphere_design_deviation(design, normalisation: str = "rms"):
 
 def sphere_error(structure, tau) -> float:
     """The design error on the sphere at τ (float or (V,)): the mean deviation of the drawn
-    pentagons, as in the plane (:func:`.quality.mean_error`)."""
+    pentagons, as in the plane (:func:`.deviation.mean_error`)."""
     fl = fillers(structure)
     return mean_error(fl, sphere_filler_deviation(fl, structure.sphere_patch.points(tau)))
 
 
 class SphereObjective(_Objective):
-    """The plane's objective (:mod:`freeform.engine.quality.deviation.autotau`) with the fillers measured on the sphere."""
+    """The plane's objective (:mod:`freeform.engine.quality.autotau`) with the fillers measured on
+    the sphere."""
 
     def __init__(self, structure, fl: Fillers, opts: AutoTau):
         self.sp = structure.sphere_patch

@@ -1,9 +1,9 @@
-"""``freeform video`` of a globe: the τ/θ loop of ``export.video`` on a globe that turns once
+"""``freeform video`` of a globe: the τ/θ loop of ``export.video.loop`` on a globe that turns once
 about its axis (the north pole, +z) per loop, so the loop is seamless in both: the frame after
 the last is the first.
 
 Each frame re-evaluates the design at the loop's τ and θ (a sphere design's fast path,
-``engine.sphere_design.evaluate_sphere``; a lifted plane design's ``engine.design.evaluate``)
+``engine.design.sphere.evaluate_sphere``; a lifted plane design's ``engine.design.planar.evaluate``)
 and uploads its unit vectors once; the turn is the view's rotation, a uniform.
 """
 
@@ -23,7 +23,7 @@ from freeform.render.globe.view import GlobeView
 
 def design_at(design, params):
     """``design``'s structure at ``params``' τ and θ (a design on the sphere keeps its auto-τ
-    field: the loop does not move τ then, ``export.video_command``)."""
+    field: the loop does not move τ then, ``cli.video``)."""
     if params == design.params:
         return design
     if getattr(design.geometry, "points3", None) is not None:

@@ -12,12 +12,12 @@ at t = i·S/N; the frame after the last (t = S) is frame 0 again, so a player th
 file shows no seam.
 
 **The frames.** One structure, one ``LiveDrawing`` on the process's headless EGL context, one
-off-screen target: each frame re-evaluates the motif coordinates (``engine.design.evaluate``)
+off-screen target: each frame re-evaluates the motif coordinates (``engine.design.planar.evaluate``)
 and uploads only them (the live per-frame path of the viewer), draws, and reads the pixels
 back. The view is fixed for the whole loop: it fits the union of every frame's bounds (a
 periodic design: its window of the wallpaper), so nothing jumps. Where a bowtie barrel's
 X-or-PIC choice flips during the loop, the structure is remade from its patch
-(``engine.design.restructure``) and drawn afresh, as the viewer does.
+(``engine.design.planar.restructure``) and drawn afresh, as the viewer does.
 
 **Encoders.** MP4: H.264 (yuv420p, x264's veryfast preset, ``--crf``) through the ffmpeg
 binary that the ``imageio-ffmpeg`` wheel ships (even width and height). GIF and WebP
@@ -148,7 +148,7 @@ class Frames:
         self.structure = self.design.structure
         self.base = self.design.params
         self.drawing = LiveDrawing(self.ctx, self.structure, self.look)
-        # multisampling where the scene needs it, as a still decides (render.offscreen), so
+        # multisampling where the scene needs it, as a still decides (render.gl.offscreen), so
         # that a frame is the picture `render` draws
         from freeform.render.scene.compose import scene_for
 

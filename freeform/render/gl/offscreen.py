@@ -117,7 +117,8 @@ def iter_bands(
     )
     if tile < 1:
         raise RenderError(f"tile size must be positive, got {tile}")
-    stamped = hasattr(scene, "period_scene")  # render.stamped: one period, copies per tile
+    # render.wallpaper.stamped: one period, copies per tile
+    stamped = hasattr(scene, "period_scene")
     if stamped:  # instanced or from one period's image; refused here past the limits
         tile = min(tile, scene.tile_edge(view))
         scene.plan(view, int(info["GL_MAX_RENDERBUFFER_SIZE"]))

@@ -1,10 +1,10 @@
 """Where geometry, appearance and GPU code meet: the ``Renderer``.
 
 ``Renderer.prepare(scene)`` turns every layer of a scene into a pattern layer
-(``render.layers.as_pattern``: explicit lines, bands and faces are pattern layers over their
+(``render.scene.layers.as_pattern``: explicit lines, bands and faces are pattern layers over their
 own point table) and uploads it (``pattern._PreparedPattern``: float64 → float32, world points
 relative to the scene's anchor). ``Renderer.draw(prepared, view, tile, target)`` draws one tile
-of a view into a ``render.target.Target``:
+of a view into a ``render.gl.target.Target``:
 
 1. the background, written without blending;
 2. per layer, first to last: its faces, triangles straight onto the target (premultiplied
@@ -41,7 +41,7 @@ PROGRAMS: tuple[tuple[str, str, dict], ...] = (
     ("pattern.vert", "pattern.frag", {"BANDS": 1, "COVERAGE": 0}),  # interlaced bands
     ("fullscreen.vert", "composite.frag", {}),  # a translucent line layer's union
     ("fill.vert", "fill.frag", {}),  # faces
-    # a wallpaper's period drawn once per copy (GL instances, render.stamped)
+    # a wallpaper's period drawn once per copy (GL instances, render.wallpaper.stamped)
     ("pattern.vert", "pattern.frag", {"BANDS": 0, "COPIES": 1, "COVERAGE": 0}),
     ("pattern.vert", "pattern.frag", {"BANDS": 0, "COPIES": 1, "COVERAGE": 1}),
     ("pattern.vert", "pattern.frag", {"BANDS": 1, "COPIES": 1, "COVERAGE": 0}),
@@ -104,7 +104,7 @@ class Renderer:
         return self._fullscreen[key]
 
     def prepare(self, scene: Scene, tables=None, one_frame: bool = False) -> PreparedScene:
-        """Upload every layer of ``scene`` (``tables``: each layer's ``render.tables.
+        """Upload every layer of ``scene`` (``tables``: each layer's ``render.plane.tables.
         LayerTables``, computed beforehand; None: computed here). ``one_frame``: the scene's
         own points only, never another frame (an off-screen image: less memory)."""
         anchor = scene.anchor()

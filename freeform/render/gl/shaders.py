@@ -1,6 +1,6 @@
 """The one cached loader of the GLSL files in ``freeform/shaders``.
 
-Conventions (see STYLE.md):
+Conventions (docs/architecture.md, *Shaders*):
 
 - ``#version`` is line 1 of every stage file. Variants are made by injecting ``#define``s after
   line 1, followed by ``#line 2 0``, so compiler messages keep the file's own line numbers.

@@ -1,11 +1,11 @@
 """The ``deviation`` style on a globe: the arrangement's faces that belong to fillers coloured by
-how far their fillers are from regular, on the plane's fixed scale (``render.deviation``), every
-other face as in ``filled``.
+how far their fillers are from regular, on the plane's fixed scale (``render.scene.deviation``),
+every other face as in ``filled``.
 
 The plane's style fills the patch polygons themselves; a globe draws the faces of the strands'
 arrangement (``strands.face_ptr``), and those do not follow the polygons' edges: a rosette's
 petal holds a vertex of its cyclic polygon and reaches into the two fillers beside it. Which
-faces are the fillers' is read from the point table's blocks (``engine.motifs``: star
+faces are the fillers' is read from the point table's blocks (``engine.pattern.motifs``: star
 midpoints, star points, star crossings, filler midpoints, filler apexes): a face with no star
 point or crossing among its vertices lies among fillers only, and the fillers it belongs to are
 those of its apexes. Measured on ``sphere --points 300``: such a face is either a filler's
@@ -15,8 +15,8 @@ kites between a star's arms keep the palette's colours, so the rosettes read as 
 and the fillers' regions between them go green to red.
 
 The assignment is combinatorial, kept per structure; a frame measures the fillers at its τ
-(``engine.sphere_quality`` on the sphere; a plane or disk design lifted onto the globe is
-measured in the plane, ``engine.quality``) and averages them into the faces.
+(``engine.quality.sphere`` on the sphere; a plane or disk design lifted onto the globe is
+measured in the plane, ``engine.quality.deviation``) and averages them into the faces.
 """
 
 from __future__ import annotations
@@ -30,8 +30,9 @@ from freeform.render.style.palettes import face_colors
 
 def face_fillers(structure):
     """``(faces (k,), weights (k, F) sparse)``: the arrangement's faces that lie among fillers
-    and, row by row, the weights (1 / count) of the drawn fillers (``quality.fillers`` order)
-    whose apexes they hold; per structure (``structure.derived``)."""
+    and, row by row, the weights (1 / count) of the drawn fillers
+    (``engine.quality.deviation.fillers`` order) whose apexes they hold; per structure
+    (``structure.derived``)."""
 
     def make():
         from scipy.sparse import csr_matrix
@@ -63,8 +64,8 @@ def face_fillers(structure):
 
 
 def filler_deviations(design) -> np.ndarray:
-    """(F,) deviation of the design's drawn fillers at its τ (``quality.fillers`` order):
-    measured on the sphere for a design on the sphere, in the plane for a lifted one."""
+    """(F,) deviation of the design's drawn fillers at its τ (``engine.quality.deviation.fillers``
+    order): measured on the sphere for a design on the sphere, in the plane for a lifted one."""
     if getattr(design.structure, "sphere_patch", None) is not None:
         from freeform.engine.quality.sphere import sphere_design_deviation
 

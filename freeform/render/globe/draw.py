@@ -1,11 +1,11 @@
 """A design on the sphere drawn as a globe on the GPU: the pattern layer's runs and faces
 projected in the vertex shader (``pattern.vert`` with ``GLOBE 1``, ``globe_fill.vert``).
 
-What is fixed per structure is made and uploaded once, as in the plane (``render/plane/pattern.py``):
-the strands' runs with their joints and cuts as point ids, the faces and their colours. A τ/θ
-frame takes the unit vectors (``update(points3)``: float32, 12 bytes a coordinate; the faces'
-are uploaded then); a view (``render.globe.GlobeView``: rotation, eye distance, zoom) is a
-handful of uniforms plus, per pass, the instances of the runs that show in it.
+What is fixed per structure is made and uploaded once, as in the plane
+(``render/plane/pattern.py``): the strands' runs with their joints and cuts as point ids, the faces
+and their colours. A τ/θ frame takes the unit vectors (``update(points3)``: float32, 12 bytes a
+coordinate; the faces' are uploaded then); a view (``render.globe.view.GlobeView``: rotation, eye
+distance, zoom) is a handful of uniforms plus, per pass, the instances of the runs that show in it.
 
 Runs are the plane's: strands are geodesic through edge midpoints and star crossings, so a
 run (the stretch between two turns) is one great-circle arc, drawn as its chord (on a coarse
@@ -31,7 +31,7 @@ keeps the pixels of its own side per fragment, and of the silhouette's disk (glo
 No multisampling (``globe_samples``). Lines are drawn straight onto the target (a translucent
 line colour is not united first, as it is in the plane: crossings of a translucent globe darken;
 the palettes' colours are opaque). The ``deviation`` style is drawn as ``filled`` with the face
-colours a frame hands ``update`` (``render.globe_deviation.globe_face_colors``: the fillers'
+colours a frame hands ``update`` (``render.globe.deviation.globe_face_colors``: the fillers'
 faces by deviation).
 
 Measured on llvmpipe (2 cores, ``sphere --points 300``, 1280×720, median of 40 turning frames,

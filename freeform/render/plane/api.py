@@ -1,5 +1,5 @@
 """Explicit geometry in one call: segments and polylines to stroke geometry or a numpy image
-(notebooks, tests). Designs are drawn through ``render.compose`` instead."""
+(notebooks, tests). Designs are drawn through ``render.scene.compose`` instead."""
 
 from __future__ import annotations
 

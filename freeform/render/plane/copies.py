@@ -1,6 +1,6 @@
 """The instancing hooks of a prepared pattern layer (``pattern._PreparedPattern``): a
 wallpaper's one period drawn once per lattice translation, the copy being the GL instance
-(``render.stamped``).
+(``render.wallpaper.stamped``).
 
 A layer prepared with ``PatternLayer.copies`` uses the ``COPIES 1`` programs: its run rows are
 vertex rows (4 a run, ``instances.per_vertex``) drawn as indexed triangles

@@ -1,8 +1,8 @@
 """Instance tables of the pattern layer's strokes: per straight run, the point ids whose
-coordinates ``pattern.vert`` needs (``run_gather``) and its flags (``run_flags``); the same
-tables with strands split where a frame bends them (``split_rows``); and the tables of a
-wallpaper's period drawn once per copy (``render.stamped``: the copy is the GL instance, so a
-run's rows become 4 vertex rows, ``per_vertex``, drawn as two indexed triangles,
+coordinates ``pattern.vert`` needs (``run_gather``) and its flags (``run_flags``); the same tables
+with strands split where a frame bends them (``split_rows``); and the tables of a wallpaper's period
+drawn once per copy (``render.wallpaper.stamped``: the copy is the GL instance, so a run's rows
+become 4 vertex rows, ``per_vertex``, drawn as two indexed triangles,
 ``quad_indices``, each copy shifted by its offset in pixels, ``copy_offsets_px``). Pure numpy.
 """
 

@@ -1,6 +1,6 @@
 """Interlaced bands and filled faces: the two richer drawing styles (engine-independent).
 
-Inputs are the engine's arrays (see DESIGN.md §6), passed explicitly:
+Inputs are the engine's arrays (docs/architecture.md, *Strands*), passed explicitly:
 
 - strands: ``Polylines`` (``strand_ptr (S+1,)``, ``strand_points (P, 2)``, ``closed (S,)``);
 - ``Crossings``: ``point (C, 2)``, ``over (C, 2)`` and ``under (C, 2)`` as ``[strand, k]`` with k
@@ -24,8 +24,8 @@ segment end.
 self-touching polygon), and coloured from a palette by parity or by kind
 (``palettes.face_colors``); multisampling smooths the edges.
 
-These layers are plain data: ``render.layers.as_pattern`` turns them into pattern layers, which
-the one GPU path draws (``gpu.Renderer``).
+These layers are plain data: ``render.scene.layers.as_pattern`` turns them into pattern layers,
+which the one GPU path draws (``gpu.Renderer``).
 """
 
 from __future__ import annotations
@@ -353,7 +353,7 @@ class FillLayer:
     """Filled faces: ``faces``, their ``triangles`` ((T, 3) from ``triangulate_faces``) and one
     straight-alpha colour per face ``colors (G, 4)``.
 
-    The GPU draws it as a pattern layer of faces (``render.layers.fill_pattern``), which
+    The GPU draws it as a pattern layer of faces (``render.scene.layers.fill_pattern``), which
     triangulates by its own rule (``faces.FaceTriangles``: a fan, earcut where the fan folds);
     ``triangles`` is for callers that want the earcut triangles themselves (areas, exports).
     Both cover each face exactly, so the pixels agree."""

@@ -1,20 +1,20 @@
 """The per-frame path: one structure drawn with one look on one GL context (the viewer's).
 
-``LiveDrawing`` prepares the scene of its ``render.compose.Composition`` once, at the first
+``LiveDrawing`` prepares the scene of its ``render.scene.compose.Composition`` once, at the first
 ``update``; every later ``update(design)`` hands each prepared layer the frame the composition
-takes from the design (its point table, and for the ``deviation`` style the fillers' colours)
-and uploads those numbers only (float32, ~40 bytes per run), in every style. ``draw`` draws the
-background and the layers into a ``freeform.render.gl.renderer.Target`` (``Target.window(ctx)`` for the
-window, ``Target.offscreen`` or any wrapped framebuffer otherwise).
+takes from the design (its point table, and for the ``deviation`` style the fillers' colours) and
+uploads those numbers only (float32, ~40 bytes per run), in every style. ``draw`` draws the
+background and the layers into a ``freeform.render.gl.renderer.Target`` (``Target.window(ctx)`` for
+the window, ``Target.offscreen`` or any wrapped framebuffer otherwise).
 
 A periodic design (but for the ``deviation`` style, drawn without a wallpaper) is drawn by
-``render.live_wallpaper.LiveWallpaper`` instead: one period uploaded, drawn as GL instances of
+``render.wallpaper.live.LiveWallpaper`` instead: one period uploaded, drawn as GL instances of
 the lattice translations reaching each view, so a frame uploads one period's coordinates and a
 pan or zoom only the copies' offsets (``stamped=False``: every copy of ``window`` composed, as
 before; the benchmark's and the tests' reference).
 
 The first ``update`` has two halves: the CPU one (the composition and each layer's
-``render.tables.LayerTables``: run tables, visible faces, triangles), kept on
+``render.plane.tables.LayerTables``: run tables, visible faces, triangles), kept on
 ``structure.derived`` by :func:`scene_tables`, and the upload. :func:`warm_drawing` does the
 first half ahead, off the render thread (the viewer's builder after an X/PIC flip), so that a
 drawing of the new structure only creates and fills buffers.

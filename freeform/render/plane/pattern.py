@@ -179,8 +179,8 @@ class PatternLayer:
                   point of the table, interpolated along each run (``--band-width local``;
                   None: 1 everywhere). Fixed per structure, like the ids.
     copies : (K,) complex128 a wallpaper's period drawn once per lattice translation, as GL
-             instances (``render.stamped``; the prepared layer's ``set_copies`` changes them
-             per tile); None: drawn once, as it is
+             instances (``render.wallpaper.stamped``; the prepared layer's ``set_copies`` changes
+             them per tile); None: drawn once, as it is
     """
 
     net: StrandNet
@@ -257,7 +257,7 @@ _LINE_ATTRS = ("a_ab", "a_nbr")
 
 def stroke_uniforms(prog, st: StrokeStyle, scale: float) -> None:
     """The stroke programs' uniforms for ``st`` at ``scale`` pixels per world unit (the plane's
-    pattern layers and the globe's, ``render.globe_draw``)."""
+    pattern layers and the globe's, ``render.globe.draw``)."""
     set_uniform(prog, "u_half_width_px", st.half_width_px(scale))
     set_uniform(prog, "u_miter_limit", float(st.miter_limit))
     if st.kind == "bands":
@@ -283,8 +283,9 @@ class _PreparedPattern(Copies, ThinBands):
 
     def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None,
                  one_frame: bool = False):  # fmt: skip
-        # tables: the ``render.tables.LayerTables``, computed beforehand (off the render thread)
-        # or None; one_frame: an image of the layer's own points only (see drop_frame_tables)
+        # tables: the ``render.plane.tables.LayerTables``, computed beforehand (off the render
+        # thread) or None; one_frame: an image of the layer's own points only (see
+        # drop_frame_tables)
         own = tables is None  # tables made here: their triangulation is ours (no copy)
         tables = layer_tables(layer) if own else tables
         gather, flags, k, faces = tables.gather, tables.flags, tables.k, tables.faces
@@ -299,7 +300,8 @@ class _PreparedPattern(Copies, ThinBands):
         self.stroke = layer.stroke
         self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
         self.fill_vao = self.fill_pos = None
-        # instancing hooks (render.stamped): the copies' translations, drawn as GL instances
+        # instancing hooks (render.wallpaper.stamped): the copies' translations, drawn as GL
+        # instances
         self.copies = self.copy_buf = self.run_ibo = None
         self._copies_px = None  # the view scale the copy buffer was written for
         copies = {}

@@ -1,10 +1,10 @@
 """Straight runs of strands: the instances the pattern renderer draws (pure numpy, no GL).
 
-Strands run straight through every edge midpoint and every star crossing (DESIGN §6); they turn
-only at star points and filler apexes. Consecutive collinear strand edges are therefore one
-straight *run*, drawn as one instance: about a third as many instances as strand edges, and no
-joint where nothing turns. Which strand vertices are passed straight through is combinatorial
-(the caller says so with ``straight``), so the runs are built once per structure and hold only
+Strands run straight through every edge midpoint and every star crossing (docs/architecture.md);
+they turn only at star points and filler apexes. Consecutive collinear strand edges are therefore
+one straight *run*, drawn as one instance: about a third as many instances as strand edges, and no
+joint where nothing turns. Which strand vertices are passed straight through is combinatorial (the
+caller says so with ``straight``), so the runs are built once per structure and hold only
 point-table ids; a frame supplies the coordinates.
 
 Every run knows:

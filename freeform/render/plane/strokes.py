@@ -1,5 +1,5 @@
 """Stroke geometry on the CPU: segments and polylines → per-segment instances, the geometry of
-explicit line and band layers (``render.layers`` turns them into pattern-layer strands).
+explicit line and band layers (``render.scene.layers`` turns them into pattern-layer strands).
 
 Pure numpy, float64. Every instance is one segment
 ``p0 → p1`` with, at each end, a *join code* and a *mitre normal*:

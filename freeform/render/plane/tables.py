@@ -2,7 +2,7 @@
 that is computed rather than copied (pure numpy, no GL), so that it can run off the render
 thread — the viewer's builder prepares the tables of a structure it has just rebuilt (a bowtie
 barrel's X/PIC flip) and the render thread, adopting it, only creates and fills buffers
-(``render.live.scene_tables`` keeps them on ``structure.derived``; ``live.warm_drawing``).
+(``render.plane.live.scene_tables`` keeps them on ``structure.derived``; ``live.warm_drawing``).
 
 ``layer_tables(layer)`` gives, per layer: the runs' instance tables (gather rows, flags, the
 local width factor at each run's ends), the visible faces, the face of every face vertex and a

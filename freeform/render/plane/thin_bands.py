@@ -1,5 +1,5 @@
 """The thin-band path of a prepared pattern layer (``pattern._PreparedPattern``): bands too
-narrow on screen for a ribbon (``render.band_widths``) are drawn as lines of one colour, which
+narrow on screen for a ribbon (``render.style.band_widths``) are drawn as lines of one colour, which
 costs less than half as much per pixel as a band with its outline, cuts and gaps."""
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
-"""Scene composition: a design + a :class:`~freeform.render.style.look.Look` → the layers that draw it.
+"""Scene composition: a design + a :class:`~freeform.render.style.look.Look` → the layers that draw
+it.
 
 This is the one place where engine records meet their appearance; PNG (``export.png``), SVG
-(``export.svg``), the viewer (``render.live.LiveDrawing``) and the tests all draw what
+(``export.svg``), the viewer (``render.plane.live.LiveDrawing``) and the tests all draw what
 :class:`Composition` returns.
 
 A composition splits a drawing in two:
@@ -20,7 +21,7 @@ median), so that a pattern looks the same at any scale, in a PNG of any size and
 are animated.
 
 Styles: ``lines`` (strands), ``filled`` (faces under the strands), ``interlaced`` (faces under
-interlaced bands), ``deviation`` (``render.deviation``: the patch's polygons coloured by the
+interlaced bands), ``deviation`` (``render.scene.deviation``: the patch's polygons coloured by the
 fillers' deviation from regularity, their outlines, the motif lines on top).
 """
 
@@ -85,8 +86,9 @@ def strand_topology(structure: Structure) -> tuple[StrandNet, object]:
 
 
 def pared(structure: Structure, look: Look):
-    """The ``engine.finish.Pared`` drawing of a freeform structure under ``look.finish``
-    (None: everything is drawn — finish ``none``, a periodic design, or no whole rosette)."""
+    """The ``engine.pattern.finish.rosettes.Pared`` drawing of a freeform structure under
+    ``look.finish`` (None: everything is drawn — finish ``none``, a periodic design, or no whole
+    rosette)."""
     if look.finish != "rosettes" or _periodic(structure) or look.style == "deviation":
         return None
     from freeform.engine.pattern.finish.rosettes import pare_to_rosettes
@@ -96,7 +98,7 @@ def pared(structure: Structure, look: Look):
 
 
 def frame_parts(structure: Structure, look: Look):
-    """``(mask, border, outline)`` of ``look.finish == 'frame'`` (``render.frame``), or None
+    """``(mask, border, outline)`` of ``look.finish == 'frame'`` (``render.scene.frame``), or None
     (another finish, a periodic design, the deviation style)."""
     if look.finish != "frame" or _periodic(structure) or look.style == "deviation":
         return None
@@ -149,7 +151,7 @@ def wallpaper_topology(structure: Structure, window: tuple, keep: bool = True):
     Runs)`` over the wallpaper's virtual point table (the last few windows are kept on
     ``structure.derived``; ``keep=False``: built and not kept, for a composition drawn once;
     the PNG's and the viewer's wallpapers draw one period as GL instances instead:
-    ``render.stamped``, ``render.live_wallpaper``)."""
+    ``render.wallpaper.stamped``, ``render.wallpaper.live``)."""
     window = tuple(float(v) for v in window)
 
     def make():

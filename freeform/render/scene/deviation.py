@@ -7,7 +7,7 @@ design, so that images at different τ, or before and after per-polygon τ, comp
 At τ = 0.8 a blue-noise design's fillers average 0.006 (pale green); at τ = 0.7 or with a
 constant offset they average 0.04 (red).
 
-As a composition (``render.compose``) the style is two pattern layers:
+As a composition (``render.scene.compose``) the style is two pattern layers:
 
 1. the drawn patch polygons as faces over the patch's vertex instances (``patch.points(τ)``),
    stroked along their outlines (closed strands over the same ids, a third of the line width);
@@ -32,7 +32,7 @@ from freeform.engine.quality.deviation import (
     fillers,
 )
 
-#: deviation drawn fully red (Zabrodsky's measure, RMS-normalised; DESIGN §8)
+#: deviation drawn fully red (Zabrodsky's measure, RMS-normalised; paper §7)
 DEVIATION_MAX = 0.04
 #: green → yellow → red, sRGB
 RAMP = np.array([[0.10, 0.60, 0.25], [0.98, 0.84, 0.25], [0.84, 0.16, 0.12]])
@@ -144,7 +144,7 @@ def _static(structure):
 def deviation_layers(structure, width: float, vmax: float = DEVIATION_MAX):
     """The style's static pattern layers for a structure (motif lines ``width`` wide, world
     units) and its frame function ``design -> [(points, colors, check)] * 2``, for
-    ``render.compose.Composition``."""
+    ``render.scene.compose.Composition``."""
     from freeform.render.plane.pattern import PatternLayer, StrokeStyle
     from freeform.render.scene.faces import FaceFill
 

@@ -124,7 +124,7 @@ class FaceTriangles:
     def retriangulate(self, bad: np.ndarray, z: np.ndarray, chart=None) -> None:
         """Re-triangulate the faces ``bad`` (G,) bool at positions ``z`` (what ``folded``
         takes); ``chart(faces)``: the positions earcut fills them in (``z`` by default), for
-        a caller whose ``z`` are not plane coordinates (render.globe_faces)."""
+        a caller whose ``z`` are not plane coordinates (render.globe.faces)."""
         rows = np.flatnonzero(np.isin(self.face_of_tri, np.flatnonzero(bad)))
         self.tri[rows] = self._fan(rows)  # the fan first: right for every convex face
         still = np.flatnonzero(self.folded(z) & bad)

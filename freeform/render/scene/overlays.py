@@ -1,5 +1,5 @@
 """``--show complex,packing,patch``: the pipeline's intermediate stages over the drawing, as the
-paper's panels (a) complex, (b) packing, (c) patch (issue 11 item 6).
+paper's panels (a) complex, (b) packing, (c) patch.
 
 Each stage is a ``PatternLayer`` of thin lines (a pixel and a half wide at any zoom, in a
 translucent colour, united so that shared edges do not darken) over its own point table:

@@ -5,7 +5,8 @@ rectangle that views fit by default. Layers:
 
 - ``LineLayer``: strokes (lone segments or polylines) in one colour. The whole layer is united
   before it is coloured, so a translucent colour never doubles where strokes overlap or join.
-- ``BandLayer`` / ``FillLayer`` (``freeform.render.plane.interlace``): interlaced bands, filled faces.
+- ``BandLayer`` / ``FillLayer`` (``freeform.render.plane.interlace``): interlaced bands, filled
+faces.
 
 Colours are ``'#rrggbb'`` / ``'#rrggbbaa'`` strings or 3/4 floats in [0, 1], straight (not
 premultiplied) alpha, sRGB-encoded values blended as they are (no linearisation), which is what

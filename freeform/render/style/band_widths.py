@@ -16,7 +16,7 @@ CORE_PX = 2.0
 RIBBON_GROWTH = 2.0
 
 
-# Band widths on screen (issue 12: "bands under about 3 px become all outline"). What an
+# Band widths on screen ("bands under about 3 px become all outline"). What an
 # artist wants of a band is a ribbon: a dark edge, a light core, a dark edge. With an outline of
 # ``m = min_px`` device pixels (legible: it reaches the palette's colour) and a core of
 # ``C = CORE_PX`` that takes 2m + C pixels across. So, by the band's world width 2H in pixels:

@@ -14,10 +14,11 @@ from dataclasses import dataclass, field, fields, replace
 from freeform.engine.errors import ParameterError
 
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
-#: edge finishes of a freeform design (engine.finish); periodic designs have no edge
+#: edge finishes of a freeform design (engine.pattern.finish.rosettes); periodic designs have no
+#: edge
 FINISHES = ("rosettes", "frame", "none")
 #: frames of --finish frame: auto is the design's own region where it has one, else rect; the
-#: flag also takes a region file (FILE.svg or FILE.json, as --region reads it: render.frame)
+#: flag also takes a region file (FILE.svg or FILE.json, as --region reads it: render.scene.frame)
 FRAMES = ("auto", "rect", "circle")
 FRAME_FILES = (".svg", ".json")
 
@@ -30,7 +31,7 @@ def frame_value(text: str) -> str:
     raise ValueError(f"{t!r} is neither one of {', '.join(FRAMES)} nor a .svg or .json file")
 
 
-#: the pipeline's stages that --show draws (render.overlays), in drawing order
+#: the pipeline's stages that --show draws (render.scene.overlays), in drawing order
 STAGES = ("complex", "packing", "patch")
 #: what --show draws: none, or stages of the pipeline, canonically in STAGES order (the flag
 #: takes any order or subset: ``canonical_show``)

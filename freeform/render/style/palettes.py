@@ -144,8 +144,8 @@ def face_colors(pal: Palette | str, kind, parity, by: str = "kind", background=N
 
 def with_face_overrides(colors, overrides):
     """``colors (G, 4)`` with some faces repainted: ``overrides`` is (faces (k,), "#rrggbb"
-    each) or None (per-rosette colours from the complex's tuning, ``engine.tuning``). The one
-    hook by which a design's own colours enter the look's face colours.
+    each) or None (per-rosette colours from the complex's tuning, ``engine.pattern.tuning``). The
+    one hook by which a design's own colours enter the look's face colours.
 
     >>> import numpy as np
     >>> with_face_overrides(np.zeros((2, 4)), (np.array([1]), ["#ff0000"]))[:, 0].tolist()

@@ -1,5 +1,5 @@
 """The viewer's live wallpaper of a periodic design: one period on the GPU, drawn as GL
-instances of the lattice translations that reach the view (``render.stamped``'s machinery,
+instances of the lattice translations that reach the view (``render.wallpaper.stamped``'s machinery,
 used for PNG output, here for a window drawn frame after frame).
 
 What moves what:
@@ -27,8 +27,8 @@ output's ``wallpaper_primitives`` limit is not applied: past the threshold the p
 is drawn unless a period is bigger than ``LOD_TEXTURE / LOD_SAMPLES`` pixels, when few
 periods fit the window anyway (and the camera zooms out no further than ``camera.MIN_ZOOM``).
 
-Seams and crossings are those of the stamped PNG (``render.stamped``): the period's pieces are
-cut mid-segment where a strand leaves the cell, and every crossing lies in one piece of one
+Seams and crossings are those of the stamped PNG (``render.wallpaper.stamped``): the period's pieces
+are cut mid-segment where a strand leaves the cell, and every crossing lies in one piece of one
 copy, so the over/under alternation continues across copies.
 """
 

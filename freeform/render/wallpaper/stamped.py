@@ -1,25 +1,26 @@
 """A wallpaper drawn as GL instances of one period, tile by tile.
 
-One period's strand pieces, band runs and face triangles (``engine.wallpaper.build_wallpaper``
-with the single translation 0) are uploaded once; every image tile then draws the periods
-that reach it as instances of that one period, each with its lattice translation
-(``pattern._PreparedPattern.set_copies``: a ``(K, 2)`` float32 buffer of offsets in pixels,
+One period's strand pieces, band runs and face triangles
+(``engine.pattern.wallpaper.build_wallpaper`` with the single translation 0) are uploaded once;
+every image tile then draws the periods that reach it as instances of that one period, each with its
+lattice translation (``pattern._PreparedPattern.set_copies``: a ``(K, 2)`` float32 buffer of offsets
+in pixels,
 ``a_copy_px`` in ``view.glsl``). Memory is bounded by the pixels of a band of tiles, one
 period's buffers and eight bytes a copy, whatever the window; the time grows with the copies
 drawn (their vertices), no longer with any CPU work per copy. Where that would be more than
 ``period_texture.LOD_PRIMITIVES`` (periods a few pixels across), the tiles are drawn from one
-period's image instead (``render.period_texture``), at the cost of the pixels; ``plan`` decides,
-and refuses an instanced image past the ``wallpaper_primitives`` limit, before anything is
+period's image instead (``render.wallpaper.period_texture``), at the cost of the pixels; ``plan``
+decides, and refuses an instanced image past the ``wallpaper_primitives`` limit, before anything is
 allocated.
 
 Seams. The pieces of a period are cut mid-segment where a strand leaves the period cell (it
 runs straight there and nothing crosses), every crossing lies inside one piece of one copy, and
 the two halves of a cut segment are the same straight line in both copies, so copies drawn
-independently meet without a seam: this is the wallpaper of ``render.compose`` (which builds
+independently meet without a seam: this is the wallpaper of ``render.scene.compose`` (which builds
 every copy's index data at once), drawn from one copy.
 
 Pixels. The copies of a tile are the ones ``build_wallpaper`` would stamp for the tile's
-rectangle (``engine.wallpaper.window_translations``), in the same order, drawn faces first,
+rectangle (``engine.pattern.wallpaper.window_translations``), in the same order, drawn faces first,
 then strands, like the one-window render; a copy's points reach the GPU as float32 offsets
 from the structure's anchor plus the copy's offset in pixels (computed in float64), where the
 one-window render rounds the translated points themselves: the two agree to float32 rounding,
@@ -75,8 +76,8 @@ class StampedScene:
     ``offscreen.iter_bands`` recognises it by ``period_scene``: it prepares that scene once
     (one layer holding one period) and draws every tile with ``drawer``: instanced, the tile's
     copies handed to the prepared layer (``use_tile``), or, where the periods are a few pixels
-    across, from one period's image (``render.period_texture``). ``lod``: True / False forces
-    the period texture on / off (None: chosen by the primitives the image would draw).
+    across, from one period's image (``render.wallpaper.period_texture``). ``lod``: True / False
+    forces the period texture on / off (None: chosen by the primitives the image would draw).
     """
 
     def __init__(self, design, look, window, lod: bool | None = None) -> None:

@@ -16,10 +16,10 @@ panel.
 Without a display (``DISPLAY`` unset, or glfw cannot open a window) the section is a one-line
 note instead of rows; it never fails the benchmark.
 
-The measurement runs in a child process (``python -m freeform.viewer.bench.frames``): the benchmark's
-other sections make a headless EGL context current on the main thread, and a glfw window's GLX
-context cannot then be made current in the same process (X error BadAccess, fatal), besides
-which a fresh process measures the viewer as a user starts it.
+The measurement runs in a child process (``python -m freeform.viewer.bench.frames``): the
+benchmark's other sections make a headless EGL context current on the main thread, and a glfw
+window's GLX context cannot then be made current in the same process (X error BadAccess, fatal),
+besides which a fresh process measures the viewer as a user starts it.
 """
 
 from __future__ import annotations
@@ -56,7 +56,7 @@ def _stats(name: str, values: list[float], rosettes: int, size, drawing: str, sa
 
 def bench_viewer(quick: bool = False, timeout_s: float = 900.0) -> list[dict] | str:
     """Rows (update+upload, pattern draw, full frame) or a note saying why there are none;
-    without ``quick``, also those of a turning globe in ``GLOBE_STYLES`` (issue 14)."""
+    without ``quick``, also those of a turning globe in ``GLOBE_STYLES``."""
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         return "no display (DISPLAY is not set): run `xvfb-run -a freeform bench` to measure it"
     rows = _child(["--quick"] if quick else [], timeout_s)

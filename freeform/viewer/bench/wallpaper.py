@@ -1,12 +1,12 @@
 """`freeform bench`, section ``live wallpaper``: the viewer's drawing of a periodic design.
 
-The viewer's drawing (``render.live.LiveDrawing``, as ``viewer.drawing.Picture`` drives it:
+The viewer's drawing (``render.plane.live.LiveDrawing``, as ``viewer.drawing.Picture`` drives it:
 its ``_cover`` restamps the window when a pan or zoom leaves it) of ``torus-hex --grid 6x6``
 and ``torus-random`` (200 points, seed 1) in the interlaced style, into a 1280×720 target
 with the viewer's multisampling (``drawing.samples_for``), headless, at three zooms of the
 fitted camera (``ZOOMS``: in, fitted, out and the camera's ``MIN_ZOOM``), in two ways:
 ``composed`` (every copy of the window in the composition: the drawing before instancing)
-and ``instanced`` (one period, GL instances: ``render.live_wallpaper``; from the period
+and ``instanced`` (one period, GL instances: ``render.wallpaper.live``; from the period
 texture where the periods are tiny, ``lod`` in the row). Per frame, finished
 (``ctx.finish``), medians over the frames:
 

@@ -1,10 +1,10 @@
-"""The viewer's edit mode (issue 11 item 7): mouse and keys → edits of the design on screen.
+"""The viewer's edit mode: mouse and keys → edits of the design on screen.
 
 Pressing E (or the panel's "edit" checkbox) starts editing the complex on screen: its drawing
 becomes an :class:`~freeform.engine.complex.edits.Edited` record, the first of a
-:class:`~freeform.engine.complex.edits.History`. Every edit is a pure operation of ``engine/complex/edits.py``
-that makes a new record; this module only turns input into those operations and the records
-into builds:
+:class:`~freeform.engine.complex.edits.History`. Every edit is a pure operation of
+``engine/complex/edits.py`` that makes a new record; this module only turns input into those
+operations and the records into builds:
 
 - a finished edit (a click, a drag released, a tuning committed) is validated here
   (``edits.to_complex``: a few milliseconds), pushed onto the history and sent to the builder

@@ -1,5 +1,6 @@
-"""Compiled walks of the *rosettes* finish (:mod:`freeform.engine.pattern.finish.rosettes`, rule 4): cutting strands into their
-kept pieces and joining pieces at petal tips, one element at a time (numba).
+"""Compiled walks of the *rosettes* finish (:mod:`freeform.engine.pattern.finish.rosettes`, rule 4):
+cutting strands into their kept pieces and joining pieces at petal tips, one element at a time
+(numba).
 
 Both were Python loops over strands and crossings (at 100,000 points: hundreds of thousands
 of strands, millions of crossings, seconds of interpreter time). The kernels below follow the

@@ -1,10 +1,10 @@
-"""The finish of a freeform design's edge (issue 12 item 1): pare the drawing to whole rosettes.
+"""The finish of a freeform design's edge: pare the drawing to whole rosettes.
 
-Lin & Kaplan show a freeform design as "a core of whole rosettes" (§4.4, Fig. 6c). The patch
-around the outermost rosettes still holds fillers, and their motifs (half 5-point stars, stubs)
-make a ragged fringe. This module decides, from the combinatorics alone (strands and faces of
-``engine.strands``, the star tables of ``engine.motifs``), which faces and strand segments a
-*rosettes* finish keeps. It is pure index arithmetic, done once per structure.
+Lin & Kaplan show a freeform design as "a core of whole rosettes" (§4.4, Fig. 6c). The patch around
+the outermost rosettes still holds fillers, and their motifs (half 5-point stars, stubs) make a
+ragged fringe. This module decides, from the combinatorics alone (strands and faces of
+``engine.pattern.strands``, the star tables of ``engine.pattern.motifs``), which faces and strand
+segments a *rosettes* finish keeps. It is pure index arithmetic, done once per structure.
 
 The rule (our reading of "whole rosette"; the paper gives no algorithm):
 

@@ -1,4 +1,4 @@
-"""Motifs (paper §3, §4.4, DESIGN §5): wheel stars in cyclic polygons, PIC in the fillers.
+"""Motifs (paper §3, §4.4): wheel stars in cyclic polygons, PIC in the fillers.
 
 Combinatorics first, coordinates second. :func:`build_motifs` decides, once, which polygons are
 drawn, which segment joins which point, and collects every quantity that is linear in τ (edge
@@ -17,7 +17,7 @@ n-gon the line from m_{j+1} to x_j meets the edge at the contact angle θ iff
 
     cos θ = α cos(θ - 2π/n),   i.e.   α = cos θ / cos(θ - 2π/n)
 
-(DESIGN §5; Eqn 2 gives 0.412 for n = 10, θ = 72°, where this gives 0.382 = PIC's second
+(paper §4.4; Eqn 2 gives 0.412 for n = 10, θ = 72°, where this gives 0.382 = PIC's second
 intersection). Stars whose line misses the circle fall back to the foot of the perpendicular.
 
 PIC fillers. Each filler edge has two rays from its midpoint, one leaning toward each end. Across

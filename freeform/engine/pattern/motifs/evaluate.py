@@ -27,7 +27,7 @@ from freeform.engine.records import frozen
 
 
 def alpha(theta: float, n: np.ndarray) -> np.ndarray:
-    """Inner-circle ratio for the wheel star joining midpoints two apart (exact, DESIGN §5)."""
+    """Inner-circle ratio for the wheel star joining midpoints two apart (exact, paper §4.4)."""
     return np.cos(theta) / np.cos(theta - 2 * np.pi / np.asarray(n, np.float64))
 
 

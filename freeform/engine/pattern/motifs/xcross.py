@@ -1,4 +1,4 @@
-"""The perfect X (paper §5, DESIGN §7): bowtie barrels, which of them draw the X, its crossing."""
+"""The perfect X (paper §5): bowtie barrels, which of them draw the X, its crossing."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from freeform.engine.records import frozen
 class XCross:
     """The bowtie barrels among the drawn fillers, and the perfect X of the thin ones.
 
-    A barrel is o, j, j', o', ℓ', ℓ (patch order, DESIGN §7); its edges 0..5 are o→j, j→j'
+    A barrel is o, j, j', o', ℓ', ℓ (patch order, paper §5); its edges 0..5 are o→j, j→j'
     (on D), j'→o', o'→ℓ', ℓ'→ℓ (on F), ℓ→o. PIC puts an apex near o (where the rays of edges 5
     and 0 toward o meet) and one near o' (edges 2, 3). When the barrel is thin those two V's
     run past each other and the motif overlaps itself in the middle (paper §5, the inset).

@@ -9,9 +9,9 @@ iteration in registers. The arithmetic is the numpy code's, term by term in the 
 (tests/engine/sphere_motifs_reference.py keeps that code and the tests compare the two to
 1e-15).
 
-``cache=True`` and a warm-up at import, as in :mod:`freeform.engine.pattern.walks`; ``error_model="numpy"``:
-a division by zero gives inf or nan as numpy does (numba would raise), for the apex pass to
-refuse.
+``cache=True`` and a warm-up at import, as in :mod:`freeform.engine.pattern.walks`;
+``error_model="numpy"``: a division by zero gives inf or nan as numpy does (numba would raise), for
+the apex pass to refuse.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Motif coordinates on the sphere for one (τ, θ) (issue 14 item 3): the per-frame path.
+"""Motif coordinates on the sphere for one (τ, θ): the per-frame path.
 
 The point table is the planar one (:class:`~.motifs.Motifs`): [star midpoints m (S) | star
 points x (S) | star crossings y (S) | filler midpoints (Q) | filler apexes (Q)], here as unit

@@ -1,12 +1,12 @@
-"""The patch on the sphere (issue 14 item 3): the planar tables, spherical coordinates.
+"""The patch on the sphere: the planar tables, spherical coordinates.
 
-Which points join is combinatorial, so the planar builders make the tables: a sphere is closed,
-like a torus, and a *stand-in* :class:`~.complex.Complex` (the sphere's faces, every vertex
-interior, no gadgets) and :class:`~.packing.Packing` (the angular radii, a planar drawing that
-only has to be finite, no frames) go through :func:`~.patch.build_patch` and
-:func:`~.motifs.build_motifs` unchanged. Their planar coordinates are never used: every
-instance of the patch is re-placed on the unit sphere from its *key* (which point it is), and
-the motif evaluation on the sphere (:mod:`freeform.engine.pattern.sphere.motifs`) replaces the planar one.
+Which points join is combinatorial, so the planar builders make the tables: a sphere is closed, like
+a torus, and a *stand-in* :class:`~.complex.Complex` (the sphere's faces, every vertex interior, no
+gadgets) and :class:`~.packing.Packing` (the angular radii, a planar drawing that only has to be
+finite, no frames) go through :func:`~.patch.build_patch` and :func:`~.motifs.build_motifs`
+unchanged. Their planar coordinates are never used: every instance of the patch is re-placed on the
+unit sphere from its *key* (which point it is), and the motif evaluation on the sphere
+(:mod:`freeform.engine.pattern.sphere.motifs`) replaces the planar one.
 
 Instances on the sphere. A circle is a cap with unit centre c and angular radius ρ. For an
 instance owned by circle v, in the unit tangent direction u at c_v (toward a neighbour w for a

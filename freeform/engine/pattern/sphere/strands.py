@@ -1,14 +1,14 @@
-"""Strands, crossings and faces on the sphere (issue 14 item 3).
+"""Strands, crossings and faces on the sphere.
 
-The strands' chains and the interlacing are combinatorial (:mod:`freeform.engine.pattern.strands` never looks at
-coordinates for them), so the planar passes run unchanged on the sphere's motif tables; the
-record is the planar :class:`~.strands.Strands` with every shift zero. Only the faces of the
-arrangement need geometry: around each vertex the out-going half-edges are ordered
-counter-clockwise seen from outside, by the angle of each edge's tangent at the vertex in a
-tangent basis (e1, e2 = p × e1) there, and the face left of u→v continues with the first
-half-edge clockwise after v→u, as in the plane. A sphere has no outer face: every face is kept
-(each is counter-clockwise seen from outside). The faces are the cycles of that successor,
-numbered by their lowest half-edge and listed from it (:func:`cycles`).
+The strands' chains and the interlacing are combinatorial (:mod:`freeform.engine.pattern.strands`
+never looks at coordinates for them), so the planar passes run unchanged on the sphere's motif
+tables; the record is the planar :class:`~.strands.Strands` with every shift zero. Only the faces of
+the arrangement need geometry: around each vertex the out-going half-edges are ordered
+counter-clockwise seen from outside, by the angle of each edge's tangent at the vertex in a tangent
+basis (e1, e2 = p × e1) there, and the face left of u→v continues with the first half-edge clockwise
+after v→u, as in the plane. A sphere has no outer face: every face is kept (each is
+counter-clockwise seen from outside). The faces are the cycles of that successor, numbered by their
+lowest half-edge and listed from it (:func:`cycles`).
 """
 
 from __future__ import annotations
