@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from freeform.engine.complex.triangulation import make_complex
+
+#: the repository's root (README, docs, examples, freeform/)
+REPO = Path(__file__).resolve().parents[1]
 
 
 def wheel(k: int):

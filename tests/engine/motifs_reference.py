@@ -1,6 +1,6 @@
 """The motif tables' builders as they were before the linear-time pass (COO → CSR for the
 linear rows, a mask over every array per chunk for the fillers' chunks), kept as the reference
-that tests/engine/test_strands_equal.py compares the shipped ones with.
+that tests/engine/pattern/test_strands_equal.py compares the shipped ones with.
 
 Copied from freeform/engine/pattern/motifs/build.py and chunks.py at commit d6e4676; only the
 imports changed.

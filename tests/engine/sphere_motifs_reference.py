@@ -1,6 +1,6 @@
 """The sphere's filler pass as numpy code (the first formulation), kept as the reference
 that the compiled ``engine.pattern.sphere.kernels.filler_rays`` and ``from_chart`` must equal
-(tests/engine/test_sphere_kernels.py)."""
+(tests/engine/pattern/test_sphere_kernels.py)."""
 
 from __future__ import annotations
 

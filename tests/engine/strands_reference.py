@@ -1,5 +1,5 @@
 """The strand builder as it was before the compiled walks (pointer jumping, lexsorts), kept as
-the reference that tests/engine/test_strands_equal.py compares the shipped one with.
+the reference that tests/engine/pattern/test_strands_equal.py compares the shipped one with.
 
 Copied from freeform/engine/pattern/strands.py at commit 5405e28; only the imports changed.
 """

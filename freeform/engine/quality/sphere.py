@@ -13,14 +13,14 @@ does not depend on where the polygon is on the sphere or how it is turned; a reg
 n-gon (equal sides and angles) maps to a regular planar n-gon (the rotation by 2π/n about its
 centre axis commutes with the projection, and its vertex mean is that axis), so it measures 0.
 
-Distortion. Great circles are straight in the chart, but lengths are not kept: a point at angle
-r from n lands at distance tan r (radial scale 1/cos² r, tangential 1/cos r), so a shape whose
-vertices lie at different angles from n is stretched by about r²/2 relative to one at the
-centre. Regular polygons are not affected (every vertex at the same r); an irregular filler's
-measure differs from an isometric chart's (the azimuthal equidistant one, distance r along the
-geodesic) by O(r²) of itself. Measured at τ 0.7 to 0.9 (``tests/engine/test_sphere_quality.py``
-checks the bound): on ``sphere --points 300`` the fillers reach r ≤ 0.086 rad (scale ratio
-1/cos r ≤ 1.004) and the two charts' measures differ by at most 0.27 % of the deviation;
+Distortion. Great circles are straight in the chart, but lengths are not kept: a point at angle r
+from n lands at distance tan r (radial scale 1/cos² r, tangential 1/cos r), so a shape whose
+vertices lie at different angles from n is stretched by about r²/2 relative to one at the centre.
+Regular polygons are not affected (every vertex at the same r); an irregular filler's measure
+differs from an isometric chart's (the azimuthal equidistant one, distance r along the geodesic) by
+O(r²) of itself. Measured at τ 0.7 to 0.9 (``tests/engine/quality/test_sphere_quality.py`` checks
+the bound): on ``sphere --points 300`` the fillers reach r ≤ 0.086 rad (scale ratio 1/cos r ≤ 1.004)
+and the two charts' measures differ by at most 0.27 % of the deviation;
 ``icosphere --subdivisions 2``: r ≤ 0.064, at most 0.16 %; the coarsest spheres are the worst,
 ``icosphere --subdivisions 0`` (12 rosettes): r ≤ 0.24, 1.6 %. In the limit of a small
 polygon the measure is the plane's.

@@ -3,7 +3,7 @@
 The rule, shared by ``render/plane/pattern.py`` (``StrokeStyle.band_px``: the thin-band path, the
 SVG at its nominal size) and the shaders (``stroke.glsl``'s ``band_widths``, evaluated per
 pixel in ``pattern.vert`` / ``pattern.frag``). The constants are the shader's ``#define``s of
-the same names (tests/render/test_legible_widths.py checks that they agree).
+the same names (tests/render/style/test_band_widths.py checks that they agree).
 """
 
 from __future__ import annotations

@@ -165,7 +165,7 @@ def with_face_overrides(colors, overrides):
 
 # ----------------------------------------------------------------------------- contrast
 #
-# Two measures, for two jobs (tests/render/test_palettes.py applies both to every palette):
+# Two measures, for two jobs (tests/render/style/test_palettes.py applies both to every palette):
 #
 # - thin lines (a band's outline against its fill, a line against what it is drawn over) are
 #   seen by luminance: the eye resolves fine detail through its luminance channel and only

@@ -5,7 +5,7 @@ cutting strands into their kept pieces and joining pieces at petal tips, one ele
 Both were Python loops over strands and crossings (at 100,000 points: hundreds of thousands
 of strands, millions of crossings, seconds of interpreter time). The kernels below follow the
 loops they replaced step for step, so the pieces, their order and their orientation are the
-same (tests/engine/test_finish_walks.py checks them against those loops on several seeds).
+same (tests/engine/pattern/test_finish_kernels.py checks them against those loops on several seeds).
 Output is flat: the pieces' strand vertices ``src`` and their CSR ``starts``, a ring flag a
 piece.
 

@@ -11,7 +11,9 @@ import pytest
 
 from freeform.engine.memory import peak_mb, rss_mb
 
-ROOT = Path(__file__).resolve().parents[1]
+from helpers import REPO
+
+ROOT = REPO
 CHILD = (
     "import resource; from freeform.engine.memory import peak_mb; "
     "print(peak_mb(), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)"

@@ -29,7 +29,7 @@ from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.engine.pattern.patch import CYCLIC, HEXAGON, PENTAGON
 from freeform.engine.tolerances import UPDATE_TOL
 
-from helpers import polygon_area, seg_cross, wheel
+from helpers import REPO, polygon_area, seg_cross, wheel
 from reference import MATCH_TOL, match_segments, pic_overlaps, reference_segments
 
 # small grids the tests build once (the machine is shared: keep them few and small)
@@ -206,11 +206,10 @@ def test_bowties_hung_from_a_vertex_give_an_odd_order_centrepiece(k, gaps, order
 
 
 def test_the_example_file_has_a_nine_fold_centrepiece():
-    from pathlib import Path
 
     from freeform.engine.io.encode import read_file
 
-    cx, params = read_file(Path(__file__).parents[2] / "examples" / "odd-centrepiece.json")
+    cx, params = read_file(REPO / "examples" / "odd-centrepiece.json")
     d = build_design(cx, Params(layers=params["layers"]))
     assert [r["order"] for r in d.rosettes() if r["vertex"] == 0] == [9]
 

@@ -9,6 +9,8 @@ import pytest
 
 from freeform.cli.main import main
 
+from helpers import REPO
+
 
 def run(*args):
     return main([str(a) for a in args])
@@ -457,11 +459,10 @@ def test_help_shows_each_default_from_the_records(capsys):
 
 
 def test_the_readme_limits_table_is_the_limits_module():
-    from pathlib import Path
 
     from freeform.engine.limits import table_markdown
 
-    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    readme = (REPO / "README.md").read_text()
     assert table_markdown() in readme
 
 

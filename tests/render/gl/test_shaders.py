@@ -11,7 +11,9 @@ from freeform.render.errors import RenderError, ShaderError
 from freeform.render.gl.renderer import PROGRAMS
 from freeform.render.gl.shaders import SNIPPET_SUFFIX, STAGE_SUFFIXES, ShaderLibrary, library
 
-SHADER_DIR = Path(__file__).resolve().parents[2] / "freeform" / "shaders"
+from helpers import REPO
+
+SHADER_DIR = REPO / "freeform" / "shaders"
 DECL = re.compile(
     r"^\s*(?:flat\s+|smooth\s+|noperspective\s+)?(in|out|uniform)\s+\w+\s+(\w+)", re.M
 )

@@ -8,7 +8,6 @@ renders repeat exactly, tiles and the live path change nothing. Goldens last.
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -31,8 +30,10 @@ from freeform.render.scene.view import fit_view
 from freeform.render.style.look import Look
 from freeform.render.style.palettes import PALETTES, palette
 
+from helpers import REPO
+
 BG, FILL, OUTLINE = "#ffffff", "#e0c890", "#202040"
-GOLDENS = Path(__file__).parent / "goldens"
+GOLDENS = REPO / "tests" / "render" / "goldens"
 
 
 @pytest.fixture(scope="module")

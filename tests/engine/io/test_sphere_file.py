@@ -18,6 +18,8 @@ from freeform.engine.params import Params
 from freeform.engine.pattern.sphere.motifs import GEODESIC_TOL, INSIDE_TOL
 from freeform.engine.tolerances import TANGENCY_TOL
 
+from helpers import REPO
+
 #: what rounding to SPHERE_DIGITS decimals may move a coordinate (half a unit in the last place)
 ROUNDING = 0.5 * 10.0**-SPHERE_DIGITS
 
@@ -195,12 +197,11 @@ def test_export_refuses_the_disk_geometry_for_a_sphere(tmp_path, capsys):
 
 
 def test_the_formats_page_documents_every_key_of_a_sphere_file(exported):
-    from pathlib import Path
 
     from test_readme import keys_in_backticks
 
     _, d = exported
-    page = Path(__file__).parents[2] / "docs" / "formats.md"
+    page = REPO / "docs" / "formats.md"
     documented = keys_in_backticks(page.read_text())
     keys = set(d) | set(d["params"]) | set(d["complex"]) | set(d["packing"]) | set(d["stats"])
     for name in ("polygons", "rosettes", "strands", "crossings"):
