@@ -153,9 +153,16 @@ def _region(o: Source) -> Complex:
     if not o.region:
         raise ParameterError("--complex region needs --region FILE.svg|FILE.json")
     made = make_region(
-        o.region, spacing=o.spacing, points=o.points, density=o.density or None,
-        grade=o.grade, centres=o.centres, gadgets=o.gadgets, boundary=o.boundary, seed=o.seed,
-    )  # fmt: skip
+        o.region,
+        spacing=o.spacing,
+        points=o.points,
+        density=o.density or None,
+        grade=o.grade,
+        centres=o.centres,
+        gadgets=o.gadgets,
+        boundary=o.boundary,
+        seed=o.seed,
+    )
     return made.complex
 
 
@@ -164,8 +171,9 @@ def _points(o: Source) -> Complex:
 
     if not o.points_file:
         raise ParameterError("--complex points needs --points-file FILE.csv|FILE.json")
-    made = make_points(o.points_file, centres=o.centres, gadgets=o.gadgets, boundary=o.boundary,
-                       seed=o.seed)  # fmt: skip
+    made = make_points(
+        o.points_file, centres=o.centres, gadgets=o.gadgets, boundary=o.boundary, seed=o.seed
+    )
     return made.complex
 
 

@@ -26,9 +26,11 @@ ENGINE_MAY_IMPORT = {"numpy", "scipy", "pyamg", "numba", "orjson"}
 @pytest.fixture(scope="module")
 def graph() -> grimp.ImportGraph:
     return grimp.build_graph(
-        "freeform", include_external_packages=True, exclude_type_checking_imports=True,
+        "freeform",
+        include_external_packages=True,
+        exclude_type_checking_imports=True,
         cache_dir=None,
-    )  # fmt: skip
+    )
 
 
 def ours(graph: grimp.ImportGraph) -> list[str]:
@@ -40,8 +42,10 @@ def circles(graph: grimp.ImportGraph) -> list[list[str]]:
     (or a module importing itself), each sorted (Tarjan's algorithm, iterative)."""
     nodes = ours(graph)
     inside = set(nodes)
-    succ = {m: sorted(n for n in graph.find_modules_directly_imported_by(m) if n in inside)
-            for m in nodes}  # fmt: skip
+    succ = {
+        m: sorted(n for n in graph.find_modules_directly_imported_by(m) if n in inside)
+        for m in nodes
+    }
     index: dict[str, int] = {}
     low: dict[str, int] = {}
     stack: list[str] = []
@@ -133,8 +137,12 @@ def test_the_circle_finder_finds_a_circle():
     g = grimp.ImportGraph()
     for m in ("freeform.a", "freeform.b", "freeform.c", "freeform.d"):
         g.add_module(m)
-    for a, b in (("freeform.a", "freeform.b"), ("freeform.b", "freeform.a"),
-                 ("freeform.c", "freeform.c"), ("freeform.d", "freeform.a")):  # fmt: skip
+    for a, b in (
+        ("freeform.a", "freeform.b"),
+        ("freeform.b", "freeform.a"),
+        ("freeform.c", "freeform.c"),
+        ("freeform.d", "freeform.a"),
+    ):
         g.add_import(importer=a, imported=b)
     assert circles(g) == [["freeform.a", "freeform.b"], ["freeform.c"]]
     assert shortest_cycles(g, ["freeform.a", "freeform.b"]) == [

@@ -46,8 +46,9 @@ def bench_globe(quick: bool = False) -> list[dict]:
             look = Look(style=style, globe_back=back)
             samples = globe_samples(look)
             target = Target.offscreen(ctx, SIZE, samples)
-            drawing = GlobeDrawing(ctx, d.structure.strands, look,
-                                   straight=globe_straight(d.structure))  # fmt: skip
+            drawing = GlobeDrawing(
+                ctx, d.structure.strands, look, straight=globe_straight(d.structure)
+            )
             try:
                 drawing.update(d.geometry.points3)
                 times = []
@@ -68,12 +69,20 @@ def bench_globe(quick: bool = False) -> list[dict]:
                 drawing.release()
                 target.release()
             frame_s = float(np.median(times[2:]))
-            rows.append({
-                "rosettes": rosettes, "points": n, "style": style, "back": back, "msaa": samples,
-                "size": f"{SIZE[0]}x{SIZE[1]}", "frame_s": frame_s, "fps": 1.0 / frame_s,
-                "update_s": float(np.median(up)),
-                "meets_target": bool(n != 300 or 1.0 / frame_s >= TARGET_FPS),
-            })  # fmt: skip
+            rows.append(
+                {
+                    "rosettes": rosettes,
+                    "points": n,
+                    "style": style,
+                    "back": back,
+                    "msaa": samples,
+                    "size": f"{SIZE[0]}x{SIZE[1]}",
+                    "frame_s": frame_s,
+                    "fps": 1.0 / frame_s,
+                    "update_s": float(np.median(up)),
+                    "meets_target": bool(n != 300 or 1.0 / frame_s >= TARGET_FPS),
+                }
+            )
     return rows
 
 

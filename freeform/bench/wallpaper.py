@@ -26,14 +26,30 @@ CELL_AREA = 10.392304845413264 * 12.0
 
 def _run(periods: tuple[int, int], out: Path, window: tuple | None = None) -> dict:
     w, h = periods
-    cmd = [sys.executable, "-m", "freeform.cli.peak", "render", "--complex", "torus-hex",
-           "--grid", "6x6", "--size", "1600x1600", "-o", str(out)]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "freeform.cli.peak",
+        "render",
+        "--complex",
+        "torus-hex",
+        "--grid",
+        "6x6",
+        "--size",
+        "1600x1600",
+        "-o",
+        str(out),
+    ]
     if window is None:
         cmd += ["--periods", f"{w}x{h}"]
     else:
         cmd += ["--window", ",".join(str(v) for v in window)]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [
-        str(Path(__file__).resolve().parents[2]), os.environ.get("PYTHONPATH")])))  # fmt: skip
+    env = dict(
+        os.environ,
+        PYTHONPATH=os.pathsep.join(
+            filter(None, [str(Path(__file__).resolve().parents[2]), os.environ.get("PYTHONPATH")])
+        ),
+    )
     t = time.perf_counter()
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, _ = os.wait4(proc.pid, 0)

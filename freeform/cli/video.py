@@ -103,8 +103,10 @@ def _auto_tau_still(d, anim):
     field; a moving start would re-optimise every frame), with a note saying so."""
     if d.params.tau_auto and anim.tau.enabled:
         anim = replace(anim, tau=replace(anim.tau, enabled=False))
-        print("freeform: note: --tau auto keeps the optimised per-circle τ; only θ moves",
-              file=sys.stderr)  # fmt: skip
+        print(
+            "freeform: note: --tau auto keeps the optimised per-circle τ; only θ moves",
+            file=sys.stderr,
+        )
     return anim
 
 

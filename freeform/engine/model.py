@@ -191,8 +191,11 @@ class Model:
 
     def _apply(self, new: Params) -> None:
         old = self.params
-        changed = (new.solver, new.geometry, new.boundary) != (old.solver, old.geometry,
-                                                                old.boundary)  # fmt: skip
+        changed = (new.solver, new.geometry, new.boundary) != (
+            old.solver,
+            old.geometry,
+            old.boundary,
+        )
         if changed:
             self.packing = self.structure = self._field = None
         elif new.layers != old.layers:

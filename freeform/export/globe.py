@@ -55,8 +55,15 @@ def globe_image(design, look: Look, view: GlobeView, ctx=None) -> np.ndarray:
     from freeform.render.globe.draw import globe_straight, render_globe
 
     strands, p3 = globe_points(design)
-    return render_globe(strands, p3, look, view, ctx=ctx, straight=globe_straight(design.structure),
-                        colors=globe_face_colors(design, look))  # fmt: skip
+    return render_globe(
+        strands,
+        p3,
+        look,
+        view,
+        ctx=ctx,
+        straight=globe_straight(design.structure),
+        colors=globe_face_colors(design, look),
+    )
 
 
 def write_globe_png(design, look: Look, path, view: GlobeView, ctx=None) -> None:
@@ -249,11 +256,13 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
     for name, color, width in layers:
         if width <= 0:
             continue
-        parts.append(_layer(
-            name,
-            f' fill="none" stroke="{_paint(color)}" stroke-width="{f(width)}" '
-            f'stroke-linejoin="round" stroke-linecap="butt"',
-        ))  # fmt: skip
+        parts.append(
+            _layer(
+                name,
+                f' fill="none" stroke="{_paint(color)}" stroke-width="{f(width)}" '
+                f'stroke-linejoin="round" stroke-linecap="butt"',
+            )
+        )
         parts += pieces
         parts.append("</g>")
     parts.append("</svg>")

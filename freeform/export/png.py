@@ -66,15 +66,17 @@ def write_png(
         render_png(scene, path, size, margin=image_margin(design, look), **kw)
         return [Path(path)]
     layout, window, view = tile_view(design, look, size)
-    render_png(scene_for(design, look, window), path, view.size, view=view, text=layout.text(),
-               **kw)  # fmt: skip
+    render_png(
+        scene_for(design, look, window), path, view.size, view=view, text=layout.text(), **kw
+    )
     out = [Path(path)]
     if layout.offset and layout.rect_rows:
         p = Path(path)
         rect = p.with_name(p.stem + "-repeat" + p.suffix)
         _, window, view = tile_view(design, look, size, layout.rect_rows)
-        render_png(scene_for(design, look, window), rect, view.size, view=view,
-                   text=layout.text(), **kw)  # fmt: skip
+        render_png(
+            scene_for(design, look, window), rect, view.size, view=view, text=layout.text(), **kw
+        )
         out.append(rect)
     return out
 

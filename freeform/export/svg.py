@@ -250,8 +250,9 @@ def wallpaper_svg(design: Design, look, window, f, px_per_world=None) -> list[st
     parts.append("</defs>")
     for name in groups:
         parts.append(_layer(f"wallpaper-{name}"))
-        parts += [f'<use xlink:href="#period-{name}" x="{f(t.real)}" y="{f(-t.imag)}"/>'
-                  for t in copies]  # fmt: skip
+        parts += [
+            f'<use xlink:href="#period-{name}" x="{f(t.real)}" y="{f(-t.imag)}"/>' for t in copies
+        ]
         parts.append("</g>")
     return parts
 
@@ -309,8 +310,12 @@ def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[s
     w1, w2 = complex(*lat[0]), complex(*lat[1])
     corners = np.array([0, w1, w2, w1 + w2])
     grow = 2.0 * drawing_pad(design, look)
-    window = (corners.real.min() - grow, corners.imag.min() - grow,
-              corners.real.max() + grow, corners.imag.max() + grow)  # fmt: skip
+    window = (
+        corners.real.min() - grow,
+        corners.imag.min() - grow,
+        corners.real.max() + grow,
+        corners.imag.max() + grow,
+    )
     layers = at_nominal(composition_for(design, look, window).scene(design).layers, px_per_world)
     m = pattern_matrix(lat)
     inv = inverse_matrix(m)

@@ -140,5 +140,6 @@ def _record(c, pts, faces, outline, bowties) -> Construction:
     xy = np.stack([np.real(pts), np.imag(pts)], 1).astype(np.float64)
     f = np.asarray(faces, np.int64)  # counter-clockwise: the ring runs counter-clockwise
     reach = float(np.abs(pts[outline] - pts[0]).max())
-    return Construction(c, xy, f, np.asarray(outline, np.int64),
-                        np.asarray(bowties, np.int64).reshape(-1, 2), reach)  # fmt: skip
+    return Construction(
+        c, xy, f, np.asarray(outline, np.int64), np.asarray(bowties, np.int64).reshape(-1, 2), reach
+    )

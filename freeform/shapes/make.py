@@ -76,8 +76,9 @@ def make_region(
     grey = read_density(density) if density else None
     if grey is None and grade != 1.0:
         raise RegionError("--grade needs --density FILE.png (the grey levels it grades)")
-    field = spacing_field(reg, spacing=spacing, points=None if spacing else points,
-                          grey=grey, grade=grade)  # fmt: skip
+    field = spacing_field(
+        reg, spacing=spacing, points=None if spacing else points, grey=grey, grade=grade
+    )
     check("points", estimated_points(reg, field), f"{region}: --spacing {field.base:g}")
     cs = centres_of(centres)
     if reg.y_down:  # --centre X,Y as the SVG editor shows them

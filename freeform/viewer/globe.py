@@ -77,8 +77,13 @@ class GlobeCamera:
         w, h = max(int(size[0]), 1), max(int(size[1]), 1)
         left = min(max(self.left_px, 0.0), 0.8 * w)
         radius = self.zoom * (0.5 - min(self.margin, 0.45)) * min(w - left, h)
-        return GlobeView((w, h), self.matrix(), self.distance, max(radius, 1.0),
-                         (left + 0.5 * (w - left), 0.5 * h))  # fmt: skip
+        return GlobeView(
+            (w, h),
+            self.matrix(),
+            self.distance,
+            max(radius, 1.0),
+            (left + 0.5 * (w - left), 0.5 * h),
+        )
 
     def zoomed(self, factor: float) -> GlobeCamera:
         z = min(max(self.zoom * float(factor), MIN_ZOOM), MAX_ZOOM)
@@ -119,8 +124,7 @@ class GlobeLive:
         from freeform.render.globe.draw import GlobeDrawing, globe_straight
 
         self.structure = structure
-        self.inner = GlobeDrawing(ctx, structure.strands, look,
-                                  straight=globe_straight(structure))  # fmt: skip
+        self.inner = GlobeDrawing(ctx, structure.strands, look, straight=globe_straight(structure))
         self.design = None
 
     def update(self, design) -> None:

@@ -71,8 +71,11 @@ def _band_profile(design, look, size):
     for el in svg.elements():
         if isinstance(el, se.Path) and el.values.get("class") in ("outline", "band"):
             kinds = (se.Line, se.Arc, se.Close)
-            segs = [(complex(s.start.x, s.start.y), complex(s.end.x, s.end.y))
-                    for s in el if isinstance(s, kinds) and s.start]  # fmt: skip
+            segs = [
+                (complex(s.start.x, s.start.y), complex(s.end.x, s.end.y))
+                for s in el
+                if isinstance(s, kinds) and s.start
+            ]
             (body if el.values["class"] == "outline" else core).extend(segs)
     # the world -> nominal px map of the root: viewBox onto width/height
     vb = [float(v) for v in svg.values["viewBox"].split()]

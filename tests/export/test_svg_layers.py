@@ -96,8 +96,9 @@ def test_cut_mode_outlines_are_closed_and_never_overlap(design) -> None:
 
 
 def test_cut_mode_encloses_the_band_area(ctx, design) -> None:
-    look = Look(style="interlaced", fill_faces=False, gap_fill="under", outline=0.0,
-                min_outline_px=0.0)  # fmt: skip
+    look = Look(
+        style="interlaced", fill_faces=False, gap_fill="under", outline=0.0, min_outline_px=0.0
+    )
     svg = design_svg(design, look, mode="cut")
     area = 0.0
     for d in re.findall(r'<path d="([^"]+)"', svg):

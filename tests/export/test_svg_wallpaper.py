@@ -106,8 +106,12 @@ def test_one_use_per_period_that_reaches_the_window(design):
     for i in range(-10, 20):
         for j in range(-10, 20):
             t = i * w1 + j * w2
-            n += (x1 + d + t.real >= window[0]) and (x0 - d + t.real <= window[2]) and (
-                y1 + d + t.imag >= window[1]) and (y0 - d + t.imag <= window[3])  # fmt: skip
+            n += (
+                (x1 + d + t.real >= window[0])
+                and (x0 - d + t.real <= window[2])
+                and (y1 + d + t.imag >= window[1])
+                and (y0 - d + t.imag <= window[3])
+            )
     assert n >= 20
     for layer in ("wallpaper-faces", "wallpaper-strands"):
         assert _uses(text, layer) == n

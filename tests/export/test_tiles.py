@@ -51,8 +51,9 @@ def test_tile_repeated_by_its_lattice_equals_a_direct_render(ctx, periodic) -> N
     s = lay.scale
     view = View(3 * W, 3 * H, s, (1.5 * W / s, 1.5 * H / s))
     window = (0.0, 0.0, 3 * W / s, 3 * H / s)
-    direct = render_image(periodic, Look(style="interlaced"), (3 * W, 3 * H), window=window,
-                          view=view, ctx=ctx).astype(int)  # fmt: skip
+    direct = render_image(
+        periodic, Look(style="interlaced"), (3 * W, 3 * H), window=window, view=view, ctx=ctx
+    ).astype(int)
     diff = np.abs(big - direct).max(axis=-1)
     # a row offset rounds to a whole pixel: edges move by at most half a pixel
     assert diff.mean() < 3 and (diff > 100).mean() < 0.01, (diff.mean(), (diff > 100).mean())
@@ -104,8 +105,11 @@ def test_svg_pattern_content_covers_its_cell(periodic) -> None:
     svg = design_svg(periodic, Look(tile=True))
     body = svg.split("<pattern", 1)[1].split("</pattern>", 1)[0]
     inv = [float(v) for v in re.search(r'<g transform="matrix\(([^)]*)\)"', body).group(1).split()]
-    nums = [float(v) for d in re.findall(r' d="([^"]+)"', body)
-            for v in re.findall(r"[-+]?\d*\.?\d+(?:e[-+]?\d+)?", d)]  # fmt: skip
+    nums = [
+        float(v)
+        for d in re.findall(r' d="([^"]+)"', body)
+        for v in re.findall(r"[-+]?\d*\.?\d+(?:e[-+]?\d+)?", d)
+    ]
     xy = np.array(nums[: len(nums) // 2 * 2]).reshape(-1, 2)
     u = inv[0] * xy[:, 0] + inv[2] * xy[:, 1] + inv[4]
     v = inv[1] * xy[:, 0] + inv[3] * xy[:, 1] + inv[5]

@@ -36,8 +36,14 @@ def test_the_window_shows_the_headless_render_of_the_same_view(view, tmp_path, c
     d = _sphere_design()
     look = Look()
     gv = GlobeCamera(margin=look.margin).view((320, 240))
-    ref = render_globe(d.structure.strands, d.geometry.points3, look, gv, ctx=ctx,
-                       straight=globe_straight(d.structure))[..., :3]  # fmt: skip
+    ref = render_globe(
+        d.structure.strands,
+        d.geometry.points3,
+        look,
+        gv,
+        ctx=ctx,
+        straight=globe_straight(d.structure),
+    )[..., :3]
     diff = np.abs(shot.astype(int) - ref.astype(int)).max(axis=2)
     assert np.percentile(diff, 99.5) <= 4 and diff.mean() < 0.5, (diff.mean(), diff.max())
     bg = ref[0, 0].astype(int)
@@ -110,8 +116,9 @@ def test_a_playlist_folder_mixes_planes_disks_and_spheres(tmp_path) -> None:
             assert b.wait(120)
             (res,) = [x for x in b.poll() if hasattr(x, "design")]
             assert res.error is None, res.error
-            kinds.append("sphere" if hasattr(res.design.geometry, "points3") else
-                         res.design.params.geometry)  # fmt: skip
+            kinds.append(
+                "sphere" if hasattr(res.design.geometry, "points3") else res.design.params.geometry
+            )
     finally:
         b.close()
     assert kinds == ["plane", "disk", "sphere"]
@@ -162,16 +169,28 @@ def test_the_window_shows_auto_tau_and_the_deviation_colours_of_a_globe(view, tm
     assert d.auto_tau is not None and d.auto_tau.error < d.auto_tau.error_start
     look = Look(style="deviation")
     gv = GlobeCamera(margin=look.margin).view((320, 240))
-    ref = render_globe(d.structure.strands, d.geometry.points3, look, gv, ctx=ctx,
-                       straight=globe_straight(d.structure),
-                       colors=globe_face_colors(d, look))[..., :3]  # fmt: skip
+    ref = render_globe(
+        d.structure.strands,
+        d.geometry.points3,
+        look,
+        gv,
+        ctx=ctx,
+        straight=globe_straight(d.structure),
+        colors=globe_face_colors(d, look),
+    )[..., :3]
     diff = np.abs(shot.astype(int) - ref.astype(int)).max(axis=2)
     assert np.percentile(diff, 99.5) <= 4 and diff.mean() < 0.5, (diff.mean(), diff.max())
     # controls: one τ (the start) in the same style, and auto τ drawn as filled, are others
     plain = _sphere_design()
     for design, colors in ((plain, globe_face_colors(plain, look)), (d, None)):
-        other = render_globe(design.structure.strands, design.geometry.points3, look, gv,
-                             ctx=ctx, straight=globe_straight(design.structure),
-                             colors=colors)[..., :3]  # fmt: skip
+        other = render_globe(
+            design.structure.strands,
+            design.geometry.points3,
+            look,
+            gv,
+            ctx=ctx,
+            straight=globe_straight(design.structure),
+            colors=colors,
+        )[..., :3]
         far = np.abs(shot.astype(int) - other.astype(int)).max(axis=2)
         assert far.mean() > 4 * max(diff.mean(), 0.1)

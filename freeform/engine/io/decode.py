@@ -136,8 +136,16 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
-    known = {"tau", "tau_start", "tau_auto", "theta_deg", "layers", "solver", "geometry",
-             "boundary"}  # fmt: skip
+    known = {
+        "tau",
+        "tau_start",
+        "tau_auto",
+        "theta_deg",
+        "layers",
+        "solver",
+        "geometry",
+        "boundary",
+    }
     unknown = sorted(set(params) - known, key=str)
     if unknown:
         raise DesignFileError(

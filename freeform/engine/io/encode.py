@@ -203,8 +203,9 @@ def _tile(lattice) -> dict[str, Any]:
     h = abs(along.imag)
     offset = float((along.real * np.sign(along.imag)) % a)
     offset = 0.0 if min(offset, a - offset) <= 1e-9 * a else offset
-    rows = next((n for n in range(1, 17) if min((n * offset) % a, a - (n * offset) % a)
-                 <= 1e-6 * a), 0)  # fmt: skip
+    rows = next(
+        (n for n in range(1, 17) if min((n * offset) % a, a - (n * offset) % a) <= 1e-6 * a), 0
+    )
     return {"width": a, "height": h, "row_offset": offset, "rect_rows": rows}
 
 

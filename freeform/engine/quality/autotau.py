@@ -218,13 +218,23 @@ def optimise_tau(
     fl = fillers(structure)
     obj = _Objective(patch, fl, structure.complex.topology.edges, n_circles, opts)
     return optimised(
-        obj, lambda tau: mean_error(fl, filler_deviation(fl, patch.points(tau))), n_circles,
-        opts, minimise, t0,
-    )  # fmt: skip
+        obj,
+        lambda tau: mean_error(fl, filler_deviation(fl, patch.points(tau))),
+        n_circles,
+        opts,
+        minimise,
+        t0,
+    )
 
 
-def optimised(obj, error_of: Callable, n_circles: int, opts: AutoTau,
-              minimise: Callable | None = None, t0: float | None = None) -> TauField:  # fmt: skip
+def optimised(
+    obj,
+    error_of: Callable,
+    n_circles: int,
+    opts: AutoTau,
+    minimise: Callable | None = None,
+    t0: float | None = None,
+) -> TauField:
     """The optimisation of :func:`optimise_tau` for any objective with ``_Objective``'s calls
     (``free``, ``eu``, ``ev``, ``calls``; ``obj(x) -> (F, ∇F)``): L-BFGS-B from the start, then the
     check against the start on the design error ``error_of(tau (V,) or float)``, falling back to the

@@ -50,8 +50,9 @@ class GlobeFrames:
     turns the other way about the world's z axis, so the same longitude comes round).
     """
 
-    def __init__(self, design, look, anim: Animation, seed: int, seconds: float,
-                 view: GlobeView, ctx=None) -> None:  # fmt: skip
+    def __init__(
+        self, design, look, anim: Animation, seed: int, seconds: float, view: GlobeView, ctx=None
+    ) -> None:
         from freeform.render.gl.context import headless_context
         from freeform.render.gl.target import Target
         from freeform.render.globe.draw import GlobeDrawing, globe_samples, globe_straight
@@ -60,8 +61,9 @@ class GlobeFrames:
         self.view = view
         self.ctx = ctx or headless_context()
         strands = design.structure.strands
-        self.drawing = GlobeDrawing(self.ctx, strands, look,
-                                    straight=globe_straight(design.structure))  # fmt: skip
+        self.drawing = GlobeDrawing(
+            self.ctx, strands, look, straight=globe_straight(design.structure)
+        )
         self.target = Target.offscreen(self.ctx, view.size, globe_samples(look))
 
     def view_at(self, t: float) -> GlobeView:
@@ -69,8 +71,13 @@ class GlobeFrames:
         a = 2.0 * math.pi * (t / self.seconds)
         c, s = math.cos(a), math.sin(a)
         turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])  # about the world's z
-        return GlobeView(self.view.size, self.view.rotation @ turn, self.view.distance,
-                         self.view.radius_px, self.view.center_px)  # fmt: skip
+        return GlobeView(
+            self.view.size,
+            self.view.rotation @ turn,
+            self.view.distance,
+            self.view.radius_px,
+            self.view.center_px,
+        )
 
     def frame(self, t: float) -> np.ndarray:
         from freeform.export.globe import globe_points
@@ -92,9 +99,19 @@ class GlobeFrames:
         self.release()
 
 
-def write_globe_video(path, design, look, anim: Animation, seed: int, seconds: float,
-                      fps: float, view: GlobeView, *, crf: int = 20,
-                      progress: bool | None = None) -> dict:  # fmt: skip
+def write_globe_video(
+    path,
+    design,
+    look,
+    anim: Animation,
+    seed: int,
+    seconds: float,
+    fps: float,
+    view: GlobeView,
+    *,
+    crf: int = 20,
+    progress: bool | None = None,
+) -> dict:
     """Render the turning globe's loop to ``path`` (.mp4, .gif or .webp), atomically; returns
     frames, render_s, encode_s, total_s."""
     path = Path(path)

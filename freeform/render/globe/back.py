@@ -38,8 +38,12 @@ def half_view(view: GlobeView) -> GlobeView:
     hemisphere's texture (globe_body.frag samples it at full-image pixel × 0.5)."""
     w, h = view.size
     cx, cy = view.center_px
-    return replace(view, size=((w + 1) // 2, (h + 1) // 2), radius_px=0.5 * view.radius_px,
-                   center_px=(0.5 * cx, 0.5 * cy))  # fmt: skip
+    return replace(
+        view,
+        size=((w + 1) // 2, (h + 1) // 2),
+        radius_px=0.5 * view.radius_px,
+        center_px=(0.5 * cx, 0.5 * cy),
+    )
 
 
 class GlobeBack:
@@ -53,16 +57,23 @@ class GlobeBack:
         self._objs: list = []
         self.line_prog = lib.program("globe_line.vert", "globe_line.frag", {})
         self.line_buf = self._own(ctx.buffer(reserve=max(24 * n, 12)))
-        self.line_vao = self._own(ctx.vertex_array(self.line_prog, [
-            (self.line_buf, "3f", "a_pos3")]))  # fmt: skip
-        self.stroke_prog = lib.program("pattern.vert", "pattern.frag",
-                                       {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
+        self.line_vao = self._own(
+            ctx.vertex_array(self.line_prog, [(self.line_buf, "3f", "a_pos3")])
+        )
+        self.stroke_prog = lib.program(
+            "pattern.vert", "pattern.frag", {"BANDS": 0, "COVERAGE": 0, "GLOBE": 1}
+        )
         self.stroke_buf = self._own(ctx.buffer(reserve=max(48 * n, 12)))
         self.flag_buf = self._own(ctx.buffer(reserve=max(4 * n, 4)))
-        self.stroke_vao = self._own(ctx.vertex_array(self.stroke_prog, [
-            (self.stroke_buf, "3f 3f 3f 3f/i", "a_a3", "a_b3", "a_prev3", "a_next3"),
-            (self.flag_buf, "1i/i", "a_flags"),
-        ]))  # fmt: skip
+        self.stroke_vao = self._own(
+            ctx.vertex_array(
+                self.stroke_prog,
+                [
+                    (self.stroke_buf, "3f 3f 3f 3f/i", "a_a3", "a_b3", "a_prev3", "a_next3"),
+                    (self.flag_buf, "1i/i", "a_flags"),
+                ],
+            )
+        )
 
     def _own(self, obj):
         self._objs.append(obj)

@@ -119,8 +119,14 @@ class GlobeDrawing:
     >>> # drawing.update(points3); drawing.draw(GlobeView.looking_at((1280, 720), 30, 20), target)
     """
 
-    def __init__(self, ctx: moderngl.Context, strands, look: Look, ell: float | None = None,
-                 straight: np.ndarray | None = None):  # fmt: skip
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        strands,
+        look: Look,
+        ell: float | None = None,
+        straight: np.ndarray | None = None,
+    ):
         self.ctx = ctx
         self.strands = strands
         self.look = look = look.validated()
@@ -146,8 +152,9 @@ class GlobeDrawing:
         if self.ell is None:
             self.ell = globe_ell(self.strands, points3)
         self.stroke = look_stroke(look, self.ell)
-        self.prog = lib.program("pattern.vert", "pattern.frag",
-                                {"BANDS": int(self.bands), "COVERAGE": 0, "GLOBE": 1})  # fmt: skip
+        self.prog = lib.program(
+            "pattern.vert", "pattern.frag", {"BANDS": int(self.bands), "COVERAGE": 0, "GLOBE": 1}
+        )
         self.gather, self.flags = self._run_tables(self.runs)
         self.count = n = len(self.gather)
         self._dense: dict = {None: (None, self.gather, self.flags)}  # level → (Virtual, tables)

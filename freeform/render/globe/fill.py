@@ -50,9 +50,11 @@ class GlobeFill:
         self.col = ctx.buffer(reserve=16 * len(p))
         self.ibo = ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12))
         self.vao = ctx.vertex_array(
-            self.prog, [(self.pos, "3f", "a_pos3"), (self.col, "4f", "a_color")],
-            index_buffer=self.ibo, index_element_size=4,
-        )  # fmt: skip
+            self.prog,
+            [(self.pos, "3f", "a_pos3"), (self.col, "4f", "a_color")],
+            index_buffer=self.ibo,
+            index_element_size=4,
+        )
         self._splits: dict = {}  # level → (tri, Virtual, virtual vertices' faces)
         self._divisions: dict = {}  # level → (G,) n of each face's split
         self._frame = self._colors = 0  # counts of frames and of colour changes

@@ -107,8 +107,9 @@ class GlobeView:
         """The same view in an image of another size (the globe keeps its share of it)."""
         w, h = int(size[0]), int(size[1])
         k = min(w, h) / max(min(self.size), 1)
-        return replace(self, size=(w, h), radius_px=self.radius_px * k,
-                       center_px=(0.5 * w, 0.5 * h))  # fmt: skip
+        return replace(
+            self, size=(w, h), radius_px=self.radius_px * k, center_px=(0.5 * w, 0.5 * h)
+        )
 
     def facing(self, points3: np.ndarray) -> np.ndarray:
         """``(N,)`` facing values of unit vectors ``(N, 3)``: > 0 on the visible hemisphere, 0

@@ -281,8 +281,14 @@ class _PreparedPattern(Copies, ThinBands):
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
     coordinates (and face colours), nothing else."""
 
-    def __init__(self, renderer, layer: PatternLayer, anchor: tuple[float, float], tables=None,
-                 one_frame: bool = False):  # fmt: skip
+    def __init__(
+        self,
+        renderer,
+        layer: PatternLayer,
+        anchor: tuple[float, float],
+        tables=None,
+        one_frame: bool = False,
+    ):
         # tables: the ``render.plane.tables.LayerTables``, computed beforehand (off the render
         # thread) or None; one_frame: an image of the layer's own points only (see
         # drop_frame_tables)
@@ -347,7 +353,7 @@ class _PreparedPattern(Copies, ThinBands):
                         (self.fill_pos, "2f", "a_pos"),
                         (self.fill_col, "4f", "a_color"),
                         *self._copy_attr(),
-                    ],  # fmt: skip
+                    ],
                     index_buffer=self.fill_ibo,
                     index_element_size=4,
                 )
@@ -387,8 +393,10 @@ class _PreparedPattern(Copies, ThinBands):
             bands = self.stroke.kind == "bands"
             fmt, attrs = (_BAND_DYN, _BAND_ATTRS) if bands else (_LINE_DYN, _LINE_ATTRS)
             d = "/i" if per == 1 else "/v"
-            buffers = [(self.run_buf, fmt.replace("/i", d), *attrs),
-                       (self.flag_buf, "1i" + d, "a_flags")]  # fmt: skip
+            buffers = [
+                (self.run_buf, fmt.replace("/i", d), *attrs),
+                (self.flag_buf, "1i" + d, "a_flags"),
+            ]
             if bands:  # the local width factor at each run's ends
                 self.k_buf = self._own(self.ctx.buffer(reserve=per * need // gather.shape[1]))
                 buffers.append((self.k_buf, "2f" + d, "a_k"))

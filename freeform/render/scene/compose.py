@@ -105,9 +105,12 @@ def frame_parts(structure: Structure, look: Look):
     from freeform.render.scene.frame import frame_layers
 
     return frame_layers(
-        structure, look, look_stroke(look, structure_ell(structure)),
-        structure_ell(structure), background_color(look),
-    )  # fmt: skip
+        structure,
+        look,
+        look_stroke(look, structure_ell(structure)),
+        structure_ell(structure),
+        background_color(look),
+    )
 
 
 def finished_topology(structure: Structure, look: Look) -> tuple[StrandNet, object]:
@@ -264,8 +267,12 @@ def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, flo
     if fr is not None:  # the frame's outline and its border
         z = fr[2]
         grow = fr[1].stroke.half_width
-        return (float(z.real.min() - grow), float(z.imag.min() - grow),
-                float(z.real.max() + grow), float(z.imag.max() + grow))  # fmt: skip
+        return (
+            float(z.real.min() - grow),
+            float(z.imag.min() - grow),
+            float(z.real.max() + grow),
+            float(z.imag.max() + grow),
+        )
     b = design.bounds()
     p = pared(design.structure, look)
     if p is not None:
@@ -358,10 +365,14 @@ class Composition:
 
             self._stages = parse_show(look.show)
             stages = tuple(
-                (f"show-{st}", structure.derived.get(("overlays", st),
-                                                     lambda st=st: stage_layer(structure, st)))
+                (
+                    f"show-{st}",
+                    structure.derived.get(
+                        ("overlays", st), lambda st=st: stage_layer(structure, st)
+                    ),
+                )
                 for st in self._stages
-            )  # fmt: skip
+            )
         mode = look.show_mode if stages else "over"
         if mode == "over":  # the stages over the motifs
             named = (("pattern", pattern), *stages)

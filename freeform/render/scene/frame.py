@@ -76,8 +76,9 @@ def frame_polygon(structure, kind: str, ell: float, pad: float):
             if own is None:  # fitted, as the rectangle is
                 shape = _fitted(shape, union)
         shape = shape.buffer(-pad).intersection(union)
-        shape = shapely.unary_union([g for g in getattr(shape, "geoms", [shape])
-                                     if isinstance(g, Polygon) and g.area > 0])  # fmt: skip
+        shape = shapely.unary_union(
+            [g for g in getattr(shape, "geoms", [shape]) if isinstance(g, Polygon) and g.area > 0]
+        )
         if shape.is_empty or shape.area <= 0:
             raise too_small
         return shapely.simplify(shape, 1e-3 * ell)
@@ -209,13 +210,25 @@ def frame_layers(structure, look, stroke, ell: float, background) -> tuple:
     )
     n = len(outline)
     ptr_b = np.concatenate([[0], np.cumsum([len(r) for r in rings])])
-    net = StrandNet(ptr_b, np.arange(n), [True] * len(rings), np.zeros((0, 2)), np.zeros((0, 2)),
-                    [False] * n)  # fmt: skip
-    border_stroke = replace(stroke, half_width=BORDER * stroke.half_width,
-                            outline=min(stroke.outline, BORDER * stroke.half_width))  # fmt: skip
+    net = StrandNet(
+        ptr_b, np.arange(n), [True] * len(rings), np.zeros((0, 2)), np.zeros((0, 2)), [False] * n
+    )
+    border_stroke = replace(
+        stroke,
+        half_width=BORDER * stroke.half_width,
+        outline=min(stroke.outline, BORDER * stroke.half_width),
+    )
     border = PatternLayer(net, build_runs(net), outline.astype(np.complex128), border_stroke)
     return mask, border, outline
 
 
-__all__ = ["BORDER", "INSET", "frame_layers", "frame_outline", "frame_polygon", "frame_rings",
-           "mask_faces", "region_mask_faces"]  # fmt: skip
+__all__ = [
+    "BORDER",
+    "INSET",
+    "frame_layers",
+    "frame_outline",
+    "frame_polygon",
+    "frame_rings",
+    "mask_faces",
+    "region_mask_faces",
+]

@@ -19,8 +19,11 @@ import numpy as np
 #: the stages, in the order they are drawn
 STAGES = ("complex", "packing", "patch")
 #: their colours (translucent: the motifs show through)
-COLORS = {"complex": (0.75, 0.16, 0.12, 0.8), "packing": (0.1, 0.45, 0.75, 0.8),
-          "patch": (0.1, 0.55, 0.3, 0.85)}  # fmt: skip
+COLORS = {
+    "complex": (0.75, 0.16, 0.12, 0.8),
+    "packing": (0.1, 0.45, 0.75, 0.8),
+    "patch": (0.1, 0.55, 0.3, 0.85),
+}
 #: half-width of the overlay lines, pixels
 HALF_WIDTH_PX = 0.75
 CIRCLE_SIDES = 48
@@ -67,8 +70,14 @@ def stage_layer(structure, stage: str):
         net = _net(p.poly_ptr, np.ones(p.n_polygons, bool))
     else:
         raise ValueError(f"no stage {stage!r}")
-    style = StrokeStyle(kind="lines", half_width=HALF_WIDTH_PX, color=COLORS[stage], units="px",
-                        unite=True, cap="round")  # fmt: skip
+    style = StrokeStyle(
+        kind="lines",
+        half_width=HALF_WIDTH_PX,
+        color=COLORS[stage],
+        units="px",
+        unite=True,
+        cap="round",
+    )
     return PatternLayer(net, build_runs(net), np.asarray(pts, np.complex128), style)
 
 

@@ -35,8 +35,16 @@ def frame_value(text: str) -> str:
 STAGES = ("complex", "packing", "patch")
 #: what --show draws: none, or stages of the pipeline, canonically in STAGES order (the flag
 #: takes any order or subset: ``canonical_show``)
-SHOWS = ("none", "complex", "packing", "patch", "complex,packing", "complex,patch",
-         "packing,patch", "complex,packing,patch")  # fmt: skip
+SHOWS = (
+    "none",
+    "complex",
+    "packing",
+    "patch",
+    "complex,packing",
+    "complex,patch",
+    "packing,patch",
+    "complex,packing,patch",
+)
 #: where --show's stages go: over the motifs, under the bands (over the faces), or alone
 SHOW_MODES = ("over", "under", "instead")
 

@@ -58,8 +58,9 @@ def local_width_scale(structure: Structure) -> np.ndarray:
         if not len(verts):
             return np.ones(len(z))
         pv = patch.cyclic_of_vertex[verts]
-        ell_i = np.array([np.median(length[poly == g]) if np.any(poly == g) else np.nan
-                          for g in pv])  # fmt: skip
+        ell_i = np.array(
+            [np.median(length[poly == g]) if np.any(poly == g) else np.nan for g in pv]
+        )
         ok = np.isfinite(ell_i) & (ell_i > 0)
         if not ok.any():
             return np.ones(len(z))

@@ -112,9 +112,11 @@ class PeriodTexture:
         layer.set_copies(scene.window_copies(tv_window(tv)))
         st = layer.stroke
         if st is not None:  # a width held at a device pixel is k texels here
-            layer.stroke = replace(st, min_px=k * st.min_px,
-                                   half_width=k * st.half_width if st.units == "px"
-                                   else st.half_width)  # fmt: skip
+            layer.stroke = replace(
+                st,
+                min_px=k * st.min_px,
+                half_width=k * st.half_width if st.units == "px" else st.half_width,
+            )
             layer.thin_px = k * type(layer).thin_px  # bands drawn as lines where the image's are
         target = Target.offscreen(ctx, tv.size, 4 if scene.needs_msaa() else 0)
         try:

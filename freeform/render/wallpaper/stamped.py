@@ -127,8 +127,12 @@ class StampedScene:
 
     def period_scene(self) -> Scene:
         """The one period as a scene (its layer draws no copy until ``use_tile``)."""
-        return Scene((self.period_layer,), self._background, bounds=self.window,
-                     anchor_point=self.anchor_point)  # fmt: skip
+        return Scene(
+            (self.period_layer,),
+            self._background,
+            bounds=self.window,
+            anchor_point=self.anchor_point,
+        )
 
     def tile_window(self, view: View, tile: Tile) -> tuple[float, float, float, float]:
         """The world rectangle a tile of ``view`` shows (one pixel more on every side)."""
@@ -164,8 +168,11 @@ class StampedScene:
 
         lod = self.lod if self.lod is not None else lod_wanted(self, view, max_side)
         if not lod:
-            check("wallpaper_primitives", instanced_primitives(self, view),
-                  "--periods / --window at this --size: primitives drawn")  # fmt: skip
+            check(
+                "wallpaper_primitives",
+                instanced_primitives(self, view),
+                "--periods / --window at this --size: primitives drawn",
+            )
         self._planned = (view, lod)
         return lod
 

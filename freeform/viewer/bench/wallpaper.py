@@ -93,9 +93,16 @@ def _row(ctx, structure, zoom: float, stamped: bool, frames: int, style: str) ->
         drawing.release()
         target.release()
     ms = lambda v: 1e3 * float(np.median(v))  # noqa: E731
-    return {"zoom": zoom, "drawing": "instanced" if stamped else "composed",
-            "periods": round(shown), "lod": lod, "update_ms": ms(upd), "draw_ms": ms(drw),
-            "frame_ms": ms(np.add(upd, drw)), "pan_ms": ms(pan)}  # fmt: skip
+    return {
+        "zoom": zoom,
+        "drawing": "instanced" if stamped else "composed",
+        "periods": round(shown),
+        "lod": lod,
+        "update_ms": ms(upd),
+        "draw_ms": ms(drw),
+        "frame_ms": ms(np.add(upd, drw)),
+        "pan_ms": ms(pan),
+    }
 
 
 def bench_live_wallpaper(quick: bool = False, ctx=None, style: str = "interlaced") -> list[dict]:

@@ -105,8 +105,9 @@ def test_segments_in_the_file_lie_inside_their_polygons(exported):
     polys = [np.asarray(p["points"]) for p in d["polygons"]]
     n = max(len(q) for q in polys)
     pad = np.stack([np.concatenate([q, np.repeat(q[:1], n - len(q), 0)]) for q in polys])
-    nxt = np.stack([np.concatenate([np.roll(q, -1, 0), np.repeat(q[:1], n - len(q), 0)])
-                    for q in polys])  # fmt: skip
+    nxt = np.stack(
+        [np.concatenate([np.roll(q, -1, 0), np.repeat(q[:1], n - len(q), 0)]) for q in polys]
+    )
     length = np.linalg.norm(nxt - pad, axis=2)
     normal = np.cross(pad, nxt) / np.where(length > 0, length, 1)[..., None]
     cen = pad.mean(axis=1)

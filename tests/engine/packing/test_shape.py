@@ -88,8 +88,12 @@ def test_a_sharp_corner_in_one_face_gets_its_angle():
     cx = make_complex([[0, 3, 1], [0, 1, 2], [1, 4, 2]], xy)
     pk = pack_shape(cx)
     s = angle_sums(pk.radii, cx.topology.faces, cx.n_vertices)
-    assert s[0] == pytest.approx(_interior_angles(np.array(xy)[cx.topology.boundary_cycle])[
-        list(cx.topology.boundary_cycle).index(0)], abs=1e-9)  # fmt: skip
+    assert s[0] == pytest.approx(
+        _interior_angles(np.array(xy)[cx.topology.boundary_cycle])[
+            list(cx.topology.boundary_cycle).index(0)
+        ],
+        abs=1e-9,
+    )
 
 
 def test_a_complex_without_a_drawing_is_refused():

@@ -322,9 +322,15 @@ def test_fast_update_equals_rebuild_on_gadget_designs():
         p = Params(tau=tau, theta_deg=theta)
         fast, full = evaluate(s, p), build_design(cx, p)
         ref = reference_segments(
-            cx.faces, pk.z, pk.radii, cx.topology.interior, s.kept, tau, np.radians(theta),
+            cx.faces,
+            pk.z,
+            pk.radii,
+            cx.topology.interior,
+            s.kept,
+            tau,
+            np.radians(theta),
             (g.square.tolist(), g.bowtie.tolist()),
-        )  # fmt: skip
+        )
         near = np.searchsorted(np.flatnonzero(s.patch.kind == HEXAGON), s.motifs.x.near_poly)
         same_choice = fast.geometry.x_mismatch == 0
         assert same_choice == np.array_equal(full.structure.x_mask[near], s.x_mask[near])

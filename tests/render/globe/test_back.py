@@ -39,8 +39,9 @@ def _back_ink(ctx, sphere, line_width: float, monkeypatch) -> tuple[float, float
 
     monkeypatch.setattr(back.GlobeBack, "draw", spy)
     try:
-        with GlobeDrawing(ctx, st.strands, Look(style="lines", line_width=line_width),
-                          straight=globe_straight(st)) as d:  # fmt: skip
+        with GlobeDrawing(
+            ctx, st.strands, Look(style="lines", line_width=line_width), straight=globe_straight(st)
+        ) as d:
             d.update(sphere.geometry.points3)
             d.draw(view, target)
             tex = np.frombuffer(d.back.tex.read(), np.uint8).reshape(-1, 4)

@@ -25,8 +25,12 @@ def _unit(rng, n):
 
 
 @settings(max_examples=25, deadline=None)
-@given(seed=hs.integers(0, 2**31), lon=hs.floats(-180, 180), lat=hs.floats(-90, 90),
-       ortho=hs.booleans())  # fmt: skip
+@given(
+    seed=hs.integers(0, 2**31),
+    lon=hs.floats(-180, 180),
+    lat=hs.floats(-90, 90),
+    ortho=hs.booleans(),
+)
 def test_a_run_is_sent_to_a_pass_iff_a_point_of_its_chord_lies_on_its_side(seed, lon, lat, ortho):
     rng = np.random.default_rng(seed)
     a = _unit(rng, 300)

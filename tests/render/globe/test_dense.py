@@ -80,8 +80,9 @@ def test_densified_strands_follow_the_same_great_circles_through_the_same_points
     # the crossings name the same points
     for c in ("over", "under"):
         old, new = getattr(net, c), getattr(dense, c)
-        assert np.array_equal(net.ids[net.ptr[old[:, 0]] + old[:, 1]],
-                              dense.ids[dense.ptr[new[:, 0]] + new[:, 1]])  # fmt: skip
+        assert np.array_equal(
+            net.ids[net.ptr[old[:, 0]] + old[:, 1]], dense.ids[dense.ptr[new[:, 0]] + new[:, 1]]
+        )
 
 
 def test_a_fine_design_is_not_divided_at_the_default_view() -> None:

@@ -54,8 +54,10 @@ def _flat(img: np.ndarray, levels: int = 3) -> np.ndarray:
     a = img[..., :3].astype(int)
     out = np.zeros(a.shape[:2], bool)
     c = a[1:-1, 1:-1]
-    near = [np.abs(c - a[1 + dy : a.shape[0] - 1 + dy, 1 + dx : a.shape[1] - 1 + dx]).max(axis=2)
-            for dy, dx in ((-1, 0), (1, 0), (0, -1), (0, 1))]  # fmt: skip
+    near = [
+        np.abs(c - a[1 + dy : a.shape[0] - 1 + dy, 1 + dx : a.shape[1] - 1 + dx]).max(axis=2)
+        for dy, dx in ((-1, 0), (1, 0), (0, -1), (0, 1))
+    ]
     out[1:-1, 1:-1] = np.max(near, axis=0) <= levels
     return out
 

@@ -41,8 +41,9 @@ def unseen(request):
 def _view(design, look, size=SIZE):
     scene = composition_for(design, look).scene(design)
     layer = scene.layers[0]
-    return fit_view(drawing_bounds(design, look), (size, size), image_margin(design, look),
-                    layer.pad_px())  # fmt: skip
+    return fit_view(
+        drawing_bounds(design, look), (size, size), image_margin(design, look), layer.pad_px()
+    )
 
 
 def test_most_rosettes_are_whole(unseen) -> None:
@@ -78,8 +79,9 @@ def test_nothing_is_drawn_outside_the_whole_rosettes(ctx, unseen) -> None:
     assert drawn[region].mean() > 0.05  # the control: the lines are there
     assert not (drawn & ~near).any(), f"{(drawn & ~near).sum()} pixels outside the rosettes"
     # and the unpared drawing does reach outside (the fringe this finish removes)
-    img0 = render_image(unseen, Look(style="lines", finish="none"), (SIZE, SIZE), ctx=ctx,
-                        view=view)  # fmt: skip
+    img0 = render_image(
+        unseen, Look(style="lines", finish="none"), (SIZE, SIZE), ctx=ctx, view=view
+    )
     drawn0 = np.abs(img0[..., :3].astype(int) - bg).max(axis=-1) > 8
     assert (drawn0 & ~near).sum() > 50
 

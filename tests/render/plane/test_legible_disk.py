@@ -96,11 +96,25 @@ def test_a_live_change_of_geometry_brings_its_widths_unless_the_user_set_them() 
 
 
 def test_the_cli_draws_the_disk_with_local_widths_by_default(tmp_path) -> None:
-    base = ["render", "--complex", "heptagonal", "--rings", "3", "--geometry", "disk",
-            "--layers", "1", "--size", "240x240"]  # fmt: skip
+    base = [
+        "render",
+        "--complex",
+        "heptagonal",
+        "--rings",
+        "3",
+        "--geometry",
+        "disk",
+        "--layers",
+        "1",
+        "--size",
+        "240x240",
+    ]
     out = {}
-    for name, extra in (("default", []), ("local", ["--band-width", "local"]),
-                        ("global", ["--band-width", "0.2"])):  # fmt: skip
+    for name, extra in (
+        ("default", []),
+        ("local", ["--band-width", "local"]),
+        ("global", ["--band-width", "0.2"]),
+    ):
         path = tmp_path / f"{name}.png"
         assert main([*base, *extra, "-o", str(path)]) == 0
         out[name] = read_png(path)
@@ -113,8 +127,18 @@ def test_the_viewer_starts_the_disk_with_local_widths_unless_given(extra, local)
     from freeform.cli.main import build_parser
     from freeform.cli.view import app_from_args
 
-    args = ["view", "--complex", "heptagonal", "--rings", "3", "--geometry", "disk", "--layers",
-            "1", *extra]  # fmt: skip
+    args = [
+        "view",
+        "--complex",
+        "heptagonal",
+        "--rings",
+        "3",
+        "--geometry",
+        "disk",
+        "--layers",
+        "1",
+        *extra,
+    ]
     assert app_from_args(build_parser().parse_args(args)).state.look.band_local is local
 
 

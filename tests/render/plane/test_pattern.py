@@ -67,11 +67,13 @@ def _two_strands(angle_deg: float):
 
 def _bands(ctx, angle, gap_fill, size=120, scale=10.0):
     net, pts = _two_strands(angle)
-    st = StrokeStyle("bands", 0.6, outline=0.15, gap=0.4, gap_fill=gap_fill, fills=(FILL,),
-                     outline_color=OUTLINE)  # fmt: skip
+    st = StrokeStyle(
+        "bands", 0.6, outline=0.15, gap=0.4, gap_fill=gap_fill, fills=(FILL,), outline_color=OUTLINE
+    )
     view = View(size, size, scale, (0.0, 0.0))
-    img = render(Scene((pattern_layer(net, pts, st),), Background(BG)), (size, size), view=view,
-                 ctx=ctx)  # fmt: skip
+    img = render(
+        Scene((pattern_layer(net, pts, st),), Background(BG)), (size, size), view=view, ctx=ctx
+    )
     return img, view, st
 
 
@@ -120,8 +122,9 @@ def test_translucent_strand_composites_once_at_its_joints(ctx) -> None:
     net = StrandNet([0, 4], np.arange(4), [False], np.zeros((0, 2)), np.zeros((0, 2)), [0] * 4)
     st = StrokeStyle("lines", 1.0, color=(0.1, 0.3, 0.7, 0.5), cap="butt")
     view = View(96, 48, 4.5, (0.0, 0.0))
-    img = render(Scene((pattern_layer(net, z, st),), Background("#ffffff")), (96, 48), view=view,
-                 ctx=ctx)  # fmt: skip
+    img = render(
+        Scene((pattern_layer(net, z, st),), Background("#ffffff")), (96, 48), view=view, ctx=ctx
+    )
     centres = pixel_centres(96, 48)
     pts = view.world_to_pixel(np.stack([z.real, z.imag], 1))
     d = np.full(centres.shape[:2], np.inf)
@@ -181,8 +184,15 @@ def test_real_crossings_show_the_gap(ctx, free, gap_fill) -> None:
     background (gap 'under', no fills) or the outline colour (gap 'outline'); the over band's
     fill at the crossing; the under band's fill beyond the gap."""
     # finish none: every crossing of the structure
-    look = Look(style="interlaced", band_width=0.2, outline=0.05, gap=0.1, gap_fill=gap_fill,
-                fill_faces=False, finish="none")  # fmt: skip
+    look = Look(
+        style="interlaced",
+        band_width=0.2,
+        outline=0.05,
+        gap=0.1,
+        gap_fill=gap_fill,
+        fill_faces=False,
+        finish="none",
+    )
     st = stroke_style(free, look)
     pal = palette(look.palette)
     w, h = st.half_width, st.half_width + st.gap
@@ -271,8 +281,9 @@ def test_mirror_symmetric_design_renders_symmetric(ctx, square, style) -> None:
     x0, y0, x1, y1 = square.bounds()
     view = View(120, 120, 110 / (x1 - x0), (0.5 * (x0 + x1), 0.5 * (y0 + y1)))
     # single-sampled: the geometry is symmetric, a 4× MSAA sample pattern is not
-    img = render_image(square, Look(style=style), (120, 120), view=view, samples=0,
-                       ctx=ctx).astype(int)  # fmt: skip
+    img = render_image(square, Look(style=style), (120, 120), view=view, samples=0, ctx=ctx).astype(
+        int
+    )
     for mirrored in (img[:, ::-1], img[::-1]):
         diff = np.abs(img - mirrored)
         assert diff.max() <= 3 and (diff > 1).mean() < 0.01, (diff.max(), (diff > 1).mean())
@@ -527,11 +538,19 @@ def test_a_shallow_crossing_keeps_a_thin_gap(ctx) -> None:
 
     def gap_area(angle, gap):
         net, pts = _two_strands(angle)
-        st = StrokeStyle("bands", 0.6, outline=0.15, gap=gap, gap_fill="outline", fills=(FILL,),
-                         outline_color=OUTLINE)  # fmt: skip
+        st = StrokeStyle(
+            "bands",
+            0.6,
+            outline=0.15,
+            gap=gap,
+            gap_fill="outline",
+            fills=(FILL,),
+            outline_color=OUTLINE,
+        )
         view = View(200, 200, 10.0, (0.0, 0.0))
-        img = render(Scene((pattern_layer(net, pts, st),), Background(BG)), (200, 200),
-                     view=view, ctx=ctx)[..., :3].astype(int)  # fmt: skip
+        img = render(
+            Scene((pattern_layer(net, pts, st),), Background(BG)), (200, 200), view=view, ctx=ctx
+        )[..., :3].astype(int)
         return np.abs(img - to_uint8(OUTLINE)[:3]).max(axis=-1).__le__(40).sum()
 
     right = gap_area(90.0, 0.4) - gap_area(90.0, 0.0)

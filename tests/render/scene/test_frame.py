@@ -65,10 +65,12 @@ def test_the_frame_stays_inside_the_faces(design) -> None:
     st = design.structure.strands
     z = design.geometry.points
     faces = shapely.unary_union(
-        [Polygon(np.c_[q.real, q.imag]).buffer(0)
-         for g in range(st.n_faces)
-         if len(q := z[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]]) >= 3]
-    )  # fmt: skip
+        [
+            Polygon(np.c_[q.real, q.imag]).buffer(0)
+            for g in range(st.n_faces)
+            if len(q := z[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]]) >= 3
+        ]
+    )
     for shape in ("rect", "circle"):
         _, border, outline = frame_parts(design.structure, Look(finish="frame", frame=shape))
         ring = Polygon(np.c_[outline.real, outline.imag]).buffer(border.stroke.half_width)

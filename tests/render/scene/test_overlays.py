@@ -51,8 +51,10 @@ def test_circles_are_drawn_where_the_packing_is(ctx, design) -> None:
     px = np.floor(view.world_to_pixel(ring)).astype(int)
     inside = (px >= 0).all(axis=1) & (px < 500).all(axis=1)
     blue = np.array(COLORS["packing"][:3]) * 255
-    near = [np.abs(img[max(y - 1, 0) : y + 2, max(x - 1, 0) : x + 2] - blue).sum(-1).min()
-            for x, y in px[inside]]  # fmt: skip
+    near = [
+        np.abs(img[max(y - 1, 0) : y + 2, max(x - 1, 0) : x + 2] - blue).sum(-1).min()
+        for x, y in px[inside]
+    ]
     # on the circle the blue shows (translucent over whatever lies beneath), on most samples
     assert np.mean(np.array(near) < 160) > 0.7
 

@@ -39,12 +39,14 @@ def _band(ctx, px_per_ell: float, min_px: float = 1.0):
     e = np.exp(1j * np.radians(3.0))
     pts = np.array([-30 * e, 30 * e], complex) + 0.37j
     net = StrandNet([0, 2], np.arange(2), [False], np.zeros((0, 2)), np.zeros((0, 2)), [0, 0])
-    st = StrokeStyle("bands", 0.2, outline=0.05, gap=0.05, fills=(FILL,), outline_color=OUTLINE,
-                     min_px=min_px)  # fmt: skip
+    st = StrokeStyle(
+        "bands", 0.2, outline=0.05, gap=0.05, fills=(FILL,), outline_color=OUTLINE, min_px=min_px
+    )
     size = (160, 48)
     view = View(*size, px_per_ell, (0.0, 0.37))
-    img = render(Scene((pattern_layer(net, pts, st),), Background(FILL)), size, view=view,
-                 ctx=ctx)[..., :3].astype(float)  # fmt: skip
+    img = render(Scene((pattern_layer(net, pts, st),), Background(FILL)), size, view=view, ctx=ctx)[
+        ..., :3
+    ].astype(float)
     f, o = to_uint8(FILL)[:3].astype(float), to_uint8(OUTLINE)[:3].astype(float)
     a = np.clip(((img - f) @ (o - f)) / ((o - f) @ (o - f)), 0.0, 1.0)
     return a, st, view
@@ -94,13 +96,15 @@ def test_the_control_world_widths_lose_the_core(ctx) -> None:
     """Without the rule (world widths, the outline widened to a pixel as before it), a band
     of 2 × 1.3 px is two outlines touching: no column has a core pixel."""
     _, _, view = _band(ctx, 6.5, min_px=0.0)
-    st1 = StrokeStyle("bands", 0.2, outline=1.0 / 6.5, gap=0.05, fills=(FILL,),
-                      outline_color=OUTLINE)  # fmt: skip
+    st1 = StrokeStyle(
+        "bands", 0.2, outline=1.0 / 6.5, gap=0.05, fills=(FILL,), outline_color=OUTLINE
+    )
     net = StrandNet([0, 2], np.arange(2), [False], np.zeros((0, 2)), np.zeros((0, 2)), [0, 0])
     e = np.exp(1j * np.radians(3.0))
     pts = np.array([-30 * e, 30 * e], complex) + 0.37j
-    img = render(Scene((pattern_layer(net, pts, st1),), Background(FILL)), (160, 48), view=view,
-                 ctx=ctx)[..., :3].astype(float)  # fmt: skip
+    img = render(
+        Scene((pattern_layer(net, pts, st1),), Background(FILL)), (160, 48), view=view, ctx=ctx
+    )[..., :3].astype(float)
     f, o = to_uint8(FILL)[:3].astype(float), to_uint8(OUTLINE)[:3].astype(float)
     a1 = np.clip(((img - f) @ (o - f)) / ((o - f) @ (o - f)), 0.0, 1.0)
     cores = [col[np.abs(d) < 1.3].min() <= CORE_A for _, _, col, d in _columns(a1, view)]
@@ -144,13 +148,15 @@ def test_a_widened_ribbon_keeps_its_crossings_and_ends(ctx, px_per_ell) -> None:
     c = 0.37 + 0.21j
     pts = np.array([c - 4, c, c + 4, c - 4j, c, c + 4j])
     net = StrandNet([0, 3, 6], np.arange(6), [False, False], [[0, 1]], [[1, 1]], [0, 1, 0] * 2)
-    st = StrokeStyle("bands", 0.2, outline=0.05, gap=0.05, fills=(FILL,), outline_color=OUTLINE,
-                     min_px=1.0)  # fmt: skip
+    st = StrokeStyle(
+        "bands", 0.2, outline=0.05, gap=0.05, fills=(FILL,), outline_color=OUTLINE, min_px=1.0
+    )
     view = View(64, 64, px_per_ell, (c.real, c.imag))
     hw, o, _ = st.band_px(view.scale)
     assert hw > 1.2 * st.half_width * view.scale  # widened
-    img = render(Scene((pattern_layer(net, pts, st),), Background("#ffffff")), (64, 64),
-                 view=view, ctx=ctx)[..., :3].astype(float)  # fmt: skip
+    img = render(
+        Scene((pattern_layer(net, pts, st),), Background("#ffffff")), (64, 64), view=view, ctx=ctx
+    )[..., :3].astype(float)
     f, ol = to_uint8(FILL)[:3].astype(float), to_uint8(OUTLINE)[:3].astype(float)
     a = np.clip(((img - f) @ (ol - f)) / ((ol - f) @ (ol - f)), 0.0, 1.0)
     is_fill = np.abs(img - f).max(axis=-1) <= 255 * CORE_A

@@ -47,8 +47,11 @@ def _views(drawing, lattice):
     fit = drawing.view(SIZE)
     w1, w2 = (np.asarray(v, float) for v in lattice)
     across = np.asarray(fit.center) + 1.5 * w1 + 0.5 * w2  # a corner between four periods
-    return [fit, View(*SIZE, 2.5 * fit.scale, tuple(across)), View(*SIZE, 0.6 * fit.scale,
-            tuple(np.asarray(fit.center) - 3.3 * w2))]  # fmt: skip
+    return [
+        fit,
+        View(*SIZE, 2.5 * fit.scale, tuple(across)),
+        View(*SIZE, 0.6 * fit.scale, tuple(np.asarray(fit.center) - 3.3 * w2)),
+    ]
 
 
 def _same(a, b):
@@ -210,8 +213,10 @@ def test_the_live_wallpaper_bench_rows(ctx, design):
     the instanced one draws from the period texture only far out."""
     from freeform.viewer.bench.wallpaper import _row, format_live_wallpaper
 
-    rows = [_row(ctx, design.structure, z, st, 1, "lines") for z, st in
-            ((1.0, False), (1.0, True), (0.05, True))]  # fmt: skip
+    rows = [
+        _row(ctx, design.structure, z, st, 1, "lines")
+        for z, st in ((1.0, False), (1.0, True), (0.05, True))
+    ]
     assert rows[0]["periods"] == rows[1]["periods"] > 0
     assert [r["lod"] for r in rows] == [False, False, True]
     assert rows[2]["periods"] > 100 * rows[1]["periods"]

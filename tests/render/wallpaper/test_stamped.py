@@ -35,8 +35,13 @@ def test_stamped_pixels_equal_the_one_window_render(ctx, design, style):
     look = Look(style=style, periods=(3, 2))
     plain = render(scene_for(design, look), (240, 180), margin=0.0, ctx=ctx)
     # tiles of 64 pixels: a dozen tiles, each with its own composition
-    stamped = render(StampedScene(design, look, scene_for(design, look).bounds, lod=False),
-                     (240, 180), margin=0.0, tile=64, ctx=ctx)  # fmt: skip
+    stamped = render(
+        StampedScene(design, look, scene_for(design, look).bounds, lod=False),
+        (240, 180),
+        margin=0.0,
+        tile=64,
+        ctx=ctx,
+    )
     diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
     assert plain.std() > 10  # the image is not blank
     assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
@@ -89,8 +94,9 @@ def test_the_period_texture_is_the_supersampled_render(ctx, design, sheared, sty
     scene = StampedScene(design, look, window, lod=True)
     view = resolve_view(scene, (300, 240), None, 0.0)
     lod = render(scene, (300, 240), view=view, ctx=ctx)[..., :3].astype(float)
-    inst = render(StampedScene(design, look, window, lod=False), (300, 240), view=view,
-                  ctx=ctx)[..., :3].astype(float)  # fmt: skip
+    inst = render(StampedScene(design, look, window, lod=False), (300, 240), view=view, ctx=ctx)[
+        ..., :3
+    ].astype(float)
     k = LOD_SAMPLES
     fine = Look(style=style, periods=(6, 5), min_outline_px=k * look.min_outline_px)
     big = View(300 * k, 240 * k, k * view.scale, view.center)
@@ -122,8 +128,22 @@ def test_wallpaper_limits_refuse_before_drawing(design, tmp_path, capsys):
     assert StampedScene(design, Look(), window, lod=True).plan(view, 2048) is True
     side = np.sqrt(limit("window_periods") * 2 * 124.8)  # torus-hex 6x6: a cell of 124.8
     png = tmp_path / "w.png"
-    assert main(["render", "--complex", "torus-hex", "--grid", "6x6", "--window",
-                 f"0,0,{side:.0f},{side:.0f}", "-o", str(png)]) == 2  # fmt: skip
+    assert (
+        main(
+            [
+                "render",
+                "--complex",
+                "torus-hex",
+                "--grid",
+                "6x6",
+                "--window",
+                f"0,0,{side:.0f},{side:.0f}",
+                "-o",
+                str(png),
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip()
     assert "window" in err and "periods" in err and len(err.splitlines()) == 1
     assert not png.exists()
@@ -159,8 +179,21 @@ def test_the_progress_flags_reach_the_printer(tmp_path, capsys, monkeypatch):
         return p
 
     monkeypatch.setattr(Printer, "for_flags", classmethod(for_flags))
-    base = ["render", "--complex", "torus-hex", "--grid", "6x6", "--periods", "4x4", "--style",
-            "lines", "--size", "300x300", "-o", str(tmp_path / "w.png")]  # fmt: skip
+    base = [
+        "render",
+        "--complex",
+        "torus-hex",
+        "--grid",
+        "6x6",
+        "--periods",
+        "4x4",
+        "--style",
+        "lines",
+        "--size",
+        "300x300",
+        "-o",
+        str(tmp_path / "w.png"),
+    ]
     assert main(base + ["--progress"]) == 0
     err = capsys.readouterr().err
     assert "wallpaper: " in err and " tiles" in err

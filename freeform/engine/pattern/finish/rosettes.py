@@ -294,8 +294,9 @@ def _pare(structure) -> Pared:
         anchor = whole & np.isin(of_face, rosettes[keep_r])
         face_keep = _region(anchor, has_seg, lf, rf, G)
         live = (contacts[:, 2] >= G) | face_keep[np.minimum(contacts[:, 2], G - 1)]
-        new = keep_r & clean_silhouette(rosettes, contacts[live & _both(contacts, rosettes,
-                                                                         keep_r), :2])  # fmt: skip
+        new = keep_r & clean_silhouette(
+            rosettes, contacts[live & _both(contacts, rosettes, keep_r), :2]
+        )
         if np.array_equal(new, keep_r) or not new.any():
             break
         keep_r = new
