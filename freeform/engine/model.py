@@ -52,7 +52,8 @@ from freeform.engine.design.sphere import (
     sphere_structure,
 )
 from freeform.engine.packing.disk import pack_disk
-from freeform.engine.packing.plane import Packing, pack
+from freeform.engine.packing.layout import Packing
+from freeform.engine.packing.plane import pack
 from freeform.engine.packing.shape import pack_shape
 from freeform.engine.packing.sphere import SpherePacking, pack_sphere
 from freeform.engine.params import Params, validate

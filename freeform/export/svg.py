@@ -261,7 +261,7 @@ def svg_copies(scene, window) -> np.ndarray:
     """(K,) complex the translations of the periods an SVG of ``window`` draws: those whose
     pieces and faces, grown by the stroke's half-width, reach the window (a still drawing
     needs no margin for τ and θ to move in)."""
-    from freeform.engine.complex.torus import translations
+    from freeform.engine.packing.torus import translations
 
     st = scene.period_layer.stroke
     d = st.half_width if st is not None and st.units == "world" else 0.0

@@ -16,7 +16,7 @@ import numpy as np
 import shapely
 
 from freeform.engine.complex.triangulation import Complex
-from freeform.engine.packing.plane import Packing
+from freeform.engine.packing.layout import Packing
 from freeform.engine.packing.shape import fit_similarity, pack_by_boundary
 from freeform.engine.records import frozen
 from freeform.engine.tolerances import GEOM_TOL

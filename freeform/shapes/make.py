@@ -19,7 +19,7 @@ from freeform.engine.complex.sampling import blue_noise_points, uniform_points
 from freeform.engine.complex.triangulation import Complex
 from freeform.engine.errors import ComplexError, FreeformError
 from freeform.engine.limits import check
-from freeform.engine.packing.plane import Packing
+from freeform.engine.packing.layout import Packing
 from freeform.engine.records import frozen
 from freeform.shapes.centres import Centre, parse_centre
 from freeform.shapes.design import pack_boundary, region_keep

@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from freeform.engine.complex.triangulation import Complex
-from freeform.engine.packing.plane import Packing, pack
+from freeform.engine.packing.layout import Packing
+from freeform.engine.packing.plane import pack
 from freeform.engine.params import Params, validate
 from freeform.engine.pattern.motifs import (
     LinearCache,
@@ -145,7 +146,7 @@ class Design:
             where[:, 0] = np.repeat(np.arange(st.n_strands), np.diff(ptr))
             where[:, 1] = np.arange(len(z)) - ptr[where[:, 0]]
             return [(z[ptr[i] : ptr[i + 1]], bool(closed[i])) for i in range(st.n_strands)], where
-        from freeform.engine.complex.torus import cells
+        from freeform.engine.packing.torus import cells
 
         w1, w2 = complex(*lat[0]), complex(*lat[1])
         cell = cells(z, w1, w2)

@@ -17,12 +17,12 @@ In v = log x the derivatives are short: with P = xi xj xk and t = tan²(αi/2),
 
 The Jacobian is not symmetric in v (it is in Chow–Luo's log tanh(h/2)), so Newton solves it by
 sparse LU, kept for chord steps while they contract well; the angle sums are monotone in each
-radius, and Newton with backtracking on the worst residual converges in a few steps from the
-equal-flower guess.
+radius, and damped Newton (:mod:`freeform.engine.packing.newton`: backtracking on the worst
+residual) converges in a few steps from the equal-flower guess.
 
 Layout. A breadth-first walk over the interior vertices, as in the plane
-(:mod:`freeform.engine.packing.plane`), but each step in the frame of its parent: the Möbius map z ↦
-(z − a)/(1 − āz) moves the parent's hyperbolic centre a to 0 and keeps directions at a (its
+(:mod:`freeform.engine.packing.layout`), but each step in the frame of its parent: the Möbius map
+z ↦ (z − a)/(1 − āz) moves the parent's hyperbolic centre a to 0 and keeps directions at a (its
 derivative there is real), so a child in direction d is the Euclidean circle spanning radii
 tanh(hp/2) … tanh((hp + 2hw)/2) along the ray e^(id) (reaching 1 for a horocycle), mapped back by
 the inverse map. Horocycles are stored by their ideal point ζ and Euclidean radius r with centre (1
@@ -44,8 +44,11 @@ from scipy.sparse.linalg import splu
 
 from freeform.engine.complex.triangulation import Complex, Topology
 from freeform.engine.errors import PackingError
-from freeform.engine.packing.plane import Packing, _corners, finite_packing, flower_offsets
+from freeform.engine.geometry import ccw
+from freeform.engine.packing import newton
+from freeform.engine.packing.layout import Packing, finite_packing, flower_offsets
 from freeform.engine.packing.polish import polish
+from freeform.engine.packing.radii import corners
 from freeform.engine.progress import report
 from freeform.engine.tolerances import ANGLE_SUM_TOL
 
@@ -57,7 +60,7 @@ TWO_PI = 2.0 * np.pi
 
 def corner_angles(x: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Hyperbolic angle at each corner (3F,) for x = e^(−2h) per vertex (0: horocycle)."""
-    i, j, k = _corners(faces)
+    i, j, k = corners(faces)
     xi, xj, xk = x[i], x[j], x[k]
     t = xi * (1 - xj) * (1 - xk) / ((1 - xi) * (1 - xi * xj * xk))
     return 2.0 * np.arctan(np.sqrt(t))
@@ -76,7 +79,7 @@ def angle_error(x: np.ndarray, topo: Topology) -> float:
 
 def _jacobian(x: np.ndarray, faces: np.ndarray, inner: np.ndarray, nv: int):
     """∂(angle sums of ``inner``)/∂(log x of ``inner``), sparse (n, n)."""
-    i, j, k = _corners(faces)
+    i, j, k = corners(faces)
     xi, xj, xk = x[i], x[j], x[k]
     p = xi * xj * xk
     q = p / (1 - p)
@@ -108,9 +111,11 @@ def _initial_x(degree: np.ndarray) -> np.ndarray:
     return np.where(degree > 6, root, 0.5)
 
 
-def solve_x(topo: Topology, tol: float = ANGLE_SUM_TOL * 1e-4, max_iter: int = 80):
-    """x = e^(−2h) per vertex (0 on the boundary) with hyperbolic angle sums 2π inside.
-    Returns (x, Newton steps)."""
+def solve_x(topo: Topology, tol: float = ANGLE_SUM_TOL * 1e-4, max_steps: int = 80):
+    """x = e^(−2h) per vertex (0 on the boundary) with hyperbolic angle sums 2π inside, by damped
+    Newton on v = log x of the interior vertices (:mod:`freeform.engine.packing.newton`). An
+    iterate with some x ≥ 1 (a negative radius) is outside the domain. Returns (x, Newton
+    steps)."""
     nv, faces = topo.n_vertices, topo.faces
     inner = np.flatnonzero(topo.interior)
     x = np.zeros(nv)
@@ -118,56 +123,31 @@ def solve_x(topo: Topology, tol: float = ANGLE_SUM_TOL * 1e-4, max_iter: int = 8
         return x, 0
     x[inner] = _initial_x(topo.degree[inner])
 
-    def residual(v):
+    def at(v):
         y = x.copy()
         y[inner] = np.exp(v)
-        return angle_sums(y, faces, nv)[inner] - TWO_PI, y
+        return y
 
-    v = np.log(x[inner])
-    res, _ = residual(v)
-    err = np.abs(res).max()
-    lu, fresh = None, False
-    for it in range(1, max_iter + 1):
-        report("radii", it - 1, None, "Newton steps")
-        if err < tol:
-            return x, it - 1
-        if lu is None:
-            try:
-                lu, fresh = splu(_jacobian(x, faces, inner, nv)), True
-            except RuntimeError as e:  # singular factor: cannot happen for a valid complex
-                raise PackingError(f"disk packing: Newton's Jacobian is singular ({e})") from None
-        dv = lu.solve(-res)
-        step, ok = 1.0, False
-        for _ in range(50):
-            trial = v + step * dv
-            if (trial < 0).all():  # x < 1: every circle keeps a positive radius
-                tres, y = residual(trial)
-                terr = np.abs(tres).max() if np.isfinite(tres).all() else np.inf
-                if terr < err:
-                    ok = True
-                    break
-            step *= 0.5
-        if not ok:
-            if fresh:
-                break  # a fresh Jacobian cannot reduce the residual
-            lu = None  # the kept factorisation misled: factor again
-            continue
-        # chord steps (as .packing's Newton): the factorisation is kept while a step still
-        # contracts the residual twentyfold, so most steps cost one solve, not one LU
-        if terr > 0.05 * err:
-            lu = None
-        fresh = False
-        stalled = err < ANGLE_SUM_TOL and terr > 0.5 * err  # rounding level: stop
-        v, res, err, x = trial, tres, terr, y
-        if stalled:
-            return x, it
-    if err < ANGLE_SUM_TOL:
-        return x, max_iter
-    worst = int(inner[np.argmax(np.abs(res))])
-    raise PackingError(
-        f"disk packing: Newton did not converge: worst angle-sum error {err:.3g} rad "
-        f"at vertex {worst}"
+    def residual(v):
+        if not (v < 0).all():  # x < 1: every circle keeps a positive radius
+            return np.full(len(inner), np.inf)
+        return angle_sums(at(v), faces, nv)[inner] - TWO_PI
+
+    def linearise(v):
+        lu = splu(_jacobian(at(v), faces, inner, nv))
+        return lambda _v, res, _rtol: lu.solve(-res)
+
+    settings = newton.Settings(
+        tol=tol,
+        accept=ANGLE_SUM_TOL,
+        max_steps=max_steps,
+        trials=50,
+        stall_below=ANGLE_SUM_TOL,  # rounding level: stop once a step gains less than half
+        what="disk packing",
     )
+    start = np.log(x[inner])
+    sol = newton.solve(residual, linearise, start, settings, lambda i: f"vertex {inner[i]}")
+    return at(sol.x), sol.steps
 
 
 # ----------------------------------------------------------------------------- Möbius helpers
@@ -193,7 +173,7 @@ def _tanh_half(e):
 
 
 def _flower_directions(topo: Topology, x: np.ndarray) -> np.ndarray:
-    """As :func:`.packing.flower_directions`, with the hyperbolic angles."""
+    """As :func:`.layout.flower_directions`, with the hyperbolic angles."""
     return flower_offsets(topo, corner_angles(x, topo.faces))
 
 
@@ -354,16 +334,12 @@ def _third(v, a, b, ang_a, ang_b, x, z, rad) -> None:
     for sign in (1.0, -1.0):
         img = from_h(cb.real + sign * dx + 1j * y0 + rho * ring)
         cz = _circumcentre(img)
-        if _ccw(cz, z[a], z[b]) > 0:
+        if ccw(cz, z[a], z[b]) > 0:
             break
     cr = abs(img[0] - cz)
     if x[v] == 0:
         cz = (1 - cr) * cz / abs(cz)
     z[v], rad[v] = cz, cr
-
-
-def _ccw(p, q, s) -> float:
-    return ((q - p).conjugate() * (s - p)).imag
 
 
 def _circumcentre(p):

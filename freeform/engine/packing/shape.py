@@ -17,9 +17,9 @@ Verdière: the angle sums are the gradient of a strictly convex functional of u 
 with *all* sums prescribed the functional is invariant under u → u + c).
 
 Newton. ∂(angle sum at i)/∂u_j is the same weighted Laplacian as in
-:mod:`freeform.engine.packing.plane` (weights h / (ri + rj) per face), now with boundary rows too;
+:mod:`freeform.engine.packing.radii` (weights h / (ri + rj) per face), now with boundary rows too;
 its rows sum to zero (the scale), so one vertex's u is pinned and the remaining block is symmetric
-negative definite. Backtracking on the worst residual, as in :mod:`freeform.engine.packing.plane`.
+negative definite. The damped Newton of every packing (:mod:`freeform.engine.packing.newton`).
 
 Placement. The packing's scale is free, so the layout is fitted to the drawing by a similarity
 (scale, rotation, translation; never a reflection) in least squares: a design made for a region
@@ -34,7 +34,9 @@ from scipy.sparse.linalg import splu
 
 from freeform.engine.complex.triangulation import Complex, Topology
 from freeform.engine.errors import PackingError
-from freeform.engine.packing.plane import Packing, angle_sums, finite_packing, layout
+from freeform.engine.packing import newton
+from freeform.engine.packing.layout import Packing, finite_packing, layout
+from freeform.engine.packing.radii import angle_sums, corners
 from freeform.engine.tolerances import ANGLE_SUM_TOL
 
 BOUNDARY_MODES = ("formula", "shape")
@@ -101,7 +103,8 @@ def boundary_angles(cx: Complex) -> np.ndarray:
 def solve_shape_radii(topo: Topology, beta: np.ndarray, tol: float = ANGLE_SUM_TOL * 1e-4):
     """Radii (V,) with interior sums 2π and boundary sums ``beta``. Returns (r, iterations).
 
-    The scale is fixed by pinning the deepest vertex's radius to 1.
+    The scale is fixed by pinning the deepest vertex's radius to 1; damped Newton
+    (:mod:`freeform.engine.packing.newton`) on u = log r of the others, from u = 0.
     """
     nv, faces = topo.n_vertices, topo.faces
     target = np.full(nv, TWO_PI)
@@ -110,56 +113,36 @@ def solve_shape_radii(topo: Topology, beta: np.ndarray, tol: float = ANGLE_SUM_T
     free = np.delete(np.arange(nv), pin)
     slot = np.full(nv, -1, np.int64)
     slot[free] = np.arange(len(free))
-    i = faces.ravel()
-    j = np.roll(faces, -1, axis=1).ravel()
-    k = np.roll(faces, -2, axis=1).ravel()
+    i, j, k = corners(faces)
 
     def residual(u):
         return (angle_sums(np.exp(u), faces, nv) - target)[free]
 
-    u = np.zeros(nv)
-    res = residual(u)
-    err = float(np.abs(res).max())
-    lu, fresh = None, False
-    for it in range(1, 80):
-        if err < tol:
-            return np.exp(u), it - 1
-        if lu is None:  # refactor only when a step with the old factorisation stalls
-            jac = _jacobian(np.exp(u), i, j, k, slot, len(free))
-            lu = splu(jac, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
-            fresh = True
-        du = np.zeros(nv)
-        du[free] = lu.solve(-res)
-        step, ok = 1.0, False
-        for _ in range(40):
-            trial = u + step * du
-            tres = residual(trial)
-            terr = float(np.abs(tres).max()) if np.isfinite(tres).all() else np.inf
-            if terr < err:
-                ok = True
-                break
-            step *= 0.5
-        if not ok:
-            if fresh:
-                break
-            lu = None
-            continue
-        if terr > 0.05 * err:
-            lu = None
-        fresh = False
-        u, res, err = trial, tres, terr
-    if err < ANGLE_SUM_TOL:
-        return np.exp(u), it
-    worst = int(free[np.argmax(np.abs(res))])
-    raise PackingError(
-        f"--boundary shape: Newton did not converge (worst angle-sum error {err:.3g} rad at "
-        f"vertex {worst}); the drawing's angles may be impossible for this triangulation"
+    def linearise(u):
+        jac = _jacobian(np.exp(u), i, j, k, slot, len(free))
+        lu = splu(jac, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+
+        def step(_u, res, _rtol):
+            du = np.zeros(nv)
+            du[free] = lu.solve(-res)
+            return du
+
+        return step
+
+    settings = newton.Settings(
+        tol=tol,
+        accept=ANGLE_SUM_TOL,
+        max_steps=79,
+        what="--boundary shape",
+        hint="; the drawing's angles may be impossible for this triangulation",
     )
+    sol = newton.solve(residual, linearise, np.zeros(nv), settings, lambda i: f"vertex {free[i]}")
+    return np.exp(sol.x), sol.steps
 
 
 def _jacobian(r, i, j, k, slot, n):
     """∂(angle sums)/∂(log r) on the free vertices, (n, n) sparse (see
-    :mod:`freeform.engine.packing.plane`)."""
+    :mod:`freeform.engine.packing.radii`)."""
     ri, rj, rk = r[i], r[j], r[k]
     h = np.sqrt(ri * rj * rk / (ri + rj + rk))
     wij, wik = h / (ri + rj), h / (ri + rk)
@@ -202,7 +185,7 @@ def pack_shape(cx: Complex) -> Packing:
 
 
 def pack_by_boundary(cx: Complex, boundary: str = "formula", solver: str = "newton") -> Packing:
-    """The packing by a boundary rule: ``formula`` (the paper's radii, :func:`.packing.pack`
+    """The packing by a boundary rule: ``formula`` (the paper's radii, :func:`.plane.pack`
     with ``solver``) or ``shape`` (boundary angle sums from the drawing, Newton)."""
     from freeform.engine.packing.plane import pack
 

@@ -40,7 +40,9 @@ import numpy as np
 
 from freeform.engine.complex.sphere import SphereComplex
 from freeform.engine.errors import PackingError
+from freeform.engine.geometry import arc
 from freeform.engine.packing.disk import pack_disk
+from freeform.engine.packing.radii import corners
 from freeform.engine.records import frozen
 from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 
@@ -130,9 +132,7 @@ def kabsch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def corner_angles(rho: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Spherical angle at each corner (3F,): the half-angle form tan(α/2) = tan ι / sin ρi,
     ι the inradius, tan² ι = sin ρi sin ρj sin ρk / sin(ρi + ρj + ρk)."""
-    i = faces.ravel()
-    j = np.roll(faces, -1, axis=1).ravel()
-    k = np.roll(faces, -2, axis=1).ravel()
+    i, j, k = corners(faces)
     si, sj, sk = np.sin(rho[i]), np.sin(rho[j]), np.sin(rho[k])
     t = sj * sk / (si * np.sin(rho[i] + rho[j] + rho[k]))
     return 2 * np.arctan(np.sqrt(t))
@@ -145,8 +145,7 @@ def angle_sums(rho: np.ndarray, faces: np.ndarray, n: int) -> np.ndarray:
 def tangency_errors(caps: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """| angle between centres − (ρi + ρj) | per edge (radians), from the cap vectors."""
     c, rho = caps_to_circles(caps)
-    a, b = c[edges[:, 0]], c[edges[:, 1]]
-    ang = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
+    ang = arc(c[edges[:, 0]], c[edges[:, 1]])
     return np.abs(ang - rho[edges[:, 0]] - rho[edges[:, 1]])
 
 

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from freeform.engine.complex.triangulation import Complex
-from freeform.engine.packing.plane import Packing
+from freeform.engine.packing.layout import Packing
 from freeform.engine.pattern import walks
 from freeform.engine.pattern.arcs import Arcs, circle_arcs
 from freeform.engine.progress import report

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from freeform.engine.complex.torus import cells, translations
+from freeform.engine.packing.torus import cells, translations
 from freeform.engine.records import frozen
 
 

@@ -251,7 +251,7 @@ def design_window(design: Design, look: Look) -> tuple[float, float, float, floa
     design, ``look.periods`` periods (one with ``look.tile``) of the endless wallpaper."""
     if not design.periodic:
         return drawing_bounds(design, look)
-    from freeform.engine.complex.torus import period_window
+    from freeform.engine.packing.torus import period_window
 
     return period_window(design.structure.packing.lattice, (1, 1) if look.tile else look.periods)
 
@@ -466,7 +466,7 @@ def warm(structure: Structure, look: Look) -> Composition:
     look = look.validated()
     window = None
     if _periodic(structure) and look.style != "deviation":
-        from freeform.engine.complex.torus import period_window
+        from freeform.engine.packing.torus import period_window
 
         periods = (1, 1) if look.tile else look.periods
         window = tuple(period_window(structure.packing.lattice, periods))

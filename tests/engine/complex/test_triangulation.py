@@ -144,7 +144,8 @@ def test_boundary_cycle_and_depth():
 def test_a_drawing_at_any_offset_or_scale_packs_the_same(offset, scale):
     """Coordinates only orient the layout (they are normalised first): the packing of a
     complex drawn far away or huge is the packing of the same complex drawn near 0."""
-    from freeform.engine.packing.plane import TANGENCY_TOL, pack
+    from freeform.engine.packing.plane import pack
+    from freeform.engine.tolerances import TANGENCY_TOL
 
     cx = hex_lattice((5, 4))
     moved = make_complex(cx.faces, cx.vertices * scale + offset)

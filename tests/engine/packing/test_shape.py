@@ -8,7 +8,8 @@ import pytest
 from freeform.engine.complex.generators import delaunay
 from freeform.engine.complex.triangulation import make_complex
 from freeform.engine.errors import PackingError
-from freeform.engine.packing.plane import angle_sums, tangency_errors
+from freeform.engine.packing.layout import tangency_errors
+from freeform.engine.packing.radii import angle_sums
 from freeform.engine.packing.shape import boundary_angles, pack_shape
 from freeform.engine.tolerances import ANGLE_SUM_TOL, GEOM_TOL, TANGENCY_TOL
 

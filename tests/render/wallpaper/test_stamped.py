@@ -4,8 +4,9 @@ render, and holds one period's buffers however many periods the window has."""
 import numpy as np
 import pytest
 
-from freeform.engine.complex.torus import period_window, torus_hex
+from freeform.engine.complex.torus import torus_hex
 from freeform.engine.design.planar import build_design
+from freeform.engine.packing.torus import period_window
 from freeform.render.gl.offscreen import render, renderer_for, resolve_view
 from freeform.render.scene.compose import scene_for, wallpaper_topology
 from freeform.render.scene.view import Tile

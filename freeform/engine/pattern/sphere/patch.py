@@ -35,7 +35,7 @@ from freeform.engine.complex.gadgets import Gadgets
 from freeform.engine.complex.sphere import SphereComplex
 from freeform.engine.complex.topology import Topology
 from freeform.engine.complex.triangulation import Complex, _chain_corners, _flowers
-from freeform.engine.packing.plane import Packing
+from freeform.engine.packing.layout import Packing
 from freeform.engine.packing.sphere import SpherePacking
 from freeform.engine.pattern.motifs import Motifs, build_motifs
 from freeform.engine.pattern.patch import Patch, build_patch
