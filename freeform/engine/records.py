@@ -17,11 +17,6 @@ def csr_rows(ptr: np.ndarray, values: np.ndarray) -> list[np.ndarray]:
     return [values[ptr[i] : ptr[i + 1]] for i in range(len(ptr) - 1)]
 
 
-def cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """z-component of the cross product of (..., 2) vectors."""
-    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-
-
 class Derived:
     """Values derived from one record and computed on first use (ℓ, strand runs, fillers, the
     auto-τ field, ...): the cache lives and dies with the record that owns it, so nothing is

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from freeform.engine.geometry import cross3, unit3
 from freeform.engine.pattern.motifs import Motifs
 from freeform.engine.pattern.motifs.evaluate import _apex
-from freeform.engine.pattern.sphere.patch import cross, unit
 
 
 def _in_chart(chart: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -21,9 +21,9 @@ def _fillers(c, mt: Motifs, chart: np.ndarray, inst, sm, x, theta: float):
     lo, hi = c.lo, c.hi
     pb = inst[mt.patch.nxt[mt.fill_edge[lo:hi]]]
     pa = pb[c.prv]  # the corner before: the same filler
-    fm = unit(pa + pb)
-    t = unit(pb - pa)  # tangent at fm: (b − a)·(a + b) = 0
-    turn = cross(fm, t)
+    fm = unit3(pa + pb)
+    t = unit3(pb - pa)  # tangent at fm: (b − a)·(a + b) = 0
+    turn = cross3(fm, t)
     ct, st = np.cos(theta), np.sin(theta)
     dplus = ct * t + st * turn
     dminus = -ct * t + st * turn
@@ -32,8 +32,8 @@ def _fillers(c, mt: Motifs, chart: np.ndarray, inst, sm, x, theta: float):
     if star.any():  # continue the star's great circles through the shared midpoint
         tw = ts[star]
         m_s = sm[tw]
-        dplus[star] = cross(cross(x[mt.s_next[tw]], m_s), m_s)
-        dminus[star] = cross(cross(x[mt.s_prev[tw]], m_s), m_s)
+        dplus[star] = cross3(cross3(x[mt.s_next[tw]], m_s), m_s)
+        dminus[star] = cross3(cross3(x[mt.s_prev[tw]], m_s), m_s)
     m3, b3 = _in_chart(chart, fm), _in_chart(chart, pb)
     mz = m3[:, 0] + 1j * m3[:, 1]
     z_m = mz / m3[:, 2]
@@ -47,7 +47,7 @@ def _fillers(c, mt: Motifs, chart: np.ndarray, inst, sm, x, theta: float):
             (d3[:, 0] + 1j * d3[:, 1]) * m3[:, 2] - mz * d3[:, 2]
         )
     apex_z, ok = _apex(c, z_m, z_b - z_b[c.prv], lambda: z_b, z_m, lines, 1.0)
-    apex = unit(
+    apex = unit3(
         chart[:, 2] + apex_z.real[:, None] * chart[:, 0] + apex_z.imag[:, None] * chart[:, 1]
     )
     return fm, apex, ok

@@ -36,6 +36,7 @@ from scipy.spatial import Delaunay, QhullError
 
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import FreeformError
+from freeform.engine.geometry import area2
 from freeform.engine.pattern.tuning import Tuning, check_entry, make_tuning, with_entry
 from freeform.engine.records import frozen
 
@@ -217,9 +218,7 @@ def move_point(e: Edited, v: int, xy, gap: float | None = None) -> Edited:
     pts[v] = xy
     faces = e.faces
     if faces is not None:
-        z = pts[faces]
-        a, b = z[:, 1] - z[:, 0], z[:, 2] - z[:, 0]
-        area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+        area = area2(pts[faces])
         if not ((area > 0).all() or (area < 0).all()):
             faces = None  # a face folded over: triangulate afresh
     return replace(e, points=frozen(pts), faces=faces)
@@ -263,17 +262,9 @@ def delete_point(e: Edited, v: int) -> Edited:
 
 def _ccw(pts: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Faces turned counter-clockwise, and their signed doubled areas."""
-    z = pts[faces]
-    a, b = z[:, 1] - z[:, 0], z[:, 2] - z[:, 0]
-    area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    area = area2(pts[faces])
     f = np.where((area < 0)[:, None], faces[:, [0, 2, 1]], faces)
     return f
-
-
-def _area2(pts, f) -> np.ndarray:
-    z = pts[f]
-    a, b = z[..., 1, :] - z[..., 0, :], z[..., 2, :] - z[..., 0, :]
-    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
 def _insert(pts: np.ndarray, faces: np.ndarray, p: int) -> np.ndarray | None:
@@ -315,7 +306,7 @@ def _insert(pts: np.ndarray, faces: np.ndarray, p: int) -> np.ndarray | None:
             if half.get((y, x)) not in cavity:
                 rim.append((x, y, p))
     new = np.array(rim, np.int64)
-    if (_area2(pts, new) <= 0).any():
+    if (area2(pts[new]) <= 0).any():
         return None  # the cavity is not star-shaped from q (a non-Delaunay complex)
     keep = np.ones(len(f), bool)
     keep[list(cavity)] = False
@@ -348,7 +339,7 @@ def _remove(pts: np.ndarray, faces: np.ndarray, v: int) -> np.ndarray | None:
         for i in range(k):
             a, b, c = ring[i - 1], ring[i], ring[(i + 1) % k]
             tri = np.array([a, b, c])
-            if _area2(pts, tri) <= 0:
+            if area2(pts[tri]) <= 0:
                 continue
             others = [w for w in ring if w not in (a, b, c)]
             if others:
@@ -362,7 +353,7 @@ def _remove(pts: np.ndarray, faces: np.ndarray, v: int) -> np.ndarray | None:
                 if ((s[0] >= 0) & (s[1] >= 0) & (s[2] >= 0)).any():
                     continue  # another ring point inside: not an ear
             sides = np.linalg.norm(pts[tri] - pts[np.roll(tri, 1)], axis=1)
-            fat = _area2(pts, tri) / max(float((sides**2).sum()), 1e-300)
+            fat = area2(pts[tri]) / max(float((sides**2).sum()), 1e-300)
             if fat > score:
                 best, score = i, fat
         if best < 0:

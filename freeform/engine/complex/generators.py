@@ -13,8 +13,9 @@ from scipy.spatial import Delaunay
 from freeform.engine.complex.sampling import blue_noise_points, uniform_points
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ParameterError
+from freeform.engine.geometry import area2, cross
 from freeform.engine.progress import report
-from freeform.engine.records import cross2, frozen
+from freeform.engine.records import frozen
 
 SAMPLERS = {"blue": blue_noise_points, "uniform": uniform_points}
 
@@ -64,9 +65,9 @@ def _drop_flat(faces: np.ndarray, p: np.ndarray) -> np.ndarray:
     faces = np.asarray(faces, np.int64)
     for _ in range(len(faces)):
         q = p[faces]
-        area2 = np.abs(cross2(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]))
+        area = np.abs(area2(q))
         scale = (np.linalg.norm(q[:, 1] - q[:, 0], axis=1) + 1e-300) ** 2
-        flat = area2 < 1e-12 * scale
+        flat = area < 1e-12 * scale
         if not flat.any():
             return faces
         e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), 1)
@@ -271,7 +272,7 @@ def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
     pts = np.array([[xy[v].real, xy[v].imag] for v in range(nxt)])
     faces = np.asarray(faces, np.int64)
     p = pts[faces]
-    flip = cross2(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]) < 0
+    flip = area2(p) < 0
     faces[flip] = faces[flip][:, ::-1]
     # listed as (b, a): then the centre is each bowtie's d (naming only; d and f are alike)
     gad = Gadgets(bowtie=frozen(np.array([[b, a] for a, b, _ in roles], np.int64)))
@@ -283,10 +284,10 @@ def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
 def _ray_hits_line(u: complex, p: complex, q: complex) -> float | None:
     """Distance along the ray t·u (t > 0) from 0 to the line through p and q, if it hits."""
     d = q - p
-    den = (np.conj(u) * d).imag
+    den = cross(u, d)
     if abs(den) < 1e-15:
         return None
-    t = (np.conj(p) * d).imag / den
+    t = cross(p, d) / den
     return float(t) if t > 0 else None
 
 

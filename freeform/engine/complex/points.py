@@ -13,7 +13,7 @@ from scipy.spatial import Delaunay
 
 from freeform.engine.complex.triangulation import Complex, make_complex
 from freeform.engine.errors import ComplexError
-from freeform.engine.records import cross2
+from freeform.engine.geometry import area2
 
 
 def check_points(points, source: str = "points") -> np.ndarray:
@@ -52,9 +52,9 @@ def delaunay_faces(p: np.ndarray) -> np.ndarray:
     faces = np.asarray(Delaunay(p).simplices, np.int64)
     for _ in range(len(faces)):
         q = p[faces]
-        area2 = np.abs(cross2(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]))
+        area = np.abs(area2(q))
         longest = np.max(np.linalg.norm(q - np.roll(q, 1, axis=1), axis=2), axis=1)
-        flat = area2 < 1e-12 * longest**2
+        flat = area < 1e-12 * longest**2
         if not flat.any():
             break
         e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), 1)

@@ -21,7 +21,8 @@ import numpy as np
 
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ParameterError
-from freeform.engine.records import cross2, frozen
+from freeform.engine.geometry import cross2
+from freeform.engine.records import frozen
 
 
 def parse_gadget_probs(text: str) -> tuple[float, float]:

@@ -21,6 +21,7 @@ from scipy.spatial import ConvexHull, cKDTree
 
 from freeform.engine.complex.triangulation import Complex, make_complex
 from freeform.engine.errors import ComplexError
+from freeform.engine.geometry import cross3, dot3
 from freeform.engine.records import frozen
 
 
@@ -178,7 +179,7 @@ def _outward(faces: np.ndarray, v: np.ndarray) -> np.ndarray:
     points bunched on one side of the sphere, for one)."""
     g = v.mean(axis=0)
     a, b, c = v[faces[:, 0]] - g, v[faces[:, 1]] - g, v[faces[:, 2]] - g
-    inward = np.einsum("ij,ij->i", np.cross(a, b), c) < 0
+    inward = dot3(cross3(a, b), c) < 0
     faces = faces.copy()
     faces[inward] = faces[inward][:, ::-1]
     return faces.astype(np.int64)

@@ -27,6 +27,7 @@ from freeform.engine.complex.validation import check_faces as _check_faces
 from freeform.engine.complex.validation import check_vertices as _check_vertices
 from freeform.engine.complex.validation import fail as _fail
 from freeform.engine.complex.validation import normalised
+from freeform.engine.geometry import ccw
 from freeform.engine.records import frozen
 
 
@@ -141,8 +142,7 @@ def _orient_by_coordinates(f: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Faces are stored counter-clockwise: flip a consistently clockwise complex as a whole
     (``z``: the normalised drawing, (V,) complex)."""
     p = z[f]
-    area2 = ((p[:, 1] - p[:, 0]).conjugate() * (p[:, 2] - p[:, 0])).imag
-    if area2.sum() < 0:
+    if ccw(p[:, 0], p[:, 1], p[:, 2]).sum() < 0:
         return f[:, ::-1].copy()
     return f
 

@@ -44,7 +44,7 @@ from scipy.sparse.linalg import splu
 
 from freeform.engine.complex.triangulation import Complex, Topology
 from freeform.engine.errors import PackingError
-from freeform.engine.geometry import ccw
+from freeform.engine.geometry import ccw, unit
 from freeform.engine.packing import newton
 from freeform.engine.packing.layout import Packing, finite_packing, flower_offsets
 from freeform.engine.packing.polish import polish
@@ -229,7 +229,7 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
         c0, r0 = 0.5 * (rho + outer) * u, 0.5 * (outer - rho)
         cz, cr = mobius_circle(a, c0, r0)
         zeta = _to(a, u)
-        zeta = zeta / np.abs(zeta)
+        zeta = unit(zeta)
         z[w] = np.where(horo, (1 - cr) * zeta, cz)
         rad[w] = cr
         b0 = _tanh_half(e[p] * e[w]) * u
@@ -305,7 +305,7 @@ def _third(v, a, b, ang_a, ang_b, x, z, rad) -> None:
         if x[p] > 0:
             m = _hyperbolic_centre(z[p], rad[p])
             cq, _ = mobius_circle(-m, z[q], rad[q])  # q in p's frame
-            u = cq / abs(cq) * np.exp(1j * turn)
+            u = unit(cq) * np.exp(1j * turn)
             ep = np.sqrt(x[p])
             rho = _tanh_half(ep)
             outer = 1.0 if x[v] == 0 else _tanh_half(ep * x[v])
@@ -315,7 +315,7 @@ def _third(v, a, b, ang_a, ang_b, x, z, rad) -> None:
                 cz = (1 - cr) * zeta / abs(zeta)
             z[v], rad[v] = cz, cr
             return
-    zeta = z[a] / abs(z[a])
+    zeta = unit(z[a])
 
     def to_h(q):
         return 1j * (1 + np.conj(zeta) * q) / (1 - np.conj(zeta) * q)

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from freeform.engine.complex.triangulation import Complex
+from freeform.engine.geometry import unit
 from freeform.engine.packing.layout import Packing
 from freeform.engine.pattern import walks
 from freeform.engine.pattern.arcs import Arcs, circle_arcs
@@ -133,10 +134,6 @@ def evaluate_linear(anchor, spoke, owner, tau) -> np.ndarray:
     return anchor + np.where(owner >= 0, t[np.maximum(owner, 0)], 0.0) * spoke
 
 
-def _unit(z: np.ndarray) -> np.ndarray:
-    return z / np.abs(z)
-
-
 def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None) -> Patch:
     """Cyclic polygons for the circles in ``has_polygon`` (default: interior ones), the three
     pentagons of every face outside the gadgets, and each gadget's fillers (paper §5).
@@ -164,9 +161,9 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     f, s = k // 3, k % 3
     cv = faces.ravel()
     z_v = zl.ravel()
-    u_next = _unit(zl[f, (s + 1) % 3] - z_v)  # direction of v's tangency with its next neighbour
-    u_prev = _unit(zl[f, (s + 2) % 3] - z_v)
-    u_mid = _unit(u_next + u_prev)  # the face angle at v is < π: the bisector is the minor arc's
+    u_next = unit(zl[f, (s + 1) % 3] - z_v)  # direction of v's tangency with its next neighbour
+    u_prev = unit(zl[f, (s + 2) % 3] - z_v)
+    u_mid = unit(u_next + u_prev)  # the face angle at v is < π: the bisector is the minor arc's
     ang = np.angle(u_prev / u_next)  # the face angle at each corner, in (0, π)
     arcs = circle_arcs(topo, removed, u_next, u_prev, u_mid, ang)
     D = len(topo.flower)

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import dot, unit
 from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.engine.pattern.patch import CYCLIC, PENTAGON, Patch
 from freeform.engine.quality.regularity import deviation
@@ -280,9 +281,9 @@ def offset_patch(patch: Patch) -> OffsetPatch:
     i = np.flatnonzero(cyc)
     e1 = base[patch.nxt[i]] - base[i]
     e0 = base[i] - base[patch.prv[i]]
-    n1 = 1j * e1 / np.abs(e1)  # inward (left) normals: polygons are counter-clockwise
-    n0 = 1j * e0 / np.abs(e0)
-    direction[i] = (n0 + n1) / (1.0 + (np.conj(n0) * n1).real)
+    n1 = 1j * unit(e1)  # inward (left) normals: polygons are counter-clockwise
+    n0 = 1j * unit(e0)
+    direction[i] = (n0 + n1) / (1.0 + dot(n0, n1))
     # filler instances owned by a circle sit on a corner of its cyclic polygon: find that corner
     # across the filler edge starting there or the one ending there
     f = np.flatnonzero(~cyc & (patch.owner >= 0))
@@ -300,7 +301,7 @@ def offset_patch(patch: Patch) -> OffsetPatch:
     # a circle without a cyclic polygon (a boundary circle; with layers = 1 its fillers are
     # drawn) has no edges to offset: move its vertices straight toward its centre by d
     h = f[~found]
-    direction[h] = -patch.spoke[h] / np.abs(patch.spoke[h])
+    direction[h] = -unit(patch.spoke[h])
     return OffsetPatch(frozen(base), frozen(direction))
 
 

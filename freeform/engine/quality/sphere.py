@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.engine.pattern.sphere.patch import cross, dot, unit
+from freeform.engine.geometry import cross3, dot3, unit3
 from freeform.engine.quality.autotau import AutoTau, TauField, _Objective, auto_tau, optimised
 from freeform.engine.quality.deviation import Fillers, fillers, mean_error
 from freeform.engine.quality.regularity import deviation, deviation_grad
@@ -51,8 +51,8 @@ from freeform.engine.quality.regularity import deviation, deviation_grad
 def tangent_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(e1, e2) unit tangents at each unit n (..., 3), e1 × e2 = n."""
     axis = np.eye(3)[np.argmin(np.abs(n), axis=-1)]
-    e1 = unit(cross(n, axis))
-    return e1, cross(n, e1)
+    e1 = unit3(cross3(n, axis))
+    return e1, cross3(n, e1)
 
 
 def chart(p: np.ndarray):
@@ -61,12 +61,12 @@ def chart(p: np.ndarray):
     A vertex at or beyond the chart's horizon (h ≤ 0) has no place in it: nan."""
     p = np.asarray(p, np.float64)
     c = p.sum(axis=-2)
-    size = np.sqrt(dot(c, c))
+    size = np.sqrt(dot3(c, c))
     n = c / size[..., None]
     e1, e2 = tangent_basis(n)
-    h = dot(p, n[..., None, :])
+    h = dot3(p, n[..., None, :])
     with np.errstate(divide="ignore", invalid="ignore"):
-        z = (dot(p, e1[..., None, :]) + 1j * dot(p, e2[..., None, :])) / h
+        z = (dot3(p, e1[..., None, :]) + 1j * dot3(p, e2[..., None, :])) / h
     z = np.where(h > 0, z, np.nan)
     return z, (n, e1, e2), h, size
 
@@ -162,7 +162,7 @@ class SphereObjective(_Objective):
             s, g = sphere_deviation_grad(ca * c + sa * u)
             f += s.sum()
             dp = rho[..., None] * (ca * u - sa * c)  # ∂p/∂τ of each vertex (0: an incentre)
-            grad += np.bincount(loc.ravel(), dot(g, dp).ravel(), minlength=len(x))
+            grad += np.bincount(loc.ravel(), dot3(g, dp).ravel(), minlength=len(x))
         return f, grad
 
 

@@ -9,7 +9,7 @@ from freeform.cli.main import main
 from freeform.engine.complex.generators import delaunay, hex_lattice
 from freeform.engine.complex.triangulation import make_complex
 from freeform.engine.errors import ComplexError
-from freeform.engine.records import cross2
+from freeform.engine.geometry import cross2
 
 
 def torus_grid(w, h):

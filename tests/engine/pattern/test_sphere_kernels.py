@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from sphere_motifs_reference import _fillers as reference_fillers
 
+from freeform.engine.geometry import unit3
 from freeform.engine.params import Params
 from freeform.engine.pattern.sphere import motifs
-from freeform.engine.pattern.sphere.patch import unit
 from freeform.sources import Source, load_globe
 
 
@@ -33,7 +33,7 @@ def test_the_compiled_fillers_equal_the_numpy_ones(structure, tau, theta_deg) ->
     mt = sp.motifs
     inst = sp.points(tau)
     a, b = mt.star_edge, sp.patch.nxt[mt.star_edge]
-    sm = unit(inst[a] + inst[b])
+    sm = unit3(inst[a] + inst[b])
     theta = math.radians(theta_deg)
     x, _, _ = motifs._stars(mt, tables.star_centre, tau * sp.rho[a], sm, theta)
     compared = 0

@@ -14,9 +14,9 @@ import pytest
 
 from freeform.engine.complex.sphere import icosphere, sphere
 from freeform.engine.design.sphere import sphere_design
+from freeform.engine.geometry import unit3
 from freeform.engine.model import Model
 from freeform.engine.params import Params
-from freeform.engine.pattern.sphere.patch import unit
 from freeform.engine.quality.autotau import AutoTau, cached_field
 from freeform.engine.quality.deviation import fillers, mean_error
 from freeform.engine.quality.regularity import deviation, deviation_grad
@@ -75,7 +75,7 @@ def test_a_distorted_polygon_measures_more_the_more_it_is_distorted() -> None:
     values = []
     for eps in (0.0, 0.002, 0.005, 0.01, 0.02):
         q = p.copy()
-        q[0] = unit(q[0] + eps * out)
+        q[0] = unit3(q[0] + eps * out)
         values.append(sphere_deviation((q @ turn.T)[None])[0])
     assert values[0] < EXACT
     assert all(b > a for a, b in zip(values, values[1:], strict=False))
@@ -148,7 +148,7 @@ def test_a_designs_deviations_do_not_change_when_the_sphere_is_turned(designs) -
 
 def test_the_gradient_of_the_measure_matches_finite_differences() -> None:
     rng = np.random.default_rng(5)
-    p = unit(0.08 * rng.normal(size=(6, 5, 3)) + rng.normal(size=(6, 1, 3)))
+    p = unit3(0.08 * rng.normal(size=(6, 5, 3)) + rng.normal(size=(6, 1, 3)))
     _, g = sphere_deviation_grad(p)
     h = 1e-6
     for _ in range(4):

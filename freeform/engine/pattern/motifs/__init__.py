@@ -34,11 +34,11 @@ star-shaped about the mean of its apexes) and, for the few fillers that rule rej
 Where a fallback remains, its apex is then moved, if the motif stays sound, onto one of its two
 rays (the star's continued line first), so that one of its two strands runs straight.
 
-Layout of the package (each module imports only the ones above it):
+Layout of the package (each module imports only the ones above it, and the planar primitives of
+:mod:`freeform.engine.geometry`):
 
 - ``tables``    the records: :class:`Motifs` (combinatorics, fixed per structure) and
                 :class:`MotifGeometry` (the point table for one (τ, θ))
-- ``plane``     the one planar primitive, ``cross`` of complex numbers
 - ``xcross``    the bowtie barrels and their perfect X (:class:`XCross`, :func:`x_overlap`)
 - ``chunks``    runs of whole polygons for the per-frame passes (:class:`StarChunk`,
                 :class:`FillChunk`)

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import cross
 from freeform.engine.pattern.motifs import kernels
 from freeform.engine.pattern.motifs.chunks import FillChunk, StarChunk
-from freeform.engine.pattern.motifs.plane import cross
 from freeform.engine.pattern.motifs.tables import MotifGeometry, Motifs
 from freeform.engine.pattern.motifs.xcross import vs_meet, x_crossings, x_overlap
 from freeform.engine.pattern.patch import evaluate_linear

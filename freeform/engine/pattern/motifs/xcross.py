@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from freeform.engine.pattern.motifs.plane import cross
+from freeform.engine.geometry import cross
 from freeform.engine.pattern.patch import HEXAGON, Patch
 from freeform.engine.records import frozen
 

@@ -47,10 +47,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import cross3, dot3, unit3
 from freeform.engine.pattern.motifs import Motifs
 from freeform.engine.pattern.motifs.evaluate import _apex, broken_counts
 from freeform.engine.pattern.sphere.kernels import filler_rays, from_chart
-from freeform.engine.pattern.sphere.patch import SpherePatch, cross, dot, unit
+from freeform.engine.pattern.sphere.patch import SpherePatch
 from freeform.engine.records import frozen
 
 #: every point of a design on the sphere is a unit vector to this (|‖p‖ − 1|)
@@ -125,7 +126,7 @@ def sphere_tables(sp: SpherePatch, circle_centre: np.ndarray, tau: float) -> Sph
         )
     corner = sp.points(tau)[sp.patch.nxt[mt.fill_edge]]
     if len(corner):
-        n_ = unit(np.add.reduceat(corner, mt.fill_ptr[:-1], axis=0))[mt.fill_local]
+        n_ = unit3(np.add.reduceat(corner, mt.fill_ptr[:-1], axis=0))[mt.fill_local]
     else:
         n_ = np.zeros((0, 3))
     e1, e2 = _basis(n_)
@@ -146,10 +147,10 @@ def star_radius(tau_rho: np.ndarray, n: np.ndarray, theta: float) -> np.ndarray:
 def _stars(mt: Motifs, centre: np.ndarray, rho_tau: np.ndarray, sm: np.ndarray, theta: float):
     """Star points x, crossings y and whether x was found on its circle, for all star edges."""
     mp, mn = sm[mt.s_prev], sm[mt.s_next]
-    q = unit(mp + mn)
-    w = unit(cross(mn - mp, q))  # outward: the chord direction turned clockwise at q
+    q = unit3(mp + mn)
+    w = unit3(cross3(mn - mp, q))  # outward: the chord direction turned clockwise at q
     d = star_radius(rho_tau, mt.star_n, theta)
-    qc, wc = dot(q, centre), dot(w, centre)
+    qc, wc = dot3(q, centre), dot3(w, centre)
     big_r = np.hypot(qc, wc)
     phi0 = np.arctan2(wc, qc)  # the bisector's point nearest the centre
     ratio = np.cos(d) / big_r
@@ -158,10 +159,10 @@ def _stars(mt: Motifs, centre: np.ndarray, rho_tau: np.ndarray, sm: np.ndarray, 
     x = np.cos(phi)[:, None] * q + np.sin(phi)[:, None] * w
     # crossing of x_e → m_next(e) with x_next(e) → m_e
     xn = x[mt.s_next]
-    n1 = cross(x, mn)
-    n2 = cross(xn, sm)
-    y = unit(cross(n1, n2))
-    y *= np.sign(dot(y, x + xn))[:, None]
+    n1 = cross3(x, mn)
+    n2 = cross3(xn, sm)
+    y = unit3(cross3(n1, n2))
+    y *= np.sign(dot3(y, x + xn))[:, None]
     return x, y, ok
 
 
@@ -169,8 +170,8 @@ def _basis(n: np.ndarray):
     """An orthonormal tangent basis (e1, e2) at each unit n, e2 = n × e1 (counter-clockwise
     seen from outside is counter-clockwise in the chart)."""
     axis = np.eye(3)[np.argmin(np.abs(n), axis=1)]
-    e1 = unit(cross(n, axis))
-    return e1, cross(n, e1)
+    e1 = unit3(cross3(n, axis))
+    return e1, cross3(n, e1)
 
 
 def _fillers(c, mt: Motifs, chart: np.ndarray, inst, sm, x, theta: float):
@@ -200,7 +201,7 @@ def evaluate_sphere_motifs(sp: SpherePatch, tables: SphereTables, tau, theta: fl
     pts = np.empty((3 * S + 2 * Q, 3))
     # stars
     a, b = mt.star_edge, p.nxt[mt.star_edge]
-    sm = unit(inst[a] + inst[b])
+    sm = unit3(inst[a] + inst[b])
     owner = np.asarray(mt.star_owner)
     tr = (tau if np.ndim(tau) == 0 else np.asarray(tau)[owner]) * sp.rho[a]
     x, y, star_ok = _stars(mt, tables.star_centre, tr, sm, theta)

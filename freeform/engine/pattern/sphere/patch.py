@@ -35,38 +35,12 @@ from freeform.engine.complex.gadgets import Gadgets
 from freeform.engine.complex.sphere import SphereComplex
 from freeform.engine.complex.topology import Topology
 from freeform.engine.complex.triangulation import Complex, _chain_corners, _flowers
+from freeform.engine.geometry import cross3, dot3, tangent_toward, unit3
 from freeform.engine.packing.layout import Packing
 from freeform.engine.packing.sphere import SpherePacking
 from freeform.engine.pattern.motifs import Motifs, build_motifs
 from freeform.engine.pattern.patch import Patch, build_patch
 from freeform.engine.records import frozen
-
-
-def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise dot products of (..., 3) arrays (einsum: no (N, 3) temporary)."""
-    return np.einsum("...i,...i->...", a, b)
-
-
-def unit(v: np.ndarray) -> np.ndarray:
-    """Rows of ``v`` (..., 3) scaled to length 1."""
-    return v / np.sqrt(dot(v, v))[..., None]
-
-
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross products of (N, 3) arrays, column by column (np.cross moves axes and
-    broadcasts: twice the time on the per-frame path)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    np.subtract(a1 * b2, a2 * b1, out=out[..., 0])
-    np.subtract(a2 * b0, a0 * b2, out=out[..., 1])
-    np.subtract(a0 * b1, a1 * b0, out=out[..., 2])
-    return out
-
-
-def tangent_toward(c: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Unit tangent at c (unit) of the geodesic from c toward p."""
-    return unit(p - dot(p, c)[..., None] * c)
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,7 +116,7 @@ def stand_in(sc: SphereComplex, sp: SpherePacking) -> tuple[Complex, Packing]:
     )
     c = np.asarray(sp.centers)
     n = c[sc.pole]
-    e1 = unit(np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))]))
+    e1 = unit3(np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))]))
     e2 = np.cross(n, e1)
     with np.errstate(divide="ignore", invalid="ignore"):
         z = (c @ e1 + 1j * (c @ e2)) / (1 - c @ n)
@@ -177,7 +151,7 @@ def build_sphere_patch(sc: SphereComplex, sp: SpherePacking) -> SpherePatch:
     e = np.arange(D)
     nxt = np.where(e + 1 == ptr[owner + 1], ptr[owner], e + 1)  # the next entry around v
     t_dir = tangent_toward(c[owner], c[topo.flower])  # (D, 3) toward each neighbour
-    m_dir = unit(t_dir + t_dir[nxt])  # the arc after entry e: between its two neighbours
+    m_dir = unit3(t_dir + t_dir[nxt])  # the arc after entry e: between its two neighbours
     # incentres: the pole of the plane through the face's three tangency points
     f = np.asarray(sc.faces, np.int64)
     a, b, cc = c[f[:, 0]], c[f[:, 1]], c[f[:, 2]]
@@ -185,8 +159,8 @@ def build_sphere_patch(sc: SphereComplex, sp: SpherePacking) -> SpherePatch:
     tab = np.cos(ra) * a + np.sin(ra) * tangent_toward(a, b)
     tbc = np.cos(rb) * b + np.sin(rb) * tangent_toward(b, cc)
     tca = np.cos(rc) * cc + np.sin(rc) * tangent_toward(cc, a)
-    inc = unit(cross(tbc - tab, tca - tab))
-    inc *= np.sign(dot(inc, a + b + cc))[:, None]
+    inc = unit3(cross3(tbc - tab, tca - tab))
+    inc *= np.sign(dot3(inc, a + b + cc))[:, None]
     key = np.asarray(patch.key)
     if key.max(initial=0) >= 2 * D + nf:
         raise AssertionError("sphere patch: a key beyond the incentres (gadgets on a sphere?)")

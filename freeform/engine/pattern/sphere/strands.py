@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from freeform.engine.geometry import cross3, dot3, unit3
 from freeform.engine.pattern.motifs import Motifs
-from freeform.engine.pattern.sphere.patch import cross, dot, unit
 from freeform.engine.pattern.strands import (
     OTHER,
     PETAL,
@@ -34,10 +34,10 @@ def _tangent_angles(origin: np.ndarray, dest: np.ndarray, pts: np.ndarray) -> np
     a tangent basis (e1, e2 = p × e1) at each point p, the angle of q's tangent part, which has
     the same e1, e2 components as q itself (both are orthogonal to p)."""
     axis = np.eye(3)[np.argmin(np.abs(pts), axis=1)]
-    e1 = unit(cross(pts, axis))
-    e2 = cross(pts, e1)
+    e1 = unit3(cross3(pts, axis))
+    e2 = cross3(pts, e1)
     q = pts[dest]
-    return np.arctan2(dot(q, e2[origin]), dot(q, e1[origin]))
+    return np.arctan2(dot3(q, e2[origin]), dot3(q, e1[origin]))
 
 
 def sphere_faces(a: np.ndarray, b: np.ndarray, pts: np.ndarray):
