@@ -83,7 +83,7 @@ class Refresh:
             s = restructure(s, tau, self.params.theta)
         field = None
         if self.params.tau_auto:
-            tune = sphere_auto_tau if isinstance(s, SphereStructure) else auto_tau
+            tune = sphere_auto_tau if s.is_globe else auto_tau
             field = tune(s, AutoTau(start=self.params.tau), minimise)
         return Refreshed(self, s, field)
 
@@ -226,7 +226,7 @@ class Model:
                 optimise = True
                 if self._field is not None:  # the last optimum, moved to the new start
                     field = shifted(self._field, p.tau)
-        if isinstance(s, SphereStructure):  # the sphere: points3, auto τ, no X/PIC choices
+        if s.is_globe:  # the sphere: points3, auto τ, no X/PIC choices
             self.design = sphere_evaluate(s, p, tau_field=field, optimise=False)
             self._wanted = Refresh(s, p, False, True, None) if optimise else None
             return self.design

@@ -30,9 +30,8 @@ def globe_points(design) -> tuple[object, np.ndarray]:
     """``(strands, points3 (P, 3))`` of a design drawn as a globe: a sphere design's own unit
     vectors, or a plane or disk design lifted (see the module docstring)."""
     geo = design.geometry
-    p3 = getattr(geo, "points3", None)
-    if p3 is not None:
-        return design.structure.strands, np.asarray(p3, dtype=np.float64)
+    if design.is_globe:
+        return design.structure.strands, np.asarray(geo.points3, dtype=np.float64)
     return design.structure.strands, lifted(design)
 
 

@@ -40,7 +40,7 @@ class GlobeBounds(tuple):
 
 def is_globe(design) -> bool:
     """Whether a design is on the sphere (its geometry has unit vectors ``points3``)."""
-    return getattr(getattr(design, "geometry", None), "points3", None) is not None
+    return getattr(design, "is_globe", False)
 
 
 def fit_bounds(design, look):
@@ -145,7 +145,7 @@ class GlobeLive:
 
 def drawing_for(ctx, structure, look, plane):
     """The drawing of ``structure``: a globe's for a structure on the sphere, else ``plane``."""
-    if getattr(structure, "sphere_patch", None) is not None:
+    if structure.is_globe:
         return GlobeLive(ctx, structure, look)
     return plane(ctx, structure, look)
 

@@ -10,6 +10,7 @@ only what a changed parameter touches) is :class:`freeform.engine.model.Model`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -53,10 +54,19 @@ class Structure:
     # values computed from this structure on first use (ℓ, runs, fillers, auto τ, ...)
     derived: Derived = field(default_factory=Derived, repr=False, compare=False)
 
+    #: its points are complex numbers in the plane (or the disk), not unit vectors (.protocol)
+    is_globe: ClassVar[bool] = False
+
+    @property
+    def periodic(self) -> bool:
+        """Whether it repeats under ``packing.lattice`` (a flat torus)."""
+        return self.packing.lattice is not None
+
 
 @dataclass(frozen=True, eq=False)
 class Design:
-    """A design: its structure, its parameters and the motif coordinates they give."""
+    """A design in the plane or the Poincaré disk: its structure, its parameters and the motif
+    coordinates they give (a :class:`~freeform.engine.design.protocol.DesignProtocol`)."""
 
     params: Params
     structure: Structure
@@ -205,7 +215,14 @@ class Design:
 
     @property
     def periodic(self) -> bool:
-        return self.structure.packing.lattice is not None
+        return self.structure.periodic
+
+    is_globe: ClassVar[bool] = False
+
+    @property
+    def geometry_kind(self) -> str:
+        """ "plane" (flat tori too) or "disk" (the Poincaré disk), as the packing was made."""
+        return self.structure.packing.geometry
 
     def faces(self) -> list[dict]:
         st = self.structure.strands

@@ -16,6 +16,7 @@ What a drawing reads: ``structure.strands`` (the planar record: runs, crossings,
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -74,9 +75,9 @@ class SphereStructure:
     def motifs(self) -> Motifs:
         return self.sphere_patch.motifs
 
-    @property
-    def geometry(self) -> str:
-        return "sphere"
+    #: every point is a unit vector on the sphere (.protocol); a sphere never repeats
+    is_globe: ClassVar[bool] = True
+    periodic: ClassVar[bool] = False
 
 
 def sphere_structure(
@@ -108,7 +109,8 @@ def evaluate_sphere(structure: SphereStructure, tau, theta: float) -> SphereGeom
 
 @dataclass(frozen=True, eq=False)
 class SphereDesign:
-    """A design on the sphere: its parameters, structure and the coordinates they give."""
+    """A design on the sphere: its parameters, structure and the coordinates they give (a
+    :class:`~freeform.engine.design.protocol.DesignProtocol` whose points are unit vectors)."""
 
     params: Params
     structure: SphereStructure
@@ -141,12 +143,17 @@ class SphereDesign:
         return self.geometry.segments3
 
     @property
+    def segments(self) -> np.ndarray:
+        """(K, 2, 3) drawn motif segments (unit vectors): :attr:`segments3`."""
+        return self.geometry.segments3
+
+    @property
     def broken_fillers(self) -> int:
         return self.geometry.broken_fillers
 
-    @property
-    def periodic(self) -> bool:
-        return False
+    periodic: ClassVar[bool] = False
+    is_globe: ClassVar[bool] = True
+    geometry_kind: ClassVar[str] = "sphere"
 
     def fallback_warning(self) -> str | None:
         """The one warning line for the fillers that fall back (:func:`sphere_fallback_warning`,

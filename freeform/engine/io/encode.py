@@ -256,7 +256,7 @@ def encode(
     :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast)."""
     import orjson
 
-    if isinstance(d, SphereDesign):  # 3D points, "geometry": "sphere"
+    if d.is_globe:  # 3D points, "geometry": "sphere"
         return encode_sphere(d, extra, gz)
     data = design_to_dict(d, extra, digits=coordinate_digits(d))
     _check_finite(data)

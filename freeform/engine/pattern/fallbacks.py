@@ -63,7 +63,7 @@ def fallback_warning(design) -> str | None:
     n = design.geometry.broken_fillers
     if n == 0:
         return None
-    if hasattr(design, "points3"):  # a design on the sphere: its own line
+    if design.is_globe:  # a design on the sphere: its own line
         return design.fallback_warning()
     p = design.params
     polys = fallback_fillers(design)

@@ -26,7 +26,7 @@ def design_at(design, params):
     field: the loop does not move τ then, ``cli.video``)."""
     if params == design.params:
         return design
-    if getattr(design.geometry, "points3", None) is not None:
+    if design.is_globe:
         from freeform.engine.design.sphere import sphere_evaluate
 
         field = design.auto_tau if params.tau_auto else None

@@ -66,7 +66,7 @@ def face_fillers(structure):
 def filler_deviations(design) -> np.ndarray:
     """(F,) deviation of the design's drawn fillers at its τ (``engine.quality.deviation.fillers``
     order): measured on the sphere for a design on the sphere, in the plane for a lifted one."""
-    if getattr(design.structure, "sphere_patch", None) is not None:
+    if design.is_globe:
         from freeform.engine.quality.sphere import sphere_design_deviation
 
         return sphere_design_deviation(design)[1]

@@ -444,7 +444,7 @@ class Composition:
 
 
 def _periodic(structure: Structure) -> bool:
-    return getattr(structure.packing, "lattice", None) is not None
+    return structure.periodic
 
 
 def composition_for(design: Design, look: Look, window: tuple | None = None) -> Composition:
