@@ -146,33 +146,83 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     """
     report("patch", 0, 3, "passes")  # cyclic polygons, pentagons and fillers, twins
     topo = cx.topology
-    faces = topo.faces
-    nf, nv = len(faces), topo.n_vertices
-    r = pk.radii
+    nf, nv = len(topo.faces), topo.n_vertices
     layout = cx.layout
     removed = layout.removed if layout is not None else np.zeros(nv, bool)
     face_gadget = layout.face_gadget if layout is not None else np.full(nf, -1, np.int64)
     if has_polygon is None:
         has_polygon = topo.interior.copy()
     has_polygon = np.asarray(has_polygon, bool) & ~removed
-    zl = pk.z[faces] + pk.face_shift  # (F,3) centres in each face's own frame
-    fs = pk.face_shift.ravel()
-    k = np.arange(3 * nf)
-    f, s = k // 3, k % 3
-    cv = faces.ravel()
-    z_v = zl.ravel()
-    u_next = unit(zl[f, (s + 1) % 3] - z_v)  # direction of v's tangency with its next neighbour
-    u_prev = unit(zl[f, (s + 2) % 3] - z_v)
-    u_mid = unit(u_next + u_prev)  # the face angle at v is < π: the bisector is the minor arc's
-    ang = np.angle(u_prev / u_next)  # the face angle at each corner, in (0, π)
-    arcs = circle_arcs(topo, removed, u_next, u_prev, u_mid, ang)
-    D = len(topo.flower)
-    n_arc = int(arcs.ptr[-1])
-    key_o = D + n_arc  # keys: T entries [0, D), arc points [D, D + n_arc), incentres, gadget o's
+    corners = _corner_directions(topo.faces, pk)
+    arcs = circle_arcs(topo, removed, corners.u_next, corners.u_prev, corners.u_mid, corners.angle)
+    # keys: T entries [0, D), arc points [D, D + n_arc), incentres, then the gadgets' o's
+    key_o = len(topo.flower) + int(arcs.ptr[-1])
     key_go = key_o + nf
+    cyc = _cyclic_polygons(topo, pk, arcs, has_polygon)
+    report("patch", 1, 3, "passes")
+    corner = np.flatnonzero(face_gadget[np.arange(3 * nf) // 3] < 0)  # faces keeping pentagons
+    gad = _gadget_fillers(cx, pk, arcs, key_go)  # (in the plane: refused on a torus)
+    inst, pent = _instances(cyc, len(corner), gad)
+    _write_pentagons(inst, pent, corner, topo, pk, corners, arcs, key_o)
+    n_p = len(corner)
+    sizes = np.concatenate([cyc.sizes, np.full(n_p, 5), gad.sizes]).astype(np.int64)
+    poly_ptr = np.concatenate([[0], np.cumsum(sizes)])
+    poly_of, nxt, prv = walks.polygon_links(poly_ptr)
+    report("patch", 2, 3, "passes")
+    twin = _match_twins(inst.key, nxt, key_go + gad.n_o)
+    shift = _twin_shifts(pk, twin, nxt, pent, corner, topo.faces)
+    patch = _record(pk, cyc, corner, gad, inst, poly_ptr, poly_of, nxt, prv, twin, shift, nv)
+    report("patch", 3, 3, "passes")
+    return patch
 
-    # ---- cyclic polygons: around each circle, every kept tangency T followed by the points of
-    # the arc after it (one M, or the new points of an arc across removed circles)
+
+@dataclass(frozen=True, eq=False)
+class _Corners:
+    """Each face corner k = 3f + s (the circle v = faces[f, s]) in its face's own frame:
+
+    z_v     (3F,) complex  v's centre there (zl: (F, 3), the face's three centres)
+    u_next  (3F,) complex  unit direction of v's tangency with the corner's next circle
+    u_prev  (3F,) complex  the same with the previous circle
+    u_mid   (3F,) complex  the bisector, toward the minor arc's midpoint (the face angle < π)
+    angle   (3F,) float64  the face angle at v, in (0, π)
+    """
+
+    zl: np.ndarray
+    z_v: np.ndarray
+    u_next: np.ndarray
+    u_prev: np.ndarray
+    u_mid: np.ndarray
+    angle: np.ndarray
+
+
+def _corner_directions(faces: np.ndarray, pk: Packing) -> _Corners:
+    zl = pk.z[faces] + pk.face_shift  # (F,3) centres in each face's own frame
+    k = np.arange(3 * len(faces))
+    f, s = k // 3, k % 3
+    z_v = zl.ravel()
+    u_next = unit(zl[f, (s + 1) % 3] - z_v)
+    u_prev = unit(zl[f, (s + 2) % 3] - z_v)
+    u_mid = unit(u_next + u_prev)
+    return _Corners(zl, z_v, u_next, u_prev, u_mid, np.angle(u_prev / u_next))
+
+
+@dataclass(frozen=True, eq=False)
+class _Cyclic:
+    """The cyclic polygons' circles (n,), their sizes (n,) and their instances' (anchor, spoke,
+    owner, key), each (m,)."""
+
+    circles: np.ndarray
+    sizes: np.ndarray
+    anchor: np.ndarray
+    spoke: np.ndarray
+    owner: np.ndarray
+    key: np.ndarray
+
+
+def _cyclic_polygons(topo, pk: Packing, arcs: Arcs, has_polygon: np.ndarray) -> _Cyclic:
+    """Around each circle, every kept tangency T followed by the points of the arc after it
+    (one M, or the new points of an arc across removed circles)."""
+    D = len(topo.flower)
     cyc_v = np.flatnonzero(has_polygon)
     entries = _ranges(topo.flower_ptr[cyc_v], topo.degree[cyc_v])
     emit = np.where(arcs.kept[entries], 1 + arcs.count[entries], 0)
@@ -187,93 +237,120 @@ def build_patch(cx: Complex, pk: Packing, has_polygon: np.ndarray | None = None)
     dirs = arcs.tdir[e_of]
     dirs[~is_t] = arcs.dir[arc_i[~is_t]]
     key_c = np.where(is_t, e_of, D + arc_i)
-    anchor_c = pk.z[owner_c]
-    spoke_c = r[owner_c] * dirs
+    return _Cyclic(cyc_v, cyc_sizes, pk.z[owner_c], pk.radii[owner_c] * dirs, owner_c, key_c)
 
-    report("patch", 1, 3, "passes")
-    # ---- pentagons of the faces outside gadgets: (f, s) for each face and slot, 5 instances
-    pk_sel = np.flatnonzero(face_gadget[f] < 0)  # corners whose face keeps its pentagons
-    ku = pk_sel
+
+@dataclass(frozen=True, eq=False)
+class _Instances:
+    """Every instance's anchor, spoke (complex), owner and key (int64), each (N,)."""
+
+    anchor: np.ndarray
+    spoke: np.ndarray
+    owner: np.ndarray
+    key: np.ndarray
+
+
+def _instances(cyc: _Cyclic, n_p: int, gad: _GadgetFillers) -> tuple[_Instances, slice]:
+    """The instance arrays, allocated once with the cyclic polygons' and the gadget fillers'
+    rows written in: cyclic polygons, then the pentagons (n_p rows of 5, left for
+    :func:`_write_pentagons` at the returned slice), then the gadget fillers."""
+    n_c = len(cyc.key)
+    n_inst = n_c + 5 * n_p + len(gad.key)
+    inst = _Instances(
+        anchor=np.empty(n_inst, np.complex128),
+        spoke=np.empty(n_inst, np.complex128),
+        owner=np.empty(n_inst, np.int64),
+        key=np.empty(n_inst, np.int64),
+    )
+    pent = slice(n_c, n_c + 5 * n_p)
+    for name in ("anchor", "spoke", "owner", "key"):
+        out = getattr(inst, name)
+        out[:n_c], out[pent.stop :] = getattr(cyc, name), getattr(gad, name)
+    return inst, pent
+
+
+def _write_pentagons(
+    inst: _Instances, pent: slice, ku, topo, pk: Packing, c: _Corners, arcs: Arcs, key_o: int
+) -> None:
+    """The pentagon of edge u→v of face f for each corner ku = 3f + s of u (rows of 5: o,
+    M[u,f], T[u,v], T[v,u], M[v,f]), written into the instance rows ``pent``."""
+    faces, r = topo.faces, pk.radii
+    cv = faces.ravel()
+    D = len(topo.flower)
     fk, sk = ku // 3, ku % 3
     kv = 3 * fk + (sk + 1) % 3  # corners of u and v (pentagon of edge u→v in f)
     ra, rb, rc = r[faces[:, 0]], r[faces[:, 1]], r[faces[:, 2]]
+    zl = c.zl
     incentre = ((rb + rc) * zl[:, 0] + (ra + rc) * zl[:, 1] + (ra + rb) * zl[:, 2]) / (
         2 * (ra + rb + rc)
     )
     n_p = len(ku)
     eu = arcs.entry_of_corner[ku]  # u's entry toward v: T[u,v], and M[u,f] after it
     ev = arcs.entry_of_corner[kv]  # v's entry toward w: M[v,f] after it, T[v,u] next
-    # every instance's (anchor, spoke, owner, key), written in place: cyclic polygons, then
-    # the pentagons (n_p rows of 5: o, M[u,f], T[u,v], T[v,u], M[v,f]), then gadget fillers
-    n_c = len(key_c)
-    gad = _gadget_fillers(cx, pk, arcs, key_go)  # (in the plane: refused on a torus)
-    n_inst = n_c + 5 * n_p + len(gad.key)
-    anchor = np.empty(n_inst, np.complex128)
-    spoke = np.empty(n_inst, np.complex128)
-    owner = np.empty(n_inst, np.int64)
-    key = np.empty(n_inst, np.int64)
-    pent = slice(n_c, n_c + 5 * n_p)
-    for out, cyc, gd in ((anchor, anchor_c, gad.anchor), (spoke, spoke_c, gad.spoke)):
-        out[:n_c], out[pent.stop :] = cyc, gd
-    owner[:n_c], owner[pent.stop :] = owner_c, gad.owner
-    key[:n_c], key[pent.stop :] = key_c, gad.key
-    pa, ps = anchor[pent].reshape(n_p, 5), spoke[pent].reshape(n_p, 5)
-    po, pkey = owner[pent].reshape(n_p, 5), key[pent].reshape(n_p, 5)
-    pa[:, 0], pa[:, 1], pa[:, 3] = incentre[fk], z_v[ku], z_v[kv]
+    pa, ps = inst.anchor[pent].reshape(n_p, 5), inst.spoke[pent].reshape(n_p, 5)
+    po, pkey = inst.owner[pent].reshape(n_p, 5), inst.key[pent].reshape(n_p, 5)
+    pa[:, 0], pa[:, 1], pa[:, 3] = incentre[fk], c.z_v[ku], c.z_v[kv]
     pa[:, 2], pa[:, 4] = pa[:, 1], pa[:, 3]
     ps[:, 0] = 0
-    ps[:, 1], ps[:, 2] = r[cv[ku]] * u_mid[ku], r[cv[ku]] * u_next[ku]
-    ps[:, 3], ps[:, 4] = r[cv[kv]] * u_prev[kv], r[cv[kv]] * u_mid[kv]
+    ps[:, 1], ps[:, 2] = r[cv[ku]] * c.u_mid[ku], r[cv[ku]] * c.u_next[ku]
+    ps[:, 3], ps[:, 4] = r[cv[kv]] * c.u_prev[kv], r[cv[kv]] * c.u_mid[kv]
     po[:, 0], po[:, 1], po[:, 3] = -1, cv[ku], cv[kv]
     po[:, 2], po[:, 4] = po[:, 1], po[:, 3]
     pkey[:, 0], pkey[:, 1], pkey[:, 2] = key_o + fk, D + arcs.ptr[eu], eu
     pkey[:, 3], pkey[:, 4] = arcs.next_entry[ev], D + arcs.ptr[ev]
 
-    n_cyc = len(cyc_v)
-    sizes = np.concatenate([cyc_sizes, np.full(n_p, 5), gad.sizes]).astype(np.int64)
-    poly_ptr = np.concatenate([[0], np.cumsum(sizes)])
-    poly_of, nxt, prv = walks.polygon_links(poly_ptr)
-    n_keys = key_go + gad.n_o
-    report("patch", 2, 3, "passes")
-    twin = _match_twins(key, nxt, n_keys)
-    shift = np.zeros(n_inst, np.complex128)
-    if fs.any():  # a torus: an instance's offset is its face's frame (0 in the plane)
-        off = np.zeros(n_inst, np.complex128)
+
+def _twin_shifts(pk: Packing, twin, nxt, pent: slice, ku, faces) -> np.ndarray:
+    """(N,) complex: what carries each edge's twin's coordinates into its own frame. Zero in
+    the plane; on a torus an instance's offset is its face's frame (a pentagon's corner
+    instances carry their corner's face_shift)."""
+    shift = np.zeros(len(twin), np.complex128)
+    fs = pk.face_shift.ravel()
+    if fs.any():
+        n_p = len(ku)
+        kv = 3 * (ku // 3) + (ku % 3 + 1) % 3
+        off = np.zeros(len(twin), np.complex128)
         po_ = off[pent].reshape(n_p, 5)
         po_[:, 1], po_[:, 3] = fs[ku], fs[kv]
         po_[:, 2], po_[:, 4] = po_[:, 1], po_[:, 3]
         has = twin >= 0
         shift[has] = off[has] - off[nxt[twin[has]]]  # twin's coordinates + shift = ours
+    return shift
 
-    n_gad = len(gad.sizes)
+
+def _record(
+    pk, cyc: _Cyclic, ku, gad, inst: _Instances, poly_ptr, poly_of, nxt, prv, twin, shift, nv
+) -> Patch:
+    """The :class:`Patch` of the polygons in instance order: cyclic, pentagons, gadgets'."""
+    cyc_v, n_p, n_gad = cyc.circles, len(ku), len(gad.sizes)
+    n_cyc = len(cyc_v)
     kind = np.concatenate(
         [np.full(n_cyc, CYCLIC, np.int8), np.full(n_p, PENTAGON, np.int8), gad.kind]
     )
-    extra_inst = gad.extra_inst + n_c + 5 * n_p  # gadget fillers come last
-    patch = Patch(
+    fk = ku // 3
+    extra_inst = gad.extra_inst + len(cyc.key) + 5 * n_p  # gadget fillers come last
+    return Patch(
         poly_ptr=_seal(poly_ptr, np.int64),
         kind=_seal(kind),
         vertex=_seal(np.concatenate([cyc_v, np.full(n_p + n_gad, -1)]), np.int64),
         face=_seal(np.concatenate([np.full(n_cyc, -1), fk, np.full(n_gad, -1)]), np.int64),
         gadget=_seal(np.concatenate([np.full(n_cyc + n_p, -1), gad.gadget]), np.int64),
-        anchor=_seal(anchor),
-        spoke=_seal(spoke),
-        owner=_seal(owner),
+        anchor=_seal(inst.anchor),
+        spoke=_seal(inst.spoke),
+        owner=_seal(inst.owner),
         extra_inst=_seal(extra_inst, np.int64),
         extra_owner=frozen(gad.extra_owner, np.int64),
         extra_spoke=frozen(gad.extra_spoke, np.complex128),
-        key=_seal(key, np.int64),
+        key=_seal(inst.key, np.int64),
         poly_of=_seal(poly_of, np.int64),
         nxt=_seal(nxt, np.int64),
         prv=_seal(prv, np.int64),
         twin=_seal(twin),
         twin_shift=_seal(shift),
         centre=_seal(np.concatenate([pk.z[cyc_v], np.full(n_p + n_gad, np.nan + 0j)])),
-        radius=_seal(np.concatenate([r[cyc_v], np.full(n_p + n_gad, np.nan)])),
+        radius=_seal(np.concatenate([pk.radii[cyc_v], np.full(n_p + n_gad, np.nan)])),
         cyclic_of_vertex=_seal(_index_of(cyc_v, nv)),
     )
-    report("patch", 3, 3, "passes")
-    return patch
 
 
 def _seal(a, dtype=None) -> np.ndarray:
@@ -328,63 +405,104 @@ def _gadget_fillers(cx: Complex, pk: Packing, arcs: Arcs, key_go: int) -> _Gadge
     lay = cx.layout
     S = 0 if lay is None else len(lay.square_ring)
     B = 0 if lay is None else len(lay.bowtie_roles)
-    ent = topo.flower_entry
-    kinds, entries, js, sizes, gadget, poly_kind = [], [], [], [], [], []
-    o_arc = []  # per block of o's: (m,) arrays of the (entry, j) arc points each o averages
+    blocks = []
     if S:
-        ring = lay.square_ring
-        X, Y = ring, np.roll(ring, -1, 1)
-        e_xy = ent(X.ravel(), Y.ravel()).reshape(S, 4)
-        e_yx = ent(Y.ravel(), X.ravel()).reshape(S, 4)
-        e_yz = np.roll(e_xy, -1, 1)
-        o = np.repeat(np.arange(S)[:, None], 4, 1)
-        z0 = np.zeros((S, 4), np.int64)
-        kinds.append(np.broadcast_to([_O, _ARC, _T, _T, _ARC], (S, 4, 5)).reshape(-1))
-        entries.append(np.stack([z0 - 1, e_xy, e_xy, e_yx, e_yz], 2).reshape(-1))
-        js.append(np.stack([o, z0, z0, z0, z0], 2).reshape(-1))
-        sizes.append(np.full(4 * S, 5))
-        gadget.append(np.repeat(np.arange(S), 4))
-        poly_kind.append(np.full(4 * S, PENTAGON))
-        o_arc.append((e_xy, np.zeros_like(e_xy)))
+        blocks.append(_square_specs(lay.square_ring, topo.flower_entry))
     if B:
-        a, b, c, d, e, f = lay.bowtie_roles.T
-        cd, dc, de, ed = ent(c, d), ent(d, c), ent(d, e), ent(e, d)
-        ef, fe, fc, cf = ent(e, f), ent(f, e), ent(f, c), ent(c, f)
-        o1, o2 = S + 2 * np.arange(B), S + 2 * np.arange(B) + 1
-        # (kind, entry, j) of o, i, j, j', k, ℓ, ℓ', o' and the tangencies
-        O1, O2 = (_O, -1, o1), (_O, -1, o2)
-        i_, k_ = (_ARC, cd, 0), (_ARC, ef, 0)
-        jp, j_ = (_ARC, de, 0), (_ARC, de, 1)
-        l_, lp = (_ARC, fc, 0), (_ARC, fc, 1)
-        tangency = dict(cd=cd, dc=dc, de=de, ed=ed, ef=ef, fe=fe, fc=fc, cf=cf)
-        T = {n: (_T, v, 0) for n, v in tangency.items()}
-        polys = [
-            (PENTAGON, [O1, i_, T["cd"], T["dc"], j_]),
-            (PENTAGON, [O1, l_, T["fc"], T["cf"], i_]),
-            (PENTAGON, [O2, jp, T["de"], T["ed"], k_]),
-            (PENTAGON, [O2, k_, T["ef"], T["fe"], lp]),
-            (HEXAGON, [O1, j_, jp, O2, lp, l_]),
-        ]
-        verts = [v for _, vs in polys for v in vs]  # 26 specs per bowtie
-        col = lambda t: np.stack([np.broadcast_to(v[t], (B,)) for v in verts], 1)  # noqa: E731
-        kinds.append(col(0).reshape(-1))
-        entries.append(col(1).reshape(-1))
-        js.append(col(2).reshape(-1))
-        sizes.append(np.tile([len(vs) for _, vs in polys], B))
-        gadget.append(np.repeat(S + np.arange(B), len(polys)))
-        poly_kind.append(np.tile([k for k, _ in polys], B))
-        # o's (o1, o2 interleaved, as numbered): o = mean(i, j, ℓ), o' = mean(j', k, ℓ')
-        ent3 = np.stack([np.stack([cd, de, fc], 1), np.stack([de, ef, fc], 1)], 1)
-        j3 = np.broadcast_to(np.array([[0, 1, 0], [0, 0, 1]]), (B, 2, 3))
-        o_arc.append((ent3.reshape(2 * B, 3), j3.reshape(2 * B, 3)))
-    n_o = S + 2 * B
-    if not n_o:
+        blocks.append(_bowtie_specs(lay.bowtie_roles, topo.flower_entry, S))
+    if not blocks:
         z = np.zeros(0, np.int64)
         zc = np.zeros(0, np.complex128)
         return _GadgetFillers(z, np.zeros(0, np.int8), z, z, zc, zc, z, z, z, zc, 0)
-    kind = np.concatenate(kinds)
-    e_ = np.concatenate(entries)
-    j_all = np.concatenate(js)
+    return _fillers_of(blocks, topo, pk, arcs, key_go)
+
+
+@dataclass(frozen=True, eq=False)
+class _Specs:
+    """One kind of gadget's fillers as vertex specs (see :func:`_gadget_fillers`).
+
+    kind, entry, j (n,)     each filler vertex's spec, polygon after polygon
+    sizes, gadget, poly_kind (g,)   each filler's vertex count, gadget and kind
+    o_entry, o_j (m, k)     the (entry, j) of the k arc points each of the block's m o's averages
+    """
+
+    kind: np.ndarray
+    entry: np.ndarray
+    j: np.ndarray
+    sizes: np.ndarray
+    gadget: np.ndarray
+    poly_kind: np.ndarray
+    o_entry: np.ndarray
+    o_j: np.ndarray
+
+
+def _square_specs(ring: np.ndarray, ent) -> _Specs:
+    """The four pentagons of each square gadget, ``ring`` (S, 4) its neighbours in order."""
+    S = len(ring)
+    X, Y = ring, np.roll(ring, -1, 1)
+    e_xy = ent(X.ravel(), Y.ravel()).reshape(S, 4)
+    e_yx = ent(Y.ravel(), X.ravel()).reshape(S, 4)
+    e_yz = np.roll(e_xy, -1, 1)
+    o = np.repeat(np.arange(S)[:, None], 4, 1)
+    z0 = np.zeros((S, 4), np.int64)
+    return _Specs(
+        kind=np.broadcast_to([_O, _ARC, _T, _T, _ARC], (S, 4, 5)).reshape(-1),
+        entry=np.stack([z0 - 1, e_xy, e_xy, e_yx, e_yz], 2).reshape(-1),
+        j=np.stack([o, z0, z0, z0, z0], 2).reshape(-1),
+        sizes=np.full(4 * S, 5),
+        gadget=np.repeat(np.arange(S), 4),
+        poly_kind=np.full(4 * S, PENTAGON),
+        o_entry=e_xy,
+        o_j=np.zeros_like(e_xy),
+    )
+
+
+def _bowtie_specs(roles: np.ndarray, ent, S: int) -> _Specs:
+    """The four pentagons and the barrel hexagon of each bowtie, ``roles`` (B, 6) its
+    a, b, c, d, e, f; its o's are numbered after the S squares'."""
+    B = len(roles)
+    a, b, c, d, e, f = roles.T
+    cd, dc, de, ed = ent(c, d), ent(d, c), ent(d, e), ent(e, d)
+    ef, fe, fc, cf = ent(e, f), ent(f, e), ent(f, c), ent(c, f)
+    o1, o2 = S + 2 * np.arange(B), S + 2 * np.arange(B) + 1
+    # (kind, entry, j) of o, i, j, j', k, ℓ, ℓ', o' and the tangencies
+    O1, O2 = (_O, -1, o1), (_O, -1, o2)
+    i_, k_ = (_ARC, cd, 0), (_ARC, ef, 0)
+    jp, j_ = (_ARC, de, 0), (_ARC, de, 1)
+    l_, lp = (_ARC, fc, 0), (_ARC, fc, 1)
+    tangency = dict(cd=cd, dc=dc, de=de, ed=ed, ef=ef, fe=fe, fc=fc, cf=cf)
+    T = {n: (_T, v, 0) for n, v in tangency.items()}
+    polys = [
+        (PENTAGON, [O1, i_, T["cd"], T["dc"], j_]),
+        (PENTAGON, [O1, l_, T["fc"], T["cf"], i_]),
+        (PENTAGON, [O2, jp, T["de"], T["ed"], k_]),
+        (PENTAGON, [O2, k_, T["ef"], T["fe"], lp]),
+        (HEXAGON, [O1, j_, jp, O2, lp, l_]),
+    ]
+    verts = [v for _, vs in polys for v in vs]  # 26 specs per bowtie
+    col = lambda t: np.stack([np.broadcast_to(v[t], (B,)) for v in verts], 1)  # noqa: E731
+    # o's (o1, o2 interleaved, as numbered): o = mean(i, j, ℓ), o' = mean(j', k, ℓ')
+    ent3 = np.stack([np.stack([cd, de, fc], 1), np.stack([de, ef, fc], 1)], 1)
+    j3 = np.broadcast_to(np.array([[0, 1, 0], [0, 0, 1]]), (B, 2, 3))
+    return _Specs(
+        kind=col(0).reshape(-1),
+        entry=col(1).reshape(-1),
+        j=col(2).reshape(-1),
+        sizes=np.tile([len(vs) for _, vs in polys], B),
+        gadget=np.repeat(S + np.arange(B), len(polys)),
+        poly_kind=np.tile([k for k, _ in polys], B),
+        o_entry=ent3.reshape(2 * B, 3),
+        o_j=j3.reshape(2 * B, 3),
+    )
+
+
+def _fillers_of(blocks: list[_Specs], topo, pk: Packing, arcs: Arcs, key_go: int):
+    """The gadget fillers' instances from their specs: a tangency or an arc point is its
+    circle's centre plus τ·r·direction; an o has the mean of its arc points' centres as its
+    anchor and one τ term per arc point (extra terms)."""
+    kind = np.concatenate([b.kind for b in blocks])
+    e_ = np.concatenate([b.entry for b in blocks])
+    j_all = np.concatenate([b.j for b in blocks])
     D = len(topo.flower)
     r, z = pk.radii, pk.z
     own_e = topo.flower_owner
@@ -395,9 +513,10 @@ def _gadget_fillers(cx: Complex, pk: Packing, arcs: Arcs, key_go: int) -> _Gadge
     dirs = np.where(kind == _T, arcs.tdir[e0], arcs.dir[np.minimum(arc_at, len(arcs.dir) - 1)])
     key = np.where(kind == _T, e_, D + arc_at)
     key = np.where(is_o, key_go + j_all, key)
-    # the o's, numbered as o_arc lists them: each is the mean of m arc points (m = 4 for a
+    # the o's, numbered as the blocks list them: each is the mean of m arc points (m = 4 for a
     # square, 3 for a bowtie), so its anchor is the mean of their centres and it has one τ term
     # per arc point, spoke / m
+    o_arc = [(b.o_entry, b.o_j) for b in blocks]
     o_anchor = np.concatenate([z[own_e[oe]].mean(axis=1) for oe, _ in o_arc])
     o_m = np.concatenate([np.full(len(oe), oe.shape[1]) for oe, _ in o_arc])
     o_ptr = np.concatenate([[0], np.cumsum(o_m)])
@@ -414,9 +533,9 @@ def _gadget_fillers(cx: Complex, pk: Packing, arcs: Arcs, key_go: int) -> _Gadge
     xi = np.repeat(oi, count)
     t_idx = _ranges(o_ptr[which], count)
     return _GadgetFillers(
-        sizes=np.concatenate(sizes).astype(np.int64),
-        kind=np.concatenate(poly_kind).astype(np.int8),
-        gadget=np.concatenate(gadget).astype(np.int64),
+        sizes=np.concatenate([b.sizes for b in blocks]).astype(np.int64),
+        kind=np.concatenate([b.poly_kind for b in blocks]).astype(np.int8),
+        gadget=np.concatenate([b.gadget for b in blocks]).astype(np.int64),
         key=key.astype(np.int64),
         anchor=anchor,
         spoke=spoke,
@@ -424,7 +543,7 @@ def _gadget_fillers(cx: Complex, pk: Packing, arcs: Arcs, key_go: int) -> _Gadge
         extra_inst=xi.astype(np.int64),
         extra_owner=t_own[t_idx].astype(np.int64),
         extra_spoke=t_spoke[t_idx],
-        n_o=n_o,
+        n_o=len(o_m),
     )
 
 

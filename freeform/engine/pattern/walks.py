@@ -133,22 +133,10 @@ def strand_tables(a, b, d, ptr_seg, ptr, open_):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
-    """Faces of the planar graph of segments a[s]→b[s] (half-edge 2s runs a→b, 2s+1 back).
-
-    Around each vertex the out-going half-edges are sorted counter-clockwise by angle (counting
-    sort by vertex, then insertion sort: vertices have a handful of edges); the face left of h
-    continues with the first half-edge clockwise after twin(h) at h's end. Faces are the cycles
-    of that successor, numbered in order of their lowest half-edge and listed from it. While
-    walking, each vertex is unwrapped across frames (``framed``, a torus: segment s sees its
-    ends at pts + off_a[s], pts + off_b[s], and the frame moves by the difference of two
-    half-edges' offsets at their shared vertex) and the face's signed area is summed
-    (shoelace); faces of area <= 0 (the outer face of each component) are dropped.
-
-    Returns (face_of, nf, keep_ptr, ids, shift, kept): the face of each half-edge, the number
-    of faces, then for the kept faces only: CSR offsets, vertex ids, their shifts, and the
-    index of each kept face among all faces.
-    """
+def _clockwise_after(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
+    """(2n,) int32: for each half-edge h of :func:`trace_faces`, the half-edge next clockwise
+    around h's origin. The out-going half-edges of each vertex are sorted counter-clockwise by
+    angle (counting sort by vertex, then insertion sort: vertices have a handful of edges)."""
     n = len(a)
     m = 2 * n
     nv = 0
@@ -188,6 +176,29 @@ def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
             ring[q + 1] = x
         for p in range(lo, hi):  # clockwise neighbour: the previous one counter-clockwise
             cw[ring[p]] = ring[p - 1] if p > lo else ring[hi - 1]
+    return cw
+
+
+@njit(cache=True)
+def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
+    """Faces of the planar graph of segments a[s]→b[s] (half-edge 2s runs a→b, 2s+1 back).
+
+    Around each vertex the out-going half-edges are sorted counter-clockwise by angle
+    (:func:`_clockwise_after`); the face left of h continues with the first half-edge
+    clockwise after twin(h) at h's end. Faces are the cycles of that successor, numbered in
+    order of their lowest half-edge and listed from it. While walking, each vertex is unwrapped
+    across frames (``framed``, a torus: segment s sees its ends at pts + off_a[s],
+    pts + off_b[s], and the frame moves by the difference of two half-edges' offsets at their
+    shared vertex) and the face's signed area is summed (shoelace); faces of area <= 0 (the
+    outer face of each component) are dropped.
+
+    Returns (face_of, nf, keep_ptr, ids, shift, kept): the face of each half-edge, the number
+    of faces, then for the kept faces only: CSR offsets, vertex ids, their shifts, and the
+    index of each kept face among all faces.
+    """
+    # one compiled walk over every face (its state: the frame, the area, what was written)
+    m = 2 * len(a)
+    cw = _clockwise_after(a, b, off_a, off_b, pts, framed)
     face_of = np.full(m, -1, np.int64)
     ids = np.empty(m, np.int64)
     shift = np.zeros(m, np.complex128)

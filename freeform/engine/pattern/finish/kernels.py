@@ -115,6 +115,17 @@ def join_at_tips(src, starts, rings, over_v, under_v, n_vertices):
     """Pieces of two strands that both end at one crossing become one piece turning there
     (:func:`.finish._join_at_tips`): crossings in order, each end joined once. Returns
     ``(src, starts, rings, joined)`` with ``joined`` the over strand's vertex of each joint."""
+    link, joined = _tip_links(src, starts, rings, over_v, under_v, n_vertices)
+    if len(joined) == 0:
+        return src, starts, rings, joined
+    out, out_starts, out_rings = _chain_pieces(src, starts, rings, link)
+    return out, out_starts, out_rings, joined
+
+
+@njit(cache=True)
+def _tip_links(src, starts, rings, over_v, under_v, n_vertices):
+    """link (P, 2, 2): for each open piece's end (0 its start, 1 its end) the (piece, end) it
+    is joined to at a crossing where both end, or -1; and the over vertex of each joint."""
     npc = len(rings)
     end_piece = np.full(n_vertices, -1, np.int64)
     end_side = np.zeros(n_vertices, np.int64)
@@ -139,8 +150,14 @@ def join_at_tips(src, starts, rings, over_v, under_v, n_vertices):
         link[pu, su, 0], link[pu, su, 1] = po, so
         joined[nj] = vo
         nj += 1
-    if nj == 0:
-        return src, starts, rings, joined[:0]
+    return link, joined[:nj]
+
+
+@njit(cache=True)
+def _chain_pieces(src, starts, rings, link):
+    """The pieces joined along ``link``: chains from a free end first, then the loops (a ring
+    stays as it is). Returns (vertices, CSR offsets, closed) of the joined pieces."""
+    npc = len(rings)
     done = np.zeros(npc, np.bool_)
     out = np.empty(len(src), np.int64)
     out_starts = np.zeros(npc + 1, np.int64)
@@ -174,7 +191,7 @@ def join_at_tips(src, starts, rings, over_v, under_v, n_vertices):
         out_rings[no] = ring
         no += 1
         out_starts[no] = nv
-    return out[:nv], out_starts[: no + 1], out_rings[:no], joined[:nj]
+    return out[:nv], out_starts[: no + 1], out_rings[:no]
 
 
 __all__ = ["join_at_tips", "split_pieces"]
