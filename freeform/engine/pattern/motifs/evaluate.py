@@ -84,64 +84,16 @@ def evaluate(
     per chunk of polygons.
     """
     S, Q = mt.n_star, mt.n_fill
-    per_circle = np.ndim(tau) != 0
+    rows = _Rows(mt, tau, cache)
     pts = np.empty(3 * S + 2 * Q, np.complex128)
-    if per_circle or cache is None:
-        lv = linear_values(mt, tau, cache)
-        rows = lambda a, b: lv[a:b]  # noqa: E731
-        rows_into = lambda a, b, out: np.copyto(out, lv[a:b])  # noqa: E731
-    else:
-        rows = lambda a, b: cache.a[a:b] + tau * cache.b[a:b]  # noqa: E731
-
-        def rows_into(a, b, out):  # straight into the point table: no temporary, no copy
-            np.multiply(cache.b[a:b], tau, out=out)
-            out += cache.a[a:b]
-
-    star_ok = np.empty(S, bool)
-    apex_ok = np.empty(Q, bool)
-    ratio = alpha(theta, mt.star_sizes)[mt.star_size_index]
-    if alpha_circle is not None:  # tuned stars: their own inner circle, whatever θ is
-        own = np.asarray(alpha_circle)[mt.star_owner]
-        ratio = np.where(np.isnan(own), ratio, own)
-    ratio = ratio * mt.star_rcos
-    if per_circle:
-        ratio = ratio * np.asarray(tau)[mt.star_owner]
-    else:
-        ratio = ratio * tau
-    for c in mt.star_chunks:
-        lo, hi = c.lo, c.hi
-        sm = pts[lo:hi]
-        rows_into(lo, hi, sm)
-        x, y, star_ok[lo:hi] = _star(
-            c,
-            sm,
-            rows(S + lo, S + hi),
-            rows(2 * S + lo, 2 * S + hi),
-            mt.star_c[lo:hi],
-            ratio[lo:hi],
-        )
-        pts[S + lo : S + hi], pts[2 * S + lo : 2 * S + hi] = x, y
-    sm_all, x_all = pts[:S], pts[S : 2 * S]
-    rot = np.exp(1j * theta)
-    base = 3 * S
+    star_ok = _stars(mt, rows, _inner_radii(mt, tau, theta, alpha_circle), pts)
     xc = mt.x
-    if per_circle or cache is None:
-        pick = lambda i: lv[i]  # noqa: E731
-    else:
-        pick = lambda i: cache.a[i] + tau * cache.b[i]  # noqa: E731
     # the barrels' crossings first: a pentagon's ray may need an X from another chunk
-    cx_, x_ok = x_crossings(pick(xc.rows)) if len(xc.poly) else (None, None)
-    for c in mt.fill_chunks:
-        lo, hi = c.lo, c.hi
-        fm = pts[base + lo : base + hi]
-        rows_into(base + lo, base + hi, fm)
-        ft = rows(base + Q + lo, base + Q + hi)
-        corner = functools.partial(rows, base + 2 * Q + lo, base + 2 * Q + hi)
-        apex, apex_ok[lo:hi] = _apex(c, fm, ft, corner, sm_all, x_all, rot, cx_, x_ok)
-        pts[base + Q + lo : base + Q + hi] = apex
+    cx_, x_ok = x_crossings(rows.pick(xc.rows)) if len(xc.poly) else (None, None)
+    apex_ok = _fillers(mt, rows, theta, pts, cx_, x_ok)
     mismatch = 0
     if len(xc.near_poly):  # barrels whose X/PIC choice these parameters would make differently
-        mismatch = int((x_overlap(pick(xc.near_rows), theta) != xc.near_x).sum())
+        mismatch = int((x_overlap(rows.pick(xc.near_rows), theta) != xc.near_x).sum())
     return MotifGeometry(
         points=pts,
         seg_index=mt.seg,
@@ -150,6 +102,91 @@ def evaluate(
         **broken_counts(mt, apex_ok, star_ok),
         x_mismatch=mismatch,
     )
+
+
+class _Rows:
+    """The linear rows (:func:`linear_values`) for one τ: ``get(a, b)`` rows a..b as a new
+    array, ``into(a, b, out)`` the same written into ``out``, ``pick(i)`` the rows at indices.
+    For one global τ with a cache each is A + τ·B of the rows it needs, else every row is
+    evaluated once up front."""
+
+    __slots__ = ("a", "b", "tau", "lv")
+
+    def __init__(self, mt: Motifs, tau, cache: LinearCache | None):
+        per_circle = np.ndim(tau) != 0
+        self.lv = linear_values(mt, tau, cache) if per_circle or cache is None else None
+        if self.lv is None:
+            self.a, self.b, self.tau = cache.a, cache.b, tau
+
+    def get(self, a: int, b: int) -> np.ndarray:
+        if self.lv is not None:
+            return self.lv[a:b]
+        return self.a[a:b] + self.tau * self.b[a:b]
+
+    def into(self, a: int, b: int, out: np.ndarray) -> None:
+        if self.lv is not None:
+            np.copyto(out, self.lv[a:b])
+        else:  # straight into the point table: no temporary, no copy
+            np.multiply(self.b[a:b], self.tau, out=out)
+            out += self.a[a:b]
+
+    def pick(self, i: np.ndarray) -> np.ndarray:
+        if self.lv is not None:
+            return self.lv[i]
+        return self.a[i] + self.tau * self.b[i]
+
+
+def _inner_radii(mt: Motifs, tau, theta: float, alpha_circle) -> np.ndarray:
+    """(S,) the radius α·τ·r·cos(π/n) of each star edge's inner circle (paper §4.4), with a
+    tuned star's own α where ``alpha_circle`` gives one."""
+    ratio = alpha(theta, mt.star_sizes)[mt.star_size_index]
+    if alpha_circle is not None:  # tuned stars: their own inner circle, whatever θ is
+        own = np.asarray(alpha_circle)[mt.star_owner]
+        ratio = np.where(np.isnan(own), ratio, own)
+    ratio = ratio * mt.star_rcos
+    if np.ndim(tau) != 0:
+        return ratio * np.asarray(tau)[mt.star_owner]
+    return ratio * tau
+
+
+def _stars(mt: Motifs, rows: _Rows, rho: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """The star midpoints, points and crossings (pts[:3S]) chunk by chunk; (S,) whether each
+    star point exists."""
+    S = mt.n_star
+    star_ok = np.empty(S, bool)
+    for c in mt.star_chunks:
+        lo, hi = c.lo, c.hi
+        sm = pts[lo:hi]
+        rows.into(lo, hi, sm)
+        x, y, star_ok[lo:hi] = _star(
+            c,
+            sm,
+            rows.get(S + lo, S + hi),
+            rows.get(2 * S + lo, 2 * S + hi),
+            mt.star_c[lo:hi],
+            rho[lo:hi],
+        )
+        pts[S + lo : S + hi], pts[2 * S + lo : 2 * S + hi] = x, y
+    return star_ok
+
+
+def _fillers(mt: Motifs, rows: _Rows, theta: float, pts, cx_, x_ok) -> np.ndarray:
+    """The filler midpoints and apexes (pts[3S:]) chunk by chunk, from the stars already in
+    ``pts``; (Q,) whether each apex is the rays' own (not a fallback)."""
+    S, Q = mt.n_star, mt.n_fill
+    apex_ok = np.empty(Q, bool)
+    sm_all, x_all = pts[:S], pts[S : 2 * S]
+    rot = np.exp(1j * theta)
+    base = 3 * S
+    for c in mt.fill_chunks:
+        lo, hi = c.lo, c.hi
+        fm = pts[base + lo : base + hi]
+        rows.into(base + lo, base + hi, fm)
+        ft = rows.get(base + Q + lo, base + Q + hi)
+        corner = functools.partial(rows.get, base + 2 * Q + lo, base + 2 * Q + hi)
+        apex, apex_ok[lo:hi] = _apex(c, fm, ft, corner, sm_all, x_all, rot, cx_, x_ok)
+        pts[base + Q + lo : base + Q + hi] = apex
+    return apex_ok
 
 
 def broken_counts(mt: Motifs, apex_ok: np.ndarray, star_ok: np.ndarray) -> dict[str, int]:
@@ -208,13 +245,51 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
     the crossing itself, valid where ``x_ok``.
     """
     corner = functools.cache(corner)  # the end vertices, computed at most once per chunk
+    dplus, dminus = _rays(c, fm, ft, sm, x, rot, cx_)
+    m2, d2 = fm[c.nxt], dminus[c.nxt]
+    # the ear fallback, the centroid of the corner's triangle (computed at most once)
+    ear = functools.cache(lambda: (fm + m2 + corner()) * (1.0 / 3.0))
+    raw, s, u, ok = _meet(fm, m2, dplus, d2)
+    _hold_to_kernel(c, ft, raw, ok, corner)
+    if len(c.xa):  # the X's crossing, exactly (both of the barrel's apexes share it)
+        raw[c.xa] = cx_[c.xa_h]
+        ok[c.xa] = True
+    apex = raw if ok.all() else np.where(ok, raw, ear())
+    sound = _barrel_sound(c, ok, fm, raw, m2) if len(c.xb_o) else None
+    met = ok.copy()
+    ok &= _star_shaped(c, apex, fm, m2)
+    if not ok.all() and (met & ~ok).any():
+        # the sector rule is sufficient, not necessary: most fillers it rejects (irregular
+        # ones, large θ, small τ) have a motif that stays inside and never crosses itself.
+        # Judge those exactly before falling back, so that their strands stay straight
+        ok = _rescue(c, met, ok, np.where(met, raw, ear()), fm, m2, ft, corner)
+    if sound is not None:
+        ok[c.xb_o] = ok[c.xb_p] = sound
+    if ok.all():
+        out = apex
+    else:
+        # what still falls back: move the apex along one of its two rays instead (the star's
+        # continued line first), so that one of the two strands stays straight
+        out = _along(c, ok, np.where(ok, apex, ear()), fm, m2, dplus, d2, s, u, ft, corner)
+    if len(c.xa):
+        # not judged by the sector rule: the crossing sits in the barrel's middle, often at the
+        # mean of its apexes; it is sound when it lies inside both of its lines' segments
+        out[c.xa] = cx_[c.xa_h]
+        ok[c.xa] = x_ok[c.xa_h]
+    return out, ok
+
+
+def _rays(c: FillChunk, fm, ft, sm, x, rot, cx_):
+    """(dplus, dminus): each filler edge's two ray directions from its midpoint, toward its
+    end and toward its start. Against another filler both make θ with the edge; against a
+    star they continue the star's lines through the shared midpoint (the star's segment
+    toward its edge's end pairs with our ray toward our edge's end: the edge runs the other
+    way over there); along a perfect X they point at (or away from) its crossing."""
     dplus = np.empty_like(fm)
     dminus = np.empty_like(fm)
     t = ft[c.theta]
     dplus[c.theta] = t * rot
     dminus[c.theta] = t * -np.conj(rot)
-    # continue the star lines through the shared midpoint: the star's segment toward its edge's
-    # end pairs with our ray toward our edge's end (the edge runs the other way over there)
     m = sm[c.twin]
     dplus[c.star] = m - x[c.twin_next]
     dminus[c.star] = m - x[c.twin_prev]
@@ -224,20 +299,29 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
     if len(c.xr_minus):
         v = cx_[c.xr_minus_h] - fm[c.xr_minus]
         dminus[c.xr_minus] = np.where(c.xr_minus_away, -v, v)
-    m2, d2 = fm[c.nxt], dminus[c.nxt]
+    return dplus, dminus
+
+
+def _meet(fm, m2, dplus, d2):
+    """Where each edge's ray toward its end (from fm along dplus) meets the next edge's ray
+    toward its start (from m2 along d2): (apex, s, u, ok), the apex fm + s·dplus = m2 + u·d2
+    and ok where both rays run forward to it (false for parallel rays, nan)."""
     den = cross(dplus, d2)
     rel = m2 - fm
     with np.errstate(divide="ignore", invalid="ignore"):
         s = cross(rel, d2) / den
         u = cross(rel, dplus) / den
     apex = fm + s * dplus
-    ok = (s > 0) & (u > 0)  # false for nan (parallel rays) too
-    # Containment. Ahead of both rays, the apex is inside the lines of its own two edges. In a
-    # convex filler that is enough once the apex is also in the sector of its two midpoints
-    # seen from a point inside (the star-shaped test below, with its centre checked to be
-    # inside the midpoints' polygon): within that sector the boundary is those two edges. A
-    # non-convex filler (rare; tested every frame) is held to every other edge line as well:
-    # inside them all the apex is in the kernel, visible from the whole boundary.
+    return apex, s, u, (s > 0) & (u > 0)
+
+
+def _hold_to_kernel(c: FillChunk, ft, apex, ok, corner) -> None:
+    """Containment, in ``ok``. Ahead of both rays, the apex is inside the lines of its own two
+    edges. In a convex filler that is enough once the apex is also in the sector of its two
+    midpoints seen from a point inside (:func:`_star_shaped`, with its centre checked to be
+    inside the midpoints' polygon): within that sector the boundary is those two edges. A
+    non-convex filler (rare; tested every frame) is held to every other edge line as well:
+    inside them all the apex is in the kernel, visible from the whole boundary."""
     turn = cross(ft, ft[c.nxt])
     concave = _per_filler_any(c, turn <= 0)
     if concave.any():
@@ -247,55 +331,27 @@ def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
         for j in c.kernel:
             jr = j[rows]
             ok[rows] &= cross(ft[jr], apex[rows]) > k_line[jr]
-    if len(c.xa):  # the X's crossing, exactly (both of the barrel's apexes share it)
-        apex[c.xa] = cx_[c.xa_h]
-        ok[c.xa] = True
-    # No self-crossing: the motif m_0 p_0 m_1 p_1 ... must be star-shaped about the mean of its
-    # apexes, each apex inside the angular sector of its two midpoints. Then no two of the
-    # filler's segments can cross (irregular fillers and large θ otherwise let a ray pass its
-    # partner's neighbour first). The ear fallback lies in its sector, so replacing a corner
-    # keeps the others valid.
-    raw, ear = apex, None
-    if not ok.all():
-        ear = (fm + m2 + corner()) * (1.0 / 3.0)
-        apex = np.where(ok, apex, ear)
+
+
+def _barrel_sound(c: FillChunk, ok, fm, raw, m2) -> np.ndarray:
+    """A barrel drawn with PIC: its apexes near o and o' approach the middle as it thins, where
+    the sector rule would reject them before anything overlaps; they are judged instead by the
+    rule that chooses the X (x_overlap): both must be sound and their V's apart."""
+    o_, p_ = c.xb_o, c.xb_p
+    sound = ok[o_] & ok[p_]
+    return sound & ~vs_meet(fm[o_], raw[o_], m2[o_], fm[p_], raw[p_], m2[p_])
+
+
+def _star_shaped(c: FillChunk, apex, fm, m2) -> np.ndarray:
+    """No self-crossing: the motif m_0 p_0 m_1 p_1 ... must be star-shaped about the mean of its
+    apexes, each apex inside the angular sector of its two midpoints. Then no two of the
+    filler's segments can cross (irregular fillers and large θ otherwise let a ray pass its
+    partner's neighbour first). The ear fallback lies in its sector, so replacing a corner
+    keeps the others valid. (E,) bool."""
     centre = _per_filler_mean(c, apex)
     pa, pm, pn = apex - centre, fm - centre, m2 - centre
-    if len(c.xb_o):
-        # A barrel drawn with PIC: its apexes near o and o' approach the middle as it thins,
-        # where the sector rule would reject them before anything overlaps; they are judged
-        # instead by the rule that chooses the X (x_overlap): both must be sound and their V's
-        # apart
-        o_, p_ = c.xb_o, c.xb_p
-        sound = ok[o_] & ok[p_]
-        sound &= ~vs_meet(fm[o_], raw[o_], m2[o_], fm[p_], raw[p_], m2[p_])
     outside = _per_filler_any(c, cross(pm, pn) <= 0)  # the centre is outside the midpoints
-    met = ok.copy()
-    ok &= (cross(pm, pa) > 0) & (cross(pa, pn) > 0) & ~_per_edge(c, outside)
-    if not ok.all() and (met & ~ok).any():
-        # the sector rule is sufficient, not necessary: most fillers it rejects (irregular
-        # ones, large θ, small τ) have a motif that stays inside and never crosses itself.
-        # Judge those exactly before falling back, so that their strands stay straight
-        if ear is None:
-            ear = (fm + m2 + corner()) * (1.0 / 3.0)
-        ok = _rescue(c, met, ok, np.where(met, raw, ear), fm, m2, ft, corner)
-    if len(c.xb_o):
-        ok[o_] = ok[p_] = sound
-    if ok.all():
-        out = apex
-    else:
-        if ear is None:
-            ear = (fm + m2 + corner()) * (1.0 / 3.0)
-        out = np.where(ok, apex, ear)
-        # what still falls back: move the apex along one of its two rays instead (the star's
-        # continued line first), so that one of the two strands stays straight
-        out = _along(c, ok, out, fm, m2, dplus, d2, s, u, ft, corner)
-    if len(c.xa):
-        # not judged by the sector rule: the crossing sits in the barrel's middle, often at the
-        # mean of its apexes; it is sound when it lies inside both of its lines' segments
-        out[c.xa] = cx_[c.xa_h]
-        ok[c.xa] = x_ok[c.xa_h]
-    return out, ok
+    return (cross(pm, pa) > 0) & (cross(pa, pn) > 0) & ~_per_edge(c, outside)
 
 
 #: relative tolerance of the exact crossing test: segments closer to touching than this (as a
