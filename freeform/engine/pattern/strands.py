@@ -104,24 +104,58 @@ class _Segs:
 
 
 def _segments(mt: Motifs) -> _Segs:
+    """The drawn segments: their ends (point ids, and frames on a torus), how their ends join
+    into strands, and the junctions that cross (:class:`_Segs`)."""
+    nb = _numbering(mt)
+    a, b, off_a, off_b = _ends(mt, nb)
+    link, cross_pt, cross_j = _junctions(mt, nb)
+    return _Segs(
+        a=a,
+        b=b,
+        off_a=off_a,
+        off_b=off_b,
+        link=link,
+        cross_pt=cross_pt,
+        cross_j=cross_j,
+        left_star=2 * nb.A1,
+        left_petal=2 * nb.B2,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class _Numbering:
+    """How the drawn segments are numbered, in blocks. Per drawn star edge e (its index among
+    them: ``slot``, -1 for an undrawn star edge): A1 = x_e→y_e, A2 = y_e→m_next,
+    B1 = x_e→y_prev, B2 = y_prev→m_prev; then per filler edge e: C1 = m_e→p_e,
+    C2 = p_e→m_next. Point ids: ``y_id`` of the drawn star edges' crossings, ``canon`` of each
+    filler edge's midpoint (shared with the polygon across it; ``coff`` its frame offset on a
+    torus, else None), ``apex_id`` of each filler apex; ``xo``, ``xp`` the filler edges whose
+    apexes are a perfect X's crossing at o and o' (one point, o's id)."""
+
+    drawn: np.ndarray
+    slot: np.ndarray
+    A1: np.ndarray
+    A2: np.ndarray
+    B1: np.ndarray
+    B2: np.ndarray
+    C1: np.ndarray
+    C2: np.ndarray
+    y_id: np.ndarray
+    canon: np.ndarray
+    coff: np.ndarray | None
+    apex_id: np.ndarray
+    xo: np.ndarray
+    xp: np.ndarray
+
+
+def _numbering(mt: Motifs) -> _Numbering:
     S, Q = mt.n_star, mt.n_fill
     de = np.flatnonzero(mt.drawn_star)  # drawn star edges
     nd = len(de)
     slot = np.full(S, -1, np.int64)
     slot[de] = np.arange(nd)
-    x_id, y_id = S + de, 2 * S + de
-    # per drawn star edge e: A1 = x_e→y_e, A2 = y_e→m_next, B1 = x_e→y_prev, B2 = y_prev→m_prev
     A1, A2, B1, B2 = (np.arange(nd) + k * nd for k in range(4))
-    nxt, prv = mt.s_next[de], mt.s_prev[de]
-    # segment ends (point ids), written in place: the star blocks, then the fillers' two
-    n = 4 * nd + 2 * Q
-    a, b = np.empty(n, np.int64), np.empty(n, np.int64)
-    a[A1], a[A2], a[B1], a[B2] = x_id, y_id, x_id, 2 * S + prv
-    b[A1], b[A2], b[B1], b[B2] = y_id, nxt, 2 * S + prv, prv
-    # per drawn filler edge e: C1 = m_e→p_e, C2 = p_e→m_next
-    base = 4 * nd
     fe = np.arange(Q)
-    C1, C2 = base + fe, base + Q + fe
     canon, coff = _canonical_midpoints(mt)
     # a bowtie barrel's perfect X: its apexes at o (edge 5) and o' (edge 2) are one point, the
     # crossing; use o's point id for both
@@ -129,6 +163,39 @@ def _segments(mt: Motifs) -> _Segs:
     xo, xp = mt.x.own[drawn_x, 2], mt.x.own[drawn_x, 3]
     apex_id = 3 * S + Q + fe
     apex_id[xp] = 3 * S + Q + xo
+    return _Numbering(
+        drawn=de,
+        slot=slot,
+        A1=A1,
+        A2=A2,
+        B1=B1,
+        B2=B2,
+        C1=4 * nd + fe,
+        C2=4 * nd + Q + fe,
+        y_id=2 * S + de,
+        canon=canon,
+        coff=coff,
+        apex_id=apex_id,
+        xo=xo,
+        xp=xp,
+    )
+
+
+def _ends(mt: Motifs, nb: _Numbering):
+    """(a, b, off_a, off_b): each segment's start and end point ids, written in place block by
+    block, and on a torus the offsets that carry them into the segment's frame (both empty in
+    the plane)."""
+    S, Q = mt.n_star, mt.n_fill
+    de = nb.drawn
+    nd = len(de)
+    x_id, y_id = S + de, nb.y_id
+    nxt, prv = mt.s_next[de], mt.s_prev[de]
+    n = 4 * nd + 2 * Q
+    a, b = np.empty(n, np.int64), np.empty(n, np.int64)
+    a[nb.A1], a[nb.A2], a[nb.B1], a[nb.B2] = x_id, y_id, x_id, 2 * S + prv
+    b[nb.A1], b[nb.A2], b[nb.B1], b[nb.B2] = y_id, nxt, 2 * S + prv, prv
+    base = 4 * nd
+    canon, coff, apex_id = nb.canon, nb.coff, nb.apex_id
     a[base : base + Q], a[base + Q :] = canon, apex_id
     b[base : base + Q], b[base + Q :] = apex_id, canon[mt.f_next]
     if coff is not None and coff.any():  # a torus: segments see shared midpoints from frames
@@ -137,7 +204,17 @@ def _segments(mt: Motifs) -> _Segs:
         off_b = np.concatenate([zero_s, zero_q, coff[mt.f_next]])
     else:  # the plane: every offset is 0, and none is stored
         off_a = off_b = np.zeros(0, np.complex128)
-    link = np.full(2 * n, -1, np.int64)
+    return a, b, off_a, off_b
+
+
+def _junctions(mt: Motifs, nb: _Numbering):
+    """(link, cross_pt, cross_j): the end joined to each segment end (end 2s is s's start,
+    2s + 1 its end; -1 for a free end), the point of each crossing and the two junctions
+    (pairs of ends) that cross there."""
+    Q = mt.n_fill
+    A1, A2, B1, B2, C1, C2 = nb.A1, nb.A2, nb.B1, nb.B2, nb.C1, nb.C2
+    xo, xp, slot = nb.xo, nb.xp, nb.slot
+    link = np.full(2 * (4 * len(nb.drawn) + 2 * Q), -1, np.int64)
 
     def join(e1, e2):
         link[e1], link[e2] = e2, e1
@@ -145,7 +222,7 @@ def _segments(mt: Motifs) -> _Segs:
     start, end = lambda s: 2 * s, lambda s: 2 * s + 1  # noqa: E731
     join(start(A1), start(B1))  # at x_e
     join(end(A1), start(A2))  # at y_e, along x_e → m_next
-    nslot = slot[nxt]
+    nslot = slot[mt.s_next[nb.drawn]]
     join(end(B1[nslot]), start(B2[nslot]))  # at y_e, along x_next → m_e
     turn = np.ones(Q, bool)
     turn[xo] = turn[xp] = False
@@ -167,7 +244,7 @@ def _segments(mt: Motifs) -> _Segs:
     join(f_plus[ff], f_plus[tf[ff]])
     join(f_minus[ff], f_minus[tf[ff]])
 
-    cross_pt = np.concatenate([y_id, canon[to_star], canon[ff], apex_id[xo]])
+    cross_pt = np.concatenate([nb.y_id, nb.canon[to_star], nb.canon[ff], nb.apex_id[xo]])
     # the two junctions (pairs of ends) crossing at each point, block by block as cross_pt
     cross_j = np.empty((len(cross_pt), 2, 2), np.int64)
     lo = 0
@@ -181,17 +258,7 @@ def _segments(mt: Motifs) -> _Segs:
         cross_j[lo:hi, 0, 0], cross_j[lo:hi, 0, 1] = j0a, j0b
         cross_j[lo:hi, 1, 0], cross_j[lo:hi, 1, 1] = j1a, j1b
         lo = hi
-    return _Segs(
-        a=a,
-        b=b,
-        off_a=off_a,
-        off_b=off_b,
-        link=link,
-        cross_pt=cross_pt,
-        cross_j=cross_j,
-        left_star=2 * A1,
-        left_petal=2 * B2,
-    )
+    return link, cross_pt, cross_j
 
 
 def _canonical_midpoints(mt: Motifs):

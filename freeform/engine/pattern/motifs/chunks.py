@@ -78,45 +78,19 @@ def star_chunks(sizes, s_next) -> tuple:
 
 
 def fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
-    chunks = []
-    # X rays: the hexagon's rays toward o and o' point at the crossing; across those edges the
-    # pentagons' rays continue the X's lines away from it
-    # (mid and twin columns are edges 0, 3, 5, 2: toward o is the end of edge 5 and the start
-    # of edge 0, toward o' the end of edge 2 and the start of edge 3. A line straight through
-    # a midpoint that leans toward the edge's end on one side leans toward the other end on
-    # the other side, which is the end of the twin edge: plus rays continue as plus rays)
-    plus_e = np.concatenate([xc.own[:, 2], xc.own[:, 3], xc.twin[:, 2], xc.twin[:, 3]])
-    minus_e = np.concatenate([xc.own[:, 0], xc.own[:, 1], xc.twin[:, 0], xc.twin[:, 1]])
-    hh = np.arange(len(xc.poly))
-    plus_h, minus_h = np.tile(hh, 4), np.tile(hh, 4)
-    away = np.repeat([False, False, True, True], len(hh))
-    keep_p, keep_m = plus_e >= 0, minus_e >= 0
-    plus_e, plus_h, plus_away = plus_e[keep_p], plus_h[keep_p], away[keep_p]
-    minus_e, minus_h, minus_away = minus_e[keep_m], minus_h[keep_m], away[keep_m]
-    xa_e = np.concatenate([xc.own[:, 2], xc.own[:, 3]])  # apexes at o (edge 5), o' (edge 2)
-    xa_h = np.tile(hh, 2)
-    xa_h, xa_e = xa_h[xa_e >= 0], xa_e[xa_e >= 0]
-    pic = xc.drawn_edges[~xc.drawn_x]
-    pic_o, pic_p = pic[:, 5], pic[:, 2]  # a barrel's edges lie in one chunk (whole fillers)
+    """The :class:`FillChunk` runs of the fillers (sizes ``fsz``, edges linked by ``f_next`` and
+    ``f_prev``, ``twin_star`` the star edge across each, -1 for none), with the perfect X's
+    edges (``xc``, :class:`XCross`) bucketed into the chunks that hold them."""
     runs = _runs(fsz)
     los = np.array([lo for lo, _ in runs], np.int64)
-    # every per-chunk selection below is one bucketing of the whole array (stable: each
-    # chunk keeps the elements in their order), not a mask over it per chunk (quadratic)
-    plus = _buckets(plus_e, los, plus_e, plus_h, plus_away)
-    minus = _buckets(minus_e, los, minus_e, minus_h, minus_away)
-    xa = _buckets(xa_e, los, xa_e, xa_h)
-    xb = _buckets(pic_o, los, pic_o, pic_p)
+    plus, minus, xa, xb = _x_buckets(xc, los)
     size_all = np.repeat(fsz, fsz)
     ends = np.cumsum(fsz)
+    chunks = []
     for i, (lo, hi) in enumerate(runs):
         nxt, prv = f_next[lo:hi] - lo, f_prev[lo:hi] - lo
         tw = twin_star[lo:hi]
         star = np.flatnonzero(tw >= 0)
-        size = size_all[lo:hi]
-        rows, cur, own = [], nxt[nxt], np.arange(hi - lo)
-        for k in range(2, int(size.max())):  # the edges of each apex's filler but its own two
-            rows.append(frozen(np.where(k < size, cur, own)))
-            cur = nxt[cur]
         # the fillers ending in (lo, hi]: those of the chunk (a chunk holds whole fillers)
         sizes = fsz[np.searchsorted(ends, lo, "right") : np.searchsorted(ends, hi, "right")]
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
@@ -133,7 +107,7 @@ def fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
                 twin=frozen(tw[star]),
                 twin_next=frozen(s_next[tw[star]]),
                 twin_prev=frozen(s_prev[tw[star]]),
-                kernel=tuple(rows),
+                kernel=_kernel_rows(nxt, size_all[lo:hi]),
                 starts=frozen(starts),
                 owner=frozen(np.repeat(np.arange(len(sizes)), sizes)),
                 inv_size=frozen(1.0 / sizes),
@@ -151,6 +125,50 @@ def fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
             )
         )
     return tuple(chunks)
+
+
+def _kernel_rows(nxt: np.ndarray, size: np.ndarray) -> tuple:
+    """For each k ≥ 2, the edge k steps after each edge in its filler (the edge itself where
+    the filler has no such edge): the edges of each apex's filler but its own two."""
+    rows, cur, own = [], nxt[nxt], np.arange(len(nxt))
+    for k in range(2, int(size.max())):
+        rows.append(frozen(np.where(k < size, cur, own)))
+        cur = nxt[cur]
+    return tuple(rows)
+
+
+def _x_buckets(xc, los: np.ndarray):
+    """The perfect X's filler edges, per chunk (first edges ``los``): rays toward the end
+    (edge, X, away), rays toward the start (the same), apexes at an X's crossing (edge, X),
+    and the barrels drawn with PIC (edge 5, edge 2).
+
+    The hexagon's rays toward o and o' point at the crossing; across those edges the
+    pentagons' rays continue the X's lines away from it (mid and twin columns are edges 0, 3,
+    5, 2: toward o is the end of edge 5 and the start of edge 0, toward o' the end of edge 2
+    and the start of edge 3. A line straight through a midpoint that leans toward the edge's
+    end on one side leans toward the other end on the other side, which is the end of the
+    twin edge: plus rays continue as plus rays)."""
+    plus_e = np.concatenate([xc.own[:, 2], xc.own[:, 3], xc.twin[:, 2], xc.twin[:, 3]])
+    minus_e = np.concatenate([xc.own[:, 0], xc.own[:, 1], xc.twin[:, 0], xc.twin[:, 1]])
+    hh = np.arange(len(xc.poly))
+    plus_h, minus_h = np.tile(hh, 4), np.tile(hh, 4)
+    away = np.repeat([False, False, True, True], len(hh))
+    keep_p, keep_m = plus_e >= 0, minus_e >= 0
+    plus_e, plus_h, plus_away = plus_e[keep_p], plus_h[keep_p], away[keep_p]
+    minus_e, minus_h, minus_away = minus_e[keep_m], minus_h[keep_m], away[keep_m]
+    xa_e = np.concatenate([xc.own[:, 2], xc.own[:, 3]])  # apexes at o (edge 5), o' (edge 2)
+    xa_h = np.tile(hh, 2)
+    xa_h, xa_e = xa_h[xa_e >= 0], xa_e[xa_e >= 0]
+    pic = xc.drawn_edges[~xc.drawn_x]
+    pic_o, pic_p = pic[:, 5], pic[:, 2]  # a barrel's edges lie in one chunk (whole fillers)
+    # every per-chunk selection is one bucketing of the whole array (stable: each chunk keeps
+    # the elements in their order), not a mask over it per chunk (quadratic)
+    return (
+        _buckets(plus_e, los, plus_e, plus_h, plus_away),
+        _buckets(minus_e, los, minus_e, minus_h, minus_away),
+        _buckets(xa_e, los, xa_e, xa_h),
+        _buckets(pic_o, los, pic_o, pic_p),
+    )
 
 
 def _buckets(edge: np.ndarray, los: np.ndarray, *arrays) -> list[tuple]:
