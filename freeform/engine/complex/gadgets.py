@@ -99,73 +99,30 @@ def gadget_layout(topo: Topology, g: Gadgets, torus: bool, source: str = "") -> 
     no face may belong to two of them (so no removed circle is another gadget's neighbour).
     Raises :class:`ComplexError` naming the gadget and the vertex or face.
     """
-    nv, faces = topo.n_vertices, topo.faces
+    nv = topo.n_vertices
     S, B = len(g.square), len(g.bowtie)
     removed = np.zeros(nv, bool)
-    face_gadget = np.full(len(faces), -1, np.int64)
+    face_gadget = np.full(len(topo.faces), -1, np.int64)
     ring = np.zeros((S, 4), np.int64)
     roles = np.zeros((B, 6), np.int64)
     if S + B and torus:
         _fail(source, "gadgets on a torus are not supported (mark them on a disk complex)")
-
-    def check_centre(v: int, name: str):
-        if not 0 <= v < nv:
-            _fail(source, f"{name}: vertex {v} does not exist (the complex has {nv} vertices)")
-        if topo.boundary[v]:
-            _fail(source, f"{name}: vertex {v} is on the boundary; it must be interior")
-        if topo.degree[v] != 4:
-            _fail(source, f"{name}: vertex {v} has degree {int(topo.degree[v])}, not 4")
-
-    def claim(gid: int, v: int, name: str, names: list[str]):
-        corners = topo.flower_corner[topo.flower_ptr[v] : topo.flower_ptr[v + 1]]
-        for fc in corners // 3:
-            if face_gadget[fc] >= 0 and face_gadget[fc] != gid:
-                other = names[face_gadget[fc]]
-                _fail(
-                    source,
-                    f"{name} overlaps {other}: both use face {int(fc)} "
-                    f"{faces[fc].tolist()} (vertex {v})",
-                )
-            face_gadget[fc] = gid
-
     names: list[str] = []
     for t, a in enumerate(g.square.tolist()):
         name = f"square gadget at vertex {a}"
         names.append(name)
-        check_centre(a, name)
+        _check_centre(topo, a, name, source)
         if removed[a]:
             _fail(source, f"{name} is listed twice")
         ring[t] = topo.neighbours(a)
-        claim(t, a, name, names)
+        _claim(topo, face_gadget, t, a, names, source)
         removed[a] = True
     for t, (a, b) in enumerate(g.bowtie.tolist()):
-        gid = S + t
         name = f"bowtie gadget ({a}, {b})"
         names.append(name)
-        if a == b:
-            _fail(source, f"{name}: the edge joins vertex {a} to itself")
-        check_centre(a, name)
-        check_centre(b, name)
-        na, nb = topo.neighbours(a), topo.neighbours(b)
-        if b not in na:
-            _fail(source, f"{name}: vertices {a} and {b} are not adjacent")
-        common = sorted(set(na.tolist()) & set(nb.tolist()))
-        if len(common) != 2:
-            _fail(
-                source,
-                f"{name}: vertices {a} and {b} have {len(common)} common neighbours "
-                f"{common}, not 2",
-            )
-        k = int(np.flatnonzero(na == b)[0])
-        c, d, f = na[(k + 2) % 4], na[(k - 1) % 4], na[(k + 1) % 4]
-        m = int(np.flatnonzero(nb == a)[0])
-        e = nb[(m + 2) % 4]
-        # a's flower is c, d, b, f and b's is a, d, e, f (counter-clockwise): faces acd, adb,
-        # bde, bef, abf, afc
-        assert nb[(m + 1) % 4] == d and nb[(m + 3) % 4] == f
-        roles[t] = (a, b, c, d, e, f)
+        roles[t] = _bowtie_roles(topo, a, b, name, source)
         for v in (a, b):
-            claim(gid, v, name, names)
+            _claim(topo, face_gadget, S + t, v, names, source)
         removed[a] = removed[b] = True
     return GadgetLayout(
         square=frozen(g.square, np.int64),
@@ -174,3 +131,54 @@ def gadget_layout(topo: Topology, g: Gadgets, torus: bool, source: str = "") -> 
         bowtie_roles=frozen(roles),
         face_gadget=frozen(face_gadget),
     )
+
+
+def _check_centre(topo: Topology, v: int, name: str, source: str) -> None:
+    """A gadget's centre: an existing interior vertex of degree 4."""
+    nv = topo.n_vertices
+    if not 0 <= v < nv:
+        _fail(source, f"{name}: vertex {v} does not exist (the complex has {nv} vertices)")
+    if topo.boundary[v]:
+        _fail(source, f"{name}: vertex {v} is on the boundary; it must be interior")
+    if topo.degree[v] != 4:
+        _fail(source, f"{name}: vertex {v} has degree {int(topo.degree[v])}, not 4")
+
+
+def _claim(topo: Topology, face_gadget, gid: int, v: int, names: list[str], source: str):
+    """Mark the faces around v as gadget ``gid``'s (named ``names[gid]``), in ``face_gadget``;
+    a face another gadget holds is an overlap."""
+    corners = topo.flower_corner[topo.flower_ptr[v] : topo.flower_ptr[v + 1]]
+    for fc in corners // 3:
+        if face_gadget[fc] >= 0 and face_gadget[fc] != gid:
+            other = names[face_gadget[fc]]
+            _fail(
+                source,
+                f"{names[gid]} overlaps {other}: both use face {int(fc)} "
+                f"{topo.faces[fc].tolist()} (vertex {v})",
+            )
+        face_gadget[fc] = gid
+
+
+def _bowtie_roles(topo: Topology, a: int, b: int, name: str, source: str) -> tuple:
+    """(a, b, c, d, e, f) of the bowtie on edge (a, b): d and f the common neighbours, c the
+    fourth neighbour of a, e that of b (faces acd, adb, bde, bef, abf, afc)."""
+    if a == b:
+        _fail(source, f"{name}: the edge joins vertex {a} to itself")
+    _check_centre(topo, a, name, source)
+    _check_centre(topo, b, name, source)
+    na, nb = topo.neighbours(a), topo.neighbours(b)
+    if b not in na:
+        _fail(source, f"{name}: vertices {a} and {b} are not adjacent")
+    common = sorted(set(na.tolist()) & set(nb.tolist()))
+    if len(common) != 2:
+        _fail(
+            source,
+            f"{name}: vertices {a} and {b} have {len(common)} common neighbours {common}, not 2",
+        )
+    k = int(np.flatnonzero(na == b)[0])
+    c, d, f = na[(k + 2) % 4], na[(k - 1) % 4], na[(k + 1) % 4]
+    m = int(np.flatnonzero(nb == a)[0])
+    e = nb[(m + 2) % 4]
+    # a's flower is c, d, b, f and b's is a, d, e, f (counter-clockwise)
+    assert nb[(m + 1) % 4] == d and nb[(m + 3) % 4] == f
+    return a, b, c, d, e, f

@@ -148,16 +148,40 @@ def grid_gadgets(
     8 + 2·(diagonals through it) + (bowties whose d or f it is), odd where that count is odd.
     """
     w, h = _check_grid(grid)
+    p = _gadget_chances(probs)
+    rng = np.random.default_rng(seed)
+    kind = rng.choice(3, size=(h, w), p=p)  # 0 diagonal, 1 square, 2 bowtie
+    flip = rng.random((h, w)) < 0.5  # which diagonal (diagonal cells and bowties)
+    pts, faces, squares, bowties = _grid_cells(w, h, kind, flip)
+    # number vertices and faces along the Z curve (see morton), and the gadgets with them
+    unit = (pts - pts.min(0)) / max(w, h)
+    order = np.argsort(morton(unit), kind="stable")
+    new = np.empty(len(order), np.int64)
+    new[order] = np.arange(len(order))
+    faces = new[faces]
+    faces = faces[np.argsort(morton(unit[order][faces].mean(axis=1)), kind="stable")]
+    gad = Gadgets(
+        square=frozen(new[np.asarray(squares, np.int64)], np.int64),
+        bowtie=frozen(new[np.asarray(bowties, np.int64).reshape(-1, 2)], np.int64),
+    )
+    src = f"grid-gadgets(grid={w}x{h}, seed={seed}, probs={','.join(f'{x:g}' for x in p)})"
+    return make_complex(faces, pts[order], gadgets=gad, source=src)
+
+
+def _gadget_chances(probs) -> np.ndarray:
+    """The three chances (diagonal, square, bowtie), normalised to sum 1."""
     p = np.asarray(probs, np.float64).reshape(-1)
     if p.shape != (3,) or not np.isfinite(p).all() or (p < 0).any() or p.sum() <= 0:
         raise ParameterError(
             "--gadget-probs: expected three non-negative chances DIAG,SQUARE,BOWTIE "
             f"with a positive sum (got {','.join(f'{x:g}' for x in p)})"
         )
-    p = p / p.sum()
-    rng = np.random.default_rng(seed)
-    kind = rng.choice(3, size=(h, w), p=p)  # 0 diagonal, 1 square, 2 bowtie
-    flip = rng.random((h, w)) < 0.5  # which diagonal (diagonal cells and bowties)
+    return p / p.sum()
+
+
+def _grid_cells(w: int, h: int, kind: np.ndarray, flip: np.ndarray):
+    """The grid's points (n, 2) and faces (F, 3), cell by cell as :func:`grid_gadgets` says,
+    with the square gadgets' centres and the bowties' (a, b)."""
     nx = w + 1
     xy = [np.stack(np.meshgrid(np.arange(w + 1.0), np.arange(h + 1.0)), -1).reshape(-1, 2)]
     n = (w + 1) * (h + 1)
@@ -185,21 +209,7 @@ def grid_gadgets(
                 xy.append(np.stack([pc + (pe - pc) / 3, pc + 2 * (pe - pc) / 3]))
                 faces += [[a, c, d], [a, d, b], [b, d, e], [b, e, f], [a, b, f], [a, f, c]]
                 bowties.append([a, b])
-    pts = np.concatenate(xy)
-    faces = np.asarray(faces, np.int64)
-    # number vertices and faces along the Z curve (see morton), and the gadgets with them
-    unit = (pts - pts.min(0)) / max(w, h)
-    order = np.argsort(morton(unit), kind="stable")
-    new = np.empty(len(order), np.int64)
-    new[order] = np.arange(len(order))
-    faces = new[faces]
-    faces = faces[np.argsort(morton(unit[order][faces].mean(axis=1)), kind="stable")]
-    gad = Gadgets(
-        square=frozen(new[np.asarray(squares, np.int64)], np.int64),
-        bowtie=frozen(new[np.asarray(bowties, np.int64).reshape(-1, 2)], np.int64),
-    )
-    src = f"grid-gadgets(grid={w}x{h}, seed={seed}, probs={','.join(f'{x:g}' for x in p)})"
-    return make_complex(faces, pts[order], gadgets=gad, source=src)
+    return np.concatenate(xy), np.asarray(faces, np.int64), squares, bowties
 
 
 def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
@@ -226,8 +236,26 @@ def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
             f"ring vertices in all (3 per bowtie plus the gaps: a single bowtie needs 2 gaps), "
             f"and rings at least 1 (got {rings})"
         )
-    ring: list[int] = []  # ring vertex ids in counter-clockwise order, centre is 0
-    roles = []  # (a, b, ring index of c) per bowtie
+    ring, roles, nxt = _bowtie_ring(k, g)
+    xy, faces, boundary, nxt = _fan(ring, roles, g, nxt)
+    nxt = _outer_rings(xy, faces, boundary, nxt, int(rings))
+    pts = np.array([[xy[v].real, xy[v].imag] for v in range(nxt)])
+    faces = np.asarray(faces, np.int64)
+    p = pts[faces]
+    flip = area2(p) < 0
+    faces[flip] = faces[flip][:, ::-1]
+    # listed as (b, a): then the centre is each bowtie's d (naming only; d and f are alike)
+    gad = Gadgets(bowtie=frozen(np.array([[b, a] for a, b, _ in roles], np.int64)))
+    gap_txt = ",".join(str(int(x)) for x in g)
+    src = f"bowtie-star(bowties={k}, gaps={gap_txt}, rings={rings})"
+    return make_complex(faces, pts, gadgets=gad, source=src)
+
+
+def _bowtie_ring(k: int, g: np.ndarray):
+    """The centre's ring: vertex ids counter-clockwise (the centre is 0), c, a, b of each
+    bowtie then its ``g`` plain vertices; (a, b, ring index of c) per bowtie; the next id."""
+    ring: list[int] = []
+    roles = []
     nxt = 1
     for i in range(k):
         c, a, b = nxt, nxt + 1, nxt + 2
@@ -236,13 +264,19 @@ def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
         nxt += 3
         ring += list(range(nxt, nxt + int(g[i])))
         nxt += int(g[i])
+    return ring, roles, nxt
+
+
+def _fan(ring: list[int], roles: list, g: np.ndarray, nxt: int):
+    """The centre's fan of triangles on the unit ring and each bowtie's f outside it (joined
+    to c, a, b, e). Returns (positions {vertex: complex}, faces, the construction's boundary
+    counter-clockwise, the next id)."""
     n1 = len(ring)
     ang = 2 * np.pi * np.arange(n1) / n1
     xy = {0: 0j}
     for t, v in enumerate(ring):
         xy[v] = np.exp(1j * ang[t])
     faces = [[0, ring[t], ring[(t + 1) % n1]] for t in range(n1)]
-    # the f's, and the boundary of the construction so far (counter-clockwise)
     boundary = []
     for i, (a, b, ic) in enumerate(roles):
         c, e = ring[ic], ring[(ic + 3) % n1]
@@ -255,10 +289,16 @@ def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
         faces += [[a, f, c], [a, b, f], [b, e, f]]
         boundary += [c, f]
         boundary += ring[ic + 3 : ic + 3 + int(g[i])]
-    # outer rings grow by 6 vertices each, as the rings of a triangular lattice do, so their
-    # vertices have degree about 6; radii keep the edge length about constant
+    return xy, faces, boundary, nxt
+
+
+def _outer_rings(xy: dict, faces: list, boundary: list[int], nxt: int, rings: int) -> int:
+    """``rings`` concentric rings around the construction, zipped to it with triangles (added
+    to ``xy`` and ``faces``). They grow by 6 vertices each, as the rings of a triangular lattice
+    do, so their vertices have degree about 6; radii keep the edge length about constant.
+    Returns the next id."""
     radius = max(abs(xy[v]) for v in boundary)
-    for _ in range(int(rings)):
+    for _ in range(rings):
         n = len(boundary) + 6
         step = 2 * np.pi * radius / len(boundary)
         radius = max(radius + 0.7 * step, radius * n / len(boundary))
@@ -269,16 +309,7 @@ def bowtie_star(bowties: int = 5, gaps=0, rings: int = 5) -> Complex:
             xy[v] = radius * np.exp(1j * (2 * np.pi * t / n + phase))
         faces += _zip_rings(boundary, outer, xy)
         boundary = outer
-    pts = np.array([[xy[v].real, xy[v].imag] for v in range(nxt)])
-    faces = np.asarray(faces, np.int64)
-    p = pts[faces]
-    flip = area2(p) < 0
-    faces[flip] = faces[flip][:, ::-1]
-    # listed as (b, a): then the centre is each bowtie's d (naming only; d and f are alike)
-    gad = Gadgets(bowtie=frozen(np.array([[b, a] for a, b, _ in roles], np.int64)))
-    gap_txt = ",".join(str(int(x)) for x in g)
-    src = f"bowtie-star(bowties={k}, gaps={gap_txt}, rings={rings})"
-    return make_complex(faces, pts, gadgets=gad, source=src)
+    return nxt
 
 
 def _ray_hits_line(u: complex, p: complex, q: complex) -> float | None:

@@ -55,16 +55,75 @@ def place_gadgets(cx: Complex, square: float, bowtie: float, seed: int = 1, avoi
         return cx
     if cx.vertices is None or cx.torus:
         raise ParameterError("--gadgets needs a planar complex with vertex coordinates")
-    topo = cx.topology
-    faces = topo.faces
-    nf, nv = len(faces), cx.n_vertices
-    busy = np.zeros(nf, bool)
+    busy = _busy_faces(cx, avoid)
+    f1, f2, quads = _candidate_quads(cx)
+    rng = np.random.default_rng(seed)
+    perm = rng.permutation(len(f1))
+    draw = rng.random(len(f1))
+    flip = rng.random(len(f1)) < 0.5
+    xy = cx.vertices
+    nv = cx.n_vertices
+    drop, new_faces, new_xy, squares, bowties = [], [], [], [], []
+    n = nv
+    for t in perm:
+        if busy[f1[t]] or busy[f2[t]]:
+            continue
+        busy[f1[t]] = busy[f2[t]] = True
+        if draw[t] >= square + bowtie:
+            continue
+        drop += [f1[t], f2[t]]
+        quad = quads[t].tolist()  # counter-clockwise around the quad
+        if draw[t] < square:
+            a = n
+            n += 1
+            new_xy.append(xy[quad].mean(axis=0))
+            new_faces += [[a, quad[i], quad[(i + 1) % 4]] for i in range(4)]
+            squares.append(a)
+        else:
+            c, d, e, f = quad if flip[t] else quad[1:] + quad[:1]  # the diagonal c–e
+            a, b = n, n + 1
+            n += 2
+            new_xy += [xy[c] + (xy[e] - xy[c]) / 3, xy[c] + 2 * (xy[e] - xy[c]) / 3]
+            new_faces += [[a, c, d], [a, d, b], [b, d, e], [b, e, f], [a, b, f], [a, f, c]]
+            bowties.append([a, b])
+    if not drop:
+        return cx
+    keep_faces = np.ones(len(cx.faces), bool)
+    keep_faces[drop] = False
+    f_all = np.concatenate([cx.topology.faces[keep_faces], np.asarray(new_faces, np.int64)])
+    v_all = np.concatenate([xy, np.asarray(new_xy)])
+    old = cx.gadgets
+    gad = Gadgets(
+        square=frozen(np.concatenate([old.square, np.asarray(squares, np.int64)])),
+        bowtie=frozen(np.concatenate([old.bowtie, np.asarray(bowties, np.int64).reshape(-1, 2)])),
+    )
+    keep = None
+    if cx.keep is not None:
+        keep = np.concatenate([cx.keep, np.ones(n - nv, bool)])
+    src = f"{cx.source} + gadgets({square:g},{bowtie:g}, seed={seed})"
+    return make_complex(f_all, v_all, keep=keep, gadgets=gad, source=src)
+
+
+def _busy_faces(cx: Complex, avoid) -> np.ndarray:
+    """(F,) bool: faces a new gadget may not use (an existing gadget's; those around the
+    vertices ``avoid``)."""
+    faces = cx.topology.faces
+    busy = np.zeros(len(faces), bool)
     if cx.layout is not None:
         busy |= cx.layout.face_gadget >= 0
     if avoid is not None and len(avoid):
-        mark = np.zeros(nv, bool)
+        mark = np.zeros(cx.n_vertices, bool)
         mark[np.asarray(avoid, np.int64)] = True
         busy |= mark[faces].any(axis=1)
+    return busy
+
+
+def _candidate_quads(cx: Complex):
+    """The quads two faces make across an interior edge, where :func:`_good_quads` allows a
+    gadget: their faces (f1, f2) and corners (n, 4) counter-clockwise (p, s, q, r: the edge
+    p→q of f1, r opposite it in f1, s in f2)."""
+    faces = cx.topology.faces
+    nf, nv = len(faces), cx.n_vertices
     # each directed corner edge (v -> next) with its face; interior edges appear both ways
     v0 = faces.ravel()
     v1 = np.roll(faces, -1, axis=1).ravel()
@@ -81,50 +140,7 @@ def place_gadgets(cx: Complex, square: float, bowtie: float, seed: int = 1, avoi
     xy = cx.vertices
     convex = _good_quads(xy[p], xy[s], xy[q], xy[r])
     k, p, q, r, s = (a[convex] for a in (k, p, q, r, s))
-    rng = np.random.default_rng(seed)
-    perm = rng.permutation(len(k))
-    draw = rng.random(len(k))
-    flip = rng.random(len(k)) < 0.5
-    drop, new_faces, new_xy, squares, bowties = [], [], [], [], []
-    n = nv
-    for t in perm:
-        f1, f2 = face_of[k[t]], face_of[twin[k[t]]]
-        if busy[f1] or busy[f2]:
-            continue
-        busy[f1] = busy[f2] = True
-        if draw[t] >= square + bowtie:
-            continue
-        drop += [f1, f2]
-        quad = [p[t], s[t], q[t], r[t]]  # counter-clockwise around the quad
-        if draw[t] < square:
-            a = n
-            n += 1
-            new_xy.append(xy[quad].mean(axis=0))
-            new_faces += [[a, quad[i], quad[(i + 1) % 4]] for i in range(4)]
-            squares.append(a)
-        else:
-            c, d, e, f = quad if flip[t] else quad[1:] + quad[:1]  # the diagonal c–e
-            a, b = n, n + 1
-            n += 2
-            new_xy += [xy[c] + (xy[e] - xy[c]) / 3, xy[c] + 2 * (xy[e] - xy[c]) / 3]
-            new_faces += [[a, c, d], [a, d, b], [b, d, e], [b, e, f], [a, b, f], [a, f, c]]
-            bowties.append([a, b])
-    if not drop:
-        return cx
-    keep_faces = np.ones(nf, bool)
-    keep_faces[drop] = False
-    f_all = np.concatenate([faces[keep_faces], np.asarray(new_faces, np.int64)])
-    v_all = np.concatenate([xy, np.asarray(new_xy)])
-    old = cx.gadgets
-    gad = Gadgets(
-        square=frozen(np.concatenate([old.square, np.asarray(squares, np.int64)])),
-        bowtie=frozen(np.concatenate([old.bowtie, np.asarray(bowties, np.int64).reshape(-1, 2)])),
-    )
-    keep = None
-    if cx.keep is not None:
-        keep = np.concatenate([cx.keep, np.ones(n - nv, bool)])
-    src = f"{cx.source} + gadgets({square:g},{bowtie:g}, seed={seed})"
-    return make_complex(f_all, v_all, keep=keep, gadgets=gad, source=src)
+    return face_of[k], face_of[twin[k]], np.stack([p, s, q, r], axis=1)
 
 
 #: Quads used for gadgets have every corner angle within [this, 180° − this]. Squat quads give

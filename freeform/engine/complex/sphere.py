@@ -68,6 +68,29 @@ def make_sphere_complex(faces, vertices=None, *, pole: int | None = None, source
     complex's drawing, scaled onto the unit sphere. ``pole``: the vertex to puncture (default:
     one of highest degree, so the disk is as round as it can be).
     """
+    f = _face_array(faces, source)
+    nv = int(f.max()) + 1
+    v = None
+    if vertices is not None:
+        v = _unit_vertices(vertices, nv, source)
+        nv = len(v)
+        f = _outward(f, v)  # as in the plane: faces drawn clockwise are turned
+    degree = _check_closed(f, nv, source)
+    p = int(np.argmax(degree)) if pole is None else int(pole)
+    if not 0 <= p < nv:
+        _fail(source, f"pole {p} is not a vertex")
+    return SphereComplex(
+        faces=frozen(f, np.int64),
+        n_vertices=nv,
+        vertices=None if v is None else frozen(v),
+        pole=p,
+        disk=_punctured(f, nv, p, source),
+        source=source,
+    )
+
+
+def _face_array(faces, source: str) -> np.ndarray:
+    """(F, 3) int64 faces, or the error naming what is wrong with them."""
     try:
         raw = np.asarray(faces)
         if raw.dtype.kind == "b" or raw.dtype.kind not in "iuf" and raw.size:
@@ -82,24 +105,30 @@ def make_sphere_complex(faces, vertices=None, *, pole: int | None = None, source
         _fail(source, f"faces must be an (F, 3) list of triangles (got shape {f.shape})")
     if (f < 0).any():
         _fail(source, f"face {int(np.argmax((f < 0).any(axis=1)))} has a negative vertex index")
-    nv = int(f.max()) + 1
-    v = None
-    if vertices is not None:
-        try:
-            v = np.asarray(vertices, np.float64)
-        except (TypeError, ValueError):
-            _fail(source, "vertices must be a list of [x, y, z] points")
-        if v.ndim != 2 or v.shape[1] != 3:
-            _fail(source, f"sphere vertices must be (V, 3) points (got shape {v.shape})")
-        if len(v) < nv:
-            _fail(source, f"face names vertex {nv - 1}, but there are only {len(v)} vertices")
-        nv = len(v)
-        norm = np.linalg.norm(v, axis=1)
-        if not np.isfinite(v).all() or (norm == 0).any():
-            bad = int(np.argmax(~np.isfinite(norm) | (norm == 0)))
-            _fail(source, f"vertex {bad} is not a nonzero finite point")
-        v = v / norm[:, None]
-        f = _outward(f, v)  # as in the plane: faces drawn clockwise are turned
+    return f
+
+
+def _unit_vertices(vertices, nv: int, source: str) -> np.ndarray:
+    """(V, 3) the vertices scaled onto the unit sphere (at least the ``nv`` the faces name)."""
+    try:
+        v = np.asarray(vertices, np.float64)
+    except (TypeError, ValueError):
+        _fail(source, "vertices must be a list of [x, y, z] points")
+    if v.ndim != 2 or v.shape[1] != 3:
+        _fail(source, f"sphere vertices must be (V, 3) points (got shape {v.shape})")
+    if len(v) < nv:
+        _fail(source, f"face names vertex {nv - 1}, but there are only {len(v)} vertices")
+    norm = np.linalg.norm(v, axis=1)
+    if not np.isfinite(v).all() or (norm == 0).any():
+        bad = int(np.argmax(~np.isfinite(norm) | (norm == 0)))
+        _fail(source, f"vertex {bad} is not a nonzero finite point")
+    return v / norm[:, None]
+
+
+def _check_closed(f: np.ndarray, nv: int, source: str) -> np.ndarray:
+    """That the faces triangulate a sphere: no degenerate face, every vertex in one, every
+    directed edge once with its reverse (closed, consistently oriented), and Euler
+    characteristic 2. Returns the vertex degrees (V,)."""
     a, b, c = f.T
     if ((a == b) | (b == c) | (a == c)).any():
         bad = int(np.argmax((a == b) | (b == c) | (a == c)))
@@ -133,27 +162,21 @@ def make_sphere_complex(faces, vertices=None, *, pole: int | None = None, source
     euler = nv - len(key) // 2 + len(f)
     if euler != 2:
         _fail(source, f"not a sphere: Euler characteristic V - E + F = {euler}, expected 2")
-    degree = np.bincount(src, minlength=nv)
-    p = int(np.argmax(degree)) if pole is None else int(pole)
-    if not 0 <= p < nv:
-        _fail(source, f"pole {p} is not a vertex")
+    return np.bincount(src, minlength=nv)
+
+
+def _punctured(f: np.ndarray, nv: int, p: int, source: str) -> Complex:
+    """The disk left when vertex ``p`` and its faces are taken out (vertices after p move
+    down by one), validated as a planar complex."""
     rest = f[~(f == p).any(axis=1)]
     rest = rest - (rest > p)  # renumber: the pole's slot goes
     where = f"{source + ': ' if source else ''}sphere punctured at vertex {p}"
     try:
-        disk = make_complex(rest, n_vertices=nv - 1, source=where)
+        return make_complex(rest, n_vertices=nv - 1, source=where)
     except ComplexError as e:  # a non-manifold vertex, several components, handles …
         raise ComplexError(
             f"{e} (disk vertex k is sphere vertex k, or k + 1 from {p} on)"
         ) from None
-    return SphereComplex(
-        faces=frozen(f, np.int64),
-        n_vertices=nv,
-        vertices=None if v is None else frozen(v),
-        pole=p,
-        disk=disk,
-        source=source,
-    )
 
 
 # ----------------------------------------------------------------------------- generators

@@ -85,9 +85,34 @@ def make_complex(
     names of input fields in messages (``complex.`` for a file: ``complex.faces[12][2]``).
     """
     f = _check_faces(faces, source, field)
-    verts = None
-    if vertices is not None:
-        verts = _check_vertices(vertices, source, field)
+    verts = None if vertices is None else _check_vertices(vertices, source, field)
+    n_vertices = _vertex_count(f, verts, n_vertices, source)
+    drawing = None if verts is None else normalised(verts)
+    if drawing is not None and not torus:
+        f = _orient_by_coordinates(f, drawing)
+    topo = _derive_topology(f, n_vertices, torus, source)
+    keep_arr = None if keep is None else _keep_mask(keep, n_vertices, source)
+    g = gadget_input(gadgets, source)
+    layout = gadget_layout(topo, g, torus, source)
+    return Complex(
+        faces=frozen(f, np.int64),
+        n_vertices=int(n_vertices),
+        vertices=None if verts is None else frozen(verts, np.float64),
+        torus=bool(torus),
+        keep=keep_arr,
+        gadgets=g,
+        topology=topo,
+        source=source,
+        layout=layout,
+        drawing=None if drawing is None else frozen(drawing, np.complex128),
+    )
+
+
+def _vertex_count(f: np.ndarray, verts, n_vertices: int | None, source: str) -> int:
+    """The number of vertices: of the coordinates if given (then ``n_vertices`` must agree),
+    else ``n_vertices`` or one more than the largest index; checked against the faces (every
+    vertex in a face: at most 3 per face, before anything is sized by it)."""
+    if verts is not None:
         if n_vertices is not None and n_vertices != len(verts):
             _fail(source, f"{len(verts)} vertex coordinates given for {n_vertices} vertices")
         n_vertices = len(verts)
@@ -112,30 +137,14 @@ def make_complex(
             f"face {bad} names vertex {int(f[bad].max())}, but there are only "
             f"{n_vertices} vertices",
         )
-    drawing = None if verts is None else normalised(verts)
-    if drawing is not None and not torus:
-        f = _orient_by_coordinates(f, drawing)
-    topo = _derive_topology(f, n_vertices, torus, source)
-    keep_arr = None
-    if keep is not None:
-        keep_arr = np.asarray(keep)
-        if keep_arr.shape != (n_vertices,):
-            _fail(source, f"keep mask has shape {keep_arr.shape}, expected ({n_vertices},)")
-        keep_arr = frozen(keep_arr.astype(bool))
-    g = gadget_input(gadgets, source)
-    layout = gadget_layout(topo, g, torus, source)
-    return Complex(
-        faces=frozen(f, np.int64),
-        n_vertices=int(n_vertices),
-        vertices=None if verts is None else frozen(verts, np.float64),
-        torus=bool(torus),
-        keep=keep_arr,
-        gadgets=g,
-        topology=topo,
-        source=source,
-        layout=layout,
-        drawing=None if drawing is None else frozen(drawing, np.complex128),
-    )
+    return n_vertices
+
+
+def _keep_mask(keep, n_vertices: int, source: str) -> np.ndarray:
+    keep_arr = np.asarray(keep)
+    if keep_arr.shape != (n_vertices,):
+        _fail(source, f"keep mask has shape {keep_arr.shape}, expected ({n_vertices},)")
+    return frozen(keep_arr.astype(bool))
 
 
 def _orient_by_coordinates(f: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -148,17 +157,40 @@ def _orient_by_coordinates(f: np.ndarray, z: np.ndarray) -> np.ndarray:
 
 
 def _derive_topology(f: np.ndarray, nv: int, torus: bool, source: str) -> Topology:
-    nf = len(f)
+    """The :class:`Topology` of valid faces (F, 3) on nv vertices, or the error naming what
+    makes them no disk (or, with ``torus``, no torus)."""
     cv = f.ravel()
     cn = np.roll(f, -1, axis=1).ravel()
     cp = np.roll(f, -2, axis=1).ravel()
     _check_edges(cv, cn, nv, source)
+    _check_connected(cv, cn, nv, source)
+    order, ptr, is_bnd = _chain_corners(cv, cn, cp, nv, source)
+    flower, flower_corner, fptr = _flowers(order, ptr, is_bnd, cn, cp)
+    on_bnd, cycles = _boundary_edges(cv, cn, nv)
+    euler = nv - (len(cv) + int(on_bnd.sum())) // 2 + len(f)
+    _check_surface(cycles, euler, torus, source)
+    edges = _undirected_edges(cv, cn, on_bnd, nv)
+    bnd_cycle = np.asarray(cycles[0] if cycles else [], np.int64)
+    return Topology(
+        n_vertices=nv,
+        faces=frozen(f, np.int64),
+        flower_ptr=frozen(fptr, np.int64),
+        flower=frozen(flower, np.int64),
+        flower_corner=frozen(flower_corner, np.int64),
+        degree=frozen(np.diff(fptr), np.int64),
+        boundary=frozen(is_bnd, bool),
+        boundary_cycle=frozen(bnd_cycle, np.int64),
+        depth=frozen(_depth(edges, is_bnd, nv), np.int64),
+        edges=frozen(edges, np.int64),
+    )
 
+
+def _check_connected(cv, cn, nv: int, source: str) -> None:
+    """Every vertex in a face, and one component."""
     used = np.zeros(nv, bool)
     used[cv] = True
     if not used.all():
         _fail(source, f"vertex {int(np.argmin(used))} is in no face")
-
     adj = coo_matrix((np.ones(len(cv)), (cv, cn)), shape=(nv, nv)).tocsr()
     ncomp, labels = connected_components(adj, directed=False)
     if ncomp > 1:
@@ -168,11 +200,10 @@ def _derive_topology(f: np.ndarray, nv: int, torus: bool, source: str) -> Topolo
             f"the complex has {ncomp} components (vertex {other} is not connected to vertex 0)",
         )
 
-    order, ptr, is_bnd = _chain_corners(cv, cn, cp, nv, source)
-    flower, flower_corner, fptr = _flowers(order, ptr, is_bnd, cn, cp)
-    degree = np.diff(fptr)
 
-    # Directed edges with no reverse are boundary edges; each boundary vertex has one out-edge.
+def _boundary_edges(cv, cn, nv: int):
+    """(on_bnd (3F,) bool, cycles): directed edges with no reverse are boundary edges, and
+    since each boundary vertex has one out-edge they chain into the boundary cycles."""
     key = cv * nv + cn
     srt = np.sort(key)  # directed edges are unique (_check_edges): a sorted search is isin
     rev = cn * nv + cv
@@ -180,52 +211,43 @@ def _derive_topology(f: np.ndarray, nv: int, torus: bool, source: str) -> Topolo
     on_bnd = srt[pos] != rev
     nxt = np.full(nv, -1, np.int64)
     nxt[cv[on_bnd]] = cn[on_bnd]
-    cycles = _boundary_cycles(nxt)
+    return on_bnd, _boundary_cycles(nxt)
 
-    n_edges = (len(cv) + int(on_bnd.sum())) // 2
-    euler = nv - n_edges + nf
+
+def _check_surface(cycles: list, euler: int, torus: bool, source: str) -> None:
+    """A torus: no boundary, Euler characteristic 0. A disk: one boundary cycle, Euler
+    characteristic 1."""
     if torus:
         if cycles:
             _fail(source, f"a torus has no boundary, but vertex {int(cycles[0][0])} is on one")
         if euler != 0:
             _fail(source, f"not a torus: Euler characteristic V - E + F = {euler}, expected 0")
-    else:
-        if not cycles:
-            kind = "a sphere" if euler == 2 else f"a closed surface (Euler characteristic {euler})"
-            hint = '; set "torus": true' if euler == 0 else ""
-            _fail(source, f"the complex has no boundary: it is {kind}, not a disk{hint}")
-        if len(cycles) > 1:
-            _fail(
-                source,
-                f"the complex has {len(cycles) - 1} hole(s): {len(cycles)} boundary "
-                f"cycles (vertex {int(cycles[1][0])} lies on the second)",
-            )
-        if euler != 1:
-            _fail(
-                source,
-                f"not a disk: Euler characteristic V - E + F = {euler}, expected 1 "
-                "(the surface has handles)",
-            )
+        return
+    if not cycles:
+        kind = "a sphere" if euler == 2 else f"a closed surface (Euler characteristic {euler})"
+        hint = '; set "torus": true' if euler == 0 else ""
+        _fail(source, f"the complex has no boundary: it is {kind}, not a disk{hint}")
+    if len(cycles) > 1:
+        _fail(
+            source,
+            f"the complex has {len(cycles) - 1} hole(s): {len(cycles)} boundary "
+            f"cycles (vertex {int(cycles[1][0])} lies on the second)",
+        )
+    if euler != 1:
+        _fail(
+            source,
+            f"not a disk: Euler characteristic V - E + F = {euler}, expected 1 "
+            "(the surface has handles)",
+        )
 
-    # each undirected edge once: as its directed edge i < j, or as the one boundary direction
+
+def _undirected_edges(cv, cn, on_bnd, nv: int) -> np.ndarray:
+    """(E, 2) each undirected edge once, (i, j) with i < j, sorted: as its directed edge
+    i < j, or as the one boundary direction."""
     once = (cv < cn) | on_bnd
     lo, hi = np.minimum(cv, cn)[once], np.maximum(cv, cn)[once]
     ekey = np.sort(lo * nv + hi)
-    edges = np.stack([ekey // nv, ekey % nv], axis=1)
-    bnd_cycle = np.asarray(cycles[0] if cycles else [], np.int64)
-    depth = _depth(edges, is_bnd, nv)
-    return Topology(
-        n_vertices=nv,
-        faces=frozen(f, np.int64),
-        flower_ptr=frozen(fptr, np.int64),
-        flower=frozen(flower, np.int64),
-        flower_corner=frozen(flower_corner, np.int64),
-        degree=frozen(degree, np.int64),
-        boundary=frozen(is_bnd, bool),
-        boundary_cycle=frozen(bnd_cycle, np.int64),
-        depth=frozen(depth, np.int64),
-        edges=frozen(edges, np.int64),
-    )
+    return np.stack([ekey // nv, ekey % nv], axis=1)
 
 
 def _check_edges(cv, cn, nv, source):
