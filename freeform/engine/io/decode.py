@@ -117,6 +117,9 @@ GEOMETRIES = ("plane", "disk", "sphere")
 
 
 def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
+    """The complex and the params of a design or complex file's object (its fields checked,
+    every error a :class:`DesignFileError` or :class:`ComplexError` naming the file and the
+    field)."""
     check_head(data, source)
     if data.get("geometry") == "sphere" or (
         isinstance(data.get("complex"), dict) and data["complex"].get("sphere") is True
@@ -133,19 +136,32 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
             f"{source}: complex.faces is missing (give faces, or vertices alone to have them "
             "triangulated by Delaunay)"
         )
+    params = _file_params(data, source)
+    cx = _with_rosettes(_file_complex(c, data, source), data, source)
+    region = _region(c.get("region"), source)
+    return (cx if region is None else replace(cx, region=region)), params
+
+
+#: the fields a file's ``params`` may hold
+PARAM_FIELDS = (
+    "tau",
+    "tau_start",
+    "tau_auto",
+    "theta_deg",
+    "layers",
+    "solver",
+    "geometry",
+    "boundary",
+)
+
+
+def _file_params(data: dict, source: str) -> dict[str, Any]:
+    """The file's params (with the top-level ``geometry``), checked here so that errors name
+    the file."""
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
-    known = {
-        "tau",
-        "tau_start",
-        "tau_auto",
-        "theta_deg",
-        "layers",
-        "solver",
-        "geometry",
-        "boundary",
-    }
+    known = set(PARAM_FIELDS)
     unknown = sorted(set(params) - known, key=str)
     if unknown:
         raise DesignFileError(
@@ -160,7 +176,13 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
                 f"{source}: geometry must be one of {', '.join(GEOMETRIES)} (got {show(geometry)})"
             )
         params = {**params, "geometry": geometry}
-    params_from_dict(params, source=source)  # checked here, so errors name the file
+    params_from_dict(params, source=source)
+    return params
+
+
+def _file_complex(c: dict, data: dict, source: str) -> Complex:
+    """The file's complex object as a :class:`Complex` (faces, or Delaunay of the vertices;
+    torus, keep, gadgets, n_vertices)."""
     torus = c.get("torus", False)
     if not isinstance(torus, bool):
         raise DesignFileError(f"{source}: complex.torus must be true or false (got {show(torus)})")
@@ -172,7 +194,7 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
             f"{source}: complex.n_vertices must be an integer (got {show(n_vertices)})"
         )
     try:
-        cx = make_complex(
+        return make_complex(
             c["faces"] if "faces" in c else _delaunay(c["vertices"], source),
             c.get("vertices"),
             n_vertices=n_vertices,
@@ -186,9 +208,6 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
         raise
     except (TypeError, ValueError, OverflowError) as e:
         raise DesignFileError(f"{source}: complex is malformed: {show(str(e))[1:-1]}") from None
-    cx = _with_rosettes(cx, data, source)
-    region = _region(c.get("region"), source)
-    return (cx if region is None else replace(cx, region=region)), params
 
 
 def _region(rings, source):

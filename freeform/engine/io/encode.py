@@ -7,6 +7,7 @@ a keep mask, and reports problems naming the file and the field.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -52,37 +53,14 @@ def design_to_dict(
     ``digits`` (see :func:`coordinate_digits`): coordinates rounded to that many decimals and
     kept as numpy arrays, for :func:`encode` (orjson writes arrays without Python lists).
     """
-    arrays = digits is not None
     s = d.structure
-    cx, pk = s.complex, s.packing
-
-    def xy(a, n=2):
-        a = np.asarray(a, np.float64).reshape(-1, n)
-        return np.round(a, digits) if arrays else a.tolist()
-
-    def num(a):
-        a = np.asarray(a, np.float64)
-        return np.round(a, digits) if arrays else a.tolist()
-
-    def full(a, shape):
-        # the disk's rim circles are ~1e-4 of the design's size: rounded to ROUND_REL of the
-        # size they would lose their tangency, so the packing keeps every digit
-        a = np.asarray(a, np.float64).reshape(shape)
-        return a if arrays else a.tolist()
-
+    xy = functools.partial(_xy, digits=digits)
     out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
         "params": _params_dict(d),
-        "complex": complex_to_dict(cx, arrays=arrays),
-        "packing": {
-            "centers": xy(pk.centers) if pk.geometry == "plane" else full(pk.centers, (-1, 2)),
-            "radii": num(pk.radii) if pk.geometry == "plane" else full(pk.radii, (-1,)),
-            "lattice": None if pk.lattice is None else xy(pk.lattice),
-            "tile": None if pk.lattice is None else _tile(pk.lattice),
-            "angle_error": pk.angle_error,
-            "tangency_error": pk.tangency_error,
-        },
+        "complex": complex_to_dict(s.complex, arrays=digits is not None),
+        "packing": _packing_dict(s.packing, digits),
         "polygons": _polygons(d, xy),
         "rosettes": _rosettes(d, digits),
         "segments": xy(d.segments, 4),
@@ -113,6 +91,35 @@ def design_to_dict(
     if extra:
         out.update(extra)
     return out
+
+
+def _xy(a, n: int = 2, *, digits: int | None):
+    """Rows of n coordinates: rounded to ``digits`` decimals as an array, or (None) lists."""
+    a = np.asarray(a, np.float64).reshape(-1, n)
+    return np.round(a, digits) if digits is not None else a.tolist()
+
+
+def _packing_dict(pk, digits: int | None) -> dict[str, Any]:
+    """The packing: centres and radii (rounded in the plane; in the disk every digit is kept,
+    since its rim circles are ~1e-4 of the design's size and rounded to ROUND_REL of the size
+    they would lose their tangency), the lattice and tile of a torus, and the errors."""
+    arrays = digits is not None
+    if pk.geometry == "plane":
+        centers = _xy(pk.centers, digits=digits)
+        radii = np.asarray(pk.radii, np.float64)
+        radii = np.round(radii, digits) if arrays else radii.tolist()
+    else:
+        centers = np.asarray(pk.centers, np.float64).reshape(-1, 2)
+        radii = np.asarray(pk.radii, np.float64).reshape(-1)
+        centers, radii = (centers, radii) if arrays else (centers.tolist(), radii.tolist())
+    return {
+        "centers": centers,
+        "radii": radii,
+        "lattice": None if pk.lattice is None else _xy(pk.lattice, digits=digits),
+        "tile": None if pk.lattice is None else _tile(pk.lattice),
+        "angle_error": pk.angle_error,
+        "tangency_error": pk.tangency_error,
+    }
 
 
 def _polygons(d: Design, xy) -> list[dict]:

@@ -35,17 +35,69 @@ def sphere_design_to_dict(d: SphereDesign, digits: int | None = None) -> dict[st
     s = d.structure
     sp = s.packing
     arrays = digits is not None
+    seg = d.segments3.reshape(-1, 6)
+    params, extra = _params(d, digits)
+    strands, crossings = _strands_and_crossings(d, digits)
+    out = {
+        "format": FORMAT,
+        "version": VERSION,
+        "params": params,
+        "complex": _complex(s.complex, arrays),
+        "geometry": "sphere",  # before "packing": the reader's fast path stops there
+        "packing": {
+            "centers": _full(sp.centers, digits),
+            "radii": _full(sp.radii, digits),
+            "pole": int(sp.pole),
+            "angle_error": sp.angle_error,
+            "tangency_error": sp.tangency_error,
+        },
+        "polygons": _polygons(d, digits),
+        "rosettes": _rosettes(d),
+        "segments": _points(seg, digits, 6),
+        "strands": strands,
+        "crossings": crossings,
+        "stats": {
+            "rosettes": int(s.kept.sum()),
+            "segments": len(seg),
+            "broken_fillers": d.geometry.broken_fillers,
+            "broken_stars": d.geometry.broken_stars,
+            "strands": s.strands.n_strands,
+            "crossings": len(s.strands.cross_id),
+            "alternation_conflicts": s.strands.conflicts,
+        },
+        **extra,
+    }
+    if d.auto_tau is not None:
+        out["stats"]["auto_tau"] = d.auto_tau.summary()
+    return out
 
-    def pts(a, n=3):
-        a = np.asarray(a, np.float64).reshape(-1, n)
-        return np.round(a, digits) if arrays else a.tolist()
 
-    def full(a):
-        a = np.asarray(a, np.float64)
-        return a if arrays else a.tolist()
+def _points(a, digits: int | None, n: int = 3):
+    """Rows of n coordinates: rounded to ``digits`` as an array, or (None) full-precision
+    lists."""
+    a = np.asarray(a, np.float64).reshape(-1, n)
+    return np.round(a, digits) if digits is not None else a.tolist()
 
-    st = s.strands
-    p3 = d.points3
+
+def _full(a, digits: int | None):
+    """Full precision: an array when the file is written from arrays (``digits`` given)."""
+    a = np.asarray(a, np.float64)
+    return a if digits is not None else a.tolist()
+
+
+def _params(d: SphereDesign, digits: int | None):
+    """The file's params, and its top-level extras (auto τ's field), as the plane's file."""
+    params: dict[str, Any] = {"tau": d.params.tau, "theta_deg": d.params.theta_deg}
+    extra: dict[str, Any] = {}
+    if d.auto_tau is not None:  # as the plane's file: "auto", its start, the field and account
+        params.update(tau="auto", tau_start=d.auto_tau.options.start)
+        extra["tau_field"] = _full(d.auto_tau.tau, digits)
+    return params, extra
+
+
+def _polygons(d: SphereDesign, digits: int | None) -> list[dict]:
+    """The drawn polygons at the design's τ, their points on the sphere."""
+    s = d.structure
     sp_pts = s.sphere_patch.points(d.tau)
     p = s.patch
     polygons = []
@@ -55,13 +107,20 @@ def sphere_design_to_dict(d: SphereDesign, digits: int | None = None) -> dict[st
             {
                 "kind": KIND_NAMES[k],
                 "vertex": int(p.vertex[g]) if k == CYCLIC else None,
-                "points": pts(sp_pts[p.poly_ptr[g] : p.poly_ptr[g + 1]]),
+                "points": _points(sp_pts[p.poly_ptr[g] : p.poly_ptr[g + 1]], digits),
             }
         )
+    return polygons
+
+
+def _rosettes(d: SphereDesign) -> list[dict]:
+    """Each drawn rosette: its circle, order, unit centre and angular radius (full precision)."""
+    s = d.structure
+    sp, p = s.packing, s.patch
     verts = np.flatnonzero(s.kept)
     order = p.sizes[p.cyclic_of_vertex[verts]]
     centres = np.asarray(sp.centers)[verts]
-    rosettes = [
+    return [
         {"vertex": v, "order": n, "center": c, "radius": r}
         for v, n, c, r in zip(
             verts.tolist(),
@@ -71,55 +130,24 @@ def sphere_design_to_dict(d: SphereDesign, digits: int | None = None) -> dict[st
             strict=True,
         )
     ]
+
+
+def _strands_and_crossings(d: SphereDesign, digits: int | None):
+    """The strands (points, closed) and the crossings (point, over, under)."""
+    st = d.structure.strands
+    p3 = d.points3
     sv = p3[st.ids]
     strands = [
-        {"points": pts(sv[st.ptr[i] : st.ptr[i + 1]]), "closed": bool(st.closed[i])}
+        {"points": _points(sv[st.ptr[i] : st.ptr[i + 1]], digits), "closed": bool(st.closed[i])}
         for i in range(st.n_strands)
     ]
     cross = p3[st.cross_id]
-    cross = np.round(cross, digits) if arrays else cross
+    cross = np.round(cross, digits) if digits is not None else cross
     crossings = [
         {"point": q, "over": o, "under": u}
         for q, o, u in zip(cross.tolist(), st.over.tolist(), st.under.tolist(), strict=True)
     ]
-    seg = d.segments3.reshape(-1, 6)
-    params: dict[str, Any] = {"tau": d.params.tau, "theta_deg": d.params.theta_deg}
-    extra: dict[str, Any] = {}
-    if d.auto_tau is not None:  # as the plane's file: "auto", its start, the field and account
-        params.update(tau="auto", tau_start=d.auto_tau.options.start)
-        extra["tau_field"] = full(d.auto_tau.tau)
-    out = {
-        "format": FORMAT,
-        "version": VERSION,
-        "params": params,
-        "complex": _complex(s.complex, arrays),
-        "geometry": "sphere",  # before "packing": the reader's fast path stops there
-        "packing": {
-            "centers": full(sp.centers),
-            "radii": full(sp.radii),
-            "pole": int(sp.pole),
-            "angle_error": sp.angle_error,
-            "tangency_error": sp.tangency_error,
-        },
-        "polygons": polygons,
-        "rosettes": rosettes,
-        "segments": pts(seg, 6),
-        "strands": strands,
-        "crossings": crossings,
-        "stats": {
-            "rosettes": int(s.kept.sum()),
-            "segments": len(seg),
-            "broken_fillers": d.geometry.broken_fillers,
-            "broken_stars": d.geometry.broken_stars,
-            "strands": st.n_strands,
-            "crossings": len(st.cross_id),
-            "alternation_conflicts": st.conflicts,
-        },
-        **extra,
-    }
-    if d.auto_tau is not None:
-        out["stats"]["auto_tau"] = d.auto_tau.summary()
-    return out
+    return strands, crossings
 
 
 def _complex(sc, arrays: bool) -> dict[str, Any]:

@@ -183,18 +183,11 @@ def _flower_directions(topo: Topology, x: np.ndarray) -> np.ndarray:
 def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
     """Euclidean centres (V,) complex128 and radii (V,) of the disk-model circles."""
     nv = topo.n_vertices
-    inner = topo.interior
-    if not inner.any():
+    if not topo.interior.any():
         return _all_horocycles(topo, x)
     if root is None:
         root = int(np.argmax(topo.depth))
-    owner = topo.flower_owner
-    # the walk leaves from interior vertices only (a horocycle has its centre at infinity)
-    out = inner[owner]
-    adj = coo_matrix(
-        (np.ones(int(out.sum())), (owner[out], topo.flower[out])), shape=(nv, nv)
-    ).tocsr()
-    order, pred = breadth_first_order(adj, root, directed=True, return_predecessors=True)
+    parents, children, e_pw, e_wp, bounds = _interior_tree(topo, root)
     # Extended precision (80-bit on x86, else float64) for the walk's Möbius compositions: it
     # halves the walk's error; the rest comes from the float64 angles and is polished away.
     xl = x.astype(np.longdouble)
@@ -207,16 +200,6 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
     placed = np.zeros(nv, bool)
     rad[root] = _tanh_half(e[root])
     placed[root] = True
-    children = order[1:]
-    parents = pred[children]
-    # a breadth-first tree's depth is the graph distance from the root (unreached: never used)
-    dist = dijkstra(adj, directed=True, indices=root, unweighted=True)
-    depth = np.where(np.isfinite(dist), dist, 0).astype(np.int64)
-    by = np.argsort(depth[children], kind="stable")
-    children, parents = children[by], parents[by]
-    e_pw = topo.flower_entry(parents, children)
-    e_wp = topo.flower_entry(children, parents)
-    bounds = np.searchsorted(depth[children], np.arange(1, depth.max(initial=0) + 2))
     for lv in range(len(bounds) - 1):
         sl = slice(bounds[lv], bounds[lv + 1])
         p, w = parents[sl], children[sl]
@@ -228,8 +211,7 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
         outer = np.where(horo, 1.0, _tanh_half(e[p] * xl[w]))
         c0, r0 = 0.5 * (rho + outer) * u, 0.5 * (outer - rho)
         cz, cr = mobius_circle(a, c0, r0)
-        zeta = _to(a, u)
-        zeta = unit(zeta)
+        zeta = unit(_to(a, u))
         z[w] = np.where(horo, (1 - cr) * zeta, cz)
         rad[w] = cr
         b0 = _tanh_half(e[p] * e[w]) * u
@@ -243,6 +225,30 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
         _place_rest(topo, x, z, rad, placed)
     z, rad = polish(topo, z, rad, root)
     return z, rad
+
+
+def _interior_tree(topo: Topology, root: int):
+    """The breadth-first tree of the walk, which leaves from interior vertices only (a
+    horocycle has its centre at infinity): (parents, children, the flower entries parent →
+    child and child → parent, level bounds into them), children ordered by level."""
+    nv = topo.n_vertices
+    owner = topo.flower_owner
+    out = topo.interior[owner]
+    adj = coo_matrix(
+        (np.ones(int(out.sum())), (owner[out], topo.flower[out])), shape=(nv, nv)
+    ).tocsr()
+    order, pred = breadth_first_order(adj, root, directed=True, return_predecessors=True)
+    children = order[1:]
+    parents = pred[children]
+    # a breadth-first tree's depth is the graph distance from the root (unreached: never used)
+    dist = dijkstra(adj, directed=True, indices=root, unweighted=True)
+    depth = np.where(np.isfinite(dist), dist, 0).astype(np.int64)
+    by = np.argsort(depth[children], kind="stable")
+    children, parents = children[by], parents[by]
+    e_pw = topo.flower_entry(parents, children)
+    e_wp = topo.flower_entry(children, parents)
+    bounds = np.searchsorted(depth[children], np.arange(1, depth.max(initial=0) + 2))
+    return parents, children, e_pw, e_wp, bounds
 
 
 def _all_horocycles(topo: Topology, x: np.ndarray):
