@@ -13,9 +13,10 @@ plane (:mod:`freeform.engine.packing.radii`), of the Poincaré disk
   that is not finite everywhere counts as infinite, which is how a caller marks an iterate
   outside its domain, e.g. a negative radius);
 - **chord steps**: a factorisation costs far more than a solve with it, so it is kept while
-  each step still cuts the worst residual by ``refactor_ratio`` (typically two factorisations
-  carry a packing from its first guess to rounding level); where a kept one fails to give any
-  decrease it is made afresh at the current iterate, and where a fresh one fails Newton stops;
+  each step still cuts the worst residual by ``refactor_ratio`` (in the plane two
+  factorisations typically carry a packing from its first guess to rounding level); where a
+  kept one fails to give any decrease it is made afresh at the current iterate, and where a
+  fresh one fails Newton stops;
 - **stopping**: below ``tol``; or, once below ``stall_below``, when a step gains less than
   ``stall_ratio`` (rounding level reached); or after ``max_steps``. What ends above ``accept``
   is an error naming the stage (``what``) and the element with the worst residual.
@@ -176,8 +177,9 @@ def solve(
     where = ""
     if name_worst is not None and np.isfinite(res).all() and res.size:
         where = f" at {name_worst(int(np.argmax(np.abs(res))))}"
+    steps = f"{done} step{'' if done == 1 else 's'}"
     raise PackingError(
-        f"{s.what}: Newton did not converge in {done} steps: worst {s.quantity} {err:.3g}"
+        f"{s.what}: Newton did not converge in {steps}: worst {s.quantity} {err:.3g}"
         f"{' ' + s.unit if s.unit else ''}{where}{s.hint}"
     )
 

@@ -1,7 +1,7 @@
 """Settling a circle layout (paper §4.2): centres that fit every edge vector of the breadth-first
 walk's frames in least squares (:func:`settle_layout`), for packings past some 10⁴ circles.
 
-``off`` is :func:`.packing.flower_directions` (each flower entry's direction from its vertex's
+``off`` is :func:`.layout.flower_directions` (each flower entry's direction from its vertex's
 first neighbour) and ``base`` the walk's per-vertex direction of that first neighbour.
 """
 
