@@ -3,7 +3,7 @@
 An edit (here: one point moved by a tenth of the spacing, as a drag does, and one point added)
 makes a new :class:`~freeform.engine.complex.edits.Edited` record; the builder thread then makes its
 complex (Delaunay, validation), packs it and builds the structure (selection, patch, motifs,
-strands) before the new design replaces the old one on screen. The issue's target: complex +
+strands) before the new design replaces the old one on screen. The target: complex +
 pack + structure ≤ 150 ms at 1,000 points. Medians of several edits after one warm-up.
 """
 

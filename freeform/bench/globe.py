@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-#: the frame rate the issue asks of a 300-rosette globe at 1280×720 on llvmpipe
+#: the frame rate asked of a 300-rosette globe at 1280×720 on llvmpipe (a smooth turn)
 TARGET_FPS = 30.0
 FRAMES, UPDATES = 40, 20
 #: the looks measured: (style, globe_back); behind opaque faces (filled, interlaced) the back
@@ -105,14 +105,4 @@ def format_globe(rows) -> str:
     return "\n".join(lines)
 
 
-def globe_section(quick: bool = False):
-    """The section for ``run_bench``: its rows (or a one-line reason), printed as a table."""
-    try:
-        rows = bench_globe(quick)
-    except Exception as e:  # noqa: BLE001 - no GL here: reported, not fatal
-        rows = {"error": f"{type(e).__name__}: {e}"}
-    print(format_globe(rows))
-    return rows
-
-
-__all__ = ["TARGET_FPS", "bench_globe", "format_globe", "globe_section"]
+__all__ = ["TARGET_FPS", "bench_globe", "format_globe"]

@@ -122,62 +122,92 @@ def bench_designs(
     ``renderer``.
     """
     from freeform.engine.complex.generators import delaunay
-    from freeform.engine.design.planar import build_structure, evaluate
+    from freeform.engine.design.planar import build_structure
     from freeform.engine.params import Params
-    from freeform.render.plane.live import LiveDrawing
-    from freeform.render.style.look import Look
 
     ctx = ctx or headless_context()
     size = size or ((320, 180) if quick else (1920, 1080))
     frames = frames or (3 if quick else 30)
     target = Target.offscreen(ctx, size, 0)
+    # the same (τ, θ) path for every design and style
+    params = [
+        Params(tau=0.8 + 0.04 * np.sin(i / 7), theta_deg=72 + 3 * np.cos(i / 5))
+        for i in range(frames + 1)
+    ]
     rows = []
     try:
         for n in points or DESIGN_POINTS["quick" if quick else "full"]:
             s = build_structure(delaunay(n, seed=1))
-            st = s.strands
-            segments = int(len(st.ids) - len(st.closed) + st.closed.sum())
-            params = [
-                Params(tau=0.8 + 0.04 * np.sin(i / 7), theta_deg=72 + 3 * np.cos(i / 5))
-                for i in range(frames + 1)
-            ]
-            first = evaluate(s, Params())
             for style in styles:
-                live = LiveDrawing(ctx, s, Look(style=style))
-                try:
-                    live.update(first)
-                    view = live.view(size)
-                    layer = live.prepared.layers[0]
-                    live.draw(view, target)  # warm-up: shader JIT, first uploads
-                    ctx.finish()
-                    for mode in ("draw", "update+upload+draw"):
-                        times = []
-                        for i in range(frames):
-                            t0 = time.perf_counter()
-                            if mode != "draw":
-                                live.update(evaluate(s, params[i + 1]))
-                            live.draw(view, target)
-                            ctx.finish()
-                            times.append(time.perf_counter() - t0)
-                        med = float(np.median(times))
-                        rows.append(
-                            {
-                                "rosettes": int(s.kept.sum()),
-                                "size": [int(size[0]), int(size[1])],
-                                "style": style,
-                                "mode": mode,
-                                "fps": 1.0 / med,
-                                "ms_median": 1e3 * med,
-                                "ms_p90": 1e3 * float(np.percentile(times, 90)),
-                                "frames": frames,
-                                "segments": segments,
-                                "instances": int(layer.count) if layer.stroke else 0,
-                                "triangles": int(len(layer.triangles.tri)) if layer.faces else 0,
-                                "renderer": str(ctx.info["GL_RENDERER"]),
-                            }
-                        )
-                finally:
-                    live.release()
+                rows += _style_rows(ctx, s, style, target, params)
     finally:
         target.release()
     return rows
+
+
+def _style_rows(ctx, s, style: str, target, params) -> list[dict]:
+    """The two rows (``draw``, ``update+upload+draw``) of one design in one style; ``params``:
+    the first frame's, then one per timed frame."""
+    from freeform.engine.design.planar import evaluate
+    from freeform.engine.params import Params
+    from freeform.render.plane.live import LiveDrawing
+    from freeform.render.style.look import Look
+
+    st = s.strands
+    common = {
+        "rosettes": int(s.kept.sum()),
+        "size": [int(target.size[0]), int(target.size[1])],
+        "style": style,
+    }
+    segments = int(len(st.ids) - len(st.closed) + st.closed.sum())
+    frames = len(params) - 1
+    live = LiveDrawing(ctx, s, Look(style=style))
+    rows = []
+    try:
+        live.update(evaluate(s, Params()))
+        view = live.view(target.size)
+        layer = live.prepared.layers[0]
+        live.draw(view, target)  # warm-up: shader JIT, first uploads
+        ctx.finish()
+        for mode in ("draw", "update+upload+draw"):
+            times = []
+            for i in range(frames):
+                t0 = time.perf_counter()
+                if mode != "draw":
+                    live.update(evaluate(s, params[i + 1]))
+                live.draw(view, target)
+                ctx.finish()
+                times.append(time.perf_counter() - t0)
+            med = float(np.median(times))
+            rows.append(
+                {
+                    **common,
+                    "mode": mode,
+                    "fps": 1.0 / med,
+                    "ms_median": 1e3 * med,
+                    "ms_p90": 1e3 * float(np.percentile(times, 90)),
+                    "frames": frames,
+                    "segments": segments,
+                    "instances": int(layer.count) if layer.stroke else 0,
+                    "triangles": int(len(layer.triangles.tri)) if layer.faces else 0,
+                    "renderer": str(ctx.info["GL_RENDERER"]),
+                }
+            )
+    finally:
+        live.release()
+    return rows
+
+
+def render_rows(quick: bool) -> dict:
+    """The ``render`` section's keys: its rows, or none and the reason (no GL here)."""
+    try:
+        return {"render": bench_designs(quick=quick)}
+    except Exception as e:  # noqa: BLE001 - a missing GL is reported, not fatal
+        return {"render": [], "render_note": f"render benchmark skipped: {e}"}
+
+
+def format_render(res: dict) -> list[str]:
+    """The ``rendering`` table (or the reason it was skipped)."""
+    from freeform.bench.section import rows_table
+
+    return rows_table("rendering", res.get("render_note") or res["render"])

@@ -157,6 +157,20 @@ def bench_scale(quick: bool = False) -> dict:
     }
 
 
+def scale_rows(quick: bool = False) -> dict:
+    """The section's keys: the large packings join the ``pack`` rows (those that failed are kept
+    apart, under ``pack_failed``, for the table: the rows of ``pack`` keep their keys), and the
+    ``structure`` and ``designfile`` rows."""
+    big = bench_scale(quick)
+    out = {
+        "pack": [r for r in big["pack"] if "error" not in r],
+        "structure": big["structure"],
+        "designfile": big["designfile"],
+    }
+    failed = [r for r in big["pack"] if "error" in r]
+    return {**out, "pack_failed": failed} if failed else out
+
+
 def format_scale(res: dict) -> list[str]:
     """Table lines for the large-case rows (rows with an error print it)."""
     lines = ["", "large packings (subprocess each; peak = whole process)"]
@@ -164,7 +178,7 @@ def format_scale(res: dict) -> list[str]:
         f"  {'points':>9} {'seconds':>8} {'cpu s':>7} {'peak MB':>8} {'angle err':>10} "
         f"{'tangency':>9}"
     )
-    for r in res.get("pack", []):
+    for r in (*res.get("pack", []), *res.get("pack_failed", [])):
         if "error" in r:
             lines.append(f"  {r['size']:>9} {r['error']}")
             continue

@@ -1,8 +1,15 @@
 """The ``freeform`` command line: one entry point, one module per command.
 
-``main`` builds the parser from the command table and turns every expected error into one
-line with status 2; ``flags`` generates flags from the field metadata of ``Params`` and
-``Look``; ``values`` and ``shape_flags`` read the values that need checking; ``progress`` prints
-the engine's progress on stderr. Commands: ``view``, ``quality``, ``video``, ``render_globe``
-(render and video of globes); ``peak`` runs a command and reports its peak memory.
+Modules, from the top: ``main`` (the entry point: the command table ``COMMANDS``, one-line
+errors, exit statuses); the commands ``render``, ``export``, ``bench``, ``view``, ``quality`` and
+``video``, each with ``add_command(subparsers, design_options)``; the helpers they share, which
+import nothing above them: ``args`` (the design, appearance and animation options, and reading
+them back into ``Source``, ``Params``, designs and ``Look``), ``globe`` (``--view`` and which
+designs are globes: render and video), ``values`` (text read and checked against the limits:
+``--size``, ``--window``, ``--grid``, ...), ``flags`` (flags generated from the field metadata of
+``Params`` and ``Look``) and ``progress`` (the engine's progress on stderr). ``peak`` runs a
+command and reports its peak memory (the benchmarks use it).
+
+Command modules import the engine, the renderer and the viewer inside their functions, so that
+``freeform --help`` builds its parser without them.
 """

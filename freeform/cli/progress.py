@@ -20,6 +20,8 @@ import time
 from collections.abc import Callable
 from typing import TextIO
 
+from freeform.engine.progress import format_line
+
 
 class Printer:
     """A listener for :func:`freeform.engine.progress.listening` that writes to ``stream``."""
@@ -102,19 +104,6 @@ class Printer:
             self.stream.write("\n")
             self.stream.flush()
             self._shown = False
-
-
-def format_line(stage: str, done: int, total: int | None, unit: str, elapsed: float) -> str:
-    """``stage: done/total unit, rate/s, ETA s`` (no total: no ETA; nothing done: no rate)."""
-    count = f"{done}/{total}" if total is not None else f"{done}"
-    text = f"{stage}: {count}{' ' + unit if unit else ''}"
-    if done > 0 and elapsed > 0:
-        rate = done / elapsed
-        text += f", {rate:.3g}/s"
-        if total is not None and total > done:
-            text += f", ETA {(total - done) / rate:.0f} s"
-    text += f" ({elapsed:.0f} s)"
-    return text
 
 
 def add_progress_flags(parser) -> None:

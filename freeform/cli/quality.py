@@ -18,6 +18,7 @@ import sys
 
 import numpy as np
 
+from freeform.cli.args import params_from_args, source_from_args
 from freeform.engine.errors import ParameterError, show
 from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check
@@ -51,8 +52,8 @@ def parse_range(text: str, flag: str, lo: float, hi: float) -> np.ndarray:
     return values
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser, look_options) -> None:
-    """Register `freeform quality` (cli.COMMAND_MODULES)."""
+def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+    """Add the ``quality`` subcommand."""
     q = subparsers.add_parser(
         "quality",
         parents=[design_options],
@@ -86,17 +87,44 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
 
 
 def cmd_quality(a: argparse.Namespace) -> int:
-    from freeform.cli import main as cli
-    from freeform.engine.design.planar import build_structure, evaluate
-    from freeform.engine.io.atomic import atomic_write
-    from freeform.engine.quality.deviation import (
-        median_kept_radius,
-        report,
-        sweep_offset,
-        sweep_tau,
-    )
-    from freeform.sources import load
+    """The error at the design's τ, then what the flags ask for: per-polygon τ, the sweeps, the
+    JSON and the plot."""
+    from freeform.engine.design.planar import build_structure
+    from freeform.sources.load import load
 
+    taus, offs = _sweeps_from_args(a)
+    src = source_from_args(a)
+    cx, stored = load(src)
+    params = params_from_args(a, stored)
+    structure = build_structure(cx, params.layers, params.solver)
+    out: dict = {"measure": _measure(a.normalisation)}
+    rep = _at_own_tau(src, structure, params, out)
+    if a.smooth is not None and not params.tau_auto:
+        raise ParameterError("--smooth weights the per-polygon τ: give --tau auto too")
+    auto_error = _per_polygon_tau(a, structure, params, rep, out) if params.tau_auto else None
+    sw = _tau_sweep(a, structure, params, taus, out) if taus is not None else None
+    osw = _offset_sweep(a, structure, offs, out) if offs is not None else None
+    if a.json:
+        _write_json(a.json, out)
+    if a.output:
+        from freeform.quality.plot import sweep_plot
+
+        offset_tau = None if offs is None else 1.0 - offs
+        sweep_plot(
+            a.output,
+            sw,
+            offset=osw,
+            offset_tau=offset_tau,
+            auto_error=auto_error,
+            title=src.describe(),
+        )
+        print(f"wrote {a.output}")
+    sys.stdout.flush()
+    return 0
+
+
+def _sweeps_from_args(a: argparse.Namespace):
+    """The τ and offset sweeps' values ((T,) arrays or None), the outputs checked first."""
     if a.output and not a.tau_sweep:
         raise ParameterError("-o PLOT.png plots a sweep: give --tau-sweep A:B:STEP")
     taus = parse_range(a.tau_sweep, "--tau-sweep", 1e-6, 1 - 1e-6) if a.tau_sweep else None
@@ -104,20 +132,26 @@ def cmd_quality(a: argparse.Namespace) -> int:
     for name, flag in (("json", "--json"), ("output", "-o")):
         if getattr(a, name):
             check_output(getattr(a, name), flag)
+    return taus, offs
 
-    src = cli.source_from_args(a)
-    cx, stored = load(src)
-    params = cli.params_from_args(a, stored)
-    structure = build_structure(cx, params.layers, params.solver)
-    fixed = evaluate(structure, params.with_(tau_auto=False))
-    rep = report(fixed)
-    out: dict = {"measure": MEASURE}
-    if a.normalisation == "max":
-        out["measure"] = {
-            **MEASURE,
-            "normalisation": "max",
-            "formula": MEASURE["formula"] + ", times mean|z - centroid|^2 / max|z - centroid|^2",
-        }
+
+def _measure(normalisation: str) -> dict:
+    """The JSON's account of the measure (Zabrodsky's, at the sweeps' normalisation)."""
+    if normalisation != "max":
+        return MEASURE
+    return {
+        **MEASURE,
+        "normalisation": "max",
+        "formula": MEASURE["formula"] + ", times mean|z - centroid|^2 / max|z - centroid|^2",
+    }
+
+
+def _at_own_tau(src, structure, params, out: dict):
+    """The design's error at its own (global) τ, printed and stored in ``out``."""
+    from freeform.engine.design.planar import evaluate
+    from freeform.engine.quality.deviation import report
+
+    rep = report(evaluate(structure, params.with_(tau_auto=False)))
     print(
         f"design: {src.describe()}, {int(structure.kept.sum())} rosettes, "
         f"{rep.pentagons} drawn pentagons ({rep.fillers} fillers)"
@@ -134,87 +168,86 @@ def cmd_quality(a: argparse.Namespace) -> int:
         "fillers": rep.fillers,
     }
     out["at_tau"] = {"tau": params.tau, **rep.as_dict()}
+    return rep
 
-    auto_error = None
-    if a.smooth is not None and not params.tau_auto:
-        raise ParameterError("--smooth weights the per-polygon τ: give --tau auto too")
-    if params.tau_auto:
-        from freeform.engine.quality.autotau import AutoTau, optimise_tau
 
-        field = None
-        if a.smooth is not None:
-            field = optimise_tau(structure, AutoTau(start=params.tau, smooth=a.smooth))
-        d = evaluate(structure, params, tau_field=field)
-        tf, rep2 = d.auto_tau, report(d)
-        auto_error = rep2.error
-        print(
-            f"per-polygon τ (from {tf.options.start:g}): error {tf.error_start:.6f} → "
-            f"{tf.error:.6f} ({-100 * tf.reduction:+.1f} %); fallback {rep.broken_fillers} → "
-            f"{rep2.broken_fillers}; {len(tf.free)} circles, τ {tf.tau[tf.free].min():.3f}–"
-            f"{tf.tau[tf.free].max():.3f}, step across edges rms {tf.step_rms:.3f} max "
-            f"{tf.step_max:.3f}; {tf.seconds:.2f} s"
-        )
-        out["auto"] = {
-            **tf.summary(),
-            "broken_fillers_start": rep.broken_fillers,
-            "broken_fillers": rep2.broken_fillers,
-            "error_fillers": rep2.error_fillers,
-            "worst": rep2.worst,
-        }
+def _per_polygon_tau(a: argparse.Namespace, structure, params, rep, out: dict) -> float:
+    """``--tau auto``: the optimised τ field against its start; returns its error."""
+    from freeform.engine.design.planar import evaluate
+    from freeform.engine.quality.autotau import AutoTau, optimise_tau
+    from freeform.engine.quality.deviation import report
 
-    sw = None
-    if taus is not None:
-        sw = sweep_tau(structure, taus, params.theta, a.normalisation)
-        print("τ sweep (error: mean deviation of the drawn pentagons from the regular pentagon)")
-        print(f"{'τ':>8} {'error':>10} {'fillers':>10} {'fallback':>9}")
-        for i, (t, e, f, b) in enumerate(
-            zip(sw.value, sw.error, sw.error_fillers, sw.broken, strict=True)
-        ):
-            mark = "  ← least" if i == sw.best else ""
-            print(f"{t:8.4f} {e:10.6f} {f:10.6f} {b:9d}{mark}")
-        print(f"best τ = {sw.best_value:.4f}: error {sw.best_error:.6f}")
-        out.update(
-            tau=sw.value.tolist(),
-            error=sw.error.tolist(),
-            error_fillers=sw.error_fillers.tolist(),
-            broken_fillers=sw.broken.tolist(),
-            best={"tau": sw.best_value, "error": sw.best_error},
-        )
+    field = None
+    if a.smooth is not None:
+        field = optimise_tau(structure, AutoTau(start=params.tau, smooth=a.smooth))
+    d = evaluate(structure, params, tau_field=field)
+    tf, rep2 = d.auto_tau, report(d)
+    print(
+        f"per-polygon τ (from {tf.options.start:g}): error {tf.error_start:.6f} → "
+        f"{tf.error:.6f} ({-100 * tf.reduction:+.1f} %); fallback {rep.broken_fillers} → "
+        f"{rep2.broken_fillers}; {len(tf.free)} circles, τ {tf.tau[tf.free].min():.3f}–"
+        f"{tf.tau[tf.free].max():.3f}, step across edges rms {tf.step_rms:.3f} max "
+        f"{tf.step_max:.3f}; {tf.seconds:.2f} s"
+    )
+    out["auto"] = {
+        **tf.summary(),
+        "broken_fillers_start": rep.broken_fillers,
+        "broken_fillers": rep2.broken_fillers,
+        "error_fillers": rep2.error_fillers,
+        "worst": rep2.worst,
+    }
+    return rep2.error
 
-    osw = None
-    if offs is not None:
-        r = median_kept_radius(structure)
-        osw = sweep_offset(structure, offs * r, a.normalisation)
-        print(f"offset sweep (every cyclic edge moved inward by d; median kept radius {r:.6g})")
-        print(f"{'d/r':>8} {'error':>10} {'fillers':>10}")
-        for i, (t, e, f) in enumerate(zip(offs, osw.error, osw.error_fillers, strict=True)):
-            mark = "  ← least" if i == osw.best else ""
-            print(f"{t:8.4f} {e:10.6f} {f:10.6f}{mark}")
-        print(f"best d = {offs[osw.best]:.4f} r_median: error {osw.best_error:.6f}")
-        out["offset"] = {
-            "d_over_r": offs.tolist(),
-            "r_median": r,
-            "error": osw.error.tolist(),
-            "error_fillers": osw.error_fillers.tolist(),
-            "best": {"d_over_r": float(offs[osw.best]), "error": osw.best_error},
-        }
 
-    if a.json:
-        out.setdefault("tau", [])
-        out.setdefault("error", [])
-        atomic_write(a.json, json.dumps(out, indent=1, allow_nan=False))
-        print(f"wrote {a.json}")
-    if a.output:
-        from freeform.quality.plot import sweep_plot
+def _tau_sweep(a: argparse.Namespace, structure, params, taus: np.ndarray, out: dict):
+    """The table over a global τ and its best value."""
+    from freeform.engine.quality.deviation import sweep_tau
 
-        sweep_plot(
-            a.output,
-            sw,
-            offset=osw,
-            offset_tau=None if offs is None else 1.0 - offs,
-            auto_error=auto_error,
-            title=src.describe(),
-        )
-        print(f"wrote {a.output}")
-    sys.stdout.flush()
-    return 0
+    sw = sweep_tau(structure, taus, params.theta, a.normalisation)
+    print("τ sweep (error: mean deviation of the drawn pentagons from the regular pentagon)")
+    print(f"{'τ':>8} {'error':>10} {'fillers':>10} {'fallback':>9}")
+    for i, (t, e, f, b) in enumerate(
+        zip(sw.value, sw.error, sw.error_fillers, sw.broken, strict=True)
+    ):
+        mark = "  ← least" if i == sw.best else ""
+        print(f"{t:8.4f} {e:10.6f} {f:10.6f} {b:9d}{mark}")
+    print(f"best τ = {sw.best_value:.4f}: error {sw.best_error:.6f}")
+    out.update(
+        tau=sw.value.tolist(),
+        error=sw.error.tolist(),
+        error_fillers=sw.error_fillers.tolist(),
+        broken_fillers=sw.broken.tolist(),
+        best={"tau": sw.best_value, "error": sw.best_error},
+    )
+    return sw
+
+
+def _offset_sweep(a: argparse.Namespace, structure, offs: np.ndarray, out: dict):
+    """The paper's alternative: every cyclic polygon offset inward by d = offs · r_median."""
+    from freeform.engine.quality.deviation import median_kept_radius, sweep_offset
+
+    r = median_kept_radius(structure)
+    osw = sweep_offset(structure, offs * r, a.normalisation)
+    print(f"offset sweep (every cyclic edge moved inward by d; median kept radius {r:.6g})")
+    print(f"{'d/r':>8} {'error':>10} {'fillers':>10}")
+    for i, (t, e, f) in enumerate(zip(offs, osw.error, osw.error_fillers, strict=True)):
+        mark = "  ← least" if i == osw.best else ""
+        print(f"{t:8.4f} {e:10.6f} {f:10.6f}{mark}")
+    print(f"best d = {offs[osw.best]:.4f} r_median: error {osw.best_error:.6f}")
+    out["offset"] = {
+        "d_over_r": offs.tolist(),
+        "r_median": r,
+        "error": osw.error.tolist(),
+        "error_fillers": osw.error_fillers.tolist(),
+        "best": {"d_over_r": float(offs[osw.best]), "error": osw.best_error},
+    }
+    return osw
+
+
+def _write_json(path: str, out: dict) -> None:
+    from freeform.engine.io.atomic import atomic_write
+
+    out.setdefault("tau", [])
+    out.setdefault("error", [])
+    atomic_write(path, json.dumps(out, indent=1, allow_nan=False))
+    print(f"wrote {path}")

@@ -1,5 +1,7 @@
-"""Values of the command line that need checking against the limits: ``--size`` and
-``--window`` (engine/limits.py; refused in one line before anything is allocated)."""
+"""Values of the command line read from text and checked: ``--size`` and ``--window`` against
+the limits (engine/limits.py; refused in one line before anything is allocated), and the
+generator options ``--grid``, ``--gadget-probs`` and ``--gaps``. Every error is one line naming
+the flag."""
 
 from __future__ import annotations
 
@@ -58,3 +60,37 @@ def parse_size(text: str) -> tuple[int, int]:
         )
     check("image_pixels", w * h, f"--size {w}x{h}")
     return w, h
+
+
+def parse_grid(text: str) -> tuple[int, int]:
+    """'WxH' → (W, H)."""
+    try:
+        w, h = text.lower().split("x")
+        return int(w), int(h)
+    except ValueError:
+        raise ParameterError(f"--grid: expected WxH such as 12x8 (got {text!r})") from None
+
+
+def parse_probs(text: str) -> tuple[float, float, float]:
+    """'DIAG,SQUARE,BOWTIE' → three chances (checked by the generator)."""
+    try:
+        p = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        p = ()
+    if len(p) != 3:
+        raise ParameterError(
+            f"--gadget-probs: expected three numbers DIAG,SQUARE,BOWTIE such as 0.4,0.3,0.3 "
+            f"(got {text!r})"
+        )
+    return p
+
+
+def parse_gaps(text: str) -> tuple[int, ...]:
+    """'G' or 'G1,G2,...' → plain ring vertices after each bowtie (bowtie-star)."""
+    try:
+        g = tuple(int(x) for x in text.split(","))
+    except ValueError:
+        g = ()
+    if not g:
+        raise ParameterError(f"--gaps: expected G or G1,G2,... such as 1 or 0,2,0 (got {text!r})")
+    return g

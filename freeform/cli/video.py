@@ -1,21 +1,30 @@
-"""The ``freeform video`` command: its flags and what it runs (the rendering is
-:mod:`freeform.export.video.loop`). Kept apart so that the renderer never imports the command
-line."""
+"""``freeform video [design options] -o FILE.mp4|.gif|.webp``: the viewer's τ/θ animation as a
+seamless loop, rendered headlessly (:mod:`freeform.export.video.loop`); a globe turns once per
+loop (:mod:`freeform.export.video.globe`)."""
 
 from __future__ import annotations
 
+import argparse
 import sys
 from dataclasses import replace
 from pathlib import Path
 
+from freeform.cli.args import (
+    add_look_options,
+    animation_from_args,
+    design_from_args,
+    look_for,
+    look_from_args,
+    source_from_args,
+    summary,
+)
+from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
+from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError
-from freeform.export.video.encoders import check_encoder
-from freeform.export.video.loop import loop_animation, write_video
 
 
-def add_command(subparsers, design_options, look_options) -> None:
-    """Add the ``video`` subcommand (called by ``freeform.cli.main`` through
-    ``COMMAND_MODULES``)."""
+def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+    """Add the ``video`` subcommand."""
     v = subparsers.add_parser(
         "video",
         parents=[design_options],
@@ -38,7 +47,7 @@ def add_command(subparsers, design_options, look_options) -> None:
         help="a globe (a sphere complex; any other design lifted onto the sphere): the point "
         "facing the eye at the start, in degrees (30,20); it turns once per loop",
     )
-    look_options(v)
+    add_look_options(v)
     a = v.add_argument_group(
         "animation (as the viewer's, θ in degrees; each sweep's period is made a whole "
         "fraction of the loop)"
@@ -62,11 +71,10 @@ def add_command(subparsers, design_options, look_options) -> None:
     v.set_defaults(func=cmd_video)
 
 
-def cmd_video(a) -> int:
-    from freeform.cli.main import _summary, design_from_args, look_for_design, look_from_args
-    from freeform.cli.values import parse_size
-    from freeform.cli.view import animation_from_args
-    from freeform.engine.pattern.fallbacks import warn_fallbacks
+def cmd_video(a: argparse.Namespace) -> int:
+    """Check the encoder and the options, then write the plane's loop or the globe's turn."""
+    from freeform.export.video.encoders import check_encoder
+    from freeform.export.video.loop import loop_animation
 
     out = Path(a.output)
     size = parse_size(a.size)
@@ -78,21 +86,24 @@ def cmd_video(a) -> int:
     anim = animation_from_args(a, exhibition=False)
     sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
     anim = loop_animation(anim, a.seconds, sweeps)
-    from freeform.cli.main import source_from_args
-    from freeform.cli.render_globe import wants_globe
+    src = source_from_args(a)
+    if wants_globe(a, src):  # a sphere complex, or --view: a turning globe
+        return _globe_video(a, src, out, size, look, anim)
+    return _plane_video(a, src, out, size, look, anim)
 
-    if wants_globe(a, source_from_args(a)):  # a sphere complex, or --view: a turning globe
-        return _globe_video(a, out, size, look, anim)
-    d = design_from_args(a)
-    look = look_for_design(look, a, d)
+
+def _plane_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int:
+    from freeform.engine.pattern.fallbacks import warn_fallbacks
+    from freeform.export.video.loop import write_video
+
+    d = design_from_args(a, src)
+    look = look_for(look, a, d.structure.packing.geometry)
     anim = _auto_tau_still(d, anim)
-    from freeform.sources import Source
-
-    seed = a.seed if a.seed is not None else Source().seed  # the viewer's phases for the seed
+    seed = src.seed  # the viewer's phases for the seed
     stats = write_video(out, d, look, anim, seed, a.seconds, a.fps, size, crf=a.crf, progress=None)
     print(
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
-        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {_summary(d)}"
+        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {summary(d)}"
     )
     warn_fallbacks(d)  # at the design's own parameters (the loop sweeps around them)
     return 0
@@ -110,17 +121,13 @@ def _auto_tau_still(d, anim):
     return anim
 
 
-def _globe_video(a, out: Path, size, look, anim) -> int:
-    from freeform.cli.main import design_from_args, params_from_args, source_from_args
-    from freeform.cli.render_globe import globe_design_from_args, view_from_args
+def _globe_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int:
     from freeform.export.video.globe import write_globe_video
-    from freeform.sources import Source
 
-    d = globe_design_from_args(a, source_from_args(a), design_from_args, params_from_args)
+    d = globe_design_from_args(a, src)
     anim = _auto_tau_still(d, anim)
-    seed = a.seed if a.seed is not None else Source().seed
     view = view_from_args(a, size)
-    stats = write_globe_video(out, d, look, anim, seed, a.seconds, a.fps, view, crf=a.crf)
+    stats = write_globe_video(out, d, look, anim, src.seed, a.seconds, a.fps, view, crf=a.crf)
     print(
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
         f"{size[0]}x{size[1]}, a globe turning once, in {stats['total_s']:.1f} s"

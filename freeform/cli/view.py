@@ -17,19 +17,20 @@ import argparse
 import logging
 import logging.handlers
 import sys
-from dataclasses import replace
 from pathlib import Path
 
+from freeform.cli.args import (
+    add_look_options,
+    animation_from_args,
+    look_for,
+    look_from_args,
+    params_from_args,
+    source_from_args,
+)
+from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError, show
+from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check, limit
-
-
-def _range(text: str, flag: str) -> tuple[float, float]:
-    try:
-        a, b = (float(v) for v in text.split(":"))
-    except ValueError:
-        raise ParameterError(f"{flag}: expected A:B such as 0.7:0.9 (got {show(text)})") from None
-    return a, b
 
 
 def _check_seeds(text: str) -> None:
@@ -45,8 +46,8 @@ def _check_seeds(text: str) -> None:
         check("playlist", nums[1] - nums[0] + 1, f"--seeds {text}")
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser, look_options) -> None:
-    """Add the ``view`` subcommand (called by ``freeform.cli.main`` through ``COMMAND_MODULES``)."""
+def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+    """Add the ``view`` subcommand."""
     v = subparsers.add_parser(
         "view",
         parents=[design_options],
@@ -54,8 +55,19 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         description="Show a design in a window with a control panel; animate τ and θ; run a "
         "full-screen exhibition. Press F1 in the window for the keys.",
     )
-    look_options(v)
-    w = v.add_argument_group("window")
+    add_look_options(v)
+    _window_flags(v.add_argument_group("window"))
+    _animation_flags(v)
+    _exhibition_flags(v.add_argument_group("exhibition"))
+    s = v.add_argument_group("scripted runs")
+    s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
+    s.add_argument("--screenshot", metavar="FILE.png", help="write the last frame to FILE")
+    s.add_argument("--dt", type=float, metavar="S", help="clock step per frame (default: real)")
+    s.add_argument("--memory-log", type=float, default=600.0, metavar="S", help=argparse.SUPPRESS)
+    v.set_defaults(func=cmd_view)
+
+
+def _window_flags(w) -> None:
     w.add_argument("--size", default="1280x720", metavar="WxH", help="window size (1280x720)")
     w.add_argument("--fullscreen", action="store_true", help="start full screen")
     w.add_argument("--monitor", type=int, default=0, help="monitor for full screen (0: primary)")
@@ -70,9 +82,13 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         default=None,
         help="multisampling of the picture (default: 4 for filled faces, as `render`; 0: off)",
     )
+
+
+def _animation_flags(v: argparse.ArgumentParser) -> None:
+    """The sweeps of τ and θ, their defaults shown from the records themselves
+    (engine/animation.py), not repeated here."""
     from freeform.engine.animation import EXHIBITION_ANIMATION, WAVEFORMS, Animation
 
-    # defaults shown from the records themselves (engine/animation.py), not repeated here
     live, gallery = Animation(), EXHIBITION_ANIMATION
 
     def rng(m) -> str:
@@ -104,7 +120,9 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
         "--waveform", choices=WAVEFORMS, help=f"shape of both sweeps ({live.tau.waveform})"
     )
     a.add_argument("--still", choices=("tau", "theta"), help="keep this one still")
-    e = v.add_argument_group("exhibition")
+
+
+def _exhibition_flags(e) -> None:
     e.add_argument(
         "--exhibition", action="store_true", help="full screen, no panel or cursor, a playlist"
     )
@@ -127,12 +145,6 @@ def add_command(subparsers, design_options: argparse.ArgumentParser, look_option
     )
     e.add_argument("--windowed", action="store_true", help="exhibition in a window (testing)")
     e.add_argument("--log", metavar="FILE", help="also log to FILE (rotated at 1 MiB)")
-    s = v.add_argument_group("scripted runs")
-    s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
-    s.add_argument("--screenshot", metavar="FILE.png", help="write the last frame to FILE")
-    s.add_argument("--dt", type=float, metavar="S", help="clock step per frame (default: real)")
-    s.add_argument("--memory-log", type=float, default=600.0, metavar="S", help=argparse.SUPPRESS)
-    v.set_defaults(func=cmd_view)
 
 
 def _setup_logging(path: str | None) -> None:
@@ -153,45 +165,34 @@ def _setup_logging(path: str | None) -> None:
     log.propagate = False
 
 
-def animation_from_args(a: argparse.Namespace, exhibition: bool):
-    """The animation: defaults (slower in an exhibition), then the flags given."""
-    from freeform.engine.animation import EXHIBITION_ANIMATION, Animation
-
-    anim = EXHIBITION_ANIMATION if exhibition else Animation()
-    for name, flag in (("tau", "tau"), ("theta_deg", "theta")):
-        m = getattr(anim, name)
-        rng = getattr(a, f"{flag}_range")
-        if rng is not None:
-            lo, hi = _range(rng, f"--{flag}-range")
-            m = replace(m, lo=lo, hi=hi)
-        period = getattr(a, f"{flag}_period")
-        if period is not None:
-            m = replace(m, period_s=period)
-        if a.waveform:
-            m = replace(m, waveform=a.waveform)
-        if a.still == flag:
-            m = replace(m, enabled=False)
-        anim = replace(anim, **{name: m})
-    return anim.validated()
-
-
 def cmd_view(a: argparse.Namespace) -> int:
     return app_from_args(a).run()
 
 
 def app_from_args(a: argparse.Namespace):
     """The viewer application the parsed ``view`` options describe (not yet running)."""
-    from freeform.cli.main import look_from_args, params_from_args, source_from_args
-    from freeform.cli.values import parse_size
-    from freeform.engine.io.atomic import check_output
-    from freeform.sources import load_any as load  # a sphere complex too: a globe
-
     if a.screenshot:
         check_output(a.screenshot, "--screenshot")
     if a.log and Path(a.log).is_dir():
         raise ParameterError(f"--log {a.log}: is a directory; give a file name")
     _setup_logging(a.log)
     size = parse_size(a.size)
+    _check_view_flags(a)
+    look = look_from_args(a)
+    source = source_from_args(a)
+    anim = animation_from_args(a, a.exhibition)
+    state = _state(a, source, look, anim)
+    opt = _options(a, size)
+    from freeform.viewer.app import App
+
+    if a.exhibition:
+        _exhibition(a, state, opt)
+        return App(state, opt, None)
+    return App(state, opt, _first_design(a, state))
+
+
+def _check_view_flags(a: argparse.Namespace) -> None:
+    """The window's, the clock's and the exhibition's numbers, and which flags go together."""
     if a.frames is not None and a.frames < 1:
         raise ParameterError(f"--frames must be at least 1 (got {show(a.frames, 40)})")
     if a.dt is not None and not (0.0 <= a.dt <= 60.0):
@@ -210,12 +211,10 @@ def app_from_args(a: argparse.Namespace):
         raise ParameterError("--playlist and --seeds need --exhibition")
     if a.playlist and a.seeds:
         raise ParameterError("give --playlist or --seeds, not both")
-    look = look_from_args(a)
-    source = source_from_args(a)
-    anim = animation_from_args(a, a.exhibition)
 
-    from freeform.viewer.app import App, Options
-    from freeform.viewer.builder import BuildRequest
+
+def _state(a: argparse.Namespace, source, look, anim):
+    """The application state the flags start with (panel, edit mode, full screen)."""
     from freeform.viewer.state import AppState
 
     state = AppState(source=source, look=look, animation=anim, animate=a.animate)
@@ -225,7 +224,14 @@ def app_from_args(a: argparse.Namespace):
             raise ParameterError("--edit and --exhibition do not go together")
         state.editing = True  # the editor starts on the first design (viewer/edit/editor.py)
     state.fullscreen = a.fullscreen or (a.exhibition and not a.windowed)
-    opt = Options(
+    return state
+
+
+def _options(a: argparse.Namespace, size: tuple[int, int]):
+    """How the window runs: size, monitor, vsync, a scripted run's frames and clock."""
+    from freeform.viewer.options import Options
+
+    return Options(
         size=size,
         monitor=a.monitor,
         vsync=not a.no_vsync,
@@ -235,36 +241,35 @@ def app_from_args(a: argparse.Namespace):
         memory_log_s=a.memory_log,
         samples=a.samples,
     )
-    initial = None
-    if a.exhibition:
-        from freeform.viewer.exhibition import playlist
-        from freeform.viewer.exhibition.schedule import Exhibition
 
-        if a.playlist:
-            items = playlist.from_folder(a.playlist, source)
-        else:
-            seeds = playlist.parse_seeds(a.seeds) if a.seeds else None
-            if source.is_file:
-                raise ParameterError("--exhibition with a file: use --playlist FOLDER")
-            items = playlist.from_seeds(source, seeds)
-        fade = a.fade if a.fade is not None else min(2.0, a.interval / 3)
-        state.params = params_from_args(a, {})
-        state.animate = True
-        opt.exhibition = Exhibition(items, a.interval, max(fade, 0.0))
-        opt.title = "freeform exhibition"
+
+def _exhibition(a: argparse.Namespace, state, opt) -> None:
+    """An exhibition's playlist (a folder's files, or the generator's seeds) and its timing."""
+    from freeform.viewer.exhibition import playlist
+    from freeform.viewer.exhibition.schedule import Exhibition
+
+    source = state.source
+    if a.playlist:
+        items = playlist.from_folder(a.playlist, source)
     else:
-        cx, stored = load(source)  # quick; a bad file or option fails here, before a window
-        state.params = params_from_args(a, stored)
-        state.look = _look_for(state.look, a, state.params.geometry)
-        initial = BuildRequest(source, state.params, complex=cx)
-    return App(state, opt, initial)
+        seeds = playlist.parse_seeds(a.seeds) if a.seeds else None
+        if source.is_file:
+            raise ParameterError("--exhibition with a file: use --playlist FOLDER")
+        items = playlist.from_seeds(source, seeds)
+    fade = a.fade if a.fade is not None else min(2.0, a.interval / 3)
+    state.params = params_from_args(a, {})
+    state.animate = True
+    opt.exhibition = Exhibition(items, a.interval, max(fade, 0.0))
+    opt.title = "freeform exhibition"
 
 
-def _look_for(look, a: argparse.Namespace, geometry: str):
-    """The look with the geometry's defaults for flags not given (look.look_for_geometry:
-    the disk's local band widths)."""
-    from freeform.cli.flags import values
-    from freeform.cli.main import LOOK_FLAGS
-    from freeform.render.style.look import Look, look_for_geometry
+def _first_design(a: argparse.Namespace, state):
+    """The build request of the design to show first; its complex is read here (quick), so
+    that a bad file or option fails before a window opens."""
+    from freeform.sources.load import load_any  # a sphere complex too: a globe
+    from freeform.viewer.builder import BuildRequest
 
-    return look_for_geometry(look, geometry, values(Look, a, LOOK_FLAGS))
+    cx, stored = load_any(state.source)
+    state.params = params_from_args(a, stored)
+    state.look = look_for(state.look, a, state.params.geometry)
+    return BuildRequest(state.source, state.params, complex=cx)

@@ -11,7 +11,8 @@ complex: :func:`freeform.engine.complex.generators.delaunay`), "radii" (Newton s
 count is not known ahead), "layout" (walk, settle), "patch" (cyclic polygons, fillers, twins),
 "motifs" (what is drawn, linear rows, segments and chunks) and "strands" (chains,
 crossings, faces); "wallpaper" (tiles) when a periodic image is drawn.
-:mod:`freeform.cli.progress` prints them on stderr, the viewer's panel shows them.
+:mod:`freeform.cli.progress` prints them on stderr, the viewer's panel shows them, both as
+:func:`format_line` writes them.
 """
 
 from __future__ import annotations
@@ -40,3 +41,16 @@ def listening(fn: Listener | None) -> Iterator[None]:
         yield
     finally:
         _listener.reset(token)
+
+
+def format_line(stage: str, done: int, total: int | None, unit: str, elapsed: float) -> str:
+    """``stage: done/total unit, rate/s, ETA s`` (no total: no ETA; nothing done: no rate)."""
+    count = f"{done}/{total}" if total is not None else f"{done}"
+    text = f"{stage}: {count}{' ' + unit if unit else ''}"
+    if done > 0 and elapsed > 0:
+        rate = done / elapsed
+        text += f", {rate:.3g}/s"
+        if total is not None and total > done:
+            text += f", ETA {(total - done) / rate:.0f} s"
+    text += f" ({elapsed:.0f} s)"
+    return text

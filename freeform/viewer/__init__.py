@@ -1,15 +1,19 @@
 """The live viewer (``freeform view``): a glfw window, moderngl drawing, an imgui panel.
 
-Modules, from the bottom: ``animation`` (τ/θ motion, pure), ``camera`` (pan/zoom, pure),
-``playlist`` and ``exhibition`` (what an exhibition shows and when, pure), ``builder`` (the
-worker thread: new designs as ``engine.model.Model`` s, and the models' background work),
-``state`` (the one application state object), ``keys`` (the shortcut table), ``drawing`` (the
-per-frame GPU drawing, the pattern textures, the ``Picture`` joining them), ``panel`` (imgui
-panels generated from parameter metadata), ``window`` (glfw, the GL context, imgui's backends,
-recovery from failed frames), ``input`` (mouse and keys, through the ``KEY_OPS`` table),
-``actions`` (what the panel asks for, through the ``HANDLERS`` table), ``options`` (how the
-window runs, frame hooks), ``app`` (the frame loop and the design on screen), ``cli`` (the
-``view`` subcommand), ``bench`` (the ``viewer`` section of ``freeform bench``).
+Modules, from the bottom: ``camera`` (pan/zoom, pure) and ``globe`` (the globe's camera and its
+drawing), ``exhibition/`` (``playlist``: what an exhibition shows; ``schedule``: when, pure),
+``solver`` (auto τ's optimiser in a worker process), ``builder`` (the worker thread: new designs
+as ``engine.model.Model`` s, and the models' background work), ``state`` (the one application
+state object), ``keys`` (the shortcut table), ``drawing`` (the per-frame GPU drawing, the
+pattern textures, the ``Picture`` joining them), ``panel`` (imgui panels generated from
+parameter metadata and the generator table), ``window`` (glfw, the GL context, imgui's
+backends, recovery from failed frames), ``input`` (mouse and keys, through the ``KEY_OPS``
+table), ``actions`` (what the panel asks for, through the ``HANDLERS`` table), ``edit/`` (edit
+mode: ``carrier`` maps the drawing onto the packing, ``editor`` turns input into edits),
+``options`` (how the window runs, frame hooks), ``app`` (the frame loop and the design on
+screen), ``bench/`` (the viewer's sections of ``freeform bench``). The animation of τ and θ is
+``freeform.engine.animation`` (the video export uses it too); the ``view`` subcommand is
+``freeform.cli.view``.
 
 A value of θ moves like this: the panel (or the arrow keys, ``input``) sets ``state.params``;
 ``app.App.frame`` samples the animation into ``state.live``; ``drawing.Picture.update`` asks

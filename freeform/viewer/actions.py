@@ -20,7 +20,8 @@ from typing import Any
 
 from freeform.engine.design.planar import Design
 from freeform.engine.errors import FreeformError
-from freeform.sources import GENERATORS, Source
+from freeform.sources.generators import options_of
+from freeform.sources.source import Source
 from freeform.viewer.builder import BuildRequest
 
 log = logging.getLogger("freeform.viewer")
@@ -82,7 +83,7 @@ def _seed(step: bool) -> Callable[[Any, object], None]:
             app.exhibition.skip()
             return
         src = st.source
-        if src.is_file or "seed" not in GENERATORS.get(src.complex, (None, ()))[1]:
+        if src.is_file or "seed" not in options_of(src.complex):
             st.say(f"{src.describe()} has no seed", error=True)
             return
         new = src.seed + 1 if step else int(app.rng.integers(1, 2**31 - 1))

@@ -32,14 +32,13 @@ import time
 import traceback
 from dataclasses import dataclass, field
 
-from freeform.cli.progress import format_line
 from freeform.engine.complex.triangulation import Complex
 from freeform.engine.design.planar import Design, Structure
 from freeform.engine.errors import FreeformError
 from freeform.engine.io.encode import params_from_dict
 from freeform.engine.model import Model, Refresh, Refreshed
 from freeform.engine.params import Params
-from freeform.engine.progress import listening
+from freeform.engine.progress import format_line, listening
 from freeform.render.style.look import Look
 from freeform.sources import Source, load_any
 from freeform.viewer.solver import ProcessSolver

@@ -18,7 +18,7 @@ from freeform.engine.params import Params
 from freeform.render.scene.records import rgba
 from freeform.render.style.look import look_after_geometry_change
 from freeform.render.style.palettes import PALETTES
-from freeform.sources import GENERATORS, SPHERE_GENERATORS
+from freeform.sources.generators import GENERATORS, is_sphere_generator
 from freeform.viewer.keys import MOUSE_HELP, SHORTCUTS
 from freeform.viewer.state import AppState
 
@@ -122,63 +122,10 @@ def _record(state: AppState, key: str) -> None:
 
 def source_section(state: AppState) -> None:
     """Generator and its options, or a file; new seed; load."""
+    _generator_menu(state)
     src = state.source
-    table = {**GENERATORS, **SPHERE_GENERATORS}  # the plane's and the sphere's generators
-    names = [*table, "file"]
-    current = "file" if src.is_file else src.complex
-    i = names.index(current) if current in names else 0
-    edited, i = imgui.combo("complex##src", i, names)
-    if edited and names[i] != current:
-        if names[i] == "file":
-            state.load_path = state.load_path or ""
-        else:
-            state.source = replace(src, complex=names[i])
-            state.ask("rebuild")
-    src = state.source
-    if not src.is_file and src.complex in table:
-        used = table[src.complex][1]
-        commit = False
-        if "subdivisions" in used:
-            _, k = imgui.slider_int("subdivisions##src", src.subdivisions, *SUBDIVISIONS_RANGE)
-            imgui.set_item_tooltip("times each icosahedron face is cut into four")
-            src = replace(src, subdivisions=int(k))
-            commit |= imgui.is_item_deactivated_after_edit()
-        if "points" in used:
-            _, n = imgui.slider_int(
-                "points##src", src.points, *POINTS_RANGE, "%d", imgui.SliderFlags_.logarithmic
-            )
-            imgui.set_item_tooltip("number of random points (about 0.8 rosette each)")
-            src = replace(src, points=int(n))
-            commit |= imgui.is_item_deactivated_after_edit()
-        if "grid" in used:
-            _, g = imgui.input_int2("grid W×H##src", list(src.grid))
-            g = (min(max(g[0], GRID_RANGE[0]), GRID_RANGE[1]), min(max(g[1], 2), GRID_RANGE[1]))
-            src = replace(src, grid=g)
-            commit |= imgui.is_item_deactivated_after_edit()
-        if "seed" in used:
-            edited, s = imgui.input_int("seed##src", src.seed)
-            src = replace(src, seed=int(s))
-            # typing commits when the field is left; its − / + buttons commit at once
-            commit |= imgui.is_item_deactivated_after_edit() or (
-                edited and not imgui.is_item_active()
-            )
-            imgui.same_line()
-            if imgui.small_button("new##seed"):
-                state.ask("new_seed")
-            imgui.set_item_tooltip("a random seed (R)")
-        for opt, choices in (
-            ("sampler", ("blue", "uniform")),
-            ("diagonals", ("alternate", "same")),
-        ):
-            if opt in used:
-                cur = getattr(src, opt)
-                k = choices.index(cur) if cur in choices else 0
-                edited, k = imgui.combo(f"{opt}##src", k, list(choices))
-                if edited:
-                    src = replace(src, **{opt: choices[k]})
-                    commit = True
-        state.source = src
-        if commit:
+    if not src.is_file and src.complex in GENERATORS:
+        if _generator_options(state, GENERATORS[src.complex].options):
             state.ask("rebuild")
     _, state.load_path = imgui.input_text("file##src", state.load_path)
     imgui.set_item_tooltip("a design file (freeform export) or a complex file; or drop one here")
@@ -189,12 +136,76 @@ def source_section(state: AppState) -> None:
         imgui.text_disabled(src.complex)
 
 
+def _generator_menu(state: AppState) -> None:
+    """Every generator of the table (its doc as the tooltip), then "file"."""
+    src = state.source
+    names = [*GENERATORS, "file"]
+    current = "file" if src.is_file else src.complex
+    i = names.index(current) if current in names else 0
+    edited, i = imgui.combo("complex##src", i, names)
+    if current in GENERATORS:
+        imgui.set_item_tooltip(GENERATORS[current].doc)
+    if edited and names[i] != current:
+        if names[i] == "file":
+            state.load_path = state.load_path or ""
+        else:
+            state.source = replace(src, complex=names[i])
+            state.ask("rebuild")
+
+
+def _generator_options(state: AppState, used: tuple[str, ...]) -> bool:
+    """Widgets for the options the generator reads; whether an edit was committed (a rebuild)."""
+    src, commit = state.source, False
+    if "subdivisions" in used:
+        _, k = imgui.slider_int("subdivisions##src", src.subdivisions, *SUBDIVISIONS_RANGE)
+        imgui.set_item_tooltip("times each icosahedron face is cut into four")
+        src = replace(src, subdivisions=int(k))
+        commit |= imgui.is_item_deactivated_after_edit()
+    if "points" in used:
+        _, n = imgui.slider_int(
+            "points##src", src.points, *POINTS_RANGE, "%d", imgui.SliderFlags_.logarithmic
+        )
+        imgui.set_item_tooltip("number of random points (about 0.8 rosette each)")
+        src = replace(src, points=int(n))
+        commit |= imgui.is_item_deactivated_after_edit()
+    if "grid" in used:
+        _, g = imgui.input_int2("grid W×H##src", list(src.grid))
+        g = (min(max(g[0], GRID_RANGE[0]), GRID_RANGE[1]), min(max(g[1], 2), GRID_RANGE[1]))
+        src = replace(src, grid=g)
+        commit |= imgui.is_item_deactivated_after_edit()
+    if "seed" in used:
+        src, committed = _seed_field(state, src)
+        commit |= committed
+    for opt, choices in (("sampler", ("blue", "uniform")), ("diagonals", ("alternate", "same"))):
+        if opt in used:
+            cur = getattr(src, opt)
+            k = choices.index(cur) if cur in choices else 0
+            edited, k = imgui.combo(f"{opt}##src", k, list(choices))
+            if edited:
+                src = replace(src, **{opt: choices[k]})
+                commit = True
+    state.source = src
+    return commit
+
+
+def _seed_field(state: AppState, src):
+    """The seed: typing commits when the field is left, its − / + buttons at once; "new" asks
+    for a random one. Returns (source, committed)."""
+    edited, s = imgui.input_int("seed##src", src.seed)
+    committed = imgui.is_item_deactivated_after_edit() or (edited and not imgui.is_item_active())
+    imgui.same_line()
+    if imgui.small_button("new##seed"):
+        state.ask("new_seed")
+    imgui.set_item_tooltip("a random seed (R)")
+    return replace(src, seed=int(s)), committed
+
+
 def params_section(state: AppState, animated: tuple[str, ...]) -> None:
     """τ, θ (live), layers and solver (rebuild), from ``Params`` metadata."""
     shown = state.live if animated else state.params
     rec = replace(state.params, **{n: getattr(shown, n) for n in animated})
     # a sphere complex is drawn on the sphere whatever the geometry parameter (plane or disk)
-    on_sphere = state.source.complex in SPHERE_GENERATORS
+    on_sphere = is_sphere_generator(state.source.complex)
     skip = ("geometry",) if on_sphere else ()
     new, changed, committed = edit_record(rec, skip=skip, rects=state.widget_rects, key="p.")
     if on_sphere:
@@ -218,7 +229,7 @@ def params_section(state: AppState, animated: tuple[str, ...]) -> None:
 def look_section(state: AppState) -> None:
     """Style, widths, gap, palette, background, from ``Look`` metadata."""
     # a globe has no local band widths (its strokes are foreshortened instead) and no periods
-    globe = ("band_local", "periods", "tile") if state.source.complex in SPHERE_GENERATORS else ()
+    globe = ("band_local", "periods", "tile") if is_sphere_generator(state.source.complex) else ()
     look, _, _ = edit_record(
         state.look, skip=("palette", "background", *globe), rects=state.widget_rects, key="l."
     )
@@ -308,6 +319,22 @@ def editor_section(state: AppState) -> None:
     if not state.editing:
         imgui.text_disabled("E: edit points, keep, gadgets, tuning")
         return
+    _edit_tools(state)
+    v = state.edit_selected
+    if state.edit_tool != "tune":
+        return
+    if v < 0:
+        imgui.text_disabled("click a rosette to tune it")
+        return
+    imgui.text(f"rosette {v}")
+    entry, done = _tuning(state, dict(state.edit_tuning))
+    state.edit_tuning = entry
+    if done:
+        state.ask("edit_tune", (v, entry))
+
+
+def _edit_tools(state: AppState) -> None:
+    """The tools, the counts, undo / redo and saving the complex."""
     from freeform.viewer.edit.editor import TOOLS
 
     for i, tool in enumerate(TOOLS):
@@ -326,14 +353,11 @@ def editor_section(state: AppState) -> None:
     _, state.edit_path = imgui.input_text("file##ed", state.edit_path)
     if imgui.button("save complex (Ctrl+S)##ed"):
         state.ask("edit_save", state.edit_path)
-    v = state.edit_selected
-    if state.edit_tool != "tune":
-        return
-    if v < 0:
-        imgui.text_disabled("click a rosette to tune it")
-        return
-    imgui.text(f"rosette {v}")
-    entry = dict(state.edit_tuning)
+
+
+def _tuning(state: AppState, entry: dict) -> tuple[dict, bool]:
+    """A rosette's own τ, α and colour, each switched on or off; returns (the tuning entry,
+    whether an edit was finished)."""
     done = False
     for key, label, default in (("tau", "τ", 0.8), ("alpha", "α", 0.5)):
         own, has = imgui.checkbox(f"own {label}##ed{key}", key in entry)
@@ -362,9 +386,7 @@ def editor_section(state: AppState) -> None:
         _, c = imgui.color_edit3("##edcv", [r, g, b])
         entry["color"] = "#{:02x}{:02x}{:02x}".format(*(round(255 * x) for x in c[:3]))
         done |= imgui.is_item_deactivated_after_edit()
-    state.edit_tuning = entry
-    if done:
-        state.ask("edit_tune", (v, entry))
+    return entry, done
 
 
 def stats_section(state: AppState) -> None:

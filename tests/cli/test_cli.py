@@ -341,10 +341,11 @@ def test_no_circle_kept_names_the_keep_mask(tmp_path, capsys):
 
 
 def test_output_to_a_directory_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
-    import freeform.cli.main as cli
+    from freeform.cli import export, render
 
     built = []
-    monkeypatch.setattr(cli, "design_from_args", lambda a: built.append(a))
+    for command in (export, render):
+        monkeypatch.setattr(command, "design_from_args", lambda a, src=None: built.append(a))
     (tmp_path / "d.json").mkdir()
     assert run("export", "-o", tmp_path / "d.json") == 2
     assert "is a directory" in _one_error_line(capsys) and built == []
@@ -408,7 +409,8 @@ def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):
     and range-checked, with no other change."""
     import dataclasses
 
-    import freeform.cli.main as cli
+    import freeform.cli.args as cli
+    from freeform.cli.main import build_parser
     from freeform.engine.params import Params, _param
 
     @dataclasses.dataclass(frozen=True)
@@ -430,11 +432,11 @@ def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):
     wobble = "--wobble X how much the strands wobble, strictly between 0 and 2 (default: 0.25)"
     assert wobble in text
     assert "--glow X glow radius, between 1 and 9 (default: 3)" in text
-    a = cli.build_parser().parse_args(["render", "--wobble", "1.5", "--glow", "4"])
+    a = build_parser().parse_args(["render", "--wobble", "1.5", "--glow", "4"])
     p = cli.params_from_args(a, {})
     assert isinstance(p, MoreParams) and p.wobble == 1.5 and p.tau == Params().tau
     assert cli.look_from_args(a).glow == 4.0
-    a = cli.build_parser().parse_args(["render", "--wobble", "-3"])
+    a = build_parser().parse_args(["render", "--wobble", "-3"])
     with pytest.raises(cli.ParameterError, match=r"--wobble must be strictly between 0 and 2"):
         cli.params_from_args(a, {})
 

@@ -544,7 +544,7 @@ def test_sizes_over_the_limits_fail_at_once(argv):
 def test_the_fuzzer_catches_what_it_should(tmp_path, monkeypatch):
     """Control: the harness fails on a traceback-free internal error (status 1), on a second
     line and on a file left behind."""
-    import freeform.cli.main as cli
+    import freeform.cli.export as cli
 
     def boom(a):
         raise RuntimeError("boom")

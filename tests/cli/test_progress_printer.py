@@ -3,7 +3,8 @@ a second, off when stderr is not a terminal unless forced."""
 
 import io
 
-from freeform.cli.progress import Printer, format_line
+from freeform.cli.progress import Printer
+from freeform.engine.progress import format_line
 
 
 class Clock:

@@ -4,8 +4,15 @@ from __future__ import annotations
 
 import math
 
-from freeform.bench import format_tables
+from freeform.bench.run import report, sections
 from freeform.viewer.bench.frames import bench_viewer
+from freeform.viewer.bench.sections import SECTIONS
+
+
+def printed(res: dict) -> str:
+    """What ``freeform bench`` prints of the viewer's sections for these results."""
+    chosen = [s for s in sections(SECTIONS) if s.name in res]
+    return report(chosen, res)
 
 
 def test_without_a_display_the_section_is_a_note(monkeypatch):
@@ -25,7 +32,7 @@ def test_with_a_display_it_measures_the_live_viewer(monkeypatch, display):
         assert 0 < r["ms_median"] <= r["ms_p99"] and math.isfinite(r["ms_p99"])
     update, draw, frame = (r["ms_median"] for r in rows)
     assert frame >= update and frame >= draw
-    table = format_tables({"pack": [], "update": [], "viewer": rows})
+    table = printed({"viewer": rows})
     assert "live viewer" in table and "update+upload" in table
 
 
@@ -47,7 +54,7 @@ def test_live_rows_cover_every_style_auto_tau_and_gadgets():
     table = "\n".join(format_live(rows, stall))
     assert "deviation" in table and "longest frame" in table and "slowest row" in table
     # freeform bench prints the section after the others
-    full = format_tables({"pack": [], "update": [], "live": rows, "live_stall": stall})
+    full = printed({"live": rows, "live_stall": stall})
     assert table in full
-    note = format_tables({"pack": [], "update": [], "live": [], "live_note": "no GL"})
+    note = printed({"live": [], "live_note": "no GL"})
     assert "live: no GL" in note

@@ -34,8 +34,8 @@ import numpy as np
 
 #: the design measured: points of a blue-noise Delaunay complex → about 1,000 rosettes
 POINTS = {False: 1300, True: 210}
-#: the globe measured (``globe`` rows): points of ``sphere --points N`` (the issue's 300), in
-#: each style, turning as in an exhibition and without the panel (an exhibition hides it)
+#: the globe measured (``globe`` rows): points of ``sphere --points N`` (300, as the globe
+#: section), in each style, turning as in an exhibition and without the panel (it hides it)
 GLOBE_POINTS = {False: 300, True: 60}
 GLOBE_STYLES = ("lines", "interlaced")
 

@@ -86,7 +86,8 @@ def _solid(img: np.ndarray, color: np.ndarray, tol: float = 6.0) -> np.ndarray:
 
 
 def test_show_takes_any_order_and_subset() -> None:
-    from freeform.cli.main import build_parser, look_from_args
+    from freeform.cli.args import look_from_args
+    from freeform.cli.main import build_parser
 
     assert Look(show="patch, complex").validated().show == "complex,patch"
     assert Look(show="none").validated().show == "none"

@@ -1,0 +1,414 @@
+"""The options every command shares, and reading them back: the design options (where the
+complex comes from, the parameters) and the appearance options (the ``Look``).
+
+``design_options()`` is the parent parser of every design command: the generator options by hand
+(their defaults from :class:`~freeform.sources.Source`), the shape options of regions, points
+files and centrepieces, then one flag per ``Params`` field (cli/flags.py) and the progress flags.
+``source_from_args``, ``params_from_args``, ``design_from_args`` and ``look_from_args`` turn the
+parsed namespace into the records the engine and the renderer take; every error is one line
+naming the flag (or the file and its field).
+
+Heavy imports (the engine's design, the generators) happen inside the functions that need them,
+so building the parser (``freeform --help``) stays quick.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+from freeform.cli.flags import add_flags, values
+from freeform.cli.progress import add_progress_flags
+from freeform.cli.values import parse_gaps, parse_grid, parse_probs
+from freeform.engine.errors import FreeformError, ParameterError, show
+from freeform.engine.limits import check, limit
+from freeform.engine.params import Params
+from freeform.render.style.look import Look
+from freeform.sources.generators import GENERATORS, options_of
+from freeform.sources.source import Source
+
+if TYPE_CHECKING:
+    from freeform.engine.animation import Animation
+    from freeform.engine.design.planar import Design
+
+
+class UsageError(FreeformError):
+    """A command line argparse cannot read (printed as one line, exit status 2)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, but an error is one line (raised, so that ``main`` prints it) instead of a
+    usage block and ``SystemExit``."""
+
+    def error(self, message: str):
+        raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+#: Look fields whose flags kept their names from before the flags were generated
+LOOK_FLAGS = {"fill_faces": "--no-fill"}
+#: sources whose packing keeps the shape of their drawing unless --boundary says otherwise
+SHAPED_SOURCES = ("region", "points")
+#: generator options that get a note when the chosen generator does not read them
+NOTED_OPTIONS = (
+    "points",
+    "grid",
+    "seed",
+    "sampler",
+    "diagonals",
+    "gadget_probs",
+    "bowties",
+    "gaps",
+    "rings",
+    "region",
+    "points_file",
+    "spacing",
+    "density",
+    "grade",
+)
+
+
+# ----------------------------------------------------------------------------- design options
+
+
+def design_options() -> argparse.ArgumentParser:
+    """The parent parser of every command that builds a design."""
+    base = Source()
+    p = Parser(add_help=False)
+    g = p.add_argument_group("design options")
+    _complex_flags(g, base)
+    _gadget_flags(g, base)
+    _shape_flags(g)
+    # τ, θ, layers, solver, geometry, boundary: generated from the Params metadata (and panel)
+    add_flags(g, Params)
+    add_progress_flags(p)  # --quiet, --progress
+    return p
+
+
+def _complex_flags(g, base: Source) -> None:
+    """--complex and the options of the random and lattice generators."""
+    g.add_argument(
+        "--complex",
+        default="delaunay",
+        metavar="NAME|FILE.json",
+        help=f"generator ({', '.join(GENERATORS)}) or a design/complex file (default: delaunay)",
+    )
+    g.add_argument(
+        "--points", type=int, default=None, help=f"number of random points ({base.points})"
+    )
+    g.add_argument(
+        "--grid",
+        type=str,
+        default=None,
+        metavar="WxH",
+        help=f"lattice size in cells ({base.grid[0]}x{base.grid[1]})",
+    )
+    g.add_argument("--seed", type=int, default=None, help=f"random seed ({base.seed})")
+    g.add_argument(
+        "--sampler",
+        choices=("blue", "uniform"),
+        default=None,
+        help=f"random point sampler ({base.sampler}: blue noise)",
+    )
+    g.add_argument(
+        "--diagonals",
+        choices=("alternate", "same"),
+        default=None,
+        help=f"square grid diagonals ({base.diagonals})",
+    )
+
+
+def _gadget_flags(g, base: Source) -> None:
+    """The options of grid-gadgets, bowtie-star, heptagonal and icosphere."""
+    probs = ",".join(f"{x:g}" for x in base.gadget_probs)
+    g.add_argument(
+        "--gadget-probs",
+        default=None,
+        metavar="D,S,B",
+        help=f"grid-gadgets: chances of a diagonal, a square and a bowtie per cell ({probs})",
+    )
+    g.add_argument(
+        "--bowties",
+        type=int,
+        default=None,
+        metavar="K",
+        help="bowtie-star: bowtie gadgets around the centre, whose rosette has order 3K "
+        f"({base.bowties})",
+    )
+    g.add_argument(
+        "--rings",
+        type=int,
+        default=None,
+        metavar="R",
+        help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk; "
+        f"bowtie-star: rings of ordinary vertices around the construction ({base.rings})",
+    )
+    g.add_argument(
+        "--subdivisions",
+        type=int,
+        default=None,
+        metavar="K",
+        help=f"icosphere: times each icosahedron face is cut into four ({base.subdivisions})",
+    )
+    g.add_argument(
+        "--gaps",
+        default=None,
+        metavar="G[,G...]",
+        help="bowtie-star: plain ring vertices after each bowtie, one number or one per bowtie "
+        "(0); the rosette has order 3K + 2·(sum of gaps)",
+    )
+
+
+def _shape_flags(g) -> None:
+    """Designs of any shape: gadgets anywhere, regions, points files, centrepieces. They are
+    source options (they shape the complex); ``--boundary`` is a design parameter and comes
+    from the Params metadata with the others."""
+    g.add_argument(
+        "--gadgets",
+        default=None,
+        metavar="S,B",
+        help="chances that each suitable quad of two triangles becomes a square / bowtie "
+        "gadget, in any complex with coordinates (e.g. 0.1,0.1)",
+    )
+    g.add_argument(
+        "--region",
+        default=None,
+        metavar="FILE.svg|FILE.json",
+        help='--complex region: every closed path of an SVG, or {"region": [outer, hole...]}',
+    )
+    g.add_argument(
+        "--points-file",
+        default=None,
+        metavar="FILE.csv|FILE.json",
+        help="--complex points: x,y per row (or [[x, y], ...]), triangulated by Delaunay",
+    )
+    g.add_argument(
+        "--spacing",
+        type=float,
+        default=None,
+        metavar="S",
+        help="region: smallest distance between points, in the region's units "
+        "(default: about --points points)",
+    )
+    g.add_argument(
+        "--density",
+        default=None,
+        metavar="FILE.png",
+        help="region: grey image over the region's bounding box, dark = small rosettes",
+    )
+    g.add_argument(
+        "--grade",
+        type=float,
+        default=None,
+        metavar="R",
+        help="region with --density: largest / smallest spacing (1)",
+    )
+    g.add_argument(
+        "--centre",
+        action="append",
+        default=None,
+        metavar="X,Y:ORDER",
+        help="a rosette of exactly ORDER points near (X, Y): even 8-48, odd 5-45 "
+        "(delaunay, region, points; repeatable)",
+    )
+
+
+# ----------------------------------------------------------------------------- the source
+
+
+def source_from_args(a: argparse.Namespace) -> Source:
+    """The source the design options name, its sizes checked; an option the generator does not
+    read gets a note, printed once the command has succeeded (an error stays one line)."""
+    base = Source()
+    src = Source(
+        complex=a.complex,
+        points=a.points if a.points is not None else base.points,
+        seed=a.seed if a.seed is not None else base.seed,
+        sampler=a.sampler or base.sampler,
+        grid=parse_grid(a.grid) if a.grid else base.grid,
+        diagonals=a.diagonals or base.diagonals,
+        gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
+        bowties=a.bowties if a.bowties is not None else base.bowties,
+        rings=a.rings if a.rings is not None else base.rings,
+        **shape_options(a, base),
+    )
+    check_source(src)
+    if not src.is_file and src.complex in GENERATORS:
+        used = options_of(src.complex)
+        for opt in NOTED_OPTIONS:
+            if getattr(a, opt) is not None and opt not in used:
+                a.__dict__.setdefault("notes", []).append(
+                    f"freeform: note: --{opt.replace('_', '-')} is not used by "
+                    f"--complex {src.complex}"
+                )
+    return src
+
+
+def shape_options(a: argparse.Namespace, base: Source) -> dict:
+    """The Source fields of the shape options (absent on namespaces made by older callers)."""
+    get = lambda name: getattr(a, name, None)  # noqa: E731
+    gadgets = get("gadgets")
+    if gadgets:
+        from freeform.engine.complex.random_gadgets import parse_gadget_probs
+
+        gadgets = parse_gadget_probs(gadgets)
+    return dict(
+        gaps=parse_gaps(get("gaps")) if get("gaps") else base.gaps,
+        region=get("region") or "",
+        points_file=get("points_file") or "",
+        spacing=get("spacing"),
+        density=get("density") or "",
+        grade=get("grade") if get("grade") is not None else base.grade,
+        centres=tuple(get("centre") or ()),
+        gadgets=gadgets or None,
+        boundary=get("boundary") or base.boundary,
+        subdivisions=get("subdivisions") if get("subdivisions") is not None else base.subdivisions,
+    )
+
+
+def check_source(src: Source) -> None:
+    """The generator options against the limits, before anything is generated."""
+    if src.is_file:
+        return
+    if not 0 <= src.seed <= limit("seed"):
+        raise ParameterError(
+            f"--seed must be between 0 and {int(limit('seed'))} (got {show(src.seed, 40)})"
+        )
+    uses = options_of(src.complex)
+    if "points" in uses:
+        check("points", src.points, "--points")
+    if "grid" in uses:
+        w, h = src.grid
+        if w >= 1 and h >= 1:
+            check("grid_cells", w * h, f"--grid {w}x{h}")
+    if "bowties" in uses:
+        check("bowties", src.bowties, "--bowties")
+
+
+def keeps_shape(a: argparse.Namespace) -> bool:
+    """Whether the design packs with ``--boundary shape`` by default: regions and points, and
+    designs with a centrepiece (whose X, Y are the drawing's coordinates, so the design must
+    stay in them)."""
+    return getattr(a, "complex", None) in SHAPED_SOURCES or bool(getattr(a, "centre", None))
+
+
+# ----------------------------------------------------------------------------- the design
+
+
+def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = None) -> Params:
+    """File params first (errors name the file and the field), then whatever the command line
+    gives explicitly (errors name the flag)."""
+    from freeform.engine.io.encode import params_from_dict
+
+    if source is None and getattr(a, "complex", None) and Source(complex=a.complex).is_file:
+        source = a.complex
+    p = params_from_dict(stored, Params(), source=source)
+    if keeps_shape(a) and "boundary" not in stored:
+        p = p.with_(boundary="shape")  # regions, points and centrepieces
+    return p.with_(**values(Params, a))
+
+
+def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design:
+    """The plane's or the disk's design the options describe (a torus: one period)."""
+    from freeform.engine.model import design_for
+    from freeform.sources.load import load
+
+    cx, stored = load(src or source_from_args(a))
+    params = params_from_args(a, stored)
+    try:
+        return design_for(cx, params)
+    except ParameterError as e:
+        if "no circle is kept" in str(e) and cx.keep is not None:
+            deep = cx.topology.depth >= params.layers
+            if deep.any() and not (deep & cx.keep).any():
+                raise ParameterError(
+                    f"{a.complex}: no circle is kept: complex.keep keeps none of the "
+                    f"{int(deep.sum())} circles {params.layers} or more layers from the boundary"
+                ) from None
+        raise
+
+
+def sphere_design_from_args(a: argparse.Namespace, src: Source):
+    """The design on the sphere of a sphere source (a generator, or a file on the sphere) at the
+    file's params and then the flags; None for a plane or disk source."""
+    from freeform.engine.model import design_for
+    from freeform.sources.load import sphere_source
+
+    found = sphere_source(src)
+    if found is None:
+        return None
+    sc, stored = found
+    params = params_from_args(a, stored)
+    if params.geometry != "plane":
+        raise ParameterError(
+            f"--geometry {params.geometry}: {src.complex} is a sphere complex, packed on the sphere"
+        )
+    return design_for(sc, params)
+
+
+def summary(d: Design) -> str:
+    """One line about a design: its rosettes and their orders, segments, motif fallbacks."""
+    ros = d.rosettes()
+    orders = sorted({r["order"] for r in ros})
+    span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
+    return (
+        f"{len(ros)} rosettes (orders {span}), {len(d.geometry.seg_index)} segments, "
+        f"{d.geometry.broken_fillers} filler{'' if d.geometry.broken_fillers == 1 else 's'} "
+        "used the fallback"
+    )
+
+
+# ----------------------------------------------------------------------------- appearance
+
+
+def add_look_options(p: argparse.ArgumentParser) -> None:
+    """The appearance flags, one per ``Look`` field, generated from its metadata."""
+    g = p.add_argument_group("appearance (widths in units of the median strand segment)")
+    add_flags(g, Look, LOOK_FLAGS)
+
+
+def look_from_args(a: argparse.Namespace) -> Look:
+    """The look the appearance flags give (range-checked, one line naming the flag)."""
+    return Look(**values(Look, a, LOOK_FLAGS)).validated()
+
+
+def look_for(look: Look, a: argparse.Namespace, geometry: str) -> Look:
+    """The look with ``geometry``'s defaults for the flags not given (the disk's local band
+    widths: render/style/look.py)."""
+    from freeform.render.style.look import look_for_geometry
+
+    return look_for_geometry(look, geometry, values(Look, a, LOOK_FLAGS))
+
+
+# ----------------------------------------------------------------------------- animation
+
+
+def animation_from_args(a: argparse.Namespace, exhibition: bool) -> Animation:
+    """The animation of ``view`` and ``video``: the defaults (slower in an exhibition), then the
+    flags given (``--tau-range``, ``--theta-range``, the periods, ``--waveform``, ``--still``)."""
+    from freeform.engine.animation import EXHIBITION_ANIMATION, Animation
+
+    anim = EXHIBITION_ANIMATION if exhibition else Animation()
+    for name, flag in (("tau", "tau"), ("theta_deg", "theta")):
+        m = getattr(anim, name)
+        rng = getattr(a, f"{flag}_range")
+        if rng is not None:
+            lo, hi = _range(rng, f"--{flag}-range")
+            m = replace(m, lo=lo, hi=hi)
+        period = getattr(a, f"{flag}_period")
+        if period is not None:
+            m = replace(m, period_s=period)
+        if a.waveform:
+            m = replace(m, waveform=a.waveform)
+        if a.still == flag:
+            m = replace(m, enabled=False)
+        anim = replace(anim, **{name: m})
+    return anim.validated()
+
+
+def _range(text: str, flag: str) -> tuple[float, float]:
+    try:
+        a, b = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise ParameterError(f"{flag}: expected A:B such as 0.7:0.9 (got {show(text)})") from None
+    return a, b

@@ -1,0 +1,25 @@
+"""``freeform bench [--json FILE] [--quick]``: the benchmarks (freeform/bench), with the viewer's
+own sections (freeform/viewer/bench) passed in: the benchmarks sit below the viewer."""
+
+from __future__ import annotations
+
+import argparse
+
+from freeform.engine.io.atomic import check_output
+
+
+def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+    """Add the ``bench`` subcommand (it takes no design options)."""
+    b = subparsers.add_parser("bench", help="run the benchmarks")
+    b.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    b.add_argument("--quick", action="store_true", help="smaller sizes (for smoke tests)")
+    b.set_defaults(func=cmd_bench)
+
+
+def cmd_bench(a: argparse.Namespace) -> int:
+    from freeform.bench.run import run_bench
+    from freeform.viewer.bench.sections import SECTIONS as VIEWER_SECTIONS
+
+    if a.json:
+        check_output(a.json, "--json")
+    return run_bench(a.quick, a.json, VIEWER_SECTIONS)

@@ -1,0 +1,40 @@
+"""``freeform export [design options] -o FILE.json``: the design file (docs/formats.md); a
+sphere complex's design on the sphere, else the plane's or the disk's."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from freeform.cli.args import design_from_args, source_from_args, sphere_design_from_args, summary
+from freeform.engine.errors import ParameterError, show
+from freeform.engine.io.atomic import check_output
+
+
+def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+    """Add the ``export`` subcommand."""
+    e = subparsers.add_parser(
+        "export", parents=[design_options], help="write the design file (JSON)"
+    )
+    e.add_argument("-o", "--output", required=True, metavar="FILE.json")
+    e.set_defaults(func=cmd_export)
+
+
+def cmd_export(a: argparse.Namespace) -> int:
+    from freeform.engine.io.atomic import atomic_write
+    from freeform.engine.io.encode import encode
+    from freeform.engine.pattern.fallbacks import warn_fallbacks
+
+    out = Path(a.output)
+    gz = out.name.lower().endswith(".json.gz")
+    if out.suffix.lower() != ".json" and not gz:
+        raise ParameterError(
+            f"-o {show(str(out))[1:-1]}: the design file must end in .json or .json.gz"
+        )
+    check_output(out)
+    src = source_from_args(a)
+    d = sphere_design_from_args(a, src) or design_from_args(a, src)
+    atomic_write(out, encode(d, gz=gz))
+    print(f"wrote {out}: {summary(d)}")
+    warn_fallbacks(d)
+    return 0
