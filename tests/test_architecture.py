@@ -1,20 +1,28 @@
-"""The package's shape: no import circles, and an engine that knows nothing about drawing.
+"""The package's shape: the layers of pyproject.toml's import-linter contracts, no import
+circles, an engine that knows nothing about drawing, and no module imported through a string.
 
 The import graph comes from grimp (the library under import-linter), which reads every import
 statement in the source, imports inside functions included; imports under
-``if TYPE_CHECKING:`` are left out (they never run). Each failure lists every offender with the
-lines that make it, so one run shows all that is left to fix.
+``if TYPE_CHECKING:`` are left out (they never run). An import made from a string
+(``importlib.import_module``, ``__import__``) is invisible to it, hence the last check. Each
+failure lists every offender with the lines that make it, so one run shows all that is left to
+fix.
 """
 
 from __future__ import annotations
 
+import ast
 import sys
+import textwrap
 from pathlib import Path
 
 import grimp
 import pytest
+from importlinter.cli import lint_imports
 
 import freeform
+
+from helpers import REPO
 
 PACKAGE = Path(freeform.__file__).parent
 #: What the engine may import besides itself and the standard library (numpy + scipy;
@@ -167,3 +175,80 @@ def test_the_engine_imports_only_itself_numpy_scipy_and_the_standard_library(gra
     assert not bad, "the engine imports outside numpy, scipy and the standard library:\n" + (
         "\n".join(bad)
     )
+
+
+# ----------------------------------------------------------------------------- the contracts
+
+
+def test_the_import_linter_contracts_are_kept(capsys):
+    """pyproject.toml's contracts: the packages in layers (cli, viewer, bench, quality, export,
+    render, sources, shapes, engine), the command line's and the sources' own layers, and no GL,
+    window or UI package in the engine. The report names each broken import and its line."""
+    status = lint_imports(config_filename=str(REPO / "pyproject.toml"), no_cache=True, no_logo=True)
+    assert status == 0, capsys.readouterr().out
+
+
+def test_the_contracts_catch_an_upward_import(tmp_path, monkeypatch, capsys):
+    """The harness itself: a made-up package whose bottom layer imports its top one breaks
+    a layers contract of the same form."""
+    pkg = tmp_path / "madeup"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "top.py").write_text("")
+    (pkg / "bottom.py").write_text("from madeup import top\n")
+    config = tmp_path / "contracts.toml"
+    config.write_text(
+        textwrap.dedent(
+            """
+            [tool.importlinter]
+            root_package = "madeup"
+            [[tool.importlinter.contracts]]
+            name = "layers"
+            type = "layers"
+            layers = ["madeup.top", "madeup.bottom"]
+            """
+        )
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert lint_imports(config_filename=str(config), no_cache=True, no_logo=True) == 1
+    assert "madeup.bottom is not allowed to import madeup.top" in capsys.readouterr().out
+
+
+# ----------------------------------------------------------------------------- string imports
+
+
+def string_imports(source: str) -> list[int]:
+    """Lines of ``source`` that import a module named by a string: ``__import__(...)``,
+    ``importlib.import_module(...)`` or a bare ``import_module(...)``."""
+    lines = []
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Call):
+            continue
+        f = node.func
+        name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else ""
+        if name in ("__import__", "import_module"):
+            lines.append(node.lineno)
+    return lines
+
+
+def test_no_module_is_imported_through_a_string():
+    """Every import of freeform is a statement the import graph (and the contracts) can see."""
+    bad = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for line in string_imports(path.read_text()):
+            bad.append(f"{path.relative_to(PACKAGE.parent)}:{line}")
+    assert not bad, "modules imported through a string:\n" + "\n".join(bad)
+
+
+def test_the_string_import_finder_finds_them():
+    source = textwrap.dedent(
+        """
+        import importlib
+        from importlib import import_module
+        a = importlib.import_module("freeform.cli.view")
+        b = __import__("freeform.bench.globe")
+        c = import_module("freeform.x")
+        import freeform.engine
+        """
+    )
+    assert string_imports(source) == [4, 5, 6]
