@@ -72,7 +72,7 @@ class Params:
     )
     solver: str = _param("newton", "solver", "circle packing solver", choices=("newton", "cs"))
     # boundary radii by the paper's formula, or boundary angle sums from the drawing
-    # (engine/packing/shape.py); region and points designs default to shape (cli/main.py)
+    # (engine/packing/shape.py); region and points designs default to shape (cli/args.py)
     boundary: str = _param(
         "formula",
         "boundary",
