@@ -26,13 +26,9 @@ SIZE = (1280, 720)
 
 def bench_globe(quick: bool = False) -> list[dict]:
     """Rows: rosettes, style, msaa, frame_s (median), fps, update_s (median), meets_target."""
-    from freeform.engine.design.sphere import evaluate_sphere, sphere_design
+    from freeform.engine.design.sphere import sphere_design
     from freeform.engine.params import Params
     from freeform.render.gl.context import headless_context
-    from freeform.render.gl.target import Target
-    from freeform.render.globe.draw import GlobeDrawing, globe_samples, globe_straight
-    from freeform.render.globe.view import GlobeView
-    from freeform.render.style.look import Look
     from freeform.sources import Source, load_globe
 
     ctx = headless_context()
@@ -43,32 +39,7 @@ def bench_globe(quick: bool = False) -> list[dict]:
         d = sphere_design(load_globe(Source(complex="sphere", points=n)), Params())
         rosettes = int(np.asarray(d.structure.kept).sum())
         for style, back in LOOKS:
-            look = Look(style=style, globe_back=back)
-            samples = globe_samples(look)
-            target = Target.offscreen(ctx, SIZE, samples)
-            drawing = GlobeDrawing(
-                ctx, d.structure.strands, look, straight=globe_straight(d.structure)
-            )
-            try:
-                drawing.update(d.geometry.points3)
-                times = []
-                for i in range(frames + 2):  # two warm-up frames
-                    view = GlobeView.looking_at(SIZE, 3.0 * i, 20.0)
-                    t = time.perf_counter()
-                    drawing.draw(view, target)
-                    ctx.finish()
-                    times.append(time.perf_counter() - t)
-                up = []
-                for i in range(updates):
-                    tau, theta = 0.75 + 0.002 * i, math.radians(70.0 + 0.1 * i)
-                    t = time.perf_counter()
-                    drawing.update(evaluate_sphere(d.structure, tau, theta).points3)
-                    ctx.finish()
-                    up.append(time.perf_counter() - t)
-            finally:
-                drawing.release()
-                target.release()
-            frame_s = float(np.median(times[2:]))
+            frame_s, update_s, samples = _time_look(ctx, d, style, back, frames, updates)
             rows.append(
                 {
                     "rosettes": rosettes,
@@ -79,11 +50,46 @@ def bench_globe(quick: bool = False) -> list[dict]:
                     "size": f"{SIZE[0]}x{SIZE[1]}",
                     "frame_s": frame_s,
                     "fps": 1.0 / frame_s,
-                    "update_s": float(np.median(up)),
+                    "update_s": update_s,
                     "meets_target": bool(n != 300 or 1.0 / frame_s >= TARGET_FPS),
                 }
             )
     return rows
+
+
+def _time_look(ctx, d, style: str, back: str, frames: int, updates: int):
+    """(median frame s of a turn after two warm-up frames, median τ/θ update s, msaa) of the
+    globe design ``d`` drawn in one look."""
+    from freeform.engine.design.sphere import evaluate_sphere
+    from freeform.render.gl.target import Target
+    from freeform.render.globe.draw import GlobeDrawing, globe_samples, globe_straight
+    from freeform.render.globe.view import GlobeView
+    from freeform.render.style.look import Look
+
+    look = Look(style=style, globe_back=back)
+    samples = globe_samples(look)
+    target = Target.offscreen(ctx, SIZE, samples)
+    drawing = GlobeDrawing(ctx, d.structure.strands, look, straight=globe_straight(d.structure))
+    try:
+        drawing.update(d.geometry.points3)
+        times = []
+        for i in range(frames + 2):  # two warm-up frames
+            view = GlobeView.looking_at(SIZE, 3.0 * i, 20.0)
+            t = time.perf_counter()
+            drawing.draw(view, target)
+            ctx.finish()
+            times.append(time.perf_counter() - t)
+        up = []
+        for i in range(updates):
+            tau, theta = 0.75 + 0.002 * i, math.radians(70.0 + 0.1 * i)
+            t = time.perf_counter()
+            drawing.update(evaluate_sphere(d.structure, tau, theta).points3)
+            ctx.finish()
+            up.append(time.perf_counter() - t)
+    finally:
+        drawing.release()
+        target.release()
+    return float(np.median(times[2:])), float(np.median(up)), samples
 
 
 def format_globe(rows) -> str:

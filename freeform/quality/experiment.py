@@ -27,61 +27,21 @@ SWEEP = (0.6, 0.95, 0.005)
 
 
 def one(points: int, sampler: str, seed: int) -> dict:
+    """Every number of one packing (a Delaunay complex of ``points`` points)."""
     from freeform.engine.complex.generators import delaunay
     from freeform.engine.design.planar import build_structure, evaluate
     from freeform.engine.params import Params
-    from freeform.engine.quality.autotau import AutoTau, optimise_tau, relaxed_bound
-    from freeform.engine.quality.deviation import (
-        best_tau,
-        filler_deviation,
-        fillers,
-        least_error,
-        mean_error,
-        median_kept_radius,
-        offset_patch,
-        radial_offset_tau,
-        sweep_tau,
-        tau_range,
-    )
+    from freeform.engine.quality.deviation import best_tau, fillers, median_kept_radius
 
     t0 = time.perf_counter()
     s = build_structure(delaunay(points, seed, sampler))
     t_build = time.perf_counter() - t0
     fl = fillers(s)
-    patch = s.patch
     r = median_kept_radius(s)
     tau_b, err_b = best_tau(s)
     tau_m, _ = best_tau(s, normalisation="max")
-    op = offset_patch(patch)
-    d_b, err_d = least_error(
-        lambda d: mean_error(fl, filler_deviation(fl, op.points(d * r))), 0.02, 0.6
-    )
-    d_r, err_r = least_error(
-        lambda d: mean_error(fl, filler_deviation(fl, patch.points(radial_offset_tau(s, d * r)))),
-        0.02,
-        0.6,
-    )
-    sw = sweep_tau(s, tau_range(*SWEEP))
-    offset_curve = [
-        mean_error(fl, filler_deviation(fl, op.points((1.0 - t) * r))) for t in sw.value
-    ]
-    at = {}
-    for t in (0.7, 0.8, 0.9):
-        d = evaluate(s, Params(tau=t))
-        at[str(t)] = {
-            "error": mean_error(fl, filler_deviation(fl, patch.points(t))),
-            "broken": d.broken_fillers,
-        }
+    offsets = _offsets(s, fl, r)
     broken_best = evaluate(s, Params(tau=float(np.clip(tau_b, 0.01, 0.99)))).broken_fillers
-    tf = optimise_tau(s, AutoTau())
-    times = []
-    for _ in range(3):
-        t1 = time.perf_counter()
-        optimise_tau(s, AutoTau())
-        times.append(time.perf_counter() - t1)
-    auto = evaluate(s, Params(tau_auto=True), tau_field=tf)
-    tf_best = optimise_tau(s, AutoTau(start=float(np.clip(tau_b, 0.6, 0.95))))
-    bound = relaxed_bound(s)
     return {
         "points": points,
         "sampler": sampler,
@@ -93,20 +53,88 @@ def one(points: int, sampler: str, seed: int) -> dict:
         "best_error": err_b,
         "best_tau_max_norm": tau_m,
         "best_broken": broken_best,
+        **offsets["best"],
+        "at": _at_taus(s, fl),
+        **_per_polygon(s, tau_b),
+        "sweep_error": offsets["sweep"].error.tolist(),
+        "offset_error_at_equivalent_tau": offsets["curve"],
+    }
+
+
+def _offsets(s, fl, r: float) -> dict:
+    """The paper's alternative to a scale: the best constant edge offset and radial offset
+    (in units of the median kept radius ``r``), the τ sweep, and the edge offset's error at
+    each swept τ's equivalent offset (1 − τ) r."""
+    from freeform.engine.quality.deviation import (
+        filler_deviation,
+        least_error,
+        mean_error,
+        offset_patch,
+        radial_offset_tau,
+        sweep_tau,
+        tau_range,
+    )
+
+    patch = s.patch
+    op = offset_patch(patch)
+    d_b, err_d = least_error(
+        lambda d: mean_error(fl, filler_deviation(fl, op.points(d * r))), 0.02, 0.6
+    )
+    d_r, err_r = least_error(
+        lambda d: mean_error(fl, filler_deviation(fl, patch.points(radial_offset_tau(s, d * r)))),
+        0.02,
+        0.6,
+    )
+    sw = sweep_tau(s, tau_range(*SWEEP))
+    curve = [mean_error(fl, filler_deviation(fl, op.points((1.0 - t) * r))) for t in sw.value]
+    best = {
         "offset_best_d_over_r": d_b,
         "offset_best_error": err_d,
         "radial_best_d_over_r": d_r,
         "radial_best_error": err_r,
-        "at": at,
+    }
+    return {"best": best, "sweep": sw, "curve": curve}
+
+
+def _at_taus(s, fl) -> dict:
+    """The error and the motif fallback count at τ = 0.7, 0.8, 0.9."""
+    from freeform.engine.design.planar import evaluate
+    from freeform.engine.params import Params
+    from freeform.engine.quality.deviation import filler_deviation, mean_error
+
+    at = {}
+    for t in (0.7, 0.8, 0.9):
+        d = evaluate(s, Params(tau=t))
+        at[str(t)] = {
+            "error": mean_error(fl, filler_deviation(fl, s.patch.points(t))),
+            "broken": d.broken_fillers,
+        }
+    return at
+
+
+def _per_polygon(s, tau_b: float) -> dict:
+    """Per-polygon τ from the default start (its error, fallbacks and median time of three
+    runs), from the best global τ, and the relaxation bound on any per-circle τ."""
+    from freeform.engine.design.planar import evaluate
+    from freeform.engine.params import Params
+    from freeform.engine.quality.autotau import AutoTau, optimise_tau, relaxed_bound
+
+    tf = optimise_tau(s, AutoTau())
+    times = []
+    for _ in range(3):
+        t1 = time.perf_counter()
+        optimise_tau(s, AutoTau())
+        times.append(time.perf_counter() - t1)
+    auto = evaluate(s, Params(tau_auto=True), tau_field=tf)
+    tf_best = optimise_tau(s, AutoTau(start=float(np.clip(tau_b, 0.6, 0.95))))
+    return {
         "auto": {
             **tf.summary(),
             "broken": auto.broken_fillers,
             "seconds_median": float(np.median(times)),
         },
         "auto_from_best": {"start": tf_best.options.start, "error": tf_best.error},
-        "relaxed_bound": bound,
-        "sweep_error": sw.error.tolist(),
-        "offset_error_at_equivalent_tau": offset_curve,
+        "relaxed_bound": relaxed_bound(s),
     }
 
 

@@ -45,6 +45,25 @@ def sweep_plot(
     """
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 4.2), dpi=150)
+    _curves(ax, sweep, offset, offset_tau, auto_error)
+    _axes(ax, sweep, offset)
+    if (np.asarray(sweep.broken) >= 0).all():
+        _fallback_axis(ax, sweep)
+    ax.legend(loc="upper center", fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    from freeform.engine.io.atomic import atomic_write
+
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    try:
+        atomic_write(path, lambda fh: fig.savefig(fh, format=fmt))
+    finally:
+        plt.close(fig)
+
+
+def _curves(ax, sweep, offset, offset_tau, auto_error) -> None:
+    """The τ sweep with its best point, the offset sweep, the per-polygon τ's error."""
     ax.plot(sweep.value, sweep.error, color="#1f4e99", lw=1.8, label="scale τ")
     ax.plot([sweep.best_value], [sweep.best_error], "o", color="#1f4e99")
     ax.annotate(
@@ -67,6 +86,10 @@ def sweep_plot(
         ax.axhline(
             auto_error, color="#2e8b57", lw=1.2, ls=":", label=f"per-polygon τ ({auto_error:.5f})"
         )
+
+
+def _axes(ax, sweep, offset) -> None:
+    """Labels, and an error axis from 0 to the curves' top (at most 8 times the least)."""
     ax.set_xlabel("τ")
     ax.set_ylabel("mean pentagon deviation (Zabrodsky, RMS-normalised)")
     top = np.nanmax(sweep.error)
@@ -74,19 +97,11 @@ def sweep_plot(
         top = max(top, float(np.nanmax(offset.error)))
     ax.set_ylim(0, min(top, 8 * sweep.best_error) * 1.05)
     ax.grid(alpha=0.3)
-    if (np.asarray(sweep.broken) >= 0).all():
-        ax2 = ax.twinx()
-        ax2.plot(sweep.value, sweep.broken, color="#888888", lw=1.0, alpha=0.8)
-        ax2.set_ylabel("fillers using the motif fallback", color="#666666")
-        ax2.tick_params(axis="y", colors="#666666")
-    ax.legend(loc="upper center", fontsize=8)
-    if title:
-        ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    from freeform.engine.io.atomic import atomic_write
 
-    fmt = Path(path).suffix.lstrip(".").lower() or "png"
-    try:
-        atomic_write(path, lambda fh: fig.savefig(fh, format=fmt))
-    finally:
-        plt.close(fig)
+
+def _fallback_axis(ax, sweep) -> None:
+    """The motif fallback count over τ, on a second axis."""
+    ax2 = ax.twinx()
+    ax2.plot(sweep.value, sweep.broken, color="#888888", lw=1.0, alpha=0.8)
+    ax2.set_ylabel("fillers using the motif fallback", color="#666666")
+    ax2.tick_params(axis="y", colors="#666666")

@@ -9,8 +9,8 @@ and no quality flag Triangle adds a point only where two segments cross; that is
 as an error (outlines too close together).
 
 Holes. A triangulation with holes is not a disk, and a Euclidean packing of an annulus only
-closes up if its holonomy around the hole is the identity. Instead, as the issue allows, holes
-are *filled*: their outline points are segments (so their edges follow the hole), points are
+closes up if its holonomy around the hole is the identity. Instead, holes are *filled*: their
+outline points are segments (so their edges follow the hole), points are
 sampled inside them too, and the circles that reach into a hole are left out of the keep mask
 (:mod:`.design`). So the complex is always a disk.
 """
@@ -80,6 +80,34 @@ def constrained_complex(
 
     ``hull``: the outer boundary is the convex hull of all points (Triangle's ``c``).
     """
+    data, outline_ids = _triangle_input(fixed_rings, loose, constructions)
+    v = data["vertices"]
+    faces = _triangulate(data, hull, source)
+    v, f, bowties = _with_centrepieces(v, faces, constructions, outline_ids)
+    used = np.zeros(len(v), bool)
+    used[f.ravel()] = True
+    if not used.all():
+        p = v[np.argmin(used)]
+        raise RegionError(f"{source}: point ({p[0]:.6g}, {p[1]:.6g}) lies in no triangle")
+    new = _z_order(v)
+    f = new[f]
+    f = f[np.argsort(_z_key(v[np.argsort(new)][f].mean(axis=1), v), kind="stable")]
+    v = v[np.argsort(new)]
+    gad = Gadgets(  # centrepieces are made of bowties (paper §5)
+        square=frozen(np.zeros(0, np.int64)),
+        bowtie=frozen(new[np.asarray(bowties, np.int64).reshape(-1, 2)]),
+    )
+    try:
+        return make_complex(f, v, gadgets=gad, source=source)
+    except ComplexError as e:
+        raise RegionError(str(e)) from None
+
+
+def _triangle_input(
+    fixed_rings: list[np.ndarray], loose: np.ndarray, constructions: list[Construction]
+) -> tuple[dict, list[np.ndarray]]:
+    """Triangle's input: the rings' points and segments, then each centrepiece's outline (its
+    inside a hole), then the loose points; and the vertex ids of each centrepiece's outline."""
     verts, segs = [], []
     n = 0
     for ring in fixed_rings:
@@ -93,15 +121,19 @@ def constrained_complex(
         outline_ids.append(n + np.arange(len(k.outline)))
         n += len(k.outline)
     verts.append(np.asarray(loose, float).reshape(-1, 2))
-    v = np.concatenate(verts)
-    data = {"vertices": v}
+    data = {"vertices": np.concatenate(verts)}
     if segs:
         data["segments"] = np.concatenate(segs).astype(np.int32)
     if constructions:
         data["holes"] = np.array([k.points[0] for k in constructions])
-    flags = "pQ" + ("c" if hull else "")
-    if not segs:
-        flags = "Q"
+    return data, outline_ids
+
+
+def _triangulate(data: dict, hull: bool, source: str) -> np.ndarray:
+    """Triangle's constrained Delaunay triangulation: (F, 3) int64 faces on the input vertices;
+    refused where Triangle adds a vertex (outlines that cross or touch)."""
+    v = data["vertices"]
+    flags = "pQ" + ("c" if hull else "") if "segments" in data else "Q"
     try:
         tri = triangle.triangulate(data, flags)
     except Exception as e:  # Triangle reports a crash in its input as a generic error
@@ -113,8 +145,15 @@ def constrained_complex(
             f"{source}: outlines cross or touch near ({extra[0]:.6g}, {extra[1]:.6g}); "
             "use a smaller spacing or move the centrepiece"
         )
-    faces = [np.asarray(tri.get("triangles", np.zeros((0, 3))), np.int64)]
-    squares, bowties = [], []
+    return np.asarray(tri.get("triangles", np.zeros((0, 3))), np.int64)
+
+
+def _with_centrepieces(
+    v: np.ndarray, faces: np.ndarray, constructions: list[Construction], outline_ids
+) -> tuple[np.ndarray, np.ndarray, list]:
+    """Each centrepiece's own faces set into its hole: its inner points appended to ``v``, its
+    outline on the triangulation's vertices. Returns (vertices, faces, bowtie edges)."""
+    all_faces, bowties = [faces], []
     total = len(v)
     for k, ids in zip(constructions, outline_ids, strict=True):
         local = np.full(len(k.points), -1, np.int64)
@@ -123,26 +162,9 @@ def constrained_complex(
         local[inner] = total + np.arange(len(inner))
         total += len(inner)
         v = np.concatenate([v, k.points[inner]])
-        faces.append(local[k.faces])
+        all_faces.append(local[k.faces])
         bowties += local[k.bowties].tolist()
-    f = np.concatenate(faces)
-    used = np.zeros(len(v), bool)
-    used[f.ravel()] = True
-    if not used.all():
-        p = v[np.argmin(used)]
-        raise RegionError(f"{source}: point ({p[0]:.6g}, {p[1]:.6g}) lies in no triangle")
-    new = _z_order(v)
-    f = new[f]
-    f = f[np.argsort(_z_key(v[np.argsort(new)][f].mean(axis=1), v), kind="stable")]
-    v = v[np.argsort(new)]
-    gad = Gadgets(
-        square=frozen(new[np.asarray(squares, np.int64)]),
-        bowtie=frozen(new[np.asarray(bowties, np.int64).reshape(-1, 2)]),
-    )
-    try:
-        return make_complex(f, v, gadgets=gad, source=source)
-    except ComplexError as e:
-        raise RegionError(str(e)) from None
+    return v, np.concatenate(all_faces), bowties
 
 
 def region_complex(

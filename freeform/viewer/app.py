@@ -356,13 +356,31 @@ class App:
         return sample(st.animation, st.source.seed, st.clock_s, st.params)
 
     def frame(self) -> None:
-        st = self.state
+        """One frame: the clock, the builder's results and the exhibition's turn, the UI pass,
+        the pattern brought up to date, the picture presented, then the actions the UI asked
+        for."""
         t0 = time.perf_counter()
         glfw.poll_events()
         fb = self.win.framebuffer_size()
         if fb[0] <= 0 or fb[1] <= 0:  # minimised: nothing to draw
             glfw.wait_events_timeout(0.1)
             return
+        self.advance_clock(t0)
+        self.before_ui(fb)
+        self.ui_pass(fb)
+        capture = self.capture_path()
+        update_s, draw_s = self.update_pattern(fb)
+        self.present(fb, capture)
+        t2 = time.perf_counter()
+        self.last_timing = (update_s, draw_s, t2 - t0)
+        self.count_frame(t2 - t0, update_s, draw_s)
+        self.after_frame(t0)
+
+    def advance_clock(self, t0: float) -> None:
+        """The animation clock: a fixed step (scripted runs) or the real time since the last
+        frame, counted only while something moves and from the first design on (then the same
+        frames come on every machine)."""
+        st = self.state
         dt = self.opt.dt if self.opt.dt is not None else min(t0 - self._last_t, 0.25)
         self._last_t = t0
         animating = bool(self.animated())
@@ -370,8 +388,12 @@ class App:
             st.params = st.live  # stopping the motion keeps what is on screen
         self._was_animating = animating
         if animating and not st.paused and self.structure is not None:
-            st.clock_s += dt  # from the first design on: the same frames on every machine
+            st.clock_s += dt
 
+    def before_ui(self, fb: tuple[int, int]) -> None:
+        """New designs from the builder, the exhibition's turn, textures of the window's size,
+        the camera fitted again if the panel or the margin changed, the builder's progress."""
+        st = self.state
         self.take_results()
         if self.exhibition is not None:
             self.schedule()
@@ -384,14 +406,15 @@ class App:
         st.build_running, st.build_stage, st.build_fraction = p.running, p.stage, p.fraction
         st.build_elapsed, st.build_label = p.elapsed, p.label
 
-        # UI pass: input, the pattern as the background, the panel. imgui.render() only builds
-        # draw lists (no GL), so a GL failure below never leaves imgui mid-frame.
+    def ui_pass(self, fb: tuple[int, int]) -> None:
+        """Input, the pattern as the background, the panel and overlays. imgui.render() only
+        builds draw lists (no GL), so a GL failure later never leaves imgui mid-frame."""
+        st = self.state
         imgui.backends.opengl3_new_frame()
         imgui.backends.glfw_new_frame()
         if self.hooks.inject_input is not None:
             self.hooks.inject_input(self)
         imgui.new_frame()
-        capture = None
         try:
             input.handle_input(self, fb)
             st.live = self.live_params()
@@ -404,15 +427,19 @@ class App:
             panel.help_overlay(st)
         finally:
             imgui.render()
+
+    def capture_path(self) -> str | None:
+        """Where this frame is written: a screenshot asked for, or a scripted run's last frame."""
         last = self.opt.frames is not None and self.frames_shown + 1 >= self.opt.frames
         if self.pending_shot is not None:
             capture, self.pending_shot = self.pending_shot, None
-        elif self.opt.screenshot and last and self.structure is not None:
-            capture = self.opt.screenshot
+            return capture
+        if self.opt.screenshot and last and self.structure is not None:
+            return self.opt.screenshot
+        return None
 
-        update_s, draw_s = self.update_pattern(fb)
-
-        # present
+    def present(self, fb: tuple[int, int], capture: str | None) -> None:
+        """The background, the UI's draw lists, a GL error check, the screenshot, the swap."""
         self.ctx.screen.use()
         self.ctx.clear(*self.background_rgba(), viewport=(0, 0, fb[0], fb[1]))
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
@@ -422,25 +449,29 @@ class App:
         if capture is not None:
             self.write_screenshot(capture, fb)
         glfw.swap_buffers(self.window)
-        t2 = time.perf_counter()
-        self.last_timing = (update_s, draw_s, t2 - t0)
 
+    def count_frame(self, frame_s: float, update_s: float | None, draw_s: float | None) -> None:
+        """The frame counters and the rolling timings the panel and the benchmark read."""
+        st = self.state
         if self.structure is not None and self.textures and self.textures[0].valid:
             self.frames_shown += 1
         self.frames_total += 1
         st.stats.frames = self.frames_total
-        st.stats.frame.append(t2 - t0)
+        st.stats.frame.append(frame_s)
         if update_s is not None:
             st.stats.update.append(update_s)
         if draw_s is not None:
             st.stats.draw.append(draw_s)
+
+    def after_frame(self, t0: float) -> None:
+        """The actions the UI asked for, the after-frame hook, the memory log, and a pause
+        without vsync (a virtual display, --no-vsync), where the loop would spin a core."""
         actions.run_actions(self)
         if self.hooks.after_frame is not None:
             self.hooks.after_frame(self)
         if time.perf_counter() - self._last_mem_log >= self.opt.memory_log_s:
             self.log_memory("running")
         if self.opt.frames is None and self.opt.max_fps > 0:
-            # without vsync (a virtual display, --no-vsync) the loop would spin a core
             rest = 1.0 / self.opt.max_fps - (time.perf_counter() - t0)
             if rest > 0:
                 time.sleep(rest)

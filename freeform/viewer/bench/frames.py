@@ -88,35 +88,63 @@ def measure(
 ) -> list[dict] | str:
     """The measurement itself, in this process (see the module docstring). ``globe_style``:
     a globe of ``GLOBE_POINTS`` in that style instead, turning as in an exhibition."""
-    from freeform.engine.complex.generators import delaunay
     from freeform.render.errors import RenderError
+    from freeform.viewer.drawing import DRAWING
+
+    frames = frames or (8 if quick else 40)
+    warmup = 3
+    times: dict[str, list[float]] = {"update": [], "draw": [], "frame": []}
+    viewer_log = logging.getLogger("freeform.viewer")
+    level = viewer_log.level
+    viewer_log.setLevel(logging.WARNING)
+    try:
+        app = _app(quick, frames + warmup, size, samples, globe_style, _timer(times, warmup))
+        status = app.run()
+    except RenderError as e:
+        return f"no display or no OpenGL window ({e})"
+    finally:
+        viewer_log.setLevel(level)
+    if status != 0 or not times["frame"]:
+        return f"the viewer did not run (exit status {status})"
+    ros, msaa = app.state.rosettes, app.picture.samples
+    name = f"globe {globe_style}" if globe_style else DRAWING.__name__
+    return [
+        _stats("update+upload", times["update"], ros, size, name, msaa),
+        _stats("pattern draw", times["draw"], ros, size, name, msaa),
+        _stats("full frame", times["frame"], ros, size, name, msaa),
+    ]
+
+
+def _app(quick: bool, frames: int, size, samples, globe_style: str | None, after):
+    """The viewer on the measured design, animating, vsync off, the clock stepping 1/60 s."""
+    from freeform.engine.complex.generators import delaunay
     from freeform.render.style.look import Look
     from freeform.sources import Source, load_globe
     from freeform.viewer.app import App, Hooks, Options
     from freeform.viewer.builder import BuildRequest
-    from freeform.viewer.drawing import DRAWING
-    from freeform.viewer.globe import GlobeCamera
     from freeform.viewer.state import AppState
 
     n_points = GLOBE_POINTS[bool(quick)] if globe_style else POINTS[bool(quick)]
-    frames = frames or (8 if quick else 40)
-    warmup = 3
     kind = "sphere" if globe_style else "delaunay"
     source = Source(complex=kind, points=n_points, seed=1)
     look = Look(style=globe_style) if globe_style else Look()
     state = AppState(source=source, animate=True, look=look, show_ui=not globe_style)
     opt = Options(
-        size=size,
-        vsync=False,
-        frames=frames + warmup,
-        dt=1 / 60,
-        finish_draw=True,
-        samples=samples,
+        size=size, vsync=False, frames=frames, dt=1 / 60, finish_draw=True, samples=samples
     )
-    times: dict[str, list[float]] = {"update": [], "draw": [], "frame": []}
+    cx = load_globe(source) if globe_style else delaunay(n_points, seed=1)
+    request = BuildRequest(source, state.params, complex=cx)
+    return App(state, opt, request, Hooks(after_frame=after))
+
+
+def _timer(times: dict[str, list[float]], warmup: int):
+    """The after-frame hook that records each frame's (update, draw, frame) seconds once the
+    design shows, after ``warmup`` frames; a globe turns slowly, as in an exhibition."""
+    from freeform.viewer.globe import GlobeCamera
+
     seen = {"n": 0}
 
-    def after(app: App) -> None:
+    def after(app) -> None:
         if isinstance(app.state.camera, GlobeCamera):  # the exhibition's slow turn
             app.state.camera = app.state.camera.spun(app.state.clock_s)
         if app.frames_shown == 0:
@@ -131,28 +159,7 @@ def measure(
             times["draw"].append(drw)
         times["frame"].append(frm)
 
-    viewer_log = logging.getLogger("freeform.viewer")
-    level = viewer_log.level
-    viewer_log.setLevel(logging.WARNING)
-    try:
-        cx = load_globe(source) if globe_style else delaunay(n_points, seed=1)
-        app = App(
-            state, opt, BuildRequest(source, state.params, complex=cx), Hooks(after_frame=after)
-        )
-        status = app.run()
-    except RenderError as e:
-        return f"no display or no OpenGL window ({e})"
-    finally:
-        viewer_log.setLevel(level)
-    if status != 0 or not times["frame"]:
-        return f"the viewer did not run (exit status {status})"
-    ros, name, msaa = state.rosettes, DRAWING.__name__, app.picture.samples
-    name = f"globe {globe_style}" if globe_style else name
-    return [
-        _stats("update+upload", times["update"], ros, size, name, msaa),
-        _stats("pattern draw", times["draw"], ros, size, name, msaa),
-        _stats("full frame", times["frame"], ros, size, name, msaa),
-    ]
+    return after
 
 
 if __name__ == "__main__":

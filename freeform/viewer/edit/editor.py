@@ -298,19 +298,8 @@ class Editor:
 
     def mouse(self, app, fb, px, over_picture: bool) -> None:
         """Mouse input in edit mode (``px``: framebuffer pixels); ``over_picture``: not over
-        the panel."""
-        st = app.state
-        io = imgui.get_io()
-        if over_picture and imgui.is_mouse_clicked(imgui.MouseButton_.middle):
-            self.panning = True
-        if self.panning:
-            if imgui.is_mouse_down(imgui.MouseButton_.middle):
-                d = io.mouse_delta
-                sx, sy = io.display_framebuffer_scale.x, io.display_framebuffer_scale.y
-                if d.x or d.y:
-                    st.camera = cam.pan(st.camera, (d.x * sx, d.y * sy))
-            else:
-                self.panning = False
+        the panel. The middle button pans; a drag goes on; a click goes to the tool."""
+        self._pan(app, over_picture)
         if self.drag is not None:
             self._dragging(app, fb, px)
             return
@@ -318,55 +307,81 @@ class Editor:
             return
         left = imgui.is_mouse_clicked(imgui.MouseButton_.left)
         right = imgui.is_mouse_clicked(imgui.MouseButton_.right)
-        if not (left or right):
+        tool = app.state.edit_tool
+        if tool == "points" and (left or right):
+            self._click_points(app, fb, px, left, right)
+        elif left and tool in CLICKS:
+            CLICKS[tool](self, app, fb, px)
+
+    def _pan(self, app, over_picture: bool) -> None:
+        """The middle button held down pans the camera (started over the picture)."""
+        io = imgui.get_io()
+        if over_picture and imgui.is_mouse_clicked(imgui.MouseButton_.middle):
+            self.panning = True
+        if not self.panning:
             return
-        tool = st.edit_tool
-        if tool == "points":
-            v = self._pick(app, fb, px)
-            if right and v >= 0:
-                self.apply(app, edits.delete_point, v, what=f"removed point {v}")
-            elif left and v >= 0:
-                rec = self.history.current
-                inner = rec.faces is not None and not edits.to_complex(rec).topology.boundary[v]
-                self.drag = _Drag(v, rec, edits.spacing(rec), inner)
-                st.edit_selected = v
-            elif left:
-                w = self.world(app, fb, px)
-                self.apply(
-                    app, edits.add_point, w, what=f"added a point at ({w[0]:.3g}, {w[1]:.3g})"
-                )
-        elif not left:
-            return
-        elif tool == "keep":
-            v = self._rosette_at(app, fb, px)
-            if v < 0:
-                st.say("no rosette there", error=True)
-                return
-            kept = self._kept(app, v)
-            verb = "dropped" if kept else "kept"
-            self.apply(app, edits.set_kept, v, not kept, what=f"{verb} rosette {v}")
-        elif tool == "square":
-            v = self._pick(app, fb, px)
-            if v < 0:
-                st.say("click on a vertex to mark a square gadget", error=True)
-                return
-            self.apply(app, edits.toggle_square, v, what=f"square gadget at vertex {v}")
-        elif tool == "bowtie":
-            try:
-                cx = edits.to_complex(self.history.current)
-            except FreeformError as e:
-                st.say(str(e), error=True)
-                return
-            a, b, _ = edits.nearest_edge(cx, self.world(app, fb, px))
-            self.apply(app, edits.toggle_bowtie, a, b, what=f"bowtie gadget at edge ({a}, {b})")
-        elif tool == "tune":
-            v = self._rosette_at(app, fb, px)
-            if v < 0:
-                st.say("click on a rosette to tune it", error=True)
-                return
+        if imgui.is_mouse_down(imgui.MouseButton_.middle):
+            d = io.mouse_delta
+            sx, sy = io.display_framebuffer_scale.x, io.display_framebuffer_scale.y
+            if d.x or d.y:
+                app.state.camera = cam.pan(app.state.camera, (d.x * sx, d.y * sy))
+        else:
+            self.panning = False
+
+    def _click_points(self, app, fb, px, left: bool, right: bool) -> None:
+        """Points: right-click removes the point; left-click on one starts dragging it, left
+        elsewhere adds one."""
+        st = app.state
+        v = self._pick(app, fb, px)
+        if right and v >= 0:
+            self.apply(app, edits.delete_point, v, what=f"removed point {v}")
+        elif left and v >= 0:
+            rec = self.history.current
+            inner = rec.faces is not None and not edits.to_complex(rec).topology.boundary[v]
+            self.drag = _Drag(v, rec, edits.spacing(rec), inner)
             st.edit_selected = v
-            self._sync(st)
-            st.say(f"tuning rosette {v}")
+        elif left:
+            w = self.world(app, fb, px)
+            self.apply(app, edits.add_point, w, what=f"added a point at ({w[0]:.3g}, {w[1]:.3g})")
+
+    def _click_keep(self, app, fb, px) -> None:
+        """Keep: a rosette clicked is dropped, or kept again."""
+        v = self._rosette_at(app, fb, px)
+        if v < 0:
+            app.state.say("no rosette there", error=True)
+            return
+        kept = self._kept(app, v)
+        verb = "dropped" if kept else "kept"
+        self.apply(app, edits.set_kept, v, not kept, what=f"{verb} rosette {v}")
+
+    def _click_square(self, app, fb, px) -> None:
+        """Square: a square gadget at the vertex clicked (paper §5), or none again."""
+        v = self._pick(app, fb, px)
+        if v < 0:
+            app.state.say("click on a vertex to mark a square gadget", error=True)
+            return
+        self.apply(app, edits.toggle_square, v, what=f"square gadget at vertex {v}")
+
+    def _click_bowtie(self, app, fb, px) -> None:
+        """Bowtie: a bowtie gadget at the edge nearest the click (paper §5), or none again."""
+        try:
+            cx = edits.to_complex(self.history.current)
+        except FreeformError as e:
+            app.state.say(str(e), error=True)
+            return
+        a, b, _ = edits.nearest_edge(cx, self.world(app, fb, px))
+        self.apply(app, edits.toggle_bowtie, a, b, what=f"bowtie gadget at edge ({a}, {b})")
+
+    def _click_tune(self, app, fb, px) -> None:
+        """Tune: the rosette clicked is the one the panel tunes."""
+        st = app.state
+        v = self._rosette_at(app, fb, px)
+        if v < 0:
+            st.say("click on a rosette to tune it", error=True)
+            return
+        st.edit_selected = v
+        self._sync(st)
+        st.say(f"tuning rosette {v}")
 
     def delete_selected(self, app, px=None, fb=None) -> None:
         """Delete: the point under the cursor, else the selected one."""
@@ -473,3 +488,12 @@ class Editor:
                 dl.add_circle(tuple(cp[v]), 9.0, col(*_PICKED), 0, 2.5)
         elif 0 <= v < rec.n:
             dl.add_circle(tuple(pix[v]), 8.0, col(*_PICKED), 0, 2.0)
+
+
+#: tool → what a left click does with it (the points tool takes both buttons: ``mouse``)
+CLICKS = {
+    "keep": Editor._click_keep,
+    "square": Editor._click_square,
+    "bowtie": Editor._click_bowtie,
+    "tune": Editor._click_tune,
+}
