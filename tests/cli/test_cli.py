@@ -1,6 +1,7 @@
 """The command line contract: export, render (SVG here; PNG in tests/render), errors, bench."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -186,7 +187,11 @@ def test_bench_quick_json(tmp_path, capsys):
         assert d[key] and all(r[f] > 0 for r in d[key] for f in fields), (key, d[key])
     # the wallpaper's peak is the render's own (freeform.engine.memory), not the bench's
     assert all(r["peak_mb"] < 2000 for r in d["wallpaper"])
-    assert "circle packing" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "circle packing" in out and "a turning globe" in out
+    assert re.search(r"^live[ :]", out, re.MULTILINE)  # the viewer's sections, passed in
+    # the tables speak to the user: no tracker labels ("issue 14") in their titles
+    assert not re.search(r"\bissues?\b", out, re.IGNORECASE), out
 
 
 def test_a_generator_name_is_not_read_as_a_file(tmp_path, monkeypatch):
