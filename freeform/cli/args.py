@@ -31,6 +31,7 @@ from freeform.sources.source import Source
 if TYPE_CHECKING:
     from freeform.engine.animation import Animation
     from freeform.engine.design.planar import Design
+    from freeform.engine.design.sphere import SphereDesign
 
 
 class UsageError(FreeformError):
@@ -328,7 +329,7 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
         raise
 
 
-def sphere_design_from_args(a: argparse.Namespace, src: Source):
+def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign | None:
     """The design on the sphere of a sphere source (a generator, or a file on the sphere) at the
     file's params and then the flags; None for a plane or disk source."""
     from freeform.engine.model import design_for

@@ -8,7 +8,9 @@ import argparse
 from freeform.engine.io.atomic import check_output
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+def add_command(
+    subparsers: argparse._SubParsersAction, design_options: argparse.ArgumentParser
+) -> None:
     """Add the ``bench`` subcommand (it takes no design options)."""
     b = subparsers.add_parser("bench", help="run the benchmarks")
     b.add_argument("--json", metavar="FILE", help="also write the results as JSON")

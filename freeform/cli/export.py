@@ -11,7 +11,9 @@ from freeform.engine.errors import ParameterError, show
 from freeform.engine.io.atomic import check_output
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+def add_command(
+    subparsers: argparse._SubParsersAction, design_options: argparse.ArgumentParser
+) -> None:
     """Add the ``export`` subcommand."""
     e = subparsers.add_parser(
         "export", parents=[design_options], help="write the design file (JSON)"

@@ -12,6 +12,8 @@ from freeform.engine.errors import ParameterError
 from freeform.sources.source import Source
 
 if TYPE_CHECKING:
+    from freeform.engine.design.planar import Design
+    from freeform.engine.design.sphere import SphereDesign
     from freeform.render.globe.view import GlobeView
 
 #: the view of a globe when --view is not given: (longitude, latitude) in degrees
@@ -45,7 +47,7 @@ def view_from_args(a: argparse.Namespace, size: tuple[int, int]) -> GlobeView:
     return GlobeView.looking_at(size, *view_lonlat(a))
 
 
-def globe_design_from_args(a: argparse.Namespace, src: Source):
+def globe_design_from_args(a: argparse.Namespace, src: Source) -> Design | SphereDesign:
     """The design a globe draws: a sphere complex's design on the sphere (a file's params, then
     the flags), else the command line's plane or disk design (lifted)."""
     return sphere_design_from_args(a, src) or design_from_args(a, src)

@@ -52,7 +52,9 @@ def parse_range(text: str, flag: str, lo: float, hi: float) -> np.ndarray:
     return values
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+def add_command(
+    subparsers: argparse._SubParsersAction, design_options: argparse.ArgumentParser
+) -> None:
     """Add the ``quality`` subcommand."""
     q = subparsers.add_parser(
         "quality",

@@ -25,7 +25,9 @@ from freeform.engine.limits import check
 MAX_GLOBE_PX = 4096
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+def add_command(
+    subparsers: argparse._SubParsersAction, design_options: argparse.ArgumentParser
+) -> None:
     """Add the ``render`` subcommand."""
     r = subparsers.add_parser(
         "render", parents=[design_options], help="render a design to PNG or SVG"

@@ -23,7 +23,9 @@ from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+def add_command(
+    subparsers: argparse._SubParsersAction, design_options: argparse.ArgumentParser
+) -> None:
     """Add the ``video`` subcommand."""
     v = subparsers.add_parser(
         "video",

@@ -18,6 +18,7 @@ import logging
 import logging.handlers
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from freeform.cli.args import (
     add_look_options,
@@ -31,6 +32,9 @@ from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError, show
 from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check, limit
+
+if TYPE_CHECKING:
+    from freeform.viewer.app import App
 
 
 def _check_seeds(text: str) -> None:
@@ -46,7 +50,9 @@ def _check_seeds(text: str) -> None:
         check("playlist", nums[1] - nums[0] + 1, f"--seeds {text}")
 
 
-def add_command(subparsers, design_options: argparse.ArgumentParser) -> None:
+def add_command(
+    subparsers: argparse._SubParsersAction, design_options: argparse.ArgumentParser
+) -> None:
     """Add the ``view`` subcommand."""
     v = subparsers.add_parser(
         "view",
@@ -169,7 +175,7 @@ def cmd_view(a: argparse.Namespace) -> int:
     return app_from_args(a).run()
 
 
-def app_from_args(a: argparse.Namespace):
+def app_from_args(a: argparse.Namespace) -> App:
     """The viewer application the parsed ``view`` options describe (not yet running)."""
     if a.screenshot:
         check_output(a.screenshot, "--screenshot")
