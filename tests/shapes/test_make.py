@@ -1,4 +1,4 @@
-"""The issue-11 sources end to end: region files, points files, delaunay with centrepieces."""
+"""The shaped sources end to end: region files, points files, delaunay with centrepieces."""
 
 from __future__ import annotations
 
