@@ -10,6 +10,6 @@ designs are globes: render and video), ``values`` (text read and checked against
 ``Params`` and ``Look``) and ``progress`` (the engine's progress on stderr). ``peak`` runs a
 command and reports its peak memory (the benchmarks use it).
 
-Command modules import the engine, the renderer and the viewer inside their functions, so that
-``freeform --help`` builds its parser without them.
+Command modules import the heavy parts (the engine's stages, the renderer's drawing, the viewer)
+inside their functions, so that ``freeform --help`` builds its parser without them.
 """

@@ -1,5 +1,6 @@
-"""The options every command shares, and reading them back: the design options (where the
-complex comes from, the parameters) and the appearance options (the ``Look``).
+"""The options the commands share, and reading them back: the design options (where the
+complex comes from, the parameters), the appearance options (the ``Look``) and the animation
+of ``view`` and ``video``.
 
 ``design_options()`` is the parent parser of every design command: the generator options by hand
 (their defaults from :class:`~freeform.sources.Source`), the shape options of regions, points
