@@ -1,6 +1,7 @@
 """The command line contract: export, render (SVG here; PNG in tests/render), errors, bench."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -186,7 +187,11 @@ def test_bench_quick_json(tmp_path, capsys):
         assert d[key] and all(r[f] > 0 for r in d[key] for f in fields), (key, d[key])
     # the wallpaper's peak is the render's own (freeform.engine.memory), not the bench's
     assert all(r["peak_mb"] < 2000 for r in d["wallpaper"])
-    assert "circle packing" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "circle packing" in out and "a turning globe" in out
+    assert re.search(r"^live[ :]", out, re.MULTILINE)  # the viewer's sections, passed in
+    # the tables speak to the user: no tracker labels ("issue 14") in their titles
+    assert not re.search(r"\bissues?\b", out, re.IGNORECASE), out
 
 
 def test_a_generator_name_is_not_read_as_a_file(tmp_path, monkeypatch):
@@ -341,10 +346,11 @@ def test_no_circle_kept_names_the_keep_mask(tmp_path, capsys):
 
 
 def test_output_to_a_directory_is_refused_before_any_work(tmp_path, capsys, monkeypatch):
-    import freeform.cli.main as cli
+    from freeform.cli import export, render
 
     built = []
-    monkeypatch.setattr(cli, "design_from_args", lambda a: built.append(a))
+    for command in (export, render):
+        monkeypatch.setattr(command, "design_from_args", lambda a, src=None: built.append(a))
     (tmp_path / "d.json").mkdir()
     assert run("export", "-o", tmp_path / "d.json") == 2
     assert "is a directory" in _one_error_line(capsys) and built == []
@@ -408,7 +414,8 @@ def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):
     and range-checked, with no other change."""
     import dataclasses
 
-    import freeform.cli.main as cli
+    import freeform.cli.args as cli
+    from freeform.cli.main import build_parser
     from freeform.engine.params import Params, _param
 
     @dataclasses.dataclass(frozen=True)
@@ -430,11 +437,11 @@ def test_flags_come_from_the_parameter_metadata(monkeypatch, capsys):
     wobble = "--wobble X how much the strands wobble, strictly between 0 and 2 (default: 0.25)"
     assert wobble in text
     assert "--glow X glow radius, between 1 and 9 (default: 3)" in text
-    a = cli.build_parser().parse_args(["render", "--wobble", "1.5", "--glow", "4"])
+    a = build_parser().parse_args(["render", "--wobble", "1.5", "--glow", "4"])
     p = cli.params_from_args(a, {})
     assert isinstance(p, MoreParams) and p.wobble == 1.5 and p.tau == Params().tau
     assert cli.look_from_args(a).glow == 4.0
-    a = cli.build_parser().parse_args(["render", "--wobble", "-3"])
+    a = build_parser().parse_args(["render", "--wobble", "-3"])
     with pytest.raises(cli.ParameterError, match=r"--wobble must be strictly between 0 and 2"):
         cli.params_from_args(a, {})
 
