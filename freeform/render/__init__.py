@@ -36,7 +36,7 @@ from freeform.render.plane.interlace import (
     band_geometry,
     triangulate_faces,
 )
-from freeform.render.plane.pattern import PatternLayer, StrokeStyle, pattern_layer
+from freeform.render.plane.layer import PatternLayer, pattern_layer
 from freeform.render.plane.runs import Runs, StrandNet, build_runs
 from freeform.render.plane.strokes import Polylines, polyline_strokes, segment_strokes
 from freeform.render.png import read_png, write_png
@@ -44,6 +44,7 @@ from freeform.render.scene.faces import FaceFill
 from freeform.render.scene.records import Background, LineLayer, LineStyle, Scene
 from freeform.render.scene.view import Tile, View, fit_view
 from freeform.render.style.palettes import PALETTES, Palette, palette
+from freeform.render.style.stroke import StrokeStyle
 
 __all__ = [
     "Background",

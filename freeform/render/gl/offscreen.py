@@ -24,7 +24,7 @@ from freeform.engine.progress import report
 from freeform.render.errors import RenderError
 from freeform.render.gl.context import headless_context
 from freeform.render.gl.renderer import Renderer, Target
-from freeform.render.plane.pattern import PatternLayer
+from freeform.render.plane.layer import PatternLayer
 from freeform.render.png import PngWriter, filter_rows
 from freeform.render.scene.records import Scene
 from freeform.render.scene.view import Tile, View, fit_view

@@ -2,7 +2,7 @@
 
 ``Renderer.prepare(scene)`` turns every layer of a scene into a pattern layer
 (``render.scene.layers.as_pattern``: explicit lines, bands and faces are pattern layers over their
-own point table) and uploads it (``pattern._PreparedPattern``: float64 → float32, world points
+own point table) and uploads it (``pattern.PreparedPattern``: float64 → float32, world points
 relative to the scene's anchor). ``Renderer.draw(prepared, view, tile, target)`` draws one tile
 of a view into a ``render.gl.target.Target``:
 
@@ -25,7 +25,7 @@ import moderngl
 from freeform.render.errors import RenderError
 from freeform.render.gl.shaders import ShaderLibrary, library
 from freeform.render.gl.target import Frame, Target, park, set_uniform
-from freeform.render.plane.pattern import _PreparedPattern
+from freeform.render.plane.pattern import PreparedPattern
 from freeform.render.scene.layers import as_pattern
 from freeform.render.scene.records import Scene, premultiplied
 from freeform.render.scene.view import Tile, View
@@ -112,7 +112,7 @@ class Renderer:
         tables = tables or [None] * len(scene.layers)
         try:
             for layer, t in zip(scene.layers, tables, strict=True):
-                layers.append(_PreparedPattern(self, as_pattern(layer), anchor, t, one_frame))
+                layers.append(PreparedPattern(self, as_pattern(layer), anchor, t, one_frame))
         except BaseException:
             for prepared in layers:
                 prepared.release()

@@ -37,10 +37,10 @@ from typing import Literal
 import numpy as np
 
 from freeform.render.errors import RenderError
-from freeform.render.plane.pattern import MAX_FILLS
 from freeform.render.plane.strokes import Polylines, StrokeGeometry, polyline_strokes
 from freeform.render.scene.records import Color, rgba
 from freeform.render.style.palettes import Palette, face_colors, palette
+from freeform.render.style.stroke import MAX_FILLS
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,11 +1,19 @@
-"""The pattern layer: strands, crossings and faces drawn from one point table per frame.
+"""The pattern layer on the GPU: strands, crossings and faces drawn from one point table per frame.
 
 Everything combinatorial is fixed per structure and uploaded once: the straight runs of the
 strands (``runs.py``) with their joints and cuts as point ids, and the faces with their
 triangulation and colours. A frame supplies only the point table (``(T,) complex128``, the
-engine's ``geometry.points``); ``_PreparedPattern.set_frame`` gathers the coordinates each run
+engine's ``geometry.points``); ``PreparedPattern.set_frame`` gathers the coordinates each run
 and each face vertex needs (float32, relative to the scene's anchor) and uploads them, nothing
 else.
+
+A ``PreparedPattern`` joins three parts, each owning its GL objects:
+
+- ``StrokeBuffers``: one instance row per run (``instances.run_gather``, ``run_flags``), the
+  stroke program and, for thin bands, the line pass (``thin_bands.ThinBands``); it follows the
+  frames' bends (strands split where the engine's filler fallback bent them, ``split_rows``);
+- ``FaceBuffers``: the visible faces' vertices, colours and triangles (``scene.faces``);
+- how the layer is instanced (``copies``): drawn once, or a wallpaper's period once per copy.
 
 Drawing, first to last, straight onto the target (no intermediate buffers, which cost more
 than the drawing itself on a software renderer):
@@ -25,234 +33,36 @@ than the drawing itself on a software renderer):
 A frame of the ``deviation`` style also brings new face colours (``set_frame``): one float32
 buffer write, like the coordinates.
 
-Faces and their triangulation: ``faces.py``; the runs' instance tables: ``instances.py``.
+The layer record: ``layer.py``; faces and their triangulation: ``scene/faces.py``; the runs'
+instance tables: ``instances.py``, computed before the upload by ``tables.py``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from contextlib import contextmanager
+from dataclasses import replace
 from functools import partial
-from typing import Literal
 
-import moderngl
 import numpy as np
 
 from freeform.render.errors import RenderError
 from freeform.render.gl.target import Frame, set_uniform
-from freeform.render.plane.copies import Copies
+from freeform.render.plane.copies import DrawnOnce, PeriodCopies
 from freeform.render.plane.instances import quad_indices, split_rows
-from freeform.render.plane.runs import CLIP_SLOTS, Runs, StrandNet, bent_vertices, build_runs
+from freeform.render.plane.layer import PatternLayer
+from freeform.render.plane.runs import CLIP_SLOTS, bent_vertices
 from freeform.render.plane.tables import layer_tables, width_factors, write_by_rows, write_triangles
 from freeform.render.plane.thin_bands import ThinBands
-from freeform.render.scene.faces import FaceFill
-from freeform.render.scene.records import CAPS, Color, premultiplied, rgba
-from freeform.render.style.band_widths import band_widths_px
-
-#: fill colours a band layer can hold (pattern.frag's MAX_FILLS)
-MAX_FILLS = 64
-
-
-@dataclass(frozen=True)
-class StrokeStyle:
-    """How the strands are stroked (all lengths in world units).
-
-    kind : 'lines' (one colour, ``cap`` at open ends) or 'bands' (interlaced bands: a fill
-           colour per strand, an outline on both long sides, under-crossings cut back)
-    half_width : half the line width / the band half-width w
-    color : line colour ('lines')
-    cap : open ends of lines: 'butt', 'round' or 'square' (bands are always butt)
-    outline : outline width on each long side of a band, inside it
-    gap : how far the under band stops short of the over band, perpendicular to it
-    gap_fill : 'under' shows what lies beneath in the gap; 'outline' paints it in the outline
-               colour (then the outline must be about a pixel wide to hide the overlap)
-    fills : band fill colours, chosen per strand by the layer's ``strand_fill`` (cycled)
-    outline_color : band outline colour
-    miter_limit : SVG's limit on mitre length / half-width; sharper joints are round
-    units : 'world' (every length above in world units) or 'px' (lines only: ``half_width`` in
-            pixels, the same at every zoom)
-    unite : lines only: unite the layer's strokes before colouring them (a coverage pass), as
-            for a translucent colour; for strands that overlap one another (lone segments,
-            outlines of neighbouring polygons), whose edges would otherwise darken where they
-            pile up. Strands of a design meet only at crossings and need not.
-    min_px : the thinnest a band's outline or a line is drawn, in device pixels, at any zoom
-             (a look's ``min_outline_px``): an outline of 0.05 ℓ is under a pixel at the
-             default size and would fade to a grey; it keeps its width in world units above.
-             A band narrower than the ribbon this needs is widened or drawn as a line
-             (``band_widths_px``).
-    """
-
-    kind: Literal["lines", "bands"] = "lines"
-    half_width: float = 0.01
-    color: Color = "#202020"
-    cap: Literal["butt", "round", "square"] = "round"
-    outline: float = 0.0
-    gap: float = 0.0
-    gap_fill: Literal["under", "outline"] = "outline"
-    fills: tuple[Color, ...] = ("#f7f1e1",)
-    outline_color: Color = "#1b2450"
-    miter_limit: float = 4.0
-    units: Literal["world", "px"] = "world"
-    unite: bool = False
-    min_px: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.units not in ("world", "px") or (self.units == "px" and self.kind != "lines"):
-            raise ValueError(f"units must be 'world' (or 'px' for lines), not {self.units!r}")
-        if self.kind not in ("lines", "bands"):
-            raise ValueError(f"stroke kind must be 'lines' or 'bands', not {self.kind!r}")
-        if not (np.isfinite(self.half_width) and self.half_width > 0):
-            raise ValueError(f"half_width must be positive, got {self.half_width}")
-        if not (0 <= self.outline <= self.half_width) or self.gap < 0:
-            raise ValueError("outline must be in [0, half_width] and gap >= 0")
-        if self.gap_fill not in ("under", "outline"):
-            raise ValueError(f"gap_fill must be 'under' or 'outline', got {self.gap_fill!r}")
-        if self.cap not in CAPS:
-            raise ValueError(f"cap must be one of {list(CAPS)}, got {self.cap!r}")
-        if self.miter_limit < 1:
-            raise ValueError(f"miter_limit must be >= 1, got {self.miter_limit}")
-        if not (np.isfinite(self.min_px) and self.min_px >= 0):
-            raise ValueError(f"min_px must be >= 0, got {self.min_px}")
-        if not 1 <= len(self.fills) <= MAX_FILLS:
-            raise ValueError(f"bands take 1 to {MAX_FILLS} fill colours, got {len(self.fills)}")
-        for c in (self.color, self.outline_color, *self.fills):
-            rgba(c)
-
-    def half_width_px(self, px_per_world: float) -> float:
-        """The half-width in pixels under a view's scale (a line: at least ``min_px / 2``)."""
-        hw = self.half_width if self.units == "px" else self.half_width * px_per_world
-        return max(hw, 0.5 * self.min_px) if self.kind == "lines" else hw
-
-    def band_px(self, px_per_world: float) -> tuple[float, float, float]:
-        """A band's ``(half_width, outline, gap)`` as drawn, in pixels, under a view's scale
-        (``band_widths_px``: a ribbon with an outline of at least ``min_px``, or a line)."""
-        s = px_per_world
-        return band_widths_px(self.half_width * s, self.outline * s, self.gap * s, self.min_px)
-
-    def outline_px(self, px_per_world: float) -> float:
-        """A band's outline width in pixels under a view's scale (``band_px``): at least
-        ``min_px`` (none stays none), at most the drawn half-width."""
-        return self.band_px(px_per_world)[1]
-
-    def band_cut_px(self, px_per_world: float) -> float:
-        """``band_cut`` in pixels, at the drawn widths (``band_px``)."""
-        w, o, gap = self.band_px(px_per_world)
-        if self.gap_fill == "under":
-            return w + gap
-        return w - 0.5 * o if o > 0 else w
-
-    def at_scale(self, px_per_world: float) -> StrokeStyle:
-        """The style with the widths drawn at this scale, in world units (an SVG at its nominal
-        size: the same widths as a PNG of that size); lines: at least ``min_px`` wide."""
-        s = px_per_world
-        if self.units == "px" or s <= 0 or not np.isfinite(s):
-            return self
-        if self.kind == "lines":
-            return replace(self, half_width=self.half_width_px(s) / s)
-        w, o, gap = self.band_px(s)
-        return replace(self, half_width=w / s, outline=min(o / s, w / s), gap=gap / s)
-
-    @property
-    def united(self) -> bool:
-        """Whether the strokes are united before they are coloured: lines with ``unite`` or in a
-        colour with alpha < 1 (crossings of different strands would otherwise blend twice)."""
-        return self.kind == "lines" and (self.unite or rgba(self.color)[3] < 1.0)
-
-    @property
-    def band_cut(self) -> float:
-        """Half-width of the strip cut from the *band* (not its core) at an under-crossing."""
-        w = self.half_width
-        if self.gap_fill == "under":
-            return w + self.gap
-        # inside the over band's outline: hidden whichever band is drawn first
-        return w - 0.5 * self.outline if self.outline > 0 else w
-
-
-@dataclass(frozen=True, eq=False)
-class PatternLayer:
-    """Strands (as ``StrandNet`` + ``Runs``), optional faces, and this frame's point table.
-
-    points : (T,) complex128 — the point table all ids index
-    stroke : how strands are drawn (None: faces only)
-    faces : filled faces under the strokes (None: none)
-    strand_fill : (S,) int64 band fill index per strand (None: 0 for all)
-    width_scale : (T,) float64 bands: a factor on the half-width, outline and gap at every
-                  point of the table, interpolated along each run (``--band-width local``;
-                  None: 1 everywhere). Fixed per structure, like the ids.
-    copies : (K,) complex128 a wallpaper's period drawn once per lattice translation, as GL
-             instances (``render.wallpaper.stamped``; the prepared layer's ``set_copies`` changes
-             them per tile); None: drawn once, as it is
-    """
-
-    net: StrandNet
-    runs: Runs
-    points: np.ndarray
-    stroke: StrokeStyle | None = None
-    faces: FaceFill | None = None
-    strand_fill: np.ndarray | None = None
-    width_scale: np.ndarray | None = None
-    copies: np.ndarray | None = None
-
-    @property
-    def needs_msaa(self) -> bool:
-        """Faces are triangles whose edges only multisampling smooths: a layer with visible
-        faces asks for it (strokes compute their own exact coverage either way)."""
-        return self.faces is not None and bool(self.faces.visible_mask().any())
-
-    def bounds(self) -> tuple[float, float, float, float] | None:
-        """World bounds of the strands grown by the stroke's half-width (None when empty)."""
-        ids = self.net.ids
-        if self.faces is not None:
-            ids = np.concatenate([ids, self.faces.ids])
-        if not len(ids):
-            return None
-        z = self.points[ids]
-        st = self.stroke
-        grow = st.half_width if st is not None and st.units == "world" else 0.0
-        return (
-            float(z.real.min() - grow),
-            float(z.imag.min() - grow),
-            float(z.real.max() + grow),
-            float(z.imag.max() + grow),
-        )
-
-    def pad_px(self) -> float:
-        """Pixels to keep free around the bounds: a half-width given in pixels."""
-        st = self.stroke
-        return st.half_width if st is not None and st.units == "px" else 0.0
-
-    def with_points(self, points: np.ndarray) -> PatternLayer:
-        """The same layer for another frame's point table."""
-        return replace(self, points=np.asarray(points, dtype=np.complex128))
-
-    def with_frame(self, points: np.ndarray, colors: np.ndarray | None = None) -> PatternLayer:
-        """The same layer for another frame's point table and (if given) face colours."""
-        faces = self.faces
-        if colors is not None and faces is not None:
-            faces = FaceFill(faces.ptr, faces.ids, colors)
-        return replace(self, points=np.asarray(points, dtype=np.complex128), faces=faces)
-
-
-def pattern_layer(
-    net: StrandNet,
-    points: np.ndarray,
-    stroke: StrokeStyle | None,
-    faces: FaceFill | None = None,
-    strand_fill: np.ndarray | None = None,
-    runs: Runs | None = None,
-) -> PatternLayer:
-    """A ``PatternLayer``, building the runs if not given (the GPU layer splits runs where the
-    points bend them; ``vector.strand_pieces`` callers use ``runs.split_bent``)."""
-    points = np.asarray(points, dtype=np.complex128).reshape(-1)
-    runs = runs if runs is not None else build_runs(net)
-    return PatternLayer(net, runs, points, stroke, faces, strand_fill)
-
-
-# --------------------------------------------------------------------------------- GPU ---
+from freeform.render.scene.faces import FaceFill, FaceTriangles
+from freeform.render.scene.records import CAPS, premultiplied
+from freeform.render.style.stroke import MAX_FILLS, StrokeStyle
 
 _BAND_DYN = "4f 4f " + " ".join(["4f"] * CLIP_SLOTS) + "/i"
 _BAND_ATTRS = ("a_ab", "a_nbr", *(f"a_clip{k}" for k in range(CLIP_SLOTS)))
 _LINE_DYN = "4f 4f/i"
 _LINE_ATTRS = ("a_ab", "a_nbr")
+#: bent-vertex splits of the run tables kept per layer (a frame's fallback set comes and goes)
+BENT_TABLES = 8
 
 
 def stroke_uniforms(prog, st: StrokeStyle, scale: float) -> None:
@@ -277,9 +87,224 @@ def stroke_uniforms(prog, st: StrokeStyle, scale: float) -> None:
         set_uniform(prog, "u_color", premultiplied(st.color))
 
 
-class _PreparedPattern(Copies, ThinBands):
+class StrokeBuffers:
+    """A layer's strokes on the GPU: the run rows in use (``gather (R, C)`` point ids, ``count``
+    runs), their buffers and vertex array, the stroke program, and the thin-band pass.
+
+    ``use_tables`` switches to other rows (keeping the buffers while they are large enough),
+    ``follow_bends`` to the rows split where a frame bends strands, ``upload`` writes a frame's
+    coordinates and ``draw`` draws. ``base``: the layer's own rows ``(gather, flags)`` that bends
+    are split from (None: drawn for one frame only).
+    """
+
+    def __init__(self, renderer, layer: PatternLayer, instancing, rows, base, bent_key: bytes):
+        self.ctx = renderer.ctx
+        self.layer = layer
+        self.stroke = layer.stroke
+        self.instancing = instancing
+        self.thin = ThinBands()
+        self.united = self.stroke.united
+        variant = {"BANDS": int(self.bands), "COVERAGE": int(self.united), **instancing.defines}
+        self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
+        self.comp = None
+        if self.united:
+            self.comp = renderer.program("fullscreen.vert", "composite.frag", {})
+        self.vao = self.buf = self.flag_buf = self.k_buf = self.ibo = None
+        self.gather: np.ndarray | None = None
+        self.count = 0
+        self.base = base
+        self.bent_key = bent_key  # the bent vertices (beyond the layer's runs) of the rows in use
+        self._bent_tables: dict[bytes, tuple] = {}  # bent vertices -> (gather, flags)
+        self.use_tables(*rows)
+
+    @property
+    def bands(self) -> bool:
+        return self.stroke.kind == "bands"
+
+    def use_tables(self, gather: np.ndarray, flags: np.ndarray, k=None) -> None:
+        """Draw these instance rows from now on (``k``: their local width factors, bands;
+        None: computed)."""
+        self.gather = gather
+        self.count = len(gather)
+        need = max(8 * gather.size, 8)
+        if self.buf is None or self.buf.size < need:
+            self._allocate(need, gather.shape[1])
+        per_vertex = self.instancing.per_vertex
+        if len(flags):
+            self.flag_buf.write(per_vertex(flags))
+        if self.ibo is not None and len(flags):
+            self.ibo.write(quad_indices(len(flags)))
+        if self.bands and len(gather):
+            k = width_factors(self.layer, gather) if k is None else k
+            self.k_buf.write(per_vertex(k))
+
+    def _allocate(self, need: int, cols: int) -> None:
+        """Buffers and a vertex array for about ``need`` bytes of rows of ``cols`` ids, with
+        room for a few split runs, so that fallbacks coming and going do not reallocate."""
+        for obj in (self.vao, self.buf, self.flag_buf, self.k_buf, self.ibo):
+            if obj is not None:
+                obj.release()
+        need = int(need * 1.02) + 8 * cols * 64
+        per, d = self.instancing.rows_per_run, self.instancing.divisor
+        self.buf = self.ctx.buffer(reserve=per * need)
+        self.flag_buf = self.ctx.buffer(reserve=per * need // (2 * cols))
+        fmt, attrs = (_BAND_DYN, _BAND_ATTRS) if self.bands else (_LINE_DYN, _LINE_ATTRS)
+        buffers = [(self.buf, fmt.replace("/i", d), *attrs), (self.flag_buf, "1i" + d, "a_flags")]
+        if self.bands:  # the local width factor at each run's ends
+            self.k_buf = self.ctx.buffer(reserve=per * need // cols)
+            buffers.append((self.k_buf, "2f" + d, "a_k"))
+        ibo = {}
+        if per == 4:  # two triangles a run over its 4 vertex rows
+            self.ibo = self.ctx.buffer(reserve=6 * need // cols)
+            ibo = {"index_buffer": self.ibo, "index_element_size": 4}
+        attributes = buffers + self.instancing.attributes()
+        self.vao = self.ctx.vertex_array(self.prog, attributes, **ibo)
+
+    def follow_bends(self, points: np.ndarray) -> None:
+        """Split the runs where ``points`` bend strands that should run straight (the rows of
+        each set of bent vertices made once and kept, the last ``BENT_TABLES``)."""
+        base = self.layer.runs
+        bent = np.flatnonzero(bent_vertices(base, self.layer.net.ids, points))
+        key = bent.tobytes()
+        if key == self.bent_key:
+            return
+        tables = self._bent_tables.get(key)
+        if tables is None:
+            tables = split_rows(self.layer.net, base, *self.base, bent)
+            if len(self._bent_tables) >= BENT_TABLES:
+                self._bent_tables.pop(next(iter(self._bent_tables)))
+            self._bent_tables[key] = tables
+        self.bent_key = key
+        self.use_tables(*tables)
+
+    def upload(self, rel: np.ndarray) -> None:
+        """The coordinates of the rows in use (``rel (T,) complex64``: the point table
+        relative to the anchor), gathered a slice at a time."""
+        per_vertex = self.instancing.per_vertex
+        rows = lambda lo, hi: per_vertex(np.take(rel, self.gather[lo:hi]))  # noqa: E731
+        step = 1 << 20 if self.instancing.rows_per_run == 1 else self.count
+        write_by_rows(self.buf, rows, self.count, step)
+
+    def draw(self, renderer, frame: Frame) -> None:
+        """The strokes onto the target: thin bands as lines, else the stroke program, united
+        in the coverage buffer first for a translucent colour (crossings do not darken)."""
+        st, scale, inst = self.stroke, frame.view.scale, self.instancing
+        if self.thin.wanted(st, self.layer.width_scale, scale):
+            self.thin.draw(renderer, frame, self)
+            return
+        renderer.set_view_uniforms(self.prog, frame)
+        stroke_uniforms(self.prog, st, scale)
+        if not self.united:
+            inst.draw_runs(self.vao, self.count, scale)
+            return
+        renderer.begin_coverage(frame, 1)
+        inst.draw_runs(self.vao, self.count, scale)
+        renderer.begin_composite(frame)
+        set_uniform(self.comp, "u_color", premultiplied(st.color))
+        renderer.composite(self.comp, frame)
+
+    @contextmanager
+    def finer(self, k: float):
+        """Draw ``k`` times finer than the image's pixels while inside (a period texture): a
+        width held at a device pixel is ``k`` texels, bands are lines where the image's are."""
+        st = self.stroke
+        self.stroke = replace(
+            st,
+            min_px=k * st.min_px,
+            half_width=k * st.half_width if st.units == "px" else st.half_width,
+        )
+        self.thin.fineness = k
+        try:
+            yield
+        finally:
+            self.stroke, self.thin.fineness = st, 1.0
+
+    def drop_frame_tables(self) -> None:
+        self.gather = self.base = None
+        self._bent_tables = {}
+
+    def objects(self) -> list:
+        """The GL objects it owns (programs are the renderer's)."""
+        own = [self.vao, self.buf, self.flag_buf, self.k_buf, self.ibo]
+        return [o for o in own if o is not None] + self.thin.objects()
+
+    def release(self) -> None:
+        self.thin.release()
+        for obj in reversed(self.objects()):
+            obj.release()
+        self.vao = self.buf = self.flag_buf = self.k_buf = self.ibo = None
+
+
+class FaceBuffers:
+    """A layer's visible faces on the GPU: ``fill`` (their ``FaceFill``), the face of every face
+    vertex, a triangulation that follows the points (``FaceTriangles``), and the buffers of
+    vertex positions (``pos``), premultiplied colours and triangle indices (``ibo``)."""
+
+    def __init__(self, renderer, fill: FaceFill, face_of_vertex, triangles, instancing) -> None:
+        ctx = renderer.ctx
+        self.fill = fill
+        self.instancing = instancing
+        self.prog = renderer.program("fill.vert", "fill.frag", instancing.defines)
+        self.face_of_vertex = face_of_vertex
+        self.col = ctx.buffer(reserve=max(16 * len(face_of_vertex), 16))
+        write_by_rows(self.col, partial(self._vertex_colors, fill.colors), len(face_of_vertex))
+        self.triangles: FaceTriangles | None = triangles
+        self.tri_count = len(triangles.tri)  # fixed: m − 2 slots a face
+        self.pos = ctx.buffer(reserve=max(8 * len(fill.ids), 8))
+        self.ibo = ctx.buffer(reserve=max(12 * len(triangles.tri), 12))
+        write_triangles(self.ibo, triangles.tri)
+        self.vao = ctx.vertex_array(
+            self.prog,
+            [(self.pos, "2f", "a_pos"), (self.col, "4f", "a_color"), *instancing.attributes()],
+            index_buffer=self.ibo,
+            index_element_size=4,
+        )
+
+    def _vertex_colors(self, colors: np.ndarray, lo: int = 0, hi: int | None = None):
+        """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
+        row per face, then gathered), or of face vertices ``lo … hi − 1``."""
+        col = np.asarray(colors, dtype=np.float32).reshape(-1, 4).copy()
+        col[:, :3] *= col[:, 3:]
+        return np.take(col, self.face_of_vertex[lo:hi], axis=0)
+
+    def recolor(self, colors: np.ndarray) -> None:
+        """New colours ``(G', 4)`` straight alpha, one per visible face."""
+        self.col.write(self._vertex_colors(colors))
+
+    def upload(self, rel: np.ndarray, points: np.ndarray) -> None:
+        """The face vertices of a frame (``rel``: relative to the anchor, complex64;
+        ``points``: float64, for faces that fold and are triangulated anew)."""
+        ids = self.fill.ids
+        zf = rel[ids]
+        if self.triangles.update(zf, lambda: points[ids]):
+            write_triangles(self.ibo, self.triangles.tri)
+        self.pos.write(zf)
+
+    def draw(self, renderer, frame: Frame) -> None:
+        renderer.set_view_uniforms(self.prog, frame)
+        self.instancing.draw_faces(self.vao, 3 * self.tri_count, frame.view.scale)
+
+    def drop_frame_tables(self) -> None:
+        self.triangles = self.face_of_vertex = None
+
+    def objects(self) -> list:
+        return [self.col, self.pos, self.ibo, self.vao]
+
+    def release(self) -> None:
+        for obj in reversed(self.objects()):
+            obj.release()
+
+
+class PreparedPattern:
     """A ``PatternLayer`` on the GPU; ``set_frame`` / ``set_points`` upload another frame's
-    coordinates (and face colours), nothing else."""
+    coordinates (and face colours), nothing else.
+
+    tables : the layer's ``render.plane.tables.LayerTables``, computed beforehand (off the
+    render thread) or None (computed here); one_frame : an image of the layer's own points
+    only (see ``drop_frame_tables``). ``strokes`` / ``faces``: its ``StrokeBuffers`` and
+    ``FaceBuffers`` (None: no stroke, no visible face); ``instancing``: ``copies.DrawnOnce``
+    or, for a layer with ``copies``, ``copies.PeriodCopies``.
+    """
 
     def __init__(
         self,
@@ -289,138 +314,60 @@ class _PreparedPattern(Copies, ThinBands):
         tables=None,
         one_frame: bool = False,
     ):
-        # tables: the ``render.plane.tables.LayerTables``, computed beforehand (off the render
-        # thread) or None; one_frame: an image of the layer's own points only (see
-        # drop_frame_tables)
         own = tables is None  # tables made here: their triangulation is ours (no copy)
         tables = layer_tables(layer) if own else tables
-        gather, flags, k, faces = tables.gather, tables.flags, tables.k, tables.faces
-        keep, fov = tables.keep, tables.face_of_vertex
-        triangles = None if faces is None else tables._triangles if own else tables.triangles
+        rows = None if layer.stroke is None else _first_rows(layer, tables, one_frame)
+        fill, keep, fov = tables.faces, tables.keep, tables.face_of_vertex
+        triangles = None if fill is None else tables.triangulation(copy=not own)
         del tables  # (one frame: the base rows go as soon as they are split, before any buffer)
-        self.ctx = renderer.ctx
         self.layer = layer
         self.anchor = complex(anchor[0], anchor[1])
-        self._objs: list = []
         self._dropped = False
-        self.stroke = layer.stroke
-        self.run_vao = self.run_buf = self.flag_buf = self.k_buf = None
-        self.fill_vao = self.fill_pos = None
-        # instancing hooks (render.wallpaper.stamped): the copies' translations, drawn as GL
-        # instances
-        self.copies = self.copy_buf = self.run_ibo = None
-        self._copies_px = None  # the view scale the copy buffer was written for
-        copies = {}
+        self.instancing = DrawnOnce()
         if layer.copies is not None:
-            copies = {"COPIES": 1}
-            self.copy_buf = self._own(self.ctx.buffer(reserve=8))
-            self.set_copies(layer.copies)
-        self.runs = layer.runs
-        self._bent_key = b""  # the bent vertices (beyond the layer's runs) of the runs in use
-        self._bent_tables: dict[bytes, tuple] = {}  # bent vertices -> (gather, flags)
-        if self.stroke is not None:
-            bands = self.stroke.kind == "bands"
-            self.union = self.stroke.united
-            variant = {"BANDS": int(bands), "COVERAGE": int(self.union), **copies}
-            self.prog = renderer.program("pattern.vert", "pattern.frag", variant)
-            if self.union:
-                self.comp = renderer.program("fullscreen.vert", "composite.frag", {})
-            self._base = (gather, flags)
-            if one_frame:
-                bent = np.flatnonzero(bent_vertices(layer.runs, layer.net.ids, layer.points))
-                if len(bent):  # (k: made for the split rows)
-                    gather, flags = split_rows(layer.net, layer.runs, gather, flags, bent)
-                    k = None
-                self._bent_key, self._base = bent.tobytes(), None
-            self._use_tables(gather, flags, k)
-        self.faces, self._face_keep = faces, keep
-        if self.faces is not None:
-            self.fill_prog = renderer.program("fill.vert", "fill.frag", copies)
-            self._face_of_vertex = fov
-            self.fill_col = self._own(self.ctx.buffer(reserve=max(16 * len(fov), 16)))
-            write_by_rows(self.fill_col, partial(self._vertex_colors, faces.colors), len(fov))
-            self.triangles = triangles
-            self._tri_count = len(self.triangles.tri)  # fixed: m − 2 slots a face
-            self.fill_pos = self._own(self.ctx.buffer(reserve=max(8 * len(self.faces.ids), 8)))
-            self.fill_ibo = self._own(
-                self.ctx.buffer(reserve=max(12 * len(self.triangles.tri), 12))
-            )
-            write_triangles(self.fill_ibo, self.triangles.tri)
-            self.fill_vao = self._own(
-                self.ctx.vertex_array(
-                    self.fill_prog,
-                    [
-                        (self.fill_pos, "2f", "a_pos"),
-                        (self.fill_col, "4f", "a_color"),
-                        *self._copy_attr(),
-                    ],
-                    index_buffer=self.fill_ibo,
-                    index_element_size=4,
-                )
-            )
-        del gather, flags, k, faces, fov, triangles  # on the GPU now (and in self.gather ...)
+            self.instancing = PeriodCopies(renderer.ctx, layer.copies)
+        self.strokes = None
+        if rows is not None:
+            self.strokes = StrokeBuffers(renderer, layer, self.instancing, *rows)
+        self._face_keep = keep  # which of the layer's faces are drawn (a frame's colours)
+        self.faces = None
+        if fill is not None:
+            self.faces = FaceBuffers(renderer, fill, fov, triangles, self.instancing)
+        del rows, fill, fov, triangles  # on the GPU now (and in the parts' tables)
         if not one_frame:
             return self.set_points(layer.points, check=True)
         self._upload(np.asarray(layer.points, dtype=np.complex128))  # (split above)
         self.drop_frame_tables()
 
+    @property
+    def copies(self) -> np.ndarray | None:
+        """(K,) complex the lattice translations drawn (None: a layer drawn once)."""
+        return self.instancing.copies
+
+    def set_copies(self, copies: np.ndarray) -> None:
+        """Draw the layer once per lattice translation in ``copies`` ((K,) complex) from now on
+        (a layer prepared with ``copies``)."""
+        if not isinstance(self.instancing, PeriodCopies):
+            raise RenderError("set_copies: this layer was prepared without copies")
+        self.instancing.set(copies)
+
+    @contextmanager
+    def finer(self, k: float):
+        """Draw ``k`` times finer than an image's pixels while inside (``StrokeBuffers.finer``:
+        the period texture of ``render.wallpaper.period_texture``)."""
+        if self.strokes is None:
+            yield
+            return
+        with self.strokes.finer(k):
+            yield
+
     def drop_frame_tables(self) -> None:
         """Free the tables only another frame's upload needs (gather rows, bent splits, the
         triangulation following the points; ~0.9 GB at 100,000 points): no set_frame after."""
         self._dropped = True
-        self.gather = self._base = self.triangles = self._face_of_vertex = None
-        self._bent_tables = {}
-
-    def _own(self, obj):
-        self._objs.append(obj)
-        return obj
-
-    def _use_tables(self, gather: np.ndarray, flags: np.ndarray, k=None) -> None:
-        """Draw these instance tables from now on (buffers kept while large enough)."""
-        self.gather = gather
-        self.count = len(gather)
-        need = max(8 * gather.size, 8)
-        if self.run_buf is None or self.run_buf.size < need:
-            for obj in (self.run_vao, self.run_buf, self.flag_buf, self.k_buf):
-                if obj is not None:
-                    self._objs.remove(obj)
-                    obj.release()
-            # room for a few split runs, so that fallbacks coming and going do not reallocate
-            need = int(need * 1.02) + 8 * gather.shape[1] * 64
-            per = 1 if self.copy_buf is None else 4  # vertex rows a run (instanced: 4)
-            self.run_buf = self._own(self.ctx.buffer(reserve=per * need))
-            self.flag_buf = self._own(self.ctx.buffer(reserve=per * need // (2 * gather.shape[1])))
-            bands = self.stroke.kind == "bands"
-            fmt, attrs = (_BAND_DYN, _BAND_ATTRS) if bands else (_LINE_DYN, _LINE_ATTRS)
-            d = "/i" if per == 1 else "/v"
-            buffers = [
-                (self.run_buf, fmt.replace("/i", d), *attrs),
-                (self.flag_buf, "1i" + d, "a_flags"),
-            ]
-            if bands:  # the local width factor at each run's ends
-                self.k_buf = self._own(self.ctx.buffer(reserve=per * need // gather.shape[1]))
-                buffers.append((self.k_buf, "2f" + d, "a_k"))
-            ibo = {}
-            if per == 4:  # two triangles a run over its 4 vertex rows
-                self.run_ibo = self._own(self.ctx.buffer(reserve=6 * need // gather.shape[1]))
-                ibo = {"index_buffer": self.run_ibo, "index_element_size": 4}
-            self.run_vao = self._own(
-                self.ctx.vertex_array(self.prog, buffers + self._copy_attr(), **ibo)
-            )
-        if len(flags):
-            self.flag_buf.write(self._per_vertex(flags))
-        if self.run_ibo is not None and len(flags):
-            self.run_ibo.write(quad_indices(len(flags)))
-        if self.stroke.kind == "bands" and len(gather):
-            k = width_factors(self.layer, gather) if k is None else k
-            self.k_buf.write(self._per_vertex(k))
-
-    def _vertex_colors(self, colors: np.ndarray, lo: int = 0, hi: int | None = None):
-        """Premultiplied float32 colour of every face vertex (faces premultiplied first: one
-        row per face, then gathered), or of face vertices ``lo … hi − 1``."""
-        col = np.asarray(colors, dtype=np.float32).reshape(-1, 4).copy()
-        col[:, :3] *= col[:, 3:]
-        return np.take(col, self._face_of_vertex[lo:hi], axis=0)
+        for part in (self.strokes, self.faces):
+            if part is not None:
+                part.drop_frame_tables()
 
     def set_frame(self, points: np.ndarray, colors=None, check: bool = True) -> bool:
         """Upload another frame: coordinates (``set_points``) and, if given, new face colours
@@ -432,7 +379,7 @@ class _PreparedPattern(Copies, ThinBands):
             if not np.array_equal(keep, self._face_keep):
                 return False
             if self.faces is not None:
-                self.fill_col.write(self._vertex_colors(colors[keep]))
+                self.faces.recolor(colors[keep])
         self.set_points(points, check)
         return True
 
@@ -446,65 +393,51 @@ class _PreparedPattern(Copies, ThinBands):
             raise RenderError("this layer was prepared for one frame (drop_frame_tables)")
         points = np.asarray(points, dtype=np.complex128)
         rel = (points - self.anchor).astype(np.complex64)
-        if self.stroke is not None:
-            if check or self._bent_key:  # bends where the runs go straight: split (on change)
-                base = self.layer.runs
-                bent = np.flatnonzero(bent_vertices(base, self.layer.net.ids, points))
-                key = bent.tobytes()
-                if key != self._bent_key:
-                    tables = self._bent_tables.get(key)
-                    if tables is None:
-                        tables = split_rows(self.layer.net, base, *self._base, bent)
-                        if len(self._bent_tables) >= 8:
-                            self._bent_tables.pop(next(iter(self._bent_tables)))
-                        self._bent_tables[key] = tables
-                    self._bent_key = key
-                    self._use_tables(*tables)
+        if self.strokes is not None and (check or self.strokes.bent_key):
+            self.strokes.follow_bends(points)  # bends where the runs go straight: split
         self._upload(points, rel)
 
     def _upload(self, points: np.ndarray, rel: np.ndarray | None = None) -> None:
         """The coordinates of the runs in use and of the faces, to their buffers."""
         if rel is None:
             rel = (points - self.anchor).astype(np.complex64)
-        if self.stroke is not None and self.count:  # numpy arrays go to GL as they are
-            rows = lambda lo, hi: self._per_vertex(np.take(rel, self.gather[lo:hi]))  # noqa: E731
-            step = 1 << 20 if self.copy_buf is None else self.count  # (copies: per_vertex)
-            write_by_rows(self.run_buf, rows, self.count, step)
+        if self.strokes is not None and self.strokes.count:  # numpy arrays go to GL as they are
+            self.strokes.upload(rel)
         if self.faces is not None:
-            zf = rel[self.faces.ids]
-            if self.triangles.update(zf, lambda: points[self.faces.ids]):
-                write_triangles(self.fill_ibo, self.triangles.tri)
-            self.fill_pos.write(zf)
+            self.faces.upload(rel, points)
 
     def draw(self, renderer, frame: Frame) -> None:
         renderer.begin_composite(frame)
         if self.faces is not None:
-            renderer.set_view_uniforms(self.fill_prog, frame)
-            n = 3 * self._tri_count
-            if self.copy_buf is None:
-                self.fill_vao.render(moderngl.TRIANGLES, vertices=n)
-            elif self._write_copies(frame.view.scale):
-                self.fill_vao.render(moderngl.TRIANGLES, vertices=n, instances=len(self.copies))
-        if self.stroke is None or not self.count:
-            return
-        st, scale = self.stroke, frame.view.scale
-        if self._thin(scale):
-            self._draw_thin_bands(renderer, frame)
-            return
-        prog = self.prog
-        renderer.set_view_uniforms(prog, frame)
-        stroke_uniforms(prog, st, scale)
-        if not self.union:
-            self._render_runs(self.run_vao, frame)
-            return
-        # a translucent colour: unite the strokes in the coverage buffer, colour them once
-        renderer.begin_coverage(frame, 1)
-        self._render_runs(self.run_vao, frame)
-        renderer.begin_composite(frame)
-        set_uniform(self.comp, "u_color", premultiplied(st.color))
-        renderer.composite(self.comp, frame)
+            self.faces.draw(renderer, frame)
+        if self.strokes is not None and self.strokes.count:
+            self.strokes.draw(renderer, frame)
+
+    def gl_objects(self) -> list:
+        """Every GL object the layer owns (its parts' buffers and vertex arrays)."""
+        parts = (self.instancing, self.strokes, self.faces)
+        return [obj for part in parts if part is not None for obj in part.objects()]
 
     def release(self) -> None:
-        for obj in reversed(self._objs):
-            obj.release()
-        self._objs = []
+        for part in (self.faces, self.strokes, self.instancing):
+            if part is not None:
+                part.release()
+        self.faces = self.strokes = None
+        self.instancing = DrawnOnce()
+
+
+def _first_rows(layer: PatternLayer, tables, one_frame: bool):
+    """``((gather, flags, k), base, bent_key)``: the rows a layer's strokes start with. For one
+    frame, its runs already split where its own points bend them and no base kept; else the
+    layer's rows, which ``set_points`` splits as each frame asks."""
+    gather, flags, k = tables.gather, tables.flags, tables.k
+    if not one_frame:
+        return (gather, flags, k), (gather, flags), b""
+    bent = np.flatnonzero(bent_vertices(layer.runs, layer.net.ids, layer.points))
+    if len(bent):  # (k: made for the split rows)
+        gather, flags = split_rows(layer.net, layer.runs, gather, flags, bent)
+        k = None
+    return (gather, flags, k), None, bent.tobytes()
+
+
+__all__ = ["FaceBuffers", "PreparedPattern", "StrokeBuffers", "stroke_uniforms"]

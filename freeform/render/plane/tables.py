@@ -13,7 +13,7 @@ faces that fold), so one drawing must not move the triangles of another.
 
 from __future__ import annotations
 
-import copy
+from copy import deepcopy
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,7 +24,8 @@ from freeform.render.scene.faces import FaceFill, FaceTriangles
 
 @dataclass(frozen=True, eq=False)
 class LayerTables:
-    """What ``_PreparedPattern`` uploads at its start, computed (see the module docstring).
+    """What ``pattern.PreparedPattern`` uploads at its start, computed (see the module
+    docstring).
 
     gather, flags : the runs' instance tables (None without a stroke)
     k : (R, 2) float32 local width factor at each run's ends (bands only, else None)
@@ -43,7 +44,15 @@ class LayerTables:
     @property
     def triangles(self) -> FaceTriangles | None:
         """A copy of the triangulation made for the layer's points (each drawing moves its own)."""
-        return None if self._triangles is None else copy.deepcopy(self._triangles)
+        return self.triangulation(copy=True)
+
+    def triangulation(self, copy: bool = True) -> FaceTriangles | None:
+        """The triangulation made for the layer's points: a copy (tables kept for other
+        drawings, as ``triangles``) or, for a caller that made these tables for itself, the
+        one made here (no copy of a large table)."""
+        if self._triangles is None or not copy:
+            return self._triangles
+        return deepcopy(self._triangles)
 
 
 def width_factors(layer, gather: np.ndarray) -> np.ndarray:

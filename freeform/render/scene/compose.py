@@ -36,12 +36,13 @@ from freeform.engine.design.planar import Design, Structure
 from freeform.engine.params import Params
 from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.engine.progress import report
-from freeform.render.plane.pattern import PatternLayer, StrokeStyle
+from freeform.render.plane.layer import PatternLayer
 from freeform.render.plane.runs import StrandNet, build_runs
 from freeform.render.scene.faces import FaceFill
 from freeform.render.scene.records import Background, Scene
 from freeform.render.style.look import Look
 from freeform.render.style.palettes import face_colors, palette, with_face_overrides
+from freeform.render.style.stroke import StrokeStyle
 
 #: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
 WALLPAPER_WINDOWS = 4

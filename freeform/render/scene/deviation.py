@@ -145,8 +145,9 @@ def deviation_layers(structure, width: float, vmax: float = DEVIATION_MAX):
     """The style's static pattern layers for a structure (motif lines ``width`` wide, world
     units) and its frame function ``design -> [(points, colors, check)] * 2``, for
     ``render.scene.compose.Composition``."""
-    from freeform.render.plane.pattern import PatternLayer, StrokeStyle
+    from freeform.render.plane.layer import PatternLayer
     from freeform.render.scene.faces import FaceFill
+    from freeform.render.style.stroke import StrokeStyle
 
     ptr, ids, outline_net, outline_runs, seg_net, seg_runs = _static(structure)
     drawn = structure.motifs.drawn_polys

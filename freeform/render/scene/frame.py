@@ -183,7 +183,7 @@ def frame_layers(structure, look, stroke, ell: float, background) -> tuple:
     """The mask and border ``PatternLayer``s of a framed drawing (see the module docstring)."""
     from dataclasses import replace
 
-    from freeform.render.plane.pattern import PatternLayer
+    from freeform.render.plane.layer import PatternLayer
     from freeform.render.plane.runs import StrandNet, build_runs
     from freeform.render.scene.faces import FaceFill
     from freeform.render.scene.records import rgba

@@ -23,11 +23,12 @@ from dataclasses import replace
 import numpy as np
 
 from freeform.render.plane.interlace import BandLayer, FillLayer
-from freeform.render.plane.pattern import PatternLayer, StrokeStyle
+from freeform.render.plane.layer import PatternLayer
 from freeform.render.plane.runs import StrandNet, build_runs
 from freeform.render.plane.strokes import StrokeGeometry
 from freeform.render.scene.faces import FaceFill
 from freeform.render.scene.records import LineLayer
+from freeform.render.style.stroke import StrokeStyle
 
 _NONE = np.zeros((0, 2), np.int64)
 

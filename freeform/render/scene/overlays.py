@@ -49,8 +49,9 @@ def _net(ptr, closed):
 
 def stage_layer(structure, stage: str):
     """The ``PatternLayer`` of one stage (its points at the structure's default τ)."""
-    from freeform.render.plane.pattern import PatternLayer, StrokeStyle
+    from freeform.render.plane.layer import PatternLayer
     from freeform.render.plane.runs import build_runs
+    from freeform.render.style.stroke import StrokeStyle
 
     pk = structure.packing
     c = pk.centers[:, 0] + 1j * pk.centers[:, 1]

@@ -72,7 +72,7 @@ class LiveWallpaper:
 
     @property
     def layer(self):
-        """The prepared period layer (``pattern._PreparedPattern``)."""
+        """The prepared period layer (``pattern.PreparedPattern``)."""
         return self.prepared.layers[0]
 
     @property

@@ -22,7 +22,6 @@ image's own scale only by the anti-aliasing filter.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import moderngl
 import numpy as np
@@ -110,22 +109,15 @@ class PeriodTexture:
         self.tex_offset = tv.anchor_offset(self.anchor)
         layer = prepared.layers[0]
         layer.set_copies(scene.window_copies(tv_window(tv)))
-        st = layer.stroke
-        if st is not None:  # a width held at a device pixel is k texels here
-            layer.stroke = replace(
-                st,
-                min_px=k * st.min_px,
-                half_width=k * st.half_width if st.units == "px" else st.half_width,
-            )
-            layer.thin_px = k * type(layer).thin_px  # bands drawn as lines where the image's are
         target = Target.offscreen(ctx, tv.size, 4 if scene.needs_msaa() else 0)
         try:
-            renderer.draw(prepared, tv, None, target)
+            # a width held at a device pixel is k texels here, and bands are drawn as lines
+            # where the image's are
+            with layer.finer(k):
+                renderer.draw(prepared, tv, None, target)
             pixels = target.read()  # premultiplied, row 0 the top
         finally:
             target.release()
-            layer.stroke = st
-            del layer.thin_px
         self.texture = ctx.texture(tv.size, 4, np.ascontiguousarray(pixels[::-1]).tobytes())
         self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.prog = renderer.program("fullscreen.vert", "wrap.frag", {})

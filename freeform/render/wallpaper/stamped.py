@@ -3,7 +3,7 @@
 One period's strand pieces, band runs and face triangles
 (``engine.pattern.wallpaper.build_wallpaper`` with the single translation 0) are uploaded once;
 every image tile then draws the periods that reach it as instances of that one period, each with its
-lattice translation (``pattern._PreparedPattern.set_copies``: a ``(K, 2)`` float32 buffer of offsets
+lattice translation (``pattern.PreparedPattern.set_copies``: a ``(K, 2)`` float32 buffer of offsets
 in pixels,
 ``a_copy_px`` in ``view.glsl``). Memory is bounded by the pixels of a band of tiles, one
 period's buffers and eight bytes a copy, whatever the window; the time grows with the copies
@@ -81,7 +81,7 @@ class StampedScene:
     """
 
     def __init__(self, design, look, window, lod: bool | None = None) -> None:
-        from freeform.render.plane.pattern import PatternLayer
+        from freeform.render.plane.layer import PatternLayer
         from freeform.render.scene.compose import (
             anchor_point,
             background_color,

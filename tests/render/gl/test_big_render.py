@@ -86,7 +86,7 @@ def test_a_layer_prepared_for_one_frame_refuses_another(design, ctx):
         layer = prepared.layers[0]
         layer.set_points(scene.layers[0].points)  # still possible: the tables are there
         layer.drop_frame_tables()
-        assert layer.gather is None and layer.triangles is None
+        assert layer.strokes.gather is None and layer.faces.triangles is None
         with pytest.raises(RenderError, match="one frame"):
             layer.set_points(scene.layers[0].points)
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from freeform.render.gl.offscreen import render
-from freeform.render.plane.pattern import pattern_layer
+from freeform.render.plane.layer import pattern_layer
 from freeform.render.plane.runs import StrandNet
 from freeform.render.scene.faces import FaceFill
 from freeform.render.scene.records import Background, Scene

@@ -21,14 +21,15 @@ from freeform.export.png import render_image, write_png
 from freeform.export.svg import design_svg
 from freeform.render import Background, Scene, View, read_png, render
 from freeform.render.gl.renderer import Target
+from freeform.render.plane.layer import pattern_layer
 from freeform.render.plane.live import LiveDrawing
-from freeform.render.plane.pattern import StrokeStyle, pattern_layer
 from freeform.render.plane.runs import StrandNet
 from freeform.render.scene.compose import scene_for, stroke_style, warm
 from freeform.render.scene.records import to_uint8
 from freeform.render.scene.view import fit_view
 from freeform.render.style.look import Look
 from freeform.render.style.palettes import PALETTES, palette
+from freeform.render.style.stroke import StrokeStyle
 
 from helpers import REPO
 
@@ -394,6 +395,14 @@ def test_live_drawing_follows_the_design(ctx, free) -> None:
         LiveDrawing(ctx, s, look).update(evaluate(build_structure(delaunay(60, seed=2)), Params()))
 
 
+def _buffers(layer) -> tuple:
+    """The run and face-vertex buffers of a prepared layer (None where it has none)."""
+    return (
+        None if layer.strokes is None else layer.strokes.buf,
+        None if layer.faces is None else layer.faces.pos,
+    )
+
+
 @pytest.mark.parametrize("style", ["lines", "filled", "interlaced", "deviation"])
 def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> None:
     """Every style, ``deviation`` included: after the first frame, ``update`` prepares nothing
@@ -409,7 +418,7 @@ def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> 
         with LiveDrawing(ctx, s, look) as live:
             live.update(free)
             prepared = live.prepared
-            buffers = [(layer.run_buf, layer.fill_pos) for layer in prepared.layers]
+            buffers = [_buffers(layer) for layer in prepared.layers]
             live.draw(view, target)
             before = target.read()
 
@@ -421,7 +430,7 @@ def test_live_update_uploads_coordinates_only(ctx, free, style, monkeypatch) -> 
             live.draw(view, target)
             got = target.read()
             assert live.prepared is prepared
-            assert [(layer.run_buf, layer.fill_pos) for layer in prepared.layers] == buffers
+            assert [_buffers(layer) for layer in prepared.layers] == buffers
     finally:
         target.release()
     monkeypatch.undo()

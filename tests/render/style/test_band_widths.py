@@ -21,11 +21,12 @@ import numpy as np
 import pytest
 
 from freeform.render import Background, Scene, View, render
-from freeform.render.plane.pattern import StrokeStyle, pattern_layer
+from freeform.render.plane.layer import pattern_layer
 from freeform.render.plane.runs import StrandNet
 from freeform.render.scene.records import to_uint8
 from freeform.render.style import band_widths as widths_mod
 from freeform.render.style.band_widths import band_line_below_px, band_widths_px
+from freeform.render.style.stroke import StrokeStyle
 
 FILL, OUTLINE = "#e0c890", "#202040"
 #: the outline coverage below which a pixel counts as the pure fill colour (the core)

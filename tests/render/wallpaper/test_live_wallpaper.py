@@ -155,7 +155,7 @@ def test_a_frame_uploads_one_period_whatever_the_copies(ctx, design, monkeypatch
             out[stamped] = sizes
             if stamped:
                 layer = live.prepared.layers[0]
-                held = sum(b.size for b in (layer.run_buf, layer.fill_pos, layer.fill_ibo))
+                held = sum(b.size for b in (layer.strokes.buf, layer.faces.pos, layer.faces.ibo))
     (few, one_a, many, one_b), (comp_a, comp_b) = out[True], out[False]
     assert many >= 10 * few  # the copies on screen grew
     assert one_a == one_b and 0 < one_a <= held
@@ -174,15 +174,15 @@ def test_a_pan_across_a_period_needs_no_rebuild(ctx, design, monkeypatch):
         view = View(*SIZE, 2.0 * live.view(SIZE).scale, (1.0, 2.0))
         before = _draw(ctx, live, view, look)
         prepared, layer = live.prepared, live.prepared.layers[0]
-        objs = [o.glo for o in layer._objs]
+        objs = [o.glo for o in layer.gl_objects()]
         writes = _Writes(monkeypatch)
         for k in (1.5, 1.0):
             pan = View(*SIZE, view.scale, tuple(np.asarray(view.center) + k * w1))
             window = live.window
             after = _draw(ctx, live, pan, look)
             assert live.window != window  # the viewer's window moved: set_window was called
-            assert live.prepared is prepared and [o.glo for o in layer._objs] == objs
-            assert set(writes.take()) <= {layer.copy_buf.glo}
+            assert live.prepared is prepared and [o.glo for o in layer.gl_objects()] == objs
+            assert set(writes.take()) <= {layer.instancing.buffer.glo}
         assert _same(before, after)
         assert not _same(before, _draw(ctx, live, View(*SIZE, view.scale, (1.5, 2.0)), look))
 

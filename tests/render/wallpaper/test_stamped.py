@@ -57,7 +57,7 @@ def test_the_gpu_holds_one_period_whatever_the_window(ctx, design):
         scene = StampedScene(design, look, window)
         with renderer_for(ctx).prepare(scene.period_scene()) as prepared:
             layer = prepared.layers[0]
-            sizes.append((layer.run_buf.size, layer.fill_pos.size, layer.count))
+            sizes.append((layer.strokes.buf.size, layer.faces.pos.size, layer.strokes.count))
             view = resolve_view(scene, (1600, 1600), None, 0.0)
             t = Tile(800, 800, 200, 200)
             assert scene.use_tile(prepared, view, t) == len(layer.copies)
