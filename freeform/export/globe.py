@@ -49,20 +49,33 @@ def lifted(design) -> np.ndarray:
     return stereographic_lift(np.conj(z))
 
 
-def globe_image(design, look: Look, view: GlobeView, ctx=None) -> np.ndarray:
-    """The globe as ``(H, W, 4) uint8`` (row 0 the top, straight alpha), headless."""
+def globe_style(design, look):
+    """``(strands, points3, style)``: what a still of ``design`` as a globe draws, its look
+    resolved once for the globe (``render.style.resolved.resolve_globe_style``: ℓ measured on
+    the sphere); a ``ResolvedStyle`` given is used as it is."""
+    from freeform.render.globe.draw import globe_ell
+    from freeform.render.style.resolved import ResolvedStyle, resolve_globe_style
+
+    strands, p3 = globe_points(design)
+    ell = look.ell if isinstance(look, ResolvedStyle) else globe_ell(strands, p3)
+    return strands, p3, resolve_globe_style(look, strands, ell)
+
+
+def globe_image(design, look, view: GlobeView, ctx=None) -> np.ndarray:
+    """The globe as ``(H, W, 4) uint8`` (row 0 the top, straight alpha), headless; ``look``: a
+    ``Look`` or its globe's resolved style."""
     from freeform.render.globe.deviation import globe_face_colors
     from freeform.render.globe.draw import globe_straight, render_globe
 
-    strands, p3 = globe_points(design)
+    strands, p3, style = globe_style(design, look)
     return render_globe(
         strands,
         p3,
-        look,
+        style,
         view,
         ctx=ctx,
         straight=globe_straight(design.structure),
-        colors=globe_face_colors(design, look),
+        colors=globe_face_colors(design, style),
     )
 
 
@@ -181,19 +194,14 @@ def clip_front(poly: np.ndarray) -> np.ndarray:
 SVG_SAG_PX = 0.25
 
 
-def globe_svg(design, look: Look, view: GlobeView) -> str:
-    """The visible hemisphere of ``view`` (made orthographic) as SVG text, in pixels."""
-    from freeform.export.svg import _fmt, _hex, _layer, _paint
-    from freeform.render.globe.dense import chord_arc, follow_arcs
-    from freeform.render.globe.deviation import globe_face_colors
-    from freeform.render.globe.draw import globe_ell
-    from freeform.render.scene.compose import background_color, look_stroke
-    from freeform.render.scene.records import rgba
-    from freeform.render.style.palettes import face_colors
+def globe_svg(design, look, view: GlobeView) -> str:
+    """The visible hemisphere of ``view`` (made orthographic) as SVG text, in pixels; ``look``:
+    a ``Look`` (resolved once) or its globe's resolved style."""
+    from freeform.export.svg import _fmt
+    from freeform.render.globe.dense import chord_arc
 
-    look = look.validated()
     view = GlobeView(view.size, view.rotation, np.inf, view.radius_px, view.center_px)
-    strands, p3 = globe_points(design)
+    strands, p3, style = globe_style(design, look)
     w, h = view.size
     cx, cy = view.center_px[0], h - view.center_px[1]
     R = view.radius_px
@@ -202,8 +210,26 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
     def xy(v: np.ndarray) -> str:
         return "L".join(f"{f(cx + R * p[0])} {f(cy - R * p[1])}" for p in v)
 
-    bg = background_color(look)
-    parts = [
+    q = p3 @ view.rotation.T
+    # a coarse globe's long edges follow their great circles: no chord sags a quarter pixel
+    arc_px = chord_arc(R, SVG_SAG_PX)
+    parts = _globe_head_svg(style, view, f)
+    if style.look.style in ("filled", "interlaced", "deviation") and style.look.fill_faces:
+        parts += _globe_faces_svg(design, style, strands, q, arc_px, xy)
+    parts += _globe_strands_svg(style, strands, p3, view, arc_px, xy, f)
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+def _globe_head_svg(style, view: GlobeView, f) -> list[str]:
+    """The root tag, the title, the background and the globe's body (a circle, rimmed a
+    little darker than the background)."""
+    from freeform.export.svg import _hex, _layer, _paint
+
+    w, h = view.size
+    cx, cy, R = view.center_px[0], h - view.center_px[1], view.radius_px
+    bg, look = style.background, style.look
+    return [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/'
         f'namespaces/inkscape" viewBox="0 0 {w} {h}" width="{w}" height="{h}">',
@@ -213,29 +239,43 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
         "</g>",
         _layer("globe"),
         f'<circle cx="{f(cx)}" cy="{f(cy)}" r="{f(R)}" fill="{_paint(bg)}" '
-        f'stroke="{_hex(tuple(0.82 * c for c in rgba(bg)[:3]) + (1.0,))}" '
+        f'stroke="{_hex(tuple(0.82 * c for c in style.background_rgba[:3]) + (1.0,))}" '
         f'stroke-width="{f(0.004 * R)}"/>',
         "</g>",
     ]
-    q = p3 @ view.rotation.T
+
+
+def _globe_faces_svg(design, style, strands, q: np.ndarray, arc_px: float, xy) -> list[str]:
+    """The faces clipped to the front hemisphere (``q (P, 3)``: view coordinates), one path per
+    colour; faces in the background colour are left out, as in the plane."""
+    from freeform.export.svg import _hex, _layer
+    from freeform.render.globe.dense import follow_arcs
+    from freeform.render.globe.deviation import globe_face_colors
+
+    colors = globe_face_colors(design, style, hide_background=True)  # the deviation style's
+    if colors is None:
+        colors = style.faces_without_background()
     st = strands
-    # a coarse globe's long edges follow their great circles: no chord sags a quarter pixel
-    arc_px = chord_arc(R, SVG_SAG_PX)
-    if look.style in ("filled", "interlaced", "deviation") and look.fill_faces:
-        colors = globe_face_colors(design, look, bg)  # the deviation style's, or None
-        if colors is None:
-            by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-            colors = face_colors(look.palette, st.face_kind, st.face_parity, by, bg)
-        groups: dict[str, list[str]] = {}
-        for g in np.flatnonzero(colors[:, 3] > 0):
-            ring = follow_arcs(q[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]], True, arc_px)
-            poly = clip_front(ring)
-            if len(poly) >= 3:
-                groups.setdefault(_hex(colors[g]), []).append("M" + xy(poly) + "Z")
-        parts.append(_layer("faces", ' stroke="none"'))
-        parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups.items())]
-        parts.append("</g>")
-    stroke = look_stroke(look, globe_ell(st, p3))
+    groups: dict[str, list[str]] = {}
+    for g in np.flatnonzero(colors[:, 3] > 0):
+        ring = follow_arcs(q[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]], True, arc_px)
+        poly = clip_front(ring)
+        if len(poly) >= 3:
+            groups.setdefault(_hex(colors[g]), []).append("M" + xy(poly) + "Z")
+    parts = [_layer("faces", ' stroke="none"')]
+    parts += [f'<path fill="{c}" d="{"".join(ds)}"/>' for c, ds in sorted(groups.items())]
+    parts.append("</g>")
+    return parts
+
+
+def _globe_strands_svg(style, strands, p3, view: GlobeView, arc_px: float, xy, f) -> list[str]:
+    """The strands' visible stretches: lines, or bands as two strokes of their centre lines
+    (the band in its outline colour, the core inside it in its fill), each strand stopping short
+    of the over band at its unders (see the module docstring)."""
+    from freeform.export.svg import _layer, _paint
+    from freeform.render.globe.dense import follow_arcs
+
+    st, stroke, R = strands, style.stroke, view.radius_px
     cuts, delta = (), 0.0
     if stroke.kind == "bands":  # each strand stops short of the over band at its unders
         cuts = np.asarray(st.ptr)[np.asarray(st.under)[:, 0]] + np.asarray(st.under)[:, 1]
@@ -253,6 +293,7 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
         ]
     else:
         layers = [("strands", stroke.color, max(2 * stroke.half_width * R, stroke.min_px))]
+    parts = []
     for name, color, width in layers:
         if width <= 0:
             continue
@@ -265,8 +306,7 @@ def globe_svg(design, look: Look, view: GlobeView) -> str:
         )
         parts += pieces
         parts.append("</g>")
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
+    return parts
 
 
 __all__ = [
@@ -275,6 +315,7 @@ __all__ = [
     "strand_polylines",
     "globe_image",
     "globe_points",
+    "globe_style",
     "globe_svg",
     "lifted",
     "write_globe_png",

@@ -13,6 +13,7 @@ import numpy as np
 from freeform.engine.design.planar import Design
 from freeform.render.scene.compose import image_margin, scene_for
 from freeform.render.style.look import Look
+from freeform.render.style.resolved import ResolvedStyle, resolve_style
 
 
 def tile_view(design: Design, look: Look, size: tuple[int, int], rows: int = 1):
@@ -30,9 +31,10 @@ def tile_view(design: Design, look: Look, size: tuple[int, int], rows: int = 1):
 
 
 def render_image(
-    design: Design, look: Look, size: tuple[int, int], window=None, **kw
+    design: Design, look: Look | ResolvedStyle, size: tuple[int, int], window=None, **kw
 ) -> np.ndarray:
-    """The design as an (H, W, 4) uint8 image, row 0 at the top (headless, through EGL).
+    """The design as an (H, W, 4) uint8 image, row 0 at the top (headless, through EGL); the
+    look is resolved once (``render.style.resolved``), or given resolved.
 
     window : (xmin, ymin, xmax, ymax) of a periodic design's wallpaper to show (default
     ``look.periods`` periods). Keyword arguments go to ``freeform.render.gl.offscreen.render``
@@ -42,41 +44,41 @@ def render_image(
     """
     from freeform.render.gl.offscreen import render
 
-    if look.tile and design.periodic and window is None and "view" not in kw:
-        _, window, view = tile_view(design, look, size)
-        return render(scene_for(design, look, window), view.size, view=view, **kw)
-    scene = scene_for(design, look, window)
-    return render(scene, size, margin=image_margin(design, look), **kw)
+    style = resolve_style(look, design.structure)
+    if style.look.tile and design.periodic and window is None and "view" not in kw:
+        _, window, view = tile_view(design, style.look, size)
+        return render(scene_for(design, style, window), view.size, view=view, **kw)
+    scene = scene_for(design, style, window)
+    return render(scene, size, margin=image_margin(design, style), **kw)
 
 
 def write_png(
-    design: Design, look: Look, path, size: tuple[int, int], window=None, **kw
+    design: Design, look: Look | ResolvedStyle, path, size: tuple[int, int], window=None, **kw
 ) -> list[Path]:
     """Render to a PNG file, tiled beyond the GPU's limits and written atomically; the files
-    written. A periodic design's tile (``look.tile``, no window) is one period cell with its
-    row offset in a ``freeform:tile`` text chunk and, for a sheared lattice that realigns
-    within ``export.tile.MAX_ROWS`` rows, its rectangular repeat beside it (``NAME-repeat.png``)."""
+    written. The look is resolved once (or given resolved). A periodic design's tile
+    (``look.tile``, no window) is one period cell with its row offset in a ``freeform:tile``
+    text chunk and, for a sheared lattice that realigns within ``export.tile.MAX_ROWS`` rows,
+    its rectangular repeat beside it (``NAME-repeat.png``)."""
     from freeform.render.gl.offscreen import render_png
 
-    if not (look.tile and design.periodic and window is None):
+    style = resolve_style(look, design.structure)
+    if not (style.look.tile and design.periodic and window is None):
         from freeform.render.wallpaper.stamped import stamped_scene_for
 
         # a wallpaper is built tile by tile (memory bounded by a tile's periods)
-        scene = stamped_scene_for(design, look, window)
-        render_png(scene, path, size, margin=image_margin(design, look), **kw)
+        scene = stamped_scene_for(design, style, window)
+        render_png(scene, path, size, margin=image_margin(design, style), **kw)
         return [Path(path)]
-    layout, window, view = tile_view(design, look, size)
-    render_png(
-        scene_for(design, look, window), path, view.size, view=view, text=layout.text(), **kw
-    )
+    layout, window, view = tile_view(design, style.look, size)
+    text = layout.text()
+    render_png(scene_for(design, style, window), path, view.size, view=view, text=text, **kw)
     out = [Path(path)]
     if layout.offset and layout.rect_rows:
         p = Path(path)
         rect = p.with_name(p.stem + "-repeat" + p.suffix)
-        _, window, view = tile_view(design, look, size, layout.rect_rows)
-        render_png(
-            scene_for(design, look, window), rect, view.size, view=view, text=layout.text(), **kw
-        )
+        _, window, view = tile_view(design, style.look, size, layout.rect_rows)
+        render_png(scene_for(design, style, window), rect, view.size, view=view, text=text, **kw)
         out.append(rect)
     return out
 

@@ -40,13 +40,13 @@ from freeform.engine.design.planar import Design
 from freeform.export.vector import _reverse, region_path, strand_pieces
 from freeform.render.plane.runs import split_bent
 from freeform.render.scene.compose import (
-    background_color,
     composition_for,
     design_window,
     drawing_bounds,
     image_margin,
 )
 from freeform.render.scene.records import rgba
+from freeform.render.style.resolved import resolve_style
 
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 XLINK_NS = "http://www.w3.org/1999/xlink"
@@ -121,7 +121,8 @@ def design_svg(
     window=None,
     mode: str = "paint",
 ) -> str:
-    """The design drawn with ``look`` as SVG text (the PNG's drawing, as vectors).
+    """The design drawn with ``look`` (a ``Look``, resolved here once, or its
+    ``render.style.resolved.ResolvedStyle``) as SVG text (the PNG's drawing, as vectors).
 
     size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
     that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
@@ -129,24 +130,44 @@ def design_svg(
     """
     if mode not in SVG_MODES:
         raise ValueError(f"svg mode must be one of {', '.join(SVG_MODES)}, not {mode!r}")
-    look = look.validated()
-    bg = rgba(background_color(look))
+    style = resolve_style(look, design.structure)
+    look = style.look
     periodic = design.periodic and look.style != "deviation"
     if not periodic:
-        window = drawing_bounds(design, look)
+        window = drawing_bounds(design, style)
     elif window is None:
-        window = design_window(design, look)
-    # a wallpaper in paint mode draws one period and its uses (no composition of every copy)
-    uses = (
-        periodic and mode == "paint" and not (look.tile and window == design_window(design, look))
-    )
-    if not uses:
-        comp = composition_for(design, look, tuple(window) if periodic else None)
-        layers, names = comp.scene(design).layers, comp.names
+        window = design_window(design, style)
+    # a periodic design's tile is a pattern; any other window of a wallpaper in paint mode
+    # draws one period and its uses (no composition of every copy)
+    tile = periodic and look.tile and window == design_window(design, style)
+    uses = periodic and mode == "paint" and not tile
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
-    bx, by, bw, bh = view_box(window, image_margin(design, look))
-    f = _fmt(max(bw, bh))
+    box = view_box(window, image_margin(design, style))
+    f = _fmt(max(box[2], box[3]))
+    k = None  # pixels of the nominal size per world unit (paint mode: widths as the PNG's)
+    if size is not None:
+        k = min(size[0] / box[2], size[1] / box[3])
+    parts = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        _svg_head(design, box, f, k, periodic) + ">",
+        f"<title>freeform rosettes: {look.style}, palette {look.palette}</title>",
+    ]
+    if mode == "cut":  # no background: only what is cut (the design's own widths at any size)
+        comp = composition_for(design, style, tuple(window) if periodic else None)
+        parts += _cut_svg(comp.scene(design).layers, f)
+    else:
+        parts += _background_svg(style, box, f)
+        parts += _painted_svg(design, style, window, f, k, box, uses, tile)
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+def _svg_head(design: Design, box, f, k: float | None, periodic: bool) -> str:
+    """The root ``<svg`` tag (unclosed): namespaces, the viewBox, a periodic design's lattice
+    (``data-lattice``) and, at a nominal size (``k`` pixels per world unit), its width and
+    height."""
+    bx, by, bw, bh = box
     head = (
         f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
         f'xmlns:xlink="{XLINK_NS}" '
@@ -155,31 +176,33 @@ def design_svg(
     if periodic:
         lat = design.structure.packing.lattice
         head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
-    k = None  # pixels of the nominal size per world unit (paint mode: widths as the PNG's)
-    if size is not None:
-        k = min(size[0] / bw, size[1] / bh)
+    if k is not None:
         head += f' width="{f(bw * k)}" height="{f(bh * k)}"'
-        if mode == "paint" and not uses:  # (cut: the design's own widths, whatever the size)
-            layers = at_nominal(layers, k)
-    parts = [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        head + ">",
-        f"<title>freeform rosettes: {look.style}, palette {look.palette}</title>",
+    return head
+
+
+def _background_svg(style, box, f) -> list[str]:
+    """The background: one rectangle over the viewBox in the style's colour."""
+    bx, by, bw, bh = box
+    return [
         _layer("background"),
-        f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" fill="{_hex(bg)}"/>',
+        f'<rect x="{f(bx)}" y="{f(by)}" width="{f(bw)}" height="{f(bh)}" '
+        f'fill="{_hex(style.background_rgba)}"/>',
         "</g>",
     ]
-    if mode == "cut":
-        del parts[-3:]  # no background: only what is cut
-        parts += _cut_svg(layers, f)
-    elif uses:
-        parts += wallpaper_svg(design, look, tuple(window), f, k)
-    elif periodic and look.tile and window == tuple(design_window(design, look)):
-        parts += _tile_pattern_svg(design, look, f, (bx, by, bw, bh), k)
-    else:
-        parts += _drawing_svg(design, look, layers, f, names)
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
+
+
+def _painted_svg(design: Design, style, window, f, k, box, uses: bool, tile: bool) -> list[str]:
+    """What paint mode draws over the background: a wallpaper as one period and its uses, a
+    periodic design's tile as a pattern, or the composition's layers (at the widths a PNG of
+    the nominal size draws, ``at_nominal``)."""
+    if uses:
+        return wallpaper_svg(design, style, tuple(window), f, k)
+    if tile:
+        return _tile_pattern_svg(design, style, f, box, k)
+    comp = composition_for(design, style, tuple(window) if design.periodic else None)
+    layers = at_nominal(comp.scene(design).layers, k)
+    return _drawing_svg(design, style, layers, f, comp.names)
 
 
 def _cut_svg(layers, f) -> list[str]:
@@ -199,12 +222,13 @@ def _cut_svg(layers, f) -> list[str]:
     return [head, *(f'<path d="{d}"/>' for d in paths), "</g>"]
 
 
-def _drawing_svg(design: Design, look, layers, f, names=None) -> list[str]:
+def _drawing_svg(design: Design, style, layers, f, names=None) -> list[str]:
     """The layers' faces and strokes (or the deviation style's polygons and lines), in the
     composition's order, by name: ``pattern`` (faces and strands), ``faces`` (``--show-mode under``:
     the faces apart, beneath the stages), ``show-STAGE`` overlays (``render.scene.overlays``), the
-    frame's mask and border (``render.scene.frame``)."""
-    if look.style == "deviation":
+    frame's mask and border (``render.scene.frame``). Colours and widths are the layers' own
+    (the composition's, from the resolved ``style``)."""
+    if style.look.style == "deviation":
         return _deviation_svg(layers, f)
     names = names or ("pattern",)
     parts = []
@@ -229,12 +253,13 @@ def wallpaper_svg(design: Design, look, window, f, px_per_world=None) -> list[st
     """A periodic design's window as one period in ``<defs>`` (faces, strands) and a
     ``<use>`` of each per period that reaches the window (``render.wallpaper.stamped``'s copies);
     the strokes at the widths of the nominal size's pixels when there is one
-    (:func:`at_nominal`)."""
+    (:func:`at_nominal`). ``look``: a look or its resolved style."""
     from dataclasses import replace
 
     from freeform.render.wallpaper.stamped import StampedScene
 
     scene = StampedScene(design, look, window)
+    style = scene.style
     layer = scene.period_layer
     copies = svg_copies(scene, window)
     parts = ["<defs>"]
@@ -243,7 +268,7 @@ def wallpaper_svg(design: Design, look, window, f, px_per_world=None) -> list[st
         ("faces", replace(layer, stroke=None)),
         ("strands", replace(layer, faces=None)),
     ):
-        drawn = _drawing_svg(design, look, list(at_nominal([part], px_per_world)), f)
+        drawn = _drawing_svg(design, style, list(at_nominal([part], px_per_world)), f)
         if drawn:
             parts += [f'<g id="period-{name}">', *drawn, "</g>"]
             groups.append(name)
@@ -298,7 +323,7 @@ def at_nominal(layers, px_per_world: float | None) -> tuple:
     return tuple(out)
 
 
-def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[str]:
+def _tile_pattern_svg(design: Design, style, f, box, px_per_world=None) -> list[str]:
     """A periodic design's tile as a ``<pattern>`` (``export.tile``): pattern space is lattice
     coordinates, its tile the unit square, ``patternTransform`` the lattice (y flipped); the
     content is the wallpaper around the cell drawn through the inverse map, clipped by the
@@ -309,14 +334,14 @@ def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[s
     lat = design.structure.packing.lattice
     w1, w2 = complex(*lat[0]), complex(*lat[1])
     corners = np.array([0, w1, w2, w1 + w2])
-    grow = 2.0 * drawing_pad(design, look)
+    grow = 2.0 * drawing_pad(design, style)
     window = (
         corners.real.min() - grow,
         corners.imag.min() - grow,
         corners.real.max() + grow,
         corners.imag.max() + grow,
     )
-    layers = at_nominal(composition_for(design, look, window).scene(design).layers, px_per_world)
+    layers = at_nominal(composition_for(design, style, window).scene(design).layers, px_per_world)
     m = pattern_matrix(lat)
     inv = inverse_matrix(m)
     mat = lambda v: " ".join(f"{x:.12g}" for v_ in [v] for x in v_)  # noqa: E731
@@ -325,9 +350,9 @@ def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[s
         "<defs>",
         f'<pattern id="tile" patternUnits="userSpaceOnUse" x="0" y="0" width="1" height="1" '
         f'patternTransform="matrix({mat(m)})">',
-        f'<rect x="0" y="0" width="1" height="1" fill="{_hex(rgba(background_color(look)))}"/>',
+        f'<rect x="0" y="0" width="1" height="1" fill="{_hex(style.background_rgba)}"/>',
         f'<g transform="matrix({mat(inv)})">',
-        *_drawing_svg(design, look, layers, f),
+        *_drawing_svg(design, style, layers, f),
         "</g>",
         "</pattern>",
         "</defs>",
@@ -338,10 +363,9 @@ def _tile_pattern_svg(design: Design, look, f, box, px_per_world=None) -> list[s
 
 
 def drawing_pad(design: Design, look) -> float:
-    """How far (world) the drawing reaches beyond its strands: the band or line half-width."""
-    from freeform.render.scene.compose import stroke_style
-
-    return stroke_style(design, look).half_width
+    """How far (world) the drawing reaches beyond its strands: the band or line half-width
+    (``look``: a look or its resolved style)."""
+    return resolve_style(look, design.structure).stroke.half_width
 
 
 def _face_classes(design: Design, faces) -> list[str] | None:

@@ -131,7 +131,9 @@ class GlobeLive:
         from freeform.export.globe import globe_points
         from freeform.render.globe.deviation import globe_face_colors
 
-        self.inner.update(globe_points(design)[1], globe_face_colors(design, self.inner.look))
+        p3 = globe_points(design)[1]
+        style = self.inner.style_for(p3)  # the look resolved at the first frame, read after
+        self.inner.update(p3, globe_face_colors(design, style))
         self.design = design
 
     def draw(self, view, target) -> None:

@@ -84,7 +84,9 @@ class GlobeFrames:
         from freeform.render.globe.deviation import globe_face_colors
 
         d = design_at(self.design, sample(self.anim, self.seed, t, self.design.params))
-        self.drawing.update(globe_points(d)[1], globe_face_colors(d, self.drawing.look))
+        p3 = globe_points(d)[1]
+        style = self.drawing.style_for(p3)  # resolved at the first frame, read after
+        self.drawing.update(p3, globe_face_colors(d, style))
         self.drawing.draw(self.view_at(t), self.target)
         return read_rgb(self.ctx, self.target, self.view.size)
 

@@ -115,9 +115,10 @@ def _drawing_api():
 class Frames:
     """Renders frames of one design's animation at a fixed view, through the live path.
 
-    design : the design (its structure and base parameters); anim : a looping animation;
-    seed : the seed that gives the animation's phases (the design source's, as in the viewer);
-    seconds : the loop's length. ``frame(t)`` returns (H, W, 3) uint8, row 0 the top.
+    design : the design (its structure and base parameters); look : a ``Look`` (resolved once
+    per structure: ``style``) or its resolved style; anim : a looping animation; seed : the
+    seed that gives the animation's phases (the design source's, as in the viewer); seconds :
+    the loop's length. ``frame(t)`` returns (H, W, 3) uint8, row 0 the top.
     """
 
     design: object
@@ -144,15 +145,18 @@ class Frames:
                 f"--size {self.size[0]}x{self.size[1]}: a video frame is at most {limit} "
                 "pixels a side here"
             )
-        self.look = self.look.validated()
+        from freeform.render.style.resolved import resolve_style
+
         self.structure = self.design.structure
+        self.style = resolve_style(self.look, self.structure)  # once per structure
+        self.look = self.style.look
         self.base = self.design.params
-        self.drawing = LiveDrawing(self.ctx, self.structure, self.look)
+        self.drawing = LiveDrawing(self.ctx, self.structure, self.style)
         # multisampling where the scene needs it, as a still decides (render.gl.offscreen), so
         # that a frame is the picture `render` draws
         from freeform.render.scene.compose import scene_for
 
-        samples = 4 if scene_for(self.design, self.look).needs_msaa() else 0
+        samples = 4 if scene_for(self.design, self.style).needs_msaa() else 0
         self.target = Target.offscreen(self.ctx, self.size, samples)
         self._view = None
         self.restructures = 0
@@ -170,11 +174,14 @@ class Frames:
         if d.geometry.x_mismatch:
             new = restructure(self.structure, p.tau, p.theta)
             if new is not self.structure:
+                from freeform.render.style.resolved import resolve_style
+
                 self.structure = new
+                self.style = resolve_style(self.look, new)  # the new structure's faces and ℓ
                 self.restructures += 1
                 self.drawing.release()
                 LiveDrawing, _, _ = _drawing_api()
-                self.drawing = LiveDrawing(self.ctx, new, self.look)
+                self.drawing = LiveDrawing(self.ctx, new, self.style)
             d = evaluate(self.structure, p)
         return d
 
@@ -187,11 +194,11 @@ class Frames:
         d = self.design
         for t in times:
             d = self.design_at(float(t))
-            b = drawing_bounds(d, self.look)
+            b = drawing_bounds(d, self.style)
             box = np.concatenate([np.minimum(box[:2], b[:2]), np.maximum(box[2:], b[2:])])
             if d.periodic:  # a wallpaper's window does not move with τ and θ
                 break
-        return fit_view(tuple(float(v) for v in box), self.size, image_margin(d, self.look))
+        return fit_view(tuple(float(v) for v in box), self.size, image_margin(d, self.style))
 
     def fix_view(self, times: np.ndarray) -> None:
         self._view = self.view_for(times)

@@ -24,8 +24,8 @@ from __future__ import annotations
 import numpy as np
 
 from freeform.render.scene.deviation import deviation_colors
-from freeform.render.style.look import Look
-from freeform.render.style.palettes import face_colors
+from freeform.render.style.palettes import palette
+from freeform.render.style.resolved import ResolvedStyle, background_for, class_colors, look_of
 
 
 def face_fillers(structure):
@@ -75,15 +75,24 @@ def filler_deviations(design) -> np.ndarray:
     return design_deviation(design)[1]
 
 
-def globe_face_colors(design, look: Look, background=None) -> np.ndarray | None:
+def globe_face_colors(design, look, hide_background: bool = False) -> np.ndarray | None:
     """``(G, 4)`` straight-alpha colours of the design's arrangement faces in the ``deviation``
     style (module docstring), or None for any other style (the globe's own palette colours).
-    ``background``: as ``palettes.face_colors`` (faces in it get alpha 0: the SVG's)."""
-    if look.style != "deviation":
+    ``look``: the globe's ``ResolvedStyle`` (its faces' colours, resolved once: the per-frame
+    path) or a ``Look`` (resolved here); ``hide_background``: faces in the background colour
+    get alpha 0 (the SVG's)."""
+    flags = look_of(look)
+    if flags.style != "deviation":
         return None
-    st = design.structure.strands
-    by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-    colors = face_colors(look.palette, st.face_kind, st.face_parity, by, background)
+    if isinstance(look, ResolvedStyle) and look.face_colors is not None:
+        colors, hidden = look.face_colors.copy(), look.in_background
+    else:
+        pal = palette(flags.palette)
+        colors, hidden = class_colors(
+            flags, pal, background_for(flags, pal), design.structure.strands
+        )
+    if hide_background:
+        colors[hidden] = 0.0
     faces, weights = face_fillers(design.structure)
     if len(faces):
         colors[faces] = deviation_colors(weights @ filler_deviations(design))

@@ -57,11 +57,10 @@ from freeform.render.globe.view import GlobeView
 from freeform.render.plane.instances import run_flags, run_gather
 from freeform.render.plane.pattern import stroke_uniforms
 from freeform.render.plane.runs import StrandNet, build_runs
-from freeform.render.scene.compose import background_color, look_stroke
 from freeform.render.scene.faces import FaceFill
-from freeform.render.scene.records import premultiplied, rgba
+from freeform.render.scene.records import premultiplied
 from freeform.render.style.look import Look
-from freeform.render.style.palettes import face_colors
+from freeform.render.style.resolved import ResolvedStyle, look_of, resolve_globe_style
 
 #: how much darker the front hemisphere is at the horizon than at its centre (globe_side.glsl)
 SHADE = 0.22
@@ -112,8 +111,11 @@ def globe_straight(structure) -> np.ndarray | None:
 
 class GlobeDrawing:
     """One design on the sphere (its ``Strands`` and a ``(P, 3)`` point table per frame) drawn
-    with one look on one context. ``straight (P,) bool``: the strand vertices passed straight
-    through (``globe_straight``; None: every vertex a run end).
+    with one look on one context. ``look``: a ``Look``, resolved once at the first frame (ℓ,
+    ``ell``, measured from it unless given: ``globe_ell``), or its ``ResolvedStyle``
+    (``render.style.resolved.resolve_globe_style``, whose ℓ it then takes); ``style``: the
+    record drawn. ``straight (P,) bool``: the strand vertices passed straight through
+    (``globe_straight``; None: every vertex a run end).
 
     >>> # drawing = GlobeDrawing(ctx, structure.strands, Look(style="interlaced"))
     >>> # drawing.update(points3); drawing.draw(GlobeView.looking_at((1280, 720), 30, 20), target)
@@ -123,14 +125,16 @@ class GlobeDrawing:
         self,
         ctx: moderngl.Context,
         strands,
-        look: Look,
+        look: Look | ResolvedStyle,
         ell: float | None = None,
         straight: np.ndarray | None = None,
     ):
         self.ctx = ctx
         self.strands = strands
-        self.look = look = look.validated()
-        self.ell = ell  # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
+        self.style = style = look if isinstance(look, ResolvedStyle) else None
+        self.look = look = look_of(look)
+        # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
+        self.ell = style.ell if style is not None else ell
         self._objs: list = []
         self._ready = False
         self._frame = 0
@@ -145,13 +149,20 @@ class GlobeDrawing:
 
     # -- static tables --------------------------------------------------------------------------
 
+    def style_for(self, points3: np.ndarray) -> ResolvedStyle:
+        """The resolved look drawn, resolved at the first frame ``points3 (P, 3)`` (its ℓ)."""
+        if self.style is None:
+            if self.ell is None:
+                self.ell = globe_ell(self.strands, points3)
+            self.style = resolve_globe_style(self.look, self.strands, self.ell)
+        return self.style
+
     def _prepare(self, points3: np.ndarray, colors: np.ndarray | None) -> None:
         from freeform.render.gl.offscreen import renderer_for
 
-        lib, ctx, look = renderer_for(self.ctx), self.ctx, self.look
-        if self.ell is None:
-            self.ell = globe_ell(self.strands, points3)
-        self.stroke = look_stroke(look, self.ell)
+        lib, ctx = renderer_for(self.ctx), self.ctx
+        style = self.style_for(points3)
+        self.stroke = style.stroke
         self.prog = lib.program(
             "pattern.vert", "pattern.frag", {"BANDS": int(self.bands), "COVERAGE": 0, "GLOBE": 1}
         )
@@ -169,13 +180,13 @@ class GlobeDrawing:
         self.run_vao = self._own(ctx.vertex_array(self.prog, buffers))
         # the back hemisphere, seen through the body, as lines only (no faces, no bands): a
         # faint hint of the far side at a third of the cost of drawing it all again
-        self.back_stroke = look_stroke(replace(look, style="lines"), self.ell)
+        self.back_stroke = style.lines()
         if self.bands:
             self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
         self.back = GlobeBack(ctx, lib, self.back_stroke, n, self._view_uniforms)
         self.faces = self.fill = None
         if self.want_faces:
-            self._prepare_faces(lib, points3, colors)
+            self._prepare_faces(lib, points3, style.face_colors if colors is None else colors)
         # opaque faces of the whole arrangement cover the front hemisphere, whose horizon is the
         # silhouette: nothing of the back would show, so it is not drawn
         self.covered = (
@@ -187,13 +198,11 @@ class GlobeDrawing:
         self.body_vao = self._own(ctx.vertex_array(self.body_prog, []))
         self._ready = True
 
-    def _prepare_faces(self, lib, points3: np.ndarray, colors: np.ndarray | None) -> None:
-        look, st = self.look, self.strands
-        by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-        # faces in the background's colour are drawn too (the plane leaves them out): on a globe
-        # they hide the far side as the rest of the surface does
-        if colors is None:
-            colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
+    def _prepare_faces(self, lib, points3: np.ndarray, colors: np.ndarray) -> None:
+        """The faces in ``colors (G, 4)``: the style's, where faces in the background's colour
+        are drawn too (the plane leaves them out): on a globe they hide the far side as the rest
+        of the surface does; or a frame's (the deviation style's)."""
+        st = self.strands
         f = FaceFill(st.face_ptr, st.face_ids, colors)
         keep = f.visible_mask()  # which faces a frame's colours go to
         f = f.visible()
@@ -287,7 +296,7 @@ class GlobeDrawing:
     def body_colors(self) -> tuple[tuple, tuple]:
         """Premultiplied body colours at the centre and at the rim: the background's colour,
         a little deeper toward the rim; translucent unless the back hemisphere is hidden."""
-        r, g, b, _ = rgba(background_color(self.look))
+        r, g, b, _ = self.style.background_rgba
         alpha = 1.0 if self.look.globe_back == "hide" else BODY_ALPHA
         a_rim = min(1.0, alpha + 0.15)
         rim = tuple(0.82 * v * a_rim for v in (r, g, b)) + (a_rim,)
@@ -329,7 +338,7 @@ class GlobeDrawing:
             self.back.draw(view, self.rows, self.flags, back_runs)
         target.fbo.use()
         ctx.viewport = (0, 0, w, h)
-        target.fbo.clear(*premultiplied(background_color(self.look)), viewport=(0, 0, w, h))
+        target.fbo.clear(*premultiplied(self.style.background), viewport=(0, 0, w, h))
         self._body(view, back)
         self._front(view, front)
         ctx.disable(moderngl.BLEND)
@@ -355,7 +364,7 @@ class GlobeDrawing:
 def render_globe(
     strands,
     points3: np.ndarray,
-    look: Look,
+    look: Look | ResolvedStyle,
     view: GlobeView,
     ctx=None,
     samples: int | None = None,

@@ -37,20 +37,25 @@ from freeform.render.scene.compose import (
 )
 from freeform.render.scene.layers import as_pattern
 from freeform.render.style.look import Look
+from freeform.render.style.resolved import ResolvedStyle, look_of, resolve_style
 
 
 class LiveDrawing:
-    """The design of one structure, drawn frame after frame with one look.
+    """The design of one structure, drawn frame after frame with one look (``look``: a
+    ``Look``, resolved once by the drawing's composition, or its ``ResolvedStyle``).
 
     >>> # drawing = LiveDrawing(ctx, structure, Look(style="interlaced"))
     >>> # drawing.update(evaluate(structure, params)); drawing.draw(view, target)
     """
 
-    def __init__(self, ctx, structure: Structure, look: Look, stamped: bool = True) -> None:
+    def __init__(
+        self, ctx, structure: Structure, look: Look | ResolvedStyle, stamped: bool = True
+    ) -> None:
         self.ctx = ctx
         self.stamped = stamped
         self.structure = structure
-        self.look = look.validated()
+        self.look = look_of(look)
+        self._given = look if isinstance(look, ResolvedStyle) else None  # a record to draw with
         self.renderer = renderer_for(ctx)
         self._prepared = None
         self._composition: Composition | None = None
@@ -63,6 +68,16 @@ class LiveDrawing:
         """The ``PreparedScene`` on the GPU (None before the first ``update``; a periodic
         design's: one period)."""
         return self._wallpaper.prepared if self._wallpaper is not None else self._prepared
+
+    @property
+    def style(self) -> ResolvedStyle:
+        """The resolved look drawn (its composition's, or the wallpaper's; before the first
+        ``update``, resolved here)."""
+        if self._wallpaper is not None:
+            return self._wallpaper.scene.style
+        if self._composition is not None:
+            return self._composition.style
+        return resolve_style(self._given or self.look, self.structure)
 
     @property
     def wallpaper(self):
@@ -97,10 +112,11 @@ class LiveDrawing:
             if self.stamped:
                 from freeform.render.wallpaper.live import LiveWallpaper
 
-                self._wallpaper = LiveWallpaper(self.renderer, design, self.look, window)
+                look = self._given or self.look
+                self._wallpaper = LiveWallpaper(self.renderer, design, look, window)
                 return
         if self._composition is None or self._composition.window != window:
-            self._composition = composition_of(self.structure, self.look, window)
+            self._composition = composition_of(self.structure, self._given or self.look, window)
         scene = self._composition.scene(design)
         # the CPU half (runs, faces, triangles): on structure.derived, made by the builder
         # thread after a rebuild (``tables.warm_drawing``); only the upload is done here
@@ -125,9 +141,10 @@ class LiveDrawing:
         if self._wallpaper is None:
             self._restart()
 
-    def set_look(self, look: Look) -> None:
+    def set_look(self, look: Look | ResolvedStyle) -> None:
         """Draw with another look from the next ``draw`` on (re-uploads the static buffers)."""
-        self.look = look.validated()
+        self.look = look_of(look)
+        self._given = look if isinstance(look, ResolvedStyle) else None
         self._composition = None
         self._restart()
 
@@ -135,7 +152,7 @@ class LiveDrawing:
         """World rectangle (xmin, ymin, xmax, ymax) of the last design, bands included."""
         if self.design is None:
             raise RuntimeError("LiveDrawing.bounds before update")
-        return drawing_bounds(self.design, self.look)
+        return drawing_bounds(self.design, self.style)
 
     def view(self, size: tuple[int, int]):
         """The view fitting ``bounds()`` into a ``size = (W, H)`` image with the look's margin."""

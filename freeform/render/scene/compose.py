@@ -1,9 +1,11 @@
-"""Scene composition: a design + a :class:`~freeform.render.style.look.Look` → the layers that draw
-it.
+"""Scene composition: a design + its resolved look (``render.style.resolved``) → the layers that
+draw it.
 
 This is the one place where engine records meet their appearance; PNG (``export.png``), SVG
 (``export.svg``), the viewer (``render.plane.live.LiveDrawing``) and the tests all draw what
-:class:`Composition` returns.
+:class:`Composition` returns. A composition reads every colour and width from the
+``ResolvedStyle`` it is given (or resolves the ``Look`` it is given, once): it looks up no
+palette and derives no width itself.
 
 A composition splits a drawing in two:
 
@@ -23,17 +25,21 @@ are animated.
 Styles: ``lines`` (strands), ``filled`` (faces under the strands), ``interlaced`` (faces under
 interlaced bands), ``deviation`` (``render.scene.deviation``: the patch's polygons coloured by the
 fillers' deviation from regularity, their outlines, the motif lines on top).
+
+The layers of a composition, in drawing order, by name: ``pattern`` (faces and strands; with
+``--show-mode under`` the faces apart first, ``faces``), ``show-STAGE`` (``--show``,
+``render.scene.overlays``), ``frame-mask`` and ``frame`` (``--finish frame``), or the
+deviation style's ``deviation-0`` (polygons) and ``deviation-1`` (motif lines).
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from freeform.engine.design.planar import Design, Structure
-from freeform.engine.params import Params
 from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.engine.progress import report
 from freeform.render.plane.layer import PatternLayer
@@ -41,7 +47,16 @@ from freeform.render.plane.runs import StrandNet, build_runs
 from freeform.render.scene.faces import FaceFill
 from freeform.render.scene.records import Background, Scene
 from freeform.render.style.look import Look
-from freeform.render.style.palettes import face_colors, palette, with_face_overrides
+from freeform.render.style.palettes import palette
+from freeform.render.style.resolved import (
+    ResolvedStyle,
+    background_for,
+    look_of,
+    plane_face_colors,
+    resolve_style,
+    stroke_for,
+    structure_ell,
+)
 from freeform.render.style.stroke import StrokeStyle
 
 #: wallpaper windows kept per structure (a pan or zoom of the viewer asks for a new one)
@@ -52,23 +67,9 @@ COMPOSE_STEPS = 3  # reported as the "compose" stage
 # ------------------------------------------------------------- per-structure values ---
 
 
-def structure_ell(structure: Structure) -> float:
-    """Median strand segment length of a structure at the default τ and θ (world units)."""
-
-    def make() -> float:
-        geo = evaluate_motifs(structure.motifs, Params().tau, Params().theta, structure.cache)
-        st = structure.strands
-        d = np.abs(np.diff(geo.points[st.ids]))
-        inner = np.ones(len(d), bool)
-        inner[st.ptr[1:-1] - 1] = False  # steps between strands are not segments
-        d = d[inner & (d > 0)]
-        return float(np.median(d)) if len(d) else 1.0
-
-    return structure.derived.get(("compose", "ell"), make)
-
-
 def ell(design: Design) -> float:
-    """Median strand segment length of the design at the default τ and θ (world units)."""
+    """Median strand segment length of the design at the default τ and θ (world units;
+    ``render.style.resolved.structure_ell``)."""
     return structure_ell(design.structure)
 
 
@@ -86,10 +87,11 @@ def strand_topology(structure: Structure) -> tuple[StrandNet, object]:
     return structure.derived.get(("compose", "strand_topology"), make)
 
 
-def pared(structure: Structure, look: Look):
+def pared(structure: Structure, look: Look | ResolvedStyle):
     """The ``engine.pattern.finish.rosettes.Pared`` drawing of a freeform structure under
     ``look.finish`` (None: everything is drawn — finish ``none``, a periodic design, or no whole
     rosette)."""
+    look = look_of(look)
     if look.finish != "rosettes" or _periodic(structure) or look.style == "deviation":
         return None
     from freeform.engine.pattern.finish.rosettes import pare_to_rosettes
@@ -98,26 +100,23 @@ def pared(structure: Structure, look: Look):
     return None if p.empty else p
 
 
-def frame_parts(structure: Structure, look: Look):
+def frame_parts(structure: Structure, look: Look | ResolvedStyle):
     """``(mask, border, outline)`` of ``look.finish == 'frame'`` (``render.scene.frame``), or None
-    (another finish, a periodic design, the deviation style)."""
-    if look.finish != "frame" or _periodic(structure) or look.style == "deviation":
+    (another finish, a periodic design, the deviation style). ``look``: a look or its style
+    resolved for ``structure`` (the border's widths and colours, the mask's background)."""
+    flags = look_of(look)
+    if flags.finish != "frame" or _periodic(structure) or flags.style == "deviation":
         return None
     from freeform.render.scene.frame import frame_layers
 
-    return frame_layers(
-        structure,
-        look,
-        look_stroke(look, structure_ell(structure)),
-        structure_ell(structure),
-        background_color(look),
-    )
+    return frame_layers(structure, resolve_style(look, structure))
 
 
-def finished_topology(structure: Structure, look: Look) -> tuple[StrandNet, object]:
+def finished_topology(structure: Structure, look: Look | ResolvedStyle) -> tuple[StrandNet, object]:
     """The strands a look draws, as a ``StrandNet`` and its ``Runs``: the structure's own
     (:func:`strand_topology`) or, with the *rosettes* finish, the pieces pared to whole
     rosettes (built once per structure, kept on ``structure.derived``)."""
+    look = look_of(look)
     p = pared(structure, look)
     if p is None:
         return strand_topology(structure)
@@ -188,83 +187,68 @@ def anchor_point(structure: Structure) -> tuple[float, float]:
     return (float(m[0]), float(m[1]))
 
 
-# --------------------------------------------------------------------- appearance ---
+# ------------------------------------------------------------------ appearance ---
+#
+# For callers that hold a look and no resolved style (tests, figures): each resolves what it
+# names. A render resolves its look once (``resolve_style``) and reads the record instead.
 
 
-def background_color(look: Look):
+def background_color(look: Look | ResolvedStyle) -> str:
     """The look's background colour: its own, or its palette's (the ``deviation`` style:
     white unless given)."""
-    if look.background is not None:
+    if isinstance(look, ResolvedStyle):
         return look.background
-    return "#ffffff" if look.style == "deviation" else palette(look.palette).background
+    look = look.validated()
+    return background_for(look, palette(look.palette))
 
 
 def design_face_colors(structure: Structure, look: Look) -> np.ndarray:
     """(G, 4) straight-alpha colour of every face of a structure for a look (alpha 0: in the
-    background colour, not drawn)."""
-    from freeform.engine.pattern.tuning import face_color_overrides
-
-    st = structure.strands
-    by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-    colors = face_colors(look.palette, st.face_kind, st.face_parity, by, background_color(look))
-    if look.color_by in ("order", "size"):
-        from freeform.render.style.per_rosette import rosette_colors
-
-        colors = rosette_colors(structure, look, colors)
-    # an artist's colours for single rosettes (the editor's tuning) over either
-    return with_face_overrides(colors, face_color_overrides(structure))
+    background colour, not drawn), whether or not its style fills faces
+    (``resolved.plane_face_colors``)."""
+    look = look.validated()
+    pal = palette(look.palette)
+    return plane_face_colors(structure, look, pal, background_for(look, pal))[0]
 
 
-def stroke_style(design: Design, look: Look) -> StrokeStyle:
+def stroke_style(design: Design, look: Look | ResolvedStyle) -> StrokeStyle:
     """The ``StrokeStyle`` of a look for a design (widths in world units, from ℓ)."""
-    return look_stroke(look, ell(design))
+    return resolve_style(look, design.structure).stroke
 
 
 def look_stroke(look: Look, scale: float) -> StrokeStyle:
     """The ``StrokeStyle`` of a look for a design whose ℓ is ``scale`` (world units)."""
-    pal = palette(look.palette)
-    if look.style == "interlaced":
-        w = look.band_width * scale
-        return StrokeStyle(
-            kind="bands",
-            half_width=w,
-            outline=min(look.outline * scale, w),
-            gap=look.gap * scale,
-            gap_fill=look.gap_fill,
-            fills=pal.band_fills[:1],
-            outline_color=pal.band_outline,
-            min_px=look.min_outline_px,
-        )
-    return StrokeStyle(
-        kind="lines",
-        half_width=0.5 * look.line_width * scale,
-        color=pal.line,
-        min_px=look.min_outline_px,
-    )
+    look = look.validated()
+    return stroke_for(look, palette(look.palette), scale)
 
 
 def _grown(b, d: float) -> tuple[float, float, float, float]:
     return (b[0] - d, b[1] - d, b[2] + d, b[3] + d)
 
 
-def design_window(design: Design, look: Look) -> tuple[float, float, float, float]:
+def design_window(design: Design, look: Look | ResolvedStyle) -> tuple[float, float, float, float]:
     """What an image of the design shows: the drawing's bounds in the plane; for a periodic
     design, ``look.periods`` periods (one with ``look.tile``) of the endless wallpaper."""
     if not design.periodic:
         return drawing_bounds(design, look)
     from freeform.engine.complex.torus import period_window
 
-    return period_window(design.structure.packing.lattice, (1, 1) if look.tile else look.periods)
+    flags = look_of(look)
+    periods = (1, 1) if flags.tile else flags.periods
+    return period_window(design.structure.packing.lattice, periods)
 
 
-def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, float]:
+def drawing_bounds(design: Design, look: Look | ResolvedStyle) -> tuple[float, float, float, float]:
     """World rectangle of the drawing: the design's bounds grown by the line or band width
-    (what a render fits into its image; the viewer fits the same)."""
-    if design.periodic and look.style != "deviation":
+    (what a render fits into its image; the viewer fits the same). ``look``: a look or its
+    style resolved for the design's structure."""
+    flags = look_of(look)
+    if design.periodic and flags.style != "deviation":
         return design_window(design, look)
-    if look.style == "deviation":
+    if flags.style == "deviation":
         return design.bounds()
-    fr = frame_parts(design.structure, look)
+    style = resolve_style(look, design.structure)
+    fr = frame_parts(design.structure, style)
     if fr is not None:  # the frame's outline and its border
         z = fr[2]
         grow = fr[1].stroke.half_width
@@ -275,16 +259,16 @@ def drawing_bounds(design: Design, look: Look) -> tuple[float, float, float, flo
             float(z.imag.max() + grow),
         )
     b = design.bounds()
-    p = pared(design.structure, look)
+    p = pared(design.structure, flags)
     if p is not None:
         z = design.geometry.points[p.ids]
         b = (z.real.min(), z.imag.min(), z.real.max(), z.imag.max())
-    return _grown(tuple(float(v) for v in b), stroke_style(design, look).half_width)
+    return _grown(tuple(float(v) for v in b), style.stroke.half_width)
 
 
-def image_margin(design: Design, look: Look) -> float:
+def image_margin(design: Design, look: Look | ResolvedStyle) -> float:
     """A wallpaper is cropped to its window; a finite design keeps the look's margin."""
-    return 0.0 if design.periodic else look.margin
+    return 0.0 if design.periodic else look_of(look).margin
 
 
 # -------------------------------------------------------------------- composition ---
@@ -301,9 +285,18 @@ class LayerFrame:
     check: bool = True
 
 
+#: an empty strand net, for a layer of faces only
+def _no_strands() -> StrandNet:
+    return StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), [])
+
+
 class Composition:
     """The static layers of one structure drawn with one look (and, for a periodic design, one
     window of its wallpaper), and how a design of that structure supplies each frame.
+
+    look : a ``Look`` (resolved here, once) or its ``ResolvedStyle`` for ``structure``; the
+    record is ``style``, its validated look ``look``. keep : keep a wallpaper's window on
+    ``structure.derived`` (False: a composition drawn once).
 
     >>> # comp = Composition(structure, Look(style="filled"))
     >>> # scene = comp.scene(design)            # a render Scene (PNG, tests)
@@ -311,92 +304,105 @@ class Composition:
     """
 
     def __init__(
-        self, structure: Structure, look: Look, window: tuple | None = None, keep: bool = True
+        self,
+        structure: Structure,
+        look: Look | ResolvedStyle,
+        window: tuple | None = None,
+        keep: bool = True,
     ) -> None:
         self.structure = structure
-        self.look = look = look.validated()
+        self.style = resolve_style(look, structure)
+        self.look = self.style.look
         self.window = None
-        pared(structure, look)  # the finish first (its own "finish" stage), then "compose"
+        self._gather = None  # a wallpaper's virtual point table (None: the design's own)
+        self._frame = None  # the deviation style's frame function (else _strand_frame: a
+        # bound method here would be a reference cycle, whose arrays would wait for the garbage
+        # collector, which a tiled render outruns)
+        pared(structure, self.look)  # the finish first (its own "finish" stage), then "compose"
         report("compose", 0, COMPOSE_STEPS, "steps")
-        if look.style == "deviation":
-            from freeform.render.scene.deviation import deviation_layers
+        if self.look.style == "deviation":
+            named = self._deviation_layers()
+        else:
+            pattern = self._pattern_layer(window, keep)
+            named = self._in_order(pattern, self._stage_layers()) + self._frame_layers()
+        self.names = tuple(n for n, _ in named)
+        self.layers = tuple(layer for _, layer in named)
 
-            width = look.line_width * structure_ell(structure)
-            self.layers, frame = deviation_layers(structure, width)
-            self.names = tuple(f"deviation-{i}" for i in range(len(self.layers)))
-            self._frame = lambda design: [LayerFrame(*f) for f in frame(design)]
-            return
-        want_faces = look.style in ("filled", "interlaced") and look.fill_faces
-        stroke = look_stroke(look, structure_ell(structure))
+    def _deviation_layers(self) -> tuple:
+        """The deviation style's two layers (polygons, motif lines) and its frame function."""
+        from freeform.render.scene.deviation import deviation_layers
+
+        layers, frame = deviation_layers(self.structure, self.style.line_width)
+        self._frame = lambda design: [LayerFrame(*f) for f in frame(design)]
+        return tuple((f"deviation-{i}", layer) for i, layer in enumerate(layers))
+
+    def _pattern_layer(self, window: tuple | None, keep: bool) -> PatternLayer:
+        """The strands and faces: a periodic design's wallpaper over ``window``, else the
+        structure's strands under the look's finish. Runs bent by the filler fallback are split
+        by the GPU layer (and by the SVG writer); each frame brings the point table."""
+        structure, style = self.structure, self.style
         if _periodic(structure):
             if window is None:
                 raise ValueError("a periodic design's composition needs a window")
             self.window = tuple(float(v) for v in window)
             wp, net, runs = wallpaper_topology(structure, self.window, keep)
             faces = None
-            if want_faces:
-                colors = np.tile(design_face_colors(structure, look), (len(wp.translations), 1))
+            if style.fills_faces:
+                colors = np.tile(style.face_colors, (len(wp.translations), 1))
                 faces = FaceFill(wp.face_ptr, wp.face_vid, colors)
             self._gather = wp.points
         else:
-            net, runs = finished_topology(structure, look)
+            net, runs = finished_topology(structure, self.look)
             report("compose", 1, COMPOSE_STEPS, "steps")
             faces = None
-            if want_faces:
+            if style.fills_faces:
                 st = structure.strands
-                colors = design_face_colors(structure, look)
-                p = pared(structure, look)
+                colors = style.face_colors
+                p = pared(structure, self.look)
                 if p is not None:  # faces outside the whole rosettes are not drawn
                     colors = colors.copy()
                     colors[~p.face_keep, 3] = 0.0
                 faces = FaceFill(st.face_ptr, st.face_ids, colors)
-            self._gather = None
-        # runs bent by the filler fallback are split by the GPU layer (and by the SVG writer)
-        empty = np.zeros(0, np.complex128)  # the point table: each frame brings its own
-        scale = None
-        if look.band_local and look.style == "interlaced" and self.window is None:
-            from freeform.render.style.per_rosette import local_width_scale
+        empty = np.zeros(0, np.complex128)
+        scale = style.width_scale if self.window is None else None
+        return PatternLayer(net, runs, empty, style.stroke, faces, width_scale=scale)
 
-            scale = local_width_scale(structure)
-        pattern = PatternLayer(net, runs, empty, stroke, faces, width_scale=scale)
-        self._stages: tuple = ()
-        stages: tuple = ()
-        if look.show != "none" and self.window is None:  # --show: the pipeline's stages
-            from freeform.render.scene.overlays import parse_show, stage_layer
+    def _stage_layers(self) -> tuple:
+        """``--show``: the pipeline's stages, named ``show-STAGE`` (freeform designs only)."""
+        if self.look.show == "none" or self.window is not None:
+            return ()
+        from freeform.render.scene.overlays import parse_show, stage_layer
 
-            self._stages = parse_show(look.show)
-            stages = tuple(
-                (
-                    f"show-{st}",
-                    structure.derived.get(
-                        ("overlays", st), lambda st=st: stage_layer(structure, st)
-                    ),
-                )
-                for st in self._stages
+        structure = self.structure
+        return tuple(
+            (
+                f"show-{st}",
+                structure.derived.get(("overlays", st), lambda st=st: stage_layer(structure, st)),
             )
-        mode = look.show_mode if stages else "over"
-        if mode == "over":  # the stages over the motifs
-            named = (("pattern", pattern), *stages)
-        elif mode == "instead":  # the stages alone (the paper's panels a-c)
-            named = stages
-        elif faces is None:  # under, nothing filled: the stages beneath the strands
-            named = (*stages, ("pattern", pattern))
-        else:  # under: faces, then the stages, then the bands over them
-            from dataclasses import replace as _replace
+            for st in parse_show(self.look.show)
+        )
 
-            none = StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), [])
-            named = (
-                ("faces", PatternLayer(none, build_runs(none), empty, None, faces)),
-                *stages,
-                ("pattern", _replace(pattern, faces=None)),
-            )
-        fr = frame_parts(structure, look)
-        self._still = () if fr is None else fr[:2]  # layers no frame changes (the frame)
-        named += () if fr is None else (("frame-mask", fr[0]), ("frame", fr[1]))
-        self.names = tuple(n for n, _ in named)
-        self.layers = tuple(layer for _, layer in named)
-        self._frame = None  # _strand_frame (a bound method here would be a reference cycle:
-        # its arrays would wait for the garbage collector, which a tiled render outruns)
+    def _in_order(self, pattern: PatternLayer, stages: tuple) -> tuple:
+        """The pattern and the stages in ``--show-mode``'s order: the stages over the motifs,
+        alone (the paper's panels a-c), or under them (over the faces)."""
+        mode = self.look.show_mode if stages else "over"
+        if mode == "over":
+            return (("pattern", pattern), *stages)
+        if mode == "instead":
+            return stages
+        if pattern.faces is None:  # under, nothing filled: the stages beneath the strands
+            return (*stages, ("pattern", pattern))
+        empty, none = np.zeros(0, np.complex128), _no_strands()
+        return (  # under: faces, then the stages, then the bands over them
+            ("faces", PatternLayer(none, build_runs(none), empty, None, pattern.faces)),
+            *stages,
+            ("pattern", replace(pattern, faces=None)),
+        )
+
+    def _frame_layers(self) -> tuple:
+        """``--finish frame``: the mask and the border, layers no frame changes."""
+        fr = frame_parts(self.structure, self.style)
+        return () if fr is None else (("frame-mask", fr[0]), ("frame", fr[1]))
 
     def _strand_frame(self, design: Design) -> list[LayerFrame]:
         pts = design.geometry.points
@@ -434,11 +440,11 @@ class Composition:
         """The render scene of ``design``: the layers over the look's background, fitted to
         :func:`design_window` (the window of a wallpaper)."""
         report("compose", 2, COMPOSE_STEPS, "steps")
-        bounds = self.window if self.window is not None else drawing_bounds(design, self.look)
+        bounds = self.window if self.window is not None else drawing_bounds(design, self.style)
         report("compose", COMPOSE_STEPS, COMPOSE_STEPS, "steps")
         return Scene(
             self.pattern_layers(design),
-            Background(background_color(self.look)),
+            Background(self.style.background),
             bounds=bounds,
             anchor_point=anchor_point(self.structure),
         )
@@ -448,50 +454,53 @@ def _periodic(structure: Structure) -> bool:
     return getattr(structure.packing, "lattice", None) is not None
 
 
-def composition_for(design: Design, look: Look, window: tuple | None = None) -> Composition:
-    """The composition drawing ``design`` with ``look``; ``window``: the part of a periodic
-    design's wallpaper (default :func:`design_window`)."""
-    look = look.validated()
-    if design.periodic and look.style != "deviation":
+def composition_for(
+    design: Design, look: Look | ResolvedStyle, window: tuple | None = None
+) -> Composition:
+    """The composition drawing ``design`` with ``look`` (or its resolved style); ``window``:
+    the part of a periodic design's wallpaper (default :func:`design_window`)."""
+    if design.periodic and look_of(look).style != "deviation":
         window = tuple(window or design_window(design, look))
     else:
         window = None
     return Composition(design.structure, look, window)
 
 
-def warm(structure: Structure, look: Look) -> Composition:
+def warm(structure: Structure, look: Look | ResolvedStyle) -> Composition:
     """Compute, off the render thread (the viewer's builder), everything a first frame of
-    ``structure`` drawn with ``look`` needs on the CPU: ℓ, the strand runs, a wallpaper's
-    default window, the deviation style's index data. They stay on ``structure.derived``, so
-    ``LiveDrawing``'s first ``update`` only uploads."""
-    look = look.validated()
+    ``structure`` drawn with ``look`` needs on the CPU: the resolved style, ℓ, the strand runs,
+    a wallpaper's default window, the deviation style's index data. They stay on
+    ``structure.derived``, so ``LiveDrawing``'s first ``update`` only uploads."""
+    flags = look_of(look)
     window = None
-    if _periodic(structure) and look.style != "deviation":
+    if _periodic(structure) and flags.style != "deviation":
         from freeform.engine.complex.torus import period_window
 
-        periods = (1, 1) if look.tile else look.periods
+        periods = (1, 1) if flags.tile else flags.periods
         window = tuple(period_window(structure.packing.lattice, periods))
     return composition_of(structure, look, window)
 
 
-def composition_of(structure: Structure, look: Look, window: tuple | None = None) -> Composition:
+def composition_of(
+    structure: Structure, look: Look | ResolvedStyle, window: tuple | None = None
+) -> Composition:
     """The :class:`Composition` of a structure, look and window, kept on ``structure.derived``
-    (the live drawing's: :func:`warm` makes it on the builder thread)."""
-    look = look.validated()
+    by look and window (the live drawing's: :func:`warm` makes it on the builder thread)."""
     window = None if window is None else tuple(float(v) for v in window)
     kept = structure.derived.get(("compose", "compositions"), RecentWindows)
-    return kept.get((look, window), lambda: Composition(structure, look, window))
+    return kept.get((look_of(look), window), lambda: Composition(structure, look, window))
 
 
-def scene_for(design: Design, look: Look, window: tuple | None = None) -> Scene:
-    """The render scene of a design drawn with a look; ``window``: the part of a periodic
-    design's wallpaper to draw (default design_window)."""
+def scene_for(design: Design, look: Look | ResolvedStyle, window: tuple | None = None) -> Scene:
+    """The render scene of a design drawn with a look (or its resolved style); ``window``: the
+    part of a periodic design's wallpaper to draw (default design_window)."""
     return composition_for(design, look, window).scene(design)
 
 
 __all__ = [
     "Composition",
     "LayerFrame",
+    "RecentWindows",
     "anchor_point",
     "background_color",
     "composition_for",
@@ -504,6 +513,7 @@ __all__ = [
     "frame_parts",
     "image_margin",
     "look_stroke",
+    "pared",
     "scene_for",
     "strand_topology",
     "stroke_style",

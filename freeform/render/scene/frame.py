@@ -179,14 +179,17 @@ def mask_faces(outline: np.ndarray, far: float):
     return pts, np.arange(0, 4 * n + 1, 4), np.asarray(ids, np.int64)
 
 
-def frame_layers(structure, look, stroke, ell: float, background) -> tuple:
-    """The mask and border ``PatternLayer``s of a framed drawing (see the module docstring)."""
+def frame_layers(structure, style) -> tuple:
+    """The mask and border ``PatternLayer``s of a framed drawing and the frame's outline (see
+    the module docstring), for a structure's ``render.style.resolved.ResolvedStyle``: the
+    border's widths and colours are its stroke's, the mask its background."""
     from dataclasses import replace
 
     from freeform.render.plane.layer import PatternLayer
     from freeform.render.plane.runs import StrandNet, build_runs
     from freeform.render.scene.faces import FaceFill
-    from freeform.render.scene.records import rgba
+
+    look, stroke, ell = style.look, style.stroke, style.ell
 
     def make():
         pad = BORDER * stroke.half_width
@@ -200,7 +203,7 @@ def frame_layers(structure, look, stroke, ell: float, background) -> tuple:
         pts, ptr, ids = mask_faces(rings[0], 4.0 * x)
     else:
         pts, ptr, ids = region_mask_faces(poly, 4.0 * x)
-    bg = np.asarray(rgba(background), np.float64)
+    bg = np.asarray(style.background_rgba, np.float64)
     mask = PatternLayer(
         StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), []),
         build_runs(StrandNet([0], [], [], np.zeros((0, 2)), np.zeros((0, 2)), [])),

@@ -3,7 +3,9 @@
 Every field carries ``help, lo, hi, choices`` metadata: the command line's appearance flags and
 the viewer's panel are generated from it, so a new look parameter appears in both from this one
 definition. Widths are fractions of the design's median strand segment length ℓ
-(``freeform.render.scene.compose.ell``), so a look means the same at any scale.
+(``freeform.render.style.resolved.structure_ell``), so a look means the same at any scale. A
+look names things; ``render.style.resolved`` turns it, once per drawing, into the colours and
+widths drawn.
 """
 
 from __future__ import annotations

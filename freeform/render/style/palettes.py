@@ -115,14 +115,14 @@ def palette(name: str = DEFAULT_PALETTE) -> Palette:
         raise KeyError(f"no palette {name!r}; have {sorted(PALETTES)}") from None
 
 
-def face_colors(pal: Palette | str, kind, parity, by: str = "kind", background=None):
-    """``(G, 4) float64`` straight-alpha colour of each face, by ``'kind'`` (star, petal,
-    other: ``kind`` (G,) 0/1/2) or by ``'parity'`` (``parity`` (G,) 0/1). With a
-    ``background`` colour, faces that would be painted in it get alpha 0 (they are not drawn,
-    in PNG or SVG). The one colouring of faces, for designs and explicit ``Faces`` alike.
+def face_classes(pal: Palette | str, kind, parity, by: str = "kind"):
+    """``(table (C, 4) float64, key (G,) int64)``: the straight-alpha colours of a colouring's
+    classes (``'kind'``: star, petal, other from ``kind`` (G,) 0/1/2; ``'parity'``: the
+    checkerboard from ``parity`` (G,) 0/1) and each face's class.
 
-    >>> face_colors("ivory-indigo", [0, 2], [1, 0], "parity", "#e9dcbc")[:, 3].tolist()
-    [1.0, 0.0]
+    >>> table, key = face_classes("ivory-indigo", [0, 2], [1, 0], "parity")
+    >>> table.shape, key.tolist()
+    ((2, 4), [1, 0])
     """
     import numpy as np
 
@@ -135,10 +135,32 @@ def face_colors(pal: Palette | str, kind, parity, by: str = "kind", background=N
         table, key = pal.kind, np.clip(np.asarray(kind, dtype=np.int64), 0, 2)
     else:
         raise ValueError(f"colour faces by 'parity' or 'kind', not {by!r}")
-    lut = np.array([rgba(c) for c in table])
+    return np.array([rgba(c) for c in table]), key
+
+
+def background_classes(table, background):
+    """``(C,) bool``: the classes of ``table (C, 4)`` painted in the ``background`` colour."""
+    import numpy as np
+
+    from freeform.render.scene.records import rgba
+
+    bg = np.array(rgba(background))
+    return np.all(np.abs(np.asarray(table) - bg) < 1e-9, axis=1)
+
+
+def face_colors(pal: Palette | str, kind, parity, by: str = "kind", background=None):
+    """``(G, 4) float64`` straight-alpha colour of each face, by ``'kind'`` (star, petal,
+    other: ``kind`` (G,) 0/1/2) or by ``'parity'`` (``parity`` (G,) 0/1). With a
+    ``background`` colour, faces that would be painted in it get alpha 0 (they are not drawn,
+    in PNG or SVG). The one colouring of faces, for designs and explicit ``Faces`` alike
+    (``face_classes``).
+
+    >>> face_colors("ivory-indigo", [0, 2], [1, 0], "parity", "#e9dcbc")[:, 3].tolist()
+    [1.0, 0.0]
+    """
+    lut, key = face_classes(pal, kind, parity, by)
     if background is not None:
-        bg = np.array(rgba(background))
-        lut[np.all(np.abs(lut - bg) < 1e-9, axis=1)] = 0.0
+        lut[background_classes(lut, background)] = 0.0
     return lut[key]
 
 

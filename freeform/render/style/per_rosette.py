@@ -1,6 +1,7 @@
 """Appearance per rosette: ``--band-width local`` (a width factor per point from each rosette's
-size) and ``--color-by order|size`` (a rosette's faces by its order or size). Both are computed
-once per structure (cached on ``structure.derived``) or per look, from the engine's records."""
+size) and ``--color-by order|size`` (a rosette's faces by its order or size). The first is
+computed once per structure (cached on ``structure.derived``), the second once per resolved
+style (``render.style.resolved``), from the engine's records."""
 
 from __future__ import annotations
 
@@ -10,8 +11,7 @@ from freeform.engine.design.planar import Structure
 from freeform.engine.params import Params
 from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.render.scene.records import rgba
-from freeform.render.style.look import Look
-from freeform.render.style.palettes import palette
+from freeform.render.style.palettes import Palette
 
 #: the local band width's range, as a multiple of the global one
 LOCAL_WIDTH_RANGE = (0.3, 1.0)
@@ -86,11 +86,11 @@ def local_width_scale(structure: Structure) -> np.ndarray:
     return structure.derived.get(("compose", "local_width_scale"), make)
 
 
-def rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.ndarray:
-    """Star and petal faces recoloured per rosette (``--color-by order|size``): the palette's
-    star and petal colours turned round the hue circle by up to ``ROSETTE_HUE_SPAN`` turns,
-    in proportion to the rosette's rank by order (number of star points) or by circle radius;
-    other faces keep their kind colour."""
+def rosette_colors(structure: Structure, pal: Palette, by: str, colors: np.ndarray) -> np.ndarray:
+    """Star and petal faces of ``colors (G, 4)`` recoloured per rosette (``--color-by``, ``by``
+    'order' or 'size'): the palette's star and petal colours turned round the hue circle by up
+    to ``ROSETTE_HUE_SPAN`` turns, in proportion to the rosette's rank by order (number of star
+    points) or by circle radius; other faces keep their colour."""
     import colorsys
 
     from freeform.engine.pattern.finish.rosettes import face_rosette
@@ -100,14 +100,13 @@ def rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.n
     has = rose >= 0
     if not has.any():
         return colors
-    if look.color_by == "order":
+    if by == "order":
         key = structure.patch.sizes[structure.patch.cyclic_of_vertex[rose[has]]] // 2
     else:
         key = structure.packing.radii[rose[has]]
     levels = np.unique(key)
     t = np.searchsorted(levels, key) / max(len(levels) - 1, 1)
     out = colors.copy()
-    pal = palette(look.palette)
     kinds = structure.strands.face_kind[has]
     rows = np.flatnonzero(has)
     for g, tt, kind in zip(rows, t, kinds, strict=True):

@@ -48,24 +48,27 @@ LIVE_LOD_PRIMITIVES = 500_000
 
 def period_tables(structure, look, layer) -> tuple[LayerTables]:
     """The tables of a live wallpaper's period layer (run rows, faces, triangles), kept on
-    ``structure.derived`` for the last few looks: made once, by whoever asks first (the
-    viewer's builder through ``live.warm_drawing``, else the render thread)."""
+    ``structure.derived`` for the last few looks (``look``: a look or its resolved style):
+    made once, by whoever asks first (the viewer's builder through ``live.warm_drawing``, else
+    the render thread)."""
     from freeform.render.scene.compose import RecentWindows
+    from freeform.render.style.resolved import look_of
 
     recent = structure.derived.get(("tables", "stamped"), RecentWindows)
-    return recent.get(look, lambda: (layer_tables(layer),))
+    return recent.get(look_of(look), lambda: (layer_tables(layer),))
 
 
 class LiveWallpaper:
     """One period of a periodic design prepared on a renderer, drawn per view as the
-    instances that reach it (see the module docstring). ``design``: the first frame."""
+    instances that reach it (see the module docstring). ``design``: the first frame; ``look``:
+    a look or its resolved style (``scene.style``)."""
 
     def __init__(self, renderer, design, look, window, lod: bool | None = None) -> None:
         structure = design.structure
         self.renderer = renderer
         self.scene = StampedScene(design, look, window, lod)
         self.wallpaper = period_wallpaper(structure)[0]
-        tables = period_tables(structure, look, as_pattern(self.scene.period_layer))
+        tables = period_tables(structure, self.scene.look, as_pattern(self.scene.period_layer))
         self.prepared = renderer.prepare(self.scene.period_scene(), tables)
         self._max_side = int(renderer.ctx.info["GL_MAX_RENDERBUFFER_SIZE"])
         self._texture = None  # the period texture of the last frame at one scale

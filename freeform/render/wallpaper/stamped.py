@@ -71,7 +71,8 @@ def period_wallpaper(structure):
 
 
 class StampedScene:
-    """The scene of a periodic design's window, drawn as instances of one period.
+    """The scene of a periodic design's window, drawn as instances of one period (``look``: a
+    ``Look`` or its ``render.style.resolved.ResolvedStyle`` for the design's structure).
 
     ``offscreen.iter_bands`` recognises it by ``period_scene``: it prepares that scene once
     (one layer holding one period) and draws every tile with ``drawer``: instanced, the tile's
@@ -82,18 +83,14 @@ class StampedScene:
 
     def __init__(self, design, look, window, lod: bool | None = None) -> None:
         from freeform.render.plane.layer import PatternLayer
-        from freeform.render.scene.compose import (
-            anchor_point,
-            background_color,
-            design_face_colors,
-            look_stroke,
-            structure_ell,
-        )
+        from freeform.render.scene.compose import anchor_point
         from freeform.render.scene.faces import FaceFill
+        from freeform.render.style.resolved import resolve_style
 
         structure = design.structure
         self.design = design
-        self.look = look
+        self.style = style = resolve_style(look, structure)  # (a record given is used as it is)
+        self.look = style.look
         self.window = tuple(float(v) for v in window)
         self.bounds = self.window
         self.anchor_point = anchor_point(structure)
@@ -101,13 +98,12 @@ class StampedScene:
         self.lod = lod
         wp, net, runs, self.cell = period_wallpaper(structure)
         faces = None
-        if look.style in ("filled", "interlaced") and look.fill_faces:
-            faces = FaceFill(wp.face_ptr, wp.face_vid, design_face_colors(structure, look))
-        stroke = look_stroke(look, structure_ell(structure))
+        if style.fills_faces:
+            faces = FaceFill(wp.face_ptr, wp.face_vid, style.face_colors)
         points = wp.points(design.geometry.points)
         empty = np.zeros(0, np.complex128)  # copies come per tile
-        self.period_layer = PatternLayer(net, runs, points, stroke, faces, copies=empty)
-        self._background = Background(background_color(look))
+        self.period_layer = PatternLayer(net, runs, points, style.stroke, faces, copies=empty)
+        self._background = Background(style.background)
 
     # --------------------------------------------------- what the renderer asks of a scene
     def world_bounds(self) -> tuple[float, float, float, float]:
@@ -207,11 +203,12 @@ class _Instanced:
 
 def stamped_scene_for(design, look, window=None):
     """A ``StampedScene`` of a periodic design (window default ``design_window``), or the plain
-    scene where stamping does not apply (a finite design, the deviation style)."""
+    scene where stamping does not apply (a finite design, the deviation style); ``look``: a
+    ``Look`` or its resolved style."""
     from freeform.render.scene.compose import design_window, scene_for
+    from freeform.render.style.resolved import look_of
 
-    look = look.validated()
-    if not design.periodic or look.style == "deviation":
+    if not design.periodic or look_of(look).style == "deviation":
         return scene_for(design, look, window)
     return StampedScene(design, look, window or design_window(design, look))
 
