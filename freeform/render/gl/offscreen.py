@@ -107,6 +107,29 @@ def iter_bands(
     ctx = ctx or headless_context()
     width, height = (int(s) for s in size)
     view = resolve_view(scene, (width, height), view, margin)
+    tile = _tile_edge(scene, ctx, view, tile)
+    renderer = renderer_for(ctx)
+    if samples is None:
+        samples = 4 if scene.needs_msaa() else 0
+    # a band (a row of tiles) is held in memory whole: keep it under BAND_BYTES
+    rows = min(tile, max(64, BAND_BYTES // (4 * width)))
+    target = Target.offscreen(ctx, (min(tile, width), min(rows, height)), samples)
+    tiles = view.tiles((target.size[0], target.size[1]))
+    try:
+        if hasattr(scene, "period_scene"):
+            yield from _stamped_bands(renderer, scene, view, tiles, width, target)
+        else:
+            yield from _composed_bands(renderer, scene, view, tiles, width, target)
+    finally:
+        target.release()
+
+
+def _tile_edge(scene, ctx: moderngl.Context, view: View, tile: int | None = None) -> int:
+    """The tile edge a render of ``scene`` uses: ``tile`` (default ``default_tile``, at most
+    ``BIG_TILE`` for a scene of more than ``BIG_PRIMITIVES``), within the GPU's limits; a
+    wallpaper (``render.wallpaper.stamped``: one period, copies per tile) at most its own
+    ``tile_edge``, and planned here (instanced or from one period's image; refused past the
+    limits)."""
     info = ctx.info
     if tile is None and scene_primitives(scene) > BIG_PRIMITIVES:
         tile = min(default_tile(ctx), BIG_TILE)
@@ -117,48 +140,44 @@ def iter_bands(
     )
     if tile < 1:
         raise RenderError(f"tile size must be positive, got {tile}")
-    # render.wallpaper.stamped: one period, copies per tile
-    stamped = hasattr(scene, "period_scene")
-    if stamped:  # instanced or from one period's image; refused here past the limits
+    if hasattr(scene, "period_scene"):
         tile = min(tile, scene.tile_edge(view))
         scene.plan(view, int(info["GL_MAX_RENDERBUFFER_SIZE"]))
-    renderer = renderer_for(ctx)
-    if samples is None:
-        samples = 4 if scene.needs_msaa() else 0
-    # a band (a row of tiles) is held in memory whole: keep it under BAND_BYTES
-    rows = min(tile, max(64, BAND_BYTES // (4 * width)))
-    target = Target.offscreen(ctx, (min(tile, width), min(rows, height)), samples)
-    tiles = view.tiles((target.size[0], target.size[1]))
-    try:
-        if stamped:
-            done = 0
-            with (
-                renderer.prepare(scene.period_scene()) as prepared,
-                scene.drawer(renderer, prepared, view) as draw,
-            ):
-                for band in _bands(tiles, width):
-                    for t, out in band:
-                        report("wallpaper", done, len(tiles), "tiles")
-                        done += 1
-                        draw(t, target)
-                        out[:] = target.read(t.w, t.h)
-                    yield unpremultiply(band.pixels)
-            report("wallpaper", done, len(tiles), "tiles")
-            return
-        trim()  # what building the structure and the scene freed, back to the kernel
-        report("draw", 0, len(tiles), "tiles")
-        with renderer.prepare(scene, one_frame=True) as prepared:  # drawn once: less kept
-            trim()  # the upload's temporaries
-            done = 0
-            for band in _bands(tiles, width):
-                for t, out in band:
-                    renderer.draw(prepared, view, t, target)
-                    out[:] = target.read(t.w, t.h)
-                    done += 1
-                    report("draw", done, len(tiles), "tiles")
-                yield unpremultiply(band.pixels)
-    finally:
-        target.release()
+    return tile
+
+
+def _stamped_bands(renderer, scene, view: View, tiles, width: int, target) -> Iterator[np.ndarray]:
+    """A wallpaper's bands: its one period prepared once, each tile drawn by the scene's
+    drawer (the copies reaching it as instances, or from the period texture)."""
+    done = 0
+    with (
+        renderer.prepare(scene.period_scene()) as prepared,
+        scene.drawer(renderer, prepared, view) as draw,
+    ):
+        for band in _bands(tiles, width):
+            for t, out in band:
+                report("wallpaper", done, len(tiles), "tiles")
+                done += 1
+                draw(t, target)
+                out[:] = target.read(t.w, t.h)
+            yield unpremultiply(band.pixels)
+    report("wallpaper", done, len(tiles), "tiles")
+
+
+def _composed_bands(renderer, scene, view: View, tiles, width: int, target) -> Iterator[np.ndarray]:
+    """A scene's bands: prepared for its one frame (less kept), each tile drawn in turn."""
+    trim()  # what building the structure and the scene freed, back to the kernel
+    report("draw", 0, len(tiles), "tiles")
+    with renderer.prepare(scene, one_frame=True) as prepared:  # drawn once: less kept
+        trim()  # the upload's temporaries
+        done = 0
+        for band in _bands(tiles, width):
+            for t, out in band:
+                renderer.draw(prepared, view, t, target)
+                out[:] = target.read(t.w, t.h)
+                done += 1
+                report("draw", done, len(tiles), "tiles")
+            yield unpremultiply(band.pixels)
 
 
 class _Band(list):

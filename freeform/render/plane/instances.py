@@ -8,6 +8,8 @@ become 4 vertex rows, ``per_vertex``, drawn as two indexed triangles,
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from freeform.render.plane.runs import CLIP_SLOTS, Runs, StrandNet
@@ -71,47 +73,106 @@ def split_rows(
     bent = np.asarray(bent, dtype=np.int64)
     if not len(bent):
         return gather, flags
+    bends = _bends(net, runs, bent)
+    pieces = _pieces(net, runs, bends)
+    rows, fl = _piece_rows(runs, gather, flags, pieces)
+    out, out_fl, counts = _with_pieces(runs, gather, flags, pieces, rows, fl)
+    if gather.shape[1] >= 4 + 2 * CLIP_SLOTS:  # bands: the cuts whose over strand was split
+        _repoint_cuts(net, runs, bends, out, out_fl, counts)
+    return np.ascontiguousarray(out), np.ascontiguousarray(out_fl)
+
+
+@dataclass(frozen=True, eq=False)
+class _Bends:
+    """The bent vertices by the run they lie in: ``run (n,)`` and ``pos (n,)`` (strand edges
+    from the run's start), sorted by run then position; the affected runs ``aff (A,)``, the
+    first bend of each ``start (A,)`` and their bends ``count (A,)``."""
+
+    run: np.ndarray
+    pos: np.ndarray
+    aff: np.ndarray
+    start: np.ndarray
+    count: np.ndarray
+
+
+def _bends(net: StrandNet, runs: Runs, bent: np.ndarray) -> _Bends:
     r = runs.interior_run[np.searchsorted(runs.interior, bent)]
-    first = net.ptr[runs.strand[r]]
     n = np.diff(net.ptr)[runs.strand[r]]
     pos = (bent - runs.v0[r]) % n  # edges from the run's start
     order = np.lexsort((pos, r))
-    r, pos, first, n = r[order], pos[order], first[order], n[order]
+    r, pos = r[order], pos[order]
     aff, start = np.unique(r, return_index=True)
-    count = np.diff(np.r_[start, len(r)])  # bends per affected run
-    # piece boundaries per affected run: 0, the bends, nseg
+    return _Bends(r, pos, aff, start, np.diff(np.r_[start, len(r)]))
+
+
+@dataclass(frozen=True, eq=False)
+class _Pieces:
+    """The pieces the affected runs split into, run by run in order along each: ``run (Q,)``
+    the run a piece comes from, ``j (Q,)`` its place in it, ``npiece (A,)`` pieces per
+    affected run, ``b0, b1 (Q,)`` its ends in strand edges from the run's start, ``a, b (Q,)``
+    their point ids, ``first, last (Q,)`` whether it starts / ends its run."""
+
+    bends: _Bends
+    run: np.ndarray
+    j: np.ndarray
+    npiece: np.ndarray
+    b0: np.ndarray
+    b1: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    first: np.ndarray
+    last: np.ndarray
+
+
+def _pieces(net: StrandNet, runs: Runs, bends: _Bends) -> _Pieces:
+    """Piece boundaries per affected run: 0, the bends, the run's edge count."""
+    aff, count = bends.aff, bends.count
     npiece = count + 1
     piece_run = np.repeat(aff, npiece)
     j = np.arange(len(piece_run)) - np.repeat(np.cumsum(npiece) - npiece, npiece)
     bpos = np.zeros(len(piece_run) + len(aff), dtype=np.int64)  # boundaries, run by run
     bstart = np.cumsum(npiece + 1) - (npiece + 1)
     bpos[bstart + npiece] = runs.nseg[aff]
-    inner = np.repeat(bstart, count) + 1 + (np.arange(len(r)) - np.repeat(start, count))
-    bpos[inner] = pos
+    inner = (
+        np.repeat(bstart, count) + 1 + (np.arange(len(bends.run)) - np.repeat(bends.start, count))
+    )
+    bpos[inner] = bends.pos
     b0 = bpos[np.repeat(bstart, npiece) + j]
     b1 = bpos[np.repeat(bstart, npiece) + j + 1]
     s_first = net.ptr[runs.strand[piece_run]]
     s_n = np.diff(net.ptr)[runs.strand[piece_run]]
     vid = lambda p: net.ids[s_first + (runs.v0[piece_run] - s_first + p) % s_n]  # noqa: E731
-    a, b = vid(b0), vid(b1)
-    rows = gather[piece_run].copy()
-    fl = flags[piece_run].copy()
+    first, last = j == 0, j == np.repeat(npiece, npiece) - 1
+    return _Pieces(bends, piece_run, j, npiece, b0, b1, vid(b0), vid(b1), first, last)
+
+
+def _piece_rows(runs: Runs, gather: np.ndarray, flags: np.ndarray, pc: _Pieces):
+    """``(rows, flags)`` of the pieces: their run's rows with the piece's ends, its neighbours
+    inside the run as joints, and the cut only on the piece holding its crossing."""
+    a, b, first, last = pc.a, pc.b, pc.first, pc.last
+    rows = gather[pc.run].copy()
+    fl = flags[pc.run].copy()
     rows[:, 0], rows[:, 1] = a, b
-    is_first, is_last = j == 0, j == np.repeat(npiece, npiece) - 1
-    rows[~is_first, 2] = np.roll(a, 1)[~is_first]  # the previous piece's start
-    rows[~is_last, 3] = np.roll(b, -1)[~is_last]  # the next piece's end
-    fl[~is_first] &= ~1
-    fl[~is_last] &= ~2
-    # the cut goes with the piece(s) holding its crossing
+    rows[~first, 2] = np.roll(a, 1)[~first]  # the previous piece's start
+    rows[~last, 3] = np.roll(b, -1)[~last]  # the next piece's end
+    fl[~first] &= ~1
+    fl[~last] &= ~2
     for k in range(CLIP_SLOTS):
-        cp = runs.clip_pos[piece_run, k]
-        keep = (cp >= 0) & (cp >= b0) & (cp <= b1)
+        cp = runs.clip_pos[pc.run, k]
+        keep = (cp >= 0) & (cp >= pc.b0) & (cp <= pc.b1)
         fl[~keep] &= ~(4 << k)
         rows[~keep, 4 + 2 * k : 6 + 2 * k] = a[~keep, None]
-    # the new table: every run's pieces in its place, in order along the strand (the order a
-    # rebuild gives, so that instances overlap and blend in the same order)
+    return rows, fl
+
+
+def _with_pieces(runs: Runs, gather, flags, pc: _Pieces, rows, fl):
+    """``(out, out_flags, counts (R,))``: the new table, every run's pieces in its place, in
+    order along the strand (the order a rebuild gives, so that instances overlap and blend in
+    the same order), with the neighbours across the split runs' ends seeing the new first and
+    last pieces."""
+    aff = pc.bends.aff
     counts = np.ones(runs.count, dtype=np.int64)
-    counts[aff] = npiece
+    counts[aff] = pc.npiece
     new_first = np.cumsum(counts) - counts
     keep = np.ones(runs.count, dtype=bool)
     keep[aff] = False
@@ -119,21 +180,24 @@ def split_rows(
     out_fl = np.empty(len(out), dtype=flags.dtype)
     out[new_first[keep]] = gather[keep]
     out_fl[new_first[keep]] = flags[keep]
-    at = new_first[piece_run] + j
+    at = new_first[pc.run] + pc.j
     out[at] = rows
     out_fl[at] = fl
-    # neighbours across the split runs' ends see the new first / last pieces
     pr, nr = runs.prev_run[aff], runs.next_run[aff]
     last_of = new_first + counts - 1
-    out[last_of[pr[pr >= 0]], 3] = rows[is_first][pr >= 0, 1]
-    out[new_first[nr[nr >= 0]], 2] = rows[is_last][nr >= 0, 0]
-    # cuts whose over strand was split: the line of the piece through the crossing, or, where
-    # the over strand bends at the crossing itself, the chord of the vertices either side
-    if gather.shape[1] < 4 + 2 * CLIP_SLOTS:  # lines: no cuts
-        return np.ascontiguousarray(out), np.ascontiguousarray(out_fl)
+    out[last_of[pr[pr >= 0]], 3] = rows[pc.first][pr >= 0, 1]
+    out[new_first[nr[nr >= 0]], 2] = rows[pc.last][nr >= 0, 0]
+    return out, out_fl, counts
+
+
+def _repoint_cuts(net: StrandNet, runs: Runs, bends: _Bends, out, out_fl, counts) -> None:
+    """Cuts (in ``out``, in place) whose over strand was split: the line of the piece through
+    the crossing, or, where the over strand bends at the crossing itself, the chord of the
+    vertices either side."""
+    r, pos = bends.run, bends.pos
     cross = np.repeat(runs.clip_cross, counts, axis=0)
     is_aff = np.zeros(runs.count, dtype=bool)
-    is_aff[aff] = True
+    is_aff[bends.aff] = True
     run_of = np.full(len(net.ids), -1, dtype=np.int64)  # the run an inner vertex lies in
     run_of[runs.interior] = runs.interior_run
     for k in range(CLIP_SLOTS):
@@ -151,16 +215,15 @@ def split_rows(
         lo = np.searchsorted(r, ro, side="left")
         hi = np.searchsorted(r, ro, side="right")
         for t in range(len(rows_k)):
-            bends = pos[lo[t] : hi[t]]
+            bends_t = pos[lo[t] : hi[t]]
             s0, kk = net.ptr[so[t]], ko[t]
-            if np.any(bends == p_over[t]):
+            if np.any(bends_t == p_over[t]):
                 i0, i1 = s0 + (kk - 1) % no[t], s0 + (kk + 1) % no[t]
             else:
-                e = np.r_[0, bends, runs.nseg[ro[t]]]
+                e = np.r_[0, bends_t, runs.nseg[ro[t]]]
                 m = np.searchsorted(e, p_over[t]) - 1
                 base = runs.v0[ro[t]] - s0
                 i0 = s0 + (base + e[m]) % no[t]
                 i1 = s0 + (base + e[m + 1]) % no[t]
             out[rows_k[t], 4 + 2 * k] = net.ids[i0]
             out[rows_k[t], 5 + 2 * k] = net.ids[i1]
-    return np.ascontiguousarray(out), np.ascontiguousarray(out_fl)

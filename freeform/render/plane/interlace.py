@@ -234,7 +234,35 @@ def band_geometry(
         fills = np.asarray(fill_index, dtype=np.int64)[strokes.line] % nfill
     if crossings is None or crossings.count == 0 or n == 0:
         return BandGeometry(strokes, clip, clip_hw, fills, style.half_width)
+    cuts = _crossing_cuts(strands, strokes, crossings, style)
+    seg, slot, c = _cut_segments(strokes, cuts, reach_segments)
+    clip[seg, slot, :2] = cuts.centre[c]
+    clip[seg, slot, 2:] = cuts.normal[c]
+    clip_hw[seg, slot] = style.half_width + style.gap
+    return BandGeometry(strokes, clip, clip_hw, fills, style.half_width)
 
+
+@dataclass(frozen=True, eq=False)
+class _Cuts:
+    """The crossings found on both strands' instances, each the strip to cut from the under
+    band: ``centre (C', 2)`` and ``normal (C', 2)`` (the over strand's unit normal there),
+    ``reach (C',)`` how far along the under strand the strip can reach (``(h + w) / sin β``),
+    and the under strand's instance ``iu``, its first instance ``fu``, instance count ``count``
+    and closed flag ``closed`` (C',), with the strand's segment lengths ``length (n,)``."""
+
+    centre: np.ndarray
+    normal: np.ndarray
+    reach: np.ndarray
+    iu: np.ndarray
+    fu: np.ndarray
+    count: np.ndarray
+    closed: np.ndarray
+    length: np.ndarray
+
+
+def _crossing_cuts(strands: Polylines, strokes: StrokeGeometry, crossings, style) -> _Cuts:
+    """The strip each crossing cuts: the over strand's tangent there, and its reach along the
+    under strand at the crossing angle β (at least sin β = 0.1)."""
     nseg = np.bincount(strokes.line, minlength=strands.count)
     segptr = np.concatenate([[0], np.cumsum(nseg)])
     closed = strands.closed & (nseg >= 3)
@@ -250,7 +278,6 @@ def band_geometry(
     good = (io >= 0) & (iu >= 0)
     so, io, fo, lo, co = (a[good] for a in (so, io, fo, lo, co))
     su, iu, fu, lu, cu = (a[good] for a in (su, iu, fu, lu, cu))
-    centre = crossings.point[good]
     t_over = _tangent_at(strokes, io, fo, lo, co)
     t_under = _tangent_at(strokes, iu, fu, lu, cu)
     normal = np.stack([-t_over[:, 1], t_over[:, 0]], axis=1)
@@ -258,12 +285,18 @@ def band_geometry(
     h = w + style.gap
     sin_b = np.abs(t_over[:, 0] * t_under[:, 1] - t_over[:, 1] * t_under[:, 0])
     reach = (h + w) / np.maximum(sin_b, 0.1)
-    count = nseg[su]
+    return _Cuts(crossings.point[good], normal, reach, iu, fu, nseg[su], cu, length)
 
+
+def _cut_segments(strokes: StrokeGeometry, cuts: _Cuts, reach_segments: int):
+    """``(segment, slot, crossing)`` of every strip applied: the under strand's segments that
+    start within a cut's reach, up to ``reach_segments`` on each side of the crossing (slot 0
+    after it, 1 before), the nearest crossing for each segment end."""
+    iu, fu, count, cu, length = cuts.iu, cuts.fu, cuts.count, cuts.closed, cuts.length
     cand_seg, cand_slot, cand_dist, cand_c = [], [], [], []
-    cid = np.arange(len(su))
+    cid = np.arange(len(iu))
     for direction, slot in ((+1, 0), (-1, 1)):
-        dist = np.zeros(len(su))
+        dist = np.zeros(len(iu))
         for o in range(reach_segments):
             if direction > 0:
                 local = iu - fu + o
@@ -272,7 +305,7 @@ def band_geometry(
             inside = (local >= 0) & (local < count)
             wraps = cu & (o < count)
             seg = fu + np.mod(local, np.maximum(count, 1))
-            ok = (inside | wraps) & (dist < reach)
+            ok = (inside | wraps) & (dist < cuts.reach)
             cand_seg.append(seg[ok])
             cand_slot.append(np.full(ok.sum(), slot))
             cand_dist.append(dist[ok])
@@ -286,11 +319,7 @@ def band_geometry(
     seg, slot, c = seg[order], slot[order], c[order]
     first = np.ones(len(seg), dtype=bool)
     first[1:] = (seg[1:] != seg[:-1]) | (slot[1:] != slot[:-1])
-    seg, slot, c = seg[first], slot[first], c[first]
-    clip[seg, slot, :2] = centre[c]
-    clip[seg, slot, 2:] = normal[c]
-    clip_hw[seg, slot] = h
-    return BandGeometry(strokes, clip, clip_hw, fills, style.half_width)
+    return seg[first], slot[first], c[first]
 
 
 @dataclass(frozen=True, eq=False)

@@ -161,64 +161,16 @@ def _build_once(net: StrandNet, extra_boundary: np.ndarray | None):
     """Runs for the given extra run ends, and the vertices to split at for cuts that found no
     slot."""
     strand_of, k, n = _vertex_tables(net)
-    closed_v = net.closed[strand_of]
-    boundary = ~net.straight.copy()
-    boundary |= ~closed_v & ((k == 0) | (k == n - 1))
-    if extra_boundary is not None:
-        boundary |= np.asarray(extra_boundary, dtype=bool)
-    # a closed strand needs at least one run end (a straight closed loop cannot exist, but a
-    # caller may mark everything straight)
-    has = np.bincount(strand_of[boundary], minlength=net.count) > 0
-    boundary[net.ptr[:-1][~has & (np.diff(net.ptr) > 0)]] = True
-    boundary.flags.writeable = False
-
-    B = np.flatnonzero(boundary)  # run starts, grouped by strand, in strand order
-    bs = strand_of[B]
-    same_next = np.zeros(len(B), dtype=bool)
-    same_next[:-1] = bs[1:] == bs[:-1]
-    # first boundary of each strand (for the wrapping run of a closed strand)
-    first_of = np.full(net.count, -1, dtype=np.int64)
-    first_pos = np.flatnonzero(np.r_[True, bs[1:] != bs[:-1]]) if len(B) else np.zeros(0, int)
-    first_of[bs[first_pos]] = first_pos
-    has_run = same_next | net.closed[bs]
-    starts = np.flatnonzero(has_run)
-    v0 = B[starts]
-    end_pos = np.where(same_next[starts], starts + 1, first_of[bs[starts]])
-    v1 = B[end_pos]
-    strand = bs[starts]
+    boundary = _run_ends(net, strand_of, k, n, extra_boundary)
+    v0, v1, strand = _run_spans(net, boundary, strand_of)
     ns = n[v0]
     nseg = np.where(v1 > v0, v1 - v0, v1 - v0 + ns)  # wrapping run of a closed strand
     a, b = net.ids[v0], net.ids[v1]
     R = len(v0)
-
-    # neighbours along the strand
-    rs = strand
-    first_run = np.r_[True, rs[1:] != rs[:-1]] if R else np.zeros(0, bool)
-    last_run = np.r_[rs[1:] != rs[:-1], True] if R else np.zeros(0, bool)
-    idx = np.arange(R)
-    grp_first = np.maximum.accumulate(np.where(first_run, idx, 0)) if R else idx
-    grp_last = _last_index(last_run)
-    cl = net.closed[rs]
-    prev_run = np.where(first_run, np.where(cl, grp_last, -1), idx - 1)
-    next_run = np.where(last_run, np.where(cl, grp_first, -1), idx + 1)
+    prev_run, next_run, last_run = _neighbour_runs(net, strand)
     prev = np.where(prev_run >= 0, a[np.maximum(prev_run, 0)], -1)
     nxt = np.where(next_run >= 0, b[np.maximum(next_run, 0)], -1)
-
-    # which run each strand vertex starts or lies inside (boundary vertices: the run they start;
-    # an open strand's last vertex: the run it ends)
-    run_of_start = np.full(len(net.ids), -1, dtype=np.int64)
-    run_of_start[v0] = idx
-    cum = np.maximum.accumulate(np.where(run_of_start >= 0, np.arange(len(net.ids)), -1))
-    inside = np.where(cum >= 0, run_of_start[np.maximum(cum, 0)], -1)
-    # vertices before the first run start of their strand (or of another strand) belong to the
-    # wrapping run of a closed strand, or, for an open strand's last vertex, to the last run
-    wrong = (inside < 0) | (strand[np.maximum(inside, 0)] != strand_of)
-    last_run_of = np.full(net.count, -1, dtype=np.int64)
-    last_run_of[rs[last_run]] = idx[last_run]
-    inside = np.where(wrong, last_run_of[strand_of], inside)
-    ends_run = np.full(len(net.ids), -1, dtype=np.int64)  # the run a boundary vertex ends
-    ends_run[v1] = idx
-
+    inside, ends_run = _vertex_runs(net, v0, v1, strand, strand_of, last_run)
     clips, clip_pos, clip_cross, dropped, split = _assign_clips(
         net, boundary, inside, ends_run, a, b, v0, nseg, k, n, R
     )
@@ -242,6 +194,76 @@ def _build_once(net: StrandNet, extra_boundary: np.ndarray | None):
         dropped_clips=dropped,
     )
     return runs, split
+
+
+def _run_ends(net: StrandNet, strand_of, k, n, extra_boundary) -> np.ndarray:
+    """(P,) bool, read-only: the strand vertices that end runs: every vertex not passed
+    straight, an open strand's ends, the ``extra_boundary``, and one vertex of a closed strand
+    that has none (a straight closed loop cannot exist, but a caller may mark everything
+    straight)."""
+    closed_v = net.closed[strand_of]
+    boundary = ~net.straight.copy()
+    boundary |= ~closed_v & ((k == 0) | (k == n - 1))
+    if extra_boundary is not None:
+        boundary |= np.asarray(extra_boundary, dtype=bool)
+    has = np.bincount(strand_of[boundary], minlength=net.count) > 0
+    boundary[net.ptr[:-1][~has & (np.diff(net.ptr) > 0)]] = True
+    boundary.flags.writeable = False
+    return boundary
+
+
+def _run_spans(net: StrandNet, boundary: np.ndarray, strand_of):
+    """``(v0, v1, strand)`` (R,) of every run: its first and last strand vertex (run ends in
+    strand order; a closed strand's last run wraps to its first end) and its strand."""
+    B = np.flatnonzero(boundary)  # run starts, grouped by strand, in strand order
+    bs = strand_of[B]
+    same_next = np.zeros(len(B), dtype=bool)
+    same_next[:-1] = bs[1:] == bs[:-1]
+    # first boundary of each strand (for the wrapping run of a closed strand)
+    first_of = np.full(net.count, -1, dtype=np.int64)
+    first_pos = np.flatnonzero(np.r_[True, bs[1:] != bs[:-1]]) if len(B) else np.zeros(0, int)
+    first_of[bs[first_pos]] = first_pos
+    has_run = same_next | net.closed[bs]
+    starts = np.flatnonzero(has_run)
+    end_pos = np.where(same_next[starts], starts + 1, first_of[bs[starts]])
+    return B[starts], B[end_pos], bs[starts]
+
+
+def _neighbour_runs(net: StrandNet, strand: np.ndarray):
+    """``(prev_run, next_run, last_run)`` (R,): the neighbouring runs along the strand (−1 at
+    an open end; a closed strand's first and last runs are neighbours) and whether a run is
+    its strand's last."""
+    rs = strand
+    R = len(rs)
+    first_run = np.r_[True, rs[1:] != rs[:-1]] if R else np.zeros(0, bool)
+    last_run = np.r_[rs[1:] != rs[:-1], True] if R else np.zeros(0, bool)
+    idx = np.arange(R)
+    grp_first = np.maximum.accumulate(np.where(first_run, idx, 0)) if R else idx
+    grp_last = _last_index(last_run)
+    cl = net.closed[rs]
+    prev_run = np.where(first_run, np.where(cl, grp_last, -1), idx - 1)
+    next_run = np.where(last_run, np.where(cl, grp_first, -1), idx + 1)
+    return prev_run, next_run, last_run
+
+
+def _vertex_runs(net: StrandNet, v0, v1, strand, strand_of, last_run):
+    """``(inside, ends_run)`` (P,): the run each strand vertex starts or lies inside (boundary
+    vertices: the run they start; an open strand's last vertex: the run it ends), and the run
+    a boundary vertex ends (−1: none)."""
+    idx = np.arange(len(v0))
+    run_of_start = np.full(len(net.ids), -1, dtype=np.int64)
+    run_of_start[v0] = idx
+    cum = np.maximum.accumulate(np.where(run_of_start >= 0, np.arange(len(net.ids)), -1))
+    inside = np.where(cum >= 0, run_of_start[np.maximum(cum, 0)], -1)
+    # vertices before the first run start of their strand (or of another strand) belong to the
+    # wrapping run of a closed strand, or, for an open strand's last vertex, to the last run
+    wrong = (inside < 0) | (strand[np.maximum(inside, 0)] != strand_of)
+    last_run_of = np.full(net.count, -1, dtype=np.int64)
+    last_run_of[strand[last_run]] = idx[last_run]
+    inside = np.where(wrong, last_run_of[strand_of], inside)
+    ends_run = np.full(len(net.ids), -1, dtype=np.int64)
+    ends_run[v1] = idx
+    return inside, ends_run
 
 
 def _last_index(flags: np.ndarray) -> np.ndarray:

@@ -161,31 +161,9 @@ def polyline_strokes(polylines: Polylines, miter_limit: float = 4.0) -> StrokeGe
     """
     if miter_limit < 1.0:
         raise ValueError(f"miter_limit must be >= 1, got {miter_limit}")
-    pts_all, ptr_all = polylines.points, polylines.ptr
+    ptr, pts, orig = _distinct_points(polylines)
+    counts = np.diff(ptr)
     s_count = polylines.count
-    line_of_point = np.repeat(np.arange(s_count), np.diff(ptr_all))
-    local = np.arange(len(pts_all)) - ptr_all[line_of_point]
-
-    # Drop points equal to their predecessor in the same polyline.
-    keep = np.ones(len(pts_all), dtype=bool)
-    if len(pts_all) > 1:
-        same = np.all(pts_all[1:] == pts_all[:-1], axis=1) & (local[1:] > 0)
-        keep[1:] = ~same
-    counts = np.bincount(line_of_point[keep], minlength=s_count).astype(np.int64)
-    ptr = np.concatenate([[0], np.cumsum(counts)])
-    pts = pts_all[keep]
-    orig = local[keep]  # index of each kept point among its polyline's input points
-    # A closing point equal to the first one is dropped too.
-    last = ptr[1:] - 1
-    dup_close = polylines.closed & (counts >= 2)
-    dup_close[dup_close] = np.all(pts[last[dup_close]] == pts[ptr[:-1][dup_close]], axis=1)
-    if np.any(dup_close):
-        keep2 = np.ones(len(pts), dtype=bool)
-        keep2[last[dup_close]] = False
-        counts = counts - dup_close
-        ptr = np.concatenate([[0], np.cumsum(counts)])
-        pts, orig = pts[keep2], orig[keep2]
-
     closed = polylines.closed & (counts >= 3)
     nseg = np.where(counts >= 2, np.where(closed, counts, counts - 1), 0)
     segptr = np.concatenate([[0], np.cumsum(nseg)])
@@ -197,8 +175,56 @@ def polyline_strokes(polylines: Polylines, miter_limit: float = 4.0) -> StrokeGe
     i1 = ptr[line] + (j + 1) % np.maximum(m, 1)
     p0, p1 = pts[i0], pts[i1]
     d, length = _unit(p1 - p0)
+    join_end, n_end = _end_joints(d, length, line, j, nseg, segptr, closed, miter_limit)
+    # The start joint of a segment is the end joint of its predecessor (same numbers).
+    has_prev = (j > 0) | closed[line]
+    prv = np.where(j == 0, segptr[line] + nseg[line] - 1, np.arange(total) - 1)
+    join_start = np.where(has_prev, join_end[prv], -1.0)
+    n_start = np.where(has_prev[:, None], n_end[prv], d)
+    return StrokeGeometry(
+        p0,
+        p1,
+        n_start,
+        n_end,
+        np.stack([join_start, join_end], axis=1),
+        line.astype(np.int64),
+        orig[i0].astype(np.int64),
+    )
 
-    # Joint at the END of every segment g, with segment nxt[g] (where one exists).
+
+def _distinct_points(polylines: Polylines):
+    """``(ptr (S+1,), points (P', 2), orig (P',))``: the polylines without points equal to
+    their predecessor, nor a closing point equal to the first; ``orig`` is the index of each
+    kept point among its polyline's input points."""
+    pts_all, ptr_all = polylines.points, polylines.ptr
+    s_count = polylines.count
+    line_of_point = np.repeat(np.arange(s_count), np.diff(ptr_all))
+    local = np.arange(len(pts_all)) - ptr_all[line_of_point]
+    keep = np.ones(len(pts_all), dtype=bool)
+    if len(pts_all) > 1:
+        same = np.all(pts_all[1:] == pts_all[:-1], axis=1) & (local[1:] > 0)
+        keep[1:] = ~same
+    counts = np.bincount(line_of_point[keep], minlength=s_count).astype(np.int64)
+    ptr = np.concatenate([[0], np.cumsum(counts)])
+    pts = pts_all[keep]
+    orig = local[keep]
+    last = ptr[1:] - 1
+    dup_close = polylines.closed & (counts >= 2)
+    dup_close[dup_close] = np.all(pts[last[dup_close]] == pts[ptr[:-1][dup_close]], axis=1)
+    if np.any(dup_close):
+        keep2 = np.ones(len(pts), dtype=bool)
+        keep2[last[dup_close]] = False
+        counts = counts - dup_close
+        ptr = np.concatenate([[0], np.cumsum(counts)])
+        pts, orig = pts[keep2], orig[keep2]
+    return ptr, pts, orig
+
+
+def _end_joints(d, length, line, j, nseg, segptr, closed, miter_limit: float):
+    """``(join (n,), normal (n, 2))`` of the joint at the END of every segment with the next
+    one of its polyline (where one exists; else an open end, −1, and the segment's direction):
+    the mitre normal unit(a + b) and the largest half-width still mitred (module docstring)."""
+    total = len(line)
     is_last = j == nseg[line] - 1
     has_next = ~is_last | closed[line]
     nxt = np.where(is_last, segptr[line], np.arange(total) + 1)
@@ -213,19 +239,4 @@ def polyline_strokes(polylines: Polylines, miter_limit: float = 4.0) -> StrokeGe
     hmax = np.where(ratio_ok & (mid_len > 1e-12), np.minimum(hmax, ALWAYS_MITRE), 0.0)
     join_end = np.where(has_next, hmax, -1.0)
     n_end = np.where(has_next[:, None] & (mid_len[:, None] > 1e-12), mid, d)
-
-    # The start joint of a segment is the end joint of its predecessor (same numbers).
-    has_prev = (j > 0) | closed[line]
-    prv = np.where(j == 0, segptr[line] + nseg[line] - 1, np.arange(total) - 1)
-    join_start = np.where(has_prev, join_end[prv], -1.0)
-    n_start = np.where(has_prev[:, None], n_end[prv], d)
-
-    return StrokeGeometry(
-        p0,
-        p1,
-        n_start,
-        n_end,
-        np.stack([join_start, join_end], axis=1),
-        line.astype(np.int64),
-        orig[i0].astype(np.int64),
-    )
+    return join_end, n_end

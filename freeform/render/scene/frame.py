@@ -43,10 +43,32 @@ def frame_polygon(structure, kind: str, ell: float, pad: float):
     """The region inside the frame's centre line (a shapely Polygon, or MultiPolygon where a
     region frame splits), for ``kind`` 'auto', 'rect', 'circle' or a region file's name;
     ``pad``: the border's half-width (world), kept inside the faces (and the region) too."""
-    import shapely
-    from shapely.geometry import Polygon, box
+    union = _faces_inside(structure, ell, pad)
+    own = getattr(structure.complex, "region", None)
+    if kind == "auto":
+        kind = "region" if own is not None else "rect"
+    if kind == "circle":
+        return _circle_frame(union, ell)
+    if kind == "rect":
+        return _rect_frame(union)
+    return _region_frame(kind, own, union, ell, pad)
 
+
+def _too_small():
     from freeform.engine.errors import ParameterError
+
+    return ParameterError(
+        "--finish frame: the design is too small for a frame inside its faces (use "
+        "--finish rosettes or a larger complex)"
+    )
+
+
+def _faces_inside(structure, ell: float, pad: float):
+    """The union of the design's faces at the default τ and θ, pulled in by ``INSET`` ℓ and
+    the border's half-width ``pad``: where the frame's centre line may run."""
+    import shapely
+    from shapely.geometry import Polygon
+
     from freeform.engine.params import Params
     from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 
@@ -59,36 +81,52 @@ def frame_polygon(structure, kind: str, ell: float, pad: float):
         if len(q) >= 3:
             polys.append(Polygon(np.c_[q.real, q.imag]).buffer(0))
     union = shapely.unary_union(polys).buffer(1e-9 * ell).buffer(-(INSET * ell + pad))
-    too_small = ParameterError(
-        "--finish frame: the design is too small for a frame inside its faces (use "
-        "--finish rosettes or a larger complex)"
-    )
     if union.is_empty or union.area <= 0:
-        raise too_small
-    own = getattr(structure.complex, "region", None)
-    if kind == "auto":
-        kind = "region" if own is not None else "rect"
-    if kind not in ("rect", "circle"):
-        if kind == "region":
-            shape = Polygon(own[0], list(own[1:]))
-        else:
-            shape = _region_file(kind).polygon
-            if own is None:  # fitted, as the rectangle is
-                shape = _fitted(shape, union)
-        shape = shape.buffer(-pad).intersection(union)
-        shape = shapely.unary_union(
-            [g for g in getattr(shape, "geoms", [shape]) if isinstance(g, Polygon) and g.area > 0]
-        )
-        if shape.is_empty or shape.area <= 0:
-            raise too_small
-        return shapely.simplify(shape, 1e-3 * ell)
-    if kind == "circle":
-        line = shapely.maximum_inscribed_circle(union, tolerance=0.01 * ell)
-        (cx, cy), (px, py) = np.asarray(line.coords)
-        r = float(np.hypot(px - cx, py - cy))
-        t = 2 * np.pi * np.arange(CIRCLE_SIDES) / CIRCLE_SIDES
-        c = complex(cx, cy) + r * np.exp(1j * t)
-        return Polygon(np.c_[c.real, c.imag])
+        raise _too_small()
+    return union
+
+
+def _region_frame(kind: str, own, union, ell: float, pad: float):
+    """A region frame: the design's own region (``kind`` 'region') or a region file's, where it
+    lies (or fitted into the faces for a design not made from a region), shrunk by ``pad`` and
+    cut to the faces."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    if kind == "region":
+        shape = Polygon(own[0], list(own[1:]))
+    else:
+        shape = _region_file(kind).polygon
+        if own is None:  # fitted, as the rectangle is
+            shape = _fitted(shape, union)
+    shape = shape.buffer(-pad).intersection(union)
+    shape = shapely.unary_union(
+        [g for g in getattr(shape, "geoms", [shape]) if isinstance(g, Polygon) and g.area > 0]
+    )
+    if shape.is_empty or shape.area <= 0:
+        raise _too_small()
+    return shapely.simplify(shape, 1e-3 * ell)
+
+
+def _circle_frame(union, ell: float):
+    """The largest circle inside ``union`` (shapely's maximum inscribed circle) as a polygon of
+    ``CIRCLE_SIDES`` vertices."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    line = shapely.maximum_inscribed_circle(union, tolerance=0.01 * ell)
+    (cx, cy), (px, py) = np.asarray(line.coords)
+    r = float(np.hypot(px - cx, py - cy))
+    t = 2 * np.pi * np.arange(CIRCLE_SIDES) / CIRCLE_SIDES
+    c = complex(cx, cy) + r * np.exp(1j * t)
+    return Polygon(np.c_[c.real, c.imag])
+
+
+def _rect_frame(union):
+    """The largest copy of ``union``'s bounding box, shrunk about its centre (bisection on the
+    scale), that ``union`` contains."""
+    from shapely.geometry import Polygon, box
+
     x0, y0, x1, y1 = union.bounds
     c = union.representative_point() if not union.contains(union.centroid) else union.centroid
     cx, cy = c.x, c.y

@@ -38,44 +38,18 @@ def local_width_scale(structure: Structure) -> np.ndarray:
     """
 
     def make() -> np.ndarray:
-        from scipy.spatial import cKDTree
-
-        mo = structure.motifs
-        geo = evaluate_motifs(mo, Params().tau, Params().theta, structure.cache)
+        geo = evaluate_motifs(structure.motifs, Params().tau, Params().theta, structure.cache)
         z = geo.points
-        S = len(mo.star_poly)
-        st = structure.strands
-        a, b = st.ids[:-1], st.ids[1:]
-        inner = np.ones(len(a), bool)
-        inner[st.ptr[1:-1] - 1] = False
-        star = inner & (a < 3 * S) & (b < 3 * S)
-        pa, pb = mo.star_poly[a[star] % S], mo.star_poly[b[star] % S]
-        same = pa == pb
-        length = np.abs(z[b[star]] - z[a[star]])[same]
-        poly = pa[same]
-        patch = structure.patch
-        verts = np.flatnonzero(structure.kept & (patch.cyclic_of_vertex >= 0))
+        verts, ell_i = rosette_ells(structure, z)
         if not len(verts):
             return np.ones(len(z))
-        pv = patch.cyclic_of_vertex[verts]
-        ell_i = np.array(
-            [np.median(length[poly == g]) if np.any(poly == g) else np.nan for g in pv]
-        )
-        ok = np.isfinite(ell_i) & (ell_i > 0)
-        if not ok.any():
-            return np.ones(len(z))
-        verts, ell_i = verts[ok], ell_i[ok]
-        c = structure.packing.centers[verts]
-        r = structure.packing.radii[verts]
-        k = min(6, len(verts))
-        d, j = cKDTree(c).query(np.c_[z.real, z.imag], k=k)
-        d, j = d.reshape(len(z), k), j.reshape(len(z), k)
-        g = np.exp(-((d / r[j]) ** 4)) + 1e-12
-        blend = (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
+        blend = _blended(structure, verts, ell_i, z)
+        st = structure.strands
         if structure.packing.geometry == "disk":
             # the Poincaré disk: rosettes shrink a hundredfold toward the rim, and ℓ (the
             # median segment, the global width's unit) is the rim's; each rosette takes its
             # own ℓ_i, the look's width in the model's local scale (wider at the centre)
+            a, b, inner = _strand_edges(st)
             d = np.abs(z[b[inner]] - z[a[inner]])
             ell = float(np.median(d[d > 0])) if np.any(d > 0) else 1.0
             return np.clip(blend / ell, LOCAL_WIDTH_RANGE[0], DISK_LOCAL_MAX)
@@ -84,6 +58,50 @@ def local_width_scale(structure: Structure) -> np.ndarray:
         return np.clip(blend / ref, *LOCAL_WIDTH_RANGE)
 
     return structure.derived.get(("compose", "local_width_scale"), make)
+
+
+def _strand_edges(strands):
+    """``(a, b, inner)``: consecutive strand vertex ids and whether the step between them is a
+    segment (not the step from one strand to the next)."""
+    a, b = strands.ids[:-1], strands.ids[1:]
+    inner = np.ones(len(a), bool)
+    inner[strands.ptr[1:-1] - 1] = False
+    return a, b, inner
+
+
+def rosette_ells(structure: Structure, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(verts (R,), ell (R,))``: the drawn rosettes (kept circles with a cyclic polygon) whose
+    own segment length ℓ_i is known, and ℓ_i, the median length at points ``z (T,) complex``
+    of the strand segments between their own star points (ids of the star blocks whose star
+    edge lies in their polygon)."""
+    mo = structure.motifs
+    S = len(mo.star_poly)
+    a, b, inner = _strand_edges(structure.strands)
+    star = inner & (a < 3 * S) & (b < 3 * S)
+    pa, pb = mo.star_poly[a[star] % S], mo.star_poly[b[star] % S]
+    same = pa == pb
+    length = np.abs(z[b[star]] - z[a[star]])[same]
+    poly = pa[same]
+    patch = structure.patch
+    verts = np.flatnonzero(structure.kept & (patch.cyclic_of_vertex >= 0))
+    pv = patch.cyclic_of_vertex[verts]
+    ell_i = np.array([np.median(length[poly == g]) if np.any(poly == g) else np.nan for g in pv])
+    ok = np.isfinite(ell_i) & (ell_i > 0)
+    return verts[ok], ell_i[ok]
+
+
+def _blended(structure: Structure, verts: np.ndarray, ell_i: np.ndarray, z: np.ndarray):
+    """(T,) the ℓ_i of the nearest rosettes (at most six) blended at every point of ``z``,
+    weighted by exp(−(d / r_i)⁴)."""
+    from scipy.spatial import cKDTree
+
+    c = structure.packing.centers[verts]
+    r = structure.packing.radii[verts]
+    k = min(6, len(verts))
+    d, j = cKDTree(c).query(np.c_[z.real, z.imag], k=k)
+    d, j = d.reshape(len(z), k), j.reshape(len(z), k)
+    g = np.exp(-((d / r[j]) ** 4)) + 1e-12
+    return (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
 
 
 def rosette_colors(structure: Structure, pal: Palette, by: str, colors: np.ndarray) -> np.ndarray:
