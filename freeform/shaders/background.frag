@@ -8,6 +8,9 @@
 //   u_color          uniform vec4   [premultiplied rgba 0..1]  colour (top colour with GRADIENT)
 //   u_color_bottom   uniform vec4   [premultiplied rgba 0..1]  bottom colour (GRADIENT only)
 //   u_image_height   uniform float  [px]   height of the full image (GRADIENT only)
+//   u_px_per_world   uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset      uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
 // Outputs:
 //   f_color          out vec4       [premultiplied rgba 0..1]  written without blending
 #ifndef GRADIENT

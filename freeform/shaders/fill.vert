@@ -7,6 +7,9 @@
 //   a_color          in vec4   [premultiplied rgba 0..1]  colour of the vertex's face
 //   a_copy_px        in vec2   [px]  #define COPIES 1: per instance, a period copy's offset
 //                    (view.glsl); one period's triangles are drawn once per copy
+//   u_px_per_world   uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset      uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
 // Outputs:
 //   gl_Position      builtin vec4  [clip]
 //   v_color          flat vec4 [premultiplied rgba 0..1]  face colour

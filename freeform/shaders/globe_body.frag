@@ -20,7 +20,9 @@
 //   u_back           uniform sampler2D  [premultiplied rgba 0..1]  the back hemisphere
 //   u_back_on        uniform int    [bool]  whether u_back holds one (else it is not sampled)
 //   u_back_uv        uniform vec2   [1/px]  full-image pixel → u_back's texture coordinate
-//   (view.glsl's tile uniforms)
+//   u_px_per_world   uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset      uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
 // Outputs:
 //   f_color          out vec4       [premultiplied rgba 0..1]
 #define FRAGMENT 1

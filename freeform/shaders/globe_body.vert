@@ -11,7 +11,9 @@
 //   u_center_px      uniform vec2   [px]   GL pixel of the globe's centre
 //   u_radius_px      uniform float  [px]   radius of the silhouette
 //   u_inner_px       uniform float  [px]   inner radius of the ring; < 0: the square
-//   (view.glsl's tile uniforms)
+//   u_px_per_world   uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset      uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
 // Outputs:
 //   gl_Position      builtin vec4   [clip]  a corner of the square of side 2 (R + 1) about the
 //                                   centre, or of the ring

@@ -9,7 +9,11 @@
 //
 // Inputs:
 //   a_pos3           in vec3   [unit vector]  run end
-//   (globe.glsl's and view.glsl's tile uniforms)
+//   u_px_per_world   uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset      uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
+//   u_rot, u_eye, u_focal_px, u_center_px, u_radius_px  uniform  [rotation, sphere radii, px]
+//                    the globe's projection (globe.glsl)
 // Outputs:
 //   gl_Position      builtin vec4  [clip]
 //   v_facing         out float [ratio]  globe_facing, interpolated (globe_line.frag)

@@ -59,6 +59,12 @@
 //   u_outline_color    uniform vec4   [premultiplied rgba 0..1]  BANDS: outline colour
 //   v_facing           flat vec2  [ratio]  GLOBE: facing at the run's ends (globe_stroke.glsl);
 //                                the pass keeps its hemisphere (globe_side.glsl)
+//   u_cap              uniform int    [enum]  stroke.glsl's; unused here (the caps come as v_ends)
+//   u_px_per_world     uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset        uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
+//   u_side, u_center_px, u_radius_px, u_shade, u_facing_max  uniform  [enum, px, ratio]  GLOBE:
+//                                the pass's hemisphere and the disk (globe_side.glsl)
 // Outputs:
 //   f_color            out vec4       [premultiplied rgba 0..1]  (COVERAGE: [coverage 0..1])
 #ifndef BANDS

@@ -36,7 +36,16 @@
 //   u_fills            uniform vec4[MAX_FILLS]  [premultiplied rgba 0..1]  BANDS: fill colours
 //   u_fill_count       uniform int    [count]  BANDS: valid entries of u_fills
 //   u_miter_limit      uniform float  [ratio]  mitre length / half-width allowed (>= 1)
-//   u_px_per_world, u_px_offset, u_tile_origin, u_tile_size: see view.glsl
+//   u_cap              uniform int    [enum]  lines: the open ends' cap, 0 butt, 1 round, 2 square
+//                                (stroke.glsl; bands: butt)
+//   a_a3, a_b3, a_prev3, a_next3, a_o03, a_o13  in vec3  [unit vector]  GLOBE: in place of
+//                                a_ab, a_nbr and a_clip0, points of the unit sphere projected
+//                                here (globe_stroke.glsl)
+//   u_px_per_world     uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset        uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
+//   u_rot, u_eye, u_focal_px, u_center_px, u_radius_px  uniform  [rotation, sphere radii, px]
+//                                the globe's projection (globe.glsl)
 // Lines are vec3s ℓ with ℓ.xy a unit normal, so that with X = (pixel, 1) dot(ℓ, X) is a signed
 // distance in pixels.
 // Outputs:

@@ -18,7 +18,9 @@
 //   u_lattice        uniform mat2   [world]   columns w1, w2: the lattice vectors
 //   u_to_lattice     uniform mat2   [1/world] its inverse: world − anchor → lattice coordinates
 //   u_samples        uniform int    [count]   k, samples per pixel along each axis (>= 1)
-//   u_px_per_world, u_px_offset, u_tile_origin: see view.glsl
+//   u_px_per_world   uniform float  [px per world unit]  the view's scale (view.glsl)
+//   u_px_offset      uniform vec2   [px]  GL pixel of the anchor (view.glsl)
+//   u_tile_origin, u_tile_size  uniform vec2  [px]  the tile drawn, in the full image (view.glsl)
 // Outputs:
 //   f_color          out vec4       [premultiplied rgba 0..1]
 #define FRAGMENT 1

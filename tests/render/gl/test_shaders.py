@@ -76,6 +76,31 @@ def test_header_names_every_input_and_output_with_units(name: str) -> None:
             assert re.search(r"\[[^\]]+\]", rest), f"{name}: {ident} has no [unit]"
 
 
+def _snippets(name: str) -> list[str]:
+    """The snippets a shader file pulls in, directly or through others, first seen first."""
+    out: list[str] = []
+    todo = [name]
+    while todo:
+        for inc in re.findall(r'^\s*#\s*include\s+"([^"]+)"', library().source(todo.pop()), re.M):
+            if inc + SNIPPET_SUFFIX not in out:
+                out.append(inc + SNIPPET_SUFFIX)
+                todo.append(inc + SNIPPET_SUFFIX)
+    return out
+
+
+@pytest.mark.parametrize("name", [n for n in library().names if n.endswith(STAGE_SUFFIXES)])
+def test_a_stage_header_names_the_uniforms_its_snippets_bring(name: str) -> None:
+    """A stage's inputs include the uniforms declared in the snippets it includes (``view``'s
+    transform, ``globe``'s projection, ``stroke``'s cap): its header names each, with a unit,
+    so that the header alone says what a program of it must be given."""
+    inputs = _section(_header(library().source(name)), "Inputs")
+    for snippet in _snippets(name):
+        for kind, ident in DECL.findall(library().source(snippet)):
+            if kind == "uniform":
+                assert ident in inputs, f"{name}: {ident} ({snippet}) is not named in the header"
+                assert re.search(r"\[[^\]]+\]", inputs[ident]), f"{name}: {ident} has no [unit]"
+
+
 def test_defines_go_after_version_with_line_directive() -> None:
     src = library().assemble("pattern.frag", {"BANDS": True, "MAX_FILLS": 8})
     lines = src.split("\n")
