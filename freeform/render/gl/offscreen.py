@@ -1,9 +1,10 @@
 """Off-screen rendering: tiles of a view into a multisampled framebuffer, read back as numpy.
 
 An image larger than the tile size is drawn tile by tile; every tile draws the *same* view
-(shaders see full-image pixel coordinates, see ``view.py``), so the stitched result equals the
-untiled render. Tiles are produced one band (a row of tiles) at a time; ``render_png`` streams
-bands to the PNG writer, so GPU memory holds one tile and CPU memory one band.
+(shaders see full-image pixel coordinates, see ``render.scene.view``), so the stitched result
+equals the untiled render. Tiles are produced one band (a row of tiles) at a time;
+``render_png`` streams bands to the PNG writer, so GPU memory holds one tile and CPU memory one
+band.
 
 Output arrays are ``(H, W, 4) uint8``, row 0 the top of the image, straight (not premultiplied)
 alpha. The same input always gives the same bytes.

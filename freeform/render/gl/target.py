@@ -1,6 +1,6 @@
 """Where the drawing goes: a ``Target`` (a colour framebuffer plus the float coverage buffer a
 translucent line layer is united in), the ``Frame`` a draw call passes to every layer, and
-``set_uniform``. No shaders here; ``gpu.Renderer`` draws.
+``set_uniform``. No shaders here; ``renderer.Renderer`` draws.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ distance, zoom) is a handful of uniforms plus, per pass, the instances of the ru
 Runs are the plane's: strands are geodesic through edge midpoints and star crossings, so a
 run (the stretch between two turns) is one great-circle arc, drawn as its chord (on a coarse
 globe, where chords would sag by more than a pixel or two at the view's scale, long runs and
-large faces are divided first: ``globe_dense``, ``globe_fill``). Its sag,
+large faces are divided first: ``dense``, ``fill``). Its sag,
 1 − cos(α/2) for an arc of α radians, was measured on ``sphere --points 300``: at most 0.98 px
 (99 % under 0.59 px) on a globe of radius 331 px (1280×720); 0.30 px for 1,000 rosettes. A
 zoom multiplies it; the segments themselves sag 0.02 px. (Every vertex a run end would cost
@@ -21,12 +21,12 @@ orientation seen from outside) and drawn as flat chords too.
 Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it,
 and behind opaque faces, which cover the front hemisphere whole: filled, interlaced) as lines
 only, in the line colour, a faint hint of the far side, drawn at half resolution into its own
-texture with the strokes' ink (``globe_back``: GL lines where they are thin, as in every live
+texture with the strokes' ink (``back``: GL lines where they are thin, as in every live
 view, the strokes where they are wide); the translucent body disk, which dims what lies behind
 it and brings the back texture in under it (globe_body.frag), or, behind opaque faces, only its
 ring at the rim; the front hemisphere in the look's style, lit a little less toward the horizon
 (``SHADE``). Each pass is sent only the runs and face triangles with pixels on its side
-(``globe_cull``: the CPU picks them per view, a few hundred kilobytes of instances a frame),
+(``cull``: the CPU picks them per view, a few hundred kilobytes of instances a frame),
 keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
 No multisampling (``globe_samples``). Lines are drawn straight onto the target (a translucent
 line colour is not united first, as it is in the plane: crossings of a translucent globe darken;
@@ -173,7 +173,7 @@ class GlobeDrawing:
         self.longest = float(arc(points3[self.runs.a], points3[self.runs.b]).max()) if n else 0.0
         fmt, attrs = (_BAND_FMT, _BAND_ATTRS) if self.bands else (_LINE_FMT, _LINE_ATTRS)
         # each pass has its own instance buffers, filled per view with the runs that show in
-        # it (globe_cull.py)
+        # it (cull.py)
         self.front_buf = self._own(ctx.buffer(reserve=max(12 * self.gather.size, 12)))
         self.front_flags = self._own(ctx.buffer(reserve=max(4 * n, 4)))
         buffers = [(self.front_buf, fmt, *attrs), (self.front_flags, "1i/i", "a_flags")]
@@ -220,7 +220,7 @@ class GlobeDrawing:
 
     def _tables(self, view: GlobeView):
         """``(Virtual or None, gather, flags)`` of the runs as ``view``'s scale divides them
-        (``globe_dense.stroke_level``; made once per level)."""
+        (``dense.stroke_level``; made once per level)."""
         lv = stroke_level(self.longest, float(view.radius_px))
         if lv not in self._dense:
             _, virtual, runs = dense_strands(self.net, self.runs, self.points3, lv)

@@ -1,11 +1,11 @@
 """The globe's faces on the GPU: flat triangles of unit vectors (globe_fill.vert), each face
 triangulated in its tangent plane (``globe_faces.SphereFaceTriangles``) and, where the view's
-scale needs it, its triangles split so that they follow the sphere (``globe_dense``).
+scale needs it, its triangles split so that they follow the sphere (``dense``).
 
 Per τ/θ frame ``update`` takes the point table: the fold check (and, rarely, a new
 triangulation), then the positions of the face vertices and of the split's virtual ones, at the
 level the last view asked for (the others are recomputed when a view asks for them). Per view
-``draw`` sends the triangles with a vertex facing the eye (``globe_cull.front_triangles``).
+``draw`` sends the triangles with a vertex facing the eye (``cull.front_triangles``).
 """
 
 from __future__ import annotations

@@ -25,7 +25,7 @@ self-touching polygon), and coloured from a palette by parity or by kind
 (``palettes.face_colors``); multisampling smooths the edges.
 
 These layers are plain data: ``render.scene.layers.as_pattern`` turns them into pattern layers,
-which the one GPU path draws (``gpu.Renderer``).
+which the one GPU path draws (``render.gl.renderer.Renderer``).
 """
 
 from __future__ import annotations

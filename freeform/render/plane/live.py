@@ -81,7 +81,7 @@ class LiveDrawing:
 
     @property
     def wallpaper(self):
-        """A periodic design's ``live_wallpaper.LiveWallpaper`` (None: drawn composed)."""
+        """A periodic design's ``render.wallpaper.live.LiveWallpaper`` (None: drawn composed)."""
         return self._wallpaper
 
     def update(self, design: Design) -> None:
@@ -119,7 +119,7 @@ class LiveDrawing:
             self._composition = composition_of(self.structure, self._given or self.look, window)
         scene = self._composition.scene(design)
         # the CPU half (runs, faces, triangles): on structure.derived, made by the builder
-        # thread after a rebuild (``tables.warm_drawing``); only the upload is done here
+        # thread after a rebuild (``warm_drawing``); only the upload is done here
         tables = scene_tables(self._composition, scene.layers)
         old = self._prepared
         self._prepared = self.renderer.prepare(scene, tables)
@@ -213,7 +213,7 @@ def warm_drawing(structure, look, design) -> None:
     ``LiveDrawing.update`` of ``structure`` drawn with ``look`` computes on the CPU — the
     composition (``compose.warm``) and its layers' tables, made for ``design``'s points (a
     design of ``structure``: the one the model will adopt). That update then only uploads.
-    A periodic structure's: its one period's wallpaper and tables (``live_wallpaper``)."""
+    A periodic structure's: its one period's wallpaper and tables (``render.wallpaper.live``)."""
     look = look.validated()
     if design.periodic and look.style != "deviation":
         from freeform.render.wallpaper.live import period_tables

@@ -1,7 +1,7 @@
 """Explicit-geometry layers as pattern layers: the one form the GPU draws.
 
 A scene may hold, besides ``PatternLayer`` (what ``render.scene.compose`` makes of a design), layers
-of explicit geometry for notebooks, figures and tests: ``scene.LineLayer`` (segments and
+of explicit geometry for notebooks, figures and tests: ``records.LineLayer`` (segments and
 polylines), ``interlace.BandLayer`` (interlaced bands cut at given crossings) and
 ``interlace.FillLayer`` (faces). :func:`as_pattern` turns each into a ``PatternLayer`` over a
 point table of its own, so one prepared-layer class and one stroke program family draw them all.

@@ -1,4 +1,5 @@
-"""What to draw, as plain data: geometry + appearance, joined only in ``gpu.Renderer``.
+"""What to draw, as plain data: geometry + appearance, joined only in
+``render.gl.renderer.Renderer``.
 
 A ``Scene`` is a background and an ordered tuple of layers, drawn first to last, plus the world
 rectangle that views fit by default. Layers:

@@ -89,7 +89,7 @@ def instanced_primitives(scene, view: View) -> float:
 def lod_wanted(scene, view: View, max_side: int, past: float = LOD_PRIMITIVES) -> bool:
     """Whether ``scene`` (a ``StampedScene``) is cheaper drawn from its period texture (whose
     side may be at most ``max_side``, the GPU's, texels): more than ``past`` instanced
-    primitives (the viewer's threshold is lower, ``live_wallpaper.LIVE_LOD_PRIMITIVES``)."""
+    primitives (the viewer's threshold is lower, ``render.wallpaper.live.LIVE_LOD_PRIMITIVES``)."""
     if instanced_primitives(scene, view) <= past:
         return False
     tv = texture_view(scene.lattice, scene.anchor_point, LOD_SAMPLES * view.scale)
