@@ -133,6 +133,26 @@ def test_live_frames_resolve_nothing(ctx, free, style, counts) -> None:
         target.release()
 
 
+def test_video_frames_resolve_the_look_once(ctx, free, counts) -> None:
+    """A loop's frames (plane and globe) draw with one record, resolved before the first."""
+    from freeform.engine.animation import Animation
+    from freeform.export.video.globe import GlobeFrames
+    from freeform.export.video.loop import Frames, loop_animation
+
+    anim = loop_animation(Animation().validated(), 2.0)
+    with Frames(free, Look(style="filled"), anim, 1, 2.0, SIZE, ctx=ctx) as fr:
+        fr.fix_view(np.array([0.0, 1.0]))
+        for t in (0.0, 0.5, 1.0):
+            fr.frame(t)
+    assert fr.restructures == 0 and counts == {"style": 1, "palette": 1}
+    counts.clear()
+    view = GlobeView.looking_at(SIZE, 30, 20)
+    with GlobeFrames(free, Look(style="deviation"), anim, 1, 2.0, view, ctx=ctx) as gf:
+        for t in (0.0, 0.5, 1.0):
+            gf.frame(t)
+    assert counts == {"style": 1, "palette": 1}
+
+
 # ------------------------------------------------------- writers draw the record's values
 
 
