@@ -340,6 +340,21 @@ class PreparedPattern:
         self.drop_frame_tables()
 
     @property
+    def stroke(self) -> StrokeStyle | None:
+        """The stroke drawn (None: faces only)."""
+        return None if self.strokes is None else self.strokes.stroke
+
+    @property
+    def count(self) -> int:
+        """Run instances drawn (0 without a stroke)."""
+        return 0 if self.strokes is None else self.strokes.count
+
+    @property
+    def triangles(self) -> FaceTriangles | None:
+        """The faces' triangulation, following the points (None: no visible face)."""
+        return None if self.faces is None else self.faces.triangles
+
+    @property
     def copies(self) -> np.ndarray | None:
         """(K,) complex the lattice translations drawn (None: a layer drawn once)."""
         return self.instancing.copies

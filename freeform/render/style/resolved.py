@@ -74,6 +74,15 @@ class ResolvedStyle:
     in_background: np.ndarray | None = None
     width_scale: np.ndarray | None = None
 
+    def __post_init__(self) -> None:
+        # the record's own arrays are shared by every layer drawn from it: read-only
+        for name in ("face_colors", "in_background"):
+            v = getattr(self, name)
+            if v is not None:
+                v = np.asarray(v)
+                v.flags.writeable = False
+                object.__setattr__(self, name, v)
+
     @property
     def fills_faces(self) -> bool:
         """Whether faces are drawn under the strands (filled and interlaced, ``fill_faces``)."""
