@@ -10,7 +10,7 @@ distance, zoom) is a handful of uniforms plus, per pass, the instances of the ru
 Runs are the plane's: strands are geodesic through edge midpoints and star crossings, so a
 run (the stretch between two turns) is one great-circle arc, drawn as its chord (on a coarse
 globe, where chords would sag by more than a pixel or two at the view's scale, long runs and
-large faces are divided first: ``globe_dense``, ``globe_fill``). Its sag,
+large faces are divided first: ``dense``, ``fill``). Its sag,
 1 − cos(α/2) for an arc of α radians, was measured on ``sphere --points 300``: at most 0.98 px
 (99 % under 0.59 px) on a globe of radius 331 px (1280×720); 0.30 px for 1,000 rosettes. A
 zoom multiplies it; the segments themselves sag 0.02 px. (Every vertex a run end would cost
@@ -21,12 +21,12 @@ orientation seen from outside) and drawn as flat chords too.
 Drawing order (``draw``): the background; the back hemisphere (skipped when the look hides it,
 and behind opaque faces, which cover the front hemisphere whole: filled, interlaced) as lines
 only, in the line colour, a faint hint of the far side, drawn at half resolution into its own
-texture with the strokes' ink (``globe_back``: GL lines where they are thin, as in every live
+texture with the strokes' ink (``back``: GL lines where they are thin, as in every live
 view, the strokes where they are wide); the translucent body disk, which dims what lies behind
 it and brings the back texture in under it (globe_body.frag), or, behind opaque faces, only its
 ring at the rim; the front hemisphere in the look's style, lit a little less toward the horizon
 (``SHADE``). Each pass is sent only the runs and face triangles with pixels on its side
-(``globe_cull``: the CPU picks them per view, a few hundred kilobytes of instances a frame),
+(``cull``: the CPU picks them per view, a few hundred kilobytes of instances a frame),
 keeps the pixels of its own side per fragment, and of the silhouette's disk (globe_side.glsl).
 No multisampling (``globe_samples``). Lines are drawn straight onto the target (a translucent
 line colour is not united first, as it is in the plane: crossings of a translucent globe darken;
@@ -57,11 +57,10 @@ from freeform.render.globe.view import GlobeView
 from freeform.render.plane.instances import run_flags, run_gather
 from freeform.render.plane.pattern import stroke_uniforms
 from freeform.render.plane.runs import StrandNet, build_runs
-from freeform.render.scene.compose import background_color, look_stroke
 from freeform.render.scene.faces import FaceFill
-from freeform.render.scene.records import premultiplied, rgba
+from freeform.render.scene.records import premultiplied
 from freeform.render.style.look import Look
-from freeform.render.style.palettes import face_colors
+from freeform.render.style.resolved import ResolvedStyle, look_of, resolve_globe_style
 
 #: how much darker the front hemisphere is at the horizon than at its centre (globe_side.glsl)
 SHADE = 0.22
@@ -112,8 +111,11 @@ def globe_straight(structure) -> np.ndarray | None:
 
 class GlobeDrawing:
     """One design on the sphere (its ``Strands`` and a ``(P, 3)`` point table per frame) drawn
-    with one look on one context. ``straight (P,) bool``: the strand vertices passed straight
-    through (``globe_straight``; None: every vertex a run end).
+    with one look on one context. ``look``: a ``Look``, resolved once at the first frame (ℓ,
+    ``ell``, measured from it unless given: ``globe_ell``), or its ``ResolvedStyle``
+    (``render.style.resolved.resolve_globe_style``, whose ℓ it then takes); ``style``: the
+    record drawn. ``straight (P,) bool``: the strand vertices passed straight through
+    (``globe_straight``; None: every vertex a run end).
 
     >>> # drawing = GlobeDrawing(ctx, structure.strands, Look(style="interlaced"))
     >>> # drawing.update(points3); drawing.draw(GlobeView.looking_at((1280, 720), 30, 20), target)
@@ -123,14 +125,16 @@ class GlobeDrawing:
         self,
         ctx: moderngl.Context,
         strands,
-        look: Look,
+        look: Look | ResolvedStyle,
         ell: float | None = None,
         straight: np.ndarray | None = None,
     ):
         self.ctx = ctx
         self.strands = strands
-        self.look = look = look.validated()
-        self.ell = ell  # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
+        self.style = style = look if isinstance(look, ResolvedStyle) else None
+        self.look = look = look_of(look)
+        # ℓ: from the first frame unless given (fixed after, so τ/θ do not jitter)
+        self.ell = style.ell if style is not None else ell
         self._objs: list = []
         self._ready = False
         self._frame = 0
@@ -145,13 +149,20 @@ class GlobeDrawing:
 
     # -- static tables --------------------------------------------------------------------------
 
+    def style_for(self, points3: np.ndarray) -> ResolvedStyle:
+        """The resolved look drawn, resolved at the first frame ``points3 (P, 3)`` (its ℓ)."""
+        if self.style is None:
+            if self.ell is None:
+                self.ell = globe_ell(self.strands, points3)
+            self.style = resolve_globe_style(self.look, self.strands, self.ell)
+        return self.style
+
     def _prepare(self, points3: np.ndarray, colors: np.ndarray | None) -> None:
         from freeform.render.gl.offscreen import renderer_for
 
-        lib, ctx, look = renderer_for(self.ctx), self.ctx, self.look
-        if self.ell is None:
-            self.ell = globe_ell(self.strands, points3)
-        self.stroke = look_stroke(look, self.ell)
+        lib, ctx = renderer_for(self.ctx), self.ctx
+        style = self.style_for(points3)
+        self.stroke = style.stroke
         self.prog = lib.program(
             "pattern.vert", "pattern.frag", {"BANDS": int(self.bands), "COVERAGE": 0, "GLOBE": 1}
         )
@@ -162,20 +173,20 @@ class GlobeDrawing:
         self.longest = float(arc(points3[self.runs.a], points3[self.runs.b]).max()) if n else 0.0
         fmt, attrs = (_BAND_FMT, _BAND_ATTRS) if self.bands else (_LINE_FMT, _LINE_ATTRS)
         # each pass has its own instance buffers, filled per view with the runs that show in
-        # it (globe_cull.py)
+        # it (cull.py)
         self.front_buf = self._own(ctx.buffer(reserve=max(12 * self.gather.size, 12)))
         self.front_flags = self._own(ctx.buffer(reserve=max(4 * n, 4)))
         buffers = [(self.front_buf, fmt, *attrs), (self.front_flags, "1i/i", "a_flags")]
         self.run_vao = self._own(ctx.vertex_array(self.prog, buffers))
         # the back hemisphere, seen through the body, as lines only (no faces, no bands): a
         # faint hint of the far side at a third of the cost of drawing it all again
-        self.back_stroke = look_stroke(replace(look, style="lines"), self.ell)
+        self.back_stroke = style.lines()
         if self.bands:
             self.back_stroke = replace(self.back_stroke, color=self.stroke.outline_color)
         self.back = GlobeBack(ctx, lib, self.back_stroke, n, self._view_uniforms)
         self.faces = self.fill = None
         if self.want_faces:
-            self._prepare_faces(lib, points3, colors)
+            self._prepare_faces(lib, points3, style.face_colors if colors is None else colors)
         # opaque faces of the whole arrangement cover the front hemisphere, whose horizon is the
         # silhouette: nothing of the back would show, so it is not drawn
         self.covered = (
@@ -187,13 +198,11 @@ class GlobeDrawing:
         self.body_vao = self._own(ctx.vertex_array(self.body_prog, []))
         self._ready = True
 
-    def _prepare_faces(self, lib, points3: np.ndarray, colors: np.ndarray | None) -> None:
-        look, st = self.look, self.strands
-        by = look.color_by if look.color_by in ("kind", "parity") else "kind"
-        # faces in the background's colour are drawn too (the plane leaves them out): on a globe
-        # they hide the far side as the rest of the surface does
-        if colors is None:
-            colors = face_colors(look.palette, st.face_kind, st.face_parity, by)
+    def _prepare_faces(self, lib, points3: np.ndarray, colors: np.ndarray) -> None:
+        """The faces in ``colors (G, 4)``: the style's, where faces in the background's colour
+        are drawn too (the plane leaves them out): on a globe they hide the far side as the rest
+        of the surface does; or a frame's (the deviation style's)."""
+        st = self.strands
         f = FaceFill(st.face_ptr, st.face_ids, colors)
         keep = f.visible_mask()  # which faces a frame's colours go to
         f = f.visible()
@@ -211,7 +220,7 @@ class GlobeDrawing:
 
     def _tables(self, view: GlobeView):
         """``(Virtual or None, gather, flags)`` of the runs as ``view``'s scale divides them
-        (``globe_dense.stroke_level``; made once per level)."""
+        (``dense.stroke_level``; made once per level)."""
         lv = stroke_level(self.longest, float(view.radius_px))
         if lv not in self._dense:
             _, virtual, runs = dense_strands(self.net, self.runs, self.points3, lv)
@@ -287,7 +296,7 @@ class GlobeDrawing:
     def body_colors(self) -> tuple[tuple, tuple]:
         """Premultiplied body colours at the centre and at the rim: the background's colour,
         a little deeper toward the rim; translucent unless the back hemisphere is hidden."""
-        r, g, b, _ = rgba(background_color(self.look))
+        r, g, b, _ = self.style.background_rgba
         alpha = 1.0 if self.look.globe_back == "hide" else BODY_ALPHA
         a_rim = min(1.0, alpha + 0.15)
         rim = tuple(0.82 * v * a_rim for v in (r, g, b)) + (a_rim,)
@@ -329,7 +338,7 @@ class GlobeDrawing:
             self.back.draw(view, self.rows, self.flags, back_runs)
         target.fbo.use()
         ctx.viewport = (0, 0, w, h)
-        target.fbo.clear(*premultiplied(background_color(self.look)), viewport=(0, 0, w, h))
+        target.fbo.clear(*premultiplied(self.style.background), viewport=(0, 0, w, h))
         self._body(view, back)
         self._front(view, front)
         ctx.disable(moderngl.BLEND)
@@ -355,7 +364,7 @@ class GlobeDrawing:
 def render_globe(
     strands,
     points3: np.ndarray,
-    look: Look,
+    look: Look | ResolvedStyle,
     view: GlobeView,
     ctx=None,
     samples: int | None = None,

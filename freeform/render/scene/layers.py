@@ -1,7 +1,7 @@
 """Explicit-geometry layers as pattern layers: the one form the GPU draws.
 
 A scene may hold, besides ``PatternLayer`` (what ``render.scene.compose`` makes of a design), layers
-of explicit geometry for notebooks, figures and tests: ``scene.LineLayer`` (segments and
+of explicit geometry for notebooks, figures and tests: ``records.LineLayer`` (segments and
 polylines), ``interlace.BandLayer`` (interlaced bands cut at given crossings) and
 ``interlace.FillLayer`` (faces). :func:`as_pattern` turns each into a ``PatternLayer`` over a
 point table of its own, so one prepared-layer class and one stroke program family draw them all.
@@ -23,11 +23,12 @@ from dataclasses import replace
 import numpy as np
 
 from freeform.render.plane.interlace import BandLayer, FillLayer
-from freeform.render.plane.pattern import PatternLayer, StrokeStyle
+from freeform.render.plane.layer import PatternLayer
 from freeform.render.plane.runs import StrandNet, build_runs
 from freeform.render.plane.strokes import StrokeGeometry
 from freeform.render.scene.faces import FaceFill
 from freeform.render.scene.records import LineLayer
+from freeform.render.style.stroke import StrokeStyle
 
 _NONE = np.zeros((0, 2), np.int64)
 

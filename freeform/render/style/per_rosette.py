@@ -1,6 +1,7 @@
 """Appearance per rosette: ``--band-width local`` (a width factor per point from each rosette's
-size) and ``--color-by order|size`` (a rosette's faces by its order or size). Both are computed
-once per structure (cached on ``structure.derived``) or per look, from the engine's records."""
+size) and ``--color-by order|size`` (a rosette's faces by its order or size). The first is
+computed once per structure (cached on ``structure.derived``), the second once per resolved
+style (``render.style.resolved``), from the engine's records."""
 
 from __future__ import annotations
 
@@ -10,8 +11,7 @@ from freeform.engine.design.planar import Structure
 from freeform.engine.params import Params
 from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.render.scene.records import rgba
-from freeform.render.style.look import Look
-from freeform.render.style.palettes import palette
+from freeform.render.style.palettes import Palette
 
 #: the local band width's range, as a multiple of the global one
 LOCAL_WIDTH_RANGE = (0.3, 1.0)
@@ -38,44 +38,18 @@ def local_width_scale(structure: Structure) -> np.ndarray:
     """
 
     def make() -> np.ndarray:
-        from scipy.spatial import cKDTree
-
-        mo = structure.motifs
-        geo = evaluate_motifs(mo, Params().tau, Params().theta, structure.cache)
+        geo = evaluate_motifs(structure.motifs, Params().tau, Params().theta, structure.cache)
         z = geo.points
-        S = len(mo.star_poly)
-        st = structure.strands
-        a, b = st.ids[:-1], st.ids[1:]
-        inner = np.ones(len(a), bool)
-        inner[st.ptr[1:-1] - 1] = False
-        star = inner & (a < 3 * S) & (b < 3 * S)
-        pa, pb = mo.star_poly[a[star] % S], mo.star_poly[b[star] % S]
-        same = pa == pb
-        length = np.abs(z[b[star]] - z[a[star]])[same]
-        poly = pa[same]
-        patch = structure.patch
-        verts = np.flatnonzero(structure.kept & (patch.cyclic_of_vertex >= 0))
+        verts, ell_i = rosette_ells(structure, z)
         if not len(verts):
             return np.ones(len(z))
-        pv = patch.cyclic_of_vertex[verts]
-        ell_i = np.array(
-            [np.median(length[poly == g]) if np.any(poly == g) else np.nan for g in pv]
-        )
-        ok = np.isfinite(ell_i) & (ell_i > 0)
-        if not ok.any():
-            return np.ones(len(z))
-        verts, ell_i = verts[ok], ell_i[ok]
-        c = structure.packing.centers[verts]
-        r = structure.packing.radii[verts]
-        k = min(6, len(verts))
-        d, j = cKDTree(c).query(np.c_[z.real, z.imag], k=k)
-        d, j = d.reshape(len(z), k), j.reshape(len(z), k)
-        g = np.exp(-((d / r[j]) ** 4)) + 1e-12
-        blend = (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
+        blend = _blended(structure, verts, ell_i, z)
+        st = structure.strands
         if structure.packing.geometry == "disk":
             # the Poincaré disk: rosettes shrink a hundredfold toward the rim, and ℓ (the
             # median segment, the global width's unit) is the rim's; each rosette takes its
             # own ℓ_i, the look's width in the model's local scale (wider at the centre)
+            a, b, inner = _strand_edges(st)
             d = np.abs(z[b[inner]] - z[a[inner]])
             ell = float(np.median(d[d > 0])) if np.any(d > 0) else 1.0
             return np.clip(blend / ell, LOCAL_WIDTH_RANGE[0], DISK_LOCAL_MAX)
@@ -86,11 +60,55 @@ def local_width_scale(structure: Structure) -> np.ndarray:
     return structure.derived.get(("compose", "local_width_scale"), make)
 
 
-def rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.ndarray:
-    """Star and petal faces recoloured per rosette (``--color-by order|size``): the palette's
-    star and petal colours turned round the hue circle by up to ``ROSETTE_HUE_SPAN`` turns,
-    in proportion to the rosette's rank by order (number of star points) or by circle radius;
-    other faces keep their kind colour."""
+def _strand_edges(strands):
+    """``(a, b, inner)``: consecutive strand vertex ids and whether the step between them is a
+    segment (not the step from one strand to the next)."""
+    a, b = strands.ids[:-1], strands.ids[1:]
+    inner = np.ones(len(a), bool)
+    inner[strands.ptr[1:-1] - 1] = False
+    return a, b, inner
+
+
+def rosette_ells(structure: Structure, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(verts (R,), ell (R,))``: the drawn rosettes (kept circles with a cyclic polygon) whose
+    own segment length ℓ_i is known, and ℓ_i, the median length at points ``z (T,) complex``
+    of the strand segments between their own star points (ids of the star blocks whose star
+    edge lies in their polygon)."""
+    mo = structure.motifs
+    S = len(mo.star_poly)
+    a, b, inner = _strand_edges(structure.strands)
+    star = inner & (a < 3 * S) & (b < 3 * S)
+    pa, pb = mo.star_poly[a[star] % S], mo.star_poly[b[star] % S]
+    same = pa == pb
+    length = np.abs(z[b[star]] - z[a[star]])[same]
+    poly = pa[same]
+    patch = structure.patch
+    verts = np.flatnonzero(structure.kept & (patch.cyclic_of_vertex >= 0))
+    pv = patch.cyclic_of_vertex[verts]
+    ell_i = np.array([np.median(length[poly == g]) if np.any(poly == g) else np.nan for g in pv])
+    ok = np.isfinite(ell_i) & (ell_i > 0)
+    return verts[ok], ell_i[ok]
+
+
+def _blended(structure: Structure, verts: np.ndarray, ell_i: np.ndarray, z: np.ndarray):
+    """(T,) the ℓ_i of the nearest rosettes (at most six) blended at every point of ``z``,
+    weighted by exp(−(d / r_i)⁴)."""
+    from scipy.spatial import cKDTree
+
+    c = structure.packing.centers[verts]
+    r = structure.packing.radii[verts]
+    k = min(6, len(verts))
+    d, j = cKDTree(c).query(np.c_[z.real, z.imag], k=k)
+    d, j = d.reshape(len(z), k), j.reshape(len(z), k)
+    g = np.exp(-((d / r[j]) ** 4)) + 1e-12
+    return (g * ell_i[j]).sum(axis=1) / g.sum(axis=1)
+
+
+def rosette_colors(structure: Structure, pal: Palette, by: str, colors: np.ndarray) -> np.ndarray:
+    """Star and petal faces of ``colors (G, 4)`` recoloured per rosette (``--color-by``, ``by``
+    'order' or 'size'): the palette's star and petal colours turned round the hue circle by up
+    to ``ROSETTE_HUE_SPAN`` turns, in proportion to the rosette's rank by order (number of star
+    points) or by circle radius; other faces keep their colour."""
     import colorsys
 
     from freeform.engine.pattern.finish.rosettes import face_rosette
@@ -100,14 +118,13 @@ def rosette_colors(structure: Structure, look: Look, colors: np.ndarray) -> np.n
     has = rose >= 0
     if not has.any():
         return colors
-    if look.color_by == "order":
+    if by == "order":
         key = structure.patch.sizes[structure.patch.cyclic_of_vertex[rose[has]]] // 2
     else:
         key = structure.packing.radii[rose[has]]
     levels = np.unique(key)
     t = np.searchsorted(levels, key) / max(len(levels) - 1, 1)
     out = colors.copy()
-    pal = palette(look.palette)
     kinds = structure.strands.face_kind[has]
     rows = np.flatnonzero(has)
     for g, tt, kind in zip(rows, t, kinds, strict=True):
