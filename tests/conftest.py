@@ -7,8 +7,9 @@ usable OpenGL driver the GL tests are skipped with the reason, unless the enviro
 ``FREEFORM_REQUIRE_GL=1`` is set (CI sets it): then they fail.
 
 The tests mirror the package (``tests/engine/packing`` tests ``freeform/engine/packing``). Helper
-modules that are not tests (``helpers``, ``reference``, ``render_imagecheck``, ``viewer_support``
-...) live beside the tests that share them; their folders are put on ``sys.path`` here.
+modules that are not tests (``helpers``, ``reference``, ``render_imagecheck``, ``viewer_support``,
+``case_process`` ...) live beside the tests that share them; their folders are put on
+``sys.path`` here.
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ import pytest
 from hypothesis import settings
 
 TESTS = Path(__file__).parent
-for folder in (TESTS, TESTS / "engine", TESTS / "render", TESTS / "shapes", TESTS / "viewer"):
+HELPERS = ("engine", "render", "shapes", "viewer", "cli")
+for folder in (TESTS, *(TESTS / name for name in HELPERS)):
     sys.path.insert(0, str(folder))
 
 from freeform.render.errors import RenderError  # noqa: E402

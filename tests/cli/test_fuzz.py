@@ -5,10 +5,12 @@ allocation the limits should have refused.
 Cases are mutated design and complex files of every generator (a value swapped for one that
 JSON allows but the engine cannot take, a key dropped, the text cut or nested, the drawing moved
 or scaled) and random command lines (random values for every flag, bad output paths). Each runs
-in-process through ``freeform.cli.main.main`` with stdout and stderr captured. A case fails on:
-status 1 (an internal error: a bug) or any status but 0 and 2; a status-2 case whose stderr is
-not exactly one ``freeform: error:`` line, or that wrote any file; a status-0 case without its
-output; a case over the time or memory bound below.
+through ``freeform.cli.main.main`` with stdout and stderr captured, in a process of its own
+forked from a server that has imported the CLI (``case_process.py``), so that the time and the
+peak memory measured are the case's own. A case fails on: status 1 (an internal error: a bug) or
+any status but 0 and 2; a status-2 case whose stderr is not exactly one ``freeform: error:``
+line, or that wrote any file; a status-0 case without its output; a case over the time or
+memory bound below (a case past twice its time is killed).
 
 Profiles: the default is fast and deterministic (CI: about a minute of a 2-core machine);
 ``FREEFORM_FUZZ=long`` runs thousands of random cases per family (``FREEFORM_FUZZ_EXAMPLES``
@@ -17,17 +19,14 @@ sets how many).
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
-import math
 import os
-import resource
 import tempfile
 import time
 from pathlib import Path
 
 import pytest
+from case_process import CaseServer
 from hypothesis import HealthCheck, Phase, event, given, settings
 from hypothesis import strategies as st
 
@@ -38,8 +37,9 @@ LONG = os.environ.get("FREEFORM_FUZZ") == "long"
 EXAMPLES = int(os.environ.get("FREEFORM_FUZZ_EXAMPLES", 3000 if LONG else 40))
 #: bounds per case: the slowest valid case of the fast profile takes about 3 s alone
 SECONDS = 60.0 if LONG else 30.0
-#: peak resident memory of the whole test process (the designs here are small; a size the
-#: limits should have refused asks for tens of GiB)
+#: peak resident memory of a case's own process: the server's imports it inherits (about
+#: 100 MiB) and what the case allocates (the designs here are small; a size the limits should
+#: have refused asks for tens of GiB)
 PEAK_BYTES = 3 * 2**30
 
 FUZZ = settings(
@@ -68,23 +68,47 @@ GENERATED = {
 # ----------------------------------------------------------------------------- running a case
 
 
-def run_case(argv: list[str], folder: Path, output: Path | None) -> tuple[int, str]:
-    """Run one command in-process and check the contract; returns (status, stderr)."""
+_SERVER: list[CaseServer] = []
+
+
+def _server() -> CaseServer:
+    """The process's case server, started on first use (stopped by :func:`cases`)."""
+    if not _SERVER:
+        _SERVER.append(CaseServer())
+    return _SERVER[0]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def cases():
+    """Stop the case server after the module's tests."""
+    yield
+    while _SERVER:
+        _SERVER.pop().close()
+
+
+def run_case(
+    argv: list[str],
+    folder: Path,
+    output: Path | None,
+    fault: str | None = None,
+    peak_bytes: int = PEAK_BYTES,
+    seconds: float = SECONDS,
+) -> tuple[int, str]:
+    """Run one command in a process of its own and check the contract; returns (status,
+    stderr). ``fault``: a defect injected into the case (``case_process.FAULTS``);
+    ``peak_bytes`` and ``seconds``: the bounds (other than the module's for the harness's
+    controls)."""
     before = _listing(folder)
-    out, err = io.StringIO(), io.StringIO()
-    t0 = time.perf_counter()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main(argv)
-    seconds = time.perf_counter() - t0
-    peak = _peak_rss()
-    text = err.getvalue()
+    r = _server().run(argv, folder, timeout=2 * seconds, fault=fault)
+    rc, text, peak = r["rc"], r["stderr"], r["peak_bytes"]
     if rc == 130:  # Ctrl-C reached main: stop the run, it is not a case
         raise KeyboardInterrupt
     case = f"freeform {' '.join(_short(a) for a in argv)}"
+    assert not r["timed_out"], f"{case}: still running after {2 * seconds:g} s, killed"
     assert "Traceback" not in text, f"{case}: a traceback\n{text}"
     assert rc in (0, 2), f"{case}: exit status {rc}: {text}"
-    assert seconds < SECONDS, f"{case}: {seconds:.1f} s"
-    assert peak < PEAK_BYTES, f"{case}: the process reached {peak / 2**20:.0f} MiB"
+    assert r["seconds"] < seconds, f"{case}: {r['seconds']:.1f} s"
+    assert peak < peak_bytes, f"{case}: its process reached {peak / 2**20:.0f} MiB"
     if rc == 2:
         lines = text.splitlines()
         assert len(lines) == 1 and lines[0].startswith("freeform: error: "), f"{case}: {text!r}"
@@ -95,12 +119,6 @@ def run_case(argv: list[str], folder: Path, output: Path | None) -> tuple[int, s
         left = [p for p in _listing(folder) - before if p.endswith(".part")]
         assert not left, f"{case}: left {left}"
     return rc, text
-
-
-def _peak_rss() -> int:
-    """The process's peak resident memory so far, bytes (Linux reports KiB): a case that
-    allocates past the bound raises it past the bound, whatever ran before."""
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
 def _listing(folder: Path) -> set[str]:
@@ -541,33 +559,27 @@ def test_sizes_over_the_limits_fail_at_once(argv):
         assert time.perf_counter() - t0 < 5.0
 
 
-def test_the_fuzzer_catches_what_it_should(tmp_path, monkeypatch):
+def test_the_fuzzer_catches_what_it_should(tmp_path):
     """Control: the harness fails on a traceback-free internal error (status 1), on a second
-    line and on a file left behind."""
-    import freeform.cli.main as cli
-
-    def boom(a):
-        raise RuntimeError("boom")
-
-    monkeypatch.setattr(cli, "cmd_export", boom)
+    line, on a file left behind, on a case over the memory bound and on a hang; and a case's
+    memory is its own (a large case before a small one leaves the small one's peak small)."""
+    argv = ["export", "--points", "40", "-o", str(tmp_path / "x.json")]
     with pytest.raises(AssertionError, match="exit status 1"):
-        run_case(["export", "--points", "40", "-o", str(tmp_path / "x.json")], tmp_path, None)
-
-    def two_lines(a):
-        import sys
-
-        print("freeform: note: one", file=sys.stderr)
-        raise cli.ParameterError("two")
-
-    monkeypatch.setattr(cli, "cmd_export", two_lines)
+        run_case(argv, tmp_path, None, fault="boom")
     with pytest.raises(AssertionError, match="note: one"):
-        run_case(["export", "-o", str(tmp_path / "x.json")], tmp_path, None)
-
-    def leaves(a):
-        (tmp_path / "half.json").write_text("{")
-        raise cli.ParameterError("left a file")
-
-    monkeypatch.setattr(cli, "cmd_export", leaves)
+        run_case(argv, tmp_path, None, fault="two-lines")
     with pytest.raises(AssertionError, match="files written on failure"):
-        run_case(["export", "-o", str(tmp_path / "x.json")], tmp_path, None)
-    assert math.isfinite(SECONDS)
+        run_case(argv, tmp_path, None, fault="leaves-a-file")
+    (tmp_path / "half.json").unlink()
+    small = _server().run(argv, tmp_path, timeout=SECONDS)
+    big = _server().run(argv, tmp_path, timeout=SECONDS, fault="allocates")  # 400 MiB more
+    after = _server().run(argv, tmp_path, timeout=SECONDS)
+    assert small["rc"] == big["rc"] == after["rc"] == 0
+    assert big["peak_bytes"] - small["peak_bytes"] > 350 * 2**20, (small, big)
+    assert abs(after["peak_bytes"] - small["peak_bytes"]) < 50 * 2**20, (small, after)
+    bound = (small["peak_bytes"] + big["peak_bytes"]) // 2
+    run_case(argv, tmp_path, tmp_path / "x.json", peak_bytes=bound)
+    with pytest.raises(AssertionError, match="its process reached"):
+        run_case(argv, tmp_path, tmp_path / "x.json", fault="allocates", peak_bytes=bound)
+    with pytest.raises(AssertionError, match="still running after 1 s, killed"):
+        run_case(argv, tmp_path, None, fault="hangs", seconds=0.5)
