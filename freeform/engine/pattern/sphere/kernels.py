@@ -5,9 +5,8 @@ Why compiled: :func:`~.sphere_motifs._fillers` is a few dozen small vector opera
 filler edge (midpoint, tangent, the two rays turned by θ or continued from a star, three
 projections into the chart), each a numpy pass with its temporaries over ~10⁴ rows: at
 ``sphere --points 300`` about 5 of the 10 ms of a τ/θ frame. Here each edge is one loop
-iteration in registers. The arithmetic is the numpy code's, term by term in the same order
-(tests/engine/sphere_motifs_reference.py keeps that code and the tests compare the two to
-1e-15).
+iteration in registers. The tests compare the apexes with the same geometry worked out on the
+sphere itself, without a chart (tests/engine/sphere_motifs_reference.py).
 
 ``cache=True`` and a warm-up at import, as in :mod:`freeform.engine.pattern.walks`;
 ``error_model="numpy"``: a division by zero gives inf or nan as numpy does (numba would raise), for

@@ -178,8 +178,8 @@ def _fillers(c, mt: Motifs, chart: np.ndarray, inst, sm, x, theta: float):
 
     The rays in the chart: a great circle leaving m along d has, up to a positive factor
     (m·n > 0), the chart derivative d_xy (m·n) − m_xy (d·n) there; it is handed to the apex
-    pass as the line through m and m minus that. Compiled (``sphere_kernels.filler_rays``,
-    the numpy formulation kept in tests/engine/sphere_motifs_reference.py)."""
+    pass as the line through m and m minus that. Compiled (``sphere_kernels.filler_rays``;
+    tests/engine/sphere_motifs_reference.py works the apexes out on the sphere, for the tests)."""
     pb = inst[mt.patch.nxt[mt.fill_edge[c.lo : c.hi]]]
     ts = mt.fill_twin_star[c.lo : c.hi]
     fm, z_m, z_b, lines = filler_rays(
