@@ -43,11 +43,10 @@ def markdown_links(path: Path) -> list[str]:
 
 
 def test_the_docs_link_only_to_files_in_the_repository():
-    """A user has the repository alone: README and docs/ never send them outside it (the design
-    notes the project was built from are not shipped), and every link resolves."""
+    """A user has the repository alone: README and docs/ never link outside it, and every link
+    resolves (tests/test_repository.py checks that no text names an outside document)."""
     pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
     for page in pages:
-        assert "../shared" not in page.read_text(), page.name
         for target in markdown_links(page):
             resolved = (page.parent / target).resolve()
             assert resolved.is_relative_to(ROOT), (page.name, target)
