@@ -1,9 +1,13 @@
 """The exhibition mode in a window: it cycles designs, skips broken files, and its memory stays
-flat (peak memory of a short and a long run, as ``/usr/bin/time`` would measure it)."""
+flat (the trend of the resident memory against the designs shown, from the viewer's memory
+lines)."""
 
 from __future__ import annotations
 
 import json
+import re
+
+import numpy as np
 
 from freeform.engine.complex.generators import delaunay
 from freeform.engine.complex.triangulation import make_complex
@@ -24,25 +28,46 @@ def test_exhibition_cycles_designs_with_a_fade(view, tmp_path):
     assert (tmp_path / "x.png").is_file()
 
 
-def test_exhibition_memory_stays_flat(view):
-    """A run of hundreds of designs: once the first 200 are shown (first uses of programs,
-    glyphs, compiled kernels and the allocator's pools: about 23 MiB over the first ~200
-    designs, then 0.5 MiB over the next 450, measured) the resident memory stays flat; a leak
-    of one design's arrays per design shown would add megabytes a hundred designs."""
-    import re
+#: designs shown before the memory is judged: first uses of programs, glyphs, compiled kernels
+#: and the allocator's pools take about 25 MiB over the first ~200 designs (measured)
+WARM_DESIGNS = 200
+#: the most the resident memory may grow per design shown after those, KiB: the least-squares
+#: slope of rss against designs shown. Measured on these 70-point designs (about 540 shown, 340
+#: after the warm-up): 11 and 14 KiB a design as it is; with the builder keeping each design's
+#: geometry (54 KiB of arrays) 92 KiB a design, keeping each whole build 927 KiB. The bound is
+#: half the smaller leak
+LEAK_KIB_PER_DESIGN = 48
 
+
+def rss_by_designs(stderr: str) -> np.ndarray:
+    """(k, 2) float64: designs shown so far and rss (MiB) of each memory line of a run."""
+    lines = re.findall(r"memory \(\w+\): \d+ frames, (\d+) designs shown, rss ([\d.]+) MiB", stderr)
+    return np.array(lines, dtype=np.float64).reshape(-1, 2)
+
+
+def test_exhibition_memory_stays_flat(view):
+    """A run of hundreds of designs: once the first WARM_DESIGNS are shown, the resident memory
+    grows by less than LEAK_KIB_PER_DESIGN a design, fitted over every memory line after them
+    (a slope, not a ratio of two samples: how busy the machine is moves single samples by a
+    few MiB but not the trend)."""
     args = [*DESIGN, *EXHIBIT, "--interval", "0.3", "--memory-log", "0.5"]
     run = view(*args, "--frames", "2000", timeout=300)
     assert run.returncode == 0, run.stderr
-    shown, samples = 0, []  # (designs shown so far, rss MiB), in the order they were logged
-    for line in run.stderr.splitlines():
-        if m := re.search(r"exhibition: showing #(\d+)", line):
-            shown = int(m.group(1))
-        elif m := re.search(r"rss ([\d.]+) MiB", line):
-            samples.append((shown, float(m.group(1))))
-    assert shown >= 350, shown
-    warm = next(rss for n, rss in samples if n >= 200)
-    assert samples[-1][1] <= 1.02 * warm and run.peak_mb() <= 1.03 * warm, (warm, samples)
+    samples = rss_by_designs(run.stderr)
+    assert samples[-1, 0] >= 350, samples[-1]
+    after = samples[samples[:, 0] >= WARM_DESIGNS]
+    assert len(after) >= 20, samples
+    slope = np.polyfit(after[:, 0], after[:, 1], 1)[0] * 1024
+    assert slope < LEAK_KIB_PER_DESIGN, f"{slope:.0f} KiB a design: {after.tolist()}"
+
+
+def test_the_memory_lines_are_read_as_designs_and_rss():
+    text = (
+        "freeform: memory (running): 40 frames, 12 designs shown, rss 301.5 MiB, peak 302.0 MiB\n"
+        "freeform: exhibition: showing #13 delaunay\n"
+        "freeform: memory (exit): 80 frames, 25 designs shown, rss 310.0 MiB, peak 311.0 MiB\n"
+    )
+    assert rss_by_designs(text).tolist() == [[12.0, 301.5], [25.0, 310.0]]
 
 
 def test_a_broken_design_file_in_the_playlist_is_skipped(view, tmp_path):
