@@ -3,7 +3,8 @@ linear rows, a mask over every array per chunk for the fillers' chunks), kept as
 that tests/engine/pattern/test_strands_equal.py compares the shipped ones with.
 
 Copied from freeform/engine/pattern/motifs/build.py and chunks.py at commit d6e4676; only the
-imports changed.
+imports changed, and the split into runs of whole fillers is a plain loop here (:func:`runs`),
+not the shipped code's.
 """
 
 from __future__ import annotations
@@ -11,9 +12,23 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse import coo_matrix
 
-from freeform.engine.pattern.motifs.chunks import FillChunk, _runs
+from freeform.engine.pattern.motifs.chunks import CHUNK, FillChunk
 from freeform.engine.pattern.patch import Patch
 from freeform.engine.records import frozen
+
+
+def runs(sizes, chunk: int = CHUNK) -> list[tuple[int, int]]:
+    """Consecutive polygons of the given sizes split into runs (lo, hi) of edges: each run as
+    many whole polygons as fit in ``chunk`` edges, and at least one."""
+    out, lo, hi = [], 0, 0
+    for size in np.asarray(sizes).tolist():
+        if hi > lo and hi + size - lo > chunk:
+            out.append((lo, hi))
+            lo = hi
+        hi += size
+    if hi > lo:
+        out.append((lo, hi))
+    return out
 
 
 def linear_rows(patch: Patch, star_edge, fill_edge, x_edge=None, x_vertex=None):
@@ -93,7 +108,7 @@ def fill_chunks(fsz, f_next, f_prev, twin_star, s_next, s_prev, xc) -> tuple:
     xa_h, xa_e = xa_h[xa_e >= 0], xa_e[xa_e >= 0]
     pic = xc.drawn_edges[~xc.drawn_x]
     pic_o, pic_p = pic[:, 5], pic[:, 2]  # a barrel's edges lie in one chunk (whole fillers)
-    for lo, hi in _runs(fsz):
+    for lo, hi in runs(fsz):
         nxt, prv = f_next[lo:hi] - lo, f_prev[lo:hi] - lo
         tw = twin_star[lo:hi]
         star = np.flatnonzero(tw >= 0)

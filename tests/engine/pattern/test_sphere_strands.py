@@ -28,4 +28,5 @@ def test_cycles_list_every_cycle_once_from_its_lowest_element(m):
 def test_long_cycles_and_fixed_points():
     succ = np.concatenate([np.roll(np.arange(1000), -1), [1000, 1001]])
     order, label, ptr = cycles(succ)
-    assert ptr.tolist() == [0, 1000, 1001, 1002] and order[:3].tolist() == [0, 1, 2]
+    assert ptr.tolist() == [0, 1000, 1001, 1002] and order.tolist() == list(range(1002))
+    assert label.tolist() == [0] * 1000 + [1, 2]  # the long cycle, then each fixed point

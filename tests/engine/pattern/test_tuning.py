@@ -15,11 +15,11 @@ from freeform.engine.design.planar import build_design
 from freeform.engine.errors import DesignFileError
 from freeform.engine.io.encode import design_to_dict, parse
 from freeform.engine.params import Params
-from freeform.engine.pattern.motifs import alpha as alpha_rule
 from freeform.engine.pattern.tuning import make_tuning
 from freeform.engine.tolerances import GEOM_TOL
 
 from helpers import point_in_polygon, seg_cross
+from reference import alpha as alpha_rule  # the paper's §4.4 ratio, written out apart
 
 # the motif suite's own straightness check, applied to a tuned design (not collected here)
 straight_through_midpoints = (

@@ -60,18 +60,25 @@ def test_walk_chains_lists_each_strand_from_its_head(seed):
     assert sorted((d // 2).tolist()) == list(range(n))  # every segment once
 
 
+def _depth_parity(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """(n,) int64: the parity of each node's distance from its component's lowest node in the
+    undirected graph with edges u[i]–v[i] (scipy's components and shortest paths)."""
+    g = coo_matrix((np.ones(len(u)), (u, v)), shape=(n, n)).tocsr()
+    _, lab = connected_components(g, directed=False)
+    out = np.empty(n, np.int64)
+    for c in np.unique(lab):
+        nodes = np.flatnonzero(lab == c)
+        d = dijkstra(g, directed=False, indices=nodes.min(), unweighted=True)[nodes]
+        out[nodes] = d.astype(np.int64) % 2
+    return out
+
+
 @pytest.mark.parametrize("seed", range(5))
 def test_edge_parity_is_bfs_depth_parity_from_each_components_lowest_node(seed):
     rng = np.random.default_rng(seed)
     n = 300
     u, v = rng.integers(0, n, 280), rng.integers(0, n, 280)
-    got = walks.edge_parity(n, u, v)
-    g = coo_matrix((np.ones(len(u)), (u, v)), shape=(n, n)).tocsr()
-    _, lab = connected_components(g, directed=False)
-    for c in np.unique(lab):
-        nodes = np.flatnonzero(lab == c)
-        d = dijkstra(g, directed=False, indices=nodes.min(), unweighted=True)[nodes]
-        assert np.array_equal(got[nodes], d.astype(np.int64) % 2)
+    assert np.array_equal(walks.edge_parity(n, u, v), _depth_parity(n, u, v))
 
 
 def test_match_twins_finds_the_reverse_edge_or_none():
@@ -92,8 +99,8 @@ def test_match_twins_reports_a_repeated_edge():
 
 @pytest.mark.parametrize("seed", range(4))
 def test_alternate_equals_the_edge_list_colouring(seed):
-    # random passes on random strands (not a drawing: conflicts happen), against the edge
-    # list and breadth-first colouring that strands.py used before
+    # random passes on random strands (not a drawing: conflicts happen), against the
+    # breadth-first colouring of the constraints as an edge list (scipy's shortest paths)
     rng = np.random.default_rng(seed)
     n_str, npass = 12, 80
     strand = rng.integers(0, n_str, npass)
@@ -106,7 +113,7 @@ def test_alternate_equals_the_edge_list_colouring(seed):
     wrap = closed[ps[starts]] & (ends > starts)
     u = np.concatenate([order[:-1][same], order[ends[wrap]], np.arange(0, npass, 2)])
     v = np.concatenate([order[1:][same], order[starts[wrap]], np.arange(1, npass, 2)])
-    want = walks.edge_parity(npass, u, v)
+    want = _depth_parity(npass, u, v)
     colour, conflicts = walks.alternate(order, strand, closed)
     assert np.array_equal(colour, want)
     assert conflicts == int((want[u] == want[v]).sum())
