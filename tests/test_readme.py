@@ -95,3 +95,15 @@ def test_the_suite_runs_the_doctests():
     opts = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]
     assert "--doctest-modules" in opts["addopts"].split()
     assert opts["testpaths"][0] == "freeform" and "tests" in opts["testpaths"]
+
+
+def test_the_suite_runs_on_every_core():
+    """`pytest` (the README's command) spreads the tests over the machine's cores: pytest-xdist
+    is in the test extra and ``-n auto`` in the suite's options."""
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    opts = project["tool"]["pytest"]["ini_options"]["addopts"].split()
+    assert opts[opts.index("-n") + 1] == "auto"
+    extra = project["project"]["optional-dependencies"]["test"]
+    assert any(re.match(r"pytest-xdist\b", dep) for dep in extra)
