@@ -15,7 +15,7 @@ from helpers import REPO
 
 #: what points outside the repository, by name; written so that this file matches none of them
 OUTSIDE = {
-    "a ticket number": re.compile(r"\bissues?\s+#?\d+", re.IGNORECASE),
+    "a ticket number": re.compile(r"\bissues?[\s#-]*\d+", re.IGNORECASE),
     "a section of the design notes": re.compile(r"\bDESIGN\s*§"),
     "the design notes": re.compile(r"\bDESIGN\.md\b"),
     "the style guide": re.compile(r"\bSTYLE\.md\b"),
@@ -79,6 +79,7 @@ def test_the_scan_catches_each_kind_of_offence(tmp_path):
     bad = [
         "# see " + "issue" + " 12 for why",
         "Fixed in " + "Issue" + " #7.",
+        "the " + "issue" + "-11 sources",
         "as " + "DESIGN" + " §4 says",
         "the contract in " + "DESIGN" + ".md",
         "per " + "STYLE" + ".md",
@@ -98,7 +99,7 @@ def test_the_scan_catches_each_kind_of_offence(tmp_path):
     (tmp_path / "docs" / "picture.png").write_bytes(b"\x89PNG\0" + bad[0].encode())
     found = report(tmp_path)
     whats = [re.search(r"\[(.*?)\]", line).group(1) for line in found]
-    assert sorted(whats) == sorted([*OUTSIDE, "a ticket number"]), found
+    assert sorted(whats) == sorted([*OUTSIDE, "a ticket number", "a ticket number"]), found
     first = len(good) + 1
     assert found[0].startswith(f"docs/notes.md:{first}: [a ticket number] # see ")
     assert all(line.startswith("docs/notes.md:") for line in found)

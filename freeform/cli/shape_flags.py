@@ -90,7 +90,8 @@ def add_shape_flags(g, base: Source) -> None:
 
 
 def shape_options(a: argparse.Namespace, base: Source) -> dict:
-    """The issue-11 source options (absent on namespaces made by older callers)."""
+    """The shaped-design source options: regions, points files, centrepieces, gadgets (absent
+    on namespaces made by older callers)."""
     get = lambda name: getattr(a, name, None)  # noqa: E731
     gadgets = get("gadgets")
     if gadgets:

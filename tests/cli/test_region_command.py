@@ -1,5 +1,5 @@
-"""The issue-11 command line: regions, points files, centrepieces, gadgets, --boundary; bad input
-is one line naming the problem, and nothing is written."""
+"""The shaped-design command line: regions, points files, centrepieces, gadgets, --boundary;
+bad input is one line naming the problem, and nothing is written."""
 
 from __future__ import annotations
 

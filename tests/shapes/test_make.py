@@ -1,4 +1,5 @@
-"""The issue-11 sources end to end: region files, points files, delaunay with centrepieces."""
+"""The shaped-design sources end to end: region files, points files, delaunay with
+centrepieces."""
 
 from __future__ import annotations
 
