@@ -27,6 +27,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import TextIO
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -192,7 +193,7 @@ def _warm_up() -> None:
             os.chdir(here)
 
 
-def serve(requests, replies) -> None:
+def serve(requests: TextIO, replies: TextIO) -> None:
     """The server's loop: one reply line per request line, until EOF."""
     _warm_up()
     replies.write("ready\n")
