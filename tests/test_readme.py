@@ -43,11 +43,10 @@ def markdown_links(path: Path) -> list[str]:
 
 
 def test_the_docs_link_only_to_files_in_the_repository():
-    """A user has the repository alone: README and docs/ never send them outside it (the design
-    notes the project was built from are not shipped), and every link resolves."""
+    """A user has the repository alone: README and docs/ never link outside it, and every link
+    resolves (tests/test_repository.py checks that no text names an outside document)."""
     pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
     for page in pages:
-        assert "../shared" not in page.read_text(), page.name
         for target in markdown_links(page):
             resolved = (page.parent / target).resolve()
             assert resolved.is_relative_to(ROOT), (page.name, target)
@@ -96,3 +95,15 @@ def test_the_suite_runs_the_doctests():
     opts = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]
     assert "--doctest-modules" in opts["addopts"].split()
     assert opts["testpaths"][0] == "freeform" and "tests" in opts["testpaths"]
+
+
+def test_the_suite_runs_on_every_core():
+    """`pytest` (the README's command) spreads the tests over the machine's cores: pytest-xdist
+    is in the test extra and ``-n auto`` in the suite's options."""
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    opts = project["tool"]["pytest"]["ini_options"]["addopts"].split()
+    assert opts[opts.index("-n") + 1] == "auto"
+    extra = project["project"]["optional-dependencies"]["test"]
+    assert any(re.match(r"pytest-xdist\b", dep) for dep in extra)
