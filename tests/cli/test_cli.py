@@ -190,7 +190,7 @@ def test_bench_quick_json(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "circle packing" in out and "a turning globe" in out
     assert re.search(r"^live[ :]", out, re.MULTILINE)  # the viewer's sections, passed in
-    # the tables speak to the user: no tracker labels ("issue 14") in their titles
+    # the tables speak to the user: no tracker labels (the word "issue" and a number) in titles
     assert not re.search(r"\bissues?\b", out, re.IGNORECASE), out
 
 
