@@ -26,8 +26,7 @@ from freeform.engine.errors import FreeformError, ParameterError, show
 from freeform.engine.limits import check, limit
 from freeform.engine.params import Params
 from freeform.render.style.look import Look
-from freeform.sources.generators import GENERATORS, options_of
-from freeform.sources.source import Source
+from freeform.sources.generators import GENERATORS, Source, options_of
 
 if TYPE_CHECKING:
     from freeform.engine.animation import Animation

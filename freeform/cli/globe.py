@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from freeform.cli.args import design_from_args, sphere_design_from_args
 from freeform.engine.errors import ParameterError
-from freeform.sources.source import Source
+from freeform.sources.generators import Source
 
 if TYPE_CHECKING:
     from freeform.engine.design.planar import Design

@@ -2,8 +2,8 @@
 line, shared by the viewer, the exhibition and the benchmarks.
 
 - ``generators``: the table of named generators (:data:`GENERATORS`: name, kind, the options it
-  reads, builder, one-line doc); everything that lists generators reads it;
-- ``source``: :class:`Source`, a generator name with its options, or a file path;
+  reads, builder, one-line doc), which everything that lists generators reads, and
+  :class:`Source`, a generator name with its options, or a file path;
 - ``load``: a source's complex (``load``; the sphere's: ``load_sphere``, ``sphere_source``;
   either: ``load_any``), its sizes checked against the limits first.
 
@@ -11,7 +11,7 @@ It sits above ``freeform.shapes`` (regions, points files, centrepieces) and the 
 below everything that draws.
 """
 
-from freeform.sources.generators import GENERATORS, Generator
+from freeform.sources.generators import GENERATORS, Generator, Source
 from freeform.sources.load import (
     is_sphere,
     load,
@@ -20,7 +20,6 @@ from freeform.sources.load import (
     load_sphere,
     sphere_source,
 )
-from freeform.sources.source import Source
 
 __all__ = [
     "GENERATORS",

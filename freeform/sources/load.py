@@ -12,8 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 from freeform.engine.errors import ParameterError
 from freeform.engine.limits import check
-from freeform.sources.generators import GENERATORS, is_sphere_generator, unknown_generator
-from freeform.sources.source import Source
+from freeform.sources.generators import GENERATORS, Source, is_sphere_generator, unknown_generator
 
 if TYPE_CHECKING:
     from freeform.engine.complex.sphere import SphereComplex

@@ -20,8 +20,7 @@ from typing import Any
 
 from freeform.engine.design.planar import Design
 from freeform.engine.errors import FreeformError
-from freeform.sources.generators import options_of
-from freeform.sources.source import Source
+from freeform.sources.generators import Source, options_of
 from freeform.viewer.builder import BuildRequest
 
 log = logging.getLogger("freeform.viewer")
