@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from freeform.engine.errors import ParameterError, show
+from freeform.engine.geometry import cross
 from freeform.engine.limits import check, limit
 
 
@@ -36,7 +37,7 @@ def parse_window(text: str | None, design, cut: bool = True):
     lat = np.asarray(design.structure.packing.lattice).reshape(-1)
     if lat.dtype.kind != "c":
         lat = lat.reshape(-1, 2) @ np.array([1, 1j])
-    cell = abs((np.conj(lat[0]) * lat[1]).imag)
+    cell = abs(cross(lat[0], lat[1]))
     with np.errstate(all="ignore"):
         periods = (x1 - x0) / cell * (y1 - y0) if cell > 0 else np.inf
     check("window_periods", float(periods), "--window: its area in periods")

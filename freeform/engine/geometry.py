@@ -60,6 +60,29 @@ def unit(z):
     return z / np.abs(z)
 
 
+def unit_and_length(z, zero=1.0 + 0j):
+    """``(z / |z|, |z|)`` for plane vectors; a zero vector's direction is ``zero`` (no nan),
+    for drawing code that must give every piece some direction.
+
+    >>> u, n = unit_and_length(np.array([3 + 4j, 0j]))
+    >>> u, n
+    (array([0.6+0.8j, 1. +0.j ]), array([5., 0.]))
+    """
+    length = np.abs(z)
+    return np.where(length > 0, z / np.where(length > 0, length, 1.0), zero), length
+
+
+def direction(z: complex, zero: complex = 1.0 + 0j) -> complex:
+    """``z / |z|`` for one plane vector (plain Python, for per-point loops); ``zero`` for a zero
+    vector.
+
+    >>> direction(3 + 4j), direction(0j)
+    ((0.6+0.8j), (1+0j))
+    """
+    a = abs(z)
+    return z / a if a > 0 else zero
+
+
 # ----------------------------------------------------------------------------- plane, arrays
 
 
@@ -70,6 +93,20 @@ def cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     array([1., 0.])
     """
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def unit2_and_length(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors of ``v`` (n, 2) and their lengths (n,); a zero vector maps to (1, 0).
+
+    >>> unit2_and_length(np.array([[0.0, 2.0], [0.0, 0.0]]))
+    (array([[0., 1.],
+           [1., 0.]]), array([2., 0.]))
+    """
+    length = np.hypot(v[:, 0], v[:, 1])
+    safe = np.where(length > 0.0, length, 1.0)
+    u = v / safe[:, None]
+    u[length == 0.0] = (1.0, 0.0)
+    return u, length
 
 
 def area2(tri: np.ndarray) -> np.ndarray:

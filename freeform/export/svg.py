@@ -37,6 +37,7 @@ from __future__ import annotations
 import numpy as np
 
 from freeform.engine.design.planar import Design
+from freeform.engine.geometry import cross
 from freeform.export.vector import _reverse, region_path, strand_pieces
 from freeform.render.plane.runs import split_bent
 from freeform.render.scene.compose import (
@@ -494,7 +495,7 @@ def _ccw(ops: list) -> list:
     if not sub:
         return ops
     pts = [op[-1] for op in sub[0] if op[0] != "Z"]
-    area = sum((pts[i - 1].conjugate() * pts[i]).imag for i in range(len(pts)))
+    area = sum(cross(pts[i - 1], pts[i]) for i in range(len(pts)))
     if area >= 0:
         return ops
     out = []

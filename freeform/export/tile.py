@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import cross, dot
+
 #: most rows a rectangular repeat of a sheared tile may take
 MAX_ROWS = 16
 #: how close (pixels) n rows must realign for a rectangular repeat
@@ -79,8 +81,8 @@ def tile_layout(lattice: np.ndarray, width_px: int) -> TileLayout:
     """The tile of ``lattice`` ((2, 2): w1, w2; w1 along +x) about ``width_px`` wide."""
     w1, w2 = complex(*lattice[0]), complex(*lattice[1])
     a = abs(w1)
-    h = abs((np.conj(w1) * w2).imag) / a
-    bx = float((np.conj(w1) * w2).real / a) * np.sign((np.conj(w1) * w2).imag)
+    h = abs(cross(w1, w2)) / a
+    bx = float(dot(w1, w2) / a) * np.sign(cross(w1, w2))
     offset = float(bx % a)
     if min(offset, a - offset) <= 1e-9 * a:
         offset = 0.0

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import cross, direction, dot, unit_and_length
 from freeform.render.plane.runs import CLIP_SLOTS, Runs, StrandNet
 
 CAP, ROUND, MITRE = 0, 1, 2
@@ -35,19 +36,19 @@ def joint_modes(
     joint normals ``unit(d_in + d_out)``; the rule of ``pattern.vert`` (``k (T,)``: the local
     width factor per point, the half-width at a joint is ``half_width · k[joint]``)."""
     a, b = z[runs.a], z[runs.b]
-    d, length = _unit(b - a)
+    d, length = unit_and_length(b - a)
     modes = np.full((runs.count, 2), CAP, dtype=np.int64)
     normals = np.stack([d, d], axis=1)
     for end, nbr in ((0, runs.prev), (1, runs.next)):
         has = nbr >= 0
         if end == 0:
-            u, lu = _unit(a - z[np.maximum(nbr, 0)])
+            u, lu = unit_and_length(a - z[np.maximum(nbr, 0)])
             v, lv = d, length
         else:
             u, lu = d, length
-            v, lv = _unit(z[np.maximum(nbr, 0)] - b)
-        s, sl = _unit(u + v)
-        c = np.clip((u.conjugate() * v).real, -1.0, 1.0)
+            v, lv = unit_and_length(z[np.maximum(nbr, 0)] - b)
+        s, sl = unit_and_length(u + v)
+        c = np.clip(dot(u, v), -1.0, 1.0)
         ratio_ok = (1.0 + c) * miter_limit**2 >= 2.0
         tan_half = np.sqrt(np.maximum(1.0 - c, 0.0) / np.maximum(1.0 + c, 1e-12))
         hw = half_width if k is None else half_width * k[runs.a if end == 0 else runs.b]
@@ -56,11 +57,6 @@ def joint_modes(
         modes[has, end] = np.where(mitre[has], MITRE, ROUND)
         normals[has, end] = np.where(sl[has] > 1e-12, s[has], 1j * u[has])
     return modes, normals
-
-
-def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    length = np.abs(v)
-    return np.where(length > 0, v / np.where(length > 0, length, 1.0), 1.0 + 0j), length
 
 
 @dataclass(frozen=True)
@@ -103,7 +99,7 @@ def strand_pieces(
     ``pattern.frag`` does and kept per piece point (``Piece.k``)."""
     modes, _ = joint_modes(runs, z, half_width, miter_limit, k)
     a, b = z[runs.a], z[runs.b]
-    d, run_len = _unit(b - a)
+    d, run_len = unit_and_length(b - a)
     ka = kb = None
     if k is not None:
         ka, kb = np.asarray(k)[runs.a], np.asarray(k)[runs.b]
@@ -112,7 +108,7 @@ def strand_pieces(
     for k in range(CLIP_SLOTS):
         rows = np.flatnonzero(runs.clips[:, k, 0] >= 0)
         o0, o1 = z[runs.clips[rows, k, 0]], z[runs.clips[rows, k, 1]]
-        e, _ = _unit(o1 - o0)
+        e, _ = unit_and_length(o1 - o0)
         nu = 1j * e
         # centre line a + d t meets the over line where ((a − o0) + d t)·nu = 0
         den = (d[rows] * nu.conjugate()).real
@@ -214,7 +210,7 @@ def side_path(
     """
     pts = piece.points
     k = piece.k or [1.0] * len(pts)  # every width scales by the local factor at its point
-    dirs = [_unit_c(pts[i + 1] - pts[i]) for i in range(len(pts) - 1)]
+    dirs = [direction(pts[i + 1] - pts[i]) for i in range(len(pts) - 1)]
     ops: list = []
     d0, d1 = delta * k[0], delta * k[-1]
     first = pts[0] + d0 * _left(dirs[0]) + inset * k[0] * dirs[0]
@@ -252,11 +248,6 @@ def ring_path(piece: Piece, delta: float) -> list:
     return ops
 
 
-def _unit_c(v: complex) -> complex:
-    a = abs(v)
-    return v / a if a > 0 else 1.0 + 0j
-
-
 def _trim_point(c: complex, u: complex, delta: float, cut: Cut, dist: float, forward: bool):
     """Where the side line c + δ·left(u) + u·t meets the line at ``dist`` from the over line,
     on the side the piece runs to (``forward``: the piece leaves the crossing along +u)."""
@@ -273,10 +264,10 @@ def _trim_point(c: complex, u: complex, delta: float, cut: Cut, dist: float, for
 def _joint_ops(j: complex, u: complex, v: complex, delta: float, mode: int) -> list:
     """Side ops at a joint J between run directions u (in) and v (out)."""
     nu_, nv = _left(u), _left(v)
-    turn = (u.conjugate() * v).imag  # > 0: a left turn (the left side is inside)
+    turn = cross(u, v)  # > 0: a left turn (the left side is inside)
     outer = (delta < 0) if turn > 0 else (delta > 0)
     if mode == MITRE or not outer or abs(turn) < 1e-15:
-        m = _unit_c(nu_ + nv)
+        m = direction(nu_ + nv)
         cos_half = (m * nu_.conjugate()).real
         if abs(cos_half) < 1e-9:
             return [("L", j + delta * nu_)]

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import arc
 from freeform.render.plane.runs import Runs, StrandNet, build_runs
 
 #: the arcs (radians) a run or a face's triangle edges are divided to, coarse to fine in steps of
@@ -67,11 +68,6 @@ def face_level(longest_edge: float, radius_px: float) -> float | None:
     """The division of the face triangles (``FACE_SAG_PX``): a triangle of edge e sags like a
     chord of arc 2 e / √3 (its circumradius is e / √3)."""
     return level(longest_edge, 0.5 * math.sqrt(3.0) * chord_arc(radius_px, FACE_SAG_PX))
-
-
-def arc(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Angles (radians) between unit vectors, row by row (atan2: accurate for small ones)."""
-    return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.einsum("ij,ij->i", a, b))
 
 
 @dataclass(frozen=True, eq=False)

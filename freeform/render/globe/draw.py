@@ -48,10 +48,11 @@ from dataclasses import replace
 import moderngl
 import numpy as np
 
+from freeform.engine.geometry import arc
 from freeform.render.gl.target import Target, set_uniform
 from freeform.render.globe.back import GlobeBack
 from freeform.render.globe.cull import run_sides
-from freeform.render.globe.dense import arc, dense_strands, stroke_level
+from freeform.render.globe.dense import dense_strands, stroke_level
 from freeform.render.globe.fill import GlobeFill, grown
 from freeform.render.globe.view import GlobeView
 from freeform.render.plane.instances import run_flags, run_gather

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import unit2_and_length
+
 #: join value meaning "always mitre" (straight-through joints).
 ALWAYS_MITRE = 1e30
 
@@ -118,15 +120,6 @@ class StrokeGeometry:
         return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
 
 
-def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Unit vectors of ``v (n, 2)`` and their lengths ``(n,)``; zero vectors map to (1, 0)."""
-    length = np.hypot(v[:, 0], v[:, 1])
-    safe = np.where(length > 0.0, length, 1.0)
-    u = v / safe[:, None]
-    u[length == 0.0] = (1.0, 0.0)
-    return u, length
-
-
 def segment_strokes(segments: np.ndarray) -> StrokeGeometry:
     """Lone segments, each with two open (capped) ends.
 
@@ -139,7 +132,7 @@ def segment_strokes(segments: np.ndarray) -> StrokeGeometry:
     if not np.all(np.isfinite(seg)):
         raise ValueError("segments must be finite")
     p0, p1 = seg[:, :2].copy(), seg[:, 2:].copy()
-    d, _ = _unit(p1 - p0)
+    d, _ = unit2_and_length(p1 - p0)
     n = len(seg)
     return StrokeGeometry(
         p0,
@@ -174,7 +167,7 @@ def polyline_strokes(polylines: Polylines, miter_limit: float = 4.0) -> StrokeGe
     i0 = ptr[line] + j
     i1 = ptr[line] + (j + 1) % np.maximum(m, 1)
     p0, p1 = pts[i0], pts[i1]
-    d, length = _unit(p1 - p0)
+    d, length = unit2_and_length(p1 - p0)
     join_end, n_end = _end_joints(d, length, line, j, nseg, segptr, closed, miter_limit)
     # The start joint of a segment is the end joint of its predecessor (same numbers).
     has_prev = (j > 0) | closed[line]
@@ -229,7 +222,7 @@ def _end_joints(d, length, line, j, nseg, segptr, closed, miter_limit: float):
     has_next = ~is_last | closed[line]
     nxt = np.where(is_last, segptr[line], np.arange(total) + 1)
     a, b = d, d[nxt]
-    mid, mid_len = _unit(a + b)
+    mid, mid_len = unit2_and_length(a + b)
     c = np.clip(np.sum(a * b, axis=1), -1.0, 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio_ok = (1.0 + c) * miter_limit**2 >= 2.0  # 1/cos(φ/2) <= limit

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.geometry import cross, dot
 from freeform.render.errors import RenderError
 
 
@@ -104,8 +105,8 @@ class FaceTriangles:
             t = self.tri[lo : lo + FOLD_CHUNK]
             e1 = z[t[:, 1]] - z[t[:, 0]]
             e2 = z[t[:, 2]] - z[t[:, 0]]
-            a2 = (e1.conjugate() * e2).imag
-            bad = a2 < -eps * ((e1 * e1.conjugate()).real + (e2 * e2.conjugate()).real)
+            a2 = cross(e1, e2)
+            bad = a2 < -eps * (dot(e1, e1) + dot(e2, e2))
             out[self.face_of_tri[lo : lo + FOLD_CHUNK][bad]] = True
         return out
 

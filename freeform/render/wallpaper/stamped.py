@@ -33,6 +33,7 @@ import math
 
 import numpy as np
 
+from freeform.engine.geometry import cross2
 from freeform.render.scene.records import Background, Scene
 from freeform.render.scene.view import Tile, View
 
@@ -49,8 +50,8 @@ LOD_SIDE = 2048
 
 def cell_area(lattice) -> float:
     """Area of one period cell of a lattice given as two rows (x, y)."""
-    (ax, ay), (bx, by) = np.asarray(lattice, dtype=np.float64).reshape(2, 2)
-    return abs(ax * by - ay * bx)
+    a, b = np.asarray(lattice, dtype=np.float64).reshape(2, 2)
+    return abs(float(cross2(a, b)))
 
 
 def period_wallpaper(structure):

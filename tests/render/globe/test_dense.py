@@ -9,11 +9,11 @@ import math
 import numpy as np
 import pytest
 
+from freeform.engine.geometry import arc
 from freeform.engine.params import Params
 from freeform.render.globe.dense import (
     FACE_SAG_PX,
     STROKE_SAG_PX,
-    arc,
     dense_faces,
     dense_strands,
     face_divisions,
