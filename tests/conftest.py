@@ -27,9 +27,6 @@ HELPERS = ("engine", "render", "shapes", "viewer", "cli")
 for folder in (TESTS, *(TESTS / name for name in HELPERS)):
     sys.path.insert(0, str(folder))
 
-from freeform.render.errors import RenderError  # noqa: E402
-from freeform.render.gl.context import headless_context  # noqa: E402
-
 settings.register_profile("ci", max_examples=25, deadline=None)
 settings.load_profile("ci")
 
@@ -37,6 +34,11 @@ settings.load_profile("ci")
 @pytest.fixture(scope="session")
 def gl_session() -> moderngl.Context:
     """The process's headless context, or skip/fail as the module docstring says."""
+    # imported here, not at the top: the package is imported only once pytest has put the
+    # repository on the path, so the doctests and the tests see the same modules
+    from freeform.render.errors import RenderError
+    from freeform.render.gl.context import headless_context
+
     try:
         return headless_context()
     except RenderError as exc:
