@@ -42,7 +42,7 @@ from freeform.engine.records import frozen
 
 #: a point closer than this fraction of the median edge length to another is "on top of it"
 MIN_GAP = 0.05
-#: undo steps kept (the issue asks for at least 100)
+#: undo steps kept (at least 100 edits can be undone)
 HISTORY_LIMIT = 200
 
 

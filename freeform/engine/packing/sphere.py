@@ -1,9 +1,10 @@
 """Circle packings on the unit sphere.
 
-Chosen route (the issue allows either): puncture one vertex (the *pole*), pack the rest maximally in
-the unit disk (:mod:`freeform.engine.packing.disk`), lift to the sphere by inverse stereographic
-projection, then balance with a Möbius map so the centres' mean is the origin. The pole's circle is
-the outside of the unit disk, which every boundary horocycle touches.
+Of the two usual routes (Stephenson: a maximal packing on the sphere directly, or through the disk),
+this takes the second: puncture one vertex (the *pole*), pack the rest maximally in the unit disk
+(:mod:`freeform.engine.packing.disk`), lift to the sphere by inverse stereographic projection, then
+balance with a Möbius map so the centres' mean is the origin. The pole's circle is the outside of
+the unit disk, which every boundary horocycle touches.
 
 Caps as Lorentz vectors. A cap {X : n·X ≥ cos ρ} of the unit sphere is the unit spacelike vector
 ℓ = (n, cos ρ) / sin ρ of R^{3,1} (⟨ℓ, ℓ⟩ = |ℓ_xyz|² − ℓ_t² = 1); two caps are externally

@@ -4,7 +4,7 @@ At the README's first command (300 points, 1600 px) the 0.05 ℓ outline is unde
 drawn at its world width it fades to a grey that never reaches the palette's outline colour.
 With ``Look.min_outline_px`` it is drawn at least a pixel wide, so its darkest pixels are the
 outline colour, in every palette and at any size; the control (``min_outline_px=0``) shows the
-grey the issue reports.
+thin grey line that results without it.
 """
 
 from __future__ import annotations

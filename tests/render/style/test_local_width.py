@@ -19,7 +19,8 @@ from freeform.render.style.per_rosette import LOCAL_WIDTH_RANGE, local_width_sca
 
 @pytest.fixture(scope="module")
 def crowded():
-    """Uniform points: order-8 rosettes beside order-16 ones (the issue's clogged case)."""
+    """Uniform points: order-8 rosettes beside order-16 ones (the case where small rosettes clog
+    with bands)."""
     return build_design(delaunay(220, 13, "uniform"))
 
 
