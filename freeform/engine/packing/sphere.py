@@ -1,7 +1,6 @@
 """Circle packings on the unit sphere.
 
-Of the two usual routes (Stephenson: a maximal packing on the sphere directly, or through the disk),
-this takes the second: puncture one vertex (the *pole*), pack the rest maximally in the unit disk
+The route taken: puncture one vertex (the *pole*), pack the rest maximally in the unit disk
 (:mod:`freeform.engine.packing.disk`), lift to the sphere by inverse stereographic projection, then
 balance with a Möbius map so the centres' mean is the origin. The pole's circle is the outside of
 the unit disk, which every boundary horocycle touches.
