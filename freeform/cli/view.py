@@ -2,13 +2,14 @@
 
     freeform view [design options] [appearance options] [--animate] [--fullscreen]
                   [--exhibition [--interval S] [--playlist FOLDER | --seeds A:B]]
-                  [--frames N] [--screenshot FILE]
+                  [--osc [HOST:]PORT] [--frames N] [--screenshot FILE]
 
 ``--frames N`` renders N frames showing the design (after it is built) and exits; with
 ``--screenshot FILE`` the last frame's window contents are written to FILE (also on a normal
 quit). ``--dt S`` makes the animation clock advance S seconds per frame instead of real time, so
-a scripted run is the same on every machine. Exit status: 0, or 2 with a one-line message for a
-bad option, a design that cannot be built, or no display.
+a scripted run is the same on every machine. ``--osc PORT`` listens for OSC remote control on
+that UDP port (docs/remote.md). Exit status: 0, or 2 with a one-line message for a bad option,
+a design that cannot be built, a port that cannot be had, or no display.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from freeform.cli.args import (
     source_from_args,
 )
 from freeform.cli.values import parse_size
-from freeform.engine.errors import ParameterError, show
+from freeform.engine.errors import ParameterError, cut, show
 from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check, limit
 
@@ -65,6 +66,12 @@ def add_command(
     _window_flags(v.add_argument_group("window"))
     _animation_flags(v)
     _exhibition_flags(v.add_argument_group("exhibition"))
+    r = v.add_argument_group("remote control (docs/remote.md)")
+    r.add_argument(
+        "--osc",
+        metavar="[HOST:]PORT",
+        help="listen for OSC messages on this UDP port (all interfaces, or HOST's)",
+    )
     s = v.add_argument_group("scripted runs")
     s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
     s.add_argument("--screenshot", metavar="FILE.png", help="write the last frame to FILE")
@@ -193,8 +200,39 @@ def app_from_args(a: argparse.Namespace) -> App:
 
     if a.exhibition:
         _exhibition(a, state, opt)
-        return App(state, opt, None)
-    return App(state, opt, _first_design(a, state))
+        first = None
+    else:
+        first = _first_design(a, state)
+    if a.osc is not None:  # last: a bad option or design leaves no port bound
+        opt.remote = _remote(a.osc)
+    return App(state, opt, first)
+
+
+def _osc_address(text: str) -> tuple[str, int]:
+    """``PORT`` (every interface) or ``HOST:PORT``; the port between 1 and 65535."""
+    host, _, port = text.rpartition(":")
+    host = host.strip("[]") or "0.0.0.0"
+    if not port.strip().isdigit() or not 1 <= int(port) <= 65535:
+        raise ParameterError(
+            f"--osc: expected PORT or HOST:PORT, a port from 1 to 65535 (got {show(text, 60)})"
+        )
+    return host, int(port)
+
+
+def _remote(text: str):
+    """The remote control, its UDP port bound now (a port in use is an error before any
+    window opens)."""
+    from freeform.viewer.remote.control import Remote
+    from freeform.viewer.remote.server import OscServer
+
+    host, port = _osc_address(text)
+    try:
+        return Remote(OscServer(host, port))
+    except OSError as e:  # in use, not allowed, an unknown host
+        reason = e.strerror or str(e)
+        raise ParameterError(
+            f"--osc {cut(text, 60)}: cannot listen on UDP port {port} of {host}: {reason}"
+        ) from None
 
 
 def _check_view_flags(a: argparse.Namespace) -> None:

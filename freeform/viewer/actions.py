@@ -75,17 +75,26 @@ def _load(app, arg: object) -> None:
     app.request(BuildRequest(Source(complex=path), st.params, file_params=True))
 
 
-def _seed(step: bool) -> Callable[[Any, object], None]:
+def _seed(step: int) -> Callable[[Any, object], None]:
+    """The seed one up (``step`` 1: the next design), one down (-1: the previous one) or a
+    random one (0); in an exhibition, the playlist's next or previous design."""
+
     def seed(app, arg: object) -> None:
         st = app.state
         if app.exhibition is not None:
-            app.exhibition.skip()
+            if step >= 0:
+                app.exhibition.skip()
+            elif not app.exhibition.back():
+                st.say("no design was shown before this one", error=True)
             return
         src = st.source
         if src.is_file or "seed" not in options_of(src.complex):
             st.say(f"{src.describe()} has no seed", error=True)
             return
-        new = src.seed + 1 if step else int(app.rng.integers(1, 2**31 - 1))
+        if step < 0 and src.seed <= 0:
+            st.say("the seed is 0 already", error=True)
+            return
+        new = src.seed + step if step else int(app.rng.integers(1, 2**31 - 1))
         st.source = replace(src, seed=new)
         app.request(BuildRequest(st.source, st.params))
 
@@ -154,8 +163,9 @@ def _edit_tune(app, arg: object) -> None:
 HANDLERS: dict[str, Callable[[Any, object], None]] = {
     "rebuild": _rebuild,
     "load": _load,
-    "new_seed": _seed(step=False),
-    "next_seed": _seed(step=True),
+    "new_seed": _seed(step=0),
+    "next_seed": _seed(step=1),
+    "prev_seed": _seed(step=-1),
     "save_png": _save_png,
     "save_svg": _save_svg,
     "save_design": _save_design,

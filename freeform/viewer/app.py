@@ -6,11 +6,12 @@ design on screen, and the one :class:`~freeform.viewer.state.AppState`. Its life
 
 1. the window opens (``window.py``), then the **init hook** ``init_gl`` makes the pattern
    textures;
-2. frames (``frame``), each: poll events → take finished builds and background work (and, in
-   an exhibition, run the schedule) → UI pass (input: ``input.py``; the pattern images as the
+2. frames (``frame``), each: poll events → apply the remote control's queued messages
+   (``remote/``, ``--osc``) → take finished builds and background work (and, in an exhibition,
+   run the schedule) → UI pass (input: ``input.py``; the pattern images as the
    background; the panel: ``panel.py``) → update and draw the pattern into its texture →
    present (clear, imgui's draw data) → swap → run the actions the UI asked for
-   (``actions.py``);
+   (``actions.py``) → answer the remote's requests for the state;
 3. the **exit hook** ``exit_gl`` releases every GL object and the backends; the window closes.
 
 The pattern is drawn into a texture and shown as the background of the UI pass, under every
@@ -41,6 +42,7 @@ import glfw  # isort: skip
 
 from freeform.engine.animation import sample
 from freeform.engine.design.planar import Design, Structure
+from freeform.engine.errors import FreeformError
 from freeform.engine.memory import peak_mb, rss_mb
 from freeform.engine.model import Model
 from freeform.render.scene.records import premultiplied
@@ -73,6 +75,7 @@ class App:
         self.hooks = hooks or Hooks()
         self.initial = initial
         self.exhibition = self.opt.exhibition
+        self.remote = self.opt.remote  # OSC remote control (viewer/remote/), or None
         state.exhibition = self.exhibition is not None
         self.builder = Builder()
         self.rng = np.random.default_rng(self.opt.rng_seed)
@@ -117,6 +120,8 @@ class App:
         try:
             self.open_window()
             self.init_gl()
+            if self.remote is not None:
+                self.remote.start()
             if self.initial is not None:
                 self.request(self.initial)
             while True:
@@ -135,6 +140,8 @@ class App:
             self.exit_gl()
             self.win.close()
             self.builder.close()
+            if self.remote is not None:
+                self.remote.close()
             glfw.terminate()
         return self.exit_code
 
@@ -353,7 +360,7 @@ class App:
         st = self.state
         if not self.animated():
             return st.params
-        return sample(st.animation, st.source.seed, st.clock_s, st.params)
+        return sample(st.animation, st.source.seed, st.motion_s, st.params)
 
     def frame(self) -> None:
         """One frame: the clock, the builder's results and the exhibition's turn, the UI pass,
@@ -389,11 +396,15 @@ class App:
         self._was_animating = animating
         if animating and not st.paused and self.structure is not None:
             st.clock_s += dt
+            st.motion_s += dt * st.speed  # the sweeps' own clock (equal at speed 1)
 
     def before_ui(self, fb: tuple[int, int]) -> None:
-        """New designs from the builder, the exhibition's turn, textures of the window's size,
-        the camera fitted again if the panel or the margin changed, the builder's progress."""
+        """The remote control's messages, new designs from the builder, the exhibition's turn,
+        textures of the window's size, the camera fitted again if the panel or the margin
+        changed, the builder's progress."""
         st = self.state
+        if self.remote is not None:
+            self.remote.apply(self)  # what the OSC thread queued, applied on this thread
         self.take_results()
         if self.exhibition is not None:
             self.schedule()
@@ -467,6 +478,8 @@ class App:
         """The actions the UI asked for, the after-frame hook, the memory log, and a pause
         without vsync (a virtual display, --no-vsync), where the loop would spin a core."""
         actions.run_actions(self)
+        if self.remote is not None:
+            self.remote.reply(self)  # /state: what this frame showed
         if self.hooks.after_frame is not None:
             self.hooks.after_frame(self)
         if time.perf_counter() - self._last_mem_log >= self.opt.memory_log_s:
@@ -522,7 +535,7 @@ class App:
 
         try:
             write_png(path, self.win.read(fb)[..., :3])
-        except OSError as e:
+        except (OSError, FreeformError) as e:  # a folder gone or full since it was asked for
             log.error("screenshot %s: %s", path, e)
             self.state.say(f"screenshot {path}: {e}", error=True)
             return

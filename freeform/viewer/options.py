@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from freeform.render.errors import RenderError
 from freeform.viewer.exhibition.schedule import Exhibition
+from freeform.viewer.remote.control import Remote
 
 
 class FrameError(RenderError):
@@ -27,6 +28,7 @@ class Options:
     dt: float | None = None  # fixed clock step per frame (scripted runs); None: real time
     title: str = "freeform"
     exhibition: Exhibition | None = None
+    remote: Remote | None = None  # remote control (--osc): its socket is bound already
     memory_log_s: float = 600.0  # log the memory in use this often (seconds of real time)
     start_timeout_s: float = 600.0  # scripted runs: give up if no design is shown by then
     rng_seed: int | None = None  # for the "new random seed" key (None: from the OS)

@@ -35,6 +35,7 @@ ACTIONS = (
     "load",  # arg: path of a design/complex file
     "new_seed",  # a random seed for the generator
     "next_seed",  # seed + 1 (or the next exhibition design)
+    "prev_seed",  # seed - 1 (or the exhibition design shown before)
     "save_png",  # arg: (path, (W, H))
     "save_svg",  # arg: path
     "save_design",  # arg: path
@@ -80,6 +81,8 @@ class AppState:
     animate: bool = False
     paused: bool = False
     clock_s: float = 0.0  # animation clock: advances while animating and not paused
+    speed: float = 1.0  # the rate of the τ and θ sweeps (remote control's /speed)
+    motion_s: float = 0.0  # the sweeps' clock: advances with clock_s, at ``speed`` times its rate
     live: Params = field(default_factory=Params)  # the parameters on screen this frame
     camera: Camera = field(default_factory=Camera)
 

@@ -10,19 +10,28 @@ viewer owns the window and the builder. The rules:
 - the shown design is replaced ``interval_s`` after it appeared, as soon as the next one is
   built (never earlier; if the build is slow the current design simply stays longer), and the
   new one fades in over ``fade_s`` seconds;
-- :meth:`skip` (the N key) switches as soon as the next design is ready.
+- :meth:`skip` (the N key) switches as soon as the next design is ready;
+- :meth:`show_next` puts items before the rest of the playlist and switches to the first as
+  soon as it is built (a file sent by remote control); :meth:`back` shows the design shown
+  before the current one again, and then the current one (the history keeps the last
+  ``HISTORY`` designs).
 """
 
 from __future__ import annotations
 
+import collections
+import itertools
 import logging
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
 from freeform.viewer.builder import BuildResult
 from freeform.viewer.exhibition.playlist import Item
 
 log = logging.getLogger("freeform.viewer")
+
+#: designs remembered for :meth:`Exhibition.back`
+HISTORY = 64
 
 
 @dataclass
@@ -42,6 +51,7 @@ class Exhibition:
     shown: int = 0  # designs put on the wall so far
     skipped: int = 0  # items that failed to build
     exhausted: bool = False
+    history: collections.deque = field(default_factory=lambda: collections.deque(maxlen=HISTORY))
     _skip: bool = field(default=False, repr=False)
 
     def next_request(self, now: float) -> Item | None:
@@ -87,6 +97,7 @@ class Exhibition:
             return None
         result, self.ready, self._skip = self.ready, None, False
         self.current, self.shown_at = result.request.tag, now
+        self.history.append(self.current)
         self.failures = 0
         self.shown += 1
         log.info("exhibition: showing #%d %s", self.shown, self.current.describe())
@@ -99,6 +110,26 @@ class Exhibition:
     def skip(self) -> None:
         """Switch to the next design as soon as it is built."""
         self._skip = True
+
+    def show_next(self, items: Iterable[Item]) -> None:
+        """Show ``items`` next, then the rest of the playlist; switch as soon as the first is
+        built. The item being built or ready is dropped and comes after them."""
+        pending = [r.request.tag for r in (self.ready,) if r is not None]
+        pending += [self.waiting] if self.waiting is not None else []
+        self.ready = self.waiting = None  # a late result of the dropped build is not ours
+        self.playlist = itertools.chain(items, pending, self.playlist)
+        self.exhausted = False
+        self.retry_at = 0.0
+        self._skip = True
+
+    def back(self) -> bool:
+        """Show the design shown before the current one, then the current one again; False
+        (nothing done) when there is none before it."""
+        if len(self.history) < 2:
+            return False
+        current, before = self.history.pop(), self.history.pop()
+        self.show_next([before, current])
+        return True
 
     def fade(self, now: float) -> float:
         """How far the current design has faded in: 0 … 1."""

@@ -125,3 +125,36 @@ def test_folder_playlist_errors(tmp_path):
         from_folder(tmp_path, Source())
     with pytest.raises(ParameterError, match="not a folder"):
         from_folder(tmp_path / "missing", Source())
+
+
+def test_back_shows_the_design_before_and_then_the_current_one_again():
+    ex = Exhibition(from_seeds(Source(seed=1), None), interval_s=10.0)
+    shown = []
+
+    def step(t):
+        r = seeds_show(ex, t)
+        if r is not None:
+            shown.append(r.request.source.seed)
+
+    for t in (0.0, 10.0, 20.0, 21.0):  # 1, 2, 3 shown; 4 built and waiting for its turn
+        step(t)
+    assert shown == [1, 2, 3] and ex.ready is not None
+    assert ex.back()
+    step(22.0)  # at once, not after the interval
+    assert shown[-1] == 2
+    assert ex.back()  # back twice: two designs back
+    step(23.0)
+    assert shown[-1] == 1
+    assert not ex.back()  # nothing was shown before the first
+    for t in (33.0, 43.0, 53.0):  # then forward again, the dropped 4 included
+        step(t)
+    assert shown == [1, 2, 3, 2, 1, 2, 3, 4]
+
+
+def test_show_next_puts_items_before_the_rest_of_the_playlist():
+    ex = Exhibition(from_seeds(Source(seed=1), None), interval_s=10.0)
+    assert seeds_show(ex, 0.0).request.source.seed == 1
+    extra = next(from_seeds(Source(seed=99), None))
+    ex.show_next([extra])
+    assert seeds_show(ex, 1.0).request.source.seed == 99  # at once
+    assert seeds_show(ex, 11.0).request.source.seed == 2
