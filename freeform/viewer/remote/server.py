@@ -14,6 +14,7 @@ import logging
 import queue
 import socket
 import threading
+import time
 from dataclasses import dataclass
 
 from pythonosc.osc_message_builder import OscMessageBuilder
@@ -68,7 +69,8 @@ class OscServer:
             except OSError:
                 if self._stop.is_set():
                     return
-                continue  # an ICMP error for an earlier reply, say: keep listening
+                time.sleep(0.01)  # an ICMP error for an earlier reply, say: keep listening
+                continue
             for m in parse(data, sender):
                 self._put(m)
 

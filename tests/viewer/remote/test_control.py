@@ -16,6 +16,8 @@ from pythonosc.osc_bundle_builder import IMMEDIATELY, OscBundleBuilder
 from pythonosc.osc_message import OscMessage
 from pythonosc.osc_message_builder import OscMessageBuilder
 
+from freeform.cli.view import _remote
+from freeform.engine.errors import ParameterError
 from freeform.engine.params import Params
 from freeform.sources import Source
 from freeform.viewer.app import App
@@ -222,3 +224,30 @@ def test_speed_scales_the_sweeps_clock_and_not_the_exhibitions():
     for _ in range(4):
         App.advance_clock(app, 0.0)
     assert app.state.clock_s == 2.0 and app.state.motion_s == 6.0
+
+
+@pytest.mark.parametrize("text", ["99999", "0", "abc", "host:", "nosuch.invalid:9000"])
+def test_a_bad_port_is_refused_with_one_line_naming_it(text):
+    with pytest.raises(ParameterError, match=r"^--osc[: ].*(port from 1 to 65535|cannot listen)"):
+        _remote(text)
+
+
+def test_a_port_in_use_is_one_error_line_and_status_2_before_any_window():
+    import os
+    import subprocess
+    import sys
+
+    from helpers import REPO
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", 0))
+        text = f"127.0.0.1:{taken.getsockname()[1]}"
+        env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}  # no window could open
+        cmd = [sys.executable, "-m", "freeform", "view", "--points", "20", "--osc", text]
+        p = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, env=env, timeout=60)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert lines == [
+        f"freeform: error: --osc {text}: cannot listen on UDP port {text.split(':')[1]} of "
+        "127.0.0.1: Address already in use"
+    ], p.stderr
