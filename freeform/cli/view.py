@@ -2,14 +2,15 @@
 
     freeform view [design options] [appearance options] [--animate] [--fullscreen]
                   [--exhibition [--interval S] [--playlist FOLDER | --seeds A:B]]
-                  [--osc [HOST:]PORT] [--frames N] [--screenshot FILE]
+                  [--osc [HOST:]PORT] [--midi [PORT]] [--frames N] [--screenshot FILE]
 
 ``--frames N`` renders N frames showing the design (after it is built) and exits; with
 ``--screenshot FILE`` the last frame's window contents are written to FILE (also on a normal
 quit). ``--dt S`` makes the animation clock advance S seconds per frame instead of real time, so
 a scripted run is the same on every machine. ``--osc PORT`` listens for OSC remote control on
-that UDP port (docs/remote.md). Exit status: 0, or 2 with a one-line message for a bad option,
-a design that cannot be built, a port that cannot be had, or no display.
+that UDP port, ``--midi`` reads a controller's knobs (docs/remote.md). Exit status: 0, or 2
+with a one-line message for a bad option, a design that cannot be built, a port that cannot be
+had, or no display.
 """
 
 from __future__ import annotations
@@ -71,6 +72,19 @@ def add_command(
         "--osc",
         metavar="[HOST:]PORT",
         help="listen for OSC messages on this UDP port (all interfaces, or HOST's)",
+    )
+    r.add_argument(
+        "--midi",
+        nargs="?",
+        const="",
+        metavar="PORT",
+        help="MIDI knobs drive τ, θ and speed (the default input, or PORT; the [midi] extra)",
+    )
+    r.add_argument(
+        "--midi-cc",
+        default="1,2,3",
+        metavar="T,H,S",
+        help="the control change numbers of the τ, θ and speed knobs (1,2,3)",
     )
     s = v.add_argument_group("scripted runs")
     s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
@@ -203,8 +217,8 @@ def app_from_args(a: argparse.Namespace) -> App:
         first = None
     else:
         first = _first_design(a, state)
-    if a.osc is not None:  # last: a bad option or design leaves no port bound
-        opt.remote = _remote(a.osc)
+    if a.osc is not None or a.midi is not None:  # last: a bad option leaves no port open
+        opt.remote = _remote(a.osc, a.midi, a.midi_cc)
     return App(state, opt, first)
 
 
@@ -219,15 +233,57 @@ def _osc_address(text: str) -> tuple[str, int]:
     return host, int(port)
 
 
-def _remote(text: str):
-    """The remote control, its UDP port bound now (a port in use is an error before any
-    window opens)."""
+def _remote(osc: str | None, midi: str | None = None, midi_cc: str = "1,2,3"):
+    """The remote control, its UDP port bound and its MIDI port open now (a port in use is an
+    error before any window opens)."""
     from freeform.viewer.remote.control import Remote
+
+    ccs = _midi_ccs(midi_cc) if midi is not None else None
+    server = _osc_server(osc) if osc is not None else None
+    try:
+        return Remote(server, _midi_input(midi, ccs) if midi is not None else None)
+    except ParameterError:
+        if server is not None:
+            server.close()
+        raise
+
+
+def _midi_ccs(text: str) -> tuple[int, int, int]:
+    parts = text.split(",")
+    if len(parts) != 3 or not all(p.strip().isdigit() and int(p) <= 127 for p in parts):
+        raise ParameterError(
+            f"--midi-cc: expected three CC numbers 0-127, T,H,S (got {show(text, 40)})"
+        )
+    ccs = tuple(int(p) for p in parts)
+    if len(set(ccs)) != 3:
+        raise ParameterError(
+            f"--midi-cc: the three knobs need three different numbers (got {show(text, 40)})"
+        )
+    return ccs  # type: ignore[return-value]
+
+
+def _midi_input(name: str, ccs):
+    from freeform.viewer.remote.midi import MidiInput
+
+    try:
+        return MidiInput(name or None, ccs)
+    except ImportError:
+        raise ParameterError(
+            "--midi needs mido and python-rtmidi: pip install 'freeform-rosettes[midi]'"
+        ) from None
+    except OSError as e:  # no such port, no MIDI system (ALSA's sequencer, CoreMIDI)
+        reason = (str(e).strip().splitlines() or [type(e).__name__])[0]
+        raise ParameterError(
+            f"--midi {cut(name or '(the default input)', 60)}: cannot open it: {cut(reason, 120)}"
+        ) from None
+
+
+def _osc_server(text: str):
     from freeform.viewer.remote.server import OscServer
 
     host, port = _osc_address(text)
     try:
-        return Remote(OscServer(host, port))
+        return OscServer(host, port)
     except OSError as e:  # in use, not allowed, an unknown host
         reason = e.strerror or str(e)
         raise ParameterError(

@@ -26,6 +26,7 @@ from freeform.engine.errors import FreeformError, cut
 from freeform.engine.io.atomic import check_output
 from freeform.viewer.exhibition.playlist import Item
 from freeform.viewer.remote.addresses import Refused, decode
+from freeform.viewer.remote.midi import MidiInput
 from freeform.viewer.remote.server import Message, OscServer
 
 log = logging.getLogger("freeform.viewer")
@@ -36,30 +37,39 @@ LOG_PER_S = 10
 
 
 class Remote:
-    """The OSC server and what the frames do with its messages."""
+    """The OSC server (and MIDI knobs, ``midi.py``) and what the frames do with their messages."""
 
-    def __init__(self, server: OscServer) -> None:
+    def __init__(self, server: OscServer | None, midi: MidiInput | None = None) -> None:
         self.server = server
+        self.midi = midi
+        self.sources = [s for s in (server, midi) if s is not None]
         self.asked_state: list[tuple] = []  # senders of /state, answered after the frame
         self.applied = 0  # messages applied (a counter for tests and the log)
         self._log_window = (0.0, 0, 0)  # (window start, lines logged in it, lines held back)
         self._dropped = 0
 
     def start(self) -> None:
-        self.server.start()
-        host, port = self.server.address
-        log.info("osc: listening on %s:%d (UDP); the addresses are in docs/remote.md", host, port)
+        if self.server is not None:
+            self.server.start()
+            host, port = self.server.address
+            log.info("osc: listening on %s:%d (UDP); the addresses: docs/remote.md", host, port)
+        if self.midi is not None:
+            ccs = ", ".join(f"CC {c}: {r}" for c, r in self.midi.roles.items())
+            log.info("midi: reading %s (%s)", self.midi.name, ccs)
 
     def close(self) -> None:
-        self.server.close()
+        for s in self.sources:
+            s.close()
 
     def apply(self, app) -> None:
-        """Apply every message queued since the last frame, in order."""
-        for m in self.server.take():
-            self.apply_message(app, m)
-        if self.server.dropped != self._dropped:
-            self.note(f"{self.server.dropped - self._dropped} messages dropped (queue full)")
-            self._dropped = self.server.dropped
+        """Apply every message queued since the last frame, in order (OSC's, then MIDI's)."""
+        for source in self.sources:
+            for m in source.take():
+                self.apply_message(app, m)
+        dropped = sum(s.dropped for s in self.sources)
+        if dropped != self._dropped:
+            self.note(f"{dropped - self._dropped} messages dropped (queue full)")
+            self._dropped = dropped
 
     def apply_message(self, app, m: Message) -> None:
         who = f"{m.sender[0]}:{m.sender[1]}"
@@ -94,7 +104,7 @@ class Remote:
 
     def reply(self, app) -> None:
         """Answer each ``/state`` asked for this frame with what the frame showed."""
-        if not self.asked_state:
+        if not self.asked_state or self.server is None:
             return
         messages = state_messages(app)
         for sender in self.asked_state:
