@@ -97,7 +97,12 @@ def add_command(
 def _window_flags(w) -> None:
     w.add_argument("--size", default="1280x720", metavar="WxH", help="window size (1280x720)")
     w.add_argument("--fullscreen", action="store_true", help="start full screen")
-    w.add_argument("--monitor", type=int, default=0, help="monitor for full screen (0: primary)")
+    w.add_argument(
+        "--monitor",
+        type=int,
+        default=0,
+        help="monitor for full screen, or to centre the window on (0: primary)",
+    )
     w.add_argument("--no-vsync", action="store_true", help="do not wait for the display")
     w.add_argument("--no-ui", action="store_true", help="start with the panel hidden (H shows it)")
     w.add_argument(

@@ -110,6 +110,8 @@ class Window:
             )
         self.handle = handle
         self.fullscreen = monitor is not None
+        if monitor is None and self.opt.monitor > 0:
+            self.place_on_monitor(w, h)
         glfw.make_context_current(handle)
         glfw.swap_interval(1 if self.opt.vsync else 0)
         glfw.set_drop_callback(handle, self._dropped)
@@ -117,6 +119,14 @@ class Window:
     def _dropped(self, handle, paths) -> None:
         if paths and self.on_drop is not None:
             self.on_drop(str(paths[0]))
+
+    def place_on_monitor(self, w: int, h: int) -> None:
+        """A window (not full screen) centred in the work area of the ``--monitor`` chosen."""
+        monitor = self.monitor()
+        if monitor is None:
+            return
+        x, y, mw, mh = glfw.get_monitor_workarea(monitor)
+        glfw.set_window_pos(self.handle, x + max((mw - w) // 2, 0), y + max((mh - h) // 2, 0))
 
     def monitor(self):
         """The monitor chosen with ``--monitor`` (the primary one if that does not exist)."""

@@ -64,6 +64,19 @@ def test_the_panel_is_drawn_over_the_pattern(view, tmp_path):
 
 
 @pytest.mark.parametrize(
+    ("args", "shape"), [(["--fullscreen"], (720, 1280, 3)), (["--size", "320x240"], (240, 320, 3))]
+)
+def test_a_monitor_that_is_not_there_falls_back_to_the_primary_one(view, tmp_path, args, shape):
+    """Xvfb reports one monitor (a second X screen under Xinerama is not a second glfw monitor:
+    tried), so only the fallback can be seen here: full screen on the primary monitor, or the
+    window centred on it."""
+    r = view(*SMALL, *args, "--monitor", "3", "--no-ui", "--frames", "1", "--screenshot", "m.png")
+    assert r.returncode == 0, r.stderr
+    assert r.lines(r"no monitor 3 \(have 1\); using the primary one"), r.stderr
+    assert read(tmp_path / "m.png").shape == shape
+
+
+@pytest.mark.parametrize(
     "args, message",
     [
         (["--frames", "0"], "--frames must be at least 1"),
