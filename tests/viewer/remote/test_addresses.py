@@ -4,6 +4,7 @@ malformed messages refused with a reason that names the address."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -82,3 +83,10 @@ def test_names_and_switches():
     assert decode("/pause", [1]).value is True and decode("/pause", [0.0]).value is False
     assert decode("/animate", [False]).value is False
     assert decode("/design/load", ["designs/a.json"]).value == "designs/a.json"
+
+
+def test_docs_remote_lists_every_address():
+    text = (Path(__file__).resolve().parents[3] / "docs" / "remote.md").read_text()
+    missing = [a.path for a in ADDRESSES if f"| `{a.path}` |" not in text]
+    assert not missing, f"docs/remote.md does not document {missing}"
+    assert all(f"`{s}`" in text for s in STYLES) and all(f"`{p}`" in text for p in PALETTES)

@@ -26,8 +26,9 @@ def free_udp_port() -> int:
 class Client:
     """An OSC controller on localhost: sends messages, reads the viewer's /state replies."""
 
-    def __init__(self, port: int) -> None:
+    def __init__(self, port: int, proc: subprocess.Popen) -> None:
         self.to = ("127.0.0.1", port)
+        self.proc = proc  # the viewer: waiting stops when it has ended
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(("127.0.0.1", 0))
 
@@ -55,12 +56,13 @@ class Client:
         """The first state for which ``cond`` holds (the viewer starts, a frame applies)."""
         deadline = time.monotonic() + timeout
         s = None
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and self.proc.poll() is None:
             s = self.state()
             if s is not None and cond(s):
                 return s
             time.sleep(0.05)
-        raise AssertionError(f"no state as wanted within {timeout} s; the last: {s}")
+        ended = f"the viewer ended ({self.proc.returncode})" if self.proc.poll() is not None else ""
+        raise AssertionError(f"no state as wanted within {timeout} s {ended}; the last: {s}")
 
 
 @pytest.fixture
@@ -69,9 +71,9 @@ def viewer(display, tmp_path):
     port = free_udp_port()
     cmd = [sys.executable, "-m", "freeform", "view", "--no-vsync", *SMALL]
     cmd += ["--size", "320x240", "--no-ui", "--animate", "--osc", f"127.0.0.1:{port}"]
-    err = open(tmp_path / "stderr.txt", "w")  # noqa: SIM115 - closed below
+    err = open(tmp_path / "stderr.txt", "w")  # closed below
     proc = subprocess.Popen(cmd, env=env_for(display), cwd=tmp_path, stderr=err, text=True)
-    client = Client(port)
+    client = Client(port, proc)
     try:
         yield proc, client
     finally:
