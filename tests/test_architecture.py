@@ -12,17 +12,35 @@ fix.
 from __future__ import annotations
 
 import ast
+import logging
 import sys
 import textwrap
 from pathlib import Path
 
 import grimp
 import pytest
-from importlinter.cli import lint_imports
+from importlinter.cli import lint_imports as _lint_imports
 
 import freeform
 
 from helpers import REPO
+
+
+def lint_imports(**options) -> int:
+    """import-linter's entry point, leaving the process's loggers as they were: it configures
+    logging with ``dictConfig``, which disables every logger that exists by then (the viewer's
+    among them), so that a later test of the same worker reading the log (``caplog``) would
+    see nothing."""
+    manager = logging.Logger.manager
+    before = {
+        n: lg.disabled for n, lg in manager.loggerDict.items() if isinstance(lg, logging.Logger)
+    }
+    try:
+        return _lint_imports(**options)
+    finally:
+        for name, disabled in before.items():
+            logging.getLogger(name).disabled = disabled
+
 
 PACKAGE = Path(freeform.__file__).parent
 #: What the engine may import besides itself and the standard library (numpy + scipy;
