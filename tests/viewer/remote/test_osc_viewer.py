@@ -4,6 +4,7 @@ the window."""
 
 from __future__ import annotations
 
+import json
 import math
 import socket
 import subprocess
@@ -15,6 +16,9 @@ import pytest
 from pythonosc.osc_message import OscMessage
 from pythonosc.osc_message_builder import OscMessageBuilder
 from viewer_support import SMALL, env_for, read, unavailable
+
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.io.encode import complex_to_dict
 
 
 def free_udp_port() -> int:
@@ -65,12 +69,11 @@ class Client:
         raise AssertionError(f"no state as wanted within {timeout} s {ended}; the last: {s}")
 
 
-@pytest.fixture
-def viewer(display, tmp_path):
-    """A viewer listening for OSC (an animated small design); yields (process, client)."""
+def start_viewer(display, tmp_path, *args: str):
+    """A viewer listening for OSC on a free port; yields (process, client), then stops it."""
     port = free_udp_port()
-    cmd = [sys.executable, "-m", "freeform", "view", "--no-vsync", *SMALL]
-    cmd += ["--size", "320x240", "--no-ui", "--animate", "--osc", f"127.0.0.1:{port}"]
+    cmd = [sys.executable, "-m", "freeform", "view", "--no-vsync", *args]
+    cmd += ["--size", "320x240", "--osc", f"127.0.0.1:{port}"]
     err = open(tmp_path / "stderr.txt", "w")  # closed below
     proc = subprocess.Popen(cmd, env=env_for(display), cwd=tmp_path, stderr=err, text=True)
     client = Client(port, proc)
@@ -85,6 +88,29 @@ def viewer(display, tmp_path):
             proc.kill()
             proc.wait()
         err.close()
+
+
+@pytest.fixture
+def viewer(display, tmp_path):
+    """A viewer of an animated small design, listening for OSC."""
+    yield from start_viewer(display, tmp_path, *SMALL, "--no-ui", "--animate")
+
+
+@pytest.fixture
+def exhibition(display, tmp_path):
+    """An exhibition in a window, listening for OSC (designs change only when asked)."""
+    yield from start_viewer(
+        display,
+        tmp_path,
+        "--complex",
+        "delaunay",
+        "--points",
+        "70",
+        "--exhibition",
+        "--windowed",
+        "--interval",
+        "600",
+    )
 
 
 def shot(client: Client, path) -> np.ndarray:
@@ -144,3 +170,22 @@ def test_a_viewer_is_driven_over_osc(viewer, tmp_path):
     assert "/tau 5 is out of range; clamped to 0.999" in log
     assert "unknown address '/nosuch'" in log and "not an OSC message" in log
     assert "Traceback" not in log
+
+
+def test_an_exhibition_goes_forward_back_and_to_a_sent_file_over_osc(exhibition, tmp_path):
+    proc, c = exhibition
+    design = tmp_path / "sent.json"
+    design.write_text(json.dumps({"complex": complex_to_dict(delaunay(40, seed=9))}))
+
+    def showing(text):
+        return c.state_when(lambda s: text in s["design"], timeout=60.0)
+
+    showing("seed=1,")
+    c.send("/design/next")
+    showing("seed=2,")
+    c.send("/design/prev")
+    showing("seed=1,")
+    c.send("/design/load", str(design))
+    s = showing("sent.json")
+    assert s["rosettes"] > 0 and s["animate"] == 1  # an exhibition keeps moving
+    assert proc.poll() is None
