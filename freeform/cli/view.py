@@ -2,13 +2,15 @@
 
     freeform view [design options] [appearance options] [--animate] [--fullscreen]
                   [--exhibition [--interval S] [--playlist FOLDER | --seeds A:B]]
-                  [--frames N] [--screenshot FILE]
+                  [--osc [HOST:]PORT] [--midi [PORT]] [--frames N] [--screenshot FILE]
 
 ``--frames N`` renders N frames showing the design (after it is built) and exits; with
 ``--screenshot FILE`` the last frame's window contents are written to FILE (also on a normal
 quit). ``--dt S`` makes the animation clock advance S seconds per frame instead of real time, so
-a scripted run is the same on every machine. Exit status: 0, or 2 with a one-line message for a
-bad option, a design that cannot be built, or no display.
+a scripted run is the same on every machine. ``--osc PORT`` listens for OSC remote control on
+that UDP port, ``--midi`` reads a controller's knobs (docs/remote.md). Exit status: 0, or 2
+with a one-line message for a bad option, a design that cannot be built, a port that cannot be
+had, or no display.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from freeform.cli.args import (
     source_from_args,
 )
 from freeform.cli.values import parse_size
-from freeform.engine.errors import ParameterError, show
+from freeform.engine.errors import ParameterError, cut, show
 from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check, limit
 
@@ -65,6 +67,25 @@ def add_command(
     _window_flags(v.add_argument_group("window"))
     _animation_flags(v)
     _exhibition_flags(v.add_argument_group("exhibition"))
+    r = v.add_argument_group("remote control (docs/remote.md)")
+    r.add_argument(
+        "--osc",
+        metavar="[HOST:]PORT",
+        help="listen for OSC messages on this UDP port (all interfaces, or HOST's)",
+    )
+    r.add_argument(
+        "--midi",
+        nargs="?",
+        const="",
+        metavar="PORT",
+        help="MIDI knobs drive τ, θ and speed (the default input, or PORT; the [midi] extra)",
+    )
+    r.add_argument(
+        "--midi-cc",
+        default="1,2,3",
+        metavar="T,H,S",
+        help="the control change numbers of the τ, θ and speed knobs (1,2,3)",
+    )
     s = v.add_argument_group("scripted runs")
     s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
     s.add_argument("--screenshot", metavar="FILE.png", help="write the last frame to FILE")
@@ -76,7 +97,12 @@ def add_command(
 def _window_flags(w) -> None:
     w.add_argument("--size", default="1280x720", metavar="WxH", help="window size (1280x720)")
     w.add_argument("--fullscreen", action="store_true", help="start full screen")
-    w.add_argument("--monitor", type=int, default=0, help="monitor for full screen (0: primary)")
+    w.add_argument(
+        "--monitor",
+        type=int,
+        default=0,
+        help="monitor for full screen, or to centre the window on (0: primary)",
+    )
     w.add_argument("--no-vsync", action="store_true", help="do not wait for the display")
     w.add_argument("--no-ui", action="store_true", help="start with the panel hidden (H shows it)")
     w.add_argument(
@@ -193,8 +219,81 @@ def app_from_args(a: argparse.Namespace) -> App:
 
     if a.exhibition:
         _exhibition(a, state, opt)
-        return App(state, opt, None)
-    return App(state, opt, _first_design(a, state))
+        first = None
+    else:
+        first = _first_design(a, state)
+    if a.osc is not None or a.midi is not None:  # last: a bad option leaves no port open
+        opt.remote = _remote(a.osc, a.midi, a.midi_cc)
+    return App(state, opt, first)
+
+
+def _osc_address(text: str) -> tuple[str, int]:
+    """``PORT`` (every interface) or ``HOST:PORT``; the port between 1 and 65535."""
+    host, _, port = text.rpartition(":")
+    host = host.strip("[]") or "0.0.0.0"
+    if not port.strip().isdigit() or not 1 <= int(port) <= 65535:
+        raise ParameterError(
+            f"--osc: expected PORT or HOST:PORT, a port from 1 to 65535 (got {show(text, 60)})"
+        )
+    return host, int(port)
+
+
+def _remote(osc: str | None, midi: str | None = None, midi_cc: str = "1,2,3"):
+    """The remote control, its UDP port bound and its MIDI port open now (a port in use is an
+    error before any window opens)."""
+    from freeform.viewer.remote.control import Remote
+
+    ccs = _midi_ccs(midi_cc) if midi is not None else None
+    server = _osc_server(osc) if osc is not None else None
+    try:
+        return Remote(server, _midi_input(midi, ccs) if midi is not None else None)
+    except ParameterError:
+        if server is not None:
+            server.close()
+        raise
+
+
+def _midi_ccs(text: str) -> tuple[int, int, int]:
+    parts = text.split(",")
+    if len(parts) != 3 or not all(p.strip().isdigit() and int(p) <= 127 for p in parts):
+        raise ParameterError(
+            f"--midi-cc: expected three CC numbers 0-127, T,H,S (got {show(text, 40)})"
+        )
+    ccs = tuple(int(p) for p in parts)
+    if len(set(ccs)) != 3:
+        raise ParameterError(
+            f"--midi-cc: the three knobs need three different numbers (got {show(text, 40)})"
+        )
+    return ccs  # type: ignore[return-value]
+
+
+def _midi_input(name: str, ccs):
+    from freeform.viewer.remote.midi import MidiInput
+
+    try:
+        return MidiInput(name or None, ccs)
+    except ImportError:
+        raise ParameterError(
+            "--midi needs mido and python-rtmidi: pip install 'freeform-rosettes[midi]'"
+        ) from None
+    except OSError as e:  # no such port, no MIDI system (ALSA's sequencer, CoreMIDI)
+        reason = (str(e).strip().splitlines() or [type(e).__name__])[0]
+        raise ParameterError(
+            f"--midi {cut(name or '(the default input)', 60)}: cannot open it: {cut(reason, 120)}"
+        ) from None
+
+
+def _osc_server(text: str):
+    from freeform.viewer.remote.server import OscServer
+
+    host, port = _osc_address(text)
+    try:
+        return OscServer(host, port)
+    except OSError as e:  # in use, not allowed, an unknown host
+        reason = e.strerror or str(e)
+        raise ParameterError(
+            f"--osc {cut(text, 60)}: cannot listen on UDP port {port} of {host}: {reason}"
+        ) from None
 
 
 def _check_view_flags(a: argparse.Namespace) -> None:
