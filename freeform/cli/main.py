@@ -12,8 +12,7 @@ import os
 import sys
 import warnings
 
-import numpy as np
-
+from freeform import __version__
 from freeform.cli import bench, export, quality, render, video, view
 from freeform.cli.args import Parser, design_options
 from freeform.cli.progress import run_reporting
@@ -31,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="freeform",
         description="Freeform Islamic geometric patterns (Lin & Kaplan): render, export, view.",
     )
+    p.add_argument("--version", action="version", version=f"freeform {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:
         command.add_command(sub, opts)
@@ -42,12 +42,15 @@ def main(argv: list[str] | None = None) -> int:
     names what and where), 1 for an internal error (a bug: the line says so; set
     FREEFORM_DEBUG=1 for the traceback). No numpy warning is printed."""
     args = list(sys.argv[1:] if argv is None else argv)
-    with cleanup_on_signals(), warnings.catch_warnings(), np.errstate(all="ignore"):
+    with cleanup_on_signals(), warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             parser = build_parser()
             a = parser.parse_args(_values_joined(args, parser))
-            rc = run_reporting(a)  # progress on stderr as the flags ask
+            import numpy as np  # after the parse: --help and --version print without numpy
+
+            with np.errstate(all="ignore"):
+                rc = run_reporting(a)  # progress on stderr as the flags ask
             for note in getattr(a, "notes", ()):
                 print(note, file=sys.stderr)
             return rc

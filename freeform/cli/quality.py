@@ -15,13 +15,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from freeform.cli.args import params_from_args, source_from_args
 from freeform.engine.errors import ParameterError, show
 from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check
+
+if TYPE_CHECKING:
+    import numpy as np
 
 MEASURE = {
     "name": "Zabrodsky continuous symmetry measure against the regular n-gon",
@@ -33,6 +35,8 @@ MEASURE = {
 
 def parse_range(text: str, flag: str, lo: float, hi: float) -> np.ndarray:
     """'A:B:STEP' → (T,) values a, a + step, …, b (inclusive), each in [lo, hi]."""
+    import numpy as np
+
     from freeform.engine.quality.deviation import tau_range
 
     try:

@@ -5,10 +5,7 @@ the flag."""
 
 from __future__ import annotations
 
-import numpy as np
-
 from freeform.engine.errors import ParameterError, show
-from freeform.engine.geometry import cross
 from freeform.engine.limits import check, limit
 
 
@@ -17,6 +14,10 @@ def parse_window(text: str | None, design, cut: bool = True):
     (``cut``) holds every period's circles at once (limit ``periodic_circles``); a painted SVG
     holds one period and a ``<use>`` per period, a PNG draws instances of one period
     (``render.wallpaper.stamped`` checks the primitives it would draw)."""
+    import numpy as np  # a design is at hand: numpy is loaded (freeform --help needs none)
+
+    from freeform.engine.geometry import cross
+
     if text is None:
         return None
     if not design.periodic:

@@ -37,31 +37,9 @@ own docstring lists its modules:
 The files a design becomes are written by ``freeform.export`` (``png``, ``svg``, ``globe``,
 ``video``), which resolve the look once and draw through the composition.
 
-Importing this package creates no GL context.
+Importing this package creates no GL context, and imports nothing below it until one of these
+names is first used (``render.public`` holds them).
 """
-
-from freeform.render.errors import RenderError, ShaderError
-from freeform.render.gl.context import headless_context, window_context
-from freeform.render.gl.offscreen import iter_bands, render, render_png
-from freeform.render.plane.api import line_geometry, render_lines
-from freeform.render.plane.interlace import (
-    BandLayer,
-    BandStyle,
-    Crossings,
-    Faces,
-    FillLayer,
-    band_geometry,
-    triangulate_faces,
-)
-from freeform.render.plane.layer import PatternLayer, pattern_layer
-from freeform.render.plane.runs import Runs, StrandNet, build_runs
-from freeform.render.plane.strokes import Polylines, polyline_strokes, segment_strokes
-from freeform.render.png import read_png, write_png
-from freeform.render.scene.faces import FaceFill
-from freeform.render.scene.records import Background, LineLayer, LineStyle, Scene
-from freeform.render.scene.view import Tile, View, fit_view
-from freeform.render.style.palettes import PALETTES, Palette, palette
-from freeform.render.style.stroke import StrokeStyle
 
 __all__ = [
     "Background",
@@ -103,3 +81,18 @@ __all__ = [
     "window_context",
     "write_png",
 ]
+
+
+def __getattr__(name: str):
+    """A public name, from :mod:`freeform.render.public` on first use (PEP 562)."""
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from freeform.render import public
+
+    value = getattr(public, name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
