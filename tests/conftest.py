@@ -1,5 +1,6 @@
 """Shared test configuration: the helpers on the path, hypothesis kept quick, and the one place
-the tests get a GL context (``freeform.render.gl.context.headless_context``).
+the tests get a GL context, and the
+compile note kept off stderr (``FREEFORM_QUIET``) (``freeform.render.gl.context.headless_context``).
 
 Use the ``ctx`` fixture in every test that touches GL. It asserts ``ctx.error == 'GL_NO_ERROR'``
 before the test (nothing left over) and after it (the test caused no GL error). Without EGL or a
@@ -26,6 +27,10 @@ TESTS = Path(__file__).parent
 HELPERS = ("engine", "render", "shapes", "viewer", "cli")
 for folder in (TESTS, *(TESTS / name for name in HELPERS)):
     sys.path.insert(0, str(folder))
+
+# the one line freeform.engine.compiled prints when a kernel first compiles lands wherever a
+# test process happens to cross its size or time threshold: the tests of stderr read without it
+os.environ.setdefault("FREEFORM_QUIET", "1")
 
 settings.register_profile("ci", max_examples=25, deadline=None)
 settings.load_profile("ci")

@@ -72,8 +72,10 @@ def sections(more: Mapping[str, Section]) -> list[Section]:
 
 def measure(chosen: list[Section], quick: bool) -> dict:
     """Every section's keys, in order (rows under a key already there are appended)."""
+    from freeform.engine.compiled import compile_ahead
     from freeform.engine.tolerances import ANGLE_SUM_TOL, TANGENCY_TOL
 
+    compile_ahead()  # the timings measure machine code, never a compile
     res: dict = {
         "machine": machine(),
         "tolerances": {"angle": ANGLE_SUM_TOL, "tangency": TANGENCY_TOL},

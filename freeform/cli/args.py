@@ -48,6 +48,29 @@ class Parser(argparse.ArgumentParser):
 
 #: Look fields whose flags kept their names from before the flags were generated
 LOOK_FLAGS = {"fill_faces": "--no-fill"}
+
+
+def flag_names() -> dict[str, str]:
+    """Every parameter's flag, by the name the library and the records use (``tau`` →
+    ``--tau``, ``theta_deg`` → ``--theta``, ``fill_faces`` → ``--no-fill``; a field set by a
+    word of another flag, as ``tau_auto`` by ``--tau auto``, is named by that flag): errors
+    raised by the records name the parameter, and the command line names it by its flag."""
+    from dataclasses import fields
+
+    from freeform.cli.flags import flags_of
+
+    out = {**flags_of(Params), **flags_of(Look, LOOK_FLAGS)}
+    for cls in (Params, Look):
+        for f in fields(cls):
+            word = f.metadata.get("word")
+            if word:
+                out[word[1]] = out[f.name]
+    for f in fields(Source):
+        out.setdefault(f.name, "--" + f.name.replace("_", "-"))
+    out["centres"] = "--centre"
+    return out
+
+
 #: sources whose packing keeps the shape of their drawing unless --boundary says otherwise
 SHAPED_SOURCES = ("region", "points")
 #: generator options that get a note when the chosen generator does not read them

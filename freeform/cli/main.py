@@ -14,9 +14,9 @@ import warnings
 
 from freeform import __version__
 from freeform.cli import bench, export, quality, render, video, view
-from freeform.cli.args import Parser, design_options
+from freeform.cli.args import Parser, design_options, flag_names
 from freeform.cli.progress import run_reporting
-from freeform.engine.errors import FreeformError, cut
+from freeform.engine.errors import FreeformError, ParameterError, cut
 from freeform.engine.io.atomic import cleanup_on_signals
 
 #: the subcommands, in the order ``freeform --help`` lists them: each module has
@@ -54,6 +54,9 @@ def main(argv: list[str] | None = None) -> int:
             for note in getattr(a, "notes", ()):
                 print(note, file=sys.stderr)
             return rc
+        except ParameterError as e:  # a record names the parameter; here it is named by its flag
+            _error(str(e.named(flag_names())))
+            return 2
         except (FreeformError, FileNotFoundError) as e:
             _error(str(e))
             return 2

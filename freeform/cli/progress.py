@@ -14,6 +14,7 @@ The CLI wraps a command in ``with listening(Printer.for_flags(quiet, progress)):
 
 from __future__ import annotations
 
+import os
 import sys
 import threading
 import time
@@ -119,6 +120,8 @@ def run_reporting(a) -> int:
     """Run the parsed command ``a.func(a)`` with the printer its flags ask for."""
     from freeform.engine.progress import listening
 
+    if getattr(a, "quiet", False):  # nor the one line of freeform.engine.compiled
+        os.environ["FREEFORM_QUIET"] = "1"
     printer = Printer.for_flags(getattr(a, "quiet", False), getattr(a, "progress", False))
     try:
         with listening(printer):

@@ -16,7 +16,47 @@ class PackingError(FreeformError):
 
 
 class ParameterError(FreeformError):
-    """A parameter (tau, theta, layers, ...) is out of its valid range."""
+    """A parameter (tau, theta, layers, ...) is out of its valid range.
+
+    Raised by a record's validation (:meth:`about`), it knows the parameter (``param``, the
+    field's name) and what is wrong with it (``problem``, the text after the name), so that each
+    edge names the parameter its own way: the library by its name (``tau must be …``), the
+    command line by its flag (``--tau must be …``, :meth:`named`), a design file by its field.
+    ``others``: the names of other parameters the problem mentions, named the same way.
+    """
+
+    def __init__(
+        self,
+        message: str = "",
+        param: str | None = None,
+        problem: str | None = None,
+        others: tuple[str, ...] = (),
+    ) -> None:
+        super().__init__(message)
+        self.param, self.problem, self.others = param, problem, others
+
+    @classmethod
+    def about(cls, param: str, problem: str, others: tuple[str, ...] = ()) -> ParameterError:
+        """The error of parameter ``param``: ``param + problem`` (``problem``: ``" must be …"``
+        or ``": … is not one of …"``)."""
+        return cls(param + problem, param, problem, others)
+
+    def named(self, name) -> ParameterError:
+        """The same error with every parameter named as ``name(param)`` says (a callable, or a
+        mapping from names to names; a name it does not give stays); an error that names no
+        parameter, or one already named, is returned as it is.
+
+        >>> e = ParameterError.about("tau", " must be below 1")
+        >>> str(e.named({"tau": "--tau"}))
+        '--tau must be below 1'
+        """
+        if self.problem is None or self.param is None:
+            return self
+        rename = name if callable(name) else (lambda n: name.get(n, n))
+        problem = self.problem
+        for other in self.others:
+            problem = problem.replace(other, rename(other))
+        return type(self)(rename(self.param) + problem)
 
 
 class DesignFileError(FreeformError):

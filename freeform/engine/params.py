@@ -88,12 +88,17 @@ class Params:
         choices=("plane", "disk"),
     )
 
+    def __post_init__(self) -> None:
+        validate(self)  # a bad value is refused here, naming the parameter
+
     @property
     def theta(self) -> float:
+        """θ in radians (the engine's unit; ``theta_deg`` at the edges)."""
         return math.radians(self.theta_deg)
 
     def with_(self, **changes) -> Params:
-        return validate(replace(self, **changes))
+        """These parameters with ``changes`` (validated: a ParameterError names the field)."""
+        return replace(self, **changes)
 
 
 def flag_name(name: str, metadata) -> str | None:
@@ -105,39 +110,45 @@ def flag_name(name: str, metadata) -> str | None:
 
 def validate(p: Params, name: Callable[[str], str] | None = None) -> Params:
     """Check every field against its metadata; raise ParameterError naming the parameter as
-    ``name(field)`` says (a flag by default; ``design.json: params.tau`` for a file)."""
+    ``name(field)`` says (the field's name by default; ``design.json: params.tau`` for a file,
+    the flag on the command line)."""
     for f in fields(p):
-        meta, value = f.metadata, getattr(p, f.name)
-        where = name(f.name) if name else (flag_name(f.name, meta) or f.name)
-        if meta.get("choices"):
-            # of the same type: 0 is not False, 1.0 is not a solver
-            same = (type(value) is type(c) and value == c for c in meta["choices"])
-            if not any(same):
-                names = ", ".join(map(str, meta["choices"]))
-                raise ParameterError(f"{where}: {show(value)} is not one of {names}")
-            continue
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterError(f"{where}: {show(value)} is not a number")
-        if isinstance(value, float) and not math.isfinite(value):
-            raise ParameterError(f"{where}: {show(value)} is not a finite number")
-        if f.type in (int, "int") and not isinstance(value, int):
-            raise ParameterError(f"{where} must be an integer (got {show(value)})")
-        lo, hi = meta["lo"], meta["hi"]
-        if meta["open_range"]:
-            ok = lo < value < hi
-            rng = f"strictly between {lo:g} and {hi:g}"
-        else:
-            ok = lo <= value <= hi
-            rng = f"between {lo:g} and {hi:g}"
-        if not ok:
-            raise ParameterError(f"{where} must be {rng}{meta['unit']} (got {_num(value)})")
-        least = meta.get("least")
-        if least is not None and not (least <= value <= hi - least):
-            raise ParameterError(
-                f"{where} must be between {least:g} and {hi - least:.10g}{meta['unit']} "
-                f"(got {_num(value)}): closer to {lo:g} or {hi:g} the geometry degenerates"
-            )
+        problem = field_problem(f, getattr(p, f.name))
+        if problem is not None:
+            e = ParameterError.about(f.name, problem)
+            raise e.named(name) if name else e
     return p
+
+
+def field_problem(f, value) -> str | None:
+    """What is wrong with ``value`` for the field ``f``, as the text after its name (``" must
+    be …"``, ``": … is not one of …"``), or None."""
+    meta = f.metadata
+    if meta.get("choices"):
+        # of the same type: 0 is not False, 1.0 is not a solver
+        if not any(type(value) is type(c) and value == c for c in meta["choices"]):
+            return f": {show(value)} is not one of {', '.join(map(str, meta['choices']))}"
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return f": {show(value)} is not a number"
+    if isinstance(value, float) and not math.isfinite(value):
+        return f": {show(value)} is not a finite number"
+    if f.type in (int, "int") and not isinstance(value, int):
+        return f" must be an integer (got {show(value)})"
+    lo, hi, unit = meta["lo"], meta["hi"], meta["unit"]
+    if meta["open_range"]:
+        ok, rng = lo < value < hi, f"strictly between {lo:g} and {hi:g}"
+    else:
+        ok, rng = lo <= value <= hi, f"between {lo:g} and {hi:g}"
+    if not ok:
+        return f" must be {rng}{unit} (got {_num(value)})"
+    least = meta.get("least")
+    if least is not None and not (least <= value <= hi - least):
+        return (
+            f" must be between {least:g} and {hi - least:.10g}{unit} (got {_num(value)}): "
+            f"closer to {lo:g} or {hi:g} the geometry degenerates"
+        )
+    return None
 
 
 def _num(v) -> str:

@@ -323,5 +323,7 @@ def params_from_dict(
 
     try:
         return validate(replace(base, **changes), name)
+    except ParameterError as e:  # raised by Params itself, naming the field
+        raise e.named(name) from None
     except TypeError as e:  # an unknown field (callers outside parse)
         raise ParameterError(f"{name('')[:-1]}: {e}") from None

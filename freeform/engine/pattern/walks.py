@@ -9,20 +9,21 @@ sort, but only fast compiled. Each kernel states the numbering it must reproduce
 formulation it replaced lives on in tests/engine/strands_reference.py), so strands, faces and
 colours come out in the same order as before.
 
-``cache=True``: the machine code is written next to this file (or numba's user cache), so only
-the first run on a machine pays the compile (about 6.5 s of CPU with
-:mod:`freeform.engine.pattern.motifs.kernels`), not every command. Importing
-this module loads every kernel for the argument types the engine passes (:func:`_warm_up`,
-some 0.3 s): nothing compiles later in the middle of a run.
+Compiled where it pays (:mod:`freeform.engine.compiled`): a small design's walks run as Python,
+a large one's as machine code, compiled once per machine (about 6.5 s of CPU with
+:mod:`freeform.engine.pattern.motifs.kernels`) and cached outside the package. Importing this
+module loads every kernel that is in the cache for the argument types the engine passes
+(:func:`_warm_up`, some 0.3 s), so that a cached machine never compiles in the middle of a run.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from freeform.engine.compiled import kernel, warm_up
 
 
-@njit(cache=True)
+@kernel
 def bfs_parity(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:  # pragma: no cover
     """Breadth-first depth parity (0/1) of every node from the lowest node of its component
     (an undirected graph in CSR form, both directions stored): a 2-colouring where the graph
@@ -48,7 +49,7 @@ def bfs_parity(indptr: np.ndarray, indices: np.ndarray) -> np.ndarray:  # pragma
     return depth % 2
 
 
-@njit(cache=True)
+@kernel
 def walk_chains(link: np.ndarray):  # pragma: no cover - compiled
     """Strands of segments joined end to end, walked: (d, length, has_free).
 
@@ -108,7 +109,7 @@ def walk_chains(link: np.ndarray):  # pragma: no cover - compiled
     return out[:k], length[:t].copy(), has_free[:t].copy()
 
 
-@njit(cache=True)
+@kernel
 def strand_tables(a, b, d, ptr_seg, ptr, open_):  # pragma: no cover - compiled
     """Strand vertices and each segment's place: (ids, seg_strand, seg_pos, seg_dir).
 
@@ -132,7 +133,7 @@ def strand_tables(a, b, d, ptr_seg, ptr, open_):  # pragma: no cover - compiled
     return ids, seg_strand, seg_pos, seg_dir
 
 
-@njit(cache=True)
+@kernel
 def _clockwise_after(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
     """(2n,) int32: for each half-edge h of :func:`trace_faces`, the half-edge next clockwise
     around h's origin. The out-going half-edges of each vertex are sorted counter-clockwise by
@@ -179,7 +180,7 @@ def _clockwise_after(a, b, off_a, off_b, pts, framed):  # pragma: no cover - com
     return cw
 
 
-@njit(cache=True)
+@kernel
 def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
     """Faces of the planar graph of segments a[s]→b[s] (half-edge 2s runs a→b, 2s+1 back).
 
@@ -249,7 +250,7 @@ def trace_faces(a, b, off_a, off_b, pts, framed):  # pragma: no cover - compiled
     return face_of, f, keep_ptr[: g + 1], ids[:k], shift[:k], kept[:g]
 
 
-@njit(cache=True)
+@kernel
 def edge_parity(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:  # pragma: no cover
     """:func:`bfs_parity` of the undirected graph on n nodes with edges u[i]–v[i], its
     adjacency built by counting sort (no scipy matrix)."""
@@ -269,7 +270,7 @@ def edge_parity(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:  # pragma: 
     return bfs_parity(ptr, adj)
 
 
-@njit(cache=True)
+@kernel
 def polygon_links(ptr: np.ndarray):  # pragma: no cover - compiled
     """For polygons with CSR offsets ``ptr``: each instance's polygon, next and previous
     instance around it (cyclically). Returns (poly_of, nxt, prv)."""
@@ -286,7 +287,7 @@ def polygon_links(ptr: np.ndarray):  # pragma: no cover - compiled
     return poly_of, nxt, prv
 
 
-@njit(cache=True)
+@kernel
 def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover - compiled
     """For directed edges a[i]→b[i] between point keys in [0, n_keys), the edge running back
     b→a of each (or -1), by bucketing the edges by their start key (counting sort; a point
@@ -318,7 +319,7 @@ def match_twins(a: np.ndarray, b: np.ndarray, n_keys: int):  # pragma: no cover 
     return twin, dup
 
 
-@njit(cache=True)
+@kernel
 def crossing_passes(cross_j, seg_strand, seg_pos, seg_dir, closed, ptr):  # pragma: no cover
     """The passes of the crossings, and the passes in order along the strands.
 
@@ -358,7 +359,7 @@ def crossing_passes(cross_j, seg_strand, seg_pos, seg_dir, closed, ptr):  # prag
     return strand, k, order
 
 
-@njit(cache=True)
+@kernel
 def alternate(order: np.ndarray, strand: np.ndarray, closed: np.ndarray):  # pragma: no cover
     """Over/under colours of the passes: (colour, conflicts).
 
@@ -418,6 +419,13 @@ def alternate(order: np.ndarray, strand: np.ndarray, closed: np.ndarray):  # pra
     return colour, conflicts
 
 
+def _readonly(a: np.ndarray) -> np.ndarray:
+    out = a.copy()
+    out.flags.writeable = False
+    return out
+
+
+@warm_up
 def _warm_up() -> None:
     """Load (or, the first time on a machine, compile) every kernel for the argument types the
     engine passes, at import: a process then never compiles in the middle of its work, where
@@ -438,12 +446,3 @@ def _warm_up() -> None:
     crossing_passes(np.zeros((1, 2, 2), np.int64), i, i, i, np.array([False]), ptr)
     match_twins(np.array([0, 1], np.int64), np.array([1, 0], np.int64), 2)
     polygon_links(np.array([0, 2], np.int64))
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    out = a.copy()
-    out.flags.writeable = False
-    return out
-
-
-_warm_up()

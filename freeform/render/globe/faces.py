@@ -17,8 +17,8 @@ took 9.6 ms a frame).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from freeform.engine.compiled import kernel, warm_up
 from freeform.render.scene.faces import FaceTriangles
 
 
@@ -42,7 +42,7 @@ def tangent_charts(points3: np.ndarray, ptr: np.ndarray) -> np.ndarray:
     return np.einsum("ij,ij->i", p, e1[face]) + 1j * np.einsum("ij,ij->i", p, e2[face])
 
 
-@njit(cache=True)
+@kernel
 def folded3(p, ptr, tri, face_of_tri, eps):  # pragma: no cover - compiled
     """(G,) bool: faces with a triangle whose signed area in the face's chart,
     ((b − a) × (c − a)) · n over |n| for the centroid direction n, is below −eps times the
@@ -109,11 +109,10 @@ class SphereFaceTriangles(FaceTriangles):
         return z
 
 
+@warm_up
 def _warm_up() -> None:
     p = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
     folded3(p, np.array([0, 3]), np.array([[0, 1, 2]]), np.array([0]), 1e-9)
 
-
-_warm_up()
 
 __all__ = ["SphereFaceTriangles", "folded3", "tangent_charts"]

@@ -149,53 +149,65 @@ class Look:
         1.0, "thinnest band outline and line, in device pixels (legible at any size)", 0.0, 4.0
     )
 
+    def __post_init__(self) -> None:
+        """Check every field (a ParameterError names the field: ``style: 'foo' is not one of
+        …``) and put ``show`` in its canonical form."""
+        try:
+            object.__setattr__(self, "show", canonical_show(self.show))
+        except (ValueError, TypeError) as e:
+            raise ParameterError.about("show", f": {e}") from None
+        problem = look_problem(self)
+        if problem is not None:
+            raise ParameterError.about(*problem)
+
     def validated(self) -> Look:
-        from dataclasses import replace
-
-        from freeform.render.style.palettes import PALETTES
-
-        try:
-            canon = canonical_show(self.show)
-        except ValueError as e:
-            raise ParameterError(f"--show: {e}") from None
-        if canon != self.show:
-            return replace(self, show=canon).validated()
-        try:
-            frame_value(self.frame)
-        except ValueError as e:
-            raise ParameterError(f"--frame: {e}") from None
-        for f in fields(self):
-            v, m = getattr(self, f.name), f.metadata
-            flag = "--" + f.name.replace("_", "-")
-            if f.name == "frame":
-                continue  # checked above: a region file's name is a frame too
-            if m.get("choices") and v not in m["choices"]:
-                raise ParameterError(f"{flag}: {v!r} is not one of {', '.join(m['choices'])}")
-            if m.get("lo") is not None and not (m["lo"] <= v <= m["hi"]):
-                raise ParameterError(
-                    f"{flag} must be between {m['lo']:g} and {m['hi']:g} (got {v:g})"
-                )
-        w, h = self.periods
-        if not (isinstance(w, int) and isinstance(h, int) and 1 <= w <= 64 and 1 <= h <= 64):
-            raise ParameterError(f"--periods must be WxH with 1 to 64 each (got {w}x{h})")
-        if self.outline > self.band_width:
-            raise ParameterError(
-                f"--outline ({self.outline:g}) must not exceed --band-width "
-                f"({self.band_width:g}): the outline lies inside the band"
-            )
-        if self.palette not in PALETTES:
-            raise ParameterError(
-                f"--palette: no palette {self.palette!r}; choose one of "
-                f"{', '.join(sorted(PALETTES))}"
-            )
-        if self.background is not None:
-            from freeform.render.scene.records import rgba
-
-            try:
-                rgba(self.background)
-            except ValueError as e:
-                raise ParameterError(f"--background: {e}") from None
+        """The look (checked when it was made: kept for callers that validate explicitly)."""
         return self
+
+
+def look_problem(look: Look) -> tuple | None:
+    """(field, problem, other fields it names) for the first field of ``look`` that is wrong,
+    or None (see ``ParameterError.about``)."""
+    from freeform.render.style.palettes import PALETTES
+
+    try:
+        frame_value(look.frame)
+    except ValueError as e:
+        return "frame", f": {e}"
+    for f in fields(look):
+        v, m = getattr(look, f.name), f.metadata
+        if f.name == "frame":
+            continue  # checked above: a region file's name is a frame too
+        if m.get("choices") and v not in m["choices"]:
+            return f.name, f": {v!r} is not one of {', '.join(map(str, m['choices']))}"
+        if m.get("lo") is not None:
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                return f.name, f": {v!r} is not a number"
+            if not (m["lo"] <= v <= m["hi"]):
+                return f.name, f" must be between {m['lo']:g} and {m['hi']:g} (got {v:g})"
+    w, h = look.periods
+    if not (isinstance(w, int) and isinstance(h, int) and 1 <= w <= 64 and 1 <= h <= 64):
+        return "periods", f" must be WxH with 1 to 64 each (got {w}x{h})"
+    if look.outline > look.band_width:
+        return (
+            "outline",
+            f" ({look.outline:g}) must not exceed band_width ({look.band_width:g}): the "
+            "outline lies inside the band",
+            ("band_width",),
+        )
+    if look.palette not in PALETTES:
+        return (
+            "palette",
+            f": no palette {look.palette!r}; choose one of {', '.join(sorted(PALETTES))}",
+        )
+    if look.background is not None:
+        from freeform.render.scene.records import rgba
+
+        try:
+            rgba(look.background)
+        except ValueError as e:
+            return "background", f": {e}"
+    return None
 
 
 #: what a geometry draws by default, for fields the user did not give (a flag given always

@@ -16,10 +16,11 @@ pays the compile (about a second).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from freeform.engine.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def split_pieces(ptr, closed, seg_keep, kept_vertex):
     """Every strand's maximal stretches of kept segments, strand by strand: a closed strand
     kept whole is one ring; else a closed strand starts after its first dropped segment, an
@@ -81,7 +82,7 @@ def split_pieces(ptr, closed, seg_keep, kept_vertex):
     return src[:nv], starts[: npc + 1], rings[:npc]
 
 
-@njit(cache=True)
+@kernel
 def _walk(src, starts, link, done, out, nv, i, enter, chain_start):
     """Append the chain from piece ``i`` entered at end ``enter`` to ``out`` (from ``nv``);
     the new length and whether it closed on ``chain_start``."""
@@ -110,7 +111,7 @@ def _walk(src, starts, link, done, out, nv, i, enter, chain_start):
     return nv, ring
 
 
-@njit(cache=True)
+@kernel
 def join_at_tips(src, starts, rings, over_v, under_v, n_vertices):
     """Pieces of two strands that both end at one crossing become one piece turning there
     (:func:`.finish._join_at_tips`): crossings in order, each end joined once. Returns
@@ -122,7 +123,7 @@ def join_at_tips(src, starts, rings, over_v, under_v, n_vertices):
     return out, out_starts, out_rings, joined
 
 
-@njit(cache=True)
+@kernel
 def _tip_links(src, starts, rings, over_v, under_v, n_vertices):
     """link (P, 2, 2): for each open piece's end (0 its start, 1 its end) the (piece, end) it
     is joined to at a crossing where both end, or -1; and the over vertex of each joint."""
@@ -153,7 +154,7 @@ def _tip_links(src, starts, rings, over_v, under_v, n_vertices):
     return link, joined[:nj]
 
 
-@njit(cache=True)
+@kernel
 def _chain_pieces(src, starts, rings, link):
     """The pieces joined along ``link``: chains from a free end first, then the loops (a ring
     stays as it is). Returns (vertices, CSR offsets, closed) of the joined pieces."""

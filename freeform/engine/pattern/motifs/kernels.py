@@ -15,10 +15,11 @@ from 0), so the numbers are the same.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from freeform.engine.compiled import kernel, warm_up
 
 
-@njit(cache=True)
+@kernel
 def write_rows(rank, inst, weights, row0, pos, indptr, indices, data):  # pragma: no cover
     """Rows row0 .. row0 + n - 1: row i is sum_j weights[j] · column rank[inst[j, i]], its
     columns ascending, a column that comes twice one summed term (a tiny polygon). Writes
@@ -45,7 +46,7 @@ def write_rows(rank, inst, weights, row0, pos, indptr, indices, data):  # pragma
     return pos
 
 
-@njit(cache=True)
+@kernel
 def real_times_complex(indptr, indices, data, z):  # pragma: no cover - compiled
     """(rows,) complex: the CSR matrix (real values) times the complex vector z."""
     n = len(indptr) - 1
@@ -61,6 +62,7 @@ def real_times_complex(indptr, indices, data, z):  # pragma: no cover - compiled
     return out
 
 
+@warm_up
 def _warm_up() -> None:
     """Load (or compile, the first time on a machine) the kernels for the types passed."""
     rank = np.arange(3, dtype=np.int64)
@@ -76,6 +78,3 @@ def _warm_up() -> None:
         ro = z.copy()
         ro.flags.writeable = False
         real_times_complex(indptr, indices, data, ro)
-
-
-_warm_up()

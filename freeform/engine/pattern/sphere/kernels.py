@@ -16,16 +16,17 @@ the apex pass to refuse.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from freeform.engine.compiled import kernel, warm_up
 
 
-@njit(cache=True, error_model="numpy")
+@kernel(error_model="numpy")
 def _unit3(x, y, z):  # pragma: no cover - compiled
     s = np.sqrt(x * x + y * y + z * z)
     return x / s, y / s, z / s
 
 
-@njit(cache=True, error_model="numpy")
+@kernel(error_model="numpy")
 def filler_rays(pb, prv, ts, sm, x, s_next, s_prev, chart, ct, st):  # pragma: no cover
     """For the n filler edges of a chunk (``pb (n, 3)`` their end corners, ``prv`` the edge
     before each in its filler, ``ts`` the star edge across each (−1: none), ``sm``, ``x`` the
@@ -78,7 +79,7 @@ def filler_rays(pb, prv, ts, sm, x, s_next, s_prev, chart, ct, st):  # pragma: n
     return fm, z_m, z_b, lines
 
 
-@njit(cache=True, error_model="numpy")
+@kernel(error_model="numpy")
 def from_chart(chart, z):  # pragma: no cover - compiled
     """``(n, 3)`` unit vectors of the chart points ``z (n,)``: normalize(n + x e1 + y e2)."""
     out = np.empty((len(z), 3))
@@ -92,6 +93,7 @@ def from_chart(chart, z):  # pragma: no cover - compiled
     return out
 
 
+@warm_up
 def _warm_up() -> None:
     """Load (or compile, the first time on a machine) the kernels for the types the engine
     passes: the structure's tables are read-only (``records.frozen``), a frame's arrays not."""
@@ -109,7 +111,5 @@ def _warm_up() -> None:
     filler_rays(pb, prv, ts, np.eye(3)[:1], np.eye(3)[:1], idx, idx, chart, 0.5, 0.8)
     from_chart(chart, np.zeros(3, np.complex128))
 
-
-_warm_up()
 
 __all__ = ["filler_rays", "from_chart"]
