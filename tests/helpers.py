@@ -48,3 +48,32 @@ def point_in_polygon(p, poly):
 def polygon_area(poly):
     """Signed area of an (n,) complex polygon (positive counter-clockwise)."""
     return 0.5 * float((poly.conjugate() * np.roll(poly, -1)).imag.sum())
+
+
+def listed(data: dict) -> dict:
+    """A design file's derived geometry (``--with-geometry``: one array per column,
+    docs/formats.md) as lists of objects, one per item (``{"points": ..., "closed": ...}`` per
+    strand, ...), so that a test reads each item by its name. The file's other keys are kept."""
+    out = dict(data)
+
+    def split(col: dict, extra: dict) -> list[dict]:
+        ptr = col["ptr"]
+        return [
+            {"points": col["points"][ptr[i] : ptr[i + 1]], **{k: v[i] for k, v in extra.items()}}
+            for i in range(len(ptr) - 1)
+        ]
+
+    if isinstance(data.get("strands"), dict):
+        out["strands"] = split(data["strands"], {"closed": data["strands"]["closed"]})
+    if isinstance(data.get("polygons"), dict):
+        pg = data["polygons"]
+        vertex = [None if v < 0 else v for v in pg["vertex"]]
+        out["polygons"] = split(pg, {"kind": pg["kind"], "vertex": vertex})
+    for name in ("crossings", "rosettes"):
+        col = data.get(name)
+        if isinstance(col, dict):
+            keys = list(col)
+            out[name] = [
+                dict(zip(keys, row, strict=True)) for row in zip(*col.values(), strict=True)
+            ]
+    return out

@@ -70,18 +70,20 @@ def test_the_formats_page_documents_every_key_the_design_file_has():
 
     from freeform.engine.complex.generators import grid_gadgets
     from freeform.engine.design.planar import build_structure, evaluate
-    from freeform.engine.io.encode import dumps
+    from freeform.engine.io.encode import encode
     from freeform.engine.params import Params
+    from freeform.sources.generators import Source
 
     s = build_structure(grid_gadgets((5, 4), seed=1))
     documented = keys_in_backticks((ROOT / "docs" / "formats.md").read_text())
     keys = set()
     for auto in (False, True):
-        data = json.loads(dumps(evaluate(s, Params(tau_auto=auto))))
+        d = evaluate(s, Params(tau_auto=auto))
+        data = json.loads(encode(d, with_geometry=True, source=Source().provenance()))
         keys |= set(data) | set(data["params"]) | set(data["complex"]) | set(data["packing"])
-        keys |= set(data["complex"]["gadgets"]) | set(data["stats"])
+        keys |= set(data["complex"]["gadgets"]) | set(data["stats"]) | set(data["source"])
         for name in ("polygons", "rosettes", "strands", "crossings"):
-            keys |= set(data[name][0])
+            keys |= set(data[name])
     keys |= {"keep", "n_vertices", "torus", "tau_start"}  # read, written only sometimes
     missing = sorted(keys - documented)
     assert not missing, f"docs/formats.md does not name: {', '.join(missing)}"

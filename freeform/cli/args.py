@@ -337,10 +337,11 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
     from freeform.engine.model import design_for
     from freeform.sources.load import load
 
-    cx, stored = load(src or source_from_args(a))
+    src = src or source_from_args(a)
+    cx, stored = load(src)
     params = params_from_args(a, stored)
     try:
-        return design_for(cx, params)
+        d = design_for(cx, params)
     except ParameterError as e:
         if "no circle is kept" in str(e) and cx.keep is not None:
             deep = cx.topology.depth >= params.layers
@@ -350,6 +351,20 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
                     f"{int(deep.sum())} circles {params.layers} or more layers from the boundary"
                 ) from None
         raise
+    _check_rebuilt(a, src, d)
+    return d
+
+
+def _check_rebuilt(a: argparse.Namespace, src: Source, d) -> None:
+    """A design file's recipe rebuilt: a note if its packing is not the file's (unless a flag
+    asked for another packing)."""
+    from freeform.engine.io.decode import rebuilt_check
+
+    if not src.is_file or {"solver", "geometry", "boundary"} & set(values(Params, a)):
+        return
+    note = rebuilt_check(src.complex, d)
+    if note is not None:
+        a.__dict__.setdefault("notes", []).append(f"freeform: warning: {note}")
 
 
 def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign | None:
@@ -367,7 +382,9 @@ def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign 
         raise ParameterError(
             f"--geometry {params.geometry}: {src.complex} is a sphere complex, packed on the sphere"
         )
-    return design_for(sc, params)
+    d = design_for(sc, params)
+    _check_rebuilt(a, src, d)
+    return d
 
 
 def summary(d: Design) -> str:

@@ -18,7 +18,20 @@ def add_command(
     e = subparsers.add_parser(
         "export", parents=[design_options], help="write the design file (JSON)"
     )
-    e.add_argument("-o", "--output", required=True, metavar="FILE.json")
+    e.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="FILE.json",
+        help="the design file (docs/formats.md): a recipe that rebuilds the design; "
+        "FILE.json.gz compressed",
+    )
+    e.add_argument(
+        "--with-geometry",
+        action="store_true",
+        help="also write the derived geometry (packing, polygons, rosettes, segments, strands, "
+        "crossings) for other programs to read, in columns",
+    )
     e.set_defaults(func=cmd_export)
 
 
@@ -36,7 +49,12 @@ def cmd_export(a: argparse.Namespace) -> int:
     check_output(out)
     src = source_from_args(a)
     d = sphere_design_from_args(a, src) or design_from_args(a, src)
-    atomic_write(out, encode(d, gz=gz))
+    origin = src.provenance()
+    if src.is_file:  # where the design was first made, as its file says
+        from freeform.engine.io.decode import file_source
+
+        origin = file_source(src.complex) or origin
+    atomic_write(out, encode(d, gz=gz, with_geometry=a.with_geometry, source=origin))
     print(f"wrote {out}: {summary(d)}")
     warn_fallbacks(d)
     return 0

@@ -65,10 +65,13 @@ class Kernel(CPUDispatcher):
 
     def __call__(self, *args):
         if self._interpreted(args):
+            import numpy as np
+
             start = time.perf_counter()
             token = _interpreting.set(True)
             try:
-                return self.py_func(*args)
+                with np.errstate(all="ignore"):  # as compiled: inf and nan, no warning
+                    return self.py_func(*args)
             finally:
                 _interpreting.reset(token)
                 self._spent = getattr(self, "_spent", 0.0) + time.perf_counter() - start
@@ -86,11 +89,16 @@ class Kernel(CPUDispatcher):
         return max((len(a) for a in args if hasattr(a, "__len__")), default=0) <= SMALL
 
     def _cached(self) -> bool:
-        """Whether numba's cache holds machine code of this kernel (its index file)."""
-        try:
-            return os.path.exists(self._cache._index_path)
-        except AttributeError:  # another numba's cache layout: ask nothing, compile
-            return False
+        """Whether numba's cache holds machine code of this kernel for its present source (an
+        index written for another version of the file counts as none); asked once."""
+        found = getattr(self, "_found", None)
+        if found is None:
+            try:
+                found = bool(self._cache._cache_file._load_index())
+            except (AttributeError, OSError, EOFError, ValueError):  # another numba's layout
+                found = False
+            self._found = found
+        return found
 
 
 def kernel(fn: Callable | None = None, *, error_model: str | None = None):

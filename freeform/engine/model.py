@@ -120,6 +120,17 @@ class Model:
         if settle:
             self.settle()
 
+    def __repr__(self) -> str:
+        """``<Model: 300 vertices, plane, τ 0.8, θ 72°, settled>``."""
+        p = self.params
+        tau = "auto" if p.tau_auto else f"{p.tau:g}"
+        where = "sphere" if isinstance(self.complex, SphereComplex) else p.geometry
+        state = "settled" if self.design is not None else "not settled"
+        return (
+            f"<Model: {self.complex.n_vertices} vertices, {where}, τ {tau}, "
+            f"θ {p.theta_deg:g}°, {state}>"
+        )
+
     # -- synchronous ------------------------------------------------------------------------
 
     def settle(self, on_stage: Callable[[str], None] | None = None) -> Design:

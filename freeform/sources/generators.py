@@ -70,6 +70,21 @@ class Source:
             return False
         return self.complex.lower().endswith(".json") or Path(self.complex).is_file()
 
+    def provenance(self) -> dict:
+        """Where a design came from, for its design file: the generator and the options it reads
+        (JSON values), or the file it was read from."""
+        from freeform.version import __version__
+
+        if self.is_file:
+            return {"file": self.complex, "program": f"freeform {__version__}"}
+        opts = {}
+        for k in options_of(self.complex):
+            v = getattr(self, k)
+            if v in (None, "", ()):
+                continue
+            opts[k] = list(v) if isinstance(v, tuple) else v
+        return {"generator": self.complex, "options": opts, "program": f"freeform {__version__}"}
+
     def describe(self) -> str:
         """``delaunay(points=300, seed=1, sampler=blue)``: the generator and the options it
         reads; a file's name."""

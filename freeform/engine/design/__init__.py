@@ -4,5 +4,6 @@
 evaluates coordinates for a new (τ, θ) in a few vectorised passes, for the plane and the
 Poincaré disk; ``sphere`` does the same on the sphere. ``protocol`` says what every design
 offers (:class:`~.protocol.DesignProtocol`) and the capabilities (``is_globe``, ``periodic``,
-``geometry_kind``) that code asks instead of a design's type.
+``geometry_kind``) that code asks instead of a design's type; ``arrays`` gives a design's
+geometry as numpy arrays (rosettes, strands, crossings, faces, polygons).
 """

@@ -21,7 +21,10 @@ from freeform.engine.pattern.tuning import parse_rosettes
 from freeform.engine.records import frozen
 
 FORMAT = "freeform-design"
-VERSION = 1
+#: the version written (2: a recipe, the derived geometry optional); every version in
+#: READ_VERSIONS is read (1: every derived coordinate written, all of it recomputed on reading)
+VERSION = 2
+READ_VERSIONS = (1, 2)
 
 
 def _leading_fields(raw: bytes) -> dict | None:
@@ -80,6 +83,69 @@ def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     return parse(loads(read_bytes(p), str(p)), str(p))
 
 
+def stored_radii(raw: bytes) -> np.ndarray | None:
+    """(V,) float64: the packing's radii a design file holds (the check of a recipe; as
+    :func:`encode` writes it, ``packing`` ends where ``stats`` begins), or None if it holds
+    none."""
+    import orjson
+
+    if raw[:2] == b"\x1f\x8b":
+        raw = gunzip(raw, "design file")
+    a, b = raw.find(b',"packing":'), raw.find(b',"stats":')
+    try:
+        if 0 <= a < b:  # as encode writes it: the packing alone
+            packing = orjson.loads(raw[a + 11 : b])
+        else:  # another writer's layout: the whole file
+            whole = orjson.loads(raw)
+            packing = whole.get("packing") if isinstance(whole, dict) else None
+    except orjson.JSONDecodeError:
+        return None
+    radii = packing.get("radii") if isinstance(packing, dict) else None
+    try:
+        return None if radii is None else np.asarray(radii, np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        return None
+
+
+def file_source(path: str | Path) -> dict | None:
+    """The provenance a design file records (``source``: the generator and its options it was
+    first made with), or None: a file made from a file keeps its origin."""
+    try:
+        data = loads(read_bytes(path), str(path))
+    except (DesignFileError, OSError):
+        return None
+    found = data.get("source") if isinstance(data, dict) else None
+    return found if isinstance(found, dict) else None
+
+
+def rebuilt_check(path: str | Path, design) -> str | None:
+    """A warning when the design rebuilt from the file at ``path`` does not pack as the file
+    says (its radii differ from the file's by more than 1e-6 of the design's size: the file was
+    written by another version of the solver, or edited), else None. Files without radii (a
+    complex file) pass."""
+    try:
+        radii = stored_radii(read_bytes(path))
+    except (DesignFileError, OSError):
+        return None
+    if radii is None:
+        return None
+    got = np.asarray(design.structure.packing.radii, np.float64).reshape(-1)
+    if len(got) != len(radii):
+        return f"{path}: the file lists {len(radii)} radii for {len(got)} circles"
+    pk = design.structure.packing
+    c = np.asarray(pk.centers, np.float64).reshape(len(got), -1)
+    size = float(np.ptp(c, axis=0).max() + 2 * got.max()) if len(got) else 1.0
+    off = np.abs(got - radii)
+    worst = int(np.argmax(off)) if len(off) else 0
+    if len(off) and off[worst] > 1e-6 * size:
+        return (
+            f"{path}: the packing rebuilt from the recipe differs from the file's (circle "
+            f"{worst}'s radius by {off[worst] / size:.1e} of the design's size): written by "
+            "another version, or edited?"
+        )
+    return None
+
+
 def read_bytes(path: str | Path) -> bytes:
     """A file's bytes, refusing a folder, a missing or unreadable file, or one over the file
     size limit (read one byte past the limit, never the whole of a huge file)."""
@@ -103,10 +169,10 @@ def check_head(data: Any, source: str) -> None:
         raise DesignFileError(f"{source}: expected a JSON object at the top level")
     if "format" in data and data["format"] != FORMAT:
         raise DesignFileError(f"{source}: format is {show(data['format'])}, expected {FORMAT!r}")
-    if "version" in data and data["version"] != VERSION:
+    if "version" in data and data["version"] not in READ_VERSIONS:
         raise DesignFileError(
             f"{source}: version {show(data['version'])} is not supported "
-            f"(this program reads version {VERSION})"
+            f"(this program reads versions {' and '.join(map(str, READ_VERSIONS))})"
         )
 
 

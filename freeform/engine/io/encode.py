@@ -7,7 +7,6 @@ a keep mask, and reports problems naming the file and the field.
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Any
 
@@ -16,6 +15,7 @@ import numpy as np
 from freeform.engine.complex.triangulation import Complex
 from freeform.engine.design.planar import Design
 from freeform.engine.design.sphere import SphereDesign
+from freeform.engine.io.columns import geometry_columns, stats
 
 # reading is designread's (re-exported: callers read and write through this module)
 from freeform.engine.io.decode import FORMAT, VERSION, loads, params_from_dict, parse, read_file  # noqa: F401
@@ -45,49 +45,42 @@ def coordinate_digits(d: Design) -> int:
 
 
 def design_to_dict(
-    d: Design, extra: dict[str, Any] | None = None, *, digits: int | None = None
+    d: Design,
+    extra: dict[str, Any] | None = None,
+    *,
+    digits: int | None = None,
+    with_geometry: bool = False,
+    source: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The design file as a dict.
+    """The design file (version 2, docs/formats.md) as a dict: the recipe (what determines the
+    design: the params, the complex with its keep mask, gadgets, region and per-rosette tuning,
+    the geometry; ``source``, the generator and its options, as provenance) and the packing's
+    radii as a check; with ``with_geometry`` the derived geometry too (:func:`geometry_columns`).
 
     ``digits=None``: JSON-ready lists at full precision (for tests and small uses). With
     ``digits`` (see :func:`coordinate_digits`): coordinates rounded to that many decimals and
     kept as numpy arrays, for :func:`encode` (orjson writes arrays without Python lists).
     """
     s = d.structure
-    xy = functools.partial(_xy, digits=digits)
     out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
         "params": _params_dict(d),
         "complex": complex_to_dict(s.complex, arrays=digits is not None),
-        "packing": _packing_dict(s.packing, digits),
-        "polygons": _polygons(d, xy),
-        "rosettes": _rosettes(d, digits),
-        "segments": xy(d.segments, 4),
-        "strands": None,
-        "crossings": None,
-        "stats": {
-            "rosettes": int(s.kept.sum()),
-            "segments": len(d.segments),
-            "broken_fillers": d.geometry.broken_fillers,
-            "broken_stars": d.geometry.broken_stars,
-            "strands": s.strands.n_strands,
-            "crossings": len(s.strands.cross_id),
-            "alternation_conflicts": s.strands.conflicts,
-        },
     }
-    out["strands"], out["crossings"] = _strands_and_crossings(d, xy, digits)
-    if d.params.geometry != "plane":  # a top-level key, written only off the plane
-        # before "packing": the reader's fast path parses only the fields ahead of it
-        head = ("format", "version", "params", "complex")
-        out = {
-            **{k: out[k] for k in head},
-            "geometry": d.params.geometry,
-            **{k: v for k, v in out.items() if k not in head},
-        }
-    if d.auto_tau is not None:  # quality branch: the per-circle τ and how it was found
-        out["tau_field"] = d.auto_tau.tau.tolist()
+    if d.params.geometry != "plane":  # before "packing": the reader's fast path stops there
+        out["geometry"] = d.params.geometry
+    if source:
+        out["source"] = source
+    packing = _packing_dict(s.packing, digits)
+    out["packing"] = packing if with_geometry else {"radii": packing["radii"]}
+    out["stats"] = stats(d)
+    if d.auto_tau is not None:  # quality branch: how the per-circle τ was found
         out["stats"]["auto_tau"] = d.auto_tau.summary()
+    if with_geometry:
+        out.update(geometry_columns(d, digits))
+        if d.auto_tau is not None:
+            out["tau_field"] = d.auto_tau.tau.tolist()
     if extra:
         out.update(extra)
     return out
@@ -120,84 +113,6 @@ def _packing_dict(pk, digits: int | None) -> dict[str, Any]:
         "angle_error": pk.angle_error,
         "tangency_error": pk.tangency_error,
     }
-
-
-def _polygons(d: Design, xy) -> list[dict]:
-    """As Design.polygons(), the points through ``xy`` (lists or rounded arrays)."""
-    from freeform.engine.pattern.patch import CYCLIC, KIND_NAMES
-
-    p = d.structure.patch
-    pts = p.points(d.tau)
-    g = np.asarray(d.structure.motifs.drawn_polys, np.int64)
-    kinds, verts = p.kind[g], p.vertex[g]
-    lo, hi = p.poly_ptr[g], p.poly_ptr[g + 1]
-    allxy = xy(np.stack([pts.real, pts.imag], 1))
-    return [
-        {
-            "kind": KIND_NAMES[k],
-            "vertex": int(v) if k == CYCLIC else None,
-            "points": allxy[a:b],
-        }
-        for k, v, a, b in zip(kinds.tolist(), verts.tolist(), lo.tolist(), hi.tolist(), strict=True)
-    ]
-
-
-def _rosettes(d: Design, digits: int | None) -> list[dict]:
-    s = d.structure
-    verts = np.flatnonzero(s.kept)
-    order = s.patch.sizes[s.patch.cyclic_of_vertex[verts]]
-    c = s.packing.centers[verts]
-    if digits is not None:
-        c = np.round(c, digits)
-    return [
-        {"vertex": v, "order": n, "center": xy}
-        for v, n, xy in zip(verts.tolist(), order.tolist(), c.tolist(), strict=True)
-    ]
-
-
-def _strands_and_crossings(d: Design, xy, digits: int | None):
-    """As Design.strands() and Design.crossings(), from one strand listing, vectorised."""
-    st = d.structure.strands
-    pieces, where = d.strand_listing()
-    strands = [{"points": xy(np.stack([p.real, p.imag], 1)), "closed": bool(c)} for p, c in pieces]
-    if not len(st.over):
-        return strands, []
-    over = where[st.ptr[st.over[:, 0]] + st.over[:, 1]]
-    under = where[st.ptr[st.under[:, 0]] + st.under[:, 1]]
-    starts = np.cumsum([0] + [len(p) for p, _ in pieces])
-    flat = np.concatenate([p for p, _ in pieces])
-    z = flat[starts[over[:, 0]] + over[:, 1]]
-    pt = np.stack([z.real, z.imag], 1)
-    if digits is not None:
-        return strands, _crossings_fragment(np.round(pt, digits), over, under)
-    return strands, [
-        {"point": p, "over": o, "under": u}
-        for p, o, u in zip(pt.tolist(), over.tolist(), under.tolist(), strict=True)
-    ]
-
-
-def _crossings_fragment(pt: np.ndarray, over: np.ndarray, under: np.ndarray):
-    """The crossings list, ``[{"point":[x,y],"over":[a,b],"under":[c,d]},...]``, as ready JSON
-    (an orjson Fragment): a million small dicts cost seconds to build and encode, so each
-    column is encoded once by orjson, split into rows (rows of numbers hold no brackets), and
-    the rows are interleaved with the fixed text by list slicing."""
-    import orjson
-
-    def rows(a):
-        text = orjson.dumps(np.ascontiguousarray(a), option=orjson.OPT_SERIALIZE_NUMPY)
-        return text[2:-2].split(b"],[")
-
-    c = len(pt)
-    parts: list = [b""] * (7 * c)
-    parts[0::7] = [b'{"point":['] * c
-    parts[1::7] = rows(pt)
-    parts[2::7] = [b'],"over":['] * c
-    parts[3::7] = rows(np.asarray(over, np.int64))
-    parts[4::7] = [b'],"under":['] * c
-    parts[5::7] = rows(np.asarray(under, np.int64))
-    parts[6::7] = [b"]},"] * c
-    parts[-1] = b"]}"
-    return orjson.Fragment(b"[" + b"".join(parts) + b"]")
 
 
 def _tile(lattice) -> dict[str, Any]:
@@ -257,15 +172,23 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
 
 
 def encode(
-    d: Design | SphereDesign, extra: dict[str, Any] | None = None, gz: bool = False
+    d: Design | SphereDesign,
+    extra: dict[str, Any] | None = None,
+    gz: bool = False,
+    *,
+    with_geometry: bool = False,
+    source: dict[str, Any] | None = None,
 ) -> bytes:
     """The design file's bytes: compact JSON (orjson, coordinates rounded by
-    :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast)."""
+    :func:`coordinate_digits`), gzip-compressed if ``gz`` (level 1: most of the gain, fast);
+    the recipe, and the derived geometry with ``with_geometry`` (:func:`design_to_dict`)."""
     import orjson
 
     if d.is_globe:  # 3D points, "geometry": "sphere"
-        return encode_sphere(d, extra, gz)
-    data = design_to_dict(d, extra, digits=coordinate_digits(d))
+        return encode_sphere(d, extra, gz, with_geometry=with_geometry, source=source)
+    data = design_to_dict(
+        d, extra, digits=coordinate_digits(d), with_geometry=with_geometry, source=source
+    )
     _check_finite(data)
     raw = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)
     if gz:
@@ -278,13 +201,13 @@ def encode(
 def _check_finite(data: dict) -> None:
     """orjson writes NaN as null; a design file never holds either (json.dumps refused NaN)."""
     for key in ("segments",):
-        a = data[key]
+        a = data.get(key)
         if isinstance(a, np.ndarray) and a.size and not np.isfinite(a).all():
             row = int(np.argmax(~np.isfinite(a).all(axis=1)))
             raise ValueError(f"design file: {key}[{row}] is not finite")
-    c = data["packing"]["centers"]
+    c = data["packing"].get("centers", data["packing"]["radii"])
     if isinstance(c, np.ndarray) and c.size and not np.isfinite(c).all():
-        raise ValueError("design file: packing.centers holds a non-finite value")
+        raise ValueError("design file: the packing holds a non-finite value")
 
 
 def dumps(d: Design, extra: dict[str, Any] | None = None) -> str:

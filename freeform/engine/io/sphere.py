@@ -1,12 +1,13 @@
 """The design file of a design on the sphere: 3D coordinates, written.
 
-The file is the plane's (docs/formats.md) with a top-level ``"geometry": "sphere"`` and every
-point an [x, y, z] unit vector: ``complex`` is the sphere complex's own object (``"sphere":
-true``, faces, its drawing), ``packing`` the unit centres and angular radii (full precision, as
-the disk's: the tangencies are re-checked from the file), ``polygons``, ``rosettes``,
-``strands`` and ``crossings`` hold [x, y, z] points, ``segments`` rows [x0, y0, z0, x1, y1, z1]
-(the plane's [x0, y0, x1, y1] with z). Reading (:func:`.designread.parse_sphere`) takes the
-complex and params back; the rest is derived and, as in the plane, recomputed.
+The file is the plane's (docs/formats.md, version 2) with a top-level ``"geometry": "sphere"``
+and every point an [x, y, z] unit vector: ``complex`` is the sphere complex's own object
+(``"sphere": true``, faces, its drawing), ``packing`` the angular radii as a check (full
+precision, as the disk's) and, with the derived geometry (``--with-geometry``), the unit centres;
+``polygons``, ``rosettes``, ``strands`` and ``crossings`` then hold [x, y, z] points,
+``segments`` rows [x0, y0, z0, x1, y1, z1] (the plane's [x0, y0, x1, y1] with z). Reading
+(:func:`parse_sphere`) takes the complex and params back; the rest is derived and, as in the
+plane, recomputed.
 
 Coordinates are rounded to :data:`SPHERE_DIGITS` decimals: 10⁻¹² on the unit sphere keeps the
 unit length to ~10⁻¹² and a strand's turn at a midpoint (a determinant over segment lengths of
@@ -22,53 +23,50 @@ import numpy as np
 
 from freeform.engine.complex.sphere import sphere_to_dict
 from freeform.engine.design.sphere import SphereDesign
+from freeform.engine.io.columns import geometry_columns, stats
 from freeform.engine.io.decode import FORMAT, VERSION
-from freeform.engine.pattern.patch import CYCLIC, KIND_NAMES
 
 #: decimals of every motif coordinate in a sphere's design file (module docstring)
 SPHERE_DIGITS = 12
 
 
-def sphere_design_to_dict(d: SphereDesign, digits: int | None = None) -> dict[str, Any]:
+def sphere_design_to_dict(
+    d: SphereDesign,
+    digits: int | None = None,
+    *,
+    with_geometry: bool = False,
+    source: dict[str, Any] | None = None,
+) -> dict[str, Any]:
     """The design file of a design on the sphere as a dict (lists at full precision when
-    ``digits`` is None, else numpy arrays rounded to ``digits`` decimals, for orjson)."""
+    ``digits`` is None, else numpy arrays rounded to ``digits`` decimals, for orjson): the
+    recipe and the packing's radii as a check, as the plane's (version 2), and with
+    ``with_geometry`` the derived geometry (``encode.geometry_columns``, points [x, y, z])."""
     s = d.structure
     sp = s.packing
-    arrays = digits is not None
-    seg = d.segments3.reshape(-1, 6)
     params, extra = _params(d, digits)
-    strands, crossings = _strands_and_crossings(d, digits)
-    out = {
+    out: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
         "params": params,
-        "complex": _complex(s.complex, arrays),
+        "complex": _complex(s.complex, digits is not None),
         "geometry": "sphere",  # before "packing": the reader's fast path stops there
-        "packing": {
-            "centers": _full(sp.centers, digits),
-            "radii": _full(sp.radii, digits),
-            "pole": int(sp.pole),
-            "angle_error": sp.angle_error,
-            "tangency_error": sp.tangency_error,
-        },
-        "polygons": _polygons(d, digits),
-        "rosettes": _rosettes(d),
-        "segments": _points(seg, digits, 6),
-        "strands": strands,
-        "crossings": crossings,
-        "stats": {
-            "rosettes": int(s.kept.sum()),
-            "segments": len(seg),
-            "broken_fillers": d.geometry.broken_fillers,
-            "broken_stars": d.geometry.broken_stars,
-            "strands": s.strands.n_strands,
-            "crossings": len(s.strands.cross_id),
-            "alternation_conflicts": s.strands.conflicts,
-        },
-        **extra,
     }
+    if source:
+        out["source"] = source
+    out["packing"] = {"radii": _full(sp.radii, digits)}
+    if with_geometry:
+        out["packing"].update(
+            centers=_full(sp.centers, digits),
+            pole=int(sp.pole),
+            angle_error=sp.angle_error,
+            tangency_error=sp.tangency_error,
+        )
+    out["stats"] = stats(d)
     if d.auto_tau is not None:
         out["stats"]["auto_tau"] = d.auto_tau.summary()
+    if with_geometry:
+        out.update(geometry_columns(d, digits))
+        out.update(extra)
     return out
 
 
@@ -95,61 +93,6 @@ def _params(d: SphereDesign, digits: int | None):
     return params, extra
 
 
-def _polygons(d: SphereDesign, digits: int | None) -> list[dict]:
-    """The drawn polygons at the design's τ, their points on the sphere."""
-    s = d.structure
-    sp_pts = s.sphere_patch.points(d.tau)
-    p = s.patch
-    polygons = []
-    for g in s.motifs.drawn_polys.tolist():
-        k = int(p.kind[g])
-        polygons.append(
-            {
-                "kind": KIND_NAMES[k],
-                "vertex": int(p.vertex[g]) if k == CYCLIC else None,
-                "points": _points(sp_pts[p.poly_ptr[g] : p.poly_ptr[g + 1]], digits),
-            }
-        )
-    return polygons
-
-
-def _rosettes(d: SphereDesign) -> list[dict]:
-    """Each drawn rosette: its circle, order, unit centre and angular radius (full precision)."""
-    s = d.structure
-    sp, p = s.packing, s.patch
-    verts = np.flatnonzero(s.kept)
-    order = p.sizes[p.cyclic_of_vertex[verts]]
-    centres = np.asarray(sp.centers)[verts]
-    return [
-        {"vertex": v, "order": n, "center": c, "radius": r}
-        for v, n, c, r in zip(
-            verts.tolist(),
-            order.tolist(),
-            centres.tolist(),
-            np.asarray(sp.radii)[verts].tolist(),
-            strict=True,
-        )
-    ]
-
-
-def _strands_and_crossings(d: SphereDesign, digits: int | None):
-    """The strands (points, closed) and the crossings (point, over, under)."""
-    st = d.structure.strands
-    p3 = d.points3
-    sv = p3[st.ids]
-    strands = [
-        {"points": _points(sv[st.ptr[i] : st.ptr[i + 1]], digits), "closed": bool(st.closed[i])}
-        for i in range(st.n_strands)
-    ]
-    cross = p3[st.cross_id]
-    cross = np.round(cross, digits) if digits is not None else cross
-    crossings = [
-        {"point": q, "over": o, "under": u}
-        for q, o, u in zip(cross.tolist(), st.over.tolist(), st.under.tolist(), strict=True)
-    ]
-    return strands, crossings
-
-
 def _complex(sc, arrays: bool) -> dict[str, Any]:
     out = sphere_to_dict(sc)
     if arrays:
@@ -158,14 +101,23 @@ def _complex(sc, arrays: bool) -> dict[str, Any]:
     return out
 
 
-def encode_sphere(d: SphereDesign, extra: dict | None = None, gz: bool = False) -> bytes:
+def encode_sphere(
+    d: SphereDesign,
+    extra: dict | None = None,
+    gz: bool = False,
+    *,
+    with_geometry: bool = False,
+    source: dict[str, Any] | None = None,
+) -> bytes:
     """The file's bytes: compact JSON (orjson), gzip-compressed if ``gz``."""
     import orjson
 
-    data = sphere_design_to_dict(d, digits=SPHERE_DIGITS)
+    data = sphere_design_to_dict(
+        d, digits=SPHERE_DIGITS, with_geometry=with_geometry, source=source
+    )
     data.update(extra or {})
-    seg = data["segments"]
-    if seg.size and not np.isfinite(seg).all():
+    seg = data.get("segments")
+    if seg is not None and seg.size and not np.isfinite(seg).all():
         row = int(np.argmax(~np.isfinite(seg).all(axis=1)))
         raise ValueError(f"design file: segments[{row}] is not finite")
     raw = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)

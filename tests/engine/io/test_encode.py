@@ -50,9 +50,10 @@ def numbers(x, out):
     return out
 
 
-def test_compact_file_has_the_plain_files_shape_and_values_within_rounding(design):
-    plain = json.loads(json.dumps(DF.design_to_dict(design)))
-    compact = json.loads(DF.encode(design))
+@pytest.mark.parametrize("geometry", [False, True], ids=["recipe", "with-geometry"])
+def test_compact_file_has_the_plain_files_shape_and_values_within_rounding(design, geometry):
+    plain = json.loads(json.dumps(DF.design_to_dict(design, with_geometry=geometry)))
+    compact = json.loads(DF.encode(design, with_geometry=geometry))
     assert shape_of(compact) == shape_of(plain)
     digits = DF.coordinate_digits(design)
     a, b = np.array(numbers(plain, [])), np.array(numbers(compact, []))
@@ -66,8 +67,8 @@ def test_compact_file_has_the_plain_files_shape_and_values_within_rounding(desig
 
 
 def test_rounding_makes_the_file_smaller(design):
-    plain = json.dumps(DF.design_to_dict(design), separators=(",", ":"))
-    assert len(DF.encode(design)) < 0.8 * len(plain)
+    plain = json.dumps(DF.design_to_dict(design, with_geometry=True), separators=(",", ":"))
+    assert len(DF.encode(design, with_geometry=True)) < 0.8 * len(plain)
 
 
 def test_read_back_gives_the_same_complex_and_params(design, tmp_path):
@@ -120,7 +121,7 @@ def test_export_writes_and_reads_gzip_transparently(tmp_path):
 
 
 def test_reading_parses_only_the_leading_fields_but_refuses_a_truncated_file(design, tmp_path):
-    raw = DF.encode(design)
+    raw = DF.encode(design, with_geometry=True)
     lead = decode._leading_fields(raw)
     full = json.loads(raw)
     assert lead == {k: full[k] for k in ("format", "version", "params", "complex")}

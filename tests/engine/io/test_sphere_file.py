@@ -18,7 +18,7 @@ from freeform.engine.params import Params
 from freeform.engine.pattern.sphere.motifs import GEODESIC_TOL, INSIDE_TOL
 from freeform.engine.tolerances import TANGENCY_TOL
 
-from helpers import REPO
+from helpers import REPO, listed
 
 #: what rounding to SPHERE_DIGITS decimals may move a coordinate (half a unit in the last place)
 ROUNDING = 0.5 * 10.0**-SPHERE_DIGITS
@@ -37,8 +37,8 @@ SOURCES = {
 @pytest.fixture(scope="module", params=sorted(SOURCES))
 def exported(request, tmp_path_factory):
     out = tmp_path_factory.mktemp("globe") / "globe.json"
-    assert run("export", *SOURCES[request.param], "-o", out) == 0
-    return out, json.loads(out.read_text())
+    assert run("export", *SOURCES[request.param], "--with-geometry", "-o", out) == 0
+    return out, listed(json.loads(out.read_text()))
 
 
 def _angle(a, b):
@@ -135,8 +135,8 @@ def test_reading_the_file_back_rebuilds_the_same_design(exported, tmp_path):
     # exporting the file gives the same design (the generator's drawing is normalised once
     # more when read: its last bits may move), and from then on the file itself, byte for byte
     b, c = tmp_path / "b.json", tmp_path / "c.json"
-    assert run("export", "--complex", path, "-o", b) == 0
-    assert run("export", "--complex", b, "-o", c) == 0
+    assert run("export", "--complex", path, "--with-geometry", "-o", b) == 0
+    assert run("export", "--complex", b, "--with-geometry", "-o", c) == 0
     assert b.read_bytes() == c.read_bytes()
     seg_b = np.asarray(json.loads(b.read_text())["segments"]).reshape(-1, 2, 3)
     assert np.abs(seg_b - seg).max() <= 2 * ROUNDING + 1e-14
@@ -146,8 +146,9 @@ def test_a_sphere_complex_file_and_an_icosphere_export(tmp_path):
     src = tmp_path / "ico.json"
     src.write_text(json.dumps({"complex": sphere_to_dict(icosphere(1))}))
     a, b = tmp_path / "a.json", tmp_path / "b.json"
-    assert run("export", "--complex", src, "--tau", 0.7, "-o", a) == 0
-    assert run("export", "--complex", "icosphere", "--subdivisions", 1, "--tau", 0.7, "-o", b) == 0
+    assert run("export", "--complex", src, "--tau", 0.7, "--with-geometry", "-o", a) == 0
+    ico = ("--complex", "icosphere", "--subdivisions", 1, "--tau", 0.7, "--with-geometry")
+    assert run("export", *ico, "-o", b) == 0
     da, db = json.loads(a.read_text()), json.loads(b.read_text())
     assert da["geometry"] == db["geometry"] == "sphere"
     assert da["stats"]["rosettes"] == 42 and da["params"]["tau"] == 0.7
@@ -156,7 +157,7 @@ def test_a_sphere_complex_file_and_an_icosphere_export(tmp_path):
 
 def test_plane_files_stay_plane(tmp_path):
     out = tmp_path / "p.json"
-    assert run("export", "--complex", "hex", "--grid", "6x6", "-o", out) == 0
+    assert run("export", "--complex", "hex", "--grid", "6x6", "--with-geometry", "-o", out) == 0
     d = json.loads(out.read_text())
     assert d.get("geometry", "plane") == "plane"
     assert np.asarray(d["segments"]).shape[1] == 4
@@ -201,12 +202,13 @@ def test_the_formats_page_documents_every_key_of_a_sphere_file(exported):
 
     from test_readme import keys_in_backticks
 
-    _, d = exported
+    path, _ = exported
+    d = json.loads(path.read_text())  # its columns, as written
     page = REPO / "docs" / "formats.md"
     documented = keys_in_backticks(page.read_text())
     keys = set(d) | set(d["params"]) | set(d["complex"]) | set(d["packing"]) | set(d["stats"])
     for name in ("polygons", "rosettes", "strands", "crossings"):
-        keys |= set(d[name][0])
+        keys |= set(d[name])
     assert not sorted(keys - documented)
     assert '"geometry": "sphere"' in page.read_text()
 
