@@ -1,6 +1,7 @@
 """`freeform bench` rows for large inputs: packing at 300k and 1M circles, the
 structure (patch, motifs, strands, crossings, faces) at 10k and 100k rosettes, and the design
-file's size and write/read times at 20k points.
+file's size and write/read times at 20k points (read: read and rebuild the design; a recipe,
+and with its derived geometry).
 
 Every case runs in a fresh subprocess (``python -m freeform.bench.scale CASE SIZE``) that builds
 its input, times only the stage, and reports its own peak resident memory
@@ -96,27 +97,40 @@ def case_structure(rosettes: int) -> dict:
     }
 
 
-def case_designfile(points: int) -> dict:
+def case_designfile(points: int) -> list[dict]:
+    """The design file at ``points`` points, as a recipe and with its derived geometry: its
+    size, the time to write it (encode and write), and the time to read it and rebuild the
+    design from it (packing, structure, coordinates: what ``--complex FILE.json`` does)."""
     from freeform.engine.complex.generators import delaunay
-    from freeform.engine.design.planar import build_design
     from freeform.engine.io.atomic import atomic_write
-    from freeform.engine.io.encode import encode, read_file
+    from freeform.engine.io.encode import encode, params_from_dict, read_file
+    from freeform.engine.model import design_for
+    from freeform.engine.params import Params
 
-    d = build_design(delaunay(points, seed=1))
-    out = {"points": points}
+    d = design_for(delaunay(points, seed=1))
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for name, gz in (("design.json", False), ("design.json.gz", True)):
-            path = Path(tmp) / name
+        for geometry in (False, True):
+            path = Path(tmp) / "design.json"
             with _Clock() as w:
-                atomic_write(path, encode(d, gz=gz))
+                atomic_write(path, encode(d, with_geometry=geometry))
             with _Clock() as r:
-                read_file(path)
-            key = "" if not gz else "gz_"
-            out[f"{key}mb"] = path.stat().st_size / 1e6
-            out[f"{key}write_s"] = w.wall
-            out[f"{key}read_s"] = r.wall
-    out["peak_mb"] = _peak_mb()
-    return out
+                cx, stored = read_file(path)
+                again = design_for(cx, params_from_dict(stored, Params()))
+            rows.append(
+                {
+                    "points": points,
+                    "with_geometry": geometry,
+                    "mb": path.stat().st_size / 1e6,
+                    "write_s": w.wall,
+                    "read_s": r.wall,
+                    "read_cpu_s": r.cpu,
+                    "segments": len(again.segments),
+                }
+            )
+    for row in rows:
+        row["peak_mb"] = _peak_mb()
+    return rows
 
 
 CASES = {"pack": case_pack, "structure": case_structure, "designfile": case_designfile}
@@ -125,8 +139,9 @@ CASES = {"pack": case_pack, "structure": case_structure, "designfile": case_desi
 # ----------------------------------------------------------------------------- parent side
 
 
-def run_case(case: str, size: int, timeout: float = 1800) -> dict:
-    """Run one case in a subprocess; its result row, or {"error": ...} naming what failed."""
+def run_case(case: str, size: int, timeout: float = 1800) -> dict | list[dict]:
+    """Run one case in a subprocess; its result row (or rows), or {"error": ...} naming what
+    failed."""
     env = dict(os.environ)
     root = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
@@ -135,7 +150,7 @@ def run_case(case: str, size: int, timeout: float = 1800) -> dict:
         p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout)
     except subprocess.TimeoutExpired:
         return {"case": case, "size": size, "error": f"timed out after {timeout:.0f} s"}
-    lines = [ln for ln in p.stdout.splitlines() if ln.startswith("{")]
+    lines = [ln for ln in p.stdout.splitlines() if ln.startswith(("{", "["))]
     if p.returncode != 0 or not lines:
         tail = (p.stderr.strip().splitlines() or ["no output"])[-1]
         return {"case": case, "size": size, "error": f"exit {p.returncode}: {tail}"}
@@ -151,10 +166,17 @@ def bench_scale(quick: bool = False) -> dict:
             for n in (STRUCTURE_ROSETTES_QUICK if quick else STRUCTURE_ROSETTES)
         ],
         "designfile": [
-            run_case("designfile", n)
+            row
             for n in (DESIGNFILE_POINTS_QUICK if quick else DESIGNFILE_POINTS)
+            for row in _rows(run_case("designfile", n))
         ],
     }
+
+
+def _rows(result) -> list[dict]:
+    """A case's rows: a case may give one row or several (the design file: recipe and
+    geometry)."""
+    return result if isinstance(result, list) else [result]
 
 
 def scale_rows(quick: bool = False) -> dict:
@@ -198,18 +220,17 @@ def format_scale(res: dict) -> list[str]:
             f"  {r['rosettes']:>9} {r['seconds']:>8.2f} {r['cpu_seconds']:>7.2f} "
             f"{r['peak_mb']:>8.0f}"
         )
-    lines += ["", "design file (JSON / .json.gz)"]
+    lines += ["", "design file (a recipe; with its derived geometry); read = read and rebuild"]
     lines.append(
-        f"  {'points':>9} {'MB':>7} {'write s':>8} {'read s':>7} {'gz MB':>7} "
-        f"{'write s':>8} {'read s':>7}"
+        f"  {'points':>9} {'geometry':>9} {'MB':>7} {'write s':>8} {'read s':>7} {'cpu s':>7}"
     )
     for r in res.get("designfile", []):
         if "error" in r:
             lines.append(f"  {r['size']:>9} {r['error']}")
             continue
         lines.append(
-            f"  {r['points']:>9} {r['mb']:>7.1f} {r['write_s']:>8.2f} {r['read_s']:>7.2f} "
-            f"{r['gz_mb']:>7.1f} {r['gz_write_s']:>8.2f} {r['gz_read_s']:>7.2f}"
+            f"  {r['points']:>9} {'with' if r['with_geometry'] else 'recipe':>9} "
+            f"{r['mb']:>7.2f} {r['write_s']:>8.2f} {r['read_s']:>7.2f} {r['read_cpu_s']:>7.2f}"
         )
     return lines
 

@@ -329,7 +329,10 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     p = params_from_dict(stored, Params(), source=source)
     if keeps_shape(a) and "boundary" not in stored:
         p = p.with_(boundary="shape")  # regions, points and centrepieces
-    return p.with_(**values(Params, a))
+    try:
+        return p.with_(**values(Params, a))
+    except ParameterError as e:  # Params names the field; the command line, the flag
+        raise e.named(flag_names()) from None
 
 
 def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design:
@@ -410,7 +413,10 @@ def add_look_options(p: argparse.ArgumentParser) -> None:
 
 def look_from_args(a: argparse.Namespace) -> Look:
     """The look the appearance flags give (range-checked, one line naming the flag)."""
-    return Look(**values(Look, a, LOOK_FLAGS)).validated()
+    try:
+        return Look(**values(Look, a, LOOK_FLAGS))
+    except ParameterError as e:  # Look names the field; the command line, the flag
+        raise e.named(flag_names()) from None
 
 
 def look_for(look: Look, a: argparse.Namespace, geometry: str) -> Look:

@@ -19,10 +19,14 @@ def test_structure_row():
     assert 250 <= r["rosettes"] <= 350 and r["seconds"] > 0 and r["faces"] > r["rosettes"]
 
 
-def test_designfile_row():
-    r = B.case_designfile(300)
-    assert set(r) >= {"points", "mb", "write_s", "read_s"}
-    assert r["points"] == 300 and 0 < r["gz_mb"] < r["mb"] and r["write_s"] > 0
+def test_designfile_rows():
+    recipe, full = B.case_designfile(300)
+    for r in (recipe, full):
+        assert set(r) >= {"points", "mb", "write_s", "read_s", "with_geometry"}
+        assert r["points"] == 300 and r["write_s"] > 0 and r["read_s"] > 0
+    assert recipe["with_geometry"] is False and full["with_geometry"] is True
+    assert 0 < recipe["mb"] < full["mb"] / 5  # the recipe leaves the derived coordinates out
+    assert recipe["segments"] == full["segments"] > 0  # both rebuild the same design
 
 
 def test_a_failing_case_is_a_row_with_the_reason():

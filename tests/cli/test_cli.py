@@ -10,7 +10,7 @@ import pytest
 
 from freeform.cli.main import main
 
-from helpers import REPO
+from helpers import REPO, listed
 
 
 def run(*args):
@@ -27,10 +27,15 @@ def test_export_round_trip_is_byte_identical(tmp_path):
 
 
 def test_design_file_has_the_contract_fields(tmp_path):
-    out = tmp_path / "d.json"
+    out, full = tmp_path / "d.json", tmp_path / "g.json"
     assert run("export", "--complex", "hex", "--grid", "7x6", "-o", out) == 0
-    d = json.loads(out.read_text())
-    assert d["format"] == "freeform-design" and d["version"] == 1
+    assert run("export", "--complex", "hex", "--grid", "7x6", "--with-geometry", "-o", full) == 0
+    recipe = json.loads(out.read_text())
+    assert recipe["format"] == "freeform-design" and recipe["version"] == 2
+    assert set(recipe) == {"format", "version", "params", "complex", "source", "packing", "stats"}
+    assert recipe["source"]["generator"] == "hex" and recipe["source"]["options"]["grid"] == [7, 6]
+    d = listed(json.loads(full.read_text()))
+    assert d["packing"]["radii"] == recipe["packing"]["radii"]
     for key in (
         "params",
         "complex",
@@ -55,7 +60,7 @@ def test_design_file_has_the_contract_fields(tmp_path):
         assert (np.conj(z) * np.roll(z, -1)).imag.sum() > 0  # counter-clockwise
     assert all(len(s) == 4 for s in d["segments"])
     r = d["rosettes"][0]
-    assert set(r) == {"vertex", "order", "center"}
+    assert set(r) == {"vertex", "order", "center", "radius"}
     cr = d["crossings"][0]
     assert set(cr) == {"point", "over", "under"}
     assert d["stats"]["broken_fillers"] == 0
@@ -86,17 +91,17 @@ def _wheel_ring_faces():
 
 def test_keep_mask_from_the_complex_file(tmp_path):
     out = tmp_path / "full.json"
-    assert run("export", "--complex", "hex", "--grid", "8x8", "-o", out) == 0
+    assert run("export", "--complex", "hex", "--grid", "8x8", "--with-geometry", "-o", out) == 0
     d = json.loads(out.read_text())
-    kept = [r["vertex"] for r in d["rosettes"]]
+    kept = d["rosettes"]["vertex"]
     keep = [False] * len(d["packing"]["radii"])
     for v in kept[: len(kept) // 2]:
         keep[v] = True
     d["complex"]["keep"] = keep
     src = tmp_path / "mask.json"
     src.write_text(json.dumps({"complex": d["complex"]}))
-    assert run("export", "--complex", src, "-o", out) == 0
-    got = {r["vertex"] for r in json.loads(out.read_text())["rosettes"]}
+    assert run("export", "--complex", src, "--with-geometry", "-o", out) == 0
+    got = set(json.loads(out.read_text())["rosettes"]["vertex"])
     assert got and got <= set(kept[: len(kept) // 2])
 
 
@@ -179,12 +184,13 @@ def test_bench_quick_json(tmp_path, capsys):
     # the large-input keys, and the globe's frame rate, with values that were measured
     for key, fields in (
         ("structure", ("rosettes", "seconds", "peak_mb")),
-        ("designfile", ("points", "mb", "write_s", "read_s")),
+        ("designfile", ("points", "mb", "write_s", "read_s")),  # and with_geometry, False/True
         ("wallpaper", ("periods", "seconds", "peak_mb")),
         ("globe", ("rosettes", "fps", "update_s")),
         ("live_wallpaper", ("periods", "update_ms", "draw_ms", "pan_ms")),
     ):
         assert d[key] and all(r[f] > 0 for r in d[key] for f in fields), (key, d[key])
+    assert [r["with_geometry"] for r in d["designfile"]] == [False, True]
     # the wallpaper's peak is the render's own (freeform.engine.memory), not the bench's
     assert all(r["peak_mb"] < 2000 for r in d["wallpaper"])
     out = capsys.readouterr().out
@@ -369,7 +375,8 @@ def test_unwritable_places_name_the_target_not_the_part_file(capsys, target):
 def test_a_full_disk_is_one_line_and_leaves_nothing(tmp_path):
     """`ulimit -f` (a file-size limit: writes fail with EFBIG) in a real process."""
     out = tmp_path / "d.json"
-    cmd = f"ulimit -f 8; exec {sys.executable} -m freeform export --points 80 -o {out}"
+    export = "-m freeform export --points 80 --with-geometry"  # a file over 8 KiB
+    cmd = f"ulimit -f 8; exec {sys.executable} {export} -o {out}"
     r = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
     assert f"{out}: cannot write: File too large" in r.stderr

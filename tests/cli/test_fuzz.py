@@ -25,6 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from case_process import CaseServer
 from hypothesis import HealthCheck, Phase, event, given, settings
@@ -311,8 +312,9 @@ def test_a_drawing_anywhere_packs_the_same(designs, data, how):
         got = json.loads(out.read_text())
         assert got["stats"]["rosettes"] == d["stats"]["rosettes"]
         assert got["stats"]["segments"] == d["stats"]["segments"]
-        orders = sorted(r["order"] for r in got["rosettes"])
-        assert orders == sorted(r["order"] for r in d["rosettes"])
+        # the same circles: the radii (the recipe's check), up to the packing's scale
+        a, b = np.sort(got["packing"]["radii"]), np.sort(d["packing"]["radii"])
+        assert np.allclose(a / a.max(), b / b.max(), rtol=1e-6, atol=1e-9)
 
 
 # ----------------------------------------------------------------------------- command lines

@@ -11,6 +11,8 @@ from freeform.engine.design.planar import build_structure, evaluate
 from freeform.engine.params import Params
 from freeform.engine.quality.deviation import sweep_offset
 
+from helpers import listed
+
 
 def zabrodsky(z: np.ndarray, normalisation: str = "rms") -> float:
     """The deviation of polygon z (n,) complex from the regular n-gon, by brute force: the
@@ -135,8 +137,8 @@ def test_max_normalisation_sweep(tmp_path):
         )
         == 0
     )
-    assert main(["export", *argv, "--tau", "0.75", "-o", str(design)]) == 0
-    polygons = json.loads(design.read_text())["polygons"]
+    assert main(["export", *argv, "--tau", "0.75", "--with-geometry", "-o", str(design)]) == 0
+    polygons = listed(json.loads(design.read_text()))["polygons"]
     data = json.loads(out.read_text())
     assert data["measure"]["normalisation"] == "max"
     # the design file rounds coordinates to ROUND_REL (1e-9) of the design's size; the

@@ -10,9 +10,15 @@ import pytest
 
 from freeform.cli.main import main
 
+from helpers import listed
+
 
 def run(*args):
-    return main([str(a) for a in args])
+    """The command; an export writes the derived geometry too (the tests read its rosettes)."""
+    args = [str(a) for a in args]
+    if args[:1] == ["export"]:
+        args.insert(1, "--with-geometry")
+    return main(args)
 
 
 SVG_HEAD = '<svg xmlns="http://www.w3.org/2000/svg" width="200" height="200" viewBox="0 0 200 200">'
@@ -23,6 +29,7 @@ ARCH = (
 
 
 def _order_at(design: dict, x: float, y: float) -> int | None:
+    design = listed(design)
     v = np.asarray(design["complex"]["vertices"])
     for r in design["rosettes"]:
         if np.hypot(*(v[r["vertex"]] - [x, y])) < 1e-9:
@@ -113,7 +120,7 @@ def test_delaunay_with_a_centrepiece_and_gadgets(tmp_path):
         run("export", "--points", 600, "--centre", "0.5,0.5:13", "--gadgets", "0.1,0.1", "-o", out)
         == 0
     )
-    d = json.loads(out.read_text())
+    d = listed(json.loads(out.read_text()))
     assert _order_at(d, 0.5, 0.5) == 13
     # a centrepiece keeps the design in the drawing's coordinates: its rosette is within one
     # spacing of the point asked for (blue noise at 600 points: spacing about sqrt(0.5/600))

@@ -123,7 +123,7 @@ def test_the_design_file_records_the_tile(periodic) -> None:
 
     from freeform.engine.io.encode import encode
 
-    tile = json.loads(encode(periodic))["packing"]["tile"]
+    tile = json.loads(encode(periodic, with_geometry=True))["packing"]["tile"]
     lay = tile_layout(periodic.structure.packing.lattice, 400)
     assert tile["width"] == pytest.approx(lay.a) and tile["height"] == pytest.approx(lay.h)
     assert tile["row_offset"] == pytest.approx(lay.offset, abs=1e-9 * lay.a)

@@ -210,6 +210,6 @@ def _check_finite(data: dict) -> None:
         raise ValueError("design file: the packing holds a non-finite value")
 
 
-def dumps(d: Design, extra: dict[str, Any] | None = None) -> str:
+def dumps(d: Design, extra: dict[str, Any] | None = None, *, with_geometry: bool = False) -> str:
     """The design file as text (see :func:`encode`)."""
-    return encode(d, extra).decode("utf-8")
+    return encode(d, extra, with_geometry=with_geometry).decode("utf-8")

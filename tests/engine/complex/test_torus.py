@@ -11,6 +11,8 @@ from freeform.engine.io.encode import design_to_dict
 from freeform.engine.params import Params
 from freeform.engine.pattern.patch import CYCLIC
 
+from helpers import listed
+
 
 def test_torus_hex_gives_equal_radii_and_exactly_regular_twelve_gons():
     d = build_design(torus_hex((6, 8)))
@@ -60,7 +62,7 @@ def mod_lattice(z, w1, w2):
 @pytest.mark.parametrize("make", [lambda: torus_hex((6, 6)), lambda: torus_random(150, 3)])
 def test_stamped_periods_meet_seamlessly_and_nothing_is_listed_twice(make):
     d = build_design(make())
-    out = design_to_dict(d)
+    out = listed(design_to_dict(d, with_geometry=True))
     w1, w2 = lattice_of(d)
     scale = float(np.median(d.structure.packing.radii))
     shifts = [i * w1 + j * w2 for i in (-1, 0, 1) for j in (-1, 0, 1)]
@@ -109,7 +111,7 @@ def test_a_torus_from_faces_alone_and_from_a_file(tmp_path):
     src = tmp_path / "t.json"
     src.write_text(json.dumps({"complex": {"faces": faces, "torus": True}}))
     out = tmp_path / "o.json"
-    assert main(["export", "--complex", str(src), "-o", str(out)]) == 0
+    assert main(["export", "--complex", str(src), "--with-geometry", "-o", str(out)]) == 0
     assert json.loads(out.read_text())["packing"]["lattice"] is not None
     with pytest.raises(ComplexError, match="no boundary"):
         make_complex(faces)  # a torus must say so

@@ -196,7 +196,7 @@ def test_the_design_file_keeps_the_disk_packings_invariants_and_its_geometry(tmp
 
     cx = generators.delaunay(500, seed=11)
     path = tmp_path / "disk.json"
-    path.write_bytes(encode(design_for(cx, Params(geometry="disk"))))
+    path.write_bytes(encode(design_for(cx, Params(geometry="disk")), with_geometry=True))
     data = json.loads(path.read_text())
     assert data["geometry"] == "disk"
     back, params = read_file(str(path))

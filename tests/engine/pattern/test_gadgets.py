@@ -138,14 +138,13 @@ def test_gadget_markings_in_a_complex_file(tmp_path, capsys):
 
 def test_gadgets_round_trip_through_the_design_file():
     d = design("mixed")
-    out = design_to_dict(d)
+    out = design_to_dict(d, with_geometry=True)
     cx, _ = parse(out, "round.json")
     assert np.array_equal(cx.gadgets.square, grid("mixed").gadgets.square)
     assert np.array_equal(cx.gadgets.bowtie, grid("mixed").gadgets.bowtie)
     again = build_design(cx)
     assert np.abs(again.segments - d.segments).max() < 1e-12
-    kinds = {p["kind"] for p in out["polygons"]}
-    assert kinds == {"cyclic", "pentagon", "hexagon"}
+    assert set(out["polygons"]["kind"]) == {"cyclic", "pentagon", "hexagon"}
 
 
 # ----------------------------------------------------------------------------- orders
@@ -477,15 +476,17 @@ def test_stale_x_choices_are_reported():
 def test_grid_gadgets_from_the_command_line(tmp_path, capsys):
     out = tmp_path / "g.json"
     args = ["export", "--complex", "grid-gadgets", "--grid", "6x5", "--seed", "4"]
-    assert main([*args, "--gadget-probs", "0.2,0.3,0.5", "-o", str(out)]) == 0
+    given = ["--gadget-probs", "0.2,0.3,0.5", "--with-geometry"]
+    assert main([*args, *given, "-o", str(out)]) == 0
     data = json.loads(out.read_text())
     assert data["complex"]["gadgets"]["bowtie"] and data["complex"]["gadgets"]["square"]
-    assert "hexagon" in {p["kind"] for p in data["polygons"]}
+    assert "hexagon" in data["polygons"]["kind"]
     assert main([*args, "--gadget-probs", "1,2", "-o", str(out)]) == 2
     assert "--gadget-probs" in capsys.readouterr().err
     assert main([*args, "--gadget-probs", "0,0,0", "-o", str(out)]) == 2
     assert "--gadget-probs" in capsys.readouterr().err
     star = tmp_path / "s.json"
-    assert main(["export", "--complex", "bowtie-star", "--bowties", "3", "-o", str(star)]) == 0
+    star_args = ["--complex", "bowtie-star", "--bowties", "3", "--with-geometry"]
+    assert main(["export", *star_args, "-o", str(star)]) == 0
     ros = json.loads(star.read_text())["rosettes"]
-    assert [r["order"] for r in ros if r["vertex"] == 0] == [9]
+    assert [n for v, n in zip(ros["vertex"], ros["order"], strict=True) if v == 0] == [9]

@@ -137,8 +137,10 @@ def test_the_combinatorics_hold_while_tau_and_theta_move(tau, theta):
 def test_design_file_lists_strands_and_crossings():
     from freeform.engine.io.encode import design_to_dict
 
+    from helpers import listed
+
     d = evaluate(build_structure(hex_lattice((6, 6))), Params())
-    out = design_to_dict(d)
+    out = listed(design_to_dict(d, with_geometry=True))
     assert len(out["strands"]) == d.structure.strands.n_strands
     c = out["crossings"][0]
     s, k = c["over"]

@@ -25,7 +25,7 @@ from freeform.engine.quality.deviation import (
     tau_range,
 )
 
-from helpers import polygon_area
+from helpers import listed, polygon_area
 
 CASES = {
     "blue": lambda: delaunay(220, seed=11),
@@ -68,7 +68,7 @@ def independent_error(data: dict) -> float:
 @pytest.mark.parametrize("auto", [False, True])
 def test_error_matches_an_independent_computation_on_the_design_file(uniform, auto):
     d = evaluate(uniform, Params(tau=0.75, tau_auto=auto))
-    data = json.loads(dumps(d))
+    data = listed(json.loads(dumps(d, with_geometry=True)))
     # the file's coordinates are rounded to ROUND_REL (1e-9) of the design's size
     assert report(d).error == pytest.approx(independent_error(data), rel=1e-6)
     assert data["stats"]["broken_fillers"] == report(d).broken_fillers
@@ -189,7 +189,7 @@ def test_objective_gradient_on_fillers_of_mixed_sizes(uniform):
 
 def test_design_file_round_trip_of_auto_tau(uniform):
     d = evaluate(uniform, Params(tau_auto=True))
-    data = json.loads(dumps(d))
+    data = listed(json.loads(dumps(d, with_geometry=True)))
     assert data["params"]["tau"] == "auto" and data["params"]["tau_start"] == 0.8
     assert len(data["tau_field"]) == len(uniform.packing.radii)
     assert data["stats"]["auto_tau"]["error"] == pytest.approx(d.auto_tau.error)

@@ -239,7 +239,7 @@ def test_the_sphere_design_file_writes_auto_tau_and_reads_it_back(designs) -> No
     from freeform.engine.model import design_for
 
     d = design_for(icosphere(1), Params(tau_auto=True, tau=0.78))
-    data = sphere_design_to_dict(d)
+    data = sphere_design_to_dict(d, with_geometry=True)
     assert data["params"]["tau"] == "auto" and data["params"]["tau_start"] == 0.78
     assert np.allclose(data["tau_field"], d.tau_field)
     assert data["stats"]["auto_tau"]["error"] == d.auto_tau.error

@@ -124,7 +124,7 @@ def test_a_frame_file_fits_any_design(design, annulus) -> None:
 
 
 def test_bad_frames_are_one_clear_error(tmp_path) -> None:
-    with pytest.raises(ParameterError, match="--frame: 'hex' is neither"):
+    with pytest.raises(ParameterError, match="frame: 'hex' is neither"):
         Look(frame="hex").validated()
     free = build_design(delaunay(60, 3, "blue"))
     from freeform.shapes.errors import RegionError
