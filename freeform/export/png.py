@@ -42,14 +42,17 @@ def render_image(
     given) the image is one period cell: its size follows the lattice (``tile_view``), not
     ``size``'s height.
     """
+    from freeform.export.legend import draw_legend, legend_entries
     from freeform.render.gl.offscreen import render
 
     style = resolve_style(look, design.structure)
     if style.look.tile and design.periodic and window is None and "view" not in kw:
         _, window, view = tile_view(design, style.look, size)
-        return render(scene_for(design, style, window), view.size, view=view, **kw)
-    scene = scene_for(design, style, window)
-    return render(scene, size, margin=image_margin(design, style), **kw)
+        img = render(scene_for(design, style, window), view.size, view=view, **kw)
+    else:
+        scene = scene_for(design, style, window)
+        img = render(scene, size, margin=image_margin(design, style), **kw)
+    return draw_legend(img, legend_entries(design.structure, style), style)
 
 
 def write_png(
@@ -60,9 +63,12 @@ def write_png(
     (``look.tile``, no window) is one period cell with its row offset in a ``freeform:tile``
     text chunk and, for a sheared lattice that realigns within ``export.tile.MAX_ROWS`` rows,
     its rectangular repeat beside it (``NAME-repeat.png``)."""
+    from freeform.export.legend import legend_entries
     from freeform.render.gl.offscreen import render_png
 
     style = resolve_style(look, design.structure)
+    if legend_entries(design.structure, style):  # drawn on the image in memory, then written
+        return _write_with_legend(design, style, path, size, window, **kw)
     if not (style.look.tile and design.periodic and window is None):
         from freeform.render.wallpaper.stamped import stamped_scene_for
 
@@ -84,3 +90,16 @@ def write_png(
 
 
 __all__ = ["render_image", "tile_view", "write_png"]
+
+
+def _write_with_legend(design, style, path, size, window, **kw) -> list[Path]:
+    """The PNG with its legend (``export.legend``): rendered in memory, the legend drawn over
+    it, written atomically; images up to ``MAX_LEGEND_PIXELS``."""
+    from freeform.engine.errors import ParameterError
+    from freeform.export.legend import MAX_LEGEND_PIXELS
+    from freeform.render.png import write_png as write_image
+
+    if size[0] * size[1] > MAX_LEGEND_PIXELS:
+        raise ParameterError("legend: drawn on images of up to 8192x8192 pixels")
+    write_image(path, render_image(design, style, size, window=window, **kw))
+    return [Path(path)]

@@ -38,6 +38,7 @@ import numpy as np
 
 from freeform.engine.design.planar import Design
 from freeform.engine.geometry import cross
+from freeform.export.legend import legend_entries, legend_svg
 from freeform.export.vector import _reverse, region_path, strand_pieces
 from freeform.render.plane.runs import split_bent
 from freeform.render.scene.compose import (
@@ -160,6 +161,7 @@ def design_svg(
     else:
         parts += _background_svg(style, box, f)
         parts += _painted_svg(design, style, window, f, k, box, uses, tile)
+        parts += legend_svg(legend_entries(design.structure, style), style, box, f)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 

@@ -44,7 +44,7 @@ from freeform.engine.design.planar import Design, Structure
 from freeform.engine.memory import peak_mb, rss_mb
 from freeform.engine.model import Model
 from freeform.render.scene.records import premultiplied
-from freeform.render.style.palettes import PALETTES
+from freeform.render.style.palettes import palette
 from freeform.viewer import actions, globe, input, panel
 from freeform.viewer import camera as cam
 from freeform.viewer.builder import Builder, BuildRequest, BuildResult, RefreshResult
@@ -484,7 +484,7 @@ class App:
 
     def background_rgba(self) -> tuple[float, float, float, float]:
         look = self.state.look
-        color = look.background or PALETTES[look.palette].background
+        color = look.background or palette(look.palette).background
         return premultiplied(color)
 
     def ensure_textures(self, fb: tuple[int, int]) -> None:

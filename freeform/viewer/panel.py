@@ -17,7 +17,7 @@ from freeform.engine.animation import Motion
 from freeform.engine.params import Params
 from freeform.render.scene.records import rgba
 from freeform.render.style.look import look_after_geometry_change
-from freeform.render.style.palettes import PALETTES
+from freeform.render.style.palettes import PALETTES, palette
 from freeform.sources.generators import GENERATORS, is_sphere_generator
 from freeform.viewer.keys import MOUSE_HELP, SHORTCUTS
 from freeform.viewer.state import AppState
@@ -243,7 +243,7 @@ def look_section(state: AppState) -> None:
     edited, custom = imgui.checkbox("own background##look", custom)
     _record(state, "l.background")
     if edited:
-        look = replace(look, background=PALETTES[look.palette].background if custom else None)
+        look = replace(look, background=palette(look.palette).background if custom else None)
     if look.background is not None:
         r, g, b, _ = rgba(look.background)
         edited, col = imgui.color_edit3("background##look", [r, g, b])

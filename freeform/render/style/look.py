@@ -14,6 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field, fields, replace
 
 from freeform.engine.errors import ParameterError
+from freeform.render.style.palettes import PALETTES
 
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
 #: edge finishes of a freeform design (engine.pattern.finish.rosettes); periodic designs have no
@@ -78,7 +79,12 @@ class Look:
     """
 
     style: str = _opt("interlaced", "drawing style", choices=STYLES)
-    palette: str = _opt("ivory-indigo", "colour scheme")
+    palette: str = _opt(
+        "ivory-indigo",
+        f"colour scheme: a built-in's name ({', '.join(sorted(PALETTES))}; --list-palettes "
+        "shows them), colours (#rrggbb,...: the background, the stars', the petals', more band "
+        "colours) or a JSON file (docs/formats.md)",
+    )
     background: str | None = _opt(None, "background colour (#rrggbb; default: the palette's)")
     line_width: float = _opt(0.12, "line width (lines, filled), in ℓ", 0.001, 1.0)
     band_width: float = _opt(
@@ -104,6 +110,9 @@ class Look:
         "kind",
         "colour faces by kind, by parity, or each rosette's star and petals by its order or size",
         choices=("kind", "parity", "order", "size"),
+    )
+    legend: bool = _opt(
+        False, "a legend of the colours of --color-by order or size, in the PNG or SVG's corner"
     )
     gap_fill: str = _opt(
         "outline",
@@ -168,7 +177,7 @@ class Look:
 def look_problem(look: Look) -> tuple | None:
     """(field, problem, other fields it names) for the first field of ``look`` that is wrong,
     or None (see ``ParameterError.about``)."""
-    from freeform.render.style.palettes import PALETTES
+    from freeform.render.style.palettes import PALETTES, palette
 
     try:
         frame_value(look.frame)
@@ -195,10 +204,19 @@ def look_problem(look: Look) -> tuple | None:
             "outline lies inside the band",
             ("band_width",),
         )
-    if look.palette not in PALETTES:
+    try:
+        if look.palette not in PALETTES:  # colours or a file: read them once here
+            palette(look.palette)
+    except KeyError:
+        names = ", ".join(sorted(PALETTES))
+        return "palette", f": no palette {look.palette!r}; choose one of {names}, or give colours"
+    except ValueError as e:
+        return "palette", f": {e}"
+    if look.legend and look.color_by not in ("order", "size"):
         return (
-            "palette",
-            f": no palette {look.palette!r}; choose one of {', '.join(sorted(PALETTES))}",
+            "legend",
+            f": a legend names the colours of color_by order or size, not {look.color_by}",
+            ("color_by",),
         )
     if look.background is not None:
         from freeform.render.scene.records import rgba

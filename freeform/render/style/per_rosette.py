@@ -106,11 +106,10 @@ def _blended(structure: Structure, verts: np.ndarray, ell_i: np.ndarray, z: np.n
 
 def rosette_colors(structure: Structure, pal: Palette, by: str, colors: np.ndarray) -> np.ndarray:
     """Star and petal faces of ``colors (G, 4)`` recoloured per rosette (``--color-by``, ``by``
-    'order' or 'size'): the palette's star and petal colours turned round the hue circle by up
-    to ``ROSETTE_HUE_SPAN`` turns, in proportion to the rosette's rank by order (number of star
-    points) or by circle radius; other faces keep their colour."""
-    import colorsys
-
+    'order' or 'size') from the palette: each order one of ``palettes.ramp``'s categorical
+    colours, each size (circle radius, by rank) a colour along ``palettes.ramp_at``'s ramp.
+    A star takes the colour; its petals the colour mixed halfway to the background, so that
+    the two still read apart. Other faces keep their colour."""
     from freeform.engine.pattern.finish.rosettes import face_rosette
     from freeform.engine.pattern.strands import STAR
 
@@ -118,25 +117,58 @@ def rosette_colors(structure: Structure, pal: Palette, by: str, colors: np.ndarr
     has = rose >= 0
     if not has.any():
         return colors
-    if by == "order":
-        key = structure.patch.sizes[structure.patch.cyclic_of_vertex[rose[has]]] // 2
-    else:
-        key = structure.packing.radii[rose[has]]
-    levels = np.unique(key)
-    t = np.searchsorted(levels, key) / max(len(levels) - 1, 1)
-    out = colors.copy()
-    kinds = structure.strands.face_kind[has]
-    rows = np.flatnonzero(has)
-    for g, tt, kind in zip(rows, t, kinds, strict=True):
-        base = rgba(pal.kind[0] if kind == STAR else pal.kind[1])
-        h, lum, sat = colorsys.rgb_to_hls(*base[:3])
-        r, gg, b = colorsys.hls_to_rgb((h + ROSETTE_HUE_SPAN * tt) % 1.0, lum, max(sat, 0.35))
-        out[g] = (r, gg, b, 1.0)
+    rgb = rosette_rgb(structure, pal, by, rose[has])
+    petal = 0.5 * (rgb + np.asarray(rgba(pal.background))[:3])
+    star = structure.strands.face_kind[has] == STAR
+    out = np.array(colors, copy=True)
+    out[np.flatnonzero(has), :3] = np.where(star[:, None], rgb, petal)
+    out[np.flatnonzero(has), 3] = 1.0
     return out
 
 
-#: how far round the hue circle the largest order / size turns a rosette's colours
-ROSETTE_HUE_SPAN = 0.75
+def _keys(structure: Structure, by: str, verts: np.ndarray) -> np.ndarray:
+    """Each rosette's order (star points) or its circle's radius."""
+    if by == "order":
+        return structure.patch.sizes[structure.patch.cyclic_of_vertex[verts]]
+    return np.asarray(structure.packing.radii)[verts]
+
+
+def rosette_rgb(structure: Structure, pal: Palette, by: str, verts: np.ndarray) -> np.ndarray:
+    """(n, 3) sRGB floats: the colour of each rosette ``verts`` (n,) by order or size."""
+    from freeform.render.style.palettes import ramp, ramp_at
+
+    key = _keys(structure, by, verts)
+    levels = np.unique(_keys(structure, by, np.flatnonzero(structure.kept)))
+    rank = np.searchsorted(levels, key)
+    if by == "order":
+        table = np.array([rgba(c)[:3] for c in ramp(pal, len(levels))])
+        return table[rank]
+    return ramp_at(pal, rank / max(len(levels) - 1, 1))
+
+
+#: how many swatches a legend of sizes shows (smallest to largest)
+SIZE_SWATCHES = 5
+
+
+def rosette_legend(structure: Structure, pal: Palette, by: str) -> list[tuple[str, str]]:
+    """The legend of ``--color-by order|size``: (label, "#rrggbb") per swatch, every order
+    ("order 8", ...) or SIZE_SWATCHES radii from the smallest to the largest rosette's."""
+    from freeform.render.style.palettes import ramp, ramp_at
+
+    kept = np.flatnonzero(structure.kept)
+    if not len(kept):
+        return []
+    levels = np.unique(_keys(structure, by, kept))
+    if by == "order":
+        return [(f"order {int(n)}", c) for n, c in zip(levels, ramp(pal, len(levels)), strict=True)]
+    n = min(SIZE_SWATCHES, len(levels))
+    t = np.linspace(0.0, 1.0, n)
+    picks = levels[np.round(t * (len(levels) - 1)).astype(np.int64)]
+    cols = ramp_at(pal, t)
+    out = []
+    for r, c in zip(picks, cols, strict=True):
+        out.append((f"radius {float(r):.3g}", "#" + "".join(f"{round(x * 255):02x}" for x in c)))
+    return out
 
 
 __all__ = [
@@ -145,4 +177,6 @@ __all__ = [
     "LOCAL_WIDTH_RANGE",
     "local_width_scale",
     "rosette_colors",
+    "rosette_legend",
+    "rosette_rgb",
 ]
