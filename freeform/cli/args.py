@@ -395,11 +395,20 @@ def summary(d: Design) -> str:
     ros = d.rosettes()
     orders = sorted({r["order"] for r in ros})
     span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
+    n, segs, broken = len(ros), len(d.geometry.seg_index), d.geometry.broken_fillers
     return (
-        f"{len(ros)} rosettes (orders {span}), {len(d.geometry.seg_index)} segments, "
-        f"{d.geometry.broken_fillers} filler{'' if d.geometry.broken_fillers == 1 else 's'} "
-        "used the fallback"
+        f"{plural(n, 'rosette')} ({'orders' if len(orders) > 1 else 'order'} {span}), "
+        f"{plural(segs, 'segment')}, {plural(broken, 'filler')} used the fallback"
     )
+
+
+def plural(n: int, word: str) -> str:
+    """``1 rosette``, ``2 rosettes``.
+
+    >>> plural(1, "design"), plural(0, "design")
+    ('1 design', '0 designs')
+    """
+    return f"{n} {word}{'' if n == 1 else 's'}"
 
 
 # ----------------------------------------------------------------------------- appearance

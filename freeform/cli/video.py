@@ -8,6 +8,7 @@ import argparse
 import sys
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from freeform.cli.args import (
     add_look_options,
@@ -21,6 +22,9 @@ from freeform.cli.args import (
 from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
 from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError
+
+if TYPE_CHECKING:
+    from freeform.export.video.encoders import Encoding
 
 
 def add_command(
@@ -37,10 +41,30 @@ def add_command(
     )
     v.add_argument("-o", "--output", required=True, metavar="FILE.mp4|FILE.gif|FILE.webp")
     v.add_argument("--seconds", type=float, default=10.0, metavar="S", help="loop length (10)")
-    v.add_argument("--fps", type=float, default=30.0, metavar="F", help="frames per second (30)")
+    v.add_argument(
+        "--fps",
+        type=float,
+        default=None,
+        metavar="F",
+        help="frames per second (default: 30 for MP4, 15 for WebP, 12.5 for GIF)",
+    )
     v.add_argument("--size", default="1280x720", metavar="WxH", help="frame size (1280x720)")
     v.add_argument(
-        "--crf", type=int, default=20, metavar="Q", help="MP4 quality, 0 (lossless) to 51 (20)"
+        "--crf", type=int, default=None, metavar="Q", help="MP4 quality, 0 (lossless) to 51 (20)"
+    )
+    v.add_argument(
+        "--quality",
+        type=int,
+        default=None,
+        metavar="Q",
+        help="WebP quality, 0 to 100 (90); each frame is coded as its change from the last",
+    )
+    v.add_argument(
+        "--colors",
+        type=int,
+        default=None,
+        metavar="N",
+        help="GIF palette size, 2 to 255 (32); more colours, a larger file",
     )
     v.add_argument(
         "--view",
@@ -75,14 +99,15 @@ def add_command(
 
 def cmd_video(a: argparse.Namespace) -> int:
     """Check the encoder and the options, then write the plane's loop or the globe's turn."""
-    from freeform.export.video.encoders import check_encoder
+    from freeform.export.video.encoders import DEFAULT_FPS, check_encoder
     from freeform.export.video.loop import loop_animation
 
     out = Path(a.output)
     size = parse_size(a.size)
-    check_encoder(out, size)  # before the design is built: a missing encoder fails at once
-    if not (0 <= a.crf <= 51):
-        raise ParameterError(f"--crf must be between 0 and 51 (got {a.crf})")
+    ext = check_encoder(out, size)  # before the design is built: a missing encoder fails at once
+    a.encoding = _encoding(a, ext)
+    if a.fps is None:
+        a.fps = DEFAULT_FPS[ext]
     look = look_from_args(a)
     a.tau_period = a.theta_period = None  # the loop sets the periods
     anim = animation_from_args(a, exhibition=False)
@@ -94,6 +119,25 @@ def cmd_video(a: argparse.Namespace) -> int:
     return _plane_video(a, src, out, size, look, anim)
 
 
+#: each encoding flag and the file type it is for
+ENCODING_FLAGS = {"crf": ".mp4", "quality": ".webp", "colors": ".gif"}
+
+
+def _encoding(a: argparse.Namespace, ext: str) -> Encoding:
+    """The encoder's settings the flags give; a flag for another file type is refused."""
+    from freeform.export.video.encoders import Encoding
+
+    given = {k: getattr(a, k) for k in ENCODING_FLAGS if getattr(a, k) is not None}
+    for name in given:
+        if ENCODING_FLAGS[name] != ext:
+            kind = ENCODING_FLAGS[name][1:].upper()
+            raise ParameterError(f"--{name} is for {kind} files, not {ext[1:].upper()}")
+    try:
+        return Encoding(**given)
+    except ParameterError as e:
+        raise e.named(lambda n: f"--{n}") from None
+
+
 def _plane_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int:
     from freeform.engine.pattern.fallbacks import warn_fallbacks
     from freeform.export.video.loop import write_video
@@ -102,7 +146,9 @@ def _plane_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int
     look = look_for(look, a, d.structure.packing.geometry)
     anim = _auto_tau_still(d, anim)
     seed = src.seed  # the viewer's phases for the seed
-    stats = write_video(out, d, look, anim, seed, a.seconds, a.fps, size, crf=a.crf, progress=None)
+    stats = write_video(
+        out, d, look, anim, seed, a.seconds, a.fps, size, encoding=a.encoding, progress=None
+    )
     print(
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
         f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {summary(d)}"
@@ -129,7 +175,9 @@ def _globe_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int
     d = globe_design_from_args(a, src)
     anim = _auto_tau_still(d, anim)
     view = view_from_args(a, size)
-    stats = write_globe_video(out, d, look, anim, src.seed, a.seconds, a.fps, view, crf=a.crf)
+    stats = write_globe_video(
+        out, d, look, anim, src.seed, a.seconds, a.fps, view, encoding=a.encoding
+    )
     print(
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
         f"{size[0]}x{size[1]}, a globe turning once, in {stats['total_s']:.1f} s"

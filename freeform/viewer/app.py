@@ -479,8 +479,9 @@ class App:
     def log_memory(self, when: str) -> None:
         self._last_mem_log = time.perf_counter()
         shown = self.designs_shown
-        fmt = "memory (%s): %d frames, %d designs shown, rss %.1f MiB, peak %.1f MiB"
-        log.info(fmt, when, self.frames_total, shown, rss_mb(), peak_mb())
+        designs = f"{shown} design{'' if shown == 1 else 's'} shown"
+        fmt = "memory (%s): %d frames, %s, rss %.1f MiB, peak %.1f MiB"
+        log.info(fmt, when, self.frames_total, designs, rss_mb(), peak_mb())
 
     def background_rgba(self) -> tuple[float, float, float, float]:
         look = self.state.look

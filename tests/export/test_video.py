@@ -260,6 +260,10 @@ def test_an_encoder_that_dies_is_one_line_and_no_file(gl, tmp_path, capsys, monk
         (["-o", "x.gif", "--seconds", "-1"], "--seconds must be at least 0.5"),
         (["-o", "x.gif", "--theta-range", "50:99"], "--theta-range must lie"),
         (["-o", "x.gif", "--tau-sweeps", "0"], "--tau-sweeps must be at least 1"),
+        (["-o", "x.gif", "--crf", "20"], "--crf is for MP4 files, not GIF"),
+        (["-o", "x.mp4", "--colors", "16"], "--colors is for GIF files, not MP4"),
+        (["-o", "x.webp", "--quality", "101"], "--quality must be an integer from 0 to 100"),
+        (["-o", "x.gif", "--colors", "1"], "--colors must be an integer from 2 to 255"),
     ],
 )
 def test_bad_options_are_one_line_and_no_file(tmp_path, capsys, monkeypatch, args, message):

@@ -280,7 +280,8 @@ def sphere_fallback_warning(d: SphereDesign) -> str | None:
     what = f"θ {th:g}° leaves " if auto else f"τ {t:g}, θ {th:g}° leave "
     advice = what + ("none" if left == 0 else f"{left}, the fewest")
     return (
-        f"{n} filler{'s' if n != 1 else ''} fall back at τ {tau}, θ {p.theta_deg:g}° "
-        f"(their strands bend) at longitudes {lon.min():.0f}° to {lon.max():.0f}°, latitudes "
+        f"{n} filler{'s fall' if n != 1 else ' falls'} back at τ {tau}, θ {p.theta_deg:g}° "
+        f"({'their strands bend' if n != 1 else 'its strands bend'}) at longitudes "
+        f"{lon.min():.0f}° to {lon.max():.0f}°, latitudes "
         f"{lat.min():.0f}° to {lat.max():.0f}°; {advice}"
     )

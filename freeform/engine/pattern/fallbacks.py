@@ -86,8 +86,8 @@ def fallback_warning(design) -> str | None:
         "none" if left == 0 else f"{left}, the fewest nearby"
     )
     return (
-        f"{n} filler{'s' if n != 1 else ''} fall back at τ {tau}, θ {p.theta_deg:g}° "
-        f"(their strands bend) {where}; {advice}"
+        f"{n} filler{'s fall' if n != 1 else ' falls'} back at τ {tau}, θ {p.theta_deg:g}° "
+        f"({'their strands bend' if n != 1 else 'its strands bend'}) {where}; {advice}"
     )
 
 

@@ -12,6 +12,7 @@ import contextlib
 import os
 import tempfile
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,33 @@ import numpy as np
 from freeform.engine.errors import FreeformError, ParameterError
 
 FORMATS = (".mp4", ".gif", ".webp")
+
+#: frames per second by format when none is asked for: a GIF or a WebP holds every frame's
+#: pixels (no motion coding), so fewer frames keep a loop's file small (a 6 s 640x640 torus-hex
+#: loop: MP4 about 8 MB at 30 fps, GIF 9.5 MB at 12.5 fps, WebP 7 MB at 15 fps, measured)
+DEFAULT_FPS = {".mp4": 30.0, ".gif": 12.5, ".webp": 15.0}
+
+
+@dataclass(frozen=True)
+class Encoding:
+    """How each format trades size for quality.
+
+    crf     MP4 (H.264): 0 (lossless) to 51; 20 shows no loss on line art
+    quality WebP: 0 to 100; with each frame coded as its change from the last, lossy or
+            lossless, whichever is smaller (90: no visible loss, measured)
+    colors  GIF: the one palette's size, 2 to 255 (one index more marks unchanged pixels);
+            the designs' flat colours need few, and 32 leave no visible banding
+    """
+
+    crf: int = 20
+    quality: int = 90
+    colors: int = 32
+
+    def __post_init__(self) -> None:
+        for name, lo, hi in (("crf", 0, 51), ("quality", 0, 100), ("colors", 2, 255)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise ParameterError.about(name, f" must be an integer from {lo} to {hi} (got {v})")
 
 
 class EncoderError(FreeformError):
@@ -128,52 +156,82 @@ def _first_line(e: BaseException) -> str:
     return text.splitlines()[0] if text else type(e).__name__
 
 
-def _write_pil(tmp: Path, frames: Iterator[np.ndarray], fps: float, ext: str) -> None:
-    Image = _pil("GIF" if ext == ".gif" else "WebP")
+def _write_gif(tmp: Path, frames: Iterator[np.ndarray], fps: float, colors: int) -> None:
+    """One palette of ``colors`` for the whole loop, from the first frame (a palette per frame
+    would flicker), no dithering (it would shimmer frame to frame); every later frame stores only
+    the pixels that changed, the others in one transparent index drawn over the last frame (a
+    loop of line art changes along its lines, not in its faces: a third of the size)."""
+    Image = _pil("GIF")
     it = iter(frames)
-    if ext == ".gif":
-        # one palette for the whole loop, from the first frame (a pattern has few colours; a
-        # palette per frame would flicker), no dithering (it would shimmer frame to frame)
-        first = Image.fromarray(next(it)).quantize(256, dither=Image.Dither.NONE)
-        rest = (Image.fromarray(f).quantize(palette=first, dither=Image.Dither.NONE) for f in it)
-        duration = max(2, round(100.0 / fps)) * 10  # GIF counts centiseconds
-        first.save(
-            tmp,
-            format="GIF",
-            save_all=True,
-            append_images=rest,
-            duration=duration,
-            loop=0,
-            optimize=False,
-            disposal=1,
-        )
-    else:
-        first = Image.fromarray(next(it))
-        rest = (Image.fromarray(f) for f in it)
-        first.save(
-            tmp,
-            format="WEBP",
-            save_all=True,
-            append_images=rest,
-            duration=round(1000.0 / fps),
-            loop=0,
-            # lossy: every frame of the loop changes almost everywhere, and lossless WebP
-            # then costs ~0.4 s and ~300 KB a frame at 640x640 (measured), this ~0.14 s and
-            # ~220 KB; quality 85 keeps the outlines sharp at ordinary sizes
-            lossless=False,
-            quality=85,
-            method=2,
-        )
+    first = Image.fromarray(next(it)).quantize(colors, dither=Image.Dither.NONE)
+    pal = first.getpalette()[: 3 * colors]
+    pal += [0, 0, 0] * (256 - colors)
+    clear = colors  # the index of "unchanged"
+
+    def indexed() -> Iterator:
+        last = np.asarray(first)
+        for f in it:
+            now = np.asarray(Image.fromarray(f).quantize(palette=first, dither=Image.Dither.NONE))
+            im = Image.fromarray(np.where(now == last, clear, now).astype(np.uint8), mode="P")
+            im.putpalette(pal)
+            last = now
+            yield im
+
+    head = Image.fromarray(np.asarray(first), mode="P")
+    head.putpalette(pal)
+    head.save(
+        tmp,
+        format="GIF",
+        save_all=True,
+        append_images=indexed(),
+        duration=max(2, round(100.0 / fps)) * 10,  # GIF counts centiseconds
+        loop=0,
+        optimize=False,
+        disposal=1,  # draw over the last frame
+        transparency=clear,
+    )
 
 
-def write_frames(ext: str, tmp: Path, frames: Iterator[np.ndarray], size, fps, crf: int) -> None:
-    """Encode ``frames`` into ``tmp`` as ``ext`` ('.mp4', '.gif' or '.webp'); a failing
-    encoder (a full disk, a dead ffmpeg) is an ``EncoderError`` of one line."""
+def _write_webp(tmp: Path, frames: Iterator[np.ndarray], fps: float, quality: int) -> None:
+    """Lossy at ``quality``, each frame coded as its change from the last where that is smaller
+    (keyframes only at the start: a loop is watched, not scrubbed), lossless where that is
+    smaller still (``allow_mixed``): at 640x640 about a third of the size of frames coded whole,
+    the outlines as sharp."""
+    Image = _pil("WebP")
+    it = iter(frames)
+    first = Image.fromarray(next(it))
+    first.save(
+        tmp,
+        format="WEBP",
+        save_all=True,
+        append_images=(Image.fromarray(f) for f in it),
+        duration=round(1000.0 / fps),
+        loop=0,
+        lossless=False,
+        quality=quality,
+        method=1,  # at 640x640: method 0 doubles the file, 2 costs twice the time for 1 % less
+        minimize_size=True,
+        allow_mixed=True,
+        kmin=9999,
+        kmax=10000,
+    )
+
+
+def write_frames(
+    ext: str, tmp: Path, frames: Iterator[np.ndarray], size, fps, encoding: Encoding | int
+) -> None:
+    """Encode ``frames`` into ``tmp`` as ``ext`` ('.mp4', '.gif' or '.webp') with the
+    ``encoding``'s setting for it (an int: the MP4's crf); a failing encoder (a full disk, a
+    dead ffmpeg) is an ``EncoderError`` of one line."""
+    enc = encoding if isinstance(encoding, Encoding) else Encoding(crf=encoding)
     if ext == ".mp4":
-        _write_mp4(tmp, frames, size, fps, crf)
+        _write_mp4(tmp, frames, size, fps, enc.crf)
         return
     try:
-        _write_pil(tmp, frames, fps, ext)
+        if ext == ".gif":
+            _write_gif(tmp, frames, fps, enc.colors)
+        else:
+            _write_webp(tmp, frames, fps, enc.quality)
     except OSError as e:
         what = ext[1:].upper()
         raise EncoderError(f"{what}: Pillow could not write ({_first_line(e)})") from None

@@ -16,7 +16,12 @@ from pathlib import Path
 import numpy as np
 
 from freeform.engine.animation import Animation, sample
-from freeform.export.video.encoders import check_encoder, temp_beside, write_frames
+from freeform.export.video.encoders import (
+    Encoding,
+    check_encoder,
+    temp_beside,
+    write_frames,
+)
 from freeform.export.video.loop import Progress, frame_count, frame_times, loop_animation, read_rgb
 from freeform.render.globe.view import GlobeView
 
@@ -112,6 +117,7 @@ def write_globe_video(
     view: GlobeView,
     *,
     crf: int = 20,
+    encoding: Encoding | None = None,
     progress: bool | None = None,
 ) -> dict:
     """Render the turning globe's loop to ``path`` (.mp4, .gif or .webp), atomically; returns
@@ -135,7 +141,7 @@ def write_globe_video(
                 yield img
 
         with temp_beside(path) as tmp:
-            write_frames(ext, tmp, frames(), view.size, fps, crf)
+            write_frames(ext, tmp, frames(), view.size, fps, encoding or crf)
     stats["total_s"] = time.perf_counter() - t_start
     stats["encode_s"] = stats["total_s"] - stats["render_s"]
     return stats

@@ -20,11 +20,12 @@ X-or-PIC choice flips during the loop, the structure is remade from its patch
 (``engine.design.planar.restructure``) and drawn afresh, as the viewer does.
 
 **Encoders.** MP4: H.264 (yuv420p, x264's veryfast preset, ``--crf``) through the ffmpeg
-binary that the ``imageio-ffmpeg`` wheel ships (even width and height). GIF and WebP
-(lossy, quality 85): Pillow (GIF frame durations are whole centiseconds, so a GIF at 30 fps plays at
-1/0.03 = 33.3 fps; GIF also holds every frame in memory while it is written, so keep GIFs
-small). A missing encoder is reported in one line before anything is rendered. Output is
-written to a temporary file beside the target and renamed over it when complete.
+binary that the ``imageio-ffmpeg`` wheel ships (even width and height). GIF (one palette of
+``--colors``, unchanged pixels transparent) and WebP (``--quality``, each frame coded as its
+change from the last): Pillow, at fewer frames a second by default (``encoders.DEFAULT_FPS``;
+GIF frame durations are whole centiseconds, so a GIF at 30 fps plays at 1/0.03 = 33.3 fps).
+A missing encoder is reported in one line before anything is rendered. Output is written to a
+temporary file beside the target and renamed over it when complete.
 """
 
 from __future__ import annotations
@@ -40,7 +41,12 @@ import numpy as np
 
 from freeform.engine.animation import Animation, Motion, sample
 from freeform.engine.errors import ParameterError
-from freeform.export.video.encoders import check_encoder, temp_beside, write_frames
+from freeform.export.video.encoders import (
+    Encoding,
+    check_encoder,
+    temp_beside,
+    write_frames,
+)
 
 #: shortest sweep (the viewer's lower bound for a period, ``Animation.validated``)
 MIN_PERIOD_S = 0.5
@@ -277,6 +283,7 @@ def write_video(
     size: tuple[int, int],
     *,
     crf: int = 20,
+    encoding: Encoding | None = None,
     progress: bool | None = None,
     on_frame: Callable[[int, np.ndarray], None] | None = None,
 ) -> dict:
@@ -305,7 +312,7 @@ def write_video(
                 yield img
 
         with temp_beside(path) as tmp:
-            write_frames(ext, tmp, frames(), size, fps, crf)
+            write_frames(ext, tmp, frames(), size, fps, encoding or crf)
         stats["restructures"] = fr.restructures
     stats["total_s"] = time.perf_counter() - t_start
     stats["encode_s"] = stats["total_s"] - stats["render_s"]

@@ -41,7 +41,9 @@ LEAK_KIB_PER_DESIGN = 48
 
 def rss_by_designs(stderr: str) -> np.ndarray:
     """(k, 2) float64: designs shown so far and rss (MiB) of each memory line of a run."""
-    lines = re.findall(r"memory \(\w+\): \d+ frames, (\d+) designs shown, rss ([\d.]+) MiB", stderr)
+    lines = re.findall(
+        r"memory \(\w+\): \d+ frames, (\d+) designs? shown, rss ([\d.]+) MiB", stderr
+    )
     return np.array(lines, dtype=np.float64).reshape(-1, 2)
 
 
