@@ -43,6 +43,15 @@ class Parser(argparse.ArgumentParser):
     usage block and ``SystemExit``."""
 
     def error(self, message: str):
+        import difflib
+        import re
+
+        bad = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if bad:  # the nearest choice: a misspelt command or style
+            choices = re.findall(r"'([^']*)'", bad.group(2))
+            near = difflib.get_close_matches(bad.group(1), choices, n=1)
+            if near:
+                message += f"; did you mean {near[0]}?"
         raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
 
 
@@ -73,7 +82,7 @@ def flag_names() -> dict[str, str]:
 
 #: sources whose packing keeps the shape of their drawing unless --boundary says otherwise
 SHAPED_SOURCES = ("region", "points")
-#: generator options that get a note when the chosen generator does not read them
+#: generator options refused when the chosen generator does not read them
 NOTED_OPTIONS = (
     "points",
     "grid",
@@ -242,7 +251,7 @@ def _shape_flags(g) -> None:
 
 def source_from_args(a: argparse.Namespace) -> Source:
     """The source the design options name, its sizes checked; an option the generator does not
-    read gets a note, printed once the command has succeeded (an error stays one line)."""
+    read is refused, naming the generators that read it."""
     base = Source()
     src = Source(
         complex=a.complex,
@@ -260,10 +269,11 @@ def source_from_args(a: argparse.Namespace) -> Source:
     if not src.is_file and src.complex in GENERATORS:
         used = options_of(src.complex)
         for opt in NOTED_OPTIONS:
-            if getattr(a, opt) is not None and opt not in used:
-                a.__dict__.setdefault("notes", []).append(
-                    f"freeform: note: --{opt.replace('_', '-')} is not used by "
-                    f"--complex {src.complex}"
+            if getattr(a, opt, None) is not None and opt not in used:
+                users = [n for n, g in GENERATORS.items() if opt in g.options]
+                raise ParameterError(
+                    f"--{opt.replace('_', '-')} is not used by --complex {src.complex} (it is "
+                    f"for {', '.join(users)})"
                 )
     return src
 
@@ -426,6 +436,32 @@ def look_from_args(a: argparse.Namespace) -> Look:
         return Look(**values(Look, a, LOOK_FLAGS))
     except ParameterError as e:  # Look names the field; the command line, the flag
         raise e.named(flag_names()) from None
+
+
+def periodic_source(src: Source) -> bool | None:
+    """Whether a generator makes a periodic design (a torus); None for a file (known once it
+    is read)."""
+    if src.is_file or src.complex not in GENERATORS:
+        return None
+    return GENERATORS[src.complex].kind == "torus"
+
+
+def refuse_unused_look(a: argparse.Namespace, periodic: bool | None) -> None:
+    """Appearance flags given that the design or the look cannot use are refused with the
+    reason: ``--periods`` and ``--tile`` need a periodic design (``periodic``: None when not
+    known yet), ``--frame`` goes with ``--finish frame``, ``--show-mode`` with ``--show``."""
+    given = values(Look, a, LOOK_FLAGS)
+    if periodic is False:
+        for name in ("periods", "tile"):
+            if name in given:
+                raise ParameterError(
+                    f"--{name} needs a periodic design (a torus complex, such as --complex "
+                    "torus-hex); this one is drawn whole"
+                )
+    if "frame" in given and given.get("finish", Look().finish) != "frame":
+        raise ParameterError("--frame shapes the frame of --finish frame: give that too")
+    if "show_mode" in given and given.get("show", "none") == "none":
+        raise ParameterError("--show-mode places the stages of --show: give --show too")
 
 
 def look_for(look: Look, a: argparse.Namespace, geometry: str) -> Look:

@@ -69,6 +69,8 @@ def help_text(f) -> str:
         return (
             f"{text}: this flag turns it {'off' if d else 'on'} (default: {'on' if d else 'off'})"
         ).replace("%", "%%")
+    if "default" in text:  # the help says it already (--background: the palette's)
+        return text.replace("%", "%%")
     return f"{text} (default: {_fmt(d)})".replace("%", "%%")
 
 

@@ -14,7 +14,7 @@ import warnings
 
 from freeform import __version__
 from freeform.cli import bench, export, quality, render, video, view
-from freeform.cli.args import Parser, design_options, flag_names
+from freeform.cli.args import Parser, UsageError, design_options, flag_names
 from freeform.cli.progress import run_reporting
 from freeform.engine.errors import FreeformError, ParameterError, cut
 from freeform.engine.io.atomic import cleanup_on_signals
@@ -26,9 +26,11 @@ COMMANDS = (render, export, bench, view, quality, video)
 
 def build_parser() -> argparse.ArgumentParser:
     opts = design_options()
+    names = ", ".join(c.__name__.rsplit(".", 1)[1] for c in COMMANDS)
     p = Parser(
         prog="freeform",
-        description="Freeform Islamic geometric patterns (Lin & Kaplan): render, export, view.",
+        description=f"Freeform Islamic geometric patterns (Lin & Kaplan): {names}. "
+        "'freeform COMMAND --help' lists a command's options.",
     )
     p.add_argument("--version", action="version", version=f"freeform {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -46,7 +48,9 @@ def main(argv: list[str] | None = None) -> int:
         warnings.simplefilter("ignore")
         try:
             parser = build_parser()
-            a = parser.parse_args(_values_joined(args, parser))
+            a, extra = parser.parse_known_args(_values_joined(args, parser))
+            if extra:
+                raise _unknown_arguments(parser, a, extra)
             import numpy as np  # after the parse: --help and --version print without numpy
 
             with np.errstate(all="ignore"):
@@ -79,6 +83,24 @@ def main(argv: list[str] | None = None) -> int:
                 raise
             _error(f"internal error (a bug; FREEFORM_DEBUG=1 shows where): {type(e).__name__}: {e}")
             return 1
+
+
+def _unknown_arguments(parser: argparse.ArgumentParser, a, extra: list[str]) -> UsageError:
+    """The one-line error for arguments no option takes: the nearest option's name for a
+    misspelt one, and the command's own help to read."""
+    import difflib
+
+    sub = next(
+        act for act in parser._actions if isinstance(act, argparse._SubParsersAction)
+    ).choices[a.command]
+    known = [o for act in sub._actions for o in act.option_strings if o.startswith("--")]
+    word = next((x.split("=", 1)[0] for x in extra if x.startswith("-")), None)
+    near = difflib.get_close_matches(word, known, n=2, cutoff=0.6) if word else []
+    hint = f"; did you mean {' or '.join(near)}?" if near else ""
+    return UsageError(
+        f"freeform {a.command}: unrecognized arguments: {' '.join(extra)}{hint} "
+        f"(see freeform {a.command} --help)"
+    )
 
 
 def _error(message: str) -> None:

@@ -98,6 +98,10 @@ def cmd_quality(a: argparse.Namespace) -> int:
     from freeform.engine.design.planar import build_structure
     from freeform.sources.load import load
 
+    if a.output:  # a missing matplotlib is said before the sweeps run, not after
+        from freeform.quality.plot import check_plotting
+
+        check_plotting()
     taus, offs = _sweeps_from_args(a)
     src = source_from_args(a)
     cx, stored = load(src)

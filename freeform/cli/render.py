@@ -12,6 +12,8 @@ from freeform.cli.args import (
     design_from_args,
     look_for,
     look_from_args,
+    periodic_source,
+    refuse_unused_look,
     source_from_args,
     summary,
 )
@@ -32,20 +34,27 @@ def add_command(
     r = subparsers.add_parser(
         "render", parents=[design_options], help="render a design to PNG or SVG"
     )
-    r.add_argument("-o", "--output", default=None, metavar="FILE.png|FILE.svg")
+    r.add_argument(
+        "-o",
+        "--output",
+        default=None,
+        metavar="FILE.png|FILE.svg",
+        help="the picture, by its suffix: a PNG, or an SVG of vectors (the design file is "
+        "freeform export's)",
+    )
     r.add_argument(
         "--size",
         default="1600x1600",
         metavar="WxH",
         help="PNG size in pixels (up to 65536 a side, tiled beyond the GPU's limit); an SVG "
-        "gets the same width and height",
+        "gets the same width and height (default: 1600x1600)",
     )
     r.add_argument(
         "--svg-mode",
         choices=("paint", "cut"),
         default="paint",
         help="SVG output: the drawing as painted, or closed outlines (each edge once) for laser "
-        "cutters and plotters (paint)",
+        "cutters and plotters (default: paint)",
     )
     r.add_argument(
         "--window",
@@ -89,11 +98,17 @@ def cmd_render(a: argparse.Namespace) -> int:
         raise ParameterError("render: give -o FILE.png or -o FILE.svg (or --list-palettes)")
     out = Path(a.output)
     if out.suffix.lower() not in (".svg", ".png"):
-        raise ParameterError(f"-o {show(str(out))[1:-1]}: choose a .png or .svg file name")
+        also = ""
+        if out.name.lower().endswith((".json", ".json.gz")):
+            also = "; the design file is written by freeform export -o FILE.json"
+        raise ParameterError(f"-o {show(str(out))[1:-1]}: choose a .png or .svg file name{also}")
+    if a.svg_mode != "paint" and out.suffix.lower() != ".svg":
+        raise ParameterError(f"--svg-mode {a.svg_mode} is for SVG output, not {out.suffix}")
     look = look_from_args(a)
     size = parse_size(a.size)
     check_output(out)
     src = source_from_args(a)
+    refuse_unused_look(a, periodic_source(src))
     if wants_globe(a, src):  # a sphere complex, or --view: a globe
         return _render_globe(a, src, look, size, out)
     return _render_plane(a, src, look, size, out)
@@ -105,6 +120,7 @@ def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: 
     from freeform.engine.pattern.fallbacks import warn_fallbacks
 
     d = design_from_args(a, src)
+    refuse_unused_look(a, d.periodic)  # a file's design: known once it is read
     look = look_for(look, a, d.structure.packing.geometry)
     if look.tile and not d.periodic:
         raise ParameterError(

@@ -16,6 +16,8 @@ from freeform.cli.args import (
     design_from_args,
     look_for,
     look_from_args,
+    periodic_source,
+    refuse_unused_look,
     source_from_args,
     summary,
 )
@@ -114,6 +116,7 @@ def cmd_video(a: argparse.Namespace) -> int:
     sweeps = {"tau": a.tau_sweeps, "theta_deg": a.theta_sweeps}
     anim = loop_animation(anim, a.seconds, sweeps)
     src = source_from_args(a)
+    refuse_unused_look(a, periodic_source(src))
     if wants_globe(a, src):  # a sphere complex, or --view: a turning globe
         return _globe_video(a, src, out, size, look, anim)
     return _plane_video(a, src, out, size, look, anim)

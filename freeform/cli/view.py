@@ -66,7 +66,12 @@ def add_command(
     _animation_flags(v)
     _exhibition_flags(v.add_argument_group("exhibition"))
     s = v.add_argument_group("scripted runs")
-    s.add_argument("--frames", type=int, metavar="N", help="quit after N frames of the design")
+    s.add_argument(
+        "--frames",
+        type=int,
+        metavar="N",
+        help="quit after N frames showing designs (in an exhibition, counted over all of them)",
+    )
     s.add_argument("--screenshot", metavar="FILE.png", help="write the last frame to FILE")
     s.add_argument("--dt", type=float, metavar="S", help="clock step per frame (default: real)")
     s.add_argument("--memory-log", type=float, default=600.0, metavar="S", help=argparse.SUPPRESS)

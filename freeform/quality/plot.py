@@ -13,6 +13,11 @@ from pathlib import Path
 import numpy as np
 
 
+def check_plotting() -> None:
+    """Refuse a plot at once (before any sweep runs) where matplotlib is missing."""
+    _pyplot()
+
+
 def _pyplot():
     try:
         import matplotlib
@@ -20,7 +25,8 @@ def _pyplot():
         from freeform.engine.errors import ParameterError
 
         raise ParameterError(
-            "-o PLOT.png needs matplotlib: pip install 'freeform-rosettes[plot]'"
+            "-o PLOT.png needs matplotlib: pip install matplotlib (in a checkout of freeform: "
+            "pip install '.[plot]')"
         ) from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

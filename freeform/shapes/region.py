@@ -152,6 +152,8 @@ def read_region(path) -> Region:
     """A region from ``FILE.json`` or ``FILE.svg``."""
     p = Path(path)
     name = str(path)
+    if p.is_dir():
+        _fail(name, "is a directory, not a region file (FILE.svg or FILE.json)")
     if not p.is_file():
         _fail(name, "no such region file")
     suffix = p.suffix.lower()

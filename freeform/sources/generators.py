@@ -309,8 +309,15 @@ def is_sphere_generator(name: str) -> bool:
 
 
 def unknown_generator(name: str) -> ParameterError:
-    """The one-line error for a ``--complex`` that names no generator and no file."""
+    """The one-line error for a ``--complex`` that names no generator and no file: the nearest
+    generator's name, or that a file name names no file."""
+    import difflib
+
+    if Path(name).suffix:  # a file's name, and no such file
+        return ParameterError(f"--complex {name}: no such file (a design or complex file, .json)")
+    near = difflib.get_close_matches(name, list(GENERATORS), n=1)
+    hint = f"did you mean {near[0]}? " if near else ""
     return ParameterError(
-        f"--complex: unknown generator {name!r}; choose one of "
+        f"--complex: unknown generator {name!r}; {hint}choose one of "
         f"{', '.join(sorted(GENERATORS))}, or give a .json file"
     )

@@ -64,11 +64,39 @@ def loads(raw: bytes, source: str) -> Any:
     lead = _leading_fields(raw)
     if lead is not None:
         return lead
+    kind = _other_kind(raw)
+    if kind is not None:
+        raise DesignFileError(f"{source}: {kind}, not a design or complex file (JSON)")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
         raise DesignFileError(f"{source}: cannot read: not UTF-8 text (byte {e.start})") from None
     return loads_text(text, source)
+
+
+#: what a file that is not JSON is, by its first bytes, and what takes it instead
+_KINDS = (
+    (b"\x89PNG", "a PNG image (--density takes one, to grade a region's points)"),
+    (b"\xff\xd8\xff", "a JPEG image"),
+    (b"GIF8", "a GIF image"),
+    (b"%PDF", "a PDF document"),
+    (b"PK\x03\x04", "a zip archive"),
+)
+
+
+def _other_kind(raw: bytes) -> str | None:
+    """What a file plainly is when it is not JSON (an image, an SVG, a CSV of points), by its
+    first bytes; None when it may be JSON (the parser then says what is wrong)."""
+    for magic, kind in _KINDS:
+        if raw.startswith(magic):
+            return kind
+    head = raw[:512].lstrip().lower()
+    if head.startswith(b"<?xml") or head.startswith(b"<svg") or b"<svg" in head[:256]:
+        return "an SVG drawing (--complex region --region FILE.svg fills its closed paths)"
+    first = head.split(b"\n", 1)[0]
+    if first and first[:1] not in (b"{", b"[") and b"," in first:
+        return "a CSV file (--complex points --points-file FILE.csv triangulates its points)"
+    return None
 
 
 def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:

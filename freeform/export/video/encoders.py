@@ -59,7 +59,7 @@ def _pil(fmt: str):
     except ImportError:
         raise EncoderError(
             f"{fmt} needs the Pillow package: pip install pillow "
-            "(or pip install 'freeform-rosettes[video]')"
+            "(in a checkout of freeform: pip install '.[video]')"
         ) from None
     if fmt == "WebP" and not features.check("webp"):
         raise EncoderError("WebP: this Pillow was built without WebP support (libwebp)")
