@@ -37,7 +37,17 @@ def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, cho
 
 @dataclass(frozen=True)
 class Params:
-    """What shapes a design once the complex is fixed."""
+    """What shapes a design once the complex is fixed; a bad value is refused when the record
+    is made (a ``ParameterError`` naming the field).
+
+    tau       scale of each cyclic polygon in its circle, in (0, 1) (0.8)
+    tau_auto  choose τ per cyclic polygon, starting from ``tau`` (False)
+    theta_deg contact angle in degrees, in (0, 90) (72)
+    layers    circles closer than this to the boundary are not rosettes, 1 to 50 (2)
+    solver    circle packing solver: "newton" or "cs" (Collins–Stephenson)
+    boundary  "formula" (the paper's boundary radii) or "shape" (keep the drawing's outline)
+    geometry  "plane" or "disk" (the Poincaré disk's maximal packing)
+    """
 
     # below τ = 1e-6 the cyclic polygons shrink to points and the strands' faces degenerate
     tau: float = _param(

@@ -38,7 +38,9 @@ class Generator:
 
 @dataclass(frozen=True)
 class Source:
-    """A complex source: a generator and its options, or a file path."""
+    """A complex source: a generator and its options, or a file path (``complex``). Each
+    generator reads some of the options (``GENERATORS[name].options``); the command line's
+    design options and ``freeform.design``'s keyword arguments have these names."""
 
     complex: str = "delaunay"
     points: int = 300
