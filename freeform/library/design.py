@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import inspect
 import io
 from pathlib import Path
 from typing import Any
@@ -17,6 +18,7 @@ from freeform.engine.design import arrays
 from freeform.engine.errors import FreeformError, ParameterError
 from freeform.engine.model import Model
 from freeform.engine.params import Params
+from freeform.library import options as _options
 from freeform.library.options import LOOK_NAMES, named, params, source, split, unknown
 from freeform.render.style.look import Look, look_for_geometry
 from freeform.sources.generators import Source
@@ -289,6 +291,12 @@ def design(complex: str = "delaunay", **options: Any) -> Design:
         return Design(Model(cx, params(src, **par_opts)), src, look)
     except FreeformError as e:
         raise named(e) from None
+
+
+# help(design) and a notebook's completion list every option, with its default
+design.__signature__ = _options.signature(
+    inspect.Parameter("complex", inspect.Parameter.POSITIONAL_OR_KEYWORD, default="delaunay")
+)
 
 
 def load(path: str | Path, **options: Any) -> Design:

@@ -12,8 +12,9 @@ the nearest known one.
 from __future__ import annotations
 
 import difflib
+import inspect
 import re
-from dataclasses import fields
+from dataclasses import MISSING, fields
 from typing import Any
 
 from freeform.engine.errors import FreeformError, ParameterError, show
@@ -37,13 +38,31 @@ def unknown(name: str, known: tuple[str, ...], what: str = "option") -> Paramete
     return ParameterError(f"unknown {what} {name!r}{hint}")
 
 
+def signature(first: inspect.Parameter) -> inspect.Signature:
+    """The signature :func:`~freeform.library.design` shows to ``help()`` and to a notebook's
+    completion: ``first``, then every option keyword-only with its record's default (``boundary``
+    as the parameter's: "formula", though regions and points pack with "shape" unless told)."""
+    out, seen = [first], {first.name}
+    for record in (Source, Params, Look):
+        for f in fields(record):
+            if f.name in seen or (record is Source and f.name in PARAM_NAMES):
+                continue
+            seen.add(f.name)
+            default = f.default if f.default is not MISSING else f.default_factory()
+            kind = inspect.Parameter.KEYWORD_ONLY
+            out.append(inspect.Parameter(f.name, kind, default=default, annotation=f.type))
+    return inspect.Signature(out, return_annotation="Design")
+
+
 def split(options: dict[str, Any], look: bool = True) -> tuple[dict, dict, dict]:
     """(source, params, look) keyword dicts from one dict of options (``look=False``: the
     look's names are refused too)."""
     src, par, lk = {}, {}, {}
     known = SOURCE_NAMES + PARAM_NAMES + (LOOK_NAMES if look else ())
     for k, v in options.items():
-        if k in SOURCE_NAMES:
+        if k in SOURCE_NAMES and k in PARAM_NAMES:  # boundary: the packing and a region's mask
+            src[k] = par[k] = v
+        elif k in SOURCE_NAMES:
             src[k] = v
         elif k in PARAM_NAMES:
             par[k] = v

@@ -33,6 +33,22 @@ def test_every_public_name_is_listed_and_documented():
         ff.no_such_name  # noqa: B018
 
 
+def test_design_shows_every_option_to_help_and_completion():
+    import inspect
+    from dataclasses import fields
+
+    shown = inspect.signature(ff.design).parameters
+    for record in (ff.Source, ff.Params, ff.Look):
+        assert {f.name for f in fields(record)} <= set(shown), record.__name__
+    assert shown["tau"].default == 0.8 and shown["points"].default == 300
+    assert shown["boundary"].default == "formula"  # the parameter's, not the region mask's
+
+
+def test_boundary_reaches_the_packing_and_the_region_mask():
+    d = ff.design(points=60, boundary="shape")
+    assert d.params.boundary == "shape" and d.source.boundary == "shape"
+
+
 @pytest.mark.parametrize(
     "make, message",
     [
