@@ -24,8 +24,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 
-import numpy as np
-
 from freeform.engine.errors import ParameterError
 from freeform.engine.params import Params
 
@@ -104,6 +102,8 @@ EXHIBITION_ANIMATION = Animation(
 
 def phases(seed: int) -> tuple[float, float]:
     """Starting phases in [0, 1) of τ and θ for a seed (a fixed, documented derivation)."""
+    import numpy as np  # here: `freeform view --help` shows these records without numpy
+
     rng = np.random.default_rng([int(seed) & 0xFFFFFFFF, 0x7A0])
     a, b = rng.random(2)
     return float(a), float(b)

@@ -487,3 +487,20 @@ def test_a_file_name_too_long_is_one_line(tmp_path, capsys, where):
     assert run("export", *args) == 2
     line = _one_error_line(capsys)
     assert "File name too long" in line and len(line) < 200
+
+
+def test_help_and_version_print_without_numpy_the_engine_or_gl():
+    """``freeform --help`` and each command's help build their parsers from the records alone,
+    so they print at once on a cold start (docs/architecture.md, layers)."""
+    code = (
+        "import sys\n"
+        "from freeform.cli.main import main\n"
+        "for argv in ([], ['render'], ['export'], ['view'], ['video'], ['quality'], ['bench']):\n"
+        "    assert main([*argv, '--help']) == 0\n"
+        "assert main(['--version']) == 0\n"
+        "heavy = ('numpy', 'moderngl', 'freeform.engine.model', 'freeform.render.plane')\n"
+        "print('loaded:', [m for m in heavy if m in sys.modules])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.splitlines()[-1] == "loaded: []"
+    assert re.search(r"^freeform \d+\.\d+", out.stdout, re.M)
