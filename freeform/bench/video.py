@@ -51,5 +51,10 @@ def format_video(row: dict) -> str:
     return (
         f"\n{row['what']}, {row['rosettes']} rosettes: {row['seconds']:.1f} s "
         f"({row['fps']:.1f} frames/s; render {row['render_s']:.1f} s, encode "
-        f"{row['encode_s']:.1f} s), {row['bytes'] / 1e6:.1f} MB"
+        f"{row['encode_s']:.1f} s), {_size(row['bytes'])}"
     )
+
+
+def _size(nbytes: int) -> str:
+    """A file size in MB, or in kB below a tenth of a MB (a --quick video)."""
+    return f"{nbytes / 1e6:.1f} MB" if nbytes >= 100_000 else f"{nbytes / 1e3:.0f} kB"

@@ -39,3 +39,11 @@ def test_a_section_that_cannot_run_is_a_reason_not_a_failure():
 
     assert or_error(no_gl)(True) == {"error": "RuntimeError: no GL context"}
     assert rows_table("rendering", "skipped: no GL") == ["rendering: skipped: no GL"]
+
+
+def test_the_video_line_gives_a_small_file_in_kilobytes():
+    from freeform.bench.video import format_video
+
+    row = dict(what="video", rosettes=3, seconds=1.0, fps=5.0, render_s=0.8, encode_s=0.2)
+    assert format_video({**row, "bytes": 42_000}).endswith("encode 0.2 s), 42 kB")
+    assert format_video({**row, "bytes": 7_100_000}).endswith("7.1 MB")
