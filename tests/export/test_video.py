@@ -231,6 +231,7 @@ def test_a_missing_encoder_is_one_line_and_no_file(
     assert main(["video", "-o", str(out), "--size", "64x64"] + SMALL) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and name in err and err.startswith("freeform: error:")
+    assert "pip install '.[video]'" in err  # an install line that works from a checkout
     assert not list(tmp_path.iterdir())
 
 

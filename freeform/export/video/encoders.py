@@ -72,7 +72,7 @@ def _ffmpeg_exe() -> str:
     except ImportError:
         raise EncoderError(
             "MP4 needs the imageio-ffmpeg package (it ships an ffmpeg binary): "
-            "pip install imageio-ffmpeg (or pip install 'freeform-rosettes[video]')"
+            "pip install imageio-ffmpeg (in a checkout of freeform: pip install '.[video]')"
         ) from None
     try:
         return imageio_ffmpeg.get_ffmpeg_exe()
