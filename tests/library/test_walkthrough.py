@@ -42,3 +42,18 @@ def test_the_library_walkthrough_runs_as_written(tmp_path, monkeypatch, gl_sessi
         assert quoted in printed, f"docs/library.md says it prints {quoted!r}"
     for name in ("rosettes.png", "rosettes.svg", "rosettes.json"):
         assert (tmp_path / name).stat().st_size > 0
+
+
+def test_the_readme_library_example_runs_and_its_repr_is_the_designs(
+    tmp_path, monkeypatch, gl_session
+):
+    """The README's python block runs as written; the repr its comment quotes is the design's."""
+    text = (DOC.parents[1] / "README.md").read_text(encoding="utf-8")
+    (code,) = blocks(text)
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102
+    quoted = re.search(r"# (<Design: [^>]+>)", code).group(1)
+    assert repr(namespace["d"]) == quoted
+    assert namespace["img"].shape == (800, 800, 4)
+    assert (tmp_path / "design.svg").stat().st_size > 0
