@@ -10,6 +10,7 @@ widths drawn.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass, field, fields, replace
 
@@ -209,7 +210,12 @@ def look_problem(look: Look) -> tuple | None:
             palette(look.palette)
     except KeyError:
         names = ", ".join(sorted(PALETTES))
-        return "palette", f": no palette {look.palette!r}; choose one of {names}, or give colours"
+        near = difflib.get_close_matches(str(look.palette), list(PALETTES), n=1)
+        hint = f" did you mean {near[0]}?" if near else ""
+        return (
+            "palette",
+            f": no palette {look.palette!r};{hint} choose one of {names}, or give colours",
+        )
     except ValueError as e:
         return "palette", f": {e}"
     if look.legend and look.color_by not in ("order", "size"):

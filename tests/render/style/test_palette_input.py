@@ -68,7 +68,8 @@ def test_a_palette_file_of_colours_or_of_every_role(tmp_path):
         (lambda d: _file(d, {"colors": "red"}), "colors must be a list"),
         (lambda d: _file(d, {"background": "#fff", "wobble": 1}), "'wobble' is not a palette"),
         (lambda d: _file(d, {"background": "#ffffff"}), "missing 'parity'"),
-        (lambda d: "rainbow", "no palette 'rainbow'"),
+        (lambda d: "rainbow", "no palette 'rainbow'; choose one of alhambra"),
+        (lambda d: "zelige", "no palette 'zelige'; did you mean zellige?"),
     ],
 )
 def test_a_bad_palette_is_one_error_naming_it(tmp_path, make, message):
