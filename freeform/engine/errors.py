@@ -103,3 +103,18 @@ def cut(text: str, limit: int = SHOW_CHARS) -> str:
     """
     text = str(text).replace("\n", "\\n")
     return text if len(text) <= limit else f"{text[: limit - 20]}…({len(text)} chars)"
+
+
+def not_one_of(value: object, choices) -> str:
+    """The text after a field's name for a value that is none of its choices, with the nearest
+    choice where one is close (a misspelling).
+
+    >>> not_one_of("newtn", ("newton", "cs"))
+    ": 'newtn' is not one of newton, cs; did you mean newton?"
+    """
+    import difflib
+
+    names = [str(c) for c in choices]
+    near = difflib.get_close_matches(value, names, n=1) if isinstance(value, str) else []
+    hint = f"; did you mean {near[0]}?" if near else ""
+    return f": {show(value)} is not one of {', '.join(names)}{hint}"

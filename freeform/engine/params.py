@@ -16,7 +16,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, fields, replace
 
-from freeform.engine.errors import ParameterError, show
+from freeform.engine.errors import ParameterError, not_one_of, show
 
 
 def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, choices=None, **cli):
@@ -137,7 +137,7 @@ def field_problem(f, value) -> str | None:
     if meta.get("choices"):
         # of the same type: 0 is not False, 1.0 is not a solver
         if not any(type(value) is type(c) and value == c for c in meta["choices"]):
-            return f": {show(value)} is not one of {', '.join(map(str, meta['choices']))}"
+            return not_one_of(value, meta["choices"])
         return None
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return f": {show(value)} is not a number"

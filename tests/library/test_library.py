@@ -55,6 +55,14 @@ def test_boundary_reaches_the_packing_and_the_region_mask():
         (lambda: ff.Params(tau=1.5), "tau must be strictly between 0 and 1"),
         (lambda: ff.Params(theta_deg=95.0), "theta_deg must be strictly between 0 and 90"),
         (lambda: ff.Look(style="foo"), "style: 'foo' is not one of"),
+        (
+            lambda: ff.design(style="line"),
+            "is not one of lines, filled, interlaced, deviation; did",
+        ),
+        (
+            lambda: ff.design(solver="newtn"),
+            "solver: 'newtn' is not one of newton, cs; did you mean",
+        ),
         (lambda: ff.Look(outline=0.5), "outline (0.5) must not exceed band_width"),
         (lambda: ff.design(tau=1.5), "tau must be"),
         (lambda: ff.design(pionts=30), "unknown option 'pionts'; did you mean points"),

@@ -14,7 +14,7 @@ import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass, field, fields, replace
 
-from freeform.engine.errors import ParameterError
+from freeform.engine.errors import ParameterError, not_one_of
 from freeform.render.style.palettes import PALETTES
 
 STYLES = ("lines", "filled", "interlaced", "deviation")  # deviation: fillers by regularity (§8)
@@ -189,7 +189,7 @@ def look_problem(look: Look) -> tuple | None:
         if f.name == "frame":
             continue  # checked above: a region file's name is a frame too
         if m.get("choices") and v not in m["choices"]:
-            return f.name, f": {v!r} is not one of {', '.join(map(str, m['choices']))}"
+            return f.name, not_one_of(v, m["choices"])
         if m.get("lo") is not None:
             if isinstance(v, bool) or not isinstance(v, (int, float)):
                 return f.name, f": {v!r} is not a number"
