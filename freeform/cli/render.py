@@ -22,6 +22,7 @@ from freeform.cli.values import parse_size, parse_window
 from freeform.engine.errors import ParameterError, show
 from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check
+from freeform.export.formats import PICTURES, choose, metavar
 
 #: the largest side of a globe image (drawn in one framebuffer, not in tiles)
 MAX_GLOBE_PX = 4096
@@ -32,13 +33,15 @@ def add_command(
 ) -> None:
     """Add the ``render`` subcommand."""
     r = subparsers.add_parser(
-        "render", parents=[design_options], help="render a design to PNG or SVG"
+        "render",
+        parents=[design_options],
+        help=f"render a design to {' or '.join(PICTURES.values())}",
     )
     r.add_argument(
         "-o",
         "--output",
         default=None,
-        metavar="FILE.png|FILE.svg",
+        metavar=metavar(PICTURES),
         help="the picture, by its suffix: a PNG, or an SVG of vectors (the design file is "
         "freeform export's)",
     )
@@ -97,11 +100,12 @@ def cmd_render(a: argparse.Namespace) -> int:
     if a.output is None:
         raise ParameterError("render: give -o FILE.png or -o FILE.svg (or --list-palettes)")
     out = Path(a.output)
-    if out.suffix.lower() not in (".svg", ".png"):
+    if out.suffix.lower() not in PICTURES:
         also = ""
         if out.name.lower().endswith((".json", ".json.gz")):
             also = "; the design file is written by freeform export -o FILE.json"
-        raise ParameterError(f"-o {show(str(out))[1:-1]}: choose a .png or .svg file name{also}")
+        name = show(str(out))[1:-1]
+        raise ParameterError(f"-o {name}: choose {choose(PICTURES)} file name{also}")
     if a.svg_mode != "paint" and out.suffix.lower() != ".svg":
         raise ParameterError(f"--svg-mode {a.svg_mode} is for SVG output, not {out.suffix}")
     look = look_from_args(a)

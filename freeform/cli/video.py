@@ -24,6 +24,7 @@ from freeform.cli.args import (
 from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
 from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError
+from freeform.export.formats import VIDEOS, metavar, names
 
 if TYPE_CHECKING:
     from freeform.export.video.encoders import Encoding
@@ -36,12 +37,12 @@ def add_command(
     v = subparsers.add_parser(
         "video",
         parents=[design_options],
-        help="render the τ/θ animation as a seamless loop (MP4, GIF, WebP)",
+        help=f"render the τ/θ animation as a seamless loop ({names(VIDEOS)})",
         description="Render the viewer's τ/θ animation headlessly (EGL) as a loop of S seconds "
         "whose frame after the last is its first. MP4 needs imageio-ffmpeg, GIF and WebP need "
         "Pillow.",
     )
-    v.add_argument("-o", "--output", required=True, metavar="FILE.mp4|FILE.gif|FILE.webp")
+    v.add_argument("-o", "--output", required=True, metavar=metavar(VIDEOS))
     v.add_argument("--seconds", type=float, default=10.0, metavar="S", help="loop length (10)")
     v.add_argument(
         "--fps",

@@ -18,6 +18,7 @@ from freeform.engine.design import arrays
 from freeform.engine.errors import FreeformError, ParameterError
 from freeform.engine.model import Model
 from freeform.engine.params import Params
+from freeform.export.formats import PICTURES
 from freeform.library import options as _options
 from freeform.library.options import LOOK_NAMES, named, params, source, split, unknown
 from freeform.render.style.look import Look, look_for_geometry
@@ -338,10 +339,11 @@ def _size(size) -> tuple[int, int]:
 
 def _kind(path: Path) -> str:
     name = path.name.lower()
-    for suffix, kind in ((".png", "png"), (".svg", "svg"), (".json", "json"), (".json.gz", "json")):
+    kinds = {**{s: s[1:] for s in PICTURES}, ".json": "json", ".json.gz": "json"}
+    for suffix, kind in kinds.items():
         if name.endswith(suffix):
             return kind
-    raise ParameterError(f"{path}: save writes .png, .svg, .json or .json.gz")
+    raise ParameterError(f"{path}: save writes {', '.join(kinds)}")
 
 
 def _sealed(a: np.ndarray) -> np.ndarray:

@@ -504,3 +504,19 @@ def test_help_and_version_print_without_numpy_the_engine_or_gl():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.splitlines()[-1] == "loaded: []"
     assert re.search(r"^freeform \d+\.\d+", out.stdout, re.M)
+
+
+def test_the_help_and_the_errors_name_the_formats_of_the_tables(capsys):
+    """render's and video's -o, their one-line help and the error for another suffix are all
+    the format tables (export/formats.py)."""
+    from freeform.export.formats import PICTURES, VIDEOS
+
+    assert main(["--help"]) == 0
+    top = " ".join(capsys.readouterr().out.split())
+    assert "render a design to PNG or SVG" in top and "(MP4, GIF, WebP)" in top
+    for command, table, wrong in (("render", PICTURES, "x.bmp"), ("video", VIDEOS, "x.avi")):
+        assert main([command, "--help"]) == 0
+        assert "-o " + "|".join(f"FILE{s}" for s in table) in capsys.readouterr().out
+        assert main([command, "-o", wrong]) == 2
+        err = capsys.readouterr().err
+        assert all(s in err for s in table) and err.count("\n") == 1, err

@@ -18,8 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from freeform.engine.errors import FreeformError, ParameterError
+from freeform.export.formats import VIDEOS, choose
 
-FORMATS = (".mp4", ".gif", ".webp")
+FORMATS = tuple(VIDEOS)
 
 #: frames per second by format when none is asked for: a GIF or a WebP holds every frame's
 #: pixels (no motion coding), so fewer frames keep a loop's file small (a 6 s 640x640 torus-hex
@@ -85,7 +86,7 @@ def check_encoder(path: Path, size: tuple[int, int]) -> str:
     one-line errors for an unknown type, a missing encoder, or odd MP4 sizes."""
     ext = path.suffix.lower()
     if ext not in FORMATS:
-        raise ParameterError(f"-o {path}: choose a .mp4, .gif or .webp file name")
+        raise ParameterError(f"-o {path}: choose {choose(VIDEOS)} file name")
     if ext == ".mp4":
         _ffmpeg_exe()
         if size[0] % 2 or size[1] % 2:
