@@ -109,3 +109,14 @@ def test_the_suite_runs_on_every_core():
     assert opts[opts.index("-n") + 1] == "auto"
     extra = project["project"]["optional-dependencies"]["test"]
     assert any(re.match(r"pytest-xdist\b", dep) for dep in extra)
+
+
+def test_the_readme_names_the_styles_and_video_formats_of_the_tables():
+    """The README's `--style a|b|...` is the style table, and its video formats the video
+    format table (help and errors are made from the same tables: tests/cli/test_cli.py)."""
+    from freeform.export.formats import VIDEOS, names
+    from freeform.render.style.look import STYLES
+
+    text = " ".join((ROOT / "README.md").read_text().split())
+    assert re.findall(r"`--style ([a-z]+(?:\|[a-z]+)+)`", text) == ["|".join(STYLES)]
+    assert f"({names(VIDEOS)})" in text
