@@ -24,7 +24,8 @@ FORMATS = tuple(VIDEOS)
 
 #: frames per second by format when none is asked for: a GIF or a WebP holds every frame's
 #: pixels (no motion coding), so fewer frames keep a loop's file small (a 6 s 640x640 torus-hex
-#: loop: MP4 about 8 MB at 30 fps, GIF 9.5 MB at 12.5 fps, WebP 7 MB at 15 fps, measured)
+#: loop at its default grid: MP4 4.5 MB at 30 fps, GIF 9.6 MB at 12.5 fps, WebP 7.2 MB at 15 fps,
+#: measured)
 DEFAULT_FPS = {".mp4": 30.0, ".gif": 12.5, ".webp": 15.0}
 
 
