@@ -24,10 +24,10 @@ from freeform.cli.args import (
 from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
 from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError
-from freeform.export.formats import VIDEOS, metavar, names
+from freeform.export.formats import DEFAULT_FPS, VIDEOS, default_encoding, metavar, names
 
 if TYPE_CHECKING:
-    from freeform.export.video.encoders import Encoding
+    from freeform.export.formats import Encoding
 
 
 def add_command(
@@ -49,25 +49,33 @@ def add_command(
         type=float,
         default=None,
         metavar="F",
-        help="frames per second (default: 30 for MP4, 15 for WebP, 12.5 for GIF)",
+        help="frames per second (default: "
+        + ", ".join(f"{DEFAULT_FPS[s]:g} for {VIDEOS[s]}" for s in VIDEOS)
+        + ")",
     )
     v.add_argument("--size", default="1280x720", metavar="WxH", help="frame size (1280x720)")
     v.add_argument(
-        "--crf", type=int, default=None, metavar="Q", help="MP4 quality, 0 (lossless) to 51 (20)"
+        "--crf",
+        type=int,
+        default=None,
+        metavar="Q",
+        help=f"MP4 quality, 0 (lossless) to 51 ({default_encoding('crf')})",
     )
     v.add_argument(
         "--quality",
         type=int,
         default=None,
         metavar="Q",
-        help="WebP quality, 0 to 100 (90); each frame is coded as its change from the last",
+        help=f"WebP quality, 0 to 100 ({default_encoding('quality')}); each frame is coded as its "
+        "change from the last",
     )
     v.add_argument(
         "--colors",
         type=int,
         default=None,
         metavar="N",
-        help="GIF palette size, 2 to 255 (32); more colours, a larger file",
+        help=f"GIF palette size, 2 to 255 ({default_encoding('colors')}); more colours, a larger "
+        "file",
     )
     v.add_argument(
         "--view",
@@ -102,7 +110,7 @@ def add_command(
 
 def cmd_video(a: argparse.Namespace) -> int:
     """Check the encoder and the options, then write the plane's loop or the globe's turn."""
-    from freeform.export.video.encoders import DEFAULT_FPS, check_encoder
+    from freeform.export.video.encoders import check_encoder
     from freeform.export.video.loop import loop_animation
 
     out = Path(a.output)
@@ -129,7 +137,7 @@ ENCODING_FLAGS = {"crf": ".mp4", "quality": ".webp", "colors": ".gif"}
 
 def _encoding(a: argparse.Namespace, ext: str) -> Encoding:
     """The encoder's settings the flags give; a flag for another file type is refused."""
-    from freeform.export.video.encoders import Encoding
+    from freeform.export.formats import Encoding
 
     given = {k: getattr(a, k) for k in ENCODING_FLAGS if getattr(a, k) is not None}
     for name in given:

@@ -212,6 +212,29 @@ def test_the_command_writes_a_loop(gl, tmp_path, capsys):
     assert len(_decode_gif_or_webp(out)) == 6
 
 
+def test_a_gif_palette_holds_the_colours_the_loop_shows_later(tmp_path):
+    """The GIF's one palette is made from frames over the whole loop: a colour that is a few
+    pixels in the first frame and a quarter of a later one is drawn as itself, not as the
+    nearest colour of the first frame's."""
+    from freeform.export.video.encoders import Encoding, write_frames
+
+    ivory, navy, gold, cream = (255, 252, 243), (38, 51, 106), (201, 161, 78), (233, 220, 188)
+    frames = []
+    for i in range(12):
+        f = np.empty((64, 64, 3), np.uint8)
+        f[:], f[:32] = ivory, navy
+        f[32:, :8] = gold
+        f[40 : 40 + (i * 2), 32:64] = cream  # from nothing to a quarter of the frame
+        frames.append(f)
+    out = tmp_path / "late.gif"
+    write_frames(".gif", out, iter(frames), (64, 64), 6.0, Encoding(colors=4))
+    decoded = _decode_gif_or_webp(out)
+    late = decoded[-1].astype(int)
+    for colour in (ivory, navy, gold, cream):
+        at = (frames[-1] == colour).all(-1)
+        assert np.abs(late[at] - colour).max() <= 2, colour
+
+
 # ----------------------------------------------------------------------------- errors
 
 

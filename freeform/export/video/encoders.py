@@ -12,43 +12,14 @@ import contextlib
 import os
 import tempfile
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from freeform.engine.errors import FreeformError, ParameterError
-from freeform.export.formats import VIDEOS, choose
+from freeform.export.formats import VIDEOS, Encoding, choose
 
 FORMATS = tuple(VIDEOS)
-
-#: frames per second by format when none is asked for: a GIF or a WebP holds every frame's
-#: pixels (no motion coding), so fewer frames keep a loop's file small (a 6 s 640x640 torus-hex
-#: loop at its default grid: MP4 4.5 MB at 30 fps, GIF 9.6 MB at 12.5 fps, WebP 7.2 MB at 15 fps,
-#: measured)
-DEFAULT_FPS = {".mp4": 30.0, ".gif": 12.5, ".webp": 15.0}
-
-
-@dataclass(frozen=True)
-class Encoding:
-    """How each format trades size for quality.
-
-    crf     MP4 (H.264): 0 (lossless) to 51; 20 shows no loss on line art
-    quality WebP: 0 to 100; with each frame coded as its change from the last, lossy or
-            lossless, whichever is smaller (90: no visible loss, measured)
-    colors  GIF: the one palette's size, 2 to 255 (one index more marks unchanged pixels);
-            the designs' flat colours need few, and 32 leave no visible banding
-    """
-
-    crf: int = 20
-    quality: int = 90
-    colors: int = 32
-
-    def __post_init__(self) -> None:
-        for name, lo, hi in (("crf", 0, 51), ("quality", 0, 100), ("colors", 2, 255)):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-                raise ParameterError.about(name, f" must be an integer from {lo} to {hi} (got {v})")
 
 
 class EncoderError(FreeformError):
@@ -159,27 +130,36 @@ def _first_line(e: BaseException) -> str:
 
 
 def _write_gif(tmp: Path, frames: Iterator[np.ndarray], fps: float, colors: int) -> None:
-    """One palette of ``colors`` for the whole loop, from the first frame (a palette per frame
-    would flicker), no dithering (it would shimmer frame to frame); every later frame stores only
-    the pixels that changed, the others in one transparent index drawn over the last frame (a
-    loop of line art changes along its lines, not in its faces: a third of the size)."""
+    """One palette of ``colors`` for the whole loop, from frames spread over it (a palette per
+    frame would flicker; the first frame's alone misses colours the loop shows later: as τ and
+    θ move, a face colour grows from a few pixels to a seventh of the picture), no dithering (it
+    would shimmer frame to frame); every later frame stores only the pixels that changed, the
+    others in one transparent index drawn over the last frame (a loop of line art changes along
+    its lines, not in its faces: a third of the size). The loop's frames are held until the
+    palette is made (Pillow's writer holds them all anyway, as palette indices)."""
     Image = _pil("GIF")
-    it = iter(frames)
-    first = Image.fromarray(next(it)).quantize(colors, dither=Image.Dither.NONE)
-    pal = first.getpalette()[: 3 * colors]
+    held = list(frames)
+    palette_of = _loop_palette(Image, held, colors)
+    pal = palette_of.getpalette()[: 3 * colors]
     pal += [0, 0, 0] * (256 - colors)
     clear = colors  # the index of "unchanged"
 
+    def quantized(f: np.ndarray) -> np.ndarray:
+        return np.asarray(Image.fromarray(f).quantize(palette=palette_of, dither=Image.Dither.NONE))
+
+    first = quantized(held[0])
+
     def indexed() -> Iterator:
-        last = np.asarray(first)
-        for f in it:
-            now = np.asarray(Image.fromarray(f).quantize(palette=first, dither=Image.Dither.NONE))
+        last = first
+        for i in range(1, len(held)):
+            now = quantized(held[i])
+            held[i] = None  # the RGB frame is no longer needed
             im = Image.fromarray(np.where(now == last, clear, now).astype(np.uint8), mode="P")
             im.putpalette(pal)
             last = now
             yield im
 
-    head = Image.fromarray(np.asarray(first), mode="P")
+    head = Image.fromarray(first, mode="P")
     head.putpalette(pal)
     head.save(
         tmp,
@@ -191,6 +171,22 @@ def _write_gif(tmp: Path, frames: Iterator[np.ndarray], fps: float, colors: int)
         optimize=False,
         disposal=1,  # draw over the last frame
         transparency=clear,
+    )
+
+
+#: how many frames, spread over the loop, a GIF's palette is made from
+PALETTE_FRAMES = 8
+
+
+def _loop_palette(Image, frames: list[np.ndarray], colors: int):
+    """A palette image of ``colors`` for the whole loop: median cut over every other pixel of
+    :data:`PALETTE_FRAMES` frames spread over it, refined by three k-means passes (at 18
+    colours the antialiased edges come near what median cut alone gets at 32: a mean error of
+    8-10 in the sum of the channels against 11, measured on a torus-hex loop)."""
+    picks = np.unique(np.linspace(0, len(frames) - 1, PALETTE_FRAMES).round().astype(int))
+    sample = np.concatenate([frames[i][::2, ::2] for i in picks], axis=0)
+    return Image.fromarray(np.ascontiguousarray(sample)).quantize(
+        colors, dither=Image.Dither.NONE, kmeans=3
     )
 
 

@@ -22,7 +22,7 @@ X-or-PIC choice flips during the loop, the structure is remade from its patch
 **Encoders.** MP4: H.264 (yuv420p, x264's veryfast preset, ``--crf``) through the ffmpeg
 binary that the ``imageio-ffmpeg`` wheel ships (even width and height). GIF (one palette of
 ``--colors``, unchanged pixels transparent) and WebP (``--quality``, each frame coded as its
-change from the last): Pillow, at fewer frames a second by default (``encoders.DEFAULT_FPS``;
+change from the last): Pillow, at fewer frames a second by default (``formats.DEFAULT_FPS``;
 GIF frame durations are whole centiseconds, so a GIF at 30 fps plays at 1/0.03 = 33.3 fps).
 A missing encoder is reported in one line before anything is rendered. Output is written to a
 temporary file beside the target and renamed over it when complete.
