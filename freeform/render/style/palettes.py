@@ -258,7 +258,10 @@ def palette_colors(pal: Palette) -> list[str]:
         seen = [base, _mix(base, other, 0.6)]
     seen.sort(key=lambda c: lab(c)[0])
     if color_difference(seen[0], seen[-1]) < 3 * REGION_MIN_DELTA_E:  # too short a ramp: its
-        seen.insert(0, _mix(seen[0], pal.line, 0.6))  # dark end toward the line colour
+        # dark end darker still, toward the line colour where that is darker (a light ground),
+        # else toward black (a dark ground's light lines would fold the ramp back on itself)
+        darker = pal.line if lab(pal.line)[0] < lab(seen[0])[0] else "#000000"
+        seen.insert(0, _mix(seen[0], darker, 0.6 if darker == pal.line else 0.45))
     return seen
 
 

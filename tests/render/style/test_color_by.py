@@ -74,3 +74,22 @@ def test_one_colour_per_order_from_the_palette(design, name) -> None:
 def test_size_ranks_rosettes_along_the_ramp(design) -> None:
     ranked = _check_ranked(design, "size", design.structure.packing.radii, "zellige")
     assert len(set(ranked)) > 10  # a ramp: many sizes, many colours
+
+
+@pytest.mark.parametrize(
+    "colours", ["#1b2a49,#c9a227,#f5efe0", "#f5efe0,#c9a227,#d8b860", *sorted(PALETTES)]
+)
+def test_the_ramp_runs_from_dark_to_light(colours) -> None:
+    """Orders and sizes read in lightness (and hue, where the palette has hues): the ramp's
+    colours grow lighter, on a dark ground with light lines as on a light one (a short ramp is
+    widened at its dark end, never folded back over its range; a mix of two hues may dip by a
+    unit or two of L*), and neighbours differ."""
+    from freeform.render.style.palettes import lab, palette, ramp
+
+    pal = PALETTES[colours] if colours in PALETTES else palette(colours)
+    steps = ramp(pal, 5)
+    light = [lab(c)[0] for c in steps]
+    assert all(b > a - 2.0 for a, b in zip(light[:-1], light[1:], strict=True)), (steps, light)
+    assert min(color_difference(a, b) for a, b in zip(steps[:-1], steps[1:], strict=True)) > 5, (
+        steps
+    )
