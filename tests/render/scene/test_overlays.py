@@ -35,7 +35,9 @@ def test_the_stages_are_layers_in_order(design) -> None:
     assert np.array_equal(f0[1].points, f1[1].points)
     assert np.allclose(f1[2].points, design.structure.patch.points(0.7))
     assert not np.allclose(f0[2].points, f1[2].points)
-    with pytest.raises(ParameterError, match="--show"):
+    with pytest.raises(
+        ParameterError, match="^show: no stage .nope."
+    ):  # the field; the CLI: --show
         Look(show="complex,nope").validated()
 
 
