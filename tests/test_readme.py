@@ -70,18 +70,20 @@ def test_the_formats_page_documents_every_key_the_design_file_has():
 
     from freeform.engine.complex.generators import grid_gadgets
     from freeform.engine.design.planar import build_structure, evaluate
-    from freeform.engine.io.encode import dumps
+    from freeform.engine.io.encode import encode
     from freeform.engine.params import Params
+    from freeform.sources.generators import Source
 
     s = build_structure(grid_gadgets((5, 4), seed=1))
     documented = keys_in_backticks((ROOT / "docs" / "formats.md").read_text())
     keys = set()
     for auto in (False, True):
-        data = json.loads(dumps(evaluate(s, Params(tau_auto=auto))))
+        d = evaluate(s, Params(tau_auto=auto))
+        data = json.loads(encode(d, with_geometry=True, source=Source().provenance()))
         keys |= set(data) | set(data["params"]) | set(data["complex"]) | set(data["packing"])
-        keys |= set(data["complex"]["gadgets"]) | set(data["stats"])
+        keys |= set(data["complex"]["gadgets"]) | set(data["stats"]) | set(data["source"])
         for name in ("polygons", "rosettes", "strands", "crossings"):
-            keys |= set(data[name][0])
+            keys |= set(data[name])
     keys |= {"keep", "n_vertices", "torus", "tau_start"}  # read, written only sometimes
     missing = sorted(keys - documented)
     assert not missing, f"docs/formats.md does not name: {', '.join(missing)}"
@@ -107,3 +109,14 @@ def test_the_suite_runs_on_every_core():
     assert opts[opts.index("-n") + 1] == "auto"
     extra = project["project"]["optional-dependencies"]["test"]
     assert any(re.match(r"pytest-xdist\b", dep) for dep in extra)
+
+
+def test_the_readme_names_the_styles_and_video_formats_of_the_tables():
+    """The README's `--style a|b|...` is the style table, and its video formats the video
+    format table (help and errors are made from the same tables: tests/cli/test_cli.py)."""
+    from freeform.export.formats import VIDEOS, names
+    from freeform.render.style.look import STYLES
+
+    text = " ".join((ROOT / "README.md").read_text().split())
+    assert re.findall(r"`--style ([a-z]+(?:\|[a-z]+)+)`", text) == ["|".join(STYLES)]
+    assert f"({names(VIDEOS)})" in text

@@ -43,14 +43,46 @@ class Parser(argparse.ArgumentParser):
     usage block and ``SystemExit``."""
 
     def error(self, message: str):
+        import difflib
+        import re
+
+        bad = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if bad:  # the nearest choice: a misspelt command or style
+            choices = re.findall(r"'([^']*)'", bad.group(2))
+            near = difflib.get_close_matches(bad.group(1), choices, n=1)
+            if near:
+                message += f"; did you mean {near[0]}?"
         raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
 
 
 #: Look fields whose flags kept their names from before the flags were generated
 LOOK_FLAGS = {"fill_faces": "--no-fill"}
+
+
+def flag_names() -> dict[str, str]:
+    """Every parameter's flag, by the name the library and the records use (``tau`` →
+    ``--tau``, ``theta_deg`` → ``--theta``, ``fill_faces`` → ``--no-fill``; a field set by a
+    word of another flag, as ``tau_auto`` by ``--tau auto``, is named by that flag): errors
+    raised by the records name the parameter, and the command line names it by its flag."""
+    from dataclasses import fields
+
+    from freeform.cli.flags import flags_of
+
+    out = {**flags_of(Params), **flags_of(Look, LOOK_FLAGS)}
+    for cls in (Params, Look):
+        for f in fields(cls):
+            word = f.metadata.get("word")
+            if word:
+                out[word[1]] = out[f.name]
+    for f in fields(Source):
+        out.setdefault(f.name, "--" + f.name.replace("_", "-"))
+    out["centres"] = "--centre"
+    return out
+
+
 #: sources whose packing keeps the shape of their drawing unless --boundary says otherwise
 SHAPED_SOURCES = ("region", "points")
-#: generator options that get a note when the chosen generator does not read them
+#: generator options refused when the chosen generator does not read them
 NOTED_OPTIONS = (
     "points",
     "grid",
@@ -219,7 +251,7 @@ def _shape_flags(g) -> None:
 
 def source_from_args(a: argparse.Namespace) -> Source:
     """The source the design options name, its sizes checked; an option the generator does not
-    read gets a note, printed once the command has succeeded (an error stays one line)."""
+    read is refused, naming the generators that read it."""
     base = Source()
     src = Source(
         complex=a.complex,
@@ -237,10 +269,11 @@ def source_from_args(a: argparse.Namespace) -> Source:
     if not src.is_file and src.complex in GENERATORS:
         used = options_of(src.complex)
         for opt in NOTED_OPTIONS:
-            if getattr(a, opt) is not None and opt not in used:
-                a.__dict__.setdefault("notes", []).append(
-                    f"freeform: note: --{opt.replace('_', '-')} is not used by "
-                    f"--complex {src.complex}"
+            if getattr(a, opt, None) is not None and opt not in used:
+                users = [n for n, g in GENERATORS.items() if opt in g.options]
+                raise ParameterError(
+                    f"--{opt.replace('_', '-')} is not used by --complex {src.complex} (it is "
+                    f"for {', '.join(users)})"
                 )
     return src
 
@@ -306,7 +339,10 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     p = params_from_dict(stored, Params(), source=source)
     if keeps_shape(a) and "boundary" not in stored:
         p = p.with_(boundary="shape")  # regions, points and centrepieces
-    return p.with_(**values(Params, a))
+    try:
+        return p.with_(**values(Params, a))
+    except ParameterError as e:  # Params names the field; the command line, the flag
+        raise e.named(flag_names()) from None
 
 
 def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design:
@@ -314,10 +350,11 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
     from freeform.engine.model import design_for
     from freeform.sources.load import load
 
-    cx, stored = load(src or source_from_args(a))
+    src = src or source_from_args(a)
+    cx, stored = load(src)
     params = params_from_args(a, stored)
     try:
-        return design_for(cx, params)
+        d = design_for(cx, params)
     except ParameterError as e:
         if "no circle is kept" in str(e) and cx.keep is not None:
             deep = cx.topology.depth >= params.layers
@@ -327,6 +364,20 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
                     f"{int(deep.sum())} circles {params.layers} or more layers from the boundary"
                 ) from None
         raise
+    _check_rebuilt(a, src, d)
+    return d
+
+
+def _check_rebuilt(a: argparse.Namespace, src: Source, d) -> None:
+    """A design file's recipe rebuilt: a note if its packing is not the file's (unless a flag
+    asked for another packing)."""
+    from freeform.engine.io.decode import rebuilt_check
+
+    if not src.is_file or {"solver", "geometry", "boundary"} & set(values(Params, a)):
+        return
+    note = rebuilt_check(src.complex, d)
+    if note is not None:
+        a.__dict__.setdefault("notes", []).append(f"freeform: warning: {note}")
 
 
 def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign | None:
@@ -344,7 +395,9 @@ def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign 
         raise ParameterError(
             f"--geometry {params.geometry}: {src.complex} is a sphere complex, packed on the sphere"
         )
-    return design_for(sc, params)
+    d = design_for(sc, params)
+    _check_rebuilt(a, src, d)
+    return d
 
 
 def summary(d: Design) -> str:
@@ -352,11 +405,20 @@ def summary(d: Design) -> str:
     ros = d.rosettes()
     orders = sorted({r["order"] for r in ros})
     span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
+    n, segs, broken = len(ros), len(d.geometry.seg_index), d.geometry.broken_fillers
     return (
-        f"{len(ros)} rosettes (orders {span}), {len(d.geometry.seg_index)} segments, "
-        f"{d.geometry.broken_fillers} filler{'' if d.geometry.broken_fillers == 1 else 's'} "
-        "used the fallback"
+        f"{plural(n, 'rosette')} ({'orders' if len(orders) > 1 else 'order'} {span}), "
+        f"{plural(segs, 'segment')}, {plural(broken, 'filler')} used the fallback"
     )
+
+
+def plural(n: int, word: str) -> str:
+    """``1 rosette``, ``2 rosettes``.
+
+    >>> plural(1, "design"), plural(0, "design")
+    ('1 design', '0 designs')
+    """
+    return f"{n} {word}{'' if n == 1 else 's'}"
 
 
 # ----------------------------------------------------------------------------- appearance
@@ -370,7 +432,36 @@ def add_look_options(p: argparse.ArgumentParser) -> None:
 
 def look_from_args(a: argparse.Namespace) -> Look:
     """The look the appearance flags give (range-checked, one line naming the flag)."""
-    return Look(**values(Look, a, LOOK_FLAGS)).validated()
+    try:
+        return Look(**values(Look, a, LOOK_FLAGS))
+    except ParameterError as e:  # Look names the field; the command line, the flag
+        raise e.named(flag_names()) from None
+
+
+def periodic_source(src: Source) -> bool | None:
+    """Whether a generator makes a periodic design (a torus); None for a file (known once it
+    is read)."""
+    if src.is_file or src.complex not in GENERATORS:
+        return None
+    return GENERATORS[src.complex].kind == "torus"
+
+
+def refuse_unused_look(a: argparse.Namespace, periodic: bool | None) -> None:
+    """Appearance flags given that the design or the look cannot use are refused with the
+    reason: ``--periods`` and ``--tile`` need a periodic design (``periodic``: None when not
+    known yet), ``--frame`` goes with ``--finish frame``, ``--show-mode`` with ``--show``."""
+    given = values(Look, a, LOOK_FLAGS)
+    if periodic is False:
+        for name in ("periods", "tile"):
+            if name in given:
+                raise ParameterError(
+                    f"--{name} needs a periodic design (a torus complex, such as --complex "
+                    "torus-hex); this one is drawn whole"
+                )
+    if "frame" in given and given.get("finish", Look().finish) != "frame":
+        raise ParameterError("--frame shapes the frame of --finish frame: give that too")
+    if "show_mode" in given and given.get("show", "none") == "none":
+        raise ParameterError("--show-mode places the stages of --show: give --show too")
 
 
 def look_for(look: Look, a: argparse.Namespace, geometry: str) -> Look:

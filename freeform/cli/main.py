@@ -12,12 +12,11 @@ import os
 import sys
 import warnings
 
-import numpy as np
-
+from freeform import __version__
 from freeform.cli import bench, export, quality, render, video, view
-from freeform.cli.args import Parser, design_options
+from freeform.cli.args import Parser, UsageError, design_options, flag_names
 from freeform.cli.progress import run_reporting
-from freeform.engine.errors import FreeformError, cut
+from freeform.engine.errors import FreeformError, ParameterError, cut
 from freeform.engine.io.atomic import cleanup_on_signals
 
 #: the subcommands, in the order ``freeform --help`` lists them: each module has
@@ -27,10 +26,13 @@ COMMANDS = (render, export, bench, view, quality, video)
 
 def build_parser() -> argparse.ArgumentParser:
     opts = design_options()
+    names = ", ".join(c.__name__.rsplit(".", 1)[1] for c in COMMANDS)
     p = Parser(
         prog="freeform",
-        description="Freeform Islamic geometric patterns (Lin & Kaplan): render, export, view.",
+        description=f"Freeform Islamic geometric patterns (Lin & Kaplan): {names}. "
+        "'freeform COMMAND --help' lists a command's options.",
     )
+    p.add_argument("--version", action="version", version=f"freeform {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:
         command.add_command(sub, opts)
@@ -42,15 +44,23 @@ def main(argv: list[str] | None = None) -> int:
     names what and where), 1 for an internal error (a bug: the line says so; set
     FREEFORM_DEBUG=1 for the traceback). No numpy warning is printed."""
     args = list(sys.argv[1:] if argv is None else argv)
-    with cleanup_on_signals(), warnings.catch_warnings(), np.errstate(all="ignore"):
+    with cleanup_on_signals(), warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             parser = build_parser()
-            a = parser.parse_args(_values_joined(args, parser))
-            rc = run_reporting(a)  # progress on stderr as the flags ask
+            a, extra = parser.parse_known_args(_values_joined(args, parser))
+            if extra:
+                raise _unknown_arguments(parser, a, extra)
+            import numpy as np  # after the parse: --help and --version print without numpy
+
+            with np.errstate(all="ignore"):
+                rc = run_reporting(a)  # progress on stderr as the flags ask
             for note in getattr(a, "notes", ()):
                 print(note, file=sys.stderr)
             return rc
+        except ParameterError as e:  # a record names the parameter; here it is named by its flag
+            _error(str(e.named(flag_names())))
+            return 2
         except (FreeformError, FileNotFoundError) as e:
             _error(str(e))
             return 2
@@ -73,6 +83,24 @@ def main(argv: list[str] | None = None) -> int:
                 raise
             _error(f"internal error (a bug; FREEFORM_DEBUG=1 shows where): {type(e).__name__}: {e}")
             return 1
+
+
+def _unknown_arguments(parser: argparse.ArgumentParser, a, extra: list[str]) -> UsageError:
+    """The one-line error for arguments no option takes: the nearest option's name for a
+    misspelt one, and the command's own help to read."""
+    import difflib
+
+    sub = next(
+        act for act in parser._actions if isinstance(act, argparse._SubParsersAction)
+    ).choices[a.command]
+    known = [o for act in sub._actions for o in act.option_strings if o.startswith("--")]
+    word = next((x.split("=", 1)[0] for x in extra if x.startswith("-")), None)
+    near = difflib.get_close_matches(word, known, n=2, cutoff=0.6) if word else []
+    hint = f"; did you mean {' or '.join(near)}?" if near else ""
+    return UsageError(
+        f"freeform {a.command}: unrecognized arguments: {' '.join(extra)}{hint} "
+        f"(see freeform {a.command} --help)"
+    )
 
 
 def _error(message: str) -> None:

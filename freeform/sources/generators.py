@@ -38,7 +38,9 @@ class Generator:
 
 @dataclass(frozen=True)
 class Source:
-    """A complex source: a generator and its options, or a file path."""
+    """A complex source: a generator and its options, or a file path (``complex``). Each
+    generator reads some of the options (``GENERATORS[name].options``); the command line's
+    design options and ``freeform.design``'s keyword arguments have these names."""
 
     complex: str = "delaunay"
     points: int = 300
@@ -69,6 +71,21 @@ class Source:
         if self.complex in GENERATORS:
             return False
         return self.complex.lower().endswith(".json") or Path(self.complex).is_file()
+
+    def provenance(self) -> dict:
+        """Where a design came from, for its design file: the generator and the options it reads
+        (JSON values), or the file it was read from."""
+        from freeform.version import __version__
+
+        if self.is_file:
+            return {"file": self.complex, "program": f"freeform {__version__}"}
+        opts = {}
+        for k in options_of(self.complex):
+            v = getattr(self, k)
+            if v in (None, "", ()):
+                continue
+            opts[k] = list(v) if isinstance(v, tuple) else v
+        return {"generator": self.complex, "options": opts, "program": f"freeform {__version__}"}
 
     def describe(self) -> str:
         """``delaunay(points=300, seed=1, sampler=blue)``: the generator and the options it
@@ -294,8 +311,15 @@ def is_sphere_generator(name: str) -> bool:
 
 
 def unknown_generator(name: str) -> ParameterError:
-    """The one-line error for a ``--complex`` that names no generator and no file."""
+    """The one-line error for a ``--complex`` that names no generator and no file: the nearest
+    generator's name, or that a file name names no file."""
+    import difflib
+
+    if Path(name).suffix:  # a file's name, and no such file
+        return ParameterError(f"--complex {name}: no such file (a design or complex file, .json)")
+    near = difflib.get_close_matches(name, list(GENERATORS), n=1)
+    hint = f"did you mean {near[0]}? " if near else ""
     return ParameterError(
-        f"--complex: unknown generator {name!r}; choose one of "
+        f"--complex: unknown generator {name!r}; {hint}choose one of "
         f"{', '.join(sorted(GENERATORS))}, or give a .json file"
     )

@@ -46,7 +46,7 @@ from freeform.engine.errors import FreeformError
 from freeform.engine.memory import peak_mb, rss_mb
 from freeform.engine.model import Model
 from freeform.render.scene.records import premultiplied
-from freeform.render.style.palettes import PALETTES
+from freeform.render.style.palettes import palette
 from freeform.viewer import actions, globe, input, panel
 from freeform.viewer import camera as cam
 from freeform.viewer.builder import Builder, BuildRequest, BuildResult, RefreshResult
@@ -492,12 +492,13 @@ class App:
     def log_memory(self, when: str) -> None:
         self._last_mem_log = time.perf_counter()
         shown = self.designs_shown
-        fmt = "memory (%s): %d frames, %d designs shown, rss %.1f MiB, peak %.1f MiB"
-        log.info(fmt, when, self.frames_total, shown, rss_mb(), peak_mb())
+        designs = f"{shown} design{'' if shown == 1 else 's'} shown"
+        fmt = "memory (%s): %d frames, %s, rss %.1f MiB, peak %.1f MiB"
+        log.info(fmt, when, self.frames_total, designs, rss_mb(), peak_mb())
 
     def background_rgba(self) -> tuple[float, float, float, float]:
         look = self.state.look
-        color = look.background or PALETTES[look.palette].background
+        color = look.background or palette(look.palette).background
         return premultiplied(color)
 
     def ensure_textures(self, fb: tuple[int, int]) -> None:

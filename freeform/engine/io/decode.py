@@ -21,7 +21,10 @@ from freeform.engine.pattern.tuning import parse_rosettes
 from freeform.engine.records import frozen
 
 FORMAT = "freeform-design"
-VERSION = 1
+#: the version written (2: a recipe, the derived geometry optional); every version in
+#: READ_VERSIONS is read (1: every derived coordinate written, all of it recomputed on reading)
+VERSION = 2
+READ_VERSIONS = (1, 2)
 
 
 def _leading_fields(raw: bytes) -> dict | None:
@@ -61,11 +64,39 @@ def loads(raw: bytes, source: str) -> Any:
     lead = _leading_fields(raw)
     if lead is not None:
         return lead
+    kind = _other_kind(raw)
+    if kind is not None:
+        raise DesignFileError(f"{source}: {kind}, not a design or complex file (JSON)")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
         raise DesignFileError(f"{source}: cannot read: not UTF-8 text (byte {e.start})") from None
     return loads_text(text, source)
+
+
+#: what a file that is not JSON is, by its first bytes, and what takes it instead
+_KINDS = (
+    (b"\x89PNG", "a PNG image (--density takes one, to grade a region's points)"),
+    (b"\xff\xd8\xff", "a JPEG image"),
+    (b"GIF8", "a GIF image"),
+    (b"%PDF", "a PDF document"),
+    (b"PK\x03\x04", "a zip archive"),
+)
+
+
+def _other_kind(raw: bytes) -> str | None:
+    """What a file plainly is when it is not JSON (an image, an SVG, a CSV of points), by its
+    first bytes; None when it may be JSON (the parser then says what is wrong)."""
+    for magic, kind in _KINDS:
+        if raw.startswith(magic):
+            return kind
+    head = raw[:512].lstrip().lower()
+    if head.startswith(b"<?xml") or head.startswith(b"<svg") or b"<svg" in head[:256]:
+        return "an SVG drawing (--complex region --region FILE.svg fills its closed paths)"
+    first = head.split(b"\n", 1)[0]
+    if first and first[:1] not in (b"{", b"[") and b"," in first:
+        return "a CSV file (--complex points --points-file FILE.csv triangulates its points)"
+    return None
 
 
 def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
@@ -78,6 +109,69 @@ def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
     """
     p = Path(path)
     return parse(loads(read_bytes(p), str(p)), str(p))
+
+
+def stored_radii(raw: bytes) -> np.ndarray | None:
+    """(V,) float64: the packing's radii a design file holds (the check of a recipe; as
+    :func:`encode` writes it, ``packing`` ends where ``stats`` begins), or None if it holds
+    none."""
+    import orjson
+
+    if raw[:2] == b"\x1f\x8b":
+        raw = gunzip(raw, "design file")
+    a, b = raw.find(b',"packing":'), raw.find(b',"stats":')
+    try:
+        if 0 <= a < b:  # as encode writes it: the packing alone
+            packing = orjson.loads(raw[a + 11 : b])
+        else:  # another writer's layout: the whole file
+            whole = orjson.loads(raw)
+            packing = whole.get("packing") if isinstance(whole, dict) else None
+    except orjson.JSONDecodeError:
+        return None
+    radii = packing.get("radii") if isinstance(packing, dict) else None
+    try:
+        return None if radii is None else np.asarray(radii, np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        return None
+
+
+def file_source(path: str | Path) -> dict | None:
+    """The provenance a design file records (``source``: the generator and its options it was
+    first made with), or None: a file made from a file keeps its origin."""
+    try:
+        data = loads(read_bytes(path), str(path))
+    except (DesignFileError, OSError):
+        return None
+    found = data.get("source") if isinstance(data, dict) else None
+    return found if isinstance(found, dict) else None
+
+
+def rebuilt_check(path: str | Path, design) -> str | None:
+    """A warning when the design rebuilt from the file at ``path`` does not pack as the file
+    says (its radii differ from the file's by more than 1e-6 of the design's size: the file was
+    written by another version of the solver, or edited), else None. Files without radii (a
+    complex file) pass."""
+    try:
+        radii = stored_radii(read_bytes(path))
+    except (DesignFileError, OSError):
+        return None
+    if radii is None:
+        return None
+    got = np.asarray(design.structure.packing.radii, np.float64).reshape(-1)
+    if len(got) != len(radii):
+        return f"{path}: the file lists {len(radii)} radii for {len(got)} circles"
+    pk = design.structure.packing
+    c = np.asarray(pk.centers, np.float64).reshape(len(got), -1)
+    size = float(np.ptp(c, axis=0).max() + 2 * got.max()) if len(got) else 1.0
+    off = np.abs(got - radii)
+    worst = int(np.argmax(off)) if len(off) else 0
+    if len(off) and off[worst] > 1e-6 * size:
+        return (
+            f"{path}: the packing rebuilt from the recipe differs from the file's (circle "
+            f"{worst}'s radius by {off[worst] / size:.1e} of the design's size): written by "
+            "another version, or edited?"
+        )
+    return None
 
 
 def read_bytes(path: str | Path) -> bytes:
@@ -103,10 +197,10 @@ def check_head(data: Any, source: str) -> None:
         raise DesignFileError(f"{source}: expected a JSON object at the top level")
     if "format" in data and data["format"] != FORMAT:
         raise DesignFileError(f"{source}: format is {show(data['format'])}, expected {FORMAT!r}")
-    if "version" in data and data["version"] != VERSION:
+    if "version" in data and data["version"] not in READ_VERSIONS:
         raise DesignFileError(
             f"{source}: version {show(data['version'])} is not supported "
-            f"(this program reads version {VERSION})"
+            f"(this program reads versions {' and '.join(map(str, READ_VERSIONS))})"
         )
 
 
@@ -323,5 +417,7 @@ def params_from_dict(
 
     try:
         return validate(replace(base, **changes), name)
+    except ParameterError as e:  # raised by Params itself, naming the field
+        raise e.named(name) from None
     except TypeError as e:  # an unknown field (callers outside parse)
         raise ParameterError(f"{name('')[:-1]}: {e}") from None

@@ -17,8 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from freeform.engine.errors import FreeformError, ParameterError
+from freeform.export.formats import VIDEOS, Encoding, choose
 
-FORMATS = (".mp4", ".gif", ".webp")
+FORMATS = tuple(VIDEOS)
 
 
 class EncoderError(FreeformError):
@@ -31,7 +32,7 @@ def _pil(fmt: str):
     except ImportError:
         raise EncoderError(
             f"{fmt} needs the Pillow package: pip install pillow "
-            "(or pip install 'freeform-rosettes[video]')"
+            "(in a checkout of freeform: pip install '.[video]')"
         ) from None
     if fmt == "WebP" and not features.check("webp"):
         raise EncoderError("WebP: this Pillow was built without WebP support (libwebp)")
@@ -44,7 +45,7 @@ def _ffmpeg_exe() -> str:
     except ImportError:
         raise EncoderError(
             "MP4 needs the imageio-ffmpeg package (it ships an ffmpeg binary): "
-            "pip install imageio-ffmpeg (or pip install 'freeform-rosettes[video]')"
+            "pip install imageio-ffmpeg (in a checkout of freeform: pip install '.[video]')"
         ) from None
     try:
         return imageio_ffmpeg.get_ffmpeg_exe()
@@ -57,7 +58,7 @@ def check_encoder(path: Path, size: tuple[int, int]) -> str:
     one-line errors for an unknown type, a missing encoder, or odd MP4 sizes."""
     ext = path.suffix.lower()
     if ext not in FORMATS:
-        raise ParameterError(f"-o {path}: choose a .mp4, .gif or .webp file name")
+        raise ParameterError(f"-o {path}: choose {choose(VIDEOS)} file name")
     if ext == ".mp4":
         _ffmpeg_exe()
         if size[0] % 2 or size[1] % 2:
@@ -128,52 +129,107 @@ def _first_line(e: BaseException) -> str:
     return text.splitlines()[0] if text else type(e).__name__
 
 
-def _write_pil(tmp: Path, frames: Iterator[np.ndarray], fps: float, ext: str) -> None:
-    Image = _pil("GIF" if ext == ".gif" else "WebP")
+def _write_gif(tmp: Path, frames: Iterator[np.ndarray], fps: float, colors: int) -> None:
+    """One palette of ``colors`` for the whole loop, from frames spread over it (a palette per
+    frame would flicker; the first frame's alone misses colours the loop shows later: as τ and
+    θ move, a face colour grows from a few pixels to a seventh of the picture), no dithering (it
+    would shimmer frame to frame); every later frame stores only the pixels that changed, the
+    others in one transparent index drawn over the last frame (a loop of line art changes along
+    its lines, not in its faces: a third of the size). The loop's frames are held until the
+    palette is made (Pillow's writer holds them all anyway, as palette indices)."""
+    Image = _pil("GIF")
+    held = list(frames)
+    palette_of = _loop_palette(Image, held, colors)
+    pal = palette_of.getpalette()[: 3 * colors]
+    pal += [0, 0, 0] * (256 - colors)
+    clear = colors  # the index of "unchanged"
+
+    def quantized(f: np.ndarray) -> np.ndarray:
+        return np.asarray(Image.fromarray(f).quantize(palette=palette_of, dither=Image.Dither.NONE))
+
+    first = quantized(held[0])
+
+    def indexed() -> Iterator:
+        last = first
+        for i in range(1, len(held)):
+            now = quantized(held[i])
+            held[i] = None  # the RGB frame is no longer needed
+            im = Image.fromarray(np.where(now == last, clear, now).astype(np.uint8), mode="P")
+            im.putpalette(pal)
+            last = now
+            yield im
+
+    head = Image.fromarray(first, mode="P")
+    head.putpalette(pal)
+    head.save(
+        tmp,
+        format="GIF",
+        save_all=True,
+        append_images=indexed(),
+        duration=max(2, round(100.0 / fps)) * 10,  # GIF counts centiseconds
+        loop=0,
+        optimize=False,
+        disposal=1,  # draw over the last frame
+        transparency=clear,
+    )
+
+
+#: how many frames, spread over the loop, a GIF's palette is made from
+PALETTE_FRAMES = 8
+
+
+def _loop_palette(Image, frames: list[np.ndarray], colors: int):
+    """A palette image of ``colors`` for the whole loop: median cut over every other pixel of
+    :data:`PALETTE_FRAMES` frames spread over it, refined by three k-means passes (at 18
+    colours the antialiased edges come near what median cut alone gets at 32: a mean error of
+    8-10 in the sum of the channels against 11, measured on a torus-hex loop)."""
+    picks = np.unique(np.linspace(0, len(frames) - 1, PALETTE_FRAMES).round().astype(int))
+    sample = np.concatenate([frames[i][::2, ::2] for i in picks], axis=0)
+    return Image.fromarray(np.ascontiguousarray(sample)).quantize(
+        colors, dither=Image.Dither.NONE, kmeans=3
+    )
+
+
+def _write_webp(tmp: Path, frames: Iterator[np.ndarray], fps: float, quality: int) -> None:
+    """Lossy at ``quality``, each frame coded as its change from the last where that is smaller
+    (keyframes only at the start: a loop is watched, not scrubbed), lossless where that is
+    smaller still (``allow_mixed``): at 640x640 about a third of the size of frames coded whole,
+    the outlines as sharp."""
+    Image = _pil("WebP")
     it = iter(frames)
-    if ext == ".gif":
-        # one palette for the whole loop, from the first frame (a pattern has few colours; a
-        # palette per frame would flicker), no dithering (it would shimmer frame to frame)
-        first = Image.fromarray(next(it)).quantize(256, dither=Image.Dither.NONE)
-        rest = (Image.fromarray(f).quantize(palette=first, dither=Image.Dither.NONE) for f in it)
-        duration = max(2, round(100.0 / fps)) * 10  # GIF counts centiseconds
-        first.save(
-            tmp,
-            format="GIF",
-            save_all=True,
-            append_images=rest,
-            duration=duration,
-            loop=0,
-            optimize=False,
-            disposal=1,
-        )
-    else:
-        first = Image.fromarray(next(it))
-        rest = (Image.fromarray(f) for f in it)
-        first.save(
-            tmp,
-            format="WEBP",
-            save_all=True,
-            append_images=rest,
-            duration=round(1000.0 / fps),
-            loop=0,
-            # lossy: every frame of the loop changes almost everywhere, and lossless WebP
-            # then costs ~0.4 s and ~300 KB a frame at 640x640 (measured), this ~0.14 s and
-            # ~220 KB; quality 85 keeps the outlines sharp at ordinary sizes
-            lossless=False,
-            quality=85,
-            method=2,
-        )
+    first = Image.fromarray(next(it))
+    first.save(
+        tmp,
+        format="WEBP",
+        save_all=True,
+        append_images=(Image.fromarray(f) for f in it),
+        duration=round(1000.0 / fps),
+        loop=0,
+        lossless=False,
+        quality=quality,
+        method=1,  # at 640x640: method 0 doubles the file, 2 costs twice the time for 1 % less
+        minimize_size=True,
+        allow_mixed=True,
+        kmin=9999,
+        kmax=10000,
+    )
 
 
-def write_frames(ext: str, tmp: Path, frames: Iterator[np.ndarray], size, fps, crf: int) -> None:
-    """Encode ``frames`` into ``tmp`` as ``ext`` ('.mp4', '.gif' or '.webp'); a failing
-    encoder (a full disk, a dead ffmpeg) is an ``EncoderError`` of one line."""
+def write_frames(
+    ext: str, tmp: Path, frames: Iterator[np.ndarray], size, fps, encoding: Encoding | int
+) -> None:
+    """Encode ``frames`` into ``tmp`` as ``ext`` ('.mp4', '.gif' or '.webp') with the
+    ``encoding``'s setting for it (an int: the MP4's crf); a failing encoder (a full disk, a
+    dead ffmpeg) is an ``EncoderError`` of one line."""
+    enc = encoding if isinstance(encoding, Encoding) else Encoding(crf=encoding)
     if ext == ".mp4":
-        _write_mp4(tmp, frames, size, fps, crf)
+        _write_mp4(tmp, frames, size, fps, enc.crf)
         return
     try:
-        _write_pil(tmp, frames, fps, ext)
+        if ext == ".gif":
+            _write_gif(tmp, frames, fps, enc.colors)
+        else:
+            _write_webp(tmp, frames, fps, enc.quality)
     except OSError as e:
         what = ext[1:].upper()
         raise EncoderError(f"{what}: Pillow could not write ({_first_line(e)})") from None
