@@ -111,8 +111,8 @@ def _path_text(ops: list, f) -> str:
     return "".join(out)
 
 
-#: what an SVG holds: the drawing as painted (the PNG's), or outlines to cut or plot
-SVG_MODES = ("paint", "cut")
+#: what an SVG holds: the drawing as painted (the PNG's), the piece to cut, or a pen's strokes
+SVG_MODES = ("paint", "cut", "plot")
 
 
 def design_svg(
@@ -121,47 +121,106 @@ def design_svg(
     size: tuple[int, int] | None = None,
     window=None,
     mode: str = "paint",
+    physical=None,
 ) -> str:
     """The design drawn with ``look`` (a ``Look``, resolved here once, or its
     ``render.style.resolved.ResolvedStyle``) as SVG text (the PNG's drawing, as vectors).
 
     size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
     that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
-    mode : 'paint' (the drawing) or 'cut' (closed outlines, each edge once: ``export.cut``).
+    mode : 'paint' (the drawing), 'cut' (closed outlines, each edge once: ``export.cut``) or
+    'plot' (a pen's strokes: ``export.plotter``); the last two are written by
+    ``export.workshop``.
+    physical : an ``export.workshop.Physical``: the page in millimetres (``export.sheet``),
+    the drawing fitted inside.
     """
     if mode not in SVG_MODES:
         raise ValueError(f"svg mode must be one of {', '.join(SVG_MODES)}, not {mode!r}")
     style = resolve_style(look, design.structure)
-    look = style.look
-    periodic = design.periodic and look.style != "deviation"
+    periodic = design.periodic and style.look.style != "deviation"
     if not periodic:
         window = drawing_bounds(design, style)
     elif window is None:
         window = design_window(design, style)
+    if mode != "paint":
+        from freeform.export.workshop import machine_svg
+
+        return machine_svg(design, style, mode, size, physical, window if periodic else None)
+    return _paint_svg(design, style, window, size, physical, periodic)
+
+
+def _paint_svg(design: Design, style, window, size, physical, periodic: bool) -> str:
+    """Paint mode's document: the head (world units, or a physical sheet in millimetres that
+    the drawing is mapped onto), the background and the painted drawing."""
+    look = style.look
     # a periodic design's tile is a pattern; any other window of a wallpaper in paint mode
     # draws one period and its uses (no composition of every copy)
     tile = periodic and look.tile and window == design_window(design, style)
-    uses = periodic and mode == "paint" and not tile
+    uses = periodic and not tile
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
-    box = view_box(window, image_margin(design, style))
+    margin = image_margin(design, style)
+    if physical is not None and physical.margin is not None:
+        margin = 0.0  # the margin is the sheet's, in millimetres
+    box = view_box(window, margin)
     f = _fmt(max(box[2], box[3]))
     k = None  # pixels of the nominal size per world unit (paint mode: widths as the PNG's)
     if size is not None:
         k = min(size[0] / box[2], size[1] / box[3])
+    if physical is None:
+        head = _svg_head(design, box, f, k, periodic)
+        background = _background_svg(style, box, f)
+        return _document(
+            head, look, background, _painted_svg(design, style, window, f, k, box, uses, tile)
+        )
+    sheet = _physical_sheet(box, physical)
+    k = sheet.scale * physical.dpi / 25.4  # the widths a PNG at the sheet's dpi draws
+    page = (0.0, 0.0, sheet.width, sheet.height)  # the background covers the page
+    background = _background_svg(style, page, _fmt(max(sheet.width, sheet.height)))
+    matrix = " ".join(f"{v:.12g}" for v in sheet.svg_matrix())
+    drawing = [
+        f'<g transform="matrix({matrix})">',
+        *_painted_svg(design, style, window, f, k, box, uses, tile),
+        "</g>",
+    ]
+    return _document(_physical_head(design, sheet, f, periodic), look, background, drawing)
+
+
+def _document(head: str, look, background: list[str], drawing: list[str]) -> str:
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
-        _svg_head(design, box, f, k, periodic) + ">",
+        head + ">",
         f"<title>freeform rosettes: {look.style}, palette {look.palette}</title>",
+        *background,
+        *drawing,
+        "</svg>",
     ]
-    if mode == "cut":  # no background: only what is cut (the design's own widths at any size)
-        comp = composition_for(design, style, tuple(window) if periodic else None)
-        parts += _cut_svg(comp.scene(design).layers, f)
-    else:
-        parts += _background_svg(style, box, f)
-        parts += _painted_svg(design, style, window, f, k, box, uses, tile)
-    parts.append("</svg>")
     return "\n".join(parts) + "\n"
+
+
+def _physical_sheet(box, physical):
+    """The sheet (``export.sheet``) of a physical size, the viewBox ``box`` (SVG's y) fitted
+    inside less the physical margin."""
+    from freeform.export.sheet import fit_sheet
+
+    bx, by, bw, bh = box
+    return fit_sheet((bx, -(by + bh), bx + bw, -by), physical.size, physical.margin or 0.0)
+
+
+def _physical_head(design: Design, sheet, f, periodic: bool) -> str:
+    """The root ``<svg`` tag (unclosed) of a physical sheet: its size in millimetres and a
+    viewBox of the same numbers (one user unit is a millimetre); a periodic design's lattice
+    (``data-lattice``, world units)."""
+    from freeform.export.sheet import svg_size_attrs
+
+    head = (
+        f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
+        f'xmlns:xlink="{XLINK_NS}" {svg_size_attrs(sheet, _fmt(max(sheet.width, sheet.height)))}'
+    )
+    if periodic:
+        lat = design.structure.packing.lattice
+        head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
+    return head
 
 
 def _svg_head(design: Design, box, f, k: float | None, periodic: bool) -> str:
@@ -204,23 +263,6 @@ def _painted_svg(design: Design, style, window, f, k, box, uses: bool, tile: boo
     comp = composition_for(design, style, tuple(window) if design.periodic else None)
     layers = at_nominal(comp.scene(design).layers, k)
     return _drawing_svg(design, style, layers, f, comp.names)
-
-
-def _cut_svg(layers, f) -> list[str]:
-    """``mode='cut'``: hairline outlines, each edge once (``export.cut``)."""
-    layer = layers[-1]  # the deviation style: its motif lines
-    head = _layer(
-        "cut",
-        ' fill="none" stroke="#000000" stroke-width="0.25" vector-effect="non-scaling-stroke" '
-        'stroke-linejoin="round"',
-    )
-    if layer.stroke is None or layer.stroke.kind == "lines":
-        return [head, *(f'<path d="{d}"/>' for d in _strand_paths(layer, f)), "</g>"]
-    from freeform.export.cut import band_outlines
-
-    rings = band_outlines(layer)
-    paths = ["M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in r) + "Z" for r in rings]
-    return [head, *(f'<path d="{d}"/>' for d in paths), "</g>"]
 
 
 def _drawing_svg(design: Design, style, layers, f, names=None) -> list[str]:

@@ -217,6 +217,19 @@ def mask_faces(outline: np.ndarray, far: float):
     return pts, np.arange(0, 4 * n + 1, 4), np.asarray(ids, np.int64)
 
 
+def frame_shape(structure, style):
+    """The region inside the frame's centre line (:func:`frame_polygon`) for a structure's
+    resolved style, kept on ``structure.derived``: what the frame layers outline and the cut
+    mode's pattern is clipped to."""
+    look, stroke, ell = style.look, style.stroke, style.ell
+
+    def make():
+        pad = BORDER * stroke.half_width
+        return frame_polygon(structure, look.frame, ell, pad)
+
+    return structure.derived.get(("frame", "polygon", look.frame, float(stroke.half_width)), make)
+
+
 def frame_layers(structure, style) -> tuple:
     """The mask and border ``PatternLayer``s of a framed drawing and the frame's outline (see
     the module docstring), for a structure's ``render.style.resolved.ResolvedStyle``: the
@@ -227,13 +240,8 @@ def frame_layers(structure, style) -> tuple:
     from freeform.render.plane.runs import StrandNet, build_runs
     from freeform.render.scene.faces import FaceFill
 
-    look, stroke, ell = style.look, style.stroke, style.ell
-
-    def make():
-        pad = BORDER * stroke.half_width
-        return frame_polygon(structure, look.frame, ell, pad)
-
-    poly = structure.derived.get(("frame", "polygon", look.frame, float(stroke.half_width)), make)
+    look, stroke = style.look, style.stroke
+    poly = frame_shape(structure, style)
     rings = frame_rings(poly)
     outline = np.concatenate(rings)
     x = np.abs(outline - outline.mean()).max()
@@ -270,6 +278,7 @@ __all__ = [
     "frame_outline",
     "frame_polygon",
     "frame_rings",
+    "frame_shape",
     "mask_faces",
     "region_mask_faces",
 ]

@@ -1,0 +1,127 @@
+"""Linework: what a machine follows, as named layers of closed outlines and open polylines.
+
+A laser, a router, a knife or a pen plotter reads paths, not pictures. ``Linework`` holds them in
+world units, layer by layer, in the order the machine takes them:
+
+- the cut mode (``export.cut``): ``engrave`` (the weave, scored while the sheet is whole),
+  ``cut`` (the holes), ``frame`` (the piece's outline, last, so that the piece stays put);
+- the plot mode (``export.plotter``): ``plot``, the strokes of a pen, and ``frame``.
+
+Every writer of the workshop formats takes a ``Linework`` and a ``Sheet`` (``export.sheet``): the
+SVG here (one Inkscape layer per layer, each path a hairline: ``vector-effect`` on every path,
+so that it stays one device pixel wide at any zoom, and 1 page unit wide where a program ignores
+the property), the DXF (``export.dxf``) and, through the SVG, the PDF (``export.pdf``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: each layer's colour in the SVG (laser programs assign operations by colour)
+COLORS = {"engrave": "#00a000", "cut": "#ff0000", "frame": "#0000ff", "plot": "#000000"}
+
+
+@dataclass(frozen=True, eq=False)
+class LineLayer:
+    """One layer: ``closed`` rings and ``open`` polylines, each ``(n,) complex`` (world; a ring's
+    first point is not repeated); ``pen`` the drawn width in world units (None: a hairline)."""
+
+    name: str
+    closed: tuple = ()
+    open: tuple = ()
+    pen: float | None = None
+
+    def length(self) -> float:
+        """The length of every path (world units)."""
+        total = sum(float(np.abs(np.diff(np.r_[r, r[:1]])).sum()) for r in self.closed)
+        return total + sum(float(np.abs(np.diff(p)).sum()) for p in self.open)
+
+    @property
+    def count(self) -> int:
+        return len(self.closed) + len(self.open)
+
+
+@dataclass(frozen=True, eq=False)
+class Linework:
+    """Layers of paths in the order a machine takes them (see the module docstring)."""
+
+    layers: tuple = field(default_factory=tuple)
+
+    def layer(self, name: str) -> LineLayer | None:
+        return next((g for g in self.layers if g.name == name), None)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) world of every path (a unit box when there is none)."""
+        pts = [p for g in self.layers for p in (*g.closed, *g.open) if len(p)]
+        if not pts:
+            return (0.0, 0.0, 1.0, 1.0)
+        z = np.concatenate(pts)
+        return (z.real.min(), z.imag.min(), z.real.max(), z.imag.max())
+
+
+def cut_linework(plan) -> Linework:
+    """The layers of a cut plan (``export.cut.CutPlan``): engrave, cut, frame."""
+    outlines = plan.outlines()
+    return Linework(
+        (
+            LineLayer("engrave", open=tuple(plan.engrave)),
+            LineLayer("cut", closed=tuple(o.ring for o in outlines if o.role == "cut")),
+            LineLayer("frame", closed=tuple(o.ring for o in outlines if o.role == "frame")),
+        )
+    )
+
+
+def linework_svg(lw: Linework, sheet, title: str) -> str:
+    """The linework as SVG text on ``sheet`` (``export.sheet.Sheet``): in millimetres on a
+    physical sheet, else in pixels of ``--size``; one layer group per non-empty layer, in
+    order."""
+    from freeform.export.sheet import svg_size_attrs
+    from freeform.export.svg import INKSCAPE_NS, _fmt
+
+    f = _fmt(max(sheet.width, sheet.height))
+    parts = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
+        f"{svg_size_attrs(sheet, f)}>",
+        f"<title>{title}</title>",
+    ]
+    for g in lw.layers:
+        if not g.count:
+            continue
+        parts += _layer_svg(g, sheet, f)
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+def _layer_svg(g: LineLayer, sheet, f) -> list[str]:
+    """A layer's group: its colour and width; every path's own ``vector-effect`` when it is a
+    hairline (the property is not inherited from the group): one device pixel where it is
+    honoured, one page unit (a millimetre, or a pixel of ``--size``) where it is not."""
+    color = COLORS.get(g.name, "#000000")
+    if g.pen is None:
+        width, effect = "1", ' vector-effect="non-scaling-stroke"'
+    else:
+        width, effect = f(g.pen * sheet.scale), ""
+    parts = [
+        f'<g id="{g.name}" inkscape:groupmode="layer" inkscape:label="{g.name}" fill="none" '
+        f'stroke="{color}" stroke-width="{width}" stroke-linejoin="round" '
+        'stroke-linecap="round">'
+    ]
+    for ring in g.closed:
+        parts.append(f'<path d="{_path_data(sheet, ring, f)}Z"{effect}/>')
+    for line in g.open:
+        parts.append(f'<path d="{_path_data(sheet, line, f)}"{effect}/>')
+    parts.append("</g>")
+    return parts
+
+
+def _path_data(sheet, z: np.ndarray, f) -> str:
+    """``M x y L x y …`` of world points on the sheet, y down."""
+    p = sheet.page(z)
+    xs, ys = p.real, sheet.height - p.imag
+    return "M" + "L".join(f"{f(x)} {f(y)}" for x, y in zip(xs, ys, strict=True))
+
+
+__all__ = ["COLORS", "LineLayer", "Linework", "cut_linework", "linework_svg"]
