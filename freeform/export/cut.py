@@ -208,42 +208,71 @@ def crossing_marks(layer, half_width: float | None = None) -> np.ndarray:
 # ----------------------------------------------------------------------------- the plan ---
 
 
+def drawn_layers(design, style, window=None) -> tuple[dict, object, object, object]:
+    """What a design drawn with ``style`` (resolved) holds for the workshop: its layers by name
+    (``render.scene.compose``), the pattern's layer (the deviation style: its lines), the region
+    the pattern is kept to (shapely: the frame's inside, a periodic design's window, or None)
+    and the window (a periodic design's; default the look's periods)."""
+    import shapely
+
+    from freeform.render.scene.compose import composition_for, design_window
+
+    periodic = design.periodic and style.look.style != "deviation"
+    if periodic and window is None:
+        window = design_window(design, style)
+    comp = composition_for(design, style, tuple(window) if periodic else None)
+    layers = comp.scene(design).layers
+    named = dict(zip(comp.names, layers, strict=True))
+    pattern = named.get("pattern", layers[-1])
+    inside = None
+    if "frame" in named:
+        from freeform.render.scene.frame import frame_shape
+
+        inside = frame_shape(design.structure, style)
+    elif periodic:
+        inside = shapely.box(*window)
+    return named, pattern, inside, window if periodic else None
+
+
 def cut_plan(design, style, window=None) -> CutPlan:
     """The piece a design makes, drawn with ``style`` (a resolved style, or a look): the
     material, whether a frame holds it, its frame holes and the engraved weave. ``window``: a
     periodic design's part of the wallpaper (default: the look's periods)."""
     import shapely
 
-    from freeform.render.scene.compose import composition_for, design_window
     from freeform.render.style.resolved import resolve_style
 
     style = resolve_style(style, design.structure)
-    periodic = design.periodic and style.look.style != "deviation"
-    if periodic and window is None:
-        window = design_window(design, style)
-    comp = composition_for(design, style, tuple(window) if periodic else None)
-    named = dict(zip(comp.names, comp.scene(design).layers, strict=True))
-    pattern = named.get("pattern", comp.scene(design).layers[-1])  # deviation: its lines
+    named, pattern, inside, _ = drawn_layers(design, style, window)
     material = stroke_region(pattern)
     marks = crossing_marks(pattern)
     frame_holes = None
-    inside = None
-    if "frame" in named:
-        from freeform.render.scene.frame import frame_shape
-
-        inside = frame_shape(design.structure, style)
-        material = shapely.union(
-            shapely.intersection(material, inside), stroke_region(named["frame"])
-        )
+    if inside is not None:
+        material = shapely.intersection(material, inside)
+        marks = _inside(marks, inside)
+    if "frame" in named:  # the weave shows inside the border, not under it
+        border = named["frame"]
+        marks = _inside(marks, shapely.buffer(inside, -border.stroke.half_width))
+        material = shapely.union(material, stroke_region(border))
         holes = [shapely.Polygon(r) for g in polygons_of(inside) for r in g.interiors]
         frame_holes = shapely.union_all(holes) if holes else None
-    elif periodic:
-        inside = shapely.box(*window)
-        material = shapely.intersection(material, inside)
-    if inside is not None and len(marks):
-        keep = shapely.contains_xy(inside, marks.real, marks.imag).all(axis=1)
-        marks = marks[keep]
-    return CutPlan(_polygonal(material), "frame" in named, frame_holes, marks)
+    material = _polygonal(material)
+    return CutPlan(material, "frame" in named, frame_holes, _inside(marks, material))
+
+
+def _inside(marks: np.ndarray, region) -> np.ndarray:
+    """The marks ``(E, 2) complex`` that lie in ``region``: both ends (drawn a hair toward the
+    middle: they lie on the material's outline) and the middle inside. A mark at a strand's
+    free end may reach past the band that ends there; it is left out."""
+    import shapely
+
+    if not len(marks):
+        return marks
+    shapely.prepare(region)
+    mid = marks.mean(axis=1, keepdims=True)
+    probe = np.concatenate([marks + 1e-6 * (mid - marks), mid], axis=1)
+    keep = shapely.contains_xy(region, probe.real, probe.imag).all(axis=1)
+    return marks[keep]
 
 
 def _polygonal(geom):
@@ -261,6 +290,7 @@ __all__ = [
     "Outline",
     "crossing_marks",
     "cut_plan",
+    "drawn_layers",
     "polygons_of",
     "stroke_region",
 ]

@@ -246,7 +246,7 @@ def report(plan: CutPlan, lw, sheet, kerf: float, speed: float, check: FeatureCh
     outline_area = sum(shapely.Polygon(g.exterior).area for g in polygons_of(plan.material))
     lengths = {g.name: g.length() * s for g in lw.layers}
     cut_length = sum(v for k, v in lengths.items() if k != "engrave")
-    pierces = sum(len(g.closed) + len(g.open) for g in lw.layers)
+    pierces = sum(g.count for g in lw.layers)
     out = {
         "unit": unit,
         "sheet": [sheet.width, sheet.height],

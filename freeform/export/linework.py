@@ -25,22 +25,34 @@ COLORS = {"engrave": "#00a000", "cut": "#ff0000", "frame": "#0000ff", "plot": "#
 
 @dataclass(frozen=True, eq=False)
 class LineLayer:
-    """One layer: ``closed`` rings and ``open`` polylines, each ``(n,) complex`` (world; a ring's
-    first point is not repeated); ``pen`` the drawn width in world units (None: a hairline)."""
+    """One layer: ``paths``, ``(points (n,) complex, closed)`` pairs in the order a machine
+    takes them (world; a closed path's first point is not repeated); ``pen`` the drawn width
+    in world units (None: a hairline)."""
 
     name: str
-    closed: tuple = ()
-    open: tuple = ()
+    paths: tuple = ()
     pen: float | None = None
+
+    @property
+    def closed(self) -> list[np.ndarray]:
+        return [z for z, c in self.paths if c]
+
+    @property
+    def open(self) -> list[np.ndarray]:
+        return [z for z, c in self.paths if not c]
 
     def length(self) -> float:
         """The length of every path (world units)."""
-        total = sum(float(np.abs(np.diff(np.r_[r, r[:1]])).sum()) for r in self.closed)
-        return total + sum(float(np.abs(np.diff(p)).sum()) for p in self.open)
+        return sum(path_length(z, c) for z, c in self.paths)
 
     @property
     def count(self) -> int:
-        return len(self.closed) + len(self.open)
+        return len(self.paths)
+
+
+def path_length(z: np.ndarray, closed: bool) -> float:
+    """The length of a path of points ``(n,) complex`` (a closed one back to its start)."""
+    return float(np.abs(np.diff(np.r_[z, z[:1]] if closed else z)).sum())
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,7 +66,7 @@ class Linework:
 
     def bounds(self) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) world of every path (a unit box when there is none)."""
-        pts = [p for g in self.layers for p in (*g.closed, *g.open) if len(p)]
+        pts = [z for g in self.layers for z, _ in g.paths if len(z)]
         if not pts:
             return (0.0, 0.0, 1.0, 1.0)
         z = np.concatenate(pts)
@@ -66,9 +78,9 @@ def cut_linework(plan) -> Linework:
     outlines = plan.outlines()
     return Linework(
         (
-            LineLayer("engrave", open=tuple(plan.engrave)),
-            LineLayer("cut", closed=tuple(o.ring for o in outlines if o.role == "cut")),
-            LineLayer("frame", closed=tuple(o.ring for o in outlines if o.role == "frame")),
+            LineLayer("engrave", tuple((m, False) for m in plan.engrave)),
+            LineLayer("cut", tuple((o.ring, True) for o in outlines if o.role == "cut")),
+            LineLayer("frame", tuple((o.ring, True) for o in outlines if o.role == "frame")),
         )
     )
 
@@ -109,10 +121,8 @@ def _layer_svg(g: LineLayer, sheet, f) -> list[str]:
         f'stroke="{color}" stroke-width="{width}" stroke-linejoin="round" '
         'stroke-linecap="round">'
     ]
-    for ring in g.closed:
-        parts.append(f'<path d="{_path_data(sheet, ring, f)}Z"{effect}/>')
-    for line in g.open:
-        parts.append(f'<path d="{_path_data(sheet, line, f)}"{effect}/>')
+    for z, closed in g.paths:
+        parts.append(f'<path d="{_path_data(sheet, z, f)}{"Z" if closed else ""}"{effect}/>')
     parts.append("</g>")
     return parts
 
@@ -124,4 +134,4 @@ def _path_data(sheet, z: np.ndarray, f) -> str:
     return "M" + "L".join(f"{f(x)} {f(y)}" for x, y in zip(xs, ys, strict=True))
 
 
-__all__ = ["COLORS", "LineLayer", "Linework", "cut_linework", "linework_svg"]
+__all__ = ["COLORS", "LineLayer", "Linework", "cut_linework", "linework_svg", "path_length"]

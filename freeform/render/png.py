@@ -60,6 +60,7 @@ class PngWriter:
         channels: int = 4,
         compress_level: int = 6,
         text: dict[str, str] | None = None,
+        dpi: float | None = None,
     ) -> None:
         if channels not in (3, 4):
             raise ValueError(f"channels must be 3 (RGB) or 4 (RGBA), got {channels}")
@@ -74,6 +75,9 @@ class PngWriter:
         fh.write(PNG_SIGNATURE)
         color_type = 6 if channels == 4 else 2
         _chunk(fh, b"IHDR", struct.pack(">IIBBBBB", width, height, 8, color_type, 0, 0, 0))
+        if dpi is not None:  # pHYs: pixels per metre on both axes, unit 1 (the metre)
+            ppm = int(round(dpi / 0.0254))
+            _chunk(fh, b"pHYs", struct.pack(">IIB", ppm, ppm, 1))
         for key, value in (text or {}).items():  # tEXt: Latin-1 keyword, NUL, Latin-1 text
             _chunk(fh, b"tEXt", key.encode("latin-1") + b"\0" + value.encode("latin-1"))
 

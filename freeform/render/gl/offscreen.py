@@ -231,17 +231,18 @@ def render_png(
     compress_level: int = 6,
     ctx: moderngl.Context | None = None,
     text: dict[str, str] | None = None,
+    dpi: float | None = None,
 ) -> None:
     """Render ``scene`` straight into a PNG file (streamed by bands, written atomically).
 
     ``rgb=True`` drops the alpha channel (right for an opaque background); ``text``: PNG
-    text chunks (keyword → value).
+    text chunks (keyword → value); ``dpi``: the resolution its pHYs chunk records.
     """
     width, height = (int(s) for s in size)
     channels = 3 if rgb else 4
     done = 0
     with atomic_open(path) as fh:
-        writer = PngWriter(fh, width, height, channels, compress_level, text)
+        writer = PngWriter(fh, width, height, channels, compress_level, text, dpi)
         for band in iter_bands(
             scene, (width, height), view=view, margin=margin, tile=tile, samples=samples, ctx=ctx
         ):
