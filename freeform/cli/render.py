@@ -1,6 +1,7 @@
-"""``freeform render [design options] -o FILE.png|FILE.svg``: a design drawn headlessly, a PNG
-through EGL (tiled beyond the GPU's limit) or an SVG of vectors; a sphere complex (or any
-design given ``--view``) as a globe."""
+"""``freeform render [design options] -o FILE.png|.svg|.pdf|.dxf|.stl|.3mf``: a design drawn
+headlessly, a PNG through EGL (tiled beyond the GPU's limit), an SVG or a PDF of vectors, a DXF
+to cut or plot, a printed relief (the workshop's options: cli/workshop.py); a sphere complex
+(or any design given ``--view``) as a globe."""
 
 from __future__ import annotations
 
@@ -17,6 +18,13 @@ from freeform.cli.args import (
 )
 from freeform.cli.globe import globe_design_from_args, view_from_args, view_lonlat, wants_globe
 from freeform.cli.values import parse_size, parse_window
+from freeform.cli.workshop import (
+    SUFFIXES,
+    add_workshop_options,
+    png_size,
+    workshop_from_args,
+    write_workshop,
+)
 from freeform.engine.errors import ParameterError, show
 from freeform.engine.io.atomic import check_output
 from freeform.engine.limits import check
@@ -30,9 +38,12 @@ def add_command(
 ) -> None:
     """Add the ``render`` subcommand."""
     r = subparsers.add_parser(
-        "render", parents=[design_options], help="render a design to PNG or SVG"
+        "render",
+        parents=[design_options],
+        help="render a design to PNG, SVG or PDF; cut or plot it (SVG, PDF, DXF); print it "
+        "as a relief (STL, 3MF)",
     )
-    r.add_argument("-o", "--output", default=None, metavar="FILE.png|FILE.svg")
+    r.add_argument("-o", "--output", default=None, metavar="FILE.png|.svg|.pdf|.dxf|.stl|.3mf")
     r.add_argument(
         "--size",
         default="1600x1600",
@@ -42,10 +53,13 @@ def add_command(
     )
     r.add_argument(
         "--svg-mode",
-        choices=("paint", "cut"),
+        "--mode",
+        dest="svg_mode",
+        choices=("paint", "cut", "plot"),
         default="paint",
-        help="SVG output: the drawing as painted, or closed outlines (each edge once) for laser "
-        "cutters and plotters (paint)",
+        help="vector output (SVG, PDF; a DXF is cut unless plot): the drawing as painted, the "
+        "piece to cut (closed outlines, each edge once, by layer: cut, frame, engrave), or a "
+        "pen's strokes (few, long, in a short order) (paint)",
     )
     r.add_argument(
         "--window",
@@ -65,6 +79,7 @@ def add_command(
         "--list-palettes", action="store_true", help="print the built-in palettes and exit"
     )
     add_look_options(r)
+    add_workshop_options(r)
     r.set_defaults(func=cmd_render)
 
 
@@ -88,20 +103,25 @@ def cmd_render(a: argparse.Namespace) -> int:
     if a.output is None:
         raise ParameterError("render: give -o FILE.png or -o FILE.svg (or --list-palettes)")
     out = Path(a.output)
-    if out.suffix.lower() not in (".svg", ".png"):
-        raise ParameterError(f"-o {show(str(out))[1:-1]}: choose a .png or .svg file name")
+    if out.suffix.lower() not in SUFFIXES:
+        raise ParameterError(
+            f"-o {show(str(out))[1:-1]}: choose a .png, .svg, .pdf, .dxf, .stl or .3mf file name"
+        )
     look = look_from_args(a)
     size = parse_size(a.size)
     check_output(out)
+    ws = workshop_from_args(a, out)
     src = source_from_args(a)
     if wants_globe(a, src):  # a sphere complex, or --view: a globe
+        if out.suffix.lower() not in (".png", ".svg") or ws.mode != "paint":
+            raise ParameterError("a globe is written as a painted .png or .svg")
         return _render_globe(a, src, look, size, out)
-    return _render_plane(a, src, look, size, out)
+    return _render_plane(a, src, look, size, out, ws)
 
 
-def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: Path) -> int:
-    """The plane's or the disk's design (a torus: its wallpaper) as a PNG or an SVG."""
-    from freeform.engine.io.atomic import atomic_write
+def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: Path, ws) -> int:
+    """The plane's or the disk's design (a torus: its wallpaper) as a PNG or a workshop file
+    (``cli/workshop.py``: SVG, PDF, DXF, STL, 3MF)."""
     from freeform.engine.pattern.fallbacks import warn_fallbacks
 
     d = design_from_args(a, src)
@@ -110,22 +130,24 @@ def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: 
         raise ParameterError(
             "--tile needs a periodic design (a torus complex, such as --complex torus-hex)"
         )
-    svg = out.suffix.lower() == ".svg"
-    cut = svg and a.svg_mode == "cut"  # every period's outlines written out
+    cut = ws.mode != "paint"  # every period's outlines written out
     if cut and d.periodic and a.window is None and not look.tile:
         w, h = look.periods
         check("periodic_circles", w * h * d.structure.complex.n_vertices, f"--periods {w}x{h}")
     window = parse_window(a.window, d, cut)
-    if svg:
-        from freeform.export.svg import design_svg
-
-        atomic_write(out, design_svg(d, look, size, window=window, mode=a.svg_mode))
+    if ws.suffix != ".png":
+        lines = write_workshop(d, look, out, ws, size, window)
     else:
         from freeform.export.png import write_png
 
-        written = write_png(d, look, out, size, window=window)
-        for extra in written[1:]:
-            print(f"wrote {extra}: the tile's rectangular repeat")
+        dpi = ws.physical.dpi if ws.physical is not None else a.dpi
+        written = write_png(d, look, out, png_size(ws, size), window=window, dpi=dpi)
+        lines = [f"wrote {extra}: the tile's rectangular repeat" for extra in written[1:]]
+    for line in lines:
+        print(line)
+    for extra in (ws.report, ws.overlay):
+        if extra is not None:
+            print(f"wrote {extra}")
     print(f"wrote {out}: {summary(d)}")
     warn_fallbacks(d)
     return 0

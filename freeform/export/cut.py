@@ -205,6 +205,43 @@ def crossing_marks(layer, half_width: float | None = None) -> np.ndarray:
     return np.concatenate(out)
 
 
+# ----------------------------------------------------------------------- paths as rings ---
+
+
+def flat_ring(ops: list) -> np.ndarray:
+    """The first closed sub-path of a path of ops (``export.vector``) as a ring of points
+    ``(n,) complex``, its arcs flattened to ``ARC_STEPS`` segments a quarter turn."""
+    pts: list[complex] = []
+    for op in ops:
+        if op[0] == "M" and pts:
+            break
+        if op[0] in ("M", "L"):
+            pts.append(op[1])
+        elif op[0] == "A":
+            pts += arc_points(pts[-1], op[3], op[1], op[2])
+    return np.asarray(pts, np.complex128)
+
+
+def arc_points(p0: complex, p1: complex, r: float, sweep: int) -> list[complex]:
+    """Points after p0 along the small circular arc of radius r to p1 (sweep 1: counter-
+    clockwise), ending at p1."""
+    chord = p1 - p0
+    c = abs(chord)
+    if c < 1e-15 or r <= 0:
+        return [p1]
+    h = np.sqrt(max(r * r - 0.25 * c * c, 0.0))
+    mid = 0.5 * (p0 + p1)
+    n = 1j * chord / c  # left of the chord
+    centre = mid + (n * h if sweep == 1 else -n * h)
+    a0, a1 = np.angle(p0 - centre), np.angle(p1 - centre)
+    da = (a1 - a0) % (2 * np.pi) if sweep == 1 else -((a0 - a1) % (2 * np.pi))
+    k = max(1, int(np.ceil(abs(da) / (np.pi / 2) * ARC_STEPS)))
+    t = a0 + da * np.arange(1, k + 1) / k
+    pts = list(centre + r * np.exp(1j * t))
+    pts[-1] = p1
+    return pts
+
+
 # ----------------------------------------------------------------------------- the plan ---
 
 
@@ -285,6 +322,8 @@ def _polygonal(geom):
 
 __all__ = [
     "ARC_STEPS",
+    "arc_points",
+    "flat_ring",
     "ROLES",
     "CutPlan",
     "Outline",

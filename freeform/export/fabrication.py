@@ -18,9 +18,10 @@ All lengths here are the sheet's (millimetres on a physical sheet: ``export.shee
   W of its neighbour, and a hole too small is left as material.
 - **Islands**: material not joined to the piece's main part (the frame, when there is one) falls
   out when the holes around it are cut; a framed screen must have none.
-- **The report** (``--report FILE.json``): areas, the cut length by layer, the pierces (one per
-  closed outline), an estimate of the cutting time at ``--cut-speed``, kerf, islands and the
-  feature check.
+- **The report** (``--report FILE.json``): areas (the material, its holes, inside its outline),
+  the length of every layer and of what cuts through (``through``: cut and frame), the pierces
+  (one per outline cut through), an estimate of the time (every path once at ``--cut-speed``,
+  the engraving included; no travel, no acceleration), kerf, islands and the feature check.
 """
 
 from __future__ import annotations
@@ -234,6 +235,34 @@ def _across(p, w: float) -> float:
     return 2 * float(shapely.length(shapely.maximum_inscribed_circle(p, tolerance=TOLERANCE * w)))
 
 
+# ----------------------------------------------------------------------------- overlay ---
+
+#: the overlay's circles: their radius in feature widths, and their sides
+OVERLAY_RADIUS = 1.5
+OVERLAY_SIDES = 24
+
+
+def overlay_svg(lw, sheet, check: FeatureCheck) -> str:
+    """The feature check over the outlines, as SVG on ``sheet``: the linework, then a circle
+    about every narrow band (layer ``narrow``) and every small hole (layer ``small``)."""
+    from freeform.export.linework import LineLayer, Linework, linework_svg
+
+    t = np.exp(2j * np.pi * np.arange(OVERLAY_SIDES) / OVERLAY_SIDES)
+    r = OVERLAY_RADIUS * check.width
+
+    def circles(probs):
+        return tuple(((p.at + r * t - sheet.offset) / sheet.scale, True) for p in probs)
+
+    marked = Linework(
+        (
+            *lw.layers,
+            LineLayer("narrow", circles(check.narrow)),
+            LineLayer("small", circles(check.small)),
+        )
+    )
+    return linework_svg(marked, sheet, f"freeform rosettes: {check.line(sheet.unit)}")
+
+
 # ------------------------------------------------------------------------------ report ---
 
 
@@ -244,9 +273,8 @@ def report(plan: CutPlan, lw, sheet, kerf: float, speed: float, check: FeatureCh
     s = sheet.scale
     unit = sheet.unit
     outline_area = sum(shapely.Polygon(g.exterior).area for g in polygons_of(plan.material))
-    lengths = {g.name: g.length() * s for g in lw.layers}
-    cut_length = sum(v for k, v in lengths.items() if k != "engrave")
-    pierces = sum(g.count for g in lw.layers)
+    lengths = {g.name: round(g.length() * s, 3) for g in lw.layers}
+    through = sum(v for k, v in lengths.items() if k != "engrave")  # cut through the sheet
     out = {
         "unit": unit,
         "sheet": [sheet.width, sheet.height],
@@ -257,10 +285,10 @@ def report(plan: CutPlan, lw, sheet, kerf: float, speed: float, check: FeatureCh
             "outline": outline_area * s * s,
         },
         "outlines": {g.name: g.count for g in lw.layers},
-        "length": {**{k: round(v, 3) for k, v in lengths.items()}, "cut": round(cut_length, 3)},
-        "pierces": pierces,
+        "length": {**lengths, "through": round(through, 3)},
+        "pierces": sum(g.count for g in lw.layers if g.name != "engrave"),
         "speed": speed,
-        "time_s": round(sum(lengths.values()) / speed, 1) if speed > 0 else None,
+        "time_s": round(sum(lengths.values()) / speed, 1),
         "kerf": kerf,
         "islands": islands(plan),
     }

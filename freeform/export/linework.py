@@ -20,7 +20,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 #: each layer's colour in the SVG (laser programs assign operations by colour)
-COLORS = {"engrave": "#00a000", "cut": "#ff0000", "frame": "#0000ff", "plot": "#000000"}
+COLORS = {
+    "engrave": "#00a000",
+    "cut": "#ff0000",
+    "frame": "#0000ff",
+    "plot": "#000000",
+    "narrow": "#ff00ff",  # the feature check's overlay (export.fabrication)
+    "small": "#ff8000",
+}
 
 
 @dataclass(frozen=True, eq=False)
