@@ -9,8 +9,9 @@ world units, layer by layer, in the order the machine takes them:
 
 Every writer of the workshop formats takes a ``Linework`` and a ``Sheet`` (``export.sheet``): the
 SVG here (one Inkscape layer per layer, each path a hairline: ``vector-effect`` on every path,
-so that it stays one device pixel wide at any zoom, and 1 page unit wide where a program ignores
-the property), the DXF (``export.dxf``) and, through the SVG, the PDF (``export.pdf``).
+so that it stays one device pixel wide at any zoom where the property is honoured, and one user
+unit wide where it is not: ``HAIRLINE`` mm on a physical sheet, a pixel of ``--size`` without
+one), the DXF (``export.dxf``) and, through the SVG, the PDF (``export.pdf``).
 """
 
 from __future__ import annotations
@@ -19,6 +20,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+#: a hairline's width on a physical sheet, in millimetres (a thousandth of an inch): the width
+#: at or under which the lasers' print drivers take a stroke as a path to cut, not an area to
+#: engrave; a physical SVG's user unit. Thinner would vanish from previews that ignore
+#: ``vector-effect`` (rsvg draws 0.01 mm at 96 per inch as 4 % of a pixel)
+HAIRLINE = 0.0254
 #: each layer's colour in the SVG (laser programs assign operations by colour)
 COLORS = {
     "engrave": "#00a000",
@@ -93,52 +99,70 @@ def cut_linework(plan) -> Linework:
 
 
 def linework_svg(lw: Linework, sheet, title: str) -> str:
-    """The linework as SVG text on ``sheet`` (``export.sheet.Sheet``): in millimetres on a
-    physical sheet, else in pixels of ``--size``; one layer group per non-empty layer, in
-    order."""
+    """The linework as SVG text on ``sheet`` (``export.sheet.Sheet``): on a physical sheet its
+    ``width``/``height`` in millimetres and one user unit a hairline (``HAIRLINE`` mm), else
+    in pixels of ``--size``; one layer group per non-empty layer, in order."""
     from freeform.export.sheet import svg_size_attrs
     from freeform.export.svg import INKSCAPE_NS, _fmt
 
-    f = _fmt(max(sheet.width, sheet.height))
+    per = user_units(sheet)
+    f = _fmt(per * max(sheet.width, sheet.height))
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
-        f"{svg_size_attrs(sheet, f)}>",
+        f"{svg_size_attrs(sheet, f, per)}>",
         f"<title>{title}</title>",
     ]
     for g in lw.layers:
         if not g.count:
             continue
-        parts += _layer_svg(g, sheet, f)
+        parts += _layer_svg(g, sheet, f, per)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
 
-def _layer_svg(g: LineLayer, sheet, f) -> list[str]:
-    """A layer's group: its colour and width; every path's own ``vector-effect`` when it is a
-    hairline (the property is not inherited from the group): one device pixel where it is
-    honoured, one page unit (a millimetre, or a pixel of ``--size``) where it is not."""
+def user_units(sheet) -> float:
+    """SVG user units per sheet unit: a hairline's worth per millimetre on a physical sheet
+    (``1 / HAIRLINE``), one per pixel of ``--size`` otherwise."""
+    return 1.0 / HAIRLINE if sheet.unit == "mm" else 1.0
+
+
+def _layer_svg(g: LineLayer, sheet, f, per: float) -> list[str]:
+    """A layer's group: its colour and width; a hairline is one user unit wide with its own
+    ``vector-effect`` on every path (the property is not inherited from the group): one device
+    pixel where the property is honoured (browsers, Inkscape; a PDF's width 0), ``HAIRLINE``
+    mm where it is not (rsvg, and the laser programs that read a stroke's width)."""
     color = COLORS.get(g.name, "#000000")
     if g.pen is None:
         width, effect = "1", ' vector-effect="non-scaling-stroke"'
     else:
-        width, effect = f(g.pen * sheet.scale), ""
+        width, effect = f(g.pen * sheet.scale * per), ""
     parts = [
         f'<g id="{g.name}" inkscape:groupmode="layer" inkscape:label="{g.name}" fill="none" '
         f'stroke="{color}" stroke-width="{width}" stroke-linejoin="round" '
         'stroke-linecap="round">'
     ]
     for z, closed in g.paths:
-        parts.append(f'<path d="{_path_data(sheet, z, f)}{"Z" if closed else ""}"{effect}/>')
+        d = _path_data(sheet, z, f, per)
+        parts.append(f'<path d="{d}{"Z" if closed else ""}"{effect}/>')
     parts.append("</g>")
     return parts
 
 
-def _path_data(sheet, z: np.ndarray, f) -> str:
-    """``M x y L x y …`` of world points on the sheet, y down."""
+def _path_data(sheet, z: np.ndarray, f, per: float) -> str:
+    """``M x y L x y …`` of world points on the sheet in user units, y down."""
     p = sheet.page(z)
-    xs, ys = p.real, sheet.height - p.imag
+    xs, ys = per * p.real, per * (sheet.height - p.imag)
     return "M" + "L".join(f"{f(x)} {f(y)}" for x, y in zip(xs, ys, strict=True))
 
 
-__all__ = ["COLORS", "LineLayer", "Linework", "cut_linework", "linework_svg", "path_length"]
+__all__ = [
+    "COLORS",
+    "HAIRLINE",
+    "LineLayer",
+    "Linework",
+    "cut_linework",
+    "linework_svg",
+    "path_length",
+    "user_units",
+]

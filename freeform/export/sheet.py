@@ -116,12 +116,16 @@ def fit_sheet(bounds, size: tuple[float, float], margin: float = 0.0, unit: str 
     return Sheet(W, H, s, complex(0.5 * W - s * cx, 0.5 * H - s * cy), unit)
 
 
-def svg_size_attrs(sheet: Sheet, fmt) -> str:
-    """The root ``<svg>``'s ``viewBox`` (the page, in its units) and ``width``/``height``
-    (with the unit on a physical sheet; plain numbers, CSS pixels, otherwise)."""
+def svg_size_attrs(sheet: Sheet, fmt, per: float = 1.0) -> str:
+    """The root ``<svg>``'s ``viewBox`` (the page, ``per`` user units per sheet unit) and
+    ``width``/``height`` (with the unit on a physical sheet; plain numbers, CSS pixels,
+    otherwise)."""
     W, H = sheet.width, sheet.height
     unit = "" if sheet.unit == "px" else sheet.unit
-    return f'viewBox="0 0 {fmt(W)} {fmt(H)}" width="{fmt(W)}{unit}" height="{fmt(H)}{unit}"'
+    return (
+        f'viewBox="0 0 {fmt(per * W)} {fmt(per * H)}" width="{fmt(W)}{unit}" '
+        f'height="{fmt(H)}{unit}"'
+    )
 
 
 __all__ = [

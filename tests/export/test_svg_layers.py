@@ -2,8 +2,8 @@
 
 - paint mode: Inkscape layers; one group per strand, each the design file's strand (its band
   geometry lies along that strand's polyline and nowhere else); faces grouped by class;
-- cut mode: closed outlines, no edge drawn twice, enclosing the bands' area (the PNG's band
-  pixels, rasterised independently).
+- cut mode: closed outlines (the cut and frame layers; the engrave layer scores the weave), no
+  edge drawn twice, enclosing the bands' area (the PNG's band pixels, rasterised independently).
 """
 
 from __future__ import annotations
@@ -17,8 +17,11 @@ from scipy.spatial import cKDTree
 
 from freeform.engine.complex.generators import delaunay
 from freeform.engine.design.planar import build_design
+from freeform.export.cut import cut_plan
+from freeform.export.linework import cut_linework
 from freeform.export.png import render_image
 from freeform.export.svg import INKSCAPE_NS, design_svg
+from freeform.export.workshop import linework_sheet
 from freeform.render.scene.compose import drawing_bounds, image_margin, stroke_style
 from freeform.render.scene.records import to_uint8
 from freeform.render.scene.view import fit_view
@@ -70,9 +73,17 @@ def test_layers_and_one_group_per_strand(design) -> None:
     assert classes <= {"star", "petal", "other"} and "star" in classes
 
 
+def _outline_paths(svg: str) -> list[str]:
+    """The path data of the cut mode's cut and frame layers (what is cut through)."""
+    root = ET.fromstring(svg)
+    layers = [g for g in root.iter(f"{SVG_NS}g") if g.get("id") in ("cut", "frame")]
+    assert {g.get("id") for g in layers} >= {"cut", "frame"}
+    return [p.get("d") for g in layers for p in g.iter(f"{SVG_NS}path")]
+
+
 def _edges(svg: str) -> list[tuple[complex, complex]]:
     out = []
-    for d in re.findall(r'<path d="([^"]+)"', svg):
+    for d in _outline_paths(svg):
         for sub in d.split("M")[1:]:
             assert sub.endswith("Z")  # every outline is closed
             z = _points("M" + sub)
@@ -96,14 +107,24 @@ def test_cut_mode_outlines_are_closed_and_never_overlap(design) -> None:
 
 
 def test_cut_mode_encloses_the_band_area(ctx, design) -> None:
+    # the piece keeps its bands whole where they pass under (no gap is cut: it would cut every
+    # band into loose pieces), so the picture it is measured against is drawn without gaps
     look = Look(
-        style="interlaced", fill_faces=False, gap_fill="under", outline=0.0, min_outline_px=0.0
+        style="interlaced",
+        fill_faces=False,
+        gap_fill="under",
+        gap=0.0,
+        outline=0.0,
+        min_outline_px=0.0,
     )
     svg = design_svg(design, look, mode="cut")
     area = 0.0
-    for d in re.findall(r'<path d="([^"]+)"', svg):
+    for d in _outline_paths(svg):
         z = _points(d)
         area += 0.5 * float((z.conjugate() * np.roll(z, -1)).imag.sum())
+    # the outlines lie on a sheet of --size pixels: back to world units
+    sheet = linework_sheet(cut_linework(cut_plan(design, look)), look)
+    area = abs(area) / sheet.scale**2
     size = (500, 500)
     view = fit_view(drawing_bounds(design, look), size, image_margin(design, look))
     img = render_image(design, look, size, ctx=ctx)[..., :3].astype(float)
