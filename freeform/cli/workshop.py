@@ -24,7 +24,12 @@ NEEDS = {
     ".pdf": ("reportlab",),
     ".dxf": ("ezdxf",),
     ".stl": ("trimesh", "manifold3d"),
-    ".3mf": ("trimesh", "manifold3d"),
+    ".3mf": (
+        "trimesh",
+        "manifold3d",
+        "networkx",
+        "lxml",
+    ),  # trimesh's 3MF writer needs the last two
 }
 INSTALL = "pip install 'freeform-rosettes[workshop]'"
 #: the largest PNG side --physical-size and --dpi may ask for is the --size limit's
