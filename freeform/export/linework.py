@@ -102,11 +102,11 @@ def linework_svg(lw: Linework, sheet, title: str) -> str:
     """The linework as SVG text on ``sheet`` (``export.sheet.Sheet``): on a physical sheet its
     ``width``/``height`` in millimetres and one user unit a hairline (``HAIRLINE`` mm), else
     in pixels of ``--size``; one layer group per non-empty layer, in order."""
+    from freeform.export.markup import INKSCAPE_NS, number_format
     from freeform.export.sheet import svg_size_attrs
-    from freeform.export.svg import INKSCAPE_NS, _fmt
 
     per = user_units(sheet)
-    f = _fmt(per * max(sheet.width, sheet.height))
+    f = number_format(per * max(sheet.width, sheet.height))
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '

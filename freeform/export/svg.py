@@ -38,6 +38,7 @@ import numpy as np
 
 from freeform.engine.design.planar import Design
 from freeform.engine.geometry import cross
+from freeform.export.markup import INKSCAPE_NS, XLINK_NS, number_format
 from freeform.export.vector import _reverse, region_path, strand_pieces
 from freeform.render.plane.runs import split_bent
 from freeform.render.scene.compose import (
@@ -49,8 +50,8 @@ from freeform.render.scene.compose import (
 from freeform.render.scene.records import rgba
 from freeform.render.style.resolved import resolve_style
 
-INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
-XLINK_NS = "http://www.w3.org/1999/xlink"
+#: the number formatter (``export.markup``) by the name this module and its callers use
+_fmt = number_format
 #: face classes by palette role (``engine.pattern.strands``: STAR, PETAL, OTHER), the SVG group
 #: names
 FACE_CLASSES = ("star", "petal", "other")
@@ -68,19 +69,6 @@ def view_box(bounds, margin: float) -> tuple[float, float, float, float]:
     m = min(max(margin, 0.0), 0.49)
     pad = m * max(x1 - x0, y1 - y0, 1e-12) / (1.0 - 2.0 * m)
     return (x0 - pad, -y1 - pad, (x1 - x0) + 2 * pad, (y1 - y0) + 2 * pad)
-
-
-def _fmt(scale: float):
-    """A number formatter with about 1e-6 of ``scale`` resolution (deterministic text)."""
-    digits = max(0, int(np.ceil(-np.log10(max(scale, 1e-300) * 1e-6))))
-
-    def f(v: float) -> str:
-        text = f"{v:.{digits}f}"
-        if "." in text:
-            text = text.rstrip("0").rstrip(".")
-        return "0" if text in ("-0", "") else text
-
-    return f
 
 
 def _hex(rgba) -> str:
