@@ -279,7 +279,8 @@ def _midi_input(name: str, ccs):
         return MidiInput(name or None, ccs)
     except ImportError:
         raise ParameterError(
-            "--midi needs mido and python-rtmidi: pip install 'freeform-rosettes[midi]'"
+            "--midi needs mido and python-rtmidi: pip install mido python-rtmidi (in a checkout of "
+            "freeform: pip install '.[midi]')"
         ) from None
     except OSError as e:  # no such port, no MIDI system (ALSA's sequencer, CoreMIDI)
         reason = (str(e).strip().splitlines() or [type(e).__name__])[0]

@@ -15,6 +15,10 @@ from freeform.engine.errors import ParameterError
 
 #: ``freeform render -o``: suffix → format
 PICTURES = {".png": "PNG", ".svg": "SVG"}
+#: the workshop's files, also ``freeform render -o`` (cli/workshop.py): suffix → format
+WORKSHOP = {".pdf": "PDF", ".dxf": "DXF", ".stl": "STL", ".3mf": "3MF"}
+#: everything ``freeform render -o`` writes
+RENDERS = {**PICTURES, **WORKSHOP}
 #: ``freeform video -o``: suffix → format
 VIDEOS = {".mp4": "MP4", ".gif": "GIF", ".webp": "WebP"}
 

@@ -101,5 +101,6 @@ def _write_with_legend(design, style, path, size, window, **kw) -> list[Path]:
 
     if size[0] * size[1] > MAX_LEGEND_PIXELS:
         raise ParameterError("legend: drawn on images of up to 8192x8192 pixels")
-    write_image(path, render_image(design, style, size, window=window, **kw))
+    dpi = kw.pop("dpi", None)
+    write_image(path, render_image(design, style, size, window=window, **kw), dpi=dpi)
     return [Path(path)]

@@ -60,6 +60,7 @@ class PngWriter:
         channels: int = 4,
         compress_level: int = 6,
         text: dict[str, str] | None = None,
+        dpi: float | None = None,
     ) -> None:
         if channels not in (3, 4):
             raise ValueError(f"channels must be 3 (RGB) or 4 (RGBA), got {channels}")
@@ -74,6 +75,9 @@ class PngWriter:
         fh.write(PNG_SIGNATURE)
         color_type = 6 if channels == 4 else 2
         _chunk(fh, b"IHDR", struct.pack(">IIBBBBB", width, height, 8, color_type, 0, 0, 0))
+        if dpi is not None:  # pHYs: pixels per metre on both axes, unit 1 (the metre)
+            ppm = int(round(dpi / 0.0254))
+            _chunk(fh, b"pHYs", struct.pack(">IIB", ppm, ppm, 1))
         for key, value in (text or {}).items():  # tEXt: Latin-1 keyword, NUL, Latin-1 text
             _chunk(fh, b"tEXt", key.encode("latin-1") + b"\0" + value.encode("latin-1"))
 
@@ -136,8 +140,9 @@ def write_png(
     size: tuple[int, int] | None = None,
     channels: int | None = None,
     compress_level: int = 6,
+    dpi: float | None = None,
 ) -> None:
-    """Write a PNG atomically.
+    """Write a PNG atomically (``dpi``: the resolution its pHYs chunk records).
 
     image : (H, W, 3 or 4) uint8, or an iterable of row bands ``(h_i, W, C) uint8`` (then
             ``size = (W, H)`` and ``channels`` are required). With ``channels=3`` an RGBA input
@@ -154,7 +159,7 @@ def write_png(
             raise ValueError("streamed bands need size=(W, H) and channels")
         bands = image
     with atomic_open(path) as fh:
-        writer = PngWriter(fh, size[0], size[1], channels, compress_level)
+        writer = PngWriter(fh, size[0], size[1], channels, compress_level, dpi=dpi)
         for band in bands:
             writer.write_rows(np.ascontiguousarray(band[..., :channels]))
         writer.close()

@@ -509,12 +509,12 @@ def test_help_and_version_print_without_numpy_the_engine_or_gl():
 def test_the_help_and_the_errors_name_the_formats_of_the_tables(capsys):
     """render's and video's -o, their one-line help and the error for another suffix are all
     the format tables (export/formats.py)."""
-    from freeform.export.formats import PICTURES, VIDEOS
+    from freeform.export.formats import RENDERS, VIDEOS
 
     assert main(["--help"]) == 0
     top = " ".join(capsys.readouterr().out.split())
     assert "render a design to PNG or SVG" in top and "(MP4, GIF, WebP)" in top
-    for command, table, wrong in (("render", PICTURES, "x.bmp"), ("video", VIDEOS, "x.avi")):
+    for command, table, wrong in (("render", RENDERS, "x.bmp"), ("video", VIDEOS, "x.avi")):
         assert main([command, "--help"]) == 0
         assert "-o " + "|".join(f"FILE{s}" for s in table) in capsys.readouterr().out
         assert main([command, "-o", wrong]) == 2

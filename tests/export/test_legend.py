@@ -47,3 +47,15 @@ def test_a_legend_of_another_colouring_is_refused(tmp_path, capsys, by):
     assert main(["render", "--color-by", by, "--legend", "-o", str(out)]) == 2
     err = capsys.readouterr().err
     assert "--legend" in err and "--color-by order or size" in err and not out.exists()
+
+
+def test_a_png_with_a_legend_records_its_dpi(tmp_path, gl_session):
+    """The legend's PNG is written from memory, by another writer than the tiled one: it
+    keeps the resolution --dpi asks for."""
+    from PIL import Image
+
+    out = tmp_path / "l.png"
+    args = ["render", "--points", "200", "--color-by", "order", "--legend", "--dpi", "150"]
+    assert main([*args, "--size", "300x300", "-o", str(out)]) == 0
+    with Image.open(out) as im:
+        assert im.info["dpi"] == pytest.approx((150, 150), abs=0.05)  # whole pixels a metre
