@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import numpy as np
@@ -48,3 +49,20 @@ def point_in_polygon(p, poly):
 def polygon_area(poly):
     """Signed area of an (n,) complex polygon (positive counter-clockwise)."""
     return 0.5 * float((poly.conjugate() * np.roll(poly, -1)).imag.sum())
+
+
+@contextlib.contextmanager
+def plain_pic():
+    """Evaluate motifs with θ on every free filler line (no line turning): the construction the
+    loop-by-loop reference (tests/engine/reference.py) rebuilds. Turning is tested on its own
+    (tests/engine/pattern/test_turn.py)."""
+    import sys
+
+    import pytest
+
+    import freeform.engine.pattern.motifs  # noqa: F401  (the evaluation module, by name)
+
+    ev = sys.modules["freeform.engine.pattern.motifs.evaluate"]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(ev, "turn_lines", lambda mt, pick, theta, pts, ok: ok)
+        yield

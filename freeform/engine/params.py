@@ -58,11 +58,13 @@ class Params:
         choices=(False, True),
         flag=None,
     )
+    # the wheel star joins midpoints two apart: its lines meet inside an n-gon only for
+    # θ > π/n, and the lowest order is 5 (a bowtie's odd rosettes, paper §5): θ > 36°
     theta_deg: float = _param(
         72.0,
         "θ (contact angle)",
         "angle between a motif line and the polygon edge it leaves",
-        0.0,
+        36.0,
         90.0,
         "°",
         least=1e-6,
@@ -132,10 +134,11 @@ def validate(p: Params, name: Callable[[str], str] | None = None) -> Params:
         if not ok:
             raise ParameterError(f"{where} must be {rng}{meta['unit']} (got {_num(value)})")
         least = meta.get("least")
-        if least is not None and not (least <= value <= hi - least):
+        if least is not None and not (lo + least <= value <= hi - least):
             raise ParameterError(
-                f"{where} must be between {least:g} and {hi - least:.10g}{meta['unit']} "
-                f"(got {_num(value)}): closer to {lo:g} or {hi:g} the geometry degenerates"
+                f"{where} must be between {lo + least:.10g} and {hi - least:.10g}"
+                f"{meta['unit']} (got {_num(value)}): closer to {lo:g} or {hi:g} the geometry "
+                "degenerates"
             )
     return p
 

@@ -103,7 +103,7 @@ def test_keep_mask_from_the_complex_file(tmp_path):
 BAD_ARGS = [
     (["--tau", "1.5"], "--tau must be strictly between 0 and 1"),
     (["--tau", "abc"], "--tau: expected a number"),
-    (["--theta", "95"], "--theta must be strictly between 0 and 90"),
+    (["--theta", "95"], "--theta must be strictly between 36 and 90"),
     (["--layers", "0"], "--layers must be between 1"),
     (["--complex", "spiral"], "unknown generator 'spiral'"),
     (["--points", "2"], "--points must be at least 4"),
@@ -270,7 +270,7 @@ def _one_error_line(capsys) -> str:
         (["--complex", "hex", "--grid", "-1x5"], "--grid must be at least 1x1"),
         (["--seed", "-1"], "--seed must be between 0 and"),
         (["--tau", "1e-15"], "--tau must be between 1e-06"),
-        (["--theta", "-5"], "--theta must be strictly between 0 and 90"),
+        (["--theta", "-5"], "--theta must be strictly between 36 and 90"),
         (["--bogus", "1"], "unrecognized arguments: --bogus"),
         (["--tau"], "argument --tau: expected one argument"),
         (["--points", "1000000000"], "over the limit of 100,000 random points"),

@@ -3,7 +3,8 @@
 The filler apex falls back to a centroid (and its strands bend) only where the motif would
 leave its filler or cross itself; the star-shaped sector rule, which is sufficient but not
 necessary, is now backed by an exact judgement of the fillers it rejects. Measured here against
-the sector rule alone (``_rescue`` switched off) on the command line's default design.
+the sector rule alone (``_rescue`` and the line turning switched off) on the command line's
+default design.
 """
 
 from __future__ import annotations
@@ -19,12 +20,15 @@ from freeform.engine.design.planar import build_structure, evaluate, restructure
 from freeform.engine.params import Params
 from freeform.engine.pattern.wallpaper import strand_straight
 
-from helpers import point_in_polygon, seg_cross
+from helpers import plain_pic, point_in_polygon, seg_cross
 
 EVAL = sys.modules["freeform.engine.pattern.motifs.evaluate"]
 
 #: the extremes of τ and θ, and the defaults
 CASES = [dict(), dict(theta_deg=80.0), dict(theta_deg=85.0), dict(tau=0.6)]
+#: where fillers still fall back once their lines turn (motifs/turn.py): the band where two
+#: stars across a tangency ask one line for directions on both sides of its chord
+STILL = [dict(theta_deg=40.0), dict(tau=0.55, theta_deg=60.0)]
 NAME = lambda kw: ",".join(f"{k}={v}" for k, v in kw.items()) or "defaults"  # noqa: E731
 
 
@@ -41,6 +45,7 @@ def _design(structure, kw, sector_only=False, monkeypatch=None):
     s = restructure(structure, p.tau, p.theta)
     if sector_only:
         monkeypatch.setattr(EVAL, "_rescue", lambda c, met, ok, *a: ok)
+        monkeypatch.setattr(EVAL, "turn_lines", lambda mt, pick, theta, pts, ok: ok)
     try:
         return evaluate(s, p)
     finally:
@@ -145,10 +150,11 @@ def _bends(design) -> int:
 
 @pytest.mark.parametrize("kw", CASES[1:], ids=NAME)
 def test_what_still_falls_back_keeps_one_strand_straight_where_it_can(structure, kw, monkeypatch):
-    d = _design(structure, kw)
-    with monkeypatch.context() as mp:
-        mp.setattr(EVAL, "_along", lambda c, ok, out, *a: out)  # centroid apexes only
-        ears = _design(structure, kw)
+    with plain_pic():  # the fallbacks before any line turns
+        d = _design(structure, kw)
+        with monkeypatch.context() as mp:
+            mp.setattr(EVAL, "_along", lambda c, ok, out, *a: out)  # centroid apexes only
+            ears = _design(structure, kw)
     assert d.geometry.broken_fillers == ears.geometry.broken_fillers
     bad = int((~d.geometry.apex_ok).sum())
     assert _bends(ears) >= bad  # control: a centroid apex bends both of its strands
@@ -177,7 +183,7 @@ def test_no_warning_without_fallbacks(structure):
     assert fallback_warning(_design(structure, {})) is None
 
 
-@pytest.mark.parametrize("kw", CASES[1:], ids=NAME)
+@pytest.mark.parametrize("kw", STILL, ids=NAME)
 def test_the_warning_names_the_count_and_parameters_that_avoid_them(structure, kw):
     from freeform.engine.pattern.fallbacks import avoiding_params, fallback_warning
 
@@ -195,7 +201,7 @@ def test_the_warning_names_the_count_and_parameters_that_avoid_them(structure, k
 def test_the_warning_advises_a_nearby_grid_point_when_the_defaults_fall_back_too():
     from freeform.engine.pattern.fallbacks import avoiding_params
 
-    s = build_structure(delaunay(500, seed=11, sampler="uniform"))
+    s = build_structure(delaunay(1000, seed=5, sampler="uniform"))
     d = evaluate(s, Params())
     assert d.geometry.broken_fillers > 0  # control: a design whose defaults fall back
     fix, left = avoiding_params(d)
@@ -207,7 +213,7 @@ def test_the_command_line_prints_one_warning_line(tmp_path, capsys):
     from freeform.cli.main import main
 
     out = tmp_path / "d.json"
-    assert main(["export", "--theta", "80", "-o", str(out)]) == 0 and out.exists()
+    assert main(["export", "--theta", "40", "-o", str(out)]) == 0 and out.exists()
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 1 and err[0].startswith("freeform: warning: ")
     assert main(["export", "-o", str(out)]) == 0

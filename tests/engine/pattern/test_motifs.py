@@ -14,7 +14,7 @@ from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.engine.pattern.patch import CYCLIC
 from freeform.engine.tolerances import GEOM_TOL, UPDATE_TOL
 
-from helpers import point_in_polygon, seg_cross, wheel
+from helpers import plain_pic, point_in_polygon, seg_cross, wheel
 from reference import MATCH_TOL, match_segments, reference_segments
 
 
@@ -179,11 +179,13 @@ def test_no_motif_segment_leaves_its_polygon(design):
 def test_fast_update_matches_an_independent_evaluation(design):
     """The structure is built once at the default (τ, θ); evaluating it at other parameters
     (the per-frame path) gives the segments the loop-by-loop reference computes from the
-    packing alone, and the same point table as the per-circle path given the same τ."""
+    packing alone (plain PIC: no line turning), and the same point table as the per-circle
+    path given the same τ."""
     s = design.structure
     pk = s.packing
     for tau, th in [(0.7, 65.0), (0.85, 77.0), (0.8, 72.0)]:
-        fast = evaluate(s, Params(tau=tau, theta_deg=th))
+        with plain_pic():
+            fast = evaluate(s, Params(tau=tau, theta_deg=th))
         ref = reference_segments(
             s.complex.faces,
             pk.z,
@@ -194,14 +196,16 @@ def test_fast_update_matches_an_independent_evaluation(design):
             np.radians(th),
         )
         assert match_segments(fast.segments, ref) < MATCH_TOL
-        per_circle = evaluate_motifs(s.motifs, np.full(len(pk.radii), tau), np.radians(th))
+        with plain_pic():
+            per_circle = evaluate_motifs(s.motifs, np.full(len(pk.radii), tau), np.radians(th))
         assert np.abs(fast.geometry.points - per_circle.points).max() <= UPDATE_TOL
 
 
 @given(tau=st.floats(0.65, 0.95), theta=st.floats(55.0, 85.0))
 def test_vectorised_motifs_match_the_reference(tau, theta):
     s = _ref_structure()
-    des = evaluate(s, Params(tau=tau, theta_deg=theta))
+    with plain_pic():
+        des = evaluate(s, Params(tau=tau, theta_deg=theta))
     pk = s.packing
     ref = reference_segments(
         s.complex.faces, pk.z, pk.radii, s.complex.topology.interior, s.kept, tau, np.radians(theta)

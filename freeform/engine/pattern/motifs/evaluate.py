@@ -8,6 +8,9 @@ docstring for the geometry). A filler whose motif the sector rule rejects is jud
 the fallbacks from 1 to 0 at the defaults, 42 to 2 at θ = 80°, 380 to 95 at θ = 85° and 504 to
 17 at τ = 0.6. A corner that still falls back has its apex moved onto one of its rays where it
 can (:func:`_along`), which halves the strand bends that remain (367 to 184 at θ = 85°).
+Before any of that is final, the free lines through the corners that fell back turn until their
+rays meet (:mod:`.turn`): on the same design 95 to 0 at θ = 85°, 17 to 0 at τ = 0.6, and at
+θ = 40° (where nearly every filler fell back) 1,068 to 136.
 """
 
 from __future__ import annotations
@@ -20,15 +23,24 @@ import numpy as np
 from freeform.engine.geometry import cross
 from freeform.engine.pattern.motifs import kernels
 from freeform.engine.pattern.motifs.chunks import FillChunk, StarChunk
+from freeform.engine.pattern.motifs.sound import sound_rows
 from freeform.engine.pattern.motifs.tables import MotifGeometry, Motifs
+from freeform.engine.pattern.motifs.turn import turn_lines
 from freeform.engine.pattern.motifs.xcross import vs_meet, x_crossings, x_overlap
 from freeform.engine.pattern.patch import evaluate_linear
-from freeform.engine.records import frozen
+
+#: The largest inner-circle ratio a star takes: its points stay inside its midpoints' circle.
+#: θ's range keeps every star of 5 or more points below it; a polygon of 4 or fewer sides
+#: (a circle between several gadgets) would ask for α ≥ 1, lines leaving the polygon, and
+#: gets this instead: a contact angle a little above π/n.
+ALPHA_MAX = 0.98
 
 
 def alpha(theta: float, n: np.ndarray) -> np.ndarray:
-    """Inner-circle ratio for the wheel star joining midpoints two apart (exact, paper §4.4)."""
-    return np.cos(theta) / np.cos(theta - 2 * np.pi / np.asarray(n, np.float64))
+    """Inner-circle ratio for the wheel star joining midpoints two apart (exact, paper §4.4),
+    at most ALPHA_MAX."""
+    a = np.cos(theta) / np.cos(theta - 2 * np.pi / np.asarray(n, np.float64))
+    return np.where((a > ALPHA_MAX) | (a <= 0), ALPHA_MAX, a)
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,6 +103,8 @@ def evaluate(
     # the barrels' crossings first: a pentagon's ray may need an X from another chunk
     cx_, x_ok = x_crossings(rows.pick(xc.rows)) if len(xc.poly) else (None, None)
     apex_ok = _fillers(mt, rows, theta, pts, cx_, x_ok)
+    if not apex_ok.all():  # turn the free lines through corners that fell back
+        apex_ok = turn_lines(mt, rows.pick, theta, pts, apex_ok)
     mismatch = 0
     if len(xc.near_poly):  # barrels whose X/PIC choice these parameters would make differently
         mismatch = int((x_overlap(rows.pick(xc.near_rows), theta) != xc.near_x).sum())
@@ -354,44 +368,11 @@ def _star_shaped(c: FillChunk, apex, fm, m2) -> np.ndarray:
     return (cross(pm, pa) > 0) & (cross(pa, pn) > 0) & ~_per_edge(c, outside)
 
 
-#: relative tolerance of the exact crossing test: segments closer to touching than this (as a
-#: fraction of the filler's squared size, in both cross products) count as crossing
-CROSS_EPS = 1e-9
-
-
-@functools.cache
-def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Pairs of an n-gon motif's 2n segments that share no end: segment k runs from midpoint k
-    to apex k, segment n + k from midpoint k + 1 to apex k."""
-    a, b = np.triu_indices(2 * n, 1)
-    share = np.zeros((2 * n, 2 * n), bool)
-    k = np.arange(n)
-    share[k, n + k] = share[n + k, k] = True  # apex k
-    share[k, n + (k - 1) % n] = share[n + (k - 1) % n, k] = True  # midpoint k
-    keep = ~share[a, b]
-    return frozen(a[keep]), frozen(b[keep])
-
-
 def _sound(c: FillChunk, fs, n: int, cand, need, fm, m2, ft, fb) -> np.ndarray:
     """(F,) whether each filler ``fs`` (all of ``n`` edges) has a sound motif with apexes
-    ``cand``: every apex where ``need`` strictly inside every edge line of its filler, and no
-    two of its 2n segments that share no end crossing or touching (within ``CROSS_EPS``)."""
+    ``cand`` (:func:`sound.sound_rows`), judging the apexes where ``need``."""
     e = c.starts[fs][:, None] + np.arange(n)  # (F, n) edges, in order round each filler
-    t = ft[e]
-    k = cross(t, fb[c.prv[e]])  # edge j's line: cross(t_j, p) > k_j on the inner side
-    p = cand[e]
-    ins = cross(t[:, None, :], p[:, :, None]) > k[:, None, :]  # (F, corner, edge)
-    inside = (ins.all(axis=2) | ~need[e]).all(axis=1)
-    p0 = np.concatenate([fm[e], m2[e]], axis=1)  # (F, 2n) segment starts: midpoints
-    p1 = np.concatenate([p, p], axis=1)  # and ends: apexes
-    a, b = _pairs(n)
-    u0, u1, v0, v1 = p0[:, a], p1[:, a], p0[:, b], p1[:, b]
-    du, dv = u1 - u0, v1 - v0
-    d1 = cross(du, v0 - u0) * cross(du, v1 - u0)
-    d2 = cross(dv, u0 - v0) * cross(dv, u1 - v0)
-    scale = (np.abs(t).mean(axis=1) ** 4)[:, None] * CROSS_EPS
-    crossing = ((d1 <= scale) & (d2 <= scale)).any(axis=1)
-    return inside & ~crossing
+    return sound_rows(ft[e], fb[c.prv[e]], cand[e], need[e], fm[e], m2[e])
 
 
 def _edges_of(c: FillChunk, fs) -> np.ndarray:

@@ -72,6 +72,18 @@ class Motifs:
     fill_chunks: tuple  # FillChunk runs of whole fillers
     x: XCross  # the bowtie barrels (drawn hexagons) and which of them draw the perfect X
 
+    @functools.cached_property
+    def turnable(self) -> np.ndarray:
+        """(Q,) bool: filler edges whose rays use θ and whose lines may turn so that rays
+        meet (:mod:`freeform.engine.pattern.motifs.turn`): not beside a perfect X's barrel, or
+        a pentagon following an X line, on either side."""
+        xf = np.zeros(len(self.fill_ptr) - 1, bool)
+        for e in (self.x.drawn_edges.ravel(), self.x.own.ravel(), self.x.twin.ravel()):
+            xf[self.fill_local[e[e >= 0]]] = True
+        twf = self.fill_twin_fill
+        across = np.where(twf >= 0, xf[self.fill_local[np.maximum(twf, 0)]], False)
+        return (self.fill_twin_star < 0) & ~xf[self.fill_local] & ~across
+
     @property
     def n_star(self) -> int:
         return len(self.star_poly)

@@ -1,0 +1,81 @@
+"""θ over its whole range and τ over (0.5, 0.95): the design stays whole.
+
+A grid of (τ, θ) on the command line's default design and on uniform points. At every point
+no star leaves its polygon (no collapse), the motifs are finite, and turning the free filler
+lines (motifs/turn.py) never leaves more fillers falling back than plain PIC, and turned fillers
+keep their motifs inside, uncrossed, with strands straight through every midpoint. Outside the
+band where two stars across a tangency ask one line for both sides of its chord (its θ falls
+with τ: about 60° at τ 0.55, 48° at 0.7, 40° at 0.8) at most 1 % of the fillers fall back.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from freeform.engine.complex.generators import delaunay
+from freeform.engine.design.planar import build_structure, evaluate, restructure
+from freeform.engine.params import Params
+from freeform.engine.pattern.motifs.evaluate import ALPHA_MAX
+from freeform.engine.pattern.wallpaper import strand_straight
+from freeform.engine.tolerances import GEOM_TOL
+
+from helpers import plain_pic
+
+TAUS = (0.55, 0.7, 0.8, 0.9, 0.95)
+THETAS = (37.0, 40.0, 50.0, 60.0, 72.0, 80.0, 85.0, 89.0)
+#: (τ, θ) inside the band of the module docstring, where more may fall back
+BAND = {(0.55, 50.0), (0.55, 60.0), (0.7, 40.0), (0.7, 50.0), (0.8, 37.0), (0.8, 40.0)}
+
+
+@pytest.fixture(scope="module", params=["blue", "uniform"])
+def structure(request):
+    return build_structure(delaunay(300, seed=1, sampler=request.param))
+
+
+def _design(structure, tau, theta):
+    p = Params(tau=tau, theta_deg=theta)
+    return evaluate(restructure(structure, p.tau, p.theta), p)
+
+
+@pytest.mark.parametrize("tau", TAUS)
+def test_a_sweep_of_tau_and_theta_keeps_the_design_whole(structure, tau):
+    mt = structure.motifs
+    fillers = len(np.unique(mt.fill_local))
+    for theta in THETAS:
+        d = _design(structure, tau, theta)
+        geo = d.geometry
+        assert np.isfinite(geo.points).all()
+        # no collapse: every drawn star point inside its polygon's midpoint circle
+        x = geo.points[mt.off_x : mt.off_x + mt.n_star][mt.drawn_star]
+        c, r = mt.star_c[mt.drawn_star], mt.star_rcos[mt.drawn_star]
+        assert (np.abs(x - c) <= ALPHA_MAX * tau * r * (1 + GEOM_TOL)).all()
+        with plain_pic():
+            plain = _design(structure, tau, theta).geometry.broken_fillers
+        assert geo.broken_fillers <= plain, (tau, theta)
+        if 40.0 <= theta <= 85.0 and (tau, theta) not in BAND:
+            assert geo.broken_fillers <= 0.01 * fillers, (tau, theta, geo.broken_fillers)
+
+
+def test_turned_lines_keep_strands_straight_through_every_midpoint(structure):
+    """Where a line turned (its filler fell back under plain PIC and no longer does), the strand
+    still runs straight through the midpoint: the line is one line on both sides."""
+    d = _design(structure, 0.55, 80.0)
+    with plain_pic():
+        plain = _design(structure, 0.55, 80.0)
+    assert (~plain.geometry.apex_ok).sum() > 0  # control: plain PIC falls back here
+    s, geo = d.structure, d.geometry
+    st = s.strands
+    z = geo.points[st.ids] + st.shift
+    want = strand_straight(s)
+    idx = np.arange(len(z))
+    start = np.repeat(st.ptr[:-1], np.diff(st.ptr))
+    end = np.repeat(st.ptr[1:], np.diff(st.ptr))
+    k = np.flatnonzero(want & (idx - 1 >= start) & (idx + 1 < end))
+    ok = np.ones(len(geo.points), bool)
+    ok[s.motifs.off_fp : s.motifs.off_fp + s.motifs.n_fill] = geo.apex_ok
+    k = k[ok[st.ids[k - 1]] & ok[st.ids[k + 1]]]
+    a, b = z[k - 1] - z[k], z[k + 1] - z[k]
+    sin = (np.conj(a) * b).imag / (np.abs(a) * np.abs(b))
+    assert len(k) > 0.95 * int(want.sum() * 0.9)
+    assert (np.abs(sin) < 1e-9).all() and ((np.conj(a) * b).real < 0).all()
