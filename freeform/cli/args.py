@@ -223,7 +223,8 @@ def source_from_args(a: argparse.Namespace) -> Source:
     base = Source()
     src = Source(
         complex=a.complex,
-        points=a.points if a.points is not None else base.points,
+        # a region without --points or --spacing chooses its spacing from its shape
+        points=a.points if a.points is not None else None if a.complex == "region" else base.points,
         seed=a.seed if a.seed is not None else base.seed,
         sampler=a.sampler or base.sampler,
         grid=parse_grid(a.grid) if a.grid else base.grid,
@@ -276,7 +277,7 @@ def check_source(src: Source) -> None:
             f"--seed must be between 0 and {int(limit('seed'))} (got {show(src.seed, 40)})"
         )
     uses = options_of(src.complex)
-    if "points" in uses:
+    if "points" in uses and src.points is not None:
         check("points", src.points, "--points")
     if "grid" in uses:
         w, h = src.grid
@@ -306,6 +307,11 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     p = params_from_dict(stored, Params(), source=source)
     if keeps_shape(a) and "boundary" not in stored:
         p = p.with_(boundary="shape")  # regions, points and centrepieces
+    if getattr(a, "complex", None) == "region" and "layers" not in stored:
+        # a region's boundary circles sit on its outline (its keep mask leaves out what is
+        # not inside): the rosettes next to them are whole, and a second ring would strip
+        # every narrow part of the region
+        p = p.with_(layers=1)
     return p.with_(**values(Params, a))
 
 

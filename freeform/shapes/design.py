@@ -3,9 +3,13 @@
 The packing is made here (``shape``: boundary angle sums from the drawing, engine.packing.shape;
 ``formula``: the paper's boundary radii) and fitted to the region by a similarity, so the design
 lives in the region's coordinates. Then the keep mask leaves out every circle that is not
-wholly inside the region: outside the outer ring or reaching into a hole (holes are filled in
-the complex, see :mod:`.triangulate`). The pipeline takes both:
-``build_structure(cx, packing=pk)``.
+wholly inside the outer ring, and every vertex that is not drawn strictly inside the region: on
+the outline, or on or inside a hole (holes are filled in the complex, see :mod:`.triangulate`).
+A hole's ring of outline vertices is thus to the rosettes around it what the boundary ring is
+at the outer edge: their circles are not drawn, and the rosettes next to them are whole, their
+petals against those circles (a test of each circle against the hole's outline instead took
+bites out of a hole's edge wherever the packing put a circle a little into it). The pipeline
+takes both: ``build_structure(cx, packing=pk)``.
 """
 
 from __future__ import annotations
@@ -40,10 +44,10 @@ def pack_boundary(cx: Complex, boundary: str = "shape") -> Packing:
 
 
 def circles_inside(region: Region, centers: np.ndarray, radii: np.ndarray) -> np.ndarray:
-    """(V,) bool: the disk lies inside the region and outside its holes (within GEOM_TOL·r)."""
-    poly = region.polygon
-    inside = shapely.contains_xy(poly, centers[:, 0], centers[:, 1])
-    room = shapely.distance(shapely.points(centers), poly.boundary)
+    """(V,) bool: the disk lies inside the region's outer ring (within GEOM_TOL·r)."""
+    outer = region.filled
+    inside = shapely.contains_xy(outer, centers[:, 0], centers[:, 1])
+    room = shapely.distance(shapely.points(centers), outer.boundary)
     return inside & (room >= radii * (1 - GEOM_TOL))
 
 
@@ -54,6 +58,10 @@ def region_keep(cx: Complex, pk: Packing, region: Region) -> Complex:
     if cx.vertices is not None:
         v = cx.vertices
         keep &= shapely.contains_xy(region.polygon, v[:, 0], v[:, 1])
+        # and not on a hole's outline (its points are interpolated: a rounding error may put
+        # one a hair inside): clear of every outline by a hundredth of the circle
+        gap = shapely.distance(shapely.points(v), region.polygon.boundary)
+        keep &= gap > 0.01 * pk.radii
     if cx.keep is not None:
         keep &= cx.keep
     return dataclasses.replace(cx, keep=frozen(keep))

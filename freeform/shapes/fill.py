@@ -46,6 +46,16 @@ ROW_SEPARATION = 0.9
 #: Points per unit area per 1/s² that random sequential adsorption reaches with these rules
 #: (measured: about 0.68 for a constant spacing); used to turn --points N into a spacing.
 RSA_DENSITY = 0.68
+#: A region given neither --spacing nor --points: about this many points, or more where the
+#: region is thin (:func:`auto_spacing`), and never more than AUTO_MOST.
+AUTO_POINTS = 300
+AUTO_MOST = 6000
+#: The strip along the outline that whole rosettes leave empty, in spacings (the boundary
+#: circles and the scallops of the outermost rosettes; measured 0.5-0.8 on a crescent, a
+#: heart, an S-shaped band, a hexagram with a hole, a 10:1 rectangle and a ring), and the
+#: share of the area the automatic spacing lets it take.
+EDGE_STRIP = 0.8
+EDGE_SHARE = 0.12
 
 
 @dataclass(frozen=True)
@@ -120,6 +130,20 @@ def spacing_field(
     return field.scaled(base)
 
 
+def auto_spacing(region: Region, grey=None, grade: float = 1.0) -> SpacingField:
+    """The spacing of a region given neither --spacing nor --points: that of AUTO_POINTS
+    points, made smaller where the outline is long for the area (a band, a ring, a crescent's
+    horns) so that the strip whole rosettes leave along it, about EDGE_STRIP spacings wide,
+    takes at most EDGE_SHARE of the area: s ≤ EDGE_SHARE · A / (EDGE_STRIP · P) for area A
+    and outline length P (holes included). At most about AUTO_MOST points."""
+    field = spacing_field(region, points=AUTO_POINTS, grey=grey, grade=grade)
+    poly = region.polygon
+    thin = EDGE_SHARE * poly.area / (EDGE_STRIP * poly.length)
+    least = np.sqrt(RSA_DENSITY * region.filled.area / AUTO_MOST)
+    base = max(min(field.base, thin), least)
+    return field.scaled(base / field.base)
+
+
 def estimated_points(region: Region, field: SpacingField) -> int:
     """About how many points the field puts in the region (checked against the limits before
     any is placed): RSA_DENSITY · ∫ 1/s² dA, on a 96 × 96 grid."""
@@ -174,7 +198,8 @@ def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
 
 
 def inner_row(outline: np.ndarray, region: Region, field: SpacingField, exclude=None):
-    """Points (k, 2) one row inside the outer ring's outline points (counter-clockwise): the
+    """Points (k, 2) one row inside an outline's points (the outer ring counter-clockwise, a hole
+    clockwise: the region to the left either way): the
     apex of the equilateral triangle on each outline edge, dropped where they crowd (at convex
     corners) or fall outside, near another outline or in ``exclude``."""
     z = outline[:, 0] + 1j * outline[:, 1]
@@ -252,3 +277,37 @@ def inside_points(
         if stale >= 4:
             break
     return accepted
+
+
+#: A hole is filled with a few large circles (:func:`hole_points`): points this many of the
+#: hole's inradius apart, and at least HOLE_CLEARANCE of that from its outline.
+HOLE_STEP = 0.8
+HOLE_CLEARANCE = 0.55
+
+
+def hole_points(hole: np.ndarray, rng: np.random.Generator, tries: int = 400) -> np.ndarray:
+    """Points (k, 2) inside a hole (its ring (n, 2)): the centre of its largest inscribed disk,
+    then points about HOLE_STEP of its inradius apart, clear of its outline.
+
+    Why few and large. A hole is filled in the complex (the packing must be of a disk), but
+    its circles are not drawn. Filled at the design's spacing, the packing of those circles
+    drifts from the drawing like any blue noise does (by about a radius after a few dozen
+    circles), and the ring of circles round the hole, which the rosettes beside it rest
+    against, drifted with it: the hole's edge came out lumpy. One large circle per hole (a
+    round hole: its centre alone, a fan of triangles to the ring) holds the ring on its
+    own circle, as the outline's angle sums hold the outer ring.
+    """
+    poly = shapely.geometry.Polygon(hole)
+    mic = shapely.maximum_inscribed_circle(poly, tolerance=poly.length * 1e-4)
+    c = np.asarray(mic.coords[0])
+    r = float(mic.length)
+    step, clear = HOLE_STEP * r, HOLE_CLEARANCE * HOLE_STEP * r
+    pts = [c]
+    x0, y0, x1, y1 = poly.bounds
+    cand = rng.random((tries, 2)) * [x1 - x0, y1 - y0] + [x0, y0]
+    inside = shapely.contains_xy(poly, cand[:, 0], cand[:, 1])
+    room = shapely.distance(shapely.points(cand), poly.boundary)
+    for q in cand[inside & (room >= clear)]:
+        if (np.linalg.norm(np.asarray(pts) - q, axis=1) >= step).all():
+            pts.append(q)
+    return np.asarray(pts)

@@ -24,7 +24,7 @@ from freeform.engine.records import frozen
 from freeform.shapes.centres import Centre, parse_centre
 from freeform.shapes.design import pack_boundary, region_keep
 from freeform.shapes.errors import RegionError
-from freeform.shapes.fill import estimated_points, read_density, spacing_field
+from freeform.shapes.fill import auto_spacing, estimated_points, read_density, spacing_field
 from freeform.shapes.region import read_region
 from freeform.shapes.triangulate import points_complex, region_complex
 
@@ -63,7 +63,7 @@ def make_region(
     region: str,
     *,
     spacing: float | None = None,
-    points: int | None = 300,
+    points: int | None = None,
     density: str | None = None,
     grade: float = 1.0,
     centres=(),
@@ -71,14 +71,19 @@ def make_region(
     boundary: str = "shape",
     seed: int = 1,
 ) -> Made:
-    """``--complex region --region FILE``: the complex, packed by ``boundary``, kept inside."""
+    """``--complex region --region FILE``: the complex, packed by ``boundary``, kept inside.
+    The spacing is ``spacing``, else that of about ``points`` points, else chosen from the
+    region's shape (:func:`~freeform.shapes.fill.auto_spacing`)."""
     reg = read_region(region)
     grey = read_density(density) if density else None
     if grey is None and grade != 1.0:
         raise RegionError("--grade needs --density FILE.png (the grey levels it grades)")
-    field = spacing_field(
-        reg, spacing=spacing, points=None if spacing else points, grey=grey, grade=grade
-    )
+    if spacing is None and points is None:
+        field = auto_spacing(reg, grey, grade)
+    else:
+        field = spacing_field(
+            reg, spacing=spacing, points=None if spacing else points, grey=grey, grade=grade
+        )
     check("points", estimated_points(reg, field), f"{region}: --spacing {field.base:g}")
     cs = centres_of(centres)
     if reg.y_down:  # --centre X,Y as the SVG editor shows them

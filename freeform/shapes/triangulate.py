@@ -10,9 +10,10 @@ as an error (outlines too close together).
 
 Holes. A triangulation with holes is not a disk, and a Euclidean packing of an annulus only
 closes up if its holonomy around the hole is the identity. Instead, holes are *filled*: their
-outline points are segments (so their edges follow the hole), points are
-sampled inside them too, and the circles that reach into a hole are left out of the keep mask
-(:mod:`.design`). So the complex is always a disk.
+outline points are segments (so their edges follow the hole), a few points far apart are
+placed inside them (:func:`~freeform.shapes.fill.hole_points`: large circles that hold the
+hole's ring of circles in place), and the hole's circles and its ring are left out of the
+keep mask (:mod:`.design`). So the complex is always a disk.
 """
 
 from __future__ import annotations
@@ -27,7 +28,13 @@ from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ComplexError
 from freeform.engine.records import frozen
 from freeform.shapes.centres import Centre, Construction, construct
-from freeform.shapes.fill import SpacingField, inner_row, inside_points, outline_points
+from freeform.shapes.fill import (
+    SpacingField,
+    hole_points,
+    inner_row,
+    inside_points,
+    outline_points,
+)
 from freeform.shapes.region import Region, RegionError, inradius
 
 
@@ -184,10 +191,15 @@ def region_complex(
         if excl is not None and shapely.contains_xy(excl, r[:, 0], r[:, 1]).any():
             raise RegionError(f"{source}: a centrepiece reaches the region's outline")
     rng = np.random.default_rng(seed)
-    row = inner_row(rings[0], region, field, excl)
+    # a row of points just inside every outline (the outer ring's and each hole's: a hole
+    # ring is clockwise, so the region lies to its left as well)
+    row = np.concatenate([inner_row(r, region, field, excl) for r in rings])
     fixed = np.concatenate(rings + [row] + [k.points[k.outline] for k in cons])
-    loose = inside_points(region, field, fixed, rng, exclude=excl)
-    return constrained_complex(rings, np.concatenate([row, loose]), cons, source)
+    holes = [Polygon(h) for h in region.holes]
+    fine = shapely.union_all([g for g in [excl, *holes] if g is not None]) if holes else excl
+    loose = inside_points(region, field, fixed, rng, exclude=fine)
+    in_holes = [hole_points(h, rng) for h in region.holes]  # a few large circles each
+    return constrained_complex(rings, np.concatenate([row, loose, *in_holes]), cons, source)
 
 
 def _z_key(p: np.ndarray, frame: np.ndarray, bits: int = 16) -> np.ndarray:

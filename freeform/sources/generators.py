@@ -41,7 +41,7 @@ class Source:
     """A complex source: a generator and its options, or a file path."""
 
     complex: str = "delaunay"
-    points: int = 300
+    points: int | None = 300  # None: the generator's own choice (a region: its auto spacing)
     seed: int = 1
     sampler: str = "blue"
     grid: tuple[int, int] = (12, 12)

@@ -133,7 +133,7 @@ def sphere_source(src: Source) -> tuple[SphereComplex, dict[str, Any]] | None:
 def check_sizes(src: Source, used: tuple[str, ...]) -> None:
     """The user-facing size limits (engine/limits.py), checked before a generator allocates.
     The generators themselves take any size (the benchmarks pack a million circles)."""
-    if "points" in used:
+    if "points" in used and src.points is not None:
         check("points", src.points, "--points")
     k = src.subdivisions
     if "subdivisions" in used and isinstance(k, int) and 0 <= k <= 8:  # 10·4^K + 2 vertices

@@ -3,6 +3,10 @@
 Circles on and near the boundary are distorted: keep those at combinatorial distance >= layers
 from the boundary, then (optionally) intersect with an artist's keep mask, then keep the largest
 connected component. A rosette needs its whole flower of neighbours' polygons, so layers >= 1.
+
+A region's design (the complex carries its ``region``) keeps every component: its keep mask
+already holds the circles inside the region, and a region made of parts (two lobes joined by a
+neck too thin for rosettes, a star's arms around a hole) should keep all of them.
 """
 
 from __future__ import annotations
@@ -38,6 +42,8 @@ def select(cx: Complex, layers: int = 2, has_polygon: np.ndarray | None = None) 
             f"no circle is kept: the deepest vertex is {deepest} layers from the boundary "
             f"and --layers is {layers}; use a larger complex or fewer layers"
         )
+    if cx.region is not None:
+        return keep
     return largest_component(topo.edges, keep)
 
 

@@ -17,7 +17,8 @@ The rule (our reading of "whole rosette"; the paper gives no algorithm):
 2b. Of the whole rosettes, those that hang on the rest by one neighbour, bridge two, or float
    apart are dropped (``clean_silhouette``): each kept one touches (through filler faces or
    strand edges) two kept ones that close a triangle or a quadrilateral of touching kept
-   rosettes with it, and the kept rosettes are one connected piece.
+   rosettes with it, and the kept rosettes are one connected piece (every piece, for a
+   region's design).
 3. The kept region is the union of the kept whole rosettes' star and petal faces, with the holes it
    encloses: every other face is kept unless it connects, through faces that are not rosette
    faces, to the outside (a strand segment with a face on one side only). So the small stars
@@ -43,6 +44,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from freeform.engine.pattern.finish.kernels import join_at_tips, split_pieces
+from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 from freeform.engine.pattern.strands import PETAL, STAR
 from freeform.engine.progress import report
 
@@ -235,7 +237,9 @@ def nestled(adj, keep: np.ndarray) -> np.ndarray:
     return keep & (tri | quad)
 
 
-def clean_silhouette(rosettes: np.ndarray, contacts: np.ndarray) -> np.ndarray:
+def clean_silhouette(
+    rosettes: np.ndarray, contacts: np.ndarray, every_piece: bool = False
+) -> np.ndarray:
     """(R,) bool: which whole rosettes a clean edge keeps (rule 2b).
 
     Paring to whole rosettes leaves, at the edge, rosettes that hang on the rest by one
@@ -246,8 +250,9 @@ def clean_silhouette(rosettes: np.ndarray, contacts: np.ndarray) -> np.ndarray:
     quadrilateral of kept rosettes (as filler polygons of the complex are): it nestles into
     the edge between neighbours that touch each other. Others are peeled, round after round,
     until every kept one does; of what remains the largest connected piece is kept (most
-    rosettes; a tie: the piece with the lowest circle). If peeling would leave nothing (a
-    chain, a handful of rosettes), the largest piece of all whole rosettes is kept.
+    rosettes; a tie: the piece with the lowest circle), or with ``every_piece`` (a region's
+    design, whose parts are all wanted) every piece. If peeling would leave nothing (a chain,
+    a handful of rosettes), the largest piece of all whole rosettes is kept.
     Deterministic: each round peels every rosette that fails at once.
     """
     R = len(rosettes)
@@ -262,6 +267,8 @@ def clean_silhouette(rosettes: np.ndarray, contacts: np.ndarray) -> np.ndarray:
         keep &= ~drop
     if not keep.any():
         keep[:] = True
+    elif every_piece:
+        return keep
     sub = np.flatnonzero(keep)
     _, label = connected_components(adj[sub][:, sub], directed=False)
     sizes = np.bincount(label)
@@ -289,13 +296,16 @@ def _pare(structure) -> Pared:
     contacts = rosette_contacts(structure, whole, left, right)
     report("finish", 2, FINISH_STEPS, "steps")
     of_face = face_rosette(structure)
+    holes = hole_faces(structure)
     keep_r = np.ones(len(rosettes), bool)
     while True:
         anchor = whole & np.isin(of_face, rosettes[keep_r])
-        face_keep = _region(anchor, has_seg, lf, rf, G)
+        face_keep = _region(anchor, has_seg, lf, rf, G, holes)
         live = (contacts[:, 2] >= G) | face_keep[np.minimum(contacts[:, 2], G - 1)]
         new = keep_r & clean_silhouette(
-            rosettes, contacts[live & _both(contacts, rosettes, keep_r), :2]
+            rosettes,
+            contacts[live & _both(contacts, rosettes, keep_r), :2],
+            every_piece=structure.complex.region is not None,
         )
         if np.array_equal(new, keep_r) or not new.any():
             break
@@ -315,12 +325,59 @@ def _both(contacts: np.ndarray, rosettes: np.ndarray, keep_r: np.ndarray) -> np.
     return np.isin(contacts[:, 0], k) & np.isin(contacts[:, 1], k)
 
 
-def _region(anchor, has_seg, lf, rf, G) -> np.ndarray:
-    """(G,) bool, rule 3: the anchor faces and every face not joined to the outside (node G)
-    through faces that are not anchors, across strand segments."""
+def hole_faces(structure) -> np.ndarray:
+    """(H,) int64: the faces, at the structure's reference geometry, that hold the centre of
+    the largest circle drawn inside each hole of the complex's region (the circles filling a
+    hole are never kept, so that face is the hole's empty middle); none without a region."""
+    cx = structure.complex
+    if cx.region is None or len(cx.region) < 2 or cx.vertices is None:
+        return np.zeros(0, np.int64)
+    pk, st, mt = structure.packing, structure.strands, structure.motifs
+    q = []
+    for ring in cx.region[1:]:
+        inside = _in_polygon(cx.vertices, np.asarray(ring)) & ~structure.kept
+        if inside.any():
+            v = np.flatnonzero(inside)
+            q.append(pk.z[v[np.argmax(pk.radii[v])]])
+    if not q:
+        return np.zeros(0, np.int64)
+    ref = evaluate_motifs(mt, structure.tau, structure.theta, structure.cache).points
+    z = ref[st.face_ids] + st.face_shift
+    face = np.repeat(np.arange(st.n_faces), np.diff(st.face_ptr))
+    nxt = np.arange(len(z)) + 1
+    nxt[st.face_ptr[1:] - 1] = st.face_ptr[:-1]
+    out = []
+    for p in q:  # the faces whose edges a ray from p crosses an odd number of times
+        a, b = z - p, z[nxt] - p
+        up = (a.imag > 0) != (b.imag > 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = a.real + (0 - a.imag) * (b.real - a.real) / (b.imag - a.imag)
+        hits = np.bincount(face[up & (x > 0)], minlength=st.n_faces)
+        out.extend(np.flatnonzero(hits % 2 == 1).tolist())
+    return np.unique(np.asarray(out, np.int64))
+
+
+def _in_polygon(p: np.ndarray, ring: np.ndarray) -> np.ndarray:
+    """(n,) bool: points p (n, 2) strictly inside the ring (m, 2), by the crossings of a ray."""
+    a, b = ring, np.roll(ring, -1, axis=0)
+    px, py = p[:, 0:1], p[:, 1:2]
+    up = (a[None, :, 1] > py) != (b[None, :, 1] > py)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = a[None, :, 0] + (py - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (
+            b[None, :, 1] - a[None, :, 1]
+        )
+    return ((up & (px < x)).sum(axis=1) % 2) == 1
+
+
+def _region(anchor, has_seg, lf, rf, G, holes=None) -> np.ndarray:
+    """(G,) bool, rule 3: the anchor faces and every face not joined to the outside (node G, and
+    the ``holes`` faces) through faces that are not anchors, across strand segments."""
     out = G
     free = has_seg & ~np.r_[anchor, False][lf] & ~np.r_[anchor, False][rf]
-    graph = coo_matrix((np.ones(int(free.sum())), (lf[free], rf[free])), shape=(G + 1, G + 1))
+    h = np.zeros(0, np.int64) if holes is None else holes[~anchor[holes]]
+    rows = np.concatenate([lf[free], h])
+    cols = np.concatenate([rf[free], np.full(len(h), out)])
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(G + 1, G + 1))
     _, label = connected_components(graph, directed=False)
     face_keep = anchor | (label[:G] != label[out])
     if not anchor.any():
