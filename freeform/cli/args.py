@@ -353,9 +353,17 @@ def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign 
     return design_for(sc, params)
 
 
-def summary(d: Design) -> str:
-    """One line about a design: its rosettes and their orders, segments, motif fallbacks."""
+def summary(d: Design, look=None) -> str:
+    """One line about a design: its rosettes and their orders, segments, motif fallbacks. With
+    a ``look`` the rosettes are those it draws (its finish may pare some at the edge)."""
     ros = d.rosettes()
+    if look is not None and not getattr(d, "is_globe", False):
+        from freeform.render.scene.compose import pared
+
+        p = pared(d.structure, look)
+        if p is not None:
+            drawn = set(p.rosettes.tolist())
+            ros = [r for r in ros if r["vertex"] in drawn]
     orders = sorted({r["order"] for r in ros})
     span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
     return (
@@ -363,6 +371,29 @@ def summary(d: Design) -> str:
         f"{d.geometry.broken_fillers} filler{'' if d.geometry.broken_fillers == 1 else 's'} "
         "used the fallback"
     )
+
+
+def warn_design(d: Design, src: Source | None = None) -> None:
+    """The warning lines of a finished design on stderr: fillers that fall back, and the parts
+    of its region (a ``--complex region`` design, or a file that carries its region) that hold
+    no rosette."""
+    import sys
+
+    import numpy as np
+
+    from freeform.engine.pattern.fallbacks import warn_fallbacks
+
+    warn_fallbacks(d)
+    rings = getattr(getattr(d.structure, "complex", None), "region", None)
+    if rings is None or getattr(d, "is_globe", False) or d.periodic:
+        return
+    from freeform.shapes.coverage import lost_warning
+    from freeform.shapes.region import make_region
+
+    where = (src.region or src.complex) if src is not None else ""
+    line = lost_warning(d, make_region([np.asarray(r) for r in rings], where), where)
+    if line is not None:
+        print(f"freeform: warning: {line}", file=sys.stderr)
 
 
 # ----------------------------------------------------------------------------- appearance

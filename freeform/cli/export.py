@@ -6,7 +6,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from freeform.cli.args import design_from_args, source_from_args, sphere_design_from_args, summary
+from freeform.cli.args import (
+    design_from_args,
+    source_from_args,
+    sphere_design_from_args,
+    summary,
+    warn_design,
+)
 from freeform.engine.errors import ParameterError, show
 from freeform.engine.io.atomic import check_output
 
@@ -25,7 +31,6 @@ def add_command(
 def cmd_export(a: argparse.Namespace) -> int:
     from freeform.engine.io.atomic import atomic_write
     from freeform.engine.io.encode import encode
-    from freeform.engine.pattern.fallbacks import warn_fallbacks
 
     out = Path(a.output)
     gz = out.name.lower().endswith(".json.gz")
@@ -38,5 +43,5 @@ def cmd_export(a: argparse.Namespace) -> int:
     d = sphere_design_from_args(a, src) or design_from_args(a, src)
     atomic_write(out, encode(d, gz=gz))
     print(f"wrote {out}: {summary(d)}")
-    warn_fallbacks(d)
+    warn_design(d, src)
     return 0

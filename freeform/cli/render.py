@@ -14,6 +14,7 @@ from freeform.cli.args import (
     look_from_args,
     source_from_args,
     summary,
+    warn_design,
 )
 from freeform.cli.globe import globe_design_from_args, view_from_args, view_lonlat, wants_globe
 from freeform.cli.values import parse_size, parse_window
@@ -102,7 +103,6 @@ def cmd_render(a: argparse.Namespace) -> int:
 def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: Path) -> int:
     """The plane's or the disk's design (a torus: its wallpaper) as a PNG or an SVG."""
     from freeform.engine.io.atomic import atomic_write
-    from freeform.engine.pattern.fallbacks import warn_fallbacks
 
     d = design_from_args(a, src)
     look = look_for(look, a, d.structure.packing.geometry)
@@ -126,8 +126,8 @@ def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: 
         written = write_png(d, look, out, size, window=window)
         for extra in written[1:]:
             print(f"wrote {extra}: the tile's rectangular repeat")
-    print(f"wrote {out}: {summary(d)}")
-    warn_fallbacks(d)
+    print(f"wrote {out}: {summary(d, look)}")
+    warn_design(d, src)
     return 0
 
 

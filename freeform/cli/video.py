@@ -17,6 +17,7 @@ from freeform.cli.args import (
     look_from_args,
     source_from_args,
     summary,
+    warn_design,
 )
 from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
 from freeform.cli.values import parse_size
@@ -95,7 +96,6 @@ def cmd_video(a: argparse.Namespace) -> int:
 
 
 def _plane_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int:
-    from freeform.engine.pattern.fallbacks import warn_fallbacks
     from freeform.export.video.loop import write_video
 
     d = design_from_args(a, src)
@@ -105,9 +105,9 @@ def _plane_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int
     stats = write_video(out, d, look, anim, seed, a.seconds, a.fps, size, crf=a.crf, progress=None)
     print(
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
-        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {summary(d)}"
+        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {summary(d, look)}"
     )
-    warn_fallbacks(d)  # at the design's own parameters (the loop sweeps around them)
+    warn_design(d, src)  # at the design's own parameters (the loop sweeps around them)
     return 0
 
 

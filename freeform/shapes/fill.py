@@ -131,17 +131,72 @@ def spacing_field(
 
 
 def auto_spacing(region: Region, grey=None, grade: float = 1.0) -> SpacingField:
-    """The spacing of a region given neither --spacing nor --points: that of AUTO_POINTS
-    points, made smaller where the outline is long for the area (a band, a ring, a crescent's
-    horns) so that the strip whole rosettes leave along it, about EDGE_STRIP spacings wide,
-    takes at most EDGE_SHARE of the area: s ≤ EDGE_SHARE · A / (EDGE_STRIP · P) for area A
-    and outline length P (holes included). At most about AUTO_MOST points."""
+    """The spacing of a region given neither --spacing nor --points.
+
+    That of AUTO_POINTS points, made smaller where the outline is long for the area (a band, a
+    ring, a crescent's horns) so that the strip whole rosettes leave along it, about EDGE_STRIP
+    spacings wide, takes at most EDGE_SHARE of the area: s ≤ EDGE_SHARE · A / (EDGE_STRIP · P)
+    for area A and outline length P (holes included). Then, without a density image, smaller
+    again wherever the region is narrower than ACROSS such spacings (a neck, an arm: see
+    :func:`width_field`). At most about AUTO_MOST points."""
     field = spacing_field(region, points=AUTO_POINTS, grey=grey, grade=grade)
     poly = region.polygon
     thin = EDGE_SHARE * poly.area / (EDGE_STRIP * poly.length)
-    least = np.sqrt(RSA_DENSITY * region.filled.area / AUTO_MOST)
-    base = max(min(field.base, thin), least)
-    return field.scaled(base / field.base)
+    base = min(field.base, thin)
+    if grey is None:
+        field = width_field(region, base)
+    else:
+        field = field.scaled(base / field.base)
+    most = estimated_points(region, field)
+    if most > AUTO_MOST:
+        field = field.scaled(np.sqrt(most / AUTO_MOST))
+    return field
+
+
+#: Where a region is narrow, the automatic spacing puts about this many spacings across it (a
+#: packing of a strip fewer rows wide drifts from the strip's shape: its two ends come out at
+#: different scales), but never below WIDTH_FLOOR of the spacing elsewhere; it grows back by
+#: at most WIDTH_SLOPE per unit of distance (so rosettes change size gradually).
+ACROSS = 7.0
+WIDTH_FLOOR = 0.25
+WIDTH_SLOPE = 0.25
+#: the grid the width field is tabulated on: cells along the longer side
+WIDTH_GRID = 160
+
+
+def width_field(region: Region, base: float) -> SpacingField:
+    """A spacing field that is ``base`` where the region is at least ACROSS · base wide and
+    smaller where it is narrower: width(x) / ACROSS, tabulated on a grid, then held to grow at
+    most WIDTH_SLOPE per unit of distance.
+
+    width(x) is twice the largest distance to the outline within ACROSS · base of x (a square
+    window on the grid): in a neck or an arm that is the neck's width; near a convex corner it
+    is the room just inside the corner, so corners do not count as narrow (an opening by a
+    disk, which cuts every corner off, would)."""
+    from scipy.ndimage import distance_transform_edt, maximum_filter
+
+    poly = region.polygon
+    x0, y0, x1, y1 = poly.bounds
+    cell = max(x1 - x0, y1 - y0) / WIDTH_GRID
+    nx, ny = int(np.ceil((x1 - x0) / cell)) + 1, int(np.ceil((y1 - y0) / cell)) + 1
+    gx, gy = np.meshgrid(x0 + cell * np.arange(nx), y1 - cell * np.arange(ny))  # row 0 on top
+    pts = shapely.points(gx, gy)
+    inside = shapely.contains_xy(poly, gx, gy)
+    depth = np.where(inside, shapely.distance(poly.boundary, pts), 0.0)
+    reach = ACROSS * base
+    window = 2 * int(np.ceil(reach / cell)) + 1
+    width = 2 * maximum_filter(depth, size=window, mode="constant")
+    s = np.clip(width / ACROSS, WIDTH_FLOOR * base, base)
+    s = np.where(inside | shapely.dwithin(poly, pts, cell), s, base)
+    # grow back gradually: s(x) ≤ s(y) + WIDTH_SLOPE · |x − y|, by levels
+    for level in np.unique(np.round(s / base, 2) * base)[:-1]:
+        d = distance_transform_edt(s > level) * cell
+        s = np.minimum(s, level + WIDTH_SLOPE * d)
+    lo, hi = float(s.min()), float(s.max())
+    if hi <= lo * (1 + 1e-9):
+        return SpacingField(lo)
+    g = np.log(s / lo) / np.log(hi / lo)
+    return SpacingField(lo, hi / lo, g, (x0, y1 - cell * (ny - 1), x0 + cell * (nx - 1), y1))
 
 
 def estimated_points(region: Region, field: SpacingField) -> int:
