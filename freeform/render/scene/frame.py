@@ -9,11 +9,13 @@ expose its edge.
 A region frame (``--frame FILE.svg|FILE.json``, read as ``--region`` reads it, or by default
 the region a ``--complex region`` design was made for: ``Complex.region``) may have holes, and
 every hole's outline is a ring of the border too, so no strand shows inside a hole. The
-design's own region is used where it lies (the design lives in its coordinates), shrunk by the
-border's half-width so the band stays inside it, and cut to the faces like the others. A
-region file is used where it lies too when the design was made from a region (draw the frame
-on the same canvas); for any other design it is scaled about its centroid, moved to the faces'
-centre, to the largest copy inside the faces (as the rectangle is).
+design's own region is used where it lies (the design lives in its coordinates): the frame
+follows its outline and every hole, each ring moved into the region by as much as the pattern
+stops short of it (:func:`_offset`), so that the band lies inside the region and the pattern
+runs into it all along. A region file is used where it lies too when the design was made from
+a region (draw the frame on the same canvas); for any other design it is scaled about its
+centroid, moved to the faces' centre, to the largest copy inside the faces (as the rectangle
+is).
 
 It is drawn as two layers over the pattern, so that the strands *run into* the border rather
 than stop at a cut (a cut would need new points every frame):
@@ -51,7 +53,7 @@ def frame_polygon(structure, kind: str, ell: float, pad: float):
         return _circle_frame(union, ell)
     if kind == "rect":
         return _rect_frame(union)
-    return _region_frame(kind, own, union, ell, pad)
+    return _region_frame(kind, own, union, ell, pad, structure)
 
 
 def _too_small():
@@ -63,20 +65,26 @@ def _too_small():
     )
 
 
-def _faces_inside(structure, ell: float, pad: float):
+def _faces_inside(structure, ell: float, pad: float, holes: bool = True):
     """The union of the design's faces at the default τ and θ, pulled in by ``INSET`` ℓ and
-    the border's half-width ``pad``: where the frame's centre line may run."""
+    the border's half-width ``pad``: where the frame's centre line may run. Without ``holes``
+    the faces that are a region's holes' empty middles (``hole_faces``) are left out: where
+    the pattern itself reaches."""
     import shapely
     from shapely.geometry import Polygon
 
     from freeform.engine.params import Params
+    from freeform.engine.pattern.finish.rosettes import hole_faces
     from freeform.engine.pattern.motifs import evaluate as evaluate_motifs
 
     geo = evaluate_motifs(structure.motifs, Params().tau, Params().theta, structure.cache)
     st = structure.strands
     z = geo.points
     polys = []
+    skip = set() if holes else set(hole_faces(structure).tolist())
     for g in range(st.n_faces):
+        if g in skip:
+            continue
         q = z[st.face_ids[st.face_ptr[g] : st.face_ptr[g + 1]]]
         if len(q) >= 3:
             polys.append(Polygon(np.c_[q.real, q.imag]).buffer(0))
@@ -86,26 +94,76 @@ def _faces_inside(structure, ell: float, pad: float):
     return union
 
 
-def _region_frame(kind: str, own, union, ell: float, pad: float):
-    """A region frame: the design's own region (``kind`` 'region') or a region file's, where it
-    lies (or fitted into the faces for a design not made from a region), shrunk by ``pad`` and
-    cut to the faces."""
+def _reach(structure) -> float:
+    """How far in from a region's outline its pattern may stop and the frame still follow the
+    outline: the median radius of the drawn rosettes' circles (the boundary circles sit on the
+    outline, and the fringe reaches τ of the way across them)."""
+    r = structure.packing.radii[structure.kept]
+    return float(np.median(r)) if len(r) else 0.0
+
+
+def _region_frame(kind: str, own, union, ell: float, pad: float, structure):
+    """A region frame: the design's own region (``kind`` 'region') or a region file's. Where
+    the design was made from a region the frame follows the region's rings (:func:`_offset`);
+    otherwise the file's region is fitted into the faces, as the rectangle is, and cut to
+    them."""
     import shapely
     from shapely.geometry import Polygon
 
     if kind == "region":
-        shape = Polygon(own[0], list(own[1:]))
+        rings = [np.asarray(r, np.float64) for r in own]
     else:
-        shape = _region_file(kind).polygon
-        if own is None:  # fitted, as the rectangle is
-            shape = _fitted(shape, union)
-    shape = shape.buffer(-pad).intersection(union)
+        reg = _region_file(kind)
+        rings = [np.asarray(r) for r in reg.rings]
+    if own is not None:
+        pattern = _faces_inside(structure, ell, pad, holes=False)
+        shape = _offset(rings, union, pattern, ell, pad, structure)
+    else:
+        shape = _fitted(Polygon(rings[0], rings[1:]), union)
+        shape = shape.buffer(-pad).intersection(union)
     shape = shapely.unary_union(
         [g for g in getattr(shape, "geoms", [shape]) if isinstance(g, Polygon) and g.area > 0]
     )
     if shape.is_empty or shape.area <= 0:
         raise _too_small()
     return shapely.simplify(shape, 1e-3 * ell)
+
+
+#: The share of a ring's length along which the pattern may stop short of the border band
+#: (a region's part that holds no rosette, or a corner the packing rounds off).
+REACH_QUANTILE = 0.97
+
+
+def _offset(rings, union, pattern, ell: float, pad: float, structure):
+    """The frame of a region design: the outer ring moved inward, each hole's ring outward, by
+    the distance at which the border band (half-width ``pad``) meets the pattern along that
+    ring: the pattern's faces (``pattern``: pulled in by INSET ℓ and ``pad``, the holes' empty
+    middles left out) stop short of a ring
+    by g at each point, and the band's centre line goes to max(pad, quantile(g) − pad + ℓ/4),
+    so that the band lies inside the region and covers the pattern's edge along all but
+    1 − REACH_QUANTILE of the ring, but no farther than :func:`_reach` (a design that stops
+    well short of its outline, made with more layers, keeps its frame at its faces as before).
+    Then cut to all the faces (``union``, holes' middles too) grown back by ``pad``: a part with
+    no pattern keeps its band at the pattern's edge."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    most = _reach(structure)
+    reach = pattern.buffer(pad)  # the faces pulled in by INSET ℓ only
+
+    def shift(ring) -> float:
+        line = Polygon(ring).exterior
+        n = max(64, int(line.length / (0.25 * ell)))
+        q = shapely.line_interpolate_point(line, np.linspace(0, line.length, n, endpoint=False))
+        g = shapely.distance(reach, q)
+        return max(pad, min(float(np.quantile(g, REACH_QUANTILE)) - pad + 0.25 * ell, most))
+
+    sharp = dict(join_style="mitre", mitre_limit=4.0)  # corners stay corners
+    shape = Polygon(rings[0]).buffer(-shift(rings[0]), **sharp)
+    holes = [Polygon(h).buffer(shift(h), **sharp) for h in rings[1:]]
+    if holes:
+        shape = shape.difference(shapely.union_all(holes))
+    return shape.intersection(union.buffer(2 * pad))
 
 
 def _circle_frame(union, ell: float):

@@ -85,7 +85,11 @@ def test_the_default_frame_of_a_region_design_is_its_outline_with_the_hole(ctx, 
     assert B > 2 * px  # the band is wide enough to test
     on_band = dist < B - 1.0 * px
     assert line[on_band].mean() > 0.95  # the band is there, around the hole too
-    assert line[on_band & (r < HOLE + 3 * B)].sum() > 100  # the hole's ring
+    # the hole's ring: around the hole, moved out to meet the pattern by at most the median
+    # radius of the drawn circles (render.scene.frame._offset)
+    s = design.structure
+    most = float(np.median(s.packing.radii[s.kept]))
+    assert line[on_band & (r < HOLE + 3 * B + most)].sum() > 100
     assert (~bg[inside & (dist > B + 2 * px)]).mean() > 0.1  # the pattern inside
     # the frame lies in the region: the band's outer edge too (to within the frame's
     # simplification and the buffers' arc polygons, far below a pixel)
