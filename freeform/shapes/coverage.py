@@ -24,6 +24,8 @@ from freeform.shapes.fill import OUTLINE_STEP
 from freeform.shapes.region import Region
 from freeform.shapes.triangulate import MIN_ROOM
 
+#: The spacings across a narrow part, beyond 2 · MIN_ROOM, that the advice asks for.
+ACROSS_MARGIN = 0.5
 #: A part of the region left empty counts as lost from this share of its area.
 LOST_SHARE = 0.02
 #: ... and when it lies this many spacings beyond every whole rosette's circle (the strip
@@ -98,9 +100,10 @@ def lost_warning(design, region: Region, source: str = "") -> str | None:
     if not parts:
         return None
     big = parts[0]
-    # the part, grown back by the strip it lost to the rosettes beside it, must hold a circle
-    # MIN_ROOM spacings from its outline
-    keep = (big.width / 2 + REACH * s) / (MIN_ROOM + REACH)
+    # a rosette needs its widest place MIN_ROOM spacings from the outline, and a strip of
+    # boundary circles and one of rosettes across: measured on a thin arm, 3.2 spacings across
+    # still lost part of it, 4.5 kept it
+    keep = big.width / (2 * MIN_ROOM + ACROSS_MARGIN)
     more = ""
     if len(parts) > 1:
         total = sum(q.share for q in parts)

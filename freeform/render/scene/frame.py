@@ -132,6 +132,13 @@ def _region_frame(kind: str, own, union, ell: float, pad: float, structure):
 #: The share of a ring's length along which the pattern may stop short of the border band
 #: (a region's part that holds no rosette, or a corner the packing rounds off).
 REACH_QUANTILE = 0.97
+#: The parts of a ring that count for its shift: where a disk of this many circles' radii
+#: (:func:`_reach`) fits against it.
+WIDE_PART = 2.0
+#: The farthest a ring moves in, in circles' radii: the whole-rosette edge of a design with
+#: one layer stops between about 0.7 and 1.8 radii short of its outline (measured on a crescent
+#: and a hexagram), one made with more layers farther, and its frame stays at its faces.
+FARTHEST = 2.0
 
 
 def _offset(rings, union, pattern, ell: float, pad: float, structure):
@@ -141,21 +148,28 @@ def _offset(rings, union, pattern, ell: float, pad: float, structure):
     middles left out) stop short of a ring
     by g at each point, and the band's centre line goes to max(pad, quantile(g) − pad + ℓ/4),
     so that the band lies inside the region and covers the pattern's edge along all but
-    1 − REACH_QUANTILE of the ring, but no farther than :func:`_reach` (a design that stops
+    1 − REACH_QUANTILE of the ring's wide parts (the tips of horns are left out: WIDE_PART),
+    but no farther than FARTHEST of :func:`_reach`'s radii (a design that stops
     well short of its outline, made with more layers, keeps its frame at its faces as before).
     Then cut to all the faces (``union``, holes' middles too) grown back by ``pad``: a part with
     no pattern keeps its band at the pattern's edge."""
     import shapely
     from shapely.geometry import Polygon
 
-    most = _reach(structure)
+    r = _reach(structure)
     reach = pattern.buffer(pad)  # the faces pulled in by INSET ℓ only
+    # where a disk of WIDE_PART circles' radii fits against the outline: the tips of horns
+    # and sharp points, which hold no rosette, do not pull the whole ring in
+    wide = Polygon(rings[0], rings[1:]).buffer(-WIDE_PART * r).buffer(WIDE_PART * r)
 
     def shift(ring) -> float:
         line = Polygon(ring).exterior
         n = max(64, int(line.length / (0.25 * ell)))
         q = shapely.line_interpolate_point(line, np.linspace(0, line.length, n, endpoint=False))
         g = shapely.distance(reach, q)
+        on = shapely.distance(wide, q) < 0.05 * r
+        g = g[on] if on.sum() >= 8 else g
+        most = FARTHEST * r
         return max(pad, min(float(np.quantile(g, REACH_QUANTILE)) - pad + 0.25 * ell, most))
 
     sharp = dict(join_style="mitre", mitre_limit=4.0)  # corners stay corners
