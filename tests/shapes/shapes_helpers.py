@@ -28,7 +28,7 @@ SHAPES = {
 
 # ----------------------------------------------------------------------------- the review's shapes
 # Regions of the kinds a visual review of region designs used: horns, a notch, a long band, a
-# hole, a thin rectangle, a ring (each (rings), outer first).
+# hole, a thin rectangle, a ring, and a cusp (each (rings), outer first).
 
 
 def crescent() -> list[np.ndarray]:
@@ -77,12 +77,19 @@ def arm() -> list[np.ndarray]:
     return [np.asarray(a.exterior.coords)[:-1]]
 
 
+def teardrop() -> list[np.ndarray]:
+    """A drop whose point is a cusp (its corner well under a degree at the outline's step)."""
+    t = np.linspace(0, 2 * np.pi, 300, endpoint=False)
+    return [np.stack([np.cos(t), np.sin(t) * np.sin(t / 2) ** 3], 1)]
+
+
 REVIEW = {
     "crescent": crescent,
     "heart": heart,
     "s-band": s_band,
     "hexagram-hole": hexagram_with_hole,
     "rectangle-10-1": rectangle,
+    "teardrop": teardrop,
 }
 
 

@@ -82,8 +82,9 @@ def boundary_angles(cx: Complex) -> np.ndarray:
     # π − β = turning: clamp β into range, then rescale the unclamped turning to total 2π
     free = np.ones(len(cyc), bool)
     for _ in range(20):
-        t = np.pi - np.clip(np.pi - turn, lo, hi)
-        free &= t == turn
+        b = np.pi - turn
+        t = np.pi - np.clip(b, lo, hi)
+        free &= (b >= lo) & (b <= hi)  # (not t == turn: π − (π − x) need not be x in floats)
         have = turn[free].sum()
         if have <= 0:
             break
