@@ -1,7 +1,11 @@
 """Centrepieces: a rosette of exactly ORDER points near a requested point.
 
 A vertex of degree n that keeps all its neighbours' circles has a rosette of order 2n, so an even
-ORDER is a centre joined to a ring of ORDER/2 vertices (the ring's sides one local spacing long).
+ORDER is a centre joined to a ring of ORDER/2 vertices. Its size is shaped too (paper §4.2: the
+packing's radii follow the degrees alone): a vertex of degree n among equal circles has radius
+1/sin(π/n) − 1 of theirs (0.41 for n = 4), so the ring is graded (:func:`_graded`): big circles
+round a low order, ordinary ones round a high order, each with a fan of ordinary circles outside,
+and the centre comes out at least as large as an ordinary circle with its ring regular.
 Odd orders need bowtie gadgets, as in ``engine.complex.generators.bowtie_star``: K bowties and G
 plain ring vertices around the centre give a ring of 3K + G vertices and a rosette of order 3K + 2G,
 odd exactly when K is. Each bowtie takes three consecutive ring vertices c, a, b (the next ring
@@ -9,9 +13,9 @@ vertex is its e) and one vertex f outside the ring joined to c, a, b, e; a and b
 removed circles.
 
 The construction is made here, with its own faces; the surrounding triangulation only meets it
-along its *outline* (the ring for even orders; c, f, the gaps, ... for odd ones), which is a
-polygon star-shaped about the centre (its vertices' angles increase around it), so the
-constrained triangulation can treat the inside as a hole and leave it to these faces.
+along its *outline* (the fans' centres for even orders; c, f, the gaps, ... for odd ones),
+which is a polygon star-shaped about the centre (its vertices' angles increase around it), so
+the constrained triangulation can treat the inside as a hole and leave it to these faces.
 """
 
 from __future__ import annotations
@@ -25,6 +29,10 @@ from freeform.shapes.region import RegionError
 
 EVEN_ORDERS = range(8, 49, 2)
 ODD_ORDERS = range(5, 46, 2)
+#: An ordinary circle's radius over the spacing (median Delaunay edge about 1.3 spacings).
+MEDIAN_RADIUS = 0.65
+#: The centre's circle over an ordinary one, aimed for.
+CENTRE_SIZE = 1.1
 
 
 @dataclass(frozen=True)
@@ -105,13 +113,7 @@ def construct(c: Centre, spacing: float) -> Construction:
     """The centrepiece's vertices and faces, its ring sides about ``spacing`` long."""
     p0 = complex(c.x, c.y)
     if c.order % 2 == 0:
-        n = c.order // 2
-        rho = spacing / (2 * np.sin(np.pi / n))
-        ring = p0 + rho * np.exp(2j * np.pi * np.arange(n) / n)
-        pts = np.concatenate([[p0], ring])
-        faces = [[0, 1 + t, 1 + (t + 1) % n] for t in range(n)]
-        outline = np.arange(1, n + 1)
-        return _record(c, pts, faces, outline, np.zeros((0, 2), np.int64))
+        return _graded(c, spacing)
     k, gaps = odd_plan(c.order)
     m = 3 * k + int(gaps.sum())
     rho = max(spacing / (2 * np.sin(np.pi / m)), 0.75 * spacing)
@@ -134,6 +136,55 @@ def construct(c: Centre, spacing: float) -> Construction:
         outline += [vc, vf] + ring[ic + 3 : ic + 3 + int(gaps[i])]
         pos = ic + 3 + int(gaps[i])
     return _record(c, np.asarray(pts), faces, np.asarray(outline), np.asarray(bowties))
+
+
+def _graded(c: Centre, spacing: float) -> Construction:
+    """An even centrepiece in a graded ring: the centre's n = ORDER/2 neighbours are big
+    circles for a low order, so that the centre's own circle is as large as an ordinary one, and
+    ordinary circles for a high order (the centre then larger), equal and at equal angles.
+
+    A vertex of degree n among equal circles of radius R has radius R (1/sin(π/n) − 1): 0.41 R
+    for n = 4, 0.70 R for n = 5. Here the centre gets a circle of radius r0 = CENTRE_SIZE · Rm
+    (Rm: an ordinary circle's radius at this spacing), its ring circles R = r0 / (1/sin(π/n) − 1)
+    but at least Rm (from n = 7 on; r0 then follows from R), tangent to it and to each other,
+    and each ring circle a fan of ordinary circles along its
+    outer side, tangent to it and to each other; between two ring circles one ordinary circle
+    touches both. The faces are that arrangement's tangencies, so the packing (which depends on
+    them alone) comes back close to these radii. The outline is the ordinary circles' centres.
+    """
+    p0 = complex(c.x, c.y)
+    n = c.order // 2
+    rm = MEDIAN_RADIUS * spacing
+    grow = 1 / np.sin(np.pi / n) - 1  # the centre's radius over its ring circles'
+    big = max(CENTRE_SIZE * rm / grow, rm)  # from n = 7 on, ordinary ring circles
+    rho = big * (1 + grow)  # the ring circles tangent to the centre and to each other
+    phi = 2 * np.pi * np.arange(n) / n
+    ring = p0 + rho * np.exp(1j * phi)
+    # the ordinary circle between ring circles i and i + 1, on their bisector, outside
+    half = big  # half the distance between tangent ring circles
+    out = np.sqrt((big + rm) ** 2 - half**2)
+    gap_at = rho * np.cos(np.pi / n) + out
+    gaps = p0 + gap_at * np.exp(1j * (phi + np.pi / n))
+    pts = [p0, *ring]
+    faces = [[0, 1 + i, 1 + (i + 1) % n] for i in range(n)]
+    gap_ids = [1 + n + i for i in range(n)]
+    pts += list(gaps)
+    outline = []
+    step = 2 * np.arcsin(rm / (big + rm))  # between tangent ordinary circles round a ring circle
+    for i in range(n):
+        q = ring[i]
+        a0 = np.angle(gaps[i - 1] - q)
+        a1 = np.angle(gaps[i] - q)
+        span = np.mod(a1 - a0, 2 * np.pi)
+        k = max(int(np.floor(span / step + 0.5)) - 1, 0)  # fan circles strictly between gaps
+        fan = q + (big + rm) * np.exp(1j * (a0 + span * np.arange(1, k + 1) / (k + 1)))
+        ids = list(range(len(pts), len(pts) + k))
+        pts += list(fan)
+        chain = [gap_ids[i - 1], *ids, gap_ids[i]]
+        faces += [[1 + i, chain[j], chain[j + 1]] for j in range(len(chain) - 1)]
+        faces.append([1 + i, gap_ids[i], 1 + (i + 1) % n])
+        outline += chain[:-1]
+    return _record(c, np.asarray(pts), faces, np.asarray(outline), np.zeros((0, 2), np.int64))
 
 
 def _record(c, pts, faces, outline, bowties) -> Construction:
