@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from freeform.shapes.graded import graded
 from freeform.shapes.region import RegionError
 
 EVEN_ORDERS = range(8, 49, 2)
@@ -33,6 +34,10 @@ ODD_ORDERS = range(5, 46, 2)
 MEDIAN_RADIUS = 0.65
 #: The centre's circle over an ordinary one, aimed for.
 CENTRE_SIZE = 1.1
+#: The highest odd order made with several bowties (:func:`odd_plan`).
+MANY_BOWTIES_MAX = 33
+#: An odd centrepiece's f vertices get this many more fan circles than its ring vertices.
+ODD_F_EXTRA = 2
 
 
 @dataclass(frozen=True)
@@ -97,12 +102,15 @@ def parse_centre(text: str) -> Centre:
 def odd_plan(order: int) -> tuple[int, np.ndarray]:
     """(K bowties, gaps (K,) after each) for an odd order: 3K + 2·sum(gaps) = order.
 
-    The most bowties (at most 5) whose gaps can be equal, else one bowtie.
+    The most bowties (at most 5) whose gaps can be equal, else one bowtie; above
+    MANY_BOWTIES_MAX one bowtie always (a centre five or more times an ordinary circle makes
+    the pentagons of several bowties round it too long for their fillers' motifs: measured at
+    orders 35, 39 and 45, 1 to 14 fillers fell back beside the centre, none with one bowtie).
 
-    >>> [(k, g.tolist()) for k, g in map(odd_plan, (5, 9, 11, 15, 21))]
-    [(1, [1]), (3, [0, 0, 0]), (1, [4]), (5, [0, 0, 0, 0, 0]), (3, [2, 2, 2])]
+    >>> [(k, g.tolist()) for k, g in map(odd_plan, (5, 9, 11, 15, 21, 45))]
+    [(1, [1]), (3, [0, 0, 0]), (1, [4]), (5, [0, 0, 0, 0, 0]), (3, [2, 2, 2]), (1, [21])]
     """
-    for k in (5, 3, 1):
+    for k in (5, 3, 1) if order <= MANY_BOWTIES_MAX else (1,):
         g = (order - 3 * k) // 2
         if 3 * k <= order and g % k == 0 and 3 * k + g >= 4 and (k > 1 or g >= 1):
             return k, np.full(k, g // k, np.int64)
@@ -110,32 +118,35 @@ def odd_plan(order: int) -> tuple[int, np.ndarray]:
 
 
 def construct(c: Centre, spacing: float) -> Construction:
-    """The centrepiece's vertices and faces, its ring sides about ``spacing`` long."""
-    p0 = complex(c.x, c.y)
-    if c.order % 2 == 0:
-        return _graded(c, spacing)
+    """The centrepiece's vertices and faces, its outline's points about ``spacing`` apart."""
+    return _graded(c, spacing) if c.order % 2 == 0 else _odd(c, spacing)
+
+
+def _odd(c: Centre, spacing: float) -> Construction:
+    """An odd centrepiece: the bowtie core (module docstring) in graded fans
+    (``shapes.graded``), grown until the centre's circle is CENTRE_SIZE ordinary ones."""
     k, gaps = odd_plan(c.order)
     m = 3 * k + int(gaps.sum())
-    rho = max(spacing / (2 * np.sin(np.pi / m)), 0.75 * spacing)
-    ang = 2 * np.pi * np.arange(m) / m
-    if m == 4:  # c, a, b, e: keep c and e apart from a, b so f can see all four
-        ang = np.radians([0.0, 70.0, 130.0, 200.0])
-    pts = [p0] + list(p0 + rho * np.exp(1j * ang))
     ring = list(range(1, m + 1))
     faces = [[0, ring[t], ring[(t + 1) % m]] for t in range(m)]
-    outline, bowties, pos = [], [], 0
+    outline, kinds, bowties, pos, n = [], [], [], 0, m + 1
     for i in range(k):
         ic = pos
         vc, va, vb = ring[ic], ring[ic + 1], ring[ic + 2]
         ve = ring[(ic + 3) % m]
-        u = np.exp(1j * (ang[ic + 1] + ang[ic + 2]) / 2)
-        pts.append(p0 + (rho + 0.8 * spacing) * u)
-        vf = len(pts) - 1
+        vf, n = n, n + 1
         faces += [[va, vc, vf], [vb, va, vf], [ve, vb, vf]]  # each edge once each way
         bowties.append([vb, va])
-        outline += [vc, vf] + ring[ic + 3 : ic + 3 + int(gaps[i])]
+        plain = ring[ic + 3 : ic + 3 + int(gaps[i])]
+        outline += [vc, vf, *plain]
+        kinds += ["ring", "f"] + ["ring"] * len(plain)
         pos = ic + 3 + int(gaps[i])
-    return _record(c, np.asarray(pts), faces, np.asarray(outline), np.asarray(bowties))
+    # f sits outside two removed circles and needs the larger fan (measured: orders 7 and 11)
+    z, f, out, _ = graded(
+        faces, outline, kinds, n, CENTRE_SIZE, lambda t: {"ring": t, "f": t + ODD_F_EXTRA}
+    )
+    pts = complex(c.x, c.y) + MEDIAN_RADIUS * spacing * z
+    return _record(c, pts, f.tolist(), out, np.asarray(bowties))
 
 
 def _graded(c: Centre, spacing: float) -> Construction:
