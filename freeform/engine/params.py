@@ -39,14 +39,16 @@ def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, cho
 class Params:
     """What shapes a design once the complex is fixed."""
 
-    # below τ = 1e-6 the cyclic polygons shrink to points and the strands' faces degenerate
+    # the range over which every design is drawn whole (a sweep of τ and θ checks it, paper
+    # §4.4): below τ 0.5 the fillers between small polygons turn too sharp for PIC and many
+    # fall back (88 of about 1,000 at τ 0.3 on the default design); above 0.95 the polygons
+    # nearly touch at every tangency (per-circle tuning may still go to 0.99: pattern/tuning.py)
     tau: float = _param(
         0.8,
         "τ (scale)",
         "scale of each cyclic polygon inside its circle",
-        0.0,
-        1.0,
-        least=1e-6,
+        0.5,
+        0.95,
         word=("auto", "tau_auto", "choose τ per polygon"),
     )
     # quality branch: per-polygon τ (`--tau auto`, design file params.tau "auto"); τ above is

@@ -101,7 +101,7 @@ def test_keep_mask_from_the_complex_file(tmp_path):
 
 
 BAD_ARGS = [
-    (["--tau", "1.5"], "--tau must be strictly between 0 and 1"),
+    (["--tau", "1.5"], "--tau must be strictly between 0.5 and 0.95"),
     (["--tau", "abc"], "--tau: expected a number"),
     (["--theta", "95"], "--theta must be strictly between 36 and 90"),
     (["--layers", "0"], "--layers must be between 1"),
@@ -266,10 +266,10 @@ def _one_error_line(capsys) -> str:
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--tau", "-1"], "--tau must be strictly between 0 and 1 (got -1)"),
+        (["--tau", "-1"], "--tau must be strictly between 0.5 and 0.95 (got -1)"),
         (["--complex", "hex", "--grid", "-1x5"], "--grid must be at least 1x1"),
         (["--seed", "-1"], "--seed must be between 0 and"),
-        (["--tau", "1e-15"], "--tau must be between 1e-06"),
+        (["--tau", "0.3"], "--tau must be strictly between 0.5 and 0.95 (got 0.3)"),
         (["--theta", "-5"], "--theta must be strictly between 36 and 90"),
         (["--bogus", "1"], "unrecognized arguments: --bogus"),
         (["--tau"], "argument --tau: expected one argument"),
@@ -288,7 +288,7 @@ def test_command_line_errors_are_one_line(tmp_path, capsys, args, message):
     "params, message",
     [
         ({"tau_auto": "yes"}, "params.tau_auto: 'yes' is not one of False, True"),
-        ({"tau": 1.5}, "params.tau must be strictly between 0 and 1 (got 1.5)"),
+        ({"tau": 1.5}, "params.tau must be strictly between 0.5 and 0.95 (got 1.5)"),
         ({"layers": 2.5}, "params.layers must be an integer"),
         ({"tau": "x" * 10**6}, "params.tau: 'xxxx"),
     ],

@@ -86,6 +86,12 @@ def test_motion_at_phase_zero_starts_at_lo_and_turns_at_hi():
     [
         (Animation(tau=Motion(lo=0.5, hi=1.2)), "--tau-range"),
         (Animation(theta_deg=Motion(lo=0.0, hi=80.0)), "--theta-range"),
+        # the documented ranges, where every design is whole: θ in (36°, 90°), τ in (0.5, 0.95)
+        (Animation(theta_deg=Motion(lo=15.0, hi=88.0)), "--theta-range must lie strictly .* 36"),
+        (
+            Animation(tau=Motion(lo=0.3, hi=0.9)),
+            r"--tau-range must lie strictly between 0\.5 and 0\.95",
+        ),
         (Animation(tau=Motion(period_s=0.1)), "--tau-period"),
     ],
 )
