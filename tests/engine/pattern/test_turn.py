@@ -1,7 +1,8 @@
 """θ over its whole range and τ over (0.5, 0.95): the design stays whole.
 
 A grid of (τ, θ) on the command line's default design and on uniform points. At every point
-no star leaves its polygon (no collapse), the motifs are finite, and turning the free filler
+no star leaves its polygon (no collapse), the rosettes drawn are those reported (one star
+inside each reported circle), the motifs are finite, and turning the free filler
 lines (motifs/turn.py) never leaves more fillers falling back than plain PIC, and turned fillers
 keep their motifs inside, uncrossed, with strands straight through every midpoint. Outside the
 band where two stars across a tangency ask one line for both sides of its chord (its θ falls
@@ -17,6 +18,7 @@ from freeform.engine.complex.generators import delaunay
 from freeform.engine.design.planar import build_structure, evaluate, restructure
 from freeform.engine.params import Params
 from freeform.engine.pattern.motifs.evaluate import ALPHA_MAX
+from freeform.engine.pattern.strands import STAR
 from freeform.engine.pattern.wallpaper import strand_straight
 from freeform.engine.tolerances import GEOM_TOL
 
@@ -50,11 +52,32 @@ def test_a_sweep_of_tau_and_theta_keeps_the_design_whole(structure, tau):
         x = geo.points[mt.off_x : mt.off_x + mt.n_star][mt.drawn_star]
         c, r = mt.star_c[mt.drawn_star], mt.star_rcos[mt.drawn_star]
         assert (np.abs(x - c) <= ALPHA_MAX * tau * r * (1 + GEOM_TOL)).all()
+        _check_drawn_rosettes_are_reported(d)
         with plain_pic():
             plain = _design(structure, tau, theta).geometry.broken_fillers
         assert geo.broken_fillers <= plain, (tau, theta)
         if 40.0 <= theta <= 85.0 and (tau, theta) not in BAND:
             assert geo.broken_fillers <= 0.01 * fillers, (tau, theta, geo.broken_fillers)
+
+
+def _check_drawn_rosettes_are_reported(d):
+    """The rosettes drawn are the rosettes reported: one star face per reported rosette, with
+    twice its order of corners, inside its circle (no star spilling over its neighbours)."""
+    st = d.structure.strands
+    ros = d.rosettes()
+    cen = np.array([complex(*r["center"]) for r in ros])
+    rad = d.structure.packing.radii[[r["vertex"] for r in ros]]
+    z = d.geometry.points[st.face_ids] + st.face_shift
+    stars = np.flatnonzero(st.face_kind == STAR)
+    assert len(stars) == len(ros)
+    owner = []
+    for f in stars:
+        q = z[st.face_ptr[f] : st.face_ptr[f + 1]]
+        k = int(np.argmin(np.abs(cen - q.mean())))
+        assert len(q) == 2 * ros[k]["order"]
+        assert np.abs(q - cen[k]).max() <= d.tau * rad[k] * (1 + GEOM_TOL)
+        owner.append(k)
+    assert len(set(owner)) == len(ros)
 
 
 def test_turned_lines_keep_strands_straight_through_every_midpoint(structure):
