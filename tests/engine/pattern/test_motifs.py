@@ -201,7 +201,7 @@ def test_fast_update_matches_an_independent_evaluation(design):
         assert np.abs(fast.geometry.points - per_circle.points).max() <= UPDATE_TOL
 
 
-@given(tau=st.floats(0.65, 0.95), theta=st.floats(55.0, 85.0))
+@given(tau=st.floats(0.65, 0.95, exclude_max=True), theta=st.floats(55.0, 85.0))
 def test_vectorised_motifs_match_the_reference(tau, theta):
     s = _ref_structure()
     with plain_pic():

@@ -331,7 +331,7 @@ def test_the_model_builds_and_moves_a_design_on_the_sphere():
     # generator (orienting faces by det(a, b, c)) refuses its own complex
     n=st.integers(8, 60),
     seed=st.integers(0, 1000),
-    tau=st.floats(0.6, 0.95),
+    tau=st.floats(0.6, 0.95, exclude_max=True),  # τ's range is open
     theta_deg=st.floats(55.0, 82.0),
 )
 @settings(max_examples=15, deadline=None)
