@@ -42,7 +42,7 @@ def fake_app(**state):
     ],
 )
 def test_arrow_keys_nudge_tau_and_theta(op, shift, name, delta):
-    app = fake_app(params=Params(tau=0.5, theta_deg=45.0))
+    app = fake_app(params=Params(tau=0.7, theta_deg=60.0))
     before = getattr(app.state.params, name)
     key_op(app, op, shift)
     assert getattr(app.state.params, name) == pytest.approx(before + delta, abs=1e-12)

@@ -154,8 +154,8 @@ def test_auto_tau_lowers_the_error_of_an_irregular_design(uniform):
     d = evaluate(uniform, Params(tau_auto=True))
     assert d.tau_field is not None and np.array_equal(d.tau_field, tf.tau)
     assert report(d).error == pytest.approx(tf.error, rel=1e-12)
-    # fewer fillers need the fallback
-    assert d.broken_fillers < evaluate(uniform, Params()).broken_fillers
+    # no more fillers need the fallback (with the free lines turned, none may at either)
+    assert d.broken_fillers <= evaluate(uniform, Params()).broken_fillers
 
 
 def test_smoothness_keeps_neighbouring_tau_close(uniform):

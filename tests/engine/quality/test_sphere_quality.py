@@ -259,7 +259,7 @@ def _params(stored: dict) -> dict:
 def test_the_fallback_warning_of_an_auto_tau_globe_keeps_the_field_and_tries_theta() -> None:
     from freeform.engine.design.sphere import evaluate_sphere
 
-    d = Model(sphere(300, 1), Params(tau_auto=True, theta_deg=30.0)).design
+    d = Model(sphere(300, 1), Params(tau_auto=True, theta_deg=45.0)).design
     line = d.fallback_warning()
     assert d.broken_fillers > 0 and line.startswith(
         f"{d.broken_fillers} fillers fall back at τ auto"

@@ -203,14 +203,16 @@ def test_the_progress_flags_reach_the_printer(tmp_path, capsys, monkeypatch):
 
 
 def test_strands_bent_by_the_fallback_are_split_in_every_copy(ctx):
-    """τ = 0.6 on a random torus: fillers fall back and bend runs that should go straight;
+    """τ 0.7, θ 50° on a random torus (where two stars across a tangency ask one line for
+    both sides of its chord, engine/pattern/motifs/turn.py): fillers fall back and bend runs
+    that should go straight;
     the period's tables are split once (``instances.split_rows``) and every instance draws the
     split runs, as the one-window render does."""
     from freeform.engine.complex.torus import torus_random
     from freeform.engine.params import Params
     from freeform.render.plane.runs import bent_vertices
 
-    d = build_design(torus_random(120, 1), Params(tau=0.6))
+    d = build_design(torus_random(120, 1), Params(tau=0.7, theta_deg=50.0))
     assert d.geometry.broken_fillers > 0
     look = Look(style="interlaced", periods=(2, 2))
     scene = StampedScene(d, look, scene_for(d, look).bounds, lod=False)
