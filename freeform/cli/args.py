@@ -255,7 +255,8 @@ def source_from_args(a: argparse.Namespace) -> Source:
     base = Source()
     src = Source(
         complex=a.complex,
-        points=a.points if a.points is not None else base.points,
+        # a region without --points or --spacing chooses its spacing from its shape
+        points=a.points if a.points is not None else None if a.complex == "region" else base.points,
         seed=a.seed if a.seed is not None else base.seed,
         sampler=a.sampler or base.sampler,
         grid=parse_grid(a.grid) if a.grid else base.grid,
@@ -309,7 +310,7 @@ def check_source(src: Source) -> None:
             f"--seed must be between 0 and {int(limit('seed'))} (got {show(src.seed, 40)})"
         )
     uses = options_of(src.complex)
-    if "points" in uses:
+    if "points" in uses and src.points is not None:
         check("points", src.points, "--points")
     if "grid" in uses:
         w, h = src.grid
@@ -339,6 +340,11 @@ def params_from_args(a: argparse.Namespace, stored: dict, source: str | None = N
     p = params_from_dict(stored, Params(), source=source)
     if keeps_shape(a) and "boundary" not in stored:
         p = p.with_(boundary="shape")  # regions, points and centrepieces
+    if getattr(a, "complex", None) == "region" and "layers" not in stored:
+        # a region's boundary circles sit on its outline (its keep mask leaves out what is
+        # not inside): the rosettes next to them are whole, and a second ring would strip
+        # every narrow part of the region
+        p = p.with_(layers=1)
     try:
         return p.with_(**values(Params, a))
     except ParameterError as e:  # Params names the field; the command line, the flag
@@ -400,9 +406,17 @@ def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign 
     return d
 
 
-def summary(d: Design) -> str:
-    """One line about a design: its rosettes and their orders, segments, motif fallbacks."""
+def summary(d: Design, look=None) -> str:
+    """One line about a design: its rosettes and their orders, segments, motif fallbacks. With
+    a ``look`` the rosettes are those it draws (its finish may pare some at the edge)."""
     ros = d.rosettes()
+    if look is not None and not getattr(d, "is_globe", False):
+        from freeform.render.scene.compose import pared
+
+        p = pared(d.structure, look)
+        if p is not None:
+            drawn = set(p.rosettes.tolist())
+            ros = [r for r in ros if r["vertex"] in drawn]
     orders = sorted({r["order"] for r in ros})
     span = f"{orders[0]}–{orders[-1]}" if len(orders) > 1 else f"{orders[0]}" if orders else "-"
     n, segs, broken = len(ros), len(d.geometry.seg_index), d.geometry.broken_fillers
@@ -419,6 +433,29 @@ def plural(n: int, word: str) -> str:
     ('1 design', '0 designs')
     """
     return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+def warn_design(d: Design, src: Source | None = None) -> None:
+    """The warning lines of a finished design on stderr: fillers that fall back, and the parts
+    of its region (a ``--complex region`` design, or a file that carries its region) that hold
+    no rosette."""
+    import sys
+
+    import numpy as np
+
+    from freeform.engine.pattern.fallbacks import warn_fallbacks
+
+    warn_fallbacks(d)
+    rings = getattr(getattr(d.structure, "complex", None), "region", None)
+    if rings is None or getattr(d, "is_globe", False) or d.periodic:
+        return
+    from freeform.shapes.coverage import lost_warning
+    from freeform.shapes.region import make_region
+
+    where = (src.region or src.complex) if src is not None else ""
+    line = lost_warning(d, make_region([np.asarray(r) for r in rings], where), where)
+    if line is not None:
+        print(f"freeform: warning: {line}", file=sys.stderr)
 
 
 # ----------------------------------------------------------------------------- appearance

@@ -17,6 +17,7 @@ from freeform.cli.args import (
     refuse_unused_look,
     source_from_args,
     summary,
+    warn_design,
 )
 from freeform.cli.globe import globe_design_from_args, view_from_args, view_lonlat, wants_globe
 from freeform.cli.values import parse_size, parse_window
@@ -134,7 +135,6 @@ def cmd_render(a: argparse.Namespace) -> int:
 def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: Path, ws) -> int:
     """The plane's or the disk's design (a torus: its wallpaper) as a PNG or a workshop file
     (``cli/workshop.py``: SVG, PDF, DXF, STL, 3MF)."""
-    from freeform.engine.pattern.fallbacks import warn_fallbacks
 
     d = design_from_args(a, src)
     refuse_unused_look(a, d.periodic)  # a file's design: known once it is read
@@ -161,8 +161,8 @@ def _render_plane(a: argparse.Namespace, src, look, size: tuple[int, int], out: 
     for extra in (ws.report, ws.overlay):
         if extra is not None:
             print(f"wrote {extra}")
-    print(f"wrote {out}: {summary(d)}")
-    warn_fallbacks(d)
+    print(f"wrote {out}: {summary(d, look)}")
+    warn_design(d, src)
     return 0
 
 

@@ -20,6 +20,7 @@ from freeform.cli.args import (
     refuse_unused_look,
     source_from_args,
     summary,
+    warn_design,
 )
 from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
 from freeform.cli.values import parse_size
@@ -151,7 +152,6 @@ def _encoding(a: argparse.Namespace, ext: str) -> Encoding:
 
 
 def _plane_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int:
-    from freeform.engine.pattern.fallbacks import warn_fallbacks
     from freeform.export.video.loop import write_video
 
     d = design_from_args(a, src)
@@ -163,9 +163,9 @@ def _plane_video(a: argparse.Namespace, src, out: Path, size, look, anim) -> int
     )
     print(
         f"wrote {out}: {stats['frames']} frames, {a.seconds:g} s at {a.fps:g} fps, "
-        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {summary(d)}"
+        f"{size[0]}x{size[1]}, in {stats['total_s']:.1f} s; {summary(d, look)}"
     )
-    warn_fallbacks(d)  # at the design's own parameters (the loop sweeps around them)
+    warn_design(d, src)  # at the design's own parameters (the loop sweeps around them)
     return 0
 
 

@@ -49,14 +49,16 @@ class Params:
     geometry  "plane" or "disk" (the Poincaré disk's maximal packing)
     """
 
-    # below τ = 1e-6 the cyclic polygons shrink to points and the strands' faces degenerate
+    # the range over which every design is drawn whole (a sweep of τ and θ checks it, paper
+    # §4.4): below τ 0.5 the fillers between small polygons turn too sharp for PIC and many
+    # fall back (88 of about 1,000 at τ 0.3 on the default design); above 0.95 the polygons
+    # nearly touch at every tangency (per-circle tuning may still go to 0.99: pattern/tuning.py)
     tau: float = _param(
         0.8,
         "τ (scale)",
         "scale of each cyclic polygon inside its circle",
-        0.0,
-        1.0,
-        least=1e-6,
+        0.5,
+        0.95,
         word=("auto", "tau_auto", "choose τ per polygon"),
     )
     # quality branch: per-polygon τ (`--tau auto`, design file params.tau "auto"); τ above is
@@ -68,11 +70,13 @@ class Params:
         choices=(False, True),
         flag=None,
     )
+    # the wheel star joins midpoints two apart: its lines meet inside an n-gon only for
+    # θ > π/n, and the lowest order is 5 (a bowtie's odd rosettes, paper §5): θ > 36°
     theta_deg: float = _param(
         72.0,
         "θ (contact angle)",
         "angle between a motif line and the polygon edge it leaves",
-        0.0,
+        36.0,
         90.0,
         "°",
         least=1e-6,
@@ -153,10 +157,10 @@ def field_problem(f, value) -> str | None:
     if not ok:
         return f" must be {rng}{unit} (got {_num(value)})"
     least = meta.get("least")
-    if least is not None and not (least <= value <= hi - least):
+    if least is not None and not (lo + least <= value <= hi - least):
         return (
-            f" must be between {least:g} and {hi - least:.10g}{unit} (got {_num(value)}): "
-            f"closer to {lo:g} or {hi:g} the geometry degenerates"
+            f" must be between {lo + least:.10g} and {hi - least:.10g}{unit} "
+            f"(got {_num(value)}): closer to {lo:g} or {hi:g} the geometry degenerates"
         )
     return None
 

@@ -43,7 +43,7 @@ class Source:
     design options and ``freeform.design``'s keyword arguments have these names."""
 
     complex: str = "delaunay"
-    points: int = 300
+    points: int | None = 300  # None: the generator's own choice (a region: its auto spacing)
     seed: int = 1
     sampler: str = "blue"
     grid: tuple[int, int] = (12, 12)
