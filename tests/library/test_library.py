@@ -52,8 +52,8 @@ def test_boundary_reaches_the_packing_and_the_region_mask():
 @pytest.mark.parametrize(
     "make, message",
     [
-        (lambda: ff.Params(tau=1.5), "tau must be strictly between 0 and 1"),
-        (lambda: ff.Params(theta_deg=95.0), "theta_deg must be strictly between 0 and 90"),
+        (lambda: ff.Params(tau=1.5), "tau must be strictly between 0.5 and 0.95"),
+        (lambda: ff.Params(theta_deg=95.0), "theta_deg must be strictly between 36 and 90"),
         (lambda: ff.Look(style="foo"), "style: 'foo' is not one of"),
         (
             lambda: ff.design(style="line"),
