@@ -155,6 +155,108 @@ def test_a_frame_is_the_still_that_render_draws(gl, design, style):
     assert diff.max() <= 2, (style, diff.max())
 
 
+# -------------------------------------------------------------------- one frame per loop
+
+#: (τ motion, θ motion) of sweeps over the parameters' ranges: θ alone (τ still), τ alone,
+#: both together
+SWEEPS = [
+    (Motion(enabled=False), Motion(lo=40.0, hi=88.0)),
+    (Motion(lo=0.5, hi=0.95), Motion(enabled=False)),
+    (Motion(lo=0.5, hi=0.95), Motion(lo=40.0, hi=88.0)),
+]
+
+
+def _drawn_points(fr, d):
+    """(P,) complex128 points of the strands a frame draws, and (P-1,) lengths of its strokes
+    (consecutive points of one piece)."""
+    from freeform.render.scene.compose import finished_topology
+
+    net, _ = finished_topology(d.structure, fr.style)
+    ptr, ids = np.asarray(net.ptr), np.asarray(net.ids)
+    z = d.geometry.points[ids]
+    step = np.abs(np.diff(z))
+    inner = np.ones(len(step), bool)
+    inner[ptr[1:-1] - 1] = False  # a piece's last point does not join the next piece's first
+    return z, step[inner]
+
+
+@pytest.mark.parametrize("tau, theta", SWEEPS)
+def test_a_loop_keeps_one_centred_frame_and_no_stray_stroke(gl, design, tau, theta):
+    from freeform.render.scene.compose import reach_bounds
+
+    s, n, size = 4.0, 16, (200, 120)
+    anim = loop.loop_animation(Animation(tau=tau, theta_deg=theta), s)
+    ink = np.zeros((size[1], size[0]), bool)
+    with loop.Frames(design, _look(), anim, 3, s, size, ctx=gl) as fr:
+        times = loop.frame_times(s, n)
+        fr.fix_view(times)
+        view = fr._view
+        seen = set()
+        for t in times:
+            d = fr.design_at(float(t))
+            seen.add((round(d.params.tau, 3), round(d.params.theta_deg, 1)))
+            z, strokes = _drawn_points(fr, d)
+            # no stroke longer than the frame's own longest motif segment: nothing strays
+            seg = d.segments
+            longest = np.hypot(seg[:, 2] - seg[:, 0], seg[:, 3] - seg[:, 1]).max()
+            assert strokes.max() <= longest * (1 + 1e-9), (d.params, strokes.max(), longest)
+            x0, y0, x1, y1 = reach_bounds(d, fr.style)
+            assert x0 <= z.real.min() and z.real.max() <= x1 and y0 <= z.imag.min()
+            assert z.imag.max() <= y1
+            img = fr.frame(float(t))
+            bg = img[0, 0].astype(int)
+            here = np.abs(img.astype(int) - bg).sum(axis=2) > 24
+            rows, cols = np.nonzero(here)
+            # every frame whole: nothing touches the image's edge
+            assert rows.min() > 0 and cols.min() > 0
+            assert rows.max() < size[1] - 1 and cols.max() < size[0] - 1
+            ink |= here
+    # control: each moving parameter swept (nearly) its whole range
+    for k, m in enumerate((tau, theta)):
+        values = [v[k] for v in seen]
+        if m.enabled:
+            assert max(values) - min(values) >= 0.9 * (m.hi - m.lo)
+    rows, cols = np.nonzero(ink)
+    # the loop's ink is centred in the image, to a pixel and a half
+    assert abs((cols.min() + cols.max()) / 2 - (size[0] - 1) / 2) <= 1.5
+    assert abs((rows.min() + rows.max()) / 2 - (size[1] - 1) / 2) <= 1.5
+    # and fills the height (the limiting side) to the margin: the frame was fitted, not lost
+    margin = _look().margin * min(size)
+    assert rows.max() - rows.min() >= size[1] - 2 * margin - 3
+    assert view.scale > 0
+
+
+def test_the_loops_view_stays_within_the_structures_reach(gl, design, monkeypatch):
+    # one frame whose bounds stray far out (a motif point off its polygon) does not shrink the
+    # loop's view beyond the structure's fixed reach
+    from freeform.render.scene import compose
+    from freeform.render.scene.view import fit_view
+
+    s = 2.0
+    times = loop.frame_times(s, 6)
+    with _frames(design, gl, s) as fr:
+        honest = fr.view_for(times)
+        reach = compose.reach_bounds(fr.design_at(0.0), fr.style)
+        calls = []
+        real = compose.drawing_bounds
+
+        def one_strays(d, look):
+            calls.append(1)
+            b = real(d, look)
+            return (b[0] - 100.0, b[1] - 100.0, b[2], b[3]) if len(calls) == 3 else b
+
+        monkeypatch.setattr(compose, "drawing_bounds", one_strays)
+        kept = fr.view_for(times)
+    assert len(calls) == len(times)  # control: the stray frame was seen
+    margin = _look().margin
+    widest = fit_view(reach, (160, 120), margin)
+    assert widest.scale * (1 - 1e-9) <= kept.scale <= honest.scale * (1 + 1e-9)
+    # control: without the reach the stray would have shrunk the picture several times over
+    b = real(fr.design_at(0.0), fr.style)
+    lost = fit_view((b[0] - 100.0, b[1] - 100.0, b[2], b[3]), (160, 120), margin)
+    assert lost.scale < 0.5 * kept.scale
+
+
 def _decode_gif_or_webp(path):
     from PIL import Image, ImageSequence
 

@@ -15,7 +15,8 @@ file shows no seam.
 off-screen target: each frame re-evaluates the motif coordinates (``engine.design.planar.evaluate``)
 and uploads only them (the live per-frame path of the viewer), draws, and reads the pixels
 back. The view is fixed for the whole loop: it fits the union of every frame's bounds (a
-periodic design: its window of the wallpaper), so nothing jumps. Where a bowtie barrel's
+periodic design: its window of the wallpaper), kept within the fixed extent that the
+structure's polygons bound at any τ and θ, centred, so nothing jumps. Where a bowtie barrel's
 X-or-PIC choice flips during the loop, the structure is remade from its patch
 (``engine.design.planar.restructure``) and drawn afresh, as the viewer does.
 
@@ -106,9 +107,9 @@ def frame_times(seconds: float, n: int) -> np.ndarray:
 def _drawing_api():
     """The renderer names this module uses (one place to change when they move)."""
     from freeform.render.plane.live import LiveDrawing
-    from freeform.render.scene.compose import drawing_bounds, image_margin
+    from freeform.render.scene.compose import drawing_bounds, image_margin, reach_bounds
 
-    return LiveDrawing, drawing_bounds, image_margin
+    return LiveDrawing, drawing_bounds, image_margin, reach_bounds
 
 
 @dataclass
@@ -133,7 +134,7 @@ class Frames:
         from freeform.render.gl.context import headless_context
         from freeform.render.gl.renderer import Target
 
-        LiveDrawing, _, _ = _drawing_api()
+        LiveDrawing, *_ = _drawing_api()
         self.ctx = self.ctx or headless_context()
         limit = min(
             MAX_SIDE,
@@ -180,16 +181,19 @@ class Frames:
                 self.style = resolve_style(self.look, new)  # the new structure's faces and ℓ
                 self.restructures += 1
                 self.drawing.release()
-                LiveDrawing, _, _ = _drawing_api()
+                LiveDrawing, *_ = _drawing_api()
                 self.drawing = LiveDrawing(self.ctx, new, self.style)
             d = evaluate(self.structure, p)
         return d
 
     def view_for(self, times: np.ndarray):
-        """The one view of the whole loop: the union of the frames' bounds, fitted."""
+        """The one view of the whole loop: the union of the frames' bounds, kept inside the
+        structure's fixed reach (``reach_bounds``, which a frame's drawing cannot leave unless
+        a motif point strayed from its polygon: such a point must not shrink and shift every
+        frame of the loop), fitted and centred."""
         from freeform.render.scene.view import fit_view
 
-        _, drawing_bounds, image_margin = _drawing_api()
+        _, drawing_bounds, image_margin, reach_bounds = _drawing_api()
         box = np.array([np.inf, np.inf, -np.inf, -np.inf])
         d = self.design
         for t in times:
@@ -198,6 +202,10 @@ class Frames:
             box = np.concatenate([np.minimum(box[:2], b[:2]), np.maximum(box[2:], b[2:])])
             if d.periodic:  # a wallpaper's window does not move with τ and θ
                 break
+        reach = np.asarray(reach_bounds(d, self.style))
+        inside = np.concatenate([np.maximum(box[:2], reach[:2]), np.minimum(box[2:], reach[2:])])
+        if np.all(inside[:2] < inside[2:]):
+            box = inside
         return fit_view(tuple(float(v) for v in box), self.size, image_margin(d, self.style))
 
     def fix_view(self, times: np.ndarray) -> None:

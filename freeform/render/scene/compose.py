@@ -266,6 +266,37 @@ def drawing_bounds(design: Design, look: Look | ResolvedStyle) -> tuple[float, f
     return _grown(tuple(float(v) for v in b), style.stroke.half_width)
 
 
+def reach_bounds(design: Design, look: Look | ResolvedStyle) -> tuple[float, float, float, float]:
+    """World rectangle that no drawing of ``design.structure`` leaves, at any τ in [0, 1] and
+    any θ: a fixed extent to frame an animation by.
+
+    Every motif point lies in its polygon of the patch (§4.3, §4.4: a star inside its cyclic
+    polygon, a PIC motif or its fallback inside its filler). A cyclic polygon is τ times its
+    circle; a filler lies in the triangle of its face's three centres. So the circles of the
+    drawn vertices and of every face that touches one bound the drawing, grown by the stroke.
+    A wallpaper's window and a frame's outline do not move with τ and θ: they are their own
+    bounds."""
+    flags = look_of(look)
+    if design.periodic or frame_parts(design.structure, look) is not None:
+        return drawing_bounds(design, look)
+    st = design.structure
+    faces = st.complex.faces
+    near = np.zeros(len(st.kept), bool)
+    near[faces[st.kept[faces].any(axis=1)].ravel()] = True
+    near |= st.kept
+    z, r = st.packing.z[near], st.packing.radii[near]
+    if not len(z):
+        return drawing_bounds(design, look)
+    b = (
+        float((z.real - r).min()),
+        float((z.imag - r).min()),
+        float((z.real + r).max()),
+        float((z.imag + r).max()),
+    )
+    grow = 0.0 if flags.style == "deviation" else resolve_style(look, st).stroke.half_width
+    return _grown(b, grow)
+
+
 def image_margin(design: Design, look: Look | ResolvedStyle) -> float:
     """A wallpaper is cropped to its window; a finite design keeps the look's margin."""
     return 0.0 if design.periodic else look_of(look).margin
