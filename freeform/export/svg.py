@@ -456,6 +456,10 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
     pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit, layer.width_scale)
     fill = _paint(st.fills[0])
     outline = _paint(st.outline_color)
+    # an open end is closed by the outline; a seam (a wallpaper's piece, which runs on in the
+    # next copy) is not, and its core reaches half an outline past it, over the next piece's
+    # core: the two cores overlap, so a rasteriser's anti-aliasing leaves no seam between them
+    inset = -0.5 * o if layer.net.seams else o
     by_strand: dict[int, tuple[list, list]] = {}
     for pc in pieces:
         body, core = by_strand.setdefault(pc.strand, ([], []))
@@ -464,7 +468,9 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
         elif o > 0:
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
             core.append(
-                _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f)
+                _path_text(
+                    _ccw(region_path(pc, -(w - o), w - o, h, inset=inset, half_width=w)), f
+                )
             )
         else:
             core.append(_path_text(_ccw(region_path(pc, -w, w, h, half_width=w)), f))

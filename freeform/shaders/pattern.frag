@@ -43,7 +43,7 @@
 //   v_t, v_s           flat vec3  [px]   the run's lines along and across (pattern.vert)
 //   v_c0               flat vec3  [px]   the cut's over centre line (pattern.vert)
 //   v_p0, v_p1         flat vec3  [px]   the joint lines at a and b (pattern.vert)
-//   v_ends             flat int   [bits]  caps and round ends (pattern.vert)
+//   v_ends             flat int   [bits]  caps, round ends and seams (pattern.vert)
 //   v_fill             flat vec4  [premultiplied rgba 0..1]  BANDS: the strand's fill colour
 //   v_len              flat float [px]   run length
 //   u_half_width_px    uniform float  [px]  half-width
@@ -142,9 +142,16 @@ void main() {
     float r0 = (v_ends & 4) != 0 ? -t : 0.0;
     float r1 = (v_ends & 8) != 0 ? t - v_len : 0.0;
     float s = length(vec2(max(max(r0, r1), 0.0), dot(v_s, X)));
-    // beyond a butt or square cap: outside
+    // beyond a butt or square cap: outside. A seam's cap reaches SEAM_PX beyond the end, and
+    // so does the next copy's piece from the other side: every pixel is then wholly covered by
+    // one of the two (two complementary partial coverages blended "over" would let a quarter
+    // of what lies beneath show through, a tick across the band at every seam)
     float ext = (v_ends & 16) != 0 ? hw : 0.0;
-    float cap = max((v_ends & 1) != 0 ? -t - ext : -1e9, (v_ends & 2) != 0 ? t - v_len - ext : -1e9);
+    float ext0 = (v_ends & 32) != 0 ? SEAM_PX : ext;
+    float ext1 = (v_ends & 64) != 0 ? SEAM_PX : ext;
+    float cap0 = (v_ends & 1) != 0 ? -t - ext0 : -1e9;
+    float cap1 = (v_ends & 2) != 0 ? t - v_len - ext1 : -1e9;
+    float cap = max(cap0, cap1);
     float sd = max(s - hw, cap);
 #if BANDS
     // the outline: its width here (band_widths: at least u_min_px, at most the half-band)
@@ -165,7 +172,9 @@ void main() {
     float across = clamp(min(c, s + 0.5) - max(-c, s - 0.5), 0.0, 1.0);
     float dcut = abs(dot(v_c0, X));
     sd = max(sd, cut_band - dcut);
-    float sd_ends = max(cap + o, cut - dcut);
+    // the outline closes an open end, not a seam: the strand runs on there
+    float cap_core = max(cap0 + ((v_ends & 32) != 0 ? 0.0 : o), cap1 + ((v_ends & 64) != 0 ? 0.0 : o));
+    float sd_ends = max(cap_core, cut - dcut);
     float cov = clamp(0.5 - sd, 0.0, 1.0);
     float cov_core = min(min(across, clamp(0.5 - sd_ends, 0.0, 1.0)), cov);
     f_color = (v_fill * cov_core + u_outline_color * (cov - cov_core)) / scale;

@@ -22,7 +22,9 @@
 //   a_nbr              in vec4   [world − anchor]  prev (xy): start of the previous run; next
 //                                (zw): end of the next run (ignored at open ends)
 //   a_flags            in int    [bits]  1: a is an open end; 2: b is an open end;
-//                                4: the cut is present (BANDS); fill index << 8 (BANDS)
+//                                4: the cut is present (BANDS); 16 / 32: the open end at a / b
+//                                is a seam (a wallpaper's piece runs on in another copy);
+//                                fill index << 8 (BANDS)
 //   a_k                in vec2   [ratio]  BANDS: the local width factor at a (x) and b (y): the
 //                                band's half-width, outline and gap are u_* · k, k varying
 //                                linearly along the run (--band-width local; else 1)
@@ -58,7 +60,8 @@
 //                                dot(v_p0, X) >= 0 and dot(v_p1, X) < 0); at a cap, lines that
 //                                every pixel passes
 //   v_ends             flat int   [bits]  1 / 2: a / b is a butt or square cap; 4 / 8: a / b is
-//                                round (a round joint or cap); 16: caps are square
+//                                round (a round joint or cap); 16: caps are square; 32 / 64:
+//                                the cap at a / b is a seam (butt, no outline, SEAM_PX beyond)
 //   v_len              flat float [px]   run length
 //   v_fill             flat vec4  [premultiplied rgba 0..1]  BANDS: the strand's fill colour
 //   v_k                flat vec2  [ratio]  BANDS: a_k; GLOBE: the foreshortening at a and b
@@ -231,12 +234,17 @@ void main() {
     v_p0 = m0 == END_CAP ? vec3(0.0, 0.0, 1.0) : vec3(n0, -dot(n0, a));
     v_p1 = m1 == END_CAP ? vec3(0.0, 0.0, -1.0) : vec3(n1, -dot(n1, b));
     bool round_cap = u_cap == CAP_ROUND;
+    // a seam is always butt: the piece in the next copy starts where this one stops
+    bool seam0 = m0 == END_CAP && (a_flags & 16) != 0;
+    bool seam1 = m1 == END_CAP && (a_flags & 32) != 0;
     int ends = 0;
-    if (m0 == END_CAP && !round_cap) ends |= 1;
-    if (m1 == END_CAP && !round_cap) ends |= 2;
-    if (m0 == END_ROUND || (m0 == END_CAP && round_cap)) ends |= 4;
-    if (m1 == END_ROUND || (m1 == END_CAP && round_cap)) ends |= 8;
+    if (m0 == END_CAP && (!round_cap || seam0)) ends |= 1;
+    if (m1 == END_CAP && (!round_cap || seam1)) ends |= 2;
+    if (m0 == END_ROUND || (m0 == END_CAP && round_cap && !seam0)) ends |= 4;
+    if (m1 == END_ROUND || (m1 == END_CAP && round_cap && !seam1)) ends |= 8;
     if (u_cap == CAP_SQUARE) ends |= 16;
+    if (seam0) ends |= 32;
+    if (seam1) ends |= 64;
     v_ends = ends;
 #if BANDS
     v_fill = u_fills[clamp(a_flags >> 8, 0, u_fill_count - 1)];

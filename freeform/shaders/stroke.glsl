@@ -18,6 +18,9 @@
 //   RIBBON_GROWTH    [ratio] how much wider than its world width a band may be drawn to stay a
 //                           ribbon (render/style/band_widths.py, checked equal by a test)
 //   CORE_PX          [px]   the least core of a ribbon (render/style/band_widths.py)
+//   SEAM_PX          [px]   how far a seam's butt end reaches past the seam (pattern.frag): the
+//                           two pieces meeting there overlap by 2 SEAM_PX, so that every pixel
+//                           is wholly covered by one of them
 //   band_widths(H, O, G, m) -> vec3(hw, o, gap)  [px]  a band's widths as drawn from its world
 //                           half-width H, outline O and gap G in px and the outline minimum m:
 //                           render/style/band_widths.py's band_widths_px, where the rule is explained
@@ -33,6 +36,7 @@
 #define AA_PAD 0.501
 #define RIBBON_GROWTH 2.0
 #define CORE_PX 2.0
+#define SEAM_PX 0.5
 
 uniform int u_cap;
 

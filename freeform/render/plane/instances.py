@@ -52,9 +52,18 @@ def run_gather(runs: Runs, bands: bool) -> np.ndarray:
     return np.ascontiguousarray(np.stack(cols, axis=1), dtype=np.int64)
 
 
+#: pattern.vert's a_flags: a / b is an open end; the open end at a / b is a seam
+#: (``StrandNet.seams``); the cuts present are bits 2 … 2 + CLIP_SLOTS − 1, the fill index << 8
+OPEN_A, OPEN_B, SEAM_A, SEAM_B = 1, 2, 16, 32
+
+
 def run_flags(runs: Runs, strand_fill: np.ndarray | None, nfill: int) -> np.ndarray:
-    """``(R,) int32`` pattern.vert flags: open ends, cuts present, fill index << 8."""
-    flags = (runs.prev < 0).astype(np.int32) | ((runs.next < 0).astype(np.int32) << 1)
+    """``(R,) int32`` pattern.vert flags: open ends (and whether they are seams), cuts
+    present, fill index << 8."""
+    open_a, open_b = (runs.prev < 0).astype(np.int32), (runs.next < 0).astype(np.int32)
+    flags = open_a * OPEN_A | open_b * OPEN_B
+    if runs.seams:
+        flags |= open_a * SEAM_A | open_b * SEAM_B
     for k in range(CLIP_SLOTS):
         flags |= (runs.clips[:, k, 0] >= 0).astype(np.int32) << (2 + k)
     if strand_fill is not None:
@@ -155,8 +164,8 @@ def _piece_rows(runs: Runs, gather: np.ndarray, flags: np.ndarray, pc: _Pieces):
     rows[:, 0], rows[:, 1] = a, b
     rows[~first, 2] = np.roll(a, 1)[~first]  # the previous piece's start
     rows[~last, 3] = np.roll(b, -1)[~last]  # the next piece's end
-    fl[~first] &= ~1
-    fl[~last] &= ~2
+    fl[~first] &= ~(OPEN_A | SEAM_A)
+    fl[~last] &= ~(OPEN_B | SEAM_B)
     for k in range(CLIP_SLOTS):
         cp = runs.clip_pos[pc.run, k]
         keep = (cp >= 0) & (cp >= pc.b0) & (cp <= pc.b1)

@@ -56,6 +56,7 @@ class Runs:
     interior : (I,) int64 — the other strand vertices (passed straight through) …
     interior_run : (I,) int64 — … and the run each lies in
     dropped_clips : int — cuts that found no free slot (0 for engine designs)
+    seams : bool — open ends are seams (``StrandNet.seams``)
     """
 
     a: np.ndarray
@@ -74,6 +75,7 @@ class Runs:
     interior: np.ndarray
     interior_run: np.ndarray
     dropped_clips: int
+    seams: bool = False
 
     @property
     def count(self) -> int:
@@ -90,6 +92,9 @@ class StrandNet:
     closed : (S,) bool — closed strands list each vertex once
     over, under : (C, 2) int64 — ``[strand, k]`` of each crossing, k the vertex index in the strand
     straight : (P,) bool — strand vertices the strand passes straight through
+    seams : bool — every open end is a *seam*: the strand runs on from there, straight, in a
+            piece drawn by another copy (a wallpaper's pieces, cut where they leave the period
+            cell: ``engine.pattern.wallpaper``), so the end gets no outline across it
     """
 
     ptr: np.ndarray
@@ -98,6 +103,7 @@ class StrandNet:
     over: np.ndarray
     under: np.ndarray
     straight: np.ndarray
+    seams: bool = False
 
     def __post_init__(self) -> None:
         for name, dtype in (
@@ -192,6 +198,7 @@ def _build_once(net: StrandNet, extra_boundary: np.ndarray | None):
         interior=interior,
         interior_run=inside[interior],
         dropped_clips=dropped,
+        seams=bool(net.seams),
     )
     return runs, split
 

@@ -162,7 +162,9 @@ def wallpaper_topology(structure: Structure, window: tuple, keep: bool = True):
 
         ref = evaluate_motifs(structure.motifs, structure.tau, structure.theta, structure.cache)
         wp = build_wallpaper(structure, window, ref.points)
-        net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
+        net = StrandNet(
+            wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight, seams=True
+        )
         return wp, net, build_runs(net)
 
     if not keep:

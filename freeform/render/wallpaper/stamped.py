@@ -65,7 +65,9 @@ def period_wallpaper(structure):
 
         ref = evaluate_motifs(structure.motifs, structure.tau, structure.theta, structure.cache)
         wp = build_wallpaper(structure, (0.0, 0.0, 0.0, 0.0), ref.points, copies=[0j])
-        net = StrandNet(wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight)
+        net = StrandNet(
+            wp.strand_ptr, wp.strand_vid, wp.closed, wp.over, wp.under, wp.straight, seams=True
+        )
         return wp, net, build_runs(net), period_box(structure, ref.points)
 
     return structure.derived.get(("stamped", "period"), make)
