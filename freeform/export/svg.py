@@ -468,9 +468,7 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
         elif o > 0:
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
             core.append(
-                _path_text(
-                    _ccw(region_path(pc, -(w - o), w - o, h, inset=inset, half_width=w)), f
-                )
+                _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=inset, half_width=w)), f)
             )
         else:
             core.append(_path_text(_ccw(region_path(pc, -w, w, h, half_width=w)), f))
