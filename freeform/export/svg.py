@@ -456,13 +456,10 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
     pieces = strand_pieces(layer.net, runs, layer.points, w, st.miter_limit, layer.width_scale)
     fill = _paint(st.fills[0])
     outline = _paint(st.outline_color)
-    # an open end is closed by the outline; a seam (a wallpaper's piece, which runs on in the
-    # next copy) is not, and its core reaches half an outline past it, over the next piece's
-    # core: the two cores overlap, so a rasteriser's anti-aliasing leaves no seam between them
-    inset = -0.5 * o if layer.net.seams else o
     by_strand: dict[int, tuple[list, list]] = {}
     for pc in pieces:
         body, core = by_strand.setdefault(pc.strand, ([], []))
+        inset = -_seam_overlap(pc, w) if layer.net.seams else o
         if o >= w:  # all outline (a band too dense for a ribbon at the nominal size): a line
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
         elif o > 0:
@@ -483,6 +480,20 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
         parts.append("</g>")
     parts.append("</g>")
     return parts
+
+
+def _seam_overlap(piece, half_width: float) -> float:
+    """How far a band's core runs on past a seam (a wallpaper's piece, which the next copy's
+    piece continues, straight): an open end is closed by the outline, a seam is not, and the two
+    cores overlap there so that a rasteriser's anti-aliasing leaves no line between them (two
+    abutting edges each half covering a pixel let a quarter of what lies beneath through). A
+    half-width, at most half the way to the strand's next vertex, where a crossing's gap may
+    begin."""
+    pts = piece.points
+    if piece.ring or len(pts) < 2:
+        return 0.0
+    half = min(abs(pts[1] - pts[0]), abs(pts[-1] - pts[-2]))
+    return min(half_width, 0.5 * half)
 
 
 def _ccw(ops: list) -> list:
