@@ -47,6 +47,7 @@ from freeform.render.scene.compose import (
     image_margin,
 )
 from freeform.render.scene.records import rgba
+from freeform.render.scene.view import fit_view
 from freeform.render.style.resolved import resolve_style
 
 INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
@@ -125,8 +126,10 @@ def design_svg(
     """The design drawn with ``look`` (a ``Look``, resolved here once, or its
     ``render.style.resolved.ResolvedStyle``) as SVG text (the PNG's drawing, as vectors).
 
-    size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
-    that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
+    size : optional (W, H) pixels; the SVG's ``width``/``height`` are then that size and its
+    viewBox the PNG's frame of it (the drawing centred, the margin as the PNG's); a periodic
+    design's window keeps its own aspect, the largest box of that size (without a size,
+    viewers scale the drawing to fit).
     mode : 'paint' (the drawing) or 'cut' (closed outlines, each edge once: ``export.cut``).
     """
     if mode not in SVG_MODES:
@@ -145,6 +148,8 @@ def design_svg(
     # the drawing's bounds (bands included), or the part of a periodic design's wallpaper shown,
     # which the root svg's viewport crops
     box = view_box(window, image_margin(design, style))
+    if size is not None and not periodic:  # the PNG's frame: its size, the drawing centred
+        box = _fitted_box(window, size, image_margin(design, style))
     f = _fmt(max(box[2], box[3]))
     k = None  # pixels of the nominal size per world unit (paint mode: widths as the PNG's)
     if size is not None:
@@ -162,6 +167,16 @@ def design_svg(
         parts += _painted_svg(design, style, window, f, k, box, uses, tile)
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
+
+
+def _fitted_box(window, size: tuple[int, int], margin: float) -> tuple[float, ...]:
+    """The viewBox (x, y, w, h) that a PNG of ``size`` shows of a drawing with bounds ``window``
+    (``render.scene.view.fit_view``: the margin a fraction of the smaller side, the drawing
+    centred), so that an SVG written at a size is that size exactly, framed as the PNG."""
+    v = fit_view(window, size, margin)
+    w, h = size[0] / v.scale, size[1] / v.scale
+    cx, cy = v.center
+    return (cx - 0.5 * w, -cy - 0.5 * h, w, h)
 
 
 def _svg_head(design: Design, box, f, k: float | None, periodic: bool) -> str:
