@@ -4,6 +4,10 @@ A palette names a background, two colours for the checkerboard (parity) colourin
 three colours for colouring by face kind (star, petal, other), band fills (the first is the
 band colour; all of them cycle over the strands when strands are coloured one by one), a band
 outline and a line colour. Colours are sRGB hex strings.
+
+Every palette is readable: its face colours differ from one another, from the background and
+from the band fill by at least ΔE2000 10 (``render.style.contrast``; a test checks), so that no
+face reads as a hole in the design or merges with its neighbour.
 """
 
 from __future__ import annotations
@@ -40,13 +44,14 @@ PALETTES: dict[str, Palette] = {
     p.name: p
     for p in (
         # Ivory plaster and indigo: Mamluk and Ottoman book illumination, carved stucco.
-        # Ivory bands on a parchment ground (the ground a shade darker than the bands, so that
-        # over and under read where a band crosses an "other" face).
+        # Ivory bands on a parchment ground (the ground a shade darker than the bands), the faces
+        # between rosettes a pale lapis wash: no face is the ground's colour, so none reads as a
+        # hole, and over and under read where a band crosses one.
         Palette(
             "ivory-indigo",
             "#e9dcbc",
-            ("#e9dcbc", "#26336a"),
-            ("#26336a", "#c9a14e", "#e9dcbc"),
+            ("#b3c2d6", "#26336a"),
+            ("#26336a", "#c9a14e", "#b3c2d6"),
             ("#fffcf3",),
             "#1b2450",
             "#1f2a5a",
@@ -56,7 +61,7 @@ PALETTES: dict[str, Palette] = {
             "terracotta-turquoise",
             "#e3d1ad",
             ("#b4513a", "#2b8c88"),
-            ("#b4513a", "#2b8c88", "#e3d1ad"),
+            ("#b4513a", "#2b8c88", "#c9a86e"),
             ("#fffaf0", "#f3e9d2"),
             "#3a2a1f",
             "#7a3325",
@@ -71,12 +76,13 @@ PALETTES: dict[str, Palette] = {
             "#17171a",
             "#17171a",
         ),
-        # Lapis and gold leaf: Qur'an frontispieces (gold bands, carmine stars).
+        # Lapis and gold leaf: Qur'an frontispieces (gold bands, carmine stars, two lapis blues
+        # lighter than the night-blue ground).
         Palette(
             "lapis-gold",
             "#13214c",
-            ("#1c3c86", "#13214c"),
-            ("#9b2335", "#1c3c86", "#13214c"),
+            ("#1f4595", "#3a7fb8"),
+            ("#9b2335", "#1f4595", "#3a7fb8"),
             ("#d4a646",),
             "#0b1330",
             "#d4a646",
@@ -91,12 +97,13 @@ PALETTES: dict[str, Palette] = {
             "#2a2a2a",
             "#2a2a2a",
         ),
-        # Ink on paper: a working drawing (white bands on a toned paper).
+        # Ink on paper: a working drawing (white bands on a toned paper, stars inked solid, sepia
+        # washes between).
         Palette(
             "ink",
             "#e2d9c6",
-            ("#e2d9c6", "#8f8570"),
-            ("#8f8570", "#b8ae96", "#e2d9c6"),
+            ("#bfae8c", "#2b2a28"),
+            ("#2b2a28", "#8c7b5e", "#bfae8c"),
             ("#fffefb",),
             "#1a1a1a",
             "#1a1a1a",
