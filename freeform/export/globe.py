@@ -11,8 +11,10 @@ The SVG is in pixels (viewBox 0 0 W H, y down) with the groups of ``export.svg``
 the globe's body (a circle), faces (one path per colour, a sub-path per face, each clipped to
 the front hemisphere), strands (one path per visible stretch of a strand). A strand segment
 crossing the horizon is cut where its great-circle arc meets it, so nothing of the back
-hemisphere is written. Interlaced bands are two strokes of the strands' centre lines (the band
-in its outline colour, the core inside it in its fill), each strand cut short on either side of
+hemisphere is written. Every width is foreshortened as in the PNG (sqrt of the projection's
+area scale: a band narrows toward the rim), in steps of one stroke width per group. Interlaced
+bands are two strokes of the strands' centre lines (the band in its outline colour, the core
+inside it in its fill), each strand cut short on either side of
 the crossings where it is under, by the band's half-width and the gap, measured along it on the
 sphere (butt ends, so the gap is square to the under band, not parallel to the over one as in
 the plane's band geometry, ``export.vector``).
@@ -191,6 +193,8 @@ def clip_front(poly: np.ndarray) -> np.ndarray:
 
 #: the largest sag (px) of an SVG polyline's edge below its great circle
 SVG_SAG_PX = 0.25
+#: widths an SVG globe's strands are drawn at, from the rim to the centre (``foreshortened``)
+FORESHORTENING_LEVELS = 24
 
 
 def globe_svg(design, look, view: GlobeView) -> str:
@@ -282,7 +286,7 @@ def _globe_strands_svg(style, strands, p3, view: GlobeView, arc_px: float, xy, f
         delta = (hw_px + stroke.gap * R) / R  # radians: the over band's half-width, the gap
     polys = strand_polylines(p3, st.ptr, st.ids, st.closed, cuts, delta)
     polys = [(follow_arcs(v, c, arc_px), c) for v, c in polys]
-    pieces = ['<path d="M' + xy(v) + '"/>' for v in front_pieces(polys, view.rotation)]
+    by_k = foreshortened(front_pieces(polys, view.rotation))
     if stroke.kind == "bands":  # the band: its outline colour, the fill inside
         hw = max(stroke.half_width * R, 0.5 * stroke.min_px)
         core = max(hw - max(stroke.outline * R, stroke.min_px), 0.0)
@@ -303,9 +307,34 @@ def _globe_strands_svg(style, strands, p3, view: GlobeView, arc_px: float, xy, f
                 f'stroke-linejoin="round" stroke-linecap="butt"',
             )
         )
-        parts += pieces
+        for k, stretches in by_k:  # each width foreshortened as the PNG's (globe.glsl)
+            parts.append(f'<g stroke-width="{f(width * k)}">')
+            parts += ['<path d="M' + xy(v) + '"/>' for v in stretches]
+            parts.append("</g>")
         parts.append("</g>")
     return parts
+
+
+def foreshortened(pieces: list[np.ndarray], levels: int = FORESHORTENING_LEVELS):
+    """The visible stretches ``(m, 3)`` (view coordinates) grouped by the foreshortening of a
+    width drawn there: ``[(k, [(n, 3) stretch, ...]), ...]``, k increasing.
+
+    Orthographically, a width on the unit sphere at a point whose view coordinate is z is drawn
+    sqrt(z) times as wide (the square root of the projection's area scale, as the PNG's
+    ``globe_k``). An SVG stroke has one width, so each stretch is split into runs of segments
+    whose midpoint's k rounds to one of ``levels`` values; consecutive runs share their boundary
+    segment, so that the strokes overlap there instead of leaving a notch at a turn."""
+    groups: dict[int, list[np.ndarray]] = {}
+    for v in pieces:
+        mid = 0.5 * (v[1:] + v[:-1])
+        z = np.clip(mid[:, 2] / np.maximum(np.linalg.norm(mid, axis=1), 1e-12), 0.0, 1.0)
+        level = np.maximum(np.ceil(np.sqrt(z) * levels), 1).astype(int)
+        starts = np.flatnonzero(np.r_[True, level[1:] != level[:-1]])
+        ends = np.r_[starts[1:], len(level)]
+        for a, b in zip(starts, ends, strict=True):
+            lo = max(a - 1, 0)  # the previous run's last segment too
+            groups.setdefault(int(level[a]), []).append(v[lo : b + 1])
+    return [(lv / levels, groups[lv]) for lv in sorted(groups)]
 
 
 __all__ = [

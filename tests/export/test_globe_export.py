@@ -3,6 +3,9 @@ visible hemisphere), bad ``--view`` input, and the turning globe's video loop.""
 
 from __future__ import annotations
 
+import re
+import shutil
+import subprocess
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -86,3 +89,34 @@ def test_the_video_command_writes_a_turning_globe(ctx, tmp_path, capsys) -> None
     assert "turning once" in capsys.readouterr().out
     with Image.open(out) as im:
         assert im.n_frames == 4 and im.size == (64, 48)
+
+
+def _ring_mean(img: np.ndarray, lo: float, hi: float) -> float:
+    """Mean grey of the globe's pixels between lo and hi of its radius (the globe found as
+    what differs from the corner's background)."""
+    a = img[..., :3].astype(float)
+    body = np.abs(a - a[0, 0]).sum(-1) > 30
+    ys, xs = np.nonzero(body)
+    cx, cy, r = (xs.min() + xs.max()) / 2, (ys.min() + ys.max()) / 2, (xs.max() - xs.min()) / 2
+    yy, xx = np.mgrid[: a.shape[0], : a.shape[1]]
+    d = np.hypot(xx - cx, yy - cy) / r
+    return float(a[(d >= lo) & (d < hi)].mean())
+
+
+@pytest.mark.skipif(shutil.which("rsvg-convert") is None, reason="rsvg-convert not installed")
+def test_the_svg_globes_bands_narrow_toward_the_rim_as_the_pngs(tmp_path) -> None:
+    # bands kept at their head-on width crowd the rim, where the pattern is foreshortened, into
+    # a ring of their light cores (measured: the outer 4 % was 30 grey levels lighter than the
+    # middle); foreshortened like the PNG's, the rim is the middle's grey
+    from PIL import Image
+
+    ico = ["--complex", "icosphere", "--subdivisions", "2", "--style", "interlaced"]
+    svg, png = tmp_path / "g.svg", tmp_path / "g.png"
+    assert main(["render", *ico, "--size", "500x500", "-o", str(svg)]) == 0
+    subprocess.run(["rsvg-convert", str(svg), "-o", str(png)], check=True)
+    img = np.asarray(Image.open(png).convert("RGB"))
+    middle, rim = _ring_mean(img, 0.0, 0.8), _ring_mean(img, 0.96, 0.99)
+    assert rim <= middle + 8, (rim, middle)
+    # control: the widths written do narrow (one stroke width per group)
+    widths = {float(w) for w in re.findall(r'<g stroke-width="([0-9.e-]+)">', svg.read_text())}
+    assert len(widths) > 10 and min(widths) < 0.3 * max(widths)
