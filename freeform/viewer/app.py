@@ -84,6 +84,7 @@ class App:
         self.model: Model | None = None  # the design on screen and all it is built from
         self._sent = None  # the last background work handed to the builder
         self.fit_bounds: tuple[float, float, float, float] | None = None
+        self.fit_least = 0.0  # the least fitted scale (camera.legible_scale)
 
         self.latest = 0  # number of the newest interactive build request
         self.frames_shown = 0
@@ -273,6 +274,7 @@ class App:
         if r.params.tau_auto:
             self.builder.start_solver()  # so that the first re-optimisation does not wait
         self.fit_bounds = globe.fit_bounds(r.design, st.look)  # a globe's, or the plane's
+        self.fit_least = cam.legible_scale(r.design, st.look)  # bands that read as bands
         if new_complex or st.camera.fitted:
             self.fit_camera()
         st.rosettes = int(r.structure.kept.sum())
@@ -291,7 +293,8 @@ class App:
         if self.state.show_ui and self.win.imgui_ctx is not None:
             fb_scale = imgui.get_io().display_framebuffer_scale.x
             left = panel.PANEL_WIDTH * self.state.ui_scale * fb_scale
-        self.state.camera = cam.fit(self.fit_bounds, fb, min(self.state.look.margin, 0.49), left)
+        margin = min(self.state.look.margin, 0.49)
+        self.state.camera = cam.fit(self.fit_bounds, fb, margin, left, self.fit_least)
         self._fit_ui = (self.state.show_ui, self.state.look.margin)
 
     def schedule(self) -> None:

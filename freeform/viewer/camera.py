@@ -16,10 +16,18 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from freeform.render.scene.view import View, fit_view
+from freeform.render.style.band_widths import band_line_below_px
+from freeform.render.style.resolved import resolve_style
 from freeform.viewer import globe
 
 #: limits on zooming, relative to the fitted scale
 MIN_ZOOM, MAX_ZOOM = 0.05, 400.0
+#: the least scale the viewer opens a design with bands at, as a multiple of the scale below
+#: which a band is drawn as a plain line (``render.style.band_widths``): at 1.6 times it the
+#: default band (0.4 ℓ across, a one-pixel outline) is a ribbon of an outline, a two-pixel core
+#: and an outline, about 8 px per ℓ; a 300-point design fitted into 1280×720 has 4.7 and its
+#: bands were dark lines
+LEGIBLE_BANDS = 1.6
 
 
 @dataclass(frozen=True)
@@ -42,9 +50,12 @@ def fit(
     size: tuple[int, int],
     margin: float,
     left_px: float = 0.0,
+    least_scale: float = 0.0,
 ) -> Camera:
     """The fitted camera: the map the headless renderer uses for these bounds and margin,
-    fitted into the part of the window right of ``left_px`` pixels (a panel's width).
+    fitted into the part of the window right of ``left_px`` pixels (a panel's width), and
+    zoomed in about the drawing's centre to ``least_scale`` where that is larger (a design too
+    dense to read whole at the window's size: :func:`legible_scale`).
 
     >>> c = fit((0.0, 0.0, 1.0, 1.0), (300, 100), 0.0, left_px=200.0)
     >>> c.scale, c.center
@@ -58,7 +69,21 @@ def fit(
     left = min(max(float(left_px), 0.0), 0.8 * w)
     v = fit_view(bounds, (max(int(round(w - left)), 1), h), margin)
     cx, cy = v.center
-    return Camera(v.scale, (cx - 0.5 * left / v.scale, cy), True, v.scale)
+    scale = max(v.scale, float(least_scale))
+    return Camera(scale, (cx - 0.5 * left / scale, cy), True, v.scale)
+
+
+def legible_scale(design, look) -> float:
+    """The least scale (px per world unit) at which ``design``'s bands read as bands under
+    ``look`` (``LEGIBLE_BANDS`` times the scale below which they become lines); 0 for a style
+    without bands, a globe, or bands without an outline minimum."""
+    if globe.is_globe(design) or look.style != "interlaced":
+        return 0.0
+    stroke = resolve_style(look, design.structure).stroke
+    below = band_line_below_px(stroke.min_px)
+    if stroke.kind != "bands" or below <= 0 or stroke.half_width <= 0:
+        return 0.0
+    return LEGIBLE_BANDS * below / stroke.half_width
 
 
 def zoom_about(cam: Camera, size: tuple[int, int], pixel: tuple[float, float], factor: float):

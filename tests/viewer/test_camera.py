@@ -8,6 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from freeform.render.scene.view import fit_view
+from freeform.viewer import camera
 from freeform.viewer.camera import MAX_ZOOM, Camera, fit, pan, zoom_about
 
 SIZE = (640, 400)
@@ -54,3 +55,31 @@ def test_fit_beside_a_panel_centres_the_design_in_the_free_part():
     u = c.view(SIZE).world_to_pixel([[1.0, 1.0]])[0]
     assert u[0] == pytest.approx(240.0 + (SIZE[0] - 240.0) / 2)
     assert c.scale == pytest.approx(min(SIZE[0] - 240.0, SIZE[1]) / 2.0)
+
+
+def test_the_fit_zooms_in_to_where_bands_read_as_bands() -> None:
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_design
+    from freeform.render.scene.compose import drawing_bounds
+    from freeform.render.style.band_widths import band_widths_px
+    from freeform.render.style.look import Look
+    from freeform.render.style.resolved import resolve_style
+
+    design, look = build_design(delaunay(300, seed=1)), Look()
+    bounds = drawing_bounds(design, look)
+    least = camera.legible_scale(design, look)
+    plain = camera.fit(bounds, (1280, 720), look.margin, 340.0)
+    shown = camera.fit(bounds, (1280, 720), look.margin, 340.0, least)
+    assert shown.scale == pytest.approx(least) and least > plain.scale  # zoomed in ...
+    assert shown.fit_scale == plain.scale and shown.fitted  # ... from the true fit
+    assert shown.center[1] == pytest.approx(plain.center[1])  # about the same centre
+    st = resolve_style(look, design.structure).stroke
+
+    def drawn(scale):
+        return band_widths_px(st.half_width * scale, st.outline * scale, 0.0, st.min_px)
+
+    hw, o, _ = drawn(shown.scale)
+    assert o < hw and 2 * hw >= 4.0  # a ribbon: outline, a core, outline
+    hw, o, _ = drawn(plain.scale)
+    assert o == hw  # control: at the plain fit, a line of the outline colour
+    assert camera.legible_scale(design, Look(style="lines")) == 0.0

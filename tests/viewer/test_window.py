@@ -15,9 +15,11 @@ from freeform.engine.complex.generators import delaunay
 from freeform.engine.design.planar import build_design
 from freeform.engine.params import Params
 from freeform.export.png import render_image
+from freeform.render.scene.compose import drawing_bounds
 from freeform.render.scene.records import to_uint8
 from freeform.render.style.look import Look
 from freeform.render.style.palettes import PALETTES
+from freeform.viewer import camera
 
 SIZE = ["--size", "320x240", "--no-ui"]
 
@@ -31,9 +33,40 @@ def test_window_shows_the_pattern_and_matches_the_headless_renderer(view, tmp_pa
     assert (shot[0, 0] == bg).all() and (shot[-1, -1] == bg).all()
     assert (np.abs(shot.astype(int) - bg).max(axis=2) > 40).mean() > 0.1  # a pattern is there
     design = build_design(delaunay(90, seed=3), Params(tau=0.75))
-    ref = render_image(design, Look(), (320, 240), ctx=ctx)[..., :3]
+    # the viewer's fitted camera: the drawing's bounds, zoomed in where its bands would be
+    # lines at this size (camera.legible_scale)
+    fitted = camera.fit(
+        drawing_bounds(design, Look()),
+        (320, 240),
+        Look().margin,
+        0.0,
+        camera.legible_scale(design, Look()),
+    )
+    ref = render_image(design, Look(), (320, 240), view=fitted.view((320, 240)), ctx=ctx)[..., :3]
     diff = np.abs(shot.astype(int) - ref.astype(int)).max(axis=2)
     assert np.percentile(diff, 99.5) <= 4 and diff.mean() < 0.5, (diff.mean(), diff.max())
+
+
+def _core_share(img: np.ndarray) -> float:
+    """Share of the pixels in the default palette's band fill: the cores of ribbons."""
+    core = to_uint8(PALETTES["ivory-indigo"].band_fills[0])[:3].astype(int)
+    return float((np.abs(img.astype(int) - core).max(axis=2) <= 12).mean())
+
+
+def test_the_default_view_shows_interlaced_bands_as_bands(view, tmp_path, ctx):
+    # 300 points fitted into 1280×720 are 4.7 px per ℓ: the bands would be dark lines; the
+    # viewer opens zoomed in to where they are ribbons with a light core
+    r = view("--size", "1280x720", "--frames", "2", "--screenshot", "shot.png")
+    assert r.returncode == 0, r.stderr
+    shot = read(tmp_path / "shot.png")
+    assert shot.shape == (720, 1280, 3)
+    right = shot[:, 400:]  # right of the panel
+    design = build_design(delaunay(300, seed=1))
+    look = Look()
+    assert look.style == "interlaced"
+    fitted = render_image(design, look, (880, 720), ctx=ctx)[..., :3]
+    assert _core_share(fitted) < 0.01  # control: at the plain fit the cores are gone
+    assert _core_share(right) > 0.08, _core_share(right)
 
 
 def test_animation_moves_the_pattern_and_is_reproducible(view, tmp_path):
