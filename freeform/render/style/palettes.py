@@ -162,7 +162,7 @@ def face_colors(pal: Palette | str, kind, parity, by: str = "kind", background=N
     in PNG or SVG). The one colouring of faces, for designs and explicit ``Faces`` alike
     (``face_classes``).
 
-    >>> face_colors("ivory-indigo", [0, 2], [1, 0], "parity", "#e9dcbc")[:, 3].tolist()
+    >>> face_colors("ivory-indigo", [0, 2], [1, 0], "parity", "#b3c2d6")[:, 3].tolist()
     [1.0, 0.0]
     """
     lut, key = face_classes(pal, kind, parity, by)
