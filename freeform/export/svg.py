@@ -49,6 +49,7 @@ from freeform.render.scene.compose import (
     image_margin,
 )
 from freeform.render.scene.records import rgba
+from freeform.render.scene.view import fit_view
 from freeform.render.style.resolved import resolve_style
 
 #: the number formatter (``export.markup``) by the name this module and its callers use
@@ -115,8 +116,10 @@ def design_svg(
     """The design drawn with ``look`` (a ``Look``, resolved here once, or its
     ``render.style.resolved.ResolvedStyle``) as SVG text (the PNG's drawing, as vectors).
 
-    size : optional (W, H) pixels; the SVG's ``width``/``height`` are then the largest box of
-    that size with the viewBox's aspect (without it, viewers scale the drawing to fit).
+    size : optional (W, H) pixels; the SVG's ``width``/``height`` are then that size and its
+    viewBox the PNG's frame of it (the drawing centred, the margin as the PNG's); a periodic
+    design's window keeps its own aspect, the largest box of that size (without a size,
+    viewers scale the drawing to fit).
     mode : 'paint' (the drawing), 'cut' (closed outlines, each edge once: ``export.cut``) or
     'plot' (a pen's strokes: ``export.plotter``); the last two are written by
     ``export.workshop``.
@@ -152,6 +155,8 @@ def _paint_svg(design: Design, style, window, size, physical, periodic: bool) ->
     if physical is not None and physical.margin is not None:
         margin = 0.0  # the margin is the sheet's, in millimetres
     box = view_box(window, margin)
+    if size is not None and physical is None and not periodic:
+        box = _fitted_box(window, size, margin)  # the PNG's frame: its size, the drawing centred
     f = _fmt(max(box[2], box[3]))
     k = None  # pixels of the nominal size per world unit (paint mode: widths as the PNG's)
     if size is not None:
@@ -216,6 +221,16 @@ def _physical_head(design: Design, sheet, f, periodic: bool) -> str:
         lat = design.structure.packing.lattice
         head += f' data-lattice="{f(lat[0, 0])} {f(lat[0, 1])} {f(lat[1, 0])} {f(lat[1, 1])}"'
     return head
+
+
+def _fitted_box(window, size: tuple[int, int], margin: float) -> tuple[float, ...]:
+    """The viewBox (x, y, w, h) that a PNG of ``size`` shows of a drawing with bounds ``window``
+    (``render.scene.view.fit_view``: the margin a fraction of the smaller side, the drawing
+    centred), so that an SVG written at a size is that size exactly, framed as the PNG."""
+    v = fit_view(window, size, margin)
+    w, h = size[0] / v.scale, size[1] / v.scale
+    cx, cy = v.center
+    return (cx - 0.5 * w, -cy - 0.5 * h, w, h)
 
 
 def _svg_head(design: Design, box, f, k: float | None, periodic: bool) -> str:
@@ -496,12 +511,13 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
     by_strand: dict[int, tuple[list, list]] = {}
     for pc in pieces:
         body, core = by_strand.setdefault(pc.strand, ([], []))
+        inset = -_seam_overlap(pc, w) if layer.net.seams else o
         if o >= w:  # all outline (a band too dense for a ribbon at the nominal size): a line
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
         elif o > 0:
             body.append(_path_text(_ccw(region_path(pc, -w, w, st.band_cut, half_width=w)), f))
             core.append(
-                _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=o, half_width=w)), f)
+                _path_text(_ccw(region_path(pc, -(w - o), w - o, h, inset=inset, half_width=w)), f)
             )
         else:
             core.append(_path_text(_ccw(region_path(pc, -w, w, h, half_width=w)), f))
@@ -516,6 +532,20 @@ def _bands_svg(layer, f, name: str = "bands", prefix: str = "strand") -> list[st
         parts.append("</g>")
     parts.append("</g>")
     return parts
+
+
+def _seam_overlap(piece, half_width: float) -> float:
+    """How far a band's core runs on past a seam (a wallpaper's piece, which the next copy's
+    piece continues, straight): an open end is closed by the outline, a seam is not, and the two
+    cores overlap there so that a rasteriser's anti-aliasing leaves no line between them (two
+    abutting edges each half covering a pixel let a quarter of what lies beneath through). A
+    half-width, at most half the way to the strand's next vertex, where a crossing's gap may
+    begin."""
+    pts = piece.points
+    if piece.ring or len(pts) < 2:
+        return 0.0
+    half = min(abs(pts[1] - pts[0]), abs(pts[-1] - pts[-2]))
+    return min(half_width, 0.5 * half)
 
 
 def _ccw(ops: list) -> list:
