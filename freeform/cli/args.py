@@ -16,13 +16,15 @@ so building the parser (``freeform --help``) stays quick.
 from __future__ import annotations
 
 import argparse
+import os
 from dataclasses import replace
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from freeform.cli.flags import add_flags, values
 from freeform.cli.progress import add_progress_flags
 from freeform.cli.values import parse_gaps, parse_grid, parse_probs
-from freeform.engine.errors import FreeformError, ParameterError, show
+from freeform.engine.errors import FreeformError, ParameterError, cut, show
 from freeform.engine.limits import check, limit
 from freeform.engine.params import Params
 from freeform.render.style.look import Look
@@ -214,6 +216,74 @@ def _shape_flags(g) -> None:
     )
 
 
+# ----------------------------------------------------------------------------- files
+
+#: the options that name files a command reads (flag, namespace field); ``--complex`` when it
+#: names a file, ``--frame`` when it is not one of its shapes, ``--playlist`` a folder
+INPUT_OPTIONS = (
+    ("--complex", "complex"),
+    ("--region", "region"),
+    ("--points-file", "points_file"),
+    ("--density", "density"),
+    ("--frame", "frame"),
+    ("--playlist", "playlist"),
+)
+#: the options that name files a command writes (a new output's option goes here too)
+OUTPUT_OPTIONS = (
+    ("-o", "output"),
+    ("--json", "json"),
+    ("--screenshot", "screenshot"),
+    ("--report", "report"),
+    ("--log", "log"),
+)
+#: what a folder input reads of the files in it (the playlist's designs)
+FOLDER_READS = (".json", ".json.gz")
+
+
+def check_outputs(a: argparse.Namespace) -> None:
+    """Before any work: no output is one of the command's inputs (however spelled, or linked:
+    ``engine.io.atomic.check_not_input``), a design file in an input folder, or another of
+    its outputs."""
+    from freeform.engine.io.atomic import check_not_input, same_file
+
+    inputs = [(flag, v) for flag, v in _named(a, INPUT_OPTIONS) if _is_path(v)]
+    outputs = _named(a, OUTPUT_OPTIONS)
+    for i, (flag, path) in enumerate(outputs):
+        check_not_input(path, inputs, flag)
+        for in_flag, folder in inputs:
+            if _reads_in_folder(path, folder):
+                raise ParameterError(
+                    f"{flag} {cut(path)}: lies in the {in_flag} folder, whose design files "
+                    "are read; give another name or folder"
+                )
+        for other_flag, other in outputs[:i]:
+            if same_file(path, other):
+                raise ParameterError(f"{other_flag} and {flag} name the same file ({cut(path)})")
+
+
+def _named(a: argparse.Namespace, options) -> list[tuple[str, str]]:
+    return [(flag, str(v)) for flag, name in options if (v := getattr(a, name, None))]
+
+
+def _is_path(value: str) -> bool:
+    """An input value that is a file or folder (not a generator's or a frame shape's name)."""
+    try:
+        return os.path.exists(value)
+    except (OSError, ValueError):
+        return False
+
+
+def _reads_in_folder(path: str, folder: str) -> bool:
+    from freeform.engine.io.atomic import same_file
+
+    p = Path(path)
+    return (
+        Path(folder).is_dir()
+        and p.name.lower().endswith(FOLDER_READS)
+        and same_file(p.parent if str(p.parent) else ".", folder)
+    )
+
+
 # ----------------------------------------------------------------------------- the source
 
 
@@ -316,6 +386,7 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
 
     cx, stored = load(src or source_from_args(a))
     params = params_from_args(a, stored)
+    check_geometry(a, cx, params, stored)
     try:
         return design_for(cx, params)
     except ParameterError as e:
@@ -327,6 +398,32 @@ def design_from_args(a: argparse.Namespace, src: Source | None = None) -> Design
                     f"{int(deep.sum())} circles {params.layers} or more layers from the boundary"
                 ) from None
         raise
+
+
+def check_geometry(a: argparse.Namespace, cx, params: Params, stored: dict) -> None:
+    """The disk's maximal packing takes neither a torus nor the ``cs`` solver: refused before
+    any work, naming whichever asked for it, the flag or the file's field."""
+    if params.geometry != "disk":
+        return
+    given = values(Params, a)
+    name = getattr(a, "complex", None) or "the complex"
+    is_file = Source(complex=name).is_file
+
+    def where(field: str, flag: str, value: str) -> str:
+        if field in given or not is_file or field not in stored:
+            return f"{flag} {value}"
+        return f"{name}: {'params.' if field != 'geometry' else ''}{field} {value}"
+
+    if cx.torus:
+        raise ParameterError(
+            f"{where('geometry', '--geometry', 'disk')}: {cut(name, 60)} is a torus, which has no "
+            "maximal packing in the disk (use --geometry plane)"
+        )
+    if params.solver != "newton":
+        raise ParameterError(
+            f"{where('solver', '--solver', params.solver)}: the disk packing is solved by "
+            "newton only"
+        )
 
 
 def sphere_design_from_args(a: argparse.Namespace, src: Source) -> SphereDesign | None:

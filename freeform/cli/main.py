@@ -15,7 +15,7 @@ import warnings
 import numpy as np
 
 from freeform.cli import bench, export, quality, render, video, view
-from freeform.cli.args import Parser, design_options
+from freeform.cli.args import Parser, check_outputs, design_options
 from freeform.cli.progress import run_reporting
 from freeform.engine.errors import FreeformError, cut
 from freeform.engine.io.atomic import cleanup_on_signals
@@ -47,6 +47,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             parser = build_parser()
             a = parser.parse_args(_values_joined(args, parser))
+            check_outputs(a)  # no output is an input, before any work
             rc = run_reporting(a)  # progress on stderr as the flags ask
             for note in getattr(a, "notes", ()):
                 print(note, file=sys.stderr)
@@ -75,12 +76,19 @@ def main(argv: list[str] | None = None) -> int:
             return 1
 
 
+#: the most characters of an error line after ``freeform: error: ``
+ERROR_CHARS = 200
+
+
 def _error(message: str) -> None:
-    """One line, whatever the message holds: newlines escaped, very long words cut."""
+    """One line, whatever the message holds: newlines escaped, very long words cut, and the
+    line cut to ERROR_CHARS (its start names what is wrong and where)."""
     words = []
     for w in message.replace("\r", "\\r").replace("\n", "\\n").split(" "):
         words.append(w if len(w) <= 100 else f"{w[:60]}…({len(w)} chars)")
     line = " ".join(words).removeprefix("freeform: ")
+    if len(line) > ERROR_CHARS:
+        line = line[: ERROR_CHARS - 1] + "…"
     print(f"freeform: error: {line}", file=sys.stderr)
 
 

@@ -21,6 +21,7 @@ from freeform.cli.args import (
 from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
 from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError
+from freeform.engine.io.atomic import check_output
 
 
 def add_command(
@@ -76,11 +77,13 @@ def add_command(
 def cmd_video(a: argparse.Namespace) -> int:
     """Check the encoder and the options, then write the plane's loop or the globe's turn."""
     from freeform.export.video.encoders import check_encoder
-    from freeform.export.video.loop import loop_animation
+    from freeform.export.video.loop import frame_count, loop_animation
 
     out = Path(a.output)
     size = parse_size(a.size)
-    check_encoder(out, size)  # before the design is built: a missing encoder fails at once
+    ext = check_encoder(out, size)  # before the design is built: a missing encoder fails at once
+    frame_count(a.seconds, a.fps, size, ext)  # the frames within the limits, before any work
+    check_output(out)
     if not (0 <= a.crf <= 51):
         raise ParameterError(f"--crf must be between 0 and 51 (got {a.crf})")
     look = look_from_args(a)

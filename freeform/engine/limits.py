@@ -54,8 +54,36 @@ LIMITS: dict[str, Limit] = {
     "image_side": Limit(65_536, "pixels a side of an image", "`--size`"),
     "image_pixels": Limit(2**32, "pixels of an image (W×H)", "`--size`"),
     "file_bytes": Limit(512 * 2**20, "bytes of a design or complex file", "`--complex FILE`"),
+    # the files beside a design: read whole, then parsed (an SVG into Python objects)
+    "input_bytes": Limit(
+        64 * 2**20,
+        "bytes of a region, frame, points or density file",
+        "`--region`, `--frame`, `--points-file`, `--density`",
+    ),
+    "text_rows": Limit(
+        1_000_000, "rows of a points CSV (blank and comment rows too)", "`--points-file`"
+    ),
+    # an outline is resampled at the design's spacing, but read whole first; the geometry on
+    # it (validity, crossings, corners) is O(n log n): 10^5 points take about a second
+    "outline_points": Limit(
+        200_000,
+        "points of a region's outlines (curves once flattened, `<use>` copies counted)",
+        "`--region`, `--frame`",
+    ),
+    "region_holes": Limit(2_000, "holes of a region", "`--region`, `--frame`"),
+    "svg_elements": Limit(
+        50_000, "elements of an SVG, every `<use>` copy counted", "`--region`, `--frame`"
+    ),
+    # the grey levels are held as float64: 16 M pixels are 128 MiB
+    "density_pixels": Limit(2**24, "pixels of a density image (W×H)", "`--density`"),
     "json_depth": Limit(32, "levels of nested brackets in a file", "`--complex FILE`"),
     "number_chars": Limit(40, "characters of one number in a file", "`--complex FILE`"),
+    # every frame is drawn; at 1280x720 a frame takes tens of milliseconds
+    "video_frames": Limit(108_000, "frames of a video (seconds × fps)", "`--seconds`, `--fps`"),
+    # a GIF is held whole while it is written, one byte a pixel
+    "gif_pixels": Limit(
+        2**30, "pixels of all a GIF's frames (frames × W × H)", "`-o FILE.gif`, `--size`"
+    ),
     "playlist": Limit(1_000_000, "designs of an exhibition playlist", "`--seeds A:B`"),
     "seed": Limit(2**63 - 1, "the random seed (at least 0)", "`--seed`"),
 }
@@ -80,6 +108,16 @@ def check(name: str, value: float, where: str) -> None:
         raise LimitError(
             f"{where}: {_num(value)} is over the limit of {_num(lim.value)} {lim.what}"
         )
+
+
+def over(name: str, where: str) -> LimitError:
+    """The error of a count known only to be over the limit ``name`` (counting stopped there).
+
+    >>> over("points", "--points-file p.csv")
+    LimitError('--points-file p.csv: more than the limit of 100,000 random points')
+    """
+    lim = LIMITS[name]
+    return LimitError(f"{where}: more than the limit of {_num(lim.value)} {lim.what}")
 
 
 def _num(v: float) -> str:

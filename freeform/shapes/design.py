@@ -43,7 +43,7 @@ def circles_inside(region: Region, centers: np.ndarray, radii: np.ndarray) -> np
     """(V,) bool: the disk lies inside the region and outside its holes (within GEOM_TOL·r)."""
     poly = region.polygon
     inside = shapely.contains_xy(poly, centers[:, 0], centers[:, 1])
-    room = shapely.distance(shapely.points(centers), poly.boundary)
+    room = region.boundary_distance(centers)
     return inside & (room >= radii * (1 - GEOM_TOL))
 
 

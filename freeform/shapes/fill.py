@@ -24,13 +24,18 @@ Generator passed in.
 
 from __future__ import annotations
 
+import bisect
+import io
+import re
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import shapely
 from scipy.spatial import cKDTree
 
+from freeform.engine.errors import FreeformError
+from freeform.engine.io.inputs import read_input
+from freeform.engine.limits import check, limit
 from freeform.shapes.region import Region, RegionError
 
 #: A ring vertex turning by more than this is a corner and is kept as a vertex.
@@ -73,23 +78,50 @@ class SpacingField:
 
 
 def read_density(path, name: str = "--density") -> np.ndarray:
-    """A grey image (h, w) in [0, 1] from a PNG (or any format Pillow reads)."""
-    from PIL import Image, UnidentifiedImageError
+    """A grey image (h, w) in [0, 1] from a PNG (or any format Pillow reads), 0 black.
 
-    p = Path(path)
-    if not p.is_file():
-        raise RegionError(f"{name} {path}: no such image file")
-    from freeform.engine.limits import check
+    Its pixels are counted from the header before anything is decoded (the density limit).
+    Every depth maps to the same scale: 1-bit, 8-bit grey, palette and RGB(A) through
+    Pillow's luma (alpha ignored), 16-bit grey (and 32-bit integer images within 16 bits) by
+    65535, float images as they are when they lie in [0, 1]; anything else is refused.
+    """
+    from PIL import Image
 
+    where = f"{name} {path}"
+    raw = read_input(path, "density image", error=RegionError, name=where)
     try:
-        with Image.open(p) as im:
-            check("image_pixels", im.width * im.height, f"{name} {path}")
-            grey = np.asarray(im.convert("L"), np.float64) / 255.0
-    except (OSError, UnidentifiedImageError) as e:
-        raise RegionError(f"{name} {path}: not a readable image ({e})") from None
-    if grey.size == 0:
-        raise RegionError(f"{name} {path}: the image is empty")
+        with Image.open(io.BytesIO(raw)) as im:
+            check("density_pixels", im.width * im.height, where)
+            if im.width * im.height == 0:
+                raise RegionError(f"{where}: the image is empty")
+            grey = _grey_levels(im, where)
+    except Image.DecompressionBombError as e:  # a header over Pillow's own bound
+        m = re.search(r"\((\d+) pixels\)", str(e))
+        check("density_pixels", int(m.group(1)) if m else limit("density_pixels") + 1, where)
+        raise RegionError(f"{where}: the image is too large") from None
+    except FreeformError:
+        raise
+    except Exception as e:  # noqa: BLE001 - a decoder's many kinds of error on a broken file
+        raise RegionError(f"{where}: not a readable image ({type(e).__name__})") from None
     return grey
+
+
+def _grey_levels(im, where: str) -> np.ndarray:
+    """(h, w) float64 grey levels in [0, 1] of a Pillow image (first frame), by its mode."""
+    mode = im.mode
+    if mode.startswith("I;16"):
+        return np.asarray(im, np.float64) / 65535.0
+    if mode == "I":  # 32-bit integers: 16-bit grey as older Pillows read it, else refused
+        a = np.asarray(im, np.float64)
+        if a.min() < 0 or a.max() > 65535:
+            raise RegionError(f"{where}: a 32-bit integer image whose levels are beyond 16 bits")
+        return a / 65535.0
+    if mode == "F":
+        a = np.asarray(im, np.float64)
+        if not (np.isfinite(a).all() and a.min() >= 0 and a.max() <= 1):
+            raise RegionError(f"{where}: a float image's grey levels must lie in [0, 1]")
+        return a
+    return np.asarray(im.convert("L"), np.float64) / 255.0
 
 
 def spacing_field(
@@ -144,12 +176,7 @@ def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
     arc_at = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(np.append(z, z[0]))))])
     total = arc_at[-1]
     step = OUTLINE_STEP * field(ring)
-    corners: list[int] = []
-    for i in sorted(np.flatnonzero(turn > CORNER_DEG), key=lambda i: -turn[i]):
-        gap = np.abs(arc_at[corners] - arc_at[i])  # along the ring, either way round
-        if (np.minimum(gap, total - gap) >= 0.75 * step[i]).all():
-            corners.append(int(i))
-    corners = np.sort(np.asarray(corners or [0], np.int64))
+    corners = np.asarray(_corners(turn, arc_at[:-1], total, 0.75 * step) or [0], np.int64)
     if total < 3 * step.min():  # too short to follow: three points evenly round it
         at = np.arange(3) * total / 3
         pos = np.interp(at, arc_at, np.append(z, z[0]).real)
@@ -173,6 +200,23 @@ def outline_points(ring: np.ndarray, field: SpacingField) -> np.ndarray:
     return np.stack([p.real, p.imag], 1)
 
 
+def _corners(turn: np.ndarray, arc: np.ndarray, total: float, room: np.ndarray) -> list[int]:
+    """The ring's corners, sorted: vertices turning more than CORNER_DEG, sharpest first, each
+    kept if no kept one lies within ``room[i]`` of it along the ring (either way round). The
+    kept ones are a sorted list, so each test looks at the kept neighbours either side (and
+    the first and last, round the end): O(n log n) in the ring's vertices."""
+    kept: list[float] = []  # arc positions of the kept corners, sorted
+    out: list[int] = []
+    for i in sorted(np.flatnonzero(turn > CORNER_DEG).tolist(), key=lambda i: -turn[i]):
+        a = float(arc[i])
+        at = bisect.bisect_left(kept, a)
+        near = {kept[k] for k in (at - 1, at, 0, len(kept) - 1) if 0 <= k < len(kept)}
+        if all(min(abs(c - a), total - abs(c - a)) >= room[i] for c in near):
+            kept.insert(at, a)
+            out.append(i)
+    return sorted(out)
+
+
 def inner_row(outline: np.ndarray, region: Region, field: SpacingField, exclude=None):
     """Points (k, 2) one row inside the outer ring's outline points (counter-clockwise): the
     apex of the equilateral triangle on each outline edge, dropped where they crowd (at convex
@@ -183,7 +227,7 @@ def inner_row(outline: np.ndarray, region: Region, field: SpacingField, exclude=
     q = np.stack([q.real, q.imag], 1)
     s = field(q)
     ok = shapely.contains_xy(region.filled, q[:, 0], q[:, 1])
-    ok &= ~shapely.dwithin(region.polygon.boundary, shapely.points(q), 0.75 * ROW_SEPARATION * s)
+    ok &= ~(region.boundary_distance(q) <= 0.75 * ROW_SEPARATION * s)
     if exclude is not None:
         ok &= ~shapely.contains_xy(exclude, q[:, 0], q[:, 1])
     q, s = q[ok], s[ok]
@@ -207,6 +251,7 @@ def inside_points(
     ``lines`` (the outline as a shapely geometry), and outside ``exclude`` (a shapely geometry
     or None)."""
     filled = region.filled
+    own_lines = lines is None
     lines = region.polygon.boundary if lines is None else lines
     for g in (filled, lines, exclude):
         if g is not None:
@@ -237,7 +282,10 @@ def inside_points(
             bad = (hit & (d < 0.5 * (sc[:, None] + s_nb))).any(axis=1)
             cand, sc = cand[~bad], sc[~bad]
         # the outline test is the dearest: only for the candidates that are left
-        far = ~shapely.dwithin(lines, shapely.points(cand), EDGE_CLEARANCE * sc)
+        if own_lines:  # the region's outline: through its edges' STRtree
+            far = ~(region.boundary_distance(cand) <= EDGE_CLEARANCE * sc)
+        else:
+            far = ~shapely.dwithin(lines, shapely.points(cand), EDGE_CLEARANCE * sc)
         cand, sc = cand[far], sc[far]
         if len(cand) > 1:
             pairs = cKDTree(cand).query_pairs(sc.max(), output_type="ndarray")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import json
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,7 +17,9 @@ import numpy as np
 from freeform.engine.complex.random_gadgets import place_gadgets
 from freeform.engine.complex.sampling import blue_noise_points, uniform_points
 from freeform.engine.complex.triangulation import Complex
-from freeform.engine.errors import ComplexError, FreeformError
+from freeform.engine.errors import ComplexError, FreeformError, cut, show
+from freeform.engine.io.bounded_json import loads_text
+from freeform.engine.io.inputs import read_input
 from freeform.engine.limits import check
 from freeform.engine.packing.layout import Packing
 from freeform.engine.records import frozen
@@ -25,7 +27,7 @@ from freeform.shapes.centres import Centre, parse_centre
 from freeform.shapes.design import pack_boundary, region_keep
 from freeform.shapes.errors import RegionError
 from freeform.shapes.fill import estimated_points, read_density, spacing_field
-from freeform.shapes.region import read_region
+from freeform.shapes.region import COORD_MAX, read_region
 from freeform.shapes.triangulate import points_complex, region_complex
 
 SAMPLERS = {"blue": blue_noise_points, "uniform": uniform_points}
@@ -92,31 +94,63 @@ def make_region(
 
 def read_points(path) -> np.ndarray:
     """Points (n, 2) from CSV (x,y per row; a header row is skipped) or JSON
-    (``[[x, y], ...]`` or ``{"points": [[x, y], ...]}``)."""
-    p = Path(path)
+    (``[[x, y], ...]`` or ``{"points": [[x, y], ...]}``), bounded before they are parsed (the
+    file's bytes, its rows, its points). A UTF-8 byte-order mark is skipped. Messages name
+    the file and the row, never what the row holds (the file may not be a points file)."""
     name = str(path)
-    if not p.is_file():
-        raise RegionError(f"{name}: no such points file")
+    raw = read_input(path, "points file", error=RegionError, name=name)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise RegionError(f"{name}: cannot read: {e}") from None
-    if p.suffix.lower() == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise RegionError(f"{name}: not valid JSON (line {e.lineno}: {e.msg})") from None
-        rows = data.get("points") if isinstance(data, dict) else data
-        try:
-            arr = np.asarray(rows, np.float64)
-        except (TypeError, ValueError):
-            arr = None
-        if arr is None or arr.ndim != 2 or arr.shape[1] != 2:
-            raise RegionError(f'{name}: expected [[x, y], ...] or {{"points": [[x, y], ...]}}')
-        check("points", len(arr), name)
-        return arr
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise RegionError(f"{name}: cannot read: not UTF-8 text (byte {e.start})") from None
+    if Path(path).suffix.lower() == ".json":
+        return _json_points(text, name)
+    return _csv_points(text, name)
+
+
+def _json_points(text: str, name: str) -> np.ndarray:
+    check("points", text.count("[") - 2, f"{name}: points")  # a point opens one bracket
+    try:
+        data = loads_text(text, name)
+    except FreeformError as e:
+        raise RegionError(str(e)) from None
+    form = '[[x, y], ...] or {"points": [[x, y], ...]}'
+    if isinstance(data, dict):
+        extra = sorted(set(data) - {"points"}, key=str)
+        if extra:
+            raise RegionError(
+                f"{name}: {show(extra[0], 40)} is not a key of a points file ({form})"
+            )
+        data = data.get("points")
+    if not isinstance(data, list):
+        raise RegionError(f"{name}: expected {form}")
+    check("points", len(data), name)
+    bad = next((i for i, q in enumerate(data) if not _is_xy(q)), None)
+    if bad is not None:
+        raise RegionError(f"{name}: point {bad} is not an [x, y] pair of numbers")
+    return np.asarray(data, np.float64).reshape(-1, 2)
+
+
+def _is_xy(q) -> bool:
+    """An [x, y] pair of JSON numbers (booleans are not numbers here)."""
+    return type(q) is list and len(q) == 2 and all(type(v) in (int, float) for v in q)
+
+
+def _csv_points(text: str, name: str) -> np.ndarray:
+    check("text_rows", text.count("\n") + 1, f"{name}: rows")
     out = []
-    for i, row in enumerate(csv.reader(text.splitlines()), start=1):
+    rows = csv.reader(io.StringIO(text))
+    i = 0
+    while True:
+        try:
+            row = next(rows, None)
+        except csv.Error as e:  # a field over csv's size limit, a NUL
+            raise RegionError(
+                f"{name}: row {rows.line_num} is not x,y ({cut(str(e), 60)})"
+            ) from None
+        if row is None:
+            break
+        i += 1
         cells = [c.strip() for c in row if c.strip()]
         if not cells or cells[0].startswith("#"):
             continue
@@ -127,9 +161,28 @@ def read_points(path) -> np.ndarray:
         except ValueError:
             if not out and i == 1:
                 continue  # a header row
-            raise RegionError(f"{name}: row {i} is not x,y: {','.join(cells)!r}") from None
+            why = f"{len(cells)} fields" if len(cells) != 2 else "not two numbers"
+            raise RegionError(f"{name}: row {rows.line_num} is not x,y ({why})") from None
         check("points", len(out), name)
     return np.asarray(out, np.float64).reshape(-1, 2)
+
+
+def _drawable(p: np.ndarray, name: str) -> np.ndarray:
+    """The points, refused when a design at their scale cannot be drawn: coordinates beyond
+    ±COORD_MAX (lengths and areas overflow) or a spread under 1/COORD_MAX (they vanish); the
+    packing is fitted to the points' own units."""
+    big = ~(np.abs(p) <= COORD_MAX).all(axis=1)  # NaN and inf too (named by the triangulation)
+    if big.any() and np.isfinite(p).all():
+        i = int(np.argmax(big))
+        raise RegionError(
+            f"{name}: point {i} ({p[i, 0]:.6g}, {p[i, 1]:.6g}) is beyond ±{COORD_MAX:.0e}"
+        )
+    if len(p) and np.isfinite(p).all() and np.ptp(p, axis=0).max() < 1 / COORD_MAX:
+        raise RegionError(
+            f"{name}: the points span only {np.ptp(p, axis=0).max():.3g}; a design needs at "
+            f"least {1 / COORD_MAX:.0e}"
+        )
+    return p
 
 
 def make_points(
@@ -142,8 +195,9 @@ def make_points(
 ) -> Made:
     """``--complex points --points-file FILE``: Delaunay of the points (plus centrepieces)."""
     cs = centres_of(centres)
+    pts = _drawable(read_points(points_file), str(points_file))
     try:
-        cx = points_complex(read_points(points_file), cs, source=str(points_file))
+        cx = points_complex(pts, cs, source=str(points_file))
     except ComplexError as e:
         raise RegionError(str(e)) from None
     cx = _with_gadgets(cx, gadgets, seed, cs)

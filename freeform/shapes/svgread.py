@@ -9,13 +9,18 @@ piece with holes must remain.
 
 Coordinates are the file's user units (its viewBox, as an editor shows them), whatever its
 width and height in mm or px. SVG's y axis points down; the region is flipped (y → −y) so
-that a design stands the way the drawing does. Text is not outlined here: it must be
-converted to paths first.
+that a design stands the way the drawing does; messages give points as the file has them (user
+units, y down). Text is not outlined here: it must be converted to paths first.
+
+Sizes are bounded before svgelements parses the file (:mod:`.svgscan`: elements and points,
+``<use>`` copies counted) and while curves are flattened (the outline points limit), and the
+geometry on the outlines is O(n log n): self-crossings and the winding of each face come from
+shapely's STRtree, never from all pairs.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
+import io
 
 import numpy as np
 import shapely
@@ -23,7 +28,10 @@ import svgelements as se
 from shapely.geometry import LineString, MultiPolygon, Polygon
 from shapely.ops import polygonize, unary_union
 
+from freeform.engine.errors import cut
+from freeform.engine.limits import check, limit, over
 from freeform.shapes.errors import RegionError
+from freeform.shapes.svgscan import check_svg_size
 
 #: A curve is flattened into pieces no longer than this fraction of the drawing's size.
 FLATTEN = 1.0 / 400
@@ -32,15 +40,23 @@ SNAP = 1e-9
 #: A subpath without Z whose end is this close to its start (a fraction of the drawing's size)
 #: is closed: a hand-drawn outline rarely meets its start exactly.
 CLOSE_GAP = 0.01
+#: Coordinates (svgelements' pixels) beyond this are refused: areas and lengths of larger
+#: ones overflow a float.
+COORD_MAX = 1e100
 
 
-def svg_rings(path: Path) -> list[np.ndarray]:
-    """[outer ring, hole, ...] as (n, 2) arrays, y pointing up. Raises :class:`RegionError`."""
-    name = str(path)
+def svg_rings(raw: bytes, name: str) -> list[np.ndarray]:
+    """[outer ring, hole, ...] as (n, 2) arrays, y pointing up, of an SVG file's bytes; ``name``
+    names the file in messages. Raises :class:`RegionError`."""
+    check_svg_size(raw, name)
     try:
-        svg = se.SVG.parse(str(path))
+        svg = se.SVG.parse(io.BytesIO(raw))
     except Exception as e:  # svgelements raises many kinds on a broken file
-        raise RegionError(f"{name}: not a readable SVG ({type(e).__name__}: {e})") from None
+        raise RegionError(
+            f"{name}: not a readable SVG ({type(e).__name__}: {cut(str(e), 60)})"
+        ) from None
+    if not isinstance(svg, se.SVG):
+        raise RegionError(f"{name}: not an SVG (no <svg> element at its root)")
     elements = list(svg.elements())
     for e in elements:
         if isinstance(e, se.Text):
@@ -49,20 +65,8 @@ def svg_rings(path: Path) -> list[np.ndarray]:
                 f"{name}: the SVG has text {text!r}; convert text to paths first "
                 "(Inkscape: Path > Object to Path)"
             )
-    shapes = [e for e in elements if isinstance(e, se.Shape)]
-    pieces = []
-    size = _size(shapes)
-    for n, e in enumerate(shapes):
-        label = (
-            f"{type(e).__name__.lower()} {e.id!r}" if e.id else f"{type(e).__name__.lower()} {n}"
-        )
-        rings = _element_rings(e, label, name, size)
-        if rings:
-            rule = str(e.values.get("fill-rule", "nonzero")).strip().lower()
-            pieces.append(_fill(rings, rule))
-    if not pieces:
-        raise RegionError(f"{name}: the SVG has no closed path")
-    filled = unary_union(pieces)
+    to_user = _user_units(svg)
+    filled = unary_union(_pieces([e for e in elements if isinstance(e, se.Shape)], name, to_user))
     if filled.is_empty or filled.area <= 0:
         raise RegionError(f"{name}: the SVG's closed paths enclose zero area")
     if isinstance(filled, MultiPolygon):
@@ -70,16 +74,43 @@ def svg_rings(path: Path) -> list[np.ndarray]:
         c = parts[1].representative_point()
         raise RegionError(
             f"{name}: the paths fill {len(parts)} separate pieces (another piece lies near "
-            f"({c.x:.6g}, {-c.y:.6g})); one design needs one connected region"
+            f"{_at(to_user, (c.x, c.y))}); one design needs one connected region"
         )
     if not isinstance(filled, Polygon):
         raise RegionError(f"{name}: the paths do not enclose a region")
+    check("region_holes", len(filled.interiors), f"{name}: holes")
     # back from svgelements' pixels to the file's user units (its viewBox), then y up
-    to_user = _user_units(svg)
     flip = np.array([1.0, -1.0])
     rings = [to_user(np.asarray(filled.exterior.coords)[:-1]) * flip]
     rings += [to_user(np.asarray(h.coords)[:-1]) * flip for h in filled.interiors]
     return rings
+
+
+def _pieces(shapes, name: str, to_user) -> list:
+    """Each shape's filled area (under its fill rule), its outline points counted against the
+    limit as its curves are flattened."""
+    pieces = []
+    size = _size(shapes)
+    budget = [int(limit("outline_points"))]
+    for n, e in enumerate(shapes):
+        label = (
+            f"{type(e).__name__.lower()} {cut(e.id, 40)!r}"
+            if e.id
+            else f"{type(e).__name__.lower()} {n}"
+        )
+        rings = _element_rings(e, label, name, size, to_user, budget)
+        if rings:
+            rule = str(e.values.get("fill-rule", "nonzero")).strip().lower()
+            pieces.append(_fill(rings, rule))
+    if not pieces:
+        raise RegionError(f"{name}: the SVG has no closed path")
+    return pieces
+
+
+def _at(to_user, xy) -> str:
+    """A point of svgelements' pixels as the file's user units, for a message."""
+    u = to_user(np.asarray(xy, float).reshape(1, 2))[0]
+    return f"({u[0]:.6g}, {u[1]:.6g})"
 
 
 def _user_units(svg):
@@ -98,24 +129,25 @@ def _size(shapes) -> float:
     if not boxes:
         return 1.0
     b = np.asarray(boxes, np.float64)
-    return float(max(b[:, 2].max() - b[:, 0].min(), b[:, 3].max() - b[:, 1].min(), 1e-300))
+    with np.errstate(all="ignore"):
+        size = max(b[:, 2].max() - b[:, 0].min(), b[:, 3].max() - b[:, 1].min(), 1e-300)
+    return float(size) if np.isfinite(size) else 1.0  # huge coordinates: refused by name later
 
 
-def _element_rings(e, label: str, name: str, size: float) -> list[np.ndarray]:
+def _element_rings(e, label: str, name: str, size: float, to_user, budget) -> list[np.ndarray]:
     path = se.Path(e)
     if len(path) == 0:
         return []
     out = []
     for j, sub in enumerate(path.as_subpaths()):
-        sub = se.Path(sub)
-        pts, closed = _flatten(sub, size)
+        where = f"{name}: {label}, subpath {j}"
+        pts, closed = _flatten(se.Path(sub), size, where, to_user, budget)
         if len(pts) < 2:
             continue
         if not closed and np.abs(pts[0] - pts[-1]).max() > CLOSE_GAP * size:
-            x, y = pts[-1]
             raise RegionError(
-                f"{name}: {label}, subpath {j}, is open (it ends at ({x:.6g}, {-y:.6g}), not "
-                "where it starts); close it (Z) or delete it"
+                f"{where}, is open (it ends at {_at(to_user, pts[-1])}, not where it starts); "
+                "close it (Z) or delete it"
             )
         keep = np.ones(len(pts), bool)
         keep[1:] = np.abs(np.diff(pts, axis=0)).max(axis=1) > SNAP * size
@@ -126,64 +158,106 @@ def _element_rings(e, label: str, name: str, size: float) -> list[np.ndarray]:
             continue
         ring = LineString(np.vstack([pts, pts[:1]]))
         if not ring.is_simple:
-            cross = _self_crossing(ring)
-            raise RegionError(
-                f"{name}: {label}, subpath {j}, crosses itself near "
-                f"({cross[0]:.6g}, {-cross[1]:.6g})"
-            )
+            raise RegionError(f"{where}, crosses itself near {_at(to_user, self_crossing(pts))}")
         out.append(pts)
     return out
 
 
-def _flatten(sub: se.Path, size: float) -> tuple[np.ndarray, bool]:
+def _flatten(sub: se.Path, size: float, where: str, to_user, budget) -> tuple[np.ndarray, bool]:
+    """A subpath's points (n, 2) and whether it is closed; curves are cut into pieces of about
+    FLATTEN·size, each point counted against ``budget`` (a one-item list: points left)."""
     pts, closed = [], False
     for seg in sub:
         if isinstance(seg, se.Move):
-            pts.append(np.array([seg.end.x, seg.end.y], float))
+            pts.append(_point(seg.end, where, to_user))
         elif isinstance(seg, se.Close):
             closed = True
             if seg.end is not None:
-                pts.append(np.array([seg.end.x, seg.end.y], float))
+                pts.append(_point(seg.end, where, to_user))
         elif isinstance(seg, se.Line):
-            pts.append(np.array([seg.end.x, seg.end.y], float))
+            pts.append(_point(seg.end, where, to_user))
         else:  # curves: Bezier, arc
-            n = int(np.clip(np.ceil(seg.length(error=1e-4) / (FLATTEN * size)), 4, 400))
-            q = np.asarray(seg.npoint(np.linspace(0, 1, n + 1)[1:]), float)
+            for attr in ("start", "end", "control", "control1", "control2", "center"):
+                if getattr(seg, attr, None) is not None:
+                    _point(getattr(seg, attr), where, to_user)
+            for attr in ("rx", "ry"):
+                r = getattr(seg, attr, None)
+                if r is not None and not abs(float(r)) <= COORD_MAX:
+                    _point(se.Point(r, r), where, to_user)
+            with np.errstate(all="ignore"):
+                length = seg.length(error=1e-4)
+            if not np.isfinite(length) or length > COORD_MAX:
+                raise RegionError(
+                    f"{where}: a curve near {_at(to_user, _xy(seg.start))} has "
+                    "coordinates too large to draw"
+                )
+            n = int(np.clip(np.ceil(length / (FLATTEN * size)), 4, 400))
+            budget[0] -= n
+            if budget[0] < 0:
+                raise over("outline_points", f"{where}: outline points (the file's)")
+            with np.errstate(all="ignore"):
+                q = np.asarray(seg.npoint(np.linspace(0, 1, n + 1)[1:]), float)
+            if not (np.isfinite(q).all() and np.abs(q).max() <= COORD_MAX):
+                raise RegionError(
+                    f"{where}: a curve near {_at(to_user, _xy(seg.start))} has "
+                    "coordinates too large to draw"
+                )
             pts.extend(q)
+        budget[0] -= 1
+        if budget[0] < 0:
+            raise over("outline_points", f"{where}: outline points (the file's)")
     return (np.asarray(pts, float).reshape(-1, 2), closed)
 
 
-def _self_crossing(ring: LineString) -> tuple[float, float]:
-    """A point where a closed polyline meets itself (for the message)."""
-    c = np.asarray(ring.coords)
-    segs = [LineString(c[i : i + 2]) for i in range(len(c) - 1)]
-    n = len(segs)
-    for i in range(n):
-        for k in range(i + 2, n):
-            if i == 0 and k == n - 1:
-                continue
-            x = segs[i].intersection(segs[k])
-            if not x.is_empty:
-                p = x.representative_point()
-                return (p.x, p.y)
-    return tuple(c[0])
+def _xy(p) -> tuple[float, float]:
+    return (float(p.x), float(p.y)) if p is not None else (0.0, 0.0)
+
+
+def _point(p, where: str, to_user) -> np.ndarray:
+    """A path point (svgelements' pixels), refused when it is not finite or beyond COORD_MAX."""
+    xy = np.array(_xy(p), float)
+    if not (np.isfinite(xy).all() and np.abs(xy).max() <= COORD_MAX):
+        raise RegionError(
+            f"{where}: a point with coordinates too large to draw (beyond ±{COORD_MAX:.0e})"
+        )
+    return xy
+
+
+def self_crossing(pts: np.ndarray) -> tuple[float, float]:
+    """A point where the closed polyline through ``pts`` (n, 2) meets itself, by an STRtree of
+    its edges (O(n log n)); its first point if it does not."""
+    n = len(pts)
+    a, b = pts, np.roll(pts, -1, axis=0)
+    edges = shapely.linestrings(np.stack([a, b], axis=1))
+    tree = shapely.STRtree(edges)
+    i, k = tree.query(edges, predicate="intersects")
+    gap = (k - i) % n
+    far = (i < k) & (gap != 1) & (gap != n - 1)  # neighbours share an end: not a crossing
+    if not far.any():
+        return tuple(pts[0])
+    i, k = i[far], k[far]
+    j = int(np.lexsort((k, i))[0])  # the first pair along the ring
+    p = shapely.intersection(edges[i[j]], edges[k[j]]).representative_point()
+    return (p.x, p.y)
 
 
 def _fill(rings: list[np.ndarray], rule: str):
     """The filled area of one element's closed rings under its fill rule."""
     lines = unary_union([LineString(np.vstack([r, r[:1]])) for r in rings])
-    faces = list(polygonize(lines))
-    if not faces:
+    faces = np.asarray(list(polygonize(lines)), dtype=object)
+    if not len(faces):
         return Polygon()
-    probe = np.array([[f.representative_point().x, f.representative_point().y] for f in faces])
-    wind = sum(_winding(probe, r) for r in rings)
+    wind = winding(shapely.point_on_surface(faces), rings)
     fill = (wind % 2 == 1) if rule == "evenodd" else (wind != 0)
-    kept = [f for f, k in zip(faces, fill, strict=True) if k]
-    return shapely.union_all(kept) if kept else Polygon()
+    return shapely.union_all(faces[fill]) if fill.any() else Polygon()
 
 
-def _winding(p: np.ndarray, ring: np.ndarray) -> np.ndarray:
-    """Winding numbers (n,) int of points p (n, 2) around a closed ring (m, 2)."""
-    z = (ring[:, 0] + 1j * ring[:, 1])[None, :] - (p[:, 0] + 1j * p[:, 1])[:, None]
-    turn = np.angle(np.roll(z, -1, axis=1) / z).sum(axis=1)
-    return np.rint(turn / (2 * np.pi)).astype(np.int64)
+def winding(points, rings: list[np.ndarray]) -> np.ndarray:
+    """Winding numbers (n,) int of shapely points (n,) around simple closed rings (each (m, 2)):
+    a ring adds ±1 (its orientation) to each point inside it, found by an STRtree query."""
+    polys = np.array([Polygon(r) for r in rings], dtype=object)
+    sign = np.where(shapely.is_ccw(shapely.get_exterior_ring(polys)), 1, -1)
+    pt, ring = shapely.STRtree(polys).query(points, predicate="within")
+    wind = np.zeros(len(points), np.int64)
+    np.add.at(wind, pt, sign[ring])
+    return wind

@@ -7,6 +7,7 @@ checked against the limits (engine/limits.py) before a generator allocates anyth
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -27,9 +28,9 @@ def load(src: Source) -> tuple[Complex, dict[str, Any]]:
                 f"--centre: not available for a complex file ({src.complex}); use delaunay, "
                 "region or points"
             )
-        from freeform.engine.io.encode import read_file
+        from freeform.engine.io.decode import parse
 
-        cx, stored = read_file(src.complex)
+        cx, stored = parse(_file_data(src.complex), src.complex)
         return _placed(cx, src), stored
     if is_sphere_generator(src.complex):
         raise ParameterError(
@@ -67,14 +68,37 @@ def load_sphere(src: Source) -> SphereComplex:
     return gen.build(src)
 
 
+#: the last file parsed, kept for the next reader of the same file: whether a file holds a
+#: sphere is asked before it is read as one or the other, and a large file is parsed once
+_PARSED: dict[tuple, Any] = {}
+
+
+def _file_data(path: str, keep: bool = False) -> Any:
+    """The parsed data of a design or complex file (bounded: ``engine.io.decode``); ``keep``
+    leaves it for the next call on the same, unchanged file (the first one after takes it)."""
+    from freeform.engine.io.decode import loads, read_bytes
+
+    try:
+        st = os.stat(path)
+        key = (os.path.abspath(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+    except (OSError, ValueError):
+        key = None
+    data = _PARSED.pop(key, None) if key else None
+    _PARSED.clear()
+    if data is None:
+        data = loads(read_bytes(Path(path)), path)
+    if keep and key:
+        _PARSED[key] = data
+    return data
+
+
 def _sphere_file_data(src: Source) -> dict | None:
     """The parsed file of a file source when it holds a sphere (``engine.io.sphere``), else
     None; a file that cannot be read is left to the reader that reports it."""
-    from freeform.engine.io.decode import loads, read_bytes
     from freeform.engine.io.sphere import is_sphere_data
 
     try:
-        data = loads(read_bytes(Path(src.complex)), src.complex)
+        data = _file_data(src.complex, keep=True)
     except Exception:  # noqa: BLE001 - the ordinary reader names what is wrong
         return None
     return data if is_sphere_data(data) else None
@@ -96,10 +120,9 @@ def load_any(src: Source) -> tuple[Complex | SphereComplex, dict[str, Any]]:
         return load(src)
     if not src.is_file:
         return load_sphere(src), {}
-    from freeform.engine.io.decode import loads, read_bytes
     from freeform.engine.io.sphere import parse_sphere
 
-    return parse_sphere(loads(read_bytes(Path(src.complex)), src.complex), src.complex)
+    return parse_sphere(_file_data(src.complex), src.complex)
 
 
 def load_globe(src: Source) -> SphereComplex:
@@ -117,12 +140,12 @@ def sphere_source(src: Source) -> tuple[SphereComplex, dict[str, Any]] | None:
     elif not src.is_file:
         return None
     else:
-        from freeform.engine.io.decode import loads, read_bytes
         from freeform.engine.io.sphere import is_sphere_data, parse_sphere
 
-        data = loads(read_bytes(Path(src.complex)), src.complex)
+        data = _file_data(src.complex, keep=True)
         if not is_sphere_data(data):
-            return None
+            return None  # kept for load(), which reads it next
+        _PARSED.clear()
         found = parse_sphere(data, src.complex)
     if src.centres or src.gadgets:
         flag = "--centre" if src.centres else "--gadgets"

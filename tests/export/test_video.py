@@ -235,15 +235,21 @@ def test_a_missing_encoder_is_one_line_and_no_file(
 
 
 def test_an_encoder_that_dies_is_one_line_and_no_file(gl, tmp_path, capsys, monkeypatch):
-    import imageio_ffmpeg
+    from freeform.export.video import encoders
 
-    def dying(*args, **kw):  # ffmpeg's pipe breaks at the third frame (a full disk, a kill)
-        yield
-        for _ in range(2):
-            yield
-        raise BrokenPipeError("[Errno 32] Broken pipe\nffmpeg said more")
+    class Dying:  # ffmpeg's pipe breaks at the third frame (a full disk, a kill)
+        def __init__(self):
+            self.frames, self.stdin = 0, self
 
-    monkeypatch.setattr(imageio_ffmpeg, "write_frames", dying)
+        def write(self, data):
+            self.frames += 1
+            if self.frames == 3:
+                raise BrokenPipeError("[Errno 32] Broken pipe\nffmpeg said more")
+
+        def poll(self):
+            return 1
+
+    monkeypatch.setattr(encoders, "start_ffmpeg", lambda cmd, log: Dying())
     out = tmp_path / "x.mp4"
     assert main(["video", "-o", str(out), "--size", "64x64", "--seconds", "1", *SMALL]) == 2
     err = capsys.readouterr().err

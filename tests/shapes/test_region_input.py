@@ -106,7 +106,7 @@ def test_svg_curves_are_flattened_closely(tmp_path):
     ("body", "words"),
     [
         ('<path id="wave" d="M0 0 L50 50 L90 10"/>', "path 'wave', subpath 0, is open"),
-        ('<path d="M0 0 L40 40 L40 0 L0 40 Z"/>', "crosses itself near (20, -20)"),
+        ('<path d="M0 0 L40 40 L40 0 L0 40 Z"/>', "crosses itself near (20, 20)"),
         ('<text x="10" y="10">Hi</text>', "convert text to paths first"),
         (
             '<rect x="0" y="0" width="10" height="10"/><rect x="50" y="50" width="9" height="9"/>',

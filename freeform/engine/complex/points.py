@@ -9,7 +9,7 @@ face by hull face, so the result stays a disk.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import Delaunay
+from scipy.spatial import Delaunay, QhullError
 
 from freeform.engine.complex.triangulation import Complex, make_complex
 from freeform.engine.errors import ComplexError
@@ -41,15 +41,55 @@ def check_points(points, source: str = "points") -> np.ndarray:
         dup = int(np.flatnonzero(first[inv.ravel()] != np.arange(len(p)))[0])
         orig = int(first[inv.ravel()[dup]])
         raise ComplexError(f"{where}point {dup} is on top of point {orig} {p[dup].tolist()}")
-    c = p - p.mean(axis=0)
-    if np.linalg.svd(c, compute_uv=False)[-1] <= 1e-12 * np.abs(c).max():
+    q = normalised(p)
+    if _flat(q):
+        far = int(np.argmax(np.abs(p / 2 - np.median(p, axis=0) / 2).max(axis=1)))
+        rest = np.delete(p, far, axis=0)
+        if len(rest) >= 3 and not _flat(normalised(rest)):
+            x, y = p[far]
+            raise ComplexError(
+                f"{where}point {far} ({x:.6g}, {y:.6g}) lies so far from the others that "
+                "they all look like one line; move or drop it"
+            )
         raise ComplexError(f"{where}all points lie on one line")
     return p
 
 
+def normalised(p: np.ndarray) -> np.ndarray:
+    """(n, 2) points moved and scaled into [-1, 1]² (their bounding box's centre at the
+    origin), computed so that nothing overflows even at ±1e308."""
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    c = lo / 2 + hi / 2
+    scale = float(np.max(np.abs(p - c))) or 1.0
+    return (p - c) / scale
+
+
+def _flat(q: np.ndarray) -> bool:
+    """Whether normalised points lie on one line (to 1e-12 of their extent)."""
+    c = q - q.mean(axis=0)
+    return bool(np.linalg.svd(c, compute_uv=False)[-1] <= 1e-12 * max(np.abs(c).max(), 1e-300))
+
+
+#: Delaunay (qhull) squares the coordinates: outside this range they are normalised first
+_QHULL_RANGE = (1e-100, 1e100)
+
+
 def delaunay_faces(p: np.ndarray) -> np.ndarray:
-    """Delaunay faces (F, 3) of checked points, flat hull faces peeled off."""
-    faces = np.asarray(Delaunay(p).simplices, np.int64)
+    """Delaunay faces (F, 3) of checked points, flat hull faces peeled off. Coordinates whose
+    squares would overflow or vanish are normalised for qhull (a similarity: the same
+    triangulation); others are given as they are."""
+    size = float(np.max(np.abs(p))) if len(p) else 1.0
+    span = float(np.max(np.ptp(p, axis=0))) if len(p) else 1.0
+    lo, hi = _QHULL_RANGE
+    if not (lo <= span and size <= hi):
+        p = normalised(p)
+    try:
+        faces = np.asarray(Delaunay(p).simplices, np.int64)
+    except QhullError:
+        raise ComplexError(
+            "qhull could not triangulate the points (nearly all on one line, or spread over "
+            "too many orders of magnitude)"
+        ) from None
     for _ in range(len(faces)):
         q = p[faces]
         area = np.abs(area2(q))

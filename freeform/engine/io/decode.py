@@ -15,7 +15,7 @@ import numpy as np
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ComplexError, DesignFileError, ParameterError, show
 from freeform.engine.io.bounded_json import gunzip, loads_text
-from freeform.engine.limits import check, limit
+from freeform.engine.io.inputs import read_input
 from freeform.engine.params import Params, validate
 from freeform.engine.pattern.tuning import parse_rosettes
 from freeform.engine.records import frozen
@@ -81,20 +81,9 @@ def read_file(path: str | Path) -> tuple[Complex, dict[str, Any]]:
 
 
 def read_bytes(path: str | Path) -> bytes:
-    """A file's bytes, refusing a folder, a missing or unreadable file, or one over the file
-    size limit (read one byte past the limit, never the whole of a huge file)."""
-    p = Path(path)
-    try:
-        if p.is_dir():
-            raise DesignFileError(f"{p}: is a directory, not a design or complex file")
-        with p.open("rb") as fh:
-            raw = fh.read(int(limit("file_bytes")) + 1)
-    except FileNotFoundError:
-        raise DesignFileError(f"{p}: no such file") from None
-    except OSError as e:
-        raise DesignFileError(f"{p}: cannot read: {e.strerror or type(e).__name__}") from None
-    check("file_bytes", len(raw), f"{p}: size")
-    return raw
+    """A file's bytes, refusing a folder, a missing or unreadable file, one that is not a
+    regular file, or one over the file size limit (:func:`.inputs.read_input`)."""
+    return read_input(path, "file", "file_bytes")
 
 
 def check_head(data: Any, source: str) -> None:
@@ -136,10 +125,51 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
             f"{source}: complex.faces is missing (give faces, or vertices alone to have them "
             "triangulated by Delaunay)"
         )
+    check_keys(c, COMPLEX_KEYS, source, "complex")
     params = _file_params(data, source)
     cx = _with_rosettes(_file_complex(c, data, source), data, source)
     region = _region(c.get("region"), source)
     return (cx if region is None else replace(cx, region=region)), params
+
+
+#: the keys of a plane or disk file's ``complex`` object (docs/formats.md); any other is
+#: refused by name (``sphere`` is false here: a true one is read as a sphere)
+COMPLEX_KEYS = (
+    "faces",
+    "vertices",
+    "n_vertices",
+    "torus",
+    "gadgets",
+    "keep",
+    "rosettes",
+    "region",
+    "sphere",
+)
+#: the keys of ``complex.gadgets``
+GADGET_KEYS = ("square", "bowtie")
+
+
+def check_keys(obj: dict, known, source: str, field: str) -> None:
+    """Refuse a key of the object at ``field`` that is not in ``known``, by name."""
+    unknown = sorted(set(obj) - set(known), key=str)
+    if unknown:
+        raise DesignFileError(
+            f"{source}: {field}.{show(unknown[0], 40)[1:-1]} is not a key of {field} "
+            f"(known: {', '.join(sorted(known))})"
+        )
+
+
+def check_rows(rows: Any, source: str, field: str, n: int = 2) -> None:
+    """Refuse a list of points that is not a list of rows of ``n`` JSON numbers (a boolean or
+    a string is not a number here); None passes (no points)."""
+    if rows is None:
+        return
+    what = "[x, y]" if n == 2 else "[x, y, z]"
+    if not isinstance(rows, list):
+        raise DesignFileError(f"{source}: {field} must be a list of {what} points or null")
+    for i, q in enumerate(rows):
+        if not (type(q) is list and len(q) == n and all(type(v) in (int, float) for v in q)):
+            raise DesignFileError(f"{source}: {field}[{i}] must be {what} of numbers")
 
 
 #: the fields a file's ``params`` may hold
@@ -187,6 +217,7 @@ def _file_complex(c: dict, data: dict, source: str) -> Complex:
     if not isinstance(torus, bool):
         raise DesignFileError(f"{source}: complex.torus must be true or false (got {show(torus)})")
     keep = c.get("keep", data.get("keep"))
+    check_rows(c.get("vertices"), source, "complex.vertices")
     gadgets = _gadgets(c.get("gadgets"), source)
     n_vertices = c.get("n_vertices")
     if n_vertices is not None and (isinstance(n_vertices, bool) or not isinstance(n_vertices, int)):
@@ -224,8 +255,9 @@ def _region(rings, source):
     out = []
     for k, ring in enumerate(rings):
         try:
+            check_rows(ring, source, f"complex.region[{k}]")
             a = np.asarray(ring, np.float64)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, DesignFileError):
             raise DesignFileError(f"{bad} (ring {k} is not)") from None
         if a.ndim != 2 or a.shape[1] != 2 or len(a) < 3 or not np.isfinite(a).all():
             raise DesignFileError(f"{bad} (ring {k} is not)")
@@ -267,6 +299,7 @@ def _gadgets(g, source) -> Gadgets:
         return Gadgets()
     if not isinstance(g, dict):
         raise DesignFileError(f"{source}: complex.gadgets must be an object")
+    check_keys(g, GADGET_KEYS, source, "complex.gadgets")
     sq_in, bt_in = g.get("square", []), g.get("bowtie", [])
     try:
         sq = np.asarray(sq_in, np.float64).reshape(-1)

@@ -22,6 +22,7 @@ import numpy as np
 
 from freeform.engine.complex.sphere import sphere_to_dict
 from freeform.engine.design.sphere import SphereDesign
+from freeform.engine.errors import DesignFileError, show
 from freeform.engine.io.decode import FORMAT, VERSION
 from freeform.engine.pattern.patch import CYCLIC, KIND_NAMES
 
@@ -192,8 +193,7 @@ def parse_sphere(data: Any, source: str):
     """(SphereComplex, params dict) of a sphere's design or complex file; errors name the file
     and the field. The coordinates in the file are derived: they are recomputed from these."""
     from freeform.engine.complex.sphere import sphere_from_dict
-    from freeform.engine.errors import DesignFileError
-    from freeform.engine.io.decode import check_head, params_from_dict
+    from freeform.engine.io.decode import check_head, check_rows, params_from_dict
     from freeform.engine.limits import check
 
     check_head(data, source)
@@ -206,9 +206,12 @@ def parse_sphere(data: Any, source: str):
         )
     if c.get("sphere") is not True:
         raise DesignFileError(f"{source}: geometry is sphere but complex.sphere is not true")
+    _inapplicable(data, c, source)
     faces = c.get("faces")
     if isinstance(faces, list):
         check("faces", len(faces), f"{source}: complex.faces")
+    check_rows(c.get("vertices"), source, "complex.vertices", 3)
+    _n_vertices(c, faces, source)
     params = data.get("params") or {}
     if not isinstance(params, dict):
         raise DesignFileError(f"{source}: params must be an object")
@@ -222,6 +225,59 @@ def parse_sphere(data: Any, source: str):
         )
     params_from_dict(params, source=source)  # checked here, so errors name the file
     return sphere_from_dict(c, source=source), params
+
+
+#: the keys of a sphere's ``complex`` object (``engine.complex.sphere.sphere_to_dict``)
+SPHERE_COMPLEX_KEYS = ("sphere", "faces", "vertices", "n_vertices")
+#: the plane's keys, which do not apply on the sphere (a sphere has no boundary, no torus, and
+#: neither gadgets nor per-rosette tuning nor a keep mask are read there)
+PLANE_ONLY = ("gadgets", "keep", "region", "rosettes", "torus")
+
+
+def _inapplicable(data: dict, c: dict, source: str) -> None:
+    """Refuse, by name, the plane's keys in a sphere's file (``complex.gadgets``, a top-level
+    ``keep`` or tuning ``rosettes`` object, ...) and any unknown key of its complex."""
+    field = "complex" if c is not data else "the file"
+    for key in PLANE_ONLY:
+        if key in c:
+            raise DesignFileError(
+                f"{source}: {'complex.' if c is not data else ''}{key} does not apply to a "
+                "complex on the sphere"
+            )
+    if c is not data:
+        for key in ("keep", "rosettes"):  # the top-level forms of the complex's keys
+            if key in data and not (key == "rosettes" and isinstance(data[key], list)):
+                raise DesignFileError(f"{source}: {key} does not apply to a complex on the sphere")
+        unknown = sorted(set(c) - set(SPHERE_COMPLEX_KEYS), key=str)
+        if unknown:
+            raise DesignFileError(
+                f"{source}: {field}.{show(unknown[0], 40)[1:-1]} is not a key of a sphere's "
+                f"complex (known: {', '.join(SPHERE_COMPLEX_KEYS)})"
+            )
+
+
+def _n_vertices(c: dict, faces, source: str) -> None:
+    """``complex.n_vertices``, when given: an integer, the vertices the faces name (and the
+    number of ``vertices``)."""
+    n = c.get("n_vertices")
+    if n is None:
+        return
+    if isinstance(n, bool) or not isinstance(n, int):
+        raise DesignFileError(f"{source}: complex.n_vertices must be an integer (got {show(n)})")
+    v = c.get("vertices")
+    named = (
+        1 + max((max(f) for f in faces if isinstance(f, list) and f), default=-1)
+        if isinstance(faces, list)
+        and all(isinstance(f, list) for f in faces)
+        and all(type(x) is int for f in faces for x in f)
+        else None
+    )
+    expected = len(v) if isinstance(v, list) else named
+    if expected is not None and n != expected:
+        raise DesignFileError(
+            f"{source}: complex.n_vertices is {show(n, 40)}, but the "
+            f"{'vertices' if isinstance(v, list) else 'faces'} give {expected}"
+        )
 
 
 def read_sphere_design(path):

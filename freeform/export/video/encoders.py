@@ -4,14 +4,22 @@ the target that is renamed over it only when complete (atomic output).
 
 Frames are (H, W, 3) uint8 arrays, row 0 the top, given as an iterator: MP4 and WebP encode them
 as they come; a GIF is held whole (Pillow's writer compares every frame with the last).
+
+ffmpeg runs as a child that dies with this process (Linux: ``PR_SET_PDEATHSIG``, set by a
+small launcher that then becomes ffmpeg), so a killed ``freeform video`` leaves no encoder
+writing on; its ``.part`` file is swept when the same output is next written
+(:mod:`freeform.engine.io.atomic`).
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import subprocess
+import sys
 import tempfile
 from collections.abc import Iterator
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -69,58 +77,80 @@ def check_encoder(path: Path, size: tuple[int, int]) -> str:
     return ext
 
 
-@contextlib.contextmanager
-def temp_beside(path: Path) -> Iterator[Path]:
-    """A temporary file name beside ``path`` (same suffix) renamed over it on success."""
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise FileNotFoundError(f"{path}: the folder {parent} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix, dir=parent)
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+def ffmpeg_command(exe: str, path: Path, size, fps: float, crf: int) -> list[str]:
+    """ffmpeg's arguments: raw RGB frames on its standard input, H.264 in an MP4 at ``path``."""
+    return [
+        *(exe, "-y", "-f", "rawvideo", "-vcodec", "rawvideo", "-s", f"{size[0]}x{size[1]}"),
+        *("-pix_fmt", "rgb24", "-r", str(Fraction(fps).limit_denominator()), "-i", "-"),
+        *("-vcodec", "libx264", "-pix_fmt", "yuv420p", "-v", "error"),
+        # veryfast: about 3x the frames per second of x264's default (medium) on line art
+        # at 1080p, files no larger (measured); the encoder shares the cores with llvmpipe
+        *("-crf", str(crf), "-preset", "veryfast", "-movflags", "+faststart", "-f", "mp4"),
+        str(path),
+    ]
+
+
+#: run by the launcher: the death signal first (it survives exec), then become ffmpeg; if this
+#: process is already gone, stop (the signal would never come)
+_LAUNCH = (
+    "import ctypes, os, signal, sys\n"
+    "ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG\n"
+    "if os.getppid() != int(sys.argv[1]):\n"
+    "    os._exit(1)\n"
+    "os.execv(sys.argv[2], sys.argv[2:])\n"
+)
+
+
+def start_ffmpeg(cmd: list[str], log) -> subprocess.Popen:
+    """ffmpeg as a child in its own process group (a Ctrl-C reaches only this process, which
+    stops it), killed by the kernel when this process dies (Linux; elsewhere ffmpeg stops at
+    the end of its input). Its messages go to ``log`` (a binary file), read back on failure."""
+    if sys.platform.startswith("linux"):
+        cmd = [sys.executable, "-I", "-S", "-c", _LAUNCH, str(os.getpid()), *cmd]
+    return subprocess.Popen(
+        cmd,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        stderr=log,
+        process_group=0,
+    )
 
 
 def _write_mp4(tmp: Path, frames: Iterator[np.ndarray], size, fps: float, crf: int) -> None:
-    import imageio_ffmpeg
+    with tempfile.TemporaryFile() as log:
+        try:
+            proc = start_ffmpeg(ffmpeg_command(_ffmpeg_exe(), tmp, size, fps, crf), log)
+        except OSError as e:
+            raise EncoderError(f"MP4: ffmpeg did not start ({_first_line(e)})") from None
+        _send_frames(proc, frames, log)
 
-    w = imageio_ffmpeg.write_frames(
-        str(tmp),
-        size,
-        fps=fps,
-        codec="libx264",
-        pix_fmt_in="rgb24",
-        pix_fmt_out="yuv420p",
-        macro_block_size=2,  # never rescale: the size was checked to be even
-        # veryfast: about 3x the frames per second of x264's default (medium) on line art
-        # at 1080p, files no larger (measured); the encoder shares the cores with llvmpipe
-        output_params=[
-            *("-crf", str(crf), "-preset", "veryfast"),
-            *("-movflags", "+faststart", "-f", "mp4"),
-        ],
-        ffmpeg_log_level="error",
-    )
-    try:
-        w.send(None)  # start ffmpeg
-    except (OSError, RuntimeError) as e:
-        raise EncoderError(f"MP4: ffmpeg did not start ({_first_line(e)})") from None
+
+def _send_frames(proc: subprocess.Popen, frames: Iterator[np.ndarray], log) -> None:
+    """Every frame to ffmpeg's input, then its end; ffmpeg is killed if the frames fail."""
     try:
         for f in frames:
             try:
-                w.send(f)
-            except (OSError, RuntimeError) as e:  # ffmpeg died: disk full, killed, ...
+                proc.stdin.write(memoryview(np.ascontiguousarray(f, np.uint8)).cast("B"))
+            except OSError as e:  # ffmpeg died: disk full, killed, ...
                 raise EncoderError(f"MP4: ffmpeg stopped ({_first_line(e)})") from None
+        with contextlib.suppress(OSError):
+            proc.stdin.close()
+        if proc.wait() != 0:
+            raise EncoderError(f"MP4: ffmpeg stopped ({_said(log, proc.returncode)})")
     finally:
-        with contextlib.suppress(OSError, RuntimeError):
-            w.close()
+        if proc.poll() is None:  # the frames failed: the part is deleted, stop at once
+            proc.kill()
+            proc.wait()
+
+
+def _said(log, status: int) -> str:
+    """ffmpeg's first line of messages, or its exit status."""
+    with contextlib.suppress(OSError, ValueError):
+        log.seek(0)
+        text = log.read(400).decode("utf-8", "replace").strip()
+        if text:
+            return text.splitlines()[0]
+    return f"exit status {status}"
 
 
 def _first_line(e: BaseException) -> str:

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from freeform.engine.animation import Animation, sample
-from freeform.export.video.encoders import check_encoder, temp_beside, write_frames
+from freeform.engine.io.atomic import atomic_path
+from freeform.export.video.encoders import check_encoder, write_frames
 from freeform.export.video.loop import Progress, frame_count, frame_times, loop_animation, read_rgb
 from freeform.render.globe.view import GlobeView
 
@@ -118,7 +119,7 @@ def write_globe_video(
     frames, render_s, encode_s, total_s."""
     path = Path(path)
     ext = check_encoder(path, view.size)
-    n = frame_count(seconds, fps)
+    n = frame_count(seconds, fps, view.size, ext)
     anim = loop_animation(anim.validated(), seconds)
     times = frame_times(seconds, n)
     t_start = time.perf_counter()
@@ -134,7 +135,7 @@ def write_globe_video(
                 bar.step()
                 yield img
 
-        with temp_beside(path) as tmp:
+        with atomic_path(path) as tmp:
             write_frames(ext, tmp, frames(), view.size, fps, crf)
     stats["total_s"] = time.perf_counter() - t_start
     stats["encode_s"] = stats["total_s"] - stats["render_s"]

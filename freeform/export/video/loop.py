@@ -40,12 +40,18 @@ import numpy as np
 
 from freeform.engine.animation import Animation, Motion, sample
 from freeform.engine.errors import ParameterError
-from freeform.export.video.encoders import check_encoder, temp_beside, write_frames
+from freeform.engine.io.atomic import atomic_path
+from freeform.engine.limits import check
+from freeform.export.video.encoders import check_encoder, write_frames
 
 #: shortest sweep (the viewer's lower bound for a period, ``Animation.validated``)
 MIN_PERIOD_S = 0.5
 #: most pixels a side of a video frame (one off-screen target; also capped by the GPU)
 MAX_SIDE = 8192
+#: most frames per second (the encoders' timing: GIF counts centiseconds, WebP milliseconds)
+MAX_FPS = 1000.0
+#: longest loop (a day)
+MAX_SECONDS = 86_400.0
 
 
 # ----------------------------------------------------------------------------- the loop
@@ -64,8 +70,11 @@ def whole_sweeps(period_s: float, seconds: float) -> int:
 def loop_animation(anim: Animation, seconds: float, sweeps: dict | None = None) -> Animation:
     """``anim`` with each motion's period made S / n, n whole (``sweeps[name]``, default
     :func:`whole_sweeps`), so that the animation's values repeat every ``seconds``."""
-    if not (seconds >= MIN_PERIOD_S and math.isfinite(seconds)):
-        raise ParameterError(f"--seconds must be at least {MIN_PERIOD_S:g} (got {seconds:g})")
+    if not (MIN_PERIOD_S <= seconds <= MAX_SECONDS and math.isfinite(seconds)):
+        raise ParameterError(
+            f"--seconds must be at least {MIN_PERIOD_S:g}, at most {MAX_SECONDS:g} "
+            f"(got {seconds:g})"
+        )
     sweeps = sweeps or {}
     changes = {}
     for name, flag in (("tau", "tau"), ("theta_deg", "theta")):
@@ -83,15 +92,26 @@ def loop_animation(anim: Animation, seconds: float, sweeps: dict | None = None) 
     return replace(anim, **changes)
 
 
-def frame_count(seconds: float, fps: float) -> int:
-    """Frames of a loop: round(S·F), which must be at least 2."""
-    if not (fps > 0 and math.isfinite(fps)):
-        raise ParameterError(f"--fps must be a positive number (got {fps:g})")
+def frame_count(
+    seconds: float, fps: float, size: tuple[int, int] | None = None, ext: str = ""
+) -> int:
+    """Frames of a loop: round(S·F), at least 2 and within the limits (a GIF of ``size``: its
+    pixels too), checked before anything is drawn; a value that is not a finite number is
+    named."""
+    if not (0 < seconds <= MAX_SECONDS and math.isfinite(seconds)):
+        raise ParameterError(
+            f"--seconds must be at least {MIN_PERIOD_S:g}, at most {MAX_SECONDS:g} "
+            f"(got {seconds:g})"
+        )
+    if not (0 < fps <= MAX_FPS and math.isfinite(fps)):
+        raise ParameterError(f"--fps must be a positive number, at most {MAX_FPS:g} (got {fps:g})")
+    where = f"--seconds {seconds:g} at --fps {fps:g}"
+    check("video_frames", seconds * fps, where)  # a float: 1e300 frames are just over
     n = round(seconds * fps)
     if n < 2:
-        raise ParameterError(
-            f"--seconds {seconds:g} at --fps {fps:g} gives {n} frame(s); a loop needs 2 or more"
-        )
+        raise ParameterError(f"{where} gives {n} frame(s); a loop needs 2 or more")
+    if ext == ".gif" and size is not None:
+        check("gif_pixels", n * size[0] * size[1], f"{where}, --size {size[0]}x{size[1]}")
     return n
 
 
@@ -285,7 +305,7 @@ def write_video(
     restructures, render_s (evaluate + upload + draw + read back), encode_s, total_s."""
     path = Path(path)
     ext = check_encoder(path, size)
-    n = frame_count(seconds, fps)
+    n = frame_count(seconds, fps, size, ext)
     anim = loop_animation(anim.validated(), seconds)
     times = frame_times(seconds, n)
     t_start = time.perf_counter()
@@ -304,7 +324,7 @@ def write_video(
                 bar.step()
                 yield img
 
-        with temp_beside(path) as tmp:
+        with atomic_path(path) as tmp:
             write_frames(ext, tmp, frames(), size, fps, crf)
         stats["restructures"] = fr.restructures
     stats["total_s"] = time.perf_counter() - t_start
