@@ -27,6 +27,7 @@ class Limit:
 #: name → limit. The README's *Limits* table is this table (a test keeps them equal).
 LIMITS: dict[str, Limit] = {
     "points": Limit(100_000, "random points", "`--points`"),
+    "file_points": Limit(100_000, "points of a points file", "`--points-file`"),
     "grid_cells": Limit(50_000, "lattice cells W×H", "`--grid`"),
     "bowties": Limit(1_000, "bowtie gadgets around the centre", "`--bowties`"),
     "faces": Limit(400_000, "faces of a complex", "`complex.faces` of a file"),
@@ -64,9 +65,10 @@ LIMITS: dict[str, Limit] = {
         1_000_000, "rows of a points CSV (blank and comment rows too)", "`--points-file`"
     ),
     # an outline is resampled at the design's spacing, but read whole first; the geometry on
-    # it (validity, crossings, corners) is O(n log n): 10^5 points take about a second
+    # it (validity, crossings, corners) is O(n log n): 10^5 points of JSON take seconds, of
+    # SVG (svgelements parses each path command into objects) about ten under load
     "outline_points": Limit(
-        200_000,
+        100_000,
         "points of a region's outlines (curves once flattened, `<use>` copies counted)",
         "`--region`, `--frame`",
     ),
@@ -113,8 +115,8 @@ def check(name: str, value: float, where: str) -> None:
 def over(name: str, where: str) -> LimitError:
     """The error of a count known only to be over the limit ``name`` (counting stopped there).
 
-    >>> over("points", "--points-file p.csv")
-    LimitError('--points-file p.csv: more than the limit of 100,000 random points')
+    >>> over("faces", "c.json: complex.faces")
+    LimitError('c.json: complex.faces: more than the limit of 400,000 faces of a complex')
     """
     lim = LIMITS[name]
     return LimitError(f"{where}: more than the limit of {_num(lim.value)} {lim.what}")

@@ -109,7 +109,7 @@ def read_points(path) -> np.ndarray:
 
 
 def _json_points(text: str, name: str) -> np.ndarray:
-    check("points", text.count("[") - 2, f"{name}: points")  # a point opens one bracket
+    check("file_points", text.count("[") - 2, f"{name}: points")  # a point opens one bracket
     try:
         data = loads_text(text, name)
     except FreeformError as e:
@@ -124,7 +124,7 @@ def _json_points(text: str, name: str) -> np.ndarray:
         data = data.get("points")
     if not isinstance(data, list):
         raise RegionError(f"{name}: expected {form}")
-    check("points", len(data), name)
+    check("file_points", len(data), name)
     bad = next((i for i, q in enumerate(data) if not _is_xy(q)), None)
     if bad is not None:
         raise RegionError(f"{name}: point {bad} is not an [x, y] pair of numbers")
@@ -161,9 +161,10 @@ def _csv_points(text: str, name: str) -> np.ndarray:
         except ValueError:
             if not out and i == 1:
                 continue  # a header row
-            why = f"{len(cells)} fields" if len(cells) != 2 else "not two numbers"
+            n = len(cells)
+            why = f"{n} field{'s' if n != 1 else ''}" if n != 2 else "not two numbers"
             raise RegionError(f"{name}: row {rows.line_num} is not x,y ({why})") from None
-        check("points", len(out), name)
+        check("file_points", len(out), name)
     return np.asarray(out, np.float64).reshape(-1, 2)
 
 

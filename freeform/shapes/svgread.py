@@ -125,13 +125,64 @@ def _user_units(svg):
 
 
 def _size(shapes) -> float:
-    boxes = [b for b in (s.bbox() for s in shapes) if b is not None]
-    if not boxes:
+    """The drawing's size: the larger side of the union of the shapes' bounding boxes.
+
+    svgelements' exact box of an arc costs milliseconds (a file of 10⁴ circles: tens of
+    seconds), so a shape's exact box is asked for only where a cheap box that surely holds it
+    (its segments' end and control points, an arc's centre ± its larger radius, widened by
+    1e-9) is not already inside the union so far; the largest shapes come first. The union,
+    and so the size, is the one that every shape's exact box gives."""
+    cheap = [(_cheap_box(e), e) for e in shapes]
+    cheap.sort(key=lambda be: -_area(be[0]))
+    union = None
+    for box, e in cheap:
+        if box is not None and union is not None and _inside(box, union):
+            continue
+        b = e.bbox()
+        if b is not None:
+            b = tuple(float(v) for v in b)
+            union = (
+                b
+                if union is None
+                else (*np.minimum(union[:2], b[:2]), *np.maximum(union[2:], b[2:]))
+            )
+    if union is None:
         return 1.0
-    b = np.asarray(boxes, np.float64)
     with np.errstate(all="ignore"):
-        size = max(b[:, 2].max() - b[:, 0].min(), b[:, 3].max() - b[:, 1].min(), 1e-300)
+        size = max(union[2] - union[0], union[3] - union[1], 1e-300)
     return float(size) if np.isfinite(size) else 1.0  # huge coordinates: refused by name later
+
+
+def _cheap_box(e) -> tuple[float, float, float, float] | None:
+    """A box that holds the shape ``e`` (None when a segment is of a kind not known here)."""
+    xs, ys = [], []
+    for seg in e.segments():
+        for attr in ("start", "end", "control", "control1", "control2"):
+            q = getattr(seg, attr, None)
+            if q is not None:
+                xs.append(float(q.x))
+                ys.append(float(q.y))
+        if isinstance(seg, se.Arc):
+            r = max(abs(float(seg.rx)), abs(float(seg.ry)))
+            xs += [float(seg.center.x) - r, float(seg.center.x) + r]
+            ys += [float(seg.center.y) - r, float(seg.center.y) + r]
+        elif not isinstance(seg, (se.Move, se.Close, se.Line, se.QuadraticBezier, se.CubicBezier)):
+            return None
+    if not xs:
+        return None
+    box = np.array([min(xs), min(ys), max(xs), max(ys)])
+    pad = 1e-9 * max(np.abs(box).max(), box[2] - box[0], box[3] - box[1])
+    return (box[0] - pad, box[1] - pad, box[2] + pad, box[3] + pad)
+
+
+def _area(box) -> float:
+    return -1.0 if box is None else float((box[2] - box[0]) * (box[3] - box[1]))
+
+
+def _inside(box, union) -> bool:
+    return bool(
+        box[0] >= union[0] and box[1] >= union[1] and box[2] <= union[2] and box[3] <= union[3]
+    )
 
 
 def _element_rings(e, label: str, name: str, size: float, to_user, budget) -> list[np.ndarray]:

@@ -25,6 +25,9 @@ from freeform.shapes.errors import RegionError
 #: a number of SVG path or points syntax (what svgelements reads as one coordinate)
 _NUMBER = re.compile(rb"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 _HREFS = ("href", "{http://www.w3.org/1999/xlink}href")
+#: the fewest outline points of a basic shape once flattened (svgread: a curve is at least
+#: four points)
+_SHAPE_POINTS = {"circle": 16, "ellipse": 16, "rect": 4, "line": 2}
 #: bytes fed to the parser at a time (the count is checked between feeds)
 _CHUNK = 1 << 16
 
@@ -90,8 +93,10 @@ def _node(elem: ET.Element) -> _Node:
     ref = ref[1:] if _local(elem.tag) == "use" and ref and ref.startswith("#") else None
     text = a.get("d") or a.get("points") or ""
     # a pair of numbers is a point; an arc's seven numbers are one command, flattened later
-    # under the same limit (svgread)
+    # under the same limit (svgread); a basic shape has at least its corners, or four arcs
+    # of four points each
     points = _NUMBER.subn(b"", text.encode("utf-8", "replace"))[1] // 2 if text else 0
+    points += _SHAPE_POINTS.get(_local(elem.tag), 0)
     return _Node(ref=ref, points=points)
 
 

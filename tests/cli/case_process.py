@@ -79,6 +79,18 @@ def _allocates(command, mib: int = 400):
     command.cmd_export = cmd
 
 
+def _changes_an_input(command):
+    """The case succeeds, and rewrites a file that was there before it (``in.json``)."""
+    run = command.cmd_export
+
+    def cmd(a):
+        rc = run(a)
+        Path("in.json").write_text("changed")
+        return rc
+
+    command.cmd_export = cmd
+
+
 def _hangs(command):
     def cmd(a):
         time.sleep(3600)
@@ -92,6 +104,7 @@ FAULTS = {
     "two-lines": _two_lines,
     "leaves-a-file": _leaves_a_file,
     "allocates": _allocates,
+    "changes-an-input": _changes_an_input,
     "hangs": _hangs,
 }
 

@@ -99,6 +99,7 @@ def run_case(
     ``peak_bytes`` and ``seconds``: the bounds (other than the module's for the harness's
     controls)."""
     before = _listing(folder)
+    inputs = _contents(folder)
     r = _server().run(argv, folder, timeout=2 * seconds, fault=fault)
     rc, text, peak = r["rc"], r["stderr"], r["peak_bytes"]
     if rc == 130:  # Ctrl-C reached main: stop the run, it is not a case
@@ -112,13 +113,31 @@ def run_case(
     if rc == 2:
         lines = text.splitlines()
         assert len(lines) == 1 and lines[0].startswith("freeform: error: "), f"{case}: {text!r}"
-        assert len(lines[0]) < 600, f"{case}: a line of {len(lines[0])} characters"
+        assert len(lines[0]) <= LINE_CHARS, f"{case}: a line of {len(lines[0])} characters"
         assert _listing(folder) == before, f"{case}: files written on failure"
     else:
         assert output is None or output.is_file(), f"{case}: status 0 without {output}"
         left = [p for p in _listing(folder) - before if p.endswith(".part")]
         assert not left, f"{case}: left {left}"
+    now = _contents(folder)
+    changed = [n for n, h in inputs.items() if now.get(n) != h and output != folder / n]
+    assert not changed, f"{case}: changed its inputs {changed}"
     return rc, text
+
+
+#: the longest error line: ``freeform: error: `` and the message, cut to 200 characters
+LINE_CHARS = len("freeform: error: ") + 200
+
+
+def _contents(folder: Path) -> dict[str, str]:
+    """name → a digest of the bytes of every file in ``folder`` (links not followed)."""
+    import hashlib
+
+    return {
+        str(p.relative_to(folder)): hashlib.blake2b(p.read_bytes(), digest_size=16).hexdigest()
+        for p in folder.rglob("*")
+        if p.is_file() and not p.is_symlink()
+    }
 
 
 def _listing(folder: Path) -> set[str]:

@@ -103,12 +103,12 @@ def check_not_input(
     >>> check_not_input("./a.json", [("--complex", "a.json")])  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    freeform.engine.errors.OutputError: -o ./a.json: is the --complex file; an output never ...
+    freeform.engine.errors.OutputError: -o ./a.json: is the --complex input; an output never ...
     """
     for in_flag, in_path in inputs:
         if in_path and same_file(path, str(in_path)):
             raise OutputError(
-                f"{flag} {cut(str(path))}: is the {in_flag} file; an output never replaces an "
+                f"{flag} {path}: is the {in_flag} input; an output never replaces an "
                 "input (give another name)"
             )
 
