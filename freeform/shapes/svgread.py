@@ -254,9 +254,10 @@ def _flatten(sub: se.Path, size: float, where: str, to_user, budget) -> tuple[np
                     "coordinates too large to draw"
                 )
             pts.extend(q)
-        budget[0] -= 1
-        if budget[0] < 0:
-            raise over("outline_points", f"{where}: outline points (the file's)")
+        if isinstance(seg, (se.Move, se.Line)):  # a closing point repeats the first
+            budget[0] -= 1
+            if budget[0] < 0:
+                raise over("outline_points", f"{where}: outline points (the file's)")
     return (np.asarray(pts, float).reshape(-1, 2), closed)
 
 

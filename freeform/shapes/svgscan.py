@@ -14,6 +14,7 @@ is named.
 
 from __future__ import annotations
 
+import itertools
 import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
@@ -57,10 +58,17 @@ def _read_tree(raw: bytes, name: str) -> tuple[list[_Node], dict[str, int]]:
     nodes: list[_Node] = []
     ids: dict[str, int] = {}
     stack: list[int] = []
+    # a piece twice as long after one that ended no tag: expat parses a token cut by a
+    # piece's end again from its start when the next piece comes, so one long ``d``
+    # attribute fed in fixed pieces would cost its length squared
+    at, size = 0, _CHUNK
     try:
-        for at in range(0, max(len(raw), 1), _CHUNK):
-            parser.feed(raw[at : at + _CHUNK])
+        while at < max(len(raw), 1):
+            parser.feed(raw[at : at + size])
+            at += size
+            size *= 2
             for event, elem in parser.read_events():
+                size = _CHUNK
                 if event == "end":
                     stack.pop()
                     elem.clear()  # only the counts are kept
@@ -95,7 +103,9 @@ def _node(elem: ET.Element) -> _Node:
     # a pair of numbers is a point; an arc's seven numbers are one command, flattened later
     # under the same limit (svgread); a basic shape has at least its corners, or four arcs
     # of four points each
-    points = _NUMBER.subn(b"", text.encode("utf-8", "replace"))[1] // 2 if text else 0
+    # (counted up to just over the limit: the totals saturate there anyway)
+    numbers = _NUMBER.finditer(text.encode("utf-8", "replace")) if text else ()
+    points = sum(1 for _ in itertools.islice(numbers, 2 * int(limit("outline_points")) + 2)) // 2
     points += _SHAPE_POINTS.get(_local(elem.tag), 0)
     return _Node(ref=ref, points=points)
 

@@ -208,7 +208,7 @@ def points_file(draw) -> tuple[str, bytes]:
     elif how == "line":
         p[:, 1] = p[:, 0]
     if kind == "csv":
-        rows = [f"{x!r},{y!r}" for x, y in p]
+        rows = [f"{x!r},{y!r}" for x, y in p.tolist()]
         if how == "header":
             rows.insert(0, "x,y")
         elif how == "comment":

@@ -110,4 +110,21 @@ def delaunay_faces(p: np.ndarray) -> np.ndarray:
 def delaunay_complex(points, source: str = "points", **kw) -> Complex:
     """The Delaunay complex of the points (keyword arguments go to make_complex)."""
     p = check_points(points, source)
-    return make_complex(delaunay_faces(p), p, source=source, **kw)
+    faces = delaunay_faces(p)
+    _check_all_used(faces, p, source)
+    return make_complex(faces, p, source=source, **kw)
+
+
+def _check_all_used(faces: np.ndarray, p: np.ndarray, source: str) -> None:
+    """A point left in no triangle once the flat hull triangles are peeled: it lies on a hull
+    edge so long beside it (a far outlier) that its triangles there are slivers."""
+    used = np.zeros(len(p), bool)
+    used[faces.ravel()] = True
+    if not used.all():
+        k = int(np.argmin(used))
+        x, y = p[k]
+        where = f"{source}: " if source else ""
+        raise ComplexError(
+            f"{where}point {k} ({x:.6g}, {y:.6g}) is in no triangle: beside a far point its "
+            "triangles are slivers (points spread over too many orders of magnitude)"
+        )
