@@ -261,3 +261,31 @@ def test_every_corner_of_a_polygon_is_an_outline_point():
     p = outline_points(reg.outer, spacing_field(reg, spacing=0.05))
     for corner in reg.outer:
         assert np.linalg.norm(p - corner, axis=1).min() < 1e-12
+
+
+def test_an_svg_outline_of_exactly_the_limit_is_read(tmp_path, monkeypatch):
+    """A closed path of as many points as the outline limit is read (its closing point repeats
+    the first and is not counted), one more point is refused by the limit's name."""
+    from freeform.engine import limits
+
+    small = dict(limits.LIMITS)
+    small["outline_points"] = limits.Limit(40, "points of a region's outlines", "`--region`")
+    monkeypatch.setattr(limits, "LIMITS", small)
+    for n, ok in ((40, True), (41, False)):
+        t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        d = "M" + " L".join(f"{50 + 40 * np.cos(a):.4f} {50 + 40 * np.sin(a):.4f}" for a in t)
+        path = _svg(tmp_path, f'<path d="{d} Z"/>')
+        if ok:
+            assert len(read_region(path).outer) == n
+        else:
+            with pytest.raises(FreeformError, match="limit of 40 points of a region's outlines"):
+                read_region(path)
+
+
+def test_a_far_outlier_that_leaves_a_point_in_no_triangle_is_named():
+    """Points in a unit square and one at 10⁶: the hull triangles beside the outlier are
+    slivers, peeled, and a point of the square is left in none; the error names that point."""
+    p = np.random.default_rng(1).random((50, 2))
+    p[0] = [1e6, 1e6]
+    with pytest.raises(FreeformError, match=r"p\.csv: point \d+ \(.*\) is in no triangle"):
+        points_complex(p, source="p.csv")

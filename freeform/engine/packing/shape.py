@@ -181,7 +181,26 @@ def pack_shape(cx: Complex) -> Packing:
     sums = angle_sums(r, topo.faces, topo.n_vertices)
     target = np.full(topo.n_vertices, TWO_PI)
     target[topo.boundary_cycle] = beta
-    return finite_packing(topo, r, z, float(np.abs(sums - target).max()), "newton", iters)
+    try:
+        return finite_packing(topo, r, z, float(np.abs(sums - target).max()), "newton", iters)
+    except PackingError as e:
+        raise PackingError(_far_from_origin(cx) or str(e)) from None
+
+
+def _far_from_origin(cx: Complex) -> str | None:
+    """Why a layout in the drawing's frame missed its tangencies, when the drawing lies many
+    times its size from the origin: its centres keep too few digits of their radii."""
+    v = cx.vertices
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    span, far = float(np.max(hi - lo)), float(np.max(np.abs(lo / 2 + hi / 2)))
+    if not far > 1e3 * span:
+        return None
+    where = f"{cx.source}: " if cx.source else ""
+    return (
+        f"{where}the drawing is {span:.3g} across but {far:.3g} from the origin: its "
+        "coordinates keep too few digits to lay out the circles; move it nearer the origin "
+        "or scale it up"
+    )
 
 
 def pack_by_boundary(cx: Complex, boundary: str = "formula", solver: str = "newton") -> Packing:

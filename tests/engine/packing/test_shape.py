@@ -112,3 +112,12 @@ def test_the_boundary_rule_is_chosen_by_name():
     assert np.array_equal(pack_by_boundary(cx, "shape").radii, pack_shape(cx).radii)
     with pytest.raises(PackingError, match="--boundary: unknown rule 'round'"):
         pack_by_boundary(cx, "round")
+
+
+def test_a_drawing_far_from_the_origin_is_named_when_its_layout_fails():
+    """A drawing a unit across moved 1e9 from the origin: its centres keep about 7 digits of
+    their radii, too few for the tangencies; the error names the file and says why."""
+    cx = delaunay(200, seed=1)
+    far = make_complex(cx.faces, cx.vertices / np.ptp(cx.vertices) + 1e9, source="far.json")
+    with pytest.raises(PackingError, match=r"^far\.json: the drawing is 1 across but 1e\+09 from"):
+        pack_shape(far)
