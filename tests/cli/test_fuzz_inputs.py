@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, event, given, settings
+from hypothesis import HealthCheck, Phase, assume, event, given, settings
 from hypothesis import strategies as st
 from test_fuzz import LONG, run_case
 
@@ -453,7 +453,7 @@ def video_line(draw) -> tuple[list[str], str]:
     seconds = draw(st.sampled_from(["0.5", "1"]) | st.sampled_from(VIDEO_ODD))
     fps = draw(st.sampled_from(["2", "4"]) | st.sampled_from(VIDEO_ODD))
     size = draw(st.sampled_from(["16x16", "32x24", "33x24", "0x0", "100000x100000", "1x9"]))
-    argv = ["video", "--points", "30", "--seconds", seconds, "--fps", fps, "--size", size]
+    argv = ["video", "--points", "60", "--seconds", seconds, "--fps", fps, "--size", size]
     if draw(st.booleans()):
         argv += ["--crf", draw(st.sampled_from(["0", "51", "52", "-1", "20"]))]
     where = draw(st.sampled_from(["good", "good", "good", "dir", "missing", "proc"]))
@@ -523,6 +523,7 @@ OUTPUTS = [
 )
 def test_an_output_never_replaces_an_input(which, output, spelling):
     command, flag, extra = output
+    assume(which != "frame" or command in ("render", "view", "video"))  # those take --frame
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         (folder / "sub").mkdir()
@@ -612,16 +613,27 @@ def test_a_killed_write_leaves_nothing_after_the_next(what, delay):
         finally:
             p.kill()
             p.wait()
-        time.sleep(0.5)
         part = f"{out.name}.*part"  # what ffmpeg's command line names
-        left = subprocess.run(["pgrep", "-f", part], capture_output=True, text=True)
-        assert not left.stdout.strip(), f"still running: {left.stdout}"
+        for _ in range(40):  # the kernel's SIGKILL, then its exit: a moment on a loaded machine
+            left = subprocess.run(["pgrep", "-f", part], capture_output=True, text=True)
+            if not left.stdout.strip():
+                break
+            time.sleep(0.25)
+        assert not left.stdout.strip(), f"still running: {_processes(left.stdout)}"
         r = _freeform(quick, folder, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         _, err = r.communicate(timeout=240)
         assert r.returncode == 0, err
         names = sorted(q.name for q in folder.iterdir())
         assert names == [out.name], names
         event(what)
+
+
+def _processes(pids: str) -> str:
+    """The state and command line of each process id (for the message of a failure)."""
+    ps = subprocess.run(
+        ["ps", "-o", "pid,stat,args", "-p", ",".join(pids.split())], text=True, capture_output=True
+    )
+    return ps.stdout.strip()
 
 
 def test_the_harness_sees_a_changed_input(tmp_path):
