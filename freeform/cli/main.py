@@ -14,7 +14,7 @@ import warnings
 
 from freeform import __version__
 from freeform.cli import bench, export, quality, render, video, view
-from freeform.cli.args import Parser, UsageError, design_options, flag_names
+from freeform.cli.args import Parser, UsageError, check_outputs, design_options, flag_names
 from freeform.cli.progress import run_reporting
 from freeform.engine.errors import FreeformError, ParameterError, cut
 from freeform.engine.io.atomic import cleanup_on_signals
@@ -51,6 +51,7 @@ def main(argv: list[str] | None = None) -> int:
             a, extra = parser.parse_known_args(_values_joined(args, parser))
             if extra:
                 raise _unknown_arguments(parser, a, extra)
+            check_outputs(a)  # no output is an input, before any work
             import numpy as np  # after the parse: --help and --version print without numpy
 
             with np.errstate(all="ignore"):
@@ -103,12 +104,19 @@ def _unknown_arguments(parser: argparse.ArgumentParser, a, extra: list[str]) -> 
     )
 
 
+#: the most characters of an error line after ``freeform: error: ``
+ERROR_CHARS = 200
+
+
 def _error(message: str) -> None:
-    """One line, whatever the message holds: newlines escaped, very long words cut."""
+    """One line, whatever the message holds: newlines escaped, very long words cut, and the
+    line cut to ERROR_CHARS (its start names what is wrong and where)."""
     words = []
     for w in message.replace("\r", "\\r").replace("\n", "\\n").split(" "):
         words.append(w if len(w) <= 100 else f"{w[:60]}…({len(w)} chars)")
     line = " ".join(words).removeprefix("freeform: ")
+    if len(line) > ERROR_CHARS:
+        line = line[: ERROR_CHARS - 1] + "…"
     print(f"freeform: error: {line}", file=sys.stderr)
 
 

@@ -25,6 +25,7 @@ from freeform.cli.args import (
 from freeform.cli.globe import globe_design_from_args, view_from_args, wants_globe
 from freeform.cli.values import parse_size
 from freeform.engine.errors import ParameterError
+from freeform.engine.io.atomic import check_output
 from freeform.export.formats import DEFAULT_FPS, VIDEOS, default_encoding, metavar, names
 
 if TYPE_CHECKING:
@@ -112,7 +113,7 @@ def add_command(
 def cmd_video(a: argparse.Namespace) -> int:
     """Check the encoder and the options, then write the plane's loop or the globe's turn."""
     from freeform.export.video.encoders import check_encoder
-    from freeform.export.video.loop import loop_animation
+    from freeform.export.video.loop import frame_count, loop_animation
 
     out = Path(a.output)
     size = parse_size(a.size)
@@ -120,6 +121,8 @@ def cmd_video(a: argparse.Namespace) -> int:
     a.encoding = _encoding(a, ext)
     if a.fps is None:
         a.fps = DEFAULT_FPS[ext]
+    frame_count(a.seconds, a.fps, size, ext)  # the frames within the limits, before any work
+    check_output(out)
     look = look_from_args(a)
     a.tau_period = a.theta_period = None  # the loop sets the periods
     anim = animation_from_args(a, exhibition=False)

@@ -44,10 +44,10 @@ def pack_boundary(cx: Complex, boundary: str = "shape") -> Packing:
 
 
 def circles_inside(region: Region, centers: np.ndarray, radii: np.ndarray) -> np.ndarray:
-    """(V,) bool: the disk lies inside the region's outer ring (within GEOM_TOL·r)."""
-    outer = region.filled
-    inside = shapely.contains_xy(outer, centers[:, 0], centers[:, 1])
-    room = shapely.distance(shapely.points(centers), outer.boundary)
+    """(V,) bool: the disk lies inside the region's outer ring (within GEOM_TOL·r): a hole is
+    filled by circles of its own, whose faces count as outside for the finish."""
+    inside = shapely.contains_xy(region.filled, centers[:, 0], centers[:, 1])
+    room = region.boundary_distance(centers, outer_only=True)
     return inside & (room >= radii * (1 - GEOM_TOL))
 
 
@@ -60,7 +60,7 @@ def region_keep(cx: Complex, pk: Packing, region: Region) -> Complex:
         keep &= shapely.contains_xy(region.polygon, v[:, 0], v[:, 1])
         # and not on a hole's outline (its points are interpolated: a rounding error may put
         # one a hair inside): clear of every outline by a hundredth of the circle
-        gap = shapely.distance(shapely.points(v), region.polygon.boundary)
+        gap = region.boundary_distance(v)
         keep &= gap > 0.01 * pk.radii
     if cx.keep is not None:
         keep &= cx.keep

@@ -12,9 +12,9 @@ background first, then the colours of the faces: :func:`from_colors`) or a JSON 
 colour between its ends, for colouring rosettes by order (a categorical set) or by size (a
 ramp).
 
-Every built-in palette is readable: its face colours differ from one another, from the background and
-from the band fill by at least ΔE2000 10 (``render.style.contrast``; a test checks), so that no
-face reads as a hole in the design or merges with its neighbour.
+Every built-in palette is readable: its face colours differ from one another, from the
+background and from the band fill by at least ΔE2000 10 (``render.style.contrast``; a test
+checks), so that no face reads as a hole in the design or merges with its neighbour.
 """
 
 from __future__ import annotations
