@@ -165,6 +165,20 @@ def field_problem(f, value) -> str | None:
     return None
 
 
+def inner_range(name: str) -> tuple[float, float]:
+    """The closed range just inside a number field's open range where the viewer's keys,
+    knobs and remote control stop: one round step in from each end (the power of ten at or
+    below a thousandth of the range).
+
+    >>> inner_range("tau"), inner_range("theta_deg")
+    ((0.5001, 0.9499), (36.01, 89.99))
+    """
+    meta = {f.name: f.metadata for f in fields(Params)}[name]
+    lo, hi = float(meta["lo"]), float(meta["hi"])
+    step = 10.0 ** math.floor(math.log10(1e-3 * (hi - lo)))
+    return round(lo + step, 12), round(hi - step, 12)
+
+
 def _num(v) -> str:
     if isinstance(v, int) and abs(v) > 10**15:
         return show(v, 40)

@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import fields, replace
+from dataclasses import replace
 from typing import Any
 
 from imgui_bundle import imgui
 
-from freeform.engine.params import Params
+from freeform.engine.params import inner_range
 from freeform.viewer import camera as cam
 from freeform.viewer import globe
 from freeform.viewer.keys import SHORTCUTS, TAU_STEP, THETA_STEP_DEG
@@ -72,15 +72,13 @@ def key_op(app, op: str, shift: bool = False) -> None:
 def nudge(app, name: str, delta: float) -> None:
     """Move τ or θ by ``delta``; a moving one has its whole sweep shifted instead."""
     st = app.state
-    meta = {f.name: f.metadata for f in fields(Params)}[name]
-    lo, hi = float(meta["lo"]), float(meta["hi"])
-    eps = 1e-3 * (hi - lo)
+    lo, hi = inner_range(name)
     if name in app.animated():
         m = getattr(st.animation, name)
-        d = min(max(delta, lo + eps - m.lo), hi - eps - m.hi)
+        d = min(max(delta, lo - m.lo), hi - m.hi)
         st.animation = replace(st.animation, **{name: replace(m, lo=m.lo + d, hi=m.hi + d)})
     else:
-        v = min(max(getattr(st.params, name) + delta, lo + eps), hi - eps)
+        v = min(max(getattr(st.params, name) + delta, lo), hi)
         st.params = st.params.with_(**{name: v})
 
 

@@ -6,17 +6,17 @@ range. :func:`decode` turns one received message (an address and its arguments, 
 parsed them) into a :class:`Command`, or raises :class:`Refused` with the reason. It is pure
 (no socket, no window): a number out of range is clamped into it and the command says so in
 ``note``; a wrong type or count of arguments, a non-finite number, an unknown name or address
-is refused. τ and θ are clamped where the arrow keys stop (``input.nudge``): a thousandth of
-the parameter's range inside its open interval (``Params`` metadata).
+is refused. τ and θ are clamped where the arrow keys stop (``input.nudge``): one round step
+inside their open ranges (``engine.params.inner_range``).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 from freeform.engine.errors import cut, show
-from freeform.engine.params import Params
+from freeform.engine.params import inner_range
 from freeform.render.style.look import STYLES
 from freeform.render.style.palettes import PALETTES
 
@@ -56,11 +56,8 @@ class Command:
 
 
 def _open_range(name: str) -> tuple[float, float]:
-    """A parameter's range as the arrow keys keep it: a thousandth of it inside each end."""
-    meta = {f.name: f.metadata for f in fields(Params)}[name]
-    lo, hi = float(meta["lo"]), float(meta["hi"])
-    eps = 1e-3 * (hi - lo)
-    return lo + eps, hi - eps
+    """A parameter's range as the arrow keys keep it (``engine.params.inner_range``)."""
+    return inner_range(name)
 
 
 _TAU, _THETA = _open_range("tau"), _open_range("theta_deg")
@@ -89,7 +86,7 @@ def decode(address: object, args: tuple | list) -> Command:
     """The command of one message; raises :class:`Refused` naming what is wrong.
 
     >>> decode("/tau", [2.0])
-    Command(op='tau', value=0.999, note='/tau 2 is out of range; clamped to 0.999')
+    Command(op='tau', value=0.9499, note='/tau 2 is out of range; clamped to 0.9499')
     >>> decode("/pause", [])
     Command(op='pause', value=None, note='')
     >>> decode("/theta", ["x"])

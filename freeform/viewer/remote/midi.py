@@ -28,7 +28,7 @@ def knob_message(role: str, value: int) -> tuple[str, list]:
     """The OSC message a knob's value 0 … 127 stands for (``role``: tau, theta or speed).
 
     >>> knob_message("tau", 0), knob_message("theta", 127)
-    (('/tau', [0.001]), ('/theta', [89.91]))
+    (('/tau', [0.5001]), ('/theta', [89.99]))
     >>> knob_message("speed", 64), knob_message("speed", 0), knob_message("speed", 127)
     (('/speed', [1.0]), ('/speed', [0.0]), ('/speed', [8.0]))
     """

@@ -31,11 +31,11 @@ def test_numbers_inside_their_range_pass_as_they_are():
 @pytest.mark.parametrize(
     ("address", "value", "clamped"),
     [
-        ("/tau", 1.5, 0.999),
-        ("/tau", -3.0, 0.001),
-        ("/tau", 0.0, 0.001),  # τ = 0 shrinks every polygon to a point
-        ("/theta", 95.0, 89.91),
-        ("/theta", 0.0, 0.09),
+        ("/tau", 1.5, 0.9499),
+        ("/tau", -3.0, 0.5001),
+        ("/tau", 0.0, 0.5001),  # below 0.5 the fillers turn too sharp for PIC
+        ("/theta", 95.0, 89.99),
+        ("/theta", 0.0, 36.01),
         ("/speed", -1.0, SPEED_RANGE[0]),
         ("/speed", 1e9, SPEED_RANGE[1]),
     ],

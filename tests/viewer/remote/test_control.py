@@ -105,8 +105,9 @@ def test_a_clamped_value_is_applied_and_logged(caplog):
     app = fake_app()
     with caplog.at_level(logging.WARNING, "freeform.viewer"):
         apply(app, ("/tau", [7.0]))
-    assert app.state.params.tau == pytest.approx(0.999)
-    assert any("/tau 7 is out of range; clamped to 0.999" in r.getMessage() for r in caplog.records)
+    assert app.state.params.tau == pytest.approx(0.9499)
+    said = [r.getMessage() for r in caplog.records]
+    assert any("/tau 7 is out of range; clamped to 0.9499" in m for m in said)
 
 
 def test_a_flood_of_bad_messages_logs_a_bounded_number_of_lines(caplog):

@@ -53,7 +53,7 @@ def test_control_changes_of_the_three_knobs_are_queued_and_the_rest_ignored():
     send(SimpleNamespace(type="control_change", control=7, value=10, channel=0))
     send(SimpleNamespace(type="control_change", control=23, value=64, channel=0))
     got = [(x.sender, x.address, x.args) for x in m.take()]
-    assert got == [(("midi", "knobs"), "/tau", (0.999,)), (("midi", "knobs"), "/speed", (1.0,))]
+    assert got == [(("midi", "knobs"), "/tau", (0.9499,)), (("midi", "knobs"), "/speed", (1.0,))]
     assert calls["name"] is None  # the default input
     m.close()
     assert port.closed

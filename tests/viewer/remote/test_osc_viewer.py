@@ -143,7 +143,7 @@ def test_a_viewer_is_driven_over_osc(viewer, tmp_path):
 
     c.send("/tau", 5.0)  # out of range: clamped
     s = c.state_when(lambda s: s["tau"] > 0.9)
-    assert s["tau"] == pytest.approx(0.999, abs=1e-6) and s["theta"] == pytest.approx(65.0)
+    assert s["tau"] == pytest.approx(0.9499, abs=1e-6) and s["theta"] == pytest.approx(65.0)
 
     c.sock.sendto(b"\x00\xffnot osc at all", c.to)
     for address, args in [("/tau", ["x"]), ("/nosuch", [1]), ("/theta", []), ("/style", ["x"])]:
@@ -161,13 +161,13 @@ def test_a_viewer_is_driven_over_osc(viewer, tmp_path):
     )
     b = shot(c, tmp_path / "b.png")
     moved = (np.abs(a - b).max(axis=2) > 16).mean()
-    assert moved > 0.02, f"τ 0.7 → 0.999 moved only {moved:.2%} of the pixels"
+    assert moved > 0.02, f"τ 0.7 → 0.9499 moved only {moved:.2%} of the pixels"
 
     proc.terminate()
     proc.wait(10)
     log = (tmp_path / "stderr.txt").read_text()
     assert "osc: listening on 127.0.0.1:" in log
-    assert "/tau 5 is out of range; clamped to 0.999" in log
+    assert "/tau 5 is out of range; clamped to 0.9499" in log
     assert "unknown address '/nosuch'" in log and "not an OSC message" in log
     assert "Traceback" not in log
 
