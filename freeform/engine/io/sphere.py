@@ -186,6 +186,12 @@ SPHERE_COMPLEX_KEYS = ("sphere", "faces", "vertices", "n_vertices")
 PLANE_ONLY = ("gadgets", "keep", "region", "rosettes", "torus")
 
 
+def _is_report(obj) -> bool:
+    """A design file's top-level ``rosettes`` as written, the drawn rosettes it reports (a list
+    in version 1, the columns of ``--with-geometry`` in version 2), not tuning."""
+    return isinstance(obj, list) or (isinstance(obj, dict) and "order" in obj)
+
+
 def _inapplicable(data: dict, c: dict, source: str) -> None:
     """Refuse, by name, the plane's keys in a sphere's file (``complex.gadgets``, a top-level
     ``keep`` or tuning ``rosettes`` object, ...) and any unknown key of its complex."""
@@ -198,7 +204,7 @@ def _inapplicable(data: dict, c: dict, source: str) -> None:
             )
     if c is not data:
         for key in ("keep", "rosettes"):  # the top-level forms of the complex's keys
-            if key in data and not (key == "rosettes" and isinstance(data[key], list)):
+            if key in data and not (key == "rosettes" and _is_report(data[key])):
                 raise DesignFileError(f"{source}: {key} does not apply to a complex on the sphere")
         unknown = sorted(set(c) - set(SPHERE_COMPLEX_KEYS), key=str)
         if unknown:

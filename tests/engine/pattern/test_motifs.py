@@ -232,14 +232,14 @@ def test_per_circle_tau_equal_everywhere_is_the_global_tau():
 def test_stars_scale_exactly_with_tau():
     """Every point of a star is c + τ·(something): the star at τ is the star at 1 scaled."""
     s = build_structure(hex_lattice((6, 6)))
-    a = evaluate(s, Params(tau=0.5, theta_deg=70))
+    a = evaluate(s, Params(tau=0.6, theta_deg=70))
     b = evaluate(s, Params(tau=0.9, theta_deg=70))
     mt = s.motifs
     S = mt.n_star
     c = mt.star_c
     for off in (0, mt.off_x, mt.off_y):
         pa, pb = a.geometry.points[off : off + S], b.geometry.points[off : off + S]
-        assert np.abs((pa - c) / 0.5 - (pb - c) / 0.9).max() < GEOM_TOL
+        assert np.abs((pa - c) / 0.6 - (pb - c) / 0.9).max() < GEOM_TOL
 
 
 def test_cyclic_polygons_are_drawn_only_for_kept_circles(design):

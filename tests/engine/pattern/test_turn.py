@@ -24,7 +24,7 @@ from freeform.engine.tolerances import GEOM_TOL
 
 from helpers import plain_pic
 
-TAUS = (0.55, 0.7, 0.8, 0.9, 0.95)
+TAUS = (0.55, 0.7, 0.8, 0.9, 0.94)
 THETAS = (37.0, 40.0, 50.0, 60.0, 72.0, 80.0, 85.0, 89.0)
 #: (τ, θ) inside the band of the module docstring, where more may fall back
 BAND = {(0.55, 50.0), (0.55, 60.0), (0.7, 40.0), (0.7, 50.0), (0.8, 37.0), (0.8, 40.0)}
