@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -344,6 +345,14 @@ def _write_cut(d, style, out: Path, ws: Workshop, size, window) -> list[str]:
         atomic_write(ws.overlay, fab.overlay_svg(cut_linework(plan), sheet, check))
     if ws.relief is not None:
         return lines + _write_relief(d, style, out, ws, sheet, plan, window)
+    closed = fab.closed_by_kerf(plan, ws.kerf, sheet.scale)
+    if closed:
+        print(
+            f"freeform: warning: --kerf {ws.kerf:g}: {closed} "
+            f"{'hole is' if closed == 1 else 'holes are'} narrower than the kerf and will not "
+            f"be cut (--min-feature {ws.kerf:g} finds {'it' if closed == 1 else 'them'})",
+            file=sys.stderr,
+        )
     lw = cut_linework(fab.kerf_plan(plan, ws.kerf, sheet.scale))
     _write_linework(out, ws, lw, sheet, "cut")
     if ws.report is not None:

@@ -123,6 +123,20 @@ def kerf_plan(plan: CutPlan, kerf: float, scale: float) -> CutPlan:
     return replace(plan, material=_polygonal(grown))
 
 
+def closed_by_kerf(plan: CutPlan, kerf: float, scale: float) -> int:
+    """Holes of the piece that a kerf of ``kerf`` sheet units closes up (narrower than the
+    kerf everywhere: the tool's path inside them is empty), so they are not cut at all."""
+    if kerf <= 0:
+        return 0
+    import shapely
+
+    holes = [shapely.Polygon(r) for g in polygons_of(plan.material) for r in g.interiors]
+    if not holes:
+        return 0
+    inner = shapely.buffer(np.array(holes, dtype=object), -0.5 * kerf / scale)
+    return int(np.count_nonzero(shapely.is_empty(inner)))
+
+
 def _polygonal(geom):
     import shapely
 

@@ -106,6 +106,17 @@ def test_min_feature_finds_and_repairs() -> None:
     assert shapely.distance(close[0], close[1]) >= 2.0 - 1e-9
 
 
+def test_a_kerf_wider_than_a_hole_closes_it_and_says_so() -> None:
+    """The plate's 0.6 mm hole is not cut by a 1 mm beam (its path inside is empty); a 0.3 mm
+    beam cuts every hole, and the 10 mm ones close only under a kerf over 10 mm."""
+    plan = _plate()
+    assert fab.closed_by_kerf(plan, 1.0, 1.0) == 1
+    assert fab.closed_by_kerf(plan, 0.3, 1.0) == 0
+    assert fab.closed_by_kerf(plan, 0.0, 1.0) == 0
+    assert fab.closed_by_kerf(plan, 9.5, 1.0) == 1
+    assert fab.closed_by_kerf(plan, 10.5, 1.0) == 3  # the 20 mm hole is still cut
+
+
 def test_min_feature_passes_a_clean_plate() -> None:
     sheet = Sheet(100.0, 100.0, 1.0, 0j)
     plan = CutPlan(
