@@ -13,6 +13,7 @@ designs with moderngl; ``freeform.export`` writes files; ``freeform.library`` is
 them; ``freeform.viewer`` is the live window; ``freeform.cli.main`` is the ``freeform`` command.
 """
 
+from freeform.lazy import first_use
 from freeform.version import __version__ as __version__
 
 #: the library's names (:mod:`freeform.library`), imported on first use
@@ -32,16 +33,10 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    """A name of the library, from :mod:`freeform.library` on first use (PEP 562)."""
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+def _library():
     from freeform import library
 
-    value = getattr(library, name)
-    globals()[name] = value
-    return value
+    return library
 
 
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = first_use(__name__, globals(), __all__, _library)

@@ -41,6 +41,9 @@ Importing this package creates no GL context, and imports nothing below it until
 names is first used (``render.public`` holds them).
 """
 
+from freeform.lazy import first_use
+
+#: the public names, from :mod:`freeform.render.public` on first use
 __all__ = [
     "Background",
     "band_geometry",
@@ -83,16 +86,10 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    """A public name, from :mod:`freeform.render.public` on first use (PEP 562)."""
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+def _public():
     from freeform.render import public
 
-    value = getattr(public, name)
-    globals()[name] = value
-    return value
+    return public
 
 
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = first_use(__name__, globals(), __all__, _public)

@@ -33,6 +33,20 @@ def test_every_public_name_is_listed_and_documented():
         ff.no_such_name  # noqa: B018
 
 
+def test_the_packages_give_the_names_their_modules_hold():
+    """``freeform`` and ``freeform.render`` list the names that ``freeform.library`` and
+    ``freeform.render.public`` import on first use: the same lists, each name there."""
+    import freeform.library as library
+    import freeform.render as render
+    import freeform.render.public as public
+
+    assert sorted(ff.__all__) == sorted(library.__all__)
+    assert sorted(render.__all__) == sorted(public.__all__)
+    for package, module in ((ff, library), (render, public)):
+        assert all(getattr(package, n) is getattr(module, n) for n in package.__all__)
+        assert set(package.__all__) <= set(dir(package))
+
+
 def test_design_shows_every_option_to_help_and_completion():
     import inspect
     from dataclasses import fields
