@@ -39,10 +39,17 @@ MAX_DPI = 10_000.0
 
 
 def add_workshop_options(r: argparse.ArgumentParser) -> None:
-    """The workshop's flags of ``render``."""
+    """The workshop's flags of ``render``: the sheet, the cut, the relief."""
     g = r.add_argument_group(
         "workshop (vector files in physical units, cutting, plotting, reliefs)"
     )
+    _sheet_options(g)
+    _cut_options(g)
+    _relief_options(g)
+
+
+def _sheet_options(g) -> None:
+    """The page in physical units, and a PNG's resolution."""
     g.add_argument(
         "--physical-size",
         default=None,
@@ -64,6 +71,10 @@ def add_workshop_options(r: argparse.ArgumentParser) -> None:
         help="PNG pixels per inch, written in its pHYs chunk; with --physical-size the PNG's "
         "size (96 for a paint SVG's legible widths)",
     )
+
+
+def _cut_options(g) -> None:
+    """What the tool removes, what it cannot make, and the report."""
     g.add_argument(
         "--kerf",
         default=None,
@@ -102,26 +113,30 @@ def add_workshop_options(r: argparse.ArgumentParser) -> None:
         type=float,
         default=None,
         metavar="MM/S",
-        help="the cutting speed of the report's time estimate (20 mm/s)",
+        help="the cutting speed of the report's time estimate (default: 20 mm/s)",
     )
+
+
+def _relief_options(g) -> None:
+    """A printed relief's heights."""
     g.add_argument(
         "--relief-height",
         default="3mm",
         metavar="LENGTH",
-        help="STL/3MF: the bands' height above the plate (3mm)",
+        help="STL/3MF: the bands' height above the plate (default: 3mm)",
     )
     g.add_argument(
         "--base",
         default="0",
         metavar="LENGTH",
-        help="STL/3MF: the base plate's thickness under the piece's outline (0: none)",
+        help="STL/3MF: the base plate's thickness under the piece's outline (default: 0, none)",
     )
     g.add_argument(
         "--weave",
         default=None,
         metavar="LENGTH",
         help="STL/3MF of an interlaced design: the weave's depth, the over band up by half of "
-        "it at a crossing and the under band down by as much (a third of the height)",
+        "it at a crossing and the under band down by as much (default: a third of the height)",
     )
 
 
