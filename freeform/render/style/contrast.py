@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
-#: linear sRGB → XYZ (D65), IEC 61966-2-1
+#: linear sRGB → XYZ (D65): IEC 61966-2-1's matrix to seven places (the inverse of the one
+#: ``palettes.lab_to_rgb`` uses, so that a colour goes there and back unchanged)
 _SRGB_TO_XYZ = np.array(
     [
-        [0.4124, 0.3576, 0.1805],
-        [0.2126, 0.7152, 0.0722],
-        [0.0193, 0.1192, 0.9505],
+        [0.4124564, 0.3575761, 0.1804375],
+        [0.2126729, 0.7151522, 0.0721750],
+        [0.0193339, 0.1191920, 0.9503041],
     ]
 )
 #: the D65 white point, Y = 1

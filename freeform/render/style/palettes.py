@@ -428,20 +428,10 @@ def contrast_ratio(a: str, b: str) -> float:
 
 
 def lab(hex_color: str) -> tuple[float, float, float]:
-    """CIELAB (L*, a*, b*) of an sRGB colour, D65 white."""
-    import numpy as np
+    """CIELAB (L*, a*, b*) of an sRGB colour, D65 white (``contrast.hex_to_lab``)."""
+    from freeform.render.style.contrast import hex_to_lab  # numpy: not for --help
 
-    m = np.array(  # linear sRGB → XYZ (D65), IEC 61966-2-1
-        [
-            [0.4124564, 0.3575761, 0.1804375],
-            [0.2126729, 0.7151522, 0.0721750],
-            [0.0193339, 0.1191920, 0.9503041],
-        ]
-    )
-    xyz = m @ _linear(hex_color) / np.array([0.95047, 1.0, 1.08883])
-    e = 216 / 24389
-    f = np.where(xyz > e, np.cbrt(xyz), (24389 / 27 * xyz + 16) / 116)
-    return float(116 * f[1] - 16), float(500 * (f[0] - f[1])), float(200 * (f[1] - f[2]))
+    return tuple(float(x) for x in hex_to_lab(hex_color))
 
 
 def lab_to_rgb(lab_colors):
@@ -469,56 +459,8 @@ def _from_lab(lab_color) -> str:
     return "#" + "".join(f"{int(round(float(c) * 255)):02x}" for c in lab_to_rgb(lab_color))
 
 
-def delta_e2000(lab1, lab2) -> float:
-    """CIE ΔE2000 between two CIELAB colours (Sharma, Wu and Dalal 2005, eqs. 1–22;
-    kL = kC = kH = 1)."""
-    import math
-
-    (l1, a1, b1), (l2, a2, b2) = lab1, lab2
-    c1, c2 = math.hypot(a1, b1), math.hypot(a2, b2)
-    cm7 = ((c1 + c2) / 2) ** 7
-    g = 0.5 * (1 - math.sqrt(cm7 / (cm7 + 25.0**7)))
-    a1p, a2p = (1 + g) * a1, (1 + g) * a2
-    c1p, c2p = math.hypot(a1p, b1), math.hypot(a2p, b2)
-    h1p = math.degrees(math.atan2(b1, a1p)) % 360 if c1p else 0.0
-    h2p = math.degrees(math.atan2(b2, a2p)) % 360 if c2p else 0.0
-    dl, dc = l2 - l1, c2p - c1p
-    if c1p * c2p == 0:
-        dh = 0.0
-    elif abs(h2p - h1p) <= 180:
-        dh = h2p - h1p
-    elif h2p - h1p > 180:
-        dh = h2p - h1p - 360
-    else:
-        dh = h2p - h1p + 360
-    dhh = 2 * math.sqrt(c1p * c2p) * math.sin(math.radians(dh / 2))
-    lm, cm = (l1 + l2) / 2, (c1p + c2p) / 2
-    if c1p * c2p == 0:
-        hm = h1p + h2p
-    elif abs(h1p - h2p) <= 180:
-        hm = (h1p + h2p) / 2
-    elif h1p + h2p < 360:
-        hm = (h1p + h2p + 360) / 2
-    else:
-        hm = (h1p + h2p - 360) / 2
-    t = (
-        1
-        - 0.17 * math.cos(math.radians(hm - 30))
-        + 0.24 * math.cos(math.radians(2 * hm))
-        + 0.32 * math.cos(math.radians(3 * hm + 6))
-        - 0.20 * math.cos(math.radians(4 * hm - 63))
-    )
-    dtheta = 30 * math.exp(-(((hm - 275) / 25) ** 2))
-    rc = 2 * math.sqrt(cm**7 / (cm**7 + 25.0**7))
-    sl = 1 + 0.015 * (lm - 50) ** 2 / math.sqrt(20 + (lm - 50) ** 2)
-    sc = 1 + 0.045 * cm
-    sh = 1 + 0.015 * cm * t
-    rt = -math.sin(math.radians(2 * dtheta)) * rc
-    return math.sqrt(
-        (dl / sl) ** 2 + (dc / sc) ** 2 + (dhh / sh) ** 2 + rt * (dc / sc) * (dhh / sh)
-    )
-
-
 def color_difference(a: str, b: str) -> float:
     """CIE ΔE2000 between two sRGB hex colours (about 1: just noticeable side by side)."""
-    return delta_e2000(lab(a), lab(b))
+    from freeform.render.style.contrast import hex_delta_e  # numpy: not for --help
+
+    return hex_delta_e(a, b)

@@ -18,7 +18,6 @@ from freeform.render.style.palettes import (
     REGION_MIN_DELTA_E,
     color_difference,
     contrast_ratio,
-    delta_e2000,
     lab,
     relative_luminance,
 )
@@ -38,20 +37,6 @@ def test_cielab_of_known_colours():
     assert lab("#ffffff") == pytest.approx((100.0, 0.0, 0.0), abs=0.01)
     assert lab("#ff0000") == pytest.approx((53.24, 80.09, 67.20), abs=0.02)
     assert lab("#000000") == pytest.approx((0.0, 0.0, 0.0), abs=1e-9)
-
-
-@pytest.mark.parametrize(
-    "lab1, lab2, expected",
-    [  # Sharma, Wu and Dalal (2005), Table 1: pairs 1, 7, 17 and 25
-        ((50.0, 2.6772, -79.7751), (50.0, 0.0, -82.7485), 2.0425),
-        ((50.0, 0.0, 0.0), (50.0, -1.0, 2.0), 2.3669),
-        ((50.0, 2.5, 0.0), (73.0, 25.0, -18.0), 27.1492),
-        ((60.2574, -34.0099, 36.2677), (60.4626, -34.1751, 39.4387), 1.2644),
-    ],
-)
-def test_delta_e2000_matches_sharmas_test_data(lab1, lab2, expected):
-    assert delta_e2000(lab1, lab2) == pytest.approx(expected, abs=1e-4)
-    assert delta_e2000(lab2, lab1) == pytest.approx(expected, abs=1e-4)
 
 
 # ----------------------------------------------------------------------------- the palettes
