@@ -13,12 +13,11 @@ from __future__ import annotations
 
 import contextlib
 import os
-import queue
 import tempfile
 from collections.abc import Callable, Iterator
 
 from freeform.viewer.remote.addresses import BY_PATH
-from freeform.viewer.remote.server import MAX_QUEUED, Message
+from freeform.viewer.remote.server import Inbox, Message
 
 #: the CC numbers of the τ, θ and speed knobs unless ``--midi-cc`` says otherwise
 DEFAULT_CCS = (1, 2, 3)
@@ -40,7 +39,7 @@ def knob_message(role: str, value: int) -> tuple[str, list]:
     return a.path, [round(a.lo + u * (a.hi - a.lo), 9)]
 
 
-class MidiInput:
+class MidiInput(Inbox):
     """One MIDI input port, its control changes queued as :class:`Message` s (``take``).
 
     ``open_port(name, callback)`` opens the port (mido's ``open_input``; a test passes its own)
@@ -52,9 +51,8 @@ class MidiInput:
         ccs: tuple[int, int, int] = DEFAULT_CCS,
         open_port: Callable | None = None,
     ) -> None:
+        super().__init__()
         self.roles = dict(zip(ccs, ("tau", "theta", "speed"), strict=True))
-        self.queue: queue.Queue[Message] = queue.Queue(MAX_QUEUED)
-        self.dropped = 0
         opener = open_port or _mido_open
         with _quiet_stderr():  # the ALSA library prints its own lines when it fails
             self.port = opener(name or None, self.receive)
@@ -66,18 +64,7 @@ class MidiInput:
         if getattr(m, "type", None) != "control_change" or m.control not in self.roles:
             return
         address, args = knob_message(self.roles[m.control], m.value)
-        try:
-            self.queue.put_nowait(Message(self.sender, address, tuple(args)))
-        except queue.Full:
-            self.dropped += 1
-
-    def take(self) -> list[Message]:
-        out = []
-        while True:
-            try:
-                out.append(self.queue.get_nowait())
-            except queue.Empty:
-                return out
+        self._put(Message(self.sender, address, tuple(args)))
 
     def close(self) -> None:
         with contextlib.suppress(Exception):

@@ -38,7 +38,31 @@ class Message:
     error: str = ""
 
 
-class OscServer:
+class Inbox:
+    """The bounded queue between a thread that receives messages and the frame that applies
+    them: a message beyond MAX_QUEUED is counted in ``dropped`` and not kept."""
+
+    def __init__(self) -> None:
+        self.queue: queue.Queue[Message] = queue.Queue(MAX_QUEUED)
+        self.dropped = 0
+
+    def _put(self, m: Message) -> None:
+        try:
+            self.queue.put_nowait(m)
+        except queue.Full:
+            self.dropped += 1
+
+    def take(self) -> list[Message]:
+        """Every message queued since the last call, oldest first."""
+        out = []
+        while True:
+            try:
+                out.append(self.queue.get_nowait())
+            except queue.Empty:
+                return out
+
+
+class OscServer(Inbox):
     """Listens on ``host:port`` (UDP) from the moment it is made; :meth:`start` starts the
     thread that reads. Making it raises ``OSError`` when the port cannot be had."""
 
@@ -52,8 +76,7 @@ class OscServer:
             raise
         self.sock.settimeout(0.2)  # how long close() may wait for the thread
         self.address: tuple = self.sock.getsockname()[:2]
-        self.queue: queue.Queue[Message] = queue.Queue(MAX_QUEUED)
-        self.dropped = 0
+        super().__init__()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._serve, name="freeform-osc", daemon=True)
 
@@ -73,21 +96,6 @@ class OscServer:
                 continue
             for m in parse(data, sender):
                 self._put(m)
-
-    def _put(self, m: Message) -> None:
-        try:
-            self.queue.put_nowait(m)
-        except queue.Full:
-            self.dropped += 1
-
-    def take(self) -> list[Message]:
-        """Every message queued since the last call, oldest first."""
-        out = []
-        while True:
-            try:
-                out.append(self.queue.get_nowait())
-            except queue.Empty:
-                return out
 
     def send(self, to: tuple, messages: list[tuple[str, list]]) -> None:
         """Send ``(address, [values])`` messages to ``to``, one datagram each; a failure is
