@@ -262,3 +262,16 @@ if __name__ == "__main__":
     replies = os.fdopen(os.dup(1), "w")
     os.dup2(2, 1)
     serve(sys.stdin, replies)
+
+
+def export_designs(folder, table: dict[str, list[str]], into: dict[str, dict]) -> dict[str, dict]:
+    """Each design of ``table`` (name → ``freeform export`` arguments) exported into ``folder``
+    and read back into ``into`` (a module's dict, which its hypothesis cases read by name), in
+    this process; ``into`` is returned."""
+    from freeform.cli.main import main
+
+    for name, args in table.items():
+        path = folder / f"{name}.json"
+        assert main(["export", *args, "-o", str(path)]) == 0
+        into[name] = json.loads(path.read_text())
+    return into

@@ -27,11 +27,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from case_process import CaseServer
+from case_process import CaseServer, export_designs
 from hypothesis import HealthCheck, Phase, event, given, settings
 from hypothesis import strategies as st
 
-from freeform.cli.main import main
 from freeform.engine.limits import limit
 
 LONG = os.environ.get("FREEFORM_FUZZ") == "long"
@@ -156,12 +155,7 @@ DESIGNS: dict[str, dict] = {}
 
 @pytest.fixture(scope="module")
 def designs(tmp_path_factory) -> dict[str, dict]:
-    folder = tmp_path_factory.mktemp("designs")
-    for name, args in GENERATED.items():
-        path = folder / f"{name}.json"
-        assert main(["export", *args, "-o", str(path)]) == 0
-        DESIGNS[name] = json.loads(path.read_text())
-    return DESIGNS
+    return export_designs(tmp_path_factory.mktemp("designs"), GENERATED, DESIGNS)
 
 
 # ----------------------------------------------------------------------------- file mutations

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from case_process import export_designs
 from hypothesis import HealthCheck, Phase, assume, event, given, settings
 from hypothesis import strategies as st
 from test_fuzz import LONG, run_case
@@ -382,12 +383,7 @@ ALIEN = {
 
 @pytest.fixture(scope="module")
 def special(tmp_path_factory) -> dict[str, dict]:
-    folder = tmp_path_factory.mktemp("special")
-    for name, args in SPECIAL_ARGS.items():
-        path = folder / f"{name}.json"
-        assert main(["export", *args, "-o", str(path)]) == 0
-        SPECIAL[name] = json.loads(path.read_text())
-    return SPECIAL
+    return export_designs(tmp_path_factory.mktemp("special"), SPECIAL_ARGS, SPECIAL)
 
 
 @st.composite
