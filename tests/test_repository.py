@@ -103,3 +103,15 @@ def test_the_scan_catches_each_kind_of_offence(tmp_path):
     first = len(good) + 1
     assert found[0].startswith(f"docs/notes.md:{first}: [a ticket number] # see ")
     assert all(line.startswith("docs/notes.md:") for line in found)
+
+
+def test_the_package_metadata_names_its_licence_and_authors():
+    """``pip show`` tells a user what they may do with the package and who made it: the
+    installed metadata carries the licence the LICENSE file grants, the authors and a summary."""
+    from importlib.metadata import metadata
+
+    meta = metadata("freeform-rosettes")
+    assert meta["License-Expression"] == "MIT"
+    assert "LICENSE" in (meta.get_all("License-File") or [])
+    assert (REPO / "LICENSE").read_text().startswith("MIT License")
+    assert meta["Author"] and meta["Summary"]
