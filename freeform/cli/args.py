@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 
 from freeform.cli.flags import add_flags, values
 from freeform.cli.progress import add_progress_flags
-from freeform.cli.values import parse_gaps, parse_grid, parse_probs
+from freeform.cli.values import parse_aspect, parse_gaps, parse_grid, parse_probs
 from freeform.engine.errors import FreeformError, ParameterError, cut, show
 from freeform.engine.limits import check, limit
 from freeform.engine.params import Params
@@ -90,6 +90,7 @@ NOTED_OPTIONS = (
     "grid",
     "seed",
     "sampler",
+    "aspect",
     "diagonals",
     "gadget_probs",
     "bowties",
@@ -144,6 +145,13 @@ def _complex_flags(g, base: Source) -> None:
         choices=("blue", "uniform"),
         default=None,
         help=f"random point sampler ({base.sampler}: blue noise)",
+    )
+    g.add_argument(
+        "--aspect",
+        default=None,
+        metavar="W:H",
+        help="delaunay: points in a rectangle of this width to height (16:10) instead of a "
+        "square (an exhibition: the screen's)",
     )
     g.add_argument(
         "--diagonals",
@@ -329,6 +337,7 @@ def source_from_args(a: argparse.Namespace) -> Source:
         points=a.points if a.points is not None else None if a.complex == "region" else base.points,
         seed=a.seed if a.seed is not None else base.seed,
         sampler=a.sampler or base.sampler,
+        aspect=parse_aspect(a.aspect) if getattr(a, "aspect", None) else base.aspect,
         grid=parse_grid(a.grid) if a.grid else base.grid,
         diagonals=a.diagonals or base.diagonals,
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,

@@ -73,6 +73,22 @@ def parse_grid(text: str) -> tuple[int, int]:
         raise ParameterError(f"--grid: expected WxH such as 12x8 (got {text!r})") from None
 
 
+def parse_aspect(text: str) -> float:
+    """'W:H' (16:10) or a number (1.6) → the width over the height (checked by the generator).
+
+    >>> parse_aspect("16:10"), parse_aspect("0.5")
+    (1.6, 0.5)
+    """
+    try:
+        w, _, h = text.partition(":")
+        ratio = float(w) / float(h) if h.strip() else float(w)
+    except (ValueError, ZeroDivisionError):
+        ratio = float("nan")
+    if not ratio == ratio:  # NaN: not W:H
+        raise ParameterError(f"--aspect: expected W:H such as 16:10, or a ratio (got {text!r})")
+    return ratio
+
+
 def parse_probs(text: str) -> tuple[float, float, float]:
     """'DIAG,SQUARE,BOWTIE' → three chances (checked by the generator)."""
     try:

@@ -15,7 +15,12 @@ from pathlib import Path
 import numpy as np
 
 from freeform.engine.complex.random_gadgets import place_gadgets
-from freeform.engine.complex.sampling import blue_noise_points, uniform_points
+from freeform.engine.complex.sampling import (
+    blue_noise_points,
+    box_of,
+    check_aspect,
+    uniform_points,
+)
 from freeform.engine.complex.triangulation import Complex
 from freeform.engine.errors import ComplexError, FreeformError, cut, show
 from freeform.engine.io.bounded_json import loads_text
@@ -211,9 +216,15 @@ def make_points(
 
 
 def make_delaunay(
-    points: int, seed: int = 1, sampler: str = "blue", centres=(), gadgets=None
+    points: int,
+    seed: int = 1,
+    sampler: str = "blue",
+    centres=(),
+    gadgets=None,
+    aspect: float | None = None,
 ) -> Made | None:
-    """``delaunay`` with centrepieces or gadgets (None when it has neither: use the generator)."""
+    """``delaunay`` with centrepieces or gadgets (None when it has neither: use the generator);
+    ``aspect`` as the generator's (a rectangle of area 1, or the unit square)."""
     cs = centres_of(centres)
     if not cs and not gadgets:
         return None
@@ -221,8 +232,10 @@ def make_delaunay(
         raise RegionError(f"unknown sampler {sampler!r}; choose from {sorted(SAMPLERS)}")
     if points < 4:
         raise RegionError(f"--points must be at least 4 (got {points})")
-    p = SAMPLERS[sampler](points, np.random.default_rng(seed))
-    src = f"delaunay(points={points}, seed={seed})"
+    check_aspect(aspect)
+    p = SAMPLERS[sampler](points, np.random.default_rng(seed), box_of(aspect))
+    shape = "" if aspect is None else f", aspect={aspect:g}"
+    src = f"delaunay(points={points}, seed={seed}{shape})"
     try:
         cx = points_complex(p, cs, source=src)
     except ComplexError as e:

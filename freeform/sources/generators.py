@@ -46,6 +46,7 @@ class Source:
     points: int | None = 300  # None: the generator's own choice (a region: its auto spacing)
     seed: int = 1
     sampler: str = "blue"
+    aspect: float | None = None  # delaunay: width over height of its rectangle (None: a square)
     grid: tuple[int, int] = (12, 12)
     diagonals: str = "alternate"
     # grid-gadgets' chances of a diagonal, a square, a bowtie: the engine's GADGET_PROBS, written
@@ -113,10 +114,10 @@ def _delaunay(o: Source):
     if not o.centres and not o.gadgets:
         from freeform.engine.complex.generators import delaunay
 
-        return delaunay(o.points, o.seed, o.sampler)
+        return delaunay(o.points, o.seed, o.sampler, o.aspect)
     from freeform.shapes.make import make_delaunay
 
-    return make_delaunay(o.points, o.seed, o.sampler, o.centres, o.gadgets).complex
+    return make_delaunay(o.points, o.seed, o.sampler, o.centres, o.gadgets, o.aspect).complex
 
 
 def _region(o: Source):
@@ -213,9 +214,10 @@ GENERATORS: dict[str, Generator] = {
         Generator(
             "delaunay",
             "plane",
-            ("points", "seed", "sampler", "centres", "gadgets"),
+            ("points", "seed", "sampler", "aspect", "centres", "gadgets"),
             _delaunay,
-            "Delaunay triangulation of random points in the unit square (blue noise or uniform)",
+            "Delaunay triangulation of random points in the unit square or an --aspect rectangle "
+            "(blue noise or uniform)",
         ),
         Generator(
             "region",

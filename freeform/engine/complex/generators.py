@@ -10,7 +10,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import Delaunay
 
-from freeform.engine.complex.sampling import blue_noise_points, uniform_points
+from freeform.engine.complex.sampling import (
+    blue_noise_points,
+    box_of,
+    check_aspect,
+    uniform_points,
+)
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ParameterError
 from freeform.engine.geometry import area2, cross
@@ -20,23 +25,30 @@ from freeform.engine.records import frozen
 SAMPLERS = {"blue": blue_noise_points, "uniform": uniform_points}
 
 
-def delaunay(points: int, seed: int = 1, sampler: str = "blue") -> Complex:
-    """Delaunay triangulation of exactly ``points`` random points in the unit square."""
+def delaunay(
+    points: int, seed: int = 1, sampler: str = "blue", aspect: float | None = None
+) -> Complex:
+    """Delaunay triangulation of exactly ``points`` random points in the unit square, or in the
+    rectangle of area 1 whose width over height is ``aspect`` (a design for a screen)."""
     if points < 4:
         raise ParameterError(f"--points must be at least 4 (got {points})")
     if sampler not in SAMPLERS:
         raise ParameterError(f"unknown sampler {sampler!r}; choose from {sorted(SAMPLERS)}")
+    check_aspect(aspect)
     # progress: points, triangulation, complex (about 0.6, 0.8 and 0.4 s at 10⁵ points)
     report("complex", 0, 3, "passes")
     rng = np.random.default_rng(seed)
-    p = SAMPLERS[sampler](points, rng)
-    p = p[np.argsort(morton(p), kind="stable")]
+    box = box_of(aspect)
+    p = SAMPLERS[sampler](points, rng, box)
+    unit = p / max(box)  # into the unit square, for the Z-order
+    p = p[np.argsort(morton(unit), kind="stable")]
     report("complex", 1, 3, "passes")
     tri = Delaunay(p)
     faces = _drop_flat(tri.simplices, p)
-    faces = faces[np.argsort(morton(p[faces].mean(axis=1)), kind="stable")]
+    faces = faces[np.argsort(morton(p[faces].mean(axis=1) / max(box)), kind="stable")]
     report("complex", 2, 3, "passes")
-    cx = make_complex(faces, p, source=f"delaunay(points={points}, seed={seed})")
+    shape = "" if aspect is None else f", aspect={aspect:g}"
+    cx = make_complex(faces, p, source=f"delaunay(points={points}, seed={seed}{shape})")
     report("complex", 3, 3, "passes")
     return cx
 
