@@ -358,6 +358,7 @@ def _exhibition(a: argparse.Namespace, state, opt) -> None:
     """An exhibition's playlist (a folder's files, or the generator's seeds) and its timing."""
     from freeform.viewer.exhibition import playlist
     from freeform.viewer.exhibition.schedule import Exhibition
+    from freeform.viewer.exhibition.screen import Chosen
 
     source = state.source
     if a.playlist:
@@ -370,7 +371,9 @@ def _exhibition(a: argparse.Namespace, state, opt) -> None:
     fade = a.fade if a.fade is not None else min(2.0, a.interval / 3)
     state.params = params_from_args(a, {})
     state.animate = True
-    opt.exhibition = Exhibition(items, a.interval, max(fade, 0.0))
+    # generated designs take the screen's shape and density unless the flags gave them
+    given = Chosen(aspect=a.aspect is None, density=a.points is None and a.grid is None)
+    opt.exhibition = Exhibition(items, a.interval, max(fade, 0.0), screen=given)
     opt.title = "freeform exhibition"
 
 

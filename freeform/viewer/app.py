@@ -52,6 +52,7 @@ from freeform.viewer import camera as cam
 from freeform.viewer.builder import Builder, BuildRequest, BuildResult, RefreshResult
 from freeform.viewer.drawing import PatternTexture, Picture, samples_for
 from freeform.viewer.edit.editor import Editor
+from freeform.viewer.exhibition import cover, screen
 from freeform.viewer.exhibition.playlist import Item
 from freeform.viewer.options import FrameError, Hooks, Options
 from freeform.viewer.state import AppState
@@ -88,6 +89,7 @@ class App:
         self._sent = None  # the last background work handed to the builder
         self.fit_bounds: tuple[float, float, float, float] | None = None
         self.fit_least = 0.0  # the least fitted scale (camera.legible_scale)
+        self.cover: cover.Coverage | None = None  # an exhibition's: the screen filled with it
 
         self.latest = 0  # number of the newest interactive build request
         self.frames_shown = 0
@@ -282,6 +284,10 @@ class App:
             self.builder.start_solver()  # so that the first re-optimisation does not wait
         self.fit_bounds = globe.fit_bounds(r.design, st.look)  # a globe's, or the plane's
         self.fit_least = cam.legible_scale(r.design, st.look)  # bands that read as bands
+        self.cover = None
+        if self.exhibition is not None:  # edge to edge, bands as wide as exhibition.screen says
+            self.cover = cover.coverage(r.design, self.fit_bounds)
+            self.fit_least = max(self.fit_least, screen.least_scale(r.design, st.look))
         if new_complex or st.camera.fitted:
             self.fit_camera()
         st.rosettes = int(r.structure.kept.sum())
@@ -301,14 +307,20 @@ class App:
             fb_scale = imgui.get_io().display_framebuffer_scale.x
             left = panel.PANEL_WIDTH * self.state.ui_scale * fb_scale
         margin = min(self.state.look.margin, 0.49)
-        self.state.camera = cam.fit(self.fit_bounds, fb, margin, left, self.fit_least)
+        bounds = self.fit_bounds
+        inside = self.cover.rectangle((fb[0] - left) / max(fb[1], 1)) if self.cover else None
+        if inside is not None:  # the screen shows the largest rectangle of pattern it can
+            bounds, margin = inside, 0.0
+        self.state.camera = cam.fit(bounds, fb, margin, left, self.fit_least)
         self._fit_ui = (self.state.show_ui, self.state.look.margin)
 
     def schedule(self) -> None:
         """The exhibition's turn: request the next design, put a built one on the wall."""
         ex, st = self.exhibition, self.state
         now = st.clock_s
-        item = ex.next_request(now)
+        item = ex.next_request(
+            now, screen.made_for(self.win.framebuffer_size(), st.look, ex.screen)
+        )
         if item is not None:
             self.builder.request(
                 BuildRequest(item.source, st.params, file_params=item.file_params, tag=item)

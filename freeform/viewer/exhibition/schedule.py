@@ -22,11 +22,12 @@ from __future__ import annotations
 import collections
 import itertools
 import logging
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 
 from freeform.viewer.builder import BuildResult
 from freeform.viewer.exhibition.playlist import Item
+from freeform.viewer.exhibition.screen import Chosen
 
 log = logging.getLogger("freeform.viewer")
 
@@ -41,6 +42,8 @@ class Exhibition:
     fade_s: float = 2.0
     max_failures: int = 20
     retry_s: float = 30.0
+    #: what the screen chooses of a generated design (``exhibition.screen``)
+    screen: Chosen = field(default_factory=Chosen)
 
     current: Item | None = None
     shown_at: float = 0.0
@@ -54,8 +57,11 @@ class Exhibition:
     history: collections.deque = field(default_factory=lambda: collections.deque(maxlen=HISTORY))
     _skip: bool = field(default=False, repr=False)
 
-    def next_request(self, now: float) -> Item | None:
-        """The item to build now, if one should be (it is then marked as waiting)."""
+    def next_request(
+        self, now: float, made_for: Callable[[Item], Item] | None = None
+    ) -> Item | None:
+        """The item to build now, if one should be (it is then marked as waiting), made for
+        the screen by ``made_for`` (``exhibition.screen``: the window's shape and density)."""
         if self.waiting is not None or self.ready is not None or self.exhausted:
             return None
         if now < self.retry_at:
@@ -65,6 +71,8 @@ class Exhibition:
             self.exhausted = True
             log.error("exhibition: the playlist is empty; keeping the current design")
             return None
+        if made_for is not None:
+            item = made_for(item)
         self.waiting = item
         return item
 
