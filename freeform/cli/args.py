@@ -391,6 +391,10 @@ def check_source(src: Source) -> None:
     uses = options_of(src.complex)
     if "points" in uses and src.points is not None:
         check("points", src.points, "--points")
+    if "aspect" in uses and src.aspect is not None:
+        from freeform.engine.complex.sampling import check_aspect
+
+        check_aspect(src.aspect)
     if "grid" in uses:
         w, h = src.grid
         if w >= 1 and h >= 1:

@@ -143,6 +143,10 @@ def _check_sizes(src: Source) -> None:
         if src.points < 1:
             raise ParameterError(f"points must be at least 1 (got {src.points})")
         check("points", src.points, "points")
+    if "aspect" in uses and src.aspect is not None:
+        from freeform.engine.complex.sampling import check_aspect
+
+        check_aspect(src.aspect)
     if "grid" in uses:
         w, h = src.grid
         if w < 1 or h < 1:

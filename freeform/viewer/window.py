@@ -50,6 +50,14 @@ def _ui_font() -> Path | None:
     return path if path.is_file() else None
 
 
+def _monitor_label(k: int, monitor) -> str:
+    """``0 "NAME" 1440x900``: a monitor's number for ``--monitor``, its name and its mode."""
+    mode = glfw.get_video_mode(monitor)
+    name = glfw.get_monitor_name(monitor)
+    name = name.decode(errors="replace") if isinstance(name, bytes) else str(name or "?")
+    return f'{k} "{name}" {mode.size.width}x{mode.size.height}'
+
+
 class Window:
     """One glfw window with its GL context and imgui; see the module docstring.
 
@@ -136,7 +144,13 @@ class Window:
             return None
         k = self.opt.monitor
         if not 0 <= k < len(monitors):
-            log.warning("no monitor %d (have %d); using the primary one", k, len(monitors))
+            log.warning(
+                "--monitor %d: no monitor %d (have %d: %s); using the primary one",
+                k,
+                k,
+                len(monitors),
+                ", ".join(_monitor_label(i, m) for i, m in enumerate(monitors)),
+            )
             k = 0
         return monitors[k]
 

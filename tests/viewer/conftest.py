@@ -22,15 +22,15 @@ import pytest
 from viewer_support import Run, drive_scenario, run_child, unavailable
 
 
-@pytest.fixture(scope="session")
-def display() -> str:
-    """``DISPLAY`` of a private Xvfb (1280×720×24), stopped at the end of the session."""
+def xvfb(size: str):
+    """``DISPLAY`` of a private Xvfb with one screen of ``size`` (``"WxH"``, 24 bits), stopped
+    when the generator is closed."""
     xvfb = shutil.which("Xvfb")
     if xvfb is None:
         unavailable("Xvfb is not installed (apt-get install xvfb xauth)")
     r, w = os.pipe()
     proc = subprocess.Popen(
-        [xvfb, "-displayfd", str(w), "-screen", "0", "1280x720x24", "-nolisten", "tcp"],
+        [xvfb, "-displayfd", str(w), "-screen", "0", f"{size}x24", "-nolisten", "tcp"],
         pass_fds=(w,),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -61,6 +61,18 @@ def display() -> str:
         proc.wait()
 
 
+@pytest.fixture(scope="session")
+def display() -> str:
+    """``DISPLAY`` of a private Xvfb (1280×720×24), stopped at the end of the session."""
+    yield from xvfb("1280x720")
+
+
+@pytest.fixture(scope="session")
+def wide_display() -> str:
+    """``DISPLAY`` of a private Xvfb with a 16:10 screen (1440×900×24), as a gallery's."""
+    yield from xvfb("1440x900")
+
+
 @pytest.fixture
 def view(display, tmp_path):
     """``view(*args)``: run ``freeform view ARGS`` on the test display, in ``tmp_path``."""
@@ -68,6 +80,17 @@ def view(display, tmp_path):
     def run(*args: str, timeout: float = 120.0) -> Run:
         cmd = [sys.executable, "-m", "freeform", "view", "--no-vsync", *args]
         return run_child(cmd, display, tmp_path, timeout)
+
+    return run
+
+
+@pytest.fixture
+def wide_view(wide_display, tmp_path):
+    """``wide_view(*args)``: ``view`` on the 16:10 display."""
+
+    def run(*args: str, timeout: float = 120.0) -> Run:
+        cmd = [sys.executable, "-m", "freeform", "view", "--no-vsync", *args]
+        return run_child(cmd, wide_display, tmp_path, timeout)
 
     return run
 

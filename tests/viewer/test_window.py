@@ -105,7 +105,9 @@ def test_a_monitor_that_is_not_there_falls_back_to_the_primary_one(view, tmp_pat
     window centred on it."""
     r = view(*SMALL, *args, "--monitor", "3", "--no-ui", "--frames", "1", "--screenshot", "m.png")
     assert r.returncode == 0, r.stderr
-    assert r.lines(r"no monitor 3 \(have 1\); using the primary one"), r.stderr
+    # one line, naming the monitors there are
+    fallback = r'--monitor 3: no monitor 3 \(have 1: 0 "[^"]*" 1280x720\); using the primary'
+    assert len(r.lines(fallback)) == 1, r.stderr
     assert read(tmp_path / "m.png").shape == shape
 
 
@@ -116,6 +118,7 @@ def test_a_monitor_that_is_not_there_falls_back_to_the_primary_one(view, tmp_pat
         (["--tau-range", "0.5:1.5", "--animate"], "--tau-range must lie strictly between"),
         (["--complex", "nosuch"], "unknown generator 'nosuch'"),
         (["--seeds", "1:3"], "--playlist and --seeds need --exhibition"),
+        (["--monitor", "-1"], "--monitor must be between 0 and 64"),
         (["--exhibition", "--playlist", "/nonexistent"], "is not a folder"),
     ],
 )

@@ -22,9 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 
 #: cells of the coverage grid along the design's longer side: a rosette of a 2,000-point design
-#: is about 20 cells across, so the rectangle loses at most a cell (a twentieth of a rosette) on
-#: each side to the grid
-GRID_CELLS = 512
+#: is about 10 cells across, and the rectangle loses at most a cell on each side to the grid
+#: (about 6 px of a 1440-px screen). Rasterising takes about 25 ms at 300 points, 90 ms at
+#: 10,000 (measured on 2 cores), once per design shown
+GRID_CELLS = 256
 #: the most the covering rectangle may zoom in on the fitted view (its width over the width of
 #: the drawing fitted whole); a design that covers no rectangle this big (a ring, a thin star)
 #: is shown whole instead

@@ -2,26 +2,29 @@
 density at which the look's bands (or lines) stay legible at the window's resolution.
 
 The rule, in one place. Widths are in units of ℓ, the median strand segment
-(``render.style.resolved.structure_ell``); on screen a band must be at least
-:data:`MIN_BAND_PX` wide (an interlaced band) or a line :data:`MIN_LINE_PX`, so ℓ must be at
-least ``least_ell_px(look)`` pixels. A design's ℓ is about a tenth of the distance between
-neighbouring rosettes' centres: :data:`ELL_PER_SPACING` (measured: 0.101 to 0.109 for blue-noise
-Delaunay designs of 300 to 3,000 points, 0.097 for the triangular lattice, 0.103 for the square
-grid and 0.104 to 0.107 for the gadget grid; the rule takes less, so that ℓ comes out at least
-as long as it must). So the screen shows rosettes ``ELL_PER_SPACING · least_ell_px`` apart at
-most... that is, a spacing of ``s = least_ell_px / ELL_PER_SPACING`` pixels, and a window of
-W × H pixels shows about ``(W / s) × (H / s)`` of them. The design is made that much larger on
-every side by :data:`MARGIN_SPACINGS` spacings (the circles near its boundary are not rosettes,
-paper §7, and its outline is ragged; measured 2.2 to 3 for the lattices, 3.6 to 4.5 for
-Delaunay designs: the rule takes less, again erring toward fewer, larger rosettes). The viewer
-then shows the largest rectangle of the window's shape that the pattern covers
-(``exhibition.cover``).
+(``render.style.resolved.structure_ell``). On screen an interlaced band must be at least
+:data:`MIN_BAND_PX` wide at its world width (a line :data:`MIN_LINE_PX`), so ℓ must be at least
+``least_ell_px(look)`` pixels: 10 px for the default look (bands 0.4 ℓ across). A design's ℓ
+is about a tenth of the distance between neighbouring rosettes' centres,
+:data:`ELL_PER_SPACING` (measured ℓ over the root of the area per point: 0.101 to 0.109 for
+blue-noise Delaunay designs of 300 to 3,000 points; ℓ over the cell: 0.097 for the triangular
+lattice, 0.103 for the square grid, 0.104 to 0.107 for the gadget grid; the rule takes less, so
+that ℓ comes out at least as long as it must). So neighbouring rosettes are
+``s = least_ell_px / ELL_PER_SPACING`` pixels apart (111 px by default), and a window of W × H
+pixels shows about ``(W / s) × (H / s)`` of them. The design is made larger by
+:data:`MARGIN_SPACINGS` spacings on every side: the circles near its boundary are not rosettes
+(paper §7) and its outline is ragged (measured: 3.6 to 4.5 spacings for Delaunay designs, 2.2 to
+3 for the lattices). The viewer then shows the largest rectangle of the window's shape that the
+pattern covers (``exhibition.cover``), zoomed in to ``least_scale`` where the design came out
+denser than the rule asks (measured at 640×400 to 1920×1080: ℓ at 0.92 to 1.25 times its least
+before that zoom).
 
-Per generator: ``delaunay`` gets ``aspect`` (the window's) and ``points``; ``hex``, ``square``
-and ``grid-gadgets`` a ``grid`` of cells shaped like the window. What the user set on the
-command line (``--points``, ``--grid``, ``--aspect``) stays as given. Other generators keep
-their shape (a centrepiece, a region, a disk, a file); periodic designs are drawn over the
-whole window already, at a scale the viewer chooses from the same rule (:func:`least_ell_px`).
+Per generator: ``delaunay`` gets ``aspect`` and ``points``; ``hex``, ``square`` and
+``grid-gadgets`` a ``grid`` of cells shaped like the window. What the user set on the command
+line (``--points``, ``--grid``, ``--aspect``) stays as given. Other generators keep their shape
+(a centrepiece, a region, a disk, a file: shown whole, or covering the screen where that zooms in
+at most ``cover.MAX_COVER_ZOOM`` times); periodic designs are drawn over the whole window already,
+at the scale of the same rule (:func:`least_scale`).
 """
 
 from __future__ import annotations
