@@ -308,9 +308,11 @@ class App:
             left = panel.PANEL_WIDTH * self.state.ui_scale * fb_scale
         margin = min(self.state.look.margin, 0.49)
         bounds = self.fit_bounds
-        inside = self.cover.rectangle((fb[0] - left) / max(fb[1], 1)) if self.cover else None
-        if inside is not None:  # the screen shows the largest rectangle of pattern it can
-            bounds, margin = inside, 0.0
+        if self.cover is not None:  # the screen shows the largest rectangle of pattern it can
+            zoomed = cam.fit(bounds, fb, margin, left).scale < self.fit_least
+            inside = self.cover.rectangle((fb[0] - left) / max(fb[1], 1), zoomed)
+            if inside is not None:
+                bounds, margin = inside, 0.0
         self.state.camera = cam.fit(bounds, fb, margin, left, self.fit_least)
         self._fit_ui = (self.state.show_ui, self.state.look.margin)
 

@@ -12,7 +12,8 @@ search on its size over the grid's summed-area table), the one nearest the patte
 The viewer fits the screen to that rectangle (``camera.fit`` with no margin) instead of fitting
 the whole drawing into the screen.
 
-Periodic designs need none of this (the wallpaper is drawn over any window), nor do globes.
+Periodic designs need none of this (the wallpaper is drawn over any window), nor do globes;
+a design in the Poincaré disk is shown whole, its rosettes shrinking toward the rim.
 """
 
 from __future__ import annotations
@@ -42,10 +43,14 @@ class Coverage:
     cell: float
     bounds: tuple[float, float, float, float]  # the drawing's (x0, y0, x1, y1)
 
-    def rectangle(self, aspect: float) -> tuple[float, float, float, float] | None:
+    def rectangle(
+        self, aspect: float, zoomed: bool = False
+    ) -> tuple[float, float, float, float] | None:
         """The largest rectangle (x0, y0, x1, y1) whose width over height is ``aspect`` inside
         the pattern, nearest its centre; None if it would zoom in on the whole drawing more
-        than ``MAX_COVER_ZOOM`` times (or nothing is covered)."""
+        than ``MAX_COVER_ZOOM`` times (or nothing is covered). ``zoomed``: the view zooms in
+        on the whole drawing anyway (to make its bands legible), so any rectangle will do:
+        then it zooms in on pattern, not on a hole or a corner of the background."""
         found = largest_inside(self.mask, float(aspect))
         if found is None:
             return None
@@ -57,15 +62,18 @@ class Coverage:
         rect = (cx - 0.5 * w, cy - 0.5 * h, cx + 0.5 * w, cy + 0.5 * h)
         bx0, by0, bx1, by1 = self.bounds
         whole = max((bx1 - bx0) / aspect, by1 - by0)  # the height the whole drawing needs
-        if whole > MAX_COVER_ZOOM * (rect[3] - rect[1]):
+        if not zoomed and whole > MAX_COVER_ZOOM * (rect[3] - rect[1]):
             return None
         return rect
 
 
 def coverage(design, bounds: tuple[float, float, float, float]) -> Coverage | None:
     """Where a plane design's pattern certainly is (see the module docstring); None for a design
-    that repeats, a globe, or one without kept circles. ``bounds``: the drawing's bounds."""
+    that repeats, a globe, one in the Poincaré disk (shown whole: its rim is the point of it),
+    or one without kept circles. ``bounds``: the drawing's bounds."""
     if getattr(design, "is_globe", False) or design.periodic:
+        return None
+    if design.structure.packing.geometry == "disk":
         return None
     st = design.structure
     kept = np.asarray(st.kept, bool)

@@ -22,9 +22,9 @@ before that zoom).
 Per generator: ``delaunay`` gets ``aspect`` and ``points``; ``hex``, ``square`` and
 ``grid-gadgets`` a ``grid`` of cells shaped like the window. What the user set on the command
 line (``--points``, ``--grid``, ``--aspect``) stays as given. Other generators keep their shape
-(a centrepiece, a region, a disk, a file: shown whole, or covering the screen where that zooms in
-at most ``cover.MAX_COVER_ZOOM`` times); periodic designs are drawn over the whole window already,
-at the scale of the same rule (:func:`least_scale`).
+and spacing (a centrepiece, a region, a file: covering the screen as ``cover.Coverage.rectangle``
+says, else shown whole; a design in the disk whole); periodic designs are drawn over the whole
+window already, at the scale of the same rule (:func:`least_scale`).
 """
 
 from __future__ import annotations
@@ -82,8 +82,9 @@ def least_ell_px(look: Look) -> float:
 def least_scale(design, look: Look) -> float:
     """The least scale (pixels per world unit) at which ``design``'s ℓ is
     ``least_ell_px(look)`` pixels: the viewer's exhibition camera zooms in to it where the
-    screen's rectangle would show the design smaller (0 for a globe)."""
-    if getattr(design, "is_globe", False):
+    screen's rectangle would show the design smaller (0 for a globe, and for a design in the
+    Poincaré disk: its ℓ is the rim's, and its bands are each rosette's own width)."""
+    if getattr(design, "is_globe", False) or design.structure.packing.geometry == "disk":
         return 0.0
     return least_ell_px(look) / structure_ell(design.structure)
 

@@ -146,11 +146,36 @@ def test_a_periodic_design_has_no_rectangle_to_find():
     assert coverage(design, drawing_bounds(design, Look())) is None
 
 
-def test_a_design_that_covers_no_large_rectangle_is_shown_whole():
+def test_a_design_that_covers_no_large_rectangle_is_shown_whole(ctx):
     """A centrepiece (bowtie-star: a diamond) covers a rectangle of a wide screen's shape only
-    when zoomed in more than MAX_COVER_ZOOM times: None, so the viewer fits it whole."""
+    when zoomed in more than MAX_COVER_ZOOM times: None, so the viewer fits it whole; unless the
+    view zooms in anyway (its bands legible): then onto pattern, no background."""
+    from freeform.export.png import render_image
+
     design = build_design(GENERATORS["bowtie-star"].build(Source(complex="bowtie-star")))
-    assert coverage(design, drawing_bounds(design, Look())).rectangle(3.0) is None
+    cover = coverage(design, drawing_bounds(design, Look()))
+    assert cover.rectangle(3.0) is None
+    rect = cover.rectangle(3.0, zoomed=True)
+    size = (600, 200)
+    img = render_image(design, Look(), size, view=camera.fit(rect, size, 0.0).view(size), ctx=ctx)
+    assert not _near_background(img[..., :3]).any()
+
+
+def test_a_design_in_the_disk_is_shown_whole():
+    import freeform as ff
+
+    design = ff.design(complex="heptagonal", rings=3, geometry="disk").engine
+    assert design.geometry_kind == "disk"
+    assert coverage(design, drawing_bounds(design, Look())) is None
+    assert screen.least_scale(design, Look()) == 0.0
+
+
+def _near_background(img: np.ndarray) -> np.ndarray:
+    from freeform.render.style.palettes import PALETTES
+
+    bg = PALETTES[Look().palette].background
+    rgb = np.array([int(bg[i : i + 2], 16) for i in (1, 3, 5)])
+    return np.abs(img.astype(int) - rgb).max(axis=2) <= 8
 
 
 def _brute_largest(mask: np.ndarray, aspect: float) -> int:
