@@ -100,6 +100,7 @@ NOTED_OPTIONS = (
     "spacing",
     "density",
     "grade",
+    "symmetry",
 )
 
 
@@ -204,6 +205,13 @@ def _shape_flags(g) -> None:
         metavar="S,B",
         help="chances that each suitable quad of two triangles becomes a square / bowtie "
         "gadget, in any complex with coordinates (e.g. 0.1,0.1)",
+    )
+    g.add_argument(
+        "--symmetry",
+        default=None,
+        metavar="cN|dN",
+        help="exact rosette symmetry, N from 2 to 24: N rotations (cN) or N rotations and N "
+        "mirrors (dN) about the centre (delaunay: a disk; region: one that has it)",
     )
     g.add_argument(
         "--region",
@@ -367,6 +375,7 @@ def shape_options(a: argparse.Namespace, base: Source) -> dict:
         centres=tuple(get("centre") or ()),
         gadgets=gadgets or None,
         boundary=get("boundary") or base.boundary,
+        symmetry=get("symmetry") or "",
         subdivisions=get("subdivisions") if get("subdivisions") is not None else base.subdivisions,
     )
 
@@ -388,6 +397,10 @@ def check_source(src: Source) -> None:
             check("grid_cells", w * h, f"--grid {w}x{h}")
     if "bowties" in uses:
         check("bowties", src.bowties, "--bowties")
+    if src.symmetry:
+        from freeform.engine.complex.symmetry import parse_group
+
+        parse_group(src.symmetry)
 
 
 def keeps_shape(a: argparse.Namespace) -> bool:

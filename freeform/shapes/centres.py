@@ -187,7 +187,9 @@ def _graded(c: Centre, spacing: float) -> Construction:
         a0 = np.angle(gaps[i - 1] - q)
         a1 = np.angle(gaps[i] - q)
         span = np.mod(a1 - a0, 2 * np.pi)
-        k = max(int(np.floor(span / step + 0.5)) - 1, 0)  # fan circles strictly between gaps
+        # fan circles strictly between gaps; every ring circle's span is the same angle, so a
+        # span at a half step is rounded down for all of them (else rounding splits the ties)
+        k = max(int(np.floor(span / step + 0.5 - 1e-9)) - 1, 0)
         fan = q + (big + rm) * np.exp(1j * (a0 + span * np.arange(1, k + 1) / (k + 1)))
         ids = list(range(len(pts), len(pts) + k))
         pts += list(fan)

@@ -16,6 +16,7 @@ import numpy as np
 
 from freeform.engine.complex.random_gadgets import place_gadgets
 from freeform.engine.complex.sampling import blue_noise_points, uniform_points
+from freeform.engine.complex.symmetry import Group, parse_group
 from freeform.engine.complex.triangulation import Complex
 from freeform.engine.errors import ComplexError, FreeformError, cut, show
 from freeform.engine.io.bounded_json import loads_text
@@ -28,6 +29,11 @@ from freeform.shapes.design import pack_boundary, region_keep
 from freeform.shapes.errors import RegionError
 from freeform.shapes.fill import auto_spacing, estimated_points, read_density, spacing_field
 from freeform.shapes.region import COORD_MAX, read_region
+from freeform.shapes.symmetric import (
+    symmetric_delaunay,
+    symmetric_region_complex,
+    with_symmetric_keep,
+)
 from freeform.shapes.triangulate import points_complex, region_complex
 
 SAMPLERS = {"blue": blue_noise_points, "uniform": uniform_points}
@@ -72,10 +78,13 @@ def make_region(
     gadgets: tuple[float, float] | None = None,
     boundary: str = "shape",
     seed: int = 1,
+    symmetry: str = "",
 ) -> Made:
     """``--complex region --region FILE``: the complex, packed by ``boundary``, kept inside.
     The spacing is ``spacing``, else that of about ``points`` points, else chosen from the
-    region's shape (:func:`~freeform.shapes.fill.auto_spacing`)."""
+    region's shape (:func:`~freeform.shapes.fill.auto_spacing`). ``symmetry`` (``d8``): the
+    region must have that rosette symmetry, and the design gets it exactly
+    (:mod:`freeform.shapes.symmetric`)."""
     reg = read_region(region)
     grey = read_density(density) if density else None
     if grey is None and grade != 1.0:
@@ -90,11 +99,39 @@ def make_region(
     cs = centres_of(centres)
     if reg.y_down:  # --centre X,Y as the SVG editor shows them
         cs = [c.flipped() for c in cs]
-    cx = region_complex(reg, field, cs, seed=seed, source=str(region))
-    cx = _with_gadgets(cx, gadgets, seed, cs)
+    if symmetry:
+        group = _symmetry_group(symmetry, gadgets)
+        cx = symmetric_region_complex(reg, field, group, cs, seed=seed, source=str(region))
+    else:
+        cx = region_complex(reg, field, cs, seed=seed, source=str(region))
+        cx = _with_gadgets(cx, gadgets, seed, cs)
     pk = pack_boundary(cx, boundary)
     cx = dataclasses.replace(cx, region=tuple(frozen(np.asarray(r, np.float64)) for r in reg.rings))
-    return Made(region_keep(cx, pk, reg), pk)
+    return Made(with_symmetric_keep(region_keep(cx, pk, reg)), pk)
+
+
+def _symmetry_group(symmetry: str, gadgets) -> Group:
+    """The group of ``--symmetry``; random gadgets would break it, so they are refused."""
+    group = parse_group(symmetry)
+    if gadgets:
+        raise RegionError(
+            f"--gadgets places gadgets at random, which --symmetry {group} cannot keep; "
+            "give one or the other"
+        )
+    return group
+
+
+def make_symmetric_delaunay(
+    points: int, seed: int, sampler: str, symmetry: str, centres=(), gadgets=None
+) -> Complex:
+    """``delaunay --symmetry cN|dN``: the unit square's inscribed disk, symmetric about its
+    centre (:func:`~freeform.shapes.symmetric.symmetric_delaunay`)."""
+    group = _symmetry_group(symmetry, gadgets)
+    if sampler not in SAMPLERS:
+        raise RegionError(f"unknown sampler {sampler!r}; choose from {sorted(SAMPLERS)}")
+    if points < 4:
+        raise RegionError(f"--points must be at least 4 (got {points})")
+    return symmetric_delaunay(points, seed, sampler, group, centres_of(centres))
 
 
 def read_points(path) -> np.ndarray:
@@ -230,4 +267,12 @@ def make_delaunay(
     return Made(_with_gadgets(cx, gadgets, seed, cs))
 
 
-__all__ = ["FreeformError", "Made", "make_delaunay", "make_points", "make_region", "read_points"]
+__all__ = [
+    "FreeformError",
+    "Made",
+    "make_delaunay",
+    "make_points",
+    "make_region",
+    "make_symmetric_delaunay",
+    "read_points",
+]

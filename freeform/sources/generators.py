@@ -64,6 +64,7 @@ class Source:
     centres: tuple[str, ...] = ()  # --centre X,Y:ORDER, as written
     gadgets: tuple[float, float] | None = None  # --gadgets S,B
     boundary: str = "shape"  # the packing a region's keep mask is computed for
+    symmetry: str = ""  # --symmetry cN|dN (delaunay, region): exact rosette symmetry
 
     @property
     def is_file(self) -> bool:
@@ -110,6 +111,12 @@ def _show(v) -> str:
 
 
 def _delaunay(o: Source):
+    if o.symmetry:
+        from freeform.shapes.make import make_symmetric_delaunay
+
+        return make_symmetric_delaunay(
+            o.points, o.seed, o.sampler, o.symmetry, o.centres, o.gadgets
+        )
     if not o.centres and not o.gadgets:
         from freeform.engine.complex.generators import delaunay
 
@@ -134,6 +141,7 @@ def _region(o: Source):
         gadgets=o.gadgets,
         boundary=o.boundary,
         seed=o.seed,
+        symmetry=o.symmetry,
     )
     return made.complex
 
@@ -213,14 +221,24 @@ GENERATORS: dict[str, Generator] = {
         Generator(
             "delaunay",
             "plane",
-            ("points", "seed", "sampler", "centres", "gadgets"),
+            ("points", "seed", "sampler", "centres", "gadgets", "symmetry"),
             _delaunay,
             "Delaunay triangulation of random points in the unit square (blue noise or uniform)",
         ),
         Generator(
             "region",
             "plane",
-            ("region", "spacing", "points", "density", "grade", "centres", "gadgets", "seed"),
+            (
+                "region",
+                "spacing",
+                "points",
+                "density",
+                "grade",
+                "centres",
+                "gadgets",
+                "seed",
+                "symmetry",
+            ),
             _region,
             "a region (closed SVG paths, or JSON rings with holes) filled with blue-noise points",
         ),

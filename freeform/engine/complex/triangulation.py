@@ -58,6 +58,10 @@ class Complex:
     #: (the packing is fitted to it): a tuple of (n, 2) float64 rings, the outer ring first,
     #: then the holes; None for other complexes. ``--finish frame`` clips to it by default.
     region: tuple | None = None
+    #: engine.complex.symmetry.Symmetry | None: the rosette group that maps the complex onto
+    #: itself (``--symmetry cN|dN``), its frame and its permutation of the vertices; the
+    #: packing is then made exactly symmetric (engine/packing/symmetry.py)
+    symmetry: object = None
 
 
 def make_complex(

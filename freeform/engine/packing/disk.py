@@ -49,6 +49,7 @@ from freeform.engine.packing import newton
 from freeform.engine.packing.layout import Packing, finite_packing, flower_offsets
 from freeform.engine.packing.polish import polish
 from freeform.engine.packing.radii import corners
+from freeform.engine.packing.symmetry import symmetrised
 from freeform.engine.progress import report
 from freeform.engine.tolerances import ANGLE_SUM_TOL
 
@@ -378,7 +379,9 @@ def pack_disk(cx: Complex, solver: str = "newton") -> Packing:
     x, iters = solve_x(topo)
     err = angle_error(x, topo)
     report("layout", 0, 1, "passes")
-    z, r = layout_disk(topo, x)
+    # a symmetric complex's centre at the origin, where the group acts as rotations and mirrors
+    root = None if cx.symmetry is None else cx.symmetry.centre_vertex
+    z, r = layout_disk(topo, x, root)
     report("layout", 1, 1, "passes")
     if cx.vertices is not None:
         # a rotation about the origin (2D Kabsch, as align_to), so the root stays centred
@@ -386,4 +389,6 @@ def pack_disk(cx: Complex, solver: str = "newton") -> Packing:
         s = np.sum(np.conj(z - z.mean()) * (t - t.mean()))
         if abs(s) > 0:
             z = z * (s / abs(s))
+    if cx.symmetry is not None:
+        r, z = symmetrised(cx.symmetry, r, z)
     return finite_packing(topo, r, z, err, "newton", iters, geometry="disk", what="disk layout")

@@ -12,6 +12,7 @@ from __future__ import annotations
 from freeform.engine.complex.triangulation import Complex
 from freeform.engine.packing.layout import Packing, align_to, finite_packing, layout
 from freeform.engine.packing.radii import angle_error, solve_radii
+from freeform.engine.packing.symmetry import symmetrised
 from freeform.engine.packing.torus import pack_torus
 
 
@@ -26,4 +27,6 @@ def pack(cx: Complex, solver: str = "newton") -> Packing:
     z = layout(topo, r)
     if cx.drawing is not None:  # normalised: only the drawing's orientation matters
         z = align_to(z, cx.drawing)
+    if cx.symmetry is not None:
+        r, z = symmetrised(cx.symmetry, r, z)
     return finite_packing(topo, r, z, err, solver, iters)

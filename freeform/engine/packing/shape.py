@@ -37,6 +37,7 @@ from freeform.engine.errors import PackingError
 from freeform.engine.packing import newton
 from freeform.engine.packing.layout import Packing, finite_packing, layout
 from freeform.engine.packing.radii import angle_sums, corners
+from freeform.engine.packing.symmetry import symmetrised
 from freeform.engine.tolerances import ANGLE_SUM_TOL
 
 BOUNDARY_MODES = ("formula", "shape")
@@ -179,6 +180,8 @@ def pack_shape(cx: Complex) -> Packing:
     z = layout(topo, r)
     s, t = fit_similarity(z, cx.vertices[:, 0] + 1j * cx.vertices[:, 1])
     z, r = s * z + t, r * abs(s)
+    if cx.symmetry is not None:
+        r, z = symmetrised(cx.symmetry, r, z)
     sums = angle_sums(r, topo.faces, topo.n_vertices)
     target = np.full(topo.n_vertices, TWO_PI)
     target[topo.boundary_cycle] = beta
