@@ -30,7 +30,9 @@ from shapely.geometry import LinearRing, Polygon
 from freeform.engine.complex.symmetry import (
     Group,
     Symmetry,
+    counter_clockwise,
     from_frame,
+    invariant,
     make_symmetry,
     symmetric_faces,
     symmetric_keep,
@@ -157,13 +159,15 @@ def symmetric_region_complex(
     fixed = np.zeros((0, 2)) if cons else np.array([frame.centre])
     if cons:  # the centrepiece's outline is fixed; nothing may crowd it
         fixed = cons[0].points[cons[0].outline]
-    rings = _symmetric_rings(region, field, frame, fixed)
+    rings = _symmetric_rings(region, field, frame, fixed, _crossings(region, frame))
     ring_pts = np.concatenate(rings)
     excl = _exclusion(cons, field)
+    mirror = _mirror_points(region, field, frame, np.concatenate([fixed, ring_pts]), excl)
+    taken = np.concatenate([fixed, ring_pts, mirror])
     row = np.concatenate([inner_row(r, region, field, excl) for r in rings])
-    row = _orbits(row, frame, np.concatenate([fixed, ring_pts]), ROW_SEPARATION * s)
+    row = _orbits(row, frame, taken, ROW_SEPARATION * s)
     holes = np.concatenate([hole_points(h, rng) for h in region.holes] or [np.zeros((0, 2))])
-    taken = np.concatenate([fixed, ring_pts, row])
+    taken = np.concatenate([taken, row])
     holes = _orbits(holes, frame, taken, INSIDE_GAP * s)
     taken = np.concatenate([taken, holes])
     fine = excl
@@ -173,7 +177,9 @@ def symmetric_region_complex(
     inside = _inside(region, field, taken, rng, fine, sampler)
     loose = _orbits(inside, frame, taken, INSIDE_GAP * s, tiny=sampler == "uniform")
     centre = np.zeros((0, 2)) if cons else fixed
-    cx = constrained_complex(rings, np.concatenate([centre, row, holes, loose]), cons, source)
+    pts = np.concatenate([centre, mirror, row, holes, loose])
+    chains = _mirror_chains(frame, np.concatenate([fixed, ring_pts, pts]), region, cons)
+    cx = constrained_complex(rings, pts, cons, source, chains=chains)
     return symmetric_complex(cx, frame, source)
 
 
@@ -195,6 +201,9 @@ def symmetric_complex(cx: Complex, frame: Frame, source: str) -> Complex:
     """A complex of symmetric points with its ties resolved symmetrically and its Symmetry."""
     pts = np.asarray(cx.vertices)
     sym = make_symmetry(pts, frame.group, frame.centre, frame.axis, source)
+    copied = _copied_domain(cx, frame, sym)
+    if copied is not None:
+        return dataclasses.replace(copied, symmetry=sym)
     try:
         pts, faces, perms = symmetric_faces(pts, cx.faces, sym)
     except ComplexError as e:
@@ -203,6 +212,27 @@ def symmetric_complex(cx: Complex, frame: Frame, source: str) -> Complex:
         cx = make_complex(faces, pts, gadgets=cx.gadgets, source=source)
         sym = dataclasses.replace(sym, perms=perms)
     return dataclasses.replace(cx, symmetry=sym)
+
+
+def _copied_domain(cx: Complex, frame: Frame, sym: Symmetry) -> Complex | None:
+    """dN, whose mirrors are chains of edges: F's faces (their centroids inside F) copied by
+    every element, the whole triangulation exactly invariant; None when that is not a
+    triangulation of the same points (a mirror not wholly a chain, beside a centrepiece), or
+    for cN (then the ties are resolved instead)."""
+    if frame.group.kind == "c":
+        return None
+    f = np.asarray(cx.faces)
+    w = frame.to(np.asarray(cx.vertices)[f].mean(axis=1))
+    a = np.angle(w)
+    mine = f[(a > 0) & (a < frame.group.wedge)]
+    copies = counter_clockwise(cx.vertices, np.concatenate([p[mine] for p in sym.perms]))
+    if len(copies) != len(f):
+        return None
+    try:
+        out = make_complex(copies, cx.vertices, gadgets=cx.gadgets, source=cx.source)
+    except ComplexError:
+        return None
+    return out if invariant(out.faces, sym.perms).all() else None
 
 
 def with_symmetric_keep(cx: Complex) -> Complex:
@@ -239,10 +269,13 @@ def _centrepiece(centres, frame: Frame, field: SpacingField, source: str) -> lis
     return [dataclasses.replace(k, points=np.stack([z.real, z.imag], 1))]
 
 
-def _symmetric_rings(region: Region, field: SpacingField, frame: Frame, fixed) -> list[np.ndarray]:
+def _symmetric_rings(
+    region: Region, field: SpacingField, frame: Frame, fixed, first: np.ndarray
+) -> list[np.ndarray]:
     """Every ring's outline points, made in F and copied, in the ring's own order (each copy
-    sorted by where it falls along the ring nearest to it)."""
-    cand = np.concatenate([outline_points(r, field) for r in region.rings])
+    sorted by where it falls along the ring nearest to it); ``first``: points kept before
+    the others (where the mirrors cross the rings)."""
+    cand = np.concatenate([first, *[outline_points(r, field) for r in region.rings]])
     pts = _orbits(cand, frame, fixed, OUTLINE_GAP * field.base)
     lines = [LinearRing(r) for r in region.rings]
     gp = shapely.points(pts)
@@ -256,6 +289,100 @@ def _symmetric_rings(region: Region, field: SpacingField, frame: Frame, fixed) -
         at = shapely.line_locate_point(line, shapely.points(mine))
         out.append(mine[np.argsort(at, kind="stable")])
     return out
+
+
+# ----------------------------------------------------------------------------- mirrors
+# In dN every mirror is a chain of edges: its points are placed along it (as an outline's
+# are) and its edges are segments of the triangulation. Then no face, and no filler of the
+# patch, is its own mirror image: a filler on a mirror would have to choose between two
+# mirror-image motifs (motifs/turn.py turns one line of a pair first), and the choice would
+# break the symmetry.
+
+
+def _rays(frame: Frame) -> list[complex]:
+    """dN: the directions (frame coordinates) of F's two mirrors; cN has none."""
+    return [] if frame.group.kind == "c" else [1.0 + 0j, complex(np.exp(1j * frame.group.wedge))]
+
+
+def _ray_line(region: Region, frame: Frame, u: complex) -> shapely.LineString:
+    far = 4.0 * region.diameter + 1.0
+    return shapely.LineString(frame.back(np.array([0j, far * u])))
+
+
+def _on_ray(frame: Frame, p: np.ndarray, u: complex) -> np.ndarray:
+    """Points (n, 2) moved exactly onto the mirror of direction u (frame coordinates)."""
+    w = frame.to(np.asarray(p, np.float64).reshape(-1, 2))
+    return frame.back((w * np.conj(u)).real * u)
+
+
+def _crossings(region: Region, frame: Frame) -> np.ndarray:
+    """(k, 2): where F's mirrors cross the region's rings."""
+    out = [np.zeros((0, 2))]
+    for u in _rays(frame):
+        line = _ray_line(region, frame, u)
+        for ring in region.rings:
+            hit = shapely.get_coordinates(line.intersection(LinearRing(ring)))
+            out.append(_on_ray(frame, hit, u))
+    return np.concatenate(out)
+
+
+def _mirror_points(region: Region, field: SpacingField, frame: Frame, taken, excl) -> np.ndarray:
+    """Points along the mirrors inside the region, OUTLINE_STEP spacings apart, copied."""
+    cand = [np.zeros((0, 2))]
+    step = OUTLINE_STEP * field.base
+    for u in _rays(frame):
+        pieces = _ray_line(region, frame, u).intersection(region.filled)
+        for piece in getattr(pieces, "geoms", [pieces]):
+            ends = shapely.get_coordinates(piece)
+            if len(ends) < 2:
+                continue
+            rho = np.sort(np.abs(frame.to(ends[[0, -1]])))
+            k = max(1, int(np.rint((rho[1] - rho[0]) / step)))
+            at = rho[0] + (rho[1] - rho[0]) * np.arange(1, k) / k
+            cand.append(frame.back(at * u))
+    cand = np.concatenate(cand)
+    if excl is not None and len(cand):
+        cand = cand[~shapely.contains_xy(excl, cand[:, 0], cand[:, 1])]
+    return _orbits(cand, frame, taken, OUTLINE_GAP * field.base)
+
+
+def _mirror_chains(frame: Frame, pts: np.ndarray, region: Region, cons) -> np.ndarray:
+    """(k, 2, 2): the segments between consecutive points on every mirror, inside the region
+    and outside the centrepiece's outline."""
+    if frame.group.kind == "c":
+        return np.zeros((0, 2, 2))
+    pts = np.unique(pts, axis=0)  # the centre may be given twice
+    w = frame.to(pts)
+    size = float(np.abs(w).max())
+    inner = [Polygon(k.points[k.outline]) for k in cons]
+    segs = []
+    for u in _rays(frame):
+        along, off = (w * np.conj(u)).real, (w * np.conj(u)).imag
+        on = np.flatnonzero((np.abs(off) <= 1e-9 * size) & (along >= -1e-12 * size))
+        on = on[np.argsort(along[on])]
+        for i, j in zip(on[:-1], on[1:], strict=True):
+            mid = (pts[i] + pts[j]) / 2
+            if not shapely.contains_xy(region.filled, *mid):
+                continue
+            if any(shapely.contains_xy(q, *mid) for q in inner):
+                continue
+            segs.append((w[i], w[j]))
+    if not segs:
+        return np.zeros((0, 2, 2))
+    seg = np.array(segs)  # (k, 2) frame points
+    out = [
+        np.stack(
+            [frame.back(frame.group.act(g, seg[:, 0])), frame.back(frame.group.act(g, seg[:, 1]))],
+            1,
+        )
+        for g in range(frame.group.size)
+    ]
+    allseg = np.concatenate(out)  # (k, 2, 2); a mirror's own copies of its edges repeat
+    q = np.round(allseg / (size * 1e-9)).reshape(-1, 2, 2)
+    swap = (q[:, 0, 0] > q[:, 1, 0]) | ((q[:, 0, 0] == q[:, 1, 0]) & (q[:, 0, 1] > q[:, 1, 1]))
+    q[swap] = q[swap][:, ::-1]
+    _, first = np.unique(q.reshape(-1, 4), axis=0, return_index=True)
+    return allseg[np.sort(first)]
 
 
 # ----------------------------------------------------------------------------- orbits

@@ -81,13 +81,18 @@ def constrained_complex(
     constructions: list[Construction],
     source: str,
     hull: bool = False,
+    chains: np.ndarray | None = None,
 ) -> Complex:
     """Triangulate: ``fixed_rings`` (closed point rings whose edges are segments; the first is
     the outer boundary unless ``hull``), ``loose`` points, and the centrepieces.
 
     ``hull``: the outer boundary is the convex hull of all points (Triangle's ``c``).
+    ``chains``: (k, 2, 2) more segments, each between two of the points given (a symmetric
+    design's mirrors, :mod:`.symmetric`).
     """
     data, outline_ids = _triangle_input(fixed_rings, loose, constructions)
+    if chains is not None and len(chains):
+        data["segments"] = np.concatenate([data["segments"], _segment_ids(data, chains)])
     v = data["vertices"]
     faces = _triangulate(data, hull, source)
     v, f, bowties = _with_centrepieces(v, faces, constructions, outline_ids)
@@ -134,6 +139,18 @@ def _triangle_input(
     if constructions:
         data["holes"] = np.array([k.points[0] for k in constructions])
     return data, outline_ids
+
+
+def _segment_ids(data: dict, chains: np.ndarray) -> np.ndarray:
+    """(k, 2) int32: the input vertices at the ends of segments given by their points."""
+    from scipy.spatial import cKDTree
+
+    v = data["vertices"]
+    size = float(np.abs(v).max()) or 1.0
+    d, idx = cKDTree(v).query(np.asarray(chains, np.float64).reshape(-1, 2))
+    if (d > 1e-12 * size).any():
+        raise ComplexError("a segment's end is none of the points triangulated")
+    return idx.reshape(-1, 2).astype(np.int32)
 
 
 def _triangulate(data: dict, hull: bool, source: str) -> np.ndarray:

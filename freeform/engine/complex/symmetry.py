@@ -191,9 +191,9 @@ def symmetric_faces(
     bad = ~invariant(faces, sym.perms)
     if not bad.any():
         return points, faces, sym.perms
-    cells = _tie_cells(points, faces, bad)
+    cells = _tie_cells(points, faces, bad, sym.perms)
     new_faces, new_points, perms = _retriangulate(points, faces, cells, sym)
-    out = np.concatenate([faces[~bad], new_faces])
+    out = counter_clockwise(new_points, np.concatenate([faces[~bad], new_faces]))
     if not invariant(out, perms).all():
         raise ComplexError(
             f"the triangulation cannot be made {sym.group}-symmetric (faces that are not "
@@ -202,9 +202,11 @@ def symmetric_faces(
     return new_points, out, perms
 
 
-def _tie_cells(points: np.ndarray, faces: np.ndarray, bad: np.ndarray) -> list[np.ndarray]:
+def _tie_cells(points: np.ndarray, faces: np.ndarray, bad: np.ndarray, perms) -> list[np.ndarray]:
     """The vertex sets of the polygons that the non-invariant faces make when joined across
-    co-circular edges (each a convex cyclic polygon: part of a Delaunay cell)."""
+    co-circular edges that the group does not keep (each a convex cyclic polygon: part of a
+    Delaunay cell; an edge the group keeps, such as a mirror's, is never crossed)."""
+    kept_edges = _invariant_edges(faces, perms)
     idx = np.flatnonzero(bad)
     f = faces[idx]
     e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
@@ -222,13 +224,29 @@ def _tie_cells(points: np.ndarray, faces: np.ndarray, bad: np.ndarray) -> list[n
             a = parent[a]
         return a
 
+    n = perms.shape[1]
     for i in np.flatnonzero(same):
         a, b = e[i]
+        if min(a, b) * n + max(a, b) in kept_edges:
+            continue
         if _cocircular(points[[a, b, opp[i], opp[i + 1]]]):
             ra, rb = root(owner[i]), root(owner[i + 1])
             parent[max(ra, rb)] = min(ra, rb)
     roots = np.array([root(i) for i in range(len(f))])
     return [np.unique(f[roots == r]) for r in np.unique(roots)]
+
+
+def _invariant_edges(faces: np.ndarray, perms: np.ndarray) -> set[int]:
+    """The edges (keys min·V + max) that every element maps to edges."""
+    n = perms.shape[1]
+    e = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    keys = np.unique(np.sort(e, axis=1) @ np.array([n, 1]))
+    ok = np.ones(len(keys), bool)
+    ends = np.stack([keys // n, keys % n], 1)
+    for p in perms:
+        img = np.sort(p[ends], axis=1) @ np.array([n, 1])
+        ok &= np.isin(img, keys)
+    return set(keys[ok].tolist())
 
 
 def _cocircular(q: np.ndarray) -> bool:
@@ -322,6 +340,17 @@ def _ccw_ring(points: np.ndarray, cell: np.ndarray) -> np.ndarray:
     q = points[cell]
     c = q.mean(axis=0)
     return cell[np.argsort(np.arctan2(q[:, 1] - c[1], q[:, 0] - c[0]))]
+
+
+def counter_clockwise(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Faces (F, 3) each turned counter-clockwise in the drawing (a mirror's copy of a face
+    runs clockwise)."""
+    q = points[faces]
+    u, v = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
+    cw = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] < 0
+    out = np.array(faces, np.int64)
+    out[cw] = out[cw][:, ::-1]
+    return out
 
 
 def symmetric_keep(keep: np.ndarray, sym: Symmetry) -> np.ndarray:

@@ -9,7 +9,7 @@ only what a changed parameter touches) is :class:`freeform.engine.model.Model`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
 import numpy as np
@@ -277,6 +277,8 @@ def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
     drawn_tau = tuned_tau(cx.tuning, tau, cx.n_vertices)  # tuned rosettes keep their own τ
     x_mask = barrel_x_mask(patch, drawn_tau, theta)
     motifs = build_motifs(patch, kept, x_mask)
+    if cx.symmetry is not None:
+        motifs = replace(motifs, symmetric=True)
     cache = linear_cache(motifs)
     # strands' combinatorics come from any valid geometry: the reference parameters'
     ref = evaluate_motifs(

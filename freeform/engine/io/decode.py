@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from freeform.engine.complex.symmetry import invariant, make_symmetry, parse_group
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ComplexError, DesignFileError, ParameterError, show
 from freeform.engine.io.bounded_json import gunzip, loads_text
@@ -223,7 +224,8 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     params = _file_params(data, source)
     cx = _with_rosettes(_file_complex(c, data, source), data, source)
     region = _region(c.get("region"), source)
-    return (cx if region is None else replace(cx, region=region)), params
+    cx = cx if region is None else replace(cx, region=region)
+    return _with_symmetry(cx, c.get("symmetry"), source), params
 
 
 #: the keys of a plane or disk file's ``complex`` object (docs/formats.md); any other is
@@ -238,6 +240,7 @@ COMPLEX_KEYS = (
     "rosettes",
     "region",
     "sphere",
+    "symmetry",
 )
 #: the keys of ``complex.gadgets``
 GADGET_KEYS = ("square", "bowtie")
@@ -333,6 +336,47 @@ def _file_complex(c: dict, data: dict, source: str) -> Complex:
         raise
     except (TypeError, ValueError, OverflowError) as e:
         raise DesignFileError(f"{source}: complex is malformed: {show(str(e))[1:-1]}") from None
+
+
+#: the keys of ``complex.symmetry``
+SYMMETRY_KEYS = ("group", "centre", "axis_deg")
+
+
+def _with_symmetry(cx: Complex, obj, source: str) -> Complex:
+    """``complex.symmetry`` {group "d8", centre [x, y], axis_deg}: the rosette group the
+    complex's drawing and faces have, checked (every vertex's image a vertex, every face's a
+    face) and its permutation of the vertices found again."""
+    if obj is None:
+        return cx
+    field = "complex.symmetry"
+    if not isinstance(obj, dict):
+        raise DesignFileError(f"{source}: {field} must be an object {{group, centre, axis_deg}}")
+    check_keys(obj, SYMMETRY_KEYS, source, field)
+    try:
+        group = parse_group(obj.get("group", ""), f"{source}: {field}.group")
+    except ParameterError as e:
+        raise DesignFileError(str(e)) from None
+    centre, axis = obj.get("centre"), obj.get("axis_deg", 0.0)
+    if not _is_pair(centre) or type(axis) not in (int, float) or not math.isfinite(axis):
+        raise DesignFileError(f"{source}: {field} needs centre [x, y] and axis_deg, finite numbers")
+    if cx.vertices is None or cx.torus:
+        raise DesignFileError(f"{source}: {field} needs a planar complex with vertices")
+    sym = make_symmetry(cx.vertices, group, centre, math.radians(axis), source)
+    bad = ~invariant(cx.faces, sym.perms)
+    if bad.any():
+        raise ComplexError(
+            f"{source}: {field}: face {int(np.argmax(bad))} has no image under {group} among "
+            "the faces"
+        )
+    return replace(cx, symmetry=sym)
+
+
+def _is_pair(q) -> bool:
+    return (
+        type(q) is list
+        and len(q) == 2
+        and all(type(v) in (int, float) and math.isfinite(v) for v in q)
+    )
 
 
 def _region(rings, source):

@@ -168,6 +168,13 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
     }
     if cx.region is not None:  # written only for region designs (full precision: input)
         out["region"] = [conv(np.asarray(r, np.float64)) for r in cx.region]
+    if cx.symmetry is not None:  # the group and its frame; the permutation is found again
+        sym = cx.symmetry
+        out["symmetry"] = {
+            "group": str(sym.group),
+            "centre": [float(v) for v in sym.centre],
+            "axis_deg": math.degrees(sym.axis),
+        }
     return out
 
 

@@ -71,6 +71,9 @@ class Motifs:
     star_chunks: tuple  # StarChunk runs of whole star polygons
     fill_chunks: tuple  # FillChunk runs of whole fillers
     x: XCross  # the bowtie barrels (drawn hexagons) and which of them draw the perfect X
+    #: the complex has a rosette symmetry (engine/complex/symmetry.py): choices between lines
+    #: are then made in an order its copies share (motifs/turn.py)
+    symmetric: bool = False
 
     @functools.cached_property
     def turnable(self) -> np.ndarray:

@@ -316,19 +316,41 @@ def _pairs(loc: _Local, couple, lo, hi, turn) -> None:
     apex = np.where(plus, e, loc.prv[e])
     part = np.where(plus, loc.nxt[e], loc.prv[e])  # b's edge at this corner
     d0b = np.where(plus, loc.d0m[part], loc.d0p[part])
+    corner = (loc.fb[apex], loc.centre[e])
+    best, best_b, cost = _pair_search(
+        turn, lo, hi, a, b, (loc.fm[e], d0a), (loc.fm[part], d0b), corner
+    )
+    if loc.mt.symmetric:
+        # the lower index first is an order the group does not keep: a copy of the corner
+        # may number its lines the other way round; the better of both orders is the same in
+        # every copy (an exact tie, as at a corner on a mirror, still picks one)
+        tb, ta, cost_b = _pair_search(
+            turn, lo, hi, b, a, (loc.fm[part], d0b), (loc.fm[e], d0a), corner
+        )
+        other = cost_b < cost
+        best[other], best_b[other] = ta[other], tb[other]
+    turn[a], turn[b] = best, best_b
+
+
+def _pair_search(turn, lo, hi, a, b, ray_a, ray_b, corner):
+    """Line a over PAIR_SAMPLES candidates across its interval (and its turn now), line b then
+    nearest θ where it meets a: (a's turns, b's turns, their cost |turn a| + |turn b|), the
+    cost infinite where no candidate meets. ``ray_*``: (midpoints, θ directions) of the lines'
+    edges at the corner; ``corner``: (corner points, filler centres)."""
+    (ma, d0a), (mb, d0b) = ray_a, ray_b
     t = np.linspace(0.0, 1.0, PAIR_SAMPLES)
     cand = np.concatenate([turn[a][:, None], lo[a][:, None] + t * (hi[a] - lo[a])[:, None]], 1)
     best, best_cost = turn[a].copy(), np.full(len(a), np.inf)
     best_b = turn[b].copy()
     for j in range(cand.shape[1]):
         qa = d0a * np.exp(1j * cand[:, j])
-        x, y = _toward(loc.fm[part], d0b, loc.fm[e], qa, loc.fb[apex], loc.centre[e])
+        x, y = _toward(mb, d0b, ma, qa, *corner)
         x, y = np.maximum(x, lo[b]), np.minimum(y, hi[b])
         tb = np.clip(0.0, x, y)
         cost = np.abs(cand[:, j]) + np.abs(tb)
         win = (x <= y) & (cost < best_cost)
         best[win], best_b[win], best_cost[win] = cand[win, j], tb[win], cost[win]
-    turn[a], turn[b] = best, best_b
+    return best, best_b, best_cost
 
 
 def _sound(loc: _Local) -> np.ndarray:
