@@ -95,3 +95,44 @@ def plain_pic():
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(ev, "turn_lines", lambda mt, pick, theta, pts, ok: ok)
         yield
+
+
+# ----------------------------------------------------------------------------- symmetry
+
+
+def _element(n: int, mirror: bool, k: int, w: np.ndarray) -> np.ndarray:
+    """Rotation by 2πk/n, after the mirror in the real axis if ``mirror`` (frame points w)."""
+    return np.exp(2j * np.pi * k / n) * (np.conj(w) if mirror else w)
+
+
+def _rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(K, 4) rows (x0, y0, x1, y1) of segments from a to b."""
+    return np.stack([a.real, a.imag, b.real, b.imag], 1)
+
+
+def symmetry_mismatch(m) -> float:
+    """A symmetric design's (a settled ``engine.model.Model``) largest distance, over its
+    group's elements, from a mapped segment to the nearest segment, over the pattern's size
+    (about the centre circle, along the packing's mirror). The elements are written out here
+    (rotations e^{2πik/N}, then the mirror in the real axis), not taken from the engine."""
+    from scipy.spatial import cKDTree
+
+    from freeform.engine.packing.symmetry import packing_axis
+
+    sym = m.complex.symmetry
+    z = m.packing.centers[:, 0] + 1j * m.packing.centers[:, 1]
+    c = z[sym.centre_vertex]
+    phi = packing_axis(sym, z)
+    seg = np.asarray(m.design.segments).reshape(-1, 4)
+    a = np.exp(-1j * phi) * (seg[:, 0] + 1j * seg[:, 1] - c)
+    b = np.exp(-1j * phi) * (seg[:, 2] + 1j * seg[:, 3] - c)
+    size = float(np.abs(np.concatenate([a, b])).max())
+    tree = cKDTree(np.concatenate([_rows(a, b), _rows(b, a)]) / size)  # either way round
+    n, kinds = sym.group.n, (False, True) if sym.group.kind == "d" else (False,)
+    worst = 0.0
+    for mirror in kinds:
+        for k in range(n):
+            ga, gb = _element(n, mirror, k, a), _element(n, mirror, k, b)
+            d, _ = tree.query(_rows(ga, gb) / size)
+            worst = max(worst, float(d.max()))
+    return worst

@@ -7,18 +7,18 @@ import json
 
 import numpy as np
 import pytest
-from scipy.spatial import cKDTree
 from shapes_helpers import circle, star
 
 from freeform.engine.complex.symmetry import invariant
 from freeform.engine.io.encode import complex_to_dict, parse
 from freeform.engine.model import Model
-from freeform.engine.packing.symmetry import packing_axis
 from freeform.engine.params import Params
 from freeform.engine.tolerances import TANGENCY_TOL
 from freeform.shapes.errors import RegionError
 from freeform.sources import Source
 from freeform.sources.load import load_any
+
+from helpers import symmetry_mismatch as worst_mismatch
 
 #: the pattern maps onto itself to this fraction of its size
 EXACT = 1e-9
@@ -27,38 +27,6 @@ EXACT = 1e-9
 def _model(boundary="formula", **source) -> Model:
     cx, _ = load_any(Source(**source))
     return Model(cx, Params(boundary=boundary))
-
-
-def _element(n: int, mirror: bool, k: int, w: np.ndarray) -> np.ndarray:
-    """Rotation by 2πk/n, after the mirror in the real axis if ``mirror`` (frame points w)."""
-    return np.exp(2j * np.pi * k / n) * (np.conj(w) if mirror else w)
-
-
-def _rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(K, 4) rows (x0, y0, x1, y1) of segments from a to b."""
-    return np.stack([a.real, a.imag, b.real, b.imag], 1)
-
-
-def worst_mismatch(m: Model) -> float:
-    """The largest distance, over the group's elements, from a mapped segment to the nearest
-    segment, over the pattern's size (about the centre circle, along the packing's mirror)."""
-    sym = m.complex.symmetry
-    z = m.packing.centers[:, 0] + 1j * m.packing.centers[:, 1]
-    c = z[sym.centre_vertex]
-    phi = packing_axis(sym, z)
-    seg = np.asarray(m.design.segments).reshape(-1, 4)
-    a = np.exp(-1j * phi) * (seg[:, 0] + 1j * seg[:, 1] - c)
-    b = np.exp(-1j * phi) * (seg[:, 2] + 1j * seg[:, 3] - c)
-    size = float(np.abs(np.concatenate([a, b])).max())
-    tree = cKDTree(np.concatenate([_rows(a, b), _rows(b, a)]) / size)  # either way round
-    n, kinds = sym.group.n, (False, True) if sym.group.kind == "d" else (False,)
-    worst = 0.0
-    for mirror in kinds:
-        for k in range(n):
-            ga, gb = _element(n, mirror, k, a), _element(n, mirror, k, b)
-            d, _ = tree.query(_rows(ga, gb) / size)
-            worst = max(worst, float(d.max()))
-    return worst
 
 
 def _check_invariants(m: Model) -> None:

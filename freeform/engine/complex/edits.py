@@ -23,6 +23,15 @@ combinatorics wherever an edit does not reach:
 
 Deleting a point renumbers the vertices after it; marks and tuning follow their vertices (a
 mark on the deleted point goes with it).
+
+Symmetry. A record of a symmetric complex (``--symmetry cN|dN``, engine/complex/symmetry.py)
+keeps its group: every edit is made to the whole orbit. A point added is added in every copy
+(moved onto a mirror when it is nearer than SNAP spacings to its own reflection, refused at the
+centre), a point moved moves all its copies (a point on a mirror stays on it), a point deleted
+goes in every copy, and marks, the keep mask and tuning follow the orbit. Faces are always the
+record's own (never re-triangulated as Delaunay, which would split the group's ties anyhow); the
+copies are edited one after another, and the result must be invariant again, its ties resolved
+alike (:func:`~freeform.engine.complex.symmetry.symmetric_faces`), or the edit is refused.
 """
 
 from __future__ import annotations
@@ -34,6 +43,15 @@ from typing import Any
 import numpy as np
 from scipy.spatial import Delaunay, QhullError
 
+from freeform.engine.complex.symmetry import (
+    Symmetry,
+    counter_clockwise,
+    from_frame,
+    invariant,
+    make_symmetry,
+    symmetric_faces,
+    to_frame,
+)
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import FreeformError
 from freeform.engine.geometry import area2
@@ -44,6 +62,9 @@ from freeform.engine.records import frozen
 MIN_GAP = 0.05
 #: undo steps kept (at least 100 edits can be undone)
 HISTORY_LIMIT = 200
+#: a symmetric record: a point nearer its own reflection than this many spacings is put on
+#: the mirror, and one nearer the centre than half of it is refused
+SNAP = 0.5
 
 
 class EditError(FreeformError):
@@ -60,6 +81,7 @@ class Edited:
     square : (s,) int64             vertices marked with a square gadget
     bowtie : (b, 2) int64           edges marked with a bowtie gadget
     tuning : Tuning or None         per-rosette τ, α, colour
+    symmetry : Symmetry or None     the rosette group every edit keeps (module docstring)
     """
 
     points: np.ndarray
@@ -68,6 +90,7 @@ class Edited:
     square: np.ndarray = field(default_factory=lambda: frozen(np.zeros(0, np.int64)))
     bowtie: np.ndarray = field(default_factory=lambda: frozen(np.zeros((0, 2), np.int64)))
     tuning: Tuning | None = None
+    symmetry: Symmetry | None = None
 
     @property
     def n(self) -> int:
@@ -108,14 +131,15 @@ def from_complex(cx: Complex, coords: np.ndarray | None = None) -> Edited:
     if pts is None:
         raise EditError("this complex has no coordinates to edit")
     pts = frozen(pts, np.float64)
-    faces = None if is_delaunay(pts, cx.faces) else frozen(cx.faces, np.int64)
+    own = cx.symmetry is not None or not is_delaunay(pts, cx.faces)
     return Edited(
         points=pts,
-        faces=faces,
+        faces=frozen(cx.faces, np.int64) if own else None,
         keep=None if cx.keep is None else frozen(cx.keep, bool),
         square=frozen(cx.gadgets.square, np.int64),
         bowtie=frozen(cx.gadgets.bowtie, np.int64),
         tuning=cx.tuning,
+        symmetry=cx.symmetry,
     )
 
 
@@ -156,6 +180,8 @@ def to_complex(e: Edited, source: str = "") -> Complex:
         if bad:
             raise EditError(f"vertex {bad[0]} is on the boundary: it has no rosette to tune")
         cx = replace(cx, tuning=e.tuning)
+    if e.symmetry is not None:
+        cx = replace(cx, symmetry=e.symmetry)
     return cx
 
 
@@ -194,8 +220,18 @@ def _check_vertex(e: Edited, v: int) -> int:
 
 
 def add_point(e: Edited, xy, gap: float | None = None) -> Edited:
-    """A new point at ``xy`` (the last vertex); the faces become Delaunay. ``gap``: the
-    spacing the "on top of another point" check uses (default :func:`spacing`)."""
+    """A new point at ``xy`` (the last vertex; a symmetric record: a point in every copy, the
+    last vertices); the faces become Delaunay. ``gap``: the spacing the "on top of another
+    point" check uses (default :func:`spacing`)."""
+    if e.symmetry is None:
+        return _add_one(e, xy, gap)
+    out = replace(e, symmetry=None)
+    for q in _copies(e, xy):
+        out = _add_one(out, q, gap)
+    return _symmetric_again(out, e.symmetry, "added")
+
+
+def _add_one(e: Edited, xy, gap: float | None = None) -> Edited:
     xy = np.asarray(xy, np.float64).reshape(2)
     if not np.isfinite(xy).all():
         raise EditError("a point needs finite coordinates")
@@ -207,8 +243,26 @@ def add_point(e: Edited, xy, gap: float | None = None) -> Edited:
 
 
 def move_point(e: Edited, v: int, xy, gap: float | None = None) -> Edited:
-    """Point ``v`` moved to ``xy``; the faces stay while none folds over (``gap``: as for
-    :func:`add_point`; a drag passes the spacing at its start)."""
+    """Point ``v`` moved to ``xy`` (a symmetric record: every copy to its copy of ``xy``);
+    the faces stay while none folds over (``gap``: as for :func:`add_point`; a drag passes
+    the spacing at its start)."""
+    if e.symmetry is None:
+        return _move_one(e, v, xy, gap)
+    v = _check_vertex(e, v)
+    sym = e.symmetry
+    xy = _onto_own_mirrors(e, v, np.asarray(xy, np.float64).reshape(2))
+    w = to_frame(complex(xy[0], xy[1]), sym.centre, sym.axis)
+    out, done = replace(e, symmetry=None), set()
+    for g in range(sym.group.size):
+        u = int(sym.perms[g, v])
+        if u not in done:
+            done.add(u)
+            z = from_frame(sym.group.act(g, w), sym.centre, sym.axis)
+            out = _move_one(out, u, (z.real, z.imag), gap)
+    return _symmetric_again(out, sym, "moved")
+
+
+def _move_one(e: Edited, v: int, xy, gap: float | None = None) -> Edited:
     v = _check_vertex(e, v)
     xy = np.asarray(xy, np.float64).reshape(2)
     if not np.isfinite(xy).all():
@@ -225,7 +279,76 @@ def move_point(e: Edited, v: int, xy, gap: float | None = None) -> Edited:
 
 
 def delete_point(e: Edited, v: int) -> Edited:
-    """Point ``v`` removed; later vertices move down by one, marks and tuning follow."""
+    """Point ``v`` removed (a symmetric record: every copy); later vertices move down, marks
+    and tuning follow."""
+    if e.symmetry is None:
+        return _delete_one(e, v)
+    orbit = _orbit(e, v)
+    if (orbit == e.symmetry.centre_vertex).any():
+        raise EditError(f"point {v} is the centre of {e.symmetry.group}: it cannot be removed")
+    if e.n - len(orbit) < 3:
+        raise EditError("a design needs at least 3 points")
+    return _symmetric_again(_delete_orbit(e, v, orbit), e.symmetry, "removed")
+
+
+def _delete_orbit(e: Edited, v: int, orbit: np.ndarray) -> Edited:
+    """The orbit of v removed: v's hole re-triangulated (as :func:`delete_point` does) and
+    that triangulation copied into every copy's hole, so the copies agree exactly."""
+    sym = e.symmetry
+    faces = np.asarray(triangulate(e), np.int64)
+    local = _remove(e.points, faces, v)
+    if local is None:
+        raise EditError(f"point {v} cannot be removed in every copy (its hole is not simple)")
+    n = e.n
+    old_keys = set((np.sort(faces, axis=1) @ [n * n, n, 1]).tolist())
+    hole = local[[k not in old_keys for k in (np.sort(local, axis=1) @ [n * n, n, 1]).tolist()]]
+    if np.isin(hole, orbit).any():
+        raise EditError(
+            f"point {v} is a neighbour of its own copy: their holes overlap; move it away from "
+            "the mirror (or the centre) first"
+        )
+    stab = sym.perms[sym.perms[:, v] == v]
+    if len(hole) and not invariant(hole, stab).all():
+        raise EditError(
+            f"point {v} lies on a mirror of {sym.group}: its hole cannot be filled alike on "
+            "both sides; move it off the mirror first"
+        )
+    rest = faces[~np.isin(faces, orbit).any(axis=1)]
+    copies = np.concatenate([p[hole] for p in sym.perms]) if len(hole) else hole
+    if len(copies):
+        _, first = np.unique(np.sort(copies, axis=1), axis=0, return_index=True)
+        copies = copies[np.sort(first)]
+    return _drop_vertices(e, orbit, np.concatenate([rest, copies]))
+
+
+def _drop_vertices(e: Edited, drop: np.ndarray, faces: np.ndarray) -> Edited:
+    """The record without vertices ``drop`` (faces (F, 3) in the old numbering, none at
+    them); later vertices move down, marks and tuning follow."""
+    gone = np.zeros(e.n, bool)
+    gone[drop] = True
+    new = np.cumsum(~gone) - 1
+    new[gone] = -1
+    sq = new[e.square]
+    bt = new[e.bowtie] if len(e.bowtie) else e.bowtie
+    if len(bt):
+        bt = bt[(bt >= 0).all(axis=1)]
+    tuning = None
+    if e.tuning is not None:
+        tuning = make_tuning(
+            {int(new[w]): ent for w, ent in e.tuning.entries().items() if new[w] >= 0}
+        )
+    return replace(
+        e,
+        points=frozen(e.points[~gone]),
+        faces=frozen(new[counter_clockwise(e.points, faces)], np.int64),
+        keep=None if e.keep is None else frozen(np.asarray(e.keep)[~gone]),
+        square=frozen(sq[sq >= 0], np.int64),
+        bowtie=frozen(np.asarray(bt, np.int64).reshape(-1, 2)),
+        tuning=tuning,
+    )
+
+
+def _delete_one(e: Edited, v: int) -> Edited:
     v = _check_vertex(e, v)
     if e.n <= 3:
         raise EditError("a design needs at least 3 points")
@@ -366,39 +489,122 @@ def _remove(pts: np.ndarray, faces: np.ndarray, v: int) -> np.ndarray | None:
 
 
 def set_kept(e: Edited, v: int, kept: bool) -> Edited:
-    """Keep (True) or drop (False) the rosette of circle ``v`` (the keep mask)."""
+    """Keep (True) or drop (False) the rosette of circle ``v`` (the keep mask; a symmetric
+    record: its whole orbit)."""
     v = _check_vertex(e, v)
     keep = np.ones(e.n, bool) if e.keep is None else np.array(e.keep)
-    keep[v] = bool(kept)
+    keep[_orbit(e, v)] = bool(kept)
     return replace(e, keep=frozen(keep))
 
 
 def toggle_square(e: Edited, v: int) -> Edited:
-    """Mark a square gadget at vertex ``v``, or remove its mark."""
+    """Mark a square gadget at vertex ``v``, or remove its mark (a symmetric record: at every
+    copy)."""
     v = _check_vertex(e, v)
-    sq = e.square
-    sq = sq[sq != v] if (sq == v).any() else np.append(sq, v)
+    sq, orbit = e.square, _orbit(e, v)
+    sq = sq[~np.isin(sq, orbit)] if (sq == v).any() else np.append(sq, orbit)
     return replace(e, square=frozen(sq, np.int64))
 
 
 def toggle_bowtie(e: Edited, a: int, b: int) -> Edited:
-    """Mark a bowtie gadget at edge (a, b), or remove its mark."""
+    """Mark a bowtie gadget at edge (a, b), or remove its mark (a symmetric record: at every
+    copy of the edge)."""
     a, b = _check_vertex(e, a), _check_vertex(e, b)
     bt = np.asarray(e.bowtie, np.int64).reshape(-1, 2)
     hit = ((bt[:, 0] == a) & (bt[:, 1] == b)) | ((bt[:, 0] == b) & (bt[:, 1] == a))
-    bt = bt[~hit] if hit.any() else np.vstack([bt, [a, b]])
+    copies = (
+        [[a, b]]
+        if e.symmetry is None
+        else np.unique(np.sort(e.symmetry.perms[:, [a, b]], axis=1), axis=0)
+    )
+    for x, y in copies:
+        same = ((bt[:, 0] == x) & (bt[:, 1] == y)) | ((bt[:, 0] == y) & (bt[:, 1] == x))
+        if hit.any():
+            bt = bt[~same]
+        elif not same.any():
+            bt = np.vstack([bt, [x, y]])
     return replace(e, bowtie=frozen(bt, np.int64))
 
 
 def tune(e: Edited, v: int, entry: dict[str, Any]) -> Edited:
     """Circle ``v``'s τ, α and colour set to ``entry`` (checked like the file's; empty:
-    untuned)."""
+    untuned; a symmetric record: its whole orbit)."""
     v = _check_vertex(e, v)
     try:
         entry = check_entry(v, entry, f"rosette {v}")
     except ValueError as err:
         raise EditError(str(err)) from None
-    return replace(e, tuning=with_entry(e.tuning, v, entry))
+    tuning = e.tuning
+    for u in _orbit(e, v):
+        tuning = with_entry(tuning, int(u), entry)
+    return replace(e, tuning=tuning)
+
+
+# ----------------------------------------------------------------------------- symmetry
+
+
+def _orbit(e: Edited, v: int) -> np.ndarray:
+    """(k,) int64: v and its copies, ascending (v alone without a symmetry)."""
+    if e.symmetry is None:
+        return np.array([v], np.int64)
+    return np.unique(e.symmetry.perms[:, v])
+
+
+def _copies(e: Edited, xy) -> list[np.ndarray]:
+    """The copies of a point to add: on a mirror if it is that close to its reflection, one
+    per distinct image; refused at the centre."""
+    sym, gap = e.symmetry, SNAP * spacing(e)
+    w = to_frame(complex(*np.asarray(xy, np.float64).reshape(2)), sym.centre, sym.axis)
+    if abs(w) < gap / 2:
+        raise EditError(f"({xy[0]:.4g}, {xy[1]:.4g}) is on the centre of {sym.group}")
+    for g in range(sym.group.n, sym.group.size):  # the mirrors: put it on the nearest one
+        if abs(sym.group.act(g, w) - w) < gap:
+            u = np.exp(1j * np.pi * (g - sym.group.n) / sym.group.n)  # the mirror's direction
+            w = (w * np.conj(u)).real * u
+            break
+    out: list[np.ndarray] = []
+    for g in range(sym.group.size):
+        z = from_frame(sym.group.act(g, w), sym.centre, sym.axis)
+        q = np.array([z.real, z.imag])
+        if all(np.linalg.norm(q - o) > 1e-9 * max(abs(w), 1e-300) for o in out):
+            out.append(q)
+    return out
+
+
+def _onto_own_mirrors(e: Edited, v: int, xy: np.ndarray) -> np.ndarray:
+    """A point on mirrors moved: ``xy`` projected onto the mirror through it (or the centre,
+    for the centre itself)."""
+    sym = e.symmetry
+    fixing = [g for g in range(1, sym.group.size) if sym.perms[g, v] == v]
+    if not fixing:
+        return xy
+    if any(g < sym.group.n for g in fixing):  # a rotation fixes it: the centre
+        raise EditError(f"point {v} is the centre of {sym.group}: it cannot move")
+    g = fixing[0]
+    u = np.exp(1j * np.pi * (g - sym.group.n) / sym.group.n)
+    w = to_frame(complex(xy[0], xy[1]), sym.centre, sym.axis)
+    z = from_frame((w * np.conj(u)).real * u, sym.centre, sym.axis)
+    return np.array([z.real, z.imag])
+
+
+def _symmetric_again(e: Edited, sym: Symmetry, what: str) -> Edited:
+    """The edited record with its group's permutation found again, its faces made invariant
+    (ties resolved alike) or the edit refused."""
+    pts = np.asarray(e.points)
+    try:
+        new = make_symmetry(pts, sym.group, sym.centre, sym.axis)
+        faces = triangulate(e)
+        if not invariant(faces, new.perms).all():
+            pts, faces, perms = symmetric_faces(pts, faces, new)
+            if len(pts) != len(e.points):
+                raise FreeformError("a cell would need a new point")
+            faces = counter_clockwise(pts, faces)
+            new = replace(new, perms=perms)
+    except FreeformError:
+        raise EditError(
+            f"the point cannot be {what} in every copy and keep the {sym.group} symmetry here"
+        ) from None
+    return replace(e, faces=frozen(faces, np.int64), symmetry=new)
 
 
 def nearest_vertex(e: Edited, xy) -> tuple[int, float]:

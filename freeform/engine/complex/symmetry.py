@@ -192,6 +192,11 @@ def symmetric_faces(
     if not bad.any():
         return points, faces, sym.perms
     cells = _tie_cells(points, faces, bad, sym.perms)
+    if any(len(c) == 3 for c in cells):  # a lone triangle without its copies: no tie
+        raise ComplexError(
+            f"the triangulation cannot be made {sym.group}-symmetric (faces that are not "
+            "co-circular ties differ between copies)"
+        )
     new_faces, new_points, perms = _retriangulate(points, faces, cells, sym)
     out = counter_clockwise(new_points, np.concatenate([faces[~bad], new_faces]))
     if not invariant(out, perms).all():
