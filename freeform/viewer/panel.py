@@ -184,8 +184,33 @@ def _generator_options(state: AppState, used: tuple[str, ...]) -> bool:
             if edited:
                 src = replace(src, **{opt: choices[k]})
                 commit = True
+    if "symmetry" in used:
+        src, committed = _symmetry_field(src)
+        commit |= committed
     state.source = src
     return commit
+
+
+#: the symmetry menu: none, rotations only, rotations and mirrors (engine/complex/symmetry.py)
+SYMMETRY_KINDS = ("none", "c", "d")
+SYMMETRY_ORDERS = (2, 24)
+
+
+def _symmetry_field(src):
+    """``--symmetry``: the kind (none, cN, dN) and the order N; a change commits when the
+    widget is let go. Returns (source, committed)."""
+    text = src.symmetry.lower()
+    kind = text[:1] if text[:1] in ("c", "d") else "none"
+    n = int(text[1:]) if text[1:].isdigit() else 8
+    edited, k = imgui.combo("symmetry##src", SYMMETRY_KINDS.index(kind), list(SYMMETRY_KINDS))
+    imgui.set_item_tooltip("exact rosette symmetry: N rotations (c), and N mirrors too (d)")
+    committed = edited
+    kind = SYMMETRY_KINDS[k]
+    if kind != "none":
+        _, n = imgui.slider_int("order N##src", n, *SYMMETRY_ORDERS)
+        committed |= imgui.is_item_deactivated_after_edit()
+    value = "" if kind == "none" else f"{kind}{int(n)}"
+    return replace(src, symmetry=value), committed
 
 
 def _seed_field(state: AppState, src):

@@ -9,7 +9,9 @@ in the frame w = e^{-iφ}(z − z_c) of the centre circle z_c and the packing's 
 element says it is, w_v = mean_g g⁻¹·w[perms[g, v]], and every radius the mean over its orbit.
 The mean is itself symmetric (it is a projection onto the symmetric packings), and it moves each
 circle by no more than the rounding it removes, so the tangencies are checked again afterwards
-(by the caller's ``finite_packing``, to TANGENCY_TOL).
+(by the caller's ``finite_packing``, to TANGENCY_TOL). Last, dN's packing is turned about the
+centre circle so that its first mirror lies at the drawing's axis, where the least-squares fit
+to the drawing left it a little off: the design stands exactly as its group's frame does.
 """
 
 from __future__ import annotations
@@ -46,4 +48,7 @@ def symmetrised(sym: Symmetry, r: np.ndarray, z: np.ndarray) -> tuple[np.ndarray
     for g in range(g_count):
         acc += sym.group.act(sym.group.inverse(g), w[sym.perms[g]])
         racc += r[sym.perms[g]]
-    return racc / g_count, z[c] + np.exp(1j * phi) * (acc / g_count)
+    # the mirror where the drawing has it: every packing here is turned to stand as the
+    # drawing does (align_to, fit_similarity), so its axis is the frame's to within that fit
+    turn = sym.axis if sym.group.kind == "d" else phi
+    return racc / g_count, z[c] + np.exp(1j * turn) * (acc / g_count)

@@ -92,3 +92,10 @@ def test_a_broken_design_file_in_the_playlist_is_skipped(view, tmp_path):
 def _small():
     cx = delaunay(70, seed=9)
     return make_complex(cx.faces, cx.vertices)
+
+
+def test_the_exhibition_takes_the_symmetry_like_any_design_option(view):
+    r = view(*DESIGN, "--symmetry", "d5", *EXHIBIT, "--frames", "12")
+    assert r.returncode == 0, r.stderr
+    shown = r.lines(r"exhibition: showing #\d+ delaunay")
+    assert len(shown) >= 2 and all("symmetry=d5" in s for s in shown), r.stderr
