@@ -122,3 +122,25 @@ def test_the_design_file_keeps_the_symmetry():
     again = Model(cx, Params())
     assert worst_mismatch(again) <= EXACT
     assert np.array_equal(np.asarray(again.design.segments), np.asarray(m.design.segments))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            lambda c: c["vertices"][5].__setitem__(0, c["vertices"][5][0] + 1e-3),
+            "does not have d5 symmetry: the image of vertex",
+        ),
+        (lambda c: c["symmetry"].__setitem__("group", "q5"), r"complex.symmetry.group: expected"),
+        (lambda c: c["symmetry"].__setitem__("centre", [0.5]), "needs centre"),
+        (lambda c: c["symmetry"].__setitem__("twist", 1), "twist is not a key"),
+    ],
+)
+def test_a_file_whose_symmetry_does_not_hold_is_refused(change, message):
+    from freeform.engine.errors import FreeformError
+
+    m = _model(symmetry="d5", points=200)
+    c = json.loads(json.dumps(complex_to_dict(m.complex)))
+    change(c)
+    with pytest.raises(FreeformError, match=message):
+        parse({"format": "freeform-design", "version": 2, "complex": c}, "d5.json")
