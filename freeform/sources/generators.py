@@ -65,6 +65,7 @@ class Source:
     centres: tuple[str, ...] = ()  # --centre X,Y:ORDER, as written
     gadgets: tuple[float, float] | None = None  # --gadgets S,B
     boundary: str = "shape"  # the packing a region's keep mask is computed for
+    symmetry: str = ""  # --symmetry cN|dN (delaunay, region): exact rosette symmetry
 
     @property
     def is_file(self) -> bool:
@@ -111,6 +112,12 @@ def _show(v) -> str:
 
 
 def _delaunay(o: Source):
+    if o.symmetry:
+        from freeform.shapes.make import make_symmetric_delaunay
+
+        return make_symmetric_delaunay(
+            o.points, o.seed, o.sampler, o.symmetry, o.centres, o.gadgets, o.aspect
+        )
     if not o.centres and not o.gadgets:
         from freeform.engine.complex.generators import delaunay
 
@@ -135,6 +142,7 @@ def _region(o: Source):
         gadgets=o.gadgets,
         boundary=o.boundary,
         seed=o.seed,
+        symmetry=o.symmetry,
     )
     return made.complex
 
@@ -214,7 +222,7 @@ GENERATORS: dict[str, Generator] = {
         Generator(
             "delaunay",
             "plane",
-            ("points", "seed", "sampler", "aspect", "centres", "gadgets"),
+            ("points", "seed", "sampler", "aspect", "centres", "gadgets", "symmetry"),
             _delaunay,
             "Delaunay triangulation of random points in the unit square or an --aspect rectangle "
             "(blue noise or uniform)",
@@ -222,7 +230,17 @@ GENERATORS: dict[str, Generator] = {
         Generator(
             "region",
             "plane",
-            ("region", "spacing", "points", "density", "grade", "centres", "gadgets", "seed"),
+            (
+                "region",
+                "spacing",
+                "points",
+                "density",
+                "grade",
+                "centres",
+                "gadgets",
+                "seed",
+                "symmetry",
+            ),
             _region,
             "a region (closed SVG paths, or JSON rings with holes) filled with blue-noise points",
         ),

@@ -137,8 +137,9 @@ def for_screen(source: Source, size: tuple[int, int], look: Look, chosen: Chosen
 def _random(source: Source, cols: float, rows: float, chosen: Chosen) -> Source:
     """A random design covering ``cols × rows`` spacings: that shape (unless the user gave
     ``--aspect``: then the least rectangle of theirs that holds it) and its number of points
-    (unless they gave ``--points``)."""
-    if chosen.aspect:
+    (unless they gave ``--points``). A symmetric design stays round (its group fixes a disk):
+    the screen's camera then fits the largest rectangle inside it."""
+    if chosen.aspect and not source.symmetry:
         lo, hi = ASPECTS
         source = replace(source, aspect=round(min(max(cols / rows, lo), hi), 4))
     if chosen.density:

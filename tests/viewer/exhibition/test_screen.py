@@ -14,7 +14,7 @@ from freeform.engine.limits import limit
 from freeform.render.scene.compose import drawing_bounds
 from freeform.render.style.look import Look
 from freeform.render.style.resolved import structure_ell
-from freeform.sources import GENERATORS, Source
+from freeform.sources import GENERATORS, Source, load_any
 from freeform.viewer import camera
 from freeform.viewer.exhibition import screen
 from freeform.viewer.exhibition.cover import coverage, largest_inside
@@ -56,6 +56,9 @@ def test_what_the_user_gave_stays_as_given():
     assert square.aspect is None and square.points > 100
     f = Source(complex="design.json")
     assert for_screen(f, WALL, Look(), Chosen()) == f
+    round_ = for_screen(Source(symmetry="d6"), WALL, Look(), Chosen())
+    assert round_.aspect is None and round_.points > 100  # a group's disk: no rectangle
+    load_any(round_)  # the source the exhibition makes is one the generator accepts
     item = Item(Source(complex="delaunay"), True, 0)  # a design file's item: as it is
     assert screen.made_for(WALL, Look(), Chosen())(item) is item
 
