@@ -95,6 +95,7 @@ NOTED_OPTIONS = (
     "bowties",
     "gaps",
     "rings",
+    "order",
     "region",
     "points_file",
     "spacing",
@@ -176,7 +177,15 @@ def _gadget_flags(g, base: Source) -> None:
         default=None,
         metavar="R",
         help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk; "
-        f"bowtie-star: rings of ordinary vertices around the construction ({base.rings})",
+        "bowtie-star: rings of ordinary vertices around the construction; web: the web's rings "
+        f"({base.rings})",
+    )
+    g.add_argument(
+        "--order",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"web: the centre's rosette order, even, 8 to 48 ({base.order})",
     )
     g.add_argument(
         "--subdivisions",
@@ -334,6 +343,7 @@ def source_from_args(a: argparse.Namespace) -> Source:
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
         rings=a.rings if a.rings is not None else base.rings,
+        order=a.order if getattr(a, "order", None) is not None else base.order,
         **shape_options(a, base),
     )
     check_source(src)

@@ -113,7 +113,7 @@ def params(src: Source, **options: Any) -> Params:
 
 
 def _check_type(name: str, value: Any) -> None:
-    ints = ("points", "seed", "bowties", "subdivisions", "rings")
+    ints = ("points", "seed", "bowties", "subdivisions", "rings", "order")
     if name in ints and (isinstance(value, bool) or not isinstance(value, int)):
         raise ParameterError(f"{name} must be an integer (got {show(value)})")
     if name == "complex" and not isinstance(value, str):

@@ -55,6 +55,7 @@ class Source:
     subdivisions: int = 2  # icosphere
     rings: int = 5  # heptagonal; bowtie-star: rings of ordinary vertices around it
     gaps: tuple[int, ...] = (0,)  # bowtie-star: plain ring vertices after each bowtie
+    order: int = 20  # web: the centre's rosette order
     # (freeform/shapes): regions, points files, centrepieces, gadgets anywhere
     region: str = ""  # --region FILE.svg|FILE.json
     points_file: str = ""  # --points-file FILE.csv|FILE.json
@@ -167,11 +168,23 @@ def _grid_gadgets(o: Source):
     return grid_gadgets(o.grid, o.seed, o.gadget_probs)
 
 
+def _decagonal(o: Source):
+    from freeform.engine.complex.decagonal import decagonal
+
+    return decagonal(o.grid)
+
+
 def _bowtie_star(o: Source):
     from freeform.engine.complex.generators import bowtie_star
 
     gaps = o.gaps[0] if len(o.gaps) == 1 else list(o.gaps)
     return bowtie_star(o.bowties, gaps, o.rings)
+
+
+def _web(o: Source):
+    from freeform.engine.complex.web import web
+
+    return web(o.order, o.rings)
 
 
 def _heptagonal(o: Source):
@@ -253,11 +266,27 @@ GENERATORS: dict[str, Generator] = {
             "square grid, each cell a random diagonal, square gadget or bowtie gadget (paper §5)",
         ),
         Generator(
+            "decagonal",
+            "plane",
+            ("grid",),
+            _decagonal,
+            "a bowtie gadget in every grid cell, all one way: the classical decagonal pattern, "
+            "freeform (paper §6)",
+        ),
+        Generator(
             "bowtie-star",
             "plane",
             ("bowties", "gaps", "rings"),
             _bowtie_star,
             "bowtie gadgets hung from one vertex: an odd-order centrepiece (paper §5)",
+        ),
+        Generator(
+            "web",
+            "plane",
+            ("order", "rings"),
+            _web,
+            "a centre of the chosen order in rings of as many vertices: the web-like "
+            "sub-complex (paper §8)",
         ),
         Generator(
             "heptagonal",

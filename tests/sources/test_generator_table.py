@@ -27,7 +27,9 @@ SMALL = {
     "hex": dict(grid=(5, 4)),
     "square": dict(grid=(5, 4)),
     "grid-gadgets": dict(grid=(5, 4), seed=2),
+    "decagonal": dict(grid=(4, 3)),
     "bowtie-star": dict(bowties=3, rings=2),
+    "web": dict(order=12, rings=3),
     "heptagonal": dict(rings=2),
     "torus-hex": dict(grid=(6, 4)),
     "torus-random": dict(points=60, seed=2),
@@ -116,11 +118,28 @@ def test_a_generator_reads_only_the_options_it_lists(name, files):
         "bowties": src.bowties + 1,
         "subdivisions": src.subdivisions + 1,
         "rings": src.rings + 1,
+        "order": src.order + 2,
     }
     opts = {k: v for k, v in unused.items() if k not in GENERATORS[name].options}
     other = Source(**{**src.__dict__, **opts})
     cx = load_sphere(other) if GENERATORS[name].kind == "sphere" else load(other)[0]
     assert np.array_equal(np.asarray(cx.faces), np.asarray(base.faces))
+
+
+@pytest.mark.parametrize(
+    "args,words",
+    [
+        (["--complex", "decagonal", "--grid", "6x5"], "rosettes (order 10)"),
+        (["--complex", "web", "--order", "16", "--rings", "4"], "orders 10–16"),
+    ],
+)
+def test_the_paper_s_decagonal_and_web_designs_render_from_the_command_line(
+    args, words, tmp_path, capsys
+):
+    out = tmp_path / "d.svg"
+    assert main(["render", *args, "-o", str(out)]) == 0
+    assert words in capsys.readouterr().out
+    assert out.read_text().lstrip().startswith("<?xml")
 
 
 def test_the_sources_default_gadget_chances_are_the_engines():
