@@ -138,6 +138,68 @@ def _per_polygon(s, tau_b: float) -> dict:
     }
 
 
+def cyclic_vs_regular(points: int, sampler: str, seed: int, tau: float = 0.8) -> dict:
+    """The paper's §7 "Cyclic vs. regular polygons" at ``tau``: the drawn pentagons' error with
+    the cyclic polygons of §4.3 and with regular polygons fitted to them in the same circles
+    (``engine.quality.regular``), the pentagons that are then not convex, and the cyclic
+    polygons' own mean deviation (what regular polygons would gain in the stars)."""
+    from freeform.engine.complex.generators import delaunay
+    from freeform.engine.design.planar import build_structure
+    from freeform.engine.pattern.patch import CYCLIC
+    from freeform.engine.quality.deviation import filler_deviation, fillers, mean_error
+    from freeform.engine.quality.regular import non_convex, regular_points
+    from freeform.engine.quality.regularity import deviation_csr
+
+    s = build_structure(delaunay(points, seed, sampler))
+    fl = fillers(s)
+    p = s.patch
+    cyclic, regular = p.points(tau), regular_points(p, tau)
+    five = next((g for g in fl.groups if g.n == 5), None)
+    row = {"points": points, "sampler": sampler, "seed": seed, "tau": tau}
+    for name, z in (("cyclic", cyclic), ("regular", regular)):
+        row[f"{name}_error"] = mean_error(fl, filler_deviation(fl, z))
+        row[f"{name}_non_convex"] = int(non_convex(z[five.inst]).sum()) if five else 0
+    row["pentagons"] = int(fl.pentagon.sum())
+    stars = p.cyclic_of_vertex[np.flatnonzero(s.kept)]
+    ptr = np.concatenate([[0], np.cumsum(p.sizes[stars])])
+    inst = np.concatenate([np.arange(p.poly_ptr[g], p.poly_ptr[g + 1]) for g in stars])
+    assert (p.kind[stars] == CYCLIC).all()
+    row["star_deviation"] = float(deviation_csr(cyclic[inst], ptr).mean())
+    return row
+
+
+def regular_table(cases) -> list[dict]:
+    """:func:`cyclic_vs_regular` summed per (points, sampler) over ``cases``: mean errors, the
+    non-convex pentagons in all, and the ratio regular / cyclic."""
+    rows = [cyclic_vs_regular(*c) for c in cases]
+    out = []
+    for n in sorted({r["points"] for r in rows}):
+        for sampler in SAMPLERS:
+            sel = [r for r in rows if r["points"] == n and r["sampler"] == sampler]
+            if not sel:
+                continue
+            out.append(
+                {
+                    "points": n,
+                    "sampler": sampler,
+                    "packings": len(sel),
+                    "cyclic_error": _mean(sel, "cyclic_error"),
+                    "regular_error": _mean(sel, "regular_error"),
+                    "ratio": float(np.mean([r["regular_error"] / r["cyclic_error"] for r in sel])),
+                    "pentagons": int(sum(r["pentagons"] for r in sel)),
+                    "cyclic_non_convex": int(sum(r["cyclic_non_convex"] for r in sel)),
+                    "regular_non_convex": int(sum(r["regular_non_convex"] for r in sel)),
+                    "star_deviation": _mean(sel, "star_deviation"),
+                }
+            )
+            print(out[-1], flush=True)
+    return out
+
+
+def _mean(rows: list[dict], key: str) -> float:
+    return float(np.mean([r[key] for r in rows]))
+
+
 def images(out: Path, size: int = 640) -> list[str]:
     """The paper's figure: one blue-noise patch coloured by deviation at τ = 0.7, 0.8, 0.9,
     with per-polygon τ, and with the best constant offset (fillers only: no motifs there)."""
@@ -364,12 +426,21 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="docs/quality")
     p.add_argument("--quick", action="store_true", help="two packings (smoke test)")
     p.add_argument("--no-images", action="store_true")
+    p.add_argument(
+        "--regular",
+        action="store_true",
+        help="only the cyclic-versus-regular table (regular.json; under a minute)",
+    )
     a = p.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     cases = [(n, s, k) for n in SIZES for s in SAMPLERS for k in SEEDS]
     if a.quick:
         cases = [(250, "blue", 101), (250, "uniform", 101)]
+    regular = regular_table(cases)
+    (out / "regular.json").write_text(json.dumps(regular, indent=1))
+    if a.regular:
+        return 0
     rows = []
     for n, s, k in cases:
         row = one(n, s, k)
