@@ -13,7 +13,7 @@ import sys
 import warnings
 
 from freeform import __version__
-from freeform.cli import bench, export, quality, render, video, view
+from freeform.cli import bench, export, gallery, quality, render, video, view
 from freeform.cli.args import Parser, UsageError, check_outputs, design_options, flag_names
 from freeform.cli.progress import run_reporting
 from freeform.engine.errors import FreeformError, ParameterError, cut
@@ -21,7 +21,7 @@ from freeform.engine.io.atomic import cleanup_on_signals
 
 #: the subcommands, in the order ``freeform --help`` lists them: each module has
 #: ``add_command(subparsers, design_options)``, which sets its ``func``
-COMMANDS = (render, export, bench, view, quality, video)
+COMMANDS = (render, export, bench, view, quality, video, gallery)
 
 
 def build_parser() -> argparse.ArgumentParser:
