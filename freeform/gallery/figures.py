@@ -64,7 +64,7 @@ FIGURES: tuple[Figure, ...] = (
         "Fig. overview (b), §4.2",
         "Its circle packing: one circle per vertex, tangent along every edge of the complex.",
         "render",
-        {**_PANEL, "show": "packing"},
+        {**_PANEL, "show": "packing", "margin": 0.12},  # the boundary circles reach out
         _QUICK_POINTS,
     ),
     Figure(
@@ -162,7 +162,8 @@ FIGURES: tuple[Figure, ...] = (
     Figure(
         "square-gadget-patch",
         "Fig. square-gadget (c), §5",
-        "Their patch: four pentagons round each removed circle's centre.",
+        "Their patch: where a square gadget removed a circle, four pentagons meet at one "
+        "point between four polygons.",
         "render",
         {
             "complex": "grid-gadgets",
@@ -170,15 +171,15 @@ FIGURES: tuple[Figure, ...] = (
             "gadget_probs": (0.5, 0.5, 0.0),
             "seed": 3,
             "show": "patch",
-            "style": "lines",
+            "show_mode": "instead",
         },
         {"grid": (4, 4)},
     ),
     Figure(
         "bowtie-gadget",
         "Fig. bowtie-gadget, §5",
-        "Bowtie gadgets: two adjacent degree-4 circles removed, their hole re-tiled with four "
-        "pentagons and a barrel hexagon.",
+        "Bowtie gadgets' patch: two adjacent degree-4 circles removed, their hole re-tiled with "
+        "four pentagons and a barrel hexagon, and the polygons beside it of odd size.",
         "render",
         {
             "complex": "grid-gadgets",
@@ -186,7 +187,7 @@ FIGURES: tuple[Figure, ...] = (
             "gadget_probs": (0.5, 0.0, 0.5),
             "seed": 3,
             "show": "patch",
-            "style": "lines",
+            "show_mode": "instead",
         },
         {"grid": (4, 4)},
     ),
@@ -213,9 +214,16 @@ FIGURES: tuple[Figure, ...] = (
         "decagonal-complex",
         "Fig. freeform-classical (left), §6",
         "A periodic arrangement of bowtie gadgets: a bowtie in every cell of a square grid, all "
-        "along one diagonal.",
+        "along one diagonal (drawn on its packing's centres, whose lattice is rhombic).",
         "render",
-        {"complex": "decagonal", "grid": (9, 9), "show": "complex", "style": "lines"},
+        {
+            "complex": "decagonal",
+            "grid": (9, 9),
+            "show": "complex",
+            "show_mode": "instead",
+            "finish": "none",
+            "layers": 1,
+        },
         {"grid": (6, 6)},
     ),
     Figure(

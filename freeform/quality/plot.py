@@ -109,5 +109,7 @@ def _fallback_axis(ax, sweep) -> None:
     """The motif fallback count over τ, on a second axis."""
     ax2 = ax.twinx()
     ax2.plot(sweep.value, sweep.broken, color="#888888", lw=1.0, alpha=0.8)
+    if not np.any(sweep.broken):  # no fallback anywhere: a count axis from 0, not ±0.04
+        ax2.set_ylim(0, 1)
     ax2.set_ylabel("fillers using the motif fallback", color="#666666")
     ax2.tick_params(axis="y", colors="#666666")
