@@ -33,10 +33,20 @@ def value_text(v: Any) -> str:
 
 
 def option_args(options: dict[str, Any], flags: dict[str, str]) -> list[str]:
-    """``--flag value`` for every option, in the options' order (``complex`` first)."""
+    """``--flag value`` for every option, in the options' order (``complex`` first); a tuple of
+    words is a repeated flag (``centres``: ``--centre A --centre B``).
+
+    >>> option_args({"centres": ("0,0:16", "1,1:9"), "complex": "points"}, {
+    ...     "centres": "--centre", "complex": "--complex"})
+    ['--complex', 'points', '--centre', '0,0:16', '--centre', '1,1:9']
+    """
     out: list[str] = []
     for name, v in sorted(options.items(), key=lambda kv: kv[0] != "complex"):
-        out += [flags[name], value_text(v)]
+        if isinstance(v, tuple) and all(isinstance(x, str) for x in v):
+            for x in v:
+                out += [flags[name], x]
+        else:
+            out += [flags[name], value_text(v)]
     return out
 
 

@@ -269,6 +269,20 @@ FIGURES: tuple[Figure, ...] = (
         {"order": 16, "rings": 5},
     ),
     Figure(
+        "web-composition",
+        "Fig. high-order (c), §8",
+        "A composition with two instances of the web-like sub-complex (--centre X,Y:ORDER:web), "
+        "24- and 32-fold, in a blue-noise field.",
+        "render",
+        {
+            "points": 400,
+            "seed": 3,
+            "centres": ("0.3,0.35:24:web", "0.72,0.62:32:web"),
+            "style": "interlaced",
+        },
+        {},  # fewer points would leave the webs too little room
+    ),
+    Figure(
         "tuned-centrepiece",
         "Fig. high-order (a), §8",
         "A 16-fold centrepiece among rings of 12-fold rosettes, tuned by hand as the paper's "

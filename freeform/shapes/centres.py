@@ -12,6 +12,10 @@ odd exactly when K is. Each bowtie takes three consecutive ring vertices c, a, b
 vertex is its e) and one vertex f outside the ring joined to c, a, b, e; a and b are the gadget's
 removed circles.
 
+A web centrepiece (``X,Y:ORDER:web``, even orders from 16) is the web-like sub-complex of
+``engine.complex.web`` instead (:mod:`freeform.shapes.webs`): rings of ORDER/2 circles that
+shrink from the ordinary ones of its outline toward the big centre.
+
 The construction is made here, with its own faces; the surrounding triangulation only meets it
 along its *outline* (the fans' centres for even orders; c, f, the gaps, ... for odd ones),
 which is a polygon star-shaped about the centre (its vertices' angles increase around it), so
@@ -27,6 +31,8 @@ import numpy as np
 
 from freeform.shapes.graded import graded
 from freeform.shapes.region import RegionError
+from freeform.shapes.webs import ORDERS as WEB_ORDERS
+from freeform.shapes.webs import web_centrepiece
 
 EVEN_ORDERS = range(8, 49, 2)
 ODD_ORDERS = range(5, 46, 2)
@@ -48,13 +54,15 @@ class Centre:
     y: float
     order: int
     text: str = field(default="", compare=False, repr=False)  # as the user wrote it
+    kind: str = "graded"  # or "web" (X,Y:ORDER:web)
 
     def __str__(self) -> str:
-        return self.text or f"{self.x:g},{self.y:g}:{self.order}"
+        tail = ":web" if self.kind == "web" else ""
+        return self.text or f"{self.x:g},{self.y:g}:{self.order}{tail}"
 
     def flipped(self) -> Centre:
         """The same request in a frame with y negated (an SVG region's, see svgread)."""
-        return Centre(self.x, -self.y, self.order, str(self))
+        return Centre(self.x, -self.y, self.order, str(self), self.kind)
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,18 +85,26 @@ class Construction:
 
 
 def parse_centre(text: str) -> Centre:
-    """'X,Y:ORDER' → Centre, with the order checked.
+    """'X,Y:ORDER' or 'X,Y:ORDER:web' → Centre, with the order checked.
 
     >>> parse_centre("0.5,-1:16")
-    Centre(x=0.5, y=-1.0, order=16)
+    Centre(x=0.5, y=-1.0, order=16, kind='graded')
+    >>> parse_centre("0,0:20:web").kind
+    'web'
     """
-    m = re.fullmatch(r"\s*([^,:]+),([^,:]+):\s*(\d+)\s*", text)
+    m = re.fullmatch(r"\s*([^,:]+),([^,:]+):\s*(\d+)\s*(?::\s*(web)\s*)?", text)
     try:
         x, y, order = float(m.group(1)), float(m.group(2)), int(m.group(3))
     except (AttributeError, ValueError):
         raise RegionError(
-            f"--centre: expected X,Y:ORDER such as 0.5,0.5:16 (got {text!r})"
+            f"--centre: expected X,Y:ORDER or X,Y:ORDER:web such as 0.5,0.5:16 (got {text!r})"
         ) from None
+    kind = "web" if m.group(4) else "graded"
+    if kind == "web" and order not in WEB_ORDERS:
+        raise RegionError(
+            f"--centre {text}: a web centrepiece has an even order, {WEB_ORDERS.start} to "
+            f"{WEB_ORDERS[-1]}"
+        )
     if not (np.isfinite(x) and np.isfinite(y)):
         raise RegionError(f"--centre {text}: the point must be finite")
     if order not in EVEN_ORDERS and order not in ODD_ORDERS:
@@ -96,7 +112,7 @@ def parse_centre(text: str) -> Centre:
             f"--centre {text}: order {order} is not available; even orders 8-48 and odd "
             "orders 5-45 are"
         )
-    return Centre(x, y, order)
+    return Centre(x, y, order, kind=kind)
 
 
 def odd_plan(order: int) -> tuple[int, np.ndarray]:
@@ -119,6 +135,10 @@ def odd_plan(order: int) -> tuple[int, np.ndarray]:
 
 def construct(c: Centre, spacing: float) -> Construction:
     """The centrepiece's vertices and faces, its outline's points about ``spacing`` apart."""
+    if c.kind == "web":
+        at, radius = complex(c.x, c.y), MEDIAN_RADIUS * spacing
+        pts, faces, outline = web_centrepiece(c.order, at, radius, CENTRE_SIZE)
+        return _record(c, pts, faces, outline, np.zeros((0, 2), np.int64))
     return _graded(c, spacing) if c.order % 2 == 0 else _odd(c, spacing)
 
 

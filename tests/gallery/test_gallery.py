@@ -92,6 +92,7 @@ def test_the_numbers_are_the_paper_s(gallery):
     assert set(n["web"]["orders"]) == {"10", "12", "16"}
     assert set(n["ordered-pattern"]["orders"]) == {"8", "16"}
     assert n["odd-orders"]["highest_order"] == 15 and n["odd-orders"]["x_barrels"] > 0
+    assert n["web-composition"]["orders"]["24"] == n["web-composition"]["orders"]["32"] == 1
     assert n["tuned-centrepiece"]["centre_order"] == 16
     assert n["tuned-centrepiece"]["centre_tau"] == 0.96
     assert n["tuned-centrepiece"]["centre_alpha"] == 0.75

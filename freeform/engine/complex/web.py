@@ -44,14 +44,20 @@ def web(order: int = 20, rings: int = 5) -> Complex:
             f"--rings must be from {RINGS.start} to {RINGS[-1]} for web (got {rings})"
         )
     n = order // 2
+    pts = web_points(n, rings)
+    return make_complex(web_faces(n, rings), pts, source=f"web(order={order}, rings={rings})")
+
+
+def web_faces(n: int, rings: int) -> np.ndarray:
+    """The faces (n·(2·rings − 1), 3) of a centre of degree n in ``rings`` rings of n vertices
+    (numbered as :func:`web_points`), counter-clockwise."""
     ids = 1 + np.arange(rings * n).reshape(rings, n)
     faces = [np.stack([np.zeros(n, np.int64), ids[0], np.roll(ids[0], -1)], 1)]
     faces += [_band(ids[k], ids[k + 1], turned=k % 2 == 0) for k in range(rings - 1)]
     faces = np.concatenate(faces)
-    pts = _points(n, rings)
-    flip = area2(pts[faces]) < 0  # counter-clockwise in the drawing
+    flip = area2(web_points(n, rings)[faces]) < 0  # counter-clockwise in the drawing
     faces[flip] = faces[flip][:, ::-1]
-    return make_complex(faces, pts, source=f"web(order={order}, rings={rings})")
+    return faces
 
 
 def growth(n: int) -> float:
@@ -74,9 +80,10 @@ def _band(inner: np.ndarray, outer: np.ndarray, turned: bool) -> np.ndarray:
     return np.concatenate([np.stack([inner, nxt_i, nxt_o], 1), np.stack([inner, nxt_o, outer], 1)])
 
 
-def _points(n: int, rings: int) -> np.ndarray:
-    """A drawing close to the packing (it only orients the layout): ring k at radius g^k,
-    g = :func:`growth`, turned by half a step on every other ring."""
+def web_points(n: int, rings: int) -> np.ndarray:
+    """A drawing close to the packing, (1 + rings·n, 2): the centre at 0, ring k (k = 1 ...)
+    at radius g^(k−1), g = :func:`growth`, turned by half a step on every other ring (its
+    vertices counter-clockwise)."""
     g = growth(n)
     k = np.arange(1, rings + 1)[:, None]
     angle = 2 * np.pi * (np.arange(n)[None, :] + 0.5 * (k % 2 == 0)) / n
