@@ -152,9 +152,7 @@ def _offset(opts: dict, paths: list[Path], quick: bool) -> dict[str, Any]:
 
 def _tuned(opts: dict, paths: list[Path], quick: bool) -> dict[str, Any]:
     """The hand-tuned centrepiece, rendered from the complex file written for it."""
-    from freeform.library.design import design
-
-    d = design(opts["complex"], **{k: v for k, v in opts.items() if k != "complex"})
+    d = _design(opts)
     for p in paths:
         d.save(p, size=size_of(quick))
     tuning = d.engine.structure.complex.tuning
