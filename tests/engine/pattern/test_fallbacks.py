@@ -26,9 +26,9 @@ EVAL = sys.modules["freeform.engine.pattern.motifs.evaluate"]
 
 #: the extremes of τ and θ, and the defaults
 CASES = [dict(), dict(theta_deg=80.0), dict(theta_deg=85.0), dict(tau=0.6)]
-#: where fillers still fall back once their lines turn (motifs/turn.py): the band where two
-#: stars across a tangency ask one line for directions on both sides of its chord
-STILL = [dict(theta_deg=40.0), dict(tau=0.55, theta_deg=60.0)]
+#: where fillers still fall back once their lines turn and their crossing points slide
+#: (motifs/turn.py): θ at the ends of its range
+STILL = [dict(theta_deg=89.0), dict(tau=0.75, theta_deg=37.0)]
 NAME = lambda kw: ",".join(f"{k}={v}" for k, v in kw.items()) or "defaults"  # noqa: E731
 
 
@@ -213,7 +213,7 @@ def test_the_command_line_prints_one_warning_line(tmp_path, capsys):
     from freeform.cli.main import main
 
     out = tmp_path / "d.json"
-    assert main(["export", "--theta", "40", "-o", str(out)]) == 0 and out.exists()
+    assert main(["export", "--theta", "89", "-o", str(out)]) == 0 and out.exists()
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 1 and err[0].startswith("freeform: warning: ")
     assert main(["export", "-o", str(out)]) == 0

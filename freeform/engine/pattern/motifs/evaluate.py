@@ -10,7 +10,8 @@ the fallbacks from 1 to 0 at the defaults, 42 to 2 at θ = 80°, 380 to 95 at θ
 can (:func:`_along`), which halves the strand bends that remain (367 to 184 at θ = 85°).
 Before any of that is final, the free lines through the corners that fell back turn until their
 rays meet (:mod:`.turn`): on the same design 95 to 0 at θ = 85°, 17 to 0 at τ = 0.6, and at
-θ = 40° (where nearly every filler fell back) 1,068 to 136.
+θ = 40° (where nearly every filler fell back) 1,068 to 136, and to 0 once the crossing point on
+the edge across a tangency may slide (:func:`.turn._slide`).
 """
 
 from __future__ import annotations

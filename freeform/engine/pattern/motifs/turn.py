@@ -35,9 +35,18 @@ what still fails falls back as before. Only failing fillers and their neighbours
 so a frame without fallbacks pays nothing. The perfect X's fillers (bowtie barrels and the
 pentagons following their lines) keep their own rules.
 
-Doubt: two stars' lines across one tangency can ask one T–T line to be shallow for one and
-steep for the other (their intervals are disjoint, by a few degrees near θ ≈ 40° at τ = 0.8); a
-line through the midpoint cannot serve both, and those fillers still fall back.
+Across a tangency. Two stars' lines across one tangency can ask one T–T line to be shallow
+for one and steep for the other (their intervals are disjoint, by a few degrees, in a band of θ
+that falls with τ: about 60° at τ 0.55, 48° at 0.7, 40° at 0.8); no line through the midpoint
+serves both. There the stars' lines all pass within a few hundredths of the edge from its
+midpoint, and the point where the edge's two lines cross is free to move: both fillers see
+the same point and the same two lines, so the strands still cross there, straight. It slides
+along the edge to where each line has the two stars' lines it meets on either side of it
+(:func:`_slide`), or, where no point of the edge serves both lines, leaves the edge by as
+little: the four apexes go on the stars' lines and the crossing point is where the two lines
+through them cross (:func:`_across`); the two fillers' segments then cross their shared edge
+for that short stretch. On 300 uniform points this takes the fallbacks at τ 0.8, θ 40° from
+243 to 2, at τ 0.7, θ 45° from 101 to 0.
 """
 
 from __future__ import annotations
@@ -58,6 +67,16 @@ PAIR_SAMPLES = 9
 REFINE = 3
 #: Rounds of undoing changes that leave a filler unsound.
 ROUNDS = 3
+#: How far a crossing point may slide along its edge from the midpoint, each way (a fraction
+#: of the edge: it stays off the stars' corners), where in the span that serves both its lines
+#: it is tried (:func:`_slide_candidates`), and what a slide by the whole edge costs against
+#: turning its lines (radians).
+SLIDE = 0.3
+SPAN_AT = (0.5, 0.25, 0.75, 0.1, 0.9)
+SLIDE_COST = 1.0
+#: Where the apexes go on the stars' lines when the crossing point leaves the edge
+#: (:func:`_across`): fractions of the way from the star edge's midpoint to the edge.
+ACROSS = (0.9, 0.8, 0.7, 0.6, 0.5)
 
 
 def turn_lines(mt: Motifs, pick, theta: float, pts: np.ndarray, ok: np.ndarray) -> np.ndarray:
@@ -81,19 +100,142 @@ def turn_lines(mt: Motifs, pick, theta: float, pts: np.ndarray, ok: np.ndarray) 
         if not redo.any():
             break
         _resolve(loc, np.flatnonzero(redo), turn)
+    sound = loc.judge(turn)
+    before = turn.copy()
+    slide = _slide(loc, turn, sound)
     was = np.ones(len(loc.fillers), bool)
     np.logical_and.at(was, loc.owner, ok[loc.E])
     keep = np.ones(len(lines), bool)
-    for _ in range(ROUNDS):
-        sound = loc.judge(np.where(keep, turn, 0.0))
+    slid = slide != 0
+    pair_fillers = loc.line_fillers[loc.pair[:, 0]]
+    rounds = 0
+    while True:  # each pass undoes some lines or slides, or stops: it ends
+        sound = loc.judge(np.where(keep, turn, 0.0), np.where(slid, slide, 0.0))
         broke = was & ~sound  # a change may leave a failing filler failing, never break one
         spoilt = broke[loc.line_fillers].any(axis=1) & keep
-        if not spoilt.any():
+        # a slid point stays only where both fillers beside it end sound: a filler that falls
+        # back keeps the apexes it had, made for the midpoint
+        unslid = slid & ~sound[pair_fillers].all(axis=1)
+        rounds += 1
+        if unslid.any():
+            slid &= ~unslid
+            turn[loc.pair[unslid]] = before[loc.pair[unslid]]
+        elif spoilt.any() and rounds <= ROUNDS:
+            keep &= ~spoilt
+        else:
             break
-        keep &= ~spoilt
-    else:
-        sound = loc.judge(np.where(keep, turn, 0.0))
     return loc.write(sound, ok, pts, np.where(keep, turn, 0.0))
+
+
+def _slide(loc: _Local, turn: np.ndarray, sound: np.ndarray) -> np.ndarray:
+    """(P,) how far each pair's crossing point slides along its edge (a fraction of it), with
+    the pair's two lines set in ``turn``: for the pairs with a filler still unsound, the
+    nearest position to the midpoint (then the least turning) where both lines find a direction
+    that meets the stars' lines at both their corners (:func:`_toward` from the slid point).
+
+    Why it helps: at the midpoint one line can be asked to be shallow for one star and steep
+    for the other (the module's doubt). The chord from the crossing point to a star edge's
+    midpoint turns as the point slides, so a point nearer one corner makes that corner's
+    interval and the other's overlap. The strands still cross on the edge, straight: both
+    fillers see the same point and the same two lines.
+    """
+    slide = np.zeros(len(loc.pair), np.complex128)
+    need = np.flatnonzero(~sound[loc.line_fillers[loc.pair[:, 0]]].all(axis=1))
+    if not len(need):
+        return slide
+    pl = loc.pair[need]  # (n, 2): the minus and plus line
+    e0 = loc.side[pl[:, 0], 0]
+    best_cost, best_t = np.full(len(need), np.inf), np.zeros(len(need), np.complex128)
+    best_turn = turn[pl].copy()
+    for t in _slide_candidates(loc, pl, e0):
+        lo, hi = np.full(pl.shape, -np.pi / 2), np.full(pl.shape, np.pi / 2)
+        for j, k in ((0, 0), (0, 1), (1, 0), (1, 1)):
+            has = np.flatnonzero(loc.side[pl[:, j], k] >= 0)
+            e, d0, apex, part, _, pray = _corner(loc, pl[has, j], k)
+            m = loc.fm0[e] + t[has] * loc.ft[e0[has]]  # the slid point, in this side's frame
+            a, b = _toward(m, d0, loc.fm0[part], pray, loc.fb[apex], loc.centre[e])
+            lo[has, j], hi[has, j] = np.maximum(lo[has, j], a), np.minimum(hi[has, j], b)
+        tt = np.clip(0.0, lo, hi)
+        cost = SLIDE_COST * np.abs(t) + np.abs(tt).sum(axis=1)
+        win = (lo <= hi).all(axis=1) & (cost < best_cost) & (t != 0)
+        best_cost[win], best_t[win], best_turn[win] = cost[win], t[win], tt[win]
+    left = np.flatnonzero(~np.isfinite(best_cost))
+    if len(left):
+        t, tt, closes = _across(loc, pl[left], e0[left])
+        best_t[left[closes]], best_turn[left[closes]] = t[closes], tt[closes]
+    turn[pl] = best_turn
+    slide[need] = best_t
+    return slide
+
+
+def _across(loc: _Local, pl: np.ndarray, e0: np.ndarray):
+    """((n,) complex slides, (n, 2) turns, (n,) whether it closes) for the pairs that no
+    point on their edge serves.
+
+    The four apexes go on the stars' lines themselves, each a fraction :data:`ACROSS` of the
+    way from its star edge's midpoint to where that line crosses the edge; each free line runs
+    through the two apexes it joins, and the crossing point is where the two free lines cross:
+    off the edge, by a few hundredths of it, since the stars' lines all pass that close to the
+    midpoint in the band. The strands still run straight through the crossing point and along
+    every star's line; the slide is a complex fraction of the edge (its imaginary part toward
+    the first side's filler). It does not close where the free lines do not cross between
+    their apexes.
+    """
+    n = len(pl)
+    c = np.zeros((n, 2, 2), np.complex128)  # apex of line j on side k, in side 0's frame
+    d0 = np.zeros((n, 2, 2), np.complex128)
+    ft0, m0 = loc.ft[e0], loc.fm0[e0]
+    ok = np.ones(n, bool)
+    best_t, best_turn = np.zeros(n, np.complex128), np.zeros((n, 2))
+    best_cost = np.full(n, np.inf)
+    for f in ACROSS:
+        for j, k in ((0, 0), (0, 1), (1, 0), (1, 1)):
+            e, d0[:, j, k], _, part, _, pray = _corner(loc, pl[:, j], k)
+            a, d = loc.fm0[part], pray
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s = cross(loc.fm0[e] - a, ft0) / cross(d, ft0)
+            ok &= s > 0
+            c[:, j, k] = a + f * s * d - (loc.fm0[e] - m0)  # the other side's frame: a period
+        p0, p1, q0, q1 = c[:, 0, 0], c[:, 0, 1], c[:, 1, 0], c[:, 1, 1]
+        u, v = p1 - p0, q1 - q0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lam = cross(q0 - p0, v) / cross(u, v)
+            mu = cross(q0 - p0, u) / cross(u, v)
+        x = p0 + lam * u
+        closes = ok & (lam > 0) & (lam < 1) & (mu > 0) & (mu < 1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tt = np.stack([np.angle((c[:, j, 0] - x) / d0[:, j, 0]) for j in (0, 1)], 1)
+            t = (x - m0) / ft0
+        cost = SLIDE_COST * np.abs(t) + np.abs(tt).sum(axis=1)
+        # each line still leans toward the corners it serves (as every turn: :func:`_toward`)
+        win = closes & (np.abs(tt) < np.pi / 2).all(axis=1) & (cost < best_cost)
+        best_cost[win], best_t[win], best_turn[win] = cost[win], t[win], tt[win]
+    return best_t, best_turn, np.isfinite(best_cost)
+
+
+def _slide_candidates(loc: _Local, pl: np.ndarray, e0: np.ndarray) -> list[np.ndarray]:
+    """Positions to try for each pair's crossing point, (n,) arrays of fractions of the edge
+    (zero where there is none): points of the stretch where each of the two lines has the
+    stars' lines it meets on either side of it. A star's line crosses the edge at q;
+    a line through p meets the lines crossing at q and q' on its two sides wherever p lies
+    between q and q' (nearly always near the band, where the stars' lines pass within a few
+    hundredths of the edge from its midpoint), so p in both lines' spans serves all four
+    corners."""
+    n = len(pl)
+    q = np.full((n, 2, 2), np.nan)
+    ft0 = loc.ft[e0]
+    for j, k in ((0, 0), (0, 1), (1, 0), (1, 1)):
+        has = np.flatnonzero(loc.side[pl[:, j], k] >= 0)
+        e, _, _, part, _, pray = _corner(loc, pl[has, j], k)
+        m, a, d, f = loc.fm0[e], loc.fm0[part], pray, ft0[has]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = cross(m - a, f) / cross(d, f)
+            q[has, j, k] = np.where(s > 0, ((a + s * d - m) / f).real, np.nan)
+    valid = np.isfinite(q).all(axis=(1, 2))
+    q = np.where(valid[:, None, None], q, 0.0)
+    lo, hi = q.min(axis=2).max(axis=1), q.max(axis=2).min(axis=1)
+    span = valid & (lo < hi)
+    return [np.clip(np.where(span, lo + f * (hi - lo), 0.0), -SLIDE, SLIDE) for f in SPAN_AT]
 
 
 def _lines_at(mt: Motifs, free: np.ndarray, bad: np.ndarray) -> np.ndarray:
@@ -115,7 +257,22 @@ def _lines_at(mt: Motifs, free: np.ndarray, bad: np.ndarray) -> np.ndarray:
     e_all = np.concatenate([e, *part])
     plus_all = np.concatenate([plus, *[~p for p in signs]])  # a partner leans the other way
     keep = free[e_all]
-    return np.unique(_key(mt, e_all[keep], plus_all[keep]))
+    e_all, plus_all = e_all[keep], plus_all[keep]
+    both = slidable(mt, free)[e_all]  # both lines of such an edge, so that they can slide
+    e_all = np.concatenate([e_all, e_all[both]])
+    plus_all = np.concatenate([plus_all, ~plus_all[both]])
+    return np.unique(_key(mt, e_all, plus_all))
+
+
+def slidable(mt: Motifs, free: np.ndarray) -> np.ndarray:
+    """(Q,) bool: free filler edges whose four corners (two on each side, one where the edge
+    is on the outline) all have a star's line as the other ray: the short edge across a
+    tangency (between T[u,v] and T[v,u]). Its crossing point may slide along it (:func:`_slide`)."""
+    star = mt.fill_twin_star >= 0
+    beside = star[mt.f_next] & star[mt.f_prev]
+    tw = mt.fill_twin_fill
+    across = (tw >= 0) & beside[np.maximum(tw, 0)]
+    return free & beside & across
 
 
 def _key(mt: Motifs, e: np.ndarray, plus: np.ndarray) -> np.ndarray:
@@ -146,7 +303,7 @@ class _Local:
         self.prv = local[mt.f_prev[E]]
         self.owner = np.repeat(np.arange(len(fillers)), sizes)
         base = 3 * S
-        self.fm = pts[base + E]
+        self.fm = self.fm0 = pts[base + E]
         self.ft = pick(base + Q + E)
         self.fb = pick(base + 2 * Q + E)
         self.centre = (np.add.reduceat(self.fm, np.cumsum(sizes) - sizes) / sizes)[self.owner]
@@ -158,6 +315,27 @@ class _Local:
         filler_of = np.where(self.side >= 0, self.owner[np.maximum(self.side, 0)], -1)
         self.line_fillers = np.where(filler_of >= 0, filler_of, filler_of[:, :1])
         self.line_of = self._line_table(mt, E, local, lines)
+        self.pair = self._pairs_table(mt, lines)
+
+    def _pairs_table(self, mt, lines):
+        """(P, 2) the indices among ``lines`` of the minus and plus line of every slidable
+        edge (:func:`slidable`) that has both."""
+        i = np.flatnonzero(lines[:-1] + 1 == lines[1:])
+        i = i[(lines[i] % 2 == 0) & slidable(mt, self.free)[lines[i] // 2]]
+        return np.stack([i, i + 1], 1)
+
+    def moved(self, slide: np.ndarray) -> np.ndarray:
+        """The local edges' midpoints with each pair's crossing point slid by ``slide`` (P,),
+        a fraction of the edge on its first side (the same point seen from the other side,
+        where the edge runs the other way). The same displacement on both sides: on a torus
+        the two sides' coordinates differ by a period."""
+        fm = self.fm0.copy()
+        e0 = self.side[self.pair[:, 0], 0]
+        step = slide * self.ft[e0]
+        for k in (0, 1):
+            e = self.side[self.pair[:, 0], k]
+            fm[e[e >= 0]] += step[e >= 0]
+        return fm
 
     def _fixed_rays(self, pts, S, E):
         """Every local edge's rays: θ's for free edges, the star's continued lines across
@@ -192,8 +370,10 @@ class _Local:
             d[has] = d0[has] * np.exp(1j * turn[li[has]])
         return dplus, dminus
 
-    def judge(self, turn: np.ndarray) -> np.ndarray:
-        """(fillers,) bool: the motif of each local filler is sound with the lines turned."""
+    def judge(self, turn: np.ndarray, slide: np.ndarray | None = None) -> np.ndarray:
+        """(fillers,) bool: the motif of each local filler is sound with the lines turned (and
+        the pairs' crossing points slid by ``slide``)."""
+        self.fm = self.fm0 if slide is None else self.moved(slide)
         dplus, dminus = self.rays(turn)
         self.apex, self.met = _meet(self.fm, self.fm[self.nxt], dplus, dminus[self.nxt])
         return _sound(self)
@@ -207,6 +387,7 @@ class _Local:
         out = ok.copy()
         out[self.E[e]] = True
         pts[3 * mt.n_star + mt.n_fill + self.E[e]] = self.apex[e]
+        pts[3 * mt.n_star + self.E] = self.fm  # slid crossing points (kept only where sound)
         li = self.line_of
         moved = (li >= 0) & (turn[np.maximum(li, 0)] != 0)  # (E, 2): plus, minus line turned
         on = moved[:, 0] | moved[self.nxt, 1]  # apex j: edge j's plus ray, edge j + 1's minus
