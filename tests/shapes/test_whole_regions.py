@@ -94,7 +94,7 @@ def test_a_hole_is_finished_like_the_outer_edge(tmp_path):
 
 @pytest.mark.parametrize("name", ["hexagram-hole", "crescent"])
 def test_the_frame_follows_the_outline_and_every_hole_and_meets_the_pattern(designs, name):
-    from freeform.render.scene.frame import BORDER, frame_polygon
+    from freeform.render.scene.frame import BORDER, FARTHEST, frame_polygon
     from freeform.render.style.look import Look
     from freeform.render.style.resolved import resolve_style
 
@@ -108,15 +108,21 @@ def test_the_frame_follows_the_outline_and_every_hole_and_meets_the_pattern(desi
     assert len(frame.interiors) == len(region.interiors)  # a ring for every hole
     r = float(np.median(s.packing.radii[s.kept]))
     # it follows the outline: inside the region, and, away from the tips of horns and points
-    # (where no disk of two circles' radii fits, nor a rosette), within two radii of it
+    # (where no disk of two circles' radii fits, nor a rosette), within FARTHEST radii of it
+    # (the pattern along one arm of the hexagram stops 2.1 radii short: the band goes to it)
     assert region.buffer(1e-6 * r).contains(frame.buffer(pad))
     edge = region.boundary
     at = shapely.line_interpolate_point(edge, np.linspace(0, edge.length, 2000))
     wide = shapely.distance(region.buffer(-2 * r).buffer(2 * r), at) < 0.05 * r
     assert wide.mean() > 0.8
     off = shapely.distance(frame.boundary, at[wide])
-    assert np.quantile(off, 0.95) < 2 * r
-    assert np.ptp(np.quantile(off, [0.05, 0.95])) < r  # a smooth offset, not a wavy line
+    assert np.quantile(off, 0.95) < FARTHEST * r
+    # a smooth offset along each ring, not a wavy line (the hole's ring keeps its own inset)
+    for line in [region.exterior, *region.interiors]:
+        at = shapely.line_interpolate_point(line, np.linspace(0, line.length, 1000))
+        wide = shapely.distance(region.buffer(-2 * r).buffer(2 * r), at) < 0.05 * r
+        off = shapely.distance(frame.boundary, at[wide])
+        assert np.ptp(np.quantile(off, [0.05, 0.95])) < r
     # the pattern runs into the band: every point of the band's inner edge is within a band's
     # width of the pattern's faces (all of them: the frame finish draws the fringe too)
     band_in = frame.buffer(-pad).boundary
@@ -127,3 +133,24 @@ def test_the_frame_follows_the_outline_and_every_hole_and_meets_the_pattern(desi
     faces = drawn_area(d, keep)
     gap = shapely.distance(faces, q)
     assert gap.max() <= 2 * pad, f"{name}: {gap.max() / (2 * pad):.2f} band widths"
+
+
+def test_a_straight_edge_of_the_outline_gets_a_straight_band(designs):
+    """Along one arm of the hexagram the pattern stops farther short of the outline than along
+    the rest; the whole ring moves in as far as that edge asks, and the band there stays
+    straight instead of following the pattern's ragged edge (which bent it by 0.08 circles'
+    radii over the middle half of that edge): over the middle half of every edge its distance
+    to the edge varies by less than a twentieth of a radius."""
+    from freeform.render.scene.frame import BORDER, frame_polygon
+    from freeform.render.style.look import Look
+    from freeform.render.style.resolved import resolve_style
+
+    s = designs["hexagram-hole"].structure
+    style = resolve_style(Look(finish="frame"), s)
+    frame = frame_polygon(s, "auto", style.ell, BORDER * style.stroke.half_width)
+    r = float(np.median(s.packing.radii[s.kept]))
+    ring = np.asarray(s.complex.region[0])
+    t = np.linspace(0.25, 0.75, 400)[:, None]
+    for p, q in zip(ring, np.roll(ring, -1, axis=0), strict=True):
+        off = shapely.distance(frame.exterior, shapely.points(p + t * (q - p)))
+        assert np.ptp(off) < 0.05 * r

@@ -10,12 +10,12 @@ A region frame (``--frame FILE.svg|FILE.json``, read as ``--region`` reads it, o
 the region a ``--complex region`` design was made for: ``Complex.region``) may have holes, and
 every hole's outline is a ring of the border too, so no strand shows inside a hole. The
 design's own region is used where it lies (the design lives in its coordinates): the frame
-follows its outline and every hole, each ring moved into the region by as much as the pattern
-stops short of it (:func:`_offset`), so that the band lies inside the region and the pattern
-runs into it all along. A region file is used where it lies too when the design was made from
-a region (draw the frame on the same canvas); for any other design it is scaled about its
-centroid, moved to the faces' centre, to the largest copy inside the faces (as the rectangle
-is).
+follows its outline and every hole, each straight stretch of a ring moved into the region by
+as much as the pattern stops short of it (:func:`_offset`), so that the band lies inside the
+region and the pattern runs into it all along. A region file is used where it lies too when
+the design was made from a region (draw the frame on the same canvas); for any other design it
+is scaled about its centroid, moved to the faces' centre, to the largest copy inside the faces
+(as the rectangle is).
 
 It is drawn as two layers over the pattern, so that the strands *run into* the border rather
 than stop at a cut (a cut would need new points every frame):
@@ -135,24 +135,21 @@ REACH_QUANTILE = 0.97
 #: The parts of a ring that count for its shift: where a disk of this many circles' radii
 #: (:func:`_reach`) fits against it.
 WIDE_PART = 2.0
-#: The farthest a ring moves in, in circles' radii: the whole-rosette edge of a design with
-#: one layer stops between about 0.7 and 1.8 radii short of its outline (measured on a crescent
-#: and a hexagram), one made with more layers farther, and its frame stays at its faces.
-FARTHEST = 2.0
+#: The farthest a ring's stretch moves in, in circles' radii: the whole-rosette edge of a design
+#: with one layer stops between about 0.6 and 2.1 radii short of its outline, stretch by stretch
+#: (measured on a crescent and a hexagram), one made with more layers farther, and its frame
+#: stays at its faces.
+FARTHEST = 2.5
 
 
 def _offset(rings, union, pattern, ell: float, pad: float, structure):
     """The frame of a region design: the outer ring moved inward, each hole's ring outward, by
-    the distance at which the border band (half-width ``pad``) meets the pattern along that
-    ring: the pattern's faces (``pattern``: pulled in by INSET ℓ and ``pad``, the holes' empty
-    middles left out) stop short of a ring
-    by g at each point, and the band's centre line goes to max(pad, quantile(g) − pad + ℓ/4),
-    so that the band lies inside the region and covers the pattern's edge along all but
-    1 − REACH_QUANTILE of the ring's wide parts (the tips of horns are left out: WIDE_PART),
-    but no farther than FARTHEST of :func:`_reach`'s radii (a design that stops
-    well short of its outline, made with more layers, keeps its frame at its faces as before).
-    Then cut to all the faces (``union``, holes' middles too) grown back by ``pad``: a part with
-    no pattern keeps its band at the pattern's edge."""
+    the distance at which the border band (half-width ``pad``) meets the pattern along the
+    stretch of that ring where the pattern stops farthest short (:func:`_ring_shift`): one
+    distance for the whole ring, so the band keeps its inset all round, and a straight edge of
+    the region stays a straight edge of the band even where the pattern along it stops farther
+    short than along the rest. Then cut to all the faces (``union``, holes' middles too) grown
+    back by ``pad``: a part with no pattern keeps its band at the pattern's edge."""
     import shapely
     from shapely.geometry import Polygon
 
@@ -163,14 +160,7 @@ def _offset(rings, union, pattern, ell: float, pad: float, structure):
     wide = Polygon(rings[0], rings[1:]).buffer(-WIDE_PART * r).buffer(WIDE_PART * r)
 
     def shift(ring) -> float:
-        line = Polygon(ring).exterior
-        n = max(64, int(line.length / (0.25 * ell)))
-        q = shapely.line_interpolate_point(line, np.linspace(0, line.length, n, endpoint=False))
-        g = shapely.distance(reach, q)
-        on = shapely.distance(wide, q) < 0.05 * r
-        g = g[on] if on.sum() >= 8 else g
-        most = FARTHEST * r
-        return max(pad, min(float(np.quantile(g, REACH_QUANTILE)) - pad + 0.25 * ell, most))
+        return _ring_shift(np.asarray(ring, np.float64), reach, wide, r, ell, pad)
 
     sharp = dict(join_style="mitre", mitre_limit=4.0)  # corners stay corners
     shape = Polygon(rings[0]).buffer(-shift(rings[0]), **sharp)
@@ -178,6 +168,60 @@ def _offset(rings, union, pattern, ell: float, pad: float, structure):
     if holes:
         shape = shape.difference(shapely.union_all(holes))
     return shape.intersection(union.buffer(2 * pad))
+
+
+#: A ring's corner, where one of its straight stretches ends: it turns by more than this (rad).
+CORNER = np.radians(20.0)
+
+
+def _ring_shift(ring, reach, wide, r: float, ell: float, pad: float) -> float:
+    """How far a ring (n, 2) moves: the most that any of its stretches between corners
+    (:data:`CORNER`; a smooth ring is one stretch) asks. The pattern's faces (``reach``) stop
+    short of the ring by g at each point, and along a stretch the band's centre line goes to
+    max(pad, quantile(g) − pad + ℓ/4), so that the band lies inside the region and covers the
+    pattern's edge along all but 1 − REACH_QUANTILE of it, counting only the ring's wide parts
+    (WIDE_PART) where it has them; no farther than FARTHEST radii (a design that stops well
+    short of its outline, made with more layers, keeps its frame at its faces as before). A
+    quantile over the whole ring instead lets one stretch whose pattern stops farther short
+    than the rest fall below it, and the band there follows the pattern's ragged edge."""
+    import shapely
+
+    seg = np.roll(ring, -1, axis=0) - ring
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    start = np.concatenate([[0.0], np.cumsum(length)[:-1]])
+    total = float(length.sum())
+    n = max(64, int(total / (0.25 * ell)))
+    at = np.linspace(0.0, total, n, endpoint=False)
+    edge = np.clip(np.searchsorted(start, at, side="right") - 1, 0, len(ring) - 1)
+    f = ((at - start[edge]) / np.maximum(length[edge], 1e-300))[:, None]
+    q = shapely.points(ring[edge] + f * seg[edge])
+    g = shapely.distance(reach, q)
+    on = shapely.distance(wide, q) < 0.05 * r
+    stretch = _stretches(seg)[edge]
+    # a stretch with too few wide points (the tip of a horn) does not count; a ring without
+    # any counts all its points
+    gaps = [g[(stretch == k) & on] for k in np.unique(stretch)]
+    gaps = [x for x in gaps if len(x) >= 8] or [g[on] if on.sum() >= 8 else g]
+    gap = max(float(np.quantile(x, REACH_QUANTILE)) for x in gaps)
+    return max(pad, min(gap - pad + 0.25 * ell, FARTHEST * r))
+
+
+def _stretches(seg: np.ndarray) -> np.ndarray:
+    """(n,) which straight stretch of its ring each edge (vectors (n, 2)) belongs to: a new one
+    starts after every corner (a turn over CORNER)."""
+    prev = np.roll(seg, 1, axis=0)
+    turn = np.abs(
+        np.arctan2(
+            prev[:, 0] * seg[:, 1] - prev[:, 1] * seg[:, 0],
+            prev[:, 0] * seg[:, 0] + prev[:, 1] * seg[:, 1],
+        )
+    )
+    corner = turn > CORNER
+    if not corner.any():
+        return np.zeros(len(seg), np.int64)
+    first = int(np.flatnonzero(corner)[0])
+    ids = np.cumsum(np.roll(corner, -first))  # counted from the first corner on
+    return np.roll(ids, first)
 
 
 def _circle_frame(union, ell: float):
