@@ -21,7 +21,12 @@ from freeform.engine.complex.triangulation import make_complex
 from freeform.engine.packing.layout import layout
 from freeform.engine.packing.radii import angle_sums
 
-#: Fans of at most this many circles (the centre's circle stops growing there).
+#: Fans of at most this many circles (the centre's circle stops growing there). It is what
+#: holds order 5 at about 0.46 of a median circle: its core's two ring circles beside the
+#: bowtie must grow to about 5 + 2√6 ordinary ones first (measured: fans of 12 give the centre
+#: 0.48 and those circles 4.6, fans of 24 give 0.99 and 9.6); at 300 points a core that large
+#: leaves no room in the unit square (it needs 0.62 round its centre), and at 3,000 points,
+#: where it fits, the centre reaches 0.96 of the median between two rosettes ten times it.
 MAX_FAN = 12
 #: Steps of the radius iteration, and its tolerance on the interior angle sums.
 STEPS = 20000
