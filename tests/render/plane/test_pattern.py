@@ -468,7 +468,7 @@ def test_live_drawing_follows_strands_that_bend(ctx, free) -> None:
     s = free.structure
     bent = next(
         d
-        for d in (evaluate(s, Params(tau=t, theta_deg=a)) for t in (0.7, 0.6) for a in (80, 50))
+        for d in (evaluate(s, Params(tau=t, theta_deg=a)) for t in (0.7, 0.6) for a in (80, 89))
         if d.geometry.broken_fillers
     )
     look = Look(style="lines")

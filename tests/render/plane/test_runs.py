@@ -145,7 +145,7 @@ def test_local_split_equals_a_rebuild() -> None:
 
     s = build_structure(delaunay(150, seed=4))
     net, base = strand_topology(s)
-    d = evaluate(s, Params(tau=0.7, theta_deg=50.0))  # where fillers still fall back
+    d = evaluate(s, Params(tau=0.7, theta_deg=89.0))  # where fillers still fall back
     bent = bent_vertices(base, net.ids, d.geometry.points)
     assert d.geometry.broken_fillers and bent.sum() >= 10
     fill = np.arange(net.count)

@@ -212,7 +212,7 @@ def test_strands_bent_by_the_fallback_are_split_in_every_copy(ctx):
     from freeform.engine.params import Params
     from freeform.render.plane.runs import bent_vertices
 
-    d = build_design(torus_random(120, 1), Params(tau=0.7, theta_deg=50.0))
+    d = build_design(torus_random(120, 1), Params(tau=0.75, theta_deg=37.0))
     assert d.geometry.broken_fillers > 0
     look = Look(style="interlaced", periods=(2, 2))
     scene = StampedScene(d, look, scene_for(d, look).bounds, lod=False)
