@@ -145,3 +145,12 @@ def test_a_file_whose_symmetry_does_not_hold_is_refused(change, message):
     change(c)
     with pytest.raises(FreeformError, match=message):
         parse({"format": "freeform-design", "version": 2, "complex": c}, "d5.json")
+
+
+@pytest.mark.parametrize(("group", "tau", "theta"), [("d8", 0.75, 45), ("c5", 0.55, 60)])
+def test_the_symmetry_holds_where_crossing_points_slide(group, tau, theta):
+    """At low θ the crossing point on a short edge across a tangency slides (motifs/turn.py);
+    every copy of the edge must slide alike, or the group would act only up to that slide."""
+    cx, _ = load_any(Source(symmetry=group, points=400, sampler="uniform"))
+    m = Model(cx, Params(tau=tau, theta_deg=theta))
+    assert worst_mismatch(m) <= EXACT
