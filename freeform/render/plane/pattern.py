@@ -127,7 +127,10 @@ class StrokeBuffers:
         self.gather = gather
         self.count = len(gather)
         need = max(8 * gather.size, 8)
-        if self.buf is None or self.buf.size < need:
+        # every buffer is sized per vertex row (rows_per_run of them a run), so the room is
+        # the id buffer's size over that: comparing it with ``need`` alone let split runs
+        # outgrow the flag and width buffers beside it
+        if self.buf is None or self.buf.size < self.instancing.rows_per_run * need:
             self._allocate(need, gather.shape[1])
         per_vertex = self.instancing.per_vertex
         if len(flags):

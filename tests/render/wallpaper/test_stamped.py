@@ -223,3 +223,23 @@ def test_strands_bent_by_the_fallback_are_split_in_every_copy(ctx):
     diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
     assert plain.std() > 10
     assert np.mean(diff > STAMP_TOLERANCE) <= STAMP_FRACTION
+
+
+def test_runs_split_past_the_first_buffers_are_drawn(ctx):
+    """τ 0.7, θ 89.5° on a random torus: some 70 fillers fall back and split so many runs that
+    the period's tables outgrow the buffers made for the unsplit ones. Every per-vertex buffer
+    must be made again with the ids' (it once raised an out-of-range write). The stamped copies
+    then draw the picture of the one-window render but at the bent crossings, where they
+    differ in a few hundredths of the pixels (measured 2–3 %: reported, not yet mended)."""
+    from freeform.engine.complex.torus import torus_random
+    from freeform.engine.params import Params
+
+    d = build_design(torus_random(120, 1), Params(tau=0.7, theta_deg=89.5))
+    assert d.geometry.broken_fillers >= 60
+    look = Look(style="interlaced", periods=(2, 2))
+    scene = StampedScene(d, look, scene_for(d, look).bounds, lod=False)
+    plain = render(scene_for(d, look), (300, 300), margin=0.0, ctx=ctx)
+    stamped = render(scene, (300, 300), margin=0.0, tile=128, ctx=ctx)
+    diff = np.abs(plain.astype(int) - stamped.astype(int)).max(axis=-1)
+    assert stamped.std() > 10
+    assert np.mean(diff > STAMP_TOLERANCE) <= 0.05
