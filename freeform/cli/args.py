@@ -26,7 +26,7 @@ from freeform.cli.progress import add_progress_flags
 from freeform.cli.values import parse_gaps, parse_grid, parse_probs
 from freeform.engine.errors import FreeformError, ParameterError, cut, show
 from freeform.engine.limits import check, limit
-from freeform.engine.params import Params
+from freeform.engine.params import DISK_GEOMETRIES, Params
 from freeform.render.style.look import Look
 from freeform.sources.generators import GENERATORS, Source, options_of
 
@@ -460,7 +460,7 @@ def _check_rebuilt(a: argparse.Namespace, src: Source, d) -> None:
 def check_geometry(a: argparse.Namespace, cx, params: Params, stored: dict) -> None:
     """The disk's maximal packing takes neither a torus nor the ``cs`` solver: refused before
     any work, naming whichever asked for it, the flag or the file's field."""
-    if params.geometry != "disk":
+    if params.geometry not in DISK_GEOMETRIES:
         return
     given = values(Params, a)
     name = getattr(a, "complex", None) or "the complex"

@@ -56,7 +56,7 @@ from freeform.engine.packing.layout import Packing
 from freeform.engine.packing.plane import pack
 from freeform.engine.packing.shape import pack_shape
 from freeform.engine.packing.sphere import SpherePacking, pack_sphere
-from freeform.engine.params import Params, validate
+from freeform.engine.params import DISK_GEOMETRIES, Params, validate
 from freeform.engine.quality.autotau import AutoTau, TauField, auto_tau, cached_field, shifted
 from freeform.engine.quality.sphere import sphere_auto_tau
 
@@ -143,7 +143,7 @@ class Model:
         if self.packing is None:
             if on_stage is not None:
                 on_stage("pack")
-            if p.geometry == "disk":  # the maximal packing in the Poincaré disk
+            if p.geometry in DISK_GEOMETRIES:  # the maximal packing in the Poincaré disk
                 self.packing = pack_disk(self.complex, p.solver)
             elif p.boundary == "shape":  # boundary angle sums from the drawing
                 self.packing = pack_shape(self.complex)
@@ -153,7 +153,12 @@ class Model:
             if on_stage is not None:
                 on_stage("structure")
             self.structure = build_structure(
-                self.complex, p.layers, packing=self.packing, tau=p.tau, theta=p.theta
+                self.complex,
+                p.layers,
+                packing=self.packing,
+                tau=p.tau,
+                theta=p.theta,
+                hyperbolic=p.geometry == "disk",
             )
         self.live(p)
         for _ in range(2):  # a restructure, then (auto τ) the field for the new structure

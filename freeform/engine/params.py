@@ -18,6 +18,9 @@ from dataclasses import dataclass, field, fields, replace
 
 from freeform.engine.errors import ParameterError, not_one_of, show
 
+#: the geometries packed in the Poincaré disk: motifs built hyperbolically, or in the plane's way
+DISK_GEOMETRIES = ("disk", "disk-euclidean")
+
 
 def _param(default, label, help, lo=None, hi=None, unit="", open_range=True, choices=None, **cli):
     return field(
@@ -46,7 +49,8 @@ class Params:
     layers    circles closer than this to the boundary are not rosettes, 1 to 50 (2)
     solver    circle packing solver: "newton" or "cs" (Collins–Stephenson)
     boundary  "formula" (the paper's boundary radii) or "shape" (keep the drawing's outline)
-    geometry  "plane" or "disk" (the Poincaré disk's maximal packing)
+    geometry  "plane", "disk" (the Poincaré disk's maximal packing, motifs in hyperbolic
+              geometry) or "disk-euclidean" (that packing, the plane's construction)
     """
 
     # the range over which every design is drawn whole (a sweep of τ and θ checks it, paper
@@ -98,8 +102,10 @@ class Params:
         "plane",
         "geometry",
         "where the circles are packed: the plane, or the Poincaré disk (the maximal packing: "
-        "boundary circles touch the unit circle and rosettes shrink toward the rim)",
-        choices=("plane", "disk"),
+        "boundary circles touch the unit circle and rosettes shrink toward the rim; the motifs "
+        "built in hyperbolic geometry and drawn along geodesics; disk-euclidean: the same "
+        "packing with the plane's construction inside each circle's Euclidean image)",
+        choices=("plane", *DISK_GEOMETRIES),
     )
 
     def __post_init__(self) -> None:

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from freeform.engine.params import DISK_GEOMETRIES
 from freeform.render.globe.view import GlobeView, stereographic_lift
 from freeform.render.style.look import Look
 
@@ -41,7 +42,7 @@ def lifted(design) -> np.ndarray:
     """``(P, 3)``: a plane or disk design's point table on the sphere (inverse stereographic
     projection of the complex conjugate, so that a design seen from outside is not mirrored)."""
     z = np.asarray(design.geometry.points, dtype=np.complex128)
-    if getattr(design.params, "geometry", "plane") != "disk":
+    if getattr(design.params, "geometry", "plane") not in DISK_GEOMETRIES:
         c = design.structure.packing.centers
         if len(c):
             w = c[:, 0] + 1j * c[:, 1]

@@ -9,12 +9,13 @@ only what a changed parameter touches) is :class:`freeform.engine.model.Model`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
 import numpy as np
 
 from freeform.engine.complex.triangulation import Complex
+from freeform.engine.design.hyperbolic import hyperbolic_geometry, hyperbolic_parts
 from freeform.engine.packing.layout import Packing
 from freeform.engine.packing.plane import pack
 from freeform.engine.params import Params, validate
@@ -51,6 +52,9 @@ class Structure:
     tau: float | np.ndarray = 0.8
     theta: float = np.radians(72.0)
     x_mask: np.ndarray | None = None  # (H,) bool: the patch's hexagons that draw the X
+    # a disk packing's motifs built in the hyperbolic plane (engine.design.hyperbolic) and
+    # drawn along geodesics; False: the Euclidean construction in the circles' images
+    hyperbolic: bool = False
     # values computed from this structure on first use (ℓ, runs, fillers, auto τ, ...)
     derived: Derived = field(default_factory=Derived, repr=False, compare=False)
 
@@ -253,13 +257,16 @@ def build_structure(
     packing: Packing | None = None,
     tau: float | None = None,
     theta: float | None = None,
+    hyperbolic: bool = False,
 ) -> Structure:
     """Pack (unless a packing is given), select, and build the patch and motif structure.
 
     ``tau`` and ``theta`` (radians; default Params()) are the structure's reference: they
     choose, for each bowtie barrel, the perfect X or PIC (the X exactly where PIC would
     overlap itself there, paper §5), and they give the geometry the strands' combinatorics
-    are read from. Both stay fixed while :func:`evaluate` moves τ and θ.
+    are read from. Both stay fixed while :func:`evaluate` moves τ and θ. ``hyperbolic``: a disk
+    packing's motifs are built in the hyperbolic plane (where that construction applies:
+    :func:`~freeform.engine.design.hyperbolic.hyperbolic_parts`).
     """
     pk = packing if packing is not None else pack(cx, solver)
     has_polygon = cx.topology.interior.copy()
@@ -267,10 +274,10 @@ def build_structure(
         has_polygon &= ~cx.layout.removed  # a gadget's removed circles have no polygon
     kept = select(cx, layers, has_polygon)
     patch = build_patch(cx, pk, has_polygon)
-    return _structure(cx, pk, layers, kept, patch, tau, theta)
+    return _structure(cx, pk, layers, kept, patch, tau, theta, hyperbolic)
 
 
-def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
+def _structure(cx, pk, layers, kept, patch, tau, theta, hyperbolic=False) -> Structure:
     # τ is one number, or the per-circle field auto τ draws with (restructure under auto τ)
     tau = Params().tau if tau is None else float(tau) if np.ndim(tau) == 0 else frozen(tau)
     theta = Params().theta if theta is None else float(theta)
@@ -282,7 +289,7 @@ def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
     ref = evaluate_motifs(
         motifs, drawn_tau, theta, cache, alpha_per_circle(cx.tuning, cx.n_vertices)
     )
-    return Structure(
+    s = Structure(
         complex=cx,
         packing=pk,
         layers=layers,
@@ -295,6 +302,9 @@ def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
         theta=theta,
         x_mask=frozen(x_mask),
     )
+    if hyperbolic and hyperbolic_parts(s) is not None:
+        s = replace(s, hyperbolic=True, derived=s.derived)
+    return s
 
 
 def barrel_x_mask(patch: Patch, tau, theta: float) -> np.ndarray:
@@ -317,7 +327,7 @@ def restructure(structure: Structure, tau, theta: float) -> Structure:
     near = np.searchsorted(hexes, s.motifs.x.near_poly)  # only the barrels that are drawn
     if np.array_equal(new[near], s.x_mask[near]):
         return s
-    return _structure(s.complex, s.packing, s.layers, s.kept, s.patch, tau, theta)
+    return _structure(s.complex, s.packing, s.layers, s.kept, s.patch, tau, theta, s.hyperbolic)
 
 
 def evaluate(
@@ -343,8 +353,11 @@ def evaluate(
         tau = tuned = tuned_tau(cx.tuning, tau, cx.n_vertices)
         if np.ndim(tuned) == 0:
             tuned = None
-    alphas = alpha_per_circle(cx.tuning, cx.n_vertices)
-    geo = evaluate_motifs(structure.motifs, tau, params.theta, structure.cache, alphas)
+    if structure.hyperbolic:  # (per-rosette α is the plane's: the θ rule here)
+        geo = hyperbolic_geometry(structure, tau, params.theta)
+    else:
+        alphas = alpha_per_circle(cx.tuning, cx.n_vertices)
+        geo = evaluate_motifs(structure.motifs, tau, params.theta, structure.cache, alphas)
     return Design(
         params=params, structure=structure, geometry=geo, auto_tau=tau_field, tuned_tau=tuned
     )

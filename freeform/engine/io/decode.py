@@ -16,7 +16,7 @@ from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ComplexError, DesignFileError, ParameterError, show
 from freeform.engine.io.bounded_json import gunzip, loads_text
 from freeform.engine.io.inputs import read_input
-from freeform.engine.params import Params, validate
+from freeform.engine.params import DISK_GEOMETRIES, Params, validate
 from freeform.engine.pattern.tuning import parse_rosettes
 from freeform.engine.records import frozen
 
@@ -196,7 +196,7 @@ def check_head(data: Any, source: str) -> None:
 #: the top-level ``geometry`` key: where the design lies (absent: the plane, as in files
 #: written before the disk and the sphere). "sphere" files have 3D points and are read by
 #: ``sphere_designfile.parse_sphere`` (their complex is a triangulated sphere)
-GEOMETRIES = ("plane", "disk", "sphere")
+GEOMETRIES = ("plane", *DISK_GEOMETRIES, "sphere")
 
 
 def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:

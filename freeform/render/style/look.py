@@ -238,7 +238,10 @@ def look_problem(look: Look) -> tuple | None:
 #: wins): the Poincaré disk's rosettes shrink a hundredfold toward the rim, so its ℓ (the
 #: median segment, the unit of every width) is the rim's and one global band width leaves
 #: hairlines at the centre; local widths give each rosette the look's width in its own scale
-GEOMETRY_LOOKS: dict[str, dict[str, object]] = {"disk": {"band_local": True}}
+GEOMETRY_LOOKS: dict[str, dict[str, object]] = {
+    "disk": {"band_local": True},
+    "disk-euclidean": {"band_local": True},
+}
 
 
 def look_for_geometry(look: Look, geometry: str, given: Iterable[str]) -> Look:
