@@ -131,6 +131,20 @@ def finished_topology(structure: Structure, look: Look | ResolvedStyle) -> tuple
     return structure.derived.get(("compose", "finished_topology", look.finish), make)
 
 
+def hyperbolic_topology(structure: Structure, look: Look | ResolvedStyle):
+    """A hyperbolic structure's drawing along geodesics for the strands a look draws
+    (:func:`finished_topology`): ``(StrandNet, Runs, face_ptr, face_ids, Refinement)``
+    (``render.scene.geodesic``), kept on ``structure.derived``."""
+    look = look_of(look)
+
+    def make():
+        from freeform.render.scene.geodesic import geodesic_topology
+
+        return geodesic_topology(structure, finished_topology(structure, look)[0])
+
+    return structure.derived.get(("compose", "hyperbolic_topology", look.finish), make)
+
+
 class RecentWindows:
     """The last few values of one structure by window (wallpapers, compositions, tables: a
     pan of a periodic design asks for new ones; bounded, oldest out first)."""
@@ -388,16 +402,21 @@ class Composition:
             net, runs = finished_topology(structure, self.look)
             report("compose", 1, COMPOSE_STEPS, "steps")
             faces = None
+            face_ptr, face_ids = structure.strands.face_ptr, structure.strands.face_ids
+            if structure.hyperbolic:  # every segment subdivided along its geodesic
+                net, runs, face_ptr, face_ids, geo = hyperbolic_topology(structure, self.look)
+                self._gather = geo.points
             if style.fills_faces:
-                st = structure.strands
                 colors = style.face_colors
                 p = pared(structure, self.look)
                 if p is not None:  # faces outside the whole rosettes are not drawn
                     colors = colors.copy()
                     colors[~p.face_keep, 3] = 0.0
-                faces = FaceFill(st.face_ptr, st.face_ids, colors)
+                faces = FaceFill(face_ptr, face_ids, colors)
         empty = np.zeros(0, np.complex128)
         scale = style.width_scale if self.window is None else None
+        if structure.hyperbolic and scale is not None:
+            scale = hyperbolic_topology(structure, self.look)[4].values(scale)
         return PatternLayer(net, runs, empty, style.stroke, faces, width_scale=scale)
 
     def _stage_layers(self) -> tuple:
@@ -544,6 +563,7 @@ __all__ = [
     "ell",
     "finished_topology",
     "frame_parts",
+    "hyperbolic_topology",
     "image_margin",
     "look_stroke",
     "pared",

@@ -57,6 +57,12 @@ class Refinement:
         """(T + W,) complex: the design's Poincaré points ``pts (T,)`` and the virtual ones."""
         return np.concatenate([pts, geodesic_points(pts[self.a], pts[self.b], self.s)])
 
+    def values(self, v: np.ndarray) -> np.ndarray:
+        """(T + W,) a per-point value ``v (T,)`` (a local band width) on the virtual table, the
+        virtual points' interpolated between their segment's ends."""
+        v = np.asarray(v, np.float64)
+        return np.concatenate([v, (1 - self.s) * v[self.a] + self.s * v[self.b]])
+
 
 def geodesic_points(p: np.ndarray, q: np.ndarray, s: np.ndarray) -> np.ndarray:
     """(W,) complex: the points at hyperbolic fraction s of the geodesics from p to q
