@@ -151,8 +151,10 @@ def test_circles_shrink_toward_the_rim():
 
 
 def test_a_disk_design_builds_and_its_segments_stay_inside_their_polygons():
+    # the plane's construction in the circles' Euclidean images (the hyperbolic one:
+    # tests/engine/pattern/test_hyperbolic.py)
     cx = generators.delaunay(250, seed=7)
-    design = design_for(cx, Params(geometry="disk", layers=1))
+    design = design_for(cx, Params(geometry="disk-euclidean", layers=1))
     assert design.structure.packing.geometry == "disk"
     mt, patch = design.structure.motifs, design.structure.patch
     pts = patch.points(design.params.tau)

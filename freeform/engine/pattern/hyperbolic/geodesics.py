@@ -8,8 +8,7 @@ re-indexed over it once per structure (:func:`refine`); a frame only computes th
 (:meth:`Refinement.points`, one vectorised pass), so τ and θ animate as in the plane.
 
 Points on a segment. Between Poincaré points p and q, the point at fraction s ∈ (0, 1) of the
-hyperbolic length is a Klein-model point of the chord K(p) K(q) (Klein chords are the
-geodesics), mapped back (``_klein_parameter``); even steps of hyperbolic length are even in the
+hyperbolic length (:func:`geodesic_points`); even steps of hyperbolic length are even in the
 picture to first order and never bunch the pieces at one end.
 
 How many pieces. The sagitta of an arc (its largest distance from its chord) falls with the
@@ -30,13 +29,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from freeform.engine.pattern.hyperbolic.lorentz import klein_of_poincare, poincare_of_klein
+from freeform.engine.pattern.hyperbolic.lorentz import from_origin, to_origin
 from freeform.engine.records import frozen
 
 #: each piece stays within this fraction of its segment's chord length from the true arc
 SAGITTA = 1e-3
 #: most pieces one segment is cut into
 MAX_PIECES = 24
+#: every subdivided point lies on its segment's circle orthogonal to the rim to this (relative
+#: to the circle's radius; absolute on a diameter)
+ORTHOGONAL_TOL = 1e-9
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,26 +68,14 @@ class Refinement:
 
 def geodesic_points(p: np.ndarray, q: np.ndarray, s: np.ndarray) -> np.ndarray:
     """(W,) complex: the points at hyperbolic fraction s of the geodesics from p to q
-    (Poincaré points, all (W,))."""
-    kp, kq = klein_of_poincare(p), klein_of_poincare(q)
-    return poincare_of_klein(kp + _klein_parameter(kp, kq, s) * (kq - kp))
-
-
-def _klein_parameter(kp: np.ndarray, kq: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """The Klein chord parameter λ of the point at hyperbolic fraction s from kp to kq.
-
-    Along the chord, the point kp + λ(kq − kp) has hyperboloid vector proportional to
-    (1, kp) + λ (0, kq − kp), and the geodesic from P to Q at fraction s is
-    sinh((1−s)D) P + sinh(sD) Q over sinh D (D = d(P, Q)); its Klein point is the chord point
-    with λ = sinh(sD) Q₀ / (sinh((1−s)D) P₀ + sinh(sD) Q₀), P₀ = 1/sqrt(1 − |kp|²)."""
-    p0 = 1 / np.sqrt(np.maximum(1 - np.abs(kp) ** 2, 1e-300))
-    q0 = 1 / np.sqrt(np.maximum(1 - np.abs(kq) ** 2, 1e-300))
-    ch = p0 * q0 * (1 - (np.conj(kp) * kq).real)  # cosh D = ⟨P, Q⟩
-    d = np.arccosh(np.maximum(ch, 1.0))
-    small = d < 1e-12
-    d = np.where(small, 1.0, d)
-    wa, wb = np.sinh((1 - s) * d) * p0, np.sinh(s * d) * q0
-    return np.where(small, s, wb / (wa + wb))
+    (Poincaré points, all (W,)): in the frame of p (``lorentz.to_origin``) the geodesic is the
+    ray to w = q's image, and the point at fraction s of its length 2 artanh|w| is
+    tanh(s artanh|w|) w/|w|, moved back."""
+    w = to_origin(p, q)
+    r = np.abs(w)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        step = np.where(r > 0, np.tanh(s * np.arctanh(r)) / r, s)
+    return from_origin(p, step * w)
 
 
 def pieces(p: np.ndarray, q: np.ndarray) -> np.ndarray:

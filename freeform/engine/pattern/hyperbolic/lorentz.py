@@ -50,8 +50,11 @@ def as_tangent(u: np.ndarray) -> np.ndarray:
 
 
 def tangent_toward(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """(..., 3) the unit tangent at p of the geodesic from p to q."""
-    return as_tangent(q - mdot(p, q)[..., None] * p)
+    """(..., 3) the unit tangent at p of the geodesic from p to q: q − ⟨p,q⟩p, written with
+    δ = q − p as δ + ⟨δ,δ⟩/2 · p (⟨p,δ⟩ = −⟨δ,δ⟩/2 on the hyperboloid), which keeps its digits
+    for near points far out, where q − ⟨p,q⟩p cancels."""
+    dl = q - p
+    return as_tangent(dl + (0.5 * mdot(dl, dl))[..., None] * p)
 
 
 def midpoint(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -110,8 +113,22 @@ def band_of_poincare(z: np.ndarray) -> np.ndarray:
     return (2 / np.pi) * np.arctanh(z)
 
 
+def to_origin(a: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """(...,) complex: z moved by the disk's isometry z ↦ (z − a)/(1 − āz), which takes a to 0
+    with a positive real derivative there (it keeps directions at a). Near the rim it keeps
+    its digits where the hyperboloid's coordinates (of size 1/(1 − |z|²)) would not: computing
+    in the frame of a polygon's own centre is how the motif passes stay exact far out."""
+    return (z - a) / (1 - np.conj(a) * z)
+
+
+def from_origin(a: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """(...,) complex: the inverse of :func:`to_origin`, w ↦ (w + a)/(1 + āw)."""
+    return (w + a) / (1 + np.conj(a) * w)
+
+
 def hyperbolic_circle(c: np.ndarray, r: np.ndarray):
-    """The hyperbolic centre (..., 3) and radius (...,) of Euclidean circles of the Poincaré disk
+    """The hyperbolic centre (..., complex, a Poincaré point) and radius (...,) of Euclidean
+    circles of the Poincaré disk
     (centres c complex, radii r, inside the disk). The circle meets the diameter through its
     centre at |c| ± r; its hyperbolic centre is the hyperbolic midpoint of those two points and
     its radius half their distance (2 artanh of each is its signed distance from 0)."""
@@ -122,30 +139,4 @@ def hyperbolic_circle(c: np.ndarray, r: np.ndarray):
         s1, s2 = 2 * np.arctanh(a - r), 2 * np.arctanh(np.minimum(a + r, 1.0))
     m = 0.5 * (s1 + s2)
     rho = 0.5 * (s2 - s1)
-    centre = from_poincare(np.tanh(0.5 * m) * u)
-    return centre, rho
-
-
-def chart_frame(n: np.ndarray) -> np.ndarray:
-    """(..., 3, 3) rows e1, e2, n: a positively oriented orthonormal tangent frame at each point
-    n (..., 3) of the hyperboloid, for the Klein chart centred at n (:func:`to_chart`)."""
-    axis = np.zeros(n.shape)
-    axis[..., 1] = 1.0  # the x axis made tangent at n: ⟨e,e⟩ = −1 − n₁² < 0
-    e1 = as_tangent(axis - mdot(axis, n)[..., None] * n)
-    e2 = lcross(e1, n)
-    return np.stack([e1, e2, n], axis=-2)
-
-
-def to_chart(frame: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """(...,) complex: v (..., 3) in the Klein chart of ``frame`` (the Klein model after the
-    isometry taking frame's n to the origin and e1, e2 to the axes): (−⟨v,e1⟩, −⟨v,e2⟩)/⟨v,n⟩."""
-    e1, e2, n = frame[..., 0, :], frame[..., 1, :], frame[..., 2, :]
-    return -(mdot(v, e1) + 1j * mdot(v, e2)) / mdot(v, n)
-
-
-def from_chart(frame: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """(..., 3) the hyperboloid points of chart points z (..., complex): the point of
-    n + x e1 + y e2."""
-    e1, e2, n = frame[..., 0, :], frame[..., 1, :], frame[..., 2, :]
-    with np.errstate(invalid="ignore"):
-        return as_point(n + z.real[..., None] * e1 + z.imag[..., None] * e2)
+    return np.tanh(0.5 * m) * u, rho

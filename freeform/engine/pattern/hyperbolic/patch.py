@@ -9,9 +9,12 @@ Scaling by τ, hyperbolically. An instance owned by circle v lies on the geodesi
 the unit tangent direction u toward its point P on the circle (a tangency point, or an arc
 point); scaling by τ multiplies its hyperbolic distance from the centre by τ:
 
-    p(τ) = cosh(τ ρ_v) C_v + sinh(τ ρ_v) u,
+    p(τ) = cosh(τ ρ_v) C_v + sinh(τ ρ_v) u   (on the hyperboloid),
 
-on the hyperboloid for every τ, and P itself at τ = 1.
+P itself at τ = 1. It is computed in the disk, in the frame of C_v (``lorentz.to_origin``: the
+isometry taking C_v to 0 keeps directions there, and geodesics from 0 are rays): the point at
+distance τρ from 0 in the direction e^{iφ} of P is tanh(τρ/2) e^{iφ}, moved back to C_v. Working
+in each circle's own frame keeps every digit however close to the rim it lies.
 
 Arc points. The plane's arc midpoint halves the arc between two tangency points in the angle at
 the Euclidean centre; here the angle is the hyperbolic one at C_v (the two differ: the circle's
@@ -23,9 +26,11 @@ circle through the three tangency points, orthogonal to the three circles. That 
 hyperbolic circle too (Möbius maps keep circles and orthogonality); o here is its hyperbolic
 centre, independent of τ.
 
-Horocycles. The maximal packing's boundary circles touch the rim: infinite hyperbolic radius.
-They own no drawn polygon (only interior circles are rosettes, and their fillers' corners belong
-to interior circles); their instances keep the plane's positions, never drawn.
+Horocycles. The maximal packing's boundary circles touch the rim: infinite hyperbolic radius, no
+centre to scale from. They own no polygon of their own, but a filler between a kept circle and a
+boundary circle (``--layers 1``) has corners on one. Those instances keep the plane's rule, scaled
+by τ about the horocycle's Euclidean centre (which lies inside the disk): a doubt, and the one
+place where τ is not hyperbolic. The fillers' rays are still hyperbolic.
 
 Not covered: gadgets (their o's are means of arc points of several circles) — a design with
 gadgets is built with the Euclidean construction (``motifs.supports``).
@@ -37,14 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from freeform.engine.pattern.hyperbolic.lorentz import (
-    as_tangent,
-    from_poincare,
-    hyperbolic_circle,
-    lcross,
-    mdot,
-    tangent_toward,
-)
+from freeform.engine.pattern.hyperbolic.lorentz import from_origin, hyperbolic_circle, to_origin
 from freeform.engine.pattern.patch import CYCLIC, PENTAGON, Patch
 from freeform.engine.records import frozen
 
@@ -54,14 +52,17 @@ HOROCYCLE_GAP = 1e-9
 
 @dataclass(frozen=True, eq=False)
 class HyperbolicPatch:
-    """Every patch instance on the hyperboloid as a function of τ.
+    """Every patch instance in the Poincaré disk as a function of τ.
 
-    centre (N, 3), direction (N, 3), rho (N,), owned (N,) bool
-        instance i = cosh(τ ρ) centre + sinh(τ ρ) direction where owned; the fixed point
-        ``centre`` where not (an incentre, or a horocycle's instance)
-    circle_centre (V, 3), circle_rho (V,)  every circle's hyperbolic centre and radius
-                                           (inf for horocycles; their centre then meaningless)
+    centre (N,) complex, direction (N,) complex, rho (N,), owned (N,) bool
+        instance i = the point at hyperbolic distance τρ from ``centre`` in the unit direction
+        ``direction`` (at the centre) where owned; the fixed point ``centre`` where not (an
+        incentre, or a horocycle's instance)
+    circle_centre (V,) complex, circle_rho (V,)  every circle's hyperbolic centre and radius
+                                                 (inf for horocycles; their centre meaningless)
     owner (N,)  the patch's owners (whose τ scales the instance)
+    plane (H,) int64, plane_anchor (H,), plane_spoke (H,) complex
+        the instances owned by horocycles, scaled as in the plane (module docstring)
     """
 
     centre: np.ndarray
@@ -71,14 +72,20 @@ class HyperbolicPatch:
     circle_centre: np.ndarray
     circle_rho: np.ndarray
     owner: np.ndarray
+    plane: np.ndarray
+    plane_anchor: np.ndarray
+    plane_spoke: np.ndarray
 
     def points(self, tau) -> np.ndarray:
-        """(N, 3) every patch instance for τ (a scalar, or (V,) per circle)."""
+        """(N,) complex: every patch instance for τ (a scalar, or (V,) per circle)."""
         own = self.owner
         t = tau if np.ndim(tau) == 0 else np.asarray(tau, np.float64)[np.maximum(own, 0)]
-        a = np.asarray(t * self.rho)[..., None]
-        p = np.cosh(a) * self.centre + np.sinh(a) * self.direction
-        return np.where(self.owned[:, None], p, self.centre)
+        w = np.tanh(0.5 * np.asarray(t * self.rho)) * self.direction
+        p = np.where(self.owned, from_origin(self.centre, w), self.centre)
+        if len(self.plane):
+            tp = t if np.ndim(t) == 0 else t[self.plane]
+            p[self.plane] = self.plane_anchor + tp * self.plane_spoke
+        return p
 
 
 def build_hyperbolic_patch(
@@ -93,14 +100,16 @@ def build_hyperbolic_patch(
     rho = np.where(horo, np.inf, rho)
     own = np.asarray(patch.owner)
     at_one = patch.points(1.0)  # every instance's point at τ = 1 (on its circle)
-    centre = from_poincare(at_one)  # the fixed points, where not owned
-    direction = np.zeros((len(own), 3))
+    centre = at_one.copy()  # the fixed points, where not owned
+    direction = np.zeros(len(own), np.complex128)
     o = np.maximum(own, 0)
     owned = (own >= 0) & ~horo[o]
-    direction[owned] = tangent_toward(C[o[owned]], centre[owned])
-    _arc_directions(patch, n_entries, C, at_one, direction, owned)
+    w = to_origin(C[o[owned]], at_one[owned])
+    direction[owned] = w / np.abs(w)
+    _arc_directions(patch, n_entries, at_one, direction, owned)
     _incentres(patch, centre, at_one)
     centre[owned] = C[o[owned]]
+    plane = np.flatnonzero((own >= 0) & horo[o])
     return HyperbolicPatch(
         centre=frozen(centre),
         direction=frozen(direction),
@@ -109,10 +118,13 @@ def build_hyperbolic_patch(
         circle_centre=frozen(C),
         circle_rho=frozen(rho),
         owner=frozen(own),
+        plane=frozen(plane),
+        plane_anchor=frozen(patch.anchor[plane]),
+        plane_spoke=frozen(patch.spoke[plane]),
     )
 
 
-def _arc_directions(patch: Patch, n_entries: int, C, at_one, direction, owned) -> None:
+def _arc_directions(patch: Patch, n_entries: int, at_one, direction, owned) -> None:
     """Re-aim the arc points of every cyclic polygon (and their copies in the fillers, which
     share their keys) at their plane fraction of the hyperbolic angle between the tangencies
     before and after them (module docstring). ``direction`` is changed in place."""
@@ -137,12 +149,8 @@ def _arc_directions(patch: Patch, n_entries: int, C, at_one, direction, owned) -
     z0 = patch.anchor[i]  # the Euclidean centre
     fa, fb, fi = at_one[a] - z0, at_one[b] - z0, at_one[i] - z0
     frac = (np.angle(fi / fa) % (2 * np.pi)) / _ccw_angle(np.angle(fb / fa))
-    c = C[patch.owner[i]]
-    ua, ub = direction[a], direction[b]
-    u_perp = lcross(ua, c)  # ua turned a quarter counter-clockwise at c
-    beta = _ccw_angle(np.arctan2(-mdot(ub, u_perp), -mdot(ub, ua)))
-    phi = (frac * beta)[:, None]
-    direction[i] = as_tangent(np.cos(phi) * ua + np.sin(phi) * u_perp)
+    ua, ub = direction[a], direction[b]  # the directions at the hyperbolic centre
+    direction[i] = ua * np.exp(1j * frac * _ccw_angle(np.angle(ub / ua)))
     _copy_by_key(patch, i, direction, owned)
 
 
