@@ -38,6 +38,7 @@ import numpy as np
 
 from freeform.engine.design.planar import Design
 from freeform.engine.geometry import cross
+from freeform.export.geodesic_arcs import geodesic_ops
 from freeform.export.legend import legend_entries, legend_svg
 from freeform.export.markup import INKSCAPE_NS, XLINK_NS, number_format
 from freeform.export.vector import _reverse, region_path, strand_pieces
@@ -285,14 +286,19 @@ def _drawing_svg(design: Design, style, layers, f, names=None) -> list[str]:
         return _deviation_svg(layers, f)
     names = names or ("pattern",)
     parts = []
+    # a hyperbolic design: faces and centre lines as exact arcs (bands keep their pieces)
+    geo = len(design.geometry.points) if getattr(design.structure, "hyperbolic", False) else None
     for name, layer in zip(names, layers, strict=True):
         if name in ("pattern", "faces"):  # the motifs (under --show-mode under: faces apart)
             if layer.faces is not None:
                 classes = _face_classes(design, layer.faces)
-                parts += _faces_svg(layer.faces, layer.points, f, classes)
+                parts += _faces_svg(layer.faces, layer.points, f, classes, geodesic=geo)
             if layer.stroke is None:
                 continue
-            parts += (_lines_svg if layer.stroke.kind == "lines" else _bands_svg)(layer, f)
+            if layer.stroke.kind == "lines":
+                parts += _lines_svg(layer, f, geodesic=geo)
+            else:
+                parts += _bands_svg(layer, f)
         elif name == "frame-mask":
             parts += _faces_svg(layer.faces, layer.points, f, None, name="frame-mask")
         elif layer.stroke.kind == "lines":
@@ -431,16 +437,21 @@ def _face_classes(design: Design, faces) -> list[str] | None:
     return [FACE_CLASSES[k] for k in np.tile(kind, n // len(kind))]
 
 
-def _faces_svg(faces, z, f, classes=None, name: str = "faces") -> list[str]:
+def _faces_svg(faces, z, f, classes=None, name: str = "faces", geodesic=None) -> list[str]:
     """The faces, one group per face class (``classes (G,)`` names, or by colour when None),
-    one ``<path>`` per colour in it, a sub-path per face."""
+    one ``<path>`` per colour in it, a sub-path per face. ``geodesic``: the design's point count
+    T of a hyperbolic design drawn over its subdivided segments (ids ≥ T: points inside
+    segments): the faces' sides are written as exact geodesic arcs (``export.geodesic_arcs``)."""
     keep = faces.visible_mask()
     if not keep.any():
         return []
     groups: dict[str, dict[str, list[str]]] = {}
     for g in np.flatnonzero(keep):
-        q = z[faces.ids[faces.ptr[g] : faces.ptr[g + 1]]]
-        d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in q) + "Z"
+        ids = faces.ids[faces.ptr[g] : faces.ptr[g + 1]]
+        if geodesic is not None:
+            d = _path_text(geodesic_ops(z[ids[ids < geodesic]], True), f)
+        else:
+            d = "M" + "L".join(f"{f(p.real)} {f(-p.imag)}" for p in z[ids]) + "Z"
         col = _hex(faces.colors[g])
         cls = classes[g] if classes is not None else "all"
         groups.setdefault(cls, {}).setdefault(col, []).append(d)
@@ -456,10 +467,13 @@ def _class_order(name: str) -> tuple:
     return (FACE_CLASSES.index(name), "") if name in FACE_CLASSES else (len(FACE_CLASSES), name)
 
 
-def _strand_paths(layer, f, with_strand: bool = False) -> list:
+def _strand_paths(layer, f, with_strand: bool = False, geodesic=None) -> list:
     """Path data of every strand of a stroked layer through its run ends, one per strand
-    (``with_strand``: ``(strand, data)`` pairs)."""
+    (``with_strand``: ``(strand, data)`` pairs). ``geodesic``: as :func:`_faces_svg`'s, the
+    strands written as exact geodesic arcs between the design's points."""
     z = layer.points
+    if geodesic is not None:
+        return _geodesic_paths(layer, f, with_strand, geodesic)
     runs = split_bent(layer.net, layer.runs, z)  # where the fallback bent strands
     if not runs.count:
         return []
@@ -475,7 +489,19 @@ def _strand_paths(layer, f, with_strand: bool = False) -> list:
     return out
 
 
-def _lines_svg(layer, f, name: str = "strands", prefix: str = "strand") -> list[str]:
+def _geodesic_paths(layer, f, with_strand: bool, n_points: int) -> list:
+    """The strands of a hyperbolic design's layer through the design's own points (ids below
+    ``n_points``), each step an exact geodesic arc."""
+    net, z = layer.net, layer.points
+    out = []
+    for s in range(net.count):
+        ids = net.ids[net.ptr[s] : net.ptr[s + 1]]
+        d = _path_text(geodesic_ops(z[ids[ids < n_points]], bool(net.closed[s])), f)
+        out.append((s, d) if with_strand else d)
+    return out
+
+
+def _lines_svg(layer, f, name: str = "strands", prefix: str = "strand", geodesic=None) -> list[str]:
     st = layer.stroke
     width = f(2 * st.half_width)
     # a width in pixels (overlays) stays that wide at any zoom
@@ -489,7 +515,8 @@ def _lines_svg(layer, f, name: str = "strands", prefix: str = "strand") -> list[
         )
     ]
     parts += [
-        f'<path id="{prefix}-{s}" d="{d}"/>' for s, d in _strand_paths(layer, f, with_strand=True)
+        f'<path id="{prefix}-{s}" d="{d}"/>'
+        for s, d in _strand_paths(layer, f, with_strand=True, geodesic=geodesic)
     ]
     parts.append("</g>")
     return parts
