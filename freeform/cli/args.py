@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 
 from freeform.cli.flags import add_flags, values
 from freeform.cli.progress import add_progress_flags
-from freeform.cli.values import parse_gaps, parse_grid, parse_probs
+from freeform.cli.values import parse_gaps, parse_grid, parse_probs, parse_tiling
 from freeform.engine.errors import FreeformError, ParameterError, cut, show
 from freeform.engine.limits import check, limit
 from freeform.engine.params import DISK_GEOMETRIES, Params
@@ -95,6 +95,7 @@ NOTED_OPTIONS = (
     "bowties",
     "gaps",
     "rings",
+    "tiling",
     "region",
     "points_file",
     "spacing",
@@ -177,6 +178,13 @@ def _gadget_flags(g, base: Source) -> None:
         metavar="R",
         help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk; "
         f"bowtie-star: rings of ordinary vertices around the construction ({base.rings})",
+    )
+    g.add_argument(
+        "--tiling",
+        default=None,
+        metavar="P,Q",
+        help="regular: the tessellation {P,Q} of regular P-gons, Q at a vertex, "
+        f"P·Q > 2(P + Q) ({base.tiling[0]},{base.tiling[1]}); --rings: its rings of tiles (3)",
     )
     g.add_argument(
         "--subdivisions",
@@ -334,6 +342,7 @@ def source_from_args(a: argparse.Namespace) -> Source:
         gadget_probs=parse_probs(a.gadget_probs) if a.gadget_probs else base.gadget_probs,
         bowties=a.bowties if a.bowties is not None else base.bowties,
         rings=a.rings if a.rings is not None else base.rings,
+        tiling=parse_tiling(a.tiling) if a.tiling else base.tiling,
         **shape_options(a, base),
     )
     check_source(src)

@@ -79,7 +79,7 @@ def source(**options: Any) -> Source:
     o = dict(options)
     if "grid" in o and isinstance(o["grid"], str):
         o["grid"] = _pair(o["grid"], "grid")
-    for name in ("gadget_probs", "gaps", "centres", "gadgets"):
+    for name in ("gadget_probs", "gaps", "centres", "gadgets", "tiling"):
         if name in o and isinstance(o[name], (list, str)):
             o[name] = tuple(o[name]) if isinstance(o[name], list) else o[name]
     if isinstance(o.get("gaps"), int):

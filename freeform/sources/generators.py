@@ -54,6 +54,7 @@ class Source:
     bowties: int = 5
     subdivisions: int = 2  # icosphere
     rings: int = 5  # heptagonal; bowtie-star: rings of ordinary vertices around it
+    tiling: tuple[int, int] = (7, 3)  # regular: the tessellation {p, q}
     gaps: tuple[int, ...] = (0,)  # bowtie-star: plain ring vertices after each bowtie
     # (freeform/shapes): regions, points files, centrepieces, gadgets anywhere
     region: str = ""  # --region FILE.svg|FILE.json
@@ -172,6 +173,12 @@ def _bowtie_star(o: Source):
 
     gaps = o.gaps[0] if len(o.gaps) == 1 else list(o.gaps)
     return bowtie_star(o.bowties, gaps, o.rings)
+
+
+def _regular(o: Source):
+    from freeform.engine.complex.regular import regular_tessellation
+
+    return regular_tessellation(o.tiling[0], o.tiling[1], o.rings)
 
 
 def _heptagonal(o: Source):
@@ -293,6 +300,14 @@ GENERATORS: dict[str, Generator] = {
             ("subdivisions",),
             _icosphere,
             "icosahedron with each face cut into four K times: a globe",
+        ),
+        Generator(
+            "regular",
+            "disk",
+            ("tiling", "rings"),
+            _regular,
+            "a patch of the regular tessellation {p,q} (--tiling P,Q), tiles fanned from their "
+            "centres, with its regular packing: congruent rosettes for --geometry disk",
         ),
     )
 }

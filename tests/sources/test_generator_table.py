@@ -29,6 +29,7 @@ SMALL = {
     "grid-gadgets": dict(grid=(5, 4), seed=2),
     "bowtie-star": dict(bowties=3, rings=2),
     "heptagonal": dict(rings=2),
+    "regular": dict(tiling=(5, 4), rings=3),
     "torus-hex": dict(grid=(6, 4)),
     "torus-random": dict(points=60, seed=2),
     "sphere": dict(points=40, seed=1),
@@ -98,7 +99,11 @@ def test_every_generator_makes_a_surface_of_its_kind(name, files):
     if g.kind != "sphere":
         assert bool(cx.torus) == (g.kind == "torus")
     if g.kind == "disk":  # hyperbolic: more than six triangles round every interior vertex
-        assert interior_degrees(faces).min() >= 7
+        deg = interior_degrees(faces)
+        if name == "regular":  # its tiles' fanned centres have degree p, its corners 2q
+            assert deg.mean() > 6
+        else:
+            assert deg.min() >= 7
 
 
 @pytest.mark.parametrize("name", list(GENERATORS))

@@ -53,6 +53,10 @@ class Complex:
     #: only orients a layout, so this is what the engine uses: a complex drawn at an offset of
     #: 1e9 or a scale of 1e150 then packs exactly as the same complex drawn near 0.
     drawing: np.ndarray | None = None
+    # (V,) hyperbolic radii of a patch of a regular tessellation's regular packing, whose
+    # hyperbolic centres are ``vertices`` (Poincaré points): the disk packing draws it as given
+    # (engine.complex.regular); None: the maximal packing, solved
+    disk_radii: np.ndarray | None = None
     tuning: object = None  # engine.pattern.tuning.Tuning | None: per-rosette τ, α, colour
     #: the region a ``--complex region`` design was made for, in the design's own coordinates
     #: (the packing is fitted to it): a tuple of (n, 2) float64 rings, the outer ring first,

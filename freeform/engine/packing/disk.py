@@ -180,8 +180,10 @@ def _flower_directions(topo: Topology, x: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------- layout
 
 
-def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
-    """Euclidean centres (V,) complex128 and radii (V,) of the disk-model circles."""
+def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None, polished: bool = True):
+    """Euclidean centres (V,) complex128 and radii (V,) of the disk-model circles. ``polished``:
+    the last Newton step on centres and radii (which holds the boundary to horocycles); a
+    regular packing's given radii are laid out without it."""
     nv = topo.n_vertices
     if not topo.interior.any():
         return _all_horocycles(topo, x)
@@ -223,7 +225,8 @@ def layout_disk(topo: Topology, x: np.ndarray, root: int | None = None):
     z, rad = z.astype(np.complex128), rad.astype(np.float64)
     if not placed.all():
         _place_rest(topo, x, z, rad, placed)
-    z, rad = polish(topo, z, rad, root)
+    if polished:
+        z, rad = polish(topo, z, rad, root)
     return z, rad
 
 
@@ -367,6 +370,24 @@ def _circumcentre(p):
 # ----------------------------------------------------------------------------- entry point
 
 
+def regular_packing(cx: Complex) -> Packing:
+    """The packing a complex carries (``engine.complex.regular``: radii in ``disk_radii``,
+    hyperbolic centres in ``vertices``, or laid out from the radii where it has none), as the
+    Euclidean circles of the Poincaré disk: the circle of radius tanh(h/2) about 0 moved to its
+    centre by z ↦ (z + a)/(1 + āz). Its angle sums and tangencies are checked as a solved
+    packing's are."""
+    topo = cx.topology
+    h = np.asarray(cx.disk_radii, np.float64)
+    x = np.exp(-2 * h)
+    if cx.vertices is None:  # no centres given: laid out from the radii (exact angles)
+        z, r = layout_disk(topo, x, polished=False)
+    else:
+        a = cx.vertices[:, 0] + 1j * cx.vertices[:, 1]
+        z, r = mobius_circle(a, np.zeros_like(a), np.tanh(h / 2))
+    err = angle_error(x, topo)
+    return finite_packing(topo, r, z, err, "newton", 0, geometry="disk", what="regular packing")
+
+
 def pack_disk(cx: Complex, solver: str = "newton") -> Packing:
     """The maximal packing of a disk complex, as the Euclidean circles of the Poincaré disk
     (``geometry == "disk"``); the most interior circle is centred at the origin."""
@@ -375,6 +396,8 @@ def pack_disk(cx: Complex, solver: str = "newton") -> Packing:
     if solver != "newton":
         raise PackingError(f"--solver {solver}: the disk packing is solved by newton only")
     topo = cx.topology
+    if cx.disk_radii is not None:
+        return regular_packing(cx)
     x, iters = solve_x(topo)
     err = angle_error(x, topo)
     report("layout", 0, 1, "passes")
