@@ -100,8 +100,9 @@ def test_every_generator_makes_a_surface_of_its_kind(name, files):
         assert bool(cx.torus) == (g.kind == "torus")
     if g.kind == "disk":  # hyperbolic: more than six triangles round every interior vertex
         deg = interior_degrees(faces)
-        if name == "regular":  # its tiles' fanned centres have degree p, its corners 2q
-            assert deg.mean() > 6
+        if name == "regular":  # {5,4}: fanned centres of degree p, corners of degree 2q, and
+            # the regular packing's radii it carries (hyperbolic: 2π/p + 2π/q < π)
+            assert set(deg) == {5, 8} and (cx.disk_radii > 0).all()
         else:
             assert deg.min() >= 7
 
