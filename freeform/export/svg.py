@@ -287,7 +287,9 @@ def _drawing_svg(design: Design, style, layers, f, names=None) -> list[str]:
     names = names or ("pattern",)
     parts = []
     # a hyperbolic design: faces and centre lines as exact arcs (bands keep their pieces)
-    geo = len(design.geometry.points) if getattr(design.structure, "hyperbolic", False) else None
+    hyperbolic = getattr(design.structure, "hyperbolic", False)
+    poincare = style.look.model == "poincare"  # (other models: the subdivided pieces)
+    geo = len(design.geometry.points) if hyperbolic and poincare else None
     for name, layer in zip(names, layers, strict=True):
         if name in ("pattern", "faces"):  # the motifs (under --show-mode under: faces apart)
             if layer.faces is not None:

@@ -276,8 +276,9 @@ def drawing_bounds(design: Design, look: Look | ResolvedStyle) -> tuple[float, f
         )
     b = design.bounds()
     p = pared(design.structure, flags)
-    if p is not None:
-        z = design.geometry.points[p.ids]
+    if p is not None or flags.model != "poincare" and design.structure.hyperbolic:
+        ids = p.ids if p is not None else design.geometry.seg_index.ravel()
+        z = model_points(design, flags, design.geometry.points[ids])
         b = (z.real.min(), z.imag.min(), z.real.max(), z.imag.max())
     return _grown(tuple(float(v) for v in b), style.stroke.half_width)
 
@@ -296,6 +297,8 @@ def reach_bounds(design: Design, look: Look | ResolvedStyle) -> tuple[float, flo
     if design.periodic or frame_parts(design.structure, look) is not None:
         return drawing_bounds(design, look)
     st = design.structure
+    if st.hyperbolic and flags.model != "poincare":  # (the circles' images are not circles)
+        return drawing_bounds(design, look)
     faces = st.complex.faces
     near = np.zeros(len(st.kept), bool)
     near[faces[st.kept[faces].any(axis=1)].ravel()] = True
@@ -405,7 +408,7 @@ class Composition:
             face_ptr, face_ids = structure.strands.face_ptr, structure.strands.face_ids
             if structure.hyperbolic:  # every segment subdivided along its geodesic
                 net, runs, face_ptr, face_ids, geo = hyperbolic_topology(structure, self.look)
-                self._gather = geo.points
+                self._gather = _in_model(geo.points, self.look.model)
             if style.fills_faces:
                 colors = style.face_colors
                 p = pared(structure, self.look)
@@ -415,8 +418,8 @@ class Composition:
                 faces = FaceFill(face_ptr, face_ids, colors)
         empty = np.zeros(0, np.complex128)
         scale = style.width_scale if self.window is None else None
-        if structure.hyperbolic and scale is not None:
-            scale = hyperbolic_topology(structure, self.look)[4].values(scale)
+        if structure.hyperbolic:
+            scale = _model_widths(structure, self.look, scale)
         return PatternLayer(net, runs, empty, style.stroke, faces, width_scale=scale)
 
     def _stage_layers(self) -> tuple:
@@ -502,6 +505,37 @@ class Composition:
         )
 
 
+def _in_model(gather, model: str):
+    """The frame's gather of a hyperbolic design drawn in ``model`` (``render.scene.models``)."""
+    from freeform.render.scene.models import model_map
+
+    f = model_map(model)
+    return gather if f is None else (lambda pts: f(gather(pts)))
+
+
+def _model_widths(structure: Structure, look: Look, scale):
+    """The local band widths of a hyperbolic structure's virtual table: each segment's
+    interpolated along it, times the picture's local scale off the Poincaré disk (None: none)."""
+    from freeform.engine.design.hyperbolic import hyperbolic_geometry
+    from freeform.render.scene.models import model_scale
+
+    geo = hyperbolic_topology(structure, look)[4]
+    if look.model == "poincare":
+        return None if scale is None else geo.values(scale)
+    ref = geo.points(hyperbolic_geometry(structure, structure.tau, structure.theta).points)
+    base = geo.values(scale) if scale is not None else 1.0
+    return base * model_scale(look.model, ref)
+
+
+def model_points(design: Design, look: Look | ResolvedStyle, z: np.ndarray) -> np.ndarray:
+    """Poincaré points ``z`` of a design in the picture its look draws it in (unchanged for
+    any other design)."""
+    from freeform.render.scene.models import model_map
+
+    f = model_map(look_of(look).model) if design.structure.hyperbolic else None
+    return z if f is None else f(z)
+
+
 def _periodic(structure: Structure) -> bool:
     return structure.periodic
 
@@ -565,6 +599,7 @@ __all__ = [
     "frame_parts",
     "hyperbolic_topology",
     "image_margin",
+    "model_points",
     "look_stroke",
     "pared",
     "scene_for",

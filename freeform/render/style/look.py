@@ -24,6 +24,8 @@ FINISHES = ("rosettes", "frame", "none")
 #: frames of --finish frame: auto is the design's own region where it has one, else rect; the
 #: flag also takes a region file (FILE.svg or FILE.json, as --region reads it: render.scene.frame)
 FRAMES = ("auto", "rect", "circle")
+#: pictures of the hyperbolic plane a --geometry disk design is drawn in (render.scene.models)
+MODELS = ("poincare", "klein", "half-plane", "band")
 FRAME_FILES = (".svg", ".json")
 
 
@@ -123,6 +125,12 @@ class Look:
     fill_faces: bool = _opt(True, "fill the faces (filled and interlaced styles)")
     periods: tuple[int, int] = _opt((2, 2), "periods shown of a periodic design, WxH")
     tile: bool = _opt(False, "a periodic design: exactly one period, a seamless tile")
+    model: str = _opt(
+        "poincare",
+        "the picture of a hyperbolic (--geometry disk) design: the Poincaré disk, the Klein disk "
+        "(geodesics straight), the upper half-plane or the band (a strip)",
+        choices=MODELS,
+    )
     finish: str = _opt(
         "rosettes",
         "edge of a freeform design: pared to whole rosettes, clipped to a frame, or everything "

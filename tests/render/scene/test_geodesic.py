@@ -77,3 +77,34 @@ def test_every_drawn_piece_lies_on_a_circle_orthogonal_to_the_rim(heptagonal):
     assert np.array_equal(before, after)
     # every run between two virtual points or a point and a virtual one: none skips a vertex
     assert runs.count == len(net.ids) - (~net.closed).sum()
+
+
+def _frame_points(d, model):
+    from freeform.render.scene.compose import Composition, hyperbolic_topology
+    from freeform.render.style.look import Look
+
+    look = Look(model=model)
+    comp = Composition(d.structure, look)
+    refinement = hyperbolic_topology(d.structure, look)[4]
+    return comp.frame(d)[0].points, refinement
+
+
+def test_the_klein_picture_draws_every_piece_on_its_straight_chord(heptagonal):
+    d = heptagonal[0]
+    z, refinement = _frame_points(d, "klein")
+    t = len(d.geometry.points)
+    p, q, v = z[refinement.a], z[refinement.b], z[t:]
+    off = np.abs(((v - p) * np.conj(q - p)).imag) / np.abs(q - p) ** 2  # distance / chord
+    assert off.max() < 1e-9 and np.abs(z).max() < 1
+
+
+def test_the_half_plane_picture_draws_every_piece_on_a_circle_centred_on_the_axis(heptagonal):
+    d = heptagonal[0]
+    z, refinement = _frame_points(d, "half-plane")
+    t = len(d.geometry.points)
+    p, q, v = z[refinement.a], z[refinement.b], z[t:]
+    assert (z.imag > 0).all()
+    # the centre on the real axis equidistant from p and q: x = (|q|² − |p|²) / (2 (q − p).real)
+    x = (np.abs(q) ** 2 - np.abs(p) ** 2) / (2 * (q - p).real)
+    radius = np.abs(p - x)
+    assert (np.abs(np.abs(v - x) - radius) / radius).max() < 1e-9
