@@ -15,6 +15,7 @@ from collections.abc import Mapping
 
 from freeform.bench.edit import bench_edit, format_edit
 from freeform.bench.globe import bench_globe, format_globe
+from freeform.bench.hyperbolic import bench_hyperbolic, format_hyperbolic
 from freeform.bench.pack import bench_pack, format_pack
 from freeform.bench.region import bench_region, format_region
 from freeform.bench.render import format_render, render_rows
@@ -39,6 +40,7 @@ SECTIONS: tuple[Section | str, ...] = (
     rows_section("region", bench_region, format_region),
     rows_section("video", or_error(bench_video), format_video),
     rows_section("sphere_motifs", bench_sphere_motifs, format_sphere_motifs),
+    rows_section("hyperbolic", bench_hyperbolic, format_hyperbolic),
     rows_section("wallpaper", bench_wallpaper, format_wallpaper),
     "live_wallpaper",  # the viewer's drawing of a torus (freeform.viewer.bench.wallpaper)
     rows_section("globe", or_error(bench_globe), format_globe),
