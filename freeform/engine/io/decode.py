@@ -223,7 +223,24 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     params = _file_params(data, source)
     cx = _with_rosettes(_file_complex(c, data, source), data, source)
     region = _region(c.get("region"), source)
-    return (cx if region is None else replace(cx, region=region)), params
+    cx = cx if region is None else replace(cx, region=region)
+    radii = _disk_radii(c.get("disk_radii"), cx.n_vertices, source)
+    return (cx if radii is None else replace(cx, disk_radii=radii)), params
+
+
+def _disk_radii(radii, n: int, source: str):
+    """``complex.disk_radii``: the hyperbolic radii of a regular tessellation's regular packing
+    (``engine.complex.regular``), one positive finite number per vertex, or None."""
+    if radii is None:
+        return None
+    bad = f"{source}: complex.disk_radii must be a list of {n} positive numbers"
+    try:
+        a = np.asarray(radii, np.float64)
+    except (TypeError, ValueError):
+        raise DesignFileError(bad) from None
+    if a.shape != (n,) or not np.isfinite(a).all() or (a <= 0).any():
+        raise DesignFileError(bad)
+    return frozen(a)
 
 
 #: the keys of a plane or disk file's ``complex`` object (docs/formats.md); any other is
@@ -237,6 +254,7 @@ COMPLEX_KEYS = (
     "keep",
     "rosettes",
     "region",
+    "disk_radii",
     "sphere",
 )
 #: the keys of ``complex.gadgets``

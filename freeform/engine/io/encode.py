@@ -168,6 +168,8 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
     }
     if cx.region is not None:  # written only for region designs (full precision: input)
         out["region"] = [conv(np.asarray(r, np.float64)) for r in cx.region]
+    if cx.disk_radii is not None:  # a regular tessellation's packing (full precision: input)
+        out["disk_radii"] = conv(np.asarray(cx.disk_radii, np.float64))
     return out
 
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from freeform.engine.complex.generators import delaunay, grid_gadgets, hex_lattice
+from freeform.engine.complex.regular import regular_tessellation
 from freeform.engine.complex.torus import torus_hex
 from freeform.engine.io import decode
 from freeform.engine.io import encode as DF
@@ -22,6 +23,8 @@ CASES = {
     "gadgets": lambda: (grid_gadgets((4, 4), seed=3), Params()),
     "torus": lambda: (torus_hex((6, 6)), Params(theta_deg=60.0)),
     "disk": lambda: (hex_lattice((8, 8)), Params(geometry="disk")),
+    "regular": lambda: (regular_tessellation(4, 5, 3), Params(geometry="disk")),
+    "regular-3": lambda: (regular_tessellation(3, 7, 3), Params(geometry="disk", layers=1)),
 }
 
 
