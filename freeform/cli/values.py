@@ -73,15 +73,6 @@ def parse_grid(text: str) -> tuple[int, int]:
         raise ParameterError(f"--grid: expected WxH such as 12x8 (got {text!r})") from None
 
 
-def parse_tiling(text: str) -> tuple[int, int]:
-    """'P,Q' → (P, Q) (checked by the generator)."""
-    try:
-        p, q = text.split(",")
-        return int(p), int(q)
-    except ValueError:
-        raise ParameterError(f"--tiling: expected P,Q such as 7,3 (got {text!r})") from None
-
-
 def parse_probs(text: str) -> tuple[float, float, float]:
     """'DIAG,SQUARE,BOWTIE' → three chances (checked by the generator)."""
     try:
@@ -105,3 +96,12 @@ def parse_gaps(text: str) -> tuple[int, ...]:
     if not g:
         raise ParameterError(f"--gaps: expected G or G1,G2,... such as 1 or 0,2,0 (got {text!r})")
     return g
+
+
+def parse_tiling(text: str) -> tuple[int, int]:
+    """'P,Q' → (P, Q) (checked by the generator)."""
+    try:
+        p, q = text.split(",")
+        return int(p), int(q)
+    except ValueError:
+        raise ParameterError(f"--tiling: expected P,Q such as 7,3 (got {text!r})") from None
