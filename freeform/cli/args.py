@@ -23,10 +23,16 @@ from typing import TYPE_CHECKING
 
 from freeform.cli.flags import add_flags, values
 from freeform.cli.progress import add_progress_flags
-from freeform.cli.values import parse_aspect, parse_gaps, parse_grid, parse_probs
+from freeform.cli.values import (
+    parse_aspect,
+    parse_gaps,
+    parse_grid,
+    parse_probs,
+    parse_tiling,
+)
 from freeform.engine.errors import FreeformError, ParameterError, cut, show
 from freeform.engine.limits import check, limit
-from freeform.engine.params import Params
+from freeform.engine.params import DISK_GEOMETRIES, Params
 from freeform.render.style.look import Look
 from freeform.sources.generators import GENERATORS, Source, options_of
 
@@ -97,6 +103,7 @@ NOTED_OPTIONS = (
     "gaps",
     "rings",
     "order",
+    "tiling",
     "region",
     "points_file",
     "spacing",
@@ -186,8 +193,8 @@ def _gadget_flags(g, base: Source) -> None:
         default=None,
         metavar="R",
         help="heptagonal: rings of degree-7 vertices around the centre, for --geometry disk; "
-        "bowtie-star: rings of ordinary vertices around the construction; web: the web's rings "
-        f"({base.rings})",
+        "bowtie-star: rings of ordinary vertices around the construction; web: the web's rings; "
+        f"regular: its rings of tiles ({base.rings})",
     )
     g.add_argument(
         "--order",
@@ -195,6 +202,13 @@ def _gadget_flags(g, base: Source) -> None:
         default=None,
         metavar="N",
         help=f"web: the centre's rosette order, even, 8 to 48 ({base.order})",
+    )
+    g.add_argument(
+        "--tiling",
+        default=None,
+        metavar="P,Q",
+        help="regular: the tessellation {P,Q} of regular P-gons, Q at a vertex, "
+        f"P·Q > 2(P + Q) ({base.tiling[0]},{base.tiling[1]}); --rings: its rings of tiles (3)",
     )
     g.add_argument(
         "--subdivisions",
@@ -361,6 +375,7 @@ def source_from_args(a: argparse.Namespace) -> Source:
         bowties=a.bowties if a.bowties is not None else base.bowties,
         rings=a.rings if a.rings is not None else base.rings,
         order=a.order if getattr(a, "order", None) is not None else base.order,
+        tiling=parse_tiling(a.tiling) if a.tiling else base.tiling,
         **shape_options(a, base),
     )
     check_source(src)
@@ -496,7 +511,7 @@ def _check_rebuilt(a: argparse.Namespace, src: Source, d) -> None:
 def check_geometry(a: argparse.Namespace, cx, params: Params, stored: dict) -> None:
     """The disk's maximal packing takes neither a torus nor the ``cs`` solver: refused before
     any work, naming whichever asked for it, the flag or the file's field."""
-    if params.geometry != "disk":
+    if params.geometry not in DISK_GEOMETRIES:
         return
     given = values(Params, a)
     name = getattr(a, "complex", None) or "the complex"

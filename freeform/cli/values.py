@@ -112,3 +112,12 @@ def parse_gaps(text: str) -> tuple[int, ...]:
     if not g:
         raise ParameterError(f"--gaps: expected G or G1,G2,... such as 1 or 0,2,0 (got {text!r})")
     return g
+
+
+def parse_tiling(text: str) -> tuple[int, int]:
+    """'P,Q' → (P, Q) (checked by the generator)."""
+    try:
+        p, q = text.split(",")
+        return int(p), int(q)
+    except ValueError:
+        raise ParameterError(f"--tiling: expected P,Q such as 7,3 (got {text!r})") from None

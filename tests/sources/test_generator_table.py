@@ -31,6 +31,7 @@ SMALL = {
     "bowtie-star": dict(bowties=3, rings=2),
     "web": dict(order=12, rings=3),
     "heptagonal": dict(rings=2),
+    "regular": dict(tiling=(5, 4), rings=3),
     "torus-hex": dict(grid=(6, 4)),
     "torus-random": dict(points=60, seed=2),
     "sphere": dict(points=40, seed=1),
@@ -100,7 +101,12 @@ def test_every_generator_makes_a_surface_of_its_kind(name, files):
     if g.kind != "sphere":
         assert bool(cx.torus) == (g.kind == "torus")
     if g.kind == "disk":  # hyperbolic: more than six triangles round every interior vertex
-        assert interior_degrees(faces).min() >= 7
+        deg = interior_degrees(faces)
+        if name == "regular":  # {5,4}: fanned centres of degree p, corners of degree 2q, and
+            # the regular packing's radii it carries (hyperbolic: 2π/p + 2π/q < π)
+            assert set(deg) == {5, 8} and (cx.disk_radii > 0).all()
+        else:
+            assert deg.min() >= 7
 
 
 @pytest.mark.parametrize("name", list(GENERATORS))

@@ -17,7 +17,7 @@ from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ComplexError, DesignFileError, ParameterError, show
 from freeform.engine.io.bounded_json import gunzip, loads_text
 from freeform.engine.io.inputs import read_input
-from freeform.engine.params import Params, validate
+from freeform.engine.params import DISK_GEOMETRIES, Params, validate
 from freeform.engine.pattern.tuning import parse_rosettes
 from freeform.engine.records import frozen
 
@@ -197,7 +197,7 @@ def check_head(data: Any, source: str) -> None:
 #: the top-level ``geometry`` key: where the design lies (absent: the plane, as in files
 #: written before the disk and the sphere). "sphere" files have 3D points and are read by
 #: ``sphere_designfile.parse_sphere`` (their complex is a triangulated sphere)
-GEOMETRIES = ("plane", "disk", "sphere")
+GEOMETRIES = ("plane", *DISK_GEOMETRIES, "sphere")
 
 
 def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
@@ -225,7 +225,24 @@ def parse(data: Any, source: str) -> tuple[Complex, dict[str, Any]]:
     cx = _with_rosettes(_file_complex(c, data, source), data, source)
     region = _region(c.get("region"), source)
     cx = cx if region is None else replace(cx, region=region)
-    return _with_symmetry(cx, c.get("symmetry"), source), params
+    cx = _with_symmetry(cx, c.get("symmetry"), source)
+    radii = _disk_radii(c.get("disk_radii"), cx.n_vertices, source)
+    return (cx if radii is None else replace(cx, disk_radii=radii)), params
+
+
+def _disk_radii(radii, n: int, source: str):
+    """``complex.disk_radii``: the hyperbolic radii of a regular tessellation's regular packing
+    (``engine.complex.regular``), one positive finite number per vertex, or None."""
+    if radii is None:
+        return None
+    bad = f"{source}: complex.disk_radii must be a list of {n} positive numbers"
+    try:
+        a = np.asarray(radii, np.float64)
+    except (TypeError, ValueError):
+        raise DesignFileError(bad) from None
+    if a.shape != (n,) or not np.isfinite(a).all() or (a <= 0).any():
+        raise DesignFileError(bad)
+    return frozen(a)
 
 
 #: the keys of a plane or disk file's ``complex`` object (docs/formats.md); any other is
@@ -239,6 +256,7 @@ COMPLEX_KEYS = (
     "keep",
     "rosettes",
     "region",
+    "disk_radii",
     "sphere",
     "symmetry",
 )

@@ -175,6 +175,8 @@ def complex_to_dict(cx: Complex, arrays: bool = False) -> dict[str, Any]:
             "centre": [float(v) for v in sym.centre],
             "axis_deg": math.degrees(sym.axis),
         }
+    if cx.disk_radii is not None:  # a regular tessellation's packing (full precision: input)
+        out["disk_radii"] = conv(np.asarray(cx.disk_radii, np.float64))
     return out
 
 
