@@ -105,7 +105,7 @@ def _unknown_arguments(parser: argparse.ArgumentParser, a, extra: list[str]) -> 
 
 
 #: the most characters of an error line after ``freeform: error: ``
-ERROR_CHARS = 200
+ERROR_CHARS = 320  # room for the longest list of choices (the generators: about 250)
 
 
 def _error(message: str) -> None:
