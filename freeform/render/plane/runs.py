@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.compiled import kernel, warm_up
+
 #: cuts a run instance can carry (pattern.vert's CLIP_SLOTS)
 CLIP_SLOTS = 1
 
@@ -344,20 +346,25 @@ def bent_vertices(runs: Runs, ids: np.ndarray, points: np.ndarray, rel_tol: floa
     out = np.zeros(len(ids), dtype=bool)
     if not len(runs.interior):
         return out
-    z = np.asarray(points)
-    for lo in range(0, len(runs.interior), BENT_CHUNK):  # chunks: small temporaries
-        r = runs.interior_run[lo : lo + BENT_CHUNK]
-        v = runs.interior[lo : lo + BENT_CHUNK]
-        pa, pb, pv = z[runs.a[r]], z[runs.b[r]], z[ids[v]]
-        ab, av = pb - pa, pv - pa
-        w = av * ab.conjugate()  # real: along · |ab|, imag: −offset · |ab|
-        len2 = (ab * ab.conjugate()).real
-        out[v] = (np.abs(w.imag) > rel_tol * len2) | (w.real < 0) | (w.real > len2)
+    z = np.ascontiguousarray(points, dtype=np.complex128)
+    mark_bent(z, runs.a, runs.b, ids, runs.interior, runs.interior_run, float(rel_tol), out)
     return out
 
 
-#: interior vertices tested at once (``bent_vertices``)
-BENT_CHUNK = 1 << 20
+@kernel
+def mark_bent(z, a, b, ids, interior, interior_run, rel_tol, out):  # pragma: no cover - compiled
+    """Set ``out[v]`` for each interior vertex v (of run ``interior_run``) off the chord
+    ``z[a[r]] → z[b[r]]`` (point ids) by more than ``rel_tol`` times its length, or beyond its
+    ends: with w = (p − a)·conj(b − a), w.imag is −offset·|b − a| and w.real along·|b − a|."""
+    for k in range(len(interior)):
+        r = interior_run[k]
+        v = interior[k]
+        pa = z[a[r]]
+        ab = z[b[r]] - pa
+        av = z[ids[v]] - pa
+        w = av * ab.conjugate()
+        len2 = ab.real * ab.real + ab.imag * ab.imag
+        out[v] = abs(w.imag) > rel_tol * len2 or w.real < 0 or w.real > len2
 
 
 def split_bent(net: StrandNet, runs: Runs, points: np.ndarray) -> Runs:
@@ -367,3 +374,9 @@ def split_bent(net: StrandNet, runs: Runs, points: np.ndarray) -> Runs:
     if not bent.any():
         return runs
     return build_runs(net, runs.boundary | bent)
+
+
+@warm_up
+def _warm_up() -> None:
+    i = np.zeros(1, np.int64)
+    mark_bent(np.zeros(2, np.complex128), i, i + 1, i, i, i, 1e-7, np.zeros(1, bool))

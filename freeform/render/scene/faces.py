@@ -4,8 +4,8 @@ the points from frame to frame (``FaceTriangles``). Pure numpy (mapbox_earcut wh
 Triangulations. Faces keep their vertices while τ and θ move, but a triangulation made for one
 shape may fold over for another (a concave face whose reflex corner moves). ``FaceTriangles``
 keeps a fixed number of triangles per face (m − 2), checks their orientation each frame in one
-vectorised pass and re-triangulates only the faces that folded (a fan from the first vertex when
-that works, else mapbox_earcut).
+vectorised pass and re-triangulates only the faces that folded (the sturdiest fan from one of
+its vertices when one works, else mapbox_earcut).
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from freeform.engine.compiled import kernel, warm_up
 from freeform.engine.geometry import cross, dot
 from freeform.render.errors import RenderError
 
@@ -62,8 +63,22 @@ class FaceFill:
         return FaceFill(ptr, self.ids[pick], self.colors[keep])
 
 
-#: triangles tested for folds at once
-FOLD_CHUNK = 1 << 20
+@kernel
+def folded_faces(z, tri, face_of_tri, faces, eps):  # pragma: no cover - compiled
+    """(faces,) bool: the faces with a triangle (rows of ``tri (N, 3)``, indices into
+    ``z (F,) complex``) whose doubled signed area is below −eps times the squared lengths of
+    its two edges from its first vertex, computed in ``z``'s precision (``eps`` of its real
+    type): one pass, where numpy took three gathers and six temporaries per triangle."""
+    out = np.zeros(faces, dtype=np.bool_)
+    for k in range(len(tri)):
+        a = z[tri[k, 0]]
+        e1 = z[tri[k, 1]] - a
+        e2 = z[tri[k, 2]] - a
+        a2 = e1.real * e2.imag - e1.imag * e2.real
+        n = e1.real * e1.real + e1.imag * e1.imag + (e2.real * e2.real + e2.imag * e2.imag)
+        if a2 < -eps * n:
+            out[face_of_tri[k]] = True
+    return out
 
 
 def _xy(z: np.ndarray) -> np.ndarray:
@@ -97,18 +112,11 @@ class FaceTriangles:
 
     def folded(self, z: np.ndarray) -> np.ndarray:
         """Faces with a triangle of negative area for face-vertex positions ``z (F,) complex``
-        (complex64 is enough: the tolerance follows the precision). In chunks of triangles,
-        so that the temporaries stay small."""
+        (complex64 is enough: the tolerance follows the precision), in one compiled pass."""
         eps = 1e-5 if z.dtype == np.complex64 else 1e-9
-        out = np.zeros(len(self.ptr) - 1, dtype=bool)
-        for lo in range(0, len(self.tri), FOLD_CHUNK):
-            t = self.tri[lo : lo + FOLD_CHUNK]
-            e1 = z[t[:, 1]] - z[t[:, 0]]
-            e2 = z[t[:, 2]] - z[t[:, 0]]
-            a2 = cross(e1, e2)
-            bad = a2 < -eps * (dot(e1, e1) + dot(e2, e2))
-            out[self.face_of_tri[lo : lo + FOLD_CHUNK][bad]] = True
-        return out
+        real = np.float32 if z.dtype == np.complex64 else np.float64
+        z = np.ascontiguousarray(z, dtype=np.complex64 if real is np.float32 else np.complex128)
+        return folded_faces(z, self.tri, self.face_of_tri, len(self.ptr) - 1, real(eps))
 
     def update(self, z: np.ndarray, exact=None) -> bool:
         """Re-triangulate the faces that folded for positions ``z``; whether any changed.
@@ -124,16 +132,48 @@ class FaceTriangles:
 
     def retriangulate(self, bad: np.ndarray, z: np.ndarray, chart=None) -> None:
         """Re-triangulate the faces ``bad`` (G,) bool at positions ``z`` (what ``folded``
-        takes); ``chart(faces)``: the positions earcut fills them in (``z`` by default), for
-        a caller whose ``z`` are not plane coordinates (render.globe.faces)."""
-        rows = np.flatnonzero(np.isin(self.face_of_tri, np.flatnonzero(bad)))
-        self.tri[rows] = self._fan(rows)  # the fan first: right for every convex face
-        still = np.flatnonzero(self.folded(z) & bad)
-        if len(still):
-            zc = z if chart is None else chart(still)
-            for g in still:
-                self.tri[self.slot[g] : self.slot[g + 1]] = self._earcut(g, zc)
+        takes); ``chart(faces)``: the positions the new triangles are chosen in (``z`` by
+        default), for a caller whose ``z`` are not plane coordinates (render.globe.faces).
+
+        Each face gets the fan that folds least (:meth:`_best_fans`), earcut only where every
+        fan folds: a star's fan from its first vertex has triangles of nearly zero area that
+        fold back and forth as τ and θ move, and the sturdiest fan stays good frame after frame.
+        """
+        faces = np.flatnonzero(bad)
+        zc = z if chart is None else chart(faces)
+        for g in self._best_fans(faces, zc):
+            self.tri[self.slot[g] : self.slot[g + 1]] = self._earcut(g, zc)
         self.stuck = self.folded(z)  # self-intersecting faces: retried when they come good
+
+    def _best_fans(self, faces: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """Give each of ``faces`` the fan, from one of its vertices, whose thinnest triangle
+        (signed area over the squared lengths of its two edges from the apex, ``folded``'s
+        measure) is the widest, where that fan does not fold; the faces whose fans all fold.
+        Vectorised per face size: (faces, m apexes, m − 2 triangles)."""
+        eps = 1e-5 if z.dtype == np.complex64 else 1e-9
+        sizes = np.diff(self.ptr)[faces]
+        left = []
+        for m in np.unique(sizes[sizes >= 3]):
+            fs = faces[sizes == m]
+            apex = np.arange(m)[None, :, None]
+            j = np.arange(m - 2)[None, None, :]
+            first = self.ptr[fs][:, None, None]
+            a = np.broadcast_to(first + apex, (len(fs), m, m - 2))
+            b = first + (apex + j + 1) % m
+            c = first + (apex + j + 2) % m
+            e1, e2 = z[b] - z[a], z[c] - z[a]
+            norm = dot(e1, e1) + dot(e2, e2)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                worst = np.where(norm > 0, cross(e1, e2) / norm, 0.0).min(axis=2)
+            best = worst.argmax(axis=1)
+            pick = np.arange(len(fs))
+            good = worst[pick, best] >= -eps
+            rows = self.slot[fs[good]][:, None] + np.arange(m - 2)
+            k = best[good]
+            g = pick[good]
+            self.tri[rows] = np.stack([a[g, k], b[g, k], c[g, k]], axis=-1)
+            left.append(fs[~good])
+        return np.concatenate(left) if left else np.zeros(0, np.int64)
 
     def _earcut(self, g: int, z: np.ndarray) -> np.ndarray:
         try:
@@ -155,3 +195,10 @@ class FaceTriangles:
     def release_stuck(self) -> None:
         """Forget which faces could not be filled cleanly (call when the shape changed a lot)."""
         self.stuck[:] = False
+
+
+@warm_up
+def _warm_up() -> None:
+    tri = np.array([[0, 1, 2]], dtype=np.int64)
+    for z in (np.array([0, 1, 1j], np.complex64), np.array([0, 1, 1j], np.complex128)):
+        folded_faces(z, tri, np.zeros(1, np.int64), 1, z.real.dtype.type(1e-5))
