@@ -117,7 +117,8 @@ def _window_flags(w) -> None:
         "--samples",
         type=int,
         default=None,
-        help="multisampling of the picture (default: 4 for filled faces, as `render`; 0: off)",
+        help="multisampling of the picture (default: 0, the strokes' exact coverage; 4 for the "
+        "deviation style; 4: filled faces multisampled, as `render` draws PNGs)",
     )
 
 

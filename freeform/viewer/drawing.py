@@ -36,15 +36,19 @@ DRAWING = LiveDrawing
 
 
 def samples_for(look: Look, requested: int | None = None) -> int:
-    """MSAA samples for the pattern: ``requested``, or what the headless renderer uses for this
-    look (4 where faces are filled: only multisampling smooths their edges; none for lines,
-    whose strokes compute exact coverage), so the window shows the same picture."""
+    """MSAA samples for the pattern: ``requested`` (``--samples``), else 4 only where faces are
+    filled whose edges no strand covers (the ``deviation`` style's fillers), else none.
+
+    Strokes compute their own exact coverage (pattern.frag: the pixel's distance to the band's
+    edges); in the ``filled`` and ``interlaced`` styles every face edge lies on a strand's
+    centre line, under its band or line, so multisampling the faces changes only pixels where
+    a thin band lets a face edge show through, by a few levels (the image comparison in
+    tests/viewer/test_drawing_samples.py: mean 1/255, 99th percentile 17/255 at 1280×720),
+    for two thirds more drawing time on a software renderer. PNGs keep multisampling
+    (``PatternLayer.needs_msaa``: their time is not a frame's)."""
     if requested is not None:
         return max(int(requested), 0)
-    # strands compute exact coverage; filled faces are smoothed by multisampling, as in
-    # offscreen.render (PatternLayer.needs_msaa), so the window draws what a PNG shows
-    faces = look.style == "deviation" or (look.fill_faces and look.style != "lines")
-    return 4 if faces else 0
+    return 4 if look.style == "deviation" else 0
 
 
 class PatternTexture:

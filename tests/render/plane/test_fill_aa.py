@@ -1,4 +1,5 @@
-"""Anti-aliased face fills: a face's edge is smoothed, in PNG and viewer.
+"""Anti-aliased face fills: a face's edge is smoothed where the picture is multisampled (PNGs;
+the viewer with ``--samples``, tests/viewer/test_drawing_samples.py).
 
 A lone face (no strands over its edges) of a tilted square: pixels along its edges take
 intermediate colours, and the image's ink equals the square's area to within a small fraction
@@ -16,8 +17,6 @@ from freeform.render.plane.runs import StrandNet
 from freeform.render.scene.faces import FaceFill
 from freeform.render.scene.records import Background, Scene
 from freeform.render.scene.view import View
-from freeform.render.style.look import Look
-from freeform.viewer.drawing import samples_for
 
 SIDE = 40.0  # pixels
 
@@ -44,10 +43,3 @@ def test_face_edges_are_smoothed(ctx, samples) -> None:
     assert mid > 0.6 * 4 * SIDE  # about one intermediate pixel per pixel of edge
     # coverage is right on average: ink = area to a twentieth of a pixel per unit of edge
     assert abs(ink.sum() - SIDE**2) < 0.05 * 4 * SIDE
-
-
-def test_the_viewer_multisamples_where_faces_are_drawn() -> None:
-    assert samples_for(Look(style="filled")) >= 4
-    assert samples_for(Look(style="interlaced")) >= 4
-    assert samples_for(Look(style="lines")) == 0
-    assert samples_for(Look(style="interlaced", fill_faces=False)) == 0
