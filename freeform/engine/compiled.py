@@ -12,7 +12,9 @@ when its work is large enough, or it has been interpreted long enough, for the c
 - called with larger arrays, or once this process has spent :data:`INTERPRETED_BUDGET_S`
   interpreting it (a viewer evaluating the same small design every frame), it compiles, with
   one line on stderr the first time a process compiles anything (unless ``FREEFORM_QUIET`` is
-  set, as ``--quiet`` does).
+  set, as ``--quiet`` does);
+- a per-frame kernel given a ``fallback`` (the same pass vectorised in numpy) runs that instead
+  of the interpreted loops, and compiles once the fallback has run that long.
 
 A kernel called from a compiled kernel is compiled with it (numba), and one called from an
 interpreted kernel is interpreted with it, so a walk runs one way throughout.
@@ -63,7 +65,22 @@ class Kernel(CPUDispatcher):
     """A numba dispatcher (compiled code calls it as any ``@njit`` function) whose calls from
     Python interpret it while that is cheaper than compiling (the module docstring)."""
 
+    #: a vectorised numpy function computing the same (``@kernel(fallback=...)``): called instead
+    #: of interpreting the loops, so that a per-frame kernel costs what numpy does until it is
+    #: compiled; None: the loops are interpreted
+    fallback: Callable | None = None
+
     def __call__(self, *args):
+        if getattr(self, "_ready", False) and not _interpreting.get():
+            # compiled already: straight to numba (asking ``signatures`` hashes every type,
+            # ~0.1 ms a call, more than a per-frame kernel's work)
+            return super().__call__(*args)
+        if self._interpreted(args) and self.fallback is not None and not _interpreting.get():
+            start = time.perf_counter()
+            try:
+                return self.fallback(*args)
+            finally:
+                self._spent = getattr(self, "_spent", 0.0) + time.perf_counter() - start
         if self._interpreted(args):
             import numpy as np
 
@@ -77,6 +94,7 @@ class Kernel(CPUDispatcher):
                 self._spent = getattr(self, "_spent", 0.0) + time.perf_counter() - start
         if not self.signatures and not self._cached():
             _announce()
+        self._ready = True
         return super().__call__(*args)
 
     def _interpreted(self, args: tuple) -> bool:
@@ -101,15 +119,23 @@ class Kernel(CPUDispatcher):
         return found
 
 
-def kernel(fn: Callable | None = None, *, error_model: str | None = None):
+def kernel(
+    fn: Callable | None = None,
+    *,
+    error_model: str | None = None,
+    fallback: Callable | None = None,
+):
     """``@kernel`` (or ``@kernel(error_model="numpy")``): ``fn`` as a :class:`Kernel`, compiled
-    in nopython mode and cached, as ``@njit(cache=True)`` would make it."""
+    in nopython mode and cached, as ``@njit(cache=True)`` would make it. ``fallback``: a numpy
+    function of the same arguments and result, run where the loops would be interpreted (a
+    per-frame pass: numpy's speed until it compiles, never the interpreter's)."""
 
     def wrap(f: Callable) -> Kernel:
         options: dict = {"nopython": True, "boundscheck": None}
         if error_model is not None:
             options["error_model"] = error_model
         k = Kernel(py_func=f, locals={}, targetoptions=options)
+        k.fallback = fallback
         k.enable_caching()
         return k
 

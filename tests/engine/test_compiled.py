@@ -54,3 +54,28 @@ def test_the_cache_is_outside_the_package(monkeypatch, tmp_path):
     monkeypatch.delenv("FREEFORM_CACHE_DIR")
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     assert compiled.cache_dir() == tmp_path / "freeform"
+
+
+def _total(a):
+    s = 0
+    for v in a:
+        s += v
+    return s
+
+
+def test_a_per_frame_kernel_runs_its_numpy_fallback_until_it_compiles(monkeypatch):
+    calls = []
+
+    def fallback(a):
+        calls.append(len(a))
+        return int(np.sum(a))
+
+    total = _uncached(_total)
+    total.fallback = fallback
+    small = np.arange(10, dtype=np.int64)
+    assert total(small) == 45 and calls == [10]  # numpy, not the interpreted loop
+    assert not total.signatures
+    monkeypatch.setattr(total, "_spent", compiled.INTERPRETED_BUDGET_S + 1.0, raising=False)
+    assert total(small) == 45 and calls == [10]  # the fallback has run long enough: compiled
+    assert total.signatures
+    assert total(small) == 45 and calls == [10]  # and machine code from then on

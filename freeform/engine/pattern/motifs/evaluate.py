@@ -213,38 +213,10 @@ def broken_counts(mt: Motifs, apex_ok: np.ndarray, star_ok: np.ndarray) -> dict[
     }
 
 
-def _per_filler_any(c: FillChunk, flags: np.ndarray) -> np.ndarray:
-    """(fillers,) any of each filler's edge flags (a reshape when the sizes agree)."""
-    if c.uniform:
-        return flags.reshape(-1, c.uniform).any(axis=1)
-    return np.add.reduceat(flags.astype(np.int8), c.starts) > 0
-
-
-def _per_filler_mean(c: FillChunk, z: np.ndarray) -> np.ndarray:
-    """(edges,) the mean over each edge's filler, repeated per edge."""
-    if c.uniform:
-        return np.repeat(z.reshape(-1, c.uniform).mean(axis=1), c.uniform)
-    return (np.add.reduceat(z, c.starts) * c.inv_size)[c.owner]
-
-
-def _per_edge(c: FillChunk, per_filler: np.ndarray) -> np.ndarray:
-    return np.repeat(per_filler, c.uniform) if c.uniform else per_filler[c.owner]
-
-
 def _star(c: StarChunk, sm, sq, sd, centre, rho):
-    """Star points x (on the inner circle, over each midpoint) and star crossings y."""
-    w = sd * (-1j / np.abs(sd))  # outward normal of the chord (polygon counter-clockwise)
-    qc = sq - centre
-    b = (np.conj(qc) * w).real
-    disc = b * b - (qc.real**2 + qc.imag**2) + rho * rho
-    ok = disc >= 0
-    x = sq + (np.sqrt(np.maximum(disc, 0.0)) - b) * w
-    # crossing of x_e → m_next(e) with x_next(e) → m_e
-    xn = x[c.nxt]
-    d1 = sm[c.nxt] - x
-    d2 = sm - xn
-    y = x + (cross(xn - x, d2) / cross(d1, d2)) * d1
-    return x, y, ok
+    """Star points x (on the inner circle, over each midpoint) and star crossings y, with
+    whether each x exists (:func:`kernels.star_points`)."""
+    return kernels.star_points(sm, sq, sd, centre, rho, c.nxt)
 
 
 def _apex(c: FillChunk, fm, ft, corner, sm, x, rot, cx_=None, x_ok=None):
@@ -301,12 +273,10 @@ def _rays(c: FillChunk, fm, ft, sm, x, rot, cx_):
     way over there); along a perfect X they point at (or away from) its crossing."""
     dplus = np.empty_like(fm)
     dminus = np.empty_like(fm)
-    t = ft[c.theta]
-    dplus[c.theta] = t * rot
-    dminus[c.theta] = t * -np.conj(rot)
-    m = sm[c.twin]
-    dplus[c.star] = m - x[c.twin_next]
-    dminus[c.star] = m - x[c.twin_prev]
+    rot_back = complex(-np.conj(rot))
+    kernels.rays(
+        ft, sm, x, rot, rot_back, c.theta, c.star, c.twin, c.twin_next, c.twin_prev, dplus, dminus
+    )
     if len(c.xr_plus):
         v = cx_[c.xr_plus_h] - fm[c.xr_plus]
         dplus[c.xr_plus] = np.where(c.xr_plus_away, -v, v)
@@ -319,14 +289,9 @@ def _rays(c: FillChunk, fm, ft, sm, x, rot, cx_):
 def _meet(fm, m2, dplus, d2):
     """Where each edge's ray toward its end (from fm along dplus) meets the next edge's ray
     toward its start (from m2 along d2): (apex, s, u, ok), the apex fm + s·dplus = m2 + u·d2
-    and ok where both rays run forward to it (false for parallel rays, nan)."""
-    den = cross(dplus, d2)
-    rel = m2 - fm
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = cross(rel, d2) / den
-        u = cross(rel, dplus) / den
-    apex = fm + s * dplus
-    return apex, s, u, (s > 0) & (u > 0)
+    and ok where both rays run forward to it (false for parallel rays, nan); compiled
+    (:func:`kernels.meet`)."""
+    return kernels.meet(fm, m2, dplus, d2)
 
 
 def _hold_to_kernel(c: FillChunk, ft, apex, ok, corner) -> None:
@@ -336,8 +301,7 @@ def _hold_to_kernel(c: FillChunk, ft, apex, ok, corner) -> None:
     inside the midpoints' polygon): within that sector the boundary is those two edges. A
     non-convex filler (rare; tested every frame) is held to every other edge line as well:
     inside them all the apex is in the kernel, visible from the whole boundary."""
-    turn = cross(ft, ft[c.nxt])
-    concave = _per_filler_any(c, turn <= 0)
+    concave = kernels.concave(ft, c.nxt, c.starts, c.uniform)
     if concave.any():
         rows = np.flatnonzero(concave[c.owner])
         fb = corner()
@@ -362,10 +326,7 @@ def _star_shaped(c: FillChunk, apex, fm, m2) -> np.ndarray:
     filler's segments can cross (irregular fillers and large θ otherwise let a ray pass its
     partner's neighbour first). The ear fallback lies in its sector, so replacing a corner
     keeps the others valid. (E,) bool."""
-    centre = _per_filler_mean(c, apex)
-    pa, pm, pn = apex - centre, fm - centre, m2 - centre
-    outside = _per_filler_any(c, cross(pm, pn) <= 0)  # the centre is outside the midpoints
-    return (cross(pm, pa) > 0) & (cross(pa, pn) > 0) & ~_per_edge(c, outside)
+    return kernels.star_shaped(apex, fm, m2, c.starts, c.inv_size, c.uniform)
 
 
 def _sound(c: FillChunk, fs, n: int, cand, need, fm, m2, ft, fb) -> np.ndarray:
