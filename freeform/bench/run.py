@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import platform
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 from freeform.bench.edit import bench_edit, format_edit
 from freeform.bench.globe import bench_globe, format_globe
@@ -32,6 +32,7 @@ SECTIONS: tuple[Section | str, ...] = (
     rows_section("update", bench_update, format_update),
     Section("render", render_rows, format_render),
     "viewer",  # the live viewer's frame times (freeform.viewer.bench.frames)
+    "frame",  # its GPU work per frame, headless, per size and samples (viewer.bench.headless)
     "live",  # its per-frame update and upload, every style (freeform.viewer.bench.live)
     rows_section("edit", bench_edit, format_edit),
     Section("scale", scale_rows, format_scale),
@@ -96,11 +97,16 @@ def report(chosen: list[Section], res: dict) -> str:
 
 
 def run_bench(
-    quick: bool = False, json_path: str | None = None, more: Mapping[str, Section] | None = None
+    quick: bool = False,
+    json_path: str | None = None,
+    more: Mapping[str, Section] | None = None,
+    only: Sequence[str] | None = None,
 ) -> int:
     """Measure, print the tables, write the JSON (``json_path``); ``more``: the sections passed
-    in (the viewer's)."""
+    in (the viewer's); ``only``: these sections' names alone (``freeform bench --gpu``)."""
     chosen = sections(more or {})
+    if only is not None:
+        chosen = [s for s in chosen if s.name in only]
     res = measure(chosen, quick)
     print(report(chosen, res))
     if json_path:

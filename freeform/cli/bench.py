@@ -15,6 +15,13 @@ def add_command(
     b = subparsers.add_parser("bench", help="run the benchmarks")
     b.add_argument("--json", metavar="FILE", help="also write the results as JSON")
     b.add_argument("--quick", action="store_true", help="smaller sizes (for smoke tests)")
+    b.add_argument(
+        "--gpu",
+        action="store_true",
+        help="only the frame rows: the viewer's drawing at 720p, 1080p and 4K, headless "
+        "(EGL: the GPU's driver where there is one; scripts/gpu_bench.sh), and its window's "
+        "rows where there is a display",
+    )
     b.set_defaults(func=cmd_bench)
 
 
@@ -24,4 +31,5 @@ def cmd_bench(a: argparse.Namespace) -> int:
 
     if a.json:
         check_output(a.json, "--json")
-    return run_bench(a.quick, a.json, VIEWER_SECTIONS)
+    only = ("frame", "viewer") if a.gpu else None
+    return run_bench(a.quick, a.json, VIEWER_SECTIONS, only)

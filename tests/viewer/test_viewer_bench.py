@@ -20,7 +20,17 @@ from freeform.viewer.bench import frames
 from freeform.viewer.bench.frames import bench_viewer
 from freeform.viewer.bench.sections import SECTIONS
 
-FRAME_KEYS = {"part", "rosettes", "size", "frames", "ms_median", "ms_p99", "drawing", "msaa"}
+FRAME_KEYS = {
+    "part",
+    "rosettes",
+    "size",
+    "frames",
+    "ms_median",
+    "ms_p99",
+    "drawing",
+    "msaa",
+    "samples",
+}
 LIVE_KEYS = {"style", "tau_auto", "gadgets", "rosettes", "ms_median", "ms_max", "frames"}
 
 
@@ -48,7 +58,7 @@ def test_a_row_is_the_median_and_99th_percentile_of_its_frames_in_milliseconds()
     assert row["frames"] == 4 and row["size"] == "640x360" and row["rosettes"] == 98
     assert row["ms_median"] == pytest.approx(25.0)  # seconds in, milliseconds out
     assert row["ms_p99"] == pytest.approx(39.7)  # 30 + 0.97 × 10, linear between samples
-    assert (row["part"], row["drawing"], row["msaa"]) == ("full frame", "D", 4)
+    assert (row["part"], row["drawing"], row["msaa"], row["samples"]) == ("full frame", "D", 4, 4)
     empty = frames._stats("pattern draw", [], 98, (640, 360), "D", 4)
     assert empty["frames"] == 0 and math.isnan(empty["ms_median"]) and math.isnan(empty["ms_p99"])
 
@@ -67,7 +77,8 @@ def test_with_a_display_it_measures_the_live_viewer(monkeypatch, display):
         # the quick run times 8 frames after its warm-up, and while τ and θ animate every
         # frame updates and draws the pattern
         assert r["frames"] == 8, r
-        assert r["drawing"] == DRAWING.__name__ and r["msaa"] >= 1
+        # the default look is drawn single-sampled (the strokes' own coverage)
+        assert r["drawing"] == DRAWING.__name__ and r["samples"] == r["msaa"] == 0
     # a frame contains its update and its draw, frame by frame, so its median does too
     update, draw, frame = (r["ms_median"] for r in rows)
     assert frame >= update and frame >= draw

@@ -2,7 +2,10 @@
 
 The viewer runs for real (window, panel, animation of τ and θ) on a Delaunay design of about
 1,000 rosettes (1,270 blue-noise points, seed 1) in a 1280×720 window, with vsync off and the
-clock stepping 1/60 s per frame. Three numbers per frame, median and 99th percentile:
+clock stepping 1/60 s per frame; without ``--quick`` also with ``--samples 4`` and in windows
+of 1920×1080 and 3840×2160 (``WINDOWS``). Each row names its window (``size``) and its
+multisampling (``samples``, and ``msaa`` as before). Three numbers per frame, median and 99th
+percentile:
 
 - ``update+upload``: new coordinates for (τ, θ) (``Model.live``) and the drawing's
   ``update`` (what it sends to the GPU): the part with the 16.7 ms (60 fps) target;
@@ -38,6 +41,9 @@ POINTS = {False: 1300, True: 210}
 #: section), in each style, turning as in an exhibition and without the panel (it hides it)
 GLOBE_POINTS = {False: 300, True: 60}
 GLOBE_STYLES = ("lines", "interlaced")
+#: the other windows measured (full run): (size, samples) after the 1280×720 default: that
+#: window with 4× multisampling (the default before the strokes' coverage sufficed), 1080p, 4K
+WINDOWS = (((1280, 720), 4), ((1920, 1080), 0), ((3840, 2160), 0))
 
 
 def _stats(name: str, values: list[float], rosettes: int, size, drawing: str, samples: int) -> dict:
@@ -51,15 +57,20 @@ def _stats(name: str, values: list[float], rosettes: int, size, drawing: str, sa
         "ms_p99": float(np.percentile(ms, 99)) if len(ms) else float("nan"),
         "drawing": drawing,
         "msaa": samples,
+        "samples": samples,  # the same, by the name of the viewer's flag (--samples)
     }
 
 
 def bench_viewer(quick: bool = False, timeout_s: float = 900.0) -> list[dict] | str:
     """Rows (update+upload, pattern draw, full frame) or a note saying why there are none;
-    without ``quick``, also those of a turning globe in ``GLOBE_STYLES``."""
+    without ``quick``, also those of the other ``WINDOWS`` and of a turning globe in
+    ``GLOBE_STYLES``."""
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         return "no display (DISPLAY is not set): run `xvfb-run -a freeform bench` to measure it"
     rows = _child(["--quick"] if quick else [], timeout_s)
+    for (w, h), samples in () if quick or isinstance(rows, str) else WINDOWS:
+        more = _child(["--size", f"{w}x{h}", "--samples", str(samples)], timeout_s)
+        rows += more if isinstance(more, list) else []
     for style in () if quick or isinstance(rows, str) else GLOBE_STYLES:
         more = _child(["--globe", style], timeout_s)
         rows += more if isinstance(more, list) else []
@@ -162,7 +173,21 @@ def _timer(times: dict[str, list[float]], warmup: int):
     return after
 
 
+def _option(args: list[str], name: str) -> str | None:
+    return args[args.index(name) + 1] if name in args else None
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
-    style = args[args.index("--globe") + 1] if "--globe" in args else None
-    print(json.dumps(measure(quick="--quick" in args, globe_style=style)))
+    size = _option(args, "--size")
+    samples = _option(args, "--samples")
+    print(
+        json.dumps(
+            measure(
+                quick="--quick" in args,
+                size=tuple(int(v) for v in size.split("x")) if size else (1280, 720),
+                samples=int(samples) if samples is not None else None,
+                globe_style=_option(args, "--globe"),
+            )
+        )
+    )

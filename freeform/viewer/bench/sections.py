@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from freeform.bench.section import Section, or_error, rows_section, rows_table
 from freeform.viewer.bench.frames import bench_viewer
+from freeform.viewer.bench.headless import bench_frame, format_frame
 from freeform.viewer.bench.live import format_live, live_section
 from freeform.viewer.bench.wallpaper import bench_live_wallpaper, format_live_wallpaper
 
@@ -24,6 +25,7 @@ def _live_lines(res: dict) -> list[str]:
 #: name → section
 SECTIONS: dict[str, Section] = {
     "viewer": rows_section("viewer", bench_viewer, lambda rows: rows_table("live viewer", rows)),
+    "frame": rows_section("frame", bench_frame, format_frame),
     "live": Section("live", _live, _live_lines),
     "live_wallpaper": rows_section(
         "live_wallpaper", or_error(bench_live_wallpaper), format_live_wallpaper
