@@ -44,7 +44,7 @@ def samples_for(look: Look, requested: int | None = None) -> int:
     centre line, under its band or line, so multisampling the faces changes only pixels where
     a thin band lets a face edge show through, by a few levels (the image comparison in
     tests/viewer/test_drawing_samples.py: mean 1/255, 99th percentile 17/255 at 1280×720),
-    for two thirds more drawing time on a software renderer. PNGs keep multisampling
+    for 1.5 to 2.5 times the drawing time on a software renderer. PNGs keep multisampling
     (``PatternLayer.needs_msaa``: their time is not a frame's)."""
     if requested is not None:
         return max(int(requested), 0)

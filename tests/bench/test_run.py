@@ -11,7 +11,7 @@ from freeform.bench.section import Section, or_error, rows_section, rows_table
 def test_named_sections_go_where_the_table_names_them_and_are_left_out_otherwise():
     names = [s if isinstance(s, str) else s.name for s in SECTIONS]
     assert [s.name for s in sections({})] == [
-        n for n in names if n not in ("viewer", "live", "live_wallpaper")
+        n for n in names if n not in ("viewer", "frame", "live", "live_wallpaper")
     ]
     mine = Section("live", lambda quick: {}, lambda res: [])
     got = [s.name for s in sections({"live": mine, "nowhere": mine})]
