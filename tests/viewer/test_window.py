@@ -20,6 +20,7 @@ from freeform.render.scene.records import to_uint8
 from freeform.render.style.look import Look
 from freeform.render.style.palettes import PALETTES
 from freeform.viewer import camera
+from freeform.viewer.drawing import samples_for
 
 SIZE = ["--size", "320x240", "--no-ui"]
 
@@ -42,7 +43,16 @@ def test_window_shows_the_pattern_and_matches_the_headless_renderer(view, tmp_pa
         0.0,
         camera.legible_scale(design, Look()),
     )
-    ref = render_image(design, Look(), (320, 240), view=fitted.view((320, 240)), ctx=ctx)[..., :3]
+    # the headless renderer with the window's samples (single-sampled by default: its
+    # difference from a multisampled PNG is tests/viewer/test_drawing_samples.py's)
+    ref = render_image(
+        design,
+        Look(),
+        (320, 240),
+        view=fitted.view((320, 240)),
+        samples=samples_for(Look()),
+        ctx=ctx,
+    )[..., :3]
     diff = np.abs(shot.astype(int) - ref.astype(int)).max(axis=2)
     assert np.percentile(diff, 99.5) <= 4 and diff.mean() < 0.5, (diff.mean(), diff.max())
 
