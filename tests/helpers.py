@@ -136,3 +136,59 @@ def symmetry_mismatch(m) -> float:
             d, _ = tree.query(_rows(ga, gb) / size)
             worst = max(worst, float(d.max()))
     return worst
+
+
+#: a wallpaper group's elements in the packing's frame (origin at vertex 0, the first lattice
+#: vector along +x): rotation order N, mirror-type elements' w ↦ ε^k (μ w̄ + t), t in lattice
+#: coordinates; written out here from the groups' definitions, not taken from the engine
+WALLPAPER = {
+    "p1": (1, None, (0, 0)),
+    "p2": (2, None, (0, 0)),
+    "p3": (3, None, (0, 0)),
+    "p4": (4, None, (0, 0)),
+    "p6": (6, None, (0, 0)),
+    "p31m": (3, 1, (0, 0)),
+    "p3m1": (3, -1, (0, 0)),
+    "p4m": (4, 1, (0, 0)),
+    "p4g": (4, 1, (0.5, 0.5)),
+    "p6m": (6, 1, (0, 0)),
+}
+
+
+def wallpaper_mismatch(m, group: str) -> float:
+    """A torus design's (a settled Model) largest distance, over the group's elements taken
+    modulo the lattice, from a mapped segment of one period to the nearest segment of the
+    pattern, over the period's size |w1|."""
+    from scipy.spatial import cKDTree
+
+    w1, w2 = (complex(*v) for v in np.asarray(m.packing.lattice))
+    c = complex(*m.packing.centers[0])
+    det = (np.conj(w1) * w2).imag
+
+    def home(a, b):  # both ends moved by the lattice vector that puts a's midpoint in the cell
+        mid = (a + b) / 2 - c
+        i = np.floor((np.conj(mid) * w2).imag / det)
+        j = np.floor((np.conj(w1) * mid).imag / det)
+        return a - i * w1 - j * w2, b - i * w1 - j * w2
+
+    seg = np.asarray(m.design.segments).reshape(-1, 4)
+    a, b = home(seg[:, 0] + 1j * seg[:, 1], seg[:, 2] + 1j * seg[:, 3])
+    size = abs(w1)
+    shifts = [i * w1 + j * w2 for i in (-1, 0, 1) for j in (-1, 0, 1)]
+    rows = [_rows(a + s, b + s) for s in shifts] + [_rows(b + s, a + s) for s in shifts]
+    tree = cKDTree(np.concatenate(rows) / size)
+    n, mu, t = WALLPAPER[group]
+    glide = t[0] * w1 + t[1] * w2
+    worst = 0.0
+    for mirror in (False, True) if mu else (False,):
+        for k in range(n):
+            eps = np.exp(2j * np.pi * k / n)
+
+            def f(z, eps=eps, mirror=mirror):
+                w = z - c
+                return c + (eps * (mu * np.conj(w) + glide) if mirror else eps * w)
+
+            ga, gb = home(f(a), f(b))
+            d, _ = tree.query(_rows(ga, gb) / size)
+            worst = max(worst, float(d.max()))
+    return worst

@@ -217,9 +217,10 @@ def _shape_flags(g) -> None:
     g.add_argument(
         "--symmetry",
         default=None,
-        metavar="cN|dN",
+        metavar="cN|dN|pG",
         help="exact rosette symmetry, N from 2 to 24: N rotations (cN) or N rotations and N "
-        "mirrors (dN) about the centre (delaunay: a disk; region: one that has it)",
+        "mirrors (dN) about the centre (delaunay: a disk; region: one that has it); for "
+        "torus-random a wallpaper group: p1, p2, p3, p4, p6, p31m, p3m1, p4m, p4g, p6m",
     )
     g.add_argument(
         "--region",
@@ -410,7 +411,11 @@ def check_source(src: Source) -> None:
             check("grid_cells", w * h, f"--grid {w}x{h}")
     if "bowties" in uses:
         check("bowties", src.bowties, "--bowties")
-    if src.symmetry:
+    if src.symmetry and GENERATORS.get(src.complex) and GENERATORS[src.complex].kind == "torus":
+        from freeform.engine.complex.wallpaper import parse_wallpaper
+
+        parse_wallpaper(src.symmetry)
+    elif src.symmetry:
         from freeform.engine.complex.symmetry import parse_group
 
         parse_group(src.symmetry)

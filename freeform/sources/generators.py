@@ -65,7 +65,9 @@ class Source:
     centres: tuple[str, ...] = ()  # --centre X,Y:ORDER, as written
     gadgets: tuple[float, float] | None = None  # --gadgets S,B
     boundary: str = "shape"  # the packing a region's keep mask is computed for
-    symmetry: str = ""  # --symmetry cN|dN (delaunay, region): exact rosette symmetry
+    #: --symmetry: exact rosette symmetry cN|dN (delaunay, region), or a wallpaper group p4, p6m,
+    #: ... (torus-random)
+    symmetry: str = ""
 
     @property
     def is_file(self) -> bool:
@@ -198,7 +200,7 @@ def _torus_hex(o: Source):
 def _torus_random(o: Source):
     from freeform.engine.complex.torus import torus_random
 
-    return torus_random(o.points, o.seed, o.sampler)
+    return torus_random(o.points, o.seed, o.sampler, o.symmetry)
 
 
 def _sphere(o: Source):
@@ -296,7 +298,7 @@ GENERATORS: dict[str, Generator] = {
         Generator(
             "torus-random",
             "torus",
-            ("points", "seed", "sampler"),
+            ("points", "seed", "sampler", "symmetry"),
             _torus_random,
             "periodic Delaunay triangulation of random points: a wallpaper (paper §6)",
         ),

@@ -44,35 +44,64 @@ def torus_hex(grid: tuple[int, int] = (6, 6)) -> Complex:
     return make_complex(np.asarray(faces), xy, torus=True, source=f"torus-hex(grid={w}x{h})")
 
 
-def torus_random(points: int = 200, seed: int = 1, sampler: str = "blue") -> Complex:
+def torus_random(
+    points: int = 200, seed: int = 1, sampler: str = "blue", symmetry: str = ""
+) -> Complex:
     """Periodic Delaunay triangulation of ``points`` random points in the unit square.
 
-    The points are copied into the 3×3 block of unit squares around them; a triangle of that
+    The points are copied into the 3×3 block of cells around them; a triangle of that
     triangulation is kept once, from the copy where its lowest-numbered vertex is in the centre.
+    ``symmetry`` (``p6m``): the points are made in the cell of that wallpaper group's lattice
+    and copied by its elements, and the complex gets its exact symmetry
+    (:mod:`freeform.engine.complex.wallpaper`).
     """
     if points < 9:
         raise ParameterError(f"--points must be at least 9 for a torus (got {points})")
-    rng = np.random.default_rng(seed)
-    if sampler == "blue":
-        p = _periodic_blue(points, rng)
-    elif sampler == "uniform":
-        p = rng.random((points, 2))
-    else:
+    if sampler not in ("blue", "uniform"):
         raise ParameterError(f"unknown sampler {sampler!r}; choose from blue, uniform")
-    offs = np.array([(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1)], float)
+    rng = np.random.default_rng(seed)
+    src = f"torus-random(points={points}, seed={seed})"
+    if symmetry:
+        return _symmetric_torus(points, rng, sampler, symmetry, seed)
+    p = _periodic_blue(points, rng) if sampler == "blue" else rng.random((points, 2))
+    return _periodic_complex(p, 1j, src)
+
+
+def _periodic_complex(p: np.ndarray, tau: complex, src: str) -> Complex:
+    """The periodic Delaunay triangulation of points p (V, 2) in the cell of the lattice
+    spanned by 1 and tau."""
+    n = len(p)
+    offs = np.array([(dx + dy * tau.real, dy * tau.imag) for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
     big = (p[None, :, :] + offs[:, None, :]).reshape(-1, 2)
     tri = Delaunay(big).simplices
-    orig, copy = tri % points, tri // points
+    orig, copy = tri % n, tri // n
     lowest = np.argmin(orig, axis=1)
     keep = copy[np.arange(len(tri)), lowest] == 4  # the centre copy
     faces = orig[keep]
-    src = f"torus-random(points={points}, seed={seed})"
     try:
         return make_complex(faces, p, torus=True, source=src)
     except Exception as e:  # too few points: two triangles share a pair of vertices twice
         raise ParameterError(
             f"{src}: the periodic triangulation is not simplicial ({e}); use more points"
         ) from None
+
+
+def _symmetric_torus(points: int, rng, sampler: str, symmetry: str, seed: int) -> Complex:
+    """``torus-random --symmetry G``: symmetric points, their periodic Delaunay triangulation
+    and its Symmetry (engine/complex/wallpaper.py)."""
+    from dataclasses import replace
+
+    from freeform.engine.complex.wallpaper import (
+        parse_wallpaper,
+        wallpaper_points,
+        wallpaper_symmetry,
+    )
+
+    group = parse_wallpaper(symmetry)
+    src = f"torus-random(points={points}, seed={seed}, symmetry={group})"
+    p = wallpaper_points(group, points, rng, sampler)
+    cx = _periodic_complex(p, group.tau, src)
+    return replace(cx, symmetry=wallpaper_symmetry(p, cx.faces, group, src))
 
 
 def _periodic_blue(n: int, rng: np.random.Generator) -> np.ndarray:

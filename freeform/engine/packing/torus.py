@@ -29,6 +29,7 @@ from freeform.engine.errors import PackingError
 from freeform.engine.geometry import cross
 from freeform.engine.packing.layout import Packing, flower_directions, walk
 from freeform.engine.packing.radii import angle_error, solve_radii
+from freeform.engine.packing.symmetry import symmetrised_torus
 from freeform.engine.records import frozen
 from freeform.engine.tolerances import TANGENCY_TOL
 
@@ -45,6 +46,8 @@ def pack_torus(cx: Complex, solver: str = "newton") -> Packing:
     raw = _face_translations(topo, r, z, base)
     w1, w2, n = _lattice_of(raw, scale=float(np.median(r)))
     w1, w2, z, shift = _normalise(topo.faces, z, w1, w2, n)
+    if cx.symmetry is not None:
+        r, z, w1, w2, shift = symmetrised_torus(cx.symmetry, r, z, topo.faces, w1, w2, shift)
     terr = _torus_tangency(z, r, topo.faces, shift)
     if terr > TANGENCY_TOL:
         raise PackingError(f"torus layout tangency error {terr:.3g} exceeds {TANGENCY_TOL:g}")

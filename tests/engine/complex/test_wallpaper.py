@@ -1,0 +1,70 @@
+"""Periodic designs with exact wallpaper symmetry (``torus-random --symmetry p4|p6|...``): the
+pattern of one period, mapped by each element of the group modulo the lattice, is the pattern
+again, to 1e-9 of the period's size."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from freeform.engine.complex.symmetry import invariant
+from freeform.engine.complex.torus import torus_random
+from freeform.engine.errors import ParameterError
+from freeform.engine.model import Model
+from freeform.engine.params import Params
+from freeform.engine.tolerances import TANGENCY_TOL
+
+from helpers import wallpaper_mismatch
+
+#: the pattern maps onto itself to this fraction of the period
+EXACT = 1e-9
+
+#: the lattice each family needs: w2 / w1
+SQUARE, HEX = 1j, np.exp(1j * np.pi / 3)
+ROTATIONS = {"p2": None, "p3": HEX, "p4": SQUARE, "p6": HEX}
+
+
+def _model(group: str, points: int = 300, seed: int = 1, sampler: str = "blue") -> Model:
+    return Model(torus_random(points, seed, sampler, group), Params())
+
+
+def _check(m: Model, group: str, lattice) -> None:
+    cx = m.complex
+    sym = cx.symmetry
+    assert str(sym.group) == group
+    assert invariant(cx.faces, sym.perms).all()
+    assert (np.sort(sym.perms, axis=1) == np.arange(cx.n_vertices)).all()  # permutations
+    assert m.packing.tangency_error <= TANGENCY_TOL
+    w1, w2 = (complex(*v) for v in m.packing.lattice)
+    if lattice is not None:  # exactly the group's lattice (either hexagonal basis)
+        q = w2 / w1
+        assert min(abs(q - lattice), abs(q - lattice**2)) <= 1e-12
+    assert wallpaper_mismatch(m, group) <= EXACT
+
+
+@pytest.mark.parametrize("group", ["p6", "p4", "p3", "p2"])
+def test_a_rotation_group_is_exact(group):
+    m = _model(group)
+    _check(m, group, ROTATIONS[group])
+
+
+def test_uniform_points_and_another_seed():
+    _check(_model("p4", 250, seed=7, sampler="uniform"), "p4", SQUARE)
+
+
+def test_the_mismatch_test_can_fail():
+    """A p3 design is no p6 design: its half-turn moves segments off the pattern."""
+    m = _model("p3")
+    assert wallpaper_mismatch(m, "p6") > 1e-3
+
+
+@pytest.mark.parametrize(
+    ("group", "message"),
+    [
+        ("d6", r"--symmetry d6: a torus takes a wallpaper group; a rosette group cN\|dN"),
+        ("p5", "--symmetry p5: a torus takes a wallpaper group; choose one of p1, p2"),
+    ],
+)
+def test_a_group_that_does_not_fit_is_refused(group, message):
+    with pytest.raises(ParameterError, match=message):
+        torus_random(200, 1, "blue", group)
