@@ -191,7 +191,7 @@ def symmetric_faces(
     bad = ~invariant(faces, sym.perms)
     if not bad.any():
         return points, faces, sym.perms
-    cells = _tie_cells(points, faces, bad, sym.perms)
+    cells = tie_cells(points, faces, bad, sym.perms)
     if any(len(c) == 3 for c in cells):  # a lone triangle without its copies: no tie
         raise ComplexError(
             f"the triangulation cannot be made {sym.group}-symmetric (faces that are not "
@@ -207,10 +207,15 @@ def symmetric_faces(
     return new_points, out, perms
 
 
-def _tie_cells(points: np.ndarray, faces: np.ndarray, bad: np.ndarray, perms) -> list[np.ndarray]:
+def tie_cells(
+    points: np.ndarray, faces: np.ndarray, bad: np.ndarray, perms, at=None
+) -> list[np.ndarray]:
     """The vertex sets of the polygons that the non-invariant faces make when joined across
     co-circular edges that the group does not keep (each a convex cyclic polygon: part of a
-    Delaunay cell; an edge the group keeps, such as a mirror's, is never crossed)."""
+    Delaunay cell; an edge the group keeps, such as a mirror's, is never crossed). ``at``:
+    vertex indices (k,) → their positions (k, 2) side by side (a torus unwraps them; by default
+    ``points[idx]``)."""
+    at = at or (lambda idx: points[idx])
     kept_edges = _invariant_edges(faces, perms)
     idx = np.flatnonzero(bad)
     f = faces[idx]
@@ -234,7 +239,7 @@ def _tie_cells(points: np.ndarray, faces: np.ndarray, bad: np.ndarray, perms) ->
         a, b = e[i]
         if min(a, b) * n + max(a, b) in kept_edges:
             continue
-        if _cocircular(points[[a, b, opp[i], opp[i + 1]]]):
+        if _cocircular(at(np.array([a, b, opp[i], opp[i + 1]]))):
             ra, rb = root(owner[i]), root(owner[i + 1])
             parent[max(ra, rb)] = min(ra, rb)
     roots = np.array([root(i) for i in range(len(f))])

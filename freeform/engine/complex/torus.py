@@ -101,7 +101,10 @@ def _symmetric_torus(points: int, rng, sampler: str, symmetry: str, seed: int) -
     src = f"torus-random(points={points}, seed={seed}, symmetry={group})"
     p = wallpaper_points(group, points, rng, sampler)
     cx = _periodic_complex(p, group.tau, src)
-    return replace(cx, symmetry=wallpaper_symmetry(p, cx.faces, group, src))
+    faces, sym = wallpaper_symmetry(p, cx.faces, group, src)
+    if not np.array_equal(faces, cx.faces):
+        cx = make_complex(faces, p, torus=True, source=src)
+    return replace(cx, symmetry=sym)
 
 
 def _periodic_blue(n: int, rng: np.random.Generator) -> np.ndarray:

@@ -15,9 +15,9 @@ complex's :class:`~freeform.engine.complex.symmetry.Symmetry` holds one, about t
 Points (:func:`wallpaper_points`). Every rotation centre of order 3 or more gets a vertex (else the
 points nearest it would make a regular polygon that a Delaunay triangulation splits unevenly, as
 the rosette groups' centre would). Random points are then thrown in the cell and copied by the
-group; a point whose copy by some element lies nearer than the spacing's gap is moved onto that
-element's fixed set when it has one (a twofold centre, a mirror) and dropped otherwise (beside a
-glide's axis, crowded by another orbit). The periodic Delaunay triangulation of the symmetric
+group; a point whose copy by a rotation lies nearer than the spacing's gap is moved onto its
+centre, and one nearer than half a gap to a mirror or a glide's axis, or crowded by another
+orbit, is dropped. The periodic Delaunay triangulation of the symmetric
 points is then the group's own: generic symmetric points have no co-circular ties but the ones a
 mirror makes, and those are ruled out by putting points along every mirror, closer than points
 off the mirrors come to it, so that its segments are Delaunay edges (:func:`_mirror_points`). A
@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from freeform.engine.complex.symmetry import MATCH_TOL, Symmetry, invariant
+from freeform.engine.complex.symmetry import MATCH_TOL, Symmetry, invariant, tie_cells
 from freeform.engine.errors import ComplexError, ParameterError
 from freeform.engine.records import frozen
 
@@ -42,6 +42,9 @@ HEX = complex(np.exp(1j * np.pi / 3))
 #: into the circle on two neighbours' segment of it (that segment is then a Delaunay edge)
 MIRROR_STEP = 0.8
 MIRROR_BAND = 0.5
+#: the first points beside a crossing of mirrors lie this many steps from it on every mirror
+#: through it (equally far, so none comes into the circle on another's segment)
+SHELL = 0.9
 SQUARE = 1j
 
 
@@ -179,27 +182,21 @@ def orbit(group: WallpaperGroup, w: complex) -> np.ndarray:
 def _snap(
     group: WallpaperGroup, w: np.ndarray, gap: float, band: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Points w (m,) moved onto the fixed set of each element that copies them nearer than gap
-    (a rotation's centre), or nearer than ``band`` to a mirror, and (m,) bool: whether each is
-    then clear of its copies (on them, or at least gap from them, and band from a mirror)."""
+    """Points w (m,) moved onto the centre of each rotation that copies them nearer than gap,
+    and (m,) bool: whether each is then clear of its copies (on them, or at least gap from
+    them, and ``band`` from any mirror or glide axis: the mirrors have their own points,
+    :func:`_mirror_points`, and a point moved onto one would crowd them)."""
     w = np.array(w, complex)
     for _ in range(3):
-        for g in range(1, group.size):
+        for g in range(1, group.n):
             d = group.nearest(group.act(g, w) - w)
-            near = (np.abs(d) < (gap if g < group.n else max(gap, 2 * band))) & (np.abs(d) > 1e-12)
-            if not near.any():
-                continue
-            if g < group.n:  # the rotation w ↦ εw + b fixes w + d / (1 − ε)
-                eps = np.exp(2j * np.pi * g / group.n)
-                w = np.where(near, w + d / (1 - eps), w)
-            else:  # a mirror fixes the midpoint; a glide fixes nothing
-                mid = w + d / 2
-                on = np.abs(group.nearest(group.act(g, mid) - mid)) < 1e-12
-                w = np.where(near & on, mid, w)
+            near = (np.abs(d) < gap) & (np.abs(d) > 1e-12)
+            eps = np.exp(2j * np.pi * g / group.n)  # w ↦ εw + b fixes w + d / (1 − ε)
+            w = np.where(near, w + d / (1 - eps), w)
     ok = np.ones(len(w), bool)
     for g in range(1, group.size):
         d = np.abs(group.nearest(group.act(g, w) - w))
-        ok &= (d >= (gap if g < group.n else max(gap, 2 * band))) | (d <= 1e-12)
+        ok &= (d >= (gap if g < group.n else max(gap, 2 * band))) | ((d <= 1e-12) & (g < group.n))
     return group.reduce(w), ok
 
 
@@ -248,7 +245,7 @@ def _self_clear(group: WallpaperGroup, copies: np.ndarray, gap: float) -> bool:
 def _mirror_points(group: WallpaperGroup, step: float) -> np.ndarray:
     """(k,) complex: points along every mirror, at most ``step`` apart, whole orbits; none
     without mirrors. Each mirror's crossings with the others (rotation centres) are points, the
-    first points beside a crossing lie half a step from it on every mirror through it (so none
+    first points beside a crossing lie SHELL steps from it on every mirror through it (so none
     of them comes into the circle on its neighbours' segment: the segments are Delaunay edges,
     as the points off the mirrors keep further from them), and the rest are spaced evenly."""
     if not group.mirrors:
@@ -256,39 +253,41 @@ def _mirror_points(group: WallpaperGroup, step: float) -> np.ndarray:
     lines = [line for g in range(group.n, group.size) for line in _mirror_lines(group, g)]
     out = []
     for a, u, period in lines:
-        at = _crossings(a, u, period, lines)
+        at = _crossings(a, u, period, lines, group.tau)
         for s0, s1 in zip(at, np.append(at[1:], at[0] + period), strict=True):
             out.append(a + u * _spaced(s0, s1, step))
     return _distinct(group.reduce(np.concatenate(out)))
 
 
-def _crossings(a: complex, u: complex, period: float, lines) -> np.ndarray:
+def _crossings(a: complex, u: complex, period: float, lines, tau: complex) -> np.ndarray:
     """Where the line a + s·u meets the other mirrors, as sorted s in [0, period) (0 alone
     when it meets none)."""
     at = []
+    shifts = np.array([i + j * tau for i in range(-4, 5) for j in range(-4, 5)])
     for b, v, _ in lines:
         den = (np.conj(u) * v).imag
         if abs(den) < 1e-12:
             continue
-        s = (np.conj(b - a) * v).imag / den  # a + s·u on the line b + t·v
-        at.append(s)
+        # a + s·u on the line b + λ + t·v, for the lattice vectors λ near
+        at.append((np.conj(b + shifts - a) * v).imag / den)
     if not at:
         return np.zeros(1)
-    at = np.mod(np.array(at), period)
-    at = np.sort(at[np.abs(at - period) > 1e-9])
+    at = np.mod(np.concatenate(at), period)
+    at[at > period - 1e-9] = 0.0
+    at = np.sort(at)
     return at[np.concatenate([[True], np.diff(at) > 1e-9])]
 
 
 def _spaced(s0: float, s1: float, step: float) -> np.ndarray:
-    """Parameters from s0 (included) to s1 (excluded): s0, then half a step from each end, and
+    """Parameters from s0 (included) to s1 (excluded): s0, then SHELL steps from each end, and
     evenly between, at most ``step`` apart."""
     length = s1 - s0
     if length <= 2 * step:
         k = max(1, int(np.ceil(length / step)))
         return s0 + length * np.arange(k) / k
-    inner = length - step
+    inner = length - 2 * SHELL * step
     k = max(1, int(np.ceil(inner / step)))
-    return np.concatenate([[s0], s0 + 0.5 * step + inner * np.arange(k + 1) / k])
+    return np.concatenate([[s0], s0 + SHELL * step + inner * np.arange(k + 1) / k])
 
 
 def _mirror_lines(group: WallpaperGroup, g: int) -> list[tuple[complex, complex, float]]:
@@ -346,15 +345,78 @@ def torus_permutations(points: np.ndarray, group: WallpaperGroup, what: str = ""
 
 def wallpaper_symmetry(
     points: np.ndarray, faces: np.ndarray, group: WallpaperGroup, what: str = ""
-) -> Symmetry:
-    """The :class:`Symmetry` of a torus complex's points (V, 2) and faces (F, 3) under the group
-    (about the origin), or a ComplexError naming a face whose image is no face."""
-    perms = torus_permutations(np.asarray(points, np.float64), group, what)
-    bad = ~invariant(np.asarray(faces, np.int64), perms)
+) -> tuple[np.ndarray, Symmetry]:
+    """The faces (F, 3) made invariant and the :class:`Symmetry` of a torus complex's points
+    (V, 2) and faces (F, 3) under the group (about the origin): the faces no element maps to
+    faces are co-circular ties, merged into their cells, one cell of each orbit fanned and
+    copied to the others (as engine/complex/symmetry.py does in the plane); a ComplexError
+    when they are not ties, or a cell is its own image."""
+    points = np.asarray(points, np.float64)
+    faces = np.asarray(faces, np.int64)
+    perms = torus_permutations(points, group, what)
+    bad = ~invariant(faces, perms)
+    where = f"{what}: " if what else ""
     if bad.any():
-        where = f"{what}: " if what else ""
+        w = points[:, 0] + 1j * points[:, 1]
+        cells = tie_cells(points, faces, bad, perms, at=lambda idx: _side_by_side(group, w, idx))
+        fans, done = [], set()
+        for cell in cells:
+            if tuple(np.sort(cell)) in done:  # another cell's copy: fanned with it
+                continue
+            done.update(tuple(np.sort(p[cell])) for p in perms)
+            fans.append(_fans(group, w, cell, perms))
+        if any(f is None for f in fans):
+            raise ComplexError(
+                f"{where}the periodic triangulation cannot be made {group}-symmetric (a "
+                "Delaunay cell is its own image; try another --seed)"
+            )
+        faces = np.concatenate([faces[~bad], *fans])
+        faces = _counter_clockwise(group, w, np.unique(_rolled(faces), axis=0))
+        bad = ~invariant(faces, perms)
+    if bad.any():
         raise ComplexError(
             f"{where}the periodic triangulation is not {group}-symmetric: face "
             f"{int(np.argmax(bad))} has no image among the faces (try another --seed)"
         )
-    return Symmetry(group, frozen(np.zeros(2)), 0.0, frozen(perms))  # type: ignore[arg-type]
+    sym = Symmetry(group, frozen(np.zeros(2)), 0.0, frozen(perms))  # type: ignore[arg-type]
+    return faces, sym
+
+
+def _side_by_side(group: WallpaperGroup, w: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """(k, 2): the points idx unwrapped to the copies nearest the first (a small cell's)."""
+    z = w[idx[0]] + group.nearest(w[idx] - w[idx[0]])
+    return np.stack([z.real, z.imag], 1)
+
+
+def _fans(group: WallpaperGroup, w: np.ndarray, cell: np.ndarray, perms) -> np.ndarray | None:
+    """The faces (k, 3) of a tie cell's orbit: the cell fanned from its first vertex in
+    counter-clockwise order and copied by every element; None when an element other than
+    the identity maps the cell onto itself (it would need a vertex at its centre)."""
+    images = [np.sort(p[cell]) for p in perms]
+    if sum(np.array_equal(im, np.sort(cell)) for im in images) > 1:
+        return None
+    q = _side_by_side(group, w, cell)
+    c = q.mean(axis=0)
+    ring = cell[np.argsort(np.arctan2(q[:, 1] - c[1], q[:, 0] - c[0]))]
+    fan = np.stack([np.full(len(ring) - 2, ring[0]), ring[1:-1], ring[2:]], 1)
+    return np.concatenate([p[fan] for p in perms])
+
+
+def _rolled(faces: np.ndarray) -> np.ndarray:
+    """Faces (F, 3) each rolled to start at its smallest vertex (so copies made twice match)."""
+    k = np.argmin(faces, axis=1)
+    idx = (k[:, None] + np.arange(3)) % 3
+    f = np.take_along_axis(faces, idx, axis=1)
+    flip = f[:, 1] > f[:, 2]  # one order per vertex set: orientation is set afterwards
+    f[flip] = f[flip][:, [0, 2, 1]]
+    return f
+
+
+def _counter_clockwise(group: WallpaperGroup, w: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Faces (F, 3) each turned counter-clockwise, its corners unwrapped side by side."""
+    d1 = group.nearest(w[faces[:, 1]] - w[faces[:, 0]])
+    d2 = group.nearest(w[faces[:, 2]] - w[faces[:, 0]])
+    cw = (np.conj(d1) * d2).imag < 0
+    out = faces.copy()
+    out[cw] = out[cw][:, ::-1]
+    return out

@@ -278,7 +278,8 @@ def _structure(cx, pk, layers, kept, patch, tau, theta) -> Structure:
     x_mask = barrel_x_mask(patch, drawn_tau, theta)
     motifs = build_motifs(patch, kept, x_mask)
     if cx.symmetry is not None:
-        motifs = replace(motifs, symmetric=True)
+        chunks = tuple(replace(c, symmetric=True) for c in motifs.fill_chunks)
+        motifs = replace(motifs, symmetric=True, fill_chunks=chunks)
     cache = linear_cache(motifs)
     # strands' combinatorics come from any valid geometry: the reference parameters'
     ref = evaluate_motifs(

@@ -48,14 +48,36 @@ def test_a_rotation_group_is_exact(group):
     _check(m, group, ROTATIONS[group])
 
 
+#: the mirror forms and the lattice each needs
+MIRRORS = {"p6m": HEX, "p31m": HEX, "p3m1": HEX, "p4m": SQUARE, "p4g": SQUARE}
+
+
+@pytest.mark.parametrize("group", list(MIRRORS))
+def test_a_group_with_mirrors_is_exact(group):
+    m = _model(group)
+    _check(m, group, MIRRORS[group])
+    cx, sym = m.complex, m.complex.symmetry
+    faces = np.sort(cx.faces, axis=1)
+    for g in range(sym.group.n, sym.group.size):  # no face is its own mirror image
+        assert not (np.sort(sym.perms[g][faces], axis=1) == faces).all(axis=1).any()
+
+
+@pytest.mark.parametrize(("group", "points", "seed"), [("p4g", 60, 3), ("p4m", 1000, 2)])
+def test_mirror_forms_where_fillers_fall_back(group, points, seed):
+    """Designs where some filler corner falls back onto one of its rays: the ray is chosen
+    alike in a corner and its mirror image."""
+    _check(_model(group, points, seed), group, MIRRORS[group])
+
+
 def test_uniform_points_and_another_seed():
     _check(_model("p4", 250, seed=7, sampler="uniform"), "p4", SQUARE)
 
 
 def test_the_mismatch_test_can_fail():
-    """A p3 design is no p6 design: its half-turn moves segments off the pattern."""
-    m = _model("p3")
-    assert wallpaper_mismatch(m, "p6") > 1e-3
+    """A p3 design is no p6 design (its half-turn moves segments off the pattern), a p4 design
+    no p4m design."""
+    assert wallpaper_mismatch(_model("p3"), "p6") > 1e-3
+    assert wallpaper_mismatch(_model("p4"), "p4m") > 1e-3
 
 
 @pytest.mark.parametrize(

@@ -58,6 +58,9 @@ class FillChunk:
     xa_h: np.ndarray  # which X
     xb_o: np.ndarray  # (b,) local edges 5 and 2 (apexes near o, o') of barrels drawn with PIC
     xb_p: np.ndarray
+    #: the design has an exact symmetry (``MotifTables.symmetric``): a fallen-back corner then
+    #: picks its ray by a rule a mirror keeps (motifs/evaluate.py, ``_along``)
+    symmetric: bool = False
 
 
 def _runs(sizes: np.ndarray):

@@ -427,6 +427,12 @@ def _along(c: FillChunk, ok, out, fm, m2, dplus, dminus, s, u, ft, corner) -> np
     star = np.zeros(len(fm), bool)
     star[c.star] = True
     pref_a = star | ~star[c.nxt]
+    if c.symmetric:
+        # a mirror swaps a corner's two rays (its copy runs the other way round): where the
+        # star does not decide (neither ray, or both, continue a star's line), the ray whose
+        # foot moves the apex less goes first, a choice every copy makes alike
+        free = star == star[c.nxt]
+        pref_a = np.where(free, np.abs(on_a - out) <= np.abs(on_b - out), pref_a)
     firsts = (np.where(pref_a, on_a, on_b), np.where(pref_a, sa > 0, sb > 0))
     seconds = (np.where(pref_a, on_b, on_a), np.where(pref_a, sb > 0, sa > 0))
     sizes = np.diff(np.concatenate([c.starts, [len(c.owner)]]))
