@@ -100,3 +100,31 @@ def test_command_line_entry_point(ctx, tmp_path) -> None:
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert read_png(out).shape == (30, 40, 4)
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--complex", "torus-random", "--symmetry", "p5"], "--symmetry p5: a torus takes a"),
+        (["--complex", "torus-random", "--symmetry", "d6"], "a rosette group cN|dN fixes a"),
+        (["--complex", "torus-hex", "--symmetry", "p6"], "--symmetry is not used by --complex"),
+    ],
+)
+def test_a_wallpaper_group_that_does_not_fit_gives_one_line(tmp_path, capsys, args, message):
+    rc = main(["render", *args, "-o", str(tmp_path / "x.png")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and err[0].startswith("freeform: error:") and message in err[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_wallpaper_design_round_trips_through_its_file(ctx, tmp_path):
+    import json
+
+    design = tmp_path / "p6m.json"
+    opts = ["--complex", "torus-random", "--symmetry", "p6m", "--points", "150"]
+    assert main(["export", *opts, "-o", str(design)]) == 0
+    assert json.loads(design.read_text())["complex"]["symmetry"]["group"] == "p6m"
+    a, b = tmp_path / "a.svg", tmp_path / "b.svg"
+    assert main(["render", *opts, "--periods", "2x2", "-o", str(a)]) == 0
+    assert main(["render", "--complex", str(design), "--periods", "2x2", "-o", str(b)]) == 0
+    assert a.read_bytes() == b.read_bytes()

@@ -352,15 +352,17 @@ def _with_symmetry(cx: Complex, obj, source: str) -> Complex:
     if not isinstance(obj, dict):
         raise DesignFileError(f"{source}: {field} must be an object {{group, centre, axis_deg}}")
     check_keys(obj, SYMMETRY_KEYS, source, field)
+    if cx.torus:
+        return _with_wallpaper(cx, obj, source)
+    centre, axis = obj.get("centre"), obj.get("axis_deg", 0.0)
+    if not _is_pair(centre) or type(axis) not in (int, float) or not math.isfinite(axis):
+        raise DesignFileError(f"{source}: {field} needs centre [x, y] and axis_deg, finite numbers")
+    if cx.vertices is None:
+        raise DesignFileError(f"{source}: {field} needs a planar complex with vertices")
     try:
         group = parse_group(obj.get("group", ""), f"{source}: {field}.group")
     except ParameterError as e:
         raise DesignFileError(str(e)) from None
-    centre, axis = obj.get("centre"), obj.get("axis_deg", 0.0)
-    if not _is_pair(centre) or type(axis) not in (int, float) or not math.isfinite(axis):
-        raise DesignFileError(f"{source}: {field} needs centre [x, y] and axis_deg, finite numbers")
-    if cx.vertices is None or cx.torus:
-        raise DesignFileError(f"{source}: {field} needs a planar complex with vertices")
     sym = make_symmetry(cx.vertices, group, centre, math.radians(axis), source)
     bad = ~invariant(cx.faces, sym.perms)
     if bad.any():
@@ -368,6 +370,30 @@ def _with_symmetry(cx: Complex, obj, source: str) -> Complex:
             f"{source}: {field}: face {int(np.argmax(bad))} has no image under {group} among "
             "the faces"
         )
+    return replace(cx, symmetry=sym)
+
+
+def _with_wallpaper(cx: Complex, obj: dict, source: str) -> Complex:
+    """A torus complex's ``complex.symmetry`` {group "p6m", centre [0, 0], axis_deg 0}: the
+    wallpaper group about the cell's origin (engine/complex/wallpaper.py), checked (every
+    vertex's image modulo the lattice a vertex, every face's a face, its lattice the group's)."""
+    from freeform.engine.complex.wallpaper import parse_wallpaper, wallpaper_symmetry
+
+    field = "complex.symmetry"
+    try:
+        group = parse_wallpaper(obj.get("group", ""), f"{source}: {field}.group")
+    except ParameterError as e:
+        raise DesignFileError(str(e)) from None
+    if obj.get("centre", [0, 0]) != [0, 0] or obj.get("axis_deg", 0) != 0:
+        raise DesignFileError(
+            f"{source}: {field}: a torus's group acts about the cell's origin (centre [0, 0], "
+            "axis_deg 0)"
+        )
+    if cx.vertices is None:
+        raise DesignFileError(f"{source}: {field} needs the torus's vertices")
+    faces, sym = wallpaper_symmetry(cx.vertices, cx.faces, group, source)
+    if not np.array_equal(faces, cx.faces):
+        raise ComplexError(f"{source}: {field}: the faces are not {group}-symmetric")
     return replace(cx, symmetry=sym)
 
 

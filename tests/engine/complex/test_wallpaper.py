@@ -90,3 +90,35 @@ def test_the_mismatch_test_can_fail():
 def test_a_group_that_does_not_fit_is_refused(group, message):
     with pytest.raises(ParameterError, match=message):
         torus_random(200, 1, "blue", group)
+
+
+@pytest.mark.parametrize("group", ["p6m", "p4"])
+def test_the_design_file_keeps_the_symmetry(group):
+    import json
+
+    from freeform.engine.io.encode import complex_to_dict, parse
+
+    m = _model(group, 200)
+    data = {"format": "freeform-design", "version": 2, "complex": complex_to_dict(m.complex)}
+    cx, _ = parse(json.loads(json.dumps(data)), f"{group}.json")
+    assert str(cx.symmetry.group) == group
+    assert np.array_equal(cx.symmetry.perms, m.complex.symmetry.perms)
+    again = Model(cx, Params())
+    assert wallpaper_mismatch(again, group) <= EXACT
+    assert np.array_equal(np.asarray(again.design.segments), np.asarray(m.design.segments))
+
+
+def test_a_file_whose_wallpaper_symmetry_does_not_hold_is_refused():
+    import json
+
+    from freeform.engine.errors import FreeformError
+    from freeform.engine.io.encode import complex_to_dict, parse
+
+    c = json.loads(json.dumps(complex_to_dict(_model("p4", 200).complex)))
+    c["vertices"][7][0] += 1e-3
+    with pytest.raises(FreeformError, match="the torus does not have p4 symmetry: the image of"):
+        parse({"format": "freeform-design", "version": 2, "complex": c}, "p4.json")
+    c = json.loads(json.dumps(complex_to_dict(_model("p4", 200).complex)))
+    c["symmetry"]["group"] = "d4"
+    with pytest.raises(FreeformError, match="complex.symmetry.group d4: a torus takes a wallpaper"):
+        parse({"format": "freeform-design", "version": 2, "complex": c}, "p4.json")
