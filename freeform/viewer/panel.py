@@ -184,7 +184,10 @@ def _generator_options(state: AppState, used: tuple[str, ...]) -> bool:
             if edited:
                 src = replace(src, **{opt: choices[k]})
                 commit = True
-    if "symmetry" in used:
+    if "symmetry" in used and GENERATORS[src.complex].kind == "torus":
+        src, committed = _wallpaper_field(src)
+        commit |= committed
+    elif "symmetry" in used:
         src, committed = _symmetry_field(src)
         commit |= committed
     state.source = src
@@ -211,6 +214,21 @@ def _symmetry_field(src):
         committed |= imgui.is_item_deactivated_after_edit()
     value = "" if kind == "none" else f"{kind}{int(n)}"
     return replace(src, symmetry=value), committed
+
+
+#: the wallpaper menu for a torus (engine/complex/wallpaper.py's groups, written out so that the
+#: panel needs no engine import; a test compares them)
+WALLPAPER_KINDS = ("none", "p1", "p2", "p3", "p4", "p6", "p31m", "p3m1", "p4m", "p4g", "p6m")
+
+
+def _wallpaper_field(src):
+    """``--symmetry`` for a torus: none or a wallpaper group; a choice commits at once.
+    Returns (source, committed)."""
+    cur = src.symmetry.lower() if src.symmetry.lower() in WALLPAPER_KINDS else "none"
+    edited, k = imgui.combo("symmetry##src", WALLPAPER_KINDS.index(cur), list(WALLPAPER_KINDS))
+    imgui.set_item_tooltip("an exact wallpaper group: rotations of order 2, 3, 4, 6; m: mirrors")
+    value = "" if WALLPAPER_KINDS[k] == "none" else WALLPAPER_KINDS[k]
+    return replace(src, symmetry=value), edited
 
 
 def _seed_field(state: AppState, src):

@@ -41,3 +41,24 @@ def test_a_symmetric_design_in_the_window(view, tmp_path):
         _flip_difference(read(tmp_path / "plain.png")),
     )
     assert mirrored < 0.2 * plain, (mirrored, plain)
+
+
+def test_the_panel_offers_the_wallpaper_groups_for_a_torus(view, tmp_path):
+    from freeform.engine.complex.wallpaper import WALLPAPER_GROUPS
+    from freeform.viewer.panel import WALLPAPER_KINDS
+
+    assert WALLPAPER_KINDS == ("none", *WALLPAPER_GROUPS)
+    r = view(
+        "--complex",
+        "torus-random",
+        "--symmetry",
+        "p6m",
+        "--points",
+        "120",
+        *SIZE,
+        "--frames",
+        "2",
+        "--screenshot",
+        "p6m.png",
+    )
+    assert r.returncode == 0, r.stderr  # the panel drew its wallpaper menu
