@@ -14,6 +14,11 @@ from scipy.spatial import Delaunay
 from freeform.engine.complex.triangulation import Complex, make_complex
 from freeform.engine.errors import ParameterError
 
+#: a symmetric torus's points are triangulated moved by up to this fraction of their spacing
+#: (about 1/√points of the cell): enough to split every tie one way, far too little to change a
+#: triangle that is not a tie (the ties are then made symmetric, engine/complex/wallpaper.py)
+JITTER = 1e-7
+
 # ----------------------------------------------------------------------------- generators
 
 
@@ -67,12 +72,15 @@ def torus_random(
     return _periodic_complex(p, 1j, src)
 
 
-def _periodic_complex(p: np.ndarray, tau: complex, src: str) -> Complex:
+def _periodic_complex(p: np.ndarray, tau: complex, src: str, jitter: float = 0.0) -> Complex:
     """The periodic Delaunay triangulation of points p (V, 2) in the cell of the lattice
-    spanned by 1 and tau."""
+    spanned by 1 and tau. ``jitter``: the points are triangulated moved by up to that much,
+    alike in every copy, so that co-circular ties (a symmetric point set is full of them) are
+    split alike in all nine copies and the triangles kept from different copies fit."""
     n = len(p)
     offs = np.array([(dx + dy * tau.real, dy * tau.imag) for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
-    big = (p[None, :, :] + offs[:, None, :]).reshape(-1, 2)
+    q = p + jitter * np.random.default_rng(0).uniform(-1, 1, p.shape) if jitter else p
+    big = (q[None, :, :] + offs[:, None, :]).reshape(-1, 2)
     tri = Delaunay(big).simplices
     orig, copy = tri % n, tri // n
     lowest = np.argmin(orig, axis=1)
@@ -100,7 +108,7 @@ def _symmetric_torus(points: int, rng, sampler: str, symmetry: str, seed: int) -
     group = parse_wallpaper(symmetry)
     src = f"torus-random(points={points}, seed={seed}, symmetry={group})"
     p = wallpaper_points(group, points, rng, sampler)
-    cx = _periodic_complex(p, group.tau, src)
+    cx = _periodic_complex(p, group.tau, src, jitter=JITTER / np.sqrt(points))
     faces, sym = wallpaper_symmetry(p, cx.faces, group, src)
     if not np.array_equal(faces, cx.faces):
         cx = make_complex(faces, p, torus=True, source=src)

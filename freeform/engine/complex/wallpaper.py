@@ -223,15 +223,29 @@ def wallpaper_points(
             break
         cand = group.reduce(rng.random(64) + rng.random(64) * group.tau)
         cand, ok = _snap(group, cand, gap, MIRROR_BAND * r)
-        for w in cand[ok]:
-            if len(taken) >= points:
-                break
-            copies = orbit(group, w)
-            tree, _ = _copies_tree(group, taken)
-            d, _ = tree.query(np.stack([copies.real, copies.imag], 1))
-            if d.min() >= gap and _self_clear(group, copies, gap):
-                taken = np.concatenate([taken, copies])
+        taken = np.concatenate([taken, *_orbits(group, cand[ok], taken, gap, points)])
     return np.stack([taken.real, taken.imag], 1)
+
+
+def _orbits(group: WallpaperGroup, cand: np.ndarray, taken: np.ndarray, gap: float, points: int):
+    """The orbits (each (k,) complex) of the candidates, in their order, that keep at least gap
+    from ``taken``, from one another and from themselves, while the count stays under
+    ``points``."""
+    tree, _ = _copies_tree(group, taken)
+    out, fresh, count = [], np.zeros(0, complex), len(taken)
+    for w in cand:
+        if count >= points:
+            break
+        copies = orbit(group, w)
+        d, _ = tree.query(np.stack([copies.real, copies.imag], 1))
+        if d.min() < gap or not _self_clear(group, copies, gap):
+            continue
+        if len(fresh) and np.abs(group.nearest(copies[:, None] - fresh[None, :])).min() < gap:
+            continue
+        out.append(copies)
+        fresh = np.concatenate([fresh, copies])
+        count += len(copies)
+    return out
 
 
 def _self_clear(group: WallpaperGroup, copies: np.ndarray, gap: float) -> bool:
