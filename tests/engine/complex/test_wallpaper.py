@@ -62,10 +62,14 @@ def test_a_group_with_mirrors_is_exact(group):
         assert not (np.sort(sym.perms[g][faces], axis=1) == faces).all(axis=1).any()
 
 
-@pytest.mark.parametrize(("group", "points", "seed"), [("p4g", 60, 3), ("p4m", 1000, 2)])
+@pytest.mark.parametrize(
+    ("group", "points", "seed"),
+    [("p4g", 60, 3), ("p4m", 1000, 2), ("p3m1", 100, 1), ("p4m", 100, 2), ("p6m", 40, 5)],
+)
 def test_mirror_forms_where_fillers_fall_back(group, points, seed):
-    """Designs where some filler corner falls back onto one of its rays: the ray is chosen
-    alike in a corner and its mirror image."""
+    """Held-out sizes and seeds: where some filler corner falls back onto one of its rays (the
+    ray is chosen alike in a corner and its mirror image), and few points (the nine copies of
+    the periodic triangulation split their ties alike)."""
     _check(_model(group, points, seed), group, MIRRORS[group])
 
 
