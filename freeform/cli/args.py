@@ -588,6 +588,23 @@ def plural(n: int, word: str) -> str:
     return f"{n} {word}{'' if n == 1 else 's'}"
 
 
+def _warn_euclidean_in_disk(d: Design) -> None:
+    """A ``--geometry disk`` design the hyperbolic construction cannot draw (square and bowtie
+    gadgets, barrels: docs/hyperbolic.md) is drawn with the plane's, in straight chords: say
+    so rather than let a user take it for the hyperbolic one."""
+    import sys
+
+    s = d.structure
+    if getattr(d.params, "geometry", None) != "disk" or getattr(s, "hyperbolic", True):
+        return
+    print(
+        "freeform: warning: --geometry disk: this design's gadgets are drawn with the plane's "
+        "construction (straight chords, θ measured in the picture), not the hyperbolic one; "
+        "--geometry disk-euclidean says so explicitly",
+        file=sys.stderr,
+    )
+
+
 def warn_design(d: Design, src: Source | None = None) -> None:
     """The warning lines of a finished design on stderr: fillers that fall back, and the parts
     of its region (a ``--complex region`` design, or a file that carries its region) that hold
@@ -599,6 +616,7 @@ def warn_design(d: Design, src: Source | None = None) -> None:
     from freeform.engine.pattern.fallbacks import warn_fallbacks
 
     warn_fallbacks(d)
+    _warn_euclidean_in_disk(d)
     rings = getattr(getattr(d.structure, "complex", None), "region", None)
     if rings is None or getattr(d, "is_globe", False) or d.periodic:
         return

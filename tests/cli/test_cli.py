@@ -520,3 +520,17 @@ def test_the_help_and_the_errors_name_the_formats_of_the_tables(capsys):
         assert main([command, "-o", wrong]) == 2
         err = capsys.readouterr().err
         assert all(s in err for s in table) and err.count("\n") == 1, err
+
+
+def test_a_disk_design_the_hyperbolic_construction_cannot_draw_says_so(tmp_path, capsys):
+    """Gadgets in the disk are drawn with the plane's construction: one warning line says so;
+    a design the hyperbolic construction draws, or the explicit disk-euclidean, says nothing."""
+    base = ["render", "--complex", "grid-gadgets", "--grid", "5x5", "--size", "200x200"]
+    assert main([*base, "--geometry", "disk", "-o", str(tmp_path / "a.png")]) == 0
+    err = capsys.readouterr().err
+    assert err.count("--geometry disk: this design's gadgets are drawn with the plane's") == 1
+    assert main([*base, "--geometry", "disk-euclidean", "-o", str(tmp_path / "b.png")]) == 0
+    assert "plane's construction" not in capsys.readouterr().err
+    hept = ["render", "--complex", "heptagonal", "--rings", "2", "--geometry", "disk"]
+    assert main([*hept, "--size", "200x200", "-o", str(tmp_path / "c.png")]) == 0
+    assert "plane's construction" not in capsys.readouterr().err
