@@ -45,7 +45,6 @@ from θ where a corner's rays miss (``motifs.turn``) are not turned here, and tu
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,6 +65,7 @@ from freeform.engine.pattern.hyperbolic.lorentz import (
 )
 from freeform.engine.pattern.hyperbolic.patch import HyperbolicPatch
 from freeform.engine.pattern.motifs import MotifGeometry, Motifs
+from freeform.engine.pattern.motifs.chunks import as_given_lines
 from freeform.engine.pattern.motifs.evaluate import _apex, broken_counts
 from freeform.engine.records import frozen
 
@@ -106,18 +106,7 @@ def hyperbolic_tables(hp: HyperbolicPatch, mt: Motifs, tau) -> HyperbolicTables:
     """The per-structure tables of :func:`evaluate_hyperbolic_motifs` (charts at ``tau``)."""
     out = []
     for c in mt.fill_chunks:
-        n = c.hi - c.lo
-        k = frozen(np.arange(n))
-        out.append(
-            dataclasses.replace(
-                c,
-                theta=frozen(np.zeros(0, np.int64)),
-                star=k,
-                twin=k,
-                twin_next=k,
-                twin_prev=frozen(n + np.arange(n)),
-            )
-        )
+        out.append(as_given_lines(c))
     corner = from_poincare(hp.points(tau)[mt.patch.nxt[mt.fill_edge]])
     if len(corner):
         n_ = to_poincare(as_point(np.add.reduceat(corner, mt.fill_ptr[:-1], axis=0)))

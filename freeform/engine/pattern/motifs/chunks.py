@@ -63,6 +63,26 @@ class FillChunk:
     symmetric: bool = False
 
 
+def as_given_lines(c: FillChunk) -> FillChunk:
+    """The chunk with every edge's two rays given as lines, for a pass that solves each filler
+    in its own chart (the sphere's gnomonic charts, the hyperbolic plane's Klein charts): no
+    ray takes θ itself, and edge k of the chunk's n edges is "across a star" whose lines are
+    handed to the pass, its toward-end ray through point k and its toward-start ray through
+    point n + k of the star points."""
+    from dataclasses import replace
+
+    n = c.hi - c.lo
+    k = frozen(np.arange(n))
+    return replace(
+        c,
+        theta=frozen(np.zeros(0, np.int64)),
+        star=k,
+        twin=k,
+        twin_next=k,
+        twin_prev=frozen(n + np.arange(n)),
+    )
+
+
 def _runs(sizes: np.ndarray):
     """Split consecutive polygons of the given sizes into runs of about CHUNK edges."""
     ends = np.cumsum(sizes)

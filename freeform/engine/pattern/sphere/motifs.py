@@ -42,13 +42,13 @@ is in the plane.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from freeform.engine.geometry import cross3, dot3, unit3
 from freeform.engine.pattern.motifs import Motifs
+from freeform.engine.pattern.motifs.chunks import as_given_lines
 from freeform.engine.pattern.motifs.evaluate import _apex, broken_counts
 from freeform.engine.pattern.sphere.kernels import filler_rays, from_chart
 from freeform.engine.pattern.sphere.patch import SpherePatch
@@ -110,20 +110,9 @@ def sphere_tables(sp: SpherePatch, circle_centre: np.ndarray, tau: float) -> Sph
     mt = sp.motifs
     out = []
     for c in mt.fill_chunks:
-        n = c.hi - c.lo
-        k = frozen(np.arange(n))
         if len(c.xr_plus) or len(c.xr_minus) or len(c.xa) or len(c.xb_o):  # (sphere complexes
             raise AssertionError("a bowtie barrel on the sphere")  # have no gadgets)
-        out.append(
-            dataclasses.replace(
-                c,
-                theta=frozen(np.zeros(0, np.int64)),
-                star=k,
-                twin=k,
-                twin_next=k,
-                twin_prev=frozen(n + np.arange(n)),
-            )
-        )
+        out.append(as_given_lines(c))
     corner = sp.points(tau)[sp.patch.nxt[mt.fill_edge]]
     if len(corner):
         n_ = unit3(np.add.reduceat(corner, mt.fill_ptr[:-1], axis=0))[mt.fill_local]
