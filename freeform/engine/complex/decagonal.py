@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from freeform.engine.complex.generators import morton
+from freeform.engine.complex.generators import along_z
 from freeform.engine.complex.triangulation import Complex, Gadgets, make_complex
 from freeform.engine.errors import ParameterError
 from freeform.engine.records import frozen
@@ -41,14 +41,9 @@ def decagonal(grid: tuple[int, int] = (8, 8)) -> Complex:
     if w < 1 or h < 1:
         raise ParameterError(f"--grid must be at least 1x1 cells (got {w}x{h})")
     pts, faces, bowties = _cells(w, h)
-    unit = (pts - pts.min(0)) / max(w, h)
-    order = np.argsort(morton(unit), kind="stable")
-    new = np.empty(len(order), np.int64)
-    new[order] = np.arange(len(order))
-    faces = new[faces]
-    faces = faces[np.argsort(morton(unit[order][faces].mean(axis=1)), kind="stable")]
+    pts, faces, new = along_z(pts, faces, max(w, h))
     gad = Gadgets(bowtie=frozen(new[bowties], np.int64))
-    return make_complex(faces, pts[order], gadgets=gad, source=f"decagonal(grid={w}x{h})")
+    return make_complex(faces, pts, gadgets=gad, source=f"decagonal(grid={w}x{h})")
 
 
 def _cells(w: int, h: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -69,6 +69,19 @@ def morton(p: np.ndarray, bits: int = 16) -> np.ndarray:
     return key
 
 
+def along_z(pts: np.ndarray, faces: np.ndarray, side: float):
+    """A lattice's vertices and faces numbered along the Z curve (:func:`morton`) over a square
+    of ``side`` cells: ``(points (V, 2), faces (F, 3), new (V,))``, ``new`` each old vertex's
+    number, for the gadget rows that name vertices."""
+    unit = (pts - pts.min(0)) / side
+    order = np.argsort(morton(unit), kind="stable")
+    new = np.empty(len(order), np.int64)
+    new[order] = np.arange(len(order))
+    faces = new[faces]
+    faces = faces[np.argsort(morton(unit[order][faces].mean(axis=1)), kind="stable")]
+    return pts[order], faces, new
+
+
 def _drop_flat(faces: np.ndarray, p: np.ndarray) -> np.ndarray:
     """Peel hull faces of (numerically) zero area; qhull can leave them on a near-straight hull.
 
@@ -166,18 +179,13 @@ def grid_gadgets(
     flip = rng.random((h, w)) < 0.5  # which diagonal (diagonal cells and bowties)
     pts, faces, squares, bowties = _grid_cells(w, h, kind, flip)
     # number vertices and faces along the Z curve (see morton), and the gadgets with them
-    unit = (pts - pts.min(0)) / max(w, h)
-    order = np.argsort(morton(unit), kind="stable")
-    new = np.empty(len(order), np.int64)
-    new[order] = np.arange(len(order))
-    faces = new[faces]
-    faces = faces[np.argsort(morton(unit[order][faces].mean(axis=1)), kind="stable")]
+    pts, faces, new = along_z(pts, faces, max(w, h))
     gad = Gadgets(
         square=frozen(new[np.asarray(squares, np.int64)], np.int64),
         bowtie=frozen(new[np.asarray(bowties, np.int64).reshape(-1, 2)], np.int64),
     )
     src = f"grid-gadgets(grid={w}x{h}, seed={seed}, probs={','.join(f'{x:g}' for x in p)})"
-    return make_complex(faces, pts[order], gadgets=gad, source=src)
+    return make_complex(faces, pts, gadgets=gad, source=src)
 
 
 def _gadget_chances(probs) -> np.ndarray:
